@@ -1,0 +1,1 @@
+"""Timing scripts that print their figures (not tests)."""

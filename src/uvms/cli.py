@@ -1,0 +1,108 @@
+"""The ``uvms`` command line. Each command: check the options, make one library call, report.
+
+Messages and progress go to standard error; results to standard output. A user's mistake gets a
+one-line message and exit code 1 (2 for usage errors, as typer/click give them), never a traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from uvms.errors import SimulationDiverged
+
+app = typer.Typer(
+    help="Simulate underwater vehicle-manipulator systems and their robust controllers.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+err = Console(stderr=True)
+out = Console()
+
+
+def _fail(message: str) -> typer.Exit:
+    err.print(f"[bold red]error:[/] {message}", highlight=False)
+    return typer.Exit(code=1)
+
+
+@app.callback()
+def _main() -> None:
+    """Simulate underwater vehicle-manipulator systems and their robust controllers."""
+
+
+@app.command()
+def release(
+    duration: Annotated[float, typer.Option(help="Simulated time [s].")] = 20.0,
+    dt: Annotated[float, typer.Option(help="RK4 integration step [s].")] = 1e-3,
+    current_x: Annotated[float, typer.Option(help="Ocean current along earth x [m/s].")] = 0.1,
+    current_y: Annotated[float, typer.Option(help="Ocean current along earth y [m/s].")] = 0.2,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON only.")] = False,
+) -> None:
+    """Release the system at rest in a current, with no control, and report how it drifts.
+
+    The default parameters and start (``substitute-parameters.md``); the paper's current.
+
+    Examples
+    --------
+        uvms release
+
+        uvms release --duration 60 --current-x 0 --current-y 0.5 --json
+    """
+    from uvms.simulation import release as run_release
+
+    for name, value in (("--duration", duration), ("--dt", dt)):
+        if not (math.isfinite(value) and value > 0):
+            raise _fail(f"{name} = {value!r}: must be a finite number > 0")
+    if not (math.isfinite(current_x) and math.isfinite(current_y)):
+        raise _fail(f"current = ({current_x!r}, {current_y!r}): must be finite")
+    log_dt = max(dt, 0.01)
+    log_dt = round(log_dt / dt) * dt
+    try:
+        result = run_release(current=(current_x, current_y), duration=duration, dt=dt, log_dt=log_dt)
+    except SimulationDiverged as exc:
+        raise _fail(str(exc)) from None
+    except ValueError as exc:
+        raise _fail(str(exc)) from None
+    summary = {
+        "duration_s": float(result.t[-1]),
+        "current": [current_x, current_y],
+        "vehicle_start": result.q[0, :3].tolist(),
+        "vehicle_end": result.q[-1, :3].tolist(),
+        "vehicle_velocity_end": result.dq[-1, :3].tolist(),
+        "joints_end": result.q[-1, 3:].tolist(),
+        "end_effector_start": result.mu[0].tolist(),
+        "end_effector_end": result.mu[-1].tolist(),
+        "kinetic_energy_end_J": float(result.kinetic_energy[-1]),
+    }
+    if as_json:
+        sys.stdout.write(json.dumps(summary) + "\n")
+        return
+    table = Table(title=f"Passive release in a current of ({current_x}, {current_y}) m/s")
+    for col in ("t [s]", "x [m]", "y [m]", "ψ [rad]", "θ1 [rad]", "θ2 [rad]", "|v| [m/s]", "T [J]"):
+        table.add_column(escape(col), justify="right")
+    n = len(result.t)
+    for i in sorted({0, n // 8, n // 4, n // 2, 3 * n // 4, n - 1}):
+        speed = float(np.hypot(result.dq[i, 0], result.dq[i, 1]))
+        row = [f"{result.t[i]:.2f}", *(f"{v:.4f}" for v in result.q[i]), f"{speed:.4f}"]
+        table.add_row(*row, f"{result.kinetic_energy[i]:.4f}")
+    out.print(table)
+    drift = result.q[-1, :2] - result.q[0, :2]
+    out.print(
+        f"The vehicle drifted {np.hypot(*drift):.3f} m along ({drift[0]:.3f}, {drift[1]:.3f}) m; "
+        f"the water moved {math.hypot(current_x, current_y) * result.t[-1]:.3f} m. "
+        f"Its final velocity is ({result.dq[-1, 0]:.4f}, {result.dq[-1, 1]:.4f}) m/s."
+    )
+
+
+def main() -> None:  # pragma: no cover - the console-script entry point
+    """Run the command line."""
+    app()

@@ -1,0 +1,366 @@
+"""Dynamics of the planar vehicle-manipulator system in water (the paper's eq. 1), compiled.
+
+    M(q) q̈ + n(q, q̇, V_c) = τ + τ_ext,     n = h(q, q̇, V_c) + d(q, q̇, V_c) + G(q)
+
+The system is a set of *inertial elements*, each a diagonal generalised inertia
+``diag(a, b, c)`` (surge, sway, yaw) attached to a point of one body in that body's axes:
+
+========================  =========================  ===================================
+body                       rigid-body element          added-mass element
+========================  =========================  ===================================
+vehicle hull               (m, m, I_z) at the origin    (-X_u̇, -Y_v̇, -N_ṙ) at the origin
+link k                     (m_k, m_k, I_k) at ``com``   (axial, normal, rotational) at l_k/2
+========================  =========================  ===================================
+
+With ``B_e(q)`` the 3 × 5 map from ``q̇`` to the element's body-frame velocity ``ν_e = (u, v, r)``,
+the kinetic energy is ``T = ½ Σ_e ν_eᵀ D_e ν_e`` (the fluid's kinetic energy included through the
+added masses) and
+
+    M(q) = Σ_e B_eᵀ D_e B_e,     h = Σ_e B_eᵀ [D_e Ḃ_e q̇ + C_e(ν_e) ν_e]
+
+where ``C_e`` is Kirchhoff's (Fossen's ``C_A``) planar Coriolis matrix. This is Newton-Euler for
+each element projected on the generalised coordinates (Kane / Jourdain), so the vehicle-arm
+coupling that the paper writes as a separate ``F(q, q̇)`` is inside ``M`` and ``h``: here F = 0.
+
+**Current.** A uniform, constant ocean current ``V_c`` (earth frame) is a Galilean change of
+frame for the water: the added-mass elements feel the water-relative velocity
+``ν_r = ν − (Rᵀ V_c, 0)`` in both their Coriolis and their centripetal terms (Fossen 2011, §10.3),
+and the damping and drag act on ``ν_r``. Without a current, ``h = C(q, q̇) q̇`` with ``C`` the
+Christoffel matrix of ``M`` (:func:`coriolis_matrix_into`).
+
+**Damping** ``d`` (left-hand side, ``q̇ᵀ d ≥ 0`` in still water): the hull's linear + quadratic
+damping on its relative velocity, the cross-flow drag ``-k |v_n| v_n`` per unit length integrated
+along each link by the midpoint rule with ``drag_points`` points (axial drag neglected), and
+viscous joint friction. **Restoring** forces ``G`` are zero: the system moves in a horizontal plane
+and is neutrally buoyant with the centres of gravity and buoyancy on one vertical.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms._jit import jit
+from uvms.model import layout as L
+from uvms.model.kinematics import frames
+from uvms.model.linalg import cho_solve_upper, cholesky_upper
+
+Array = npt.NDArray[np.float64]
+Row = tuple[float, float, float, float, float]
+Terms = tuple[float, ...]
+"""Upper triangle of a 5 × 5 mass matrix row by row (15 entries), then a bias vector (5)."""
+
+_A_HULL: Row = (0.0, 0.0, 1.0, 0.0, 0.0)
+_A_LINK1: Row = (0.0, 0.0, 1.0, 1.0, 0.0)
+_A_LINK2: Row = (0.0, 0.0, 1.0, 1.0, 1.0)
+
+
+@jit
+def _element(
+    U: Row,
+    V: Row,
+    A: Row,
+    a: float,
+    b: float,
+    c: float,
+    r: float,
+    ur: float,
+    vr: float,
+    cu: float,
+    cv: float,
+) -> Terms:
+    """One inertial element's ``Bᵀ D B`` (upper triangle, row by row) and ``Bᵀ f``, as a tuple.
+
+    ``U, V, A`` are the rows of ``B`` (body-frame surge, sway and yaw rate per ``q̇``; ``A[0] =
+    A[1] = 0``), ``r`` the yaw rate, ``(ur, vr)`` the water-relative body velocity, ``(cu, cv)``
+    the centripetal acceleration ``J̇ q̇`` of the point in body axes. The bias force in body axes
+    is ``D (Ḃ q̇) + C(ν_r) ν_r`` of Kirchhoff's equations. Written out as scalars and returned as
+    a tuple, so that the sums stay in registers.
+    """
+    fu = a * cu + (a - b) * r * vr
+    fv = b * cv + (a - b) * r * ur
+    fr = (b - a) * ur * vr
+    u0, u1, u2, u3, u4 = U
+    v0, v1, v2, v3, v4 = V
+    a2, a3, a4 = A[2], A[3], A[4]
+    return (
+        a * u0 * u0 + b * v0 * v0,
+        a * u0 * u1 + b * v0 * v1,
+        a * u0 * u2 + b * v0 * v2,
+        a * u0 * u3 + b * v0 * v3,
+        a * u0 * u4 + b * v0 * v4,
+        a * u1 * u1 + b * v1 * v1,
+        a * u1 * u2 + b * v1 * v2,
+        a * u1 * u3 + b * v1 * v3,
+        a * u1 * u4 + b * v1 * v4,
+        a * u2 * u2 + b * v2 * v2 + c * a2 * a2,
+        a * u2 * u3 + b * v2 * v3 + c * a2 * a3,
+        a * u2 * u4 + b * v2 * v4 + c * a2 * a4,
+        a * u3 * u3 + b * v3 * v3 + c * a3 * a3,
+        a * u3 * u4 + b * v3 * v4 + c * a3 * a4,
+        a * u4 * u4 + b * v4 * v4 + c * a4 * a4,
+        u0 * fu + v0 * fv,
+        u1 * fu + v1 * fv,
+        u2 * fu + v2 * fv + a2 * fr,
+        u3 * fu + v3 * fv + a3 * fr,
+        u4 * fu + v4 * fv + a4 * fr,
+    )
+
+
+@jit
+def _add(x: Terms, y: Terms) -> Terms:
+    """Elementwise sum of two :func:`_element` tuples."""
+    return (
+        x[0] + y[0],
+        x[1] + y[1],
+        x[2] + y[2],
+        x[3] + y[3],
+        x[4] + y[4],
+        x[5] + y[5],
+        x[6] + y[6],
+        x[7] + y[7],
+        x[8] + y[8],
+        x[9] + y[9],
+        x[10] + y[10],
+        x[11] + y[11],
+        x[12] + y[12],
+        x[13] + y[13],
+        x[14] + y[14],
+        x[15] + y[15],
+        x[16] + y[16],
+        x[17] + y[17],
+        x[18] + y[18],
+        x[19] + y[19],
+    )
+
+
+@jit
+def _link(
+    P: Array,
+    o: int,
+    d: Array,
+    U: Row,
+    V: Row,
+    A: Row,
+    r: float,
+    u0: float,
+    v0: float,
+    cu0: float,
+    cv0: float,
+) -> Terms:
+    """Link ``o`` (its offset in ``P``): its two inertial elements, summed; its drag added to ``d``.
+
+    ``U, V`` are the body-frame rows of the link's joint point, ``A`` its angle row, ``r`` its
+    angular rate, ``(u0, v0)`` the water-relative velocity and ``(cu0, cv0)`` the centripetal
+    acceleration of the joint, in link axes. A point at distance ``s`` along the link has the rows
+    ``U`` and ``V + s A``, the velocity ``(u0, v0 + s r)`` and the acceleration ``(cu0 − r² s, cv0)``.
+    """
+    length = P[o + L.L_LENGTH]
+    s = P[o + L.L_COM]
+    m = P[o + L.L_MASS]
+    Vs = (V[0] + s * A[0], V[1] + s * A[1], V[2] + s * A[2], V[3] + s * A[3], V[4] + s * A[4])
+    rigid = _element(U, Vs, A, m, m, P[o + L.L_INERTIA], r, 0.0, 0.0, cu0 - r * r * s, cv0)
+    s = 0.5 * length
+    Vs = (V[0] + s * A[0], V[1] + s * A[1], V[2] + s * A[2], V[3] + s * A[3], V[4] + s * A[4])
+    added = _element(
+        U,
+        Vs,
+        A,
+        P[o + L.L_ADDED_AXIAL],
+        P[o + L.L_ADDED_NORMAL],
+        P[o + L.L_ADDED_INERTIA],
+        r,
+        u0,
+        v0 + s * r,
+        cu0 - r * r * s,
+        cv0,
+    )
+    k = P[o + L.L_DRAG]
+    if k > 0.0:
+        n = int(P[L.DRAG_POINTS])
+        w = length / n
+        force = 0.0
+        moment = 0.0
+        for j in range(n):
+            sj = (j + 0.5) * w
+            vn = v0 + sj * r
+            f = k * abs(vn) * vn * w
+            force += f
+            moment += f * sj
+        for i in range(5):
+            d[i] += force * V[i] + moment * A[i]
+    return _add(rigid, added)
+
+
+@jit
+def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Array, d: Array) -> None:
+    """Fill ``M`` (upper triangle), the inertial bias ``h`` and the damping ``d`` at ``(q, q̇)``.
+
+    ``(vcx, vcy)`` is the ocean current in the earth frame [m/s]. ``M`` [kg, kg m, kg m²] is 5 × 5,
+    ``h`` and ``d`` [N, N m] have 5 entries; all three are overwritten (``M`` below the diagonal
+    is left as it was).
+    """
+    c0, s0, c1, s1, c2, s2, rbx, rby, rjx, rjy = frames(P, q)
+    xd = dq[0]
+    yd = dq[1]
+    w0 = dq[2]
+    w1 = w0 + dq[3]
+    w2 = w1 + dq[4]
+    for i in range(5):
+        d[i] = 0.0
+
+    # Vehicle: added mass on the water-relative velocity (the rigid body is added below), damping.
+    ex = xd - vcx
+    ey = yd - vcy
+    ur = c0 * ex + s0 * ey
+    vr = -s0 * ex + c0 * ey
+    U = (c0, s0, 0.0, 0.0, 0.0)
+    V = (-s0, c0, 0.0, 0.0, 0.0)
+    acc = _element(U, V, _A_HULL, P[L.ADDED_X], P[L.ADDED_Y], P[L.ADDED_Z], w0, ur, vr, 0.0, 0.0)
+    fu = (P[L.LIN_X] + P[L.QUAD_X] * abs(ur)) * ur
+    fv = (P[L.LIN_Y] + P[L.QUAD_Y] * abs(vr)) * vr
+    d[0] += c0 * fu - s0 * fv
+    d[1] += s0 * fu + c0 * fv
+    d[2] += (P[L.LIN_Z] + P[L.QUAD_Z] * abs(w0)) * w0
+
+    # Link 1, from the arm base b = o + rb: velocity, centripetal acceleration, Jacobian columns.
+    pbx = xd - w0 * rby
+    pby = yd + w0 * rbx
+    abx = -w0 * w0 * rbx
+    aby = -w0 * w0 * rby
+    ex = pbx - vcx
+    ey = pby - vcy
+    U = (c1, s1, -c1 * rby + s1 * rbx, 0.0, 0.0)
+    V = (-s1, c1, s1 * rby + c1 * rbx, 0.0, 0.0)
+    o1 = L.LINK0
+    link = _link(
+        P,
+        o1,
+        d,
+        U,
+        V,
+        _A_LINK1,
+        w1,
+        c1 * ex + s1 * ey,
+        -s1 * ex + c1 * ey,
+        c1 * abx + s1 * aby,
+        -s1 * abx + c1 * aby,
+    )
+    acc = _add(acc, link)
+
+    # Link 2, from joint 2 j = o + rj.
+    l1 = P[o1 + L.L_LENGTH]
+    pjx = pbx - w1 * l1 * s1
+    pjy = pby + w1 * l1 * c1
+    ajx = abx - w1 * w1 * l1 * c1
+    ajy = aby - w1 * w1 * l1 * s1
+    ex = pjx - vcx
+    ey = pjy - vcy
+    U = (c2, s2, -c2 * rjy + s2 * rjx, -c2 * l1 * s1 + s2 * l1 * c1, 0.0)
+    V = (-s2, c2, s2 * rjy + c2 * rjx, s2 * l1 * s1 + c2 * l1 * c1, 0.0)
+    o2 = L.LINK0 + L.LINK_STRIDE
+    link = _link(
+        P,
+        o2,
+        d,
+        U,
+        V,
+        _A_LINK2,
+        w2,
+        c2 * ex + s2 * ey,
+        -s2 * ex + c2 * ey,
+        c2 * ajx + s2 * ajy,
+        -s2 * ajx + c2 * ajy,
+    )
+    acc = _add(acc, link)
+
+    # Viscous joint friction.
+    d[3] += P[o1 + L.L_FRICTION] * dq[3]
+    d[4] += P[o2 + L.L_FRICTION] * dq[4]
+
+    # Write out; the vehicle's rigid body is isotropic and at its origin: m, m, I_z on the diagonal.
+    M[0, 0] = acc[0] + P[L.MASS]
+    M[0, 1] = acc[1]
+    M[0, 2] = acc[2]
+    M[0, 3] = acc[3]
+    M[0, 4] = acc[4]
+    M[1, 1] = acc[5] + P[L.MASS]
+    M[1, 2] = acc[6]
+    M[1, 3] = acc[7]
+    M[1, 4] = acc[8]
+    M[2, 2] = acc[9] + P[L.INERTIA_Z]
+    M[2, 3] = acc[10]
+    M[2, 4] = acc[11]
+    M[3, 3] = acc[12]
+    M[3, 4] = acc[13]
+    M[4, 4] = acc[14]
+    h[0] = acc[15]
+    h[1] = acc[16]
+    h[2] = acc[17]
+    h[3] = acc[18]
+    h[4] = acc[19]
+
+
+@jit
+def forward_dynamics_into(
+    P: Array,
+    q: Array,
+    dq: Array,
+    tau: Array,
+    vcx: float,
+    vcy: float,
+    tau_ext: Array,
+    ddq: Array,
+    M: Array,
+    h: Array,
+    d: Array,
+) -> bool:
+    """Write ``q̈ = M⁻¹ (τ + τ_ext − n)`` into ``ddq`` (eq. 1), ``n = h + d`` (G = 0).
+
+    ``M`` (5 × 5), ``h`` and ``d`` (5) are work arrays: on return ``M`` holds the Cholesky factor
+    of the mass matrix, ``h`` the inertial bias and ``d`` the damping. Returns ``False`` if the
+    mass matrix is not positive definite (``ddq`` is then meaningless).
+    """
+    terms(P, q, dq, vcx, vcy, M, h, d)
+    for i in range(5):
+        ddq[i] = tau[i] + tau_ext[i] - h[i] - d[i]
+    if not cholesky_upper(M):
+        return False
+    cho_solve_upper(M, ddq)
+    return True
+
+
+@jit
+def coriolis_matrix_into(P: Array, q: Array, dq: Array, C: Array, M: Array, W: Array) -> None:
+    """Write the Christoffel Coriolis matrix ``C(q, q̇)`` of ``M`` (still water) into ``C``.
+
+    ``C_ij = Σ_k c_ijk q̇_k`` with ``c_ijk = ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)``. Since the
+    still-water bias ``h(q̇) = Σ_jk c_ijk q̇_j q̇_k`` is a quadratic form with ``c_ijk`` symmetric in
+    ``j, k``, its polarisation gives ``C`` exactly:
+    ``C e_j = [h(q̇ + e_j) − h(q̇ − e_j)] / 4``. ``W`` is a work array of at least 4 × 5.
+    """
+    hp = W[0]
+    hm = W[1]
+    d = W[2]
+    v = W[3]
+    for j in range(5):
+        for i in range(5):
+            v[i] = dq[i]
+        v[j] = dq[j] + 1.0
+        terms(P, q, v, 0.0, 0.0, M, hp, d)
+        v[j] = dq[j] - 1.0
+        terms(P, q, v, 0.0, 0.0, M, hm, d)
+        for i in range(5):
+            C[i, j] = 0.25 * (hp[i] - hm[i])
+
+
+@jit
+def kinetic_energy(P: Array, q: Array, dq: Array, M: Array, h: Array, d: Array) -> float:
+    """``T = ½ q̇ᵀ M(q) q̇`` [J], the fluid's share (added mass) included. ``M``, ``h``, ``d`` are work."""
+    terms(P, q, dq, 0.0, 0.0, M, h, d)
+    t = 0.0
+    for i in range(5):
+        t += 0.5 * M[i, i] * dq[i] * dq[i]
+        for j in range(i + 1, 5):
+            t += M[i, j] * dq[i] * dq[j]
+    return t

@@ -1,0 +1,149 @@
+"""The passive system: the vehicle and arm released in a current, no control input.
+
+This is ``make demo``'s job until the closed loop exists, and the test bed for energy and
+frame-invariance checks. The time loop is compiled; the log is decimated.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms._jit import jit
+from uvms.errors import SimulationDiverged
+from uvms.model.dynamics import kinetic_energy
+from uvms.model.kinematics import end_effector
+from uvms.model.system import NQ, as_vector
+from uvms.params import UVMSParams
+from uvms.simulation.rk4 import WORK_ROWS, rk4_step
+
+Array = npt.NDArray[np.float64]
+
+
+@jit
+def _run(
+    P: Array,
+    q: Array,
+    dq: Array,
+    tau: Array,
+    vcx: float,
+    vcy: float,
+    tau_ext: Array,
+    dt: float,
+    n_steps: int,
+    log_every: int,
+    log_q: Array,
+    log_dq: Array,
+) -> tuple[int, int]:
+    """Integrate ``n_steps`` RK4 steps from ``(q, q̇)`` (updated in place), logging every ``log_every``.
+
+    Row 0 of the logs is the initial state. Returns ``(rows, steps)``: the log rows written and
+    the steps completed. On a non-finite state it stops there, leaving ``(q, q̇)`` at the last
+    finite state (then ``steps < n_steps``).
+    """
+    M = np.empty((5, 5))
+    S = np.empty((WORK_ROWS, 5))
+    q_prev = np.empty(5)
+    dq_prev = np.empty(5)
+    for i in range(5):
+        log_q[0, i] = q[i]
+        log_dq[0, i] = dq[i]
+    rows = 1
+    for k in range(n_steps):
+        for i in range(5):
+            q_prev[i] = q[i]
+            dq_prev[i] = dq[i]
+        ok = rk4_step(P, q, dq, tau, vcx, vcy, tau_ext, dt, M, S)
+        finite = ok
+        for i in range(5):
+            if not (math.isfinite(q[i]) and math.isfinite(dq[i])):
+                finite = False
+        if not finite:
+            for i in range(5):
+                q[i] = q_prev[i]
+                dq[i] = dq_prev[i]
+            return rows, k
+        if (k + 1) % log_every == 0:
+            for i in range(5):
+                log_q[rows, i] = q[i]
+                log_dq[rows, i] = dq[i]
+            rows += 1
+    return rows, n_steps
+
+
+@jit
+def _observe(P: Array, log_q: Array, log_dq: Array, mu: Array, energy: Array) -> None:
+    """Fill the end-effector positions and kinetic energies of the logged states."""
+    M = np.empty((5, 5))
+    h = np.empty(5)
+    d = np.empty(5)
+    for k in range(log_q.shape[0]):
+        mu[k, 0], mu[k, 1] = end_effector(P, log_q[k])
+        energy[k] = kinetic_energy(P, log_q[k], log_dq[k], M, h, d)
+
+
+@dataclass(frozen=True)
+class PassiveResult:
+    """The decimated log of a passive run."""
+
+    t: Array
+    """Time [s], shape (n,)."""
+    q: Array
+    """Generalised positions ``[x, y, ψ, θ1, θ2]``, shape (n, 5)."""
+    dq: Array
+    """Generalised velocities, shape (n, 5)."""
+    mu: Array
+    """End-effector position [m], shape (n, 2)."""
+    kinetic_energy: Array
+    """``½ q̇ᵀ M q̇`` [J], shape (n,)."""
+
+
+def release(
+    params: UVMSParams | None = None,
+    q0: Any = (-3.507, -0.707, 0.0, math.pi / 4, -math.pi / 4),
+    dq0: Any = (0.0, 0.0, 0.0, 0.0, 0.0),
+    current: Any = (0.1, 0.2),
+    duration: float = 20.0,
+    dt: float = 1e-3,
+    log_dt: float = 0.01,
+    tau: Any = (0.0, 0.0, 0.0, 0.0, 0.0),
+    tau_ext: Any = (0.0, 0.0, 0.0, 0.0, 0.0),
+) -> PassiveResult:
+    """Simulate the system released from ``(q0, dq0)`` under a constant input ``tau`` (default none).
+
+    Defaults: the substitute parameters, the start on the desired path of
+    ``substitute-parameters.md``, the paper's current (0.1, 0.2) m/s, 20 s at a 1 ms RK4 step,
+    logged at 100 Hz. Raises :class:`~uvms.errors.SimulationDiverged` (with the log so far) if the
+    state stops being finite.
+    """
+    from uvms.model.system import PlanarUVMS
+
+    model = PlanarUVMS(params)
+    q = as_vector(q0, "q0", NQ).copy()
+    dq = as_vector(dq0, "dq0", NQ).copy()
+    vc = as_vector(current, "current", 2)
+    tv = as_vector(tau, "tau", NQ)
+    ext = as_vector(tau_ext, "tau_ext", NQ)
+    for name, value in (("duration", duration), ("dt", dt), ("log_dt", log_dt)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
+    n_steps = round(duration / dt)
+    log_every = round(log_dt / dt)
+    if log_every < 1 or not math.isclose(log_every * dt, log_dt, rel_tol=1e-9):
+        raise ValueError(f"log_dt = {log_dt!r}: must be a whole multiple of dt = {dt!r}")
+    n_rows = n_steps // log_every + 1
+    log_q = np.empty((n_rows, NQ))
+    log_dq = np.empty((n_rows, NQ))
+    rows, steps = _run(model.packed, q, dq, tv, vc[0], vc[1], ext, dt, n_steps, log_every, log_q, log_dq)
+    t = np.arange(rows, dtype=np.float64) * (log_every * dt)
+    mu = np.empty((rows, 2))
+    energy = np.empty(rows)
+    _observe(model.packed, log_q[:rows], log_dq[:rows], mu, energy)
+    result = PassiveResult(t=t, q=log_q[:rows], dq=log_dq[:rows], mu=mu, kinetic_energy=energy)
+    if steps < n_steps:
+        raise SimulationDiverged(steps * dt, q, dq, result)
+    return result
