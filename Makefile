@@ -38,6 +38,7 @@ bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/model.py
 
 clean-cache:
+	rm -rf "$${UVMS_CACHE_DIR:-$${XDG_CACHE_HOME:-$$HOME/.cache}/uvms}"
 	find src tests benchmarks -name __pycache__ -type d -prune -exec rm -rf {} +
 
 clean: clean-cache

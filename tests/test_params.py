@@ -81,8 +81,8 @@ def test_other_invalid_parameters() -> None:
         ArmParams(base_offset=(0.3, math.nan))
     with pytest.raises(ValueError, match=r"ArmParams\.links"):
         ArmParams(links=(LinkParams(),))  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match=r"WaterParams\.drag_points = 0"):
-        WaterParams(drag_points=0)
+    with pytest.raises(ValueError, match=r"WaterParams\.drag_points = -1"):
+        WaterParams(drag_points=-1)
     with pytest.raises(ValueError, match=r"VehicleParams\.mass = True"):
         VehicleParams(mass=True)
     with pytest.raises(ValueError, match=r"UVMSParams\.vehicle"):

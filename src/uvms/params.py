@@ -187,17 +187,21 @@ class WaterParams:
 
     density: float = _WATER_DENSITY
     """Water density rho [kg/m^3]. 1000 (fresh, as the UWSim files); 1025 for sea water. 0 = vacuum."""
-    drag_points: int = 8
-    """Number of midpoint-rule points per link for the cross-flow drag integral [-]."""
+    drag_points: int = 0
+    """How the cross-flow drag is integrated along each link: 0 (default) exactly, in closed form
+    (the normal velocity is linear along a link); N >= 1 by the midpoint rule with N points."""
 
     def __post_init__(self) -> None:
         _validate(self, positive=(), non_negative=("density",))
         if (
             isinstance(self.drag_points, bool)
             or not isinstance(self.drag_points, int)
-            or self.drag_points < 1
+            or self.drag_points < 0
         ):
-            raise ValueError(f"WaterParams.drag_points = {self.drag_points!r}: must be an integer >= 1")
+            raise ValueError(
+                f"WaterParams.drag_points = {self.drag_points!r}: "
+                "must be an integer >= 0 (0 = exact integral)"
+            )
 
 
 UNCERTAIN_FIELDS: dict[str, tuple[str, ...]] = {

@@ -127,17 +127,24 @@ def test_translated_earth_frame() -> None:
     np.testing.assert_allclose(model.end_effector(moved) - model.end_effector(q), [10.0, -4.0], atol=1e-12)
 
 
-def test_drag_quadrature_converges_at_second_order() -> None:
-    """The midpoint rule for the cross-flow drag integral: the error falls 4x per halving."""
-    base = replace(asymmetric_params(), vehicle=replace(asymmetric_params().vehicle))
+@pytest.mark.parametrize(
+    "dq",
+    [
+        np.array([0.4, 0.3, 0.05, 0.1, 0.1]),  # the normal velocity keeps its sign along both links
+        np.array([0.1, -0.2, 0.9, -0.6, 1.2]),  # it changes sign along the links
+    ],
+)
+def test_drag_midpoint_rule_converges_to_the_exact_integral(dq: np.ndarray) -> None:
+    """The closed-form drag (default) against the midpoint rule: second order, same limit."""
+    base = asymmetric_params()
     q = np.array([0.0, 0.0, 0.3, 0.4, -0.6])
-    dq = np.array([0.4, 0.3, 0.05, 0.1, 0.1])  # normal velocity keeps its sign along both links
 
     def drag(points: int) -> np.ndarray:
         model = PlanarUVMS(replace(base, water=replace(base.water, drag_points=points)))
-        return model.damping_forces(q, dq)
+        return model.damping_forces(q, dq, (0.05, -0.1))
 
-    exact = drag(4096)
-    errors = [np.abs(drag(n) - exact).max() for n in (2, 4, 8, 16)]
-    ratios = np.array(errors[:-1]) / np.array(errors[1:])
-    np.testing.assert_allclose(ratios, 4.0, rtol=0.05)
+    exact = drag(0)
+    errors = np.array([np.abs(drag(n) - exact).max() for n in (8, 16, 32, 64)])
+    orders = np.log2(errors[:-1] / errors[1:])
+    assert np.all(orders > 1.7), orders
+    np.testing.assert_allclose(drag(20000), exact, rtol=1e-7, atol=1e-9)

@@ -30,7 +30,8 @@ Christoffel matrix of ``M`` (:func:`coriolis_matrix_into`).
 
 **Damping** ``d`` (left-hand side, ``q̇ᵀ d ≥ 0`` in still water): the hull's linear + quadratic
 damping on its relative velocity, the cross-flow drag ``-k |v_n| v_n`` per unit length integrated
-along each link by the midpoint rule with ``drag_points`` points (axial drag neglected), and
+along each link exactly (the normal velocity is linear along a link; ``drag_points = N >= 1``
+switches to the midpoint rule with N points, for comparison), axial drag neglected; and
 viscous joint friction. **Restoring** forces ``G`` are zero: the system moves in a horizontal plane
 and is neutrally buoyant with the centres of gravity and buoyancy on one vertical.
 """
@@ -40,7 +41,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit
+from uvms._jit import jit, jit_inline
 from uvms.model import layout as L
 from uvms.model.kinematics import frames
 from uvms.model.linalg import cho_solve_upper, cholesky_upper
@@ -55,7 +56,55 @@ _A_LINK1: Row = (0.0, 0.0, 1.0, 1.0, 0.0)
 _A_LINK2: Row = (0.0, 0.0, 1.0, 1.0, 1.0)
 
 
-@jit
+@jit_inline
+def _assemble(
+    U: Row,
+    V: Row,
+    A: Row,
+    cu: float,
+    cv: float,
+    cva: float,
+    caa: float,
+    fu: float,
+    fv: float,
+    fa: float,
+) -> Terms:
+    """``cu U Uᵀ + cv V Vᵀ + cva (V Aᵀ + A Vᵀ) + caa A Aᵀ`` (upper triangle) and ``U fu + V fv + A fa``.
+
+    ``U, V, A`` are the surge, sway and yaw-rate rows of a body's map from ``q̇`` to its body-frame
+    velocity at a reference point (``A[0] = A[1] = 0``). A diagonal inertia ``diag(a, b, c)`` at a
+    distance ``s`` along the body's x axis has the rows ``U, V + s A, A``, which is why the cross
+    term appears: several elements of one body add up into one call. Written out as scalars and
+    returned as a tuple, so that the sums stay in registers.
+    """
+    u0, u1, u2, u3, u4 = U
+    v0, v1, v2, v3, v4 = V
+    a2, a3, a4 = A[2], A[3], A[4]
+    return (
+        cu * u0 * u0 + cv * v0 * v0,
+        cu * u0 * u1 + cv * v0 * v1,
+        cu * u0 * u2 + cv * v0 * v2 + cva * (v0 * a2),
+        cu * u0 * u3 + cv * v0 * v3 + cva * (v0 * a3),
+        cu * u0 * u4 + cv * v0 * v4 + cva * (v0 * a4),
+        cu * u1 * u1 + cv * v1 * v1,
+        cu * u1 * u2 + cv * v1 * v2 + cva * (v1 * a2),
+        cu * u1 * u3 + cv * v1 * v3 + cva * (v1 * a3),
+        cu * u1 * u4 + cv * v1 * v4 + cva * (v1 * a4),
+        cu * u2 * u2 + cv * v2 * v2 + cva * (v2 * a2 + a2 * v2) + caa * a2 * a2,
+        cu * u2 * u3 + cv * v2 * v3 + cva * (v2 * a3 + a2 * v3) + caa * a2 * a3,
+        cu * u2 * u4 + cv * v2 * v4 + cva * (v2 * a4 + a2 * v4) + caa * a2 * a4,
+        cu * u3 * u3 + cv * v3 * v3 + cva * (v3 * a3 + a3 * v3) + caa * a3 * a3,
+        cu * u3 * u4 + cv * v3 * v4 + cva * (v3 * a4 + a3 * v4) + caa * a3 * a4,
+        cu * u4 * u4 + cv * v4 * v4 + cva * (v4 * a4 + a4 * v4) + caa * a4 * a4,
+        u0 * fu + v0 * fv,
+        u1 * fu + v1 * fv,
+        u2 * fu + v2 * fv + a2 * fa,
+        u3 * fu + v3 * fv + a3 * fa,
+        u4 * fu + v4 * fv + a4 * fa,
+    )
+
+
+@jit_inline
 def _element(
     U: Row,
     V: Row,
@@ -69,45 +118,19 @@ def _element(
     cu: float,
     cv: float,
 ) -> Terms:
-    """One inertial element's ``Bᵀ D B`` (upper triangle, row by row) and ``Bᵀ f``, as a tuple.
+    """One inertial element ``diag(a, b, c)`` at the reference point of the rows ``U, V, A``.
 
-    ``U, V, A`` are the rows of ``B`` (body-frame surge, sway and yaw rate per ``q̇``; ``A[0] =
-    A[1] = 0``), ``r`` the yaw rate, ``(ur, vr)`` the water-relative body velocity, ``(cu, cv)``
-    the centripetal acceleration ``J̇ q̇`` of the point in body axes. The bias force in body axes
-    is ``D (Ḃ q̇) + C(ν_r) ν_r`` of Kirchhoff's equations. Written out as scalars and returned as
-    a tuple, so that the sums stay in registers.
+    ``r`` is the yaw rate, ``(ur, vr)`` the water-relative body velocity, ``(cu, cv)`` the
+    centripetal acceleration ``J̇ q̇`` of the point in body axes. The bias force in body axes is
+    ``D (Ḃ q̇) + C(ν_r) ν_r`` of Kirchhoff's equations.
     """
     fu = a * cu + (a - b) * r * vr
     fv = b * cv + (a - b) * r * ur
     fr = (b - a) * ur * vr
-    u0, u1, u2, u3, u4 = U
-    v0, v1, v2, v3, v4 = V
-    a2, a3, a4 = A[2], A[3], A[4]
-    return (
-        a * u0 * u0 + b * v0 * v0,
-        a * u0 * u1 + b * v0 * v1,
-        a * u0 * u2 + b * v0 * v2,
-        a * u0 * u3 + b * v0 * v3,
-        a * u0 * u4 + b * v0 * v4,
-        a * u1 * u1 + b * v1 * v1,
-        a * u1 * u2 + b * v1 * v2,
-        a * u1 * u3 + b * v1 * v3,
-        a * u1 * u4 + b * v1 * v4,
-        a * u2 * u2 + b * v2 * v2 + c * a2 * a2,
-        a * u2 * u3 + b * v2 * v3 + c * a2 * a3,
-        a * u2 * u4 + b * v2 * v4 + c * a2 * a4,
-        a * u3 * u3 + b * v3 * v3 + c * a3 * a3,
-        a * u3 * u4 + b * v3 * v4 + c * a3 * a4,
-        a * u4 * u4 + b * v4 * v4 + c * a4 * a4,
-        u0 * fu + v0 * fv,
-        u1 * fu + v1 * fv,
-        u2 * fu + v2 * fv + a2 * fr,
-        u3 * fu + v3 * fv + a3 * fr,
-        u4 * fu + v4 * fv + a4 * fr,
-    )
+    return _assemble(U, V, A, a, b, 0.0, c, fu, fv, fr)
 
 
-@jit
+@jit_inline
 def _add(x: Terms, y: Terms) -> Terms:
     """Elementwise sum of two :func:`_element` tuples."""
     return (
@@ -134,7 +157,7 @@ def _add(x: Terms, y: Terms) -> Terms:
     )
 
 
-@jit
+@jit_inline
 def _link(
     P: Array,
     o: int,
@@ -148,7 +171,7 @@ def _link(
     cu0: float,
     cv0: float,
 ) -> Terms:
-    """Link ``o`` (its offset in ``P``): its two inertial elements, summed; its drag added to ``d``.
+    """Link ``o`` (its offset in ``P``): its two inertial elements in one sum; its drag added to ``d``.
 
     ``U, V`` are the body-frame rows of the link's joint point, ``A`` its angle row, ``r`` its
     angular rate, ``(u0, v0)`` the water-relative velocity and ``(cu0, cv0)`` the centripetal
@@ -156,40 +179,71 @@ def _link(
     ``U`` and ``V + s A``, the velocity ``(u0, v0 + s r)`` and the acceleration ``(cu0 − r² s, cv0)``.
     """
     length = P[o + L.L_LENGTH]
-    s = P[o + L.L_COM]
     m = P[o + L.L_MASS]
-    Vs = (V[0] + s * A[0], V[1] + s * A[1], V[2] + s * A[2], V[3] + s * A[3], V[4] + s * A[4])
-    rigid = _element(U, Vs, A, m, m, P[o + L.L_INERTIA], r, 0.0, 0.0, cu0 - r * r * s, cv0)
-    s = 0.5 * length
-    Vs = (V[0] + s * A[0], V[1] + s * A[1], V[2] + s * A[2], V[3] + s * A[3], V[4] + s * A[4])
-    added = _element(
+    sc = P[o + L.L_COM]
+    a = P[o + L.L_ADDED_AXIAL]
+    b = P[o + L.L_ADDED_NORMAL]
+    sh = 0.5 * length
+    # Rigid element (m, m, I) at sc; added-mass element (a, b, I_a) at sh, on the relative velocity.
+    fu_rigid = m * (cu0 - r * r * sc)
+    fv_rigid = m * cv0
+    vh = v0 + sh * r
+    fu_added = a * (cu0 - r * r * sh) + (a - b) * r * vh
+    fv_added = b * cv0 + (a - b) * r * u0
+    fr_added = (b - a) * u0 * vh
+    body = _assemble(
         U,
-        Vs,
+        V,
         A,
-        P[o + L.L_ADDED_AXIAL],
-        P[o + L.L_ADDED_NORMAL],
-        P[o + L.L_ADDED_INERTIA],
-        r,
-        u0,
-        v0 + s * r,
-        cu0 - r * r * s,
-        cv0,
+        m + a,
+        m + b,
+        m * sc + b * sh,
+        P[o + L.L_INERTIA] + m * sc * sc + P[o + L.L_ADDED_INERTIA] + b * sh * sh,
+        fu_rigid + fu_added,
+        fv_rigid + fv_added,
+        sc * fv_rigid + sh * fv_added + fr_added,
     )
     k = P[o + L.L_DRAG]
     if k > 0.0:
         n = int(P[L.DRAG_POINTS])
-        w = length / n
-        force = 0.0
-        moment = 0.0
-        for j in range(n):
-            sj = (j + 0.5) * w
-            vn = v0 + sj * r
-            f = k * abs(vn) * vn * w
-            force += f
-            moment += f * sj
+        if n == 0:
+            force, moment = _drag_exact(length, v0, v0 + length * r)
+        else:
+            w = length / n
+            force = 0.0
+            moment = 0.0
+            for j in range(n):
+                sj = (j + 0.5) * w
+                vn = v0 + sj * r
+                f = abs(vn) * vn * w
+                force += f
+                moment += f * sj
         for i in range(5):
-            d[i] += force * V[i] + moment * A[i]
-    return _add(rigid, added)
+            d[i] += k * (force * V[i] + moment * A[i])
+    return body
+
+
+@jit_inline
+def _drag_exact(length: float, va: float, vb: float) -> tuple[float, float]:
+    """``(∫₀ˡ |v| v ds, ∫₀ˡ s |v| v ds)`` for ``v`` linear from ``va`` at s = 0 to ``vb`` at s = l.
+
+    Exact: on a stretch ``[s0, s0 + ℓ]`` where v keeps its sign and runs from ``v0`` to ``v1``,
+    ``∫ v² ds = ℓ (v0² + v0 v1 + v1²) / 3`` and ``∫ (s − s0) v² ds = ℓ² (v0² + 2 v0 v1 + 3 v1²) / 12``;
+    a sign change splits the link at the root, where v = 0.
+    """
+    if (va >= 0.0) == (vb >= 0.0) or va == 0.0 or vb == 0.0:
+        sign = 1.0 if va + vb >= 0.0 else -1.0
+        f = length * (va * va + va * vb + vb * vb) / 3.0
+        m = length * length * (va * va + 2.0 * va * vb + 3.0 * vb * vb) / 12.0
+        return sign * f, sign * m
+    root = length * va / (va - vb)
+    rest = length - root
+    fa = root * va * va / 3.0  # from va down to 0 over [0, root]
+    ma = root * root * va * va / 12.0
+    fb = rest * vb * vb / 3.0  # from 0 up to vb over [root, length]
+    mb = root * fb + rest * rest * 3.0 * vb * vb / 12.0
+    sa = 1.0 if va > 0.0 else -1.0
+    return sa * fa - sa * fb, sa * ma - sa * mb
 
 
 @jit

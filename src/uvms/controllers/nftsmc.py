@@ -1,0 +1,78 @@
+"""Non-singular fast terminal sliding-mode control (NFTSMC) in task space: the paper's eq. 10-13.
+
+    s   = e + α⁻¹ sig^γ(e) + β⁻¹ sig^(p/q)(ė)                                               (10)
+    F_μ = Λ̂ [ μ̈_d + β (q/p) sig^(2−p/q)(ė) ∘ (1 + (γ/α) |e|^(γ−1)) + K sat(s, Φ) ] + N̂_μ     (12)
+
+(Yang & Yang, IJRNC 2011.) The printed factor "γ sig^(γ−1)(e)" of (12) is read ``γ |e|^(γ−1)``, the
+derivative of ``sig^γ`` (EQUATIONS.md §3). With it, ``ṡ = β⁻¹ (p/q) |ė|^(p/q−1) (−K sat(s, Φ) −
+Λ̂⁻¹ τ_dis)``. The paper's gains: p = 5, q = 3, γ = 1.4, β = 8, α = 5.4.
+
+The paper states γ > p/q and then uses γ = 1.4 < 5/3. Non-singularity needs only γ > 1 and
+1 < p/q < 2; γ > p/q is what makes the convergence far from the origin faster than linear. So
+γ ≤ 1 is refused and 1 < γ ≤ p/q is accepted with a :class:`~uvms.controllers.base.GainWarning`.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms._jit import jit
+from uvms.controllers.base import GainWarning, Pair, check_exponents, normalise_pairs, pack_rows, sig
+
+KEY = "nftsmc"
+
+
+@dataclass(frozen=True)
+class NFTSMCGains:
+    """Gains of :mod:`uvms.controllers.nftsmc`, per task axis (x, y); a number means both axes."""
+
+    K: Pair = (2.0, 2.0)
+    """Switching gain [m/s²]. Not given by the paper."""
+    Phi: Pair = (0.05, 0.05)
+    """Boundary-layer thickness Φ on s [m]. Not given by the paper."""
+    alpha: Pair = (5.4, 5.4)
+    """α of the fast term α⁻¹ sig^γ(e); the paper's 5.4."""
+    beta: Pair = (8.0, 8.0)
+    """β of the terminal term β⁻¹ sig^(p/q)(ė); the paper's 8."""
+    gamma: float = 1.4
+    """Exponent γ > 1 of the fast term; the paper's 1.4."""
+    p: int = 5
+    """Numerator of p/q (positive odd integer); the paper's 5."""
+    q: int = 3
+    """Denominator of p/q (positive odd integer); the paper's 3."""
+
+    def __post_init__(self) -> None:
+        normalise_pairs(self, ("K", "Phi", "alpha", "beta"))
+        check_exponents(type(self).__name__, self.p, self.q)
+        g = self.gamma
+        if isinstance(g, bool) or not isinstance(g, int | float) or not math.isfinite(g) or g <= 1.0:
+            raise ValueError(f"NFTSMCGains.gamma = {g!r}: the rule is gamma > 1")
+        if g <= self.p / self.q:
+            warnings.warn(
+                f"NFTSMCGains.gamma = {g} <= p/q = {self.p}/{self.q}: allowed (the surface stays "
+                "non-singular), but the paper's condition gamma > p/q for fast convergence is broken; "
+                "the paper's own gamma = 1.4 breaks it too",
+                GainWarning,
+                stacklevel=3,
+            )
+
+    def pack(self) -> npt.NDArray[np.float64]:
+        """Kernel layout: ``[K, Φ, α, β, γ, p/q]`` per axis."""
+        return pack_rows(self, ("alpha", "beta"), (float(self.gamma), self.p / self.q))
+
+
+@jit
+def surface(g: npt.NDArray[np.float64], e: float, ed: float) -> tuple[float, float, float]:
+    """``(s, a, ∂s/∂ė)`` on one axis (eq. 10 and the bracket of eq. 12)."""
+    alpha = g[2]
+    beta = g[3]
+    gamma = g[4]
+    r = g[5]
+    s = e + sig(e, gamma) / alpha + sig(ed, r) / beta
+    a = beta / r * sig(ed, 2.0 - r) * (1.0 + gamma / alpha * abs(e) ** (gamma - 1.0))
+    return s, a, r / beta * abs(ed) ** (r - 1.0)

@@ -1,0 +1,53 @@
+"""Non-singular terminal sliding-mode control (NTSMC) in task space (Feng, Yu & Man, Automatica 2002).
+
+    s = e + β⁻¹ sig^(p/q)(ė),     F_μ = Λ̂ [ μ̈_d + β (q/p) sig^(2−p/q)(ė) + K sat(s, Φ) ] + N̂_μ
+
+The paper names it as a comparison and gives no gains; by default it shares NFTSMC's β, p, q.
+With it, ``ṡ = β⁻¹ (p/q) |ė|^(p/q−1) (−K sat(s, Φ) − Λ̂⁻¹ τ_dis)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms._jit import jit
+from uvms.controllers.base import Pair, check_exponents, normalise_pairs, pack_rows, sig
+
+KEY = "ntsmc"
+
+
+@dataclass(frozen=True)
+class NTSMCGains:
+    """Gains of :mod:`uvms.controllers.ntsmc`, per task axis (x, y); a number means both axes."""
+
+    K: Pair = (2.0, 2.0)
+    """Switching gain [m/s²]."""
+    Phi: Pair = (0.05, 0.05)
+    """Boundary-layer thickness Φ on s [m]."""
+    beta: Pair = (8.0, 8.0)
+    """β of the terminal term [s^(-p/q) m^(p/q - 1)]; the paper's NFTSMC value, 8."""
+    p: int = 5
+    """Numerator of the exponent p/q (positive odd integer); the paper's 5."""
+    q: int = 3
+    """Denominator of the exponent p/q (positive odd integer); the paper's 3."""
+
+    def __post_init__(self) -> None:
+        normalise_pairs(self, ("K", "Phi", "beta"))
+        check_exponents(type(self).__name__, self.p, self.q)
+
+    def pack(self) -> npt.NDArray[np.float64]:
+        """Kernel layout: ``[K, Φ, β, p/q]`` per axis."""
+        return pack_rows(self, ("beta",), (self.p / self.q,))
+
+
+@jit
+def surface(g: npt.NDArray[np.float64], e: float, ed: float) -> tuple[float, float, float]:
+    """``(s, a, ∂s/∂ė)`` on one axis (eq. 10 without the γ term)."""
+    beta = g[2]
+    r = g[3]
+    s = e + sig(ed, r) / beta
+    a = beta / r * sig(ed, 2.0 - r)
+    return s, a, r / beta * abs(ed) ** (r - 1.0)

@@ -1,0 +1,123 @@
+"""Performance measures of a run, as the paper's Table 1 defines them, and more.
+
+Per task axis i, on the *true* error ``e = μ_d − μ`` (against the real end-effector) and on the
+*measured* one (against the end-effector computed from the noisy measured q):
+
+- ``L2 = sqrt(∫₀ᵀ e_i² dt)`` and ``RMS = sqrt((1/T) ∫₀ᵀ e_i² dt) = L2 / sqrt(T)``: in every cell of
+  the paper's Table 1, L2 / RMS ≈ √200 (EQUATIONS.md §4). The kernel integrates the true error by
+  the trapezoidal rule over the integration steps and the measured one over the control samples.
+- ``max |e_i|``;
+- control energy ``∫ ‖τ‖² dt`` [N² s] of the applied generalised forces;
+- chattering: the total variation of the commanded τ per second, ``Σ_k |τ_k − τ_(k−1)| / T``, per
+  actuator [N/s, N m/s] and summed;
+- reaching time: the first control sample with ``|s_i| <= Φ_i`` (NaN if never);
+- settling time: the time after which ``|e_i|`` stays within ``settle_tolerance``;
+- observer error RMS: ``sqrt((1/T) ∫ (τ_dis,i − τ̂_dis,i)²)`` [N] (NaN without an observer).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms.simulation import layout as K
+
+Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """The measures of one run (units: m, s, N)."""
+
+    rms_x: float
+    rms_y: float
+    l2_x: float
+    l2_y: float
+    max_x: float
+    max_y: float
+    rms_meas_x: float
+    rms_meas_y: float
+    l2_meas_x: float
+    l2_meas_y: float
+    max_meas_x: float
+    max_meas_y: float
+    control_energy: float
+    chattering: float
+    chattering_tau_x: float
+    chattering_tau_y: float
+    chattering_tau_psi: float
+    chattering_tau_1: float
+    chattering_tau_2: float
+    reach_time_x: float
+    reach_time_y: float
+    settle_time_x: float
+    settle_time_y: float
+    observer_rms_x: float
+    observer_rms_y: float
+    duration: float
+
+    def to_dict(self) -> dict[str, float]:
+        """Plain dict (NaN stays NaN)."""
+        return asdict(self)
+
+    @classmethod
+    def from_accumulators(cls, out: Array, has_observer: bool) -> Metrics:
+        """Turn the kernel's accumulators (:mod:`uvms.simulation.layout`) into measures."""
+        T = float(out[K.T_END])
+        inv = 1.0 / T if T > 0 else math.nan
+        tv = [float(v) * inv for v in out[K.TV : K.TV + 5]]
+
+        def when(value: float) -> float:
+            return float(value) if value >= 0 else math.nan
+
+        obs = [math.sqrt(out[K.OBS2 + i] * inv) if has_observer else math.nan for i in range(2)]
+        return cls(
+            rms_x=math.sqrt(out[K.E2] * inv),
+            rms_y=math.sqrt(out[K.E2 + 1] * inv),
+            l2_x=math.sqrt(out[K.E2]),
+            l2_y=math.sqrt(out[K.E2 + 1]),
+            max_x=float(out[K.EMAX]),
+            max_y=float(out[K.EMAX + 1]),
+            rms_meas_x=math.sqrt(out[K.EM2] * inv),
+            rms_meas_y=math.sqrt(out[K.EM2 + 1] * inv),
+            l2_meas_x=math.sqrt(out[K.EM2]),
+            l2_meas_y=math.sqrt(out[K.EM2 + 1]),
+            max_meas_x=float(out[K.EMMAX]),
+            max_meas_y=float(out[K.EMMAX + 1]),
+            control_energy=float(out[K.ENERGY]),
+            chattering=sum(tv),
+            chattering_tau_x=tv[0],
+            chattering_tau_y=tv[1],
+            chattering_tau_psi=tv[2],
+            chattering_tau_1=tv[3],
+            chattering_tau_2=tv[4],
+            reach_time_x=when(out[K.REACH]),
+            reach_time_y=when(out[K.REACH + 1]),
+            settle_time_x=float(out[K.SETTLE]),
+            settle_time_y=float(out[K.SETTLE + 1]),
+            observer_rms_x=obs[0],
+            observer_rms_y=obs[1],
+            duration=T,
+        )
+
+
+def l2_norm(e: Any, dt: float) -> float:
+    """``sqrt(∫ e² dt)`` of samples ``e`` spaced ``dt`` apart (trapezoidal rule)."""
+    arr = np.asarray(e, dtype=np.float64)
+    return math.sqrt(float(np.trapezoid(arr * arr, dx=dt)))
+
+
+def rms(e: Any, dt: float) -> float:
+    """``sqrt((1/T) ∫ e² dt)`` over the span ``T = (n − 1) dt`` of the samples (trapezoidal rule)."""
+    arr = np.asarray(e, dtype=np.float64)
+    span = (arr.size - 1) * dt
+    return l2_norm(arr, dt) / math.sqrt(span)
+
+
+def total_variation_rate(u: Any, duration: float) -> float:
+    """``Σ |u_k − u_(k−1)| / duration``: chattering of a sampled signal."""
+    return float(np.abs(np.diff(np.asarray(u, dtype=np.float64))).sum() / duration)

@@ -1,0 +1,249 @@
+"""Run a controller (and observer) against a scenario: ``simulate(scenario, "nftsmc+do", seed=0)``.
+
+This is the Python face of :mod:`uvms.simulation.kernel`: it resolves the label and the gains,
+draws the controller's nominal model and the run's noise stream from the seed, packs everything
+into the kernel's arrays (:mod:`uvms.simulation.layout`) and wraps what comes back.
+
+**Seeds.** A run's seed ``s`` makes ``SeedSequence(s)``, whose first child draws the nominal
+model ``params.perturbed(uncertainty)`` and whose second seeds the sensor noise. The same seed thus
+gives every controller the same model error and the same noise: a fair comparison. A run is
+repeatable bit for bit from its seed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms.controllers import REGISTRY, ControllerSpec, controller_spec
+from uvms.errors import SimulationDiverged
+from uvms.metrics import Metrics
+from uvms.model.layout import pack
+from uvms.observers import DOGains, observer_gains_type
+from uvms.params import UVMSParams
+from uvms.rng import seed_state
+from uvms.scenario import Scenario
+from uvms.simulation import layout as K
+from uvms.simulation.kernel import run as run_kernel
+
+Array = npt.NDArray[np.float64]
+PAPER_LABELS = ("csmc", "ntsmc", "nftsmc+do")
+"""The paper's comparison: CSMC, NTSMC, and the proposed NFTSMC with the disturbance observer."""
+
+
+def parse_label(label: str) -> tuple[str, str]:
+    """``"nftsmc+do"`` → ``("nftsmc", "do")``; ``"csmc"`` → ``("csmc", "none")``. Checked."""
+    if not isinstance(label, str) or not label:
+        raise ValueError(f"label = {label!r}: must be 'controller' or 'controller+observer'")
+    controller, _, observer = label.partition("+")
+    controller_spec(controller)
+    observer = observer or "none"
+    observer_gains_type(observer)
+    return controller, observer
+
+
+def make_label(controller: str, observer: str = "none") -> str:
+    """The label of a pair: the controller, then ``+observer`` if any."""
+    return controller if observer == "none" else f"{controller}+{observer}"
+
+
+def default_gains(controller: str) -> Any:
+    """The controller's default gains (its gains dataclass with no arguments)."""
+    return controller_spec(controller).gains()
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """A fully resolved run: what :func:`simulate` packs for the kernel."""
+
+    scenario: Scenario
+    controller: str
+    observer: str
+    gains: Any
+    observer_gains: DOGains | None
+    seed: int
+
+    @property
+    def label(self) -> str:
+        """``controller`` or ``controller+observer``."""
+        return make_label(self.controller, self.observer)
+
+
+def resolve(
+    scenario: Scenario,
+    label: str,
+    *,
+    seed: int = 0,
+    gains: Any | None = None,
+    observer_gains: DOGains | None = None,
+) -> RunSpec:
+    """Check the label, the gains and the seed, and fill in the defaults."""
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario = {scenario!r}: must be a Scenario")
+    controller, observer = parse_label(label)
+    spec = controller_spec(controller)
+    gains = spec.gains() if gains is None else gains
+    if not isinstance(gains, spec.gains):
+        raise ValueError(f"gains = {gains!r}: controller {controller!r} takes {spec.gains.__name__}")
+    obs_type = observer_gains_type(observer)
+    resolved: DOGains | None = None
+    if obs_type is None:
+        if observer_gains is not None:
+            raise ValueError(f"observer_gains given for a label without an observer ({label!r})")
+    else:
+        observer_gains = obs_type() if observer_gains is None else observer_gains
+        if not isinstance(observer_gains, obs_type):
+            raise ValueError(
+                f"observer_gains = {observer_gains!r}: observer {observer!r} takes {obs_type.__name__}"
+            )
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
+    return RunSpec(scenario, controller, observer, gains, resolved, int(seed))
+
+
+def nominal_params(scenario: Scenario, seed: int) -> UVMSParams:
+    """The controller's model for ``seed``: the plant's parameters perturbed by the uncertainty."""
+    model_seq, _ = np.random.SeedSequence(seed).spawn(2)
+    return scenario.params.perturbed(scenario.uncertainty, rng=np.random.default_rng(model_seq))
+
+
+def noise_state(seed: int) -> npt.NDArray[np.uint64]:
+    """The generator state of the sensor noise for ``seed``."""
+    _, noise_seq = np.random.SeedSequence(seed).spawn(2)
+    return seed_state(noise_seq)
+
+
+def pack_config(run: RunSpec) -> Array:
+    """The kernel configuration array ``C`` of a resolved run."""
+    sc = run.scenario
+    spec: ControllerSpec = REGISTRY[run.controller]
+    C = np.zeros(K.CONFIG_SIZE)
+    C[K.DT] = sc.dt
+    C[K.N_SUB] = sc.steps_per_control()
+    C[K.N_CTRL] = sc.control_samples()
+    C[K.LOG_EVERY] = sc.controls_per_log()
+    C[K.BOUND] = sc.divergence_bound
+    C[K.CURRENT : K.CURRENT + 2] = sc.current
+    C[K.TAU_EXT : K.TAU_EXT + 5] = sc.disturbance
+    q0, dq0 = sc.initial_state()
+    C[K.Q0 : K.Q0 + 5] = q0
+    C[K.DQ0 : K.DQ0 + 5] = dq0
+    C[K.NOISE_MEAN : K.NOISE_MEAN + 5] = sc.noise.mean
+    C[K.NOISE_STD : K.NOISE_STD + 5] = sc.noise.std
+    C[K.VEL_STD : K.VEL_STD + 5] = sc.noise.velocity_std
+    C[K.VEL_NOISE] = 1.0 if sc.noise.velocity_noise else 0.0
+    kind, traj = sc.trajectory.pack()
+    C[K.TRAJ_KIND] = kind
+    C[K.TRAJ : K.TRAJ + traj.size] = traj
+    C[K.CTRL] = spec.index
+    C[K.GAINS : K.GAINS + 2 * K.GAIN_ROW] = run.gains.pack().ravel()
+    if run.observer_gains is not None:
+        C[K.OBSERVER] = 1.0
+        C[K.GAMMA : K.GAMMA + 3] = run.observer_gains.pack()
+    ns = sc.null_space
+    C[K.NULL_MODE] = ("none", "damping", "damping+posture").index(ns.mode)
+    C[K.NULL_D : K.NULL_D + 5] = ns.damping
+    C[K.NULL_K : K.NULL_K + 5] = ns.stiffness
+    C[K.POSTURE : K.POSTURE + 5] = q0 if ns.posture is None else ns.posture
+    limits = sc.actuators.limits
+    C[K.TAU_MAX : K.TAU_MAX + 5] = np.inf if limits is None else limits
+    C[K.LAG] = sc.actuators.time_constant
+    C[K.SETTLE_TOL] = sc.settle_tolerance
+    return C
+
+
+@dataclass(frozen=True)
+class Result:
+    """One run: its inputs, its decimated log and its measures."""
+
+    spec: RunSpec
+    log: Array
+    """Decimated log, rows × :data:`~uvms.simulation.layout.LOG_COLUMNS`."""
+    metrics: Metrics
+    completed: bool
+    """False if the run diverged (then the log and metrics cover the run up to ``t_end``)."""
+    t_end: float
+    q_end: Array
+    dq_end: Array
+
+    @property
+    def label(self) -> str:
+        """``controller`` or ``controller+observer``."""
+        return self.spec.label
+
+    def column(self, name: str) -> Array:
+        """One log column by name (see :data:`~uvms.simulation.layout.LOG_COLUMNS`)."""
+        if name not in K.LOG_COLUMNS:
+            raise ValueError(f"unknown log column {name!r}; known: {', '.join(K.LOG_COLUMNS)}")
+        return self.log[:, K.LOG_COLUMNS.index(name)]
+
+    @property
+    def t(self) -> Array:
+        """Log times [s]."""
+        return self.log[:, K.L_T]
+
+    @property
+    def q(self) -> Array:
+        """Logged ``q`` (rows × 5)."""
+        return self.log[:, K.L_Q : K.L_Q + 5]
+
+    @property
+    def mu(self) -> Array:
+        """Logged true end-effector position (rows × 2)."""
+        return self.log[:, K.L_MU : K.L_MU + 2]
+
+    @property
+    def mu_d(self) -> Array:
+        """Logged desired end-effector position (rows × 2)."""
+        return self.log[:, K.L_MU_D : K.L_MU_D + 2]
+
+    @property
+    def error(self) -> Array:
+        """Logged true task error ``μ_d − μ`` (rows × 2)."""
+        return self.log[:, K.L_E : K.L_E + 2]
+
+
+def simulate(
+    scenario: Scenario,
+    label: str = "nftsmc+do",
+    *,
+    seed: int = 0,
+    gains: Any | None = None,
+    observer_gains: DOGains | None = None,
+) -> Result:
+    """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on ``scenario`` with ``seed``.
+
+    Raises :class:`~uvms.errors.SimulationDiverged` (carrying the partial :class:`Result`) if the
+    state leaves the scenario's bounds.
+    """
+    spec = resolve(scenario, label, seed=seed, gains=gains, observer_gains=observer_gains)
+    return run_spec(spec)
+
+
+def run_spec(spec: RunSpec) -> Result:
+    """Simulate a resolved run."""
+    sc = spec.scenario
+    C = pack_config(spec)
+    P = pack(sc.params)
+    Pn = pack(nominal_params(sc, spec.seed))
+    rows = math.ceil(sc.control_samples() / sc.controls_per_log())
+    log = np.zeros((rows, K.LOG_WIDTH))
+    out = np.zeros(K.OUT_SIZE)
+    status = run_kernel(P, Pn, C, noise_state(spec.seed), log, out)
+    n = int(out[K.ROWS])
+    result = Result(
+        spec=spec,
+        log=log[:n],
+        metrics=Metrics.from_accumulators(out, spec.observer_gains is not None),
+        completed=status == K.STATUS_OK,
+        t_end=float(out[K.T_END]),
+        q_end=out[K.Q_END : K.Q_END + 5].copy(),
+        dq_end=out[K.DQ_END : K.DQ_END + 5].copy(),
+    )
+    if not result.completed:
+        raise SimulationDiverged(result.t_end, result.q_end, result.dq_end, result)
+    return result
