@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields, replace
-from typing import Any, Literal, cast
+from typing import Any, Literal
 
 import numpy as np
 
@@ -33,7 +33,7 @@ def _five(owner: str, name: str, value: Any, *, non_negative: bool = False) -> F
         raise ValueError(f"{owner}.{name} = {value!r}: must be 5 finite numbers (x, y, ψ, θ1, θ2)")
     if non_negative and min(values) < 0:
         raise ValueError(f"{owner}.{name} = {value!r}: every entry must be >= 0")
-    return cast(Five, values)
+    return values
 
 
 def _positive(owner: str, name: str, value: Any) -> float:
