@@ -67,7 +67,6 @@ UNITS: dict[str, str] = {
 }
 
 
-
 def versions() -> dict[str, str]:
     """Versions of Python and of the packages a run depends on."""
     out = {"python": platform.python_version()}
@@ -138,7 +137,9 @@ def save_run(result: Result, directory: str | os.PathLike[str]) -> Path:
     folder = Path(directory)
     info = describe(result)
     table = pa.Table.from_pandas(pd.DataFrame(result.log, columns=list(LOG_COLUMNS)), preserve_index=False)
-    table = table.replace_schema_metadata({**(table.schema.metadata or {}), b"uvms": json.dumps(info).encode()})
+    table = table.replace_schema_metadata(
+        {**(table.schema.metadata or {}), b"uvms": json.dumps(info).encode()}
+    )
     atomic_write(folder / "run.parquet", lambda tmp: pq.write_table(table, tmp))
     write_json(folder / "run.json", info)
     return folder

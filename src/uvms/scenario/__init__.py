@@ -156,6 +156,9 @@ class Scenario:
     """Initial (ψ, θ1, θ2) [rad]; the vehicle is placed so that the end-effector starts on the path."""
     initial_offset: tuple[float, float] = (0.0, 0.0)
     """Initial end-effector offset from μ_d(0) [m] (a few cm show the reaching phase)."""
+    initial_velocity: tuple[float, float] = (0.0, 0.0)
+    """Initial velocity [m/s] of the whole system as one rigid translation (so also of the
+    end-effector); zero by default: the system starts at rest."""
     duration: float = 200.0
     """Simulated time [s]; the paper's 200."""
     dt: float = 1e-3
@@ -184,7 +187,14 @@ class Scenario:
         ):
             if not isinstance(getattr(self, name), kind):
                 raise ValueError(f"Scenario.{name} = {getattr(self, name)!r}: must be a {kind.__name__}")
-        for name, size in (("current", 2), ("initial_posture", 3), ("initial_offset", 2), ("disturbance", 5)):
+        sizes = (
+            ("current", 2),
+            ("initial_posture", 3),
+            ("initial_offset", 2),
+            ("initial_velocity", 2),
+            ("disturbance", 5),
+        )
+        for name, size in sizes:
             value = getattr(self, name)
             try:
                 values = tuple(float(v) for v in value)
@@ -226,12 +236,13 @@ class Scenario:
         return math.floor(self.duration / self.control_period + 1e-9)
 
     def initial_state(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(q0, q̇0)``: at rest, in :attr:`initial_posture`, end-effector at μ_d(0) + offset."""
+        """``(q0, q̇0)``: the posture, the end-effector at μ_d(0) + offset, the initial velocity."""
         psi, th1, th2 = self.initial_posture
         rel = end_effector(pack(self.params), np.array([0.0, 0.0, psi, th1, th2]))
         mu0 = self.trajectory.evaluate(0.0)[0, :2] + np.array(self.initial_offset)
         q0 = np.array([mu0[0] - rel[0], mu0[1] - rel[1], psi, th1, th2])
-        return q0, np.zeros(5)
+        vx, vy = self.initial_velocity
+        return q0, np.array([vx, vy, 0.0, 0.0, 0.0])
 
     def replace(self, **changes: Any) -> Scenario:
         """A copy with ``changes`` (validated again)."""
