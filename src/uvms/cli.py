@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+from pathlib import Path
 from typing import Annotated
 
 import numpy as np
@@ -17,6 +18,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from uvms import cli_runs as runs
 from uvms.errors import SimulationDiverged
 
 app = typer.Typer(
@@ -101,6 +103,90 @@ def release(
         f"the water moved {math.hypot(current_x, current_y) * result.t[-1]:.3f} m. "
         f"Its final velocity is ({result.dq[-1, 0]:.4f}, {result.dq[-1, 1]:.4f}) m/s."
     )
+
+
+@app.command()
+def simulate(
+    controller: Annotated[str, typer.Option(help="Controller: csmc, ntsmc or nftsmc.")] = "nftsmc",
+    observer: Annotated[str, typer.Option(help="Disturbance observer: do or none.")] = "do",
+    seed: runs.Seed = 0,
+    uncertainty: runs.Uncertainty = 0.2,
+    noise: runs.NoiseOpt = runs.NoisePreset.zero_mean,
+    duration: runs.Duration = 200.0,
+    dt: runs.Dt = 1e-3,
+    control_period: runs.ControlPeriod = None,
+    out_dir: Annotated[Path | None, typer.Option("--out", help="Write the run and its figures here.")] = None,
+    as_json: runs.AsJson = False,
+    quiet: runs.Quiet = False,
+) -> None:
+    """Simulate one controller on the paper's uncertain working condition and print its metrics.
+
+    With --out, writes run.parquet (the log; pandas.read_parquet opens it), run.json (settings,
+    seeds, metrics, versions), fig3.png/svg and fig4.png/svg.
+
+    Examples
+    --------
+        uvms simulate
+
+        uvms simulate --controller csmc --observer none --noise off --out out/csmc
+
+        uvms simulate --seed 3 --uncertainty 0.5 --json
+    """
+    try:
+        runs.run_simulate(
+            controller,
+            observer,
+            seed,
+            uncertainty,
+            noise,
+            duration,
+            dt,
+            control_period,
+            out_dir,
+            as_json,
+            quiet,
+        )
+    except runs.UserError as exc:
+        raise _fail(str(exc)) from None
+
+
+@app.command()
+def compare(
+    labels: Annotated[
+        str, typer.Option(help="Comma-separated labels: controller or controller+observer.")
+    ] = ",".join(runs.PAPER_LABELS),
+    seed: runs.Seed = 0,
+    uncertainty: runs.Uncertainty = 0.2,
+    noise: runs.NoiseOpt = runs.NoisePreset.zero_mean,
+    duration: runs.Duration = 200.0,
+    dt: runs.Dt = 1e-3,
+    control_period: runs.ControlPeriod = None,
+    out_dir: Annotated[
+        Path | None, typer.Option("--out", help="Write the runs, Table 1 and figures here.")
+    ] = None,
+    as_json: runs.AsJson = False,
+    quiet: runs.Quiet = False,
+) -> None:
+    """Run the paper's comparison (CSMC, NTSMC, NFTSMC + observer) and print Table 1 beside the paper's.
+
+    Every label runs with the same seed: the same model error and the same noise. With --out,
+    writes table1.json, fig3.png/svg (positions and errors against time), fig4.png/svg (the x-y
+    path with the vehicle and arm, and the zoomed inset) and one folder per run.
+
+    Examples
+    --------
+        uvms compare
+
+        uvms compare --noise off --out out
+
+        uvms compare --seed 2 --json | jq '.rows[] | {label, rms_x, rms_y}'
+    """
+    try:
+        runs.run_compare(
+            labels, seed, uncertainty, noise, duration, dt, control_period, out_dir, as_json, quiet
+        )
+    except runs.UserError as exc:
+        raise _fail(str(exc)) from None
 
 
 def main() -> None:  # pragma: no cover - the console-script entry point

@@ -92,7 +92,7 @@ def _clean(value: Any) -> Any:
 def describe(result: Result) -> dict[str, Any]:
     """Everything about a run but its log, in plain types."""
     spec = result.spec
-    return _clean(
+    info: dict[str, Any] = _clean(
         {
             "label": spec.label,
             "controller": spec.controller,
@@ -110,6 +110,7 @@ def describe(result: Result) -> dict[str, Any]:
             "versions": versions(),
         }
     )
+    return info
 
 
 def atomic_write(path: Path, write: Callable[[Path], None]) -> None:
@@ -129,7 +130,12 @@ def atomic_write(path: Path, write: Callable[[Path], None]) -> None:
 
 def write_json(path: Path, data: Any) -> None:
     """Write ``data`` as indented JSON, atomically."""
-    atomic_write(path, lambda tmp: tmp.write_text(json.dumps(_clean(data), indent=2) + "\n"))
+    text = json.dumps(_clean(data), indent=2) + "\n"
+
+    def write(tmp: Path) -> None:
+        tmp.write_text(text)
+
+    atomic_write(path, write)
 
 
 def save_run(result: Result, directory: str | os.PathLike[str]) -> Path:

@@ -95,10 +95,10 @@ def resolve(
         if observer_gains is not None:
             raise ValueError(f"observer_gains given for a label without an observer ({label!r})")
     else:
-        observer_gains = obs_type() if observer_gains is None else observer_gains
-        if not isinstance(observer_gains, obs_type):
+        resolved = obs_type() if observer_gains is None else observer_gains
+        if not isinstance(resolved, obs_type):
             raise ValueError(
-                f"observer_gains = {observer_gains!r}: observer {observer!r} takes {obs_type.__name__}"
+                f"observer_gains = {resolved!r}: observer {observer!r} takes {obs_type.__name__}"
             )
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")

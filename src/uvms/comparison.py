@@ -1,0 +1,84 @@
+"""The paper's comparison: CSMC, NTSMC and NFTSMC + disturbance observer on one scenario and seed.
+
+Every label runs with the same seed, so with the same nominal-model error and the same noise.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from uvms.paper import TABLE1
+from uvms.scenario import Scenario
+from uvms.simulation.closed_loop import PAPER_LABELS, Result, parse_label, simulate
+
+ROW_METRICS = (
+    "rms_x",
+    "rms_y",
+    "l2_x",
+    "l2_y",
+    "max_x",
+    "max_y",
+    "rms_meas_x",
+    "rms_meas_y",
+    "control_energy",
+    "chattering",
+    "reach_time_x",
+    "reach_time_y",
+    "settle_time_x",
+    "settle_time_y",
+    "observer_rms_x",
+    "observer_rms_y",
+)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The runs of a comparison, in label order."""
+
+    results: tuple[Result, ...]
+
+    def rows(self) -> list[dict[str, Any]]:
+        """Table 1 rows: label, controller, observer, our metrics, the paper's where it has them."""
+        rows = []
+        for r in self.results:
+            metrics = r.metrics.to_dict()
+            row: dict[str, Any] = {
+                "label": r.label,
+                "controller": r.spec.controller,
+                "observer": r.spec.observer,
+            }
+            row.update({name: metrics[name] for name in ROW_METRICS})
+            row["seed"] = r.spec.seed
+            row["completed"] = r.completed
+            paper = TABLE1.get(r.label, {})
+            row.update({f"paper_{k}": v for k, v in paper.items()})
+            rows.append(row)
+        return rows
+
+
+def compare(
+    scenario: Scenario,
+    labels: Sequence[str] = PAPER_LABELS,
+    *,
+    seed: int = 0,
+    gains: dict[str, Any] | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> Comparison:
+    """Run each label on ``scenario`` with ``seed``; ``gains`` maps a controller key to its gains.
+
+    All labels are checked before the first run. ``progress(label)`` is called after each run.
+    """
+    if not labels:
+        raise ValueError("labels: give at least one label to compare")
+    for label in labels:
+        parse_label(label)
+    gains = gains or {}
+    results = []
+    for label in labels:
+        controller, _ = parse_label(label)
+        results.append(simulate(scenario, label, seed=seed, gains=gains.get(controller)))
+        if progress is not None:
+            progress(label)
+    return Comparison(tuple(results))

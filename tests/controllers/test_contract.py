@@ -1,0 +1,144 @@
+"""Every registered controller runs through one contract; then each one's own rules."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from uvms import PlanarUVMS
+from uvms.controllers import REGISTRY, GainWarning, sat, sig, surface
+from uvms.controllers.base import GAIN_SLOTS
+from uvms.controllers.csmc import CSMCGains
+from uvms.controllers.nftsmc import NFTSMCGains
+from uvms.controllers.ntsmc import NTSMCGains
+from uvms.scenario import paper
+from uvms.simulation.closed_loop import simulate
+
+
+def _defaults(spec):  # type: ignore[no-untyped-def]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        return spec.gains()
+
+
+@pytest.mark.parametrize("key", REGISTRY)
+def test_dispatch_reaches_the_controllers_own_surface(key: str) -> None:
+    spec = REGISTRY[key]
+    g = _defaults(spec).pack()
+    assert g.shape == (2, GAIN_SLOTS)
+    rng = np.random.default_rng(1)
+    for e, ed in [(0.0, 0.0), (1e-9, -1e-9), *rng.normal(scale=0.3, size=(20, 2))]:
+        got = surface(spec.index, g[0], float(e), float(ed))
+        assert got == spec.surface(g[0], float(e), float(ed))
+        assert all(math.isfinite(v) for v in got)
+    assert sorted(s.index for s in REGISTRY.values()) == list(range(len(REGISTRY)))
+
+
+@pytest.mark.parametrize("key", REGISTRY)
+def test_zero_error_on_the_surface_gives_zero_feedback(key: str) -> None:
+    spec = REGISTRY[key]
+    g = _defaults(spec).pack()
+    assert surface(spec.index, g[0], 0.0, 0.0) == (0.0, 0.0, surface(spec.index, g[0], 0.0, 0.0)[2])
+
+
+@pytest.mark.parametrize("key", REGISTRY)
+def test_surface_is_odd(key: str) -> None:
+    spec = REGISTRY[key]
+    g = _defaults(spec).pack()[0]
+    for e, ed in np.random.default_rng(2).normal(scale=0.5, size=(20, 2)):
+        s, a, ds = surface(spec.index, g, e, ed)
+        s2, a2, ds2 = surface(spec.index, g, -e, -ed)
+        assert s2 == pytest.approx(-s, rel=1e-14, abs=1e-300)
+        assert a2 == pytest.approx(-a, rel=1e-14, abs=1e-300)
+        assert ds2 == pytest.approx(ds, rel=1e-14)
+        assert ds >= 0.0
+
+
+@pytest.mark.parametrize("key", REGISTRY)
+def test_surface_derivative_matches_finite_differences(key: str) -> None:
+    """The third output is ∂s/∂ė (what the observer's coupling term uses)."""
+    spec = REGISTRY[key]
+    g = _defaults(spec).pack()[0]
+    for e, ed in np.random.default_rng(3).normal(scale=0.5, size=(10, 2)):
+        h = 1e-7
+        fd = (surface(spec.index, g, e, ed + h)[0] - surface(spec.index, g, e, ed - h)[0]) / (2 * h)
+        assert surface(spec.index, g, e, ed)[2] == pytest.approx(fd, rel=1e-6)
+
+
+@pytest.mark.parametrize("key", REGISTRY)
+def test_command_on_the_path_is_exactly_the_model_feed_forward(key: str) -> None:
+    """At t = 0 on the path, at rest, with an exact model and no noise: τ = Jᵀ (Λ μ̈_d + N_μ)."""
+    scenario = paper(noise="off", uncertainty=0.0, current=(0.0, 0.0), disturbance=(0.0,) * 5, duration=0.05)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        result = simulate(scenario, key)
+    q0, dq0 = scenario.initial_state()
+    model = PlanarUVMS(scenario.params)
+    ts = model.task_space(q0, dq0)
+    mu_dd = scenario.trajectory.evaluate(0.0)[0, 4:6]
+    expected = ts.J.T @ (ts.Lambda @ mu_dd + ts.N_mu)
+    logged = result.log[0, 21:26]
+    assert result.log[0, 19] == result.log[0, 20] == 0.0 or key == "csmc"  # s = 0 on the path at rest
+    np.testing.assert_allclose(logged, expected, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(model.end_effector(q0), scenario.trajectory.evaluate(0.0)[0, :2], atol=1e-12)
+
+
+def test_sig_is_odd_and_finite_for_negative_arguments() -> None:
+    for a in (0.3, 1.0 / 3.0, 5.0 / 3.0, 1.4, 2.0):
+        for x in (1e-12, 0.3, 2.0, 1e6):
+            assert sig(-x, a) == -sig(x, a)
+            assert sig(x, a) == pytest.approx(x**a)
+            assert math.isfinite(sig(-x, a))
+        assert sig(0.0, a) == 0.0
+
+
+def test_sat_is_the_boundary_layer_of_eq_13() -> None:
+    phi = 0.05
+    assert sat(0.2, phi) == 1.0
+    assert sat(-0.2, phi) == -1.0
+    assert sat(0.01, phi) == pytest.approx(0.2)
+    assert sat(-0.025, phi) == pytest.approx(-0.5)
+    assert sat(phi, phi) == 1.0
+
+
+@pytest.mark.parametrize(
+    ("make", "match"),
+    [
+        (lambda: NFTSMCGains(p=4), r"NFTSMCGains\.p = 4: must be a positive odd integer"),
+        (lambda: NFTSMCGains(q=-3), r"NFTSMCGains\.q = -3: must be a positive odd integer"),
+        (lambda: NFTSMCGains(p=7, q=3), r"1 < p/q < 2"),
+        (lambda: NFTSMCGains(p=3, q=3), r"1 < p/q < 2"),
+        (lambda: NFTSMCGains(gamma=1.0), r"NFTSMCGains\.gamma = 1\.0: the rule is gamma > 1"),
+        (lambda: NFTSMCGains(alpha=0.0), r"NFTSMCGains\.alpha = 0\.0"),
+        (lambda: NFTSMCGains(beta=(8.0, -1.0)), r"NFTSMCGains\.beta"),
+        (lambda: NFTSMCGains(K=math.nan), r"NFTSMCGains\.K = nan"),
+        (lambda: NTSMCGains(Phi=0), r"NTSMCGains\.Phi = 0"),
+        (lambda: NTSMCGains(p=5.0), r"NTSMCGains\.p = 5\.0"),  # type: ignore[arg-type]
+        (lambda: CSMCGains(lam=-1), r"CSMCGains\.lam = -1"),
+        (lambda: CSMCGains(K=(1.0, 2.0, 3.0)), r"CSMCGains\.K"),  # type: ignore[arg-type]
+    ],
+)
+def test_gains_that_break_a_rule_are_refused(make, match: str) -> None:  # type: ignore[no-untyped-def]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        with pytest.raises(ValueError, match=match):
+            make()
+
+
+def test_gamma_below_p_over_q_warns_but_is_allowed() -> None:
+    with pytest.warns(GainWarning, match=r"gamma = 1\.4 <= p/q = 5/3"):
+        g = NFTSMCGains()
+    assert g.gamma == 1.4
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GainWarning)
+        NFTSMCGains(gamma=1.8)  # γ > p/q: no warning
+
+
+def test_scalar_gains_mean_both_axes() -> None:
+    g = replace(CSMCGains(), K=3.0)
+    assert g.K == (3.0, 3.0)
+    np.testing.assert_array_equal(g.pack()[:, 0], [3.0, 3.0])
