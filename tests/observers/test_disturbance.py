@@ -69,7 +69,7 @@ def test_observer_converges_at_its_designed_rate() -> None:
     rate = gamma * np.linalg.inv(lam)
     slowest = 1.0 / np.linalg.eigvals(rate).real.min()
     for t in (0.2 * slowest, 0.5 * slowest, slowest, 2.0 * slowest):
-        i = int(round(t / 1e-3))
+        i = round(t / 1e-3)
         predicted = (np.eye(2) - expm(-rate * result.t[i])) @ tau_dis0
         np.testing.assert_allclose(tau_hat[i], predicted, atol=0.02 * np.abs(tau_dis0).max())
 
