@@ -20,6 +20,7 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from uvms.comparison import Comparison, compare
@@ -70,9 +71,16 @@ def build_scenario(
     period = 1e-3 if control_period is None else control_period
     if control_period is None and dt > period:
         period = dt
+    # Log at 100 Hz, or at every control sample when the controller is slower than that.
+    log_period = period * max(1, round(0.01 / period)) if math.isfinite(period) and period > 0 else 0.01
     try:
         return paper(
-            noise=noise.value, uncertainty=uncertainty, duration=duration, dt=dt, control_period=period
+            noise=noise.value,
+            uncertainty=uncertainty,
+            duration=duration,
+            dt=dt,
+            control_period=period,
+            log_period=log_period,
         )
     except ValueError as exc:
         raise UserError(str(exc).replace("Scenario.", "--").replace("_", "-")) from None
@@ -94,27 +102,29 @@ def gain_warnings(quiet: bool) -> Iterator[None]:
 def _fmt(value: Any) -> str:
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "-"
-    return f"{value:.4g}" if isinstance(value, float) else str(value)
+    return f"{value:.3g}" if isinstance(value, float) else str(value)
 
 
 def table1(rows: list[dict[str, Any]], title: str) -> Table:
-    """Table 1 with the paper's numbers beside ours and their ratio."""
+    """Table 1 with the paper's numbers beside ours and their ratio, one row per label and axis."""
     table = Table(title=title)
-    table.add_column("controller")
-    for axis in ("x", "y"):
-        for name in ("RMS", "L2"):
-            table.add_column(f"{axis} {name} ours", justify="right")
-            table.add_column(f"{axis} {name} paper", justify="right")
-    table.add_column("max |e| x, y [m]", justify="right")
+    for name in ("label", "axis", "RMS [m]", "paper", "ratio", "L2 [m·√s]", "paper", "max|e| [m]"):
+        table.add_column(escape(name), justify="left" if name in ("label", "axis") else "right", no_wrap=True)
     for row in rows:
-        cells = [row["label"]]
         for axis in ("x", "y"):
-            for name in ("rms", "l2"):
-                ours = row[f"{name}_{axis}"]
-                ref = row.get(f"paper_{name}_{axis}")
-                cells += [_fmt(ours), _fmt(ref)]
-        cells.append(f"{_fmt(row['max_x'])}, {_fmt(row['max_y'])}")
-        table.add_row(*cells)
+            ours = row[f"rms_{axis}"]
+            ref = row.get(f"paper_rms_{axis}")
+            ratio = ours / ref if ref else None
+            table.add_row(
+                row["label"] if axis == "x" else "",
+                axis,
+                _fmt(ours),
+                _fmt(ref),
+                _fmt(ratio),
+                _fmt(row[f"l2_{axis}"]),
+                _fmt(row.get(f"paper_l2_{axis}")),
+                _fmt(row[f"max_{axis}"]),
+            )
     return table
 
 
@@ -253,8 +263,11 @@ def run_compare(
     console = Console()
     console.print(table1(rows, title))
     console.print(
-        "True error against the real end-effector [m]; the paper's numbers are for its own vehicle and "
-        "gains (docs/comparison.md explains every gap)."
+        escape(
+            "True error against the real end-effector; ratio = ours / paper. The paper's numbers are for "
+            "its own vehicle and gains: docs/comparison.md explains every gap."
+        ),
+        highlight=False,
     )
 
 
