@@ -36,6 +36,7 @@ test: lint typecheck pytest
 
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/model.py
+	$(BIN)/python benchmarks/closed_loop.py
 
 clean-cache:
 	rm -rf "$${UVMS_CACHE_DIR:-$${XDG_CACHE_HOME:-$$HOME/.cache}/uvms}"
