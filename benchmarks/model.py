@@ -121,7 +121,9 @@ def main() -> None:
         f"forward dynamics, same function interpreted:         {interp:8.1f} µs per call "
         f"({interp * 1e3 / ns:.0f}x the compiled cost)"
     )
-    print(f"(default drag resolution: {figures['drag_points']} points per link)")
+    points = figures["drag_points"]
+    drag = "exact closed-form integral" if points == 0 else f"midpoint rule, {points} points per link"
+    print(f"(default link drag: {drag})")
 
 
 if __name__ == "__main__":
