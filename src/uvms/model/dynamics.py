@@ -49,6 +49,8 @@ from uvms.model.linalg import cho_solve_upper, cholesky_upper
 Array = npt.NDArray[np.float64]
 Row = tuple[float, float, float, float, float]
 Terms = tuple[float, ...]
+LinkTuple = tuple[float, float, float, float, float, float, float, float]
+"""A link's length, mass, inertia, com, normal and axial added mass, added inertia, drag factor."""
 """Upper triangle of a 5 × 5 mass matrix row by row (15 entries), then a bias vector (5)."""
 
 _A_HULL: Row = (0.0, 0.0, 1.0, 0.0, 0.0)
@@ -56,7 +58,7 @@ _A_LINK1: Row = (0.0, 0.0, 1.0, 1.0, 0.0)
 _A_LINK2: Row = (0.0, 0.0, 1.0, 1.0, 1.0)
 
 
-@jit_inline
+@jit
 def _assemble(
     U: Row,
     V: Row,
@@ -104,7 +106,7 @@ def _assemble(
     )
 
 
-@jit_inline
+@jit
 def _element(
     U: Row,
     V: Row,
@@ -130,7 +132,7 @@ def _element(
     return _assemble(U, V, A, a, b, 0.0, c, fu, fv, fr)
 
 
-@jit_inline
+@jit
 def _add(x: Terms, y: Terms) -> Terms:
     """Elementwise sum of two :func:`_element` tuples."""
     return (
@@ -157,11 +159,10 @@ def _add(x: Terms, y: Terms) -> Terms:
     )
 
 
-@jit_inline
+@jit
 def _link(
-    P: Array,
-    o: int,
-    d: Array,
+    link: LinkTuple,
+    drag_points: int,
     U: Row,
     V: Row,
     A: Row,
@@ -170,19 +171,17 @@ def _link(
     v0: float,
     cu0: float,
     cv0: float,
-) -> Terms:
-    """Link ``o`` (its offset in ``P``): its two inertial elements in one sum; its drag added to ``d``.
+) -> tuple[Terms, float, float]:
+    """One link: its two inertial elements in one sum, and its drag ``(∫ f ds, ∫ s f ds)``.
 
-    ``U, V`` are the body-frame rows of the link's joint point, ``A`` its angle row, ``r`` its
-    angular rate, ``(u0, v0)`` the water-relative velocity and ``(cu0, cv0)`` the centripetal
-    acceleration of the joint, in link axes. A point at distance ``s`` along the link has the rows
-    ``U`` and ``V + s A``, the velocity ``(u0, v0 + s r)`` and the acceleration ``(cu0 − r² s, cv0)``.
+    ``link`` holds the link's packed parameters (:func:`_link_params`). ``U, V`` are the
+    body-frame rows of the link's joint point, ``A`` its angle row, ``r`` its angular rate,
+    ``(u0, v0)`` the water-relative velocity and ``(cu0, cv0)`` the centripetal acceleration of the
+    joint, in link axes. A point at distance ``s`` along the link has the rows ``U`` and
+    ``V + s A``, the velocity ``(u0, v0 + s r)`` and the acceleration ``(cu0 − r² s, cv0)``. Scalars
+    only (no arrays): nothing to reference-count in the hot loop.
     """
-    length = P[o + L.L_LENGTH]
-    m = P[o + L.L_MASS]
-    sc = P[o + L.L_COM]
-    a = P[o + L.L_ADDED_AXIAL]
-    b = P[o + L.L_ADDED_NORMAL]
+    length, m, inertia, sc, b, a, added_inertia, k = link
     sh = 0.5 * length
     # Rigid element (m, m, I) at sc; added-mass element (a, b, I_a) at sh, on the relative velocity.
     fu_rigid = m * (cu0 - r * r * sc)
@@ -198,32 +197,43 @@ def _link(
         m + a,
         m + b,
         m * sc + b * sh,
-        P[o + L.L_INERTIA] + m * sc * sc + P[o + L.L_ADDED_INERTIA] + b * sh * sh,
+        inertia + m * sc * sc + added_inertia + b * sh * sh,
         fu_rigid + fu_added,
         fv_rigid + fv_added,
         sc * fv_rigid + sh * fv_added + fr_added,
     )
-    k = P[o + L.L_DRAG]
+    force = 0.0
+    moment = 0.0
     if k > 0.0:
-        n = int(P[L.DRAG_POINTS])
-        if n == 0:
+        if drag_points == 0:
             force, moment = _drag_exact(length, v0, v0 + length * r)
         else:
-            w = length / n
-            force = 0.0
-            moment = 0.0
-            for j in range(n):
+            w = length / drag_points
+            for j in range(drag_points):
                 sj = (j + 0.5) * w
                 vn = v0 + sj * r
                 f = abs(vn) * vn * w
                 force += f
                 moment += f * sj
-        for i in range(5):
-            d[i] += k * (force * V[i] + moment * A[i])
-    return body
+    return body, k * force, k * moment
 
 
 @jit_inline
+def _link_params(P: Array, o: int) -> LinkTuple:
+    """The packed parameters of the link at offset ``o`` of ``P``, as :func:`_link` takes them."""
+    return (
+        P[o + L.L_LENGTH],
+        P[o + L.L_MASS],
+        P[o + L.L_INERTIA],
+        P[o + L.L_COM],
+        P[o + L.L_ADDED_NORMAL],
+        P[o + L.L_ADDED_AXIAL],
+        P[o + L.L_ADDED_INERTIA],
+        P[o + L.L_DRAG],
+    )
+
+
+@jit
 def _drag_exact(length: float, va: float, vb: float) -> tuple[float, float]:
     """``(∫₀ˡ |v| v ds, ∫₀ˡ s |v| v ds)`` for ``v`` linear from ``va`` at s = 0 to ``vb`` at s = l.
 
@@ -246,7 +256,7 @@ def _drag_exact(length: float, va: float, vb: float) -> tuple[float, float]:
     return sa * fa - sa * fb, sa * ma - sa * mb
 
 
-@jit
+@jit_inline
 def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Array, d: Array) -> None:
     """Fill ``M`` (upper triangle), the inertial bias ``h`` and the damping ``d`` at ``(q, q̇)``.
 
@@ -287,10 +297,10 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
     U = (c1, s1, -c1 * rby + s1 * rbx, 0.0, 0.0)
     V = (-s1, c1, s1 * rby + c1 * rbx, 0.0, 0.0)
     o1 = L.LINK0
-    link = _link(
-        P,
-        o1,
-        d,
+    n_drag = int(P[L.DRAG_POINTS])
+    link, force, moment = _link(
+        _link_params(P, o1),
+        n_drag,
         U,
         V,
         _A_LINK1,
@@ -301,6 +311,10 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
         -s1 * abx + c1 * aby,
     )
     acc = _add(acc, link)
+    d[0] += force * V[0]
+    d[1] += force * V[1]
+    d[2] += force * V[2] + moment
+    d[3] += moment
 
     # Link 2, from joint 2 j = o + rj.
     l1 = P[o1 + L.L_LENGTH]
@@ -313,10 +327,9 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
     U = (c2, s2, -c2 * rjy + s2 * rjx, -c2 * l1 * s1 + s2 * l1 * c1, 0.0)
     V = (-s2, c2, s2 * rjy + c2 * rjx, s2 * l1 * s1 + c2 * l1 * c1, 0.0)
     o2 = L.LINK0 + L.LINK_STRIDE
-    link = _link(
-        P,
-        o2,
-        d,
+    link2, force2, moment2 = _link(
+        _link_params(P, o2),
+        n_drag,
         U,
         V,
         _A_LINK2,
@@ -326,7 +339,12 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
         c2 * ajx + s2 * ajy,
         -s2 * ajx + c2 * ajy,
     )
-    acc = _add(acc, link)
+    acc = _add(acc, link2)
+    d[0] += force2 * V[0]
+    d[1] += force2 * V[1]
+    d[2] += force2 * V[2] + moment2
+    d[3] += force2 * V[3] + moment2
+    d[4] += moment2
 
     # Viscous joint friction.
     d[3] += P[o1 + L.L_FRICTION] * dq[3]
@@ -355,7 +373,7 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
     h[4] = acc[19]
 
 
-@jit
+@jit_inline
 def forward_dynamics_into(
     P: Array,
     q: Array,

@@ -18,13 +18,13 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit
+from uvms._jit import jit_inline
 from uvms.model import layout as L
 
 Array = npt.NDArray[np.float64]
 
 
-@jit
+@jit_inline
 def frames(P: Array, q: Array) -> tuple[float, float, float, float, float, float, float, float, float, float]:
     """Return ``(c0, s0, c1, s1, c2, s2, rbx, rby, rjx, rjy)``.
 
@@ -50,7 +50,7 @@ def frames(P: Array, q: Array) -> tuple[float, float, float, float, float, float
     return c0, s0, c1, s1, c2, s2, rbx, rby, rjx, rjy
 
 
-@jit
+@jit_inline
 def end_effector(P: Array, q: Array) -> tuple[float, float]:
     """End-effector position ``μ = f(q) = (x_t, y_t)`` in the earth frame [m] (eq. 2)."""
     _c0, _s0, _c1, _s1, c2, s2, _rbx, _rby, rjx, rjy = frames(P, q)
@@ -58,7 +58,7 @@ def end_effector(P: Array, q: Array) -> tuple[float, float]:
     return q[0] + rjx + l2 * c2, q[1] + rjy + l2 * s2
 
 
-@jit
+@jit_inline
 def jacobian_into(P: Array, q: Array, J: Array) -> None:
     """Write the task Jacobian ``J(q) = ∂μ/∂q`` (2 × 5, eq. 3) into ``J``."""
     _c0, _s0, _c1, _s1, c2, s2, rbx, rby, rjx, rjy = frames(P, q)
@@ -77,7 +77,7 @@ def jacobian_into(P: Array, q: Array, J: Array) -> None:
     J[1, 4] = l2 * c2
 
 
-@jit
+@jit_inline
 def jacobian_dot_qdot(P: Array, q: Array, dq: Array) -> tuple[float, float]:
     """``J̇(q, q̇) q̇`` [m/s²]: the end-effector acceleration at ``q̈ = 0`` (centripetal terms)."""
     _c0, _s0, c1, s1, c2, s2, rbx, rby, _rjx, _rjy = frames(P, q)
