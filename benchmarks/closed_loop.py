@@ -40,11 +40,12 @@ def kernel_us_per_step(label: str, duration: float, repeats: int) -> float:
     log = np.zeros((sc.control_samples() // sc.controls_per_log() + 1, K.LOG_WIDTH))
     out = np.zeros(K.OUT_SIZE)
     steps = sc.control_samples() * sc.steps_per_control()
-    run(P, Pn, C, noise_state(0), log, out)  # compile or load from the cache
+    trace = np.zeros(0)
+    run(P, Pn, C, noise_state(0), log, trace, out)  # compile or load from the cache
     best = float("inf")
     for _ in range(repeats):
         t0 = time.perf_counter()
-        run(P, Pn, C, noise_state(0), log, out)
+        run(P, Pn, C, noise_state(0), log, trace, out)
         best = min(best, time.perf_counter() - t0)
     return best / steps * 1e6
 

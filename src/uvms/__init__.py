@@ -2,6 +2,7 @@
 
 from uvms.model import PlanarUVMS, TaskSpace
 from uvms.params import ArmParams, LinkParams, UVMSParams, VehicleParams, WaterParams
+from uvms.sweeps import sweep
 
 __version__ = "0.1.0"
 
@@ -14,4 +15,5 @@ __all__ = [
     "VehicleParams",
     "WaterParams",
     "__version__",
+    "sweep",
 ]

@@ -65,3 +65,8 @@ def jit(func: F) -> F:
 def jit_inline(func: F) -> F:
     """Like :func:`jit`, and inlined by Numba into its callers: for small helpers of the hot loop."""
     return cast(F, numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")(func))
+
+
+def jit_parallel(func: F) -> F:
+    """Like :func:`jit`, with Numba's ``prange`` loops run on all threads (``parallel=True``)."""
+    return cast(F, numba.njit(cache=True, nogil=True, error_model="numpy", parallel=True)(func))

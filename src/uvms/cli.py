@@ -27,8 +27,8 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-err = Console(stderr=True)
-out = Console()
+err = Console(stderr=True, emoji=False)
+out = Console(emoji=False)
 
 
 def _fail(message: str) -> typer.Exit:
@@ -187,6 +187,96 @@ def compare(
         )
     except runs.UserError as exc:
         raise _fail(str(exc)) from None
+
+
+RangeOpt = Annotated[str | None, typer.Option(help="A:B:N (N values from A to B) or a,b,c.")]
+
+
+@app.command()
+def sweep(
+    uncertainty: RangeOpt = None,
+    current_speed: RangeOpt = None,
+    disturbance_scale: RangeOpt = None,
+    noise_std: RangeOpt = None,
+    K: Annotated[str | None, typer.Option("--K", help="Switching gain K [m/s²]: A:B:N or a,b,c.")] = None,
+    Phi: Annotated[str | None, typer.Option("--Phi", help="Boundary layer Φ: A:B:N or a,b,c.")] = None,
+    Gamma: Annotated[
+        str | None, typer.Option("--Gamma", help="Observer gain Γ [kg/s]: A:B:N or a,b,c.")
+    ] = None,
+    grid: Annotated[
+        list[str] | None, typer.Option(help="Any sweep field: FIELD=A:B:N (repeatable), e.g. lam=0.5:2:4.")
+    ] = None,
+    seeds: Annotated[int, typer.Option(help="Monte Carlo samples per grid point and label.")] = 10,
+    base_seed: Annotated[int, typer.Option(help="Seed of the sweep; each run's seed derives from it.")] = 0,
+    labels: Annotated[str, typer.Option(help="Comma-separated labels.")] = ",".join(runs.PAPER_LABELS),
+    duration: runs.Duration = 200.0,
+    noise: runs.NoiseOpt = runs.NoisePreset.zero_mean,
+    out_dir: Annotated[Path | None, typer.Option("--out", help="The sweep's result directory.")] = None,
+    backend: Annotated[str, typer.Option(help="local (all cores) or dask.")] = "local",
+    scheduler: Annotated[str | None, typer.Option(help="Dask scheduler address, tcp://HOST:PORT.")] = None,
+    workers: Annotated[int | None, typer.Option(help="Worker processes of a local Dask cluster.")] = None,
+    resume: Annotated[bool, typer.Option(help="Go on with the sweep stored in --out.")] = False,
+    as_json: runs.AsJson = False,
+    quiet: runs.Quiet = False,
+) -> None:
+    """Sweep scenario and gain fields × labels × seeds (Monte Carlo): the paper's Fig. 5 and more.
+
+    Each run is a 200 s run of the paper's scenario with the grid point's values; each seed draws
+    the model error and the noise afresh (the same for every label and point). With --out, writes
+    runs.parquet (one row per run), traces.parquet (the error norm over time), sweep.json, and
+    keeps finished chunks so that --resume goes on after an interrupt.
+
+    Examples
+    --------
+        uvms sweep --uncertainty 0.2:0.8:7 --seeds 10 --out sweep-u
+
+        uvms sweep --K 1,2,5 --Phi 0.02:0.2:4 --seeds 5 --labels csmc,nftsmc+do --out sweep-gains
+
+        uvms sweep --uncertainty 0.2:0.8:7 --backend dask --scheduler tcp://10.0.0.5:8786 --out sweep-u
+
+        uvms plot sweep-u
+    """
+    from uvms import cli_sweep
+
+    if backend not in ("local", "dask"):
+        raise typer.BadParameter(f"unknown backend {backend!r}; known: local, dask", param_hint="--backend")
+    ranges = {
+        "uncertainty": uncertainty,
+        "current_speed": current_speed,
+        "disturbance_scale": disturbance_scale,
+        "noise_std": noise_std,
+        "K": K,
+        "Phi": Phi,
+        "Gamma": Gamma,
+    }
+    try:
+        spec = cli_sweep.build_spec(ranges, grid or [], labels, seeds, base_seed, duration, noise.value)
+        cli_sweep.run(spec, out_dir, backend, scheduler, workers, resume, as_json, quiet)
+    except cli_sweep.UserError as exc:
+        raise _fail(str(exc)) from None
+
+
+@app.command()
+def plot(
+    sweep_dir: Annotated[Path, typer.Argument(help="A directory written by `uvms sweep --out`.")],
+) -> None:
+    """Draw a sweep's figures (PNG and SVG, into the sweep's directory).
+
+    Fig. 5 (the error norm over time against the parameter change) and the median RMS with its
+    5-95 % band against every swept field.
+
+    Examples
+    --------
+        uvms plot sweep-u
+    """
+    from uvms.plots.sweep import write_sweep_figures
+
+    try:
+        paths = write_sweep_figures(sweep_dir)
+    except ValueError as exc:
+        raise _fail(str(exc)) from None
+    for path in paths:
+        out.print(str(path), highlight=False)
 
 
 def main() -> None:  # pragma: no cover - the console-script entry point

@@ -32,7 +32,7 @@ from uvms.paper import TABLE1
 from uvms.scenario import Scenario, paper
 from uvms.simulation.closed_loop import PAPER_LABELS, Result, make_label, parse_label, simulate
 
-err = Console(stderr=True)
+err = Console(stderr=True, emoji=False)
 
 
 class NoisePreset(StrEnum):
@@ -197,7 +197,7 @@ def run_simulate(
     table.add_column("value", justify="right")
     for name, value in metrics.items():
         table.add_row(name, _fmt(value))
-    Console().print(table)
+    Console(emoji=False).print(table)
 
 
 @contextmanager
@@ -260,7 +260,7 @@ def run_compare(
         sys.stdout.write(json.dumps({"rows": _json_rows(rows)}) + "\n")
         return
     title = f"Table 1: seed {seed}, {noise.value} noise, {uncertainty:.0%} uncertainty, {duration:g} s"
-    console = Console()
+    console = Console(emoji=False)
     console.print(table1(rows, title))
     console.print(
         escape(

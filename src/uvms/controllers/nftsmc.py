@@ -22,7 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit
-from uvms.controllers.base import GainWarning, Pair, check_exponents, normalise_pairs, pack_rows, sig
+from uvms.controllers.base import GainWarning, Pair, check_exponents, normalise_pairs, pack_rows
 
 KEY = "nftsmc"
 
@@ -73,6 +73,10 @@ def surface(g: npt.NDArray[np.float64], e: float, ed: float) -> tuple[float, flo
     beta = g[3]
     gamma = g[4]
     r = g[5]
-    s = e + sig(e, gamma) / alpha + sig(ed, r) / beta
-    a = beta / r * sig(ed, 2.0 - r) * (1.0 + gamma / alpha * abs(e) ** (gamma - 1.0))
-    return s, a, r / beta * abs(ed) ** (r - 1.0)
+    # Two powers instead of five: sig^γ(e) = e |e|^(γ−1), sig^r(ė) = ė |ė|^(r−1) and
+    # sig^(2−r)(ė) = ė / |ė|^(r−1) (0 at ė = 0).
+    pe = abs(e) ** (gamma - 1.0)
+    pd = abs(ed) ** (r - 1.0)
+    s = e + e * pe / alpha + ed * pd / beta
+    a = beta / r * (ed / pd if ed != 0.0 else 0.0) * (1.0 + gamma / alpha * pe)
+    return s, a, r / beta * pd

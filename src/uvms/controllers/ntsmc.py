@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit
-from uvms.controllers.base import Pair, check_exponents, normalise_pairs, pack_rows, sig
+from uvms.controllers.base import Pair, check_exponents, normalise_pairs, pack_rows
 
 KEY = "ntsmc"
 
@@ -48,6 +48,7 @@ def surface(g: npt.NDArray[np.float64], e: float, ed: float) -> tuple[float, flo
     """``(s, a, ∂s/∂ė)`` on one axis (eq. 10 without the γ term)."""
     beta = g[2]
     r = g[3]
-    s = e + sig(ed, r) / beta
-    a = beta / r * sig(ed, 2.0 - r)
-    return s, a, r / beta * abs(ed) ** (r - 1.0)
+    pd = abs(ed) ** (r - 1.0)  # sig^r(ė) = ė |ė|^(r−1), sig^(2−r)(ė) = ė / |ė|^(r−1)
+    s = e + ed * pd / beta
+    a = beta / r * (ed / pd if ed != 0.0 else 0.0)
+    return s, a, r / beta * pd

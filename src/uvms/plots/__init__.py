@@ -8,5 +8,6 @@ object-oriented matplotlib API only: no pyplot state, no backend to choose, noth
 from uvms.plots.fig3 import fig3
 from uvms.plots.fig4 import fig4
 from uvms.plots.style import save
+from uvms.plots.sweep import SweepData, fig5, load_sweep, rms_band, write_sweep_figures
 
-__all__ = ["fig3", "fig4", "save"]
+__all__ = ["SweepData", "fig3", "fig4", "fig5", "load_sweep", "rms_band", "save", "write_sweep_figures"]

@@ -153,6 +153,7 @@ def pack_config(run: RunSpec) -> Array:
     C[K.TAU_MAX : K.TAU_MAX + 5] = np.inf if limits is None else limits
     C[K.LAG] = sc.actuators.time_constant
     C[K.SETTLE_TOL] = sc.settle_tolerance
+    C[K.TRACE_EVERY] = 1
     return C
 
 
@@ -233,7 +234,7 @@ def run_spec(spec: RunSpec) -> Result:
     rows = math.ceil(sc.control_samples() / sc.controls_per_log())
     log = np.zeros((rows, K.LOG_WIDTH))
     out = np.zeros(K.OUT_SIZE)
-    status = run_kernel(P, Pn, C, noise_state(spec.seed), log, out)
+    status = run_kernel(P, Pn, C, noise_state(spec.seed), log, np.zeros(0), out)
     n = int(out[K.ROWS])
     result = Result(
         spec=spec,

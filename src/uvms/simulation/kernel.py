@@ -49,12 +49,16 @@ def _wrap(a: float) -> float:
 
 
 @jit
-def run(P: Array, Pn: Array, C: Array, rng: npt.NDArray[np.uint64], log: Array, out: Array) -> int:
+def run(
+    P: Array, Pn: Array, C: Array, rng: npt.NDArray[np.uint64], log: Array, trace: Array, out: Array
+) -> int:
     """Simulate one run. ``P``: true plant, ``Pn``: nominal model, ``C``: configuration.
 
     ``rng`` is the run's generator state (advanced in place), ``log`` the decimated log
-    (rows × :data:`~uvms.simulation.layout.LOG_WIDTH`), ``out`` the accumulators (see
-    :mod:`uvms.simulation.layout`). Returns the status (0 completed, 1 diverged).
+    (rows × :data:`~uvms.simulation.layout.LOG_WIDTH`; zero rows log nothing), ``trace`` the
+    true error norm ``‖e‖`` every ``C[TRACE_EVERY]`` control periods (as many points as it has
+    room for; NaN after a divergence), ``out`` the accumulators (see :mod:`uvms.simulation.layout`).
+    Returns the status (0 completed, 1 diverged).
     """
     dt = C[K.DT]
     n_sub = int(C[K.N_SUB])
@@ -80,6 +84,9 @@ def run(P: Array, Pn: Array, C: Array, rng: npt.NDArray[np.uint64], log: Array, 
     decay = math.exp(-dt / lag) if lag > 0.0 else 0.0
     mean_gain = (1.0 - decay) * lag / dt if lag > 0.0 else 0.0  # average of the lag response over a step
     tol = C[K.SETTLE_TOL]
+    trace_every = max(1, int(C[K.TRACE_EVERY]))
+    for i in range(trace.shape[0]):
+        trace[i] = np.nan
 
     q = np.empty(5)
     dq = np.empty(5)
@@ -235,6 +242,8 @@ def run(P: Array, Pn: Array, C: Array, rng: npt.NDArray[np.uint64], log: Array, 
             out[K.E2 + 1] += ety * ety * dt
             out[K.EMAX] = max(out[K.EMAX], abs(etx))
             out[K.EMAX + 1] = max(out[K.EMAX + 1], abs(ety))
+            if j == 0 and k % trace_every == 0 and k // trace_every < trace.shape[0]:
+                trace[k // trace_every] = math.sqrt(etx * etx + ety * ety)
             if abs(etx) > tol:
                 out[K.SETTLE] = tj + dt
             if abs(ety) > tol:

@@ -42,7 +42,8 @@ POSTURE = 77  # 5
 TAU_MAX = 82  # 5 (inf = unlimited)
 LAG = 87  # actuator time constant [s] (0 = ideal)
 SETTLE_TOL = 88  # |e| band for the settling time [m]
-CONFIG_SIZE = 89
+TRACE_EVERY = 89  # control periods per point of the error-norm trace (sweeps, Fig. 5)
+CONFIG_SIZE = 90
 
 # --- accumulators OUT -----------------------------------------------------------------------
 E2 = 0  # 2: ∫ e_i² dt on the true error (trapezoid over integration steps)

@@ -1,0 +1,483 @@
+"""Sweep figures: the paper's Fig. 5 and the RMS error against any swept field, from a sweep directory.
+
+``load_sweep("sweep-uncertainty")`` reads a finished sweep (see :mod:`uvms.sweeps.runner`) into a
+:class:`SweepData`; ``fig5(data)`` and ``rms_band(data, field)`` draw it; ``write_sweep_figures``
+writes every figure of a sweep beside its data.
+
+Statistics
+----------
+Over the seeds of a label at a value of the plotted field: the median and a 5–95 % band, both by
+linear interpolation between order statistics (numpy's and pandas' default). A run that diverged
+(``completed`` false; its trace NaN from the divergence on) counts as larger than any finite value,
+so it pulls the median up instead of silently dropping out of it; where it decides a statistic, the
+statistic is infinite and not drawn (the line or band has a gap there). When several fields are
+swept, each seed's values are first reduced to their median over the other fields' values at each
+value of the plotted field (the figure's title says so).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+import pandas as pd
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from uvms.plots.style import colours, display_name, save
+
+if TYPE_CHECKING:
+    from uvms.sweeps.runner import SweepResult
+
+Array = npt.NDArray[np.float64]
+
+FIELD_AXES: dict[str, tuple[str, float]] = {
+    "uncertainty": ("parameter change [%]", 100.0),
+    "current_speed": ("current speed [m/s]", 1.0),
+    "disturbance_scale": ("disturbance scale [× the paper's]", 1.0),
+    "noise_std": ("position noise std [m]", 1.0),
+    "K": ("switching gain K [m/s²]", 1.0),
+    "Phi": ("boundary layer Φ [unit of s]", 1.0),
+    "Gamma": ("observer gain Γ [kg/s]", 1.0),
+    "lam": ("CSMC slope λ [1/s]", 1.0),
+}
+"""Axis label and display factor of each sweep field (:data:`uvms.sweeps.FIELDS`): the uncertainty
+fraction is shown as a percentage of parameter change, as in the paper's Fig. 5."""
+BAND = (0.05, 0.95)
+"""Quantiles of the shaded band over seeds."""
+LOG_SPAN = 20.0
+"""A value axis turns logarithmic when its drawn values span more than this factor."""
+BAND_ALPHA = 0.18
+ERROR_NORM_LABEL = r"$\|e\|$ [m]"
+RMS_LABELS = (r"RMS of $\tilde{\mu}_x$ [m]", r"RMS of $\tilde{\mu}_y$ [m]")
+RMS_COLUMNS = ("rms_x", "rms_y")
+TIME_LABEL = "t [s]"
+_REQUIRED_COLUMNS = ("run", "label", "seed_index", "completed")
+
+
+@dataclass(frozen=True, eq=False)
+class SweepData:
+    """A finished sweep as read from its directory: what the sweep figures take.
+
+    Attributes
+    ----------
+    spec
+        The resolved specification (``sweep.json``'s ``"spec"``): ``grid`` (field → values),
+        ``labels``, ``seeds``, ``duration`` [s], ``noise``, ``trace_period`` [s], ...
+    table
+        One row per run, in run order (``runs.parquet``): the swept values, ``label``,
+        ``seed_index``, ``completed`` and every metric (``rms_x``, ``rms_y`` [m], ...).
+    traces
+        True end-effector error norm ‖e‖ [m], runs × trace times; row ``i`` belongs to row ``i`` of
+        ``table``; NaN from a divergence on.
+    times
+        Trace times [s].
+    """
+
+    spec: dict[str, Any]
+    table: pd.DataFrame
+    traces: Array
+    times: Array
+
+    def __post_init__(self) -> None:
+        grid = self.spec.get("grid")
+        if not isinstance(grid, dict) or not grid:
+            raise ValueError("spec: no grid of swept fields (expected spec['grid'] = {field: values})")
+        missing = [c for c in (*_REQUIRED_COLUMNS, *grid) if c not in self.table.columns]
+        if missing:
+            raise ValueError(f"the table of runs has no column {', '.join(map(repr, missing))}")
+        if self.traces.ndim != 2 or self.traces.shape != (len(self.table), self.times.size):
+            raise ValueError(
+                f"traces are {self.traces.shape}; expected runs × times = "
+                f"({len(self.table)}, {self.times.size})"
+            )
+
+    @property
+    def fields(self) -> tuple[str, ...]:
+        """The swept fields, in the grid's order."""
+        return tuple(self.spec["grid"])
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """The run labels, in the specification's order (the order of legends and colours)."""
+        given = [str(label) for label in self.spec.get("labels", ())]
+        present = set(self.table["label"])
+        return tuple([label for label in given if label in present] + sorted(present - set(given)))
+
+    @classmethod
+    def from_result(cls, result: SweepResult) -> SweepData:
+        """The data of a sweep still in memory (what :func:`uvms.sweep` returns)."""
+        return cls(
+            spec=result.spec.to_dict(),
+            table=result.table,
+            traces=np.asarray(result.traces, dtype=np.float64),
+            times=np.asarray(result.times, dtype=np.float64),
+        )
+
+
+def load_sweep(directory: str | os.PathLike[str]) -> SweepData:
+    """Read a finished sweep directory: ``sweep.json``, ``runs.parquet`` and ``traces.parquet``.
+
+    Parameters
+    ----------
+    directory
+        The folder given to ``uvms sweep ... --out DIR`` (or ``uvms.sweep(..., out=DIR)``).
+
+    Returns
+    -------
+    SweepData
+        The specification, the table of runs sorted by run, the traces ‖e‖ [m] in the table's
+        row order and the trace times [s].
+
+    Raises
+    ------
+    ValueError
+        If the folder does not exist, holds no sweep, or holds a sweep that has not finished (no
+        ``runs.parquet`` yet), with the command that makes or finishes it; or if its files do not
+        agree with each other.
+    """
+    path = Path(directory)
+    make = f"run `uvms sweep ... --out {path}` first"
+    if not path.is_dir():
+        raise ValueError(f"no sweep directory at {path}: {make}")
+    meta_path, runs_path, traces_path = path / "sweep.json", path / "runs.parquet", path / "traces.parquet"
+    if not runs_path.is_file() or not traces_path.is_file():
+        started = meta_path.is_file()
+        how = f"run `uvms sweep ... --out {path}` (or `--resume`) first" if started else make
+        absent = "traces.parquet" if runs_path.is_file() else "runs.parquet"
+        raise ValueError(f"{path} holds no finished sweep (no {absent} yet): {how}")
+    if not meta_path.is_file():
+        raise ValueError(f"{path} has runs.parquet but no sweep.json, so its sweep is unknown: {make}")
+    try:
+        spec = json.loads(meta_path.read_text(encoding="utf-8"))["spec"]
+    except (json.JSONDecodeError, KeyError, TypeError) as exc:
+        raise ValueError(f"{meta_path}: not a sweep description ({exc!r})") from None
+    table = pd.read_parquet(runs_path).sort_values("run", kind="stable").reset_index(drop=True)
+    frame = pd.read_parquet(traces_path)
+    if "run" not in frame.columns:
+        raise ValueError(f"{traces_path} has no 'run' column")
+    try:
+        times = np.array([float(c) for c in frame.columns if c != "run"], dtype=np.float64)
+    except ValueError:
+        raise ValueError(f"{traces_path}: every column but 'run' must be a trace time in seconds") from None
+    runs = table["run"].to_numpy()
+    if not np.array_equal(np.sort(frame["run"].to_numpy()), runs):
+        raise ValueError(f"{traces_path} and {runs_path} do not hold the same runs")
+    traces = frame.set_index("run").loc[runs].to_numpy(dtype=np.float64)
+    return SweepData(spec=spec, table=table, traces=traces, times=times)
+
+
+# --- statistics ---------------------------------------------------------------------------------
+
+
+def ranked(values: npt.ArrayLike) -> Array:
+    """``values`` as floats with NaN (a diverged run) as +inf: larger than any finite value."""
+    arr = np.asarray(values, dtype=np.float64)
+    return np.where(np.isnan(arr), np.inf, arr)
+
+
+def quantile(values: npt.ArrayLike, q: float) -> Array:
+    """The ``q`` quantile along axis 0, NaN counted as +inf; linear between order statistics.
+
+    The same as ``numpy.quantile(values, q, axis=0)`` for finite values. Where the interpolation
+    would reach an infinite order statistic the result is +inf (a statistic decided by a diverged
+    run), but an exact order statistic (weight 0 on the next one) stays finite.
+    """
+    s = np.sort(ranked(values), axis=0)
+    n = s.shape[0]
+    if n == 0:
+        raise ValueError("a quantile needs at least one value")
+    position = (n - 1) * q
+    low = min(math.floor(position), n - 1)
+    weight = position - low
+    a = np.asarray(s[low], dtype=np.float64)
+    if weight == 0.0 or low + 1 >= n:
+        return a
+    b = np.asarray(s[low + 1], dtype=np.float64)
+    out = np.full(np.shape(a), np.inf)
+    finite = np.isfinite(b)  # then a ≤ b is finite too
+    out[finite] = a[finite] + weight * (b[finite] - a[finite])
+    return out
+
+
+def drawable(values: Array) -> Array:
+    """``values`` with ±inf as NaN: a gap in the line instead of a point off the axes."""
+    return np.where(np.isfinite(values), values, np.nan)
+
+
+def per_seed(data: SweepData, field: str, values: Array) -> dict[tuple[str, float], Array]:
+    """Rows of ``values`` (one per run) grouped by (label, value of ``field``), one row per seed.
+
+    Returns, for every label and every value of ``field``, an array ``seeds × ...`` whose row ``j``
+    is the median (NaN as +inf) of ``values`` over the runs of seed index ``j`` at that label and
+    value: just that run's row when ``field`` is the only swept field, else the median over the
+    other fields' values.
+    """
+    table = data.table
+    label_of = table["label"].to_numpy()
+    value_of = table[field].to_numpy(dtype=np.float64)
+    seed_of = table["seed_index"].to_numpy()
+    out: dict[tuple[str, float], Array] = {}
+    for label in data.labels:
+        for value in np.unique(value_of[label_of == label]):
+            here = (label_of == label) & (value_of == value)
+            rows = [quantile(values[here & (seed_of == j)], 0.5) for j in np.unique(seed_of[here])]
+            out[(label, float(value))] = np.stack(rows)
+    return out
+
+
+def metric(data: SweepData, column: str) -> Array:
+    """Column ``column`` of the table, +inf for a run that did not complete (it diverged)."""
+    values = ranked(data.table[column].to_numpy(dtype=np.float64))
+    return np.where(data.table["completed"].to_numpy(dtype=bool), values, np.inf)
+
+
+# --- figures ------------------------------------------------------------------------------------
+
+
+def field_axis(field: str) -> tuple[str, float]:
+    """Axis label (with unit) and display factor of a sweep field (``uncertainty`` → %)."""
+    return FIELD_AXES.get(field, (field, 1.0))
+
+
+def check_field(data: SweepData, field: str, figure: str) -> None:
+    """``ValueError`` listing the swept fields if ``field`` is not one of them."""
+    if field not in data.fields:
+        raise ValueError(
+            f"{figure}: {field!r} is not swept in this sweep; swept field(s): {', '.join(data.fields)}"
+        )
+
+
+def fig5(data: SweepData, field: str = "uncertainty") -> Figure:
+    """Error norm over time against the parameter change, per controller (the paper's Fig. 5).
+
+    Parameters
+    ----------
+    data
+        A finished sweep (:func:`load_sweep`).
+    field
+        The swept field along the second axis; ``uncertainty`` (the paper's) is shown as the
+        parameter change ``100 × uncertainty`` [%].
+
+    Returns
+    -------
+    Figure
+        Left, a 3-D plot of ‖e‖ [m] against time ``t`` [s] and the field's value: one line per
+        label and value, the median over seeds of the traces (the paper's colours: NFTSMC blue,
+        NTSMC violet, CSMC red). Right, the same finding without rotating anything: per label,
+        each run's median of ‖e‖ over time, its median over seeds (line and dots) and the
+        5–95 % band over seeds (shaded) against the field's value; a logarithmic ‖e‖ axis when
+        the values span more than a factor :data:`LOG_SPAN`. One legend above both. With
+        several swept fields, each seed is first reduced to its median over the other fields.
+
+    Raises
+    ------
+    ValueError
+        If ``field`` is not swept (the message lists the swept fields).
+
+    Notes
+    -----
+    The lines' artists have ``gid`` ``"trace:<label>:<value>"`` (3-D), ``"median:<label>"`` and
+    ``"band:<label>"`` (right panel), for tests and for anyone restyling the figure.
+    """
+    check_field(data, field, "fig5")
+    axis_label, scale = field_axis(field)
+    labels = data.labels
+    palette = colours(labels)
+    traces = per_seed(data, field, data.traces)
+    summary = per_seed(data, field, quantile(data.traces.T, 0.5))  # each run's median over time
+
+    fig = Figure(figsize=(13.0, 5.6), layout="constrained")
+    grid = fig.add_gridspec(1, 2, width_ratios=(1.45, 1.0))
+    # An mplot3d Axes3D; mpl_toolkits ships no type information, so it is typed as Any here.
+    ax3: Any = fig.add_subplot(grid[0], projection="3d")
+    ax2 = fig.add_subplot(grid[1])
+
+    for label in labels:
+        colour = palette[label]
+        keys = sorted(value for lab, value in traces if lab == label)
+        for value in keys:
+            median = drawable(quantile(traces[(label, value)], 0.5))
+            ax3.plot(
+                data.times,
+                np.full(data.times.shape, value * scale),
+                median,
+                color=colour,
+                linewidth=1.1,
+                gid=f"trace:{label}:{value:g}",
+            )
+        xs = np.array(keys) * scale
+        per_value = [summary[(label, value)] for value in keys]
+        _median_and_band(ax2, xs, per_value, label, colour)
+
+    ax3.set_xlabel(TIME_LABEL)
+    ax3.set_ylabel(axis_label)
+    ax3.set_zlabel(ERROR_NORM_LABEL)
+    ax3.set_xlim(float(data.times[0]), float(data.times[-1]))
+    ax3.set_zlim(bottom=0.0)
+    ax3.view_init(elev=24.0, azim=-58.0)
+    ax3.set_box_aspect((1.5, 1.0, 0.8), zoom=1.12)
+    ax3.ticklabel_format(axis="z", style="sci", scilimits=(-2, 3), useMathText=True)
+    ax3.set_title("median ‖e‖ over seeds", fontsize="medium")
+
+    ax2.set_xlabel(axis_label)
+    ax2.set_ylabel(r"median of $\|e\|$ over t [m]")
+    ax2.set_title("median over seeds, band 5–95 %", fontsize="medium")
+    _value_scale(ax2)
+    ax2.grid(visible=True, which="both", alpha=0.3)
+
+    handles, texts = ax2.get_legend_handles_labels()
+    fig.legend(handles, texts, loc="outside lower center", ncols=len(texts), frameon=False)
+    fig.suptitle(
+        f"Fig. 5: error norm against {axis_label.rsplit(' [', 1)[0]}{_context(data, field)}", fontsize="large"
+    )
+    return fig
+
+
+def rms_band(data: SweepData, field: str) -> Figure:
+    """Median RMS error of x and y with a 5–95 % band over seeds against a swept field.
+
+    Parameters
+    ----------
+    data
+        A finished sweep (:func:`load_sweep`).
+    field
+        The swept field along the horizontal axis (``uncertainty`` as parameter change [%]).
+
+    Returns
+    -------
+    Figure
+        Two panels sharing their axes: the RMS of the task-space error ``μ̃_x`` and ``μ̃_y`` [m]
+        over a run (the table's ``rms_x``, ``rms_y``), per label the median over seeds (line
+        and dots) and the 5–95 % band over seeds (shaded), against the field's value; a
+        logarithmic RMS axis when the drawn values span more than a factor :data:`LOG_SPAN`. A
+        run that diverged counts as larger than any RMS. With several swept fields, each seed is
+        first reduced to its median over the other fields (the title says so).
+
+    Raises
+    ------
+    ValueError
+        If ``field`` is not swept (the message lists the swept fields).
+
+    Notes
+    -----
+    The artists of each panel have ``gid`` ``"median:<label>"`` and ``"band:<label>"``.
+    """
+    check_field(data, field, "rms_band")
+    axis_label, scale = field_axis(field)
+    labels = data.labels
+    palette = colours(labels)
+    fig = Figure(figsize=(11.0, 4.6), layout="constrained")
+    axes = fig.subplots(1, 2, sharex=True, sharey=True)
+    for ax, column, ylabel in zip(axes, RMS_COLUMNS, RMS_LABELS, strict=True):
+        groups = per_seed(data, field, metric(data, column))
+        for label in labels:
+            keys = sorted(value for lab, value in groups if lab == label)
+            _median_and_band(
+                ax, np.array(keys) * scale, [groups[(label, v)] for v in keys], label, palette[label]
+            )
+        ax.set_xlabel(axis_label)
+        ax.set_ylabel(ylabel)
+        ax.grid(visible=True, which="both", alpha=0.3)
+    _value_scale(*axes)
+    handles, texts = axes[0].get_legend_handles_labels()
+    fig.legend(handles, texts, loc="outside lower center", ncols=len(texts), frameon=False)
+    fig.suptitle(
+        f"RMS error against {axis_label.rsplit(' [', 1)[0]}: median over seeds, band 5–95 %"
+        f"{_context(data, field)}",
+        fontsize="large",
+    )
+    return fig
+
+
+def write_sweep_figures(directory: str | os.PathLike[str]) -> list[Path]:
+    """Write every figure of a finished sweep into its directory, as PNG and SVG.
+
+    Parameters
+    ----------
+    directory
+        A finished sweep directory (:func:`load_sweep`).
+
+    Returns
+    -------
+    list of Path
+        ``fig5.png``, ``fig5.svg`` (against ``uncertainty`` if it is swept, else against the
+        first swept field), then ``rms_<field>.png``, ``rms_<field>.svg`` for every swept field
+        in the grid's order.
+
+    Raises
+    ------
+    ValueError
+        As :func:`load_sweep`.
+    """
+    path = Path(directory)
+    data = load_sweep(path)
+    main = "uncertainty" if "uncertainty" in data.fields else data.fields[0]
+    written = save(fig5(data, main), path / "fig5")
+    for field in data.fields:
+        written += save(rms_band(data, field), path / f"rms_{field}")
+    return written
+
+
+# --- helpers ------------------------------------------------------------------------------------
+
+
+def _median_and_band(ax: Axes, xs: Array, per_value: Sequence[Array], label: str, colour: str) -> None:
+    """Median over seeds as a line with dots and the 5–95 % band over seeds, per value ``xs``."""
+    median = drawable(np.array([quantile(v, 0.5) for v in per_value]))
+    low = drawable(np.array([quantile(v, BAND[0]) for v in per_value]))
+    high = drawable(np.array([quantile(v, BAND[1]) for v in per_value]))
+    ax.fill_between(xs, low, high, color=colour, alpha=BAND_ALPHA, linewidth=0.0, gid=f"band:{label}")
+    ax.plot(
+        xs,
+        median,
+        color=colour,
+        marker="o",
+        markersize=4.0,
+        linewidth=1.5,
+        label=display_name(label),
+        gid=f"median:{label}",
+    )
+
+
+def _value_scale(*axes: Axes) -> None:
+    """Logarithmic y if the finite positive values drawn on ``axes`` span more than LOG_SPAN."""
+    drawn: list[Array] = []
+    for ax in axes:
+        drawn += [np.asarray(line.get_ydata(), dtype=np.float64) for line in ax.get_lines()]
+        drawn += [
+            np.asarray(path.vertices, dtype=np.float64)[:, 1]
+            for c in ax.collections
+            for path in c.get_paths()
+        ]
+    values = np.concatenate(drawn) if drawn else np.empty(0)
+    positive = values[np.isfinite(values) & (values > 0.0)]
+    if positive.size and positive.max() > LOG_SPAN * positive.min():
+        for ax in axes:
+            ax.set_yscale("log")
+    else:
+        for ax in axes:
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3), useMathText=True)
+
+
+def _context(data: SweepData, field: str) -> str:
+    """Title tail: seeds, duration, the other swept fields' reduction, divergences."""
+    seeds = int(data.table["seed_index"].nunique())
+    parts = [f"{seeds} seed{'s' if seeds != 1 else ''}"]
+    duration = data.spec.get("duration")
+    if isinstance(duration, int | float):
+        parts.append(f"{duration:g} s runs")
+    others = [f for f in data.fields if f != field]
+    if others:
+        parts.append(f"median over {', '.join(others)} at each value")
+    diverged = int((~data.table["completed"].to_numpy(dtype=bool)).sum())
+    if diverged:
+        parts.append(f"{diverged} of {len(data.table)} runs diverged (counted as larger than any error)")
+    return " (" + "; ".join(parts) + ")"

@@ -1,0 +1,67 @@
+"""Robustness at scale: sweeps and Monte Carlo over scenario and gain fields (the paper's Fig. 5).
+
+    import uvms
+    result = uvms.sweep({"uncertainty": "0.2:0.8:7"}, seeds=10, out="sweep-uncertainty")
+    result.table.groupby(["label", "uncertainty"])["rms_x"].median()
+
+See :mod:`uvms.sweeps.spec` (what a sweep is, how runs are numbered and seeded) and
+:mod:`uvms.sweeps.runner` (backends and the result store).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from uvms.simulation.closed_loop import PAPER_LABELS
+from uvms.sweeps.runner import Progress, SweepError, SweepResult, run_sweep
+from uvms.sweeps.spec import FIELDS, SweepSpec, parse_values
+
+__all__ = ["FIELDS", "SweepError", "SweepResult", "SweepSpec", "parse_values", "sweep"]
+
+
+def sweep(
+    grid: dict[str, Any],
+    *,
+    labels: tuple[str, ...] | list[str] = PAPER_LABELS,
+    seeds: int = 10,
+    base_seed: int = 0,
+    duration: float = 200.0,
+    noise: str = "zero-mean",
+    trace_period: float = 1.0,
+    out: str | Path | None = None,
+    backend: str = "local",
+    scheduler: str | None = None,
+    workers: int | None = None,
+    resume: bool = False,
+    chunk_size: int = 32,
+    progress: Progress | None = None,
+) -> SweepResult:
+    """Run a sweep: ``grid`` maps fields of :data:`FIELDS` to values (a list, or ``"A:B:N"``).
+
+    Every grid point × label × seed index is one 200 s run of the paper's scenario (``noise``
+    preset) with the point's values; see :func:`uvms.sweeps.runner.run_sweep` for the rest.
+    """
+    values = {
+        name: parse_values(name, v) if isinstance(v, str) else tuple(v) if hasattr(v, "__iter__") else (v,)
+        for name, v in grid.items()
+    }
+    spec = SweepSpec(
+        grid=values,
+        labels=tuple(labels),
+        seeds=seeds,
+        base_seed=base_seed,
+        duration=duration,
+        noise=noise,
+        trace_period=trace_period,
+    )
+    return run_sweep(
+        spec,
+        out,
+        backend=backend,
+        scheduler=scheduler,
+        workers=workers,
+        resume=resume,
+        chunk_size=chunk_size,
+        progress=progress,
+    )

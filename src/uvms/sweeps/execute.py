@@ -1,0 +1,91 @@
+"""Computing chunks of a sweep: the inputs of each run, the batch kernel, the rows of the table.
+
+:func:`run_chunk` is what every backend calls, locally or on a Dask worker: from the sweep's
+plain-typed specification and a range of run numbers it builds the kernel inputs, runs the batch
+kernel and returns the table rows and traces. It depends on nothing but its arguments.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numba
+import numpy as np
+import pandas as pd
+
+from uvms.metrics import Metrics
+from uvms.model.layout import SIZE as P_SIZE
+from uvms.model.layout import pack
+from uvms.simulation import layout as K
+from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
+from uvms.sweeps.batch import run_batch
+from uvms.sweeps.spec import SweepSpec
+
+
+def trace_points(spec: SweepSpec) -> int:
+    """Number of points of each run's error-norm trace."""
+    scenario = spec.scenario_at(spec.points()[0])
+    every = max(1, round(spec.trace_period / scenario.control_period))
+    return math.ceil(scenario.control_samples() / every)
+
+
+def trace_times(spec: SweepSpec) -> np.ndarray:
+    """The times [s] of the trace points."""
+    scenario = spec.scenario_at(spec.points()[0])
+    every = max(1, round(spec.trace_period / scenario.control_period))
+    return np.arange(trace_points(spec)) * every * scenario.control_period
+
+
+def run_chunk(
+    spec_dict: dict[str, Any], start: int, stop: int, threads: int = 0
+) -> tuple[pd.DataFrame, np.ndarray]:
+    """Runs ``start`` to ``stop − 1`` of the sweep: their table rows and their traces.
+
+    ``threads`` > 0 sets Numba's thread count for the batch kernel (0 keeps the default, all cores).
+    """
+    spec = SweepSpec.from_dict(spec_dict)
+    if threads > 0:
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
+    n = stop - start
+    points = spec.points()
+    P = np.empty((n, P_SIZE))
+    Pn = np.empty((n, P_SIZE))
+    C = np.empty((n, K.CONFIG_SIZE))
+    rng = np.empty((n, 4), dtype=np.uint64)
+    rows: list[dict[str, Any]] = []
+    scenarios: dict[int, Any] = {}
+    for i, run in enumerate(range(start, stop)):
+        p, lab, j = spec.locate(run)
+        point = points[p]
+        scenario = scenarios.get(p) or scenarios.setdefault(p, spec.scenario_at(point))
+        label = spec.labels[lab]
+        gains, obs = spec.gains_at(point, label)
+        seed = spec.run_seed(j)
+        resolved = resolve(scenario, label, seed=seed, gains=gains, observer_gains=obs)
+        C[i] = pack_config(resolved)
+        C[i, K.TRACE_EVERY] = max(1, round(spec.trace_period / scenario.control_period))
+        P[i] = pack(scenario.params)
+        Pn[i] = pack(nominal_params(scenario, seed))
+        rng[i] = noise_state(seed)
+        rows.append(
+            {
+                "run": run,
+                "point": p,
+                **point,
+                "label": label,
+                "controller": resolved.controller,
+                "observer": resolved.observer,
+                "seed_index": j,
+                "seed": seed,
+            }
+        )
+    traces = np.empty((n, trace_points(spec)))
+    out = np.zeros((n, K.OUT_SIZE))
+    run_batch(P, Pn, C, rng, traces, out)
+    for i, row in enumerate(rows):
+        row["completed"] = bool(out[i, K.STATUS] == K.STATUS_OK)
+        row["t_end"] = float(out[i, K.T_END])
+        has_observer = row["observer"] != "none"
+        row.update(Metrics.from_accumulators(out[i], has_observer).to_dict())
+    return pd.DataFrame(rows), traces

@@ -1,0 +1,214 @@
+"""What a sweep is: a grid over scenario and gain fields × controller labels × seeds.
+
+Runs are numbered ``run = (point × n_labels + label) × n_seeds + seed_index`` over the grid points
+in the order of :meth:`SweepSpec.points`. Run ``i``'s seed depends only on the sweep's base seed
+and its seed index (``SeedSequence(base_seed, spawn_key=(seed_index,))``): every label and every
+grid point sees the same model errors and noise for a given seed index (common random numbers, so
+differences along a swept field are not buried in sampling noise), and a run is the same whatever
+backend, chunking or number of workers computes it. ``simulate(spec.scenario_at(point), label,
+seed=spec.run_seed(seed_index))`` repeats any run on its own.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import re
+import warnings
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from uvms.controllers import REGISTRY, GainWarning
+from uvms.observers import DOGains
+from uvms.scenario import NOISE_PRESETS, Noise, Scenario, paper
+from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
+
+_PAPER = paper()
+_CURRENT_DIRECTION = np.array(_PAPER.current) / np.hypot(*_PAPER.current)
+_PSI_STD_PER_M = math.radians(0.2) / 0.01  # the paper's yaw noise per metre of position noise
+
+FIELDS: dict[str, str] = {
+    "uncertainty": "parameter uncertainty fraction of the controller's model, 0 <= f < 1",
+    "current_speed": "ocean current speed [m/s], along the paper's direction (0.1, 0.2)/|(0.1, 0.2)|",
+    "disturbance_scale": "factor on the paper's disturbance [8 N, 6 N, 0.6, 0.3, 0.2 N m]",
+    "noise_std": "position noise standard deviation on x and y [m]; the yaw's scales with it (0.2°/0.01 m)",
+    "K": "switching gain K of every controller [m/s²]",
+    "Phi": "boundary-layer thickness Φ of every controller",
+    "Gamma": "disturbance observer gain Γ [kg/s]",
+    "lam": "CSMC surface slope λ [1/s]",
+}
+"""The fields a sweep can vary, and what each means."""
+
+RANGE = re.compile(r"^\s*([^:]+):([^:]+):([^:]+)\s*$")
+
+
+def parse_values(name: str, text: str) -> tuple[float, ...]:
+    """``"A:B:N"`` → N evenly spaced values from A to B; ``"a,b,c"`` → those; ``"a"`` → one."""
+    match = RANGE.match(text)
+    try:
+        if match:
+            a, b = float(match.group(1)), float(match.group(2))
+            n_text = match.group(3).strip()
+            if not n_text.isdigit() or int(n_text) < 1:
+                raise ValueError
+            n = int(n_text)
+            if not (math.isfinite(a) and math.isfinite(b)) or (n == 1 and a != b):
+                raise ValueError
+            return tuple(float(v) for v in np.linspace(a, b, n))
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise ValueError(
+            f"{name} = {text!r}: give A:B:N (N >= 1 evenly spaced values from A to B, N = 1 only if A = B), "
+            "or numbers separated by commas"
+        ) from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise ValueError(f"{name} = {text!r}: every value must be a finite number")
+    return values
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A sweep: ``grid`` (field → values) × ``labels`` × ``seeds`` Monte Carlo samples each."""
+
+    grid: dict[str, tuple[float, ...]] = field(default_factory=lambda: {"uncertainty": (0.2,)})
+    labels: tuple[str, ...] = PAPER_LABELS
+    seeds: int = 10
+    base_seed: int = 0
+    duration: float = 200.0
+    noise: str = "zero-mean"
+    trace_period: float = 1.0
+    """Period of the stored error-norm trace [s] (Fig. 5)."""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.grid, dict) or not self.grid:
+            raise ValueError("grid: give at least one field and its values")
+        grid = {}
+        for name, values in self.grid.items():
+            if name not in FIELDS:
+                raise ValueError(f"unknown sweep field {name!r}; valid fields: {', '.join(FIELDS)}")
+            vals = tuple(float(v) for v in values)
+            if not vals or not all(math.isfinite(v) for v in vals):
+                raise ValueError(f"grid.{name} = {values!r}: give one or more finite numbers")
+            grid[name] = vals
+        object.__setattr__(self, "grid", grid)
+        labels = tuple(self.labels)
+        if not labels or len(set(labels)) != len(labels):
+            raise ValueError(f"labels = {self.labels!r}: give one or more distinct labels")
+        for label in labels:
+            parse_label(label)
+        object.__setattr__(self, "labels", labels)
+        for name in ("seeds", "base_seed"):
+            value = getattr(self, name)
+            low = 1 if name == "seeds" else 0
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
+        if self.noise not in NOISE_PRESETS:
+            raise ValueError(f"noise = {self.noise!r}: known presets are {', '.join(NOISE_PRESETS)}")
+        for name in ("duration", "trace_period"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < value < math.inf):
+                raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
+        # Every grid point must make a valid scenario and valid gains: check before any work.
+        for point in self.points():
+            self.scenario_at(point)
+            for label in labels:
+                self.gains_at(point, label)
+
+    # --- the grid --------------------------------------------------------------------------
+    def points(self) -> list[dict[str, float]]:
+        """The grid points, the last field varying fastest."""
+        names = list(self.grid)
+        return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*self.grid.values())]
+
+    @property
+    def n_runs(self) -> int:
+        """Total number of runs."""
+        return len(self.points()) * len(self.labels) * self.seeds
+
+    def run_index(self, point: int, label: int, seed_index: int) -> int:
+        """The number of a run."""
+        return (point * len(self.labels) + label) * self.seeds + seed_index
+
+    def locate(self, run: int) -> tuple[int, int, int]:
+        """``(point, label, seed_index)`` of run number ``run``."""
+        rest, seed_index = divmod(run, self.seeds)
+        point, label = divmod(rest, len(self.labels))
+        return point, label, seed_index
+
+    def run_seed(self, seed_index: int) -> int:
+        """The seed of seed index ``seed_index`` (a 63-bit integer, the same for every label and point)."""
+        words = np.random.SeedSequence(self.base_seed, spawn_key=(seed_index,)).generate_state(1, np.uint64)
+        return int(words[0] >> np.uint64(1))
+
+    def scenario_at(self, point: dict[str, float]) -> Scenario:
+        """The scenario of a grid point."""
+        base = paper(noise=self.noise, duration=self.duration)
+        changes: dict[str, Any] = {}
+        if "uncertainty" in point:
+            changes["uncertainty"] = point["uncertainty"]
+        if "current_speed" in point:
+            changes["current"] = tuple(float(v) for v in point["current_speed"] * _CURRENT_DIRECTION)
+        if "disturbance_scale" in point:
+            changes["disturbance"] = tuple(point["disturbance_scale"] * v for v in _PAPER.disturbance)
+        if "noise_std" in point:
+            std = point["noise_std"]
+            noise = Noise.preset(self.noise)
+            changes["noise"] = replace(noise, std=(std, std, std * _PSI_STD_PER_M, 0.0, 0.0))
+        try:
+            return base.replace(**changes)
+        except ValueError as exc:
+            raise ValueError(f"grid point {point}: {exc}") from None
+
+    def gains_at(self, point: dict[str, float], label: str) -> tuple[Any, DOGains | None]:
+        """The controller gains and observer gains of ``label`` at a grid point."""
+        controller, observer = parse_label(label)
+        spec = REGISTRY[controller]
+        changes: dict[str, float] = {name: point[name] for name in ("K", "Phi") if name in point}
+        if "lam" in point and controller == "csmc":
+            changes["lam"] = point["lam"]
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", GainWarning)
+                gains = spec.gains(**changes)
+                gamma = point.get("Gamma")
+                obs = DOGains(Gamma=(gamma, gamma)) if observer == "do" and gamma is not None else None
+                if observer == "do" and obs is None:
+                    obs = DOGains()
+        except ValueError as exc:
+            raise ValueError(f"grid point {point}, label {label}: {exc}") from None
+        return gains, obs
+
+    # --- persistence -----------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-typed form (what ``sweep.json`` holds)."""
+        return {
+            "grid": {k: list(v) for k, v in self.grid.items()},
+            "labels": list(self.labels),
+            "seeds": self.seeds,
+            "base_seed": self.base_seed,
+            "duration": self.duration,
+            "noise": self.noise,
+            "trace_period": self.trace_period,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> SweepSpec:
+        """Inverse of :meth:`to_dict`."""
+        return cls(
+            grid={k: tuple(v) for k, v in d["grid"].items()},
+            labels=tuple(d["labels"]),
+            seeds=int(d["seeds"]),
+            base_seed=int(d["base_seed"]),
+            duration=float(d["duration"]),
+            noise=str(d["noise"]),
+            trace_period=float(d["trace_period"]),
+        )
+
+    def differences(self, other: SweepSpec) -> list[str]:
+        """What differs between two specifications, one line per field."""
+        a, b = self.to_dict(), other.to_dict()
+        return [
+            f"{key}: requested {b[key]!r}, the stored sweep has {a[key]!r}" for key in a if a[key] != b[key]
+        ]
