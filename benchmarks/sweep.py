@@ -22,7 +22,7 @@ def main() -> None:
     from uvms.controllers import GainWarning
     from uvms.model.layout import pack
     from uvms.simulation import layout as K
-    from uvms.simulation.closed_loop import nominal_params, noise_state, pack_config, resolve
+    from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
     from uvms.simulation.kernel import run
     from uvms.sweeps import SweepSpec
     from uvms.sweeps.execute import run_chunk
