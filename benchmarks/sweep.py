@@ -39,7 +39,7 @@ def main() -> None:
     steps = spec.n_runs * round(duration / 1e-3)
     run_chunk(spec.to_dict(), 0, 2)  # compile or load the batch kernel
     t0 = time.perf_counter()
-    table, _ = run_chunk(spec.to_dict(), 0, spec.n_runs)
+    run_chunk(spec.to_dict(), 0, spec.n_runs)
     batch = time.perf_counter() - t0
 
     # Baseline: the single-run kernel in a Python loop over the same runs.
@@ -71,12 +71,9 @@ def main() -> None:
         print(json.dumps(figures))
         return
     print(f"{spec.n_runs} runs of {duration:g} s ({figures['steps_per_run']} steps each):")
-    print(
-        f"  batch kernel, {figures['threads']} threads: {figures['run_steps_per_s']:.3g} run-steps/s ({batch:.2f} s)"
-    )
-    print(
-        f"  single-run kernel in a Python loop: {figures['loop_run_steps_per_s']:.3g} run-steps/s ({loop:.2f} s)"
-    )
+    rate, threads = figures["run_steps_per_s"], figures["threads"]
+    print(f"  batch kernel, {threads} threads: {rate:.3g} run-steps/s ({batch:.2f} s)")
+    print(f"  single-run kernel in a Python loop: {steps / loop:.3g} run-steps/s ({loop:.2f} s)")
     print(f"  speed-up {loop / batch:.2f}x; target: >= 1.0e6 run-steps/s on 2 cores")
 
 

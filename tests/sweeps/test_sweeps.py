@@ -151,7 +151,7 @@ def test_interrupted_sweep_resumes_to_the_same_table(tmp_path: Path) -> None:
 def test_store_refusals(tmp_path: Path) -> None:
     out = tmp_path / "sweep"
     run_sweep(SMALL, out)
-    with pytest.raises(SweepError, match="is not empty; .*--resume"):
+    with pytest.raises(SweepError, match=r"is not empty; .*--resume"):
         run_sweep(SMALL, out)
     other = SweepSpec(grid={"uncertainty": (0.2, 0.7)}, seeds=2, duration=2.0)
     with pytest.raises(SweepError, match=r"different sweep.*grid: requested \{'uncertainty': \[0.2, 0.7\]\}"):
