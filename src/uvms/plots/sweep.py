@@ -59,6 +59,8 @@ ERROR_NORM_LABEL = r"$\|e\|$ [m]"
 RMS_LABELS = (r"RMS of $\tilde{\mu}_x$ [m]", r"RMS of $\tilde{\mu}_y$ [m]")
 RMS_COLUMNS = ("rms_x", "rms_y")
 TIME_LABEL = "t [s]"
+TITLE_WIDTH = 110
+"""Characters of a one-line figure title; a longer one is broken before its bracket."""
 _REQUIRED_COLUMNS = ("run", "label", "seed_index", "completed")
 
 
@@ -336,7 +338,7 @@ def fig5(data: SweepData, field: str = "uncertainty") -> Figure:
     handles, texts = ax2.get_legend_handles_labels()
     fig.legend(handles, texts, loc="outside lower center", ncols=len(texts), frameon=False)
     fig.suptitle(
-        f"Fig. 5: error norm against {axis_label.rsplit(' [', 1)[0]}{_context(data, field)}", fontsize="large"
+        _title(f"Fig. 5: error norm against {axis_label.rsplit(' [', 1)[0]}", data, field), fontsize="large"
     )
     return fig
 
@@ -390,8 +392,9 @@ def rms_band(data: SweepData, field: str) -> Figure:
     handles, texts = axes[0].get_legend_handles_labels()
     fig.legend(handles, texts, loc="outside lower center", ncols=len(texts), frameon=False)
     fig.suptitle(
-        f"RMS error against {axis_label.rsplit(' [', 1)[0]}: median over seeds, band 5–95 %"
-        f"{_context(data, field)}",
+        _title(
+            f"RMS error against {axis_label.rsplit(' [', 1)[0]}: median over seeds, band 5–95 %", data, field
+        ),
         fontsize="large",
     )
     return fig
@@ -467,8 +470,11 @@ def _value_scale(*axes: Axes) -> None:
             ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3), useMathText=True)
 
 
-def _context(data: SweepData, field: str) -> str:
-    """Title tail: seeds, duration, the other swept fields' reduction, divergences."""
+def _title(head: str, data: SweepData, field: str) -> str:
+    """``head`` and, in brackets, seeds, duration, the other swept fields' reduction, divergences.
+
+    The bracket goes on a second line when the title would be longer than :data:`TITLE_WIDTH`.
+    """
     seeds = int(data.table["seed_index"].nunique())
     parts = [f"{seeds} seed{'s' if seeds != 1 else ''}"]
     duration = data.spec.get("duration")
@@ -480,4 +486,6 @@ def _context(data: SweepData, field: str) -> str:
     diverged = int((~data.table["completed"].to_numpy(dtype=bool)).sum())
     if diverged:
         parts.append(f"{diverged} of {len(data.table)} runs diverged (counted as larger than any error)")
-    return " (" + "; ".join(parts) + ")"
+    tail = "(" + "; ".join(parts) + ")"
+    separator = " " if len(head) + 1 + len(tail) <= TITLE_WIDTH else "\n"
+    return head + separator + tail

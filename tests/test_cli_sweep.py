@@ -1,0 +1,100 @@
+"""``uvms sweep`` and ``uvms plot`` through typer's runner."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from uvms.cli import app
+
+runner = CliRunner()
+
+
+def _text(result) -> str:  # type: ignore[no-untyped-def]
+    return " ".join(result.output.replace("│", " ").split())
+
+
+def test_sweep_writes_the_store_and_a_summary(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    result = runner.invoke(
+        app, ["sweep", "--uncertainty", "0.2:0.8:2", "--seeds", "2", "--duration", "2", "--out", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    assert "median RMS" in result.stdout
+    table = pd.read_parquet(out / "runs.parquet")
+    assert len(table) == 2 * 3 * 2
+    assert sorted(table["uncertainty"].unique()) == [0.2, 0.8]
+
+
+def test_sweep_json(tmp_path: Path) -> None:
+    result = runner.invoke(
+        app, ["sweep", "--K", "1,2", "--seeds", "1", "--duration", "1", "--labels", "csmc,nftsmc+do", "--json", "-q"]
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["runs"] == 4
+    assert {row["label"] for row in data["summary"]} == {"csmc", "nftsmc+do"}
+
+
+def test_resume_finishes_an_interrupted_sweep(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    args = ["sweep", "--uncertainty", "0.2,0.5", "--seeds", "2", "--duration", "1", "--out", str(out), "-q"]
+    assert runner.invoke(app, args).exit_code == 0
+    (out / "runs.parquet").unlink()
+    for chunk in sorted((out / "chunks").glob("runs-*.parquet"))[:1]:
+        chunk.unlink()  # as if the first chunk had been in flight when the sweep stopped
+    result = runner.invoke(app, [*args, "--resume", "--json"])
+    assert result.exit_code == 0, result.output
+    assert len(pd.read_parquet(out / "runs.parquet")) == 12
+
+
+@pytest.mark.parametrize(
+    ("args", "code", "message"),
+    [
+        (["sweep", "--uncertainty", "0.8:0.2:0"], 1, "--uncertainty = '0.8:0.2:0': give A:B:N"),
+        (["sweep", "--uncertainty", "low:high:3"], 1, "give A:B:N"),
+        (["sweep", "--grid", "uncertanty=0.2:0.8:3"], 1, "unknown sweep field 'uncertanty'; valid fields: uncertainty"),
+        (["sweep", "--grid", "nonsense"], 1, "give FIELD=A:B:N"),
+        (["sweep", "--backend", "spark"], 2, "unknown backend 'spark'"),
+        (["sweep", "--labels", "pid"], 1, "unknown controller 'pid'"),
+        (["sweep", "--workers", "2"], 1, "--workers go with --backend dask"),
+        (["sweep", "--seeds", "0"], 1, "seeds = 0"),
+    ],
+)
+def test_sweep_bad_options(args: list[str], code: int, message: str) -> None:
+    result = runner.invoke(app, args)
+    assert result.exit_code == code, result.output
+    assert message in _text(result)
+    assert "Traceback" not in result.output
+
+
+def test_sweep_refuses_a_directory_with_something_else(tmp_path: Path) -> None:
+    (tmp_path / "notes.txt").write_text("mine")
+    result = runner.invoke(app, ["sweep", "--seeds", "1", "--duration", "1", "--out", str(tmp_path)])
+    assert result.exit_code == 1
+    assert "is not empty" in _text(result)
+    assert [p.name for p in tmp_path.iterdir()] == ["notes.txt"]
+
+
+def test_resume_of_a_different_sweep_says_what_differs(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    base = ["sweep", "--seeds", "1", "--duration", "1", "--out", str(out), "-q"]
+    assert runner.invoke(app, [*base, "--uncertainty", "0.2"]).exit_code == 0
+    result = runner.invoke(app, [*base, "--uncertainty", "0.3", "--resume"])
+    assert result.exit_code == 1
+    assert "different sweep" in _text(result)
+    assert "0.3" in _text(result)
+
+
+def test_unreachable_scheduler(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    result = runner.invoke(
+        app, ["sweep", "--backend", "dask", "--scheduler", "tcp://127.0.0.1:9", "--seeds", "1", "--out", str(out)]
+    )
+    assert result.exit_code == 1
+    assert "cannot reach the Dask scheduler" in _text(result)
+    assert not out.exists()
