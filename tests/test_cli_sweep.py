@@ -32,7 +32,20 @@ def test_sweep_writes_the_store_and_a_summary(tmp_path: Path) -> None:
 
 def test_sweep_json(tmp_path: Path) -> None:
     result = runner.invoke(
-        app, ["sweep", "--K", "1,2", "--seeds", "1", "--duration", "1", "--labels", "csmc,nftsmc+do", "--json", "-q"]
+        app,
+        [
+            "sweep",
+            "--K",
+            "1,2",
+            "--seeds",
+            "1",
+            "--duration",
+            "1",
+            "--labels",
+            "csmc,nftsmc+do",
+            "--json",
+            "-q",
+        ],
     )
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
@@ -57,7 +70,11 @@ def test_resume_finishes_an_interrupted_sweep(tmp_path: Path) -> None:
     [
         (["sweep", "--uncertainty", "0.8:0.2:0"], 1, "--uncertainty = '0.8:0.2:0': give A:B:N"),
         (["sweep", "--uncertainty", "low:high:3"], 1, "give A:B:N"),
-        (["sweep", "--grid", "uncertanty=0.2:0.8:3"], 1, "unknown sweep field 'uncertanty'; valid fields: uncertainty"),
+        (
+            ["sweep", "--grid", "uncertanty=0.2:0.8:3"],
+            1,
+            "unknown sweep field 'uncertanty'; valid fields: uncertainty",
+        ),
         (["sweep", "--grid", "nonsense"], 1, "give FIELD=A:B:N"),
         (["sweep", "--backend", "spark"], 2, "unknown backend 'spark'"),
         (["sweep", "--labels", "pid"], 1, "unknown controller 'pid'"),
@@ -93,7 +110,8 @@ def test_resume_of_a_different_sweep_says_what_differs(tmp_path: Path) -> None:
 def test_unreachable_scheduler(tmp_path: Path) -> None:
     out = tmp_path / "s"
     result = runner.invoke(
-        app, ["sweep", "--backend", "dask", "--scheduler", "tcp://127.0.0.1:9", "--seeds", "1", "--out", str(out)]
+        app,
+        ["sweep", "--backend", "dask", "--scheduler", "tcp://127.0.0.1:9", "--seeds", "1", "--out", str(out)],
     )
     assert result.exit_code == 1
     assert "cannot reach the Dask scheduler" in _text(result)

@@ -11,12 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-import numpy.typing as npt
-
 from uvms._jit import jit
 from uvms.controllers import csmc, nftsmc, ntsmc
-from uvms.controllers.base import GainWarning, sat, sig
+from uvms.controllers.base import GainRow, GainWarning, sat, sig
 from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.nftsmc import NFTSMCGains
 from uvms.controllers.ntsmc import NTSMCGains
@@ -58,7 +55,7 @@ REGISTRY: dict[str, ControllerSpec] = {
 
 
 @jit
-def surface(index: int, g: npt.NDArray[np.float64], e: float, ed: float) -> tuple[float, float, float]:
+def surface(index: int, g: GainRow, e: float, ed: float) -> tuple[float, float, float]:
     """Dispatch to the registered controller with kernel index ``index``: ``(s, a, ∂s/∂ė)``."""
     if index == 0:
         return csmc.surface(g, e, ed)

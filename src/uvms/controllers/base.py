@@ -25,6 +25,8 @@ GAIN_SLOTS = 8
 """Packed gains per axis: ``[K, Φ, c2, ..., c7]``; a controller uses as many ``c`` as it needs."""
 
 Pair = tuple[float, float]
+GainRow = npt.NDArray[np.float64] | tuple[float, ...]
+"""One axis' packed gains, as an array or a tuple (the kernel passes tuples: no reference counts)."""
 
 
 class GainWarning(UserWarning):

@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit
-from uvms.controllers.base import Pair, normalise_pairs, pack_rows
+from uvms.controllers.base import GainRow, Pair, normalise_pairs, pack_rows
 
 KEY = "csmc"
 
@@ -39,7 +39,7 @@ class CSMCGains:
 
 
 @jit
-def surface(g: npt.NDArray[np.float64], e: float, ed: float) -> tuple[float, float, float]:
+def surface(g: GainRow, e: float, ed: float) -> tuple[float, float, float]:
     """``(s, a, ∂s/∂ė)`` on one axis: ``s = ė + λ e``, ``a = λ ė``, ``∂s/∂ė = 1``."""
     lam = g[2]
     return ed + lam * e, lam * ed, 1.0

@@ -22,7 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit
-from uvms.controllers.base import GainWarning, Pair, check_exponents, normalise_pairs, pack_rows
+from uvms.controllers.base import GainRow, GainWarning, Pair, check_exponents, normalise_pairs, pack_rows
 
 KEY = "nftsmc"
 
@@ -67,7 +67,7 @@ class NFTSMCGains:
 
 
 @jit
-def surface(g: npt.NDArray[np.float64], e: float, ed: float) -> tuple[float, float, float]:
+def surface(g: GainRow, e: float, ed: float) -> tuple[float, float, float]:
     """``(s, a, ∂s/∂ė)`` on one axis (eq. 10 and the bracket of eq. 12)."""
     alpha = g[2]
     beta = g[3]

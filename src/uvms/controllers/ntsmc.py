@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit
-from uvms.controllers.base import Pair, check_exponents, normalise_pairs, pack_rows
+from uvms.controllers.base import GainRow, Pair, check_exponents, normalise_pairs, pack_rows
 
 KEY = "ntsmc"
 
@@ -44,7 +44,7 @@ class NTSMCGains:
 
 
 @jit
-def surface(g: npt.NDArray[np.float64], e: float, ed: float) -> tuple[float, float, float]:
+def surface(g: GainRow, e: float, ed: float) -> tuple[float, float, float]:
     """``(s, a, ∂s/∂ė)`` on one axis (eq. 10 without the γ term)."""
     beta = g[2]
     r = g[3]

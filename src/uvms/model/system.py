@@ -17,7 +17,7 @@ from uvms.model import layout
 from uvms.model.dynamics import coriolis_matrix_into, forward_dynamics_into, kinetic_energy, terms
 from uvms.model.kinematics import end_effector, jacobian_dot_qdot, jacobian_into
 from uvms.model.linalg import mirror_upper
-from uvms.model.task_space import WORK_ROWS, task_space_into
+from uvms.model.task_space import task_space_into, task_space_work
 from uvms.params import UVMSParams
 
 Array = npt.NDArray[np.float64]
@@ -185,8 +185,7 @@ class PlanarUVMS:
             out.J,
             out.J_bar,
             out.null_projector,
-            np.empty((NQ, NQ)),
-            np.empty((WORK_ROWS, NQ)),
+            *task_space_work(),
         )
         if not ok:  # pragma: no cover - J has full rank through the vehicle's x and y
             raise FloatingPointError(f"task-space inertia singular at q = {qv.tolist()}")

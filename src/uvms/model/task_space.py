@@ -15,18 +15,21 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit
+from uvms._jit import jit, jit_inline
 from uvms.model.dynamics import terms
 from uvms.model.kinematics import jacobian_dot_qdot, jacobian_into
 from uvms.model.linalg import cho_solve_upper, cholesky_upper
 
 Array = npt.NDArray[np.float64]
 
-WORK_ROWS = 5
-"""Rows (of 5) of the work array that :func:`task_space_into` needs."""
-
 
 @jit
+def task_space_work() -> tuple[Array, Array, Array, Array, Array, Array]:
+    """Fresh work arrays for :func:`task_space_into`: ``M`` (5 × 5), then ``h, d, x0, x1, y`` (5 each)."""
+    return np.empty((5, 5)), np.empty(5), np.empty(5), np.empty(5), np.empty(5), np.empty(5)
+
+
+@jit_inline
 def task_space_into(
     P: Array,
     q: Array,
@@ -39,20 +42,19 @@ def task_space_into(
     J_bar: Array,
     P_null: Array,
     M: Array,
-    W: Array,
+    h: Array,
+    d: Array,
+    x0: Array,
+    x1: Array,
+    y: Array,
 ) -> bool:
     """Fill ``Λ`` (2 × 2), ``N_μ`` (2), ``J`` (2 × 5), ``J̄`` (5 × 2) and ``P_N`` (5 × 5).
 
-    ``M`` (5 × 5) and ``W`` (:data:`WORK_ROWS` × 5) are work arrays; on return ``M`` holds the
-    Cholesky factor of the mass matrix and ``W[0] = h``, ``W[1] = d``. Returns ``False`` when the
-    mass matrix or ``J M⁻¹ Jᵀ`` is singular (the arm stretched out or folded is fine: the vehicle's
-    own degrees of freedom keep ``J`` of full rank).
+    ``M`` (5 × 5), ``h, d, x0, x1, y`` (5 each) are work arrays (:func:`task_space_work`); on return
+    ``M`` holds the Cholesky factor of the mass matrix, ``h`` the bias and ``d`` the damping.
+    Returns ``False`` when the mass matrix or ``J M⁻¹ Jᵀ`` is singular (the arm stretched out or
+    folded is fine: the vehicle's own degrees of freedom keep ``J`` of full rank).
     """
-    h = W[0]
-    d = W[1]
-    x0 = W[2]
-    x1 = W[3]
-    y = W[4]
     terms(P, q, dq, vcx, vcy, M, h, d)
     if not cholesky_upper(M):
         return False

@@ -34,7 +34,7 @@ KINDS: dict[str, tuple[int, tuple[str, ...], tuple[float, ...]]] = {
 
 @jit
 def desired(
-    kind: int, c: npt.NDArray[np.float64], t: float
+    kind: int, c: npt.NDArray[np.float64] | tuple[float, ...], t: float
 ) -> tuple[float, float, float, float, float, float]:
     """``(x_d, y_d, ẋ_d, ẏ_d, ẍ_d, ÿ_d)`` at time ``t`` [s] for trajectory ``kind`` with parameters ``c``."""
     if kind == 0:

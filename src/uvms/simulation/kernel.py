@@ -31,12 +31,10 @@ import numpy.typing as npt
 from uvms._jit import jit
 from uvms.controllers import sat, surface
 from uvms.model.kinematics import end_effector, jacobian_dot_qdot, jacobian_into
-from uvms.model.task_space import WORK_ROWS as TASK_ROWS
 from uvms.model.task_space import task_space_into
 from uvms.rng import normal_pair
 from uvms.scenario.trajectories import desired
 from uvms.simulation import layout as K
-from uvms.simulation.rk4 import WORK_ROWS as RK4_ROWS
 from uvms.simulation.rk4 import rk4_step
 
 Array = npt.NDArray[np.float64]
@@ -70,15 +68,20 @@ def run(
     vcy = C[K.CURRENT + 1]
     tau_ext = C[K.TAU_EXT : K.TAU_EXT + 5]
     ctrl = int(C[K.CTRL])
-    g0 = C[K.GAINS : K.GAINS + K.GAIN_ROW]
-    g1 = C[K.GAINS + K.GAIN_ROW : K.GAINS + 2 * K.GAIN_ROW]
+    # Gains and path parameters as tuples (values): arrays handed to a compiled function are
+    # reference-counted at every call.
+    o = K.GAINS
+    g0 = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4], C[o + 5], C[o + 6], C[o + 7])
+    o = K.GAINS + K.GAIN_ROW
+    g1 = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4], C[o + 5], C[o + 6], C[o + 7])
     observer = C[K.OBSERVER] > 0.0
     gam0 = C[K.GAMMA]
     gam1 = C[K.GAMMA + 1]
     coupling = C[K.COUPLING]
     null_mode = int(C[K.NULL_MODE])
     traj_kind = int(C[K.TRAJ_KIND])
-    traj = C[K.TRAJ : K.TRAJ + 6]
+    o = K.TRAJ
+    traj = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4], C[o + 5])
     vel_noise = C[K.VEL_NOISE] > 0.0
     lag = C[K.LAG]
     decay = math.exp(-dt / lag) if lag > 0.0 else 0.0
@@ -102,9 +105,22 @@ def run(
     tau_step = np.empty(5)
     tau0 = np.empty(5)
     M = np.empty((5, 5))
+    h = np.empty(5)
+    d = np.empty(5)
+    qt = np.empty(5)
+    a1 = np.empty(5)
+    a2 = np.empty(5)
+    a3 = np.empty(5)
+    a4 = np.empty(5)
+    v2 = np.empty(5)
+    v3 = np.empty(5)
+    v4 = np.empty(5)
     Mw = np.empty((5, 5))
-    S = np.empty((RK4_ROWS, 5))
-    Wt = np.empty((TASK_ROWS, 5))
+    hw = np.empty(5)
+    dw = np.empty(5)
+    x0 = np.empty(5)
+    x1 = np.empty(5)
+    yw = np.empty(5)
     Lam = np.empty((2, 2))
     Nmu = np.empty(2)
     J = np.empty((2, 5))
@@ -151,7 +167,7 @@ def run(
 
         # 2. Controller on the nominal model at the measured state.
         xd, yd, vxd, vyd, axd, ayd = desired(traj_kind, traj, t)
-        task_space_into(Pn, qm, dqm, 0.0, 0.0, Lam, Nmu, J, Jbar, Pnull, Mw, Wt)
+        task_space_into(Pn, qm, dqm, 0.0, 0.0, Lam, Nmu, J, Jbar, Pnull, Mw, hw, dw, x0, x1, yw)
         mx, my = end_effector(Pn, qm)
         mdx = 0.0
         mdy = 0.0
@@ -160,10 +176,10 @@ def run(
             mdy += J[1, i] * dqm[i]
         ex = xd - mx
         ey = yd - my
-        s0, a0, ds0 = surface(ctrl, g0, ex, vxd - mdx)
-        s1, a1, ds1 = surface(ctrl, g1, ey, vyd - mdy)
-        v0 = axd + a0 + g0[0] * sat(s0, g0[1])
-        v1 = ayd + a1 + g1[0] * sat(s1, g1[1])
+        s0, eq0, ds0 = surface(ctrl, g0, ex, vxd - mdx)
+        s1, eq1, ds1 = surface(ctrl, g1, ey, vyd - mdy)
+        v0 = axd + eq0 + g0[0] * sat(s0, g0[1])
+        v1 = ayd + eq1 + g1[0] * sat(s1, g1[1])
         F0 = Lam[0, 0] * v0 + Lam[0, 1] * v1 + Nmu[0]
         F1 = Lam[1, 0] * v0 + Lam[1, 1] * v1 + Nmu[1]
         th0 = 0.0
@@ -181,10 +197,10 @@ def run(
             if null_mode >= 1:
                 tau0[i] = -C[K.NULL_D + i] * dqm[i]
             if null_mode == 2:
-                d = qm[i] - C[K.POSTURE + i]
+                dev = qm[i] - C[K.POSTURE + i]
                 if i >= 2:
-                    d = _wrap(d)
-                tau0[i] -= C[K.NULL_K + i] * d
+                    dev = _wrap(dev)
+                tau0[i] -= C[K.NULL_K + i] * dev
         for i in range(5):
             ti = J[0, i] * F0 + J[1, i] * F1
             for j in range(5):
@@ -265,14 +281,14 @@ def run(
             for i in range(5):
                 q_last[i] = q[i]
                 dq_last[i] = dq[i]
-            ok = rk4_step(P, q, dq, tau_step, vcx, vcy, tau_ext, dt, M, S)
+            ok = rk4_step(P, q, dq, tau_step, vcx, vcy, tau_ext, dt, M, h, d, qt, a1, a2, a3, a4, v2, v3, v4)
             if j == 0:
-                # True end-effector acceleration at the sample from RK4's first stage S[1] = q̈(t_k).
+                # True end-effector acceleration at the sample from RK4's first stage a1 = q̈(t_k).
                 ax = jx
                 ay = jy
                 for i in range(5):
-                    ax += Jt[0, i] * S[1, i]
-                    ay += Jt[1, i] * S[1, i]
+                    ax += Jt[0, i] * a1[i]
+                    ay += Jt[1, i] * a1[i]
                 tdx = Lam[0, 0] * ax + Lam[0, 1] * ay + Nmu[0] - F0
                 tdy = Lam[1, 0] * ax + Lam[1, 1] * ay + Nmu[1] - F1
             for i in range(5):

@@ -19,7 +19,7 @@ from uvms.model.dynamics import kinetic_energy
 from uvms.model.kinematics import end_effector
 from uvms.model.system import NQ, as_vector
 from uvms.params import UVMSParams
-from uvms.simulation.rk4 import WORK_ROWS, rk4_step
+from uvms.simulation.rk4 import rk4_step, rk4_work
 
 Array = npt.NDArray[np.float64]
 
@@ -45,8 +45,7 @@ def _run(
     the steps completed. On a non-finite state it stops there, leaving ``(q, q̇)`` at the last
     finite state (then ``steps < n_steps``).
     """
-    M = np.empty((5, 5))
-    S = np.empty((WORK_ROWS, 5))
+    M, h, d, qt, a1, a2, a3, a4, v2, v3, v4 = rk4_work()
     q_prev = np.empty(5)
     dq_prev = np.empty(5)
     for i in range(5):
@@ -57,7 +56,7 @@ def _run(
         for i in range(5):
             q_prev[i] = q[i]
             dq_prev[i] = dq[i]
-        ok = rk4_step(P, q, dq, tau, vcx, vcy, tau_ext, dt, M, S)
+        ok = rk4_step(P, q, dq, tau, vcx, vcy, tau_ext, dt, M, h, d, qt, a1, a2, a3, a4, v2, v3, v4)
         finite = ok
         for i in range(5):
             if not (math.isfinite(q[i]) and math.isfinite(dq[i])):

@@ -9,16 +9,34 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit
+from uvms._jit import jit, jit_inline
 from uvms.model.dynamics import forward_dynamics_into
 
 Array = npt.NDArray[np.float64]
 
-WORK_ROWS = 10
-"""Rows (of 5) of the stage work array ``S`` that :func:`rk4_step` needs."""
-
 
 @jit
+def rk4_work() -> tuple[Array, Array, Array, Array, Array, Array, Array, Array, Array, Array, Array]:
+    """Fresh work arrays for :func:`rk4_step`, to allocate once outside the time loop.
+
+    ``M`` (5 × 5), then ``h, d, qt, a1, a2, a3, a4, v2, v3, v4`` (5 each).
+    """
+    return (
+        np.empty((5, 5)),
+        np.empty(5),
+        np.empty(5),
+        np.empty(5),
+        np.empty(5),
+        np.empty(5),
+        np.empty(5),
+        np.empty(5),
+        np.empty(5),
+        np.empty(5),
+        np.empty(5),
+    )
+
+
+@jit_inline
 def rk4_step(
     P: Array,
     q: Array,
@@ -29,22 +47,23 @@ def rk4_step(
     tau_ext: Array,
     dt: float,
     M: Array,
-    S: Array,
+    h: Array,
+    d: Array,
+    qt: Array,
+    a1: Array,
+    a2: Array,
+    a3: Array,
+    a4: Array,
+    v2: Array,
+    v3: Array,
+    v4: Array,
 ) -> bool:
-    """Advance ``(q, q̇)`` by ``dt`` [s] in place. ``M`` (5 × 5) and ``S`` (10 × 5) are work arrays.
+    """Advance ``(q, q̇)`` by ``dt`` [s] in place; the rest are the work arrays of :func:`rk4_work`.
 
-    Returns ``False`` if a stage met a singular mass matrix; the state is then left unchanged.
+    On return ``a1`` holds ``q̈`` at the start of the step. Separate arrays rather than rows of one
+    (views would be reference-counted at every step). Returns ``False`` if a stage met a singular
+    mass matrix; the state is then left unchanged.
     """
-    qt = S[0]
-    a1 = S[1]
-    a2 = S[2]
-    a3 = S[3]
-    a4 = S[4]
-    v2 = S[5]
-    v3 = S[6]
-    v4 = S[7]
-    h = S[8]
-    d = S[9]
     half = 0.5 * dt
     if not forward_dynamics_into(P, q, dq, tau, vcx, vcy, tau_ext, a1, M, h, d):
         return False
