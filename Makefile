@@ -37,6 +37,7 @@ test: lint typecheck pytest
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/model.py
 	$(BIN)/python benchmarks/closed_loop.py
+	$(BIN)/python benchmarks/sweep.py
 
 clean-cache:
 	rm -rf "$${UVMS_CACHE_DIR:-$${XDG_CACHE_HOME:-$$HOME/.cache}/uvms}"

@@ -116,3 +116,21 @@ def test_unreachable_scheduler(tmp_path: Path) -> None:
     assert result.exit_code == 1
     assert "cannot reach the Dask scheduler" in _text(result)
     assert not out.exists()
+
+
+def test_plot_draws_the_sweep_figures(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    args = ["sweep", "--uncertainty", "0.2,0.8", "--seeds", "2", "--duration", "2", "--out", str(out), "-q"]
+    assert runner.invoke(app, args).exit_code == 0
+    result = runner.invoke(app, ["plot", str(out)])
+    assert result.exit_code == 0, result.output
+    for name in ("fig5.png", "fig5.svg", "rms_uncertainty.png", "rms_uncertainty.svg"):
+        assert (out / name).stat().st_size > 1000
+        assert name in result.stdout
+
+
+def test_plot_of_an_empty_directory_says_what_to_run_first(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["plot", str(tmp_path)])
+    assert result.exit_code == 1
+    assert "uvms sweep" in _text(result)
+    assert "Traceback" not in result.output

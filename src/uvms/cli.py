@@ -276,7 +276,7 @@ def plot(
     except ValueError as exc:
         raise _fail(str(exc)) from None
     for path in paths:
-        out.print(str(path), highlight=False)
+        sys.stdout.write(f"{path}\n")
 
 
 def main() -> None:  # pragma: no cover - the console-script entry point
