@@ -1,6 +1,6 @@
 """The model on its own: mass matrix, task-space quantities and a passive drift in the current.
 
-    python examples/model_quantities.py
+python examples/model_quantities.py
 """
 
 from __future__ import annotations
@@ -21,7 +21,9 @@ def main() -> None:
     ts = model.task_space(q, dq, current=(0.1, 0.2))
     print("task-space inertia Λ [kg]:\n", ts.Lambda.round(3))
     drift = release(params, duration=10.0, current=(0.1, 0.2))
-    print(f"after 10 s in the current the vehicle moved {np.hypot(*(drift.q[-1, :2] - drift.q[0, :2])):.3f} m")
+    print(
+        f"after 10 s in the current the vehicle moved {np.hypot(*(drift.q[-1, :2] - drift.q[0, :2])):.3f} m"
+    )
 
 
 if __name__ == "__main__":

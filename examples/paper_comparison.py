@@ -1,7 +1,7 @@
 """The paper's comparison from Python: three controllers, one seed, Table 1's RMS.
 
-    python examples/paper_comparison.py            # 200 s, as in the paper
-    UVMS_EXAMPLE_DURATION=5 python examples/paper_comparison.py
+python examples/paper_comparison.py            # 200 s, as in the paper
+UVMS_EXAMPLE_DURATION=5 python examples/paper_comparison.py
 """
 
 from __future__ import annotations

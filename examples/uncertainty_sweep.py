@@ -1,7 +1,7 @@
 """A small Monte Carlo sweep over the parameter uncertainty, and its medians.
 
-    python examples/uncertainty_sweep.py
-    UVMS_EXAMPLE_DURATION=5 python examples/uncertainty_sweep.py
+python examples/uncertainty_sweep.py
+UVMS_EXAMPLE_DURATION=5 python examples/uncertainty_sweep.py
 """
 
 from __future__ import annotations

@@ -134,3 +134,37 @@ def test_plot_of_an_empty_directory_says_what_to_run_first(tmp_path: Path) -> No
     assert result.exit_code == 1
     assert "uvms sweep" in _text(result)
     assert "Traceback" not in result.output
+
+
+def _scenario_files(tmp_path: Path) -> tuple[Path, Path]:
+    default = tmp_path / "default.toml"
+    assert runner.invoke(app, ["scenario", "new", str(default)]).exit_code == 0
+    changed = tmp_path / "current.toml"
+    text = default.read_text(encoding="utf-8").replace("current = [0.1, 0.2]", "current = [0.5, -0.3]")
+    changed.write_text(text.replace("duration = 200.0", "duration = 1.0"), encoding="utf-8")
+    return default, changed
+
+
+def test_sweep_with_a_scenario_file(tmp_path: Path) -> None:
+    default, changed = _scenario_files(tmp_path)
+    base = ["sweep", "--K", "1,2", "--seeds", "1", "--labels", "csmc,nftsmc+do", "--json", "-q"]
+    plain = json.loads(runner.invoke(app, [*base, "--duration", "1"]).stdout)["summary"]
+    result = runner.invoke(app, [*base, "--duration", "1", "--scenario", str(default)])
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["summary"] == plain  # the template is the built-in scenario
+    result = runner.invoke(app, [*base, "--scenario", str(changed)])  # the file's 1 s duration
+    assert result.exit_code == 0, result.output
+    other = json.loads(result.stdout)["summary"]
+    assert [row["rms_x_median"] for row in other] != [row["rms_x_median"] for row in plain]
+
+
+def test_resume_with_another_scenario_file_is_refused(tmp_path: Path) -> None:
+    default, changed = _scenario_files(tmp_path)
+    out = tmp_path / "s"
+    base = ["sweep", "--seeds", "1", "--duration", "1", "--labels", "csmc", "--out", str(out), "-q"]
+    assert runner.invoke(app, [*base, "--scenario", str(default)]).exit_code == 0
+    result = runner.invoke(app, [*base, "--scenario", str(changed), "--resume"])
+    assert result.exit_code == 1
+    assert "different sweep" in _text(result)
+    assert "config scenario.current: requested [0.5, -0.3], the stored sweep has [0.1, 0.2]" in _text(result)
+    assert "Traceback" not in result.output

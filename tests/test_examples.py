@@ -21,7 +21,12 @@ def test_there_are_examples() -> None:
 def test_example_runs(script: Path) -> None:
     env = dict(os.environ, UVMS_EXAMPLE_DURATION="3")
     done = subprocess.run(
-        [sys.executable, "-W", "error", str(script)], env=env, cwd=ROOT, capture_output=True, text=True, timeout=600
+        [sys.executable, "-W", "error", str(script)],
+        env=env,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip()

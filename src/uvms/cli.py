@@ -18,6 +18,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from uvms import cli_animate, cli_report, cli_scenario
 from uvms import cli_runs as runs
 from uvms.errors import SimulationDiverged
 
@@ -32,8 +33,18 @@ out = Console(emoji=False)
 
 
 def _fail(message: str) -> typer.Exit:
-    err.print(f"[bold red]error:[/] {message}", highlight=False)
+    for line in message.splitlines() or [""]:
+        err.print(f"[bold red]error:[/] {escape(line)}", highlight=False, soft_wrap=True)
     return typer.Exit(code=1)
+
+
+def _given(ctx: typer.Context, names: tuple[str, ...]) -> set[str]:
+    """The options among ``names`` that the user gave on the command line (not left at the default)."""
+    sources = {name: ctx.get_parameter_source(name) for name in names}
+    return {name for name, source in sources.items() if source is not None and source.name != "DEFAULT"}
+
+
+_RUN_OPTIONS = ("uncertainty", "noise", "duration", "dt", "control_period")
 
 
 @app.callback()
@@ -107,6 +118,7 @@ def release(
 
 @app.command()
 def simulate(
+    ctx: typer.Context,
     controller: Annotated[str, typer.Option(help="Controller: csmc, ntsmc or nftsmc.")] = "nftsmc",
     observer: Annotated[str, typer.Option(help="Disturbance observer: do or none.")] = "do",
     seed: runs.Seed = 0,
@@ -118,11 +130,13 @@ def simulate(
     out_dir: Annotated[Path | None, typer.Option("--out", help="Write the run and its figures here.")] = None,
     as_json: runs.AsJson = False,
     quiet: runs.Quiet = False,
+    scenario_file: runs.ScenarioFile = None,
 ) -> None:
     """Simulate one controller on the paper's uncertain working condition and print its metrics.
 
     With --out, writes run.parquet (the log; pandas.read_parquet opens it), run.json (settings,
-    seeds, metrics, versions), fig3.png/svg and fig4.png/svg.
+    seeds, metrics, versions), fig3.png/svg and fig4.png/svg. With --scenario FILE, the file gives
+    the scenario and the gains, and the options given on the command line override it.
 
     Examples
     --------
@@ -131,6 +145,8 @@ def simulate(
         uvms simulate --controller csmc --observer none --noise off --out out/csmc
 
         uvms simulate --seed 3 --uncertainty 0.5 --json
+
+        uvms simulate --scenario my-scenario.toml --duration 20
     """
     try:
         runs.run_simulate(
@@ -145,6 +161,8 @@ def simulate(
             out_dir,
             as_json,
             quiet,
+            scenario_file,
+            _given(ctx, _RUN_OPTIONS),
         )
     except runs.UserError as exc:
         raise _fail(str(exc)) from None
@@ -152,6 +170,7 @@ def simulate(
 
 @app.command()
 def compare(
+    ctx: typer.Context,
     labels: Annotated[
         str, typer.Option(help="Comma-separated labels: controller or controller+observer.")
     ] = ",".join(runs.PAPER_LABELS),
@@ -166,12 +185,14 @@ def compare(
     ] = None,
     as_json: runs.AsJson = False,
     quiet: runs.Quiet = False,
+    scenario_file: runs.ScenarioFile = None,
 ) -> None:
     """Run the paper's comparison (CSMC, NTSMC, NFTSMC + observer) and print Table 1 beside the paper's.
 
     Every label runs with the same seed: the same model error and the same noise. With --out,
     writes table1.json, fig3.png/svg (positions and errors against time), fig4.png/svg (the x-y
-    path with the vehicle and arm, and the zoomed inset) and one folder per run.
+    path with the vehicle and arm, and the zoomed inset) and one folder per run. With --scenario
+    FILE, the file gives the scenario and every label's gains; options given override it.
 
     Examples
     --------
@@ -179,11 +200,24 @@ def compare(
 
         uvms compare --noise off --out out
 
+        uvms compare --scenario my-scenario.toml --json
+
         uvms compare --seed 2 --json | jq '.rows[] | {label, rms_x, rms_y}'
     """
     try:
         runs.run_compare(
-            labels, seed, uncertainty, noise, duration, dt, control_period, out_dir, as_json, quiet
+            labels,
+            seed,
+            uncertainty,
+            noise,
+            duration,
+            dt,
+            control_period,
+            out_dir,
+            as_json,
+            quiet,
+            scenario_file,
+            _given(ctx, _RUN_OPTIONS),
         )
     except runs.UserError as exc:
         raise _fail(str(exc)) from None
@@ -194,6 +228,7 @@ RangeOpt = Annotated[str | None, typer.Option(help="A:B:N (N values from A to B)
 
 @app.command()
 def sweep(
+    ctx: typer.Context,
     uncertainty: RangeOpt = None,
     current_speed: RangeOpt = None,
     disturbance_scale: RangeOpt = None,
@@ -218,13 +253,16 @@ def sweep(
     resume: Annotated[bool, typer.Option(help="Go on with the sweep stored in --out.")] = False,
     as_json: runs.AsJson = False,
     quiet: runs.Quiet = False,
+    scenario_file: runs.ScenarioFile = None,
 ) -> None:
     """Sweep scenario and gain fields × labels × seeds (Monte Carlo): the paper's Fig. 5 and more.
 
     Each run is a 200 s run of the paper's scenario with the grid point's values; each seed draws
     the model error and the noise afresh (the same for every label and point). With --out, writes
     runs.parquet (one row per run), traces.parquet (the error norm over time), sweep.json, and
-    keeps finished chunks so that --resume goes on after an interrupt.
+    keeps finished chunks so that --resume goes on after an interrupt. With --scenario FILE, every
+    grid point starts from the file's scenario and gains (--duration and --noise override it only
+    when given); the file is part of the sweep, so --resume with another file is refused.
 
     Examples
     --------
@@ -233,6 +271,8 @@ def sweep(
         uvms sweep --K 1,2,5 --Phi 0.02:0.2:4 --seeds 5 --labels csmc,nftsmc+do --out sweep-gains
 
         uvms sweep --uncertainty 0.2:0.8:7 --backend dask --scheduler tcp://10.0.0.5:8786 --out sweep-u
+
+        uvms sweep --scenario my-scenario.toml --K 1,2,5 --seeds 5 --out sweep-file
 
         uvms plot sweep-u
     """
@@ -250,7 +290,17 @@ def sweep(
         "Gamma": Gamma,
     }
     try:
-        spec = cli_sweep.build_spec(ranges, grid or [], labels, seeds, base_seed, duration, noise.value)
+        spec = cli_sweep.build_spec(
+            ranges,
+            grid or [],
+            labels,
+            seeds,
+            base_seed,
+            duration,
+            noise.value,
+            scenario_file,
+            _given(ctx, ("duration", "noise")),
+        )
         cli_sweep.run(spec, out_dir, backend, scheduler, workers, resume, as_json, quiet)
     except cli_sweep.UserError as exc:
         raise _fail(str(exc)) from None
@@ -277,6 +327,11 @@ def plot(
         raise _fail(str(exc)) from None
     for path in paths:
         sys.stdout.write(f"{path}\n")
+
+
+cli_scenario.register(app)
+cli_report.register(app)
+cli_animate.register(app)
 
 
 def main() -> None:  # pragma: no cover - the console-script entry point

@@ -4,6 +4,9 @@ Each command checks every option first (building the :class:`~uvms.scenario.Scen
 resolving the labels raises before any simulation starts), runs, writes its files if ``--out`` is
 given, and prints a summary (or JSON with ``--json``) on standard output. Progress and messages go
 to standard error.
+
+With ``--scenario FILE`` the scenario file (:mod:`uvms.config`) gives the scenario and the gains,
+and only the options given on the command line (``given``) override it.
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ import json
 import math
 import sys
 import warnings
-from collections.abc import Iterator
+from collections.abc import Collection, Iterator
 from contextlib import contextmanager
 from enum import StrEnum
 from pathlib import Path
@@ -24,12 +27,13 @@ from rich.markup import escape
 from rich.table import Table
 
 from uvms.comparison import Comparison, compare
+from uvms.config import Config, ConfigError, load_file
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.errors import SimulationDiverged
 from uvms.io import save_run, write_json
 from uvms.observers import OBSERVERS
 from uvms.paper import TABLE1
-from uvms.scenario import Scenario, paper
+from uvms.scenario import Noise, Scenario, paper
 from uvms.simulation.closed_loop import PAPER_LABELS, Result, make_label, parse_label, simulate
 
 err = Console(stderr=True, emoji=False)
@@ -52,6 +56,14 @@ NoiseOpt = Annotated[
 ]
 Duration = Annotated[float, typer.Option(help="Simulated time [s].")]
 Dt = Annotated[float, typer.Option(help="RK4 integration step [s].")]
+ScenarioFile = Annotated[
+    Path | None,
+    typer.Option(
+        "--scenario",
+        help="Scenario file (TOML, see `uvms scenario new`): the base scenario and gains; the options "
+        "given on the command line override it.",
+    ),
+]
 ControlPeriod = Annotated[
     float | None, typer.Option(help="Controller sample period [s], a whole multiple of --dt (default: 1 ms).")
 ]
@@ -82,6 +94,45 @@ def build_scenario(
             control_period=period,
             log_period=log_period,
         )
+    except ValueError as exc:
+        raise UserError(str(exc).replace("Scenario.", "--").replace("_", "-")) from None
+
+
+def load_config(path: Path, quiet: bool) -> Config:
+    """The scenario file ``path``, checked; a ``UserError`` with every problem (one per line)."""
+    try:
+        with gain_warnings(quiet):
+            return load_file(path)
+    except ConfigError as exc:
+        raise UserError(str(exc)) from None
+
+
+def scenario_from_file(
+    config: Config,
+    given: Collection[str],
+    noise: NoisePreset,
+    uncertainty: float,
+    duration: float,
+    dt: float,
+    control_period: float | None,
+) -> Scenario:
+    """The file's scenario with the options named in ``given`` applied; a ``UserError`` if invalid."""
+    base = config.scenario
+    changes: dict[str, Any] = {}
+    if "noise" in given:
+        changes["noise"] = Noise.preset(noise.value)
+    if "uncertainty" in given:
+        changes["uncertainty"] = uncertainty
+    if "duration" in given:
+        changes["duration"] = duration
+    if "dt" in given or ("control_period" in given and control_period is not None):
+        step = dt if "dt" in given else base.dt
+        period = control_period if control_period is not None else max(base.control_period, step)
+        if math.isfinite(period) and period > 0:
+            changes["log_period"] = period * max(1, round(base.log_period / period))
+        changes.update(dt=step, control_period=period)
+    try:
+        return base.replace(**changes)
     except ValueError as exc:
         raise UserError(str(exc).replace("Scenario.", "--").replace("_", "-")) from None
 
@@ -166,17 +217,29 @@ def run_simulate(
     out: Path | None,
     as_json: bool,
     quiet: bool,
+    scenario_file: Path | None = None,
+    given: Collection[str] = (),
 ) -> None:
-    """Body of ``uvms simulate``."""
+    """Body of ``uvms simulate``; ``given`` names the options the user gave (with ``scenario_file``)."""
     label = _check_label(controller, observer)
-    scenario = build_scenario(noise, uncertainty, duration, dt, control_period)
+    gains: Any = None
+    observer_gains = None
+    if scenario_file is None:
+        scenario = build_scenario(noise, uncertainty, duration, dt, control_period)
+        noise_text = noise.value
+    else:
+        config = load_config(scenario_file, quiet)
+        scenario = scenario_from_file(config, given, noise, uncertainty, duration, dt, control_period)
+        gains = config.gains[controller]
+        observer_gains = config.observer if observer == "do" else None
+        noise_text = noise.value if "noise" in given else f"{scenario_file.name}'s"
     _check_out(out)
     with (
         gain_warnings(quiet),
         err.status(f"simulating {label} ...", spinner="dots") if not quiet else _null(),
     ):
         try:
-            result = simulate(scenario, label, seed=seed)
+            result = simulate(scenario, label, seed=seed, gains=gains, observer_gains=observer_gains)
         except SimulationDiverged as exc:
             if out is not None:
                 save_run(exc.result, out)
@@ -192,7 +255,7 @@ def run_simulate(
         clean = {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in metrics.items()}
         sys.stdout.write(json.dumps({"label": label, "seed": seed, "metrics": clean}) + "\n")
         return
-    table = Table(title=f"{label}, seed {seed}, {noise.value} noise, {uncertainty:.0%} uncertainty")
+    table = Table(title=f"{label}, seed {seed}, {noise_text} noise, {scenario.uncertainty:.0%} uncertainty")
     table.add_column("metric")
     table.add_column("value", justify="right")
     for name, value in metrics.items():
@@ -216,8 +279,10 @@ def run_compare(
     out: Path | None,
     as_json: bool,
     quiet: bool,
+    scenario_file: Path | None = None,
+    given: Collection[str] = (),
 ) -> None:
-    """Body of ``uvms compare``."""
+    """Body of ``uvms compare``; ``given`` names the options the user gave (with ``scenario_file``)."""
     wanted = [label.strip() for label in labels.split(",") if label.strip()]
     if not wanted:
         raise typer.BadParameter("give at least one label", param_hint="--labels")
@@ -226,7 +291,14 @@ def run_compare(
             parse_label(label)
         except ValueError as exc:
             raise typer.BadParameter(str(exc), param_hint="--labels") from None
-    scenario = build_scenario(noise, uncertainty, duration, dt, control_period)
+    config = None
+    if scenario_file is None:
+        scenario = build_scenario(noise, uncertainty, duration, dt, control_period)
+        noise_text = noise.value
+    else:
+        config = load_config(scenario_file, quiet)
+        scenario = scenario_from_file(config, given, noise, uncertainty, duration, dt, control_period)
+        noise_text = noise.value if "noise" in given else f"{scenario_file.name}'s"
     _check_out(out)
     done: list[str] = []
     with gain_warnings(quiet):
@@ -242,7 +314,10 @@ def run_compare(
         try:
             if status is not None:
                 status.update(f"running {', '.join(wanted)} (the first run compiles the kernels) ...")
-            comparison = compare(scenario, wanted, seed=seed, progress=progress)
+            if config is None:
+                comparison = compare(scenario, wanted, seed=seed, progress=progress)
+            else:
+                comparison = _compare_with(config, scenario, wanted, seed, progress)
         except SimulationDiverged as exc:
             if out is not None:
                 save_run(exc.result, out / run_folder(exc.result.label))
@@ -259,7 +334,10 @@ def run_compare(
     if as_json:
         sys.stdout.write(json.dumps({"rows": _json_rows(rows)}) + "\n")
         return
-    title = f"Table 1: seed {seed}, {noise.value} noise, {uncertainty:.0%} uncertainty, {duration:g} s"
+    title = (
+        f"Table 1: seed {seed}, {noise_text} noise, {scenario.uncertainty:.0%} uncertainty, "
+        f"{scenario.duration:g} s"
+    )
     console = Console(emoji=False)
     console.print(table1(rows, title))
     console.print(
@@ -269,6 +347,25 @@ def run_compare(
         ),
         highlight=False,
     )
+
+
+def _compare_with(
+    config: Config, scenario: Scenario, labels: list[str], seed: int, progress: Any
+) -> Comparison:
+    """:func:`uvms.comparison.compare` with the file's controller and observer gains.
+
+    ``compare`` takes controller gains but not observer gains, so the labels run here one by one,
+    exactly as ``compare`` runs them.
+    """
+    results = []
+    for label in labels:
+        controller, observer = parse_label(label)
+        obs = config.observer if observer == "do" else None
+        results.append(
+            simulate(scenario, label, seed=seed, gains=config.gains[controller], observer_gains=obs)
+        )
+        progress(label)
+    return Comparison(tuple(results))
 
 
 def run_folder(label: str) -> str:

@@ -5,12 +5,16 @@ from __future__ import annotations
 import json
 import sys
 import time
+import warnings
+from collections.abc import Collection
 from pathlib import Path
 from typing import Any
 
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
+from uvms.config import ConfigError, load_file, to_dict
+from uvms.controllers import GainWarning
 from uvms.sweeps import FIELDS, SweepError, SweepSpec, parse_values
 from uvms.sweeps.runner import run_sweep
 
@@ -31,9 +35,27 @@ def build_spec(
     base_seed: int,
     duration: float,
     noise: str,
+    scenario_file: Path | None = None,
+    given: Collection[str] = (),
 ) -> SweepSpec:
-    """The sweep's specification from the options, checked."""
+    """The sweep's specification from the options, checked.
+
+    With ``scenario_file``, the file's scenario and gains are the base of every grid point; of
+    ``duration`` and ``noise`` only those named in ``given`` (given on the command line) override it.
+    """
     values: dict[str, tuple[float, ...]] = {}
+    config = None
+    noise_preset: str | None = noise
+    if scenario_file is not None:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", GainWarning)
+                loaded = load_file(scenario_file)
+        except ConfigError as exc:
+            raise UserError(str(exc)) from None
+        config = to_dict(loaded)
+        duration = duration if "duration" in given else loaded.scenario.duration
+        noise_preset = noise if "noise" in given else None
     try:
         for name, text in ranges.items():
             if text is not None:
@@ -53,7 +75,8 @@ def build_spec(
             seeds=seeds,
             base_seed=base_seed,
             duration=duration,
-            noise=noise,
+            noise=noise_preset,
+            config=config,
         )
     except ValueError as exc:
         raise UserError(str(exc)) from None

@@ -7,6 +7,11 @@ grid point sees the same model errors and noise for a given seed index (common r
 differences along a swept field are not buried in sampling noise), and a run is the same whatever
 backend, chunking or number of workers computes it. ``simulate(spec.scenario_at(point), label,
 seed=spec.run_seed(seed_index))`` repeats any run on its own.
+
+By default each grid point starts from :func:`uvms.scenario.paper` and the default gains; a sweep
+made with a scenario file (``config``, the plain form of :func:`uvms.config.to_dict`) starts from
+that file's scenario and gains instead, and the file is part of the sweep's identity
+(:meth:`SweepSpec.to_dict`), so ``--resume`` with another file is refused.
 """
 
 from __future__ import annotations
@@ -31,8 +36,8 @@ _PSI_STD_PER_M = math.radians(0.2) / 0.01  # the paper's yaw noise per metre of 
 
 FIELDS: dict[str, str] = {
     "uncertainty": "parameter uncertainty fraction of the controller's model, 0 <= f < 1",
-    "current_speed": "ocean current speed [m/s], along the paper's direction (0.1, 0.2)/|(0.1, 0.2)|",
-    "disturbance_scale": "factor on the paper's disturbance [8 N, 6 N, 0.6, 0.3, 0.2 N m]",
+    "current_speed": "ocean current speed [m/s], along the base scenario's current (the paper's (0.1, 0.2))",
+    "disturbance_scale": "factor on the base scenario's disturbance (paper: [8 N, 6 N, 0.6, 0.3, 0.2 N m])",
     "noise_std": "position noise standard deviation on x and y [m]; the yaw's scales with it (0.2°/0.01 m)",
     "K": "switching gain K of every controller [m/s²]",
     "Phi": "boundary-layer thickness Φ of every controller",
@@ -77,9 +82,14 @@ class SweepSpec:
     seeds: int = 10
     base_seed: int = 0
     duration: float = 200.0
-    noise: str = "zero-mean"
+    noise: str | None = "zero-mean"
+    """Sensor-noise preset; ``None`` (only with ``config``) keeps the scenario file's noise."""
     trace_period: float = 1.0
     """Period of the stored error-norm trace [s] (Fig. 5)."""
+    config: dict[str, Any] | None = None
+    """A scenario file's configuration (:func:`uvms.config.to_dict` form): the base scenario and
+    gains of every grid point instead of :func:`uvms.scenario.paper` and the default gains;
+    ``duration`` (and ``noise`` unless ``None``) still apply to it."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.grid, dict) or not self.grid:
@@ -104,7 +114,18 @@ class SweepSpec:
             low = 1 if name == "seeds" else 0
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
-        if self.noise not in NOISE_PRESETS:
+        object.__setattr__(self, "_base", None)
+        if self.config is not None:
+            from uvms.config import from_dict, to_dict
+
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", GainWarning)
+                base = from_dict(self.config, source="sweep config")
+            object.__setattr__(self, "_base", base)
+            object.__setattr__(self, "config", to_dict(base))
+        if self.noise is None and self.config is None:
+            raise ValueError("noise = None: give a noise preset, or a config whose noise to keep")
+        if self.noise is not None and self.noise not in NOISE_PRESETS:
             raise ValueError(f"noise = {self.noise!r}: known presets are {', '.join(NOISE_PRESETS)}")
         for name in ("duration", "trace_period"):
             value = getattr(self, name)
@@ -144,22 +165,34 @@ class SweepSpec:
 
     def scenario_at(self, point: dict[str, float]) -> Scenario:
         """The scenario of a grid point."""
-        base = paper(noise=self.noise, duration=self.duration)
+        base = self._base_scenario()
         changes: dict[str, Any] = {}
         if "uncertainty" in point:
             changes["uncertainty"] = point["uncertainty"]
         if "current_speed" in point:
-            changes["current"] = tuple(float(v) for v in point["current_speed"] * _CURRENT_DIRECTION)
+            speed = np.hypot(*base.current)
+            direction = np.array(base.current) / speed if speed > 0 else _CURRENT_DIRECTION
+            changes["current"] = tuple(float(v) for v in point["current_speed"] * direction)
         if "disturbance_scale" in point:
-            changes["disturbance"] = tuple(point["disturbance_scale"] * v for v in _PAPER.disturbance)
+            changes["disturbance"] = tuple(point["disturbance_scale"] * v for v in base.disturbance)
         if "noise_std" in point:
             std = point["noise_std"]
-            noise = Noise.preset(self.noise)
-            changes["noise"] = replace(noise, std=(std, std, std * _PSI_STD_PER_M, 0.0, 0.0))
+            changes["noise"] = replace(base.noise, std=(std, std, std * _PSI_STD_PER_M, 0.0, 0.0))
         try:
             return base.replace(**changes)
         except ValueError as exc:
             raise ValueError(f"grid point {point}: {exc}") from None
+
+    def _base_scenario(self) -> Scenario:
+        """The scenario every grid point starts from: the file's or the paper's, for ``duration``."""
+        base = getattr(self, "_base", None)
+        if base is None:
+            assert self.noise is not None  # checked on construction
+            return paper(noise=self.noise, duration=self.duration)
+        changes: dict[str, Any] = {"duration": self.duration}
+        if self.noise is not None:
+            changes["noise"] = Noise.preset(self.noise)
+        return base.scenario.replace(**changes)  # type: ignore[no-any-return]
 
     def gains_at(self, point: dict[str, float], label: str) -> tuple[Any, DOGains | None]:
         """The controller gains and observer gains of ``label`` at a grid point."""
@@ -171,11 +204,14 @@ class SweepSpec:
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", GainWarning)
-                gains = spec.gains(**changes)
-                gamma = point.get("Gamma")
-                obs = DOGains(Gamma=(gamma, gamma)) if observer == "do" and gamma is not None else None
-                if observer == "do" and obs is None:
-                    obs = DOGains()
+                base = getattr(self, "_base", None)
+                gains = spec.gains(**changes) if base is None else replace(base.gains[controller], **changes)
+                obs = None
+                if observer == "do":
+                    obs = DOGains() if base is None else base.observer
+                    gamma = point.get("Gamma")
+                    if gamma is not None:
+                        obs = replace(obs, Gamma=(gamma, gamma))
         except ValueError as exc:
             raise ValueError(f"grid point {point}, label {label}: {exc}") from None
         return gains, obs
@@ -191,6 +227,7 @@ class SweepSpec:
             "duration": self.duration,
             "noise": self.noise,
             "trace_period": self.trace_period,
+            "config": self.config,
         }
 
     @classmethod
@@ -202,13 +239,44 @@ class SweepSpec:
             seeds=int(d["seeds"]),
             base_seed=int(d["base_seed"]),
             duration=float(d["duration"]),
-            noise=str(d["noise"]),
+            noise=None if d["noise"] is None else str(d["noise"]),
             trace_period=float(d["trace_period"]),
+            config=d.get("config"),
         )
 
     def differences(self, other: SweepSpec) -> list[str]:
         """What differs between two specifications, one line per field."""
         a, b = self.to_dict(), other.to_dict()
+        out: list[str] = []
+        for key in a:
+            if a[key] == b[key]:
+                continue
+            if key == "config" and isinstance(a[key], dict) and isinstance(b[key], dict):
+                out.extend(
+                    f"config {path}: requested {new!r}, the stored sweep has {old!r}"
+                    for path, old, new in _leaf_differences(a[key], b[key])
+                )
+            else:
+                out.append(f"{key}: requested {b[key]!r}, the stored sweep has {a[key]!r}")
+        return out
+
+
+def _leaf_differences(a: Any, b: Any, path: str = "") -> list[tuple[str, Any, Any]]:
+    """``(path, a's value, b's value)`` wherever two nested dicts differ."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out: list[tuple[str, Any, Any]] = []
+        for key in [*a, *(k for k in b if k not in a)]:
+            out.extend(_leaf_differences(a.get(key), b.get(key), f"{path}.{key}" if path else key))
+        return out
+    if (
+        isinstance(a, list)
+        and isinstance(b, list)
+        and len(a) == len(b)
+        and any(isinstance(v, dict) for v in a)
+    ):
         return [
-            f"{key}: requested {b[key]!r}, the stored sweep has {a[key]!r}" for key in a if a[key] != b[key]
+            d
+            for i, (x, y) in enumerate(zip(a, b, strict=True))
+            for d in _leaf_differences(x, y, f"{path}[{i}]")
         ]
+    return [] if a == b else [(path, a, b)]

@@ -1,0 +1,99 @@
+"""``uvms animate``: a run's vehicle and arm following the path, as a GIF or MP4.
+
+Registered on the main app by :func:`register`. Like every command: check the options, one library
+call (:func:`uvms.plots.animation.animate`), report. A progress bar goes to standard error (unless
+``--quiet``), the written path to standard output, a mistake as one line on standard error with
+exit code 1.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+from uvms.cli_runs import Quiet
+
+err = Console(stderr=True, emoji=False)
+
+
+def _fail(message: str) -> typer.Exit:
+    err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+    return typer.Exit(code=1)
+
+
+def animate(
+    run_dir: Annotated[
+        Path,
+        typer.Argument(
+            help="A run directory: `uvms simulate --out DIR`, or a folder of `uvms compare --out`."
+        ),
+    ],
+    output: Annotated[
+        Path | None,
+        typer.Option(
+            "--output",
+            "-o",
+            help="The video to write: .gif, or .mp4 (needs ffmpeg).",
+            show_default="RUN_DIR/animation.gif",
+        ),
+    ] = None,
+    fps: Annotated[int, typer.Option(help="Frames per second of video.")] = 20,
+    speed: Annotated[float, typer.Option(help="Simulated seconds per second of video.")] = 10.0,
+    quiet: Quiet = False,
+) -> None:
+    """Animate a run: the vehicle and arm following the path (the paper's Fig. 4 in motion).
+
+    Draws the desired path (dashed), the end-effector path up to each instant, the desired point,
+    the hull, links and joints, and the time; at most 400 frames (spread out, each shown longer,
+    if fps and speed ask for more). Prints the written file.
+
+    Examples
+    --------
+        uvms simulate --out out/run && uvms animate out/run
+
+        uvms animate out/run --speed 20 --fps 10 --output out/run-fast.gif
+
+        uvms compare --out out && uvms animate out/csmc -o out/csmc.mp4
+    """
+    from uvms.plots.animation import animate as render
+
+    if fps < 1:
+        raise _fail(f"--fps = {fps!r}: must be a whole number >= 1")
+    if not (math.isfinite(speed) and speed > 0):
+        raise _fail(f"--speed = {speed!r}: must be a finite number > 0")
+    progress = Progress(
+        TextColumn("rendering {task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=err,
+        transient=True,
+        disable=quiet,
+    )
+    task = progress.add_task(str(output or run_dir / "animation.gif"), total=None)
+
+    def advance(frame: int, frames: int) -> None:
+        if not progress.live.is_started:  # only once rendering runs: no bar flashes up for a mistake
+            progress.start()
+        progress.update(task, completed=frame, total=frames)
+
+    try:
+        path = render(run_dir, output, fps=fps, speed=speed, progress=advance)
+    except (ValueError, OSError) as exc:
+        raise _fail(str(exc)) from None
+    finally:
+        if progress.live.is_started:
+            progress.stop()
+    sys.stdout.write(f"{path}\n")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``animate`` to ``app`` as the command ``animate``."""
+    app.command(name="animate")(animate)

@@ -1,0 +1,112 @@
+"""``uvms scenario show`` and ``uvms scenario new``: scenario files from the command line.
+
+Each command loads and validates (the built-in configuration or a file), makes one library call
+and writes its output: the TOML on standard output, or the template file. A bad file exits with
+code 1 and one line per problem on standard error, never a traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+import warnings
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+from uvms.config import Config, ConfigError, default_config, load_file, template, to_toml
+from uvms.controllers import GainWarning
+
+err = Console(stderr=True, emoji=False)
+
+app = typer.Typer(
+    help="Scenario files: print the built-in one or a file as TOML, or write an annotated template.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+BUILTIN = "paper"
+
+
+def fail(message: str) -> typer.Exit:
+    """Print ``message`` (one ``error:`` line per line of it) and return the exit to raise (code 1)."""
+    for line in message.splitlines() or [""]:
+        err.print(f"[bold red]error:[/] {escape(line)}", highlight=False, soft_wrap=True)
+    return typer.Exit(code=1)
+
+
+def load(source: str | Path) -> Config:
+    """The configuration named ``source``: ``paper`` (the built-in one) or a file's path.
+
+    The paper's γ = 1.4 ≤ p/q ``GainWarning`` is not repeated here: it is the documented default.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        if str(source) == BUILTIN and not Path(source).exists():
+            return default_config()
+        return load_file(source)
+
+
+@app.command()
+def show(
+    source: Annotated[
+        str, typer.Argument(help="`paper` (the built-in scenario) or a scenario file (TOML).")
+    ] = BUILTIN,
+) -> None:
+    """Print a scenario as TOML: the built-in one, or a file after checking it.
+
+    The output is itself a scenario file: `uvms scenario show` of it gives the same text. A file
+    with mistakes prints every one of them (file, field, value, what is allowed) and exits with 1.
+
+    Examples
+    --------
+        uvms scenario show
+
+        uvms scenario show my-scenario.toml
+
+        uvms scenario show > base.toml
+    """
+    try:
+        config = load(source)
+    except ConfigError as exc:
+        raise fail(str(exc)) from None
+    sys.stdout.write(to_toml(config))
+
+
+@app.command()
+def new(
+    file: Annotated[Path, typer.Argument(help="The scenario file to write (TOML).")],
+    force: Annotated[bool, typer.Option("--force", help="Overwrite the file if it exists.")] = False,
+) -> None:
+    """Write an annotated scenario file: the built-in scenario, each field with its unit and source.
+
+    Edit it, check it with `uvms scenario show FILE` and run it with `uvms simulate --scenario FILE`.
+
+    Examples
+    --------
+        uvms scenario new my-scenario.toml
+
+        uvms scenario new my-scenario.toml --force
+    """
+    if file.is_dir():
+        raise fail(f"{file}: is a directory")
+    if file.exists() and not force:
+        raise fail(f"{file}: exists; give --force to overwrite it")
+    if not file.parent.is_dir():
+        raise fail(f"{file}: the directory {file.parent} does not exist")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        text = template()
+    try:
+        file.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise fail(f"{file}: cannot write it: {exc.strerror or exc}") from None
+    err.print(f"wrote {escape(str(file))}", highlight=False)
+
+
+def register(parent: typer.Typer) -> None:
+    """Add this group to ``parent`` as ``uvms scenario``."""
+    parent.add_typer(app, name="scenario")

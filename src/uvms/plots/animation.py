@@ -1,0 +1,460 @@
+"""The paper's Fig. 4 in motion: the vehicle and arm following the path, as a GIF or MP4.
+
+``animate("out/run")`` reads a run directory (``run.parquet`` and ``run.json``, written by
+``uvms simulate --out`` or :func:`uvms.io.save_run`) and writes ``out/run/animation.gif``. Each
+frame shows the desired path (dashed black, whole), the end-effector path ``μ`` up to the frame's
+time (in the run's colour, :func:`uvms.plots.style.colours`), the desired point ``μ_d`` at that time
+(black cross), the UVMS drawn as in :func:`uvms.plots.fig4.draw_uvms` (hull circle with heading
+tick, links, joints) and the time.
+
+The pieces are separate so that each can be checked: :func:`load_run` (the log and the parameters),
+:func:`frame_plan` (which log rows become frames, and for how long each is shown) and
+:class:`Scene` (the figure and the artists that each frame moves). Object-oriented matplotlib
+only: no pyplot state, nothing shown.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import pandas as pd
+from matplotlib.animation import AbstractMovieWriter, FFMpegWriter, FuncAnimation, PillowWriter
+from matplotlib.artist import Artist
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle
+from matplotlib.text import Text
+
+from uvms.params import UVMSParams
+from uvms.plots.fig4 import arm_points, draw_uvms
+from uvms.plots.style import DESIRED_STYLE, colours, display_name
+
+Array = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+
+DEFAULT_NAME = "animation.gif"
+"""File written into the run directory when no path is given."""
+FIGSIZE = (7.0, 5.6)
+"""Figure size [in]; at :data:`DPI` a frame is 630 × 504 pixels."""
+DPI = 90
+MARGIN = 0.05
+"""Blank border around everything the animation draws, as a fraction of the larger extent."""
+RUN_FILES = ("run.parquet", "run.json")
+POSE_COLUMNS = ("x", "y", "psi", "theta1", "theta2")
+"""Log columns of ``q``: vehicle position [m] and heading ψ [rad], joint angles θ1, θ2 [rad]."""
+PATH_COLUMNS = ("mu_x", "mu_y", "mu_d_x", "mu_d_y")
+"""Log columns of the end-effector position ``μ`` and its desired value ``μ_d`` [m]."""
+
+
+@dataclass(frozen=True)
+class RunLog:
+    """What the animation needs of a run: its label, the plant's parameters, and the log.
+
+    Attributes
+    ----------
+    label
+        The run's label, e.g. ``"nftsmc+do"``.
+    params
+        The plant's parameters (hull radius, arm base offset and link lengths are drawn).
+    t
+        Log times [s], shape (n,), increasing.
+    q
+        Generalised positions ``(x, y, ψ, θ1, θ2)`` [m, m, rad, rad, rad], shape (n, 5).
+    mu, mu_d
+        End-effector position and its desired value [m], each shape (n, 2).
+    """
+
+    label: str
+    params: UVMSParams
+    t: Array
+    q: Array
+    mu: Array
+    mu_d: Array
+
+
+@dataclass(frozen=True)
+class FramePlan:
+    """The log rows drawn as frames and how long each is shown.
+
+    Attributes
+    ----------
+    rows
+        Log row of each frame, shape (frames,), non-decreasing; the first is row 0.
+    fps
+        Frames per second of video; below the asked one when ``max_frames`` thinned the frames,
+        so that the video still plays at the asked speed.
+    """
+
+    rows: IntArray
+    fps: float
+
+
+def load_run(run_dir: str | os.PathLike[str]) -> RunLog:
+    """Read the log and the plant's parameters of a run directory.
+
+    Parameters
+    ----------
+    run_dir
+        A directory holding ``run.parquet`` and ``run.json`` (``uvms simulate --out DIR``).
+
+    Returns
+    -------
+    RunLog
+        The rows whose time, pose and end-effector positions are all finite (an interrupted run
+        keeps the rows up to its end).
+
+    Raises
+    ------
+    ValueError
+        If a file is missing or unreadable, lacks a column or the parameters, or has no finite row.
+    """
+    folder = Path(run_dir)
+    missing = [name for name in RUN_FILES if not (folder / name).is_file()]
+    if missing:
+        raise ValueError(
+            f"{folder}: no {' or '.join(missing)} here; run `uvms simulate --out DIR` first, then animate DIR"
+        )
+    try:
+        info = json.loads((folder / "run.json").read_text())
+        params = UVMSParams.from_dict(info["scenario"]["params"])
+        label = str(info.get("label", folder.name))
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"{folder / 'run.json'}: not a run description ({exc!r})") from None
+    try:
+        log = pd.read_parquet(folder / "run.parquet")
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"{folder / 'run.parquet'}: cannot be read ({exc})") from None
+    columns = ["t", *POSE_COLUMNS, *PATH_COLUMNS]
+    absent = [c for c in columns if c not in log.columns]
+    if absent:
+        raise ValueError(f"{folder / 'run.parquet'}: no column {', '.join(absent)}")
+    values = log[columns].to_numpy(dtype=np.float64)
+    values = values[np.all(np.isfinite(values), axis=1)]
+    if len(values) == 0:
+        raise ValueError(f"{folder / 'run.parquet'}: no finite log row to draw")
+    return RunLog(
+        label=label,
+        params=params,
+        t=values[:, 0].copy(),
+        q=values[:, 1:6].copy(),
+        mu=values[:, 6:8].copy(),
+        mu_d=values[:, 8:10].copy(),
+    )
+
+
+def check_options(fps: object, speed: object, max_frames: object) -> None:
+    """``ValueError`` naming the option, its value and the rule, if an option is invalid.
+
+    ``fps`` and ``max_frames`` must be whole numbers ≥ 1, ``speed`` a finite number > 0.
+    """
+    for name, value in (("fps", fps), ("max_frames", max_frames)):
+        if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+            raise ValueError(f"{name} = {value!r}: must be a whole number >= 1")
+    if (
+        isinstance(speed, bool)
+        or not isinstance(speed, int | float | np.integer | np.floating)
+        or not (math.isfinite(speed) and speed > 0)
+    ):
+        raise ValueError(f"speed = {speed!r}: must be a finite number > 0 (simulated seconds per second)")
+
+
+def frame_plan(t: Array, fps: int = 20, speed: float = 10.0, max_frames: int = 400) -> FramePlan:
+    """Which log rows to draw so that the video plays ``speed`` simulated seconds per second.
+
+    Parameters
+    ----------
+    t
+        Log times [s], increasing.
+    fps
+        Frames per second of video.
+    speed
+        Simulated seconds per second of video.
+    max_frames
+        Most frames to draw.
+
+    Returns
+    -------
+    FramePlan
+        Frames every ``speed / fps`` simulated seconds from ``t[0]`` (each the nearest log row),
+        shown at ``fps``. If that gives more than ``max_frames`` frames, ``max_frames`` frames
+        spread evenly from ``t[0]`` to ``t[-1]`` instead, shown at the lower rate that keeps the
+        speed.
+
+    Raises
+    ------
+    ValueError
+        If an option is invalid (:func:`check_options`).
+
+    Notes
+    -----
+    If ``speed / fps`` is shorter than the log step (10 ms), consecutive frames repeat a row; a
+    GIF encoder merges such identical frames into one shown longer, so the speed holds.
+    """
+    check_options(fps, speed, max_frames)
+    span = float(t[-1] - t[0])
+    step = speed / fps
+    count = math.floor(span / step * (1 + 1e-12)) + 1
+    if count <= max_frames:
+        times, rate = t[0] + step * np.arange(count), float(fps)
+    else:
+        times = np.linspace(t[0], t[-1], max_frames)
+        rate = (max_frames - 1) * speed / span
+    after = np.searchsorted(t, times).clip(0, len(t) - 1)
+    before = (after - 1).clip(0)
+    rows = np.where(np.abs(t[before] - times) <= np.abs(t[after] - times), before, after)
+    return FramePlan(rows=rows.astype(np.intp), fps=rate)
+
+
+class Scene:
+    """The figure of the animation and the artists each frame moves.
+
+    Built at the first of ``rows``; :meth:`update` moves everything to another log row.
+    The axes limits cover the whole run (paths, hull and arm at every planned frame), so the view
+    stays still.
+
+    Parameters
+    ----------
+    run
+        The run to draw.
+    rows
+        The log rows that will be drawn (for the axes limits); default: all.
+
+    Attributes
+    ----------
+    fig
+        The figure: one axes with equal aspect, x and y in m, and a legend below it.
+    hull, heading, links, joints
+        The UVMS as :func:`uvms.plots.fig4.draw_uvms` draws it (gids ``"vehicle"``, ``"heading"``,
+        ``"links"``, ``"joints"``); ``links`` runs from the base joint through the elbow to the
+        end effector.
+    path
+        The end-effector path ``μ`` from the start to the current row (gid ``"path"``).
+    target
+        The desired point ``μ_d`` at the current row (gid ``"target"``).
+    clock
+        The time text (gid ``"time"``).
+    """
+
+    def __init__(self, run: RunLog, rows: IntArray | None = None) -> None:
+        self.run = run
+        drawn = np.arange(len(run.t)) if rows is None else np.asarray(rows)
+        fig = Figure(figsize=FIGSIZE, dpi=DPI, layout="constrained")
+        ax = fig.add_subplot()
+        colour = colours([run.label])[run.label]
+        (desired,) = ax.plot(run.mu_d[:, 0], run.mu_d[:, 1], label="desired", zorder=3, **DESIRED_STYLE)
+        (self.path,) = ax.plot([], [], color=colour, linewidth=1.6, label=display_name(run.label), gid="path")
+        hull, links, joints = draw_uvms(ax, run.params, run.q[drawn[0]])
+        assert isinstance(hull, Circle)
+        assert isinstance(links, Line2D)
+        assert isinstance(joints, Line2D)
+        self.hull, self.links, self.joints = hull, links, joints
+        (self.heading,) = (line for line in ax.get_lines() if line.get_gid() == "heading")
+        (self.target,) = ax.plot(
+            [],
+            [],
+            "x",
+            color="black",
+            markersize=8,
+            markeredgewidth=2,
+            zorder=7,
+            gid="target",
+            label="desired point",
+        )
+        self.clock: Text = ax.text(
+            0.02, 0.97, "", transform=ax.transAxes, va="top", ha="left", gid="time", fontfamily="monospace"
+        )
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_title(display_name(run.label))
+        ax.grid(visible=True, alpha=0.3)
+        lo, hi = _extent(run, drawn)
+        pad = MARGIN * float(np.max(hi - lo))
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+        handles: list[Artist] = [desired, self.path, self.target, hull, links, joints]
+        fig.legend(handles=handles, loc="outside lower center", ncols=3, frameon=False)
+        self.update(int(drawn[0]))
+        fig.draw_without_rendering()  # lay out once, then keep it: the view must not jitter
+        fig.set_layout_engine(None)  # not "none": its placeholder engine makes savefig draw twice
+        self.fig = fig
+        self.ax = ax
+
+    def update(self, row: int) -> list[Artist]:
+        """Move every moving artist to log row ``row``; return them."""
+        run = self.run
+        q = run.q[row]
+        x, y, psi = (float(v) for v in q[:3])
+        r = run.params.vehicle.hull_radius
+        self.hull.set_center((x, y))
+        self.heading.set_data([x, x + r * np.cos(psi)], [y, y + r * np.sin(psi)])
+        points = arm_points(run.params, q)
+        self.links.set_data(points[:, 0], points[:, 1])
+        self.joints.set_data(points[:2, 0], points[:2, 1])
+        self.path.set_data(run.mu[: row + 1, 0], run.mu[: row + 1, 1])
+        self.target.set_data([run.mu_d[row, 0]], [run.mu_d[row, 1]])
+        self.clock.set_text(f"t = {run.t[row]:7.2f} s")
+        return [self.hull, self.heading, self.links, self.joints, self.path, self.target, self.clock]
+
+    def state(self) -> dict[str, Any]:
+        """What the artists show now, read back from them: for checks and tests.
+
+        Keys: ``"hull"`` (centre [m]), ``"heading"``, ``"links"``, ``"joints"``, ``"path"``
+        (points [m] as rows), ``"target"`` (point [m]) and ``"time"`` (the text).
+        """
+        return {
+            "hull": np.asarray(self.hull.get_center(), float),
+            "heading": np.asarray(self.heading.get_xydata(), float),
+            "links": np.asarray(self.links.get_xydata(), float),
+            "joints": np.asarray(self.joints.get_xydata(), float),
+            "path": np.asarray(self.path.get_xydata(), float),
+            "target": np.asarray(self.target.get_xydata(), float)[0],
+            "time": self.clock.get_text(),
+        }
+
+
+def _extent(run: RunLog, rows: IntArray) -> tuple[Array, Array]:
+    """Lower-left and upper-right corners [m] of the paths, and of the hull and arm at ``rows``."""
+    r = run.params.vehicle.hull_radius
+    arms = np.concatenate([arm_points(run.params, run.q[row]) for row in rows])
+    hulls = run.q[rows, :2]
+    points = np.concatenate([run.mu, run.mu_d, arms, hulls - r, hulls + r])
+    lo: Array = points.min(axis=0)
+    hi: Array = points.max(axis=0)
+    return lo, hi
+
+
+def _frames(
+    run: RunLog, fps: int = 20, speed: float = 10.0, max_frames: int = 400
+) -> tuple[Scene, FramePlan, list[dict[str, Any]]]:
+    """The scene, the plan and what the artists show at each frame (:meth:`Scene.state`).
+
+    The same scene and updates as :func:`animate` renders; the scene is left at the last frame.
+    """
+    plan = frame_plan(run.t, fps, speed, max_frames)
+    scene = Scene(run, plan.rows)
+    states = []
+    for row in plan.rows:
+        scene.update(int(row))
+        states.append(scene.state())
+    return scene, plan, states
+
+
+def _writer(path: Path, fps: float) -> AbstractMovieWriter:
+    """A GIF writer for ``.gif``, an ffmpeg writer for ``.mp4``; ``ValueError`` otherwise."""
+    # The stubs say the rate is an int; both writers take any positive one (Pillow turns it into
+    # a frame duration in ms, ffmpeg into its -r argument), and a thinned plan needs a fraction.
+    suffix = path.suffix.lower()
+    if suffix == ".gif":
+        return PillowWriter(fps=fps)  # type: ignore[arg-type]
+    if suffix == ".mp4":
+        if not FFMpegWriter.isAvailable():
+            raise ValueError(
+                f"{path}: writing MP4 needs ffmpeg, which was not found (looked for "
+                "matplotlib's rcParams['animation.ffmpeg_path']); install ffmpeg or write a .gif"
+            )
+        return FFMpegWriter(fps=fps, codec="h264", extra_args=["-pix_fmt", "yuv420p"])  # type: ignore[arg-type]
+    raise ValueError(f"{path}: unknown video format {path.suffix!r}; write a .gif or an .mp4")
+
+
+def _write_atomically(path: Path, write: Callable[[Path], None]) -> None:
+    """Call ``write(tmp)`` on a temporary file beside ``path`` (same suffix), then rename it.
+
+    Like :func:`uvms.io.atomic_write`, but the temporary name keeps the suffix, from which the
+    writers (Pillow, ffmpeg) take the format.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        write(tmp)
+        os.chmod(tmp, 0o644)  # mkstemp makes 0600; results are for sharing
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def animate(
+    run_dir: str | os.PathLike[str],
+    path: str | os.PathLike[str] | None = None,
+    fps: int = 20,
+    speed: float = 10.0,
+    max_frames: int = 400,
+    *,
+    progress: Callable[[int, int], None] | None = None,
+) -> Path:
+    """Write a video of the vehicle and arm following the path (the paper's Fig. 4 in motion).
+
+    Parameters
+    ----------
+    run_dir
+        A run directory: ``run.parquet`` and ``run.json`` (``uvms simulate --out DIR``, or each
+        folder of ``uvms compare --out DIR``).
+    path
+        The video to write: ``.gif`` (Pillow) or ``.mp4`` (needs ffmpeg); default
+        ``run_dir/animation.gif``. Missing folders are made.
+    fps
+        Frames per second of video, a whole number ≥ 1.
+    speed
+        Simulated seconds per second of video, > 0: at 10, a 200 s run plays in 20 s.
+    max_frames
+        Most frames to draw, ≥ 1; with fewer frames than ``fps`` and ``speed`` ask for, each is
+        shown longer and the speed holds (:func:`frame_plan`).
+    progress
+        Called as ``progress(frame, frames)`` after each frame is drawn (``frame`` from 1).
+
+    Returns
+    -------
+    Path
+        The written file.
+
+    Raises
+    ------
+    ValueError
+        If an option is invalid, the directory holds no run, the suffix is neither ``.gif`` nor
+        ``.mp4``, or an MP4 is asked for and ffmpeg is missing.
+
+    Notes
+    -----
+    The video is written to a temporary file in the same folder and then renamed: a reader never
+    sees half a video, and a failed write leaves an earlier file intact.
+    """
+    check_options(fps, speed, max_frames)
+    out = Path(run_dir) / DEFAULT_NAME if path is None else Path(path)
+    if out.suffix.lower() not in (".gif", ".mp4"):
+        raise ValueError(f"{out}: unknown video format {out.suffix!r}; write a .gif or an .mp4")
+    run = load_run(run_dir)
+    plan = frame_plan(run.t, fps, speed, max_frames)
+    writer = _writer(out, plan.fps)
+    scene = Scene(run, plan.rows)
+
+    def draw(row: int) -> list[Artist]:
+        return scene.update(int(row))
+
+    def report(frame: int, frames: int) -> None:
+        if progress is not None:
+            progress(frame + 1, frames)
+
+    def write(tmp: Path) -> None:
+        animation = FuncAnimation(
+            scene.fig,
+            draw,
+            frames=[int(row) for row in plan.rows],
+            repeat=False,
+            cache_frame_data=False,
+        )
+        animation.save(tmp, writer=writer, dpi=DPI, progress_callback=report)
+
+    _write_atomically(out, write)
+    return out

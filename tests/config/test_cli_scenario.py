@@ -1,0 +1,156 @@
+"""``uvms scenario show|new`` and ``--scenario FILE`` through typer's runner."""
+
+from __future__ import annotations
+
+import json
+import warnings
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from uvms.cli import app
+from uvms.config import default_config, load_file, loads
+from uvms.controllers import GainWarning
+
+pytestmark = pytest.mark.filterwarnings("ignore::uvms.controllers.GainWarning")
+
+runner = CliRunner()
+
+
+def _default():  # type: ignore[no-untyped-def]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        return default_config()
+
+
+def test_show_prints_the_built_in_scenario_as_toml() -> None:
+    result = runner.invoke(app, ["scenario", "show"])
+    assert result.exit_code == 0, result.output
+    assert loads(result.stdout) == _default()
+    assert runner.invoke(app, ["scenario", "show", "paper"]).stdout == result.stdout
+
+
+def test_new_writes_an_annotated_template_and_show_round_trips(tmp_path: Path) -> None:
+    path = tmp_path / "s.toml"
+    result = runner.invoke(app, ["scenario", "new", str(path)])
+    assert result.exit_code == 0, result.output
+    text = path.read_text(encoding="utf-8")
+    assert "# Ocean current in the earth frame [m/s]; the paper's (0.1, 0.2)." in text
+    assert load_file(path) == _default()
+    shown = runner.invoke(app, ["scenario", "show", str(path)])
+    assert shown.exit_code == 0, shown.output
+    again = tmp_path / "again.toml"
+    again.write_text(shown.stdout, encoding="utf-8")
+    assert runner.invoke(app, ["scenario", "show", str(again)]).stdout == shown.stdout
+    assert load_file(again) == load_file(path)
+
+
+def test_new_refuses_to_overwrite_unless_forced(tmp_path: Path) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text("mine", encoding="utf-8")
+    result = runner.invoke(app, ["scenario", "new", str(path)])
+    assert result.exit_code == 1
+    assert "exists; give --force" in result.output
+    assert path.read_text(encoding="utf-8") == "mine"
+    assert runner.invoke(app, ["scenario", "new", str(path), "--force"]).exit_code == 0
+    assert load_file(path) == _default()
+
+
+def _bad_file(tmp_path: Path) -> Path:
+    path = tmp_path / "bad.toml"
+    assert runner.invoke(app, ["scenario", "new", str(path)]).exit_code == 0
+    text = path.read_text(encoding="utf-8")
+    text = text.replace("uncertainty = 0.2", "uncertainty = 1.5").replace("mass = 98.0", "mass = -98.0")
+    text = text.replace("current = [0.1, 0.2]", "curent = [0.1, 0.2]")
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["scenario", "show"],
+        ["simulate", "--duration", "1", "--scenario"],
+        ["compare", "--duration", "1", "--scenario"],
+        ["sweep", "--seeds", "1", "--duration", "1", "--scenario"],
+    ],
+)
+def test_a_bad_file_exits_1_with_every_mistake_one_per_line(tmp_path: Path, command: list[str]) -> None:
+    path = _bad_file(tmp_path)
+    result = runner.invoke(app, [*command, str(path)])
+    assert result.exit_code == 1, result.output
+    assert "Traceback" not in result.output
+    lines = [line for line in result.stderr.splitlines() if line.startswith("error:")]
+    assert f"error: {path}: params.vehicle.mass = -98.0: must be greater than 0" in lines
+    assert f"error: {path}: scenario.uncertainty = 1.5: must be less than 1" in lines
+    assert f"error: {path}: unknown key 'scenario.curent'; did you mean 'current'?" in lines
+    assert f"error: {path}: scenario.current is missing: give a list of 2 finite numbers" in lines
+
+
+@pytest.mark.parametrize("command", [["scenario", "show"], ["simulate", "--scenario"]])
+def test_a_missing_or_broken_file(tmp_path: Path, command: list[str]) -> None:
+    result = runner.invoke(app, [*command, str(tmp_path / "nope.toml")])
+    assert result.exit_code == 1
+    assert "nope.toml: no such file" in result.output
+    broken = tmp_path / "broken.toml"
+    broken.write_text("[scenario]\ncurrent = = [0.1, 0.2]\n", encoding="utf-8")
+    result = runner.invoke(app, [*command, str(broken)])
+    assert result.exit_code == 1
+    assert "Traceback" not in result.output
+    assert f"{broken}: line 2, column 11: not valid TOML: Invalid value" in result.output
+    broken.write_text("[scenario]\ncurrent = [0.1, 0.2\n", encoding="utf-8")
+    result = runner.invoke(app, [*command, str(broken)])
+    assert result.exit_code == 1
+    assert f"{broken}: at the end of the file (line 2): not valid TOML: Unclosed array" in result.output
+
+
+def _metrics(args: list[str]) -> dict[str, float]:
+    result = runner.invoke(app, ["simulate", "--duration", "1", "--json", "-q", *args])
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)["metrics"]  # type: ignore[no-any-return]
+
+
+def test_simulate_with_a_file(tmp_path: Path) -> None:
+    default = tmp_path / "default.toml"
+    assert runner.invoke(app, ["scenario", "new", str(default)]).exit_code == 0
+    changed = tmp_path / "current.toml"
+    text = default.read_text(encoding="utf-8")
+    changed.write_text(text.replace("current = [0.1, 0.2]", "current = [0.5, -0.3]"), encoding="utf-8")
+    plain = _metrics([])
+    assert _metrics(["--scenario", str(default)]) == plain  # the template is the built-in scenario
+    other = _metrics(["--scenario", str(changed)])
+    assert other["rms_x"] != plain["rms_x"]
+    assert other["observer_rms_x"] > 5 * plain["observer_rms_x"]  # a stronger current to estimate
+    # An option given on the command line overrides the file.
+    assert _metrics(["--scenario", str(changed), "--noise", "off"]) == _metrics(
+        ["--scenario", str(changed), "--noise", "off", "--uncertainty", "0.2"]
+    )
+    assert _metrics(["--scenario", str(default), "--noise", "off"]) == _metrics(["--noise", "off"])
+
+
+def test_simulate_uses_the_files_gains(tmp_path: Path) -> None:
+    default = tmp_path / "default.toml"
+    assert runner.invoke(app, ["scenario", "new", str(default)]).exit_code == 0
+    gains = tmp_path / "gains.toml"
+    text = default.read_text(encoding="utf-8")
+    gains.write_text(text.replace("lam = [1.0, 1.0]", "lam = [3.0, 3.0]"), encoding="utf-8")
+    args = ["--controller", "csmc", "--observer", "none"]
+    assert _metrics([*args, "--scenario", str(gains)])["rms_x"] != _metrics(args)["rms_x"]
+
+
+def test_compare_with_a_file(tmp_path: Path) -> None:
+    default = tmp_path / "default.toml"
+    assert runner.invoke(app, ["scenario", "new", str(default)]).exit_code == 0
+    args = ["compare", "--duration", "1", "--json", "-q", "--labels", "csmc,nftsmc+do"]
+    with_file = runner.invoke(app, [*args, "--scenario", str(default)])
+    assert with_file.exit_code == 0, with_file.output
+    assert json.loads(with_file.stdout) == json.loads(runner.invoke(app, args).stdout)
+
+
+@pytest.mark.parametrize("command", [["scenario"], ["scenario", "show"], ["scenario", "new"]])
+def test_help_has_examples(command: list[str]) -> None:
+    result = runner.invoke(app, [*command, "--help"])
+    assert result.exit_code == 0
+    if command != ["scenario"]:
+        assert "uvms scenario" in result.output
