@@ -18,7 +18,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,6 +33,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 from matplotlib.text import Text
 
+from uvms.io import atomic_write
 from uvms.params import UVMSParams
 from uvms.plots.fig4 import arm_points, draw_uvms
 from uvms.plots.style import DESIRED_STYLE, colours, display_name
@@ -366,25 +366,6 @@ def _writer(path: Path, fps: float) -> AbstractMovieWriter:
     raise ValueError(f"{path}: unknown video format {path.suffix!r}; write a .gif or an .mp4")
 
 
-def _write_atomically(path: Path, write: Callable[[Path], None]) -> None:
-    """Call ``write(tmp)`` on a temporary file beside ``path`` (same suffix), then rename it.
-
-    Like :func:`uvms.io.atomic_write`, but the temporary name keeps the suffix, from which the
-    writers (Pillow, ffmpeg) take the format.
-    """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    tmp = Path(name)
-    try:
-        write(tmp)
-        os.chmod(tmp, 0o644)  # mkstemp makes 0600; results are for sharing
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
 def animate(
     run_dir: str | os.PathLike[str],
     path: str | os.PathLike[str] | None = None,
@@ -456,5 +437,5 @@ def animate(
         )
         animation.save(tmp, writer=writer, dpi=DPI, progress_callback=report)
 
-    _write_atomically(out, write)
+    atomic_write(out, write)
     return out
