@@ -121,3 +121,10 @@ def test_the_papers_gamma_warns_once_on_stderr() -> None:
     assert result.output.count("warning:") == 1
     assert "gamma = 1.4 <= p/q" in result.output
     json.loads(result.stdout)  # the warning did not reach standard output
+
+
+def test_every_log_column_has_its_unit() -> None:
+    from uvms.io import UNITS
+    from uvms.simulation.layout import LOG_COLUMNS
+
+    assert tuple(UNITS) == LOG_COLUMNS

@@ -314,10 +314,14 @@ def run_compare(
         try:
             if status is not None:
                 status.update(f"running {', '.join(wanted)} (the first run compiles the kernels) ...")
-            if config is None:
-                comparison = compare(scenario, wanted, seed=seed, progress=progress)
-            else:
-                comparison = _compare_with(config, scenario, wanted, seed, progress)
+            comparison = compare(
+                scenario,
+                wanted,
+                seed=seed,
+                gains=None if config is None else dict(config.gains),
+                observer_gains=None if config is None else config.observer,
+                progress=progress,
+            )
         except SimulationDiverged as exc:
             if out is not None:
                 save_run(exc.result, out / run_folder(exc.result.label))
@@ -347,25 +351,6 @@ def run_compare(
         ),
         highlight=False,
     )
-
-
-def _compare_with(
-    config: Config, scenario: Scenario, labels: list[str], seed: int, progress: Any
-) -> Comparison:
-    """:func:`uvms.comparison.compare` with the file's controller and observer gains.
-
-    ``compare`` takes controller gains but not observer gains, so the labels run here one by one,
-    exactly as ``compare`` runs them.
-    """
-    results = []
-    for label in labels:
-        controller, observer = parse_label(label)
-        obs = config.observer if observer == "do" else None
-        results.append(
-            simulate(scenario, label, seed=seed, gains=config.gains[controller], observer_gains=obs)
-        )
-        progress(label)
-    return Comparison(tuple(results))
 
 
 def run_folder(label: str) -> str:

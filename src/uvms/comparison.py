@@ -9,6 +9,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from uvms.observers import DOGains
 from uvms.paper import TABLE1
 from uvms.scenario import Scenario
 from uvms.simulation.closed_loop import PAPER_LABELS, Result, parse_label, simulate
@@ -64,9 +65,12 @@ def compare(
     *,
     seed: int = 0,
     gains: dict[str, Any] | None = None,
+    observer_gains: DOGains | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> Comparison:
     """Run each label on ``scenario`` with ``seed``; ``gains`` maps a controller key to its gains.
+
+    ``observer_gains`` are used by the labels with the disturbance observer (default: ``DOGains()``).
 
     All labels are checked before the first run. ``progress(label)`` is called after each run.
     """
@@ -77,8 +81,9 @@ def compare(
     gains = gains or {}
     results = []
     for label in labels:
-        controller, _ = parse_label(label)
-        results.append(simulate(scenario, label, seed=seed, gains=gains.get(controller)))
+        controller, observer = parse_label(label)
+        obs = observer_gains if observer == "do" else None
+        results.append(simulate(scenario, label, seed=seed, gains=gains.get(controller), observer_gains=obs))
         if progress is not None:
             progress(label)
     return Comparison(tuple(results))

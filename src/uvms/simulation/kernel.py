@@ -31,11 +31,11 @@ import numpy.typing as npt
 from uvms._jit import jit
 from uvms.controllers import sat, surface
 from uvms.model.kinematics import end_effector, jacobian_dot_qdot, jacobian_into
-from uvms.model.task_space import task_space_into
+from uvms.model.task_space import task_space_into, task_space_work
 from uvms.rng import normal_pair
 from uvms.scenario.trajectories import desired
 from uvms.simulation import layout as K
-from uvms.simulation.rk4 import rk4_step
+from uvms.simulation.rk4 import rk4_step, rk4_work
 
 Array = npt.NDArray[np.float64]
 
@@ -104,23 +104,8 @@ def run(
     tau_act = np.zeros(5)
     tau_step = np.empty(5)
     tau0 = np.empty(5)
-    M = np.empty((5, 5))
-    h = np.empty(5)
-    d = np.empty(5)
-    qt = np.empty(5)
-    a1 = np.empty(5)
-    a2 = np.empty(5)
-    a3 = np.empty(5)
-    a4 = np.empty(5)
-    v2 = np.empty(5)
-    v3 = np.empty(5)
-    v4 = np.empty(5)
-    Mw = np.empty((5, 5))
-    hw = np.empty(5)
-    dw = np.empty(5)
-    x0 = np.empty(5)
-    x1 = np.empty(5)
-    yw = np.empty(5)
+    M, h, d, qt, a1, a2, a3, a4, v2, v3, v4 = rk4_work()
+    Mw, hw, dw, x0, x1, yw = task_space_work()
     Lam = np.empty((2, 2))
     Nmu = np.empty(2)
     J = np.empty((2, 5))
