@@ -21,6 +21,7 @@ _PUBLIC: dict[str, str] = {
     "PlanarUVMS": "uvms.model",
     "TaskSpace": "uvms.model",
     "sweep": "uvms.sweeps",
+    "tune": "uvms.tune",
 }
 """Each public name and the module that defines it."""
 
@@ -35,6 +36,7 @@ __all__ = [
     "WaterParams",
     "__version__",
     "sweep",
+    "tune",
 ]
 
 if TYPE_CHECKING:
@@ -42,6 +44,7 @@ if TYPE_CHECKING:
     from uvms.model.multibody import Multibody
     from uvms.params import ArmParams, LinkParams, UVMSParams, VehicleParams, WaterParams
     from uvms.sweeps import sweep
+    from uvms.tune import tune
 
 
 def __getattr__(name: str) -> Any:

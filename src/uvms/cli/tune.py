@@ -1,0 +1,358 @@
+"""``uvms tune``: every label's gains tuned the same way under one effort budget, and the fair Table 1."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+import warnings
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+from rich.markup import escape
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.table import Table
+
+from uvms.cli._common import (
+    PAPER_LABELS,
+    AsJson,
+    Duration,
+    Force,
+    Interrupted,
+    NoiseOpt,
+    NoisePreset,
+    Quiet,
+    ScenarioFile,
+    UncertaintyModel,
+    UserError,
+    add_commands,
+    err,
+    fail,
+    given,
+    show_table,
+    unique_labels,
+)
+from uvms.cli._output import Output
+
+if TYPE_CHECKING:
+    from uvms.tune import TuneSpec
+
+
+def build_spec(
+    labels: str,
+    trials: int,
+    train_seeds: int,
+    test_seeds: int,
+    seed: int,
+    duration: float,
+    noise: str,
+    uncertainty: float | None,
+    uncertainty_model: str | None,
+    scenario_file: Path | None,
+    ranges: list[str],
+    max_control_energy: float | None,
+    max_hf_share: float | None,
+    budget_from: str,
+    given_options: frozenset[str],
+) -> TuneSpec:
+    """The study's specification from the options, checked before any trial runs.
+
+    With ``scenario_file``, the file's scenario and gains are the base; of ``duration`` and
+    ``noise`` only those in ``given_options`` (given on the command line) override it.
+    """
+    from uvms.config import ConfigError, load_file
+    from uvms.controllers import GainWarning
+    from uvms.scenario import Noise, paper
+    from uvms.tune import Budget, TuneSpec, parse_range
+
+    try:
+        changes: dict[str, Any] = {}
+        if scenario_file is not None:
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", GainWarning)
+                    loaded = load_file(scenario_file)
+            except ConfigError as exc:
+                raise UserError(str(exc)) from None
+            scenario, base_gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer
+            if "duration" in given_options:
+                changes["duration"] = duration
+            if "noise" in given_options:
+                changes["noise"] = Noise.preset(noise)
+        else:
+            scenario, base_gains, observer = paper(noise=noise), {}, None
+            changes["duration"] = duration
+        if uncertainty is not None:
+            changes["uncertainty"] = uncertainty
+        if uncertainty_model is not None:
+            changes["uncertainty_model"] = uncertainty_model
+        scenario = scenario.replace(**changes)
+        parsed = dict(parse_range(text) for text in ranges)
+        reference = None if budget_from.lower() == "none" else budget_from
+        from uvms.observers import DOGains
+
+        return TuneSpec(
+            labels=tuple(unique_labels(labels)),
+            trials=trials,
+            train_seeds=train_seeds,
+            test_seeds=test_seeds,
+            seed=seed,
+            scenario=scenario,
+            gains=base_gains,
+            observer=observer or DOGains(),
+            ranges=parsed,
+            budget=Budget(max_control_energy, max_hf_share, reference),
+        )
+    except ValueError as exc:
+        raise UserError(_option_names(str(exc))) from None
+
+
+def _option_names(message: str) -> str:
+    """The library's field names as the command line's options (``trials = 0`` → ``--trials 0``)."""
+    for name in ("trials", "train_seeds", "test_seeds", "seed", "max_control_energy", "max_hf_share"):
+        prefix = f"{name} = "
+        if message.startswith(prefix):
+            return f"--{name.replace('_', '-')} {message[len(prefix) :]}"
+    return message
+
+
+def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, quiet: bool) -> None:
+    """Body of ``uvms tune``: the study, its figure, the tables (or the JSON)."""
+    from uvms.lock import LockError, acquire
+    from uvms.plots.pareto import write_pareto
+    from uvms.tune import BudgetUnmet, TuneError, run_tune
+
+    if resume and force:
+        raise UserError("--resume and --force contradict each other: go on with the study, or replace it")
+    output = Output(out if force else None, force)  # without --force the study checks the folder itself
+    outer = None
+    if force:
+        try:
+            outer = acquire(out, "uvms tune --force")  # nobody else writes the folder being replaced
+        except LockError as exc:
+            raise UserError(str(exc)) from None
+    t0 = time.perf_counter()
+    bar = Progress(
+        TextColumn("[bold]tune"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("trials"),
+        TimeRemainingColumn(),
+        console=err,
+        disable=quiet,
+    )
+    task = bar.add_task("tune", total=spec.trials * len(spec.labels))
+    first: list[int] = []
+
+    def progress(done: int, total: int) -> None:
+        if not first:
+            first.append(done)
+            bar.start()
+        bar.update(task, completed=done, total=total)
+
+    unmet: BudgetUnmet | None = None
+    try:
+        output.prepare()
+        folder = output.folder or out
+        with output.abandon_empty():
+            try:
+                result = run_tune(spec, folder, resume=resume, progress=progress)
+            except BudgetUnmet as exc:
+                result, unmet = exc.result, exc
+            finally:
+                bar.stop()
+            write_pareto(folder)
+        output.commit()
+    except TuneError as exc:
+        raise UserError(str(exc)) from None
+    except OSError as exc:
+        raise UserError(f"{exc.filename or out}: {exc.strerror or exc}") from None
+    except KeyboardInterrupt:
+        done = int(bar.tasks[0].completed)
+        if force:
+            raise Interrupted(
+                f"interrupted; {out} is left as it was (--force replaces it only at the end)"
+            ) from None
+        if not first or done <= first[0]:
+            raise Interrupted(
+                f"interrupted before any new trial finished; resume with --resume --out {out}"
+            ) from None
+        raise Interrupted(
+            f"interrupted; the {done} finished trials are kept; resume with the same command and --resume"
+        ) from None
+    finally:
+        if outer is not None:
+            outer.release()
+    wall = time.perf_counter() - t0
+    if as_json:
+        sys.stdout.write(json.dumps(_plain(result)) + "\n")
+    else:
+        if not quiet:
+            err.print(
+                f"{spec.trials} trials × {len(spec.labels)} labels in {wall:.1f} s into {out}",
+                highlight=False,
+            )
+        show_tables(result)
+    if unmet is not None:
+        raise UserError(str(unmet))
+
+
+def _plain(value: Any) -> Any:
+    from uvms.atomic import json_safe
+
+    return json_safe(value)
+
+
+def _mm(value: Any) -> str:
+    return "-" if value is None or value != value else f"{1e3 * value:.4g}"
+
+
+def _num(value: Any) -> str:
+    return "-" if value is None or value != value else f"{value:.4g}"
+
+
+def _budget_text(row: dict[str, Any]) -> str:
+    if row["within_budget"]:
+        return "yes"
+    return "no: " + ", ".join(f"{m} +{100 * v:.3g} %" for m, v in row["budget_miss"].items())
+
+
+def show_tables(result: dict[str, Any]) -> None:
+    """The tuned gains and the fair Table 1 (held-out seeds), as ``uvms tune`` prints them."""
+    budget = result["budget"]
+    limits = ", ".join(f"{m} <= {v:.6g}" for m, v in budget["limits"].items()) or "none"
+    source = f" (from {budget['reference']} at its default gains)" if budget["reference"] else ""
+    gains = Table(title=f"tuned gains (one value for both axes); budget: {limits}{source}")
+    for name in ("label", "tuned gains", "trial", "feasible trials", "train RMS [mm]"):
+        gains.add_column(escape(name), justify="right" if name != "tuned gains" else "left")
+    for label, row in result["labels"].items():
+        text = ", ".join(f"{k.removeprefix('observer.')}={v:.4g}" for k, v in row["tuned"].items())
+        gains.add_row(
+            label,
+            text,
+            str(row["trial"]),
+            f"{row['feasible_trials']} of {len(row['trials'])}",
+            _mm(row["train_rms"]),
+        )
+    show_table(gains)
+    table = Table(title=f"fair Table 1: means over {len(result['test_seeds'])} held-out seeds")
+    for name in (
+        "label",
+        "gains",
+        "RMS [mm]",
+        "RMS x",
+        "RMS y",
+        "energy [N² s]",
+        "hf share",
+        "chattering [N/s]",
+        "diverged",
+        "within budget",
+    ):
+        table.add_column(escape(name), justify="right")
+    for label, row in result["labels"].items():
+        for which, r in (("tuned", row), ("default", row["default"])):
+            table.add_row(
+                label if which == "tuned" else "",
+                which,
+                _mm(r["test_rms"]),
+                _mm(r["test_rms_x"]),
+                _mm(r["test_rms_y"]),
+                _num(r["control_energy"]),
+                _num(r["hf_share"]),
+                _num(r["chattering"]),
+                str(r["diverged"]),
+                _budget_text(r),
+            )
+    show_table(table)
+
+
+def tune(
+    ctx: typer.Context,
+    out_dir: Annotated[Path, typer.Option("--out", help="The study's directory (stored, resumable).")],
+    labels: Annotated[str, typer.Option(help="Comma-separated labels to tune.")] = ",".join(PAPER_LABELS),
+    trials: Annotated[int, typer.Option(help="Trials per label (the same for every label).")] = 30,
+    train_seeds: Annotated[
+        int, typer.Option(help="Seeds each trial runs on (the search sees only these).")
+    ] = 3,
+    test_seeds: Annotated[int, typer.Option(help="Held-out seeds the chosen gains are judged on.")] = 3,
+    seed: Annotated[
+        int, typer.Option(help="Seed of the study: its training and test seeds and the sampler's.")
+    ] = 0,
+    duration: Duration = 50.0,
+    noise: NoiseOpt = NoisePreset.zero_mean,
+    uncertainty: Annotated[
+        float | None, typer.Option(help="Parameter uncertainty fraction f. Default: the scenario's (0.2).")
+    ] = None,
+    uncertainty_model: UncertaintyModel = None,
+    scenario_file: ScenarioFile = None,
+    range_: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--range",
+            help="A gain's search range, GAIN=LOW:HIGH (every label with that gain) or LABEL.GAIN=LOW:HIGH; "
+            "repeatable. Default: each per-axis gain from its default / 10 to × 10, log-uniform.",
+        ),
+    ] = None,
+    max_control_energy: Annotated[
+        float | None, typer.Option(help="Budget: largest mean control energy ∫‖τ‖² dt over the run [N² s].")
+    ] = None,
+    max_hf_share: Annotated[
+        float | None, typer.Option(help="Budget: largest mean high-frequency share of τ's power [-].")
+    ] = None,
+    budget_from: Annotated[
+        str,
+        typer.Option(
+            help="The label whose mean effort at its default gains (training seeds) gives the limits not "
+            "given; 'none' for no limit."
+        ),
+    ] = "nftsmc+do",
+    resume: Annotated[bool, typer.Option(help="Go on with the study stored in --out.")] = False,
+    force: Force = False,
+    as_json: AsJson = False,
+    quiet: Quiet = False,
+) -> None:
+    """Tune every label's gains on equal terms: the same optimizer, trials and effort budget.
+
+    For each label, Optuna's TPE sampler (seeded) searches its gains for the least mean RMS tracking
+    error over the training seeds, with control energy (and the high-frequency share of τ, where
+    the metric exists) at or under the budget: the limits given, else those of --budget-from at its
+    default gains. The chosen gains are then run on held-out test seeds, beside the default gains:
+    the fair Table 1. Writes --out/tune.json, pareto.png and the stored study (study.json,
+    study.journal): --resume goes on after an interrupt without repeating a finished trial, and
+    the same --seed and --trials give the same gains.
+
+    Examples
+    --------
+        uvms tune --labels csmc,nftsmc+do --trials 30 --train-seeds 3 --test-seeds 3 --out tune-out
+
+        uvms tune --labels csmc,nftsmc+do --trials 30 --out tune-out --resume
+
+        uvms tune --labels csmc --range K=0.5:20 --range lam=0.2:5 --max-control-energy 4e5 --out t2
+    """
+    try:
+        spec = build_spec(
+            labels,
+            trials,
+            train_seeds,
+            test_seeds,
+            seed,
+            duration,
+            noise.value,
+            uncertainty,
+            uncertainty_model,
+            scenario_file,
+            range_ or [],
+            max_control_energy,
+            max_hf_share,
+            budget_from,
+            given(ctx, ("duration", "noise")),
+        )
+        run(spec, out_dir, resume, force, as_json, quiet)
+    except UserError as exc:
+        raise fail(str(exc), exc.code) from None
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``tune`` to ``app``."""
+    add_commands(app, tune)

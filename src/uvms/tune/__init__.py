@@ -1,0 +1,228 @@
+"""Tuning on equal terms: every label's gains searched the same way, under the same effort budget.
+
+    import uvms
+    result = uvms.tune(["csmc", "nftsmc+do"], trials=30, train_seeds=3, test_seeds=3, out="tune-out")
+    result["labels"]["csmc"]["gains"], result["labels"]["csmc"]["test_rms"]
+
+For each label, the same optimizer (Optuna's TPE, seeded) runs the same number of trials
+(:mod:`uvms.tune.study`); each trial runs the label with its gains on the training seeds through the
+batch kernel on every core (:mod:`uvms.sweeps.resolved`) and is scored by its mean RMS tracking
+error, subject to the effort budget (:mod:`uvms.tune.budget`). The best feasible trial's gains are
+then run on held-out test seeds the search never saw (:mod:`uvms.tune.spec`), beside the base
+(rule-based, default) gains on the same seeds: the "fair Table 1". The study is stored in ``out``
+(:mod:`uvms.tune.store`), resumes without repeating a finished trial, and gives the same gains
+for the same seed and number of trials. The search space is :mod:`uvms.tune.space`; the outcome,
+``tune.json``, is :mod:`uvms.tune.result`.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+import types
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from optuna.storages import InMemoryStorage, JournalStorage
+from optuna.storages.journal import JournalFileBackend
+
+from uvms.observers import DOGains
+from uvms.scenario import Scenario, paper
+from uvms.tune.budget import BUDGET_METRICS, DEFAULT_REFERENCE, Budget
+from uvms.tune.measure import Measures, Trial, evaluate
+from uvms.tune.result import OBJECTIVE, label_result, load_tune
+from uvms.tune.space import FACTOR, parse_range
+from uvms.tune.spec import TuneSpec
+from uvms.tune.store import TUNE_FILE, TuneError, TuneStore
+from uvms.tune.study import Progress, best_trial, feasible, run_studies
+from uvms.versions import versions
+
+__all__ = [
+    "BUDGET_METRICS",
+    "DEFAULT_REFERENCE",
+    "FACTOR",
+    "TUNE_FILE",
+    "Budget",
+    "BudgetUnmet",
+    "TuneError",
+    "TuneSpec",
+    "load_tune",
+    "parse_range",
+    "run_tune",
+    "tune",
+]
+
+
+class BudgetUnmet(TuneError):
+    """No label found gains within the budget; :attr:`result` holds the outcome (the best achieved)."""
+
+    def __init__(self, message: str, result: dict[str, Any]) -> None:
+        super().__init__(message)
+        self.result = result
+
+
+def tune(
+    labels: Sequence[str],
+    *,
+    trials: int,
+    train_seeds: int = 3,
+    test_seeds: int = 3,
+    seed: int = 0,
+    duration: float = 50.0,
+    scenario: Scenario | None = None,
+    gains: Mapping[str, Any] | None = None,
+    observer: DOGains | None = None,
+    ranges: Mapping[str, tuple[float, float]] | None = None,
+    max_control_energy: float | None = None,
+    max_hf_share: float | None = None,
+    budget_from: str | None = DEFAULT_REFERENCE,
+    out: str | Path | None = None,
+    resume: bool = False,
+    progress: Progress | None = None,
+) -> dict[str, Any]:
+    """Tune every label's gains on equal terms; the outcome (the content of ``tune.json``).
+
+    ``scenario`` (default :func:`uvms.scenario.paper` with zero-mean noise) runs for ``duration``
+    seconds; ``gains`` (by controller key) and ``observer`` are the base gains (default: the
+    dataclasses' defaults, the rule-based gains of today). The budget limits are
+    ``max_control_energy`` and ``max_hf_share``, and for those not given the mean effort of
+    ``budget_from`` at its base gains on the training seeds (``None``: no limit).
+    See :func:`run_tune`.
+    """
+    base = paper() if scenario is None else scenario
+    spec = TuneSpec(
+        labels=tuple(labels),
+        trials=trials,
+        train_seeds=train_seeds,
+        test_seeds=test_seeds,
+        seed=seed,
+        scenario=base.replace(duration=duration),
+        gains=dict(gains or {}),
+        observer=observer or DOGains(),
+        ranges=dict(ranges or {}),
+        budget=Budget(max_control_energy, max_hf_share, budget_from),
+    )
+    return run_tune(spec, out, resume=resume, progress=progress)
+
+
+def run_tune(
+    spec: TuneSpec, out: str | Path | None = None, *, resume: bool = False, progress: Progress | None = None
+) -> dict[str, Any]:
+    """Run the study ``spec`` (in ``out``, locked, if given) and return its outcome.
+
+    Everything is checked before the first trial: the specification (on construction) and the
+    folder (:meth:`TuneStore.check`). After the search, a budget that no label met raises
+    :class:`BudgetUnmet` (naming each limit and the best each label achieved); ``tune.json`` is
+    written first. Ctrl-C stops within about a second (``KeyboardInterrupt``); the finished trials
+    are kept and ``resume`` goes on.
+    """
+    t0 = time.perf_counter()
+    store = None if out is None else TuneStore(out)
+    lock = None if store is None else store.lock()
+    try:
+        if store is not None:
+            store.check(spec, resume)
+            store.begin(spec)
+        storage = (
+            InMemoryStorage() if store is None else JournalStorage(JournalFileBackend(str(store.journal)))
+        )
+        limits = _limits(spec)
+        studies = run_studies(spec, storage, limits, progress)
+        result = _outcome(spec, studies, limits)
+        result["wall_s"] = time.perf_counter() - t0
+        if store is not None:
+            store.write_result(result)
+    finally:
+        if lock is not None:
+            lock.release()
+    _check_met(result)
+    return result
+
+
+def _limits(spec: TuneSpec) -> dict[str, float]:
+    """The budget's limits: the user's, and the reference label's mean effort at its base gains."""
+    budget = spec.budget
+    reference = None
+    if budget.needs_reference():
+        assert budget.reference is not None
+        ref = budget.reference
+        space = spec.spaces.get(ref)
+        if space is None:  # a reference that is not tuned: its base gains from the same defaults
+            space = TuneSpec(labels=(ref,), trials=1, gains=spec.gains, observer=spec.observer).spaces[ref]
+        (m,) = evaluate(
+            spec.scenario, [Trial(ref, space.gains, space.observer_gains)], spec.train_seed_list()
+        )
+        reference = m.effort()
+    return budget.limits(reference)
+
+
+def _outcome(spec: TuneSpec, studies: dict[str, Any], limits: dict[str, float]) -> dict[str, Any]:
+    """Pick each label's best trial, run it and the base gains on the test seeds: ``tune.json``."""
+    best = {label: best_trial(trials) for label, trials in studies.items()}
+    runs = []
+    for label in spec.labels:
+        space = spec.spaces[label]
+        runs.append(Trial(label, *space.gains_at(best[label].params)))
+        runs.append(Trial(label, space.gains, space.observer_gains))
+    measured: list[Measures] = evaluate(spec.scenario, runs, spec.test_seed_list())
+    labels = {
+        label: label_result(
+            spec.spaces[label],
+            studies[label],
+            best[label],
+            measured[2 * i],
+            measured[2 * i + 1],
+            limits,
+            feasible,
+        )
+        for i, label in enumerate(spec.labels)
+    }
+    given = spec.budget.given()
+    return {
+        "labels": labels,
+        "budget": {
+            "limits": limits,
+            "reference": spec.budget.reference if spec.budget.needs_reference() else None,
+            "from_reference": [m for m in limits if m not in given],
+            "met_by": [label for label in spec.labels if feasible(best[label])],
+        },
+        "objective": OBJECTIVE,
+        "seed": spec.seed,
+        "trials": spec.trials,
+        "train_seeds": spec.train_seed_list(),
+        "test_seeds": spec.test_seed_list(),
+        "duration": spec.scenario.duration,
+        "ranges": {label: {r.param: [r.low, r.high] for r in s.ranges} for label, s in spec.spaces.items()},
+        "versions": versions(),
+    }
+
+
+def _check_met(result: dict[str, Any]) -> None:
+    """Raise :class:`BudgetUnmet` if no label found a feasible trial."""
+    budget = result["budget"]
+    if budget["met_by"] or not budget["limits"]:
+        return
+    limits = ", ".join(f"{m} <= {v:.6g}" for m, v in budget["limits"].items())
+    best = "; ".join(
+        f"{label}: " + ", ".join(f"{m} {r['trials'][r['trial']][m]:.6g}" for m in budget["limits"])
+        for label, r in result["labels"].items()
+    )
+    raise BudgetUnmet(
+        f"budget ({limits}): no label met it on the training seeds at any gain tried; best achieved: {best}",
+        result,
+    )
+
+
+class _CallableModule(types.ModuleType):
+    """``uvms.tune`` is this package and, called, the function :func:`tune`.
+
+    Importing ``uvms.tune`` makes the package an attribute of ``uvms`` under the name of the function
+    the package's face exports; a callable module keeps ``uvms.tune(...)`` working either way.
+    """
+
+    def __call__(self, *args: Any, **kwargs: Any) -> dict[str, Any]:
+        return tune(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule

@@ -1,0 +1,132 @@
+"""The search: one Optuna study per label, the same sampler and the same number of trials for each.
+
+Each label's study minimises the mean tracking RMS over the training seeds
+(:class:`~uvms.tune.measure.Measures`) with Optuna's TPE sampler (its defaults: 10 random start-up
+trials, then the tree-structured Parzen estimator), under constraints (``Trial.set_constraint``; a
+trial is feasible when every value is ≤ 0):
+
+- for each budget metric, ``mean / limit − 1`` (:func:`~uvms.tune.budget.excess`);
+- ``diverged``: the number of training runs that diverged.
+
+Trial 0 of every study is the label's base gains, so the tuned gains are never worse on the
+training seeds than today's unless today's break the budget. Trials advance in step: trial ``n`` of
+every label is asked, the lot runs as one batch on every core, then each is told its result. The
+sampler of each trial is seeded from the study's seed, the label and the trial number
+(:meth:`~uvms.tune.spec.TuneSpec.sampler_seed`), and TPE reads everything else from the stored
+trials, so an interrupted study, resumed, asks the very gains it would have asked without the
+interruption. A trial that was asked but not told when the study stopped (its gains are stored)
+is run again with those gains; a finished trial is never run again.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import optuna
+from optuna.distributions import FloatDistribution
+from optuna.storages import BaseStorage
+from optuna.trial import FrozenTrial, TrialState
+
+from uvms.tune.budget import excess
+from uvms.tune.measure import Measures, Trial, evaluate
+from uvms.tune.spec import TuneSpec
+
+__all__ = ["Progress", "best_trial", "feasible", "run_studies", "violation"]
+
+Progress = Callable[[int, int], None]
+"""``progress(done, total)``: trials finished (over every label, resumed ones included) of all."""
+
+DIVERGED = "diverged"
+"""The constraint that counts diverged training runs."""
+
+WORST = 1e3
+"""The objective [m] of a trial whose RMS is not finite (every run diverged early)."""
+
+
+def _study(spec: TuneSpec, storage: BaseStorage | str, label: str) -> optuna.Study:
+    study = optuna.create_study(storage=storage, study_name=label, direction="minimize", load_if_exists=True)
+    if not study.get_trials(deepcopy=False):
+        study.enqueue_trial(spec.spaces[label].base_params())
+    return study
+
+
+def _distributions(spec: TuneSpec, label: str) -> dict[str, Any]:
+    return {r.param: FloatDistribution(r.low, r.high, log=True) for r in spec.spaces[label].ranges}
+
+
+def run_studies(
+    spec: TuneSpec,
+    storage: BaseStorage | str,
+    limits: dict[str, float],
+    progress: Progress | None = None,
+) -> dict[str, list[FrozenTrial]]:
+    """Run each label's study up to ``spec.trials`` trials; every label's finished trials, in order."""
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    studies = {label: _study(spec, storage, label) for label in spec.labels}
+    seeds = spec.train_seed_list()
+    total = spec.trials * len(spec.labels)
+
+    def finished() -> int:
+        return sum(
+            sum(t.state.is_finished() and t.number < spec.trials for t in s.get_trials(deepcopy=False))
+            for s in studies.values()
+        )
+
+    if progress is not None:
+        progress(finished(), total)
+    for number in range(spec.trials):
+        asked: list[tuple[str, optuna.Trial]] = []
+        for label, study in studies.items():
+            stored = study.get_trials(deepcopy=False)
+            if number < len(stored) and stored[number].state.is_finished():
+                continue
+            if number < len(stored) and stored[number].state == TrialState.RUNNING:
+                trial = optuna.Trial(study, stored[number]._trial_id)  # asked before an interrupt
+            else:  # a new trial, or the waiting first one (the base gains)
+                study.sampler = optuna.samplers.TPESampler(seed=spec.sampler_seed(label, number))
+                trial = study.ask(_distributions(spec, label))
+            asked.append((label, trial))
+        if not asked:
+            continue
+        trials = [Trial(label, *spec.spaces[label].gains_at(t.params)) for label, t in asked]
+        measured = evaluate(spec.scenario, trials, seeds)
+        for (label, trial), m in zip(asked, measured, strict=True):
+            _tell(studies[label], trial, m, limits)
+        if progress is not None:
+            progress(finished(), total)
+    return {
+        label: [t for t in study.get_trials(deepcopy=True) if t.number < spec.trials]
+        for label, study in studies.items()
+    }
+
+
+def _tell(study: optuna.Study, trial: optuna.Trial, m: Measures, limits: dict[str, float]) -> None:
+    for name, value in m.to_dict().items():
+        trial.set_user_attr(name, value if not isinstance(value, float) or math.isfinite(value) else None)
+    for metric, value in excess(m.effort(), limits).items():
+        trial.set_constraint(metric, value)
+    trial.set_constraint(DIVERGED, float(m.diverged))
+    study.tell(trial, m.rms if math.isfinite(m.rms) else WORST)
+
+
+def violation(trial: FrozenTrial) -> float:
+    """The sum of a trial's constraint values above 0 (0: feasible)."""
+    return math.fsum(max(0.0, v) for v in trial.constraints.values())
+
+
+def feasible(trial: FrozenTrial) -> bool:
+    """Whether a finished trial met every constraint."""
+    return trial.state == TrialState.COMPLETE and all(v <= 0.0 for v in trial.constraints.values())
+
+
+def best_trial(trials: list[FrozenTrial]) -> FrozenTrial:
+    """The feasible trial of least objective (the first of equals); with none, the least violation."""
+    done = [t for t in trials if t.state == TrialState.COMPLETE]
+    if not done:
+        raise ValueError("no trial finished")
+    ok = [t for t in done if feasible(t)]
+    if ok:
+        return min(ok, key=lambda t: (t.value, t.number))
+    return min(done, key=lambda t: (violation(t), t.value, t.number))
