@@ -35,6 +35,14 @@ def report(
     no_sweep: Annotated[
         bool, typer.Option("--no-sweep", help="Include no sweep (the default, said explicitly).")
     ] = False,
+    tune: Annotated[
+        Path | None,
+        typer.Option(
+            metavar="PATH",
+            help="A tuning study's directory (`uvms tune --out`) to include: its fair Table 1 and "
+            "Pareto figure.",
+        ),
+    ] = None,
     output: Annotated[
         Path | None, typer.Option(help="Where to write the page (default: OUT_DIR/report.html).")
     ] = None,
@@ -55,6 +63,8 @@ def report(
         uvms sweep --uncertainty 0.2:0.8:7 --seeds 10 --out sweep-u && uvms plot sweep-u
 
         uvms report out --sweep sweep-u --output results.html
+
+        uvms tune --labels csmc,nftsmc+do --out tune-out && uvms report out --tune tune-out
     """
     from uvms.report import left_out, write_report
 
@@ -64,8 +74,8 @@ def report(
             param_hint="--sweep / --no-sweep",
         )
     try:
-        path = write_report(out_dir, sweep, output)
-        notes = [] if quiet else left_out(out_dir, sweep)
+        path = write_report(out_dir, sweep, output, tune)
+        notes = [] if quiet else left_out(out_dir, sweep, tune)
     except ValueError as exc:
         raise fail(str(exc)) from None
     except OSError as exc:

@@ -8,6 +8,8 @@ line) and the label's Pareto front over its feasible trials (a step line).
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from pathlib import Path
 from typing import Any
@@ -17,7 +19,7 @@ from matplotlib.figure import Figure
 from uvms.plots.style import colours, display_name, save
 from uvms.tune.result import load_tune
 
-__all__ = ["pareto", "write_pareto"]
+__all__ = ["pareto", "tune_run_set", "write_pareto"]
 
 
 def _front(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -85,8 +87,17 @@ def _finite(value: Any) -> bool:
     return isinstance(value, int | float) and math.isfinite(value)
 
 
+def tune_run_set(result: dict[str, Any]) -> str:
+    """The fingerprint of a study's trials (what the figure draws), written into the figure's files.
+
+    The report embeds ``pareto.png`` only if its fingerprint is that of the ``tune.json`` it shows.
+    """
+    text = json.dumps(result["labels"], sort_keys=True, allow_nan=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
 def write_pareto(folder: str | Path) -> list[Path]:
     """Draw the Pareto figure of the study in ``folder`` into ``folder/pareto.png`` (and ``.svg``)."""
     folder = Path(folder)
-    fig = pareto(load_tune(folder))
-    return save(fig, folder / "pareto")
+    result = load_tune(folder)
+    return save(pareto(result), folder / "pareto", tune_run_set(result))

@@ -34,9 +34,11 @@ from uvms.io import (
     versions,
 )
 from uvms.plots.fingerprint import figure_run_set, run_set, sweep_run_set
+from uvms.plots.pareto import tune_run_set
 from uvms.plots.sweep import RMS_COLUMNS, field_axis
 from uvms.scenario import Scenario
 from uvms.sweeps.summary import summarise
+from uvms.tune.result import load_tune
 
 REPORT_NAME = "report.html"
 """File name of the page inside the comparison's directory, unless told otherwise."""
@@ -203,6 +205,26 @@ class SweepPart:
 
 
 @dataclass(frozen=True)
+class TuneRow:
+    """One line of the fair Table 1: a label at its tuned or its default gains, on the test seeds."""
+
+    label: str
+    which: str
+    gains: list[tuple[str, str]]
+    cells: list[Num]
+    budget: str
+
+
+@dataclass(frozen=True)
+class TunePart:
+    """The tuning study's section: its facts, the fair Table 1 and the Pareto figure."""
+
+    facts: list[tuple[str, str]]
+    rows: list[TuneRow]
+    figure: Fig
+
+
+@dataclass(frozen=True)
 class Versions:
     """The package versions of each result and of the report."""
 
@@ -246,7 +268,11 @@ def find_sweep(out_dir: str | os.PathLike[str]) -> Path | None:
     return None
 
 
-def build_report(out_dir: str | os.PathLike[str], sweep_dir: str | os.PathLike[str] | None = None) -> str:
+def build_report(
+    out_dir: str | os.PathLike[str],
+    sweep_dir: str | os.PathLike[str] | None = None,
+    tune_dir: str | os.PathLike[str] | None = None,
+) -> str:
     """The HTML page of a comparison (and of a sweep), as text.
 
     Parameters
@@ -257,6 +283,9 @@ def build_report(out_dir: str | os.PathLike[str], sweep_dir: str | os.PathLike[s
         A finished sweep directory (``uvms sweep --out DIR2``; its figures from ``uvms plot
         DIR2``) to include. None (the default) includes none: the page shows only what it is
         told to, never a sweep found beside the comparison.
+    tune_dir
+        A tuning study's directory (``uvms tune --out DIR3``, or its ``tune.json``) to include:
+        its fair Table 1 and its Pareto figure. None includes none.
 
     Returns
     -------
@@ -272,37 +301,51 @@ def build_report(out_dir: str | os.PathLike[str], sweep_dir: str | os.PathLike[s
         --out DIR`` first), if its ``table1.json`` or ``run.json`` cannot be read, or if
         ``sweep_dir`` is given and holds no finished sweep.
     """
-    return _template().render(_load(out_dir, sweep_dir))
+    return _template().render(_load(out_dir, sweep_dir, tune_dir))
 
 
-def left_out(out_dir: str | os.PathLike[str], sweep_dir: str | os.PathLike[str] | None = None) -> list[str]:
+def left_out(
+    out_dir: str | os.PathLike[str],
+    sweep_dir: str | os.PathLike[str] | None = None,
+    tune_dir: str | os.PathLike[str] | None = None,
+) -> list[str]:
     """Why figures of :func:`build_report`'s page are left out: one line per figure, none if none.
 
     Each line names the figure and both fingerprints (the figure's and its tables' run set), or
     says that the figure carries none, and which command draws it again. Raises as
     :func:`build_report`.
     """
-    page = _load(out_dir, sweep_dir)
-    figures = [*page["figures"], *([] if page["sweep"] is None else page["sweep"].figures)]
+    page = _load(out_dir, sweep_dir, tune_dir)
+    figures = [
+        *page["figures"],
+        *([] if page["sweep"] is None else page["sweep"].figures),
+        *([] if page["tune"] is None else [page["tune"].figure]),
+    ]
     return [f.note for f in figures if f.note]
 
 
-def _load(out_dir: str | os.PathLike[str], sweep_dir: str | os.PathLike[str] | None) -> dict[str, Any]:
+def _load(
+    out_dir: str | os.PathLike[str],
+    sweep_dir: str | os.PathLike[str] | None,
+    tune_dir: str | os.PathLike[str] | None = None,
+) -> dict[str, Any]:
     comparison = load_comparison(Path(out_dir))
     stored = None if sweep_dir is None else (Path(sweep_dir), load_sweep(Path(sweep_dir)))
-    return context(comparison, stored)
+    tuned = None if tune_dir is None else (Path(tune_dir), load_tune(Path(tune_dir)))
+    return context(comparison, stored, tuned)
 
 
 def write_report(
     out_dir: str | os.PathLike[str],
     sweep_dir: str | os.PathLike[str] | None = None,
     path: str | os.PathLike[str] | None = None,
+    tune_dir: str | os.PathLike[str] | None = None,
 ) -> Path:
     """Write :func:`build_report`'s page atomically (a temporary file beside it, then a rename).
 
     Parameters
     ----------
-    out_dir, sweep_dir
+    out_dir, sweep_dir, tune_dir
         As :func:`build_report`.
     path
         Where to write the page; default ``out_dir/report.html``.
@@ -320,7 +363,7 @@ def write_report(
     target = Path(out_dir) / REPORT_NAME if path is None else Path(path)
     if target.is_dir():
         raise ValueError(f"{target} is a directory; give the page's file name, e.g. {target / REPORT_NAME}")
-    text = build_report(out_dir, sweep_dir)
+    text = build_report(out_dir, sweep_dir, tune_dir)
 
     def write(tmp: Path) -> None:
         tmp.write_text(text, encoding="utf-8")
@@ -345,14 +388,19 @@ def _template() -> jinja2.Template:
 # --- the page's data ----------------------------------------------------------------------------
 
 
-def context(comparison: ComparisonRecord, sweep: tuple[Path, SweepData] | None) -> dict[str, Any]:
-    """Everything the template shows, from the records of a comparison and of a sweep."""
+def context(
+    comparison: ComparisonRecord,
+    sweep: tuple[Path, SweepData] | None,
+    tune: tuple[Path, dict[str, Any]] | None = None,
+) -> dict[str, Any]:
+    """Everything the template shows, from the records of a comparison, a sweep and a tuning study."""
     toc = [
         ("table1-section", "Table 1"),
         ("figures", "Figures"),
         ("runs", "Runs, seeds and gains"),
         ("scenario", "Scenario"),
         *([("sweep", "Sweep")] if sweep is not None else []),
+        *([("tune", "Tuning on equal terms")] if tune is not None else []),
         ("versions", "Versions"),
     ]
     return {
@@ -366,6 +414,7 @@ def context(comparison: ComparisonRecord, sweep: tuple[Path, SweepData] | None) 
         "runs": _runs(comparison),
         "scenario": _scenario(comparison),
         "sweep": None if sweep is None else _sweep(*sweep),
+        "tune": None if tune is None else _tune(*tune),
         "versions": _versions(comparison, None if sweep is None else sweep[1]),
     }
 
@@ -545,6 +594,54 @@ def _sweep(sweep: Path, data: SweepData) -> SweepPart:
         ),
     ]
     return SweepPart(facts, data.labels, _sweep_summary(data), figures)
+
+
+def _tune(folder: Path, data: dict[str, Any]) -> TunePart:
+    """The fair Table 1 of a study (``tune.json``) and its Pareto figure."""
+    budget = data["budget"]
+    limits = ", ".join(f"{m} ≤ {_fmt(v)}" for m, v in budget["limits"].items()) or "none"
+    if budget.get("reference"):
+        limits += f" (from {budget['reference']} at its default gains on the training seeds)"
+    facts = [
+        ("directory", f"{folder} (given with --tune)"),
+        ("labels", ", ".join(data["labels"])),
+        ("trials per label", _fmt(data.get("trials"))),
+        ("training / test seeds", f"{len(data.get('train_seeds', []))} / {len(data.get('test_seeds', []))}"),
+        ("seed", _fmt(data.get("seed"))),
+        ("duration", f"{_fmt(data.get('duration'))} s"),
+        ("budget", limits),
+        ("within budget in the search", ", ".join(budget.get("met_by", [])) or "no label"),
+        ("objective", _fmt(data.get("objective", "-"))),
+    ]
+    rows = []
+    for label, entry in data["labels"].items():
+        for which, r in (("tuned", entry), ("default", entry["default"])):
+            gains = {**(r.get("gains") or {}), **(r.get("observer_gains") or {})}
+            cells = [
+                _num(_float(r.get(name)), name, 4, label=label)
+                for name in (
+                    "test_rms",
+                    "test_rms_x",
+                    "test_rms_y",
+                    "control_energy",
+                    "hf_share",
+                    "chattering",
+                )
+            ]
+            miss = ", ".join(f"{m} +{100 * v:.3g} %" for m, v in (r.get("budget_miss") or {}).items())
+            text = "yes" if r.get("within_budget") else f"no ({miss})" if miss else "no"
+            diverged = f"; {r['diverged']} diverged" if r.get("diverged") else ""
+            rows.append(TuneRow(label, which, _gains(gains), cells, text + diverged))
+    figure = _figure(
+        folder / "pareto.png" if folder.is_dir() else folder.with_name("pareto.png"),
+        "Pareto: RMS against control energy of every trial",
+        "Each trial of the search, per label: the mean RMS tracking error [mm] against the mean control "
+        "energy [N² s] over the training seeds; filled within the budget, hollow over it; the square is "
+        "the default gains, the star the chosen ones, the dashed line the energy limit.",
+        f"uvms tune ... --out {folder} (it draws pareto.png)",
+        (tune_run_set(data), "the study's tune.json"),
+    )
+    return TunePart(facts, rows, figure)
 
 
 def _sweep_summary(data: SweepData) -> SweepSummary:
