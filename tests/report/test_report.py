@@ -656,3 +656,28 @@ def test_chromium_renders_the_report(results: Path, tmp_path: Path) -> None:
     violet = (np.abs(image[..., :3] - np.array([0xCC, 0x79, 0xA7]) / 255) < 0.08).all(axis=2)
     assert violet.sum() > 200
     assert np.isfinite(image).all()
+
+
+def test_a_tuning_study_adds_its_fair_table_and_pareto_figure(results: Path, tmp_path: Path) -> None:
+    study = tmp_path / "tune"
+    invoke("tune", "--labels", "csmc,nftsmc+do", "--trials", "2", "--train-seeds", "1", "--test-seeds", "1",
+           "--duration", "0.2", "--out", str(study), "-q")  # fmt: skip
+    stored = json.loads((study / "tune.json").read_text())
+    text = build_report(results / "compare", tune_dir=study)
+    found = parse(text)
+    assert not found.errors
+    assert "tune" in found.ids
+    assert "pareto" in found.ids
+    rows = found.tables["tune-table"][1:]
+    assert [(r[0].text, r[1].text) for r in rows] == [
+        ("csmc", "tuned"), ("csmc", "default"), ("nftsmc+do", "tuned"), ("nftsmc+do", "default")
+    ]  # fmt: skip
+    shown = [float(c.attrs["data-value"]) for c in cells(found.tables["tune-table"], "test_rms")]
+    expected = [
+        r[k]["test_rms"] if k else r["test_rms"] for r in stored["labels"].values() for k in ("", "default")
+    ]
+    assert shown == expected
+    assert "tune" not in parse(build_report(results / "compare")).ids  # only when given
+    # a figure drawn from another study is left out, with a note
+    (study / "tune.json").write_text(json.dumps({**stored, "labels": {"csmc": stored["labels"]["csmc"]}}))
+    assert any("pareto.png is left out" in note for note in left_out(results / "compare", tune_dir=study))

@@ -126,11 +126,12 @@ def test_an_interrupted_study_resumes_without_repeating_a_finished_trial(
     _, whole = study
     real = uvms.tune.study.evaluate
     calls: list[int] = []
+    stop = [True]
 
     def stop_at_the_fifth(scenario: Any, trials: Any, seeds: Any) -> Any:
         calls.append(len(trials))
-        if len(calls) == 5:
-            raise KeyboardInterrupt
+        if stop[0] and len(calls) == 5:
+            raise KeyboardInterrupt  # as Ctrl-C in the batch kernel raises it (run_resolved)
         return real(scenario, trials, seeds)
 
     monkeypatch.setattr(uvms.tune.study, "evaluate", stop_at_the_fifth)
@@ -144,6 +145,7 @@ def test_an_interrupted_study_resumes_without_repeating_a_finished_trial(
         states = [t.state for t in optuna.load_study(study_name=label, storage=storage).trials]
         assert states == [TrialState.COMPLETE] * 4 + [TrialState.RUNNING]  # asked, not told
     calls.clear()
+    stop[0] = False
     with pytest.raises(TuneError, match="already holds a tuning study; give --resume"):
         uvms.tune(**TINY, out=out)
     resumed = uvms.tune(**TINY, out=out, resume=True)
