@@ -1,6 +1,6 @@
 """Build the three preset model files from their sourced numbers.
 
-Every input number below is copied from a cited source (see SOURCES.md, which
+Every input number below is copied from a cited source (see docs/presets.md, which
 names file, commit and licence); every derived number is computed here, so
 the derivation can be re-run and audited:
 
@@ -88,7 +88,9 @@ def cylinder_volume(radius: float, length: float) -> float:
     return PI * radius**2 * length
 
 
-def strip_added_mass(rho: float, radius: float, length: float, axis: str, ca: float = 1.0, axial: float = 0.1):
+def strip_added_mass(
+    rho: float, radius: float, length: float, axis: str, ca: float = 1.0, axial: float = 0.1
+):
     """Slender-body strip theory for a circular cylinder, in axes parallel to the link's.
 
     normal translation: Ca rho pi r^2 l; axial translation: `axial` x displaced mass;
@@ -192,7 +194,18 @@ def body_block(b: dict) -> str:
     return "\n".join(out)
 
 
-def write_model(path: Path, header: str, name: str, description: str, references: list[str], water, bodies, frames, extra_sources) -> None:
+def write_model(
+    path: Path,
+    header: str,
+    name: str,
+    description: str,
+    references: list[str],
+    water,
+    bodies,
+    frames,
+    extra_sources,
+    tail=(),
+) -> None:
     parts = [header.rstrip(), "", "format = 1", f"name = {fstr(name)}", f"description = {fstr(description)}"]
     parts.append("references = [\n" + "\n".join("  " + fstr(r) + "," for r in references) + "\n]")
     parts.append("")
@@ -218,6 +231,7 @@ def write_model(path: Path, header: str, name: str, description: str, references
         parts.append(f"body = {fstr(f['body'])}")
         parts.append(f"xyz = {fvec(f['xyz'])}")
         parts.append(f"rpy = {fvec(f['rpy'])}")
+    parts.extend(tail)
     path.write_text("\n".join(parts) + "\n")
 
 
@@ -236,7 +250,9 @@ PORT_VNF = (
     "a Python port of [vB22] Table A1"
 )
 BLUE_WATER = {"density": 1000.0, "gravity": 9.82, "drag_points": 4}
-LABEL = "label (measured/CAD/estimated) not verified: the paper text was not readable here, see SOURCES.md"
+LABEL = (
+    "label (measured/CAD/estimated) not verified: the paper text was not readable here, see docs/presets.md"
+)
 
 blue_vehicle = {
     "name": "vehicle",
@@ -258,19 +274,94 @@ blue_vehicle = {
     },
 }
 
+# ----------------------------------------------------------------------------
+# BlueROV2 Heavy thruster layout and T200 curve (both BlueROV2 presets carry them)
+# ----------------------------------------------------------------------------
+
+
+def rz(a: float) -> np.ndarray:
+    return rpy_matrix(0.0, 0.0, a)
+
+
+r1234 = np.array([0.156, 0.111, 0.085])
+r5678 = np.array([0.12, 0.218, 0.0])
+e1234 = np.array([1.0, -1.0, 0.0]) / math.sqrt(2.0)
+alpha_h = [0.0, 5.05, 1.91, PI]
+alpha_v = [0.0, 4.15, 1.01, PI]
+beta_h = [0.0, PI / 2, 3 * PI / 2, PI]  # 3*pi/2 for T3: [P-VNF] notes "paper has the wrong angle"
+
+
+# alpha = (0, 5.05, 1.91, pi) are the mirror angles 2pi - 2 atan(y0/x0) = 5.0464 and pi - 2 atan(y0/x0) = 1.9048
+# rounded to 2 decimals (vertical: 4.1482, 1.0066): they put the thrusters at the four mirrored corners
+# (+-x0, +-y0) to within 1 mm. We write the exact corners, with the signs Rz(alpha) gives.
+def corner(r0: np.ndarray, a: float) -> np.ndarray:
+    r = rz(a) @ r0
+    return np.array([math.copysign(r0[0], r[0]), math.copysign(r0[1], r[1]), r0[2]])
+
+
+thrusters = []
+for i in range(4):
+    thrusters.append((f"T{i + 1}", corner(r1234, alpha_h[i]), rz(beta_h[i]) @ e1234))
+for i in range(4):
+    thrusters.append((f"T{i + 5}", corner(r5678, alpha_v[i]), np.array([0.0, 0.0, -1.0])))
+
+# The T200's lag: [vB22] (as read by [P-VNF]) filters the static thrust by
+# K(s) = (6136 s + 108700) / (s^3 + 89 s^2 + 9258 s + 108700), unit DC gain. A first-order lag with
+# the same mean delay (first moment of the impulse response: a1/a0 of the denominator minus b1/b0 of
+# the numerator) has T_c = (9258 - 6136) / 108700 s.
+T200_TIME_CONSTANT = (9258.0 - 6136.0) / 108700.0
+
+import csv
+
+with open(OUT / "t200_16v.csv") as fh:
+    rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))][1:]
+pwm_all = [float(r[0]) for r in rows]
+fN_all = [float(r[7]) for r in rows]
+keep = [
+    i for i, pw in enumerate(pwm_all) if int(pw) % 20 == 0 or int(pw) in (1464, 1468, 1472, 1528, 1532, 1536)
+]
+BR_T200 = "[BR-T200] Blue Robotics, T200 Public Performance Data 10-20 V, September 2019 (xlsx; sheet 16 V); copy in [P-VNF] rosbags/T200/"
+THRUSTER_SOURCES = {
+    "thrusters.position": "[vB22] via [P-VNF]: r = Rz(alpha_i) r0, r0 = (0.156, 0.111, 0.085) m for T1-T4 with alpha = (0, 5.05, 1.91, pi); r0 = (0.12, 0.218, 0) m for T5-T8 with alpha = (0, 4.15, 1.01, pi); NED body axes, origin at the CG; the alphas are rounded mirror angles, so the exact mirrored corners are written (differences < 1 mm)",
+    "thrusters.direction": "[vB22] via [P-VNF]: e = Rz(beta_i) (1, -1, 0)/sqrt2 for T1-T4 with beta = (0, pi/2, 3pi/2, pi) (T3: 3pi/2, not the paper's angle, see docs/presets.md); (0, 0, -1) (up) for T5-T8; thrust along +direction for a positive command",
+    "thrusters.time_constant": f"derived: the first-order lag with the mean delay of [vB22]'s K(s) = (6136 s + 108700)/(s^3 + 89 s^2 + 9258 s + 108700) (via [P-VNF]): (9258 - 6136)/108700 = {T200_TIME_CONSTANT:.6g} s",
+    "curves.t200_16v": "[BR-T200] 16 V sheet, every 20 us plus the dead-band edges; force_kgf x 9.80665. [vB22]'s own static curve (a 9th-order polynomial in the normalised input) peaks at 30.6 N and is not monotone above V = 0.972, so the measured sheet is used",
+}
+thruster_lines = []
+for name, r, e in thrusters:
+    thruster_lines += [
+        "",
+        "[[thrusters]]",
+        f"name = {fstr(name)}",
+        f"position = {fvec(r)}",
+        f"direction = {fvec(e)}",
+        'curve = "t200_16v"',
+        f"time_constant = {fnum(T200_TIME_CONSTANT)}",
+    ]
+thruster_lines += [
+    "",
+    "[curves.t200_16v]",
+    f"command = {fvec([pwm_all[i] for i in keep])}",
+    f"thrust = {fvec([round(fN_all[i], 4) for i in keep])}",
+    'command_unit = "PWM us (1500 = stop)"',
+    "voltage = 16.0",
+]
+
 write_model(
     OUT / "bluerov2-heavy.toml",
-    "# BlueROV2 Heavy, von Benzon et al. 2022 Table A1. Generated by build.py; see SOURCES.md.",
+    "# bluerov2-heavy: made by docs/presets/build.py from the sourced inputs; every number's source is in [sources] and docs/presets.md.",
     "bluerov2-heavy",
     "BlueROV2 Heavy (8 x T200), von Benzon et al. 2022 Table A1; fresh water rho = 1000, g = 9.82 as in the paper's simulator ports",
-    [VB22, PORT_VNF],
+    [VB22, PORT_VNF, BR_T200],
     BLUE_WATER,
     [blue_vehicle],
     [],
     {
         "water.density": "[vB22] simulator: rho = 1000 kg/m^3 (fresh water), as in [P-VNF] (rho=1000.0)",
         "water.gravity": "[vB22] simulator: g = 9.82 m/s^2, as in [P-VNF] (self.g = 9.82)",
+        **THRUSTER_SOURCES,
     },
+    thruster_lines,
 )
 
 # ----------------------------------------------------------------------------
@@ -327,7 +418,9 @@ alpha_vehicle.update(
             mass="[vB22] 13.5 kg + Reach Alpha M3 inline base module 0.341 kg [RKIN][KOL], lumped (rigidly fixed to the vehicle)",
             com="lumped: vehicle CG at origin [vB22] + M3 inline module com at its collision-cylinder centre [RSDK], mounted per [TUHH]",
             inertia="lumped with the parallel-axis theorem: [vB22] diag(0.26, 0.23, 0.37) + M3 inline as a solid cylinder r = 0.02 m, l = 0.15 m [RSDK]",
-            volume="[vB22] 0.0134 m^3 + M3 inline cylinder pi r^2 l (r = 0.02, l = 0.15) [RSDK]; " + DERIVED + " for the module",
+            volume="[vB22] 0.0134 m^3 + M3 inline cylinder pi r^2 l (r = 0.02, l = 0.15) [RSDK]; "
+            + DERIVED
+            + " for the module",
             cob="volume-weighted: [vB22] CB (0, 0, -0.01) and the M3 inline cylinder centre",
             added_mass="[vB22] Table A1, unchanged: the M3 inline module's own added mass (< 3 % of the vehicle's) and drag are neglected",
         ),
@@ -353,7 +446,13 @@ def arm_link_body(name, parent, parts_in_link, vols, hydro_cyl, joint, rho, src_
         "volume": vol,
         "cob": cob,
         "hydro_origin": (np.asarray(c, float), [0.0, 0.0, 0.0]),
-        "cylinder": {"start": np.asarray(c, float) - 0.5 * l * a, "axis": a, "length": l, "diameter": 2 * r, "cd": 1.2},
+        "cylinder": {
+            "start": np.asarray(c, float) - 0.5 * l * a,
+            "axis": a,
+            "length": l,
+            "diameter": 2 * r,
+            "cd": 1.2,
+        },
         "joint": joint,
         "sources": {
             "mass": src_mass,
@@ -389,7 +488,12 @@ alpha_bodies.append(
         [solid_cylinder(0.194, R_ALPHA, l_e, [0, 0, l_e / 2], "z")],
         [(cylinder_volume(R_ALPHA, l_e), [0, 0, l_e / 2])],
         (R_ALPHA, l_e, [0, 0, l_e / 2], "z"),
-        {"type": "revolute", "axis": [0, 0, 1], "xyz": mount_R @ np.array([0, 0, 0.014]) + mount_p, "rpy": [0, 0, 0]},
+        {
+            "type": "revolute",
+            "axis": [0, 0, 1],
+            "xyz": mount_R @ np.array([0, 0, 0.014]) + mount_p,
+            "rpy": [0, 0, 0],
+        },
         rho_b,
         A_SRC_MASS.format(m=0.194),
         "[RSDK] alpha_axis_e: origin xyz (0, 0, 0.014) in alpha_m3_inline_link, axis (0, 0, 1); composed with the mount [TUHH] "
@@ -418,7 +522,10 @@ alpha_bodies.append(
         rho_b,
         A_SRC_MASS.format(m=0.429) + ", split over the three [RSDK] collision cylinders by volume",
         "[RSDK] alpha_axis_d: origin xyz (-0.02, 0, 0.033), axis (0, 1, 0)",
-        {"added_mass": "strip theory on the main cylinder d = 0.04 m, l = 0.145 m along link z at hydro_origin; the two 0.04 m joint bosses count in mass, volume and CB only; " + DERIVED},
+        {
+            "added_mass": "strip theory on the main cylinder d = 0.04 m, l = 0.145 m along link z at hydro_origin; the two 0.04 m joint bosses count in mass, volume and CB only; "
+            + DERIVED
+        },
     )
 )
 
@@ -442,12 +549,19 @@ alpha_bodies.append(
 l_b = 0.10975
 jaw_base_z = 0.09975  # alpha_jaws_joint origin in m1_link
 finger_box = (0.012, 0.03, 0.09)
-finger_c = [np.array([0, 0.0155 - 0.008, jaw_base_z + 0.0069 + 0.045]), np.array([0, -0.0155 + 0.008, jaw_base_z + 0.0069 + 0.045])]
+finger_c = [
+    np.array([0, 0.0155 - 0.008, jaw_base_z + 0.0069 + 0.045]),
+    np.array([0, -0.0155 + 0.008, jaw_base_z + 0.0069 + 0.045]),
+]
 
 
 def box_part(mass, dims, centre):
     a, b, c = dims
-    return Part(mass, centre, np.diag([mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12, mass * (a * a + b * b) / 12]))
+    return Part(
+        mass,
+        centre,
+        np.diag([mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12, mass * (a * a + b * b) / 12]),
+    )
 
 
 jaw_tip_z = jaw_base_z + 0.0069 + 0.09  # finger pivot + finger box length: 0.19665
@@ -471,19 +585,21 @@ alpha_bodies.append(
         "base 0.023 kg + 2 fingers 0.055 kg [EP] (total 0.466 kg)",
         "[RSDK] alpha_axis_b: origin xyz (0.02, 0, 0.033), rpy (0, 0, 2.09439), axis (0, 0, -1); the jaw axis_a (prismatic) is frozen closed",
         {
-            "volume": "m1 cylinder pi r^2 l (r = 0.02, l = 0.10975, it already covers the jaw base) + two finger boxes 0.012 x 0.03 x 0.09 m [RSDK]; " + DERIVED,
-            "added_mass": f"strip theory on one cylinder d = 0.04 m from the B joint to the jaw tip, l = {jaw_tip_z:.5g} m along link z, at hydro_origin; " + DERIVED,
+            "volume": "m1 cylinder pi r^2 l (r = 0.02, l = 0.10975, it already covers the jaw base) + two finger boxes 0.012 x 0.03 x 0.09 m [RSDK]; "
+            + DERIVED,
+            "added_mass": f"strip theory on one cylinder d = 0.04 m from the B joint to the jaw tip, l = {jaw_tip_z:.5g} m along link z, at hydro_origin; "
+            + DERIVED,
         },
     )
 )
 
 write_model(
     OUT / "bluerov2-heavy-alpha.toml",
-    "# BlueROV2 Heavy [vB22] carrying a 4-joint arm with the Reach Alpha 5 kinematics. Generated by build.py; see SOURCES.md.\n"
+    "# bluerov2-heavy-alpha: made by docs/presets/build.py from the sourced inputs; every number's source is in [sources] and docs/presets.md.\n"
     "# The arm's hydrodynamics are derived from cylinders, not identified.",
     "bluerov2-heavy-alpha",
     "BlueROV2 Heavy (von Benzon et al. 2022) with a Reach Alpha 5 arm (joints E, D, C, B; jaws closed), mounted under the front (a choice); arm hydrodynamics derived from cylinders, not identified",
-    [VB22, PORT_VNF, REACH, RKIN, KOLANO, PALMER, TUHH],
+    [VB22, PORT_VNF, BR_T200, REACH, RKIN, KOLANO, PALMER, TUHH],
     BLUE_WATER,
     alpha_bodies,
     [{"name": "end_effector", "body": "m1_link", "xyz": [0, 0, jaw_tip_z], "rpy": [0, 0, 0]}],
@@ -492,7 +608,9 @@ write_model(
         "water.gravity": "[vB22] simulator: g = 9.82 m/s^2, as in [P-VNF]",
         "mount": "choice: arm base frame per [TUHH], converted FLU -> FRD: xyz (0.203, 0, 0.1317) m, rpy (0, 0, 0) in the vehicle frame; [TUHH]'s BlueROV2 base frame is taken to coincide with [vB22]'s CG origin (assumption)",
         "frames.end_effector": "jaw tip with the jaws closed: jaws joint z 0.09975 + finger pivot 0.0069 + finger length 0.09 [RSDK] = 0.19665 m along m1_link z",
+        **THRUSTER_SOURCES,
     },
+    thruster_lines,
 )
 
 # ----------------------------------------------------------------------------
@@ -558,7 +676,12 @@ def bbox(d):
     return d[0] * d[1] * d[2]
 
 
-total_volume_bbox = sum(bbox(v) for v in o7.values()) + bbox(grip["end_effector"]) + 2 * bbox(grip["finger"]) + 2 * bbox(grip["finger_tip"])
+total_volume_bbox = (
+    sum(bbox(v) for v in o7.values())
+    + bbox(grip["end_effector"])
+    + 2 * bbox(grip["finger"])
+    + 2 * bbox(grip["finger_tip"])
+)
 o7_mass = {k: total_mass * bbox(v) / total_volume_bbox for k, v in o7.items()}
 # parallel_gripper.xacro divides by total_volume (not total_volume_bbox): reproduced as written
 g_mass = {k: total_mass * bbox(v) / total_volume for k, v in grip.items()}
@@ -578,7 +701,9 @@ def g_part(k):
 anchor_p = T3 @ np.array([1.3, -0.5, -0.615])
 anchor_R = T3  # = Rx(pi): rpy (pi, 0, 0)
 base_part = o7_part("base").moved(anchor_R, anchor_p)
-base_vol = total_volume * bbox(o7["base"]) / total_volume_bbox  # the [O7] hydro model's own volume for the base
+base_vol = (
+    total_volume * bbox(o7["base"]) / total_volume_bbox
+)  # the [O7] hydro model's own volume for the base
 base_cb = base_part.com
 rex_lumped = lump([rex_part, base_part])
 rex_vol_l = rex_vol + base_vol
@@ -619,7 +744,8 @@ def o7_link(name, parent, parts, cyl, joint, src_joint, extra=None, mass_note=No
         cyl,
         joint,
         rho_r,
-        mass_note or f"[O7] {part_mass:.6g} kg = 54 kg x link bbox volume / sum of bbox volumes (serial_arm.xacro link_box_inertial, as simulated)",
+        mass_note
+        or f"[O7] {part_mass:.6g} kg = 54 kg x link bbox volume / sum of bbox volumes (serial_arm.xacro link_box_inertial, as simulated)",
         src_joint,
         dict(
             {
@@ -640,7 +766,9 @@ rex_bodies.append(
         {"type": "revolute", "axis": [0, 0, 1], "xyz": anchor_p, "rpy": [PI, 0, 0], "friction": 100.0},
         "[O7] joint azimuth: base -> shoulder_link, no origin (identity), axis z, damping 100 (friction 150 N m Coulomb omitted); "
         "composed with the anchor [UUV] rexrov_oberon7.xacro origin xyz (1.3, -0.5, -0.615) rpy 0 in FLU -> FRD xyz (1.3, 0.5, 0.615), rpy (pi, 0, 0)",
-        {"added_mass": "strip theory on the [O7] collision cylinder r = 0.5 x 0.136368, l = 0.239627 along z at the com; derived from cylinders, not identified"},
+        {
+            "added_mass": "strip theory on the [O7] collision cylinder r = 0.5 x 0.136368, l = 0.239627 along z at the com; derived from cylinders, not identified"
+        },
     )
 )
 rex_bodies.append(
@@ -649,7 +777,13 @@ rex_bodies.append(
         "shoulder_link",
         [o7_part("upper_arm")],
         (0.5 * 0.141889, 0.616809, o7["upper_arm"][3], "x"),
-        {"type": "revolute", "axis": [0, 0, 1], "xyz": [0.06955, 0.00015, 0.01536], "rpy": [0.5 * PI, 0, 0], "friction": 50.0},
+        {
+            "type": "revolute",
+            "axis": [0, 0, 1],
+            "xyz": [0.06955, 0.00015, 0.01536],
+            "rpy": [0.5 * PI, 0, 0],
+            "friction": 50.0,
+        },
         "[O7] joint shoulder: origin xyz (0.06955, 0.00015, 0.01536) rpy (pi/2, 0, 0), axis z, damping 50 (Coulomb 150 omitted)",
     )
 )
@@ -659,7 +793,13 @@ rex_bodies.append(
         "upper_arm",
         [o7_part("elbow_link")],
         (0.5 * 0.155124, 0.245312, o7["elbow_link"][3], "y"),
-        {"type": "revolute", "axis": [0, 0, 1], "xyz": [0.55616, -0.01229, 0], "rpy": [0, 0, 0], "friction": 50.0},
+        {
+            "type": "revolute",
+            "axis": [0, 0, 1],
+            "xyz": [0.55616, -0.01229, 0],
+            "rpy": [0, 0, 0],
+            "friction": 50.0,
+        },
         "[O7] joint elbow: origin xyz (0.55616, -0.01229, 0) rpy 0, axis z, damping 50 (Coulomb 150 omitted)",
     )
 )
@@ -669,9 +809,17 @@ rex_bodies.append(
         "elbow_link",
         [o7_part("forearm")],
         (0.5 * 0.151455, 0.334827, o7["forearm"][3], "z"),
-        {"type": "revolute", "axis": [0, 0, 1], "xyz": [0.1349014, -0.1936267, 0], "rpy": [0.5 * PI, 0, 0], "friction": 300.0},
+        {
+            "type": "revolute",
+            "axis": [0, 0, 1],
+            "xyz": [0.1349014, -0.1936267, 0],
+            "rpy": [0.5 * PI, 0, 0],
+            "friction": 300.0,
+        },
         "[O7] joint roll: origin xyz (0.1349014, -0.1936267, 0) rpy (pi/2, 0, 0), axis z, damping 300 (Coulomb 1000 omitted)",
-        {"com": "[O7] forearm_com (0, 0, 0.5 x 0.31595760629823427) (the forearm mesh volume is -nan in the xacro notes)"},
+        {
+            "com": "[O7] forearm_com (0, 0, 0.5 x 0.31595760629823427) (the forearm mesh volume is -nan in the xacro notes)"
+        },
     )
 )
 rex_bodies.append(
@@ -680,7 +828,13 @@ rex_bodies.append(
         "forearm",
         [o7_part("wrist_link")],
         (0.5 * 0.130374, 0.219204, o7["wrist_link"][3], "x"),
-        {"type": "revolute", "axis": [0, 0, 1], "xyz": [0, 0, 0.31595760629823427], "rpy": [-0.5 * PI, -0.5 * PI, 0], "friction": 10.0},
+        {
+            "type": "revolute",
+            "axis": [0, 0, 1],
+            "xyz": [0, 0, 0.31595760629823427],
+            "rpy": [-0.5 * PI, -0.5 * PI, 0],
+            "friction": 10.0,
+        },
         "[O7] joint pitch: origin xyz (0, 0, 0.31595760629823427) rpy (-pi/2, -pi/2, 0), axis z, damping 10 (Coulomb 10 omitted)",
     )
 )
@@ -688,7 +842,11 @@ rex_bodies.append(
 # gripper: end_effector link + two fingers + two finger tips, jaws closed (joint angles 0)
 R_tipL = rpy_matrix(PI, 0, 0)
 R_fR = rpy_matrix(PI, PI, PI)
-fL_p, fR_p, tip_p = np.array([0.0444267, 0.0391376, 0]), np.array([0.0444267, -0.0391376, 0]), np.array([0.06431, 0, 0])
+fL_p, fR_p, tip_p = (
+    np.array([0.0444267, 0.0391376, 0]),
+    np.array([0.0444267, -0.0391376, 0]),
+    np.array([0.06431, 0, 0]),
+)
 grip_parts = [
     g_part("end_effector"),
     g_part("finger").moved(np.eye(3), fL_p),
@@ -696,7 +854,9 @@ grip_parts = [
     g_part("finger").moved(R_fR, fR_p),
     g_part("finger_tip").moved(np.eye(3), tip_p).moved(R_fR, fR_p),
 ]
-grip_tip_x = 0.0444267 + 0.06431 + grip["finger_tip"][1]  # finger pivot + tip joint + tip bbox length: 0.21079
+grip_tip_x = (
+    0.0444267 + 0.06431 + grip["finger_tip"][1]
+)  # finger pivot + tip joint + tip bbox length: 0.21079
 g_d, g_l = 0.10, grip_tip_x
 rex_bodies.append(
     o7_link(
@@ -704,7 +864,13 @@ rex_bodies.append(
         "wrist_link",
         grip_parts,
         (0.5 * g_d, g_l, [0.5 * g_l, 0, 0], "x"),
-        {"type": "revolute", "axis": [1, 0, 0], "xyz": [0.19304, 0, 0], "rpy": [-0.5 * PI, 0, 0], "friction": 10.0},
+        {
+            "type": "revolute",
+            "axis": [1, 0, 0],
+            "xyz": [0.19304, 0, 0],
+            "rpy": [-0.5 * PI, 0, 0],
+            "friction": 10.0,
+        },
         "[O7] parallel_gripper.xacro joint wrist: wrist_link -> end_effector, origin xyz (0.19304, 0, 0) rpy (-pi/2, 0, 0), axis x, damping 10 (Coulomb 5 omitted); "
         "the URDF link end_effector is named 'gripper' here so that the frame 'end_effector' can sit at the jaw tip",
         {
@@ -723,8 +889,8 @@ rex_bodies.append(
 
 write_model(
     OUT / "rexrov.toml",
-    "# RexROV (UUV Simulator, after Berg 2012 / Dukan 2014) carrying the UUV Simulator Oberon 7 arm (6 joints).\n"
-    "# Generated by build.py; see SOURCES.md. A scaled design, not validated; the arm's hydrodynamics are derived from cylinders, not identified.",
+    "# rexrov: made by docs/presets/build.py from the sourced inputs; every number's source is in [sources] and docs/presets.md.\n"
+    "# A scaled design, not validated; the arm's hydrodynamics are derived from cylinders, not identified.",
     "rexrov",
     "RexROV work-class ROV (UUV Simulator description files, Apache-2.0) with the UUV Simulator Oberon 7 arm (azimuth, shoulder, elbow, roll, pitch, wrist; gripper closed); sea water rho = 1028",
     [UUV, UUV_PLUGIN, OBERON],
@@ -740,80 +906,7 @@ write_model(
 )
 
 # ----------------------------------------------------------------------------
-# BlueROV2 Heavy thruster layout (issue 9): a proposal file, not a model file
-# ----------------------------------------------------------------------------
-
-
-def rz(a: float) -> np.ndarray:
-    return rpy_matrix(0.0, 0.0, a)
-
-
-r1234 = np.array([0.156, 0.111, 0.085])
-r5678 = np.array([0.12, 0.218, 0.0])
-e1234 = np.array([1.0, -1.0, 0.0]) / math.sqrt(2.0)
-alpha_h = [0.0, 5.05, 1.91, PI]
-alpha_v = [0.0, 4.15, 1.01, PI]
-beta_h = [0.0, PI / 2, 3 * PI / 2, PI]  # 3*pi/2 for T3: [P-VNF] notes "paper has the wrong angle"
-# alpha = (0, 5.05, 1.91, pi) are the mirror angles 2pi - 2 atan(y0/x0) = 5.0464 and pi - 2 atan(y0/x0) = 1.9048
-# rounded to 2 decimals (vertical: 4.1482, 1.0066): they put the thrusters at the four mirrored corners
-# (+-x0, +-y0) to within 1 mm. We write the exact corners, with the signs Rz(alpha) gives.
-def corner(r0: np.ndarray, a: float) -> np.ndarray:
-    r = rz(a) @ r0
-    return np.array([math.copysign(r0[0], r[0]), math.copysign(r0[1], r[1]), r0[2]])
-
-
-thrusters = []
-for i in range(4):
-    thrusters.append((f"T{i + 1}", corner(r1234, alpha_h[i]), rz(beta_h[i]) @ e1234))
-for i in range(4):
-    thrusters.append((f"T{i + 5}", corner(r5678, alpha_v[i]), np.array([0.0, 0.0, -1.0])))
-
-import csv
-
-with open(OUT / "t200_16v.csv") as fh:
-    rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))][1:]
-pwm_all = [float(r[0]) for r in rows]
-fN_all = [float(r[7]) for r in rows]
-keep = [i for i, pw in enumerate(pwm_all) if int(pw) % 20 == 0 or int(pw) in (1464, 1468, 1472, 1528, 1532, 1536)]
-lines = [
-    "# BlueROV2 Heavy thruster layout and T200 curve: a PROPOSAL for issue 9 ([[thrusters]] is not yet part of",
-    "# the model format, so this is a separate file and not loadable as a model). Generated by build.py; see SOURCES.md.",
-    "format = 1",
-    'name = "bluerov2-heavy-thrusters"',
-    'body = "vehicle"',
-    "references = [",
-    "  " + fstr(VB22) + ",",
-    "  " + fstr(PORT_VNF) + ",",
-    '  "[BR-T200] Blue Robotics, T200 Public Performance Data 10-20 V, September 2019 (xlsx; sheet 16 V); copy in [P-VNF] rosbags/T200/",',
-    "]",
-    "",
-    "[sources]",
-    '"position" = "[vB22] via [P-VNF]: r = Rz(alpha_i) r0, r0 = (0.156, 0.111, 0.085) m for T1-T4 with alpha = (0, 5.05, 1.91, pi); r0 = (0.12, 0.218, 0) m for T5-T8 with alpha = (0, 4.15, 1.01, pi); NED body axes, origin at the CG; the alphas are rounded mirror angles, so the exact mirrored corners are written (differences < 1 mm)"',
-    '"direction" = "[vB22] via [P-VNF]: e = Rz(beta_i) (1, -1, 0)/sqrt2 for T1-T4 with beta = (0, pi/2, 3pi/2, pi) (T3: 3pi/2, not the paper\'s angle, see SOURCES.md); (0, 0, -1) (up) for T5-T8; thrust along +direction for a positive command"',
-    '"curve" = "[BR-T200] 16 V sheet, every 20 us plus the dead-band edges; force_kgf x 9.80665"',
-    "",
-]
-for name, r, e in thrusters:
-    lines += ["[[thrusters]]", f"name = {fstr(name)}", f"position = {fvec(r)}", f"direction = {fvec(e)}", 'curve = "t200_16v"', ""]
-lines += [
-    "[curves.t200_16v]",
-    'command_unit = "PWM us (1500 = stop)"',
-    "voltage = 16.0",
-    f"command = {fvec([pwm_all[i] for i in keep])}",
-    f"thrust = {fvec([round(fN_all[i], 4) for i in keep])}",
-    f"max_forward = {fnum(max(fN_all))}",
-    f"max_reverse = {fnum(-min(fN_all))}",
-    "",
-    "[paper_thruster_model]",
-    '"note" = "[vB22] as read by [P-VNF]: static F(V) = -140.3 V^9 + 389.9 V^7 - 404.1 V^5 + 176.0 V^3 + 8.9 V (V = normalised input in [-1, 1]), then K(s) = (6136 s + 108700)/(s^3 + 89 s^2 + 9258 s + 108700); F peaks at 30.6 N at V = 0.972 and is not monotone for |V| > 0.972"',
-    "static_coefficients = [8.9, 176.0, -404.1, 389.9, -140.3]  # of V, V^3, V^5, V^7, V^9",
-    "lag_numerator = [6136.0, 108700.0]",
-    "lag_denominator = [1.0, 89.0, 9258.0, 108700.0]",
-]
-(OUT / "bluerov2-heavy-thrusters.toml").write_text("\n".join(lines) + "\n")
-
-# ----------------------------------------------------------------------------
-# a summary for SOURCES.md
+# a summary for docs/presets.md
 # ----------------------------------------------------------------------------
 if __name__ == "__main__":
     print("oberon7 masses:", {k: round(v, 5) for k, v in o7_mass.items()})
@@ -821,8 +914,20 @@ if __name__ == "__main__":
     print("total_volume_bbox", total_volume_bbox, "base_vol", base_vol)
     print("rexrov lumped mass", rex_lumped.mass, "com", rex_lumped.com)
     print("rexrov vehicle volume", rex_vol_l, "cob", rex_cob_l)
-    print("alpha vehicle mass", veh_plus_inline.mass, "com", veh_plus_inline.com, "vol", veh_vol, "cob", veh_cb)
+    print(
+        "alpha vehicle mass", veh_plus_inline.mass, "com", veh_plus_inline.com, "vol", veh_vol, "cob", veh_cb
+    )
     for b in alpha_bodies[1:] + rex_bodies[1:]:
-        print(b["name"], "m", round(b["part"].mass, 5), "com", np.round(b["part"].com, 5), "V", f"{b['volume']:.6g}", "cob", np.round(b["cob"], 5))
+        print(
+            b["name"],
+            "m",
+            round(b["part"].mass, 5),
+            "com",
+            np.round(b["part"].com, 5),
+            "V",
+            f"{b['volume']:.6g}",
+            "cob",
+            np.round(b["cob"], 5),
+        )
         print("   added_mass", [f"{x:.4g}" for x in b["added_mass"]])
     print("MA_rex eig", np.linalg.eigvalsh(MA_rex))

@@ -92,7 +92,10 @@ def check_body(b: dict, rho: float, grav: float) -> None:
     if "joint" in b:
         j = b["joint"]
         need(j["type"] in ("revolute", "prismatic"), f"{n}.joint.type")
-        need(abs(np.linalg.norm(j["axis"]) - 1) < 1e-9, f"{n}.joint.axis unit (|a| = {np.linalg.norm(j['axis'])})")
+        need(
+            abs(np.linalg.norm(j["axis"]) - 1) < 1e-9,
+            f"{n}.joint.axis unit (|a| = {np.linalg.norm(j['axis'])})",
+        )
         need(float(j.get("friction", 0.0)) >= 0, f"{n}.joint.friction >= 0")
     net = rho * grav * v - m * grav
     print(
@@ -128,17 +131,38 @@ def check_model(path: Path) -> None:
         pose[b["name"]] = (rp @ rot(j["rpy"]), rp @ np.asarray(j["xyz"], float) + pp)
     mt = sum(float(b["mass"]) for b in bodies)
     vt = sum(float(b["volume"]) for b in bodies)
-    cg = sum(float(b["mass"]) * (pose[b["name"]][0] @ np.asarray(b["com"], float) + pose[b["name"]][1]) for b in bodies) / mt
-    cb = sum(float(b["volume"]) * (pose[b["name"]][0] @ np.asarray(b["cob"], float) + pose[b["name"]][1]) for b in bodies) / vt
+    cg = (
+        sum(
+            float(b["mass"]) * (pose[b["name"]][0] @ np.asarray(b["com"], float) + pose[b["name"]][1])
+            for b in bodies
+        )
+        / mt
+    )
+    cb = (
+        sum(
+            float(b["volume"]) * (pose[b["name"]][0] @ np.asarray(b["cob"], float) + pose[b["name"]][1])
+            for b in bodies
+        )
+        / vt
+    )
     veh = byname[d["base"]["body"]]
     bg_v = float(veh["com"][2]) - float(veh["cob"][2])
     print(f"  vehicle alone: CB is {bg_v * 1000:.2f} mm above its CG (z_CG - z_CB, FRD)")
-    print(f"  whole machine at q = 0: m = {mt:.6g} kg, V = {vt:.6g} m^3, CG = {np.round(cg, 5)}, CB = {np.round(cb, 5)} (vehicle frame, FRD)")
+    print(
+        f"  whole machine at q = 0: m = {mt:.6g} kg, V = {vt:.6g} m^3, CG = {np.round(cg, 5)}, CB = {np.round(cb, 5)} (vehicle frame, FRD)"
+    )
     net = rho * grav * vt - mt * grav
-    print(f"  whole machine: rho g V = {rho * grav * vt:.6g} N, m g = {mt * grav:.6g} N, net buoyancy = {net:+.5g} N ({100 * net / (mt * grav):+.2f} % of weight)")
-    print(f"  whole machine at q = 0: CB {1000 * (cg[2] - cb[2]):.2f} mm above CG, horizontal offset {1000 * np.hypot(*(cb - cg)[:2]):.2f} mm")
+    print(
+        f"  whole machine: rho g V = {rho * grav * vt:.6g} N, m g = {mt * grav:.6g} N, net buoyancy = {net:+.5g} N ({100 * net / (mt * grav):+.2f} % of weight)"
+    )
+    print(
+        f"  whole machine at q = 0: CB {1000 * (cg[2] - cb[2]):.2f} mm above CG, horizontal offset {1000 * np.hypot(*(cb - cg)[:2]):.2f} mm"
+    )
     veh_net = rho * grav * float(veh["volume"]) - float(veh["mass"]) * grav
-    need(abs(veh_net) < 0.05 * float(veh["mass"]) * grav, f"{path.name}: vehicle |net buoyancy| < 5 % of its weight")
+    need(
+        abs(veh_net) < 0.05 * float(veh["mass"]) * grav,
+        f"{path.name}: vehicle |net buoyancy| < 5 % of its weight",
+    )
     need(abs(net) < 0.10 * mt * grav, f"{path.name}: machine |net buoyancy| < 10 % of its weight")
     need(bg_v > 0, f"{path.name}: vehicle CB above CG")
     for f in d.get("frames", []):
@@ -151,7 +175,9 @@ def check_model(path: Path) -> None:
             for xyz, rpy in chain:
                 pp, rr = pp + rr @ np.asarray(xyz, float), rr @ rot(rpy)
             ref = np.diag([1.0, -1.0, -1.0]) @ (pp + rr @ np.asarray(tip, float))
-            print(f"  same frame from the source's own FLU chain (mount as published, then FLU -> FRD): {np.round(ref, 4)}")
+            print(
+                f"  same frame from the source's own FLU chain (mount as published, then FLU -> FRD): {np.round(ref, 4)}"
+            )
             need(np.allclose(pf, ref, atol=1e-6), f"{path.name}: end effector agrees with the source chain")
 
 
@@ -199,12 +225,16 @@ def check_thrusters(path: Path) -> None:
 
     b = alloc(dirs)
     sv = np.linalg.svd(b, compute_uv=False)
-    print(f"  allocation matrix 6x{len(th)}: rank {np.linalg.matrix_rank(b)}, singular values {np.round(sv, 4)}")
+    print(
+        f"  allocation matrix 6x{len(th)}: rank {np.linalg.matrix_rank(b)}, singular values {np.round(sv, 4)}"
+    )
     need(np.linalg.matrix_rank(b) == 6, "allocation rank 6")
     horiz = dirs[:4]
     print(f"  sum of horizontal directions (all +1): {np.round(horiz.sum(axis=0), 12)}")
     mirror = np.diag([1, -1, 1])
-    print(f"  mirror symmetry about x-z: T3 = mirror(T4)? {np.allclose(dirs[2], mirror @ dirs[3])}; T1 = mirror(T2)? {np.allclose(dirs[0], mirror @ dirs[1])}")
+    print(
+        f"  mirror symmetry about x-z: T3 = mirror(T4)? {np.allclose(dirs[2], mirror @ dirs[3])}; T1 = mirror(T2)? {np.allclose(dirs[0], mirror @ dirs[1])}"
+    )
     # the alternative beta_3 = 3 pi/4
     e0 = np.array([1.0, -1.0, 0.0]) / math.sqrt(2)
     c, s = math.cos(3 * math.pi / 4), math.sin(3 * math.pi / 4)
@@ -221,11 +251,15 @@ def check_thrusters(path: Path) -> None:
     cmd, f = np.asarray(cur["command"]), np.asarray(cur["thrust"])
     need(np.all(np.diff(cmd) > 0), "curve command increasing")
     need(np.all(np.diff(f) >= 0), "curve thrust monotone non-decreasing")
-    print(f"  T200 16 V: {len(cmd)} points, max forward {cur['max_forward']} N, max reverse {cur['max_reverse']} N, monotone {bool(np.all(np.diff(f) >= 0))}")
+    print(
+        f"  T200 16 V: {len(cmd)} points, max forward {f[-1]} N, max reverse {-f[0]} N, monotone {bool(np.all(np.diff(f) >= 0))}"
+    )
     v = np.linspace(-1, 1, 20001)
-    k = d["paper_thruster_model"]["static_coefficients"]
+    k = [8.9, 176.0, -404.1, 389.9, -140.3]  # [vB22] via [P-VNF]: F(V) of V, V^3, V^5, V^7, V^9
     fv = sum(ci * v ** (2 * i + 1) for i, ci in enumerate(k))
-    print(f"  paper's static polynomial: F(1) = {fv[-1]:.4g} N, max {fv.max():.4g} N at V = {v[fv.argmax()]:.3f}, monotone {bool(np.all(np.diff(fv) >= 0))}")
+    print(
+        f"  paper's static polynomial: F(1) = {fv[-1]:.4g} N, max {fv.max():.4g} N at V = {v[fv.argmax()]:.3f}, monotone {bool(np.all(np.diff(fv) >= 0))}"
+    )
 
 
 def self_test() -> None:
@@ -237,7 +271,9 @@ def self_test() -> None:
     faults = {
         "triangle": lambda b: b["inertia"].update(ixx=1.0, iyy=1e-4, izz=1e-4),
         "not PD": lambda b: b["inertia"].update(ixy=1.0),
-        "added mass asymmetric": lambda b: b.update(added_mass=(np.diag([1.0] * 6) + np.eye(6, k=1)).tolist()),
+        "added mass asymmetric": lambda b: b.update(
+            added_mass=(np.diag([1.0] * 6) + np.eye(6, k=1)).tolist()
+        ),
         "added mass not PSD": lambda b: b.update(added_mass=[1.0, 1.0, -1.0, 0.0, 0.0, 0.0]),
         "axis not unit": lambda b: b["joint"].update(axis=[0.0, 0.0, 2.0]),
         "negative volume": lambda b: b.update(volume=-1e-4),
@@ -260,7 +296,8 @@ if "--self-test" in sys.argv:
     self_test()
 for p in PRESETS:
     check_model(SHIPPED / p)
-check_thrusters(HERE / "bluerov2-heavy-thrusters.toml")
+check_thrusters(SHIPPED / "bluerov2-heavy.toml")
+check_thrusters(SHIPPED / "bluerov2-heavy-alpha.toml")
 print()
 if failures:
     print(f"{len(failures)} check(s) failed")

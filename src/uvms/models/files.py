@@ -181,11 +181,13 @@ def to_toml(spec: ModelSpec) -> str:
         lines.append("references = [")
         lines.extend(f"    {format_value(r)}," for r in d["references"])
         lines.append("]")
+    if "thruster_dofs" in d:
+        lines.append(f"thruster_dofs = {format_value(d['thruster_dofs'])}")
     for table in ("sources", "water", "base"):
         if d.get(table) or table != "sources":
             lines += ["", f"[{table}]"]
             lines += [f"{key_text(k)} = {format_value(v)}" for k, v in d[table].items()]
-    for array in ("bodies", "frames"):
+    for array in ("bodies", "frames", "thrusters"):
         for item in d.get(array, []):
             lines += ["", f"[[{array}]]"]
             lines += [
@@ -193,4 +195,7 @@ def to_toml(spec: ModelSpec) -> str:
                 for k, v in item.items()
                 if not (k == "sources" and not v)
             ]
+    for name, curve in d.get("curves", {}).items():
+        lines += ["", f"[curves.{key_text(name)}]"]
+        lines += [f"{key_text(k)} = {format_value(v)}" for k, v in curve.items()]
     return "\n".join(lines) + "\n"

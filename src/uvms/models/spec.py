@@ -27,6 +27,7 @@ from pydantic import ConfigDict, Field
 
 __all__ = [
     "BASE_JOINTS",
+    "THRUSTER_DOFS",
     "Base",
     "Body",
     "Cylinder",
@@ -36,6 +37,8 @@ __all__ = [
     "ModelError",
     "ModelSpec",
     "Origin",
+    "ThrustCurve",
+    "Thruster",
     "Water",
     "matrix6",
     "rpy_matrix",
@@ -243,6 +246,9 @@ class Joint:
     """Orientation of the child frame in the parent's frame at q = 0 (URDF rpy) [rad]."""
     friction: NonNeg = 0.0
     """Viscous friction [N m s/rad, or N s/m for a prismatic joint]."""
+    effort: Pos | None = None
+    """The actuator's torque (or force) limit [N m, or N for a prismatic joint], URDF's
+    ``<limit effort>``; None = unlimited."""
 
     def __post_init__(self) -> None:
         _tuples(self, "axis", "xyz", "rpy")
@@ -330,6 +336,8 @@ class Body:
             p.vector("joint.xyz", j.xyz, 3)
             p.vector("joint.rpy", j.rpy, 3)
             p.finite("joint.friction", j.friction, ge=0.0)
+            if j.effort is not None:
+                p.finite("joint.effort", j.effort, gt=0.0)
             if j.type not in ("revolute", "prismatic"):
                 p.add("joint.type", j.type, "must be revolute or prismatic")
         if self.cylinder is not None:
@@ -448,6 +456,124 @@ class Frame:
         p.raise_if_any()
 
 
+THRUSTER_DOFS: dict[str, tuple[str, ...]] = {
+    "free": ("surge", "sway", "heave", "roll", "pitch", "yaw"),
+    "planar": ("surge", "sway", "yaw"),
+    "fixed": (),
+}
+"""The base's degrees of freedom that thrusters can act on, by base joint, in the order of the
+body-frame wrench [X, Y, Z, K, M, N] (Fossen 2011, Table 2.1)."""
+
+
+@dataclass(frozen=True)
+class ThrustCurve:
+    """The static (bollard) thrust of one kind of thruster against its command, from a data sheet.
+
+    Between the tabulated points the thrust is linear in the command. The largest forward thrust
+    is the last entry, the largest reverse thrust the first: thrust is limited to
+    ``[-max_reverse, max_forward]``.
+    """
+
+    __pydantic_config__ = _FORBID
+
+    command: tuple[Num, ...]
+    """Commands, strictly increasing, in ``command_unit`` (e.g. PWM µs)."""
+    thrust: tuple[Num, ...]
+    """Thrust [N] at each command: non-decreasing (monotone), <= 0 first and >= 0 last."""
+    command_unit: str = ""
+    """What a command is, e.g. ``PWM us (1500 = stop)``."""
+    voltage: Pos | None = None
+    """Supply voltage the curve was measured at [V], for the record."""
+
+    def __post_init__(self) -> None:
+        _tuples(self, "command", "thrust")
+        p = _Problems("curve")
+        ok = p.vector("command", self.command, len(self.command)) and p.vector(
+            "thrust", self.thrust, len(self.thrust)
+        )
+        if ok and (len(self.command) < 2 or len(self.command) != len(self.thrust)):
+            p.add(
+                "thrust",
+                self.thrust,
+                f"must have as many points as command ({len(self.command)}), at least 2",
+            )
+        elif ok:
+            c, t = self.command, self.thrust
+            bad = [i for i in range(1, len(c)) if not c[i] > c[i - 1]]
+            if bad:
+                p.add("command", c, f"must be strictly increasing (not at index {bad[0]}: {c[bad[0]]!r})")
+            bad = [i for i in range(1, len(t)) if t[i] < t[i - 1]]
+            if bad:
+                i = bad[0]
+                p.add(
+                    "thrust",
+                    t,
+                    f"must be monotone (non-decreasing): thrust[{i}] = {t[i]!r} < "
+                    f"thrust[{i - 1}] = {t[i - 1]!r}",
+                )
+            elif not (t[0] <= 0.0 <= t[-1]):
+                p.add("thrust", t, "must run from a reverse thrust (<= 0) to a forward thrust (>= 0)")
+        p.raise_if_any()
+
+    @property
+    def max_forward(self) -> float:
+        """Largest forward thrust [N]."""
+        return float(self.thrust[-1])
+
+    @property
+    def max_reverse(self) -> float:
+        """Largest reverse thrust, as a magnitude [N]."""
+        return float(-self.thrust[0])
+
+    def command_for(self, thrust: Any) -> Array:
+        """The command that gives ``thrust`` [N], clipped to the limits.
+
+        In a flat stretch of the curve (a dead band), the middle of the stretch.
+        """
+        c = np.asarray(self.command, dtype=np.float64)
+        t = np.asarray(self.thrust, dtype=np.float64)
+        f = np.clip(np.asarray(thrust, dtype=np.float64), t[0], t[-1])
+        low = np.interp(f, t, c)  # np.interp takes the first of equal abscissae ...
+        high = -np.interp(-f, -t[::-1], -c[::-1])  # ... and this the last
+        return np.asarray(0.5 * (low + high))
+
+
+@dataclass(frozen=True)
+class Thruster:
+    """A thruster on the vehicle (the base body): where it is, where it pushes, what it can do.
+
+    A thrust ``T`` [N] acts along ``direction`` at ``position``, so on the vehicle it is the
+    body-frame wrench ``T [d; r × d]`` (Fossen 2011, §11.2.1: a column of the allocation matrix).
+    """
+
+    __pydantic_config__ = _FORBID
+
+    name: str
+    position: Vec3
+    """Point of action r in the vehicle's body frame [m]."""
+    direction: Vec3
+    """Unit direction d of the thrust for a positive command, body frame."""
+    curve: str
+    """Name of its thrust curve in the model's ``curves``."""
+    time_constant: NonNeg = 0.0
+    """First-order lag of the thrust behind its command [s], ``T_c Ṫ + T = T_cmd``; 0 = none."""
+
+    def __post_init__(self) -> None:
+        _tuples(self, "position", "direction")
+        p = _Problems(f"thruster {self.name!r}")
+        if not isinstance(self.name, str) or not self.name:
+            p.add("name", self.name, "must be a non-empty string")
+        p.vector("position", self.position, 3)
+        p.unit("direction", self.direction)
+        p.finite("time_constant", self.time_constant, ge=0.0)
+        p.raise_if_any()
+
+    def wrench(self) -> Array:
+        """The body-frame wrench ``[d; r × d]`` of a unit thrust, [X, Y, Z, K, M, N]."""
+        d = np.asarray(self.direction, dtype=np.float64)
+        return np.concatenate([d, np.cross(np.asarray(self.position, dtype=np.float64), d)])
+
+
 @dataclass(frozen=True)
 class ModelSpec:
     """A whole machine: a base body, a serial chain of links, named frames, the water.
@@ -470,13 +596,24 @@ class ModelSpec:
     sources: Mapping[str, str] = field(default_factory=dict)
     format: Int = 1
     """Version of the model-file format."""
+    thrusters: tuple[Thruster, ...] = ()
+    """The vehicle's thrusters (on the base body); none = ideal generalised forces."""
+    curves: Mapping[str, ThrustCurve] = field(default_factory=dict)
+    """Thrust curves by name, referred to by the thrusters."""
+    thruster_dofs: tuple[str, ...] | None = None
+    """The base's degrees of freedom the thrusters must control (of :data:`THRUSTER_DOFS`);
+    None = all of them. The allocation matrix must have full rank on these."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bodies", tuple(self.bodies))
         object.__setattr__(self, "frames", tuple(self.frames))
         object.__setattr__(self, "references", tuple(self.references))
         object.__setattr__(self, "sources", dict(self.sources))
-        problems = _chain_problems(self)
+        object.__setattr__(self, "thrusters", tuple(self.thrusters))
+        object.__setattr__(self, "curves", dict(self.curves))
+        if self.thruster_dofs is not None:
+            object.__setattr__(self, "thruster_dofs", tuple(self.thruster_dofs))
+        problems = _chain_problems(self) + _thruster_problems(self)
         if problems:
             raise ModelError(problems)
         object.__setattr__(self, "bodies", _ordered(self))
@@ -500,6 +637,23 @@ class ModelSpec:
             if b.name == name:
                 return b
         raise KeyError(f"no body {name!r}; bodies: {', '.join(b.name for b in self.bodies)}")
+
+    def controlled_dofs(self) -> tuple[str, ...]:
+        """The base's degrees of freedom the thrusters control (``thruster_dofs`` or all)."""
+        if not self.thrusters:
+            return ()
+        return self.thruster_dofs or THRUSTER_DOFS[self.base.joint]
+
+    def allocation_matrix(self) -> Array:
+        """The thrust allocation matrix B (6 × thrusters), rows [X, Y, Z, K, M, N].
+
+        The body-frame wrench of the thrusts T [N] is ``τ = B T`` (Fossen 2011, eq. 11.7 with unit
+        gains).
+        """
+        B = np.zeros((6, len(self.thrusters)))
+        for i, t in enumerate(self.thrusters):
+            B[:, i] = t.wrench()
+        return B
 
     def frame_names(self) -> tuple[str, ...]:
         """Every frame: the bodies, then the named frames."""
@@ -539,8 +693,58 @@ class ModelSpec:
             "base",
             "bodies",
             "frames",
+            "thruster_dofs",
+            "thrusters",
+            "curves",
         )
-        return {k: out[k] for k in order if k in out}
+        return {k: out[k] for k in order if k in out and not (k in _OPTIONAL and not out[k])}
+
+
+_OPTIONAL = ("thrusters", "curves")
+"""Top-level keys left out of :meth:`ModelSpec.to_dict` when empty, so that a model without
+thrusters writes as it always did."""
+
+
+def _thruster_problems(spec: ModelSpec) -> list[str]:
+    """Thruster names, curves, the DOFs they control and the rank of the allocation: every problem."""
+    out: list[str] = []
+    if spec.thruster_dofs is not None:
+        known = THRUSTER_DOFS.get(spec.base.joint, ())
+        for d in spec.thruster_dofs:
+            if d not in known:
+                out.append(
+                    f"thruster_dofs: {d!r} is not a degree of freedom of a {spec.base.joint} base "
+                    f"(allowed: {', '.join(known) or 'none'})"
+                )
+        if len(set(spec.thruster_dofs)) != len(spec.thruster_dofs):
+            out.append(f"thruster_dofs = {list(spec.thruster_dofs)}: each degree of freedom once")
+    if not spec.thrusters:
+        return out
+    if spec.base.joint == "fixed":
+        return [*out, "thrusters: a fixed base cannot move, so it has no thrusters"]
+    seen: set[str] = set()
+    for t in spec.thrusters:
+        if t.name in seen:
+            out.append(f"thruster {t.name!r}: name clash: another thruster has this name")
+        seen.add(t.name)
+        if t.curve not in spec.curves:
+            out.append(
+                f"thruster {t.name!r}.curve = {t.curve!r}: no such curve; curves: "
+                f"{', '.join(spec.curves) or 'none'}"
+            )
+    if out:
+        return out
+    dofs = spec.controlled_dofs()
+    rows = [THRUSTER_DOFS["free"].index(d) for d in dofs]
+    B = spec.allocation_matrix()[rows]
+    rank = int(np.linalg.matrix_rank(B, tol=1e-9 * max(1.0, float(np.abs(B).max()))))
+    if rank < len(dofs):
+        out.append(
+            f"thrusters: the allocation matrix has rank {rank} on the controlled degrees of freedom "
+            f"({', '.join(dofs)}): the {len(spec.thrusters)} thrusters cannot produce every wrench "
+            "there; move or turn a thruster, or narrow thruster_dofs"
+        )
+    return out
 
 
 def _plain(value: Any) -> Any:

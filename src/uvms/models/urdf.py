@@ -306,6 +306,7 @@ def from_urdf(path: str | Path, hydro: str | Path | None = None, base: str = "fr
             if norm > 0.0 and abs(norm - 1.0) < 1e-6:
                 axis = axis / norm  # URDF files round their axes
             damping = float(j.dynamics.damping or 0.0) if j.dynamics is not None else 0.0
+            effort = float(j.limit.effort or 0.0) if j.limit is not None else 0.0
             extra["parent"] = parent
             extra["joint"] = Joint(
                 type="prismatic" if j.type == "prismatic" else "revolute",
@@ -313,6 +314,7 @@ def from_urdf(path: str | Path, hydro: str | Path | None = None, base: str = "fr
                 xyz=xyz,
                 rpy=rpy,
                 friction=damping,  # URDF's viscous <dynamics damping>; Coulomb friction is not modelled
+                effort=effort if effort > 0.0 else None,  # <limit effort>; 0 or none = unlimited
             )
         water = hydro_of.get(b)
         if water is not None:
