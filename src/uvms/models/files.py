@@ -22,7 +22,7 @@ from typing import Any, get_args, get_origin
 
 from pydantic import TypeAdapter, ValidationError
 
-from uvms.fields import format_value, key_text
+from uvms.fields import format_value, key_text, path_text, show, suggest
 from uvms.models.spec import ModelError, ModelSpec
 
 __all__ = ["PRESETS", "from_dict", "load_file", "loads", "preset", "to_toml"]
@@ -98,13 +98,6 @@ def preset(name: str) -> ModelSpec:
 # --- error messages ----------------------------------------------------------------------------
 
 
-def _path(loc: Sequence[int | str]) -> str:
-    out = ""
-    for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out
-
-
 def _clean(loc: Sequence[int | str]) -> tuple[int | str, ...]:
     """Drop pydantic's union-member tags (``tuple[float, ...]``) from a location."""
     return tuple(p for p in loc if isinstance(p, int) or re.fullmatch(r"\w+", p))
@@ -135,27 +128,15 @@ def _dataclass_at(loc: Sequence[int | str], root: type) -> type | None:
     return tp if isinstance(tp, type) and dataclasses.is_dataclass(tp) else None
 
 
-def _show(value: Any) -> str:
-    try:
-        text = format_value(value)
-    except TypeError:
-        text = repr(value)
-    return text if len(text) <= 80 else text[:77] + "..."
-
-
 def _messages(source: str, error: Any, root: type = ModelSpec) -> list[str]:
     """One pydantic error as message lines: ``source: path = value: rule`` (a misspelt key: the nearest)."""
     loc = _clean(error["loc"])
     kind = error["type"]
-    path = _path(loc)
+    path = path_text(loc)
     if kind in ("unexpected_keyword_argument", "extra_forbidden"):
         cls = _dataclass_at(loc[:-1], root)
         known = [f.name for f in dataclasses.fields(cls)] if cls is not None else []
-        near = difflib.get_close_matches(str(loc[-1]), known, n=1, cutoff=0.6)
-        hint = (
-            f"; did you mean {near[0]!r}?" if near else (f"; known keys: {', '.join(known)}" if known else "")
-        )
-        return [f"{source}: unknown key {path!r}{hint}"]
+        return [f"{source}: unknown key {path!r}{suggest(str(loc[-1]), known)}"]
     if kind in ("missing", "missing_argument"):
         return [f"{source}: {path} is missing"]
     if kind == "value_error":
@@ -165,7 +146,7 @@ def _messages(source: str, error: Any, root: type = ModelSpec) -> list[str]:
         )
         return [f"{source}: {path}: {line}" if path else f"{source}: {line}" for line in lines]
     rule = str(error["msg"]).replace("Input should be", "must be")
-    return [f"{source}: {path} = {_show(error['input'])}: {rule}"]
+    return [f"{source}: {path} = {show(error['input'])}: {rule}"]
 
 
 # --- writing -----------------------------------------------------------------------------------
