@@ -1,4 +1,4 @@
-"""``uvms model list|show|new``: the machines uvms ships, and model files of your own.
+"""``uvms model list|show|new|plot``: the machines uvms ships, and model files of your own.
 
 A model file describes a vehicle and its arm with their water terms (docs/multibody.md); the
 presets are such files, each number with its source (docs/presets.md).
@@ -101,12 +101,50 @@ def new(
     err.print(f"wrote {escape(str(file))} (from the preset {start})", highlight=False)
 
 
+def plot(
+    source: Annotated[str, typer.Argument(help="A preset name (`uvms model list`) or a model file (TOML).")],
+    out: Annotated[
+        Path, typer.Option("--out", help="Where to write, without suffix: OUT.png and OUT.svg.")
+    ] = Path("model"),
+    force: Annotated[bool, typer.Option("--force", help="Overwrite the figures if they exist.")] = False,
+) -> None:
+    """Draw a model at rest: the vehicle, the arm, frames, thrusters, CG and CB (PNG and SVG).
+
+    A 3-D view beside the view from above and the view from port. The vehicle is the uniform box
+    of its mass and inertia (the model holds no hull shape).
+
+    Examples
+    --------
+        uvms model plot bluerov2-heavy-alpha --out alpha
+
+        uvms model plot my-vehicle.toml --out my-vehicle --force
+    """
+    spec = _load(source)
+    files = [out.with_name(out.name + suffix) for suffix in (".png", ".svg")]
+    for file in files:
+        if file.is_dir():
+            raise fail(f"{file}: is a directory")
+        if file.exists() and not force:
+            raise fail(f"{file}: exists; give --force to overwrite it")
+    if not out.parent.is_dir():
+        raise fail(f"--out {out}: the directory {out.parent} does not exist")
+    from uvms.plots.machine import machine_figure
+    from uvms.plots.style import save
+
+    try:
+        paths = save(machine_figure(spec), out)  # type: ignore[arg-type]
+    except OSError as exc:
+        raise fail(f"{out}: cannot write the figures: {exc.strerror or exc}") from None
+    for path in paths:
+        sys.stdout.write(f"{path}\n")
+
+
 def register(app: typer.Typer) -> None:
-    """Add the group ``model`` (``list``, ``show``, ``new``) to ``app``."""
+    """Add the group ``model`` (``list``, ``show``, ``new``, ``plot``) to ``app``."""
     group = typer.Typer(
         help="Model files: the shipped vehicles and arms (presets), and your own.",
         no_args_is_help=True,
         rich_markup_mode=None,
     )
-    add_commands(group, list_, show, new)
+    add_commands(group, list_, show, new, plot)
     app.add_typer(group, name="model")
