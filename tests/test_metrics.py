@@ -34,7 +34,10 @@ def test_total_variation_rate() -> None:
 
 
 def test_the_simulation_places_its_slots_after_the_metrics_own() -> None:
-    offsets = ("E2", "EMAX", "EM2", "EMMAX", "ENERGY", "TV", "REACH", "SETTLE", "OBS2", "T_END")
+    offsets = (
+        "E2", "EMAX", "EM2", "EMMAX", "ENERGY", "TV", "REACH", "SETTLE", "OBS2",
+        "IAE", "PEAK2", "HF2", "TAU2", "T_END",
+    )  # fmt: skip
     assert all(getattr(K, name) == getattr(M, name) for name in offsets)
     assert K.STATUS == M.SIZE == M.T_END + 1
     assert min(K.STATUS, K.Q_END, K.DQ_END, K.ROWS) >= M.SIZE
@@ -53,6 +56,10 @@ def test_from_accumulators_reads_each_measure_from_its_slot() -> None:
     out[M.REACH : M.REACH + 2] = (1.5, -1.0)  # −1: never reached
     out[M.SETTLE : M.SETTLE + 2] = (2.0, 3.0)
     out[M.OBS2 : M.OBS2 + 2] = (100.0, 4.0)
+    out[M.IAE : M.IAE + 2] = (0.625, 0.375)
+    out[M.PEAK2] = 25.0  # max ‖τ‖²
+    out[M.HF2] = 1.5
+    out[M.TAU2] = 6.0
     out[M.T_END] = T
     out[M.SIZE :] = 99.0  # the simulation's own slots are not read
     m = Metrics.from_accumulators(out, has_observer=True)
@@ -60,6 +67,9 @@ def test_from_accumulators_reads_each_measure_from_its_slot() -> None:
     assert (m.max_x, m.max_y, m.max_meas_x, m.max_meas_y) == (0.5, 0.25, 0.75, 0.125)
     assert (m.l2_meas_x, m.l2_meas_y, m.rms_meas_x, m.rms_meas_y) == (6.0, 8.0, 3.0, 4.0)
     assert m.control_energy == 7.0
+    assert (m.iae_x, m.iae_y) == (0.625, 0.375)
+    assert m.peak_tau == 5.0
+    assert m.hf_share == 0.25
     tv = (
         m.chattering_tau_x,
         m.chattering_tau_y,
@@ -77,3 +87,9 @@ def test_from_accumulators_reads_each_measure_from_its_slot() -> None:
     without = Metrics.from_accumulators(out, has_observer=False)
     assert math.isnan(without.observer_rms_x)
     assert math.isnan(without.observer_rms_y)
+    out[M.TAU2] = 0.0  # τ = 0 throughout: no share
+    assert math.isnan(Metrics.from_accumulators(out, has_observer=True).hf_share)
+
+
+def test_iae_is_the_trapezoid_of_the_absolute_error() -> None:
+    assert M.integral_absolute_error([1.0, -3.0, 2.0], 0.5) == pytest.approx(0.5 * (0.5 + 3.0 + 1.0))

@@ -7,7 +7,13 @@ Per task axis i, on the *true* error ``e = μ_d − μ`` (against the real end-e
   the paper's Table 1, L2 / RMS ≈ √200 (EQUATIONS.md §4). The kernel integrates the true error by
   the trapezoidal rule over the integration steps and the measured one over the control samples.
 - ``max |e_i|``;
-- control energy ``∫ ‖τ‖² dt`` [N² s] of the applied generalised forces;
+- integral absolute error ``IAE = ∫₀ᵀ |e_i| dt`` [m s] on the true error, by the same trapezoid;
+- control energy ``∫ ‖τ‖² dt`` [N² s] of the applied generalised forces, and their peak
+  ``max ‖τ‖`` [N] over the integration steps (‖·‖ over the five components, N and N m alike);
+- high-frequency share: ``Σ_i ∫ hp(τ_i)² dt / Σ_i ∫ τ_i² dt`` of the commanded τ [-], with ``hp``
+  the 2nd-order Butterworth high-pass at the scenario's ``hf_cutoff`` (5 Hz) run at the control
+  rate: an approximation of the share of the power of τ above the cutoff, with the filter's
+  roll-off as its edge (:mod:`uvms.simulation.effort` says exactly what it is);
 - chattering: the total variation of the commanded τ per second, ``Σ_k |τ_k − τ_(k−1)| / T``, per
   actuator [N/s, N m/s] and summed;
 - reaching time: the first control sample with ``|s_i| <= Φ_i`` (NaN if never);
@@ -41,8 +47,12 @@ TV = 9  # 5: Σ |Δτ_i| of the commanded τ
 REACH = 14  # 2: first time |s_i| <= Φ_i (−1: never)
 SETTLE = 16  # 2: time after which |e_i| <= tol
 OBS2 = 18  # 2: ∫ τ̃_dis,i² dt (control samples)
-T_END = 20  # time reached [s]: the span T of the integrals
-SIZE = 21
+IAE = 20  # 2: ∫ |e_i| dt on the true error (trapezoid over integration steps)
+PEAK2 = 22  # max ‖τ‖² of the applied τ (integration steps)
+HF2 = 23  # Σ_i ∫ hp(τ_i)² dt of the commanded τ (control samples; uvms.simulation.effort)
+TAU2 = 24  # Σ_i ∫ τ_i² dt of the commanded τ (control samples)
+T_END = 25  # time reached [s]: the span T of the integrals
+SIZE = 26
 """Number of accumulator slots the metrics own."""
 
 
@@ -56,6 +66,8 @@ class Metrics:
     l2_y: float
     max_x: float
     max_y: float
+    iae_x: float
+    iae_y: float
     rms_meas_x: float
     rms_meas_y: float
     l2_meas_x: float
@@ -63,6 +75,8 @@ class Metrics:
     max_meas_x: float
     max_meas_y: float
     control_energy: float
+    peak_tau: float
+    hf_share: float
     chattering: float
     chattering_tau_x: float
     chattering_tau_y: float
@@ -99,6 +113,8 @@ class Metrics:
             l2_y=math.sqrt(out[E2 + 1]),
             max_x=float(out[EMAX]),
             max_y=float(out[EMAX + 1]),
+            iae_x=float(out[IAE]),
+            iae_y=float(out[IAE + 1]),
             rms_meas_x=math.sqrt(out[EM2] * inv),
             rms_meas_y=math.sqrt(out[EM2 + 1] * inv),
             l2_meas_x=math.sqrt(out[EM2]),
@@ -106,6 +122,8 @@ class Metrics:
             max_meas_x=float(out[EMMAX]),
             max_meas_y=float(out[EMMAX + 1]),
             control_energy=float(out[ENERGY]),
+            peak_tau=math.sqrt(out[PEAK2]),
+            hf_share=float(out[HF2] / out[TAU2]) if out[TAU2] > 0 else math.nan,
             chattering=sum(tv),
             chattering_tau_x=tv[0],
             chattering_tau_y=tv[1],
@@ -138,3 +156,14 @@ def rms(e: Any, dt: float) -> float:
 def total_variation_rate(u: Any, duration: float) -> float:
     """``Σ |u_k − u_(k−1)| / duration``: chattering of a sampled signal."""
     return float(np.abs(np.diff(np.asarray(u, dtype=np.float64))).sum() / duration)
+
+
+def integral_absolute_error(e: Any, dt: float) -> float:
+    """``∫ |e| dt`` of samples ``e`` spaced ``dt`` apart (trapezoidal rule): the IAE."""
+    return float(np.trapezoid(np.abs(np.asarray(e, dtype=np.float64)), dx=dt))
+
+
+def peak_norm(u: Any) -> float:
+    """``max_k ‖u_k‖`` over the rows ``u_k`` of samples × components: the peak of ``‖τ‖``."""
+    arr = np.asarray(u, dtype=np.float64)
+    return float(np.sqrt((arr * arr).sum(axis=1)).max())

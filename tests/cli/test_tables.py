@@ -27,6 +27,8 @@ def test_table1_at_80_columns_shows_every_number_and_label_whole() -> None:
         assert row["label"] in shown.stdout
         for key in ("rms_x", "rms_y", "l2_x", "l2_y", "max_x", "max_y", "paper_rms_x", "paper_rms_y"):
             assert f"{row[key]:.3g}" in shown.stdout, key
+        for key in ("control_energy", "peak_tau", "hf_share", "chattering", "iae_x", "iae_y"):
+            assert f"{row[key]:.3g}" in shown.stdout, key  # the effort table
 
 
 def test_a_table_too_wide_for_the_terminal_is_stacked_not_cut() -> None:

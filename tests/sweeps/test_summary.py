@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from uvms.cli import app
-from uvms.sweeps.summary import summarise
+from uvms.sweeps.summary import EFFORT, summarise
 
 
 def _table() -> pd.DataFrame:
@@ -80,6 +80,9 @@ def test_the_cli_table_and_json_show_the_same_honest_summary() -> None:
     assert rows[1e6]["rms_x_median"] is None  # no partial RMS passed off as a median
     assert rows[1.0]["diverged"] == 0
     assert rows[1.0]["rms_x_median"] > 0
+    for name in EFFORT:  # the effort metrics, with their bands, beside the RMS
+        assert rows[1e6][f"{name}_median"] is None
+        assert 0 < rows[1.0][f"{name}_p05"] <= rows[1.0][f"{name}_median"] <= rows[1.0][f"{name}_p95"], name
     table = runner.invoke(app, [*args, "--quiet"], env={"COLUMNS": "120"})
     assert "all diverged" in table.stdout
     assert "2 of 2" in table.stdout

@@ -152,6 +152,28 @@ def table1(rows: list[dict[str, Any]], title: str) -> Table:
     return table
 
 
+EFFORT_COLUMNS = (
+    ("control_energy", "energy [N²s]"),
+    ("peak_tau", "peak ‖τ‖ [N]"),
+    ("hf_share", "HF"),
+    ("chattering", "TV [N/s]"),
+    ("iae_x", "IAE x"),
+    ("iae_y", "IAE y"),
+)
+"""The effort table's metrics and headers (docs/metrics.md defines them)."""
+
+
+def effort_table(rows: list[dict[str, Any]], title: str) -> Table:
+    """Effort, chattering and integral absolute error of each label, one row per label."""
+    table = Table(title=title, box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False, collapse_padding=True)
+    table.add_column("label", justify="left", no_wrap=True)
+    for _, header in EFFORT_COLUMNS:
+        table.add_column(escape(header), justify="right", no_wrap=True)
+    for row in rows:
+        table.add_row(row["label"], *(_fmt(row[name]) for name, _ in EFFORT_COLUMNS))
+    return table
+
+
 def write_figures(results: list[Result], folder: Path) -> list[Path]:
     """Fig. 3 and Fig. 4 of ``results`` as PNG and SVG in ``folder``, marked with their run set.
 
@@ -353,6 +375,7 @@ def run_compare(labels: str, options: RunOptions) -> None:
         f"{_uncertainty_text(scenario)}, {scenario.duration:g} s"
     )
     show_table(table1(rows, title))
+    show_table(effort_table(rows, f"Effort: HF = power share above {scenario.hf_cutoff:g} Hz, IAE [m s]"))
     stdout.print(
         escape(
             "True error against the real end-effector; ratio = ours / paper. The paper's numbers are for "

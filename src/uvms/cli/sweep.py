@@ -153,7 +153,7 @@ def run(
     """
     from uvms.sweeps import SweepError
     from uvms.sweeps.runner import run_sweep
-    from uvms.sweeps.summary import summarise
+    from uvms.sweeps.summary import METRICS, summarise
 
     t0 = time.perf_counter()
     # The bar starts with the first report, i.e. once the directory and the backend are checked.
@@ -215,7 +215,7 @@ def run(
     finally:
         bar.stop()
     wall = time.perf_counter() - t0
-    summary = summarise(result.table, list(spec.grid))
+    summary = summarise(result.table, list(spec.grid), METRICS)
     if as_json:
         clean = [
             {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in r.items()} for r in summary

@@ -36,7 +36,7 @@ from uvms.io import (
 from uvms.plots.fingerprint import figure_run_set, run_set, sweep_run_set
 from uvms.plots.sweep import RMS_COLUMNS, field_axis
 from uvms.scenario import Scenario
-from uvms.sweeps.summary import summarise
+from uvms.sweeps.summary import EFFORT, summarise
 
 REPORT_NAME = "report.html"
 """File name of the page inside the comparison's directory, unless told otherwise."""
@@ -44,6 +44,16 @@ TEMPLATE = "report.html.j2"
 """The page's template, in this package's ``templates`` folder."""
 
 AXES = ("x", "y")
+
+EFFORT_HEADERS = {
+    "iae_x": "IAE x [m s]",
+    "iae_y": "IAE y [m s]",
+    "control_energy": "energy [N² s]",
+    "peak_tau": "peak ‖τ‖ [N]",
+    "hf_share": "HF share [-]",
+    "chattering": "TV [N/s]",
+}
+"""The header of each effort metric (:data:`uvms.sweeps.summary.EFFORT`; docs/metrics.md)."""
 
 SCENARIO_UNITS: dict[str, str] = {key: unit or "-" for key, unit in units(Scenario).items()}
 """Units of the scenario's rows in the report, by flattened key (``params.vehicle.mass``,
@@ -124,6 +134,24 @@ class Table1:
 
 
 @dataclass(frozen=True)
+class EffortRow:
+    """A label's effort, chattering and integral absolute error."""
+
+    label: str
+    diverged: bool
+    cells: list[Num]
+
+
+@dataclass(frozen=True)
+class Effort:
+    """The effort table: its headers, caption and rows."""
+
+    headers: list[str]
+    caption: str
+    rows: list[EffortRow]
+
+
+@dataclass(frozen=True)
 class RunRow:
     """A run's label, components, seed, state and gains, as text."""
 
@@ -190,6 +218,8 @@ class SweepSummary:
     """``(field, axis label with unit)`` per swept field."""
     caption: str
     rows: list[SummaryRow]
+    headers: list[str]
+    """The headers of one label's cells."""
 
 
 @dataclass(frozen=True)
@@ -199,6 +229,8 @@ class SweepPart:
     facts: list[tuple[str, str]]
     labels: tuple[str, ...]
     summary: SweepSummary
+    effort: SweepSummary | None
+    """The median effort metrics (None for a sweep stored before they were measured)."""
     figures: list[Fig]
 
 
@@ -349,6 +381,7 @@ def context(comparison: ComparisonRecord, sweep: tuple[Path, SweepData] | None) 
     """Everything the template shows, from the records of a comparison and of a sweep."""
     toc = [
         ("table1-section", "Table 1"),
+        ("effort", "Effort"),
         ("figures", "Figures"),
         ("runs", "Runs, seeds and gains"),
         ("scenario", "Scenario"),
@@ -362,6 +395,7 @@ def context(comparison: ComparisonRecord, sweep: tuple[Path, SweepData] | None) 
         "summary": _summary(comparison),
         "toc": toc,
         "table1": _table1(comparison),
+        "effort": _effort(comparison),
         "figures": _comparison_figures(comparison),
         "runs": _runs(comparison),
         "scenario": _scenario(comparison),
@@ -420,6 +454,27 @@ def _table1(comparison: ComparisonRecord) -> Table1:
         "every gap."
     )
     return Table1(caption, rows)
+
+
+def _effort(comparison: ComparisonRecord) -> Effort:
+    rows = [
+        EffortRow(
+            str(row["label"]),
+            row.get("completed") is False,
+            [_num(_float(row.get(name)), name, digits=4) for name in EFFORT],
+        )
+        for row in comparison.rows
+    ]
+    cutoffs = {run.scenario.get("hf_cutoff") for run in comparison.runs.values()}
+    cutoff = cutoffs.pop() if len(cutoffs) == 1 else None
+    above = f"{cutoff:g} Hz" if isinstance(cutoff, int | float) else "the scenario's hf_cutoff"
+    caption = (
+        "What each label spends: the integral absolute true error ∫|e_i| dt, the control energy ∫‖τ‖² dt "
+        "and the peak ‖τ‖ of the applied generalised force, the high-frequency share of τ (the share of "
+        f"its power above {above}, through a 2nd-order Butterworth high-pass) and its total variation "
+        "per second. docs/metrics.md defines each; “-” where the results predate it."
+    )
+    return Effort([EFFORT_HEADERS[name] for name in EFFORT], caption, rows)
 
 
 def comparison_run_set(comparison: ComparisonRecord) -> str | None:
@@ -544,14 +599,27 @@ def _sweep(sweep: Path, data: SweepData) -> SweepPart:
             for field in data.fields
         ),
     ]
-    return SweepPart(facts, data.labels, _sweep_summary(data), figures)
+    effort = None
+    if all(name in data.table.columns for name in EFFORT):
+        caption = (
+            "Median effort, chattering and integral absolute error over the completed runs at each grid "
+            "point, and in brackets the 5–95 % band (docs/metrics.md), as uvms sweep --json gives them."
+        )
+        effort = _sweep_summary(data, EFFORT, caption)
+    return SweepPart(facts, data.labels, _sweep_summary(data), effort, figures)
 
 
-def _sweep_summary(data: SweepData) -> SweepSummary:
-    """The table of :func:`uvms.sweeps.summary.summarise`: one row per grid point, cells per label."""
+def _sweep_summary(
+    data: SweepData, columns: tuple[str, ...] = RMS_COLUMNS, caption: str = ""
+) -> SweepSummary:
+    """The table of :func:`uvms.sweeps.summary.summarise`: one row per grid point, cells per label.
+
+    ``columns`` are the metrics shown; the RMS table (the default) also counts the diverged runs.
+    """
     fields = list(data.fields)
+    rms = columns == RMS_COLUMNS
     by_point: dict[tuple[float, ...], dict[str, dict[str, Any]]] = {}
-    for summary in summarise(data.table, fields, RMS_COLUMNS):
+    for summary in summarise(data.table, fields, columns):
         point = tuple(float(summary[f]) for f in fields)
         by_point.setdefault(point, {})[str(summary["label"])] = summary
     rows = []
@@ -562,8 +630,10 @@ def _sweep_summary(data: SweepData) -> SweepSummary:
         cells: list[Num] = []
         for label in data.labels:
             row = per_label.get(label)
-            for column in RMS_COLUMNS:
+            for column in columns:
                 cells.append(_summary_cell(row, column, label))
+            if not rms:
+                continue
             diverged = None if row is None else int(row["diverged"])
             text = "-" if row is None else f"{diverged} of {row['runs']}" if diverged else "0"
             css = "num worse" if diverged else "num"
@@ -571,13 +641,15 @@ def _sweep_summary(data: SweepData) -> SweepSummary:
                 Num(text, "diverged", css=css, value=None if row is None else str(diverged), label=label)
             )
         rows.append(SummaryRow(values, cells))
-    caption = (
-        "Median RMS true error [m] over the completed runs at each grid point (all seeds), and in brackets "
-        "the 5–95 % band. A diverged run's RMS covers only the part it ran: it is left out of the median "
-        "and the band and counted under “diverged”; “all diverged” where no run completed. The same "
-        "summary as the table and the JSON of uvms sweep."
-    )
-    return SweepSummary([(f, field_axis(f)[0]) for f in fields], caption, rows)
+    if rms:
+        caption = (
+            "Median RMS true error [m] over the completed runs at each grid point (all seeds), and in "
+            "brackets the 5–95 % band. A diverged run's RMS covers only the part it ran: it is left out of "
+            "the median and the band and counted under “diverged”; “all diverged” where no run completed. "
+            "The same summary as the table and the JSON of uvms sweep."
+        )
+    headers = ["RMS x", "RMS y", "diverged"] if rms else [EFFORT_HEADERS[c] for c in columns]
+    return SweepSummary([(f, field_axis(f)[0]) for f in fields], caption, rows, headers)
 
 
 def _summary_cell(row: dict[str, Any] | None, column: str, label: str) -> Num:

@@ -272,11 +272,32 @@ class Scenario:
         ),
     ] = 1e3
     settle_tolerance: Annotated[float, POSITIVE, Doc("|e_i| band for the settling time", "m")] = 0.005
+    hf_cutoff: Annotated[
+        float,
+        POSITIVE,
+        Doc(
+            "Cutoff of the metric hf_share, the share of the power of tau above it (a 2nd-order "
+            "Butterworth high-pass at the control rate, docs/metrics.md)",
+            "Hz",
+            "below the Nyquist frequency 1/(2 control_period)",
+        ),
+    ] = 5.0
 
     def __post_init__(self) -> None:
         check(self)
         self.steps_per_control()
         self.controls_per_log()
+        nyquist = 0.5 / self.control_period
+        if self.hf_cutoff >= nyquist:
+            raise refuse(
+                self,
+                Problem(
+                    ("hf_cutoff",),
+                    show(self.hf_cutoff),
+                    f"must be below the Nyquist frequency of the control rate, 1/(2 control_period) = "
+                    f"{nyquist:g} Hz",
+                ),
+            )
         if self.duration < self.log_period:
             raise refuse(
                 self,

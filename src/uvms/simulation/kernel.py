@@ -35,6 +35,7 @@ from uvms.model.task_space import task_space_into, task_space_work
 from uvms.rng import normal_pair
 from uvms.scenario.trajectories import desired
 from uvms.simulation import layout as K
+from uvms.simulation.effort import highpass_coefficients, highpass_start, highpass_step
 from uvms.simulation.rk4 import rk4_step, rk4_work
 
 Array = npt.NDArray[np.float64]
@@ -123,6 +124,8 @@ def run(
     Jt = np.empty((2, 5))
     Jbar = np.empty((5, 2))
     Pnull = np.empty((5, 5))
+    hpc = highpass_coefficients(C[K.HF_CUTOFF], Tc)  # the high-pass of the high-frequency share
+    hp = np.zeros((2, 5))  # its state per component of τ
     for i in range(5):
         q[i] = C[K.Q0 + i]
         dq[i] = C[K.DQ0 + i]
@@ -221,7 +224,7 @@ def run(
             ups0 += Tc * (-gam0 * iw0 - coupling * ds0 * s0)
             ups1 += Tc * (-gam1 * iw1 - coupling * ds1 * s1)
 
-        # Metrics of the sample: measured error, reaching, total variation.
+        # Metrics of the sample: measured error, reaching, total variation, high-frequency share.
         out[K.EM2] += ex * ex * Tc
         out[K.EM2 + 1] += ey * ey * Tc
         out[K.EMMAX] = max(out[K.EMMAX], abs(ex))
@@ -233,6 +236,12 @@ def run(
         if k > 0:
             for i in range(5):
                 out[K.TV + i] += abs(tau_cmd[i] - tau_prev[i])
+        for i in range(5):
+            if k == 0:
+                hp[0, i], hp[1, i] = highpass_start(hpc, tau_cmd[i])
+            y, hp[0, i], hp[1, i] = highpass_step(hpc, tau_cmd[i], hp[0, i], hp[1, i])
+            out[K.HF2] += y * y * Tc
+            out[K.TAU2] += tau_cmd[i] * tau_cmd[i] * Tc
         for i in range(5):
             tau_prev[i] = tau_cmd[i]
             q_prev[i] = q[i]
@@ -255,6 +264,8 @@ def run(
                 e2y = ety * ety
             out[K.E2] += etx * etx * dt
             out[K.E2 + 1] += ety * ety * dt
+            out[K.IAE] += abs(etx) * dt
+            out[K.IAE + 1] += abs(ety) * dt
             out[K.EMAX] = max(out[K.EMAX], abs(etx))
             out[K.EMAX + 1] = max(out[K.EMAX + 1], abs(ety))
             if j == 0 and k % trace_every == 0 and k // trace_every < trace.shape[0]:
@@ -274,6 +285,7 @@ def run(
             for i in range(5):
                 energy += tau_step[i] * tau_step[i]
             out[K.ENERGY] += energy * dt
+            out[K.PEAK2] = max(out[K.PEAK2], energy)
             if j == 0:
                 jacobian_into(P, q, Jt)
                 jx, jy = jacobian_dot_qdot(P, q, dq)
@@ -341,6 +353,8 @@ def run(
         ey = yd - muy
         out[K.E2] += 0.5 * dt * (ex * ex - e2x)
         out[K.E2 + 1] += 0.5 * dt * (ey * ey - e2y)
+        out[K.IAE] += 0.5 * dt * (abs(ex) - math.sqrt(e2x))  # the same for ∫ |e| dt
+        out[K.IAE + 1] += 0.5 * dt * (abs(ey) - math.sqrt(e2y))
         out[K.EMAX] = max(out[K.EMAX], abs(ex))
         out[K.EMAX + 1] = max(out[K.EMAX + 1], abs(ey))
     out[K.T_END] = t

@@ -47,7 +47,8 @@ TAU_MAX = 82  # 5 (inf = unlimited)
 LAG = 87  # actuator time constant [s] (0 = ideal)
 SETTLE_TOL = 88  # |e| band for the settling time [m]
 TRACE_EVERY = 89  # control periods per point of the error-norm trace (sweeps, Fig. 5)
-CONFIG_SIZE = 90
+HF_CUTOFF = 90  # cutoff of the high-frequency share of τ [Hz]
+CONFIG_SIZE = 91
 
 # --- accumulators OUT -----------------------------------------------------------------------
 # The metrics' accumulators come first; their layout is the metrics' own (uvms.metrics).
@@ -60,6 +61,10 @@ TV = M.TV  # 5: Σ |Δτ_i| of the commanded τ
 REACH = M.REACH  # 2: first time |s_i| <= Φ_i (−1: never)
 SETTLE = M.SETTLE  # 2: time after which |e_i| <= tol
 OBS2 = M.OBS2  # 2: ∫ τ̃_dis,i² dt (control samples)
+IAE = M.IAE  # 2: ∫ |e_i| dt on the true error (trapezoid over integration steps)
+PEAK2 = M.PEAK2  # max ‖τ‖² of the applied τ
+HF2 = M.HF2  # Σ_i ∫ hp(τ_i)² dt of the commanded τ (control samples)
+TAU2 = M.TAU2  # Σ_i ∫ τ_i² dt of the commanded τ (control samples)
 T_END = M.T_END  # time reached [s]
 STATUS = M.SIZE  # 0 completed, 1 diverged, 2 interrupted
 Q_END = STATUS + 1  # 5: last finite state

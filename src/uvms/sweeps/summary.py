@@ -13,10 +13,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BAND", "summarise"]
+__all__ = ["BAND", "EFFORT", "METRICS", "summarise"]
 
 BAND = (0.05, 0.95)
 """The quantiles of the band: 5 % and 95 % (linear between order statistics, as ``numpy.quantile``)."""
+
+EFFORT = ("iae_x", "iae_y", "control_energy", "peak_tau", "hf_share", "chattering")
+"""The effort, chattering and integral-error metrics of the summary (docs/metrics.md)."""
+METRICS = ("rms_x", "rms_y", *EFFORT)
+"""Every metric of the summary that ``uvms sweep --json`` and the report show."""
 
 
 def summarise(
