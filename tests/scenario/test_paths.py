@@ -1,0 +1,64 @@
+"""Spatial paths: the formulas' derivatives by finite differences, their shapes, and bad input."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from uvms.scenario.paths import PATH_KINDS, SpatialPath
+
+
+@pytest.mark.parametrize("kind", list(PATH_KINDS))
+@pytest.mark.parametrize("tilt", [0.0, 0.7])
+def test_velocity_and_acceleration_are_the_derivatives(kind: str, tilt: float) -> None:
+    """Central differences of the position (and velocity) converge to the formula at order h²."""
+    path = SpatialPath(kind, {"tilt": tilt} if kind == "lemniscate" else {})
+    t = np.linspace(0.3, 57.0, 23)
+    errors = []
+    for h in (1e-2, 5e-3):
+        ahead, here, behind = path.evaluate(t + h), path.evaluate(t), path.evaluate(t - h)
+        dv = (ahead[:, 0:3] - behind[:, 0:3]) / (2 * h) - here[:, 3:6]
+        da = (ahead[:, 3:6] - behind[:, 3:6]) / (2 * h) - here[:, 6:9]
+        errors.append(max(np.abs(dv).max(), np.abs(da).max()))
+    assert errors[1] < 1e-6
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.05)  # second order
+
+
+def test_helix_geometry() -> None:
+    path = SpatialPath("helix", {"cx": 1.0, "cy": 2.0, "cz": 3.0, "r": 0.2, "rise": 0.1, "period": 20.0})
+    x = path.evaluate(np.linspace(0.0, 40.0, 401))
+    radius = np.hypot(x[:, 0] - 1.0, x[:, 1] - 2.0)
+    assert np.allclose(radius, 0.2, rtol=0, atol=1e-15)
+    assert x[0, :3].tolist() == pytest.approx([1.2, 2.0, 3.0])
+    assert x[-1, 2] == pytest.approx(3.0 - 2 * 0.1)  # two laps, 0.1 m up (−z) each
+    speed = np.linalg.norm(x[:, 3:6], axis=1)
+    assert np.allclose(speed, math.hypot(0.2 * 2 * math.pi / 20.0, 0.1 / 20.0))
+
+
+def test_lemniscate_lies_in_its_tilted_plane_and_closes() -> None:
+    tilt = 0.5
+    path = SpatialPath("lemniscate", {"cy": 1.0, "cz": 2.0, "tilt": tilt, "period": 10.0})
+    x = path.evaluate(np.linspace(0.0, 10.0, 201))
+    normal = np.array([0.0, -math.sin(tilt), math.cos(tilt)])
+    assert np.allclose((x[:, :3] - [0.5, 1.0, 2.0]) @ normal, 0.0, atol=1e-15)
+    assert np.allclose(x[0, :3], x[-1, :3], atol=1e-12)
+    assert np.allclose(x[0, :3], [0.5, 1.0, 2.0])  # starts at its centre
+
+
+@pytest.mark.parametrize(
+    ("kind", "params", "match"),
+    [
+        ("helix", {"period": 0.0}, r"path.params.period = 0.0: the period must be > 0"),
+        ("helix", {"period": -5.0}, r"path.params.period = -5.0: the period must be > 0"),
+        ("helix", {"r": 0.0}, r"path.params.r = 0.0: the radius must be > 0"),
+        ("lemniscate", {"a": -1.0}, r"path.params.a = -1.0: the half length must be > 0"),
+        ("helix", {"tilt": 0.1}, r"path.params.tilt: not a parameter of a helix"),
+        ("helix", {"r": float("nan")}, r"path.params.r = nan: must be a finite number"),
+        ("spiral", {}, r"path.kind = 'spiral': must be one of helix, lemniscate"),
+    ],
+)
+def test_bad_paths_are_refused(kind: str, params: dict[str, float], match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        SpatialPath(kind, params)
