@@ -21,6 +21,7 @@ from uvms.scenario import paper
 from uvms.simulation.closed_loop import simulate
 from uvms.tune import BudgetUnmet, TuneError
 from uvms.tune.budget import BUDGET_METRICS
+from uvms.tune.result import split_gains
 
 DURATION = 0.2
 """Seconds of each run: the studies here test the machinery, not the gains they find."""
@@ -36,10 +37,7 @@ TINY: dict[str, Any] = {
 
 
 def _gains(result: dict[str, Any]) -> dict[str, Any]:
-    return {
-        label: (r["gains"], r["observer_gains"], [t["params"] for t in r["trials"]])
-        for label, r in result["labels"].items()
-    }
+    return {label: (r["gains"], [t["params"] for t in r["trials"]]) for label, r in result["labels"].items()}
 
 
 @pytest.fixture(scope="module")
@@ -70,9 +68,14 @@ def test_tune_json_holds_the_outcome(study: tuple[Path, dict[str, Any]]) -> None
         assert len(row["trials"]) == 12
         assert {"gains", "test_rms", "control_energy", "hf_share", "within_budget", "budget_miss"} <= set(row)
         cls = CSMCGains if label == "csmc" else NFTSMCGains
-        cls(**row["gains"])  # the gains are the dataclass's own fields, as in a scenario file
-    assert DOGains(**stored["labels"]["nftsmc+do"]["observer_gains"]).coupling is True
-    assert stored["labels"]["csmc"]["observer_gains"] is None
+        cls(**split_gains(row["gains"])[0])  # the dataclass's own fields, as in a scenario file
+    own, theirs = split_gains(stored["labels"]["nftsmc+do"]["gains"])
+    assert set(own) == {"K", "Phi", "alpha", "beta", "gamma", "p", "q"}
+    assert theirs is not None
+    gamma = stored["labels"]["nftsmc+do"]["tuned"]["observer.Gamma"]
+    assert theirs == {"Gamma": [gamma, gamma], "coupling": True}
+    DOGains(**theirs)
+    assert split_gains(stored["labels"]["csmc"]["gains"])[1] is None
 
 
 def test_the_chosen_trial_is_the_best_feasible_one(study: tuple[Path, dict[str, Any]]) -> None:
@@ -105,9 +108,10 @@ def test_the_held_out_measures_are_those_of_simulate_on_the_test_seeds(
     scenario = paper(duration=DURATION)
     for label, row in result["labels"].items():
         cls = CSMCGains if label == "csmc" else NFTSMCGains
-        obs = None if row["observer_gains"] is None else DOGains(**row["observer_gains"])
+        own, theirs = split_gains(row["gains"])
+        obs = None if theirs is None else DOGains(**theirs)
         runs = [
-            simulate(scenario, label, seed=s, gains=cls(**row["gains"]), observer_gains=obs).metrics
+            simulate(scenario, label, seed=s, gains=cls(**own), observer_gains=obs).metrics
             for s in result["test_seeds"]
         ]
         rms = math.fsum(math.hypot(m.rms_x, m.rms_y) for m in runs) / len(runs)

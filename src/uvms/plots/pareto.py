@@ -75,9 +75,9 @@ def pareto(result: dict[str, Any]) -> Figure:
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_title(display_name(label))
-        ax.set_xlabel(r"control energy $\int \|\tau\|^2 dt$ [N$^2$ s]")
+        ax.set_xlabel(r"control energy $\int \|\tau\|^2 dt$ [N$^2$ s], training mean")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("RMS tracking error [mm] (mean over training seeds)")
+    axes[0].set_ylabel("RMS error [mm], training mean")
     handles, texts = axes[0].get_legend_handles_labels()
     fig.legend(handles, texts, loc="outside lower center", ncols=len(texts), frameon=False)
     return fig

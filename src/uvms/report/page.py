@@ -678,7 +678,7 @@ def _tune(folder: Path, data: dict[str, Any]) -> TunePart:
     rows = []
     for label, entry in data["labels"].items():
         for which, r in (("tuned", entry), ("default", entry["default"])):
-            gains = {**(r.get("gains") or {}), **(r.get("observer_gains") or {})}
+            gains = r.get("gains") or {}
             cells = [
                 _num(_float(r.get(name)), name, 4, label=label)
                 for name in (

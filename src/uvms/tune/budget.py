@@ -2,9 +2,10 @@
 
 The budget's metrics are those of :data:`BUDGET_METRICS` that this version's
 :class:`~uvms.metrics.Metrics` has: ``control_energy`` (∫‖τ‖² dt [N² s] over the run) and
-``hf_share`` (the share of τ's power above a set frequency, where the metric exists). A trial is
-within the budget when the **mean over the training seeds** of each metric is at or under its limit;
-the tuned gains are judged again on the held-out test seeds, against the same limits.
+``hf_share`` (the share of τ's power above the scenario's ``hf_cutoff``, 5 Hz, through a
+2nd-order Butterworth high-pass; see :mod:`uvms.metrics`). A trial is within the budget when
+the **mean over the training seeds** of each metric is at or under its limit; the tuned gains are
+judged again on the held-out test seeds, against the same limits.
 
 A limit is the user's (``max_control_energy``, ``max_hf_share``), else that of a reference label
 at its default gains, the mean over the same training seeds (:attr:`Budget.reference`, by default

@@ -3,9 +3,9 @@
 ``tune.json``::
 
     {"labels": {LABEL: {
-        "gains": {FIELD: value, ...},          # every field of the controller's gains, tuned or not,
-                                               # keyed as in a scenario file's [gains.KEY]
-        "observer_gains": {...} | null,        # the observer's ([observer.do]), null without one
+        "gains": {FIELD: value, ...,           # every field of the controller's gains, tuned or not,
+                  "observer.FIELD": value},    # keyed as in a scenario file's [gains.KEY], then the
+                                               # observer's ([observer.do]) prefixed, if it has one
         "tuned": {PARAM: value},               # the searched values (one per gain, both axes)
         "trial": n, "feasible_trials": n, "train_rms": m,
         "test_rms": m, "test_rms_x": m, "test_rms_y": m,       # held-out seeds, means [m]
@@ -33,9 +33,9 @@ from optuna.trial import FrozenTrial
 from uvms import fields
 from uvms.tune.budget import excess
 from uvms.tune.measure import Measures
-from uvms.tune.space import LabelSpace
+from uvms.tune.space import OBSERVER_PREFIX, LabelSpace
 
-__all__ = ["OBJECTIVE", "label_result", "load_tune", "measures_dict"]
+__all__ = ["OBJECTIVE", "label_result", "load_tune", "measures_dict", "split_gains"]
 
 OBJECTIVE = (
     "minimise the mean over the training seeds of the run's RMS tracking error "
@@ -60,10 +60,16 @@ def measures_dict(m: Measures, limits: dict[str, float], prefix: str = "test_") 
 
 
 def _gains(gains: Any, observer: Any) -> dict[str, Any]:
-    return {
-        "gains": fields.to_dict(gains),
-        "observer_gains": None if observer is None else fields.to_dict(observer),
-    }
+    own = fields.to_dict(gains)
+    theirs = {} if observer is None else fields.to_dict(observer)
+    return {"gains": {**own, **{OBSERVER_PREFIX + k: v for k, v in theirs.items()}}}
+
+
+def split_gains(gains: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any] | None]:
+    """A ``gains`` entry of ``tune.json`` as the controller's and the observer's (None if none)."""
+    own = {k: v for k, v in gains.items() if not k.startswith(OBSERVER_PREFIX)}
+    theirs = {k.removeprefix(OBSERVER_PREFIX): v for k, v in gains.items() if k.startswith(OBSERVER_PREFIX)}
+    return own, theirs or None
 
 
 def label_result(
