@@ -87,3 +87,11 @@ def test_out_is_required() -> None:
     result = runner.invoke(app, TINY)
     assert result.exit_code == 2
     assert "--out" in result.output
+
+
+def test_force_into_a_new_folder_is_a_plain_study(tmp_path: Path) -> None:
+    out = tmp_path / "fresh"
+    result = runner.invoke(app, [*TINY, "--labels", "csmc", "--out", str(out), "--force", "-q"])
+    assert result.exit_code == 0, result.output
+    assert (out / "tune.json").is_file()
+    assert not (out / ".uvms.lock").exists()

@@ -127,11 +127,6 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
         raise UserError("--resume and --force contradict each other: go on with the study, or replace it")
     output = Output(out if force else None, force)  # without --force the study checks the folder itself
     outer = None
-    if force:
-        try:
-            outer = acquire(out, "uvms tune --force")  # nobody else writes the folder being replaced
-        except LockError as exc:
-            raise UserError(str(exc)) from None
     t0 = time.perf_counter()
     bar = Progress(
         TextColumn("[bold]tune"),
@@ -155,6 +150,11 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
     try:
         output.prepare()
         folder = output.folder or out
+        if folder != out:  # --force over a study: the new one is written beside it, then swapped in
+            try:
+                outer = acquire(out, "uvms tune --force")  # nobody else writes the folder replaced
+            except LockError as exc:
+                raise UserError(str(exc)) from None
         with output.abandon_empty():
             try:
                 result = run_tune(spec, folder, resume=resume, progress=progress)
@@ -170,7 +170,7 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
         raise UserError(f"{exc.filename or out}: {exc.strerror or exc}") from None
     except KeyboardInterrupt:
         done = int(bar.tasks[0].completed)
-        if force:
+        if outer is not None:
             raise Interrupted(
                 f"interrupted; {out} is left as it was (--force replaces it only at the end)"
             ) from None

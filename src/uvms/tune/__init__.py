@@ -198,15 +198,22 @@ def _outcome(spec: TuneSpec, studies: dict[str, Any], limits: dict[str, float]) 
     }
 
 
+def _text(value: Any) -> str:
+    return "not finite" if value is None else f"{value:.6g}"
+
+
 def _check_met(result: dict[str, Any]) -> None:
     """Raise :class:`BudgetUnmet` if no label found a feasible trial."""
     budget = result["budget"]
     if budget["met_by"] or not budget["limits"]:
         return
     limits = ", ".join(f"{m} <= {v:.6g}" for m, v in budget["limits"].items())
+    chosen = {label: r["trials"][r["trial"]] for label, r in result["labels"].items()}
     best = "; ".join(
-        f"{label}: " + ", ".join(f"{m} {r['trials'][r['trial']][m]:.6g}" for m in budget["limits"])
-        for label, r in result["labels"].items()
+        f"{label}: "
+        + ", ".join(f"{m} {_text(t[m])}" for m in budget["limits"])
+        + (f" ({t['diverged']} training runs diverged)" if t["diverged"] else "")
+        for label, t in chosen.items()
     )
     raise BudgetUnmet(
         f"budget ({limits}): no label met it on the training seeds at any gain tried; best achieved: {best}",
