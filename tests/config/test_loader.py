@@ -27,7 +27,7 @@ from uvms.config import (
 )
 from uvms.config.loader import file_type
 from uvms.config.toml import dumps
-from uvms.controllers import REGISTRY, CSMCGains, GainWarning, NFTSMCGains, NTSMCGains
+from uvms.controllers import REGISTRY, CSMCGains, CTCGains, GainWarning, NFTSMCGains, NTSMCGains
 from uvms.observers import OBSERVERS, DOGains
 from uvms.params import ArmParams, LinkParams, UVMSParams, VehicleParams, WaterParams
 from uvms.scenario import Actuators, Noise, NullSpace, Scenario, Trajectory
@@ -88,7 +88,12 @@ def test_a_modified_config_round_trips() -> None:
     )
     config = Config(
         scenario=scenario,
-        gains={"csmc": CSMCGains(lam=2.0), "ntsmc": NTSMCGains(p=7, q=5), "nftsmc": nftsmc},
+        gains={
+            "csmc": CSMCGains(lam=2.0),
+            "ntsmc": NTSMCGains(p=7, q=5),
+            "nftsmc": nftsmc,
+            "ctc": CTCGains(kp=(2.0, 3.0)),
+        },
         observer=DOGains(Gamma=(50.0, 80.0), coupling=False),
     )
     assert config != DEFAULT

@@ -148,3 +148,28 @@ def test_scalar_gains_mean_both_axes() -> None:
     g = replace(CSMCGains(), K=3.0)
     assert g.K == (3.0, 3.0)
     np.testing.assert_array_equal(g.pack()[:, 0], [3.0, 3.0])
+
+
+def test_the_dispatch_module_is_generated_from_the_registry() -> None:
+    """``_dispatch.py`` is what ``python -m uvms.controllers.generate`` writes for today's registry."""
+    from uvms.controllers.generate import TARGET, dispatch_source
+
+    assert TARGET.read_text(encoding="utf-8") == dispatch_source(), (
+        "run `python -m uvms.controllers.generate` after changing uvms.controllers.CONTROLLERS"
+    )
+
+
+def test_an_unknown_kernel_index_is_nan_not_another_controller() -> None:
+    g = CSMCGains().pack()[0]
+    assert all(math.isnan(v) for v in surface(len(REGISTRY), g, 0.1, 0.2))
+    assert all(math.isnan(v) for v in surface(-1, g, 0.1, 0.2))
+
+
+def test_ctc_is_the_pd_law_of_computed_torque() -> None:
+    """S = ė + (k_p/k_d) e, a = k_d ė + k_p e: with K = 0 the command is Λ̂(μ̈_d + k_d ė + k_p e) + N̂_μ."""
+    from uvms.controllers.ctc import CTCGains
+
+    g = CTCGains(kp=(4.0, 9.0), kd=(4.0, 6.0)).pack()
+    assert g[0, 0] == 0.0  # no switching term
+    s, a, ds = surface(REGISTRY["ctc"].index, g[1], 0.3, -0.2)
+    assert (s, a, ds) == pytest.approx((-0.2 + 9.0 / 6.0 * 0.3, 6.0 * -0.2 + 9.0 * 0.3, 1.0))

@@ -1,11 +1,13 @@
 """The controller registry.
 
-Adding a controller is one file (its gains dataclass with ``pack()``, each gain described once
-with its rule and text (:mod:`uvms.fields`), its compiled
-``surface(g, e, ė) -> (s, a, ∂s/∂ė)``; see :mod:`uvms.controllers.base`) plus its entry here: one
-line in :data:`REGISTRY` and one branch in :func:`surface`, in the same order. The scenario file's
-``[gains.KEY]`` tables come from the registry, and the contract test
-(``tests/controllers/test_contract.py``) runs every registered controller.
+Adding a controller is one file plus one entry here. The file holds its ``KEY``, its gains
+dataclass with ``pack()`` (each gain described once with its rule and text, :mod:`uvms.fields`)
+as ``GAINS``, and its compiled ``surface(g, e, ė) -> (s, a, ∂s/∂ė)`` (see
+:mod:`uvms.controllers.base`); the entry is its module in :data:`CONTROLLERS`. Everything else
+follows from the registry: the scenario file's ``[gains.KEY]`` tables, the labels, and the
+kernel's dispatch :func:`surface` (written out by ``python -m uvms.controllers.generate``; a test
+fails until it is). The contract test (``tests/controllers/test_contract.py``) runs every
+registered controller. ``ctc`` was added this way: ``git log -p -- src/uvms/controllers`` shows it.
 """
 
 from __future__ import annotations
@@ -13,16 +15,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from uvms._jit import jit
-from uvms.controllers import csmc, nftsmc, ntsmc
-from uvms.controllers.base import GainRow, GainWarning, sat, sig
+from uvms.controllers import csmc, ctc, nftsmc, ntsmc
+from uvms.controllers.base import GainWarning, sat, sig
 from uvms.controllers.csmc import CSMCGains
+from uvms.controllers.ctc import CTCGains
 from uvms.controllers.nftsmc import NFTSMCGains
 from uvms.controllers.ntsmc import NTSMCGains
 
 __all__ = [
+    "CONTROLLERS",
     "REGISTRY",
     "CSMCGains",
+    "CTCGains",
     "ControllerSpec",
     "GainWarning",
     "NFTSMCGains",
@@ -45,24 +49,15 @@ class ControllerSpec:
     """The controller's own compiled ``surface`` function (what :func:`surface` dispatches to)."""
 
 
+CONTROLLERS = (csmc, ntsmc, nftsmc, ctc)
+"""The registered controllers' modules; a controller's kernel index is its place here."""
+
 REGISTRY: dict[str, ControllerSpec] = {
-    spec.key: spec
-    for spec in (
-        ControllerSpec(csmc.KEY, CSMCGains, 0, csmc.surface),
-        ControllerSpec(ntsmc.KEY, NTSMCGains, 1, ntsmc.surface),
-        ControllerSpec(nftsmc.KEY, NFTSMCGains, 2, nftsmc.surface),
-    )
+    m.KEY: ControllerSpec(m.KEY, m.GAINS, index, m.surface) for index, m in enumerate(CONTROLLERS)
 }
+"""Controller key → :class:`ControllerSpec`, in the order of :data:`CONTROLLERS`."""
 
-
-@jit
-def surface(index: int, g: GainRow, e: float, ed: float) -> tuple[float, float, float]:
-    """Dispatch to the registered controller with kernel index ``index``: ``(s, a, ∂s/∂ė)``."""
-    if index == 0:
-        return csmc.surface(g, e, ed)
-    if index == 1:
-        return ntsmc.surface(g, e, ed)
-    return nftsmc.surface(g, e, ed)
+from uvms.controllers._dispatch import surface  # noqa: E402 - it imports the modules above
 
 
 def controller_spec(key: str) -> ControllerSpec:

@@ -39,6 +39,10 @@ class CSMCGains:
         return pack_rows(self, ("lam",))
 
 
+GAINS = CSMCGains
+"""The gains type the registry takes from this module."""
+
+
 @jit
 def surface(g: GainRow, e: float, ed: float) -> tuple[float, float, float]:
     """``(s, a, ∂s/∂ė)`` on one axis: ``s = ė + λ e``, ``a = λ ė``, ``∂s/∂ė = 1``."""

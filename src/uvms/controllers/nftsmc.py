@@ -67,6 +67,10 @@ class NFTSMCGains:
         return pack_rows(self, ("alpha", "beta"), (float(self.gamma), self.p / self.q))
 
 
+GAINS = NFTSMCGains
+"""The gains type the registry takes from this module."""
+
+
 @jit
 def surface(g: GainRow, e: float, ed: float) -> tuple[float, float, float]:
     """``(s, a, ∂s/∂ė)`` on one axis (eq. 10 and the bracket of eq. 12)."""

@@ -45,6 +45,10 @@ class NTSMCGains:
         return pack_rows(self, ("beta",), (self.p / self.q,))
 
 
+GAINS = NTSMCGains
+"""The gains type the registry takes from this module."""
+
+
 @jit
 def surface(g: GainRow, e: float, ed: float) -> tuple[float, float, float]:
     """``(s, a, ∂s/∂ė)`` on one axis (eq. 10 without the γ term)."""

@@ -21,6 +21,7 @@ import math
 import re
 import warnings
 from dataclasses import dataclass, field, replace
+from dataclasses import fields as fields_of
 from decimal import Decimal, InvalidOperation
 from typing import Any
 
@@ -267,6 +268,13 @@ class SweepSpec:
         """The controller gains and observer gains of ``label`` at a grid point."""
         controller, observer = parse_label(label)
         spec = REGISTRY[controller]
+        has = {f.name for f in fields_of(spec.gains)}
+        missing = [name for name in ("K", "Phi") if name in point and name not in has]
+        if missing:
+            raise ValueError(
+                f"sweep field {missing[0]!r}: label {label!r} has no gain {missing[0]} "
+                f"(its gains: {', '.join(sorted(has))}); sweep it with other labels"
+            )
         changes: dict[str, float] = {name: point[name] for name in ("K", "Phi") if name in point}
         if "lam" in point and controller == "csmc":
             changes["lam"] = point["lam"]
