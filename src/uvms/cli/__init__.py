@@ -7,6 +7,7 @@ One module per command group, each with a ``register(app)`` that adds its comman
 
 - :mod:`uvms.cli.runs`: ``release``, ``simulate``, ``compare``;
 - :mod:`uvms.cli.sweep`: ``sweep``, ``plot``;
+- :mod:`uvms.cli.benchmark`: ``benchmark``;
 - :mod:`uvms.cli.scenario`: ``scenario show|new``;
 - :mod:`uvms.cli.model`: ``model list|show|new``;
 - :mod:`uvms.cli.report`: ``report``;
@@ -21,7 +22,7 @@ from __future__ import annotations
 
 import typer
 
-from uvms.cli import animate, model, report, runs, scenario, sweep
+from uvms.cli import animate, benchmark, model, report, runs, scenario, sweep
 
 __all__ = ["app", "main"]
 
@@ -39,7 +40,7 @@ def _main() -> None:
     """Simulate underwater vehicle-manipulator systems and their robust controllers."""
 
 
-for _group in (runs, sweep, scenario, model, report, animate):
+for _group in (runs, sweep, benchmark, scenario, model, report, animate):
     _group.register(app)
 
 

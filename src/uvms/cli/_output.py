@@ -19,7 +19,15 @@ from uvms.cli._common import UserError
 
 __all__ = ["RESULT_FILES", "Output"]
 
-RESULT_FILES = ("run.json", "run.parquet", "table1.json", "fig3.png", "fig4.png", "report.html")
+RESULT_FILES = (
+    "run.json",
+    "run.parquet",
+    "table1.json",
+    "fig3.png",
+    "fig4.png",
+    "report.html",
+    "benchmark.json",
+)
 """Files that make a folder hold results (also in its sub-folders, one per run of a comparison)."""
 
 

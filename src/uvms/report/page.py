@@ -304,7 +304,7 @@ def build_report(out_dir: str | os.PathLike[str], sweep_dir: str | os.PathLike[s
         --out DIR`` first), if its ``table1.json`` or ``run.json`` cannot be read, or if
         ``sweep_dir`` is given and holds no finished sweep.
     """
-    return _template().render(_load(out_dir, sweep_dir))
+    return template(TEMPLATE).render(_load(out_dir, sweep_dir))
 
 
 def left_out(out_dir: str | os.PathLike[str], sweep_dir: str | os.PathLike[str] | None = None) -> list[str]:
@@ -352,7 +352,11 @@ def write_report(
     target = Path(out_dir) / REPORT_NAME if path is None else Path(path)
     if target.is_dir():
         raise ValueError(f"{target} is a directory; give the page's file name, e.g. {target / REPORT_NAME}")
-    text = build_report(out_dir, sweep_dir)
+    return write_page(target, build_report(out_dir, sweep_dir))
+
+
+def write_page(target: Path, text: str) -> Path:
+    """Write a page's ``text`` at ``target`` atomically (a temporary file beside it, then a rename)."""
 
     def write(tmp: Path) -> None:
         tmp.write_text(text, encoding="utf-8")
@@ -362,7 +366,8 @@ def write_report(
 
 
 @cache
-def _template() -> jinja2.Template:
+def template(name: str) -> jinja2.Template:
+    """The package's template ``name`` (in ``templates``): autoescaped, undefined names refused."""
     environment = jinja2.Environment(
         loader=jinja2.PackageLoader("uvms.report", "templates"),
         autoescape=True,
@@ -371,7 +376,7 @@ def _template() -> jinja2.Template:
         lstrip_blocks=True,
         keep_trailing_newline=True,
     )
-    return environment.get_template(TEMPLATE)
+    return environment.get_template(name)
 
 
 # --- the page's data ----------------------------------------------------------------------------

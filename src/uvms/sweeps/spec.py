@@ -366,6 +366,15 @@ class _Base:
         }
 
 
+def config_of(scenario: Scenario, gains: dict[str, Any], observer: DOGains) -> dict[str, Any]:
+    """The plain form of a scenario and its gains (``uvms.config.to_dict``'s, :attr:`SweepSpec.config`).
+
+    ``gains`` maps every registered controller key to its gains; ``observer`` is the disturbance
+    observer's gains.
+    """
+    return _Base(scenario, gains, observer).to_dict()
+
+
 def _leaf_differences(a: Any, b: Any, path: str = "") -> list[tuple[str, Any, Any]]:
     """``(path, a's value, b's value)`` wherever two nested dicts differ."""
     if isinstance(a, dict) and isinstance(b, dict):

@@ -1,0 +1,40 @@
+"""The UVMS control benchmark: every label on a fixed, versioned suite, on the same terms.
+
+    import uvms.benchmark as bench
+    result = bench.run_benchmark(bench.BenchmarkSpec(labels=("csmc", "nftsmc+do"), seeds=3))
+    result.document["rows"][0]["rms"], result.document["rows"][0]["rms_band"]
+
+:mod:`uvms.benchmark.suite` holds the suites and the protocol, :mod:`uvms.benchmark.run` runs them
+through the sweeps' batch kernel, :mod:`uvms.benchmark.tuned` reads tuned gains from ``uvms tune``,
+:mod:`uvms.benchmark.schema` checks and compares ``benchmark.json`` (docs/benchmark.md); the
+leaderboard page is :mod:`uvms.report.leaderboard`'s.
+"""
+
+from __future__ import annotations
+
+from uvms.benchmark.run import ROW_METRICS, SCHEMA, Benchmark, BenchmarkSpec, registered_labels, run_benchmark
+from uvms.benchmark.schema import Change, changes, load, problems
+from uvms.benchmark.suite import BASE_SEED, FULL, QUICK, SUITES, VERSION, Protocol, SuiteScenario
+from uvms.benchmark.tuned import Tuned, read_tuned
+
+__all__ = [
+    "BASE_SEED",
+    "FULL",
+    "QUICK",
+    "ROW_METRICS",
+    "SCHEMA",
+    "SUITES",
+    "VERSION",
+    "Benchmark",
+    "BenchmarkSpec",
+    "Change",
+    "Protocol",
+    "SuiteScenario",
+    "Tuned",
+    "changes",
+    "load",
+    "problems",
+    "read_tuned",
+    "registered_labels",
+    "run_benchmark",
+]

@@ -1,0 +1,209 @@
+"""``uvms benchmark``: every label on the benchmark's fixed suite, and its leaderboard page."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+from rich import box
+from rich.markup import escape
+from rich.table import Table
+
+from uvms.cli._common import (
+    AsJson,
+    Force,
+    Interrupted,
+    Quiet,
+    UserError,
+    add_commands,
+    err,
+    fail,
+    show_table,
+    status,
+    stdout,
+    unique_labels,
+)
+from uvms.cli._output import Output
+
+if TYPE_CHECKING:
+    from uvms.benchmark import BenchmarkSpec
+
+BENCHMARK_FILE = "benchmark.json"
+RUNS_FILE = "runs.parquet"
+
+
+def build_spec(
+    quick: bool, labels: str | None, seeds: int | None, suite: str | None, tuned: Path | None
+) -> BenchmarkSpec:
+    """The benchmark's specification from the options, every one checked; a ``UserError`` if not."""
+    from uvms.benchmark import FULL, QUICK, VERSION, BenchmarkSpec, read_tuned, registered_labels
+
+    protocol = QUICK if quick else FULL
+    if quick and seeds is not None and seeds != QUICK.seeds:
+        raise UserError(
+            f"--seeds = {seeds}: conflicts with --quick, which runs {QUICK.seeds} seeds of "
+            f"{QUICK.duration:g} s; "
+            "give one or the other"
+        )
+    try:
+        wanted = tuple(registered_labels() if labels is None else unique_labels(labels))
+    except typer.BadParameter as exc:
+        raise UserError(f"--labels: {exc.message}") from None
+    try:
+        found = {} if tuned is None else read_tuned(tuned)
+        return BenchmarkSpec(
+            suite_version=VERSION if suite is None else suite,
+            labels=wanted,
+            seeds=protocol.seeds if seeds is None else seeds,
+            duration=protocol.duration,
+            quick=quick,
+            tuned=found,
+            tuned_from=None if tuned is None else str(tuned),
+        )
+    except ValueError as exc:
+        text = str(exc)
+        for name in ("labels", "seeds", "suite_version"):
+            if text.startswith(f"{name}"):
+                text = f"--{'suite' if name == 'suite_version' else name}{text[len(name) :]}"
+        raise UserError(text) from None
+
+
+def _row_table(rows: list[dict[str, Any]], title: str) -> Table:
+    table = Table(title=title, box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False, collapse_padding=True)
+    for name in ("scenario", "label", "gains", "RMS [m]", "energy", "HF", "div."):
+        table.add_column(escape(name), justify="left" if name in ("scenario", "label", "gains") else "right")
+    for row in rows:
+        shown = ["-" if row[k] is None else f"{row[k]:.3g}" for k in ("rms", "control_energy", "hf_share")]
+        table.add_row(
+            row["scenario"],
+            row["label"],
+            "tuned" if row["tuned"] else "default",
+            *shown,
+            str(row["diverged"]),
+        )
+    return table
+
+
+def run(
+    spec: BenchmarkSpec, out: Path, force: bool, old: dict[str, Any] | None, as_json: bool, quiet: bool
+) -> None:
+    """Body of ``uvms benchmark`` once the options are checked: lock, run, write, report."""
+    from uvms.benchmark import changes, run_benchmark
+    from uvms.lock import LockError, acquire
+    from uvms.report.leaderboard import LEADERBOARD_NAME, write_leaderboard
+    from uvms.sweeps import SweepError
+
+    try:
+        lock = acquire(out, "uvms benchmark")
+    except LockError as exc:
+        raise UserError(f"--out {out}: {exc}") from None
+    try:
+        output = Output(out, force)
+        output.prepare()
+        t0 = time.perf_counter()
+        with status("benchmark: starting (the first run compiles the kernels) ...", quiet) as spinner:
+
+            def progress(done: int, total: int) -> None:
+                if spinner is not None:
+                    spinner.update(f"benchmark: {done} of {total} runs, {time.perf_counter() - t0:.0f} s")
+
+            with output.abandon_empty():
+                try:
+                    result = run_benchmark(spec, progress)
+                except KeyboardInterrupt:
+                    raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
+                except (SweepError, ValueError) as exc:
+                    raise UserError(str(exc)) from None
+                folder = output.folder
+                assert folder is not None
+                text = json.dumps(result.document, indent=1, allow_nan=False) + "\n"
+                (folder / BENCHMARK_FILE).write_text(text, encoding="utf-8")
+                result.table.to_parquet(folder / RUNS_FILE, index=False)
+                write_leaderboard(result.document, folder / LEADERBOARD_NAME)
+                output.commit()
+    finally:
+        lock.release()
+    doc = result.document
+    found = None if old is None else changes(old, doc)
+    if as_json:
+        sys.stdout.write(
+            json.dumps({**doc, **({} if found is None else {"changes": [c.text() for c in found]})}) + "\n"
+        )
+        return
+    if not quiet:
+        err.print(
+            f"{sum(r['seeds'] for r in doc['rows'])} runs in {doc['wall_s']:.1f} s; "
+            f"wrote {out}/{BENCHMARK_FILE}, "
+            f"{LEADERBOARD_NAME}, {RUNS_FILE}",
+            highlight=False,
+        )
+    quick = ", --quick" if spec.quick else ""
+    title = f"benchmark suite {spec.suite_version}: median over {spec.seeds} seeds{quick}"
+    show_table(_row_table(doc["rows"], title))
+    if found is not None:
+        if not found:
+            stdout.print("compared with the old result: nothing changed", highlight=False)
+        for change in found:
+            stdout.print(escape(f"changed: {change.text()}"), highlight=False, soft_wrap=True)
+
+
+def benchmark(
+    out: Annotated[Path, typer.Option("--out", help="The benchmark's result directory.")],
+    quick: Annotated[
+        bool, typer.Option("--quick", help="3 seeds of 20 s instead of 10 of 200 s: a first look.")
+    ] = False,
+    labels: Annotated[
+        str | None, typer.Option(help="Comma-separated labels. Default: every registered label.")
+    ] = None,
+    seeds: Annotated[int | None, typer.Option(help="Seeds per scenario and label (default 10).")] = None,
+    suite: Annotated[str | None, typer.Option(help="Suite version (default: the current one).")] = None,
+    tuned: Annotated[
+        Path | None,
+        typer.Option(help="A `uvms tune --out` directory: its labels run at their tuned gains too."),
+    ] = None,
+    compare: Annotated[
+        Path | None, typer.Option(help="An earlier benchmark.json: say what changed since.")
+    ] = None,
+    force: Force = False,
+    as_json: AsJson = False,
+    quiet: Quiet = False,
+) -> None:
+    """Run every label on the benchmark's fixed suite of scenarios, on the same seeds and terms.
+
+    The suite (versioned; docs/benchmark.md): the paper's planar condition at 20 % and 80 %
+    uncertainty under the uniform and the under models, and a reaching start 5 cm off the path.
+    Each scenario × label runs 10 seeds of 200 s (--quick: 3 of 20 s) from a fixed base seed, at
+    default gains and, with --tuned, at tuned gains; each row gives the median and 5-95 % band of
+    the RMS error, IAE, control energy, peak |tau|, high-frequency share and chattering. Writes
+    --out/benchmark.json (a stable schema), index.html (a sortable leaderboard) and runs.parquet.
+
+    Examples
+    --------
+        uvms benchmark --quick --out bench
+
+        uvms benchmark --labels csmc,nftsmc+do --seeds 20 --out bench
+
+        uvms benchmark --tuned tuned-gains --out bench-tuned --compare bench/benchmark.json
+    """
+    from uvms.benchmark import load
+
+    try:
+        spec = build_spec(quick, labels, seeds, suite, tuned)
+        old = None
+        if compare is not None:
+            try:
+                old = load(compare)
+            except ValueError as exc:
+                raise UserError(f"--compare {exc}") from None
+        run(spec, out, force, old, as_json, quiet)
+    except UserError as exc:
+        raise fail(str(exc), exc.code) from None
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``benchmark`` to ``app``."""
+    add_commands(app, benchmark)
