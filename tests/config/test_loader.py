@@ -112,7 +112,11 @@ def _names(cls: Any) -> set[str]:
 @pytest.mark.parametrize(
     ("path", "cls", "leave_out"),
     [
-        (("scenario",), Scenario, {"params", "uncertainty_model", "uncertainty_weights"}),  # None: left out
+        (
+            ("scenario",),
+            Scenario,
+            {"params", "uncertainty_model", "uncertainty_weights", "hf_cutoff"},
+        ),  # None
         (("scenario", "noise"), Noise, set()),
         (("scenario", "trajectory"), Trajectory, set()),
         (("scenario", "null_space"), NullSpace, {"posture"}),  # None: left out

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from uvms.controllers import GainWarning
+from uvms.errors import SimulationDiverged
 from uvms.fields import Invalid
 from uvms.metrics import integral_absolute_error, peak_norm
 from uvms.scenario import paper
@@ -128,3 +129,19 @@ def test_a_bad_cutoff_is_refused_with_field_value_and_rule(value: float, rule: s
     assert "hf_cutoff" in text
     assert repr(value) in text
     assert rule in text
+
+
+def test_the_default_cutoff_at_a_coarse_control_rate_is_not_measured_and_an_explicit_one_refused() -> None:
+    coarse = {"dt": 0.01, "control_period": 0.1, "log_period": 0.1, "duration": 2.0}
+    scenario = paper(**coarse)  # 5 Hz is the Nyquist frequency of 0.1 s: the default steps aside
+    assert math.isnan(scenario.high_frequency_cutoff())
+    assert paper().high_frequency_cutoff() == HF_CUTOFF
+    try:
+        metrics = simulate(scenario, "csmc").metrics
+    except SimulationDiverged as exc:
+        metrics = exc.result.metrics
+    assert math.isnan(metrics.hf_share)
+    assert metrics.control_energy > 0
+    with pytest.raises(Invalid, match=r"hf_cutoff = 5\.0: must be below the Nyquist frequency"):
+        paper(**coarse, hf_cutoff=5.0)
+    assert paper(**coarse, hf_cutoff=4.0).high_frequency_cutoff() == 4.0

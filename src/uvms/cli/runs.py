@@ -375,7 +375,11 @@ def run_compare(labels: str, options: RunOptions) -> None:
         f"{_uncertainty_text(scenario)}, {scenario.duration:g} s"
     )
     show_table(table1(rows, title))
-    show_table(effort_table(rows, f"Effort: HF = power share above {scenario.hf_cutoff:g} Hz, IAE [m s]"))
+    show_table(
+        effort_table(
+            rows, f"Effort: HF = power share above {scenario.high_frequency_cutoff():g} Hz, IAE [m s]"
+        )
+    )
     stdout.print(
         escape(
             "True error against the real end-effector; ratio = ours / paper. The paper's numbers are for "

@@ -35,7 +35,7 @@ from uvms.io import (
 )
 from uvms.plots.fingerprint import figure_run_set, run_set, sweep_run_set
 from uvms.plots.sweep import RMS_COLUMNS, field_axis
-from uvms.scenario import Scenario
+from uvms.scenario import HF_CUTOFF, Scenario
 from uvms.sweeps.summary import EFFORT, summarise
 
 REPORT_NAME = "report.html"
@@ -470,7 +470,7 @@ def _effort(comparison: ComparisonRecord) -> Effort:
         )
         for row in comparison.rows
     ]
-    cutoffs = {run.scenario.get("hf_cutoff") for run in comparison.runs.values()}
+    cutoffs = {run.scenario.get("hf_cutoff") or HF_CUTOFF for run in comparison.runs.values()}
     cutoff = cutoffs.pop() if len(cutoffs) == 1 else None
     above = f"{cutoff:g} Hz" if isinstance(cutoff, int | float) else "the scenario's hf_cutoff"
     caption = (

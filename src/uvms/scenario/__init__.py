@@ -34,7 +34,11 @@ from uvms.model.layout import pack
 from uvms.params import UNCERTAINTY_MODELS, UVMSParams
 from uvms.scenario.trajectories import KINDS, Trajectory
 
+HF_CUTOFF = 5.0
+"""The default cutoff of the high-frequency share of τ [Hz] (``Scenario.hf_cutoff``)."""
+
 __all__ = [
+    "HF_CUTOFF",
     "KINDS",
     "NOISE_PRESETS",
     "NULL_MODES",
@@ -273,22 +277,25 @@ class Scenario:
     ] = 1e3
     settle_tolerance: Annotated[float, POSITIVE, Doc("|e_i| band for the settling time", "m")] = 0.005
     hf_cutoff: Annotated[
-        float,
-        POSITIVE,
+        float | None,
+        Optional(POSITIVE),
         Doc(
             "Cutoff of the metric hf_share, the share of the power of tau above it (a 2nd-order "
-            "Butterworth high-pass at the control rate, docs/metrics.md)",
+            "Butterworth high-pass at the control rate, docs/metrics.md); below the Nyquist frequency "
+            "1/(2 control_period)",
             "Hz",
-            "below the Nyquist frequency 1/(2 control_period)",
+            f"leave it out for {HF_CUTOFF:g} Hz (not measured, NaN, at a control period of "
+            f"{0.5 / HF_CUTOFF:g} s or more)",
+            example=HF_CUTOFF,
         ),
-    ] = 5.0
+    ] = None
 
     def __post_init__(self) -> None:
         check(self)
         self.steps_per_control()
         self.controls_per_log()
         nyquist = 0.5 / self.control_period
-        if self.hf_cutoff >= nyquist:
+        if self.hf_cutoff is not None and self.hf_cutoff >= nyquist:
             raise refuse(
                 self,
                 Problem(
@@ -307,6 +314,15 @@ class Scenario:
                     f"must be at least one log period ({self.log_period!r} s)",
                 ),
             )
+
+    def high_frequency_cutoff(self) -> float:
+        """The cutoff of ``hf_share`` [Hz]: ``hf_cutoff``, else 5 Hz; NaN (not measured) if that is too high.
+
+        The default 5 Hz is at or above the Nyquist frequency at a control period of 0.1 s or more.
+        """
+        if self.hf_cutoff is not None:
+            return self.hf_cutoff
+        return HF_CUTOFF if 0.5 / self.control_period > HF_CUTOFF else math.nan
 
     def steps_per_control(self) -> int:
         """Integration steps per control period (``control_period / dt``, a whole number)."""

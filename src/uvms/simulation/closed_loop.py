@@ -161,7 +161,7 @@ def pack_config(run: RunSpec) -> Array:
     C[K.LAG] = sc.actuators.time_constant
     C[K.SETTLE_TOL] = sc.settle_tolerance
     C[K.TRACE_EVERY] = 1
-    C[K.HF_CUTOFF] = sc.hf_cutoff
+    C[K.HF_CUTOFF] = sc.high_frequency_cutoff()  # NaN: not measured
     return C
 
 

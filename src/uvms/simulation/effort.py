@@ -20,7 +20,9 @@ point is exactly at ``f_c``:
 share ``Σ_{f > f_c} |τ̂(f)|² / Σ_f |τ̂(f)|²`` whose edge is this filter's roll-off instead of a brick
 wall: a tone at the cutoff counts one half, one at ``f_c/2`` about 6 %, one at ``2 f_c`` about 94 %.
 Each filter starts in the steady state of the first command (as if τ had been held at ``τ(0)``
-before the run), so the run's start is not counted as a step.
+before the run), so the run's start is not counted as a step. A NaN cutoff (the default 5 Hz at a
+control period too coarse for it, :meth:`uvms.scenario.Scenario.high_frequency_cutoff`) makes the
+share NaN: not measured.
 """
 
 from __future__ import annotations
@@ -31,12 +33,9 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit, jit_inline
+from uvms.scenario import HF_CUTOFF
 
-Coefficients = tuple[float, float, float, float, float]
-"""``(b0, b1, b2, a1, a2)`` of the high-pass (``a0 = 1``)."""
-
-HF_CUTOFF = 5.0
-"""The default cutoff of the high-frequency share [Hz]."""
+__all__ = ["HF_CUTOFF", "hf_share", "highpass_coefficients", "highpass_start", "highpass_step", "power_gain"]
 
 
 @jit_inline
