@@ -28,6 +28,7 @@ RESULT_FILES = (
     "report.html",
     "study.json",
     "tune.json",
+    "benchmark.json",
 )
 """Files that make a folder hold results (also in its sub-folders, one per run of a comparison)."""
 

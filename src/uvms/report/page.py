@@ -36,7 +36,7 @@ from uvms.io import (
 from uvms.plots.fingerprint import figure_run_set, run_set, sweep_run_set
 from uvms.plots.pareto import tune_run_set
 from uvms.plots.sweep import RMS_COLUMNS, field_axis
-from uvms.scenario import Scenario
+from uvms.scenario import HF_CUTOFF, Scenario
 from uvms.sweeps.summary import EFFORT, summarise
 from uvms.tune.result import load_tune
 
@@ -333,7 +333,7 @@ def build_report(
         --out DIR`` first), if its ``table1.json`` or ``run.json`` cannot be read, or if
         ``sweep_dir`` is given and holds no finished sweep.
     """
-    return _template().render(_load(out_dir, sweep_dir, tune_dir))
+    return template(TEMPLATE).render(_load(out_dir, sweep_dir, tune_dir))
 
 
 def left_out(
@@ -395,7 +395,11 @@ def write_report(
     target = Path(out_dir) / REPORT_NAME if path is None else Path(path)
     if target.is_dir():
         raise ValueError(f"{target} is a directory; give the page's file name, e.g. {target / REPORT_NAME}")
-    text = build_report(out_dir, sweep_dir, tune_dir)
+    return write_page(target, build_report(out_dir, sweep_dir, tune_dir))
+
+
+def write_page(target: Path, text: str) -> Path:
+    """Write a page's ``text`` at ``target`` atomically (a temporary file beside it, then a rename)."""
 
     def write(tmp: Path) -> None:
         tmp.write_text(text, encoding="utf-8")
@@ -405,7 +409,8 @@ def write_report(
 
 
 @cache
-def _template() -> jinja2.Template:
+def template(name: str) -> jinja2.Template:
+    """The package's template ``name`` (in ``templates``): autoescaped, undefined names refused."""
     environment = jinja2.Environment(
         loader=jinja2.PackageLoader("uvms.report", "templates"),
         autoescape=True,
@@ -414,7 +419,7 @@ def _template() -> jinja2.Template:
         lstrip_blocks=True,
         keep_trailing_newline=True,
     )
-    return environment.get_template(TEMPLATE)
+    return environment.get_template(name)
 
 
 # --- the page's data ----------------------------------------------------------------------------
@@ -514,7 +519,7 @@ def _effort(comparison: ComparisonRecord) -> Effort:
         )
         for row in comparison.rows
     ]
-    cutoffs = {run.scenario.get("hf_cutoff") for run in comparison.runs.values()}
+    cutoffs = {run.scenario.get("hf_cutoff") or HF_CUTOFF for run in comparison.runs.values()}
     cutoff = cutoffs.pop() if len(cutoffs) == 1 else None
     above = f"{cutoff:g} Hz" if isinstance(cutoff, int | float) else "the scenario's hf_cutoff"
     caption = (
