@@ -216,4 +216,6 @@ def test_bad_tuned_gains_are_named(tmp_path: Path) -> None:
 
 def test_every_registered_label_runs_by_default() -> None:
     assert BenchmarkSpec().labels == registered_labels()
-    assert {"csmc", "ntsmc", "nftsmc", "csmc+do", "ntsmc+do", "nftsmc+do"} == set(registered_labels())
+    assert {"csmc", "ntsmc", "nftsmc", "ctc", "csmc+do", "ntsmc+do", "nftsmc+do", "ctc+do"} == set(
+        registered_labels()
+    )
