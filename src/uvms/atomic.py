@@ -37,10 +37,43 @@ def atomic_write(path: Path, write: Callable[[Path], None]) -> None:
         os.chmod(tmp, 0o644)  # mkstemp makes 0600; results are for sharing
         _fsync(tmp, os.O_RDONLY)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         tmp.unlink(missing_ok=True)
+        if isinstance(exc, OSError) and exc.filename is None:  # e.g. pyarrow's: name the file
+            code = exc.errno
+            if code is None and (found := re.search(r"\[errno (\d+)\]", str(exc))):
+                code = int(found.group(1))  # pyarrow puts the errno in its text only
+            if code is not None:
+                raise OSError(code, os.strerror(code), str(path)) from exc
+            exc.filename = str(path)
         raise
     _fsync(path.parent, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+
+
+def swap(new: Path, old: Path) -> bool:
+    """Exchange two directories in one step (Linux ``renameat2(RENAME_EXCHANGE)``).
+
+    Readers of ``old``'s name see either its old content or ``new``'s whole, never a mix or nothing.
+
+    Returns False (nothing done) where the platform or the file system cannot exchange names;
+    raises ``OSError`` for any other failure.
+    """
+    import ctypes
+    import errno
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd, rename_exchange = -100, 2
+    if renameat2(at_fdcwd, os.fsencode(new), at_fdcwd, os.fsencode(old), rename_exchange) != 0:
+        code = ctypes.get_errno()
+        if code in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP, errno.EOPNOTSUPP):
+            return False
+        raise OSError(code, os.strerror(code), str(new), None, str(old))
+    _fsync(old.parent, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    return True
 
 
 def _fsync(path: Path, flags: int) -> None:

@@ -110,6 +110,26 @@ class Lock:
             with contextlib.suppress(OSError):  # not empty: it holds results now
                 self.path.parent.rmdir()
 
+    def plant(self, folder: str | os.PathLike[str]) -> Path:
+        """Put a copy of this lock (same holder, same token) into ``folder``; return its path.
+
+        For a writer that fills a new folder and then swaps it in place of the one it locked
+        (:func:`uvms.atomic.swap`): the copy makes the lock go with the folder, so the locked name
+        is never without it, and :meth:`release` still removes it there.
+
+        Raises
+        ------
+        LockError
+            If ``folder`` already holds a lock, or cannot be written.
+        """
+        folder = Path(folder)
+        try:
+            if not _link_new(folder, self.holder, folder / LOCK):
+                raise LockError(f"{folder / LOCK} exists: {folder} is locked already")
+        except OSError as exc:
+            raise LockError(f"cannot write to {folder}: {exc.strerror or exc}") from None
+        return folder / LOCK
+
     def __enter__(self) -> Lock:
         return self
 

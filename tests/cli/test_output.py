@@ -56,8 +56,16 @@ def test_force_on_a_path_that_is_a_file_is_refused(tmp_path: Path) -> None:
 
 
 def test_a_folder_made_for_a_run_that_failed_before_writing_is_removed(tmp_path: Path) -> None:
-    output = Output(tmp_path / "new")
-    output.prepare()
-    with pytest.raises(RuntimeError), output.abandon_empty():
-        raise RuntimeError("the run failed")
+    seen: list[bool] = []
+
+    def fails_after_writing() -> None:
+        with Output(tmp_path / "new") as output:
+            seen.append(output.folder == tmp_path / "new")
+            seen.append((tmp_path / "new" / ".uvms.lock").exists())  # locked while it works
+            (tmp_path / "new" / "run.parquet").write_bytes(b"half")
+            raise RuntimeError("the run failed")
+
+    with pytest.raises(RuntimeError, match="the run failed"):
+        fails_after_writing()
+    assert seen == [True, True]
     assert not (tmp_path / "new").exists()

@@ -29,6 +29,7 @@ from tests.sweeps.conftest import Cluster
 from uvms import atomic, lock
 from uvms.simulation import layout as K
 from uvms.sweeps import SweepError, SweepSpec
+from uvms.sweeps import cluster as cluster_module
 from uvms.sweeps import runner as runner_module
 from uvms.sweeps import store as store_module
 from uvms.sweeps.runner import run_sweep
@@ -477,7 +478,7 @@ def test_a_worker_of_other_versions_stops_the_sweep_before_any_task(
 ) -> None:
     from uvms.versions import versions
 
-    monkeypatch.setattr(runner_module, "versions", lambda: {**versions(), "numpy": "0.0.1"})
+    monkeypatch.setattr(cluster_module, "versions", lambda: {**versions(), "numpy": "0.0.1"})
     out = tmp_path / "s"
     with (
         in_process_cluster(1) as cluster,
@@ -494,7 +495,7 @@ def test_workers_that_keep_dying_are_one_line_and_keep_the_finished_chunks(
 ) -> None:
     from distributed import KilledWorker
 
-    real = runner_module.run_chunk
+    real = cluster_module.run_chunk
 
     def dies_on_the_second(spec_dict: dict[str, object], start: int, stop: int, threads: int) -> object:
         if start == CHUNK:
@@ -503,7 +504,7 @@ def test_workers_that_keep_dying_are_one_line_and_keep_the_finished_chunks(
             )
         return real(spec_dict, start, stop, threads)
 
-    monkeypatch.setattr(runner_module, "run_chunk", dies_on_the_second)
+    monkeypatch.setattr(cluster_module, "run_chunk", dies_on_the_second)
     out = tmp_path / "s"
     with (
         in_process_cluster(1) as cluster,
@@ -568,3 +569,201 @@ def test_ctrl_c_stops_a_chunk_at_once_and_keeps_its_finished_runs(tmp_path: Path
     pd.testing.assert_frame_equal(result.table, reference.table, check_exact=True)
     np.testing.assert_array_equal(result.traces, reference.traces)
     assert not rejected(out)
+
+
+# --- Dask: late joiners, stalled tasks, stopped workers, Ctrl-C ----------------------------------
+
+
+def slowed(seconds: float, record: list[str] | None = None) -> Any:
+    """``run_chunk`` that takes at least ``seconds``, noting which worker ran each chunk."""
+    from distributed import get_worker
+
+    real = cluster_module.run_chunk
+
+    def run(spec_dict: dict[str, object], start: int, stop: int, threads: int) -> object:
+        if record is not None:
+            record.append(get_worker().address)
+        time.sleep(seconds)
+        return real(spec_dict, start, stop, threads)
+
+    return run
+
+
+def test_a_worker_of_other_versions_that_joins_late_stops_the_sweep_before_it_runs_a_task(
+    tmp_path: Path, reference: SweepResult, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from uvms.versions import versions
+
+    ran_on: list[str] = []
+    monkeypatch.setattr(cluster_module, "run_chunk", slowed(0.3, ran_on))
+    out = tmp_path / "s"
+    with in_process_cluster(1) as cluster:
+        early = next(iter(cluster.workers.values())).address
+
+        def a_late_joiner(done: int, total: int) -> None:
+            if done >= 1 and len(cluster.worker_spec) == 1:  # the sweep has begun: the early check passed
+                other = {**versions(), "numba": "0.0.2"}
+                monkeypatch.setattr(cluster_module, "worker_versions", lambda: other)
+                cluster.scale(2)
+
+        with pytest.raises(SweepError) as caught:
+            run_sweep(
+                SPEC, out, backend="dask", scheduler=cluster.scheduler_address, chunk_size=1,
+                progress=a_late_joiner,
+            )  # fmt: skip
+        late = [w.address for w in cluster.workers.values() if w.address != early]
+    message = str(caught.value)
+    assert len(late) == 1
+    assert f"the Dask worker {late[0]}" in message
+    assert "runs other versions" in message
+    assert "numba 0.0.2 there" in message
+    assert "the finished chunks are kept, --resume goes on" in message
+    assert "\n" not in message
+    assert set(ran_on) == {early}  # not one task ran on the late joiner
+    assert 1 <= len(list((out / "chunks").glob("runs-*.parquet"))) < SPEC.n_runs
+    assert not (out / lock.LOCK).exists()
+    monkeypatch.undo()
+    result, _ = resume(out)
+    assert_identical(result, reference, out)
+
+
+def test_a_stalled_task_is_submitted_again(
+    tmp_path: Path, reference: SweepResult, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    real = cluster_module.run_chunk
+    release = threading.Event()
+    stalled: list[int] = []
+
+    def stalls_once(spec_dict: dict[str, object], start: int, stop: int, threads: int) -> object:
+        if start == CHUNK and not stalled:  # a task that hangs on a worker that still answers
+            stalled.append(start)
+            release.wait(60)
+        return real(spec_dict, start, stop, threads)
+
+    monkeypatch.setattr(cluster_module, "run_chunk", stalls_once)
+    out = tmp_path / "s"
+    notes: list[str] = []
+    try:
+        with in_process_cluster(2) as cluster:
+            t0 = time.monotonic()
+            result = run_sweep(
+                SPEC, out, backend="dask", scheduler=cluster.scheduler_address, chunk_size=CHUNK,
+                worker_timeout=1.0, notice=notes.append,
+            )  # fmt: skip
+            took = time.monotonic() - t0
+            release.set()
+    finally:
+        release.set()
+    assert stalled == [CHUNK]
+    assert took < 20.0, took
+    assert_identical(result, reference, out)
+    assert any(n.startswith("runs 4-8 have run") and n.endswith("submitted again") for n in notes), notes
+
+
+def test_ctrl_c_on_dask_stops_at_once_and_keeps_the_finished_chunks(
+    tmp_path: Path, reference: SweepResult, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(cluster_module, "run_chunk", slowed(0.4))
+    out = tmp_path / "s"
+    sent: list[float] = []
+
+    def interrupt_after_two(done: int, total: int) -> None:
+        if done >= 2 and not sent:
+            sent.append(time.monotonic())
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with in_process_cluster(1) as cluster:
+        with pytest.raises(KeyboardInterrupt):
+            run_sweep(
+                SPEC, out, backend="dask", scheduler=cluster.scheduler_address, chunk_size=1,
+                progress=interrupt_after_two,
+            )  # fmt: skip
+        latency = time.monotonic() - sent[0]
+    assert latency < 1.0, latency
+    kept = sorted(p.name for p in (out / "chunks").glob("runs-*.parquet"))
+    assert 2 <= len(kept) < SPEC.n_runs
+    assert not (out / lock.LOCK).exists()
+    assert not list(out.rglob("*.tmp*"))
+    monkeypatch.undo()
+    result, _ = resume(out)
+    assert_identical(result, reference, out)
+    assert not rejected(out)
+
+
+def warm_up(cluster: Cluster, tmp_path: Path) -> None:
+    """Let every worker import and compile the kernels first: a worker busy importing sends no heartbeat."""
+    run_sweep(SPEC, backend="dask", scheduler=cluster.address, chunk_size=1)
+
+
+@pytest.mark.slow
+def test_a_stopped_worker_is_reported_and_its_runs_go_to_the_others(cluster: Cluster, tmp_path: Path) -> None:
+    import psutil
+
+    warm_up(cluster, tmp_path)
+    spec = SweepSpec(grid={"uncertainty": (0.2, 0.6)}, seeds=4, duration=5.0)  # 24 runs
+    out = tmp_path / "s"
+    stopped: list[psutil.Process] = []
+    notes: list[str] = []
+
+    def stop_one(done: int, total: int) -> None:
+        if done >= 2 and not stopped:  # SIGSTOP the worker and its nanny: a machine that froze
+            nanny = psutil.Process(cluster.workers[0].pid)
+            stopped.extend([nanny, *nanny.children(recursive=True)])
+            for process in stopped:
+                process.suspend()
+
+    try:
+        t0 = time.monotonic()
+        result = run_sweep(
+            spec, out, backend="dask", scheduler=cluster.address, chunk_size=2, worker_timeout=5.0,
+            progress=stop_one, notice=notes.append,
+        )  # fmt: skip
+        took = time.monotonic() - t0
+    finally:
+        for process in stopped:
+            process.resume()
+    assert stopped
+    assert took < 120.0, took
+    pd.testing.assert_frame_equal(result.table, run_sweep(spec).table, check_exact=True)
+    silent = [n for n in notes if "has not answered for 5 s (no heartbeat)" in n]
+    assert len(silent) == 1, notes
+    assert silent[0].startswith("the Dask worker tcp://127.0.0.1:"), notes
+
+
+@pytest.mark.slow
+def test_no_answering_worker_is_reported_within_the_timeout(cluster: Cluster, tmp_path: Path) -> None:
+    import psutil
+
+    warm_up(cluster, tmp_path)
+    spec = SweepSpec(grid={"uncertainty": (0.2, 0.6)}, seeds=4, duration=5.0)
+    out = tmp_path / "s"
+    stopped: list[psutil.Process] = []
+    when: list[float] = []
+
+    def stop_all(done: int, total: int) -> None:
+        if done >= 2 and not stopped:
+            for worker in cluster.workers:
+                nanny = psutil.Process(worker.pid)
+                stopped.extend([nanny, *nanny.children(recursive=True)])
+            for process in stopped:
+                process.suspend()
+            when.append(time.monotonic())
+
+    try:
+        with pytest.raises(SweepError) as caught:
+            run_sweep(
+                spec, out, backend="dask", scheduler=cluster.address, chunk_size=2, worker_timeout=5.0,
+                progress=stop_all, notice=lambda _message: None,
+            )  # fmt: skip
+        waited = time.monotonic() - when[0]
+    finally:
+        for process in stopped:
+            process.resume()
+    message = str(caught.value)
+    assert message.startswith(f"no Dask worker has answered the scheduler at {cluster.address} for 5 s")
+    assert "(waited for runs " in message
+    assert "the finished chunks are kept" in message
+    assert waited < 5.0 + 10.0, waited  # the timeout, a heartbeat and a look at the workers
+    assert list((out / "chunks").glob("runs-*.parquet"))
+    result, _ = resume(out, spec)
+    pd.testing.assert_frame_equal(result.table, run_sweep(spec).table, check_exact=True)

@@ -184,11 +184,13 @@ def test_the_scheduler_timeout_defaults_to_10_s_and_is_checked(monkeypatch: pyte
     class Asked(Exception):
         pass
 
-    def client(_scheduler: str, _workers: int | None, timeout: float) -> None:
+    def client(_scheduler: str, _workers: int | None, timeout: float, _worker_timeout: float) -> None:
         asked.append(timeout)
         raise Asked
 
-    monkeypatch.setattr(runner, "_dask_client", client)
+    from uvms.sweeps import cluster
+
+    monkeypatch.setattr(cluster, "connect", client)
     with pytest.raises(Asked):
         run_sweep(SMALL, backend="dask", scheduler="tcp://127.0.0.1:9")
     with pytest.raises(Asked):

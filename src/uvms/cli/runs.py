@@ -52,6 +52,7 @@ from uvms.cli._common import (
 from uvms.cli._output import Output
 
 if TYPE_CHECKING:
+    from uvms.comparison import Comparison
     from uvms.config import Config
     from uvms.scenario import Scenario
     from uvms.simulation.closed_loop import Result
@@ -227,30 +228,29 @@ def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
     scenario, config = scenario_and_config(options)
     gains = None if config is None else config.gains[controller]
     observer_gains = None if config is None or observer != "do" else config.observer
-    output = Output(options.out, options.force)
-    output.prepare()
-    _announce(scenario, 1, options.quiet)
-    with (
-        gain_warnings(options.quiet),
-        status(f"simulating {label} ...", options.quiet),
-        output.abandon_empty(),
-    ):
-        try:
-            result = simulate(scenario, label, seed=options.seed, gains=gains, observer_gains=observer_gains)
-        except SimulationDiverged as exc:
-            raise UserError(f"{exc}{_step_hint(scenario)}{_kept(output, exc.result)}") from None
-        except MemoryBudgetError as exc:
-            raise UserError(str(exc)) from None
-        except SimulationInterrupted as exc:
-            raise Interrupted(f"{exc}{_kept(output, exc.result)}") from None
-    if output.folder is not None:
-        save_run(result, output.folder)
-        write_figures([result], output.folder)
-        output.commit()
-        if not options.quiet:
-            err.print(
-                f"wrote {output.folder}/run.parquet, run.json, fig3.png/svg, fig4.png/svg", highlight=False
-            )
+    with Output(options.out, options.force, "uvms simulate") as output:
+        _announce(scenario, 1, options.quiet)
+        with gain_warnings(options.quiet), status(f"simulating {label} ...", options.quiet):
+            try:
+                result = simulate(
+                    scenario, label, seed=options.seed, gains=gains, observer_gains=observer_gains
+                )
+            except SimulationDiverged as exc:
+                raise UserError(f"{exc}{_step_hint(scenario)}{_kept(output, exc.result)}") from None
+            except MemoryBudgetError as exc:
+                raise UserError(str(exc)) from None
+            except SimulationInterrupted as exc:
+                raise Interrupted(f"{exc}{_kept(output, exc.result)}") from None
+        if output.folder is not None:
+            with output.saving():
+                save_run(result, output.folder)
+                write_figures([result], output.folder)
+            output.commit()
+            if not options.quiet:
+                err.print(
+                    f"wrote {output.folder}/run.parquet, run.json, fig3.png/svg, fig4.png/svg",
+                    highlight=False,
+                )
     metrics = result.metrics.to_dict()
     if options.as_json:
         sys.stdout.write(
@@ -276,8 +276,9 @@ def _kept(output: Output, *results: Result, per_label: bool = False) -> str:
 
     if output.folder is None:
         return "; nothing is written without --out"
-    for result in results:
-        save_run(result, output.folder / run_folder(result.label) if per_label else output.folder)
+    with output.saving():
+        for result in results:
+            save_run(result, output.folder / run_folder(result.label) if per_label else output.folder)
     output.commit()
     what = "the runs up to then are" if len(results) > 1 else "the run up to then is"
     return f"; {what} written to {output.folder}"
@@ -295,20 +296,16 @@ def _labels(text: str) -> list[str]:
     return wanted
 
 
-def run_compare(labels: str, options: RunOptions) -> None:
-    """Body of ``uvms compare``."""
+def _run_comparison(
+    scenario: Scenario, config: Config | None, wanted: list[str], options: RunOptions, output: Output
+) -> Comparison:
+    """Run the comparison; a divergence or Ctrl-C writes what finished (:func:`_kept`) and says so."""
     from uvms.comparison import compare
     from uvms.errors import SimulationDiverged, SimulationInterrupted
-    from uvms.io import save_comparison
     from uvms.simulation.budget import MemoryBudgetError
 
-    wanted = _labels(labels)
-    scenario, config = scenario_and_config(options)
-    output = Output(options.out, options.force)
-    output.prepare()
-    _announce(scenario, len(wanted), options.quiet)
     done: list[str] = []
-    with gain_warnings(options.quiet), status("", options.quiet) as spinner, output.abandon_empty():
+    with gain_warnings(options.quiet), status("", options.quiet) as spinner:
 
         def progress(label: str) -> None:
             done.append(label)
@@ -335,16 +332,29 @@ def run_compare(labels: str, options: RunOptions) -> None:
         except SimulationInterrupted as exc:
             kept = _kept(output, *exc.finished, exc.result, per_label=True)
             raise Interrupted(f"{exc.result.label}: {exc}{kept}") from None
-    rows = comparison.rows()
-    if output.folder is not None:
-        save_comparison(comparison, output.folder)
-        write_figures(list(comparison.results), output.folder)
-        output.commit()
-        if not options.quiet:
-            err.print(
-                f"wrote {output.folder}/table1.json, fig3.png/svg, fig4.png/svg and one folder per run",
-                highlight=False,
-            )
+    return comparison
+
+
+def run_compare(labels: str, options: RunOptions) -> None:
+    """Body of ``uvms compare``."""
+    from uvms.io import save_comparison
+
+    wanted = _labels(labels)
+    scenario, config = scenario_and_config(options)
+    with Output(options.out, options.force, "uvms compare") as output:
+        _announce(scenario, len(wanted), options.quiet)
+        comparison = _run_comparison(scenario, config, wanted, options, output)
+        rows = comparison.rows()
+        if output.folder is not None:
+            with output.saving():
+                save_comparison(comparison, output.folder)
+                write_figures(list(comparison.results), output.folder)
+            output.commit()
+            if not options.quiet:
+                err.print(
+                    f"wrote {output.folder}/table1.json, fig3.png/svg, fig4.png/svg and one folder per run",
+                    highlight=False,
+                )
     if options.as_json:
         sys.stdout.write(json.dumps({"rows": [_json_clean(r) for r in rows]}) + "\n")
         return

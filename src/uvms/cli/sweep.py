@@ -283,7 +283,11 @@ def sweep(
     ] = False,
     worker_timeout: Annotated[
         float,
-        typer.Option(help="Seconds to wait for a Dask worker to join before giving up.", min=0.001),
+        typer.Option(
+            help="Seconds to wait for a Dask worker: the first to join, a silent one to answer (its "
+            "runs then go to the others; with none answering, the sweep stops).",
+            min=0.001,
+        ),
     ] = 60.0,
     as_json: AsJson = False,
     quiet: Quiet = False,

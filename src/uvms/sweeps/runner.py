@@ -5,8 +5,8 @@ is described and written by :mod:`uvms.sweeps.store`; this module decides what t
 
 Backends: ``local`` runs chunks one after the other, each on every core (the batch kernel);
 ``dask`` sends chunks to a Dask cluster (``scheduler`` = its address, else a ``LocalCluster`` of
-``workers`` single-threaded processes). The table is the same, bit for bit, whatever the backend,
-the chunk size or the number of workers.
+``workers`` single-threaded processes), watched by :mod:`uvms.sweeps.cluster`. The table is the
+same, bit for bit, whatever the backend, the chunk size or the number of workers.
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Callable, Iterable
-from concurrent.futures import CancelledError
 from pathlib import Path
 from typing import Any
 
@@ -24,10 +23,9 @@ import pandas as pd
 
 from uvms.simulation import layout as K
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
-from uvms.sweeps.execute import run_chunk, run_chunk_status, trace_times
+from uvms.sweeps.execute import run_chunk_status, trace_times
 from uvms.sweeps.spec import SweepSpec
-from uvms.sweeps.store import IDENTITY, Chunk, Notice, SweepError, SweepResult, SweepStore
-from uvms.versions import versions
+from uvms.sweeps.store import Chunk, Notice, SweepError, SweepResult, SweepStore
 
 Progress = Callable[[int, int], None]
 """``progress(done, total)``: called when runs complete (``done`` counts resumed runs too)."""
@@ -36,7 +34,7 @@ SCHEDULER_TIMEOUT = 10.0
 """Seconds to wait for a Dask scheduler given by address before giving up, unless told otherwise."""
 
 WORKER_TIMEOUT = 60.0
-"""Seconds to wait for the first Dask worker to join before giving up, unless told otherwise."""
+"""Seconds to wait for a Dask worker (the first to join, a silent one to answer), unless told otherwise."""
 
 MAX_PASSES = 3
 """Passes over the store before a sweep whose chunks keep failing their check gives up."""
@@ -100,57 +98,6 @@ def _assemble(spec: SweepSpec, parts: dict[int, Chunk]) -> SweepResult:
     return SweepResult(spec=spec, table=table, traces=traces, times=trace_times(spec))
 
 
-def _dask_client(scheduler: str | None, workers: int | None, timeout: float) -> Any:
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError as exc:  # pragma: no cover - a declared dependency
-        raise SweepError("the dask backend needs the 'distributed' package") from exc
-    if scheduler is not None:
-        try:
-            return Client(scheduler, timeout=f"{timeout}s")  # type: ignore[no-untyped-call]
-        except (OSError, TimeoutError) as exc:
-            raise SweepError(
-                f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s: {exc}"
-            ) from None
-    cluster = LocalCluster(  # type: ignore[no-untyped-call]
-        n_workers=workers or 2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40
-    )
-    return Client(cluster)  # type: ignore[no-untyped-call]
-
-
-def _wait_for_workers(client: Any, timeout: float) -> None:
-    """Wait until a worker has joined; a scheduler without any is reported within ``timeout`` s."""
-    try:
-        client.wait_for_workers(1, timeout=timeout)
-    except TimeoutError:
-        address = getattr(client.scheduler, "address", "?")
-        raise SweepError(
-            f"no Dask worker joined the scheduler at {address} within {timeout:g} s (waited for 1 "
-            f"worker); start workers with `dask worker {address}`, or give --worker-timeout"
-        ) from None
-
-
-def _worker_versions() -> dict[str, str]:
-    """The versions of a Dask worker's packages (run on each worker)."""
-    from uvms import versions as module
-
-    return module.versions()
-
-
-def _check_worker_versions(client: Any) -> None:
-    """Stop before any task runs if a worker runs other versions of :data:`IDENTITY` than here."""
-    here = versions()
-    for worker, theirs in sorted(client.run(_worker_versions).items()):
-        changed = [
-            f"{n} {theirs.get(n)} there, {here.get(n)} here" for n in IDENTITY if theirs.get(n) != here.get(n)
-        ]
-        if changed:
-            raise SweepError(
-                f"the Dask worker {worker} runs other versions ({'; '.join(changed)}); refusing to mix "
-                "them in one sweep: install the same versions on every worker"
-            )
-
-
 def _check_timeout(name: str, value: object) -> float:
     if (
         isinstance(value, bool)
@@ -183,13 +130,16 @@ def run_sweep(
     numba and numpy unless ``allow_version_change``), the backend and, for Dask, the scheduler
     (reachable within ``scheduler_timeout`` seconds; default :data:`SCHEDULER_TIMEOUT`, 10 s) and
     its workers (one joined within ``worker_timeout`` seconds; default :data:`WORKER_TIMEOUT`, 60 s,
-    each running the versions of uvms, numba and numpy that run here).
+    each running the versions of uvms, numba and numpy that run here, also those that join later).
+    On Dask, a worker silent for ``worker_timeout`` seconds is reported and its chunks submitted
+    again, a stalled chunk is submitted again, and a cluster where no worker answers stops the
+    sweep (:mod:`uvms.sweeps.cluster`).
 
     Every stored chunk is verified on resume and again before the merge (:meth:`SweepStore.verified`);
     one that does not match is moved aside and its runs computed again. ``notice(message)`` hears
-    of each such repair (default: a :class:`SweepNotice` warning). Ctrl-C on the local backend
-    stops the running chunk within about a second; its finished runs are kept (then
-    ``KeyboardInterrupt`` is raised).
+    of each such repair (default: a :class:`SweepNotice` warning). Ctrl-C stops within about a
+    second, keeping the finished runs (on the local backend those of the running chunk too, on
+    Dask the chunks already done), then ``KeyboardInterrupt`` is raised.
     """
     s_timeout = _check_timeout(
         "scheduler_timeout", SCHEDULER_TIMEOUT if scheduler_timeout is None else scheduler_timeout
@@ -207,27 +157,38 @@ def run_sweep(
     store = None if out is None else SweepStore(out, tell)
     lock = None if store is None else store.lock()
     client = None
+    interrupted = False
     try:
         resuming = False if store is None else store.check(spec, resume, allow_version_change)
         if backend == "dask":
-            client = _dask_client(scheduler, workers, s_timeout)
-            _wait_for_workers(client, w_timeout)
-            _check_worker_versions(client)
+            from uvms.sweeps import cluster
+
+            client = cluster.connect(scheduler, workers, s_timeout, w_timeout)
+            cluster.wait_for_workers(client, w_timeout)
+            cluster.check_versions(client)
         if store is not None:
             store.begin(spec, resuming)
-        return _run(spec, store, client, chunk_size, progress)
+        return _run(spec, store, client, chunk_size, progress, w_timeout, tell)
+    except KeyboardInterrupt:
+        interrupted = True
+        raise
     finally:
         if client is not None:
-            cluster = getattr(client, "cluster", None)
-            client.close()
-            if cluster is not None:
-                cluster.close()
+            from uvms.sweeps import cluster
+
+            cluster.close(client, interrupted)
         if lock is not None:
             lock.release()
 
 
 def _run(
-    spec: SweepSpec, store: SweepStore | None, client: Any, chunk_size: int, progress: Progress | None
+    spec: SweepSpec,
+    store: SweepStore | None,
+    client: Any,
+    chunk_size: int,
+    progress: Progress | None,
+    timeout: float,
+    notice: Notice,
 ) -> SweepResult:
     """Compute what the store lacks, verify the store, again until every chunk holds; merge."""
     spec_dict = spec.to_dict()
@@ -261,7 +222,9 @@ def _run(
                 if interrupted or (status == K.STATUS_INTERRUPTED).any():
                     raise KeyboardInterrupt
         else:
-            _run_on_dask(client, spec_dict, pending, finished)
+            from uvms.sweeps.cluster import run_on_dask
+
+            run_on_dask(client, spec_dict, pending, finished, timeout, notice)
         if store is None:
             break
         # Verify what is on disk, as it will be merged: a chunk damaged since is computed again.
@@ -278,38 +241,3 @@ def _run(
     if store is not None:
         store.finish(result)
     return result
-
-
-def _run_on_dask(
-    client: Any,
-    spec_dict: dict[str, Any],
-    pending: list[tuple[int, int]],
-    finished: Callable[[int, int, pd.DataFrame, np.ndarray], None],
-) -> None:
-    from distributed import KilledWorker, as_completed
-    from distributed.comm.core import CommClosedError
-
-    futures = {
-        client.submit(run_chunk, spec_dict, start, stop, 1, pure=False): (start, stop)
-        for start, stop in pending
-    }
-    try:
-        for future in as_completed(futures):  # type: ignore[no-untyped-call]
-            start, stop = futures[future]
-            try:
-                table, traces = future.result()
-            except (CancelledError, CommClosedError):  # the scheduler is gone: cancelled, or mid-read
-                address = getattr(client.scheduler, "address", "?")
-                raise SweepError(
-                    f"lost the Dask scheduler at {address} while runs {start}-{stop} ran; the finished "
-                    "chunks are kept, --resume goes on"
-                ) from None
-            except KilledWorker as exc:
-                last = getattr(getattr(exc, "last_worker", None), "address", "?")
-                raise SweepError(
-                    f"Dask workers kept dying on runs {start}-{stop} (KilledWorker; the last was {last}); "
-                    "the finished chunks are kept, --resume goes on"
-                ) from None
-            finished(start, stop, table, traces)
-    finally:
-        client.cancel(list(futures))

@@ -604,6 +604,12 @@ def load_sweep(directory: str | os.PathLike[str]) -> SweepData:
         spec = meta["spec"]
     except (OSError, UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
         raise ValueError(f"{meta_path}: not a sweep description ({exc!r})") from None
+    found = meta.get("format", FORMAT)
+    if not isinstance(found, int) or isinstance(found, bool) or found > FORMAT:
+        raise ValueError(
+            f"{meta_path} is a store of format {found!r}, from a newer uvms (this one reads format "
+            f"{FORMAT} and older); use that version"
+        )
     stored_versions = meta.get("versions")
     table = pd.read_parquet(runs_path).sort_values("run", kind="stable").reset_index(drop=True)
     frame = pd.read_parquet(traces_path)

@@ -1,0 +1,451 @@
+"""Running a sweep's chunks on a Dask cluster, and watching it so that nothing hangs or mixes.
+
+Imported only for the ``dask`` backend (it imports ``distributed``). :func:`connect` reaches the
+scheduler (or starts a ``LocalCluster``), :func:`wait_for_workers` and :func:`check_versions` check
+the workers there at the start, and :func:`run_on_dask` runs the chunks:
+
+- **Versions, also of workers that join late.** A worker plugin (:class:`VersionGuard`) is set up
+  on every worker, those there and those that join later, before the worker runs a task; it
+  compares the worker's versions of :data:`~uvms.sweeps.store.IDENTITY` with the client's. A
+  mismatch is reported at once (an event the client listens to) and the sweep stops; the task
+  itself (:func:`checked_chunk`) refuses to compute on such a worker, and on one without the guard.
+- **Workers that stop answering** (a stopped process, a lost machine) send no heartbeat. One silent
+  for ``timeout`` seconds is reported, and the chunks it holds are submitted again to the others;
+  if no worker answers (or none is connected) for ``timeout`` seconds, the sweep stops with one
+  line saying what it waited for. On a ``LocalCluster`` of its own the scheduler also drops such a
+  worker itself (Dask's ``worker-ttl``).
+- **Stalled tasks** on a worker that still answers: once chunks have finished, a chunk running
+  :data:`STALL_FACTOR` times longer than the measured time per run predicts (and at least
+  ``timeout``) is submitted again; the first copy to finish is kept (the results are the same
+  bit for bit), the others are cancelled. After :data:`MAX_ATTEMPTS` copies it is an error.
+- **Ctrl-C** is seen within :data:`POLL` seconds: the chunks that finished are kept (those already
+  done on the cluster are fetched within :data:`GRACE` seconds), the rest are cancelled.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import statistics
+import time
+from collections.abc import Callable
+from concurrent.futures import CancelledError
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from distributed import Client, Future, KilledWorker, LocalCluster, WorkerPlugin, get_worker
+from distributed.comm.core import CommClosedError
+
+from uvms.sweeps.execute import run_chunk
+from uvms.sweeps.store import IDENTITY, Notice, SweepError
+from uvms.versions import versions
+
+__all__ = [
+    "MAX_ATTEMPTS",
+    "POLL",
+    "STALL_FACTOR",
+    "VersionGuard",
+    "check_versions",
+    "checked_chunk",
+    "close",
+    "connect",
+    "run_on_dask",
+    "wait_for_workers",
+]
+
+Finished = Callable[[int, int, pd.DataFrame, np.ndarray], None]
+"""``finished(start, stop, table, traces)``: a chunk's result, to be kept."""
+
+POLL = 0.1
+"""Seconds between looks at the futures: the latency of Ctrl-C and of a finished chunk."""
+CHECK_EVERY = 1.0
+"""Seconds between looks at the workers' heartbeats and the running tasks."""
+STALL_FACTOR = 5.0
+"""A chunk running this many times longer than the measured time per run predicts is stalled."""
+MAX_ATTEMPTS = 3
+"""Copies of a chunk submitted before a chunk that keeps stalling is an error."""
+GRACE = 0.5
+"""Seconds that Ctrl-C leaves for fetching chunks already finished on the cluster."""
+TOPIC = "uvms-versions"
+"""The event topic on which a worker's :class:`VersionGuard` reports other versions."""
+_KEEP = " the finished chunks are kept, --resume goes on"
+
+
+def _changes(theirs: dict[str, Any], here: dict[str, Any]) -> list[str]:
+    return [
+        f"{n} {theirs.get(n)} there, {here.get(n)} here" for n in IDENTITY if theirs.get(n) != here.get(n)
+    ]
+
+
+def worker_versions() -> dict[str, str]:
+    """The versions of this process's packages (what a worker reports; looked up where it runs)."""
+    from uvms import versions as module
+
+    return module.versions()
+
+
+class VersionGuard(WorkerPlugin):
+    """Set up on every worker when it joins: compares its versions with the client's (``expected``).
+
+    A mismatch is kept (:attr:`problem`, which :func:`checked_chunk` looks at before any work) and
+    reported on the event topic :data:`TOPIC`.
+    """
+
+    def __init__(self, expected: dict[str, str], name: str) -> None:
+        self.expected = {package: expected.get(package) for package in IDENTITY}
+        self.name = name
+        self.problem: str | None = None
+
+    def setup(self, worker: Any) -> None:
+        """Compare the joining worker's versions; keep and report a mismatch."""
+        changed = _changes(worker_versions(), self.expected)
+        if changed:
+            self.problem = "; ".join(changed)
+            worker.log_event(TOPIC, {"worker": worker.address, "problem": self.problem, "guard": self.name})
+
+
+class VersionMismatch(RuntimeError):
+    """A task refused on a worker whose versions differ from the client's (or that has no guard)."""
+
+
+def checked_chunk(
+    guard: str, spec_dict: dict[str, Any], start: int, stop: int, threads: int
+) -> tuple[pd.DataFrame, np.ndarray]:
+    """:func:`~uvms.sweeps.execute.run_chunk` on a Dask worker, after its :class:`VersionGuard` passed."""
+    worker = get_worker()
+    plugin = worker.plugins.get(guard)
+    if not isinstance(plugin, VersionGuard):
+        raise VersionMismatch(f"{worker.address}: no version check ran on this worker ({guard})")
+    if plugin.problem is not None:
+        raise VersionMismatch(f"{worker.address}: {plugin.problem}")
+    return run_chunk(spec_dict, start, stop, threads)
+
+
+# --- the cluster ------------------------------------------------------------------------------
+
+
+def connect(scheduler: str | None, workers: int | None, timeout: float, worker_timeout: float) -> Any:
+    """A client of the scheduler at ``scheduler``, or of a new ``LocalCluster`` of ``workers``."""
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout=f"{timeout}s")  # type: ignore[no-untyped-call]
+        except (OSError, TimeoutError) as exc:
+            raise SweepError(
+                f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s: {exc}"
+            ) from None
+    import dask
+
+    # Dask's own watch: the scheduler restarts a worker silent for worker_timeout (default 5 min).
+    with dask.config.set({"distributed.scheduler.worker-ttl": f"{max(worker_timeout, 1.0)}s"}):
+        cluster = LocalCluster(  # type: ignore[no-untyped-call]
+            n_workers=workers or 2,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=40,
+        )
+    return Client(cluster)  # type: ignore[no-untyped-call]
+
+
+def close(client: Any, interrupted: bool = False) -> None:
+    """Close ``client`` and the ``LocalCluster`` it started, if any; after Ctrl-C without waiting."""
+    cluster = getattr(client, "cluster", None)
+    with contextlib.suppress(Exception):
+        client.close(timeout=1 if interrupted else None)
+    if cluster is None:
+        return
+    if interrupted:  # the workers may be in the middle of a chunk: stop their processes at once
+        for nanny in list(getattr(cluster, "workers", {}).values()):
+            process: Any = getattr(getattr(nanny, "process", None), "process", None)
+            with contextlib.suppress(Exception):
+                process.kill()
+    with contextlib.suppress(Exception):
+        cluster.close(timeout=2 if interrupted else None)
+
+
+def _address(client: Any) -> str:
+    return str(getattr(client.scheduler, "address", "?"))
+
+
+def wait_for_workers(client: Any, timeout: float) -> None:
+    """Wait until a worker has joined; a scheduler without any is reported within ``timeout`` s."""
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except TimeoutError:
+        address = _address(client)
+        raise SweepError(
+            f"no Dask worker joined the scheduler at {address} within {timeout:g} s (waited for 1 "
+            f"worker); start workers with `dask worker {address}`, or give --worker-timeout"
+        ) from None
+
+
+def check_versions(client: Any) -> None:
+    """Stop before any task runs if a worker there now runs other versions of :data:`IDENTITY`."""
+    here = versions()
+    for worker, theirs in sorted(client.run(worker_versions).items()):
+        changed = _changes(theirs, here)
+        if changed:
+            raise SweepError(
+                f"the Dask worker {worker} runs other versions ({'; '.join(changed)}); refusing to mix "
+                "them in one sweep: install the same versions on every worker"
+            )
+
+
+# --- running the chunks -----------------------------------------------------------------------
+
+
+@dataclass
+class _Chunk:
+    start: int
+    stop: int
+    copies: list[Future[Any]] = field(default_factory=list)
+    submitted: float = 0.0
+    since: float | None = None
+    """When a copy was first seen running on a worker (monotonic seconds)."""
+    done: bool = False
+
+    @property
+    def runs(self) -> str:
+        return f"{self.start}-{self.stop}"
+
+
+class _Watch:
+    """The workers' heartbeats, as the client sees them change (no clocks compared across hosts)."""
+
+    def __init__(self, timeout: float) -> None:
+        self.timeout = timeout
+        self.heard: dict[str, tuple[float, float]] = {}
+        """Worker → (its last heartbeat as the scheduler stamped it, when we saw that stamp change)."""
+        self.reported: set[str] = set()
+        self.none_since: float | None = None
+
+    def look(self, workers: dict[str, Any], now: float) -> tuple[list[str], list[str]]:
+        """The workers that answer and those silent for ``timeout`` seconds."""
+        for address, info in workers.items():
+            stamp = float(info.get("last_seen", 0.0))
+            if address not in self.heard or self.heard[address][0] != stamp:
+                self.heard[address] = (stamp, now)
+        for gone in set(self.heard) - set(workers):
+            del self.heard[gone]
+        silent = [a for a, (_, seen) in self.heard.items() if now - seen > self.timeout]
+        answering = [a for a in self.heard if a not in silent]
+        self.none_since = None if workers else (self.none_since or now)
+        return answering, silent
+
+    def lost(self, now: float) -> bool:
+        """Whether no worker has answered for ``timeout`` seconds (or none has been connected)."""
+        if self.none_since is not None:
+            return now - self.none_since > self.timeout
+        return bool(self.heard) and all(now - seen > self.timeout for _, seen in self.heard.values())
+
+
+def run_on_dask(
+    client: Any,
+    spec_dict: dict[str, Any],
+    pending: list[tuple[int, int]],
+    finished: Finished,
+    timeout: float,
+    notice: Notice,
+) -> None:
+    """Run the chunks ``pending`` on the cluster; ``finished`` hears of each as it comes in.
+
+    Raises
+    ------
+    SweepError
+        One line, with the finished chunks kept: a worker of other versions joined, no worker
+        answered for ``timeout`` seconds, a chunk kept stalling, workers kept dying on a chunk, a
+        task failed, or the scheduler was lost.
+    KeyboardInterrupt
+        On Ctrl-C, once the chunks already finished are kept and the rest cancelled.
+    """
+    guard = f"uvms-versions-{os.urandom(6).hex()}"
+    mismatches: list[dict[str, Any]] = []
+
+    def heard(event: tuple[float, Any]) -> None:
+        if isinstance(event[1], dict) and event[1].get("guard") == guard:  # not an older sweep's
+            mismatches.append(event[1])
+
+    client.subscribe_topic(TOPIC, heard)
+    client.register_plugin(VersionGuard(versions(), guard), name=guard)
+    chunks = [_Chunk(start, stop) for start, stop in pending]
+    owner: dict[str, _Chunk] = {}
+    per_run: list[float] = []
+    watch = _Watch(timeout)
+
+    def submit(chunk: _Chunk, prefer: list[str] | None = None) -> None:
+        key = f"uvms-runs-{chunk.start}-{chunk.stop}-{len(chunk.copies)}-{os.urandom(4).hex()}"
+        future = client.submit(
+            checked_chunk,
+            guard,
+            spec_dict,
+            chunk.start,
+            chunk.stop,
+            1,
+            key=key,
+            pure=False,
+            **({"workers": prefer, "allow_other_workers": True} if prefer else {}),
+        )
+        chunk.copies.append(future)
+        chunk.submitted = chunk.submitted or time.monotonic()
+        owner[key] = chunk
+
+    def collect(chunk: _Chunk, future: Future[Any]) -> None:
+        try:
+            table, traces = future.result(timeout=timeout)
+        except TimeoutError:
+            holder = ", ".join(sorted(client.who_has(future).get(future.key, ()))) or "a worker"
+            notice(
+                f"the result of runs {chunk.runs} did not arrive from {holder} within {timeout:g} s; "
+                "they are computed again"
+            )
+            chunk.copies.remove(future)
+            client.cancel([future])
+            submit(chunk)
+            return
+        except (CancelledError, CommClosedError):  # the scheduler is gone: cancelled, or mid-read
+            raise SweepError(
+                f"lost the Dask scheduler at {_address(client)} while runs {chunk.runs} ran;{_KEEP}"
+            ) from None
+        except KilledWorker as exc:
+            last = getattr(getattr(exc, "last_worker", None), "address", "?")
+            raise SweepError(
+                f"Dask workers kept dying on runs {chunk.runs} (KilledWorker; the last was {last});{_KEEP}"
+            ) from None
+        except VersionMismatch as exc:
+            raise SweepError(
+                f"the Dask worker {exc} runs other versions; refusing to mix them in one sweep "
+                f"(runs {chunk.runs} were not computed there): install the same versions on every "
+                f"worker;{_KEEP}"
+            ) from None
+        except Exception as exc:
+            text = " ".join(str(exc).split())
+            raise SweepError(
+                f"runs {chunk.runs} failed on the Dask cluster at {_address(client)} "
+                f"({type(exc).__name__}: {text});{_KEEP}"
+            ) from None
+        chunk.done = True
+        began = chunk.since if chunk.since is not None else chunk.submitted  # queued too: errs long
+        per_run.append((time.monotonic() - began) / (chunk.stop - chunk.start))
+        client.cancel([f for f in chunk.copies if f is not future])
+        finished(chunk.start, chunk.stop, table, traces)
+
+    def check(now: float) -> None:
+        if mismatches:
+            event = mismatches[0]
+            raise SweepError(
+                f"the Dask worker {event.get('worker', '?')} that joined during the sweep runs other "
+                f"versions ({event.get('problem', '?')}); refusing to mix them in one sweep: install "
+                f"the same versions on every worker;{_KEEP}"
+            )
+        try:
+            info = client.scheduler_info(n_workers=-1)["workers"]
+            processing = client.processing()
+        except (OSError, TimeoutError, CancelledError, CommClosedError) as exc:
+            raise SweepError(
+                f"lost the Dask scheduler at {_address(client)} ({type(exc).__name__}) while runs "
+                f"{', '.join(c.runs for c in chunks if not c.done)[:60]} ran;{_KEEP}"
+            ) from None
+        answering, silent = watch.look(info, now)
+        waiting = [c for c in chunks if not c.done]
+        if watch.lost(now):
+            what = "no Dask worker is connected to" if not info else "no Dask worker has answered"
+            runs = ", ".join(c.runs for c in waiting[:4]) + (", ..." if len(waiting) > 4 else "")
+            raise SweepError(
+                f"{what} the scheduler at {_address(client)} for {timeout:g} s (waited for runs "
+                f"{runs}{'; silent: ' + ', '.join(sorted(silent)) if silent else ''});{_KEEP}"
+            )
+        for keys in processing.values():
+            for key in keys:
+                chunk = owner.get(str(key))
+                if chunk is not None and chunk.since is None:
+                    chunk.since = now
+        watch.reported &= set(silent)  # one that answers again may be reported again
+        for worker in silent:
+            if worker in watch.reported:
+                continue
+            watch.reported.add(worker)
+            mine = [owner.get(str(key)) for key in processing.get(worker, ())]
+            held = sorted({chunk.runs for chunk in mine if chunk is not None and not chunk.done})
+            sent = f"runs {', '.join(held)} are submitted to the other workers" if held else "it held no runs"
+            notice(f"the Dask worker {worker} has not answered for {timeout:g} s (no heartbeat); {sent}")
+            for chunk in waiting:
+                if chunk.runs in held:
+                    submit(chunk, answering)
+        if not per_run:
+            return
+        speed = statistics.median(per_run)
+        for chunk in waiting:
+            if chunk.since is None:
+                continue
+            deadline = max(timeout, STALL_FACTOR * speed * (chunk.stop - chunk.start))
+            if now - chunk.since <= deadline:
+                continue
+            if len(chunk.copies) >= MAX_ATTEMPTS:
+                raise SweepError(
+                    f"runs {chunk.runs} did not finish within {deadline:.3g} s on {len(chunk.copies)} "
+                    f"attempts (the others took {speed:.3g} s a run);{_KEEP}"
+                )
+            notice(
+                f"runs {chunk.runs} have run {now - chunk.since:.3g} s, more than {deadline:.3g} s "
+                f"({STALL_FACTOR:g} x the measured {speed:.3g} s a run): submitted again"
+            )
+            chunk.since = now
+            submit(chunk, answering)
+
+    for chunk in chunks:
+        submit(chunk)
+    handled: set[str] = set()
+    try:
+        next_check = time.monotonic()
+        while not all(c.done for c in chunks):
+            ready = [
+                f
+                for c in chunks
+                if not c.done
+                for f in c.copies
+                if str(f.key) not in handled and f.done()  # type: ignore[no-untyped-call]
+            ]
+            for future in ready:
+                chunk = owner[str(future.key)]
+                if not chunk.done:
+                    handled.add(str(future.key))
+                    collect(chunk, future)
+            now = time.monotonic()
+            if now >= next_check:
+                check(now)
+                next_check = now + CHECK_EVERY
+            if not ready:
+                time.sleep(POLL)
+    except KeyboardInterrupt:
+        _keep_what_is_done(chunks, finished)
+        raise
+    finally:
+        with contextlib.suppress(Exception):
+            client.cancel([f for c in chunks for f in c.copies])
+        with contextlib.suppress(Exception):
+            client.unsubscribe_topic(TOPIC)
+        with contextlib.suppress(Exception):  # a silent worker must not make the end hang
+            client.sync(client._unregister_worker_plugin, name=guard, callback_timeout=GRACE)
+
+
+def _keep_what_is_done(chunks: list[_Chunk], finished: Finished) -> None:
+    """After Ctrl-C: keep the chunks already computed on the cluster, within :data:`GRACE` seconds."""
+    end = time.monotonic() + GRACE
+    for chunk in chunks:
+        if chunk.done:
+            continue
+        for future in chunk.copies:
+            left = end - time.monotonic()
+            if left <= 0:
+                return
+            if future.status != "finished":
+                continue
+            try:
+                table, traces = future.result(timeout=left)
+            except Exception:  # not worth waiting for: it is computed again on --resume
+                continue
+            chunk.done = True
+            finished(chunk.start, chunk.stop, table, traces)
+            break
