@@ -93,17 +93,10 @@ def run(
 ) -> None:
     """Body of ``uvms benchmark`` once the options are checked: lock, run, write, report."""
     from uvms.benchmark import changes, run_benchmark
-    from uvms.lock import LockError, acquire
     from uvms.report.leaderboard import LEADERBOARD_NAME, write_leaderboard
     from uvms.sweeps import SweepError
 
-    try:
-        lock = acquire(out, "uvms benchmark")
-    except LockError as exc:
-        raise UserError(f"--out {out}: {exc}") from None
-    try:
-        output = Output(out, force)
-        output.prepare()
+    with Output(out, force, "uvms benchmark") as output:  # locked: one writer per folder
         t0 = time.perf_counter()
         with status("benchmark: starting (the first run compiles the kernels) ...", quiet) as spinner:
 
@@ -125,8 +118,6 @@ def run(
                 result.table.to_parquet(folder / RUNS_FILE, index=False)
                 write_leaderboard(result.document, folder / LEADERBOARD_NAME)
                 output.commit()
-    finally:
-        lock.release()
     doc = result.document
     found = None if old is None else changes(old, doc)
     if as_json:

@@ -119,14 +119,14 @@ def _option_names(message: str) -> str:
 
 def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, quiet: bool) -> None:
     """Body of ``uvms tune``: the study, its figure, the tables (or the JSON)."""
-    from uvms.lock import LockError, acquire
     from uvms.plots.pareto import write_pareto
     from uvms.tune import BudgetUnmet, TuneError, run_tune
 
     if resume and force:
         raise UserError("--resume and --force contradict each other: go on with the study, or replace it")
-    output = Output(out if force else None, force)  # without --force the study checks the folder itself
-    outer = None
+    # With --force the folder is locked here (the new study is written beside the old one and swapped
+    # in); without, the study locks and checks its folder itself.
+    output = Output(out if force else None, force, "uvms tune")
     t0 = time.perf_counter()
     bar = Progress(
         TextColumn("[bold]tune"),
@@ -147,17 +147,14 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
         bar.update(task, completed=done, total=total)
 
     unmet: BudgetUnmet | None = None
+    staged = False
     try:
         output.prepare()
         folder = output.folder or out
-        if folder != out:  # --force over a study: the new one is written beside it, then swapped in
-            try:
-                outer = acquire(out, "uvms tune --force")  # nobody else writes the folder replaced
-            except LockError as exc:
-                raise UserError(str(exc)) from None
+        staged = folder != out  # --force over a study: the new one is written beside it
         with output.abandon_empty():
             try:
-                result = run_tune(spec, folder, resume=resume, progress=progress)
+                result = run_tune(spec, folder, resume=resume, progress=progress, locked=force)
             except BudgetUnmet as exc:
                 result, unmet = exc.result, exc
             finally:
@@ -170,7 +167,7 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
         raise UserError(f"{exc.filename or out}: {exc.strerror or exc}") from None
     except KeyboardInterrupt:
         done = int(bar.tasks[0].completed)
-        if outer is not None:
+        if staged:
             raise Interrupted(
                 f"interrupted; {out} is left as it was (--force replaces it only at the end)"
             ) from None
@@ -182,8 +179,7 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
             f"interrupted; the {done} finished trials are kept; resume with the same command and --resume"
         ) from None
     finally:
-        if outer is not None:
-            outer.release()
+        output.release()
     wall = time.perf_counter() - t0
     if as_json:
         sys.stdout.write(json.dumps(_plain(result)) + "\n")

@@ -107,9 +107,17 @@ def tune(
 
 
 def run_tune(
-    spec: TuneSpec, out: str | Path | None = None, *, resume: bool = False, progress: Progress | None = None
+    spec: TuneSpec,
+    out: str | Path | None = None,
+    *,
+    resume: bool = False,
+    progress: Progress | None = None,
+    locked: bool = False,
 ) -> dict[str, Any]:
     """Run the study ``spec`` (in ``out``, locked, if given) and return its outcome.
+
+    ``locked``: the caller holds ``out``'s lock already (``uvms tune --force`` writes a new study
+    beside the old one under the old folder's lock), so the study does not take it again.
 
     Everything is checked before the first trial: the specification (on construction) and the
     folder (:meth:`TuneStore.check`). After the search, a budget that no label met raises
@@ -119,7 +127,7 @@ def run_tune(
     """
     t0 = time.perf_counter()
     store = None if out is None else TuneStore(out)
-    lock = None if store is None else store.lock()
+    lock = None if store is None or locked else store.lock()
     try:
         if store is not None:
             store.check(spec, resume)
