@@ -1,10 +1,14 @@
-"""Cost of the compiled closed loop, in µs per simulated step, for each controller label.
+"""Cost of the compiled closed loop, in µs per simulated step, beside the plain-C yardstick.
 
-For each label, the compiled kernel runs the paper's scenario (zero-mean noise, 20 % uncertainty)
-for ``--duration`` simulated seconds, best of ``--repeats``; beside it, in the same run, the very
-same kernel executed as plain Python (``NUMBA_DISABLE_JIT=1``, in a subprocess, on a shorter
-horizon) as the baseline. ``--json`` prints ``{"us_per_step": {label: value}, ...}`` only.
-Target: at most 2.5 µs per step for ``nftsmc+do`` on a 2-core machine.
+For each label, the compiled kernel runs the paper's scenario (zero-mean noise, 20 % uncertainty,
+seed 0). The paper's system (``nftsmc+do``, 200 s) is timed in alternating rounds with the C
+yardstick of :mod:`benchmarks.yardstick` (the same closed loop in plain C on the same frozen
+inputs), so that both see the same machine load; each figure is the minimum over the rounds and
+the ratio is printed. Beside them, the very same kernel executed as plain Python
+(``NUMBA_DISABLE_JIT=1``, in a subprocess, on a 0.2 s horizon) as the baseline.
+
+``--json`` prints ``{"us_per_step": {label: value}, "c_us_per_step": ..., "ratio_to_c": ...}``.
+Targets: ``nftsmc+do`` at most 1.5x the C yardstick (goal 1.2x), and at most 2.5 µs per step.
 """
 
 from __future__ import annotations
@@ -16,14 +20,21 @@ import subprocess
 import sys
 import time
 import warnings
+from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository: benchmarks/
+
+from benchmarks.yardstick import Yardstick, build
+
 LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do")
+PAPER = "nftsmc+do"
 
 
-def kernel_us_per_step(label: str, duration: float, repeats: int) -> float:
-    """Best wall time of one kernel call divided by its integration steps."""
+def kernel_timer(label: str, duration: float) -> Callable[[], float]:
+    """A function that runs the compiled kernel once and returns its µs per integration step."""
     from uvms.model.layout import pack
     from uvms.scenario import paper
     from uvms.simulation import layout as K
@@ -41,13 +52,22 @@ def kernel_us_per_step(label: str, duration: float, repeats: int) -> float:
     out = np.zeros(K.OUT_SIZE)
     steps = sc.control_samples() * sc.steps_per_control()
     trace = np.zeros(0)
-    run(P, Pn, C, noise_state(0), log, trace, out, np.zeros(1, np.int64))  # compile or load the cache
-    best = float("inf")
-    for _ in range(repeats):
+    stop = np.zeros(1, np.int64)
+    run(P, Pn, C, noise_state(0), log, trace, out, stop)  # compile or load the cache
+
+    def once() -> float:
+        rng = noise_state(0)
         t0 = time.perf_counter()
-        run(P, Pn, C, noise_state(0), log, trace, out, np.zeros(1, np.int64))
-        best = min(best, time.perf_counter() - t0)
-    return best / steps * 1e6
+        run(P, Pn, C, rng, log, trace, out, stop)
+        return (time.perf_counter() - t0) / steps * 1e6
+
+    return once
+
+
+def kernel_us_per_step(label: str, duration: float, repeats: int) -> float:
+    """Best µs per step of ``repeats`` kernel calls (the interpreted baseline uses it too)."""
+    once = kernel_timer(label, duration)
+    return min(once() for _ in range(repeats))
 
 
 def interpreted_us_per_step(label: str, duration: float) -> float:
@@ -64,27 +84,81 @@ def interpreted_us_per_step(label: str, duration: float) -> float:
     return float(done.stdout.strip().splitlines()[-1])
 
 
+def measure(labels: tuple[str, ...], duration: float, rounds: int, c: Yardstick | None) -> dict[str, float]:
+    """Min over ``rounds`` alternating rounds: each label's kernel, the paper's at 200 s, then C."""
+    timers = {label: kernel_timer(label, duration) for label in labels}
+    paper = kernel_timer(PAPER, 200.0)
+    best = {name: float("inf") for name in (*labels, "paper", "c")}
+    for _ in range(rounds):
+        for label, once in timers.items():
+            best[label] = min(best[label], once())
+        best["paper"] = min(best["paper"], paper())
+        if c is not None:
+            best["c"] = min(best["c"], c.us_per_step(1))
+    return best
+
+
+def fail(message: str) -> None:
+    """A one-line error on bad input, exit status 1."""
+    print(f"{Path(sys.argv[0]).name}: error: {message}", file=sys.stderr)
+    raise SystemExit(1)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--quick", action="store_true", help="20 s runs instead of 200 s")
+    parser.add_argument("--quick", action="store_true", help="3 rounds, 20 s runs for the label table")
+    parser.add_argument("--rounds", type=int, help="alternating rounds, min taken (default 7)")
+    parser.add_argument("--label", action="append", help=f"a label to time (repeatable); of {', '.join(LABELS)}")
+    parser.add_argument("--yardstick", help="folder of the C yardstick (default ../shared/yardstick)")
+    parser.add_argument("--no-interpreted", action="store_true", help="skip the interpreted baseline")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON only")
     args = parser.parse_args()
-    duration, repeats = (20.0, 3) if args.quick else (200.0, 5)
-    compiled = {label: kernel_us_per_step(label, duration, repeats) for label in LABELS}
-    interpreted = interpreted_us_per_step("nftsmc+do", 0.2)
+    if args.quick and args.rounds is not None:
+        fail("--quick sets its own rounds (3); give --quick or --rounds N, not both")
+    if args.rounds is not None and args.rounds < 1:
+        fail(f"--rounds must be at least 1, got {args.rounds}")
+    labels = tuple(args.label or LABELS)
+    unknown = [label for label in labels if label not in LABELS]
+    if unknown:
+        fail(f"unknown label {unknown[0]!r}; allowed: {', '.join(LABELS)}")
+    duration, rounds = (20.0, 3) if args.quick else (200.0, args.rounds or 7)
+
+    c = build(args.yardstick)
+    yardstick = c if isinstance(c, Yardstick) else None
+    best = measure(labels, duration, rounds, yardstick)
+    interpreted = None if args.no_interpreted else interpreted_us_per_step(PAPER, 0.2)
+    c_us = best["c"] if yardstick is not None else None
+    ratio = best["paper"] / c_us if c_us is not None else None
     if args.json:
-        print(json.dumps({"us_per_step": compiled, "interpreted_us_per_step": {"nftsmc+do": interpreted}}))
+        figures = {
+            "us_per_step": {label: best[label] for label in labels},
+            "paper_200s_us_per_step": best["paper"],
+            "c_us_per_step": c_us,
+            "ratio_to_c": ratio,
+            "c_compiler": yardstick.compiler if yardstick is not None else None,
+            "rounds": rounds,
+            "interpreted_us_per_step": {PAPER: interpreted},
+        }
+        print(json.dumps(figures))
         return
-    print(f"closed loop, {duration:g} s runs at 1 ms (RK4, control every step), best of {repeats}:")
-    for label, us in compiled.items():
+    print(f"closed loop, {duration:g} s runs at 1 ms (RK4, control every step), min of {rounds} rounds:")
+    for label in labels:
+        us = best[label]
         print(f"  {label:10s} {us:7.3f} µs/step  ({us * 200_000 / 1e6:5.2f} s per 200 s run)")
-    print(
-        f"  nftsmc+do interpreted (same kernel, NUMBA_DISABLE_JIT=1): {interpreted:8.1f} µs/step "
-        f"({interpreted / compiled['nftsmc+do']:.0f}x the compiled cost)"
-    )
-    print("target: nftsmc+do <= 2.5 µs/step")
+    print(f"the paper's system ({PAPER}, zero-mean noise, 200 s), alternating with C, min of {rounds}:")
+    print(f"  Numba kernel  {best['paper']:7.3f} µs/step")
+    if yardstick is not None and c_us is not None and ratio is not None:
+        print(f"  C yardstick   {c_us:7.3f} µs/step  ({yardstick.compiler})")
+        print(f"  ratio         {ratio:7.2f}x  (target <= 1.5x, goal 1.2x)")
+    else:
+        print(f"  {c}")
+    if interpreted is not None:
+        print(
+            f"  {PAPER} interpreted (same kernel, NUMBA_DISABLE_JIT=1): {interpreted:8.1f} µs/step "
+            f"({interpreted / best['paper']:.0f}x the compiled cost)"
+        )
 
 
 if __name__ == "__main__":
