@@ -110,7 +110,7 @@ def main() -> None:
     )
     parser.add_argument("--quick", action="store_true", help="3 rounds, 20 s runs for the label table")
     parser.add_argument("--rounds", type=int, help="alternating rounds, min taken (default 7)")
-    parser.add_argument("--label", action="append", help=f"a label to time (repeatable); of {', '.join(LABELS)}")
+    parser.add_argument("--label", action="append", help=f"label to time, repeatable: {', '.join(LABELS)}")
     parser.add_argument("--yardstick", help="folder of the C yardstick (default ../shared/yardstick)")
     parser.add_argument("--no-interpreted", action="store_true", help="skip the interpreted baseline")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON only")

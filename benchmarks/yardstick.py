@@ -38,7 +38,7 @@ class Yardstick:
         return float(self._call("time", str(reps))["min_us_per_step"])
 
     def fd_ns(self, n: int, reps: int) -> float:
-        """ns per forward dynamics in a C loop, the empty loop subtracted (as benchmarks/model.py)."""
+        """Forward dynamics in a C loop [ns per call], the empty loop subtracted (as benchmarks/model.py)."""
         return float(self._call("fd", str(n), str(reps))["forward_dynamics_ns"])
 
     def _call(self, *args: str) -> dict[str, float]:

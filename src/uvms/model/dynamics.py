@@ -42,9 +42,9 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit, jit_inline
-from uvms.model import layout as L
-from uvms.model.kinematics import frames
-from uvms.model.linalg import cho_solve_upper, cholesky_upper
+from uvms.model.kinematics import Frames, frames_of
+from uvms.model.linalg import Upper, cho_solve5, cholesky5, write_upper
+from uvms.model.plant import Plant, Vec5, plant, vec5
 
 Array = npt.NDArray[np.float64]
 Row = tuple[float, float, float, float, float]
@@ -58,7 +58,7 @@ _A_LINK1: Row = (0.0, 0.0, 1.0, 1.0, 0.0)
 _A_LINK2: Row = (0.0, 0.0, 1.0, 1.0, 1.0)
 
 
-@jit
+@jit_inline
 def _assemble(
     U: Row,
     V: Row,
@@ -106,7 +106,7 @@ def _assemble(
     )
 
 
-@jit
+@jit_inline
 def _element(
     U: Row,
     V: Row,
@@ -132,7 +132,7 @@ def _element(
     return _assemble(U, V, A, a, b, 0.0, c, fu, fv, fr)
 
 
-@jit
+@jit_inline
 def _add(x: Terms, y: Terms) -> Terms:
     """Elementwise sum of two :func:`_element` tuples."""
     return (
@@ -159,7 +159,7 @@ def _add(x: Terms, y: Terms) -> Terms:
     )
 
 
-@jit
+@jit_inline
 def _link(
     link: LinkTuple,
     drag_points: int,
@@ -174,7 +174,7 @@ def _link(
 ) -> tuple[Terms, float, float]:
     """One link: its two inertial elements in one sum, and its drag ``(∫ f ds, ∫ s f ds)``.
 
-    ``link`` holds the link's packed parameters (:func:`_link_params`). ``U, V`` are the
+    ``link`` holds the link's parameters (:data:`LinkTuple`). ``U, V`` are the
     body-frame rows of the link's joint point, ``A`` its angle row, ``r`` its angular rate,
     ``(u0, v0)`` the water-relative velocity and ``(cu0, cv0)`` the centripetal acceleration of the
     joint, in link axes. A point at distance ``s`` along the link has the rows ``U`` and
@@ -219,21 +219,6 @@ def _link(
 
 
 @jit_inline
-def _link_params(P: Array, o: int) -> LinkTuple:
-    """The packed parameters of the link at offset ``o`` of ``P``, as :func:`_link` takes them."""
-    return (
-        P[o + L.L_LENGTH],
-        P[o + L.L_MASS],
-        P[o + L.L_INERTIA],
-        P[o + L.L_COM],
-        P[o + L.L_ADDED_NORMAL],
-        P[o + L.L_ADDED_AXIAL],
-        P[o + L.L_ADDED_INERTIA],
-        P[o + L.L_DRAG],
-    )
-
-
-@jit
 def _drag_exact(length: float, va: float, vb: float) -> tuple[float, float]:
     """``(∫₀ˡ |v| v ds, ∫₀ˡ s |v| v ds)`` for ``v`` linear from ``va`` at s = 0 to ``vb`` at s = l.
 
@@ -257,21 +242,24 @@ def _drag_exact(length: float, va: float, vb: float) -> tuple[float, float]:
 
 
 @jit_inline
-def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Array, d: Array) -> None:
-    """Fill ``M`` (upper triangle), the inertial bias ``h`` and the damping ``d`` at ``(q, q̇)``.
+def terms_of(p: Plant, f: Frames, dq: Vec5, vcx: float, vcy: float) -> tuple[Upper, Vec5, Vec5]:
+    """``(M, h, d)`` at ``(q, q̇)``: the mass matrix (upper triangle), the inertial bias, the damping.
 
-    ``(vcx, vcy)`` is the ocean current in the earth frame [m/s]. ``M`` [kg, kg m, kg m²] is 5 × 5,
-    ``h`` and ``d`` [N, N m] have 5 entries; all three are overwritten (``M`` below the diagonal
-    is left as it was).
+    ``f`` is :func:`~uvms.model.kinematics.frames_of` at ``q``, ``(vcx, vcy)`` the ocean current in
+    the earth frame [m/s]. ``M`` [kg, kg m, kg m²], ``h`` and ``d`` [N, N m]. Values in, values out:
+    the hot path's form (no arrays, nothing to reference-count).
     """
-    c0, s0, c1, s1, c2, s2, rbx, rby, rjx, rjy = frames(P, q)
+    c0, s0, c1, s1, c2, s2, rbx, rby, rjx, rjy = f
     xd = dq[0]
     yd = dq[1]
     w0 = dq[2]
     w1 = w0 + dq[3]
     w2 = w1 + dq[4]
-    for i in range(5):
-        d[i] = 0.0
+    d0 = 0.0
+    d1 = 0.0
+    d2 = 0.0
+    d3 = 0.0
+    d4 = 0.0
 
     # Vehicle: added mass on the water-relative velocity (the rigid body is added below), damping.
     ex = xd - vcx
@@ -280,12 +268,12 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
     vr = -s0 * ex + c0 * ey
     U = (c0, s0, 0.0, 0.0, 0.0)
     V = (-s0, c0, 0.0, 0.0, 0.0)
-    acc = _element(U, V, _A_HULL, P[L.ADDED_X], P[L.ADDED_Y], P[L.ADDED_Z], w0, ur, vr, 0.0, 0.0)
-    fu = (P[L.LIN_X] + P[L.QUAD_X] * abs(ur)) * ur
-    fv = (P[L.LIN_Y] + P[L.QUAD_Y] * abs(vr)) * vr
-    d[0] += c0 * fu - s0 * fv
-    d[1] += s0 * fu + c0 * fv
-    d[2] += (P[L.LIN_Z] + P[L.QUAD_Z] * abs(w0)) * w0
+    acc = _element(U, V, _A_HULL, p.added_x, p.added_y, p.added_z, w0, ur, vr, 0.0, 0.0)
+    fu = (p.lin_x + p.quad_x * abs(ur)) * ur
+    fv = (p.lin_y + p.quad_y * abs(vr)) * vr
+    d0 += c0 * fu - s0 * fv
+    d1 += s0 * fu + c0 * fv
+    d2 += (p.lin_z + p.quad_z * abs(w0)) * w0
 
     # Link 1, from the arm base b = o + rb: velocity, centripetal acceleration, Jacobian columns.
     pbx = xd - w0 * rby
@@ -296,10 +284,19 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
     ey = pby - vcy
     U = (c1, s1, -c1 * rby + s1 * rbx, 0.0, 0.0)
     V = (-s1, c1, s1 * rby + c1 * rbx, 0.0, 0.0)
-    o1 = L.LINK0
-    n_drag = int(P[L.DRAG_POINTS])
+    n_drag = int(p.drag_points)
+    link1 = (
+        p.length1,
+        p.mass1,
+        p.inertia1,
+        p.com1,
+        p.added_normal1,
+        p.added_axial1,
+        p.added_inertia1,
+        p.drag1,
+    )
     link, force, moment = _link(
-        _link_params(P, o1),
+        link1,
         n_drag,
         U,
         V,
@@ -311,13 +308,13 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
         -s1 * abx + c1 * aby,
     )
     acc = _add(acc, link)
-    d[0] += force * V[0]
-    d[1] += force * V[1]
-    d[2] += force * V[2] + moment
-    d[3] += moment
+    d0 += force * V[0]
+    d1 += force * V[1]
+    d2 += force * V[2] + moment
+    d3 += moment
 
     # Link 2, from joint 2 j = o + rj.
-    l1 = P[o1 + L.L_LENGTH]
+    l1 = p.length1
     pjx = pbx - w1 * l1 * s1
     pjy = pby + w1 * l1 * c1
     ajx = abx - w1 * w1 * l1 * c1
@@ -326,9 +323,18 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
     ey = pjy - vcy
     U = (c2, s2, -c2 * rjy + s2 * rjx, -c2 * l1 * s1 + s2 * l1 * c1, 0.0)
     V = (-s2, c2, s2 * rjy + c2 * rjx, s2 * l1 * s1 + c2 * l1 * c1, 0.0)
-    o2 = L.LINK0 + L.LINK_STRIDE
-    link2, force2, moment2 = _link(
-        _link_params(P, o2),
+    link2 = (
+        p.length2,
+        p.mass2,
+        p.inertia2,
+        p.com2,
+        p.added_normal2,
+        p.added_axial2,
+        p.added_inertia2,
+        p.drag2,
+    )
+    link, force2, moment2 = _link(
+        link2,
         n_drag,
         U,
         V,
@@ -339,38 +345,85 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
         c2 * ajx + s2 * ajy,
         -s2 * ajx + c2 * ajy,
     )
-    acc = _add(acc, link2)
-    d[0] += force2 * V[0]
-    d[1] += force2 * V[1]
-    d[2] += force2 * V[2] + moment2
-    d[3] += force2 * V[3] + moment2
-    d[4] += moment2
+    acc = _add(acc, link)
+    d0 += force2 * V[0]
+    d1 += force2 * V[1]
+    d2 += force2 * V[2] + moment2
+    d3 += force2 * V[3] + moment2
+    d4 += moment2
 
     # Viscous joint friction.
-    d[3] += P[o1 + L.L_FRICTION] * dq[3]
-    d[4] += P[o2 + L.L_FRICTION] * dq[4]
+    d3 += p.friction1 * dq[3]
+    d4 += p.friction2 * dq[4]
 
-    # Write out; the vehicle's rigid body is isotropic and at its origin: m, m, I_z on the diagonal.
-    M[0, 0] = acc[0] + P[L.MASS]
-    M[0, 1] = acc[1]
-    M[0, 2] = acc[2]
-    M[0, 3] = acc[3]
-    M[0, 4] = acc[4]
-    M[1, 1] = acc[5] + P[L.MASS]
-    M[1, 2] = acc[6]
-    M[1, 3] = acc[7]
-    M[1, 4] = acc[8]
-    M[2, 2] = acc[9] + P[L.INERTIA_Z]
-    M[2, 3] = acc[10]
-    M[2, 4] = acc[11]
-    M[3, 3] = acc[12]
-    M[3, 4] = acc[13]
-    M[4, 4] = acc[14]
-    h[0] = acc[15]
-    h[1] = acc[16]
-    h[2] = acc[17]
-    h[3] = acc[18]
-    h[4] = acc[19]
+    # The vehicle's rigid body is isotropic and at its origin: m, m, I_z on the diagonal.
+    M = (
+        acc[0] + p.mass,
+        acc[1],
+        acc[2],
+        acc[3],
+        acc[4],
+        acc[5] + p.mass,
+        acc[6],
+        acc[7],
+        acc[8],
+        acc[9] + p.inertia_z,
+        acc[10],
+        acc[11],
+        acc[12],
+        acc[13],
+        acc[14],
+    )
+    return M, (acc[15], acc[16], acc[17], acc[18], acc[19]), (d0, d1, d2, d3, d4)
+
+
+@jit_inline
+def forward_dynamics_of(
+    p: Plant, f: Frames, dq: Vec5, tau: Vec5, vcx: float, vcy: float, tau_ext: Vec5
+) -> tuple[bool, Vec5]:
+    """``(ok, q̈)`` with ``q̈ = M⁻¹ (τ + τ_ext − n)`` (eq. 1), ``n = h + d`` (G = 0), at frames ``f``.
+
+    ``ok`` is ``False`` if the mass matrix is not positive definite (``q̈`` is then meaningless).
+    """
+    M, h, d = terms_of(p, f, dq, vcx, vcy)
+    b = _rhs(tau, tau_ext, h, d)
+    ok, R = cholesky5(M)
+    if not ok:
+        return False, b
+    return True, cho_solve5(R, b)
+
+
+@jit_inline
+def _rhs(tau: Vec5, tau_ext: Vec5, h: Vec5, d: Vec5) -> Vec5:
+    """``τ + τ_ext − h − d``, left to right."""
+    return (
+        tau[0] + tau_ext[0] - h[0] - d[0],
+        tau[1] + tau_ext[1] - h[1] - d[1],
+        tau[2] + tau_ext[2] - h[2] - d[2],
+        tau[3] + tau_ext[3] - h[3] - d[3],
+        tau[4] + tau_ext[4] - h[4] - d[4],
+    )
+
+
+@jit_inline
+def _write5(x: Vec5, a: Array) -> None:
+    for i in range(5):
+        a[i] = x[i]
+
+
+@jit_inline
+def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Array, d: Array) -> None:
+    """Fill ``M`` (upper triangle), the inertial bias ``h`` and the damping ``d`` at ``(q, q̇)``.
+
+    The array form of :func:`terms_of`. ``(vcx, vcy)`` is the ocean current in the earth frame
+    [m/s]. ``M`` [kg, kg m, kg m²] is 5 × 5, ``h`` and ``d`` [N, N m] have 5 entries; all three are
+    overwritten (``M`` below the diagonal is left as it was).
+    """
+    p = plant(P)
+    Mv, hv, dv = terms_of(p, frames_of(p, vec5(q)), vec5(dq), vcx, vcy)
+    write_upper(Mv, M)
+    _write5(hv, h)
+    _write5(dv, d)
 
 
 @jit_inline
@@ -389,17 +442,20 @@ def forward_dynamics_into(
 ) -> bool:
     """Write ``q̈ = M⁻¹ (τ + τ_ext − n)`` into ``ddq`` (eq. 1), ``n = h + d`` (G = 0).
 
-    ``M`` (5 × 5), ``h`` and ``d`` (5) are work arrays: on return ``M`` holds the Cholesky factor
-    of the mass matrix, ``h`` the inertial bias and ``d`` the damping. Returns ``False`` if the
-    mass matrix is not positive definite (``ddq`` is then meaningless).
+    The array form of :func:`forward_dynamics_of`. ``M`` (5 × 5), ``h`` and ``d`` (5) are work
+    arrays: on return ``M`` holds the mass matrix (upper triangle), ``h`` the inertial bias and
+    ``d`` the damping. Returns ``False`` if the mass matrix is not positive definite (``ddq`` is
+    then meaningless).
     """
-    terms(P, q, dq, vcx, vcy, M, h, d)
-    for i in range(5):
-        ddq[i] = tau[i] + tau_ext[i] - h[i] - d[i]
-    if not cholesky_upper(M):
-        return False
-    cho_solve_upper(M, ddq)
-    return True
+    p = plant(P)
+    Mv, hv, dv = terms_of(p, frames_of(p, vec5(q)), vec5(dq), vcx, vcy)
+    write_upper(Mv, M)
+    _write5(hv, h)
+    _write5(dv, d)
+    ok, R = cholesky5(Mv)
+    b = _rhs(vec5(tau), vec5(tau_ext), hv, dv)
+    _write5(cho_solve5(R, b) if ok else b, ddq)
+    return ok
 
 
 @jit

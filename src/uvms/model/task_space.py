@@ -16,11 +16,79 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit, jit_inline
-from uvms.model.dynamics import terms
-from uvms.model.kinematics import jacobian_dot_qdot, jacobian_into
-from uvms.model.linalg import cho_solve_upper, cholesky_upper
+from uvms.model.dynamics import terms_of
+from uvms.model.kinematics import Frames, Jacobian, frames_of, jacobian_dot_qdot_of, jacobian_of
+from uvms.model.linalg import Upper, cho_solve5, cholesky5, write_upper
+from uvms.model.plant import Plant, Vec5, plant, vec5
 
 Array = npt.NDArray[np.float64]
+Pair = tuple[float, float]
+Quad = tuple[float, float, float, float]
+JBar = tuple[float, float, float, float, float, float, float, float, float, float]
+"""``J̄`` (5 × 2) row by row: ``(J̄00, J̄01, J̄10, J̄11, ..., J̄41)``."""
+TaskSpaceValues = tuple[bool, Quad, Pair, Jacobian, JBar, Upper, Vec5, Vec5]
+"""``(ok, Λ, N_μ, J, J̄, R, h, d)`` of :func:`task_space_of`."""
+
+
+@jit_inline
+def task_space_of(p: Plant, f: Frames, dq: Vec5, vcx: float, vcy: float) -> TaskSpaceValues:
+    """``(ok, Λ, N_μ, J, J̄, R, h, d)`` at ``(q, q̇)``, ``f`` being the frames of ``q``.
+
+    ``Λ`` is 2 × 2 row by row, ``J`` 2 × 5 and ``J̄`` 5 × 2 row by row, ``R`` the Cholesky factor
+    of the mass matrix (:func:`~uvms.model.linalg.cholesky5`), ``h`` the bias and ``d`` the
+    damping. The projector ``P_N`` is :func:`null_projector_entry`. ``ok`` is ``False`` (and the
+    rest meaningless) when the mass matrix or ``J M⁻¹ Jᵀ`` is singular (the arm stretched out or
+    folded is fine: the vehicle's own degrees of freedom keep ``J`` of full rank).
+    """
+    M, h, d = terms_of(p, f, dq, vcx, vcy)
+    J = jacobian_of(p, f)
+    ok, R = cholesky5(M)
+    if not ok:
+        return False, (0.0, 0.0, 0.0, 0.0), (0.0, 0.0), J, J, R, h, d
+    x0 = cho_solve5(R, (J[0], J[1], J[2], J[3], J[4]))
+    x1 = cho_solve5(R, (J[5], J[6], J[7], J[8], J[9]))
+    y = cho_solve5(R, (h[0] + d[0], h[1] + d[1], h[2] + d[2], h[3] + d[3], h[4] + d[4]))
+    a00 = 0.0
+    a01 = 0.0
+    a11 = 0.0
+    jy0 = 0.0
+    jy1 = 0.0
+    for i in range(5):
+        a00 += J[i] * x0[i]
+        a01 += J[i] * x1[i]
+        a11 += J[5 + i] * x1[i]
+        jy0 += J[i] * y[i]
+        jy1 += J[5 + i] * y[i]
+    det = a00 * a11 - a01 * a01
+    if not det > 0.0:
+        return False, (0.0, 0.0, 0.0, 0.0), (0.0, 0.0), J, J, R, h, d
+    l00 = a11 / det
+    l01 = -a01 / det
+    l10 = -a01 / det
+    l11 = a00 / det
+    ax, ay = jacobian_dot_qdot_of(p, f, dq)
+    r0 = jy0 - ax
+    r1 = jy1 - ay
+    N_mu = (l00 * r0 + l01 * r1, l10 * r0 + l11 * r1)
+    J_bar = (
+        x0[0] * l00 + x1[0] * l10,
+        x0[0] * l01 + x1[0] * l11,
+        x0[1] * l00 + x1[1] * l10,
+        x0[1] * l01 + x1[1] * l11,
+        x0[2] * l00 + x1[2] * l10,
+        x0[2] * l01 + x1[2] * l11,
+        x0[3] * l00 + x1[3] * l10,
+        x0[3] * l01 + x1[3] * l11,
+        x0[4] * l00 + x1[4] * l10,
+        x0[4] * l01 + x1[4] * l11,
+    )
+    return True, (l00, l01, l10, l11), N_mu, J, J_bar, R, h, d
+
+
+@jit_inline
+def null_projector_entry(J: Jacobian, J_bar: JBar, i: int, j: int) -> float:
+    """``P_N[i, j]`` of ``P_N = I₅ − Jᵀ J̄ᵀ``."""
+    return (1.0 if i == j else 0.0) - J[i] * J_bar[2 * j] - J[5 + i] * J_bar[2 * j + 1]
 
 
 @jit
@@ -50,49 +118,31 @@ def task_space_into(
 ) -> bool:
     """Fill ``Λ`` (2 × 2), ``N_μ`` (2), ``J`` (2 × 5), ``J̄`` (5 × 2) and ``P_N`` (5 × 5).
 
-    ``M`` (5 × 5), ``h, d, x0, x1, y`` (5 each) are work arrays (:func:`task_space_work`); on return
-    ``M`` holds the Cholesky factor of the mass matrix, ``h`` the bias and ``d`` the damping.
-    Returns ``False`` when the mass matrix or ``J M⁻¹ Jᵀ`` is singular (the arm stretched out or
-    folded is fine: the vehicle's own degrees of freedom keep ``J`` of full rank).
+    The array form of :func:`task_space_of`. ``M`` (5 × 5), ``h, d, x0, x1, y`` (5 each) are work
+    arrays (:func:`task_space_work`); on return ``M`` holds the Cholesky factor of the mass matrix,
+    ``h`` the bias and ``d`` the damping. Returns ``False`` when the mass matrix or ``J M⁻¹ Jᵀ``
+    is singular.
     """
-    terms(P, q, dq, vcx, vcy, M, h, d)
-    if not cholesky_upper(M):
+    p = plant(P)
+    ok, Lv, Nv, Jv, Bv, R, hv, dv = task_space_of(p, frames_of(p, vec5(q)), vec5(dq), vcx, vcy)
+    write_upper(R, M)
+    for i in range(5):
+        h[i] = hv[i]
+        d[i] = dv[i]
+    if not ok:
         return False
-    jacobian_into(P, q, J)
+    Lam[0, 0] = Lv[0]
+    Lam[0, 1] = Lv[1]
+    Lam[1, 0] = Lv[2]
+    Lam[1, 1] = Lv[3]
+    N_mu[0] = Nv[0]
+    N_mu[1] = Nv[1]
     for i in range(5):
-        x0[i] = J[0, i]
-        x1[i] = J[1, i]
-        y[i] = h[i] + d[i]
-    cho_solve_upper(M, x0)
-    cho_solve_upper(M, x1)
-    cho_solve_upper(M, y)
-    a00 = 0.0
-    a01 = 0.0
-    a11 = 0.0
-    jy0 = 0.0
-    jy1 = 0.0
-    for i in range(5):
-        a00 += J[0, i] * x0[i]
-        a01 += J[0, i] * x1[i]
-        a11 += J[1, i] * x1[i]
-        jy0 += J[0, i] * y[i]
-        jy1 += J[1, i] * y[i]
-    det = a00 * a11 - a01 * a01
-    if not det > 0.0:
-        return False
-    Lam[0, 0] = a11 / det
-    Lam[0, 1] = -a01 / det
-    Lam[1, 0] = -a01 / det
-    Lam[1, 1] = a00 / det
-    ax, ay = jacobian_dot_qdot(P, q, dq)
-    r0 = jy0 - ax
-    r1 = jy1 - ay
-    N_mu[0] = Lam[0, 0] * r0 + Lam[0, 1] * r1
-    N_mu[1] = Lam[1, 0] * r0 + Lam[1, 1] * r1
-    for i in range(5):
-        J_bar[i, 0] = x0[i] * Lam[0, 0] + x1[i] * Lam[1, 0]
-        J_bar[i, 1] = x0[i] * Lam[0, 1] + x1[i] * Lam[1, 1]
+        J[0, i] = Jv[i]
+        J[1, i] = Jv[5 + i]
+        J_bar[i, 0] = Bv[2 * i]
+        J_bar[i, 1] = Bv[2 * i + 1]
     for i in range(5):
         for j in range(5):
-            P_null[i, j] = (1.0 if i == j else 0.0) - J[0, i] * J_bar[j, 0] - J[1, i] * J_bar[j, 1]
+            P_null[i, j] = null_projector_entry(Jv, Bv, i, j)
     return True

@@ -28,14 +28,15 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit
+from uvms._jit import jit, jit_inline
 from uvms.controllers import sat, surface
-from uvms.model.kinematics import end_effector, jacobian_dot_qdot, jacobian_into
-from uvms.model.task_space import task_space_into, task_space_work
+from uvms.model.kinematics import end_effector_of, frames_of, jacobian_dot_qdot_of, jacobian_of
+from uvms.model.plant import Vec5, plant
+from uvms.model.task_space import null_projector_entry, task_space_of
 from uvms.rng import normal_pair
 from uvms.scenario.trajectories import desired
 from uvms.simulation import layout as K
-from uvms.simulation.rk4 import rk4_step, rk4_work
+from uvms.simulation.rk4 import rk4_of
 
 Array = npt.NDArray[np.float64]
 
@@ -44,6 +45,18 @@ Array = npt.NDArray[np.float64]
 def _wrap(a: float) -> float:
     """Angle wrapped to (−π, π]."""
     return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
+
+
+@jit_inline
+def _toward(a: Vec5, b: Vec5, g: float) -> Vec5:
+    """``a + (b − a) g``: the first-order lag's step from the command ``a`` and the actuator ``b``."""
+    return (
+        a[0] + (b[0] - a[0]) * g,
+        a[1] + (b[1] - a[1]) * g,
+        a[2] + (b[2] - a[2]) * g,
+        a[3] + (b[3] - a[3]) * g,
+        a[4] + (b[4] - a[4]) * g,
+    )
 
 
 @jit
@@ -77,10 +90,13 @@ def run(
     Tc = dt * n_sub
     vcx = C[K.CURRENT]
     vcy = C[K.CURRENT + 1]
-    tau_ext = C[K.TAU_EXT : K.TAU_EXT + 5]
+    o = K.TAU_EXT
+    tau_ext = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4])
     ctrl = int(C[K.CTRL])
-    # Gains and path parameters as tuples (values): arrays handed to a compiled function are
-    # reference-counted at every call.
+    # Parameters, gains, path and state as values (tuples): arrays handed to a compiled function
+    # are reference-counted at every call, and the compiler cannot keep them in registers.
+    p = plant(P)
+    pn = plant(Pn)
     o = K.GAINS
     g0 = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4], C[o + 5], C[o + 6], C[o + 7])
     o = K.GAINS + K.GAIN_ROW
@@ -102,30 +118,19 @@ def run(
     for i in range(trace.shape[0]):
         trace[i] = np.nan
 
-    q = np.empty(5)
-    dq = np.empty(5)
-    q_prev = np.empty(5)
-    dq_prev = np.empty(5)
-    q_last = np.empty(5)
-    dq_last = np.empty(5)
-    qm = np.empty(5)
-    dqm = np.empty(5)
-    tau_cmd = np.zeros(5)
-    tau_prev = np.zeros(5)
-    tau_act = np.zeros(5)
-    tau_step = np.empty(5)
+    o = K.Q0
+    q = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4])
+    o = K.DQ0
+    dq = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4])
+    zero = (0.0, 0.0, 0.0, 0.0, 0.0)
+    tau_cmd = zero
+    tau_prev = zero
+    tau_act = zero
+    q_prev = q
+    dq_prev = dq
+    f_prev = frames_of(p, q)
     tau0 = np.empty(5)
-    M, h, d, qt, a1, a2, a3, a4, v2, v3, v4 = rk4_work()
-    Mw, hw, dw, x0, x1, yw = task_space_work()
-    Lam = np.empty((2, 2))
-    Nmu = np.empty(2)
-    J = np.empty((2, 5))
-    Jt = np.empty((2, 5))
-    Jbar = np.empty((5, 2))
-    Pnull = np.empty((5, 5))
-    for i in range(5):
-        q[i] = C[K.Q0 + i]
-        dq[i] = C[K.DQ0 + i]
+    cmd = np.empty(5)
     for i in range(K.OUT_SIZE):
         out[i] = 0.0
     out[K.REACH] = -1.0
@@ -147,40 +152,44 @@ def run(
         z0, z1 = normal_pair(rng)
         z2, z3 = normal_pair(rng)
         z4, _ = normal_pair(rng)
-        qm[0] = q[0] + C[K.NOISE_MEAN] + C[K.NOISE_STD] * z0
-        qm[1] = q[1] + C[K.NOISE_MEAN + 1] + C[K.NOISE_STD + 1] * z1
-        qm[2] = q[2] + C[K.NOISE_MEAN + 2] + C[K.NOISE_STD + 2] * z2
-        qm[3] = q[3] + C[K.NOISE_MEAN + 3] + C[K.NOISE_STD + 3] * z3
-        qm[4] = q[4] + C[K.NOISE_MEAN + 4] + C[K.NOISE_STD + 4] * z4
-        for i in range(5):
-            dqm[i] = dq[i]
+        qm = (
+            q[0] + C[K.NOISE_MEAN] + C[K.NOISE_STD] * z0,
+            q[1] + C[K.NOISE_MEAN + 1] + C[K.NOISE_STD + 1] * z1,
+            q[2] + C[K.NOISE_MEAN + 2] + C[K.NOISE_STD + 2] * z2,
+            q[3] + C[K.NOISE_MEAN + 3] + C[K.NOISE_STD + 3] * z3,
+            q[4] + C[K.NOISE_MEAN + 4] + C[K.NOISE_STD + 4] * z4,
+        )
+        dqm = dq
         if vel_noise:
             z0, z1 = normal_pair(rng)
             z2, z3 = normal_pair(rng)
             z4, _ = normal_pair(rng)
-            dqm[0] += C[K.VEL_STD] * z0
-            dqm[1] += C[K.VEL_STD + 1] * z1
-            dqm[2] += C[K.VEL_STD + 2] * z2
-            dqm[3] += C[K.VEL_STD + 3] * z3
-            dqm[4] += C[K.VEL_STD + 4] * z4
+            dqm = (
+                dq[0] + C[K.VEL_STD] * z0,
+                dq[1] + C[K.VEL_STD + 1] * z1,
+                dq[2] + C[K.VEL_STD + 2] * z2,
+                dq[3] + C[K.VEL_STD + 3] * z3,
+                dq[4] + C[K.VEL_STD + 4] * z4,
+            )
 
         # 2. Controller on the nominal model at the measured state.
         xd, yd, vxd, vyd, axd, ayd = desired(traj_kind, traj, t)
-        task_space_into(Pn, qm, dqm, 0.0, 0.0, Lam, Nmu, J, Jbar, Pnull, Mw, hw, dw, x0, x1, yw)
-        mx, my = end_effector(Pn, qm)
+        fm = frames_of(pn, qm)  # the kinematics of the measured state, once
+        _, Lam, Nmu, J, Jbar, _, _, _ = task_space_of(pn, fm, dqm, 0.0, 0.0)
+        mx, my = end_effector_of(pn, qm, fm)
         mdx = 0.0
         mdy = 0.0
         for i in range(5):
-            mdx += J[0, i] * dqm[i]
-            mdy += J[1, i] * dqm[i]
+            mdx += J[i] * dqm[i]
+            mdy += J[5 + i] * dqm[i]
         ex = xd - mx
         ey = yd - my
         s0, eq0, ds0 = surface(ctrl, g0, ex, vxd - mdx)
         s1, eq1, ds1 = surface(ctrl, g1, ey, vyd - mdy)
         v0 = axd + eq0 + g0[0] * sat(s0, g0[1])
         v1 = ayd + eq1 + g1[0] * sat(s1, g1[1])
-        F0 = Lam[0, 0] * v0 + Lam[0, 1] * v1 + Nmu[0]
-        F1 = Lam[1, 0] * v0 + Lam[1, 1] * v1 + Nmu[1]
+        F0 = Lam[0] * v0 + Lam[1] * v1 + Nmu[0]
+        F1 = Lam[2] * v0 + Lam[3] * v1 + Nmu[1]
         th0 = 0.0
         th1 = 0.0
         if observer:
@@ -201,23 +210,24 @@ def run(
                     dev = _wrap(dev)
                 tau0[i] -= C[K.NULL_K + i] * dev
         for i in range(5):
-            ti = J[0, i] * F0 + J[1, i] * F1
+            ti = J[i] * F0 + J[5 + i] * F1
             for j in range(5):
-                ti += Pnull[i, j] * tau0[j]
+                ti += null_projector_entry(J, Jbar, i, j) * tau0[j]
             lim = C[K.TAU_MAX + i]
             if ti > lim:
                 ti = lim
             elif ti < -lim:
                 ti = -lim
-            tau_cmd[i] = ti
+            cmd[i] = ti
+        tau_cmd = (cmd[0], cmd[1], cmd[2], cmd[3], cmd[4])
 
         # 3. Observer, explicit Euler over one control period (eq. 20).
         if observer:
-            det = Lam[0, 0] * Lam[1, 1] - Lam[0, 1] * Lam[1, 0]
+            det = Lam[0] * Lam[3] - Lam[1] * Lam[2]
             w0 = F0 + th0 - Nmu[0]
             w1 = F1 + th1 - Nmu[1]
-            iw0 = (Lam[1, 1] * w0 - Lam[0, 1] * w1) / det
-            iw1 = (-Lam[1, 0] * w0 + Lam[0, 0] * w1) / det
+            iw0 = (Lam[3] * w0 - Lam[1] * w1) / det
+            iw1 = (-Lam[2] * w0 + Lam[0] * w1) / det
             ups0 += Tc * (-gam0 * iw0 - coupling * ds0 * s0)
             ups1 += Tc * (-gam1 * iw1 - coupling * ds1 * s1)
 
@@ -233,10 +243,9 @@ def run(
         if k > 0:
             for i in range(5):
                 out[K.TV + i] += abs(tau_cmd[i] - tau_prev[i])
-        for i in range(5):
-            tau_prev[i] = tau_cmd[i]
-            q_prev[i] = q[i]
-            dq_prev[i] = dq[i]
+        tau_prev = tau_cmd
+        q_prev = q
+        dq_prev = dq
 
         # 4. Plant.
         tdx = 0.0
@@ -247,7 +256,10 @@ def run(
                 px, py = xd, yd
             else:
                 px, py, _, _, _, _ = desired(traj_kind, traj, tj)
-            mux, muy = end_effector(P, q)
+            f = frames_of(p, q)  # the kinematics of the true state, once: metrics, sample, RK4
+            if j == 0:
+                f_prev = f
+            mux, muy = end_effector_of(p, q, f)
             etx = px - mux
             ety = py - muy
             if k == 0 and j == 0:
@@ -263,43 +275,36 @@ def run(
                 out[K.SETTLE] = tj + dt
             if abs(ety) > tol:
                 out[K.SETTLE + 1] = tj + dt
+            tau_step = tau_cmd
             if lag > 0.0:
-                for i in range(5):
-                    tau_step[i] = tau_cmd[i] + (tau_act[i] - tau_cmd[i]) * mean_gain
-                    tau_act[i] = tau_cmd[i] + (tau_act[i] - tau_cmd[i]) * decay
-            else:
-                for i in range(5):
-                    tau_step[i] = tau_cmd[i]
+                tau_step = _toward(tau_cmd, tau_act, mean_gain)
+                tau_act = _toward(tau_cmd, tau_act, decay)
             energy = 0.0
             for i in range(5):
                 energy += tau_step[i] * tau_step[i]
             out[K.ENERGY] += energy * dt
             if j == 0:
-                jacobian_into(P, q, Jt)
-                jx, jy = jacobian_dot_qdot(P, q, dq)
-            for i in range(5):
-                q_last[i] = q[i]
-                dq_last[i] = dq[i]
-            ok = rk4_step(P, q, dq, tau_step, vcx, vcy, tau_ext, dt, M, h, d, qt, a1, a2, a3, a4, v2, v3, v4)
+                Jt = jacobian_of(p, f)
+                jx, jy = jacobian_dot_qdot_of(p, f, dq)
+            ok, q_next, dq_next, a1 = rk4_of(p, q, dq, f, tau_step, vcx, vcy, tau_ext, dt)
             if j == 0:
                 # True end-effector acceleration at the sample from RK4's first stage a1 = q̈(t_k).
                 ax = jx
                 ay = jy
                 for i in range(5):
-                    ax += Jt[0, i] * a1[i]
-                    ay += Jt[1, i] * a1[i]
-                tdx = Lam[0, 0] * ax + Lam[0, 1] * ay + Nmu[0] - F0
-                tdy = Lam[1, 0] * ax + Lam[1, 1] * ay + Nmu[1] - F1
+                    ax += Jt[i] * a1[i]
+                    ay += Jt[5 + i] * a1[i]
+                tdx = Lam[0] * ax + Lam[1] * ay + Nmu[0] - F0
+                tdy = Lam[2] * ax + Lam[3] * ay + Nmu[1] - F1
             for i in range(5):
-                if not (abs(q[i]) <= bound and abs(dq[i]) <= bound):
+                if not (abs(q_next[i]) <= bound and abs(dq_next[i]) <= bound):
                     ok = False
-            if not ok:
+            if not ok:  # keep the last good state
                 status = K.STATUS_DIVERGED
                 t = tj
-                for i in range(5):
-                    q[i] = q_last[i]
-                    dq[i] = dq_last[i]
                 break
+            q = q_next
+            dq = dq_next
         if status == K.STATUS_DIVERGED:
             break
         # The observer's error and the Lyapunov function (26), then the log row of the sample.
@@ -314,7 +319,7 @@ def run(
                 row[K.L_Q + i] = q_prev[i]
                 row[K.L_DQ + i] = dq_prev[i]
                 row[K.L_TAU + i] = tau_cmd[i]
-            mux, muy = end_effector(P, q_prev)
+            mux, muy = end_effector_of(p, q_prev, f_prev)
             row[K.L_MU] = mux
             row[K.L_MU + 1] = muy
             row[K.L_MU_D] = xd
@@ -336,7 +341,7 @@ def run(
         t = n_ctrl * Tc
         # Trapezoid end correction of ∫ e² dt: + dt/2 (e(T)² − e(0)²).
         xd, yd, _, _, _, _ = desired(traj_kind, traj, t)
-        mux, muy = end_effector(P, q)
+        mux, muy = end_effector_of(p, q, frames_of(p, q))
         ex = xd - mux
         ey = yd - muy
         out[K.E2] += 0.5 * dt * (ex * ex - e2x)

@@ -16,14 +16,15 @@ import numpy.typing as npt
 from uvms._jit import jit
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.model.dynamics import kinetic_energy
-from uvms.model.kinematics import end_effector
+from uvms.model.kinematics import end_effector, frames_of
+from uvms.model.plant import plant, vec5
 from uvms.model.system import NQ, as_vector
 from uvms.params import UVMSParams
 from uvms.scenario import Scenario
 from uvms.simulation.budget import check_memory
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.layout import STOP_POLL
-from uvms.simulation.rk4 import rk4_step, rk4_work
+from uvms.simulation.rk4 import rk4_of
 
 Array = npt.NDArray[np.float64]
 
@@ -53,35 +54,38 @@ def _run(
     It also stops, at a step of its own, when another thread sets ``stop[0]`` (looked at every
     ``STOP_POLL`` steps).
     """
-    M, h, d, qt, a1, a2, a3, a4, v2, v3, v4 = rk4_work()
-    q_prev = np.empty(5)
-    dq_prev = np.empty(5)
+    p = plant(P)
+    qv = vec5(q)
+    dqv = vec5(dq)
+    tv = vec5(tau)
+    ext = vec5(tau_ext)
     for i in range(5):
-        log_q[0, i] = q[i]
-        log_dq[0, i] = dq[i]
+        log_q[0, i] = qv[i]
+        log_dq[0, i] = dqv[i]
     rows = 1
+    steps = n_steps
     for k in range(n_steps):
         if k % STOP_POLL == 0 and stop[0] != 0:
-            return rows, k
+            steps = k
+            break
+        ok, qn, dqn, _ = rk4_of(p, qv, dqv, frames_of(p, qv), tv, vcx, vcy, ext, dt)
         for i in range(5):
-            q_prev[i] = q[i]
-            dq_prev[i] = dq[i]
-        ok = rk4_step(P, q, dq, tau, vcx, vcy, tau_ext, dt, M, h, d, qt, a1, a2, a3, a4, v2, v3, v4)
-        finite = ok
-        for i in range(5):
-            if not (abs(q[i]) <= bound and abs(dq[i]) <= bound):  # also false for NaN
-                finite = False
-        if not finite:
-            for i in range(5):
-                q[i] = q_prev[i]
-                dq[i] = dq_prev[i]
-            return rows, k
+            if not (abs(qn[i]) <= bound and abs(dqn[i]) <= bound):  # also false for NaN
+                ok = False
+        if not ok:  # keep the last good state
+            steps = k
+            break
+        qv = qn
+        dqv = dqn
         if (k + 1) % log_every == 0:
             for i in range(5):
-                log_q[rows, i] = q[i]
-                log_dq[rows, i] = dq[i]
+                log_q[rows, i] = qv[i]
+                log_dq[rows, i] = dqv[i]
             rows += 1
-    return rows, n_steps
+    for i in range(5):
+        q[i] = qv[i]
+        dq[i] = dqv[i]
+    return rows, steps
 
 
 @jit

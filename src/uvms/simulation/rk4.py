@@ -1,7 +1,11 @@
 """The classical fourth-order Runge-Kutta step of the plant, compiled, allocation-free.
 
 The input ``τ``, the external disturbance and the current are held constant over the step (a
-zero-order hold, as from a digital controller). State: ``q`` and ``q̇`` (5 each), updated in place.
+zero-order hold, as from a digital controller). The state ``(q, q̇)`` travels as values (5-tuples):
+:func:`rk4_of` returns the new state, so that nothing in the step is an array (no reference
+counts, no memory traffic the compiler cannot see through), and it takes the frames of the start
+state from the caller, who needs them anyway (the end-effector, its Jacobian): the kinematics of a
+state are computed once.
 """
 
 from __future__ import annotations
@@ -9,81 +13,67 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit, jit_inline
-from uvms.model.dynamics import forward_dynamics_into
+from uvms._jit import jit_inline
+from uvms.model.dynamics import forward_dynamics_of
+from uvms.model.kinematics import Frames, frames_of
+from uvms.model.plant import Plant, Vec5
 
 Array = npt.NDArray[np.float64]
 
 
-@jit
-def rk4_work() -> tuple[Array, Array, Array, Array, Array, Array, Array, Array, Array, Array, Array]:
-    """Fresh work arrays for :func:`rk4_step`, to allocate once outside the time loop.
+@jit_inline
+def _axpy(x: Vec5, a: float, y: Vec5) -> Vec5:
+    """``x + a y``."""
+    return (x[0] + a * y[0], x[1] + a * y[1], x[2] + a * y[2], x[3] + a * y[3], x[4] + a * y[4])
 
-    ``M`` (5 × 5), then ``h, d, qt, a1, a2, a3, a4, v2, v3, v4`` (5 each).
-    """
+
+@jit_inline
+def _advance(x: Vec5, sixth: float, k1: Vec5, k2: Vec5, k3: Vec5, k4: Vec5) -> Vec5:
+    """``x + dt/6 (k1 + 2 k2 + 2 k3 + k4)``, ``sixth`` being ``dt / 6``."""
     return (
-        np.empty((5, 5)),
-        np.empty(5),
-        np.empty(5),
-        np.empty(5),
-        np.empty(5),
-        np.empty(5),
-        np.empty(5),
-        np.empty(5),
-        np.empty(5),
-        np.empty(5),
-        np.empty(5),
+        x[0] + sixth * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+        x[1] + sixth * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+        x[2] + sixth * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
+        x[3] + sixth * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]),
+        x[4] + sixth * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]),
     )
 
 
 @jit_inline
-def rk4_step(
-    P: Array,
-    q: Array,
-    dq: Array,
-    tau: Array,
+def rk4_of(
+    p: Plant,
+    q: Vec5,
+    dq: Vec5,
+    f: Frames,
+    tau: Vec5,
     vcx: float,
     vcy: float,
-    tau_ext: Array,
+    tau_ext: Vec5,
     dt: float,
-    M: Array,
-    h: Array,
-    d: Array,
-    qt: Array,
-    a1: Array,
-    a2: Array,
-    a3: Array,
-    a4: Array,
-    v2: Array,
-    v3: Array,
-    v4: Array,
-) -> bool:
-    """Advance ``(q, q̇)`` by ``dt`` [s] in place; the rest are the work arrays of :func:`rk4_work`.
+) -> tuple[bool, Vec5, Vec5, Vec5]:
+    """One RK4 step of ``dt`` [s] from ``(q, q̇)``, whose frames are ``f``: ``(ok, q, q̇, q̈(t))``.
 
-    On return ``a1`` holds ``q̈`` at the start of the step. Separate arrays rather than rows of one
-    (views would be reference-counted at every step). Returns ``False`` if a stage met a singular
-    mass matrix; the state is then left unchanged.
+    ``q̈(t)`` is the first stage, the acceleration at the start. ``ok`` is ``False`` if a stage met
+    a singular mass matrix; the state returned is then the start state.
     """
     half = 0.5 * dt
-    if not forward_dynamics_into(P, q, dq, tau, vcx, vcy, tau_ext, a1, M, h, d):
-        return False
-    for i in range(5):
-        v2[i] = dq[i] + half * a1[i]
-        qt[i] = q[i] + half * dq[i]
-    if not forward_dynamics_into(P, qt, v2, tau, vcx, vcy, tau_ext, a2, M, h, d):
-        return False
-    for i in range(5):
-        v3[i] = dq[i] + half * a2[i]
-        qt[i] = q[i] + half * v2[i]
-    if not forward_dynamics_into(P, qt, v3, tau, vcx, vcy, tau_ext, a3, M, h, d):
-        return False
-    for i in range(5):
-        v4[i] = dq[i] + dt * a3[i]
-        qt[i] = q[i] + dt * v3[i]
-    if not forward_dynamics_into(P, qt, v4, tau, vcx, vcy, tau_ext, a4, M, h, d):
-        return False
+    ok, a1 = forward_dynamics_of(p, f, dq, tau, vcx, vcy, tau_ext)
+    if not ok:
+        return False, q, dq, a1
+    v2 = _axpy(dq, half, a1)
+    qt = _axpy(q, half, dq)
+    ok, a2 = forward_dynamics_of(p, frames_of(p, qt), v2, tau, vcx, vcy, tau_ext)
+    if not ok:
+        return False, q, dq, a1
+    v3 = _axpy(dq, half, a2)
+    qt = _axpy(q, half, v2)
+    ok, a3 = forward_dynamics_of(p, frames_of(p, qt), v3, tau, vcx, vcy, tau_ext)
+    if not ok:
+        return False, q, dq, a1
+    v4 = _axpy(dq, dt, a3)
+    qt = _axpy(q, dt, v3)
+    ok, a4 = forward_dynamics_of(p, frames_of(p, qt), v4, tau, vcx, vcy, tau_ext)
+    if not ok:
+        return False, q, dq, a1
     sixth = dt / 6.0
-    for i in range(5):
-        q[i] += sixth * (dq[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
-        dq[i] += sixth * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
-    return True
+    return True, _advance(q, sixth, dq, v2, v3, v4), _advance(dq, sixth, a1, a2, a3, a4), a1
