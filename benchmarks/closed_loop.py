@@ -27,7 +27,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository: benchmarks/
 
-from benchmarks.yardstick import Yardstick, build
+from benchmarks.yardstick import Yardstick, build, check_rounds, fail
 
 LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do")
 PAPER = "nftsmc+do"
@@ -98,12 +98,6 @@ def measure(labels: tuple[str, ...], duration: float, rounds: int, c: Yardstick 
     return best
 
 
-def fail(message: str) -> None:
-    """A one-line error on bad input, exit status 1."""
-    print(f"{Path(sys.argv[0]).name}: error: {message}", file=sys.stderr)
-    raise SystemExit(1)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -115,10 +109,7 @@ def main() -> None:
     parser.add_argument("--no-interpreted", action="store_true", help="skip the interpreted baseline")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON only")
     args = parser.parse_args()
-    if args.quick and args.rounds is not None:
-        fail("--quick sets its own rounds (3); give --quick or --rounds N, not both")
-    if args.rounds is not None and args.rounds < 1:
-        fail(f"--rounds must be at least 1, got {args.rounds}")
+    check_rounds(args.quick, args.rounds)
     labels = tuple(args.label or LABELS)
     unknown = [label for label in labels if label not in LABELS]
     if unknown:

@@ -14,6 +14,7 @@ import atexit
 import json
 import shutil
 import subprocess
+import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -97,3 +98,17 @@ def build(folder: str | Path | None = None) -> Yardstick | str:
         first = (done.stderr.strip().splitlines() or ["no message"])[0]
         return f"C yardstick: {compiler} failed ({first}); skipped"
     return Yardstick(exe=exe, input=data, compiler=" ".join([compiler, *FLAGS, *extra]))
+
+
+def fail(message: str) -> None:
+    """A one-line error on bad input, exit status 1."""
+    print(f"{Path(sys.argv[0]).name}: error: {message}", file=sys.stderr)
+    raise SystemExit(1)
+
+
+def check_rounds(quick: bool, rounds: int | None, what: str = "--rounds") -> None:
+    """Refuse ``--quick`` combined with a count (``--quick`` sets its own), and a count below 1."""
+    if quick and rounds is not None:
+        fail(f"--quick sets its own count; give --quick or {what} N, not both")
+    if rounds is not None and rounds < 1:
+        fail(f"{what} must be at least 1, got {rounds}")
