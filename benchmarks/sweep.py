@@ -1,22 +1,35 @@
-"""Throughput of sweeps: run-steps per second of the batch kernel on all cores.
+"""Throughput of sweeps: run-steps per second on all cores, beside cores x the C yardstick's speed.
 
 In one process: the issue's sweep (``--uncertainty 0.2:0.8:7 --seeds 10``: 210 runs of 200 s,
 the three paper labels) goes through ``run_sweep`` with the local backend (the batch kernel,
-``prange`` over runs on every core, input preparation included); beside it, some of the same runs
-go through the single-run kernel called in a Python loop (one core), the baseline. ``--quick``
-runs 2 uncertainty values, 4 seeds and 50 s. ``--json`` prints ``{"run_steps_per_s": value, ...}``
-only. Target: at least 1.0e6 run-steps per second on 2 cores.
+``prange`` over runs on every core, input preparation and the result table included). Beside it:
+
+- the C yardstick's single-run speed (:mod:`benchmarks.yardstick`, the paper's closed loop in
+  plain C), measured before and after the sweep (min), times the number of cores: the ideal;
+- some of the same runs through the single-run kernel called in a Python loop (one core);
+- with ``--breakdown``, the same runs as one :func:`~uvms.sweeps.execute.run_chunk` call (inputs,
+  batch kernel, table: no chunking, no store), so that the sweep engine's own share shows.
+
+``--quick`` runs 2 uncertainty values, 4 seeds and 50 s; ``--seeds N`` sets the seed count (not
+with ``--quick``). ``--json`` prints ``{"run_steps_per_s": value, ...}`` only.
+Target: at least 0.7 x cores x the C yardstick's single-run speed.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 import warnings
+from pathlib import Path
 
 import numba
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository: benchmarks/
+
+from benchmarks.yardstick import Yardstick, build, check_rounds
 
 
 def main() -> None:
@@ -33,18 +46,34 @@ def main() -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--quick", action="store_true", help="fewer, shorter runs")
+    parser.add_argument("--seeds", type=int, help="seeds per point and label (default 10)")
+    parser.add_argument("--breakdown", action="store_true", help="also time the runs as one run_chunk call")
+    parser.add_argument("--yardstick", help="folder of the C yardstick (default ../shared/yardstick)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON only")
     args = parser.parse_args()
+    check_rounds(args.quick, args.seeds, "--seeds")
     grid, seeds, duration = (
-        ((0.2, 0.8), 4, 50.0) if args.quick else (tuple(np.linspace(0.2, 0.8, 7)), 10, 200.0)
+        ((0.2, 0.8), 4, 50.0) if args.quick else (tuple(np.linspace(0.2, 0.8, 7)), args.seeds or 10, 200.0)
     )
     warnings.simplefilter("ignore", GainWarning)
     spec = SweepSpec(grid={"uncertainty": grid}, seeds=seeds, duration=duration)
     steps = spec.n_runs * round(duration / 1e-3)
+    threads = numba.get_num_threads()
+    c = build(args.yardstick)
+    yardstick = c if isinstance(c, Yardstick) else None
+    c_us = yardstick.us_per_step(2) if yardstick is not None else float("inf")
+
     run_chunk(spec.to_dict(), 0, 2)  # compile or load the batch kernel
     t0 = time.perf_counter()
     run_sweep(spec)
     batch = time.perf_counter() - t0
+    if yardstick is not None:
+        c_us = min(c_us, yardstick.us_per_step(1))
+    chunk = None
+    if args.breakdown:
+        t0 = time.perf_counter()
+        run_chunk(spec.to_dict(), 0, spec.n_runs)
+        chunk = time.perf_counter() - t0
 
     # Baseline: the single-run kernel in a Python loop over the same runs.
     inputs = []
@@ -65,24 +94,34 @@ def main() -> None:
     for P, Pn, C, seed in inputs:
         run(P, Pn, C, noise_state(seed), empty_log, empty_trace, np.zeros(K.OUT_SIZE), np.zeros(1, np.int64))
     loop = (time.perf_counter() - t0) * spec.n_runs / baseline_runs  # the same number of runs
+    ideal = threads / c_us * 1e6 if yardstick is not None else None
     figures = {
         "run_steps_per_s": steps / batch,
+        "ideal_run_steps_per_s": ideal,
+        "ratio_to_ideal": steps / batch / ideal if ideal is not None else None,
+        "c_us_per_step": c_us if yardstick is not None else None,
         "loop_run_steps_per_s": steps / loop,
-        "threads": numba.get_num_threads(),
+        "run_chunk_run_steps_per_s": steps / chunk if chunk is not None else None,
+        "threads": threads,
         "runs": spec.n_runs,
         "steps_per_run": steps // spec.n_runs,
     }
     if args.json:
         print(json.dumps(figures))
         return
-    print(f"{spec.n_runs} runs of {duration:g} s ({figures['steps_per_run']} steps each):")
-    rate, threads = figures["run_steps_per_s"], figures["threads"]
-    print(f"  batch kernel, {threads} threads: {rate:.3g} run-steps/s ({batch:.2f} s)")
+    print(f"{spec.n_runs} runs of {duration:g} s ({figures['steps_per_run']} steps each), {threads} threads:")
+    print(f"  run_sweep (local backend):          {steps / batch:.3g} run-steps/s ({batch:.2f} s)")
+    if chunk is not None:
+        print(f"  one run_chunk (no chunking, store): {steps / chunk:.3g} run-steps/s ({chunk:.2f} s)")
     print(
         f"  single-run kernel in a Python loop: {steps / loop:.3g} run-steps/s "
         f"({loop:.2f} s, timed on {baseline_runs} runs)"
     )
-    print(f"  speed-up {loop / batch:.2f}x; target: >= 1.0e6 run-steps/s on 2 cores")
+    if ideal is not None and yardstick is not None:
+        print(f"  {threads} x C yardstick single run:       {ideal:.3g} run-steps/s ({c_us:.3f} µs/step)")
+        print(f"  ratio {steps / batch / ideal:.2f} (target >= 0.7)")
+    else:
+        print(f"  {c}")
 
 
 if __name__ == "__main__":

@@ -40,6 +40,16 @@ def _advance(x: Vec5, sixth: float, k1: Vec5, k2: Vec5, k3: Vec5, k4: Vec5) -> V
 
 
 @jit_inline
+def _stage(
+    p: Plant, q: Vec5, dq: Vec5, h: float, v: Vec5, a: Vec5, tau: Vec5, vcx: float, vcy: float, tau_ext: Vec5
+) -> tuple[bool, Vec5, Vec5]:
+    """The stage at ``(q + h v, q̇ + h a)``: ``(ok, its velocity, its acceleration)``."""
+    vs = _axpy(dq, h, a)
+    ok, acc = forward_dynamics_of(p, frames_of(p, _axpy(q, h, v)), vs, tau, vcx, vcy, tau_ext)
+    return ok, vs, acc
+
+
+@jit_inline
 def rk4_of(
     p: Plant,
     q: Vec5,
@@ -60,19 +70,13 @@ def rk4_of(
     ok, a1 = forward_dynamics_of(p, f, dq, tau, vcx, vcy, tau_ext)
     if not ok:
         return False, q, dq, a1
-    v2 = _axpy(dq, half, a1)
-    qt = _axpy(q, half, dq)
-    ok, a2 = forward_dynamics_of(p, frames_of(p, qt), v2, tau, vcx, vcy, tau_ext)
+    ok, v2, a2 = _stage(p, q, dq, half, dq, a1, tau, vcx, vcy, tau_ext)
     if not ok:
         return False, q, dq, a1
-    v3 = _axpy(dq, half, a2)
-    qt = _axpy(q, half, v2)
-    ok, a3 = forward_dynamics_of(p, frames_of(p, qt), v3, tau, vcx, vcy, tau_ext)
+    ok, v3, a3 = _stage(p, q, dq, half, v2, a2, tau, vcx, vcy, tau_ext)
     if not ok:
         return False, q, dq, a1
-    v4 = _axpy(dq, dt, a3)
-    qt = _axpy(q, dt, v3)
-    ok, a4 = forward_dynamics_of(p, frames_of(p, qt), v4, tau, vcx, vcy, tau_ext)
+    ok, v4, a4 = _stage(p, q, dq, dt, v3, a3, tau, vcx, vcy, tau_ext)
     if not ok:
         return False, q, dq, a1
     sixth = dt / 6.0
