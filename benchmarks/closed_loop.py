@@ -33,8 +33,8 @@ LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do")
 PAPER = "nftsmc+do"
 
 
-def kernel_timer(label: str, duration: float) -> Callable[[], float]:
-    """A function that runs the compiled kernel once and returns its µs per integration step."""
+def kernel_timer(label: str, duration: float) -> Callable[[], tuple[float, float]]:
+    """A function that runs the compiled kernel once: its wall-clock and CPU µs per integration step."""
     from uvms.model.layout import pack
     from uvms.scenario import paper
     from uvms.simulation import layout as K
@@ -55,11 +55,12 @@ def kernel_timer(label: str, duration: float) -> Callable[[], float]:
     stop = np.zeros(1, np.int64)
     run(P, Pn, C, noise_state(0), log, trace, out, stop)  # compile or load the cache
 
-    def once() -> float:
+    def once() -> tuple[float, float]:
         rng = noise_state(0)
         t0 = time.perf_counter()
+        c0 = time.thread_time()
         run(P, Pn, C, rng, log, trace, out, stop)
-        return (time.perf_counter() - t0) / steps * 1e6
+        return (time.perf_counter() - t0) / steps * 1e6, (time.thread_time() - c0) / steps * 1e6
 
     return once
 
@@ -67,7 +68,7 @@ def kernel_timer(label: str, duration: float) -> Callable[[], float]:
 def kernel_us_per_step(label: str, duration: float, repeats: int) -> float:
     """Best µs per step of ``repeats`` kernel calls (the interpreted baseline uses it too)."""
     once = kernel_timer(label, duration)
-    return min(once() for _ in range(repeats))
+    return min(once()[0] for _ in range(repeats))
 
 
 def interpreted_us_per_step(label: str, duration: float) -> float:
@@ -85,16 +86,24 @@ def interpreted_us_per_step(label: str, duration: float) -> float:
 
 
 def measure(labels: tuple[str, ...], duration: float, rounds: int, c: Yardstick | None) -> dict[str, float]:
-    """Min over ``rounds`` alternating rounds: each label's kernel, the paper's at 200 s, then C."""
+    """Min over ``rounds`` alternating rounds: each label's kernel, the paper's at 200 s, then C.
+
+    The paper's run and C are timed in wall-clock and in CPU time (``*_cpu``): on a loaded
+    machine the CPU time leaves out the time the process waited for a core.
+    """
     timers = {label: kernel_timer(label, duration) for label in labels}
     paper = kernel_timer(PAPER, 200.0)
-    best = {name: float("inf") for name in (*labels, "paper", "c")}
+    best = {name: float("inf") for name in (*labels, "paper", "paper_cpu", "c", "c_cpu")}
     for _ in range(rounds):
         for label, once in timers.items():
-            best[label] = min(best[label], once())
-        best["paper"] = min(best["paper"], paper())
+            best[label] = min(best[label], once()[0])
+        wall, cpu = paper()
+        best["paper"] = min(best["paper"], wall)
+        best["paper_cpu"] = min(best["paper_cpu"], cpu)
         if c is not None:
-            best["c"] = min(best["c"], c.us_per_step(1))
+            wall, cpu = c.us_per_step_wall_cpu(1)
+            best["c"] = min(best["c"], wall)
+            best["c_cpu"] = min(best["c_cpu"], cpu)
     return best
 
 
@@ -128,6 +137,8 @@ def main() -> None:
             "paper_200s_us_per_step": best["paper"],
             "c_us_per_step": c_us,
             "ratio_to_c": ratio,
+            "paper_200s_cpu_us_per_step": best["paper_cpu"],
+            "c_cpu_us_per_step": best["c_cpu"] if yardstick is not None else None,
             "c_compiler": yardstick.compiler if yardstick is not None else None,
             "rounds": rounds,
             "interpreted_us_per_step": {PAPER: interpreted},
@@ -139,10 +150,11 @@ def main() -> None:
         us = best[label]
         print(f"  {label:10s} {us:7.3f} µs/step  ({us * 200_000 / 1e6:5.2f} s per 200 s run)")
     print(f"the paper's system ({PAPER}, zero-mean noise, 200 s), alternating with C, min of {rounds}:")
-    print(f"  Numba kernel  {best['paper']:7.3f} µs/step")
+    print(f"  Numba kernel  {best['paper']:7.3f} µs/step  (CPU time {best['paper_cpu']:.3f})")
     if yardstick is not None and c_us is not None and ratio is not None:
-        print(f"  C yardstick   {c_us:7.3f} µs/step  ({yardstick.compiler})")
-        print(f"  ratio         {ratio:7.2f}x  (target <= 1.5x, goal 1.2x)")
+        print(f"  C yardstick   {c_us:7.3f} µs/step  (CPU time {best['c_cpu']:.3f}; {yardstick.compiler})")
+        cpu_ratio = best["paper_cpu"] / best["c_cpu"]
+        print(f"  ratio         {ratio:7.2f}x  (CPU time {cpu_ratio:.2f}x; target <= 1.5x, goal 1.2x)")
     else:
         print(f"  {c}")
     if interpreted is not None:

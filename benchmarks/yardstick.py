@@ -36,7 +36,12 @@ class Yardstick:
 
     def us_per_step(self, reps: int = 1) -> float:
         """Best µs per closed-loop step over ``reps`` 200 s runs (after one warm-up run)."""
-        return float(self._call("time", str(reps))["min_us_per_step"])
+        return self.us_per_step_wall_cpu(reps)[0]
+
+    def us_per_step_wall_cpu(self, reps: int = 1) -> tuple[float, float]:
+        """Best wall-clock and CPU-time µs per closed-loop step over ``reps`` 200 s runs."""
+        timing = self._call("time", str(reps))
+        return float(timing["min_us_per_step"]), float(timing["cpu_min_us_per_step"])
 
     def fd_ns(self, n: int, reps: int) -> float:
         """Forward dynamics in a C loop [ns per call], the empty loop subtracted (as benchmarks/model.py)."""

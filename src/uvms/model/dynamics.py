@@ -378,12 +378,15 @@ def terms_of(p: Plant, f: Frames, dq: Vec5, vcx: float, vcy: float) -> tuple[Upp
 
 
 @jit_inline
-def forward_dynamics_of(
+def forward_dynamics_inline(
     p: Plant, f: Frames, dq: Vec5, tau: Vec5, vcx: float, vcy: float, tau_ext: Vec5
 ) -> tuple[bool, Vec5]:
     """``(ok, q̈)`` with ``q̈ = M⁻¹ (τ + τ_ext − n)`` (eq. 1), ``n = h + d`` (G = 0), at frames ``f``.
 
     ``ok`` is ``False`` if the mass matrix is not positive definite (``q̈`` is then meaningless).
+    Inlined into its caller: for the one place of a hot loop that evaluates it (the RK4 stages
+    run in a loop for that reason). Everywhere else call :func:`forward_dynamics_of`: Numba's
+    inlining works on its own IR and is slow, so every inlined copy adds seconds of compile time.
     """
     M, h, d = terms_of(p, f, dq, vcx, vcy)
     b = _rhs(tau, tau_ext, h, d)
@@ -391,6 +394,14 @@ def forward_dynamics_of(
     if not ok:
         return False, b
     return True, cho_solve5(R, b)
+
+
+@jit
+def forward_dynamics_of(
+    p: Plant, f: Frames, dq: Vec5, tau: Vec5, vcx: float, vcy: float, tau_ext: Vec5
+) -> tuple[bool, Vec5]:
+    """:func:`forward_dynamics_inline` as a compiled function of its own (values in and out)."""
+    return forward_dynamics_inline(p, f, dq, tau, vcx, vcy, tau_ext)
 
 
 @jit_inline
@@ -411,7 +422,7 @@ def _write5(x: Vec5, a: Array) -> None:
         a[i] = x[i]
 
 
-@jit_inline
+@jit
 def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Array, d: Array) -> None:
     """Fill ``M`` (upper triangle), the inertial bias ``h`` and the damping ``d`` at ``(q, q̇)``.
 
@@ -426,7 +437,7 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
     _write5(dv, d)
 
 
-@jit_inline
+@jit
 def forward_dynamics_into(
     P: Array,
     q: Array,

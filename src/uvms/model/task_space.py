@@ -30,7 +30,7 @@ TaskSpaceValues = tuple[bool, Quad, Pair, Jacobian, JBar, Upper, Vec5, Vec5]
 """``(ok, Λ, N_μ, J, J̄, R, h, d)`` of :func:`task_space_of`."""
 
 
-@jit_inline
+@jit
 def task_space_of(p: Plant, f: Frames, dq: Vec5, vcx: float, vcy: float) -> TaskSpaceValues:
     """``(ok, Λ, N_μ, J, J̄, R, h, d)`` at ``(q, q̇)``, ``f`` being the frames of ``q``.
 
@@ -97,7 +97,7 @@ def task_space_work() -> tuple[Array, Array, Array, Array, Array, Array]:
     return np.empty((5, 5)), np.empty(5), np.empty(5), np.empty(5), np.empty(5), np.empty(5)
 
 
-@jit_inline
+@jit
 def task_space_into(
     P: Array,
     q: Array,

@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit_inline
-from uvms.model.dynamics import forward_dynamics_of
+from uvms.model.dynamics import forward_dynamics_inline
 from uvms.model.kinematics import Frames, frames_of
 from uvms.model.plant import Plant, Vec5
 
@@ -40,16 +40,6 @@ def _advance(x: Vec5, sixth: float, k1: Vec5, k2: Vec5, k3: Vec5, k4: Vec5) -> V
 
 
 @jit_inline
-def _stage(
-    p: Plant, q: Vec5, dq: Vec5, h: float, v: Vec5, a: Vec5, tau: Vec5, vcx: float, vcy: float, tau_ext: Vec5
-) -> tuple[bool, Vec5, Vec5]:
-    """The stage at ``(q + h v, q̇ + h a)``: ``(ok, its velocity, its acceleration)``."""
-    vs = _axpy(dq, h, a)
-    ok, acc = forward_dynamics_of(p, frames_of(p, _axpy(q, h, v)), vs, tau, vcx, vcy, tau_ext)
-    return ok, vs, acc
-
-
-@jit_inline
 def rk4_of(
     p: Plant,
     q: Vec5,
@@ -67,17 +57,34 @@ def rk4_of(
     a singular mass matrix; the state returned is then the start state.
     """
     half = 0.5 * dt
-    ok, a1 = forward_dynamics_of(p, f, dq, tau, vcx, vcy, tau_ext)
-    if not ok:
-        return False, q, dq, a1
-    ok, v2, a2 = _stage(p, q, dq, half, dq, a1, tau, vcx, vcy, tau_ext)
-    if not ok:
-        return False, q, dq, a1
-    ok, v3, a3 = _stage(p, q, dq, half, v2, a2, tau, vcx, vcy, tau_ext)
-    if not ok:
-        return False, q, dq, a1
-    ok, v4, a4 = _stage(p, q, dq, dt, v3, a3, tau, vcx, vcy, tau_ext)
-    if not ok:
-        return False, q, dq, a1
+    # The four stages in one loop: one inlined copy of the forward dynamics, not four (each
+    # copy costs seconds of compile time), and no call in the hot loop.
+    fs = f
+    vs = dq
+    qs = q
+    a1 = a2 = a3 = a4 = v2 = v3 = v4 = dq
+    for stage in range(4):
+        if stage > 0:
+            fs = frames_of(p, qs)
+        ok, a = forward_dynamics_inline(p, fs, vs, tau, vcx, vcy, tau_ext)
+        if not ok:
+            return False, q, dq, a
+        if stage == 0:
+            a1 = a
+            v2 = _axpy(dq, half, a1)
+            qs = _axpy(q, half, dq)
+            vs = v2
+        elif stage == 1:
+            a2 = a
+            v3 = _axpy(dq, half, a2)
+            qs = _axpy(q, half, v2)
+            vs = v3
+        elif stage == 2:
+            a3 = a
+            v4 = _axpy(dq, dt, a3)
+            qs = _axpy(q, dt, v3)
+            vs = v4
+        else:
+            a4 = a
     sixth = dt / 6.0
     return True, _advance(q, sixth, dq, v2, v3, v4), _advance(dq, sixth, a1, a2, a3, a4), a1
