@@ -65,8 +65,10 @@ def main() -> None:
 
     run_chunk(spec.to_dict(), 0, 2)  # compile or load the batch kernel
     t0 = time.perf_counter()
+    c0 = time.process_time()
     run_sweep(spec)
     batch = time.perf_counter() - t0
+    batch_cpu = time.process_time() - c0  # all threads: per-core efficiency, whatever the load
     if yardstick is not None:
         c_us = min(c_us, yardstick.us_per_step(1))
     chunk = None
@@ -91,9 +93,11 @@ def main() -> None:
     P, Pn, C, seed = inputs[0]
     run(P, Pn, C, noise_state(seed), empty_log, empty_trace, np.zeros(K.OUT_SIZE), np.zeros(1, np.int64))
     t0 = time.perf_counter()
+    c0 = time.process_time()
     for P, Pn, C, seed in inputs:
         run(P, Pn, C, noise_state(seed), empty_log, empty_trace, np.zeros(K.OUT_SIZE), np.zeros(1, np.int64))
     loop = (time.perf_counter() - t0) * spec.n_runs / baseline_runs  # the same number of runs
+    loop_cpu = (time.process_time() - c0) * spec.n_runs / baseline_runs
     ideal = threads / c_us * 1e6 if yardstick is not None else None
     figures = {
         "run_steps_per_s": steps / batch,
@@ -101,6 +105,8 @@ def main() -> None:
         "ratio_to_ideal": steps / batch / ideal if ideal is not None else None,
         "c_us_per_step": c_us if yardstick is not None else None,
         "loop_run_steps_per_s": steps / loop,
+        "cpu_us_per_run_step": batch_cpu / steps * 1e6,
+        "loop_cpu_us_per_run_step": loop_cpu / steps * 1e6,
         "run_chunk_run_steps_per_s": steps / chunk if chunk is not None else None,
         "threads": threads,
         "runs": spec.n_runs,
@@ -116,6 +122,10 @@ def main() -> None:
     print(
         f"  single-run kernel in a Python loop: {steps / loop:.3g} run-steps/s "
         f"({loop:.2f} s, timed on {baseline_runs} runs)"
+    )
+    print(
+        f"  CPU time per run-step: sweep {batch_cpu / steps * 1e6:.3f} µs (all threads), "
+        f"single-run loop {loop_cpu / steps * 1e6:.3f} µs (per-core efficiency {loop_cpu / batch_cpu:.2f})"
     )
     if ideal is not None and yardstick is not None:
         print(f"  {threads} x C yardstick single run:       {ideal:.3g} run-steps/s ({c_us:.3f} µs/step)")
