@@ -2,16 +2,16 @@
 
 Prints, from one run on this machine:
 
-- ns per forward dynamics inside a compiled loop (the closed loop's inner cost: the kinematics of
-  the state, the terms, the Cholesky factor and the solve), with the cost of the same loop doing
-  only the state update subtracted (measured in the same run);
+- ns per forward dynamics inside a compiled loop, inlined as in the kernel's RK4 (the closed loop's
+  inner cost: the kinematics of the state, the terms, the Cholesky factor and the solve), with the
+  cost of the same loop doing only the state update subtracted (measured in the same run);
 - the same in the plain-C yardstick (:mod:`benchmarks.yardstick`), timed in alternating rounds
   with the compiled loop (min of each), and the ratio;
 - µs per ``PlanarUVMS.forward_dynamics`` call from Python (input checks and dispatch included);
 - the same compiled function run as plain Python (``NUMBA_DISABLE_JIT=1``, in a subprocess), as
   the baseline that compilation is measured against.
 
-``--quick`` runs fewer calls and 3 rounds; ``--json`` prints the figures as one JSON object,
+``--quick`` runs fewer calls and 5 rounds; ``--json`` prints the figures as one JSON object,
 ``{"forward_dynamics_ns": {"paper-planar": ns}, ...}``. Target: at most 1.5x the C yardstick.
 """
 
@@ -32,7 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository: 
 from benchmarks.yardstick import Yardstick, build, check_rounds
 from uvms import PlanarUVMS, UVMSParams
 from uvms._jit import jit
-from uvms.model.dynamics import forward_dynamics_of
+from uvms.model.dynamics import forward_dynamics_inline
 from uvms.model.kinematics import frames_of
 from uvms.model.plant import plant
 
@@ -52,7 +52,7 @@ def _loop(P, q0, dq0, tau0, n, call):  # type: ignore[no-untyped-def]
     for k in range(n):
         q = (q0[0], q0[1], 1e-7 * k, q0[3], q0[4])  # a new state each call: nothing is hoisted
         if call:
-            _, ddq = forward_dynamics_of(p, frames_of(p, q), dq, tau, 0.1, 0.2, ext)
+            _, ddq = forward_dynamics_inline(p, frames_of(p, q), dq, tau, 0.1, 0.2, ext)
             acc += ddq[0]
         else:
             acc += q[2]
@@ -119,13 +119,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--quick", action="store_true", help="fewer calls and 3 rounds (a few seconds)")
+    parser.add_argument("--quick", action="store_true", help="fewer calls and 5 rounds (a few seconds)")
     parser.add_argument("--rounds", type=int, help="alternating rounds, min taken (default 7)")
     parser.add_argument("--yardstick", help="folder of the C yardstick (default ../shared/yardstick)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     args = parser.parse_args()
     check_rounds(args.quick, args.rounds)
-    n, rounds, n_py = (200_000, 3, 2_000) if args.quick else (2_000_000, args.rounds or 7, 20_000)
+    n, rounds, n_py = (500_000, 5, 2_000) if args.quick else (2_000_000, args.rounds or 7, 20_000)
     c = build(args.yardstick)
     yardstick = c if isinstance(c, Yardstick) else None
     ns, c_ns = measure(n, rounds, yardstick)
