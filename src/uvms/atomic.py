@@ -44,7 +44,7 @@ def atomic_write(path: Path, write: Callable[[Path], None]) -> None:
             if code is None and (found := re.search(r"\[errno (\d+)\]", str(exc))):
                 code = int(found.group(1))  # pyarrow puts the errno in its text only
             if code is not None:
-                raise OSError(code, exc.strerror or os.strerror(code), str(path)) from exc
+                raise OSError(code, os.strerror(code), str(path)) from exc
         raise
     _fsync(path.parent, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
 

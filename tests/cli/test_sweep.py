@@ -264,7 +264,12 @@ def test_a_scheduler_without_workers_is_one_line(tmp_path: Path) -> None:
     from distributed import LocalCluster
 
     with LocalCluster(
-        n_workers=0, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=None
+        n_workers=0,
+        processes=False,
+        protocol="tcp",
+        host="127.0.0.1",
+        dashboard_address=":0",  # the scheduler's HTTP server on a free port: 8787 may be taken
+        scheduler_kwargs={"dashboard": False},
     ) as cluster:
         args = [*SMALL_ARGS, "--backend", "dask", "--scheduler", cluster.scheduler_address]
         line = _one_error_line(runner.invoke(app, [*args, "--worker-timeout", "0.5"]))

@@ -76,7 +76,8 @@ def in_process_cluster(n_workers: int) -> Any:
         processes=False,
         protocol="tcp",
         host="127.0.0.1",
-        dashboard_address=None,
+        dashboard_address=":0",  # the scheduler's HTTP server on a free port: 8787 may be taken
+        scheduler_kwargs={"dashboard": False},
     )
 
 

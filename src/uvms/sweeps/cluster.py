@@ -143,7 +143,8 @@ def connect(scheduler: str | None, workers: int | None, timeout: float, worker_t
             n_workers=workers or 2,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            dashboard_address=":0",  # its HTTP server on a free port, not 8787 (maybe in use)
+            scheduler_kwargs={"dashboard": False},
             silence_logs=40,
         )
     return Client(cluster)  # type: ignore[no-untyped-call]
