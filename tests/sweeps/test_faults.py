@@ -680,7 +680,7 @@ def test_ctrl_c_on_dask_stops_at_once_and_keeps_the_finished_chunks(
                 progress=interrupt_after_two,
             )  # fmt: skip
         latency = time.monotonic() - sent[0]
-    assert latency < 2.0, latency  # the issue asks for 2 s; about 0.1 s here when idle
+    assert latency < 2.0, latency  # the issue asks for 2 s at most
     kept = sorted(p.name for p in (out / "chunks").glob("runs-*.parquet"))
     assert 2 <= len(kept) < SPEC.n_runs
     assert not (out / lock.LOCK).exists()
