@@ -178,9 +178,9 @@ def main() -> None:
                     f"computeAllTerms {figures['computeAllTerms']:.2f} µs"
                 )
             print(line)
-    from benchmarks.model import compiled_ns_per_call
+    from benchmarks.model import compiled_ns_once
 
-    planar = compiled_ns_per_call(n, 5)
+    planar = min(compiled_ns_once(n) for _ in range(5))
     if not args.json:
         label = "today: PlanarUVMS kernel"
         print(f"{label:32s} nv =  5  forward dynamics {planar:8.0f} ns compiled (same run)")
