@@ -228,11 +228,17 @@ class _Watch:
             stamp = float(info.get("last_seen", 0.0))
             if address not in self.heard or self.heard[address][0] != stamp:
                 self.heard[address] = (stamp, now)
+        vanished = [self.heard[gone][1] for gone in set(self.heard) - set(workers)]
         for gone in set(self.heard) - set(workers):
             del self.heard[gone]
         silent = [a for a, (_, seen) in self.heard.items() if now - seen > self.timeout]
         answering = [a for a in self.heard if a not in silent]
-        self.none_since = None if workers else (self.none_since or now)
+        if workers:
+            self.none_since = None
+        elif self.none_since is None:
+            # Workers that the scheduler dropped (its worker-ttl) were last heard when their
+            # heartbeat last changed: the silence counts from then, not from their removal.
+            self.none_since = max(vanished) if vanished else now
         return answering, silent
 
     def lost(self, now: float) -> bool:
