@@ -241,6 +241,14 @@ class _Watch:
             self.none_since = max(vanished) if vanished else now
         return answering, silent
 
+    def quiet_for(self, now: float) -> float:
+        """Seconds since any worker was last heard (0 while one answers)."""
+        if self.none_since is not None and not self.heard:
+            return now - self.none_since
+        if not self.heard:
+            return 0.0
+        return now - max(seen for _, seen in self.heard.values())
+
     def lost(self, now: float) -> bool:
         """Whether no worker has answered for ``timeout`` seconds (or none has been connected)."""
         if self.none_since is not None:
@@ -299,12 +307,15 @@ def run_on_dask(
         owner[key] = chunk
 
     def collect(chunk: _Chunk, future: Future[Any]) -> None:
+        # Fetching a result waits for its holder, but no longer than the cluster may stay silent:
+        # from stopped workers, one wait after another would delay the report by a timeout each.
+        wait = max(POLL, timeout - watch.quiet_for(time.monotonic()))
         try:
-            table, traces = future.result(timeout=timeout)
+            table, traces = future.result(timeout=wait)
         except TimeoutError:
             holder = ", ".join(sorted(client.who_has(future).get(future.key, ()))) or "a worker"
             notice(
-                f"the result of runs {chunk.runs} did not arrive from {holder} within {timeout:g} s; "
+                f"the result of runs {chunk.runs} did not arrive from {holder} within {wait:.3g} s; "
                 "they are computed again"
             )
             chunk.copies.remove(future)
