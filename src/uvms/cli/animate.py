@@ -10,13 +10,46 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, TypeVar
 
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from uvms.cli._common import Quiet, add_commands, err, fail
+
+T = TypeVar("T")
+
+
+def with_progress(target: str, quiet: bool, call: Callable[[Callable[[int, int], None]], T]) -> T:
+    """``call(advance)`` with a progress bar for rendering ``target`` on standard error.
+
+    ``advance(frame, frames)`` moves the bar; the bar shows only once rendering runs (no bar
+    flashes up for a mistake), not at all when ``quiet``, and is gone when ``call`` returns or
+    raises.
+    """
+    progress = Progress(
+        TextColumn("rendering {task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=err,
+        transient=True,
+        disable=quiet,
+    )
+    task = progress.add_task(target, total=None)
+
+    def advance(frame: int, frames: int) -> None:
+        if not progress.live.is_started:
+            progress.start()
+        progress.update(task, completed=frame, total=frames)
+
+    try:
+        return call(advance)
+    finally:
+        if progress.live.is_started:
+            progress.stop()
 
 
 def animate(
@@ -59,29 +92,14 @@ def animate(
         raise fail(f"--fps = {fps!r}: must be a whole number >= 1")
     if not (math.isfinite(speed) and speed > 0):
         raise fail(f"--speed = {speed!r}: must be a finite number > 0")
-    progress = Progress(
-        TextColumn("rendering {task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeRemainingColumn(),
-        console=err,
-        transient=True,
-        disable=quiet,
-    )
-    task = progress.add_task(str(output or run_dir / "animation.gif"), total=None)
-
-    def advance(frame: int, frames: int) -> None:
-        if not progress.live.is_started:  # only once rendering runs: no bar flashes up for a mistake
-            progress.start()
-        progress.update(task, completed=frame, total=frames)
-
     try:
-        path = render(run_dir, output, fps=fps, speed=speed, progress=advance)
+        path = with_progress(
+            str(output or run_dir / "animation.gif"),
+            quiet,
+            lambda advance: render(run_dir, output, fps=fps, speed=speed, progress=advance),
+        )
     except (ValueError, OSError) as exc:
         raise fail(str(exc)) from None
-    finally:
-        if progress.live.is_started:
-            progress.stop()
     sys.stdout.write(f"{path}\n")
 
 

@@ -414,9 +414,26 @@ def animate(
     plan = frame_plan(run.t, fps, speed, max_frames)
     writer = _writer(out, plan.fps)
     scene = Scene(run, plan.rows)
+    return write_video(out, writer, scene.fig, scene.update, plan.rows, progress)
+
+
+def write_video(
+    out: Path,
+    writer: AbstractMovieWriter,
+    fig: Figure,
+    update: Callable[[int], list[Artist]],
+    rows: IntArray,
+    progress: Callable[[int, int], None] | None = None,
+) -> Path:
+    """Render ``update(row)`` for each of ``rows`` on ``fig`` into ``out`` with ``writer``, atomically.
+
+    The video is written to a temporary file in the same folder and then renamed
+    (:func:`uvms.atomic.atomic_write`); ``progress(frame, frames)`` is called after each frame
+    (``frame`` from 1). Shared by the planar and the spatial animations.
+    """
 
     def draw(row: int) -> list[Artist]:
-        return scene.update(int(row))
+        return update(int(row))
 
     def report(frame: int, frames: int) -> None:
         if progress is not None:
@@ -424,9 +441,9 @@ def animate(
 
     def write(tmp: Path) -> None:
         animation = FuncAnimation(
-            scene.fig,
+            fig,
             draw,
-            frames=[int(row) for row in plan.rows],
+            frames=[int(row) for row in rows],
             repeat=False,
             cache_frame_data=False,
         )

@@ -11,8 +11,10 @@ sweep is included unless given. Every figure is embedded only if its run-set fin
 
 The page is rendered from a Jinja2 template (``templates/report.html.j2``, autoescaped; see
 :mod:`uvms.report.page`). It needs nothing but itself: the figures are embedded as PNG data URIs,
-the style sheet is inline, there is no script, no web font and no link to anything outside the
-file, so it opens offline and can be mailed or archived as one file.
+the style sheet is inline, there is no web font and no link to anything outside the file, so it
+opens offline and can be mailed or archived as one file. It has no script unless spatial motions
+are given (``spatial``): each adds an interactive 3-D view (:mod:`uvms.report.view3d`), a canvas
+drawn by a small inline script.
 """
 
 from uvms.report.page import REPORT_NAME, SCENARIO_UNITS, build_report, find_sweep, left_out, write_report

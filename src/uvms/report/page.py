@@ -13,11 +13,11 @@ import math
 import os
 import re
 import struct
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import jinja2
 import numpy as np
@@ -39,6 +39,9 @@ from uvms.plots.sweep import RMS_COLUMNS, field_axis
 from uvms.scenario import HF_CUTOFF, Scenario
 from uvms.sweeps.summary import EFFORT, summarise
 from uvms.tune.result import load_tune
+
+if TYPE_CHECKING:
+    from uvms.plots.motion import Motion
 
 REPORT_NAME = "report.html"
 """File name of the page inside the comparison's directory, unless told otherwise."""
@@ -304,6 +307,8 @@ def build_report(
     out_dir: str | os.PathLike[str],
     sweep_dir: str | os.PathLike[str] | None = None,
     tune_dir: str | os.PathLike[str] | None = None,
+    *,
+    spatial: Sequence[Motion] = (),
 ) -> str:
     """The HTML page of a comparison (and of a sweep), as text.
 
@@ -318,6 +323,10 @@ def build_report(
     tune_dir
         A tuning study's directory (``uvms tune --out DIR3``, or its ``tune.json``) to include:
         its fair Table 1 and its Pareto figure. None includes none.
+    spatial
+        Spatial motions (:class:`uvms.plots.motion.Motion`) to show in a section "3-D view", each
+        as the interactive view of :func:`uvms.report.view3d.fragment` (a canvas and its inline
+        script). None by default: the page then has no script at all.
 
     Returns
     -------
@@ -333,7 +342,7 @@ def build_report(
         --out DIR`` first), if its ``table1.json`` or ``run.json`` cannot be read, or if
         ``sweep_dir`` is given and holds no finished sweep.
     """
-    return template(TEMPLATE).render(_load(out_dir, sweep_dir, tune_dir))
+    return template(TEMPLATE).render(_load(out_dir, sweep_dir, tune_dir, spatial))
 
 
 def left_out(
@@ -360,11 +369,12 @@ def _load(
     out_dir: str | os.PathLike[str],
     sweep_dir: str | os.PathLike[str] | None,
     tune_dir: str | os.PathLike[str] | None = None,
+    spatial: Sequence[Motion] = (),
 ) -> dict[str, Any]:
     comparison = load_comparison(Path(out_dir))
     stored = None if sweep_dir is None else (Path(sweep_dir), load_sweep(Path(sweep_dir)))
     tuned = None if tune_dir is None else (Path(tune_dir), load_tune(Path(tune_dir)))
-    return context(comparison, stored, tuned)
+    return context(comparison, stored, tuned, spatial)
 
 
 def write_report(
@@ -372,12 +382,14 @@ def write_report(
     sweep_dir: str | os.PathLike[str] | None = None,
     path: str | os.PathLike[str] | None = None,
     tune_dir: str | os.PathLike[str] | None = None,
+    *,
+    spatial: Sequence[Motion] = (),
 ) -> Path:
     """Write :func:`build_report`'s page atomically (a temporary file beside it, then a rename).
 
     Parameters
     ----------
-    out_dir, sweep_dir, tune_dir
+    out_dir, sweep_dir, tune_dir, spatial
         As :func:`build_report`.
     path
         Where to write the page; default ``out_dir/report.html``.
@@ -395,7 +407,7 @@ def write_report(
     target = Path(out_dir) / REPORT_NAME if path is None else Path(path)
     if target.is_dir():
         raise ValueError(f"{target} is a directory; give the page's file name, e.g. {target / REPORT_NAME}")
-    return write_page(target, build_report(out_dir, sweep_dir, tune_dir))
+    return write_page(target, build_report(out_dir, sweep_dir, tune_dir, spatial=spatial))
 
 
 def write_page(target: Path, text: str) -> Path:
@@ -429,12 +441,19 @@ def context(
     comparison: ComparisonRecord,
     sweep: tuple[Path, SweepData] | None,
     tune: tuple[Path, dict[str, Any]] | None = None,
+    spatial: Sequence[Motion] = (),
 ) -> dict[str, Any]:
-    """Everything the template shows, from the records of a comparison, a sweep and a tuning study."""
+    """Everything the template shows, from a comparison, a sweep, a study and spatial motions.
+
+    The records of a comparison, a sweep and a tuning study; the interactive 3-D view of each
+    spatial motion (:func:`uvms.report.view3d.fragment`).
+    """
+    views = _views(spatial)
     toc = [
         ("table1-section", "Table 1"),
         ("effort", "Effort"),
         ("figures", "Figures"),
+        *([("view3d-section", "3-D view")] if views else []),
         ("runs", "Runs, seeds and gains"),
         ("scenario", "Scenario"),
         *([("sweep", "Sweep")] if sweep is not None else []),
@@ -450,12 +469,22 @@ def context(
         "table1": _table1(comparison),
         "effort": _effort(comparison),
         "figures": _comparison_figures(comparison),
+        "views": views,
         "runs": _runs(comparison),
         "scenario": _scenario(comparison),
         "sweep": None if sweep is None else _sweep(*sweep),
         "tune": None if tune is None else _tune(*tune),
         "versions": _versions(comparison, None if sweep is None else sweep[1]),
     }
+
+
+def _views(spatial: Sequence[Motion]) -> list[Any]:
+    """The interactive 3-D view of each motion, with ids ``view3d-1``, ``view3d-2`` and so on."""
+    if not spatial:
+        return []
+    from uvms.report.view3d import fragment  # it renders with this module's templates
+
+    return [fragment(motion, f"view3d-{k}") for k, motion in enumerate(spatial, 1)]
 
 
 def _summary(comparison: ComparisonRecord) -> str:
