@@ -1,9 +1,13 @@
-"""The spatial views: the arm ends where the model puts the end effector, the box turns with the
-vehicle, depth goes down, the frames of a video differ, the demo motion is physical, bad input is
-refused before any work."""
+"""The spatial views: what they draw is where the model puts it, and bad input is refused.
+
+The arm ends where the model puts the end effector, the box turns with the vehicle, depth goes
+down, the frames of a video differ, the demo motion is physical, bad input is refused before any
+work.
+"""
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
 from pathlib import Path
@@ -80,8 +84,7 @@ def test_the_box_is_where_the_vehicle_is_and_turns_with_it() -> None:
             along.setdefault(a ^ b, []).append(edge[1] - edge[0])
     # corner bits 4, 2, 1 are the body axes forward, right, down (sides 0.6, 0.3, 0.2 m)
     for bit, side in ((4, 0.6), (2, 0.3), (1, 0.2)):
-        straight, turned = along[bit][:4], along[bit][4:]
-        for e in straight:
+        for e in along[bit][:4]:
             np.testing.assert_allclose(np.abs(e), side * np.eye(3)[[4, 2, 1].index(bit)], atol=1e-12)
     # yawed 90° (right-handed about down): forward now points east, right points south
     for e in along[4][4:]:
@@ -113,7 +116,8 @@ def test_the_default_box_is_the_inertia_box_of_the_vehicle() -> None:
     m = base.mass
     # the uniform box's moments about its axes, I_xx = m (b² + c²) / 12 and so on
     np.testing.assert_allclose(
-        np.diag(base.inertia.matrix()), [m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12]
+        np.diag(base.inertia.matrix()),
+        [m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12],
     )
 
 
@@ -160,8 +164,8 @@ def test_the_animation_writes_frames_that_differ(motion: Motion, tmp_path: Path)
     frames = gif_frames(out)
     assert len(frames) == 5  # t = 0, 0.25, ..., 1 s
     assert calls[-1] == (5, 5)
-    assert frames[0].shape == (504, 990, 3)
-    for a, b in zip(frames, frames[1:], strict=False):
+    assert frames[0].shape == (450, 1170, 3)
+    for a, b in itertools.pairwise(frames):
         assert np.abs(a - b).mean() > 0.01  # the machine moved between every two frames
     assert sorted(p.name for p in out.parent.iterdir()) == ["m.gif"]  # no temporary file left
 
@@ -169,7 +173,7 @@ def test_the_animation_writes_frames_that_differ(motion: Motion, tmp_path: Path)
 def test_a_still_is_a_png_of_the_frame(motion: Motion, tmp_path: Path) -> None:
     first = np.asarray(Image.open(still(motion, tmp_path / "a.png", row=0)).convert("RGB"), dtype=float)
     last = np.asarray(Image.open(still(motion, tmp_path / "b.png")).convert("RGB"), dtype=float)
-    assert first.shape == last.shape == (504, 990, 3)
+    assert first.shape == last.shape == (450, 1170, 3)
     assert np.abs(first - last).mean() > 0.01
     assert (first.mean(axis=2) < 128).mean() > 0.005  # lines and text were drawn
 

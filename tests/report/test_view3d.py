@@ -1,5 +1,8 @@
-"""The interactive 3-D view: its data is the model's kinematics, the page needs nothing outside
-itself, a browser draws it without a console message, and the report shows it when given a motion."""
+"""The interactive 3-D view: its data, its page, a browser drawing it, the report's hook.
+
+Its data is the model's kinematics, the page needs nothing outside itself, a browser draws it
+without a console message, and the report shows it when given a motion.
+"""
 
 from __future__ import annotations
 
@@ -123,7 +126,9 @@ def test_bad_options_are_refused(motion: Motion, tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(CHROMIUM is None, reason="no chromium on PATH: `apt-get install chromium` (make test does)")
+@pytest.mark.skipif(
+    CHROMIUM is None, reason="no chromium on PATH: `apt-get install chromium` (make test does)"
+)
 def test_chromium_draws_the_model_without_a_console_message(motion: Motion, tmp_path: Path) -> None:
     view = write_view(motion, tmp_path / "v.html")
     shot = tmp_path / "v.png"
@@ -173,4 +178,6 @@ def test_model_view_writes_the_page(tmp_path: Path) -> None:
     assert len(embedded(out.read_text(encoding="utf-8"))["t"]) == 5  # type: ignore[arg-type]
     bad = CliRunner().invoke(app, ["model", "view", PRESET, "--out", str(tmp_path / "v.png")])
     assert bad.exit_code == 1
-    assert bad.stderr.strip() == f"error: --out {tmp_path / 'v.png'}: the view is a web page; give a .html file"
+    assert (
+        bad.stderr.strip() == f"error: --out {tmp_path / 'v.png'}: the view is a web page; give a .html file"
+    )

@@ -121,14 +121,7 @@ def plot(
         uvms model plot my-vehicle.toml --out my-vehicle --force
     """
     spec = _load(source)
-    files = [out.with_name(out.name + suffix) for suffix in (".png", ".svg")]
-    for file in files:
-        if file.is_dir():
-            raise fail(f"{file}: is a directory")
-        if file.exists() and not force:
-            raise fail(f"{file}: exists; give --force to overwrite it")
-    if not out.parent.is_dir():
-        raise fail(f"--out {out}: the directory {out.parent} does not exist")
+    _check_out(out, [out.with_name(out.name + suffix) for suffix in (".png", ".svg")], force)
     from uvms.plots.machine import machine_figure
     from uvms.plots.style import save
 
@@ -138,6 +131,17 @@ def plot(
         raise fail(f"{out}: cannot write the figures: {exc.strerror or exc}") from None
     for path in paths:
         sys.stdout.write(f"{path}\n")
+
+
+def _check_out(out: Path, files: list[Path], force: bool) -> None:
+    """Refuse, in one line, ``files`` that are folders or exist (unless ``force``), or a missing folder."""
+    for file in files:
+        if file.is_dir():
+            raise fail(f"{file}: is a directory")
+        if file.exists() and not force:
+            raise fail(f"{file}: exists; give --force to overwrite it")
+    if not out.parent.is_dir():
+        raise fail(f"--out {out}: the directory {out.parent} does not exist")
 
 
 Seconds = Annotated[float, typer.Option(help="Duration of the motion [s].")]
@@ -156,12 +160,7 @@ def _released(
     for axis, value in zip("xyz", current, strict=True):
         if not math.isfinite(value):
             raise fail(f"--current-{axis} = {value!r}: must be a finite number [m/s]")
-    if out.is_dir():
-        raise fail(f"{out}: is a directory")
-    if out.exists() and not force:
-        raise fail(f"{out}: exists; give --force to overwrite it")
-    if not out.parent.is_dir():
-        raise fail(f"--out {out}: the directory {out.parent} does not exist")
+    _check_out(out, [out], force)
     spec = _load(source)
     from uvms.plots.motion import released
 

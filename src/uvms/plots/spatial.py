@@ -49,8 +49,8 @@ __all__ = ["SpatialScene", "animate_motion", "still"]
 
 Array = npt.NDArray[np.float64]
 
-FIGSIZE = (11.0, 5.6)
-"""Figure size [in]; at :data:`uvms.plots.animation.DPI` a frame is 990 × 504 pixels."""
+FIGSIZE = (13.0, 5.0)
+"""Figure size [in]; at :data:`uvms.plots.animation.DPI` a frame is 1170 × 450 pixels."""
 MARGIN = 0.08
 """Blank border around everything drawn, as a fraction of the largest extent."""
 BOX_COLOUR = "#555555"
@@ -107,8 +107,8 @@ class SpatialScene:
         drawn = np.arange(len(motion.t)) if rows is None else np.asarray(rows, dtype=np.intp)
         self.skeleton: Skeleton = skeleton(motion)
         fig = Figure(figsize=FIGSIZE, dpi=DPI, layout="constrained")
-        grid = fig.add_gridspec(2, 2, width_ratios=(1.35, 1.0))
-        ax3: Any = fig.add_subplot(grid[:, 0], projection="3d")  # mplot3d has no type stubs
+        grid = fig.add_gridspec(1, 3, width_ratios=(1.25, 1.0, 1.0))
+        ax3: Any = fig.add_subplot(grid[0, 0], projection="3d")  # mplot3d has no type stubs
         lo, hi = self._extent(drawn)
         mid, span = 0.5 * (lo + hi), 0.5 * float(np.max(hi - lo)) * (1 + MARGIN)
         path = motion.path
@@ -130,7 +130,7 @@ class SpatialScene:
         self.current_arrow = self._current(ax3, mid, span)
         self.flat: dict[str, dict[str, Line2D]] = {}
         self.top = fig.add_subplot(grid[0, 1])
-        self.side = fig.add_subplot(grid[1, 1])
+        self.side = fig.add_subplot(grid[0, 2])
         for (title, h, v), ax, key in zip(VIEWS, (self.top, self.side), ("top", "side"), strict=True):
             if path is not None:
                 ax.plot(path[:, h], path[:, v], **DESIRED_STYLE)

@@ -15,14 +15,11 @@ import re
 import struct
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import jinja2
 import numpy as np
 
-from uvms.atomic import atomic_write
 from uvms.fields import units
 from uvms.io import (
     ComparisonRecord,
@@ -36,6 +33,7 @@ from uvms.io import (
 from uvms.plots.fingerprint import figure_run_set, run_set, sweep_run_set
 from uvms.plots.pareto import tune_run_set
 from uvms.plots.sweep import RMS_COLUMNS, field_axis
+from uvms.report.render import template, write_page
 from uvms.scenario import HF_CUTOFF, Scenario
 from uvms.sweeps.summary import EFFORT, summarise
 from uvms.tune.result import load_tune
@@ -408,30 +406,6 @@ def write_report(
     if target.is_dir():
         raise ValueError(f"{target} is a directory; give the page's file name, e.g. {target / REPORT_NAME}")
     return write_page(target, build_report(out_dir, sweep_dir, tune_dir, spatial=spatial))
-
-
-def write_page(target: Path, text: str) -> Path:
-    """Write a page's ``text`` at ``target`` atomically (a temporary file beside it, then a rename)."""
-
-    def write(tmp: Path) -> None:
-        tmp.write_text(text, encoding="utf-8")
-
-    atomic_write(target, write)
-    return target
-
-
-@cache
-def template(name: str) -> jinja2.Template:
-    """The package's template ``name`` (in ``templates``): autoescaped, undefined names refused."""
-    environment = jinja2.Environment(
-        loader=jinja2.PackageLoader("uvms.report", "templates"),
-        autoescape=True,
-        undefined=jinja2.StrictUndefined,
-        trim_blocks=True,
-        lstrip_blocks=True,
-        keep_trailing_newline=True,
-    )
-    return environment.get_template(name)
 
 
 # --- the page's data ----------------------------------------------------------------------------

@@ -26,7 +26,7 @@ import numpy as np
 
 from uvms.plots.animation import check_options, frame_plan
 from uvms.plots.motion import EDGES, Motion, skeleton
-from uvms.report.page import template, write_page
+from uvms.report.render import template, write_page
 
 __all__ = ["MAX_FRAMES", "fragment", "page", "view_data", "write_view"]
 
