@@ -206,6 +206,7 @@ def good() -> dict[str, object]:
     ("change", "message"),
     [
         ({"spec": "bluerov2"}, "spec = 'bluerov2': must be a uvms.models.ModelSpec"),
+        ({"t": ["a", "b"]}, "t = ['a', 'b']: must be numbers, shape (k,)"),
         ({"t": [[0.0, 1.0]]}, "t: shape (1, 2), must be (k,)"),
         ({"t": [1.0, 0.0]}, "t: must be finite and non-decreasing"),
         ({"q": np.zeros((2, 5))}, "q: shape (2, 5), must be (2, 11)"),

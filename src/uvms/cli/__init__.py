@@ -10,7 +10,7 @@ One module per command group, each with a ``register(app)`` that adds its comman
 - :mod:`uvms.cli.tune`: ``tune``;
 - :mod:`uvms.cli.benchmark`: ``benchmark``;
 - :mod:`uvms.cli.scenario`: ``scenario show|new``;
-- :mod:`uvms.cli.model`: ``model list|show|new``;
+- :mod:`uvms.cli.model`: ``model list|show|new|plot|animate|view``;
 - :mod:`uvms.cli.report`: ``report``;
 - :mod:`uvms.cli.animate`: ``animate``.
 

@@ -74,7 +74,7 @@ def vehicle_box(spec: ModelSpec) -> Array:
     return np.full(3, volume ** (1.0 / 3.0))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Motion:
     """A machine moving: the neutral input of the spatial views. Checked when made.
 
@@ -125,7 +125,10 @@ class Motion:
                 f"spec = {self.spec!r}: must be a uvms.models.ModelSpec (uvms.models.preset(NAME))"
             )
         model = Multibody(self.spec)
-        t = np.array(self.t, dtype=np.float64) if not isinstance(self.t, str) else np.array([])
+        try:
+            t = np.array(self.t, dtype=np.float64) if not isinstance(self.t, str) else np.array([])
+        except (TypeError, ValueError):
+            raise ValueError(f"t = {self.t!r}: must be numbers, shape (k,) [s]") from None
         if t.ndim != 1 or len(t) == 0:
             raise ValueError(f"t: shape {t.shape}, must be (k,) with k >= 1 times [s]")
         if not np.isfinite(t).all() or np.any(np.diff(t) < 0):
