@@ -768,3 +768,40 @@ def test_no_answering_worker_is_reported_within_the_timeout(cluster: Cluster, tm
     assert list((out / "chunks").glob("runs-*.parquet"))
     result, _ = resume(out, spec)
     pd.testing.assert_frame_equal(result.table, run_sweep(spec).table, check_exact=True)
+
+
+@pytest.mark.slow
+def test_a_worker_stopped_before_the_sweep_is_named_within_the_timeout(
+    cluster: Cluster, tmp_path: Path, reference: SweepResult
+) -> None:
+    # The version check at the start asks every worker; one already stopped (SIGSTOP) never answers.
+    import psutil
+    from distributed import Client
+
+    with Client(cluster.address, timeout="20s") as client:
+        pids = client.run(os.getpid)
+        client.run(cluster_module.worker_versions)  # imported: the one that answers answers at once
+    nanny = psutil.Process(cluster.workers[0].pid)
+    stopped = [nanny, *nanny.children(recursive=True)]
+    address = next(a for a, pid in pids.items() if pid in {p.pid for p in stopped})
+    out = tmp_path / "s"
+    for process in stopped:
+        process.suspend()
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(SweepError) as caught:
+            run_sweep(SPEC, out, backend="dask", scheduler=cluster.address, worker_timeout=2.0)
+        took = time.monotonic() - t0
+    finally:
+        for process in stopped:
+            process.resume()
+    message = str(caught.value)
+    assert message == (
+        f"the Dask worker {address} did not answer the version check within 2 s (stopped or hung?); "
+        "nothing was computed or written: restart or remove it, or give a longer --worker-timeout"
+    )
+    assert took < 2.0 + 8.0, took  # the timeout, and connecting to the scheduler
+    assert not out.exists()  # nothing written: the folder made for the lock went with it
+    # Once it answers again, the same sweep runs on both workers.
+    result = run_sweep(SPEC, out, backend="dask", scheduler=cluster.address, chunk_size=CHUNK)
+    assert_identical(result, reference, out)

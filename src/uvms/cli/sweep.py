@@ -213,7 +213,8 @@ def run(
             f"--resume --out {out}"
         ) from None
     finally:
-        bar.stop()
+        if first:  # started: a bar never shown would still print a newline where stderr is no terminal
+            bar.stop()
     wall = time.perf_counter() - t0
     summary = summarise(result.table, list(spec.grid), METRICS)
     if as_json:
@@ -325,18 +326,21 @@ def sweep(
         )
     ranges = {name: ctx.params[name] for name in SWEEP}  # the shortcuts of --grid, as FIELDS lists them
     try:
-        spec = build_spec(
-            ranges,
-            grid or [],
-            labels,
-            seeds,
-            base_seed,
-            duration,
-            noise.value,
-            scenario_file,
-            given(ctx, ("duration", "noise")),
-            uncertainty_model,
-        )
+        try:
+            spec = build_spec(
+                ranges,
+                grid or [],
+                labels,
+                seeds,
+                base_seed,
+                duration,
+                noise.value,
+                scenario_file,
+                given(ctx, ("duration", "noise")),
+                uncertainty_model,
+            )
+        except KeyboardInterrupt:  # while the library loads: run() takes it from here on
+            raise Interrupted("interrupted before the sweep began; nothing was written") from None
         run(
             spec,
             out_dir,

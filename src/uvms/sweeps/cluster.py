@@ -24,11 +24,14 @@ the workers there at the start, and :func:`run_on_dask` runs the chunks:
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
+import logging
 import os
+import signal
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from concurrent.futures import CancelledError
 from dataclasses import dataclass, field
 from typing import Any
@@ -137,33 +140,123 @@ def connect(scheduler: str | None, workers: int | None, timeout: float, worker_t
             ) from None
     import dask
 
-    # Dask's own watch: the scheduler restarts a worker silent for worker_timeout (default 5 min).
-    with dask.config.set({"distributed.scheduler.worker-ttl": f"{max(worker_timeout, 1.0)}s"}):
-        cluster = LocalCluster(  # type: ignore[no-untyped-call]
-            n_workers=workers or 2,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=":0",  # its HTTP server on a free port, not 8787 (maybe in use)
-            scheduler_kwargs={"dashboard": False},
-            silence_logs=40,
-        )
-    return Client(cluster)  # type: ignore[no-untyped-call]
+    loop = _loop_without_sigint()
+    try:
+        # Dask's own watch: the scheduler restarts a worker silent for worker_timeout (default 5 min).
+        with dask.config.set({"distributed.scheduler.worker-ttl": f"{max(worker_timeout, 1.0)}s"}):
+            cluster = LocalCluster(  # type: ignore[no-untyped-call]
+                n_workers=workers or 2,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=":0",  # its HTTP server on a free port, not 8787 (maybe in use)
+                scheduler_kwargs={"dashboard": False},
+                silence_logs=40,
+                loop=loop.loop,
+            )
+        client = Client(cluster)  # type: ignore[no-untyped-call]
+    except BaseException:  # Ctrl-C (or a failure) while the cluster starts: stop what has started
+        _abandon(loop)
+        raise
+    _LOOPS[id(client)] = loop
+    return client
+
+
+_LOOPS: dict[int, Any] = {}
+"""The event loop (a ``LoopRunner``) of each ``LocalCluster`` started here, by its client's id."""
+
+
+def _loop_without_sigint() -> Any:
+    """An event loop in a thread of its own that never takes SIGINT, for a ``LocalCluster``.
+
+    Threads inherit the signal mask of the thread that starts them, and processes that of the
+    thread that forks them: the nannies on this loop start their worker processes with SIGINT
+    blocked. A Ctrl-C at the terminal (SIGINT to the whole process group) then reaches only this
+    process, which decides and stops the workers (:func:`close`); a worker interrupted while it
+    starts would print its own traceback. A SIGINT that arrives while the mask is set here waits
+    and is raised when it is lifted.
+    """
+    from multiprocessing import resource_tracker
+
+    from distributed.utils import LoopRunner
+
+    # Started from a thread, multiprocessing's resource tracker unblocks SIGINT in that thread
+    # when it starts (on the first queue a nanny makes): start it here, beforehand.
+    resource_tracker.ensure_running()
+    runner = LoopRunner()
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        runner.start()  # type: ignore[no-untyped-call]
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+    return runner
+
+
+def _kill_workers(cluster: Any) -> None:
+    """Kill the worker processes of the ``LocalCluster`` ``cluster`` at once (they may be computing)."""
+    for nanny in list(getattr(cluster, "workers", {}).values()):
+        process: Any = getattr(getattr(nanny, "process", None), "process", None)
+        with contextlib.suppress(Exception):
+            process.kill()
+
+
+@contextlib.contextmanager
+def _no_logs(quiet: bool = True) -> Iterator[None]:
+    """No log records while a cluster is torn down after Ctrl-C: the user hears one line, from the CLI.
+
+    (The scheduler complains of the workers it can no longer reach, the nannies of their processes.)
+    """
+    level = logging.root.manager.disable
+    if quiet:
+        logging.disable(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        logging.disable(level)
+
+
+def _drop_complaints(runner: Any) -> None:
+    """Its loop's late reports of tasks that failed because their workers were killed are dropped.
+
+    (asyncio reports such a task when it is garbage-collected, maybe at exit, after :func:`_no_logs`.)
+    """
+    with contextlib.suppress(Exception):
+        runner.loop.asyncio_loop.set_exception_handler(lambda _loop, _context: None)
+
+
+def _abandon(runner: Any) -> None:
+    """Tear down a ``LocalCluster`` whose start on ``runner``'s loop was interrupted, and the loop."""
+    from distributed.deploy.spec import SpecCluster
+
+    _drop_complaints(runner)
+    with _no_logs():
+        for cluster in [c for c in list(SpecCluster._instances) if c.loop is runner.loop]:
+            # distributed's exit hook would close it again, and fail on the workers that never started.
+            SpecCluster._instances.discard(cluster)
+            _kill_workers(cluster)
+            with contextlib.suppress(Exception):
+                cluster.close(timeout=1)
+            _kill_workers(cluster)  # one that a nanny started meanwhile
+        with contextlib.suppress(Exception):
+            runner.stop(timeout=1)
 
 
 def close(client: Any, interrupted: bool = False) -> None:
     """Close ``client`` and the ``LocalCluster`` it started, if any; after Ctrl-C without waiting."""
     cluster = getattr(client, "cluster", None)
-    with contextlib.suppress(Exception):
-        client.close(timeout=1 if interrupted else None)
-    if cluster is None:
-        return
-    if interrupted:  # the workers may be in the middle of a chunk: stop their processes at once
-        for nanny in list(getattr(cluster, "workers", {}).values()):
-            process: Any = getattr(getattr(nanny, "process", None), "process", None)
+    loop = _LOOPS.pop(id(client), None)
+    if loop is not None and interrupted:
+        _drop_complaints(loop)
+    with _no_logs(interrupted):
+        with contextlib.suppress(Exception):
+            client.close(timeout=1 if interrupted else None)
+        if cluster is not None:
+            if interrupted:
+                _kill_workers(cluster)
             with contextlib.suppress(Exception):
-                process.kill()
-    with contextlib.suppress(Exception):
-        cluster.close(timeout=2 if interrupted else None)
+                cluster.close(timeout=2 if interrupted else None)
+        if loop is not None:
+            with contextlib.suppress(Exception):
+                loop.stop(timeout=1 if interrupted else 10)
 
 
 def _address(client: Any) -> str:
@@ -182,16 +275,49 @@ def wait_for_workers(client: Any, timeout: float) -> None:
         ) from None
 
 
-def check_versions(client: Any) -> None:
-    """Stop before any task runs if a worker there now runs other versions of :data:`IDENTITY`."""
+def check_versions(client: Any, timeout: float) -> None:
+    """Stop before any task runs if a worker there now runs other versions of :data:`IDENTITY`.
+
+    Every worker is asked on its own, all at once, for at most ``timeout`` seconds. One that does
+    not answer (a stopped or hung process) stops the sweep too, named: nothing is computed on a
+    worker whose code is unknown, and the scheduler would go on sending it tasks. (A worker that
+    stops answering later, during the sweep, is worked around: its runs go to the others.)
+    """
     here = versions()
-    for worker, theirs in sorted(client.run(worker_versions).items()):
-        changed = _changes(theirs, here)
+    asked = sorted(client.scheduler_info(n_workers=-1)["workers"])
+    answers: dict[str, Any] = client.sync(_ask_versions, client, asked, timeout)
+    present = set(client.scheduler_info(n_workers=-1)["workers"])
+    silent = [w for w in asked if not isinstance(answers[w], dict) and w in present]  # not one that left
+    if silent:
+        them = "it" if len(silent) == 1 else "them"
+        raise SweepError(
+            f"the Dask worker{'s' if len(silent) > 1 else ''} {', '.join(silent)} did not answer the "
+            f"version check within {timeout:g} s ({answers[silent[0]]}); nothing was computed or "
+            f"written: restart or remove {them}, or give a longer --worker-timeout"
+        )
+    for worker in asked:
+        theirs = answers[worker]
+        changed = _changes(theirs, here) if isinstance(theirs, dict) else []
         if changed:
             raise SweepError(
                 f"the Dask worker {worker} runs other versions ({'; '.join(changed)}); refusing to mix "
                 "them in one sweep: install the same versions on every worker"
             )
+
+
+async def _ask_versions(client: Any, workers: list[str], timeout: float) -> dict[str, Any]:
+    """Each worker's versions, or why it gave none (no answer within ``timeout`` s, an error)."""
+
+    async def ask(worker: str) -> Any:
+        try:
+            answer = await asyncio.wait_for(client._run(worker_versions, workers=[worker]), timeout)
+        except TimeoutError:
+            return "stopped or hung?"
+        except Exception as exc:
+            return " ".join(f"{type(exc).__name__}: {exc}".split())
+        return answer.get(worker, "no answer")
+
+    return dict(zip(workers, await asyncio.gather(*(ask(w) for w in workers)), strict=True))
 
 
 # --- running the chunks -----------------------------------------------------------------------
@@ -283,7 +409,15 @@ def run_on_dask(
             mismatches.append(event[1])
 
     client.subscribe_topic(TOPIC, heard)
-    client.register_plugin(VersionGuard(versions(), guard), name=guard)
+    with contextlib.suppress(TimeoutError):  # a worker that stopped since: the scheduler holds the
+        # guard and hands it over when it answers; until then checked_chunk computes nothing there
+        client.sync(
+            client._register_worker_plugin,
+            VersionGuard(versions(), guard),
+            guard,
+            False,
+            callback_timeout=timeout,
+        )
     chunks = [_Chunk(start, stop) for start, stop in pending]
     owner: dict[str, _Chunk] = {}
     per_run: list[float] = []

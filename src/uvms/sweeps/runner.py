@@ -165,7 +165,7 @@ def run_sweep(
 
             client = cluster.connect(scheduler, workers, s_timeout, w_timeout)
             cluster.wait_for_workers(client, w_timeout)
-            cluster.check_versions(client)
+            cluster.check_versions(client, w_timeout)
         if store is not None:
             store.begin(spec, resuming)
         return _run(spec, store, client, chunk_size, progress, w_timeout, tell)
