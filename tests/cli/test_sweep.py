@@ -3,6 +3,11 @@
 from __future__ import annotations
 
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -275,3 +280,51 @@ def test_a_scheduler_without_workers_is_one_line(tmp_path: Path) -> None:
         line = _one_error_line(runner.invoke(app, [*args, "--worker-timeout", "0.5"]))
     assert "no Dask worker joined the scheduler" in line
     assert "within 0.5 s" in line
+
+
+def _worker_processes(pid: int) -> list[object]:
+    """The worker processes (multiprocessing's spawned children) of the process ``pid``."""
+    import psutil
+
+    try:
+        children = psutil.Process(pid).children()
+        return [c for c in children if "spawn_main" in " ".join(c.cmdline())]
+    except psutil.Error:  # gone (it ended), or a child that ended while we looked
+        return []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("when", ["the workers spawn", "the workers import", "a chunk is done"])
+def test_ctrl_c_on_a_local_dask_cluster_is_one_line_whenever_it_comes(tmp_path: Path, when: str) -> None:
+    # SIGINT to the whole process group, as a terminal sends it: the workers get it too. A worker
+    # interrupted while it started printed its own traceback; they now leave it to the sweep.
+    out = tmp_path / "s"
+    args = ["--uncertainty", "0.2", "--seeds", "12", "--duration", "5", "--out", str(out)]
+    child = subprocess.Popen(
+        [sys.executable, "-c", "from uvms.cli import app; app()", "sweep", *args, "--backend", "dask"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    deadline = time.monotonic() + 300  # a loaded machine: the workers start in 3 to 20 s
+    chunks = out / "chunks"  # 36 runs: one chunk of 32, one of 4 that is done first
+    while not _worker_processes(child.pid) if when != "a chunk is done" else not list(chunks.glob("runs-*")):
+        assert child.poll() is None, child.communicate()
+        assert time.monotonic() < deadline, f"waited 300 s for {when}"
+        time.sleep(0.01)
+    if when == "the workers import":
+        time.sleep(1.0)
+    kept = sorted(p.name for p in chunks.glob("runs-*.parquet")) if chunks.is_dir() else []
+    sent = time.monotonic()
+    os.killpg(child.pid, signal.SIGINT)
+    _, stderr = child.communicate(timeout=60)
+    latency = time.monotonic() - sent
+    assert child.returncode == 130, stderr
+    assert len(stderr.splitlines()) == 1, stderr  # not a traceback, not a log line: one line
+    assert stderr.startswith("error: interrupted"), stderr
+    assert latency < 2.0, latency  # the issue asks for 2 s at most
+    assert not (out / ".uvms.lock").exists()
+    assert set(kept) <= {p.name for p in chunks.glob("runs-*.parquet")}  # finished work is kept
+    if kept:
+        assert "finished runs are kept" in stderr, stderr

@@ -4,6 +4,12 @@ Each test injects one fault and asserts one of two outcomes: the sweep recovers 
 traces are identical to an undisturbed sweep's (the damaged piece moved to ``chunks/rejected/``
 with its reason, never used and never deleted), or it is refused with one line that names the
 problem, with nothing lost. The issue "Results you can trust" lists the faults.
+
+The tally, with ``test_disk_full.py``, ``tests/cli/test_output_lock.py`` and the Ctrl-C tests
+of ``tests/cli/test_sweep.py``: 58 faults tried (one, the read-only folder, is skipped as root);
+21 recover identical, 2 recover without an identity check, 35 are refused or stopped in one line;
+0 lose data. (The last four added: a worker stopped before the sweep; Ctrl-C while the workers
+of a local cluster spawn, while they import, and after a chunk is done.)
 """
 
 from __future__ import annotations

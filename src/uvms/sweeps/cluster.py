@@ -4,6 +4,9 @@ Imported only for the ``dask`` backend (it imports ``distributed``). :func:`conn
 scheduler (or starts a ``LocalCluster``), :func:`wait_for_workers` and :func:`check_versions` check
 the workers there at the start, and :func:`run_on_dask` runs the chunks:
 
+- **Versions at the start.** :func:`check_versions` asks each worker on its own, for at most the
+  worker timeout: a worker of other versions, or one that does not answer (stopped, hung), stops
+  the sweep before anything is written, named by its address.
 - **Versions, also of workers that join late.** A worker plugin (:class:`VersionGuard`) is set up
   on every worker, those there and those that join later, before the worker runs a task; it
   compares the worker's versions of :data:`~uvms.sweeps.store.IDENTITY` with the client's. A
@@ -19,7 +22,9 @@ the workers there at the start, and :func:`run_on_dask` runs the chunks:
   ``timeout``) is submitted again; the first copy to finish is kept (the results are the same
   bit for bit), the others are cancelled. After :data:`MAX_ATTEMPTS` copies it is an error.
 - **Ctrl-C** is seen within :data:`POLL` seconds: the chunks that finished are kept (those already
-  done on the cluster are fetched within :data:`GRACE` seconds), the rest are cancelled.
+  done on the cluster are fetched within :data:`GRACE` seconds), the rest are cancelled. The
+  worker processes of a ``LocalCluster`` started here never take SIGINT themselves
+  (:func:`_loop_without_sigint`): this process stops them, also while they start.
 """
 
 from __future__ import annotations
