@@ -300,26 +300,38 @@ def test_ctrl_c_on_a_local_dask_cluster_is_one_line_whenever_it_comes(tmp_path: 
     # interrupted while it started printed its own traceback; they now leave it to the sweep.
     out = tmp_path / "s"
     args = ["--uncertainty", "0.2", "--seeds", "12", "--duration", "5", "--out", str(out)]
+    # SIGINT as a terminal has it, even where the tests run with it ignored (a background job).
+    start = (
+        "import signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
+        "from uvms.cli import app; app()"
+    )
     child = subprocess.Popen(
-        [sys.executable, "-c", "from uvms.cli import app; app()", "sweep", *args, "--backend", "dask"],
+        [sys.executable, "-c", start, "sweep", *args, "--backend", "dask"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
     )
-    deadline = time.monotonic() + 300  # a loaded machine: the workers start in 3 to 20 s
-    chunks = out / "chunks"  # 36 runs: one chunk of 32, one of 4 that is done first
-    while not _worker_processes(child.pid) if when != "a chunk is done" else not list(chunks.glob("runs-*")):
-        assert child.poll() is None, child.communicate()
-        assert time.monotonic() < deadline, f"waited 300 s for {when}"
-        time.sleep(0.01)
-    if when == "the workers import":
-        time.sleep(1.0)
-    kept = sorted(p.name for p in chunks.glob("runs-*.parquet")) if chunks.is_dir() else []
-    sent = time.monotonic()
-    os.killpg(child.pid, signal.SIGINT)
-    _, stderr = child.communicate(timeout=60)
-    latency = time.monotonic() - sent
+    try:
+        deadline = time.monotonic() + 300  # a loaded machine: the workers start in 3 to 20 s
+        chunks = out / "chunks"  # 36 runs: one chunk of 32, one of 4 that is done first
+        while (
+            not _worker_processes(child.pid) if when != "a chunk is done" else not list(chunks.glob("runs-*"))
+        ):
+            assert child.poll() is None, child.communicate()
+            assert time.monotonic() < deadline, f"waited 300 s for {when}"
+            time.sleep(0.01)
+        if when == "the workers import":
+            time.sleep(1.0)
+        kept = sorted(p.name for p in chunks.glob("runs-*.parquet")) if chunks.is_dir() else []
+        sent = time.monotonic()
+        os.killpg(child.pid, signal.SIGINT)
+        _, stderr = child.communicate(timeout=60)
+        latency = time.monotonic() - sent
+    finally:
+        if child.poll() is None:  # never leave a sweep behind
+            os.killpg(child.pid, signal.SIGKILL)
+            child.communicate()
     assert child.returncode == 130, stderr
     assert len(stderr.splitlines()) == 1, stderr  # not a traceback, not a log line: one line
     assert stderr.startswith("error: interrupted"), stderr
