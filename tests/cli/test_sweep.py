@@ -299,7 +299,7 @@ def test_ctrl_c_on_a_local_dask_cluster_is_one_line_whenever_it_comes(tmp_path: 
     # SIGINT to the whole process group, as a terminal sends it: the workers get it too. A worker
     # interrupted while it started printed its own traceback; they now leave it to the sweep.
     out = tmp_path / "s"
-    args = ["--uncertainty", "0.2", "--seeds", "12", "--duration", "5", "--out", str(out)]
+    args = ["--uncertainty", "0.2", "--seeds", "12", "--duration", "5", "-q", "--out", str(out)]
     # SIGINT as a terminal has it, even where the tests run with it ignored (a background job).
     start = (
         "import signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
