@@ -535,8 +535,9 @@ def test_a_lost_scheduler_is_one_line_and_keeps_the_finished_chunks(cluster: Clu
         if done >= 2 and cluster.scheduler.poll() is None:
             cluster.scheduler.kill()
 
+    # Seen where a result is read, or where the workers are looked at (then with the error's type).
     with pytest.raises(
-        SweepError, match=rf"^lost the Dask scheduler at {cluster.address} while runs \d+-\d+ ran"
+        SweepError, match=rf"^lost the Dask scheduler at {cluster.address}( \(\w+\))? while runs \d+-\d+"
     ):
         run_sweep(
             spec, out, backend="dask", scheduler=cluster.address, chunk_size=2, progress=lose_the_scheduler
