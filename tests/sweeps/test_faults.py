@@ -4,6 +4,12 @@ Each test injects one fault and asserts one of two outcomes: the sweep recovers 
 traces are identical to an undisturbed sweep's (the damaged piece moved to ``chunks/rejected/``
 with its reason, never used and never deleted), or it is refused with one line that names the
 problem, with nothing lost. The issue "Results you can trust" lists the faults.
+
+The tally, with ``test_disk_full.py``, ``tests/cli/test_output_lock.py`` and the Ctrl-C tests
+of ``tests/cli/test_sweep.py``: 58 faults tried (one, the read-only folder, is skipped as root);
+21 recover identical, 2 recover without an identity check, 35 are refused or stopped in one line;
+0 lose data. (The last four added: a worker stopped before the sweep; Ctrl-C while the workers
+of a local cluster spawn, while they import, and after a chunk is done.)
 """
 
 from __future__ import annotations
@@ -529,8 +535,9 @@ def test_a_lost_scheduler_is_one_line_and_keeps_the_finished_chunks(cluster: Clu
         if done >= 2 and cluster.scheduler.poll() is None:
             cluster.scheduler.kill()
 
+    # Seen where a result is read, or where the workers are looked at (then with the error's type).
     with pytest.raises(
-        SweepError, match=rf"^lost the Dask scheduler at {cluster.address} while runs \d+-\d+ ran"
+        SweepError, match=rf"^lost the Dask scheduler at {cluster.address}( \(\w+\))? while runs \d+-\d+"
     ):
         run_sweep(
             spec, out, backend="dask", scheduler=cluster.address, chunk_size=2, progress=lose_the_scheduler
@@ -768,3 +775,40 @@ def test_no_answering_worker_is_reported_within_the_timeout(cluster: Cluster, tm
     assert list((out / "chunks").glob("runs-*.parquet"))
     result, _ = resume(out, spec)
     pd.testing.assert_frame_equal(result.table, run_sweep(spec).table, check_exact=True)
+
+
+@pytest.mark.slow
+def test_a_worker_stopped_before_the_sweep_is_named_within_the_timeout(
+    cluster: Cluster, tmp_path: Path, reference: SweepResult
+) -> None:
+    # The version check at the start asks every worker; one already stopped (SIGSTOP) never answers.
+    import psutil
+    from distributed import Client
+
+    with Client(cluster.address, timeout="20s") as client:
+        pids = client.run(os.getpid)
+        client.run(cluster_module.worker_versions)  # imported: the one that answers answers at once
+    nanny = psutil.Process(cluster.workers[0].pid)
+    stopped = [nanny, *nanny.children(recursive=True)]
+    address = next(a for a, pid in pids.items() if pid in {p.pid for p in stopped})
+    out = tmp_path / "s"
+    for process in stopped:
+        process.suspend()
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(SweepError) as caught:
+            run_sweep(SPEC, out, backend="dask", scheduler=cluster.address, worker_timeout=2.0)
+        took = time.monotonic() - t0
+    finally:
+        for process in stopped:
+            process.resume()
+    message = str(caught.value)
+    assert message == (
+        f"the Dask worker {address} did not answer the version check within 2 s (stopped or hung?); "
+        "nothing was computed or written: restart or remove it, or give a longer --worker-timeout"
+    )
+    assert took < 2.0 + 8.0, took  # the timeout, and connecting to the scheduler
+    assert not out.exists()  # nothing written: the folder made for the lock went with it
+    # Once it answers again, the same sweep runs on both workers.
+    result = run_sweep(SPEC, out, backend="dask", scheduler=cluster.address, chunk_size=CHUNK)
+    assert_identical(result, reference, out)
