@@ -33,6 +33,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("plots", "report"),
     ("config",),
     ("cli",),
+    ("_console",),  # the console script: loads the CLI
 )
 """The allowed order, bottom first: the top-level module or sub-package names of each layer."""
 
