@@ -12,6 +12,11 @@ disturbance observer's coupling term, eq. 20, uses it). Its compiled ``surface(g
 
 from __future__ import annotations
 
+import dataclasses
+import typing
+import warnings
+from collections.abc import Mapping
+from numbers import Real
 from typing import Annotated, Any
 
 import numpy as np
@@ -78,3 +83,61 @@ def pack_rows(gains: Any, extra: tuple[str, ...], scalars: tuple[float, ...] = (
 
 gains_to_dict = to_dict
 """Plain-typed dict of a gains dataclass (pairs as lists): :func:`uvms.fields.to_dict`."""
+
+
+def per_axis_fields(gains_type: type) -> tuple[str, ...]:
+    """The fields of a gains dataclass that are per task axis (annotated :class:`~uvms.fields.PerAxis`)."""
+    hints = typing.get_type_hints(gains_type, include_extras=True)
+    return tuple(
+        f.name
+        for f in dataclasses.fields(gains_type)
+        if any(isinstance(x, PerAxis) for x in getattr(hints[f.name], "__metadata__", ()))
+    )
+
+
+def axis_values(value: Any, m: int, where: str) -> tuple[Any, ...]:
+    """``value`` on ``m`` task axes: one number (for every axis) or a sequence of ``m`` numbers.
+
+    A sequence of another length is refused with a ``ValueError`` that names ``where``.
+    """
+    if not isinstance(value, bool) and isinstance(value, Real):
+        return (value,) * m
+    if isinstance(value, str | bytes | Mapping) or not isinstance(value, typing.Sequence | np.ndarray):
+        raise ValueError(f"{where} = {value!r}: must be one number or {m} numbers (one per task axis)")
+    items = tuple(np.asarray(value).tolist()) if isinstance(value, np.ndarray) else tuple(value)
+    if len(items) != m:
+        raise ValueError(
+            f"{where} = {list(items)!r}: must be one number or {m} numbers (one per task axis), "
+            f"not {len(items)}"
+        )
+    return items
+
+
+def pack_axes(gains_type: type, values: Mapping[str, Any], m: int, where: str) -> npt.NDArray[np.float64]:
+    """The m × :data:`GAIN_SLOTS` kernel rows of a controller's gains on an m-axis task.
+
+    ``values`` maps the gains dataclass's fields to values: a per-axis field takes one number (for
+    every axis) or ``m`` numbers; any other field (an exponent) one value; a missing field takes its
+    default. Each axis' row is the dataclass's own packing of that axis' values (so each is
+    validated by its own rules and packed exactly as the planar kernel packs it); an unknown field
+    or a per-axis value of the wrong length is refused naming ``where.field``.
+    """
+    known = [f.name for f in dataclasses.fields(gains_type)]
+    unknown = [k for k in values if k not in known]
+    if unknown:
+        raise ValueError(f"{where}.{unknown[0]}: not a gain of {gains_type.__name__} (it has {', '.join(known)})")
+    axes = per_axis_fields(gains_type)
+    per = {n: axis_values(values[n], m, f"{where}.{n}") for n in axes if n in values}
+    scalars = {n: v for n, v in values.items() if n not in axes}
+    out = np.zeros((m, GAIN_SLOTS))
+    seen: set[str] = set()
+    for a in range(m):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            g = gains_type(**{n: v[a] for n, v in per.items()}, **scalars)
+        for w in caught:  # once per run of axes, not once per axis
+            if str(w.message) not in seen:
+                seen.add(str(w.message))
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        out[a] = g.pack()[0]
+    return out

@@ -1,0 +1,484 @@
+"""The spatial working condition: a free-floating vehicle with an arm tracks a 3-D path in a current.
+
+:func:`spatial` is the spatial counterpart of :func:`uvms.scenario.paper`: the
+``bluerov2-heavy-alpha`` preset holds station at depth while its end-effector tracks a helix
+(default) or a lemniscate, in a current of 0.3 m/s, with a constant disturbance, sensor noise, 20 %
+parameter error and real thrusters. Every number a user might change is a field of
+:class:`SpatialScenario`; the controller's gains tuned for it are :data:`SPATIAL_GAINS`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+
+from uvms.fields import (
+    FINITE,
+    NON_NEGATIVE,
+    POSITIVE,
+    Doc,
+    Flag,
+    FrozenMap,
+    Invalid,
+    Number,
+    NumberMap,
+    OneOf,
+    Problem,
+    Vector,
+    check,
+
+    refuse,
+    show,
+)
+from uvms.fields import to_dict as _to_dict
+from uvms.fields.messages import fail
+from uvms.fields.shapes import Optional, Shape
+from uvms.models import PRESETS, ModelSpec, load_file, preset
+from uvms.models.spec import Inertia
+from uvms.params import UNCERTAINTY_MODELS
+from uvms.scenario.paths import PATH_KINDS, SpatialPath
+
+__all__ = [
+    "ALLOCATION_METHODS",
+    "SPATIAL_GAINS",
+    "SPATIAL_OBSERVER_GAMMA",
+    "TASK_DIMENSIONS",
+    "SensorNoise",
+    "SpatialScenario",
+    "ThrusterSettings",
+    "perturbed_spec",
+    "spatial",
+]
+
+TASK_DIMENSIONS = (2, 3)
+"""The task dimensions the spatial loop runs: 2 (the end-effector's x, y) and 3 (its position).
+A pose task (m = 6, with a quaternion orientation error) is not built yet and is refused."""
+ALLOCATION_METHODS = ("pseudo-inverse", "bounded")
+
+
+
+@dataclass(frozen=True)
+class Text(Shape):
+    """A non-empty string (a name or a file path)."""
+
+    def describe(self, plural: bool = False) -> str:  # noqa: D102
+        return "non-empty strings" if plural else "a non-empty string"
+
+    def check(self, value: Any) -> str:  # noqa: D102
+        if not isinstance(value, str) or not value:
+            raise fail(value, "must be " + self.describe())
+        return value
+
+
+Six = Annotated[tuple[float, float, float, float, float, float], Vector(6, FINITE)]
+Three = Annotated[tuple[float, float, float], Vector(3, NON_NEGATIVE)]
+
+SPATIAL_GAINS: Mapping[str, Mapping[str, Any]] = {
+    "csmc": {"K": 0.5, "Phi": 0.05, "lam": 2.0},
+    "ntsmc": {"K": 0.5, "Phi": 0.02, "beta": 8.0},
+    "nftsmc": {"K": 0.5, "Phi": 0.02, "alpha": 5.4, "beta": 8.0},
+    "ctc": {"kp": 4.0, "kd": 4.0},
+}
+"""The default gains of each controller on the spatial scenario (one number = every task axis).
+
+Tuned by hand on seed 0 of :func:`spatial` (docs/spatial.md): the surfaces keep their planar shape
+and the planar defaults where they work (α, β, p, q of the paper), the switching gain K is lowered
+to 0.5 m/s² (the planar 2 m/s² through a task inertia of a few kg rattles the light arm and the
+thrusters at 100 Hz), and CTC's bandwidth is raised to 2 rad/s (critically damped), so that no
+controller is handicapped against the others by a gain left at a value made for another system.
+"""
+SPATIAL_OBSERVER_GAMMA = (1.0, 15.0, 25.0)
+"""Γ of the observer on the spatial scenario [kg/s] per task axis (x, y, z): the task inertia Λ̂
+at the initial posture is about (0.21, 3.9, 6.1) kg on the diagonal (the arm moves the end-effector
+along x lightly), so the bandwidths Γ/Λ̂ are about 4-5 rad/s on every axis and Γ T_c / Λ̂ about
+0.05 at the 10 ms control period (explicit Euler needs it well below 1)."""
+
+
+@dataclass(frozen=True)
+class SensorNoise:
+    """Gaussian sensor noise, one draw per control sample (standard deviations; 0 = exact).
+
+    The levels are of the sensors a BlueROV2 Heavy carries or is commonly fitted with.
+    """
+
+    position: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc(
+            "Horizontal position x, y (an acoustic or visual position fix)",
+            "m",
+            "the paper's 0.01 m on its planar position: centimetre level, that of a short-baseline "
+            "or visual fix at a few metres' range",
+        ),
+    ] = 0.01
+    depth: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc(
+            "Depth z (pressure sensor)",
+            "m",
+            "Blue Robotics Bar30 (MS5837-30BA): 0.2 mbar resolution, 2 mm of water",
+        ),
+    ] = 0.002
+    roll_pitch: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc("Roll and pitch (IMU attitude)", "deg", "the paper's 0.2° on the vehicle's orientation"),
+    ] = 0.2
+    yaw: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc("Yaw (magnetometer-aided heading)", "deg", "heading is the worst angle of an AHRS: 0.5°"),
+    ] = 0.5
+    dvl: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc(
+            "Body-frame linear velocity u, v, w (DVL)",
+            "m/s",
+            "about 1 % of a 0.3 m/s relative speed, a DVL's stated long-term accuracy (Water Linked A50)",
+        ),
+    ] = 0.003
+    gyro: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc(
+            "Body angular rates p, q, r (gyro)",
+            "rad/s",
+            "a MEMS gyro's noise density of 0.01 °/s/√Hz over a 100 Hz bandwidth: 0.1 °/s",
+        ),
+    ] = 0.002
+    joint: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc(
+            "Joint angles (encoders)",
+            "rad",
+            "a 12-bit magnetic encoder's quantisation, (2π/4096)/√12",
+        ),
+    ] = 0.00044
+    joint_rate: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc("Joint rates (filtered differences of the encoders)", "rad/s", "an estimate"),
+    ] = 0.01
+
+    def __post_init__(self) -> None:
+        check(self)
+
+    @classmethod
+    def off(cls) -> SensorNoise:
+        """Exact sensors."""
+        return cls(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+    def q_std(self, nv: int) -> np.ndarray:
+        """Standard deviations per tangent coordinate of ``q`` (free base: x, y, z, attitude, joints)."""
+        out = np.full(nv, self.joint)
+        a = math.radians(self.roll_pitch)
+        out[:6] = (self.position, self.position, self.depth, a, a, math.radians(self.yaw))
+        return out
+
+    def v_std(self, nv: int) -> np.ndarray:
+        """Standard deviations per velocity coordinate (free base: ν, then joint rates)."""
+        out = np.full(nv, self.joint_rate)
+        out[:6] = (self.dvl, self.dvl, self.dvl, self.gyro, self.gyro, self.gyro)
+        return out
+
+    @property
+    def on(self) -> bool:
+        """Whether any noise is drawn."""
+        return any(getattr(self, n) > 0.0 for n in self.__dataclass_fields__)
+
+
+@dataclass(frozen=True)
+class ThrusterSettings:
+    """How the vehicle's generalized forces become thrusts (:mod:`uvms.model.thrusters`)."""
+
+    allocation: Annotated[
+        str,
+        OneOf(ALLOCATION_METHODS),
+        Doc("pseudo-inverse (clipped weighted least norm) or bounded (saturation-aware least squares)"),
+    ] = "pseudo-inverse"
+    time_constant: Annotated[
+        float | None,
+        Optional(Number(ge=0, lt=1)),
+        Doc(
+            "First-order lag of every thruster, 0 = ideal",
+            "s",
+            "leave it out for the model's own (the T200's 0.029 s in the preset)",
+            example=0.05,
+        ),
+    ] = None
+    thrust_fraction: Annotated[
+        float,
+        Number(gt=0),
+        Doc("Share of each thrust curve's limits that the allocation may use, 0 < f <= 1", "-"),
+    ] = 1.0
+    saturation_warning: Annotated[
+        float,
+        Number(ge=0),
+        Doc(
+            "Share of the run's time at a thrust limit above which the result says the run saturated",
+            "-",
+            "10 %",
+        ),
+    ] = 0.1
+
+    def __post_init__(self) -> None:
+        check(self)
+        if self.thrust_fraction > 1.0:
+            raise refuse(self, Problem(("thrust_fraction",), show(self.thrust_fraction), "must be <= 1"))
+        if self.saturation_warning > 1.0:
+            raise refuse(self, Problem(("saturation_warning",), show(self.saturation_warning), "must be <= 1"))
+
+
+@dataclass(frozen=True)
+class SpatialScenario:
+    """A spatial run's world: the model, the path, the water, the sensors, the thrusters.
+
+    The defaults are :func:`spatial`'s station keeping with a helix in a 0.3 m/s current.
+    """
+
+    model: Annotated[
+        str,
+        Text(),
+        Doc("The true plant: a preset name (uvms model list) or a model file path"),
+    ] = "bluerov2-heavy-alpha"
+    end_effector: Annotated[str, Text(), Doc("The task's frame (a frame of the model)")] = "end_effector"
+    task_dim: Annotated[
+        int,
+        Number(integer=True),
+        Doc("Task dimension m: 3 = the end-effector's position, 2 = its x, y (6, the pose, is refused)"),
+    ] = 3
+    path: Annotated[str, OneOf(tuple(PATH_KINDS)), Doc("The end-effector's path: helix or lemniscate")] = (
+        "helix"
+    )
+    path_params: Annotated[
+        Mapping[str, float],
+        NumberMap(),
+        Doc("Parameters of the path (uvms.scenario.paths.PATH_KINDS); missing ones take its defaults"),
+    ] = field(default_factory=FrozenMap)
+    current_speed: Annotated[float, Number(ge=0), Doc("Speed of the current", "m/s", "0.3 (0.2-0.5)")] = 0.3
+    current_direction: Annotated[
+        float,
+        FINITE,
+        Doc("Azimuth the current flows towards, from north (x) towards east (y)", "deg"),
+    ] = 45.0
+    current_elevation: Annotated[
+        float,
+        Number(ge=-90),
+        Doc("Elevation of the current above the horizontal (up is −z in NED)", "deg"),
+    ] = 0.0
+    disturbance: Annotated[
+        Six,
+        Doc(
+            "Constant disturbance on the vehicle, body frame [X, Y, Z, K, M, N]",
+            "N, N, N, N m, N m, N m",
+            "a tether's pull and a trim error",
+        ),
+    ] = (4.0, 2.0, -1.0, 0.2, 0.2, 0.3)
+    joint_disturbance: Annotated[
+        float, FINITE, Doc("Constant disturbance torque on every joint", "N m")
+    ] = 0.05
+    noise: Annotated[SensorNoise, Doc("Sensor noise")] = field(default_factory=SensorNoise)
+    uncertainty: Annotated[
+        float,
+        Number(ge=0, lt=1),
+        Doc(
+            "Parameter error of the controller's model: every body's mass, inertia, added mass and "
+            "damping scaled (uvms.scenario.spatial.perturbed_spec)",
+            "-",
+            "20 %",
+        ),
+    ] = 0.2
+    uncertainty_model: Annotated[
+        str, OneOf(UNCERTAINTY_MODELS), Doc("uniform, under, over or normal, as the planar scenario's")
+    ] = "uniform"
+    posture: Annotated[
+        tuple[float, ...],
+        Vector(4, FINITE),
+        Doc("Initial joint angles (and the null-space posture)", "rad"),
+    ] = (0.0, -0.5, -0.5, 0.0)
+    null_damping: Annotated[
+        Six,
+        Doc(
+            "Null-space damping rate of the vehicle's ν: τ₀ = M̂ (−D v − K dev), inertia-weighted by the "
+            "controller's model",
+            "1/s",
+        ),
+    ] = (1.0, 1.0, 1.0, 2.0, 2.0, 2.0)
+    null_stiffness: Annotated[
+        Six,
+        Doc(
+            "Null-space stiffness of the vehicle's station (position, in body axes) and attitude "
+            "(rotation vector from the initial attitude; roll and pitch are the hold's)",
+            "1/s²",
+        ),
+    ] = (0.25, 0.25, 0.25, 0.0, 0.0, 1.0)
+    joint_damping: Annotated[float, NON_NEGATIVE, Doc("Null-space damping rate of the joints", "1/s")] = 4.0
+    joint_stiffness: Annotated[
+        float, NON_NEGATIVE, Doc("Null-space stiffness of the joints towards the posture", "1/s²")
+    ] = 4.0
+    roll_pitch_hold: Annotated[
+        bool,
+        Flag(),
+        Doc(
+            "Hold roll and pitch level: a PD on the tilt of the body's down axis, added to the "
+            "null-space command before its projection"
+        ),
+    ] = True
+    hold_stiffness: Annotated[
+        float, NON_NEGATIVE, Doc("Roll/pitch hold stiffness (of M̂-weighted τ₀)", "1/s²", "2 rad/s, critically damped")
+    ] = 4.0
+    hold_damping: Annotated[float, NON_NEGATIVE, Doc("Roll/pitch hold damping", "1/s")] = 4.0
+    thrusters: Annotated[ThrusterSettings, Doc("Thrust allocation, limits and lag")] = field(
+        default_factory=ThrusterSettings
+    )
+    duration: Annotated[float, POSITIVE, Doc("Simulated time", "s")] = 60.0
+    dt: Annotated[float, POSITIVE, Doc("RK4 step", "s")] = 2e-3
+    control_period: Annotated[
+        float, POSITIVE, Doc("Controller, observer and allocation period", "s", "a multiple of dt")
+    ] = 1e-2
+    log_period: Annotated[float, POSITIVE, Doc("Logging period", "s", "a multiple of control_period")] = 0.05
+    divergence_bound: Annotated[
+        float, POSITIVE, Doc("A run stops as diverged when any |q_i| or |v_i| exceeds this", "m, rad, m/s")
+    ] = 1e3
+
+    def __post_init__(self) -> None:
+        check(self)
+        problems: list[Problem] = []
+        if self.task_dim not in TASK_DIMENSIONS:
+            rule = "must be 2 (x, y) or 3 (position)"
+            if self.task_dim == 6:
+                rule += "; a pose task (6) is not supported yet"
+            problems.append(Problem(("task_dim",), show(self.task_dim), rule))
+        try:
+            SpatialPath(self.path, dict(self.path_params))
+        except ValueError as exc:
+            problems.append(Problem(("path_params",), show(dict(self.path_params)), str(exc)))
+        for name, value, base in (
+            ("control_period", self.control_period, self.dt),
+            ("log_period", self.log_period, self.control_period),
+        ):
+            n = round(value / base)
+            if n < 1 or abs(n * base - value) > 1e-9 * value:
+                problems.append(Problem((name,), show(value), f"must be a whole multiple of {base!r}"))
+        if self.duration < self.log_period:
+            problems.append(Problem(("duration",), show(self.duration), "must be at least one log period"))
+        if problems:
+            raise Invalid(problems, type(self).__name__)
+        spec = self.spec()  # the model must load, and hold the frame and the joints
+        names = spec.frame_names()
+        if self.end_effector not in names:
+            raise refuse(
+                self, Problem(("end_effector",), show(self.end_effector), f"must be a frame of {spec.name!r}")
+            )
+        n_joints = len(spec.bodies) - 1
+        if spec.base.joint != "free":
+            raise refuse(self, Problem(("model",), show(self.model), "must have a free base (a vehicle)"))
+        if len(self.posture) != n_joints:
+            raise refuse(
+                self, Problem(("posture",), show(self.posture), f"must be {n_joints} numbers (the joints)")
+            )
+        if not spec.thrusters:
+            raise refuse(self, Problem(("model",), show(self.model), "must have thrusters"))
+
+    def spec(self) -> ModelSpec:
+        """The true plant's :class:`~uvms.models.ModelSpec`."""
+        if self.model in PRESETS:
+            return preset(self.model)
+        path = Path(self.model)
+        if not path.is_file():
+            raise refuse(
+                self,
+                Problem(
+                    ("model",), show(self.model), f"must be a preset ({', '.join(PRESETS)}) or a model file"
+                ),
+            )
+        return load_file(path)
+
+    def path_spec(self) -> SpatialPath:
+        """The desired path."""
+        return SpatialPath(self.path, dict(self.path_params))
+
+    def current(self) -> np.ndarray:
+        """The current's earth-frame velocity (NED) [m/s]."""
+        az = math.radians(self.current_direction)
+        el = math.radians(self.current_elevation)
+        h = self.current_speed * math.cos(el)
+        return np.array([h * math.cos(az), h * math.sin(az), -self.current_speed * math.sin(el)])
+
+    def steps_per_control(self) -> int:
+        """RK4 steps per control period."""
+        return round(self.control_period / self.dt)
+
+    def controls_per_log(self) -> int:
+        """Control periods per log row."""
+        return round(self.log_period / self.control_period)
+
+    def control_samples(self) -> int:
+        """Control periods in the run."""
+        return math.floor(self.duration / self.control_period + 1e-9)
+
+    def replace(self, **changes: Any) -> SpatialScenario:
+        """A copy with ``changes`` (validated again)."""
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-typed form (for a run's metadata)."""
+        return _to_dict(self)
+
+
+def perturbed_spec(spec: ModelSpec, fraction: float, rng: np.random.Generator, model: str = "uniform") -> ModelSpec:
+    """The controller's model: every body's mass, inertia, added mass and damping scaled.
+
+    Like :meth:`uvms.params.UVMSParams.perturbed`: ``uniform`` scales each of the body's mass,
+    inertia (all six entries by one factor, so it stays physical), added mass, linear and quadratic
+    damping by its own ``1 + δ``, δ uniform on [−f, f] (bodies in chain order, the fields in that
+    order); ``under``/``over`` by ``1 ∓ f``; ``normal`` with δ normal of std f, clipped at 0.2.
+    The geometry, the buoyancy and the thrusters stay exact.
+    """
+    fields_ = ("mass", "inertia", "added_mass", "linear_damping", "quadratic_damping")
+    bodies = []
+    for b in spec.bodies:
+        if model == "uniform":
+            k = 1.0 + rng.uniform(-fraction, fraction, size=len(fields_))
+        elif model == "normal":
+            k = np.maximum(1.0 + rng.normal(0.0, 1.0, size=len(fields_)) * fraction, 0.2)
+        else:
+            k = np.full(len(fields_), 1.0 - fraction if model == "under" else 1.0 + fraction)
+        i = b.inertia
+        bodies.append(
+            replace(
+                b,
+                mass=float(b.mass * k[0]),
+                inertia=Inertia(*(float(getattr(i, n) * k[1]) for n in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))),
+                added_mass=_scaled(b.added_mass, k[2]),
+                linear_damping=_scaled(b.linear_damping, k[3]),
+                quadratic_damping=_scaled(b.quadratic_damping, k[4]),
+            )
+        )
+    return replace(spec, bodies=tuple(bodies))
+
+
+def _scaled(value: Any, k: float) -> Any:
+    arr = np.asarray(value, dtype=np.float64) * k
+    return tuple(map(tuple, arr.tolist())) if arr.ndim == 2 else tuple(arr.tolist())
+
+
+def spatial(**changes: Any) -> SpatialScenario:
+    """The spatial working condition (any :class:`SpatialScenario` field may be changed).
+
+    ``bluerov2-heavy-alpha`` holds station at about 0.7 m depth while its end-effector tracks a
+    helix (radius 0.1 m, 30 s a lap, rising 5 cm a lap) for 60 s, in a 0.3 m/s current towards the
+    north-east, with a constant disturbance, the sensor noise of :class:`SensorNoise`, 20 %
+    parameter error, and its eight T200 thrusters allocated by the clipped pseudo-inverse with
+    their own lag.
+    """
+    return SpatialScenario(**changes)
+

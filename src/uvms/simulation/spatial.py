@@ -1,0 +1,410 @@
+"""Run a controller (and observer) on a spatial scenario: ``simulate_spatial(spatial(), "nftsmc+do")``.
+
+The Python face of :mod:`uvms.simulation.spatial_kernel`: it resolves the label and the gains
+(per task axis), draws the controller's model and the noise stream from the seed, packs the
+kernel's records and wraps what comes back in a :class:`SpatialResult`.
+
+**Seeds.** As the planar runs: ``SeedSequence(seed)`` spawns two children, the first draws the
+controller's model (:func:`~uvms.scenario.spatial.perturbed_spec`), the second seeds the sensor
+noise; every label on one seed sees the same model error and the same noise.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms.controllers import REGISTRY
+from uvms.controllers.base import axis_values, pack_axes
+from uvms.errors import SimulationDiverged, SimulationInterrupted
+from uvms.model.multibody.system import TASK_ROWS
+from uvms.model.multibody.tables import Tables, compile_spec, work_array
+from uvms.model.thrusters import Allocation, lag_factors
+from uvms.models import ModelSpec
+from uvms.models.spec import THRUSTER_DOFS
+from uvms.observers import DOGains
+from uvms.rng import seed_state
+from uvms.scenario.spatial import SPATIAL_GAINS, SPATIAL_OBSERVER_GAMMA, SpatialScenario, perturbed_spec
+from uvms.simulation import spatial_kernel as SK
+from uvms.simulation.budget import check_memory
+from uvms.simulation.closed_loop import make_label, parse_label
+from uvms.simulation.interrupt import call_interruptibly, stop_flag
+
+__all__ = ["SpatialMetrics", "SpatialResult", "SpatialRun", "pack_spatial", "resolve_spatial", "simulate_spatial"]
+
+Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SpatialRun:
+    """A resolved spatial run: the scenario, the label's parts, the packed gains, the seed."""
+
+    scenario: SpatialScenario
+    controller: str
+    observer: str
+    gains: Array
+    """Packed gains, m × GAIN_SLOTS (one row per task axis)."""
+    gamma: Array
+    """Observer Γ per task axis [kg/s] (zeros without an observer)."""
+    seed: int
+    coupling: bool = True
+
+    @property
+    def label(self) -> str:
+        """``controller`` or ``controller+observer``."""
+        return make_label(self.controller, self.observer)
+
+
+def resolve_spatial(
+    scenario: SpatialScenario,
+    label: str,
+    *,
+    seed: int = 0,
+    gains: Mapping[str, Any] | None = None,
+    observer_gamma: float | Sequence[float] | None = None,
+) -> SpatialRun:
+    """Check the label, the gains (per axis, length m) and the seed; fill in the defaults.
+
+    ``gains`` maps the controller's gain names to one number (every axis) or m numbers; names it
+    leaves out take :data:`~uvms.scenario.spatial.SPATIAL_GAINS`, then the gains type's defaults.
+    ``observer_gamma``: Γ [kg/s], one number or m (default
+    :data:`~uvms.scenario.spatial.SPATIAL_OBSERVER_GAMMA`).
+    """
+    if not isinstance(scenario, SpatialScenario):
+        raise ValueError(f"scenario = {scenario!r}: must be a SpatialScenario")
+    controller, observer = parse_label(label)
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
+    m = scenario.task_dim
+    values = dict(SPATIAL_GAINS.get(controller, {}))
+    if gains is not None:
+        if not isinstance(gains, Mapping):
+            raise ValueError(f"gains = {gains!r}: must be a mapping of gain names to values")
+        values.update(gains)
+    packed = pack_axes(REGISTRY[controller].gains, values, m, f"gains.{controller}")
+    gamma = np.zeros(m)
+    if observer == "do":
+        g = SPATIAL_OBSERVER_GAMMA[:m] if observer_gamma is None else observer_gamma
+        gamma = np.array([DOGains(Gamma=x).Gamma[0] for x in axis_values(g, m, "observer_gamma")])
+    elif observer_gamma is not None:
+        raise ValueError(f"observer_gamma given for a label without an observer ({label!r})")
+    return SpatialRun(scenario, controller, observer, packed, gamma, int(seed))
+
+
+def controller_model(scenario: SpatialScenario, seed: int) -> ModelSpec:
+    """The controller's model for ``seed``: the true spec perturbed by the scenario's uncertainty."""
+    model_seq, _ = np.random.SeedSequence(seed).spawn(2)
+    return perturbed_spec(
+        scenario.spec(), scenario.uncertainty, np.random.default_rng(model_seq), scenario.uncertainty_model
+    )
+
+
+def initial_state(scenario: SpatialScenario, tables: Tables) -> tuple[Array, Array]:
+    """``(q0, v0)``: level, facing north, the joints at the posture, the end-effector on the path at t = 0."""
+    from uvms.model.multibody import algorithms as A
+
+    nq = int(tables.info[0]["nq"])
+    q = np.zeros(nq)
+    q[3] = 1.0
+    q[7:] = scenario.posture
+    work = work_array(tables)
+    A.kinematics(tables.info, tables.bodies, work, q)
+    R = np.empty((3, 3))
+    p = np.empty(3)
+    A.frame_pose(tables.bodies, tables.frames, work, tables.frame_index[scenario.end_effector], R, p)
+    q[:3] = scenario.path_spec().evaluate(0.0)[0, :3] - p
+    return q, np.zeros(int(tables.info[0]["nv"]))
+
+
+def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
+    """The kernel's configuration record (1 × :data:`~uvms.simulation.spatial_kernel.CONFIG`) and the
+    tables of the true model and of the controller's model."""
+    sc = run.scenario
+    spec = sc.spec()
+    true = compile_spec(spec)
+    model = compile_spec(controller_model(sc, run.seed))
+    nq = int(true.info[0]["nq"])
+    nv = int(true.info[0]["nv"])
+    if nv > SK.MAX_NV or len(spec.thrusters) > SK.MAX_THRUSTERS:
+        raise ValueError(
+            f"model {spec.name!r}: nv = {nv}, {len(spec.thrusters)} thrusters; the spatial kernel takes "
+            f"at most {SK.MAX_NV} and {SK.MAX_THRUSTERS}"
+        )
+    m = sc.task_dim
+    C = np.zeros(1, SK.CONFIG)
+    c = C[0]
+    c["dt"] = sc.dt
+    c["n_sub"] = sc.steps_per_control()
+    c["n_ctrl"] = sc.control_samples()
+    c["log_every"] = sc.controls_per_log()
+    c["bound"] = sc.divergence_bound
+    c["nq"] = nq
+    c["nv"] = nv
+    q0, v0 = initial_state(sc, true)
+    c["q0"][:nq] = q0
+    c["v0"][:nv] = v0
+    c["current"] = sc.current()
+    c["tau_ext"][:6] = sc.disturbance
+    c["tau_ext"][6:nv] = sc.joint_disturbance
+    c["noise_on"] = 1 if sc.noise.on else 0
+    c["q_std"][:nv] = sc.noise.q_std(nv)
+    c["v_std"][:nv] = sc.noise.v_std(nv)
+    c["frame"] = true.frame_index[sc.end_effector]
+    c["m"] = m
+    c["rows"][:m] = TASK_ROWS[m]
+    kind, params = sc.path_spec().pack()
+    c["path_kind"] = kind
+    c["path"] = params
+    c["ctrl"] = REGISTRY[run.controller].index
+    c["gains"][:m] = run.gains
+    c["obs_on"] = 1 if run.observer != "none" else 0
+    c["obs_gamma"][:m] = run.gamma
+    c["obs_coupling"] = 1.0 if run.coupling else 0.0
+    c["null_damping"][:6] = sc.null_damping
+    c["null_damping"][6:nv] = sc.joint_damping
+    c["null_stiffness"][:6] = sc.null_stiffness
+    c["null_stiffness"][6:nv] = sc.joint_stiffness
+    c["posture"][:nq] = q0
+    c["hold"] = 1 if sc.roll_pitch_hold else 0
+    c["hold_kp"] = sc.hold_stiffness
+    c["hold_kd"] = sc.hold_damping
+    th = sc.thrusters
+    alloc = Allocation.of(spec, th.allocation)
+    nt = len(spec.thrusters)
+    k = len(alloc.dofs)
+    c["n_thr"] = nt
+    c["n_dof"] = k
+    c["dof_rows"][:k] = [THRUSTER_DOFS["free"].index(d) for d in alloc.dofs]
+    c["method"] = SK.BOUNDED if th.allocation == "bounded" else SK.PSEUDO_INVERSE
+    c["B"][:, :nt] = spec.allocation_matrix()
+    c["Bc"][:k, :nt] = alloc.B
+    c["pinv"][:nt, :k] = alloc.pinv
+    c["H"][:nt, :nt] = alloc.H
+    c["lo"][:nt] = th.thrust_fraction * alloc.lower
+    c["hi"][:nt] = th.thrust_fraction * alloc.upper
+    tc = np.array([t.time_constant if th.time_constant is None else th.time_constant for t in spec.thrusters])
+    decay = lag_factors(tc, sc.dt)
+    c["decay"][:nt] = decay
+    c["mean_gain"][:nt] = np.where(tc > 0.0, (1.0 - decay) * tc / sc.dt, 0.0)
+    c["effort"][:] = np.inf
+    for i, b in enumerate(spec.bodies[1:]):
+        assert b.joint is not None
+        if b.joint.effort is not None:
+            c["effort"][6 + i] = b.joint.effort
+    return C, true, model
+
+
+@dataclass(frozen=True)
+class SpatialMetrics:
+    """What a spatial run measured (the true state, at every RK4 step)."""
+
+    rms: float
+    """RMS of the norm of the task error, ``sqrt(∫ ‖e‖² dt / T)`` [m]."""
+    rms_axes: tuple[float, ...]
+    """RMS of each task axis' error [m]."""
+    e_max: float
+    """Largest ‖e‖ [m]."""
+    thrust_energy: float
+    """``∫ Σ T_i² dt`` [N² s] over the thrusters."""
+    saturation_share: float
+    """Share of the time with any thruster at its limit."""
+    effort_saturation_share: float
+    """Share of the time with any joint torque at its limit."""
+    chattering: float
+    """Total variation of the commanded τ, ``Σ_k Σ_i |τ_i,k − τ_i,k−1|`` [N, N m]."""
+    tau_rms: float
+    """RMS of ‖τ_cmd‖ [N, N m]."""
+    max_roll_pitch_deg: float
+    """Largest |roll| or |pitch| of the vehicle [deg]."""
+    force_gap: float
+    """Largest ‖τ_achieved − τ_cmd‖ at a control sample (lag and saturation) [N, N m]."""
+    completed: bool
+    saturated: bool
+    """Whether ``saturation_share`` exceeds the scenario's ``thrusters.saturation_warning``."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-typed form."""
+        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in self.__dict__.items()}
+
+
+@dataclass(frozen=True)
+class SpatialResult:
+    """One spatial run: its inputs, its decimated log (a :data:`~uvms.simulation.spatial_kernel.LOG`
+    array) and its metrics."""
+
+    run: SpatialRun
+    spec: ModelSpec
+    """The true plant's model (with :attr:`q` it drives a 3-D view)."""
+    log: np.ndarray = field(repr=False)
+    metrics: SpatialMetrics
+    status: str
+    """``completed``, ``diverged`` or ``interrupted``."""
+    t_end: float
+    q_end: Array
+    v_end: Array
+
+    @property
+    def label(self) -> str:
+        """``controller`` or ``controller+observer``."""
+        return self.run.label
+
+    @property
+    def completed(self) -> bool:
+        """Whether the run reached its duration."""
+        return self.status == "completed"
+
+    @property
+    def nq(self) -> int:  # noqa: D102
+        return int(self.q_end.size)
+
+    @property
+    def nv(self) -> int:  # noqa: D102
+        return int(self.v_end.size)
+
+    @property
+    def t(self) -> Array:
+        """Log times [s]."""
+        return np.asarray(self.log["t"])
+
+    @property
+    def q(self) -> Array:
+        """Logged true configuration, rows × nq (``[x, y, z, qw, qx, qy, qz, joints]``)."""
+        return np.asarray(self.log["q"][:, : self.nq])
+
+    @property
+    def v(self) -> Array:
+        """Logged true velocity, rows × nv (``[ν, joint rates]``)."""
+        return np.asarray(self.log["v"][:, : self.nv])
+
+    @property
+    def mu(self) -> Array:
+        """Logged true end-effector position, rows × 3 (earth frame, NED) [m]."""
+        return np.asarray(self.log["mu"])
+
+    @property
+    def mu_d(self) -> Array:
+        """Logged desired end-effector position, rows × 3 [m]."""
+        return np.asarray(self.log["mu_d"])
+
+    @property
+    def error(self) -> Array:
+        """Logged true task error, rows × m [m]."""
+        return np.asarray(self.log["e"][:, : self.run.scenario.task_dim])
+
+    @property
+    def tau_commanded(self) -> Array:
+        """Commanded generalized force, rows × nv."""
+        return np.asarray(self.log["tau_cmd"][:, : self.nv])
+
+    @property
+    def tau_achieved(self) -> Array:
+        """Achieved generalized force (B T on the vehicle, clipped joint torques), rows × nv."""
+        return np.asarray(self.log["tau_ach"][:, : self.nv])
+
+    @property
+    def thrust_commanded(self) -> Array:
+        """Allocated (limited) thrusts, rows × thrusters [N]."""
+        return np.asarray(self.log["thrust_cmd"][:, : len(self.spec.thrusters)])
+
+    @property
+    def thrust(self) -> Array:
+        """Achieved thrusts (after the lag), rows × thrusters [N]."""
+        return np.asarray(self.log["thrust"][:, : len(self.spec.thrusters)])
+
+    @property
+    def roll_pitch_deg(self) -> Array:
+        """Logged roll and pitch, rows × 2 [deg]."""
+        return np.degrees(np.column_stack([self.log["roll"], self.log["pitch"]]))
+
+
+def run_spatial(run: SpatialRun) -> SpatialResult:
+    """Simulate a resolved spatial run (raises as :func:`simulate_spatial` does)."""
+    sc = run.scenario
+    C, true, model = pack_spatial(run)
+    n_rows = math.ceil(sc.control_samples() / sc.controls_per_log())
+    check_memory(
+        n_rows * SK.LOG.itemsize * 1.0,
+        f"the log of {n_rows:,} rows",
+        "shorten the duration, or set a coarser log_period",
+    )
+    log = np.zeros(n_rows, SK.LOG)
+    out = np.zeros(1, SK.OUT)
+    _, seq = np.random.SeedSequence(run.seed).spawn(2)
+    status, _ = call_interruptibly(
+        SK.run,
+        stop_flag(),
+        true.info,
+        true.bodies,
+        true.frames,
+        work_array(true),
+        model.info,
+        model.bodies,
+        model.frames,
+        work_array(model),
+        C,
+        np.zeros(1, SK.WORK),
+        seed_state(seq),
+        log,
+        out,
+    )
+    o = out[0]
+    nq = int(C[0]["nq"])
+    nv = int(C[0]["nv"])
+    m = sc.task_dim
+    T = max(float(o["t_end"]), 1e-300)
+    e2 = o["e2"][:m]
+    sat_share = float(o["sat_time"]) / T
+    metrics = SpatialMetrics(
+        rms=math.sqrt(float(e2.sum()) / T),
+        rms_axes=tuple(float(math.sqrt(x / T)) for x in e2),
+        e_max=float(o["e_max"]),
+        thrust_energy=float(o["thrust_energy"]),
+        saturation_share=sat_share,
+        effort_saturation_share=float(o["effort_sat_time"]) / T,
+        chattering=float(o["tv"][:nv].sum()),
+        tau_rms=math.sqrt(float(o["tau2"]) / T),
+        max_roll_pitch_deg=math.degrees(float(o["max_tilt"])),
+        force_gap=float(o["force_gap"]),
+        completed=status == 0,
+        saturated=sat_share > sc.thrusters.saturation_warning,
+    )
+    result = SpatialResult(
+        run=run,
+        spec=sc.spec(),
+        log=log[: int(o["rows"])],
+        metrics=metrics,
+        status=("completed", "diverged", "interrupted")[status],
+        t_end=float(o["t_end"]),
+        q_end=o["q_end"][:nq].copy(),
+        v_end=o["v_end"][:nv].copy(),
+    )
+    if status == 2:
+        raise SimulationInterrupted(result.t_end, result)
+    if status == 1:
+        raise SimulationDiverged(result.t_end, result.q_end, result.v_end, result)
+    return result
+
+
+def simulate_spatial(
+    scenario: SpatialScenario | None = None,
+    label: str = "nftsmc+do",
+    *,
+    seed: int = 0,
+    gains: Mapping[str, Any] | None = None,
+    observer_gamma: float | Sequence[float] | None = None,
+) -> SpatialResult:
+    """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
+
+    ``scenario`` defaults to :func:`uvms.scenario.spatial`. Raises
+    :class:`~uvms.errors.SimulationDiverged` (carrying the partial :class:`SpatialResult` as
+    ``.result``) if the state leaves the scenario's bound or the controller's model turns
+    singular, and :class:`~uvms.errors.SimulationInterrupted` on Ctrl-C (carrying it too).
+    """
+    if scenario is None:
+        scenario = SpatialScenario()
+    return run_spatial(resolve_spatial(scenario, label, seed=seed, gains=gains, observer_gamma=observer_gamma))

@@ -1,0 +1,776 @@
+"""The compiled spatial closed loop: any model, an m-dimensional end-effector task, thrusters.
+
+One call (:func:`run`) simulates one run with the time loop inside, no Python work and no
+allocation in the loop. Every control period ``T_c`` (zero-order hold):
+
+1. **Sense.** ``q_m``, ``v_m`` = the true state plus Gaussian noise, one fresh standard-normal draw
+   per tangent coordinate from the run's own generator (:mod:`uvms.rng`): position (earth frame),
+   attitude as a small body-frame rotation ``q ⊗ exp(δ/2)``, joints; body-frame velocities and
+   joint rates.
+2. **Control** on the controller's model (its own tables, the perturbed spec, no current): the
+   task-space quantities ``Λ̂, N̂_μ, J, J̄, P_N`` of the end-effector's m task rows at the measured
+   state (:func:`~uvms.model.multibody.algorithms.task_space`), the per-axis sliding-mode law
+   through the controller dispatch, ``F_μ = Λ̂ (μ̈_d + a + K sat(s, Φ)) + N̂_μ − τ̂_dis``, and
+   ``τ = Jᵀ F_μ + P_N τ₀`` with the null-space command ``τ₀ = M̂ (−D v_m − K ∘ dev(q_m, q_ref))`` plus,
+   for a free base, the roll/pitch hold (see :func:`_null_command`).
+3. **Observe**: the disturbance observer (:mod:`uvms.observers.spatial`), explicit Euler over T_c.
+4. **Actuate.** The vehicle's 6 generalized forces (body frame) → thrust allocation (clipped
+   weighted pseudo-inverse, or the bounded least squares) → thrust limits; joint torques clipped
+   to their effort limits. Over the period's RK4 steps each thrust follows its command through a
+   first-order lag (exact decay, averaged over each step); the achieved generalized force is
+   ``B T`` on the vehicle plus the clipped joint torques.
+5. **Plant**: ``T_c / dt`` RK4 steps of the true model's forward dynamics (ABA, faster than
+   CRBA + Cholesky at nv = 10: 9.8 against 11.1 µs on the development machine) under the current
+   and the constant disturbance. A free base's quaternion is integrated on the group: each stage's
+   configuration is ``q ⊕ (c dt) k`` with ``⊕`` the exponential map of :meth:`uvms.Multibody.integrate`
+   (position by ``R(q) ν dt``, quaternion ``q ⊗ exp(ω dt/2)``, then normalised), the RK4 weights
+   applied to the velocities (a Runge-Kutta-Munthe-Kaas step of order 4 to the accuracy here).
+   The metrics accumulate at every RK4 step on the true state.
+
+A state that stops being finite, or leaves ``|q_i|, |v_i| <= bound``, or a singular model stops
+the run as diverged; the last good state, the time and everything accumulated so far are kept.
+``stop[0]`` set by another thread (Ctrl-C, :mod:`uvms.simulation.interrupt`) ends the run as
+interrupted at the start of a control period.
+
+The records (configuration :data:`CONFIG`, accumulators :data:`OUT`, log :data:`LOG`) are NumPy
+structured dtypes composed from each component's own dtype, read by field name (``c["dt"]``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms._jit import jit, jit_inline
+from uvms.controllers import sat, surface
+from uvms.controllers.base import GAIN_SLOTS
+from uvms.model.multibody import algorithms as A
+from uvms.model.thrusters import box_least_squares, clipped_pseudo_inverse
+from uvms.observers import spatial as obs
+from uvms.rng import normal_pair
+from uvms.scenario.paths import SLOTS as PATH_SLOTS
+from uvms.scenario.paths import desired3
+
+__all__ = ["CONFIG", "LOG", "MAX_NQ", "MAX_NV", "MAX_THRUSTERS", "OUT", "STATUS", "compose", "run"]
+
+Array = npt.NDArray[np.float64]
+Table = Any
+"""A structured array of :mod:`uvms.model.multibody.tables` or of this module, read by field name."""
+
+MAX_NV = 16
+"""The largest number of velocity coordinates (6 for a free base + 10 joints)."""
+MAX_NQ = MAX_NV + 1
+MAX_THRUSTERS = 12
+MAX_AXES = obs.MAX_AXES
+STATUS = {"completed": 0, "diverged": 1, "interrupted": 2}
+STOP_POLL = 2000
+"""About how many integration steps pass between looks at the stop flag."""
+PSEUDO_INVERSE, BOUNDED = 0, 1
+
+
+def compose(*parts: np.dtype[Any]) -> np.dtype[Any]:
+    """One record dtype holding every field of ``parts`` (the components' own dtypes), in order."""
+    fields: list[Any] = []
+    for p in parts:
+        assert p.names is not None
+        fields.extend(p.descr)
+    return np.dtype(fields)
+
+
+TIME = np.dtype(
+    [
+        ("dt", np.float64),  # RK4 step [s]
+        ("n_sub", np.int64),  # RK4 steps per control period
+        ("n_ctrl", np.int64),  # control periods in the run
+        ("log_every", np.int64),  # control periods per log row
+        ("bound", np.float64),  # divergence bound on |q_i|, |v_i|
+    ]
+)
+"""The run's clock and its divergence bound."""
+
+PLANT = np.dtype(
+    [
+        ("nq", np.int64),
+        ("nv", np.int64),
+        ("q0", np.float64, (MAX_NQ,)),
+        ("v0", np.float64, (MAX_NV,)),
+        ("current", np.float64, (3,)),  # V_c, earth frame [m/s]
+        ("tau_ext", np.float64, (MAX_NV,)),  # constant disturbance on v's coordinates
+    ]
+)
+"""The true plant's size, initial state and environment."""
+
+SENSORS = np.dtype(
+    [
+        ("noise_on", np.int64),
+        ("q_std", np.float64, (MAX_NV,)),  # tangent coordinates: position, attitude (body), joints
+        ("v_std", np.float64, (MAX_NV,)),  # ν (DVL, gyro) and joint rates
+    ]
+)
+"""Sensor noise standard deviations, per tangent coordinate."""
+
+TASK = np.dtype(
+    [
+        ("frame", np.int64),  # the end-effector frame's index in the model's frames
+        ("m", np.int64),
+        ("rows", np.int64, (MAX_AXES,)),  # rows of [ṗ; ω] the task holds
+        ("path_kind", np.int64),
+        ("path", np.float64, (PATH_SLOTS,)),
+    ]
+)
+"""The task: frame, rows and desired path."""
+
+CONTROLLER = np.dtype(
+    [
+        ("ctrl", np.int64),  # the controller's kernel index (uvms.controllers.CONTROLLERS)
+        ("gains", np.float64, (MAX_AXES, GAIN_SLOTS)),  # packed per task axis
+    ]
+)
+"""The task-space law: which controller, its gains per axis."""
+
+NULL = np.dtype(
+    [
+        ("null_damping", np.float64, (MAX_NV,)),  # D of τ₀ = M̂ (−D v − K dev) [1/s]
+        ("null_stiffness", np.float64, (MAX_NV,)),  # K [1/s²]
+        ("posture", np.float64, (MAX_NQ,)),  # q_ref of dev
+        ("hold", np.int64),  # 1: roll/pitch hold on (free base)
+        ("hold_kp", np.float64),  # [1/s²] per unit of the tilt of the body's down vector
+        ("hold_kd", np.float64),  # [1/s]
+    ]
+)
+"""The null-space command and the roll/pitch hold."""
+
+ACTUATORS = np.dtype(
+    [
+        ("n_thr", np.int64),
+        ("n_dof", np.int64),  # controlled vehicle DOFs (rows of B_c)
+        ("dof_rows", np.int64, (6,)),  # their rows of the body wrench
+        ("method", np.int64),  # PSEUDO_INVERSE, BOUNDED
+        ("B", np.float64, (6, MAX_THRUSTERS)),  # full allocation matrix (body wrench of unit thrusts)
+        ("Bc", np.float64, (6, MAX_THRUSTERS)),  # its controlled rows
+        ("pinv", np.float64, (MAX_THRUSTERS, 6)),  # weighted pseudo-inverse of B_c
+        ("H", np.float64, (MAX_THRUSTERS, MAX_THRUSTERS)),  # B_cᵀ B_c + ε W
+        ("lo", np.float64, (MAX_THRUSTERS,)),  # −max reverse thrust [N]
+        ("hi", np.float64, (MAX_THRUSTERS,)),  # max forward thrust [N]
+        ("decay", np.float64, (MAX_THRUSTERS,)),  # exp(−dt/T_c) per thruster (0: no lag)
+        ("mean_gain", np.float64, (MAX_THRUSTERS,)),  # (1 − decay) T_c / dt: the lag's mean over a step
+        ("effort", np.float64, (MAX_NV,)),  # joint torque limits (inf: none); vehicle rows unused
+    ]
+)
+"""Thrusters (allocation, limits, lag) and the joints' torque limits."""
+
+CONFIG = compose(TIME, PLANT, SENSORS, TASK, CONTROLLER, obs.GAINS, NULL, ACTUATORS)
+"""The spatial kernel's configuration (one record), composed from its components' dtypes."""
+
+OUT = np.dtype(
+    [
+        ("status", np.int64),
+        ("t_end", np.float64),
+        ("rows", np.int64),  # log rows written
+        ("q_end", np.float64, (MAX_NQ,)),
+        ("v_end", np.float64, (MAX_NV,)),
+        ("e2", np.float64, (MAX_AXES,)),  # ∫ e_a² dt, true task error per axis [m² s]
+        ("e_max", np.float64),  # max ‖e‖ [m]
+        ("thrust_energy", np.float64),  # ∫ Σ T_i² dt [N² s]
+        ("sat_time", np.float64),  # time with any thruster at its limit [s]
+        ("effort_sat_time", np.float64),  # time with any joint torque at its limit [s]
+        ("tv", np.float64, (MAX_NV,)),  # Σ_k |τ_k − τ_{k−1}| per coordinate (chattering)
+        ("tau2", np.float64),  # ∫ ‖τ_cmd‖² dt
+        ("max_tilt", np.float64),  # max(|roll|, |pitch|) [rad]
+        ("force_gap", np.float64),  # max ‖τ_achieved − τ_cmd‖ over the samples
+    ]
+)
+"""The accumulators (one record)."""
+
+LOG = np.dtype(
+    [
+        ("t", np.float64),
+        ("q", np.float64, (MAX_NQ,)),
+        ("v", np.float64, (MAX_NV,)),
+        ("mu", np.float64, (3,)),  # true end-effector position, earth frame
+        ("mu_d", np.float64, (3,)),
+        ("e", np.float64, (MAX_AXES,)),  # true task error
+        ("e_meas", np.float64, (MAX_AXES,)),  # measured task error (what the controller saw)
+        ("s", np.float64, (MAX_AXES,)),
+        ("tau_hat", np.float64, (MAX_AXES,)),
+        ("tau_cmd", np.float64, (MAX_NV,)),  # commanded generalized force
+        ("tau_ach", np.float64, (MAX_NV,)),  # achieved: B T (lagged, limited) and clipped joint torques
+        ("thrust_cmd", np.float64, (MAX_THRUSTERS,)),
+        ("thrust", np.float64, (MAX_THRUSTERS,)),
+        ("roll", np.float64),
+        ("pitch", np.float64),
+    ]
+)
+"""One row of the decimated log (taken at the start of a control period)."""
+
+WORK = compose(
+    obs.STATE,
+    np.dtype(
+        [
+            ("alloc_grad", np.float64, (MAX_THRUSTERS,)),
+            ("alloc_free", np.int64, (MAX_THRUSTERS,)),
+            ("alloc_idx", np.int64, (MAX_THRUSTERS,)),
+            ("alloc_L", np.float64, (MAX_THRUSTERS, MAX_THRUSTERS)),
+            ("alloc_y", np.float64, (MAX_THRUSTERS,)),
+            ("alloc_c", np.float64, (MAX_THRUSTERS,)),
+        ]
+    ),
+)
+"""The kernel's state beyond the plant's: the observer's and the bounded allocation's work."""
+
+
+@jit_inline
+def _quat_mul(
+    a0: float, a1: float, a2: float, a3: float, b0: float, b1: float, b2: float, b3: float
+) -> tuple[float, float, float, float]:
+    return (
+        a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
+        a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
+        a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
+        a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0,
+    )
+
+
+@jit_inline
+def _exp_half(x: float, y: float, z: float) -> tuple[float, float, float, float]:
+    """The unit quaternion ``exp([x, y, z]/2)`` of a rotation vector [rad]."""
+    angle = math.sqrt(x * x + y * y + z * z)
+    if angle > 0.0:
+        k = math.sin(0.5 * angle) / angle
+        return math.cos(0.5 * angle), k * x, k * y, k * z
+    return 1.0, 0.0, 0.0, 0.0
+
+
+@jit
+def integrate(base: int, nq: int, nv: int, q: Array, v: Array, dt: float, out: Array) -> None:
+    """``out = q ⊕ v dt``, exactly as :meth:`uvms.Multibody.integrate` (free base: exponential map)."""
+    if base != A.FREE:
+        for i in range(nq):
+            out[i] = q[i] + v[i] * dt
+        return
+    n = math.sqrt(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6])
+    w, x, y, z = q[3] / n, q[4] / n, q[5] / n, q[6] / n
+    R00 = 1 - 2 * (y * y + z * z)
+    R01 = 2 * (x * y - z * w)
+    R02 = 2 * (x * z + y * w)
+    R10 = 2 * (x * y + z * w)
+    R11 = 1 - 2 * (x * x + z * z)
+    R12 = 2 * (y * z - x * w)
+    R20 = 2 * (x * z - y * w)
+    R21 = 2 * (y * z + x * w)
+    R22 = 1 - 2 * (x * x + y * y)
+    out[0] = q[0] + (R00 * v[0] + R01 * v[1] + R02 * v[2]) * dt
+    out[1] = q[1] + (R10 * v[0] + R11 * v[1] + R12 * v[2]) * dt
+    out[2] = q[2] + (R20 * v[0] + R21 * v[1] + R22 * v[2]) * dt
+    d0, d1, d2, d3 = _exp_half(v[3] * dt, v[4] * dt, v[5] * dt)
+    a0, a1, a2, a3 = _quat_mul(w, x, y, z, d0, d1, d2, d3)
+    m = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3)
+    out[3] = a0 / m
+    out[4] = a1 / m
+    out[5] = a2 / m
+    out[6] = a3 / m
+    for i in range(7, nq):
+        out[i] = q[i] + v[i - 1] * dt
+
+
+@jit
+def rk4_step(
+    info: Table,
+    bodies: Table,
+    frames: Table,
+    work: Table,
+    q: Array,
+    v: Array,
+    tau: Array,
+    tau_ext: Array,
+    current: Array,
+    dt: float,
+    q_next: Array,
+    v_next: Array,
+    S: Array,
+    M: Array,
+    f: int,
+    R: Array,
+    p: Array,
+) -> bool:
+    """One RK4 step of the forward dynamics (ABA) from ``(q, v)`` into ``(q_next, v_next)``.
+
+    Stage configurations ``q ⊕ (c dt) k_v`` by :func:`integrate`; ``S`` (8 × max(nq, nv)) is work:
+    rows 0-3 the stage accelerations, 4-6 the stage velocities, 7 the stage configuration; after
+    the call ``S[0]`` is ``v̇(q, v)``. ``R``, ``p`` receive the pose of frame ``f`` at ``q`` (from
+    the first stage's kinematics, computed once). ``False`` if a forward dynamics failed.
+    """
+    i0 = info[0]
+    nq = i0["nq"]
+    nv = i0["nv"]
+    base = i0["base"]
+    a1 = S[0]
+    a2 = S[1]
+    a3 = S[2]
+    a4 = S[3]
+    v2 = S[4]
+    v3 = S[5]
+    v4 = S[6]
+    qs = S[7]
+    ok = A.forward_dynamics_aba(info, bodies, work, q, v, tau, tau_ext, current, a1, M)
+    A.frame_pose(bodies, frames, work, f, R, p)
+    for i in range(nv):
+        v2[i] = v[i] + 0.5 * dt * a1[i]
+    integrate(base, nq, nv, q, v, 0.5 * dt, qs)
+    ok &= A.forward_dynamics_aba(info, bodies, work, qs, v2, tau, tau_ext, current, a2, M)
+    for i in range(nv):
+        v3[i] = v[i] + 0.5 * dt * a2[i]
+    integrate(base, nq, nv, q, v2, 0.5 * dt, qs)
+    ok &= A.forward_dynamics_aba(info, bodies, work, qs, v3, tau, tau_ext, current, a3, M)
+    for i in range(nv):
+        v4[i] = v[i] + dt * a3[i]
+    integrate(base, nq, nv, q, v3, dt, qs)
+    ok &= A.forward_dynamics_aba(info, bodies, work, qs, v4, tau, tau_ext, current, a4, M)
+    for i in range(nv):
+        qs[i] = (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]) / 6.0
+        v_next[i] = v[i] + dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
+    integrate(base, nq, nv, q, qs, dt, q_next)
+    return ok
+
+
+@jit_inline
+def _tilt(q: Array) -> tuple[float, float]:
+    """Roll and pitch [rad] of the unit quaternion ``q[3:7]`` (ZYX Euler angles)."""
+    w, x, y, z = q[3], q[4], q[5], q[6]
+    R20 = 2 * (x * z - y * w)
+    R21 = 2 * (y * z + x * w)
+    R22 = 1 - 2 * (x * x + y * y)
+    return math.atan2(R21, R22), math.asin(max(-1.0, min(1.0, -R20)))
+
+
+@jit
+def _measure(c: Table, rng: npt.NDArray[np.uint64], base: int, q: Array, v: Array, qm: Array, vm: Array) -> None:
+    """The sensors: ``q_m``, ``v_m`` = the true state with noise of ``c["q_std"]``, ``c["v_std"]``."""
+    nq = c["nq"]
+    nv = c["nv"]
+    for i in range(nq):
+        qm[i] = q[i]
+    for i in range(nv):
+        vm[i] = v[i]
+    if c["noise_on"] == 0:
+        return
+    qs = c["q_std"]
+    vs = c["v_std"]
+    nb = 6 if base == A.FREE else 0
+    if base == A.FREE:
+        z0, z1 = normal_pair(rng)
+        z2, z3 = normal_pair(rng)
+        z4, z5 = normal_pair(rng)
+        qm[0] += qs[0] * z0
+        qm[1] += qs[1] * z1
+        qm[2] += qs[2] * z2
+        d0, d1, d2, d3 = _exp_half(qs[3] * z3, qs[4] * z4, qs[5] * z5)
+        a0, a1, a2, a3 = _quat_mul(q[3], q[4], q[5], q[6], d0, d1, d2, d3)
+        qm[3] = a0
+        qm[4] = a1
+        qm[5] = a2
+        qm[6] = a3
+    off = nq - nv  # 1 for a free base (the quaternion's extra coordinate)
+    for i in range(nb, nv, 2):
+        z0, z1 = normal_pair(rng)
+        qm[i + off] += qs[i] * z0
+        if i + 1 < nv:
+            qm[i + 1 + off] += qs[i + 1] * z1
+    for i in range(0, nv, 2):
+        z0, z1 = normal_pair(rng)
+        vm[i] += vs[i] * z0
+        if i + 1 < nv:
+            vm[i + 1] += vs[i + 1] * z1
+
+
+@jit
+def _null_command(c: Table, base: int, qm: Array, vm: Array, tau0: Array) -> None:
+    """The null-space acceleration ``a₀ = −D v_m − K ∘ dev(q_m, q_ref)`` plus the roll/pitch hold.
+
+    Into ``tau0`` (nv); the kernel makes it the command ``τ₀ = M̂ a₀`` (inertia-weighted, so that
+    the gains are rates [1/s, 1/s²] whatever a coordinate's inertia: the Alpha arm's wrist has
+    1e-4 kg m², its vehicle 30 kg with added mass, and a damping in N m s/rad fit for one is
+    unstable at the control period, or idle, for the other).
+
+    ``dev`` of a free base: the position error ``Rᵀ (p − p_ref)`` in body axes and the attitude
+    error ``2 sign(w) vec(q_ref⁻¹ ⊗ q)`` (a rotation vector, small-angle exact, no singularity
+    short of a half turn); of joints ``q_j − q_j,ref``. The **roll/pitch hold** (``c["hold"]``)
+    acts on the tilt of the body's down axis ``d = Rᵀ e_z`` (earth's down in body axes, ``(0, 0, 1)``
+    when level): roll ``−k_p d_y − k_d p``, pitch ``k_p d_x − k_d q`` (like a metacentric restoring
+    moment, ``−k_p sin φ`` for a pure roll φ; defined at any attitude). It is part of τ₀, before
+    the projection, so that it acts in the task's null space.
+    """
+    nv = c["nv"]
+    nq = c["nq"]
+    D = c["null_damping"]
+    K = c["null_stiffness"]
+    r = c["posture"]
+    for i in range(nv):
+        tau0[i] = -D[i] * vm[i]
+    if base == A.FREE:
+        w, x, y, z = qm[3], qm[4], qm[5], qm[6]
+        n = math.sqrt(w * w + x * x + y * y + z * z)
+        w, x, y, z = w / n, x / n, y / n, z / n
+        R00 = 1 - 2 * (y * y + z * z)
+        R01 = 2 * (x * y - z * w)
+        R02 = 2 * (x * z + y * w)
+        R10 = 2 * (x * y + z * w)
+        R11 = 1 - 2 * (x * x + z * z)
+        R12 = 2 * (y * z - x * w)
+        R20 = 2 * (x * z - y * w)
+        R21 = 2 * (y * z + x * w)
+        R22 = 1 - 2 * (x * x + y * y)
+        dx = qm[0] - r[0]
+        dy = qm[1] - r[1]
+        dz = qm[2] - r[2]
+        tau0[0] -= K[0] * (R00 * dx + R10 * dy + R20 * dz)
+        tau0[1] -= K[1] * (R01 * dx + R11 * dy + R21 * dz)
+        tau0[2] -= K[2] * (R02 * dx + R12 * dy + R22 * dz)
+        e0, e1, e2, e3 = _quat_mul(r[3], -r[4], -r[5], -r[6], w, x, y, z)
+        sg = 2.0 if e0 >= 0.0 else -2.0
+        tau0[3] -= K[3] * sg * e1
+        tau0[4] -= K[4] * sg * e2
+        tau0[5] -= K[5] * sg * e3
+        if c["hold"] == 1:
+            tau0[3] += -c["hold_kp"] * R21 - c["hold_kd"] * vm[3]
+            tau0[4] += c["hold_kp"] * R20 - c["hold_kd"] * vm[4]
+        for i in range(7, nq):
+            tau0[i - 1] -= K[i - 1] * (qm[i] - r[i])
+    else:
+        for i in range(nv):
+            tau0[i] -= K[i] * (qm[i] - r[i])
+
+
+@jit_inline
+def _inertia_weighted(L: Array, nv: int, a: Array, y: Array) -> None:
+    """``a ← M̂ a = L Lᵀ a`` with ``L`` the Cholesky factor of the model's M̂ (lower triangle)."""
+    for i in range(nv):
+        t = 0.0
+        for j in range(i, nv):
+            t += L[j, i] * a[j]
+        y[i] = t
+    for i in range(nv):
+        t = 0.0
+        for j in range(i + 1):
+            t += L[i, j] * y[j]
+        a[i] = t
+
+
+@jit
+def _allocate(c: Table, wk: Table, nvb: int, tau: Array, T_cmd: Array, tau6: Array) -> bool:
+    """Thrusts ``T_cmd`` for the vehicle's generalized force ``tau[:6]``; whether any is at a limit."""
+    nt = c["n_thr"]
+    k = c["n_dof"]
+    for j in range(k):
+        tau6[j] = tau[c["dof_rows"][j]]
+    pinv = c["pinv"][:nt, :k]
+    lo = c["lo"][:nt]
+    hi = c["hi"][:nt]
+    clipped_pseudo_inverse(pinv, lo, hi, tau6[:k], T_cmd)
+    at_limit = False
+    for i in range(nt):
+        if T_cmd[i] >= hi[i] or T_cmd[i] <= lo[i]:
+            at_limit = True
+    if at_limit and c["method"] == BOUNDED:
+        cv = wk["alloc_c"][:nt]
+        Bc = c["Bc"]
+        for i in range(nt):
+            s = 0.0
+            for j in range(k):
+                s += Bc[j, i] * tau6[j]
+            cv[i] = s
+        box_least_squares(
+            c["H"][:nt, :nt],
+            cv,
+            lo,
+            hi,
+            T_cmd,
+            wk["alloc_grad"][:nt],
+            wk["alloc_free"][:nt],
+            wk["alloc_idx"][:nt],
+            wk["alloc_L"][:nt, :nt],
+            wk["alloc_y"][:nt],
+            10 * nt + 20,
+        )
+        at_limit = False
+        for i in range(nt):
+            if T_cmd[i] >= hi[i] or T_cmd[i] <= lo[i]:
+                at_limit = True
+    return at_limit
+
+
+@jit
+def run(
+    info: Table,
+    bodies: Table,
+    frames: Table,
+    work: Table,
+    m_info: Table,
+    m_bodies: Table,
+    m_frames: Table,
+    m_work: Table,
+    config: Table,
+    state: Table,
+    rng: npt.NDArray[np.uint64],
+    log: Table,
+    out: Table,
+    stop: npt.NDArray[np.int64],
+) -> int:
+    """Simulate one run; returns its status (0 completed, 1 diverged, 2 interrupted).
+
+    ``info, bodies, frames`` are the true model's tables and ``work`` its work array;
+    ``m_*`` the controller's model's. ``config`` is one :data:`CONFIG` record array (1 row),
+    ``state`` one :data:`WORK` row, ``rng`` the run's generator state (advanced in place), ``log``
+    an array of :data:`LOG` rows (as many as it has room for), ``out`` one :data:`OUT` row.
+    ``stop[0]`` set by another thread ends the run as interrupted at the next look.
+    """
+    c = config[0]
+    o = out[0]
+    wk = state[0]
+    i0 = info[0]
+    base = i0["base"]
+    nvb = i0["nv_base"]
+    dt = c["dt"]
+    n_sub = c["n_sub"]
+    n_ctrl = c["n_ctrl"]
+    log_every = c["log_every"]
+    bound = c["bound"]
+    nq = c["nq"]
+    nv = c["nv"]
+    m = c["m"]
+    f_ee = c["frame"]
+    rows = c["rows"][:m]
+    Tc = dt * n_sub
+    poll = max(1, STOP_POLL // n_sub)
+    current = c["current"]
+    no_current = np.zeros(3)
+    tau_ext = c["tau_ext"][:nv]
+    ctrl = c["ctrl"]
+    G = c["gains"]
+    nt = c["n_thr"]
+    B = c["B"]
+    effort = c["effort"]
+    decay = c["decay"]
+    mean_gain = c["mean_gain"]
+    kind = c["path_kind"]
+    path = c["path"]
+    # Work arrays, once before the loop.
+    q = c["q0"][:nq].copy()
+    v = c["v0"][:nv].copy()
+    q_next = np.empty(nq)
+    v_next = np.empty(nv)
+    qm = np.empty(nq)
+    vm = np.empty(nv)
+    S = np.empty((8, max(nq, nv)))
+    Mw = np.empty((max(nv, 6), max(nv, 6)))
+    Lam = np.empty((m, m))
+    Nmu = np.empty(m)
+    J = np.empty((m, nv))
+    Jbar = np.empty((nv, m))
+    PN = np.empty((nv, nv))
+    Y = np.empty((nv, 6))
+    Aw = np.empty((6, 6))
+    nw = np.empty(nv)
+    J6 = np.empty((6, nv))
+    jdv = np.empty(6)
+    Rw = np.empty((3, 3))
+    pw = np.empty(3)
+    mu_dot = np.empty(m)
+    acc = np.empty(m)
+    e = np.empty(m)
+    s = np.empty(m)
+    ds = np.empty(m)
+    F = np.empty(m)
+    tau_hat = np.empty(m)
+    ow = np.empty(m)
+    oy = np.empty(nv)
+    tau0 = np.empty(nv)
+    tau_cmd = np.empty(nv)
+    tau_prev = np.empty(nv)
+    tau_app = np.empty(nv)  # the generalized force the plant gets over one RK4 step
+    tau6 = np.empty(6)
+    T_cmd = np.zeros(nt)
+    T = np.zeros(nt)
+    T_step = np.zeros(nt)
+    et = np.empty(m)
+
+    o["status"] = 0
+    o["e_max"] = 0.0
+    o["thrust_energy"] = 0.0
+    o["sat_time"] = 0.0
+    o["effort_sat_time"] = 0.0
+    o["tau2"] = 0.0
+    o["max_tilt"] = 0.0
+    o["force_gap"] = 0.0
+    for a in range(MAX_AXES):
+        o["e2"][a] = 0.0
+    for i in range(MAX_NV):
+        o["tv"][i] = 0.0
+    status = 0
+    n_rows = 0
+    t = 0.0
+    for k in range(n_ctrl):
+        t = k * Tc
+        if k % poll == 0 and stop[0] != 0:
+            status = 2
+            break
+        # 1. Sensors.
+        _measure(c, rng, base, q, v, qm, vm)
+        # 2. The controller's model at the measured state (it knows neither current nor disturbance).
+        if not A.task_space(
+            m_info, m_bodies, m_frames, m_work, qm, vm, no_current, f_ee, rows,
+            Lam, Nmu, J, Jbar, PN, Mw, Y, Aw, nw, J6, jdv,
+        ):  # fmt: skip
+            status = 1
+            break
+        A.frame_pose(m_bodies, m_frames, m_work, f_ee, Rw, pw)
+        d = desired3(kind, path, t)
+        for a in range(m):
+            sm = 0.0
+            for i in range(nv):
+                sm += J[a, i] * vm[i]
+            mu_dot[a] = sm
+        if k == 0:
+            obs.init(c, wk, mu_dot, m)
+        obs.estimate(c, wk, mu_dot, m, tau_hat)
+        for a in range(m):
+            r = rows[a]
+            g = (G[a, 0], G[a, 1], G[a, 2], G[a, 3], G[a, 4], G[a, 5], G[a, 6], G[a, 7])
+            e[a] = d[r] - pw[r]
+            s[a], eq, ds[a] = surface(ctrl, g, e[a], d[3 + r] - mu_dot[a])
+            acc[a] = d[6 + r] + eq + g[0] * sat(s[a], g[1])
+        for a in range(m):
+            sm = Nmu[a] - tau_hat[a]
+            for b in range(m):
+                sm += Lam[a, b] * acc[b]
+            F[a] = sm
+        _null_command(c, base, qm, vm, tau0)
+        _inertia_weighted(Mw, nv, tau0, nw)
+        for i in range(nv):
+            sm = 0.0
+            for a in range(m):
+                sm += J[a, i] * F[a]
+            for j in range(nv):
+                sm += PN[i, j] * tau0[j]
+            tau_cmd[i] = sm
+        # 3. Observer.
+        obs.step(c, wk, Tc, F, tau_hat, Nmu, J, Y, s, ds, m, nv, ow, oy)
+        # 4. Actuation: thrusters for the vehicle, clipped torques for the joints.
+        at_limit = False
+        if nt > 0:
+            at_limit = _allocate(c, wk, nvb, tau_cmd, T_cmd, tau6)
+        else:
+            for i in range(nvb):
+                tau_app[i] = tau_cmd[i]
+        effort_limit = False
+        for i in range(nvb, nv):
+            ti = tau_cmd[i]
+            if ti >= effort[i]:
+                ti = effort[i]
+                effort_limit = True
+            elif ti <= -effort[i]:
+                ti = -effort[i]
+                effort_limit = True
+            tau_app[i] = ti
+        if at_limit:
+            o["sat_time"] += Tc
+        if effort_limit:
+            o["effort_sat_time"] += Tc
+        if k > 0:
+            for i in range(nv):
+                o["tv"][i] += abs(tau_cmd[i] - tau_prev[i])
+        for i in range(nv):
+            tau_prev[i] = tau_cmd[i]
+            o["tau2"] += tau_cmd[i] * tau_cmd[i] * Tc
+        logging = k % log_every == 0 and n_rows < log.shape[0]
+        # 5. Plant.
+        for j in range(n_sub):
+            tj = t + j * dt
+            if nt > 0:
+                energy = 0.0
+                for i in range(nt):
+                    T_step[i] = T_cmd[i] + (T[i] - T_cmd[i]) * mean_gain[i]
+                    T[i] = T_cmd[i] + (T[i] - T_cmd[i]) * decay[i]
+                    energy += T_step[i] * T_step[i]
+                o["thrust_energy"] += energy * dt
+                for r in range(6):
+                    sm = 0.0
+                    for i in range(nt):
+                        sm += B[r, i] * T_step[i]
+                    tau_app[r] = sm
+            if j == 0:
+                gap = 0.0
+                for i in range(nv):
+                    gap += (tau_app[i] - tau_cmd[i]) ** 2
+                o["force_gap"] = max(o["force_gap"], math.sqrt(gap))
+            ok = rk4_step(
+                info, bodies, frames, work, q, v, tau_app, tau_ext, current, dt, q_next, v_next, S, Mw,
+                f_ee, Rw, pw,
+            )  # fmt: skip
+            # pw: the true end-effector at q, for the error metrics
+            if j > 0:
+                d = desired3(kind, path, tj)
+            en = 0.0
+            for a in range(m):
+                r = rows[a]
+                et[a] = d[r] - pw[r]
+                o["e2"][a] += et[a] * et[a] * dt
+                en += et[a] * et[a]
+            o["e_max"] = max(o["e_max"], math.sqrt(en))
+            if base == A.FREE:
+                roll, pitch = _tilt(q)
+                o["max_tilt"] = max(o["max_tilt"], abs(roll), abs(pitch))
+            else:
+                roll, pitch = 0.0, 0.0
+            if j == 0 and logging:
+                row = log[n_rows]
+                row["t"] = t
+                for i in range(nq):
+                    row["q"][i] = q[i]
+                for i in range(nv):
+                    row["v"][i] = v[i]
+                    row["tau_cmd"][i] = tau_cmd[i]
+                    row["tau_ach"][i] = tau_app[i]
+                for i in range(3):
+                    row["mu"][i] = pw[i]
+                    row["mu_d"][i] = d[i]
+                for a in range(m):
+                    row["e"][a] = et[a]
+                    row["e_meas"][a] = e[a]
+                    row["s"][a] = s[a]
+                    row["tau_hat"][a] = tau_hat[a]
+                for i in range(nt):
+                    row["thrust_cmd"][i] = T_cmd[i]
+                    row["thrust"][i] = T_step[i]
+                row["roll"] = roll
+                row["pitch"] = pitch
+                n_rows += 1
+            for i in range(nq):
+                if not abs(q_next[i]) <= bound:
+                    ok = False
+            for i in range(nv):
+                if not abs(v_next[i]) <= bound:
+                    ok = False
+            if not ok:  # keep the last good state
+                status = 1
+                t = tj
+                break
+            for i in range(nq):
+                q[i] = q_next[i]
+            for i in range(nv):
+                v[i] = v_next[i]
+        if status != 0:
+            break
+    if status == 0:
+        t = n_ctrl * Tc
+    o["status"] = status
+    o["t_end"] = t
+    o["rows"] = n_rows
+    for i in range(nq):
+        o["q_end"][i] = q[i]
+    for i in range(nv):
+        o["v_end"][i] = v[i]
+    return status
