@@ -7,8 +7,13 @@ inputs), so that both see the same machine load; each figure is the minimum over
 the ratio is printed. Beside them, the very same kernel executed as plain Python
 (``NUMBA_DISABLE_JIT=1``, in a subprocess, on a 0.2 s horizon) as the baseline.
 
-``--json`` prints ``{"us_per_step": {label: value}, "c_us_per_step": ..., "ratio_to_c": ...}``.
-Targets: ``nftsmc+do`` at most 1.5x the C yardstick (goal 1.2x), and at most 2.5 µs per step.
+Beside the planar figure, the spatial one: ``nftsmc+do`` on :func:`uvms.scenario.spatial_scenario`
+(``bluerov2-heavy-alpha``, nv = 10, m = 3, 8 thrusters with allocation and lag, the observer, RK4
+at 2 ms with control every 10 ms), in µs per RK4 step, min of the same rounds.
+
+``--json`` prints ``{"us_per_step": {label: value}, "c_us_per_step": ..., "ratio_to_c": ...,
+"spatial_us_per_step": ...}``. Targets: ``nftsmc+do`` at most 1.5x the C yardstick (goal 1.2x),
+and at most 2.5 µs per step; the spatial step at most 15 µs.
 """
 
 from __future__ import annotations
@@ -65,6 +70,36 @@ def kernel_timer(label: str, duration: float) -> Callable[[], tuple[float, float
     return once
 
 
+def spatial_timer(duration: float) -> Callable[[], float]:
+    """A function that runs the spatial kernel once (``nftsmc+do``, seed 0): µs per RK4 step."""
+    from uvms.model.multibody.tables import work_array
+    from uvms.rng import seed_state
+    from uvms.scenario import spatial
+    from uvms.simulation import spatial_kernel as SK
+    from uvms.simulation.spatial import pack_spatial, resolve_spatial
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        run = resolve_spatial(spatial(duration=duration), PAPER, seed=0)
+    sc = run.scenario
+    C, true, model = pack_spatial(run)
+    log = np.zeros(sc.control_samples() // sc.controls_per_log() + 1, SK.LOG)
+    out = np.zeros(1, SK.OUT)
+    stop = np.zeros(1, np.int64)
+    steps = sc.control_samples() * sc.steps_per_control()
+    tables = (true.info, true.bodies, true.frames, work_array(true))
+    tables += (model.info, model.bodies, model.frames, work_array(model))
+
+    def once() -> float:
+        state = np.zeros(1, SK.WORK)
+        t0 = time.perf_counter()
+        SK.run(*tables, C, state, seed_state(0), log, out, stop)
+        return (time.perf_counter() - t0) / steps * 1e6
+
+    once()  # compile or load the cache
+    return once
+
+
 def kernel_us_per_step(label: str, duration: float, repeats: int) -> float:
     """Best µs per step of ``repeats`` kernel calls (the interpreted baseline uses it too)."""
     once = kernel_timer(label, duration)
@@ -93,8 +128,10 @@ def measure(labels: tuple[str, ...], duration: float, rounds: int, c: Yardstick 
     """
     timers = {label: kernel_timer(label, duration) for label in labels}
     paper = kernel_timer(PAPER, 200.0)
-    best = {name: float("inf") for name in (*labels, "paper", "paper_cpu", "c", "c_cpu")}
+    spatial = spatial_timer(10.0 if duration < 200.0 else 60.0)
+    best = {name: float("inf") for name in (*labels, "paper", "paper_cpu", "c", "c_cpu", "spatial")}
     for _ in range(rounds):
+        best["spatial"] = min(best["spatial"], spatial())
         for label, once in timers.items():
             best[label] = min(best[label], once()[0])
         wall, cpu = paper()
@@ -142,6 +179,7 @@ def main() -> None:
             "c_compiler": yardstick.compiler if yardstick is not None else None,
             "rounds": rounds,
             "interpreted_us_per_step": {PAPER: interpreted},
+            "spatial_us_per_step": best["spatial"],
         }
         print(json.dumps(figures))
         return
@@ -157,6 +195,10 @@ def main() -> None:
         print(f"  ratio         {ratio:7.2f}x  (CPU time {cpu_ratio:.2f}x; target <= 1.5x, goal 1.2x)")
     else:
         print(f"  {c}")
+    print(
+        f"the spatial scenario ({PAPER}, bluerov2-heavy-alpha: nv = 10, m = 3, 8 thrusters, RK4 at 2 ms):\n"
+        f"  Numba kernel  {best['spatial']:7.3f} µs/step  (target <= 15)"
+    )
     if interpreted is not None:
         print(
             f"  {PAPER} interpreted (same kernel, NUMBA_DISABLE_JIT=1): {interpreted:8.1f} µs/step "

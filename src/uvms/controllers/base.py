@@ -125,7 +125,9 @@ def pack_axes(gains_type: type, values: Mapping[str, Any], m: int, where: str) -
     known = [f.name for f in dataclasses.fields(gains_type)]
     unknown = [k for k in values if k not in known]
     if unknown:
-        raise ValueError(f"{where}.{unknown[0]}: not a gain of {gains_type.__name__} (it has {', '.join(known)})")
+        raise ValueError(
+            f"{where}.{unknown[0]}: not a gain of {gains_type.__name__} (it has {', '.join(known)})"
+        )
     axes = per_axis_fields(gains_type)
     per = {n: axis_values(values[n], m, f"{where}.{n}") for n in axes if n in values}
     scalars = {n: v for n, v in values.items() if n not in axes}

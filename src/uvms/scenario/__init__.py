@@ -46,8 +46,12 @@ __all__ = [
     "Noise",
     "NullSpace",
     "Scenario",
+    "SensorNoise",
+    "SpatialScenario",
+    "ThrusterSettings",
     "Trajectory",
     "paper",
+    "spatial",
 ]
 
 Five = tuple[float, float, float, float, float]
@@ -376,3 +380,11 @@ def paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) ->
     :class:`Scenario` field.
     """
     return Scenario(noise=Noise.preset(noise), uncertainty=uncertainty, **changes)
+
+
+from uvms.scenario.spatial_scenario import (  # noqa: E402 - the spatial counterpart, after the planar names
+    SensorNoise,
+    SpatialScenario,
+    ThrusterSettings,
+    spatial,
+)

@@ -5,7 +5,7 @@ The Python face of :mod:`uvms.simulation.spatial_kernel`: it resolves the label 
 kernel's records and wraps what comes back in a :class:`SpatialResult`.
 
 **Seeds.** As the planar runs: ``SeedSequence(seed)`` spawns two children, the first draws the
-controller's model (:func:`~uvms.scenario.spatial.perturbed_spec`), the second seeds the sensor
+controller's model (:func:`~uvms.scenario.spatial_scenario.perturbed_spec`), the second seeds the sensor
 noise; every label on one seed sees the same model error and the same noise.
 """
 
@@ -29,13 +29,26 @@ from uvms.models import ModelSpec
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import DOGains
 from uvms.rng import seed_state
-from uvms.scenario.spatial import SPATIAL_GAINS, SPATIAL_OBSERVER_GAMMA, SpatialScenario, perturbed_spec
+from uvms.scenario.spatial_scenario import (
+    SPATIAL_GAINS,
+    SPATIAL_OBSERVER_GAMMA,
+    SpatialScenario,
+    perturbed_spec,
+)
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
 from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 
-__all__ = ["SpatialMetrics", "SpatialResult", "SpatialRun", "pack_spatial", "resolve_spatial", "simulate_spatial"]
+__all__ = [
+    "SpatialMetrics",
+    "SpatialResult",
+    "SpatialRun",
+    "pack_spatial",
+    "resolve_spatial",
+    "run_spatial",
+    "simulate_spatial",
+]
 
 Array = npt.NDArray[np.float64]
 
@@ -71,9 +84,9 @@ def resolve_spatial(
     """Check the label, the gains (per axis, length m) and the seed; fill in the defaults.
 
     ``gains`` maps the controller's gain names to one number (every axis) or m numbers; names it
-    leaves out take :data:`~uvms.scenario.spatial.SPATIAL_GAINS`, then the gains type's defaults.
+    leaves out take :data:`~uvms.scenario.spatial_scenario.SPATIAL_GAINS`, then the gains type's defaults.
     ``observer_gamma``: Γ [kg/s], one number or m (default
-    :data:`~uvms.scenario.spatial.SPATIAL_OBSERVER_GAMMA`).
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`).
     """
     if not isinstance(scenario, SpatialScenario):
         raise ValueError(f"scenario = {scenario!r}: must be a SpatialScenario")
@@ -105,7 +118,7 @@ def controller_model(scenario: SpatialScenario, seed: int) -> ModelSpec:
 
 
 def initial_state(scenario: SpatialScenario, tables: Tables) -> tuple[Array, Array]:
-    """``(q0, v0)``: level, facing north, the joints at the posture, the end-effector on the path at t = 0."""
+    """``(q0, v0)``: level, facing north, at rest, the joints at the posture, the end-effector on the path."""
     from uvms.model.multibody import algorithms as A
 
     nq = int(tables.info[0]["nq"])
@@ -121,13 +134,29 @@ def initial_state(scenario: SpatialScenario, tables: Tables) -> tuple[Array, Arr
     return q, np.zeros(int(tables.info[0]["nv"]))
 
 
+def _trimmed(model: Tables, true: Tables) -> Tables:
+    """The controller's model with the true weight and buoyancy of every body.
+
+    A vehicle is weighed and trimmed before it dives: its restoring forces are known, while its
+    inertia, added mass and damping carry the parameter error. (A 20 % mass error read as a weight
+    error would put 27 N of phantom weight on a neutrally buoyant BlueROV2 Heavy.)
+    """
+    bodies = model.bodies.copy()
+    bodies["weight"] = true.bodies["weight"]
+    bodies["buoyancy"] = true.bodies["buoyancy"]
+    bodies.setflags(write=False)
+    return Tables(model.info, bodies, model.frames, model.frame_index)
+
+
 def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
-    """The kernel's configuration record (1 × :data:`~uvms.simulation.spatial_kernel.CONFIG`) and the
-    tables of the true model and of the controller's model."""
+    """The kernel's configuration and the tables of the true model and of the controller's model.
+
+    The configuration is one :data:`~uvms.simulation.spatial_kernel.CONFIG` record (an array of 1).
+    """
     sc = run.scenario
     spec = sc.spec()
     true = compile_spec(spec)
-    model = compile_spec(controller_model(sc, run.seed))
+    model = _trimmed(compile_spec(controller_model(sc, run.seed)), true)
     nq = int(true.info[0]["nq"])
     nv = int(true.info[0]["nv"])
     if nv > SK.MAX_NV or len(spec.thrusters) > SK.MAX_THRUSTERS:
@@ -160,6 +189,7 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     kind, params = sc.path_spec().pack()
     c["path_kind"] = kind
     c["path"] = params
+    c["control"] = 1
     c["ctrl"] = REGISTRY[run.controller].index
     c["gains"][:m] = run.gains
     c["obs_on"] = 1 if run.observer != "none" else 0
@@ -169,6 +199,8 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["null_damping"][6:nv] = sc.joint_damping
     c["null_stiffness"][:6] = sc.null_stiffness
     c["null_stiffness"][6:nv] = sc.joint_stiffness
+    c["null_integral"][:6] = sc.null_integral
+    c["null_bias"] = 1 if sc.null_bias else 0
     c["posture"][:nq] = q0
     c["hold"] = 1 if sc.roll_pitch_hold else 0
     c["hold_kp"] = sc.hold_stiffness
@@ -234,8 +266,11 @@ class SpatialMetrics:
 
 @dataclass(frozen=True)
 class SpatialResult:
-    """One spatial run: its inputs, its decimated log (a :data:`~uvms.simulation.spatial_kernel.LOG`
-    array) and its metrics."""
+    """One spatial run: its inputs, its decimated log and its metrics.
+
+    The log is an array of :data:`~uvms.simulation.spatial_kernel.LOG` records; the properties
+    below slice it to the model's sizes.
+    """
 
     run: SpatialRun
     spec: ModelSpec
@@ -319,7 +354,9 @@ class SpatialResult:
     @property
     def roll_pitch_deg(self) -> Array:
         """Logged roll and pitch, rows × 2 [deg]."""
-        return np.degrees(np.column_stack([self.log["roll"], self.log["pitch"]]))
+        return np.asarray(
+            np.degrees(np.column_stack([self.log["roll"], self.log["pitch"]])), dtype=np.float64
+        )
 
 
 def run_spatial(run: SpatialRun) -> SpatialResult:
@@ -400,11 +437,13 @@ def simulate_spatial(
 ) -> SpatialResult:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
 
-    ``scenario`` defaults to :func:`uvms.scenario.spatial`. Raises
+    ``scenario`` defaults to :func:`uvms.scenario.spatial_scenario`. Raises
     :class:`~uvms.errors.SimulationDiverged` (carrying the partial :class:`SpatialResult` as
     ``.result``) if the state leaves the scenario's bound or the controller's model turns
     singular, and :class:`~uvms.errors.SimulationInterrupted` on Ctrl-C (carrying it too).
     """
     if scenario is None:
         scenario = SpatialScenario()
-    return run_spatial(resolve_spatial(scenario, label, seed=seed, gains=gains, observer_gamma=observer_gamma))
+    return run_spatial(
+        resolve_spatial(scenario, label, seed=seed, gains=gains, observer_gamma=observer_gamma)
+    )

@@ -11,7 +11,8 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    task-space quantities ``Λ̂, N̂_μ, J, J̄, P_N`` of the end-effector's m task rows at the measured
    state (:func:`~uvms.model.multibody.algorithms.task_space`), the per-axis sliding-mode law
    through the controller dispatch, ``F_μ = Λ̂ (μ̈_d + a + K sat(s, Φ)) + N̂_μ − τ̂_dis``, and
-   ``τ = Jᵀ F_μ + P_N τ₀`` with the null-space command ``τ₀ = M̂ (−D v_m − K ∘ dev(q_m, q_ref))`` plus,
+   ``τ = Jᵀ F_μ + P_N τ₀`` with the null-space command
+   ``τ₀ = M̂ (−D v_m − K ∘ dev − K_i ∘ ∫ dev dt) + n̂`` plus,
    for a free base, the roll/pitch hold (see :func:`_null_command`).
 3. **Observe**: the disturbance observer (:mod:`uvms.observers.spatial`), explicit Euler over T_c.
 4. **Actuate.** The vehicle's 6 generalized forces (body frame) → thrust allocation (clipped
@@ -125,6 +126,7 @@ TASK = np.dtype(
 
 CONTROLLER = np.dtype(
     [
+        ("control", np.int64),  # 1: closed loop; 0: no command at all (the plant alone, for tests)
         ("ctrl", np.int64),  # the controller's kernel index (uvms.controllers.CONTROLLERS)
         ("gains", np.float64, (MAX_AXES, GAIN_SLOTS)),  # packed per task axis
     ]
@@ -135,6 +137,8 @@ NULL = np.dtype(
     [
         ("null_damping", np.float64, (MAX_NV,)),  # D of τ₀ = M̂ (−D v − K dev) [1/s]
         ("null_stiffness", np.float64, (MAX_NV,)),  # K [1/s²]
+        ("null_integral", np.float64, (MAX_NV,)),  # K_i [1/s³]
+        ("null_bias", np.int64),  # 1: τ₀ also holds the model's bias forces n̂
         ("posture", np.float64, (MAX_NQ,)),  # q_ref of dev
         ("hold", np.int64),  # 1: roll/pitch hold on (free base)
         ("hold_kp", np.float64),  # [1/s²] per unit of the tilt of the body's down vector
@@ -210,6 +214,7 @@ WORK = compose(
     obs.STATE,
     np.dtype(
         [
+            ("null_int", np.float64, (MAX_NV,)),  # ∫ dev dt of the null-space command
             ("alloc_grad", np.float64, (MAX_THRUSTERS,)),
             ("alloc_free", np.int64, (MAX_THRUSTERS,)),
             ("alloc_idx", np.int64, (MAX_THRUSTERS,)),
@@ -347,7 +352,9 @@ def _tilt(q: Array) -> tuple[float, float]:
 
 
 @jit
-def _measure(c: Table, rng: npt.NDArray[np.uint64], base: int, q: Array, v: Array, qm: Array, vm: Array) -> None:
+def _measure(
+    c: Table, rng: npt.NDArray[np.uint64], base: int, q: Array, v: Array, qm: Array, vm: Array
+) -> None:
     """The sensors: ``q_m``, ``v_m`` = the true state with noise of ``c["q_std"]``, ``c["v_std"]``."""
     nq = c["nq"]
     nv = c["nv"]
@@ -387,13 +394,18 @@ def _measure(c: Table, rng: npt.NDArray[np.uint64], base: int, q: Array, v: Arra
 
 
 @jit
-def _null_command(c: Table, base: int, qm: Array, vm: Array, tau0: Array) -> None:
-    """The null-space acceleration ``a₀ = −D v_m − K ∘ dev(q_m, q_ref)`` plus the roll/pitch hold.
+def _null_command(
+    c: Table, wk: Table, Tc: float, base: int, qm: Array, vm: Array, tau0: Array, dev: Array
+) -> None:
+    """The null-space acceleration ``a₀ = −D v_m − K ∘ dev − K_i ∘ ∫ dev dt`` plus the roll/pitch hold.
 
-    Into ``tau0`` (nv); the kernel makes it the command ``τ₀ = M̂ a₀`` (inertia-weighted, so that
-    the gains are rates [1/s, 1/s²] whatever a coordinate's inertia: the Alpha arm's wrist has
-    1e-4 kg m², its vehicle 30 kg with added mass, and a damping in N m s/rad fit for one is
-    unstable at the control period, or idle, for the other).
+    Into ``tau0`` (nv); the kernel makes it the command ``τ₀ = M̂ a₀ + n̂`` (inertia-weighted, so
+    that the gains are rates [1/s, 1/s², 1/s³] whatever a coordinate's inertia: the Alpha arm's
+    wrist has 1e-4 kg m², its vehicle 30 kg with added mass, and a damping in N m s/rad fit for
+    one is unstable at the control period, or idle, for the other; ``n̂``, the model's bias
+    forces, so that gravity and buoyancy do not act unopposed in the null space). The integral
+    ``∫ dev dt`` (``wk["null_int"]``, advanced by ``dev T_c`` after use) removes the steady offset
+    of the station that the current's drag, unknown to the model, would leave.
 
     ``dev`` of a free base: the position error ``Rᵀ (p − p_ref)`` in body axes and the attitude
     error ``2 sign(w) vec(q_ref⁻¹ ⊗ q)`` (a rotation vector, small-angle exact, no singularity
@@ -407,9 +419,9 @@ def _null_command(c: Table, base: int, qm: Array, vm: Array, tau0: Array) -> Non
     nq = c["nq"]
     D = c["null_damping"]
     K = c["null_stiffness"]
+    Ki = c["null_integral"]
     r = c["posture"]
-    for i in range(nv):
-        tau0[i] = -D[i] * vm[i]
+    acc = wk["null_int"]
     if base == A.FREE:
         w, x, y, z = qm[3], qm[4], qm[5], qm[6]
         n = math.sqrt(w * w + x * x + y * y + z * z)
@@ -426,22 +438,27 @@ def _null_command(c: Table, base: int, qm: Array, vm: Array, tau0: Array) -> Non
         dx = qm[0] - r[0]
         dy = qm[1] - r[1]
         dz = qm[2] - r[2]
-        tau0[0] -= K[0] * (R00 * dx + R10 * dy + R20 * dz)
-        tau0[1] -= K[1] * (R01 * dx + R11 * dy + R21 * dz)
-        tau0[2] -= K[2] * (R02 * dx + R12 * dy + R22 * dz)
+        dev[0] = R00 * dx + R10 * dy + R20 * dz
+        dev[1] = R01 * dx + R11 * dy + R21 * dz
+        dev[2] = R02 * dx + R12 * dy + R22 * dz
         e0, e1, e2, e3 = _quat_mul(r[3], -r[4], -r[5], -r[6], w, x, y, z)
         sg = 2.0 if e0 >= 0.0 else -2.0
-        tau0[3] -= K[3] * sg * e1
-        tau0[4] -= K[4] * sg * e2
-        tau0[5] -= K[5] * sg * e3
-        if c["hold"] == 1:
-            tau0[3] += -c["hold_kp"] * R21 - c["hold_kd"] * vm[3]
-            tau0[4] += c["hold_kp"] * R20 - c["hold_kd"] * vm[4]
+        dev[3] = sg * e1
+        dev[4] = sg * e2
+        dev[5] = sg * e3
         for i in range(7, nq):
-            tau0[i - 1] -= K[i - 1] * (qm[i] - r[i])
+            dev[i - 1] = qm[i] - r[i]
     else:
+        R20 = 0.0
+        R21 = 0.0
         for i in range(nv):
-            tau0[i] -= K[i] * (qm[i] - r[i])
+            dev[i] = qm[i] - r[i]
+    for i in range(nv):
+        tau0[i] = -D[i] * vm[i] - K[i] * dev[i] - Ki[i] * acc[i]
+        acc[i] += dev[i] * Tc
+    if base == A.FREE and c["hold"] == 1:
+        tau0[3] += -c["hold_kp"] * R21 - c["hold_kd"] * vm[3]
+        tau0[4] += c["hold_kp"] * R20 - c["hold_kd"] * vm[4]
 
 
 @jit_inline
@@ -574,6 +591,7 @@ def run(
     Y = np.empty((nv, 6))
     Aw = np.empty((6, 6))
     nw = np.empty(nv)
+    dev = np.empty(nv)
     J6 = np.empty((6, nv))
     jdv = np.empty(6)
     Rw = np.empty((3, 3))
@@ -647,15 +665,18 @@ def run(
             for b in range(m):
                 sm += Lam[a, b] * acc[b]
             F[a] = sm
-        _null_command(c, base, qm, vm, tau0)
-        _inertia_weighted(Mw, nv, tau0, nw)
+        _null_command(c, wk, Tc, base, qm, vm, tau0, dev)
+        _inertia_weighted(Mw, nv, tau0, dev)
+        if c["null_bias"] == 1:
+            for i in range(nv):
+                tau0[i] += nw[i]
         for i in range(nv):
             sm = 0.0
             for a in range(m):
                 sm += J[a, i] * F[a]
             for j in range(nv):
                 sm += PN[i, j] * tau0[j]
-            tau_cmd[i] = sm
+            tau_cmd[i] = sm if c["control"] == 1 else 0.0
         # 3. Observer.
         obs.step(c, wk, Tc, F, tau_hat, Nmu, J, Y, s, ds, m, nv, ow, oy)
         # 4. Actuation: thrusters for the vehicle, clipped torques for the joints.

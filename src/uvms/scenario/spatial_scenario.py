@@ -31,7 +31,6 @@ from uvms.fields import (
     Problem,
     Vector,
     check,
-
     refuse,
     show,
 )
@@ -61,15 +60,14 @@ A pose task (m = 6, with a quaternion orientation error) is not built yet and is
 ALLOCATION_METHODS = ("pseudo-inverse", "bounded")
 
 
-
 @dataclass(frozen=True)
 class Text(Shape):
     """A non-empty string (a name or a file path)."""
 
-    def describe(self, plural: bool = False) -> str:  # noqa: D102
+    def describe(self, plural: bool = False) -> str:
         return "non-empty strings" if plural else "a non-empty string"
 
-    def check(self, value: Any) -> str:  # noqa: D102
+    def check(self, value: Any) -> str:
         if not isinstance(value, str) or not value:
             raise fail(value, "must be " + self.describe())
         return value
@@ -234,7 +232,9 @@ class ThrusterSettings:
         if self.thrust_fraction > 1.0:
             raise refuse(self, Problem(("thrust_fraction",), show(self.thrust_fraction), "must be <= 1"))
         if self.saturation_warning > 1.0:
-            raise refuse(self, Problem(("saturation_warning",), show(self.saturation_warning), "must be <= 1"))
+            raise refuse(
+                self, Problem(("saturation_warning",), show(self.saturation_warning), "must be <= 1")
+            )
 
 
 @dataclass(frozen=True)
@@ -282,16 +282,16 @@ class SpatialScenario:
             "a tether's pull and a trim error",
         ),
     ] = (4.0, 2.0, -1.0, 0.2, 0.2, 0.3)
-    joint_disturbance: Annotated[
-        float, FINITE, Doc("Constant disturbance torque on every joint", "N m")
-    ] = 0.05
+    joint_disturbance: Annotated[float, FINITE, Doc("Constant disturbance torque on every joint", "N m")] = (
+        0.05
+    )
     noise: Annotated[SensorNoise, Doc("Sensor noise")] = field(default_factory=SensorNoise)
     uncertainty: Annotated[
         float,
         Number(ge=0, lt=1),
         Doc(
             "Parameter error of the controller's model: every body's mass, inertia, added mass and "
-            "damping scaled (uvms.scenario.spatial.perturbed_spec)",
+            "damping scaled (uvms.scenario.spatial_scenario.perturbed_spec)",
             "-",
             "20 %",
         ),
@@ -311,7 +311,7 @@ class SpatialScenario:
             "controller's model",
             "1/s",
         ),
-    ] = (1.0, 1.0, 1.0, 2.0, 2.0, 2.0)
+    ] = (2.0, 2.0, 2.0, 2.0, 2.0, 2.0)
     null_stiffness: Annotated[
         Six,
         Doc(
@@ -319,7 +319,20 @@ class SpatialScenario:
             "(rotation vector from the initial attitude; roll and pitch are the hold's)",
             "1/s²",
         ),
-    ] = (0.25, 0.25, 0.25, 0.0, 0.0, 1.0)
+    ] = (1.0, 1.0, 1.0, 0.0, 0.0, 1.0)
+    null_integral: Annotated[
+        Six,
+        Doc(
+            "Null-space integral gain on the vehicle's station and attitude (removes the offset the "
+            "current's drag, unknown to the controller's model, would leave)",
+            "1/s³",
+        ),
+    ] = (0.5, 0.5, 0.5, 0.0, 0.0, 0.5)
+    null_bias: Annotated[
+        bool,
+        Flag(),
+        Doc("Add the model's bias forces n̂ (gravity, buoyancy, Coriolis, damping) to τ₀ before projection"),
+    ] = True
     joint_damping: Annotated[float, NON_NEGATIVE, Doc("Null-space damping rate of the joints", "1/s")] = 4.0
     joint_stiffness: Annotated[
         float, NON_NEGATIVE, Doc("Null-space stiffness of the joints towards the posture", "1/s²")
@@ -333,9 +346,11 @@ class SpatialScenario:
         ),
     ] = True
     hold_stiffness: Annotated[
-        float, NON_NEGATIVE, Doc("Roll/pitch hold stiffness (of M̂-weighted τ₀)", "1/s²", "2 rad/s, critically damped")
-    ] = 4.0
-    hold_damping: Annotated[float, NON_NEGATIVE, Doc("Roll/pitch hold damping", "1/s")] = 4.0
+        float,
+        NON_NEGATIVE,
+        Doc("Roll/pitch hold stiffness (of M̂-weighted τ₀)", "1/s²", "5 rad/s, critically damped"),
+    ] = 25.0
+    hold_damping: Annotated[float, NON_NEGATIVE, Doc("Roll/pitch hold damping", "1/s")] = 10.0
     thrusters: Annotated[ThrusterSettings, Doc("Thrust allocation, limits and lag")] = field(
         default_factory=ThrusterSettings
     )
@@ -434,7 +449,9 @@ class SpatialScenario:
         return _to_dict(self)
 
 
-def perturbed_spec(spec: ModelSpec, fraction: float, rng: np.random.Generator, model: str = "uniform") -> ModelSpec:
+def perturbed_spec(
+    spec: ModelSpec, fraction: float, rng: np.random.Generator, model: str = "uniform"
+) -> ModelSpec:
     """The controller's model: every body's mass, inertia, added mass and damping scaled.
 
     Like :meth:`uvms.params.UVMSParams.perturbed`: ``uniform`` scales each of the body's mass,
@@ -457,7 +474,9 @@ def perturbed_spec(spec: ModelSpec, fraction: float, rng: np.random.Generator, m
             replace(
                 b,
                 mass=float(b.mass * k[0]),
-                inertia=Inertia(*(float(getattr(i, n) * k[1]) for n in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))),
+                inertia=Inertia(
+                    *(float(getattr(i, n) * k[1]) for n in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))
+                ),
                 added_mass=_scaled(b.added_mass, k[2]),
                 linear_damping=_scaled(b.linear_damping, k[3]),
                 quadratic_damping=_scaled(b.quadratic_damping, k[4]),
@@ -481,4 +500,3 @@ def spatial(**changes: Any) -> SpatialScenario:
     their own lag.
     """
     return SpatialScenario(**changes)
-

@@ -1,0 +1,227 @@
+"""The spatial closed loop (issue 9): bad input, compiled against Python, allocation, the plant, the hold."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import uvms
+from uvms.controllers import GainWarning
+from uvms.fields import Invalid
+from uvms.model.multibody.tables import work_array
+from uvms.scenario import spatial
+from uvms.scenario.spatial_scenario import SensorNoise, ThrusterSettings
+from uvms.simulation import spatial_kernel as SK
+from uvms.simulation.interrupt import stop_flag
+from uvms.simulation.spatial import pack_spatial, resolve_spatial, simulate_spatial
+
+ROOT = Path(__file__).resolve().parents[2]
+QUIET = {
+    "current_speed": 0.0,
+    "disturbance": (0.0,) * 6,
+    "joint_disturbance": 0.0,
+    "noise": SensorNoise.off(),
+}
+
+
+@pytest.fixture(autouse=True)
+def _no_gain_warning() -> None:
+    warnings.simplefilter("ignore", GainWarning)
+
+
+# --- bad input, before any work ------------------------------------------------------------------
+
+
+def test_a_task_dimension_the_loop_cannot_provide_is_refused() -> None:
+    with pytest.raises(Invalid, match=r"task_dim = 6: must be 2 \(x, y\) or 3 \(position\); a pose task"):
+        spatial(task_dim=6)
+    with pytest.raises(Invalid, match=r"task_dim = 4"):
+        spatial(task_dim=4)
+
+
+def test_gains_of_the_wrong_length_name_the_field() -> None:
+    with pytest.raises(ValueError, match=r"gains\.csmc\.K = \[1\.0, 2\.0\]: must be one number or 3 numbers"):
+        resolve_spatial(spatial(), "csmc", gains={"K": [1.0, 2.0]})
+    with pytest.raises(
+        ValueError, match=r"observer_gamma = \[1\.0, 2\.0, 3\.0, 4\.0\]: must be one number or 3"
+    ):
+        resolve_spatial(spatial(), "nftsmc+do", observer_gamma=[1.0, 2.0, 3.0, 4.0])
+    with pytest.raises(ValueError, match=r"gains\.ctc\.lam: not a gain of CTCGains"):
+        resolve_spatial(spatial(), "ctc", gains={"lam": 1.0})
+    with pytest.raises(Invalid, match=r"K = -1"):
+        resolve_spatial(spatial(), "csmc", gains={"K": [1.0, -1.0, 1.0]})
+
+
+def test_gains_per_axis_pack_as_the_planar_rows() -> None:
+    run = resolve_spatial(spatial(), "csmc", gains={"K": [1.0, 2.0, 3.0], "lam": 0.5})
+    assert run.gains.shape == (3, 8)
+    np.testing.assert_array_equal(run.gains[:, 0], [1.0, 2.0, 3.0])
+    np.testing.assert_array_equal(run.gains[:, 2], [0.5, 0.5, 0.5])
+    planar = uvms.controllers.CSMCGains(K=(1.0, 2.0), lam=0.5).pack()
+    np.testing.assert_array_equal(run.gains[:2], planar)
+
+
+def test_a_helix_with_no_period_is_refused() -> None:
+    for period in (0.0, -3.0):
+        with pytest.raises(Invalid, match=r"path\.params\.period = .*: the period must be > 0"):
+            spatial(path_params={"period": period})
+
+
+def test_thruster_settings_out_of_range_are_refused() -> None:
+    with pytest.raises(Invalid, match=r"ThrusterSettings\.time_constant = 2\.0: must be less than 1"):
+        ThrusterSettings(time_constant=2.0)
+    with pytest.raises(Invalid, match=r"thrust_fraction = 1\.5: must be <= 1"):
+        ThrusterSettings(thrust_fraction=1.5)
+    with pytest.raises(Invalid, match=r"allocation = 'ls'"):
+        ThrusterSettings(allocation="ls")
+    with pytest.raises(Invalid, match=r"model = \"nope\": must be a preset"):
+        spatial(model="nope")
+
+
+# --- the kernel ----------------------------------------------------------------------------------
+
+SCRIPT = """
+import sys, warnings
+import numpy as np
+warnings.simplefilter("ignore")
+from uvms.scenario import spatial
+from uvms.simulation.spatial import simulate_spatial
+r = simulate_spatial(spatial(duration=0.1, log_period=0.01), "nftsmc+do", seed=2)
+np.save(sys.argv[1], r.log)
+"""
+
+
+def test_compiled_and_interpreted_spatial_loop_agree(tmp_path: Path) -> None:
+    logs = []
+    for disable in ("0", "1"):
+        env = dict(os.environ, NUMBA_DISABLE_JIT=disable)
+        path = tmp_path / f"log{disable}.npy"
+        subprocess.run([sys.executable, "-c", SCRIPT, str(path)], env=env, cwd=ROOT, check=True)
+        logs.append(np.load(path))
+    assert logs[0].size == 10
+    for name in logs[0].dtype.names:
+        np.testing.assert_allclose(logs[0][name], logs[1][name], rtol=1e-10, atol=1e-12, err_msg=name)
+
+
+def test_without_saturation_the_achieved_force_is_the_commanded() -> None:
+    sc = spatial(duration=2.0, log_period=0.01, thrusters=ThrusterSettings(time_constant=0.0))
+    r = simulate_spatial(sc, "csmc", seed=0)
+    assert r.metrics.saturation_share == 0.0
+    assert np.abs(r.tau_commanded[:, :6]).max() > 1.0  # the thrusters did work
+    np.testing.assert_allclose(r.tau_achieved, r.tau_commanded, rtol=0.0, atol=1e-9)
+    assert r.metrics.force_gap < 1e-9
+
+
+@pytest.mark.parametrize("method", ["pseudo-inverse", "bounded"])
+def test_with_saturation_no_thrust_exceeds_its_limit(method: str) -> None:
+    th = ThrusterSettings(allocation=method, thrust_fraction=0.05)
+    sc = spatial(duration=2.0, log_period=0.01, thrusters=th)
+    try:
+        r = simulate_spatial(sc, "csmc", seed=0)
+    except uvms.errors.SimulationDiverged as exc:  # a saturated run may drift away; its log holds
+        r = exc.result
+    spec = sc.spec()
+    hi = np.array([0.05 * spec.curves[t.curve].max_forward for t in spec.thrusters])
+    lo = np.array([-0.05 * spec.curves[t.curve].max_reverse for t in spec.thrusters])
+    for T in (r.thrust_commanded, r.thrust):
+        assert np.all(T <= hi + 1e-12) and np.all(T >= lo - 1e-12)
+    assert np.any(np.isclose(r.thrust_commanded, hi) | np.isclose(r.thrust_commanded, lo))
+    assert r.metrics.saturation_share > 0.1 and r.metrics.saturated
+
+
+def _python_rk4(mb: uvms.Multibody, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    zero = np.zeros(mb.nv)
+    a1 = mb.forward_dynamics(q, v, zero)
+    v2 = v + 0.5 * dt * a1
+    a2 = mb.forward_dynamics(mb.integrate(q, v, 0.5 * dt), v2, zero)
+    v3 = v + 0.5 * dt * a2
+    a3 = mb.forward_dynamics(mb.integrate(q, v2, 0.5 * dt), v3, zero)
+    v4 = v + dt * a3
+    a4 = mb.forward_dynamics(mb.integrate(q, v3, dt), v4, zero)
+    return mb.integrate(q, (v + 2 * v2 + 2 * v3 + v4) / 6, dt), v + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+
+
+def test_with_control_off_the_plant_is_multibody_and_rk4() -> None:
+    """No command, current, disturbance or noise: the kernel's plant against Multibody (CRBA) + RK4."""
+    sc = spatial(duration=0.2, log_period=0.01, posture=(0.3, -0.8, -0.2, 0.5), **QUIET)
+    C, true, model = pack_spatial(resolve_spatial(sc, "csmc"))
+    c = C[0]
+    c["control"] = 0
+    c["v0"][:10] = [0.1, -0.05, 0.02, 0.1, -0.2, 0.15, 0.5, -0.4, 0.3, 1.0]
+    log = np.zeros(20, SK.LOG)
+    out = np.zeros(1, SK.OUT)
+    args = (true.info, true.bodies, true.frames, work_array(true))
+    margs = (model.info, model.bodies, model.frames, work_array(model))
+    state = np.zeros(1, SK.WORK)
+    rng = uvms.rng.seed_state(0)
+    assert SK.run(*args, *margs, C, state, rng, log, out, stop_flag()) == 0
+    mb = uvms.Multibody(sc.spec())
+    q = c["q0"][:11].copy()
+    v = c["v0"][:10].copy()
+    for step in range(100):
+        if step % 5 == 0:
+            row = log[step // 5]
+            np.testing.assert_allclose(row["q"][:11], q, rtol=0, atol=1e-11)
+            np.testing.assert_allclose(row["v"][:10], v, rtol=0, atol=1e-10)
+        q, v = _python_rk4(mb, q, v, sc.dt)
+    np.testing.assert_allclose(out[0]["q_end"][:11], q, rtol=0, atol=1e-11)
+    assert np.abs(q - c["q0"][:11]).max() > 0.01  # it moved
+    assert abs(np.linalg.norm(q[3:7]) - 1.0) < 1e-14
+
+
+def test_roll_pitch_hold_does_something() -> None:
+    tilt = {}
+    for hold in (True, False):
+        r = simulate_spatial(spatial(duration=15.0, roll_pitch_hold=hold), "nftsmc+do", seed=0)
+        tilt[hold] = r.metrics.max_roll_pitch_deg
+    assert tilt[True] < 0.7 * tilt[False], tilt
+
+
+def test_ctrl_c_keeps_what_was_computed() -> None:
+    C, true, model = pack_spatial(resolve_spatial(spatial(duration=1.0), "csmc"))
+    stop = stop_flag()
+    stop[0] = 1
+    out = np.zeros(1, SK.OUT)
+    status = SK.run(
+        true.info, true.bodies, true.frames, work_array(true),
+        model.info, model.bodies, model.frames, work_array(model),
+        C, np.zeros(1, SK.WORK), uvms.rng.seed_state(0), np.zeros(5, SK.LOG), out, stop,
+    )  # fmt: skip
+    assert status == SK.STATUS["interrupted"] and out[0]["t_end"] == 0.0
+    np.testing.assert_array_equal(out[0]["q_end"][:11], C[0]["q0"][:11])
+
+
+def test_a_diverging_run_stops_and_keeps_its_state() -> None:
+    # 3 kN on the vehicle, 60 times what its thrusters can push: it leaves |v| <= 5 m/s within 0.1 s
+    sc = spatial(duration=5.0, divergence_bound=5.0, disturbance=(3000.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    with pytest.raises(uvms.errors.SimulationDiverged) as info:
+        simulate_spatial(sc, "csmc", seed=0)
+    r = info.value.result
+    assert not r.completed and r.status == "diverged" and 0.0 < r.t_end < 0.1
+    assert np.all(np.isfinite(r.q_end)) and np.all(np.abs(r.v_end) <= 5.0) and np.abs(r.v_end).max() > 4.0
+    assert r.t[-1] <= r.t_end
+
+
+# --- the issue's figures -------------------------------------------------------------------------
+
+LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "ctc")
+
+
+@pytest.mark.slow
+def test_every_controller_completes_the_spatial_scenario_and_the_observer_wins() -> None:
+    rms = {label: [] for label in LABELS}
+    for seed in range(5):
+        for label in LABELS:
+            r = simulate_spatial(spatial(), label, seed=seed)
+            assert r.completed and r.t_end == pytest.approx(60.0)
+            assert r.metrics.max_roll_pitch_deg < 5.0, (label, seed, r.metrics)
+            assert r.metrics.thrust_energy > 0.0
+            rms[label].append(r.metrics.rms)
+    best = min(LABELS, key=lambda lab: float(np.mean(rms[lab])))
+    assert best == "nftsmc+do", {k: np.mean(v) for k, v in rms.items()}
