@@ -130,9 +130,11 @@ def test_with_saturation_no_thrust_exceeds_its_limit(method: str) -> None:
     hi = np.array([0.05 * spec.curves[t.curve].max_forward for t in spec.thrusters])
     lo = np.array([-0.05 * spec.curves[t.curve].max_reverse for t in spec.thrusters])
     for T in (r.thrust_commanded, r.thrust):
-        assert np.all(T <= hi + 1e-12) and np.all(T >= lo - 1e-12)
+        assert np.all(hi + 1e-12 >= T)
+        assert np.all(lo - 1e-12 <= T)
     assert np.any(np.isclose(r.thrust_commanded, hi) | np.isclose(r.thrust_commanded, lo))
-    assert r.metrics.saturation_share > 0.1 and r.metrics.saturated
+    assert r.metrics.saturation_share > 0.1
+    assert r.metrics.saturated
 
 
 def _python_rk4(mb: uvms.Multibody, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -193,7 +195,8 @@ def test_ctrl_c_keeps_what_was_computed() -> None:
         model.info, model.bodies, model.frames, work_array(model),
         C, np.zeros(1, SK.WORK), uvms.rng.seed_state(0), np.zeros(5, SK.LOG), out, stop,
     )  # fmt: skip
-    assert status == SK.STATUS["interrupted"] and out[0]["t_end"] == 0.0
+    assert status == SK.STATUS["interrupted"]
+    assert out[0]["t_end"] == 0.0
     np.testing.assert_array_equal(out[0]["q_end"][:11], C[0]["q0"][:11])
 
 
@@ -203,8 +206,12 @@ def test_a_diverging_run_stops_and_keeps_its_state() -> None:
     with pytest.raises(uvms.errors.SimulationDiverged) as info:
         simulate_spatial(sc, "csmc", seed=0)
     r = info.value.result
-    assert not r.completed and r.status == "diverged" and 0.0 < r.t_end < 0.1
-    assert np.all(np.isfinite(r.q_end)) and np.all(np.abs(r.v_end) <= 5.0) and np.abs(r.v_end).max() > 4.0
+    assert not r.completed
+    assert r.status == "diverged"
+    assert 0.0 < r.t_end < 0.1
+    assert np.all(np.isfinite(r.q_end))
+    assert np.all(np.abs(r.v_end) <= 5.0)
+    assert np.abs(r.v_end).max() > 4.0
     assert r.t[-1] <= r.t_end
 
 
@@ -219,7 +226,8 @@ def test_every_controller_completes_the_spatial_scenario_and_the_observer_wins()
     for seed in range(5):
         for label in LABELS:
             r = simulate_spatial(spatial(), label, seed=seed)
-            assert r.completed and r.t_end == pytest.approx(60.0)
+            assert r.completed
+            assert r.t_end == pytest.approx(60.0)
             assert r.metrics.max_roll_pitch_deg < 5.0, (label, seed, r.metrics)
             assert r.metrics.thrust_energy > 0.0
             rms[label].append(r.metrics.rms)

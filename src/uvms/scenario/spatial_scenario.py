@@ -77,18 +77,20 @@ Six = Annotated[tuple[float, float, float, float, float, float], Vector(6, FINIT
 Three = Annotated[tuple[float, float, float], Vector(3, NON_NEGATIVE)]
 
 SPATIAL_GAINS: Mapping[str, Mapping[str, Any]] = {
-    "csmc": {"K": 0.5, "Phi": 0.05, "lam": 2.0},
-    "ntsmc": {"K": 0.5, "Phi": 0.02, "beta": 8.0},
-    "nftsmc": {"K": 0.5, "Phi": 0.02, "alpha": 5.4, "beta": 8.0},
-    "ctc": {"kp": 4.0, "kd": 4.0},
+    "csmc": {"K": 2.0, "Phi": 0.05, "lam": 2.0},
+    "ntsmc": {"K": 2.0, "Phi": 0.05},
+    "nftsmc": {"K": 2.0, "Phi": 0.05},
+    "ctc": {"kp": 36.0, "kd": 12.0},
 }
 """The default gains of each controller on the spatial scenario (one number = every task axis).
 
-Tuned by hand on seed 0 of :func:`spatial` (docs/spatial.md): the surfaces keep their planar shape
-and the planar defaults where they work (α, β, p, q of the paper), the switching gain K is lowered
-to 0.5 m/s² (the planar 2 m/s² through a task inertia of a few kg rattles the light arm and the
-thrusters at 100 Hz), and CTC's bandwidth is raised to 2 rad/s (critically damped), so that no
-controller is handicapped against the others by a gain left at a value made for another system.
+Chosen by hand on seeds 0-4 of :func:`spatial` (docs/spatial.md gives the runs): the planar
+defaults where they work (K = 2 m/s², Φ = 0.05 and the paper's α, β, γ, p, q); CSMC's slope
+λ = 2 s⁻¹ and CTC's bandwidth 6 rad/s (critically damped), the values at which each tracked best
+without tipping the vehicle, so that no controller is handicapped by a gain made for another
+system. A switching gain K below the task-space disturbance per unit of task inertia (about
+0.75 m/s² on x here, where Λ̂ is 0.2 kg) loses the sliding mode: K = 0.5 gave 10-40 cm errors;
+K = 4 halves the error of the observer-less laws and doubles their chattering.
 """
 SPATIAL_OBSERVER_GAMMA = (1.0, 15.0, 25.0)
 """Γ of the observer on the spatial scenario [kg/s] per task axis (x, y, z): the task inertia Λ̂
@@ -311,7 +313,7 @@ class SpatialScenario:
             "controller's model",
             "1/s",
         ),
-    ] = (2.0, 2.0, 2.0, 2.0, 2.0, 2.0)
+    ] = (3.0, 3.0, 3.0, 3.0, 3.0, 3.0)
     null_stiffness: Annotated[
         Six,
         Doc(
@@ -319,7 +321,7 @@ class SpatialScenario:
             "(rotation vector from the initial attitude; roll and pitch are the hold's)",
             "1/s²",
         ),
-    ] = (1.0, 1.0, 1.0, 0.0, 0.0, 1.0)
+    ] = (2.0, 2.0, 2.0, 0.0, 0.0, 2.0)
     null_integral: Annotated[
         Six,
         Doc(
@@ -327,7 +329,7 @@ class SpatialScenario:
             "current's drag, unknown to the controller's model, would leave)",
             "1/s³",
         ),
-    ] = (0.5, 0.5, 0.5, 0.0, 0.0, 0.5)
+    ] = (1.0, 1.0, 1.0, 0.0, 0.0, 1.0)
     null_bias: Annotated[
         bool,
         Flag(),
@@ -350,7 +352,7 @@ class SpatialScenario:
         NON_NEGATIVE,
         Doc("Roll/pitch hold stiffness (of M̂-weighted τ₀)", "1/s²", "5 rad/s, critically damped"),
     ] = 25.0
-    hold_damping: Annotated[float, NON_NEGATIVE, Doc("Roll/pitch hold damping", "1/s")] = 10.0
+    hold_damping: Annotated[float, NON_NEGATIVE, Doc("Roll/pitch hold damping", "1/s")] = 30.0
     thrusters: Annotated[ThrusterSettings, Doc("Thrust allocation, limits and lag")] = field(
         default_factory=ThrusterSettings
     )

@@ -49,6 +49,7 @@ from uvms._jit import jit, jit_inline
 from uvms.controllers import sat, surface
 from uvms.controllers.base import GAIN_SLOTS
 from uvms.model.multibody import algorithms as A
+from uvms.model.spatial import quat_rotation
 from uvms.model.thrusters import box_least_squares, clipped_pseudo_inverse
 from uvms.observers import spatial as obs
 from uvms.rng import normal_pair
@@ -258,15 +259,7 @@ def integrate(base: int, nq: int, nv: int, q: Array, v: Array, dt: float, out: A
         return
     n = math.sqrt(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6])
     w, x, y, z = q[3] / n, q[4] / n, q[5] / n, q[6] / n
-    R00 = 1 - 2 * (y * y + z * z)
-    R01 = 2 * (x * y - z * w)
-    R02 = 2 * (x * z + y * w)
-    R10 = 2 * (x * y + z * w)
-    R11 = 1 - 2 * (x * x + z * z)
-    R12 = 2 * (y * z - x * w)
-    R20 = 2 * (x * z - y * w)
-    R21 = 2 * (y * z + x * w)
-    R22 = 1 - 2 * (x * x + y * y)
+    R00, R01, R02, R10, R11, R12, R20, R21, R22 = quat_rotation(w, x, y, z)
     out[0] = q[0] + (R00 * v[0] + R01 * v[1] + R02 * v[2]) * dt
     out[1] = q[1] + (R10 * v[0] + R11 * v[1] + R12 * v[2]) * dt
     out[2] = q[2] + (R20 * v[0] + R21 * v[1] + R22 * v[2]) * dt
@@ -423,18 +416,9 @@ def _null_command(
     r = c["posture"]
     acc = wk["null_int"]
     if base == A.FREE:
-        w, x, y, z = qm[3], qm[4], qm[5], qm[6]
-        n = math.sqrt(w * w + x * x + y * y + z * z)
-        w, x, y, z = w / n, x / n, y / n, z / n
-        R00 = 1 - 2 * (y * y + z * z)
-        R01 = 2 * (x * y - z * w)
-        R02 = 2 * (x * z + y * w)
-        R10 = 2 * (x * y + z * w)
-        R11 = 1 - 2 * (x * x + z * z)
-        R12 = 2 * (y * z - x * w)
-        R20 = 2 * (x * z - y * w)
-        R21 = 2 * (y * z + x * w)
-        R22 = 1 - 2 * (x * x + y * y)
+        R00, R01, R02, R10, R11, R12, R20, R21, R22 = quat_rotation(qm[3], qm[4], qm[5], qm[6])
+        n = math.sqrt(qm[3] * qm[3] + qm[4] * qm[4] + qm[5] * qm[5] + qm[6] * qm[6])
+        w, x, y, z = qm[3] / n, qm[4] / n, qm[5] / n, qm[6] / n
         dx = qm[0] - r[0]
         dy = qm[1] - r[1]
         dz = qm[2] - r[2]
