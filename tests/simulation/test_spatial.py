@@ -78,7 +78,7 @@ def test_thruster_settings_out_of_range_are_refused() -> None:
         ThrusterSettings(time_constant=2.0)
     with pytest.raises(Invalid, match=r"thrust_fraction = 1\.5: must be <= 1"):
         ThrusterSettings(thrust_fraction=1.5)
-    with pytest.raises(Invalid, match=r"allocation = 'ls'"):
+    with pytest.raises(Invalid, match=r'allocation = "ls": must be one of'):
         ThrusterSettings(allocation="ls")
     with pytest.raises(Invalid, match=r"model = \"nope\": must be a preset"):
         spatial(model="nope")

@@ -350,8 +350,12 @@ class SpatialScenario:
     hold_stiffness: Annotated[
         float,
         NON_NEGATIVE,
-        Doc("Roll/pitch hold stiffness (of M̂-weighted τ₀)", "1/s²", "5 rad/s, critically damped"),
-    ] = 25.0
+        Doc(
+            "Roll/pitch hold stiffness (of M̂-weighted τ₀)",
+            "1/s²",
+            "15 rad/s, critically damped with the damping",
+        ),
+    ] = 225.0
     hold_damping: Annotated[float, NON_NEGATIVE, Doc("Roll/pitch hold damping", "1/s")] = 30.0
     thrusters: Annotated[ThrusterSettings, Doc("Thrust allocation, limits and lag")] = field(
         default_factory=ThrusterSettings
