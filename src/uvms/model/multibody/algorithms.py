@@ -25,7 +25,10 @@ Algorithms (Featherstone 2008, Rigid Body Dynamics Algorithms): the recursive Ne
 algorithm (RNEA, ch. 5) for ``M v̇ + n``; the composite-rigid-body algorithm (CRBA, ch. 6) for
 ``M``; forward dynamics as CRBA + Cholesky, or by the articulated-body algorithm (ABA, ch. 7).
 The kinematics of a state is computed once, into the
-work array, and read by the others.
+work array, and read by the others. Each pass is an inlined body (``_kinematics``, ``_outward``,
+``_inward``, ``_crba``) behind a compiled public face (``kinematics``, ``outward``, ``rnea``,
+``crba``); the two forward dynamics inline the bodies, so that no array crosses a real call inside
+them (an array passed to a compiled call is reference-counted in and out).
 
 Base joints: ``free`` (v = ν, the body-frame velocity; S = I₆), ``planar`` (v = [ẋ, ẏ, ψ̇], earth
 frame; S(ψ) maps it to the body's [u, v, 0, 0, 0, r]) or ``fixed``.
@@ -94,9 +97,8 @@ def _setm3(A: Array, R: tuple[float, float, float, float, float, float, float, f
     A[2, 2] = R[8]
 
 
-@jit
-def kinematics(info: Table, bodies: Table, work: Table, q: Array) -> None:
-    """Fill the poses (``R``, ``p``, ``Rp``, ``pp``) of every body at ``q``."""
+@jit_inline
+def _kinematics(info: Table, bodies: Table, work: Table, q: Array) -> None:
     i0 = info[0]
     base = i0["base"]
     w0 = work[0]
@@ -134,6 +136,12 @@ def kinematics(info: Table, bodies: Table, work: Table, q: Array) -> None:
         dp = mat_vec(Rl, pp)
         _setm3(w["R"], mat_mul(Rl, Rp))
         _set3(w["p"], 0, (wl["p"][0] + dp[0], wl["p"][1] + dp[1], wl["p"][2] + dp[2]))
+
+
+@jit
+def kinematics(info: Table, bodies: Table, work: Table, q: Array) -> None:
+    """Fill the poses (``R``, ``p``, ``Rp``, ``pp``) of every body at ``q``."""
+    _kinematics(info, bodies, work, q)
 
 
 @jit_inline
@@ -289,8 +297,8 @@ def _water(i0: Table, b: Table, vr: V3, wr: V3) -> tuple[V3, V3]:
     return f, n
 
 
-@jit
-def outward(
+@jit_inline
+def _outward(
     info: Table,
     bodies: Table,
     work: Table,
@@ -402,7 +410,7 @@ def outward(
 
 
 @jit
-def rnea(
+def outward(
     info: Table,
     bodies: Table,
     work: Table,
@@ -410,18 +418,16 @@ def rnea(
     vdot: Array,
     current: Array,
     terms: int,
-    out: Array,
 ) -> None:
-    """``out = M v̇ + n`` with the poses of the last :func:`kinematics`; fills ``work``'s v, a, f.
+    """The outward pass of :func:`rnea` (see :func:`_outward`)."""
+    _outward(info, bodies, work, v, vdot, current, terms)
 
-    ``terms`` selects what ``n`` holds, as bit flags: 1 velocity terms (Coriolis, centripetal,
-    Kirchhoff's), 2 damping, drag and joint friction, 4 restoring forces g(q). ``current`` is
-    ``V_c`` in the earth frame [m/s] (3).
-    """
-    outward(info, bodies, work, v, vdot, current, terms)
+
+@jit_inline
+def _inward(info: Table, bodies: Table, work: Table, v: Array, wet: bool, out: Array) -> None:
+    """The inward pass of :func:`rnea`: forces summed down the chain, projected on the joints."""
     nb = info[0]["nb"]
     base = info[0]["base"]
-    wet = (terms & 2) != 0
     R00 = work[0]["R"][0, 0]
     R10 = work[0]["R"][1, 0]
     for i in range(nb - 1, -1, -1):
@@ -439,6 +445,27 @@ def rnea(
                 t += b["friction"] * v[k]
             out[k] = t
             _transmit(_m3(w["Rp"]), _v3(w["pp"], 0), fv, fw, work[b["parent"]]["f"])
+
+
+@jit
+def rnea(
+    info: Table,
+    bodies: Table,
+    work: Table,
+    v: Array,
+    vdot: Array,
+    current: Array,
+    terms: int,
+    out: Array,
+) -> None:
+    """``out = M v̇ + n`` with the poses of the last :func:`kinematics`; fills ``work``'s v, a, f.
+
+    ``terms`` selects what ``n`` holds, as bit flags: 1 velocity terms (Coriolis, centripetal,
+    Kirchhoff's), 2 damping, drag and joint friction, 4 restoring forces g(q). ``current`` is
+    ``V_c`` in the earth frame [m/s] (3).
+    """
+    _outward(info, bodies, work, v, vdot, current, terms)
+    _inward(info, bodies, work, v, (terms & 2) != 0, out)
 
 
 @jit_inline
@@ -531,12 +558,8 @@ def _dof_motion(base: int, R00: float, R10: float, bodies: Table, k: int, nvb: i
     return a, (0.0, 0.0, 0.0)
 
 
-@jit
-def crba(info: Table, bodies: Table, work: Table, M: Array) -> None:
-    """The mass matrix ``M(q)`` (rigid and added mass) into ``M`` (full, symmetric).
-
-    Uses the poses of the last :func:`kinematics`; overwrites ``work``'s composite inertias.
-    """
+@jit_inline
+def _crba(info: Table, bodies: Table, work: Table, M: Array) -> None:
     i0 = info[0]
     nb = i0["nb"]
     base = i0["base"]
@@ -586,6 +609,15 @@ def crba(info: Table, bodies: Table, work: Table, M: Array) -> None:
             w = work[j]
             fv, fw = xform_force(_m3(w["Rp"]), _v3(w["pp"], 0), fv, fw)
             j = bodies[j]["parent"]
+
+
+@jit
+def crba(info: Table, bodies: Table, work: Table, M: Array) -> None:
+    """The mass matrix ``M(q)`` (rigid and added mass) into ``M`` (full, symmetric).
+
+    Uses the poses of the last :func:`kinematics`; overwrites ``work``'s composite inertias.
+    """
+    _crba(info, bodies, work, M)
 
 
 @jit_inline
@@ -645,13 +677,14 @@ def forward_dynamics(
     ``M`` (nv × nv) is work: on return it holds the Cholesky factor (lower triangle).
     """
     nv = info[0]["nv"]
-    kinematics(info, bodies, work, q)
+    _kinematics(info, bodies, work, q)
     for i in range(nv):
         vdot[i] = 0.0
-    rnea(info, bodies, work, v, vdot, current, ALL_TERMS, vdot)
+    _outward(info, bodies, work, v, vdot, current, ALL_TERMS)
+    _inward(info, bodies, work, v, True, vdot)
     for i in range(nv):
         vdot[i] = tau[i] + tau_ext[i] - vdot[i]
-    crba(info, bodies, work, M)
+    _crba(info, bodies, work, M)
     if not cholesky(M, nv):
         return False
     cho_solve(M, nv, vdot)
@@ -837,10 +870,10 @@ def forward_dynamics_aba(
     nb = i0["nb"]
     base = i0["base"]
     nvb = i0["nv_base"]
-    kinematics(info, bodies, work, q)
+    _kinematics(info, bodies, work, q)
     for i in range(i0["nv"]):
         vdot[i] = 0.0
-    outward(info, bodies, work, v, vdot, current, ALL_TERMS)
+    _outward(info, bodies, work, v, vdot, current, ALL_TERMS)
     for i in range(nb):  # I^A = I, p^A = pb (into Ic and f)
         w = work[i]
         Ic = w["Ic"]
@@ -895,11 +928,17 @@ def forward_dynamics_aba(
                       (pA[3] + iw[0], pA[4] + iw[1], pA[5] + iw[2]), vdot, 0)  # fmt: skip
         for m in range(nvb):
             vdot[m] = tau[m] + tau_ext[m] - vdot[m]
-            sv, sw = _dof_motion(base, R00, R10, bodies, m, nvb)
-            fv, fw = _i6(IA, sv, sw)
-            for n in range(m + 1):
-                tv, tw = _dof_motion(base, R00, R10, bodies, n, nvb)
-                M[m, n] = dot(tv, fv) + dot(tw, fw)
+        if base == FREE:  # S = I₆: Sᵀ I^A S is I^A
+            for m in range(6):
+                for n in range(m + 1):
+                    M[m, n] = IA[m, n]
+        else:
+            for m in range(nvb):
+                sv, sw = _dof_motion(base, R00, R10, bodies, m, nvb)
+                fv, fw = _i6(IA, sv, sw)
+                for n in range(m + 1):
+                    tv, tw = _dof_motion(base, R00, R10, bodies, n, nvb)
+                    M[m, n] = dot(tv, fv) + dot(tw, fw)
         if not cholesky(M, nvb):
             return False
         cho_solve(M, nvb, vdot)
