@@ -46,7 +46,6 @@ from uvms._jit import jit, jit_inline
 from uvms.model.spatial import (
     axis_rotation,
     crf,
-    crm,
     cross,
     dot,
     mat_mul,
@@ -199,15 +198,19 @@ def _i6(A: Array, v: V3, w: V3) -> tuple[V3, V3]:
 
 
 @jit_inline
-def _i6_linear(A: Array, v: V3) -> tuple[V3, V3]:
-    """``A [v; 0]`` for a 6 × 6 array ``A``."""
+def _i6_half(A: Array, c: int, x: V3) -> tuple[V3, V3]:
+    """``A [x; 0]`` (``c = 0``) or ``A [0; x]`` (``c = 3``) for a 6 × 6 array ``A``, no zero products.
+
+    ``A [v; 0]`` is the added mass on ``v × c``; ``A S`` of a prismatic (``c = 0``) or revolute
+    (``c = 3``) joint is the column of the CRBA and the ABA's ``U``.
+    """
     return (
-        (A[0, 0] * v[0] + A[0, 1] * v[1] + A[0, 2] * v[2],
-         A[1, 0] * v[0] + A[1, 1] * v[1] + A[1, 2] * v[2],
-         A[2, 0] * v[0] + A[2, 1] * v[1] + A[2, 2] * v[2]),
-        (A[3, 0] * v[0] + A[3, 1] * v[1] + A[3, 2] * v[2],
-         A[4, 0] * v[0] + A[4, 1] * v[1] + A[4, 2] * v[2],
-         A[5, 0] * v[0] + A[5, 1] * v[1] + A[5, 2] * v[2]),
+        (A[0, c] * x[0] + A[0, c + 1] * x[1] + A[0, c + 2] * x[2],
+         A[1, c] * x[0] + A[1, c + 1] * x[1] + A[1, c + 2] * x[2],
+         A[2, c] * x[0] + A[2, c + 1] * x[1] + A[2, c + 2] * x[2]),
+        (A[3, c] * x[0] + A[3, c + 1] * x[1] + A[3, c + 2] * x[2],
+         A[4, c] * x[0] + A[4, c + 1] * x[1] + A[4, c + 2] * x[2],
+         A[5, c] * x[0] + A[5, c + 1] * x[1] + A[5, c + 2] * x[2]),
     )  # fmt: skip
 
 
@@ -361,7 +364,11 @@ def _outward(
             cv = (0.0, 0.0, 0.0)
             cw = (0.0, 0.0, 0.0)
             if vel:
-                cv, cw = crm(lv, lw, sv, sw)
+                if b["joint"] == REVOLUTE:  # v × [0; s_ω] = [v × s_ω; ω × s_ω]
+                    cv = cross(lv, sw)
+                    cw = cross(lw, sw)
+                else:  # v × [s_v; 0] = [ω × s_v; 0]
+                    cv = cross(lw, sv)
                 av = (av[0] + cv[0], av[1] + cv[1], av[2] + cv[2])
                 aw = (aw[0] + cw[0], aw[1] + cw[1], aw[2] + cw[2])
         _set3(w["v"], 0, lv)
@@ -385,7 +392,7 @@ def _outward(
                 if b["added"] == 1:
                     # M_A (v × c) + v_r ×* M_A v_r; v × c = [ω × c; 0]
                     wc = cross(lw, c)
-                    gv, gw = _i6_linear(b["MA"], wc)
+                    gv, gw = _i6_half(b["MA"], 0, wc)
                     hv, hw = _i6(b["MA"], rv, lw)
                     xv, xw = crf(rv, lw, hv, hw)
                     fv = (fv[0] + xv[0] + gv[0], fv[1] + xv[1] + gv[1], fv[2] + xv[2] + gv[2])
@@ -584,8 +591,13 @@ def _crba(info: Table, bodies: Table, work: Table, M: Array) -> None:
                 M[r, c] = Ic0[r, c]
     for k in range(6 if free else 0, nv):
         i = 0 if k < nvb else k - nvb + 1
-        sv, sw = _dof_motion(base, R00, R10, bodies, k, nvb)
-        fv, fw = _i6(work[i]["Ic"], sv, sw)
+        if k < nvb:
+            sv, sw = _dof_motion(base, R00, R10, bodies, k, nvb)
+            fv, fw = _i6(work[i]["Ic"], sv, sw)
+        elif bodies[i]["joint"] == REVOLUTE:
+            fv, fw = _i6_half(work[i]["Ic"], 3, _v3(bodies[i]["axis"], 0))
+        else:
+            fv, fw = _i6_half(work[i]["Ic"], 0, _v3(bodies[i]["axis"], 0))
         j = i
         while True:
             if j == 0 and free:
@@ -890,9 +902,9 @@ def forward_dynamics_aba(
         axis = _v3(b["axis"], 0)
         k = b["vi"]
         if b["joint"] == REVOLUTE:
-            Uv, Uw = _i6(IA, (0.0, 0.0, 0.0), axis)
+            Uv, Uw = _i6_half(IA, 3, axis)
         else:
-            Uv, Uw = _i6(IA, axis, (0.0, 0.0, 0.0))
+            Uv, Uw = _i6_half(IA, 0, axis)
         D = dot(axis, Uw) if b["joint"] == REVOLUTE else dot(axis, Uv)
         sp = dot(axis, (pA[3], pA[4], pA[5])) if b["joint"] == REVOLUTE else dot(axis, (pA[0], pA[1], pA[2]))
         u = tau[k] + tau_ext[k] - sp - b["friction"] * v[k]
