@@ -25,10 +25,7 @@ Algorithms (Featherstone 2008, Rigid Body Dynamics Algorithms): the recursive Ne
 algorithm (RNEA, ch. 5) for ``M v̇ + n``; the composite-rigid-body algorithm (CRBA, ch. 6) for
 ``M``; forward dynamics as CRBA + Cholesky, or by the articulated-body algorithm (ABA, ch. 7).
 The kinematics of a state is computed once, into the
-work array, and read by the others. Each pass is an inlined body (``_kinematics``, ``_outward``,
-``_inward``, ``_crba``) behind a compiled public face (``kinematics``, ``outward``, ``rnea``,
-``crba``); the two forward dynamics inline the bodies, so that no array crosses a real call inside
-them (an array passed to a compiled call is reference-counted in and out).
+work array, and read by the others.
 
 Base joints: ``free`` (v = ν, the body-frame velocity; S = I₆), ``planar`` (v = [ẋ, ẏ, ψ̇], earth
 frame; S(ψ) maps it to the body's [u, v, 0, 0, 0, r]) or ``fixed``.
@@ -96,8 +93,9 @@ def _setm3(A: Array, R: tuple[float, float, float, float, float, float, float, f
     A[2, 2] = R[8]
 
 
-@jit_inline
-def _kinematics(info: Table, bodies: Table, work: Table, q: Array) -> None:
+@jit
+def kinematics(info: Table, bodies: Table, work: Table, q: Array) -> None:
+    """Fill the poses (``R``, ``p``, ``Rp``, ``pp``) of every body at ``q``."""
     i0 = info[0]
     base = i0["base"]
     w0 = work[0]
@@ -135,12 +133,6 @@ def _kinematics(info: Table, bodies: Table, work: Table, q: Array) -> None:
         dp = mat_vec(Rl, pp)
         _setm3(w["R"], mat_mul(Rl, Rp))
         _set3(w["p"], 0, (wl["p"][0] + dp[0], wl["p"][1] + dp[1], wl["p"][2] + dp[2]))
-
-
-@jit
-def kinematics(info: Table, bodies: Table, work: Table, q: Array) -> None:
-    """Fill the poses (``R``, ``p``, ``Rp``, ``pp``) of every body at ``q``."""
-    _kinematics(info, bodies, work, q)
 
 
 @jit_inline
@@ -300,8 +292,8 @@ def _water(i0: Table, b: Table, vr: V3, wr: V3) -> tuple[V3, V3]:
     return f, n
 
 
-@jit_inline
-def _outward(
+@jit
+def outward(
     info: Table,
     bodies: Table,
     work: Table,
@@ -417,7 +409,7 @@ def _outward(
 
 
 @jit
-def outward(
+def rnea(
     info: Table,
     bodies: Table,
     work: Table,
@@ -425,16 +417,18 @@ def outward(
     vdot: Array,
     current: Array,
     terms: int,
+    out: Array,
 ) -> None:
-    """The outward pass of :func:`rnea` (see :func:`_outward`)."""
-    _outward(info, bodies, work, v, vdot, current, terms)
+    """``out = M v̇ + n`` with the poses of the last :func:`kinematics`; fills ``work``'s v, a, f.
 
-
-@jit_inline
-def _inward(info: Table, bodies: Table, work: Table, v: Array, wet: bool, out: Array) -> None:
-    """The inward pass of :func:`rnea`: forces summed down the chain, projected on the joints."""
+    ``terms`` selects what ``n`` holds, as bit flags: 1 velocity terms (Coriolis, centripetal,
+    Kirchhoff's), 2 damping, drag and joint friction, 4 restoring forces g(q). ``current`` is
+    ``V_c`` in the earth frame [m/s] (3).
+    """
+    outward(info, bodies, work, v, vdot, current, terms)
     nb = info[0]["nb"]
     base = info[0]["base"]
+    wet = (terms & 2) != 0
     R00 = work[0]["R"][0, 0]
     R10 = work[0]["R"][1, 0]
     for i in range(nb - 1, -1, -1):
@@ -452,27 +446,6 @@ def _inward(info: Table, bodies: Table, work: Table, v: Array, wet: bool, out: A
                 t += b["friction"] * v[k]
             out[k] = t
             _transmit(_m3(w["Rp"]), _v3(w["pp"], 0), fv, fw, work[b["parent"]]["f"])
-
-
-@jit
-def rnea(
-    info: Table,
-    bodies: Table,
-    work: Table,
-    v: Array,
-    vdot: Array,
-    current: Array,
-    terms: int,
-    out: Array,
-) -> None:
-    """``out = M v̇ + n`` with the poses of the last :func:`kinematics`; fills ``work``'s v, a, f.
-
-    ``terms`` selects what ``n`` holds, as bit flags: 1 velocity terms (Coriolis, centripetal,
-    Kirchhoff's), 2 damping, drag and joint friction, 4 restoring forces g(q). ``current`` is
-    ``V_c`` in the earth frame [m/s] (3).
-    """
-    _outward(info, bodies, work, v, vdot, current, terms)
-    _inward(info, bodies, work, v, (terms & 2) != 0, out)
 
 
 @jit_inline
@@ -565,8 +538,12 @@ def _dof_motion(base: int, R00: float, R10: float, bodies: Table, k: int, nvb: i
     return a, (0.0, 0.0, 0.0)
 
 
-@jit_inline
-def _crba(info: Table, bodies: Table, work: Table, M: Array) -> None:
+@jit
+def crba(info: Table, bodies: Table, work: Table, M: Array) -> None:
+    """The mass matrix ``M(q)`` (rigid and added mass) into ``M`` (full, symmetric).
+
+    Uses the poses of the last :func:`kinematics`; overwrites ``work``'s composite inertias.
+    """
     i0 = info[0]
     nb = i0["nb"]
     base = i0["base"]
@@ -621,15 +598,6 @@ def _crba(info: Table, bodies: Table, work: Table, M: Array) -> None:
             w = work[j]
             fv, fw = xform_force(_m3(w["Rp"]), _v3(w["pp"], 0), fv, fw)
             j = bodies[j]["parent"]
-
-
-@jit
-def crba(info: Table, bodies: Table, work: Table, M: Array) -> None:
-    """The mass matrix ``M(q)`` (rigid and added mass) into ``M`` (full, symmetric).
-
-    Uses the poses of the last :func:`kinematics`; overwrites ``work``'s composite inertias.
-    """
-    _crba(info, bodies, work, M)
 
 
 @jit_inline
@@ -689,14 +657,13 @@ def forward_dynamics(
     ``M`` (nv × nv) is work: on return it holds the Cholesky factor (lower triangle).
     """
     nv = info[0]["nv"]
-    _kinematics(info, bodies, work, q)
+    kinematics(info, bodies, work, q)
     for i in range(nv):
         vdot[i] = 0.0
-    _outward(info, bodies, work, v, vdot, current, ALL_TERMS)
-    _inward(info, bodies, work, v, True, vdot)
+    rnea(info, bodies, work, v, vdot, current, ALL_TERMS, vdot)
     for i in range(nv):
         vdot[i] = tau[i] + tau_ext[i] - vdot[i]
-    _crba(info, bodies, work, M)
+    crba(info, bodies, work, M)
     if not cholesky(M, nv):
         return False
     cho_solve(M, nv, vdot)
@@ -882,10 +849,10 @@ def forward_dynamics_aba(
     nb = i0["nb"]
     base = i0["base"]
     nvb = i0["nv_base"]
-    _kinematics(info, bodies, work, q)
+    kinematics(info, bodies, work, q)
     for i in range(i0["nv"]):
         vdot[i] = 0.0
-    _outward(info, bodies, work, v, vdot, current, ALL_TERMS)
+    outward(info, bodies, work, v, vdot, current, ALL_TERMS)
     for i in range(nb):  # I^A = I, p^A = pb (into Ic and f)
         w = work[i]
         Ic = w["Ic"]
