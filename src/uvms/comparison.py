@@ -1,19 +1,32 @@
-"""The paper's comparison: CSMC, NTSMC and NFTSMC + disturbance observer on one scenario and seed.
+"""The comparisons: the paper's (planar, Table 1) and the spatial scenario's, each on one seed.
 
 Every label runs with the same seed, so with the same nominal-model error and the same noise.
+Each row of either carries ``rms`` (the RMS of the norm of the task error [m]) and ``completed``;
+the spatial rows also ``thrust_energy`` (``∫ Σ T_i² dt`` [N² s]) and ``max_roll_pitch_deg``, which
+the planar system has no counterpart of (no thrusters, no roll or pitch), so its rows leave them
+out.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from uvms.errors import SimulationInterrupted
 from uvms.observers import DOGains
 from uvms.paper import TABLE1
 from uvms.scenario import Scenario
 from uvms.simulation.closed_loop import PAPER_LABELS, Result, parse_label, simulate
+
+if TYPE_CHECKING:
+    from uvms.scenario import SpatialScenario
+    from uvms.simulation.spatial import SpatialResult
+
+SPATIAL_LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "ctc")
+"""The labels ``uvms compare --scenario spatial`` runs by default: every controller, and NFTSMC with
+the observer."""
 
 ROW_METRICS = (
     "rms_x",
@@ -55,6 +68,7 @@ class Comparison:
                 "controller": r.spec.controller,
                 "observer": r.spec.observer,
             }
+            row["rms"] = math.hypot(metrics["rms_x"], metrics["rms_y"])  # sqrt(mean(e_x² + e_y²))
             row.update({name: metrics[name] for name in ROW_METRICS})
             row["seed"] = r.spec.seed
             row["completed"] = r.completed
@@ -100,3 +114,79 @@ def compare(
         if progress is not None:
             progress(label)
     return Comparison(tuple(results))
+
+
+SPATIAL_ROW_METRICS = (
+    "rms",
+    "e_max",
+    "thrust_energy",
+    "max_roll_pitch_deg",
+    "saturation_share",
+    "saturated",
+    "effort_saturation_share",
+    "chattering",
+    "tau_rms",
+    "force_gap",
+)
+
+
+@dataclass(frozen=True)
+class SpatialComparison:
+    """The runs of a spatial comparison, in label order."""
+
+    results: tuple[SpatialResult, ...]
+
+    def rows(self) -> list[dict[str, Any]]:
+        """One row per label: the metrics of :class:`~uvms.simulation.spatial.SpatialMetrics`.
+
+        ``rms_x``, ``rms_y`` (and ``rms_z`` for a position task) are the per-axis RMS errors.
+        """
+        rows = []
+        for r in self.results:
+            metrics = r.metrics.to_dict()
+            row: dict[str, Any] = {
+                "label": r.label,
+                "controller": r.run.controller,
+                "observer": r.run.observer,
+            }
+            row.update({name: metrics[name] for name in SPATIAL_ROW_METRICS})
+            row.update({f"rms_{axis}": value for axis, value in zip("xyz", r.metrics.rms_axes, strict=False)})
+            row["seed"] = r.run.seed
+            row["completed"] = r.completed
+            rows.append(row)
+        return rows
+
+
+def compare_spatial(
+    scenario: SpatialScenario,
+    labels: Sequence[str] = SPATIAL_LABELS,
+    *,
+    seed: int = 0,
+    gains: Mapping[str, Mapping[str, Any]] | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> SpatialComparison:
+    """Run each label on the spatial ``scenario`` with ``seed``; ``gains`` maps a controller key to its gains.
+
+    All labels are resolved (checked) before the first run. ``progress(label)`` is called after each
+    run. On Ctrl-C the :class:`~uvms.errors.SimulationInterrupted` carries the finished runs
+    (``finished``) as well as the interrupted one's partial result.
+    """
+    from uvms.simulation.spatial import resolve_spatial, run_spatial
+
+    if not labels:
+        raise ValueError("labels: give at least one label to compare")
+    gains = gains or {}
+    runs = [
+        resolve_spatial(scenario, label, seed=seed, gains=gains.get(parse_label(label)[0]))
+        for label in labels
+    ]
+    results: list[SpatialResult] = []
+    for run in runs:
+        try:
+            results.append(run_spatial(run))
+        except SimulationInterrupted as exc:
+            exc.finished = tuple(results)
+            raise
+        if progress is not None:
+            progress(run.label)
+    return SpatialComparison(tuple(results))

@@ -14,6 +14,9 @@ A run directory holds
 
 A comparison directory (``uvms compare --out``) holds ``table1.json`` (Table 1's rows and the
 paper's numbers), ``fig3``/``fig4`` and one run directory per label, named by :func:`run_folder`.
+A spatial comparison's (``uvms compare --scenario spatial --out``) holds ``spatial.json`` (its rows
+and scenario), ``spatial.png`` and one run directory per label, whose ``run.parquet`` has the
+columns of :func:`spatial_log_frame` and whose ``view.html`` is the run's interactive 3-D view.
 
 A sweep directory's format is described once, in :mod:`uvms.sweeps.store` (the runner writes it as
 it goes, and the layers point down only); :class:`SweepStore`, :func:`load_sweep` and
@@ -30,14 +33,14 @@ import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from uvms.atomic import atomic_write, json_safe, write_json
-from uvms.comparison import Comparison
+from uvms.comparison import Comparison, SpatialComparison
 from uvms.controllers.base import gains_to_dict
 from uvms.paper import TABLE1
 from uvms.params import UVMSParams
@@ -45,6 +48,9 @@ from uvms.simulation.closed_loop import Result
 from uvms.simulation.layout import LOG_COLUMNS
 from uvms.sweeps.store import SweepData, SweepStore, is_finished, load_sweep
 from uvms.versions import versions
+
+if TYPE_CHECKING:
+    from uvms.simulation.spatial import SpatialResult
 
 RUN_LOG = "run.parquet"
 RUN_INFO = "run.json"
@@ -357,3 +363,83 @@ __all__ = [
     "versions",
     "write_json",
 ]
+
+
+SPATIAL_FILE = "spatial.json"
+
+
+def spatial_log_frame(result: SpatialResult) -> pd.DataFrame:
+    """The decimated log of a spatial run, one column per logged number, sized to its model.
+
+    Columns: ``t`` [s]; ``q_0 …`` (free base ``x, y, z`` [m], ``qw, qx, qy, qz``, joints [rad]);
+    ``v_0 …`` (``u, v, w`` [m/s], ``p, q, r`` [rad/s], joint rates); ``mu_x, mu_y, mu_z`` and
+    ``mu_d_*`` [m, earth frame, NED]; ``e_*`` and ``e_meas_*`` (true and measured task error [m]);
+    ``tau_cmd_*`` and ``tau_ach_*`` (commanded and achieved generalized force [N, N m]);
+    ``thrust_cmd_*`` and ``thrust_*`` [N]; ``roll`` and ``pitch`` [rad].
+    """
+    log = result.log
+    m = result.run.scenario.task_dim
+    n_thr = len(result.spec.thrusters)
+    columns: dict[str, Any] = {"t": log["t"]}
+    for name, width, tags in (
+        ("q", result.nq, None),
+        ("v", result.nv, None),
+        ("mu", 3, "xyz"),
+        ("mu_d", 3, "xyz"),
+        ("e", m, "xyz"),
+        ("e_meas", m, "xyz"),
+        ("tau_cmd", result.nv, None),
+        ("tau_ach", result.nv, None),
+        ("thrust_cmd", n_thr, None),
+        ("thrust", n_thr, None),
+    ):
+        for i in range(width):
+            columns[f"{name}_{tags[i] if tags else i}"] = log[name][:, i]
+    columns["roll"] = log["roll"]
+    columns["pitch"] = log["pitch"]
+    return pd.DataFrame(columns)
+
+
+def describe_spatial(result: SpatialResult) -> dict[str, Any]:
+    """Everything about a spatial run but its log, in plain types."""
+    info: dict[str, Any] = json_safe(
+        {
+            "kind": "spatial",
+            "label": result.label,
+            "controller": result.run.controller,
+            "observer": result.run.observer,
+            "seed": result.run.seed,
+            "model": result.spec.name,
+            "gains": result.run.gains.tolist(),
+            "observer_gamma": result.run.gamma.tolist(),
+            "scenario": result.run.scenario.to_dict(),
+            "metrics": result.metrics.to_dict(),
+            "status": result.status,
+            "t_end": result.t_end,
+            "versions": versions(),
+        }
+    )
+    return info
+
+
+def save_spatial_run(result: SpatialResult, directory: str | os.PathLike[str]) -> Path:
+    """Write ``run.parquet`` (:func:`spatial_log_frame`) and ``run.json`` of a spatial run."""
+    folder = Path(directory)
+    info = describe_spatial(result)
+    table = pa.Table.from_pandas(spatial_log_frame(result), preserve_index=False)
+    table = table.replace_schema_metadata(
+        {**(table.schema.metadata or {}), b"uvms": json.dumps(info).encode()}
+    )
+    atomic_write(folder / RUN_LOG, lambda tmp: pq.write_table(table, tmp))
+    write_json(folder / RUN_INFO, info)
+    return folder
+
+
+def save_spatial_comparison(comparison: SpatialComparison, directory: str | os.PathLike[str]) -> Path:
+    """Write a spatial comparison's run folders and ``spatial.json`` (its rows and its scenario)."""
+    folder = Path(directory)
+    for result in comparison.results:
+        save_spatial_run(result, folder / run_folder(result.label))
+    scenario = comparison.results[0].run.scenario.to_dict() if comparison.results else None
+    write_json(folder / SPATIAL_FILE, {"rows": comparison.rows(), "scenario": scenario})
+    return folder

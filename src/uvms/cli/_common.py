@@ -189,7 +189,8 @@ ScenarioFile = Annotated[
     typer.Option(
         "--scenario",
         help="Scenario file (TOML, see `uvms scenario new`): the base scenario and gains; the options "
-        "given on the command line override it.",
+        "given on the command line override it. Or a built-in name: paper (the default) or spatial "
+        "(uvms compare only, docs/spatial.md).",
     ),
 ]
 Force = Annotated[

@@ -84,7 +84,7 @@ class RunOptions:
 
     def noise_text(self) -> str:
         """How the run's noise is described in a title."""
-        if "noise" in self.settings or self.scenario_file is None:
+        if "noise" in self.settings or self.scenario_file is None or str(self.scenario_file) == "paper":
             return str(self.settings.get("noise", NoisePreset.zero_mean.value))
         return f"{self.scenario_file.name}'s"
 
@@ -102,10 +102,17 @@ def load_config(path: Path, quiet: bool) -> Config:
 
 def scenario_and_config(options: RunOptions) -> tuple[Scenario, Config | None]:
     """The run's scenario (the file's or the paper's, with the given settings) and the file's config."""
+    from uvms.cli.spatial import built_in
     from uvms.config.overrides import with_options
     from uvms.scenario import paper
 
-    config = None if options.scenario_file is None else load_config(options.scenario_file, options.quiet)
+    name = built_in(options.scenario_file)
+    if name == "spatial":
+        raise UserError(
+            "--scenario spatial: this command runs the planar scenarios; uvms compare runs spatial"
+        )
+    file = None if name == "paper" else options.scenario_file
+    config = None if file is None else load_config(file, options.quiet)
     base = paper() if config is None else config.scenario
     try:
         return with_options(base, options.settings), config
@@ -357,10 +364,14 @@ def _run_comparison(
     return comparison
 
 
-def run_compare(labels: str, options: RunOptions) -> None:
-    """Body of ``uvms compare``."""
+def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> None:
+    """Body of ``uvms compare``; ``--scenario spatial`` goes to :mod:`uvms.cli.spatial`."""
+    from uvms.cli.spatial import built_in, run_compare_spatial
     from uvms.io import save_comparison
 
+    if built_in(options.scenario_file) == "spatial":
+        run_compare_spatial(labels, labels_given, options)
+        return
     wanted = _labels(labels)
     scenario, config = scenario_and_config(options)
     with Output(options.out, options.force, "uvms compare") as output:
@@ -542,6 +553,10 @@ def compare(
     path with the vehicle and arm, and the zoomed inset) and one folder per run. With --scenario
     FILE, the file gives the scenario and every label's gains; options given override it.
 
+    --scenario spatial runs the spatial scenario instead (a BlueROV2 Heavy with an arm tracking a
+    helix at depth, docs/spatial.md): every controller and nftsmc+do unless --labels is given,
+    60 s; with --out, spatial.json, spatial.png and one folder per run with its 3-D view.
+
     Examples
     --------
         uvms compare
@@ -551,12 +566,14 @@ def compare(
         uvms compare --scenario my-scenario.toml --json
 
         uvms compare --seed 2 --json | jq '.rows[] | {label, rms_x, rms_y}'
+
+        uvms compare --scenario spatial --seed 1 --out spatial-run
     """
     options = RunOptions.from_context(
         ctx, seed=seed, scenario_file=scenario_file, out=out_dir, force=force, as_json=as_json, quiet=quiet
     )
     try:
-        run_compare(labels, options)
+        run_compare(labels, options, labels_given=bool(given(ctx, ["labels"])))
     except UserError as exc:
         raise fail(str(exc), exc.code) from None
     except KeyboardInterrupt:  # before or after the kernels ran: nothing of a run to keep

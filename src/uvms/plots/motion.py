@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -24,7 +24,10 @@ from uvms.model.multibody import Multibody
 from uvms.models import ModelSpec
 from uvms.plots.machine import box_dimensions
 
-__all__ = ["Motion", "Skeleton", "end_effector_frame", "released", "skeleton", "vehicle_box"]
+if TYPE_CHECKING:
+    from uvms.simulation.spatial import SpatialResult
+
+__all__ = ["Motion", "Skeleton", "end_effector_frame", "motion_of", "released", "skeleton", "vehicle_box"]
 
 Array = npt.NDArray[np.float64]
 
@@ -238,6 +241,21 @@ def skeleton(motion: Motion, rows: Any = None) -> Skeleton:
             arms[k, j] = model.frame_position(q, name)
         arms[k, -1] = model.frame_position(q, tip)
     return Skeleton(box=boxes, arm=arms, vehicle=origins)
+
+
+def motion_of(result: SpatialResult, title: str | None = None) -> Motion:
+    """The motion of a spatial closed-loop run: its true ``q``, path, end-effector trace and current."""
+    scenario = result.run.scenario
+    return Motion(
+        result.spec,
+        result.t,
+        result.q,
+        path=result.mu_d,
+        ee=result.mu,
+        current=tuple(float(c) for c in scenario.current()),
+        title=title or f"{result.label}, seed {result.run.seed}: {scenario.path} on {result.spec.name}",
+        end_effector=scenario.end_effector,
+    )
 
 
 def released(
