@@ -6,7 +6,7 @@ itself.
 
 A run directory holds
 
-- ``run.parquet``: the decimated log, one column per :data:`~uvms.simulation.layout.LOG_COLUMNS`
+- ``run.parquet``: the decimated log, one column per :data:`~uvms.simulation.log.LOG_COLUMNS`
   (SI units, see :data:`UNITS`); ``pandas.read_parquet("run.parquet")`` opens it. The JSON below is
   also stored in the file's metadata under the key ``uvms``, so the table describes itself;
 - ``run.json``: label, controller, observer, seed, gains, the scenario, the metrics, whether the
@@ -42,7 +42,7 @@ from uvms.controllers.base import gains_to_dict
 from uvms.paper import TABLE1
 from uvms.params import UVMSParams
 from uvms.simulation.closed_loop import Result
-from uvms.simulation.layout import LOG_COLUMNS
+from uvms.simulation.log import LOG_COLUMNS
 from uvms.sweeps.store import SweepData, SweepStore, is_finished, load_sweep
 from uvms.versions import versions
 

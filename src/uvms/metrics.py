@@ -20,10 +20,10 @@ Per task axis i, on the *true* error ``e = μ_d − μ`` (against the real end-e
 - settling time: the time after which ``|e_i|`` stays within ``settle_tolerance``;
 - observer error RMS: ``sqrt((1/T) ∫ (τ_dis,i − τ̂_dis,i)²)`` [N] (NaN without an observer).
 
-The closed-loop kernel fills the *accumulators* below (the first :data:`SIZE` slots of its output
-row; :mod:`uvms.simulation.layout` places the simulation's own slots after them) and
-:meth:`Metrics.from_accumulators` turns them into measures. The metrics own this layout, so that
-they depend on nothing above them.
+The closed-loop kernel fills a record of the error accumulators, :data:`ACCUMULATORS` (owned
+here, so that the metrics depend on nothing above them), and one of the effort accumulators (owned
+by :mod:`uvms.simulation.effort`: fields ``energy``, ``peak2``, ``tv``, ``hf2``, ``tau2``, read
+here by name); :meth:`Metrics.from_accumulators` turns both into measures.
 """
 
 from __future__ import annotations
@@ -37,23 +37,21 @@ import numpy.typing as npt
 
 Array = npt.NDArray[np.float64]
 
-# --- accumulators (offsets into the kernel's output row) -----------------------------------------
-E2 = 0  # 2: ∫ e_i² dt on the true error (trapezoid over integration steps)
-EMAX = 2  # 2: max |e_i|
-EM2 = 4  # 2: ∫ e_meas,i² dt (control samples)
-EMMAX = 6  # 2: max |e_meas,i|
-ENERGY = 8  # ∫ ‖τ‖² dt of the applied τ
-TV = 9  # 5: Σ |Δτ_i| of the commanded τ
-REACH = 14  # 2: first time |s_i| <= Φ_i (−1: never)
-SETTLE = 16  # 2: time after which |e_i| <= tol
-OBS2 = 18  # 2: ∫ τ̃_dis,i² dt (control samples)
-IAE = 20  # 2: ∫ |e_i| dt on the true error (trapezoid over integration steps)
-PEAK2 = 22  # max ‖τ‖² of the applied τ (integration steps)
-HF2 = 23  # Σ_i ∫ hp(τ_i)² dt of the commanded τ (control samples; uvms.simulation.effort)
-TAU2 = 24  # Σ_i ∫ τ_i² dt of the commanded τ (control samples)
-T_END = 25  # time reached [s]: the span T of the integrals
-SIZE = 26
-"""Number of accumulator slots the metrics own."""
+F8 = np.float64
+ACCUMULATORS = np.dtype(
+    [
+        ("e2", F8, (2,)),  # ∫ e_i² dt on the true error (trapezoid over integration steps)
+        ("emax", F8, (2,)),  # max |e_i|
+        ("iae", F8, (2,)),  # ∫ |e_i| dt on the true error (trapezoid over integration steps)
+        ("em2", F8, (2,)),  # ∫ e_meas,i² dt (control samples)
+        ("emmax", F8, (2,)),  # max |e_meas,i|
+        ("reach", F8, (2,)),  # first time |s_i| <= Φ_i (−1: never)
+        ("settle", F8, (2,)),  # time after which |e_i| <= tol
+        ("obs2", F8, (2,)),  # ∫ τ̃_dis,i² dt (control samples)
+        ("t_end", F8),  # time reached [s]: the span T of the integrals
+    ]
+)
+"""The error accumulators the kernel fills, per task axis (x, y), one record per run."""
 
 
 @dataclass(frozen=True)
@@ -96,44 +94,58 @@ class Metrics:
         return asdict(self)
 
     @classmethod
-    def from_accumulators(cls, out: Array, has_observer: bool) -> Metrics:
-        """Turn the kernel's accumulators (the offsets above, in ``out``) into measures."""
-        T = float(out[T_END])
+    def from_accumulators(cls, errors: np.void, effort: np.void, has_observer: bool) -> Metrics:
+        """Turn the kernel's accumulators into measures.
+
+        Parameters
+        ----------
+        errors
+            A record of :data:`ACCUMULATORS`.
+        effort
+            A record of the effort accumulators (:data:`uvms.simulation.effort.ACCUMULATORS`):
+            ``energy`` ∫ ‖τ‖² dt [N² s], ``peak2`` max ‖τ‖² [N²], ``tv`` Σ |Δτ_i| per actuator,
+            ``hf2`` Σ_i ∫ hp(τ_i)² dt and ``tau2`` Σ_i ∫ τ_i² dt.
+        has_observer
+            Whether the run had an observer (else the observer error is NaN).
+        """
+        T = float(errors["t_end"])
         inv = 1.0 / T if T > 0 else math.nan
-        tv = [float(v) * inv for v in out[TV : TV + 5]]
+        tv = [float(v) * inv for v in effort["tv"]]
 
         def when(value: float) -> float:
             return float(value) if value >= 0 else math.nan
 
-        obs = [math.sqrt(out[OBS2 + i] * inv) if has_observer else math.nan for i in range(2)]
+        e2, em2, obs2 = errors["e2"], errors["em2"], errors["obs2"]
+        obs = [math.sqrt(obs2[i] * inv) if has_observer else math.nan for i in range(2)]
+        tau2 = float(effort["tau2"])
         return cls(
-            rms_x=math.sqrt(out[E2] * inv),
-            rms_y=math.sqrt(out[E2 + 1] * inv),
-            l2_x=math.sqrt(out[E2]),
-            l2_y=math.sqrt(out[E2 + 1]),
-            max_x=float(out[EMAX]),
-            max_y=float(out[EMAX + 1]),
-            iae_x=float(out[IAE]),
-            iae_y=float(out[IAE + 1]),
-            rms_meas_x=math.sqrt(out[EM2] * inv),
-            rms_meas_y=math.sqrt(out[EM2 + 1] * inv),
-            l2_meas_x=math.sqrt(out[EM2]),
-            l2_meas_y=math.sqrt(out[EM2 + 1]),
-            max_meas_x=float(out[EMMAX]),
-            max_meas_y=float(out[EMMAX + 1]),
-            control_energy=float(out[ENERGY]),
-            peak_tau=math.sqrt(out[PEAK2]),
-            hf_share=float(out[HF2] / out[TAU2]) if out[TAU2] > 0 else math.nan,
+            rms_x=math.sqrt(e2[0] * inv),
+            rms_y=math.sqrt(e2[1] * inv),
+            l2_x=math.sqrt(e2[0]),
+            l2_y=math.sqrt(e2[1]),
+            max_x=float(errors["emax"][0]),
+            max_y=float(errors["emax"][1]),
+            iae_x=float(errors["iae"][0]),
+            iae_y=float(errors["iae"][1]),
+            rms_meas_x=math.sqrt(em2[0] * inv),
+            rms_meas_y=math.sqrt(em2[1] * inv),
+            l2_meas_x=math.sqrt(em2[0]),
+            l2_meas_y=math.sqrt(em2[1]),
+            max_meas_x=float(errors["emmax"][0]),
+            max_meas_y=float(errors["emmax"][1]),
+            control_energy=float(effort["energy"]),
+            peak_tau=math.sqrt(effort["peak2"]),
+            hf_share=float(effort["hf2"]) / tau2 if tau2 > 0 else math.nan,
             chattering=sum(tv),
             chattering_tau_x=tv[0],
             chattering_tau_y=tv[1],
             chattering_tau_psi=tv[2],
             chattering_tau_1=tv[3],
             chattering_tau_2=tv[4],
-            reach_time_x=when(out[REACH]),
-            reach_time_y=when(out[REACH + 1]),
-            settle_time_x=float(out[SETTLE]),
-            settle_time_y=float(out[SETTLE + 1]),
+            reach_time_x=when(errors["reach"][0]),
+            reach_time_y=when(errors["reach"][1]),
+            settle_time_x=float(errors["settle"][0]),
+            settle_time_y=float(errors["settle"][1]),
             observer_rms_x=obs[0],
             observer_rms_y=obs[1],
             duration=T,

@@ -23,6 +23,10 @@ from uvms.fields import POSITIVE, OddInteger, PerAxis, check, exponent_ratio, re
 GAIN_SLOTS = 8
 """Packed gains per axis: ``[K, Φ, c2, ..., c7]``; a controller uses as many ``c`` as it needs."""
 
+CONFIG = np.dtype([("index", np.int64), ("gains", np.float64, (2, GAIN_SLOTS))])
+"""A controller's record in the kernel's configuration: its kernel index (``ControllerSpec.index``)
+and its gains, one row per task axis (x, y) as :func:`pack_rows` lays them out."""
+
 Pair = tuple[float, float]
 GainRow = npt.NDArray[np.float64] | tuple[float, ...]
 """One axis' packed gains, as an array or a tuple (the kernel passes tuples: no reference counts)."""

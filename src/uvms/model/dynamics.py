@@ -44,7 +44,7 @@ import numpy.typing as npt
 from uvms._jit import jit, jit_inline
 from uvms.model.kinematics import Frames, frames_of
 from uvms.model.linalg import Upper, cho_solve5, cholesky5, write_upper
-from uvms.model.plant import Plant, Vec5, plant, vec5
+from uvms.model.plant import Plant, Record, Vec5, plant, vec5
 
 Array = npt.NDArray[np.float64]
 Row = tuple[float, float, float, float, float]
@@ -423,7 +423,7 @@ def _write5(x: Vec5, a: Array) -> None:
 
 
 @jit
-def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Array, d: Array) -> None:
+def terms(P: Record, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Array, d: Array) -> None:
     """Fill ``M`` (upper triangle), the inertial bias ``h`` and the damping ``d`` at ``(q, q̇)``.
 
     The array form of :func:`terms_of`. ``(vcx, vcy)`` is the ocean current in the earth frame
@@ -439,7 +439,7 @@ def terms(P: Array, q: Array, dq: Array, vcx: float, vcy: float, M: Array, h: Ar
 
 @jit
 def forward_dynamics_into(
-    P: Array,
+    P: Record,
     q: Array,
     dq: Array,
     tau: Array,
@@ -470,7 +470,7 @@ def forward_dynamics_into(
 
 
 @jit
-def coriolis_matrix_into(P: Array, q: Array, dq: Array, C: Array, M: Array, W: Array) -> None:
+def coriolis_matrix_into(P: Record, q: Array, dq: Array, C: Array, M: Array, W: Array) -> None:
     """Write the Christoffel Coriolis matrix ``C(q, q̇)`` of ``M`` (still water) into ``C``.
 
     ``C_ij = Σ_k c_ijk q̇_k`` with ``c_ijk = ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)``. Since the
@@ -494,7 +494,7 @@ def coriolis_matrix_into(P: Array, q: Array, dq: Array, C: Array, M: Array, W: A
 
 
 @jit
-def kinetic_energy(P: Array, q: Array, dq: Array, M: Array, h: Array, d: Array) -> float:
+def kinetic_energy(P: Record, q: Array, dq: Array, M: Array, h: Array, d: Array) -> float:
     """``T = ½ q̇ᵀ M(q) q̇`` [J], the fluid's share (added mass) included. ``M``, ``h``, ``d`` are work."""
     terms(P, q, dq, 0.0, 0.0, M, h, d)
     t = 0.0

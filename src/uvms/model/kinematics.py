@@ -23,7 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit_inline
-from uvms.model.plant import Plant, Vec5, plant, vec5
+from uvms.model.plant import Plant, Record, Vec5, plant, vec5
 
 Array = npt.NDArray[np.float64]
 Frames = tuple[float, float, float, float, float, float, float, float, float, float]
@@ -90,13 +90,13 @@ def jacobian_dot_qdot_of(p: Plant, f: Frames, dq: Vec5) -> tuple[float, float]:
 
 
 @jit_inline
-def frames(P: Array, q: Array) -> Frames:
-    """:func:`frames_of` for the packed parameters ``P`` and the array ``q``."""
+def frames(P: Record, q: Array) -> Frames:
+    """:func:`frames_of` for the parameter record ``P`` and the array ``q``."""
     return frames_of(plant(P), vec5(q))
 
 
 @jit_inline
-def end_effector(P: Array, q: Array) -> tuple[float, float]:
+def end_effector(P: Record, q: Array) -> tuple[float, float]:
     """End-effector position ``μ = f(q) = (x_t, y_t)`` in the earth frame [m] (eq. 2)."""
     p = plant(P)
     qv = vec5(q)
@@ -104,7 +104,7 @@ def end_effector(P: Array, q: Array) -> tuple[float, float]:
 
 
 @jit_inline
-def jacobian_into(P: Array, q: Array, J: Array) -> None:
+def jacobian_into(P: Record, q: Array, J: Array) -> None:
     """Write the task Jacobian ``J(q) = ∂μ/∂q`` (2 × 5, eq. 3) into ``J``."""
     p = plant(P)
     Jv = jacobian_of(p, frames_of(p, vec5(q)))
@@ -114,7 +114,7 @@ def jacobian_into(P: Array, q: Array, J: Array) -> None:
 
 
 @jit_inline
-def jacobian_dot_qdot(P: Array, q: Array, dq: Array) -> tuple[float, float]:
+def jacobian_dot_qdot(P: Record, q: Array, dq: Array) -> tuple[float, float]:
     """``J̇(q, q̇) q̇`` [m/s²]: the end-effector acceleration at ``q̈ = 0`` (centripetal terms)."""
     p = plant(P)
     return jacobian_dot_qdot_of(p, frames_of(p, vec5(q)), vec5(dq))

@@ -1,10 +1,17 @@
-"""The packed parameters as one value (a named tuple) for the compiled hot path.
+"""The plant's parameters as a record for the kernels, and as one value (a named tuple) inside them.
 
-The kernels receive the parameters as the flat array of :mod:`uvms.model.layout`. Inside the time
-loop they read them from :class:`Plant`, a named tuple of floats unpacked once per run by
-:func:`plant`: a value, not an array, so that handing it to the (inlined) model functions costs no
-reference counting, and the compiler keeps what it needs in registers. Fields are read by name
-(``p.mass``) both compiled and as plain Python (``NUMBA_DISABLE_JIT=1``).
+:data:`PARAMS` is the NumPy structured dtype of the parameters the compiled model reads, one field
+per :class:`Plant` field, and :func:`pack` fills one record of it from a
+:class:`~uvms.params.UVMSParams`. Hydrodynamic magnitudes keep the sign convention of
+:mod:`uvms.params` (all non-negative); the link drag is stored already reduced to its per-length
+factor ``k = ½ ρ C_D (2 r)`` [kg/m²], so that the force per unit length normal to the link is
+``-k |v_n| v_n``.
+
+Inside the time loop the kernels read the parameters from :class:`Plant`, the record unpacked once
+per run by :func:`plant`: a value, not an array, so that handing it to the (inlined) model
+functions costs no reference counting, and the compiler keeps what it needs in registers. Fields
+are read by name (``P["mass"]``, ``p.mass``) both compiled and as plain Python
+(``NUMBA_DISABLE_JIT=1``).
 """
 
 from __future__ import annotations
@@ -15,15 +22,17 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit_inline
-from uvms.model import layout as L
+from uvms.params import UVMSParams
 
 Array = npt.NDArray[np.float64]
+Record = np.void
+"""One record of a structured array (``array[i]``): the kernels read and write it by field name."""
 Vec5 = tuple[float, float, float, float, float]
 """A generalised vector (``q``, ``q̇``, ``τ``) as a value: ``(x, y, ψ, θ1, θ2)`` components."""
 
 
 class Plant(NamedTuple):
-    """The model's parameters (SI units), as :func:`uvms.model.layout.pack` lays them out."""
+    """The model's parameters (SI units), the fields of :data:`PARAMS` as values."""
 
     mass: float
     inertia_z: float
@@ -56,49 +65,79 @@ class Plant(NamedTuple):
     added_inertia2: float
     drag2: float
     friction2: float
-    drag_points: float
+    drag_points: int
 
 
-_L1 = L.LINK0
-_L2 = L.LINK0 + L.LINK_STRIDE
+PARAMS = np.dtype([(name, np.int64 if name == "drag_points" else np.float64) for name in Plant._fields])
+"""The parameter record: one field per :class:`Plant` field, in its order (``drag_points`` an integer)."""
+
+
+def pack(params: UVMSParams) -> Record:
+    """The parameter record of ``params`` (one :data:`PARAMS` record)."""
+    v = params.vehicle
+    P = np.zeros(1, PARAMS)[0]
+    P["mass"] = v.mass
+    P["inertia_z"] = v.inertia_z
+    P["added_x"] = v.added_mass_x
+    P["added_y"] = v.added_mass_y
+    P["added_z"] = v.added_inertia_z
+    P["lin_x"] = v.linear_damping_x
+    P["lin_y"] = v.linear_damping_y
+    P["lin_z"] = v.linear_damping_z
+    P["quad_x"] = v.quadratic_damping_x
+    P["quad_y"] = v.quadratic_damping_y
+    P["quad_z"] = v.quadratic_damping_z
+    P["base_x"], P["base_y"] = params.arm.base_offset
+    for i, link in enumerate(params.arm.links, start=1):
+        P[f"length{i}"] = link.length
+        P[f"mass{i}"] = link.mass
+        P[f"inertia{i}"] = link.inertia
+        P[f"com{i}"] = link.com
+        P[f"added_normal{i}"] = link.added_mass_normal
+        P[f"added_axial{i}"] = link.added_mass_axial
+        P[f"added_inertia{i}"] = link.added_inertia
+        P[f"drag{i}"] = params.water.density * link.drag_coefficient * link.radius
+        P[f"friction{i}"] = link.joint_friction
+    P["drag_points"] = params.water.drag_points
+    return P
 
 
 @jit_inline
-def plant(P: Array) -> Plant:
-    """The packed parameter array ``P`` (:func:`uvms.model.layout.pack`) as a :class:`Plant`."""
+def plant(P: Record) -> Plant:
+    """The parameter record ``P`` (:data:`PARAMS`) as a :class:`Plant`."""
     return Plant(
-        P[L.MASS],
-        P[L.INERTIA_Z],
-        P[L.ADDED_X],
-        P[L.ADDED_Y],
-        P[L.ADDED_Z],
-        P[L.LIN_X],
-        P[L.LIN_Y],
-        P[L.LIN_Z],
-        P[L.QUAD_X],
-        P[L.QUAD_Y],
-        P[L.QUAD_Z],
-        P[L.BASE_X],
-        P[L.BASE_Y],
-        P[_L1 + L.L_LENGTH],
-        P[_L1 + L.L_MASS],
-        P[_L1 + L.L_INERTIA],
-        P[_L1 + L.L_COM],
-        P[_L1 + L.L_ADDED_NORMAL],
-        P[_L1 + L.L_ADDED_AXIAL],
-        P[_L1 + L.L_ADDED_INERTIA],
-        P[_L1 + L.L_DRAG],
-        P[_L1 + L.L_FRICTION],
-        P[_L2 + L.L_LENGTH],
-        P[_L2 + L.L_MASS],
-        P[_L2 + L.L_INERTIA],
-        P[_L2 + L.L_COM],
-        P[_L2 + L.L_ADDED_NORMAL],
-        P[_L2 + L.L_ADDED_AXIAL],
-        P[_L2 + L.L_ADDED_INERTIA],
-        P[_L2 + L.L_DRAG],
-        P[_L2 + L.L_FRICTION],
-        P[L.DRAG_POINTS],
+        P["mass"],
+        P["inertia_z"],
+        P["added_x"],
+        P["added_y"],
+        P["added_z"],
+        P["lin_x"],
+        P["lin_y"],
+        P["lin_z"],
+        P["quad_x"],
+        P["quad_y"],
+        P["quad_z"],
+        P["base_x"],
+        P["base_y"],
+        P["length1"],
+        P["mass1"],
+        P["inertia1"],
+        P["com1"],
+        P["added_normal1"],
+        P["added_axial1"],
+        P["added_inertia1"],
+        P["drag1"],
+        P["friction1"],
+        P["length2"],
+        P["mass2"],
+        P["inertia2"],
+        P["com2"],
+        P["added_normal2"],
+        P["added_axial2"],
+        P["added_inertia2"],
+        P["drag2"],
+        P["friction2"],
+        P["drag_points"],
     )
 
 

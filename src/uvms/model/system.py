@@ -13,10 +13,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms.model import layout
 from uvms.model.dynamics import coriolis_matrix_into, forward_dynamics_into, kinetic_energy, terms
 from uvms.model.kinematics import end_effector, jacobian_dot_qdot, jacobian_into
 from uvms.model.linalg import mirror_upper
+from uvms.model.plant import pack
 from uvms.model.task_space import task_space_into, task_space_work
 from uvms.params import UVMSParams
 
@@ -69,8 +69,10 @@ class PlanarUVMS:
         if not isinstance(params, UVMSParams):
             raise ValueError(f"params = {params!r}: must be a UVMSParams")
         self.params = params
-        self.packed = layout.pack(params)
-        self.packed.setflags(write=False)
+        record = np.array([pack(params)])
+        record.setflags(write=False)
+        self.packed = record[0]
+        """The parameter record the compiled model reads (:data:`uvms.model.plant.PARAMS`), read-only."""
 
     def __repr__(self) -> str:
         return f"PlanarUVMS({self.params!r})"

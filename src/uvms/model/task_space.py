@@ -19,7 +19,7 @@ from uvms._jit import jit, jit_inline
 from uvms.model.dynamics import terms_of
 from uvms.model.kinematics import Frames, Jacobian, frames_of, jacobian_dot_qdot_of, jacobian_of
 from uvms.model.linalg import Upper, cho_solve5, cholesky5, write_upper
-from uvms.model.plant import Plant, Vec5, plant, vec5
+from uvms.model.plant import Plant, Record, Vec5, plant, vec5
 
 Array = npt.NDArray[np.float64]
 Pair = tuple[float, float]
@@ -99,7 +99,7 @@ def task_space_work() -> tuple[Array, Array, Array, Array, Array, Array]:
 
 @jit
 def task_space_into(
-    P: Array,
+    P: Record,
     q: Array,
     dq: Array,
     vcx: float,

@@ -22,6 +22,10 @@ import numpy.typing as npt
 
 from uvms.fields import POSITIVE, Doc, Flag, PerAxis, check
 
+CONFIG = np.dtype([("on", np.int64), ("Gamma", np.float64, (2,)), ("coupling", np.float64)])
+"""The observer's record in the kernel's configuration: ``on`` 1 if the run has the observer, then
+Γ per task axis [kg/s] and ``coupling`` 1 to keep the −(∂s/∂ė) ∘ s term (:meth:`DOGains.pack`)."""
+
 
 @dataclass(frozen=True)
 class DOGains:

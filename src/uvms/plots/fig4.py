@@ -20,7 +20,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
 from uvms.model.kinematics import end_effector, frames
-from uvms.model.layout import pack
+from uvms.model.plant import pack
 from uvms.params import UVMSParams
 from uvms.plots.style import DESIRED_STYLE, check_results, colours, display_name, legend_labels, longest
 from uvms.simulation.closed_loop import Result

@@ -30,7 +30,7 @@ from uvms.fields import (
 from uvms.fields import from_dict as _from_dict
 from uvms.fields import to_dict as _to_dict
 from uvms.model.kinematics import end_effector
-from uvms.model.layout import pack
+from uvms.model.plant import pack
 from uvms.params import UNCERTAINTY_MODELS, UVMSParams
 from uvms.scenario.trajectories import KINDS, Trajectory
 

@@ -2,7 +2,8 @@
 
 This is the Python face of :mod:`uvms.simulation.kernel`: it resolves the label and the gains,
 draws the controller's nominal model and the run's noise stream from the seed, packs everything
-into the kernel's arrays (:mod:`uvms.simulation.layout`) and wraps what comes back.
+into the kernel's records (:mod:`uvms.simulation.config`, :mod:`uvms.model.plant`) and wraps what
+comes back (:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`).
 
 **Seeds.** A run's seed ``s`` makes ``SeedSequence(s)``, whose first child draws the nominal
 model ``params.perturbed(uncertainty)`` and whose second seeds the sensor noise. The same seed thus
@@ -22,15 +23,17 @@ import numpy.typing as npt
 from uvms.controllers import REGISTRY, ControllerSpec, controller_spec
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.metrics import Metrics
-from uvms.model.layout import pack
+from uvms.model.plant import pack
 from uvms.observers import DOGains, observer_gains_type
 from uvms.params import UncertaintyWeights, UVMSParams
 from uvms.rng import seed_state
 from uvms.scenario import NULL_MODES, Scenario
-from uvms.simulation import layout as K
 from uvms.simulation.budget import check_memory
+from uvms.simulation.config import CONFIG
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.kernel import run as run_kernel
+from uvms.simulation.log import LOG, LOG_COLUMNS, as_table, span
+from uvms.simulation.outcome import OUTCOME, STATUS_INTERRUPTED, STATUS_OK, metrics_of
 
 Array = npt.NDArray[np.float64]
 PAPER_LABELS = ("csmc", "ntsmc", "nftsmc+do")
@@ -124,44 +127,48 @@ def noise_state(seed: int) -> npt.NDArray[np.uint64]:
     return seed_state(noise_seq)
 
 
-def pack_config(run: RunSpec) -> Array:
-    """The kernel configuration array ``C`` of a resolved run."""
+def pack_config(run: RunSpec) -> np.void:
+    """The kernel's configuration of a resolved run: one :data:`~uvms.simulation.config.CONFIG` record."""
     sc = run.scenario
     spec: ControllerSpec = REGISTRY[run.controller]
-    C = np.zeros(K.CONFIG_SIZE)
-    C[K.DT] = sc.dt
-    C[K.N_SUB] = sc.steps_per_control()
-    C[K.N_CTRL] = sc.control_samples()
-    C[K.LOG_EVERY] = sc.controls_per_log()
-    C[K.BOUND] = sc.divergence_bound
-    C[K.CURRENT : K.CURRENT + 2] = sc.current
-    C[K.TAU_EXT : K.TAU_EXT + 5] = sc.disturbance
+    C = np.zeros(1, CONFIG)[0]
+    steps = C["steps"]
+    steps["dt"] = sc.dt
+    steps["n_sub"] = sc.steps_per_control()
+    steps["n_ctrl"] = sc.control_samples()
+    steps["log_every"] = sc.controls_per_log()
+    steps["bound"] = sc.divergence_bound
+    C["water"]["current"] = sc.current
+    C["water"]["tau_ext"] = sc.disturbance
     q0, dq0 = sc.initial_state()
-    C[K.Q0 : K.Q0 + 5] = q0
-    C[K.DQ0 : K.DQ0 + 5] = dq0
-    C[K.NOISE_MEAN : K.NOISE_MEAN + 5] = sc.noise.mean
-    C[K.NOISE_STD : K.NOISE_STD + 5] = sc.noise.std
-    C[K.VEL_STD : K.VEL_STD + 5] = sc.noise.velocity_std
-    C[K.VEL_NOISE] = 1.0 if sc.noise.velocity_noise else 0.0
-    kind, traj = sc.trajectory.pack()
-    C[K.TRAJ_KIND] = kind
-    C[K.TRAJ : K.TRAJ + traj.size] = traj
-    C[K.CTRL] = spec.index
-    C[K.GAINS : K.GAINS + 2 * K.GAIN_ROW] = run.gains.pack().ravel()
+    C["start"]["q0"] = q0
+    C["start"]["dq0"] = dq0
+    noise = C["noise"]
+    noise["mean"] = sc.noise.mean
+    noise["std"] = sc.noise.std
+    noise["velocity_std"] = sc.noise.velocity_std
+    noise["velocity"] = 1 if sc.noise.velocity_noise else 0
+    C["trajectory"]["kind"], C["trajectory"]["c"] = sc.trajectory.pack()
+    C["controller"]["index"] = spec.index
+    C["controller"]["gains"] = run.gains.pack()
     if run.observer_gains is not None:
-        C[K.OBSERVER] = 1.0
-        C[K.GAMMA : K.GAMMA + 3] = run.observer_gains.pack()
+        gamma_x, gamma_y, coupling = run.observer_gains.pack()
+        C["observer"]["on"] = 1
+        C["observer"]["Gamma"] = (gamma_x, gamma_y)
+        C["observer"]["coupling"] = coupling
     ns = sc.null_space
-    C[K.NULL_MODE] = NULL_MODES.index(ns.mode)
-    C[K.NULL_D : K.NULL_D + 5] = ns.damping
-    C[K.NULL_K : K.NULL_K + 5] = ns.stiffness
-    C[K.POSTURE : K.POSTURE + 5] = q0 if ns.posture is None else ns.posture
+    null = C["null_space"]
+    null["mode"] = NULL_MODES.index(ns.mode)
+    null["damping"] = ns.damping
+    null["stiffness"] = ns.stiffness
+    null["posture"] = q0 if ns.posture is None else ns.posture
     limits = sc.actuators.limits
-    C[K.TAU_MAX : K.TAU_MAX + 5] = np.inf if limits is None else limits
-    C[K.LAG] = sc.actuators.time_constant
-    C[K.SETTLE_TOL] = sc.settle_tolerance
-    C[K.TRACE_EVERY] = 1
-    C[K.HF_CUTOFF] = sc.high_frequency_cutoff()  # NaN: not measured
+    C["actuators"]["tau_max"] = np.inf if limits is None else limits
+    C["actuators"]["lag"] = sc.actuators.time_constant
+    measures = C["measures"]
+    measures["settle_tol"] = sc.settle_tolerance
+    measures["trace_every"] = 1
+    measures["hf_cutoff"] = sc.high_frequency_cutoff()  # NaN: not measured
     return C
 
 
@@ -171,7 +178,7 @@ class Result:
 
     spec: RunSpec
     log: Array
-    """Decimated log, rows × :data:`~uvms.simulation.layout.LOG_COLUMNS`."""
+    """Decimated log, rows × :data:`~uvms.simulation.log.LOG_COLUMNS` (float64)."""
     metrics: Metrics
     completed: bool
     """False if the run diverged or was interrupted (then the log and metrics cover it up to ``t_end``)."""
@@ -185,35 +192,35 @@ class Result:
         return self.spec.label
 
     def column(self, name: str) -> Array:
-        """One log column by name (see :data:`~uvms.simulation.layout.LOG_COLUMNS`)."""
-        if name not in K.LOG_COLUMNS:
-            raise ValueError(f"unknown log column {name!r}; known: {', '.join(K.LOG_COLUMNS)}")
-        return self.log[:, K.LOG_COLUMNS.index(name)]
+        """One log column by name (see :data:`~uvms.simulation.log.LOG_COLUMNS`)."""
+        if name not in LOG_COLUMNS:
+            raise ValueError(f"unknown log column {name!r}; known: {', '.join(LOG_COLUMNS)}")
+        return self.log[:, LOG_COLUMNS.index(name)]
 
     @property
     def t(self) -> Array:
         """Log times [s]."""
-        return self.log[:, K.L_T]
+        return self.column("t")
 
     @property
     def q(self) -> Array:
         """Logged ``q`` (rows × 5)."""
-        return self.log[:, K.L_Q : K.L_Q + 5]
+        return self.log[:, span("q")]
 
     @property
     def mu(self) -> Array:
         """Logged true end-effector position (rows × 2)."""
-        return self.log[:, K.L_MU : K.L_MU + 2]
+        return self.log[:, span("mu")]
 
     @property
     def mu_d(self) -> Array:
         """Logged desired end-effector position (rows × 2)."""
-        return self.log[:, K.L_MU_D : K.L_MU_D + 2]
+        return self.log[:, span("mu_d")]
 
     @property
     def error(self) -> Array:
         """Logged true task error ``μ_d − μ`` (rows × 2)."""
-        return self.log[:, K.L_E : K.L_E + 2]
+        return self.log[:, span("e")]
 
 
 def simulate(
@@ -242,26 +249,26 @@ def run_spec(spec: RunSpec) -> Result:
     Pn = pack(nominal_params(sc, spec.seed))
     rows = math.ceil(sc.control_samples() / sc.controls_per_log())
     check_memory(
-        rows * K.LOG_WIDTH * 8.0,
+        rows * LOG.itemsize * 1.0,
         f"the log of {rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
         "shorten the duration, or set a coarser scenario.log_period in a scenario file",
     )
-    log = np.zeros((rows, K.LOG_WIDTH))
-    out = np.zeros(K.OUT_SIZE)
+    log = np.zeros(rows, LOG)
+    out = np.zeros(1, OUTCOME)[0]
     status, _ = call_interruptibly(
         run_kernel, stop_flag(), P, Pn, C, noise_state(spec.seed), log, np.zeros(0), out
     )
-    n = int(out[K.ROWS])
+    n = int(out["rows"])
     result = Result(
         spec=spec,
-        log=log[:n],
-        metrics=Metrics.from_accumulators(out, spec.observer_gains is not None),
-        completed=status == K.STATUS_OK,
-        t_end=float(out[K.T_END]),
-        q_end=out[K.Q_END : K.Q_END + 5].copy(),
-        dq_end=out[K.DQ_END : K.DQ_END + 5].copy(),
+        log=as_table(log[:n]),
+        metrics=metrics_of(out, spec.observer_gains is not None),
+        completed=status == STATUS_OK,
+        t_end=float(out["errors"]["t_end"]),
+        q_end=out["q_end"].copy(),
+        dq_end=out["dq_end"].copy(),
     )
-    if status == K.STATUS_INTERRUPTED:
+    if status == STATUS_INTERRUPTED:
         raise SimulationInterrupted(result.t_end, result)
     if not result.completed:
         raise SimulationDiverged(result.t_end, result.q_end, result.dq_end, result)

@@ -15,7 +15,11 @@ from typing import Any, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["call_interruptibly", "stop_flag"]
+__all__ = ["STOP_POLL", "call_interruptibly", "stop_flag"]
+
+STOP_POLL = 1024
+"""Integration steps between two looks at the stop flag (about two milliseconds of work); the
+closed-loop kernel looks at the start of a control period, so at least once a period."""
 
 T = TypeVar("T")
 

@@ -31,12 +31,13 @@ import numpy.typing as npt
 from uvms._jit import jit, jit_inline
 from uvms.controllers import sat, surface
 from uvms.model.kinematics import end_effector_of, frames_of, jacobian_dot_qdot_of, jacobian_of
-from uvms.model.plant import Vec5, plant
+from uvms.model.plant import Record, Vec5, plant
 from uvms.model.task_space import null_projector_entry, task_space_of
 from uvms.rng import normal_pair
 from uvms.scenario.trajectories import desired
-from uvms.simulation import layout as K
 from uvms.simulation.effort import highpass_coefficients, highpass_start, highpass_step
+from uvms.simulation.interrupt import STOP_POLL
+from uvms.simulation.outcome import STATUS_DIVERGED, STATUS_INTERRUPTED, STATUS_OK
 from uvms.simulation.rk4 import rk4_of
 
 Array = npt.NDArray[np.float64]
@@ -62,67 +63,88 @@ def _toward(a: Vec5, b: Vec5, g: float) -> Vec5:
 
 @jit
 def run(
-    P: Array,
-    Pn: Array,
-    C: Array,
+    P: Record,
+    Pn: Record,
+    C: Record,
     rng: npt.NDArray[np.uint64],
-    log: Array,
+    log: npt.NDArray[np.void],
     trace: Array,
-    out: Array,
+    out: Record,
     stop: npt.NDArray[np.int64],
 ) -> int:
-    """Simulate one run. ``P``: true plant, ``Pn``: nominal model, ``C``: configuration.
+    """Simulate one run from its records: plant, nominal model, configuration.
 
-    ``rng`` is the run's generator state (advanced in place), ``log`` the decimated log
-    (rows × :data:`~uvms.simulation.layout.LOG_WIDTH`; zero rows log nothing), ``trace`` the
-    true error norm ``‖e‖`` every ``C[TRACE_EVERY]`` control periods (as many points as it has
-    room for; NaN after a divergence), ``out`` the accumulators (see :mod:`uvms.simulation.layout`).
+    ``P`` is the true plant and ``Pn`` the nominal model (:data:`uvms.model.plant.PARAMS` records),
+    ``C`` the configuration (a :data:`uvms.simulation.config.CONFIG` record).
+    ``rng`` is the run's generator state (advanced in place), ``log`` the decimated log (records of
+    :data:`uvms.simulation.log.LOG`; zero rows log nothing), ``trace`` the true error norm ``‖e‖``
+    every ``C["measures"]["trace_every"]`` control periods (as many points as it has room for; NaN
+    after a divergence), ``out`` the run's :data:`uvms.simulation.outcome.OUTCOME` record.
     ``stop`` is a stop flag that another thread may set: the kernel looks at ``stop[0]`` about every
     ``STOP_POLL`` integration steps (at the start of a control period; at least every period) and,
     if it is set, ends there as interrupted, keeping what it computed. Returns the status (0
     completed, 1 diverged, 2 interrupted).
     """
-    dt = C[K.DT]
-    n_sub = int(C[K.N_SUB])
-    poll = max(1, K.STOP_POLL // n_sub)  # about STOP_POLL integration steps between looks at stop
-    n_ctrl = int(C[K.N_CTRL])
-    log_every = int(C[K.LOG_EVERY])
-    bound = C[K.BOUND]
+    steps = C["steps"]
+    dt = steps["dt"]
+    n_sub = steps["n_sub"]
+    poll = max(1, STOP_POLL // n_sub)  # about STOP_POLL integration steps between looks at stop
+    n_ctrl = steps["n_ctrl"]
+    log_every = steps["log_every"]
+    bound = steps["bound"]
     Tc = dt * n_sub
-    vcx = C[K.CURRENT]
-    vcy = C[K.CURRENT + 1]
-    o = K.TAU_EXT
-    tau_ext = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4])
-    ctrl = int(C[K.CTRL])
+    water = C["water"]
+    vcx = water["current"][0]
+    vcy = water["current"][1]
+    a = water["tau_ext"]
+    tau_ext = (a[0], a[1], a[2], a[3], a[4])
+    controller = C["controller"]
+    ctrl = controller["index"]
     # Parameters, gains, path and state as values (tuples): arrays handed to a compiled function
     # are reference-counted at every call, and the compiler cannot keep them in registers.
     p = plant(P)
     pn = plant(Pn)
-    o = K.GAINS
-    g0 = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4], C[o + 5], C[o + 6], C[o + 7])
-    o = K.GAINS + K.GAIN_ROW
-    g1 = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4], C[o + 5], C[o + 6], C[o + 7])
-    observer = C[K.OBSERVER] > 0.0
-    gam0 = C[K.GAMMA]
-    gam1 = C[K.GAMMA + 1]
-    coupling = C[K.COUPLING]
-    null_mode = int(C[K.NULL_MODE])
-    traj_kind = int(C[K.TRAJ_KIND])
-    o = K.TRAJ
-    traj = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4], C[o + 5])
-    vel_noise = C[K.VEL_NOISE] > 0.0
-    lag = C[K.LAG]
+    g = controller["gains"]
+    g0 = (g[0, 0], g[0, 1], g[0, 2], g[0, 3], g[0, 4], g[0, 5], g[0, 6], g[0, 7])
+    g1 = (g[1, 0], g[1, 1], g[1, 2], g[1, 3], g[1, 4], g[1, 5], g[1, 6], g[1, 7])
+    obs = C["observer"]
+    observer = obs["on"] != 0
+    gam0 = obs["Gamma"][0]
+    gam1 = obs["Gamma"][1]
+    coupling = obs["coupling"]
+    ns = C["null_space"]
+    null_mode = ns["mode"]
+    null_d = ns["damping"]
+    null_k = ns["stiffness"]
+    posture = ns["posture"]
+    trajectory = C["trajectory"]
+    traj_kind = trajectory["kind"]
+    a = trajectory["c"]
+    traj = (a[0], a[1], a[2], a[3], a[4], a[5])
+    noise = C["noise"]
+    a = noise["mean"]
+    mean = (a[0], a[1], a[2], a[3], a[4])
+    a = noise["std"]
+    std = (a[0], a[1], a[2], a[3], a[4])
+    a = noise["velocity_std"]
+    vstd = (a[0], a[1], a[2], a[3], a[4])
+    vel_noise = noise["velocity"] != 0
+    actuators = C["actuators"]
+    tau_max = actuators["tau_max"]
+    lag = actuators["lag"]
     decay = math.exp(-dt / lag) if lag > 0.0 else 0.0
     mean_gain = (1.0 - decay) * lag / dt if lag > 0.0 else 0.0  # average of the lag response over a step
-    tol = C[K.SETTLE_TOL]
-    trace_every = max(1, int(C[K.TRACE_EVERY]))
+    measures = C["measures"]
+    tol = measures["settle_tol"]
+    trace_every = max(1, measures["trace_every"])
     for i in range(trace.shape[0]):
         trace[i] = np.nan
 
-    o = K.Q0
-    q = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4])
-    o = K.DQ0
-    dq = (C[o], C[o + 1], C[o + 2], C[o + 3], C[o + 4])
+    start = C["start"]
+    a = start["q0"]
+    q = (a[0], a[1], a[2], a[3], a[4])
+    a = start["dq0"]
+    dq = (a[0], a[1], a[2], a[3], a[4])
     zero = (0.0, 0.0, 0.0, 0.0, 0.0)
     tau_cmd = zero
     tau_prev = zero
@@ -132,16 +154,30 @@ def run(
     f_prev = frames_of(p, q)
     tau0 = np.empty(5)
     cmd = np.empty(5)
-    hpc = highpass_coefficients(C[K.HF_CUTOFF], Tc)  # the high-pass of the high-frequency share
+    hpc = highpass_coefficients(measures["hf_cutoff"], Tc)  # the high-pass of the high-frequency share
     hp = np.zeros((2, 5))  # its state per component of τ
-    for i in range(K.OUT_SIZE):
-        out[i] = 0.0
-    out[K.REACH] = -1.0
-    out[K.REACH + 1] = -1.0
+    acc = out["errors"]
+    eff = out["effort"]
+    for i in range(2):
+        acc["e2"][i] = 0.0
+        acc["emax"][i] = 0.0
+        acc["iae"][i] = 0.0
+        acc["em2"][i] = 0.0
+        acc["emmax"][i] = 0.0
+        acc["reach"][i] = -1.0
+        acc["settle"][i] = 0.0
+        acc["obs2"][i] = 0.0
+    acc["t_end"] = 0.0
+    eff["energy"] = 0.0
+    eff["peak2"] = 0.0
+    for i in range(5):
+        eff["tv"][i] = 0.0
+    eff["hf2"] = 0.0
+    eff["tau2"] = 0.0
     ups0 = 0.0
     ups1 = 0.0
     rows = 0
-    status = K.STATUS_OK
+    status = STATUS_OK
     e2x = 0.0  # true squared errors at the start of the run, for the trapezoid end correction
     e2y = 0.0
     t = 0.0
@@ -149,18 +185,18 @@ def run(
     for k in range(n_ctrl):
         t = k * Tc
         if k % poll == 0 and stop[0] != 0:
-            status = K.STATUS_INTERRUPTED
+            status = STATUS_INTERRUPTED
             break
         # 1. Sensors.
         z0, z1 = normal_pair(rng)
         z2, z3 = normal_pair(rng)
         z4, _ = normal_pair(rng)
         qm = (
-            q[0] + C[K.NOISE_MEAN] + C[K.NOISE_STD] * z0,
-            q[1] + C[K.NOISE_MEAN + 1] + C[K.NOISE_STD + 1] * z1,
-            q[2] + C[K.NOISE_MEAN + 2] + C[K.NOISE_STD + 2] * z2,
-            q[3] + C[K.NOISE_MEAN + 3] + C[K.NOISE_STD + 3] * z3,
-            q[4] + C[K.NOISE_MEAN + 4] + C[K.NOISE_STD + 4] * z4,
+            q[0] + mean[0] + std[0] * z0,
+            q[1] + mean[1] + std[1] * z1,
+            q[2] + mean[2] + std[2] * z2,
+            q[3] + mean[3] + std[3] * z3,
+            q[4] + mean[4] + std[4] * z4,
         )
         dqm = dq
         if vel_noise:
@@ -168,11 +204,11 @@ def run(
             z2, z3 = normal_pair(rng)
             z4, _ = normal_pair(rng)
             dqm = (
-                dq[0] + C[K.VEL_STD] * z0,
-                dq[1] + C[K.VEL_STD + 1] * z1,
-                dq[2] + C[K.VEL_STD + 2] * z2,
-                dq[3] + C[K.VEL_STD + 3] * z3,
-                dq[4] + C[K.VEL_STD + 4] * z4,
+                dq[0] + vstd[0] * z0,
+                dq[1] + vstd[1] * z1,
+                dq[2] + vstd[2] * z2,
+                dq[3] + vstd[3] * z3,
+                dq[4] + vstd[4] * z4,
             )
 
         # 2. Controller on the nominal model at the measured state.
@@ -206,17 +242,17 @@ def run(
         for i in range(5):
             tau0[i] = 0.0
             if null_mode >= 1:
-                tau0[i] = -C[K.NULL_D + i] * dqm[i]
+                tau0[i] = -null_d[i] * dqm[i]
             if null_mode == 2:
-                dev = qm[i] - C[K.POSTURE + i]
+                dev = qm[i] - posture[i]
                 if i >= 2:
                     dev = _wrap(dev)
-                tau0[i] -= C[K.NULL_K + i] * dev
+                tau0[i] -= null_k[i] * dev
         for i in range(5):
             ti = J[i] * F0 + J[5 + i] * F1
             for j in range(5):
                 ti += null_projector_entry(J, Jbar, i, j) * tau0[j]
-            lim = C[K.TAU_MAX + i]
+            lim = tau_max[i]
             if ti > lim:
                 ti = lim
             elif ti < -lim:
@@ -235,23 +271,27 @@ def run(
             ups1 += Tc * (-gam1 * iw1 - coupling * ds1 * s1)
 
         # Metrics of the sample: measured error, reaching, total variation, high-frequency share.
-        out[K.EM2] += ex * ex * Tc
-        out[K.EM2 + 1] += ey * ey * Tc
-        out[K.EMMAX] = max(out[K.EMMAX], abs(ex))
-        out[K.EMMAX + 1] = max(out[K.EMMAX + 1], abs(ey))
-        if out[K.REACH] < 0.0 and abs(s0) <= g0[1]:
-            out[K.REACH] = t
-        if out[K.REACH + 1] < 0.0 and abs(s1) <= g1[1]:
-            out[K.REACH + 1] = t
+        em2 = acc["em2"]
+        emmax = acc["emmax"]
+        reach = acc["reach"]
+        em2[0] += ex * ex * Tc
+        em2[1] += ey * ey * Tc
+        emmax[0] = max(emmax[0], abs(ex))
+        emmax[1] = max(emmax[1], abs(ey))
+        if reach[0] < 0.0 and abs(s0) <= g0[1]:
+            reach[0] = t
+        if reach[1] < 0.0 and abs(s1) <= g1[1]:
+            reach[1] = t
         if k > 0:
+            tv = eff["tv"]
             for i in range(5):
-                out[K.TV + i] += abs(tau_cmd[i] - tau_prev[i])
+                tv[i] += abs(tau_cmd[i] - tau_prev[i])
         for i in range(5):
             if k == 0:
                 hp[0, i], hp[1, i] = highpass_start(hpc, tau_cmd[i])
             y, hp[0, i], hp[1, i] = highpass_step(hpc, tau_cmd[i], hp[0, i], hp[1, i])
-            out[K.HF2] += y * y * Tc
-            out[K.TAU2] += tau_cmd[i] * tau_cmd[i] * Tc
+            eff["hf2"] += y * y * Tc
+            eff["tau2"] += tau_cmd[i] * tau_cmd[i] * Tc
         tau_prev = tau_cmd
         q_prev = q
         dq_prev = dq
@@ -274,18 +314,21 @@ def run(
             if k == 0 and j == 0:
                 e2x = etx * etx
                 e2y = ety * ety
-            out[K.E2] += etx * etx * dt
-            out[K.E2 + 1] += ety * ety * dt
-            out[K.IAE] += abs(etx) * dt
-            out[K.IAE + 1] += abs(ety) * dt
-            out[K.EMAX] = max(out[K.EMAX], abs(etx))
-            out[K.EMAX + 1] = max(out[K.EMAX + 1], abs(ety))
+            e2 = acc["e2"]
+            iae = acc["iae"]
+            emax = acc["emax"]
+            e2[0] += etx * etx * dt
+            e2[1] += ety * ety * dt
+            iae[0] += abs(etx) * dt
+            iae[1] += abs(ety) * dt
+            emax[0] = max(emax[0], abs(etx))
+            emax[1] = max(emax[1], abs(ety))
             if j == 0 and k % trace_every == 0 and k // trace_every < trace.shape[0]:
                 trace[k // trace_every] = math.sqrt(etx * etx + ety * ety)
             if abs(etx) > tol:
-                out[K.SETTLE] = tj + dt
+                acc["settle"][0] = tj + dt
             if abs(ety) > tol:
-                out[K.SETTLE + 1] = tj + dt
+                acc["settle"][1] = tj + dt
             tau_step = tau_cmd
             if lag > 0.0:
                 tau_step = _toward(tau_cmd, tau_act, mean_gain)
@@ -293,8 +336,8 @@ def run(
             energy = 0.0
             for i in range(5):
                 energy += tau_step[i] * tau_step[i]
-            out[K.ENERGY] += energy * dt
-            out[K.PEAK2] = max(out[K.PEAK2], energy)
+            eff["energy"] += energy * dt
+            eff["peak2"] = max(eff["peak2"], energy)
             if j == 0:
                 Jt = jacobian_of(p, f)
                 jx, jy = jacobian_dot_qdot_of(p, f, dq)
@@ -312,60 +355,64 @@ def run(
                 if not (abs(q_next[i]) <= bound and abs(dq_next[i]) <= bound):
                     ok = False
             if not ok:  # keep the last good state
-                status = K.STATUS_DIVERGED
+                status = STATUS_DIVERGED
                 t = tj
                 break
             q = q_next
             dq = dq_next
-        if status == K.STATUS_DIVERGED:
+        if status == STATUS_DIVERGED:
             break
         # The observer's error and the Lyapunov function (26), then the log row of the sample.
         ox = tdx - th0
         oy = tdy - th1
-        out[K.OBS2] += ox * ox * Tc
-        out[K.OBS2 + 1] += oy * oy * Tc
+        obs2 = acc["obs2"]
+        obs2[0] += ox * ox * Tc
+        obs2[1] += oy * oy * Tc
         if k % log_every == 0 and rows < log.shape[0]:
             row = log[rows]
-            row[K.L_T] = t
+            row["t"] = t
             for i in range(5):
-                row[K.L_Q + i] = q_prev[i]
-                row[K.L_DQ + i] = dq_prev[i]
-                row[K.L_TAU + i] = tau_cmd[i]
+                row["q"][i] = q_prev[i]
+                row["dq"][i] = dq_prev[i]
+                row["tau"][i] = tau_cmd[i]
             mux, muy = end_effector_of(p, q_prev, f_prev)
-            row[K.L_MU] = mux
-            row[K.L_MU + 1] = muy
-            row[K.L_MU_D] = xd
-            row[K.L_MU_D + 1] = yd
-            row[K.L_E] = xd - mux
-            row[K.L_E + 1] = yd - muy
-            row[K.L_E_MEAS] = ex
-            row[K.L_E_MEAS + 1] = ey
-            row[K.L_S] = s0
-            row[K.L_S + 1] = s1
-            row[K.L_TAU_HAT] = th0
-            row[K.L_TAU_HAT + 1] = th1
-            row[K.L_TAU_DIS] = tdx
-            row[K.L_TAU_DIS + 1] = tdy
-            row[K.L_V] = 0.5 * (s0 * s0 + s1 * s1 + ox * ox + oy * oy)
+            row["mu"][0] = mux
+            row["mu"][1] = muy
+            row["mu_d"][0] = xd
+            row["mu_d"][1] = yd
+            row["e"][0] = xd - mux
+            row["e"][1] = yd - muy
+            row["e_meas"][0] = ex
+            row["e_meas"][1] = ey
+            row["s"][0] = s0
+            row["s"][1] = s1
+            row["tau_dis_hat"][0] = th0
+            row["tau_dis_hat"][1] = th1
+            row["tau_dis"][0] = tdx
+            row["tau_dis"][1] = tdy
+            row["V"] = 0.5 * (s0 * s0 + s1 * s1 + ox * ox + oy * oy)
             rows += 1
 
-    if status == K.STATUS_OK:
+    if status == STATUS_OK:
         t = n_ctrl * Tc
         # Trapezoid end correction of ∫ e² dt: + dt/2 (e(T)² − e(0)²).
         xd, yd, _, _, _, _ = desired(traj_kind, traj, t)
         mux, muy = end_effector_of(p, q, frames_of(p, q))
         ex = xd - mux
         ey = yd - muy
-        out[K.E2] += 0.5 * dt * (ex * ex - e2x)
-        out[K.E2 + 1] += 0.5 * dt * (ey * ey - e2y)
-        out[K.IAE] += 0.5 * dt * (abs(ex) - math.sqrt(e2x))  # the same for ∫ |e| dt
-        out[K.IAE + 1] += 0.5 * dt * (abs(ey) - math.sqrt(e2y))
-        out[K.EMAX] = max(out[K.EMAX], abs(ex))
-        out[K.EMAX + 1] = max(out[K.EMAX + 1], abs(ey))
-    out[K.T_END] = t
-    out[K.STATUS] = status
+        e2 = acc["e2"]
+        iae = acc["iae"]
+        emax = acc["emax"]
+        e2[0] += 0.5 * dt * (ex * ex - e2x)
+        e2[1] += 0.5 * dt * (ey * ey - e2y)
+        iae[0] += 0.5 * dt * (abs(ex) - math.sqrt(e2x))  # the same for ∫ |e| dt
+        iae[1] += 0.5 * dt * (abs(ey) - math.sqrt(e2y))
+        emax[0] = max(emax[0], abs(ex))
+        emax[1] = max(emax[1], abs(ey))
+    acc["t_end"] = t
+    out["status"] = status
     for i in range(5):
-        out[K.Q_END + i] = q[i]
-        out[K.DQ_END + i] = dq[i]
-    out[K.ROWS] = rows
+        out["q_end"][i] = q[i]
+        out["dq_end"][i] = dq[i]
+    out["rows"] = rows
     return status

@@ -17,13 +17,12 @@ from uvms._jit import jit
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.model.dynamics import kinetic_energy
 from uvms.model.kinematics import end_effector, frames_of
-from uvms.model.plant import plant, vec5
+from uvms.model.plant import Record, plant, vec5
 from uvms.model.system import NQ, as_vector
 from uvms.params import UVMSParams
 from uvms.scenario import Scenario
 from uvms.simulation.budget import check_memory
-from uvms.simulation.interrupt import call_interruptibly, stop_flag
-from uvms.simulation.layout import STOP_POLL
+from uvms.simulation.interrupt import STOP_POLL, call_interruptibly, stop_flag
 from uvms.simulation.rk4 import rk4_of
 
 Array = npt.NDArray[np.float64]
@@ -31,7 +30,7 @@ Array = npt.NDArray[np.float64]
 
 @jit
 def _run(
-    P: Array,
+    P: Record,
     q: Array,
     dq: Array,
     tau: Array,
@@ -89,7 +88,7 @@ def _run(
 
 
 @jit
-def _observe(P: Array, log_q: Array, log_dq: Array, mu: Array, energy: Array) -> None:
+def _observe(P: Record, log_q: Array, log_dq: Array, mu: Array, energy: Array) -> None:
     """Fill the end-effector positions and kinetic energies of the logged states."""
     M = np.empty((5, 5))
     h = np.empty(5)

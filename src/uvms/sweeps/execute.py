@@ -15,12 +15,11 @@ import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
-from uvms.metrics import Metrics
-from uvms.model.layout import SIZE as P_SIZE
-from uvms.model.layout import pack
-from uvms.simulation import layout as K
+from uvms.model.plant import PARAMS, pack
 from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
+from uvms.simulation.config import CONFIG
 from uvms.simulation.interrupt import stop_flag
+from uvms.simulation.outcome import OUTCOME, STATUS_OK, metrics_of
 from uvms.sweeps.batch import run_batch
 from uvms.sweeps.spec import SweepSpec
 
@@ -62,9 +61,9 @@ def run_chunk_status(
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
     n = stop - start
     points = spec.points()
-    P = np.empty((n, P_SIZE))
-    Pn = np.empty((n, P_SIZE))
-    C = np.empty((n, K.CONFIG_SIZE))
+    P = np.empty(n, PARAMS)
+    Pn = np.empty(n, PARAMS)
+    C = np.empty(n, CONFIG)
     rng = np.empty((n, 4), dtype=np.uint64)
     rows: list[dict[str, Any]] = []
     scenarios: dict[int, Any] = {}
@@ -77,7 +76,7 @@ def run_chunk_status(
         seed = spec.run_seed(j)
         resolved = resolve(scenario, label, seed=seed, gains=gains, observer_gains=obs)
         C[i] = pack_config(resolved)
-        C[i, K.TRACE_EVERY] = max(1, round(spec.trace_period / scenario.control_period))
+        C[i]["measures"]["trace_every"] = max(1, round(spec.trace_period / scenario.control_period))
         P[i] = pack(scenario.params)
         Pn[i] = pack(nominal_params(scenario, seed))
         rng[i] = noise_state(seed)
@@ -94,12 +93,12 @@ def run_chunk_status(
             }
         )
     traces = np.empty((n, trace_points(spec)))
-    out = np.zeros((n, K.OUT_SIZE))
+    out = np.zeros(n, OUTCOME)
     run_batch(P, Pn, C, rng, traces, out, flag)
-    status = out[:, K.STATUS].astype(np.int64)
+    status = out["status"].copy()
     for i, row in enumerate(rows):
-        row["completed"] = bool(out[i, K.STATUS] == K.STATUS_OK)
-        row["t_end"] = float(out[i, K.T_END])
+        row["completed"] = bool(status[i] == STATUS_OK)
+        row["t_end"] = float(out[i]["errors"]["t_end"])
         has_observer = row["observer"] != "none"
-        row.update(Metrics.from_accumulators(out[i], has_observer).to_dict())
+        row.update(metrics_of(out[i], has_observer).to_dict())
     return pd.DataFrame(rows), traces, status

@@ -17,11 +17,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from uvms.metrics import Metrics
-from uvms.model.layout import SIZE as P_SIZE
-from uvms.model.layout import pack
-from uvms.simulation import layout as K
+from uvms.model.plant import PARAMS, pack
 from uvms.simulation.closed_loop import RunSpec, noise_state, nominal_params, pack_config
+from uvms.simulation.config import CONFIG
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
+from uvms.simulation.outcome import OUTCOME, STATUS_INTERRUPTED, STATUS_OK, metrics_of
 from uvms.sweeps.batch import run_batch
 
 __all__ = ["Outcome", "run_resolved"]
@@ -45,29 +45,29 @@ def run_resolved(runs: Sequence[RunSpec]) -> list[Outcome]:
     interrupted batch is returned.
     """
     n = len(runs)
-    P = np.empty((n, P_SIZE))
-    Pn = np.empty((n, P_SIZE))
-    C = np.empty((n, K.CONFIG_SIZE))
+    P = np.empty(n, PARAMS)
+    Pn = np.empty(n, PARAMS)
+    C = np.empty(n, CONFIG)
     rng = np.empty((n, 4), dtype=np.uint64)
     for i, spec in enumerate(runs):
         C[i] = pack_config(spec)
         # one trace point per run: a study reads the accumulators, not the trace
-        C[i, K.TRACE_EVERY] = max(1, spec.scenario.control_samples())
+        C[i]["measures"]["trace_every"] = max(1, spec.scenario.control_samples())
         P[i] = pack(spec.scenario.params)
         Pn[i] = pack(nominal_params(spec.scenario, spec.seed))
         rng[i] = noise_state(spec.seed)
     traces = np.empty((n, 1))
-    out = np.zeros((n, K.OUT_SIZE))
+    out = np.zeros(n, OUTCOME)
     flag = stop_flag()
     _, interrupted = call_interruptibly(run_batch, flag, P, Pn, C, rng, traces, out)
-    status = out[:, K.STATUS]
-    if interrupted or (status == K.STATUS_INTERRUPTED).any():
+    status = out["status"]
+    if interrupted or (status == STATUS_INTERRUPTED).any():
         raise KeyboardInterrupt
     return [
         Outcome(
-            metrics=Metrics.from_accumulators(out[i], spec.observer_gains is not None),
-            completed=bool(status[i] == K.STATUS_OK),
-            t_end=float(out[i, K.T_END]),
+            metrics=metrics_of(out[i], spec.observer_gains is not None),
+            completed=bool(status[i] == STATUS_OK),
+            t_end=float(out[i]["errors"]["t_end"]),
         )
         for i, spec in enumerate(runs)
     ]
