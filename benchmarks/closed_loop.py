@@ -35,11 +35,12 @@ PAPER = "nftsmc+do"
 
 def kernel_timer(label: str, duration: float) -> Callable[[], tuple[float, float]]:
     """A function that runs the compiled kernel once: its wall-clock and CPU µs per integration step."""
-    from uvms.model.layout import pack
+    from uvms.model.plant import pack
     from uvms.scenario import paper
-    from uvms.simulation import layout as K
     from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
     from uvms.simulation.kernel import run
+    from uvms.simulation.log import LOG
+    from uvms.simulation.outcome import OUTCOME
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -48,8 +49,8 @@ def kernel_timer(label: str, duration: float) -> Callable[[], tuple[float, float
     C = pack_config(spec)
     P = pack(sc.params)
     Pn = pack(nominal_params(sc, 0))
-    log = np.zeros((sc.control_samples() // sc.controls_per_log() + 1, K.LOG_WIDTH))
-    out = np.zeros(K.OUT_SIZE)
+    log = np.zeros(sc.control_samples() // sc.controls_per_log() + 1, LOG)
+    out = np.zeros(1, OUTCOME)[0]
     steps = sc.control_samples() * sc.steps_per_control()
     trace = np.zeros(0)
     stop = np.zeros(1, np.int64)

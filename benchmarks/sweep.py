@@ -34,10 +34,11 @@ from benchmarks.yardstick import Yardstick, build, check_rounds
 
 def main() -> None:
     from uvms.controllers import GainWarning
-    from uvms.model.layout import pack
-    from uvms.simulation import layout as K
+    from uvms.model.plant import pack
     from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
     from uvms.simulation.kernel import run
+    from uvms.simulation.log import LOG
+    from uvms.simulation.outcome import OUTCOME
     from uvms.sweeps import SweepSpec
     from uvms.sweeps.execute import run_chunk
     from uvms.sweeps.runner import run_sweep
@@ -89,13 +90,13 @@ def main() -> None:
         inputs.append(
             (pack(scenario.params), pack(nominal_params(scenario, seed)), pack_config(resolved), seed)
         )
-    empty_log, empty_trace = np.zeros((0, K.LOG_WIDTH)), np.zeros(0)
+    empty_log, empty_trace = np.zeros(0, LOG), np.zeros(0)
     P, Pn, C, seed = inputs[0]
-    run(P, Pn, C, noise_state(seed), empty_log, empty_trace, np.zeros(K.OUT_SIZE), np.zeros(1, np.int64))
+    run(P, Pn, C, noise_state(seed), empty_log, empty_trace, np.zeros(1, OUTCOME)[0], np.zeros(1, np.int64))
     t0 = time.perf_counter()
     c0 = time.process_time()
     for P, Pn, C, seed in inputs:
-        run(P, Pn, C, noise_state(seed), empty_log, empty_trace, np.zeros(K.OUT_SIZE), np.zeros(1, np.int64))
+        run(P, Pn, C, noise_state(seed), empty_log, empty_trace, np.zeros(1, OUTCOME)[0], np.zeros(1, np.int64))
     loop = (time.perf_counter() - t0) * spec.n_runs / baseline_runs  # the same number of runs
     loop_cpu = (time.process_time() - c0) * spec.n_runs / baseline_runs
     ideal = threads / c_us * 1e6 if yardstick is not None else None

@@ -18,7 +18,7 @@ from uvms.io import load_comparison, load_info, load_log, read_run, run_folder, 
 from uvms.paper import TABLE1
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import Result, simulate
-from uvms.simulation.layout import LOG_COLUMNS
+from uvms.simulation.log import LOG_COLUMNS
 
 
 @pytest.fixture(scope="module")

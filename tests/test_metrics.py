@@ -9,7 +9,8 @@ import pytest
 
 from uvms import metrics as M
 from uvms.metrics import Metrics, l2_norm, rms, total_variation_rate
-from uvms.simulation import layout as K
+from uvms.simulation import effort
+from uvms.simulation.outcome import OUTCOME, metrics_of
 
 
 def test_rms_of_a_sine_is_amplitude_over_root_two() -> None:
@@ -33,36 +34,35 @@ def test_total_variation_rate() -> None:
     assert total_variation_rate(u, 2.0) == pytest.approx((1 + 2 + 0 + 3) / 2.0)
 
 
-def test_the_simulation_places_its_slots_after_the_metrics_own() -> None:
-    offsets = (
-        "E2", "EMAX", "EM2", "EMMAX", "ENERGY", "TV", "REACH", "SETTLE", "OBS2",
-        "IAE", "PEAK2", "HF2", "TAU2", "T_END",
-    )  # fmt: skip
-    assert all(getattr(K, name) == getattr(M, name) for name in offsets)
-    assert K.STATUS == M.SIZE == M.T_END + 1
-    assert min(K.STATUS, K.Q_END, K.DQ_END, K.ROWS) >= M.SIZE
-    assert K.OUT_SIZE == K.ROWS + 1
+def test_the_outcome_is_composed_of_the_components_own_records() -> None:
+    assert OUTCOME.fields["errors"][0] == M.ACCUMULATORS
+    assert OUTCOME.fields["effort"][0] == effort.ACCUMULATORS
+    assert set(OUTCOME.names) == {"errors", "effort", "status", "q_end", "dq_end", "rows"}
+    for dtype in (M.ACCUMULATORS, effort.ACCUMULATORS):
+        assert all(dtype.fields[name][0].base == np.float64 for name in dtype.names)
 
 
-def test_from_accumulators_reads_each_measure_from_its_slot() -> None:
+def test_from_accumulators_reads_each_measure_from_its_field() -> None:
     T = 4.0
-    out = np.zeros(K.OUT_SIZE)
-    out[M.E2 : M.E2 + 2] = (9.0, 16.0)  # ∫ e² dt
-    out[M.EMAX : M.EMAX + 2] = (0.5, 0.25)
-    out[M.EM2 : M.EM2 + 2] = (36.0, 64.0)
-    out[M.EMMAX : M.EMMAX + 2] = (0.75, 0.125)
-    out[M.ENERGY] = 7.0
-    out[M.TV : M.TV + 5] = (4.0, 8.0, 12.0, 16.0, 20.0)
-    out[M.REACH : M.REACH + 2] = (1.5, -1.0)  # −1: never reached
-    out[M.SETTLE : M.SETTLE + 2] = (2.0, 3.0)
-    out[M.OBS2 : M.OBS2 + 2] = (100.0, 4.0)
-    out[M.IAE : M.IAE + 2] = (0.625, 0.375)
-    out[M.PEAK2] = 25.0  # max ‖τ‖²
-    out[M.HF2] = 1.5
-    out[M.TAU2] = 6.0
-    out[M.T_END] = T
-    out[M.SIZE :] = 99.0  # the simulation's own slots are not read
-    m = Metrics.from_accumulators(out, has_observer=True)
+    out = np.zeros(1, OUTCOME)[0]
+    acc, eff = out["errors"], out["effort"]
+    acc["e2"] = (9.0, 16.0)  # ∫ e² dt
+    acc["emax"] = (0.5, 0.25)
+    acc["em2"] = (36.0, 64.0)
+    acc["emmax"] = (0.75, 0.125)
+    eff["energy"] = 7.0
+    eff["tv"] = (4.0, 8.0, 12.0, 16.0, 20.0)
+    acc["reach"] = (1.5, -1.0)  # −1: never reached
+    acc["settle"] = (2.0, 3.0)
+    acc["obs2"] = (100.0, 4.0)
+    acc["iae"] = (0.625, 0.375)
+    eff["peak2"] = 25.0  # max ‖τ‖²
+    eff["hf2"] = 1.5
+    eff["tau2"] = 6.0
+    acc["t_end"] = T
+    out["status"], out["q_end"], out["dq_end"], out["rows"] = 99, 99.0, 99.0, 99  # not read
+    m = metrics_of(out, has_observer=True)
+    assert m == Metrics.from_accumulators(out["errors"], out["effort"], has_observer=True)
     assert (m.l2_x, m.l2_y, m.rms_x, m.rms_y) == (3.0, 4.0, 1.5, 2.0)  # RMS = L2 / √T
     assert (m.max_x, m.max_y, m.max_meas_x, m.max_meas_y) == (0.5, 0.25, 0.75, 0.125)
     assert (m.l2_meas_x, m.l2_meas_y, m.rms_meas_x, m.rms_meas_y) == (6.0, 8.0, 3.0, 4.0)
@@ -84,11 +84,11 @@ def test_from_accumulators_reads_each_measure_from_its_slot() -> None:
     assert (m.settle_time_x, m.settle_time_y) == (2.0, 3.0)
     assert (m.observer_rms_x, m.observer_rms_y) == (5.0, 1.0)
     assert m.duration == T
-    without = Metrics.from_accumulators(out, has_observer=False)
+    without = metrics_of(out, has_observer=False)
     assert math.isnan(without.observer_rms_x)
     assert math.isnan(without.observer_rms_y)
-    out[M.TAU2] = 0.0  # τ = 0 throughout: no share
-    assert math.isnan(Metrics.from_accumulators(out, has_observer=True).hf_share)
+    eff["tau2"] = 0.0  # τ = 0 throughout: no share
+    assert math.isnan(metrics_of(out, has_observer=True).hf_share)
 
 
 def test_iae_is_the_trapezoid_of_the_absolute_error() -> None:

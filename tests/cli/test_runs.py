@@ -125,6 +125,6 @@ def test_the_papers_gamma_warns_once_on_stderr() -> None:
 
 def test_every_log_column_has_its_unit() -> None:
     from uvms.io import UNITS
-    from uvms.simulation.layout import LOG_COLUMNS
+    from uvms.simulation.log import LOG_COLUMNS
 
     assert tuple(UNITS) == LOG_COLUMNS

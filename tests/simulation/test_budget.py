@@ -9,7 +9,7 @@ from uvms.cli import app
 from uvms.scenario import paper
 from uvms.simulation.budget import MemoryBudgetError, check_memory, format_bytes, memory_budget
 from uvms.simulation.closed_loop import simulate
-from uvms.simulation.layout import LOG_WIDTH
+from uvms.simulation.log import LOG_WIDTH
 from uvms.simulation.passive import release
 
 

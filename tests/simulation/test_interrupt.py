@@ -15,27 +15,29 @@ import numpy as np
 import pytest
 
 from uvms.errors import SimulationInterrupted
-from uvms.model.layout import pack
+from uvms.model.plant import pack
 from uvms.scenario import paper
-from uvms.simulation import layout as K
 from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve, simulate
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.kernel import run
+from uvms.simulation.log import LOG
+from uvms.simulation.outcome import OUTCOME, STATUS_INTERRUPTED, STATUS_OK
 
 
 def test_a_raised_stop_flag_ends_the_compiled_kernel_as_interrupted_at_once() -> None:
     spec = resolve(paper(duration=1.0), "csmc", seed=0)
-    log = np.zeros((100, K.LOG_WIDTH))
-    out = np.zeros(K.OUT_SIZE)
+    log = np.zeros(100, LOG)
+    out = np.zeros(1, OUTCOME)[0]
     P, Pn, C = pack(spec.scenario.params), pack(nominal_params(spec.scenario, 0)), pack_config(spec)
     flag = stop_flag()
     flag[0] = 1
     status = run(P, Pn, C, noise_state(0), log, np.zeros(0), out, flag)
-    assert status == K.STATUS_INTERRUPTED == out[K.STATUS]
-    assert (out[K.T_END], out[K.ROWS]) == (0.0, 0.0)
+    assert status == STATUS_INTERRUPTED == out["status"]
+    assert (out["errors"]["t_end"], out["rows"]) == (0.0, 0)
     flag[0] = 0
-    assert run(P, Pn, C, noise_state(0), log, np.zeros(0), out, flag) == K.STATUS_OK
-    assert out[K.T_END] == pytest.approx(1.0)
+    assert run(P, Pn, C, noise_state(0), log, np.zeros(0), out, flag) == STATUS_OK == out["status"]
+    assert out["errors"]["t_end"] == pytest.approx(1.0)
+    assert out["rows"] == 100
 
 
 def test_sigint_sets_the_flag_and_the_call_returns_what_the_kernel_computed() -> None:

@@ -27,7 +27,7 @@ import pytest
 
 from tests.sweeps.conftest import Cluster
 from uvms import atomic, lock
-from uvms.simulation import layout as K
+from uvms.simulation.outcome import STATUS_DIVERGED, STATUS_INTERRUPTED, STATUS_OK
 from uvms.sweeps import SweepError, SweepSpec
 from uvms.sweeps import cluster as cluster_module
 from uvms.sweeps import runner as runner_module
@@ -541,8 +541,8 @@ def test_a_lost_scheduler_is_one_line_and_keeps_the_finished_chunks(cluster: Clu
 
 
 def test_interrupted_runs_leave_the_chunk_in_finished_pieces() -> None:
-    done, cut = K.STATUS_OK, K.STATUS_INTERRUPTED
-    status = np.array([done, K.STATUS_DIVERGED, cut, cut, done, done, cut], dtype=np.int64)
+    done, cut = STATUS_OK, STATUS_INTERRUPTED
+    status = np.array([done, STATUS_DIVERGED, cut, cut, done, done, cut], dtype=np.int64)
     assert runner_module._finished_ranges(10, status) == [(10, 12), (14, 16)]
     assert runner_module._finished_ranges(0, np.full(3, cut, dtype=np.int64)) == []
 

@@ -43,9 +43,9 @@ def run_batch(
         # Private arrays: views of the shared ones would share one reference count, which every
         # thread would then update (atomically) on each call inside the loop. Records have none.
         trace = np.empty(traces.shape[1])
-        result = np.zeros(1, OUTCOME)
+        result = np.empty(1, OUTCOME)  # the kernel sets every field
         state = rng[i].copy()
-        run(P[i], Pn[i], C[i], state, np.zeros(0, LOG), trace, result[0], stop)
+        run(P[i], Pn[i], C[i], state, np.empty(0, LOG), trace, result[0], stop)
         traces[i] = trace
         out[i] = result[0]
         rng[i] = state
