@@ -96,7 +96,16 @@ def main() -> None:
     t0 = time.perf_counter()
     c0 = time.process_time()
     for P, Pn, C, seed in inputs:
-        run(P, Pn, C, noise_state(seed), empty_log, empty_trace, np.zeros(1, OUTCOME)[0], np.zeros(1, np.int64))
+        run(
+            P,
+            Pn,
+            C,
+            noise_state(seed),
+            empty_log,
+            empty_trace,
+            np.zeros(1, OUTCOME)[0],
+            np.zeros(1, np.int64),
+        )
     loop = (time.perf_counter() - t0) * spec.n_runs / baseline_runs  # the same number of runs
     loop_cpu = (time.process_time() - c0) * spec.n_runs / baseline_runs
     ideal = threads / c_us * 1e6 if yardstick is not None else None

@@ -35,7 +35,9 @@ def rel(a: np.ndarray, b: np.ndarray) -> float:
 @pytest.mark.parametrize("params", [UVMSParams.default(), asymmetric_params()], ids=["default", "asymmetric"])
 def test_matches_the_live_planar_model(params: UVMSParams) -> None:
     planar = PlanarUVMS(params)
-    mb = Multibody(from_planar_params(params))
+    assert planar.spec == from_planar_params(params)
+    mb = planar.multibody  # the general core's view of the same plant
+    assert mb.nq == mb.nv == 5
     rng = np.random.default_rng(42)
     for _ in range(40):
         q = rng.uniform(-3.0, 3.0, 5)

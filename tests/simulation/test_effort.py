@@ -14,9 +14,9 @@ from uvms.errors import SimulationDiverged
 from uvms.fields import Invalid
 from uvms.metrics import integral_absolute_error, peak_norm
 from uvms.scenario import paper
-from uvms.simulation.log import span
 from uvms.simulation.closed_loop import Result, simulate
 from uvms.simulation.effort import HF_CUTOFF, hf_share, power_gain
+from uvms.simulation.log import span
 
 TC = 1e-3  # the paper's control period [s]
 T = 20.0  # a whole number of periods of every tone below

@@ -75,7 +75,7 @@ PARAMS = np.dtype([(name, np.int64 if name == "drag_points" else np.float64) for
 def pack(params: UVMSParams) -> Record:
     """The parameter record of ``params`` (one :data:`PARAMS` record)."""
     v = params.vehicle
-    P = np.zeros(1, PARAMS)[0]
+    P: Record = np.zeros(1, PARAMS)[0]
     P["mass"] = v.mass
     P["inertia_z"] = v.inertia_z
     P["added_x"] = v.added_mass_x

@@ -8,7 +8,8 @@ physics is written only there. Arrays returned are new; nothing is mutated.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -19,6 +20,10 @@ from uvms.model.linalg import mirror_upper
 from uvms.model.plant import pack
 from uvms.model.task_space import task_space_into, task_space_work
 from uvms.params import UVMSParams
+
+if TYPE_CHECKING:
+    from uvms.model.multibody import Multibody
+    from uvms.models import ModelSpec
 
 Array = npt.NDArray[np.float64]
 NQ = 5
@@ -76,6 +81,29 @@ class PlanarUVMS:
 
     def __repr__(self) -> str:
         return f"PlanarUVMS({self.params!r})"
+
+    @cached_property
+    def spec(self) -> ModelSpec:
+        """The same plant in the general core's description (:func:`uvms.models.from_planar_params`).
+
+        A planar base with two z-axis revolute links, the numbers of :attr:`params`; for the default
+        parameters it is the ``paper-planar`` preset.
+        """
+        from uvms.models import from_planar_params
+
+        return from_planar_params(self.params)
+
+    @cached_property
+    def multibody(self) -> Multibody:
+        """The general core's model of the same plant: ``uvms.Multibody(self.spec)``.
+
+        Its dynamics, kinematics and task space agree with this class's to 1e-10 relative (the
+        link drag in the same closed form); this class stays the planar API, its compiled
+        functions the paper's closed loop.
+        """
+        from uvms.model.multibody import Multibody
+
+        return Multibody(self.spec)
 
     def _state(self, q: Any, dq: Any) -> tuple[Array, Array]:
         return as_vector(q, "q", NQ), as_vector(dq, "dq", NQ)

@@ -131,7 +131,7 @@ def pack_config(run: RunSpec) -> np.void:
     """The kernel's configuration of a resolved run: one :data:`~uvms.simulation.config.CONFIG` record."""
     sc = run.scenario
     spec: ControllerSpec = REGISTRY[run.controller]
-    C = np.zeros(1, CONFIG)[0]
+    C: np.void = np.zeros(1, CONFIG)[0]
     steps = C["steps"]
     steps["dt"] = sc.dt
     steps["n_sub"] = sc.steps_per_control()

@@ -6,6 +6,9 @@ float64 table (:func:`as_table`) whose columns are :data:`LOG_COLUMNS`, the name
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 
@@ -31,6 +34,7 @@ LOG = np.dtype(
 )
 """One log row."""
 
+_FIELDS: Mapping[str, tuple[Any, ...]] = LOG.fields or {}
 _COMPONENTS = {
     "q": ("x", "y", "psi", "theta1", "theta2"),
     "dq": ("dx", "dy", "dpsi", "dtheta1", "dtheta2"),
@@ -41,8 +45,8 @@ _COMPONENTS = {
 
 def _columns() -> tuple[str, ...]:
     names: list[str] = []
-    for name in LOG.names:
-        shape = LOG.fields[name][0].shape
+    for name, (kind, *_) in _FIELDS.items():
+        shape = kind.shape
         if not shape:
             names.append(name)
         elif name in _COMPONENTS:
@@ -65,5 +69,5 @@ def as_table(log: np.ndarray) -> npt.NDArray[np.float64]:
 
 def span(field: str) -> slice:
     """The columns of the table (:func:`as_table`) that hold ``field`` of :data:`LOG`."""
-    kind, offset = LOG.fields[field][:2]
+    kind, offset = _FIELDS[field][:2]
     return slice(offset // 8, (offset + kind.itemsize) // 8)
