@@ -62,7 +62,8 @@ def test_from_accumulators_reads_each_measure_from_its_field() -> None:
     acc["t_end"] = T
     out["status"], out["q_end"], out["dq_end"], out["rows"] = 99, 99.0, 99.0, 99  # not read
     m = metrics_of(out, has_observer=True)
-    assert m == Metrics.from_accumulators(out["errors"], out["effort"], has_observer=True)
+    direct = Metrics.from_accumulators(out["errors"], out["effort"], has_observer=True)
+    np.testing.assert_array_equal(list(m.to_dict().values()), list(direct.to_dict().values()))
     assert (m.l2_x, m.l2_y, m.rms_x, m.rms_y) == (3.0, 4.0, 1.5, 2.0)  # RMS = L2 / √T
     assert (m.max_x, m.max_y, m.max_meas_x, m.max_meas_y) == (0.5, 0.25, 0.75, 0.125)
     assert (m.l2_meas_x, m.l2_meas_y, m.rms_meas_x, m.rms_meas_y) == (6.0, 8.0, 3.0, 4.0)

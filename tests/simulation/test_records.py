@@ -1,0 +1,104 @@
+"""The kernel's records: each component's own dtype, composed, and filled field by field."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+from uvms.controllers import GainWarning
+from uvms.controllers.base import CONFIG as CONTROLLER
+from uvms.controllers.base import GAIN_SLOTS
+from uvms.model.plant import PARAMS, Plant, pack, plant
+from uvms.observers.disturbance import CONFIG as OBSERVER
+from uvms.params import UVMSParams
+from uvms.scenario import paper
+from uvms.simulation import config
+from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
+from uvms.simulation.kernel import run
+from uvms.simulation.log import LOG, LOG_COLUMNS, LOG_WIDTH, as_table, span
+from uvms.simulation.outcome import OUTCOME
+
+RUN_PARQUET_COLUMNS = (
+    "t",
+    "x", "y", "psi", "theta1", "theta2",
+    "dx", "dy", "dpsi", "dtheta1", "dtheta2",
+    "mu_x", "mu_y", "mu_d_x", "mu_d_y", "e_x", "e_y", "e_meas_x", "e_meas_y", "s_x", "s_y",
+    "tau_X", "tau_Y", "tau_N", "tau_1", "tau_2",
+    "tau_dis_hat_x", "tau_dis_hat_y", "tau_dis_x", "tau_dis_y",
+    "V",
+)  # fmt: skip
+"""The columns of ``run.parquet`` (docs/results.md), a public format."""
+
+
+def test_the_parameter_record_has_one_field_per_plant_field_and_pack_fills_them() -> None:
+    assert PARAMS.names == Plant._fields
+    params = UVMSParams.default()
+    p = plant(pack(params))
+    assert p.mass == params.vehicle.mass
+    assert p.added_y == params.vehicle.added_mass_y
+    assert (p.base_x, p.base_y) == tuple(params.arm.base_offset)
+    for i, link in enumerate(params.arm.links, start=1):
+        assert getattr(p, f"length{i}") == link.length
+        assert getattr(p, f"friction{i}") == link.joint_friction
+        # the drag per unit length, ½ ρ C_D (2 r)
+        assert getattr(p, f"drag{i}") == params.water.density * link.drag_coefficient * link.radius
+    assert p.drag_points == params.water.drag_points
+    assert isinstance(p.drag_points, int | np.integer)
+
+
+def test_the_configuration_is_composed_of_the_components_records() -> None:
+    parts = dict(config.CONFIG.fields or {})
+    assert parts["controller"][0] == CONTROLLER
+    assert parts["observer"][0] == OBSERVER
+    assert parts["noise"][0] == config.NOISE
+    assert parts["trajectory"][0] == config.TRAJECTORY
+    assert parts["null_space"][0] == config.NULL_SPACE
+    assert parts["actuators"][0] == config.ACTUATORS
+    assert CONTROLLER.fields is not None
+    assert CONTROLLER.fields["gains"][0].shape == (2, GAIN_SLOTS)
+
+
+def test_pack_config_puts_each_setting_in_its_field() -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        spec = resolve(paper(noise="zero-mean", duration=3.0), "nftsmc+do", seed=0)
+    sc = spec.scenario
+    C = pack_config(spec)
+    assert C["steps"]["dt"] == sc.dt
+    assert C["steps"]["n_ctrl"] == sc.control_samples()
+    assert C["steps"]["n_sub"] * C["steps"]["dt"] == pytest.approx(sc.control_period)
+    np.testing.assert_array_equal(C["noise"]["std"], sc.noise.std)
+    np.testing.assert_array_equal(C["controller"]["gains"], spec.gains.pack())
+    assert spec.observer_gains is not None
+    assert C["observer"]["on"] == 1
+    np.testing.assert_array_equal(C["observer"]["Gamma"], spec.observer_gains.Gamma)
+    kind, c = sc.trajectory.pack()
+    assert C["trajectory"]["kind"] == kind
+    np.testing.assert_array_equal(C["trajectory"]["c"], c)
+
+
+def test_the_log_is_a_float_table_whose_columns_are_the_run_files() -> None:
+    assert LOG_COLUMNS == RUN_PARQUET_COLUMNS
+    assert LOG.itemsize == 8 * LOG_WIDTH  # float64 fields, no padding: a plain table view
+    log = np.zeros(3, LOG)
+    log["tau"][1] = (1.0, 2.0, 3.0, 4.0, 5.0)
+    log["V"][2] = 7.0
+    table = as_table(log)
+    assert table.shape == (3, LOG_WIDTH)
+    np.testing.assert_array_equal(table[1, span("tau")], (1.0, 2.0, 3.0, 4.0, 5.0))
+    assert table[2, LOG_COLUMNS.index("V")] == 7.0
+    assert LOG_COLUMNS[span("q")] == ("x", "y", "psi", "theta1", "theta2")
+
+
+def test_the_kernel_sets_every_field_of_the_outcome() -> None:
+    """The batch kernel hands each run an uninitialised outcome record: none of it may leak through."""
+    spec = resolve(paper(noise="zero-mean", duration=1.0), "csmc", seed=0)
+    P, Pn, C = pack(spec.scenario.params), pack(nominal_params(spec.scenario, 0)), pack_config(spec)
+    outs = []
+    for fill in (0, 0xFF):
+        out = np.frombuffer(bytes([fill]) * OUTCOME.itemsize, OUTCOME).copy()[0]  # zeros, then NaNs
+        run(P, Pn, C, noise_state(0), np.zeros(0, LOG), np.zeros(0), out, np.zeros(1, np.int64))
+        outs.append(out.tobytes())
+    assert outs[0] == outs[1]
