@@ -115,24 +115,17 @@ class Metrics:
         def when(value: float) -> float:
             return float(value) if value >= 0 else math.nan
 
-        e2, em2, obs2 = errors["e2"], errors["em2"], errors["obs2"]
-        obs = [math.sqrt(obs2[i] * inv) if has_observer else math.nan for i in range(2)]
+        e2, em2 = errors["e2"], errors["em2"]
+        obs = np.sqrt(errors["obs2"] * inv) if has_observer else (math.nan, math.nan)
         tau2 = float(effort["tau2"])
         return cls(
-            rms_x=math.sqrt(e2[0] * inv),
-            rms_y=math.sqrt(e2[1] * inv),
-            l2_x=math.sqrt(e2[0]),
-            l2_y=math.sqrt(e2[1]),
-            max_x=float(errors["emax"][0]),
-            max_y=float(errors["emax"][1]),
-            iae_x=float(errors["iae"][0]),
-            iae_y=float(errors["iae"][1]),
-            rms_meas_x=math.sqrt(em2[0] * inv),
-            rms_meas_y=math.sqrt(em2[1] * inv),
-            l2_meas_x=math.sqrt(em2[0]),
-            l2_meas_y=math.sqrt(em2[1]),
-            max_meas_x=float(errors["emmax"][0]),
-            max_meas_y=float(errors["emmax"][1]),
+            **_axes("rms", np.sqrt(e2 * inv)),
+            **_axes("l2", np.sqrt(e2)),
+            **_axes("max", errors["emax"]),
+            **_axes("iae", errors["iae"]),
+            **_axes("rms_meas", np.sqrt(em2 * inv)),
+            **_axes("l2_meas", np.sqrt(em2)),
+            **_axes("max_meas", errors["emmax"]),
             control_energy=float(effort["energy"]),
             peak_tau=math.sqrt(effort["peak2"]),
             hf_share=float(effort["hf2"]) / tau2 if tau2 > 0 else math.nan,
@@ -142,14 +135,16 @@ class Metrics:
             chattering_tau_psi=tv[2],
             chattering_tau_1=tv[3],
             chattering_tau_2=tv[4],
-            reach_time_x=when(errors["reach"][0]),
-            reach_time_y=when(errors["reach"][1]),
-            settle_time_x=float(errors["settle"][0]),
-            settle_time_y=float(errors["settle"][1]),
-            observer_rms_x=obs[0],
-            observer_rms_y=obs[1],
+            **_axes("reach_time", [when(r) for r in errors["reach"]]),
+            **_axes("settle_time", errors["settle"]),
+            **_axes("observer_rms", obs),
             duration=T,
         )
+
+
+def _axes(name: str, values: Any) -> dict[str, float]:
+    """``{name_x: values[0], name_y: values[1]}`` as floats: one measure on both task axes."""
+    return {f"{name}_x": float(values[0]), f"{name}_y": float(values[1])}
 
 
 def l2_norm(e: Any, dt: float) -> float:
