@@ -413,6 +413,7 @@ def describe_spatial(result: SpatialResult) -> dict[str, Any]:
             "gains": result.run.gains.tolist(),
             "observer_gamma": result.run.gamma.tolist(),
             "scenario": result.run.scenario.to_dict(),
+            "current": result.run.scenario.current().tolist(),
             "metrics": result.metrics.to_dict(),
             "status": result.status,
             "t_end": result.t_end,
@@ -443,3 +444,32 @@ def save_spatial_comparison(comparison: SpatialComparison, directory: str | os.P
     scenario = comparison.results[0].run.scenario.to_dict() if comparison.results else None
     write_json(folder / SPATIAL_FILE, {"rows": comparison.rows(), "scenario": scenario})
     return folder
+
+
+def is_spatial_run(directory: str | os.PathLike[str]) -> bool:
+    """Whether ``directory`` holds a spatial run (``run.json`` says ``"kind": "spatial"``)."""
+    path = Path(directory) / RUN_INFO
+    if not path.is_file():
+        return False
+    try:
+        info = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return False
+    return isinstance(info, dict) and info.get("kind") == "spatial"
+
+
+def read_spatial_run(directory: str | os.PathLike[str]) -> tuple[dict[str, Any], pd.DataFrame]:
+    """A saved spatial run's description (``run.json``) and log (``run.parquet``).
+
+    Raises ``ValueError`` naming the file if either is missing or unreadable.
+    """
+    folder = Path(directory)
+    again = "run `uvms compare --scenario spatial --out DIR` again"
+    info = read_json(folder / RUN_INFO, "the run's description", again)
+    if not isinstance(info, dict) or info.get("kind") != "spatial":
+        raise ValueError(f"{folder / RUN_INFO}: not a spatial run's description; {again}")
+    try:
+        log = pd.read_parquet(folder / RUN_LOG)
+    except (OSError, ValueError, pa.ArrowException) as exc:
+        raise ValueError(f"{folder / RUN_LOG}: cannot be read ({exc}); {again}") from None
+    return info, log

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 import pandas as pd
+from PIL import Image
 from typer.testing import CliRunner
 
 from uvms.cli import app
@@ -51,6 +52,15 @@ def test_spatial_compare_writes_runs_views_and_table(tmp_path: Path) -> None:
         page = (out / folder / "view.html").read_text()
         assert "http://" not in page
         assert "https://" not in page
+    gif = tmp_path / "sp.gif"
+    shown = runner.invoke(
+        app, ["animate", str(out / "nftsmc_do"), "-o", str(gif), "--fps", "4", "--speed", "1", "-q"]
+    )
+    assert shown.exit_code == 0, shown.output
+    with Image.open(gif) as image:
+        assert image.n_frames >= 2
+    broken = runner.invoke(app, ["animate", str(tmp_path), "-q"])  # no run here
+    assert broken.exit_code == 1
 
 
 def test_spatial_compare_refuses_the_planar_noise_preset_in_one_line() -> None:

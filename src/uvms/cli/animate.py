@@ -74,6 +74,10 @@ def animate(
 ) -> None:
     """Animate a run: the vehicle and arm following the path (the paper's Fig. 4 in motion).
 
+    A spatial run (a folder of `uvms compare --scenario spatial --out`) is drawn in 3-D, beside
+    its views from above and from starboard, with the path, the end-effector's trace and the
+    current's arrow.
+
     Draws the desired path (dashed), the end-effector path up to each instant, the desired point,
     the hull, links and joints, and the time; at most 400 frames (spread out, each shown longer,
     if fps and speed ask for more). Prints the written file.
@@ -85,6 +89,8 @@ def animate(
         uvms animate out/run --speed 20 --fps 10 --output out/run-fast.gif
 
         uvms compare --out out && uvms animate out/csmc -o out/csmc.mp4
+
+        uvms compare --scenario spatial --out sp && uvms animate sp/nftsmc_do --speed 5
     """
     from uvms.plots.animation import animate as render
 
@@ -92,12 +98,26 @@ def animate(
         raise fail(f"--fps = {fps!r}: must be a whole number >= 1")
     if not (math.isfinite(speed) and speed > 0):
         raise fail(f"--speed = {speed!r}: must be a finite number > 0")
+    from uvms.io import is_spatial_run
+
     try:
-        path = with_progress(
-            str(output or run_dir / "animation.gif"),
-            quiet,
-            lambda advance: render(run_dir, output, fps=fps, speed=speed, progress=advance),
-        )
+        if is_spatial_run(run_dir):  # a run of `uvms compare --scenario spatial --out`: the 3-D views
+            from uvms.plots.motion import motion_of_folder
+            from uvms.plots.spatial import animate_motion
+
+            motion = motion_of_folder(run_dir)
+            target = output or run_dir / "animation.gif"
+            path = with_progress(
+                str(target),
+                quiet,
+                lambda advance: animate_motion(motion, target, fps=fps, speed=speed, progress=advance),
+            )
+        else:
+            path = with_progress(
+                str(output or run_dir / "animation.gif"),
+                quiet,
+                lambda advance: render(run_dir, output, fps=fps, speed=speed, progress=advance),
+            )
     except (ValueError, OSError) as exc:
         raise fail(str(exc)) from None
     sys.stdout.write(f"{path}\n")

@@ -14,6 +14,7 @@ frame forward-right-down; a free base's ``q`` is ``[x, y, z, qw, qx, qy, qz, joi
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -27,7 +28,16 @@ from uvms.plots.machine import box_dimensions
 if TYPE_CHECKING:
     from uvms.simulation.spatial import SpatialResult
 
-__all__ = ["Motion", "Skeleton", "end_effector_frame", "motion_of", "released", "skeleton", "vehicle_box"]
+__all__ = [
+    "Motion",
+    "Skeleton",
+    "end_effector_frame",
+    "motion_of",
+    "motion_of_folder",
+    "released",
+    "skeleton",
+    "vehicle_box",
+]
 
 Array = npt.NDArray[np.float64]
 
@@ -255,6 +265,32 @@ def motion_of(result: SpatialResult, title: str | None = None) -> Motion:
         current=tuple(float(c) for c in scenario.current()),
         title=title or f"{result.label}, seed {result.run.seed}: {scenario.path} on {result.spec.name}",
         end_effector=scenario.end_effector,
+    )
+
+
+def motion_of_folder(directory: str | os.PathLike[str]) -> Motion:
+    """The motion of a spatial run saved by ``uvms compare --scenario spatial --out`` (a run folder).
+
+    The model is the scenario's (a preset name, or the model file it named), the path and trace
+    are the logged ``mu_d_*`` and ``mu_*``. Raises ``ValueError`` naming the file that is wrong.
+    """
+    from uvms.io import read_spatial_run
+    from uvms.models import PRESETS, load_file, preset
+
+    info, log = read_spatial_run(directory)
+    model = info["scenario"]["model"]
+    spec = preset(model) if model in PRESETS else load_file(model)
+    nq = len([c for c in log.columns if c.startswith("q_")])
+    xyz = ("x", "y", "z")
+    return Motion(
+        spec,
+        log["t"].to_numpy(),
+        log[[f"q_{i}" for i in range(nq)]].to_numpy(),
+        path=log[[f"mu_d_{a}" for a in xyz]].to_numpy(),
+        ee=log[[f"mu_{a}" for a in xyz]].to_numpy(),
+        current=tuple(float(c) for c in info["current"]),
+        title=f"{info['label']}, seed {info['seed']}: {info['scenario']['path']} on {spec.name}",
+        end_effector=info["scenario"]["end_effector"],
     )
 
 
