@@ -17,7 +17,7 @@ import json
 import math
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 from rich.markup import escape
 from rich.table import Table
@@ -35,9 +35,26 @@ from uvms.cli._common import (
 from uvms.cli._output import Output
 
 if TYPE_CHECKING:
-    from uvms.cli.runs import RunOptions
     from uvms.comparison import SpatialComparison
     from uvms.scenario import SpatialScenario
+
+
+class RunOptions(Protocol):
+    """What the spatial comparison reads of :class:`uvms.cli.runs.RunOptions` (which calls it)."""
+
+    @property
+    def seed(self) -> int: ...  # noqa: D102
+    @property
+    def settings(self) -> dict[str, Any]: ...  # noqa: D102
+    @property
+    def out(self) -> Path | None: ...  # noqa: D102
+    @property
+    def force(self) -> bool: ...  # noqa: D102
+    @property
+    def as_json(self) -> bool: ...  # noqa: D102
+    @property
+    def quiet(self) -> bool: ...  # noqa: D102
+
 
 BUILT_IN = ("paper", "spatial")
 """The scenarios ``--scenario`` knows by name."""

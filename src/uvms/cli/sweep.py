@@ -41,6 +41,16 @@ if TYPE_CHECKING:
     from uvms.sweeps import SweepSpec
 
 
+def _stored_runs(out: Path) -> int:
+    """Runs in the chunk files of ``out`` (0 if they cannot be listed): what a resume starts from."""
+    from uvms.sweeps.store import SweepStore
+
+    try:
+        return sum(stop - start for start, stop, _ in SweepStore(out).chunk_files())
+    except (OSError, ValueError):
+        return 0
+
+
 def build_spec(
     ranges: dict[str, str | None],
     grid: list[str],
@@ -203,11 +213,11 @@ def run(
         finished = int(first[1]) if first else 0
         if out is None:
             raise Interrupted("interrupted; nothing is kept without --out") from None
-        if bar.tasks[0].completed <= finished:
+        done = max(int(bar.tasks[0].completed), _stored_runs(out))  # a chunk may land before its tick
+        if done <= finished:
             raise Interrupted(
                 f"interrupted before any new run finished; resume with --resume --out {out}"
             ) from None
-        done = int(bar.tasks[0].completed)
         raise Interrupted(
             f"interrupted; the {done} finished runs are kept; resume with the same command and "
             f"--resume --out {out}"
