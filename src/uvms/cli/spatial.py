@@ -14,7 +14,6 @@ the planar paper's and is refused).
 from __future__ import annotations
 
 import json
-import math
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
@@ -70,6 +69,7 @@ def built_in(path: Path | None) -> str | None:
 
 def spatial_scenario(settings: dict[str, Any]) -> SpatialScenario:
     """The spatial scenario with the run options the user gave; a ``UserError`` naming the option."""
+    from uvms.config.overrides import step_changes
     from uvms.scenario import SensorNoise, spatial
 
     base = spatial()
@@ -88,14 +88,7 @@ def spatial_scenario(settings: dict[str, Any]) -> SpatialScenario:
                 f"--noise = {noise!r}: the spatial scenario takes zero-mean (its sensors' documented "
                 "levels) or off; paper is the planar paper's noise"
             )
-    if settings.get("dt") is not None or settings.get("control_period") is not None:
-        step = settings["dt"] if settings.get("dt") is not None else base.dt
-        period = settings.get("control_period")
-        if period is None:
-            period = max(base.control_period, step)
-        if math.isfinite(period) and period > 0:
-            changes["log_period"] = period * max(1, round(base.log_period / period))
-        changes.update(dt=step, control_period=period)
+    changes.update(step_changes(base, settings))
     try:
         return base.replace(**changes)
     except ValueError as exc:

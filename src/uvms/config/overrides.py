@@ -17,7 +17,7 @@ from typing import Any
 
 from uvms.scenario import Noise, Scenario
 
-__all__ = ["RUN_OPTIONS", "with_options"]
+__all__ = ["RUN_OPTIONS", "step_changes", "with_options"]
 
 RUN_OPTIONS = ("noise", "uncertainty", "uncertainty_model", "duration", "dt", "control_period")
 """The settings a command may override, by their ``Scenario`` field names."""
@@ -40,12 +40,24 @@ def with_options(base: Scenario, options: Mapping[str, Any]) -> Scenario:
     for name in ("uncertainty", "uncertainty_model", "duration"):
         if name in options:
             changes[name] = options[name]
-    if options.get("dt") is not None or options.get("control_period") is not None:
-        step = options["dt"] if options.get("dt") is not None else base.dt
-        period = options.get("control_period")
-        if period is None:
-            period = max(base.control_period, step)
-        if math.isfinite(period) and period > 0:
-            changes["log_period"] = period * max(1, round(base.log_period / period))
-        changes.update(dt=step, control_period=period)
+    changes.update(step_changes(base, options))
     return base.replace(**changes)
+
+
+def step_changes(base: Any, options: Mapping[str, Any]) -> dict[str, Any]:
+    """``dt``, ``control_period`` and ``log_period`` of ``base`` after the options of those names.
+
+    ``base`` is any scenario with those three fields (planar or spatial). A control period left
+    out becomes the larger of the base's and the step; the log period stays the whole multiple of
+    the control period nearest the base's (at least one). Nothing changes when neither is given.
+    """
+    if options.get("dt") is None and options.get("control_period") is None:
+        return {}
+    step = options["dt"] if options.get("dt") is not None else base.dt
+    period = options.get("control_period")
+    if period is None:
+        period = max(base.control_period, step)
+    changes: dict[str, Any] = {"dt": step, "control_period": period}
+    if math.isfinite(period) and period > 0:
+        changes["log_period"] = period * max(1, round(base.log_period / period))
+    return changes
