@@ -159,6 +159,25 @@ def status(text: str, quiet: bool) -> Any:
     return nullcontext() if quiet else err.status(text, spinner="dots")
 
 
+@contextmanager
+def label_progress(wanted: list[str], quiet: bool) -> Iterator[Callable[[str], None]]:
+    """A spinner over a comparison's runs, with the library's gain warnings as one-line messages.
+
+    Yields ``progress(label)``, to be called after each run: the spinner lists the runs done.
+    """
+    done: list[str] = []
+    with gain_warnings(quiet), status("", quiet) as spinner:
+
+        def progress(label: str) -> None:
+            done.append(label)
+            if spinner is not None:
+                spinner.update(f"ran {', '.join(done)} ...")
+
+        if spinner is not None:
+            spinner.update(f"running {', '.join(wanted)} (the first run compiles the kernels) ...")
+        yield progress
+
+
 class NoisePreset(StrEnum):
     """The sensor-noise presets of :meth:`uvms.scenario.Noise.preset`."""
 

@@ -44,6 +44,7 @@ from uvms.cli._common import (
     fail,
     gain_warnings,
     given,
+    label_progress,
     show_table,
     status,
     stdout,
@@ -333,16 +334,7 @@ def _run_comparison(
     from uvms.errors import SimulationDiverged, SimulationInterrupted
     from uvms.simulation.budget import MemoryBudgetError
 
-    done: list[str] = []
-    with gain_warnings(options.quiet), status("", options.quiet) as spinner:
-
-        def progress(label: str) -> None:
-            done.append(label)
-            if spinner is not None:
-                spinner.update(f"ran {', '.join(done)} ...")
-
-        if spinner is not None:
-            spinner.update(f"running {', '.join(wanted)} (the first run compiles the kernels) ...")
+    with label_progress(wanted, options.quiet) as progress:
         try:
             comparison = compare(
                 scenario,

@@ -25,9 +25,8 @@ from uvms.cli._common import (
     Interrupted,
     UserError,
     err,
-    gain_warnings,
+    label_progress,
     show_table,
-    status,
     stdout,
     unique_labels,
 )
@@ -171,16 +170,7 @@ def run_compare_spatial(labels: str, labels_given: bool, options: RunOptions) ->
                 f"{scenario.duration:g} s; {len(wanted)} runs",
                 highlight=False,
             )
-        done: list[str] = []
-        with gain_warnings(options.quiet), status("", options.quiet) as spinner:
-
-            def progress(label: str) -> None:
-                done.append(label)
-                if spinner is not None:
-                    spinner.update(f"ran {', '.join(done)} ...")
-
-            if spinner is not None:
-                spinner.update(f"running {', '.join(wanted)} (the first run compiles the kernels) ...")
+        with label_progress(wanted, options.quiet) as progress:
             try:
                 comparison = compare_spatial(scenario, wanted, seed=options.seed, progress=progress)
             except ValueError as exc:
