@@ -812,3 +812,25 @@ def test_a_worker_stopped_before_the_sweep_is_named_within_the_timeout(
     # Once it answers again, the same sweep runs on both workers.
     result = run_sweep(SPEC, out, backend="dask", scheduler=cluster.address, chunk_size=CHUNK)
     assert_identical(result, reference, out)
+
+
+def _distributed_log_level() -> int:
+    import logging
+
+    return logging.getLogger("distributed.core").getEffectiveLevel()
+
+
+@pytest.mark.slow
+def test_the_workers_of_a_local_cluster_log_errors_only_from_their_start() -> None:
+    # LocalCluster's silence_logs quiets a worker's handlers only while its Worker lives: a worker
+    # that closed after a Ctrl-C printed "Received 'close-stream' ...; closing." (INFO) beside the
+    # CLI's one line (CI, 2026-12-17). The workers' own loggers now say errors only.
+    import logging
+
+    client = cluster_module.connect(None, 2, timeout=30.0, worker_timeout=30.0)
+    try:
+        levels = client.run(_distributed_log_level)
+    finally:
+        cluster_module.close(client)
+    assert len(levels) == 2
+    assert set(levels.values()) == {logging.ERROR}, levels

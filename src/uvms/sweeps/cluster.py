@@ -146,9 +146,20 @@ def connect(scheduler: str | None, workers: int | None, timeout: float, worker_t
     import dask
 
     loop = _loop_without_sigint()
-    try:
+    # The worker processes log errors only, from the moment they import distributed: LocalCluster's
+    # silence_logs quiets their handlers only while their Worker lives, and a worker closing after
+    # a Ctrl-C printed "Received 'close-stream' ...; closing." beside the CLI's one line.
+    spawn_env = {
+        **dask.config.get("distributed.nanny.pre-spawn-environ"),
+        "DASK_LOGGING__DISTRIBUTED": "error",
+    }
+    settings = {
         # Dask's own watch: the scheduler restarts a worker silent for worker_timeout (default 5 min).
-        with dask.config.set({"distributed.scheduler.worker-ttl": f"{max(worker_timeout, 1.0)}s"}):
+        "distributed.scheduler.worker-ttl": f"{max(worker_timeout, 1.0)}s",
+        "distributed.nanny.pre-spawn-environ": spawn_env,
+    }
+    try:
+        with dask.config.set(settings):
             cluster = LocalCluster(  # type: ignore[no-untyped-call]
                 n_workers=workers or 2,
                 threads_per_worker=1,
