@@ -34,6 +34,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit
+from uvms.model.multibody.algorithms import cho_solve, cholesky
 from uvms.models.spec import THRUSTER_DOFS, ModelError, ModelSpec
 
 __all__ = ["METHODS", "Allocation", "box_least_squares", "clipped_pseudo_inverse", "lag_factors", "lag_step"]
@@ -80,8 +81,8 @@ def box_least_squares(
     variable that blocks the step; at a face's optimum it frees the bound variable whose
     multiplier ``∇_i = (H x − c)_i`` has the wrong sign (KKT: ``∇_i >= 0`` at a lower bound,
     ``<= 0`` at an upper one). ``grad``, ``free``, ``idx``, ``L``, ``y`` are work arrays (n, and
-    n × n for ``L``). Returns the number of iterations, or −1 if ``max_iter`` did not suffice
-    (``x`` is then feasible but not optimal).
+    n × n for ``L``). Returns the number of iterations, or −1 if ``max_iter`` did not suffice or
+    ``H_FF`` is not positive definite (``x`` is then feasible but not optimal).
     """
     n = x.shape[0]
     scale = 0.0
@@ -104,7 +105,7 @@ def box_least_squares(
                 idx[m] = i
                 m += 1
         if m > 0:
-            # H_FF z = c_F − H_FB x_B, by Cholesky (L lower triangular, forward then back substitution).
+            # H_FF z = c_F − H_FB x_B, by Cholesky of H_FF gathered into L (the core's factor and solve).
             for a in range(m):
                 i = idx[a]
                 r = c[i]
@@ -113,23 +114,10 @@ def box_least_squares(
                         r -= H[i, j] * x[j]
                 y[a] = r
                 for b in range(a + 1):
-                    s = H[i, idx[b]]
-                    for e in range(b):
-                        s -= L[a, e] * L[b, e]
-                    if a == b:
-                        L[a, a] = np.sqrt(s)
-                    else:
-                        L[a, b] = s / L[b, b]
-            for a in range(m):
-                s = y[a]
-                for e in range(a):
-                    s -= L[a, e] * y[e]
-                y[a] = s / L[a, a]
-            for a in range(m - 1, -1, -1):
-                s = y[a]
-                for e in range(a + 1, m):
-                    s -= L[e, a] * y[e]
-                y[a] = s / L[a, a]
+                    L[a, b] = H[i, idx[b]]
+            if not cholesky(L, m):
+                return -1
+            cho_solve(L, m, y)
             # Step from x (feasible) towards z = y as far as the box allows.
             alpha = 1.0
             block = -1
