@@ -338,7 +338,8 @@ class Body:
             p.finite("joint.friction", j.friction, ge=0.0)
             if j.effort is not None:
                 p.finite("joint.effort", j.effort, gt=0.0)
-            if j.type not in ("revolute", "prismatic"):
+            kind: str = j.type  # typed, but built from a dict without pydantic it may be anything
+            if kind not in ("revolute", "prismatic"):
                 p.add("joint.type", j.type, "must be revolute or prismatic")
         if self.cylinder is not None:
             c = self.cylinder
