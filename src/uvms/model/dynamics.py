@@ -45,6 +45,7 @@ from uvms._jit import jit, jit_inline
 from uvms.model.kinematics import Frames, frames_of
 from uvms.model.linalg import Upper, cho_solve5, cholesky5, write_upper
 from uvms.model.plant import Plant, Record, Vec5, plant, vec5
+from uvms.model.strip import drag_exact
 
 Array = npt.NDArray[np.float64]
 Row = tuple[float, float, float, float, float]
@@ -206,7 +207,7 @@ def _link(
     moment = 0.0
     if k > 0.0:
         if drag_points == 0:
-            force, moment = _drag_exact(length, v0, v0 + length * r)
+            force, moment = drag_exact(length, v0, v0 + length * r)
         else:
             w = length / drag_points
             for j in range(drag_points):
@@ -216,29 +217,6 @@ def _link(
                 force += f
                 moment += f * sj
     return body, k * force, k * moment
-
-
-@jit_inline
-def _drag_exact(length: float, va: float, vb: float) -> tuple[float, float]:
-    """``(∫₀ˡ |v| v ds, ∫₀ˡ s |v| v ds)`` for ``v`` linear from ``va`` at s = 0 to ``vb`` at s = l.
-
-    Exact: on a stretch ``[s0, s0 + ℓ]`` where v keeps its sign and runs from ``v0`` to ``v1``,
-    ``∫ v² ds = ℓ (v0² + v0 v1 + v1²) / 3`` and ``∫ (s − s0) v² ds = ℓ² (v0² + 2 v0 v1 + 3 v1²) / 12``;
-    a sign change splits the link at the root, where v = 0.
-    """
-    if (va >= 0.0) == (vb >= 0.0) or va == 0.0 or vb == 0.0:
-        sign = 1.0 if va + vb >= 0.0 else -1.0
-        f = length * (va * va + va * vb + vb * vb) / 3.0
-        m = length * length * (va * va + 2.0 * va * vb + 3.0 * vb * vb) / 12.0
-        return sign * f, sign * m
-    root = length * va / (va - vb)
-    rest = length - root
-    fa = root * va * va / 3.0  # from va down to 0 over [0, root]
-    ma = root * root * va * va / 12.0
-    fb = rest * vb * vb / 3.0  # from 0 up to vb over [root, length]
-    mb = root * fb + rest * rest * 3.0 * vb * vb / 12.0
-    sa = 1.0 if va > 0.0 else -1.0
-    return sa * fa - sa * fb, sa * ma - sa * mb
 
 
 @jit_inline

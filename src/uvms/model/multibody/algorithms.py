@@ -52,6 +52,7 @@ from uvms.model.spatial import (
     xform_force,
     xform_motion,
 )
+from uvms.model.strip import drag_exact
 
 Array = npt.NDArray[np.float64]
 Table = Any
@@ -207,29 +208,6 @@ def _i6_half(A: Array, c: int, x: V3) -> tuple[V3, V3]:
 
 
 @jit_inline
-def _drag_exact(length: float, va: float, vb: float) -> tuple[float, float]:
-    """``(∫₀ˡ |v| v ds, ∫₀ˡ s |v| v ds)`` for ``v`` linear from ``va`` (s = 0) to ``vb`` (s = l).
-
-    On a stretch of length ``ℓ`` where v keeps its sign from ``v0`` to ``v1``:
-    ``∫ v² ds = ℓ (v0² + v0 v1 + v1²) / 3`` and ``∫ (s − s0) v² ds = ℓ² (v0² + 2 v0 v1 + 3 v1²) / 12``;
-    a sign change splits the axis at the root, where v = 0.
-    """
-    if (va >= 0.0) == (vb >= 0.0) or va == 0.0 or vb == 0.0:
-        sign = 1.0 if va + vb >= 0.0 else -1.0
-        f = length * (va * va + va * vb + vb * vb) / 3.0
-        m = length * length * (va * va + 2.0 * va * vb + 3.0 * vb * vb) / 12.0
-        return sign * f, sign * m
-    root = length * va / (va - vb)
-    rest = length - root
-    fa = root * va * va / 3.0
-    ma = root * root * va * va / 12.0
-    fb = rest * vb * vb / 3.0
-    mb = root * fb + rest * rest * 3.0 * vb * vb / 12.0
-    sa = 1.0 if va > 0.0 else -1.0
-    return sa * fa - sa * fb, sa * ma - sa * mb
-
-
-@jit_inline
 def _water(i0: Table, b: Table, vr: V3, wr: V3) -> tuple[V3, V3]:
     """Damping and cylinder drag on the relative motion ``[v_r; ω_r]``, as a force on the body."""
     f = (0.0, 0.0, 0.0)
@@ -269,7 +247,7 @@ def _water(i0: Table, b: Table, vr: V3, wr: V3) -> tuple[V3, V3]:
             va = dot((vr[0] + ws[0], vr[1] + ws[1], vr[2] + ws[2]), nd)
             we = cross(wr, e)
             vb = va + length * dot(we, nd)
-            F, Ms = _drag_exact(length, va, vb)
+            F, Ms = drag_exact(length, va, vb)
             fd = (k * F * nd[0], k * F * nd[1], k * F * nd[2])
             en = cross(e, nd)
             tc = cross(cs, fd)
