@@ -67,14 +67,23 @@ def build_spec(
 
     With ``scenario_file``, the file's scenario and gains are the base of every grid point; of
     ``duration`` and ``noise`` only those named in ``given`` (given on the command line) override it.
+    ``scenario_file`` may name a built-in scenario instead (:data:`uvms.cli.spatial.BUILT_IN`):
+    ``paper`` is the default, ``spatial`` sweeps the spatial scenario (:func:`_spatial_spec`).
     ``uncertainty_model`` (given) sets the base scenario's model of the controller's parameters.
     The memory the sweep's tables will take is checked against the budget before anything is made.
     """
+    from uvms.cli.spatial import built_in
     from uvms.config import ConfigError, default_config, load_file, to_dict
     from uvms.controllers import GainWarning
-    from uvms.sweeps import FIELDS, SweepSpec, parse_values
+    from uvms.sweeps import SweepSpec
 
-    values: dict[str, tuple[float, ...]] = {}
+    kind = built_in(scenario_file)
+    if kind == "spatial":
+        return _spatial_spec(
+            ranges, grid, labels, seeds, base_seed, duration, noise, given, uncertainty_model
+        )
+    if kind == "paper":
+        scenario_file = None
     config = None
     noise_preset: str | None = noise
     if scenario_file is not None:
@@ -88,18 +97,7 @@ def build_spec(
         duration = duration if "duration" in given else loaded.scenario.duration
         noise_preset = noise if "noise" in given else None
     try:
-        for name, text in ranges.items():
-            if text is not None:
-                values[name] = parse_values(f"--{name.replace('_', '-')}", text)
-        for item in grid:
-            name, sep, text = item.partition("=")
-            if not sep:
-                raise ValueError(f"--grid {item!r}: give FIELD=A:B:N; fields: {', '.join(FIELDS)}")
-            if name not in FIELDS:
-                raise ValueError(f"unknown sweep field {name!r}; valid fields: {', '.join(FIELDS)}")
-            values[name] = parse_values(f"--grid {name}", text)
-        if not values:
-            values["uncertainty"] = (0.2,)
+        values = _grid_values(ranges, grid, "paper")
         _check_size(values, len(unique_labels(labels)), seeds, duration)
         if uncertainty_model is not None:
             from uvms.params import UNCERTAINTY_MODELS
@@ -120,6 +118,84 @@ def build_spec(
             duration=duration,
             noise=noise_preset,
             config=config,
+        )
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+
+
+def _grid_values(
+    ranges: dict[str, str | None], grid: list[str], scenario: str
+) -> dict[str, tuple[float, ...]]:
+    """The swept fields' values from their options and ``--grid FIELD=...``.
+
+    A ``ValueError`` names the option, the value and the fields ``scenario`` (a sweep's kind) has.
+    """
+    from uvms.sweeps import parse_values
+    from uvms.sweeps.spec import fields_for, unknown_field
+
+    known = fields_for(scenario)
+    values: dict[str, tuple[float, ...]] = {}
+    for name, text in ranges.items():
+        if text is not None:
+            option = f"--{name.replace('_', '-')}"
+            if name not in known:
+                raise ValueError(f"{option} {text}: {unknown_field(name, text, scenario)}")
+            values[name] = parse_values(option, text)
+    for item in grid:
+        name, sep, text = item.partition("=")
+        if not sep:
+            raise ValueError(f"--grid {item!r}: give FIELD=A:B:N; fields: {', '.join(known)}")
+        if name not in known:
+            raise ValueError(f"--grid {item!r}: {unknown_field(name, text, scenario)}")
+        values[name] = parse_values(f"--grid {name}", text)
+    if not values:
+        values["uncertainty"] = (0.2,)
+    return values
+
+
+def _spatial_spec(
+    ranges: dict[str, str | None],
+    grid: list[str],
+    labels: str,
+    seeds: int,
+    base_seed: int,
+    duration: float,
+    noise: str,
+    given: Collection[str],
+    uncertainty_model: str | None,
+) -> SweepSpec:
+    """The specification of ``uvms sweep --scenario spatial``: the spatial scenario's fields.
+
+    The base is :func:`uvms.cli.spatial.spatial_scenario` of the options given (``--duration``,
+    default the scenario's 60 s; ``--noise zero-mean|off``; ``--uncertainty-model``); without
+    ``--labels``, the spatial comparison's labels (:data:`uvms.comparison.SPATIAL_LABELS`).
+    """
+    from uvms.cli.spatial import spatial_scenario
+    from uvms.comparison import SPATIAL_LABELS
+    from uvms.sweeps import SweepSpec
+
+    settings: dict[str, Any] = {}
+    if "duration" in given:
+        settings["duration"] = duration
+    if "noise" in given:
+        settings["noise"] = noise
+    if uncertainty_model is not None:
+        settings["uncertainty_model"] = uncertainty_model
+    base = spatial_scenario(settings)
+    wanted = unique_labels(labels) if "labels" in given else list(SPATIAL_LABELS)
+    try:
+        values = _grid_values(ranges, grid, "spatial")
+        longest = max([base.duration, *values.get("duration", ())])
+        _check_size(values, len(wanted), seeds, longest)
+        return SweepSpec(
+            grid=values,
+            labels=tuple(wanted),
+            seeds=seeds,
+            base_seed=base_seed,
+            duration=base.duration,
+            noise=None,
+            config={"scenario": base.to_dict()},
+            scenario="spatial",
         )
     except ValueError as exc:
         raise UserError(str(exc)) from None
@@ -163,7 +239,7 @@ def run(
     """
     from uvms.sweeps import SweepError
     from uvms.sweeps.runner import run_sweep
-    from uvms.sweeps.summary import METRICS, summarise
+    from uvms.sweeps.summary import METRICS, spatial_summary, summarise
 
     t0 = time.perf_counter()
     # The bar starts with the first report, i.e. once the directory and the backend are checked.
@@ -226,7 +302,9 @@ def run(
         if first:  # started: a bar never shown would still print a newline where stderr is no terminal
             bar.stop()
     wall = time.perf_counter() - t0
-    summary = summarise(result.table, list(spec.grid), METRICS)
+    spatial = spec.scenario == "spatial"
+    fields = list(spec.grid)
+    summary = spatial_summary(result.table, fields) if spatial else summarise(result.table, fields, METRICS)
     if as_json:
         clean = [
             {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in r.items()} for r in summary
@@ -236,7 +314,9 @@ def run(
     if not quiet:
         where = f" into {out}" if out is not None else ""
         err.print(f"{spec.n_runs} runs in {wall:.1f} s{where}", highlight=False)
-    fields = list(spec.grid)
+    if spatial:
+        _spatial_table(spec, summary, quiet)
+        return
     table = Table(title="median RMS [m] (5-95 % over the completed runs; diverged runs counted apart)")
     for name in [*fields, "label", "rms_x", "rms_y", "diverged"]:
         table.add_column(name, justify="right")
@@ -250,10 +330,46 @@ def run(
     show_table(table)
 
 
-def _band(row: dict[str, Any], metric: str) -> str:
+def _band(row: dict[str, Any], metric: str, scale: float = 1.0) -> str:
     if not row["completed"]:
         return "all diverged"
-    return f"{row[f'{metric}_median']:.3g} ({row[f'{metric}_p05']:.2g}-{row[f'{metric}_p95']:.2g})"
+    mid, low, high = (scale * row[f"{metric}_{q}"] for q in ("median", "p05", "p95"))
+    return f"{mid:.3g} ({low:.2g}-{high:.2g})"
+
+
+def _spatial_table(spec: SweepSpec, summary: list[dict[str, Any]], quiet: bool) -> None:
+    """The summary of a spatial sweep: tracking, thrust energy, attitude, saturated runs."""
+    fields = list(spec.grid)
+    base = spec.scenario_at(spec.points()[0])
+    share = base.thrusters.saturation_warning
+    table = Table(title="spatial sweep: median (5-95 % over the completed runs; diverged runs counted apart)")
+    for name in [
+        *fields,
+        "label",
+        "RMS ‖e‖ [mm]",
+        "∫ΣT² [N² s]",
+        "max roll/pitch [°]",
+        "saturated",
+        "diverged",
+    ]:
+        table.add_column(escape(name), justify="right")
+    for row in summary:
+        table.add_row(
+            *(f"{row[f]:g}" for f in fields),
+            escape(row["label"]),
+            _band(row, "rms", 1e3),
+            _band(row, "thrust_energy"),
+            _band(row, "max_roll_pitch_deg"),
+            f"{row['saturated']} of {row['runs']} (!)" if row["saturated"] else "0",
+            f"{row['diverged']} of {row['runs']}" if row["diverged"] else "0",
+        )
+    show_table(table)
+    if not quiet and any(row["saturated"] for row in summary):
+        err.print(
+            f"warning: runs marked saturated spent more than {100 * share:g} % of their time at a "
+            "thrust limit (thrusters.saturation_warning)",
+            highlight=False,
+        )
 
 
 SCHEDULER_ADDRESS = re.compile(r"(tcp|tls|inproc|ucx|ws|wss)://[^\s:/]+(:\d+)?")
@@ -277,7 +393,13 @@ def sweep(
     ] = None,
     seeds: Annotated[int, typer.Option(help="Monte Carlo samples per grid point and label.")] = 10,
     base_seed: Annotated[int, typer.Option(help="Seed of the sweep; each run's seed derives from it.")] = 0,
-    labels: Annotated[str, typer.Option(help="Comma-separated labels.")] = ",".join(PAPER_LABELS),
+    labels: Annotated[
+        str,
+        typer.Option(
+            help="Comma-separated labels (default: the paper's five; with --scenario spatial, the "
+            "spatial comparison's)."
+        ),
+    ] = ",".join(PAPER_LABELS),
     duration: Duration = 200.0,
     noise: NoiseOpt = NoisePreset.zero_mean,
     out_dir: Annotated[Path | None, typer.Option("--out", help="The sweep's result directory.")] = None,
@@ -315,6 +437,12 @@ def sweep(
     grid point starts from the file's scenario and gains (--duration and --noise override it only
     when given); the file is part of the sweep, so --resume with another file is refused.
 
+    With --scenario spatial, each run is a run of the spatial scenario (60 s unless --duration;
+    docs/spatial.md) and the fields are the spatial ones: uncertainty, current_speed,
+    current_direction, current_elevation, disturbance_scale, path_period, path_radius, duration,
+    K, Phi (as options or --grid FIELD=...). Its store is a spatial one: --resume with the other
+    scenario is refused.
+
     Examples
     --------
         uvms sweep --uncertainty 0.2:0.8:7 --seeds 10 --out sweep-u
@@ -324,6 +452,8 @@ def sweep(
         uvms sweep --uncertainty 0.2:0.8:7 --backend dask --scheduler tcp://10.0.0.5:8786 --out sweep-u
 
         uvms sweep --scenario my-scenario.toml --K 1,2,5 --seeds 5 --out sweep-file
+
+        uvms sweep --scenario spatial --grid current_direction=0:315:8 --current-speed 0.2,0.5 --out sp
 
         uvms plot sweep-u
     """
@@ -346,7 +476,7 @@ def sweep(
                 duration,
                 noise.value,
                 scenario_file,
-                given(ctx, ("duration", "noise")),
+                given(ctx, ("duration", "noise", "labels")),
                 uncertainty_model,
             )
         except KeyboardInterrupt:  # while the library loads: run() takes it from here on

@@ -135,14 +135,15 @@ def metric(data: SweepData, column: str) -> Array:
 # --- figures ------------------------------------------------------------------------------------
 
 
-def field_axis(field: str) -> tuple[str, float]:
+def field_axis(field: str, scenario: str = "paper") -> tuple[str, float]:
     """Axis label (with unit) and display factor of a sweep field (``uncertainty`` → %).
 
-    From :data:`uvms.sweeps.FIELDS`, the one list of sweep fields.
+    From :data:`uvms.sweeps.FIELDS`, the one list of sweep fields (for ``scenario="spatial"``,
+    :data:`uvms.sweeps.SPATIAL_FIELDS`).
     """
-    from uvms.sweeps.spec import FIELDS
+    from uvms.sweeps.spec import fields_for
 
-    known = FIELDS.get(field)
+    known = fields_for(scenario).get(field)
     return (known.axis, known.scale) if known else (field, 1.0)
 
 
@@ -188,7 +189,8 @@ def fig5(data: SweepData, field: str = "uncertainty") -> Figure:
     ``"band:<label>"`` (right panel), for tests and for anyone restyling the figure.
     """
     check_field(data, field, "fig5")
-    axis_label, scale = field_axis(field)
+    kind = str(data.spec.get("scenario", "paper"))
+    axis_label, scale = field_axis(field, kind)
     labels = data.labels
     palette, styles = colours(labels), line_styles(labels)
     traces = per_seed(data, field, data.traces)
@@ -238,9 +240,8 @@ def fig5(data: SweepData, field: str = "uncertainty") -> Figure:
 
     handles, texts = ax2.get_legend_handles_labels()
     fig.legend(handles, texts, loc="outside lower center", ncols=len(texts), frameon=False)
-    fig.suptitle(
-        _title(f"Fig. 5: error norm against {axis_label.rsplit(' [', 1)[0]}", data, field), fontsize="large"
-    )
+    head = "Fig. 5: error norm" if kind == "paper" else "End-effector error norm"
+    fig.suptitle(_title(f"{head} against {axis_label.rsplit(' [', 1)[0]}", data, field), fontsize="large")
     return fig
 
 
@@ -281,7 +282,7 @@ def rms_band(data: SweepData, field: str) -> Figure:
     ``"diverged:<label>"`` (the crosses; their x in data units, their y in axes fractions).
     """
     check_field(data, field, "rms_band")
-    axis_label, scale = field_axis(field)
+    axis_label, scale = field_axis(field, str(data.spec.get("scenario", "paper")))
     labels = data.labels
     palette, styles = colours(labels), line_styles(labels)
     rows = summarise(data.table, [field], RMS_COLUMNS)
@@ -359,6 +360,8 @@ def write_sweep_figures(directory: str | os.PathLike[str]) -> list[Path]:
         in the grid's order. Each carries the sweep's run-set fingerprint
         (:func:`uvms.plots.fingerprint.sweep_run_set`), which the report checks.
 
+        A spatial sweep's figures are :func:`uvms.plots.spatial_sweep.write_spatial_figures`'.
+
     Raises
     ------
     ValueError
@@ -366,6 +369,10 @@ def write_sweep_figures(directory: str | os.PathLike[str]) -> list[Path]:
     """
     path = Path(directory)
     data = load_sweep(path)
+    if data.spec.get("scenario", "paper") == "spatial":
+        from uvms.plots.spatial_sweep import write_spatial_figures
+
+        return write_spatial_figures(path)
     fingerprint = sweep_run_set(data)
     main = "uncertainty" if "uncertainty" in data.fields else data.fields[0]
     written = save(fig5(data, main), path / "fig5", run_set=fingerprint)

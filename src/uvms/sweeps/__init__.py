@@ -4,6 +4,9 @@
     result = uvms.sweep({"uncertainty": "0.2:0.8:7"}, seeds=10, out="sweep-uncertainty")
     result.table.groupby(["label", "uncertainty"])["rms_x"].median()
 
+    spatial = uvms.sweep({"current_direction": "0:315:8"}, scenario="spatial", labels=["nftsmc+do"], seeds=5)
+    spatial.table.groupby(["label", "current_direction"])["rms"].median()
+
 See :mod:`uvms.sweeps.spec` (what a sweep is, how runs are numbered and seeded) and
 :mod:`uvms.sweeps.runner` (backends) and :mod:`uvms.sweeps.store` (the result store's format).
 """
@@ -15,10 +18,21 @@ from typing import Any
 
 from uvms.simulation.closed_loop import PAPER_LABELS
 from uvms.sweeps.runner import Progress, SweepNotice, run_sweep
-from uvms.sweeps.spec import FIELDS, SweepSpec, parse_values
+from uvms.sweeps.spatial import SPATIAL_FIELDS
+from uvms.sweeps.spec import FIELDS, SCENARIOS, SweepSpec, parse_values
 from uvms.sweeps.store import SweepError, SweepResult
 
-__all__ = ["FIELDS", "SweepError", "SweepNotice", "SweepResult", "SweepSpec", "parse_values", "sweep"]
+__all__ = [
+    "FIELDS",
+    "SCENARIOS",
+    "SPATIAL_FIELDS",
+    "SweepError",
+    "SweepNotice",
+    "SweepResult",
+    "SweepSpec",
+    "parse_values",
+    "sweep",
+]
 
 
 def sweep(
@@ -27,7 +41,7 @@ def sweep(
     labels: tuple[str, ...] | list[str] = PAPER_LABELS,
     seeds: int = 10,
     base_seed: int = 0,
-    duration: float = 200.0,
+    duration: float | None = None,
     noise: str = "zero-mean",
     trace_period: float = 1.0,
     out: str | Path | None = None,
@@ -40,11 +54,16 @@ def sweep(
     scheduler_timeout: float | None = None,
     worker_timeout: float | None = None,
     allow_version_change: bool = False,
+    scenario: str = "paper",
+    config: dict[str, Any] | None = None,
 ) -> SweepResult:
     """Run a sweep: ``grid`` maps fields of :data:`FIELDS` to values (a list, or ``"A:B:N"``).
 
-    Every grid point × label × seed index is one 200 s run of the paper's scenario (``noise``
-    preset) with the point's values; see :func:`uvms.sweeps.runner.run_sweep` for the rest.
+    Every grid point × label × seed index is one run of the paper's scenario (``noise`` preset;
+    ``duration`` default 200 s) with the point's values; see :func:`uvms.sweeps.runner.run_sweep`
+    for the rest. ``scenario="spatial"`` sweeps the spatial scenario instead (the fields of
+    :data:`SPATIAL_FIELDS`, ``duration`` default 60 s, ``noise`` zero-mean or off; ``config`` =
+    ``{"scenario": SpatialScenario.to_dict()}`` for another base than :func:`uvms.scenario.spatial`).
     """
     values = {
         name: parse_values(name, v) if isinstance(v, str) else tuple(v) if hasattr(v, "__iter__") else (v,)
@@ -55,9 +74,11 @@ def sweep(
         labels=tuple(labels),
         seeds=seeds,
         base_seed=base_seed,
-        duration=duration,
+        duration=_default_duration(scenario) if duration is None else duration,
         noise=noise,
         trace_period=trace_period,
+        config=config,
+        scenario=scenario,
     )
     return run_sweep(
         spec,
@@ -72,3 +93,12 @@ def sweep(
         worker_timeout=worker_timeout,
         allow_version_change=allow_version_change,
     )
+
+
+def _default_duration(scenario: str) -> float:
+    """A run's default duration [s]: the paper's 200 s, or the spatial scenario's own (60 s)."""
+    if scenario == "spatial":
+        from uvms.scenario import SpatialScenario
+
+        return float(SpatialScenario.__dataclass_fields__["duration"].default)  # type: ignore[arg-type]
+    return 200.0

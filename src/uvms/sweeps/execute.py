@@ -21,11 +21,14 @@ from uvms.simulation.config import CONFIG
 from uvms.simulation.interrupt import stop_flag
 from uvms.simulation.outcome import OUTCOME, STATUS_OK, metrics_of
 from uvms.sweeps.batch import run_batch
+from uvms.sweeps.spatial import run_spatial_chunk, spatial_trace_every, spatial_trace_points
 from uvms.sweeps.spec import SweepSpec
 
 
 def trace_points(spec: SweepSpec) -> int:
     """Number of points of each run's error-norm trace."""
+    if spec.scenario == "spatial":
+        return spatial_trace_points(spec)
     scenario = spec.scenario_at(spec.points()[0])
     every = max(1, round(spec.trace_period / scenario.control_period))
     return math.ceil(scenario.control_samples() / every)
@@ -34,7 +37,11 @@ def trace_points(spec: SweepSpec) -> int:
 def trace_times(spec: SweepSpec) -> np.ndarray:
     """The times [s] of the trace points."""
     scenario = spec.scenario_at(spec.points()[0])
-    every = max(1, round(spec.trace_period / scenario.control_period))
+    every = (
+        spatial_trace_every(spec)
+        if spec.scenario == "spatial"
+        else max(1, round(spec.trace_period / scenario.control_period))
+    )
     return np.arange(trace_points(spec)) * every * scenario.control_period
 
 
@@ -55,8 +62,13 @@ def run_chunk_status(
     """:func:`run_chunk` with a stop flag (``flag``, raised by Ctrl-C), and each run's status.
 
     A run whose status is ``STATUS_INTERRUPTED`` did not finish: its row is not a result.
+    A spatial sweep's chunk runs its runs one after the other in this thread
+    (:func:`uvms.sweeps.spatial.run_spatial_chunk`), each stopped by Ctrl-C itself (``flag`` and
+    ``threads`` do not apply; call it from the main thread to have Ctrl-C reach it).
     """
     spec = SweepSpec.from_dict(spec_dict)
+    if spec.scenario == "spatial":
+        return run_spatial_chunk(spec, start, stop)
     if threads > 0:
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
     n = stop - start

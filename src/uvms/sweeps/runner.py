@@ -3,7 +3,8 @@
 The store's format (``sweep.json``, the chunks, the merged ``runs.parquet`` and ``traces.parquet``)
 is described and written by :mod:`uvms.sweeps.store`; this module decides what to run and where.
 
-Backends: ``local`` runs chunks one after the other, each on every core (the batch kernel);
+Backends: ``local`` runs chunks one after the other, each on every core (the batch kernel; a
+spatial sweep's chunk runs its runs one after the other, :mod:`uvms.sweeps.spatial`);
 ``dask`` sends chunks to a Dask cluster (``scheduler`` = its address, else a ``LocalCluster`` of
 ``workers`` single-threaded processes), watched by :mod:`uvms.sweeps.cluster`. The table is the
 same, bit for bit, whatever the backend, the chunk size or the number of workers.
@@ -213,9 +214,13 @@ def _run(
         if client is None:
             for start, stop in pending:
                 flag = stop_flag()
-                (table, traces, status), interrupted = call_interruptibly(
-                    run_chunk_status, flag, spec_dict, start, stop, 0
-                )
+                if spec.scenario == "spatial":  # each run takes Ctrl-C itself, in this thread
+                    table, traces, status = run_chunk_status(spec_dict, start, stop, 0, flag)
+                    interrupted = False
+                else:
+                    (table, traces, status), interrupted = call_interruptibly(
+                        run_chunk_status, flag, spec_dict, start, stop, 0
+                    )
                 for a, b in _finished_ranges(start, status):
                     rows = slice(a - start, b - start)
                     finished(a, b, table.iloc[rows].reset_index(drop=True), traces[rows])

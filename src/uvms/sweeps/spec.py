@@ -32,52 +32,27 @@ from uvms.controllers import REGISTRY, CSMCGains, GainWarning
 from uvms.observers import OBSERVERS, DOGains
 from uvms.scenario import NOISE_PRESETS, Noise, Scenario, paper
 from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
+from uvms.sweeps.fields import SweepField, sweep_field
+from uvms.sweeps.spatial import (
+    SPATIAL_FIELDS,
+    check_point,
+    spatial_base,
+    spatial_scenario_at,
+)
 
 _PAPER = paper()
 _CURRENT_DIRECTION = np.array(_PAPER.current) / np.hypot(*_PAPER.current)
 _PSI_STD_PER_M = math.radians(0.2) / 0.01  # the paper's yaw noise per metre of position noise
 
 
-@dataclass(frozen=True)
-class SweepField:
-    """A field a sweep can vary: what it means, and its axis label, unit and display factor."""
-
-    name: str
-    help: str
-    """What the field means (for ``--help`` and error messages)."""
-    label: str
-    """Axis label without the unit, e.g. ``switching gain K``."""
-    unit: str
-    """Unit of the displayed value (after ``scale``)."""
-    scale: float = 1.0
-    """Display factor: the uncertainty fraction is shown in % (the paper's Fig. 5)."""
-    shortcut: bool = True
-    """Whether the command line has an option of its own for it (``--K``); all fields work with ``--grid``."""
-
-    @property
-    def axis(self) -> str:
-        """The axis label with its unit: ``switching gain K [m/s²]``."""
-        return f"{self.label} [{self.unit}]"
-
-
-def _field(name: str, cls: type, setting: str, label: str, note: str = "", **kw: Any) -> SweepField:
-    """A sweep field that sets (or scales) ``cls.setting``: its unit and text from the description.
-
-    The help is the setting's own sentence, or ``label`` + ``note`` with the setting's unit.
-    """
-    own = fields.unit(cls, setting).split(",")[0]
-    unit = kw.pop("unit", own)
-    value_unit = kw.pop("value_unit", own)
-    text = f"{label[0].upper()}{label[1:]}{note} [{value_unit}]" if note else fields.doc_text(cls, setting)
-    return SweepField(name, text.rstrip("."), label, unit, **kw)
-
-
 FIELDS: dict[str, SweepField] = {
     f.name: f
     for f in (
-        _field("uncertainty", Scenario, "uncertainty", "parameter change", unit="%", scale=100.0),
-        _field("current_speed", Scenario, "current", "current speed", " along the base scenario's current"),
-        _field(
+        sweep_field("uncertainty", Scenario, "uncertainty", "parameter change", unit="%", scale=100.0),
+        sweep_field(
+            "current_speed", Scenario, "current", "current speed", " along the base scenario's current"
+        ),
+        sweep_field(
             "disturbance_scale",
             Scenario,
             "disturbance",
@@ -86,15 +61,15 @@ FIELDS: dict[str, SweepField] = {
             unit="× the paper's",
             value_unit="-",
         ),
-        _field(
+        sweep_field(
             "noise_std",
             Noise,
             "std",
             "position noise std",
             " on x and y; the yaw's scales with it (0.2°/0.01 m)",
         ),
-        _field("K", CSMCGains, "K", "switching gain K", " of every controller"),
-        _field(
+        sweep_field("K", CSMCGains, "K", "switching gain K", " of every controller"),
+        sweep_field(
             "Phi",
             CSMCGains,
             "Phi",
@@ -103,11 +78,29 @@ FIELDS: dict[str, SweepField] = {
             unit="unit of s",
             value_unit="unit of s",
         ),
-        _field("Gamma", DOGains, "Gamma", "observer gain Γ", " of the disturbance observer"),
-        _field("lam", CSMCGains, "lam", "CSMC slope λ", " of the linear surface", shortcut=False),
+        sweep_field("Gamma", DOGains, "Gamma", "observer gain Γ", " of the disturbance observer"),
+        sweep_field("lam", CSMCGains, "lam", "CSMC slope λ", " of the linear surface", shortcut=False),
     )
 }
-"""The one list of the fields a sweep can vary (name → :class:`SweepField`)."""
+"""The one list of the fields a sweep of the planar scenario can vary (name → :class:`SweepField`)."""
+
+SCENARIOS = ("paper", "spatial")
+"""The scenario kinds a sweep runs: the paper's planar system, the spatial scenario (docs/spatial.md)."""
+
+
+def fields_for(scenario: str) -> dict[str, SweepField]:
+    """The fields a sweep of ``scenario`` (a kind of :data:`SCENARIOS`) can vary."""
+    return SPATIAL_FIELDS if scenario == "spatial" else FIELDS
+
+
+def unknown_field(name: str, values: Any, scenario: str = "paper") -> str:
+    """Why a sweep of ``scenario`` cannot vary ``name``: the field, its values, the valid fields."""
+    if scenario == "paper":
+        return f"unknown sweep field {name!r}; valid fields: {', '.join(FIELDS)}"
+    return (
+        f"unknown sweep field {name!r} (given {values!r}); valid fields of the {scenario} scenario: "
+        f"{', '.join(fields_for(scenario))}"
+    )
 
 
 RANGE = re.compile(r"^\s*([^:]+):([^:]+):([^:]+)\s*$")
@@ -161,15 +154,23 @@ class SweepSpec:
     config: dict[str, Any] | None = None
     """A scenario file's configuration (``uvms.config.to_dict`` form): the base scenario and
     gains of every grid point instead of :func:`uvms.scenario.paper` and the default gains;
-    ``duration`` (and ``noise`` unless ``None``) still apply to it."""
+    ``duration`` (and ``noise`` unless ``None``) still apply to it. For the spatial scenario:
+    ``{"scenario": SpatialScenario.to_dict()}``, the base instead of :func:`uvms.scenario.spatial`."""
+    scenario: str = "paper"
+    """The scenario kind (:data:`SCENARIOS`): ``paper`` (planar, :data:`FIELDS`) or ``spatial``
+    (:data:`~uvms.sweeps.spatial.SPATIAL_FIELDS`). Part of the sweep's identity, so a store of one
+    kind is never resumed as the other."""
 
     def __post_init__(self) -> None:
+        if self.scenario not in SCENARIOS:
+            raise ValueError(f"scenario = {self.scenario!r}: must be one of {', '.join(SCENARIOS)}")
         if not isinstance(self.grid, dict) or not self.grid:
             raise ValueError("grid: give at least one field and its values")
         grid = {}
+        known = fields_for(self.scenario)
         for name, values in self.grid.items():
-            if name not in FIELDS:
-                raise ValueError(f"unknown sweep field {name!r}; valid fields: {', '.join(FIELDS)}")
+            if name not in known:
+                raise ValueError(unknown_field(name, values, self.scenario))
             vals = tuple(float(v) for v in values)
             if not vals or not all(math.isfinite(v) for v in vals):
                 raise ValueError(f"grid.{name} = {values!r}: give one or more finite numbers")
@@ -187,6 +188,13 @@ class SweepSpec:
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
         object.__setattr__(self, "_base", None)
+        for name in ("duration", "trace_period"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < value < math.inf):
+                raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
+        if self.scenario == "spatial":
+            self._check_spatial()
+            return
         if self.config is not None:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", GainWarning)
@@ -197,15 +205,29 @@ class SweepSpec:
             raise ValueError("noise = None: give a noise preset, or a config whose noise to keep")
         if self.noise is not None and self.noise not in NOISE_PRESETS:
             raise ValueError(f"noise = {self.noise!r}: known presets are {', '.join(NOISE_PRESETS)}")
-        for name in ("duration", "trace_period"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < value < math.inf):
-                raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
         # Every grid point must make a valid scenario and valid gains: check before any work.
         for point in self.points():
             self.scenario_at(point)
             for label in labels:
                 self.gains_at(point, label)
+
+    def _check_spatial(self) -> None:
+        """The spatial base, every grid point's scenario and every label's gains, before any work."""
+        if self.noise is None and self.config is None:
+            raise ValueError("noise = None: give a noise preset, or a config whose noise to keep")
+        base = spatial_base(self.config, self.duration, self.noise)
+        object.__setattr__(self, "_base", base)
+        if self.config is not None:
+            object.__setattr__(self, "config", {"scenario": base.to_dict()})
+        for point in self.points():
+            scenario = self.scenario_at(point)
+            for label in self.labels:
+                check_point(scenario, point, label)
+
+    @property
+    def known_fields(self) -> dict[str, SweepField]:
+        """The fields a sweep of this scenario kind can vary."""
+        return fields_for(self.scenario)
 
     # --- the grid --------------------------------------------------------------------------
     def points(self) -> list[dict[str, float]]:
@@ -233,8 +255,10 @@ class SweepSpec:
         words = np.random.SeedSequence(self.base_seed, spawn_key=(seed_index,)).generate_state(1, np.uint64)
         return int(words[0] >> np.uint64(1))
 
-    def scenario_at(self, point: dict[str, float]) -> Scenario:
-        """The scenario of a grid point."""
+    def scenario_at(self, point: dict[str, float]) -> Any:
+        """The scenario of a grid point (a :class:`Scenario`, or a ``SpatialScenario`` for ``spatial``)."""
+        if self.scenario == "spatial":
+            return spatial_scenario_at(self._base, point)  # type: ignore[attr-defined]
         base = self._base_scenario()
         changes: dict[str, Any] = {}
         if "uncertainty" in point:
@@ -305,6 +329,8 @@ class SweepSpec:
             "noise": self.noise,
             "trace_period": self.trace_period,
             "config": self.config,
+            # only a spatial sweep names its kind: a planar store's identity stays what it was
+            **({"scenario": self.scenario} if self.scenario != "paper" else {}),
         }
 
     @classmethod
@@ -319,13 +345,16 @@ class SweepSpec:
             noise=None if d["noise"] is None else str(d["noise"]),
             trace_period=float(d["trace_period"]),
             config=d.get("config"),
+            scenario=str(d.get("scenario", "paper")),
         )
 
     def differences(self, other: SweepSpec) -> list[str]:
         """What differs between two specifications, one line per field."""
         a, b = self.to_dict(), other.to_dict()
+        a.setdefault("scenario", "paper")
+        b.setdefault("scenario", "paper")
         out: list[str] = []
-        for key in a:
+        for key in sorted(a, key=lambda k: k != "scenario"):  # another kind of scenario first
             if a[key] == b[key]:
                 continue
             if key == "config" and isinstance(a[key], dict) and isinstance(b[key], dict):

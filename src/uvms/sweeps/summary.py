@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BAND", "EFFORT", "METRICS", "summarise"]
+__all__ = ["BAND", "EFFORT", "METRICS", "SPATIAL_HEADLINE", "SPATIAL_METRICS", "spatial_summary", "summarise"]
 
 BAND = (0.05, 0.95)
 """The quantiles of the band: 5 % and 95 % (linear between order statistics, as ``numpy.quantile``)."""
@@ -22,16 +22,35 @@ EFFORT = ("iae_x", "iae_y", "control_energy", "peak_tau", "hf_share", "chatterin
 """The effort, chattering and integral-error metrics of the summary (docs/metrics.md)."""
 METRICS = ("rms_x", "rms_y", *EFFORT)
 """Every metric of the summary that ``uvms sweep --json`` and the report show."""
+SPATIAL_METRICS = (
+    "rms",
+    "rms_x",
+    "rms_y",
+    "rms_z",
+    "e_max",
+    "thrust_energy",
+    "saturation_share",
+    "chattering",
+    "tau_rms",
+    "max_roll_pitch_deg",
+)
+"""The metrics of a spatial sweep's summary (those its table has: ``rms_z`` only for a 3-D task)."""
+SPATIAL_HEADLINE = ("rms", "thrust_energy", "max_roll_pitch_deg")
+"""The metrics each spatial summary row also carries under their own name (their median)."""
 
 
 def summarise(
-    table: Any, fields: Sequence[str], metrics: Sequence[str] = ("rms_x", "rms_y")
+    table: Any,
+    fields: Sequence[str],
+    metrics: Sequence[str] = ("rms_x", "rms_y"),
+    counts: Sequence[str] = (),
 ) -> list[dict[str, Any]]:
     """One row per grid point and label of a sweep's ``runs`` table (a ``pandas.DataFrame``).
 
     Each row holds the swept ``fields``' values, ``label``, ``runs`` (how many), ``completed``,
     ``diverged``, and for each of ``metrics`` its ``_median``, ``_p05`` and ``_p95`` over the
-    completed runs (NaN where none completed). Rows keep the table's order of first appearance.
+    completed runs (NaN where none completed); for each of ``counts`` (a column of booleans) how
+    many of the group's runs it flags. Rows keep the table's order of first appearance.
     """
     keys = [*fields, "label"]
     rows = []
@@ -40,6 +59,7 @@ def summarise(
         row: dict[str, Any] = dict(zip(keys, values, strict=True))
         completed = group["completed"].to_numpy(dtype=bool)
         row.update(runs=int(completed.size), completed=int(completed.sum()), diverged=int((~completed).sum()))
+        row.update({name: int(group[name].to_numpy(dtype=bool).sum()) for name in counts})
         for name in metrics:
             kept = group[name].to_numpy(dtype=np.float64)[completed]
             if kept.size:
@@ -48,4 +68,18 @@ def summarise(
                 low = mid = high = float("nan")
             row.update({f"{name}_median": float(mid), f"{name}_p05": float(low), f"{name}_p95": float(high)})
         rows.append(row)
+    return rows
+
+
+def spatial_summary(table: Any, fields: Sequence[str]) -> list[dict[str, Any]]:
+    """:func:`summarise` of a spatial sweep: :data:`SPATIAL_METRICS`, and the saturated runs counted.
+
+    Each row also holds ``rms``, ``thrust_energy`` and ``max_roll_pitch_deg`` (their medians over
+    the completed runs) and ``saturated``: how many runs spent more than the scenario's
+    ``thrusters.saturation_warning`` share of their time at a thrust limit.
+    """
+    metrics = [name for name in SPATIAL_METRICS if name in table.columns]
+    rows = summarise(table, fields, metrics, counts=("saturated",))
+    for row in rows:
+        row.update({name: row[f"{name}_median"] for name in SPATIAL_HEADLINE})
     return rows
