@@ -21,7 +21,9 @@ def report(
     out_dir: Annotated[
         Path,
         typer.Argument(
-            metavar="OUT_DIR", help="A directory written by `uvms compare --out` (or `uvms simulate --out`)."
+            metavar="OUT_DIR",
+            help="A directory written by `uvms compare --out` (or `uvms simulate --out`), by `uvms compare "
+            "--scenario spatial --out`, or a spatial sweep's (`uvms sweep --scenario spatial --out`).",
         ),
     ],
     sweep: Annotated[
@@ -56,6 +58,12 @@ def report(
     as one file. A figure drawn from other runs than its table's (its run-set fingerprint differs)
     is left out, with a note on the page and a warning here.
 
+    A spatial comparison's folder (`uvms compare --scenario spatial --out`) gets the spatial page:
+    every run's RMS, thrust energy and attitude (a run whose thrusters sat at a limit for more
+    than the scenario's share of the time is marked saturated), the figure, each run's
+    interactive 3-D view and the scenario; with --sweep, a spatial sweep's summary and figures.
+    A spatial sweep's folder alone gets a page of the sweep.
+
     Examples
     --------
         uvms compare --out out && uvms report out
@@ -65,6 +73,8 @@ def report(
         uvms report out --sweep sweep-u --output results.html
 
         uvms tune --labels csmc,nftsmc+do --out tune-out && uvms report out --tune tune-out
+
+        uvms compare --scenario spatial --out sp && uvms report sp --sweep sweep-sp
     """
     from uvms.report import left_out, write_report
 
@@ -74,8 +84,15 @@ def report(
             param_hint="--sweep / --no-sweep",
         )
     try:
-        path = write_report(out_dir, sweep, output, tune)
-        notes = [] if quiet else left_out(out_dir, sweep, tune)
+        spatial = _spatial(out_dir, sweep, tune)
+        if spatial is not None:
+            from uvms.report.spatial import write_spatial_report
+
+            path = write_spatial_report(*spatial, output)
+            notes: list[str] = []
+        else:
+            path = write_report(out_dir, sweep, output, tune)
+            notes = [] if quiet else left_out(out_dir, sweep, tune)
     except ValueError as exc:
         raise fail(str(exc)) from None
     except OSError as exc:
@@ -83,6 +100,38 @@ def report(
     for note in notes:
         err.print(f"[bold yellow]warning:[/] {escape(note)}", highlight=False, soft_wrap=True)
     sys.stdout.write(f"{path}\n")
+
+
+def _spatial(out_dir: Path, sweep: Path | None, tune: Path | None) -> tuple[Path | None, Path | None] | None:
+    """``(spatial comparison, spatial sweep)`` for the spatial page, None for the planar one.
+
+    A ``ValueError`` for a mix: a spatial folder with a planar sweep or a tuning study, or the
+    other way round.
+    """
+    from uvms.report.spatial import is_spatial_comparison, is_spatial_sweep
+
+    comparison = is_spatial_comparison(out_dir)
+    alone = not comparison and is_spatial_sweep(out_dir)
+    spatial_sweep = sweep is not None and is_spatial_sweep(sweep)
+    if not (comparison or alone or spatial_sweep):
+        return None
+    if tune is not None:
+        raise ValueError(f"--tune {tune}: a tuning study is of the planar scenario; {out_dir} is spatial")
+    if alone:
+        if sweep is not None:
+            raise ValueError(f"{out_dir} is a sweep; give a spatial comparison's folder with --sweep {sweep}")
+        return None, out_dir
+    if not comparison:
+        raise ValueError(
+            f"--sweep {sweep} is a sweep of the spatial scenario; give it with a spatial comparison's "
+            "folder (uvms compare --scenario spatial --out DIR)"
+        )
+    if sweep is not None and not spatial_sweep:
+        raise ValueError(
+            f"--sweep {sweep}: not a finished sweep of the spatial scenario; {out_dir} is a spatial "
+            "comparison (uvms sweep --scenario spatial --out DIR)"
+        )
+    return out_dir, sweep
 
 
 def register(app: typer.Typer) -> None:

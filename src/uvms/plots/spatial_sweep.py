@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -51,7 +52,7 @@ PANELS = (
 
 def is_spatial(data: SweepData) -> bool:
     """Whether ``data`` is a sweep of the spatial scenario."""
-    return data.spec.get("scenario", "paper") == "spatial"
+    return bool(data.spec.get("scenario", "paper") == "spatial")
 
 
 def spatial_band(data: SweepData, field: str) -> Figure:
@@ -166,7 +167,7 @@ def direction_polar(data: SweepData, field: str = "current_direction") -> Figure
     palette, styles = colours(labels), line_styles(labels)
     rows = spatial_summary(data.table, [field])
     fig = Figure(figsize=(6.4, 6.6), layout="constrained")
-    ax = fig.add_subplot(projection="polar")
+    ax: Any = fig.add_subplot(projection="polar")  # a PolarAxes, which matplotlib's stubs do not name
     ax.set_theta_zero_location("N")
     ax.set_theta_direction(-1)
     for label in labels:

@@ -773,7 +773,12 @@ def _versions(comparison: ComparisonRecord, sweep: SweepData | None) -> Versions
     }
     if sweep is not None and sweep.versions:
         sources["sweep"] = sweep.versions
-    sources["this report"] = versions()
+    return version_table(sources)
+
+
+def version_table(sources: dict[str, dict[str, Any]]) -> Versions:
+    """The versions table of results (``{name: {package: version}}``) and of this report."""
+    sources = {**sources, "this report": versions()}
     columns = _group_equal(sources)
     names = list(dict.fromkeys(name for v in columns.values() for name in v))
     rows = [(name, [_fmt(v.get(name, "-")) for v in columns.values()]) for name in names]
@@ -783,15 +788,20 @@ def _versions(comparison: ComparisonRecord, sweep: SweepData | None) -> Versions
 # --- pieces -------------------------------------------------------------------------------------
 
 
-def _figure(path: Path, title: str, caption: str, command: str, check: tuple[str | None, str]) -> Fig:
-    """The figure at ``path`` if its run set is ``check[0]`` (that of the table ``check[1]``)."""
+def _figure(path: Path, title: str, caption: str, command: str, check: tuple[str | None, str] | None) -> Fig:
+    """The figure at ``path`` if its run set is ``check[0]`` (that of the table ``check[1]``).
+
+    ``check`` None embeds the figure as it is (one written with its table, in the same folder).
+    """
     if not path.is_file():
         return Fig(path.stem, path.name, title, caption, command)
-    expected, table = check
+    expected, table = check if check is not None else (None, "")
     found = figure_run_set(path)
     redraw = f"run `{command}` to draw it from them"
     note = ""
-    if expected is None:
+    if check is None:
+        pass
+    elif expected is None:
         note = (
             f"{path.name} is left out: a run of {table} has no run.json, so its run set is unknown; {redraw}"
         )

@@ -31,7 +31,8 @@ def trace_points(spec: SweepSpec) -> int:
         return spatial_trace_points(spec)
     scenario = spec.scenario_at(spec.points()[0])
     every = max(1, round(spec.trace_period / scenario.control_period))
-    return math.ceil(scenario.control_samples() / every)
+    samples: int = scenario.control_samples()
+    return math.ceil(samples / every)
 
 
 def trace_times(spec: SweepSpec) -> np.ndarray:
@@ -42,7 +43,7 @@ def trace_times(spec: SweepSpec) -> np.ndarray:
         if spec.scenario == "spatial"
         else max(1, round(spec.trace_period / scenario.control_period))
     )
-    return np.arange(trace_points(spec)) * every * scenario.control_period
+    return np.asarray(np.arange(trace_points(spec)) * every * scenario.control_period, dtype=np.float64)
 
 
 def run_chunk(

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Mapping
+from dataclasses import fields as dataclass_fields
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -150,7 +151,7 @@ def spatial_scenario_at(base: SpatialScenario, point: Mapping[str, float]) -> Sp
 def spatial_gains(point: Mapping[str, float], label: str) -> dict[str, float]:
     """The gains a grid point sets for ``label``'s controller (the rest are its spatial defaults)."""
     controller, _ = parse_label(label)
-    has = {f.name for f in REGISTRY[controller].gains.__dataclass_fields__.values()}
+    has = {f.name for f in dataclass_fields(REGISTRY[controller].gains)}
     for name in ("K", "Phi"):
         if name in point and name not in has:
             raise ValueError(
@@ -181,7 +182,8 @@ def spatial_trace_every(spec: SweepSpec) -> int:
 def spatial_trace_points(spec: SweepSpec) -> int:
     """Points of each run's trace: those of the longest run (shorter runs are NaN after their end)."""
     every = spatial_trace_every(spec)
-    return max(math.ceil(spec.scenario_at(p).control_samples() / every) for p in spec.points())
+    samples: list[int] = [spec.scenario_at(p).control_samples() for p in spec.points()]
+    return max(math.ceil(n / every) for n in samples)
 
 
 def spatial_row(result: SpatialResult) -> dict[str, Any]:
