@@ -1,0 +1,255 @@
+"""Sweeps of the spatial scenario: fields, rows equal to ``simulate_spatial``, the store, resume, refusals."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import uvms
+from uvms.errors import SimulationInterrupted
+from uvms.io import load_sweep
+from uvms.scenario import SensorNoise, spatial
+from uvms.simulation.spatial import simulate_spatial
+from uvms.sweeps import SPATIAL_FIELDS, SweepError, SweepSpec
+from uvms.sweeps import spatial as sweep_spatial
+from uvms.sweeps.runner import run_sweep
+from uvms.sweeps.summary import spatial_summary
+
+TINY = SweepSpec(
+    grid={"current_direction": (0.0, 90.0)},
+    labels=("nftsmc+do",),
+    seeds=1,
+    duration=1.0,
+    trace_period=0.5,
+    scenario="spatial",
+)
+"""2 points × 1 label × 1 seed, 1 s each."""
+
+
+@pytest.fixture(scope="module")
+def tiny() -> uvms.sweeps.SweepResult:
+    return run_sweep(TINY)
+
+
+def test_a_tiny_sweep_gives_the_rows_of_simulate_spatial_bit_for_bit(tiny: uvms.sweeps.SweepResult) -> None:
+    table = tiny.table
+    assert list(table["current_direction"]) == [0.0, 90.0]
+    assert len(table) == TINY.n_runs == 2
+    for i, row in table.iterrows():
+        point = TINY.points()[int(row["point"])]
+        scenario = spatial(duration=1.0).replace(current_direction=point["current_direction"])
+        assert TINY.scenario_at(point) == scenario
+        alone = simulate_spatial(scenario, str(row["label"]), seed=int(row["seed"]))
+        m = alone.metrics
+        for name in (
+            "rms",
+            "e_max",
+            "thrust_energy",
+            "saturation_share",
+            "effort_saturation_share",
+            "chattering",
+            "tau_rms",
+            "max_roll_pitch_deg",
+            "force_gap",
+        ):
+            assert row[name] == getattr(m, name), name  # the same floats, not approximately
+        assert (row["rms_x"], row["rms_y"], row["rms_z"]) == m.rms_axes
+        assert bool(row["completed"]) is m.completed is True
+        assert bool(row["saturated"]) is m.saturated
+        assert row["t_end"] == alone.t_end
+        # the trace is ‖e‖ of the true error at the trace times (every 0.5 s = every 10th log row of 0.05 s)
+        norm = np.sqrt((alone.error[::10] ** 2).sum(axis=1))
+        np.testing.assert_array_equal(tiny.traces[i], norm[: tiny.traces.shape[1]])
+    np.testing.assert_array_equal(tiny.times, [0.0, 0.5])
+    # the current's direction is the swept one: 0° is north (x), 90° east (y)
+    np.testing.assert_allclose(
+        TINY.scenario_at({"current_direction": 90.0}).current(), [0.0, 0.3, 0.0], atol=1e-15
+    )
+
+
+def test_the_spatial_fields_set_the_scenario() -> None:
+    base = spatial(duration=1.0, path="helix")
+    spec = SweepSpec(
+        grid={"current_speed": (0.2,)}, labels=("csmc",), seeds=1, duration=1.0, scenario="spatial"
+    )
+    at = spec.scenario_at
+    assert at({"uncertainty": 0.4}).uncertainty == 0.4
+    assert at({"current_speed": 0.5}).current_speed == 0.5
+    assert at({"current_elevation": 30.0}).current()[2] == pytest.approx(-0.3 * math.sin(math.radians(30)))
+    assert at({"path_period": 20.0}).path_spec().params["period"] == 20.0
+    assert at({"path_radius": 0.15}).path_spec().params["r"] == 0.15
+    assert at({"duration": 2.0}).duration == 2.0
+    scaled = at({"disturbance_scale": 2.0})
+    assert scaled.disturbance == tuple(2.0 * v for v in base.disturbance)
+    assert scaled.joint_disturbance == 2.0 * base.joint_disturbance
+    assert set(SPATIAL_FIELDS) >= {
+        "uncertainty",
+        "current_speed",
+        "current_direction",
+        "current_elevation",
+        "path_period",
+        "path_radius",
+        "duration",
+    }
+
+
+def test_a_swept_duration_pads_the_shorter_traces_with_nan() -> None:
+    spec = SweepSpec(
+        grid={"duration": (0.5, 1.0)},
+        labels=("csmc",),
+        seeds=1,
+        duration=1.0,
+        trace_period=0.25,
+        scenario="spatial",
+    )
+    result = run_sweep(spec)
+    assert list(result.table["t_end"]) == [0.5, 1.0]
+    np.testing.assert_array_equal(result.times, [0.0, 0.25, 0.5, 0.75])
+    assert np.isfinite(result.traces[0, :2]).all()
+    assert np.isnan(result.traces[0, 2:]).all()
+    assert np.isfinite(result.traces[1]).all()
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        (
+            {"grid": {"noise_std": (0.01,)}},
+            "unknown sweep field 'noise_std' (given (0.01,)); valid fields of the spatial scenario: "
+            "uncertainty, current_speed, current_direction, current_elevation",
+        ),
+        ({"grid": {"current_speed": (-0.1,)}}, "current_speed"),
+        ({"grid": {"path_period": (0.0,)}}, "period"),
+        ({"grid": {"K": (1.0,)}, "labels": ("ctc",)}, "label 'ctc' has no gain K"),
+        ({"noise": "paper"}, "noise = 'paper': the spatial scenario takes zero-mean or off"),
+        ({"grid": {"uncertainty": (1.5,)}}, "uncertainty"),
+    ],
+)
+def test_bad_spatial_sweeps_are_refused_before_any_work(changes: dict[str, object], message: str) -> None:
+    settings: dict[str, object] = {
+        "grid": {"uncertainty": (0.2,)},
+        "labels": ("csmc",),
+        "seeds": 1,
+        "duration": 1.0,
+    }
+    settings.update(changes)
+    with pytest.raises(ValueError, match=re.escape(message)):
+        SweepSpec(**settings, scenario="spatial")  # type: ignore[arg-type]
+
+
+def test_a_lemniscate_has_no_radius_to_sweep() -> None:
+    config = {"scenario": spatial(path="lemniscate").to_dict()}
+    with pytest.raises(
+        ValueError, match=r"'path_radius' = 0\.2: a lemniscate has no radius; paths with one: helix"
+    ):
+        SweepSpec(
+            grid={"path_radius": (0.2,)},
+            labels=("csmc",),
+            seeds=1,
+            duration=1.0,
+            config=config,
+            scenario="spatial",
+        )
+
+
+def test_the_kind_is_part_of_the_identity_and_a_planar_spec_is_unchanged() -> None:
+    planar = SweepSpec(grid={"uncertainty": (0.2,)}, seeds=1, duration=1.0)
+    assert "scenario" not in planar.to_dict()  # the fingerprints of the planar stores already made stay
+    assert SweepSpec.from_dict(planar.to_dict()) == planar
+    assert TINY.to_dict()["scenario"] == "spatial"
+    again = SweepSpec.from_dict(TINY.to_dict())
+    assert again.to_dict() == TINY.to_dict()
+    assert again.scenario == "spatial"
+    config = {"scenario": spatial(noise=SensorNoise.off()).to_dict()}
+    other = SweepSpec(
+        grid=TINY.grid,
+        labels=TINY.labels,
+        seeds=1,
+        duration=1.0,
+        noise=None,
+        config=config,
+        scenario="spatial",
+    )
+    assert TINY.differences(other)[0].startswith("noise:")
+    assert other.scenario_at({"current_direction": 0.0}).noise == SensorNoise.off()
+
+
+def test_planar_and_spatial_stores_refuse_each_other(tmp_path: Path) -> None:
+    spatial_store, planar_store = tmp_path / "spatial", tmp_path / "planar"
+    run_sweep(TINY, spatial_store)
+    planar = SweepSpec(grid={"uncertainty": (0.2,)}, labels=("csmc",), seeds=1, duration=1.0)
+    run_sweep(planar, planar_store)
+    with pytest.raises(SweepError, match="scenario: requested 'paper', the stored sweep has 'spatial'"):
+        run_sweep(planar, spatial_store, resume=True)
+    as_spatial = SweepSpec(
+        grid={"uncertainty": (0.2,)}, labels=("csmc",), seeds=1, duration=1.0, scenario="spatial"
+    )
+    with pytest.raises(SweepError, match="scenario: requested 'spatial', the stored sweep has 'paper'"):
+        run_sweep(as_spatial, planar_store, resume=True)
+
+
+def test_resume_after_a_partial_run_completes_the_same_table(
+    tiny: uvms.sweeps.SweepResult, tmp_path: Path
+) -> None:
+    out = tmp_path / "s"
+    run_sweep(TINY, out, chunk_size=1)
+    (out / "runs.parquet").unlink()
+    first = sorted((out / "chunks").glob("runs-*.parquet"))[0]
+    first.unlink()  # as if the sweep had stopped while the first chunk was in flight
+    resumed = run_sweep(TINY, out, resume=True, chunk_size=1)
+    pd.testing.assert_frame_equal(resumed.table, tiny.table)
+    np.testing.assert_array_equal(resumed.traces, tiny.traces)
+    stored = load_sweep(out)
+    pd.testing.assert_frame_equal(stored.table, tiny.table, check_dtype=False)
+
+
+def test_ctrl_c_keeps_the_finished_runs_and_resume_finishes(
+    tiny: uvms.sweeps.SweepResult, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    real = sweep_spatial.run_spatial
+    calls: list[int] = []
+
+    def second_is_interrupted(run):  # type: ignore[no-untyped-def]
+        calls.append(1)
+        if len(calls) == 2:  # Ctrl-C while the second run runs
+            raise SimulationInterrupted(0.0, None)
+        return real(run)
+
+    monkeypatch.setattr(sweep_spatial, "run_spatial", second_is_interrupted)
+    out = tmp_path / "s"
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(TINY, out, chunk_size=2)
+    kept = sorted(p.name for p in (out / "chunks").glob("runs-*.parquet"))
+    assert kept == ["runs-0000000-0000001.parquet"]  # the first run, out of the interrupted chunk
+    monkeypatch.setattr(sweep_spatial, "run_spatial", real)
+    resumed = run_sweep(TINY, out, resume=True, chunk_size=2)
+    pd.testing.assert_frame_equal(resumed.table, tiny.table)
+
+
+def test_the_summary_counts_saturated_and_diverged_runs() -> None:
+    table = pd.DataFrame(
+        {
+            "current_direction": [0.0] * 4,
+            "label": ["csmc"] * 4,
+            "completed": [True, True, True, False],
+            "saturated": [True, False, False, True],
+            "rms": [1.0, 2.0, 3.0, 100.0],
+            "thrust_energy": [10.0, 20.0, 30.0, 1e9],
+            "max_roll_pitch_deg": [1.0, 1.0, 4.0, 90.0],
+        }
+    )
+    (row,) = spatial_summary(table, ["current_direction"])
+    assert (row["runs"], row["completed"], row["diverged"], row["saturated"]) == (4, 3, 1, 2)
+    assert (row["rms"], row["thrust_energy"], row["max_roll_pitch_deg"]) == (
+        2.0,
+        20.0,
+        1.0,
+    )  # the diverged left out
+    assert row["rms_p05"] == pytest.approx(1.1)
+    assert row["rms_p95"] == pytest.approx(2.9)
+    assert "rms_z_median" not in row  # a column the table does not have is not summarised
