@@ -340,3 +340,131 @@ def test_ctrl_c_on_a_local_dask_cluster_is_one_line_whenever_it_comes(tmp_path: 
     assert set(kept) <= {p.name for p in chunks.glob("runs-*.parquet")}  # finished work is kept
     if kept:
         assert "finished runs are kept" in stderr, stderr
+
+
+# --- the spatial scenario -----------------------------------------------------------------------
+
+SPATIAL = [
+    "sweep",
+    "--scenario",
+    "spatial",
+    "--grid",
+    "current_direction=0,90",
+    "--seeds",
+    "1",
+    "--duration",
+    "1",
+]
+
+
+def test_a_spatial_sweeps_json_rows_carry_its_measures(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    result = runner.invoke(app, [*SPATIAL, "--labels", "nftsmc+do", "--json", "-q", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.stdout)["summary"]
+    table = pd.read_parquet(out / "runs.parquet")
+    assert [r["current_direction"] for r in rows] == [0.0, 90.0]
+    for row, (_, run) in zip(rows, table.iterrows(), strict=True):  # one seed: the median is the run
+        for name in ("rms", "thrust_energy", "max_roll_pitch_deg"):
+            assert row[name] == run[name], name
+        assert (row["completed"], row["diverged"], row["saturated"]) == (1, 0, int(run["saturated"]))
+    plotted = runner.invoke(app, ["plot", str(out)])
+    assert plotted.exit_code == 0, plotted.output
+    names = {Path(line).name for line in plotted.stdout.split()}
+    assert {
+        "error_current_direction.png",
+        "spatial_current_direction.png",
+        "polar_current_direction.png",
+    } <= names
+
+
+def test_a_spatial_sweep_without_labels_runs_the_spatial_comparisons(tmp_path: Path) -> None:
+    from uvms.cli.sweep import build_spec
+    from uvms.comparison import SPATIAL_LABELS
+    from uvms.sweeps import SweepSpec
+
+    spec: SweepSpec = build_spec(
+        {}, ["current_direction=0"], "csmc", 1, 0, 200.0, "zero-mean", Path("spatial"), (), None
+    )
+    assert spec.scenario == "spatial"
+    assert spec.labels == SPATIAL_LABELS
+    assert spec.duration == 60.0  # the spatial scenario's, not the planar 200 s
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (
+            ["--grid", "noise_std=0.1"],
+            "--grid 'noise_std=0.1': unknown sweep field 'noise_std' (given '0.1'); valid fields of the "
+            "spatial scenario: uncertainty, current_speed, current_direction",
+        ),
+        (["--Gamma", "1,2"], "--Gamma 1,2: unknown sweep field 'Gamma'"),
+        (["--noise", "paper"], "--noise = 'paper': the spatial scenario takes zero-mean"),
+        (["--grid", "path_period=-1"], "period"),
+    ],
+)
+def test_a_bad_spatial_sweep_is_refused_before_any_work(
+    tmp_path: Path, extra: list[str], message: str
+) -> None:
+    out = tmp_path / "s"
+    result = runner.invoke(app, [*SPATIAL, *extra, "--out", str(out)])
+    assert result.exit_code == 1, result.output
+    assert message in _text(result)
+    assert "Traceback" not in result.output
+    assert not out.exists()
+
+
+def test_a_spatial_store_is_not_resumed_as_a_planar_one(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    assert runner.invoke(app, [*SPATIAL, "--labels", "csmc", "-q", "--out", str(out)]).exit_code == 0
+    planar = runner.invoke(app, ["sweep", "--seeds", "1", "--duration", "1", "--out", str(out), "--resume"])
+    assert planar.exit_code == 1
+    assert "scenario: requested 'paper', the stored sweep has 'spatial'" in _text(planar)
+
+
+@pytest.mark.slow
+def test_ctrl_c_on_a_spatial_sweep_keeps_the_finished_runs(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    args = [
+        "--scenario",
+        "spatial",
+        "--grid",
+        "current_direction=0:315:8",
+        "--seeds",
+        "1",
+        "--duration",
+        "20",
+    ]
+    start = (
+        "import signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
+        "from uvms.cli import app; app()"
+    )
+    child = subprocess.Popen(
+        [sys.executable, "-c", start, "sweep", *args, "-q", "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    try:
+        deadline = time.monotonic() + 300
+        while not (out / "sweep.json").exists():  # the store began: the runs are under way
+            assert child.poll() is None, child.communicate()
+            assert time.monotonic() < deadline
+            time.sleep(0.01)
+        time.sleep(3.0)
+        os.killpg(child.pid, signal.SIGINT)
+        _, stderr = child.communicate(timeout=60)
+    finally:
+        if child.poll() is None:
+            os.killpg(child.pid, signal.SIGKILL)
+            child.communicate()
+    assert child.returncode == 130, stderr
+    assert len(stderr.splitlines()) == 1, stderr
+    assert stderr.startswith("error: interrupted"), stderr
+    assert not (out / ".uvms.lock").exists()
+    kept = sum(len(pd.read_parquet(p)) for p in (out / "chunks").glob("runs-*.parquet"))
+    assert kept < 40
+    if kept:
+        assert f"the {kept} finished runs are kept" in stderr, stderr

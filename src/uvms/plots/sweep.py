@@ -223,7 +223,8 @@ def fig5(data: SweepData, field: str = "uncertainty") -> Figure:
     ax3.set_xlabel(TIME_LABEL)
     ax3.set_ylabel(axis_label)
     ax3.set_zlabel(ERROR_NORM_LABEL)
-    ax3.set_xlim(float(data.times[0]), float(data.times[-1]))
+    if data.times[-1] > data.times[0]:  # a run shorter than the trace period has one point
+        ax3.set_xlim(float(data.times[0]), float(data.times[-1]))
     ax3.set_zlim(bottom=0.0)
     ax3.view_init(elev=24.0, azim=-58.0)
     ax3.set_box_aspect((1.5, 1.0, 0.8), zoom=1.12)
