@@ -11,12 +11,13 @@ import pandas as pd
 import pytest
 
 import uvms
+from tests.sweeps.conftest import Cluster
 from uvms.errors import SimulationInterrupted
 from uvms.io import load_sweep
 from uvms.scenario import SensorNoise, spatial
 from uvms.simulation.spatial import simulate_spatial
 from uvms.sweeps import SPATIAL_FIELDS, SweepError, SweepSpec
-from uvms.sweeps import spatial as sweep_spatial
+from uvms.sweeps import spatial_runs as sweep_spatial
 from uvms.sweeps.runner import run_sweep
 from uvms.sweeps.summary import spatial_summary
 
@@ -253,3 +254,10 @@ def test_the_summary_counts_saturated_and_diverged_runs() -> None:
     assert row["rms_p05"] == pytest.approx(1.1)
     assert row["rms_p95"] == pytest.approx(2.9)
     assert "rms_z_median" not in row  # a column the table does not have is not summarised
+
+
+@pytest.mark.slow
+def test_dask_gives_the_local_table(tiny: uvms.sweeps.SweepResult, cluster: Cluster, tmp_path: Path) -> None:
+    result = run_sweep(TINY, tmp_path / "s", backend="dask", scheduler=cluster.address, chunk_size=1)
+    pd.testing.assert_frame_equal(result.table, tiny.table)
+    np.testing.assert_array_equal(result.traces, tiny.traces)

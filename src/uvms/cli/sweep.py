@@ -503,16 +503,21 @@ def plot(
     """Draw a sweep's figures (PNG and SVG, into the sweep's directory).
 
     Fig. 5 (the error norm over time against the parameter change) and the median RMS with its
-    5-95 % band against every swept field.
+    5-95 % band against every swept field. For a spatial sweep: the error-norm traces, the RMS,
+    thrust energy and largest roll/pitch against every swept field, and the RMS by the current's
+    direction on a compass when it is swept (docs/spatial.md).
 
     Examples
     --------
         uvms plot sweep-u
     """
+    from uvms.plots.spatial_sweep import write_spatial_figures
     from uvms.plots.sweep import write_sweep_figures
+    from uvms.report.spatial import is_spatial_sweep
 
     try:
-        paths = write_sweep_figures(sweep_dir)
+        write = write_spatial_figures if is_spatial_sweep(sweep_dir) else write_sweep_figures
+        paths = write(sweep_dir)
     except ValueError as exc:
         raise fail(str(exc)) from None
     for path in paths:

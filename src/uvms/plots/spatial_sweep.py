@@ -24,9 +24,8 @@ from matplotlib.lines import Line2D
 
 from uvms.io import SweepData, load_sweep
 from uvms.plots.fingerprint import sweep_run_set
-from uvms.plots.style import colours, display_name, line_styles, save
+from uvms.plots.style import colours, line_styles, save
 from uvms.plots.sweep import (
-    BAND_ALPHA,
     DIVERGED_MARKER,
     DIVERGED_ROW,
     DIVERGED_TOP,
@@ -34,9 +33,11 @@ from uvms.plots.sweep import (
     _mark_diverged,
     _spans,
     _title,
+    band_and_median,
     check_field,
     field_axis,
     fig5,
+    median_line,
 )
 from uvms.sweeps.summary import spatial_summary
 
@@ -97,26 +98,7 @@ def spatial_band(data: SweepData, field: str) -> Figure:
                 for stat in ("median", "p05", "p95")
             )
             drawn += [float(v) for v in (*median, *low, *high) if math.isfinite(v)]
-            ax.fill_between(
-                xs,
-                low,
-                high,
-                color=palette[label],
-                alpha=BAND_ALPHA,
-                linewidth=0.0,
-                gid=f"band:{column}:{label}",
-            )
-            ax.plot(
-                xs,
-                median,
-                color=palette[label],
-                linestyle=styles[label],
-                marker="o",
-                markersize=4.0,
-                linewidth=1.5,
-                label=display_name(label),
-                gid=f"median:{column}:{label}",
-            )
+            band_and_median(ax, xs, (low, median, high), label, palette[label], styles[label], column)
             _mark_diverged(ax, xs, mine, label, palette[label], row=k)
         ax.set_xlabel(axis_label)
         ax.set_ylabel(ylabel)
@@ -176,17 +158,7 @@ def direction_polar(data: SweepData, field: str = "current_direction") -> Figure
         radius = 1e3 * np.array([r["rms_median"] for r in mine], dtype=np.float64)
         if angles.size > 2 and np.ptp(np.degrees(angles) % 360.0) >= 180.0:
             angles, radius = np.append(angles, angles[0]), np.append(radius, radius[0])  # round the circle
-        ax.plot(
-            angles,
-            radius,
-            color=palette[label],
-            linestyle=styles[label],
-            marker="o",
-            markersize=4.0,
-            linewidth=1.5,
-            label=display_name(label),
-            gid=f"polar:{label}",
-        )
+        median_line(ax, angles, radius, label, palette[label], styles[label], f"polar:{label}")
     ax.set_rlabel_position(112.5)
     ax.set_ylim(bottom=0.0)
     ax.set_xticks(np.radians(np.arange(0, 360, 45)), ["N", "NE", "E", "SE", "S", "SW", "W", "NW"])

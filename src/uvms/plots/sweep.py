@@ -299,20 +299,7 @@ def rms_band(data: SweepData, field: str) -> Figure:
                 for stat in ("median", "p05", "p95")
             )
             drawn += [*median[np.isfinite(median)], *low[np.isfinite(low)], *high[np.isfinite(high)]]
-            ax.fill_between(
-                xs, low, high, color=palette[label], alpha=BAND_ALPHA, linewidth=0.0, gid=f"band:{label}"
-            )
-            ax.plot(
-                xs,
-                median,
-                color=palette[label],
-                linestyle=styles[label],
-                marker="o",
-                markersize=4.0,
-                linewidth=1.5,
-                label=display_name(label),
-                gid=f"median:{label}",
-            )
+            band_and_median(ax, xs, (low, median, high), label, palette[label], styles[label])
             _mark_diverged(ax, xs, mine, label, palette[label], row=k)
         ax.set_xlabel(axis_label)
         ax.set_ylabel(ylabel)
@@ -361,19 +348,20 @@ def write_sweep_figures(directory: str | os.PathLike[str]) -> list[Path]:
         in the grid's order. Each carries the sweep's run-set fingerprint
         (:func:`uvms.plots.fingerprint.sweep_run_set`), which the report checks.
 
-        A spatial sweep's figures are :func:`uvms.plots.spatial_sweep.write_spatial_figures`'.
 
     Raises
     ------
     ValueError
-        As :func:`load_sweep`.
+        As :func:`load_sweep`, or for a sweep of the spatial scenario (its figures are
+        :func:`uvms.plots.spatial_sweep.write_spatial_figures`').
     """
     path = Path(directory)
     data = load_sweep(path)
     if data.spec.get("scenario", "paper") == "spatial":
-        from uvms.plots.spatial_sweep import write_spatial_figures
-
-        return write_spatial_figures(path)
+        raise ValueError(
+            f"{path}: a sweep of the spatial scenario; its figures are "
+            "uvms.plots.spatial_sweep.write_spatial_figures' (uvms plot draws them)"
+        )
     fingerprint = sweep_run_set(data)
     main = "uncertainty" if "uncertainty" in data.fields else data.fields[0]
     written = save(fig5(data, main), path / "fig5", run_set=fingerprint)
@@ -392,7 +380,11 @@ def _median_and_band(
     median = drawable(np.array([quantile(v, 0.5) for v in per_value]))
     low = drawable(np.array([quantile(v, BAND[0]) for v in per_value]))
     high = drawable(np.array([quantile(v, BAND[1]) for v in per_value]))
-    ax.fill_between(xs, low, high, color=colour, alpha=BAND_ALPHA, linewidth=0.0, gid=f"band:{label}")
+    band_and_median(ax, xs, (low, median, high), label, colour, style)
+
+
+def median_line(ax: Axes, xs: Array, median: Array, label: str, colour: str, style: Any, gid: str) -> None:
+    """A label's median as a line with dots, in its colour and line style, with its legend text."""
     ax.plot(
         xs,
         median,
@@ -402,8 +394,28 @@ def _median_and_band(
         markersize=4.0,
         linewidth=1.5,
         label=display_name(label),
-        gid=f"median:{label}",
+        gid=gid,
     )
+
+
+def band_and_median(
+    ax: Axes,
+    xs: Array,
+    stats: tuple[Array, Array, Array],
+    label: str,
+    colour: str,
+    style: Any = "-",
+    key: str = "",
+) -> None:
+    """``stats`` = (low, median, high) at ``xs``: the band shaded, the median as :func:`median_line`.
+
+    The artists' ``gid`` are ``band:<label>`` and ``median:<label>``, or ``band:<key>:<label>``
+    and ``median:<key>:<label>`` with a ``key`` (a panel's metric).
+    """
+    low, median, high = stats
+    tag = f"{key}:{label}" if key else label
+    ax.fill_between(xs, low, high, color=colour, alpha=BAND_ALPHA, linewidth=0.0, gid=f"band:{tag}")
+    median_line(ax, xs, median, label, colour, style, f"median:{tag}")
 
 
 def _mark_diverged(
@@ -502,11 +514,13 @@ def _title(head: str, data: SweepData, field: str, pooled: bool = False) -> str:
 
 __all__ = [
     "SweepData",
+    "band_and_median",
     "check_field",
     "drawable",
     "field_axis",
     "fig5",
     "load_sweep",
+    "median_line",
     "metric",
     "per_seed",
     "quantile",

@@ -21,7 +21,7 @@ from uvms.simulation.config import CONFIG
 from uvms.simulation.interrupt import stop_flag
 from uvms.simulation.outcome import OUTCOME, STATUS_OK, metrics_of
 from uvms.sweeps.batch import run_batch
-from uvms.sweeps.spatial import run_spatial_chunk, spatial_trace_every, spatial_trace_points
+from uvms.sweeps.spatial_runs import run_spatial_chunk, spatial_trace_every, spatial_trace_points
 from uvms.sweeps.spec import SweepSpec
 
 
@@ -64,7 +64,7 @@ def run_chunk_status(
 
     A run whose status is ``STATUS_INTERRUPTED`` did not finish: its row is not a result.
     A spatial sweep's chunk runs its runs one after the other in this thread
-    (:func:`uvms.sweeps.spatial.run_spatial_chunk`), each stopped by Ctrl-C itself (``flag`` and
+    (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`), each stopped by Ctrl-C itself (``flag`` and
     ``threads`` do not apply; call it from the main thread to have Ctrl-C reach it).
     """
     spec = SweepSpec.from_dict(spec_dict)
@@ -93,18 +93,7 @@ def run_chunk_status(
         P[i] = pack(scenario.params)
         Pn[i] = pack(nominal_params(scenario, seed))
         rng[i] = noise_state(seed)
-        rows.append(
-            {
-                "run": run,
-                "point": p,
-                **point,
-                "label": label,
-                "controller": resolved.controller,
-                "observer": resolved.observer,
-                "seed_index": j,
-                "seed": seed,
-            }
-        )
+        rows.append(spec.run_columns(run))
     traces = np.empty((n, trace_points(spec)))
     out = np.zeros(n, OUTCOME)
     run_batch(P, Pn, C, rng, traces, out, flag)

@@ -4,48 +4,39 @@ A sweep made with ``scenario="spatial"`` (:class:`~uvms.sweeps.spec.SweepSpec`) 
 point from :func:`uvms.scenario.spatial` (or from the plain form of a :class:`SpatialScenario`
 given as ``config = {"scenario": {...}}``) and varies the fields of :data:`SPATIAL_FIELDS`.
 Its runs are :func:`uvms.simulation.spatial.run_spatial` of
-:func:`~uvms.simulation.spatial.resolve_spatial`, one after the other (:func:`run_spatial_chunk`):
-a spatial run of 60 s takes about 0.7 s on one core, of which the packing in Python (two models
-compiled to tables, the controller's perturbed) is a few per cent, so a batch kernel would not buy
-much and would need the tables of every run stacked; on the Dask backend, chunks run on every
-worker at once. Each row is the very result ``simulate_spatial`` gives for the same settings: the
-scenario's ``log_period`` is set to the trace period, which changes what is logged and nothing
-that is simulated or measured.
+:func:`~uvms.simulation.spatial.resolve_spatial`, one after the other
+(:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`):
+a spatial run of 60 s took 0.8 s on a loaded 2-core machine, of which the packing in Python (two
+models compiled to tables, the controller's perturbed) was 0.09 s, so a batch kernel would buy
+little on one core and would need the tables of every run stacked into padded arrays; the local
+backend uses one core, and on the Dask backend chunks run on every worker at once. Each row is
+the very result ``simulate_spatial`` gives for the same settings: the scenario's ``log_period``
+is set to the trace period, which changes what is logged and nothing that is simulated or
+measured.
 """
 
 from __future__ import annotations
 
-import math
 import warnings
 from collections.abc import Mapping
 from dataclasses import fields as dataclass_fields
-from typing import TYPE_CHECKING, Any
-
-import numpy as np
-import numpy.typing as npt
+from typing import Any
 
 from uvms import fields
 from uvms.controllers import REGISTRY, GainWarning
-from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.scenario import SensorNoise, SpatialScenario, spatial
 from uvms.simulation.closed_loop import parse_label
-from uvms.simulation.spatial import SpatialResult, resolve_spatial, run_spatial
-from uvms.simulation.spatial_kernel import STATUS
+from uvms.simulation.spatial import SpatialResult, resolve_spatial
 from uvms.sweeps.fields import SweepField, sweep_field
-
-if TYPE_CHECKING:
-    import pandas as pd
-
-    from uvms.sweeps.spec import SweepSpec
 
 __all__ = [
     "SPATIAL_FIELDS",
     "SPATIAL_NOISE",
-    "run_spatial_chunk",
+    "check_point",
     "spatial_base",
     "spatial_gains",
+    "spatial_row",
     "spatial_scenario_at",
-    "spatial_trace_every",
 ]
 
 SPATIAL_NOISE = ("zero-mean", "off")
@@ -171,21 +162,6 @@ def check_point(scenario: SpatialScenario, point: Mapping[str, float], label: st
         raise ValueError(f"grid point {dict(point)}, label {label}: {exc}") from None
 
 
-def spatial_trace_every(spec: SweepSpec) -> int:
-    """Control periods between two points of the error-norm trace (at most a run's length)."""
-    scenarios = [spec.scenario_at(p) for p in spec.points()]
-    period = scenarios[0].control_period
-    shortest = min(s.control_samples() for s in scenarios)
-    return max(1, min(round(spec.trace_period / period), shortest))
-
-
-def spatial_trace_points(spec: SweepSpec) -> int:
-    """Points of each run's trace: those of the longest run (shorter runs are NaN after their end)."""
-    every = spatial_trace_every(spec)
-    samples: list[int] = [spec.scenario_at(p).control_samples() for p in spec.points()]
-    return max(math.ceil(n / every) for n in samples)
-
-
 def spatial_row(result: SpatialResult) -> dict[str, Any]:
     """The measures of a spatial run as columns of a sweep's table (``rms_x``, ``rms_y``, ...)."""
     row = result.metrics.to_dict()
@@ -194,54 +170,3 @@ def spatial_row(result: SpatialResult) -> dict[str, Any]:
     row["status"] = result.status
     row["t_end"] = result.t_end
     return row
-
-
-def run_spatial_chunk(
-    spec: SweepSpec, start: int, stop: int
-) -> tuple[pd.DataFrame, np.ndarray, npt.NDArray[np.int64]]:
-    """Runs ``start`` to ``stop − 1`` of a spatial sweep: their rows, traces and statuses.
-
-    Each run is :func:`~uvms.simulation.spatial.run_spatial` in this thread. Ctrl-C stops the
-    running run: it and the runs after it get the status ``interrupted`` and no row (the table
-    holds the rows of the runs before it only).
-    """
-    import pandas as pd
-
-    points = spec.points()
-    every = spatial_trace_every(spec)
-    traces = np.full((stop - start, spatial_trace_points(spec)), np.nan)
-    status = np.full(stop - start, STATUS["interrupted"], dtype=np.int64)
-    rows: list[dict[str, Any]] = []
-    for i, run in enumerate(range(start, stop)):
-        p, lab, j = spec.locate(run)
-        point = points[p]
-        label = spec.labels[lab]
-        seed = spec.run_seed(j)
-        try:
-            scenario = spec.scenario_at(point)
-            scenario = scenario.replace(log_period=every * scenario.control_period)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", GainWarning)
-                resolved = resolve_spatial(scenario, label, seed=seed, gains=spatial_gains(point, label))
-            result = run_spatial(resolved)
-        except SimulationDiverged as exc:
-            result = exc.result
-        except (SimulationInterrupted, KeyboardInterrupt):
-            break
-        status[i] = STATUS[result.status]
-        rows.append(
-            {
-                "run": run,
-                "point": p,
-                **point,
-                "label": label,
-                "controller": resolved.controller,
-                "observer": resolved.observer,
-                "seed_index": j,
-                "seed": seed,
-                **spatial_row(result),
-            }
-        )
-        norm = np.sqrt((result.error**2).sum(axis=1))
-        traces[i, : norm.size] = norm
-    return pd.DataFrame(rows), traces, status

@@ -250,6 +250,26 @@ class SweepSpec:
         point, label = divmod(rest, len(self.labels))
         return point, label, seed_index
 
+    def run_columns(self, run: int) -> dict[str, Any]:
+        """The columns of run ``run``'s row that say which run it is (the table's first columns).
+
+        ``run``, ``point``, the point's values, ``label``, ``controller``, ``observer``,
+        ``seed_index`` and ``seed``.
+        """
+        p, lab, j = self.locate(run)
+        label = self.labels[lab]
+        controller, observer = parse_label(label)
+        return {
+            "run": run,
+            "point": p,
+            **self.points()[p],
+            "label": label,
+            "controller": controller,
+            "observer": observer,
+            "seed_index": j,
+            "seed": self.run_seed(j),
+        }
+
     def run_seed(self, seed_index: int) -> int:
         """The seed of seed index ``seed_index`` (a 63-bit integer, the same for every label and point)."""
         words = np.random.SeedSequence(self.base_seed, spawn_key=(seed_index,)).generate_state(1, np.uint64)
