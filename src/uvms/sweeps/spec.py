@@ -224,11 +224,6 @@ class SweepSpec:
             for label in self.labels:
                 check_point(scenario, point, label)
 
-    @property
-    def known_fields(self) -> dict[str, SweepField]:
-        """The fields a sweep of this scenario kind can vary."""
-        return fields_for(self.scenario)
-
     # --- the grid --------------------------------------------------------------------------
     def points(self) -> list[dict[str, float]]:
         """The grid points, the last field varying fastest."""
