@@ -135,14 +135,15 @@ def metric(data: SweepData, column: str) -> Array:
 # --- figures ------------------------------------------------------------------------------------
 
 
-def field_axis(field: str) -> tuple[str, float]:
+def field_axis(field: str, scenario: str = "paper") -> tuple[str, float]:
     """Axis label (with unit) and display factor of a sweep field (``uncertainty`` → %).
 
-    From :data:`uvms.sweeps.FIELDS`, the one list of sweep fields.
+    From :data:`uvms.sweeps.FIELDS`, the one list of sweep fields (for ``scenario="spatial"``,
+    :data:`uvms.sweeps.SPATIAL_FIELDS`).
     """
-    from uvms.sweeps.spec import FIELDS
+    from uvms.sweeps.spec import fields_for
 
-    known = FIELDS.get(field)
+    known = fields_for(scenario).get(field)
     return (known.axis, known.scale) if known else (field, 1.0)
 
 
@@ -188,7 +189,8 @@ def fig5(data: SweepData, field: str = "uncertainty") -> Figure:
     ``"band:<label>"`` (right panel), for tests and for anyone restyling the figure.
     """
     check_field(data, field, "fig5")
-    axis_label, scale = field_axis(field)
+    kind = str(data.spec.get("scenario", "paper"))
+    axis_label, scale = field_axis(field, kind)
     labels = data.labels
     palette, styles = colours(labels), line_styles(labels)
     traces = per_seed(data, field, data.traces)
@@ -221,7 +223,8 @@ def fig5(data: SweepData, field: str = "uncertainty") -> Figure:
     ax3.set_xlabel(TIME_LABEL)
     ax3.set_ylabel(axis_label)
     ax3.set_zlabel(ERROR_NORM_LABEL)
-    ax3.set_xlim(float(data.times[0]), float(data.times[-1]))
+    if data.times[-1] > data.times[0]:  # a run shorter than the trace period has one point
+        ax3.set_xlim(float(data.times[0]), float(data.times[-1]))
     ax3.set_zlim(bottom=0.0)
     ax3.view_init(elev=24.0, azim=-58.0)
     ax3.set_box_aspect((1.5, 1.0, 0.8), zoom=1.12)
@@ -238,9 +241,8 @@ def fig5(data: SweepData, field: str = "uncertainty") -> Figure:
 
     handles, texts = ax2.get_legend_handles_labels()
     fig.legend(handles, texts, loc="outside lower center", ncols=len(texts), frameon=False)
-    fig.suptitle(
-        _title(f"Fig. 5: error norm against {axis_label.rsplit(' [', 1)[0]}", data, field), fontsize="large"
-    )
+    head = "Fig. 5: error norm" if kind == "paper" else "End-effector error norm"
+    fig.suptitle(_title(f"{head} against {axis_label.rsplit(' [', 1)[0]}", data, field), fontsize="large")
     return fig
 
 
@@ -281,7 +283,7 @@ def rms_band(data: SweepData, field: str) -> Figure:
     ``"diverged:<label>"`` (the crosses; their x in data units, their y in axes fractions).
     """
     check_field(data, field, "rms_band")
-    axis_label, scale = field_axis(field)
+    axis_label, scale = field_axis(field, str(data.spec.get("scenario", "paper")))
     labels = data.labels
     palette, styles = colours(labels), line_styles(labels)
     rows = summarise(data.table, [field], RMS_COLUMNS)
@@ -297,20 +299,7 @@ def rms_band(data: SweepData, field: str) -> Figure:
                 for stat in ("median", "p05", "p95")
             )
             drawn += [*median[np.isfinite(median)], *low[np.isfinite(low)], *high[np.isfinite(high)]]
-            ax.fill_between(
-                xs, low, high, color=palette[label], alpha=BAND_ALPHA, linewidth=0.0, gid=f"band:{label}"
-            )
-            ax.plot(
-                xs,
-                median,
-                color=palette[label],
-                linestyle=styles[label],
-                marker="o",
-                markersize=4.0,
-                linewidth=1.5,
-                label=display_name(label),
-                gid=f"median:{label}",
-            )
+            band_and_median(ax, xs, (low, median, high), label, palette[label], styles[label])
             _mark_diverged(ax, xs, mine, label, palette[label], row=k)
         ax.set_xlabel(axis_label)
         ax.set_ylabel(ylabel)
@@ -359,13 +348,20 @@ def write_sweep_figures(directory: str | os.PathLike[str]) -> list[Path]:
         in the grid's order. Each carries the sweep's run-set fingerprint
         (:func:`uvms.plots.fingerprint.sweep_run_set`), which the report checks.
 
+
     Raises
     ------
     ValueError
-        As :func:`load_sweep`.
+        As :func:`load_sweep`, or for a sweep of the spatial scenario (its figures are
+        :func:`uvms.plots.spatial_sweep.write_spatial_figures`').
     """
     path = Path(directory)
     data = load_sweep(path)
+    if data.spec.get("scenario", "paper") == "spatial":
+        raise ValueError(
+            f"{path}: a sweep of the spatial scenario; its figures are "
+            "uvms.plots.spatial_sweep.write_spatial_figures' (uvms plot draws them)"
+        )
     fingerprint = sweep_run_set(data)
     main = "uncertainty" if "uncertainty" in data.fields else data.fields[0]
     written = save(fig5(data, main), path / "fig5", run_set=fingerprint)
@@ -384,7 +380,11 @@ def _median_and_band(
     median = drawable(np.array([quantile(v, 0.5) for v in per_value]))
     low = drawable(np.array([quantile(v, BAND[0]) for v in per_value]))
     high = drawable(np.array([quantile(v, BAND[1]) for v in per_value]))
-    ax.fill_between(xs, low, high, color=colour, alpha=BAND_ALPHA, linewidth=0.0, gid=f"band:{label}")
+    band_and_median(ax, xs, (low, median, high), label, colour, style)
+
+
+def median_line(ax: Axes, xs: Array, median: Array, label: str, colour: str, style: Any, gid: str) -> None:
+    """A label's median as a line with dots, in its colour and line style, with its legend text."""
     ax.plot(
         xs,
         median,
@@ -394,8 +394,28 @@ def _median_and_band(
         markersize=4.0,
         linewidth=1.5,
         label=display_name(label),
-        gid=f"median:{label}",
+        gid=gid,
     )
+
+
+def band_and_median(
+    ax: Axes,
+    xs: Array,
+    stats: tuple[Array, Array, Array],
+    label: str,
+    colour: str,
+    style: Any = "-",
+    key: str = "",
+) -> None:
+    """``stats`` = (low, median, high) at ``xs``: the band shaded, the median as :func:`median_line`.
+
+    The artists' ``gid`` are ``band:<label>`` and ``median:<label>``, or ``band:<key>:<label>``
+    and ``median:<key>:<label>`` with a ``key`` (a panel's metric).
+    """
+    low, median, high = stats
+    tag = f"{key}:{label}" if key else label
+    ax.fill_between(xs, low, high, color=colour, alpha=BAND_ALPHA, linewidth=0.0, gid=f"band:{tag}")
+    median_line(ax, xs, median, label, colour, style, f"median:{tag}")
 
 
 def _mark_diverged(
@@ -494,11 +514,13 @@ def _title(head: str, data: SweepData, field: str, pooled: bool = False) -> str:
 
 __all__ = [
     "SweepData",
+    "band_and_median",
     "check_field",
     "drawable",
     "field_axis",
     "fig5",
     "load_sweep",
+    "median_line",
     "metric",
     "per_seed",
     "quantile",

@@ -21,21 +21,29 @@ from uvms.simulation.config import CONFIG
 from uvms.simulation.interrupt import stop_flag
 from uvms.simulation.outcome import OUTCOME, STATUS_OK, metrics_of
 from uvms.sweeps.batch import run_batch
+from uvms.sweeps.spatial_runs import run_spatial_chunk, spatial_trace_every, spatial_trace_points
 from uvms.sweeps.spec import SweepSpec
 
 
 def trace_points(spec: SweepSpec) -> int:
     """Number of points of each run's error-norm trace."""
+    if spec.scenario == "spatial":
+        return spatial_trace_points(spec)
     scenario = spec.scenario_at(spec.points()[0])
     every = max(1, round(spec.trace_period / scenario.control_period))
-    return math.ceil(scenario.control_samples() / every)
+    samples: int = scenario.control_samples()
+    return math.ceil(samples / every)
 
 
 def trace_times(spec: SweepSpec) -> np.ndarray:
     """The times [s] of the trace points."""
     scenario = spec.scenario_at(spec.points()[0])
-    every = max(1, round(spec.trace_period / scenario.control_period))
-    return np.arange(trace_points(spec)) * every * scenario.control_period
+    every = (
+        spatial_trace_every(spec)
+        if spec.scenario == "spatial"
+        else max(1, round(spec.trace_period / scenario.control_period))
+    )
+    return np.asarray(np.arange(trace_points(spec)) * every * scenario.control_period, dtype=np.float64)
 
 
 def run_chunk(
@@ -55,8 +63,13 @@ def run_chunk_status(
     """:func:`run_chunk` with a stop flag (``flag``, raised by Ctrl-C), and each run's status.
 
     A run whose status is ``STATUS_INTERRUPTED`` did not finish: its row is not a result.
+    A spatial sweep's chunk runs its runs one after the other in this thread
+    (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`), each stopped by Ctrl-C itself (``flag`` and
+    ``threads`` do not apply; call it from the main thread to have Ctrl-C reach it).
     """
     spec = SweepSpec.from_dict(spec_dict)
+    if spec.scenario == "spatial":
+        return run_spatial_chunk(spec, start, stop)
     if threads > 0:
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
     n = stop - start
@@ -80,18 +93,7 @@ def run_chunk_status(
         P[i] = pack(scenario.params)
         Pn[i] = pack(nominal_params(scenario, seed))
         rng[i] = noise_state(seed)
-        rows.append(
-            {
-                "run": run,
-                "point": p,
-                **point,
-                "label": label,
-                "controller": resolved.controller,
-                "observer": resolved.observer,
-                "seed_index": j,
-                "seed": seed,
-            }
-        )
+        rows.append(spec.run_columns(run))
     traces = np.empty((n, trace_points(spec)))
     out = np.zeros(n, OUTCOME)
     run_batch(P, Pn, C, rng, traces, out, flag)

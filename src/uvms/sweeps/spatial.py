@@ -1,0 +1,172 @@
+"""Sweeps of the spatial scenario: its fields, its grid points' scenarios, and its chunks of runs.
+
+A sweep made with ``scenario="spatial"`` (:class:`~uvms.sweeps.spec.SweepSpec`) starts every grid
+point from :func:`uvms.scenario.spatial` (or from the plain form of a :class:`SpatialScenario`
+given as ``config = {"scenario": {...}}``) and varies the fields of :data:`SPATIAL_FIELDS`.
+Its runs are :func:`uvms.simulation.spatial.run_spatial` of
+:func:`~uvms.simulation.spatial.resolve_spatial`, one after the other
+(:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`):
+a spatial run of 60 s took 0.8 s on a loaded 2-core machine, of which the packing in Python (two
+models compiled to tables, the controller's perturbed) was 0.09 s, so a batch kernel would buy
+little on one core and would need the tables of every run stacked into padded arrays; the local
+backend uses one core, and on the Dask backend chunks run on every worker at once. Each row is
+the very result ``simulate_spatial`` gives for the same settings: the scenario's ``log_period``
+is set to the trace period, which changes what is logged and nothing that is simulated or
+measured.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Mapping
+from dataclasses import fields as dataclass_fields
+from typing import Any
+
+from uvms import fields
+from uvms.controllers import REGISTRY, GainWarning
+from uvms.scenario import SensorNoise, SpatialScenario, spatial
+from uvms.simulation.closed_loop import parse_label
+from uvms.simulation.spatial import SpatialResult, resolve_spatial
+from uvms.sweeps.fields import SweepField, sweep_field
+
+__all__ = [
+    "SPATIAL_FIELDS",
+    "SPATIAL_NOISE",
+    "check_point",
+    "spatial_base",
+    "spatial_gains",
+    "spatial_row",
+    "spatial_scenario_at",
+]
+
+SPATIAL_NOISE = ("zero-mean", "off")
+"""The sensor-noise presets of a spatial sweep: its sensors' documented levels, or none."""
+
+_RADIUS = {"helix": "r"}
+"""The path parameter that ``path_radius`` sets, per path kind (a lemniscate has none)."""
+
+
+SPATIAL_FIELDS: dict[str, SweepField] = {
+    f.name: f
+    for f in (
+        sweep_field("uncertainty", SpatialScenario, "uncertainty", "parameter change", unit="%", scale=100.0),
+        sweep_field("current_speed", SpatialScenario, "current_speed", "current speed"),
+        sweep_field(
+            "current_direction", SpatialScenario, "current_direction", "current direction", shortcut=False
+        ),
+        sweep_field(
+            "current_elevation", SpatialScenario, "current_elevation", "current elevation", shortcut=False
+        ),
+        SweepField(
+            "disturbance_scale",
+            "Disturbance scale: a factor on the base scenario's disturbance (vehicle and joints) [-]",
+            "disturbance scale",
+            "× the scenario's",
+        ),
+        SweepField(
+            "path_period",
+            "Period of the path: one lap of the helix or of the lemniscate [s]",
+            "path period",
+            "s",
+            shortcut=False,
+        ),
+        SweepField(
+            "path_radius", "Radius r of the helix [m]", "helix radius", "cm", scale=100.0, shortcut=False
+        ),
+        sweep_field("duration", SpatialScenario, "duration", "duration", shortcut=False),
+        SweepField(
+            "K", "Switching gain K of every controller, on every task axis [m/s²]", "switching gain K", "m/s²"
+        ),
+        SweepField(
+            "Phi", "Boundary layer Φ of every controller, on every task axis", "boundary layer Φ", "unit of s"
+        ),
+    )
+}
+"""The one list of the fields a spatial sweep can vary (name → :class:`~uvms.sweeps.fields.SweepField`)."""
+
+
+def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> SpatialScenario:
+    """The scenario every grid point starts from: ``config``'s (or :func:`spatial`), for ``duration``.
+
+    ``noise`` (a preset of :data:`SPATIAL_NOISE`) replaces the base's sensor noise unless None.
+    """
+    if config is None:
+        base = spatial()
+    else:
+        if not isinstance(config, Mapping) or set(config) != {"scenario"}:
+            raise ValueError(
+                "config: give {'scenario': the plain form of a SpatialScenario (SpatialScenario.to_dict())}"
+            )
+        base = fields.from_dict(SpatialScenario, config["scenario"], "config.scenario")
+    changes: dict[str, Any] = {"duration": duration}
+    if noise is not None:
+        if noise not in SPATIAL_NOISE:
+            raise ValueError(
+                f"noise = {noise!r}: the spatial scenario takes {' or '.join(SPATIAL_NOISE)} "
+                "(paper is the planar paper's noise)"
+            )
+        changes["noise"] = SensorNoise() if noise == "zero-mean" else SensorNoise.off()
+    return base.replace(**changes)
+
+
+def spatial_scenario_at(base: SpatialScenario, point: Mapping[str, float]) -> SpatialScenario:
+    """The scenario of a grid point: ``base`` with the point's values."""
+    changes: dict[str, Any] = {
+        name: point[name]
+        for name in ("uncertainty", "current_speed", "current_direction", "current_elevation", "duration")
+        if name in point
+    }
+    if "disturbance_scale" in point:
+        k = point["disturbance_scale"]
+        changes["disturbance"] = tuple(k * v for v in base.disturbance)
+        changes["joint_disturbance"] = k * base.joint_disturbance
+    params = dict(base.path_params)
+    if "path_period" in point:
+        params["period"] = point["path_period"]
+    if "path_radius" in point:
+        name = _RADIUS.get(base.path)
+        if name is None:
+            raise ValueError(
+                f"sweep field 'path_radius' = {point['path_radius']!r}: a {base.path} has no radius; "
+                f"paths with one: {', '.join(_RADIUS)}"
+            )
+        params[name] = point["path_radius"]
+    if params != dict(base.path_params):
+        changes["path_params"] = params
+    try:
+        return base.replace(**changes)
+    except ValueError as exc:
+        raise ValueError(f"grid point {dict(point)}: {exc}") from None
+
+
+def spatial_gains(point: Mapping[str, float], label: str) -> dict[str, float]:
+    """The gains a grid point sets for ``label``'s controller (the rest are its spatial defaults)."""
+    controller, _ = parse_label(label)
+    has = {f.name for f in dataclass_fields(REGISTRY[controller].gains)}
+    for name in ("K", "Phi"):
+        if name in point and name not in has:
+            raise ValueError(
+                f"sweep field {name!r}: label {label!r} has no gain {name} "
+                f"(its gains: {', '.join(sorted(has))}); sweep it with other labels"
+            )
+    return {name: point[name] for name in ("K", "Phi") if name in point}
+
+
+def check_point(scenario: SpatialScenario, point: Mapping[str, float], label: str) -> None:
+    """Resolve ``label`` at a grid point: its gains must be valid for the scenario's task."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", GainWarning)
+            resolve_spatial(scenario, label, gains=spatial_gains(point, label))
+    except ValueError as exc:
+        raise ValueError(f"grid point {dict(point)}, label {label}: {exc}") from None
+
+
+def spatial_row(result: SpatialResult) -> dict[str, Any]:
+    """The measures of a spatial run as columns of a sweep's table (``rms_x``, ``rms_y``, ...)."""
+    row = result.metrics.to_dict()
+    axes = row.pop("rms_axes")
+    row.update({f"rms_{a}": float(v) for a, v in zip("xyz", axes, strict=False)})
+    row["status"] = result.status
+    row["t_end"] = result.t_end
+    return row
