@@ -164,8 +164,11 @@ def compare_spatial(
     seed: int = 0,
     gains: Mapping[str, Mapping[str, Any]] | None = None,
     progress: Callable[[str], None] | None = None,
+    observer_gamma: float | Sequence[float] | None = None,
 ) -> SpatialComparison:
     """Run each label on the spatial ``scenario`` with ``seed``; ``gains`` maps a controller key to its gains.
+
+    ``observer_gamma`` is the observer's Γ for the labels with one (default: the spatial one).
 
     All labels are resolved (checked) before the first run. ``progress(label)`` is called after each
     run. On Ctrl-C the :class:`~uvms.errors.SimulationInterrupted` carries the finished runs
@@ -177,7 +180,13 @@ def compare_spatial(
         raise ValueError("labels: give at least one label to compare")
     gains = gains or {}
     runs = [
-        resolve_spatial(scenario, label, seed=seed, gains=gains.get(parse_label(label)[0]))
+        resolve_spatial(
+            scenario,
+            label,
+            seed=seed,
+            gains=gains.get(parse_label(label)[0]),
+            observer_gamma=observer_gamma if parse_label(label)[1] == "do" else None,
+        )
         for label in labels
     ]
     results: list[SpatialResult] = []

@@ -108,10 +108,8 @@ def scenario_and_config(options: RunOptions) -> tuple[Scenario, Config | None]:
     from uvms.scenario import paper
 
     name = built_in(options.scenario_file)
-    if name == "spatial":
-        raise UserError(
-            "--scenario spatial: this command runs the planar scenarios; uvms compare runs spatial"
-        )
+    if name == "spatial":  # simulate and compare take it to uvms.cli.spatial before this
+        raise UserError("--scenario spatial: this command runs the planar scenarios")
     file = None if name == "paper" else options.scenario_file
     config = None if file is None else load_config(file, options.quiet)
     base = paper() if config is None else config.scenario
@@ -249,12 +247,16 @@ def _check_label(controller: str, observer: str) -> str:
 
 def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
     """Body of ``uvms simulate``."""
+    from uvms.cli.spatial import is_spatial, run_simulate_spatial
     from uvms.errors import SimulationDiverged, SimulationInterrupted
     from uvms.io import save_run
     from uvms.simulation.budget import MemoryBudgetError
     from uvms.simulation.closed_loop import simulate
 
     label = _check_label(controller, observer)
+    if is_spatial(options.scenario_file):
+        run_simulate_spatial(label, options)
+        return
     scenario, config = scenario_and_config(options)
     gains = None if config is None else config.gains[controller]
     observer_gains = None if config is None or observer != "do" else config.observer
@@ -357,11 +359,11 @@ def _run_comparison(
 
 
 def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> None:
-    """Body of ``uvms compare``; ``--scenario spatial`` goes to :mod:`uvms.cli.spatial`."""
-    from uvms.cli.spatial import built_in, run_compare_spatial
+    """Body of ``uvms compare``; ``--scenario spatial`` or a spatial file goes to :mod:`uvms.cli.spatial`."""
+    from uvms.cli.spatial import is_spatial, run_compare_spatial
     from uvms.io import save_comparison
 
-    if built_in(options.scenario_file) == "spatial":
+    if is_spatial(options.scenario_file):
         run_compare_spatial(labels, labels_given, options)
         return
     wanted = _labels(labels)

@@ -1,4 +1,4 @@
-"""``uvms scenario show`` and ``uvms scenario new``: scenario files from the command line.
+"""``uvms scenario show``, ``check`` and ``new``: scenario files (planar or spatial) from the command line.
 
 Each command loads and validates (the built-in configuration or a file), makes one library call
 and writes its output: the TOML on standard output, or the template file. A bad file exits with
@@ -18,32 +18,38 @@ from rich.markup import escape
 from uvms.cli._common import add_commands, err, fail, write_new_file
 
 if TYPE_CHECKING:
-    from uvms.config import Config
+    from uvms.config import Config, SpatialConfig
 
 BUILTIN = "paper"
+BUILT_IN = ("paper", "spatial")
+"""The scenarios known by name: the paper's planar one and :func:`uvms.scenario.spatial`."""
 
 
-def load(source: str | Path) -> Config:
-    """The configuration named ``source``: ``paper`` (the built-in one) or a file's path.
+def load(source: str | Path) -> Config | SpatialConfig:
+    """The configuration named ``source``: ``paper`` or ``spatial`` (built in), or a file's path.
 
+    A file is spatial when its ``[scenario]`` has a ``model`` key (:func:`uvms.config.scenario_kind`).
     The paper's γ = 1.4 ≤ p/q ``GainWarning`` is not repeated here: it is the documented default.
     """
-    from uvms.config import default_config, load_file
+    from uvms.config import default_config, default_spatial_config, load_file, load_spatial, scenario_kind
     from uvms.controllers import GainWarning
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        if str(source) == BUILTIN and not Path(source).exists():
-            return default_config()
+        if str(source) in BUILT_IN and not Path(source).exists():
+            return default_config() if str(source) == "paper" else default_spatial_config()
+        if scenario_kind(source) == "spatial":
+            return load_spatial(source)
         return load_file(source)
 
 
 def show(
     source: Annotated[
-        str, typer.Argument(help="`paper` (the built-in scenario) or a scenario file (TOML).")
+        str,
+        typer.Argument(help="`paper` or `spatial` (the built-in scenarios) or a scenario file (TOML)."),
     ] = BUILTIN,
 ) -> None:
-    """Print a scenario as TOML: the built-in one, or a file after checking it.
+    """Print a scenario as TOML: a built-in one, or a file (planar or spatial) after checking it.
 
     The output is itself a scenario file: `uvms scenario show` of it gives the same text. A file
     with mistakes prints every one of them (file, field, value, what is allowed) and exits with 1.
@@ -53,6 +59,8 @@ def show(
         uvms scenario show
 
         uvms scenario show my-scenario.toml
+
+        uvms scenario show spatial > spatial.toml
 
         uvms scenario show > base.toml
     """
@@ -65,36 +73,72 @@ def show(
     sys.stdout.write(to_toml(config))
 
 
+def check(
+    source: Annotated[str, typer.Argument(help="A scenario file (TOML), planar or spatial.")],
+) -> None:
+    """Check a scenario file: one line saying what it holds, or every mistake (exit code 1).
+
+    Examples
+    --------
+        uvms scenario check my-scenario.toml
+    """
+    from uvms.config import ConfigError, SpatialConfig
+
+    try:
+        config = load(source)
+    except ConfigError as exc:
+        raise fail(str(exc)) from None
+    if isinstance(config, SpatialConfig):
+        sc = config.scenario
+        what = (
+            f"a spatial scenario: model {sc.model}, task_dim {sc.task_dim}, {sc.path}, "
+            f"current {sc.current_speed:g} m/s, {sc.duration:g} s"
+        )
+    else:
+        what = f"a planar scenario: {config.scenario.duration:g} s"
+    err.print(f"{escape(str(source))}: {escape(what)}", highlight=False)
+
+
 def new(
     file: Annotated[Path, typer.Argument(help="The scenario file to write (TOML).")],
+    spatial: Annotated[
+        bool,
+        typer.Option(
+            "--spatial", help="Write the spatial scenario (a BlueROV2 Heavy with an arm, docs/spatial.md)."
+        ),
+    ] = False,
     force: Annotated[bool, typer.Option("--force", help="Overwrite the file if it exists.")] = False,
 ) -> None:
-    """Write an annotated scenario file: the built-in scenario, each field with its unit and source.
+    """Write an annotated scenario file: a built-in scenario, each field with its unit and source.
 
-    Edit it, check it with `uvms scenario show FILE` and run it with `uvms simulate --scenario FILE`.
+    The paper's planar scenario, or with --spatial the spatial one. Edit it, check it with
+    `uvms scenario check FILE` and run it with `uvms simulate --scenario FILE`.
 
     Examples
     --------
         uvms scenario new my-scenario.toml
 
+        uvms scenario new my-spatial.toml --spatial
+
         uvms scenario new my-scenario.toml --force
     """
-    from uvms.config import template
+    from uvms.config import spatial_template, template
     from uvms.controllers import GainWarning
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        text = template()
+        text = spatial_template() if spatial else template()
     write_new_file(file, text, force)
     err.print(f"wrote {escape(str(file))}", highlight=False)
 
 
 def register(app: typer.Typer) -> None:
-    """Add the group ``scenario`` (``show``, ``new``) to ``app``."""
+    """Add the group ``scenario`` (``show``, ``check``, ``new``) to ``app``."""
     group = typer.Typer(
-        help="Scenario files: print the built-in one or a file as TOML, or write an annotated template.",
+        help="Scenario files: print a built-in one or a file as TOML, check a file, or write an "
+        "annotated template (planar or spatial).",
         no_args_is_help=True,
         rich_markup_mode=None,
     )
-    add_commands(group, show, new)
+    add_commands(group, show, check, new)
     app.add_typer(group, name="scenario")

@@ -25,6 +25,7 @@ from uvms.cli._common import (
     Interrupted,
     UserError,
     err,
+    gain_warnings,
     label_progress,
     show_table,
     stdout,
@@ -34,7 +35,9 @@ from uvms.cli._output import Output
 
 if TYPE_CHECKING:
     from uvms.comparison import SpatialComparison
+    from uvms.config import SpatialConfig
     from uvms.scenario import SpatialScenario
+    from uvms.simulation.spatial import SpatialResult
 
 
 class RunOptions(Protocol):
@@ -52,6 +55,8 @@ class RunOptions(Protocol):
     def as_json(self) -> bool: ...  # noqa: D102
     @property
     def quiet(self) -> bool: ...  # noqa: D102
+    @property
+    def scenario_file(self) -> Path | None: ...  # noqa: D102
 
 
 BUILT_IN = ("paper", "spatial")
@@ -66,12 +71,53 @@ def built_in(path: Path | None) -> str | None:
     return text if text in BUILT_IN else None
 
 
+def is_spatial(source: Path | None) -> bool:
+    """Whether ``--scenario`` names the spatial scenario: ``spatial``, or a spatial scenario file.
+
+    A file is spatial when its ``[scenario]`` has a ``model`` key (:func:`uvms.config.scenario_kind`);
+    one that cannot be read counts as planar, whose loader then reports why.
+    """
+    from uvms.config import ConfigError, scenario_kind
+
+    name = built_in(source)
+    if name is not None or source is None:
+        return name == "spatial"
+    try:
+        return scenario_kind(source) == "spatial"
+    except ConfigError:
+        return False
+
+
+def spatial_config(source: Path | None, settings: dict[str, Any], quiet: bool = False) -> SpatialConfig:
+    """The spatial configuration ``--scenario`` names (``spatial`` or a spatial file), with the run options.
+
+    A ``UserError`` with every problem of the file (one per line), or naming the option.
+    """
+    from uvms.config import ConfigError, default_spatial_config, load_spatial
+
+    if source is None or built_in(source) == "spatial":
+        config = default_spatial_config()
+    else:
+        try:
+            with gain_warnings(quiet):
+                config = load_spatial(source)
+        except ConfigError as exc:
+            raise UserError(str(exc)) from None
+    return config.replace(scenario=with_run_options(config.scenario, settings))
+
+
 def spatial_scenario(settings: dict[str, Any]) -> SpatialScenario:
     """The spatial scenario with the run options the user gave; a ``UserError`` naming the option."""
-    from uvms.config.overrides import step_changes
-    from uvms.scenario import SensorNoise, spatial
+    from uvms.scenario import spatial
 
-    base = spatial()
+    return with_run_options(spatial(), settings)
+
+
+def with_run_options(base: SpatialScenario, settings: dict[str, Any]) -> SpatialScenario:
+    """``base`` with the run options the user gave (``--duration`` ...); a ``UserError`` naming the option."""
+    from uvms.config.overrides import step_changes
+    from uvms.scenario import SensorNoise
+
     changes: dict[str, Any] = {}
     for name in ("uncertainty", "duration"):
         if name in settings:
@@ -160,19 +206,20 @@ def run_compare_spatial(labels: str, labels_given: bool, options: RunOptions) ->
     from uvms.errors import SimulationDiverged, SimulationInterrupted
 
     wanted = _labels(labels, labels_given)
-    scenario = spatial_scenario(options.settings)
+    config = spatial_config(options.scenario_file, options.settings, options.quiet)
+    scenario = config.scenario
     with Output(options.out, options.force, "uvms compare") as output:
-        if not options.quiet:
-            err.print(
-                f"spatial scenario: {scenario.model}, {scenario.path}, "
-                f"current {scenario.current_speed:g} m/s "
-                f"toward {scenario.current_direction:g}°, {scenario.uncertainty:.0%} uncertainty, "
-                f"{scenario.duration:g} s; {len(wanted)} runs",
-                highlight=False,
-            )
+        _announce(scenario, len(wanted), options.quiet)
         with label_progress(wanted, options.quiet) as progress:
             try:
-                comparison = compare_spatial(scenario, wanted, seed=options.seed, progress=progress)
+                comparison = compare_spatial(
+                    scenario,
+                    wanted,
+                    seed=options.seed,
+                    gains=config.gains,
+                    observer_gamma=config.observer_gamma,
+                    progress=progress,
+                )
             except ValueError as exc:
                 raise UserError(str(exc)) from None
             except SimulationDiverged as exc:
@@ -191,13 +238,7 @@ def run_compare_spatial(labels: str, labels_given: bool, options: RunOptions) ->
                     "run.json, view.html)",
                     highlight=False,
                 )
-    for row in rows:
-        if row["saturated"] and not options.quiet:
-            err.print(
-                f"warning: {row['label']}: thrusters saturated {100 * row['saturation_share']:.1f} % of "
-                f"the time (over {100 * scenario.thrusters.saturation_warning:g} %)",
-                highlight=False,
-            )
+    _saturation_warnings(rows, scenario, options.quiet)
     if options.as_json:
         from uvms.atomic import json_safe
 
@@ -214,3 +255,92 @@ def comparison_of(results: tuple[Any, ...]) -> SpatialComparison:
     from uvms.comparison import SpatialComparison
 
     return SpatialComparison(tuple(results))
+
+
+def _announce(scenario: SpatialScenario, runs: int, quiet: bool) -> None:
+    if not quiet:
+        err.print(
+            f"spatial scenario: {scenario.model}, {scenario.path}, current {scenario.current_speed:g} m/s "
+            f"toward {scenario.current_direction:g}°, {scenario.uncertainty:.0%} uncertainty, "
+            f"{scenario.duration:g} s; {runs} run{'s' if runs != 1 else ''}",
+            highlight=False,
+        )
+
+
+def _saturation_warnings(rows: list[dict[str, Any]], scenario: SpatialScenario, quiet: bool) -> None:
+    """One line per run whose thrusters saturated beyond the scenario's share (the issue: not hidden)."""
+    for row in rows:
+        if row["saturated"] and not quiet:
+            err.print(
+                f"warning: {row['label']}: thrusters saturated {100 * row['saturation_share']:.1f} % of "
+                f"the time (over {100 * scenario.thrusters.saturation_warning:g} %)",
+                highlight=False,
+            )
+
+
+def _save_run(result: SpatialResult, output: Output) -> None:
+    """One run's folder: ``run.parquet``, ``run.json`` and its 3-D view ``view.html`` (as compare's)."""
+    from uvms.io import save_spatial_run
+    from uvms.plots.motion import motion_of
+    from uvms.report.view3d import write_view
+
+    assert output.folder is not None
+    with output.saving():
+        save_spatial_run(result, output.folder)
+        write_view(motion_of(result), output.folder / "view.html")
+    output.commit()
+
+
+def _kept(output: Output, result: SpatialResult) -> str:
+    """Write the partial run where the command writes (``--out``); say where, or that nothing is."""
+    if output.folder is None:
+        return "; nothing is written without --out"
+    _save_run(result, output)
+    return f"; the run up to then is written to {output.folder}"
+
+
+def run_simulate_spatial(label: str, options: RunOptions) -> None:
+    """Body of ``uvms simulate --scenario spatial|FILE``: one spatial run, its metrics row, its folder."""
+    from uvms.comparison import SpatialComparison
+    from uvms.errors import SimulationDiverged, SimulationInterrupted
+    from uvms.simulation.budget import MemoryBudgetError
+    from uvms.simulation.closed_loop import parse_label
+    from uvms.simulation.spatial import resolve_spatial, run_spatial
+
+    config = spatial_config(options.scenario_file, options.settings, options.quiet)
+    scenario = config.scenario
+    controller, observer = parse_label(label)
+    with gain_warnings(options.quiet):
+        try:
+            run = resolve_spatial(
+                scenario,
+                label,
+                seed=options.seed,
+                gains=config.gains[controller],
+                observer_gamma=config.observer_gamma if observer == "do" else None,
+            )
+        except ValueError as exc:
+            raise UserError(str(exc)) from None
+    with Output(options.out, options.force, "uvms simulate") as output:
+        _announce(scenario, 1, options.quiet)
+        with label_progress([label], options.quiet):
+            try:
+                result = run_spatial(run)
+            except SimulationDiverged as exc:
+                raise UserError(f"{label}: {exc}{_kept(output, exc.result)}") from None
+            except MemoryBudgetError as exc:
+                raise UserError(str(exc)) from None
+            except SimulationInterrupted as exc:
+                raise Interrupted(f"{exc}{_kept(output, exc.result)}") from None
+        if output.folder is not None:
+            _save_run(result, output)
+            if not options.quiet:
+                err.print(f"wrote {output.folder}/run.parquet, run.json, view.html", highlight=False)
+    (row,) = SpatialComparison((result,)).rows()
+    _saturation_warnings([row], scenario, options.quiet)
+    if options.as_json:
+        from uvms.atomic import json_safe
+
+        sys.stdout.write(json.dumps({"label": label, "seed": options.seed, "metrics": json_safe(row)}) + "\n")
+        return
+    show_table(table([row], f"{label}, spatial, seed {options.seed}, {scenario.duration:g} s"))

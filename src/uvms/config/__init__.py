@@ -12,19 +12,40 @@ setting, :mod:`uvms.fields`)::
 reports every problem at once in a :class:`ConfigError` (one line each: the file, the field path
 such as ``scenario.noise.std[2]``, the value, what is allowed) and builds a :class:`Config`.
 :func:`to_toml` writes one back (``load_file`` of it gives an equal ``Config``).
+
+A **spatial** file (its ``[scenario]`` has a ``model`` key, :func:`scenario_kind`) holds a
+:class:`~uvms.scenario.SpatialScenario`, the spatial gains and the observer's Γ instead;
+:func:`load_spatial` builds its :class:`SpatialConfig` (:mod:`uvms.config.spatial`).
 """
 
 from uvms.config.loader import Config, ConfigError, default_config, from_dict, load_file, loads, to_dict
-from uvms.config.template import field_table, template, to_toml
+from uvms.config.spatial import (
+    SpatialConfig,
+    default_spatial_config,
+    load_spatial,
+    loads_spatial,
+    scenario_kind,
+    spatial_from_dict,
+    spatial_to_dict,
+)
+from uvms.config.template import field_table, spatial_template, template, to_toml
 
 __all__ = [
     "Config",
     "ConfigError",
+    "SpatialConfig",
     "default_config",
+    "default_spatial_config",
     "field_table",
     "from_dict",
     "load_file",
+    "load_spatial",
     "loads",
+    "loads_spatial",
+    "scenario_kind",
+    "spatial_from_dict",
+    "spatial_template",
+    "spatial_to_dict",
     "template",
     "to_dict",
     "to_toml",

@@ -34,6 +34,7 @@ __all__ = [
     "default_config",
     "file_type",
     "from_dict",
+    "kind_of",
     "load_file",
     "loads",
     "to_dict",
@@ -160,6 +161,13 @@ def from_dict(data: Any, source: str = "<config>") -> Config:
     """
     if not isinstance(data, Mapping):
         raise ConfigError([f"{source}: must be a table of {', '.join(ROOT_KEYS)}; got {fields.show(data)}"])
+    if kind_of(data) == "spatial":
+        raise ConfigError(
+            [
+                f"{source}: a spatial scenario file (its [scenario] has a model key), where a planar one "
+                "is wanted: uvms simulate and uvms compare run it; uvms.config.load_spatial loads it"
+            ]
+        )
     data, found = _hoist(dict(data))
     built = None
     try:
@@ -171,6 +179,15 @@ def from_dict(data: Any, source: str = "<config>") -> Config:
     gains = {key: getattr(built.gains, key) for key in REGISTRY}
     (observer,) = (getattr(built.observer, key) for key, kind in OBSERVERS.items() if kind is DOGains)
     return Config(scenario=built.scenario, gains=gains, observer=observer)
+
+
+def kind_of(data: Any) -> str:
+    """``"spatial"`` if the plain form of a scenario file has a ``model`` key in ``[scenario]``.
+
+    A planar file's plant is its top-level ``[params]``; a spatial file names its model instead.
+    """
+    scenario = data.get("scenario") if isinstance(data, Mapping) else None
+    return "spatial" if isinstance(scenario, Mapping) and "model" in scenario else "planar"
 
 
 def _hoist(data: dict[str, Any]) -> tuple[dict[str, Any], list[Problem]]:
@@ -212,17 +229,21 @@ def load_file(path: str | Path) -> Config:
         each, naming the file and the field.
     """
     path = Path(path)
+    return loads(read_text(path), str(path))
+
+
+def read_text(path: Path) -> str:
+    """The text of the scenario file ``path`` (planar or spatial), or a one-line :class:`ConfigError`."""
     if not path.exists():
         raise ConfigError([f"{path}: no such file (`uvms scenario new {path}` writes a template)"])
     if path.is_dir():
         raise ConfigError([f"{path}: is a directory, not a scenario file"])
     try:
-        text = path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8")
     except UnicodeDecodeError as exc:
         raise ConfigError([f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})"]) from None
     except OSError as exc:
         raise ConfigError([f"{path}: cannot read it: {exc.strerror or exc}"]) from None
-    return loads(text, str(path))
 
 
 def loads(text: str, source: str = "<string>") -> Config:

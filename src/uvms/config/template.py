@@ -14,11 +14,34 @@ from typing import Any
 
 from uvms import fields
 from uvms.config.loader import Config, default_config, file_path, file_type, to_dict
+from uvms.config.spatial import SpatialConfig, default_spatial_config, spatial_file_type, spatial_to_dict
 from uvms.config.toml import dumps
 
-__all__ = ["Table", "field_docs", "field_table", "file_tables", "optional_examples", "template", "to_toml"]
+__all__ = [
+    "KINDS",
+    "Table",
+    "field_docs",
+    "field_table",
+    "file_tables",
+    "optional_examples",
+    "spatial_template",
+    "template",
+    "to_toml",
+]
 
 Path = tuple[str, ...]
+
+KINDS = ("planar", "spatial")
+"""The kinds of scenario file: ``planar`` (:class:`Config`) and ``spatial`` (:class:`SpatialConfig`)."""
+
+
+def _file(kind: str) -> tuple[type, tuple[str, ...]]:
+    """The dataclass of a file of ``kind`` and the order of its top-level tables."""
+    if kind == "planar":
+        return file_type(), ("scenario", "params", "gains", "observer")
+    if kind == "spatial":
+        return spatial_file_type(), ("scenario", "gains", "observer")
+    raise ValueError(f"kind = {kind!r}: must be one of {', '.join(KINDS)}")
 
 
 def _class_doc(cls: type) -> str:
@@ -55,17 +78,18 @@ def _tables(cls: type, path: tuple[str, ...] = (), doc: str = "") -> Iterator[Ta
             yield Table(sub, s.table, f"{text} {_class_doc(s.table)}".strip(), s.count)
 
 
-def file_tables() -> list[Table]:
-    """The tables of a file in the order :func:`to_dict` writes them (``[params]`` after ``[scenario]``)."""
-    tables = list(_tables(file_type()))[1:]
-    order = {key: i for i, key in enumerate(("scenario", "params", "gains", "observer"))}
+def file_tables(kind: str = "planar") -> list[Table]:
+    """The tables of a file of ``kind`` in the order it is written (``[params]`` after ``[scenario]``)."""
+    cls, roots = _file(kind)
+    tables = list(_tables(cls))[1:]
+    order = {key: i for i, key in enumerate(roots)}
     return sorted(tables, key=lambda t: order[t.path[0]])
 
 
-def field_docs() -> dict[Path, str]:
+def field_docs(kind: str = "planar") -> dict[Path, str]:
     """Path in the file → what the table or key is, with its unit and source (from the description)."""
     docs: dict[Path, str] = {}
-    for table in file_tables():
+    for table in file_tables(kind):
         docs[table.path] = table.doc
         for s in fields.settings(table.cls):
             if s.table is None and s.doc is not None:
@@ -73,24 +97,63 @@ def field_docs() -> dict[Path, str]:
                 if isinstance(s.doc.unit, Mapping):
                     for key, unit in s.doc.unit.items():
                         docs[(*table.path, s.name, key)] = f"[{unit}]"
+    if kind == "spatial":
+        docs.update(_path_docs())
     return docs
 
 
-def optional_examples() -> dict[Path, dict[str, Any]]:
-    """Keys that may be absent (``None``), with the example value the template shows."""
+def optional_examples(kind: str = "planar") -> dict[Path, dict[str, Any]]:
+    """Keys that may be absent (``None``), with the example value the template shows.
+
+    A spatial file's ``[scenario.path_params]`` shows the default path's parameters so.
+    """
     out: dict[Path, dict[str, Any]] = {}
-    for table in file_tables():
+    for table in file_tables(kind):
         for s in fields.settings(table.cls):
             if s.doc is not None and s.doc.example is not None:
                 out.setdefault(table.path, {})[s.name] = fields.to_plain(s.doc.example)
+    if kind == "spatial":
+        path = _default_path()
+        out[PATH_PARAMS] = dict(zip(path.names, path.defaults, strict=True))
     return out
 
 
-def to_toml(config: Config, annotate: bool = False) -> str:
+PATH_PARAMS = ("scenario", "path_params")
+
+
+def _default_path() -> Any:
+    from uvms.scenario.paths import PATH_KINDS
+
+    return PATH_KINDS[default_spatial_config().scenario.path]
+
+
+def _path_docs() -> dict[Path, str]:
+    """The text of ``[scenario.path_params]`` and of each parameter of every path kind."""
+    from uvms.scenario.paths import PATH_KINDS
+
+    kinds = "; ".join(f"{name}: {', '.join(k.names)} ({k.formula})" for name, k in PATH_KINDS.items())
+    docs: dict[Path, str] = {
+        PATH_PARAMS: "Parameters of the path, each optional (a missing one takes the kind's default; "
+        f"the default path's are shown commented out). {kinds}"
+    }
+    for k in PATH_KINDS.values():
+        for name, unit in zip(k.names, k.units, strict=True):
+            docs.setdefault((*PATH_PARAMS, name), f"[{unit}]")
+    for name, default in zip(_default_path().names, _default_path().defaults, strict=True):
+        docs[(*PATH_PARAMS, name)] += f" (default {fields.format_value(default)})"
+    return docs
+
+
+def to_toml(config: Config | SpatialConfig, annotate: bool = False) -> str:
     """``config`` as the text of a scenario file; ``annotate`` adds each field's unit and source."""
+    kind, data = (
+        ("spatial", spatial_to_dict(config))
+        if isinstance(config, SpatialConfig)
+        else ("planar", to_dict(config))
+    )
     if not annotate:
-        return dumps(to_dict(config))
-    return dumps(to_dict(config), field_docs(), optional_examples())
+        return dumps(data)
+    return dumps(data, field_docs(kind), optional_examples(kind))
 
 
 def template() -> str:
@@ -104,17 +167,37 @@ def template() -> str:
     return header + to_toml(default_config(), annotate=True)
 
 
+def spatial_template() -> str:
+    """The annotated template that ``uvms scenario new --spatial`` writes: :func:`uvms.scenario.spatial`."""
+    header = (
+        "# A uvms spatial scenario file: every field of a spatial run except the controller choice and\n"
+        "# the seed. It is spatial because [scenario] has a model key: a preset (uvms model list) or a\n"
+        "# model file, a relative path being read from this file's folder. Units are SI (m, s, kg, N)\n"
+        "# and degrees where a key says deg. Every key is required except the commented-out ones.\n"
+        "# Check it with `uvms scenario show FILE`; use it with `uvms simulate --scenario FILE` and\n"
+        "# `uvms compare --scenario FILE` (options given on the command line override the file).\n"
+        "# Reference: docs/scenario-files.md and docs/spatial.md.\n"
+    )
+    return header + to_toml(default_spatial_config(), annotate=True)
+
+
 def _cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
-def field_table(config: Config | None = None) -> str:
-    """The "Every field" section of ``docs/scenario-files.md`` (Markdown), from the description."""
-    data = to_dict(config or default_config())
-    docs = field_docs()
-    examples = optional_examples()
+def field_table(config: Config | None = None, kind: str = "planar") -> str:
+    """The "Every field" section of ``docs/scenario-files.md`` (Markdown), from the description.
+
+    ``kind = "spatial"`` gives the spatial file's (of :func:`default_spatial_config`).
+    """
+    if kind == "spatial":
+        data = spatial_to_dict(default_spatial_config())
+    else:
+        data = to_dict(config or default_config())
+    docs = field_docs(kind)
+    examples = optional_examples(kind)
     lines: list[str] = []
-    for table in file_tables():
+    for table in file_tables(kind):
         value: Any = data
         for part in table.path:
             value = value[part]
