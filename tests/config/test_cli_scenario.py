@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from uvms.cli import app
-from uvms.config import default_config, load_file, loads
+from uvms.config import default_config, default_spatial_config, load_file, load_spatial, loads, loads_spatial
 from uvms.controllers import GainWarning
 
 pytestmark = pytest.mark.filterwarnings("ignore::uvms.controllers.GainWarning")
@@ -148,7 +148,73 @@ def test_compare_with_a_file(tmp_path: Path) -> None:
     assert json.loads(with_file.stdout) == json.loads(runner.invoke(app, args).stdout)
 
 
-@pytest.mark.parametrize("command", [["scenario"], ["scenario", "show"], ["scenario", "new"]])
+def test_new_spatial_writes_the_spatial_template_and_show_and_check_read_it(tmp_path: Path) -> None:
+    path = tmp_path / "sp.toml"
+    result = runner.invoke(app, ["scenario", "new", str(path), "--spatial"])
+    assert result.exit_code == 0, result.output
+    text = path.read_text(encoding="utf-8")
+    assert 'model = "bluerov2-heavy-alpha"' in text
+    assert "# Speed of the current [m/s]; 0.3 (0.2-0.5)." in text
+    assert load_spatial(path) == default_spatial_config()
+    shown = runner.invoke(app, ["scenario", "show", str(path)])
+    assert shown.exit_code == 0, shown.output
+    assert loads_spatial(shown.stdout) == default_spatial_config()
+    assert runner.invoke(app, ["scenario", "show", "spatial"]).stdout == shown.stdout
+    checked = runner.invoke(app, ["scenario", "check", str(path)])
+    assert checked.exit_code == 0, checked.output
+    assert checked.stdout.startswith(
+        f"{path}: a spatial scenario: model bluerov2-heavy-alpha, task_dim 3, helix"
+    )
+    planar = tmp_path / "p.toml"
+    assert runner.invoke(app, ["scenario", "new", str(planar)]).exit_code == 0
+    assert (
+        runner.invoke(app, ["scenario", "check", str(planar)]).stdout
+        == f"{planar}: a planar scenario: 200 s\n"
+    )
+
+
+def _bad_spatial_file(tmp_path: Path) -> Path:
+    path = tmp_path / "bad-spatial.toml"
+    assert runner.invoke(app, ["scenario", "new", str(path), "--spatial"]).exit_code == 0
+    text = path.read_text(encoding="utf-8")
+    text = text.replace('allocation = "pseudo-inverse"', 'allocation = "clip"')
+    text = text.replace("Gamma = [1.0, 15.0, 25.0]", "Gamma = [1.0, 15.0]")
+    text = text.replace("current_speed = 0.3", "curent_speed = 0.3")
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["scenario", "show"],
+        ["scenario", "check"],
+        ["simulate", "--duration", "1", "--scenario"],
+        ["compare", "--duration", "1", "--scenario"],
+    ],
+)
+def test_a_bad_spatial_file_exits_1_with_every_mistake_one_per_line(
+    tmp_path: Path, command: list[str]
+) -> None:
+    path = _bad_spatial_file(tmp_path)
+    result = runner.invoke(app, [*command, str(path)])
+    assert result.exit_code == 1, result.output
+    assert "Traceback" not in result.output
+    lines = [line for line in result.stderr.splitlines() if line.startswith("error:")]
+    assert sorted(lines) == sorted(
+        [
+            f"error: {path}: scenario.thrusters.allocation = \"clip\": must be one of 'pseudo-inverse', 'bounded'",
+            f"error: {path}: unknown key 'scenario.curent_speed'; did you mean 'current_speed'?",
+            f"error: {path}: scenario.current_speed is missing: give a finite number >= 0",
+            f"error: {path}: observer.do.Gamma = [1.0, 15.0]: must be one number or 3 numbers (task_dim = 3: "
+            "one per task axis)",
+        ]
+    )
+
+
+@pytest.mark.parametrize(
+    "command", [["scenario"], ["scenario", "show"], ["scenario", "check"], ["scenario", "new"]]
+)
 def test_help_has_examples(command: list[str]) -> None:
     result = runner.invoke(app, [*command, "--help"])
     assert result.exit_code == 0

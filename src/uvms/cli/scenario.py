@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 from rich.markup import escape
 
-from uvms.cli._common import add_commands, err, fail, write_new_file
+from uvms.cli._common import add_commands, err, fail, stdout, write_new_file
 
 if TYPE_CHECKING:
     from uvms.config import Config, SpatialConfig
@@ -78,6 +78,8 @@ def check(
 ) -> None:
     """Check a scenario file: one line saying what it holds, or every mistake (exit code 1).
 
+    The line goes to standard output; the mistakes, one per line, to standard error.
+
     Examples
     --------
         uvms scenario check my-scenario.toml
@@ -96,7 +98,7 @@ def check(
         )
     else:
         what = f"a planar scenario: {config.scenario.duration:g} s"
-    err.print(f"{escape(str(source))}: {escape(what)}", highlight=False)
+    stdout.print(f"{escape(str(source))}: {escape(what)}", highlight=False, soft_wrap=True)
 
 
 def new(

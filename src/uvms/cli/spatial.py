@@ -295,6 +295,8 @@ def _kept(output: Output, result: SpatialResult) -> str:
     """Write the partial run where the command writes (``--out``); say where, or that nothing is."""
     if output.folder is None:
         return "; nothing is written without --out"
+    if len(result.log) == 0:
+        return "; it stopped before its first log row, so nothing is written"
     _save_run(result, output)
     return f"; the run up to then is written to {output.folder}"
 

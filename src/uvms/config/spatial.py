@@ -215,7 +215,12 @@ class SpatialConfig:
             )
         if found:
             raise Invalid(found, "SpatialConfig")
-        frozen = {key: FrozenMap(dict(self.gains[key])) for key in REGISTRY}
+        frozen = {
+            key: FrozenMap(
+                {n: tuple(v) if isinstance(v, list | tuple) else v for n, v in self.gains[key].items()}
+            )
+            for key in REGISTRY
+        }
         object.__setattr__(self, "gains", FrozenMap(frozen))
         object.__setattr__(self, "observer_gamma", tuple(float(g) for g in self.observer_gamma))
 
@@ -301,9 +306,10 @@ def _resolve_model(data: Any, folder: Path | None) -> tuple[Any, list[Problem]]:
     path = Path(model)
     if folder is not None and not path.is_absolute():
         path = folder / path
+    path = path.absolute()
     problem = None
     if not path.is_file():
-        where = f" ({path} does not exist)" if str(path) != model else " (no such file)"
+        where = f" ({path} does not exist)"
         problem = Problem(
             ("scenario", "model"),
             fields.show(model),

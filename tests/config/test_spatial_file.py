@@ -1,0 +1,330 @@
+"""Spatial scenario files: the template loads back to ``spatial()``, and every bad input is named.
+
+A file is spatial when its ``[scenario]`` has a ``model`` key; it holds a ``SpatialScenario``, the
+gains of every controller per task axis and the observer's Γ (``uvms.config.spatial``).
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from uvms import fields
+from uvms.config import (
+    ConfigError,
+    SpatialConfig,
+    default_spatial_config,
+    load_file,
+    load_spatial,
+    loads,
+    loads_spatial,
+    scenario_kind,
+    spatial_template,
+    spatial_to_dict,
+    template,
+    to_toml,
+)
+from uvms.config.spatial import Axes
+from uvms.config.template import file_tables
+from uvms.config.toml import dumps
+from uvms.controllers import REGISTRY
+from uvms.fields import Flag, Number, NumberMap, OddInteger, OneOf, Optional, Shape, Vector
+from uvms.scenario import spatial
+from uvms.scenario.spatial_scenario import SPATIAL_OBSERVER_GAMMA
+from uvms.simulation.closed_loop import make_label
+from uvms.simulation.spatial import resolve_spatial
+
+pytestmark = pytest.mark.filterwarnings("ignore::uvms.controllers.GainWarning")
+
+SOURCE = "bad.toml"
+PRESET = resources.files("uvms.models") / "presets" / "bluerov2-heavy-alpha.toml"
+
+
+def _data() -> dict[str, Any]:
+    return spatial_to_dict(default_spatial_config())
+
+
+def _messages(data: dict[str, Any], folder: Path | None = None) -> list[str]:
+    with pytest.raises(ConfigError) as info:
+        loads_spatial(dumps(data), SOURCE, folder)
+    return info.value.messages
+
+
+# --- the template and the round trip ---------------------------------------------------------------
+
+
+def test_the_template_loads_back_to_the_built_in_spatial_scenario_exactly() -> None:
+    text = spatial_template()
+    config = loads_spatial(text)
+    assert config == default_spatial_config()
+    assert config.scenario == spatial()
+    assert config.observer_gamma == SPATIAL_OBSERVER_GAMMA
+    # and it runs as the built-in one: every label packs the same gains, bit for bit
+    for key in REGISTRY:
+        for observer in ("none", "do"):
+            label = make_label(key, observer)
+            gamma = config.observer_gamma if observer == "do" else None
+            from_file = resolve_spatial(config.scenario, label, gains=config.gains[key], observer_gamma=gamma)
+            built_in = resolve_spatial(spatial(), label)
+            np.testing.assert_array_equal(from_file.gains, built_in.gains)
+            np.testing.assert_array_equal(from_file.gamma, built_in.gamma)
+
+
+def test_the_template_documents_every_setting_with_its_unit() -> None:
+    text = spatial_template()
+    for line in (
+        'model = "bluerov2-heavy-alpha"',
+        "# Speed of the current [m/s]; 0.3 (0.2-0.5).",
+        "[scenario.thrusters]",
+        "# time_constant = 0.05",  # optional: shown commented out
+        "# period = 30.0",  # the helix's parameters, each optional
+        "[gains.ctc]",
+        "Gamma = [1.0, 15.0, 25.0]",
+    ):
+        assert line in text
+    for table in file_tables("spatial"):
+        for s in fields.settings(table.cls):
+            if s.table is None and s.doc is not None and s.doc.unit:
+                assert f"[{s.doc.unit}]" in text, s.name
+
+
+def test_to_toml_of_a_changed_config_loads_back_equal() -> None:
+    config = default_spatial_config()
+    changed = config.replace(
+        scenario=config.scenario.replace(
+            path="lemniscate", path_params={"period": 20.0}, current_direction=200.0, task_dim=2
+        ),
+        gains={**config.gains, "csmc": {**config.gains["csmc"], "K": (1.0, 3.0)}},
+        observer_gamma=(2.0, 4.0),
+    )
+    assert loads_spatial(to_toml(changed)) == changed
+    assert loads_spatial(to_toml(changed, annotate=True)) == changed
+
+
+def test_a_file_is_spatial_by_its_model_key(tmp_path: Path) -> None:
+    planar, spatial_file = tmp_path / "p.toml", tmp_path / "s.toml"
+    planar.write_text(template(), encoding="utf-8")
+    spatial_file.write_text(spatial_template(), encoding="utf-8")
+    assert scenario_kind(planar) == "planar"
+    assert scenario_kind(spatial_file) == "spatial"
+    with pytest.raises(ConfigError) as info:  # the planar loader says what it was given, in one line
+        load_file(spatial_file)
+    (message,) = info.value.messages
+    assert message.startswith(f"{spatial_file}: a spatial scenario file (its [scenario] has a model key)")
+
+
+# --- the model: a preset, or a file read from the scenario file's folder ---------------------------
+
+
+def test_a_relative_model_file_is_read_from_the_scenario_files_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    folder = tmp_path / "study"
+    folder.mkdir()
+    shutil.copyfile(str(PRESET), folder / "rov.toml")
+    data = _data()
+    data["scenario"]["model"] = "rov.toml"
+    (folder / "s.toml").write_text(dumps(data), encoding="utf-8")
+    monkeypatch.chdir(tmp_path)  # not the file's folder
+    config = load_spatial(Path("study") / "s.toml")
+    assert config.scenario.model == str(folder / "rov.toml")
+    assert config.scenario.spec().thrusters == spatial().spec().thrusters
+    # stored resolved: what `scenario show` prints loads from anywhere
+    monkeypatch.chdir(folder)
+    assert loads_spatial(to_toml(config), "shown", tmp_path / "elsewhere") == config
+
+
+def test_a_missing_model_file_names_the_field_the_value_and_where_it_was_looked_for(tmp_path: Path) -> None:
+    data = _data()
+    data["scenario"]["model"] = "no-such-model.toml"
+    (message,) = _messages(data, tmp_path)
+    assert message.startswith(f'{SOURCE}: scenario.model = "no-such-model.toml": must be a preset (')
+    assert "bluerov2-heavy-alpha" in message
+    assert str(tmp_path / "no-such-model.toml") in message
+
+
+def test_a_model_file_with_a_non_monotone_thrust_curve_is_refused_naming_it(tmp_path: Path) -> None:
+    model = tomllib.loads(PRESET.read_text(encoding="utf-8"))
+    thrust = model["curves"]["t200_16v"]["thrust"]
+    thrust[3], thrust[4] = thrust[4], thrust[3]  # -29.36 before -32.47: the curve goes down
+    text = PRESET.read_text(encoding="utf-8")
+    old = "thrust = " + fields.format_value(tomllib.loads(text)["curves"]["t200_16v"]["thrust"])
+    assert old in text
+    (tmp_path / "bent.toml").write_text(text.replace(old, "thrust = " + fields.format_value(thrust)))
+    data = _data()
+    data["scenario"]["model"] = "bent.toml"
+    data["scenario"]["end_effector"] = "nowhere"  # checked against the model: not reported as well
+    data["scenario"]["duration"] = -1.0  # the rest of the file is still checked
+    messages = _messages(data, tmp_path)
+    assert len(messages) == 2, messages
+    model_line = next(m for m in messages if "scenario.model" in m)
+    assert model_line.startswith(f'{SOURCE}: scenario.model = "bent.toml": the model file does not load: ')
+    assert "monotone" in model_line
+    assert "thrust[4]" in model_line
+    assert any(m.startswith(f"{SOURCE}: scenario.duration = -1.0: must be") for m in messages)
+
+
+# --- bad values: the field, the value and the rule -------------------------------------------------
+
+
+def test_an_unknown_key_is_refused_with_the_nearest_one() -> None:
+    data = _data()
+    data["scenario"]["curent_speed"] = 0.4
+    data["scenario"]["thrusters"]["lag"] = 0.1
+    data["gains"]["pid"] = {"kp": 1.0}
+    data["extra"] = {}
+    messages = _messages(data)
+    assert f"{SOURCE}: unknown key 'scenario.curent_speed'; did you mean 'current_speed'?" in messages
+    assert any(m.startswith(f"{SOURCE}: unknown key 'scenario.thrusters.lag'") for m in messages)
+    assert any(m.startswith(f"{SOURCE}: unknown key 'gains.pid'") for m in messages)
+    assert any(m.startswith(f"{SOURCE}: unknown key 'extra'") for m in messages)
+    assert len(messages) == 4
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "rule"),
+    [
+        ("thrust_fraction", 1.5, "must be <= 1"),
+        ("thrust_fraction", 0.0, "must be greater than 0"),
+        ("allocation", "clip", "must be one of 'pseudo-inverse', 'bounded'"),
+        ("time_constant", 1.0, "must be less than 1"),
+        ("saturation_warning", -0.1, "must be greater than or equal to 0"),
+    ],
+)
+def test_a_bad_thruster_setting_is_named(key: str, value: Any, rule: str) -> None:
+    data = _data()
+    data["scenario"]["thrusters"][key] = value
+    assert _messages(data) == [f"{SOURCE}: scenario.thrusters.{key} = {fields.show(value)}: {rule}"]
+
+
+@pytest.mark.parametrize("period", [0.0, -2.0])
+def test_a_helix_with_a_zero_or_negative_period_is_refused(period: float) -> None:
+    data = _data()
+    data["scenario"]["path_params"] = {"period": period}
+    assert _messages(data) == [f"{SOURCE}: scenario.path_params.period = {period!r}: the period must be > 0"]
+
+
+def test_a_path_parameter_of_another_kind_is_an_unknown_key() -> None:
+    data = _data()
+    data["scenario"]["path_params"] = {"tilt": 0.1}  # a lemniscate's
+    (message,) = _messages(data)
+    assert message.startswith(
+        f"{SOURCE}: unknown key 'scenario.path_params.tilt' (not a parameter of a helix"
+    )
+
+
+def test_gains_of_the_wrong_length_for_the_task_are_named_with_the_task_dimension() -> None:
+    data = _data()
+    data["gains"]["csmc"]["K"] = [1.0, 2.0]
+    data["observer"]["do"]["Gamma"] = [1.0, 2.0, 3.0, 4.0]
+    rule = "must be one number or 3 numbers (task_dim = 3: one per task axis)"
+    assert _messages(data) == [
+        f"{SOURCE}: gains.csmc.K = [1.0, 2.0]: {rule}",
+        f"{SOURCE}: observer.do.Gamma = [1.0, 2.0, 3.0, 4.0]: {rule}",
+    ]
+    data["scenario"]["task_dim"] = 2  # now the gain fits and Γ does not
+    (message,) = _messages(data)
+    assert message.startswith(f"{SOURCE}: observer.do.Gamma = [1.0, 2.0, 3.0, 4.0]: must be one number or 2")
+
+
+def test_a_rule_joining_gains_is_checked_per_axis() -> None:
+    data = _data()
+    data["gains"]["nftsmc"]["p"] = 7  # p/q = 7/3 > 2
+    (message,) = _messages(data)
+    assert message.startswith(f"{SOURCE}: gains.nftsmc.")
+    assert "p/q" in message or "7" in message
+
+
+def test_every_problem_is_reported_at_once_one_line_each() -> None:
+    data = _data()
+    data["scenario"]["current_speed"] = -0.2
+    data["scenario"]["noise"]["dvl"] = "high"
+    data["gains"]["ctc"]["kp"] = [1.0, -1.0, 1.0]
+    data["observer"]["do"]["Gamma"] = 0.0
+    messages = _messages(data)
+    assert messages == [
+        f"{SOURCE}: scenario.current_speed = -0.2: must be greater than or equal to 0",
+        f'{SOURCE}: scenario.noise.dvl = "high": must be a finite number >= 0',
+        f"{SOURCE}: gains.ctc.kp[1] = -1.0: must be greater than 0",
+        f"{SOURCE}: observer.do.Gamma = 0.0: must be greater than 0",
+    ]
+
+
+def _bad(shape: Shape, default: Any) -> tuple[Any, str]:
+    """A value that breaks ``shape``, and the path under the setting where the problem is."""
+    if isinstance(shape, Optional):
+        return _bad(shape.shape, default)
+    if isinstance(shape, Number):
+        if shape.gt is not None:
+            return (int(shape.gt) if shape.integer else float(shape.gt)), ""
+        if shape.ge is not None:
+            return (int(shape.ge) - 1 if shape.integer else shape.ge - 1.0), ""
+        return ("x" if not shape.integer else 1.5), ""
+    if isinstance(shape, OddInteger):
+        return 4, ""
+    if isinstance(shape, Vector):
+        item, _ = _bad(shape.element, 0.0)
+        return [1.0] * (shape.n - 1) + [item], f"[{shape.n - 1}]"
+    if isinstance(shape, Axes):
+        item, _ = _bad(shape.element, 0.0)
+        return [1.0, 1.0, item], "[2]"  # task_dim = 3 numbers, the last one bad
+    if isinstance(shape, OneOf):
+        return "nope", ""
+    if isinstance(shape, Flag):
+        return 1, ""
+    if isinstance(shape, NumberMap):
+        return {"r": "x"}, ".r"
+    if type(shape).__name__ == "Text":
+        return "", ""
+    raise AssertionError(f"no bad value for {shape!r}: add one for this shape")
+
+
+SETTINGS = [
+    pytest.param(table.path, s, id=f"{'.'.join(table.path)}.{s.name}")
+    for table in file_tables("spatial")
+    for s in fields.settings(table.cls)
+    if s.shape is not None
+]
+
+
+def test_every_setting_of_the_spatial_file_has_a_case() -> None:
+    names = {f"{'.'.join(p.values[0])}.{p.values[1].name}" for p in SETTINGS}
+    assert len(names) > 45
+    for name in ("scenario.model", "scenario.thrusters.allocation", "gains.nftsmc.p", "observer.do.Gamma"):
+        assert name in names
+
+
+@pytest.mark.parametrize(("path", "setting"), SETTINGS)
+def test_each_bad_value_is_named_by_the_file_the_field_the_value_and_the_rule(
+    path: tuple[str, ...], setting: fields.Setting
+) -> None:
+    data = _data()
+    target: Any = data
+    for part in path:
+        target = target[part]
+    value, under = _bad(setting.shape, target.get(setting.name))  # type: ignore[arg-type]
+    target[setting.name] = value
+    shown = fields.show(value[-1] if under.startswith("[") else value[under[1:]] if under else value)
+    messages = _messages(data)
+    assert len(messages) == 1, messages
+    where = ".".join((*path, setting.name)) + under
+    assert re.match(
+        rf"{re.escape(SOURCE)}: {re.escape(where)} = {re.escape(shown)}: (must be|the )", messages[0]
+    ), messages[0]
+
+
+def test_the_config_refuses_gains_of_the_wrong_length_from_python_too() -> None:
+    config = default_spatial_config()
+    with pytest.raises(
+        fields.Invalid, match=r"SpatialConfig\.gains\.csmc\.K = \[1\.0, 2\.0\]: must be one number or 3"
+    ):
+        SpatialConfig(gains={**config.gains, "csmc": {"K": [1.0, 2.0]}})
+    with pytest.raises(ConfigError):
+        loads("[scenario]\nmodel = 1\n")  # the planar loader refuses a spatial file
