@@ -4,9 +4,14 @@ from __future__ import annotations
 
 import json
 import math
+import threading
+import time
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pandas as pd
+import pytest
 from PIL import Image
 from typer.testing import CliRunner
 
@@ -71,10 +76,156 @@ def test_spatial_compare_refuses_the_planar_noise_preset_in_one_line() -> None:
     assert "zero-mean" in result.output
 
 
-def test_simulate_refuses_the_spatial_scenario_in_one_line() -> None:
-    result = runner.invoke(app, ["simulate", "--scenario", "spatial", "--duration", "1", "-q"])
+def _spatial_file(tmp_path: Path, *changes: tuple[str, str]) -> Path:
+    """The spatial template, with each ``(old, new)`` line replaced."""
+    path = tmp_path / f"spatial-{len(list(tmp_path.glob('spatial-*.toml')))}.toml"
+    assert runner.invoke(app, ["scenario", "new", str(path), "--spatial"]).exit_code == 0
+    text = path.read_text(encoding="utf-8")
+    for old, new in changes:
+        assert old in text, old
+        text = text.replace(old, new)
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def _rows(args: list[str]) -> list[dict[str, object]]:
+    result = runner.invoke(app, ["compare", *SHORT, "--json", "-q", *args])
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)["rows"]  # type: ignore[no-any-return]
+
+
+def test_compare_on_a_spatial_file_is_the_built_in_one_with_the_files_gains(tmp_path: Path) -> None:
+    template = _spatial_file(tmp_path)
+    built_in = _rows(["--scenario", "spatial"])
+    assert _rows(["--scenario", str(template)]) == built_in  # bit for bit
+    # the file's gains reach the run: a csmc gain changes csmc's row and not the observer label's
+    lam = _spatial_file(tmp_path, ("lam = 2.0", "lam = [4.0, 2.0, 1.0]"))
+    changed = _rows(["--scenario", str(lam)])
+    assert changed[0]["rms"] != built_in[0]["rms"]
+    assert changed[1] == built_in[1]
+    gamma = _spatial_file(tmp_path, ("Gamma = [1.0, 15.0, 25.0]", "Gamma = 40.0"))
+    observed = _rows(["--scenario", str(gamma)])
+    assert observed[0] == built_in[0]
+    assert observed[1]["rms"] != built_in[1]["rms"]
+    # the run options given on the command line override the file
+    slow = _spatial_file(tmp_path, ("current_speed = 0.3", "current_speed = 0.5"))
+    assert _rows(["--scenario", str(slow)]) != built_in
+    off = _rows(["--scenario", str(slow), "--noise", "off", "--uncertainty", "0"])
+    assert off != _rows(["--scenario", str(slow)])
+    zero_noise = _spatial_file(
+        tmp_path,
+        ("current_speed = 0.3", "current_speed = 0.5"),
+        ("uncertainty = 0.2", "uncertainty = 0.0"),
+        *((f"{k} = {v}", f"{k} = 0.0") for k, v in _NOISE.items()),
+    )
+    assert _rows(["--scenario", str(zero_noise)]) == off
+
+
+_NOISE = {
+    "position": 0.01,
+    "depth": 0.002,
+    "roll_pitch": 0.2,
+    "yaw": 0.5,
+    "dvl": 0.003,
+    "gyro": 0.002,
+    "joint": 0.00044,
+    "joint_rate": 0.01,
+}
+
+
+def test_simulate_runs_one_spatial_run_and_writes_a_folder_animate_reads(tmp_path: Path) -> None:
+    out = tmp_path / "one"
+    args = ["simulate", "--scenario", "spatial", "--controller", "nftsmc", "--duration", "0.5", "-q"]
+    result = runner.invoke(app, [*args, "--json", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["label"] == "nftsmc+do"
+    (row,) = [r for r in _rows(["--scenario", "spatial"]) if r["label"] == "nftsmc+do"]
+    assert data["metrics"] == row  # the compare row's keys and values, bit for bit
+    info = json.loads((out / "run.json").read_text())
+    assert info["kind"] == "spatial"
+    assert info["metrics"]["rms"] == row["rms"]
+    assert pd.read_parquet(out / "run.parquet")["t"].iloc[-1] <= 0.5
+    assert "https://" not in (out / "view.html").read_text()
+    gif = tmp_path / "one.gif"
+    shown = runner.invoke(app, ["animate", str(out), "-o", str(gif), "--fps", "4", "--speed", "1", "-q"])
+    assert shown.exit_code == 0, shown.output
+    with Image.open(gif) as image:
+        assert image.n_frames >= 2
+    table = runner.invoke(app, args)  # without --json: the comparison's table of one row
+    assert table.exit_code == 0, table.output
+    assert "nftsmc+do" in table.stdout
+    assert "RMS" in table.stdout
+
+
+def test_simulate_on_a_spatial_file_with_its_gains(tmp_path: Path) -> None:
+    path = _spatial_file(tmp_path, ("kp = 36.0", "kp = 9.0"))
+    args = ["simulate", "--controller", "ctc", "--observer", "none", "--duration", "0.5", "--json", "-q"]
+    from_file = runner.invoke(app, [*args, "--scenario", str(path)])
+    built_in = runner.invoke(app, [*args, "--scenario", "spatial"])
+    assert from_file.exit_code == 0, from_file.output
+    assert json.loads(from_file.stdout)["metrics"]["rms"] != json.loads(built_in.stdout)["metrics"]["rms"]
+
+
+def test_a_diverging_spatial_run_keeps_what_was_computed_in_one_line(tmp_path: Path) -> None:
+    # 3 kN on the vehicle, 60 times what its thrusters push: it leaves |v| <= 5 m/s within 0.1 s
+    path = _spatial_file(
+        tmp_path,
+        ("disturbance = [4.0, 2.0, -1.0, 0.2, 0.2, 0.3]", "disturbance = [3000.0, 0.0, 0.0, 0.0, 0.0, 0.0]"),
+        ("divergence_bound = 1000.0", "divergence_bound = 5.0"),
+        ("log_period = 0.05", "log_period = 0.01"),
+    )
+    out = tmp_path / "blowup"
+    args = ["simulate", "--scenario", str(path), "--controller", "csmc", "--observer", "none", "-q"]
+    result = runner.invoke(app, [*args, "--duration", "5", "--out", str(out)])
     assert result.exit_code == 1
-    assert "uvms compare" in result.output
+    assert "Traceback" not in result.output
+    assert result.stderr.count("\n") == 1, result.stderr
+    text = " ".join(result.stderr.split())
+    assert "diverged at t =" in text
+    assert f"written to {out}" in text
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "diverged"
+    assert 0 < info["t_end"] < 0.1
+    assert len(pd.read_parquet(out / "run.parquet")) > 0
+    assert (out / "view.html").is_file()
+    assert (
+        runner.invoke(app, [*args, "--duration", "5"])
+        .stderr.rstrip()
+        .endswith("nothing is written without --out")
+    )
+
+
+def test_ctrl_c_keeps_the_spatial_run_up_to_then(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import uvms.simulation.spatial as spatial_module
+
+    original = spatial_module.call_interruptibly
+
+    def interrupted(kernel: Any, stop: np.ndarray, *args: Any) -> Any:
+        log = args[-2]
+
+        def press() -> None:  # Ctrl-C once the run has logged three rows, as the main thread does
+            while log["t"][2] == 0.0:
+                time.sleep(0.001)
+            stop[0] = 1
+
+        threading.Thread(target=press, daemon=True).start()
+        return original(kernel, stop, *args)
+
+    monkeypatch.setattr(spatial_module, "call_interruptibly", interrupted)
+    out = tmp_path / "stopped"
+    result = runner.invoke(
+        app, ["simulate", "--scenario", "spatial", "--duration", "60", "--out", str(out), "-q"]
+    )
+    assert result.exit_code == 130, result.output
+    assert result.stderr.count("\n") == 1, result.stderr
+    text = " ".join(result.stderr.split())
+    assert text.startswith("error: interrupted at t =")
+    assert f"the run up to then is written to {out}" in text
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "interrupted"
+    assert 0 < info["t_end"] < 60
+    assert len(pd.read_parquet(out / "run.parquet")) >= 3
 
 
 def test_paper_by_name_is_the_default_scenario() -> None:

@@ -203,7 +203,8 @@ def test_a_bad_spatial_file_exits_1_with_every_mistake_one_per_line(
     lines = [line for line in result.stderr.splitlines() if line.startswith("error:")]
     assert sorted(lines) == sorted(
         [
-            f"error: {path}: scenario.thrusters.allocation = \"clip\": must be one of 'pseudo-inverse', 'bounded'",
+            f'error: {path}: scenario.thrusters.allocation = "clip": must be one of '
+            "'pseudo-inverse', 'bounded'",
             f"error: {path}: unknown key 'scenario.curent_speed'; did you mean 'current_speed'?",
             f"error: {path}: scenario.current_speed is missing: give a finite number >= 0",
             f"error: {path}: observer.do.Gamma = [1.0, 15.0]: must be one number or 3 numbers (task_dim = 3: "

@@ -268,7 +268,8 @@ def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
                     scenario, label, seed=options.seed, gains=gains, observer_gains=observer_gains
                 )
             except SimulationDiverged as exc:
-                raise UserError(f"{exc}{_step_hint(scenario)}{_kept(output, exc.result)}") from None
+                text = " ".join(str(exc).split())  # the state's arrays on the one line
+                raise UserError(f"{text}{_step_hint(scenario)}{_kept(output, exc.result)}") from None
             except MemoryBudgetError as exc:
                 raise UserError(str(exc)) from None
             except SimulationInterrupted as exc:

@@ -329,7 +329,8 @@ def run_simulate_spatial(label: str, options: RunOptions) -> None:
             try:
                 result = run_spatial(run)
             except SimulationDiverged as exc:
-                raise UserError(f"{label}: {exc}{_kept(output, exc.result)}") from None
+                text = " ".join(str(exc).split())  # the state's arrays on the one line
+                raise UserError(f"{label}: {text}{_kept(output, exc.result)}") from None
             except MemoryBudgetError as exc:
                 raise UserError(str(exc)) from None
             except SimulationInterrupted as exc:
