@@ -6,26 +6,30 @@ import re
 import warnings
 from pathlib import Path
 
-from uvms.config import template
+import pytest
+
+from uvms.config import spatial_template, template
 from uvms.controllers import GainWarning
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _text() -> str:
+def _text(spatial: bool = False) -> str:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        return template()
+        return spatial_template() if spatial else template()
 
 
-def test_the_template_carries_no_sphinx_markup() -> None:
-    text = _text()
+@pytest.mark.parametrize("spatial", [False, True], ids=["planar", "spatial"])
+def test_the_template_carries_no_sphinx_markup(spatial: bool) -> None:
+    text = _text(spatial)
     for pattern in (r":(data|class|func|meth|attr|mod):`", r"``", r"\bFalse\b", r"\bTrue\b", r"\bNone\b"):
         assert not re.search(pattern, text), pattern
 
 
-def test_every_file_the_template_cites_is_in_the_repository() -> None:
-    cited = set(re.findall(r"[\w./-]+\.md\b", _text()))
+@pytest.mark.parametrize("spatial", [False, True], ids=["planar", "spatial"])
+def test_every_file_the_template_cites_is_in_the_repository(spatial: bool) -> None:
+    cited = set(re.findall(r"[\w./-]+\.md\b", _text(spatial)))
     assert cited  # it does point the reader somewhere
     missing = sorted(name for name in cited if not (ROOT / name).exists())
     assert not missing, missing

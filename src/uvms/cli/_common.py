@@ -209,7 +209,8 @@ ScenarioFile = Annotated[
         "--scenario",
         help="Scenario file (TOML, see `uvms scenario new`): the base scenario and gains; the options "
         "given on the command line override it. Or a built-in name: paper (the default) or spatial "
-        "(uvms compare only, docs/spatial.md).",
+        "(docs/spatial.md). A file with a model key in [scenario] is spatial (`uvms scenario new "
+        "FILE --spatial`); simulate and compare run both kinds.",
     ),
 ]
 Force = Annotated[

@@ -500,6 +500,10 @@ def simulate(
     seeds, metrics, versions), fig3.png/svg and fig4.png/svg. With --scenario FILE, the file gives
     the scenario and the gains, and the options given on the command line override it.
 
+    --scenario spatial (or a spatial scenario file) runs one label on the spatial scenario instead
+    (docs/spatial.md) and prints its row, as uvms compare does; with --out, run.parquet, run.json
+    and view.html (its 3-D view).
+
     Examples
     --------
         uvms simulate
@@ -509,6 +513,8 @@ def simulate(
         uvms simulate --seed 3 --uncertainty 0.5 --json
 
         uvms simulate --scenario my-scenario.toml --duration 20
+
+        uvms simulate --scenario spatial --controller ctc --observer none --out one
     """
     options = RunOptions.from_context(
         ctx, seed=seed, scenario_file=scenario_file, out=out_dir, force=force, as_json=as_json, quiet=quiet
@@ -548,9 +554,10 @@ def compare(
     path with the vehicle and arm, and the zoomed inset) and one folder per run. With --scenario
     FILE, the file gives the scenario and every label's gains; options given override it.
 
-    --scenario spatial runs the spatial scenario instead (a BlueROV2 Heavy with an arm tracking a
-    helix at depth, docs/spatial.md): every controller and nftsmc+do unless --labels is given,
-    60 s; with --out, spatial.json, spatial.png and one folder per run with its 3-D view.
+    --scenario spatial (or a spatial scenario file) runs the spatial scenario instead (a BlueROV2
+    Heavy with an arm tracking a helix at depth, docs/spatial.md): every controller and nftsmc+do
+    unless --labels is given, 60 s; with --out, spatial.json, spatial.png and one folder per run
+    with its 3-D view.
 
     Examples
     --------

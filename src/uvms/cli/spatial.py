@@ -1,9 +1,11 @@
-"""``uvms compare --scenario spatial``: the spatial comparison on the command line.
+"""``uvms compare`` and ``uvms simulate`` with ``--scenario spatial`` or a spatial scenario file.
 
 ``--scenario`` takes a built-in name as well as a file (:data:`BUILT_IN`): ``paper`` is the
 paper's planar scenario (the default without ``--scenario``), ``spatial`` the BlueROV2 Heavy with
 the Alpha-like arm tracking a helix at depth (:func:`uvms.scenario.spatial`, docs/spatial.md). A
-file of one of those names in the working folder is given as ``./paper`` or ``./spatial``.
+file of one of those names in the working folder is given as ``./paper`` or ``./spatial``. A
+scenario file is spatial when its ``[scenario]`` has a ``model`` key (:mod:`uvms.config.spatial`):
+it gives the scenario, the gains and the observer's Γ, and the run options given override it.
 
 Of the run options, ``--seed``, ``--uncertainty``, ``--uncertainty-model``, ``--duration``,
 ``--dt``, ``--control-period`` and ``--noise off|zero-mean`` apply to the spatial scenario

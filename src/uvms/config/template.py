@@ -138,9 +138,10 @@ def _path_docs() -> dict[Path, str]:
     }
     for k in PATH_KINDS.values():
         for name, unit in zip(k.names, k.units, strict=True):
-            docs.setdefault((*PATH_PARAMS, name), f"[{unit}]")
+            docs.setdefault((*PATH_PARAMS, name), f"{name} of the path's formula [{unit}]")
+    kind = default_spatial_config().scenario.path
     for name, default in zip(_default_path().names, _default_path().defaults, strict=True):
-        docs[(*PATH_PARAMS, name)] += f" (default {fields.format_value(default)})"
+        docs[(*PATH_PARAMS, name)] += f"; the {kind}'s default {fields.format_value(default)}"
     return docs
 
 
@@ -218,7 +219,7 @@ def field_table(config: Config | None = None, kind: str = "planar") -> str:
             if isinstance(sub, Mapping):  # a table of numbers (a trajectory's parameters)
                 lines += ["", f"### `[{name}.{key}]`", "", docs.get((*table.path, key), ""), ""]
                 lines += ["| key | default | meaning, unit, source |", "|---|---|---|"]
-                for k, v in sub.items():
+                for k, v in (sub or examples.get((*table.path, key), {})).items():  # or the optional ones
                     text = docs.get((*table.path, key, k), "")
                     lines.append(f"| `{k}` | `{fields.format_value(v)}` | {_cell(text)} |")
     return "\n".join(lines).strip("\n") + "\n"
