@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from tests.config.test_bad_input import bad_value
 from uvms import fields
 from uvms.config import (
     ConfigError,
@@ -35,7 +36,7 @@ from uvms.config.spatial import Axes
 from uvms.config.template import file_tables
 from uvms.config.toml import dumps
 from uvms.controllers import REGISTRY
-from uvms.fields import Flag, Number, NumberMap, OddInteger, OneOf, Optional, Shape, Vector
+from uvms.fields import NumberMap, Shape
 from uvms.scenario import spatial
 from uvms.scenario.spatial_scenario import SPATIAL_OBSERVER_GAMMA
 from uvms.simulation.closed_loop import make_label
@@ -258,32 +259,15 @@ def test_every_problem_is_reported_at_once_one_line_each() -> None:
 
 
 def _bad(shape: Shape, default: Any) -> tuple[Any, str]:
-    """A value that breaks ``shape``, and the path under the setting where the problem is."""
-    if isinstance(shape, Optional):
-        return _bad(shape.shape, default)
-    if isinstance(shape, Number):
-        if shape.gt is not None:
-            return (int(shape.gt) if shape.integer else float(shape.gt)), ""
-        if shape.ge is not None:
-            return (int(shape.ge) - 1 if shape.integer else shape.ge - 1.0), ""
-        return ("x" if not shape.integer else 1.5), ""
-    if isinstance(shape, OddInteger):
-        return 4, ""
-    if isinstance(shape, Vector):
-        item, _ = _bad(shape.element, 0.0)
-        return [1.0] * (shape.n - 1) + [item], f"[{shape.n - 1}]"
+    """A value that breaks ``shape`` (the planar file's cases, and the spatial file's own shapes)."""
     if isinstance(shape, Axes):
-        item, _ = _bad(shape.element, 0.0)
+        item, _ = bad_value(shape.element, 0.0)
         return [1.0, 1.0, item], "[2]"  # task_dim = 3 numbers, the last one bad
-    if isinstance(shape, OneOf):
-        return "nope", ""
-    if isinstance(shape, Flag):
-        return 1, ""
-    if isinstance(shape, NumberMap):
+    if isinstance(shape, NumberMap) and not default:  # the path's parameters, all left at their defaults
         return {"r": "x"}, ".r"
     if type(shape).__name__ == "Text":
         return "", ""
-    raise AssertionError(f"no bad value for {shape!r}: add one for this shape")
+    return bad_value(shape, default)
 
 
 SETTINGS = [

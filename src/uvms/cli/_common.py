@@ -154,6 +154,28 @@ def unique_labels(text: str) -> list[str]:
     return labels
 
 
+@contextmanager
+def run_failures(keep: Callable[[Any], str], prefix: str = "", hint: str = "") -> Iterator[None]:
+    """One run's failures as one line each, keeping what it computed (``keep(result)`` says where).
+
+    A diverged run is a ``UserError`` (exit 1) with ``prefix``, the divergence (its state's arrays
+    on the one line), ``hint`` and ``keep``'s words; Ctrl-C an ``Interrupted`` (exit 130); a log too
+    large for memory a ``UserError``.
+    """
+    from uvms.errors import SimulationDiverged, SimulationInterrupted
+    from uvms.simulation.budget import MemoryBudgetError
+
+    try:
+        yield
+    except SimulationDiverged as exc:
+        text = " ".join(str(exc).split())
+        raise UserError(f"{prefix}{text}{hint}{keep(exc.result)}") from None
+    except MemoryBudgetError as exc:
+        raise UserError(str(exc)) from None
+    except SimulationInterrupted as exc:
+        raise Interrupted(f"{exc}{keep(exc.result)}") from None
+
+
 def status(text: str, quiet: bool) -> Any:
     """A spinner with ``text`` on standard error, or nothing when ``quiet``."""
     return nullcontext() if quiet else err.status(text, spinner="dots")

@@ -45,6 +45,7 @@ from uvms.cli._common import (
     gain_warnings,
     given,
     label_progress,
+    run_failures,
     show_table,
     status,
     stdout,
@@ -248,9 +249,7 @@ def _check_label(controller: str, observer: str) -> str:
 def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
     """Body of ``uvms simulate``."""
     from uvms.cli.spatial import is_spatial, run_simulate_spatial
-    from uvms.errors import SimulationDiverged, SimulationInterrupted
     from uvms.io import save_run
-    from uvms.simulation.budget import MemoryBudgetError
     from uvms.simulation.closed_loop import simulate
 
     label = _check_label(controller, observer)
@@ -262,18 +261,12 @@ def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
     observer_gains = None if config is None or observer != "do" else config.observer
     with Output(options.out, options.force, "uvms simulate") as output:
         _announce(scenario, 1, options.quiet)
-        with gain_warnings(options.quiet), status(f"simulating {label} ...", options.quiet):
-            try:
-                result = simulate(
-                    scenario, label, seed=options.seed, gains=gains, observer_gains=observer_gains
-                )
-            except SimulationDiverged as exc:
-                text = " ".join(str(exc).split())  # the state's arrays on the one line
-                raise UserError(f"{text}{_step_hint(scenario)}{_kept(output, exc.result)}") from None
-            except MemoryBudgetError as exc:
-                raise UserError(str(exc)) from None
-            except SimulationInterrupted as exc:
-                raise Interrupted(f"{exc}{_kept(output, exc.result)}") from None
+        with (
+            gain_warnings(options.quiet),
+            status(f"simulating {label} ...", options.quiet),
+            run_failures(lambda partial: _kept(output, partial), hint=_step_hint(scenario)),
+        ):
+            result = simulate(scenario, label, seed=options.seed, gains=gains, observer_gains=observer_gains)
         if output.folder is not None:
             with output.saving():
                 save_run(result, output.folder)

@@ -29,6 +29,7 @@ from uvms.cli._common import (
     err,
     gain_warnings,
     label_progress,
+    run_failures,
     show_table,
     stdout,
     unique_labels,
@@ -306,8 +307,6 @@ def _kept(output: Output, result: SpatialResult) -> str:
 def run_simulate_spatial(label: str, options: RunOptions) -> None:
     """Body of ``uvms simulate --scenario spatial|FILE``: one spatial run, its metrics row, its folder."""
     from uvms.comparison import SpatialComparison
-    from uvms.errors import SimulationDiverged, SimulationInterrupted
-    from uvms.simulation.budget import MemoryBudgetError
     from uvms.simulation.closed_loop import parse_label
     from uvms.simulation.spatial import resolve_spatial, run_spatial
 
@@ -327,16 +326,11 @@ def run_simulate_spatial(label: str, options: RunOptions) -> None:
             raise UserError(str(exc)) from None
     with Output(options.out, options.force, "uvms simulate") as output:
         _announce(scenario, 1, options.quiet)
-        with label_progress([label], options.quiet):
-            try:
-                result = run_spatial(run)
-            except SimulationDiverged as exc:
-                text = " ".join(str(exc).split())  # the state's arrays on the one line
-                raise UserError(f"{label}: {text}{_kept(output, exc.result)}") from None
-            except MemoryBudgetError as exc:
-                raise UserError(str(exc)) from None
-            except SimulationInterrupted as exc:
-                raise Interrupted(f"{exc}{_kept(output, exc.result)}") from None
+        with (
+            label_progress([label], options.quiet),
+            run_failures(lambda partial: _kept(output, partial), prefix=f"{label}: "),
+        ):
+            result = run_spatial(run)
         if output.folder is not None:
             _save_run(result, output)
             if not options.quiet:

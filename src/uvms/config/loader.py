@@ -248,11 +248,15 @@ def read_text(path: Path) -> str:
 
 def loads(text: str, source: str = "<string>") -> Config:
     """Validate and build the scenario file held in ``text``; ``source`` names it in messages."""
+    return from_dict(parse(text, source), source)
+
+
+def parse(text: str, source: str) -> dict[str, Any]:
+    """The TOML ``text`` as plain data, or a :class:`ConfigError` giving the line and column."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError([_toml_message(source, exc, text)]) from None
-    return from_dict(data, source)
 
 
 def _toml_message(source: str, exc: tomllib.TOMLDecodeError, text: str) -> str:

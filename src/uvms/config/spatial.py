@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import dataclasses
 import re
-import tomllib
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -33,7 +32,7 @@ from typing import Annotated, Any
 from typing_extensions import override
 
 from uvms import fields
-from uvms.config.loader import ConfigError, _toml_message, kind_of, read_text
+from uvms.config.loader import ConfigError, kind_of, parse, read_text
 from uvms.controllers import REGISTRY
 from uvms.controllers.base import per_axis_fields
 from uvms.fields import Doc, FrozenMap, Invalid, Number, Problem
@@ -408,11 +407,7 @@ def _in_file(problem: Problem) -> Problem:
 
 def loads_spatial(text: str, source: str = "<string>", folder: Path | None = None) -> SpatialConfig:
     """Validate and build the spatial scenario file held in ``text``; ``source`` names it in messages."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError([_toml_message(source, exc, text)]) from None
-    return spatial_from_dict(data, source, folder)
+    return spatial_from_dict(parse(text, source), source, folder)
 
 
 def load_spatial(path: str | Path) -> SpatialConfig:
@@ -437,9 +432,4 @@ def scenario_kind(path: str | Path) -> str:
         If the file cannot be read or is not valid TOML.
     """
     path = Path(path)
-    text = read_text(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError([_toml_message(str(path), exc, text)]) from None
-    return kind_of(data)
+    return kind_of(parse(read_text(path), str(path)))
