@@ -312,3 +312,12 @@ def test_the_config_refuses_gains_of_the_wrong_length_from_python_too() -> None:
         SpatialConfig(gains={**config.gains, "csmc": {"K": [1.0, 2.0]}})
     with pytest.raises(ConfigError):
         loads("[scenario]\nmodel = 1\n")  # the planar loader refuses a spatial file
+
+
+def test_the_observers_gain_defaults_to_the_tasks_axes_and_is_checked_from_python() -> None:
+    assert SpatialConfig().observer_gamma == SPATIAL_OBSERVER_GAMMA[:3]
+    assert SpatialConfig(scenario=spatial(task_dim=2)).observer_gamma == SPATIAL_OBSERVER_GAMMA[:2]
+    assert SpatialConfig(observer_gamma=5.0).observer_gamma == (5.0, 5.0, 5.0)  # type: ignore[arg-type]
+    with pytest.raises(fields.Invalid) as info:
+        SpatialConfig(observer_gamma=(1.0, -1.0, 2.0))
+    assert str(info.value) == "SpatialConfig.observer_gamma[1] = -1.0: must be greater than 0"

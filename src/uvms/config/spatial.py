@@ -114,7 +114,7 @@ def _gains_table(cls: type) -> type:
 
     The per-axis fields keep their element rule and text; the others (exponents) keep their
     shape. The rules that join fields (1 < p/q < 2) are the gains type's own, checked per axis
-    afterwards (:func:`_check_gains`).
+    afterwards (:func:`_check_axes`).
     """
     axes = per_axis_fields(cls)
     columns = []
@@ -144,7 +144,7 @@ class ObserverGains:
             "kg/s",
             "about 4-5 rad/s of bandwidth Γ/Λ̂ on each axis of the default task (docs/spatial.md)",
         ),
-    ] = SPATIAL_OBSERVER_GAMMA
+    ] = SPATIAL_OBSERVER_GAMMA[: SpatialScenario.task_dim]
 
     def __post_init__(self) -> None:
         fields.check(self)
@@ -193,17 +193,28 @@ class SpatialConfig:
     ``gains[key]`` maps the gain names of controller ``key`` to one number or ``task_dim``
     numbers, the form :func:`uvms.comparison.compare_spatial` (``gains=``) and
     :func:`uvms.simulation.spatial.resolve_spatial` (``gains=config.gains[key]``) take;
-    ``observer_gamma`` is Γ per task axis [kg/s] (``observer_gamma=``).
+    ``observer_gamma`` is Γ per task axis [kg/s] (``observer_gamma=``); left empty, the first
+    ``task_dim`` of :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`.
     """
 
     scenario: SpatialScenario = field(default_factory=spatial)
     gains: Mapping[str, Mapping[str, Any]] = field(default_factory=lambda: _default_gains())
-    observer_gamma: tuple[float, ...] = SPATIAL_OBSERVER_GAMMA
+    observer_gamma: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.scenario, SpatialScenario):
             raise ValueError(f"SpatialConfig.scenario = {self.scenario!r}: must be a SpatialScenario")
-        found = _check_axes(self.scenario.task_dim, dict(self.gains), self.observer_gamma)
+        m = self.scenario.task_dim
+        gamma: Any = self.observer_gamma
+        if not isinstance(gamma, bool) and isinstance(gamma, Real):  # one number: every axis
+            object.__setattr__(self, "observer_gamma", (gamma,) * m)
+        elif not gamma:
+            object.__setattr__(self, "observer_gamma", SPATIAL_OBSERVER_GAMMA[:m])
+        found = _check_axes(m, dict(self.gains), self.observer_gamma)
+        try:
+            Axes(fields.POSITIVE).check(list(self.observer_gamma))
+        except Invalid as exc:
+            found += [p.at(("observer_gamma",)) for p in exc.problems]
         if set(self.gains) != set(REGISTRY):
             found.append(
                 Problem(
@@ -411,13 +422,10 @@ def loads_spatial(text: str, source: str = "<string>", folder: Path | None = Non
 
 
 def load_spatial(path: str | Path) -> SpatialConfig:
-    """Read, validate and build the spatial scenario file ``path`` (TOML).
+    """Read, validate and build the spatial scenario file ``path`` (as ``load_file`` a planar one).
 
-    Raises
-    ------
-    ConfigError
-        If the file does not exist, is not valid TOML, or breaks the schema: every problem, one line
-        each, naming the file and the field.
+    A relative model file path is read from ``path``'s folder. Raises :class:`ConfigError` with
+    every problem, one line each, naming the file and the field.
     """
     path = Path(path)
     return loads_spatial(read_text(path), str(path), path.parent)
