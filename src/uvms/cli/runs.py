@@ -45,6 +45,7 @@ from uvms.cli._common import (
     gain_warnings,
     given,
     label_progress,
+    run_failures,
     show_table,
     status,
     stdout,
@@ -108,10 +109,8 @@ def scenario_and_config(options: RunOptions) -> tuple[Scenario, Config | None]:
     from uvms.scenario import paper
 
     name = built_in(options.scenario_file)
-    if name == "spatial":
-        raise UserError(
-            "--scenario spatial: this command runs the planar scenarios; uvms compare runs spatial"
-        )
+    if name == "spatial":  # simulate and compare take it to uvms.cli.spatial before this
+        raise UserError("--scenario spatial: this command runs the planar scenarios")
     file = None if name == "paper" else options.scenario_file
     config = None if file is None else load_config(file, options.quiet)
     base = paper() if config is None else config.scenario
@@ -249,28 +248,25 @@ def _check_label(controller: str, observer: str) -> str:
 
 def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
     """Body of ``uvms simulate``."""
-    from uvms.errors import SimulationDiverged, SimulationInterrupted
+    from uvms.cli.spatial import is_spatial, run_simulate_spatial
     from uvms.io import save_run
-    from uvms.simulation.budget import MemoryBudgetError
     from uvms.simulation.closed_loop import simulate
 
     label = _check_label(controller, observer)
+    if is_spatial(options.scenario_file):
+        run_simulate_spatial(label, options)
+        return
     scenario, config = scenario_and_config(options)
     gains = None if config is None else config.gains[controller]
     observer_gains = None if config is None or observer != "do" else config.observer
     with Output(options.out, options.force, "uvms simulate") as output:
         _announce(scenario, 1, options.quiet)
-        with gain_warnings(options.quiet), status(f"simulating {label} ...", options.quiet):
-            try:
-                result = simulate(
-                    scenario, label, seed=options.seed, gains=gains, observer_gains=observer_gains
-                )
-            except SimulationDiverged as exc:
-                raise UserError(f"{exc}{_step_hint(scenario)}{_kept(output, exc.result)}") from None
-            except MemoryBudgetError as exc:
-                raise UserError(str(exc)) from None
-            except SimulationInterrupted as exc:
-                raise Interrupted(f"{exc}{_kept(output, exc.result)}") from None
+        with (
+            gain_warnings(options.quiet),
+            status(f"simulating {label} ...", options.quiet),
+            run_failures(lambda partial: _kept(output, partial), hint=_step_hint(scenario)),
+        ):
+            result = simulate(scenario, label, seed=options.seed, gains=gains, observer_gains=observer_gains)
         if output.folder is not None:
             with output.saving():
                 save_run(result, output.folder)
@@ -357,11 +353,11 @@ def _run_comparison(
 
 
 def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> None:
-    """Body of ``uvms compare``; ``--scenario spatial`` goes to :mod:`uvms.cli.spatial`."""
-    from uvms.cli.spatial import built_in, run_compare_spatial
+    """Body of ``uvms compare``; ``--scenario spatial`` or a spatial file goes to :mod:`uvms.cli.spatial`."""
+    from uvms.cli.spatial import is_spatial, run_compare_spatial
     from uvms.io import save_comparison
 
-    if built_in(options.scenario_file) == "spatial":
+    if is_spatial(options.scenario_file):
         run_compare_spatial(labels, labels_given, options)
         return
     wanted = _labels(labels)
@@ -497,6 +493,10 @@ def simulate(
     seeds, metrics, versions), fig3.png/svg and fig4.png/svg. With --scenario FILE, the file gives
     the scenario and the gains, and the options given on the command line override it.
 
+    --scenario spatial (or a spatial scenario file) runs one label on the spatial scenario instead
+    (docs/spatial.md) and prints its row, as uvms compare does; with --out, run.parquet, run.json
+    and view.html (its 3-D view).
+
     Examples
     --------
         uvms simulate
@@ -506,6 +506,8 @@ def simulate(
         uvms simulate --seed 3 --uncertainty 0.5 --json
 
         uvms simulate --scenario my-scenario.toml --duration 20
+
+        uvms simulate --scenario spatial --controller ctc --observer none --out one
     """
     options = RunOptions.from_context(
         ctx, seed=seed, scenario_file=scenario_file, out=out_dir, force=force, as_json=as_json, quiet=quiet
@@ -545,9 +547,10 @@ def compare(
     path with the vehicle and arm, and the zoomed inset) and one folder per run. With --scenario
     FILE, the file gives the scenario and every label's gains; options given override it.
 
-    --scenario spatial runs the spatial scenario instead (a BlueROV2 Heavy with an arm tracking a
-    helix at depth, docs/spatial.md): every controller and nftsmc+do unless --labels is given,
-    60 s; with --out, spatial.json, spatial.png and one folder per run with its 3-D view.
+    --scenario spatial (or a spatial scenario file) runs the spatial scenario instead (a BlueROV2
+    Heavy with an arm tracking a helix at depth, docs/spatial.md): every controller and nftsmc+do
+    unless --labels is given, 60 s; with --out, spatial.json, spatial.png and one folder per run
+    with its 3-D view.
 
     Examples
     --------
