@@ -261,3 +261,35 @@ def test_dask_gives_the_local_table(tiny: uvms.sweeps.SweepResult, cluster: Clus
     result = run_sweep(TINY, tmp_path / "s", backend="dask", scheduler=cluster.address, chunk_size=1)
     pd.testing.assert_frame_equal(result.table, tiny.table)
     np.testing.assert_array_equal(result.traces, tiny.traces)
+
+
+def test_a_scenario_files_gains_and_gamma_reach_every_run_of_its_sweep(tmp_path: Path) -> None:
+    # uvms sweep --scenario FILE of a spatial file: the file's gains and Γ, not the defaults, run.
+    from uvms.cli.sweep import build_spec
+    from uvms.config import default_spatial_config, to_toml
+
+    config = default_spatial_config()
+    changed = config.replace(
+        scenario=config.scenario.replace(duration=1.0),
+        gains={**config.gains, "nftsmc": {**config.gains["nftsmc"], "K": (1.0, 1.5, 2.0)}},
+        observer_gamma=(20.0, 25.0, 30.0),
+    )
+    path = tmp_path / "sp.toml"
+    path.write_text(to_toml(changed), encoding="utf-8")
+    spec = build_spec(
+        {}, ["current_direction=0,90"], "nftsmc+do", 1, 0, 60.0, "zero-mean", path, given={"labels"}
+    )
+    assert spec.scenario == "spatial"
+    assert spec.duration == 1.0  # the file's
+    again = SweepSpec.from_dict(spec.to_dict())  # as sweep.json keeps it: a resume sees no change
+    assert again.differences(spec) == []
+    assert again == spec
+    result = run_sweep(spec)
+    for _, row in result.table.iterrows():
+        scenario = spec.scenario_at(spec.points()[int(row["point"])])
+        gains = {"K": (1.0, 1.5, 2.0)}
+        alone = simulate_spatial(
+            scenario, "nftsmc+do", seed=int(row["seed"]), gains=gains, observer_gamma=(20.0, 25.0, 30.0)
+        )
+        default = simulate_spatial(scenario, "nftsmc+do", seed=int(row["seed"]))
+        assert row["rms"] == alone.metrics.rms != default.metrics.rms

@@ -72,15 +72,15 @@ def build_spec(
     ``uncertainty_model`` (given) sets the base scenario's model of the controller's parameters.
     The memory the sweep's tables will take is checked against the budget before anything is made.
     """
-    from uvms.cli.spatial import built_in
+    from uvms.cli.spatial import built_in, is_spatial
     from uvms.config import ConfigError, default_config, load_file, to_dict
     from uvms.controllers import GainWarning
     from uvms.sweeps import SweepSpec
 
     kind = built_in(scenario_file)
-    if kind == "spatial":
+    if is_spatial(scenario_file):
         return _spatial_spec(
-            ranges, grid, labels, seeds, base_seed, duration, noise, given, uncertainty_model
+            ranges, grid, labels, seeds, base_seed, duration, noise, given, uncertainty_model, scenario_file
         )
     if kind == "paper":
         scenario_file = None
@@ -163,14 +163,17 @@ def _spatial_spec(
     noise: str,
     given: Collection[str],
     uncertainty_model: str | None,
+    source: Path | None = None,
 ) -> SweepSpec:
-    """The specification of ``uvms sweep --scenario spatial``: the spatial scenario's fields.
+    """The specification of ``uvms sweep --scenario spatial|FILE``: the spatial scenario's fields.
 
-    The base is :func:`uvms.cli.spatial.spatial_scenario` of the options given (``--duration``,
-    default the scenario's 60 s; ``--noise zero-mean|off``; ``--uncertainty-model``); without
-    ``--labels``, the spatial comparison's labels (:data:`uvms.comparison.SPATIAL_LABELS`).
+    The base is the built-in spatial scenario, or the spatial scenario file ``source`` with its
+    gains and Γ (:func:`uvms.cli.spatial.spatial_config`), with the options given (``--duration``,
+    default the scenario's, 60 s for the built-in; ``--noise zero-mean|off``;
+    ``--uncertainty-model``); without ``--labels``, the spatial comparison's labels
+    (:data:`uvms.comparison.SPATIAL_LABELS`).
     """
-    from uvms.cli.spatial import spatial_scenario
+    from uvms.cli.spatial import built_in, spatial_config
     from uvms.comparison import SPATIAL_LABELS
     from uvms.sweeps import SweepSpec
 
@@ -181,7 +184,12 @@ def _spatial_spec(
         settings["noise"] = noise
     if uncertainty_model is not None:
         settings["uncertainty_model"] = uncertainty_model
-    base = spatial_scenario(settings)
+    loaded = spatial_config(source, settings)
+    base = loaded.scenario
+    config: dict[str, Any] = {"scenario": base.to_dict()}
+    if source is not None and built_in(source) is None:  # a file: its gains and Γ
+        config["gains"] = {k: dict(v) for k, v in loaded.gains.items()}
+        config["observer_gamma"] = list(loaded.observer_gamma)
     wanted = unique_labels(labels) if "labels" in given else list(SPATIAL_LABELS)
     try:
         values = _grid_values(ranges, grid, "spatial")
@@ -194,7 +202,7 @@ def _spatial_spec(
             base_seed=base_seed,
             duration=base.duration,
             noise=None,
-            config={"scenario": base.to_dict()},
+            config=config,
             scenario="spatial",
         )
     except ValueError as exc:

@@ -35,6 +35,7 @@ __all__ = [
     "check_point",
     "spatial_base",
     "spatial_gains",
+    "spatial_gamma",
     "spatial_row",
     "spatial_scenario_at",
 ]
@@ -93,9 +94,10 @@ def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str |
     if config is None:
         base = spatial()
     else:
-        if not isinstance(config, Mapping) or set(config) != {"scenario"}:
+        if not isinstance(config, Mapping) or "scenario" not in config or not set(config) <= CONFIG_KEYS:
             raise ValueError(
-                "config: give {'scenario': the plain form of a SpatialScenario (SpatialScenario.to_dict())}"
+                "config: give {'scenario': the plain form of a SpatialScenario (SpatialScenario.to_dict())}, "
+                "and optionally 'gains' (controller → {gain: value}) and 'observer_gamma' (Γ per axis)"
             )
         base = fields.from_dict(SpatialScenario, config["scenario"], "config.scenario")
     changes: dict[str, Any] = {"duration": duration}
@@ -139,8 +141,18 @@ def spatial_scenario_at(base: SpatialScenario, point: Mapping[str, float]) -> Sp
         raise ValueError(f"grid point {dict(point)}: {exc}") from None
 
 
-def spatial_gains(point: Mapping[str, float], label: str) -> dict[str, float]:
-    """The gains a grid point sets for ``label``'s controller (the rest are its spatial defaults)."""
+CONFIG_KEYS = frozenset({"scenario", "gains", "observer_gamma"})
+"""The keys of a spatial sweep's ``config``: the scenario, and a scenario file's gains and Γ."""
+
+
+def spatial_gains(
+    point: Mapping[str, float], label: str, config: Mapping[str, Any] | None = None
+) -> dict[str, Any]:
+    """The gains of ``label``'s controller at a grid point: ``config``'s (a file's), then the point's.
+
+    The gains neither names are the controller's spatial defaults
+    (:func:`~uvms.simulation.spatial.resolve_spatial`).
+    """
     controller, _ = parse_label(label)
     has = {f.name for f in dataclass_fields(REGISTRY[controller].gains)}
     for name in ("K", "Phi"):
@@ -149,15 +161,27 @@ def spatial_gains(point: Mapping[str, float], label: str) -> dict[str, float]:
                 f"sweep field {name!r}: label {label!r} has no gain {name} "
                 f"(its gains: {', '.join(sorted(has))}); sweep it with other labels"
             )
-    return {name: point[name] for name in ("K", "Phi") if name in point}
+    gains = dict((config or {}).get("gains", {}).get(controller, {}))
+    gains.update({name: point[name] for name in ("K", "Phi") if name in point})
+    return gains
 
 
-def check_point(scenario: SpatialScenario, point: Mapping[str, float], label: str) -> None:
-    """Resolve ``label`` at a grid point: its gains must be valid for the scenario's task."""
+def spatial_gamma(label: str, config: Mapping[str, Any] | None = None) -> Any:
+    """Γ of ``label``'s observer from ``config`` (a scenario file's), or None: the default, or no observer."""
+    _, observer = parse_label(label)
+    gamma = (config or {}).get("observer_gamma")
+    return None if observer != "do" or gamma is None else gamma
+
+
+def check_point(
+    scenario: SpatialScenario, point: Mapping[str, float], label: str, config: Mapping[str, Any] | None = None
+) -> None:
+    """Resolve ``label`` at a grid point: its gains (``config``'s, then the point's) must suit the task."""
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", GainWarning)
-            resolve_spatial(scenario, label, gains=spatial_gains(point, label))
+            gains = spatial_gains(point, label, config)
+            resolve_spatial(scenario, label, gains=gains, observer_gamma=spatial_gamma(label, config))
     except ValueError as exc:
         raise ValueError(f"grid point {dict(point)}, label {label}: {exc}") from None
 

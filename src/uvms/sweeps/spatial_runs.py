@@ -18,7 +18,7 @@ from uvms.controllers import GainWarning
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.simulation.spatial import resolve_spatial, run_spatial
 from uvms.simulation.spatial_kernel import STATUS
-from uvms.sweeps.spatial import spatial_gains, spatial_row
+from uvms.sweeps.spatial import spatial_gains, spatial_gamma, spatial_row
 from uvms.sweeps.spec import SweepSpec
 
 __all__ = ["run_spatial_chunk", "spatial_trace_every", "spatial_trace_points"]
@@ -63,7 +63,9 @@ def run_spatial_chunk(
             scenario = scenario.replace(log_period=every * scenario.control_period)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", GainWarning)
-                resolved = resolve_spatial(scenario, label, seed=seed, gains=spatial_gains(point, label))
+                gains = spatial_gains(point, label, spec.config)
+                gamma = spatial_gamma(label, spec.config)
+                resolved = resolve_spatial(scenario, label, seed=seed, gains=gains, observer_gamma=gamma)
             result = run_spatial(resolved)
         except SimulationDiverged as exc:
             result = exc.result
