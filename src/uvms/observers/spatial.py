@@ -3,9 +3,11 @@
     τ̂_dis = Υ + Γ μ̇                                                                        (19)
     Υ̇     = −Γ Λ̂⁻¹ [ F_μ + Υ + Γ μ̇ − N̂_μ ] − (∂s/∂ė) ∘ s                                    (20)
 
-The same law as the planar kernel's (:mod:`uvms.observers.disturbance`), on m axes with a diagonal
-``Γ`` (kg/s per axis). ``Λ̂⁻¹ w`` is ``J M̂⁻¹ Jᵀ w``, evaluated from the ``Y = M̂⁻¹ Jᵀ`` that
-:func:`~uvms.model.multibody.algorithms.task_space` leaves behind, so no m × m solve is needed.
+The same law as the planar kernel's, on m axes with a diagonal ``Γ`` (kg/s per axis): the per-axis
+functions of :mod:`uvms.observers.disturbance` (``upsilon_start``, ``tau_hat_of``,
+``upsilon_step``), inlined, so that both loops run one law. ``Λ̂⁻¹ w`` is ``J M̂⁻¹ Jᵀ w``,
+evaluated from the ``Y = M̂⁻¹ Jᵀ`` that :func:`~uvms.model.multibody.algorithms.task_space` leaves
+behind, so no m × m solve is needed.
 ``Υ`` is integrated by explicit Euler at the control period, as a digital controller would.
 
 Its parameters and state are NumPy records (:data:`GAINS`, :data:`STATE`) read by field name, so
@@ -20,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit
+from uvms.observers.disturbance import tau_hat_of, upsilon_start, upsilon_step
 
 __all__ = ["GAINS", "MAX_AXES", "STATE", "estimate", "init", "step"]
 
@@ -47,7 +50,7 @@ STATE = np.dtype([("ups", np.float64, (MAX_AXES,))])
 def init(g: Record, st: Record, mu_dot: Array, m: int) -> None:
     """``Υ(0) = −Γ μ̇(0)``, so that ``τ̂_dis(0) = 0``."""
     for a in range(m):
-        st["ups"][a] = -g["obs_gamma"][a] * mu_dot[a]
+        st["ups"][a] = upsilon_start(g["obs_gamma"][a], mu_dot[a])
 
 
 @jit
@@ -55,7 +58,7 @@ def estimate(g: Record, st: Record, mu_dot: Array, m: int, tau_hat: Array) -> No
     """``τ̂_dis = Υ + Γ μ̇`` (19) into ``tau_hat`` (zero when the observer is off)."""
     on = g["obs_on"] == 1
     for a in range(m):
-        tau_hat[a] = st["ups"][a] + g["obs_gamma"][a] * mu_dot[a] if on else 0.0
+        tau_hat[a] = tau_hat_of(st["ups"][a], g["obs_gamma"][a], mu_dot[a]) if on else 0.0
 
 
 @jit
@@ -95,4 +98,4 @@ def step(
         iw = 0.0  # (Λ̂⁻¹ w)_a = (J M̂⁻¹ Jᵀ w)_a
         for k in range(nv):
             iw += J[a, k] * y[k]
-        st["ups"][a] += Tc * (-g["obs_gamma"][a] * iw - c * ds[a] * s[a])
+        st["ups"][a] = upsilon_step(st["ups"][a], g["obs_gamma"][a], c, iw, ds[a], s[a], Tc)

@@ -152,10 +152,7 @@ def pack_config(run: RunSpec) -> np.void:
     C["controller"]["index"] = spec.index
     C["controller"]["gains"] = run.gains.pack()
     if run.observer_gains is not None:
-        gamma_x, gamma_y, coupling = run.observer_gains.pack()
-        C["observer"]["on"] = 1
-        C["observer"]["Gamma"] = (gamma_x, gamma_y)
-        C["observer"]["coupling"] = coupling
+        run.observer_gains.fill(C["observer"])
     ns = sc.null_space
     null = C["null_space"]
     null["mode"] = NULL_MODES.index(ns.mode)

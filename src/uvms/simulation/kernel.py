@@ -8,7 +8,8 @@ One call simulates one run (:func:`run`), with no Python work and no allocation 
 2. the controller evaluates the nominal task-space model ``Λ̂, N̂_μ, J, P_N`` at the measured state
    (the nominal model knows neither the current nor the disturbance), its sliding variable and
    law, subtracts the observer's estimate, adds the null-space term and saturates;
-3. the observer state Υ advances by explicit Euler over ``T_c`` (eq. 20);
+3. the observer state Υ advances by explicit Euler over ``T_c`` (eq. 20): its law is
+   :mod:`uvms.observers.disturbance` (``init``, ``estimate``, ``step``), inlined here;
 4. the plant advances ``T_c / dt`` RK4 steps under the held command (through the optional
    first-order actuator lag, averaged exactly over each step), the current and the disturbance;
    the true error metrics accumulate at every integration step.
@@ -33,6 +34,7 @@ from uvms.controllers import sat, surface
 from uvms.model.kinematics import end_effector_of, frames_of, jacobian_dot_qdot_of, jacobian_of
 from uvms.model.plant import Record, Vec5, plant
 from uvms.model.task_space import null_projector_entry, task_space_of
+from uvms.observers import disturbance as dob
 from uvms.rng import normal_pair
 from uvms.scenario.trajectories import desired
 from uvms.simulation.effort import highpass_coefficients, highpass_start, highpass_step
@@ -109,9 +111,7 @@ def run(
     g1 = (g[1, 0], g[1, 1], g[1, 2], g[1, 3], g[1, 4], g[1, 5], g[1, 6], g[1, 7])
     obs = C["observer"]
     observer = obs["on"] != 0
-    gam0 = obs["Gamma"][0]
-    gam1 = obs["Gamma"][1]
-    coupling = obs["coupling"]
+    og = dob.gains_of(obs)
     ns = C["null_space"]
     null_mode = ns["mode"]
     null_d = ns["damping"]
@@ -174,8 +174,7 @@ def run(
         eff["tv"][i] = 0.0
     eff["hf2"] = 0.0
     eff["tau2"] = 0.0
-    ups0 = 0.0
-    ups1 = 0.0
+    ups = (0.0, 0.0)  # the observer's state Υ [N]
     rows = 0
     status = STATUS_OK
     e2x = 0.0  # true squared errors at the start of the run, for the trapezoid end correction
@@ -233,10 +232,8 @@ def run(
         th1 = 0.0
         if observer:
             if k == 0:
-                ups0 = -gam0 * mdx  # Υ(0) = −Γ μ̇(0): τ̂_dis(0) = 0
-                ups1 = -gam1 * mdy
-            th0 = ups0 + gam0 * mdx  # (19)
-            th1 = ups1 + gam1 * mdy
+                ups = dob.init(og, (mdx, mdy))  # Υ(0) = −Γ μ̇(0): τ̂_dis(0) = 0
+            th0, th1 = dob.estimate(og, ups, (mdx, mdy))  # (19)
             F0 -= th0  # (17)
             F1 -= th1
         for i in range(5):
@@ -262,13 +259,7 @@ def run(
 
         # 3. Observer, explicit Euler over one control period (eq. 20).
         if observer:
-            det = Lam[0] * Lam[3] - Lam[1] * Lam[2]
-            w0 = F0 + th0 - Nmu[0]
-            w1 = F1 + th1 - Nmu[1]
-            iw0 = (Lam[3] * w0 - Lam[1] * w1) / det
-            iw1 = (-Lam[2] * w0 + Lam[0] * w1) / det
-            ups0 += Tc * (-gam0 * iw0 - coupling * ds0 * s0)
-            ups1 += Tc * (-gam1 * iw1 - coupling * ds1 * s1)
+            ups = dob.step(og, ups, Tc, (F0, F1), (th0, th1), Nmu, Lam, (s0, s1), (ds0, ds1))
 
         # Metrics of the sample: measured error, reaching, total variation, high-frequency share.
         em2 = acc["em2"]
