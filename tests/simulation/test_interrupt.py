@@ -1,8 +1,13 @@
-"""Ctrl-C stops a compiled run within about a second and keeps what it computed."""
+"""Ctrl-C stops a compiled run within about a second and keeps what it computed.
+
+Planar and spatial kernels alike, called from Python (:func:`_sigint_after`, a real SIGINT to this
+process) and from the command line (:func:`_interrupt_cli`, a real SIGINT to a child process).
+"""
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -16,12 +21,91 @@ import pytest
 
 from uvms.errors import SimulationInterrupted
 from uvms.model.plant import pack
-from uvms.scenario import paper
+from uvms.scenario import paper, spatial
 from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve, simulate
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.kernel import run
 from uvms.simulation.log import LOG
 from uvms.simulation.outcome import OUTCOME, STATUS_INTERRUPTED, STATUS_OK
+from uvms.simulation.spatial import simulate_spatial
+
+
+def _sigint_after(seconds: float) -> list[float]:
+    """Send SIGINT to this process in ``seconds``; the list gets the ``perf_counter`` it was sent at."""
+    sent: list[float] = []
+
+    def fire() -> None:
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Timer(seconds, fire).start()
+    return sent
+
+
+WARM_START = """
+import os, signal, sys, warnings
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as a terminal has it, even in a background job
+warm = os.environ.pop("UVMS_TEST_WARM", "")
+if warm:  # load the kernel before the command runs, so that the signal lands inside the run
+    warnings.simplefilter("ignore")
+    exec(warm)
+    warnings.resetwarnings()
+from uvms.cli import app
+app()
+"""
+"""What the child runs: ``uvms`` with SIGINT handled as a terminal has it, after ``$UVMS_TEST_WARM``."""
+
+WARM_PLANAR = (
+    "from uvms.scenario import paper; from uvms.simulation.closed_loop import simulate; "
+    "simulate(paper(duration=0.1), 'csmc')"
+)
+WARM_SPATIAL = (
+    "from uvms.scenario import spatial; from uvms.simulation.spatial import simulate_spatial; "
+    "simulate_spatial(spatial(duration=0.1), 'csmc')"
+)
+
+
+def _interrupt_cli(args: list[str], out: Path, warm: str, wait: float = 2.0) -> tuple[int, str, float]:
+    """Run ``uvms ARGS`` and send it SIGINT ``wait`` s into its run; its code, stderr and latency [s].
+
+    Returned: the exit code, the stderr written after the signal, and the time from the signal to
+    the last line of it (the command's report).
+
+    The child first runs ``warm`` (Python that loads the kernels from the cache), then the command,
+    which makes its ``--out`` folder ``out`` just before its run starts. The latency leaves out the
+    interpreter's exit after the report (about 1.3 s of Numba's and NumPy's teardown under a load
+    of 6 on two cores, with or without an interrupt).
+    """
+    env = dict(os.environ, UVMS_TEST_WARM=warm)
+    child = subprocess.Popen(
+        [sys.executable, "-c", WARM_START, *args], stderr=subprocess.PIPE, text=True, env=env
+    )
+    lines: list[tuple[float, str]] = []
+    assert child.stderr is not None
+    pipe = child.stderr
+    reader = threading.Thread(target=lambda: lines.extend((time.perf_counter(), x) for x in pipe))
+    reader.start()
+    sent = math.inf
+    try:
+        deadline = time.perf_counter() + 600  # a cold compile on a loaded machine
+        while not out.exists():
+            assert child.poll() is None, lines
+            assert time.perf_counter() < deadline, "the command never got ready"
+            time.sleep(0.05)
+        time.sleep(wait)
+        assert child.poll() is None, lines
+        sent = time.perf_counter()
+        child.send_signal(signal.SIGINT)
+        child.wait(timeout=60)
+    finally:
+        if child.poll() is None:  # never leave a run behind
+            child.kill()
+            child.wait()
+        reader.join()
+        pipe.close()
+    after = [(t, x) for t, x in lines if t >= sent]
+    latency = after[-1][0] - sent if after else math.inf
+    return child.returncode, "".join(x for _, x in after), latency
 
 
 def test_a_raised_stop_flag_ends_the_compiled_kernel_as_interrupted_at_once() -> None:
@@ -48,7 +132,7 @@ def test_sigint_sets_the_flag_and_the_call_returns_what_the_kernel_computed() ->
             time.sleep(0.001)
         return n
 
-    threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()
+    _sigint_after(0.2)
     t0 = time.perf_counter()
     steps, interrupted = call_interruptibly(kernel, stop_flag(), 100_000)
     assert interrupted
@@ -66,9 +150,10 @@ def test_an_exception_in_the_kernel_reaches_the_caller() -> None:
 
 def test_simulate_keeps_the_partial_run_on_sigint() -> None:
     simulate(paper(duration=0.1), "csmc")  # compiled (or loaded) before the clock starts
-    threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()
+    sent = _sigint_after(0.5)
     with pytest.raises(SimulationInterrupted) as caught:
         simulate(paper(duration=2000.0), "csmc")
+    assert time.perf_counter() - sent[0] < 1.0
     result = caught.value.result
     assert not result.completed
     assert 0 < result.t_end < 2000
@@ -79,31 +164,9 @@ def test_simulate_keeps_the_partial_run_on_sigint() -> None:
 def test_cli_simulate_stops_within_a_second_and_writes_the_partial_run(tmp_path: Path) -> None:
     simulate(paper(duration=0.1), "csmc")  # warm the compile cache (one kernel for every label)
     out = tmp_path / "run"
-    child = subprocess.Popen(
-        [
-            sys.executable,
-            "-c",
-            "from uvms.cli import app; app()",
-            "simulate",
-            "--duration",
-            "1e4",
-            "--out",
-            str(out),
-        ],
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    deadline = time.perf_counter() + 120
-    while not out.exists():  # --out is made just before the run starts (after the imports)
-        assert child.poll() is None, child.communicate()[1]
-        assert time.perf_counter() < deadline, "the command never started its run"
-        time.sleep(0.05)
-    time.sleep(3.0)  # the kernels load from the cache and the run goes some simulated seconds
-    sent = time.perf_counter()
-    child.send_signal(signal.SIGINT)
-    _, stderr = child.communicate(timeout=30)
-    latency = time.perf_counter() - sent
-    assert child.returncode == 130, stderr
+    args = ["simulate", "--duration", "1e4", "--out", str(out)]
+    code, stderr, latency = _interrupt_cli(args, out, WARM_PLANAR)
+    assert code == 130, stderr
     assert latency < 1.5, latency
     assert "interrupted at t =" in stderr
     assert "written to" in stderr
@@ -116,10 +179,57 @@ def test_release_keeps_the_partial_log_on_sigint() -> None:
     from uvms.simulation import release
 
     release(duration=0.1)  # compiled (or loaded) before the clock starts
-    threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()
+    _sigint_after(0.5)
     t0 = time.perf_counter()
     with pytest.raises(SimulationInterrupted) as caught:
         release(duration=1e5)
     assert time.perf_counter() - t0 < 5.0
     assert 0 < caught.value.time < 1e5
     assert len(caught.value.result.t) > 1
+
+
+# --- the spatial loop ----------------------------------------------------------------------------
+
+
+@pytest.mark.filterwarnings("ignore::uvms.controllers.GainWarning")
+def test_simulate_spatial_keeps_the_partial_run_on_sigint() -> None:
+    simulate_spatial(spatial(duration=0.1), "nftsmc+do")  # compiled (or loaded) before the clock starts
+    sent = _sigint_after(0.5)
+    with pytest.raises(SimulationInterrupted) as caught:
+        simulate_spatial(spatial(duration=2000.0, log_period=0.05), "nftsmc+do")
+    latency = time.perf_counter() - sent[0]
+    assert latency < 1.0, latency
+    result = caught.value.result
+    assert result.status == "interrupted"
+    assert not result.completed
+    assert not result.metrics.completed
+    assert 0 < result.t_end < 2000
+    assert caught.value.time == result.t_end
+    assert len(result.log) == pytest.approx(result.t_end / 0.05, abs=2)  # the rows computed are kept
+    assert result.t[-1] <= result.t_end
+    assert np.all(np.isfinite(result.q_end))
+    assert np.isfinite(result.metrics.rms)
+    assert result.metrics.rms > 0.0
+
+
+def test_cli_spatial_compare_stops_within_a_second_in_one_line(tmp_path: Path) -> None:
+    out = tmp_path / "spatial"
+    args = [
+        "compare",
+        "--scenario",
+        "spatial",
+        "--labels",
+        "csmc",
+        "--duration",
+        "3000",
+        "-q",
+        "--out",
+        str(out),
+    ]
+    code, stderr, latency = _interrupt_cli(args, out, WARM_SPATIAL)
+    assert code == 130, stderr
+    assert latency < 1.0, latency
+    assert len(stderr.splitlines()) == 1, stderr  # not a traceback: one line
+    assert "interrupted at t =" in stderr, stderr
+    t = float(stderr.split("interrupted at t =")[1].split()[0])
+    assert 0.0 < t < 3000.0  # inside the run, not while it loaded

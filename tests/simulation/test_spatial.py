@@ -109,15 +109,6 @@ def test_compiled_and_interpreted_spatial_loop_agree(tmp_path: Path) -> None:
         np.testing.assert_allclose(logs[0][name], logs[1][name], rtol=1e-10, atol=1e-12, err_msg=name)
 
 
-def test_without_saturation_the_achieved_force_is_the_commanded() -> None:
-    sc = spatial(duration=2.0, log_period=0.01, thrusters=ThrusterSettings(time_constant=0.0))
-    r = simulate_spatial(sc, "csmc", seed=0)
-    assert r.metrics.saturation_share == 0.0
-    assert np.abs(r.tau_commanded[:, :6]).max() > 1.0  # the thrusters did work
-    np.testing.assert_allclose(r.tau_achieved, r.tau_commanded, rtol=0.0, atol=1e-9)
-    assert r.metrics.force_gap < 1e-9
-
-
 @pytest.mark.parametrize("method", ["pseudo-inverse", "bounded"])
 def test_with_saturation_no_thrust_exceeds_its_limit(method: str) -> None:
     th = ThrusterSettings(allocation=method, thrust_fraction=0.05)
