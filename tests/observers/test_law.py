@@ -45,6 +45,15 @@ def _pair(a: np.ndarray) -> tuple[float, float]:
     return (float(a[0]), float(a[1]))
 
 
+def _planar_step(
+    c: dict[str, np.ndarray], g: dob.Gains, tau_hat: tuple[float, float], F: np.ndarray
+) -> tuple[float, float]:
+    """One step of the planar observer from the case's Υ, under the force ``F``."""
+    return dob.step(
+        g, _pair(c["ups"]), TC, _pair(F), tau_hat, c["N"], c["Lam"].ravel(), _pair(c["s"]), _pair(c["ds"])
+    )
+
+
 @pytest.mark.parametrize("coupling", [0.0, 1.0])
 @pytest.mark.parametrize("seed", range(5))
 def test_the_planar_step_is_eq_20_by_explicit_euler(seed: int, coupling: float) -> None:
@@ -52,32 +61,12 @@ def test_the_planar_step_is_eq_20_by_explicit_euler(seed: int, coupling: float) 
     g = (c["gamma"][0], c["gamma"][1], coupling)
     tau_hat = dob.estimate(g, _pair(c["ups"]), _pair(c["mu_dot"]))
     np.testing.assert_array_equal(tau_hat, c["ups"] + c["gamma"] * c["mu_dot"])  # (19)
-    got = dob.step(
-        g,
-        _pair(c["ups"]),
-        TC,
-        _pair(c["F"]),
-        tau_hat,
-        c["N"],
-        c["Lam"].ravel(),
-        _pair(c["s"]),
-        _pair(c["ds"]),
-    )
+    got = _planar_step(c, g, tau_hat, c["F"])
     w = c["F"] + np.array(tau_hat) - c["N"]
     want = c["ups"] + TC * (-c["gamma"] * np.linalg.solve(c["Lam"], w) - coupling * c["ds"] * c["s"])
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
     if coupling == 0.0:  # the coupling term is there only when asked for
-        with_it = dob.step(
-            (*g[:2], 1.0),
-            _pair(c["ups"]),
-            TC,
-            _pair(c["F"]),
-            tau_hat,
-            c["N"],
-            c["Lam"].ravel(),
-            _pair(c["s"]),
-            _pair(c["ds"]),
-        )
+        with_it = _planar_step(c, (*g[:2], 1.0), tau_hat, c["F"])
         np.testing.assert_allclose(np.subtract(with_it, got), -TC * c["ds"] * c["s"], rtol=1e-9)
 
 
@@ -119,9 +108,7 @@ def test_the_planar_and_spatial_observers_run_one_law(seed: int) -> None:
     sob.step(
         g_sp, st, TC, F, tau_sp, c["N"], c["J"], c["Y"], c["s"], c["ds"], 2, nv, np.zeros(2), np.zeros(nv)
     )
-    planar = dob.step(
-        g, _pair(c["ups"]), TC, _pair(F), tau_pl, c["N"], c["Lam"].ravel(), _pair(c["s"]), _pair(c["ds"])
-    )
+    planar = _planar_step(c, g, tau_pl, F)
     # The two differ only in how Λ̂⁻¹ w is formed (J M̂⁻¹ Jᵀ w against the 2 × 2 inverse): rounding.
     np.testing.assert_allclose(st["ups"][:2], planar, rtol=1e-11, atol=1e-11)
     assert not np.allclose(planar, c["ups"], rtol=1e-3)  # the step moved Υ: the check has teeth

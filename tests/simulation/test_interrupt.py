@@ -214,18 +214,8 @@ def test_simulate_spatial_keeps_the_partial_run_on_sigint() -> None:
 
 def test_cli_spatial_compare_stops_within_a_second_in_one_line(tmp_path: Path) -> None:
     out = tmp_path / "spatial"
-    args = [
-        "compare",
-        "--scenario",
-        "spatial",
-        "--labels",
-        "csmc",
-        "--duration",
-        "3000",
-        "-q",
-        "--out",
-        str(out),
-    ]
+    command = ["compare", "--scenario", "spatial", "--labels", "csmc"]
+    args = [*command, "--duration", "3000", "-q", "--out", str(out)]
     code, stderr, latency = _interrupt_cli(args, out, WARM_SPATIAL)
     assert code == 130, stderr
     assert latency < 1.0, latency
