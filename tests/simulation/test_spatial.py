@@ -19,6 +19,7 @@ from uvms.scenario import spatial
 from uvms.scenario.spatial_scenario import SensorNoise, ThrusterSettings
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.interrupt import stop_flag
+from uvms.simulation.orientation import rpy_quaternion
 from uvms.simulation.spatial import pack_spatial, resolve_spatial, simulate_spatial
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -39,10 +40,51 @@ def _no_gain_warning() -> None:
 
 
 def test_a_task_dimension_the_loop_cannot_provide_is_refused() -> None:
-    with pytest.raises(Invalid, match=r"task_dim = 6: must be 2 \(x, y\) or 3 \(position\); a pose task"):
-        spatial(task_dim=6)
-    with pytest.raises(Invalid, match=r"task_dim = 4"):
+    with pytest.raises(Invalid, match=r"task_dim = 4: must be 2 \(x, y\), 3 \(position\) or 6 \(pose\)"):
         spatial(task_dim=4)
+    assert spatial(task_dim=6).task_dim == 6
+
+
+def test_a_pose_task_the_model_cannot_provide_is_refused() -> None:
+    """The planar paper system (x, y, ψ and two joints: 5 DOFs) has no pose to control."""
+    with pytest.raises(
+        Invalid,
+        match=r"task_dim = 6: must be at most what the model provides: 'paper-planar' has a planar base "
+        r"and 5 degrees of freedom; a pose \(6\) needs a free base",
+    ):
+        spatial(model="paper-planar", task_dim=6)
+
+
+def test_pose_settings_out_of_place_are_refused() -> None:
+    with pytest.raises(Invalid, match=r"orientation = \[0\.0, 0\.0, 0\.1\]: is the pose task's"):
+        spatial(orientation=(0.0, 0.0, 0.1))
+    with pytest.raises(Invalid, match=r"orientation = .*: must be a list of 3 finite numbers"):
+        spatial(task_dim=6, orientation=(0.0, 0.1))
+    with pytest.raises(ValueError, match=r"orientation_gains = \{'K': 3\.0\}: only a pose task"):
+        resolve_spatial(spatial(), "csmc", orientation_gains={"K": 3.0})
+
+
+def test_gains_of_the_wrong_length_for_a_pose_task_name_the_field() -> None:
+    sc = spatial(task_dim=6)
+    with pytest.raises(ValueError, match=r"gains\.csmc\.K = \[1\.0, 2\.0, 3\.0\]: must be one number or 6"):
+        resolve_spatial(sc, "csmc", gains={"K": [1.0, 2.0, 3.0]})
+    with pytest.raises(
+        ValueError, match=r"orientation_gains\.ctc\.kp = \[1\.0, 2\.0\]: must be one number or 3"
+    ):
+        resolve_spatial(sc, "ctc", orientation_gains={"kp": [1.0, 2.0]})
+    with pytest.raises(ValueError, match=r"orientation_gains\.ntsmc\.p: not a per-axis gain of NTSMCGains"):
+        resolve_spatial(sc, "ntsmc", orientation_gains={"p": 7})
+    with pytest.raises(ValueError, match=r"observer_gamma = \[1\.0, 2\.0, 3\.0\]: must be one number or 6"):
+        resolve_spatial(sc, "nftsmc+do", observer_gamma=[1.0, 2.0, 3.0])
+
+
+def test_a_pose_task_packs_the_position_and_the_orientation_gains() -> None:
+    sc = spatial(task_dim=6)
+    run = resolve_spatial(sc, "csmc", gains={"lam": 3.0}, orientation_gains={"K": [4.0, 5.0, 6.0]})
+    np.testing.assert_array_equal(run.gains[:, 0], [2.0, 2.0, 2.0, 4.0, 5.0, 6.0])  # K
+    np.testing.assert_array_equal(run.gains[:, 2], [3.0] * 6)  # λ given for every axis
+    np.testing.assert_array_equal(resolve_spatial(sc, "nftsmc+do").gamma, (1.0, 15.0, 25.0, 3.0, 0.2, 0.0005))
+    assert resolve_spatial(spatial(), "nftsmc+do").gamma.tolist() == [1.0, 15.0, 25.0]
 
 
 def test_gains_of_the_wrong_length_name_the_field() -> None:
@@ -92,21 +134,77 @@ import numpy as np
 warnings.simplefilter("ignore")
 from uvms.scenario import spatial
 from uvms.simulation.spatial import simulate_spatial
-r = simulate_spatial(spatial(duration=0.1, log_period=0.01), "nftsmc+do", seed=2)
+m = int(sys.argv[2])
+r = simulate_spatial(spatial(duration=0.1, log_period=0.01, task_dim=m), "nftsmc+do", seed=2)
 np.save(sys.argv[1], r.log)
 """
 
 
-def test_compiled_and_interpreted_spatial_loop_agree(tmp_path: Path) -> None:
+@pytest.mark.parametrize("m", [3, 6])
+def test_compiled_and_interpreted_spatial_loop_agree(tmp_path: Path, m: int) -> None:
     logs = []
     for disable in ("0", "1"):
         env = dict(os.environ, NUMBA_DISABLE_JIT=disable)
         path = tmp_path / f"log{disable}.npy"
-        subprocess.run([sys.executable, "-c", SCRIPT, str(path)], env=env, cwd=ROOT, check=True)
+        subprocess.run([sys.executable, "-c", SCRIPT, str(path), str(m)], env=env, cwd=ROOT, check=True)
         logs.append(np.load(path))
+    assert np.abs(logs[0]["e"][:, m - 1]).max() > 0.0
     assert logs[0].size == 10
     for name in logs[0].dtype.names:
         np.testing.assert_allclose(logs[0][name], logs[1][name], rtol=1e-10, atol=1e-12, err_msg=name)
+
+
+def _rotation(q: np.ndarray) -> np.ndarray:
+    from uvms.model.spatial import quat_rotation
+
+    return np.array(quat_rotation(*q)).reshape(3, 3)
+
+
+@pytest.mark.parametrize("label", ["csmc", "ctc"])
+def test_the_pose_loop_holds_a_constant_orientation_while_tracking_the_helix(label: str) -> None:
+    """No noise, current, disturbance or model error: the end-effector keeps its initial orientation.
+
+    The oracle is the true end-effector's orientation from the logged q (Multibody's kinematics,
+    not the kernel's), against the initial one, next to the same run on a position task, which
+    lets it turn.
+    """
+    mb = uvms.Multibody(spatial().spec())
+    turn = {}
+    for m in (3, 6):
+        sc = spatial(task_dim=m, duration=8.0, log_period=0.05, uncertainty=0.0, **QUIET)
+        r = simulate_spatial(sc, label, seed=0)
+        assert r.completed
+        R0 = mb.frame_pose(r.q[0], "end_effector")[0]
+        angles = []
+        for q in r.q:
+            Rt = mb.frame_pose(q, "end_effector")[0]
+            angles.append(np.degrees(np.arccos(np.clip((np.trace(R0.T @ Rt) - 1) / 2, -1, 1))))
+        turn[m] = max(angles)
+        if m == 6:
+            assert r.metrics.rms < 2e-3  # still on the helix [m]
+            assert turn[m] < 0.1, turn
+            assert r.metrics.max_orientation_deg == pytest.approx(turn[m], abs=0.02)
+            assert r.metrics.rms_orientation_deg < 0.05
+    assert turn[3] > 5.0, turn  # without the orientation rows the end-effector turns
+
+
+def test_the_pose_loop_turns_to_a_given_orientation() -> None:
+    """A desired orientation 20° in yaw from the initial one (roll, pitch, yaw in the earth frame)."""
+    mb = uvms.Multibody(spatial().spec())
+    sc0 = spatial(task_dim=6)
+    q0 = pack_spatial(resolve_spatial(sc0, "ctc"))[0][0]["q0"][:11]
+    R0 = mb.frame_pose(q0, "end_effector")[0]
+    yaw0 = np.arctan2(R0[1, 0], R0[0, 0])
+    pitch0 = -np.arcsin(R0[2, 0])
+    roll0 = np.arctan2(R0[2, 1], R0[2, 2])
+    target = (float(roll0), float(pitch0), float(yaw0 + np.radians(20.0)))
+    sc = spatial(task_dim=6, orientation=target, duration=6.0, uncertainty=0.0, **QUIET)
+    r = simulate_spatial(sc, "ctc", seed=0)
+    Rd = _rotation(np.array(rpy_quaternion(*target)))
+    Rt = mb.frame_pose(r.q[-1], "end_effector")[0]
+    final = np.degrees(np.arccos(np.clip((np.trace(Rd.T @ Rt) - 1) / 2, -1, 1)))
+    assert r.metrics.max_orientation_deg == pytest.approx(20.0, abs=0.5)  # it started 20° away
+    assert final < 0.2
 
 
 def test_without_saturation_the_achieved_force_is_the_commanded() -> None:

@@ -38,7 +38,7 @@ from uvms.fields import to_dict as _to_dict
 from uvms.fields.messages import fail
 from uvms.fields.shapes import Optional, Shape
 from uvms.models import PRESETS, ModelSpec, load_file, preset
-from uvms.models.spec import Inertia
+from uvms.models.spec import THRUSTER_DOFS, Inertia
 from uvms.params import UNCERTAINTY_MODELS
 from uvms.scenario.paths import PATH_KINDS, SpatialPath
 
@@ -46,6 +46,8 @@ __all__ = [
     "ALLOCATION_METHODS",
     "SPATIAL_GAINS",
     "SPATIAL_OBSERVER_GAMMA",
+    "SPATIAL_OBSERVER_GAMMA_ORIENTATION",
+    "SPATIAL_ORIENTATION_GAINS",
     "TASK_DIMENSIONS",
     "SensorNoise",
     "SpatialScenario",
@@ -54,9 +56,10 @@ __all__ = [
     "spatial",
 ]
 
-TASK_DIMENSIONS = (2, 3)
-"""The task dimensions the spatial loop runs: 2 (the end-effector's x, y) and 3 (its position).
-A pose task (m = 6, with a quaternion orientation error) is not built yet and is refused."""
+TASK_DIMENSIONS = (2, 3, 6)
+"""The task dimensions the spatial loop runs: 2 (the end-effector's x, y), 3 (its position) and 6
+(its pose: the position and the orientation, with the quaternion error of
+:mod:`uvms.simulation.orientation`; rows ``[p; ω]``, earth frame)."""
 ALLOCATION_METHODS = ("pseudo-inverse", "bounded")
 
 
@@ -92,11 +95,29 @@ system. A switching gain K below the task-space disturbance per unit of task ine
 0.75 m/s² on x here, where Λ̂ is 0.2 kg) loses the sliding mode: K = 0.5 gave 10-40 cm errors;
 K = 4 halves the error of the observer-less laws and doubles their chattering.
 """
+SPATIAL_ORIENTATION_GAINS: Mapping[str, Mapping[str, Any]] = {
+    "csmc": {"K": 2.0, "Phi": 0.05, "lam": 2.0},
+    "ntsmc": {"K": 2.0, "Phi": 0.05},
+    "nftsmc": {"K": 2.0, "Phi": 0.05},
+    "ctc": {"kp": 36.0, "kd": 12.0},
+}
+"""The default gains of each controller on the orientation rows (3-5) of a pose task (m = 6).
+
+Rows 0-2 take :data:`SPATIAL_GAINS`; a gain given to the run for every axis overrides both, and
+``orientation_gains`` (:func:`uvms.simulation.spatial.resolve_spatial`) overrides these alone. K
+is a rate of the angular acceleration [rad/s²], Φ a boundary layer on ``s`` [rad/s], λ [1/s].
+"""
 SPATIAL_OBSERVER_GAMMA = (1.0, 15.0, 25.0)
 """Γ of the observer on the spatial scenario [kg/s] per task axis (x, y, z): the task inertia Λ̂
 at the initial posture is about (0.21, 3.9, 6.1) kg on the diagonal (the arm moves the end-effector
 along x lightly), so the bandwidths Γ/Λ̂ are about 4-5 rad/s on every axis and Γ T_c / Λ̂ about
 0.05 at the 10 ms control period (explicit Euler needs it well below 1)."""
+SPATIAL_OBSERVER_GAMMA_ORIENTATION = (3.0, 0.2, 0.0005)
+"""Γ of the observer on the orientation rows (3-5, ω_x, ω_y, ω_z, earth frame) of a pose task
+[kg m²/s]: the angular task inertia at the initial posture is about (0.80, 0.038, 1e-4) kg m² on the
+diagonal (roll is the vehicle's alone; yaw about the vertical is the wrist's, 1e-4 kg m²), so the
+bandwidths Γ/Λ̂ are about 4-5 rad/s as on the position rows. Γ = 0.05 on ω_z (Γ T_c / Λ̂ = 5) made
+the explicit Euler step unstable within 0.1 s."""
 
 
 @dataclass(frozen=True)
@@ -255,8 +276,22 @@ class SpatialScenario:
     task_dim: Annotated[
         int,
         Number(integer=True),
-        Doc("Task dimension m: 3 = the end-effector's position, 2 = its x, y (6, the pose, is refused)"),
+        Doc(
+            "Task dimension m: 3 = the end-effector's position, 2 = its x, y, 6 = its pose (position and "
+            "orientation, the quaternion error; rows [p; ω] in the earth frame)"
+        ),
     ] = 3
+    orientation: Annotated[
+        tuple[float, float, float] | None,
+        Optional(Vector(3, FINITE)),
+        Doc(
+            "Desired orientation of the end-effector frame for a pose task (task_dim = 6): roll, pitch, "
+            "yaw in the earth frame (R = Rz Ry Rx), held constant (zero angular velocity); leave it out "
+            "for the frame's orientation at the initial state",
+            "rad",
+            example=(0.0, 0.0, 0.0),
+        ),
+    ] = None
     path: Annotated[str, OneOf(tuple(PATH_KINDS)), Doc("The end-effector's path: helix or lemniscate")] = (
         "helix"
     )
@@ -374,10 +409,12 @@ class SpatialScenario:
         check(self)
         problems: list[Problem] = []
         if self.task_dim not in TASK_DIMENSIONS:
-            rule = "must be 2 (x, y) or 3 (position)"
-            if self.task_dim == 6:
-                rule += "; a pose task (6) is not supported yet"
+            rule = "must be 2 (x, y), 3 (position) or 6 (pose)"
             problems.append(Problem(("task_dim",), show(self.task_dim), rule))
+        if self.orientation is not None and self.task_dim != 6:
+            problems.append(
+                Problem(("orientation",), show(self.orientation), "is the pose task's (task_dim = 6) alone")
+            )
         try:
             SpatialPath(self.path, dict(self.path_params))
         except ValueError as exc:
@@ -394,6 +431,17 @@ class SpatialScenario:
         if problems:
             raise Invalid(problems, type(self).__name__)
         spec = self.spec()  # the model must load, and hold the frame and the joints
+        nv = len(THRUSTER_DOFS[spec.base.joint]) + len(spec.bodies) - 1  # the base's DOFs and the joints
+        if self.task_dim > nv or (self.task_dim == 6 and spec.base.joint != "free"):
+            raise refuse(
+                self,
+                Problem(
+                    ("task_dim",),
+                    show(self.task_dim),
+                    f"must be at most what the model provides: {spec.name!r} has a {spec.base.joint} base "
+                    f"and {nv} degrees of freedom; a pose (6) needs a free base",
+                ),
+            )
         names = spec.frame_names()
         if self.end_effector not in names:
             raise refuse(

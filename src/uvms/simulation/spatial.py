@@ -20,7 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms.controllers import REGISTRY
-from uvms.controllers.base import axis_values, pack_axes
+from uvms.controllers.base import axis_values, pack_axes, per_axis_fields
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.model.multibody.system import TASK_ROWS
 from uvms.model.multibody.tables import Tables, compile_spec, work_array
@@ -32,6 +32,8 @@ from uvms.rng import seed_state
 from uvms.scenario.spatial_scenario import (
     SPATIAL_GAINS,
     SPATIAL_OBSERVER_GAMMA,
+    SPATIAL_OBSERVER_GAMMA_ORIENTATION,
+    SPATIAL_ORIENTATION_GAINS,
     SpatialScenario,
     perturbed_spec,
 )
@@ -39,6 +41,7 @@ from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
 from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
+from uvms.simulation.orientation import rpy_quaternion
 
 __all__ = [
     "SpatialMetrics",
@@ -80,13 +83,18 @@ def resolve_spatial(
     seed: int = 0,
     gains: Mapping[str, Any] | None = None,
     observer_gamma: float | Sequence[float] | None = None,
+    orientation_gains: Mapping[str, Any] | None = None,
 ) -> SpatialRun:
     """Check the label, the gains (per axis, length m) and the seed; fill in the defaults.
 
     ``gains`` maps the controller's gain names to one number (every axis) or m numbers; names it
     leaves out take :data:`~uvms.scenario.spatial_scenario.SPATIAL_GAINS`, then the gains type's defaults.
-    ``observer_gamma``: Γ [kg/s], one number or m (default
-    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`).
+    On a pose task (m = 6) the defaults of the orientation rows (3-5) are
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS`, and ``orientation_gains``
+    (one number or 3 per name) sets those rows alone, after ``gains``; for m < 6 it is refused.
+    ``observer_gamma``: Γ [kg/s; kg m²/s on the orientation rows], one number or m (default
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION`).
     """
     if not isinstance(scenario, SpatialScenario):
         raise ValueError(f"scenario = {scenario!r}: must be a SpatialScenario")
@@ -94,19 +102,62 @@ def resolve_spatial(
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
     m = scenario.task_dim
-    values = dict(SPATIAL_GAINS.get(controller, {}))
+    values = _default_gains(controller, m)
+    for name, given in (("gains", gains), ("orientation_gains", orientation_gains)):
+        if given is not None and not isinstance(given, Mapping):
+            raise ValueError(f"{name} = {given!r}: must be a mapping of gain names to values")
+    if orientation_gains is not None and m != 6:
+        raise ValueError(
+            f"orientation_gains = {dict(orientation_gains)!r}: only a pose task (task_dim = 6) has "
+            f"orientation rows; this task has task_dim = {m}"
+        )
     if gains is not None:
-        if not isinstance(gains, Mapping):
-            raise ValueError(f"gains = {gains!r}: must be a mapping of gain names to values")
         values.update(gains)
+    if orientation_gains is not None:
+        where = f"orientation_gains.{controller}"
+        known = per_axis_fields(REGISTRY[controller].gains)
+        for name, value in orientation_gains.items():
+            if name not in known:
+                raise ValueError(
+                    f"{where}.{name}: not a per-axis gain of {REGISTRY[controller].gains.__name__} "
+                    f"(it has {', '.join(known)})"
+                )
+            rows = axis_values(
+                values.get(name, _type_default(controller, name)), m, f"gains.{controller}.{name}"
+            )
+            values[name] = (*rows[:3], *axis_values(value, 3, f"{where}.{name}"))
     packed = pack_axes(REGISTRY[controller].gains, values, m, f"gains.{controller}")
     gamma = np.zeros(m)
     if observer == "do":
-        g = SPATIAL_OBSERVER_GAMMA[:m] if observer_gamma is None else observer_gamma
+        default = (
+            (*SPATIAL_OBSERVER_GAMMA, *SPATIAL_OBSERVER_GAMMA_ORIENTATION)
+            if m == 6
+            else SPATIAL_OBSERVER_GAMMA
+        )
+        g = default[:m] if observer_gamma is None else observer_gamma
         gamma = np.array([DOGains(Gamma=x).Gamma[0] for x in axis_values(g, m, "observer_gamma")])
     elif observer_gamma is not None:
         raise ValueError(f"observer_gamma given for a label without an observer ({label!r})")
     return SpatialRun(scenario, controller, observer, packed, gamma, int(seed))
+
+
+def _type_default(controller: str, name: str) -> Any:
+    """The gains type's own default of a per-axis gain (its first axis: the defaults are alike)."""
+    value = getattr(REGISTRY[controller].gains(), name)
+    return value[0] if isinstance(value, tuple) else value
+
+
+def _default_gains(controller: str, m: int) -> dict[str, Any]:
+    """The scenario's default gains: one value per name, or on a pose task 3 position + 3 orientation."""
+    values = dict(SPATIAL_GAINS.get(controller, {}))
+    if m != 6:
+        return values
+    orient = SPATIAL_ORIENTATION_GAINS.get(controller, {})
+    for name in set(values) | set(orient):
+        p = values.get(name, _type_default(controller, name))
+        o = orient.get(name, _type_default(controller, name))
+        values[name] = (p, p, p, o, o, o)
+    return values
 
 
 def controller_model(scenario: SpatialScenario, seed: int) -> ModelSpec:
@@ -146,6 +197,25 @@ def _trimmed(model: Tables, true: Tables) -> Tables:
     bodies["buoyancy"] = true.bodies["buoyancy"]
     bodies.setflags(write=False)
     return Tables(model.info, bodies, model.frames, model.frame_index)
+
+
+def desired_orientation(scenario: SpatialScenario, tables: Tables, q0: Array) -> Array:
+    """The pose task's desired orientation ``Q_d = (w, x, y, z)`` of the end-effector frame (earth frame).
+
+    ``scenario.orientation`` (roll, pitch, yaw [rad], ``R = R_z R_y R_x``) if set, else the frame's
+    orientation at the initial state ``q0``. The kernel reads it only when ``task_dim = 6``.
+    """
+    from uvms.model.multibody import algorithms as A
+    from uvms.simulation.orientation import rotation_quaternion
+
+    if scenario.orientation is not None:
+        return np.array(rpy_quaternion(*scenario.orientation))
+    work = work_array(tables)
+    A.kinematics(tables.info, tables.bodies, work, q0)
+    R = np.empty((3, 3))
+    p = np.empty(3)
+    A.frame_pose(tables.bodies, tables.frames, work, tables.frame_index[scenario.end_effector], R, p)
+    return np.array(rotation_quaternion(R))
 
 
 def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
@@ -189,6 +259,7 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     kind, params = sc.path_spec().pack()
     c["path_kind"] = kind
     c["path"] = params
+    c["orient_d"] = desired_orientation(sc, true, q0)
     c["control"] = 1
     c["ctrl"] = REGISTRY[run.controller].index
     c["gains"][:m] = run.gains
@@ -236,11 +307,11 @@ class SpatialMetrics:
     """What a spatial run measured (the true state, at every RK4 step)."""
 
     rms: float
-    """RMS of the norm of the task error, ``sqrt(∫ ‖e‖² dt / T)`` [m]."""
+    """RMS of the norm of the task's position error, ``sqrt(∫ ‖e_p‖² dt / T)`` [m]."""
     rms_axes: tuple[float, ...]
-    """RMS of each task axis' error [m]."""
+    """RMS of each task axis' error [m; rad on a pose task's orientation rows, of ``e_o``]."""
     e_max: float
-    """Largest ‖e‖ [m]."""
+    """Largest ‖e_p‖ of the position error [m]."""
     thrust_energy: float
     """``∫ Σ T_i² dt`` [N² s] over the thrusters."""
     saturation_share: float
@@ -258,6 +329,11 @@ class SpatialMetrics:
     completed: bool
     saturated: bool
     """Whether ``saturation_share`` exceeds the scenario's ``thrusters.saturation_warning``."""
+    rms_orientation_deg: float | None = None
+    """Pose task (m = 6): RMS of the angle θ between the end-effector's and the desired orientation,
+    ``sqrt(∫ θ² dt / T)`` [deg] (:func:`~uvms.simulation.orientation.rotation_angle`); else None."""
+    max_orientation_deg: float | None = None
+    """Pose task: the largest θ [deg]; else None."""
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-typed form."""
@@ -328,7 +404,7 @@ class SpatialResult:
 
     @property
     def error(self) -> Array:
-        """Logged true task error, rows × m [m]."""
+        """Logged true task error, rows × m [m; rad for a pose task's ``e_o``, rows 3-5]."""
         return np.asarray(self.log["e"][:, : self.run.scenario.task_dim])
 
     @property
@@ -396,8 +472,9 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
     T = max(float(o["t_end"]), 1e-300)
     e2 = o["e2"][:m]
     sat_share = float(o["sat_time"]) / T
+    pose = m == 6
     metrics = SpatialMetrics(
-        rms=math.sqrt(float(e2.sum()) / T),
+        rms=math.sqrt(float(e2[: min(m, 3)].sum()) / T),
         rms_axes=tuple(float(math.sqrt(x / T)) for x in e2),
         e_max=float(o["e_max"]),
         thrust_energy=float(o["thrust_energy"]),
@@ -409,6 +486,8 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
         force_gap=float(o["force_gap"]),
         completed=status == 0,
         saturated=sat_share > sc.thrusters.saturation_warning,
+        rms_orientation_deg=math.degrees(math.sqrt(float(o["rot2"]) / T)) if pose else None,
+        max_orientation_deg=math.degrees(float(o["rot_max"])) if pose else None,
     )
     result = SpatialResult(
         run=run,
@@ -434,6 +513,7 @@ def simulate_spatial(
     seed: int = 0,
     gains: Mapping[str, Any] | None = None,
     observer_gamma: float | Sequence[float] | None = None,
+    orientation_gains: Mapping[str, Any] | None = None,
 ) -> SpatialResult:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
 
@@ -445,5 +525,12 @@ def simulate_spatial(
     if scenario is None:
         scenario = SpatialScenario()
     return run_spatial(
-        resolve_spatial(scenario, label, seed=seed, gains=gains, observer_gamma=observer_gamma)
+        resolve_spatial(
+            scenario,
+            label,
+            seed=seed,
+            gains=gains,
+            observer_gamma=observer_gamma,
+            orientation_gains=orientation_gains,
+        )
     )

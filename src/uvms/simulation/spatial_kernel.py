@@ -55,6 +55,7 @@ from uvms.observers import spatial as obs
 from uvms.rng import normal_pair
 from uvms.scenario.paths import SLOTS as PATH_SLOTS
 from uvms.scenario.paths import desired3
+from uvms.simulation.orientation import orientation_error, quat_mul, rotation_angle, rotation_quaternion
 
 __all__ = ["CONFIG", "LOG", "MAX_NQ", "MAX_NV", "MAX_THRUSTERS", "OUT", "STATUS", "compose", "run"]
 
@@ -118,12 +119,13 @@ TASK = np.dtype(
     [
         ("frame", np.int64),  # the end-effector frame's index in the model's frames
         ("m", np.int64),
-        ("rows", np.int64, (MAX_AXES,)),  # rows of [ṗ; ω] the task holds
+        ("rows", np.int64, (MAX_AXES,)),  # rows of [ṗ; ω] the task holds (earth frame)
         ("path_kind", np.int64),
         ("path", np.float64, (PATH_SLOTS,)),
+        ("orient_d", np.float64, (4,)),  # desired orientation Q_d (w, x, y, z), frame → earth (m = 6)
     ]
 )
-"""The task: frame, rows and desired path."""
+"""The task: frame, rows, desired path and (pose task) desired orientation."""
 
 CONTROLLER = np.dtype(
     [
@@ -177,8 +179,10 @@ OUT = np.dtype(
         ("rows", np.int64),  # log rows written
         ("q_end", np.float64, (MAX_NQ,)),
         ("v_end", np.float64, (MAX_NV,)),
-        ("e2", np.float64, (MAX_AXES,)),  # ∫ e_a² dt, true task error per axis [m² s]
-        ("e_max", np.float64),  # max ‖e‖ [m]
+        ("e2", np.float64, (MAX_AXES,)),  # ∫ e_a² dt, true task error per axis [m² s; rad² s]
+        ("e_max", np.float64),  # max ‖e‖ of the position rows [m]
+        ("rot2", np.float64),  # ∫ θ² dt, θ the true orientation error's angle (m = 6) [rad² s]
+        ("rot_max", np.float64),  # max θ [rad]
         ("thrust_energy", np.float64),  # ∫ Σ T_i² dt [N² s]
         ("sat_time", np.float64),  # time with any thruster at its limit [s]
         ("effort_sat_time", np.float64),  # time with any joint torque at its limit [s]
@@ -229,18 +233,6 @@ WORK = compose(
 
 
 @jit_inline
-def _quat_mul(
-    a0: float, a1: float, a2: float, a3: float, b0: float, b1: float, b2: float, b3: float
-) -> tuple[float, float, float, float]:
-    return (
-        a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
-        a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
-        a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
-        a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0,
-    )
-
-
-@jit_inline
 def _exp_half(x: float, y: float, z: float) -> tuple[float, float, float, float]:
     """The unit quaternion ``exp([x, y, z]/2)`` of a rotation vector [rad]."""
     angle = math.sqrt(x * x + y * y + z * z)
@@ -264,7 +256,7 @@ def integrate(base: int, nq: int, nv: int, q: Array, v: Array, dt: float, out: A
     out[1] = q[1] + (R10 * v[0] + R11 * v[1] + R12 * v[2]) * dt
     out[2] = q[2] + (R20 * v[0] + R21 * v[1] + R22 * v[2]) * dt
     d0, d1, d2, d3 = _exp_half(v[3] * dt, v[4] * dt, v[5] * dt)
-    a0, a1, a2, a3 = _quat_mul(w, x, y, z, d0, d1, d2, d3)
+    a0, a1, a2, a3 = quat_mul(w, x, y, z, d0, d1, d2, d3)
     m = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3)
     out[3] = a0 / m
     out[4] = a1 / m
@@ -368,7 +360,7 @@ def _measure(
         qm[1] += qs[1] * z1
         qm[2] += qs[2] * z2
         d0, d1, d2, d3 = _exp_half(qs[3] * z3, qs[4] * z4, qs[5] * z5)
-        a0, a1, a2, a3 = _quat_mul(q[3], q[4], q[5], q[6], d0, d1, d2, d3)
+        a0, a1, a2, a3 = quat_mul(q[3], q[4], q[5], q[6], d0, d1, d2, d3)
         qm[3] = a0
         qm[4] = a1
         qm[5] = a2
@@ -425,7 +417,7 @@ def _null_command(
         dev[0] = R00 * dx + R10 * dy + R20 * dz
         dev[1] = R01 * dx + R11 * dy + R21 * dz
         dev[2] = R02 * dx + R12 * dy + R22 * dz
-        e0, e1, e2, e3 = _quat_mul(r[3], -r[4], -r[5], -r[6], w, x, y, z)
+        e0, e1, e2, e3 = quat_mul(r[3], -r[4], -r[5], -r[6], w, x, y, z)
         sg = 2.0 if e0 >= 0.0 else -2.0
         dev[3] = sg * e1
         dev[4] = sg * e2
@@ -558,6 +550,9 @@ def run(
     mean_gain = c["mean_gain"]
     kind = c["path_kind"]
     path = c["path"]
+    pose = m == 6  # rows 3-5 are ω: the orientation error of uvms.simulation.orientation
+    n_pos = min(m, 3)  # the position rows (0-2) come first
+    qd = c["orient_d"]
     # Work arrays, once before the loop.
     q = c["q0"][:nq].copy()
     v = c["v0"][:nv].copy()
@@ -598,9 +593,12 @@ def run(
     T = np.zeros(nt)
     T_step = np.zeros(nt)
     et = np.empty(m)
+    eo = np.zeros(3)  # measured orientation error e_o [rad] (m = 6)
 
     o["status"] = 0
     o["e_max"] = 0.0
+    o["rot2"] = 0.0
+    o["rot_max"] = 0.0
     o["thrust_energy"] = 0.0
     o["sat_time"] = 0.0
     o["effort_sat_time"] = 0.0
@@ -630,6 +628,9 @@ def run(
             break
         A.frame_pose(m_bodies, m_frames, m_work, f_ee, Rw, pw)
         d = desired3(kind, path, t)
+        if pose:
+            w0, w1, w2, w3 = rotation_quaternion(Rw)
+            eo[0], eo[1], eo[2], _ = orientation_error(qd[0], qd[1], qd[2], qd[3], w0, w1, w2, w3)
         for a in range(m):
             sm = 0.0
             for i in range(nv):
@@ -641,9 +642,14 @@ def run(
         for a in range(m):
             r = rows[a]
             g = (G[a, 0], G[a, 1], G[a, 2], G[a, 3], G[a, 4], G[a, 5], G[a, 6], G[a, 7])
-            e[a] = d[r] - pw[r]
-            s[a], eq, ds[a] = surface(ctrl, g, e[a], d[3 + r] - mu_dot[a])
-            acc[a] = d[6 + r] + eq + g[0] * sat(s[a], g[1])
+            if r < 3:
+                e[a] = d[r] - pw[r]
+                s[a], eq, ds[a] = surface(ctrl, g, e[a], d[3 + r] - mu_dot[a])
+                acc[a] = d[6 + r] + eq + g[0] * sat(s[a], g[1])
+            else:  # ω_d = ω̇_d = 0; the error's rate is taken as ω_d − ω (uvms.simulation.orientation)
+                e[a] = eo[r - 3]
+                s[a], eq, ds[a] = surface(ctrl, g, e[a], -mu_dot[a])
+                acc[a] = eq + g[0] * sat(s[a], g[1])
         for a in range(m):
             sm = Nmu[a] - tau_hat[a]
             for b in range(m):
@@ -719,12 +725,20 @@ def run(
             if j > 0:
                 d = desired3(kind, path, tj)
             en = 0.0
-            for a in range(m):
+            for a in range(n_pos):
                 r = rows[a]
                 et[a] = d[r] - pw[r]
                 o["e2"][a] += et[a] * et[a] * dt
                 en += et[a] * et[a]
             o["e_max"] = max(o["e_max"], math.sqrt(en))
+            if pose:
+                w0, w1, w2, w3 = rotation_quaternion(Rw)
+                et[3], et[4], et[5], eta_abs = orientation_error(qd[0], qd[1], qd[2], qd[3], w0, w1, w2, w3)
+                for a in range(3, 6):
+                    o["e2"][a] += et[a] * et[a] * dt
+                th = rotation_angle(et[3], et[4], et[5], eta_abs)
+                o["rot2"] += th * th * dt
+                o["rot_max"] = max(o["rot_max"], th)
             if base == A.FREE:
                 roll, pitch = _tilt(q)
                 o["max_tilt"] = max(o["max_tilt"], abs(roll), abs(pitch))
