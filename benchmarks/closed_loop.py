@@ -9,7 +9,8 @@ the ratio is printed. Beside them, the very same kernel executed as plain Python
 
 Beside the planar figure, the spatial one: ``nftsmc+do`` on :func:`uvms.scenario.spatial_scenario`
 (``bluerov2-heavy-alpha``, nv = 10, m = 3, 8 thrusters with allocation and lag, the observer, RK4
-at 2 ms with control every 10 ms), in µs per RK4 step, min of the same rounds.
+at 2 ms with control every 10 ms), in µs per RK4 step, min of the same rounds; and the same on
+the pose task (m = 6, ``spatial_pose_us_per_step``), per step the run took.
 
 ``--json`` prints ``{"us_per_step": {label: value}, "c_us_per_step": ..., "ratio_to_c": ...,
 "spatial_us_per_step": ...}``. Targets: ``nftsmc+do`` at most 1.5x the C yardstick (goal 1.2x),
@@ -71,8 +72,12 @@ def kernel_timer(label: str, duration: float) -> Callable[[], tuple[float, float
     return once
 
 
-def spatial_timer(duration: float) -> Callable[[], float]:
-    """A function that runs the spatial kernel once (``nftsmc+do``, seed 0): µs per RK4 step."""
+def spatial_timer(duration: float, task_dim: int = 3) -> Callable[[], float]:
+    """A function that runs the spatial kernel once (``nftsmc+do``, seed 0, ``task_dim``): µs per RK4 step.
+
+    The steps are those the run took (``t_end / dt``), so that a run that stops early (the pose
+    task, m = 6, may) is not charged for steps it did not take.
+    """
     from uvms.model.multibody.tables import work_array
     from uvms.rng import seed_state
     from uvms.scenario import spatial
@@ -81,13 +86,12 @@ def spatial_timer(duration: float) -> Callable[[], float]:
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        run = resolve_spatial(spatial(duration=duration), PAPER, seed=0)
+        run = resolve_spatial(spatial(duration=duration, task_dim=task_dim), PAPER, seed=0)
     sc = run.scenario
     C, true, model = pack_spatial(run)
     log = np.zeros(sc.control_samples() // sc.controls_per_log() + 1, SK.LOG)
     out = np.zeros(1, SK.OUT)
     stop = np.zeros(1, np.int64)
-    steps = sc.control_samples() * sc.steps_per_control()
     tables = (true.info, true.bodies, true.frames, work_array(true))
     tables += (model.info, model.bodies, model.frames, work_array(model))
 
@@ -95,7 +99,9 @@ def spatial_timer(duration: float) -> Callable[[], float]:
         state = np.zeros(1, SK.WORK)
         t0 = time.perf_counter()
         SK.run(*tables, C, state, seed_state(0), log, out, stop)
-        return (time.perf_counter() - t0) / steps * 1e6
+        elapsed = time.perf_counter() - t0
+        steps = max(1, round(float(out[0]["t_end"]) / sc.dt))
+        return elapsed / steps * 1e6
 
     once()  # compile or load the cache
     return once
@@ -130,9 +136,12 @@ def measure(labels: tuple[str, ...], duration: float, rounds: int, c: Yardstick 
     timers = {label: kernel_timer(label, duration) for label in labels}
     paper = kernel_timer(PAPER, 200.0)
     spatial = spatial_timer(10.0 if duration < 200.0 else 60.0)
-    best = {name: float("inf") for name in (*labels, "paper", "paper_cpu", "c", "c_cpu", "spatial")}
+    pose = spatial_timer(10.0 if duration < 200.0 else 60.0, task_dim=6)
+    names = (*labels, "paper", "paper_cpu", "c", "c_cpu", "spatial", "spatial_pose")
+    best = {name: float("inf") for name in names}
     for _ in range(rounds):
         best["spatial"] = min(best["spatial"], spatial())
+        best["spatial_pose"] = min(best["spatial_pose"], pose())
         for label, once in timers.items():
             best[label] = min(best[label], once()[0])
         wall, cpu = paper()
@@ -181,6 +190,7 @@ def main() -> None:
             "rounds": rounds,
             "interpreted_us_per_step": {PAPER: interpreted},
             "spatial_us_per_step": best["spatial"],
+            "spatial_pose_us_per_step": best["spatial_pose"],
         }
         print(json.dumps(figures))
         return
@@ -198,7 +208,8 @@ def main() -> None:
         print(f"  {c}")
     print(
         f"the spatial scenario ({PAPER}, bluerov2-heavy-alpha: nv = 10, m = 3, 8 thrusters, RK4 at 2 ms):\n"
-        f"  Numba kernel  {best['spatial']:7.3f} µs/step  (target <= 15)"
+        f"  Numba kernel  {best['spatial']:7.3f} µs/step  (target <= 15)\n"
+        f"  pose, m = 6   {best['spatial_pose']:7.3f} µs/step  (with the orientation rows; no target)"
     )
     if interpreted is not None:
         print(

@@ -139,7 +139,9 @@ class SpatialComparison:
     def rows(self) -> list[dict[str, Any]]:
         """One row per label: the metrics of :class:`~uvms.simulation.spatial.SpatialMetrics`.
 
-        ``rms_x``, ``rms_y`` (and ``rms_z`` for a position task) are the per-axis RMS errors.
+        ``rms_x``, ``rms_y`` (and ``rms_z`` for a position task) are the per-axis RMS errors; a pose
+        task (m = 6) adds ``rms_orientation_deg`` and ``max_orientation_deg`` [deg], ``rms`` staying
+        the position's [m].
         """
         rows = []
         for r in self.results:
@@ -151,6 +153,9 @@ class SpatialComparison:
             }
             row.update({name: metrics[name] for name in SPATIAL_ROW_METRICS})
             row.update({f"rms_{axis}": value for axis, value in zip("xyz", r.metrics.rms_axes, strict=False)})
+            if r.metrics.rms_orientation_deg is not None:  # a pose task (m = 6): the orientation apart
+                row["rms_orientation_deg"] = r.metrics.rms_orientation_deg
+                row["max_orientation_deg"] = r.metrics.max_orientation_deg
             row["seed"] = r.run.seed
             row["completed"] = r.completed
             rows.append(row)

@@ -368,12 +368,17 @@ __all__ = [
 SPATIAL_FILE = "spatial.json"
 
 
+TASK_AXES = ("x", "y", "z", "ox", "oy", "oz")
+"""Column tags of the task rows: position x, y, z [m], then a pose task's orientation error e_o [rad]."""
+
+
 def spatial_log_frame(result: SpatialResult) -> pd.DataFrame:
     """The decimated log of a spatial run, one column per logged number, sized to its model.
 
     Columns: ``t`` [s]; ``q_0 …`` (free base ``x, y, z`` [m], ``qw, qx, qy, qz``, joints [rad]);
     ``v_0 …`` (``u, v, w`` [m/s], ``p, q, r`` [rad/s], joint rates); ``mu_x, mu_y, mu_z`` and
-    ``mu_d_*`` [m, earth frame, NED]; ``e_*`` and ``e_meas_*`` (true and measured task error [m]);
+    ``mu_d_*`` [m, earth frame, NED]; ``e_*`` and ``e_meas_*`` (true and measured task error [m];
+    a pose task's ``e_ox, e_oy, e_oz``, the orientation error e_o [rad], earth frame);
     ``tau_cmd_*`` and ``tau_ach_*`` (commanded and achieved generalized force [N, N m]);
     ``thrust_cmd_*`` and ``thrust_*`` [N]; ``roll`` and ``pitch`` [rad].
     """
@@ -386,8 +391,8 @@ def spatial_log_frame(result: SpatialResult) -> pd.DataFrame:
         ("v", result.nv, None),
         ("mu", 3, "xyz"),
         ("mu_d", 3, "xyz"),
-        ("e", m, "xyz"),
-        ("e_meas", m, "xyz"),
+        ("e", m, TASK_AXES),
+        ("e_meas", m, TASK_AXES),
         ("tau_cmd", result.nv, None),
         ("tau_ach", result.nv, None),
         ("thrust_cmd", n_thr, None),

@@ -331,3 +331,21 @@ def test_every_controller_completes_the_spatial_scenario_and_the_observer_wins()
             rms[label].append(r.metrics.rms)
     best = min(LABELS, key=lambda lab: float(np.mean(rms[lab])))
     assert best == "nftsmc+do", {k: np.mean(v) for k, v in rms.items()}
+
+
+def test_a_pose_run_reports_its_orientation_apart_in_rows_and_log_columns() -> None:
+    from uvms.comparison import compare_spatial
+    from uvms.io import spatial_log_frame
+
+    sc = spatial(task_dim=6, duration=0.5, uncertainty=0.0, **QUIET)
+    rows = compare_spatial(sc, ("csmc",), seed=0).rows()
+    r = simulate_spatial(sc, "csmc", seed=0)
+    assert rows[0]["rms"] == r.metrics.rms
+    assert rows[0]["rms_orientation_deg"] == r.metrics.rms_orientation_deg
+    assert rows[0]["max_orientation_deg"] >= rows[0]["rms_orientation_deg"] > 0.0
+    assert {"rms_x", "rms_y", "rms_z"} <= set(rows[0])
+    # rms is the position's alone: the norm of the first three axes' RMS
+    assert r.metrics.rms == pytest.approx(float(np.hypot.reduce(r.metrics.rms_axes[:3])), rel=1e-12)
+    frame = spatial_log_frame(r)
+    assert list(frame.columns[frame.columns.str.startswith("e_o")]) == ["e_ox", "e_oy", "e_oz"]
+    assert "rms_orientation_deg" not in compare_spatial(spatial(duration=0.1), ("csmc",), seed=0).rows()[0]
