@@ -83,7 +83,9 @@ def test_a_pose_task_packs_the_position_and_the_orientation_gains() -> None:
     run = resolve_spatial(sc, "csmc", gains={"lam": 3.0}, orientation_gains={"K": [4.0, 5.0, 6.0]})
     np.testing.assert_array_equal(run.gains[:, 0], [2.0, 2.0, 2.0, 4.0, 5.0, 6.0])  # K
     np.testing.assert_array_equal(run.gains[:, 2], [3.0] * 6)  # λ given for every axis
-    np.testing.assert_array_equal(resolve_spatial(sc, "nftsmc+do").gamma, (1.0, 15.0, 25.0, 3.0, 0.2, 0.0005))
+    np.testing.assert_array_equal(
+        resolve_spatial(sc, "nftsmc+do").gamma, (1.0, 15.0, 25.0, 2.0, 0.025, 0.0004)
+    )
     assert resolve_spatial(spatial(), "nftsmc+do").gamma.tolist() == [1.0, 15.0, 25.0]
 
 

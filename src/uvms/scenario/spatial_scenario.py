@@ -112,12 +112,14 @@ SPATIAL_OBSERVER_GAMMA = (1.0, 15.0, 25.0)
 at the initial posture is about (0.21, 3.9, 6.1) kg on the diagonal (the arm moves the end-effector
 along x lightly), so the bandwidths Γ/Λ̂ are about 4-5 rad/s on every axis and Γ T_c / Λ̂ about
 0.05 at the 10 ms control period (explicit Euler needs it well below 1)."""
-SPATIAL_OBSERVER_GAMMA_ORIENTATION = (3.0, 0.2, 0.0005)
-"""Γ of the observer on the orientation rows (3-5, ω_x, ω_y, ω_z, earth frame) of a pose task
-[kg m²/s]: the angular task inertia at the initial posture is about (0.80, 0.038, 1e-4) kg m² on the
-diagonal (roll is the vehicle's alone; yaw about the vertical is the wrist's, 1e-4 kg m²), so the
-bandwidths Γ/Λ̂ are about 4-5 rad/s as on the position rows. Γ = 0.05 on ω_z (Γ T_c / Λ̂ = 5) made
-the explicit Euler step unstable within 0.1 s."""
+SPATIAL_OBSERVER_GAMMA_ORIENTATION = (2.0, 0.025, 0.0004)
+"""Γ of the observer on the orientation rows (3-5: ω_x, ω_y, ω_z, earth frame) of a pose task
+[kg m²/s]: the diagonal of Λ̂⁻¹ = J M̂⁻¹ Jᵀ on those rows is about (2.1, 184, 10900) (kg m²)⁻¹ at the
+initial posture (roll is the vehicle's alone; yaw about the vertical is mostly the wrist's,
+1e-4 kg m²), so Γ (Λ̂⁻¹)_aa is about 4-4.6 rad/s on each, as on the position rows. A first choice
+from the diagonal of Λ̂ instead, (3.0, 0.2, 0.0005), put an eigenvalue of Γ Λ̂⁻¹ at 41 rad/s.
+Not yet good: with these (and with any Γ tried from 1e-4 up) nftsmc+do diverges within seconds on
+the pose task, even in still water (docs/spatial.md, "The pose task")."""
 
 
 @dataclass(frozen=True)

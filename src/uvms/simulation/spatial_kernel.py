@@ -13,7 +13,11 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    through the controller dispatch, ``F_μ = Λ̂ (μ̈_d + a + K sat(s, Φ)) + N̂_μ − τ̂_dis``, and
    ``τ = Jᵀ F_μ + P_N τ₀`` with the null-space command
    ``τ₀ = M̂ (−D v_m − K ∘ dev − K_i ∘ ∫ dev dt) + n̂`` plus,
-   for a free base, the roll/pitch hold (see :func:`_null_command`).
+   for a free base, the roll/pitch hold (see :func:`_null_command`). On a pose task (m = 6) rows
+   3-5 are ``ω`` (earth frame): their error is the quaternion error ``e_o`` of the measured
+   end-effector orientation from the constant ``c["orient_d"]``, their error rate ``ω_d − ω = −ω``
+   and ``μ̈_d = 0`` (:mod:`uvms.simulation.orientation`); the metrics take ``e_o`` per axis and its
+   angle ``θ`` apart from the position's (``rot2``, ``rot_max``).
 3. **Observe**: the disturbance observer (:mod:`uvms.observers.spatial`), explicit Euler over T_c.
 4. **Actuate.** The vehicle's 6 generalized forces (body frame) → thrust allocation (clipped
    weighted pseudo-inverse, or the bounded least squares) → thrust limits; joint torques clipped
