@@ -351,3 +351,12 @@ def test_a_pose_run_reports_its_orientation_apart_in_rows_and_log_columns() -> N
     frame = spatial_log_frame(r)
     assert list(frame.columns[frame.columns.str.startswith("e_o")]) == ["e_ox", "e_oy", "e_oz"]
     assert "rms_orientation_deg" not in compare_spatial(spatial(duration=0.1), ("csmc",), seed=0).rows()[0]
+
+
+def test_a_position_run_s_metrics_have_no_pose_fields() -> None:
+    """Rows and sweep tables built from ``to_dict`` keep their columns on a position task."""
+    r = simulate_spatial(spatial(duration=0.1), "csmc", seed=0)
+    d = r.metrics.to_dict()
+    assert "rms_orientation_deg" not in d
+    assert "max_orientation_deg" not in d
+    assert r.metrics.rms_orientation_deg is None

@@ -302,6 +302,10 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     return C, true, model
 
 
+POSE_METRICS = ("rms_orientation_deg", "max_orientation_deg")
+"""The metrics only a pose task (m = 6) has."""
+
+
 @dataclass(frozen=True)
 class SpatialMetrics:
     """What a spatial run measured (the true state, at every RK4 step)."""
@@ -336,8 +340,12 @@ class SpatialMetrics:
     """Pose task: the largest θ [deg]; else None."""
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain-typed form."""
-        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in self.__dict__.items()}
+        """Plain-typed form; the pose task's fields only on a pose task (a position task's is unchanged)."""
+        return {
+            k: (list(v) if isinstance(v, tuple) else v)
+            for k, v in self.__dict__.items()
+            if not (v is None and k in POSE_METRICS)
+        }
 
 
 @dataclass(frozen=True)
