@@ -168,19 +168,25 @@ def controller_model(scenario: SpatialScenario, seed: int) -> ModelSpec:
     )
 
 
-def initial_state(scenario: SpatialScenario, tables: Tables) -> tuple[Array, Array]:
-    """``(q0, v0)``: level, facing north, at rest, the joints at the posture, the end-effector on the path."""
+def _frame_pose(tables: Tables, q: Array, frame: str) -> tuple[Array, Array]:
+    """``(R, p)`` of ``frame`` at ``q``: its axes (frame → earth) and origin [m]."""
     from uvms.model.multibody import algorithms as A
 
-    nq = int(tables.info[0]["nq"])
-    q = np.zeros(nq)
-    q[3] = 1.0
-    q[7:] = scenario.posture
     work = work_array(tables)
     A.kinematics(tables.info, tables.bodies, work, q)
     R = np.empty((3, 3))
     p = np.empty(3)
-    A.frame_pose(tables.bodies, tables.frames, work, tables.frame_index[scenario.end_effector], R, p)
+    A.frame_pose(tables.bodies, tables.frames, work, tables.frame_index[frame], R, p)
+    return R, p
+
+
+def initial_state(scenario: SpatialScenario, tables: Tables) -> tuple[Array, Array]:
+    """``(q0, v0)``: level, facing north, at rest, the joints at the posture, the end-effector on the path."""
+    nq = int(tables.info[0]["nq"])
+    q = np.zeros(nq)
+    q[3] = 1.0
+    q[7:] = scenario.posture
+    p = _frame_pose(tables, q, scenario.end_effector)[1]
     q[:3] = scenario.path_spec().evaluate(0.0)[0, :3] - p
     return q, np.zeros(int(tables.info[0]["nv"]))
 
@@ -205,17 +211,11 @@ def desired_orientation(scenario: SpatialScenario, tables: Tables, q0: Array) ->
     ``scenario.orientation`` (roll, pitch, yaw [rad], ``R = R_z R_y R_x``) if set, else the frame's
     orientation at the initial state ``q0``. The kernel reads it only when ``task_dim = 6``.
     """
-    from uvms.model.multibody import algorithms as A
     from uvms.simulation.orientation import rotation_quaternion
 
     if scenario.orientation is not None:
         return np.array(rpy_quaternion(*scenario.orientation))
-    work = work_array(tables)
-    A.kinematics(tables.info, tables.bodies, work, q0)
-    R = np.empty((3, 3))
-    p = np.empty(3)
-    A.frame_pose(tables.bodies, tables.frames, work, tables.frame_index[scenario.end_effector], R, p)
-    return np.array(rotation_quaternion(R))
+    return np.array(rotation_quaternion(_frame_pose(tables, q0, scenario.end_effector)[0]))
 
 
 def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
