@@ -96,7 +96,7 @@ def test_the_planar_and_spatial_observers_run_one_law(seed: int) -> None:
     st = np.zeros(1, sob.STATE)[0]
     g = (c["gamma"][0], c["gamma"][1], 1.0)
 
-    sob.init(g_sp, st, c["mu_dot"], 2)
+    sob.init(g_sp, st, c["mu_dot"], 2, c["Lam"])
     np.testing.assert_array_equal(st["ups"][:2], dob.init(g, _pair(c["mu_dot"])))
     st["ups"][:2] = c["ups"]
     tau_sp = np.zeros(2)
@@ -106,8 +106,9 @@ def test_the_planar_and_spatial_observers_run_one_law(seed: int) -> None:
 
     F = c["F"] - tau_sp  # (17): the force applied
     sob.step(
-        g_sp, st, TC, F, tau_sp, c["N"], c["J"], c["Y"], c["s"], c["ds"], 2, nv, np.zeros(2), np.zeros(nv)
-    )
+        g_sp, st, TC, F, tau_sp, c["N"], c["Lam"], c["J"], c["Y"], c["mu_dot"], c["s"], c["ds"], 2, nv,
+        np.zeros(2), np.zeros(nv),
+    )  # fmt: skip
     planar = _planar_step(c, g, tau_pl, F)
     # The two differ only in how Λ̂⁻¹ w is formed (J M̂⁻¹ Jᵀ w against the 2 × 2 inverse): rounding.
     np.testing.assert_allclose(st["ups"][:2], planar, rtol=1e-11, atol=1e-11)
@@ -125,6 +126,7 @@ def test_the_spatial_observer_off_estimates_zero_and_keeps_its_state() -> None:
     sob.estimate(g_sp, st, c["mu_dot"], 2, tau)
     assert tau.tolist() == [0.0, 0.0]
     sob.step(
-        g_sp, st, TC, c["F"], tau, c["N"], c["J"], c["Y"], c["s"], c["ds"], 2, nv, np.zeros(2), np.zeros(nv)
-    )
+        g_sp, st, TC, c["F"], tau, c["N"], c["Lam"], c["J"], c["Y"], c["mu_dot"], c["s"], c["ds"], 2, nv,
+        np.zeros(2), np.zeros(nv),
+    )  # fmt: skip
     np.testing.assert_array_equal(st["ups"][:2], c["ups"])

@@ -83,8 +83,10 @@ def test_a_pose_task_packs_the_position_and_the_orientation_gains() -> None:
     run = resolve_spatial(sc, "csmc", gains={"lam": 3.0}, orientation_gains={"K": [4.0, 5.0, 6.0]})
     np.testing.assert_array_equal(run.gains[:, 0], [2.0, 2.0, 2.0, 4.0, 5.0, 6.0])  # K
     np.testing.assert_array_equal(run.gains[:, 2], [3.0] * 6)  # λ given for every axis
+    assert resolve_spatial(sc, "nftsmc+do").gamma.tolist() == [5.0] * 6  # the rate form: γ [1/s]
     np.testing.assert_array_equal(
-        resolve_spatial(sc, "nftsmc+do").gamma, (1.0, 15.0, 25.0, 2.0, 0.025, 0.0004)
+        resolve_spatial(sc, "nftsmc+do", observer_gain="diagonal").gamma,
+        (1.0, 15.0, 25.0, 2.0, 0.025, 0.0004),
     )
     assert resolve_spatial(spatial(), "nftsmc+do").gamma.tolist() == [1.0, 15.0, 25.0]
 
@@ -207,6 +209,30 @@ def test_the_pose_loop_turns_to_a_given_orientation() -> None:
     final = np.degrees(np.arccos(np.clip((np.trace(Rd.T @ Rt) - 1) / 2, -1, 1)))
     assert r.metrics.max_orientation_deg == pytest.approx(20.0, abs=0.5)  # it started 20° away
     assert final < 0.2
+
+
+def test_the_pose_observer_in_its_rate_form_is_stable_in_still_water() -> None:
+    """nftsmc+do on the pose task in still water: the diagonal Γ diverges, the rate form completes.
+
+    No current, disturbance, noise or model error: the diagonal Γ diverges within a second
+    (T_c Γ Λ̂⁻¹ passes 2 as the arm winds; tests/observers/test_rate_gain.py), the rate form
+    ``Γ = γ Λ̂`` (the pose task's default) completes.
+    """
+    sc = spatial(task_dim=6, duration=3.0, uncertainty=0.0, **QUIET)
+    assert resolve_spatial(sc, "nftsmc+do").observer_gain == "rate"
+    assert resolve_spatial(spatial(), "nftsmc+do").observer_gain == "diagonal"  # m = 3: as before
+    with pytest.raises(uvms.errors.SimulationDiverged) as exc:
+        simulate_spatial(sc, "nftsmc+do", seed=3, observer_gain="diagonal")
+    assert exc.value.result.t_end < 1.5
+    r = simulate_spatial(sc, "nftsmc+do", seed=3)
+    assert r.completed
+    assert r.metrics.rms < 2e-3  # [m]
+    assert r.metrics.max_roll_pitch_deg < 1.0
+
+
+def test_an_unknown_observer_gain_is_refused_by_name() -> None:
+    with pytest.raises(ValueError, match=r"observer_gain = 'fast': must be one of 'diagonal', 'rate'"):
+        resolve_spatial(spatial(task_dim=6), "nftsmc+do", observer_gain="fast")
 
 
 @pytest.mark.parametrize("method", ["pseudo-inverse", "bounded"])

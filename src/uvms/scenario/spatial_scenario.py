@@ -47,6 +47,7 @@ __all__ = [
     "SPATIAL_GAINS",
     "SPATIAL_OBSERVER_GAMMA",
     "SPATIAL_OBSERVER_GAMMA_ORIENTATION",
+    "SPATIAL_OBSERVER_RATE",
     "SPATIAL_ORIENTATION_GAINS",
     "TASK_DIMENSIONS",
     "SensorNoise",
@@ -118,8 +119,14 @@ SPATIAL_OBSERVER_GAMMA_ORIENTATION = (2.0, 0.025, 0.0004)
 initial posture (roll is the vehicle's alone; yaw about the vertical is mostly the wrist's,
 1e-4 kg m²), so Γ (Λ̂⁻¹)_aa is about 4-4.6 rad/s on each, as on the position rows. A first choice
 from the diagonal of Λ̂ instead, (3.0, 0.2, 0.0005), put an eigenvalue of Γ Λ̂⁻¹ at 41 rad/s.
-Not yet good: with these (and with any Γ tried from 1e-4 up) nftsmc+do diverges within seconds on
-the pose task, even in still water (docs/spatial.md, "The pose task")."""
+These are the diagonal form's (``observer_gain = "diagonal"``); a pose task takes the rate form by
+default (:data:`SPATIAL_OBSERVER_RATE`): Λ̂⁻¹ there moves by two orders of magnitude with the
+posture (its roll diagonal from 2 to over 100 within a second of the helix), and no constant
+diagonal Γ keeps T_c Γ Λ̂⁻¹ below 2 (docs/spatial.md, "The observer on the pose task")."""
+SPATIAL_OBSERVER_RATE = 5.0
+"""γ of the observer's rate form [1/s] (``Γ = γ Λ̂``, so ``Γ Λ̂⁻¹ = γ I``: the estimation error of a
+constant disturbance decays at γ on every axis at any posture; ``γ T_c`` = 0.05 at the 10 ms control
+period), the default observer gain of a pose task (task_dim = 6), on every axis."""
 
 
 @dataclass(frozen=True)

@@ -28,11 +28,13 @@ from uvms.model.thrusters import Allocation, lag_factors
 from uvms.models import ModelSpec
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import DOGains
+from uvms.observers.spatial import GAIN_MODES
 from uvms.rng import seed_state
 from uvms.scenario.spatial_scenario import (
     SPATIAL_GAINS,
     SPATIAL_OBSERVER_GAMMA,
     SPATIAL_OBSERVER_GAMMA_ORIENTATION,
+    SPATIAL_OBSERVER_RATE,
     SPATIAL_ORIENTATION_GAINS,
     SpatialScenario,
     perturbed_spec,
@@ -66,9 +68,11 @@ class SpatialRun:
     gains: Array
     """Packed gains, m × GAIN_SLOTS (one row per task axis)."""
     gamma: Array
-    """Observer Γ per task axis [kg/s] (zeros without an observer)."""
+    """Observer Γ per task axis [kg/s] (zeros without an observer); in the rate form γ [1/s]."""
     seed: int
     coupling: bool = True
+    observer_gain: str = "diagonal"
+    """The observer gain's form: ``"diagonal"`` (Γ = diag(gamma)) or ``"rate"`` (Γ = diag(gamma) Λ̂)."""
 
     @property
     def label(self) -> str:
@@ -84,6 +88,7 @@ def resolve_spatial(
     gains: Mapping[str, Any] | None = None,
     observer_gamma: float | Sequence[float] | None = None,
     orientation_gains: Mapping[str, Any] | None = None,
+    observer_gain: str | None = None,
 ) -> SpatialRun:
     """Check the label, the gains (per axis, length m) and the seed; fill in the defaults.
 
@@ -95,6 +100,10 @@ def resolve_spatial(
     ``observer_gamma``: Γ [kg/s; kg m²/s on the orientation rows], one number or m (default
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION`).
+    ``observer_gain``: the form of the observer's gain, ``"diagonal"`` (a constant Γ, the paper's)
+    or ``"rate"`` (``Γ = diag(γ) Λ̂`` at each sample, ``observer_gamma`` then γ [1/s] per axis,
+    default :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE`); left out, ``"rate"``
+    on a pose task (m = 6) and ``"diagonal"`` otherwise.
     """
     if not isinstance(scenario, SpatialScenario):
         raise ValueError(f"scenario = {scenario!r}: must be a SpatialScenario")
@@ -127,18 +136,26 @@ def resolve_spatial(
             )
             values[name] = (*rows[:3], *axis_values(value, 3, f"{where}.{name}"))
     packed = pack_axes(REGISTRY[controller].gains, values, m, f"gains.{controller}")
+    if observer_gain is None:
+        observer_gain = "rate" if m == 6 else "diagonal"
+    elif observer_gain not in GAIN_MODES:
+        raise ValueError(
+            f"observer_gain = {observer_gain!r}: must be one of {', '.join(map(repr, GAIN_MODES))}"
+        )
     gamma = np.zeros(m)
     if observer == "do":
-        default = (
-            (*SPATIAL_OBSERVER_GAMMA, *SPATIAL_OBSERVER_GAMMA_ORIENTATION)
-            if m == 6
-            else SPATIAL_OBSERVER_GAMMA
-        )
+        default: tuple[float, ...]
+        if observer_gain == "rate":
+            default = (SPATIAL_OBSERVER_RATE,) * m
+        elif m == 6:
+            default = (*SPATIAL_OBSERVER_GAMMA, *SPATIAL_OBSERVER_GAMMA_ORIENTATION)
+        else:
+            default = SPATIAL_OBSERVER_GAMMA
         g = default[:m] if observer_gamma is None else observer_gamma
         gamma = np.array([DOGains(Gamma=x).Gamma[0] for x in axis_values(g, m, "observer_gamma")])
     elif observer_gamma is not None:
         raise ValueError(f"observer_gamma given for a label without an observer ({label!r})")
-    return SpatialRun(scenario, controller, observer, packed, gamma, int(seed))
+    return SpatialRun(scenario, controller, observer, packed, gamma, int(seed), observer_gain=observer_gain)
 
 
 def _type_default(controller: str, name: str) -> Any:
@@ -264,6 +281,7 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["ctrl"] = REGISTRY[run.controller].index
     c["gains"][:m] = run.gains
     c["obs_on"] = 1 if run.observer != "none" else 0
+    c["obs_mode"] = GAIN_MODES[run.observer_gain]
     c["obs_gamma"][:m] = run.gamma
     c["obs_coupling"] = 1.0 if run.coupling else 0.0
     c["null_damping"][:6] = sc.null_damping
@@ -522,6 +540,7 @@ def simulate_spatial(
     gains: Mapping[str, Any] | None = None,
     observer_gamma: float | Sequence[float] | None = None,
     orientation_gains: Mapping[str, Any] | None = None,
+    observer_gain: str | None = None,
 ) -> SpatialResult:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
 
@@ -540,5 +559,6 @@ def simulate_spatial(
             gains=gains,
             observer_gamma=observer_gamma,
             orientation_gains=orientation_gains,
+            observer_gain=observer_gain,
         )
     )

@@ -641,7 +641,7 @@ def run(
                 sm += J[a, i] * vm[i]
             mu_dot[a] = sm
         if k == 0:
-            obs.init(c, wk, mu_dot, m)
+            obs.init(c, wk, mu_dot, m, Lam)
         obs.estimate(c, wk, mu_dot, m, tau_hat)
         for a in range(m):
             r = rows[a]
@@ -672,7 +672,7 @@ def run(
                 sm += PN[i, j] * tau0[j]
             tau_cmd[i] = sm if c["control"] == 1 else 0.0
         # 3. Observer.
-        obs.step(c, wk, Tc, F, tau_hat, Nmu, J, Y, s, ds, m, nv, ow, oy)
+        obs.step(c, wk, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_dot, s, ds, m, nv, ow, oy)
         # 4. Actuation: thrusters for the vehicle, clipped torques for the joints.
         at_limit = False
         if nt > 0:

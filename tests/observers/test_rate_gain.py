@@ -1,0 +1,143 @@
+"""The observer's rate form ``Γ = diag(γ) Λ̂`` on the pose task (m = 6), against closed forms.
+
+With the model exact and the task force held over each control period, the rate form's
+estimation error of a constant disturbance obeys ``τ̃_{k+1} = (I − T_c diag(γ)) τ̃_k`` whatever
+Λ̂ does; the diagonal form's obeys ``τ̃_{k+1} = (I − T_c Γ Λ̂_k⁻¹) τ̃_k``, which explicit Euler keeps
+bounded only while the eigenvalues of ``T_c Γ Λ̂⁻¹`` stay below 2. On the BlueROV2 Heavy's pose
+task they do not: the posture the helix drives the arm to (joint 1 and the wrist wound by about
+1 rad) raises the roll row's ``(Λ̂⁻¹)_33`` from 2 to over 100 (kg m²)⁻¹ (docs/spatial.md, "The
+observer on the pose task").
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from uvms.model.multibody.system import Multibody
+from uvms.observers import spatial as sob
+from uvms.scenario.spatial_scenario import (
+    SPATIAL_OBSERVER_GAMMA,
+    SPATIAL_OBSERVER_GAMMA_ORIENTATION,
+    spatial,
+)
+
+TC = 0.01
+M = 6
+Q0 = np.array([0.402, 0.0, 0.738, 1.0, 0.0, 0.0, 0.0, 0.0, -0.5, -0.5, 0.0])
+"""The scenario's initial state: vehicle at its station, level, the arm at its posture."""
+D = np.array([3.0, -2.0, 1.5, 0.3, -0.2, 0.004])
+"""A constant task-space disturbance [N, N, N, N m, N m, N m]."""
+
+
+def _postures(n: int) -> list[np.ndarray]:
+    """Joint 1 and the wrist wound together from 0 to −1 rad over n samples, as the helix does."""
+    out = []
+    for k in range(n):
+        q = Q0.copy()
+        q[7] = q[10] = -min(1.0, 2.0 * k / n)
+        out.append(q)
+    return out
+
+
+@pytest.fixture(scope="module")
+def pose_task() -> list[tuple[np.ndarray, np.ndarray]]:
+    """``(Λ̂, N̂_μ)`` of the pose task along :func:`_postures` (the model exact: Λ = Λ̂)."""
+    mb = Multibody(spatial(task_dim=6).spec())
+    v = np.zeros(10)
+    return [(ts.Lambda, ts.N_mu) for ts in (mb.task_space(q, v, "end_effector", m=M) for q in _postures(200))]
+
+
+def _run(mode: int, gamma: np.ndarray, task: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+    """The observer against a plant that is its model plus ``D``: τ̃_k = D − τ̂_k per sample.
+
+    Each period the controller asks for an arbitrary task acceleration ``a_k`` and applies
+    ``F = Λ̂ a + N̂ − τ̂`` (17), held over the period; the plant's task velocity moves by
+    ``T_c Λ⁻¹ (F + D − N)``. ``s = 0``: the coupling term is idle.
+    """
+    rng = np.random.default_rng(7)
+    g = np.zeros(1, sob.GAINS)[0]
+    g["obs_on"] = 1
+    g["obs_mode"] = mode
+    g["obs_gamma"][:M] = gamma
+    g["obs_coupling"] = 1.0
+    st = np.zeros(1, sob.STATE)[0]
+    nv = 10
+    J, Y = np.zeros((M, nv)), np.zeros((nv, M))  # the rate form needs neither; the diagonal Λ̂⁻¹ w:
+    zeros = np.zeros(M)
+    mu_dot = rng.normal(size=M) * 0.1
+    tau_hat = np.zeros(M)
+    errors = []
+    for k, (Lam, N) in enumerate(task):
+        if mode == sob.DIAGONAL:  # Λ̂⁻¹ w = J M̂⁻¹ Jᵀ w with J = I, M̂ = Λ̂
+            J = np.eye(M, nv)
+            Y = np.vstack([np.linalg.inv(Lam), np.zeros((nv - M, M))])
+        if k == 0:
+            sob.init(g, st, mu_dot, M, Lam)
+        sob.estimate(g, st, mu_dot, M, tau_hat)
+        errors.append(D - tau_hat)
+        a = rng.normal(size=M)
+        F = Lam @ a + N - tau_hat
+        sob.step(g, st, TC, F, tau_hat, N, Lam, J, Y, mu_dot, zeros, zeros, M, nv, np.zeros(M), np.zeros(nv))
+        mu_dot = mu_dot + TC * np.linalg.solve(Lam, F + D - N)
+    return np.array(errors)
+
+
+def test_the_rate_form_recovers_a_constant_disturbance_at_its_designed_rate(pose_task) -> None:
+    gamma = np.array([5.0, 5.0, 5.0, 2.0, 8.0, 20.0])  # per axis [1/s]
+    err = _run(sob.RATE, gamma, pose_task)
+    k = np.arange(len(pose_task))[:, None]
+    want = D * (1.0 - gamma * TC) ** k  # τ̃_0 = D: τ̂(0) = 0
+    np.testing.assert_allclose(err, want, rtol=0, atol=1e-9 * np.abs(D).max())
+    assert np.all(np.abs(err[-1]) < 0.2 * np.abs(D))  # it did converge over the 2 s
+
+
+def test_the_diagonal_form_breaks_explicit_eulers_bound_on_the_pose_task(pose_task) -> None:
+    """The cause of the still-water divergence: the diagonal Γ breaks Euler's bound as the arm winds.
+
+    A constant Γ that suits the initial posture (T_c Γ Λ̂⁻¹ ≈ 0.1 at most) exceeds 2 at the wound
+    posture, and the error grows.
+    """
+    gamma = np.array([*SPATIAL_OBSERVER_GAMMA, *SPATIAL_OBSERVER_GAMMA_ORIENTATION])
+    first = np.abs(np.linalg.eigvals(TC * np.diag(gamma) @ np.linalg.inv(pose_task[0][0]))).max()
+    last = np.abs(np.linalg.eigvals(TC * np.diag(gamma) @ np.linalg.inv(pose_task[-1][0]))).max()
+    assert first < 0.2
+    assert last > 2.0
+    err = _run(sob.DIAGONAL, gamma, pose_task)
+    assert np.linalg.norm(err[-1]) > 1e3 * np.linalg.norm(D)
+
+
+def test_the_rate_step_is_eq_20_with_the_gain_of_the_sample() -> None:
+    """One step of the rate form against NumPy, and its first estimate zero.
+
+    ``Υ = τ̂ − Γ μ̇ − T_c (γ ∘ w + c (∂s/∂ė) ∘ s)`` with ``Γ = diag(γ) Λ̂``; the next estimate is
+    ``Υ + Γ μ̇_next``.
+    """
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(M, M))
+    Lam = A @ A.T + np.eye(M)
+    gamma = rng.uniform(1.0, 10.0, M)
+    mu0, mu1 = rng.normal(size=M), rng.normal(size=M)
+    F, N = rng.normal(size=M) * 5, rng.normal(size=M)
+    s, ds = rng.normal(size=M), rng.uniform(0.1, 2.0, M)
+    g = np.zeros(1, sob.GAINS)[0]
+    g["obs_on"] = 1
+    g["obs_mode"] = sob.RATE
+    g["obs_gamma"][:M] = gamma
+    g["obs_coupling"] = 1.0
+    st = np.zeros(1, sob.STATE)[0]
+    sob.init(g, st, mu0, M, Lam)
+    tau = np.ones(M)
+    sob.estimate(g, st, mu0, M, tau)
+    np.testing.assert_allclose(tau, 0.0, atol=1e-12)
+    tau = rng.normal(size=M)  # an estimate from earlier steps
+    G = np.diag(gamma) @ Lam
+    sob.step(
+        g, st, TC, F, tau, N, Lam, np.zeros((M, 10)), np.zeros((10, M)), mu0, s, ds, M, 10,
+        np.zeros(M), np.zeros(10),
+    )  # fmt: skip
+    want = tau - G @ mu0 - TC * (gamma * (F + tau - N) + ds * s)
+    np.testing.assert_allclose(st["ups"][:M], want, rtol=1e-12, atol=1e-12)
+    out = np.zeros(M)
+    sob.estimate(g, st, mu1, M, out)
+    np.testing.assert_allclose(out, want + G @ mu1, rtol=1e-12, atol=1e-12)
