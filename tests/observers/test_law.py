@@ -96,7 +96,7 @@ def test_the_planar_and_spatial_observers_run_one_law(seed: int) -> None:
     st = np.zeros(1, sob.STATE)[0]
     g = (c["gamma"][0], c["gamma"][1], 1.0)
 
-    sob.init(g_sp, st, c["mu_dot"], 2, c["Lam"])
+    sob.init(g_sp, st, c["mu_dot"], 2, c["Lam"], c["J"], c["Y"], nv)
     np.testing.assert_array_equal(st["ups"][:2], dob.init(g, _pair(c["mu_dot"])))
     st["ups"][:2] = c["ups"]
     tau_sp = np.zeros(2)

@@ -1,9 +1,11 @@
-"""The observer's rate form ``Γ = diag(γ) Λ̂`` on the pose task (m = 6), against closed forms.
+"""The observer's gains that move with the posture, on the pose task (m = 6), against closed forms.
 
-With the model exact and the task force held over each control period, the rate form's
-estimation error of a constant disturbance obeys ``τ̃_{k+1} = (I − T_c diag(γ)) τ̃_k`` whatever
-Λ̂ does; the diagonal form's obeys ``τ̃_{k+1} = (I − T_c Γ Λ̂_k⁻¹) τ̃_k``, which explicit Euler keeps
-bounded only while the eigenvalues of ``T_c Γ Λ̂⁻¹`` stay below 2. On the BlueROV2 Heavy's pose
+With the model exact and the task force held over each control period, the estimation error of a
+constant disturbance obeys ``τ̃_{k+1} = (I − T_c Γ_k Λ̂_k⁻¹) τ̃_k``: in the rate form
+(``Γ = diag(γ) Λ̂``) exactly ``(I − T_c diag(γ)) τ̃_k`` whatever Λ̂ does; in the scheduled form
+(``Γ = diag(γ_a / (Λ̂⁻¹)_aa)``) ``T_c Γ Λ̂⁻¹`` has the diagonal ``γ T_c`` and eigenvalues in
+``(0, m max γ T_c]``; in the diagonal form (a constant Γ) explicit Euler stays bounded only while
+the eigenvalues of ``T_c Γ Λ̂⁻¹`` stay below 2. On the BlueROV2 Heavy's pose
 task they do not: the posture the helix drives the arm to (joint 1 and the wrist wound by about
 1 rad) raises the roll row's ``(Λ̂⁻¹)_33`` from 2 to over 100 (kg m²)⁻¹ (docs/spatial.md, "The
 observer on the pose task").
@@ -63,17 +65,15 @@ def _run(mode: int, gamma: np.ndarray, task: list[tuple[np.ndarray, np.ndarray]]
     g["obs_coupling"] = 1.0
     st = np.zeros(1, sob.STATE)[0]
     nv = 10
-    J, Y = np.zeros((M, nv)), np.zeros((nv, M))  # the rate form needs neither; the diagonal Λ̂⁻¹ w:
     zeros = np.zeros(M)
     mu_dot = rng.normal(size=M) * 0.1
     tau_hat = np.zeros(M)
     errors = []
     for k, (Lam, N) in enumerate(task):
-        if mode == sob.DIAGONAL:  # Λ̂⁻¹ w = J M̂⁻¹ Jᵀ w with J = I, M̂ = Λ̂
-            J = np.eye(M, nv)
-            Y = np.vstack([np.linalg.inv(Lam), np.zeros((nv - M, M))])
+        J = np.eye(M, nv)  # Λ̂⁻¹ = J M̂⁻¹ Jᵀ with J = [I 0] and M̂⁻¹'s leading block Λ̂⁻¹
+        Y = np.vstack([np.linalg.inv(Lam), np.zeros((nv - M, M))])
         if k == 0:
-            sob.init(g, st, mu_dot, M, Lam)
+            sob.init(g, st, mu_dot, M, Lam, J, Y, nv)
         sob.estimate(g, st, mu_dot, M, tau_hat)
         errors.append(D - tau_hat)
         a = rng.normal(size=M)
@@ -126,14 +126,15 @@ def test_the_rate_step_is_eq_20_with_the_gain_of_the_sample() -> None:
     g["obs_gamma"][:M] = gamma
     g["obs_coupling"] = 1.0
     st = np.zeros(1, sob.STATE)[0]
-    sob.init(g, st, mu0, M, Lam)
+    J, Y = np.eye(M, 10), np.vstack([np.linalg.inv(Lam), np.zeros((4, M))])
+    sob.init(g, st, mu0, M, Lam, J, Y, 10)
     tau = np.ones(M)
     sob.estimate(g, st, mu0, M, tau)
     np.testing.assert_allclose(tau, 0.0, atol=1e-12)
     tau = rng.normal(size=M)  # an estimate from earlier steps
     G = np.diag(gamma) @ Lam
     sob.step(
-        g, st, TC, F, tau, N, Lam, np.zeros((M, 10)), np.zeros((10, M)), mu0, s, ds, M, 10,
+        g, st, TC, F, tau, N, Lam, J, Y, mu0, s, ds, M, 10,
         np.zeros(M), np.zeros(10),
     )  # fmt: skip
     want = tau - G @ mu0 - TC * (gamma * (F + tau - N) + ds * s)
@@ -141,3 +142,54 @@ def test_the_rate_step_is_eq_20_with_the_gain_of_the_sample() -> None:
     out = np.zeros(M)
     sob.estimate(g, st, mu1, M, out)
     np.testing.assert_allclose(out, want + G @ mu1, rtol=1e-12, atol=1e-12)
+
+
+def test_the_scheduled_form_keeps_eulers_bound_at_every_posture(pose_task) -> None:
+    """The scheduled form's ``T_c Γ_k Λ̂_k⁻¹`` stays within Euler's bound along the wound postures.
+
+    Its diagonal is ``γ T_c`` and its eigenvalues lie in ``(0, m γ T_c]`` at each sample; the error
+    of a constant disturbance contracts.
+    """
+    gamma = np.full(M, 5.0)
+    for Lam, _ in pose_task:
+        Li = np.linalg.inv(Lam)
+        A = TC * np.diag(gamma / np.diag(Li)) @ Li
+        np.testing.assert_allclose(np.diag(A), gamma * TC, rtol=1e-9)
+        ev = np.linalg.eigvals(A)
+        assert np.all(ev.real > 0)
+        assert np.abs(ev).max() <= M * 5.0 * TC * (1 + 1e-9)
+    err = _run(sob.SCHEDULED, gamma, pose_task)
+    norms = np.linalg.norm(err, axis=1)
+    assert norms[-1] < 0.5 * norms[0]
+    assert np.all(norms <= norms[0] * (1 + 1e-9))
+
+
+def test_the_scheduled_step_is_eq_20_with_the_gain_of_the_sample() -> None:
+    """One step of the scheduled form against NumPy (``Λ̂⁻¹ w`` by a solve), its first estimate zero."""
+    rng = np.random.default_rng(5)
+    A = rng.normal(size=(M, M))
+    Lam = A @ A.T + np.eye(M)
+    Li = np.linalg.inv(Lam)
+    gamma = rng.uniform(1.0, 10.0, M)
+    mu0, mu1 = rng.normal(size=M), rng.normal(size=M)
+    F, N = rng.normal(size=M) * 5, rng.normal(size=M)
+    s, ds = rng.normal(size=M), rng.uniform(0.1, 2.0, M)
+    g = np.zeros(1, sob.GAINS)[0]
+    g["obs_on"] = 1
+    g["obs_mode"] = sob.SCHEDULED
+    g["obs_gamma"][:M] = gamma
+    g["obs_coupling"] = 1.0
+    st = np.zeros(1, sob.STATE)[0]
+    J, Y = np.eye(M, 10), np.vstack([Li, np.zeros((4, M))])
+    sob.init(g, st, mu0, M, Lam, J, Y, 10)
+    tau = np.ones(M)
+    sob.estimate(g, st, mu0, M, tau)
+    np.testing.assert_allclose(tau, 0.0, atol=1e-12)
+    tau = rng.normal(size=M)
+    G = np.diag(gamma / np.diag(Li))
+    sob.step(g, st, TC, F, tau, N, Lam, J, Y, mu0, s, ds, M, 10, np.zeros(M), np.zeros(10))
+    want = tau - G @ mu0 - TC * (G @ np.linalg.solve(Lam, F + tau - N) + ds * s)
+    np.testing.assert_allclose(st["ups"][:M], want, rtol=1e-10, atol=1e-10)
+    out = np.zeros(M)
+    sob.estimate(g, st, mu1, M, out)
+    np.testing.assert_allclose(out, want + G @ mu1, rtol=1e-10, atol=1e-10)

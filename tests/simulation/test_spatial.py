@@ -83,7 +83,8 @@ def test_a_pose_task_packs_the_position_and_the_orientation_gains() -> None:
     run = resolve_spatial(sc, "csmc", gains={"lam": 3.0}, orientation_gains={"K": [4.0, 5.0, 6.0]})
     np.testing.assert_array_equal(run.gains[:, 0], [2.0, 2.0, 2.0, 4.0, 5.0, 6.0])  # K
     np.testing.assert_array_equal(run.gains[:, 2], [3.0] * 6)  # λ given for every axis
-    assert resolve_spatial(sc, "nftsmc+do").gamma.tolist() == [5.0] * 6  # the rate form: γ [1/s]
+    assert resolve_spatial(sc, "nftsmc+do").gamma.tolist() == [5.0, 5.0, 5.0, 0.02, 0.02, 0.02]  # γ [1/s]
+    assert resolve_spatial(sc, "nftsmc+do", observer_gain="rate").gamma.tolist() == [5.0] * 6
     np.testing.assert_array_equal(
         resolve_spatial(sc, "nftsmc+do", observer_gain="diagonal").gamma,
         (1.0, 15.0, 25.0, 2.0, 0.025, 0.0004),
@@ -211,27 +212,46 @@ def test_the_pose_loop_turns_to_a_given_orientation() -> None:
     assert final < 0.2
 
 
-def test_the_pose_observer_in_its_rate_form_is_stable_in_still_water() -> None:
-    """nftsmc+do on the pose task in still water: the diagonal Γ diverges, the rate form completes.
+@pytest.mark.parametrize("form", ["scheduled", "rate"])
+def test_the_pose_observer_with_a_posture_gain_is_stable_in_still_water(form: str) -> None:
+    """nftsmc+do on the pose task in still water: the diagonal Γ diverges, Γ with the posture does not.
 
     No current, disturbance, noise or model error: the diagonal Γ diverges within a second
-    (T_c Γ Λ̂⁻¹ passes 2 as the arm winds; tests/observers/test_rate_gain.py), the rate form
-    ``Γ = γ Λ̂`` (the pose task's default) completes.
+    (T_c Γ Λ̂⁻¹ passes 2 as the arm winds; tests/observers/test_rate_gain.py); the scheduled form
+    (the pose task's default) and the rate form complete.
     """
     sc = spatial(task_dim=6, duration=3.0, uncertainty=0.0, **QUIET)
-    assert resolve_spatial(sc, "nftsmc+do").observer_gain == "rate"
+    assert resolve_spatial(sc, "nftsmc+do").observer_gain == "scheduled"
     assert resolve_spatial(spatial(), "nftsmc+do").observer_gain == "diagonal"  # m = 3: as before
     with pytest.raises(uvms.errors.SimulationDiverged) as exc:
         simulate_spatial(sc, "nftsmc+do", seed=3, observer_gain="diagonal")
     assert exc.value.result.t_end < 1.5
-    r = simulate_spatial(sc, "nftsmc+do", seed=3)
+    r = simulate_spatial(sc, "nftsmc+do", seed=3, observer_gain=form)
     assert r.completed
     assert r.metrics.rms < 2e-3  # [m]
     assert r.metrics.max_roll_pitch_deg < 1.0
 
 
+@pytest.mark.slow
+def test_nftsmc_do_on_the_pose_task_completes_the_scenario() -> None:
+    """nftsmc+do (the scheduled form) completes the pose task's scenario, joint_disturbance = 0.
+
+    60 s, seeds 0-4, with a position RMS under 3 mm and below CSMC's on the same seed (the
+    observer-less labels measured in docs/spatial.md: 7-21 mm).
+    """
+    sc = spatial(task_dim=6, joint_disturbance=0.0)
+    for seed in range(5):
+        r = simulate_spatial(sc, "nftsmc+do", seed=seed)
+        assert r.completed, seed
+        assert r.metrics.rms < 3e-3, (seed, r.metrics.rms)  # [m]
+        other = simulate_spatial(sc, "csmc", seed=seed)
+        assert r.metrics.rms < other.metrics.rms, seed
+
+
 def test_an_unknown_observer_gain_is_refused_by_name() -> None:
-    with pytest.raises(ValueError, match=r"observer_gain = 'fast': must be one of 'diagonal', 'rate'"):
+    with pytest.raises(
+        ValueError, match=r"observer_gain = 'fast': must be one of 'diagonal', 'rate', 'scheduled'"
+    ):
         resolve_spatial(spatial(task_dim=6), "nftsmc+do", observer_gain="fast")
 
 

@@ -3,12 +3,28 @@
     τ̂_dis = Υ + Γ μ̇                                                                        (19)
     Υ̇     = −Γ Λ̂⁻¹ [ F_μ + Υ + Γ μ̇ − N̂_μ ] − (∂s/∂ė) ∘ s                                    (20)
 
-The same law as the planar kernel's, on m axes with a diagonal ``Γ`` (kg/s per axis): the per-axis
-functions of :mod:`uvms.observers.disturbance` (``upsilon_start``, ``tau_hat_of``,
-``upsilon_step``), inlined, so that both loops run one law. ``Λ̂⁻¹ w`` is ``J M̂⁻¹ Jᵀ w``,
-evaluated from the ``Y = M̂⁻¹ Jᵀ`` that :func:`~uvms.model.multibody.algorithms.task_space` leaves
-behind, so no m × m solve is needed.
-``Υ`` is integrated by explicit Euler at the control period, as a digital controller would.
+``Υ`` is integrated by explicit Euler at the control period, as a digital controller would. With
+the model exact the error of a constant disturbance then obeys ``τ̃_{k+1} = (I − T_c Γ Λ̂_k⁻¹) τ̃_k``,
+bounded only while the eigenvalues of ``T_c Γ Λ̂⁻¹`` stay in (0, 2). The gain Γ takes one of three
+forms (``obs_mode``, by name :data:`GAIN_MODES`):
+
+- **diagonal** (the paper's, m = 2 and 3 by default): a constant ``Γ = diag(Γ_a)`` [kg/s]. The same
+  law as the planar kernel's: the per-axis functions of :mod:`uvms.observers.disturbance`
+  (``upsilon_start``, ``tau_hat_of``, ``upsilon_step``), inlined, so that both loops run one law.
+  ``Λ̂⁻¹ w`` is ``J M̂⁻¹ Jᵀ w``, from the ``Y = M̂⁻¹ Jᵀ`` that
+  :func:`~uvms.model.multibody.algorithms.task_space` leaves behind (no m × m solve).
+- **scheduled** (the pose task's default): ``Γ_k = diag(γ_a / (Λ̂_k⁻¹)_aa)``, diagonal, rescheduled
+  with the posture each sample (γ [1/s] per axis). ``T_c Γ Λ̂⁻¹`` then has the diagonal ``γ T_c``
+  and, being similar to a symmetric matrix with that diagonal, its eigenvalues in
+  ``(0, m max(γ) T_c]``: within Euler's bound at every posture while ``γ T_c < 2/m``.
+- **rate**: ``Γ_k = diag(γ) Λ̂_k``, so ``Γ Λ̂⁻¹ = diag(γ)``: the error decays at ``γ_a`` on each axis
+  at any posture, ``τ̃_{k+1} = (I − T_c diag(γ)) τ̃_k``; ``Γ Λ̂⁻¹ w = diag(γ) w`` needs no inverse.
+
+A gain that moves with the posture is frozen over each period: Euler's step is taken with the
+sample's ``Γ_k``, ``Υ ← τ̂_k − Γ_k μ̇_k − T_c (Γ_k Λ̂_k⁻¹ w + c (∂s/∂ė) ∘ s)``, and ``Γ_k`` kept
+(``obs_G``) for the next estimate ``τ̂_{k+1} = Υ + Γ_k μ̇_{k+1}``, so that
+``τ̂_{k+1} = τ̂_k + Γ_k (μ̇_{k+1} − μ̇_k) − T_c (Γ_k Λ̂_k⁻¹ w + c (∂s/∂ė) ∘ s)``: eq. 20 by Euler with
+the gain of the sample (at a constant Γ, the diagonal form's step).
 
 Its parameters and state are NumPy records (:data:`GAINS`, :data:`STATE`) read by field name, so
 that the spatial kernel's records are composed from them.
@@ -24,7 +40,18 @@ import numpy.typing as npt
 from uvms._jit import jit
 from uvms.observers.disturbance import tau_hat_of, upsilon_start, upsilon_step
 
-__all__ = ["DIAGONAL", "GAINS", "GAIN_MODES", "MAX_AXES", "RATE", "STATE", "estimate", "init", "step"]
+__all__ = [
+    "DIAGONAL",
+    "GAINS",
+    "GAIN_MODES",
+    "MAX_AXES",
+    "RATE",
+    "SCHEDULED",
+    "STATE",
+    "estimate",
+    "init",
+    "step",
+]
 
 Array = npt.NDArray[np.float64]
 Record = Any
@@ -33,16 +60,16 @@ Record = Any
 MAX_AXES = 6
 """The largest task dimension."""
 
-DIAGONAL, RATE = 0, 1
-GAIN_MODES = {"diagonal": DIAGONAL, "rate": RATE}
-"""The observer gain's forms, by name (``obs_mode``): a constant diagonal Γ [kg/s], or the rate
-form ``Γ = diag(γ) Λ̂`` with γ [1/s] per axis."""
+DIAGONAL, RATE, SCHEDULED = 0, 1, 2
+GAIN_MODES = {"diagonal": DIAGONAL, "rate": RATE, "scheduled": SCHEDULED}
+"""The observer gain's forms, by name (``obs_mode``): a constant diagonal Γ [kg/s];
+``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` or ``Γ = diag(γ) Λ̂`` at each sample, with γ [1/s] per axis."""
 
 GAINS = np.dtype(
     [
         ("obs_on", np.int64),  # 1: the observer runs; 0: τ̂_dis = 0
-        ("obs_mode", np.int64),  # DIAGONAL: Γ = diag(obs_gamma); RATE: Γ = diag(obs_gamma) Λ̂
-        ("obs_gamma", np.float64, (MAX_AXES,)),  # Γ per task axis [kg/s], or γ per axis [1/s] (RATE)
+        ("obs_mode", np.int64),  # DIAGONAL, SCHEDULED or RATE (GAIN_MODES)
+        ("obs_gamma", np.float64, (MAX_AXES,)),  # Γ per task axis [kg/s]; γ [1/s] (SCHEDULED, RATE)
         ("obs_coupling", np.float64),  # 1 keeps −(∂s/∂ė) ∘ s of eq. 20, 0 drops it
     ]
 )
@@ -51,45 +78,54 @@ GAINS = np.dtype(
 STATE = np.dtype(
     [
         ("ups", np.float64, (MAX_AXES,)),  # Υ [N; N m]
-        ("obs_G", np.float64, (MAX_AXES, MAX_AXES)),  # RATE: the Γ = diag(γ) Λ̂ of the last step
+        ("obs_G", np.float64, (MAX_AXES, MAX_AXES)),  # SCHEDULED, RATE: Γ_k of the last step
     ]
 )
-"""The observer's state Υ and, in the rate form, the gain Γ it was formed with (a component of
-the spatial kernel's work record)."""
+"""The observer's state Υ and, when Γ moves with the posture, the Γ_k it was formed with (a
+component of the spatial kernel's work record)."""
 
 
 @jit
-def init(g: Record, st: Record, mu_dot: Array, m: int, Lam: Array) -> None:
-    """``Υ(0) = −Γ μ̇(0)``, so that ``τ̂_dis(0) = 0`` (``Lam``: Λ̂ at the first sample, m × m)."""
-    if g["obs_mode"] == RATE:
-        _rate_gain(g, st, Lam, m)
-        for a in range(m):
-            t = 0.0
-            for b in range(m):
-                t += st["obs_G"][a, b] * mu_dot[b]
-            st["ups"][a] = -t
-        return
-    for a in range(m):
-        st["ups"][a] = upsilon_start(g["obs_gamma"][a], mu_dot[a])
-
-
-@jit
-def _rate_gain(g: Record, st: Record, Lam: Array, m: int) -> None:
-    """``Γ = diag(γ) Λ̂`` into ``st["obs_G"]`` (the rate form)."""
+def _schedule(g: Record, st: Record, Lam: Array, J: Array, Y: Array, m: int, nv: int) -> None:
+    """Γ_k of the sample into ``st["obs_G"]``: ``diag(γ_a / (Λ̂⁻¹)_aa)`` or ``diag(γ) Λ̂``."""
+    G = st["obs_G"]
     for a in range(m):
         ga = g["obs_gamma"][a]
+        if g["obs_mode"] == RATE:
+            for b in range(m):
+                G[a, b] = ga * Lam[a, b]
+        else:
+            li = 0.0  # (Λ̂⁻¹)_aa = (J M̂⁻¹ Jᵀ)_aa
+            for k in range(nv):
+                li += J[a, k] * Y[k, a]
+            for b in range(m):
+                G[a, b] = 0.0
+            G[a, a] = ga / li
+
+
+@jit
+def init(g: Record, st: Record, mu_dot: Array, m: int, Lam: Array, J: Array, Y: Array, nv: int) -> None:
+    """``Υ(0) = −Γ μ̇(0)``, so that ``τ̂_dis(0) = 0`` (``Lam, J, Y``: Λ̂, J, M̂⁻¹ Jᵀ at the first sample)."""
+    if g["obs_mode"] == DIAGONAL:
+        for a in range(m):
+            st["ups"][a] = upsilon_start(g["obs_gamma"][a], mu_dot[a])
+        return
+    _schedule(g, st, Lam, J, Y, m, nv)
+    for a in range(m):
+        t = 0.0
         for b in range(m):
-            st["obs_G"][a, b] = ga * Lam[a, b]
+            t += st["obs_G"][a, b] * mu_dot[b]
+        st["ups"][a] = -t
 
 
 @jit
 def estimate(g: Record, st: Record, mu_dot: Array, m: int, tau_hat: Array) -> None:
     """``τ̂_dis = Υ + Γ μ̇`` (19) into ``tau_hat`` (zero when the observer is off).
 
-    In the rate form Γ is the one of the last step (:func:`step`), the gain its Υ was formed with.
+    When Γ moves with the posture it is the ``Γ_k`` of the last step, the one its Υ was formed with.
     """
     on = g["obs_on"] == 1
-    if on and g["obs_mode"] == RATE:
+    if on and g["obs_mode"] != DIAGONAL:
         for a in range(m):
             t = st["ups"][a]
             for b in range(m):
@@ -124,26 +160,20 @@ def step(
     ``F`` is the task force applied (after subtracting ``τ̂_dis``), ``Lam`` (m × m) the model's Λ̂,
     ``J`` (m × nv) the task Jacobian and ``Y = M̂⁻¹ Jᵀ`` (nv × m) of the model, ``mu_dot`` the
     measured task velocity, ``s`` and ``ds`` the sliding variables and ``∂s/∂ė`` per axis. ``w``
-    (m) and ``y`` (nv) are work.
-
-    **Diagonal** (``obs_mode`` DIAGONAL): ``Υ ← Υ − T_c (Γ Λ̂⁻¹ w + c (∂s/∂ė) ∘ s)`` with
-    ``w = F + τ̂ − N̂_μ`` and ``Λ̂⁻¹ w = J M̂⁻¹ Jᵀ w``.
-
-    **Rate** (RATE): with ``Γ_k = diag(γ) Λ̂_k`` frozen over the period, ``Γ_k Λ̂_k⁻¹ w = diag(γ) w``
-    needs no inverse, and ``Υ ← τ̂_k − Γ_k μ̇_k − T_c (diag(γ) w + c (∂s/∂ė) ∘ s)``, ``Γ_k`` kept for
-    the next estimate ``τ̂_{k+1} = Υ + Γ_k μ̇_{k+1}``. Then
-    ``τ̂_{k+1} = τ̂_k + Γ_k (μ̇_{k+1} − μ̇_k) − T_c diag(γ) w − T_c c (∂s/∂ė) ∘ s``, eq. 20 by Euler
-    with the gain of the sample, so that with the model exact and the force held over the period
-    the error ``τ̃ = τ_dis − τ̂`` of a constant disturbance obeys ``τ̃_{k+1} = (I − T_c diag(γ)) τ̃_k``
-    at any posture (c = 0 or s = 0).
+    (m) and ``y`` (nv) are work. With ``w = F + τ̂ − N̂_μ``: diagonal
+    ``Υ ← Υ − T_c (Γ Λ̂⁻¹ w + c (∂s/∂ė) ∘ s)``; scheduled and rate
+    ``Υ ← τ̂ − Γ_k μ̇ − T_c (Γ_k Λ̂⁻¹ w + c (∂s/∂ė) ∘ s)`` with the sample's ``Γ_k`` (the module's
+    docstring), ``Γ_k Λ̂⁻¹ w = diag(γ) w`` in the rate form.
     """
     if g["obs_on"] != 1:
         return
     for a in range(m):
         w[a] = F[a] + tau_hat[a] - N_mu[a]
     c = g["obs_coupling"]
-    if g["obs_mode"] == RATE:
-        _rate_gain(g, st, Lam, m)
+    mode = g["obs_mode"]
+    if mode != DIAGONAL:
+        _schedule(g, st, Lam, J, Y, m, nv)
+    if mode == RATE:
         for a in range(m):
             t = tau_hat[a]
             for b in range(m):
@@ -159,4 +189,8 @@ def step(
         iw = 0.0  # (Λ̂⁻¹ w)_a = (J M̂⁻¹ Jᵀ w)_a
         for k in range(nv):
             iw += J[a, k] * y[k]
-        st["ups"][a] = upsilon_step(st["ups"][a], g["obs_gamma"][a], c, iw, ds[a], s[a], Tc)
+        if mode == SCHEDULED:
+            ga = st["obs_G"][a, a]
+            st["ups"][a] = tau_hat[a] - ga * mu_dot[a] - Tc * (ga * iw + c * ds[a] * s[a])
+        else:
+            st["ups"][a] = upsilon_step(st["ups"][a], g["obs_gamma"][a], c, iw, ds[a], s[a], Tc)

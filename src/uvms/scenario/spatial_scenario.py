@@ -48,6 +48,7 @@ __all__ = [
     "SPATIAL_OBSERVER_GAMMA",
     "SPATIAL_OBSERVER_GAMMA_ORIENTATION",
     "SPATIAL_OBSERVER_RATE",
+    "SPATIAL_OBSERVER_SCHEDULED",
     "SPATIAL_ORIENTATION_GAINS",
     "TASK_DIMENSIONS",
     "SensorNoise",
@@ -119,14 +120,24 @@ SPATIAL_OBSERVER_GAMMA_ORIENTATION = (2.0, 0.025, 0.0004)
 initial posture (roll is the vehicle's alone; yaw about the vertical is mostly the wrist's,
 1e-4 kg m²), so Γ (Λ̂⁻¹)_aa is about 4-4.6 rad/s on each, as on the position rows. A first choice
 from the diagonal of Λ̂ instead, (3.0, 0.2, 0.0005), put an eigenvalue of Γ Λ̂⁻¹ at 41 rad/s.
-These are the diagonal form's (``observer_gain = "diagonal"``); a pose task takes the rate form by
-default (:data:`SPATIAL_OBSERVER_RATE`): Λ̂⁻¹ there moves by two orders of magnitude with the
-posture (its roll diagonal from 2 to over 100 within a second of the helix), and no constant
-diagonal Γ keeps T_c Γ Λ̂⁻¹ below 2 (docs/spatial.md, "The observer on the pose task")."""
+These are the diagonal form's (``observer_gain = "diagonal"``). They diverge on the pose task even in
+still water: Λ̂⁻¹ there moves by orders of magnitude with the posture (the roll row's diagonal from
+2 to over 100 within a second of the helix, as joint 1 and the wrist wind), and T_c Γ Λ̂⁻¹ passes
+explicit Euler's bound of 2. A pose task takes the scheduled form by default
+(:data:`SPATIAL_OBSERVER_SCHEDULED`; docs/spatial.md, "The observer on the pose task")."""
 SPATIAL_OBSERVER_RATE = 5.0
-"""γ of the observer's rate form [1/s] (``Γ = γ Λ̂``, so ``Γ Λ̂⁻¹ = γ I``: the estimation error of a
-constant disturbance decays at γ on every axis at any posture; ``γ T_c`` = 0.05 at the 10 ms control
-period), the default observer gain of a pose task (task_dim = 6), on every axis."""
+"""γ of the observer's rate form [1/s] on every axis (``observer_gain = "rate"``: ``Γ = diag(γ) Λ̂``,
+so ``Γ Λ̂⁻¹ = γ I`` and the estimation error of a constant disturbance decays at γ on every axis at
+any posture; γ T_c = 0.05 at the 10 ms control period). Stable in still water on the pose task; with
+the scenario's sensor noise it diverges within 2 s for any γ from 1 to 20 (docs/spatial.md)."""
+SPATIAL_OBSERVER_SCHEDULED = (5.0, 5.0, 5.0, 0.02, 0.02, 0.02)
+"""γ of the observer's scheduled form [1/s] per task axis (``observer_gain = "scheduled"``:
+``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` at each sample), the default of a pose task (task_dim = 6; the first
+m for a smaller task given this form). 5/s on the position rows, the bandwidth of the diagonal
+defaults at the initial posture; 0.02/s on the orientation rows, where the observer is all but off:
+with the scenario's sensor noise an observer faster there loses the run (0.03/s: seeds 1 and 3
+diverge after 36-46 s; 0.2/s after 17-33 s), and so, on seed 1 after 52 s, does 0.005/s. A margin
+this thin is a finding, not a design (docs/spatial.md, "The observer on the pose task")."""
 
 
 @dataclass(frozen=True)

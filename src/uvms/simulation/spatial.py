@@ -35,6 +35,7 @@ from uvms.scenario.spatial_scenario import (
     SPATIAL_OBSERVER_GAMMA,
     SPATIAL_OBSERVER_GAMMA_ORIENTATION,
     SPATIAL_OBSERVER_RATE,
+    SPATIAL_OBSERVER_SCHEDULED,
     SPATIAL_ORIENTATION_GAINS,
     SpatialScenario,
     perturbed_spec,
@@ -68,11 +69,13 @@ class SpatialRun:
     gains: Array
     """Packed gains, m × GAIN_SLOTS (one row per task axis)."""
     gamma: Array
-    """Observer Γ per task axis [kg/s] (zeros without an observer); in the rate form γ [1/s]."""
+    """Observer Γ per task axis [kg/s] (zeros without an observer); γ [1/s] in the scheduled and
+    rate forms."""
     seed: int
     coupling: bool = True
     observer_gain: str = "diagonal"
-    """The observer gain's form: ``"diagonal"`` (Γ = diag(gamma)) or ``"rate"`` (Γ = diag(gamma) Λ̂)."""
+    """The observer gain's form (:data:`uvms.observers.spatial.GAIN_MODES`): ``"diagonal"``
+    (Γ = diag(gamma)), ``"scheduled"`` (Γ = diag(gamma_a / (Λ̂⁻¹)_aa)) or ``"rate"`` (Γ = diag(gamma) Λ̂)."""
 
     @property
     def label(self) -> str:
@@ -100,10 +103,13 @@ def resolve_spatial(
     ``observer_gamma``: Γ [kg/s; kg m²/s on the orientation rows], one number or m (default
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION`).
-    ``observer_gain``: the form of the observer's gain, ``"diagonal"`` (a constant Γ, the paper's)
-    or ``"rate"`` (``Γ = diag(γ) Λ̂`` at each sample, ``observer_gamma`` then γ [1/s] per axis,
-    default :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE`); left out, ``"rate"``
-    on a pose task (m = 6) and ``"diagonal"`` otherwise.
+    ``observer_gain``: the form of the observer's gain (:mod:`uvms.observers.spatial`),
+    ``"diagonal"`` (a constant Γ, the paper's), ``"scheduled"`` (``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` at
+    each sample, default γ :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_SCHEDULED`) or
+    ``"rate"`` (``Γ = diag(γ) Λ̂``, default γ
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE`); in the last two
+    ``observer_gamma`` is γ [1/s] per axis. Left out: ``"scheduled"`` on a pose task (m = 6),
+    ``"diagonal"`` otherwise.
     """
     if not isinstance(scenario, SpatialScenario):
         raise ValueError(f"scenario = {scenario!r}: must be a SpatialScenario")
@@ -137,7 +143,7 @@ def resolve_spatial(
             values[name] = (*rows[:3], *axis_values(value, 3, f"{where}.{name}"))
     packed = pack_axes(REGISTRY[controller].gains, values, m, f"gains.{controller}")
     if observer_gain is None:
-        observer_gain = "rate" if m == 6 else "diagonal"
+        observer_gain = "scheduled" if m == 6 else "diagonal"
     elif observer_gain not in GAIN_MODES:
         raise ValueError(
             f"observer_gain = {observer_gain!r}: must be one of {', '.join(map(repr, GAIN_MODES))}"
@@ -147,6 +153,8 @@ def resolve_spatial(
         default: tuple[float, ...]
         if observer_gain == "rate":
             default = (SPATIAL_OBSERVER_RATE,) * m
+        elif observer_gain == "scheduled":
+            default = SPATIAL_OBSERVER_SCHEDULED if m == 6 else SPATIAL_OBSERVER_SCHEDULED[:m]
         elif m == 6:
             default = (*SPATIAL_OBSERVER_GAMMA, *SPATIAL_OBSERVER_GAMMA_ORIENTATION)
         else:

@@ -641,7 +641,7 @@ def run(
                 sm += J[a, i] * vm[i]
             mu_dot[a] = sm
         if k == 0:
-            obs.init(c, wk, mu_dot, m, Lam)
+            obs.init(c, wk, mu_dot, m, Lam, J, Y, nv)
         obs.estimate(c, wk, mu_dot, m, tau_hat)
         for a in range(m):
             r = rows[a]
