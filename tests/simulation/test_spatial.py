@@ -253,6 +253,9 @@ def test_an_unknown_observer_gain_is_refused_by_name() -> None:
         ValueError, match=r"observer_gain = 'fast': must be one of 'diagonal', 'rate', 'scheduled'"
     ):
         resolve_spatial(spatial(task_dim=6), "nftsmc+do", observer_gain="fast")
+    with pytest.raises(ValueError, match=r"observer_gamma = 3.0 on a pose task .* needs observer_gain"):
+        resolve_spatial(spatial(task_dim=6), "nftsmc+do", observer_gamma=3.0)  # 3 kg/s or 3/s?
+    assert resolve_spatial(spatial(), "nftsmc+do", observer_gamma=3.0).gamma.tolist() == [3.0] * 3
 
 
 @pytest.mark.parametrize("method", ["pseudo-inverse", "bounded"])

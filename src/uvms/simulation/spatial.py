@@ -109,7 +109,8 @@ def resolve_spatial(
     ``"rate"`` (``Γ = diag(γ) Λ̂``, default γ
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE`); in the last two
     ``observer_gamma`` is γ [1/s] per axis. Left out: ``"scheduled"`` on a pose task (m = 6),
-    ``"diagonal"`` otherwise.
+    ``"diagonal"`` otherwise; a pose task given ``observer_gamma`` must name its form (the two
+    read it in different units).
     """
     if not isinstance(scenario, SpatialScenario):
         raise ValueError(f"scenario = {scenario!r}: must be a SpatialScenario")
@@ -142,6 +143,12 @@ def resolve_spatial(
             )
             values[name] = (*rows[:3], *axis_values(value, 3, f"{where}.{name}"))
     packed = pack_axes(REGISTRY[controller].gains, values, m, f"gains.{controller}")
+    if observer_gain is None and m == 6 and observer_gamma is not None:
+        axis_values(observer_gamma, m, "observer_gamma")  # its length first
+        raise ValueError(
+            f"observer_gamma = {observer_gamma!r} on a pose task (task_dim = 6) needs observer_gain: "
+            "'scheduled' or 'rate' read it as γ [1/s] per axis, 'diagonal' as Γ [kg/s; kg m²/s]"
+        )
     if observer_gain is None:
         observer_gain = "scheduled" if m == 6 else "diagonal"
     elif observer_gain not in GAIN_MODES:
