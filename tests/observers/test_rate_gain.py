@@ -50,6 +50,16 @@ def pose_task() -> list[tuple[np.ndarray, np.ndarray]]:
     return [(ts.Lambda, ts.N_mu) for ts in (mb.task_space(q, v, "end_effector", m=M) for q in _postures(200))]
 
 
+def _records(mode: int, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The observer's gains (on, ``mode``, γ per axis, coupling on) and a zero state, as records."""
+    g = np.zeros(1, sob.GAINS)[0]
+    g["obs_on"] = 1
+    g["obs_mode"] = mode
+    g["obs_gamma"][:M] = gamma
+    g["obs_coupling"] = 1.0
+    return g, np.zeros(1, sob.STATE)[0]
+
+
 def _run(mode: int, gamma: np.ndarray, task: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
     """The observer against a plant that is its model plus ``D``: τ̃_k = D − τ̂_k per sample.
 
@@ -58,12 +68,7 @@ def _run(mode: int, gamma: np.ndarray, task: list[tuple[np.ndarray, np.ndarray]]
     ``T_c Λ⁻¹ (F + D − N)``. ``s = 0``: the coupling term is idle.
     """
     rng = np.random.default_rng(7)
-    g = np.zeros(1, sob.GAINS)[0]
-    g["obs_on"] = 1
-    g["obs_mode"] = mode
-    g["obs_gamma"][:M] = gamma
-    g["obs_coupling"] = 1.0
-    st = np.zeros(1, sob.STATE)[0]
+    g, st = _records(mode, gamma)
     nv = 10
     zeros = np.zeros(M)
     mu_dot = rng.normal(size=M) * 0.1
@@ -107,41 +112,35 @@ def test_the_diagonal_form_breaks_explicit_eulers_bound_on_the_pose_task(pose_ta
     assert np.linalg.norm(err[-1]) > 1e3 * np.linalg.norm(D)
 
 
-def test_the_rate_step_is_eq_20_with_the_gain_of_the_sample() -> None:
-    """One step of the rate form against NumPy, and its first estimate zero.
+@pytest.mark.parametrize("mode", [sob.RATE, sob.SCHEDULED])
+def test_a_posture_gain_step_is_eq_20_with_the_gain_of_the_sample(mode: int) -> None:
+    """One step against NumPy (``Λ̂⁻¹ w`` by a solve), and the first estimate zero.
 
-    ``Υ = τ̂ − Γ μ̇ − T_c (γ ∘ w + c (∂s/∂ė) ∘ s)`` with ``Γ = diag(γ) Λ̂``; the next estimate is
-    ``Υ + Γ μ̇_next``.
+    ``Υ = τ̂ − Γ μ̇ − T_c (Γ Λ̂⁻¹ w + c (∂s/∂ė) ∘ s)`` with ``Γ = diag(γ) Λ̂`` (rate) or
+    ``diag(γ_a / (Λ̂⁻¹)_aa)`` (scheduled); the next estimate is ``Υ + Γ μ̇_next``.
     """
     rng = np.random.default_rng(3)
     A = rng.normal(size=(M, M))
     Lam = A @ A.T + np.eye(M)
+    Li = np.linalg.inv(Lam)
     gamma = rng.uniform(1.0, 10.0, M)
     mu0, mu1 = rng.normal(size=M), rng.normal(size=M)
     F, N = rng.normal(size=M) * 5, rng.normal(size=M)
     s, ds = rng.normal(size=M), rng.uniform(0.1, 2.0, M)
-    g = np.zeros(1, sob.GAINS)[0]
-    g["obs_on"] = 1
-    g["obs_mode"] = sob.RATE
-    g["obs_gamma"][:M] = gamma
-    g["obs_coupling"] = 1.0
-    st = np.zeros(1, sob.STATE)[0]
-    J, Y = np.eye(M, 10), np.vstack([np.linalg.inv(Lam), np.zeros((4, M))])
+    g, st = _records(mode, gamma)
+    J, Y = np.eye(M, 10), np.vstack([Li, np.zeros((4, M))])  # J M̂⁻¹ Jᵀ = Λ̂⁻¹
     sob.init(g, st, mu0, M, Lam, J, Y, 10)
     tau = np.ones(M)
     sob.estimate(g, st, mu0, M, tau)
     np.testing.assert_allclose(tau, 0.0, atol=1e-12)
     tau = rng.normal(size=M)  # an estimate from earlier steps
-    G = np.diag(gamma) @ Lam
-    sob.step(
-        g, st, TC, F, tau, N, Lam, J, Y, mu0, s, ds, M, 10,
-        np.zeros(M), np.zeros(10),
-    )  # fmt: skip
-    want = tau - G @ mu0 - TC * (gamma * (F + tau - N) + ds * s)
-    np.testing.assert_allclose(st["ups"][:M], want, rtol=1e-12, atol=1e-12)
+    G = np.diag(gamma) @ Lam if mode == sob.RATE else np.diag(gamma / np.diag(Li))
+    sob.step(g, st, TC, F, tau, N, Lam, J, Y, mu0, s, ds, M, 10, np.zeros(M), np.zeros(10))
+    want = tau - G @ mu0 - TC * (G @ np.linalg.solve(Lam, F + tau - N) + ds * s)
+    np.testing.assert_allclose(st["ups"][:M], want, rtol=1e-10, atol=1e-10)
     out = np.zeros(M)
     sob.estimate(g, st, mu1, M, out)
-    np.testing.assert_allclose(out, want + G @ mu1, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(out, want + G @ mu1, rtol=1e-10, atol=1e-10)
 
 
 def test_the_scheduled_form_keeps_eulers_bound_at_every_posture(pose_task) -> None:
@@ -162,34 +161,3 @@ def test_the_scheduled_form_keeps_eulers_bound_at_every_posture(pose_task) -> No
     norms = np.linalg.norm(err, axis=1)
     assert norms[-1] < 0.5 * norms[0]
     assert np.all(norms <= norms[0] * (1 + 1e-9))
-
-
-def test_the_scheduled_step_is_eq_20_with_the_gain_of_the_sample() -> None:
-    """One step of the scheduled form against NumPy (``Λ̂⁻¹ w`` by a solve), its first estimate zero."""
-    rng = np.random.default_rng(5)
-    A = rng.normal(size=(M, M))
-    Lam = A @ A.T + np.eye(M)
-    Li = np.linalg.inv(Lam)
-    gamma = rng.uniform(1.0, 10.0, M)
-    mu0, mu1 = rng.normal(size=M), rng.normal(size=M)
-    F, N = rng.normal(size=M) * 5, rng.normal(size=M)
-    s, ds = rng.normal(size=M), rng.uniform(0.1, 2.0, M)
-    g = np.zeros(1, sob.GAINS)[0]
-    g["obs_on"] = 1
-    g["obs_mode"] = sob.SCHEDULED
-    g["obs_gamma"][:M] = gamma
-    g["obs_coupling"] = 1.0
-    st = np.zeros(1, sob.STATE)[0]
-    J, Y = np.eye(M, 10), np.vstack([Li, np.zeros((4, M))])
-    sob.init(g, st, mu0, M, Lam, J, Y, 10)
-    tau = np.ones(M)
-    sob.estimate(g, st, mu0, M, tau)
-    np.testing.assert_allclose(tau, 0.0, atol=1e-12)
-    tau = rng.normal(size=M)
-    G = np.diag(gamma / np.diag(Li))
-    sob.step(g, st, TC, F, tau, N, Lam, J, Y, mu0, s, ds, M, 10, np.zeros(M), np.zeros(10))
-    want = tau - G @ mu0 - TC * (G @ np.linalg.solve(Lam, F + tau - N) + ds * s)
-    np.testing.assert_allclose(st["ups"][:M], want, rtol=1e-10, atol=1e-10)
-    out = np.zeros(M)
-    sob.estimate(g, st, mu1, M, out)
-    np.testing.assert_allclose(out, want + G @ mu1, rtol=1e-10, atol=1e-10)
