@@ -28,11 +28,14 @@ from uvms.model.thrusters import Allocation, lag_factors
 from uvms.models import ModelSpec
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import DOGains
+from uvms.observers.spatial import GAIN_MODES
 from uvms.rng import seed_state
 from uvms.scenario.spatial_scenario import (
     SPATIAL_GAINS,
     SPATIAL_OBSERVER_GAMMA,
     SPATIAL_OBSERVER_GAMMA_ORIENTATION,
+    SPATIAL_OBSERVER_RATE,
+    SPATIAL_OBSERVER_SCHEDULED,
     SPATIAL_ORIENTATION_GAINS,
     SpatialScenario,
     perturbed_spec,
@@ -66,9 +69,13 @@ class SpatialRun:
     gains: Array
     """Packed gains, m × GAIN_SLOTS (one row per task axis)."""
     gamma: Array
-    """Observer Γ per task axis [kg/s] (zeros without an observer)."""
+    """Observer Γ per task axis [kg/s] (zeros without an observer); γ [1/s] in the scheduled and
+    rate forms."""
     seed: int
     coupling: bool = True
+    observer_gain: str = "diagonal"
+    """The observer gain's form (:data:`uvms.observers.spatial.GAIN_MODES`): ``"diagonal"``
+    (Γ = diag(gamma)), ``"scheduled"`` (Γ = diag(gamma_a / (Λ̂⁻¹)_aa)) or ``"rate"`` (Γ = diag(gamma) Λ̂)."""
 
     @property
     def label(self) -> str:
@@ -84,6 +91,7 @@ def resolve_spatial(
     gains: Mapping[str, Any] | None = None,
     observer_gamma: float | Sequence[float] | None = None,
     orientation_gains: Mapping[str, Any] | None = None,
+    observer_gain: str | None = None,
 ) -> SpatialRun:
     """Check the label, the gains (per axis, length m) and the seed; fill in the defaults.
 
@@ -95,6 +103,14 @@ def resolve_spatial(
     ``observer_gamma``: Γ [kg/s; kg m²/s on the orientation rows], one number or m (default
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION`).
+    ``observer_gain``: the form of the observer's gain (:mod:`uvms.observers.spatial`),
+    ``"diagonal"`` (a constant Γ, the paper's), ``"scheduled"`` (``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` at
+    each sample, default γ :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_SCHEDULED`) or
+    ``"rate"`` (``Γ = diag(γ) Λ̂``, default γ
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE`); in the last two
+    ``observer_gamma`` is γ [1/s] per axis. Left out: ``"scheduled"`` on a pose task (m = 6),
+    ``"diagonal"`` otherwise; a pose task given ``observer_gamma`` must name its form (the two
+    read it in different units).
     """
     if not isinstance(scenario, SpatialScenario):
         raise ValueError(f"scenario = {scenario!r}: must be a SpatialScenario")
@@ -127,18 +143,34 @@ def resolve_spatial(
             )
             values[name] = (*rows[:3], *axis_values(value, 3, f"{where}.{name}"))
     packed = pack_axes(REGISTRY[controller].gains, values, m, f"gains.{controller}")
+    if observer_gain is None and m == 6 and observer_gamma is not None:
+        axis_values(observer_gamma, m, "observer_gamma")  # its length first
+        raise ValueError(
+            f"observer_gamma = {observer_gamma!r} on a pose task (task_dim = 6) needs observer_gain: "
+            "'scheduled' or 'rate' read it as γ [1/s] per axis, 'diagonal' as Γ [kg/s; kg m²/s]"
+        )
+    if observer_gain is None:
+        observer_gain = "scheduled" if m == 6 else "diagonal"
+    elif observer_gain not in GAIN_MODES:
+        raise ValueError(
+            f"observer_gain = {observer_gain!r}: must be one of {', '.join(map(repr, GAIN_MODES))}"
+        )
     gamma = np.zeros(m)
     if observer == "do":
-        default = (
-            (*SPATIAL_OBSERVER_GAMMA, *SPATIAL_OBSERVER_GAMMA_ORIENTATION)
-            if m == 6
-            else SPATIAL_OBSERVER_GAMMA
-        )
+        default: tuple[float, ...]
+        if observer_gain == "rate":
+            default = (SPATIAL_OBSERVER_RATE,) * m
+        elif observer_gain == "scheduled":
+            default = SPATIAL_OBSERVER_SCHEDULED if m == 6 else SPATIAL_OBSERVER_SCHEDULED[:m]
+        elif m == 6:
+            default = (*SPATIAL_OBSERVER_GAMMA, *SPATIAL_OBSERVER_GAMMA_ORIENTATION)
+        else:
+            default = SPATIAL_OBSERVER_GAMMA
         g = default[:m] if observer_gamma is None else observer_gamma
         gamma = np.array([DOGains(Gamma=x).Gamma[0] for x in axis_values(g, m, "observer_gamma")])
     elif observer_gamma is not None:
         raise ValueError(f"observer_gamma given for a label without an observer ({label!r})")
-    return SpatialRun(scenario, controller, observer, packed, gamma, int(seed))
+    return SpatialRun(scenario, controller, observer, packed, gamma, int(seed), observer_gain=observer_gain)
 
 
 def _type_default(controller: str, name: str) -> Any:
@@ -264,6 +296,7 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["ctrl"] = REGISTRY[run.controller].index
     c["gains"][:m] = run.gains
     c["obs_on"] = 1 if run.observer != "none" else 0
+    c["obs_mode"] = GAIN_MODES[run.observer_gain]
     c["obs_gamma"][:m] = run.gamma
     c["obs_coupling"] = 1.0 if run.coupling else 0.0
     c["null_damping"][:6] = sc.null_damping
@@ -522,6 +555,7 @@ def simulate_spatial(
     gains: Mapping[str, Any] | None = None,
     observer_gamma: float | Sequence[float] | None = None,
     orientation_gains: Mapping[str, Any] | None = None,
+    observer_gain: str | None = None,
 ) -> SpatialResult:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
 
@@ -540,5 +574,6 @@ def simulate_spatial(
             gains=gains,
             observer_gamma=observer_gamma,
             orientation_gains=orientation_gains,
+            observer_gain=observer_gain,
         )
     )
