@@ -2,8 +2,9 @@
 
 Every label runs with the same seed, so with the same nominal-model error and the same noise.
 Each row of either carries ``rms`` (the RMS of the norm of the task error [m]) and ``completed``;
-the spatial rows also ``thrust_energy`` (``∫ Σ T_i² dt`` [N² s]) and ``max_roll_pitch_deg``, which
-the planar system has no counterpart of (no thrusters, no roll or pitch), so its rows leave them
+the spatial rows also ``thrust_energy`` (``∫ Σ T_i² dt`` [N² s]), ``max_roll_pitch_deg`` and
+``max_posture_deviation_deg`` (the joints' largest excursion from their posture), which the planar
+system has no counterpart of (no thrusters, no roll or pitch), so its rows leave them
 out.
 """
 
@@ -127,6 +128,7 @@ SPATIAL_ROW_METRICS = (
     "chattering",
     "tau_rms",
     "force_gap",
+    "max_posture_deviation_deg",
 )
 
 

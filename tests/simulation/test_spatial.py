@@ -355,6 +355,121 @@ def test_a_diverging_run_stops_and_keeps_its_state() -> None:
     assert r.t[-1] <= r.t_end
 
 
+# --- the joint servos and the posture metric ------------------------------------------------------
+
+WRIST = 3  # joint B, the Alpha's wrist (q[10], v[9])
+STILL_PATH = {"r": 1e-4, "rise": 0.0, "period": 1000.0}  # a helix that barely moves: a station
+
+
+def _wrist_run(**changes: object) -> uvms.simulation.spatial.SpatialResult:
+    """Still water, exact sensors and model, the scenario's 0.05 N m on every joint, CTC on a station."""
+    quiet = {**QUIET, "joint_disturbance": 0.05}
+    sc = spatial(duration=20.0, uncertainty=0.0, path_params=STILL_PATH, **quiet).replace(**changes)
+    return simulate_spatial(sc, "ctc", seed=0)
+
+
+def test_the_wrist_servo_s_steady_state_is_its_closed_form() -> None:
+    """At rest, the wrist's torques balance: ``d − K_p dev_w − K (M dev)_w = 0`` without the integral.
+
+    The wrist lies on the end-effector's axis, outside the position task (its column of J is zero,
+    its row of P_N the unit row), and with an exact model the bias forces cancel: what is left is
+    the servo, the rates' stiffness ``K (M̂ dev)_w`` (M from Multibody at the final state) and the
+    disturbance d. The oracle gives ``dev_w = (d − K Σ_{j≠w} M_wj dev_j) / (K_p + K M_ww)``; with
+    the servo off the same balance puts the wrist tens of radians away.
+    """
+    d = 0.05
+    kp = 0.2
+    K = spatial().joint_stiffness
+    mb = uvms.Multibody(spatial().spec())
+    posture = np.array(spatial().posture)
+    for servo, gains in ((True, {"joint_kp": (0.0, 0.0, 0.0, kp), "joint_ki": (0.0,) * 4}), (False, {})):
+        r = _wrist_run(joint_servo=servo, **gains)
+        assert r.completed
+        dev = r.q_end[7:] - posture
+        M = mb.mass_matrix(r.q_end)[6:, 6:]
+        rest = K * (M[WRIST] @ dev - M[WRIST, WRIST] * dev[WRIST])
+        stiffness = (kp if servo else 0.0) + K * M[WRIST, WRIST]
+        if servo:
+            assert abs(r.v_end[6 + WRIST]) < 1e-4  # at rest (the pitch joints settle more slowly)
+            assert dev[WRIST] == pytest.approx((d - rest) / stiffness, rel=1e-3)
+            assert dev[WRIST] == pytest.approx(d / kp, rel=0.01)  # the servo's share: 99.6 %
+        else:  # 20 s is not yet rest at the rates' 2 rad/s (wrist rate ~0.03 rad/s)
+            assert dev[WRIST] == pytest.approx((d - rest) / stiffness, rel=3e-3)
+            assert dev[WRIST] > 100.0  # [rad]: ~ d / (K M_ww) = 144 rad, the winding the servo stops
+
+
+def test_the_wrist_servo_s_integral_leaves_no_deviation() -> None:
+    """With the default servo (K_i > 0) the constant torque leaves none; its peak is the transient's."""
+    r = _wrist_run()
+    assert r.completed
+    dev = r.q_end[7:] - np.array(spatial().posture)
+    assert abs(dev[WRIST]) < 1e-5, dev  # against d / K_p = 0.48 rad without the integral
+    wrist = np.degrees(np.abs(r.q[:, 7 + WRIST] - spatial().posture[WRIST]))
+    # the transient of the step at t = 0: 24.6° (the sampled loop alone on 0.82 M_ww: 21.5°; the
+    # coupling with the moving arm adds the rest); the log is at 20 Hz
+    assert 15.0 < wrist.max() < 30.0, wrist.max()
+
+
+def test_the_posture_metric_is_the_max_over_the_logged_joints() -> None:
+    """``max_posture_deviation_deg`` against the logged q and the final state, with and without servo."""
+    posture = np.array(spatial().posture)
+    values = {}
+    for servo in (True, False):
+        r = simulate_spatial(spatial(duration=5.0, joint_servo=servo), "nftsmc+do", seed=0)
+        q = np.vstack([r.q[:, 7:], r.q_end[7:]])
+        expected = float(np.degrees(np.abs(q - posture).max()))
+        assert r.metrics.max_posture_deviation_deg == pytest.approx(expected, rel=1e-12)
+        values[servo] = r.metrics.max_posture_deviation_deg
+    assert values[False] > 1000.0  # the wrist winding, 5 s in: no longer silent
+    assert values[True] < 100.0, values
+    from uvms.comparison import compare_spatial
+
+    row = compare_spatial(spatial(duration=0.5), ("csmc",), seed=0).rows()[0]
+    r = simulate_spatial(spatial(duration=0.5), "csmc", seed=0)
+    assert row["max_posture_deviation_deg"] == r.metrics.max_posture_deviation_deg > 0.0
+
+
+def _sampled_pid_radius(J: float, kp: float, kd: float, ki: float, T: float) -> float:
+    """Spectral radius of the sampled PID on ``J q̈ = u`` (exact ZOH; the integral with the sample)."""
+    A = np.array([[1.0, T, 0.0], [0.0, 1.0, 0.0], [T, 0.0, 1.0]])  # (dev, rate, ∫dev before the sample)
+    B = np.array([T * T / (2 * J), T / J, 0.0])
+    gain = np.array([kp + ki * T, kd, ki])  # u = −K_p dev − K_d v − K_i (S + T dev)
+    return float(np.abs(np.linalg.eigvals(A - np.outer(B, gain))).max())
+
+
+def test_the_default_wrist_servo_is_its_rule_and_stable_at_the_control_period() -> None:
+    """The defaults: the triple pole at ω on the wrist's M_ww (from the model), stable down to 0.4 M_ww."""
+    from uvms.scenario.spatial_scenario import JOINT_SERVO_BANDWIDTH, WRIST_INERTIA
+
+    sc = spatial()
+    mb = uvms.Multibody(sc.spec())
+    for posture in ((0.0, -0.5, -0.5, 0.0), (1.0, 0.3, -1.2, 2.0)):
+        q = np.zeros(11)
+        q[3] = 1.0
+        q[7:] = posture
+        assert mb.mass_matrix(q)[9, 9] == pytest.approx(WRIST_INERTIA, rel=2e-3)
+    w = JOINT_SERVO_BANDWIDTH
+    J = WRIST_INERTIA
+    kp, kd, ki = sc.joint_kp[WRIST], sc.joint_kd[WRIST], sc.joint_ki[WRIST]
+    assert (kp, kd, ki) == pytest.approx((3 * J * w**2, 3 * J * w, J * w**3), rel=5e-3)
+    assert sc.joint_kp[:3] == sc.joint_kd[:3] == sc.joint_ki[:3] == (0.0, 0.0, 0.0)
+    T = sc.control_period
+    for share in (1.0, 0.82, 0.5, 0.4):
+        assert _sampled_pid_radius(share * J, kp, kd, ki, T) < 0.9, share
+    assert _sampled_pid_radius(0.25 * J, kp, kd, ki, T) > 1.0  # the margin is finite: the oracle can fail
+    # effective wrist inertia 1/(M⁻¹)_ww at the posture, the share quoted in the docs
+    q = pack_spatial(resolve_spatial(sc, "csmc"))[0][0]["q0"][:11]
+    share = 1.0 / np.linalg.inv(mb.mass_matrix(q))[9, 9] / J
+    assert 0.75 < share < 0.9, share
+
+
+def test_joint_servo_gains_of_the_wrong_shape_name_the_field() -> None:
+    for name, value in (("joint_kp", (1.0,)), ("joint_kd", (0.0, 0.0, 0.0, -1.0))):
+        with pytest.raises(Invalid) as info:
+            spatial(**{name: value})
+        assert name in str(info.value)
+
+
 # --- the issue's figures -------------------------------------------------------------------------
 
 LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "ctc")
@@ -370,9 +485,12 @@ def test_every_controller_completes_the_spatial_scenario_and_the_observer_wins()
             assert r.t_end == pytest.approx(60.0)
             assert r.metrics.max_roll_pitch_deg < 5.0, (label, seed, r.metrics)
             assert r.metrics.thrust_energy > 0.0
+            wrist = np.degrees(np.abs(r.q[:, 7 + WRIST] - spatial().posture[WRIST])).max()
+            assert wrist < 30.0, (label, seed, wrist)  # the servo holds it (without: thousands of degrees)
+            assert r.metrics.max_posture_deviation_deg >= wrist
             rms[label].append(r.metrics.rms)
-    best = min(LABELS, key=lambda lab: float(np.mean(rms[lab])))
-    assert best == "nftsmc+do", {k: np.mean(v) for k, v in rms.items()}
+        best = min(LABELS, key=lambda lab: rms[lab][-1])
+        assert best == "nftsmc+do", (seed, {k: v[-1] for k, v in rms.items()})
 
 
 def test_a_pose_run_reports_its_orientation_apart_in_rows_and_log_columns() -> None:

@@ -44,6 +44,8 @@ from uvms.scenario.paths import PATH_KINDS, SpatialPath
 
 __all__ = [
     "ALLOCATION_METHODS",
+    "JOINT_SERVO_BANDWIDTH",
+    "JOINT_SERVO_GAINS",
     "SPATIAL_GAINS",
     "SPATIAL_OBSERVER_GAMMA",
     "SPATIAL_OBSERVER_GAMMA_ORIENTATION",
@@ -51,6 +53,7 @@ __all__ = [
     "SPATIAL_OBSERVER_SCHEDULED",
     "SPATIAL_ORIENTATION_GAINS",
     "TASK_DIMENSIONS",
+    "WRIST_INERTIA",
     "SensorNoise",
     "SpatialScenario",
     "ThrusterSettings",
@@ -138,6 +141,34 @@ defaults at the initial posture; 0.02/s on the orientation rows, where the obser
 with the scenario's sensor noise an observer faster there loses the run (0.03/s: seeds 1 and 3
 diverge after 36-46 s; 0.2/s after 17-33 s), and so, on seed 1 after 52 s, does 0.005/s. A margin
 this thin is a finding, not a design (docs/spatial.md, "The observer on the pose task")."""
+
+JOINT_SERVO_BANDWIDTH = 20.0
+"""ω [rad/s] of the default wrist servo: the triple pole ``(s + ω)³`` of ``J s³ + K_d s² + K_p s + K_i``,
+i.e. ``K_p = 3 J ω², K_d = 3 J ω, K_i = J ω³`` with ``J`` = :data:`WRIST_INERTIA`. At the 10 ms control
+period (zero-order hold, the integral taken up to and with the sample) the sampled loop on an
+inertia between 0.4 J and J has its eigenvalues within 0.89 of the unit circle (ω T = 0.2; it
+loses stability at 0.3 J), so the servo stays stable where the joint's effective inertia
+``1/(M⁻¹)_jj`` (0.82 J on the Alpha's wrist, the links beyond it none) or the model make it smaller.
+The scenario's 0.05 N m joint torque, a step at t = 0, then peaks at 21.5° of deviation on the
+sampled loop alone (20-25° in the closed loop) after about 0.1 s and vanishes (docs/spatial.md,
+"Joint servos")."""
+WRIST_INERTIA = 8.70e-5
+"""``M_jj`` [kg m²] of the Alpha's wrist (joint B, m1_link and the jaws, about its axis; no added
+inertia about a cylinder's own axis) in ``bluerov2-heavy-alpha``, at any posture."""
+JOINT_SERVO_GAINS: tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]] = (
+    (0.0, 0.0, 0.0, float(f"{3.0 * WRIST_INERTIA * JOINT_SERVO_BANDWIDTH**2:.3g}")),
+    (0.0, 0.0, 0.0, float(f"{3.0 * WRIST_INERTIA * JOINT_SERVO_BANDWIDTH:.3g}")),
+    (0.0, 0.0, 0.0, float(f"{WRIST_INERTIA * JOINT_SERVO_BANDWIDTH**3:.3g}")),
+)
+"""The default ``(K_p, K_d, K_i)`` of the joint servos, per joint (E, D, C, B) [N m/rad, N m s/rad,
+N m/(rad s)]: the wrist's by :data:`JOINT_SERVO_BANDWIDTH` (three significant figures), none on the
+other three, which keep the inertia-weighted rates alone. The wrist lies on the end-effector's
+axis, outside the position task (its row of ``P_N`` is the unit row): the task never moves it and
+its servo has nothing to fight. Joints E, D and C move the end-effector, and the null-space
+posture shares the helix with the vehicle's station; a servo torque there goes through ``P_N``
+onto the vehicle (about 42 N of sway per N m on joint E at the posture), and servos on E
+(ω = 5-20 rad/s) or on D and C (1-10 rad/s) raised the RMS of every label, the thrust energy by
+up to 10x, or diverged (docs/spatial.md, "Joint servos")."""
 
 
 @dataclass(frozen=True)
@@ -390,9 +421,47 @@ class SpatialScenario:
         Flag(),
         Doc("Add the model's bias forces n̂ (gravity, buoyancy, Coriolis, damping) to τ₀ before projection"),
     ] = True
-    joint_damping: Annotated[float, NON_NEGATIVE, Doc("Null-space damping rate of the joints", "1/s")] = 4.0
+    joint_servo: Annotated[
+        bool,
+        Flag(),
+        Doc(
+            "Add joint servos in torque units to the null-space command, τ_s = −K_p dev − K_d q̇ − K_i ∫dev "
+            "(joint_kp, joint_kd, joint_ki), as a real arm's joints hold their posture; off: the "
+            "inertia-weighted rates alone, which leave the Alpha's wrist to wind under joint_disturbance"
+        ),
+    ] = True
+    joint_kp: Annotated[
+        tuple[float, ...],
+        Vector(4, NON_NEGATIVE),
+        Doc(
+            "Joint servo stiffness K_p per joint",
+            "N m/rad",
+            "the wrist 3 J ω² at ω = 20 rad/s (JOINT_SERVO_BANDWIDTH), the others none",
+        ),
+    ] = JOINT_SERVO_GAINS[0]
+    joint_kd: Annotated[
+        tuple[float, ...],
+        Vector(4, NON_NEGATIVE),
+        Doc("Joint servo damping K_d per joint", "N m s/rad", "the wrist 3 J ω"),
+    ] = JOINT_SERVO_GAINS[1]
+    joint_ki: Annotated[
+        tuple[float, ...],
+        Vector(4, NON_NEGATIVE),
+        Doc(
+            "Joint servo integral gain K_i per joint (0: a constant joint torque d leaves d / K_p)",
+            "N m/(rad s)",
+            "the wrist J ω³",
+        ),
+    ] = JOINT_SERVO_GAINS[2]
+    joint_damping: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc("Null-space damping rate of the joints (inertia-weighted, with the servos)", "1/s"),
+    ] = 4.0
     joint_stiffness: Annotated[
-        float, NON_NEGATIVE, Doc("Null-space stiffness of the joints towards the posture", "1/s²")
+        float,
+        NON_NEGATIVE,
+        Doc("Null-space stiffness of the joints towards the posture (inertia-weighted)", "1/s²"),
     ] = 4.0
     roll_pitch_hold: Annotated[
         bool,
@@ -470,10 +539,10 @@ class SpatialScenario:
         n_joints = len(spec.bodies) - 1
         if spec.base.joint != "free":
             raise refuse(self, Problem(("model",), show(self.model), "must have a free base (a vehicle)"))
-        if len(self.posture) != n_joints:
-            raise refuse(
-                self, Problem(("posture",), show(self.posture), f"must be {n_joints} numbers (the joints)")
-            )
+        for name in ("posture", "joint_kp", "joint_kd", "joint_ki"):
+            value = getattr(self, name)
+            if len(value) != n_joints:
+                raise refuse(self, Problem((name,), show(value), f"must be {n_joints} numbers (the joints)"))
         if not spec.thrusters:
             raise refuse(self, Problem(("model",), show(self.model), "must have thrusters"))
 

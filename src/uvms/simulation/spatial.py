@@ -305,6 +305,10 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["null_stiffness"][6:nv] = sc.joint_stiffness
     c["null_integral"][:6] = sc.null_integral
     c["null_bias"] = 1 if sc.null_bias else 0
+    c["joint_servo"] = 1 if sc.joint_servo else 0
+    c["joint_kp"][6:nv] = sc.joint_kp
+    c["joint_kd"][6:nv] = sc.joint_kd
+    c["joint_ki"][6:nv] = sc.joint_ki
     c["posture"][:nq] = q0
     c["hold"] = 1 if sc.roll_pitch_hold else 0
     c["hold_kp"] = sc.hold_stiffness
@@ -363,6 +367,9 @@ class SpatialMetrics:
     """Largest |roll| or |pitch| of the vehicle [deg]."""
     force_gap: float
     """Largest ‖τ_achieved − τ_cmd‖ at a control sample (lag and saturation) [N, N m]."""
+    max_posture_deviation_deg: float
+    """Largest ``|q_j − posture_j|`` over the joints and the logged rows and the final state [deg],
+    unwrapped (a joint that winds 20 turns shows 7200°): at the log's rate, not every RK4 step."""
     completed: bool
     saturated: bool
     """Whether ``saturation_share`` exceeds the scenario's ``thrusters.saturation_warning``."""
@@ -525,6 +532,9 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
         tau_rms=math.sqrt(float(o["tau2"]) / T),
         max_roll_pitch_deg=math.degrees(float(o["max_tilt"])),
         force_gap=float(o["force_gap"]),
+        max_posture_deviation_deg=_max_posture_deviation_deg(
+            log[: int(o["rows"])]["q"][:, nq - (nv - 6) : nq], o["q_end"][nq - (nv - 6) : nq], sc.posture
+        ),
         completed=status == 0,
         saturated=sat_share > sc.thrusters.saturation_warning,
         rms_orientation_deg=math.degrees(math.sqrt(float(o["rot2"]) / T)) if pose else None,
@@ -545,6 +555,15 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
     if status == 1:
         raise SimulationDiverged(result.t_end, result.q_end, result.v_end, result)
     return result
+
+
+def _max_posture_deviation_deg(q_joints: Array, q_end: Array, posture: Sequence[float]) -> float:
+    """``max |q_j − posture_j|`` over the rows of ``q_joints`` (rows × joints) and ``q_end`` [deg]."""
+    ref = np.asarray(posture, dtype=np.float64)
+    dev = float(np.max(np.abs(q_end - ref), initial=0.0))
+    if q_joints.size:
+        dev = max(dev, float(np.max(np.abs(q_joints - ref))))
+    return math.degrees(dev)
 
 
 def simulate_spatial(

@@ -12,7 +12,7 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    state (:func:`~uvms.model.multibody.algorithms.task_space`), the per-axis sliding-mode law
    through the controller dispatch, ``F_μ = Λ̂ (μ̈_d + a + K sat(s, Φ)) + N̂_μ − τ̂_dis``, and
    ``τ = Jᵀ F_μ + P_N τ₀`` with the null-space command
-   ``τ₀ = M̂ (−D v_m − K ∘ dev − K_i ∘ ∫ dev dt) + n̂`` plus,
+   ``τ₀ = M̂ (−D v_m − K ∘ dev − K_i ∘ ∫ dev dt) + τ_s + n̂`` (τ_s: the joint servos) plus,
    for a free base, the roll/pitch hold (see :func:`_null_command`). On a pose task (m = 6) rows
    3-5 are ``ω`` (earth frame): their error is the quaternion error ``e_o`` of the measured
    end-effector orientation from the constant ``c["orient_d"]``, their error rate ``ω_d − ω = −ω``
@@ -146,6 +146,10 @@ NULL = np.dtype(
         ("null_stiffness", np.float64, (MAX_NV,)),  # K [1/s²]
         ("null_integral", np.float64, (MAX_NV,)),  # K_i [1/s³]
         ("null_bias", np.int64),  # 1: τ₀ also holds the model's bias forces n̂
+        ("joint_servo", np.int64),  # 1: the joints' part of τ₀ is a servo in torque units (below)
+        ("joint_kp", np.float64, (MAX_NV,)),  # K_p of τ₀_j = −K_p dev − K_d q̇ − K_i ∫dev [N m/rad]
+        ("joint_kd", np.float64, (MAX_NV,)),  # K_d [N m s/rad]
+        ("joint_ki", np.float64, (MAX_NV,)),  # K_i [N m/(rad s)]; vehicle rows of the three unused
         ("posture", np.float64, (MAX_NQ,)),  # q_ref of dev
         ("hold", np.int64),  # 1: roll/pitch hold on (free base)
         ("hold_kp", np.float64),  # [1/s²] per unit of the tilt of the body's down vector
@@ -384,17 +388,28 @@ def _measure(
 
 @jit
 def _null_command(
-    c: Table, wk: Table, Tc: float, base: int, qm: Array, vm: Array, tau0: Array, dev: Array
+    c: Table, wk: Table, Tc: float, base: int, qm: Array, vm: Array, Mw: Array, tau0: Array, dev: Array
 ) -> None:
-    """The null-space acceleration ``a₀ = −D v_m − K ∘ dev − K_i ∘ ∫ dev dt`` plus the roll/pitch hold.
+    """The null-space command ``τ₀`` before the bias forces: inertia-weighted rates plus joint servos.
 
-    Into ``tau0`` (nv); the kernel makes it the command ``τ₀ = M̂ a₀ + n̂`` (inertia-weighted, so
-    that the gains are rates [1/s, 1/s², 1/s³] whatever a coordinate's inertia: the Alpha arm's
-    wrist has 1e-4 kg m², its vehicle 30 kg with added mass, and a damping in N m s/rad fit for
-    one is unstable at the control period, or idle, for the other; ``n̂``, the model's bias
-    forces, so that gravity and buoyancy do not act unopposed in the null space). The integral
-    ``∫ dev dt`` (``wk["null_int"]``, advanced by ``dev T_c`` after use) removes the steady offset
-    of the station that the current's drag, unknown to the model, would leave.
+    Into ``tau0`` (nv); ``dev`` is scratch. ``τ₀ = M̂ a₀ + τ_s`` with the acceleration
+    ``a₀ = −D v_m − K ∘ dev − K_i ∘ ∫ dev dt`` plus the roll/pitch hold, inertia-weighted by the
+    Cholesky factor ``Mw`` of the model's M̂ (so that the gains are rates [1/s, 1/s², 1/s³] whatever
+    a coordinate's inertia: the vehicle's 30 kg with added mass and the arm's 1e-4 to 1e-2 kg m²
+    take the same numbers). The kernel adds ``n̂``, the model's bias forces, so that gravity and
+    buoyancy do not act unopposed in the null space. The integral ``∫ dev dt`` (``wk["null_int"]``,
+    advanced by ``dev T_c`` after use) removes the steady offset of the station that the current's
+    drag, unknown to the model, would leave.
+
+    **Joint servos** ``τ_s`` (``c["joint_servo"]`` = 1; 0 leaves ``τ₀ = M̂ a₀`` as it was): on each
+    joint a PID in torque units, ``τ_s,j = −K_p dev_j − K_d q̇_j − K_i ∫ dev_j dt`` (the integral up
+    to and with this sample) [N m/rad, N m s/rad, N m/(rad s)], added after the weighting and
+    before the projection, as a real arm's joint servos hold their posture. The rates alone
+    cannot hold a joint of small inertia ``J`` against a disturbance torque ``d``: their stiffness
+    is ``J K`` (4e-4 N m/rad on the Alpha's 1e-4 kg m² wrist), so ``d`` = 0.05 N m winds the wrist
+    ``d / (J K)`` ≈ 140 rad away. With ``K_i > 0`` a constant ``d`` on a joint the task does not see
+    (its row of ``P_N`` is the unit row) leaves no steady deviation; with ``K_i = 0`` it leaves
+    ``d / (K_p + J K)``. The integral of the servo shares ``wk["null_int"]`` with the rates'.
 
     ``dev`` of a free base: the position error ``Rᵀ (p − p_ref)`` in body axes and the attitude
     error ``2 sign(w) vec(q_ref⁻¹ ⊗ q)`` (a rotation vector, small-angle exact, no singularity
@@ -411,7 +426,9 @@ def _null_command(
     Ki = c["null_integral"]
     r = c["posture"]
     acc = wk["null_int"]
+    nvb = 0  # the base's DOFs: the rows before the joints
     if base == A.FREE:
+        nvb = 6
         R00, R01, R02, R10, R11, R12, R20, R21, R22 = quat_rotation(qm[3], qm[4], qm[5], qm[6])
         n = math.sqrt(qm[3] * qm[3] + qm[4] * qm[4] + qm[5] * qm[5] + qm[6] * qm[6])
         w, x, y, z = qm[3] / n, qm[4] / n, qm[5] / n, qm[6] / n
@@ -439,6 +456,14 @@ def _null_command(
     if base == A.FREE and c["hold"] == 1:
         tau0[3] += -c["hold_kp"] * R21 - c["hold_kd"] * vm[3]
         tau0[4] += c["hold_kp"] * R20 - c["hold_kd"] * vm[4]
+    _inertia_weighted(Mw, nv, tau0, dev)  # (dev: its scratch)
+    if c["joint_servo"] == 1:
+        kp = c["joint_kp"]
+        kd = c["joint_kd"]
+        ki = c["joint_ki"]
+        for i in range(nvb, nv):
+            d = qm[i + nq - nv] - r[i + nq - nv]  # the joint's dev (nq − nv: the quaternion's extra 1)
+            tau0[i] += -kp[i] * d - kd[i] * vm[i] - ki[i] * acc[i]  # acc: ∫ dev dt up to this sample
 
 
 @jit_inline
@@ -659,8 +684,7 @@ def run(
             for b in range(m):
                 sm += Lam[a, b] * acc[b]
             F[a] = sm
-        _null_command(c, wk, Tc, base, qm, vm, tau0, dev)
-        _inertia_weighted(Mw, nv, tau0, dev)
+        _null_command(c, wk, Tc, base, qm, vm, Mw, tau0, dev)
         if c["null_bias"] == 1:
             for i in range(nv):
                 tau0[i] += nw[i]
