@@ -146,8 +146,8 @@ JOINT_SERVO_BANDWIDTH = 20.0
 """ω [rad/s] of the default wrist servo: the triple pole ``(s + ω)³`` of ``J s³ + K_d s² + K_p s + K_i``,
 i.e. ``K_p = 3 J ω², K_d = 3 J ω, K_i = J ω³`` with ``J`` = :data:`WRIST_INERTIA`. At the 10 ms control
 period (zero-order hold, the integral taken up to and with the sample) the sampled loop on an
-inertia between 0.4 J and J has its eigenvalues within 0.89 of the unit circle (ω T = 0.2; it
-loses stability at 0.3 J), so the servo stays stable where the joint's effective inertia
+inertia between 0.4 J and J has its eigenvalues within 0.89 of the unit circle (ω T = 0.2; they
+reach it at 0.3 J), so the servo stays stable where the joint's effective inertia
 ``1/(M⁻¹)_jj`` (0.82 J on the Alpha's wrist, the links beyond it none) or the model make it smaller.
 The scenario's 0.05 N m joint torque, a step at t = 0, then peaks at 21.5° of deviation on the
 sampled loop alone (20-25° in the closed loop) after about 0.1 s and vanishes (docs/spatial.md,
@@ -167,8 +167,8 @@ axis, outside the position task (its row of ``P_N`` is the unit row): the task n
 its servo has nothing to fight. Joints E, D and C move the end-effector, and the null-space
 posture shares the helix with the vehicle's station; a servo torque there goes through ``P_N``
 onto the vehicle (about 42 N of sway per N m on joint E at the posture), and servos on E
-(ω = 5-20 rad/s) or on D and C (1-10 rad/s) raised the RMS of every label, the thrust energy by
-up to 10x, or diverged (docs/spatial.md, "Joint servos")."""
+(ω = 5-20 rad/s), or in place of the rates on D and C (0-10 rad/s), raised the RMS of most
+labels, the thrust energy by up to 10x, or diverged (docs/spatial.md, "Joint servos")."""
 
 
 @dataclass(frozen=True)
