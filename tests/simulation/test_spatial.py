@@ -216,16 +216,23 @@ def test_the_pose_loop_turns_to_a_given_orientation() -> None:
 def test_the_pose_observer_with_a_posture_gain_is_stable_in_still_water(form: str) -> None:
     """nftsmc+do on the pose task in still water: the diagonal Γ diverges, Γ with the posture does not.
 
-    No current, disturbance, noise or model error: the diagonal Γ diverges within a second
-    (T_c Γ Λ̂⁻¹ passes 2 as the arm winds; tests/observers/test_rate_gain.py); the scheduled form
-    (the pose task's default) and the rate form complete.
+    No current, disturbance, noise or model error: without the wrist servo the diagonal Γ diverges
+    within a second (T_c Γ Λ̂⁻¹ passes 2 as the arm winds; tests/observers/test_rate_gain.py); the
+    scheduled form (the pose task's default) and the rate form complete, and with the wrist servo
+    (the default) the diagonal Γ as well.
     """
     sc = spatial(task_dim=6, duration=3.0, uncertainty=0.0, **QUIET)
     assert resolve_spatial(sc, "nftsmc+do").observer_gain == "scheduled"
     assert resolve_spatial(spatial(), "nftsmc+do").observer_gain == "diagonal"  # m = 3: as before
-    with pytest.raises(uvms.errors.SimulationDiverged) as exc:
-        simulate_spatial(sc, "nftsmc+do", seed=3, observer_gain="diagonal")
+    with pytest.raises(uvms.errors.SimulationDiverged) as exc:  # without the wrist servo
+        simulate_spatial(sc.replace(joint_servo=False), "nftsmc+do", seed=3, observer_gain="diagonal")
     assert exc.value.result.t_end < 1.5
+    # with it (the default) the wrist does not wind (it had turned 303° at the divergence), and the
+    # diagonal Γ completes too
+    assert exc.value.result.metrics.max_posture_deviation_deg > 200.0
+    d = simulate_spatial(sc, "nftsmc+do", seed=3, observer_gain="diagonal")
+    assert d.completed
+    assert d.metrics.max_posture_deviation_deg < 30.0
     r = simulate_spatial(sc, "nftsmc+do", seed=3, observer_gain=form)
     assert r.completed
     assert r.metrics.rms < 2e-3  # [m]
