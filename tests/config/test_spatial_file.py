@@ -321,3 +321,16 @@ def test_the_observers_gain_defaults_to_the_tasks_axes_and_is_checked_from_pytho
     with pytest.raises(fields.Invalid) as info:
         SpatialConfig(observer_gamma=(1.0, -1.0, 2.0))
     assert str(info.value) == "SpatialConfig.observer_gamma[1] = -1.0: must be greater than 0"
+
+
+def test_a_pose_task_in_a_file_is_refused_naming_the_python_route() -> None:
+    # The pose task's observer gain form is not a file setting yet: one line, not a Γ-length puzzle.
+    text = spatial_template().replace("task_dim = 3", "task_dim = 6")
+    assert "task_dim = 6" in text
+    with pytest.raises(ConfigError) as caught:
+        loads_spatial(text, source="sp.toml")
+    assert caught.value.messages == [
+        "sp.toml: scenario.task_dim = 6: must be 2 or 3 in a scenario file: the pose task (6) runs from "
+        "Python for now, uvms.simulation.spatial.simulate_spatial(spatial(task_dim=6), label) "
+        "(docs/spatial.md)"
+    ]

@@ -270,6 +270,12 @@ def _check_axes(m: int, gains: Mapping[str, Any], gamma: Any) -> list[Problem]:
 
     The gains types' warnings (the paper's γ <= p/q) are left to the run, which packs them again.
     """
+    if m == 6:  # the pose task's observer gain form (observer_gain) is not a setting of the files yet
+        rule = (
+            "must be 2 or 3 in a scenario file: the pose task (6) runs from Python for now, "
+            "uvms.simulation.spatial.simulate_spatial(spatial(task_dim=6), label) (docs/spatial.md)"
+        )
+        return [Problem(("scenario", "task_dim"), "6", rule)]
     from uvms.controllers import GainWarning
     from uvms.controllers.base import pack_axes
 

@@ -7,6 +7,7 @@ shown commented out with an example value.
 
 from __future__ import annotations
 
+import re
 import textwrap
 from collections.abc import Mapping
 from typing import Any
@@ -35,8 +36,10 @@ def dumps(
 
 def _comment(lines: list[str], docs: Mapping[Path, str] | None, path: Path) -> None:
     text = docs.get(path) if docs is not None else None
-    if text:
-        lines.extend(textwrap.wrap(text, 100, initial_indent="# ", subsequent_indent="# "))
+    if text:  # a bracketed unit ("[N m/(rad s)]") is never split across lines
+        glued = re.sub(r"\[[^\]]*\]", lambda m: m.group(0).replace(" ", "\0"), text)
+        wrapped = textwrap.wrap(glued, 100, initial_indent="# ", subsequent_indent="# ")
+        lines.extend(line.replace("\0", " ") for line in wrapped)
 
 
 def _table(
