@@ -417,15 +417,22 @@ def test_the_wrist_servo_s_integral_leaves_no_deviation() -> None:
     assert 15.0 < wrist.max() < 30.0, wrist.max()
 
 
-def test_the_posture_metric_is_the_max_over_the_logged_joints() -> None:
-    """``max_posture_deviation_deg`` against the logged q and the final state, with and without servo."""
+def test_the_posture_metric_is_the_max_over_the_joints_at_every_step() -> None:
+    """``max_posture_deviation_deg`` against the q logged every control period, with and without servo.
+
+    The kernel takes it at every RK4 step: at least the logged rows' max, at most a period's motion
+    above it, and the same whatever the log's period (a sweep logs at its trace period).
+    """
     posture = np.array(spatial().posture)
     values = {}
     for servo in (True, False):
-        r = simulate_spatial(spatial(duration=5.0, joint_servo=servo), "nftsmc+do", seed=0)
+        sc = spatial(duration=5.0, joint_servo=servo, log_period=0.01)
+        r = simulate_spatial(sc, "nftsmc+do", seed=0)
         q = np.vstack([r.q[:, 7:], r.q_end[7:]])
-        expected = float(np.degrees(np.abs(q - posture).max()))
-        assert r.metrics.max_posture_deviation_deg == pytest.approx(expected, rel=1e-12)
+        logged = float(np.degrees(np.abs(q - posture).max()))
+        assert logged <= r.metrics.max_posture_deviation_deg <= 1.05 * logged
+        sparse = simulate_spatial(sc.replace(log_period=0.5), "nftsmc+do", seed=0)
+        assert sparse.metrics.max_posture_deviation_deg == r.metrics.max_posture_deviation_deg
         values[servo] = r.metrics.max_posture_deviation_deg
     assert values[False] > 1000.0  # the wrist winding, 5 s in: no longer silent
     assert values[True] < 100.0, values

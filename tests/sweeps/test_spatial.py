@@ -56,6 +56,7 @@ def test_a_tiny_sweep_gives_the_rows_of_simulate_spatial_bit_for_bit(tiny: uvms.
             "chattering",
             "tau_rms",
             "max_roll_pitch_deg",
+            "max_posture_deviation_deg",
             "force_gap",
         ):
             assert row[name] == getattr(m, name), name  # the same floats, not approximately
@@ -242,9 +243,11 @@ def test_the_summary_counts_saturated_and_diverged_runs() -> None:
             "rms": [1.0, 2.0, 3.0, 100.0],
             "thrust_energy": [10.0, 20.0, 30.0, 1e9],
             "max_roll_pitch_deg": [1.0, 1.0, 4.0, 90.0],
+            "max_posture_deviation_deg": [5.0, 7.0, 9.0, 7200.0],
         }
     )
     (row,) = spatial_summary(table, ["current_direction"])
+    assert row["max_posture_deviation_deg_median"] == 7.0  # a winding joint shows in a sweep too
     assert (row["runs"], row["completed"], row["diverged"], row["saturated"]) == (4, 3, 1, 2)
     assert (row["rms"], row["thrust_energy"], row["max_roll_pitch_deg"]) == (
         2.0,

@@ -368,8 +368,8 @@ class SpatialMetrics:
     force_gap: float
     """Largest ‖τ_achieved − τ_cmd‖ at a control sample (lag and saturation) [N, N m]."""
     max_posture_deviation_deg: float
-    """Largest ``|q_j − posture_j|`` over the joints and the logged rows and the final state [deg],
-    unwrapped (a joint that winds 20 turns shows 7200°): at the log's rate, not every RK4 step."""
+    """Largest ``|q_j − posture_j|`` over the joints, at every RK4 step and the final state [deg],
+    unwrapped (a joint that winds 20 turns shows 7200°); it does not depend on the log's period."""
     completed: bool
     saturated: bool
     """Whether ``saturation_share`` exceeds the scenario's ``thrusters.saturation_warning``."""
@@ -532,9 +532,7 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
         tau_rms=math.sqrt(float(o["tau2"]) / T),
         max_roll_pitch_deg=math.degrees(float(o["max_tilt"])),
         force_gap=float(o["force_gap"]),
-        max_posture_deviation_deg=_max_posture_deviation_deg(
-            log[: int(o["rows"])]["q"][:, nq - (nv - 6) : nq], o["q_end"][nq - (nv - 6) : nq], sc.posture
-        ),
+        max_posture_deviation_deg=math.degrees(float(o["max_dev"])),
         completed=status == 0,
         saturated=sat_share > sc.thrusters.saturation_warning,
         rms_orientation_deg=math.degrees(math.sqrt(float(o["rot2"]) / T)) if pose else None,
@@ -555,15 +553,6 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
     if status == 1:
         raise SimulationDiverged(result.t_end, result.q_end, result.v_end, result)
     return result
-
-
-def _max_posture_deviation_deg(q_joints: Array, q_end: Array, posture: Sequence[float]) -> float:
-    """``max |q_j − posture_j|`` over the rows of ``q_joints`` (rows × joints) and ``q_end`` [deg]."""
-    ref = np.asarray(posture, dtype=np.float64)
-    dev = float(np.max(np.abs(q_end - ref), initial=0.0))
-    if q_joints.size:
-        dev = max(dev, float(np.max(np.abs(q_joints - ref))))
-    return math.degrees(dev)
 
 
 def simulate_spatial(

@@ -197,6 +197,7 @@ OUT = np.dtype(
         ("tv", np.float64, (MAX_NV,)),  # Σ_k |τ_k − τ_{k−1}| per coordinate (chattering)
         ("tau2", np.float64),  # ∫ ‖τ_cmd‖² dt
         ("max_tilt", np.float64),  # max(|roll|, |pitch|) [rad]
+        ("max_dev", np.float64),  # max |q_j − posture_j| over the joints, every RK4 step [rad or m]
         ("force_gap", np.float64),  # max ‖τ_achieved − τ_cmd‖ over the samples
     ]
 )
@@ -633,6 +634,9 @@ def run(
     o["effort_sat_time"] = 0.0
     o["tau2"] = 0.0
     o["max_tilt"] = 0.0
+    o["max_dev"] = 0.0
+    posture = c["posture"]
+    j0 = nq - (nv - nvb)  # the joints' first coordinate of q
     o["force_gap"] = 0.0
     for a in range(MAX_AXES):
         o["e2"][a] = 0.0
@@ -767,6 +771,8 @@ def run(
                 th = rotation_angle(et[3], et[4], et[5], eta_abs)
                 o["rot2"] += th * th * dt
                 o["rot_max"] = max(o["rot_max"], th)
+            for i in range(j0, nq):
+                o["max_dev"] = max(o["max_dev"], abs(q[i] - posture[i]))
             if base == A.FREE:
                 roll, pitch = _tilt(q)
                 o["max_tilt"] = max(o["max_tilt"], abs(roll), abs(pitch))
@@ -818,6 +824,8 @@ def run(
     o["rows"] = n_rows
     for i in range(nq):
         o["q_end"][i] = q[i]
+    for i in range(j0, nq):  # the final state too
+        o["max_dev"] = max(o["max_dev"], abs(q[i] - posture[i]))
     for i in range(nv):
         o["v_end"][i] = v[i]
     return status

@@ -33,6 +33,7 @@ SPATIAL_METRICS = (
     "chattering",
     "tau_rms",
     "max_roll_pitch_deg",
+    "max_posture_deviation_deg",
 )
 """The metrics of a spatial sweep's summary (those its table has: ``rms_z`` only for a 3-D task)."""
 SPATIAL_HEADLINE = ("rms", "thrust_energy", "max_roll_pitch_deg")
