@@ -13,7 +13,7 @@ import math
 import os
 import re
 import struct
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -723,29 +723,12 @@ def _sweep_summary(
     """
     fields = list(data.fields)
     rms = columns == RMS_COLUMNS
-    by_point: dict[tuple[float, ...], dict[str, dict[str, Any]]] = {}
-    for summary in summarise(data.table, fields, columns):
-        point = tuple(float(summary[f]) for f in fields)
-        by_point.setdefault(point, {})[str(summary["label"])] = summary
-    rows = []
-    for point, per_label in by_point.items():
-        values = []
-        for field, value in zip(fields, point, strict=True):
-            values.append((field, repr(value), _fmt(value * field_axis(field)[1])))
-        cells: list[Num] = []
-        for label in data.labels:
-            row = per_label.get(label)
-            for column in columns:
-                cells.append(_summary_cell(row, column, label))
-            if not rms:
-                continue
-            diverged = None if row is None else int(row["diverged"])
-            text = "-" if row is None else f"{diverged} of {row['runs']}" if diverged else "0"
-            css = "num worse" if diverged else "num"
-            cells.append(
-                Num(text, "diverged", css=css, value=None if row is None else str(diverged), label=label)
-            )
-        rows.append(SummaryRow(values, cells))
+
+    def cells_of(row: dict[str, Any] | None, label: str) -> list[Num]:
+        cells = [summary_cell(row, column, label) for column in columns]
+        return [*cells, count_cell(row, "diverged", label)] if rms else cells
+
+    rows = summary_rows(summarise(data.table, fields, columns), fields, data.labels, cells_of)
     if rms:
         caption = (
             "Median RMS true error [m] over the completed runs at each grid point (all seeds), and in "
@@ -757,14 +740,50 @@ def _sweep_summary(
     return SweepSummary([(f, field_axis(f)[0]) for f in fields], caption, rows, headers)
 
 
-def _summary_cell(row: dict[str, Any] | None, column: str, label: str) -> Num:
+def summary_rows(
+    summaries: Iterable[Mapping[str, Any]],
+    fields: Sequence[str],
+    labels: Sequence[str],
+    cells_of: Callable[[dict[str, Any] | None, str], list[Num]],
+    scenario: str = "paper",
+) -> list[SummaryRow]:
+    """A sweep summary's table: one row per grid point, its swept values, ``cells_of(row, label)`` per label.
+
+    ``summaries`` are the rows of :func:`uvms.sweeps.summary.summarise` (one per point and label);
+    ``cells_of`` gets None for a label the point has no row of.
+    """
+    by_point: dict[tuple[float, ...], dict[str, dict[str, Any]]] = {}
+    for summary in summaries:
+        point = tuple(float(summary[f]) for f in fields)
+        by_point.setdefault(point, {})[str(summary["label"])] = dict(summary)
+    rows = []
+    for point, per_label in by_point.items():
+        values = [
+            (field, repr(value), _fmt(value * field_axis(field, scenario)[1]))
+            for field, value in zip(fields, point, strict=True)
+        ]
+        cells = [cell for label in labels for cell in cells_of(per_label.get(label), label)]
+        rows.append(SummaryRow(values, cells))
+    return rows
+
+
+def summary_cell(row: dict[str, Any] | None, column: str, label: str, factor: float = 1.0) -> Num:
+    """A summary's median and 5-95 % band of ``column``, shown times ``factor`` (1e3: m → mm)."""
     if row is None:
         return Num("-", column, label=label)
     if not row["completed"]:
         return Num("all diverged", column, css="num worse", label=label)
     median = float(row[f"{column}_median"])
-    band = f"{float(row[f'{column}_p05']):.3g}–{float(row[f'{column}_p95']):.3g}"
-    return Num(f"{median:.4g} ({band})", column, value=repr(median), label=label)
+    band = f"{factor * float(row[f'{column}_p05']):.3g}–{factor * float(row[f'{column}_p95']):.3g}"
+    return Num(f"{factor * median:.4g} ({band})", column, value=repr(median), label=label)
+
+
+def count_cell(row: dict[str, Any] | None, key: str, label: str) -> Num:
+    """A summary's count ``key`` (diverged, saturated runs) as "n of runs", marked when not zero."""
+    count = None if row is None else int(row[key])
+    text = "-" if row is None else f"{count} of {row['runs']}" if count else "0"
+    css = "num worse" if count else "num"
+    return Num(text, key, css=css, value=None if count is None else str(count), label=label)
 
 
 def _versions(comparison: ComparisonRecord, sweep: SweepData | None) -> Versions:

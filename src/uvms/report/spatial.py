@@ -30,10 +30,14 @@ from uvms.report.page import (
     REPORT_NAME,
     Fig,
     Num,
+    SummaryRow,
     Versions,
     _figure,
     _flatten,
     _fmt,
+    count_cell,
+    summary_cell,
+    summary_rows,
     version_table,
 )
 from uvms.report.render import template, write_page
@@ -91,14 +95,6 @@ class Comparison:
 
 
 @dataclass(frozen=True)
-class SweepRow:
-    """One grid point of a spatial sweep: its values, and per label the medians and counts."""
-
-    values: list[tuple[str, str, str]]
-    cells: list[Num]
-
-
-@dataclass(frozen=True)
 class SpatialSweep:
     """The spatial sweep's section: facts, summary table, figures."""
 
@@ -106,7 +102,7 @@ class SpatialSweep:
     fields: list[tuple[str, str]]
     labels: tuple[str, ...]
     headers: list[str]
-    rows: list[SweepRow]
+    rows: list[SummaryRow]
     figures: list[Fig]
 
 
@@ -261,32 +257,12 @@ def _sweep(folder: Path, data: SweepData) -> SpatialSweep:
         ("saturated", f"over {100 * float(threshold):g} % of a run's time at a thrust limit"),
     ]
     fields = list(data.fields)
-    by_point: dict[tuple[float, ...], dict[str, dict[str, Any]]] = {}
-    for row in spatial_summary(data.table, fields):
-        by_point.setdefault(tuple(float(row[f]) for f in fields), {})[str(row["label"])] = row
-    rows = []
-    for point, per_label in by_point.items():
-        values = [
-            (f, repr(v), _fmt(v * field_axis(f, "spatial")[1])) for f, v in zip(fields, point, strict=True)
-        ]
-        cells: list[Num] = []
-        for label in data.labels:
-            mine = per_label.get(label)
-            for key in SWEEP_COLUMNS:
-                cells.append(_median(mine, key, label))
-            for key in ("saturated", "diverged"):
-                count = None if mine is None else int(mine[key])
-                text = "-" if mine is None else f"{count} of {mine['runs']}" if count else "0"
-                cells.append(
-                    Num(
-                        text,
-                        key,
-                        css="num worse" if count else "num",
-                        value=None if count is None else str(count),
-                        label=label,
-                    )
-                )
-        rows.append(SweepRow(values, cells))
+
+    def cells_of(row: dict[str, Any] | None, label: str) -> list[Num]:
+        medians = [summary_cell(row, key, label, 1e3 if key == "rms" else 1.0) for key in SWEEP_COLUMNS]
+        return [*medians, count_cell(row, "saturated", label), count_cell(row, "diverged", label)]
+
+    rows = summary_rows(spatial_summary(data.table, fields), fields, data.labels, cells_of, "spatial")
     plot = f"uvms plot {folder}"
     check = (sweep_run_set(data), "the sweep's table")
     figures = [
@@ -330,17 +306,6 @@ def _sweep(folder: Path, data: SweepData) -> SpatialSweep:
     return SpatialSweep(
         facts, [(f, field_axis(f, "spatial")[0]) for f in fields], data.labels, headers, rows, figures
     )
-
-
-def _median(row: dict[str, Any] | None, key: str, label: str) -> Num:
-    if row is None:
-        return Num("-", key, label=label)
-    if not row["completed"]:
-        return Num("all diverged", key, css="num worse", label=label)
-    factor = 1e3 if key == "rms" else 1.0
-    median = float(row[f"{key}_median"])
-    band = f"{factor * float(row[f'{key}_p05']):.3g}–{factor * float(row[f'{key}_p95']):.3g}"
-    return Num(f"{factor * median:.4g} ({band})", key, value=repr(median), label=label)
 
 
 def _versions(compare_dir: Path | None, sweep: tuple[Path, SweepData] | None) -> Versions:
