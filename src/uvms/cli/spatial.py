@@ -109,13 +109,6 @@ def spatial_config(source: Path | None, settings: dict[str, Any], quiet: bool = 
     return config.replace(scenario=with_run_options(config.scenario, settings))
 
 
-def spatial_scenario(settings: dict[str, Any]) -> SpatialScenario:
-    """The spatial scenario with the run options the user gave; a ``UserError`` naming the option."""
-    from uvms.scenario import spatial
-
-    return with_run_options(spatial(), settings)
-
-
 def with_run_options(base: SpatialScenario, settings: dict[str, Any]) -> SpatialScenario:
     """``base`` with the run options the user gave (``--duration`` ...); a ``UserError`` naming the option."""
     from uvms.config.overrides import step_changes

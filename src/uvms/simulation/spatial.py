@@ -567,7 +567,7 @@ def simulate_spatial(
 ) -> SpatialResult:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
 
-    ``scenario`` defaults to :func:`uvms.scenario.spatial_scenario`. Raises
+    ``scenario`` defaults to :func:`uvms.scenario.spatial`. Raises
     :class:`~uvms.errors.SimulationDiverged` (carrying the partial :class:`SpatialResult` as
     ``.result``) if the state leaves the scenario's bound or the controller's model turns
     singular, and :class:`~uvms.errors.SimulationInterrupted` on Ctrl-C (carrying it too).

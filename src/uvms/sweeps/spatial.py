@@ -36,6 +36,7 @@ __all__ = [
     "spatial_base",
     "spatial_gains",
     "spatial_gamma",
+    "spatial_plain_config",
     "spatial_row",
     "spatial_scenario_at",
 ]
@@ -109,6 +110,27 @@ def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str |
             )
         changes["noise"] = SensorNoise() if noise == "zero-mean" else SensorNoise.off()
     return base.replace(**changes)
+
+
+def spatial_plain_config(config: Mapping[str, Any], base: SpatialScenario) -> dict[str, Any]:
+    """A spatial sweep's ``config`` in its plain form, as ``sweep.json`` keeps it (a resume sees no change).
+
+    ``base`` is the scenario :func:`spatial_base` built from it; a scenario file's gains (a number
+    or a list per gain) and Γ are kept as given.
+    """
+    plain: dict[str, Any] = {"scenario": base.to_dict()}
+    if config.get("gains"):
+        plain["gains"] = {key: _plain_gains(gains) for key, gains in config["gains"].items()}
+    if config.get("observer_gamma") is not None:
+        plain["observer_gamma"] = [float(x) for x in config["observer_gamma"]]
+    return plain
+
+
+def _plain_gains(gains: Any) -> dict[str, Any]:
+    """A controller's gains as JSON keeps them: a number, or a list of numbers (one per axis)."""
+    if not isinstance(gains, Mapping):
+        raise ValueError(f"config.gains: {gains!r} must be a mapping of gain names to values")
+    return {name: list(value) if isinstance(value, list | tuple) else value for name, value in gains.items()}
 
 
 def spatial_scenario_at(base: SpatialScenario, point: Mapping[str, float]) -> SpatialScenario:

@@ -20,7 +20,6 @@ import itertools
 import math
 import re
 import warnings
-from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from dataclasses import fields as fields_of
 from decimal import Decimal, InvalidOperation
@@ -38,6 +37,7 @@ from uvms.sweeps.spatial import (
     SPATIAL_FIELDS,
     check_point,
     spatial_base,
+    spatial_plain_config,
     spatial_scenario_at,
 )
 
@@ -218,13 +218,8 @@ class SweepSpec:
             raise ValueError("noise = None: give a noise preset, or a config whose noise to keep")
         base = spatial_base(self.config, self.duration, self.noise)
         object.__setattr__(self, "_base", base)
-        if self.config is not None:  # its plain form; a scenario file's gains and Γ as given
-            plain: dict[str, Any] = {"scenario": base.to_dict()}
-            if self.config.get("gains"):
-                plain["gains"] = {k: _plain_gains(v) for k, v in self.config["gains"].items()}
-            if self.config.get("observer_gamma") is not None:
-                plain["observer_gamma"] = [float(x) for x in self.config["observer_gamma"]]
-            object.__setattr__(self, "config", plain)
+        if self.config is not None:
+            object.__setattr__(self, "config", spatial_plain_config(self.config, base))
         for point in self.points():
             scenario = self.scenario_at(point)
             for label in self.labels:
@@ -422,13 +417,6 @@ class _Base:
                 key: fields.to_dict(self.observer) for key, kind in OBSERVERS.items() if kind is DOGains
             },
         }
-
-
-def _plain_gains(gains: Any) -> dict[str, Any]:
-    """A controller's gains as JSON keeps them: a number, or a list of numbers (one per axis)."""
-    if not isinstance(gains, Mapping):
-        raise ValueError(f"config.gains: {gains!r} must be a mapping of gain names to values")
-    return {name: list(value) if isinstance(value, list | tuple) else value for name, value in gains.items()}
 
 
 def config_of(scenario: Scenario, gains: dict[str, Any], observer: DOGains) -> dict[str, Any]:
