@@ -178,7 +178,7 @@ def step(
             t = tau_hat[a]
             for b in range(m):
                 t -= st["obs_G"][a, b] * mu_dot[b]
-            st["ups"][a] = t - Tc * (g["obs_gamma"][a] * w[a] + c * ds[a] * s[a])
+            st["ups"][a] = upsilon_step(t, g["obs_gamma"][a], c, w[a], ds[a], s[a], Tc)  # Γ_k Λ̂⁻¹ w = γ w
         return
     for k in range(nv):  # y = Y w = M̂⁻¹ Jᵀ w
         t = 0.0
@@ -191,6 +191,6 @@ def step(
             iw += J[a, k] * y[k]
         if mode == SCHEDULED:
             ga = st["obs_G"][a, a]
-            st["ups"][a] = tau_hat[a] - ga * mu_dot[a] - Tc * (ga * iw + c * ds[a] * s[a])
+            st["ups"][a] = upsilon_step(tau_hat[a] - ga * mu_dot[a], ga, c, iw, ds[a], s[a], Tc)
         else:
             st["ups"][a] = upsilon_step(st["ups"][a], g["obs_gamma"][a], c, iw, ds[a], s[a], Tc)
