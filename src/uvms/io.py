@@ -46,7 +46,7 @@ from uvms.paper import TABLE1
 from uvms.params import UVMSParams
 from uvms.simulation.closed_loop import Result
 from uvms.simulation.log import LOG_COLUMNS
-from uvms.sweeps.store import SweepData, SweepStore, is_finished, load_sweep
+from uvms.sweeps.store import SweepData, SweepStore, is_finished, is_spatial_sweep, load_sweep
 from uvms.versions import versions
 
 if TYPE_CHECKING:
@@ -351,6 +351,7 @@ __all__ = [
     "atomic_write",
     "describe",
     "is_finished",
+    "is_spatial_sweep",
     "load_comparison",
     "load_info",
     "load_log",

@@ -108,7 +108,8 @@ def _spatial(out_dir: Path, sweep: Path | None, tune: Path | None) -> tuple[Path
     A ``ValueError`` for a mix: a spatial folder with a planar sweep or a tuning study, or the
     other way round.
     """
-    from uvms.report.spatial import is_spatial_comparison, is_spatial_sweep
+    from uvms.io import is_spatial_sweep
+    from uvms.report.spatial import is_spatial_comparison
 
     comparison = is_spatial_comparison(out_dir)
     alone = not comparison and is_spatial_sweep(out_dir)

@@ -519,9 +519,9 @@ def plot(
     --------
         uvms plot sweep-u
     """
+    from uvms.io import is_spatial_sweep
     from uvms.plots.spatial_sweep import write_spatial_figures
     from uvms.plots.sweep import write_sweep_figures
-    from uvms.report.spatial import is_spatial_sweep
 
     try:
         write = write_spatial_figures if is_spatial_sweep(sweep_dir) else write_sweep_figures

@@ -47,7 +47,6 @@ __all__ = [
     "COLUMNS",
     "build_spatial_report",
     "is_spatial_comparison",
-    "is_spatial_sweep",
     "write_spatial_report",
 ]
 
@@ -109,20 +108,6 @@ class SpatialSweep:
 def is_spatial_comparison(directory: str | os.PathLike[str]) -> bool:
     """Whether ``directory`` holds a spatial comparison (its ``spatial.json``)."""
     return (Path(directory) / SPATIAL_FILE).is_file()
-
-
-def is_spatial_sweep(directory: str | os.PathLike[str]) -> bool:
-    """Whether ``directory`` holds a sweep of the spatial scenario (its ``sweep.json`` says so)."""
-    path = Path(directory) / "sweep.json"
-    try:
-        meta = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
-    return (
-        isinstance(meta, dict)
-        and isinstance(meta.get("spec"), dict)
-        and meta["spec"].get("scenario") == "spatial"
-    )
 
 
 def build_spatial_report(

@@ -566,6 +566,19 @@ def is_finished(directory: str | os.PathLike[str]) -> bool:
     return (path / META).is_file() and (path / RUNS).is_file()
 
 
+def is_spatial_sweep(directory: str | os.PathLike[str]) -> bool:
+    """Whether ``directory`` holds a sweep of the spatial scenario (its ``sweep.json`` says so)."""
+    try:
+        meta = json.loads((Path(directory) / META).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return (
+        isinstance(meta, dict)
+        and isinstance(meta.get("spec"), dict)
+        and meta["spec"].get("scenario") == "spatial"
+    )
+
+
 def load_sweep(directory: str | os.PathLike[str]) -> SweepData:
     """Read a finished sweep directory: ``sweep.json``, ``runs.parquet`` and ``traces.parquet``.
 
