@@ -1,0 +1,102 @@
+"""The Hinsdale 2023 trial machine, built from the pack, against her numbers and the pool.
+
+Each check can fail for the right reason: the net weight sums every one of her weights and
+buoyancies (her pack derives +0.028 N of net buoyancy); the mass matrix must be her URDF's exactly,
+which fails if the added-mass split or the FLU → FRD turn is wrong; the resting attitude at the
+stowed poses must match the pool (the sign of pitch fails if the turn is forgotten); the pitch
+period from the linearisation must lie near her rough 2.1 s and the pool's 2.5-2.7 s.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from uvms.model.equilibrium import resting_attitude, rocking_periods
+from uvms.model.multibody import Multibody
+from uvms.models import ModelError, from_urdf
+from uvms.models.hinsdale import ARM_JOINTS, build_model, parameter_paths, trial_parameters
+
+PACK = Path(__file__).resolve().parents[2] / ".." / "shared" / "reference" / "hinsdale-2023"
+pytestmark = pytest.mark.skipif(
+    not (PACK / "model" / "parameters.json").is_file(),
+    reason=f"the Hinsdale 2023 pack is not at {PACK} (it is in CI: ../shared/reference/hinsdale-2023)",
+)
+
+
+@pytest.fixture(scope="module")
+def published() -> Multibody:
+    return Multibody(build_model(PACK, "published"))
+
+
+@pytest.fixture(scope="module")
+def trials() -> pd.DataFrame:
+    return pd.read_csv(PACK / "trials.csv").set_index("name")
+
+
+def _joints(row: pd.Series, when: str) -> np.ndarray:
+    return np.array([row[f"{col[5]}_{when}_rad"] + off for _, col, off in ARM_JOINTS.values()])
+
+
+def test_net_vertical_force_is_her_derived_buoyancy(published: Multibody) -> None:
+    # parameters.json derived_here.net_vertical_force_N = 0.028 (buoyancy up); g(q) is on the left,
+    # NED: its Z is the net buoyancy (B - W) at a level vehicle
+    g = published.restoring_forces(published.neutral())
+    assert g[2] == pytest.approx(0.028, abs=0.0005)
+
+
+def test_the_mass_matrix_is_her_urdfs(published: Multibody) -> None:
+    # her mass matrix is the URDF's (added mass lumped in); ours is rigid body + point added mass,
+    # in FRD: the URDF model's matrix seen through diag(1, -1, -1) on the base
+    urdf = Multibody(from_urdf(PACK / "model" / "blue_rov_hardware_fixedjaw.urdf"))
+    T = np.diag([1.0, -1.0, -1.0, 1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0])
+    for joints in ([0.02, 0.08, 0.027, -1.27], [-1.3, 2.4, 3.1, 0.8]):
+        q = published.neutral()
+        q[7:] = joints
+        qu = urdf.neutral()
+        qu[7:] = joints
+        np.testing.assert_allclose(published.mass_matrix(q), T @ urdf.mass_matrix(qu) @ T, atol=1e-12)
+
+
+@pytest.mark.parametrize("pose", ["home", "otherhome"])
+def test_the_resting_attitude_is_the_pools(published: Multibody, trials: pd.DataFrame, pose: str) -> None:
+    # the pack: at rest the vehicle sits at roll ~+4 deg, pitch +1..2 deg (home) or ~+4 deg (otherhome);
+    # her cob x and foams were tuned to it. Pack pitch is nose down positive: pitch_pack = -pitch_NED.
+    # The median over the logs that start still at the pose, against the pack's +-1.5 deg (mocap-IMU).
+    rows = trials[(trials["home_start"] == pose) & (trials["arm_still_start"] == 1)]
+    ours = np.array([resting_attitude(published, _joints(row, "start")) for _, row in rows.iterrows()])
+    assert np.degrees(np.median(ours[:, 0])) == pytest.approx(rows["roll_start_deg"].median(), abs=1.5)
+    assert -np.degrees(np.median(ours[:, 1])) == pytest.approx(rows["pitch_start_deg"].median(), abs=1.5)
+    assert -np.degrees(np.median(ours[:, 1])) > 0.5  # nose down, as in the pool: fails if FLU is kept
+
+
+def test_pitch_period_from_the_linearisation(published: Multibody, trials: pd.DataFrame) -> None:
+    # her rough 2.1 s (K = 3.83 N m/rad, Iyy ~0.42: arm and coupling ignored); the pool rocks at
+    # 2.5-2.7 s in traj_alt_009-0. Ours adds the arm's inertia and frees the translations.
+    rocking = rocking_periods(published, _joints(trials.loc["baseline1"], "start"))
+    pitch_mode = int(np.argmax(np.abs(rocking.modes[1])))
+    assert np.diag(rocking.stiffness) == pytest.approx([3.83, 3.83], rel=0.05)
+    assert 2.1 <= rocking.periods[pitch_mode] <= 2.7
+
+
+def test_damping_as_applied_is_on_the_other_axes() -> None:
+    as_written = trial_parameters(PACK, "published")["vehicle"]["linear_damping"]
+    spec = build_model(PACK, "as-applied")
+    applied = spec.body("vehicle_frame").linear_damping
+    assert as_written == [4.03, 6.22, 5.18, 0.07, 0.07, 0.07]
+    assert list(applied) == [0.07, 0.07, 0.07, 4.03, 6.22, 5.18]
+
+
+def test_overrides_move_the_model_and_refuse_unknown_paths() -> None:
+    params = trial_parameters(PACK)
+    assert "buoyancies.foamR.point[1]" in parameter_paths(params)
+    base = build_model(PACK)
+    moved = build_model(PACK, overrides={"buoyancies.foamL.force": 8.46 + 1.0})
+    rho, g = params["water"]["rho"], params["water"]["g"]
+    added = moved.body("vehicle_frame").volume - base.body("vehicle_frame").volume
+    assert added == pytest.approx(1.0 / (rho * g), rel=1e-9)
+    with pytest.raises(ModelError, match=r"'vehicle.cobx': no such parameter; did you mean 'vehicle.cob\["):
+        build_model(PACK, overrides={"vehicle.cobx": 0.01})
