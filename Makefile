@@ -26,8 +26,8 @@ demo: $(VENV)/.installed
 	$(BIN)/uvms report out
 
 lint: $(VENV)/.installed-dev
-	$(BIN)/ruff format --check src tests benchmarks scripts examples
-	$(BIN)/ruff check src tests benchmarks scripts examples
+	$(BIN)/ruff format --check src tests benchmarks scripts examples validation
+	$(BIN)/ruff check src tests benchmarks scripts examples validation
 
 typecheck: $(VENV)/.installed-dev
 	$(BIN)/mypy

@@ -17,7 +17,7 @@ import pytest
 
 from uvms.model.equilibrium import resting_attitude, rocking_periods
 from uvms.model.multibody import Multibody
-from uvms.models import ModelError, from_urdf
+from uvms.models import ModelError, from_urdf, loads, to_toml
 from uvms.models.hinsdale import ARM_JOINTS, build_model, parameter_paths, trial_parameters
 
 PACK = Path(__file__).resolve().parents[2] / ".." / "shared" / "reference" / "hinsdale-2023"
@@ -80,6 +80,12 @@ def test_pitch_period_from_the_linearisation(published: Multibody, trials: pd.Da
     pitch_mode = int(np.argmax(np.abs(rocking.modes[1])))
     assert np.diag(rocking.stiffness) == pytest.approx([3.83, 3.83], rel=0.05)
     assert 2.1 <= rocking.periods[pitch_mode] <= 2.7
+
+
+def test_the_machine_writes_as_a_model_file_and_reads_back_equal() -> None:
+    # the route of `uvms identify MODEL` and `uvms model show`: the trial machine as a TOML model file
+    spec = build_model(PACK, "as-applied")
+    assert loads(to_toml(spec), "hinsdale.toml") == spec
 
 
 def test_damping_as_applied_is_on_the_other_axes() -> None:

@@ -462,7 +462,14 @@ def _flu_to_frd(spec: ModelSpec) -> ModelSpec:
         base,
         com=_tuple3(R @ np.asarray(base.com)),
         cob=_tuple3(R @ np.asarray(base.cob)),
-        inertia=Inertia(ixx=I[0, 0], iyy=I[1, 1], izz=I[2, 2], ixy=I[0, 1], ixz=I[0, 2], iyz=I[1, 2]),
+        inertia=Inertia(
+            ixx=float(I[0, 0]),
+            iyy=float(I[1, 1]),
+            izz=float(I[2, 2]),
+            ixy=float(I[0, 1]),
+            ixz=float(I[0, 2]),
+            iyz=float(I[1, 2]),
+        ),
         added_mass=six(base.added_mass),
         linear_damping=six(base.linear_damping),
     )
