@@ -102,6 +102,12 @@ def _arguments(argv: Sequence[str] | None) -> argparse.Namespace:
         help="the attitude the settling starts from: rest = the model's hydrostatic rest at the first\n"
         "joints (default); imu = the first IMU sample, as she did",
     )
+    p.add_argument(
+        "--smoothing",
+        default="smooth",
+        help="the joint spline: smooth (GCV smoothing spline, default), cubic (through every sample),\n"
+        "or a number lambda (see uvms.simulation.joint_trajectory)",
+    )
     p.add_argument("--dt", type=float, default=0.004, help="RK4 step [s] (default 0.004)")
     p.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     return p.parse_args(argv)
@@ -181,7 +187,12 @@ def _run(job: tuple[ModelSpec, str, dict[str, Any]]) -> dict[str, Any]:
     assert source is not None
     joints = _model_joints(source)
     t = source["t"].to_numpy(dtype=np.float64)
-    traj = JointTrajectory.from_samples(t, joints, smoothing="interpolate")
+    smoothing: str | float = o["smoothing"]
+    try:
+        smoothing = float(smoothing)
+    except ValueError:
+        pass
+    traj = JointTrajectory.from_samples(t, joints, smoothing=smoothing)
     mb = Multibody(spec)
     q_first = np.array([joints[b][0] for b in ARM_JOINTS])
     if o["start"] == "rest":
@@ -420,6 +431,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "data": str(args.data),
         "joints": args.joints,
         "settle": args.settle,
+        "smoothing": args.smoothing,
         "start": args.start,
         "dt": args.dt,
     }
@@ -472,6 +484,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "settle_s": args.settle,
             "start": args.start,
             "dt_s": args.dt,
+            "smoothing": args.smoothing,
             "base_dofs": "all six free (as she did)",
             "data": str(args.data),
             "workers": args.workers,

@@ -48,7 +48,7 @@ import math
 import re
 import tempfile
 from collections.abc import Mapping
-from dataclasses import replace
+from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any, Literal
 
@@ -491,6 +491,21 @@ def _flu_to_frd(spec: ModelSpec) -> ModelSpec:
     return replace(spec, bodies=tuple(bodies), frames=tuple(frames))
 
 
+def _without_limits(body: Body) -> Body:
+    """``body`` with no joint position limits.
+
+    Her URDF's ``<limit lower upper>`` are in the logged axes' zero (``axis_e`` in [0, 6.2]), not in
+    the model's (``axis_e − 3.07``), and her simulator never applied them (``parameters.json``,
+    ``not_used_by_this_script``: "used only to generate random trajectories"). The effort and speed
+    limits stay.
+    """
+    if body.joint is None:
+        return body
+    names = {f.name for f in fields(body.joint)}
+    clear: dict[str, Any] = {k: None for k in ("lower", "upper") if k in names}
+    return replace(body, joint=replace(body.joint, **clear)) if clear else body
+
+
 def _frames_of(spec: ModelSpec) -> dict[str, Array]:
     out = {b.name: np.eye(4) for b in spec.bodies}
     for f in spec.frames:
@@ -543,7 +558,7 @@ def build_model(
     g = params["water"]["g"]
     bodies = tuple(
         _split(
-            b,
+            _without_limits(b),
             groups[b.name]["weights"],
             g,
             params["vehicle"]["added_inertia"] if b.name == VEHICLE else (0.0, 0.0, 0.0),
