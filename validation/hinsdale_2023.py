@@ -151,6 +151,14 @@ def _check(args: argparse.Namespace) -> None:
         and abs(0.04 / args.dt - round(0.04 / args.dt)) < 1e-9
     ):
         _fail(f"--dt {args.dt}: must divide the logs' 0.04 s grid (e.g. 0.004, 0.002)")
+    if args.smoothing not in ("smooth", "cubic"):
+        try:
+            lam = float(args.smoothing)
+        except ValueError:
+            lam = -1.0
+        if not (math.isfinite(lam) and lam >= 0.0):
+            _fail(f"--smoothing {args.smoothing}: must be smooth, cubic or a number lambda >= 0")
+        args.smoothing = lam
     if args.workers < 1:
         _fail(f"--workers {args.workers}: must be at least 1")
     if args.out.exists() and any(args.out.iterdir()) and not args.force:
@@ -187,12 +195,7 @@ def _run(job: tuple[ModelSpec, str, dict[str, Any]]) -> dict[str, Any]:
     assert source is not None
     joints = _model_joints(source)
     t = source["t"].to_numpy(dtype=np.float64)
-    smoothing: str | float = o["smoothing"]
-    try:
-        smoothing = float(smoothing)
-    except ValueError:
-        pass
-    traj = JointTrajectory.from_samples(t, joints, smoothing=smoothing)
+    traj = JointTrajectory.from_samples(t, joints, smoothing=o["smoothing"])
     mb = Multibody(spec)
     q_first = np.array([joints[b][0] for b in ARM_JOINTS])
     if o["start"] == "rest":
@@ -398,6 +401,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         _fail("--out DIR is required (or --write-model FILE)")
     if not (args.data / "trials.csv").is_file():
         _fail(f"--data {args.data}: no trials.csv there (the Hinsdale 2023 pack)")
+    if args.write_model is None:
+        _check(args)
     base, overrides = _overrides(args)
     try:
         spec = build_model(args.data, base, overrides)  # type: ignore[arg-type]
@@ -410,7 +415,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"wrote the trial machine ({args.parameters} parameters) to {args.write_model}", file=sys.stderr
         )
         return 0
-    _check(args)
     trials = pd.read_csv(args.data / "trials.csv").set_index("name")
     names = list(trials.index)
     if args.joints == "hers":
