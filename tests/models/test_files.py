@@ -75,3 +75,18 @@ def test_a_model_file_keeps_a_joint_velocity(tmp_path: Path) -> None:
     assert joint is not None
     assert joint.velocity == 0.25
     assert loads(to_toml(spec)).bodies[1].joint == joint  # written back with its velocity
+
+
+def test_a_model_file_keeps_a_joint_range(tmp_path: Path) -> None:
+    path = tmp_path / "m.toml"
+    path.write_text(_rated_joint_text("0.5, lower = -1.5, upper = 2.5"), encoding="utf-8")
+    spec = load_file(path)
+    joint = spec.bodies[1].joint
+    assert joint is not None
+    assert (joint.lower, joint.upper) == (-1.5, 2.5)
+    assert loads(to_toml(spec)).bodies[1].joint == joint  # written back with its range
+    path.write_text(_rated_joint_text("0.5, lower = 1.0, upper = 1.0"), encoding="utf-8")
+    with pytest.raises(
+        ModelError, match=r"body 'm2_1_1_link'\.joint\.upper = 1\.0: must be above joint\.lower = 1\.0"
+    ):
+        load_file(path)

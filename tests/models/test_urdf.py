@@ -178,3 +178,19 @@ def test_urdf_negative_rating_is_refused_by_name(tmp_path: Path, limit: str, fie
     path = _with_limit(tmp_path, f'<limit lower="0" upper="0.1" {limit}/>')
     with pytest.raises(ModelError, match=rf"arm\.urdf: body 'link2'\.joint\.{field} = -2\.0: must be > 0"):
         from_urdf(path)
+
+
+def test_urdf_limit_lower_upper_become_the_joint_range(tmp_path: Path) -> None:
+    """``<limit lower upper>`` is the joint's range; both 0 (URDF's defaults) or a reversed range."""
+    link2 = from_urdf(URDF).bodies[2]
+    assert link2.joint is not None
+    assert (link2.joint.lower, link2.joint.upper) == (0.0, 0.1)
+    for limit in ('<limit lower="0" upper="0" effort="10"/>', '<limit effort="10"/>'):
+        joint = from_urdf(_with_limit(tmp_path, limit)).bodies[2].joint
+        assert joint is not None
+        assert (joint.lower, joint.upper) == (None, None), limit
+    path = _with_limit(tmp_path, '<limit lower="0.2" upper="0.1" effort="10"/>')
+    with pytest.raises(
+        ModelError, match=r"body 'link2'\.joint\.upper = 0\.1: must be above joint\.lower = 0\.2"
+    ):
+        from_urdf(path)

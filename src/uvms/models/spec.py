@@ -253,6 +253,11 @@ class Joint:
     """The actuator's rated speed [rad/s, or m/s for a prismatic joint], URDF's ``<limit velocity>``;
     None = not rated. The plant does not limit the speed (its torque-speed curve is not modelled);
     a run reports how far its joints exceed it (``max_joint_speed_ratio``, ``overspeed_share``)."""
+    lower: Num | None = None
+    """The lowest position [rad, or m for a prismatic joint], URDF's ``<limit lower>``; None = unlimited.
+    The plant does not stop a joint at its limits; a replay refuses a trajectory beyond them."""
+    upper: Num | None = None
+    """The highest position [rad or m], URDF's ``<limit upper>``; None = unlimited; above ``lower``."""
 
     def __post_init__(self) -> None:
         _tuples(self, "axis", "xyz", "rpy")
@@ -344,6 +349,10 @@ class Body:
                 p.finite("joint.effort", j.effort, gt=0.0)
             if j.velocity is not None:
                 p.finite("joint.velocity", j.velocity, gt=0.0)
+            lo_ok = j.lower is None or p.finite("joint.lower", j.lower)
+            hi_ok = j.upper is None or p.finite("joint.upper", j.upper)
+            if lo_ok and hi_ok and j.lower is not None and j.upper is not None and not j.lower < j.upper:
+                p.add("joint.upper", j.upper, f"must be above joint.lower = {_fmt(j.lower)}")
             kind: str = j.type  # typed, but built from a dict without pydantic it may be anything
             if kind not in ("revolute", "prismatic"):
                 p.add("joint.type", j.type, "must be revolute or prismatic")

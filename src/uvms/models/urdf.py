@@ -310,6 +310,10 @@ def from_urdf(path: str | Path, hydro: str | Path | None = None, base: str = "fr
             # value is kept, so the joint's own check refuses it by name (joint.effort, joint.velocity)
             effort = float(j.limit.effort or 0.0) if j.limit is not None else 0.0
             velocity = float(j.limit.velocity or 0.0) if j.limit is not None else 0.0
+            # <limit lower upper>: a continuous joint, or both 0 (URDF's defaults), = unlimited
+            lower = upper = None
+            if j.limit is not None and j.type != "continuous" and (j.limit.lower or j.limit.upper):
+                lower, upper = float(j.limit.lower or 0.0), float(j.limit.upper or 0.0)
             extra["parent"] = parent
             extra["joint"] = Joint(
                 type="prismatic" if j.type == "prismatic" else "revolute",
@@ -319,6 +323,8 @@ def from_urdf(path: str | Path, hydro: str | Path | None = None, base: str = "fr
                 friction=damping,  # URDF's viscous <dynamics damping>; Coulomb friction is not modelled
                 effort=effort if effort != 0.0 else None,  # <limit effort>; 0 or none = unlimited
                 velocity=velocity if velocity != 0.0 else None,  # <limit velocity>; 0 or none = not rated
+                lower=lower,
+                upper=upper,
             )
         water = hydro_of.get(b)
         if water is not None:
