@@ -239,6 +239,7 @@ def _run(job: tuple[ModelSpec, str, dict[str, Any]]) -> dict[str, Any]:
         out["vs_hers_roll_rmse_deg"] = _rmse(
             np.interp(th[within], t_run, roll), hers["roll_deg"].to_numpy()[within]
         )
+    _figure(Path(o["out"]) / "figures" / f"{log}.png", log, trial, out, hers)
     return out
 
 
@@ -433,6 +434,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     options = {
         "data": str(args.data),
+        "out": str(args.out),
         "joints": args.joints,
         "settle": args.settle,
         "smoothing": args.smoothing,
@@ -467,14 +469,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             s["hers_pitch_rmse_deg"] = float(row["sim_pitch_rmse_deg"])
             s["hers_roll_rmse_deg"] = float(row["sim_roll_rmse_deg"])
         per_log[log] = s
-        sim = args.data / "sim" / f"{log}.csv"
-        _figure(
-            args.out / "figures" / f"{log}.png",
-            log,
-            pd.read_csv(args.data / "trials" / f"{log}.csv"),
-            r,
-            pd.read_csv(sim) if sim.is_file() else None,
-        )
     _three_logs(args.out / "three_logs.png", args.data, runs)
     figures = _figures(per_log, trials)
     steps = sum(r["steps"] for r in results)
