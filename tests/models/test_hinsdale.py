@@ -106,3 +106,26 @@ def test_overrides_move_the_model_and_refuse_unknown_paths() -> None:
     assert added == pytest.approx(1.0 / (rho * g), rel=1e-9)
     with pytest.raises(ModelError, match=r"'vehicle.cobx': no such parameter; did you mean 'vehicle.cob\["):
         build_model(PACK, overrides={"vehicle.cobx": 0.01})
+
+
+def test_same_model_same_answer_on_one_log() -> None:
+    # her simulator (sim/traj_alt_009-0.csv) is the oracle: with her parameters as her code applied
+    # them and her simulated joints prescribed, after her 10 s settle, our attitude must be hers.
+    # It fails if the damping axes, the weights, the mass split, the frames or the joint map are wrong.
+    from uvms.simulation.joint_trajectory import JointTrajectory
+    from uvms.simulation.prescribed import initial_pose, replay
+
+    spec = build_model(PACK, "as-applied")
+    hers = pd.read_csv(PACK / "sim" / "traj_alt_009-0.csv")
+    hers = hers[hers["t"] <= 12.0]  # the arm's big move and her pitch's rise to +10 deg
+    joints = {b: hers[col].to_numpy() + off for b, (_, col, off) in ARM_JOINTS.items()}
+    roll0, pitch0 = resting_attitude(spec, [joints[b][0] for b in ARM_JOINTS])
+    q0 = initial_pose(spec, rpy_deg=(np.degrees(roll0), np.degrees(pitch0), 0.0))
+    t = hers["t"].to_numpy()
+    res = replay(spec, JointTrajectory.from_samples(t, joints), settle=10.0, q0=q0, log_period=0.04)
+    keep = res.t >= t[0] - 1e-9
+    pitch = np.interp(t, res.t[keep], -np.asarray(res.pitch)[keep])  # pack: nose down positive
+    roll = np.interp(t, res.t[keep], np.asarray(res.roll)[keep])
+    assert np.ptp(hers["pitch_deg"]) > 4.0  # the stretch does move
+    assert np.sqrt(np.mean((pitch - hers["pitch_deg"].to_numpy()) ** 2)) < 0.1
+    assert np.sqrt(np.mean((roll - hers["roll_deg"].to_numpy()) ** 2)) < 0.1
