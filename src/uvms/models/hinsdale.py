@@ -55,7 +55,7 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
-from uvms.models.spec import Body, Inertia, ModelError, ModelSpec
+from uvms.models.spec import Body, Inertia, ModelError, ModelSpec, _skew
 from uvms.models.urdf import _origin, _transform, from_urdf
 
 __all__ = [
@@ -367,13 +367,21 @@ def _J(c: Array) -> Array:
     return np.asarray(float(c @ c) * np.eye(3) - np.outer(c, c))
 
 
-def _skew(c: Array) -> Array:
-    return np.array([[0.0, -c[2], c[1]], [c[2], 0.0, -c[0]], [-c[1], c[0], 0.0]])
+def _inertia(I: Array) -> Inertia:  # noqa: E741 - the inertia's symbol
+    """A symmetric 3 × 3 inertia [kg m²] as an :class:`Inertia`."""
+    return Inertia(
+        ixx=float(I[0, 0]),
+        iyy=float(I[1, 1]),
+        izz=float(I[2, 2]),
+        ixy=float(I[0, 1]),
+        ixz=float(I[0, 2]),
+        iyz=float(I[1, 2]),
+    )
 
 
 def _point_mass(m: float, r: Array) -> Array:
     """Spatial inertia [lin; ang] of a point mass ``m`` [kg] at ``r`` [m] (Fossen 2011, eq. 3.44)."""
-    S = _skew(r)
+    S = _skew(tuple(float(x) for x in r))
     out = np.zeros((6, 6))
     out[:3, :3] = m * np.eye(3)
     out[:3, 3:] = -m * S
@@ -416,14 +424,7 @@ def _split(body: Body, weights: list[tuple[float, Array]], g: float, added_inert
         body,
         mass=m_w,
         com=tuple(float(x) for x in c_w),  # type: ignore[arg-type]
-        inertia=Inertia(
-            ixx=float(I_rb[0, 0]),
-            iyy=float(I_rb[1, 1]),
-            izz=float(I_rb[2, 2]),
-            ixy=float(I_rb[0, 1]),
-            ixz=float(I_rb[0, 2]),
-            iyz=float(I_rb[1, 2]),
-        ),
+        inertia=_inertia(I_rb),
         added_mass=tuple(tuple(float(x) for x in row) for row in MA),
         sources=sources,
     )
@@ -457,19 +458,11 @@ def _flu_to_frd(spec: ModelSpec) -> ModelSpec:
             return value
         return tuple(tuple(float(x) for x in row) for row in T6 @ arr @ T6)
 
-    I = R @ base.inertia.matrix() @ R  # noqa: E741 - the inertia's symbol
     new_base = replace(
         base,
         com=_tuple3(R @ np.asarray(base.com)),
         cob=_tuple3(R @ np.asarray(base.cob)),
-        inertia=Inertia(
-            ixx=float(I[0, 0]),
-            iyy=float(I[1, 1]),
-            izz=float(I[2, 2]),
-            ixy=float(I[0, 1]),
-            ixz=float(I[0, 2]),
-            iyz=float(I[1, 2]),
-        ),
+        inertia=_inertia(R @ base.inertia.matrix() @ R),
         added_mass=six(base.added_mass),
         linear_damping=six(base.linear_damping),
     )
