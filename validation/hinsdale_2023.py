@@ -34,6 +34,7 @@ import os
 import shutil
 import sys
 import time
+import warnings
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -204,13 +205,16 @@ def _run(job: tuple[ModelSpec, str, dict[str, Any]]) -> dict[str, Any]:
         roll0, pitch0 = float(trial["roll_deg"].iloc[0]), -float(trial["pitch_deg"].iloc[0])
     q0 = initial_pose(spec, position=(0.0, 0.0, 0.0), rpy_deg=(roll0, pitch0, 0.0))
     started = time.perf_counter()
-    res = replay(spec, traj, dt=o["dt"], settle=o["settle"], q0=q0, log_period=0.04)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = replay(spec, traj, dt=o["dt"], settle=o["settle"], q0=q0, log_period=0.04)
     wall = time.perf_counter() - started
     keep = res.t >= t[0] - 1e-9
     t_run = res.t[keep]
     roll = np.asarray(res.roll)[keep]
     pitch = -np.asarray(res.pitch)[keep]  # pack: nose down positive
     out: dict[str, Any] = {"log": log, "t": t_run, "roll": roll, "pitch": pitch, "wall_s": wall}
+    out["warnings"] = [f"{w.category.__name__}: {w.message}" for w in caught]
     out["steps"] = round((t_run[-1] - t_run[0] + o["settle"]) / o["dt"])
     # against the IMU, over the IMU log
     t_imu = trial["t"].to_numpy(dtype=np.float64)
@@ -455,6 +459,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             results = list(pool.map(_run, jobs))
     wall = time.perf_counter() - started
     runs = {r["log"]: r for r in results}
+    for r in results:  # the engine's warnings (joints beyond their rated speed), one line each
+        for w in r["warnings"]:
+            print(f"{r['log']}: {w}", file=sys.stderr)
     per_log: dict[str, dict[str, Any]] = {}
     for log, r in runs.items():
         _write_csv(
