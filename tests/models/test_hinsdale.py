@@ -9,7 +9,9 @@ period from the linearisation must lie near her rough 2.1 s and the pool's 2.5-2
 
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -129,3 +131,42 @@ def test_same_model_same_answer_on_one_log() -> None:
     assert np.ptp(hers["pitch_deg"]) > 4.0  # the stretch does move
     assert np.sqrt(np.mean((pitch - hers["pitch_deg"].to_numpy()) ** 2)) < 0.1
     assert np.sqrt(np.mean((roll - hers["roll_deg"].to_numpy()) ** 2)) < 0.1
+
+
+@pytest.fixture(scope="module")
+def script() -> Any:
+    path = Path(__file__).resolve().parents[2] / "validation" / "hinsdale_2023.py"
+    spec = importlib.util.spec_from_file_location("hinsdale_2023", path)
+    assert spec is not None
+    assert spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--parameters", "identified"], "--parameters identified: needs --identified FILE"),
+        (["--identified", "x.json"], "--identified x.json: only with --parameters identified"),
+        (["--logs", "traj999-0"], "--logs: 'traj999-0' is not a log of the pack"),
+        (
+            ["--joints", "hers", "--logs", "traj012-3"],
+            "'traj012-3' is not a log of the pack with her simulation",
+        ),
+        (["--dt", "0.003"], "--dt 0.003: must divide the logs' 0.04 s grid"),
+        (["--smoothing", "soft"], "--smoothing soft: must be smooth, cubic or a number lambda >= 0"),
+        (["--data", "/nonexistent"], "--data /nonexistent: no trials.csv there"),
+    ],
+)
+def test_the_script_refuses_bad_input_in_one_line(
+    script: Any, tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], message: str
+) -> None:
+    argv = ["--data", str(PACK), "--out", str(tmp_path / "out"), *args]
+    with pytest.raises(SystemExit) as exit_:
+        script.main(argv)
+    err = capsys.readouterr().err.strip()
+    assert exit_.value.code == 1
+    assert message in err
+    assert len(err.splitlines()) == 1
+    assert not (tmp_path / "out").exists()  # refused before any work
