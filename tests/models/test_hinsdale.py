@@ -9,7 +9,6 @@ period from the linearisation must lie near her rough 2.1 s and the pool's 2.5-2
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +16,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from tests.scripts import load_script
 from uvms.model.equilibrium import resting_attitude, rocking_periods
 from uvms.model.multibody import Multibody
 from uvms.models import ModelError, from_urdf, loads, to_toml
@@ -135,13 +135,7 @@ def test_same_model_same_answer_on_one_log() -> None:
 
 @pytest.fixture(scope="module")
 def script() -> Any:
-    path = Path(__file__).resolve().parents[2] / "validation" / "hinsdale_2023.py"
-    spec = importlib.util.spec_from_file_location("hinsdale_2023", path)
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("validation/hinsdale_2023.py")
 
 
 @pytest.mark.parametrize(

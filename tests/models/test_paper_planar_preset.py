@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 from types import ModuleType
 
+from tests.scripts import ROOT, load_script
 from uvms.models import from_planar_params, preset
 from uvms.params import UVMSParams
 
@@ -13,12 +13,7 @@ SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "paper_planar_preset.
 
 
 def _script() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("paper_planar_preset", SCRIPT)
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script(str(SCRIPT.relative_to(ROOT)))
 
 
 def test_the_preset_file_is_the_one_the_script_writes_from_the_defaults() -> None:
