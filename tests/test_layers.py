@@ -29,7 +29,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("controllers", "observers", "scenario", "analysis", "metrics"),
     ("simulation",),
     ("sweeps", "comparison", "tune", "benchmark"),
-    ("io",),
+    ("io", "logs"),
     ("plots", "report"),
     ("config",),
     ("cli",),

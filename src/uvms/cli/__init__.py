@@ -12,7 +12,8 @@ One module per command group, each with a ``register(app)`` that adds its comman
 - :mod:`uvms.cli.scenario`: ``scenario show|new``;
 - :mod:`uvms.cli.model`: ``model list|show|new|plot|animate|view``;
 - :mod:`uvms.cli.report`: ``report``;
-- :mod:`uvms.cli.animate`: ``animate``.
+- :mod:`uvms.cli.animate`: ``animate``;
+- :mod:`uvms.cli.replay`: ``replay``.
 
 What they share (the consoles, :func:`~uvms.cli._common.fail`, the error type, the common options)
 is in :mod:`uvms.cli._common`. The modules import only typer and rich at the top, so ``uvms --help``
@@ -23,7 +24,7 @@ from __future__ import annotations
 
 import typer
 
-from uvms.cli import animate, benchmark, model, report, runs, scenario, sweep, tune
+from uvms.cli import animate, benchmark, model, replay, report, runs, scenario, sweep, tune
 
 __all__ = ["app", "main"]
 
@@ -41,7 +42,7 @@ def _main() -> None:
     """Simulate underwater vehicle-manipulator systems and their robust controllers."""
 
 
-for _group in (runs, sweep, tune, benchmark, scenario, model, report, animate):
+for _group in (runs, sweep, tune, benchmark, scenario, model, report, animate, replay):
     _group.register(app)
 
 
