@@ -205,7 +205,8 @@ def test_a_ros2_bag_replays_and_one_without_the_topic_is_refused(tmp_path: Path)
     one_line_error(
         invoke("bluerov2-heavy-alpha", str(bag), "--joint", "m1_link=axis_b", "--topic", "/joint_states"),
         str(bag),
-        "no sensor_msgs/msg/JointState topic '/joint_states'; topics: /alpha/joint_states (sensor_msgs/msg/JointState)",
+        "no sensor_msgs/msg/JointState topic '/joint_states'; "
+        "topics: /alpha/joint_states (sensor_msgs/msg/JointState)",
     )
     one_line_error(
         invoke("bluerov2-heavy-alpha", str(bag), "--joint", "m1_link=axis_a"),
