@@ -10,6 +10,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from uvms import Multibody
+from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.models import Base, ModelSpec, preset
 from uvms.simulation.joint_trajectory import GapWarning, JointTrajectory
 from uvms.simulation.prescribed import JointSpeedWarning, initial_pose, replay
@@ -305,3 +306,29 @@ def test_the_frame_names_every_column(rov: ModelSpec) -> None:
     )
     assert len(df) == res.t.size
     assert math.isclose(df["t"].iloc[-1], 0.5)
+
+
+@FAST
+def test_a_diverging_replay_stops_with_its_time_and_keeps_its_log(rov: ModelSpec) -> None:
+    t = np.linspace(0.0, 2.0, 401)
+    # the wrist spins up as e^(10 t): its rate leaves the divergence bound (1e6) at t = 1.15 s
+    traj = JointTrajectory.from_samples(t, {"m1_link": np.exp(10.0 * t)}, smoothing="cubic")
+    with pytest.raises(SimulationDiverged) as info:
+        replay(rov, traj, dt=0.005, log_period=0.1)
+    assert 0.5 < info.value.time < 1.2
+    kept = info.value.result
+    assert kept.status == "diverged"
+    assert kept.t[-1] <= info.value.time
+    assert kept.t.size >= 10
+
+
+def test_a_raised_stop_flag_ends_the_replay_as_interrupted(
+    rov: ModelSpec, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import uvms.simulation.prescribed as P
+
+    monkeypatch.setattr(P, "stop_flag", lambda: np.ones(1, dtype=np.int64))
+    with pytest.raises(SimulationInterrupted) as info:
+        replay(rov, trajectory(t_end=0.5), dt=0.01)
+    assert info.value.result.status == "interrupted"
+    assert info.value.time == 0.0
