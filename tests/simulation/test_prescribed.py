@@ -332,3 +332,32 @@ def test_a_raised_stop_flag_ends_the_replay_as_interrupted(
         replay(rov, trajectory(t_end=0.5), dt=0.01)
     assert info.value.result.status == "interrupted"
     assert info.value.time == 0.0
+
+
+def test_a_planar_base_replays_a_forward_run_of_the_paper_system() -> None:
+    spec = preset("paper-planar")
+    mb = Multibody(spec)
+    q0 = np.array([0.0, 0.0, 0.3, 0.7, -0.5])
+    amp = np.array([2.0, 1.0])
+
+    def tau(time: float) -> np.ndarray:
+        return np.r_[np.zeros(3), amp * np.sin(2.0 * time)]
+
+    def rhs(time: float, y: np.ndarray) -> np.ndarray:
+        return np.r_[y[5:], mb.forward_dynamics(y[:5], y[5:], tau(time), current=(0.1, 0.2))]
+
+    t = 0.002 * np.arange(1001)
+    sol = solve_ivp(
+        rhs, (0.0, 2.0), np.r_[q0, np.zeros(5)], method="DOP853", t_eval=t, rtol=1e-11, atol=1e-12
+    )
+    assert sol.success
+    qs = sol.y[:5].T
+    assert np.ptp(qs[:, :3], axis=0).min() > 1e-3  # the base moved in x, y and yaw
+    traj = JointTrajectory.from_samples(t, {"link1": qs[:, 3], "link2": qs[:, 4]}, smoothing="cubic")
+    res = replay(spec, traj, dt=0.002, log_period=0.02, q0=q0, current=(0.1, 0.2))
+    rows = np.rint(res.t / 0.002).astype(int)
+    np.testing.assert_allclose(res.q[:, :3], qs[rows, :3], atol=1e-7)
+    np.testing.assert_allclose(res.yaw, np.degrees(qs[rows, 2]), atol=1e-5)
+    inner = (res.t > 0.05) & (res.t < 1.95)
+    expected = np.array([tau(x)[3:] for x in res.t[inner]])
+    np.testing.assert_allclose(res.tau_joint[inner], expected, atol=2e-3 * np.abs(expected).max())
