@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +18,8 @@ from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.models import Base, ModelSpec, preset
 from uvms.simulation.joint_trajectory import GapWarning, JointTrajectory
 from uvms.simulation.prescribed import JointSpeedWarning, initial_pose, replay
+
+ROOT = Path(__file__).resolve().parents[2]
 
 FAST = pytest.mark.filterwarnings("ignore::uvms.simulation.prescribed.JointSpeedWarning")
 """For the physics tests: motions faster than the Alpha's rated 0.5 rad/s, warned by design."""
@@ -361,3 +367,30 @@ def test_a_planar_base_replays_a_forward_run_of_the_paper_system() -> None:
     inner = (res.t > 0.05) & (res.t < 1.95)
     expected = np.array([tau(x)[3:] for x in res.t[inner]])
     np.testing.assert_allclose(res.tau_joint[inner], expected, atol=2e-3 * np.abs(expected).max())
+
+
+SCRIPT = """
+import sys, warnings
+import numpy as np
+warnings.simplefilter("ignore")
+from uvms.simulation.joint_trajectory import JointTrajectory
+from uvms.simulation.prescribed import initial_pose, replay
+t = np.linspace(0.0, 0.2, 21)
+angles = {"m2_joint_link": 0.3 + np.sin(5 * t), "m1_link": t * t}
+traj = JointTrajectory.from_samples(t, angles, smoothing="cubic")
+r = replay("bluerov2-heavy-alpha", traj, dt=0.01, log_period=0.02, hold=("p",), settle=0.05,
+           q0=initial_pose("bluerov2-heavy-alpha", (0, 0, 1), (3, -4, 20)), current=(0.2, 0.1, 0.0))
+np.save(sys.argv[1], np.hstack([r.t[:, None], r.q, r.v, r.tau_joint, r.tau_hold]))
+"""
+
+
+def test_compiled_and_interpreted_replays_agree(tmp_path: Path) -> None:
+    out = []
+    for disable in ("0", "1"):
+        env = dict(os.environ, NUMBA_DISABLE_JIT=disable)
+        path = tmp_path / f"rep{disable}.npy"
+        subprocess.run([sys.executable, "-c", SCRIPT, str(path)], env=env, cwd=ROOT, check=True)
+        out.append(np.load(path))
+    assert out[0].shape == (14, 1 + 11 + 10 + 2 + 1)  # every 2nd of 25 steps, and the end
+    assert np.abs(out[0][:, 1:4]).max() > 0.0
+    np.testing.assert_allclose(out[0], out[1], rtol=1e-10, atol=1e-12)
