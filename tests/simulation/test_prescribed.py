@@ -4,15 +4,22 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
 from uvms import Multibody
+from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.models import Base, ModelSpec, preset
 from uvms.simulation.joint_trajectory import GapWarning, JointTrajectory
 from uvms.simulation.prescribed import JointSpeedWarning, initial_pose, replay
+
+ROOT = Path(__file__).resolve().parents[2]
 
 FAST = pytest.mark.filterwarnings("ignore::uvms.simulation.prescribed.JointSpeedWarning")
 """For the physics tests: motions faster than the Alpha's rated 0.5 rad/s, warned by design."""
@@ -305,3 +312,85 @@ def test_the_frame_names_every_column(rov: ModelSpec) -> None:
     )
     assert len(df) == res.t.size
     assert math.isclose(df["t"].iloc[-1], 0.5)
+
+
+@FAST
+def test_a_diverging_replay_stops_with_its_time_and_keeps_its_log(rov: ModelSpec) -> None:
+    t = np.linspace(0.0, 2.0, 401)
+    # the wrist spins up as e^(10 t): its rate leaves the divergence bound (1e6) at t = 1.15 s
+    traj = JointTrajectory.from_samples(t, {"m1_link": np.exp(10.0 * t)}, smoothing="cubic")
+    with pytest.raises(SimulationDiverged) as info:
+        replay(rov, traj, dt=0.005, log_period=0.1)
+    assert 0.5 < info.value.time < 1.2
+    kept = info.value.result
+    assert kept.status == "diverged"
+    assert kept.t[-1] <= info.value.time
+    assert kept.t.size >= 10
+
+
+def test_a_raised_stop_flag_ends_the_replay_as_interrupted(
+    rov: ModelSpec, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import uvms.simulation.prescribed as P
+
+    monkeypatch.setattr(P, "stop_flag", lambda: np.ones(1, dtype=np.int64))
+    with pytest.raises(SimulationInterrupted) as info:
+        replay(rov, trajectory(t_end=0.5), dt=0.01)
+    assert info.value.result.status == "interrupted"
+    assert info.value.time == 0.0
+
+
+def test_a_planar_base_replays_a_forward_run_of_the_paper_system() -> None:
+    spec = preset("paper-planar")
+    mb = Multibody(spec)
+    q0 = np.array([0.0, 0.0, 0.3, 0.7, -0.5])
+    amp = np.array([2.0, 1.0])
+
+    def tau(time: float) -> np.ndarray:
+        return np.r_[np.zeros(3), amp * np.sin(2.0 * time)]
+
+    def rhs(time: float, y: np.ndarray) -> np.ndarray:
+        return np.r_[y[5:], mb.forward_dynamics(y[:5], y[5:], tau(time), current=(0.1, 0.2))]
+
+    t = 0.002 * np.arange(1001)
+    sol = solve_ivp(
+        rhs, (0.0, 2.0), np.r_[q0, np.zeros(5)], method="DOP853", t_eval=t, rtol=1e-11, atol=1e-12
+    )
+    assert sol.success
+    qs = sol.y[:5].T
+    assert np.ptp(qs[:, :3], axis=0).min() > 1e-3  # the base moved in x, y and yaw
+    traj = JointTrajectory.from_samples(t, {"link1": qs[:, 3], "link2": qs[:, 4]}, smoothing="cubic")
+    res = replay(spec, traj, dt=0.002, log_period=0.02, q0=q0, current=(0.1, 0.2))
+    rows = np.rint(res.t / 0.002).astype(int)
+    np.testing.assert_allclose(res.q[:, :3], qs[rows, :3], atol=1e-7)
+    np.testing.assert_allclose(res.yaw, np.degrees(qs[rows, 2]), atol=1e-5)
+    inner = (res.t > 0.05) & (res.t < 1.95)
+    expected = np.array([tau(x)[3:] for x in res.t[inner]])
+    np.testing.assert_allclose(res.tau_joint[inner], expected, atol=2e-3 * np.abs(expected).max())
+
+
+SCRIPT = """
+import sys, warnings
+import numpy as np
+warnings.simplefilter("ignore")
+from uvms.simulation.joint_trajectory import JointTrajectory
+from uvms.simulation.prescribed import initial_pose, replay
+t = np.linspace(0.0, 0.2, 21)
+angles = {"m2_joint_link": 0.3 + np.sin(5 * t), "m1_link": t * t}
+traj = JointTrajectory.from_samples(t, angles, smoothing="cubic")
+r = replay("bluerov2-heavy-alpha", traj, dt=0.01, log_period=0.02, hold=("p",), settle=0.05,
+           q0=initial_pose("bluerov2-heavy-alpha", (0, 0, 1), (3, -4, 20)), current=(0.2, 0.1, 0.0))
+np.save(sys.argv[1], np.hstack([r.t[:, None], r.q, r.v, r.tau_joint, r.tau_hold]))
+"""
+
+
+def test_compiled_and_interpreted_replays_agree(tmp_path: Path) -> None:
+    out = []
+    for disable in ("0", "1"):
+        env = dict(os.environ, NUMBA_DISABLE_JIT=disable)
+        path = tmp_path / f"rep{disable}.npy"
+        subprocess.run([sys.executable, "-c", SCRIPT, str(path)], env=env, cwd=ROOT, check=True)
+        out.append(np.load(path))
+    assert out[0].shape == (14, 1 + 11 + 10 + 2 + 1)  # every 2nd of 25 steps, and the end
+    assert np.abs(out[0][:, 1:4]).max() > 0.0
+    np.testing.assert_allclose(out[0], out[1], rtol=1e-10, atol=1e-12)
