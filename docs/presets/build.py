@@ -6,7 +6,7 @@ the derivation can be re-run and audited:
 
     python docs/presets/build.py   (writes the TOML files beside itself; the shipped copies are src/uvms/models/presets/)
 
-Conventions (MODEL-FORMAT.md): vehicle body frame forward-right-down (FRD),
+Conventions (docs/model-files.md): vehicle body frame forward-right-down (FRD),
 arm links in their URDF link frames, 6-vectors [linear; angular], hydrodynamic
 coefficients as non-negative magnitudes. URDF rpy means R = Rz(y) Ry(p) Rx(r).
 """

@@ -75,3 +75,40 @@ def test_a_model_file_keeps_a_joint_velocity(tmp_path: Path) -> None:
     assert joint is not None
     assert joint.velocity == 0.25
     assert loads(to_toml(spec)).bodies[1].joint == joint  # written back with its velocity
+
+
+def _preset_text(name: str = "bluerov2-heavy") -> str:
+    return (resources.files("uvms.models") / "presets" / f"{name}.toml").read_text(encoding="utf-8")
+
+
+def test_a_negative_mass_is_called_negative(tmp_path: Path) -> None:
+    text = _preset_text()
+    assert "\nmass = 13.5\n" in text
+    with pytest.raises(ModelError) as caught:
+        loads(text.replace("\nmass = 13.5\n", "\nmass = -13.5\n", 1), "m.toml")
+    assert caught.value.messages == [
+        "m.toml: bodies[0].mass = -13.5: must be greater than 0 (it is negative)"
+    ]
+
+
+def test_one_nan_is_one_error() -> None:
+    text = _preset_text()
+    assert "\nvolume = " in text
+    with pytest.raises(ModelError) as caught:
+        loads(text.replace("\nvolume = ", "\nvolume = nan # ", 1), "m.toml")
+    assert caught.value.messages == ["m.toml: bodies[0].volume = nan: must be a finite number"]
+
+
+@pytest.mark.parametrize("kind", ["model", "hydro"])
+def test_a_binary_file_is_a_model_error(kind: str, tmp_path: Path) -> None:
+    from uvms.models import from_urdf
+
+    binary = tmp_path / "x.toml"
+    binary.write_bytes(bytes(range(256)))
+    urdf = Path(__file__).parent / "data" / "small_arm.urdf"
+    with pytest.raises(ModelError) as caught:
+        load_file(binary) if kind == "model" else from_urdf(urdf, binary)
+    assert caught.value.messages == [
+        f"{binary}: not a {kind} file: not UTF-8 text (a binary file?); give a TOML file"
+        + (" or a .urdf" if kind == "model" else "")
+    ]

@@ -26,7 +26,7 @@ def format_value(value: Any) -> str:
     if isinstance(value, float):
         if not math.isfinite(value):
             return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
-        return repr(value)
+        return repr(float(value))  # a NumPy float's repr is np.float64(...), not TOML
     if isinstance(value, Real):
         return format_value(float(value))
     if isinstance(value, str):

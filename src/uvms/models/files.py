@@ -1,6 +1,6 @@
 """TOML model files: read (every error at once, with "did you mean"), write, and the shipped presets.
 
-A model file is :meth:`ModelSpec.to_dict` written as TOML (``notes/MODEL-FORMAT.md``). Reading one
+A model file is :meth:`ModelSpec.to_dict` written as TOML (``docs/model-files.md``). Reading one
 goes TOML → pydantic over the frozen dataclasses themselves (``TypeAdapter(ModelSpec)``, unknown
 keys forbidden, numbers strict) → the dataclasses' own checks. Every problem is reported, one
 line each, with the file, the field path (``bodies[2].joint.axis``), the value and the rule.
@@ -25,7 +25,7 @@ from pydantic import TypeAdapter, ValidationError
 from uvms.fields import format_value, key_text, path_text, show, suggest
 from uvms.models.spec import ModelError, ModelSpec
 
-__all__ = ["PRESETS", "from_dict", "load_file", "loads", "preset", "to_toml"]
+__all__ = ["PRESETS", "URDF_SUFFIXES", "from_dict", "load_file", "loads", "preset", "to_toml"]
 
 
 @cache
@@ -61,14 +61,38 @@ def loads(text: str, source: str = "<string>") -> ModelSpec:
     return from_dict(data, source)
 
 
-def load_file(path: str | Path) -> ModelSpec:
-    """Read, validate and build the model file ``path`` (TOML)."""
+URDF_SUFFIXES = (".urdf",)
+"""File names read as URDF (:func:`uvms.models.from_urdf`) wherever a model file is accepted."""
+
+
+def load_file(path: str | Path, hydro: str | Path | None = None) -> ModelSpec:
+    """Read, validate and build the model file ``path``: TOML, or a URDF (``*.urdf``).
+
+    A URDF is read by :func:`uvms.models.from_urdf` with the water terms of ``hydro`` (None: in
+    vacuum) and its own frame convention (FLU unless it says ``<uvms frame="frd"/>``); ``hydro``
+    is for URDFs alone.
+    """
     path = Path(path)
+    if path.suffix.lower() in URDF_SUFFIXES:
+        from uvms.models.urdf import from_urdf  # imports this module
+
+        return from_urdf(path, hydro)
+    if hydro is not None:
+        raise ModelError(
+            [
+                f"{hydro}: a hydro file goes with a URDF; {path} is a model file (TOML), "
+                "which holds its water terms"
+            ]
+        )
     if not path.is_file():
         raise ModelError([f"{path}: no such model file"])
     try:
         text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+    except UnicodeDecodeError:
+        raise ModelError(
+            [f"{path}: not a model file: not UTF-8 text (a binary file?); give a TOML file or a .urdf"]
+        ) from None
+    except OSError as exc:
         raise ModelError([f"{path}: cannot read it: {exc}"]) from None
     return loads(text, str(path))
 
@@ -146,6 +170,9 @@ def _messages(source: str, error: Any, root: type = ModelSpec) -> list[str]:
         )
         return [f"{source}: {path}: {line}" if path else f"{source}: {line}" for line in lines]
     rule = str(error["msg"]).replace("Input should be", "must be")
+    value = error.get("input")
+    if kind in ("greater_than", "greater_than_equal") and isinstance(value, int | float) and value < 0:
+        rule += " (it is negative)"
     return [f"{source}: {path} = {show(error['input'])}: {rule}"]
 
 

@@ -9,8 +9,8 @@ Fossen's ``M_A = -[X_u̇ ...]``, ``linear_damping`` ``-[X_u ...]``, ``quadratic_
 
 Every object is frozen and checks itself when it is made: each problem is reported with the
 body or field it belongs to, the value and the rule (:class:`ModelError` holds them all, one per
-line), before any computation uses the model. The TOML model file (``docs/model-files.md``,
-``notes/MODEL-FORMAT.md``) is this structure written out; :mod:`uvms.models.files` reads it.
+line), before any computation uses the model. The TOML model file (``docs/model-files.md``, made
+from these classes' field docstrings) is this structure written out; :mod:`uvms.models.files` reads it.
 """
 
 from __future__ import annotations
@@ -92,10 +92,10 @@ class _Problems:
             self.add(name, value, "must be a finite number")
             return False
         if gt is not None and not value > gt:
-            self.add(name, value, f"must be > {gt:g}")
+            self.add(name, value, f"must be > {gt:g}" + (" (it is negative)" if value < 0 else ""))
             return False
         if ge is not None and not value >= ge:
-            self.add(name, value, f"must be >= {ge:g}")
+            self.add(name, value, f"must be >= {ge:g}" + (" (it is negative)" if value < 0 else ""))
             return False
         return True
 
@@ -170,6 +170,7 @@ class Water:
     closed form, which needs a planar model (a cylinder's normal velocity then keeps one direction)."""
 
     def __post_init__(self) -> None:
+        _tuples(self, "density", "gravity")
         p = _Problems("water")
         p.finite("density", self.density, ge=0.0)
         p.finite("gravity", self.gravity, ge=0.0)
@@ -209,6 +210,9 @@ class Inertia:
     ixy: Num = 0.0
     ixz: Num = 0.0
     iyz: Num = 0.0
+
+    def __post_init__(self) -> None:
+        _tuples(self, "ixx", "iyy", "izz", "ixy", "ixz", "iyz")  # NumPy scalars → plain floats
 
     def matrix(self) -> Array:
         """The symmetric 3 × 3 inertia matrix [kg m²]."""
@@ -255,7 +259,7 @@ class Joint:
     a run reports how far its joints exceed it (``max_joint_speed_ratio``, ``overspeed_share``)."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "axis", "xyz", "rpy")
+        _tuples(self, "axis", "xyz", "rpy", "friction", "effort", "velocity")
 
 
 @dataclass(frozen=True)
@@ -280,7 +284,7 @@ class Cylinder:
     """Unit direction from ``start`` along the cylinder, in the body frame."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "start", "axis")
+        _tuples(self, "start", "axis", "length", "diameter", "cd")
 
 
 @dataclass(frozen=True)
@@ -318,7 +322,7 @@ class Body:
     """Field name → citation of its value."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "com", "added_mass", "linear_damping", "quadratic_damping", "cob")
+        _tuples(self, "mass", "com", "added_mass", "linear_damping", "quadratic_damping", "volume", "cob")
         object.__setattr__(self, "sources", dict(self.sources))
         p = _Problems(f"body {self.name!r}")
         if not isinstance(self.name, str) or not self.name:
@@ -493,7 +497,7 @@ class ThrustCurve:
     """Supply voltage the curve was measured at [V], for the record."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "command", "thrust")
+        _tuples(self, "command", "thrust", "voltage")
         p = _Problems("curve")
         ok = p.vector("command", self.command, len(self.command)) and p.vector(
             "thrust", self.thrust, len(self.thrust)
@@ -566,7 +570,7 @@ class Thruster:
     """First-order lag of the thrust behind its command [s], ``T_c Ṫ + T = T_cmd``; 0 = none."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "position", "direction")
+        _tuples(self, "position", "direction", "time_constant")
         p = _Problems(f"thruster {self.name!r}")
         if not isinstance(self.name, str) or not self.name:
             p.add("name", self.name, "must be a non-empty string")

@@ -16,7 +16,20 @@ The water's terms come from ``hydro``, a TOML file keyed by link name::
     cob = [0.0, 0.0, -0.01]
     cylinder = { length = 0.15, diameter = 0.04, cd = 1.2 }
 
-or none (``hydro=None``: the bodies in vacuum, gravity on).
+or none (``hydro=None``: the bodies in vacuum, gravity on). It may also hold the vehicle's thrusters,
+with the keys of a model file (``[[thrusters]]``, ``[curves.NAME]``, ``thruster_dofs``;
+``docs/model-files.md``), their positions and directions in the root link's frame; a separate
+thrusters file holds those keys alone.
+
+**Frames.** A ROS URDF is forward-left-up (FLU, REP 103: x forward, y to port, z up); uvms is
+forward-right-down (FRD) in a north-east-down earth (Fossen). ``frame="flu"`` turns the root link
+by 180° about its x axis (y → -y, z → -z) to make the base body's frame: the root's inertia,
+centre of mass, water terms and thrusters, and the origins of the joints and fixed links on it,
+are mapped by ``F = diag(1, -1, -1)``; every other link keeps its URDF frame (its joint axis and
+everything on it unchanged), so the arm's kinematics are the URDF's seen through ``F``.
+``frame="frd"`` reads the file as it is. A URDF may say which it is with a ``<uvms frame="frd"/>``
+(or ``"flu"``) element under ``<robot>``; when it says nothing, FLU is assumed (ROS's convention),
+and ``frame`` given explicitly must agree with what the file says.
 """
 
 from __future__ import annotations
@@ -47,14 +60,23 @@ from uvms.models.spec import (
     NonNeg,
     Origin,
     Six,
+    ThrustCurve,
+    Thruster,
     Vec3,
     Water,
     rpy_matrix,
 )
 
-__all__ = ["Hydro", "HydroFile", "from_urdf"]
+__all__ = ["FRAMES", "Hydro", "HydroFile", "from_urdf"]
 
 Array = npt.NDArray[np.float64]
+
+FRAMES = ("flu", "frd")
+"""The URDF conventions :func:`from_urdf` reads: ROS's forward-left-up, or forward-right-down."""
+DEFAULT_FRAME = "flu"
+"""What a URDF that does not say (no ``<uvms frame=.../>``) is taken to be: ROS's REP 103."""
+_FLIP = np.diag([1.0, -1.0, -1.0, 1.0])
+"""FLU → FRD: a half turn about x (y → -y, z → -z), as a homogeneous transform."""
 
 
 @dataclass(frozen=True)
@@ -81,20 +103,72 @@ class HydroFile:
 
     water: Water = field(default_factory=Water)
     links: dict[str, Hydro] = field(default_factory=dict)
+    thrusters: tuple[Thruster, ...] = ()
+    """The vehicle's thrusters, in the URDF root link's frame (converted with it)."""
+    curves: dict[str, ThrustCurve] = field(default_factory=dict)
+    """Thrust curves by name, referred to by the thrusters."""
+    thruster_dofs: tuple[str, ...] | None = None
+    """The base's degrees of freedom the thrusters must control; None = all."""
 
 
-def _hydro(path: str | Path) -> HydroFile:
+def _hydro(path: str | Path, what: str = "hydro") -> HydroFile:
+    """Read a hydro file (``what = "hydro"``) or a thrusters file (its thruster keys alone)."""
     path = Path(path)
+    if not path.is_file():
+        raise ModelError([f"{path}: no such {what} file"])
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except OSError as exc:
-        raise ModelError([f"{path}: cannot read the hydro file: {exc}"]) from None
+        raise ModelError([f"{path}: cannot read the {what} file: {exc}"]) from None
+    except UnicodeDecodeError:
+        raise ModelError(
+            [f"{path}: not a {what} file: not UTF-8 text (a binary file?); give a TOML file"]
+        ) from None
     except tomllib.TOMLDecodeError as exc:
         raise ModelError([f"{path}: not valid TOML: {exc}"]) from None
+    if what == "thrusters":
+        extra = [k for k in data if k not in ("thrusters", "curves", "thruster_dofs")]
+        if extra:
+            raise ModelError(
+                [
+                    f"{path}: key {k!r}: a thrusters file holds thrusters, curves and thruster_dofs alone "
+                    "(water terms go in the hydro file)"
+                    for k in extra
+                ]
+            )
     try:
         return TypeAdapter(HydroFile).validate_python(data)
     except ValidationError as exc:
         raise ModelError([m for e in exc.errors() for m in _messages(str(path), e, HydroFile)]) from None
+    except ModelError as exc:  # a thruster's or curve's own check
+        raise ModelError([f"{path}: {m}" for m in exc.messages]) from None
+
+
+def _declared_frame(path: Path, root: ElementTree.Element) -> str | None:
+    """What the URDF says of its frame: ``<uvms frame="frd"/>`` under ``<robot>``, or None."""
+    tags = root.findall("uvms")
+    if not tags:
+        return None
+    value = tags[0].get("frame")
+    if len(tags) > 1 or value not in FRAMES:
+        raise ModelError(
+            [f"{path}: <uvms frame={value!r}>: must be one element, frame one of {', '.join(FRAMES)}"]
+        )
+    return value
+
+
+def _thrusters_in(spec_frame: Array, source: HydroFile) -> tuple[Thruster, ...]:
+    """The thrusters of ``source`` (in the root link's frame) in the base body's frame."""
+    R = spec_frame[:3, :3]
+    p0 = spec_frame[:3, 3]
+    return tuple(
+        replace(
+            t,
+            position=tuple(float(x) for x in R @ np.asarray(t.position) + p0),  # type: ignore[arg-type]
+            direction=tuple(float(x) + 0.0 for x in R @ np.asarray(t.direction)),  # type: ignore[arg-type]
+        )
+        for t in source.thrusters
+    )
 
 
 def _transform(xyz: Any, rpy: Any) -> Array:
@@ -134,27 +208,68 @@ def _lump(m1: float, c1: Array, I1: Array, m2: float, c2: Array, I2: Array) -> t
     return m, c, out
 
 
-def from_urdf(path: str | Path, hydro: str | Path | None = None, base: str = "free") -> ModelSpec:
+def from_urdf(
+    path: str | Path,
+    hydro: str | Path | None = None,
+    base: str = "free",
+    frame: str | None = None,
+    thrusters: str | Path | None = None,
+    thrusters_from: str | None = None,
+) -> ModelSpec:
     """The model of the URDF ``path`` on a ``base`` joint (free, planar, fixed), water from ``hydro``.
+
+    Parameters
+    ----------
+    path
+        The URDF file.
+    hydro
+        A TOML file of water terms by link (and optionally thrusters), or None (vacuum).
+    base
+        How the root link moves: ``free`` (6-DOF), ``planar`` or ``fixed``.
+    frame
+        The URDF's convention: ``flu`` (ROS, converted to FRD at the root) or ``frd`` (read as it
+        is); None = what the file says (``<uvms frame=.../>``), else :data:`DEFAULT_FRAME`.
+    thrusters
+        A TOML file of ``[[thrusters]]``, ``[curves.NAME]`` and ``thruster_dofs``, in the root link's
+        frame (converted like it); it replaces the hydro file's thrusters.
+    thrusters_from
+        A preset (``uvms model list``) whose thrusters, curves and ``thruster_dofs`` are copied as
+        they are (already FRD, in that vehicle's body frame); it replaces the others.
 
     Raises
     ------
     ModelError
         If the URDF cannot be read or parsed, has loops or branches, a joint type other than
-        revolute, continuous, prismatic or fixed, a moving body without mass, or if the hydro
-        file names a link the URDF does not have (with the nearest name).
+        revolute, continuous, prismatic or fixed, a moving body without mass, if the hydro
+        file names a link the URDF does not have (with the nearest name), or ``frame`` disagrees
+        with what the file says.
     """
     import yourdfpy  # type: ignore[import-untyped]  # a heavy import, needed only here
 
     path = Path(path)
     if base not in ("free", "planar", "fixed"):
         raise ModelError([f"base = {base!r}: must be one of free, planar, fixed"])
+    if frame is not None and frame not in FRAMES:
+        raise ModelError([f"frame = {frame!r}: must be one of {', '.join(FRAMES)} (the URDF's convention)"])
+    if thrusters is not None and thrusters_from is not None:
+        raise ModelError(["thrusters and thrusters_from: give one source of thrusters, not both"])
     if not path.is_file():
         raise ModelError([f"{path}: no such URDF file"])
     try:  # yourdfpy recovers from broken XML with a log line: check it strictly first
-        ElementTree.parse(path)
+        tree = ElementTree.parse(path)
     except ElementTree.ParseError as exc:
         raise ModelError([f"{path}: cannot parse the URDF: not well-formed XML: {exc}"]) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ModelError([f"{path}: cannot read the URDF: {exc}"]) from None
+    declared = _declared_frame(path, tree.getroot())
+    if frame is not None and declared is not None and frame != declared:
+        raise ModelError(
+            [
+                f"frame = {frame!r}: {path} says it is {declared!r} (<uvms frame={declared!r}/>); "
+                "give that or none"
+            ]
+        )
+    frame = frame or declared or DEFAULT_FRAME
     try:
         robot = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
     except Exception as exc:  # yourdfpy raises several kinds for a bad file
@@ -192,6 +307,7 @@ def from_urdf(path: str | Path, hydro: str | Path | None = None, base: str = "fr
                 raise ModelError([f"{path}: the links form a loop: {' -> '.join([*seen, node])}"])
             seen.append(node)
     hydro_file = _hydro(hydro) if hydro is not None else HydroFile()
+    thruster_file = _hydro(thrusters, "thrusters") if thrusters is not None else hydro_file
     unknown = [n for n in hydro_file.links if n not in links]
     if unknown:
         raise ModelError(
@@ -213,7 +329,8 @@ def from_urdf(path: str | Path, hydro: str | Path | None = None, base: str = "fr
     # Walk from the root: each link maps to (its body, the link frame in the body frame).
     root = roots[0]
     body_of: dict[str, str] = {root: root}
-    pose: dict[str, Array] = {root: np.eye(4)}
+    flip = _FLIP if frame == "flu" else np.eye(4)  # the root link's frame in the base body's
+    pose: dict[str, Array] = {root: flip}
     order = [root]
     moving: dict[str, tuple[str, Any, Array]] = {}  # body → (parent body, joint, origin in parent body)
     stack = [root]
@@ -277,7 +394,19 @@ def from_urdf(path: str | Path, hydro: str | Path | None = None, base: str = "fr
                 ]
             )
         T = pose[name]
-        if not np.allclose(T, np.eye(4)):
+        if h.hydro_origin is None and np.array_equal(T, _FLIP):  # FLU root: the same numbers, flipped
+            S = np.diag([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])  # F on [v; ω] (a proper rotation)
+            cyl = h.cylinder
+            if cyl is not None:
+                cyl = replace(cyl, start=_flipped(cyl.start), axis=_flipped(cyl.axis))
+            h = replace(
+                h,
+                added_mass=_conjugated(h.added_mass, S),
+                linear_damping=_conjugated(h.linear_damping, S),
+                cob=_flipped(h.cob),
+                cylinder=cyl,
+            )
+        elif not np.allclose(T, np.eye(4)):
             H = T @ (_transform(h.hydro_origin.xyz, h.hydro_origin.rpy) if h.hydro_origin else np.eye(4))
             xyz, rpy = _origin(H)
             R, p = T[:3, :3], T[:3, 3]
@@ -350,11 +479,60 @@ def from_urdf(path: str | Path, hydro: str | Path | None = None, base: str = "fr
         if body_of[name] != name:
             xyz, rpy = _origin(pose[name])
             frames.append(Frame(name=name, body=body_of[name], xyz=xyz, rpy=rpy))
-    return ModelSpec(
-        name=robot.robot.name or path.stem,
-        description=f"From {path.name}" + (f" with the water terms of {Path(hydro).name}" if hydro else ""),
-        base=Base(body=root, joint=base),  # type: ignore[arg-type]
-        bodies=tuple(bodies),
-        frames=tuple(frames),
-        water=hydro_file.water if hydro is not None else Water(density=0.0),
+    if thrusters_from is not None:
+        from uvms.models.files import PRESETS, preset
+
+        if thrusters_from not in PRESETS:
+            near = difflib.get_close_matches(thrusters_from, PRESETS, 1)
+            hint = f"; did you mean {near[0]!r}?" if near else ""
+            raise ModelError(
+                [f"thrusters_from = {thrusters_from!r}: no such preset{hint} ({', '.join(PRESETS)})"]
+            )
+        donor = preset(thrusters_from)
+        if not donor.thrusters:
+            raise ModelError([f"thrusters_from = {thrusters_from!r}: that preset has no thrusters"])
+        kit: tuple[tuple[Thruster, ...], dict[str, ThrustCurve], tuple[str, ...] | None] = (
+            donor.thrusters,
+            dict(donor.curves),
+            donor.thruster_dofs,
+        )
+        whence = f" and the thrusters of the preset {thrusters_from}"
+    else:
+        kit = (_thrusters_in(flip, thruster_file), dict(thruster_file.curves), thruster_file.thruster_dofs)
+        whence = f" and the thrusters of {Path(thrusters).name}" if thrusters is not None else ""
+    description = (
+        f"From {path.name}"
+        + (f" with the water terms of {Path(hydro).name}" if hydro else "")
+        + whence
+        + (
+            "; read as ROS FLU and turned to FRD (y, z negated at the root)"
+            if frame == "flu"
+            else "; read as FRD"
+        )
     )
+    try:
+        return ModelSpec(
+            name=robot.robot.name or path.stem,
+            description=description,
+            base=Base(body=root, joint=base),  # type: ignore[arg-type]
+            bodies=tuple(bodies),
+            frames=tuple(frames),
+            water=hydro_file.water if hydro is not None else Water(density=0.0),
+            thrusters=kit[0],
+            curves=kit[1],
+            thruster_dofs=kit[2],
+        )
+    except ModelError as exc:
+        raise ModelError([f"{path}: {m}" for m in exc.messages]) from None
+
+
+def _flipped(v: Any) -> Any:
+    """A 3-vector of the FLU root link in the FRD body frame: (x, -y, -z)."""
+    return (float(v[0]), -float(v[1]) + 0.0, -float(v[2]) + 0.0)
+
+
+def _conjugated(value: Six, S: Array) -> Any:
+    """``S A S`` for a 6-vector (a diagonal: unchanged) or a 6 × 6 matrix."""
+    if np.ndim(value) == 1:
+        return value
+    return tuple(tuple(float(x) + 0.0 for x in row) for row in S @ np.asarray(value, dtype=np.float64) @ S)

@@ -1,6 +1,8 @@
 <?xml version="1.0"?>
 <!-- A small vehicle with a 2-joint arm, a camera fixed to the hull and a tool frame: for the tests. -->
 <robot name="small_arm">
+  <!-- Written forward-right-down (uvms's convention), not ROS's FLU: say so to from_urdf. -->
+  <uvms frame="frd"/>
   <link name="vehicle">
     <inertial>
       <origin xyz="0 0 0.02" rpy="0 0 0"/>
