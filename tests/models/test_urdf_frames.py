@@ -203,3 +203,38 @@ def test_thrusters_from_a_preset_are_copied_as_they_are() -> None:
     assert "the thrusters of the preset bluerov2-heavy" in spec.description
     with pytest.raises(ModelError, match=r"thrusters_from = 'bluerov2-hevy': no such preset; did you mean"):
         from_urdf(SMALL, thrusters_from="bluerov2-hevy")
+
+
+def test_the_ros_urdf_of_the_preset_is_what_its_generator_writes() -> None:
+    from tests.models.ros_urdf import HYDRO, URDF, texts
+
+    assert (URDF.read_text(encoding="utf-8"), HYDRO.read_text(encoding="utf-8")) == texts()
+
+
+def test_the_ros_urdf_of_the_preset_imports_to_the_presets_dynamics() -> None:
+    """bluerov2-heavy-alpha written FLU (z up) and imported: M, n(q, v, V_c), frames, thrusters equal.
+
+    Read as it is (frame="frd"), the same file is the vehicle upside down: its g(q) differs.
+    """
+    from tests.models.ros_urdf import HYDRO, URDF
+    from uvms.models import preset
+
+    want = preset("bluerov2-heavy-alpha")
+    got = from_urdf(URDF, HYDRO, thrusters_from="bluerov2-heavy")
+    assert (got.thrusters, got.curves, got.water) == (want.thrusters, want.curves, want.water)
+    a, b = Multibody(got), Multibody(want)
+    assert a.frame_names == b.frame_names
+    rng = np.random.default_rng(3)
+    for _ in range(4):
+        q = b.neutral()
+        quat = rng.normal(size=4)
+        q[:3], q[3:7], q[7:] = rng.normal(size=3), quat / np.linalg.norm(quat), rng.uniform(-2, 2, 4)
+        v = rng.normal(size=b.nv)
+        current = (0.2, -0.1, 0.05)
+        np.testing.assert_allclose(a.mass_matrix(q), b.mass_matrix(q), atol=1e-12)
+        np.testing.assert_allclose(a.bias_forces(q, v, current), b.bias_forces(q, v, current), atol=1e-11)
+        for name in b.frame_names:
+            np.testing.assert_allclose(a.frame_position(q, name), b.frame_position(q, name), atol=1e-12)
+    upside_down = Multibody(from_urdf(URDF, HYDRO, frame="frd"))
+    q = b.neutral()
+    assert not np.allclose(upside_down.restoring_forces(q), b.restoring_forces(q), atol=1e-3)

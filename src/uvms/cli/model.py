@@ -1,4 +1,4 @@
-"""``uvms model list|show|new|plot|animate|view``: the machines uvms ships, and your own model files.
+"""``uvms model list|show|check|new|import|plot|animate|view``: the shipped machines, your model files, URDFs.
 
 A model file describes a vehicle and its arm with their water terms (docs/multibody.md); the
 presets are such files, each number with its source (docs/presets.md).
@@ -20,19 +20,37 @@ from uvms.cli._common import Quiet, add_commands, err, fail, show_table, write_n
 DEFAULT_TEMPLATE = "bluerov2-heavy-alpha"
 
 
-def _load(source: str) -> object:
+Source = Annotated[
+    str,
+    typer.Argument(help="A preset name (`uvms model list`), a model file (TOML) or a URDF (.urdf)."),
+]
+HydroOption = Annotated[
+    Path | None,
+    typer.Option(
+        "--hydro",
+        help="With a URDF: the water terms by link (TOML, docs/model-files.md); none = in vacuum.",
+    ),
+]
+
+
+def _load(source: str, hydro: Path | None = None) -> object:
     import difflib
 
     from uvms.models import PRESETS, ModelError, load_file, preset
 
+    if hydro is not None and not source.lower().endswith(".urdf"):
+        raise fail(f"--hydro {hydro}: goes with a URDF (.urdf); {source} holds its own water terms")
     if source not in PRESETS and not Path(source).exists():
         near = difflib.get_close_matches(source, PRESETS, n=1)
         hint = f"did you mean {near[0]!r}? " if near else ""
-        raise fail(f"{source}: neither a preset nor a model file; {hint}presets: {', '.join(PRESETS)}")
+        raise fail(
+            f"{source}: neither a preset nor a model file (TOML) or a URDF; {hint}"
+            f"presets: {', '.join(PRESETS)}"
+        )
     try:
         if source in PRESETS and not Path(source).exists():
             return preset(source)
-        return load_file(source)
+        return load_file(source, hydro)
     except ModelError as exc:
         raise fail(str(exc)) from None
     except ValueError as exc:
@@ -59,12 +77,12 @@ def list_() -> None:
     show_table(table)
 
 
-def show(
-    source: Annotated[str, typer.Argument(help="A preset name (`uvms model list`) or a model file (TOML).")],
-) -> None:
+def show(source: Source, hydro: HydroOption = None) -> None:
     """Print a model as TOML: a preset, or a file after checking it (every problem at once).
 
-    The output is itself a model file: loading it gives the same model.
+    The output is itself a model file: loading it gives the same model. A URDF is read as ROS's
+    forward-left-up and turned to forward-right-down unless it says `<uvms frame="frd"/>`
+    (docs/model-files.md); `uvms model import` chooses the frame and adds thrusters.
 
     Examples
     --------
@@ -73,10 +91,115 @@ def show(
         uvms model show bluerov2-heavy-alpha > my-vehicle.toml
 
         uvms model show my-vehicle.toml
+
+        uvms model show robot.urdf --hydro robot-hydro.toml
     """
     from uvms.models import to_toml
 
-    sys.stdout.write(to_toml(_load(source)))  # type: ignore[arg-type]
+    sys.stdout.write(to_toml(_load(source, hydro)))  # type: ignore[arg-type]
+
+
+def check(source: Source, hydro: HydroOption = None) -> None:
+    """Check a model (every problem at once, exit 1) and say what it is: bodies, joints, thrusters.
+
+    Examples
+    --------
+        uvms model check my-vehicle.toml
+
+        uvms model check robot.urdf --hydro robot-hydro.toml
+    """
+    from uvms.model.multibody import Multibody
+    from uvms.models import ModelSpec
+
+    spec = _load(source, hydro)
+    assert isinstance(spec, ModelSpec)
+    model = Multibody(spec)
+    thrusters = f"{len(spec.thrusters)} thrusters" if spec.thrusters else "no thrusters"
+    err.print(
+        f"{escape(source)}: ok: {escape(spec.name)}, a {spec.base.joint} base and "
+        f"{len(spec.bodies) - 1} joints (nq = {model.nq}, nv = {model.nv}), {thrusters}, "
+        f"water density {spec.water.density:g} kg/m³",
+        highlight=False,
+    )
+    if not spec.thrusters and spec.base.joint != "fixed":
+        err.print(
+            "note: no thrusters: a spatial scenario needs them "
+            "(uvms model import FILE --thrusters-from PRESET)",
+            highlight=False,
+        )
+
+
+def import_(
+    urdf: Annotated[Path, typer.Argument(help="The URDF to read.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="The model file to write (TOML).")],
+    hydro: HydroOption = None,
+    thrusters: Annotated[
+        Path | None,
+        typer.Option(
+            "--thrusters",
+            help="A TOML file of [[thrusters]], [curves.NAME] and thruster_dofs, "
+            "in the URDF root link's frame.",
+        ),
+    ] = None,
+    thrusters_from: Annotated[
+        str | None,
+        typer.Option(
+            "--thrusters-from", help="Copy the thrusters of this preset (`uvms model list`) as they are."
+        ),
+    ] = None,
+    frame: Annotated[
+        str | None,
+        typer.Option(
+            "--frame",
+            help="The URDF's convention: flu (ROS; turned to FRD at the root) or frd; default: what the "
+            "file says (<uvms frame=.../>), else flu.",
+        ),
+    ] = None,
+    base: Annotated[
+        str, typer.Option("--base", help="How the root link moves: free, planar or fixed.")
+    ] = "free",
+    force: Annotated[bool, typer.Option("--force", help="Overwrite the file if it exists.")] = False,
+) -> None:
+    """Write the model file of a URDF: kinematics and inertia, water terms, thrusters, in FRD.
+
+    The file loads back to the same model (checked before it is written). The thrusters come
+    from the hydro file, a thrusters file, or a preset (its T200s, for a BlueROV2-sized vehicle:
+    positions in that vehicle's body frame). A ROS URDF (FLU, z up) is turned by 180° about x at
+    its root, so the arm hangs under gravity as in ROS's z-up world (docs/model-files.md).
+
+    Examples
+    --------
+        uvms model import robot.urdf --thrusters-from bluerov2-heavy --out robot.toml
+
+        uvms model import robot.urdf --hydro robot-hydro.toml --thrusters thrusters.toml --out robot.toml
+
+        uvms model import arm.urdf --frame frd --base fixed --out arm.toml --force
+    """
+    from uvms.models import ModelError, from_urdf, loads, to_toml
+
+    if frame is not None and frame not in ("flu", "frd"):
+        raise fail(f"--frame {frame!r}: must be flu (ROS, z up) or frd")
+    if base not in ("free", "planar", "fixed"):
+        raise fail(f"--base {base!r}: must be free, planar or fixed")
+    if thrusters is not None and thrusters_from is not None:
+        raise fail("--thrusters and --thrusters-from: give one source of thrusters, not both")
+    if out.suffix.lower() != ".toml":
+        raise fail(f"--out {out}: a model file is TOML; give a .toml file")
+    if out.exists() and not force:
+        raise fail(f"{out}: exists; give --force to overwrite it")
+    try:
+        spec = from_urdf(urdf, hydro, base, frame, thrusters, thrusters_from)
+    except ModelError as exc:
+        raise fail(str(exc)) from None
+    text = to_toml(spec)
+    if loads(text, str(out)) != spec:  # pragma: no cover - to_toml's contract, tested on every URDF
+        raise fail(f"{out}: the model file would not load back to the same model; nothing written")
+    write_new_file(out, text, force)
+    err.print(
+        f"wrote {escape(str(out))}: {escape(spec.description)}; {len(spec.bodies) - 1} joints, "
+        f"{len(spec.thrusters)} thrusters",
+        highlight=False,
+    )
 
 
 def new(
@@ -103,11 +226,12 @@ def new(
 
 
 def plot(
-    source: Annotated[str, typer.Argument(help="A preset name (`uvms model list`) or a model file (TOML).")],
+    source: Source,
     out: Annotated[
         Path, typer.Option("--out", help="Where to write, without suffix: OUT.png and OUT.svg.")
     ] = Path("model"),
     force: Annotated[bool, typer.Option("--force", help="Overwrite the figures if they exist.")] = False,
+    hydro: HydroOption = None,
 ) -> None:
     """Draw a model at rest: the vehicle, the arm, frames, thrusters, CG and CB (PNG and SVG).
 
@@ -119,8 +243,10 @@ def plot(
         uvms model plot bluerov2-heavy-alpha --out alpha
 
         uvms model plot my-vehicle.toml --out my-vehicle --force
+
+        uvms model plot robot.urdf --hydro robot-hydro.toml --out robot
     """
-    spec = _load(source)
+    spec = _load(source, hydro)
     _check_out(out, [out.with_name(out.name + suffix) for suffix in (".png", ".svg")], force)
     from uvms.plots.machine import machine_figure
     from uvms.plots.style import save
@@ -152,7 +278,12 @@ Overwrite = Annotated[bool, typer.Option("--force", help="Overwrite the file if 
 
 
 def _released(
-    source: str, seconds: float, current: tuple[float, float, float], out: Path, force: bool
+    source: str,
+    seconds: float,
+    current: tuple[float, float, float],
+    out: Path,
+    force: bool,
+    hydro: Path | None = None,
 ) -> Any:
     """Check the options, then the released motion of ``source`` (:func:`uvms.plots.motion.released`)."""
     if not (math.isfinite(seconds) and 0 < seconds <= 600):
@@ -161,7 +292,7 @@ def _released(
         if not math.isfinite(value):
             raise fail(f"--current-{axis} = {value!r}: must be a finite number [m/s]")
     _check_out(out, [out], force)
-    spec = _load(source)
+    spec = _load(source, hydro)
     from uvms.plots.motion import released
 
     try:
@@ -171,7 +302,7 @@ def _released(
 
 
 def animate(
-    source: Annotated[str, typer.Argument(help="A preset name (`uvms model list`) or a model file (TOML).")],
+    source: Source,
     out: Annotated[
         Path,
         typer.Option("--out", "-o", help="The file to write: .gif, .mp4 (needs ffmpeg) or .png (a still)."),
@@ -184,6 +315,7 @@ def animate(
     speed: Annotated[float, typer.Option(help="Simulated seconds per second of video.")] = 1.0,
     force: Overwrite = False,
     quiet: Quiet = False,
+    hydro: HydroOption = None,
 ) -> None:
     """Animate a model in 3-D: the vehicle released at rest in a current, its arm sweeping.
 
@@ -207,7 +339,7 @@ def animate(
         raise fail(f"--fps = {fps!r}: must be a whole number >= 1")
     if not (math.isfinite(speed) and speed > 0):
         raise fail(f"--speed = {speed!r}: must be a finite number > 0")
-    motion = _released(source, seconds, (current_x, current_y, current_z), out, force)
+    motion = _released(source, seconds, (current_x, current_y, current_z), out, force, hydro)
     from uvms.cli.animate import with_progress
     from uvms.plots.spatial import animate_motion, still
 
@@ -224,13 +356,14 @@ def animate(
 
 
 def view(
-    source: Annotated[str, typer.Argument(help="A preset name (`uvms model list`) or a model file (TOML).")],
+    source: Source,
     out: Annotated[Path, typer.Option("--out", "-o", help="The page to write (.html).")] = Path("view.html"),
     seconds: Seconds = 5.0,
     current_x: CurrentX = 0.3,
     current_y: CurrentY = 0.1,
     current_z: CurrentZ = 0.0,
     force: Overwrite = False,
+    hydro: HydroOption = None,
 ) -> None:
     """Write an interactive 3-D view of a model's motion: one self-contained HTML page.
 
@@ -243,10 +376,12 @@ def view(
         uvms model view bluerov2-heavy-alpha --out alpha.html
 
         uvms model view rexrov --seconds 2 --current-x 0 --out still.html --force
+
+        uvms model view robot.urdf --hydro robot-hydro.toml --out robot.html
     """
     if out.suffix.lower() not in (".html", ".htm"):
         raise fail(f"--out {out}: the view is a web page; give a .html file")
-    motion = _released(source, seconds, (current_x, current_y, current_z), out, force)
+    motion = _released(source, seconds, (current_x, current_y, current_z), out, force, hydro)
     from uvms.report.view3d import write_view
 
     try:
@@ -257,11 +392,11 @@ def view(
 
 
 def register(app: typer.Typer) -> None:
-    """Add the group ``model`` (``list``, ``show``, ``new``, ``plot``, ``animate``, ``view``) to ``app``."""
+    """Add the group ``model`` (list, show, check, new, import, plot, animate, view) to ``app``."""
     group = typer.Typer(
         help="Model files: the shipped vehicles and arms (presets), and your own.",
         no_args_is_help=True,
         rich_markup_mode=None,
     )
-    add_commands(group, list_, show, new, plot, animate, view)
+    add_commands(group, list_, show, check, new, import_, plot, animate, view)
     app.add_typer(group, name="model")

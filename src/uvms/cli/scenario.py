@@ -110,6 +110,14 @@ def new(
         ),
     ] = False,
     force: Annotated[bool, typer.Option("--force", help="Overwrite the file if it exists.")] = False,
+    model: Annotated[
+        str | None,
+        typer.Option(
+            "--model",
+            help="With --spatial: the plant, a preset or a model file (e.g. from `uvms model import`), "
+            "checked against the scenario before the file is written.",
+        ),
+    ] = None,
 ) -> None:
     """Write an annotated scenario file: a built-in scenario, each field with its unit and source.
 
@@ -122,14 +130,40 @@ def new(
 
         uvms scenario new my-spatial.toml --spatial
 
+        uvms scenario new my-spatial.toml --spatial --model my-rov.toml
+
         uvms scenario new my-scenario.toml --force
     """
-    from uvms.config import spatial_template, template
-    from uvms.controllers import GainWarning
+    import os
 
+    from uvms.config import ConfigError, loads_spatial, spatial_template, template
+    from uvms.controllers import GainWarning
+    from uvms.fields import format_value
+    from uvms.models import PRESETS
+
+    if model is not None and not spatial:
+        raise fail(f"--model {model}: goes with --spatial (a planar scenario's plant is the paper's)")
+    written = model
+    if model is not None and model not in PRESETS:
+        if not Path(model).is_file():
+            raise fail(f"--model {model}: neither a preset ({', '.join(PRESETS)}) nor a model file")
+        model = str(Path(model).absolute())  # what the scenario checks now, from here
+        written = Path(
+            os.path.relpath(model, file.absolute().parent)
+        ).as_posix()  # the file's, from its folder
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        text = spatial_template() if spatial else template()
+        try:
+            text = spatial_template(model) if spatial else template()
+        except ValueError as exc:  # the model does not fit the scenario (its frames, its joints)
+            raise fail(f"--model {written}: {exc}") from None
+        if model is not None and written != model:
+            text = text.replace(f"model = {format_value(model)}", f"model = {format_value(written)}", 1)
+        if model is not None:
+            try:
+                loads_spatial(text, str(file), file.absolute().parent)
+            except ConfigError as exc:  # pragma: no cover - the template is built from a valid scenario
+                raise fail(str(exc)) from None
     write_new_file(file, text, force)
     err.print(f"wrote {escape(str(file))}", highlight=False)
 

@@ -168,8 +168,12 @@ def template() -> str:
     return header + to_toml(default_config(), annotate=True)
 
 
-def spatial_template() -> str:
-    """The annotated template that ``uvms scenario new --spatial`` writes: :func:`uvms.scenario.spatial`."""
+def spatial_template(model: str | None = None) -> str:
+    """The annotated template that ``uvms scenario new --spatial`` writes: :func:`uvms.scenario.spatial`.
+
+    ``model``: the ``[scenario] model`` to write instead of the default preset (a preset name or a
+    model file's path, relative to the scenario file's folder).
+    """
     header = (
         "# A uvms spatial scenario file: every field of a spatial run except the controller choice and\n"
         "# the seed. It is spatial because [scenario] has a model key: a preset (uvms model list) or a\n"
@@ -179,7 +183,10 @@ def spatial_template() -> str:
         "# `uvms compare --scenario FILE` (options given on the command line override the file).\n"
         "# Reference: docs/scenario-files.md and docs/spatial.md.\n"
     )
-    return header + to_toml(default_spatial_config(), annotate=True)
+    config = default_spatial_config()
+    if model is not None:
+        config = dataclasses.replace(config, scenario=dataclasses.replace(config.scenario, model=model))
+    return header + to_toml(config, annotate=True)
 
 
 def _cell(text: str) -> str:

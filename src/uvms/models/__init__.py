@@ -1,6 +1,7 @@
 """Machines as data: :class:`ModelSpec` (bodies, joints, frames, water), model files and presets."""
 
-from uvms.models.files import PRESETS, from_dict, load_file, loads, preset, to_toml
+from uvms.models.files import PRESETS, from_dict, loads, preset, to_toml
+from uvms.models.loading import load_file
 from uvms.models.planar import from_planar_params
 from uvms.models.spec import (
     BASE_JOINTS,

@@ -25,7 +25,7 @@ from pydantic import TypeAdapter, ValidationError
 from uvms.fields import format_value, key_text, path_text, show, suggest
 from uvms.models.spec import ModelError, ModelSpec
 
-__all__ = ["PRESETS", "URDF_SUFFIXES", "from_dict", "load_file", "loads", "preset", "to_toml"]
+__all__ = ["PRESETS", "from_dict", "load_toml", "loads", "preset", "to_toml"]
 
 
 @cache
@@ -61,29 +61,9 @@ def loads(text: str, source: str = "<string>") -> ModelSpec:
     return from_dict(data, source)
 
 
-URDF_SUFFIXES = (".urdf",)
-"""File names read as URDF (:func:`uvms.models.from_urdf`) wherever a model file is accepted."""
-
-
-def load_file(path: str | Path, hydro: str | Path | None = None) -> ModelSpec:
-    """Read, validate and build the model file ``path``: TOML, or a URDF (``*.urdf``).
-
-    A URDF is read by :func:`uvms.models.from_urdf` with the water terms of ``hydro`` (None: in
-    vacuum) and its own frame convention (FLU unless it says ``<uvms frame="frd"/>``); ``hydro``
-    is for URDFs alone.
-    """
+def load_toml(path: str | Path) -> ModelSpec:
+    """Read, validate and build the TOML model file ``path`` (``uvms.models.load_file``: URDFs too)."""
     path = Path(path)
-    if path.suffix.lower() in URDF_SUFFIXES:
-        from uvms.models.urdf import from_urdf  # imports this module
-
-        return from_urdf(path, hydro)
-    if hydro is not None:
-        raise ModelError(
-            [
-                f"{hydro}: a hydro file goes with a URDF; {path} is a model file (TOML), "
-                "which holds its water terms"
-            ]
-        )
     if not path.is_file():
         raise ModelError([f"{path}: no such model file"])
     try:
