@@ -205,11 +205,17 @@ class Inertia:
     __pydantic_config__ = _FORBID
 
     ixx: Num
+    """I_xx [kg m²]."""
     iyy: Num
+    """I_yy [kg m²]."""
     izz: Num
+    """I_zz [kg m²]."""
     ixy: Num = 0.0
+    """I_xy [kg m²] (URDF's sign: the matrix holds +ixy)."""
     ixz: Num = 0.0
+    """I_xz [kg m²]."""
     iyz: Num = 0.0
+    """I_yz [kg m²]."""
 
     def __post_init__(self) -> None:
         _tuples(self, "ixx", "iyy", "izz", "ixy", "ixz", "iyz")  # NumPy scalars → plain floats
@@ -228,7 +234,9 @@ class Origin:
     __pydantic_config__ = _FORBID
 
     xyz: Vec3 = (0.0, 0.0, 0.0)
+    """Position [m]."""
     rpy: Vec3 = (0.0, 0.0, 0.0)
+    """Orientation, URDF roll-pitch-yaw ``R = Rz(yaw) Ry(pitch) Rx(roll)`` [rad]."""
 
     def __post_init__(self) -> None:
         _tuples(self, "xyz", "rpy")
@@ -294,6 +302,7 @@ class Body:
     __pydantic_config__ = _FORBID
 
     name: str
+    """Name of the body (unique among bodies and frames; a frame of its own)."""
     mass: Pos
     """Rigid-body mass m [kg]."""
     inertia: Inertia
@@ -309,7 +318,8 @@ class Body:
     linear_damping: Six = (0.0,) * 6
     """Linear damping D_l [N s/m, N m s/rad]: 6 numbers (diagonal) or 6 × 6, at ``hydro_origin``."""
     quadratic_damping: tuple[NonNeg, ...] = (0.0,) * 6
-    """Quadratic damping d_q: D_q = diag(d_q,i |ν_r,i|) on the relative velocity, at ``hydro_origin``."""
+    """Quadratic damping d_q [N s²/m², N m s²/rad²]: D_q = diag(d_q,i |ν_r,i|) on the relative velocity,
+    at ``hydro_origin``."""
     volume: NonNeg = 0.0
     """Displaced volume V [m³]; buoyancy ρ g V acts up (-z) at ``cob``."""
     cob: Vec3 = (0.0, 0.0, 0.0)
@@ -453,7 +463,9 @@ class Frame:
     __pydantic_config__ = _FORBID
 
     name: str
+    """Name of the frame (unique among bodies and frames)."""
     body: str
+    """The body it is fixed to."""
     xyz: Vec3 = (0.0, 0.0, 0.0)
     """Origin in the body frame [m]."""
     rpy: Vec3 = (0.0, 0.0, 0.0)
@@ -560,6 +572,7 @@ class Thruster:
     __pydantic_config__ = _FORBID
 
     name: str
+    """Name of the thruster (unique)."""
     position: Vec3
     """Point of action r in the vehicle's body frame [m]."""
     direction: Vec3
@@ -597,14 +610,21 @@ class ModelSpec:
     __pydantic_config__ = _FORBID
 
     name: str
+    """Name of the machine."""
     base: Base
+    """The base body and how it moves (``[base]``)."""
     bodies: tuple[Body, ...]
+    """The bodies, base first (``[[bodies]]``)."""
     water: Water = field(default_factory=Water)
+    """The water (``[water]``)."""
     frames: tuple[Frame, ...] = ()
+    """Named frames fixed to bodies (``[[frames]]``)."""
     description: str = ""
+    """One line on what the machine is and where its numbers come from."""
     references: tuple[str, ...] = ()
     """Full references; fields cite them in their ``sources``."""
     sources: Mapping[str, str] = field(default_factory=dict)
+    """Field path → citation of its value (``[sources]``)."""
     format: Int = 1
     """Version of the model-file format."""
     thrusters: tuple[Thruster, ...] = ()
@@ -612,7 +632,8 @@ class ModelSpec:
     curves: Mapping[str, ThrustCurve] = field(default_factory=dict)
     """Thrust curves by name, referred to by the thrusters."""
     thruster_dofs: tuple[str, ...] | None = None
-    """The base's degrees of freedom the thrusters must control (of :data:`THRUSTER_DOFS`);
+    """The base's degrees of freedom the thrusters must control (of :data:`THRUSTER_DOFS`: surge, sway,
+    heave, roll, pitch, yaw; a planar base surge, sway, yaw);
     None = all of them. The allocation matrix must have full rank on these."""
 
     def __post_init__(self) -> None:

@@ -86,13 +86,21 @@ class Hydro:
     __pydantic_config__ = _FORBID
 
     added_mass: Six = (0.0,) * 6
+    """Added mass M_A [kg, kg m, kg m²]: 6 numbers (diagonal) or 6 × 6, symmetric PSD, at ``hydro_origin``."""
     linear_damping: Six = (0.0,) * 6
+    """Linear damping D_l [N s/m, N m s/rad]: 6 numbers or 6 × 6, at ``hydro_origin``."""
     quadratic_damping: tuple[NonNeg, ...] = (0.0,) * 6
+    """Quadratic damping d_q [N s²/m², N m s²/rad²]: D_q = diag(d_q,i |ν_r,i|), at ``hydro_origin``."""
     volume: NonNeg = 0.0
+    """Displaced volume V [m³]; buoyancy ρ g V acts up at ``cob``."""
     cob: Vec3 = (0.0, 0.0, 0.0)
+    """Centre of buoyancy in the link's frame [m]."""
     hydro_origin: Origin | None = None
+    """The frame, in the link's frame, of ``added_mass`` and the damping; absent = the link's frame."""
     cylinder: Cylinder | None = None
+    """Strip-theory cross-flow drag of a cylinder, in the link's frame; absent = none."""
     sources: dict[str, str] = field(default_factory=dict)
+    """Field name → citation of its value."""
 
 
 @dataclass(frozen=True)
@@ -102,7 +110,9 @@ class HydroFile:
     __pydantic_config__ = _FORBID
 
     water: Water = field(default_factory=Water)
+    """The water (``[water]``, as a model file's); without a hydro file the model is in vacuum."""
     links: dict[str, Hydro] = field(default_factory=dict)
+    """The water terms of each link, by URDF link name (``[links.NAME]``)."""
     thrusters: tuple[Thruster, ...] = ()
     """The vehicle's thrusters, in the URDF root link's frame (converted with it)."""
     curves: dict[str, ThrustCurve] = field(default_factory=dict)

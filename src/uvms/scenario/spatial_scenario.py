@@ -544,7 +544,14 @@ class SpatialScenario:
             if len(value) != n_joints:
                 raise refuse(self, Problem((name,), show(value), f"must be {n_joints} numbers (the joints)"))
         if not spec.thrusters:
-            raise refuse(self, Problem(("model",), show(self.model), "must have thrusters"))
+            raise refuse(
+                self,
+                Problem(
+                    ("model",),
+                    show(self.model),
+                    "must have thrusters (a URDF: uvms model import FILE --thrusters-from PRESET)",
+                ),
+            )
 
     def spec(self) -> ModelSpec:
         """The true plant's :class:`~uvms.models.ModelSpec`."""
