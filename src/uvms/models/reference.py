@@ -106,10 +106,8 @@ def _rule(tp: Any) -> str:
                 return "a 6 × 6 nested list"
             return f"a list of {_plural(inner)}"
         return f"a list of {len(args)} {_plural(_rule(args[0]))}"
-    if (
-        origin in (dict, typing.Mapping)
-        or origin is not None
-        and getattr(origin, "__name__", "") == "Mapping"
+    if origin in (dict, typing.Mapping) or (
+        origin is not None and getattr(origin, "__name__", "") == "Mapping"
     ):
         return f"a table of {_plural(_rule(get_args(tp)[1]))} by name"
     if dataclasses.is_dataclass(tp):
