@@ -238,3 +238,34 @@ def test_the_ros_urdf_of_the_preset_imports_to_the_presets_dynamics() -> None:
     upside_down = Multibody(from_urdf(URDF, HYDRO, frame="frd"))
     q = b.neutral()
     assert not np.allclose(upside_down.restoring_forces(q), b.restoring_forces(q), atol=1e-3)
+
+
+THRUSTER = (
+    "[[thrusters]]\nname = 'up'\nposition = [0.0, 0.0, 0.1]\ndirection = [0.0, 0.0, 1.0]\ncurve = 'c'\n"
+)
+CURVE = "[curves.c]\ncommand = [-1.0, 1.0]\nthrust = [-10.0, 10.0]\n"
+
+
+def test_a_hydro_file_may_hold_the_thrusters(tmp_path: Path) -> None:
+    hydro = tmp_path / "hydro.toml"
+    text = "thruster_dofs = ['heave']\n" + SMALL_HYDRO.read_text(encoding="utf-8") + "\n" + THRUSTER + CURVE
+    hydro.write_text(text, encoding="utf-8")
+    spec = from_urdf(SMALL, hydro)
+    assert [t.name for t in spec.thrusters] == ["up"]
+    assert spec.controlled_dofs() == ("heave",)
+    assert spec.body("vehicle") == from_urdf(SMALL, SMALL_HYDRO).body("vehicle")
+    assert loads(to_toml(spec)) == spec
+
+
+def test_a_thrusters_file_holds_thrusters_alone(tmp_path: Path) -> None:
+    thrusters = tmp_path / "t.toml"
+    thrusters.write_text("[water]\ndensity = 1000.0\n" + THRUSTER + CURVE, encoding="utf-8")
+    with pytest.raises(ModelError) as caught:
+        from_urdf(SMALL, thrusters=thrusters)
+    assert caught.value.messages == [
+        f"{thrusters}: key 'water': a thrusters file holds thrusters, curves and thruster_dofs alone "
+        "(water terms go in the hydro file)"
+    ]
+    thrusters.write_text(THRUSTER.replace("'c'", "'d'") + CURVE, encoding="utf-8")
+    with pytest.raises(ModelError, match=r"thruster 'up'.curve = 'd': no such curve; curves: c"):
+        from_urdf(SMALL, thrusters=thrusters)
