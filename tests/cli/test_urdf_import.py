@@ -143,3 +143,10 @@ def test_a_spatial_scenario_takes_a_urdf_as_its_model(tmp_path: Path) -> None:
         result.output.split()
     )
     assert "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("name", ["box.urdf", "box.toml"])
+def test_a_missing_model_file_is_named(name: str, tmp_path: Path) -> None:
+    result = runner.invoke(app, ["model", "show", str(tmp_path / name)])
+    assert result.exit_code == 1
+    assert f"{tmp_path / name}: no such file" in " ".join(result.output.split())

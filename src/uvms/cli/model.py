@@ -41,6 +41,8 @@ def _load(source: str, hydro: Path | None = None) -> object:
     if hydro is not None and not source.lower().endswith(".urdf"):
         raise fail(f"--hydro {hydro}: goes with a URDF (.urdf); {source} holds its own water terms")
     if source not in PRESETS and not Path(source).exists():
+        if Path(source).suffix.lower() in (".urdf", ".toml"):
+            raise fail(f"{source}: no such file")
         near = difflib.get_close_matches(source, PRESETS, n=1)
         hint = f"did you mean {near[0]!r}? " if near else ""
         raise fail(
