@@ -72,9 +72,17 @@ def texts(spec: ModelSpec | None = None) -> tuple[str, str]:
             xyz = np.asarray(j.xyz)
             if b.parent == root:
                 R, xyz = F @ R, F @ xyz
-            kind = "continuous" if j.type == "revolute" else "prismatic"
+            ranged = j.lower is not None and j.upper is not None
+            kind = "prismatic" if j.type == "prismatic" else ("revolute" if ranged else "continuous")
             limit = "".join(
-                f' {k}="{v!r}"' for k, v in (("effort", j.effort), ("velocity", j.velocity)) if v is not None
+                f' {k}="{v!r}"'
+                for k, v in (
+                    ("effort", j.effort),
+                    ("velocity", j.velocity),
+                    ("lower", j.lower),
+                    ("upper", j.upper),
+                )
+                if v is not None
             )
             lines += [
                 f'  <joint name="{b.name}_joint" type="{kind}">',
