@@ -52,8 +52,11 @@ def test_net_vertical_force_is_her_derived_buoyancy(published: Multibody) -> Non
 
 def test_the_mass_matrix_is_her_urdfs(published: Multibody) -> None:
     # her mass matrix is the URDF's (added mass lumped in); ours is rigid body + point added mass,
-    # in FRD: the URDF model's matrix seen through diag(1, -1, -1) on the base
-    urdf = Multibody(from_urdf(PACK / "model" / "blue_rov_hardware_fixedjaw.urdf"))
+    # in FRD: the URDF model's matrix as written (FLU) seen through diag(1, -1, -1) on the base, and
+    # the same as from_urdf's own FLU -> FRD reading of the file (the default), with no T
+    path = PACK / "model" / "blue_rov_hardware_fixedjaw.urdf"
+    urdf = Multibody(from_urdf(path, frame="frd"))
+    turned = Multibody(from_urdf(path))
     T = np.diag([1.0, -1.0, -1.0, 1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0])
     for joints in ([0.02, 0.08, 0.027, -1.27], [-1.3, 2.4, 3.1, 0.8]):
         q = published.neutral()
@@ -61,6 +64,7 @@ def test_the_mass_matrix_is_her_urdfs(published: Multibody) -> None:
         qu = urdf.neutral()
         qu[7:] = joints
         np.testing.assert_allclose(published.mass_matrix(q), T @ urdf.mass_matrix(qu) @ T, atol=1e-12)
+        np.testing.assert_allclose(published.mass_matrix(q), turned.mass_matrix(qu), atol=1e-12)
 
 
 @pytest.mark.parametrize("pose", ["home", "otherhome"])

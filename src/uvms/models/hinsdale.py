@@ -536,17 +536,17 @@ def build_model(
     if not urdf.is_file():
         raise ModelError([f"pack = {str(pack)!r}: no {URDF} there (the Hinsdale 2023 data pack)"])
     params = apply_overrides(trial_parameters(pack, parameters), overrides or {})
-    bare = from_urdf(urdf)  # the link frames, to place her points
+    bare = from_urdf(urdf, frame="frd")  # the link frames as written (FLU), to place her points
     frames = _frames_of(bare)
     text = hydro_toml(params, frames)
     if hydro_out is not None:
         Path(hydro_out).write_text(text, encoding="utf-8")
-        spec = from_urdf(urdf, hydro=hydro_out)
+        spec = from_urdf(urdf, hydro=hydro_out, frame="frd")
     else:
         with tempfile.TemporaryDirectory() as tmp:
             hydro = Path(tmp) / "hinsdale_hydro.toml"
             hydro.write_text(text, encoding="utf-8")
-            spec = from_urdf(urdf, hydro=hydro)
+            spec = from_urdf(urdf, hydro=hydro, frame="frd")
     groups = _groups(params, frames)
     g = params["water"]["g"]
     bodies = tuple(
