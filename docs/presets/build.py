@@ -933,6 +933,49 @@ for b, (joint, xacro, effort, velocity) in zip(rex_bodies[1:], O7_RATINGS, stric
         f"[O7] {xacro} joint {joint}: {v_text} rad/s",
     )
 
+# thrusters: [UUV] rexrov_actuators.xacro, eight thruster_module_first_order_basic_fcn_macro at
+# FLU origins in base_link, each pushing along its own x axis (the snippet's default axis);
+# FLU -> FRD: p = T p, d = T R(rpy) x. The lag is the macro's dyn_time_constant = 0.05 s. The
+# thrust limit is UUV Simulator's thruster manager's (uuv_thruster_manager/config/rexrov/
+# thruster_manager.yaml, max_thrust = 100000 N): in effect none, as in UUV Simulator.
+D2R = PI / 180.0
+rex_thruster_origins = [
+    ((-0.890895, 0.334385, 0.528822), (0.0, -74.53, -53.21)),
+    ((-0.890895, -0.334385, 0.528822), (0.0, -74.53, 53.21)),
+    ((0.890895, 0.334385, 0.528822), (0.0, -105.47, 53.21)),
+    ((0.890895, -0.334385, 0.528822), (0.0, -105.47, -53.21)),
+    ((-0.412125, 0.505415, 0.129), (0.0, 0.0, 45.0)),
+    ((-0.412125, -0.505415, 0.129), (0.0, 0.0, -45.0)),
+    ((0.412125, 0.505415, 0.129), (0.0, 0.0, 135.0)),
+    ((0.412125, -0.505415, 0.129), (0.0, 0.0, -135.0)),
+]
+REX_MAX_THRUST = 100000.0
+rex_thruster_lines = []
+for i, (xyz, rpy_deg) in enumerate(rex_thruster_origins):
+    d = T3 @ rpy_matrix(*(a * D2R for a in rpy_deg)) @ np.array([1.0, 0.0, 0.0])
+    rex_thruster_lines += [
+        "",
+        "[[thrusters]]",
+        f"name = {fstr(f'thruster_{i}')}",
+        f"position = {fvec(T3 @ np.array(xyz))}",
+        f"direction = {fvec(d / np.linalg.norm(d))}",
+        'curve = "uuv_max_thrust"',
+        f"time_constant = {fnum(0.05)}",
+    ]
+rex_thruster_lines += [
+    "",
+    "[curves.uuv_max_thrust]",
+    f"command = {fvec([-REX_MAX_THRUST, REX_MAX_THRUST])}",
+    f"thrust = {fvec([-REX_MAX_THRUST, REX_MAX_THRUST])}",
+    'command_unit = "N (the thruster manager\'s thrust demand)"',
+]
+REX_THRUSTER_SOURCES = {
+    "thrusters.position": "[UUV] rexrov_actuators.xacro thruster_0..7 origin xyz in base_link (FLU), converted to FRD (y -> -y, z -> -z)",
+    "thrusters.direction": "[UUV] rexrov_actuators.xacro: each thruster pushes along the x axis of its origin rpy (thruster_snippets.xacro's default axis), R = Rz(y) Ry(p) Rx(r), converted to FRD",
+    "thrusters.time_constant": "[UUV] rexrov_actuators.xacro thruster_module_first_order_basic_fcn_macro dyn_time_constant = 0.05 s",
+    "curves.uuv_max_thrust": "[UUV] uuv_control/uuv_thruster_manager/config/rexrov/thruster_manager.yaml max_thrust = 100000 N, conversion proportional: thrust equals the demand up to that limit (in effect none, as in UUV Simulator)",
+}
+
 write_model(
     OUT / "rexrov.toml",
     "# rexrov: made by docs/presets/build.py from the sourced inputs; every number's source is in [sources] and docs/presets.md.\n"
@@ -948,7 +991,9 @@ write_model(
         "water.gravity": "9.81 m/s^2 (choice: UUV Simulator takes |g| from the Gazebo world, whose default is 9.8)",
         "mount": "[UUV] rexrov_oberon7.xacro: oberon7 anchor origin xyz (1.3, -0.5, -0.615) rpy (0, 0, 0) in rexrov/base_link (FLU); the anchor is a revolute joint with zero limits, treated as fixed",
         "frames.end_effector": f"jaw tip with the jaws closed: finger pivot x 0.0444267 + tip joint 0.06431 + tip bbox length 0.10205 = {grip_tip_x:.5g} m along gripper x, midway between the fingers",
+        **REX_THRUSTER_SOURCES,
     },
+    rex_thruster_lines,
 )
 
 # ----------------------------------------------------------------------------
