@@ -388,7 +388,7 @@ def test_the_wrist_servo_s_steady_state_is_its_closed_form() -> None:
     kp = 0.2
     K = spatial().joint_stiffness
     mb = uvms.Multibody(spatial().spec())
-    posture = np.array(spatial().posture)
+    posture = spatial().joint_posture()
     for servo, gains in ((True, {"joint_kp": (0.0, 0.0, 0.0, kp), "joint_ki": (0.0,) * 4}), (False, {})):
         r = _wrist_run(joint_servo=servo, **gains)
         assert r.completed
@@ -409,9 +409,9 @@ def test_the_wrist_servo_s_integral_leaves_no_deviation() -> None:
     """With the default servo (K_i > 0) the constant torque leaves none; its peak is the transient's."""
     r = _wrist_run()
     assert r.completed
-    dev = r.q_end[7:] - np.array(spatial().posture)
+    dev = r.q_end[7:] - spatial().joint_posture()
     assert abs(dev[WRIST]) < 1e-5, dev  # against d / K_p = 0.48 rad without the integral
-    wrist = np.degrees(np.abs(r.q[:, 7 + WRIST] - spatial().posture[WRIST]))
+    wrist = np.degrees(np.abs(r.q[:, 7 + WRIST] - spatial().joint_posture()[WRIST]))
     # the transient of the step at t = 0: 24.6° (the sampled loop alone on 0.82 M_ww: 21.5°; the
     # coupling with the moving arm adds the rest); the log is at 20 Hz
     assert 15.0 < wrist.max() < 30.0, wrist.max()
@@ -423,7 +423,7 @@ def test_the_posture_metric_is_the_max_over_the_joints_at_every_step() -> None:
     The kernel takes it at every RK4 step: at least the logged rows' max, at most a period's motion
     above it, and the same whatever the log's period (a sweep logs at its trace period).
     """
-    posture = np.array(spatial().posture)
+    posture = spatial().joint_posture()
     values = {}
     for servo in (True, False):
         sc = spatial(duration=5.0, joint_servo=servo, log_period=0.01)
@@ -464,9 +464,10 @@ def test_the_default_wrist_servo_is_its_rule_and_stable_at_the_control_period() 
         assert mb.mass_matrix(q)[9, 9] == pytest.approx(WRIST_INERTIA, rel=2e-3)
     w = JOINT_SERVO_BANDWIDTH
     J = WRIST_INERTIA
-    kp, kd, ki = sc.joint_kp[WRIST], sc.joint_kd[WRIST], sc.joint_ki[WRIST]
+    gains = sc.servo_gains()
+    kp, kd, ki = (float(g[WRIST]) for g in gains)
     assert (kp, kd, ki) == pytest.approx((3 * J * w**2, 3 * J * w, J * w**3), rel=5e-3)
-    assert sc.joint_kp[:3] == sc.joint_kd[:3] == sc.joint_ki[:3] == (0.0, 0.0, 0.0)
+    assert all(tuple(g[:3]) == (0.0, 0.0, 0.0) for g in gains)
     T = sc.control_period
     for share in (1.0, 0.82, 0.5, 0.4):
         assert _sampled_pid_radius(share * J, kp, kd, ki, T) < 0.9, share
@@ -478,7 +479,7 @@ def test_the_default_wrist_servo_is_its_rule_and_stable_at_the_control_period() 
 
 
 def test_joint_servo_gains_of_the_wrong_shape_name_the_field() -> None:
-    for name, value in (("joint_kp", (1.0,)), ("joint_kd", (0.0, 0.0, 0.0, -1.0))):
+    for name, value in (("joint_kp", (1.0, 2.0)), ("joint_kd", (0.0, 0.0, 0.0, -1.0))):
         with pytest.raises(Invalid) as info:
             spatial(**{name: value})
         assert name in str(info.value)
@@ -499,7 +500,7 @@ def test_every_controller_completes_the_spatial_scenario_and_the_observer_wins()
             assert r.t_end == pytest.approx(60.0)
             assert r.metrics.max_roll_pitch_deg < 5.0, (label, seed, r.metrics)
             assert r.metrics.thrust_energy > 0.0
-            wrist = np.degrees(np.abs(r.q[:, 7 + WRIST] - spatial().posture[WRIST])).max()
+            wrist = np.degrees(np.abs(r.q[:, 7 + WRIST] - spatial().joint_posture()[WRIST])).max()
             assert wrist < 30.0, (label, seed, wrist)  # the servo holds it (without: thousands of degrees)
             assert r.metrics.max_posture_deviation_deg >= wrist
             rms[label].append(r.metrics.rms)

@@ -51,7 +51,7 @@ from uvms.models import PRESETS, ModelError
 from uvms.models import load_file as load_model
 from uvms.observers.spatial import GAIN_MODES
 from uvms.scenario import SpatialScenario, spatial
-from uvms.scenario.spatial_scenario import SPATIAL_GAINS, TASK_DIMENSIONS
+from uvms.scenario.spatial_scenario import PER_JOINT, SPATIAL_GAINS, TASK_DIMENSIONS
 from uvms.simulation.spatial import default_gains, default_observer_gain, default_observer_gamma
 
 __all__ = [
@@ -511,12 +511,8 @@ def spatial_from_dict(data: Any, source: str = "<config>", folder: Path | None =
     except ValueError as exc:  # pydantic's ValidationError is a ValueError
         problems = fields.problems(exc, spatial_file_type())
         if found:  # the model did not load: drop what was checked against the stand-in
-            problems = [
-                p
-                for p in problems
-                if p.path[:2]
-                not in {("scenario", "end_effector"), ("scenario", "posture"), ("scenario", "model")}
-            ]
+            stand_in = {("scenario", n) for n in ("end_effector", "model", *PER_JOINT)}
+            problems = [p for p in problems if p.path[:2] not in stand_in]
         found.extend(q for p in problems for q in _path_problems(p))
     if built is not None and not found:
         m = built.scenario.task_dim

@@ -6,7 +6,7 @@ A setting is a field of a frozen dataclass, annotated once::
 
 - the type and the default are the dataclass field's;
 - the **rule** is a :class:`Shape` (one per shape of value: :class:`Number`, :class:`Vector`,
-  :class:`PerAxis`, :class:`OddInteger`, :class:`OneOf`, :class:`Flag`, :class:`NumberMap`,
+  :class:`PerAxis`, :class:`PerJoint`, :class:`OddInteger`, :class:`OneOf`, :class:`Flag`, :class:`NumberMap`,
   :class:`Optional`); a field typed by another dataclass, or a tuple of them, is a table;
 - the **text, unit and source** are a :class:`Doc`.
 
@@ -48,6 +48,7 @@ from uvms.fields.shapes import (
     OneOf,
     Optional,
     PerAxis,
+    PerJoint,
     Shape,
     Vector,
     exponent_ratio,
@@ -67,6 +68,7 @@ __all__ = [
     "OneOf",
     "Optional",
     "PerAxis",
+    "PerJoint",
     "Problem",
     "Setting",
     "Shape",

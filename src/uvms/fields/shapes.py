@@ -164,6 +164,33 @@ class PerAxis(Shape):
 
 
 @dataclass(frozen=True)
+class PerJoint(Shape):
+    """A per-joint setting: one number (every joint), or a list of one number per joint.
+
+    How many joints is the machine's, so a list of any length passes here; the setting's owner
+    checks it against the machine (1 or its joint count) once the machine is known.
+    """
+
+    element: Number = FINITE
+
+    @override
+    def describe(self, plural: bool = False) -> str:
+        each = self.element.describe(plural=False)
+        return f"{each}, or a list of one per joint (as many as the machine has)"
+
+    @override
+    def check(self, value: Any) -> float | tuple[float, ...]:
+        if not isinstance(value, bool) and isinstance(value, Real):
+            return float(self.element.check(value))
+        if isinstance(value, str | bytes | Mapping) or not isinstance(value, Sequence | np.ndarray):
+            raise fail(value, "must be " + self.describe())
+        items = list(typing.cast(Sequence[Any], value))
+        if not items:
+            raise fail(value, "must be " + self.describe())
+        return tuple(float(x) for x in _each(self.element, enumerate(items)).values())
+
+
+@dataclass(frozen=True)
 class OneOf(Shape):
     """One of a registry's names (``KINDS``, ``NULL_MODES``)."""
 

@@ -28,6 +28,7 @@ from uvms.fields import (
     Number,
     NumberMap,
     OneOf,
+    PerJoint,
     Problem,
     Vector,
     check,
@@ -46,6 +47,10 @@ __all__ = [
     "ALLOCATION_METHODS",
     "JOINT_SERVO_BANDWIDTH",
     "JOINT_SERVO_GAINS",
+    "PER_JOINT",
+    "PRESET_POSTURES",
+    "SERVO_REACH",
+    "SERVO_TURN",
     "SPATIAL_GAINS",
     "SPATIAL_OBSERVER_GAMMA",
     "SPATIAL_OBSERVER_GAMMA_ORIENTATION",
@@ -143,8 +148,9 @@ diverge after 36-46 s; 0.2/s after 17-33 s), and so, on seed 1 after 52 s, does 
 this thin is a finding, not a design (docs/spatial.md, "The observer on the pose task")."""
 
 JOINT_SERVO_BANDWIDTH = 20.0
-"""ω [rad/s] of the default wrist servo: the triple pole ``(s + ω)³`` of ``J s³ + K_d s² + K_p s + K_i``,
-i.e. ``K_p = 3 J ω², K_d = 3 J ω, K_i = J ω³`` with ``J`` = :data:`WRIST_INERTIA`. At the 10 ms control
+"""ω [rad/s] of the default joint servos (``joint_servo_bandwidth``): the triple pole ``(s + ω)³`` of
+``J s³ + K_d s² + K_p s + K_i``, i.e. ``K_p = 3 J ω², K_d = 3 J ω, K_i = J ω³`` with ``J = M_jj``, the
+joint's own inertia at the posture (:meth:`SpatialScenario.servo_gains`). At the 10 ms control
 period (zero-order hold, the integral taken up to and with the sample) the sampled loop on an
 inertia between 0.4 J and J has its eigenvalues within 0.89 of the unit circle (ω T = 0.2; they
 reach it at 0.3 J), so the servo stays stable where the joint's effective inertia
@@ -154,21 +160,52 @@ sampled loop alone (20-25° in the closed loop) after about 0.1 s and vanishes (
 "Joint servos")."""
 WRIST_INERTIA = 8.70e-5
 """``M_jj`` [kg m²] of the Alpha's wrist (joint B, m1_link and the jaws, about its axis; no added
-inertia about a cylinder's own axis) in ``bluerov2-heavy-alpha``, at any posture."""
+inertia about a cylinder's own axis) in ``bluerov2-heavy-alpha``, at any posture (8.69575e-5 from
+the model, which :meth:`SpatialScenario.servo_gains` reads; this rounded value documents
+:data:`JOINT_SERVO_GAINS`)."""
 JOINT_SERVO_GAINS: tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]] = (
     (0.0, 0.0, 0.0, float(f"{3.0 * WRIST_INERTIA * JOINT_SERVO_BANDWIDTH**2:.3g}")),
     (0.0, 0.0, 0.0, float(f"{3.0 * WRIST_INERTIA * JOINT_SERVO_BANDWIDTH:.3g}")),
     (0.0, 0.0, 0.0, float(f"{WRIST_INERTIA * JOINT_SERVO_BANDWIDTH**3:.3g}")),
 )
-"""The default ``(K_p, K_d, K_i)`` of the joint servos, per joint (E, D, C, B) [N m/rad, N m s/rad,
-N m/(rad s)]: the wrist's by :data:`JOINT_SERVO_BANDWIDTH` (three significant figures), none on the
-other three, which keep the inertia-weighted rates alone. The wrist lies on the end-effector's
-axis, outside the position task (its row of ``P_N`` is the unit row): the task never moves it and
-its servo has nothing to fight. Joints E, D and C move the end-effector, and the null-space
-posture shares the helix with the vehicle's station; a servo torque there goes through ``P_N``
-onto the vehicle (about 42 N of sway per N m on joint E at the posture), and servos on E
-(ω = 5-20 rad/s), or in place of the rates on D and C (0-10 rad/s), raised the RMS of most
-labels, the thrust energy by up to 10x, or diverged (docs/spatial.md, "Joint servos")."""
+"""The ``(K_p, K_d, K_i)`` that :meth:`SpatialScenario.servo_gains` derives for
+``bluerov2-heavy-alpha``, per joint (E, D, C, B) [N m/rad, N m s/rad, N m/(rad s)]: the wrist's by
+:data:`JOINT_SERVO_BANDWIDTH` (three significant figures), none on the other three, which keep the
+inertia-weighted rates alone (kept to document the default; the run derives it from the machine).
+The wrist lies on the end-effector's axis, outside the position task (its column of the position
+Jacobian is zero, its row of ``P_N`` the unit row): the task never moves it and its servo has
+nothing to fight. Joints E, D and C move the end-effector, and the null-space posture shares the
+helix with the vehicle's station; a servo torque there goes through ``P_N`` onto the vehicle (about
+42 N of sway per N m on joint E at the posture), and servos on E (ω = 5-20 rad/s), or in place of
+the rates on D and C (0-10 rad/s), raised the RMS of most labels, the thrust energy by up to 10x,
+or diverged (docs/spatial.md, "Joint servos")."""
+SERVO_REACH = 1e-6
+"""The reach [m/rad, or m/m for a prismatic joint] below which a joint counts as outside the
+position task: the norm of its column of the end-effector origin's Jacobian at the posture. Such
+joints (a wrist rolling about the tool axis) get the default servos; the Alpha's wrist has
+1.6e-17, its other joints 5e-3 to 0.23, the rexrov's forearm roll 8e-11 at its zero posture (the arm
+stretched along the roll axis), its other moving joints 0.4 to 1.2."""
+SERVO_TURN = 0.3
+"""The turn [rad, or m] of every joint off the posture at which :data:`SERVO_REACH` is checked a
+second time: a joint outside the task at both is outside it by the arm's design (a wrist rolling
+about the tool axis), not by a stretched posture that happens to line it up (the rexrov's forearm
+roll at q = 0, which a servo there would make fight the task as soon as the arm bends)."""
+PRESET_POSTURES: Mapping[str, tuple[float, ...]] = {"bluerov2-heavy-alpha": (0.0, -0.5, -0.5, 0.0)}
+"""The working posture [rad] of a shipped machine, where one is known: the Alpha's elbow-up stance
+(joints E, D, C, B), the end-effector ahead of and below the vehicle. Any other machine starts at
+its model's zero (``q = 0``: the pose the model file is drawn in)."""
+PER_JOINT = (
+    "posture",
+    "joint_kp",
+    "joint_kd",
+    "joint_ki",
+    "joint_damping",
+    "joint_stiffness",
+    "joint_disturbance",
+)
+"""The scenario's per-joint settings: each is one number (every joint) or one per joint."""
+
+PerJointValue = float | tuple[float, ...]
 
 
 @dataclass(frozen=True)
@@ -370,9 +407,11 @@ class SpatialScenario:
             "a tether's pull and a trim error",
         ),
     ] = (4.0, 2.0, -1.0, 0.2, 0.2, 0.3)
-    joint_disturbance: Annotated[float, FINITE, Doc("Constant disturbance torque on every joint", "N m")] = (
-        0.05
-    )
+    joint_disturbance: Annotated[
+        PerJointValue,
+        PerJoint(FINITE),
+        Doc("Constant disturbance torque (or force) on the joints: one number = every joint", "N m, or N"),
+    ] = 0.05
     noise: Annotated[SensorNoise, Doc("Sensor noise")] = field(default_factory=SensorNoise)
     uncertainty: Annotated[
         float,
@@ -388,10 +427,16 @@ class SpatialScenario:
         str, OneOf(UNCERTAINTY_MODELS), Doc("uniform, under, over or normal, as the planar scenario's")
     ] = "uniform"
     posture: Annotated[
-        tuple[float, ...],
-        Vector(4, FINITE),
-        Doc("Initial joint angles (and the null-space posture)", "rad"),
-    ] = (0.0, -0.5, -0.5, 0.0)
+        PerJointValue | None,
+        Optional(PerJoint(FINITE)),
+        Doc(
+            "Initial joint angles (and the null-space posture): one number = every joint",
+            "rad, or m",
+            "left out: the machine's (PRESET_POSTURES: bluerov2-heavy-alpha 0, -0.5, -0.5, 0), else the "
+            "model's zero",
+            example=0.0,
+        ),
+    ] = None
     null_damping: Annotated[
         Six,
         Doc(
@@ -430,38 +475,59 @@ class SpatialScenario:
             "inertia-weighted rates alone, which leave the Alpha's wrist to wind under joint_disturbance"
         ),
     ] = True
-    joint_kp: Annotated[
-        tuple[float, ...],
-        Vector(4, NON_NEGATIVE),
-        Doc(
-            "Joint servo stiffness K_p per joint",
-            "N m/rad",
-            "the wrist 3 J ω² at ω = 20 rad/s (JOINT_SERVO_BANDWIDTH), the others none",
-        ),
-    ] = JOINT_SERVO_GAINS[0]
-    joint_kd: Annotated[
-        tuple[float, ...],
-        Vector(4, NON_NEGATIVE),
-        Doc("Joint servo damping K_d per joint", "N m s/rad", "the wrist 3 J ω"),
-    ] = JOINT_SERVO_GAINS[1]
-    joint_ki: Annotated[
-        tuple[float, ...],
-        Vector(4, NON_NEGATIVE),
-        Doc(
-            "Joint servo integral gain K_i per joint (0: a constant joint torque d leaves d / K_p)",
-            "N m/(rad s)",
-            "the wrist J ω³",
-        ),
-    ] = JOINT_SERVO_GAINS[2]
-    joint_damping: Annotated[
+    joint_servo_bandwidth: Annotated[
         float,
-        NON_NEGATIVE,
-        Doc("Null-space damping rate of the joints (inertia-weighted, with the servos)", "1/s"),
+        POSITIVE,
+        Doc(
+            "ω of the default joint servos: K_p = 3 J ω², K_d = 3 J ω, K_i = J ω³ with J = M_jj at the "
+            "posture, on the joints the position task does not move (SERVO_REACH), none on the others",
+            "rad/s",
+            "JOINT_SERVO_BANDWIDTH; on the Alpha that is its wrist alone",
+        ),
+    ] = JOINT_SERVO_BANDWIDTH
+    joint_kp: Annotated[
+        PerJointValue | None,
+        Optional(PerJoint(NON_NEGATIVE)),
+        Doc(
+            "Joint servo stiffness K_p: one number = every joint",
+            "N m/rad",
+            "left out: 3 J ω² on the joints the task does not move, 0 on the others (joint_servo_bandwidth)",
+            example=0.0,
+        ),
+    ] = None
+    joint_kd: Annotated[
+        PerJointValue | None,
+        Optional(PerJoint(NON_NEGATIVE)),
+        Doc("Joint servo damping K_d: one number = every joint", "N m s/rad", "left out: 3 J ω, as K_p", 0.0),
+    ] = None
+    joint_ki: Annotated[
+        PerJointValue | None,
+        Optional(PerJoint(NON_NEGATIVE)),
+        Doc(
+            "Joint servo integral gain K_i (0: a constant joint torque d leaves d / K_p): one number = "
+            "every joint",
+            "N m/(rad s)",
+            "left out: J ω³, as K_p",
+            example=0.0,
+        ),
+    ] = None
+    joint_damping: Annotated[
+        PerJointValue,
+        PerJoint(NON_NEGATIVE),
+        Doc(
+            "Null-space damping rate of the joints (inertia-weighted, with the servos): one number = "
+            "every joint",
+            "1/s",
+        ),
     ] = 4.0
     joint_stiffness: Annotated[
-        float,
-        NON_NEGATIVE,
-        Doc("Null-space stiffness of the joints towards the posture (inertia-weighted)", "1/s²"),
+        PerJointValue,
+        PerJoint(NON_NEGATIVE),
+        Doc(
+            "Null-space stiffness of the joints towards the posture (inertia-weighted): one number = "
+            "every joint",
+            "1/s²",
+        ),
     ] = 4.0
     roll_pitch_hold: Annotated[
         bool,
@@ -539,10 +605,18 @@ class SpatialScenario:
         n_joints = len(spec.bodies) - 1
         if spec.base.joint != "free":
             raise refuse(self, Problem(("model",), show(self.model), "must have a free base (a vehicle)"))
-        for name in ("posture", "joint_kp", "joint_kd", "joint_ki"):
-            value = getattr(self, name)
-            if len(value) != n_joints:
-                raise refuse(self, Problem((name,), show(value), f"must be {n_joints} numbers (the joints)"))
+        lengths = [
+            Problem(
+                (name,),
+                show(list(value)),
+                f"must be one number (every joint) or a list of 1 or {n_joints} (one per joint of "
+                f"{spec.name!r}); got {len(value)}",
+            )
+            for name in PER_JOINT
+            if isinstance(value := getattr(self, name), tuple) and len(value) not in (1, n_joints)
+        ]
+        if lengths:
+            raise Invalid(lengths, type(self).__name__)
         if not spec.thrusters:
             raise refuse(self, Problem(("model",), show(self.model), "must have thrusters"))
 
@@ -559,6 +633,77 @@ class SpatialScenario:
                 ),
             )
         return load_file(path)
+
+    def per_joint(self, name: str, n_joints: int) -> np.ndarray:
+        """The per-joint setting ``name`` (one of :data:`PER_JOINT`, given) as ``n_joints`` numbers.
+
+        One number (or a list of one) is every joint's. A setting left out (``None``: the posture
+        and the servo gains) is derived from the machine by :meth:`joint_posture` and
+        :meth:`servo_gains`, which call this for a given one.
+        """
+        value = getattr(self, name)
+        if name not in PER_JOINT or value is None:
+            raise ValueError(f"{name!r}: not a given per-joint setting ({', '.join(PER_JOINT)})")
+        out = np.array(value, dtype=np.float64).reshape(-1)
+        return np.full(n_joints, out[0]) if out.size == 1 else out
+
+    def joint_posture(self, spec: ModelSpec | None = None) -> np.ndarray:
+        """The joints' posture [rad, or m]: ``posture``, else the machine's (:data:`PRESET_POSTURES`, else 0).
+
+        ``spec`` is the scenario's model (:meth:`spec`), if the caller holds it.
+        """
+        spec = self.spec() if spec is None else spec
+        n = len(spec.bodies) - 1
+        if self.posture is not None:
+            return self.per_joint("posture", n)
+        if self.model in PRESET_POSTURES:
+            return np.array(PRESET_POSTURES[self.model], dtype=np.float64)
+        return np.zeros(n)
+
+    def servo_gains(self, spec: ModelSpec | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(K_p, K_d, K_i)`` of the joint servos, one per joint [N m/rad, N m s/rad, N m/(rad s)].
+
+        A gain given (``joint_kp``, ``joint_kd``, ``joint_ki``) is taken as given. One left out is
+        derived from the machine (the true model ``spec``, at :meth:`joint_posture`): on each joint
+        that the position task does not move, whose column of the end-effector origin's Jacobian
+        is shorter than :data:`SERVO_REACH` at the posture and with every joint turned by
+        :data:`SERVO_TURN` off it (a wrist that rolls about the tool axis), the triple
+        pole at ω = ``joint_servo_bandwidth``, ``K_p = 3 J ω², K_d = 3 J ω, K_i = J ω³`` with
+        ``J = M_jj`` at the posture, each to three significant figures; on the others 0, which
+        leaves them to the inertia-weighted rates (a servo there fights the task through ``P_N``:
+        docs/spatial.md, "Joint servos"). On ``bluerov2-heavy-alpha`` that is
+        :data:`JOINT_SERVO_GAINS`.
+        """
+        spec = self.spec() if spec is None else spec
+        n = len(spec.bodies) - 1
+        names = ("joint_kp", "joint_kd", "joint_ki")
+        if all(getattr(self, k) is not None for k in names):
+            return self.per_joint("joint_kp", n), self.per_joint("joint_kd", n), self.per_joint("joint_ki", n)
+        from uvms.model.multibody.system import Multibody
+
+        body = Multibody(spec)
+        q = body.neutral()
+        q[body.nq - n :] = self.joint_posture(spec)
+        inertia = np.diag(body.mass_matrix(q))[body.nv - n :]
+        reach = np.zeros(n)
+        for turn in (0.0, SERVO_TURN):  # at the posture, and with every joint moved off it
+            q[body.nq - n :] = self.joint_posture(spec) + turn
+            J = body.frame_jacobian(q, self.end_effector)[:3, body.nv - n :]
+            reach = np.maximum(reach, np.linalg.norm(J, axis=0))
+        w = self.joint_servo_bandwidth
+        derived = [
+            np.array(
+                [
+                    float(f"{g:.3g}") if r < SERVO_REACH else 0.0
+                    for g, r in zip(inertia * k, reach, strict=True)
+                ]
+            )
+            for k in (3.0 * w**2, 3.0 * w, w**3)
+        ]
+        gains = tuple(
+            derived[i] if getattr(self, k) is None else self.per_joint(k, n) for i, k in enumerate(names)
+        )
+        return gains[0], gains[1], gains[2]
 
     def path_spec(self) -> SpatialPath:
         """The desired path."""

@@ -51,6 +51,7 @@ __all__ = [
     "SpatialMetrics",
     "SpatialResult",
     "SpatialRun",
+    "StepWarning",
     "default_gains",
     "default_observer_gain",
     "default_observer_gamma",
@@ -249,12 +250,18 @@ def _frame_pose(tables: Tables, q: Array, frame: str) -> tuple[Array, Array]:
     return R, p
 
 
-def initial_state(scenario: SpatialScenario, tables: Tables) -> tuple[Array, Array]:
-    """``(q0, v0)``: level, facing north, at rest, the joints at the posture, the end-effector on the path."""
+def initial_state(
+    scenario: SpatialScenario, tables: Tables, spec: ModelSpec | None = None
+) -> tuple[Array, Array]:
+    """``(q0, v0)``: level, facing north, at rest, the joints at the posture, the end-effector on the path.
+
+    The posture is :meth:`~uvms.scenario.SpatialScenario.joint_posture`; ``spec`` the scenario's
+    model, if the caller holds it (else it is loaded again).
+    """
     nq = int(tables.info[0]["nq"])
     q = np.zeros(nq)
     q[3] = 1.0
-    q[7:] = scenario.posture
+    q[7:] = scenario.joint_posture(spec)
     p = _frame_pose(tables, q, scenario.end_effector)[1]
     q[:3] = scenario.path_spec().evaluate(0.0)[0, :3] - p
     return q, np.zeros(int(tables.info[0]["nv"]))
@@ -294,8 +301,8 @@ ROW_NAMES = ("x", "y", "z", "ω_x", "ω_y", "ω_z")
 def disturbance_acceleration(scenario: SpatialScenario, spec: ModelSpec, q0: Array) -> Array:
     """``J M⁻¹ τ_dis`` (m): the task acceleration the constant disturbances give at rest at ``q0``.
 
-    ``τ_dis`` is the scenario's ``disturbance`` on the vehicle and ``joint_disturbance`` on every
-    joint; ``M`` and ``J`` are the true model's (``spec``, the scenario's) at ``q0``, the frame's m
+    ``τ_dis`` is the scenario's ``disturbance`` on the vehicle and ``joint_disturbance`` on the
+    joints; ``M`` and ``J`` are the true model's (``spec``, the scenario's) at ``q0``, the frame's m
     task rows [m/s²; rad/s² on the orientation rows], taken as ``Λ⁻¹ J̄ᵀ τ_dis`` (``J̄ = M⁻¹ Jᵀ Λ``).
     It is what the feedback must overcome at the start, before the observer's estimate has grown:
     a sliding-mode law reaches its surface on row ``a`` only if its switching gain ``K_a`` exceeds
@@ -305,9 +312,10 @@ def disturbance_acceleration(scenario: SpatialScenario, spec: ModelSpec, q0: Arr
     body = Multibody(spec)
     ts = body.task_space(q0, np.zeros(body.nv), scenario.end_effector, scenario.task_dim)
     tau = np.zeros(body.nv)
-    nvb = body.nv - len(scenario.posture)
+    n = len(spec.bodies) - 1
+    nvb = body.nv - n
     tau[:nvb] = scenario.disturbance[:nvb]
-    tau[nvb:] = scenario.joint_disturbance
+    tau[nvb:] = scenario.per_joint("joint_disturbance", n)
     return np.asarray(np.linalg.solve(ts.Lambda, ts.J_bar.T @ tau))
 
 
@@ -333,6 +341,43 @@ def warn_unreachable(run: SpatialRun, a_dis: Array) -> None:
                 f"initial state (J M⁻¹ τ_dis): its sliding mode cannot be reached{until} "
                 "(docs/spatial.md, 'The reaching condition')",
                 GainWarning,
+                stacklevel=3,
+            )
+
+
+RK4_REAL_BOUND = 2.785
+"""RK4's stability interval on the negative real axis, ``|λ| dt <= 2.785`` (Hairer and Wanner,
+*Solving ODEs II*, §IV.2, Fig. 2.1: the stability region of the classical 4-stage method)."""
+
+
+class StepWarning(UserWarning):
+    """The RK4 step is too long for a joint of the model: the run will diverge within steps."""
+
+
+def warn_stiff_joints(scenario: SpatialScenario, spec: ModelSpec, q0: Array) -> None:
+    """A :class:`StepWarning` per joint whose friction decays faster than RK4 at ``dt`` can follow.
+
+    A joint's viscous friction ``b_j`` on its effective inertia ``1/(M⁻¹)_jj`` (the true model at
+    ``q0``) is the decay rate ``λ_j = b_j (M⁻¹)_jj`` [1/s]; RK4 at step ``dt`` is stable on it only
+    while ``λ_j dt <= 2.785`` (:data:`RK4_REAL_BOUND`). The rexrov's forearm roll (300 N m s/rad on
+    0.043 kg m²: 7e3 1/s) needs ``dt <= 4e-4 s``; at the default 2 ms its run diverges at the first
+    step. A warning, not a refusal: the bound is the joint's alone, the coupled system's differs.
+    """
+    body = Multibody(spec)
+    n = len(spec.bodies) - 1
+    inverse = np.diag(np.linalg.inv(body.mass_matrix(q0)))[body.nv - n :]
+    for b, m_inv in zip(spec.bodies[1:], inverse, strict=True):
+        assert b.joint is not None
+        rate = b.joint.friction * m_inv
+        if rate * scenario.dt > RK4_REAL_BOUND:
+            units = ("N m s/rad", "kg m²") if b.joint.type == "revolute" else ("N s/m", "kg")
+            warnings.warn(
+                f"model {spec.name!r}: joint {b.name!r} (friction {b.joint.friction:g} {units[0]} on an "
+                f"effective inertia of {1.0 / m_inv:.3g} {units[1]}) decays at {rate:.3g} 1/s, faster "
+                f"than RK4 at dt = "
+                f"{scenario.dt:g} s follows ({RK4_REAL_BOUND / scenario.dt:.3g} 1/s): the run will "
+                f"diverge; set dt <= {RK4_REAL_BOUND / rate:.2g} s",
+                StepWarning,
                 stacklevel=3,
             )
 
@@ -363,13 +408,15 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["bound"] = sc.divergence_bound
     c["nq"] = nq
     c["nv"] = nv
-    q0, v0 = initial_state(sc, true)
+    q0, v0 = initial_state(sc, true, spec)
+    n_joints = nv - 6
     warn_unreachable(run, disturbance_acceleration(sc, spec, q0))
+    warn_stiff_joints(sc, spec, q0)
     c["q0"][:nq] = q0
     c["v0"][:nv] = v0
     c["current"] = sc.current()
     c["tau_ext"][:6] = sc.disturbance
-    c["tau_ext"][6:nv] = sc.joint_disturbance
+    c["tau_ext"][6:nv] = sc.per_joint("joint_disturbance", n_joints)
     c["noise_on"] = 1 if sc.noise.on else 0
     c["q_std"][:nv] = sc.noise.q_std(nv)
     c["v_std"][:nv] = sc.noise.v_std(nv)
@@ -388,15 +435,13 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["obs_gamma"][:m] = run.gamma
     c["obs_coupling"] = 1.0 if run.coupling else 0.0
     c["null_damping"][:6] = sc.null_damping
-    c["null_damping"][6:nv] = sc.joint_damping
+    c["null_damping"][6:nv] = sc.per_joint("joint_damping", n_joints)
     c["null_stiffness"][:6] = sc.null_stiffness
-    c["null_stiffness"][6:nv] = sc.joint_stiffness
+    c["null_stiffness"][6:nv] = sc.per_joint("joint_stiffness", n_joints)
     c["null_integral"][:6] = sc.null_integral
     c["null_bias"] = 1 if sc.null_bias else 0
     c["joint_servo"] = 1 if sc.joint_servo else 0
-    c["joint_kp"][6:nv] = sc.joint_kp
-    c["joint_kd"][6:nv] = sc.joint_kd
-    c["joint_ki"][6:nv] = sc.joint_ki
+    c["joint_kp"][6:nv], c["joint_kd"][6:nv], c["joint_ki"][6:nv] = sc.servo_gains(spec)
     c["posture"][:nq] = q0
     c["hold"] = 1 if sc.roll_pitch_hold else 0
     c["hold_kp"] = sc.hold_stiffness

@@ -153,7 +153,8 @@ def spatial_scenario_at(base: SpatialScenario, point: Mapping[str, float]) -> Sp
     if "disturbance_scale" in point:
         k = point["disturbance_scale"]
         changes["disturbance"] = tuple(k * v for v in base.disturbance)
-        changes["joint_disturbance"] = k * base.joint_disturbance
+        d = base.joint_disturbance
+        changes["joint_disturbance"] = tuple(k * v for v in d) if isinstance(d, tuple) else k * d
     params = dict(base.path_params)
     if "path_period" in point:
         params["period"] = point["path_period"]
