@@ -38,7 +38,7 @@ from uvms.config.template import file_tables
 from uvms.config.toml import dumps
 from uvms.controllers import REGISTRY
 from uvms.errors import SimulationDiverged
-from uvms.fields import NumberMap, Optional, Shape
+from uvms.fields import NumberMap, Optional, PerJoint, Shape
 from uvms.scenario import spatial
 from uvms.scenario.spatial_scenario import SPATIAL_GAINS, SPATIAL_OBSERVER_GAMMA, SPATIAL_OBSERVER_SCHEDULED
 from uvms.simulation.closed_loop import make_label, parse_label
@@ -269,6 +269,9 @@ def _bad(shape: Shape, default: Any) -> tuple[Any, str]:
     if isinstance(shape, Axes):
         item, _ = bad_value(shape.element, 0.0)
         return [1.0, 1.0, item], "[2]"  # task_dim = 3 numbers, the last one bad
+    if isinstance(shape, PerJoint):
+        item, _ = bad_value(shape.element, 0.0)
+        return [0.0, 0.0, 0.0, item], "[3]"  # one per joint of the Alpha, the last one bad
     if isinstance(shape, NumberMap) and not default:  # the path's parameters, all left at their defaults
         return {"r": "x"}, ".r"
     if type(shape).__name__ == "Text":

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 from pathlib import Path
 from typing import Any
 
@@ -65,8 +66,12 @@ def test_model_with_thrusters_round_trips_through_a_file(tmp_path: Path) -> None
     path = tmp_path / "m.toml"
     path.write_text(to_toml(spec))
     assert load_file(path) == spec
+    rexrov = preset("rexrov")  # UUV Simulator's eight thrusters and their one linear curve
+    (tmp_path / "r.toml").write_text(to_toml(rexrov))
+    assert load_file(tmp_path / "r.toml") == rexrov
     # A model without thrusters writes no thruster keys.
-    assert "thrusters" not in to_toml(preset("rexrov"))
+    bare = dataclasses.replace(rexrov, thrusters=(), curves={}, sources={})
+    assert "thrusters" not in to_toml(bare)
 
 
 def test_urdf_effort_limit_becomes_the_joint_limit() -> None:

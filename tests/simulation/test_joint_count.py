@@ -19,7 +19,7 @@ import pytest
 
 import uvms
 from uvms.config import ConfigError
-from uvms.config.spatial import loads_spatial
+from uvms.config.spatial import default_spatial_config, spatial_from_dict, spatial_to_dict
 from uvms.controllers import GainWarning
 from uvms.errors import SimulationDiverged
 from uvms.fields import Invalid
@@ -195,12 +195,14 @@ def test_a_per_joint_list_of_the_wrong_length_is_one_line_naming_field_value_and
 
 
 def test_a_file_gives_per_joint_settings_and_its_errors_name_the_key(models: dict[int, Path]) -> None:
-    text = f'[scenario]\nmodel = "{models[4].as_posix()}"\nposture = [0.1, 0.2, 0.3, 0.4]\njoint_kp = 0.2\n'
-    config = loads_spatial(text)
+    data = spatial_to_dict(default_spatial_config())
+    data["scenario"].update(model=str(models[4]), posture=[0.1, 0.2, 0.3, 0.4], joint_kp=0.2)
+    config = spatial_from_dict(data)
     assert config.scenario.joint_posture().tolist() == [0.1, 0.2, 0.3, 0.4]
     assert config.scenario.servo_gains()[0].tolist() == [0.2] * 4
+    data["scenario"]["posture"] = [0.1, 0.2, 0.3, 0.4, 0.5]
     with pytest.raises(ConfigError) as info:
-        loads_spatial(text.replace("0.4]", "0.4, 0.5]"), "f.toml")
+        spatial_from_dict(data, "f.toml")
     (line,) = str(info.value).splitlines()
     assert line.startswith("f.toml: scenario.posture = [0.1, 0.2, 0.3, 0.4, 0.5]: must be one number"), line
     assert "1 or 4" in line

@@ -183,8 +183,9 @@ SERVO_REACH = 1e-6
 """The reach [m/rad, or m/m for a prismatic joint] below which a joint counts as outside the
 position task: the norm of its column of the end-effector origin's Jacobian at the posture. Such
 joints (a wrist rolling about the tool axis) get the default servos; the Alpha's wrist has
-1.6e-17, its other joints 5e-3 to 0.23, the rexrov's forearm roll 8e-11 at its zero posture (the arm
-stretched along the roll axis), its other moving joints 0.4 to 1.2."""
+1.6e-17, its other joints 5e-3 to 0.23; the rexrov's gripper roll 1e-16, its forearm roll 8e-11 at
+its zero posture (the arm stretched along the roll axis) but 0.12 with the joints turned by
+:data:`SERVO_TURN`, so it gets none."""
 SERVO_TURN = 0.3
 """The turn [rad, or m] of every joint off the posture at which :data:`SERVO_REACH` is checked a
 second time: a joint outside the task at both is outside it by the arm's design (a wrist rolling
