@@ -22,7 +22,7 @@ from uvms.config import ConfigError
 from uvms.config.spatial import default_spatial_config, spatial_from_dict, spatial_to_dict
 from uvms.controllers import GainWarning
 from uvms.errors import SimulationDiverged
-from uvms.fields import Invalid
+from uvms.fields import NON_NEGATIVE, Invalid, PerJoint
 from uvms.models import preset, to_toml
 from uvms.models.spec import Body, Frame, Inertia, Joint
 from uvms.scenario import spatial
@@ -248,3 +248,40 @@ def test_a_step_too_long_for_a_joint_s_friction_is_said_before_the_run() -> None
     with pytest.raises(SimulationDiverged) as info, pytest.warns(StepWarning):  # and it does, at once
         simulate_spatial(spatial(model="rexrov", duration=0.1), "ctc", seed=0)
     assert info.value.result.t_end < 0.01
+
+
+def test_the_per_joint_shape_takes_one_number_or_a_list_and_names_a_bad_item() -> None:
+    shape = PerJoint(NON_NEGATIVE)
+    assert shape.check(2) == 2.0
+    assert shape.check([1, 2.5, 0]) == (1.0, 2.5, 0.0)
+    assert shape.check(np.array([0.5])) == (0.5,)
+    for bad in ([], "1.0", True, {"a": 1.0}):
+        with pytest.raises(Invalid, match="must be a finite number >= 0, or a list of one per joint"):
+            shape.check(bad)
+    with pytest.raises(Invalid) as info:
+        shape.check([0.0, -1.0])
+    (problem,) = info.value.problems
+    assert problem.path == (1,)
+    assert "must be greater than or equal to 0" in problem.rule
+
+
+def test_the_command_line_says_the_step_warning_before_the_divergence(tmp_path: Path) -> None:
+    """``uvms simulate`` on the rexrov at the default 2 ms: one warning line, then the divergence, exit 1."""
+    from typer.testing import CliRunner
+
+    from uvms.cli import app
+    from uvms.config.toml import dumps
+
+    data = spatial_to_dict(default_spatial_config())
+    data["scenario"].update(model="rexrov", duration=0.1)
+    path = tmp_path / "rex.toml"
+    path.write_text(dumps(data), encoding="utf-8")
+    result = CliRunner().invoke(
+        app, ["simulate", "--scenario", str(path), "--controller", "ctc", "--observer", "none"]
+    )
+    assert result.exit_code == 1, result.output
+    text = " ".join(result.stderr.split())  # the console wraps at its width
+    warning = text.index("warning: model 'rexrov': joint 'forearm' (friction 300 N m s/rad")
+    assert text.count("warning:") == 1, text
+    assert "set dt <= 0.0004 s" in text[warning:]
+    assert warning < text.index("error: ctc: simulation diverged at t = 0.002 s"), text

@@ -82,17 +82,22 @@ def given(ctx: typer.Context, names: Iterable[str]) -> frozenset[str]:
 
 @contextmanager
 def gain_warnings(quiet: bool) -> Iterator[None]:
-    """Turn the library's ``GainWarning``s into one-line messages on standard error."""
+    """Turn the library's ``GainWarning``s into one-line messages on standard error.
+
+    Also when the block raises (a run that diverges): the warning that foretold it comes first.
+    """
     from uvms.controllers import GainWarning
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", GainWarning)
-        yield
-    seen = set()
-    for w in caught:
-        if issubclass(w.category, GainWarning) and str(w.message) not in seen and not quiet:
-            seen.add(str(w.message))
-            err.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False)
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", GainWarning)
+            yield
+    finally:
+        seen = set()
+        for w in caught:
+            if issubclass(w.category, GainWarning) and str(w.message) not in seen and not quiet:
+                seen.add(str(w.message))
+                err.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False)
 
 
 def show_table(table: Table, console: Console | None = None) -> None:

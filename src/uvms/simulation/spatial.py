@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms.controllers import REGISTRY
+from uvms.controllers import REGISTRY, GainWarning
 from uvms.controllers.base import axis_values, pack_axes, per_axis_fields
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.model.multibody.system import TASK_ROWS, Multibody
@@ -326,8 +326,6 @@ def warn_unreachable(run: SpatialRun, a_dis: Array) -> None:
     with ``K``, packed first) is checked; with the observer, the row holds once its estimate has
     grown, if the run survives until then.
     """
-    from uvms.controllers import GainWarning
-
     if "K" not in per_axis_fields(REGISTRY[run.controller].gains):
         return
     for a, r in enumerate(TASK_ROWS[run.scenario.task_dim]):
@@ -350,8 +348,12 @@ RK4_REAL_BOUND = 2.785
 *Solving ODEs II*, §IV.2, Fig. 2.1: the stability region of the classical 4-stage method)."""
 
 
-class StepWarning(UserWarning):
-    """The RK4 step is too long for a joint of the model: the run will diverge within steps."""
+class StepWarning(GainWarning):
+    """The RK4 step is too long for a joint of the model: the run will diverge within steps.
+
+    A :class:`~uvms.controllers.GainWarning` (a setting of the run that does not suit the machine),
+    so that the command line says it in one line as it says the gains' warnings.
+    """
 
 
 def warn_stiff_joints(scenario: SpatialScenario, spec: ModelSpec, q0: Array) -> None:
