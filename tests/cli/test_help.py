@@ -61,3 +61,29 @@ def test_the_check_sees_units_where_there_are_some() -> None:
         for token in TOKENS.findall(getattr(param, "help", None) or "")
     }
     assert {"[s]", "[m/s]", "A:B:N"} <= tokens
+
+
+@pytest.mark.parametrize(("path", "command"), COMMANDS, ids=[" ".join(p) or "uvms" for p, _ in COMMANDS])
+def test_every_help_screen_fits_80_columns(path: list[str], command: Any) -> None:
+    shown = CliRunner().invoke(app, [*path, "--help"], terminal_width=80, env={"COLUMNS": "80"})
+    assert shown.exit_code == 0, shown.output
+    wide = [line for line in shown.output.splitlines() if len(line) > 80]
+    assert not wide, wide
+
+
+def test_version_prints_the_installed_version() -> None:
+    from importlib.metadata import version
+
+    shown = CliRunner().invoke(app, ["--version"])
+    assert shown.exit_code == 0
+    assert shown.output == f"uvms {version('uvms')}\n"
+
+
+def test_one_spelling_of_out_and_the_old_one_hidden() -> None:
+    for path, command in COMMANDS:
+        names = {name for param in command.params for name in param.opts}
+        assert "--output" not in names or any(
+            "--output" in param.opts and param.hidden for param in command.params
+        ), path
+        helped = CliRunner().invoke(app, [*path, "--help"], terminal_width=200).output
+        assert "--output" not in helped, path

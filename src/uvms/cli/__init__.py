@@ -21,6 +21,8 @@ starts at once; each command imports the library it calls when it runs.
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import typer
 
 from uvms.cli import animate, benchmark, model, report, runs, scenario, sweep, tune
@@ -36,8 +38,24 @@ app = typer.Typer(
 )
 
 
+def _show_version(value: bool) -> None:
+    """Print ``uvms VERSION`` and stop (from the installed package's metadata: no library import)."""
+    if value:
+        from importlib.metadata import version
+
+        typer.echo(f"uvms {version('uvms')}")
+        raise typer.Exit
+
+
 @app.callback()
-def _main() -> None:
+def _main(
+    show_version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_show_version, is_eager=True, help="Print the version of uvms and exit."
+        ),
+    ] = False,
+) -> None:
     """Simulate underwater vehicle-manipulator systems and their robust controllers."""
 
 

@@ -7,6 +7,8 @@ each command imports the library it calls inside its body.
 from __future__ import annotations
 
 import inspect
+import re
+import textwrap
 import warnings
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager, nullcontext
@@ -15,13 +17,14 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+from rich import box
 from rich.console import Console
 from rich.markup import escape
 from rich.measure import Measurement
 from rich.table import Table
 from rich.text import Text
 
-from uvms.cli._settings import RUN
+from uvms.cli._settings import CHOICES, DEFAULTS, RUN
 from uvms.paper import TABLE1
 
 err = Console(stderr=True, emoji=False)
@@ -55,14 +58,42 @@ def command_help(doc: str | None) -> str:
     r"""A command's help from its docstring, for click's plain formatter (no markup: units survive).
 
     The numpy-style ``Examples`` section becomes one block that click prints as written (``\\b``),
-    one command per line; the rest is wrapped to the terminal.
+    one command per line, a command too long for 80 columns continued on the next with `` \\``
+    (it still pastes into a shell); the rest is wrapped to the terminal.
     """
     text = inspect.cleandoc(doc or "")
     head, found, examples = text.partition("\nExamples\n--------\n")
     if not found:
         return text
     lines = [line.strip() for line in examples.splitlines() if line.strip()]
-    return head.rstrip() + "\n\n\b\nExamples:\n" + "\n".join(f"  {line}" for line in lines)
+    shown = [f"  {part}" for line in lines for part in _shell_lines(line, EXAMPLE_WIDTH)]
+    return head.rstrip() + "\n\n\b\nExamples:\n" + "\n".join(shown)
+
+
+EXAMPLE_WIDTH = 76
+"""The widest example line of a help screen: 80 columns less click's indent and the block's (2 + 2)."""
+
+
+def _shell_lines(command: str, width: int) -> list[str]:
+    """``command`` in lines of at most ``width``, each but the last ending in a backslash, the rest indented.
+
+    A line breaks before an option, not between an option and its value.
+    """
+    words: list[str] = []
+    for word in command.split(" "):  # an option and its value stay on one line
+        if words and words[-1].startswith("-") and " " not in words[-1] and not word.startswith("-"):
+            words[-1] += f" {word}"
+        else:
+            words.append(word)
+    lines: list[str] = []
+    line = ""
+    for word in words:
+        if line and len(line) + 1 + len(word) + 2 > width:
+            lines.append(f"{line} \\")
+            line = f"    {word}"
+        else:
+            line = f"{line} {word}" if line else word
+    return [*lines, line]
 
 
 def add_commands(app: typer.Typer, *commands: Callable[..., None]) -> None:
@@ -95,26 +126,76 @@ def gain_warnings(quiet: bool) -> Iterator[None]:
             err.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False)
 
 
-def show_table(table: Table, console: Console | None = None) -> None:
-    """Print ``table``; where it is wider than the terminal (or a pipe's 80 columns), stack it.
+def new_table(title: str) -> Table:
+    """An empty table in the commands' one style: a rule under the header, no frame, two spaces apart.
 
-    Stacked, each row becomes one line of ``header = value`` pairs, so that no number is cut; a
-    blank first cell (a row that continues the one above, as Table 1's y axis) repeats the one above.
+    ``title`` is plain text (escaped here: ``[m]`` stays). A header may hold a line break (``RMS⏎[m]``)
+    to take two short lines rather than one wide one; stacked, it is read as one line.
+    """
+    return Table(
+        title=escape(title),
+        box=box.SIMPLE_HEAD,
+        show_edge=False,
+        pad_edge=False,
+        collapse_padding=True,
+        title_justify="left",
+    )
+
+
+def show_table(table: Table, console: Console | None = None) -> None:
+    """Print ``table`` where it fits the terminal (or a pipe's 80 columns), else stack it.
+
+    Only a column made with ``overflow="fold"`` (free text, such as a description) may wrap inside
+    the table; the others keep each cell on one line, so no number is cut. Where the table does not
+    fit even so, it is stacked: the title, then for each row its first cell as ``header: value`` and
+    every other cell below it as ``  header: value``, one line per field, folded to the terminal's
+    width; a blank first cell (a row that continues the one above, as Table 1's y axis) repeats the
+    one above.
     """
     console = console or stdout
-    if Measurement.get(console, console.options.update_width(10**4), table).maximum <= console.width:
+    wide = console.options.update_width(10**4)
+    for col in table.columns:
+        col.no_wrap = col.overflow != "fold"
+        if col.no_wrap:  # rich would shrink it below its widest cell: keep that width as the least
+            cells = [col.header, *col.cells]
+            col.min_width = max(Measurement.get(console, wide, _renderable(c)).maximum for c in cells)
+    if Measurement.get(console, wide, table).minimum <= console.width:
         console.print(table)
         return
+    width = max(console.width, 20)
     if table.title:
-        console.print(table.title, highlight=False)
-    headers = [_plain(column.header) for column in table.columns]
+        for line in textwrap.wrap(_plain(table.title), width) or [""]:
+            console.print(line, markup=False, highlight=False)
+    headers = [
+        " ".join(re.sub(r"([_/])\n", r"\1", _plain(column.header)).split()) for column in table.columns
+    ]
     columns = [[_plain(cell) for cell in column.cells] for column in table.columns]
     for i in range(1, table.row_count):
         columns[0][i] = columns[0][i] or columns[0][i - 1]
     for i in range(table.row_count):
-        values = [column[i] for column in columns]
-        line = ", ".join(f"{h} = {v}" if h else v for h, v in zip(headers, values, strict=True) if v)
-        console.print(line, markup=False, highlight=False, soft_wrap=True)
+        for j, (header, column) in enumerate(zip(headers, columns, strict=True)):
+            if not column[i]:
+                continue
+            indent = "" if j == 0 else "  "
+            lead = f"{indent}{header}: " if header else indent
+            for line in textwrap.wrap(
+                " ".join(column[i].split()),
+                width,
+                initial_indent=lead,
+                subsequent_indent=indent + "    ",
+                break_on_hyphens=False,
+            ):
+                console.print(line, markup=False, highlight=False, soft_wrap=True)
+
+
+def _renderable(cell: object) -> Text:
+    return (
+        Text.from_markup(cell)
+        if isinstance(cell, str)
+        else cell
+        if isinstance(cell, Text)
+        else Text(str(cell))
+    )
 
 
 def _plain(cell: object) -> str:
@@ -208,8 +289,27 @@ class NoisePreset(StrEnum):
     off = "off"
 
 
+PLANAR_MODEL = "paper-planar"
+"""The machine of the planar closed loop, by its preset's name (``uvms model show paper-planar``),
+for the tables' titles: with a scenario file, its parameters are the file's."""
+
 PAPER_LABELS = tuple(TABLE1)
 """The paper's comparison, by the labels of its Table 1: csmc, ntsmc, nftsmc+do."""
+
+Labels = Annotated[
+    str,
+    typer.Option(
+        help="Comma-separated labels, each a controller or controller+observer (controllers: "
+        f"{', '.join(CHOICES['controller'])}; observers: "
+        f"{', '.join(o for o in CHOICES['observer'] if o != 'none')}). Default: the paper's Table 1 "
+        f"({','.join(TABLE1)}); with --scenario spatial, every controller and nftsmc+do.",
+        show_default=False,
+    ),
+]
+"""``--labels`` of compare and sweep: what to run, from the registries."""
+
+PAPER_LABELS_TEXT = ",".join(TABLE1)
+"""``--labels``'s default: the paper's Table 1, comma-separated."""
 
 Seed = Annotated[int, typer.Option(min=0, help="Seed of the model error and the sensor noise.")]
 Uncertainty = Annotated[float, typer.Option(help=RUN["uncertainty"])]
@@ -219,7 +319,14 @@ UncertaintyModel = Annotated[
 NoiseOpt = Annotated[
     NoisePreset, typer.Option(help="Sensor noise: paper (as printed, mean 0.01 m), zero-mean, or off.")
 ]
-Duration = Annotated[float, typer.Option(help=RUN["duration"])]
+Duration = Annotated[
+    float,
+    typer.Option(
+        help=RUN["duration"] + f" Default: {DEFAULTS['paper_duration']:g} s on the paper's scenario, "
+        f"{DEFAULTS['spatial_duration']:g} s on the spatial one, or a scenario file's.",
+        show_default=False,
+    ),
+]
 Dt = Annotated[float, typer.Option(help=RUN["dt"])]
 ControlPeriod = Annotated[
     float | None,

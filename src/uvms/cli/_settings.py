@@ -24,3 +24,15 @@ SWEEP: dict[str, str] = {
     "Gamma": "Observer gain Γ of the disturbance observer [kg/s]: A:B:N or a,b,c.",
 }
 """Help of the sweep fields that are options of ``uvms sweep`` (the shortcuts of ``--grid``)."""
+
+CHOICES: dict[str, tuple[str, ...]] = {
+    "controller": ("csmc", "ntsmc", "nftsmc", "ctc"),
+    "observer": ("none", "do"),
+}
+"""The registered controllers (``uvms.controllers.REGISTRY``) and observers (uvms.observers)."""
+
+DEFAULTS: dict[str, float] = {
+    "paper_duration": 200.0,
+    "spatial_duration": 60.0,
+}
+"""Defaults that depend on the scenario: the paper's and the spatial scenario's duration [s]."""

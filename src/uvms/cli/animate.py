@@ -59,17 +59,19 @@ def animate(
             help="A run directory: `uvms simulate --out DIR`, or a folder of `uvms compare --out`."
         ),
     ],
-    output: Annotated[
+    out: Annotated[
         Path | None,
         typer.Option(
-            "--output",
+            "--out",
             "-o",
             help="The video to write: .gif, or .mp4 (needs ffmpeg).",
             show_default="RUN_DIR/animation.gif",
         ),
     ] = None,
+    old_output: Annotated[Path | None, typer.Option("--output", hidden=True)] = None,  # the old spelling
     fps: Annotated[int, typer.Option(help="Frames per second of video.")] = 20,
     speed: Annotated[float, typer.Option(help="Simulated seconds per second of video.")] = 10.0,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite the video if it exists.")] = False,
     quiet: Quiet = False,
 ) -> None:
     """Animate a run: the vehicle and arm following the path (the paper's Fig. 4 in motion).
@@ -86,7 +88,7 @@ def animate(
     --------
         uvms simulate --out out/run && uvms animate out/run
 
-        uvms animate out/run --speed 20 --fps 10 --output out/run-fast.gif
+        uvms animate out/run --speed 20 --fps 10 --out out/run-fast.gif
 
         uvms compare --out out && uvms animate out/csmc -o out/csmc.mp4
 
@@ -98,6 +100,12 @@ def animate(
         raise fail(f"--fps = {fps!r}: must be a whole number >= 1")
     if not (math.isfinite(speed) and speed > 0):
         raise fail(f"--speed = {speed!r}: must be a finite number > 0")
+    if out is not None and old_output is not None:
+        raise fail("--output is the old spelling of --out: give one of them")
+    output = out or old_output
+    target = output or run_dir / "animation.gif"
+    if target.exists() and not force:
+        raise fail(f"--out {target}: exists; give --force to overwrite it")
     from uvms.io import is_spatial_run
 
     try:
@@ -106,7 +114,6 @@ def animate(
             from uvms.plots.spatial import animate_motion
 
             motion = motion_of_folder(run_dir)
-            target = output or run_dir / "animation.gif"
             path = with_progress(
                 str(target),
                 quiet,
@@ -114,7 +121,7 @@ def animate(
             )
         else:
             path = with_progress(
-                str(output or run_dir / "animation.gif"),
+                str(target),
                 quiet,
                 lambda advance: render(run_dir, output, fps=fps, speed=speed, progress=advance),
             )

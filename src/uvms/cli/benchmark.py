@@ -9,11 +9,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich import box
 from rich.markup import escape
 from rich.table import Table
 
 from uvms.cli._common import (
+    PLANAR_MODEL,
     AsJson,
     Force,
     Interrupted,
@@ -22,6 +22,7 @@ from uvms.cli._common import (
     add_commands,
     err,
     fail,
+    new_table,
     show_table,
     status,
     stdout,
@@ -73,8 +74,8 @@ def build_spec(
 
 
 def _row_table(rows: list[dict[str, Any]], title: str) -> Table:
-    table = Table(title=title, box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False, collapse_padding=True)
-    for name in ("scenario", "label", "gains", "RMS [m]", "energy", "HF", "div."):
+    table = new_table(title)
+    for name in ("scenario", "label", "gains", "RMS [m]", "energy [N² s]", "HF", "diverged"):
         table.add_column(escape(name), justify="left" if name in ("scenario", "label", "gains") else "right")
     for row in rows:
         shown = ["-" if row[k] is None else f"{row[k]:.3g}" for k in ("rms", "control_energy", "hf_share")]
@@ -133,7 +134,7 @@ def run(
             highlight=False,
         )
     quick = ", --quick" if spec.quick else ""
-    title = f"benchmark suite {spec.suite_version}: median over {spec.seeds} seeds{quick}"
+    title = f"Benchmark suite {spec.suite_version} on {PLANAR_MODEL}: median over {spec.seeds} seeds{quick}"
     show_table(_row_table(doc["rows"], title))
     if found is not None:
         if not found:

@@ -13,9 +13,8 @@ from typing import Annotated, Any
 
 import typer
 from rich.markup import escape
-from rich.table import Table
 
-from uvms.cli._common import Quiet, add_commands, err, fail, show_table, write_new_file
+from uvms.cli._common import Quiet, add_commands, err, fail, new_table, show_table, write_new_file
 
 DEFAULT_TEMPLATE = "bluerov2-heavy-alpha"
 
@@ -49,9 +48,9 @@ def list_() -> None:
     from uvms.model.multibody import Multibody
     from uvms.models import PRESETS, preset
 
-    table = Table(title="uvms.models.PRESETS")
+    table = new_table("The shipped models (uvms.models.PRESETS)")
     for column in ("name", "nq", "nv", "description"):
-        table.add_column(column)
+        table.add_column(column, overflow="fold" if column == "description" else "ellipsis")
     for name in PRESETS:
         spec = preset(name)
         model = Multibody(spec)

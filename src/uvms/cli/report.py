@@ -45,9 +45,10 @@ def report(
             "Pareto figure.",
         ),
     ] = None,
-    output: Annotated[
-        Path | None, typer.Option(help="Where to write the page (default: OUT_DIR/report.html).")
+    page: Annotated[
+        Path | None, typer.Option("--out", help="Where to write the page (default: OUT_DIR/report.html).")
     ] = None,
+    old_output: Annotated[Path | None, typer.Option("--output", hidden=True)] = None,  # the old spelling
     quiet: Quiet = False,
 ) -> None:
     """Write one self-contained HTML page of a comparison: Table 1, figures, scenario, seeds, gains.
@@ -70,7 +71,7 @@ def report(
 
         uvms sweep --uncertainty 0.2:0.8:7 --seeds 10 --out sweep-u && uvms plot sweep-u
 
-        uvms report out --sweep sweep-u --output results.html
+        uvms report out --sweep sweep-u --out results.html
 
         uvms tune --labels csmc,nftsmc+do --out tune-out && uvms report out --tune tune-out
 
@@ -83,6 +84,9 @@ def report(
             f"--sweep {sweep} and --no-sweep contradict each other; give one",
             param_hint="--sweep / --no-sweep",
         )
+    if page is not None and old_output is not None:
+        raise fail("--output is the old spelling of --out: give one of them")
+    output = page or old_output
     try:
         spatial = _spatial(out_dir, sweep, tune)
         if spatial is not None:

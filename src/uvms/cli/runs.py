@@ -19,18 +19,19 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich import box
 from rich.markup import escape
 from rich.table import Table
 
 from uvms.cli._common import (
-    PAPER_LABELS,
+    PAPER_LABELS_TEXT,
+    PLANAR_MODEL,
     AsJson,
     ControlPeriod,
     Dt,
     Duration,
     Force,
     Interrupted,
+    Labels,
     NoiseOpt,
     NoisePreset,
     Quiet,
@@ -45,6 +46,7 @@ from uvms.cli._common import (
     gain_warnings,
     given,
     label_progress,
+    new_table,
     run_failures,
     show_table,
     status,
@@ -52,6 +54,7 @@ from uvms.cli._common import (
     unique_labels,
 )
 from uvms.cli._output import Output
+from uvms.cli._settings import CHOICES
 
 if TYPE_CHECKING:
     from uvms.comparison import Comparison
@@ -140,9 +143,9 @@ def _json_clean(row: dict[str, Any]) -> dict[str, Any]:
 
 def table1(rows: list[dict[str, Any]], title: str) -> Table:
     """Table 1 with the paper's numbers beside ours and their ratio, one row per label and axis."""
-    table = Table(title=title, box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False, collapse_padding=True)
+    table = new_table(title)
     for name in ("label", "axis", "RMS [m]", "paper", "ratio", "L2 [m·√s]", "paper", "max|e| [m]"):
-        table.add_column(escape(name), justify="left" if name in ("label", "axis") else "right", no_wrap=True)
+        table.add_column(escape(name), justify="left" if name in ("label", "axis") else "right")
     for row in rows:
         for axis in ("x", "y"):
             ours = row[f"rms_{axis}"]
@@ -173,10 +176,10 @@ EFFORT_COLUMNS = (
 
 def effort_table(rows: list[dict[str, Any]], title: str) -> Table:
     """Effort, chattering and integral absolute error of each label, one row per label."""
-    table = Table(title=title, box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False, collapse_padding=True)
-    table.add_column("label", justify="left", no_wrap=True)
+    table = new_table(title)
+    table.add_column("label", justify="left")
     for _, header in EFFORT_COLUMNS:
-        table.add_column(escape(header), justify="right", no_wrap=True)
+        table.add_column(escape(header), justify="right")
     for row in rows:
         table.add_row(row["label"], *(_fmt(row[name]) for name, _ in EFFORT_COLUMNS))
     return table
@@ -283,14 +286,50 @@ def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
             json.dumps({"label": label, "seed": options.seed, "metrics": _json_clean(metrics)}) + "\n"
         )
         return
-    table = Table(
-        title=f"{label}, seed {options.seed}, {options.noise_text()} noise, {_uncertainty_text(scenario)}"
+    from uvms.comparison import Comparison
+
+    (row,) = Comparison((result,)).rows()
+    noise = f"{options.noise_text()} noise, {_uncertainty_text(scenario)}"
+    show_table(
+        table1([row], f"{label} on {PLANAR_MODEL}: seed {options.seed}, {noise}, {scenario.duration:g} s")
     )
-    table.add_column("metric")
-    table.add_column("value", justify="right")
-    for name, value in metrics.items():
-        table.add_row(name, _fmt(value))
-    show_table(table)
+    show_table(effort_table([row], _effort_title(scenario)))
+    show_table(other_metrics_table(metrics, f"{label} on {PLANAR_MODEL}: measured error, times, observer"))
+
+
+OTHER_METRICS = (
+    ("rms_meas", "RMS measured [m]"),
+    ("l2_meas", "L2 measured [m·√s]"),
+    ("max_meas", "max|e| measured [m]"),
+    ("reach_time", "reaching |s| <= Φ [s]"),
+    ("settle_time", "settling [s]"),
+    ("observer_rms", "observer RMS error [N]"),
+)
+"""The per-axis metrics that neither Table 1 nor the effort table shows, with their units."""
+
+
+def other_metrics_table(metrics: dict[str, Any], title: str) -> Table:
+    """The measured error, the reaching and settling times and the observer's error, per axis.
+
+    And the chattering of each actuator (N/s; N m/s for ψ and the joints), the effort table showing
+    only their sum. Units and definitions: docs/metrics.md.
+    """
+    table = new_table(title)
+    for name in ("metric", "x", "y"):
+        table.add_column(name, justify="left" if name == "metric" else "right")
+    for key, header in OTHER_METRICS:
+        table.add_row(escape(header), _fmt(metrics[f"{key}_x"]), _fmt(metrics[f"{key}_y"]))
+    tv = [_fmt(metrics[f"chattering_tau_{axis}"]) for axis in ("x", "y", "psi", "1", "2")]
+    table.add_row("TV τx, τy [N/s]", *tv[:2])
+    table.add_row("TV τψ, τ1 [N m/s]", *tv[2:4])
+    table.add_row("TV τ2 [N m/s]", tv[4], "")
+    return table
+
+
+def _effort_title(scenario: Scenario) -> str:
+    return (
+        f"Effort on {PLANAR_MODEL}: HF = power share above {scenario.high_frequency_cutoff():g} Hz, IAE [m s]"
+    )
 
 
 def _kept(output: Output, *results: Result, per_label: bool = False) -> str:
@@ -380,15 +419,11 @@ def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> 
         sys.stdout.write(json.dumps({"rows": [_json_clean(r) for r in rows]}) + "\n")
         return
     title = (
-        f"Table 1: seed {options.seed}, {options.noise_text()} noise, "
+        f"Table 1 on {PLANAR_MODEL}: seed {options.seed}, {options.noise_text()} noise, "
         f"{_uncertainty_text(scenario)}, {scenario.duration:g} s"
     )
     show_table(table1(rows, title))
-    show_table(
-        effort_table(
-            rows, f"Effort: HF = power share above {scenario.high_frequency_cutoff():g} Hz, IAE [m s]"
-        )
-    )
+    show_table(effort_table(rows, _effort_title(scenario)))
     stdout.print(
         escape(
             "True error against the real end-effector; ratio = ours / paper. The paper's numbers are for "
@@ -453,7 +488,7 @@ def release(
     if as_json:
         sys.stdout.write(json.dumps(summary) + "\n")
         return
-    table = Table(title=f"Passive release in a current of ({current_x}, {current_y}) m/s")
+    table = new_table(f"Passive release of {PLANAR_MODEL} in a current of ({current_x}, {current_y}) m/s")
     for col in ("t [s]", "x [m]", "y [m]", "ψ [rad]", "θ1 [rad]", "θ2 [rad]", "|v| [m/s]", "T [J]"):
         table.add_column(escape(col), justify="right")
     n = len(result.t)
@@ -472,8 +507,12 @@ def release(
 
 def simulate(
     ctx: typer.Context,
-    controller: Annotated[str, typer.Option(help="Controller: csmc, ntsmc or nftsmc.")] = "nftsmc",
-    observer: Annotated[str, typer.Option(help="Disturbance observer: do or none.")] = "do",
+    controller: Annotated[
+        str, typer.Option(help=f"Controller: {', '.join(CHOICES['controller'])}.")
+    ] = "nftsmc",
+    observer: Annotated[
+        str, typer.Option(help=f"Disturbance observer: {' or '.join(reversed(CHOICES['observer']))}.")
+    ] = "do",
     seed: Seed = 0,
     uncertainty: Uncertainty = 0.2,
     uncertainty_model: UncertaintyModel = None,
@@ -522,9 +561,7 @@ def simulate(
 
 def compare(
     ctx: typer.Context,
-    labels: Annotated[
-        str, typer.Option(help="Comma-separated labels: controller or controller+observer.")
-    ] = ",".join(PAPER_LABELS),
+    labels: Labels = PAPER_LABELS_TEXT,
     seed: Seed = 0,
     uncertainty: Uncertainty = 0.2,
     uncertainty_model: UncertaintyModel = None,

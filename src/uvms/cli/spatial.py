@@ -30,6 +30,7 @@ from uvms.cli._common import (
     err,
     gain_warnings,
     label_progress,
+    new_table,
     run_failures,
     show_table,
     stdout,
@@ -175,16 +176,16 @@ def _save(comparison: SpatialComparison, output: Output, results: tuple[Any, ...
 
 def table(rows: list[dict[str, Any]], title: str) -> Table:
     """The spatial comparison's table: tracking, thrust and attitude per label."""
-    t = Table(title=escape(title))
+    t = new_table(title)
     rated = any("max_joint_speed_ratio" in r for r in rows)
     for col in (
         "label",
-        "RMS ‖e‖ [mm]",
-        "max ‖e‖ [mm]",
-        "∫ΣT² [N² s]",
-        "saturated [%]",
-        "max roll/pitch [°]",
-        *(("max q̇/rated",) if rated else ()),
+        "RMS ‖e‖\n[mm]",
+        "max ‖e‖\n[mm]",
+        "∫ΣT²\n[N² s]",
+        "saturated\n[%]",
+        "max roll/\npitch [°]",
+        *(("max q̇/\nrated",) if rated else ()),
     ):
         t.add_column(escape(col), justify="left" if col == "label" else "right")
     for r in rows:
@@ -253,7 +254,9 @@ def run_compare_spatial(labels: str, labels_given: bool, options: RunOptions) ->
 
         sys.stdout.write(json.dumps({"rows": json_safe(rows)}) + "\n")
         return
-    show_table(table(rows, f"Spatial comparison: seed {options.seed}, {scenario.duration:g} s"))
+    show_table(
+        table(rows, f"Spatial comparison on {scenario.model}: seed {options.seed}, {scenario.duration:g} s")
+    )
     stdout.print(
         escape("True end-effector error; ∫ΣT² is the thrust energy (docs/spatial.md)."), highlight=False
     )
@@ -280,8 +283,8 @@ def _saturation_warnings(rows: list[dict[str, Any]], scenario: SpatialScenario, 
     """Warning lines: thrusters saturated beyond the scenario's share, joints past their ratings.
 
     One line per run whose thrusters saturated beyond ``thrusters.saturation_warning`` (the issue:
-    not hidden), and one per run whose arm went past its joints' rated speeds (which the plant does
-    not limit).
+    not hidden), and one for all the runs whose arm went past its joints' rated speeds (which the
+    plant does not limit).
     """
     if quiet:
         return
@@ -292,14 +295,27 @@ def _saturation_warnings(rows: list[dict[str, Any]], scenario: SpatialScenario, 
                 f"the time (over {100 * scenario.thrusters.saturation_warning:g} %)",
                 highlight=False,
             )
-        if row.get("overspeed_share"):
-            err.print(
-                f"warning: {row['label']}: a joint above its rated speed "
-                f"{100 * row['overspeed_share']:.1f} % of the time, at most "
-                f"{row['max_joint_speed_ratio']:.3g}x (the joint of "
-                f"{row['fastest_joint']}); the plant does not limit joint speeds (docs/spatial.md)",
-                highlight=False,
-            )
+    _overspeed_warning(rows)
+
+
+def _overspeed_warning(rows: list[dict[str, Any]]) -> None:
+    """One line for the runs whose arm went past its joints' rated speeds (the plant does not limit it).
+
+    One run: its share of the time and its largest ratio; several: how many, and the worst. The
+    table's ``max q̇/rated`` column and the JSON (``overspeed_share``, ``fastest_joint``) hold the
+    rest, so that the line fits a terminal's 80 columns.
+    """
+    over = [row for row in rows if row.get("overspeed_share")]
+    if not over:
+        return
+    worst = max(over, key=lambda row: row["max_joint_speed_ratio"])
+    ratio = f"up to {worst['max_joint_speed_ratio']:.3g}x"
+    if len(rows) == 1:
+        share = f"{100 * worst['overspeed_share']:.1f}% of the time"
+        text = f"{worst['label']}: a joint above its rated speed {share}, {ratio}"
+    else:
+        text = f"a joint above its rated speed in {len(over)} of {len(rows)} runs, {ratio} ({worst['label']})"
+    err.print(f"warning: {escape(text)}", highlight=False)
 
 
 def _save_run(result: SpatialResult, output: Output) -> None:
@@ -364,4 +380,4 @@ def run_simulate_spatial(label: str, options: RunOptions) -> None:
 
         sys.stdout.write(json.dumps({"label": label, "seed": options.seed, "metrics": json_safe(row)}) + "\n")
         return
-    show_table(table([row], f"{label}, spatial, seed {options.seed}, {scenario.duration:g} s"))
+    show_table(table([row], f"{label} on {scenario.model}: seed {options.seed}, {scenario.duration:g} s"))

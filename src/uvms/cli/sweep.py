@@ -15,13 +15,14 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-from rich.table import Table
 
 from uvms.cli._common import (
-    PAPER_LABELS,
+    PAPER_LABELS_TEXT,
+    PLANAR_MODEL,
     AsJson,
     Duration,
     Interrupted,
+    Labels,
     NoiseOpt,
     NoisePreset,
     Quiet,
@@ -32,6 +33,7 @@ from uvms.cli._common import (
     err,
     fail,
     given,
+    new_table,
     show_table,
     unique_labels,
 )
@@ -326,24 +328,53 @@ def run(
     if spatial:
         _spatial_table(spec, summary, quiet)
         return
-    table = Table(title="median RMS [m] (5-95 % over the completed runs; diverged runs counted apart)")
-    for name in [*fields, "label", "rms_x", "rms_y", "diverged"]:
-        table.add_column(name, justify="right")
+    table = new_table(
+        f"Sweep on {PLANAR_MODEL}: median RMS error and its 5-95 % band over the completed runs "
+        "(diverged runs counted apart)"
+    )
+    for name in [*map(_field_header, fields), "label", "RMS x\n[µm]", "RMS y\n[µm]", "diverged"]:
+        table.add_column(escape(name), justify="right")
     for row in summary:
         table.add_row(
             *(f"{row[f]:g}" for f in fields),
             row["label"],
-            *(_band(row, metric) for metric in ("rms_x", "rms_y")),
+            *(_band(row, metric, 1e6) for metric in ("rms_x", "rms_y")),
             f"{row['diverged']} of {row['runs']}" if row["diverged"] else "0",
         )
     show_table(table)
 
 
+def _field_header(name: str) -> str:
+    """A grid field's column header: a long name on two lines, broken after an ``_`` (stacked: one)."""
+    if len(name) <= 11 or "_" not in name:
+        return name
+    cut = min((i for i, c in enumerate(name) if c == "_"), key=lambda i: abs(2 * i - len(name)))
+    return f"{name[: cut + 1]}\n{name[cut + 1 :]}"
+
+
 def _band(row: dict[str, Any], metric: str, scale: float = 1.0) -> str:
+    """``median (p05-p95)`` of ``metric`` times ``scale``, with the digits that tell the three apart.
+
+    The median has 3 significant digits, the band's ends 2; more (up to 6) where fewer would print
+    two different values alike, so that a narrow band never reads as ``(11-11)``.
+    """
     if not row["completed"]:
         return "all diverged"
     mid, low, high = (scale * row[f"{metric}_{q}"] for q in ("median", "p05", "p95"))
-    return f"{mid:.3g} ({low:.2g}-{high:.2g})"
+    for digits in range(2, 7):
+        m, lo, hi = _significant(mid, max(digits, 3)), _significant(low, digits), _significant(high, digits)
+        pairs = ((lo, low, hi, high), (lo, low, m, mid), (m, mid, hi, high))
+        if all(a != b or x == y for a, x, b, y in pairs):
+            break
+    return f"{m} ({lo}-{hi})"
+
+
+def _significant(value: float, digits: int) -> str:
+    """``value`` to ``digits`` significant digits, fixed from from 0.001 to 10⁶ (``260``, not ``2.6e+02``)."""
+    size = abs(value)
+    if not math.isfinite(value) or size == 0 or not 1e-3 <= size < 1e6:
+        return f"{value:.{digits}g}"
+    return f"{value:.{max(digits - 1 - math.floor(math.log10(size)), 0)}f}"
 
 
 def _spatial_table(spec: SweepSpec, summary: list[dict[str, Any]], quiet: bool) -> None:
@@ -351,15 +382,16 @@ def _spatial_table(spec: SweepSpec, summary: list[dict[str, Any]], quiet: bool) 
     fields = list(spec.grid)
     base = spec.scenario_at(spec.points()[0])
     share = base.thrusters.saturation_warning
-    table = Table(title="spatial sweep: median (5-95 % over the completed runs; diverged runs counted apart)")
+    table = new_table(
+        f"Sweep on {base.model}: median and 5-95 % band over the completed runs (diverged runs counted apart)"
+    )
     for name in [
-        *fields,
+        *map(_field_header, fields),
         "label",
-        "RMS ‖e‖ [mm]",
-        "∫ΣT² [N² s]",
-        "max roll/pitch [°]",
-        "saturated",
-        "diverged",
+        "RMS ‖e‖\n[mm]",
+        "∫ΣT²\n[N² s]",
+        "max roll/\npitch [°]",
+        "saturated/\ndiverged",
     ]:
         table.add_column(escape(name), justify="right")
     for row in summary:
@@ -369,8 +401,7 @@ def _spatial_table(spec: SweepSpec, summary: list[dict[str, Any]], quiet: bool) 
             _band(row, "rms", 1e3),
             _band(row, "thrust_energy"),
             _band(row, "max_roll_pitch_deg"),
-            f"{row['saturated']} of {row['runs']} (!)" if row["saturated"] else "0",
-            f"{row['diverged']} of {row['runs']}" if row["diverged"] else "0",
+            f"{row['saturated']}{' (!)' if row['saturated'] else ''}/{row['diverged']} of {row['runs']}",
         )
     show_table(table)
     if not quiet and any(row["saturated"] for row in summary):
@@ -402,13 +433,7 @@ def sweep(
     ] = None,
     seeds: Annotated[int, typer.Option(help="Monte Carlo samples per grid point and label.")] = 10,
     base_seed: Annotated[int, typer.Option(help="Seed of the sweep; each run's seed derives from it.")] = 0,
-    labels: Annotated[
-        str,
-        typer.Option(
-            help="Comma-separated labels (default: the paper's five; with --scenario spatial, the "
-            "spatial comparison's)."
-        ),
-    ] = ",".join(PAPER_LABELS),
+    labels: Labels = PAPER_LABELS_TEXT,
     duration: Duration = 200.0,
     noise: NoiseOpt = NoisePreset.zero_mean,
     out_dir: Annotated[Path | None, typer.Option("--out", help="The sweep's result directory.")] = None,

@@ -6,18 +6,18 @@ import json
 import sys
 import time
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-from rich.table import Table
 
 from uvms.cli._common import (
     PAPER_LABELS,
+    PLANAR_MODEL,
     AsJson,
-    Duration,
     Force,
     Interrupted,
     NoiseOpt,
@@ -30,6 +30,7 @@ from uvms.cli._common import (
     err,
     fail,
     given,
+    new_table,
     show_table,
     unique_labels,
 )
@@ -219,9 +220,12 @@ def show_tables(result: dict[str, Any]) -> None:
     budget = result["budget"]
     limits = ", ".join(f"{m} <= {v:.6g}" for m, v in budget["limits"].items()) or "none"
     source = f" (from {budget['reference']} at its default gains)" if budget["reference"] else ""
-    gains = Table(title=f"tuned gains (one value for both axes); budget: {limits}{source}")
-    for name in ("label", "tuned gains", "trial", "feasible trials", "train RMS [mm]"):
-        gains.add_column(escape(name), justify="right" if name != "tuned gains" else "left")
+    gains = new_table(f"Gains tuned on {PLANAR_MODEL} (one value for both axes); budget: {limits}{source}")
+    for name in ("label", "tuned gains", "trial", "feasible\ntrials", "train RMS\n[mm]"):
+        fold = name == "tuned gains"  # free text that may wrap
+        gains.add_column(
+            escape(name), justify="left" if fold else "right", overflow="fold" if fold else "ellipsis"
+        )
     for label, row in result["labels"].items():
         text = ", ".join(f"{k.removeprefix('observer.')}={v:.4g}" for k, v in row["tuned"].items())
         gains.add_row(
@@ -232,34 +236,38 @@ def show_tables(result: dict[str, Any]) -> None:
             _mm(row["train_rms"]),
         )
     show_table(gains)
-    table = Table(title=f"fair Table 1: means over {len(result['test_seeds'])} held-out seeds")
-    for name in (
-        "label",
-        "gains",
-        "RMS [mm]",
-        "RMS x",
-        "RMS y",
-        "energy [N² s]",
-        "hf share",
-        "chattering [N/s]",
-        "diverged",
-        "within budget",
-    ):
-        table.add_column(escape(name), justify="right")
+    seeds = len(result["test_seeds"])
+    columns: tuple[tuple[str, Callable[[dict[str, Any]], str]], ...] = (
+        ("RMS\n[mm]", lambda r: _mm(r["test_rms"])),
+        ("RMS x\n[mm]", lambda r: _mm(r["test_rms_x"])),
+        ("RMS y\n[mm]", lambda r: _mm(r["test_rms_y"])),
+        ("diverged", lambda r: str(r["diverged"])),
+    )
+    _fair_table(result, f"Fair Table 1 on {PLANAR_MODEL}: means over {seeds} held-out seeds", columns)
+    columns = (
+        ("energy\n[N² s]", lambda r: _num(r["control_energy"])),
+        ("HF\nshare", lambda r: _num(r["hf_share"])),
+        ("TV\n[N/s]", lambda r: _num(r["chattering"])),
+        ("within budget", _budget_text),
+    )
+    _fair_table(result, f"Effort on {PLANAR_MODEL}: the same runs", columns)
+
+
+def _fair_table(
+    result: dict[str, Any], title: str, columns: tuple[tuple[str, Callable[[dict[str, Any]], str]], ...]
+) -> None:
+    """One table of the fair Table 1: a row per label and gains (tuned, default), ``columns`` after."""
+    table = new_table(title)
+    table.add_column("label")
+    table.add_column("gains")
+    for name, _ in columns:
+        fold = name == "within budget"  # free text that may wrap
+        table.add_column(
+            escape(name), justify="left" if fold else "right", overflow="fold" if fold else "ellipsis"
+        )
     for label, row in result["labels"].items():
         for which, r in (("tuned", row), ("default", row["default"])):
-            table.add_row(
-                label if which == "tuned" else "",
-                which,
-                _mm(r["test_rms"]),
-                _mm(r["test_rms_x"]),
-                _mm(r["test_rms_y"]),
-                _num(r["control_energy"]),
-                _num(r["hf_share"]),
-                _num(r["chattering"]),
-                str(r["diverged"]),
-                _budget_text(r),
-            )
+            table.add_row(label if which == "tuned" else "", which, *(cell(r) for _, cell in columns))
     show_table(table)
 
 
@@ -275,7 +283,14 @@ def tune(
     seed: Annotated[
         int, typer.Option(help="Seed of the study: its training and test seeds and the sampler's.")
     ] = 0,
-    duration: Duration = 50.0,
+    duration: Annotated[
+        float,
+        typer.Option(
+            help="Simulated time of every run of the study, trials and held-out tests alike [s]: "
+            "shorter than the paper's 200 s so that a study takes minutes. With --scenario FILE, "
+            "the file's unless given."
+        ),
+    ] = 50.0,
     noise: NoiseOpt = NoisePreset.zero_mean,
     uncertainty: Annotated[
         float | None, typer.Option(help="Parameter uncertainty fraction f. Default: the scenario's (0.2).")

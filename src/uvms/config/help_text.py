@@ -1,6 +1,7 @@
 """The command line's help for the options that set a described setting, and its generated module.
 
-:func:`run_help` and :func:`sweep_help` read the single description; ``python -m
+:func:`run_help`, :func:`sweep_help`, :func:`choices_help` (the registries) and
+:func:`defaults_help` read the single description; ``python -m
 uvms.config.help_text`` writes them into :mod:`uvms.cli._settings`, a plain module that the CLI
 imports without loading the library (so that ``uvms --help`` starts at once).
 ``tests/cli/test_settings.py`` fails when that module differs from what this gives, so an edit of
@@ -32,9 +33,25 @@ def sweep_help() -> dict[str, str]:
     return {name: f"{field.help}: A:B:N or a,b,c." for name, field in FIELDS.items() if field.shortcut}
 
 
+def choices_help() -> dict[str, tuple[str, ...]]:
+    """The registered controllers and observers (``uvms.controllers.REGISTRY``, ``uvms.observers``)."""
+    from uvms.controllers import REGISTRY
+    from uvms.observers import OBSERVERS
+
+    return {"controller": tuple(REGISTRY), "observer": tuple(OBSERVERS)}
+
+
+def defaults_help() -> dict[str, float]:
+    """Defaults that depend on the scenario: the simulated time of the paper's and the spatial one [s]."""
+    from uvms.scenario import paper
+    from uvms.scenario.spatial_scenario import spatial
+
+    return {"paper_duration": paper().duration, "spatial_duration": spatial().duration}
+
+
 def source() -> str:
     """The text of :mod:`uvms.cli._settings`."""
-    run, sweep = run_help(), sweep_help()
+    run, sweep, choices, defaults = run_help(), sweep_help(), choices_help(), defaults_help()
     lines = [
         '"""The help of every option that sets a described setting. Generated: do not edit.',
         "",
@@ -52,6 +69,16 @@ def source() -> str:
         *(f"    {name!r}: {text!r}," for name, text in sweep.items()),
         "}",
         '"""Help of the sweep fields that are options of ``uvms sweep`` (the shortcuts of ``--grid``)."""',
+        "",
+        "CHOICES: dict[str, tuple[str, ...]] = {",
+        *(f"    {name!r}: {names!r}," for name, names in choices.items()),
+        "}",
+        '"""The registered controllers (``uvms.controllers.REGISTRY``) and observers (uvms.observers)."""',
+        "",
+        "DEFAULTS: dict[str, float] = {",
+        *(f"    {name!r}: {value!r}," for name, value in defaults.items()),
+        "}",
+        '"""Defaults that depend on the scenario: the paper\'s and the spatial scenario\'s duration [s]."""',
         "",
     ]
     return "\n".join(lines)

@@ -55,9 +55,10 @@ class NFTSMCGains:
         g = self.gamma
         if g <= self.p / self.q:
             warnings.warn(
-                f"NFTSMCGains.gamma = {g} <= p/q = {self.p}/{self.q}: allowed (the surface stays "
-                "non-singular), but the paper's condition gamma > p/q for fast convergence is broken; "
-                "the paper's own gamma = 1.4 breaks it too",
+                # one line of a terminal, with ``warning: `` before it: the why is in the docs (the
+                # surface stays non-singular; the paper's fast-convergence rule gamma > p/q is broken,
+                # by the paper's own gamma = 1.4 too)
+                f"NFTSMC gamma = {g} <= p/q = {self.p}/{self.q}: allowed, not fast; docs/controllers.md",
                 GainWarning,
                 stacklevel=3,
             )
