@@ -8,6 +8,7 @@ written in an option's help (and in the command's docstring) literally in the ou
 from __future__ import annotations
 
 import re
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -87,3 +88,24 @@ def test_one_spelling_of_out_and_the_old_one_hidden() -> None:
         ), path
         helped = CliRunner().invoke(app, [*path, "--help"], terminal_width=200).output
         assert "--output" not in helped, path
+
+
+def test_every_option_the_docs_show_a_command_with_is_an_option_of_that_command() -> None:
+    root = Path(__file__).resolve().parents[2]
+    options = {
+        tuple(path): {o for p in command.params for o in (*p.opts, *p.secondary_opts)}
+        for path, command in COMMANDS
+    }
+    shown = re.compile(r"uvms ((?:scenario|model) )?([a-z-]+)((?: [^`|#&]*)?)")
+    checked = 0
+    for doc in [root / "README.md", *sorted((root / "docs").glob("*.md"))]:
+        for line in doc.read_text(encoding="utf-8").splitlines():
+            for match in shown.finditer(line):
+                group, name, rest = match.groups()
+                path = (*([group.strip()] if group else []), name)
+                if path not in options:
+                    continue
+                for option in re.findall(r"(?<![\w-])--[a-z][a-z0-9-]*", rest):
+                    checked += 1
+                    assert option in options[path] | {"--help"}, f"{doc.name}: uvms {' '.join(path)} {option}"
+    assert checked > 50  # the scan sees the docs' commands

@@ -28,7 +28,7 @@ def test_tune_writes_the_study_the_figure_and_prints_the_fair_table(tmp_path: Pa
         assert (out / name).is_file(), name
     text = _text(result)
     assert "tuned gains" in text
-    assert "fair Table 1" in text
+    assert "Fair Table 1 on paper-planar" in text
     assert "from nftsmc+do at its default gains" in text
     stored = json.loads((out / "tune.json").read_text())
     assert set(stored["labels"]) == {"csmc", "nftsmc+do"}

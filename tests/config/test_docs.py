@@ -64,3 +64,12 @@ def test_the_docs_spatial_field_table_is_generated_from_the_description() -> Non
         "out: 2.0 (on a pose task's orientation rows 2.0). |",
     ):
         assert line in generated
+
+
+def test_each_table_of_a_file_is_listed_once() -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        for kind in ("planar", "spatial"):
+            headings = [line for line in field_table(kind=kind).splitlines() if line.startswith("### ")]
+            assert len(headings) == len(set(headings)), kind
+            assert "### `[scenario.noise]`" in headings, kind  # still there, once

@@ -190,12 +190,31 @@ def app() -> typer.Typer:
 def test_the_command_prints_the_written_path_only(app: typer.Typer, run_dir: Path, tmp_path: Path) -> None:
     out = tmp_path / "b.gif"
     result = CliRunner().invoke(
-        app, ["animate", str(run_dir), "--output", str(out), "--fps", "4", "--speed", "1", "--quiet"]
+        app, ["animate", str(run_dir), "--out", str(out), "--fps", "4", "--speed", "1", "--quiet"]
     )
     assert result.exit_code == 0, result.output
     assert result.stdout == f"{out}\n"
     assert result.stderr == ""
     assert n_frames(out) == 12
+    before = out.read_bytes()
+    again = [
+        "animate",
+        str(run_dir),
+        "--output",
+        str(out),
+        "--fps",
+        "2",
+        "--speed",
+        "1",
+        "--quiet",
+    ]  # old name
+    refused = CliRunner().invoke(app, again)
+    assert refused.exit_code == 1
+    assert refused.stderr == f"error: --out {out}: exists; give --force to overwrite it\n"
+    assert out.read_bytes() == before  # not overwritten
+    forced = CliRunner().invoke(app, [*again, "--force"])
+    assert forced.exit_code == 0, forced.output
+    assert n_frames(out) == 6
 
 
 @pytest.mark.parametrize(

@@ -198,7 +198,9 @@ def field_table(config: Config | None = None, kind: str = "planar") -> str:
     docs = field_docs(kind)
     examples = optional_examples(kind)
     lines: list[str] = []
-    for table in file_tables(kind):
+    tables = file_tables(kind)
+    listed = {tuple(table.path) for table in tables}
+    for table in tables:
         value: Any = data
         for part in table.path:
             value = value[part]
@@ -216,7 +218,7 @@ def field_table(config: Config | None = None, kind: str = "planar") -> str:
             shown = "(absent)" if default is None else fields.format_value(default)
             lines.append(f"| `{key}` | `{shown}` | {_cell(docs.get((*table.path, key), ''))} |")
         for key, sub in value.items():
-            if isinstance(sub, Mapping):  # a table of numbers (a trajectory's parameters)
+            if isinstance(sub, Mapping) and (*table.path, key) not in listed:  # a table of numbers (a path's)
                 lines += ["", f"### `[{name}.{key}]`", "", docs.get((*table.path, key), ""), ""]
                 lines += ["| key | default | meaning, unit, source |", "|---|---|---|"]
                 for k, v in (sub or examples.get((*table.path, key), {})).items():  # or the optional ones
