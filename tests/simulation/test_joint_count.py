@@ -26,7 +26,7 @@ from uvms.fields import NON_NEGATIVE, Invalid, PerJoint
 from uvms.models import preset, to_toml
 from uvms.models.spec import Body, Frame, Inertia, Joint
 from uvms.scenario import spatial
-from uvms.scenario.spatial_scenario import JOINT_SERVO_GAINS, SERVO_REACH, SensorNoise
+from uvms.scenario.spatial_scenario import JOINT_SERVO_BANDWIDTH, JOINT_SERVO_GAINS, SERVO_REACH, SensorNoise
 from uvms.simulation.spatial import StepWarning, pack_spatial, resolve_spatial, simulate_spatial
 
 LINK = 0.12
@@ -124,10 +124,11 @@ def test_an_arm_of_n_joints_takes_its_own_defaults_and_runs_closed_loop(
     assert posture.shape == (n,)
     assert not posture.any()  # not a preset: the model's zero
     kp, kd, ki = sc.servo_gains()
-    J, reach = _oracle_servo(models[n], posture, sc.joint_servo_bandwidth)
+    assert sc.joint_servo_bandwidth is None  # left out: the documented default, as old files have it
+    w = JOINT_SERVO_BANDWIDTH
+    J, reach = _oracle_servo(models[n], posture, w)
     outside = reach < SERVO_REACH
     assert outside.tolist() == [i == n - 1 and n >= 2 for i in range(n)]  # the tool roll alone
-    w = sc.joint_servo_bandwidth
     for gain, rule in ((kp, 3 * J * w**2), (kd, 3 * J * w), (ki, J * w**3)):
         assert gain.shape == (n,)
         assert np.all(gain[~outside] == 0.0)

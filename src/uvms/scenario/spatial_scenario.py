@@ -477,15 +477,16 @@ class SpatialScenario:
         ),
     ] = True
     joint_servo_bandwidth: Annotated[
-        float,
-        POSITIVE,
+        float | None,
+        Optional(POSITIVE),
         Doc(
             "ω of the default joint servos: K_p = 3 J ω², K_d = 3 J ω, K_i = J ω³ with J = M_jj at the "
             "posture, on the joints the position task does not move (SERVO_REACH), none on the others",
             "rad/s",
-            "JOINT_SERVO_BANDWIDTH; on the Alpha that is its wrist alone",
+            f"left out: {JOINT_SERVO_BANDWIDTH:g} (JOINT_SERVO_BANDWIDTH); on the Alpha that is its wrist alone",
+            example=JOINT_SERVO_BANDWIDTH,
         ),
-    ] = JOINT_SERVO_BANDWIDTH
+    ] = None
     joint_kp: Annotated[
         PerJointValue | None,
         Optional(PerJoint(NON_NEGATIVE)),
@@ -698,7 +699,7 @@ class SpatialScenario:
             q[body.nq - n :] = self.joint_posture(spec) + turn
             J = body.frame_jacobian(q, self.end_effector)[:3, body.nv - n :]
             reach = np.maximum(reach, np.linalg.norm(J, axis=0))
-        w = self.joint_servo_bandwidth
+        w = JOINT_SERVO_BANDWIDTH if self.joint_servo_bandwidth is None else self.joint_servo_bandwidth
         derived = [
             np.array(
                 [
