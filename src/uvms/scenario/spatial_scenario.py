@@ -483,7 +483,7 @@ class SpatialScenario:
             "ω of the default joint servos: K_p = 3 J ω², K_d = 3 J ω, K_i = J ω³ with J = M_jj at the "
             "posture, on the joints the position task does not move (SERVO_REACH), none on the others",
             "rad/s",
-            f"left out: {JOINT_SERVO_BANDWIDTH:g} (JOINT_SERVO_BANDWIDTH); on the Alpha that is its wrist alone",
+            f"left out: {JOINT_SERVO_BANDWIDTH:g} (JOINT_SERVO_BANDWIDTH); on the Alpha, its wrist alone",
             example=JOINT_SERVO_BANDWIDTH,
         ),
     ] = None
