@@ -420,7 +420,23 @@ def test_a_spatial_store_is_not_resumed_as_a_planar_one(tmp_path: Path) -> None:
     assert runner.invoke(app, [*SPATIAL, "--labels", "csmc", "-q", "--out", str(out)]).exit_code == 0
     planar = runner.invoke(app, ["sweep", "--seeds", "1", "--duration", "1", "--out", str(out), "--resume"])
     assert planar.exit_code == 1
-    assert "scenario: requested 'paper', the stored sweep has 'spatial'" in _text(planar)
+    assert "requested a sweep of the paper scenario, the stored sweep is of the spatial scenario" in _text(
+        planar
+    )
+
+
+def test_a_planar_store_resumed_as_a_spatial_one_is_named_in_one_short_line(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    planar = ["sweep", "--uncertainty", "0.2", "--labels", "csmc", "--seeds", "1", "--duration", "1", "-q"]
+    assert runner.invoke(app, [*planar, "--out", str(out)]).exit_code == 0
+    spatial = runner.invoke(app, [*SPATIAL, "--labels", "csmc", "-q", "--out", str(out), "--resume"])
+    assert spatial.exit_code == 1
+    lines = [line for line in spatial.output.splitlines() if line.strip()]
+    text = " ".join(_text(spatial).split())
+    assert "the stored sweep is of the paper scenario" in text
+    assert len(text) < 300, text  # once the whole base scenario's repr, 1.7 KB: the kind alone is said
+    assert len(lines) <= 3
+    assert "Traceback" not in spatial.output
 
 
 @pytest.mark.slow

@@ -187,12 +187,18 @@ def test_planar_and_spatial_stores_refuse_each_other(tmp_path: Path) -> None:
     run_sweep(TINY, spatial_store)
     planar = SweepSpec(grid={"uncertainty": (0.2,)}, labels=("csmc",), seeds=1, duration=1.0)
     run_sweep(planar, planar_store)
-    with pytest.raises(SweepError, match="scenario: requested 'paper', the stored sweep has 'spatial'"):
+    with pytest.raises(
+        SweepError,
+        match="requested a sweep of the paper scenario, the stored sweep is of the spatial scenario",
+    ):
         run_sweep(planar, spatial_store, resume=True)
     as_spatial = SweepSpec(
         grid={"uncertainty": (0.2,)}, labels=("csmc",), seeds=1, duration=1.0, scenario="spatial"
     )
-    with pytest.raises(SweepError, match="scenario: requested 'spatial', the stored sweep has 'paper'"):
+    with pytest.raises(
+        SweepError,
+        match="requested a sweep of the spatial scenario, the stored sweep is of the paper scenario",
+    ):
         run_sweep(as_spatial, planar_store, resume=True)
 
 

@@ -155,7 +155,7 @@ def test_store_refusals(tmp_path: Path) -> None:
     with pytest.raises(SweepError, match=r"is not empty; .*--resume"):
         run_sweep(SMALL, out)
     other = SweepSpec(grid={"uncertainty": (0.2, 0.7)}, seeds=2, duration=2.0)
-    with pytest.raises(SweepError, match=r"different sweep.*grid: requested \{'uncertainty': \[0.2, 0.7\]\}"):
+    with pytest.raises(SweepError, match=r"different sweep.*grid: requested \{uncertainty = \[0.2, 0.7\]\}"):
         run_sweep(other, out, resume=True)
     stranger = tmp_path / "photos"
     stranger.mkdir()

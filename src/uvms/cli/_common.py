@@ -176,6 +176,27 @@ def run_failures(keep: Callable[[Any], str], prefix: str = "", hint: str = "") -
         raise Interrupted(f"{exc}{keep(exc.result)}") from None
 
 
+def check_budget_setting() -> None:
+    """Refuse a ``UVMS_MEMORY_BUDGET`` that is not a size before any work: a ``UserError`` naming it.
+
+    For the commands whose runs do not all pass :func:`uvms.simulation.budget.check_memory`
+    (tune, benchmark), which would otherwise run as if it were unset.
+    """
+    from uvms.simulation.budget import MemoryBudgetError, memory_budget
+
+    try:
+        memory_budget()
+    except MemoryBudgetError as exc:
+        raise UserError(str(exc)) from None
+
+
+def warn(notes: Iterable[str], quiet: bool) -> None:
+    """Each of ``notes`` as one ``warning:`` line on standard error, unless ``quiet``."""
+    for note in notes:
+        if not quiet:
+            err.print(f"[yellow]warning:[/] {escape(note)}", highlight=False, soft_wrap=True)
+
+
 def status(text: str, quiet: bool) -> Any:
     """A spinner with ``text`` on standard error, or nothing when ``quiet``."""
     return nullcontext() if quiet else err.status(text, spinner="dots")

@@ -20,12 +20,14 @@ from uvms.cli._common import (
     Quiet,
     UserError,
     add_commands,
+    check_budget_setting,
     err,
     fail,
     show_table,
     status,
     stdout,
     unique_labels,
+    warn,
 )
 from uvms.cli._output import Output
 
@@ -37,7 +39,12 @@ RUNS_FILE = "runs.parquet"
 
 
 def build_spec(
-    quick: bool, labels: str | None, seeds: int | None, suite: str | None, tuned: Path | None
+    quick: bool,
+    labels: str | None,
+    seeds: int | None,
+    suite: str | None,
+    tuned: Path | None,
+    quiet: bool = False,
 ) -> BenchmarkSpec:
     """The benchmark's specification from the options, every one checked; a ``UserError`` if not."""
     from uvms.benchmark import FULL, QUICK, VERSION, BenchmarkSpec, read_tuned, registered_labels
@@ -53,8 +60,10 @@ def build_spec(
         wanted = tuple(registered_labels() if labels is None else unique_labels(labels))
     except typer.BadParameter as exc:
         raise UserError(f"--labels: {exc.message}") from None
+    check_budget_setting()
     try:
         found = {} if tuned is None else read_tuned(tuned)
+        _check_tuned(tuned, found, wanted, quiet)
         return BenchmarkSpec(
             suite_version=VERSION if suite is None else suite,
             labels=wanted,
@@ -70,6 +79,26 @@ def build_spec(
             if text.startswith(f"{name}"):
                 text = f"--{'suite' if name == 'suite_version' else name}{text[len(name) :]}"
         raise UserError(text) from None
+
+
+def _check_tuned(tuned: Path | None, found: dict[str, Any], wanted: tuple[str, ...], quiet: bool) -> None:
+    """Refuse ``--tuned`` that holds none of the labels to run; warn of those it does not hold."""
+    if tuned is None:
+        return
+    missing = [label for label in wanted if label not in found]
+    if len(missing) == len(wanted):
+        raise UserError(
+            f"--tuned {tuned}: holds tuned gains of {', '.join(found) or 'no label'}, none of the labels "
+            f"to run ({', '.join(wanted)}); give --labels among them, or another study"
+        )
+    if missing:
+        warn(
+            [
+                f"--tuned {tuned} holds no tuned gains of {', '.join(missing)}: "
+                f"{'it runs' if len(missing) == 1 else 'they run'} at the default gains only"
+            ],
+            quiet,
+        )
 
 
 def _row_table(rows: list[dict[str, Any]], title: str) -> Table:
@@ -183,7 +212,7 @@ def benchmark(
     from uvms.benchmark import load
 
     try:
-        spec = build_spec(quick, labels, seeds, suite, tuned)
+        spec = build_spec(quick, labels, seeds, suite, tuned, quiet)
         old = None
         if compare is not None:
             try:

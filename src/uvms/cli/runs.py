@@ -50,6 +50,7 @@ from uvms.cli._common import (
     status,
     stdout,
     unique_labels,
+    warn,
 )
 from uvms.cli._output import Output
 
@@ -105,7 +106,7 @@ def load_config(path: Path, quiet: bool) -> Config:
 def scenario_and_config(options: RunOptions) -> tuple[Scenario, Config | None]:
     """The run's scenario (the file's or the paper's, with the given settings) and the file's config."""
     from uvms.cli.spatial import built_in
-    from uvms.config.overrides import with_options
+    from uvms.config.overrides import timing_notes, with_options
     from uvms.scenario import paper
 
     name = built_in(options.scenario_file)
@@ -115,9 +116,11 @@ def scenario_and_config(options: RunOptions) -> tuple[Scenario, Config | None]:
     config = None if file is None else load_config(file, options.quiet)
     base = paper() if config is None else config.scenario
     try:
-        return with_options(base, options.settings), config
+        scenario = with_options(base, options.settings)
     except ValueError as exc:
         raise UserError(str(exc).replace("Scenario.", "--").replace("_", "-")) from None
+    warn(timing_notes(base, scenario), options.quiet)
+    return scenario, config
 
 
 def _uncertainty_text(scenario: Scenario) -> str:
@@ -418,6 +421,10 @@ def release(
     for name, value in (("--duration", duration), ("--dt", dt)):
         if not (math.isfinite(value) and value > 0):
             raise fail(f"{name} = {value!r}: must be a finite number > 0")
+    if dt > duration:
+        raise fail(
+            f"--dt = {dt:g} s: longer than the run (--duration = {duration:g} s); give --dt <= --duration"
+        )
     if not (math.isfinite(current_x) and math.isfinite(current_y)):
         raise fail(f"current = ({current_x!r}, {current_y!r}): must be finite")
     import numpy as np
@@ -426,6 +433,16 @@ def release(
     from uvms.simulation import release as run_release
 
     log_dt = round(max(dt, 0.01) / dt) * dt
+    end = round(duration / dt) * dt
+    notes = []
+    if not math.isclose(log_dt, 0.01, rel_tol=1e-9):
+        notes.append(f"the log period is {log_dt:g} s, not 0.01 s: the nearest whole number of --dt steps")
+    if not math.isclose(end, duration, rel_tol=1e-9):
+        notes.append(
+            f"the run ends at {end:.6g} s, not {duration:g} s: the nearest whole number of --dt = {dt:g} s "
+            "steps (give a duration that is a multiple of it)"
+        )
+    warn(notes, quiet=False)  # standard error: --json keeps standard output clean
     try:
         result = run_release(current=(current_x, current_y), duration=duration, dt=dt, log_dt=log_dt)
     except SimulationDiverged as exc:

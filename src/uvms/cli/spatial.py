@@ -34,6 +34,7 @@ from uvms.cli._common import (
     show_table,
     stdout,
     unique_labels,
+    warn,
 )
 from uvms.cli._output import Output
 
@@ -68,11 +69,26 @@ BUILT_IN = ("paper", "spatial")
 
 
 def built_in(path: Path | None) -> str | None:
-    """The built-in scenario ``--scenario`` names, or None for a file (or no option)."""
+    """The built-in scenario ``--scenario`` names, or None for a file (or no option).
+
+    A name that is no file but near a built-in one (``Spatial``, ``spacial``) is a ``UserError``
+    that says which was meant, before the loader's "no such file".
+    """
     if path is None:
         return None
     text = str(path)
-    return text if text in BUILT_IN else None
+    if text in BUILT_IN:
+        return text
+    if not path.exists() and path.parent == Path():
+        import difflib
+
+        near = difflib.get_close_matches(text.lower(), BUILT_IN, n=1, cutoff=0.6)
+        if near:
+            raise UserError(
+                f"--scenario {text}: no such file, and not a built-in scenario; did you mean {near[0]}? "
+                f"(built in: {', '.join(BUILT_IN)})"
+            )
+    return None
 
 
 def is_spatial(source: Path | None) -> bool:
@@ -107,7 +123,11 @@ def spatial_config(source: Path | None, settings: dict[str, Any], quiet: bool = 
                 config = load_spatial(source)
         except ConfigError as exc:
             raise UserError(str(exc)) from None
-    return config.replace(scenario=with_run_options(config.scenario, settings))
+    from uvms.config.overrides import timing_notes
+
+    scenario = with_run_options(config.scenario, settings)
+    warn(timing_notes(config.scenario, scenario), quiet)
+    return config.replace(scenario=scenario)
 
 
 def with_run_options(base: SpatialScenario, settings: dict[str, Any]) -> SpatialScenario:

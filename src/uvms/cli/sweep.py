@@ -34,6 +34,7 @@ from uvms.cli._common import (
     given,
     show_table,
     unique_labels,
+    warn,
 )
 from uvms.cli._settings import SWEEP
 
@@ -135,19 +136,30 @@ def _grid_values(
 
     known = fields_for(scenario)
     values: dict[str, tuple[float, ...]] = {}
+    given_as: dict[str, str] = {}  # field → how it was given, to refuse a second giving of it
+
+    def add(name: str, shown: str, option: str, text: str) -> None:
+        if name in given_as:
+            raise ValueError(
+                f"{shown}: the field {name} is already given by {given_as[name]}; give each field "
+                "once (its option or one --grid FIELD=...)"
+            )
+        given_as[name] = shown
+        values[name] = parse_values(option, text)
+
     for name, text in ranges.items():
         if text is not None:
             option = f"--{name.replace('_', '-')}"
             if name not in known:
                 raise ValueError(f"{option} {text}: {unknown_field(name, text, scenario)}")
-            values[name] = parse_values(option, text)
+            add(name, f"{option} {text}", option, text)
     for item in grid:
         name, sep, text = item.partition("=")
         if not sep:
             raise ValueError(f"--grid {item!r}: give FIELD=A:B:N; fields: {', '.join(known)}")
         if name not in known:
             raise ValueError(f"--grid {item!r}: {unknown_field(name, text, scenario)}")
-        values[name] = parse_values(f"--grid {name}", text)
+        add(name, f"--grid {item}", f"--grid {name}", text)
     if not values:
         values["uncertainty"] = (0.2,)
     return values
@@ -208,6 +220,26 @@ def _spatial_spec(
         )
     except ValueError as exc:
         raise UserError(str(exc)) from None
+
+
+def sweep_notes(spec: SweepSpec) -> list[str]:
+    """What the sweep will do that the options may not lead one to expect, one line each, before work.
+
+    Today: a swept observer gain (Γ) on labels without an observer, whose runs are then the same at
+    every value (a sweep where no label has one is refused by :class:`~uvms.sweeps.SweepSpec`).
+    """
+    from uvms.simulation.closed_loop import parse_label
+
+    notes = []
+    if "Gamma" in spec.grid:
+        without = [label for label in spec.labels if parse_label(label)[1] == "none"]
+        if without:
+            notes.append(
+                f"the observer gain Gamma is swept, but {', '.join(without)} "
+                f"{'has' if len(without) == 1 else 'have'} no observer: "
+                f"{'its' if len(without) == 1 else 'their'} runs are the same at every value"
+            )
+    return notes
 
 
 RUN_BYTES = 1024
@@ -490,6 +522,7 @@ def sweep(
             )
         except KeyboardInterrupt:  # while the library loads: run() takes it from here on
             raise Interrupted("interrupted before the sweep began; nothing was written") from None
+        warn(sweep_notes(spec), quiet)
         run(
             spec,
             out_dir,

@@ -27,6 +27,7 @@ from uvms.cli._common import (
     UncertaintyModel,
     UserError,
     add_commands,
+    check_budget_setting,
     err,
     fail,
     given,
@@ -61,11 +62,20 @@ def build_spec(
     With ``scenario_file``, the file's scenario and gains are the base; of ``duration`` and
     ``noise`` only those in ``given_options`` (given on the command line) override it.
     """
+    from uvms.cli.spatial import built_in, is_spatial
     from uvms.config import ConfigError, load_file
     from uvms.controllers import GainWarning
     from uvms.scenario import Noise, paper
     from uvms.tune import Budget, TuneSpec, parse_range
 
+    check_budget_setting()
+    if is_spatial(scenario_file):
+        raise UserError(
+            f"--scenario {scenario_file}: a spatial scenario; uvms tune tunes the planar one (a planar "
+            "scenario file, or --scenario paper)"
+        )
+    if built_in(scenario_file) == "paper":
+        scenario_file = None
     try:
         changes: dict[str, Any] = {}
         if scenario_file is not None:

@@ -62,7 +62,10 @@ class Config:
 
     def __post_init__(self) -> None:
         if not isinstance(self.scenario, Scenario):
-            raise ValueError(f"Config.scenario = {self.scenario!r}: must be a Scenario")
+            raise ValueError(
+                f"Config.scenario = a {type(self.scenario).__name__}: must be a Scenario (a "
+                "SpatialScenario goes in a SpatialConfig)"
+            )
         if not isinstance(self.observer, DOGains):
             raise ValueError(f"Config.observer = {self.observer!r}: must be a DOGains")
         gains = dict(self.gains)

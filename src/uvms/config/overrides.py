@@ -17,7 +17,7 @@ from typing import Any
 
 from uvms.scenario import Noise, Scenario
 
-__all__ = ["RUN_OPTIONS", "step_changes", "with_options"]
+__all__ = ["RUN_OPTIONS", "step_changes", "timing_notes", "with_options"]
 
 RUN_OPTIONS = ("noise", "uncertainty", "uncertainty_model", "duration", "dt", "control_period")
 """The settings a command may override, by their ``Scenario`` field names."""
@@ -61,3 +61,26 @@ def step_changes(base: Any, options: Mapping[str, Any]) -> dict[str, Any]:
     if math.isfinite(period) and period > 0:
         changes["log_period"] = period * max(1, round(base.log_period / period))
     return changes
+
+
+def timing_notes(base: Any, run: Any) -> list[str]:
+    """What the run options changed that the user did not ask for, one sentence each (for a warning).
+
+    ``base`` is the scenario before the options, ``run`` after (planar or spatial). Said: a log
+    period other than the base's (:func:`step_changes` keeps it a whole number of control
+    periods, so a step that does not divide it moves it), and an end time other than the duration
+    (the run stops at the last whole control period, :meth:`~uvms.scenario.Scenario.control_samples`).
+    """
+    notes = []
+    if not math.isclose(run.log_period, base.log_period, rel_tol=1e-9):
+        notes.append(
+            f"the log period is {run.log_period:g} s, not {base.log_period:g} s: the nearest whole "
+            f"number of control periods of {run.control_period:g} s"
+        )
+    end = run.control_samples() * run.control_period
+    if not math.isclose(end, run.duration, rel_tol=1e-9, abs_tol=1e-12):
+        notes.append(
+            f"the run ends at {end:.6g} s, not {run.duration:g} s: the last whole control period of "
+            f"{run.control_period:g} s (give a duration that is a multiple of it)"
+        )
+    return notes

@@ -289,7 +289,10 @@ class SpatialConfig:
 
     def __post_init__(self) -> None:
         if not isinstance(self.scenario, SpatialScenario):
-            raise ValueError(f"SpatialConfig.scenario = {self.scenario!r}: must be a SpatialScenario")
+            raise ValueError(
+                f"SpatialConfig.scenario = a {type(self.scenario).__name__}: must be a SpatialScenario "
+                "(a planar Scenario goes in a Config)"
+            )
         m = self.scenario.task_dim
         if not self.gains:
             object.__setattr__(self, "gains", _default_gains(m))

@@ -8,6 +8,7 @@ the free physical pages where that file does not exist). A request above it rais
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from pathlib import Path
@@ -28,7 +29,10 @@ _UNITS = {
 
 
 class MemoryBudgetError(ValueError):
-    """A run or sweep would need more memory than the budget; nothing was allocated."""
+    """A run or sweep would need more memory than the budget, or the budget's setting is not valid.
+
+    Nothing was allocated.
+    """
 
 
 def available_memory() -> int:
@@ -42,17 +46,31 @@ def available_memory() -> int:
 
 
 def memory_budget() -> int:
-    """The memory a run or a sweep may take [bytes]: ``$UVMS_MEMORY_BUDGET``, else half the available."""
+    """The memory a run or a sweep may take [bytes]: ``$UVMS_MEMORY_BUDGET``, else half the available.
+
+    A setting that is not a number > 0, with or without a unit, raises :class:`MemoryBudgetError`
+    (one line naming it), as an estimate above the budget does.
+    """
     text = os.environ.get("UVMS_MEMORY_BUDGET", "").strip()
     if not text:
         return available_memory() // 2
-    match = re.fullmatch(r"([0-9.]+(?:e[0-9]+)?)\s*([A-Za-z]*)", text)
+    match = re.fullmatch(r"([-+]?[0-9.]+(?:e[-+]?[0-9]+)?)\s*([A-Za-z]*)", text, re.IGNORECASE)
     unit = match.group(2).upper() if match else ""
-    if match is None or unit not in _UNITS:
-        raise ValueError(
-            f"UVMS_MEMORY_BUDGET = {text!r}: give bytes, or a number with KiB, MiB, GiB, TiB, KB, MB or GB"
+    try:
+        number = float(match.group(1)) if match else math.nan
+    except ValueError:  # "1.2.3"
+        number = math.nan
+    if match is None or unit not in _UNITS or not math.isfinite(number):
+        raise MemoryBudgetError(
+            f"UVMS_MEMORY_BUDGET = {text!r}: give bytes, or a number with KiB, MiB, GiB, TiB, KB, MB or GB "
+            "(e.g. 4GiB), or leave it unset for half the available memory"
         )
-    return int(float(match.group(1)) * _UNITS[unit])
+    if number <= 0:
+        raise MemoryBudgetError(
+            f"UVMS_MEMORY_BUDGET = {text!r}: must be more than 0 (e.g. 4GiB), or leave it unset for half "
+            "the available memory"
+        )
+    return int(number * _UNITS[unit])
 
 
 def format_bytes(n: float) -> str:

@@ -83,7 +83,10 @@ def resolve(
 ) -> RunSpec:
     """Check the label, the gains and the seed, and fill in the defaults."""
     if not isinstance(scenario, Scenario):
-        raise ValueError(f"scenario = {scenario!r}: must be a Scenario")
+        raise ValueError(
+            f"scenario = a {type(scenario).__name__}: must be a Scenario (the planar one); a "
+            "SpatialScenario runs with uvms.simulation.spatial.simulate_spatial"
+        )
     controller, observer = parse_label(label)
     spec = controller_spec(controller)
     gains = spec.gains() if gains is None else gains

@@ -117,7 +117,10 @@ def resolve_spatial(
     read it in different units).
     """
     if not isinstance(scenario, SpatialScenario):
-        raise ValueError(f"scenario = {scenario!r}: must be a SpatialScenario")
+        raise ValueError(
+            f"scenario = a {type(scenario).__name__}: must be a SpatialScenario; a (planar) Scenario "
+            "runs with uvms.simulation.closed_loop.simulate"
+        )
     controller, observer = parse_label(label)
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")

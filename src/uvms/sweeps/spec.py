@@ -202,6 +202,12 @@ class SweepSpec:
                 base = _Base.from_dict(self.config)
             object.__setattr__(self, "_base", base)
             object.__setattr__(self, "config", base.to_dict())
+        if "Gamma" in grid and all(parse_label(label)[1] == "none" for label in labels):
+            raise ValueError(
+                f"grid.Gamma = {fields.show(list(grid['Gamma']))}: the observer gain Γ is swept, but no "
+                f"label has an observer (labels {', '.join(labels)}), so every value would give the "
+                "same runs; add a label with +do, or sweep another field"
+            )
         if self.noise is None and self.config is None:
             raise ValueError("noise = None: give a noise preset, or a config whose noise to keep")
         if self.noise is not None and self.noise not in NOISE_PRESETS:
@@ -365,21 +371,31 @@ class SweepSpec:
         )
 
     def differences(self, other: SweepSpec) -> list[str]:
-        """What differs between two specifications, one line per field."""
+        """What differs between two specifications, one line per field, each value at most 80 characters.
+
+        A sweep of the other kind of scenario is that one line alone: its every other field
+        differs too, and listing them (the whole base scenario) would bury it.
+        """
         a, b = self.to_dict(), other.to_dict()
         a.setdefault("scenario", "paper")
         b.setdefault("scenario", "paper")
+        if a["scenario"] != b["scenario"]:
+            return [
+                f"scenario: requested a sweep of the {b['scenario']} scenario, the stored sweep is of the "
+                f"{a['scenario']} scenario (a store is resumed only by a sweep of its own kind)"
+            ]
+        show = fields.show
         out: list[str] = []
         for key in sorted(a, key=lambda k: k != "scenario"):  # another kind of scenario first
             if a[key] == b[key]:
                 continue
             if key == "config" and isinstance(a[key], dict) and isinstance(b[key], dict):
                 out.extend(
-                    f"config {path}: requested {new!r}, the stored sweep has {old!r}"
+                    f"config {path}: requested {show(new)}, the stored sweep has {show(old)}"
                     for path, old, new in _leaf_differences(a[key], b[key])
                 )
             else:
-                out.append(f"{key}: requested {b[key]!r}, the stored sweep has {a[key]!r}")
+                out.append(f"{key}: requested {show(b[key])}, the stored sweep has {show(a[key])}")
         return out
 
 

@@ -70,7 +70,10 @@ class TuneSpec:
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
         if not isinstance(self.scenario, Scenario):
-            raise ValueError(f"scenario = {self.scenario!r}: must be a Scenario")
+            raise ValueError(
+                f"scenario = a {type(self.scenario).__name__}: must be a Scenario (tuning runs the "
+                "planar scenario)"
+            )
         if not isinstance(self.budget, Budget):
             raise ValueError(f"budget = {self.budget!r}: must be a Budget")
         ranges = {str(k): (float(v[0]), float(v[1])) for k, v in self.ranges.items()}

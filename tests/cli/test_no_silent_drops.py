@@ -1,0 +1,166 @@
+"""Issue 24's "no silent drops" and "messages": each option the command would ignore, or a setting
+it cannot read, is refused in one line before any work, or said in a ``warning:`` line.
+
+Each test fails on the behaviour before the fix (recorded in the tests' comments): a sweep that
+ran with one of two values given for a field, a traceback, a kilobyte of repr.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from uvms.cli import app
+
+runner = CliRunner()
+TINY = ["--seeds", "1", "--labels", "csmc", "--duration", "1", "--quiet"]
+
+
+def _lines(output: str) -> list[str]:
+    return [line for line in output.splitlines() if line.strip()]
+
+
+def _one_error(result) -> str:  # type: ignore[no-untyped-def]
+    """The one ``error:`` line of a refused command (exit 1, no traceback, nothing on stdout)."""
+    assert result.exit_code == 1, result.output
+    assert "Traceback" not in result.output
+    lines = _lines(result.output)
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("error: ")
+    return " ".join(lines[0].split())
+
+
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        # before: ran K = 1, 2 (the option's 5 silently dropped)
+        (["--grid", "K=1,2", "--K", "5"], "--grid K=1,2: the field K is already given by --K 5"),
+        # before: ran uncertainty = 0.5 alone
+        (
+            ["--uncertainty", "0.2", "--grid", "uncertainty=0.5"],
+            "--grid uncertainty=0.5: the field uncertainty is already given by --uncertainty 0.2",
+        ),
+        # before: ran K = 5 alone (the first --grid dropped)
+        (["--grid", "K=1,2", "--grid", "K=5"], "--grid K=5: the field K is already given by --grid K=1,2"),
+        # before: two identical runs, one per Γ
+        (["--Gamma", "1,5"], "the observer gain Γ is swept, but no label has an observer (labels csmc)"),
+    ],
+)
+def test_a_sweep_field_given_twice_or_to_no_effect_is_refused(args: list[str], expected: str) -> None:
+    result = runner.invoke(app, ["sweep", *args, *TINY])
+    assert expected in _one_error(result)
+
+
+def test_an_observer_gain_swept_beside_labels_without_one_is_said_once() -> None:
+    from uvms.cli.sweep import build_spec, sweep_notes
+
+    spec = build_spec({"Gamma": "1,5"}, [], "csmc,ntsmc,nftsmc+do", 1, 0, 1.0, "zero-mean")
+    assert sweep_notes(spec) == [
+        "the observer gain Gamma is swept, but csmc, ntsmc have no observer: their runs are the same "
+        "at every value"
+    ]
+    assert sweep_notes(build_spec({"Gamma": "1,5"}, [], "nftsmc+do", 1, 0, 1.0, "zero-mean")) == []
+    assert sweep_notes(build_spec({"K": "1,5"}, [], "csmc", 1, 0, 1.0, "zero-mean")) == []
+
+
+@pytest.mark.parametrize(("setting", "rule"), [("abc", "give bytes"), ("-5", "must be more than 0")])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["simulate", "--duration", "1"],  # before: a traceback (a ValueError nobody caught)
+        ["compare", "--duration", "1"],
+        ["release", "--duration", "1"],
+        # before: ran as if the setting were unset
+        ["tune", "--labels", "csmc", "--trials", "1", "--duration", "1"],
+        ["benchmark", "--quick", "--labels", "csmc"],
+        ["sweep", *TINY],
+    ],
+)
+def test_an_unreadable_memory_budget_is_one_line_before_any_work(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, setting: str, rule: str, args: list[str]
+) -> None:
+    monkeypatch.setenv("UVMS_MEMORY_BUDGET", setting)
+    out = ["--out", str(tmp_path / "out")] if args[0] in ("tune", "benchmark") else []
+    line = _one_error(runner.invoke(app, [*args, *out]))
+    assert line.startswith(f"error: UVMS_MEMORY_BUDGET = '{setting}': {rule}")
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("command", ["compare", "simulate", "sweep"])
+@pytest.mark.parametrize("name", ["Spatial", "spacial", "Paper"])
+def test_a_near_miss_of_a_built_in_scenario_says_which_was_meant(
+    command: str, name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)  # no file of that name here
+    line = _one_error(runner.invoke(app, [command, "--scenario", name, "--duration", "1"]))
+    assert f"did you mean {name.lower().replace('spacial', 'spatial')}?" in line  # before: "no such file"
+
+
+def test_tune_names_the_spatial_scenario_it_does_not_tune(tmp_path: Path) -> None:
+    # before: "spatial: no such file (`uvms scenario new spatial` writes a template)"
+    line = _one_error(runner.invoke(app, ["tune", "--scenario", "spatial", "--out", str(tmp_path / "t")]))
+    assert "a spatial scenario; uvms tune tunes the planar one" in line
+
+
+def test_a_scenario_of_the_other_kind_is_named_not_printed() -> None:
+    from uvms.scenario import paper, spatial
+    from uvms.simulation.closed_loop import simulate
+    from uvms.simulation.spatial import simulate_spatial
+
+    # before: "scenario = SpatialScenario(model='bluerov2-heavy-alpha', ...": 1.1 KB of repr
+    with pytest.raises(ValueError, match=r"^scenario = a SpatialScenario: must be a Scenario") as planar:
+        simulate(spatial(), "csmc")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match=r"^scenario = a Scenario: must be a SpatialScenario") as other:
+        simulate_spatial(paper(), "ctc")  # type: ignore[arg-type]
+    assert len(str(planar.value)) < 200
+    assert len(str(other.value)) < 200
+
+
+def test_release_with_a_step_longer_than_the_run_is_refused() -> None:
+    # before: a "drift" table of the one logged instant, 0 m in 0 s
+    line = _one_error(runner.invoke(app, ["release", "--dt", "100", "--duration", "10"]))
+    assert line == "error: --dt = 100 s: longer than the run (--duration = 10 s); give --dt <= --duration"
+
+
+def test_release_says_when_the_step_moves_the_log_period_and_the_end() -> None:
+    result = runner.invoke(app, ["release", "--dt", "0.3", "--duration", "1", "--json"])
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["duration_s"] == pytest.approx(0.9)  # the end the warning names
+    warnings = [line for line in _lines(result.stderr) if line.startswith("warning:")]
+    assert warnings == [
+        "warning: the log period is 0.3 s, not 0.01 s: the nearest whole number of --dt steps",
+        "warning: the run ends at 0.9 s, not 1 s: the nearest whole number of --dt = 0.3 s steps (give "
+        "a duration that is a multiple of it)",
+    ]
+    quiet = runner.invoke(app, ["release", "--dt", "0.002", "--duration", "1", "--json"])
+    assert quiet.exit_code == 0, quiet.output
+    assert quiet.stderr == ""  # 0.01 s and 1 s are whole numbers of 2 ms steps: nothing to say
+
+
+def test_a_step_that_moves_the_log_period_or_the_end_is_said_before_the_run() -> None:
+    from uvms.config.overrides import timing_notes, with_options
+    from uvms.scenario import paper
+
+    base = paper()
+    moved = with_options(base, {"dt": 0.003, "duration": 1.0})
+    assert moved.log_period == pytest.approx(0.009)  # the whole number of 3 ms periods nearest 0.01 s
+    assert moved.control_samples() * moved.control_period == pytest.approx(0.999)
+    assert timing_notes(base, moved) == [
+        "the log period is 0.009 s, not 0.01 s: the nearest whole number of control periods of 0.003 s",
+        "the run ends at 0.999 s, not 1 s: the last whole control period of 0.003 s (give a duration "
+        "that is a multiple of it)",
+    ]
+    assert timing_notes(base, with_options(base, {"dt": 5e-4, "duration": 1.0})) == []
+
+
+def test_simulate_says_the_moved_log_period_before_it_runs(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("UVMS_MEMORY_BUDGET", "1KiB")  # refused once the log is sized: nothing runs
+    result = runner.invoke(app, ["simulate", "--dt", "0.003", "--duration", "1"])
+    assert result.exit_code == 1
+    lines = _lines(result.stderr)
+    assert lines[0].startswith("warning: the log period is 0.009 s, not 0.01 s")
+    assert lines[1].startswith("warning: the run ends at 0.999 s, not 1 s")
+    assert "memory budget" in lines[-1]
