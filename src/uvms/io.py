@@ -336,8 +336,9 @@ def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
             row[f"paper_{name}"] = value
         return ComparisonRecord(out, [row], TABLE1, {record.label: record}, single=True)
     if (out / "sweep.json").is_file():
-        raise ValueError(
-            f"{out} holds a sweep, not a comparison: {make}, then `uvms report DIR --sweep {out}`"
+        raise ValueError(  # the comparison goes elsewhere: --out refuses a folder with a sweep in it
+            f"{out} holds a sweep, not a comparison: run `uvms compare --out DIR` into a new folder DIR, "
+            f"then `uvms report DIR --sweep {out}`"
         )
     raise ValueError(f"{out} holds nothing to report (no table1.json or run.json): {make}")
 

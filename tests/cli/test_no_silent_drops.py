@@ -1,5 +1,7 @@
-"""Issue 24's "no silent drops" and "messages": each option the command would ignore, or a setting
-it cannot read, is refused in one line before any work, or said in a ``warning:`` line.
+"""Issue 24's "no silent drops" and "messages": refused in one line before any work, or warned.
+
+Each option a command would ignore, or a setting it cannot read, is refused in one line before
+any work, or said in a ``warning:`` line.
 
 Each test fails on the behaviour before the fix (recorded in the tests' comments): a sweep that
 ran with one of two values given for a field, a traceback, a kilobyte of repr.
@@ -164,3 +166,153 @@ def test_simulate_says_the_moved_log_period_before_it_runs(monkeypatch: pytest.M
     assert lines[0].startswith("warning: the log period is 0.009 s, not 0.01 s")
     assert lines[1].startswith("warning: the run ends at 0.999 s, not 1 s")
     assert "memory budget" in lines[-1]
+
+
+def _tuned_study(folder: Path) -> Path:
+    folder.mkdir()
+    (folder / "tune.json").write_text(json.dumps({"labels": {"csmc": {"gains": {"K": 2.0}}}}))
+    return folder
+
+
+def test_tuned_gains_of_none_of_the_labels_are_refused(tmp_path: Path) -> None:
+    study = _tuned_study(tmp_path / "study")
+    # before: ran ntsmc at its default gains only, as if --tuned had not been given
+    args = ["benchmark", "--labels", "ntsmc", "--tuned", str(study), "--out", str(tmp_path / "b")]
+    line = _one_error(runner.invoke(app, args))
+    assert line == (
+        f"error: --tuned {study}: holds tuned gains of csmc, none of the labels to run (ntsmc); give "
+        "--labels among them, or another study"
+    )
+    assert not (tmp_path / "b").exists()
+
+
+def test_tuned_gains_of_some_of_the_labels_say_which_run_at_defaults_only(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from uvms.cli.benchmark import build_spec
+
+    study = _tuned_study(tmp_path / "study")
+    spec = build_spec(True, "csmc,ntsmc,nftsmc+do", None, None, study)
+    assert spec.tuned_labels() == ("csmc",)
+    assert capsys.readouterr().err.splitlines() == [
+        f"warning: --tuned {study} holds no tuned gains of ntsmc, nftsmc+do: they run at the default "
+        "gains only"
+    ]
+    build_spec(True, "csmc", None, None, study)
+    assert capsys.readouterr().err == ""
+
+
+def test_a_huge_benchmark_says_its_runs_and_time_then_meets_the_budget(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    monkeypatch.setenv("UVMS_MEMORY_BUDGET", "1MiB")  # refused after the estimate: nothing runs
+    monkeypatch.setattr("uvms.cli.benchmark.cores", lambda: 2)
+    result = runner.invoke(
+        app, ["benchmark", "--seeds", "1000", "--labels", "csmc", "--out", str(tmp_path / "b")]
+    )
+    assert result.exit_code == 1, result.output
+    text = " ".join(result.stderr.split())
+    # 5 scenarios x 1 label x 1000 seeds; 200 s at 1 ms: 2e5 steps a run; 2 us a step over 2 cores
+    assert text.startswith(
+        "5,000 runs, 1e+09 integration steps: about 16.7 minutes of work on 2 cores at ~2 µs a step"
+    ), text
+    assert "error: a benchmark of 5,000 runs would need" in text
+    assert not (tmp_path / "b").exists()
+
+
+def test_a_huge_study_says_its_runs_and_time_before_the_first_trial(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from uvms.cli.tune import _announce, _reference_status, build_spec
+
+    monkeypatch.setattr("uvms.cli.tune.cores", lambda: 2)
+    spec = build_spec(
+        "csmc,ntsmc,nftsmc+do",
+        10**6,
+        1000,
+        3,
+        0,
+        50.0,
+        "zero-mean",
+        None,
+        None,
+        None,
+        [],
+        None,
+        None,
+        "nftsmc+do",
+        frozenset(),
+    )
+    _announce(spec, quiet=False)
+    assert _reference_status(spec, quiet=False) is None  # no terminal: one line, nothing to stop
+    lines = capsys.readouterr().err.splitlines()
+    text = " ".join(" ".join(lines).split())
+    # 3 labels x (1e6 trials x 1000 seeds + 2 x 3 test seeds) + 1000 reference runs; 5e4 steps each
+    runs = 3 * (10**6 * 1000 + 2 * 3) + 1000
+    assert text.startswith(f"{runs:,} runs, {runs * 5e4:.3g} integration steps: about 4.75 years of work")
+    assert "tune: measuring the budget, nftsmc+do at its default gains on 1000 training seeds" in text
+    _announce(
+        build_spec(
+            "csmc", 3, 1, 1, 0, 5.0, "zero-mean", None, None, None, [], None, None, "none", frozenset()
+        ),
+        quiet=False,
+    )
+    assert capsys.readouterr().err == ""  # a short study: nothing to announce
+
+
+def test_without_a_terminal_progress_is_a_line_a_minute() -> None:
+    import io
+
+    from rich.console import Console
+
+    from uvms.cli._common import WorkProgress
+
+    now = [0.0]
+    out = io.StringIO()
+    console = Console(file=out, force_terminal=False, width=200)
+    with WorkProgress("benchmark", "runs", False, console=console, clock=lambda: now[0]) as bar:
+        for t, done in ((0, 0), (30, 100), (61, 200), (90, 300), (125, 400), (130, 1000)):
+            now[0] = t
+            bar.update(done, 1000)
+    assert out.getvalue().splitlines() == [
+        "benchmark: 0 of 1,000 runs (0 %), 0 s",
+        "benchmark: 200 of 1,000 runs (20 %), 61 s, about 4 min left",  # 800 at 200/61 runs a second
+        "benchmark: 400 of 1,000 runs (40 %), 2 min, about 3 min left",  # 125 s; 600 at 3.2 a second
+        "benchmark: 1,000 of 1,000 runs (100 %), 2 min",  # the end, whenever it comes
+    ]
+    quiet = io.StringIO()
+    with WorkProgress("x", "runs", True, console=Console(file=quiet, force_terminal=False)) as bar:
+        bar.update(0, 10)
+        bar.update(10, 10)
+    assert quiet.getvalue() == ""
+
+
+def test_an_animation_path_that_cannot_be_written_is_named_as_given(tmp_path: Path) -> None:
+    (tmp_path / "a-file").write_text("")
+    run = tmp_path / "no-run"  # refused before the run is read
+    target = tmp_path / "a-file" / "sub" / "video.gif"
+    line = _one_error(runner.invoke(app, ["animate", str(run), "--output", str(target)]))
+    # before: "[Errno 17] File exists: ..." or the library's temporary ".video.x1y2.tmp.gif"
+    assert line == f"error: --output {target}: {tmp_path / 'a-file'} is a file, not a directory"
+    line = _one_error(runner.invoke(app, ["animate", str(run), "--output", str(tmp_path)]))
+    assert line == f"error: --output {tmp_path}: is a directory; give a file's path"
+
+
+@pytest.mark.slow
+def test_report_on_a_sweep_gives_advice_that_works(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert runner.invoke(app, ["sweep", "--uncertainty", "0.2", *TINY, "--out", "sw"]).exit_code == 0
+    line = _one_error(runner.invoke(app, ["report", "sw"]))
+    # before: "run `uvms compare --out sw` first", which --out refuses (sw holds the sweep)
+    assert line == (
+        "error: sw holds a sweep, not a comparison: run `uvms compare --out DIR` into a new folder DIR, "
+        "then `uvms report DIR --sweep sw`"
+    )
+    commands = [text.split() for text in line.split("`")[1::2]]
+    for command in commands:
+        assert command[0] == "uvms"
+        args = [arg.replace("DIR", "out") for arg in command[1:]]
+        extra = ["--duration", "1", "--labels", "csmc", "-q"] if args[0] == "compare" else []
+        result = runner.invoke(app, [*args, *extra])
+        assert result.exit_code == 0, result.output
+    assert (tmp_path / "out" / "report.html").is_file()

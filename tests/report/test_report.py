@@ -470,7 +470,10 @@ def test_one_simulate_run_is_reported_too(tmp_path: Path) -> None:
     [
         (lambda d: d, r"holds nothing to report .*run `uvms compare --out .*` first"),
         (lambda d: d / "absent", r"no results directory at .*run `uvms compare --out"),
-        (lambda d: _with(d, "sweep.json", "{}"), r"holds a sweep, not a comparison: run `uvms compare --out"),
+        (
+            lambda d: _with(d, "sweep.json", "{}"),
+            r"holds a sweep, not a comparison: run `uvms compare --out DIR` into a new folder",
+        ),
         (lambda d: _with(d, "table1.json", "{not json"), r"cannot read Table 1 .*`uvms compare --out"),
         (lambda d: _with(d, "table1.json", '{"rows": []}'), r"no rows of Table 1"),
     ],

@@ -163,6 +163,16 @@ def plan(spec: BenchmarkSpec) -> list[_Part]:
     return parts
 
 
+def size(spec: BenchmarkSpec) -> tuple[int, int]:
+    """``(runs, steps)``: the runs the benchmark makes and their integration steps in all (for an ETA)."""
+    runs = steps = 0
+    for part in plan(spec):
+        scenario = part.sweep.scenario_at(part.sweep.points()[0])
+        runs += part.sweep.n_runs
+        steps += part.sweep.n_runs * scenario.control_samples() * scenario.steps_per_control()
+    return runs, steps
+
+
 @dataclass(frozen=True)
 class Benchmark:
     """A finished benchmark: its document (``benchmark.json``) and the table of all its runs."""

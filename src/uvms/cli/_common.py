@@ -7,6 +7,8 @@ each command imports the library it calls inside its body.
 from __future__ import annotations
 
 import inspect
+import math
+import os
 import warnings
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager, nullcontext
@@ -141,6 +143,23 @@ def write_new_file(file: Path, text: str, force: bool) -> None:
         raise fail(f"{file}: cannot write it: {exc.strerror or exc}") from None
 
 
+def check_target(file: Path, option: str) -> None:
+    """Refuse a file to be written (its missing folders made) that cannot be, before any work.
+
+    One ``error:`` line (exit 1) naming ``option`` and the path as given: a folder, a folder on
+    the way that is a file, a folder that cannot be written into.
+    """
+    if file.is_dir():
+        raise fail(f"{option} {file}: is a directory; give a file's path")
+    folder = file.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise fail(f"{option} {file}: {folder} is a file, not a directory")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise fail(f"{option} {file}: cannot write into {folder} (permission denied)")
+
+
 def unique_labels(text: str) -> list[str]:
     """The comma-separated labels of ``--labels``, each once; a ``BadParameter`` for none or a repeat."""
     labels = [label.strip() for label in text.split(",") if label.strip()]
@@ -195,6 +214,150 @@ def warn(notes: Iterable[str], quiet: bool) -> None:
     for note in notes:
         if not quiet:
             err.print(f"[yellow]warning:[/] {escape(note)}", highlight=False, soft_wrap=True)
+
+
+STEP_COST = 2e-6
+"""About what one closed-loop step costs on a laptop core [s] (benchmarks/closed_loop.py): for ETAs."""
+
+
+def cores() -> int:
+    """The cores this process may run on: what a batch of runs spreads over."""
+    affinity = getattr(os, "sched_getaffinity", None)
+    return len(affinity(0)) if affinity is not None else os.cpu_count() or 1
+
+
+RUN_BYTES = 1024
+"""About what one run's row of a results table takes in memory while a sweep merges it [bytes]."""
+
+
+def check_run_memory(runs: int, duration: float, what: str, remedy: str) -> None:
+    """Refuse ``runs`` runs of ``duration`` [s] whose tables would not fit the memory budget, before work.
+
+    Each run keeps a row (:data:`RUN_BYTES`) and its error-norm trace, one point a second; a
+    ``UserError`` names ``what``, the estimate and ``remedy``.
+    """
+    from uvms.simulation.budget import MemoryBudgetError, check_memory
+
+    trace = 8.0 * (duration + 2.0)
+    try:
+        check_memory(runs * (RUN_BYTES + 2 * trace), what, remedy)
+    except MemoryBudgetError as exc:
+        raise UserError(str(exc)) from None
+
+
+def announce_work(
+    steps: float,
+    quiet: bool,
+    *,
+    runs: int | None = None,
+    spread: int = 1,
+    stop: str = "Ctrl-C stops it and keeps what is done",
+) -> None:
+    """Say how long the work will take, before it starts, when that is more than half a minute.
+
+    ``steps`` integration steps in all, ``runs`` runs (said when given), spread over ``spread``
+    cores; ``stop`` says what Ctrl-C keeps. The estimate is :data:`STEP_COST` a step.
+    """
+    seconds = steps * STEP_COST / max(spread, 1)
+    if quiet or seconds < 30:
+        return
+    units = (
+        ("years", 365.25 * 86400.0),
+        ("days", 86400.0),
+        ("hours", 3600.0),
+        ("minutes", 60.0),
+        ("seconds", 1.0),
+    )
+    unit, size = next((u, s) for u, s in units if seconds >= s)
+    what = f"{runs:,} runs, " if runs is not None else ""
+    where = f" on {spread} cores" if spread > 1 else ""
+    err.print(
+        f"{what}{steps:.3g} integration steps: about {seconds / size:.3g} {unit} of work{where} at "
+        f"~{STEP_COST * 1e6:g} µs a step; {stop}",
+        highlight=False,
+    )
+
+
+class WorkProgress:
+    """Progress of a long job on standard error: a bar with an ETA on a terminal, else a line a minute.
+
+    Use as a context manager; call :meth:`update` with ``(done, total)``. Where standard error is
+    no terminal (a log file, CI), a bar would print nothing until the end, so a plain line is
+    printed at most every ``every`` seconds (and when the work is done): ``NAME: 120 of 3,500 runs
+    (3 %), 61 s, about 28 min left``. Nothing with ``quiet``.
+    """
+
+    def __init__(
+        self,
+        name: str,
+        unit: str,
+        quiet: bool,
+        *,
+        every: float = 60.0,
+        console: Console | None = None,
+        clock: Callable[[], float] | None = None,
+    ) -> None:
+        import time
+
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+        self.name, self.unit, self.quiet, self.every = name, unit, quiet, every
+        self.console = console or err
+        self.clock = clock or time.monotonic
+        self.terminal = self.console.is_terminal
+        self.bar = Progress(
+            TextColumn(f"[bold]{escape(name)}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn(escape(unit)),
+            TimeRemainingColumn(),
+            console=self.console,
+            disable=quiet or not self.terminal,
+        )
+        self.task = self.bar.add_task(name, total=None)
+        self.started: tuple[float, int] | None = None
+        self.last = -math.inf
+        self.completed = 0
+
+    def __enter__(self) -> WorkProgress:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.started is not None and self.terminal:
+            self.bar.stop()
+
+    def update(self, done: int, total: int) -> None:
+        """Record that ``done`` of ``total`` are finished (the first call starts the clock)."""
+        now = self.clock()
+        if self.started is None:
+            self.started = (now, done)
+            if self.terminal:
+                self.bar.start()
+        self.completed = done
+        if self.terminal:
+            self.bar.update(self.task, completed=done, total=total)
+            return
+        if self.quiet or (now - self.last < self.every and done < total):
+            return
+        self.last = now
+        elapsed = now - self.started[0]
+        rate = (done - self.started[1]) / elapsed if elapsed > 0 else 0.0
+        left = f", about {_duration((total - done) / rate)} left" if rate > 0 and done < total else ""
+        share = f" ({100 * done / total:.0f} %)" if total else ""
+        self.console.print(
+            f"{self.name}: {done:,} of {total:,} {self.unit}{share}, {_duration(elapsed)}{left}",
+            highlight=False,
+            markup=False,
+        )
+
+
+def _duration(seconds: float) -> str:
+    """``75`` → ``'75 s'``, ``4000`` → ``'67 min'``, ``90000`` → ``'25 h'``."""
+    if seconds < 100:
+        return f"{seconds:.0f} s"
+    if seconds < 6000:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.3g} h"
 
 
 def status(text: str, quiet: bool) -> Any:

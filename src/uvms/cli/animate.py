@@ -17,7 +17,7 @@ from typing import Annotated, TypeVar
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-from uvms.cli._common import Quiet, add_commands, err, fail
+from uvms.cli._common import Quiet, add_commands, check_target, err, fail
 
 T = TypeVar("T")
 
@@ -100,13 +100,14 @@ def animate(
         raise fail(f"--speed = {speed!r}: must be a finite number > 0")
     from uvms.io import is_spatial_run
 
+    target = output or run_dir / "animation.gif"
+    check_target(target, "--output")
     try:
         if is_spatial_run(run_dir):  # a run of `uvms compare --scenario spatial --out`: the 3-D views
             from uvms.plots.motion import motion_of_folder
             from uvms.plots.spatial import animate_motion
 
             motion = motion_of_folder(run_dir)
-            target = output or run_dir / "animation.gif"
             path = with_progress(
                 str(target),
                 quiet,
@@ -114,12 +115,15 @@ def animate(
             )
         else:
             path = with_progress(
-                str(output or run_dir / "animation.gif"),
+                str(target),
                 quiet,
                 lambda advance: render(run_dir, output, fps=fps, speed=speed, progress=advance),
             )
-    except (ValueError, OSError) as exc:
+    except ValueError as exc:
         raise fail(str(exc)) from None
+    except OSError as exc:  # the video's temporary file is the library's business: name the path given
+        reason = exc.strerror or str(exc)
+        raise fail(f"--output {target}: cannot write it: {reason}" if exc.filename else str(exc)) from None
     sys.stdout.write(f"{path}\n")
 
 

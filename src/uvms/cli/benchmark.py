@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import sys
-import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -19,12 +18,15 @@ from uvms.cli._common import (
     Interrupted,
     Quiet,
     UserError,
+    WorkProgress,
     add_commands,
+    announce_work,
     check_budget_setting,
+    check_run_memory,
+    cores,
     err,
     fail,
     show_table,
-    status,
     stdout,
     unique_labels,
     warn,
@@ -81,6 +83,19 @@ def build_spec(
         raise UserError(text) from None
 
 
+def _check_size(spec: BenchmarkSpec, quiet: bool) -> None:
+    """Refuse a benchmark whose tables would not fit the memory budget; say how long a long one takes."""
+    from uvms.benchmark.run import size
+
+    runs, steps = size(spec)
+    announce_work(
+        steps, quiet, runs=runs, spread=cores(), stop="Ctrl-C stops it (a benchmark keeps nothing of a part)"
+    )
+    check_run_memory(
+        runs, spec.duration, f"a benchmark of {runs:,} runs", "give fewer --seeds or --labels (or --quick)"
+    )
+
+
 def _check_tuned(tuned: Path | None, found: dict[str, Any], wanted: tuple[str, ...], quiet: bool) -> None:
     """Refuse ``--tuned`` that holds none of the labels to run; warn of those it does not hold."""
     if tuned is None:
@@ -125,28 +140,25 @@ def run(
     from uvms.report.leaderboard import LEADERBOARD_NAME, write_leaderboard
     from uvms.sweeps import SweepError
 
-    with Output(out, force, "uvms benchmark") as output:  # locked: one writer per folder
-        t0 = time.perf_counter()
-        with status("benchmark: starting (the first run compiles the kernels) ...", quiet) as spinner:
-
-            def progress(done: int, total: int) -> None:
-                if spinner is not None:
-                    spinner.update(f"benchmark: {done} of {total} runs, {time.perf_counter() - t0:.0f} s")
-
-            with output.abandon_empty():
-                try:
-                    result = run_benchmark(spec, progress)
-                except KeyboardInterrupt:
-                    raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
-                except (SweepError, ValueError) as exc:
-                    raise UserError(str(exc)) from None
-                folder = output.folder
-                assert folder is not None
-                text = json.dumps(result.document, indent=1, allow_nan=False) + "\n"
-                (folder / BENCHMARK_FILE).write_text(text, encoding="utf-8")
-                result.table.to_parquet(folder / RUNS_FILE, index=False)
-                write_leaderboard(result.document, folder / LEADERBOARD_NAME)
-                output.commit()
+    # Locked (one writer per folder); the bar shows from the first report.
+    with (
+        Output(out, force, "uvms benchmark") as output,
+        WorkProgress("benchmark", "runs", quiet) as bar,
+        output.abandon_empty(),
+    ):
+        try:
+            result = run_benchmark(spec, bar.update)
+        except KeyboardInterrupt:
+            raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
+        except (SweepError, ValueError) as exc:
+            raise UserError(str(exc)) from None
+        folder = output.folder
+        assert folder is not None
+        text = json.dumps(result.document, indent=1, allow_nan=False) + "\n"
+        (folder / BENCHMARK_FILE).write_text(text, encoding="utf-8")
+        result.table.to_parquet(folder / RUNS_FILE, index=False)
+        write_leaderboard(result.document, folder / LEADERBOARD_NAME)
+        output.commit()
     doc = result.document
     found = None if old is None else changes(old, doc)
     if as_json:
@@ -213,6 +225,7 @@ def benchmark(
 
     try:
         spec = build_spec(quick, labels, seeds, suite, tuned, quiet)
+        _check_size(spec, quiet)
         old = None
         if compare is not None:
             try:

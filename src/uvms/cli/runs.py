@@ -40,6 +40,7 @@ from uvms.cli._common import (
     UncertaintyModel,
     UserError,
     add_commands,
+    announce_work,
     err,
     fail,
     gain_warnings,
@@ -201,23 +202,9 @@ def write_figures(results: list[Result], folder: Path) -> list[Path]:
     return paths
 
 
-STEP_COST = 2e-6
-"""About what one closed-loop step costs on a laptop core [s] (benchmarks/closed_loop.py): for ETAs."""
-
-
 def _announce(scenario: Scenario, runs: int, quiet: bool) -> None:
     """Say how long the work will take, before it starts, when that is more than half a minute."""
-    steps = scenario.control_samples() * scenario.steps_per_control() * runs
-    seconds = steps * STEP_COST
-    if quiet or seconds < 30:
-        return
-    units = (("days", 86400.0), ("hours", 3600.0), ("minutes", 60.0), ("seconds", 1.0))
-    unit, size = next((u, s) for u, s in units if seconds >= s)
-    err.print(
-        f"{steps:.3g} integration steps: about {seconds / size:.3g} {unit} of work at "
-        f"~{STEP_COST * 1e6:g} µs a step; Ctrl-C stops it and keeps what is done",
-        highlight=False,
-    )
+    announce_work(scenario.control_samples() * scenario.steps_per_control() * runs, quiet)
 
 
 def _step_hint(scenario: Scenario) -> str:

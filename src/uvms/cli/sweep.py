@@ -29,6 +29,7 @@ from uvms.cli._common import (
     UncertaintyModel,
     UserError,
     add_commands,
+    check_run_memory,
     err,
     fail,
     given,
@@ -242,18 +243,12 @@ def sweep_notes(spec: SweepSpec) -> list[str]:
     return notes
 
 
-RUN_BYTES = 1024
-"""About what one run's row of the table takes in memory while the sweep merges it [bytes]."""
-
-
 def _check_size(values: dict[str, tuple[float, ...]], labels: int, seeds: int, duration: float) -> None:
     """Refuse a sweep whose tables would not fit the memory budget, before any run is made."""
-    from uvms.simulation.budget import check_memory
-
     runs = math.prod(len(v) for v in values.values()) * labels * max(seeds, 0)
-    trace = 8.0 * (duration + 2.0)  # the error-norm trace, one point a second
-    check_memory(
-        runs * (RUN_BYTES + 2 * trace),
+    check_run_memory(
+        runs,
+        duration,
         f"a sweep of {runs:,} runs",
         "give fewer --seeds, labels or grid values, or split it into several sweeps",
     )

@@ -11,7 +11,6 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.markup import escape
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
 from uvms.cli._common import (
@@ -26,8 +25,11 @@ from uvms.cli._common import (
     ScenarioFile,
     UncertaintyModel,
     UserError,
+    WorkProgress,
     add_commands,
+    announce_work,
     check_budget_setting,
+    cores,
     err,
     fail,
     given,
@@ -138,23 +140,14 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
     # in); without, the study locks and checks its folder itself.
     output = Output(out if force else None, force, "uvms tune")
     t0 = time.perf_counter()
-    bar = Progress(
-        TextColumn("[bold]tune"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("trials"),
-        TimeRemainingColumn(),
-        console=err,
-        disable=quiet,
-    )
-    task = bar.add_task("tune", total=spec.trials * len(spec.labels))
-    first: list[int] = []
+    _announce(spec, quiet)
+    bar = WorkProgress("tune", "trials", quiet)
+    reference = _reference_status(spec, quiet)
 
     def progress(done: int, total: int) -> None:
-        if not first:
-            first.append(done)
-            bar.start()
-        bar.update(task, completed=done, total=total)
+        if reference is not None:  # the budget's reference is measured: the trials begin
+            reference.stop()
+        bar.update(done, total)
 
     unmet: BudgetUnmet | None = None
     staged = False
@@ -164,11 +157,13 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
         staged = folder != out  # --force over a study: the new one is written beside it
         with output.abandon_empty():
             try:
-                result = run_tune(spec, folder, resume=resume, progress=progress, locked=force)
+                with bar:
+                    result = run_tune(spec, folder, resume=resume, progress=progress, locked=force)
             except BudgetUnmet as exc:
                 result, unmet = exc.result, exc
             finally:
-                bar.stop()
+                if reference is not None:
+                    reference.stop()
             write_pareto(folder)
         output.commit()
     except TuneError as exc:
@@ -176,12 +171,12 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
     except OSError as exc:
         raise UserError(f"{exc.filename or out}: {exc.strerror or exc}") from None
     except KeyboardInterrupt:
-        done = int(bar.tasks[0].completed)
+        done = bar.completed
         if staged:
             raise Interrupted(
                 f"interrupted; {out} is left as it was (--force replaces it only at the end)"
             ) from None
-        if not first or done <= first[0]:
+        if bar.started is None or done <= bar.started[1]:
             raise Interrupted(
                 f"interrupted before any new trial finished; resume with --resume --out {out}"
             ) from None
@@ -202,6 +197,37 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
         show_tables(result)
     if unmet is not None:
         raise UserError(str(unmet))
+
+
+def _announce(spec: TuneSpec, quiet: bool) -> None:
+    """Say how long a long study takes before it starts: its runs, its steps, the time (all cores)."""
+    per_label = spec.trials * spec.train_seeds + 2 * spec.test_seeds  # trials, then tuned and default
+    runs = len(spec.labels) * per_label + (spec.train_seeds if spec.budget.needs_reference() else 0)
+    scenario = spec.scenario
+    steps = runs * scenario.control_samples() * scenario.steps_per_control()
+    announce_work(
+        steps, quiet, runs=runs, spread=cores(), stop="Ctrl-C stops it and keeps the finished trials"
+    )
+
+
+def _reference_status(spec: TuneSpec, quiet: bool) -> Any:
+    """Say that the budget's reference runs (before the first trial), as a spinner or one line; or None.
+
+    Returns what to ``stop()`` when the trials begin (a spinner on a terminal), else None.
+    """
+    if quiet or not spec.budget.needs_reference():
+        return None
+    text = (
+        f"tune: measuring the budget, {spec.budget.reference} at its default gains on "
+        f"{spec.train_seeds} training seed{'s' if spec.train_seeds != 1 else ''} (the first run compiles "
+        "the kernels) ..."
+    )
+    if not err.is_terminal:
+        err.print(text, highlight=False, markup=False)
+        return None
+    spinner = err.status(escape(text), spinner="dots")
+    spinner.start()
+    return spinner
 
 
 def _plain(value: Any) -> Any:
