@@ -48,7 +48,14 @@ def _one_error(result) -> str:  # type: ignore[no-untyped-def]
         # before: ran K = 5 alone (the first --grid dropped)
         (["--grid", "K=1,2", "--grid", "K=5"], "--grid K=5: the field K is already given by --grid K=1,2"),
         # before: two identical runs, one per Γ
-        (["--Gamma", "1,5"], "the observer gain Γ is swept, but no label has an observer (labels csmc)"),
+        (
+            ["--Gamma", "1,5"],
+            "--Gamma 1,5: the observer gain Γ is swept, but no label has an observer (labels csmc)",
+        ),
+        (
+            ["--grid", "Gamma=2"],
+            "--grid Gamma=2: the observer gain Γ is swept, but no label has an observer (labels csmc)",
+        ),
     ],
 )
 def test_a_sweep_field_given_twice_or_to_no_effect_is_refused(args: list[str], expected: str) -> None:

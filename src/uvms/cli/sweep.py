@@ -98,8 +98,9 @@ def build_spec(
         config = to_dict(loaded)
         duration = duration if "duration" in given else loaded.scenario.duration
         noise_preset = noise if "noise" in given else None
+    given_as: dict[str, str] = {}
     try:
-        values = _grid_values(ranges, grid, "paper")
+        values = _grid_values(ranges, grid, "paper", given_as)
         _check_size(values, len(unique_labels(labels)), seeds, duration)
         if uncertainty_model is not None:
             from uvms.params import UNCERTAINTY_MODELS
@@ -122,22 +123,36 @@ def build_spec(
             config=config,
         )
     except ValueError as exc:
-        raise UserError(str(exc)) from None
+        raise UserError(_as_given(str(exc), given_as)) from None
+
+
+def _as_given(message: str, given_as: dict[str, str]) -> str:
+    """The specification's ``grid.FIELD = [values]: ...`` as the user gave it (``--Gamma 1,5: ...``)."""
+    for name, shown in given_as.items():
+        head = f"grid.{name} = "
+        if message.startswith(head) and ": " in message:
+            return f"{shown}:{message.split(':', 1)[1]}"
+    return message
 
 
 def _grid_values(
-    ranges: dict[str, str | None], grid: list[str], scenario: str
+    ranges: dict[str, str | None],
+    grid: list[str],
+    scenario: str,
+    given_as: dict[str, str] | None = None,
 ) -> dict[str, tuple[float, ...]]:
     """The swept fields' values from their options and ``--grid FIELD=...``.
 
-    A ``ValueError`` names the option, the value and the fields ``scenario`` (a sweep's kind) has.
+    A ``ValueError`` names the option, the value and the fields ``scenario`` (a sweep's kind) has;
+    a field given twice (its option and a ``--grid``, or two ``--grid``) is one. ``given_as``, if
+    given, is filled with how each field was given (``--K 1,2``, ``--grid K=1,2``).
     """
     from uvms.sweeps import parse_values
     from uvms.sweeps.spec import fields_for, unknown_field
 
     known = fields_for(scenario)
     values: dict[str, tuple[float, ...]] = {}
-    given_as: dict[str, str] = {}  # field → how it was given, to refuse a second giving of it
+    given_as = {} if given_as is None else given_as  # field → how it was given: refuse a second
 
     def add(name: str, shown: str, option: str, text: str) -> None:
         if name in given_as:
