@@ -323,3 +323,20 @@ def test_report_on_a_sweep_gives_advice_that_works(tmp_path: Path, monkeypatch: 
         result = runner.invoke(app, [*args, *extra])
         assert result.exit_code == 0, result.output
     assert (tmp_path / "out" / "report.html").is_file()
+
+
+def test_on_a_terminal_progress_is_a_bar_with_the_count_and_no_log_lines() -> None:
+    import io
+
+    from rich.console import Console
+
+    from uvms.cli._common import WorkProgress
+
+    out = io.StringIO()
+    console = Console(file=out, force_terminal=True, width=100)
+    with WorkProgress("tune", "trials", False, console=console) as bar:
+        bar.update(0, 10)
+        bar.update(7, 10)
+    text = out.getvalue()
+    assert "7/10" in text  # the bar's count (MofNCompleteColumn), redrawn in place
+    assert "tune: 7 of 10" not in text  # the log form is for standard error without a terminal
