@@ -340,3 +340,19 @@ def test_on_a_terminal_progress_is_a_bar_with_the_count_and_no_log_lines() -> No
     text = out.getvalue()
     assert "7/10" in text  # the bar's count (MofNCompleteColumn), redrawn in place
     assert "tune: 7 of 10" not in text  # the log form is for standard error without a terminal
+
+
+def test_a_long_sweep_says_its_runs_and_time_before_it_starts(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from uvms.cli.sweep import _announce, build_spec
+
+    monkeypatch.setattr("uvms.cli.sweep.cores", lambda: 2)
+    # The README's Fig. 5: 7 points x 3 labels x 10 seeds of 200 s at 1 ms, 2 us a step on 2 cores
+    _announce(
+        build_spec({"uncertainty": "0.2:0.8:7"}, [], "csmc,ntsmc,nftsmc+do", 10, 0, 200.0, "zero-mean"), False
+    )
+    text = " ".join(capsys.readouterr().err.split())
+    assert text.startswith("210 runs, 4.2e+07 integration steps: about 42 seconds of work on 2 cores"), text
+    _announce(build_spec({"uncertainty": "0.2"}, [], "csmc", 1, 0, 200.0, "zero-mean"), False)
+    assert capsys.readouterr().err == ""  # 0.4 s of work: nothing to say

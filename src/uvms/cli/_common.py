@@ -219,6 +219,9 @@ def warn(notes: Iterable[str], quiet: bool) -> None:
 STEP_COST = 2e-6
 """About what one closed-loop step costs on a laptop core [s] (benchmarks/closed_loop.py): for ETAs."""
 
+SPATIAL_STEP_COST = 7e-6
+"""The same for the spatial scenario [s]: 6.5-7 µs a step measured (docs/spatial.md, speed)."""
+
 
 def cores() -> int:
     """The cores this process may run on: what a batch of runs spreads over."""
@@ -252,13 +255,15 @@ def announce_work(
     runs: int | None = None,
     spread: int = 1,
     stop: str = "Ctrl-C stops it and keeps what is done",
+    step_cost: float = STEP_COST,
 ) -> None:
     """Say how long the work will take, before it starts, when that is more than half a minute.
 
     ``steps`` integration steps in all, ``runs`` runs (said when given), spread over ``spread``
-    cores; ``stop`` says what Ctrl-C keeps. The estimate is :data:`STEP_COST` a step.
+    cores; ``stop`` says what Ctrl-C keeps. The estimate is ``step_cost`` a step
+    (:data:`STEP_COST`, or :data:`SPATIAL_STEP_COST`).
     """
-    seconds = steps * STEP_COST / max(spread, 1)
+    seconds = steps * step_cost / max(spread, 1)
     if quiet or seconds < 30:
         return
     units = (
@@ -273,7 +278,7 @@ def announce_work(
     where = f" on {spread} cores" if spread > 1 else ""
     err.print(
         f"{what}{steps:.3g} integration steps: about {seconds / size:.3g} {unit} of work{where} at "
-        f"~{STEP_COST * 1e6:g} µs a step; {stop}",
+        f"~{step_cost * 1e6:g} µs a step; {stop}",
         highlight=False,
     )
 

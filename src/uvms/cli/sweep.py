@@ -19,6 +19,8 @@ from rich.table import Table
 
 from uvms.cli._common import (
     PAPER_LABELS,
+    SPATIAL_STEP_COST,
+    STEP_COST,
     AsJson,
     Duration,
     Interrupted,
@@ -29,7 +31,9 @@ from uvms.cli._common import (
     UncertaintyModel,
     UserError,
     add_commands,
+    announce_work,
     check_run_memory,
+    cores,
     err,
     fail,
     given,
@@ -256,6 +260,18 @@ def sweep_notes(spec: SweepSpec) -> list[str]:
                 f"{'its' if len(without) == 1 else 'their'} runs are the same at every value"
             )
     return notes
+
+
+def _announce(spec: SweepSpec, quiet: bool) -> None:
+    """Say how long a long sweep takes before it starts: its runs, steps and time on every core."""
+    spatial = spec.scenario == "spatial"
+    steps = 0
+    for point in spec.points():
+        scenario = spec.scenario_at(point)
+        steps += scenario.control_samples() * scenario.steps_per_control()
+    steps *= len(spec.labels) * spec.seeds
+    cost = SPATIAL_STEP_COST if spatial else STEP_COST
+    announce_work(steps, quiet, runs=spec.n_runs, spread=cores(), step_cost=cost)
 
 
 def _check_size(values: dict[str, tuple[float, ...]], labels: int, seeds: int, duration: float) -> None:
@@ -533,6 +549,7 @@ def sweep(
         except KeyboardInterrupt:  # while the library loads: run() takes it from here on
             raise Interrupted("interrupted before the sweep began; nothing was written") from None
         warn(sweep_notes(spec), quiet)
+        _announce(spec, quiet)
         run(
             spec,
             out_dir,
