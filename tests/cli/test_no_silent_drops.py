@@ -29,8 +29,8 @@ def _one_error(result) -> str:  # type: ignore[no-untyped-def]
     """The one ``error:`` line of a refused command (exit 1, no traceback, nothing on stdout)."""
     assert result.exit_code == 1, result.output
     assert "Traceback" not in result.output
-    lines = _lines(result.output)
-    assert len(lines) == 1, lines
+    lines = [line for line in _lines(result.output) if not line.startswith("warning: NFTSMC gamma")]
+    assert len(lines) == 1, lines  # (beside the default gains' one documented warning)
     assert lines[0].startswith("error: ")
     return " ".join(lines[0].split())
 
@@ -138,12 +138,14 @@ def test_release_says_when_the_step_moves_the_log_period_and_the_end() -> None:
     result = runner.invoke(app, ["release", "--dt", "0.3", "--duration", "1", "--json"])
     assert result.exit_code == 0, result.output
     assert json.loads(result.stdout)["duration_s"] == pytest.approx(0.9)  # the end the warning names
-    warnings = [line for line in _lines(result.stderr) if line.startswith("warning:")]
+    warnings = " ".join(result.stderr.split()).split("warning: ")  # folded to the terminal's width
     assert warnings == [
-        "warning: the log period is 0.3 s, not 0.01 s: the nearest whole number of --dt steps",
-        "warning: the run ends at 0.9 s, not 1 s: the nearest whole number of --dt = 0.3 s steps (give "
+        "",
+        "the log period is 0.3 s, not 0.01 s: the nearest whole number of --dt steps ",
+        "the run ends at 0.9 s, not 1 s: the nearest whole number of --dt = 0.3 s steps (give "
         "a duration that is a multiple of it)",
     ]
+    assert all(len(line) <= 80 for line in result.stderr.splitlines())
     quiet = runner.invoke(app, ["release", "--dt", "0.002", "--duration", "1", "--json"])
     assert quiet.exit_code == 0, quiet.output
     assert quiet.stderr == ""  # 0.01 s and 1 s are whole numbers of 2 ms steps: nothing to say
@@ -169,10 +171,10 @@ def test_simulate_says_the_moved_log_period_before_it_runs(monkeypatch: pytest.M
     monkeypatch.setenv("UVMS_MEMORY_BUDGET", "1KiB")  # refused once the log is sized: nothing runs
     result = runner.invoke(app, ["simulate", "--dt", "0.003", "--duration", "1"])
     assert result.exit_code == 1
-    lines = _lines(result.stderr)
-    assert lines[0].startswith("warning: the log period is 0.009 s, not 0.01 s")
-    assert lines[1].startswith("warning: the run ends at 0.999 s, not 1 s")
-    assert "memory budget" in lines[-1]
+    text = " ".join(result.stderr.split())
+    assert text.startswith("warning: the log period is 0.009 s, not 0.01 s"), text
+    assert "warning: the run ends at 0.999 s, not 1 s" in text
+    assert text.index("warning: the run ends") < text.index("error: ") < text.index("memory budget")
 
 
 def _tuned_study(folder: Path) -> Path:
@@ -201,10 +203,10 @@ def test_tuned_gains_of_some_of_the_labels_say_which_run_at_defaults_only(
     study = _tuned_study(tmp_path / "study")
     spec = build_spec(True, "csmc,ntsmc,nftsmc+do", None, None, study)
     assert spec.tuned_labels() == ("csmc",)
-    assert capsys.readouterr().err.splitlines() == [
+    assert " ".join(capsys.readouterr().err.split()) == (
         f"warning: --tuned {study} holds no tuned gains of ntsmc, nftsmc+do: they run at the default "
         "gains only"
-    ]
+    )
     build_spec(True, "csmc", None, None, study)
     assert capsys.readouterr().err == ""
 
@@ -298,11 +300,11 @@ def test_an_animation_path_that_cannot_be_written_is_named_as_given(tmp_path: Pa
     (tmp_path / "a-file").write_text("")
     run = tmp_path / "no-run"  # refused before the run is read
     target = tmp_path / "a-file" / "sub" / "video.gif"
-    line = _one_error(runner.invoke(app, ["animate", str(run), "--output", str(target)]))
+    line = _one_error(runner.invoke(app, ["animate", str(run), "--out", str(target)]))
     # before: "[Errno 17] File exists: ..." or the library's temporary ".video.x1y2.tmp.gif"
-    assert line == f"error: --output {target}: {tmp_path / 'a-file'} is a file, not a directory"
-    line = _one_error(runner.invoke(app, ["animate", str(run), "--output", str(tmp_path)]))
-    assert line == f"error: --output {tmp_path}: is a directory; give a file's path"
+    assert line == f"error: --out {target}: {tmp_path / 'a-file'} is a file, not a directory"
+    line = _one_error(runner.invoke(app, ["animate", str(run), "--out", str(tmp_path)]))
+    assert line == f"error: --out {tmp_path}: is a directory; give a file's path"
 
 
 @pytest.mark.slow

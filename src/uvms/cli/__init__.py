@@ -12,7 +12,8 @@ One module per command group, each with a ``register(app)`` that adds its comman
 - :mod:`uvms.cli.scenario`: ``scenario show|new``;
 - :mod:`uvms.cli.model`: ``model list|show|new|plot|animate|view``;
 - :mod:`uvms.cli.report`: ``report``;
-- :mod:`uvms.cli.animate`: ``animate``.
+- :mod:`uvms.cli.animate`: ``animate``;
+- :mod:`uvms.cli.replay`: ``replay``.
 
 What they share (the consoles, :func:`~uvms.cli._common.fail`, the error type, the common options)
 is in :mod:`uvms.cli._common`. The modules import only typer and rich at the top, so ``uvms --help``
@@ -21,9 +22,11 @@ starts at once; each command imports the library it calls when it runs.
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import typer
 
-from uvms.cli import animate, benchmark, model, report, runs, scenario, sweep, tune
+from uvms.cli import animate, benchmark, model, replay, report, runs, scenario, sweep, tune
 
 __all__ = ["app", "main"]
 
@@ -36,12 +39,28 @@ app = typer.Typer(
 )
 
 
+def _show_version(value: bool) -> None:
+    """Print ``uvms VERSION`` and stop (from the installed package's metadata: no library import)."""
+    if value:
+        from importlib.metadata import version
+
+        typer.echo(f"uvms {version('uvms')}")
+        raise typer.Exit
+
+
 @app.callback()
-def _main() -> None:
+def _main(
+    show_version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_show_version, is_eager=True, help="Print the version of uvms and exit."
+        ),
+    ] = False,
+) -> None:
     """Simulate underwater vehicle-manipulator systems and their robust controllers."""
 
 
-for _group in (runs, sweep, tune, benchmark, scenario, model, report, animate):
+for _group in (runs, sweep, tune, benchmark, scenario, model, report, animate, replay):
     _group.register(app)
 
 

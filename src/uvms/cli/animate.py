@@ -59,17 +59,19 @@ def animate(
             help="A run directory: `uvms simulate --out DIR`, or a folder of `uvms compare --out`."
         ),
     ],
-    output: Annotated[
+    out: Annotated[
         Path | None,
         typer.Option(
-            "--output",
+            "--out",
             "-o",
             help="The video to write: .gif, or .mp4 (needs ffmpeg).",
             show_default="RUN_DIR/animation.gif",
         ),
     ] = None,
+    old_output: Annotated[Path | None, typer.Option("--output", hidden=True)] = None,  # the old spelling
     fps: Annotated[int, typer.Option(help="Frames per second of video.")] = 20,
     speed: Annotated[float, typer.Option(help="Simulated seconds per second of video.")] = 10.0,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite the video if it exists.")] = False,
     quiet: Quiet = False,
 ) -> None:
     """Animate a run: the vehicle and arm following the path (the paper's Fig. 4 in motion).
@@ -86,7 +88,7 @@ def animate(
     --------
         uvms simulate --out out/run && uvms animate out/run
 
-        uvms animate out/run --speed 20 --fps 10 --output out/run-fast.gif
+        uvms animate out/run --speed 20 --fps 10 --out out/run-fast.gif
 
         uvms compare --out out && uvms animate out/csmc -o out/csmc.mp4
 
@@ -98,10 +100,15 @@ def animate(
         raise fail(f"--fps = {fps!r}: must be a whole number >= 1")
     if not (math.isfinite(speed) and speed > 0):
         raise fail(f"--speed = {speed!r}: must be a finite number > 0")
+    if out is not None and old_output is not None:
+        raise fail("--output is the old spelling of --out: give one of them")
+    output = out or old_output
+    target = output or run_dir / "animation.gif"
+    check_target(target, "--out")
+    if target.exists() and not force:
+        raise fail(f"--out {target}: exists; give --force to overwrite it")
     from uvms.io import is_spatial_run
 
-    target = output or run_dir / "animation.gif"
-    check_target(target, "--output")
     try:
         if is_spatial_run(run_dir):  # a run of `uvms compare --scenario spatial --out`: the 3-D views
             from uvms.plots.motion import motion_of_folder
@@ -123,7 +130,7 @@ def animate(
         raise fail(str(exc)) from None
     except OSError as exc:  # the video's temporary file is the library's business: name the path given
         reason = exc.strerror or str(exc)
-        raise fail(f"--output {target}: cannot write it: {reason}" if exc.filename else str(exc)) from None
+        raise fail(f"--out {target}: cannot write it: {reason}" if exc.filename else str(exc)) from None
     sys.stdout.write(f"{path}\n")
 
 

@@ -168,8 +168,12 @@ def template() -> str:
     return header + to_toml(default_config(), annotate=True)
 
 
-def spatial_template() -> str:
-    """The annotated template that ``uvms scenario new --spatial`` writes: :func:`uvms.scenario.spatial`."""
+def spatial_template(model: str | None = None) -> str:
+    """The annotated template that ``uvms scenario new --spatial`` writes: :func:`uvms.scenario.spatial`.
+
+    ``model``: the ``[scenario] model`` to write instead of the default preset (a preset name or a
+    model file's path, relative to the scenario file's folder).
+    """
     header = (
         "# A uvms spatial scenario file: every field of a spatial run except the controller choice and\n"
         "# the seed. It is spatial because [scenario] has a model key: a preset (uvms model list) or a\n"
@@ -179,7 +183,10 @@ def spatial_template() -> str:
         "# `uvms compare --scenario FILE` (options given on the command line override the file).\n"
         "# Reference: docs/scenario-files.md and docs/spatial.md.\n"
     )
-    return header + to_toml(default_spatial_config(), annotate=True)
+    config = default_spatial_config()
+    if model is not None:
+        config = dataclasses.replace(config, scenario=dataclasses.replace(config.scenario, model=model))
+    return header + to_toml(config, annotate=True)
 
 
 def _cell(text: str) -> str:
@@ -198,7 +205,9 @@ def field_table(config: Config | None = None, kind: str = "planar") -> str:
     docs = field_docs(kind)
     examples = optional_examples(kind)
     lines: list[str] = []
-    for table in file_tables(kind):
+    tables = file_tables(kind)
+    listed = {tuple(table.path) for table in tables}
+    for table in tables:
         value: Any = data
         for part in table.path:
             value = value[part]
@@ -216,7 +225,7 @@ def field_table(config: Config | None = None, kind: str = "planar") -> str:
             shown = "(absent)" if default is None else fields.format_value(default)
             lines.append(f"| `{key}` | `{shown}` | {_cell(docs.get((*table.path, key), ''))} |")
         for key, sub in value.items():
-            if isinstance(sub, Mapping):  # a table of numbers (a trajectory's parameters)
+            if isinstance(sub, Mapping) and (*table.path, key) not in listed:  # a table of numbers (a path's)
                 lines += ["", f"### `[{name}.{key}]`", "", docs.get((*table.path, key), ""), ""]
                 lines += ["| key | default | meaning, unit, source |", "|---|---|---|"]
                 for k, v in (sub or examples.get((*table.path, key), {})).items():  # or the optional ones
