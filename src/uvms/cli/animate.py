@@ -17,7 +17,7 @@ from typing import Annotated, TypeVar
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-from uvms.cli._common import Quiet, add_commands, err, fail
+from uvms.cli._common import Quiet, add_commands, check_target, err, fail
 
 T = TypeVar("T")
 
@@ -104,6 +104,7 @@ def animate(
         raise fail("--output is the old spelling of --out: give one of them")
     output = out or old_output
     target = output or run_dir / "animation.gif"
+    check_target(target, "--out")
     if target.exists() and not force:
         raise fail(f"--out {target}: exists; give --force to overwrite it")
     from uvms.io import is_spatial_run
@@ -125,8 +126,11 @@ def animate(
                 quiet,
                 lambda advance: render(run_dir, output, fps=fps, speed=speed, progress=advance),
             )
-    except (ValueError, OSError) as exc:
+    except ValueError as exc:
         raise fail(str(exc)) from None
+    except OSError as exc:  # the video's temporary file is the library's business: name the path given
+        reason = exc.strerror or str(exc)
+        raise fail(f"--out {target}: cannot write it: {reason}" if exc.filename else str(exc)) from None
     sys.stdout.write(f"{path}\n")
 
 

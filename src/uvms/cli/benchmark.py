@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import sys
-import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -19,14 +18,19 @@ from uvms.cli._common import (
     Interrupted,
     Quiet,
     UserError,
+    WorkProgress,
     add_commands,
+    announce_work,
+    check_budget_setting,
+    check_run_memory,
+    cores,
     err,
     fail,
     new_table,
     show_table,
-    status,
     stdout,
     unique_labels,
+    warn,
 )
 from uvms.cli._output import Output
 
@@ -38,7 +42,12 @@ RUNS_FILE = "runs.parquet"
 
 
 def build_spec(
-    quick: bool, labels: str | None, seeds: int | None, suite: str | None, tuned: Path | None
+    quick: bool,
+    labels: str | None,
+    seeds: int | None,
+    suite: str | None,
+    tuned: Path | None,
+    quiet: bool = False,
 ) -> BenchmarkSpec:
     """The benchmark's specification from the options, every one checked; a ``UserError`` if not."""
     from uvms.benchmark import FULL, QUICK, VERSION, BenchmarkSpec, read_tuned, registered_labels
@@ -54,8 +63,10 @@ def build_spec(
         wanted = tuple(registered_labels() if labels is None else unique_labels(labels))
     except typer.BadParameter as exc:
         raise UserError(f"--labels: {exc.message}") from None
+    check_budget_setting()
     try:
         found = {} if tuned is None else read_tuned(tuned)
+        _check_tuned(tuned, found, wanted, quiet)
         return BenchmarkSpec(
             suite_version=VERSION if suite is None else suite,
             labels=wanted,
@@ -71,6 +82,39 @@ def build_spec(
             if text.startswith(f"{name}"):
                 text = f"--{'suite' if name == 'suite_version' else name}{text[len(name) :]}"
         raise UserError(text) from None
+
+
+def _check_size(spec: BenchmarkSpec, quiet: bool) -> None:
+    """Refuse a benchmark whose tables would not fit the memory budget; say how long a long one takes."""
+    from uvms.benchmark.run import size
+
+    runs, steps = size(spec)
+    announce_work(
+        steps, quiet, runs=runs, spread=cores(), stop="Ctrl-C stops it (a benchmark keeps nothing of a part)"
+    )
+    check_run_memory(
+        runs, spec.duration, f"a benchmark of {runs:,} runs", "give fewer --seeds or --labels (or --quick)"
+    )
+
+
+def _check_tuned(tuned: Path | None, found: dict[str, Any], wanted: tuple[str, ...], quiet: bool) -> None:
+    """Refuse ``--tuned`` that holds none of the labels to run; warn of those it does not hold."""
+    if tuned is None:
+        return
+    missing = [label for label in wanted if label not in found]
+    if len(missing) == len(wanted):
+        raise UserError(
+            f"--tuned {tuned}: holds tuned gains of {', '.join(found) or 'no label'}, none of the labels "
+            f"to run ({', '.join(wanted)}); give --labels among them, or another study"
+        )
+    if missing:
+        warn(
+            [
+                f"--tuned {tuned} holds no tuned gains of {', '.join(missing)}: "
+                f"{'it runs' if len(missing) == 1 else 'they run'} at the default gains only"
+            ],
+            quiet,
+        )
 
 
 def _row_table(rows: list[dict[str, Any]], title: str) -> Table:
@@ -97,28 +141,25 @@ def run(
     from uvms.report.leaderboard import LEADERBOARD_NAME, write_leaderboard
     from uvms.sweeps import SweepError
 
-    with Output(out, force, "uvms benchmark") as output:  # locked: one writer per folder
-        t0 = time.perf_counter()
-        with status("benchmark: starting (the first run compiles the kernels) ...", quiet) as spinner:
-
-            def progress(done: int, total: int) -> None:
-                if spinner is not None:
-                    spinner.update(f"benchmark: {done} of {total} runs, {time.perf_counter() - t0:.0f} s")
-
-            with output.abandon_empty():
-                try:
-                    result = run_benchmark(spec, progress)
-                except KeyboardInterrupt:
-                    raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
-                except (SweepError, ValueError) as exc:
-                    raise UserError(str(exc)) from None
-                folder = output.folder
-                assert folder is not None
-                text = json.dumps(result.document, indent=1, allow_nan=False) + "\n"
-                (folder / BENCHMARK_FILE).write_text(text, encoding="utf-8")
-                result.table.to_parquet(folder / RUNS_FILE, index=False)
-                write_leaderboard(result.document, folder / LEADERBOARD_NAME)
-                output.commit()
+    # Locked (one writer per folder); the bar shows from the first report.
+    with (
+        Output(out, force, "uvms benchmark") as output,
+        WorkProgress("benchmark", "runs", quiet) as bar,
+        output.abandon_empty(),
+    ):
+        try:
+            result = run_benchmark(spec, bar.update)
+        except KeyboardInterrupt:
+            raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
+        except (SweepError, ValueError) as exc:
+            raise UserError(str(exc)) from None
+        folder = output.folder
+        assert folder is not None
+        text = json.dumps(result.document, indent=1, allow_nan=False) + "\n"
+        (folder / BENCHMARK_FILE).write_text(text, encoding="utf-8")
+        result.table.to_parquet(folder / RUNS_FILE, index=False)
+        write_leaderboard(result.document, folder / LEADERBOARD_NAME)
+        output.commit()
     doc = result.document
     found = None if old is None else changes(old, doc)
     if as_json:
@@ -184,7 +225,8 @@ def benchmark(
     from uvms.benchmark import load
 
     try:
-        spec = build_spec(quick, labels, seeds, suite, tuned)
+        spec = build_spec(quick, labels, seeds, suite, tuned, quiet)
+        _check_size(spec, quiet)
         old = None
         if compare is not None:
             try:

@@ -19,6 +19,8 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from uvms.cli._common import (
     PAPER_LABELS_TEXT,
     PLANAR_MODEL,
+    SPATIAL_STEP_COST,
+    STEP_COST,
     AsJson,
     Duration,
     Interrupted,
@@ -30,12 +32,16 @@ from uvms.cli._common import (
     UncertaintyModel,
     UserError,
     add_commands,
+    announce_work,
+    check_run_memory,
+    cores,
     err,
     fail,
     given,
     new_table,
     show_table,
     unique_labels,
+    warn,
 )
 from uvms.cli._settings import SWEEP
 
@@ -98,8 +104,9 @@ def build_spec(
         config = to_dict(loaded)
         duration = duration if "duration" in given else loaded.scenario.duration
         noise_preset = noise if "noise" in given else None
+    given_as: dict[str, str] = {}
     try:
-        values = _grid_values(ranges, grid, "paper")
+        values = _grid_values(ranges, grid, "paper", given_as)
         _check_size(values, len(unique_labels(labels)), seeds, duration)
         if uncertainty_model is not None:
             from uvms.params import UNCERTAINTY_MODELS
@@ -122,34 +129,59 @@ def build_spec(
             config=config,
         )
     except ValueError as exc:
-        raise UserError(str(exc)) from None
+        raise UserError(_as_given(str(exc), given_as)) from None
+
+
+def _as_given(message: str, given_as: dict[str, str]) -> str:
+    """The specification's ``grid.FIELD = [values]: ...`` as the user gave it (``--Gamma 1,5: ...``)."""
+    for name, shown in given_as.items():
+        head = f"grid.{name} = "
+        if message.startswith(head) and ": " in message:
+            return f"{shown}:{message.split(':', 1)[1]}"
+    return message
 
 
 def _grid_values(
-    ranges: dict[str, str | None], grid: list[str], scenario: str
+    ranges: dict[str, str | None],
+    grid: list[str],
+    scenario: str,
+    given_as: dict[str, str] | None = None,
 ) -> dict[str, tuple[float, ...]]:
     """The swept fields' values from their options and ``--grid FIELD=...``.
 
-    A ``ValueError`` names the option, the value and the fields ``scenario`` (a sweep's kind) has.
+    A ``ValueError`` names the option, the value and the fields ``scenario`` (a sweep's kind) has;
+    a field given twice (its option and a ``--grid``, or two ``--grid``) is one. ``given_as``, if
+    given, is filled with how each field was given (``--K 1,2``, ``--grid K=1,2``).
     """
     from uvms.sweeps import parse_values
     from uvms.sweeps.spec import fields_for, unknown_field
 
     known = fields_for(scenario)
     values: dict[str, tuple[float, ...]] = {}
+    given_as = {} if given_as is None else given_as  # field → how it was given: refuse a second
+
+    def add(name: str, shown: str, option: str, text: str) -> None:
+        if name in given_as:
+            raise ValueError(
+                f"{shown}: the field {name} is already given by {given_as[name]}; give each field "
+                "once (its option or one --grid FIELD=...)"
+            )
+        given_as[name] = shown
+        values[name] = parse_values(option, text)
+
     for name, text in ranges.items():
         if text is not None:
             option = f"--{name.replace('_', '-')}"
             if name not in known:
                 raise ValueError(f"{option} {text}: {unknown_field(name, text, scenario)}")
-            values[name] = parse_values(option, text)
+            add(name, f"{option} {text}", option, text)
     for item in grid:
         name, sep, text = item.partition("=")
         if not sep:
             raise ValueError(f"--grid {item!r}: give FIELD=A:B:N; fields: {', '.join(known)}")
         if name not in known:
             raise ValueError(f"--grid {item!r}: {unknown_field(name, text, scenario)}")
-        values[name] = parse_values(f"--grid {name}", text)
+        add(name, f"--grid {item}", f"--grid {name}", text)
     if not values:
         values["uncertainty"] = (0.2,)
     return values
@@ -212,18 +244,44 @@ def _spatial_spec(
         raise UserError(str(exc)) from None
 
 
-RUN_BYTES = 1024
-"""About what one run's row of the table takes in memory while the sweep merges it [bytes]."""
+def sweep_notes(spec: SweepSpec) -> list[str]:
+    """What the sweep will do that the options may not lead one to expect, one line each, before work.
+
+    Today: a swept observer gain (Γ) on labels without an observer, whose runs are then the same at
+    every value (a sweep where no label has one is refused by :class:`~uvms.sweeps.SweepSpec`).
+    """
+    from uvms.simulation.closed_loop import parse_label
+
+    notes = []
+    if "Gamma" in spec.grid:
+        without = [label for label in spec.labels if parse_label(label)[1] == "none"]
+        if without:
+            notes.append(
+                f"the observer gain Gamma is swept, but {', '.join(without)} "
+                f"{'has' if len(without) == 1 else 'have'} no observer: "
+                f"{'its' if len(without) == 1 else 'their'} runs are the same at every value"
+            )
+    return notes
+
+
+def _announce(spec: SweepSpec, quiet: bool) -> None:
+    """Say how long a long sweep takes before it starts: its runs, steps and time on every core."""
+    spatial = spec.scenario == "spatial"
+    steps = 0
+    for point in spec.points():
+        scenario = spec.scenario_at(point)
+        steps += scenario.control_samples() * scenario.steps_per_control()
+    steps *= len(spec.labels) * spec.seeds
+    cost = SPATIAL_STEP_COST if spatial else STEP_COST
+    announce_work(steps, quiet, runs=spec.n_runs, spread=cores(), step_cost=cost)
 
 
 def _check_size(values: dict[str, tuple[float, ...]], labels: int, seeds: int, duration: float) -> None:
     """Refuse a sweep whose tables would not fit the memory budget, before any run is made."""
-    from uvms.simulation.budget import check_memory
-
     runs = math.prod(len(v) for v in values.values()) * labels * max(seeds, 0)
-    trace = 8.0 * (duration + 2.0)  # the error-norm trace, one point a second
-    check_memory(
-        runs * (RUN_BYTES + 2 * trace),
+    check_run_memory(
+        runs,
+        duration,
         f"a sweep of {runs:,} runs",
         "give fewer --seeds, labels or grid values, or split it into several sweeps",
     )
@@ -515,6 +573,8 @@ def sweep(
             )
         except KeyboardInterrupt:  # while the library loads: run() takes it from here on
             raise Interrupted("interrupted before the sweep began; nothing was written") from None
+        warn(sweep_notes(spec), quiet)
+        _announce(spec, quiet)
         run(
             spec,
             out_dir,
