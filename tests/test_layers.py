@@ -28,7 +28,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     # controller owns its gain rows, so it sits with them, below the simulation that fills it
     ("controllers", "observers", "scenario", "analysis", "metrics"),
     ("simulation",),
-    ("sweeps", "comparison", "tune", "benchmark"),
+    ("sweeps", "comparison", "tune", "benchmark", "identify"),
     ("io",),
     ("plots", "report"),
     ("config",),
