@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ import pytest
 from tests.identify.helpers import SETTINGS, small_model, space, synthetic_log
 from uvms.identify import Parameter, ParameterError, SpecSpace, identify
 from uvms.models import ModelError
+from uvms.simulation.prescribed import JointSpeedWarning
 
 TRUE = {"bodies.vehicle.cob[0]": 0.01, "bodies.vehicle.linear_damping[4]": 0.6}
 PARAMS = [
@@ -143,3 +145,18 @@ def test_pool_and_single_process_agree() -> None:
     two = identify(space(), PARAMS, data[:2], settings=SETTINGS, workers=2, max_nfev=3)
     assert one.fitted == two.fitted
     assert math.isclose(one.cost, two.cost, rel_tol=0, abs_tol=0)
+
+
+def test_joints_faster_than_rated_are_warned_once_per_fit() -> None:
+    """The link swings at up to ~1 rad/s: rated at 0.1 rad/s, one warning names the logs and the worst."""
+    spec = small_model()
+    link = spec.body("link")
+    assert link.joint is not None
+    rated = SpecSpace(
+        replace(spec, bodies=(spec.bodies[0], replace(link, joint=replace(link.joint, velocity=0.1))))
+    )
+    with pytest.warns(
+        JointSpeedWarning, match=r"^3 of 3 logs move a joint faster than its rated speed"
+    ) as caught:
+        identify(rated, PARAMS, logs(), settings=SETTINGS, workers=1, max_nfev=1)
+    assert len(caught) == 1

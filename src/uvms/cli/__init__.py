@@ -9,6 +9,7 @@ One module per command group, each with a ``register(app)`` that adds its comman
 - :mod:`uvms.cli.sweep`: ``sweep``, ``plot``;
 - :mod:`uvms.cli.tune`: ``tune``;
 - :mod:`uvms.cli.benchmark`: ``benchmark``;
+- :mod:`uvms.cli.identify`: ``identify``;
 - :mod:`uvms.cli.scenario`: ``scenario show|new``;
 - :mod:`uvms.cli.model`: ``model list|show|new|plot|animate|view``;
 - :mod:`uvms.cli.report`: ``report``;
@@ -23,7 +24,7 @@ from __future__ import annotations
 
 import typer
 
-from uvms.cli import animate, benchmark, model, report, runs, scenario, sweep, tune
+from uvms.cli import animate, benchmark, identify, model, report, runs, scenario, sweep, tune
 
 __all__ = ["app", "main"]
 
@@ -41,7 +42,7 @@ def _main() -> None:
     """Simulate underwater vehicle-manipulator systems and their robust controllers."""
 
 
-for _group in (runs, sweep, tune, benchmark, scenario, model, report, animate):
+for _group in (runs, sweep, tune, benchmark, identify, scenario, model, report, animate):
     _group.register(app)
 
 

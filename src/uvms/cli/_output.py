@@ -42,6 +42,7 @@ RESULT_FILES = (
     "study.json",
     "tune.json",
     "benchmark.json",
+    "identify.json",
 )
 """Files that make a folder hold results (also in its sub-folders, one per run of a comparison)."""
 

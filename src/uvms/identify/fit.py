@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import os
 import time
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
@@ -35,6 +36,7 @@ import numpy.typing as npt
 from uvms.identify.logs import AttitudeLog
 from uvms.identify.parameters import Parameter, ParameterError, ParameterSpace
 from uvms.identify.residuals import LogErrors, LogRun, ReplaySettings, errors, run_log
+from uvms.simulation.prescribed import JointSpeedWarning
 
 __all__ = ["FD_STEP", "Identification", "check_split", "identify"]
 
@@ -74,12 +76,18 @@ _WORKER: dict[str, Any] = {}
 
 
 def _init(space: ParameterSpace, logs: Sequence[AttitudeLog], settings: ReplaySettings) -> None:
+    _WORKER.clear()
     _WORKER.update(space=space, logs=list(logs), settings=settings)
 
 
 def _task(values: Mapping[str, float], index: int) -> LogRun:
-    spec = _WORKER["space"].build(values)
-    return run_log(spec, _WORKER["logs"][index], _WORKER["settings"])
+    key = tuple(sorted(values.items()))
+    built: dict[tuple[tuple[str, float], ...], Any] = _WORKER.setdefault("built", {})
+    if key not in built:  # one build per parameter set, not per log
+        if len(built) > 16:
+            built.clear()
+        built[key] = _WORKER["space"].build(values)
+    return run_log(built[key], _WORKER["logs"][index], _WORKER["settings"])
 
 
 class _Evaluator:
@@ -239,6 +247,21 @@ def summary(result: Identification) -> dict[str, float | int | None]:
     }
 
 
+def _warn_speeds(runs: Sequence[LogRun]) -> None:
+    """One warning for every log whose joints exceed their rated speed (replayed as given)."""
+    fast = [
+        (r.max_speed_ratio, r.name) for r in runs if r.max_speed_ratio is not None and r.max_speed_ratio > 1
+    ]
+    if fast:
+        worst, name = max(fast)
+        warnings.warn(
+            f"{len(fast)} of {len(runs)} logs move a joint faster than its rated speed, up to {worst:.2f}x "
+            f"({name}); replayed as given (the plant does not limit joint speeds)",
+            JointSpeedWarning,
+            stacklevel=3,
+        )
+
+
 # --- the fit -----------------------------------------------------------------------------------
 
 
@@ -362,6 +385,7 @@ def identify(
         start_runs = ev.runs([values(u_start)])[0]
         cache[u_start.tobytes()] = np.concatenate([r.residual(settings) for r in start_runs])
         r_start = cache[u_start.tobytes()]
+        _warn_speeds(start_runs)
         starts = [u_start]
         rng = np.random.default_rng(seed)
         starts += [rng.uniform(0.0, 1.0, n) for _ in range(restarts)]

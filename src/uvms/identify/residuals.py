@@ -13,6 +13,7 @@ A run that diverges keeps what it computed; the rest of its samples get :data:`D
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Literal
 
@@ -22,7 +23,7 @@ import numpy.typing as npt
 from uvms.errors import SimulationDiverged
 from uvms.identify.logs import AttitudeLog, static_window
 from uvms.models import ModelSpec
-from uvms.simulation.prescribed import ReplayResult, initial_pose, replay
+from uvms.simulation.prescribed import JointSpeedWarning, ReplayResult, initial_pose, replay
 
 __all__ = ["DIVERGED_RESIDUAL", "LogErrors", "LogRun", "ReplaySettings", "errors", "run_log"]
 
@@ -81,6 +82,8 @@ class LogRun:
     roll_measured: Array
     pitch_measured: Array
     status: str
+    max_speed_ratio: float | None = None
+    """The largest ``|q̇_j| / velocity_j`` of the replayed joints (None: none rated)."""
 
     def residual(self, settings: ReplaySettings) -> Array:
         """``[w_θ (θ − θ_meas); w_φ (φ − φ_meas)]`` [deg × weight], scaled as ``settings.weighting`` says."""
@@ -117,10 +120,12 @@ def run_log(spec: ModelSpec, log: AttitudeLog, settings: ReplaySettings) -> LogR
     q0 = initial_pose(spec, rpy_deg=rpy)
     status = "completed"
     try:
-        result = replay(
-            spec, log.trajectory, t_start=float(t[0]), t_end=float(t[-1]), dt=settings.dt,
-            settle=settings.settle, hold=settings.hold, q0=q0,
-        )  # fmt: skip
+        with warnings.catch_warnings():  # the log's speed is reported once, by identify()
+            warnings.simplefilter("ignore", JointSpeedWarning)
+            result = replay(
+                spec, log.trajectory, t_start=float(t[0]), t_end=float(t[-1]), dt=settings.dt,
+                settle=settings.settle, hold=settings.hold, q0=q0,
+            )  # fmt: skip
     except SimulationDiverged as exc:
         result = exc.result
         status = "diverged"
@@ -129,7 +134,7 @@ def run_log(spec: ModelSpec, log: AttitudeLog, settings: ReplaySettings) -> LogR
         status = "diverged"
         roll[reached:] = roll_m[reached:] + DIVERGED_RESIDUAL
         pitch[reached:] = pitch_m[reached:] + DIVERGED_RESIDUAL
-    return LogRun(log.name, t, roll, pitch, roll_m, pitch_m, status)
+    return LogRun(log.name, t, roll, pitch, roll_m, pitch_m, status, result.max_speed_ratio)
 
 
 @dataclass(frozen=True)
