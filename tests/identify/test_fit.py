@@ -160,3 +160,23 @@ def test_joints_faster_than_rated_are_warned_once_per_fit() -> None:
     ) as caught:
         identify(rated, PARAMS, logs(), settings=SETTINGS, workers=1, max_nfev=1)
     assert len(caught) == 1
+
+
+def test_the_by_log_covariance_agrees_with_the_plain_one_on_white_noise() -> None:
+    """With independent residuals both estimate one covariance: over 6 logs they agree within a factor ~2."""
+    res = identify(space(), PARAMS, logs(0.2, 5, n=6), settings=SETTINGS, workers=1)
+    assert res.sigma_log is not None
+    for path in TRUE:
+        assert 0.4 < res.sigma_log[path] / res.sigma[path] < 2.5
+
+
+def test_the_by_log_covariance_sees_an_error_shared_by_a_whole_log() -> None:
+    """A constant offset per log (correlated within it) leaves σ small but makes σ_log larger."""
+    rng = np.random.default_rng(3)
+    shifted = [
+        replace(log, pitch=log.pitch + rng.normal(0.0, 0.5) + 0.05 * rng.standard_normal(log.t.size))
+        for log in logs(n=6)
+    ]
+    res = identify(space(), PARAMS, shifted, settings=SETTINGS, workers=1)
+    assert res.sigma_log is not None
+    assert res.sigma_log["bodies.vehicle.cob[0]"] > 3 * res.sigma["bodies.vehicle.cob[0]"]

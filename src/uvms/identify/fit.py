@@ -9,8 +9,11 @@ columns replayed together, on every worker.
 
 **Uncertainty.** At the optimum, ``Cov(x) = s² (JᵀJ)⁻¹`` with ``s² = Σ r² / (m − n)``
 (m residuals, n parameters): the Gauss-Newton covariance, valid for independent residuals of one
-variance (``weighting = "sample"``) and a model that can fit the data; samples of a real log are
-correlated, so there it is a lower bound. With ``restarts = k`` the fit is also started from ``k``
+variance (``weighting = "sample"``) and a model that can fit the data (``sigma``). Samples of a
+real log are correlated (the model's error is smooth in time), so there it is a lower bound;
+``sigma_log`` is the covariance robust to any correlation within a log, the logs independent of
+each other (the cluster sandwich of Liang & Zeger 1986, :func:`_by_log`): the honest one for real
+logs, if there are many. With ``restarts = k`` the fit is also started from ``k``
 points drawn uniformly inside the bounds (seeded) and the spread of the optima that reach the best
 cost (within 1 %) is reported beside it: a multimodal cost shows there.
 
@@ -135,7 +138,8 @@ class _Evaluator:
 class Identification:
     """A finished identification: the fitted values, their uncertainty, the split and the errors.
 
-    ``fitted``, ``sigma`` by path (``sigma`` from the covariance; ``spread`` the standard deviation
+    ``fitted``, ``sigma`` by path (``sigma`` from the covariance, ``sigma_log`` from the one robust to
+    correlation within a log; ``spread`` the standard deviation
     over the restarts that reached the best cost, None without restarts); ``covariance`` (n × n, the
     parameters' order); ``train``, ``test`` the errors per log with the fitted values, ``train_start``
     with the start values.
@@ -159,6 +163,7 @@ class Identification:
     wall_time: float
     restarts: tuple[Mapping[str, Any], ...] = ()
     spread: Mapping[str, float] | None = None
+    sigma_log: Mapping[str, float] | None = None
     extra: Mapping[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -176,6 +181,7 @@ class Identification:
                 p.path: {
                     "value": self.fitted[p.path],
                     "sigma": self.sigma[p.path],
+                    "sigma_log": None if self.sigma_log is None else self.sigma_log[p.path],
                     "spread": None if self.spread is None else self.spread[p.path],
                     "start": p.start,
                     "lower": p.lower,
@@ -245,6 +251,24 @@ def summary(result: Identification) -> dict[str, float | int | None]:
         else None,
         "dpitch_median_abs_error_deg": med(np.abs(sim - meas).tolist()),
     }
+
+
+def _by_log(J: Array, r: Array, sizes: Sequence[int], bread: Array) -> Array:
+    """The covariance robust to correlation within each log (the logs independent of each other).
+
+    ``(JᵀJ)⁻¹ (Σ_g J_gᵀ r_g r_gᵀ J_g) (JᵀJ)⁻¹ · G/(G − 1)`` over the G logs' rows g (Liang & Zeger
+    1986, the cluster "sandwich"); one log gives the plain ``(JᵀJ)⁻¹ JᵀrrᵀJ (JᵀJ)⁻¹``.
+    """
+    meat = np.zeros((J.shape[1], J.shape[1]))
+    start = 0
+    for size in sizes:
+        score = J[start : start + size].T @ r[start : start + size]
+        meat += np.outer(score, score)
+        start += size
+    groups = len(sizes)
+    factor = groups / (groups - 1) if groups > 1 else 1.0
+    out: Array = factor * bread @ meat @ bread
+    return out
 
 
 def _warn_speeds(runs: Sequence[LogRun]) -> None:
@@ -403,7 +427,9 @@ def identify(
         r = residuals([u])[0]
         m = r.size
         s2 = float(r @ r) / max(m - n, 1)
-        cov = s2 * np.linalg.pinv(J.T @ J)
+        bread = np.linalg.pinv(J.T @ J)
+        cov = s2 * bread
+        cov_log = _by_log(J, r, [2 * int(log.compared().sum()) for log in train], bread)
         fitted = values(u)
         sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
         train_runs = ev.runs([fitted])[0]
@@ -429,6 +455,7 @@ def identify(
         parameters=params,
         fitted=fitted,
         sigma={p.path: float(sd[i]) for i, p in enumerate(params)},
+        sigma_log={p.path: float(math.sqrt(max(cov_log[i, i], 0.0))) for i, p in enumerate(params)},
         covariance=cov,
         cost=float(fit.cost),
         start_cost=0.5 * float(r_start @ r_start),
