@@ -28,8 +28,9 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     # controller owns its gain rows, so it sits with them, below the simulation that fills it
     ("controllers", "observers", "scenario", "analysis", "metrics"),
     ("simulation",),
-    ("sweeps", "comparison", "tune", "benchmark", "identify"),
-    ("io",),
+    ("sweeps", "comparison", "tune", "benchmark"),
+    ("io", "logs"),
+    ("identify",),  # fits models to logs: reads them with uvms.logs, replays them
     ("plots", "report"),
     ("config",),
     ("cli",),
