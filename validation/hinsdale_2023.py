@@ -102,6 +102,12 @@ def _arguments(argv: Sequence[str] | None) -> argparse.Namespace:
         help="the attitude the settling starts from: rest = the model's hydrostatic rest at the first\n"
         "joints (default); imu = the first IMU sample, as she did",
     )
+    p.add_argument(
+        "--smoothing",
+        default="smooth",
+        help="the joint spline: smooth (GCV smoothing spline, default), cubic (through every sample),\n"
+        "or a number lambda (see uvms.simulation.joint_trajectory)",
+    )
     p.add_argument("--dt", type=float, default=0.004, help="RK4 step [s] (default 0.004)")
     p.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     return p.parse_args(argv)
@@ -145,6 +151,14 @@ def _check(args: argparse.Namespace) -> None:
         and abs(0.04 / args.dt - round(0.04 / args.dt)) < 1e-9
     ):
         _fail(f"--dt {args.dt}: must divide the logs' 0.04 s grid (e.g. 0.004, 0.002)")
+    if args.smoothing not in ("smooth", "cubic"):
+        try:
+            lam = float(args.smoothing)
+        except ValueError:
+            lam = -1.0
+        if not (math.isfinite(lam) and lam >= 0.0):
+            _fail(f"--smoothing {args.smoothing}: must be smooth, cubic or a number lambda >= 0")
+        args.smoothing = lam
     if args.workers < 1:
         _fail(f"--workers {args.workers}: must be at least 1")
     if args.out.exists() and any(args.out.iterdir()) and not args.force:
@@ -181,7 +195,7 @@ def _run(job: tuple[ModelSpec, str, dict[str, Any]]) -> dict[str, Any]:
     assert source is not None
     joints = _model_joints(source)
     t = source["t"].to_numpy(dtype=np.float64)
-    traj = JointTrajectory.from_samples(t, joints, smoothing="interpolate")
+    traj = JointTrajectory.from_samples(t, joints, smoothing=o["smoothing"])
     mb = Multibody(spec)
     q_first = np.array([joints[b][0] for b in ARM_JOINTS])
     if o["start"] == "rest":
@@ -225,6 +239,7 @@ def _run(job: tuple[ModelSpec, str, dict[str, Any]]) -> dict[str, Any]:
         out["vs_hers_roll_rmse_deg"] = _rmse(
             np.interp(th[within], t_run, roll), hers["roll_deg"].to_numpy()[within]
         )
+    _figure(Path(o["out"]) / "figures" / f"{log}.png", log, trial, out, hers)
     return out
 
 
@@ -387,6 +402,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         _fail("--out DIR is required (or --write-model FILE)")
     if not (args.data / "trials.csv").is_file():
         _fail(f"--data {args.data}: no trials.csv there (the Hinsdale 2023 pack)")
+    if args.write_model is None:
+        _check(args)
     base, overrides = _overrides(args)
     try:
         spec = build_model(args.data, base, overrides)  # type: ignore[arg-type]
@@ -399,7 +416,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"wrote the trial machine ({args.parameters} parameters) to {args.write_model}", file=sys.stderr
         )
         return 0
-    _check(args)
     trials = pd.read_csv(args.data / "trials.csv").set_index("name")
     names = list(trials.index)
     if args.joints == "hers":
@@ -418,8 +434,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     options = {
         "data": str(args.data),
+        "out": str(args.out),
         "joints": args.joints,
         "settle": args.settle,
+        "smoothing": args.smoothing,
         "start": args.start,
         "dt": args.dt,
     }
@@ -451,14 +469,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             s["hers_pitch_rmse_deg"] = float(row["sim_pitch_rmse_deg"])
             s["hers_roll_rmse_deg"] = float(row["sim_roll_rmse_deg"])
         per_log[log] = s
-        sim = args.data / "sim" / f"{log}.csv"
-        _figure(
-            args.out / "figures" / f"{log}.png",
-            log,
-            pd.read_csv(args.data / "trials" / f"{log}.csv"),
-            r,
-            pd.read_csv(sim) if sim.is_file() else None,
-        )
     _three_logs(args.out / "three_logs.png", args.data, runs)
     figures = _figures(per_log, trials)
     steps = sum(r["steps"] for r in results)
@@ -472,6 +482,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "settle_s": args.settle,
             "start": args.start,
             "dt_s": args.dt,
+            "smoothing": args.smoothing,
             "base_dofs": "all six free (as she did)",
             "data": str(args.data),
             "workers": args.workers,
