@@ -70,6 +70,8 @@ def test_identify_recovers_the_values_and_writes_the_result(files: Path, tmp_pat
         ((*PARAMS, "--test", "LOG1"), "is also a training log"),
         ((*PARAMS, "--test", "nothing*.csv"), "matches no file"),
         ((*PARAMS, "--joint", "elbow=angle"), "has no such joint"),
+        ((*PARAMS, "--offset", "elbow=1"), "'elbow': the model 'small' has no such joint"),
+        ((*PARAMS, "--offset", "link=x"), "'x' is not a number"),
         ((*PARAMS, "--pitch", "theta"), "no column 'theta'"),
     ],
 )

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import glob
 import json
 import sys
@@ -16,6 +15,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from uvms.cli._common import AsJson, Force, Quiet, UserError, add_commands, err, fail, show_table
+from uvms.cli.replay import _pairs, _smoothing
 
 
 def _paths(patterns: list[str], option: str) -> list[Path]:
@@ -46,7 +46,7 @@ def run(
     train: list[str],
     test: list[str],
     params: list[str],
-    joints: list[str],
+    joints: dict[str, str],
     options: dict[str, Any],
     out: Path | None,
     force: bool,
@@ -58,7 +58,7 @@ def run(
     from uvms.cli.model import _load
     from uvms.identify import ParameterError, ReplaySettings, SpecSpace, identify, parse_parameter
     from uvms.identify.fit import check_split
-    from uvms.identify.logs import parse_joint, read_attitude_log
+    from uvms.identify.logs import read_attitude_log
     from uvms.models import ModelError, ModelSpec
 
     spec = _load(model)
@@ -74,15 +74,10 @@ def run(
             roll_weight=options["roll_weight"],
             hold=tuple(h for h in options["hold"].replace(",", " ").split() if h),
         )  # fmt: skip
-        mapping = [parse_joint(text) for text in joints]
     except (ParameterError, ValueError) as exc:
         raise UserError(str(exc)) from None
-    if not mapping:
-        raise UserError(
-            "--joint: none given; name each prescribed joint, NAME=COLUMN (e.g. link1=axis_d_rad)"
-        )
     names = [b.name for b in spec.bodies[1:]]
-    for joint, *_ in mapping:
+    for joint in (*joints, *options["offset"], *options["scale"]):
         if joint not in names:
             raise UserError(
                 f"--joint {joint!r}: the model {spec.name!r} has no such joint; joints: {', '.join(names)}"
@@ -92,8 +87,8 @@ def run(
 
     def read(path: Path) -> Any:
         return read_attitude_log(
-            path, {j: c for j, c, _, _ in mapping}, scale={j: s for j, _, s, _ in mapping},
-            offset={j: o for j, _, _, o in mapping}, time=options["time"], roll=options["roll"],
+            path, joints, scale=options["scale"], offset=options["offset"], time=options["time"],
+            roll=options["roll"],
             pitch=options["pitch"], roll_scale=options["roll_scale"], pitch_scale=options["pitch_scale"],
             smoothing=options["smoothing"],
         )  # fmt: skip
@@ -203,12 +198,23 @@ def identify(
         list[str],
         typer.Option(
             "--joint",
-            help="A prescribed joint, NAME=COLUMN, NAME=COLUMN-OFFSET or NAME=COLUMN*SCALE+OFFSET "
-            "(model angle = SCALE × column + OFFSET); NAME is the joint's child body; repeatable.",
+            "-j",
+            help="NAME=COLUMN: the model's joint NAME follows the logs' COLUMN, as in uvms replay. "
+            "Repeat for each joint.",
         ),
     ],
     test: Annotated[
         list[str] | None, typer.Option("--test", help="Held-out logs: files or globs; repeatable.")
+    ] = None,
+    offset: Annotated[
+        list[str] | None,
+        typer.Option(
+            help="NAME=VALUE: add VALUE [rad or m] to the joint's logged angle "
+            "(model = scale * log + offset)."
+        ),
+    ] = None,
+    scale: Annotated[
+        list[str] | None, typer.Option(help="NAME=VALUE: multiply the joint's logged angle by VALUE.")
     ] = None,
     time_column: Annotated[str, typer.Option("--time", help="The logs' time column [s].")] = "t",
     roll: Annotated[str, typer.Option(help="The logs' measured roll column [deg].")] = "roll_deg",
@@ -260,9 +266,9 @@ def identify(
 
     Examples
     --------
-        uvms identify rov.toml --train 'a*.csv' --test 'b*.csv' --joint j=d --param 'bodies.rov.cob[0]=:-1:1'
+        uvms identify rov.toml --train 'a*.csv' --test 'b*.csv' -j arm=d --param 'bodies.rov.cob[0]=:-1:1'
 
-        uvms identify rov.toml --train a.csv --joint arm=e-3.07 --param 'bodies.rov.volume=:0:1' --out fit
+        uvms identify rov.toml --train a.csv -j arm=e --offset arm=-3 --param 'bodies.rov.volume=:0:1' --out f
     """
     for name, value, allowed in (
         ("--start", start, ("measured", "level")),
@@ -270,18 +276,19 @@ def identify(
     ):
         if value not in allowed:
             raise fail(f"{name} {value!r}: must be one of {', '.join(allowed)}")
-    smooth: Any = smoothing
-    with contextlib.suppress(ValueError):
-        smooth = float(smoothing)
     options = {
         "time": time_column, "roll": roll, "pitch": pitch, "roll_scale": roll_scale,
         "pitch_scale": pitch_scale,
-        "smoothing": smooth, "dt": dt, "settle": settle, "start": start, "hold": hold, "weighting": weighting,
+        "smoothing": _smoothing(smoothing), "dt": dt, "settle": settle, "start": start, "hold": hold,
+        "weighting": weighting,
         "pitch_weight": pitch_weight, "roll_weight": roll_weight, "restarts": restarts, "seed": seed,
         "workers": workers, "max_nfev": max_nfev,
     }  # fmt: skip
     try:
-        run(model, train, test or [], param, joint, options, out, force, as_json, quiet)
+        joints = _pairs("--joint", joint, number=False)
+        options["offset"] = _pairs("--offset", offset or [], number=True)
+        options["scale"] = _pairs("--scale", scale or [], number=True)
+        run(model, train, test or [], param, joints, options, out, force, as_json, quiet)
     except UserError as exc:
         raise fail(str(exc), exc.code) from None
 

@@ -6,13 +6,13 @@ the model's convention (Fossen ZYX angles of the body frame in the earth frame; 
 shipped models). A log whose sensor uses another convention is brought to it by a scale per
 channel (the Hinsdale pack's pitch is nose-down positive, so its ``pitch_scale`` is -1).
 
-:func:`read_attitude_log` reads CSV and Parquet files (pandas). Every problem is one line naming
-the file, the column and the rule, before any work starts.
+:func:`read_attitude_log` reads CSV and Parquet files: the joints with
+:func:`uvms.logs.read_joint_log` (the reader of ``uvms replay``), the attitude columns beside them.
+Every problem is one line naming the file, the column and the rule, before any work starts.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -80,16 +80,6 @@ def static_window(t: Array, x: Array, end: bool, window: float = STATIC_WINDOW) 
     return float(np.median(x[sel]))
 
 
-def _number(text: str, where: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise ValueError(f"{where}: {text!r} is not a number") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{where}: {text!r} must be finite")
-    return v
-
-
 def read_attitude_log(
     path: str | Path,
     joints: Mapping[str, str],
@@ -125,61 +115,26 @@ def read_attitude_log(
     """
     import pandas as pd
 
+    from uvms.logs import read_joint_log
+
     path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{path}: no such log file")
-    try:
-        frame = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
-    except Exception as exc:  # pandas raises many types for a bad file
-        raise ValueError(
-            f"{path}: cannot read it as {'Parquet' if path.suffix == '.parquet' else 'CSV'}: {exc}"
-        ) from None
-    offset = dict(offset or {})
-    scale = dict(scale or {})
-    for col in (time, roll, pitch, *joints.values()):
+    joint_log = read_joint_log(path, joints, time=time, offset=offset, scale=scale)  # checks the joints
+    if path.suffix.lower() not in (".csv", ".parquet", ".pq"):
+        raise ValueError(f"{path}: the measured attitude is read from tables only (.csv, .parquet)")
+    frame = pd.read_parquet(path) if path.suffix.lower() != ".csv" else pd.read_csv(path)
+    for col in (roll, pitch):
         if col not in frame.columns:
             raise ValueError(f"{path}: no column {col!r}; columns: {', '.join(map(str, frame.columns))}")
-    t = frame[time].to_numpy(dtype=np.float64)
-    samples = {}
-    for joint, col in joints.items():
-        values = frame[col].to_numpy(dtype=np.float64)
+    angles = {}
+    for channel, col, factor in (("roll", roll, roll_scale), ("pitch", pitch, pitch_scale)):
+        values = pd.to_numeric(frame[col], errors="coerce").to_numpy(dtype=np.float64, na_value=np.nan)
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             raise ValueError(
-                f"{path}: column {col!r} has {bad.size} empty or non-finite values (first at row {bad[0]})"
+                f"{path}: column {col!r} ({channel}): {bad.size} missing or not finite values "
+                f"(first at row {bad[0]}); the compared attitude must be complete"
             )
-        samples[joint] = scale.get(joint, 1.0) * values + offset.get(joint, 0.0)
-    try:
-        trajectory = JointTrajectory.from_samples(t, samples, smoothing=smoothing)
-        return AttitudeLog(
-            name or path.stem,
-            trajectory,
-            t,
-            roll_scale * frame[roll].to_numpy(dtype=np.float64),
-            pitch_scale * frame[pitch].to_numpy(dtype=np.float64),
-        )
-    except ValueError as exc:
-        raise ValueError(f"{path}: {exc}") from None
-
-
-def parse_joint(text: str) -> tuple[str, str, float, float]:
-    """``NAME=COLUMN``, ``NAME=COLUMN+OFFSET``, ``NAME=COLUMN-OFFSET``, optionally ``*SCALE`` after COLUMN.
-
-    Returns ``(joint, column, scale, offset)``: ``q = scale * column + offset``.
-    """
-    joint, eq, rest = text.partition("=")
-    if not eq or not joint or not rest:
-        raise ValueError(
-            f"--joint {text!r}: must be NAME=COLUMN, NAME=COLUMN+OFFSET or NAME=COLUMN*SCALE-OFFSET"
-        )
-    where = f"--joint {text!r}"
-    off = 0.0
-    for sign in ("+", "-"):
-        head, found, tail = rest.rpartition(sign)
-        if found and head and tail and tail[0].isdigit():
-            off = _number(tail, where) * (1 if sign == "+" else -1)
-            rest = head
-            break
-    col, star, factor = rest.partition("*")
-    fac = _number(factor, where) if star else 1.0
-    return joint, col, fac, off
+        angles[channel] = factor * values
+    return AttitudeLog(
+        name or path.stem, joint_log.trajectory(smoothing), joint_log.t, angles["roll"], angles["pitch"]
+    )
