@@ -180,3 +180,21 @@ def test_the_by_log_covariance_sees_an_error_shared_by_a_whole_log() -> None:
     res = identify(space(), PARAMS, shifted, settings=SETTINGS, workers=1)
     assert res.sigma_log is not None
     assert res.sigma_log["bodies.vehicle.cob[0]"] > 3 * res.sigma["bodies.vehicle.cob[0]"]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_search_that_reaches_an_invalid_model_says_where_in_whole_lines(workers: int) -> None:
+    """A model the spec refuses (a negative I_y) stops the fit with its values and the spec's lines.
+
+    Also from a worker process: the error crosses the process boundary whole, not letter by letter.
+    """
+    bad = Parameter("bodies.vehicle.inertia.iyy", -1.0, 1.0, -0.5)
+    with pytest.raises(ModelError) as caught:
+        identify(space(), [bad], logs(n=2), settings=SETTINGS, workers=workers, max_nfev=1)
+    first, *rest = caught.value.messages
+    assert first.startswith(
+        "the search reached a model that is not valid (bodies.vehicle.inertia.iyy = -0.5)"
+    )
+    assert rest
+    assert all(len(line) > 20 for line in rest)
+    assert "inertia" in rest[0]

@@ -39,6 +39,7 @@ import numpy.typing as npt
 from uvms.identify.logs import AttitudeLog
 from uvms.identify.parameters import Parameter, ParameterError, ParameterSpace
 from uvms.identify.residuals import LogErrors, LogRun, ReplaySettings, errors, run_log
+from uvms.models import ModelError
 from uvms.simulation.prescribed import JointSpeedWarning
 
 __all__ = ["FD_STEP", "Identification", "check_split", "identify"]
@@ -89,7 +90,13 @@ def _task(values: Mapping[str, float], index: int) -> LogRun:
     if key not in built:  # one build per parameter set, not per log
         if len(built) > 16:
             built.clear()
-        built[key] = _WORKER["space"].build(values)
+        try:
+            built[key] = _WORKER["space"].build(values)
+        except ModelError as exc:
+            shown = ", ".join(f"{k} = {v:.6g}" for k, v in values.items())
+            raise ModelError(
+                [f"the search reached a model that is not valid ({shown}); narrow the bounds:", *exc.messages]
+            ) from None
     return run_log(built[key], _WORKER["logs"][index], _WORKER["settings"])
 
 

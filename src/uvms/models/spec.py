@@ -68,6 +68,10 @@ class ModelError(ValueError):
         self.messages: list[str] = list(messages)
         super().__init__("\n".join(self.messages))
 
+    def __reduce__(self) -> tuple[type[ModelError], tuple[list[str]]]:
+        """Pickle with the messages (a worker process's error arrives whole, not split into letters)."""
+        return (type(self), (self.messages,))
+
 
 def _fmt(value: Any) -> str:
     if isinstance(value, tuple):
