@@ -159,7 +159,10 @@ def run(
         errors.add_column(column)
     s = data["summary"]
     errors.add_row(
-        "train, start values", str(len(result.train)), _f(s["train_start_median_pitch_rmse_deg"]), ""
+        "train, start values",
+        str(len(result.train)),
+        _f(s["train_start_median_pitch_rmse_deg"]),
+        _f(s["train_start_median_roll_rmse_deg"]),
     )
     errors.add_row(
         "train",

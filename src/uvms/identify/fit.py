@@ -250,6 +250,7 @@ def summary(result: Identification) -> dict[str, float | int | None]:
         "test_median_pitch_rmse_deg": med([e.pitch_rmse for e in result.test]),
         "test_median_roll_rmse_deg": med([e.roll_rmse for e in result.test]),
         "train_start_median_pitch_rmse_deg": med([e.pitch_rmse for e in result.train_start]),
+        "train_start_median_roll_rmse_deg": med([e.roll_rmse for e in result.train_start]),
         "dpitch_logs": len(logs),
         "dpitch_sign_right_share": float(np.mean(np.sign(sim) == np.sign(meas))) if logs else None,
         "dpitch_big_logs": int(big.sum()),
