@@ -75,7 +75,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--parameters", default="published", choices=("published", "as-applied"))
     p.add_argument("--train", default="traj[0-9]*.csv", help="training logs, a glob in trials/")
     p.add_argument("--test", default="traj_alt_*.csv", help="held-out logs, a glob in trials/")
-    p.add_argument("--dt", type=float, default=0.01, help="RK4 step [s] (default 0.01)")
+    p.add_argument(
+        "--dt", type=float, default=0.02, help="RK4 step [s] (default 0.02; the pitch period is ~2 s)"
+    )
     p.add_argument("--settle", type=float, default=10.0, help="settle before each log [s] (default 10)")
     p.add_argument(
         "--smoothing",
