@@ -30,6 +30,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("simulation",),
     ("sweeps", "comparison", "tune", "benchmark"),
     ("io", "logs"),
+    ("identify",),  # fits models to logs: reads them with uvms.logs, replays them
     ("plots", "report"),
     ("config",),
     ("cli",),

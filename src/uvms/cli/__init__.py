@@ -9,6 +9,7 @@ One module per command group, each with a ``register(app)`` that adds its comman
 - :mod:`uvms.cli.sweep`: ``sweep``, ``plot``;
 - :mod:`uvms.cli.tune`: ``tune``;
 - :mod:`uvms.cli.benchmark`: ``benchmark``;
+- :mod:`uvms.cli.identify`: ``identify``;
 - :mod:`uvms.cli.scenario`: ``scenario show|new``;
 - :mod:`uvms.cli.model`: ``model list|show|new|plot|animate|view``;
 - :mod:`uvms.cli.report`: ``report``;
@@ -26,7 +27,7 @@ from typing import Annotated
 
 import typer
 
-from uvms.cli import animate, benchmark, model, replay, report, runs, scenario, sweep, tune
+from uvms.cli import animate, benchmark, identify, model, replay, report, runs, scenario, sweep, tune
 
 __all__ = ["app", "main"]
 
@@ -60,7 +61,7 @@ def _main(
     """Simulate underwater vehicle-manipulator systems and their robust controllers."""
 
 
-for _group in (runs, sweep, tune, benchmark, scenario, model, report, animate, replay):
+for _group in (runs, sweep, tune, benchmark, identify, scenario, model, report, animate, replay):
     _group.register(app)
 
 
