@@ -1,4 +1,4 @@
-"""Build the three preset model files from their sourced numbers.
+"""Build the preset model files from their sourced numbers.
 
 Every input number below is copied from a cited source (see docs/presets.md, which
 names file, commit and licence); every derived number is computed here, so
@@ -188,7 +188,7 @@ def body_block(b: dict) -> str:
         )
     if "joint" in b:
         j = b["joint"]
-        ratings = "".join(f", {k} = {fnum(j[k])}" for k in ("effort", "velocity") if k in j)
+        ratings = "".join(f", {k} = {fnum(j[k])}" for k in ("effort", "velocity", "lower", "upper") if k in j)
         out.append(
             f"joint = {{ type = {fstr(j['type'])}, axis = {fvec(j['axis'])}, xyz = {fvec(j['xyz'])}, "
             f"rpy = {fvec(j['rpy'])}, friction = {fnum(j.get('friction', 0.0))}{ratings} }}"
@@ -208,6 +208,7 @@ def write_model(
     frames,
     extra_sources,
     tail=(),
+    base=("free", "vehicle"),
 ) -> None:
     parts = [header.rstrip(), "", "format = 1", f"name = {fstr(name)}", f"description = {fstr(description)}"]
     parts.append("references = [\n" + "\n".join("  " + fstr(r) + "," for r in references) + "\n]")
@@ -222,8 +223,8 @@ def write_model(
     parts.append(f"drag_points = {water['drag_points']}")
     parts.append("")
     parts.append("[base]")
-    parts.append('joint = "free"')
-    parts.append('body = "vehicle"')
+    parts.append(f"joint = {fstr(base[0])}")
+    parts.append(f"body = {fstr(base[1])}")
     for b in bodies:
         parts.append("")
         parts.append(body_block(b))
@@ -633,6 +634,181 @@ write_model(
     },
     thruster_lines,
 )
+
+# ----------------------------------------------------------------------------
+# alpha5-fixed: the same Reach Alpha 5 arm on a fixed base, with the MKII datasheet's masses and volumes
+# ----------------------------------------------------------------------------
+
+DS = (
+    "[DS] Reach Robotics, Reach Alpha MKII Kinematic and Dynamic Properties, Version 7, August 2022, Tables 2 and 3, "
+    "as committed in github.com/Robotic-Decision-Making-Lab/reach @ 5e37b9df49fb1a47fb2c0b02ba641ef854d552f9, "
+    "datasheets/Reach_Alpha_MK2_Kinematic_and_Dynamic_Properties_V007.pdf (transcribed in shared/reference/published/reach_alpha5_params.json)"
+)
+# [DS] Table 2 mass [kg] and Table 3 displaced volume [L], per datasheet link 0..4, matched to the [RSDK]
+# links as the datasheet's figure and the json's comparison do: 0 base (M3 inline), 1 m2_1_1, 2 m2_joint,
+# 3 m2_1_2, 4 m1 + jaws (closed, "includes interlocking jaws").
+DS_LINKS = (
+    ("base", 0, 0.234, 0.157),
+    ("m2_1_1_link", 1, 0.161, 0.032),
+    ("m2_joint_link", 2, 0.380, 0.218),
+    ("m2_1_2_link", 3, 0.142, 0.032),
+    ("m1_link", 4, 0.355, 0.134),
+)
+# Joint position limits [rad]: [RSDK] alpha_5.urdf.xacro <limit lower upper> on alpha_axis_e, d, c, b
+# (the same lines as the ratings above). Other sets exist (the RDML driver's joint_limits.yaml, Kolano's
+# trajectory generator); the URDF's are used so that ratings and limits come from one file.
+ALPHA_LIMITS = {"e": (0.0, 6.3), "d": (0.0, 3.8), "c": (0.0, 3.5), "b": (0.0, 6.2)}
+
+import copy
+
+fixed_bodies = []
+_, _, m_base, v_base_l = DS_LINKS[0]
+fixed_bodies.append(
+    {
+        "name": "base",
+        "part": solid_cylinder(m_base, R_ALPHA, inline_len, [-0.075, 0, 0], "x"),
+        "volume": v_base_l * 1e-3,
+        "cob": [-0.075, 0.0, 0.0],
+        "sources": {
+            "mass": f"[DS] Table 2 link 0 (base, M3 inline module): {m_base} kg; it is fixed, so it does not enter the dynamics",
+            "com": "centre of the [RSDK] M3 inline collision cylinder (r = 0.02 m, l = 0.15 m along x, centre (-0.075, 0, 0)); "
+            + DERIVED,
+            "inertia": "uniform solid cylinder, the same cylinder; " + DERIVED,
+            "volume": f"[DS] Table 3 link 0: {v_base_l} L",
+            "cob": "the same cylinder's centre; " + DERIVED,
+        },
+    }
+)
+for b, (name, k, m_ds, v_ds_l), axis in zip(alpha_bodies[1:], DS_LINKS[1:], "edcb", strict=True):
+    assert b["name"] == name
+    nb = copy.deepcopy(b)
+    scale = (
+        m_ds / b["part"].mass
+    )  # the same geometry at the datasheet's mass: uniform density, so I scales with m
+    nb["part"] = Part(m_ds, b["part"].com, b["part"].inertia * scale)
+    nb["volume"] = v_ds_l * 1e-3
+    lo, hi = ALPHA_LIMITS[axis]
+    nb["joint"].update(lower=lo, upper=hi)
+    src = nb["sources"]
+    src["mass"] = (
+        f"[DS] Table 2 link {k}: {m_ds} kg"
+        + (" (includes the interlocking jaws, closed)" if k == 4 else "")
+        + "; spread over the [RSDK] collision geometry as in bluerov2-heavy-alpha"
+    )
+    src["inertia"] = (
+        f"the bluerov2-heavy-alpha link's uniform-density cylinders scaled to the [DS] mass (x {scale:.4g}); "
+        "the [DS] Table 2 tensors are in its Fig. 7 DH frames, not used (see docs/presets.md); " + DERIVED
+    )
+    src["com"] = (
+        "as bluerov2-heavy-alpha: centroid of the [RSDK] collision cylinders (uniform density); " + DERIVED
+    )
+    src["volume"] = f"[DS] Table 3 link {k}: {v_ds_l} L"
+    src["cob"] = (
+        "centroid of the [RSDK] collision cylinders (the [DS] Table 3 CoB is in its DH frame); " + DERIVED
+    )
+    src["joint.lower"] = f'[RSDK] alpha_axis_{axis}: <limit lower="{lo:g}"> rad'
+    src["joint.upper"] = f'[RSDK] alpha_axis_{axis}: <limit upper="{hi:g}"> rad'
+    fixed_bodies.append(nb)
+fixed_bodies[1]["parent"] = "base"
+fixed_bodies[1]["joint"]["xyz"] = np.array([0.0, 0.0, 0.014])
+fixed_bodies[1]["sources"]["joint"] = (
+    "[RSDK] alpha_axis_e: origin xyz (0, 0, 0.014) in alpha_m3_inline_link (the fixed base), axis (0, 0, 1)"
+)
+
+write_model(
+    OUT / "alpha5-fixed.toml",
+    "# alpha5-fixed: made by docs/presets/build.py from the sourced inputs; every number's source is in [sources] and docs/presets.md.\n"
+    "# The arm's hydrodynamics are derived from cylinders, not identified.",
+    "alpha5-fixed",
+    "Reach Alpha 5 (joints E, D, C, B; jaws closed) on a fixed base in fresh water, hanging down (base z along gravity): "
+    "Reach SDK kinematics, ratings and limits, MKII datasheet masses and volumes; hydrodynamics derived from cylinders, not identified",
+    [DS, REACH],
+    BLUE_WATER,
+    fixed_bodies,
+    [{"name": "end_effector", "body": "m1_link", "xyz": [0, 0, jaw_tip_z], "rpy": [0, 0, 0]}],
+    {
+        "water.density": "fresh water rho = 1000 kg/m^3, as bluerov2-heavy-alpha (a choice, so that the two arms match)",
+        "water.gravity": "g = 9.82 m/s^2, as bluerov2-heavy-alpha (a choice, so that the two arms match)",
+        "base": "choice: the fixed base is the [RSDK] alpha_m3_inline_link frame, set equal to the earth frame (NED): joint E's axis points down along gravity, as on bluerov2-heavy-alpha's level vehicle",
+        "frames.end_effector": "jaw tip with the jaws closed: jaws joint z 0.09975 + finger pivot 0.0069 + finger length 0.09 [RSDK] = 0.19665 m along m1_link z",
+    },
+    base=("fixed", "base"),
+)
+
+# ----------------------------------------------------------------------------
+# paper-planar-thrusters: the paper's planar plant with four horizontal thrusters (x, y, yaw)
+# ----------------------------------------------------------------------------
+
+SUB = "[S] shared/research/substitute-parameters.md (the substitute set of uvms.UVMSParams.default())"
+PP_HULL_R = 0.286  # m, [S] ODIN hull radius
+PP_AXIS_THRUST = 150.0  # N per horizontal axis, [S] (UWSim thruster model)
+PP_TC = 0.2  # s, [S] thruster time constant
+# four thrusters at 45 deg round the hull, vectored as the BlueROV2 Heavy's horizontal four: each pushes at
+# 45 deg to the body axes, so all four together give 4 F cos 45 along x or y
+PP_F = PP_AXIS_THRUST / (4 * math.cos(PI / 4))
+pp_thrusters = []
+for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
+    pos = PP_HULL_R * np.array([sx, sy, 0.0]) / math.sqrt(2.0)
+    d = np.array([1.0, -sx * sy, 0.0]) / math.sqrt(2.0)
+    pp_thrusters.append((f"T{i + 1}", pos, d))
+# directions: T1 (+,+) and T4 (-,-) push along (1, -1)/sqrt2, T2 (+,-) and T3 (-,+) along (1, 1)/sqrt2:
+# x from all four, y from the pairs' difference, yaw from the diagonals' difference
+pp_u = np.linspace(-1.0, 1.0, 21)
+pp_curve = PP_F * pp_u * np.abs(pp_u)
+
+
+def write_paper_planar_thrusters() -> None:
+    import tomllib
+
+    base_text = (OUT.parents[1] / "src" / "uvms" / "models" / "presets" / "paper-planar.toml").read_text()
+    d = tomllib.loads(base_text)
+    lines = [
+        "# paper-planar-thrusters: made by docs/presets/build.py: the paper-planar preset (scripts/paper_planar_preset.py)",
+        "# with four horizontal thrusters added; their layout is a choice, see docs/presets.md.",
+        "",
+    ]
+    body = base_text.split("\n[water]", 1)[1]
+    head = [
+        "format = 1",
+        'name = "paper-planar-thrusters"',
+        "description = "
+        + fstr(
+            "The paper's planar plant (paper-planar) with four horizontal thrusters vectored at 45 deg round the hull (x, y, yaw; allocation rank 3); the layout is a choice"
+        ),
+        "references = [\n" + "\n".join("  " + fstr(r) + "," for r in d["references"]) + "\n]",
+        "",
+        "[sources]",
+        f'"thrusters.position" = {fstr(f"choice: at the [S] hull radius {PP_HULL_R} m, at 45 deg to the body axes in the horizontal plane (z = 0)")}',
+        f'"thrusters.direction" = {fstr("choice: horizontal, at 45 deg to the body axes, the BlueROV2 Heavy pattern (see bluerov2-heavy): T1, T4 along (1, -1)/sqrt2, T2, T3 along (1, 1)/sqrt2")}',
+        f'"thrusters.time_constant" = {fstr(f"[S] thruster time constant {PP_TC} s")}',
+        f'"curves.uwsim_square" = {fstr(f"[S] UWSim thruster model ctf u|u|: thrust = F u|u| with F = {PP_AXIS_THRUST:g} N / (4 cos 45 deg) = {PP_F:.6g} N, so that the four give the [S] {PP_AXIS_THRUST:g} N per horizontal axis; u normalised to [-1, 1]")}',
+        "",
+        "[water]",
+    ]
+    tail = []
+    for name, r, e in pp_thrusters:
+        tail += [
+            "",
+            "[[thrusters]]",
+            f"name = {fstr(name)}",
+            f"position = {fvec(r)}",
+            f"direction = {fvec(e)}",
+            'curve = "uwsim_square"',
+            f"time_constant = {fnum(PP_TC)}",
+        ]
+    tail += [
+        "",
+        "[curves.uwsim_square]",
+        f"command = {fvec(pp_u)}",
+        f"thrust = {fvec(pp_curve)}",
+        'command_unit = "normalised (UWSim u / 1500)"',
+    ]
+    (OUT / "paper-planar-thrusters.toml").write_text(
+        "\n".join(lines + head) + body.rstrip() + "\n" + "\n".join(tail) + "\n"
+    )
+
+
+write_paper_planar_thrusters()
 
 # ----------------------------------------------------------------------------
 # RexROV (UUV Simulator) + Oberon 7 arm (uuv_manipulators)

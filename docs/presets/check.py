@@ -23,7 +23,13 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 SHIPPED = HERE.parents[1] / "src" / "uvms" / "models" / "presets"  # the model files as shipped
-PRESETS = ["bluerov2-heavy.toml", "bluerov2-heavy-alpha.toml", "rexrov.toml"]
+PRESETS = [
+    "bluerov2-heavy.toml",
+    "bluerov2-heavy-alpha.toml",
+    "rexrov.toml",
+    "alpha5-fixed.toml",
+    "paper-planar-thrusters.toml",
+]
 TOL = 1e-9
 failures: list[str] = []
 
@@ -160,12 +166,14 @@ def check_model(path: Path) -> None:
         f"  whole machine at q = 0: CB {1000 * (cg[2] - cb[2]):.2f} mm above CG, horizontal offset {1000 * np.hypot(*(cb - cg)[:2]):.2f} mm"
     )
     veh_net = rho * grav * float(veh["volume"]) - float(veh["mass"]) * grav
-    need(
-        abs(veh_net) < 0.05 * float(veh["mass"]) * grav,
-        f"{path.name}: vehicle |net buoyancy| < 5 % of its weight",
-    )
-    need(abs(net) < 0.10 * mt * grav, f"{path.name}: machine |net buoyancy| < 10 % of its weight")
-    need(bg_v > 0, f"{path.name}: vehicle CB above CG")
+    if d["base"]["joint"] != "fixed":  # a fixed base holds the arm up: nothing need float
+        need(
+            abs(veh_net) < 0.05 * float(veh["mass"]) * grav,
+            f"{path.name}: vehicle |net buoyancy| < 5 % of its weight",
+        )
+        need(abs(net) < 0.10 * mt * grav, f"{path.name}: machine |net buoyancy| < 10 % of its weight")
+    if d["base"]["joint"] == "free":  # roll and pitch restoring exist only for a free base
+        need(bg_v > 0, f"{path.name}: vehicle CB above CG")
     for f in d.get("frames", []):
         r, p = pose[f["body"]]
         pf = r @ np.asarray(f["xyz"], float) + p
@@ -219,6 +227,13 @@ SOURCE_RATINGS = {
     "bluerov2-heavy-alpha.toml": [(9.0, 0.5)] * 4,
     "rexrov.toml": [(200.0, 0.17), (5000.0, 0.17), (300.0, 0.15), (1000.0, 0.25), (50.0, 0.3), (10.0, 0.15)],
     "bluerov2-heavy.toml": [],
+    "alpha5-fixed.toml": [(9.0, 0.5)] * 4,
+    "paper-planar-thrusters.toml": [(None, None)] * 2,
+}
+# joint position limits (<limit lower upper> [rad]) per moving body, straight from the sources: Reach SDK
+# alpha_5.urdf.xacro axes E, D, C, B; None where the preset gives none
+SOURCE_LIMITS = {
+    "alpha5-fixed.toml": [(0.0, 6.3), (0.0, 3.8), (0.0, 3.5), (0.0, 6.2)],
 }
 
 
@@ -228,10 +243,17 @@ def check_ratings(path: Path, d: dict | None = None) -> None:
     got = [(b["joint"].get("effort"), b["joint"].get("velocity")) for b in moving]
     print(f"  {path.name}: joint ratings (effort N m, velocity rad/s) {got}")
     need(got == SOURCE_RATINGS[path.name], f"{path.name}: joint ratings as the sources give them")
+    limits = [(b["joint"].get("lower"), b["joint"].get("upper")) for b in moving]
+    print(f"  {path.name}: joint limits (lower, upper rad) {limits}")
+    need(
+        limits == SOURCE_LIMITS.get(path.name, [(None, None)] * len(moving)),
+        f"{path.name}: joint limits as the sources give them",
+    )
     for b in moving:
-        for key in ("effort", "velocity"):
+        for key in ("effort", "velocity", "lower", "upper"):
             if key in b["joint"]:
-                need(b["joint"][key] > 0, f"{b['name']}.joint.{key} > 0")
+                if key in ("effort", "velocity"):
+                    need(b["joint"][key] > 0, f"{b['name']}.joint.{key} > 0")
                 need(bool(b["sources"].get(f"joint.{key}", "").strip()), f"{b['name']}: sources.joint.{key}")
 
 
@@ -286,6 +308,33 @@ def check_thrusters(path: Path) -> None:
     )
 
 
+def check_planar_thrusters(path: Path, d: dict | None = None) -> None:
+    """A planar base's thrusters: horizontal, unit, and spanning surge, sway and yaw (rank 3)."""
+    d = tomllib.loads(path.read_text()) if d is None else d
+    print(f"\n{path.name}:")
+    th = d["thrusters"]
+    pos = np.array([t["position"] for t in th], float)
+    dirs = np.array([t["direction"] for t in th], float)
+    for t, e in zip(th, dirs):
+        need(abs(np.linalg.norm(e) - 1) < 1e-9, f"{t['name']} direction unit")
+        need(abs(e[2]) < 1e-12, f"{t['name']} direction horizontal")
+    b = np.vstack([dirs[:, 0], dirs[:, 1], np.cross(pos, dirs)[:, 2]])  # rows X, Y, N
+    rank = np.linalg.matrix_rank(b)
+    print(
+        f"  allocation matrix (X, Y, N) 3x{len(th)}: rank {rank}, singular values {np.round(np.linalg.svd(b, compute_uv=False), 4)}"
+    )
+    need(rank == 3, f"{path.name}: planar allocation rank 3")
+    for name, cur in d["curves"].items():
+        cmd, f = np.asarray(cur["command"]), np.asarray(cur["thrust"])
+        need(np.all(np.diff(cmd) > 0), f"curve {name} command increasing")
+        need(np.all(np.diff(f) >= 0), f"curve {name} thrust monotone non-decreasing")
+        # the four at full command along x: sum of F cos 45 = the source's 150 N per horizontal axis
+        print(
+            f"  {name}: max {f[-1]:.5g} N per thruster, x thrust at full command {f[-1] * dirs[:, 0].sum():.5g} N"
+        )
+        need(abs(f[-1] * dirs[:, 0].sum() - 150.0) < 1e-6, f"{path.name}: 150 N along x at full command")
+
+
 def self_test() -> None:
     """Each rule must catch a planted fault (so that a pass means something)."""
     import copy
@@ -329,6 +378,59 @@ def self_test() -> None:
         print(f"  {name:24s} caught: {caught}")
         if not caught:
             failures.append(f"self-test: {name} not caught")
+    # the new presets: a limit not the source's, a missing limit source, a planar thruster turned so that
+    # all four are parallel (rank 2), a thruster tilted out of the plane, a weaker curve
+    fixed = tomllib.loads((SHIPPED / "alpha5-fixed.toml").read_text())
+    planar = tomllib.loads((SHIPPED / "paper-planar-thrusters.toml").read_text())
+    s2 = 1 / math.sqrt(2)
+    new_faults = {
+        "alpha5 limit not source's": (
+            fixed,
+            check_ratings,
+            "alpha5-fixed.toml",
+            lambda d: d["bodies"][2]["joint"].update(upper=3.49),
+        ),
+        "alpha5 limit w/o source": (
+            fixed,
+            check_ratings,
+            "alpha5-fixed.toml",
+            lambda d: d["bodies"][1]["sources"].pop("joint.lower"),
+        ),
+        "alpha5 rating changed": (
+            fixed,
+            check_ratings,
+            "alpha5-fixed.toml",
+            lambda d: d["bodies"][4]["joint"].update(velocity=1.18),
+        ),
+        "planar rank 2": (
+            planar,
+            check_planar_thrusters,
+            "paper-planar-thrusters.toml",
+            lambda d: [t.update(direction=[s2, -s2, 0.0]) for t in d["thrusters"]],
+        ),
+        "planar thruster tilted": (
+            planar,
+            check_planar_thrusters,
+            "paper-planar-thrusters.toml",
+            lambda d: d["thrusters"][0].update(direction=[s2, 0.0, s2]),
+        ),
+        "planar curve weaker": (
+            planar,
+            check_planar_thrusters,
+            "paper-planar-thrusters.toml",
+            lambda d: d["curves"]["uwsim_square"]["thrust"].__setitem__(-1, 40.0),
+        ),
+    }
+    for name, (d0_, check, fname, plant) in new_faults.items():
+        d = copy.deepcopy(d0_)
+        plant(d)
+        before = len(failures)
+        check(SHIPPED / fname, d)
+        caught = len(failures) > before
+        del failures[before:]
+        print(f"  {name:24s} caught: {caught}")
+        if not caught:
+            failures.append(f"self-test: {name} not caught")
 
 
 if "--self-test" in sys.argv:
@@ -340,6 +442,7 @@ for p in PRESETS:
     check_ratings(SHIPPED / p)
 check_thrusters(SHIPPED / "bluerov2-heavy.toml")
 check_thrusters(SHIPPED / "bluerov2-heavy-alpha.toml")
+check_planar_thrusters(SHIPPED / "paper-planar-thrusters.toml")
 print()
 if failures:
     print(f"{len(failures)} check(s) failed")
