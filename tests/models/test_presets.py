@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -97,3 +100,111 @@ def test_the_oberon_joints_carry_their_uuv_manipulators_ratings() -> None:
     for body in arm:
         assert body.sources["joint.effort"].startswith("[O7]"), body.name
         assert body.sources["joint.velocity"].startswith("[O7]"), body.name
+
+
+@pytest.mark.parametrize(
+    ("name", "base", "nv"), [("alpha5-fixed", "fixed", 4), ("paper-planar-thrusters", "planar", 5)]
+)
+def test_the_other_bases_have_a_preset_with_a_positive_definite_mass_matrix(
+    name: str, base: str, nv: int
+) -> None:
+    spec = preset(name)
+    assert spec.base.joint == base
+    model = uvms.Multibody(spec)
+    assert (model.nq, model.nv) == (nv, nv)
+    rng = np.random.default_rng(3)
+    for q in (np.zeros(nv), rng.uniform(-math.pi, math.pi, nv)):
+        M = model.mass_matrix(q)
+        assert np.allclose(M, M.T, rtol=0, atol=1e-12 * np.abs(M).max())
+        assert np.linalg.eigvalsh(M).min() > 0
+
+
+def test_alpha5_fixed_carries_the_datasheet_masses_and_volumes() -> None:
+    """Reach Alpha MKII datasheet V7, Tables 2 and 3, links 0-4 (read from the shared transcription)."""
+    path = (
+        Path(__file__).resolve().parents[2]
+        / ".."
+        / "shared"
+        / "reference"
+        / "published"
+        / "reach_alpha5_params.json"
+    )
+    if not path.is_file():
+        pytest.skip(f"{path} absent: the shared reference data is needed for this oracle")
+    rows = json.loads(path.read_text())["inertial_table2_and_buoyancy_table3"]
+    bodies = preset("alpha5-fixed").bodies
+    assert [b.name for b in bodies] == ["base", "m2_1_1_link", "m2_joint_link", "m2_1_2_link", "m1_link"]
+    for body, row in zip(bodies, rows, strict=True):
+        assert body.mass == pytest.approx(row["mass_kg"], rel=1e-12), body.name
+        assert body.volume == pytest.approx(row["volume_L"] * 1e-3, rel=1e-9), body.name
+        assert f"link {row['link']}" in body.sources["mass"], body.name
+
+
+def test_alpha5_fixed_shares_the_alpha_arm_of_bluerov2_heavy_alpha() -> None:
+    """One arm: the same joints, ratings and end effector; only the mass set and the base differ."""
+    fixed = [b for b in preset("alpha5-fixed").bodies if b.joint is not None]
+    floating = [b for b in preset("bluerov2-heavy-alpha").bodies if b.joint is not None]
+    for a, b in zip(fixed, floating, strict=True):
+        assert a.name == b.name
+        assert a.joint is not None
+        assert b.joint is not None
+        assert (a.joint.axis, a.joint.rpy, a.joint.effort, a.joint.velocity) == (
+            b.joint.axis,
+            b.joint.rpy,
+            b.joint.effort,
+            b.joint.velocity,
+        )
+        assert a.com == pytest.approx(b.com, abs=1e-12)
+    assert fixed[0].joint is not None
+    assert tuple(fixed[0].joint.xyz) == (0.0, 0.0, 0.014)
+    limits = [(b.joint.lower, b.joint.upper) for b in fixed if b.joint is not None]
+    assert limits == [(0.0, 6.3), (0.0, 3.8), (0.0, 3.5), (0.0, 6.2)]  # RSDK <limit lower upper>, E D C B
+    for body in fixed:
+        assert body.sources["joint.lower"].startswith("[RSDK]"), body.name
+        assert body.sources["joint.upper"].startswith("[RSDK]"), body.name
+
+
+def test_the_fixed_alpha_hangs_with_the_torque_of_its_wet_weight() -> None:
+    """The hanging torque is the wet weight's: Pinocchio is the outside oracle.
+
+    g(q) = g_Pinocchio(weight m at each CG) - g_Pinocchio(buoyancy rho V at each CB): Fossen's g(η)
+    per link (Fossen 2011, eq. 4.6) carried along the chain.
+    """
+    pin = pytest.importorskip("pinocchio")
+    from tests.model.multibody_helpers import pin_model
+
+    spec = preset("alpha5-fixed")
+    rho = spec.water.density
+    floats = dataclasses.replace(
+        spec,
+        bodies=tuple(dataclasses.replace(b, mass=rho * b.volume, com=b.cob) for b in spec.bodies),
+    )
+    weight, _, _ = pin_model(spec)
+    buoyancy, _, _ = pin_model(floats)
+    model = uvms.Multibody(spec)
+    rng = np.random.default_rng(11)
+    for q in rng.uniform(0.0, 3.0, (4, model.nq)):
+        want = pin.computeGeneralizedGravity(weight, weight.createData(), q) - pin.computeGeneralizedGravity(
+            buoyancy, buoyancy.createData(), q
+        )
+        got = model.restoring_forces(q)
+        assert np.abs(want).max() > 0.1  # N m: a real load, not zero against zero
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+    # joint E's axis is the vertical: gravity and buoyancy give it no torque at any q
+    assert abs(model.restoring_forces(rng.uniform(0.0, 3.0, model.nq))[0]) < 1e-12
+
+
+def test_paper_planar_thrusters_span_surge_sway_and_yaw() -> None:
+    """Four at 45 deg round the hull: the allocation on (X, Y, N) has rank 3.
+
+    Full command gives the substitute set's 150 N along x (4 F cos 45 deg).
+    """
+    spec = preset("paper-planar-thrusters")
+    assert spec.controlled_dofs() == ("surge", "sway", "yaw")
+    B = spec.allocation_matrix()[[0, 1, 5]]
+    assert np.linalg.matrix_rank(B) == 3
+    assert np.allclose(spec.allocation_matrix()[[2, 3, 4]], 0.0)
+    f_max = spec.curves["uwsim_square"].thrust[-1]
+    assert B[0].sum() * f_max == pytest.approx(150.0, rel=1e-9)
+    # the vehicle and arm are the paper-planar preset's, unchanged
+    assert spec.bodies == preset("paper-planar").bodies
