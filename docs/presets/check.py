@@ -179,14 +179,23 @@ def check_model(path: Path) -> None:
         pf = r @ np.asarray(f["xyz"], float) + p
         print(f"  frame {f['name']} at q = 0: {np.round(pf, 4)} m in the vehicle frame")
         if path.name in SOURCE_CHAINS:
-            chain, tip = SOURCE_CHAINS[path.name]
+            chain, tip = SOURCE_CHAINS[path.name][:2]
+            # FLU -> FRD for a vehicle's ROS base frame; none for the fixed arm, whose base is its own link frame
+            conv = (
+                SOURCE_CHAINS[path.name][2]
+                if len(SOURCE_CHAINS[path.name]) > 2
+                else np.diag([1.0, -1.0, -1.0])
+            )
             rr, pp = np.eye(3), np.zeros(3)
             for xyz, rpy in chain:
                 pp, rr = pp + rr @ np.asarray(xyz, float), rr @ rot(rpy)
-            ref = np.diag([1.0, -1.0, -1.0]) @ (pp + rr @ np.asarray(tip, float))
-            print(
-                f"  same frame from the source's own FLU chain (mount as published, then FLU -> FRD): {np.round(ref, 4)}"
+            ref = conv @ (pp + rr @ np.asarray(tip, float))
+            how = (
+                "own FLU chain (mount as published, then FLU -> FRD)"
+                if len(SOURCE_CHAINS[path.name]) < 3
+                else "own chain (its base link frame, no mount)"
             )
+            print(f"  same frame from the source's {how}: {np.round(ref, 4)}")
             need(np.allclose(pf, ref, atol=1e-6), f"{path.name}: end effector agrees with the source chain")
 
 
@@ -216,6 +225,17 @@ SOURCE_CHAINS = {
             ((0.02, 0, 0.033), (0, 0, 2.09439)),
         ],
         (0, 0, 0.09975 + 0.0069 + 0.09),
+    ),
+    # the Reach SDK chain alone from alpha_m3_inline_link (no mount, no frame conversion)
+    "alpha5-fixed.toml": (
+        [
+            ((0, 0, 0.014), (0, 0, 0)),
+            ((-0.02, 0, 0.033), (0, 0, 0)),
+            ((-0.04, 0, -0.1453), (0, 0, 3.14159)),
+            ((0.02, 0, 0.033), (0, 0, 2.09439)),
+        ],
+        (0, 0, 0.09975 + 0.0069 + 0.09),
+        np.eye(3),
     ),
 }
 
