@@ -5,6 +5,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -208,3 +210,24 @@ def test_paper_planar_thrusters_span_surge_sway_and_yaw() -> None:
     assert B[0].sum() * f_max == pytest.approx(150.0, rel=1e-9)
     # the vehicle and arm are the paper-planar preset's, unchanged
     assert spec.bodies == preset("paper-planar").bodies
+
+
+def test_check_py_passes_and_its_self_test_catches_the_new_presets_faults() -> None:
+    """docs/presets/check.py (independent of build.py) on the shipped files, with its planted faults."""
+    script = Path(__file__).resolve().parents[2] / "docs" / "presets" / "check.py"
+    run = subprocess.run(
+        [sys.executable, str(script), "--self-test"], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr
+    assert run.stdout.rstrip().endswith("all checks passed")
+    pairs = [line.rsplit(" caught: ", 1) for line in run.stdout.splitlines() if " caught: " in line]
+    caught = {name.strip(): verdict.strip() for name, verdict in pairs}
+    for fault in (
+        "alpha5 limit not source's",
+        "alpha5 limit w/o source",
+        "alpha5 rating changed",
+        "planar rank 2",
+        "planar thruster tilted",
+        "planar curve weaker",
+    ):
+        assert caught.get(fault) == "True", (fault, caught)
