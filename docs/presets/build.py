@@ -4,7 +4,7 @@ Every input number below is copied from a cited source (see docs/presets.md, whi
 names file, commit and licence); every derived number is computed here, so
 the derivation can be re-run and audited:
 
-    python docs/presets/build.py   (writes the TOML files beside itself; the shipped copies are src/uvms/models/presets/)
+    python docs/presets/build.py [DIR]   (writes the TOML files into DIR, default beside itself; the shipped copies are src/uvms/models/presets/)
 
 Conventions (MODEL-FORMAT.md): vehicle body frame forward-right-down (FRD),
 arm links in their URDF link frames, 6-vectors [linear; angular], hydrodynamic
@@ -14,11 +14,13 @@ coefficients as non-negative magnitudes. URDF rpy means R = Rz(y) Ry(p) Rx(r).
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
 
-OUT = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parent
+OUT = Path(sys.argv[1]) if len(sys.argv) > 1 else HERE  # where the TOML files go
 PI = math.pi
 
 # ----------------------------------------------------------------------------
@@ -317,7 +319,7 @@ T200_TIME_CONSTANT = (9258.0 - 6136.0) / 108700.0
 
 import csv
 
-with open(OUT / "t200_16v.csv") as fh:
+with open(HERE / "t200_16v.csv") as fh:
     rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))][1:]
 pwm_all = [float(r[0]) for r in rows]
 fN_all = [float(r[7]) for r in rows]
@@ -760,7 +762,7 @@ pp_curve = PP_F * pp_u * np.abs(pp_u)
 def write_paper_planar_thrusters() -> None:
     import tomllib
 
-    base_text = (OUT.parents[1] / "src" / "uvms" / "models" / "presets" / "paper-planar.toml").read_text()
+    base_text = (HERE.parents[1] / "src" / "uvms" / "models" / "presets" / "paper-planar.toml").read_text()
     d = tomllib.loads(base_text)
     lines = [
         "# paper-planar-thrusters: made by docs/presets/build.py: the paper-planar preset (scripts/paper_planar_preset.py)",

@@ -231,3 +231,21 @@ def test_check_py_passes_and_its_self_test_catches_the_new_presets_faults() -> N
         "planar curve weaker",
     ):
         assert caught.get(fault) == "True", (fault, caught)
+
+
+def test_the_shipped_presets_are_what_build_py_makes(tmp_path: Path) -> None:
+    """docs/presets/build.py regenerates each preset it makes byte for byte: none is stale."""
+    root = Path(__file__).resolve().parents[2]
+    run = subprocess.run(
+        [sys.executable, str(root / "docs" / "presets" / "build.py"), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    made = sorted(p.name for p in tmp_path.glob("*.toml"))
+    assert set(made) == {f"{n}.toml" for n in PRESETS if n != "paper-planar"}
+    for name in made:
+        shipped = root / "src" / "uvms" / "models" / "presets" / name
+        assert (tmp_path / name).read_text() == shipped.read_text(), name
