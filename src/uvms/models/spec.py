@@ -9,8 +9,8 @@ Fossen's ``M_A = -[X_u̇ ...]``, ``linear_damping`` ``-[X_u ...]``, ``quadratic_
 
 Every object is frozen and checks itself when it is made: each problem is reported with the
 body or field it belongs to, the value and the rule (:class:`ModelError` holds them all, one per
-line), before any computation uses the model. The TOML model file (``docs/model-files.md``,
-``notes/MODEL-FORMAT.md``) is this structure written out; :mod:`uvms.models.files` reads it.
+line), before any computation uses the model. The TOML model file (``docs/model-files.md``, made
+from these classes' field docstrings) is this structure written out; :mod:`uvms.models.files` reads it.
 """
 
 from __future__ import annotations
@@ -92,10 +92,10 @@ class _Problems:
             self.add(name, value, "must be a finite number")
             return False
         if gt is not None and not value > gt:
-            self.add(name, value, f"must be > {gt:g}")
+            self.add(name, value, f"must be > {gt:g}" + (" (it is negative)" if value < 0 else ""))
             return False
         if ge is not None and not value >= ge:
-            self.add(name, value, f"must be >= {ge:g}")
+            self.add(name, value, f"must be >= {ge:g}" + (" (it is negative)" if value < 0 else ""))
             return False
         return True
 
@@ -170,6 +170,7 @@ class Water:
     closed form, which needs a planar model (a cylinder's normal velocity then keeps one direction)."""
 
     def __post_init__(self) -> None:
+        _tuples(self, "density", "gravity")
         p = _Problems("water")
         p.finite("density", self.density, ge=0.0)
         p.finite("gravity", self.gravity, ge=0.0)
@@ -204,11 +205,20 @@ class Inertia:
     __pydantic_config__ = _FORBID
 
     ixx: Num
+    """I_xx [kg m²]."""
     iyy: Num
+    """I_yy [kg m²]."""
     izz: Num
+    """I_zz [kg m²]."""
     ixy: Num = 0.0
+    """I_xy [kg m²] (URDF's sign: the matrix holds +ixy)."""
     ixz: Num = 0.0
+    """I_xz [kg m²]."""
     iyz: Num = 0.0
+    """I_yz [kg m²]."""
+
+    def __post_init__(self) -> None:
+        _tuples(self, "ixx", "iyy", "izz", "ixy", "ixz", "iyz")  # NumPy scalars → plain floats
 
     def matrix(self) -> Array:
         """The symmetric 3 × 3 inertia matrix [kg m²]."""
@@ -224,7 +234,9 @@ class Origin:
     __pydantic_config__ = _FORBID
 
     xyz: Vec3 = (0.0, 0.0, 0.0)
+    """Position [m]."""
     rpy: Vec3 = (0.0, 0.0, 0.0)
+    """Orientation, URDF roll-pitch-yaw ``R = Rz(yaw) Ry(pitch) Rx(roll)`` [rad]."""
 
     def __post_init__(self) -> None:
         _tuples(self, "xyz", "rpy")
@@ -260,7 +272,7 @@ class Joint:
     """The highest position [rad or m], URDF's ``<limit upper>``; None = unlimited; above ``lower``."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "axis", "xyz", "rpy")
+        _tuples(self, "axis", "xyz", "rpy", "friction", "effort", "velocity", "lower", "upper")
 
 
 @dataclass(frozen=True)
@@ -285,7 +297,7 @@ class Cylinder:
     """Unit direction from ``start`` along the cylinder, in the body frame."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "start", "axis")
+        _tuples(self, "start", "axis", "length", "diameter", "cd")
 
 
 @dataclass(frozen=True)
@@ -295,6 +307,7 @@ class Body:
     __pydantic_config__ = _FORBID
 
     name: str
+    """Name of the body (unique among bodies and frames; a frame of its own)."""
     mass: Pos
     """Rigid-body mass m [kg]."""
     inertia: Inertia
@@ -310,7 +323,8 @@ class Body:
     linear_damping: Six = (0.0,) * 6
     """Linear damping D_l [N s/m, N m s/rad]: 6 numbers (diagonal) or 6 × 6, at ``hydro_origin``."""
     quadratic_damping: tuple[NonNeg, ...] = (0.0,) * 6
-    """Quadratic damping d_q: D_q = diag(d_q,i |ν_r,i|) on the relative velocity, at ``hydro_origin``."""
+    """Quadratic damping d_q [N s²/m², N m s²/rad²]: D_q = diag(d_q,i |ν_r,i|) on the relative velocity,
+    at ``hydro_origin``."""
     volume: NonNeg = 0.0
     """Displaced volume V [m³]; buoyancy ρ g V acts up (-z) at ``cob``."""
     cob: Vec3 = (0.0, 0.0, 0.0)
@@ -323,7 +337,7 @@ class Body:
     """Field name → citation of its value."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "com", "added_mass", "linear_damping", "quadratic_damping", "cob")
+        _tuples(self, "mass", "com", "added_mass", "linear_damping", "quadratic_damping", "volume", "cob")
         object.__setattr__(self, "sources", dict(self.sources))
         p = _Problems(f"body {self.name!r}")
         if not isinstance(self.name, str) or not self.name:
@@ -458,7 +472,9 @@ class Frame:
     __pydantic_config__ = _FORBID
 
     name: str
+    """Name of the frame (unique among bodies and frames)."""
     body: str
+    """The body it is fixed to."""
     xyz: Vec3 = (0.0, 0.0, 0.0)
     """Origin in the body frame [m]."""
     rpy: Vec3 = (0.0, 0.0, 0.0)
@@ -502,7 +518,7 @@ class ThrustCurve:
     """Supply voltage the curve was measured at [V], for the record."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "command", "thrust")
+        _tuples(self, "command", "thrust", "voltage")
         p = _Problems("curve")
         ok = p.vector("command", self.command, len(self.command)) and p.vector(
             "thrust", self.thrust, len(self.thrust)
@@ -565,6 +581,7 @@ class Thruster:
     __pydantic_config__ = _FORBID
 
     name: str
+    """Name of the thruster (unique)."""
     position: Vec3
     """Point of action r in the vehicle's body frame [m]."""
     direction: Vec3
@@ -575,7 +592,7 @@ class Thruster:
     """First-order lag of the thrust behind its command [s], ``T_c Ṫ + T = T_cmd``; 0 = none."""
 
     def __post_init__(self) -> None:
-        _tuples(self, "position", "direction")
+        _tuples(self, "position", "direction", "time_constant")
         p = _Problems(f"thruster {self.name!r}")
         if not isinstance(self.name, str) or not self.name:
             p.add("name", self.name, "must be a non-empty string")
@@ -602,14 +619,21 @@ class ModelSpec:
     __pydantic_config__ = _FORBID
 
     name: str
+    """Name of the machine."""
     base: Base
+    """The base body and how it moves (``[base]``)."""
     bodies: tuple[Body, ...]
+    """The bodies, base first (``[[bodies]]``)."""
     water: Water = field(default_factory=Water)
+    """The water (``[water]``)."""
     frames: tuple[Frame, ...] = ()
+    """Named frames fixed to bodies (``[[frames]]``)."""
     description: str = ""
+    """One line on what the machine is and where its numbers come from."""
     references: tuple[str, ...] = ()
     """Full references; fields cite them in their ``sources``."""
     sources: Mapping[str, str] = field(default_factory=dict)
+    """Field path → citation of its value (``[sources]``)."""
     format: Int = 1
     """Version of the model-file format."""
     thrusters: tuple[Thruster, ...] = ()
@@ -617,7 +641,8 @@ class ModelSpec:
     curves: Mapping[str, ThrustCurve] = field(default_factory=dict)
     """Thrust curves by name, referred to by the thrusters."""
     thruster_dofs: tuple[str, ...] | None = None
-    """The base's degrees of freedom the thrusters must control (of :data:`THRUSTER_DOFS`);
+    """The base's degrees of freedom the thrusters must control (of :data:`THRUSTER_DOFS`: surge, sway,
+    heave, roll, pitch, yaw; a planar base surge, sway, yaw);
     None = all of them. The allocation matrix must have full rank on these."""
 
     def __post_init__(self) -> None:
