@@ -358,3 +358,41 @@ def test_a_long_sweep_says_its_runs_and_time_before_it_starts(
     assert text.startswith("210 runs, 4.2e+07 integration steps: about 42 seconds of work on 2 cores"), text
     _announce(build_spec({"uncertainty": "0.2"}, [], "csmc", 1, 0, 200.0, "zero-mean"), False)
     assert capsys.readouterr().err == ""  # 0.4 s of work: nothing to say
+
+
+def test_the_default_gains_warning_is_said_once_per_command_and_not_for_a_swept_gain(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # sweep, tune and benchmark build their gains in workers, where NFTSMC's gamma <= p/q warning
+    # was silenced; it does not change from run to run, so the command says it once, one line
+    from uvms.cli._common import say_default_gain_warnings
+
+    say_default_gain_warnings(("csmc", "nftsmc", "nftsmc+do"), quiet=False)
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith("warning: NFTSMC gamma = 1.4")
+    say_default_gain_warnings(("csmc", "ntsmc+do"), quiet=False)  # no NFTSMC: nothing to say
+    assert capsys.readouterr().err == ""
+    say_default_gain_warnings(("nftsmc",), quiet=False, swept=("gamma",))  # the grid's values run
+    assert capsys.readouterr().err == ""
+    say_default_gain_warnings(("nftsmc",), quiet=True)
+    assert capsys.readouterr().err == ""
+
+
+def test_a_sweep_of_nftsmc_says_the_gamma_warning_once(tmp_path: Path) -> None:
+    result = runner.invoke(
+        app,
+        [
+            "sweep",
+            "--labels",
+            "nftsmc,nftsmc+do",
+            "--seeds",
+            "2",
+            "--duration",
+            "0.2",
+            "--out",
+            str(tmp_path / "s"),
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    assert result.stderr.count("NFTSMC gamma = 1.4") == 1

@@ -133,6 +133,28 @@ def gain_warnings(quiet: bool) -> Iterator[None]:
                 err.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False)
 
 
+def say_default_gain_warnings(labels: Iterable[str], quiet: bool, swept: Iterable[str] = ()) -> None:
+    """Say once, a line each, what the labels' default gains warn of (NFTSMC's γ ≤ p/q).
+
+    ``sweep``, ``tune`` and ``benchmark`` build the gains of their runs in worker processes, where a
+    warning is lost or would be said once per run; the defaults' warnings are the same on every
+    run, so the command says them here, before any work. A controller with a gain in ``swept`` (a
+    grid field) is left out: which values run is the grid's, not the defaults'.
+    """
+    from dataclasses import fields
+
+    from uvms.controllers import controller_spec
+    from uvms.simulation.closed_loop import parse_label
+
+    swept = set(swept)
+    keys = sorted({parse_label(label)[0] for label in labels})
+    with gain_warnings(quiet):
+        for key in keys:
+            gains = controller_spec(key).gains
+            if not swept & {f.name for f in fields(gains)}:
+                gains()
+
+
 def new_table(title: str) -> Table:
     """An empty table in the commands' one style: a rule under the header, no frame, two spaces apart.
 

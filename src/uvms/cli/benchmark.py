@@ -27,6 +27,7 @@ from uvms.cli._common import (
     err,
     fail,
     new_table,
+    say_default_gain_warnings,
     show_table,
     stdout,
     unique_labels,
@@ -226,6 +227,7 @@ def benchmark(
 
     try:
         spec = build_spec(quick, labels, seeds, suite, tuned, quiet)
+        say_default_gain_warnings(spec.labels, quiet)  # every label runs at its default gains
         _check_size(spec, quiet)
         old = None
         if compare is not None:

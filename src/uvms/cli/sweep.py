@@ -39,6 +39,7 @@ from uvms.cli._common import (
     fail,
     given,
     new_table,
+    say_default_gain_warnings,
     show_table,
     unique_labels,
     warn,
@@ -574,6 +575,8 @@ def sweep(
         except KeyboardInterrupt:  # while the library loads: run() takes it from here on
             raise Interrupted("interrupted before the sweep began; nothing was written") from None
         warn(sweep_notes(spec), quiet)
+        if spec.scenario == "paper" and spec.config is None:  # a file's gains were checked as it loaded
+            say_default_gain_warnings(spec.labels, quiet, swept=spec.grid)
         _announce(spec, quiet)
         run(
             spec,

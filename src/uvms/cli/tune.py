@@ -34,6 +34,7 @@ from uvms.cli._common import (
     fail,
     given,
     new_table,
+    say_default_gain_warnings,
     show_table,
     unique_labels,
 )
@@ -395,6 +396,10 @@ def tune(
             budget_from,
             given(ctx, ("duration", "noise")),
         )
+        from uvms.cli.spatial import built_in
+
+        if scenario_file is None or built_in(scenario_file) == "paper":
+            say_default_gain_warnings(spec.labels, quiet)  # the start of every search, and the budget's run
         run(spec, out_dir, resume, force, as_json, quiet)
     except UserError as exc:
         raise fail(str(exc), exc.code) from None
