@@ -20,14 +20,10 @@ whose ``M_ff`` block is factored by Cholesky.
 **Integration.** Classical RK4 on the free coordinates with the prescribed ones known functions
 of time: at each stage time ``t + c dt`` (c = 0, ½, ½, 1) the prescribed coordinates take their
 exact values, from arrays sampled before the loop at every half step (``qp``, ``vp``, ``ap``,
-``2 n_steps + 1`` rows). Joints and a planar base are stepped as vectors
-(:func:`uvms.simulation.spatial_kernel.integrate`, ``q + v dt``). A free base's pose is stepped
-on the group by Runge-Kutta-Munthe-Kaas (Munthe-Kaas 1999): the position as the vector ODE
-``ẋ = R(q) ν₁`` (earth frame, each stage's own ``R``), the attitude as ``R = R₀ exp(Θ)`` with
-``Θ̇ = dexp⁻¹(ω) = ω + ½ Θ × ω + (1/12) Θ × (Θ × ω)`` (body-frame ``ω``), so that the whole step
-is of order 4 (``tests/simulation/test_prescribed.py`` measures the ratio 16). Stepping the
-position by ``R(q₀) ν̄ dt`` with the RK4-weighted ``ν̄`` and the attitude by ``exp(ω̄ dt)``, as
-``spatial_kernel.rk4_step`` does, is only first order once the base rotates. The prescribed
+``2 n_steps + 1`` rows). The configuration advances by :mod:`uvms.simulation.stepping`, the
+one stepping of every compiled loop: joints and a planar base as vectors (``q + v dt``), a free
+base's pose on the group by Runge-Kutta-Munthe-Kaas (Munthe-Kaas 1999), so that the whole step is
+of order 4 (``tests/simulation/test_prescribed.py`` measures the ratio 16). The prescribed
 entries of each stage configuration are then overwritten with the samples. The loop allocates
 nothing.
 
@@ -41,18 +37,15 @@ thread (Ctrl-C) stops it as interrupted within :data:`~uvms.simulation.interrupt
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit, jit_inline
+from uvms._jit import jit
 from uvms.model.multibody import algorithms as A
-from uvms.model.spatial import quat_rotation
 from uvms.simulation.interrupt import STOP_POLL
-from uvms.simulation.orientation import quat_mul
-from uvms.simulation.spatial_kernel import _exp_half, integrate
+from uvms.simulation.stepping import RATE_ROWS, advance, rk4_mean, stage_rates
 
 __all__ = ["CONFIG", "run"]
 
@@ -138,50 +131,6 @@ def _solve_gathered(L: Array, n: int, idx: npt.NDArray[np.int64], x: Array) -> N
         x[idx[i]] = t / L[i, i]
 
 
-@jit_inline
-def _base_rate(q: Array, v: Array, kb: Array, row: int) -> None:
-    """``kb[row] = [R(q) ν₁; ω]``: the earth-frame rate of a free base's position, and its body rate."""
-    R00, R01, R02, R10, R11, R12, R20, R21, R22 = quat_rotation(q[3], q[4], q[5], q[6])
-    kb[row, 0] = R00 * v[0] + R01 * v[1] + R02 * v[2]
-    kb[row, 1] = R10 * v[0] + R11 * v[1] + R12 * v[2]
-    kb[row, 2] = R20 * v[0] + R21 * v[1] + R22 * v[2]
-    kb[row, 3] = v[3]
-    kb[row, 4] = v[4]
-    kb[row, 5] = v[5]
-
-
-@jit_inline
-def _dexpinv(th: Array, kb: Array, row: int) -> None:
-    """``Θ̇ = ω + ½ Θ × ω + (1/12) Θ × (Θ × ω)`` in place of ``kb[row, 3:6]`` (``R = R₀ exp(Θ)``).
-
-    The series ``Σ B_k/k! ad_{−Θ}^k ω`` of the inverse of the exponential map's differential,
-    kept to ``k = 2`` (``B_3 = 0``, so to ``k = 3``): with ``Θ = O(dt)`` the next term changes a
-    step by ``O(dt⁵)``, as RK4 needs (Munthe-Kaas 1999, High order Runge-Kutta methods on manifolds).
-    """
-    w = (kb[row, 3], kb[row, 4], kb[row, 5])
-    t = (th[0], th[1], th[2])
-    c1 = (t[1] * w[2] - t[2] * w[1], t[2] * w[0] - t[0] * w[2], t[0] * w[1] - t[1] * w[0])
-    c2 = (t[1] * c1[2] - t[2] * c1[1], t[2] * c1[0] - t[0] * c1[2], t[0] * c1[1] - t[1] * c1[0])
-    for i in range(3):
-        kb[row, 3 + i] = w[i] + 0.5 * c1[i] + c2[i] / 12.0
-
-
-@jit_inline
-def _base_stage(q: Array, kb: Array, row: int, h: float, qs: Array, th: Array) -> None:
-    """A free base's stage pose ``x + h ẋ``, ``q ⊗ exp(Θ/2)`` with ``Θ = h Θ̇`` (``th`` receives Θ)."""
-    for i in range(3):
-        qs[i] = q[i] + h * kb[row, i]
-        th[i] = h * kb[row, 3 + i]
-    d0, d1, d2, d3 = _exp_half(th[0], th[1], th[2])
-    n = math.sqrt(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6])
-    a0, a1, a2, a3 = quat_mul(q[3] / n, q[4] / n, q[5] / n, q[6] / n, d0, d1, d2, d3)
-    m = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3)
-    qs[3] = a0 / m
-    qs[4] = a1 / m
-    qs[5] = a2 / m
-    qs[6] = a3 / m
-
-
 @jit
 def _impose(
     qp: Array,
@@ -261,8 +210,7 @@ def run(
     Mf = np.empty((max(nf, 1), max(nf, 1)))
     tau = np.empty(max(npr, 1))
     scratch = np.empty(max(npr, 1))
-    free = base == A.FREE
-    kb = np.zeros((5, 6))  # a free base's stage rates [ẋ (earth); Θ̇], row 4 their RK4 mean
+    kb = np.zeros((RATE_ROWS, 6))  # a free base's stage rates [ẋ (earth); Θ̇], row 4 their RK4 mean
     th = np.zeros(3)
     status = 0
     rows = 0
@@ -289,55 +237,38 @@ def run(
             rows += 1
         if k == n_steps:
             break
-        if free:
-            _base_rate(q, v, kb, 0)
+        stage_rates(base, q, v, kb, 0, th)
         # stage 2: t + dt/2 from (q, v) along k1
         for i in range(nv):
             v2[i] = v[i] + 0.5 * dt * a1[i]
-        integrate(base, nq, nv, q, v, 0.5 * dt, qs)
-        if free:
-            _base_stage(q, kb, 0, 0.5 * dt, qs, th)
+        advance(base, nq, q, v, 0.5 * dt, kb, 0, qs, th)
         _impose(qp, vp, j + 1, n_joint, jq, p, qs, v2)
         ok &= _accelerations(
             info, bodies, work, qs, v2, current, p, f, ap[j + 1], n_joint, a2, b, M, Mf, scratch
         )
-        if free:
-            _base_rate(qs, v2, kb, 1)
-            _dexpinv(th, kb, 1)
+        stage_rates(base, qs, v2, kb, 1, th)
         # stage 3: t + dt/2 along k2
         for i in range(nv):
             v3[i] = v[i] + 0.5 * dt * a2[i]
-        integrate(base, nq, nv, q, v2, 0.5 * dt, qs)
-        if free:
-            _base_stage(q, kb, 1, 0.5 * dt, qs, th)
+        advance(base, nq, q, v2, 0.5 * dt, kb, 1, qs, th)
         _impose(qp, vp, j + 1, n_joint, jq, p, qs, v3)
         ok &= _accelerations(
             info, bodies, work, qs, v3, current, p, f, ap[j + 1], n_joint, a3, b, M, Mf, scratch
         )
-        if free:
-            _base_rate(qs, v3, kb, 2)
-            _dexpinv(th, kb, 2)
+        stage_rates(base, qs, v3, kb, 2, th)
         # stage 4: t + dt along k3
         for i in range(nv):
             v4[i] = v[i] + dt * a3[i]
-        integrate(base, nq, nv, q, v3, dt, qs)
-        if free:
-            _base_stage(q, kb, 2, dt, qs, th)
+        advance(base, nq, q, v3, dt, kb, 2, qs, th)
         _impose(qp, vp, j + 2, n_joint, jq, p, qs, v4)
         ok &= _accelerations(
             info, bodies, work, qs, v4, current, p, f, ap[j + 2], n_joint, a4, b, M, Mf, scratch
         )
-        if free:
-            _base_rate(qs, v4, kb, 3)
-            _dexpinv(th, kb, 3)
+        stage_rates(base, qs, v4, kb, 3, th)
+        rk4_mean(base, nv, v, v2, v3, v4, vw, kb)
         for i in range(nv):
-            vw[i] = (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]) / 6.0
             v4[i] = v[i] + dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
-        integrate(base, nq, nv, q, vw, dt, q_next)
-        if free:
-            for i in range(6):
-                kb[4, i] = (kb[0, i] + 2.0 * kb[1, i] + 2.0 * kb[2, i] + kb[3, i]) / 6.0
-            _base_stage(q, kb, 4, dt, q_next, th)
+        advance(base, nq, q, vw, dt, kb, 4, q_next, th)
         _impose(qp, vp, j + 2, n_joint, jq, p, q_next, v4)
         for i in range(nq):
             if not abs(q_next[i]) <= bound:

@@ -26,10 +26,10 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    ``B T`` on the vehicle plus the clipped joint torques.
 5. **Plant**: ``T_c / dt`` RK4 steps of the true model's forward dynamics (ABA, faster than
    CRBA + Cholesky at nv = 10: 9.8 against 11.1 µs on the development machine) under the current
-   and the constant disturbance. A free base's quaternion is integrated on the group: each stage's
-   configuration is ``q ⊕ (c dt) k`` with ``⊕`` the exponential map of :meth:`uvms.Multibody.integrate`
-   (position by ``R(q) ν dt``, quaternion ``q ⊗ exp(ω dt/2)``, then normalised), the RK4 weights
-   applied to the velocities (a Runge-Kutta-Munthe-Kaas step of order 4 to the accuracy here).
+   and the constant disturbance. The configuration advances by
+   :mod:`uvms.simulation.stepping` (the replay's too): joints as vectors, a free base's pose on
+   the group by Runge-Kutta-Munthe-Kaas (position along each stage's own ``R(q) ν₁``, attitude
+   through ``dexp⁻¹``), of order 4 (``tests/simulation/test_stepping.py`` measures the ratio 16).
    The metrics accumulate at every RK4 step on the true state.
 
 A state that stops being finite, or leaves ``|q_i|, |v_i| <= bound``, or a singular model stops
@@ -60,6 +60,7 @@ from uvms.rng import normal_pair
 from uvms.scenario.paths import SLOTS as PATH_SLOTS
 from uvms.scenario.paths import desired3
 from uvms.simulation.orientation import orientation_error, quat_mul, rotation_angle, rotation_quaternion
+from uvms.simulation.stepping import RATE_ROWS, advance, exp_half, rk4_mean, stage_rates
 
 __all__ = ["CONFIG", "LOG", "MAX_NQ", "MAX_NV", "MAX_THRUSTERS", "OUT", "STATUS", "compose", "run"]
 
@@ -76,6 +77,8 @@ STATUS = {"completed": 0, "diverged": 1, "interrupted": 2}
 STOP_POLL = 2000
 """About how many integration steps pass between looks at the stop flag."""
 PSEUDO_INVERSE, BOUNDED = 0, 1
+STEP_ROWS = 9 + RATE_ROWS
+"""Rows of :func:`rk4_step`'s work array ``S``."""
 
 
 def compose(*parts: np.dtype[Any]) -> np.dtype[Any]:
@@ -244,40 +247,6 @@ WORK = compose(
 """The kernel's state beyond the plant's: the observer's and the bounded allocation's work."""
 
 
-@jit_inline
-def _exp_half(x: float, y: float, z: float) -> tuple[float, float, float, float]:
-    """The unit quaternion ``exp([x, y, z]/2)`` of a rotation vector [rad]."""
-    angle = math.sqrt(x * x + y * y + z * z)
-    if angle > 0.0:
-        k = math.sin(0.5 * angle) / angle
-        return math.cos(0.5 * angle), k * x, k * y, k * z
-    return 1.0, 0.0, 0.0, 0.0
-
-
-@jit
-def integrate(base: int, nq: int, nv: int, q: Array, v: Array, dt: float, out: Array) -> None:
-    """``out = q ⊕ v dt``, exactly as :meth:`uvms.Multibody.integrate` (free base: exponential map)."""
-    if base != A.FREE:
-        for i in range(nq):
-            out[i] = q[i] + v[i] * dt
-        return
-    n = math.sqrt(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6])
-    w, x, y, z = q[3] / n, q[4] / n, q[5] / n, q[6] / n
-    R00, R01, R02, R10, R11, R12, R20, R21, R22 = quat_rotation(w, x, y, z)
-    out[0] = q[0] + (R00 * v[0] + R01 * v[1] + R02 * v[2]) * dt
-    out[1] = q[1] + (R10 * v[0] + R11 * v[1] + R12 * v[2]) * dt
-    out[2] = q[2] + (R20 * v[0] + R21 * v[1] + R22 * v[2]) * dt
-    d0, d1, d2, d3 = _exp_half(v[3] * dt, v[4] * dt, v[5] * dt)
-    a0, a1, a2, a3 = quat_mul(w, x, y, z, d0, d1, d2, d3)
-    m = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3)
-    out[3] = a0 / m
-    out[4] = a1 / m
-    out[5] = a2 / m
-    out[6] = a3 / m
-    for i in range(7, nq):
-        out[i] = q[i] + v[i - 1] * dt
-
-
 @jit
 def rk4_step(
     info: Table,
@@ -300,10 +269,12 @@ def rk4_step(
 ) -> bool:
     """One RK4 step of the forward dynamics (ABA) from ``(q, v)`` into ``(q_next, v_next)``.
 
-    Stage configurations ``q ⊕ (c dt) k_v`` by :func:`integrate`; ``S`` (8 × max(nq, nv)) is work:
-    rows 0-3 the stage accelerations, 4-6 the stage velocities, 7 the stage configuration; after
-    the call ``S[0]`` is ``v̇(q, v)``. ``R``, ``p`` receive the pose of frame ``f`` at ``q`` (from
-    the first stage's kinematics, computed once). ``False`` if a forward dynamics failed.
+    The configuration advances by :mod:`uvms.simulation.stepping` (joints as vectors, a free base
+    by Runge-Kutta-Munthe-Kaas: order 4). ``S`` (:data:`STEP_ROWS` × max(nq, nv, 6)) is work:
+    rows 0-3 the stage accelerations, 4-6 the stage velocities, 7 the stage configuration, 8-12
+    the free base's stage rates, 13 its ``Θ``; after the call ``S[0]`` is ``v̇(q, v)``. ``R``,
+    ``p`` receive the pose of frame ``f`` at ``q`` (from the first stage's kinematics, computed
+    once). ``False`` if a forward dynamics failed.
     """
     i0 = info[0]
     nq = i0["nq"]
@@ -317,24 +288,30 @@ def rk4_step(
     v3 = S[5]
     v4 = S[6]
     qs = S[7]
+    kb = S[8 : 8 + RATE_ROWS]
+    th = S[8 + RATE_ROWS]
     ok = A.forward_dynamics_aba(info, bodies, work, q, v, tau, tau_ext, current, a1, M)
     A.frame_pose(bodies, frames, work, f, R, p)
+    stage_rates(base, q, v, kb, 0, th)
     for i in range(nv):
         v2[i] = v[i] + 0.5 * dt * a1[i]
-    integrate(base, nq, nv, q, v, 0.5 * dt, qs)
+    advance(base, nq, q, v, 0.5 * dt, kb, 0, qs, th)
     ok &= A.forward_dynamics_aba(info, bodies, work, qs, v2, tau, tau_ext, current, a2, M)
+    stage_rates(base, qs, v2, kb, 1, th)
     for i in range(nv):
         v3[i] = v[i] + 0.5 * dt * a2[i]
-    integrate(base, nq, nv, q, v2, 0.5 * dt, qs)
+    advance(base, nq, q, v2, 0.5 * dt, kb, 1, qs, th)
     ok &= A.forward_dynamics_aba(info, bodies, work, qs, v3, tau, tau_ext, current, a3, M)
+    stage_rates(base, qs, v3, kb, 2, th)
     for i in range(nv):
         v4[i] = v[i] + dt * a3[i]
-    integrate(base, nq, nv, q, v3, dt, qs)
+    advance(base, nq, q, v3, dt, kb, 2, qs, th)
     ok &= A.forward_dynamics_aba(info, bodies, work, qs, v4, tau, tau_ext, current, a4, M)
+    stage_rates(base, qs, v4, kb, 3, th)
     for i in range(nv):
-        qs[i] = (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]) / 6.0
         v_next[i] = v[i] + dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
-    integrate(base, nq, nv, q, qs, dt, q_next)
+    rk4_mean(base, nv, v, v2, v3, v4, qs, kb)
+    advance(base, nq, q, qs, dt, kb, 4, q_next, th)
     return ok
 
 
@@ -371,7 +348,7 @@ def _measure(
         qm[0] += qs[0] * z0
         qm[1] += qs[1] * z1
         qm[2] += qs[2] * z2
-        d0, d1, d2, d3 = _exp_half(qs[3] * z3, qs[4] * z4, qs[5] * z5)
+        d0, d1, d2, d3 = exp_half(qs[3] * z3, qs[4] * z4, qs[5] * z5)
         a0, a1, a2, a3 = quat_mul(q[3], q[4], q[5], q[6], d0, d1, d2, d3)
         qm[3] = a0
         qm[4] = a1
@@ -611,7 +588,7 @@ def run(
     v_next = np.empty(nv)
     qm = np.empty(nq)
     vm = np.empty(nv)
-    S = np.empty((8, max(nq, nv)))
+    S = np.empty((STEP_ROWS, max(nq, nv, 6)))
     Mw = np.empty((max(nv, 6), max(nv, 6)))
     Lam = np.empty((m, m))
     Nmu = np.empty(m)
