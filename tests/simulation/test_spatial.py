@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 import uvms
 from uvms.controllers import GainWarning
@@ -285,19 +286,51 @@ def test_with_saturation_no_thrust_exceeds_its_limit(method: str) -> None:
 
 
 def _python_rk4(mb: uvms.Multibody, q: np.ndarray, v: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """RK4 in Python, a free base by Runge-Kutta-Munthe-Kaas (scipy's rotations, not the kernel's).
+
+    Joints as vectors; the base's position as ``ẋ = R ν₁``, its attitude as ``R = R₀ exp(Θ)`` with
+    ``Θ̇ = ω + ½ Θ × ω + (1/12) Θ × (Θ × ω)`` (Munthe-Kaas 1999).
+    """
     zero = np.zeros(mb.nv)
+    R0 = Rotation.from_quat(q[[4, 5, 6, 3]])
+
+    def pose(h: float, k: np.ndarray, rates: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        theta = h * k[3:]
+        out = q.copy()
+        out[:3] += h * k[:3]
+        x, y, z, w = (R0 * Rotation.from_rotvec(theta)).as_quat()
+        out[3:7] = (w, x, y, z)
+        out[7:] += h * rates[6:]
+        return out, theta
+
+    def base_rate(qs: np.ndarray, vs: np.ndarray, theta: np.ndarray) -> np.ndarray:
+        omega = vs[3:6]
+        c = np.cross(theta, omega)
+        return np.r_[
+            Rotation.from_quat(qs[[4, 5, 6, 3]]).as_matrix() @ vs[:3],
+            omega + 0.5 * c + np.cross(theta, c) / 12,
+        ]
+
     a1 = mb.forward_dynamics(q, v, zero)
+    k1 = base_rate(q, v, np.zeros(3))
     v2 = v + 0.5 * dt * a1
-    a2 = mb.forward_dynamics(mb.integrate(q, v, 0.5 * dt), v2, zero)
+    q2, th = pose(0.5 * dt, k1, v)
+    a2 = mb.forward_dynamics(q2, v2, zero)
+    k2 = base_rate(q2, v2, th)
     v3 = v + 0.5 * dt * a2
-    a3 = mb.forward_dynamics(mb.integrate(q, v2, 0.5 * dt), v3, zero)
+    q3, th = pose(0.5 * dt, k2, v2)
+    a3 = mb.forward_dynamics(q3, v3, zero)
+    k3 = base_rate(q3, v3, th)
     v4 = v + dt * a3
-    a4 = mb.forward_dynamics(mb.integrate(q, v3, dt), v4, zero)
-    return mb.integrate(q, (v + 2 * v2 + 2 * v3 + v4) / 6, dt), v + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+    q4, th = pose(dt, k3, v3)
+    a4 = mb.forward_dynamics(q4, v4, zero)
+    k4 = base_rate(q4, v4, th)
+    q_next, _ = pose(dt, (k1 + 2 * k2 + 2 * k3 + k4) / 6, (v + 2 * v2 + 2 * v3 + v4) / 6)
+    return q_next, v + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
 
 
 def test_with_control_off_the_plant_is_multibody_and_rk4() -> None:
-    """No command, current, disturbance or noise: the kernel's plant against Multibody (CRBA) + RK4."""
+    """No command, current, disturbance or noise: the kernel's plant against Multibody (CRBA) + RK4 (RKMK)."""
     sc = spatial(duration=0.2, log_period=0.01, posture=(0.3, -0.8, -0.2, 0.5), **QUIET)
     C, true, model = pack_spatial(resolve_spatial(sc, "csmc"))
     c = C[0]
