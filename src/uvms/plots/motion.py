@@ -24,6 +24,7 @@ import numpy.typing as npt
 from uvms.model.multibody import Multibody
 from uvms.models import ModelSpec
 from uvms.plots.machine import box_dimensions
+from uvms.simulation import prescribed_kernel as PK
 
 if TYPE_CHECKING:
     from uvms.simulation.spatial import SpatialResult
@@ -305,10 +306,10 @@ def released(
     """A motion to look at: the vehicle released at rest in a current, its arm sweeping.
 
     The base gets no force (``τ_base = 0``) and drifts, turns, sinks or rises as the water makes it;
-    each joint ``i`` follows ``θ_i(t) = A sin(2π t / T + i π / 2)`` (mid-range 0): its
-    acceleration is imposed (``θ̈ = θ̈_d + 4 (θ̇_d − θ̇) + 4 (θ_d − θ)``) and the base's follows
-    from ``M v̇ + n = τ`` with ``τ_base = 0``, so the arm's reaction moves the vehicle. Classic RK4
-    on ``(q, v)`` with the free base's configuration advanced by :meth:`Multibody.integrate`.
+    each joint ``i`` follows ``θ_i(t) = A sin(2π t / T + i π / 2)`` (mid-range 0), prescribed
+    exactly (``θ``, ``θ̇``, ``θ̈``), and the base's acceleration follows from ``M v̇ + n = τ`` with
+    ``τ_base = 0``, so the arm's reaction moves the vehicle. The run is the replay's compiled loop
+    (:mod:`uvms.simulation.prescribed_kernel`: RK4, a free base by Runge-Kutta-Munthe-Kaas).
 
     Parameters
     ----------
@@ -344,43 +345,40 @@ def released(
     w = 2.0 * math.pi / period
     phase = 0.5 * math.pi * np.arange(nj)
 
-    def desired(t: float) -> tuple[Array, Array, Array]:
+    def desired(t: Array) -> tuple[Array, Array, Array]:
         s = np.sin(w * t + phase)
         c = np.cos(w * t + phase)
         return amplitude * s, amplitude * w * c, -amplitude * w * w * s
 
-    def accel(q: Array, v: Array, t: float) -> Array:
-        theta, rate, acc = desired(t)
-        aj = acc + 4.0 * (rate - v[nbase:]) + 4.0 * (theta - q[model.nq - nj :])
-        M = model.mass_matrix(q)
-        n = model.bias_forces(q, v, vc)
-        if nbase == 0:
-            return aj
-        ab = np.linalg.solve(M[:nbase, :nbase], -(M[:nbase, nbase:] @ aj + n[:nbase]))
-        return np.concatenate([ab, aj])
-
     steps = max(1, round(seconds / dt))
+    # the joints at every half step; the base free (the replay's compiled RK4, order 4)
+    theta, rate, acc = desired(0.5 * dt * np.arange(2 * steps + 1, dtype=np.float64)[:, None])
+    jv = np.arange(nbase, model.nv, dtype=np.int64)
     q = model.neutral()
+    q[model.nq - nj :] = theta[0]
     v = np.zeros(model.nv)
-    theta0, rate0, _ = desired(0.0)
-    q[model.nq - nj :] = theta0
-    v[nbase:] = rate0
-    qs = np.empty((steps + 1, model.nq))
-    qs[0] = q
-    for k in range(steps):
-        t = k * dt
-        a1, v1 = accel(q, v, t), v
-        qa = model.integrate(q, v1, 0.5 * dt)
-        v2 = v + 0.5 * dt * a1
-        a2 = accel(qa, v2, t + 0.5 * dt)
-        qb = model.integrate(q, v2, 0.5 * dt)
-        v3 = v + 0.5 * dt * a2
-        a3 = accel(qb, v3, t + 0.5 * dt)
-        qc = model.integrate(q, v3, dt)
-        v4 = v + dt * a3
-        a4 = accel(qc, v4, t + dt)
-        q = model.integrate(q, (v1 + 2 * v2 + 2 * v3 + v4) / 6.0, dt)
-        v = v + dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6.0
-        qs[k + 1] = q
-    times = dt * np.arange(steps + 1)
+    v[nbase:] = rate[0]
+    config = np.zeros(1, dtype=PK.CONFIG)
+    c = config[0]
+    c["dt"] = dt
+    c["n_steps"] = steps
+    c["log_every"] = 1
+    c["bound"] = 1e6
+    c["n_joint"] = nj
+    c["current"] = vc
+    log_q = np.empty((steps + 1, model.nq))
+    out = np.zeros(3)
+    tb = model.tables
+    PK.run(
+        tb.info, tb.bodies, model._work, config, jv, np.arange(nbase, dtype=np.int64),
+        jv + (model.nq - model.nv), theta, rate, acc, np.concatenate([q, v]), np.empty(steps + 1),
+        log_q, np.empty((steps + 1, model.nv)), np.empty((steps + 1, max(nj, 1))), out, np.zeros(1, np.int64),
+    )  # fmt: skip
+    rows = int(out[2])
+    if out[0] != 0:
+        raise ValueError(
+            f"released: the motion diverged at t = {out[1]:.6g} s (seconds = {seconds!r}, dt = {dt!r})"
+        )
+    qs = log_q[:rows]
+    times = dt * np.arange(rows)
     return Motion(spec, times, qs, current=vc, title=f"{spec.name}: released in a current, arm sweeping")
