@@ -77,3 +77,24 @@ def test_the_step_keeps_the_quaternion_unit_and_the_momentum_of_free_motion(
 
     e0 = energy(q0, v0)
     assert abs(energy(q, v) - e0) < 1e-8 * e0
+
+
+def test_a_work_array_too_small_for_the_rates_is_refused(
+    spinning: tuple[object, np.ndarray, np.ndarray],
+) -> None:
+    # The work array grew by the rates table; an old caller's 8 rows must not be written past.
+    tb, q0, v0 = spinning
+    nq, nv = q0.size, v0.size
+    zero = np.zeros(nv)
+    args = (tb.info, tb.bodies, tb.frames, work_array(tb), q0, v0, zero, zero, np.zeros(3), 0.01)  # type: ignore[attr-defined, arg-type]
+    with pytest.raises(ValueError, match="STEP_ROWS"):
+        SK.rk4_step(
+            *args,
+            np.empty(nq),
+            np.empty(nv),
+            np.empty((8, nq)),
+            np.empty((nv, nv)),
+            0,
+            np.empty((3, 3)),
+            np.empty(3),
+        )

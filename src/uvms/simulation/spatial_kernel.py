@@ -276,6 +276,8 @@ def rk4_step(
     ``p`` receive the pose of frame ``f`` at ``q`` (from the first stage's kinematics, computed
     once). ``False`` if a forward dynamics failed.
     """
+    if S.shape[0] < STEP_ROWS:
+        raise ValueError("rk4_step: the work array S needs STEP_ROWS rows")
     i0 = info[0]
     nq = i0["nq"]
     nv = i0["nv"]
