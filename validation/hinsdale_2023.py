@@ -399,6 +399,29 @@ static = median over the first and last 1.5 s. See docs/validation.md.</p>
     atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
+def _say_warnings(results: list[dict[str, Any]]) -> None:
+    """The engine's warnings in one summary line each kind (they are per log in summary.json).
+
+    Joints above their rated speed are the common case (the logged arm is up to 3x faster than the
+    Alpha's 0.5 rad/s): one line says in how many logs, the largest ratio and where.
+    """
+    speed = [(r["log"], w) for r in results for w in r["warnings"] if w.startswith("JointSpeedWarning")]
+    if speed:
+        ratios = [(float(w.split("x its rated")[0].rsplit(" ", 1)[1]), log, w) for log, w in speed]
+        top, log, w = max(ratios)
+        joint = w.split("'")[1]
+        n = len({log for log, _ in speed})
+        print(
+            f"warning: a joint above its rated speed in {n} of {len(results)} logs, up to {top:.2f}x "
+            f"({log}, {joint}); replayed as logged; each in summary.json",
+            file=sys.stderr,
+        )
+    for r in results:  # any other warning, one line each
+        for w in r["warnings"]:
+            if not w.startswith("JointSpeedWarning"):
+                print(f"{r['log']}: {w}", file=sys.stderr)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the logs, write the results; exit code 1 with one line on bad input."""
     args = _arguments(argv)
@@ -459,9 +482,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             results = list(pool.map(_run, jobs))
     wall = time.perf_counter() - started
     runs = {r["log"]: r for r in results}
-    for r in results:  # the engine's warnings (joints beyond their rated speed), one line each
-        for w in r["warnings"]:
-            print(f"{r['log']}: {w}", file=sys.stderr)
+    _say_warnings(results)
     per_log: dict[str, dict[str, Any]] = {}
     for log, r in runs.items():
         _write_csv(
