@@ -50,7 +50,14 @@ def test_a_ros_urdf_runs_uvms_compare_in_three_commands(
         ]
     )
     _ok(["scenario", "new", "s.toml", "--spatial", "--model", "m.toml"])
-    assert 'model = "m.toml"' in (tmp_path / "s.toml").read_text(encoding="utf-8")
+    text = (tmp_path / "s.toml").read_text(encoding="utf-8")
+    assert 'model = "m.toml"' in text
+    # the default posture is a shipped machine's own (PRESET_POSTURES, by preset name); an imported
+    # copy of the same machine starts at its model's zero unless its file says the Alpha's stance
+    assert "\n# posture = 0.0\n" in text
+    (tmp_path / "s.toml").write_text(
+        text.replace("\n# posture = 0.0\n", "\nposture = [0.0, -0.5, -0.5, 0.0]\n"), encoding="utf-8"
+    )
     ours = json.loads(_ok(["compare", "--scenario", "s.toml", *SHORT]))
     builtin = json.loads(_ok(["compare", "--scenario", "spatial", *SHORT]))
     assert ours["rows"][0]["completed"] is True

@@ -112,7 +112,7 @@ def test_bad_allocation_input() -> None:
         Allocation.of(SPEC, method="qp")
     with pytest.raises(ValueError, match=r"thruster weights = \[1.0\]: must be 8 positive numbers"):
         Allocation.of(SPEC, weights=[1.0])
-    with pytest.raises(ModelError, match=r"model 'rexrov': has no thrusters"):
-        Allocation.of(preset("rexrov"))
+    with pytest.raises(ModelError, match=r"model 'alpha5-fixed': has no thrusters"):
+        Allocation.of(preset("alpha5-fixed"))
     with pytest.raises(ValueError, match=r"tau = .*must be 6 finite numbers \(surge, sway"):
         Allocation.of(SPEC).thrusts([1.0, 2.0])
