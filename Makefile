@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
-.PHONY: demo test lint typecheck pytest bench clean clean-cache chromium
+.PHONY: demo test lint typecheck pytest bench faults clean clean-cache chromium
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -40,6 +40,11 @@ pytest: $(VENV)/.installed-dev chromium
 	$(BIN)/pytest
 
 test: lint typecheck pytest
+
+# The whole fault suite (tests/faults; the default pytest run holds its lean part): interrupts,
+# damaged files, concurrency, resources and Dask on every writer, and the table of what came of it.
+faults: $(VENV)/.installed-dev
+	UVMS_FAULTS=all $(BIN)/pytest tests/faults -q
 
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/model.py

@@ -11,7 +11,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from uvms.atomic import atomic_write, json_safe, write_json
+from uvms.atomic import atomic_write, json_safe, write_checked, write_json_checked
 from uvms.comparison import compare
 from uvms.controllers import GainWarning
 from uvms.io import (
@@ -70,7 +70,7 @@ def test_the_log_is_the_result_log_and_describes_itself(result: Result, tmp_path
 def test_a_comparison_reads_its_rows_and_the_runs_in_their_folders(result: Result, tmp_path: Path) -> None:
     save_run(result, tmp_path / run_folder(result.label))
     rows = [{"label": "nftsmc+do", "rms_x": 1.0}, {"label": "csmc", "rms_x": 2.0}]
-    write_json(tmp_path / "table1.json", {"rows": rows, "paper": {"csmc": {"rms_x": 0.03}}})
+    write_json_checked(tmp_path / "table1.json", {"rows": rows, "paper": {"csmc": {"rms_x": 0.03}}})
     comparison = load_comparison(tmp_path)
     assert comparison.rows == rows
     assert comparison.paper == {"csmc": {"rms_x": 0.03}}
@@ -84,7 +84,12 @@ def test_a_saved_comparison_reads_back(tmp_path: Path) -> None:
         warnings.simplefilter("ignore", GainWarning)
         comparison = compare(paper(duration=1.0), ["csmc", "nftsmc+do"], seed=2)
     save_comparison(comparison, tmp_path)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["csmc", "nftsmc_do", "table1.json"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "csmc",
+        "nftsmc_do",
+        "table1.json",
+        "table1.json.sha256",
+    ]
     record = load_comparison(tmp_path)
     assert record.rows == json.loads(json.dumps(json_safe(comparison.rows())))  # NaN as null
     assert record.paper == TABLE1
@@ -112,7 +117,7 @@ def test_one_run_folder_is_a_comparison_of_one(result: Result, tmp_path: Path) -
     ],
 )
 def test_a_bad_run_json_is_refused_with_what_to_run(tmp_path: Path, content: str, message: str) -> None:
-    (tmp_path / "run.json").write_text(content)
+    write_checked(tmp_path / "run.json", lambda tmp: tmp.write_text(content))
     with pytest.raises(ValueError, match=message + r".*run `uvms simulate --out DIR` again"):
         read_run(tmp_path)
 
@@ -155,7 +160,7 @@ def test_a_bad_spatial_json_is_refused_with_what_to_run(
 ) -> None:
     """``spatial.json`` missing, not JSON, or not rows with labels: one error naming it and the command."""
     if content is not None:
-        (tmp_path / "spatial.json").write_text(content)
+        write_checked(tmp_path / "spatial.json", lambda tmp: tmp.write_text(content))
     with pytest.raises(
         ValueError, match=r"spatial\.json: " + message + r".*uvms compare --scenario spatial --out"
     ):
@@ -178,5 +183,8 @@ def test_a_spatial_json_reads_back_its_rows_and_scenario(tmp_path: Path) -> None
     rows, scenario = load_spatial_comparison(tmp_path)
     assert rows == json.loads(json.dumps(json_safe(comparison.rows())))
     assert scenario == json.loads(json.dumps(sc.to_dict()))
-    (tmp_path / "spatial.json").write_text('{"rows": [{"label": "csmc"}], "scenario": null}')
+    write_checked(
+        tmp_path / "spatial.json",
+        lambda tmp: tmp.write_text('{"rows": [{"label": "csmc"}], "scenario": null}'),
+    )
     assert load_spatial_comparison(tmp_path) == ([{"label": "csmc"}], {})

@@ -5,22 +5,74 @@ own handling). Before that, while Python imports the CLI and its libraries (up t
 on a busy machine) or while typer parses the options, a Ctrl-C would end in a traceback; here it
 ends in one line and exit code 130 (128 + SIGINT), as the commands' own interrupts do. Nothing has
 been written at that point: every command takes its output folder's lock only after that.
+
+A Ctrl-C that lands inside Python's import machinery is held back until that machinery has
+returned to the module's code (:func:`_sigint`): raised there, ``KeyboardInterrupt`` escapes from
+a weak-reference callback of ``importlib`` as ``Exception ignored in: <function
+_get_module_lock.<locals>.cb>`` with a traceback, is swallowed, and can leave a module lock held,
+so that the command hangs. The
+handler looks at the interrupted frame; inside importlib it arms a timer that asks again after
+:data:`RETRY` seconds. (A Ctrl-C in the first tenth of a second or so, while the interpreter itself
+starts, imports ``site`` and this module, comes before :func:`main` and ends in Python's own
+traceback: no code of uvms can run earlier.)
 """
 
 from __future__ import annotations
 
+import _thread
+import signal
 import sys
+import threading
+from types import FrameType
 
 INTERRUPTED = 130
 """Exit code of an interrupted command (128 + SIGINT), as the commands use."""
+
+BEFORE = "error: interrupted before the command began; nothing was written\n"
+"""The one line of a Ctrl-C before a command runs."""
+
+RETRY = 0.05
+"""Seconds between the checks of a Ctrl-C held back while an import runs."""
+
+_IMPORTLIB = ("<frozen importlib._bootstrap>", "<frozen importlib._bootstrap_external>")
+
+
+def _importing(frame: FrameType | None) -> bool:
+    """Whether ``frame`` (where the signal landed) is Python's import machinery itself.
+
+    Only that frame: a module's own code that runs while it is imported (numba loading its cached
+    kernels, seconds of it) takes ``KeyboardInterrupt`` as any code does, and the import fails
+    cleanly; inside importlib's frames (its module locks, their weak-reference callbacks) it would not.
+    """
+    return frame is not None and frame.f_code.co_filename in _IMPORTLIB
+
+
+def _sigint(signum: int, frame: FrameType | None) -> None:
+    """Python's own SIGINT handler (``KeyboardInterrupt``), but never inside an import."""
+    if _importing(frame):
+        timer = threading.Timer(RETRY, _thread.interrupt_main)
+        timer.daemon = True
+        timer.start()
+        return
+    raise KeyboardInterrupt
 
 
 def main() -> None:
     """Load and run the command line; a Ctrl-C that escapes it is one ``error:`` line."""
     try:
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            signal.signal(signal.SIGINT, _sigint)
         from uvms.cli import app
 
         app()
     except KeyboardInterrupt:
-        sys.stderr.write("error: interrupted before the command began; nothing was written\n")
+        sys.stderr.write(BEFORE)
         raise SystemExit(INTERRUPTED) from None
+    except SystemExit as exc:
+        # typer turns a Ctrl-C while it parses the options into a silent exit 130 (typer.Exit
+        # raised from the KeyboardInterrupt); the commands' own exits 130 come after their line.
+        if exc.code == INTERRUPTED and isinstance(
+            getattr(exc.__context__, "__cause__", None), KeyboardInterrupt
+        ):
+            sys.stderr.write(BEFORE)
+        raise

@@ -24,11 +24,15 @@ it goes, and the layers point down only); :class:`SweepStore`, :func:`load_sweep
 
 Files are written atomically (:func:`uvms.atomic.atomic_write`: to a temporary name in the same
 folder, then renamed), so a reader never sees half a file and an interrupted write leaves the
-previous file intact.
+previous file intact. Each stored file has its checksum record beside it (``run.json.sha256``,
+:func:`uvms.atomic.write_checked`), and every reader here verifies it first: a damaged file, one of
+an older uvms, or a ``run.parquet`` of another run (the records of a run's two files name the
+SHA-256 of its ``run.json``) is refused in one line naming the file.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from dataclasses import dataclass
@@ -39,7 +43,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from uvms.atomic import atomic_write, json_safe, write_json
+from uvms.atomic import atomic_write, json_safe, verify, write_checked, write_json, write_json_checked
 from uvms.comparison import Comparison, SpatialComparison
 from uvms.controllers.base import gains_to_dict
 from uvms.paper import TABLE1
@@ -128,19 +132,50 @@ def save_run(result: Result, directory: str | os.PathLike[str]) -> Path:
     table = table.replace_schema_metadata(
         {**(table.schema.metadata or {}), b"uvms": json.dumps(info).encode()}
     )
-    atomic_write(folder / RUN_LOG, lambda tmp: pq.write_table(table, tmp))
-    write_json(folder / RUN_INFO, info)
+    write_run_files(folder, table, info)
     return folder
 
 
-def load_log(directory: str | os.PathLike[str]) -> pd.DataFrame:
-    """The log of a saved run as a DataFrame (``pandas.read_parquet`` of ``run.parquet``)."""
-    return pd.read_parquet(Path(directory) / RUN_LOG)
+def write_run_files(folder: Path, table: pa.Table, info: dict[str, Any]) -> None:
+    """Write a run's ``run.parquet`` and ``run.json``, each with its checksum record.
+
+    Both records name the SHA-256 of ``run.json``'s text as their group, so that a ``run.parquet``
+    copied from another run fails :func:`load_log` (the log is written first, the description
+    that completes the run last).
+    """
+    text = json.dumps(json_safe(info), indent=2) + "\n"
+    group = hashlib.sha256(text.encode("utf-8")).hexdigest()
+    write_checked(folder / RUN_LOG, lambda tmp: pq.write_table(table, tmp), group)
+    write_checked(folder / RUN_INFO, lambda tmp: tmp.write_text(text), group)
+
+
+RUN_AGAIN = "run `uvms simulate --out DIR` (or `uvms compare --out DIR`) again, with --force"
+
+
+def load_log(directory: str | os.PathLike[str], again: str = RUN_AGAIN) -> pd.DataFrame:
+    """The log of a saved run as a DataFrame (``pandas.read_parquet`` of ``run.parquet``), verified.
+
+    Raises
+    ------
+    uvms.atomic.StoredFileError
+        (a ``ValueError``) If ``run.json`` or ``run.parquet`` fails its checksum, has none, or the
+        log belongs to another run; the message names the file and ends with ``again``.
+    """
+    folder = Path(directory)
+    record = verify(folder / RUN_INFO, None, again)
+    verify(folder / RUN_LOG, str(record["group"]), again)
+    try:
+        return pd.read_parquet(folder / RUN_LOG)
+    except (OSError, ValueError, pa.ArrowException) as exc:
+        raise ValueError(f"{folder / RUN_LOG}: cannot be read ({exc}); {again}") from None
 
 
 def load_info(directory: str | os.PathLike[str]) -> dict[str, Any]:
-    """The ``run.json`` of a saved run."""
-    loaded: dict[str, Any] = json.loads((Path(directory) / RUN_INFO).read_text())
+    """The ``run.json`` of a saved run, verified (:func:`read_json`)."""
+    path = Path(directory) / RUN_INFO
+    loaded = read_json(path, "the run's description", RUN_AGAIN)
+    if not isinstance(loaded, dict):
+        raise ValueError(f"{path}: not a run's description; {RUN_AGAIN}")
     return loaded
 
 
@@ -250,7 +285,13 @@ class ComparisonRecord:
 
 
 def read_json(path: Path, what: str, again: str) -> Any:
-    """The JSON content of ``path``; ``ValueError`` naming ``what`` and what to run ``again``."""
+    """The JSON content of ``path``, verified against its checksum record (:func:`uvms.atomic.verify`).
+
+    Raises ``ValueError`` naming the file, ``what`` and what to run ``again``: a failing or
+    missing checksum (:class:`uvms.atomic.StoredFileError`), or content that is not JSON.
+    """
+    if path.exists():  # a missing one is named by the read below
+        verify(path, None, again)
     try:
         return json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
@@ -284,7 +325,7 @@ def save_comparison(comparison: Comparison, directory: str | os.PathLike[str]) -
     folder = Path(directory)
     for result in comparison.results:
         save_run(result, folder / run_folder(result.label))
-    write_json(folder / TABLE1_FILE, {"rows": comparison.rows(), "paper": TABLE1})
+    write_json_checked(folder / TABLE1_FILE, {"rows": comparison.rows(), "paper": TABLE1})
     return folder
 
 
@@ -437,8 +478,7 @@ def save_spatial_run(result: SpatialResult, directory: str | os.PathLike[str]) -
     table = table.replace_schema_metadata(
         {**(table.schema.metadata or {}), b"uvms": json.dumps(info).encode()}
     )
-    atomic_write(folder / RUN_LOG, lambda tmp: pq.write_table(table, tmp))
-    write_json(folder / RUN_INFO, info)
+    write_run_files(folder, table, info)
     return folder
 
 
@@ -448,7 +488,7 @@ def save_spatial_comparison(comparison: SpatialComparison, directory: str | os.P
     for result in comparison.results:
         save_spatial_run(result, folder / run_folder(result.label))
     scenario = comparison.results[0].run.scenario.to_dict() if comparison.results else None
-    write_json(folder / SPATIAL_FILE, {"rows": comparison.rows(), "scenario": scenario})
+    write_json_checked(folder / SPATIAL_FILE, {"rows": comparison.rows(), "scenario": scenario})
     return folder
 
 
@@ -495,8 +535,4 @@ def read_spatial_run(directory: str | os.PathLike[str]) -> tuple[dict[str, Any],
     info = read_json(folder / RUN_INFO, "the run's description", again)
     if not isinstance(info, dict) or info.get("kind") != "spatial":
         raise ValueError(f"{folder / RUN_INFO}: not a spatial run's description; {again}")
-    try:
-        log = pd.read_parquet(folder / RUN_LOG)
-    except (OSError, ValueError, pa.ArrowException) as exc:
-        raise ValueError(f"{folder / RUN_LOG}: cannot be read ({exc}); {again}") from None
-    return info, log
+    return info, load_log(folder, again)

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from uvms.atomic import write_json_checked
 from uvms.benchmark import (
     BASE_SEED,
     QUICK,
@@ -47,7 +48,7 @@ def _paper_gamma() -> Iterator[None]:
 def _tune_file(folder: Path, gains: dict[str, Any]) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     entry = {"gains": gains, "test_rms": 1e-3, "control_energy": 1.0, "within_budget": True}
-    (folder / "tune.json").write_text(json.dumps({"labels": {"csmc": entry}}), encoding="utf-8")
+    write_json_checked(folder / "tune.json", {"labels": {"csmc": entry}})
     return folder
 
 
@@ -163,11 +164,11 @@ def test_quick_from_the_command_line_then_compare_flags_the_row_that_changed(tmp
     assert not (out / ".uvms.lock").exists()  # released
     again = _invoke("--quick", "--labels", "csmc", "--out", str(out), "--quiet")
     assert again.exit_code == 1
-    assert "already holds results (benchmark.json)" in again.output
+    assert "already holds results (benchmark.json, index.html, runs.parquet)" in again.output
     old = copy.deepcopy(doc)
     old["rows"][2]["rms"] *= 0.5
     old["rows"][2]["rms_band"] = [v * 0.5 for v in old["rows"][2]["rms_band"]]
-    (tmp_path / "old.json").write_text(json.dumps(old), encoding="utf-8")
+    write_json_checked(tmp_path / "old.json", old)  # a result edited with its record: the rows differ
     second = _invoke(
         "--quick", "--labels", "csmc", "--out", str(out), "--force", "--compare", str(tmp_path / "old.json")
     )

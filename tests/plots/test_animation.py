@@ -105,12 +105,18 @@ def test_the_default_output_is_the_run_directory_and_no_temporary_file_remains(
 ) -> None:
     folder = tmp_path / "run"
     folder.mkdir()
-    for name in ("run.parquet", "run.json"):
+    for name in ("run.parquet", "run.json", "run.parquet.sha256", "run.json.sha256"):
         (folder / name).write_bytes((run_dir / name).read_bytes())
     path = animate(folder, fps=2, speed=1.0)
     assert path == folder / "animation.gif"
     assert n_frames(path) == 6
-    assert sorted(p.name for p in folder.iterdir()) == ["animation.gif", "run.json", "run.parquet"]
+    assert sorted(p.name for p in folder.iterdir()) == [
+        "animation.gif",
+        "run.json",
+        "run.json.sha256",
+        "run.parquet",
+        "run.parquet.sha256",
+    ]
 
 
 def test_a_failed_write_leaves_the_earlier_file(

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
+from uvms.atomic import write_json_checked
 from uvms.plots.pareto import _front, pareto, write_pareto
 
 
@@ -34,7 +34,7 @@ def test_one_panel_per_label_with_every_finite_trial(tmp_path: Path) -> None:
     assert [ax.get_title() for ax in axes] == ["CSMC", "NFTSMC+DO"]
     drawn = sum(len(c.get_offsets()) for c in axes[0].collections)
     assert drawn == 5 + 2  # five finite trials, the default (trial 0) and the chosen one
-    (tmp_path / "tune.json").write_text(json.dumps(_result()))
+    write_json_checked(tmp_path / "tune.json", _result())
     png, svg = write_pareto(tmp_path)
     assert png.name == "pareto.png"
     assert png.stat().st_size > 0

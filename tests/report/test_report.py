@@ -29,6 +29,7 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
+from uvms.atomic import write_checked, write_json_checked
 from uvms.cli import app
 from uvms.cli.report import register
 from uvms.controllers import GainWarning
@@ -483,7 +484,7 @@ def test_nothing_to_report_says_what_to_run_first(
 
 
 def _with(directory: Path, name: str, text: str) -> Path:
-    (directory / name).write_text(text)
+    write_checked(directory / name, lambda tmp: tmp.write_text(text))  # with its record: the content is wrong
     return directory
 
 
@@ -503,7 +504,7 @@ def test_write_report_writes_atomically_where_told(results: Path, tmp_path: Path
 def test_text_from_the_files_is_escaped_by_the_template(tmp_path: Path) -> None:
     hostile = '<img src=x onerror="alert(1)">&'
     rows = [{"label": hostile, "rms_x": 0.1, "rms_y": 0.2, "l2_x": 1.0, "l2_y": 2.0}]
-    (tmp_path / "table1.json").write_text(json.dumps({"rows": rows, "paper": {}}))
+    write_json_checked(tmp_path / "table1.json", {"rows": rows, "paper": {}})
     text = build_report(tmp_path)
     assert hostile not in text
     assert "&lt;img src=x onerror=&#34;alert(1)&#34;&gt;&amp;" in text
@@ -679,5 +680,5 @@ def test_a_tuning_study_adds_its_fair_table_and_pareto_figure(results: Path, tmp
     assert shown == expected
     assert "tune" not in parse(build_report(results / "compare")).ids  # only when given
     # a figure drawn from another study is left out, with a note
-    (study / "tune.json").write_text(json.dumps({**stored, "labels": {"csmc": stored["labels"]["csmc"]}}))
+    write_json_checked(study / "tune.json", {**stored, "labels": {"csmc": stored["labels"]["csmc"]}})
     assert any("pareto.png is left out" in note for note in left_out(results / "compare", tune_dir=study))

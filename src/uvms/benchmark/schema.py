@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from uvms.atomic import SIDECAR, verify
 from uvms.benchmark.run import ROW_METRICS, SCHEMA
 from uvms.benchmark.suite import SUITES
 
@@ -133,12 +134,22 @@ def problems(doc: Any) -> list[str]:
 
 
 def load(path: str | Path) -> dict[str, Any]:
-    """Read and check a ``benchmark.json``; a one-line ``ValueError`` naming the file if it is not one."""
+    """Read and check a ``benchmark.json``; a one-line ``ValueError`` naming the file if it is not one.
+
+    The file is verified against its checksum record (``benchmark.json.sha256`` beside it) first.
+    """
     path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"{path}: is a directory; give its benchmark.json")
+    if not path.exists():
+        raise ValueError(f"{path}: no such file")
+    verify(
+        path,
+        None,
+        f"copy {path.name}{SIDECAR} along with it, or run `uvms benchmark --out DIR` again to write both",
+    )
     try:
         doc = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ValueError(f"{path}: no such file") from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ValueError(f"{path}: cannot be read as JSON: {exc}") from None
     found = problems(doc)

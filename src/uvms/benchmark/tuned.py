@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from uvms import fields
+from uvms.atomic import verify_beside
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.observers import observer_gains_type
 from uvms.simulation.closed_loop import parse_label
@@ -48,12 +49,15 @@ def read_tuned(directory: str | Path) -> dict[str, Tuned]:
         file, a file without ``labels``, an unknown label, an unknown or invalid gain.
     """
     path = Path(directory) / TUNE_FILE
+    if not path.is_file():
+        raise ValueError(f"--tuned {directory}: no {TUNE_FILE} there (write one with `uvms tune --out`)")
+    verify_beside(
+        path,
+        path.with_name("study.json"),
+        f"`uvms tune ... --out {directory} --resume` writes it again from its journal",
+    )
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ValueError(
-            f"--tuned {directory}: no {TUNE_FILE} there (write one with `uvms tune --out`)"
-        ) from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ValueError(f"{path}: cannot be read as JSON: {exc}") from None
     labels = data.get("labels") if isinstance(data, dict) else None

@@ -21,9 +21,13 @@ starts at once; each command imports the library it calls when it runs.
 
 from __future__ import annotations
 
+import os
+from typing import Annotated
+
 import typer
 
 from uvms.cli import animate, benchmark, model, report, runs, scenario, sweep, tune
+from uvms.cli._common import DEBUG, quiet_libraries
 
 __all__ = ["app", "main"]
 
@@ -37,8 +41,20 @@ app = typer.Typer(
 
 
 @app.callback()
-def _main() -> None:
+def _main(
+    debug: Annotated[
+        bool,
+        typer.Option(
+            "--debug",
+            help="Show the whole traceback behind an error, and the libraries' logs (for a bug "
+            "report); the same as UVMS_DEBUG=1.",
+        ),
+    ] = False,
+) -> None:
     """Simulate underwater vehicle-manipulator systems and their robust controllers."""
+    if debug:
+        os.environ[DEBUG] = "1"
+    quiet_libraries()
 
 
 for _group in (runs, sweep, tune, benchmark, scenario, model, report, animate):

@@ -7,6 +7,10 @@ each command imports the library it calls inside its body.
 from __future__ import annotations
 
 import inspect
+import logging
+import os
+import sys
+import traceback
 import warnings
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager, nullcontext
@@ -44,8 +48,52 @@ class Interrupted(UserError):
     code = 130
 
 
+DEBUG = "UVMS_DEBUG"
+"""Environment variable that, set to anything but ``0`` (or ``uvms --debug``), shows tracebacks."""
+
+
+def debugging() -> bool:
+    """Whether tracebacks are wanted (``uvms --debug`` or ``UVMS_DEBUG=1``): for a bug report."""
+    return os.environ.get(DEBUG, "") not in ("", "0")
+
+
+def quiet_libraries() -> None:
+    """Keep the libraries' loggers from printing tracebacks beside the command's one line.
+
+    Dask's client, scheduler and worker loggers (``distributed.client - ERROR`` with chained
+    ``CommClosedError``/``CancelledError`` when a scheduler dies) log only critical records: the
+    command says what happened in its own one line. Set in the environment too, so that it holds
+    for ``distributed`` imported later and for the worker processes a ``LocalCluster`` starts.
+    Not with :func:`debugging`.
+    """
+    if debugging():
+        return
+    os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+
+
+def _chain(exc: BaseException) -> list[BaseException]:
+    """``exc`` and what caused it, oldest first, also where ``from None`` hid it from the user."""
+    seen: list[BaseException] = []
+    current: BaseException | None = exc
+    while current is not None and current not in seen:
+        seen.append(current)
+        current = current.__cause__ or current.__context__
+    return seen[::-1]
+
+
 def fail(message: str, code: int = 1) -> typer.Exit:
-    """Print ``message`` (one ``error:`` line per line of it) and return the exit to raise."""
+    """Print ``message`` (one ``error:`` line per line of it) and return the exit to raise.
+
+    With :func:`debugging`, the exception being handled (and every one it came from) is printed
+    first, whole: what a bug report needs.
+    """
+    handled = sys.exc_info()[1]
+    if debugging() and handled is not None:
+        for exc in _chain(handled):
+            sys.stderr.write(
+                "".join(traceback.format_exception(type(exc), exc, exc.__traceback__, chain=False))
+            )
     for line in message.splitlines() or [""]:
         err.print(f"[bold red]error:[/] {escape(line)}", highlight=False, soft_wrap=True)
     return typer.Exit(code=code)

@@ -42,8 +42,15 @@ RESULT_FILES = (
     "study.json",
     "tune.json",
     "benchmark.json",
+    "index.html",
+    "runs.parquet",
+    "sweep.json",
 )
-"""Files that make a folder hold results (also in its sub-folders, one per run of a comparison)."""
+"""Files that make a folder hold results (also in its sub-folders, one per run of a comparison).
+
+A benchmark's leaderboard (``index.html``) and a sweep's files count too: a benchmark given a
+sweep's folder, or a page of the user's, refuses it without ``--force`` (which replaces it whole).
+"""
 
 
 def _results(folder: Path) -> list[str]:

@@ -32,9 +32,6 @@ from uvms.cli._output import Output
 if TYPE_CHECKING:
     from uvms.benchmark import BenchmarkSpec
 
-BENCHMARK_FILE = "benchmark.json"
-RUNS_FILE = "runs.parquet"
-
 
 def build_spec(
     quick: bool, labels: str | None, seeds: int | None, suite: str | None, tuned: Path | None
@@ -93,6 +90,7 @@ def run(
 ) -> None:
     """Body of ``uvms benchmark`` once the options are checked: lock, run, write, report."""
     from uvms.benchmark import changes, run_benchmark
+    from uvms.benchmark.store import BENCHMARK_FILE, RUNS_FILE, save_benchmark
     from uvms.report.leaderboard import LEADERBOARD_NAME, write_leaderboard
     from uvms.sweeps import SweepError
 
@@ -113,10 +111,11 @@ def run(
                     raise UserError(str(exc)) from None
                 folder = output.folder
                 assert folder is not None
-                text = json.dumps(result.document, indent=1, allow_nan=False) + "\n"
-                (folder / BENCHMARK_FILE).write_text(text, encoding="utf-8")
-                result.table.to_parquet(folder / RUNS_FILE, index=False)
-                write_leaderboard(result.document, folder / LEADERBOARD_NAME)
+                try:
+                    save_benchmark(result.document, result.table, folder)
+                    write_leaderboard(result.document, folder / LEADERBOARD_NAME)
+                except OSError as exc:
+                    raise UserError(f"cannot write {exc.filename or folder}: {exc.strerror or exc}") from None
                 output.commit()
     doc = result.document
     found = None if old is None else changes(old, doc)

@@ -529,6 +529,8 @@ def plot(
         paths = write(sweep_dir)
     except ValueError as exc:
         raise fail(str(exc)) from None
+    except OSError as exc:  # a read-only folder, a full disk: the figure that could not be written
+        raise fail(f"cannot write {exc.filename or sweep_dir}: {exc.strerror or exc}") from None
     for path in paths:
         sys.stdout.write(f"{path}\n")
 

@@ -146,6 +146,9 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
             bar.start()
         bar.update(task, completed=done, total=total)
 
+    def warn(message: str) -> None:  # what the store did on its own: a journal moved aside
+        err.print(f"[yellow]warning:[/] {escape(message)}", highlight=False, soft_wrap=True)
+
     unmet: BudgetUnmet | None = None
     staged = False
     try:
@@ -154,7 +157,7 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
         staged = folder != out  # --force over a study: the new one is written beside it
         with output.abandon_empty():
             try:
-                result = run_tune(spec, folder, resume=resume, progress=progress, locked=force)
+                result = run_tune(spec, folder, resume=resume, progress=progress, locked=force, notice=warn)
             except BudgetUnmet as exc:
                 result, unmet = exc.result, exc
             finally:

@@ -17,6 +17,10 @@ A sweep directory holds
   the true error norm ‖e‖ [m] at the times in the column names [s]), written when all runs are in
   and every chunk is verified again, themselves checked (one row per run, every run, the seeds the
   specification derives) and read back;
+- ``sweep.json.sha256``, ``runs.parquet.sha256`` and ``traces.parquet.sha256``: their checksum records
+  (:func:`uvms.atomic.write_checked`), each naming the sweep's fingerprint, so that
+  :func:`load_sweep` never passes on a damaged summary, nor one copied from another sweep, nor a
+  ``sweep.json`` edited by hand; ``--resume`` rebuilds the summary from the verified chunks;
 - ``.uvms.lock`` while a writer works there (:mod:`uvms.lock`).
 
 :class:`SweepStore` writes a directory while :func:`uvms.sweeps.runner.run_sweep` runs;
@@ -45,7 +49,16 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from uvms.atomic import atomic_write, remove_temporaries, write_json
+from uvms.atomic import (
+    StoredFileError,
+    atomic_write,
+    remove_temporaries,
+    sidecar,
+    verify,
+    write_checked,
+    write_json,
+    write_json_checked,
+)
 from uvms.lock import LOCK, Lock, LockError, acquire
 from uvms.sweeps.spec import SweepSpec
 from uvms.versions import versions
@@ -142,7 +155,9 @@ def table_problems(spec: SweepSpec, table: pd.DataFrame, runs: range) -> list[st
         return problems
     seed_index = run % spec.seeds
     labels = np.asarray(spec.labels, dtype=object)[(run // spec.seeds) % len(spec.labels)]
-    seeds = np.array([spec.run_seed(j) for j in range(spec.seeds)], dtype=np.int64)[seed_index]
+    # Only the seed indices present: a chunk's check costs its own runs, not the sweep's seeds.
+    present, where = np.unique(seed_index, return_inverse=True)
+    seeds = np.array([spec.run_seed(int(j)) for j in present], dtype=np.int64)[where]
     for column, want in (("seed_index", seed_index), ("label", labels), ("seed", seeds)):
         have = table[column].to_numpy()
         wrong = np.flatnonzero(have != want)
@@ -218,6 +233,11 @@ class SweepStore:
             One line naming the file: not JSON (or empty), a newer format, a missing key.
         """
         path = self.folder / META
+        if sidecar(path).exists():  # a store of an older uvms has none: begin() writes it
+            try:
+                verify(path, again="give a new --out, or remove the folder to start again")
+            except StoredFileError as exc:
+                raise SweepError(str(exc)) from None
         with self._io("read", path):
             text = path.read_text(encoding="utf-8", errors="replace")
         try:
@@ -319,7 +339,7 @@ class SweepStore:
             for folder in (self.folder, self.folder / CHUNKS):
                 for litter in remove_temporaries(folder):
                     self.notice(f"removed {litter}, left by an unfinished write")
-            write_json(path, meta)
+            write_json_checked(path, meta, group=meta["fingerprint"])
 
     # --- chunks --------------------------------------------------------------------------------
     def add(self, spec: SweepSpec, start: int, stop: int, table: pd.DataFrame, traces: Array) -> None:
@@ -475,6 +495,7 @@ class SweepStore:
             raise SweepError(f"the merged table of {self.folder} is wrong: " + "; ".join(problems))
         frame = pd.DataFrame(result.traces, columns=[f"{t:g}" for t in result.times])
         frame.insert(0, "run", table["run"].to_numpy())
+        group = fingerprint(spec)
         for name, data in ((RUNS, table), (TRACES, frame)):
             path = self.folder / name
 
@@ -482,7 +503,7 @@ class SweepStore:
                 data.to_parquet(tmp, index=False)
 
             with self._io("write", path):
-                atomic_write(path, write)
+                write_checked(path, write, group)
                 back = pd.read_parquet(path)
             if not back.equals(data):
                 raise SweepError(f"{path} does not read back as written (a failing disk?)")
@@ -598,7 +619,9 @@ def load_sweep(directory: str | os.PathLike[str]) -> SweepData:
     ValueError
         If the folder does not exist, holds no sweep, or holds a sweep that has not finished (no
         ``runs.parquet`` yet), with the command that makes or finishes it; or if its files do not
-        agree with each other.
+        agree with each other. :class:`uvms.atomic.StoredFileError` (a ``ValueError``) if a file
+        fails its checksum, has none (an older uvms), belongs to another sweep, or ``sweep.json``
+        no longer matches its fingerprint: ``--resume`` rebuilds the summary from the chunks.
     """
     path = Path(directory)
     make = f"run `uvms sweep ... --out {path}` first"
@@ -623,9 +646,22 @@ def load_sweep(directory: str | os.PathLike[str]) -> SweepData:
             f"{meta_path} is a store of format {found!r}, from a newer uvms (this one reads format "
             f"{FORMAT} and older); use that version"
         )
+    again = f"`uvms sweep ... --out {path} --resume` rebuilds it from the chunks"
+    try:
+        group = fingerprint(SweepSpec.from_dict(spec))
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise ValueError(f"{meta_path}: its 'spec' is not a sweep specification ({exc!r})") from None
+    verify(meta_path, group, again)
+    if meta.get("fingerprint") != group:
+        raise StoredFileError(f"{meta_path}: its spec does not match its fingerprint (edited by hand?)")
+    verify(runs_path, group, again)
+    verify(traces_path, group, again)
     stored_versions = meta.get("versions")
-    table = pd.read_parquet(runs_path).sort_values("run", kind="stable").reset_index(drop=True)
-    frame = pd.read_parquet(traces_path)
+    try:
+        table = pd.read_parquet(runs_path).sort_values("run", kind="stable").reset_index(drop=True)
+        frame = pd.read_parquet(traces_path)
+    except (OSError, ValueError, pa.ArrowException) as exc:  # passed its checksum: written broken
+        raise ValueError(f"{runs_path.parent}: its summary does not read ({exc}); {again}") from None
     if "run" not in frame.columns:
         raise ValueError(f"{traces_path} has no 'run' column")
     try:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import sys
 import time
 import types
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -113,6 +113,7 @@ def run_tune(
     resume: bool = False,
     progress: Progress | None = None,
     locked: bool = False,
+    notice: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
     """Run the study ``spec`` (in ``out``, locked, if given) and return its outcome.
 
@@ -123,10 +124,11 @@ def run_tune(
     folder (:meth:`TuneStore.check`). After the search, a budget that no label met raises
     :class:`BudgetUnmet` (naming each limit and the best each label achieved); ``tune.json`` is
     written first. Ctrl-C stops within about a second (``KeyboardInterrupt``); the finished trials
-    are kept and ``resume`` goes on.
+    are kept and ``resume`` goes on. ``notice(message)`` hears what the store did on its own (a
+    damaged journal moved aside: :class:`~uvms.tune.store.TuneNotice` warnings without it).
     """
     t0 = time.perf_counter()
-    store = None if out is None else TuneStore(out)
+    store = None if out is None else TuneStore(out, notice)
     lock = None if store is None or locked else store.lock()
     try:
         if store is not None:
@@ -136,11 +138,16 @@ def run_tune(
             InMemoryStorage() if store is None else JournalStorage(JournalFileBackend(str(store.journal)))
         )
         limits = _limits(spec)
-        studies = run_studies(spec, storage, limits, progress)
+        checkpoint = None if store is None else (lambda: store.checkpoint(spec))
+        try:
+            studies = run_studies(spec, storage, limits, progress, checkpoint)
+        finally:
+            if store is not None:
+                store.checkpoint(spec)  # interrupted too: the trials finished up to then
         result = _outcome(spec, studies, limits)
         result["wall_s"] = time.perf_counter() - t0
         if store is not None:
-            store.write_result(result)
+            store.write_result(result, spec)
     finally:
         if lock is not None:
             lock.release()

@@ -31,6 +31,7 @@ from typing import Any
 from optuna.trial import FrozenTrial
 
 from uvms import fields
+from uvms.atomic import verify_beside
 from uvms.tune.budget import excess
 from uvms.tune.measure import Measures
 from uvms.tune.space import OBSERVER_PREFIX, LabelSpace
@@ -107,9 +108,18 @@ def label_result(
 
 
 def load_tune(folder: str | Path) -> dict[str, Any]:
-    """The ``tune.json`` of a study folder (or the file itself), checked for its top-level keys."""
+    """The ``tune.json`` of a study folder (or the file itself), verified and checked for its keys.
+
+    Raises ``ValueError`` naming the file: a failing or missing checksum
+    (:class:`uvms.atomic.StoredFileError`), unreadable JSON, missing top-level keys.
+    """
     path = Path(folder)
     path = path / "tune.json" if path.is_dir() else path
+    verify_beside(
+        path,
+        path.with_name("study.json"),
+        f"`uvms tune ... --out {path.parent} --resume` writes it again from the journal",
+    )
     try:
         data: Any = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:

@@ -61,8 +61,12 @@ def run_studies(
     storage: BaseStorage | str,
     limits: dict[str, float],
     progress: Progress | None = None,
+    checkpoint: Callable[[], None] | None = None,
 ) -> dict[str, list[FrozenTrial]]:
-    """Run each label's study up to ``spec.trials`` trials; every label's finished trials, in order."""
+    """Run each label's study up to ``spec.trials`` trials; every label's finished trials, in order.
+
+    ``checkpoint()`` is called after each round of trials is told (the store records its journal).
+    """
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     studies = {label: _study(spec, storage, label) for label in spec.labels}
     seeds = spec.train_seed_list()
@@ -94,6 +98,8 @@ def run_studies(
         measured = evaluate(spec.scenario, trials, seeds)
         for (label, trial), m in zip(asked, measured, strict=True):
             _tell(studies[label], trial, m, limits)
+        if checkpoint is not None:
+            checkpoint()
         if progress is not None:
             progress(finished(), total)
     return {

@@ -1,0 +1,222 @@
+"""The fault suite's machinery: inject a fault, classify what came of it, tally it per command.
+
+Every case calls :func:`record` with the command, the kind of machine, the fault and its outcome,
+then asserts that the outcome is one of :data:`GOOD`. The tally is printed as a table at the end
+of the run (``conftest.pytest_terminal_summary``): faults tried per command and machine, how many
+recovered identical, recovered, or were refused in one line, and how many lost data, ended in a
+traceback or hung (all three must be 0). A command written later (``replay``, ``identify``) joins
+by adding cases that call :func:`record` with its name; nothing here names the commands.
+
+The outcomes:
+
+- ``recovered identical``: after the fault (and ``--resume`` or a rerun), the files that matter
+  are byte-identical to an undisturbed run's;
+- ``recovered``: it works and keeps what it finished, compared on content, not bytes;
+- ``refused in one line``: one ``error:`` line (or one exception message) naming the file, nothing
+  lost and nothing damaged used;
+- ``lost data``: exit 0 (or no exception) with wrong or missing data: the silent case;
+- ``traceback``: a traceback, or more than one line of error;
+- ``hang``: no exit within the case's deadline.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+RECOVERED_IDENTICAL = "recovered identical"
+RECOVERED = "recovered"
+REFUSED = "refused in one line"
+LOST = "lost data"
+TRACEBACK = "traceback"
+HANG = "hang"
+OUTCOMES = (RECOVERED_IDENTICAL, RECOVERED, REFUSED, LOST, TRACEBACK, HANG)
+GOOD = (RECOVERED_IDENTICAL, RECOVERED, REFUSED)
+UVMS = Path(sys.executable).parent / "uvms"
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """One fault tried: where, what, and what came of it."""
+
+    command: str
+    machine: str
+    fault: str
+    outcome: str
+    detail: str = ""
+
+
+RESULTS: list[Outcome] = []
+"""Every fault tried in this test run, in order (the table is drawn from it)."""
+
+
+def record(command: str, machine: str, fault: str, outcome: str, detail: str = "") -> None:
+    """Tally one fault, then fail the test unless its outcome is one of :data:`GOOD`."""
+    assert outcome in OUTCOMES, outcome
+    RESULTS.append(Outcome(command, machine, fault, outcome, detail))
+    assert outcome in GOOD, f"{command} ({machine}), {fault}: {outcome}: {detail}"
+
+
+def table(results: list[Outcome]) -> list[str]:
+    """The tally as text lines: one row per command and machine, then the total."""
+    keys = sorted({(r.command, r.machine) for r in results})
+    head = ("command", "machine", "tried", "identical", "recovered", "refused", "lost", "traceback", "hang")
+    rows = []
+    for command, machine in [*keys, ("all", "")]:
+        mine = [r for r in results if command == "all" or (r.command, r.machine) == (command, machine)]
+        rows.append(
+            (command, machine, str(len(mine)), *(str(sum(r.outcome == o for r in mine)) for o in OUTCOMES))
+        )
+    widths = [max(len(str(row[i])) for row in [head, *rows]) for i in range(len(head))]
+
+    def line(row: tuple[str, ...]) -> str:
+        return "  ".join(
+            c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in enumerate(zip(row, widths, strict=True))
+        )
+
+    return [line(head), *(line(r) for r in rows)]
+
+
+# --- injecting faults ----------------------------------------------------------------------------
+
+
+def flip(path: Path, where: float = 0.5, bit: int = 0x04) -> None:
+    """Flip one bit of the byte at ``where`` (a fraction of the file's length)."""
+    data = bytearray(path.read_bytes())
+    data[min(int(len(data) * where), len(data) - 1)] ^= bit
+    path.write_bytes(bytes(data))
+
+
+def truncate(path: Path) -> None:
+    """Cut the file to half its length (a copy or a disk that stopped midway)."""
+    with path.open("r+b") as handle:
+        handle.truncate(path.stat().st_size // 2)
+
+
+def delete(path: Path) -> None:
+    """Remove the file."""
+    path.unlink()
+
+
+def duplicate(path: Path) -> None:
+    """The file's content twice over (an append replayed)."""
+    path.write_bytes(path.read_bytes() * 2)
+
+
+CORRUPTIONS: dict[str, Callable[[Path], None]] = {
+    "flipped byte": flip,
+    "truncated": truncate,
+    "deleted": delete,
+    "duplicated": duplicate,
+}
+"""The damage done to each stored file, by name."""
+
+
+def swap_in(source: Path, target: Path) -> None:
+    """Replace ``target`` by ``source``'s file of the same name, its checksum record with it."""
+    for suffix in ("", ".sha256"):
+        other = source.with_name(source.name + suffix)
+        if other.exists():
+            shutil.copyfile(other, target.with_name(target.name + suffix))
+
+
+def digest(*paths: Path) -> str:
+    """SHA-256 over the bytes of ``paths``: what "identical" compares."""
+    h = hashlib.sha256()
+    for path in paths:
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def one_line(message: str) -> bool:
+    """Whether an exception message or standard error is one line of error and no traceback."""
+    lines = [line for line in message.splitlines() if line.strip() and not line.startswith("warning:")]
+    return "Traceback" not in message and len(lines) == 1
+
+
+# --- running the command line --------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Ran:
+    """A finished (or stopped) ``uvms`` process."""
+
+    code: int | None
+    stdout: str
+    stderr: str
+    seconds: float
+    """From the signal (or the start, without one) to the exit [s]."""
+
+    @property
+    def hung(self) -> bool:
+        return self.code is None
+
+
+def uvms(
+    *args: str,
+    signal_at: float | None = None,
+    sig: int = signal.SIGINT,
+    wait_for: Path | None = None,
+    wait_glob: tuple[Path, str] | None = None,
+    timeout: float = 120.0,
+    env: dict[str, str] | None = None,
+) -> Ran:
+    """Run ``uvms args`` and send ``sig`` to its process group at a moment, as Ctrl-C does.
+
+    The moment: ``signal_at`` seconds after the start, or once ``wait_for`` exists, or once
+    ``wait_glob`` (a folder and a pattern) matches a file. A process that has not exited
+    ``timeout`` seconds after the start (or the signal) is killed and reported as hung.
+    """
+    process = subprocess.Popen(
+        [str(UVMS), *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        env={**os.environ, **(env or {})},
+    )
+    t0 = time.monotonic()
+    if wait_glob is not None:
+        folder, pattern = wait_glob
+        wait_for = folder / pattern  # only for the test below
+        while process.poll() is None and time.monotonic() - t0 < timeout:
+            if folder.is_dir() and any(folder.glob(pattern)):
+                break
+            time.sleep(0.02)
+    elif wait_for is not None:
+        while not wait_for.exists() and process.poll() is None and time.monotonic() - t0 < timeout:
+            time.sleep(0.02)
+    elif signal_at is not None:
+        time.sleep(signal_at)
+    if (wait_for is not None or signal_at is not None) and process.poll() is None:
+        os.killpg(process.pid, sig)
+        t0 = time.monotonic()
+    try:
+        out, err = process.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        out, err = process.communicate()
+        return Ran(None, out, err, time.monotonic() - t0)
+    return Ran(process.returncode, out, err, time.monotonic() - t0)
+
+
+def classify(ran: Ran, wanted_code: int | tuple[int, ...] = 1) -> str:
+    """The outcome of a run expected to stop (exit ``wanted_code``) with one line: refused or not."""
+    codes = (wanted_code,) if isinstance(wanted_code, int) else wanted_code
+    if ran.hung:
+        return HANG
+    if "Traceback" in ran.stderr or "Exception ignored" in ran.stderr:
+        return TRACEBACK
+    if ran.code == 0:
+        return LOST
+    if ran.code in codes and one_line(ran.stderr):
+        return REFUSED
+    return TRACEBACK
