@@ -151,7 +151,7 @@ def connect(scheduler: str | None, workers: int | None, timeout: float, worker_t
     # a Ctrl-C printed "Received 'close-stream' ...; closing." beside the CLI's one line.
     spawn_env = {
         **dask.config.get("distributed.nanny.pre-spawn-environ"),
-        "DASK_LOGGING__DISTRIBUTED": os.environ.get("DASK_LOGGING__DISTRIBUTED", "error"),
+        "DASK_LOGGING__DISTRIBUTED": "error",
     }
     settings = {
         # Dask's own watch: the scheduler restarts a worker silent for worker_timeout (default 5 min).

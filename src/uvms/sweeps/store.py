@@ -53,7 +53,6 @@ from uvms.atomic import (
     StoredFileError,
     atomic_write,
     remove_temporaries,
-    sidecar,
     verify,
     write_checked,
     write_json,
@@ -233,11 +232,9 @@ class SweepStore:
             One line naming the file: not JSON (or empty), a newer format, a missing key.
         """
         path = self.folder / META
-        if sidecar(path).exists():  # a store of an older uvms has none: begin() writes it
-            try:
-                verify(path, again="give a new --out, or remove the folder to start again")
-            except StoredFileError as exc:
-                raise SweepError(str(exc)) from None
+        # Not checked against its record here: a resume compares the description with the
+        # request itself (the differences, the versions) and writes it again (begin()); the
+        # readers of a finished sweep check it (load_sweep).
         with self._io("read", path):
             text = path.read_text(encoding="utf-8", errors="replace")
         try:
