@@ -15,11 +15,15 @@ handler looks at the interrupted frame; inside importlib it arms a timer that as
 :data:`RETRY` seconds. (A Ctrl-C in the first tenth of a second or so, while the interpreter itself
 starts, imports ``site`` and this module, comes before :func:`main` and ends in Python's own
 traceback: no code of uvms can run earlier.)
+
+A library that cannot load (``ImportError``, ``MemoryError``, numba's ``SystemError`` under a
+memory limit such as ``ulimit -v``) is one line too; ``UVMS_DEBUG=1`` shows the traceback.
 """
 
 from __future__ import annotations
 
 import _thread
+import os
 import signal
 import sys
 import threading
@@ -68,6 +72,14 @@ def main() -> None:
     except KeyboardInterrupt:
         sys.stderr.write(BEFORE)
         raise SystemExit(INTERRUPTED) from None
+    except (MemoryError, ImportError, SystemError) as exc:  # a library that cannot load (ulimit -v)
+        if os.environ.get("UVMS_DEBUG", "") not in ("", "0"):
+            raise
+        sys.stderr.write(
+            f"error: a library could not load ({type(exc).__name__}: {' '.join(str(exc).split())}); "
+            "out of memory (ulimit -v)? UVMS_DEBUG=1 shows the traceback\n"
+        )
+        raise SystemExit(1) from None
     except SystemExit as exc:
         # typer turns a Ctrl-C while it parses the options into a silent exit 130 (typer.Exit
         # raised from the KeyboardInterrupt); the commands' own exits 130 come after their line.

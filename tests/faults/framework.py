@@ -136,10 +136,18 @@ def digest(*paths: Path) -> str:
     return h.hexdigest()
 
 
-def one_line(message: str) -> bool:
-    """Whether an exception message or standard error is one line of error and no traceback."""
-    lines = [line for line in message.splitlines() if line.strip() and not line.startswith("warning:")]
-    return "Traceback" not in message and len(lines) == 1
+def one_line(message: str, stderr: bool = False) -> bool:
+    """Whether an exception message (or, ``stderr``, a command's standard error) is one line of error.
+
+    Standard error may also hold progress bars and ``warning:`` lines; it must hold exactly one
+    ``error:`` line and no traceback.
+    """
+    if "Traceback" in message or "Exception ignored" in message:
+        return False
+    lines = [line for line in message.splitlines() if line.strip()]
+    if stderr:
+        return sum(line.startswith("error:") for line in lines) == 1
+    return len(lines) == 1
 
 
 # --- running the command line --------------------------------------------------------------------
@@ -217,6 +225,6 @@ def classify(ran: Ran, wanted_code: int | tuple[int, ...] = 1) -> str:
         return TRACEBACK
     if ran.code == 0:
         return LOST
-    if ran.code in codes and one_line(ran.stderr):
+    if ran.code in codes and one_line(ran.stderr, stderr=True):
         return REFUSED
     return TRACEBACK

@@ -58,7 +58,7 @@ def _stopped(ran: Ran, sig: int) -> str | None:
         return TRACEBACK
     if sig == signal.SIGINT and ran.code not in (0, 130):
         return TRACEBACK
-    if sig == signal.SIGINT and ran.code == 130 and not one_line(ran.stderr):
+    if sig == signal.SIGINT and ran.code == 130 and not one_line(ran.stderr, stderr=True):
         return TRACEBACK
     return None
 
