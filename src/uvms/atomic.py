@@ -221,10 +221,10 @@ def read_sidecar(path: Path, again: str) -> dict[str, Any]:
             f"{record_path}: checksum record of format {fields[0]!r}, from a newer uvms (this one "
             f"reads {SIDECAR_FORMAT}); use that version"
         )
-    if fields[1] != path.name or not isinstance(fields[2], int) or not isinstance(fields[3], str):
-        raise StoredFileError(
-            f"{record_path}: it is the record of {fields[1]!r}, not of {path.name}; {again}"
-        )
+    # ``file`` is the name it was written under, for the eye: a copy under another name with its
+    # record (``cp benchmark.json old.json``, and the record) is the same content.
+    if not isinstance(fields[2], int) or not isinstance(fields[3], str):
+        raise StoredFileError(f"{record_path}: not a readable checksum record (damaged); {again}")
     return dict(record)
 
 

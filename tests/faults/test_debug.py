@@ -24,12 +24,12 @@ def damaged(tmp_path: Path) -> Iterator[Path]:
     assert runner.invoke(app, [*SWEEP, "--out", str(out)]).exit_code == 0
     flip(out / "runs.parquet")
     saved = os.environ.pop(DEBUG, None)
-    level = logging.getLogger("distributed").level
+    level = logging.root.manager.disable
     yield out
     os.environ.pop(DEBUG, None)
     if saved is not None:
         os.environ[DEBUG] = saved
-    logging.getLogger("distributed").setLevel(level)
+    logging.disable(level)
 
 
 def test_a_damaged_summary_is_one_line_and_debug_shows_why(damaged: Path) -> None:
@@ -53,7 +53,11 @@ def test_the_environment_variable_is_the_flag(damaged: Path, monkeypatch: pytest
     assert "Traceback" not in runner.invoke(app, ["plot", str(damaged)]).output
 
 
-def test_dask_logs_only_critical_records_unless_debugging(damaged: Path) -> None:
+def test_the_libraries_log_only_critical_records_unless_debugging(damaged: Path) -> None:
+    logging.disable(logging.NOTSET)
+    runner.invoke(app, ["--debug", "plot", str(damaged)])
+    assert logging.root.manager.disable == logging.NOTSET  # --debug: the libraries log as they do
+    os.environ.pop(DEBUG, None)
     runner.invoke(app, ["plot", str(damaged)])
-    assert logging.getLogger("distributed").level == logging.CRITICAL
-    assert os.environ.get("DASK_LOGGING__DISTRIBUTED") == "critical"
+    assert not logging.getLogger("distributed.client").isEnabledFor(logging.ERROR)
+    assert logging.getLogger("distributed.client").isEnabledFor(logging.CRITICAL)

@@ -155,9 +155,10 @@ def test_a_run_interrupted_mid_run_keeps_a_whole_folder(
     SIGKILL: the folder holds nothing, or refuses in one line with what to do, and ``--force``
     writes it again.
     """
-    from uvms.io import load_comparison
+    from uvms.io import load_comparison, load_spatial_comparison
 
     command, machine = which
+    read = load_spatial_comparison if which == ("compare", "spatial") else load_comparison
     out = tmp_path / "o"
     sig = SIGNALS[name]
     ran = uvms(*RUNS[which], "--out", str(out), signal_at=8.0, sig=sig, timeout=120)
@@ -168,7 +169,7 @@ def test_a_run_interrupted_mid_run_keeps_a_whole_folder(
     if sig == signal.SIGINT:
         assert ran.seconds < 3.0, f"exit {ran.seconds:.2f} s after the Ctrl-C"
     try:
-        record_ = load_comparison(out) if out.exists() and any(out.iterdir()) else None
+        record_ = read(out) if out.exists() and any(out.iterdir()) else None
     except ValueError as exc:
         if not one_line(str(exc)):
             record(command, machine, fault, TRACEBACK, str(exc))
@@ -178,14 +179,14 @@ def test_a_run_interrupted_mid_run_keeps_a_whole_folder(
     if record_ is not None and sig == signal.SIGINT:
         from uvms.io import load_log
 
-        for run in record_.runs.values():
-            load_log(run.directory)  # the partial log passes its checksum
+        for folder in out.glob("**/run.json"):
+            load_log(folder.parent)  # the partial log passes its checksum
     again = uvms(*RUNS[which][:-1], "1", "--out", str(out), "--force", "--quiet", timeout=300)
     if again.code != 0:
         record(
             command, machine, fault, TRACEBACK if "Traceback" in again.stderr else LOST, again.stderr[-2000:]
         )
-    load_comparison(out)
+    read(out)
     record(command, machine, fault, RECOVERED if sig != signal.SIGINT else REFUSED, "")
 
 

@@ -60,16 +60,13 @@ def debugging() -> bool:
 def quiet_libraries() -> None:
     """Keep the libraries' loggers from printing tracebacks beside the command's one line.
 
-    Dask's client, scheduler and worker loggers (``distributed.client - ERROR`` with chained
-    ``CommClosedError``/``CancelledError`` when a scheduler dies) log only critical records: the
-    command says what happened in its own one line. Set in the environment too, so that it holds
-    for ``distributed`` imported later and for the worker processes a ``LocalCluster`` starts.
-    Not with :func:`debugging`.
+    Dask's client (``distributed.client - ERROR`` with chained ``CommClosedError`` and
+    ``CancelledError`` tracebacks when a scheduler dies) and the other libraries log only critical
+    records: the command says what happened in its own one line, and prints nothing through
+    :mod:`logging` itself. Not with :func:`debugging`.
     """
-    if debugging():
-        return
-    os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
-    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+    if not debugging():
+        logging.disable(logging.ERROR)
 
 
 def _chain(exc: BaseException) -> list[BaseException]:

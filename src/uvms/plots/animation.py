@@ -125,8 +125,8 @@ def load_run(run_dir: str | os.PathLike[str]) -> RunLog:
     record = read_run(folder)
     params = record.params
     try:
-        log = load_log(folder)
-    except (OSError, ValueError) as exc:
+        log = load_log(folder)  # its ValueError names the file already
+    except OSError as exc:
         raise ValueError(f"{folder / RUN_LOG}: cannot be read ({exc})") from None
     columns = ["t", *POSE_COLUMNS, *PATH_COLUMNS]
     absent = [c for c in columns if c not in log.columns]

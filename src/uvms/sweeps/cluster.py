@@ -35,6 +35,7 @@ import logging
 import os
 import signal
 import statistics
+import threading
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import CancelledError
@@ -137,12 +138,7 @@ def checked_chunk(
 def connect(scheduler: str | None, workers: int | None, timeout: float, worker_timeout: float) -> Any:
     """A client of the scheduler at ``scheduler``, or of a new ``LocalCluster`` of ``workers``."""
     if scheduler is not None:
-        try:
-            return Client(scheduler, timeout=f"{timeout}s")  # type: ignore[no-untyped-call]
-        except (OSError, TimeoutError) as exc:
-            raise SweepError(
-                f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s: {exc}"
-            ) from None
+        return _client_in_time(scheduler, timeout)
     import dask
 
     loop = _loop_without_sigint()
@@ -175,6 +171,40 @@ def connect(scheduler: str | None, workers: int | None, timeout: float, worker_t
         raise
     _LOOPS[id(client)] = loop
     return client
+
+
+def _client_in_time(scheduler: str, timeout: float) -> Any:
+    """A client of ``scheduler``, or a ``SweepError`` within about ``timeout`` seconds.
+
+    ``Client``'s own timeout covers the TCP connection, not the handshake after it: a scheduler
+    that accepts and never answers (stopped with SIGSTOP, hung) held the sweep until the socket
+    closed (100 s, 400 s). The client is therefore made in a thread that is given up on after
+    ``timeout`` + 5 s (the thread is a daemon; the command ends with the error).
+    """
+    box: dict[str, Any] = {}
+
+    def make() -> None:
+        try:
+            box["client"] = Client(scheduler, timeout=f"{timeout}s")  # type: ignore[no-untyped-call]
+        except BaseException as exc:  # handed to the caller's thread
+            box["error"] = exc
+
+    thread = threading.Thread(target=make, name="uvms-dask-connect", daemon=True)
+    thread.start()
+    thread.join(timeout + 5.0)
+    if thread.is_alive():
+        raise SweepError(
+            f"the Dask scheduler at {scheduler} accepted the connection but did not answer within "
+            f"{timeout + 5.0:g} s (stopped or hung?); nothing was computed or written"
+        )
+    error = box.get("error")
+    if isinstance(error, OSError | TimeoutError):
+        raise SweepError(
+            f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s: {error}"
+        ) from None
+    if error is not None:
+        raise error
+    return box["client"]
 
 
 _LOOPS: dict[int, Any] = {}
