@@ -680,5 +680,8 @@ def test_a_tuning_study_adds_its_fair_table_and_pareto_figure(results: Path, tmp
     assert shown == expected
     assert "tune" not in parse(build_report(results / "compare")).ids  # only when given
     # a figure drawn from another study is left out, with a note
-    write_json_checked(study / "tune.json", {**stored, "labels": {"csmc": stored["labels"]["csmc"]}})
+    group = json.loads((study / "tune.json.sha256").read_text())[
+        "group"
+    ]  # of this study: edited, not foreign
+    write_json_checked(study / "tune.json", {**stored, "labels": {"csmc": stored["labels"]["csmc"]}}, group)
     assert any("pareto.png is left out" in note for note in left_out(results / "compare", tune_dir=study))
