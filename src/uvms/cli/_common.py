@@ -7,10 +7,13 @@ each command imports the library it calls inside its body.
 from __future__ import annotations
 
 import inspect
+import logging
 import math
 import os
 import re
+import sys
 import textwrap
+import traceback
 import warnings
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager, nullcontext
@@ -49,8 +52,49 @@ class Interrupted(UserError):
     code = 130
 
 
+DEBUG = "UVMS_DEBUG"
+"""Environment variable that, set to anything but ``0`` (or ``uvms --debug``), shows tracebacks."""
+
+
+def debugging() -> bool:
+    """Whether tracebacks are wanted (``uvms --debug`` or ``UVMS_DEBUG=1``): for a bug report."""
+    return os.environ.get(DEBUG, "") not in ("", "0")
+
+
+def quiet_libraries() -> None:
+    """Keep the libraries' loggers from printing tracebacks beside the command's one line.
+
+    Dask's client (``distributed.client - ERROR`` with chained ``CommClosedError`` and
+    ``CancelledError`` tracebacks when a scheduler dies) and the other libraries log only critical
+    records: the command says what happened in its own one line, and prints nothing through
+    :mod:`logging` itself. Not with :func:`debugging`.
+    """
+    if not debugging():
+        logging.disable(logging.ERROR)
+
+
+def _chain(exc: BaseException) -> list[BaseException]:
+    """``exc`` and what caused it, oldest first, also where ``from None`` hid it from the user."""
+    seen: list[BaseException] = []
+    current: BaseException | None = exc
+    while current is not None and current not in seen:
+        seen.append(current)
+        current = current.__cause__ or current.__context__
+    return seen[::-1]
+
+
 def fail(message: str, code: int = 1) -> typer.Exit:
-    """Print ``message`` (one ``error:`` line per line of it) and return the exit to raise."""
+    """Print ``message`` (one ``error:`` line per line of it) and return the exit to raise.
+
+    With :func:`debugging`, the exception being handled (and every one it came from) is printed
+    first, whole: what a bug report needs.
+    """
+    handled = sys.exc_info()[1]
+    if debugging() and handled is not None:
+        for exc in _chain(handled):
+            sys.stderr.write(
+                "".join(traceback.format_exception(type(exc), exc, exc.__traceback__, chain=False))
+            )
     for line in message.splitlines() or [""]:
         err.print(f"[bold red]error:[/] {escape(line)}", highlight=False, soft_wrap=True)
     return typer.Exit(code=code)

@@ -151,6 +151,9 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
             reference.stop()
         bar.update(done, total)
 
+    def warn(message: str) -> None:  # what the store did on its own: a journal moved aside
+        err.print(f"[yellow]warning:[/] {escape(message)}", highlight=False, soft_wrap=True)
+
     unmet: BudgetUnmet | None = None
     staged = False
     try:
@@ -160,7 +163,9 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
         with output.abandon_empty():
             try:
                 with bar:
-                    result = run_tune(spec, folder, resume=resume, progress=progress, locked=force)
+                    result = run_tune(
+                        spec, folder, resume=resume, progress=progress, locked=force, notice=warn
+                    )
             except BudgetUnmet as exc:
                 result, unmet = exc.result, exc
             finally:
