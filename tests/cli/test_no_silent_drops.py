@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from uvms.atomic import write_json_checked
 from uvms.cli import app
 
 runner = CliRunner()
@@ -179,7 +180,7 @@ def test_simulate_says_the_moved_log_period_before_it_runs(monkeypatch: pytest.M
 
 def _tuned_study(folder: Path) -> Path:
     folder.mkdir()
-    (folder / "tune.json").write_text(json.dumps({"labels": {"csmc": {"gains": {"K": 2.0}}}}))
+    write_json_checked(folder / "tune.json", {"labels": {"csmc": {"gains": {"K": 2.0}}}})  # with its record
     return folder
 
 
