@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -59,7 +60,10 @@ def test_a_hinsdale_log_replays_through_the_cli(tmp_path: Path) -> None:
     assert summary["status"] == "completed"
     assert summary["t_end"] == pytest.approx(27.08)
     # the pack's arm is faster than the Alpha's rated 0.5 rad/s: warned, not refused
-    assert "warning: joint 'm2_joint_link'" in result.stderr
+    # one summary line for every joint above its rating, each named with its ratio, folded to 80
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert sum("above the rated speed" in line for line in lines) == 1
+    assert re.search(r"m2_joint_link \d+\.\d\dx", " ".join(result.stderr.split()))
     assert {p.name for p in out.iterdir()} >= {
         "run.parquet",
         "run.json",

@@ -12,9 +12,8 @@ from typing import Annotated, Any
 
 import typer
 from rich.markup import escape
-from rich.table import Table
 
-from uvms.cli._common import AsJson, Force, Quiet, UserError, add_commands, err, fail, show_table
+from uvms.cli._common import AsJson, Force, Quiet, UserError, add_commands, err, fail, new_table, show_table
 from uvms.cli.replay import _pairs, _smoothing
 
 
@@ -145,16 +144,16 @@ def run(
             f"{len(train_logs)} training logs, {result.nfev} evaluations in {wall:.1f} s{where}",
             highlight=False,
         )
-    table = Table(title="fitted parameters")
+    table = new_table(f"Fitted parameters of {spec.name}")
     for column in ("parameter", "start", "fitted", "σ", "bounds"):
         table.add_column(column)
     for p in result.parameters:
         table.add_row(
             p.path, f"{p.start:.6g}", f"{result.fitted[p.path]:.6g}", f"{result.sigma[p.path]:.2g}",
-            f"[{p.lower:g}, {p.upper:g}]",
+            escape(f"[{p.lower:g}, {p.upper:g}]"),
         )  # fmt: skip
     show_table(table)
-    errors = Table(title="median RMSE [deg]")
+    errors = new_table(f"Median RMSE [deg] on {spec.name}")
     for column in ("logs", "n", "pitch", "roll"):
         errors.add_column(column)
     s = data["summary"]

@@ -21,9 +21,12 @@ from uvms.cli._common import (
     add_commands,
     err,
     fail,
+    new_table,
     run_failures,
     show_table,
     status,
+    stdout,
+    warn,
 )
 
 __all__ = ["register"]
@@ -56,20 +59,25 @@ def _pairs(option: str, items: list[str], number: bool) -> dict[str, Any]:
 
 
 def _warned(caught: list[warnings.WarningMessage], quiet: bool) -> None:
+    """The engine's warnings, folded to the terminal: the joints above their rated speed in one line."""
     from uvms.simulation.joint_trajectory import GapWarning
     from uvms.simulation.prescribed import JointSpeedWarning
 
-    seen: set[str] = set()
+    fast = {w.message.joint: w.message.ratio for w in caught if isinstance(w.message, JointSpeedWarning)}
+    notes = []
+    if fast:
+        worst = sorted(fast.items(), key=lambda item: -item[1])
+        notes.append(
+            f"{len(worst)} joint{'s' if len(worst) > 1 else ''} above the rated speed: "
+            + ", ".join(f"{name} {ratio:.2f}x" for name, ratio in worst)
+            + "; replayed as given (the plant does not limit joint speeds)"
+        )
     for w in caught:
-        if (
-            issubclass(w.category, JointSpeedWarning | GapWarning)
-            and not quiet
-            and str(w.message) not in seen
-        ):
-            seen.add(str(w.message))
-            err.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False, soft_wrap=True)
-        elif not issubclass(w.category, JointSpeedWarning | GapWarning):
+        if issubclass(w.category, GapWarning):
+            notes.append(str(w.message))
+        elif not issubclass(w.category, JointSpeedWarning):
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    warn(dict.fromkeys(notes), quiet)
 
 
 def replay(
@@ -279,7 +287,15 @@ def run_replay(
         sys.stdout.write(json.dumps(summary) + "\n")
         return
     show_table(
-        _table(summary, f"{log.name} on {spec.name}: {summary['t_start']:g} to {summary['t_end']:g} s")
+        _table(
+            summary, f"Replay of {log.name} on {spec.name}: {summary['t_start']:g} to {summary['t_end']:g} s"
+        )
+    )
+    r, p = summary["roll_deg"], summary["pitch_deg"]
+    stdout.print(
+        f"base roll {r['min']:.2f} to {r['max']:.2f} deg (end {r['end']:.2f}), "
+        f"pitch {p['min']:.2f} to {p['max']:.2f} deg (end {p['end']:.2f})",
+        highlight=False,
     )
 
 
@@ -352,17 +368,12 @@ def _summary(result: Any, columns: dict[str, str]) -> dict[str, Any]:
 
 
 def _table(summary: dict[str, Any], title: str) -> Table:
-    table = Table(title=title)
+    table = new_table(title)
     for name in ("joint", "column", "max |τ| [N m]", "effort [N m]"):
-        table.add_column(name)
+        table.add_column(escape(name), justify="left" if name in ("joint", "column") else "right")
     for row in summary["joints"]:
         effort = "-" if row["effort"] is None else f"{row['effort']:g}"
-        table.add_row(row["joint"], row["column"], f"{row['tau_max_abs']:.3g}", effort)
-    r, p = summary["roll_deg"], summary["pitch_deg"]
-    table.caption = (
-        f"base roll {r['min']:.2f} to {r['max']:.2f} deg (end {r['end']:.2f}), "
-        f"pitch {p['min']:.2f} to {p['max']:.2f} deg (end {p['end']:.2f})"
-    )
+        table.add_row(escape(row["joint"]), escape(row["column"]), f"{row['tau_max_abs']:.3g}", effort)
     return table
 
 

@@ -76,7 +76,16 @@ BOUND = 1e6
 
 
 class JointSpeedWarning(UserWarning):
-    """A prescribed trajectory is faster than a joint's rated speed (``Joint.velocity``)."""
+    """A prescribed trajectory is faster than a joint's rated speed (``Joint.velocity``).
+
+    ``joint`` names it and ``ratio`` is its largest ``|q̇| / velocity``, so a caller can say many
+    of them in one line.
+    """
+
+    def __init__(self, message: str, joint: str = "", ratio: float = 0.0) -> None:
+        super().__init__(message)
+        self.joint = joint
+        self.ratio = ratio
 
 
 def coordinate_names(spec: ModelSpec) -> tuple[tuple[str, ...], tuple[str, ...]]:
@@ -258,10 +267,13 @@ def check_limits(spec: ModelSpec, traj: JointTrajectory, t0: float, t1: float) -
         worst = ratio if worst is None else max(worst, ratio)
         if ratio > 1.0:
             warnings.warn(
-                f"joint {name!r}: the trajectory reaches {abs(qd[k, j]):.3g} at t = {mid[k]:.6g} s, "
-                f"{ratio:.2f}x its rated speed {joint.velocity:g}; replayed as given (the plant does not "
-                "limit joint speeds)",
-                JointSpeedWarning,
+                JointSpeedWarning(
+                    f"joint {name!r}: the trajectory reaches {abs(qd[k, j]):.3g} at t = {mid[k]:.6g} s, "
+                    f"{ratio:.2f}x its rated speed {joint.velocity:g}; replayed as given (the plant does "
+                    "not limit joint speeds)",
+                    name,
+                    ratio,
+                ),
                 stacklevel=3,
             )
     return worst
