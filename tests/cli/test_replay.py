@@ -156,6 +156,7 @@ def test_an_angle_beyond_the_joints_limits_is_refused(tmp_path: Path) -> None:
             ["--joint elbow: the model 'bluerov2-heavy-alpha' has no such joint; joints: "],
         ),
         (["--joint", "m1_link"], ["--joint 'm1_link': must be NAME=VALUE"]),
+        (["--joint", "m1_link=a", "--joint", "m1_link=b"], ["--joint: joint 'm1_link' given twice"]),
         (["--joint", "m1_link=a", "--offset", "m1_link=x"], ["--offset 'm1_link=x': 'x' is not a number"]),
         (["--joint", "m1_link=a", "--hold", "z"], ["hold: 'z' is not a coordinate of the free base"]),
         (

@@ -43,6 +43,8 @@ def _pairs(option: str, items: list[str], number: bool) -> dict[str, Any]:
                 f"{option} {item!r}: must be NAME=VALUE (a joint of the model = "
                 f"{'a number' if number else 'a column of the log'})"
             )
+        if name in out:  # the dict would keep the last one without a word
+            raise UserError(f"{option}: joint {name!r} given twice")
         if number:
             try:
                 x = float(value)
@@ -53,8 +55,6 @@ def _pairs(option: str, items: list[str], number: bool) -> dict[str, Any]:
             out[name] = x
         else:
             out[name] = value
-        if list(out).count(name) > 1:  # pragma: no cover - a dict keeps one
-            raise UserError(f"{option}: joint {name!r} given twice")
     return out
 
 
