@@ -82,11 +82,13 @@ def _accelerations(
     b: Array,
     M: Array,
     Mf: Array,
+    bf: Array,
     tau_p: Array,
 ) -> bool:
     """``a`` = the whole ``v̇`` at ``(q, v)`` with ``v̇_p`` = ``ap`` (joints; held rows 0), and ``τ_p``.
 
-    ``b`` (nv), ``M`` (nv × nv) and ``Mf`` (nf × nf) are work. ``False`` if ``M_ff`` is not PD.
+    ``b`` (nv), ``M`` (nv × nv), ``Mf`` (nf × nf) and ``bf`` (nf) are work. ``False`` if ``M_ff``
+    is not PD.
     """
     nv = info[0]["nv"]
     npr = p.shape[0]
@@ -101,34 +103,19 @@ def _accelerations(
     for i in range(nf):
         for j in range(nf):
             Mf[i, j] = M[f[i], f[j]]
-        b[f[i]] = -b[f[i]]  # the right-hand side −(n_f + M_fp v̇_p), solved in place
+        bf[i] = -b[f[i]]  # the right-hand side −(n_f + M_fp v̇_p)
     if nf > 0:
         if not A.cholesky(Mf, nf):
             return False
-        _solve_gathered(Mf, nf, f, b)
+        A.cho_solve(Mf, nf, bf)
         for i in range(nf):
-            a[f[i]] = b[f[i]]
+            a[f[i]] = bf[i]
     for k in range(npr):
         s = b[p[k]]
         for i in range(nf):
             s += M[p[k], f[i]] * a[f[i]]
         tau_p[k] = s
     return True
-
-
-@jit
-def _solve_gathered(L: Array, n: int, idx: npt.NDArray[np.int64], x: Array) -> None:
-    """Solve ``L Lᵀ y = x[idx]`` in place of ``x[idx]``."""
-    for i in range(n):
-        t = x[idx[i]]
-        for k in range(i):
-            t -= L[i, k] * x[idx[k]]
-        x[idx[i]] = t / L[i, i]
-    for i in range(n - 1, -1, -1):
-        t = x[idx[i]]
-        for k in range(i + 1, n):
-            t -= L[k, i] * x[idx[k]]
-        x[idx[i]] = t / L[i, i]
 
 
 @jit
@@ -208,6 +195,7 @@ def run(
     b = np.empty(nv)
     M = np.empty((nv, nv))
     Mf = np.empty((max(nf, 1), max(nf, 1)))
+    bf = np.empty(max(nf, 1))
     tau = np.empty(max(npr, 1))
     scratch = np.empty(max(npr, 1))
     kb = np.zeros((RATE_ROWS, 6))  # a free base's stage rates [ẋ (earth); Θ̇], row 4 their RK4 mean
@@ -222,7 +210,7 @@ def run(
         t = t0 + k * dt
         j = 2 * k
         _impose(qp, vp, j, n_joint, jq, p, q, v)
-        ok = _accelerations(info, bodies, work, q, v, current, p, f, ap[j], n_joint, a1, b, M, Mf, tau)
+        ok = _accelerations(info, bodies, work, q, v, current, p, f, ap[j], n_joint, a1, b, M, Mf, bf, tau)
         if not ok:
             status = 1
             break
@@ -244,7 +232,7 @@ def run(
         advance(base, nq, q, v, 0.5 * dt, kb, 0, qs, th)
         _impose(qp, vp, j + 1, n_joint, jq, p, qs, v2)
         ok &= _accelerations(
-            info, bodies, work, qs, v2, current, p, f, ap[j + 1], n_joint, a2, b, M, Mf, scratch
+            info, bodies, work, qs, v2, current, p, f, ap[j + 1], n_joint, a2, b, M, Mf, bf, scratch
         )
         stage_rates(base, qs, v2, kb, 1, th)
         # stage 3: t + dt/2 along k2
@@ -253,7 +241,7 @@ def run(
         advance(base, nq, q, v2, 0.5 * dt, kb, 1, qs, th)
         _impose(qp, vp, j + 1, n_joint, jq, p, qs, v3)
         ok &= _accelerations(
-            info, bodies, work, qs, v3, current, p, f, ap[j + 1], n_joint, a3, b, M, Mf, scratch
+            info, bodies, work, qs, v3, current, p, f, ap[j + 1], n_joint, a3, b, M, Mf, bf, scratch
         )
         stage_rates(base, qs, v3, kb, 2, th)
         # stage 4: t + dt along k3
@@ -262,7 +250,7 @@ def run(
         advance(base, nq, q, v3, dt, kb, 2, qs, th)
         _impose(qp, vp, j + 2, n_joint, jq, p, qs, v4)
         ok &= _accelerations(
-            info, bodies, work, qs, v4, current, p, f, ap[j + 2], n_joint, a4, b, M, Mf, scratch
+            info, bodies, work, qs, v4, current, p, f, ap[j + 2], n_joint, a4, b, M, Mf, bf, scratch
         )
         stage_rates(base, qs, v4, kb, 3, th)
         rk4_mean(base, nv, v, v2, v3, v4, vw, kb)
