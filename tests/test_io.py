@@ -15,6 +15,7 @@ from uvms.atomic import atomic_write, json_safe, write_checked, write_json_check
 from uvms.comparison import compare
 from uvms.controllers import GainWarning
 from uvms.io import (
+    comparison_group,
     load_comparison,
     load_info,
     load_log,
@@ -70,7 +71,8 @@ def test_the_log_is_the_result_log_and_describes_itself(result: Result, tmp_path
 def test_a_comparison_reads_its_rows_and_the_runs_in_their_folders(result: Result, tmp_path: Path) -> None:
     save_run(result, tmp_path / run_folder(result.label))
     rows = [{"label": "nftsmc+do", "rms_x": 1.0}, {"label": "csmc", "rms_x": 2.0}]
-    write_json_checked(tmp_path / "table1.json", {"rows": rows, "paper": {"csmc": {"rms_x": 0.03}}})
+    group = comparison_group(tmp_path, ["nftsmc+do", "csmc"])  # of the runs beside it
+    write_json_checked(tmp_path / "table1.json", {"rows": rows, "paper": {"csmc": {"rms_x": 0.03}}}, group)
     comparison = load_comparison(tmp_path)
     assert comparison.rows == rows
     assert comparison.paper == {"csmc": {"rms_x": 0.03}}
@@ -186,5 +188,6 @@ def test_a_spatial_json_reads_back_its_rows_and_scenario(tmp_path: Path) -> None
     write_checked(
         tmp_path / "spatial.json",
         lambda tmp: tmp.write_text('{"rows": [{"label": "csmc"}], "scenario": null}'),
+        comparison_group(tmp_path, ["csmc"]),
     )
     assert load_spatial_comparison(tmp_path) == ([{"label": "csmc"}], {})

@@ -27,7 +27,9 @@ folder, then renamed), so a reader never sees half a file and an interrupted wri
 previous file intact. Each stored file has its checksum record beside it (``run.json.sha256``,
 :func:`uvms.atomic.write_checked`), and every reader here verifies it first: a damaged file, one of
 an older uvms, or a ``run.parquet`` of another run (the records of a run's two files name the
-SHA-256 of its ``run.json``) is refused in one line naming the file.
+SHA-256 of its ``run.json``) is refused in one line naming the file. A comparison's table
+(``table1.json``, ``spatial.json``) is tied the same way to the runs beside it
+(:func:`comparison_group`): one copied in from another comparison folder is refused.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -150,6 +153,35 @@ def write_run_files(folder: Path, table: pa.Table, info: dict[str, Any]) -> None
 
 
 RUN_AGAIN = "run `uvms simulate --out DIR` (or `uvms compare --out DIR`) again, with --force"
+
+
+def comparison_group(directory: str | os.PathLike[str], labels: Iterable[str]) -> str:
+    """The result id of a comparison's table (``table1.json``, ``spatial.json``): its runs, by label.
+
+    The SHA-256 over each label and the group of its run folder's ``run.json`` record (the SHA-256
+    of that run's description, :func:`write_run_files`), ``-`` where the folder holds no run. The
+    table's checksum record names it, so that a table copied in from another comparison folder, or
+    one whose run folders were swapped or removed since, is refused by its reader, as a part
+    swapped between two sweeps is. A run folder's record that cannot be read counts as ``?`` (its
+    own reader names it).
+    """
+    from uvms.atomic import StoredFileError, read_sidecar
+
+    folder = Path(directory)
+    h = hashlib.sha256()
+    for label in labels:
+        path = folder / run_folder(label) / RUN_INFO
+        try:
+            group = str(read_sidecar(path, "")["group"]) if path.is_file() else "-"
+        except StoredFileError:
+            group = "?"
+        h.update(f"{label}\t{group}\n".encode())
+    return h.hexdigest()
+
+
+def _check_table_group(path: Path, rows: list[dict[str, Any]], again: str) -> None:
+    """Refuse a comparison's table that is not of the runs beside it (:func:`comparison_group`)."""
+    verify(path, comparison_group(path.parent, (str(r["label"]) for r in rows)), again)
 
 
 def load_log(directory: str | os.PathLike[str], again: str = RUN_AGAIN) -> pd.DataFrame:
@@ -325,7 +357,9 @@ def save_comparison(comparison: Comparison, directory: str | os.PathLike[str]) -
     folder = Path(directory)
     for result in comparison.results:
         save_run(result, folder / run_folder(result.label))
-    write_json_checked(folder / TABLE1_FILE, {"rows": comparison.rows(), "paper": TABLE1})
+    rows = comparison.rows()
+    group = comparison_group(folder, (r["label"] for r in rows))
+    write_json_checked(folder / TABLE1_FILE, {"rows": rows, "paper": TABLE1}, group)
     return folder
 
 
@@ -353,6 +387,7 @@ def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
             or not all(isinstance(r, dict) and "label" in r for r in rows)
         ):
             raise ValueError(f"{table_path}: no rows of Table 1 with a label; {again}")
+        _check_table_group(table_path, rows, again)
         paper = data.get("paper") if isinstance(data.get("paper"), dict) else TABLE1
         runs: dict[str, RunRecord] = {}
         for entry in rows:
@@ -391,6 +426,7 @@ __all__ = [
     "SweepData",
     "SweepStore",
     "atomic_write",
+    "comparison_group",
     "describe",
     "is_finished",
     "is_spatial_sweep",
@@ -489,7 +525,9 @@ def save_spatial_comparison(comparison: SpatialComparison, directory: str | os.P
     for result in comparison.results:
         save_spatial_run(result, folder / run_folder(result.label))
     scenario = comparison.results[0].run.scenario.to_dict() if comparison.results else None
-    write_json_checked(folder / SPATIAL_FILE, {"rows": comparison.rows(), "scenario": scenario})
+    rows = comparison.rows()
+    group = comparison_group(folder, (r["label"] for r in rows))
+    write_json_checked(folder / SPATIAL_FILE, {"rows": rows, "scenario": scenario}, group)
     return folder
 
 
@@ -511,6 +549,7 @@ def load_spatial_comparison(directory: str | os.PathLike[str]) -> tuple[list[dic
         or not isinstance(scenario, dict)
     ):
         raise ValueError(f"{path}: not a spatial comparison (no rows with labels, or no scenario); {again}")
+    _check_table_group(path, rows, again)
     return rows, scenario
 
 

@@ -33,7 +33,7 @@ from uvms.atomic import write_checked, write_json_checked
 from uvms.cli import app
 from uvms.cli.report import register
 from uvms.controllers import GainWarning
-from uvms.io import load_comparison, load_info, load_sweep, versions
+from uvms.io import comparison_group, load_comparison, load_info, load_sweep, versions
 from uvms.paper import TABLE1
 from uvms.plots.fingerprint import RUN_SET_KEY, figure_run_set, read_png, run_set, sweep_run_set
 from uvms.report import REPORT_NAME, SCENARIO_UNITS, build_report, find_sweep, left_out, write_report
@@ -507,7 +507,9 @@ def test_write_report_writes_atomically_where_told(results: Path, tmp_path: Path
 def test_text_from_the_files_is_escaped_by_the_template(tmp_path: Path) -> None:
     hostile = '<img src=x onerror="alert(1)">&'
     rows = [{"label": hostile, "rms_x": 0.1, "rms_y": 0.2, "l2_x": 1.0, "l2_y": 2.0}]
-    write_json_checked(tmp_path / "table1.json", {"rows": rows, "paper": {}})
+    write_json_checked(
+        tmp_path / "table1.json", {"rows": rows, "paper": {}}, comparison_group(tmp_path, [hostile])
+    )
     text = build_report(tmp_path)
     assert hostile not in text
     assert "&lt;img src=x onerror=&#34;alert(1)&#34;&gt;&amp;" in text
