@@ -122,13 +122,13 @@ def _overrides(args: argparse.Namespace) -> tuple[str, dict[str, float]]:
         return args.parameters, {}
     if args.identified is None:
         _fail("--parameters identified: needs --identified FILE (the JSON `uvms identify` writes)")
-    try:
-        data = json.loads(Path(args.identified).read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as exc:
-        _fail(f"--identified {args.identified}: cannot read it as JSON: {exc}")
-    fitted = data.get("fitted") if isinstance(data, dict) else None
-    if not isinstance(fitted, dict) or not fitted:
-        _fail(f"--identified {args.identified}: no 'fitted' table of parameter path -> value")
+    from uvms.identify import read_identification
+
+    try:  # verified against its checksum record: a damaged or hand-edited file is refused
+        data = read_identification(args.identified)
+    except ValueError as exc:
+        _fail(f"--identified {exc}")
+    fitted = data["fitted"]
     base = data.get("base_parameters", "published")
     if base not in ("published", "as-applied"):
         _fail(f"--identified {args.identified}: base_parameters = {base!r}: must be published or as-applied")

@@ -21,7 +21,8 @@ time that does not increase; missing or non-finite angles (how many, where). See
 :func:`save_replay` writes a :class:`~uvms.simulation.prescribed.ReplayResult` as ``run.parquet``
 (:meth:`~uvms.simulation.prescribed.ReplayResult.to_frame`, with ``run.json`` in its schema
 metadata under ``uvms``) and ``run.json`` (the settings, the status, versions), each atomically
-(:func:`uvms.atomic.atomic_write`), as the other runs are (:mod:`uvms.io`).
+with its checksum record, as the other runs are (:func:`uvms.io.write_run_files`): a reader
+(:func:`uvms.io.load_log`) refuses a damaged file or a log of another run in one line.
 """
 
 from __future__ import annotations
@@ -35,8 +36,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms.atomic import atomic_write, json_safe, write_json
-from uvms.io import RUN_INFO, RUN_LOG
+from uvms.atomic import json_safe
+from uvms.io import write_run_files
 from uvms.simulation.joint_trajectory import JointTrajectory, check_time
 from uvms.simulation.prescribed import ReplayResult
 from uvms.versions import versions
@@ -259,7 +260,6 @@ def save_replay(result: ReplayResult, directory: str | Path, source: Mapping[str
     import json
 
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
     folder = Path(directory)
     folder.mkdir(parents=True, exist_ok=True)
@@ -268,6 +268,5 @@ def save_replay(result: ReplayResult, directory: str | Path, source: Mapping[str
     table = table.replace_schema_metadata(
         {**(table.schema.metadata or {}), b"uvms": json.dumps(info).encode()}
     )
-    atomic_write(folder / RUN_LOG, lambda tmp: pq.write_table(table, tmp))
-    write_json(folder / RUN_INFO, info)
+    write_run_files(folder, table, info)  # each with its checksum record, tied to the run
     return folder

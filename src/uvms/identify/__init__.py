@@ -7,7 +7,7 @@ uncertainty, and reports the held-out logs' errors (:mod:`uvms.identify.fit`). `
 is the same call from the command line. See ``docs/identify.md``.
 """
 
-from uvms.identify.fit import Identification, check_split, identify
+from uvms.identify.fit import Identification, check_split, identify, read_identification
 from uvms.identify.logs import AttitudeLog, read_attitude_log
 from uvms.identify.parameters import (
     FunctionSpace,
@@ -35,5 +35,6 @@ __all__ = [
     "identify",
     "parse_parameter",
     "read_attitude_log",
+    "read_identification",
     "run_log",
 ]

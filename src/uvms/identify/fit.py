@@ -42,7 +42,7 @@ from uvms.identify.residuals import LogErrors, LogRun, ReplaySettings, errors, r
 from uvms.models import ModelError
 from uvms.simulation.prescribed import JointSpeedWarning
 
-__all__ = ["FD_STEP", "Identification", "check_split", "identify"]
+__all__ = ["FD_STEP", "Identification", "check_split", "identify", "read_identification"]
 
 Array = npt.NDArray[np.float64]
 
@@ -226,12 +226,40 @@ class Identification:
         }
 
     def save(self, path: str | Path) -> Path:
-        """Write :meth:`to_dict` as JSON, atomically; returns the path."""
-        from uvms.atomic import write_json
+        """Write :meth:`to_dict` as JSON, atomically, with its checksum record; returns the path.
+
+        :func:`read_identification` reads it back, verified.
+        """
+        from uvms.atomic import write_json_checked
 
         path = Path(path)
-        write_json(path, self.to_dict())
+        write_json_checked(path, self.to_dict())
         return path
+
+
+def read_identification(path: str | Path) -> dict[str, Any]:
+    """The stored form of an identification (``identify.json``, :meth:`Identification.save`), verified.
+
+    Raises
+    ------
+    ValueError
+        One line naming the file: it fails its checksum record, has none (written by hand or by an
+        older uvms), is not JSON, or holds no ``fitted`` table.
+    """
+    import json
+
+    from uvms.atomic import verify
+
+    path = Path(path)
+    again = "run `uvms identify ... --out DIR` again"
+    verify(path, None, again)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{path}: cannot read it as JSON ({exc}); {again}") from None
+    if not isinstance(data, dict) or not isinstance(data.get("fitted"), dict) or not data["fitted"]:
+        raise ValueError(f"{path}: no 'fitted' table of parameter path -> value; {again}")
+    return data
 
 
 def summary(result: Identification) -> dict[str, float | int | None]:
