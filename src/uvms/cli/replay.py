@@ -263,8 +263,14 @@ def run_replay(
                     return "; nothing is written without --out"
                 if partial.t.size == 0:
                     return "; it stopped before its first log row, so nothing is written"
-                _save(partial, output, source)
-                return f"; the run up to then is written to {output.folder}"
+                if partial.status != "interrupted":  # diverged: no Ctrl-C waits for it
+                    _save(partial, output, source)
+                    return f"; the run up to then is written to {output.folder}"
+                _save(partial, output, source, figures=False)  # a Ctrl-C ends within 2 s
+                return (
+                    f"; the run up to then is written to {output.folder} (replay.png/svg and view.html "
+                    "are left out to stop at once)"
+                )
 
             with status(f"replaying {log.name} on {spec.name}", quiet), run_failures(keep):
                 try:
@@ -299,15 +305,24 @@ def run_replay(
     )
 
 
-def _save(result: Any, output: Any, source: dict[str, Any]) -> None:
+def _save(result: Any, output: Any, source: dict[str, Any], figures: bool = True) -> None:
+    """The run files (``run.parquet``, ``run.json``), then, unless ``figures=False``, the figures.
+
+    After a Ctrl-C (``figures=False``) only the run files are written: the figures and the 3-D
+    view take seconds (the plots' import alone a second or more), and a Ctrl-C ends within 2 s.
+    """
     from uvms.logs import save_replay
-    from uvms.plots.motion import Motion
-    from uvms.plots.replay import save_replay_figure
-    from uvms.report.view3d import write_view
 
     assert output.folder is not None
     with output.saving():
         save_replay(result, output.folder, source)
+        if not figures:
+            output.commit()
+            return
+        from uvms.plots.motion import Motion
+        from uvms.plots.replay import save_replay_figure
+        from uvms.report.view3d import write_view
+
         save_replay_figure(
             result, output.folder / "replay", title=f"{Path(source['log']).name} on {result.spec.name}"
         )

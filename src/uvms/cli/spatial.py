@@ -175,18 +175,35 @@ def _labels(text: str, given: bool) -> list[str]:
     return wanted
 
 
-def _save(comparison: SpatialComparison, output: Output, results: tuple[Any, ...]) -> None:
-    """The runs' folders, ``spatial.json``, each run's 3-D view and the still ``spatial.png``."""
+LEFT_OUT = (
+    "view.html and spatial.png are left out to stop at once (`uvms report DIR` draws the 3-D views "
+    "from the logs)"
+)
+"""What an interrupted spatial command does not write, and why (the slow figures: seconds for a long run)."""
+
+
+def _save(
+    comparison: SpatialComparison, output: Output, results: tuple[Any, ...], figures: bool = True
+) -> None:
+    """The runs' folders, ``spatial.json``, each run's 3-D view and the still ``spatial.png``.
+
+    ``figures=False`` (after a Ctrl-C) writes only the runs and ``spatial.json``: the 3-D views and
+    the still take seconds for a long run, and a Ctrl-C must end within 2 s (:data:`LEFT_OUT`).
+    """
     from uvms.comparison import SpatialComparison
     from uvms.io import run_folder, save_spatial_comparison
-    from uvms.plots.motion import motion_of
-    from uvms.plots.spatial import still
-    from uvms.report.view3d import write_view
 
     assert output.folder is not None
     kept = SpatialComparison(results) if results else comparison
     with output.saving():
         save_spatial_comparison(kept, output.folder)
+        if not figures:
+            output.commit()
+            return
+        from uvms.plots.motion import motion_of  # (here: the plots' import alone takes a second or more)
+        from uvms.plots.spatial import still
+        from uvms.report.view3d import write_view
+
         for result in kept.results:
             write_view(motion_of(result), output.folder / run_folder(result.label) / "view.html")
         best = min(kept.results, key=lambda r: r.metrics.rms)
@@ -256,8 +273,10 @@ def run_compare_spatial(labels: str, labels_given: bool, options: RunOptions) ->
                 raise UserError(f"{exc.result.label}: {exc}; nothing is written for a diverged run") from None
             except SimulationInterrupted as exc:
                 if output.folder is not None and exc.finished:
-                    _save(comparison_of(exc.finished), output, exc.finished)
-                    raise Interrupted(f"{exc}; the finished runs are written to {output.folder}") from None
+                    _save(comparison_of(exc.finished), output, exc.finished, figures=False)
+                    raise Interrupted(
+                        f"{exc}; the finished runs are written to {output.folder} ({LEFT_OUT})"
+                    ) from None
                 raise Interrupted(str(exc)) from None
         rows = comparison.rows()
         if output.folder is not None:
@@ -338,16 +357,21 @@ def _overspeed_warning(rows: list[dict[str, Any]]) -> None:
     err.print(f"warning: {escape(text)}", highlight=False)
 
 
-def _save_run(result: SpatialResult, output: Output) -> None:
-    """One run's folder: ``run.parquet``, ``run.json`` and its 3-D view ``view.html`` (as compare's)."""
+def _save_run(result: SpatialResult, output: Output, view: bool = True) -> None:
+    """One run's folder: ``run.parquet``, ``run.json`` and its 3-D view ``view.html`` (as compare's).
+
+    ``view=False`` (after a Ctrl-C) leaves the view out, as :func:`_save` does its figures.
+    """
     from uvms.io import save_spatial_run
-    from uvms.plots.motion import motion_of
-    from uvms.report.view3d import write_view
 
     assert output.folder is not None
     with output.saving():
         save_spatial_run(result, output.folder)
-        write_view(motion_of(result), output.folder / "view.html")
+        if view:  # (imported here: the plots' import alone takes a second or more)
+            from uvms.plots.motion import motion_of
+            from uvms.report.view3d import write_view
+
+            write_view(motion_of(result), output.folder / "view.html")
     output.commit()
 
 
@@ -357,8 +381,11 @@ def _kept(output: Output, result: SpatialResult) -> str:
         return "; nothing is written without --out"
     if len(result.log) == 0:
         return "; it stopped before its first log row, so nothing is written"
-    _save_run(result, output)
-    return f"; the run up to then is written to {output.folder}"
+    if result.status != "interrupted":  # diverged: no Ctrl-C waits, so it has the time for its view
+        _save_run(result, output)
+        return f"; the run up to then is written to {output.folder}"
+    _save_run(result, output, view=False)  # interrupted: stop at once
+    return f"; the run up to then is written to {output.folder} (view.html is left out to stop at once)"
 
 
 def run_simulate_spatial(label: str, options: RunOptions) -> None:
