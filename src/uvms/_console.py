@@ -17,7 +17,11 @@ starts, imports ``site`` and this module, comes before :func:`main` and ends in 
 traceback: no code of uvms can run earlier.)
 
 A library that cannot load (``ImportError``, ``MemoryError``, numba's ``SystemError`` under a
-memory limit such as ``ulimit -v``) is one line too; ``UVMS_DEBUG=1`` shows the traceback.
+memory limit such as ``ulimit -v``) is one line too, as is the system refusing memory later
+(``ENOMEM``, or no memory for a thread's stack: :func:`_out_of_memory`); ``UVMS_DEBUG=1`` shows
+the traceback. The files written by then are each whole (atomic, with their checksum records).
+LLVM's own "Unable to allocate section memory" while compiling under such a limit aborts the
+process from C (exit 134) and cannot be caught; with a warm compile cache it does not arise.
 """
 
 from __future__ import annotations
@@ -61,6 +65,19 @@ def _sigint(signum: int, frame: FrameType | None) -> None:
     raise KeyboardInterrupt
 
 
+def _out_of_memory(exc: BaseException) -> bool:
+    """Whether ``exc`` is the system refusing memory: ``ENOMEM``, or no memory for a new thread's stack.
+
+    Under an address-space limit (``ulimit -v``) these reach the command from anywhere (a thread
+    started for the kernel, a folder listed while cleaning up), not as ``MemoryError``.
+    """
+    import errno
+
+    if isinstance(exc, OSError):
+        return exc.errno == errno.ENOMEM
+    return isinstance(exc, RuntimeError) and str(exc) == "can't start new thread"
+
+
 def main() -> None:
     """Load and run the command line; a Ctrl-C that escapes it is one ``error:`` line."""
     try:
@@ -78,6 +95,14 @@ def main() -> None:
         sys.stderr.write(
             f"error: a library could not load ({type(exc).__name__}: {' '.join(str(exc).split())}); "
             "out of memory (ulimit -v)? UVMS_DEBUG=1 shows the traceback\n"
+        )
+        raise SystemExit(1) from None
+    except (OSError, RuntimeError) as exc:
+        if not _out_of_memory(exc) or os.environ.get("UVMS_DEBUG", "") not in ("", "0"):
+            raise
+        sys.stderr.write(
+            f"error: out of memory ({type(exc).__name__}: {' '.join(str(exc).split())}; ulimit -v?); "
+            "what was written is whole (each file with its checksum); UVMS_DEBUG=1 shows the traceback\n"
         )
         raise SystemExit(1) from None
     except SystemExit as exc:

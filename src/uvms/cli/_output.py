@@ -17,6 +17,7 @@ staging folder is removed, and what was added to a folder without old results is
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 from collections.abc import Iterator
@@ -163,13 +164,17 @@ class Output:
             shutil.rmtree(folder, ignore_errors=True)
             self.folder = target
             return
-        if folder.is_dir():
-            for entry in folder.iterdir():
-                if entry.name in self._before or entry.name.startswith(LOCK):
-                    continue
-                if entry.is_dir():
-                    shutil.rmtree(entry, ignore_errors=True)
-                else:
+        try:  # best effort, on the way out of a failure: never a second error over the first
+            entries = list(folder.iterdir()) if folder.is_dir() else []
+        except OSError:  # e.g. out of memory (ENOMEM): what was written stays, each file whole
+            return
+        for entry in entries:
+            if entry.name in self._before or entry.name.startswith(LOCK):
+                continue
+            if entry.is_dir():
+                shutil.rmtree(entry, ignore_errors=True)
+            else:
+                with contextlib.suppress(OSError):
                     entry.unlink(missing_ok=True)
 
     def release(self) -> None:
