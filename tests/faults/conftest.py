@@ -7,6 +7,7 @@ every fault tried is printed at the end of a run that tried any.
 from __future__ import annotations
 
 import os
+import time
 import warnings
 from collections.abc import Iterator
 
@@ -14,6 +15,12 @@ import pytest
 
 from tests.faults.framework import RESULTS, table
 from uvms.controllers import GainWarning
+
+_STARTED: list[float] = []
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    _STARTED.append(time.monotonic())
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -31,6 +38,8 @@ def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
     terminalreporter.section("faults tried")
     for line in table(RESULTS):
         terminalreporter.write_line(line)
+    if _STARTED:
+        terminalreporter.write_line(f"wall time: {time.monotonic() - _STARTED[0]:.0f} s")
 
 
 @pytest.fixture(autouse=True)

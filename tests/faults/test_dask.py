@@ -1,4 +1,6 @@
-"""Dask faults seen from the command line: the scheduler dies, or never answers; zero workers.
+"""Dask faults seen from the command line: a scheduler dies or never answers, a worker dies or stops.
+
+Zero workers too.
 
 The command's own one line, and nothing from Dask's loggers (``distributed.client - ERROR`` with
 chained ``CommClosedError``/``CancelledError`` tracebacks) beside it; then a local ``--resume``
@@ -11,8 +13,9 @@ import signal
 import socket
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -66,7 +69,7 @@ def test_the_scheduler_dying_is_one_line(
         )
     if not _no_dask_logs(ran.stderr):
         outcome = TRACEBACK
-    record("sweep", "dask", fault, outcome, ran.stderr[-3000:])
+    record("sweep on Dask", "planar", fault, outcome, ran.stderr[-3000:])
     assert _resumed_identical(out, reference)
 
 
@@ -108,8 +111,8 @@ def test_a_scheduler_that_does_not_answer_is_one_line_in_time(silent_listener: s
     if not _no_dask_logs(ran.stderr):
         outcome = TRACEBACK
     record(
-        "sweep",
-        "dask",
+        "sweep on Dask",
+        "planar",
         "scheduler accepts, never answers",
         outcome,
         f"{time.monotonic() - t0:.1f} s: {ran.stderr[-2000:]}",
@@ -155,4 +158,139 @@ def test_zero_workers_is_one_line(tmp_path: Path) -> None:
     outcome = classify(ran)
     if not _no_dask_logs(ran.stderr):
         outcome = TRACEBACK
-    record("sweep", "dask", "zero workers", outcome, ran.stderr[-2000:])
+    record("sweep on Dask", "planar", "zero workers", outcome, ran.stderr[-2000:])
+
+
+def _when_chunks(out: Path, count: int, act: Callable[[], None], stop: threading.Event) -> threading.Thread:
+    """Call ``act`` once ``out/chunks`` holds ``count`` finished chunks (in a thread; ``stop`` ends it)."""
+
+    def watch() -> None:
+        while not stop.is_set():
+            if len(list((out / "chunks").glob("runs-*.parquet"))) >= count:
+                act()
+                return
+            time.sleep(0.05)
+
+    thread = threading.Thread(target=watch, daemon=True)
+    thread.start()
+    return thread
+
+
+def _worker_tree(cluster: Cluster, k: int) -> list[Any]:  # noqa: F811
+    """Worker ``k``'s processes: the ``dask worker`` command (its nanny) and the worker it started."""
+    import psutil
+
+    nanny = psutil.Process(cluster.workers[k].pid)
+    return [nanny, *nanny.children(recursive=True)]
+
+
+def _sweep_on(cluster: Cluster, out: Path, *extra: str) -> Any:  # noqa: F811
+    return uvms(
+        *SWEEP, "--backend", "dask", "--scheduler", cluster.address, "--out", str(out), *extra, timeout=300
+    )
+
+
+def _outcome(ran: Any, out: Path, reference: Path) -> str:
+    """Identical if it finished identical to the undisturbed sweep; else the one line, or what went wrong."""
+    if ran.code == 0:
+        same = all(digest(out / f) == digest(reference / f) for f in SUMMARY)
+        outcome = RECOVERED_IDENTICAL if same else LOST
+    else:
+        outcome = classify(ran)
+    return outcome if _no_dask_logs(ran.stderr) else TRACEBACK
+
+
+def test_a_killed_worker_leaves_the_sweep_to_the_others(
+    cluster: Cluster,  # noqa: F811
+    reference: Path,
+    tmp_path: Path,
+) -> None:
+    """SIGKILL of one worker (its nanny and the worker) after the first chunk: finished on the other."""
+    out = tmp_path / "s"
+    stop = threading.Event()
+    killed: list[bool] = []
+
+    def kill() -> None:
+        for process in _worker_tree(cluster, 0):
+            process.kill()
+        killed.append(True)
+
+    _when_chunks(out, 1, kill, stop)
+    try:
+        ran = _sweep_on(cluster, out, "--worker-timeout", "10")
+    finally:
+        stop.set()
+    outcome = _outcome(ran, out, reference)
+    record(
+        "sweep on Dask",
+        "planar",
+        "a worker killed mid-sweep",
+        outcome if killed else LOST,
+        ran.stderr[-2000:],
+    )
+    if ran.code != 0:
+        assert _resumed_identical(out, reference)
+
+
+def test_a_stopped_worker_is_named_and_its_runs_go_to_the_other(
+    cluster: Cluster,  # noqa: F811
+    reference: Path,
+    tmp_path: Path,
+) -> None:
+    """SIGSTOP of one worker after the first chunk (a machine that froze): never waited for forever.
+
+    The sweep ends identical on the other worker, or in one line keeping the finished chunks.
+    """
+    out = tmp_path / "s"
+    stop = threading.Event()
+    stopped: list[Any] = []
+
+    def suspend() -> None:
+        stopped.extend(_worker_tree(cluster, 0))
+        for process in stopped:
+            process.suspend()
+
+    _when_chunks(out, 1, suspend, stop)
+    try:
+        ran = _sweep_on(cluster, out, "--worker-timeout", "5")
+    finally:
+        stop.set()
+        for process in stopped:
+            process.resume()
+    outcome = _outcome(ran, out, reference)
+    record(
+        "sweep on Dask",
+        "planar",
+        "a worker stopped mid-sweep",
+        outcome if stopped else LOST,
+        ran.stderr[-2000:],
+    )
+    if ran.code != 0:
+        assert _resumed_identical(out, reference)
+
+
+def test_the_scheduler_dying_at_the_end_is_one_line_or_identical(
+    cluster: Cluster,  # noqa: F811
+    reference: Path,
+    tmp_path: Path,
+) -> None:
+    """SIGKILL of the scheduler once every chunk is kept: identical, or one line.
+
+    The merge needs no scheduler; a local ``--resume`` is identical either way.
+    """
+    out = tmp_path / "s"
+    total = len(list((reference / "chunks").glob("runs-*.parquet")))
+    stop = threading.Event()
+    _when_chunks(out, total, lambda: cluster.scheduler.send_signal(signal.SIGKILL), stop)
+    try:
+        ran = _sweep_on(cluster, out)
+    finally:
+        stop.set()
+    record(
+        "sweep on Dask",
+        "planar",
+        "scheduler killed at the end",
+        _outcome(ran, out, reference),
+        ran.stderr[-2000:],
+    )
+    assert _resumed_identical(out, reference)

@@ -99,6 +99,40 @@ def _run(spatial: bool) -> Callable[[Path, int], None]:
     return make
 
 
+def _compare(spatial: bool) -> Callable[[Path, int], None]:
+    """A comparison folder of one label (its table, ``table1.json`` or ``spatial.json``, and its run)."""
+
+    def make(out: Path, seed: int) -> None:
+        if spatial:
+            from uvms.comparison import compare_spatial
+            from uvms.io import save_spatial_comparison
+            from uvms.scenario import spatial as spatial_scenario
+
+            out.mkdir(parents=True)
+            save_spatial_comparison(compare_spatial(spatial_scenario(duration=0.5), ["csmc"], seed=seed), out)
+        else:
+            from uvms.comparison import compare
+            from uvms.io import save_comparison
+            from uvms.scenario import paper
+
+            out.mkdir(parents=True)
+            save_comparison(compare(paper(duration=0.5), ["csmc"], seed=seed), out)
+
+    return make
+
+
+def _read_comparison(folder: Path) -> Any:
+    from uvms.io import load_comparison
+
+    return load_comparison(folder)
+
+
+def _read_spatial_comparison(folder: Path) -> Any:
+    from uvms.io import load_spatial_comparison
+
+    return load_spatial_comparison(folder)
+
+
 def _read_planar_run(folder: Path) -> Any:
     return read_run(folder), load_log(folder)
 
@@ -167,6 +201,8 @@ KINDS = [
         "simulate", "planar", ("run.json", "run.parquet"), _run(False), _read_planar_run, None, (), lean=True
     ),
     Kind("simulate", "spatial", ("run.json", "run.parquet"), _run(True), read_spatial_run, None, ()),
+    Kind("compare", "planar", ("table1.json",), _compare(False), _read_comparison, None, (), lean=True),
+    Kind("compare", "spatial", ("spatial.json",), _compare(True), _read_spatial_comparison, None, ()),
     Kind("tune", "planar", ("study.json", "study.journal", "tune.json"), _tune, _read_tune, _tune_resume, ()),
     Kind("benchmark", "planar", ("benchmark.json", "runs.parquet"), _benchmark, _read_benchmark, None, ()),
 ]

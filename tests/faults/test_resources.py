@@ -1,0 +1,103 @@
+"""Resources: a memory limit on every kind of writer (``RLIMIT_AS``, as ``ulimit -v`` sets it).
+
+Each command runs under an address-space limit from too small to start up to enough to finish
+(after a warm-up without the limit, so that the kernels are compiled: LLVM's own "Unable to
+allocate section memory" while compiling aborts from C and cannot be caught, see
+:mod:`uvms._console`). It must end in one ``error:`` line (exit 1) or finish; either way
+nothing half-written: every run folder it left reads back whole (its checksums hold). The
+read-only folder and the missing parent of ``sweep``, ``compare`` and ``simulate`` are in
+``tests/cli`` and ``tests/sweeps``; those of ``replay`` and ``identify`` in
+``test_replay_identify.py``; a full disk in ``tests/sweeps/test_disk_full.py``.
+
+All with ``make faults``.
+"""
+
+from __future__ import annotations
+
+import resource
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+from tests.faults.framework import LOST, RECOVERED, REFUSED, TRACEBACK, UVMS, Ran, classify, one_line, record
+
+pytestmark = pytest.mark.faults
+
+COMMANDS = {
+    ("simulate", "planar"): ["simulate", "--controller", "csmc", "--observer", "none", "--duration", "2"],
+    ("simulate", "spatial"): [
+        "simulate", "--scenario", "spatial", "--controller", "csmc", "--observer", "none", "--duration", "2",
+    ],
+    ("compare", "planar"): ["compare", "--labels", "csmc,ntsmc", "--duration", "2"],
+    ("sweep", "planar"): [
+        "sweep", "--uncertainty", "0.2,0.6", "--labels", "csmc", "--seeds", "2", "--duration", "2",
+    ],
+}  # fmt: skip
+LIMITS_MB = (300, 500, 700, 900, 1200)
+
+
+def _limited(args: list[str], megabytes: int, timeout: float = 600.0) -> Ran:
+    limit = megabytes * 1024 * 1024
+
+    def cap() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+    t0 = time.monotonic()
+    process = subprocess.Popen(
+        [str(UVMS), *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=cap
+    )
+    try:
+        out, err = process.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        out, err = process.communicate()
+        return Ran(None, out, err, time.monotonic() - t0)
+    return Ran(process.returncode, out, err, time.monotonic() - t0)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _warm(tmp_path_factory: pytest.TempPathFactory) -> None:
+    """Each command once without a limit: its kernels compiled and cached."""
+    for args in COMMANDS.values():
+        ran = _limited([*args, "--quiet"], 1 << 20)
+        assert ran.code == 0, ran.stderr
+
+
+def _whole(out: Path) -> str | None:
+    """None if every run folder and sweep summary under ``out`` reads back whole; else what failed."""
+    from uvms.io import load_log, load_sweep
+
+    try:
+        for run in out.glob("**/run.json"):
+            load_log(run.parent)
+        if (out / "runs.parquet").exists():
+            load_sweep(out)
+    except ValueError as exc:
+        return str(exc)
+    return None
+
+
+@pytest.mark.parametrize("megabytes", LIMITS_MB)
+@pytest.mark.parametrize("which", list(COMMANDS), ids=lambda w: "-".join(w))
+def test_a_memory_limit_is_one_line_and_leaves_nothing_half_written(
+    tmp_path: Path, which: tuple[str, str], megabytes: int
+) -> None:
+    command, machine = which
+    out = tmp_path / "o"
+    ran = _limited([*COMMANDS[which], "--out", str(out), "--quiet"], megabytes)
+    fault = f"memory limit {megabytes} MB"
+    if ran.code == 0:
+        outcome = RECOVERED
+    else:
+        outcome = classify(ran)
+        if ran.code not in (0, 1) and not ran.hung:
+            outcome = TRACEBACK  # e.g. 134: an abort from C, no uvms line
+    if out.exists():
+        broken = _whole(out)
+        if broken is not None:
+            outcome = LOST if one_line(broken) else TRACEBACK
+    if outcome == REFUSED and "memory" not in ran.stderr and "could not load" not in ran.stderr:
+        outcome = TRACEBACK  # one line, but not saying why
+    record(command, machine, fault, outcome, f"exit {ran.code}: {ran.stderr[-2000:]}")
