@@ -59,9 +59,20 @@ RESULTS: list[Outcome] = []
 
 
 def record(command: str, machine: str, fault: str, outcome: str, detail: str = "") -> None:
-    """Tally one fault, then fail the test unless its outcome is one of :data:`GOOD`."""
+    """Tally one fault, then fail the test unless its outcome is one of :data:`GOOD`.
+
+    With ``UVMS_FAULTS_RECORD=FILE`` each fault is also appended to ``FILE`` as one JSON line as it
+    is tried, so that a run that is stopped still has its tally (``scripts/faults_table.py FILE``).
+    """
     assert outcome in OUTCOMES, outcome
-    RESULTS.append(Outcome(command, machine, fault, outcome, detail))
+    tried = Outcome(command, machine, fault, outcome, detail)
+    RESULTS.append(tried)
+    if path := os.environ.get("UVMS_FAULTS_RECORD"):
+        import dataclasses
+        import json
+
+        with open(path, "a", encoding="utf-8") as handle:
+            handle.write(json.dumps({**dataclasses.asdict(tried), "detail": detail[-500:]}) + "\n")
     assert outcome in GOOD, f"{command} ({machine}), {fault}: {outcome}: {detail}"
 
 
