@@ -27,6 +27,7 @@ process from C (exit 134) and cannot be caught; with a warm compile cache it doe
 from __future__ import annotations
 
 import _thread
+import contextlib
 import os
 import signal
 import sys
@@ -78,6 +79,38 @@ def _out_of_memory(exc: BaseException) -> bool:
     return isinstance(exc, RuntimeError) and str(exc) == "can't start new thread"
 
 
+def _leave_now(code: int) -> None:
+    """End an interrupted command at once, once its line is out and its files are written.
+
+    Python's own finalization after a command (freeing every module and object, Numba's and
+    LLVM's compiled code among them) took 1.7-2 s of a Ctrl-C's exit on a busy machine, over the
+    2 s that a Ctrl-C may take. Here the ``atexit`` handlers run (logging's flush among them), the
+    standard streams are flushed and the process ends (``os._exit``): every stored file is
+    already whole and flushed to the disk (:mod:`uvms.atomic`). Where that could cut something
+    short, a thread that is not a daemon or a child process still alive (a pool, a local Dask
+    cluster), with ``UVMS_DEBUG`` set, or where :func:`main` is not the process's entry (the
+    ``uvms`` console script's ``__main__`` imports it; a test calling it does not), this returns and
+    the exit is Python's.
+    """
+    if os.environ.get("UVMS_DEBUG", "") not in ("", "0"):
+        return
+    if getattr(sys.modules.get("__main__"), "main", None) is not main:
+        return
+    main_thread = threading.main_thread()
+    if any(t.is_alive() and not t.daemon for t in threading.enumerate() if t is not main_thread):
+        return
+    processes = sys.modules.get("multiprocessing")
+    if processes is not None and processes.active_children():
+        return
+    import atexit
+
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing more to say
+            stream.flush()
+    os._exit(code)
+
+
 def main() -> None:
     """Load and run the command line; a Ctrl-C that escapes it is one ``error:`` line."""
     try:
@@ -88,6 +121,7 @@ def main() -> None:
         app()
     except KeyboardInterrupt:
         sys.stderr.write(BEFORE)
+        _leave_now(INTERRUPTED)
         raise SystemExit(INTERRUPTED) from None
     except (MemoryError, ImportError, SystemError) as exc:  # a library that cannot load (ulimit -v)
         if os.environ.get("UVMS_DEBUG", "") not in ("", "0"):
@@ -112,4 +146,6 @@ def main() -> None:
             getattr(exc.__context__, "__cause__", None), KeyboardInterrupt
         ):
             sys.stderr.write(BEFORE)
+        if exc.code == INTERRUPTED:
+            _leave_now(INTERRUPTED)
         raise

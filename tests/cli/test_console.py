@@ -40,3 +40,58 @@ def test_the_console_script_runs_the_cli(monkeypatch: pytest.MonkeyPatch) -> Non
     monkeypatch.setitem(sys.modules, "uvms.cli", fake)
     _console.main()
     assert ran == [True]
+
+
+SCRIPT = """
+import atexit, sys, threading, time, types
+class Finalized:  # Python's finalization calls this; the quick exit skips it
+    def __del__(self):
+        print("finalized", flush=True)
+kept = Finalized()
+fake = types.ModuleType("uvms.cli")
+def app():
+    atexit.register(lambda: print("atexit ran", flush=True))
+    if sys.argv[1] == "thread":  # a worker that must not be cut short
+        threading.Thread(target=lambda: (time.sleep(0.3), print("thread done", flush=True))).start()
+    print("working", flush=True)
+    raise SystemExit(130)  # what a command's Ctrl-C ends in (its one line printed)
+fake.app = app
+sys.modules["uvms.cli"] = fake
+from uvms._console import main  # as the console script does
+main()
+"""
+
+
+@pytest.mark.parametrize("case", ["alone", "thread"])
+def test_an_interrupted_command_exits_at_once_but_runs_its_atexit_handlers(case: str) -> None:
+    """Exit 130 skips Python's finalization (seconds after a spatial run) only where nothing is cut.
+
+    The ``atexit`` handlers run either way; a thread that is not a daemon is waited for (Python's
+    own exit), so its output is there.
+    """
+    import subprocess
+
+    ran = subprocess.run(
+        [sys.executable, "-c", SCRIPT, case], capture_output=True, text=True, timeout=60, check=False
+    )
+    assert ran.returncode == 130, ran.stderr
+    lines = ran.stdout.splitlines()
+    assert lines[0] == "working"
+    assert "atexit ran" in lines
+    assert ("thread done" in lines) == (case == "thread")
+    assert ("finalized" in lines) == (case == "thread")  # skipped: the process ended at once
+    assert "Traceback" not in ran.stderr
+
+
+def test_the_quick_exit_is_only_for_the_console_script(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Called from elsewhere (a test, a program), ``main`` raises ``SystemExit`` as before."""
+    fake = types.ModuleType("uvms.cli")
+
+    def app() -> None:
+        raise SystemExit(130)
+
+    fake.app = app  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "uvms.cli", fake)
+    with pytest.raises(SystemExit) as stop:
+        _console.main()
+    assert stop.value.code == 130

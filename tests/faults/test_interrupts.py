@@ -167,7 +167,7 @@ def test_a_run_interrupted_mid_run_keeps_a_whole_folder(
     if bad is not None:
         record(command, machine, fault, bad, ran.stderr[-2000:])
     if sig == signal.SIGINT and ran.code != 0:  # (0: it finished before the signal)
-        assert ran.seconds < 3.0, f"exit {ran.seconds:.2f} s after the Ctrl-C"
+        assert ran.seconds < 2.0, f"exit {ran.seconds:.2f} s after the Ctrl-C"
     try:
         record_ = read(out) if out.exists() and any(out.iterdir()) else None
     except ValueError as exc:
