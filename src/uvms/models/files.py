@@ -15,7 +15,7 @@ import tomllib
 import types
 import typing
 from collections.abc import Mapping, Sequence
-from functools import cache
+from functools import cache, lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Any, get_args, get_origin
@@ -53,7 +53,18 @@ def from_dict(data: Any, source: str = "<model>") -> ModelSpec:
 
 
 def loads(text: str, source: str = "<string>") -> ModelSpec:
-    """Validate and build the model file held in ``text``; ``source`` names it in messages."""
+    """Validate and build the model file held in ``text``; ``source`` names it in messages.
+
+    The last few texts' models are kept (a :class:`ModelSpec` is frozen): a spatial run's packing
+    reads its scenario's model three times, and parsing and validating it was 70 % of that
+    packing's time (0.06 of 0.086 s), which the batch of a sweep (:mod:`uvms.simulation.batch`)
+    spends in one thread before its runs spread over the cores. A changed file is a new text.
+    """
+    return _loads(text, source)
+
+
+@lru_cache(maxsize=16)
+def _loads(text: str, source: str) -> ModelSpec:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

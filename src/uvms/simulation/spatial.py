@@ -59,6 +59,7 @@ __all__ = [
     "resolve_spatial",
     "run_spatial",
     "simulate_spatial",
+    "spatial_result",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -645,7 +646,6 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
     """Simulate a resolved spatial run (raises as :func:`simulate_spatial` does)."""
     sc = run.scenario
     C, true, model = pack_spatial(run)
-    spec = sc.spec()  # the true plant's, for the result and the joints' names
     n_rows = math.ceil(sc.control_samples() / sc.controls_per_log())
     check_memory(
         n_rows * SK.LOG.itemsize * 1.0,
@@ -672,6 +672,27 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
         log,
         out,
     )
+    result = spatial_result(run, C, log, out)
+    if status == 2:
+        raise SimulationInterrupted(result.t_end, result)
+    if status == 1:
+        raise SimulationDiverged(result.t_end, result.q_end, result.v_end, result)
+    return result
+
+
+def spatial_result(run: SpatialRun, C: np.ndarray, log: np.ndarray, out: np.ndarray) -> SpatialResult:
+    """What the kernel gave for ``run``: its log and accumulators read into a :class:`SpatialResult`.
+
+    ``C`` is the run's :data:`~uvms.simulation.spatial_kernel.CONFIG` record array
+    (:func:`pack_spatial`), ``log`` its :data:`~uvms.simulation.spatial_kernel.LOG` rows (the
+    first ``out[0]["rows"]`` are kept; an empty one for a run that keeps no log) and ``out`` its
+    :data:`~uvms.simulation.spatial_kernel.OUT` record array, whose status the result carries
+    (nothing is raised). The one reader of a run's outputs: :func:`run_spatial` and the batch
+    (:mod:`uvms.simulation.batch`) both use it.
+    """
+    sc = run.scenario
+    spec = sc.spec()  # the true plant's, for the result and the joints' names
+    status = int(out[0]["status"])
     o = out[0]
     nq = int(C[0]["nq"])
     nv = int(C[0]["nv"])
@@ -708,10 +729,6 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
         q_end=o["q_end"][:nq].copy(),
         v_end=o["v_end"][:nv].copy(),
     )
-    if status == 2:
-        raise SimulationInterrupted(result.t_end, result)
-    if status == 1:
-        raise SimulationDiverged(result.t_end, result.q_end, result.v_end, result)
     return result
 
 

@@ -63,13 +63,12 @@ def run_chunk_status(
     """:func:`run_chunk` with a stop flag (``flag``, raised by Ctrl-C), and each run's status.
 
     A run whose status is ``STATUS_INTERRUPTED`` did not finish: its row is not a result.
-    A spatial sweep's chunk runs its runs one after the other in this thread
-    (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`), each stopped by Ctrl-C itself (``flag`` and
-    ``threads`` do not apply; call it from the main thread to have Ctrl-C reach it).
+    A spatial sweep's chunk is the general loop's batch
+    (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`), with the same ``threads`` and ``flag``.
     """
     spec = SweepSpec.from_dict(spec_dict)
-    if spec.scenario == "spatial":
-        return run_spatial_chunk(spec, start, stop)
+    if spec.scenario == "spatial":  # the one place that routes to the general loop's batch
+        return run_spatial_chunk(spec, start, stop, threads, flag)
     if threads > 0:
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
     n = stop - start

@@ -3,8 +3,8 @@
 The store's format (``sweep.json``, the chunks, the merged ``runs.parquet`` and ``traces.parquet``)
 is described and written by :mod:`uvms.sweeps.store`; this module decides what to run and where.
 
-Backends: ``local`` runs chunks one after the other, each on every core (the batch kernel; a
-spatial sweep's chunk runs its runs one after the other, :mod:`uvms.sweeps.spatial`);
+Backends: ``local`` runs chunks one after the other, each on every core (the batch kernel: the
+planar one, or the general loop's for a spatial sweep, :mod:`uvms.simulation.batch`);
 ``dask`` sends chunks to a Dask cluster (``scheduler`` = its address, else a ``LocalCluster`` of
 ``workers`` single-threaded processes), watched by :mod:`uvms.sweeps.cluster`. The table is the
 same, bit for bit, whatever the backend, the chunk size or the number of workers.
@@ -213,14 +213,9 @@ def _run(
         pending = _pending(spec.n_runs, [(s, s + len(t)) for s, (t, _) in parts.items()], chunk_size)
         if client is None:
             for start, stop in pending:
-                flag = stop_flag()
-                if spec.scenario == "spatial":  # each run takes Ctrl-C itself, in this thread
-                    table, traces, status = run_chunk_status(spec_dict, start, stop, 0, flag)
-                    interrupted = False
-                else:
-                    (table, traces, status), interrupted = call_interruptibly(
-                        run_chunk_status, flag, spec_dict, start, stop, 0
-                    )
+                (table, traces, status), interrupted = call_interruptibly(
+                    run_chunk_status, stop_flag(), spec_dict, start, stop, 0
+                )
                 for a, b in _finished_ranges(start, status):
                     rows = slice(a - start, b - start)
                     finished(a, b, table.iloc[rows].reset_index(drop=True), traces[rows])

@@ -3,16 +3,12 @@
 A sweep made with ``scenario="spatial"`` (:class:`~uvms.sweeps.spec.SweepSpec`) starts every grid
 point from :func:`uvms.scenario.spatial` (or from the plain form of a :class:`SpatialScenario`
 given as ``config = {"scenario": {...}}``) and varies the fields of :data:`SPATIAL_FIELDS`.
-Its runs are :func:`uvms.simulation.spatial.run_spatial` of
-:func:`~uvms.simulation.spatial.resolve_spatial`, one after the other
-(:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`):
-a spatial run of 60 s took 0.8 s on a loaded 2-core machine, of which the packing in Python (two
-models compiled to tables, the controller's perturbed) was 0.09 s, so a batch kernel would buy
-little on one core and would need the tables of every run stacked into padded arrays; the local
-backend uses one core, and on the Dask backend chunks run on every worker at once. Each row is
-the very result ``simulate_spatial`` gives for the same settings: the scenario's ``log_period``
-is set to the trace period, which changes what is logged and nothing that is simulated or
-measured.
+Its runs are those of :func:`~uvms.simulation.spatial.resolve_spatial`, a chunk of them in one
+call of the general loop's batch (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`,
+:mod:`uvms.simulation.batch`: ``prange`` over the runs, every core, locally and on each Dask
+worker). Each row is the very result ``simulate_spatial`` gives for the same settings: the
+scenario's ``log_period`` is set to the trace period, which changes what is logged and nothing
+that is simulated or measured.
 """
 
 from __future__ import annotations

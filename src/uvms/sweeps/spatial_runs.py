@@ -1,7 +1,9 @@
-"""The chunks of a spatial sweep: its runs one after the other, their rows and error-norm traces.
+"""The chunks of a spatial sweep: its runs in one batch on every core, their rows and error-norm traces.
 
 :func:`run_spatial_chunk` is what :func:`uvms.sweeps.execute.run_chunk_status` calls for a sweep
-of the spatial scenario (:mod:`uvms.sweeps.spatial` says why one run at a time).
+of the spatial scenario, locally and on each Dask worker: it resolves the chunk's runs and runs
+them in one call of the general loop's batch (:func:`uvms.simulation.batch.simulate_batch`,
+``prange`` over the runs), each row the very result ``simulate_spatial`` gives for its settings.
 """
 
 from __future__ import annotations
@@ -15,9 +17,8 @@ import numpy.typing as npt
 import pandas as pd
 
 from uvms.controllers import GainWarning
-from uvms.errors import SimulationDiverged, SimulationInterrupted
-from uvms.simulation.spatial import resolve_spatial, run_spatial
-from uvms.simulation.spatial_kernel import STATUS
+from uvms.simulation.batch import simulate_batch
+from uvms.simulation.spatial import SpatialRun, resolve_spatial
 from uvms.sweeps.spatial import spatial_gains, spatial_gamma, spatial_observer_gain, spatial_row
 from uvms.sweeps.spec import SweepSpec
 
@@ -39,47 +40,56 @@ def spatial_trace_points(spec: SweepSpec) -> int:
     return max(math.ceil(n / every) for n in samples)
 
 
-def run_spatial_chunk(
-    spec: SweepSpec, start: int, stop: int
-) -> tuple[pd.DataFrame, np.ndarray, npt.NDArray[np.int64]]:
-    """Runs ``start`` to ``stop − 1`` of a spatial sweep: their rows, traces and statuses.
+def spatial_runs(spec: SweepSpec, start: int, stop: int) -> list[SpatialRun]:
+    """Runs ``start`` to ``stop − 1`` of a spatial sweep, resolved, each logging at the trace's period.
 
-    Each run is :func:`~uvms.simulation.spatial.run_spatial` in this thread. Ctrl-C stops the
-    running run: it and the runs after it get the status ``interrupted`` and no row (the table
-    holds the rows of the runs before it only).
+    The scenario's ``log_period`` is set to the trace period, which changes what is logged and
+    nothing that is simulated or measured.
     """
     points = spec.points()
     every = spatial_trace_every(spec)
-    traces = np.full((stop - start, spatial_trace_points(spec)), np.nan)
-    status = np.full(stop - start, STATUS["interrupted"], dtype=np.int64)
-    rows: list[dict[str, Any]] = []
-    for i, run in enumerate(range(start, stop)):
+    scenarios: dict[int, Any] = {}
+    runs = []
+    for run in range(start, stop):
         p, lab, j = spec.locate(run)
         point = points[p]
         label = spec.labels[lab]
-        seed = spec.run_seed(j)
-        try:
+        if p not in scenarios:
             scenario = spec.scenario_at(point)
-            scenario = scenario.replace(log_period=every * scenario.control_period)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", GainWarning)
-                gains = spatial_gains(point, label, spec.config)
-                gamma = spatial_gamma(label, spec.config)
-                resolved = resolve_spatial(
-                    scenario,
+            scenarios[p] = scenario.replace(log_period=every * scenario.control_period)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", GainWarning)
+            runs.append(
+                resolve_spatial(
+                    scenarios[p],
                     label,
-                    seed=seed,
-                    gains=gains,
-                    observer_gamma=gamma,
+                    seed=spec.run_seed(j),
+                    gains=spatial_gains(point, label, spec.config),
+                    observer_gamma=spatial_gamma(label, spec.config),
                     observer_gain=spatial_observer_gain(spec.config),
                 )
-            result = run_spatial(resolved)
-        except SimulationDiverged as exc:
-            result = exc.result
-        except (SimulationInterrupted, KeyboardInterrupt):
-            break
-        status[i] = STATUS[result.status]
-        rows.append({**spec.run_columns(run), **spatial_row(result)})
-        norm = np.sqrt((result.error**2).sum(axis=1))
-        traces[i, : norm.size] = norm
-    return pd.DataFrame(rows), traces, status
+            )
+    return runs
+
+
+def run_spatial_chunk(
+    spec: SweepSpec, start: int, stop: int, threads: int, flag: npt.NDArray[np.int64]
+) -> tuple[pd.DataFrame, np.ndarray, npt.NDArray[np.int64]]:
+    """Runs ``start`` to ``stop − 1`` of a spatial sweep: their rows, traces and statuses.
+
+    The runs go in one batch (:func:`~uvms.simulation.batch.simulate_batch`) on ``threads``
+    threads (0: Numba's default, every core). ``flag`` (raised by Ctrl-C) stops it: the runs not
+    finished get the status ``interrupted`` (their rows are no results), the finished keep theirs.
+    A diverged run's row holds what it measured up to its end. The table has a row per run.
+    """
+    runs = spatial_runs(spec, start, stop)
+    batch = simulate_batch(runs, keep_logs=False, trace=True, threads=threads, stop=flag)
+    points = spatial_trace_points(spec)
+    traces = np.full((stop - start, points), np.nan)
+    width = min(points, batch.traces.shape[1])
+    traces[:, :width] = batch.traces[:, :width]
+    rows: list[dict[str, Any]] = []
+    for i, result in enumerate(batch.results):
+        columns = spec.run_columns(start + i)
+        rows.append({**columns, **spatial_row(result)} if result is not None else columns)
+    return pd.DataFrame(rows), traces, batch.status
