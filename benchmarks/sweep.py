@@ -13,6 +13,17 @@ the three paper labels) goes through ``run_sweep`` with the local backend (the b
 ``--quick`` runs 2 uncertainty values, 4 seeds and 50 s; ``--seeds N`` sets the seed count (not
 with ``--quick``). ``--json`` prints ``{"run_steps_per_s": value, ...}`` only.
 Target: at least 0.7 x cores x the C yardstick's single-run speed.
+
+``--scenario spatial``: the general loop's sweep, 64 runs of 15 s of the spatial scenario
+(BlueROV2 Heavy + Alpha, ``nftsmc+do``, the current from 8 directions x 8 seeds; ``--quick``: 8
+runs of 5 s) through ``run_sweep`` (the general batch, :mod:`uvms.simulation.batch`), beside the
+single-run speed measured in the same process: ``run_spatial`` on some of the same runs one after
+another (one core, packing included, as the sweep's time includes it), and the C yardstick's
+(the paper's planar loop, a reference of what a step costs in plain C). Target: at least
+0.8 x cores x the single-run speed. The per-core efficiency (the single runs' CPU time over the
+sweep's, per run-step) is printed too: on a machine shared with other sessions, a process's share
+of the cores may not grow with its threads (Linux's autogroup scheduling shares the CPU between
+sessions), and then only the CPU time shows what the batch costs.
 """
 
 from __future__ import annotations
@@ -51,8 +62,14 @@ def main() -> None:
     parser.add_argument("--breakdown", action="store_true", help="also time the runs as one run_chunk call")
     parser.add_argument("--yardstick", help="folder of the C yardstick (default ../shared/yardstick)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON only")
+    parser.add_argument(
+        "--scenario", choices=("paper", "spatial"), default="paper", help="the paper's sweep or a spatial one"
+    )
     args = parser.parse_args()
     check_rounds(args.quick, args.seeds, "--seeds")
+    if args.scenario == "spatial":
+        spatial_sweep(args)
+        return
     grid, seeds, duration = (
         ((0.2, 0.8), 4, 50.0) if args.quick else (tuple(np.linspace(0.2, 0.8, 7)), args.seeds or 10, 200.0)
     )
@@ -140,6 +157,96 @@ def main() -> None:
     if ideal is not None and yardstick is not None:
         print(f"  {threads} x C yardstick single run:       {ideal:.3g} run-steps/s ({c_us:.3f} µs/step)")
         print(f"  ratio {steps / batch / ideal:.2f} (target >= 0.7)")
+    else:
+        print(f"  {c}")
+
+
+def spatial_sweep(args: argparse.Namespace) -> None:
+    """The spatial case: the general batch's sweep beside ``run_spatial`` one run after another."""
+    import os
+
+    from uvms.controllers import GainWarning
+    from uvms.simulation.spatial import run_spatial
+    from uvms.sweeps import SweepSpec
+    from uvms.sweeps.execute import run_chunk
+    from uvms.sweeps.runner import run_sweep
+    from uvms.sweeps.spatial_runs import spatial_runs
+
+    warnings.simplefilter("ignore", GainWarning)
+    directions, seeds, duration = (4, 2, 5.0) if args.quick else (8, args.seeds or 8, 15.0)
+    spec = SweepSpec(
+        grid={"current_direction": tuple(np.linspace(0.0, 315.0, 8)[:directions])},
+        labels=("nftsmc+do",),
+        seeds=seeds,
+        duration=duration,
+        scenario="spatial",
+    )
+    scenario = spec.scenario_at(spec.points()[0])
+    steps_per_run = scenario.control_samples() * scenario.steps_per_control()
+    steps = spec.n_runs * steps_per_run
+    threads = numba.get_num_threads()
+    c = build(args.yardstick)
+    yardstick = c if isinstance(c, Yardstick) else None
+    c_us = yardstick.us_per_step(2) if yardstick is not None else float("inf")
+    load_before = os.getloadavg()
+
+    run_chunk(spec.to_dict(), 0, 2)  # compile or load the batch
+    t0 = time.perf_counter()
+    c0 = time.process_time()
+    run_sweep(spec)
+    batch = time.perf_counter() - t0
+    batch_cpu = time.process_time() - c0
+
+    # The single-run speed: run_spatial on some of the same runs, one after another, one core.
+    k = min(spec.n_runs, 2 if args.quick else 8)
+    runs = spatial_runs(spec, 0, k)
+    run_spatial(runs[0])  # compile or load the single-run kernel
+    t0 = time.perf_counter()
+    c0 = time.process_time()
+    for run in runs:
+        run_spatial(run)
+    single = (time.perf_counter() - t0) * spec.n_runs / k
+    single_cpu = (time.process_time() - c0) * spec.n_runs / k
+    if yardstick is not None:
+        c_us = min(c_us, yardstick.us_per_step(1))
+    single_speed = steps / single
+    figures = {
+        "scenario": "spatial",
+        "run_steps_per_s": steps / batch,
+        "single_run_steps_per_s": single_speed,
+        "target_run_steps_per_s": 0.8 * threads * single_speed,
+        "ratio_to_cores_x_single": steps / batch / (threads * single_speed),
+        "cpu_us_per_run_step": batch_cpu / steps * 1e6,
+        "single_cpu_us_per_run_step": single_cpu / steps * 1e6,
+        "per_core_efficiency": single_cpu / batch_cpu,
+        "c_run_steps_per_s": 1e6 / c_us if yardstick is not None else None,
+        "c_us_per_step": c_us if yardstick is not None else None,
+        "threads": threads,
+        "runs": spec.n_runs,
+        "steps_per_run": steps_per_run,
+        "load_before": load_before[0],
+        "load_after": os.getloadavg()[0],
+    }
+    if args.json:
+        print(json.dumps(figures))
+        return
+    print(
+        f"spatial sweep: {spec.n_runs} runs of {duration:g} s ({steps_per_run} steps each), "
+        f"{threads} threads (load {load_before[0]:.1f} before, {figures['load_after']:.1f} after):"
+    )
+    print(f"  run_sweep (general batch):     {steps / batch:.3g} run-steps/s ({batch:.2f} s)")
+    print(
+        f"  run_spatial one after another: {single_speed:.3g} run-steps/s "
+        f"({single:.2f} s for as many runs, timed on {k})"
+    )
+    print(
+        f"  ratio {figures['ratio_to_cores_x_single']:.2f} of {threads} x the single run (target >= 0.8); "
+        f"CPU per run-step: sweep {figures['cpu_us_per_run_step']:.2f} µs (all threads), single "
+        f"{figures['single_cpu_us_per_run_step']:.2f} µs "
+        f"(per-core efficiency {figures['per_core_efficiency']:.2f})"
+    )
+    if yardstick is not None:
+        print(f"  C yardstick (planar loop), one run: {1e6 / c_us:.3g} run-steps/s ({c_us:.3f} µs/step)")
     else:
         print(f"  {c}")
 

@@ -4,7 +4,11 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
+import signal
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -13,12 +17,10 @@ import pytest
 
 import uvms
 from tests.sweeps.conftest import Cluster
-from uvms.errors import SimulationInterrupted
 from uvms.io import load_sweep
 from uvms.scenario import SensorNoise, spatial
 from uvms.simulation.spatial import simulate_spatial
 from uvms.sweeps import SPATIAL_FIELDS, SweepError, SweepSpec
-from uvms.sweeps import spatial_runs as sweep_spatial
 from uvms.sweeps.runner import run_sweep
 from uvms.sweeps.summary import spatial_summary
 
@@ -217,27 +219,34 @@ def test_resume_after_a_partial_run_completes_the_same_table(
     pd.testing.assert_frame_equal(stored.table, tiny.table, check_dtype=False)
 
 
-def test_ctrl_c_keeps_the_finished_runs_and_resume_finishes(
-    tiny: uvms.sweeps.SweepResult, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    real = sweep_spatial.run_spatial
-    calls: list[int] = []
-
-    def second_is_interrupted(run):  # type: ignore[no-untyped-def]
-        calls.append(1)
-        if len(calls) == 2:  # Ctrl-C while the second run runs
-            raise SimulationInterrupted(0.0, None)
-        return real(run)
-
-    monkeypatch.setattr(sweep_spatial, "run_spatial", second_is_interrupted)
+def test_ctrl_c_mid_batch_keeps_the_finished_runs_and_resume_finishes(tmp_path: Path) -> None:
+    # One chunk, one batch of 2 runs: a 0.5 s run (done in milliseconds) and a 600 s one (300,000
+    # steps, seconds). SIGINT 1 s in stops the long run within a second; the short one's row is kept.
+    spec = SweepSpec(
+        grid={"duration": (0.5, 600.0)}, labels=("csmc",), seeds=1, duration=1.0, scenario="spatial"
+    )
     out = tmp_path / "s"
+    sent: list[float] = []
+
+    def interrupt_soon(done: int, total: int) -> None:
+        if not sent:
+            sent.append(0.0)
+            threading.Timer(
+                1.0, lambda: (sent.append(time.monotonic()), os.kill(os.getpid(), signal.SIGINT))
+            ).start()
+
     with pytest.raises(KeyboardInterrupt):
-        run_sweep(TINY, out, chunk_size=2)
+        run_sweep(spec, out, chunk_size=2, progress=interrupt_soon)
+    latency = time.monotonic() - sent[1]
+    assert latency < 2.0, latency
     kept = sorted(p.name for p in (out / "chunks").glob("runs-*.parquet"))
-    assert kept == ["runs-0000000-0000001.parquet"]  # the first run, out of the interrupted chunk
-    monkeypatch.setattr(sweep_spatial, "run_spatial", real)
-    resumed = run_sweep(TINY, out, resume=True, chunk_size=2)
-    pd.testing.assert_frame_equal(resumed.table, tiny.table)
+    assert kept == ["runs-0000000-0000001.parquet"]  # the short run, out of the interrupted chunk
+    stored = pd.read_parquet(out / "chunks" / kept[0])
+    alone = simulate_spatial(spec.scenario_at({"duration": 0.5}), "csmc", seed=int(stored["seed"][0]))
+    assert stored["rms"][0] == alone.metrics.rms
+    resumed = run_sweep(spec, out, resume=True, chunk_size=2)
+    assert list(resumed.table["t_end"]) == [0.5, 600.0]
+    assert resumed.table["rms"][0] == alone.metrics.rms
 
 
 def test_the_summary_counts_saturated_and_diverged_runs() -> None:
