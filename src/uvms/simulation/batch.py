@@ -302,9 +302,16 @@ def simulate_batch(
     )
 
     def kernel(*a: np.ndarray) -> None:
-        if threads > 0:  # Numba's thread count is the calling thread's own
+        # Numba's thread count and chunk size are the calling thread's own. Chunks of one run: a
+        # thread takes the next run when it is done with one, so runs of unequal lengths (a swept
+        # duration, a run that diverges early) do not leave a thread idle behind a long share.
+        if threads > 0:
             numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
-        run_batch(*a)
+        chunk = numba.set_parallel_chunksize(1)
+        try:
+            run_batch(*a)
+        finally:
+            numba.set_parallel_chunksize(chunk)
 
     if stop is None:
         call_interruptibly(kernel, flag, *args)
