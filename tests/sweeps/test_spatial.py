@@ -227,6 +227,7 @@ def test_ctrl_c_mid_batch_keeps_the_finished_runs_and_resume_finishes(tmp_path: 
     )
     out = tmp_path / "s"
     sent: list[float] = []
+    run_sweep(TINY)  # the batch loaded from the cache first (it holds the GIL seconds under load)
 
     def interrupt_soon(done: int, total: int) -> None:
         if not sent:
