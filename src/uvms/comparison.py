@@ -146,6 +146,8 @@ class SpatialComparison:
         the position's [m]; a model whose joints have rated speeds adds ``max_joint_speed_ratio``,
         ``overspeed_share`` and ``fastest_joint``.
         """
+        from uvms.simulation.spatial import union_keys
+
         rows = []
         for r in self.results:
             metrics = r.metrics.to_dict()
@@ -163,6 +165,7 @@ class SpatialComparison:
                 row["max_joint_speed_ratio"] = r.metrics.max_joint_speed_ratio
                 row["overspeed_share"] = r.metrics.overspeed_share
                 row["fastest_joint"] = r.metrics.fastest_joint
+            row.update({k: metrics[k] for k in union_keys(r.run.scenario.task_dim)})
             row["seed"] = r.run.seed
             row["completed"] = r.completed
             rows.append(row)

@@ -15,6 +15,7 @@ import pytest
 from PIL import Image
 from typer.testing import CliRunner
 
+from uvms.atomic import json_safe
 from uvms.cli import app
 
 runner = CliRunner()
@@ -180,7 +181,9 @@ def test_compare_and_simulate_on_a_pose_file_run_the_python_pose_task(tmp_path: 
 
     scenario = spatial(task_dim=6, joint_disturbance=0.0, duration=0.5)
     rows = _rows(["--scenario", str(_spatial_file(tmp_path, *POSE))])
-    python = json.loads(json.dumps(compare_spatial(scenario, ("csmc", "nftsmc+do")).rows()))
+    python = json.loads(
+        json.dumps(json_safe(compare_spatial(scenario, ("csmc", "nftsmc+do")).rows()))
+    )  # NaN: null
     assert rows == python  # bit for bit: the pose task's default gains and its scheduled observer
     assert all(r["rms_orientation_deg"] > 0.0 for r in rows)
     rate = _spatial_file(

@@ -18,6 +18,7 @@ import pytest
 
 from tests.config.test_bad_input import bad_value
 from uvms import fields
+from uvms.atomic import json_safe
 from uvms.comparison import SPATIAL_LABELS
 from uvms.config import (
     ConfigError,
@@ -358,7 +359,12 @@ def _metrics(run: Any) -> tuple[str, float, dict[str, Any]]:
         result = run_spatial(run)
     except SimulationDiverged as exc:
         result = exc.result
-    return result.status, result.t_end, result.metrics.to_dict()
+    return result.status, result.t_end, _plain(result)
+
+
+def _plain(result: Any) -> dict[str, Any]:
+    """A result's metrics with NaN (not measured) as None, so that two equal runs compare equal."""
+    return json_safe(result.metrics.to_dict())  # type: ignore[no-any-return]
 
 
 def _from_file(config: SpatialConfig, label: str, seed: int) -> Any:
@@ -403,12 +409,20 @@ def test_the_template_with_task_dim_6_is_the_python_pose_task_bit_for_bit(joint_
             status, t_end, metrics = _metrics(from_file)
             if status == "completed":
                 alone = simulate_spatial(scenario, label, seed=seed)
-                assert (alone.status, alone.t_end, alone.metrics.to_dict()) == (status, t_end, metrics)
+                assert (alone.status, alone.t_end, json_safe(alone.metrics.to_dict())) == (
+                    status,
+                    t_end,
+                    metrics,
+                )
             else:
                 with pytest.raises(SimulationDiverged) as info:
                     simulate_spatial(scenario, label, seed=seed)
                 alone = info.value.result
-                assert (alone.status, alone.t_end, alone.metrics.to_dict()) == (status, t_end, metrics)
+                assert (alone.status, alone.t_end, json_safe(alone.metrics.to_dict())) == (
+                    status,
+                    t_end,
+                    metrics,
+                )
             assert metrics["rms_orientation_deg"] is not None  # a pose task's run
             if joint_disturbance == 0.0 and label in SPATIAL_LABELS:  # csmc+do ... diverge there too
                 assert status == "completed", label

@@ -215,6 +215,27 @@ def new_table(title: str) -> Table:
     )
 
 
+def metric_cell(value: Any) -> str:
+    """A metric as a table cell: 3 significant digits, ``-`` for None or NaN (not measured)."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    return f"{value:.3g}" if isinstance(value, float) else str(value)
+
+
+def metric_table(rows: list[dict[str, Any]], title: str, columns: tuple[tuple[str, str], ...]) -> Table:
+    """One row per label: its ``label`` and the metrics of ``columns``, (key, header) pairs.
+
+    A metric a row lacks shows ``-``.
+    """
+    table = new_table(title)
+    table.add_column("label", justify="left")
+    for _, header in columns:
+        table.add_column(escape(header), justify="right")
+    for row in rows:
+        table.add_row(escape(row["label"]), *(metric_cell(row.get(name)) for name, _ in columns))
+    return table
+
+
 def show_table(table: Table, console: Console | None = None) -> None:
     """Print ``table`` where it fits the terminal (or a pipe's 80 columns), else stack it.
 

@@ -47,6 +47,8 @@ from uvms.cli._common import (
     gain_warnings,
     given,
     label_progress,
+    metric_cell,
+    metric_table,
     new_table,
     run_failures,
     show_table,
@@ -135,10 +137,7 @@ def _uncertainty_text(scenario: Scenario) -> str:
     )
 
 
-def _fmt(value: Any) -> str:
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return "-"
-    return f"{value:.3g}" if isinstance(value, float) else str(value)
+_fmt = metric_cell
 
 
 def _json_clean(row: dict[str, Any]) -> dict[str, Any]:
@@ -180,13 +179,7 @@ EFFORT_COLUMNS = (
 
 def effort_table(rows: list[dict[str, Any]], title: str) -> Table:
     """Effort, chattering and integral absolute error of each label, one row per label."""
-    table = new_table(title)
-    table.add_column("label", justify="left")
-    for _, header in EFFORT_COLUMNS:
-        table.add_column(escape(header), justify="right")
-    for row in rows:
-        table.add_row(row["label"], *(_fmt(row[name]) for name, _ in EFFORT_COLUMNS))
-    return table
+    return metric_table(rows, title, EFFORT_COLUMNS)
 
 
 def write_figures(results: list[Result], folder: Path) -> list[Path]:

@@ -17,6 +17,7 @@ the planar paper's and is refused).
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
@@ -30,6 +31,7 @@ from uvms.cli._common import (
     err,
     gain_warnings,
     label_progress,
+    metric_table,
     new_table,
     run_failures,
     show_table,
@@ -221,6 +223,36 @@ def table(rows: list[dict[str, Any]], title: str) -> Table:
     return t
 
 
+SPATIAL_EFFORT_COLUMNS = (
+    ("control_energy", "energy\n[N² s]"),
+    ("peak_tau", "peak\n‖τ‖"),
+    ("hf_share", "HF"),
+    ("iae_x", "IAE x\n[m s]"),
+    ("iae_y", "IAE y\n[m s]"),
+    ("iae_z", "IAE z\n[m s]"),
+    ("settle_time", "settle\n[s]"),
+    ("reach_time", "reach\n[s]"),
+)
+"""The spatial comparison's second table: the planar comparison's effort table, on every axis."""
+
+
+def effort_table(rows: list[dict[str, Any]], title: str) -> Table:
+    """Effort, IAE per axis, and the settling and reaching times of each label (docs/metrics.md).
+
+    ``settle [s]`` and ``reach [s]`` are the largest over the task axes (the time from which every
+    axis stays within the band; by which every axis has reached its surface once); ``-`` if never.
+    """
+
+    def latest(row: dict[str, Any], name: str) -> float:
+        values = [v for k, v in row.items() if k.startswith(f"{name}_")]
+        return max(values) if values and not any(math.isnan(v) for v in values) else math.nan
+
+    rows = [
+        {**r, "settle_time": latest(r, "settle_time"), "reach_time": latest(r, "reach_time")} for r in rows
+    ]
+    return metric_table(rows, title, SPATIAL_EFFORT_COLUMNS)
+
+
 def _speed_cell(row: dict[str, Any]) -> str:
     """``max q̇/rated`` of a row, marked when a joint went past its rating; blank without ratings."""
     ratio = row.get("max_joint_speed_ratio")
@@ -277,9 +309,14 @@ def run_compare_spatial(labels: str, labels_given: bool, options: RunOptions) ->
     show_table(
         table(rows, f"Spatial comparison on {scenario.model}: seed {options.seed}, {scenario.duration:g} s")
     )
+    show_table(effort_table(rows, _effort_title(scenario)))
     stdout.print(
         escape("True end-effector error; ∫ΣT² is the thrust energy (docs/spatial.md)."), highlight=False
     )
+
+
+def _effort_title(scenario: SpatialScenario) -> str:
+    return f"Effort on {scenario.model}: HF = power share of τ above {scenario.high_frequency_cutoff():g} Hz"
 
 
 def comparison_of(results: tuple[Any, ...]) -> SpatialComparison:
@@ -401,3 +438,4 @@ def run_simulate_spatial(label: str, options: RunOptions) -> None:
         sys.stdout.write(json.dumps({"label": label, "seed": options.seed, "metrics": json_safe(row)}) + "\n")
         return
     show_table(table([row], f"{label} on {scenario.model}: seed {options.seed}, {scenario.duration:g} s"))
+    show_table(effort_table([row], _effort_title(scenario)))

@@ -37,6 +37,33 @@ from uvms.scenario.trajectories import KINDS, Trajectory
 HF_CUTOFF = 5.0
 """The default cutoff of the high-frequency share of τ [Hz] (``Scenario.hf_cutoff``)."""
 
+
+def high_frequency_cutoff(hf_cutoff: float | None, control_period: float) -> float:
+    """The cutoff of ``hf_share`` [Hz]: ``hf_cutoff``, else 5 Hz; NaN (not measured) if that is too high.
+
+    The default 5 Hz is at or above the Nyquist frequency ``1/(2 control_period)`` at a control
+    period of 0.1 s or more. One rule for every scenario (:class:`Scenario`, :class:`SpatialScenario`).
+    """
+    if hf_cutoff is not None:
+        return hf_cutoff
+    return HF_CUTOFF if 0.5 / control_period > HF_CUTOFF else math.nan
+
+
+HfCutoff = Annotated[
+    float | None,
+    Optional(POSITIVE),
+    Doc(
+        "Cutoff of the metric hf_share, the share of the power of tau above it (a 2nd-order "
+        "Butterworth high-pass at the control rate, docs/metrics.md); below the Nyquist frequency "
+        "1/(2 control_period)",
+        "Hz",
+        f"leave it out for {HF_CUTOFF:g} Hz (not measured, NaN, at a control period of "
+        f"{0.5 / HF_CUTOFF:g} s or more)",
+        example=HF_CUTOFF,
+    ),
+]
+"""The field ``hf_cutoff`` of every scenario (:class:`Scenario`, :class:`SpatialScenario`)."""
+
 __all__ = [
     "HF_CUTOFF",
     "KINDS",
@@ -50,6 +77,7 @@ __all__ = [
     "SpatialScenario",
     "ThrusterSettings",
     "Trajectory",
+    "high_frequency_cutoff",
     "paper",
     "spatial",
 ]
@@ -280,19 +308,7 @@ class Scenario:
         ),
     ] = 1e3
     settle_tolerance: Annotated[float, POSITIVE, Doc("|e_i| band for the settling time", "m")] = 0.005
-    hf_cutoff: Annotated[
-        float | None,
-        Optional(POSITIVE),
-        Doc(
-            "Cutoff of the metric hf_share, the share of the power of tau above it (a 2nd-order "
-            "Butterworth high-pass at the control rate, docs/metrics.md); below the Nyquist frequency "
-            "1/(2 control_period)",
-            "Hz",
-            f"leave it out for {HF_CUTOFF:g} Hz (not measured, NaN, at a control period of "
-            f"{0.5 / HF_CUTOFF:g} s or more)",
-            example=HF_CUTOFF,
-        ),
-    ] = None
+    hf_cutoff: HfCutoff = None
 
     def __post_init__(self) -> None:
         check(self)
@@ -324,9 +340,7 @@ class Scenario:
 
         The default 5 Hz is at or above the Nyquist frequency at a control period of 0.1 s or more.
         """
-        if self.hf_cutoff is not None:
-            return self.hf_cutoff
-        return HF_CUTOFF if 0.5 / self.control_period > HF_CUTOFF else math.nan
+        return high_frequency_cutoff(self.hf_cutoff, self.control_period)
 
     def steps_per_control(self) -> int:
         """Integration steps per control period (``control_period / dt``, a whole number)."""

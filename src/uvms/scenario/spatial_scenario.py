@@ -41,6 +41,7 @@ from uvms.fields.shapes import Optional, Shape
 from uvms.models import PRESETS, ModelSpec, load_file, preset
 from uvms.models.spec import THRUSTER_DOFS, Inertia
 from uvms.params import UNCERTAINTY_MODELS
+from uvms.scenario import HfCutoff, high_frequency_cutoff  # defined before the package imports this module
 from uvms.scenario.paths import PATH_KINDS, SpatialPath
 
 __all__ = [
@@ -561,6 +562,14 @@ class SpatialScenario:
     divergence_bound: Annotated[
         float, POSITIVE, Doc("A run stops as diverged when any |q_i| or |v_i| exceeds this", "m, rad, m/s")
     ] = 1e3
+    settle_tolerance: Annotated[
+        float,
+        POSITIVE,
+        Doc(
+            "|e_a| band for the settling time, on every task axis", "m; rad on a pose task's orientation rows"
+        ),
+    ] = 0.005
+    hf_cutoff: HfCutoff = None
 
     def __post_init__(self) -> None:
         check(self)
@@ -585,6 +594,10 @@ class SpatialScenario:
                 problems.append(Problem((name,), show(value), f"must be a whole multiple of {base!r}"))
         if self.duration < self.log_period:
             problems.append(Problem(("duration",), show(self.duration), "must be at least one log period"))
+        nyquist = 0.5 / self.control_period
+        if self.hf_cutoff is not None and self.hf_cutoff >= nyquist:
+            rule = f"must be below the control rate's Nyquist frequency 1/(2 control_period), {nyquist:g} Hz"
+            problems.append(Problem(("hf_cutoff",), show(self.hf_cutoff), rule))
         if problems:
             raise Invalid(problems, type(self).__name__)
         spec = self.spec()  # the model must load, and hold the frame and the joints
@@ -628,6 +641,13 @@ class SpatialScenario:
                     "must have thrusters (a URDF: uvms model import FILE --thrusters-from PRESET)",
                 ),
             )
+
+    def high_frequency_cutoff(self) -> float:
+        """The cutoff of ``hf_share`` [Hz]: ``hf_cutoff``, else 5 Hz; NaN if that is too high.
+
+        :func:`uvms.scenario.high_frequency_cutoff`, the planar scenario's rule.
+        """
+        return high_frequency_cutoff(self.hf_cutoff, self.control_period)
 
     def spec(self) -> ModelSpec:
         """The true plant's :class:`~uvms.models.ModelSpec`."""

@@ -432,6 +432,8 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["path_kind"] = kind
     c["path"] = params
     c["orient_d"] = desired_orientation(sc, true, q0)
+    c["settle_tol"][:m] = sc.settle_tolerance
+    c["hf_cutoff"] = sc.high_frequency_cutoff()
     c["control"] = 1
     c["ctrl"] = REGISTRY[run.controller].index
     c["gains"][:m] = run.gains
@@ -483,6 +485,32 @@ POSE_METRICS = ("rms_orientation_deg", "max_orientation_deg")
 """The metrics only a pose task (m = 6) has."""
 RATING_METRICS = ("max_joint_speed_ratio", "overspeed_share", "fastest_joint")
 """The metrics only a model with a joint's rated speed (``Joint.velocity``) has."""
+AXIS_KEYS = ("x", "y", "z", "rx", "ry", "rz")
+"""The suffix of a per-axis metric's key on each task row (``iae_x``; ``rx``-``rz``: a pose task's
+orientation rows), as the planar :class:`uvms.metrics.Metrics` names its two axes."""
+PER_AXIS = {
+    "l2_axes": "l2",
+    "max_axes": "max",
+    "iae_axes": "iae",
+    "rms_meas_axes": "rms_meas",
+    "l2_meas_axes": "l2_meas",
+    "max_meas_axes": "max_meas",
+    "reach_time_axes": "reach_time",
+    "settle_time_axes": "settle_time",
+    "observer_rms_axes": "observer_rms",
+}
+"""The per-axis metrics that :meth:`SpatialMetrics.to_dict` gives one key per task axis, by the
+planar metric's name (:class:`uvms.metrics.Metrics`)."""
+UNION_METRICS = ("control_energy", "peak_tau", "hf_share")
+"""The scalar metrics a spatial run shares with the planar :class:`uvms.metrics.Metrics`."""
+
+
+def union_keys(m: int) -> tuple[str, ...]:
+    """The keys of :meth:`SpatialMetrics.to_dict` named as the planar metrics, on an ``m``-axis task.
+
+    :data:`UNION_METRICS` and one key per axis of each of :data:`PER_AXIS` (``iae_x``, ...).
+    """
+    return (*UNION_METRICS, *(f"{name}_{a}" for name in PER_AXIS.values() for a in AXIS_KEYS[:m]))
 
 
 @dataclass(frozen=True)
@@ -515,6 +543,36 @@ class SpatialMetrics:
     completed: bool
     saturated: bool
     """Whether ``saturation_share`` exceeds the scenario's ``thrusters.saturation_warning``."""
+    l2_axes: tuple[float, ...]
+    """``sqrt(∫ e_a² dt)`` per task axis, true error [m √s; rad √s] (the planar ``l2_x``)."""
+    max_axes: tuple[float, ...]
+    """``max |e_a|`` per task axis over the RK4 steps and the final state [m; rad] (``max_x``)."""
+    iae_axes: tuple[float, ...]
+    """``∫ |e_a| dt`` per task axis, true error, by the trapezoid over the RK4 steps [m s; rad s]
+    (``iae_x``)."""
+    rms_meas_axes: tuple[float, ...]
+    """RMS of the measured error (what the controller saw) per axis, over the control samples
+    (``rms_meas_x``)."""
+    l2_meas_axes: tuple[float, ...]
+    """``sqrt(∫ e_m,a² dt)`` of the measured error (``l2_meas_x``)."""
+    max_meas_axes: tuple[float, ...]
+    """``max |e_m,a|`` of the measured error (``max_meas_x``)."""
+    reach_time_axes: tuple[float, ...]
+    """The first control sample with ``|s_a| <= Φ_a`` [s], NaN if never (``reach_time_x``)."""
+    settle_time_axes: tuple[float, ...]
+    """The time after which ``|e_a|`` stays within the scenario's ``settle_tolerance`` [s]
+    (``settle_time_x``)."""
+    observer_rms_axes: tuple[float, ...]
+    """``sqrt((1/T) ∫ τ̃_a² dt)``, ``τ̃ = τ_dis − τ̂_dis`` the observer's error [N; N m], NaN
+    without an observer (``observer_rms_x``)."""
+    control_energy: float
+    """``∫ ‖τ_applied‖² dt`` over the RK4 steps [N² s], τ_applied the generalized force the plant
+    got (``B T`` of the lagged thrusts and the clipped joint torques; N and N m alike)."""
+    peak_tau: float
+    """``max ‖τ_applied‖`` over the RK4 steps [N, N m]."""
+    hf_share: float
+    """High-frequency share of the commanded τ, ``Σ_i ∫ hp(τ_i)² dt / Σ_i ∫ τ_i² dt`` [-]
+    (:mod:`uvms.simulation.effort`, at the scenario's ``hf_cutoff``); NaN if not measured."""
     rms_orientation_deg: float | None = None
     """Pose task (m = 6): RMS of the angle θ between the end-effector's and the desired orientation,
     ``sqrt(∫ θ² dt / T)`` [deg] (:func:`~uvms.simulation.orientation.rotation_angle`); else None."""
@@ -537,13 +595,17 @@ class SpatialMetrics:
     def to_dict(self) -> dict[str, Any]:
         """Plain-typed form; the pose task's and the ratings' fields only where they apply.
 
-        So a position task's form, and a model's without rated joints, are unchanged.
+        So a position task's form, and a model's without rated joints, are unchanged. The metrics
+        of :data:`PER_AXIS` take one key per task axis, by the planar metric's name and the axis
+        (``iae_x``, ``iae_y``, ``iae_z``; ``_rx``-``_rz`` on a pose task's orientation rows).
         """
-        return {
-            k: (list(v) if isinstance(v, tuple) else v)
-            for k, v in self.__dict__.items()
-            if not (v is None and k in POSE_METRICS + RATING_METRICS)
-        }
+        out: dict[str, Any] = {}
+        for k, v in self.__dict__.items():
+            if k in PER_AXIS:
+                out.update({f"{PER_AXIS[k]}_{a}": x for a, x in zip(AXIS_KEYS, v, strict=False)})
+            elif not (v is None and k in POSE_METRICS + RATING_METRICS):
+                out[k] = list(v) if isinstance(v, tuple) else v
+        return out
 
 
 @dataclass(frozen=True)
@@ -680,6 +742,13 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
     e2 = o["e2"][:m]
     sat_share = float(o["sat_time"]) / T
     pose = m == 6
+    inv = 1.0 / T
+
+    def axes(x: Array) -> tuple[float, ...]:
+        return tuple(float(v) for v in x[:m])
+
+    tau2 = float(o["tau2"])
+    observer = run.observer != "none"
     metrics = SpatialMetrics(
         rms=math.sqrt(float(e2[: min(m, 3)].sum()) / T),
         rms_axes=tuple(float(math.sqrt(x / T)) for x in e2),
@@ -694,6 +763,18 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
         max_posture_deviation_deg=math.degrees(float(o["max_dev"])),
         completed=status == 0,
         saturated=sat_share > sc.thrusters.saturation_warning,
+        l2_axes=axes(np.sqrt(o["e2"])),
+        max_axes=axes(o["e_abs_max"]),
+        iae_axes=axes(o["iae"]),
+        rms_meas_axes=axes(np.sqrt(o["em2"] * inv)),
+        l2_meas_axes=axes(np.sqrt(o["em2"])),
+        max_meas_axes=axes(o["em_max"]),
+        reach_time_axes=axes(np.where(o["reach"] >= 0.0, o["reach"], np.nan)),
+        settle_time_axes=axes(o["settle"]),
+        observer_rms_axes=axes(np.sqrt(o["obs2"] * inv) if observer else np.full(m, np.nan)),
+        control_energy=float(o["energy"]),
+        peak_tau=math.sqrt(float(o["peak2"])),
+        hf_share=float(o["hf2"]) / tau2 if tau2 > 0 else math.nan,
         rms_orientation_deg=math.degrees(math.sqrt(float(o["rot2"]) / T)) if pose else None,
         max_orientation_deg=math.degrees(float(o["rot_max"])) if pose else None,
         **_speed_metrics(spec, C[0]["inv_speed"][:nv], o["v_max"][:nv], float(o["overspeed_time"]) / T),

@@ -31,6 +31,15 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    the group by Runge-Kutta-Munthe-Kaas (position along each stage's own ``R(q) ν₁``, attitude
    through ``dexp⁻¹``), of order 4 (``tests/simulation/test_stepping.py`` measures the ratio 16).
    The metrics accumulate at every RK4 step on the true state.
+6. **Measure** with the planar kernel's formulas at its points (:mod:`uvms.metrics`, docs/metrics.md):
+   per task axis the true error's ``∫ e² dt`` (rectangle sum, as before the union), ``∫ |e| dt``
+   (trapezoid), its max and settling time at every RK4 step; the measured error's integral and max,
+   the reaching time (first ``|s_a| <= Φ_a``) and the high-frequency share of ``τ_cmd``
+   (:mod:`uvms.simulation.effort`) at every sample; the control energy and peak of the applied
+   force at every RK4 step. The lumped disturbance ``τ_dis = Λ̂ μ̈ + N̂_μ − F_μ`` is measured from
+   the plant at each sample, ``μ̈ = J v̇ + J̇ v`` the true end-effector acceleration from RK4's first
+   stage (``S[0] = v̇``, through the core's outward pass), so the observer's error
+   ``τ̃ = τ_dis − τ̂_dis`` is integrated and ``V = ½ sᵀs + ½ τ̃ᵀτ̃`` (26) logged.
 
 A state that stops being finite, or leaves ``|q_i|, |v_i| <= bound``, or a singular model stops
 the run as diverged; the last good state, the time and everything accumulated so far are kept.
@@ -59,6 +68,7 @@ from uvms.observers import spatial as obs
 from uvms.rng import normal_pair
 from uvms.scenario.paths import SLOTS as PATH_SLOTS
 from uvms.scenario.paths import desired3
+from uvms.simulation.effort import highpass_coefficients, highpass_start, highpass_step
 from uvms.simulation.orientation import orientation_error, quat_mul, rotation_angle, rotation_quaternion
 from uvms.simulation.stepping import RATE_ROWS, advance, exp_half, rk4_mean, stage_rates
 
@@ -181,7 +191,15 @@ ACTUATORS = np.dtype(
 )
 """Thrusters (allocation, limits, lag), the joints' torque limits and rated speeds."""
 
-CONFIG = compose(TIME, PLANT, SENSORS, TASK, CONTROLLER, obs.GAINS, NULL, ACTUATORS)
+MEASURES = np.dtype(
+    [
+        ("settle_tol", np.float64, (MAX_AXES,)),  # |e_a| band of the settling time [m; rad]
+        ("hf_cutoff", np.float64),  # cutoff f_c of the high-frequency share [Hz] (NaN: not measured)
+    ]
+)
+"""The settings of the metrics (:mod:`uvms.metrics`, :mod:`uvms.simulation.effort`)."""
+
+CONFIG = compose(TIME, PLANT, SENSORS, TASK, CONTROLLER, obs.GAINS, NULL, ACTUATORS, MEASURES)
 """The spatial kernel's configuration (one record), composed from its components' dtypes."""
 
 OUT = np.dtype(
@@ -205,6 +223,17 @@ OUT = np.dtype(
         ("v_max", np.float64, (MAX_NV,)),  # max |q̇_j| per joint coordinate, every RK4 step (base rows 0)
         ("overspeed_time", np.float64),  # time with any joint above its rated speed [s]
         ("force_gap", np.float64),  # max ‖τ_achieved − τ_cmd‖ over the samples
+        # The planar kernel's measures (uvms.metrics), per task axis, at the same points:
+        ("iae", np.float64, (MAX_AXES,)),  # ∫ |e_a| dt, true error, trapezoid [m s; rad s]
+        ("e_abs_max", np.float64, (MAX_AXES,)),  # max |e_a|, true error [m; rad]
+        ("em2", np.float64, (MAX_AXES,)),  # ∫ e_m,a² dt, measured error (control samples)
+        ("em_max", np.float64, (MAX_AXES,)),  # max |e_m,a|
+        ("reach", np.float64, (MAX_AXES,)),  # first sample time with |s_a| <= Φ_a [s] (−1: never)
+        ("settle", np.float64, (MAX_AXES,)),  # last RK4 step's end with |e_a| > settle_tol_a [s]
+        ("obs2", np.float64, (MAX_AXES,)),  # ∫ τ̃_a² dt, τ̃ = τ_dis − τ̂_dis (control samples)
+        ("energy", np.float64),  # ∫ ‖τ_applied‖² dt over the RK4 steps [N² s]
+        ("peak2", np.float64),  # max ‖τ_applied‖² [N²]
+        ("hf2", np.float64),  # Σ_i ∫ hp(τ_cmd,i)² dt (control samples; tau2 is its denominator)
     ]
 )
 """The accumulators (one record)."""
@@ -226,6 +255,8 @@ LOG = np.dtype(
         ("thrust", np.float64, (MAX_THRUSTERS,)),
         ("roll", np.float64),
         ("pitch", np.float64),
+        ("tau_dis", np.float64, (MAX_AXES,)),  # the lumped disturbance Λ̂ μ̈ + N̂_μ − F_μ
+        ("V", np.float64),  # ½ sᵀs + ½ τ̃ᵀτ̃ (26)
     ]
 )
 """One row of the decimated log (taken at the start of a control period)."""
@@ -624,6 +655,12 @@ def run(
     T_step = np.zeros(nt)
     et = np.empty(m)
     eo = np.zeros(3)  # measured orientation error e_o [rad] (m = 6)
+    settle_tol = c["settle_tol"]
+    hpc = highpass_coefficients(c["hf_cutoff"], Tc)  # the high-pass of the high-frequency share
+    hp = np.zeros((2, nv))  # its state per coordinate of τ_cmd
+    a6 = np.empty(6)  # the true [p̈; ω̇] of the end-effector at the sample (earth frame)
+    tau_dis = np.zeros(m)
+    e_start = np.zeros(m)  # |e_a(0)|, for the trapezoid end correction
 
     o["status"] = 0
     o["e_max"] = 0.0
@@ -642,6 +679,16 @@ def run(
     o["force_gap"] = 0.0
     for a in range(MAX_AXES):
         o["e2"][a] = 0.0
+        o["iae"][a] = 0.0
+        o["e_abs_max"][a] = 0.0
+        o["em2"][a] = 0.0
+        o["em_max"][a] = 0.0
+        o["reach"][a] = -1.0
+        o["settle"][a] = 0.0
+        o["obs2"][a] = 0.0
+    o["energy"] = 0.0
+    o["peak2"] = 0.0
+    o["hf2"] = 0.0
     for i in range(MAX_NV):
         o["tv"][i] = 0.0
         o["v_max"][i] = 0.0
@@ -731,6 +778,17 @@ def run(
         for i in range(nv):
             tau_prev[i] = tau_cmd[i]
             o["tau2"] += tau_cmd[i] * tau_cmd[i] * Tc
+        # Metrics of the sample (the planar kernel's): measured error, reaching, high-frequency share.
+        for a in range(m):
+            o["em2"][a] += e[a] * e[a] * Tc
+            o["em_max"][a] = max(o["em_max"][a], abs(e[a]))
+            if o["reach"][a] < 0.0 and abs(s[a]) <= G[a, 1]:
+                o["reach"][a] = t
+        for i in range(nv):
+            if k == 0:
+                hp[0, i], hp[1, i] = highpass_start(hpc, tau_cmd[i])
+            y, hp[0, i], hp[1, i] = highpass_step(hpc, tau_cmd[i], hp[0, i], hp[1, i])
+            o["hf2"] += y * y * Tc
         logging = k % log_every == 0 and n_rows < log.shape[0]
         # 5. Plant.
         for j in range(n_sub):
@@ -752,11 +810,28 @@ def run(
                 for i in range(nv):
                     gap += (tau_app[i] - tau_cmd[i]) ** 2
                 o["force_gap"] = max(o["force_gap"], math.sqrt(gap))
+            p2 = 0.0
+            for i in range(nv):
+                p2 += tau_app[i] * tau_app[i]
+            o["energy"] += p2 * dt
+            o["peak2"] = max(o["peak2"], p2)
             ok = rk4_step(
                 info, bodies, frames, work, q, v, tau_app, tau_ext, current, dt, q_next, v_next, S, Mw,
                 f_ee, Rw, pw,
             )  # fmt: skip
             # pw: the true end-effector at q, for the error metrics
+            if j == 0:
+                # The lumped disturbance τ_dis = Λ̂ μ̈ + N̂_μ − F_μ with the true μ̈ = J v̇ + J̇ v at the
+                # sample, v̇ = S[0] from RK4's first stage: the outward pass at (q, v, v̇), the frame's
+                # acceleration read from it.
+                A.kinematics(info, bodies, work, q)
+                A.outward(info, bodies, work, v, S[0], current, 1)
+                A.frame_bias_acceleration(bodies, frames, work, f_ee, a6)
+                for a in range(m):
+                    sm = Nmu[a] - F[a]
+                    for b in range(m):
+                        sm += Lam[a, b] * a6[rows[b]]
+                    tau_dis[a] = sm
             if j > 0:
                 d = desired3(kind, path, tj)
             en = 0.0
@@ -774,6 +849,14 @@ def run(
                 th = rotation_angle(et[3], et[4], et[5], eta_abs)
                 o["rot2"] += th * th * dt
                 o["rot_max"] = max(o["rot_max"], th)
+            for a in range(m):
+                ea = abs(et[a])
+                o["iae"][a] += ea * dt
+                o["e_abs_max"][a] = max(o["e_abs_max"][a], ea)
+                if ea > settle_tol[a]:
+                    o["settle"][a] = tj + dt
+                if k == 0 and j == 0:
+                    e_start[a] = ea
             for i in range(j0, nq):
                 o["max_dev"] = max(o["max_dev"], abs(q[i] - posture[i]))
             _speeds(o, inv_speed, v, nvb, nv, dt)
@@ -804,6 +887,11 @@ def run(
                     row["thrust"][i] = T_step[i]
                 row["roll"] = roll
                 row["pitch"] = pitch
+                V = 0.0
+                for a in range(m):
+                    row["tau_dis"][a] = tau_dis[a]
+                    V += s[a] * s[a] + (tau_dis[a] - tau_hat[a]) ** 2
+                row["V"] = 0.5 * V
                 n_rows += 1
             for i in range(nq):
                 if not abs(q_next[i]) <= bound:
@@ -821,8 +909,22 @@ def run(
                 v[i] = v_next[i]
         if status != 0:
             break
+        for a in range(m):  # the observer's error at the sample
+            o["obs2"][a] += (tau_dis[a] - tau_hat[a]) ** 2 * Tc
     if status == 0:
         t = n_ctrl * Tc
+        # Trapezoid end correction of ∫ |e_a| dt (the planar kernel's): + dt/2 (|e_a(T)| − |e_a(0)|).
+        A.kinematics(info, bodies, work, q)
+        A.frame_pose(bodies, frames, work, f_ee, Rw, pw)
+        d = desired3(kind, path, t)
+        for a in range(n_pos):
+            et[a] = d[rows[a]] - pw[rows[a]]
+        if pose:
+            w0, w1, w2, w3 = rotation_quaternion(Rw)
+            et[3], et[4], et[5], _ = orientation_error(qd[0], qd[1], qd[2], qd[3], w0, w1, w2, w3)
+        for a in range(m):
+            o["iae"][a] += 0.5 * dt * (abs(et[a]) - e_start[a])
+            o["e_abs_max"][a] = max(o["e_abs_max"][a], abs(et[a]))
     o["status"] = status
     o["t_end"] = t
     o["rows"] = n_rows
