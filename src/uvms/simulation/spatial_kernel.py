@@ -53,6 +53,7 @@ from uvms._jit import jit, jit_inline
 from uvms.controllers import sat, surface
 from uvms.controllers.base import GAIN_SLOTS
 from uvms.model.multibody import algorithms as A
+from uvms.model.multibody import backend
 from uvms.model.spatial import quat_rotation
 from uvms.model.thrusters import box_least_squares, clipped_pseudo_inverse
 from uvms.observers import spatial as obs
@@ -292,23 +293,23 @@ def rk4_step(
     qs = S[7]
     kb = S[8 : 8 + RATE_ROWS]
     th = S[8 + RATE_ROWS]
-    ok = A.forward_dynamics_aba(info, bodies, work, q, v, tau, tau_ext, current, a1, M)
+    ok = backend.forward_dynamics(info, bodies, work, q, v, tau, tau_ext, current, a1, M)
     A.frame_pose(bodies, frames, work, f, R, p)
     stage_rates(base, q, v, kb, 0, th)
     for i in range(nv):
         v2[i] = v[i] + 0.5 * dt * a1[i]
     advance(base, nq, q, v, 0.5 * dt, kb, 0, qs, th)
-    ok &= A.forward_dynamics_aba(info, bodies, work, qs, v2, tau, tau_ext, current, a2, M)
+    ok &= backend.forward_dynamics(info, bodies, work, qs, v2, tau, tau_ext, current, a2, M)
     stage_rates(base, qs, v2, kb, 1, th)
     for i in range(nv):
         v3[i] = v[i] + 0.5 * dt * a2[i]
     advance(base, nq, q, v2, 0.5 * dt, kb, 1, qs, th)
-    ok &= A.forward_dynamics_aba(info, bodies, work, qs, v3, tau, tau_ext, current, a3, M)
+    ok &= backend.forward_dynamics(info, bodies, work, qs, v3, tau, tau_ext, current, a3, M)
     stage_rates(base, qs, v3, kb, 2, th)
     for i in range(nv):
         v4[i] = v[i] + dt * a3[i]
     advance(base, nq, q, v3, dt, kb, 2, qs, th)
-    ok &= A.forward_dynamics_aba(info, bodies, work, qs, v4, tau, tau_ext, current, a4, M)
+    ok &= backend.forward_dynamics(info, bodies, work, qs, v4, tau, tau_ext, current, a4, M)
     stage_rates(base, qs, v4, kb, 3, th)
     for i in range(nv):
         v_next[i] = v[i] + dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
@@ -656,7 +657,7 @@ def run(
         # 1. Sensors.
         _measure(c, rng, base, q, v, qm, vm)
         # 2. The controller's model at the measured state (it knows neither current nor disturbance).
-        if not A.task_space(
+        if not backend.task_space(
             m_info, m_bodies, m_frames, m_work, qm, vm, no_current, f_ee, rows,
             Lam, Nmu, J, Jbar, PN, Mw, Y, Aw, nw, J6, jdv,
         ):  # fmt: skip

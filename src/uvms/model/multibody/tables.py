@@ -3,7 +3,8 @@
 A :class:`~uvms.models.ModelSpec` becomes three arrays whose dtypes do not depend on the model's
 size, so the compiled algorithms are compiled once for every model:
 
-- ``info`` (one record, :data:`INFO`): sizes, the base joint, the water, the Gauss-Legendre rule;
+- ``info`` (one record, :data:`INFO`): sizes, the base joint, the water, the Gauss-Legendre rule,
+  the dynamics backend (:mod:`uvms.model.multibody.backend`) and its parameter record;
 - ``bodies`` (one record per body, base first, :data:`BODY`): joint, inertias, water terms;
 - ``frames`` (one record per frame, bodies first, :data:`FRAME`): its body and pose in it.
 
@@ -19,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from uvms.model.multibody.backend import BACKENDS, CORE, PLANAR, planar_record
+from uvms.model.plant import PARAMS
 from uvms.models.spec import ModelSpec, matrix6, rpy_matrix
 
 __all__ = ["BASE_CODE", "BODY", "FRAME", "INFO", "MAX_DRAG_POINTS", "WORK", "Tables", "compile_spec"]
@@ -43,6 +46,9 @@ INFO = np.dtype(
         ("drag_points", np.int64),  # 0 = exact (planar)
         ("gl_s", np.float64, (MAX_DRAG_POINTS,)),  # Gauss-Legendre nodes on [0, 1]
         ("gl_w", np.float64, (MAX_DRAG_POINTS,)),  # and weights (sum 1)
+        ("backend", np.int64),  # uvms.model.multibody.backend: 0 the core, 1 the planar closed forms
+        ("planar", PARAMS),  # the planar backend's parameter record (uvms.model.plant)
+        ("planar_tip", np.int64),  # the frame its task space serves (-1: none)
     ]
 )
 
@@ -119,8 +125,16 @@ def _gauss_legendre(n: int) -> tuple[Array, Array]:
     return s, w
 
 
-def compile_spec(spec: ModelSpec) -> Tables:
-    """The tables of ``spec`` (bodies in chain order, base first)."""
+def compile_spec(spec: ModelSpec, backend: str = "auto") -> Tables:
+    """The tables of ``spec`` (bodies in chain order, base first).
+
+    ``backend`` (:mod:`uvms.model.multibody.backend`): ``"auto"`` takes the paper's closed-form
+    planar model where the spec is that plant (:func:`~uvms.model.multibody.backend.planar_record`)
+    and the general core elsewhere; ``"core"`` always the core; ``"planar"`` the closed forms, or a
+    ``ValueError`` naming why the spec is not that plant.
+    """
+    if backend not in ("auto", *BACKENDS):
+        raise ValueError(f"backend = {backend!r}: must be one of auto, {', '.join(BACKENDS)}")
     base = spec.base.joint
     nv_base, nq_base = {"free": (6, 7), "planar": (3, 3), "fixed": (0, 0)}[base]
     nb = len(spec.bodies)
@@ -136,6 +150,18 @@ def compile_spec(spec: ModelSpec) -> Tables:
     i0["density"] = spec.water.density
     i0["drag_points"] = spec.water.drag_points
     i0["gl_s"], i0["gl_w"] = _gauss_legendre(spec.water.drag_points)
+    i0["backend"] = CORE
+    i0["planar_tip"] = -1
+    if backend != "core":
+        record, tip, why = planar_record(spec)
+        if record is not None:
+            i0["backend"] = PLANAR
+            i0["planar"] = record
+            i0["planar_tip"] = tip
+        elif backend == "planar":
+            raise ValueError(
+                f"backend = 'planar': model {spec.name!r} is not the paper's planar plant: {why}"
+            )
 
     rho, g = spec.water.density, spec.water.gravity
     bodies = np.zeros(nb, BODY)
