@@ -12,18 +12,19 @@ Three figures on ``paper-planar`` (nv = 5), each the minimum over alternating ro
    rounds, and the ratio of figure 2 (planar backend) to it: issue 20 asks for at most 1.2×.
 
 The general scenario does not yet take a planar base, so the closed loop is set up here
-(:func:`paper_planar_loop`): the paper's plant and initial state, the planar stack's nominal
-model for the seed (``UVMSParams.perturbed``, as :func:`uvms.simulation.closed_loop.nominal_params`),
-the paper's current and disturbance, RK4 at 1 ms with control every step, the general kernel's
-own path (a horizontal circle through the start), null-space command and noise. It is the loop
-whose speed the figure measures, not Table 1's run (docs/one-loop.md lists what differs).
+(:func:`general_loop`: the planar stack's resolved run mapped onto the general kernel's record):
+the paper's scenario with its default circle for the path and no null-space command
+(:func:`paper_scenario`; docs/one-loop.md says why), zero-mean noise, 20 % uncertainty, seed 0.
 
 ``--json`` prints the figures as JSON. ``--quick``: 3 rounds of 20 s runs (default 5 of 200 s).
 """
 
 from __future__ import annotations
 
+import argparse
+import json
 import sys
+import time
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -33,83 +34,108 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository: benchmarks/
 
+from benchmarks.yardstick import Yardstick, build, check_rounds
+from uvms._jit import jit
+from uvms.model.kinematics import frames_of
+from uvms.model.plant import plant, vec5
+from uvms.simulation import spatial_kernel as SK
+from uvms.simulation.rk4 import rk4_of
 
 PAPER = "nftsmc+do"
-CIRCLE_RADIUS = 0.5  # m
-CIRCLE_PERIOD = 50.0  # s
-NULL_DAMPING = (1.0, 1.0, 1.0, 1.0, 1.0)  # 1/s
-NULL_STIFFNESS = (0.0, 0.0, 1.0, 1.0, 1.0)  # 1/s²
-NOISE_STD = 1e-4  # m, rad; m/s, rad/s
 
 
-def paper_planar_loop(
-    backend: str = "auto", duration: float = 20.0, label: str = PAPER, seed: int = 0
-) -> tuple[Callable[[], tuple[int, Any, Any]], int]:
-    """A function that runs ``paper-planar`` once through the general kernel, and its step count.
+def paper_scenario(duration: float, noise: str = "zero-mean") -> Any:
+    """The paper's scenario (:func:`uvms.scenario.paper`) in the form the general kernel can take.
 
-    ``backend`` is :func:`~uvms.model.multibody.tables.compile_spec`'s, for the true and the
-    controller's model alike. The function returns ``(status, out, log)``: the kernel's status,
-    its :data:`~uvms.simulation.spatial_kernel.OUT` record and its log rows.
+    Its default circle instead of the paper's path (the general kernel has no such path kind yet)
+    and no null-space command (the planar one is in torque units, the general one
+    inertia-weighted): docs/one-loop.md.
+    """
+    from uvms.scenario import NullSpace, Trajectory, paper
+
+    return paper(
+        noise=noise,
+        duration=duration,
+        trajectory=Trajectory(kind="circle"),
+        null_space=NullSpace(mode="none"),
+    )
+
+
+def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], tuple[int, Any, Any]], int]:
+    """A function that runs the planar stack's resolved run through the general kernel, and its steps.
+
+    ``planar_run`` is a :class:`uvms.simulation.closed_loop.RunSpec` (``resolve(scenario, label,
+    seed=...)``); every setting it holds is mapped onto the general kernel's record
+    (:data:`~uvms.simulation.spatial_kernel.CONFIG`): the plant ``from_planar_params`` of its
+    parameters, the controller's model ``from_planar_params`` of the planar stack's own nominal
+    draw (:func:`~uvms.simulation.closed_loop.nominal_params`), the start, current, disturbance,
+    the noise's spreads and its seed, the gains, the observer (its diagonal form is the paper's),
+    the circle as a helix with no rise. What has no general counterpart yet is refused: a noise
+    mean, another path, a null-space command, actuator limits or lag. ``backend`` is
+    :func:`~uvms.model.multibody.tables.compile_spec`'s, for both models. The function returns
+    ``(status, out, log)``: the kernel's status, its :data:`~uvms.simulation.spatial_kernel.OUT`
+    record and its log rows.
     """
     from uvms.model.multibody.tables import compile_spec, work_array
-    from uvms.models import from_planar_params, preset
+    from uvms.models import from_planar_params
+    from uvms.observers.spatial import GAIN_MODES
     from uvms.rng import seed_state
-    from uvms.scenario import paper, spatial
-    from uvms.simulation import spatial_kernel as SK
     from uvms.simulation.closed_loop import nominal_params
-    from uvms.simulation.spatial import resolve_spatial
+    from uvms.simulation.closed_loop import pack_config as planar_config
 
-    sc = paper(noise="zero-mean", duration=duration)
-    spec = preset("paper-planar")
-    true = compile_spec(spec, backend)
-    model = compile_spec(from_planar_params(nominal_params(sc, seed)), backend)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        run = resolve_spatial(spatial(task_dim=2), label, seed=seed)
+    sc = planar_run.scenario
+    pc = planar_config(planar_run)
+    tr = sc.trajectory
+    if tuple(sc.noise.mean) != (0.0,) * 5:
+        raise ValueError(f"noise.mean = {sc.noise.mean}: the general sensors have no bias")
+    if tr.kind != "circle":
+        raise ValueError(
+            f"trajectory.kind = {tr.kind!r}: of the planar paths the general kernel holds the circle"
+        )
+    if sc.null_space.mode != "none":
+        raise ValueError(f"null_space.mode = {sc.null_space.mode!r}: only 'none' maps (docs/one-loop.md)")
+    if pc["actuators"]["lag"] != 0.0 or np.isfinite(pc["actuators"]["tau_max"]).any():
+        raise ValueError("actuators: the general direct actuation has neither limits nor lag on the vehicle")
+    true = compile_spec(from_planar_params(sc.params), backend)
+    model = compile_spec(from_planar_params(nominal_params(sc, planar_run.seed)), backend)
     q0, v0 = sc.initial_state()
     C = np.zeros(1, SK.CONFIG)
     c = C[0]
-    n_ctrl = round(duration / sc.dt)
-    c["dt"] = sc.dt
-    c["n_sub"] = 1
+    steps = pc["steps"]
+    n_ctrl = int(steps["n_ctrl"])
+    c["dt"] = steps["dt"]
+    c["n_sub"] = steps["n_sub"]
     c["n_ctrl"] = n_ctrl
-    c["log_every"] = 10
-    c["bound"] = 1e6
+    c["log_every"] = steps["log_every"]
+    c["bound"] = steps["bound"]
     c["nq"] = c["nv"] = 5
     c["q0"][:5] = q0
     c["v0"][:5] = v0
     c["current"][:2] = sc.current
     c["tau_ext"][:5] = sc.disturbance
-    c["noise_on"] = 1
-    c["q_std"][:5] = NOISE_STD
-    c["v_std"][:5] = NOISE_STD
-    tip = true.frame_index["end_effector"]
-    c["frame"] = tip
+    c["noise_on"] = 1 if max(sc.noise.std) > 0.0 or sc.noise.velocity_noise else 0
+    c["q_std"][:5] = sc.noise.std
+    c["v_std"][:5] = sc.noise.velocity_std
+    c["frame"] = true.frame_index["end_effector"]
     c["m"] = 2
     c["rows"][:2] = (0, 1)
-    R = np.empty((3, 3))
-    p = np.empty(3)
-    work = work_array(true)
-    SK.backend.forward_dynamics(true.info, true.bodies, work, q0, v0, np.zeros(5), np.zeros(5), np.zeros(3),
-                          np.zeros(5), np.zeros((6, 6)))  # fmt: skip
-    SK.A.frame_pose(true.bodies, true.frames, work, tip, R, p)
-    c["path_kind"] = 0  # a helix with no rise: a circle in the plane z = 0, starting at the end-effector
-    c["path"][:6] = (p[0] - CIRCLE_RADIUS, p[1], 0.0, CIRCLE_RADIUS, 0.0, CIRCLE_PERIOD)
+    p = tr.params
+    c["path_kind"] = 0  # x = cx - r + r cos ωt, y = cy + r sin ωt: a helix about (cx - r, cy), no rise
+    c["path"][:6] = (p["cx"] - p["r"], p["cy"], 0.0, p["r"], 0.0, 2.0 * np.pi / p["omega"])
     c["control"] = 1
-    c["ctrl"] = _ctrl(run.controller)
-    c["gains"][:2] = run.gains
-    c["obs_on"] = 1 if run.observer != "none" else 0
-    c["obs_mode"] = _gain_mode(run.observer_gain)
-    c["obs_gamma"][:2] = run.gamma
-    c["obs_coupling"] = 1.0 if run.coupling else 0.0
-    c["null_damping"][:5] = NULL_DAMPING
-    c["null_stiffness"][:5] = NULL_STIFFNESS
+    c["ctrl"] = pc["controller"]["index"]
+    c["gains"][:2] = pc["controller"]["gains"]
+    obs = pc["observer"]
+    c["obs_on"] = obs["on"]
+    c["obs_mode"] = GAIN_MODES["diagonal"]
+    c["obs_gamma"][:2] = obs["Gamma"]
+    c["obs_coupling"] = obs["coupling"]
     c["posture"][:5] = q0
     c["effort"][:] = np.inf
-    n_rows = n_ctrl // 10 + 1
+    n_rows = n_ctrl // int(steps["log_every"]) + 1
     tables = (true.info, true.bodies, true.frames, work_array(true))
     tables += (model.info, model.bodies, model.frames, work_array(model))
-    _, noise = np.random.SeedSequence(seed).spawn(2)
+    _, noise = np.random.SeedSequence(planar_run.seed).spawn(2)  # the planar stack's noise stream
 
     def once() -> tuple[int, Any, Any]:
         log = np.zeros(n_rows, SK.LOG)
@@ -120,13 +146,147 @@ def paper_planar_loop(
     return once, n_ctrl
 
 
-def _ctrl(controller: str) -> int:
-    from uvms.controllers import REGISTRY
+def paper_planar_loop(
+    backend: str = "auto", duration: float = 20.0, label: str = PAPER, seed: int = 0, noise: str = "zero-mean"
+) -> tuple[Callable[[], tuple[int, Any, Any]], int]:
+    """:func:`general_loop` of :func:`paper_scenario` for ``label`` and ``seed``."""
+    from uvms.simulation.closed_loop import resolve
 
-    return int(REGISTRY[controller].index)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        run = resolve(paper_scenario(duration, noise), label, seed=seed)
+    return general_loop(run, backend)
 
 
-def _gain_mode(name: str) -> int:
-    from uvms.observers.spatial import GAIN_MODES
+def rk4_timers(n: int) -> dict[str, Callable[[], float]]:
+    """Functions that run ``n`` RK4 steps of paper-planar in compiled code: µs per step, by way.
 
-    return int(GAIN_MODES[name])
+    ``planar`` and ``core``: the general kernel's :func:`~uvms.simulation.spatial_kernel.rk4_step`
+    on each backend; ``rk4_of``: the planar kernel's step. The same start, input and current.
+    """
+    from uvms.model.multibody.tables import compile_spec, work_array
+    from uvms.model.plant import pack
+    from uvms.models import preset
+    from uvms.params import UVMSParams
+    from uvms.scenario import paper
+
+    sc = paper()
+    q0, v0 = sc.initial_state()
+    tau = np.array([5.0, -3.0, 1.0, 0.5, -0.2])
+    tau_ext = np.array(sc.disturbance, dtype=np.float64)
+    current = np.array([*sc.current, 0.0])
+    timers: dict[str, Callable[[], float]] = {}
+    for backend in ("planar", "core"):
+        t = compile_spec(preset("paper-planar"), backend)
+        tip = t.frame_index["end_effector"]
+        args = (t.info, t.bodies, t.frames, work_array(t))
+
+        def once(args: tuple[Any, ...] = args, tip: int = tip) -> float:
+            q, v = q0.copy(), v0.copy()
+            t0 = time.perf_counter()
+            _general_steps(*args, q, v, tau, tau_ext, current, sc.dt, n, tip)
+            return (time.perf_counter() - t0) / n * 1e6
+
+        timers[backend] = once
+    P = pack(UVMSParams.default())
+
+    def planar_kernel() -> float:
+        t0 = time.perf_counter()
+        _planar_steps(P, q0, v0, tau, tau_ext, current[0], current[1], sc.dt, n)
+        return (time.perf_counter() - t0) / n * 1e6
+
+    timers["rk4_of"] = planar_kernel
+    for once in timers.values():
+        once()  # compile or load the cache
+    return timers
+
+
+@jit
+def _general_steps(info, bodies, frames, work, q, v, tau, tau_ext, current, dt, n, f):  # type: ignore[no-untyped-def]
+    """``n`` steps of the general kernel's RK4 step from ``(q, v)`` (advanced in place)."""
+    nq = q.shape[0]
+    nv = v.shape[0]
+    qn = np.empty(nq)
+    vn = np.empty(nv)
+    S = np.empty((SK.STEP_ROWS, max(nq, nv, 6)))
+    M = np.empty((6, 6))
+    R = np.empty((3, 3))
+    p = np.empty(3)
+    for _ in range(n):
+        SK.rk4_step(info, bodies, frames, work, q, v, tau, tau_ext, current, dt, qn, vn, S, M, f, R, p)
+        q[:] = qn
+        v[:] = vn
+    return p[0]
+
+
+@jit
+def _planar_steps(P, q, dq, tau, tau_ext, vcx, vcy, dt, n):  # type: ignore[no-untyped-def]
+    """``n`` steps of the planar kernel's RK4 step (values in registers, as in its time loop)."""
+    p = plant(P)
+    qv = vec5(q)
+    dv = vec5(dq)
+    tv = vec5(tau)
+    te = vec5(tau_ext)
+    for _ in range(n):
+        _, qv, dv, _ = rk4_of(p, qv, dv, frames_of(p, qv), tv, vcx, vcy, te, dt)
+    return qv[0]
+
+
+def measure(duration: float, rounds: int, c: Yardstick | None) -> dict[str, float]:
+    """Min over ``rounds`` alternating rounds of every figure (µs per step)."""
+    rk4 = rk4_timers(20_000)
+    loops = {}
+    for backend in ("planar", "core"):
+        once, steps = paper_planar_loop(backend, duration)
+        once()  # compile or load the cache
+
+        def timed(once: Callable[[], tuple[int, Any, Any]] = once, steps: int = steps) -> float:
+            t0 = time.perf_counter()
+            once()
+            return (time.perf_counter() - t0) / steps * 1e6
+
+        loops[f"loop_{backend}"] = timed
+    best = {name: float("inf") for name in (*rk4, *loops, "c")}
+    for _ in range(rounds):
+        for name, f in (*rk4.items(), *loops.items()):
+            best[name] = min(best[name], f())
+        if c is not None:
+            best["c"] = min(best["c"], c.us_per_step(1))
+    return best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--quick", action="store_true", help="3 rounds of 20 s runs")
+    parser.add_argument("--rounds", type=int, help="alternating rounds, min taken (default 5)")
+    parser.add_argument("--yardstick", help="folder of the C yardstick (default ../shared/yardstick)")
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON only")
+    args = parser.parse_args()
+    check_rounds(args.quick, args.rounds)
+    duration, rounds = (20.0, 3) if args.quick else (200.0, args.rounds or 5)
+    built = build(args.yardstick)
+    c = built if isinstance(built, Yardstick) else None
+    best = measure(duration, rounds, c)
+    c_us = best["c"] if c is not None else None
+    ratio = best["loop_planar"] / c_us if c_us is not None else None
+    if args.json:
+        print(json.dumps({**best, "c": c_us, "ratio_to_c": ratio, "rounds": rounds, "duration": duration}))
+        return
+    print(f"paper-planar, RK4 at 1 ms, min of {rounds} rounds (µs per step):")
+    print(f"  RK4 step, general kernel, planar backend  {best['planar']:7.3f}")
+    print(f"  RK4 step, general kernel, general core    {best['core']:7.3f}")
+    print(f"  RK4 step, planar kernel (rk4_of)          {best['rk4_of']:7.3f}")
+    print(f"closed loop ({PAPER}, {duration:g} s, control every step), general kernel:")
+    print(f"  planar backend  {best['loop_planar']:7.3f}")
+    print(f"  general core    {best['loop_core']:7.3f}")
+    if c is not None and c_us is not None and ratio is not None:
+        print(f"  C yardstick     {c_us:7.3f}  ({c.compiler}; the paper's loop, 200 s)")
+        print(f"  ratio           {ratio:7.2f}x  (planar backend / C; issue 20: at most 1.2x)")
+    else:
+        print(f"  {built}")
+
+
+if __name__ == "__main__":
+    main()
