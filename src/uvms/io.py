@@ -197,13 +197,16 @@ class RunRecord:
     seed
         The run's seed.
     gains, observer_gains
-        Gains by name (pairs per axis as lists); None if absent.
+        Gains by name (pairs per axis as lists); None if absent. A general run's packed gains
+        (``run.json`` ``gains``, one row per task axis) are by task axis (``{"x": [...], ...}``),
+        its observer's ``observer_gamma`` as ``{"Gamma": [...]}``.
     scenario
         The scenario as plain types (:meth:`uvms.scenario.Scenario.to_dict`); empty if absent.
     metrics
         Every measure of :class:`uvms.metrics.Metrics` (None for NaN).
     completed
-        False for a run that diverged; None if the file does not say.
+        False for a run that diverged (or, in a general run's ``status``, did not complete); None
+        if the file does not say.
     t_end
         Time reached [s].
     versions
@@ -232,16 +235,23 @@ class RunRecord:
             return value if isinstance(value, dict) else None
 
         completed = info.get("completed")
+        if completed is None and isinstance(info.get("status"), str):  # a general run says its status
+            completed = info["status"] == "completed"
         t_end = info.get("t_end")
         seed = info.get("seed")
+        gains = info.get("gains")
+        if isinstance(gains, list):  # the general loop's packed gains: one row per task axis
+            gains = dict(zip(TASK_AXES, gains, strict=False))
+        gamma = info.get("observer_gamma")
         return cls(
             directory=directory,
             label=str(info.get("label", label if label is not None else directory.name)),
             controller=None if info.get("controller") is None else str(info["controller"]),
             observer=None if info.get("observer") is None else str(info["observer"]),
             seed=seed if isinstance(seed, int) and not isinstance(seed, bool) else None,
-            gains=mapping("gains"),
-            observer_gains=mapping("observer_gains"),
+            gains=gains if isinstance(gains, dict) else None,
+            observer_gains=mapping("observer_gains")
+            or ({"Gamma": gamma} if isinstance(gamma, list) else None),
             scenario=mapping("scenario") or {},
             metrics=mapping("metrics") or {},
             completed=completed if isinstance(completed, bool) else None,
@@ -275,6 +285,9 @@ class ComparisonRecord:
         The runs whose ``run.json`` is present, by label.
     single
         The directory is one run (``uvms simulate --out``), not a comparison.
+    source
+        The file the rows were read from: ``table1.json`` (the paper's comparison), ``spatial.json``
+        (a comparison of the general loop, ``uvms compare --scenario spatial``) or ``run.json``.
     """
 
     directory: Path
@@ -282,6 +295,7 @@ class ComparisonRecord:
     paper: dict[str, dict[str, float]]
     runs: dict[str, RunRecord]
     single: bool
+    source: str = TABLE1_FILE
 
 
 def read_json(path: Path, what: str, again: str) -> Any:
@@ -329,8 +343,25 @@ def save_comparison(comparison: Comparison, directory: str | os.PathLike[str]) -
     return folder
 
 
+def _runs_of(out: Path, rows: list[dict[str, Any]], again: str) -> dict[str, RunRecord]:
+    """The :class:`RunRecord` of each row's run folder that has a ``run.json``, by label."""
+    runs: dict[str, RunRecord] = {}
+    for entry in rows:
+        label = str(entry["label"])
+        folder = out / run_folder(label)
+        if (folder / RUN_INFO).is_file():
+            info = read_json(folder / RUN_INFO, "the run's description", again)
+            if isinstance(info, dict):
+                runs[label] = RunRecord.from_dict(info, folder, label)
+    return runs
+
+
 def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
     """Read what ``uvms compare --out DIR`` (or ``uvms simulate --out DIR``) wrote.
+
+    Either kind of comparison: the paper's (``table1.json``) or the general loop's
+    (``uvms compare --scenario spatial --out DIR``: ``spatial.json``, :func:`load_spatial_comparison`;
+    no paper numbers), or one run (``run.json``).
 
     Raises
     ------
@@ -354,15 +385,11 @@ def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
         ):
             raise ValueError(f"{table_path}: no rows of Table 1 with a label; {again}")
         paper = data.get("paper") if isinstance(data.get("paper"), dict) else TABLE1
-        runs: dict[str, RunRecord] = {}
-        for entry in rows:
-            label = str(entry["label"])
-            folder = out / run_folder(label)
-            if (folder / RUN_INFO).is_file():
-                info = read_json(folder / RUN_INFO, "the run's description", again)
-                if isinstance(info, dict):
-                    runs[label] = RunRecord.from_dict(info, folder, label)
-        return ComparisonRecord(out, rows, paper, runs, single=False)
+        return ComparisonRecord(out, rows, paper, _runs_of(out, rows, again), single=False)
+    if (out / SPATIAL_FILE).is_file():
+        rows, _ = load_spatial_comparison(out)
+        again = f"run `uvms compare --scenario spatial --out {out}` again"
+        return ComparisonRecord(out, rows, {}, _runs_of(out, rows, again), single=False, source=SPATIAL_FILE)
     if (out / RUN_INFO).is_file():
         record = read_run(out, f"run `uvms simulate --out {out}` again")
         row: dict[str, Any] = {
@@ -381,7 +408,7 @@ def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
             f"{out} holds a sweep, not a comparison: run `uvms compare --out DIR` into a new folder DIR, "
             f"then `uvms report DIR --sweep {out}`"
         )
-    raise ValueError(f"{out} holds nothing to report (no table1.json or run.json): {make}")
+    raise ValueError(f"{out} holds nothing to report (no table1.json, spatial.json or run.json): {make}")
 
 
 __all__ = [

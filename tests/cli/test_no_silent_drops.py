@@ -309,23 +309,17 @@ def test_an_animation_path_that_cannot_be_written_is_named_as_given(tmp_path: Pa
 
 
 @pytest.mark.slow
-def test_report_on_a_sweep_gives_advice_that_works(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_report_on_a_sweep_writes_the_page_of_the_sweep(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     monkeypatch.chdir(tmp_path)
     assert runner.invoke(app, ["sweep", "--uncertainty", "0.2", *TINY, "--out", "sw"]).exit_code == 0
-    line = _one_error(runner.invoke(app, ["report", "sw"]))
-    # before: "run `uvms compare --out sw` first", which --out refuses (sw holds the sweep)
-    assert line == (
-        "error: sw holds a sweep, not a comparison: run `uvms compare --out DIR` into a new folder DIR, "
-        "then `uvms report DIR --sweep sw`"
-    )
-    commands = [text.split() for text in line.split("`")[1::2]]
-    for command in commands:
-        assert command[0] == "uvms"
-        args = [arg.replace("DIR", "out") for arg in command[1:]]
-        extra = ["--duration", "1", "--labels", "csmc", "-q"] if args[0] == "compare" else []
-        result = runner.invoke(app, [*args, *extra])
-        assert result.exit_code == 0, result.output
-    assert (tmp_path / "out" / "report.html").is_file()
+    result = runner.invoke(app, ["report", "sw"])
+    # before: "run `uvms compare --out sw` first", which --out refuses (sw holds the sweep); then advice
+    # to compare into another folder first. The one page has a sweep's folder alone as a page of the sweep.
+    assert result.exit_code == 0, result.output
+    assert result.stdout == f"{Path('sw') / 'report.html'}\n"
+    assert 'id="sweep-summary"' in (tmp_path / "sw" / "report.html").read_text(encoding="utf-8")
 
 
 def test_on_a_terminal_progress_is_a_bar_with_the_count_and_no_log_lines() -> None:

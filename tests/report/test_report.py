@@ -332,7 +332,7 @@ def test_a_sweep_with_diverged_runs_gives_the_same_medians_and_counts_as_the_jso
                 assert "data-value" not in cell.attrs
             else:
                 assert float(cell.attrs["data-value"]) == row[f"{column}_median"]  # the same number, exactly
-                assert cell.text.startswith(f"{row[f'{column}_median']:.4g} (")
+                assert cell.text.startswith(f"{1e3 * row[f'{column}_median']:.4g} (")  # in millimetres
 
 
 def test_a_sweep_is_included_only_when_given(results: Path, tmp_path: Path) -> None:
@@ -471,9 +471,9 @@ def test_one_simulate_run_is_reported_too(tmp_path: Path) -> None:
     [
         (lambda d: d, r"holds nothing to report .*run `uvms compare --out .*` first"),
         (lambda d: d / "absent", r"no results directory at .*run `uvms compare --out"),
-        (
+        (  # a sweep's folder alone is a page of the sweep: this one has not finished
             lambda d: _with(d, "sweep.json", "{}"),
-            r"holds a sweep, not a comparison: run `uvms compare --out DIR` into a new folder",
+            r"holds no finished sweep \(no runs.parquet yet\): run `uvms sweep ... --out .*` \(or",
         ),
         (lambda d: _with(d, "table1.json", "{not json"), r"cannot read Table 1 .*`uvms compare --out"),
         (lambda d: _with(d, "table1.json", '{"rows": []}'), r"no rows of Table 1"),

@@ -1,9 +1,10 @@
-"""The report of the spatial scenario: a comparison folder and a sweep store, as the CLI writes them.
+"""The one report page on a comparison and a sweep of the general loop, as the CLI writes them.
 
 The comparison (two labels, 1 s) and the sweep (two directions, 1 s) are real runs written by
 ``uvms compare --scenario spatial --out`` and ``uvms sweep --scenario spatial --out`` + ``uvms plot``.
 The page's numbers are checked against ``spatial.json`` and ``runs.parquet``, its saturation flag on a
-run that does saturate, its self-containment in the text, and its drawing in headless Chromium.
+run that does saturate, its self-containment in the text, and its drawing in headless Chromium. The
+same page of a comparison of the paper's loop has the sections and columns its rows hold.
 """
 
 from __future__ import annotations
@@ -24,6 +25,8 @@ from uvms.cli import app
 from uvms.comparison import compare_spatial
 from uvms.controllers import GainWarning
 from uvms.io import save_spatial_comparison
+from uvms.report import build_report, write_report
+from uvms.report.page import COLUMNS, TABLE1_KEYS
 from uvms.report.spatial import build_spatial_report, write_spatial_report
 from uvms.scenario import ThrusterSettings, spatial
 
@@ -57,20 +60,26 @@ def folders(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 
 def test_the_page_shows_the_comparisons_rows_figure_and_views(folders: tuple[Path, Path]) -> None:
     compare, sweep = folders
-    text = build_spatial_report(compare, sweep)
+    text = build_report(compare, sweep)
+    assert build_spatial_report(compare, sweep) == text  # the old name is the one page
     page = parse(text)
     assert not page.errors
     assert page.doctype.lower() == "doctype html"
+    assert len(page.ids) == len(set(page.ids))
     rows = json.loads((compare / "spatial.json").read_text())["rows"]
-    table = page.tables["spatial-table"]
-    assert [r[0].text for r in table[1:]] == LABELS.split(",")
-    for column in ("rms", "thrust_energy", "max_roll_pitch_deg", "saturation_share"):
-        shown = cells(table, column)
-        assert [float(c.attrs["data-value"]) for c in shown] == [r[column] for r in rows], column
-    rms = cells(table, "rms")
+    for table, columns in (
+        ("tracking-table", ("rms", "rms_x", "rms_z", "e_max")),
+        ("effort-table", ("thrust_energy", "max_roll_pitch_deg", "saturation_share")),
+    ):
+        assert [r[0].text for r in page.tables[table][1:]] == LABELS.split(",")
+        for column in columns:
+            shown = cells(page.tables[table], column)
+            assert [float(c.attrs["data-value"]) for c in shown] == [r[column] for r in rows], column
+    rms = cells(page.tables["tracking-table"], "rms")
     assert [c.text for c in rms] == [f"{1e3 * r['rms']:.4g}" for r in rows]  # in millimetres
     assert {
-        "spatial-section",
+        "tracking",
+        "effort",
         "figures",
         "view3d-section",
         "view3d-1",
@@ -78,6 +87,7 @@ def test_the_page_shows_the_comparisons_rows_figure_and_views(folders: tuple[Pat
         "sweep",
         "versions",
     } <= set(page.ids)
+    assert "table1" not in page.tables  # no paper numbers: no Table 1
     # the figure of the comparison and the three of the sweep, embedded
     assert len(page.images) == 4
     assert all(img["src"].startswith("data:image/png;base64,") for img in page.images)
@@ -89,7 +99,7 @@ def test_the_page_shows_the_comparisons_rows_figure_and_views(folders: tuple[Pat
 
 def test_the_sweep_summary_is_the_stores(folders: tuple[Path, Path]) -> None:
     compare, sweep = folders
-    page = parse(build_spatial_report(compare, sweep))
+    page = parse(build_report(compare, sweep))
     table = pd.read_parquet(sweep / "runs.parquet")
     summary = page.tables["sweep-summary"]
     body = summary[2:]
@@ -102,6 +112,14 @@ def test_the_sweep_summary_is_the_stores(folders: tuple[Path, Path]) -> None:
     ]
     assert [float(c.attrs["data-value"]) for c in shown] == expected
     assert all(c.text == "0" for c in cells(body, "diverged"))
+    assert [int(c.attrs["data-value"]) for c in cells(body, "saturated")] == [
+        int(table[(table.current_direction == d) & (table.label == lab)]["saturated"].item())
+        for d in (0.0, 180.0)
+        for lab in LABELS.split(",")
+    ]
+    # the general loop's chattering is a sum over the run, not per second: its header says so
+    effort = page.tables["sweep-effort"]
+    assert "TV of τ [N]" in [c.text for c in effort[1]]
 
 
 def test_a_saturated_run_says_so(tmp_path: Path) -> None:
@@ -112,44 +130,114 @@ def test_a_saturated_run_says_so(tmp_path: Path) -> None:
     (result,) = comparison.results
     assert result.metrics.saturated  # 2 % of the thrust the current needs: at the limit all the time
     save_spatial_comparison(comparison, tmp_path)
-    page = parse(build_spatial_report(tmp_path))
-    (cell,) = cells(page.tables["spatial-table"], "saturation_share")
+    page = parse(build_report(tmp_path))
+    (cell,) = cells(page.tables["effort-table"], "saturation_share")
     assert cell.text == f"{100 * result.metrics.saturation_share:.3g} (saturated)"
     assert "worse" in cell.attrs["class"]
 
 
-def test_the_command_line_picks_the_spatial_page_and_refuses_a_mix(
+def test_the_command_line_writes_the_one_page_and_warns_of_a_sweep_of_another_machine(
     folders: tuple[Path, Path], tmp_path: Path
 ) -> None:
     compare, sweep = folders
     out = tmp_path / "r.html"
     assert invoke("report", str(compare), "--sweep", str(sweep), "--output", str(out)) == f"{out}\n"
-    assert "spatial-table" in out.read_text(encoding="utf-8")
+    assert "effort-table" in out.read_text(encoding="utf-8")
     alone = tmp_path / "sweep.html"
     invoke("report", str(sweep), "--output", str(alone))
     page = parse(alone.read_text(encoding="utf-8"))
     assert "sweep-summary" in page.tables
-    assert "spatial-table" not in page.tables
+    assert not {"tracking-table", "effort-table", "runs-table"} & set(page.tables)
+    assert write_spatial_report(None, sweep, tmp_path / "old.html").read_text(
+        encoding="utf-8"
+    ) == alone.read_text(encoding="utf-8").replace(
+        str(alone), str(tmp_path / "old.html")
+    )  # the old name, a sweep alone
     planar = tmp_path / "planar"
     invoke(
-        "sweep",
-        "--uncertainty",
-        "0.2",
-        "--labels",
-        "csmc",
-        "--seeds",
-        "1",
-        "--duration",
-        "1",
-        "--out",
-        str(planar),
-        "-q",
+        "sweep", "--uncertainty", "0.2", "--labels", "csmc", "--seeds", "1", "--duration", "1",
+        "--out", str(planar), "-q",
+    )  # fmt: skip
+    mixed = runner.invoke(
+        app, ["report", str(compare), "--sweep", str(planar), "--out", str(tmp_path / "m.html")]
     )
-    mixed = runner.invoke(app, ["report", str(compare), "--sweep", str(planar)])
-    assert mixed.exit_code == 1
-    assert "not a finished sweep of the spatial scenario" in mixed.stderr
-    with pytest.raises(ValueError, match="a sweep of the planar scenario"):
-        write_spatial_report(compare, planar)
+    assert mixed.exit_code == 0, mixed.output
+    (line,) = mixed.stderr.splitlines()
+    assert line.startswith(
+        f"warning: --sweep {planar} is a sweep of paper-planar, but the runs of the page are "
+    )
+    assert "bluerov2-heavy-alpha" in line
+    both = parse((tmp_path / "m.html").read_text(encoding="utf-8"))
+    assert {"effort-table", "sweep-summary"} <= set(both.tables)  # one page shows both as they are
+    refused = runner.invoke(app, ["report", str(sweep), "--sweep", str(planar)])
+    assert refused.exit_code == 1
+    assert refused.stderr == f"error: {sweep} is a sweep; give a comparison's folder with --sweep {planar}\n"
+
+
+def _shown(page_tables: dict[str, list[list[object]]], table: str) -> list[str]:
+    """The metric keys of a runs' table, in column order (its first body row's cells)."""
+    return [c.attrs["data-col"] for c in page_tables[table][1] if "data-col" in c.attrs]  # type: ignore[attr-defined]
+
+
+def _expected(rows: list[dict[str, object]], group: str) -> list[str]:
+    """The columns of :data:`COLUMNS` of ``group`` that any row has a number of, in order."""
+    return [
+        c.key
+        for c in COLUMNS
+        if c.group == group
+        and any(isinstance(r.get(c.key), int | float) and not isinstance(r.get(c.key), bool) for r in rows)
+    ]
+
+
+def test_one_page_for_either_loop_shows_the_sections_and_columns_its_rows_hold(
+    folders: tuple[Path, Path], tmp_path: Path
+) -> None:
+    general, _ = folders
+    paper = tmp_path / "paper"
+    invoke("compare", "--labels", "csmc,nftsmc+do", "--duration", "1", "--out", str(paper), "-q")
+    pages = {"paper": parse(build_report(paper)), "general": parse(build_report(general))}
+    rows = {
+        "paper": json.loads((paper / "table1.json").read_text())["rows"],
+        "general": json.loads((general / "spatial.json").read_text())["rows"],
+    }
+    for name, page in pages.items():
+        assert not page.errors, name
+        assert len(page.ids) == len(set(page.ids)), name
+        for group in ("tracking", "effort"):
+            assert _shown(page.tables, f"{group}-table") == _expected(rows[name], group), (name, group)
+        # every number of a row is on the page: in a column of its own or in Table 1
+        on_page = {c.attrs.get("data-col") for table in page.tables.values() for r in table for c in r}
+        for row in rows[name]:
+            for key, value in row.items():
+                if isinstance(value, int | float) and not isinstance(value, bool) and key != "seed":
+                    assert key.removesuffix("_x").removesuffix("_y") in on_page or key in on_page, (name, key)
+    paper_page, general_page = pages["paper"], pages["general"]
+    # the paper's runs: Table 1, IAE, reaching and settling times, τ̃; a planar base: 2-D figures, no script
+    assert {"table1-section", "tracking", "effort", "figures", "runs", "scenario", "versions"} <= set(
+        paper_page.ids
+    )
+    assert {"iae_x", "reach_time_x", "settle_time_y", "observer_rms_x"} <= set(
+        _shown(paper_page.tables, "tracking-table")
+    )
+    assert not {"thrust_energy", "saturation_share"} & set(_shown(paper_page.tables, "effort-table"))
+    assert {"fig3", "fig4"} <= set(paper_page.ids)
+    assert "view3d-section" not in paper_page.ids
+    assert "script" not in paper_page.tags
+    assert all(any(r.get(k) is not None for k in TABLE1_KEYS) for r in rows["paper"])
+    # the general loop's: thrust, attitude, posture and joint speeds; a free base: a 3-D view per run
+    assert "table1-section" not in general_page.ids
+    assert {"thrust_energy", "saturation_share", "max_roll_pitch_deg", "max_joint_speed_ratio"} <= set(
+        _shown(general_page.tables, "effort-table")
+    )
+    assert {"spatial", "view3d-1", "view3d-2"} <= set(general_page.ids)
+    machines = {p: [r[1].text for r in pg.tables["runs-table"][1:]] for p, pg in pages.items()}
+    assert machines == {"paper": ["paper-planar"] * 2, "general": ["bluerov2-heavy-alpha"] * 2}
+    # both scenarios with their units, from the one description of each setting
+    units = {r[0].text: r[-1].text for r in general_page.tables["scenario-table"] if len(r) == 3}
+    assert units["duration"] == "s"
+    assert write_report(general, path=tmp_path / "g.html").read_text(encoding="utf-8") == build_report(
+        general
+    )
 
 
 @pytest.mark.slow
@@ -158,7 +246,7 @@ def test_the_command_line_picks_the_spatial_page_and_refuses_a_mix(
 )
 def test_chromium_draws_the_page_and_its_3d_model(folders: tuple[Path, Path], tmp_path: Path) -> None:
     compare, sweep = folders
-    report = write_spatial_report(compare, sweep, tmp_path / "report.html")
+    report = write_report(compare, sweep, tmp_path / "report.html")
     shot = tmp_path / "report.png"
     _browse(tmp_path / "profile-shot", f"--screenshot={shot}", report.as_uri())  # no console message
     dom = _browse(tmp_path / "profile-dom", "--dump-dom", report.as_uri()).stdout
@@ -171,8 +259,6 @@ def test_chromium_draws_the_page_and_its_3d_model(folders: tuple[Path, Path], tm
         # at least the floor grid 18, triad 3, current 1, the trace so far, the box 12 and the arm's 4
         assert int(drawn["data-segments"]) >= 18 + 3 + 1 + (frames - 1) + 12 + 4
     rendered = parse(dom)
-    assert (
-        rendered.tables["spatial-table"] == parse(report.read_text(encoding="utf-8")).tables["spatial-table"]
-    )
+    assert rendered.tables["effort-table"] == parse(report.read_text(encoding="utf-8")).tables["effort-table"]
     grey = matplotlib.image.imread(shot)[..., :3].mean(axis=2)
     assert grey.var() > 1e-3  # not a blank page

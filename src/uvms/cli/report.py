@@ -22,8 +22,8 @@ def report(
         Path,
         typer.Argument(
             metavar="OUT_DIR",
-            help="A directory written by `uvms compare --out` (or `uvms simulate --out`), by `uvms compare "
-            "--scenario spatial --out`, or a spatial sweep's (`uvms sweep --scenario spatial --out`).",
+            help="A directory written by `uvms compare --out` (any --scenario), `uvms simulate --out`, or "
+            "a finished sweep's (`uvms sweep --out`).",
         ),
     ],
     sweep: Annotated[
@@ -51,19 +51,17 @@ def report(
     old_output: Annotated[Path | None, typer.Option("--output", hidden=True)] = None,  # the old spelling
     quiet: Quiet = False,
 ) -> None:
-    """Write one self-contained HTML page of a comparison: Table 1, figures, scenario, seeds, gains.
+    """Write one self-contained HTML page of a comparison of any machine, a run or a sweep.
 
-    Table 1 with the paper's numbers, ours and their ratio; Fig. 3 and Fig. 4; every run's seed
-    and gains; the scenario; the package versions; and, with --sweep PATH, that sweep's figures
-    and its summary (the one `uvms sweep` prints). Everything is embedded: the page opens offline
-    as one file. A figure drawn from other runs than its table's (its run-set fingerprint differs)
-    is left out, with a note on the page and a warning here.
-
-    A spatial comparison's folder (`uvms compare --scenario spatial --out`) gets the spatial page:
-    every run's RMS, thrust energy and attitude (a run whose thrusters sat at a limit for more
-    than the scenario's share of the time is marked saturated), the figure, each run's
-    interactive 3-D view and the scenario; with --sweep, a spatial sweep's summary and figures.
-    A spatial sweep's folder alone gets a page of the sweep.
+    One page for every machine: its sections come from what the results hold. Table 1 with
+    the paper's numbers, ours and their ratio where the runs have them; the metrics every run
+    has (tracking; effort, thrust, attitude and joint speeds); the figures of the folder; the
+    interactive 3-D view of each run of a free- or fixed-base machine; every run's seed and
+    gains; the scenario; the package versions; and, with --sweep PATH, that sweep's summary
+    (the one `uvms sweep` prints) and figures. A sweep's folder alone gets a page of the sweep.
+    Everything is embedded: the page opens offline as one file. A figure drawn from other runs
+    than its table's (its run-set fingerprint differs), or a sweep of another machine than the
+    runs', is noted on the page and warned of here.
 
     Examples
     --------
@@ -77,7 +75,7 @@ def report(
 
         uvms compare --scenario spatial --out sp && uvms report sp --sweep sweep-sp
     """
-    from uvms.report import left_out, write_report
+    from uvms.report.page import publish
 
     if sweep is not None and no_sweep:
         raise typer.BadParameter(
@@ -86,57 +84,15 @@ def report(
         )
     if page is not None and old_output is not None:
         raise fail("--output is the old spelling of --out: give one of them")
-    output = page or old_output
     try:
-        spatial = _spatial(out_dir, sweep, tune)
-        if spatial is not None:
-            from uvms.report.spatial import write_spatial_report
-
-            path = write_spatial_report(*spatial, output)
-            notes: list[str] = []
-        else:
-            path = write_report(out_dir, sweep, output, tune)
-            notes = [] if quiet else left_out(out_dir, sweep, tune)
+        path, notes = publish(out_dir, sweep, page or old_output, tune)
     except ValueError as exc:
         raise fail(str(exc)) from None
     except OSError as exc:
         raise fail(f"cannot write the report: {exc}") from None
-    for note in notes:
+    for note in [] if quiet else notes:
         err.print(f"[bold yellow]warning:[/] {escape(note)}", highlight=False, soft_wrap=True)
     sys.stdout.write(f"{path}\n")
-
-
-def _spatial(out_dir: Path, sweep: Path | None, tune: Path | None) -> tuple[Path | None, Path | None] | None:
-    """``(spatial comparison, spatial sweep)`` for the spatial page, None for the planar one.
-
-    A ``ValueError`` for a mix: a spatial folder with a planar sweep or a tuning study, or the
-    other way round.
-    """
-    from uvms.io import is_spatial_sweep
-    from uvms.report.spatial import is_spatial_comparison
-
-    comparison = is_spatial_comparison(out_dir)
-    alone = not comparison and is_spatial_sweep(out_dir)
-    spatial_sweep = sweep is not None and is_spatial_sweep(sweep)
-    if not (comparison or alone or spatial_sweep):
-        return None
-    if tune is not None:
-        raise ValueError(f"--tune {tune}: a tuning study is of the planar scenario; {out_dir} is spatial")
-    if alone:
-        if sweep is not None:
-            raise ValueError(f"{out_dir} is a sweep; give a spatial comparison's folder with --sweep {sweep}")
-        return None, out_dir
-    if not comparison:
-        raise ValueError(
-            f"--sweep {sweep} is a sweep of the spatial scenario; give it with a spatial comparison's "
-            "folder (uvms compare --scenario spatial --out DIR)"
-        )
-    if sweep is not None and not spatial_sweep:
-        raise ValueError(
-            f"--sweep {sweep}: not a finished sweep of the spatial scenario; {out_dir} is a spatial "
-            "comparison (uvms sweep --scenario spatial --out DIR)"
-        )
-    return out_dir, sweep
 
 
 def register(app: typer.Typer) -> None:

@@ -1,42 +1,59 @@
-"""The report's data and its rendering: records from :mod:`uvms.io` in, the page's text out.
+"""The report's one page, for every machine: records from :mod:`uvms.io` in, the page's text out.
 
-The page's layout is the Jinja2 template ``templates/report.html.j2`` (package data, with its style
-sheet ``report.css``), rendered with autoescape on. This module gathers what the template shows into
-small records (:func:`context`): the numbers already formatted, each cell with its ``data-*``
-values, so the template only lays them out.
+One page for a comparison of either loop (the paper's, ``table1.json``; the general one's,
+``spatial.json``), one run, or a sweep alone. Its sections come from what the results hold, not
+from their kind:
+
+- **Table 1** (the paper's numbers, ours and their ratio) where the rows have the paper's numbers;
+- **Tracking** and **Effort and the machine**: one row per run, a column for each metric of
+  :data:`COLUMNS` that any row has (the union: IAE, settling and reaching times and τ̃ of the
+  paper's runs; thrust energy, the share at a thrust limit, roll and pitch, posture and joint
+  speeds of the general loop's; the RMS, energy and chattering of both);
+- **Figures**: those the folder's kind of comparison draws (:data:`FIGURES`), each embedded only if
+  its run-set fingerprint is its table's;
+- **3-D views**: the interactive view (:mod:`uvms.report.view3d`) of every run of a machine with a
+  free or fixed base; a planar base has its 2-D figures;
+- **Runs, seeds and gains**, the **Scenario** (every field with its unit) and the **Versions**;
+- a **Sweep** of either kind (``--sweep``: one summary table, :func:`uvms.sweeps.summary.summarise`,
+  of the metrics its runs have, and the figures its folder has) and a **Tuning study** (``--tune``).
+
+The layout is the Jinja2 template ``templates/report.html.j2`` (package data, with its style sheet
+``report.css``), rendered with autoescape on; :func:`context` gathers what it shows into small
+records, the numbers already formatted (:mod:`uvms.report.cells`), so the template only lays them
+out.
 """
 
 from __future__ import annotations
 
-import base64
-import math
 import os
 import re
-import struct
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
+import markupsafe
 
 from uvms.fields import units
 from uvms.io import (
+    SPATIAL_FILE,
+    TABLE1_FILE,
     ComparisonRecord,
     SweepData,
     is_finished,
     load_comparison,
     load_info,
     load_sweep,
-    versions,
 )
-from uvms.plots.fingerprint import figure_run_set, run_set, sweep_run_set
+from uvms.plots.fingerprint import run_set, sweep_run_set
 from uvms.plots.pareto import tune_run_set
-from uvms.plots.sweep import RMS_COLUMNS, field_axis
+from uvms.plots.sweep import field_axis
+from uvms.report.cells import Fig, Num, count_cell, figure, fmt, gains, num, number, summary_cell
 from uvms.report.render import template, write_page
-from uvms.scenario import HF_CUTOFF, Scenario
+from uvms.scenario import HF_CUTOFF, Scenario, SpatialScenario
 from uvms.sweeps.summary import EFFORT, summarise
 from uvms.tune.result import load_tune
+from uvms.versions import versions
 
 if TYPE_CHECKING:
     from uvms.plots.motion import Motion
@@ -46,24 +63,131 @@ REPORT_NAME = "report.html"
 TEMPLATE = "report.html.j2"
 """The page's template, in this package's ``templates`` folder."""
 
-AXES = ("x", "y")
+PAPER_MACHINE = "paper-planar"
+"""The machine of a scenario that names none: the paper's planar stack's (``Scenario`` has ``params``,
+no ``model``). The one place that names it, until that stack is a scenario of the general loop."""
 
-EFFORT_HEADERS = {
-    "iae_x": "IAE x [m s]",
-    "iae_y": "IAE y [m s]",
-    "control_energy": "energy [N² s]",
-    "peak_tau": "peak ‖τ‖ [N]",
-    "hf_share": "HF share [-]",
-    "chattering": "TV [N/s]",
-}
+AXES = ("x", "y")
+TABLE1_KEYS = tuple(f"{name}_{axis}" for name in ("l2", "max") for axis in AXES)
+"""The keys of Table 1 (with ``rms_x``, ``rms_y``) that a row has only there: its section appears
+when a row has one of them."""
+
+
+@dataclass(frozen=True)
+class Column:
+    """A metric's column: its row key, header, display factor and significant digits."""
+
+    key: str
+    header: str
+    factor: float = 1.0
+    digits: int = 4
+    group: str = "tracking"
+    """``tracking`` (the error) or ``effort`` (what it cost, what the machine did)."""
+
+
+def _axes(key: str, header: str, factor: float = 1.0, group: str = "tracking") -> tuple[Column, ...]:
+    return tuple(Column(f"{key}_{a}", header.format(a), factor, 4, group) for a in ("x", "y", "z"))
+
+
+COLUMNS: tuple[Column, ...] = (
+    Column("rms", "RMS ‖e‖ [mm]", 1e3),
+    *_axes("rms", "RMS {} [mm]", 1e3),
+    Column("e_max", "max ‖e‖ [mm]", 1e3),
+    Column("rms_orientation_deg", "RMS θ [°]"),
+    Column("max_orientation_deg", "max θ [°]"),
+    *_axes("iae", "IAE {} [m s]"),
+    *_axes("rms_meas", "RMS measured {} [mm]", 1e3),
+    *_axes("reach_time", "reaching {} [s]"),
+    *_axes("settle_time", "settling {} [s]"),
+    *_axes("observer_rms", "RMS τ̃ {} [N]"),
+    Column("control_energy", "energy [N² s]", group="effort"),
+    Column("peak_tau", "peak ‖τ‖ [N]", group="effort"),
+    Column("tau_rms", "RMS ‖τ‖ [N]", group="effort"),
+    Column("hf_share", "HF share [-]", group="effort"),
+    Column("chattering", "TV [N/s]", group="effort"),
+    Column("thrust_energy", "∫ΣT² [N² s]", group="effort"),
+    Column("saturation_share", "at a thrust limit [%]", 100.0, 3, "effort"),
+    Column("effort_saturation_share", "τ at a limit [%]", 100.0, 3, "effort"),
+    Column("force_gap", "max ‖τ − τ_cmd‖ [N]", 1.0, 3, "effort"),
+    Column("max_roll_pitch_deg", "max roll/pitch [°]", 1.0, 3, "effort"),
+    Column("max_posture_deviation_deg", "max posture change [°]", 1.0, 3, "effort"),
+    Column("max_joint_speed_ratio", "max q̇ / rated", 1.0, 3, "effort"),
+    Column("overspeed_share", "over rated [%]", 100.0, 3, "effort"),
+)
+"""Every metric a run's row may have, in the order shown: a column appears when any row has it. A
+number of a row that none of these (nor Table 1) names gets a column under its key (:func:`_unknown`)."""
+
+HEADERS_OF: dict[str, dict[str, str]] = {"spatial": {"chattering": "TV of τ [N]"}}
+"""Headers that depend on the loop the results come from (``spatial.json``, or a sweep's ``scenario``):
+the general loop's ``chattering`` is the total variation of τ, ``Σ_k Σ_i |τ_i,k − τ_i,k−1|`` [N, N m],
+not per second as the paper's (docs/metrics.md)."""
+
+EFFORT_HEADERS = {c.key: c.header for c in COLUMNS if c.key in EFFORT}
 """The header of each effort metric (:data:`uvms.sweeps.summary.EFFORT`; docs/metrics.md)."""
 
-SCENARIO_UNITS: dict[str, str] = {key: unit or "-" for key, unit in units(Scenario).items()}
-"""Units of the scenario's rows in the report, by flattened key (``params.vehicle.mass``,
-``params.arm.links[1].mass``), generated from the single description of every setting
-(:func:`uvms.fields.units`); ``-`` for a setting without one (a name, a count, a factor)."""
+SWEEP_TRACKING = ("rms", "rms_x", "rms_y", "rms_z")
+"""The medians of a sweep's first summary table, those its runs have."""
+SWEEP_EFFORT = (
+    *EFFORT,
+    "thrust_energy",
+    "saturation_share",
+    "max_roll_pitch_deg",
+    "max_posture_deviation_deg",
+    "max_joint_speed_ratio",
+)
+"""The medians of a sweep's second summary table, those its runs have."""
+SWEEP_COUNTS = ("saturated",)
+"""Flags a sweep's runs may carry, counted per grid point beside the diverged runs."""
 
-_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+@dataclass(frozen=True)
+class Shown:
+    """A comparison folder's figure: file, title, caption, and whether it carries its runs' fingerprint."""
+
+    name: str
+    title: str
+    caption: str
+    checked: bool = True
+
+
+FIGURES: dict[str, tuple[Shown, ...]] = {
+    TABLE1_FILE: (
+        Shown(
+            "fig3.png",
+            "Fig. 3: end-effector position and error against time",
+            "Left: the desired and the true end-effector positions x and y [m]; right: the true tracking "
+            "errors μ̃ = μ_d − μ [m].",
+        ),
+        Shown(
+            "fig4.png",
+            "Fig. 4: the x–y path",
+            "The desired and the true end-effector paths [m], the vehicle and the arm of the last label "
+            "drawn at a few instants (each with its time), and beside them a zoomed inset around the "
+            "desired point at t = 30 s.",
+        ),
+    ),
+    SPATIAL_FILE: (
+        Shown(
+            "spatial.png",
+            "The run of least RMS",
+            "The vehicle (box), the arm and the end-effector's trace against the desired path, in 3-D and in "
+            "top and side projections, at the end of the run of least RMS ‖e‖.",
+            checked=False,  # written with spatial.json, in the same folder; it carries no fingerprint
+        ),
+    ),
+}
+"""The figures each kind of comparison folder has, by the file its rows come from (one run's folder,
+``run.json``, has a comparison's)."""
+FIGURES["run.json"] = FIGURES[TABLE1_FILE]
+
+SCENARIO_UNITS: dict[str, str] = {
+    key: unit or "-" for key, unit in {**units(SpatialScenario), **units(Scenario)}.items()
+}
+"""Units of the scenario's rows in the report, by flattened key (``params.vehicle.mass``,
+``params.arm.links[1].mass``, ``thrusters.saturation_warning``), generated from the single
+description of every setting (:func:`uvms.fields.units`) of either scenario; ``-`` for a setting
+without one (a name, a count, a factor)."""
+
 _INDEX = re.compile(r"\[\d+\]")
 
 
@@ -77,38 +201,13 @@ def unit_of(key: str) -> str:
     return SCENARIO_UNITS.get(_INDEX.sub("[0]", key), "")
 
 
+def machine_of(scenario: Mapping[str, Any]) -> str:
+    """The machine a scenario (plain form) runs: its ``model``, else :data:`PAPER_MACHINE`."""
+    model = scenario.get("model")
+    return PAPER_MACHINE if model is None else Path(str(model)).name
+
+
 # --- what the template shows --------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Num:
-    """A numeric table cell: its text, its classes and the exact value behind it (``data-value``)."""
-
-    text: str
-    col: str
-    css: str = "num"
-    value: str | None = None
-    """``repr`` of the number (``"inf"`` for a diverged statistic), None for an empty cell."""
-    label: str = ""
-
-
-@dataclass(frozen=True)
-class Fig:
-    """An embedded figure, or (``uri`` empty) why it is not shown and how to draw it.
-
-    ``note`` is empty for a missing file; for a figure left out, the one-line reason (its run set
-    is not the table's).
-    """
-
-    id: str
-    name: str
-    title: str
-    caption: str
-    command: str
-    uri: str = ""
-    width: int = 0
-    height: int = 0
-    note: str = ""
 
 
 @dataclass(frozen=True)
@@ -137,21 +236,24 @@ class Table1:
 
 
 @dataclass(frozen=True)
-class EffortRow:
-    """A label's effort, chattering and integral absolute error."""
+class MetricRow:
+    """A run's metrics: its label, whether it diverged, whether its thrusters saturated, its cells."""
 
     label: str
     diverged: bool
+    saturated: bool
     cells: list[Num]
 
 
 @dataclass(frozen=True)
-class Effort:
-    """The effort table: its headers, caption and rows."""
+class Metrics:
+    """A table of the runs' metrics (tracking, or effort and the machine): headers, caption, rows."""
 
+    id: str
+    title: str
     headers: list[str]
     caption: str
-    rows: list[EffortRow]
+    rows: list[MetricRow]
 
 
 @dataclass(frozen=True)
@@ -159,6 +261,7 @@ class RunRow:
     """A run's label, components, seed, state and gains, as text."""
 
     label: str
+    machine: str
     controller: str
     observer: str
     seed: str
@@ -173,8 +276,9 @@ class Runs:
 
     rows: list[RunRow]
     missing: list[str]
-    """Labels of Table 1 whose run.json is absent."""
-    directory: str
+    """Labels of the table whose run.json is absent."""
+    again: str
+    """The command that writes the folder again."""
 
 
 @dataclass(frozen=True)
@@ -205,8 +309,22 @@ class ScenarioTable:
 
 
 @dataclass(frozen=True)
+class Comparison:
+    """A comparison's (or one run's) sections; Table 1 None where the rows have no paper numbers."""
+
+    table1: Table1 | None
+    metrics: list[Metrics]
+    figures: list[Fig]
+    views: list[markupsafe.Markup]
+    views_missing: list[str]
+    """Runs of a 3-D machine whose folder has no ``run.parquet`` to draw."""
+    runs: Runs
+    scenario: ScenarioTable | None
+
+
+@dataclass(frozen=True)
 class SummaryRow:
-    """One grid point: its swept values (exact, shown) and per label the RMS and diverged cells."""
+    """One grid point: its swept values (exact, shown) and per label its cells."""
 
     values: list[tuple[str, str, str]]
     """``(field, repr of the value, display)`` per swept field."""
@@ -215,8 +333,10 @@ class SummaryRow:
 
 @dataclass(frozen=True)
 class SweepSummary:
-    """The median RMS error per label at each grid point: :func:`uvms.sweeps.summary.summarise`."""
+    """Medians per label at each grid point: :func:`uvms.sweeps.summary.summarise`."""
 
+    id: str
+    title: str
     fields: list[tuple[str, str]]
     """``(field, axis label with unit)`` per swept field."""
     caption: str
@@ -231,10 +351,15 @@ class SweepPart:
 
     facts: list[tuple[str, str]]
     labels: tuple[str, ...]
-    summary: SweepSummary
-    effort: SweepSummary | None
-    """The median effort metrics (None for a sweep stored before they were measured)."""
+    summaries: list[SweepSummary]
     figures: list[Fig]
+    plot: str
+    """The command that draws its figures."""
+
+    @property
+    def summary(self) -> SweepSummary:
+        """The first summary (the tracking error's medians)."""
+        return self.summaries[0]
 
 
 @dataclass(frozen=True)
@@ -313,7 +438,9 @@ def build_report(
     Parameters
     ----------
     out_dir
-        The directory of ``uvms compare --out DIR`` (or of ``uvms simulate --out DIR``).
+        The directory of a comparison of either loop (``uvms compare --out DIR``, ``uvms compare
+        --scenario spatial --out DIR``), of one run (``uvms simulate --out DIR``) or of a finished
+        sweep of either kind (``uvms sweep --out DIR``: a page of the sweep alone).
     sweep_dir
         A finished sweep directory (``uvms sweep --out DIR2``; its figures from ``uvms plot
         DIR2``) to include. None (the default) includes none: the page shows only what it is
@@ -322,9 +449,9 @@ def build_report(
         A tuning study's directory (``uvms tune --out DIR3``, or its ``tune.json``) to include:
         its fair Table 1 and its Pareto figure. None includes none.
     spatial
-        Spatial motions (:class:`uvms.plots.motion.Motion`) to show in a section "3-D view", each
-        as the interactive view of :func:`uvms.report.view3d.fragment` (a canvas and its inline
-        script). None by default: the page then has no script at all.
+        More motions (:class:`uvms.plots.motion.Motion`) to show in the section "3-D views",
+        each as the interactive view of :func:`uvms.report.view3d.fragment` (a canvas and its
+        inline script), after those of the comparison's runs. A page without a view has no script.
 
     Returns
     -------
@@ -336,11 +463,24 @@ def build_report(
     Raises
     ------
     ValueError
-        If ``out_dir`` holds no comparison and no run (the message says to run ``uvms compare
-        --out DIR`` first), if its ``table1.json`` or ``run.json`` cannot be read, or if
-        ``sweep_dir`` is given and holds no finished sweep.
+        If ``out_dir`` holds no comparison, no run and no finished sweep (the message says to
+        run ``uvms compare --out DIR`` first), if a file of it cannot be read or fails its
+        checksum, if ``out_dir`` is a sweep and ``sweep_dir`` is given too, or if ``sweep_dir``
+        is given and holds no finished sweep.
     """
-    return template(TEMPLATE).render(_load(out_dir, sweep_dir, tune_dir, spatial))
+    return render(out_dir, sweep_dir, tune_dir, spatial=spatial)[0]
+
+
+def render(
+    out_dir: str | os.PathLike[str],
+    sweep_dir: str | os.PathLike[str] | None = None,
+    tune_dir: str | os.PathLike[str] | None = None,
+    *,
+    spatial: Sequence[Motion] = (),
+) -> tuple[str, list[str]]:
+    """:func:`build_report`'s page and its warnings (:func:`notes`), from one reading of the folders."""
+    page = _load(out_dir, sweep_dir, tune_dir, spatial)
+    return template(TEMPLATE).render(page), page["notes"]
 
 
 def left_out(
@@ -354,9 +494,22 @@ def left_out(
     says that the figure carries none, and which command draws it again. Raises as
     :func:`build_report`.
     """
-    page = _load(out_dir, sweep_dir, tune_dir)
+    return _left_out(_load(out_dir, sweep_dir, tune_dir))
+
+
+def notes(
+    out_dir: str | os.PathLike[str],
+    sweep_dir: str | os.PathLike[str] | None = None,
+    tune_dir: str | os.PathLike[str] | None = None,
+) -> list[str]:
+    """Every warning of the page: :func:`left_out`'s, and a sweep of another machine than the runs'."""
+    return list(_load(out_dir, sweep_dir, tune_dir)["notes"])
+
+
+def _left_out(page: Mapping[str, Any]) -> list[str]:
+    comparison: Comparison | None = page["comparison"]
     figures = [
-        *page["figures"],
+        *([] if comparison is None else comparison.figures),
         *([] if page["sweep"] is None else page["sweep"].figures),
         *([] if page["tune"] is None else [page["tune"].figure]),
     ]
@@ -369,10 +522,23 @@ def _load(
     tune_dir: str | os.PathLike[str] | None = None,
     spatial: Sequence[Motion] = (),
 ) -> dict[str, Any]:
-    comparison = load_comparison(Path(out_dir))
+    out = Path(out_dir)
+    comparison = None
+    if _is_sweep(out):
+        if sweep_dir is not None:
+            raise ValueError(f"{out} is a sweep; give a comparison's folder with --sweep {sweep_dir}")
+        sweep_dir = out
+    else:
+        comparison = load_comparison(out)
     stored = None if sweep_dir is None else (Path(sweep_dir), load_sweep(Path(sweep_dir)))
     tuned = None if tune_dir is None else (Path(tune_dir), load_tune(Path(tune_dir)))
     return context(comparison, stored, tuned, spatial)
+
+
+def _is_sweep(folder: Path) -> bool:
+    """Whether ``folder`` is a sweep's (its ``sweep.json``) and holds no comparison or run."""
+    index = (TABLE1_FILE, SPATIAL_FILE, "run.json")
+    return (folder / "sweep.json").is_file() and not any((folder / name).is_file() for name in index)
 
 
 def write_report(
@@ -402,100 +568,190 @@ def write_report(
     ValueError
         As :func:`build_report`, or if ``path`` is a directory.
     """
+    return publish(out_dir, sweep_dir, path, tune_dir, spatial=spatial)[0]
+
+
+def publish(
+    out_dir: str | os.PathLike[str],
+    sweep_dir: str | os.PathLike[str] | None = None,
+    path: str | os.PathLike[str] | None = None,
+    tune_dir: str | os.PathLike[str] | None = None,
+    *,
+    spatial: Sequence[Motion] = (),
+) -> tuple[Path, list[str]]:
+    """:func:`write_report`, and the page's warnings (:func:`notes`): what ``uvms report`` prints."""
     target = Path(out_dir) / REPORT_NAME if path is None else Path(path)
     if target.is_dir():
         raise ValueError(f"{target} is a directory; give the page's file name, e.g. {target / REPORT_NAME}")
-    return write_page(target, build_report(out_dir, sweep_dir, tune_dir, spatial=spatial))
+    text, warnings = render(out_dir, sweep_dir, tune_dir, spatial=spatial)
+    return write_page(target, text), warnings
 
 
 # --- the page's data ----------------------------------------------------------------------------
 
 
 def context(
-    comparison: ComparisonRecord,
+    comparison: ComparisonRecord | None,
     sweep: tuple[Path, SweepData] | None,
     tune: tuple[Path, dict[str, Any]] | None = None,
     spatial: Sequence[Motion] = (),
 ) -> dict[str, Any]:
-    """Everything the template shows, from a comparison, a sweep, a study and spatial motions.
+    """Everything the template shows, from a comparison (None: a sweep alone), a sweep, a study, motions.
 
-    The records of a comparison, a sweep and a tuning study; the interactive 3-D view of each
-    spatial motion (:func:`uvms.report.view3d.fragment`).
+    The records of a comparison, a sweep and a tuning study; the interactive 3-D view of each run of
+    a 3-D machine and of each motion of ``spatial`` (:func:`uvms.report.view3d.fragment`).
     """
-    views = _views(spatial)
+    if comparison is None and sweep is None:
+        raise ValueError("give a comparison's folder, a sweep's, or both")
+    part = None if comparison is None else _comparison(comparison, spatial)
+    sweep_part = None if sweep is None else _sweep(*sweep, alone=comparison is None)
+    tune_part = None if tune is None else _tune(*tune)
     toc = [
-        ("table1-section", "Table 1"),
-        ("effort", "Effort"),
-        ("figures", "Figures"),
-        *([("view3d-section", "3-D view")] if views else []),
-        ("runs", "Runs, seeds and gains"),
-        ("scenario", "Scenario"),
-        *([("sweep", "Sweep")] if sweep is not None else []),
-        *([("tune", "Tuning on equal terms")] if tune is not None else []),
+        *([("table1-section", "Table 1")] if part and part.table1 else []),
+        *((m.id.removesuffix("-table"), m.title) for m in (part.metrics if part else [])),
+        *([("figures", "Figures")] if part else []),
+        *([("view3d-section", "3-D views")] if part and (part.views or part.views_missing) else []),
+        *([("runs", "Runs, seeds and gains"), ("scenario", "Scenario")] if part else []),
+        *([("sweep", "Sweep")] if sweep_part else []),
+        *([("tune", "Tuning on equal terms")] if tune_part else []),
         ("versions", "Versions"),
     ]
-    return {
-        "title": f"uvms report: {comparison.directory.resolve().name}",
-        "kind": "run" if comparison.single else "comparison",
-        "directory": str(comparison.directory.resolve()),
-        "summary": _summary(comparison),
+    where = comparison.directory if comparison is not None else sweep[0]  # type: ignore[index]
+    machines = _machines(comparison)
+    page: dict[str, Any] = {
+        "title": f"uvms report: {where.resolve().name}",
+        "kind": "sweep" if comparison is None else "run" if comparison.single else "comparison",
+        "directory": str(where.resolve()),
+        "summary": _summary(comparison, machines) if comparison is not None else _sweep_lead(sweep),
         "toc": toc,
-        "table1": _table1(comparison),
-        "effort": _effort(comparison),
-        "figures": _comparison_figures(comparison),
-        "views": views,
-        "runs": _runs(comparison),
-        "scenario": _scenario(comparison),
-        "sweep": None if sweep is None else _sweep(*sweep),
-        "tune": None if tune is None else _tune(*tune),
+        "comparison": part,
+        "sweep": sweep_part,
+        "tune": tune_part,
         "versions": _versions(comparison, None if sweep is None else sweep[1]),
     }
+    page["notes"] = [*_left_out(page), *_mismatch(machines, sweep)]
+    return page
 
 
-def _views(spatial: Sequence[Motion]) -> list[Any]:
-    """The interactive 3-D view of each motion, with ids ``view3d-1``, ``view3d-2`` and so on."""
-    if not spatial:
+def _machines(comparison: ComparisonRecord | None) -> list[str]:
+    if comparison is None:
         return []
-    from uvms.report.view3d import fragment  # it renders with this module's templates
-
-    return [fragment(motion, f"view3d-{k}") for k, motion in enumerate(spatial, 1)]
+    return list(dict.fromkeys(machine_of(run.scenario) for run in comparison.runs.values() if run.scenario))
 
 
-def _summary(comparison: ComparisonRecord) -> str:
+def _mismatch(machines: list[str], sweep: tuple[Path, SweepData] | None) -> list[str]:
+    """One line if the sweep is of another machine than the comparison's runs."""
+    if sweep is None or not machines:
+        return []
+    theirs = _sweep_machine(sweep[1])
+    if theirs in machines:
+        return []
+    return [
+        f"--sweep {sweep[0]} is a sweep of {theirs}, but the runs of the page are of {', '.join(machines)}: "
+        "their numbers do not compare; give a sweep of the same machine"
+    ]
+
+
+def _sweep_machine(data: SweepData) -> str:
+    return machine_of((data.spec.get("config") or {}).get("scenario") or {})
+
+
+def _summary(comparison: ComparisonRecord, machines: list[str]) -> str:
     labels = ", ".join(str(r["label"]) for r in comparison.rows)
-    seeds = sorted({_fmt(run.seed) for run in comparison.runs.values()})
-    summary = [f"labels {labels}"]
+    seeds = sorted({fmt(run.seed) for run in comparison.runs.values()})
+    summary = [*([f"{', '.join(machines)}"] if machines else []), f"labels {labels}"]
     if seeds:
         summary.append(f"seed {', '.join(seeds)}")
     scenarios = [run.scenario for run in comparison.runs.values()]
     if scenarios and scenarios[0]:
         s = scenarios[0]
-        summary.append(f"{_fmt(s.get('duration'))} s")
+        summary.append(f"{fmt(s.get('duration'))} s")
         uncertainty = s.get("uncertainty")
-        if isinstance(uncertainty, int | float):
+        if isinstance(uncertainty, int | float) and not isinstance(uncertainty, bool):
             summary.append(f"{uncertainty:.0%} parameter uncertainty")
     return "; ".join(summary)
 
 
-def _table1(comparison: ComparisonRecord) -> Table1:
+def _sweep_lead(sweep: tuple[Path, SweepData] | None) -> str:
+    assert sweep is not None
+    data = sweep[1]
+    return f"{_sweep_machine(data)}; labels {', '.join(data.labels)}; swept {', '.join(data.fields)}"
+
+
+def _comparison(comparison: ComparisonRecord, spatial: Sequence[Motion]) -> Comparison:
+    views, missing = _views(comparison, spatial)
+    table1 = _table1(comparison)
+    return Comparison(
+        table1=table1,
+        metrics=_metrics(comparison),
+        figures=_comparison_figures(comparison, "Table 1" if table1 else "the runs' table"),
+        views=views,
+        views_missing=missing,
+        runs=_runs(comparison),
+        scenario=_scenario(comparison),
+    )
+
+
+def _again(comparison: ComparisonRecord) -> str:
+    """The command that writes the comparison's folder again."""
+    out = comparison.directory
+    if comparison.source == SPATIAL_FILE:
+        return f"uvms compare --scenario spatial --out {out} --force"
+    return f"uvms {'simulate' if comparison.single else 'compare'} --out {out} --force"
+
+
+def _views(
+    comparison: ComparisonRecord, spatial: Sequence[Motion]
+) -> tuple[list[markupsafe.Markup], list[str]]:
+    """The interactive 3-D view of each run of a free- or fixed-base machine, then of each motion.
+
+    A run is of a machine of the general core when its scenario names a ``model``; a planar base's
+    motion is drawn by the comparison's 2-D figures. Ids ``view3d-1``, ``view3d-2`` and so on.
+    """
+    motions: list[Motion] = []
+    missing = []
+    for label, run in comparison.runs.items():
+        if "model" not in run.scenario:
+            continue
+        if not (run.directory / "run.parquet").is_file():
+            missing.append(label)
+            continue
+        from uvms.plots.motion import motion_of_folder  # the model's kinematics: only where needed
+
+        motion = motion_of_folder(run.directory)
+        if motion.spec.base.joint != "planar":
+            motions.append(motion)
+    motions.extend(spatial)
+    if not motions:
+        return [], missing
+    from uvms.report.view3d import fragment  # it renders with this package's templates
+
+    return [fragment(m, f"view3d-{k}") for k, m in enumerate(motions, 1)], missing
+
+
+def _table1(comparison: ComparisonRecord) -> Table1 | None:
+    """Table 1 of the rows that have its numbers (:data:`TABLE1_KEYS`), beside the paper's where known."""
+    shown = [row for row in comparison.rows if any(number(row.get(k)) is not None for k in TABLE1_KEYS)]
+    if not shown:
+        return None
     durations = {run.scenario.get("duration") for run in comparison.runs.values()}
     duration = durations.pop() if len(durations) == 1 else None
     rows = []
-    for row in comparison.rows:
+    for row in shown:
         label = str(row["label"])
         paper = comparison.paper.get(label, {})
         lines = []
         for axis in AXES:
             cells = []
             for name in ("rms", "l2"):
-                ours = _float(row.get(f"{name}_{axis}"))
-                ref = _float(row.get(f"paper_{name}_{axis}", paper.get(f"{name}_{axis}")))
+                ours = number(row.get(f"{name}_{axis}"))
+                ref = number(row.get(f"paper_{name}_{axis}", paper.get(f"{name}_{axis}")))
                 ratio = ours / ref if ours is not None and ref else None
-                cells.append(_num(ours, name, digits=4))
-                cells.append(_num(ref, f"paper_{name}", digits=6))
+                cells.append(num(ours, name, digits=4))
+                cells.append(num(ref, f"paper_{name}", digits=6))
                 shade = "" if ratio is None else " better" if ratio <= 1 else " worse"
-                cells.append(_num(ratio, f"ratio_{name}", digits=3, extra=shade))
-            cells.append(_num(_float(row.get(f"max_{axis}")), "max", digits=4))
+                cells.append(num(ratio, f"ratio_{name}", digits=3, extra=shade))
+            cells.append(num(number(row.get(f"max_{axis}")), "max", digits=4))
             lines.append(Table1Line(axis, cells))
         rows.append(Table1Row(label, row.get("completed") is False, lines))
     length = (
@@ -513,25 +769,99 @@ def _table1(comparison: ComparisonRecord) -> Table1:
     return Table1(caption, rows)
 
 
-def _effort(comparison: ComparisonRecord) -> Effort:
-    rows = [
-        EffortRow(
-            str(row["label"]),
-            row.get("completed") is False,
-            [_num(_float(row.get(name)), name, digits=4) for name in EFFORT],
-        )
-        for row in comparison.rows
-    ]
+def _metrics(comparison: ComparisonRecord) -> list[Metrics]:
+    """The tracking table and the effort table: the columns of :data:`COLUMNS` that any row has."""
+    headers = HEADERS_OF.get("spatial" if comparison.source == SPATIAL_FILE else "paper", {})
     cutoffs = {run.scenario.get("hf_cutoff") or HF_CUTOFF for run in comparison.runs.values()}
     cutoff = cutoffs.pop() if len(cutoffs) == 1 else None
     above = f"{cutoff:g} Hz" if isinstance(cutoff, int | float) else "the scenario's hf_cutoff"
-    caption = (
-        "What each label spends: the integral absolute true error ∫|e_i| dt, the control energy ∫‖τ‖² dt "
-        "and the peak ‖τ‖ of the applied generalised force, the high-frequency share of τ (the share of "
-        f"its power above {above}, through a 2nd-order Butterworth high-pass) and its total variation "
-        "per second. docs/metrics.md defines each; “-” where the results predate it."
+    threshold = _saturation_warning(comparison)
+    captions = {
+        "tracking": (
+            "The true end-effector error of each run (against the real end-effector): the RMS of its norm "
+            "and of each axis, its largest norm, a pose task's orientation error θ, the integral absolute "
+            "error ∫|e_i| dt, the RMS of the measured error, the reaching time of each sliding variable and "
+            "the settling time of each axis, and the RMS of the observer's error τ̃. docs/metrics.md defines "
+            "each; a column is shown where a run has it, “-” where another does not."
+        ),
+        "effort": (
+            "What each run spends and what its machine did: the control energy ∫‖τ‖² dt, the peak and the "
+            f"RMS of ‖τ‖, the high-frequency share of τ (the share of its power above {above}, through a "
+            "2nd-order Butterworth high-pass), its total variation, the thrust energy ∫ΣT² dt, the share of "
+            "the time with any thruster at its limit (“saturated” over "
+            f"{fmt(100 * threshold)} %, the scenario's thrusters.saturation_warning) or any τ at its limit, "
+            "the largest gap between the applied and the commanded τ, the largest roll or pitch, the "
+            "largest change of a joint from its posture, and the largest ratio of a joint's speed to its "
+            "rating (“over” above 1: faster than its actuator can, which the plant does not limit)."
+        ),
+    }
+    titles = {"tracking": "Tracking", "effort": "Effort and the machine"}
+    tables = []
+    for group in ("tracking", "effort"):
+        present = [
+            c
+            for c in (*COLUMNS, *_unknown(comparison.rows))
+            if c.group == group and any(number(r.get(c.key)) is not None for r in comparison.rows)
+        ]
+        if not present:
+            continue
+        rows = []
+        for r in comparison.rows:
+            label = str(r["label"])
+            rows.append(
+                MetricRow(
+                    label,
+                    r.get("completed") is False,
+                    bool(r.get("saturated")),
+                    [_metric_cell(r, c, label) for c in present],
+                )
+            )
+        tables.append(
+            Metrics(
+                f"{group}-table",
+                titles[group],
+                [headers.get(c.key, c.header) for c in present],
+                captions[group],
+                rows,
+            )
+        )
+    return tables
+
+
+def _unknown(rows: Sequence[Mapping[str, Any]]) -> list[Column]:
+    """A column, under its key, for each number of the rows that no table of the page knows.
+
+    So a metric the loop measures after this page was written is shown, not dropped.
+    """
+    known = {c.key for c in COLUMNS} | set(TABLE1_KEYS) | {"seed"}
+    keys = dict.fromkeys(
+        k
+        for r in rows
+        for k, v in r.items()
+        if k not in known and not k.startswith("paper_") and number(v) is not None
     )
-    return Effort([EFFORT_HEADERS[name] for name in EFFORT], caption, rows)
+    return [Column(k, k, group="effort") for k in keys]
+
+
+def _metric_cell(row: Mapping[str, Any], column: Column, label: str) -> Num:
+    """A row's metric, flagged where the run saturated its thrusters or overran a joint's rating."""
+    cell = num(number(row.get(column.key)), column.key, column.digits, label=label, factor=column.factor)
+    flag = {
+        "saturation_share": " (saturated)" if row.get("saturated") else "",
+        "max_joint_speed_ratio": " (over)" if (number(row.get(column.key)) or 0.0) > 1.0 else "",
+    }.get(column.key, "")
+    if not flag or cell.value is None:
+        return cell
+    return Num(cell.text + flag, cell.col, "num worse", cell.value, label)
+
+
+def _saturation_warning(comparison: ComparisonRecord) -> float:
+    """The scenario's ``thrusters.saturation_warning`` (its default, 0.1, if no run says)."""
+    for run in comparison.runs.values():
+        value = number((run.scenario.get("thrusters") or {}).get("saturation_warning"))
+        if value is not None:
+            return value
+    return 0.1
 
 
 def comparison_run_set(comparison: ComparisonRecord) -> str | None:
@@ -541,29 +871,19 @@ def comparison_run_set(comparison: ComparisonRecord) -> str | None:
     return run_set(load_info(run.directory) for run in comparison.runs.values())
 
 
-def _comparison_figures(comparison: ComparisonRecord) -> list[Fig]:
-    out = comparison.directory
-    command = f"uvms {'simulate' if comparison.single else 'compare'} --out {out} --force"
-    expected = comparison_run_set(comparison)
-    check = (expected, "Table 1")
+def _comparison_figures(comparison: ComparisonRecord, table: str) -> list[Fig]:
+    """The figures of the folder's kind (:data:`FIGURES`), checked against the runs of ``table``."""
+    shown = FIGURES.get(comparison.source, ())
+    check = (comparison_run_set(comparison), table) if any(s.checked for s in shown) else None
     return [
-        _figure(
-            out / "fig3.png",
-            "Fig. 3: end-effector position and error against time",
-            "Left: the desired and the true end-effector positions x and y [m]; right: the true tracking "
-            "errors μ̃ = μ_d − μ [m].",
-            command,
-            check,
-        ),
-        _figure(
-            out / "fig4.png",
-            "Fig. 4: the x–y path",
-            "The desired and the true end-effector paths [m], the vehicle and the arm of the last label "
-            "drawn at a few instants (each with its time), and beside them a zoomed inset around the "
-            "desired point at t = 30 s.",
-            command,
-            check,
-        ),
+        figure(
+            comparison.directory / s.name,
+            s.title,
+            s.caption,
+            _again(comparison),
+            check if s.checked else None,
+        )
+        for s in shown
     ]
 
 
@@ -575,7 +895,7 @@ def _runs(comparison: ComparisonRecord) -> Runs:
         seed = run.seed if run is not None and run.seed is not None else row.get("seed")
         completed = run.completed if run is not None and run.completed is not None else row.get("completed")
         if completed is False:
-            state = f"no: diverged at t = {_fmt(None if run is None else run.t_end)} s"
+            state = f"no: diverged at t = {fmt(None if run is None else run.t_end)} s"
         else:
             state = "-" if completed is None else "yes"
         controller = row.get("controller", None if run is None else run.controller)
@@ -583,16 +903,17 @@ def _runs(comparison: ComparisonRecord) -> Runs:
         rows.append(
             RunRow(
                 label=label,
+                machine="-" if run is None or not run.scenario else machine_of(run.scenario),
                 controller="-" if controller is None else str(controller),
                 observer="-" if observer is None else str(observer),
-                seed=_fmt(seed),
+                seed=fmt(seed),
                 state=state,
-                gains=_gains(None if run is None else run.gains),
-                observer_gains=_gains(None if run is None else run.observer_gains),
+                gains=gains(None if run is None else run.gains),
+                observer_gains=gains(None if run is None else run.observer_gains),
             )
         )
     missing = [str(r["label"]) for r in comparison.rows if str(r["label"]) not in comparison.runs]
-    return Runs(rows, missing, str(comparison.directory))
+    return Runs(rows, missing, _again(comparison).removesuffix(" --force"))
 
 
 def _scenario(comparison: ComparisonRecord) -> ScenarioTable | None:
@@ -615,129 +936,146 @@ def _scenario(comparison: ComparisonRecord) -> ScenarioTable | None:
     )
 
 
-def _sweep(sweep: Path, data: SweepData) -> SweepPart:
+# --- the sweep ----------------------------------------------------------------------------------
+
+
+def _sweep(sweep: Path, data: SweepData, alone: bool = False) -> SweepPart:
     spec = data.spec
     grid: dict[str, list[float]] = spec["grid"]
+    table = data.table
+    counts = [name for name in SWEEP_COUNTS if name in table.columns]
     facts = [
-        ("directory", f"{sweep} (given with --sweep)"),
+        ("directory", f"{sweep}" if alone else f"{sweep} (given with --sweep)"),
+        ("machine", _sweep_machine(data)),
         (
             "swept",
-            "; ".join(f"{field} = {', '.join(_fmt(v) for v in values)}" for field, values in grid.items()),
+            "; ".join(f"{field} = {', '.join(fmt(v) for v in values)}" for field, values in grid.items()),
         ),
         ("labels", ", ".join(data.labels)),
-        ("seeds per point", _fmt(spec.get("seeds"))),
-        ("base seed", _fmt(spec.get("base_seed"))),
-        ("duration", f"{_fmt(spec.get('duration'))} s"),
-        ("noise", _fmt(spec.get("noise"))),
-        ("runs", f"{len(data.table)} ({data.diverged} diverged)"),
+        ("seeds per point", fmt(spec.get("seeds"))),
+        ("base seed", fmt(spec.get("base_seed"))),
+        ("duration", f"{fmt(spec.get('duration'))} s"),
+        *([("noise", fmt(spec["noise"]))] if "noise" in spec else []),
+        ("runs", f"{len(table)} ({data.diverged} diverged)"),
     ]
-    plot = f"uvms plot {sweep}"
-    check = (sweep_run_set(data), "the sweep's table")
-    main = "uncertainty" if "uncertainty" in data.fields else data.fields[0]
-    figures = [
-        _figure(
-            sweep / "fig5.png",
-            f"Fig. 5: error norm over time against {main}",
-            "Left: the true end-effector error norm ‖e‖ [m] against time and the swept value, the median "
-            "over the seeds per label. Right: each run's median ‖e‖ over time, its median over the seeds and "
-            "the 5–95 % band.",
-            plot,
-            check,
-        ),
-        *(
-            _figure(
-                sweep / f"rms_{field}.png",
-                f"RMS error against {field}",
-                "The RMS true error of x and y [m], per label the median over the completed runs and the "
-                "5–95 % band, as in the table above; diverged runs are marked at the top with their count.",
-                plot,
-                check,
-            )
-            for field in data.fields
-        ),
-    ]
-    effort = None
-    if all(name in data.table.columns for name in EFFORT):
-        caption = (
-            "Median effort, chattering and integral absolute error over the completed runs at each grid "
-            "point, and in brackets the 5–95 % band (docs/metrics.md), as uvms sweep --json gives them."
+    if counts:
+        base = (spec.get("config") or {}).get("scenario") or {}
+        threshold = number((base.get("thrusters") or {}).get("saturation_warning"))
+        share = fmt(100 * (0.1 if threshold is None else threshold))
+        facts.append(("saturated", f"over {share} % of a run's time at a thrust limit"))
+    scenario = str(spec.get("scenario", "paper"))
+    tracking = tuple(c for c in SWEEP_TRACKING if c in table.columns)
+    effort = tuple(c for c in SWEEP_EFFORT if c in table.columns)
+    summaries = [
+        _sweep_summary(
+            data,
+            "sweep-summary",
+            "Median error at each grid point",
+            tracking,
+            [*counts, "diverged"],
+            scenario,
+            "Median of the true end-effector error's RMS [mm] over the completed runs at each grid point "
+            "(all seeds), and in brackets the 5–95 % band. A diverged run's RMS covers only the part it "
+            "ran: it is left out of the median and the band and counted under “diverged”; “all diverged” "
+            "where no run completed. The same summary as the table and the JSON of uvms sweep.",
         )
-        effort = _sweep_summary(data, EFFORT, caption)
-    return SweepPart(facts, data.labels, _sweep_summary(data), effort, figures)
-
-
-def _tune(folder: Path, data: dict[str, Any]) -> TunePart:
-    """The fair Table 1 of a study (``tune.json``) and its Pareto figure."""
-    budget = data["budget"]
-    limits = ", ".join(f"{m} ≤ {_fmt(v)}" for m, v in budget["limits"].items()) or "none"
-    if budget.get("reference"):
-        limits += f" (from {budget['reference']} at its default gains on the training seeds)"
-    facts = [
-        ("directory", f"{folder} (given with --tune)"),
-        ("labels", ", ".join(data["labels"])),
-        ("trials per label", _fmt(data.get("trials"))),
-        ("training / test seeds", f"{len(data.get('train_seeds', []))} / {len(data.get('test_seeds', []))}"),
-        ("seed", _fmt(data.get("seed"))),
-        ("duration", f"{_fmt(data.get('duration'))} s"),
-        ("budget", limits),
-        ("within budget in the search", ", ".join(budget.get("met_by", [])) or "no label"),
-        ("objective", _fmt(data.get("objective", "-"))),
     ]
-    rows = []
-    for label, entry in data["labels"].items():
-        for which, r in (("tuned", entry), ("default", entry["default"])):
-            gains = r.get("gains") or {}
-            cells = [
-                _num(_float(r.get(name)), name, 4, label=label)
-                for name in (
-                    "test_rms",
-                    "test_rms_x",
-                    "test_rms_y",
-                    "control_energy",
-                    "hf_share",
-                    "chattering",
-                )
-            ]
-            miss = ", ".join(f"{m} +{100 * v:.3g} %" for m, v in (r.get("budget_miss") or {}).items())
-            text = "yes" if r.get("within_budget") else f"no ({miss})" if miss else "no"
-            diverged = f"; {r['diverged']} diverged" if r.get("diverged") else ""
-            rows.append(TuneRow(label, which, _gains(gains), cells, text + diverged))
-    figure = _figure(
-        folder / "pareto.png" if folder.is_dir() else folder.with_name("pareto.png"),
-        "Pareto: RMS against control energy of every trial",
-        "Each trial of the search, per label: the mean RMS tracking error [mm] against the mean control "
-        "energy [N² s] over the training seeds; filled within the budget, hollow over it; the square is "
-        "the default gains, the star the chosen ones, the dashed line the energy limit.",
-        f"uvms tune ... --out {folder} (it draws pareto.png)",
-        (tune_run_set(data), "the study's tune.json"),
-    )
-    return TunePart(facts, rows, figure)
+    if effort:
+        summaries.append(
+            _sweep_summary(
+                data,
+                "sweep-effort",
+                "Median effort at each grid point",
+                effort,
+                [],
+                scenario,
+                "Median effort, chattering, integral absolute error, thrust and attitude over the completed "
+                "runs at each grid point, and in brackets the 5–95 % band (docs/metrics.md), as uvms sweep "
+                "--json gives them.",
+            )
+        )
+    plot = f"uvms plot {sweep}"
+    return SweepPart(facts, data.labels, summaries, _sweep_figures(sweep, data), plot)
+
+
+SWEEP_COLUMNS = {c.key: c for c in COLUMNS if c.key in SWEEP_TRACKING + SWEEP_EFFORT}
+"""The header and display factor of each median of a sweep's summary: those of the runs' tables."""
 
 
 def _sweep_summary(
-    data: SweepData, columns: tuple[str, ...] = RMS_COLUMNS, caption: str = ""
+    data: SweepData,
+    id_: str,
+    title: str,
+    columns: tuple[str, ...],
+    counts: Sequence[str],
+    scenario: str,
+    caption: str,
 ) -> SweepSummary:
     """The table of :func:`uvms.sweeps.summary.summarise`: one row per grid point, cells per label.
 
-    ``columns`` are the metrics shown; the RMS table (the default) also counts the diverged runs.
+    ``columns`` are the medians shown, ``counts`` the counted flags (``diverged``, ``saturated``).
     """
     fields = list(data.fields)
-    rms = columns == RMS_COLUMNS
+    flags = [c for c in counts if c != "diverged"]
 
     def cells_of(row: dict[str, Any] | None, label: str) -> list[Num]:
-        cells = [summary_cell(row, column, label) for column in columns]
-        return [*cells, count_cell(row, "diverged", label)] if rms else cells
+        medians = [summary_cell(row, c, label, SWEEP_COLUMNS[c].factor) for c in columns]
+        return [*medians, *(count_cell(row, c, label) for c in counts)]
 
-    rows = summary_rows(summarise(data.table, fields, columns), fields, data.labels, cells_of)
-    if rms:
-        caption = (
-            "Median RMS true error [m] over the completed runs at each grid point (all seeds), and in "
-            "brackets the 5–95 % band. A diverged run's RMS covers only the part it ran: it is left out of "
-            "the median and the band and counted under “diverged”; “all diverged” where no run completed. "
-            "The same summary as the table and the JSON of uvms sweep."
-        )
-    headers = ["RMS x", "RMS y", "diverged"] if rms else [EFFORT_HEADERS[c] for c in columns]
-    return SweepSummary([(f, field_axis(f)[0]) for f in fields], caption, rows, headers)
+    summaries = summarise(data.table, fields, columns, counts=flags)
+    rows = summary_rows(summaries, fields, data.labels, cells_of, scenario)
+    named = {**{k: c.header for k, c in SWEEP_COLUMNS.items()}, **HEADERS_OF.get(scenario, {})}
+    headers = [named.get(c, c) for c in (*columns, *counts)]
+    return SweepSummary(id_, title, [(f, field_axis(f, scenario)[0]) for f in fields], caption, rows, headers)
+
+
+def _sweep_figures(sweep: Path, data: SweepData) -> list[Fig]:
+    """The figures ``uvms plot`` drew into the sweep's folder, each checked against its runs.
+
+    Those of either kind of sweep that are there: the paper's Fig. 5 and the RMS bands, the general
+    loop's error maps, tracking-thrust-attitude bands and the polar plot of the current's direction.
+    """
+    fields = list(data.fields)
+    main = "uncertainty" if "uncertainty" in fields else fields[0]
+    norm = (
+        "Left: the true end-effector error norm ‖e‖ [m] against time and the swept value, the median "
+        "over the seeds per label. Right: each run's median ‖e‖ over time, its median over the seeds and "
+        "the 5–95 % band."
+    )
+    bands = (
+        "per label the median over the completed runs and the 5–95 % band, as in the table above; diverged "
+    )
+    bands += "runs are marked at the top with their count."
+    candidates = [
+        ("fig5.png", f"Fig. 5: error norm over time against {main}", norm),
+        *((f"error_{f}.png", f"Error norm over time against {f}", norm) for f in fields),
+        *(
+            (f"rms_{f}.png", f"RMS error against {f}", f"The RMS true error of x and y [m], {bands}")
+            for f in fields
+        ),
+        *(
+            (
+                f"spatial_{f}.png",
+                f"Tracking, thrust energy and attitude against {f}",
+                "The RMS of ‖e‖ [mm], the thrust energy ∫ΣT² dt [N² s] and the largest roll or pitch "
+                f"[°]: {bands}",
+            )
+            for f in fields
+        ),
+        (
+            "polar_current_direction.png",
+            "RMS by the current's direction",
+            "The median RMS of ‖e‖ [mm] at each direction the current flows towards (north up, east right), "
+            "per label, over the completed runs and the other swept fields.",
+        ),
+    ]
+    check = (sweep_run_set(data), "the sweep's table")
+    plot = f"uvms plot {sweep}"
+    return [
+        figure(sweep / name, title, caption, plot, check)
+        for name, title, caption in candidates
+        if (sweep / name).is_file()
+    ]
 
 
 def summary_rows(
@@ -759,7 +1097,7 @@ def summary_rows(
     rows = []
     for point, per_label in by_point.items():
         values = [
-            (field, repr(value), _fmt(value * field_axis(field, scenario)[1]))
+            (field, repr(value), fmt(value * field_axis(field, scenario)[1]))
             for field, value in zip(fields, point, strict=True)
         ]
         cells = [cell for label in labels for cell in cells_of(per_label.get(label), label)]
@@ -767,29 +1105,63 @@ def summary_rows(
     return rows
 
 
-def summary_cell(row: dict[str, Any] | None, column: str, label: str, factor: float = 1.0) -> Num:
-    """A summary's median and 5-95 % band of ``column``, shown times ``factor`` (1e3: m → mm)."""
-    if row is None:
-        return Num("-", column, label=label)
-    if not row["completed"]:
-        return Num("all diverged", column, css="num worse", label=label)
-    median = float(row[f"{column}_median"])
-    band = f"{factor * float(row[f'{column}_p05']):.3g}–{factor * float(row[f'{column}_p95']):.3g}"
-    return Num(f"{factor * median:.4g} ({band})", column, value=repr(median), label=label)
+# --- the tuning study ---------------------------------------------------------------------------
 
 
-def count_cell(row: dict[str, Any] | None, key: str, label: str) -> Num:
-    """A summary's count ``key`` (diverged, saturated runs) as "n of runs", marked when not zero."""
-    count = None if row is None else int(row[key])
-    text = "-" if row is None else f"{count} of {row['runs']}" if count else "0"
-    css = "num worse" if count else "num"
-    return Num(text, key, css=css, value=None if count is None else str(count), label=label)
+def _tune(folder: Path, data: dict[str, Any]) -> TunePart:
+    """The fair Table 1 of a study (``tune.json``) and its Pareto figure."""
+    budget = data["budget"]
+    limits = ", ".join(f"{m} ≤ {fmt(v)}" for m, v in budget["limits"].items()) or "none"
+    if budget.get("reference"):
+        limits += f" (from {budget['reference']} at its default gains on the training seeds)"
+    facts = [
+        ("directory", f"{folder} (given with --tune)"),
+        ("labels", ", ".join(data["labels"])),
+        ("trials per label", fmt(data.get("trials"))),
+        ("training / test seeds", f"{len(data.get('train_seeds', []))} / {len(data.get('test_seeds', []))}"),
+        ("seed", fmt(data.get("seed"))),
+        ("duration", f"{fmt(data.get('duration'))} s"),
+        ("budget", limits),
+        ("within budget in the search", ", ".join(budget.get("met_by", [])) or "no label"),
+        ("objective", fmt(data.get("objective", "-"))),
+    ]
+    rows = []
+    for label, entry in data["labels"].items():
+        for which, r in (("tuned", entry), ("default", entry["default"])):
+            cells = [
+                num(number(r.get(name)), name, 4, label=label)
+                for name in (
+                    "test_rms",
+                    "test_rms_x",
+                    "test_rms_y",
+                    "control_energy",
+                    "hf_share",
+                    "chattering",
+                )
+            ]
+            miss = ", ".join(f"{m} +{100 * v:.3g} %" for m, v in (r.get("budget_miss") or {}).items())
+            text = "yes" if r.get("within_budget") else f"no ({miss})" if miss else "no"
+            diverged = f"; {r['diverged']} diverged" if r.get("diverged") else ""
+            rows.append(TuneRow(label, which, gains(r.get("gains") or {}), cells, text + diverged))
+    shown = figure(
+        folder / "pareto.png" if folder.is_dir() else folder.with_name("pareto.png"),
+        "Pareto: RMS against control energy of every trial",
+        "Each trial of the search, per label: the mean RMS tracking error [mm] against the mean control "
+        "energy [N² s] over the training seeds; filled within the budget, hollow over it; the square is "
+        "the default gains, the star the chosen ones, the dashed line the energy limit.",
+        f"uvms tune ... --out {folder} (it draws pareto.png)",
+        (tune_run_set(data), "the study's tune.json"),
+    )
+    return TunePart(facts, rows, shown)
 
 
-def _versions(comparison: ComparisonRecord, sweep: SweepData | None) -> Versions:
-    sources: dict[str, dict[str, Any]] = {
-        label: run.versions for label, run in comparison.runs.items() if run.versions
-    }
+# --- versions -----------------------------------------------------------------------------------
+
+
+def _versions(comparison: ComparisonRecord | None, sweep: SweepData | None) -> Versions:
+    sources: dict[str, dict[str, Any]] = {}
+    if comparison is not None:
+        sources = {label: run.versions for label, run in comparison.runs.items() if run.versions}
     if sweep is not None and sweep.versions:
         sources["sweep"] = sweep.versions
     return version_table(sources)
@@ -800,60 +1172,11 @@ def version_table(sources: dict[str, dict[str, Any]]) -> Versions:
     sources = {**sources, "this report": versions()}
     columns = _group_equal(sources)
     names = list(dict.fromkeys(name for v in columns.values() for name in v))
-    rows = [(name, [_fmt(v.get(name, "-")) for v in columns.values()]) for name in names]
+    rows = [(name, [fmt(v.get(name, "-")) for v in columns.values()]) for name in names]
     return Versions(list(columns), rows)
 
 
 # --- pieces -------------------------------------------------------------------------------------
-
-
-def _figure(path: Path, title: str, caption: str, command: str, check: tuple[str | None, str] | None) -> Fig:
-    """The figure at ``path`` if its run set is ``check[0]`` (that of the table ``check[1]``).
-
-    ``check`` None embeds the figure as it is (one written with its table, in the same folder).
-    """
-    if not path.is_file():
-        return Fig(path.stem, path.name, title, caption, command)
-    expected, table = check if check is not None else (None, "")
-    found = figure_run_set(path)
-    redraw = f"run `{command}` to draw it from them"
-    note = ""
-    if check is None:
-        pass
-    elif expected is None:
-        note = (
-            f"{path.name} is left out: a run of {table} has no run.json, so its run set is unknown; {redraw}"
-        )
-    elif found is None:
-        note = (
-            f"{path.name} is left out: it carries no run-set fingerprint, so nothing shows it was drawn "
-            f"from the runs of {table} ({expected}); {redraw}"
-        )
-    elif found != expected:
-        note = (
-            f"{path.name} is left out: it was drawn from run set {found}, but {table} is run set "
-            f"{expected}; {redraw}"
-        )
-    if note:
-        return Fig(path.stem, path.name, title, caption, command, note=note)
-    data = path.read_bytes()
-    width = height = 0
-    if data[:8] == _PNG_SIGNATURE and len(data) >= 24:
-        width, height = struct.unpack(">II", data[16:24])
-    uri = "data:image/png;base64," + base64.b64encode(data).decode("ascii")
-    return Fig(path.stem, path.name, title, caption, command, uri, width, height)
-
-
-def _num(value: float | None, column: str, digits: int, extra: str = "", label: str = "") -> Num:
-    if value is None:
-        return Num("-", column, label=label)
-    if math.isinf(value):
-        return Num("diverged", column, css="num worse", value="inf", label=label)
-    return Num(f"{value:.{digits}g}", column, css=f"num{extra}", value=repr(value), label=label)
-
-
-def _gains(gains: Mapping[str, Any] | None) -> list[tuple[str, str]]:
-    return [(str(name), _fmt(value)) for name, value in (gains or {}).items()]
 
 
 def _group_equal(columns: Mapping[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
@@ -882,7 +1205,7 @@ def _flatten(value: Any, prefix: str = "") -> Iterable[tuple[str, str]]:
         for i, item in enumerate(value):
             yield from _flatten(item, f"{prefix}[{i}]")
     else:
-        yield prefix, _fmt(value)
+        yield prefix, fmt(value)
 
 
 def _split_key(key: str) -> tuple[str, str]:
@@ -892,23 +1215,3 @@ def _split_key(key: str) -> tuple[str, str]:
     if len(parts) <= depth:
         return "run", key
     return ".".join(parts[:depth]), ".".join(parts[depth:])
-
-
-def _float(value: Any) -> float | None:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
-        return None
-    number = float(value)
-    return None if math.isnan(number) else number
-
-
-def _fmt(value: Any) -> str:
-    """Readable text of a value: 6 significant digits, lists comma-separated, None as '-'."""
-    if value is None:
-        return "-"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float | np.floating):
-        return "-" if math.isnan(value) else f"{float(value):.6g}"
-    if isinstance(value, list | tuple):
-        return "(" + ", ".join(_fmt(v) for v in value) + ")" if value else "()"
-    return str(value)
