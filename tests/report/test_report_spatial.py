@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import json
 import re
+import shutil
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import matplotlib.image
@@ -26,7 +28,7 @@ from uvms.comparison import compare_spatial
 from uvms.controllers import GainWarning
 from uvms.io import save_spatial_comparison
 from uvms.report import build_report, write_report
-from uvms.report.page import COLUMNS, TABLE1_KEYS
+from uvms.report.columns import COLUMNS, TABLE1_KEYS
 from uvms.report.spatial import build_spatial_report, write_spatial_report
 from uvms.scenario import ThrusterSettings, spatial
 
@@ -238,6 +240,30 @@ def test_one_page_for_either_loop_shows_the_sections_and_columns_its_rows_hold(
     assert write_report(general, path=tmp_path / "g.html").read_text(encoding="utf-8") == build_report(
         general
     )
+
+
+@pytest.mark.parametrize(
+    ("damage", "named"),
+    [
+        (lambda d: (d / "spatial.json").write_text((d / "spatial.json").read_text() + " "), "spatial.json"),
+        (lambda d: (d / "nftsmc_do" / "run.parquet").open("ab").write(b"x"), "run.parquet"),
+        (lambda d: (d / "csmc" / "run.json.sha256").unlink(), "run.json: no checksum record"),
+    ],
+)
+def test_a_damaged_general_comparison_gets_one_line_naming_the_file(
+    folders: tuple[Path, Path], tmp_path: Path, damage: Callable[[Path], object], named: str
+) -> None:
+    damaged = tmp_path / "damaged"
+    shutil.copytree(folders[0], damaged)
+    damage(damaged)
+    result = runner.invoke(app, ["report", str(damaged)])
+    assert result.exit_code == 1
+    assert result.stdout == ""
+    (line,) = result.stderr.splitlines()
+    assert line.startswith(f"error: {damaged}")
+    assert named in line
+    assert "uvms compare --scenario spatial --out" in line
+    assert not (damaged / "report.html").exists()  # no page of a folder that cannot be trusted
 
 
 @pytest.mark.slow

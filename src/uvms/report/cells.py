@@ -4,7 +4,8 @@ Every page of the package (the report, :mod:`uvms.report.page`; the leaderboard)
 through these records: :class:`Num` is a table cell with its text and its ``data-*`` values,
 :class:`Fig` an embedded figure (a PNG data URI) or the one line that says why it is not shown.
 :func:`fmt` is the readable text of any value, :func:`num` of a metric, :func:`summary_cell` and
-:func:`count_cell` of a sweep summary's median and band and its counts (diverged, saturated runs).
+:func:`count_cell` of a sweep summary's median and band and its counts (diverged, saturated runs),
+:func:`machine_of` the name of the machine a stored scenario runs.
 """
 
 from __future__ import annotations
@@ -21,7 +22,19 @@ import numpy as np
 
 from uvms.plots.fingerprint import figure_run_set
 
-__all__ = ["Fig", "Num", "count_cell", "figure", "fmt", "gains", "num", "number", "summary_cell"]
+__all__ = [
+    "PAPER_MACHINE",
+    "Fig",
+    "Num",
+    "count_cell",
+    "figure",
+    "fmt",
+    "gains",
+    "machine_of",
+    "num",
+    "number",
+    "summary_cell",
+]
 
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
@@ -55,6 +68,17 @@ class Fig:
     width: int = 0
     height: int = 0
     note: str = ""
+
+
+PAPER_MACHINE = "paper-planar"
+"""The machine of a scenario that names none: the paper's planar stack's (``Scenario`` has ``params``,
+no ``model``). The one place that names it, until that stack is a scenario of the general loop."""
+
+
+def machine_of(scenario: Mapping[str, Any]) -> str:
+    """The machine a scenario (plain form) runs: its ``model``, else :data:`PAPER_MACHINE`."""
+    model = scenario.get("model")
+    return PAPER_MACHINE if model is None else Path(str(model)).name
 
 
 def fmt(value: Any) -> str:

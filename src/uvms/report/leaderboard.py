@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from uvms.benchmark.run import ROW_METRICS
-from uvms.report.page import EFFORT_HEADERS
+from uvms.report.columns import EFFORT_HEADERS
 from uvms.report.render import template, write_page
 
 __all__ = ["HEADERS", "LEADERBOARD_NAME", "build_leaderboard", "write_leaderboard"]

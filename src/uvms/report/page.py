@@ -4,18 +4,18 @@ One page for a comparison of either loop (the paper's, ``table1.json``; the gene
 ``spatial.json``), one run, or a sweep alone. Its sections come from what the results hold, not
 from their kind:
 
-- **Table 1** (the paper's numbers, ours and their ratio) where the rows have the paper's numbers;
+- **Table 1** (the paper's numbers, ours and their ratio) where the rows have its numbers;
 - **Tracking** and **Effort and the machine**: one row per run, a column for each metric of
-  :data:`COLUMNS` that any row has (the union: IAE, settling and reaching times and τ̃ of the
-  paper's runs; thrust energy, the share at a thrust limit, roll and pitch, posture and joint
-  speeds of the general loop's; the RMS, energy and chattering of both);
+  :data:`uvms.report.columns.COLUMNS` that any row has (the union: IAE, settling and reaching
+  times and τ̃ of the paper's runs; thrust energy, the share at a thrust limit, roll and pitch,
+  posture and joint speeds of the general loop's; the RMS, energy and chattering of both);
 - **Figures**: those the folder's kind of comparison draws (:data:`FIGURES`), each embedded only if
   its run-set fingerprint is its table's;
 - **3-D views**: the interactive view (:mod:`uvms.report.view3d`) of every run of a machine with a
   free or fixed base; a planar base has its 2-D figures;
 - **Runs, seeds and gains**, the **Scenario** (every field with its unit) and the **Versions**;
-- a **Sweep** of either kind (``--sweep``: one summary table, :func:`uvms.sweeps.summary.summarise`,
-  of the metrics its runs have, and the figures its folder has) and a **Tuning study** (``--tune``).
+- a **Sweep** of either kind (:mod:`uvms.report.sweep`) and a **Tuning study**
+  (:mod:`uvms.report.tune`), when given.
 
 The layout is the Jinja2 template ``templates/report.html.j2`` (package data, with its style sheet
 ``report.css``), rendered with autoescape on; :func:`context` gathers what it shows into small
@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -45,13 +45,20 @@ from uvms.io import (
     load_info,
     load_sweep,
 )
-from uvms.plots.fingerprint import run_set, sweep_run_set
-from uvms.plots.pareto import tune_run_set
-from uvms.plots.sweep import field_axis
-from uvms.report.cells import Fig, Num, count_cell, figure, fmt, gains, num, number, summary_cell
+from uvms.plots.fingerprint import run_set
+from uvms.report.cells import Fig, Num, figure, fmt, gains, machine_of, num, number
+from uvms.report.columns import (
+    AXES,
+    COLUMNS,
+    HEADERS_OF,
+    TABLE1_KEYS,
+    Column,
+    unknown_columns,
+)
 from uvms.report.render import template, write_page
+from uvms.report.sweep import sweep_machine, sweep_part
+from uvms.report.tune import tune_part
 from uvms.scenario import HF_CUTOFF, Scenario, SpatialScenario
-from uvms.sweeps.summary import EFFORT, summarise
 from uvms.tune.result import load_tune
 from uvms.versions import versions
 
@@ -62,82 +69,6 @@ REPORT_NAME = "report.html"
 """File name of the page inside the comparison's directory, unless told otherwise."""
 TEMPLATE = "report.html.j2"
 """The page's template, in this package's ``templates`` folder."""
-
-PAPER_MACHINE = "paper-planar"
-"""The machine of a scenario that names none: the paper's planar stack's (``Scenario`` has ``params``,
-no ``model``). The one place that names it, until that stack is a scenario of the general loop."""
-
-AXES = ("x", "y")
-TABLE1_KEYS = tuple(f"{name}_{axis}" for name in ("l2", "max") for axis in AXES)
-"""The keys of Table 1 (with ``rms_x``, ``rms_y``) that a row has only there: its section appears
-when a row has one of them."""
-
-
-@dataclass(frozen=True)
-class Column:
-    """A metric's column: its row key, header, display factor and significant digits."""
-
-    key: str
-    header: str
-    factor: float = 1.0
-    digits: int = 4
-    group: str = "tracking"
-    """``tracking`` (the error) or ``effort`` (what it cost, what the machine did)."""
-
-
-def _axes(key: str, header: str, factor: float = 1.0, group: str = "tracking") -> tuple[Column, ...]:
-    return tuple(Column(f"{key}_{a}", header.format(a), factor, 4, group) for a in ("x", "y", "z"))
-
-
-COLUMNS: tuple[Column, ...] = (
-    Column("rms", "RMS ‖e‖ [mm]", 1e3),
-    *_axes("rms", "RMS {} [mm]", 1e3),
-    Column("e_max", "max ‖e‖ [mm]", 1e3),
-    Column("rms_orientation_deg", "RMS θ [°]"),
-    Column("max_orientation_deg", "max θ [°]"),
-    *_axes("iae", "IAE {} [m s]"),
-    *_axes("rms_meas", "RMS measured {} [mm]", 1e3),
-    *_axes("reach_time", "reaching {} [s]"),
-    *_axes("settle_time", "settling {} [s]"),
-    *_axes("observer_rms", "RMS τ̃ {} [N]"),
-    Column("control_energy", "energy [N² s]", group="effort"),
-    Column("peak_tau", "peak ‖τ‖ [N]", group="effort"),
-    Column("tau_rms", "RMS ‖τ‖ [N]", group="effort"),
-    Column("hf_share", "HF share [-]", group="effort"),
-    Column("chattering", "TV [N/s]", group="effort"),
-    Column("thrust_energy", "∫ΣT² [N² s]", group="effort"),
-    Column("saturation_share", "at a thrust limit [%]", 100.0, 3, "effort"),
-    Column("effort_saturation_share", "τ at a limit [%]", 100.0, 3, "effort"),
-    Column("force_gap", "max ‖τ − τ_cmd‖ [N]", 1.0, 3, "effort"),
-    Column("max_roll_pitch_deg", "max roll/pitch [°]", 1.0, 3, "effort"),
-    Column("max_posture_deviation_deg", "max posture change [°]", 1.0, 3, "effort"),
-    Column("max_joint_speed_ratio", "max q̇ / rated", 1.0, 3, "effort"),
-    Column("overspeed_share", "over rated [%]", 100.0, 3, "effort"),
-)
-"""Every metric a run's row may have, in the order shown: a column appears when any row has it. A
-number of a row that none of these (nor Table 1) names gets a column under its key (:func:`_unknown`)."""
-
-HEADERS_OF: dict[str, dict[str, str]] = {"spatial": {"chattering": "TV of τ [N]"}}
-"""Headers that depend on the loop the results come from (``spatial.json``, or a sweep's ``scenario``):
-the general loop's ``chattering`` is the total variation of τ, ``Σ_k Σ_i |τ_i,k − τ_i,k−1|`` [N, N m],
-not per second as the paper's (docs/metrics.md)."""
-
-EFFORT_HEADERS = {c.key: c.header for c in COLUMNS if c.key in EFFORT}
-"""The header of each effort metric (:data:`uvms.sweeps.summary.EFFORT`; docs/metrics.md)."""
-
-SWEEP_TRACKING = ("rms", "rms_x", "rms_y", "rms_z")
-"""The medians of a sweep's first summary table, those its runs have."""
-SWEEP_EFFORT = (
-    *EFFORT,
-    "thrust_energy",
-    "saturation_share",
-    "max_roll_pitch_deg",
-    "max_posture_deviation_deg",
-    "max_joint_speed_ratio",
-)
-"""The medians of a sweep's second summary table, those its runs have."""
-SWEEP_COUNTS = ("saturated",)
-"""Flags a sweep's runs may carry, counted per grid point beside the diverged runs."""
 
 
 @dataclass(frozen=True)
@@ -199,12 +130,6 @@ def unit_of(key: str) -> str:
     if key in SCENARIO_UNITS:
         return SCENARIO_UNITS[key]
     return SCENARIO_UNITS.get(_INDEX.sub("[0]", key), "")
-
-
-def machine_of(scenario: Mapping[str, Any]) -> str:
-    """The machine a scenario (plain form) runs: its ``model``, else :data:`PAPER_MACHINE`."""
-    model = scenario.get("model")
-    return PAPER_MACHINE if model is None else Path(str(model)).name
 
 
 # --- what the template shows --------------------------------------------------------------------
@@ -320,66 +245,6 @@ class Comparison:
     """Runs of a 3-D machine whose folder has no ``run.parquet`` to draw."""
     runs: Runs
     scenario: ScenarioTable | None
-
-
-@dataclass(frozen=True)
-class SummaryRow:
-    """One grid point: its swept values (exact, shown) and per label its cells."""
-
-    values: list[tuple[str, str, str]]
-    """``(field, repr of the value, display)`` per swept field."""
-    cells: list[Num]
-
-
-@dataclass(frozen=True)
-class SweepSummary:
-    """Medians per label at each grid point: :func:`uvms.sweeps.summary.summarise`."""
-
-    id: str
-    title: str
-    fields: list[tuple[str, str]]
-    """``(field, axis label with unit)`` per swept field."""
-    caption: str
-    rows: list[SummaryRow]
-    headers: list[str]
-    """The headers of one label's cells."""
-
-
-@dataclass(frozen=True)
-class SweepPart:
-    """The sweep's section: its facts, summaries and figures."""
-
-    facts: list[tuple[str, str]]
-    labels: tuple[str, ...]
-    summaries: list[SweepSummary]
-    figures: list[Fig]
-    plot: str
-    """The command that draws its figures."""
-
-    @property
-    def summary(self) -> SweepSummary:
-        """The first summary (the tracking error's medians)."""
-        return self.summaries[0]
-
-
-@dataclass(frozen=True)
-class TuneRow:
-    """One line of the fair Table 1: a label at its tuned or its default gains, on the test seeds."""
-
-    label: str
-    which: str
-    gains: list[tuple[str, str]]
-    cells: list[Num]
-    budget: str
-
-
-@dataclass(frozen=True)
-class TunePart:
-    """The tuning study's section: its facts, the fair Table 1 and the Pareto figure."""
-
-    facts: list[tuple[str, str]]
-    rows: list[TuneRow]
-    figure: Fig
 
 
 @dataclass(frozen=True)
@@ -604,16 +469,16 @@ def context(
     if comparison is None and sweep is None:
         raise ValueError("give a comparison's folder, a sweep's, or both")
     part = None if comparison is None else _comparison(comparison, spatial)
-    sweep_part = None if sweep is None else _sweep(*sweep, alone=comparison is None)
-    tune_part = None if tune is None else _tune(*tune)
+    swept = None if sweep is None else sweep_part(*sweep, alone=comparison is None)
+    tuned = None if tune is None else tune_part(*tune)
     toc = [
         *([("table1-section", "Table 1")] if part and part.table1 else []),
         *((m.id.removesuffix("-table"), m.title) for m in (part.metrics if part else [])),
         *([("figures", "Figures")] if part else []),
         *([("view3d-section", "3-D views")] if part and (part.views or part.views_missing) else []),
         *([("runs", "Runs, seeds and gains"), ("scenario", "Scenario")] if part else []),
-        *([("sweep", "Sweep")] if sweep_part else []),
-        *([("tune", "Tuning on equal terms")] if tune_part else []),
+        *([("sweep", "Sweep")] if swept else []),
+        *([("tune", "Tuning on equal terms")] if tuned else []),
         ("versions", "Versions"),
     ]
     where = comparison.directory if comparison is not None else sweep[0]  # type: ignore[index]
@@ -625,8 +490,8 @@ def context(
         "summary": _summary(comparison, machines) if comparison is not None else _sweep_lead(sweep),
         "toc": toc,
         "comparison": part,
-        "sweep": sweep_part,
-        "tune": tune_part,
+        "sweep": swept,
+        "tune": tuned,
         "versions": _versions(comparison, None if sweep is None else sweep[1]),
     }
     page["notes"] = [*_left_out(page), *_mismatch(machines, sweep)]
@@ -643,17 +508,13 @@ def _mismatch(machines: list[str], sweep: tuple[Path, SweepData] | None) -> list
     """One line if the sweep is of another machine than the comparison's runs."""
     if sweep is None or not machines:
         return []
-    theirs = _sweep_machine(sweep[1])
+    theirs = sweep_machine(sweep[1])
     if theirs in machines:
         return []
     return [
         f"--sweep {sweep[0]} is a sweep of {theirs}, but the runs of the page are of {', '.join(machines)}: "
         "their numbers do not compare; give a sweep of the same machine"
     ]
-
-
-def _sweep_machine(data: SweepData) -> str:
-    return machine_of((data.spec.get("config") or {}).get("scenario") or {})
 
 
 def _summary(comparison: ComparisonRecord, machines: list[str]) -> str:
@@ -675,7 +536,7 @@ def _summary(comparison: ComparisonRecord, machines: list[str]) -> str:
 def _sweep_lead(sweep: tuple[Path, SweepData] | None) -> str:
     assert sweep is not None
     data = sweep[1]
-    return f"{_sweep_machine(data)}; labels {', '.join(data.labels)}; swept {', '.join(data.fields)}"
+    return f"{sweep_machine(data)}; labels {', '.join(data.labels)}; swept {', '.join(data.fields)}"
 
 
 def _comparison(comparison: ComparisonRecord, spatial: Sequence[Motion]) -> Comparison:
@@ -800,7 +661,7 @@ def _metrics(comparison: ComparisonRecord) -> list[Metrics]:
     for group in ("tracking", "effort"):
         present = [
             c
-            for c in (*COLUMNS, *_unknown(comparison.rows))
+            for c in (*COLUMNS, *unknown_columns(comparison.rows))
             if c.group == group and any(number(r.get(c.key)) is not None for r in comparison.rows)
         ]
         if not present:
@@ -826,21 +687,6 @@ def _metrics(comparison: ComparisonRecord) -> list[Metrics]:
             )
         )
     return tables
-
-
-def _unknown(rows: Sequence[Mapping[str, Any]]) -> list[Column]:
-    """A column, under its key, for each number of the rows that no table of the page knows.
-
-    So a metric the loop measures after this page was written is shown, not dropped.
-    """
-    known = {c.key for c in COLUMNS} | set(TABLE1_KEYS) | {"seed"}
-    keys = dict.fromkeys(
-        k
-        for r in rows
-        for k, v in r.items()
-        if k not in known and not k.startswith("paper_") and number(v) is not None
-    )
-    return [Column(k, k, group="effort") for k in keys]
 
 
 def _metric_cell(row: Mapping[str, Any], column: Column, label: str) -> Num:
@@ -939,220 +785,7 @@ def _scenario(comparison: ComparisonRecord) -> ScenarioTable | None:
 # --- the sweep ----------------------------------------------------------------------------------
 
 
-def _sweep(sweep: Path, data: SweepData, alone: bool = False) -> SweepPart:
-    spec = data.spec
-    grid: dict[str, list[float]] = spec["grid"]
-    table = data.table
-    counts = [name for name in SWEEP_COUNTS if name in table.columns]
-    facts = [
-        ("directory", f"{sweep}" if alone else f"{sweep} (given with --sweep)"),
-        ("machine", _sweep_machine(data)),
-        (
-            "swept",
-            "; ".join(f"{field} = {', '.join(fmt(v) for v in values)}" for field, values in grid.items()),
-        ),
-        ("labels", ", ".join(data.labels)),
-        ("seeds per point", fmt(spec.get("seeds"))),
-        ("base seed", fmt(spec.get("base_seed"))),
-        ("duration", f"{fmt(spec.get('duration'))} s"),
-        *([("noise", fmt(spec["noise"]))] if "noise" in spec else []),
-        ("runs", f"{len(table)} ({data.diverged} diverged)"),
-    ]
-    if counts:
-        base = (spec.get("config") or {}).get("scenario") or {}
-        threshold = number((base.get("thrusters") or {}).get("saturation_warning"))
-        share = fmt(100 * (0.1 if threshold is None else threshold))
-        facts.append(("saturated", f"over {share} % of a run's time at a thrust limit"))
-    scenario = str(spec.get("scenario", "paper"))
-    tracking = tuple(c for c in SWEEP_TRACKING if c in table.columns)
-    effort = tuple(c for c in SWEEP_EFFORT if c in table.columns)
-    summaries = [
-        _sweep_summary(
-            data,
-            "sweep-summary",
-            "Median error at each grid point",
-            tracking,
-            [*counts, "diverged"],
-            scenario,
-            "Median of the true end-effector error's RMS [mm] over the completed runs at each grid point "
-            "(all seeds), and in brackets the 5–95 % band. A diverged run's RMS covers only the part it "
-            "ran: it is left out of the median and the band and counted under “diverged”; “all diverged” "
-            "where no run completed. The same summary as the table and the JSON of uvms sweep.",
-        )
-    ]
-    if effort:
-        summaries.append(
-            _sweep_summary(
-                data,
-                "sweep-effort",
-                "Median effort at each grid point",
-                effort,
-                [],
-                scenario,
-                "Median effort, chattering, integral absolute error, thrust and attitude over the completed "
-                "runs at each grid point, and in brackets the 5–95 % band (docs/metrics.md), as uvms sweep "
-                "--json gives them.",
-            )
-        )
-    plot = f"uvms plot {sweep}"
-    return SweepPart(facts, data.labels, summaries, _sweep_figures(sweep, data), plot)
-
-
-SWEEP_COLUMNS = {c.key: c for c in COLUMNS if c.key in SWEEP_TRACKING + SWEEP_EFFORT}
-"""The header and display factor of each median of a sweep's summary: those of the runs' tables."""
-
-
-def _sweep_summary(
-    data: SweepData,
-    id_: str,
-    title: str,
-    columns: tuple[str, ...],
-    counts: Sequence[str],
-    scenario: str,
-    caption: str,
-) -> SweepSummary:
-    """The table of :func:`uvms.sweeps.summary.summarise`: one row per grid point, cells per label.
-
-    ``columns`` are the medians shown, ``counts`` the counted flags (``diverged``, ``saturated``).
-    """
-    fields = list(data.fields)
-    flags = [c for c in counts if c != "diverged"]
-
-    def cells_of(row: dict[str, Any] | None, label: str) -> list[Num]:
-        medians = [summary_cell(row, c, label, SWEEP_COLUMNS[c].factor) for c in columns]
-        return [*medians, *(count_cell(row, c, label) for c in counts)]
-
-    summaries = summarise(data.table, fields, columns, counts=flags)
-    rows = summary_rows(summaries, fields, data.labels, cells_of, scenario)
-    named = {**{k: c.header for k, c in SWEEP_COLUMNS.items()}, **HEADERS_OF.get(scenario, {})}
-    headers = [named.get(c, c) for c in (*columns, *counts)]
-    return SweepSummary(id_, title, [(f, field_axis(f, scenario)[0]) for f in fields], caption, rows, headers)
-
-
-def _sweep_figures(sweep: Path, data: SweepData) -> list[Fig]:
-    """The figures ``uvms plot`` drew into the sweep's folder, each checked against its runs.
-
-    Those of either kind of sweep that are there: the paper's Fig. 5 and the RMS bands, the general
-    loop's error maps, tracking-thrust-attitude bands and the polar plot of the current's direction.
-    """
-    fields = list(data.fields)
-    main = "uncertainty" if "uncertainty" in fields else fields[0]
-    norm = (
-        "Left: the true end-effector error norm ‖e‖ [m] against time and the swept value, the median "
-        "over the seeds per label. Right: each run's median ‖e‖ over time, its median over the seeds and "
-        "the 5–95 % band."
-    )
-    bands = (
-        "per label the median over the completed runs and the 5–95 % band, as in the table above; diverged "
-    )
-    bands += "runs are marked at the top with their count."
-    candidates = [
-        ("fig5.png", f"Fig. 5: error norm over time against {main}", norm),
-        *((f"error_{f}.png", f"Error norm over time against {f}", norm) for f in fields),
-        *(
-            (f"rms_{f}.png", f"RMS error against {f}", f"The RMS true error of x and y [m], {bands}")
-            for f in fields
-        ),
-        *(
-            (
-                f"spatial_{f}.png",
-                f"Tracking, thrust energy and attitude against {f}",
-                "The RMS of ‖e‖ [mm], the thrust energy ∫ΣT² dt [N² s] and the largest roll or pitch "
-                f"[°]: {bands}",
-            )
-            for f in fields
-        ),
-        (
-            "polar_current_direction.png",
-            "RMS by the current's direction",
-            "The median RMS of ‖e‖ [mm] at each direction the current flows towards (north up, east right), "
-            "per label, over the completed runs and the other swept fields.",
-        ),
-    ]
-    check = (sweep_run_set(data), "the sweep's table")
-    plot = f"uvms plot {sweep}"
-    return [
-        figure(sweep / name, title, caption, plot, check)
-        for name, title, caption in candidates
-        if (sweep / name).is_file()
-    ]
-
-
-def summary_rows(
-    summaries: Iterable[Mapping[str, Any]],
-    fields: Sequence[str],
-    labels: Sequence[str],
-    cells_of: Callable[[dict[str, Any] | None, str], list[Num]],
-    scenario: str = "paper",
-) -> list[SummaryRow]:
-    """A sweep summary's table: one row per grid point, its swept values, ``cells_of(row, label)`` per label.
-
-    ``summaries`` are the rows of :func:`uvms.sweeps.summary.summarise` (one per point and label);
-    ``cells_of`` gets None for a label the point has no row of.
-    """
-    by_point: dict[tuple[float, ...], dict[str, dict[str, Any]]] = {}
-    for summary in summaries:
-        point = tuple(float(summary[f]) for f in fields)
-        by_point.setdefault(point, {})[str(summary["label"])] = dict(summary)
-    rows = []
-    for point, per_label in by_point.items():
-        values = [
-            (field, repr(value), fmt(value * field_axis(field, scenario)[1]))
-            for field, value in zip(fields, point, strict=True)
-        ]
-        cells = [cell for label in labels for cell in cells_of(per_label.get(label), label)]
-        rows.append(SummaryRow(values, cells))
-    return rows
-
-
 # --- the tuning study ---------------------------------------------------------------------------
-
-
-def _tune(folder: Path, data: dict[str, Any]) -> TunePart:
-    """The fair Table 1 of a study (``tune.json``) and its Pareto figure."""
-    budget = data["budget"]
-    limits = ", ".join(f"{m} ≤ {fmt(v)}" for m, v in budget["limits"].items()) or "none"
-    if budget.get("reference"):
-        limits += f" (from {budget['reference']} at its default gains on the training seeds)"
-    facts = [
-        ("directory", f"{folder} (given with --tune)"),
-        ("labels", ", ".join(data["labels"])),
-        ("trials per label", fmt(data.get("trials"))),
-        ("training / test seeds", f"{len(data.get('train_seeds', []))} / {len(data.get('test_seeds', []))}"),
-        ("seed", fmt(data.get("seed"))),
-        ("duration", f"{fmt(data.get('duration'))} s"),
-        ("budget", limits),
-        ("within budget in the search", ", ".join(budget.get("met_by", [])) or "no label"),
-        ("objective", fmt(data.get("objective", "-"))),
-    ]
-    rows = []
-    for label, entry in data["labels"].items():
-        for which, r in (("tuned", entry), ("default", entry["default"])):
-            cells = [
-                num(number(r.get(name)), name, 4, label=label)
-                for name in (
-                    "test_rms",
-                    "test_rms_x",
-                    "test_rms_y",
-                    "control_energy",
-                    "hf_share",
-                    "chattering",
-                )
-            ]
-            miss = ", ".join(f"{m} +{100 * v:.3g} %" for m, v in (r.get("budget_miss") or {}).items())
-            text = "yes" if r.get("within_budget") else f"no ({miss})" if miss else "no"
-            diverged = f"; {r['diverged']} diverged" if r.get("diverged") else ""
-            rows.append(TuneRow(label, which, gains(r.get("gains") or {}), cells, text + diverged))
-    shown = figure(
-        folder / "pareto.png" if folder.is_dir() else folder.with_name("pareto.png"),
-        "Pareto: RMS against control energy of every trial",
-        "Each trial of the search, per label: the mean RMS tracking error [mm] against the mean control "
-        "energy [N² s] over the training seeds; filled within the budget, hollow over it; the square is "
-        "the default gains, the star the chosen ones, the dashed line the energy limit.",
-        f"uvms tune ... --out {folder} (it draws pareto.png)",
-        (tune_run_set(data), "the study's tune.json"),
-    )
-    return TunePart(facts, rows, shown)
 
 
 # --- versions -----------------------------------------------------------------------------------
