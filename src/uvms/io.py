@@ -285,9 +285,6 @@ class ComparisonRecord:
         The runs whose ``run.json`` is present, by label.
     single
         The directory is one run (``uvms simulate --out``), not a comparison.
-    source
-        The file the rows were read from: ``table1.json`` (the paper's comparison), ``spatial.json``
-        (a comparison of the general loop, ``uvms compare --scenario spatial``) or ``run.json``.
     """
 
     directory: Path
@@ -295,7 +292,6 @@ class ComparisonRecord:
     paper: dict[str, dict[str, float]]
     runs: dict[str, RunRecord]
     single: bool
-    source: str = TABLE1_FILE
 
 
 def read_json(path: Path, what: str, again: str) -> Any:
@@ -389,7 +385,7 @@ def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
     if (out / SPATIAL_FILE).is_file():
         rows, _ = load_spatial_comparison(out)
         again = f"run `uvms compare --scenario spatial --out {out}` again"
-        return ComparisonRecord(out, rows, {}, _runs_of(out, rows, again), single=False, source=SPATIAL_FILE)
+        return ComparisonRecord(out, rows, {}, _runs_of(out, rows, again), single=False)
     if (out / RUN_INFO).is_file():
         record = read_run(out, f"run `uvms simulate --out {out}` again")
         row: dict[str, Any] = {

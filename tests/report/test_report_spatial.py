@@ -242,11 +242,66 @@ def test_one_page_for_either_loop_shows_the_sections_and_columns_its_rows_hold(
     )
 
 
+def test_a_3d_view_for_each_run_of_a_free_or_fixed_base_and_none_for_a_planar_one(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from uvms import plots
+    from uvms.io import ComparisonRecord, RunRecord
+    from uvms.models import preset
+    from uvms.plots.motion import released
+    from uvms.report.page import context
+
+    machines = {"free": "bluerov2-heavy-alpha", "fixed": "alpha5-fixed", "planar": "paper-planar"}
+    motions = {
+        name: released(preset(model), seconds=0.1, current=(0.0, 0.0, 0.0))
+        for name, model in machines.items()
+    }
+    assert {name: m.spec.base.joint for name, m in motions.items()} == {n: n for n in machines}
+    runs = {}
+    for name, model in machines.items():
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "run.parquet").write_bytes(b"")  # the log is there: the motion is drawn from it
+        runs[name] = RunRecord.from_dict({"label": name, "scenario": {"model": model}}, tmp_path / name)
+    monkeypatch.setattr(plots.motion, "motion_of_folder", lambda folder: motions[Path(folder).name])
+    rows = [{"label": name, "rms": 0.01} for name in machines]
+    page = context(ComparisonRecord(tmp_path, rows, {}, runs, single=False), None)
+    views = page["comparison"].views
+    assert len(views) == 2  # the free and the fixed base; the planar base has its 2-D figures
+    for k, (view, name) in enumerate(zip(views, ("free", "fixed"), strict=True), 1):
+        assert f'id="view3d-{k}"' in str(view)
+        assert f"{machines[name]}: released in a current" in str(view)  # its motion's title
+    assert "view3d-section" in [anchor for anchor, _ in page["toc"]]
+
+
+def test_one_run_of_the_general_loop_gets_the_page_of_what_its_folder_has(tmp_path: Path) -> None:
+    one = tmp_path / "one"
+    invoke("simulate", "--scenario", "spatial", "--controller", "ctc", "--observer", "none",
+           "--duration", "0.5", "--out", str(one), "-q")  # fmt: skip
+    text = build_report(one)
+    page = parse(text)
+    assert not page.errors
+    info = json.loads((one / "run.json").read_text())
+    (rms,) = cells(page.tables["tracking-table"], "rms")
+    assert float(rms.attrs["data-value"]) == info["metrics"]["rms"]
+    headers = [c.text for c in page.tables["effort-table"][0]]
+    assert "TV of τ [N]" in headers  # the general loop's chattering: a sum, not per second
+    assert "TV [N/s]" not in headers
+    assert "is missing" not in text  # simulate draws no figure: none is asked for
+    assert "No figures in this folder: the 3-D views below show the run." in text
+    assert "view3d-1" in page.ids
+    assert "table1" not in page.tables
+
+
+def _append(path: Path) -> None:
+    with path.open("ab") as file:
+        file.write(b"x")
+
+
 @pytest.mark.parametrize(
     ("damage", "named"),
     [
         (lambda d: (d / "spatial.json").write_text((d / "spatial.json").read_text() + " "), "spatial.json"),
-        (lambda d: (d / "nftsmc_do" / "run.parquet").open("ab").write(b"x"), "run.parquet"),
+        (lambda d: _append(d / "nftsmc_do" / "run.parquet"), "run.parquet"),
         (lambda d: (d / "csmc" / "run.json.sha256").unlink(), "run.json: no checksum record"),
     ],
 )

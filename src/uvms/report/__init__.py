@@ -11,7 +11,8 @@ gains, the scenario and the package versions. A sweep of either loop (``uvms swe
 ``uvms plot DIR``) given as ``sweep_dir`` adds its summary (:func:`uvms.sweeps.summary.summarise`,
 as ``uvms sweep`` prints it) and its figures; no sweep is included unless given. Every figure is
 embedded only if its run-set fingerprint (:mod:`uvms.plots.fingerprint`) is that of the runs of
-its table; :func:`left_out` says which are not, :func:`notes` also a sweep of another machine.
+its table; :func:`left_out` says which are not, and :func:`publish` returns them with the page's other warning
+(a sweep of another machine than the runs').
 
 The page is rendered from a Jinja2 template (``templates/report.html.j2``, autoescaped). It needs
 nothing but itself: the figures are embedded as PNG data URIs, the style sheet is inline, there is
@@ -26,7 +27,6 @@ from uvms.report.page import (
     build_report,
     find_sweep,
     left_out,
-    notes,
     publish,
     write_report,
 )
@@ -37,7 +37,6 @@ __all__ = [
     "build_report",
     "find_sweep",
     "left_out",
-    "notes",
     "publish",
     "write_report",
 ]

@@ -82,7 +82,7 @@ class Shown:
 
 
 FIGURES: dict[str, tuple[Shown, ...]] = {
-    TABLE1_FILE: (
+    "paper": (
         Shown(
             "fig3.png",
             "Fig. 3: end-effector position and error against time",
@@ -97,7 +97,7 @@ FIGURES: dict[str, tuple[Shown, ...]] = {
             "desired point at t = 30 s.",
         ),
     ),
-    SPATIAL_FILE: (
+    "spatial": (
         Shown(
             "spatial.png",
             "The run of least RMS",
@@ -107,9 +107,7 @@ FIGURES: dict[str, tuple[Shown, ...]] = {
         ),
     ),
 }
-"""The figures each kind of comparison folder has, by the file its rows come from (one run's folder,
-``run.json``, has a comparison's)."""
-FIGURES["run.json"] = FIGURES[TABLE1_FILE]
+"""The figures of a comparison of each loop (:func:`loop_of`); one run's folder shows those it has."""
 
 SCENARIO_UNITS: dict[str, str] = {
     key: unit or "-" for key, unit in {**units(SpatialScenario), **units(Scenario)}.items()
@@ -343,7 +341,10 @@ def render(
     *,
     spatial: Sequence[Motion] = (),
 ) -> tuple[str, list[str]]:
-    """:func:`build_report`'s page and its warnings (:func:`notes`), from one reading of the folders."""
+    """:func:`build_report`'s page and its warnings, from one reading of the folders.
+
+    The warnings are :func:`left_out`'s lines and one for a sweep of another machine than the runs'.
+    """
     page = _load(out_dir, sweep_dir, tune_dir, spatial)
     return template(TEMPLATE).render(page), page["notes"]
 
@@ -360,15 +361,6 @@ def left_out(
     :func:`build_report`.
     """
     return _left_out(_load(out_dir, sweep_dir, tune_dir))
-
-
-def notes(
-    out_dir: str | os.PathLike[str],
-    sweep_dir: str | os.PathLike[str] | None = None,
-    tune_dir: str | os.PathLike[str] | None = None,
-) -> list[str]:
-    """Every warning of the page: :func:`left_out`'s, and a sweep of another machine than the runs'."""
-    return list(_load(out_dir, sweep_dir, tune_dir)["notes"])
 
 
 def _left_out(page: Mapping[str, Any]) -> list[str]:
@@ -444,7 +436,7 @@ def publish(
     *,
     spatial: Sequence[Motion] = (),
 ) -> tuple[Path, list[str]]:
-    """:func:`write_report`, and the page's warnings (:func:`notes`): what ``uvms report`` prints."""
+    """:func:`write_report`, and the page's warnings (as :func:`render`): what ``uvms report`` prints."""
     target = Path(out_dir) / REPORT_NAME if path is None else Path(path)
     if target.is_dir():
         raise ValueError(f"{target} is a directory; give the page's file name, e.g. {target / REPORT_NAME}")
@@ -553,12 +545,24 @@ def _comparison(comparison: ComparisonRecord, spatial: Sequence[Motion]) -> Comp
     )
 
 
+def loop_of(comparison: ComparisonRecord) -> str:
+    """``spatial`` for the general loop's runs (``spatial.json``, a scenario with a ``model``), or ``paper``.
+
+    It says what a name means where the two loops differ (:data:`~uvms.report.columns.HEADERS_OF`)
+    and which figures and command make the folder: the one place that tells them apart, until the
+    paper's loop is a scenario of the general one.
+    """
+    general = (comparison.directory / SPATIAL_FILE).is_file() or any(
+        "model" in r.scenario for r in comparison.runs.values()
+    )
+    return "spatial" if general else "paper"
+
+
 def _again(comparison: ComparisonRecord) -> str:
     """The command that writes the comparison's folder again."""
-    out = comparison.directory
-    if comparison.source == SPATIAL_FILE:
-        return f"uvms compare --scenario spatial --out {out} --force"
-    return f"uvms {'simulate' if comparison.single else 'compare'} --out {out} --force"
+    scenario = " --scenario spatial" if loop_of(comparison) == "spatial" else ""
+    command = "simulate" if comparison.single else "compare"
+    return f"uvms {command}{scenario} --out {comparison.directory} --force"
 
 
 def _views(
@@ -632,7 +636,7 @@ def _table1(comparison: ComparisonRecord) -> Table1 | None:
 
 def _metrics(comparison: ComparisonRecord) -> list[Metrics]:
     """The tracking table and the effort table: the columns of :data:`COLUMNS` that any row has."""
-    headers = HEADERS_OF.get("spatial" if comparison.source == SPATIAL_FILE else "paper", {})
+    headers = HEADERS_OF.get(loop_of(comparison), {})
     cutoffs = {run.scenario.get("hf_cutoff") or HF_CUTOFF for run in comparison.runs.values()}
     cutoff = cutoffs.pop() if len(cutoffs) == 1 else None
     above = f"{cutoff:g} Hz" if isinstance(cutoff, int | float) else "the scenario's hf_cutoff"
@@ -719,7 +723,11 @@ def comparison_run_set(comparison: ComparisonRecord) -> str | None:
 
 def _comparison_figures(comparison: ComparisonRecord, table: str) -> list[Fig]:
     """The figures of the folder's kind (:data:`FIGURES`), checked against the runs of ``table``."""
-    shown = FIGURES.get(comparison.source, ())
+    shown = [
+        s
+        for s in FIGURES[loop_of(comparison)]
+        if not comparison.single or (comparison.directory / s.name).is_file()
+    ]
     check = (comparison_run_set(comparison), table) if any(s.checked for s in shown) else None
     return [
         figure(
