@@ -14,7 +14,7 @@ the three paper labels) goes through ``run_sweep`` with the local backend (the b
 with ``--quick``). ``--json`` prints ``{"run_steps_per_s": value, ...}`` only.
 Target: at least 0.7 x cores x the C yardstick's single-run speed.
 
-``--scenario spatial``: the general loop's sweep, 64 runs of 15 s of the spatial scenario
+``--scenario spatial``: the general loop's sweep, 64 runs of 20 s of the spatial scenario
 (BlueROV2 Heavy + Alpha, ``nftsmc+do``, the current from 8 directions x 8 seeds; ``--quick``: 8
 runs of 5 s) through ``run_sweep`` (the general batch, :mod:`uvms.simulation.batch`), beside the
 single-run speed measured in the same process: ``run_spatial`` on some of the same runs one after
@@ -173,7 +173,7 @@ def spatial_sweep(args: argparse.Namespace) -> None:
     from uvms.sweeps.spatial_runs import spatial_runs
 
     warnings.simplefilter("ignore", GainWarning)
-    directions, seeds, duration = (4, 2, 5.0) if args.quick else (8, args.seeds or 8, 15.0)
+    directions, seeds, duration = (4, 2, 5.0) if args.quick else (8, args.seeds or 8, 20.0)
     spec = SweepSpec(
         grid={"current_direction": tuple(np.linspace(0.0, 315.0, 8)[:directions])},
         labels=("nftsmc+do",),
