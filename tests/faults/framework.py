@@ -187,11 +187,13 @@ def uvms(
     wait_glob: tuple[Path, str] | None = None,
     timeout: float = 120.0,
     env: dict[str, str] | None = None,
+    delay: float = 0.0,
 ) -> Ran:
     """Run ``uvms args`` and send ``sig`` to its process group at a moment, as Ctrl-C does.
 
     The moment: ``signal_at`` seconds after the start, or once ``wait_for`` exists, or once
-    ``wait_glob`` (a folder and a pattern) matches a file. A process that has not exited
+    ``wait_glob`` (a folder and a pattern) matches a file; then ``delay`` seconds more (e.g. the
+    lock of ``--out`` is there, and the run has had time to start). A process that has not exited
     ``timeout`` seconds after the start (or the signal) is killed and reported as hung.
     """
     process = subprocess.Popen(
@@ -215,6 +217,8 @@ def uvms(
             time.sleep(0.02)
     elif signal_at is not None:
         time.sleep(signal_at)
+    if delay and process.poll() is None:
+        time.sleep(delay)
     if (wait_for is not None or signal_at is not None) and process.poll() is None:
         os.killpg(process.pid, sig)
         t0 = time.monotonic()

@@ -352,7 +352,8 @@ def test_a_replay_interrupted_keeps_a_whole_folder(
     log = _joint_log(tmp_path / "long.csv", 3000.0)
     out = tmp_path / "rep"
     sig = SIGNALS[name]
-    ran = uvms(*_replay(log, "--out", str(out)), signal_at=8.0, sig=sig, timeout=180)
+    # the lock is taken once the log is read and its spline made, just before the replay runs
+    ran = uvms(*_replay(log, "--out", str(out)), wait_for=out / ".uvms.lock", delay=4.0, sig=sig, timeout=300)
     fault = f"{name} mid-run"
     bad = _stopped(ran, sig)
     if bad is not None:
@@ -384,7 +385,7 @@ def test_an_identification_interrupted_leaves_nothing_half_written(
     out = tmp_path / "fit"
     sig = SIGNALS[name]
     args = _identify(fit_files, "--restarts", "200", "--out", str(out))
-    ran = uvms(*args, signal_at=6.0, sig=sig, timeout=180)
+    ran = uvms(*args, wait_for=out / ".uvms.lock", delay=4.0, sig=sig, timeout=300)  # the logs read
     fault = f"{name} mid-fit"
     bad = _stopped(ran, sig)
     if bad is not None:
