@@ -111,8 +111,42 @@ def _leave_now(code: int) -> None:
     os._exit(code)
 
 
+MIN_ADDRESS_SPACE_MB = 800
+"""The smallest address-space limit (``ulimit -v``) a command is started under [MB]; a setting.
+
+Measured on Linux x86-64 (numba 0.68, pyarrow 26): under 300 MB llvmlite cannot map its library,
+under 500 MB LLVM or Arrow abort from C++ (``std::bad_alloc``, exit 134: no line of ours can
+follow), under 700 MB no thread can start; at 900 MB a run finishes. Below this limit (or
+``UVMS_MIN_ADDRESS_SPACE``, in MB; 0 turns the check off) the command is refused in one line
+before any work.
+"""
+
+
+def _address_space_problem() -> str | None:
+    """The one line refusing a too small ``ulimit -v`` (:data:`MIN_ADDRESS_SPACE_MB`), or None."""
+    import resource
+
+    soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+    text = os.environ.get("UVMS_MIN_ADDRESS_SPACE", "")
+    try:
+        least = float(text) if text else float(MIN_ADDRESS_SPACE_MB)
+    except ValueError:
+        return f"UVMS_MIN_ADDRESS_SPACE = {text!r}: must be a number of MB (0 turns the check off)"
+    if soft == resource.RLIM_INFINITY or least <= 0 or soft >= least * 2**20:
+        return None
+    return (
+        f"the address-space limit (ulimit -v) is {soft / 2**20:.0f} MB, under the {least:g} MB that "
+        "uvms needs to load Numba, LLVM and pyarrow (below it they abort without a word); raise it, "
+        "or set UVMS_MIN_ADDRESS_SPACE (MB) to try anyway"
+    )
+
+
 def main() -> None:
     """Load and run the command line; a Ctrl-C that escapes it is one ``error:`` line."""
+    problem = _address_space_problem()
+    if problem is not None:
+        sys.stderr.write(f"error: {problem}\n")
+        raise SystemExit(1)
     try:
         if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
             signal.signal(signal.SIGINT, _sigint)
@@ -132,7 +166,15 @@ def main() -> None:
         )
         raise SystemExit(1) from None
     except (OSError, RuntimeError) as exc:
-        if not _out_of_memory(exc) or os.environ.get("UVMS_DEBUG", "") not in ("", "0"):
+        if os.environ.get("UVMS_DEBUG", "") not in ("", "0"):
+            raise
+        if isinstance(exc, OSError) and "shared object" in str(exc):  # llvmlite's, mapped short
+            sys.stderr.write(
+                f"error: a library could not load ({' '.join(str(exc).split())[:200]}); out of memory "
+                "(ulimit -v)? UVMS_DEBUG=1 shows the traceback\n"
+            )
+            raise SystemExit(1) from None
+        if not _out_of_memory(exc):
             raise
         sys.stderr.write(
             f"error: out of memory ({type(exc).__name__}: {' '.join(str(exc).split())}; ulimit -v?); "

@@ -95,3 +95,38 @@ def test_the_quick_exit_is_only_for_the_console_script(monkeypatch: pytest.Monke
     with pytest.raises(SystemExit) as stop:
         _console.main()
     assert stop.value.code == 130
+
+
+def test_a_too_small_memory_limit_is_one_line_before_any_work() -> None:
+    """``ulimit -v`` under the minimum: one line naming the limit and the setting, exit 1, no import.
+
+    Below it Numba, LLVM or pyarrow fail to load or abort from C++ (``std::bad_alloc``, exit 134),
+    which no line of ours can follow; ``UVMS_MIN_ADDRESS_SPACE=0`` lets the command try anyway.
+    """
+    import os
+    import resource
+    import subprocess
+
+    limit = 400 * 2**20
+
+    def cap() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+    script = "import sys; from uvms._console import main; sys.argv = ['uvms', '--version']; main()"
+    env = {k: v for k, v in os.environ.items() if k != "UVMS_MIN_ADDRESS_SPACE"}
+    ran = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, preexec_fn=cap, env=env, check=False
+    )
+    assert ran.returncode == 1, ran.stderr
+    assert ran.stderr.splitlines() == [
+        "error: the address-space limit (ulimit -v) is 400 MB, under the 800 MB that uvms needs to load "
+        "Numba, LLVM and pyarrow (below it they abort without a word); raise it, or set "
+        "UVMS_MIN_ADDRESS_SPACE (MB) to try anyway"
+    ]
+    bad = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, preexec_fn=cap,
+        env={**env, "UVMS_MIN_ADDRESS_SPACE": "lots"}, check=False,
+    )  # fmt: skip
+    assert bad.returncode == 1
+    assert "UVMS_MIN_ADDRESS_SPACE = 'lots': must be a number of MB" in bad.stderr
+    assert _console._address_space_problem() is None  # this test's own process: no limit

@@ -202,7 +202,9 @@ def test_a_folder_of_another_kind_is_refused_then_replaced_whole(
     shutil.copytree(a_sweep, out)
     ran = uvms(*SHORT[which], "--out", str(out), timeout=300)
     outcome = classify(ran)
-    if outcome == REFUSED and "already holds results" not in ran.stderr:
+    if outcome == REFUSED and not any(
+        w in ran.stderr for w in ("already holds results", "holds other files")
+    ):
         outcome = TRACEBACK
     if not (out / "sweep.json").exists():
         outcome = LOST

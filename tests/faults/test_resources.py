@@ -98,6 +98,6 @@ def test_a_memory_limit_is_one_line_and_leaves_nothing_half_written(
         broken = _whole(out)
         if broken is not None:
             outcome = LOST if one_line(broken) else TRACEBACK
-    if outcome == REFUSED and "memory" not in ran.stderr and "could not load" not in ran.stderr:
+    if outcome == REFUSED and not any(w in ran.stderr for w in ("memory", "could not load", "ulimit -v")):
         outcome = TRACEBACK  # one line, but not saying why
     record(command, machine, fault, outcome, f"exit {ran.code}: {ran.stderr[-2000:]}")
