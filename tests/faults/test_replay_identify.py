@@ -16,7 +16,8 @@ replay, the identification tests' three logs of a small machine for identify.
   result's: the reader refuses it in one line naming the file;
 - folders: a read-only ``--out``, a missing parent, ``--out`` a file.
 
-The damaged results and the refused inputs are in the lean part; interrupts run with ``make faults``.
+The damaged results (and one damaged log, one unwritable ``--out``) are in the lean part; the rest
+runs with ``make faults``.
 """
 
 from __future__ import annotations
@@ -133,6 +134,7 @@ def test_a_damaged_replay_result_is_never_used(
     _damaged(*replays, tmp_path, name, how, _read_replay, "replay", ("run.json", "run.parquet"))
 
 
+@pytest.mark.faults
 def test_a_damaged_replay_result_is_refused_by_the_commands_that_read_folders(
     replays: tuple[Path, Path], tmp_path: Path
 ) -> None:
@@ -172,7 +174,9 @@ INPUTS = {
 }
 
 
-@pytest.mark.parametrize("fault", list(INPUTS))
+@pytest.mark.parametrize(
+    "fault", [pytest.param(f, marks=() if f == "Parquet cut in half" else pytest.mark.faults) for f in INPUTS]
+)
 def test_a_damaged_replay_log_is_one_line_before_any_work(tmp_path: Path, fault: str) -> None:
     """A damaged log: refused in one line, exit 1; or, if it still reads, replayed as it reads.
 
@@ -264,6 +268,7 @@ def test_a_stored_identification_reads_back(fits: tuple[Path, Path]) -> None:
     assert data["split"]["test"] == ["log2"]
 
 
+@pytest.mark.faults
 @pytest.mark.parametrize("fault", ["CSV cut mid-row", "CSV empty"])
 def test_a_damaged_training_log_is_one_line_before_any_work(
     fit_files: Path, tmp_path: Path, fault: str
@@ -303,8 +308,14 @@ def _folder_cases(tmp_path: Path) -> dict[str, Path]:
     }
 
 
-@pytest.mark.parametrize("case", ["read-only folder", "missing parent", "a file"])
-@pytest.mark.parametrize("command", ["replay", "identify"])
+@pytest.mark.parametrize(
+    ("command", "case"),
+    [
+        pytest.param(c, f, marks=() if (c, f) == ("replay", "a file") else pytest.mark.faults)
+        for c in ("replay", "identify")
+        for f in ("read-only folder", "missing parent", "a file")
+    ],
+)
 def test_an_output_folder_that_cannot_be_written_is_one_line_before_any_work(
     fit_files: Path, tmp_path: Path, command: str, case: str
 ) -> None:
