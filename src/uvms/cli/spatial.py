@@ -176,8 +176,8 @@ def _labels(text: str, given: bool) -> list[str]:
 
 
 LEFT_OUT = (
-    "view.html and spatial.png are left out to stop at once (`uvms report DIR` draws the 3-D views "
-    "from the logs)"
+    "view.html and spatial.png are left out to stop at once; `uvms report DIR` draws the 3-D views "
+    "from the logs"
 )
 """What an interrupted spatial command does not write, and why (the slow figures: seconds for a long run)."""
 
@@ -275,7 +275,7 @@ def run_compare_spatial(labels: str, labels_given: bool, options: RunOptions) ->
                 if output.folder is not None and exc.finished:
                     _save(comparison_of(exc.finished), output, exc.finished, figures=False)
                     raise Interrupted(
-                        f"{exc}; the finished runs are written to {output.folder} ({LEFT_OUT})"
+                        f"{exc}; the finished runs are written to {output.folder}; {LEFT_OUT}"
                     ) from None
                 raise Interrupted(str(exc)) from None
         rows = comparison.rows()
