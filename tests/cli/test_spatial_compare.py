@@ -273,6 +273,8 @@ def test_ctrl_c_keeps_the_spatial_run_up_to_then(tmp_path: Path, monkeypatch: py
     text = " ".join(result.stderr.split())
     assert text.startswith("error: interrupted at t =")
     assert f"the run up to then is written to {out}" in text
+    assert "view.html is left out to stop at once" in text  # seconds of work after a Ctrl-C
+    assert not (out / "view.html").exists()
     info = json.loads((out / "run.json").read_text())
     assert info["status"] == "interrupted"
     assert 0 < info["t_end"] < 60
