@@ -12,7 +12,8 @@ forms (``obs_mode``, by name :data:`GAIN_MODES`):
   law as the planar kernel's: the per-axis functions of :mod:`uvms.observers.disturbance`
   (``upsilon_start``, ``tau_hat_of``, ``upsilon_step``), inlined, so that both loops run one law.
   ``Λ̂⁻¹ w`` is ``J M̂⁻¹ Jᵀ w``, from the ``Y = M̂⁻¹ Jᵀ`` that
-  :func:`~uvms.model.multibody.algorithms.task_space` leaves behind (no m × m solve).
+  :func:`~uvms.model.multibody.algorithms.task_space` leaves behind (no m × m solve); for m = 2
+  the closed-form inverse of the 2 × 2 Λ̂, as the planar kernel has it (its Table 1 bit for bit).
 - **scheduled** (the pose task's default): ``Γ_k = diag(γ_a / (Λ̂_k⁻¹)_aa)``, diagonal, rescheduled
   with the posture each sample (γ [1/s] per axis). ``T_c Γ Λ̂⁻¹`` then has the diagonal ``γ T_c``
   and, being similar to a symmetric matrix with that diagonal, its eigenvalues in
@@ -179,6 +180,13 @@ def step(
             for b in range(m):
                 t -= st["obs_G"][a, b] * mu_dot[b]
             st["ups"][a] = upsilon_step(t, g["obs_gamma"][a], c, w[a], ds[a], s[a], Tc)  # Γ_k Λ̂⁻¹ w = γ w
+        return
+    if mode == DIAGONAL and m == 2:  # Λ̂⁻¹ w by the planar kernel's closed-form inverse: its Table 1
+        det = Lam[0, 0] * Lam[1, 1] - Lam[0, 1] * Lam[1, 0]
+        iw0 = (Lam[1, 1] * w[0] - Lam[0, 1] * w[1]) / det
+        iw1 = (-Lam[1, 0] * w[0] + Lam[0, 0] * w[1]) / det
+        st["ups"][0] = upsilon_step(st["ups"][0], g["obs_gamma"][0], c, iw0, ds[0], s[0], Tc)
+        st["ups"][1] = upsilon_step(st["ups"][1], g["obs_gamma"][1], c, iw1, ds[1], s[1], Tc)
         return
     for k in range(nv):  # y = Y w = M̂⁻¹ Jᵀ w
         t = 0.0

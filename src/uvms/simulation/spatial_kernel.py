@@ -25,8 +25,9 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    first-order lag (exact decay, averaged over each step); the achieved generalized force is
    ``B T`` on the vehicle plus the clipped joint torques.
 5. **Plant**: ``T_c / dt`` RK4 steps of the true model's forward dynamics (ABA, faster than
-   CRBA + Cholesky at nv = 10: 9.8 against 11.1 µs on the development machine) under the current
-   and the constant disturbance. The configuration advances by
+   CRBA + Cholesky at nv = 10: 9.8 against 11.1 µs on the development machine; for the paper's
+   planar plant its closed forms, :mod:`uvms.model.multibody.backend`, as for the controller's
+   task space) under the current and the constant disturbance. The configuration advances by
    :mod:`uvms.simulation.stepping` (the replay's too): joints as vectors, a free base's pose on
    the group by Runge-Kutta-Munthe-Kaas (position along each stage's own ``R(q) ν₁``, attitude
    through ``dexp⁻¹``), of order 4 (``tests/simulation/test_stepping.py`` measures the ratio 16).
@@ -313,8 +314,12 @@ def rk4_step(
     stage_rates(base, qs, v4, kb, 3, th)
     for i in range(nv):
         v_next[i] = v[i] + dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
-    rk4_mean(base, nv, v, v2, v3, v4, qs, kb)
-    advance(base, nq, q, qs, dt, kb, 4, q_next, th)
+    if base == A.FREE:
+        rk4_mean(base, nv, v, v2, v3, v4, qs, kb)
+        advance(base, nq, q, qs, dt, kb, 4, q_next, th)
+    else:  # vector coordinates in the planar kernel's order (rk4._advance): its Table 1, bit for bit
+        for i in range(nq):
+            q_next[i] = q[i] + dt / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
     return ok
 
 
@@ -688,10 +693,10 @@ def run(
                 s[a], eq, ds[a] = surface(ctrl, g, e[a], -mu_dot[a])
                 acc[a] = eq + g[0] * sat(s[a], g[1])
         for a in range(m):
-            sm = Nmu[a] - tau_hat[a]
+            sm = 0.0
             for b in range(m):
                 sm += Lam[a, b] * acc[b]
-            F[a] = sm
+            F[a] = sm + Nmu[a] - tau_hat[a]  # the planar kernel's order: its Table 1, bit for bit
         _null_command(c, wk, Tc, base, qm, vm, Mw, tau0, dev)
         if c["null_bias"] == 1:
             for i in range(nv):
