@@ -16,6 +16,7 @@ import warnings
 from collections.abc import Callable
 from pathlib import Path
 
+import markupsafe
 import matplotlib.image
 import pandas as pd
 import pytest
@@ -169,8 +170,9 @@ def test_the_command_line_writes_the_one_page_and_warns_of_a_sweep_of_another_ma
         f"warning: --sweep {planar} is a sweep of paper-planar, but the runs of the page are "
     )
     assert "bluerov2-heavy-alpha" in line
-    both = parse((tmp_path / "m.html").read_text(encoding="utf-8"))
-    assert {"effort-table", "sweep-summary"} <= set(both.tables)  # one page shows both as they are
+    shown = (tmp_path / "m.html").read_text(encoding="utf-8")
+    assert {"effort-table", "sweep-summary"} <= set(parse(shown).tables)  # one page shows both as they are
+    assert str(markupsafe.escape(line.removeprefix("warning: "))) in shown  # and says so too
     refused = runner.invoke(app, ["report", str(sweep), "--sweep", str(planar)])
     assert refused.exit_code == 1
     assert refused.stderr == f"error: {sweep} is a sweep; give a comparison's folder with --sweep {planar}\n"

@@ -486,7 +486,8 @@ def context(
         "tune": tuned,
         "versions": _versions(comparison, None if sweep is None else sweep[1]),
     }
-    page["notes"] = [*_left_out(page), *_mismatch(machines, sweep)]
+    page["mismatch"] = _mismatch(machines, sweep)
+    page["notes"] = [*_left_out(page), *page["mismatch"]]
     return page
 
 

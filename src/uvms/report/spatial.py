@@ -1,7 +1,6 @@
-"""The report of a general-loop ("spatial") comparison or sweep: the one page's, under its old names.
+"""The one report page (:mod:`uvms.report.page`) under the spatial page's old names, for old scripts.
 
-There is one report page for every machine (:mod:`uvms.report.page`); these names are kept for
-scripts written against the spatial page. ``compare_dir`` None is a sweep alone, as before.
+``compare_dir`` None is a page of the sweep alone, as before.
 """
 
 from __future__ import annotations
@@ -23,22 +22,20 @@ def is_spatial_comparison(directory: Folder) -> bool:
 
 
 def build_spatial_report(compare_dir: Folder | None, sweep_dir: Folder | None = None) -> str:
-    """:func:`uvms.report.page.build_report` of a comparison (None: the sweep alone) and a sweep."""
-    if compare_dir is None:
-        return build_report(_given(sweep_dir))
-    return build_report(compare_dir, sweep_dir)
+    """:func:`~uvms.report.page.build_report` of a comparison and a sweep (None: the sweep alone)."""
+    return build_report(*_folders(compare_dir, sweep_dir))
 
 
 def write_spatial_report(
     compare_dir: Folder | None, sweep_dir: Folder | None = None, path: Folder | None = None
 ) -> Path:
-    """:func:`uvms.report.page.write_report` of a comparison (None: the sweep alone) and a sweep."""
-    if compare_dir is None:
-        return write_report(_given(sweep_dir), None, path)
-    return write_report(compare_dir, sweep_dir, path)
+    """:func:`~uvms.report.page.write_report` of a comparison and a sweep (None: the sweep alone)."""
+    return write_report(*_folders(compare_dir, sweep_dir), path)
 
 
-def _given(sweep_dir: Folder | None) -> Folder:
+def _folders(compare_dir: Folder | None, sweep_dir: Folder | None) -> tuple[Folder, Folder | None]:
+    if compare_dir is not None:
+        return compare_dir, sweep_dir
     if sweep_dir is None:
         raise ValueError("give a comparison's folder, a sweep's, or both")
-    return sweep_dir
+    return sweep_dir, None
