@@ -185,7 +185,9 @@ def spatial_template(model: str | None = None) -> str:
     )
     config = default_spatial_config()
     if model is not None:
-        config = dataclasses.replace(config, scenario=dataclasses.replace(config.scenario, model=model))
+        config = dataclasses.replace(
+            config, scenario=config.scenario.replace(model=model)
+        )  # its own defaults
     return header + to_toml(config, annotate=True)
 
 

@@ -44,7 +44,9 @@ from uvms.params import UNCERTAINTY_MODELS
 from uvms.scenario.paths import PATH_KINDS, SpatialPath
 
 __all__ = [
+    "ACTUATIONS",
     "ALLOCATION_METHODS",
+    "BASE_DISTURBANCE",
     "JOINT_SERVO_BANDWIDTH",
     "JOINT_SERVO_GAINS",
     "PER_JOINT",
@@ -59,6 +61,7 @@ __all__ = [
     "SPATIAL_ORIENTATION_GAINS",
     "TASK_DIMENSIONS",
     "WRIST_INERTIA",
+    "DirectSettings",
     "SensorNoise",
     "SpatialScenario",
     "ThrusterSettings",
@@ -71,6 +74,15 @@ TASK_DIMENSIONS = (2, 3, 6)
 (its pose: the position and the orientation, with the quaternion error of
 :mod:`uvms.simulation.orientation`; rows ``[p; ω]``, earth frame)."""
 ALLOCATION_METHODS = ("pseudo-inverse", "bounded")
+ACTUATIONS = ("thrusters", "direct")
+"""How the base's generalized forces reach the plant: through the thrusters' allocation, or
+directly (the paper's way: generalized forces on the base's coordinates, :class:`DirectSettings`)."""
+BASE_DISTURBANCE = (4.0, 2.0, -1.0, 0.2, 0.2, 0.3)
+"""The default constant disturbance on a free base [X, Y, Z, K, M, N] (N, N m): a tether's pull
+and a trim error. A planar base takes its X, Y, N (it has no Z, K, M); a fixed base none."""
+BASE_ROWS = {"free": (0, 1, 2, 3, 4, 5), "planar": (0, 1, 5), "fixed": ()}
+"""The rows of a 6-vector of the vehicle ([X, Y, Z, K, M, N], or [x, y, z, roll, pitch, yaw]) that
+each base joint's velocity coordinates take: a planar base's x, y, ψ are rows 0, 1 and 5."""
 
 
 @dataclass(frozen=True)
@@ -84,6 +96,28 @@ class Text(Shape):
         if not isinstance(value, str) or not value:
             raise fail(value, "must be " + self.describe())
         return value
+
+
+@dataclass(frozen=True)
+class PerCoordinate(Shape):
+    """One positive number (every coordinate of the base), or a list of one per velocity coordinate.
+
+    How many is the base's (6 free, 3 planar, 0 fixed); :class:`SpatialScenario` checks the length.
+    """
+
+    def describe(self, plural: bool = False) -> str:
+        return "a number > 0, or a list of one per velocity coordinate of the base (6 free, 3 planar)"
+
+    def check(self, value: Any) -> float | tuple[float, ...]:
+        items = [value] if not isinstance(value, list | tuple | np.ndarray) else list(value)
+        if not items or not all(
+            not isinstance(x, bool) and isinstance(x, int | float) and x > 0 and not math.isnan(x)
+            for x in items
+        ):
+            raise fail(value, "must be " + self.describe())
+        return (
+            float(items[0]) if not isinstance(value, list | tuple | np.ndarray) else tuple(map(float, items))
+        )
 
 
 Six = Annotated[tuple[float, float, float, float, float, float], Vector(6, FINITE)]
@@ -286,17 +320,29 @@ class SensorNoise:
         """Exact sensors."""
         return cls(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
-    def q_std(self, nv: int) -> np.ndarray:
-        """Standard deviations per tangent coordinate of ``q`` (free base: x, y, z, attitude, joints)."""
+    def q_std(self, nv: int, base: str = "free") -> np.ndarray:
+        """Standard deviations per tangent coordinate of ``q``: the base's, then the joints'.
+
+        A free base has x, y, z, then its attitude (a body-frame rotation vector); a planar base
+        x, y (``position``) and ψ (``yaw``); a fixed base none (its fields here do not apply: the
+        base is not measured because it does not move).
+        """
         out = np.full(nv, self.joint)
         a = math.radians(self.roll_pitch)
-        out[:6] = (self.position, self.position, self.depth, a, a, math.radians(self.yaw))
+        full = (self.position, self.position, self.depth, a, a, math.radians(self.yaw))
+        rows = BASE_ROWS[base]
+        out[: len(rows)] = [full[r] for r in rows]
         return out
 
-    def v_std(self, nv: int) -> np.ndarray:
-        """Standard deviations per velocity coordinate (free base: ν, then joint rates)."""
+    def v_std(self, nv: int, base: str = "free") -> np.ndarray:
+        """Standard deviations per velocity coordinate: the base's, then the joint rates.
+
+        A free base's ν (DVL, gyro); a planar base's ẋ, ẏ (``dvl``) and ψ̇ (``gyro``); a fixed base none.
+        """
         out = np.full(nv, self.joint_rate)
-        out[:6] = (self.dvl, self.dvl, self.dvl, self.gyro, self.gyro, self.gyro)
+        full = (self.dvl, self.dvl, self.dvl, self.gyro, self.gyro, self.gyro)
+        rows = BASE_ROWS[base]
+        out[: len(rows)] = [full[r] for r in rows]
         return out
 
     @property
@@ -350,6 +396,50 @@ class ThrusterSettings:
 
 
 @dataclass(frozen=True)
+class DirectSettings:
+    """Direct actuation: the controller's generalized forces on the base's coordinates, as the paper's.
+
+    The base's velocity coordinates (a free base's ν, body frame; a planar base's ẋ, ẏ, ψ̇, earth
+    frame) get the commanded force clipped to ``|τ_i| <= limit_i`` and then a first-order lag
+    ``T τ̇ = τ_c − τ`` (exact decay over each RK4 step, the step's mean applied, as the thrusters'
+    lag and the planar kernel's; the actuator starts at rest). The joints keep their effort limits.
+    """
+
+    limit: Annotated[
+        float | tuple[float, ...] | None,
+        Optional(PerCoordinate()),
+        Doc(
+            "Limit on |τ_i| of each base coordinate: one number = every coordinate, or one per "
+            "velocity coordinate of the base (6 free, 3 planar)",
+            "N, N m",
+            "left out: none (ideal, as the paper)",
+            example=150.0,
+        ),
+    ] = None
+    time_constant: Annotated[
+        float,
+        Number(ge=0, lt=1),
+        Doc("First-order lag of the base's generalized forces, 0 = ideal", "s", "the paper: none"),
+    ] = 0.0
+
+    def __post_init__(self) -> None:
+        check(self)
+
+    def limits(self, nvb: int) -> np.ndarray:
+        """``|τ_i|`` limits of the base's ``nvb`` coordinates (``inf``: none)."""
+        if self.limit is None:
+            return np.full(nvb, np.inf)
+        out = np.array(self.limit, dtype=np.float64).reshape(-1)
+        return np.full(nvb, out[0]) if out.size == 1 else out
+
+
+MACHINE_DEFAULTS = ("task_dim", "disturbance", "actuation")
+"""The fields whose default follows the machine (left out, or ``None``): resolved on construction,
+and resolved again for the new machine by :meth:`SpatialScenario.replace` with a new ``model``
+unless given with it."""
+
+
+@dataclass(frozen=True)
 class SpatialScenario:
     """A spatial run's world: the model, the path, the water, the sensors, the thrusters.
 
@@ -362,14 +452,17 @@ class SpatialScenario:
         Doc("The true plant: a preset name (uvms model list) or a model file path"),
     ] = "bluerov2-heavy-alpha"
     end_effector: Annotated[str, Text(), Doc("The task's frame (a frame of the model)")] = "end_effector"
-    task_dim: Annotated[
+    task_dim: Annotated[  # None on construction alone: __post_init__ resolves it (the machine's)
         int,
-        Number(integer=True),
+        Optional(Number(integer=True)),
         Doc(
             "Task dimension m: 3 = the end-effector's position, 2 = its x, y, 6 = its pose (position and "
-            "orientation, the quaternion error; rows [p; ω] in the earth frame)"
+            "orientation, the quaternion error; rows [p; ω] in the earth frame)",
+            "-",
+            "left out: the machine's, 2 on a planar base (it moves in x, y), else 3",
+            example=3,
         ),
-    ] = 3
+    ] = None  # type: ignore[assignment]
     orientation: Annotated[
         tuple[float, float, float] | None,
         Optional(Vector(3, FINITE)),
@@ -400,14 +493,18 @@ class SpatialScenario:
         Number(ge=-90),
         Doc("Elevation of the current above the horizontal (up is −z in NED)", "deg"),
     ] = 0.0
-    disturbance: Annotated[
+    disturbance: Annotated[  # None on construction alone, as task_dim
         Six,
+        Optional(Vector(6, FINITE)),
         Doc(
-            "Constant disturbance on the vehicle, body frame [X, Y, Z, K, M, N]",
+            "Constant disturbance on the vehicle, body frame [X, Y, Z, K, M, N] (a planar base: X, Y, N "
+            "on its x, y, ψ, earth frame; Z, K, M must be 0; a fixed base: all 0)",
             "N, N, N, N m, N m, N m",
-            "a tether's pull and a trim error",
+            "left out: the machine's, a tether's pull and a trim error (4, 2, -1, 0.2, 0.2, 0.3) on a "
+            "free base, its X, Y, N on a planar one, none on a fixed one",
+            example=BASE_DISTURBANCE,
         ),
-    ] = (4.0, 2.0, -1.0, 0.2, 0.2, 0.3)
+    ] = None  # type: ignore[assignment]
     joint_disturbance: Annotated[
         PerJointValue,
         PerJoint(FINITE),
@@ -549,8 +646,22 @@ class SpatialScenario:
         ),
     ] = 225.0
     hold_damping: Annotated[float, NON_NEGATIVE, Doc("Roll/pitch hold damping", "1/s")] = 30.0
+    actuation: Annotated[  # None on construction alone, as task_dim
+        str,
+        Optional(OneOf(ACTUATIONS)),
+        Doc(
+            "How the base's generalized forces reach the plant: thrusters (allocation, limits, lag) or "
+            "direct (generalized forces on the base's coordinates, the paper's way; [scenario.direct])",
+            "-",
+            "left out: thrusters where the machine has them, else direct",
+            example="thrusters",
+        ),
+    ] = None  # type: ignore[assignment]
     thrusters: Annotated[ThrusterSettings, Doc("Thrust allocation, limits and lag")] = field(
         default_factory=ThrusterSettings
+    )
+    direct: Annotated[DirectSettings, Doc("Direct actuation's limits and lag (actuation = direct)")] = field(
+        default_factory=DirectSettings
     )
     duration: Annotated[float, POSITIVE, Doc("Simulated time", "s")] = 60.0
     dt: Annotated[float, POSITIVE, Doc("RK4 step", "s")] = 2e-3
@@ -564,6 +675,19 @@ class SpatialScenario:
 
     def __post_init__(self) -> None:
         check(self)
+        spec = self.spec()  # the model must load
+        base = spec.base.joint
+        given = {n for n in MACHINE_DEFAULTS if getattr(self, n) is not None}
+        object.__setattr__(self, "_machine_defaults", frozenset(MACHINE_DEFAULTS) - given)
+        rows = BASE_ROWS[base]
+        machine = {
+            "task_dim": 2 if base == "planar" else 3,
+            "disturbance": tuple(BASE_DISTURBANCE[r] if r in rows else 0.0 for r in range(6)),
+            "actuation": "thrusters" if spec.thrusters else "direct",
+        }
+        for name in MACHINE_DEFAULTS:
+            if name not in given:
+                object.__setattr__(self, name, machine[name])
         problems: list[Problem] = []
         if self.task_dim not in TASK_DIMENSIONS:
             rule = "must be 2 (x, y), 3 (position) or 6 (pose)"
@@ -576,37 +700,50 @@ class SpatialScenario:
             SpatialPath(self.path, dict(self.path_params))
         except ValueError as exc:
             problems.append(Problem(("path_params",), show(dict(self.path_params)), str(exc)))
-        for name, value, base in (
+        for name, value, unit in (
             ("control_period", self.control_period, self.dt),
             ("log_period", self.log_period, self.control_period),
         ):
-            n = round(value / base)
-            if n < 1 or abs(n * base - value) > 1e-9 * value:
-                problems.append(Problem((name,), show(value), f"must be a whole multiple of {base!r}"))
+            n = round(value / unit)
+            if n < 1 or abs(n * unit - value) > 1e-9 * value:
+                problems.append(Problem((name,), show(value), f"must be a whole multiple of {unit!r}"))
         if self.duration < self.log_period:
             problems.append(Problem(("duration",), show(self.duration), "must be at least one log period"))
         if problems:
             raise Invalid(problems, type(self).__name__)
-        spec = self.spec()  # the model must load, and hold the frame and the joints
-        nv = len(THRUSTER_DOFS[spec.base.joint]) + len(spec.bodies) - 1  # the base's DOFs and the joints
-        if self.task_dim > nv or (self.task_dim == 6 and spec.base.joint != "free"):
+        nvb = len(BASE_ROWS[base])
+        nv = nvb + len(spec.bodies) - 1  # the base's DOFs and the joints
+        if self.task_dim > nv or (self.task_dim == 6 and base != "free"):
             raise refuse(
                 self,
                 Problem(
                     ("task_dim",),
                     show(self.task_dim),
-                    f"must be at most what the model provides: {spec.name!r} has a {spec.base.joint} base "
+                    f"must be at most what the model provides: {spec.name!r} has a {base} base "
                     f"and {nv} degrees of freedom; a pose (6) needs a free base",
+                ),
+            )
+        if self.task_dim == 3 and base == "planar":
+            raise refuse(
+                self,
+                Problem(
+                    ("task_dim",),
+                    show(self.task_dim),
+                    f"must be 2 (x, y) on {spec.name!r}: a planar base moves in x, y and ψ, not in z",
                 ),
             )
         names = spec.frame_names()
         if self.end_effector not in names:
             raise refuse(
-                self, Problem(("end_effector",), show(self.end_effector), f"must be a frame of {spec.name!r}")
+                self,
+                Problem(
+                    ("end_effector",),
+                    show(self.end_effector),
+                    f"must be a frame of {spec.name!r} ({', '.join(names)})",
+                ),
             )
         n_joints = len(spec.bodies) - 1
-        if spec.base.joint != "free":
-            raise refuse(self, Problem(("model",), show(self.model), "must have a free base (a vehicle)"))
+        self._check_base(spec)
         lengths = [
             Problem(
                 (name,),
@@ -619,13 +756,65 @@ class SpatialScenario:
         ]
         if lengths:
             raise Invalid(lengths, type(self).__name__)
-        if not spec.thrusters:
+        self._check_actuation(spec)
+        self._check_reach(spec)
+
+    def _check_base(self, spec: ModelSpec) -> None:
+        """Refuse what the base cannot do: a disturbance on rows it lacks (a fixed base has none)."""
+        base = spec.base.joint
+        rows = BASE_ROWS[base]
+        extra = [i for i, x in enumerate(self.disturbance) if x != 0.0 and i not in rows]
+        if extra:
+            names = ["X", "Y", "Z", "K", "M", "N"]
+            rule = (
+                "must be 0 on every row: a fixed base does not move"
+                if base == "fixed"
+                else f"must be 0 on {', '.join(names[i] for i in extra)}: a planar base moves in x, y, ψ only"
+            )
+            raise refuse(
+                self, Problem(("disturbance",), show(list(self.disturbance)), f"{rule} ({spec.name!r})")
+            )
+
+    def _check_actuation(self, spec: ModelSpec) -> None:
+        """Refuse an actuation that cannot provide the task: no thrusters, or too few base DOFs."""
+        base = spec.base.joint
+        if self.actuation == "thrusters":
+            if not spec.thrusters:
+                raise refuse(
+                    self,
+                    Problem(
+                        ("actuation",),
+                        show(self.actuation),
+                        f"{spec.name!r} has no thrusters ({base} base): use direct, or a model with "
+                        "thrusters (a URDF: uvms model import FILE --thrusters-from PRESET)",
+                    ),
+                )
+            need = tuple(d for d in THRUSTER_DOFS[base] if d not in ("roll", "pitch"))
+            rows = [THRUSTER_DOFS["free"].index(d) for d in need]
+            B = spec.allocation_matrix()[rows]
+            missing = [d for d in need if d not in spec.controlled_dofs()]
+            if missing or np.linalg.matrix_rank(B) < len(need):
+                raise refuse(
+                    self,
+                    Problem(
+                        ("actuation",),
+                        show(self.actuation),
+                        f"the thrusters of {spec.name!r} must control {', '.join(need)} (the task and "
+                        f"the null-space station need them; roll and pitch may be left to the restoring "
+                        f"moments): they control {', '.join(spec.controlled_dofs())}, allocation rank "
+                        f"{np.linalg.matrix_rank(B)} of {len(need)} on those",
+                    ),
+                )
+        nvb = len(BASE_ROWS[base])
+        limit = self.direct.limit
+        if isinstance(limit, tuple) and len(limit) not in (1, nvb):
             raise refuse(
                 self,
                 Problem(
-                    ("model",),
-                    show(self.model),
-                    "must have thrusters (a URDF: uvms model import FILE --thrusters-from PRESET)",
+                    ("direct", "limit"),
+                    show(list(limit)),
+                    f"must be one number or {nvb} (one per velocity coordinate of the {base} base of "
+                    f"{spec.name!r}); got {len(limit)}",
                 ),
             )
 
@@ -715,8 +904,45 @@ class SpatialScenario:
         return gains[0], gains[1], gains[2]
 
     def path_spec(self) -> SpatialPath:
-        """The desired path."""
-        return SpatialPath(self.path, dict(self.path_params))
+        """The desired path: ``path`` with ``path_params``, the parameters left out by the machine's rule.
+
+        On a free base the kind's defaults (:data:`~uvms.scenario.paths.PATH_KINDS`, made for the
+        BlueROV2 Heavy with the Alpha: the vehicle is placed so that the end-effector starts on the
+        path). On a planar or fixed base, whose arm cannot be carried to the path, the rule of
+        :func:`machine_path_defaults`: the centre left out puts the path's start at the end-effector's
+        initial position, and the lengths left out scale with the arm's reach.
+        """
+        cached = self.__dict__.get("_path_spec")
+        if cached is None:
+            params = dict(self.path_params)
+            spec = self.spec()
+            if spec.base.joint != "free":
+                start, _, reach = arm_geometry(spec, self.joint_posture(spec), self.end_effector)
+                params = {**machine_path_defaults(self.path, start, reach, spec.base.joint), **params}
+            cached = SpatialPath(self.path, params)
+            object.__setattr__(self, "_path_spec", cached)
+        return cached
+
+    def _check_reach(self, spec: ModelSpec) -> None:
+        """Refuse, on a fixed base, a path whose start the arm cannot reach from where it stands."""
+        if spec.base.joint != "fixed":
+            return
+        start = self.path_spec().evaluate(0.0)[0, :3]
+        _, origin, reach = arm_geometry(spec, self.joint_posture(spec), self.end_effector)
+        distance = float(np.linalg.norm(start - origin))
+        if distance > reach:
+            at = ", ".join(f"{x:.3g}" for x in start)
+            raise refuse(
+                self,
+                Problem(
+                    ("path_params",),
+                    show(dict(self.path_params)),
+                    f"the path starts at ({at}) m, {distance:.3g} m from the first joint of {spec.name!r} "
+                    f"(a fixed base), beyond the arm's reach of {reach:.3g} m (its links' lengths from "
+                    f"the first joint to {self.end_effector!r}); leave the centre out to start at the "
+                    "end-effector",
+                ),
+            )
 
     def current(self) -> np.ndarray:
         """The current's earth-frame velocity (NED) [m/s]."""
@@ -738,12 +964,93 @@ class SpatialScenario:
         return math.floor(self.duration / self.control_period + 1e-9)
 
     def replace(self, **changes: Any) -> SpatialScenario:
-        """A copy with ``changes`` (validated again)."""
+        """A copy with ``changes`` (validated again).
+
+        With a new ``model``, the fields whose default follows the machine (:data:`MACHINE_DEFAULTS`)
+        and were left out here are left out again (the new machine's defaults), unless ``changes``
+        gives them.
+        """
+        if "model" in changes and changes["model"] != self.model:
+            for name in getattr(self, "_machine_defaults", ()):
+                changes.setdefault(name, None)
         return replace(self, **changes)
+
+    @property
+    def base(self) -> str:
+        """The machine's base joint: ``free``, ``planar`` or ``fixed``."""
+        return self.spec().base.joint
+
+    def base_rows(self, spec: ModelSpec | None = None) -> tuple[int, ...]:
+        """The rows of a vehicle 6-vector that the base's velocity coordinates take (:data:`BASE_ROWS`)."""
+        return BASE_ROWS[(self.spec() if spec is None else spec).base.joint]
+
+    def base_disturbance(self, spec: ModelSpec | None = None) -> np.ndarray:
+        """The constant disturbance on the base's velocity coordinates (free 6, planar 3, fixed 0)."""
+        return np.array([self.disturbance[r] for r in self.base_rows(spec)], dtype=np.float64)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-typed form (for a run's metadata)."""
         return _to_dict(self)
+
+
+REFERENCE_REACH = 0.42
+"""The reach [m] the free base's path defaults were made for: the Reach Alpha 5's, its links'
+lengths from joint E to the jaw tip (:func:`arm_geometry` on ``alpha5-fixed``: 0.4245 m)."""
+
+
+def arm_geometry(spec: ModelSpec, posture: np.ndarray, frame: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """``(p_ee, p_1, reach)`` of the arm with its base at the earth origin, level, facing north.
+
+    ``p_ee`` is the frame's origin at the joints' ``posture`` [m], ``p_1`` the first joint's origin
+    [m], ``reach`` the sum of the lengths from the first joint to the frame: each joint's offset from
+    the one before and the frame's offset from its body (the prismatic joints' upper travel added),
+    an upper bound on ``|p_ee − p_1|`` at any posture [m].
+    """
+    from uvms.model.multibody.system import Multibody
+
+    body = Multibody(spec)
+    q = body.neutral()
+    n = len(spec.bodies) - 1
+    q[body.nq - n :] = posture
+    p_ee = body.frame_position(q, frame)
+    bodies = {b.name: b for b in spec.bodies}
+    first = spec.bodies[1]
+    assert first.joint is not None
+    p_1 = np.array(first.joint.xyz, dtype=np.float64)
+    if body.nq - n == 7:  # a free base's position comes first, its attitude level: p_1 is in body axes
+        p_1 = p_1 + q[:3]
+    f = next(x for x in spec.frames if x.name == frame) if frame not in bodies else None
+    name = f.body if f is not None else frame
+    reach = float(np.linalg.norm(f.xyz)) if f is not None else 0.0
+    while name != first.name and bodies[name].parent is not None:
+        b = bodies[name]
+        assert b.joint is not None
+        reach += float(np.linalg.norm(b.joint.xyz))
+        if b.joint.type == "prismatic":
+            reach += abs(b.joint.upper or 0.0)
+        name = b.parent  # type: ignore[assignment]
+    return p_ee, p_1, reach
+
+
+def machine_path_defaults(kind: str, start: np.ndarray, reach: float, base: str) -> dict[str, float]:
+    """The path's parameters on a planar or fixed base, where a parameter is left out.
+
+    The centre puts the path's start at ``start`` (the end-effector's initial position [m]); the
+    lengths (a helix's ``r`` and ``rise``, a lemniscate's ``a`` and ``b``) are the kind's defaults
+    times ``reach / REFERENCE_REACH`` (the defaults were made for the Alpha's 0.4 m), so that the
+    arm keeps its share of the work; on a planar base the helix does not rise (the base moves in
+    x, y only). The paper's path keeps its own numbers (the paper's, in metres).
+    """
+    k = PATH_KINDS[kind]
+    d = dict(zip(k.names, k.defaults, strict=True))
+    scale = reach / REFERENCE_REACH
+    x, y, z = (float(v) for v in start)
+    if kind == "helix":
+        r = d["r"] * scale
+        return {"cx": x - r, "cy": y, "cz": z, "r": r, "rise": 0.0 if base == "planar" else d["rise"] * scale}
+    if kind == "lemniscate":
+        return {"cx": x, "cy": y, "cz": z, "a": d["a"] * scale, "b": d["b"] * scale}
+    return {}
 
 
 def perturbed_spec(

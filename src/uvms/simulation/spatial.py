@@ -23,6 +23,7 @@ import numpy.typing as npt
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.controllers.base import axis_values, pack_axes, per_axis_fields
 from uvms.errors import SimulationDiverged, SimulationInterrupted
+from uvms.model.multibody import algorithms as A
 from uvms.model.multibody.system import TASK_ROWS, Multibody
 from uvms.model.multibody.tables import Tables, compile_spec, work_array
 from uvms.model.thrusters import Allocation, lag_factors
@@ -243,8 +244,6 @@ def controller_model(scenario: SpatialScenario, seed: int) -> ModelSpec:
 
 def _frame_pose(tables: Tables, q: Array, frame: str) -> tuple[Array, Array]:
     """``(R, p)`` of ``frame`` at ``q``: its axes (frame → earth) and origin [m]."""
-    from uvms.model.multibody import algorithms as A
-
     work = work_array(tables)
     A.kinematics(tables.info, tables.bodies, work, q)
     R = np.empty((3, 3))
@@ -256,17 +255,27 @@ def _frame_pose(tables: Tables, q: Array, frame: str) -> tuple[Array, Array]:
 def initial_state(
     scenario: SpatialScenario, tables: Tables, spec: ModelSpec | None = None
 ) -> tuple[Array, Array]:
-    """``(q0, v0)``: level, facing north, at rest, the joints at the posture, the end-effector on the path.
+    """``(q0, v0)``: at rest, the joints at the posture, the base placed to put the end-effector on the path.
 
     The posture is :meth:`~uvms.scenario.SpatialScenario.joint_posture`; ``spec`` the scenario's
-    model, if the caller holds it (else it is loaded again).
+    model, if the caller holds it (else it is loaded again). A free base starts level, facing
+    north, at the position that puts the end-effector at the path's start; a planar base facing
+    north (ψ = 0) at the x, y that do (its z is the arm's); a fixed base stays where it is (the
+    path's start is then the arm's to reach: on a planar or fixed base its default centre is the
+    end-effector's initial position, :meth:`~uvms.scenario.SpatialScenario.path_spec`).
     """
     nq = int(tables.info[0]["nq"])
+    base = int(tables.info[0]["base"])
+    n = len((scenario.spec() if spec is None else spec).bodies) - 1
     q = np.zeros(nq)
-    q[3] = 1.0
-    q[7:] = scenario.joint_posture(spec)
-    p = _frame_pose(tables, q, scenario.end_effector)[1]
-    q[:3] = scenario.path_spec().evaluate(0.0)[0, :3] - p
+    if base == A.FREE:
+        q[3] = 1.0
+    q[nq - n :] = scenario.joint_posture(spec)
+    if base != A.FIXED:
+        p = _frame_pose(tables, q, scenario.end_effector)[1]
+        start = scenario.path_spec().evaluate(0.0)[0, :3]
+        k = 3 if base == A.FREE else 2  # a planar base's x, y
+        q[:k] = start[:k] - p[:k]
     return q, np.zeros(int(tables.info[0]["nv"]))
 
 
@@ -317,7 +326,7 @@ def disturbance_acceleration(scenario: SpatialScenario, spec: ModelSpec, q0: Arr
     tau = np.zeros(body.nv)
     n = len(spec.bodies) - 1
     nvb = body.nv - n
-    tau[:nvb] = scenario.disturbance[:nvb]
+    tau[:nvb] = scenario.base_disturbance(spec)
     tau[nvb:] = scenario.per_joint("joint_disturbance", n)
     return np.asarray(np.linalg.solve(ts.Lambda, ts.J_bar.T @ tau))
 
@@ -414,17 +423,20 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["nq"] = nq
     c["nv"] = nv
     q0, v0 = initial_state(sc, true, spec)
-    n_joints = nv - 6
+    n_joints = len(spec.bodies) - 1
+    nvb = nv - n_joints  # the base's velocity coordinates: 6 free, 3 planar, 0 fixed
+    rows = list(sc.base_rows(spec))  # their rows of a vehicle 6-vector (a planar base: x, y, ψ)
+    base = spec.base.joint
     warn_unreachable(run, disturbance_acceleration(sc, spec, q0))
     warn_stiff_joints(sc, spec, q0)
     c["q0"][:nq] = q0
     c["v0"][:nv] = v0
     c["current"] = sc.current()
-    c["tau_ext"][:6] = sc.disturbance
-    c["tau_ext"][6:nv] = sc.per_joint("joint_disturbance", n_joints)
+    c["tau_ext"][:nvb] = sc.base_disturbance(spec)
+    c["tau_ext"][nvb:nv] = sc.per_joint("joint_disturbance", n_joints)
     c["noise_on"] = 1 if sc.noise.on else 0
-    c["q_std"][:nv] = sc.noise.q_std(nv)
-    c["v_std"][:nv] = sc.noise.v_std(nv)
+    c["q_std"][:nv] = sc.noise.q_std(nv, base)
+    c["v_std"][:nv] = sc.noise.v_std(nv, base)
     c["frame"] = true.frame_index[sc.end_effector]
     c["m"] = m
     c["rows"][:m] = TASK_ROWS[m]
@@ -439,18 +451,34 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["obs_mode"] = GAIN_MODES[run.observer_gain]
     c["obs_gamma"][:m] = run.gamma
     c["obs_coupling"] = 1.0 if run.coupling else 0.0
-    c["null_damping"][:6] = sc.null_damping
-    c["null_damping"][6:nv] = sc.per_joint("joint_damping", n_joints)
-    c["null_stiffness"][:6] = sc.null_stiffness
-    c["null_stiffness"][6:nv] = sc.per_joint("joint_stiffness", n_joints)
-    c["null_integral"][:6] = sc.null_integral
+    c["null_damping"][:nvb] = np.asarray(sc.null_damping)[rows]
+    c["null_damping"][nvb:nv] = sc.per_joint("joint_damping", n_joints)
+    c["null_stiffness"][:nvb] = np.asarray(sc.null_stiffness)[rows]
+    c["null_stiffness"][nvb:nv] = sc.per_joint("joint_stiffness", n_joints)
+    c["null_integral"][:nvb] = np.asarray(sc.null_integral)[rows]
     c["null_bias"] = 1 if sc.null_bias else 0
     c["joint_servo"] = 1 if sc.joint_servo else 0
-    c["joint_kp"][6:nv], c["joint_kd"][6:nv], c["joint_ki"][6:nv] = sc.servo_gains(spec)
+    c["joint_kp"][nvb:nv], c["joint_kd"][nvb:nv], c["joint_ki"][nvb:nv] = sc.servo_gains(spec)
     c["posture"][:nq] = q0
-    c["hold"] = 1 if sc.roll_pitch_hold else 0
+    c["hold"] = 1 if sc.roll_pitch_hold and base == "free" else 0  # a free base's alone (docs/spatial.md)
     c["hold_kp"] = sc.hold_stiffness
     c["hold_kd"] = sc.hold_damping
+    if sc.actuation == "thrusters":
+        _pack_thrusters(c, sc, spec)
+    else:
+        _pack_direct(c, sc, nvb)
+    c["effort"][:] = np.inf
+    for i, b in enumerate(spec.bodies[1:]):
+        assert b.joint is not None
+        if b.joint.effort is not None:
+            c["effort"][nvb + i] = b.joint.effort
+        if b.joint.velocity is not None:
+            c["inv_speed"][nvb + i] = 1.0 / b.joint.velocity
+    return C, true, model
+
+
+def _pack_thrusters(c: Any, sc: SpatialScenario, spec: ModelSpec) -> None:
+    """The thrusters' part of the configuration record ``c``: allocation, limits, lag."""
     th = sc.thrusters
     alloc = Allocation.of(spec, th.allocation)
     nt = len(spec.thrusters)
@@ -469,14 +497,17 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     decay = lag_factors(tc, sc.dt)
     c["decay"][:nt] = decay
     c["mean_gain"][:nt] = np.where(tc > 0.0, (1.0 - decay) * tc / sc.dt, 0.0)
-    c["effort"][:] = np.inf
-    for i, b in enumerate(spec.bodies[1:]):
-        assert b.joint is not None
-        if b.joint.effort is not None:
-            c["effort"][6 + i] = b.joint.effort
-        if b.joint.velocity is not None:
-            c["inv_speed"][6 + i] = 1.0 / b.joint.velocity
-    return C, true, model
+
+
+def _pack_direct(c: Any, sc: SpatialScenario, nvb: int) -> None:
+    """Direct actuation's part of ``c``: the base's |τ_i| limits and their lag (no thrusters)."""
+    c["n_thr"] = 0
+    c["base_limit"][:] = np.inf
+    c["base_limit"][:nvb] = sc.direct.limits(nvb)
+    tc = np.full(nvb, sc.direct.time_constant)
+    decay = lag_factors(tc, sc.dt)
+    c["base_decay"][:nvb] = decay
+    c["base_mean_gain"][:nvb] = np.where(tc > 0.0, (1.0 - decay) * tc / sc.dt, 0.0)
 
 
 POSE_METRICS = ("rms_orientation_deg", "max_orientation_deg")

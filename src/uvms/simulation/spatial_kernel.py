@@ -177,9 +177,13 @@ ACTUATORS = np.dtype(
         ("mean_gain", np.float64, (MAX_THRUSTERS,)),  # (1 − decay) T_c / dt: the lag's mean over a step
         ("effort", np.float64, (MAX_NV,)),  # joint torque limits (inf: none); vehicle rows unused
         ("inv_speed", np.float64, (MAX_NV,)),  # 1 / the joints' rated speeds [s/rad] (0: not rated)
+        ("base_limit", np.float64, (6,)),  # direct actuation (n_thr = 0): |τ_i| limit per base coordinate
+        ("base_decay", np.float64, (6,)),  # exp(−dt/T) of its lag (0: no lag)
+        ("base_mean_gain", np.float64, (6,)),  # (1 − decay) T / dt: the lag's mean over a step
     ]
 )
-"""Thrusters (allocation, limits, lag), the joints' torque limits and rated speeds."""
+"""The base's actuation: thrusters (allocation, limits, lag) or, with ``n_thr = 0``, direct
+generalized forces on the base's coordinates (limits, lag); the joints' torque limits and rated speeds."""
 
 CONFIG = compose(TIME, PLANT, SENSORS, TASK, CONTROLLER, obs.GAINS, NULL, ACTUATORS)
 """The spatial kernel's configuration (one record), composed from its components' dtypes."""
@@ -409,7 +413,7 @@ def _null_command(
     Ki = c["null_integral"]
     r = c["posture"]
     acc = wk["null_int"]
-    nvb = 0  # the base's DOFs: the rows before the joints
+    nvb = 3 if base == A.PLANAR else 0  # the base's DOFs: the rows before the joints
     if base == A.FREE:
         nvb = 6
         R00, R01, R02, R10, R11, R12, R20, R21, R22 = quat_rotation(qm[3], qm[4], qm[5], qm[6])
@@ -482,13 +486,31 @@ def _inertia_weighted(L: Array, nv: int, a: Array, y: Array) -> None:
         a[i] = t
 
 
+@jit_inline
+def _body_wrench(base: int, q: Array, tau: Array, r: int) -> float:
+    """Row ``r`` of the body-frame wrench [X, Y, Z, K, M, N] that the base's generalized force ``tau`` is.
+
+    A free base's generalized force is the body wrench; a planar base's (x, y, ψ: earth frame) is
+    ``X, Y = Rᵀ(ψ) (τ_x, τ_y)``, ``N = τ_ψ`` (no Z, K, M), ``ψ = q[2]``.
+    """
+    if base == A.FREE:
+        return float(tau[r])
+    if r == 0:
+        return float(math.cos(q[2]) * tau[0] + math.sin(q[2]) * tau[1])
+    if r == 1:
+        return float(-math.sin(q[2]) * tau[0] + math.cos(q[2]) * tau[1])
+    if r == 5:
+        return float(tau[2])
+    return 0.0
+
+
 @jit
-def _allocate(c: Table, wk: Table, nvb: int, tau: Array, T_cmd: Array, tau6: Array) -> bool:
-    """Thrusts ``T_cmd`` for the vehicle's generalized force ``tau[:6]``; whether any is at a limit."""
+def _allocate(c: Table, wk: Table, base: int, qm: Array, tau: Array, T_cmd: Array, tau6: Array) -> bool:
+    """Thrusts ``T_cmd`` for the base's generalized force ``tau`` at the measured ``qm``: any at a limit."""
     nt = c["n_thr"]
     k = c["n_dof"]
     for j in range(k):
-        tau6[j] = tau[c["dof_rows"][j]]
+        tau6[j] = _body_wrench(base, qm, tau, c["dof_rows"][j])
     pinv = c["pinv"][:nt, :k]
     lo = c["lo"][:nt]
     hi = c["hi"][:nt]
@@ -618,6 +640,11 @@ def run(
     tau_cmd = np.empty(nv)
     tau_prev = np.empty(nv)
     tau_app = np.empty(nv)  # the generalized force the plant gets over one RK4 step
+    tau_base = np.zeros(max(nvb, 1))  # direct: the base's clipped command
+    tau_act = np.zeros(max(nvb, 1))  # direct: the base's achieved force (the lag's state), at rest
+    base_limit = c["base_limit"]
+    base_decay = c["base_decay"]
+    base_mean_gain = c["base_mean_gain"]
     tau6 = np.empty(6)
     T_cmd = np.zeros(nt)
     T = np.zeros(nt)
@@ -704,13 +731,20 @@ def run(
             tau_cmd[i] = sm if c["control"] == 1 else 0.0
         # 3. Observer.
         obs.step(c, wk, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_dot, s, ds, m, nv, ow, oy)
-        # 4. Actuation: thrusters for the vehicle, clipped torques for the joints.
+        # 4. Actuation: thrusters or direct forces for the base, clipped torques for the joints.
         at_limit = False
         if nt > 0:
-            at_limit = _allocate(c, wk, nvb, tau_cmd, T_cmd, tau6)
-        else:
+            at_limit = _allocate(c, wk, base, qm, tau_cmd, T_cmd, tau6)
+        else:  # direct: the base's generalized forces, clipped to their limits (lagged in the plant)
             for i in range(nvb):
-                tau_app[i] = tau_cmd[i]
+                ti = tau_cmd[i]
+                if ti >= base_limit[i]:
+                    ti = base_limit[i]
+                    at_limit = True
+                elif ti <= -base_limit[i]:
+                    ti = -base_limit[i]
+                    at_limit = True
+                tau_base[i] = ti
         effort_limit = False
         for i in range(nvb, nv):
             ti = tau_cmd[i]
@@ -742,11 +776,29 @@ def run(
                     T[i] = T_cmd[i] + (T[i] - T_cmd[i]) * decay[i]
                     energy += T_step[i] * T_step[i]
                 o["thrust_energy"] += energy * dt
-                for r in range(6):
-                    sm = 0.0
+                if base == A.FREE:
+                    for r in range(6):
+                        sm = 0.0
+                        for i in range(nt):
+                            sm += B[r, i] * T_step[i]
+                        tau_app[r] = sm
+                else:  # planar: the body's X, Y, N turned into x, y (earth frame) at the step's ψ
+                    fx = 0.0
+                    fy = 0.0
+                    fn = 0.0
                     for i in range(nt):
-                        sm += B[r, i] * T_step[i]
-                    tau_app[r] = sm
+                        fx += B[0, i] * T_step[i]
+                        fy += B[1, i] * T_step[i]
+                        fn += B[5, i] * T_step[i]
+                    cs = math.cos(q[2])
+                    sn = math.sin(q[2])
+                    tau_app[0] = cs * fx - sn * fy
+                    tau_app[1] = sn * fx + cs * fy
+                    tau_app[2] = fn
+            else:  # direct: each base coordinate's lag, exact decay, the step's mean applied
+                for i in range(nvb):
+                    tau_app[i] = tau_base[i] + (tau_act[i] - tau_base[i]) * base_mean_gain[i]
+                    tau_act[i] = tau_base[i] + (tau_act[i] - tau_base[i]) * base_decay[i]
             if j == 0:
                 gap = 0.0
                 for i in range(nv):
