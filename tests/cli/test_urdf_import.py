@@ -139,15 +139,16 @@ def test_scenario_new_refuses_a_model_that_does_not_fit(tmp_path: Path) -> None:
 
 
 def test_a_spatial_scenario_takes_a_urdf_as_its_model(tmp_path: Path) -> None:
-    """The ``model`` key takes a .urdf; one without thrusters, asked for thrusters, is refused, saying how to add them."""
+    """The ``model`` key takes a .urdf; asked for thrusters it lacks, it is refused, saying how to add."""
     _ok(["scenario", "new", str(tmp_path / "s.toml"), "--spatial"])
     text = (tmp_path / "s.toml").read_text(encoding="utf-8")
     assert 'model = "bluerov2-heavy-alpha"' in text
     (tmp_path / "s.toml").write_text(text.replace('"bluerov2-heavy-alpha"', f'"{ROS.as_posix()}"', 1))
     result = runner.invoke(app, ["scenario", "check", str(tmp_path / "s.toml")])
     assert result.exit_code == 1
-    assert "has no thrusters (free base): use direct, or a model with thrusters (a URDF: uvms model import FILE --thrusters-from PRESET)" in " ".join(
-        result.output.split()
+    assert (
+        "has no thrusters (free base): use direct, or a model with thrusters "
+        "(a URDF: uvms model import FILE --thrusters-from PRESET)" in " ".join(result.output.split())
     )
     assert "Traceback" not in result.output
 

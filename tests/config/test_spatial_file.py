@@ -40,7 +40,12 @@ from uvms.controllers import REGISTRY
 from uvms.errors import SimulationDiverged
 from uvms.fields import NumberMap, Optional, PerJoint, Shape
 from uvms.scenario import spatial
-from uvms.scenario.spatial_scenario import SPATIAL_GAINS, SPATIAL_OBSERVER_GAMMA, SPATIAL_OBSERVER_SCHEDULED
+from uvms.scenario.spatial_scenario import (
+    SPATIAL_GAINS,
+    SPATIAL_OBSERVER_GAMMA,
+    SPATIAL_OBSERVER_SCHEDULED,
+    PerCoordinate,
+)
 from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.spatial import resolve_spatial, run_spatial, simulate_spatial
 
@@ -269,6 +274,9 @@ def _bad(shape: Shape, default: Any) -> tuple[Any, str]:
     if isinstance(shape, Axes):
         item, _ = bad_value(shape.element, 0.0)
         return [1.0, 1.0, item], "[2]"  # task_dim = 3 numbers, the last one bad
+    if isinstance(shape, PerCoordinate):
+        item, _ = bad_value(shape.element, 1.0)
+        return [1.0, 1.0, item], "[2]"  # one per coordinate of a planar base, the last one bad
     if isinstance(shape, PerJoint):
         item, _ = bad_value(shape.element, 0.0)
         return [0.0, 0.0, 0.0, item], "[3]"  # one per joint of the Alpha, the last one bad

@@ -62,3 +62,16 @@ def test_lemniscate_lies_in_its_tilted_plane_and_closes() -> None:
 def test_bad_paths_are_refused(kind: str, params: dict[str, float], match: str) -> None:
     with pytest.raises(ValueError, match=match):
         SpatialPath(kind, params)
+
+
+def test_the_paper_path_is_the_planar_scenario_s_at_its_depth() -> None:
+    """The ``paper`` kind is :mod:`uvms.scenario.trajectories`' paper path (its x, y and their rates)."""
+    from uvms.scenario.trajectories import Trajectory
+
+    t = np.linspace(0.0, 400.0, 97)
+    here = SpatialPath("paper", {"cz": 0.25}).evaluate(t)
+    planar = Trajectory().evaluate(t)  # the paper's kind and numbers
+    np.testing.assert_allclose(here[:, [0, 1, 3, 4, 6, 7]], planar, rtol=0, atol=1e-12)
+    assert np.all(here[:, 2] == 0.25)
+    assert np.all(here[:, [5, 8]] == 0.0)
+    assert here[0, :2].tolist() == pytest.approx([-1.5, 0.0])  # the paper's start, at rest

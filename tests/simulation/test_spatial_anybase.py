@@ -115,7 +115,7 @@ def test_a_pose_task_off_a_free_base_is_refused() -> None:
 def test_a_direct_limit_of_the_wrong_length_is_refused() -> None:
     with pytest.raises(Invalid, match=r"direct\.limit = \[1\.0, 2\.0\]: must be one number or 3"):
         spatial(model="paper-planar", direct=DirectSettings(limit=(1.0, 2.0)))
-    with pytest.raises(Invalid, match=r"DirectSettings\.limit = -1\.0: must be a number > 0"):
+    with pytest.raises(Invalid, match=r"DirectSettings\.limit = -1\.0: must be greater than 0"):
         DirectSettings(limit=-1.0)
 
 
@@ -140,7 +140,9 @@ def test_a_fixed_base_never_moves_and_the_arm_tracks(label: str) -> None:
         R, p = body.frame_pose(q, "base")
         assert np.array_equal(R, np.eye(3))
         assert np.array_equal(p, np.zeros(3))
-    assert r.metrics.rms < 5e-3  # [m] on a 10 cm helix: measured 1.4-2.4 mm (docs/spatial.md)
+    assert (
+        r.metrics.rms < 1e-3
+    )  # [m] on a 10 cm helix in still water: measured 0.074 mm (csmc), 0.058 (nftsmc+do)
     assert r.metrics.max_roll_pitch_deg == 0.0
     assert r.metrics.thrust_energy == 0.0
 

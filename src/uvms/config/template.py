@@ -185,9 +185,8 @@ def spatial_template(model: str | None = None) -> str:
     )
     config = default_spatial_config()
     if model is not None:
-        config = dataclasses.replace(
-            config, scenario=config.scenario.replace(model=model)
-        )  # its own defaults
+        # the machine's own defaults (task_dim, disturbance, actuation), and the gains of its task
+        config = SpatialConfig(scenario=config.scenario.replace(model=model))
     return header + to_toml(config, annotate=True)
 
 

@@ -11,6 +11,10 @@ the time of one lap ``T`` [s] (``ω = 2π/T``), so that a bad one is caught by i
 - ``lemniscate``: Gerono's figure eight in the horizontal plane at depth ``cz``, tilted by
   ``tilt`` about its long (x) axis: ``x = cx + a sin ωt``, ``s = b sin ωt cos ωt``,
   ``y = cy + s cos(tilt)``, ``z = cz + s sin(tilt)``. It starts at its centre.
+- ``paper``: the paper's path (:mod:`uvms.scenario.trajectories`, kind ``paper``) at depth ``cz``:
+  ``x = x0 − A cos ωt``, ``y = y0 + B sin² ωt``, ``z = cz``; the paper's numbers by default
+  (x0 = 1, A = 2.5, y0 = 0, B = 3.5 m, 200 s a lap), so that ``paper-planar`` runs the paper's task
+  through the general loop. It starts at rest at ``(x0 − A, y0, cz)``.
 """
 
 from __future__ import annotations
@@ -58,6 +62,13 @@ PATH_KINDS: dict[str, PathKind] = {
         "x = cx + a sin(w t), s = b sin(w t) cos(w t), y = cy + s cos(tilt), z = cz + s sin(tilt), "
         "w = 2 pi/period",
     ),
+    "paper": PathKind(
+        2,
+        ("x0", "A", "y0", "B", "cz", "period"),
+        (1.0, 2.5, 0.0, 3.5, 0.0, 200.0),
+        ("m", "m", "m", "m", "m", "s"),
+        "x = x0 - A cos(w t), y = y0 + B sin(w t)^2, z = cz, w = 2 pi/period",
+    ),
 }
 """The registry of spatial path kinds: name → :class:`PathKind`. The defaults suit a BlueROV2-sized
 vehicle with a small arm: a path a few tens of centimetres across, ahead of and below the vehicle."""
@@ -84,6 +95,24 @@ def desired3(kind: int, c: Array | tuple[float, ...], t: float) -> tuple[float, 
             vz,
             -r * w * w * cw,
             -r * w * w * sw,
+            0.0,
+        )
+    if kind == 2:  # the paper's (uvms.scenario.trajectories.desired, kind 0) at depth cz
+        x0, A, y0, B, cz, period = c[0], c[1], c[2], c[3], c[4], c[5]
+        w = 2.0 * math.pi / period
+        cw = math.cos(w * t)
+        sw = math.sin(w * t)
+        s2 = math.sin(2.0 * w * t)
+        c2 = math.cos(2.0 * w * t)
+        return (
+            x0 - A * cw,
+            y0 + B * sw * sw,
+            cz,
+            A * w * sw,
+            B * w * s2,
+            0.0,
+            A * w * w * cw,
+            2.0 * B * w * w * c2,
             0.0,
         )
     cx, cy, cz, a, b, tilt, period = c[0], c[1], c[2], c[3], c[4], c[5], c[6]

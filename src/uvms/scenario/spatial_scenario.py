@@ -5,6 +5,10 @@
 (default) or a lemniscate, in a current of 0.3 m/s, with a constant disturbance, sensor noise, 20 %
 parameter error and real thrusters. Every number a user might change is a field of
 :class:`SpatialScenario`; the controller's gains tuned for it are :data:`SPATIAL_GAINS`.
+
+Any machine runs: a free, planar or fixed base, with thrusters or direct actuation (the paper's
+generalized forces, :class:`DirectSettings`); the fields of :data:`MACHINE_DEFAULTS` and a planar
+or fixed base's path default to the machine's (docs/spatial.md, "Every machine").
 """
 
 from __future__ import annotations
@@ -99,25 +103,17 @@ class Text(Shape):
 
 
 @dataclass(frozen=True)
-class PerCoordinate(Shape):
-    """One positive number (every coordinate of the base), or a list of one per velocity coordinate.
+class PerCoordinate(PerJoint):
+    """One number (every coordinate of the base), or a list of one per velocity coordinate of the base.
 
     How many is the base's (6 free, 3 planar, 0 fixed); :class:`SpatialScenario` checks the length.
     """
 
-    def describe(self, plural: bool = False) -> str:
-        return "a number > 0, or a list of one per velocity coordinate of the base (6 free, 3 planar)"
+    element: Number = POSITIVE
 
-    def check(self, value: Any) -> float | tuple[float, ...]:
-        items = [value] if not isinstance(value, list | tuple | np.ndarray) else list(value)
-        if not items or not all(
-            not isinstance(x, bool) and isinstance(x, int | float) and x > 0 and not math.isnan(x)
-            for x in items
-        ):
-            raise fail(value, "must be " + self.describe())
-        return (
-            float(items[0]) if not isinstance(value, list | tuple | np.ndarray) else tuple(map(float, items))
-        )
+    def describe(self, plural: bool = False) -> str:
+        each = self.element.describe(plural=False)
+        return f"{each}, or a list of one per velocity coordinate of the base (6 free, 3 planar)"
 
 
 Six = Annotated[tuple[float, float, float, float, float, float], Vector(6, FINITE)]
@@ -474,9 +470,11 @@ class SpatialScenario:
             example=(0.0, 0.0, 0.0),
         ),
     ] = None
-    path: Annotated[str, OneOf(tuple(PATH_KINDS)), Doc("The end-effector's path: helix or lemniscate")] = (
-        "helix"
-    )
+    path: Annotated[
+        str,
+        OneOf(tuple(PATH_KINDS)),
+        Doc("The end-effector's path: helix, lemniscate or paper (the paper's)"),
+    ] = "helix"
     path_params: Annotated[
         Mapping[str, float],
         NumberMap(),
@@ -494,7 +492,7 @@ class SpatialScenario:
         Doc("Elevation of the current above the horizontal (up is −z in NED)", "deg"),
     ] = 0.0
     disturbance: Annotated[  # None on construction alone, as task_dim
-        Six,
+        tuple[float, float, float, float, float, float],
         Optional(Vector(6, FINITE)),
         Doc(
             "Constant disturbance on the vehicle, body frame [X, Y, Z, K, M, N] (a planar base: X, Y, N "

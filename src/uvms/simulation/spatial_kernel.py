@@ -1,4 +1,4 @@
-"""The compiled spatial closed loop: any model, an m-dimensional end-effector task, thrusters.
+"""The compiled spatial closed loop: any model and base, an m-dimensional task, thrusters or direct forces.
 
 One call (:func:`run`) simulates one run with the time loop inside, no Python work and no
 allocation in the loop. Every control period ``T_c`` (zero-order hold):
@@ -19,11 +19,14 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    and ``μ̈_d = 0`` (:mod:`uvms.simulation.orientation`); the metrics take ``e_o`` per axis and its
    angle ``θ`` apart from the position's (``rot2``, ``rot_max``).
 3. **Observe**: the disturbance observer (:mod:`uvms.observers.spatial`), explicit Euler over T_c.
-4. **Actuate.** The vehicle's 6 generalized forces (body frame) → thrust allocation (clipped
-   weighted pseudo-inverse, or the bounded least squares) → thrust limits; joint torques clipped
-   to their effort limits. Over the period's RK4 steps each thrust follows its command through a
-   first-order lag (exact decay, averaged over each step); the achieved generalized force is
-   ``B T`` on the vehicle plus the clipped joint torques.
+4. **Actuate.** With thrusters (``n_thr > 0``): the base's generalized forces as the body wrench
+   (a free base's are; a planar base's x, y, ψ turned by the measured ψ) → thrust allocation
+   (clipped weighted pseudo-inverse, or the bounded least squares) → thrust limits; over the
+   period's RK4 steps each thrust follows its command through a first-order lag (exact decay,
+   averaged over each step) and the base gets ``B T`` (a planar base its X, Y turned into the
+   earth frame at the step's ψ, and N). Direct (``n_thr = 0``): each base coordinate's command
+   clipped to ``base_limit`` and lagged the same way (``base_decay``, ``base_mean_gain``). Either
+   way the joint torques are clipped to their effort limits; a fixed base has no base rows.
 5. **Plant**: ``T_c / dt`` RK4 steps of the true model's forward dynamics (ABA, faster than
    CRBA + Cholesky at nv = 10: 9.8 against 11.1 µs on the development machine) under the current
    and the constant disturbance. The configuration advances by
