@@ -490,6 +490,22 @@ def _inertia_weighted(L: Array, nv: int, a: Array, y: Array) -> None:
 
 
 @jit_inline
+def _clip(x: Array, limit: Array, start: int, stop: int, out: Array) -> bool:
+    """``out_i = x_i`` clipped to ``±limit_i`` for ``start <= i < stop``; whether any reached its limit."""
+    hit = False
+    for i in range(start, stop):
+        xi = x[i]
+        if xi >= limit[i]:
+            xi = limit[i]
+            hit = True
+        elif xi <= -limit[i]:
+            xi = -limit[i]
+            hit = True
+        out[i] = xi
+    return hit
+
+
+@jit_inline
 def _body_wrench(base: int, q: Array, tau: Array, r: int) -> float:
     """Row ``r`` of the body-frame wrench [X, Y, Z, K, M, N] that the base's generalized force ``tau`` is.
 
@@ -739,25 +755,8 @@ def run(
         if nt > 0:
             at_limit = _allocate(c, wk, base, qm, tau_cmd, T_cmd, tau6)
         else:  # direct: the base's generalized forces, clipped to their limits (lagged in the plant)
-            for i in range(nvb):
-                ti = tau_cmd[i]
-                if ti >= base_limit[i]:
-                    ti = base_limit[i]
-                    at_limit = True
-                elif ti <= -base_limit[i]:
-                    ti = -base_limit[i]
-                    at_limit = True
-                tau_base[i] = ti
-        effort_limit = False
-        for i in range(nvb, nv):
-            ti = tau_cmd[i]
-            if ti >= effort[i]:
-                ti = effort[i]
-                effort_limit = True
-            elif ti <= -effort[i]:
-                ti = -effort[i]
-                effort_limit = True
-            tau_app[i] = ti
+            at_limit = _clip(tau_cmd, base_limit, 0, nvb, tau_base)
+        effort_limit = _clip(tau_cmd, effort, nvb, nv, tau_app)
         if at_limit:
             o["sat_time"] += Tc
         if effort_limit:
