@@ -529,7 +529,7 @@ class SpatialMetrics:
     thrust_energy: float
     """``∫ Σ T_i² dt`` [N² s] over the thrusters."""
     saturation_share: float
-    """Share of the time with any thruster at its limit."""
+    """Share of the time with any thruster at its limit (direct actuation: any base force at its limit)."""
     effort_saturation_share: float
     """Share of the time with any joint torque at its limit."""
     chattering: float
@@ -537,7 +537,7 @@ class SpatialMetrics:
     tau_rms: float
     """RMS of ‖τ_cmd‖ [N, N m]."""
     max_roll_pitch_deg: float
-    """Largest |roll| or |pitch| of the vehicle [deg]."""
+    """Largest |roll| or |pitch| of the vehicle [deg] (0 off a free base: a planar or fixed one has none)."""
     force_gap: float
     """Largest ‖τ_achieved − τ_cmd‖ at a control sample (lag and saturation) [N, N m]."""
     max_posture_deviation_deg: float
@@ -621,12 +621,16 @@ class SpatialResult:
 
     @property
     def q(self) -> Array:
-        """Logged true configuration, rows × nq (``[x, y, z, qw, qx, qy, qz, joints]``)."""
+        """Logged true configuration, rows × nq.
+
+        A free base's ``[x, y, z, qw, qx, qy, qz, joints]``, a planar base's ``[x, y, ψ, joints]``,
+        a fixed base's joints.
+        """
         return np.asarray(self.log["q"][:, : self.nq])
 
     @property
     def v(self) -> Array:
-        """Logged true velocity, rows × nv (``[ν, joint rates]``)."""
+        """Logged true velocity, rows × nv (free base ``[ν, joint rates]``, planar ``[ẋ, ẏ, ψ̇, ...]``)."""
         return np.asarray(self.log["v"][:, : self.nv])
 
     @property
@@ -651,7 +655,7 @@ class SpatialResult:
 
     @property
     def tau_achieved(self) -> Array:
-        """Achieved generalized force (B T on the vehicle, clipped joint torques), rows × nv."""
+        """Achieved generalized force (B T or the direct force on the base; joint torques), rows × nv."""
         return np.asarray(self.log["tau_ach"][:, : self.nv])
 
     @property
