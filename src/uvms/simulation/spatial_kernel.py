@@ -1,4 +1,4 @@
-"""The compiled spatial closed loop: any model, an m-dimensional end-effector task, thrusters.
+"""The compiled spatial closed loop: any model and base, an m-dimensional task, thrusters or direct forces.
 
 One call (:func:`run`) simulates one run with the time loop inside, no Python work and no
 allocation in the loop. Every control period ``T_c`` (zero-order hold):
@@ -19,11 +19,14 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    and ``μ̈_d = 0`` (:mod:`uvms.simulation.orientation`); the metrics take ``e_o`` per axis and its
    angle ``θ`` apart from the position's (``rot2``, ``rot_max``).
 3. **Observe**: the disturbance observer (:mod:`uvms.observers.spatial`), explicit Euler over T_c.
-4. **Actuate.** The vehicle's 6 generalized forces (body frame) → thrust allocation (clipped
-   weighted pseudo-inverse, or the bounded least squares) → thrust limits; joint torques clipped
-   to their effort limits. Over the period's RK4 steps each thrust follows its command through a
-   first-order lag (exact decay, averaged over each step); the achieved generalized force is
-   ``B T`` on the vehicle plus the clipped joint torques.
+4. **Actuate.** With thrusters (``n_thr > 0``): the base's generalized forces as the body wrench
+   (a free base's are; a planar base's x, y, ψ turned by the measured ψ) → thrust allocation
+   (clipped weighted pseudo-inverse, or the bounded least squares) → thrust limits; over the
+   period's RK4 steps each thrust follows its command through a first-order lag (exact decay,
+   averaged over each step) and the base gets ``B T`` (a planar base its X, Y turned into the
+   earth frame at the step's ψ, and N). Direct (``n_thr = 0``): each base coordinate's command
+   clipped to ``base_limit`` and lagged the same way (``base_decay``, ``base_mean_gain``). Either
+   way the joint torques are clipped to their effort limits; a fixed base has no base rows.
 5. **Plant**: ``T_c / dt`` RK4 steps of the true model's forward dynamics (ABA, faster than
    CRBA + Cholesky at nv = 10: 9.8 against 11.1 µs on the development machine; for the paper's
    planar plant its closed forms, :mod:`uvms.model.multibody.backend`, as for the controller's
@@ -189,9 +192,13 @@ ACTUATORS = np.dtype(
         ("mean_gain", np.float64, (MAX_THRUSTERS,)),  # (1 − decay) T_c / dt: the lag's mean over a step
         ("effort", np.float64, (MAX_NV,)),  # joint torque limits (inf: none); vehicle rows unused
         ("inv_speed", np.float64, (MAX_NV,)),  # 1 / the joints' rated speeds [s/rad] (0: not rated)
+        ("base_limit", np.float64, (6,)),  # direct actuation (n_thr = 0): |τ_i| limit per base coordinate
+        ("base_decay", np.float64, (6,)),  # exp(−dt/T) of its lag (0: no lag)
+        ("base_mean_gain", np.float64, (6,)),  # (1 − decay) T / dt: the lag's mean over a step
     ]
 )
-"""Thrusters (allocation, limits, lag), the joints' torque limits and rated speeds."""
+"""The base's actuation: thrusters (allocation, limits, lag) or, with ``n_thr = 0``, direct
+generalized forces on the base's coordinates (limits, lag); the joints' torque limits and rated speeds."""
 
 MEASURES = np.dtype(
     [
@@ -446,7 +453,7 @@ def _null_command(
     Ki = c["null_integral"]
     r = c["posture"]
     acc = wk["null_int"]
-    nvb = 0  # the base's DOFs: the rows before the joints
+    nvb = 3 if base == A.PLANAR else 0  # the base's DOFs: the rows before the joints
     if base == A.FREE:
         nvb = 6
         R00, R01, R02, R10, R11, R12, R20, R21, R22 = quat_rotation(qm[3], qm[4], qm[5], qm[6])
@@ -519,13 +526,47 @@ def _inertia_weighted(L: Array, nv: int, a: Array, y: Array) -> None:
         a[i] = t
 
 
+@jit_inline
+def _clip(x: Array, limit: Array, start: int, stop: int, out: Array) -> bool:
+    """``out_i = x_i`` clipped to ``±limit_i`` for ``start <= i < stop``; whether any reached its limit."""
+    hit = False
+    for i in range(start, stop):
+        xi = x[i]
+        if xi >= limit[i]:
+            xi = limit[i]
+            hit = True
+        elif xi <= -limit[i]:
+            xi = -limit[i]
+            hit = True
+        out[i] = xi
+    return hit
+
+
+@jit_inline
+def _body_wrench(base: int, q: Array, tau: Array, r: int) -> float:
+    """Row ``r`` of the body-frame wrench [X, Y, Z, K, M, N] that the base's generalized force ``tau`` is.
+
+    A free base's generalized force is the body wrench; a planar base's (x, y, ψ: earth frame) is
+    ``X, Y = Rᵀ(ψ) (τ_x, τ_y)``, ``N = τ_ψ`` (no Z, K, M), ``ψ = q[2]``.
+    """
+    if base == A.FREE:
+        return float(tau[r])
+    if r == 0:
+        return float(math.cos(q[2]) * tau[0] + math.sin(q[2]) * tau[1])
+    if r == 1:
+        return float(-math.sin(q[2]) * tau[0] + math.cos(q[2]) * tau[1])
+    if r == 5:
+        return float(tau[2])
+    return 0.0
+
+
 @jit
-def _allocate(c: Table, wk: Table, nvb: int, tau: Array, T_cmd: Array, tau6: Array) -> bool:
-    """Thrusts ``T_cmd`` for the vehicle's generalized force ``tau[:6]``; whether any is at a limit."""
+def _allocate(c: Table, wk: Table, base: int, qm: Array, tau: Array, T_cmd: Array, tau6: Array) -> bool:
+    """Thrusts ``T_cmd`` for the base's generalized force ``tau`` at the measured ``qm``: any at a limit."""
     nt = c["n_thr"]
     k = c["n_dof"]
     for j in range(k):
-        tau6[j] = tau[c["dof_rows"][j]]
+        tau6[j] = _body_wrench(base, qm, tau, c["dof_rows"][j])
     pinv = c["pinv"][:nt, :k]
     lo = c["lo"][:nt]
     hi = c["hi"][:nt]
@@ -655,6 +696,11 @@ def run(
     tau_cmd = np.empty(nv)
     tau_prev = np.empty(nv)
     tau_app = np.empty(nv)  # the generalized force the plant gets over one RK4 step
+    tau_base = np.zeros(max(nvb, 1))  # direct: the base's clipped command
+    tau_act = np.zeros(max(nvb, 1))  # direct: the base's achieved force (the lag's state), at rest
+    base_limit = c["base_limit"]
+    base_decay = c["base_decay"]
+    base_mean_gain = c["base_mean_gain"]
     tau6 = np.empty(6)
     T_cmd = np.zeros(nt)
     T = np.zeros(nt)
@@ -757,23 +803,13 @@ def run(
             tau_cmd[i] = sm if c["control"] == 1 else 0.0
         # 3. Observer.
         obs.step(c, wk, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_dot, s, ds, m, nv, ow, oy)
-        # 4. Actuation: thrusters for the vehicle, clipped torques for the joints.
+        # 4. Actuation: thrusters or direct forces for the base, clipped torques for the joints.
         at_limit = False
         if nt > 0:
-            at_limit = _allocate(c, wk, nvb, tau_cmd, T_cmd, tau6)
-        else:
-            for i in range(nvb):
-                tau_app[i] = tau_cmd[i]
-        effort_limit = False
-        for i in range(nvb, nv):
-            ti = tau_cmd[i]
-            if ti >= effort[i]:
-                ti = effort[i]
-                effort_limit = True
-            elif ti <= -effort[i]:
-                ti = -effort[i]
-                effort_limit = True
-            tau_app[i] = ti
+            at_limit = _allocate(c, wk, base, qm, tau_cmd, T_cmd, tau6)
+        else:  # direct: the base's generalized forces, clipped to their limits (lagged in the plant)
+            at_limit = _clip(tau_cmd, base_limit, 0, nvb, tau_base)
+        effort_limit = _clip(tau_cmd, effort, nvb, nv, tau_app)
         if at_limit:
             o["sat_time"] += Tc
         if effort_limit:
@@ -806,11 +842,29 @@ def run(
                     T[i] = T_cmd[i] + (T[i] - T_cmd[i]) * decay[i]
                     energy += T_step[i] * T_step[i]
                 o["thrust_energy"] += energy * dt
-                for r in range(6):
-                    sm = 0.0
+                if base == A.FREE:
+                    for r in range(6):
+                        sm = 0.0
+                        for i in range(nt):
+                            sm += B[r, i] * T_step[i]
+                        tau_app[r] = sm
+                else:  # planar: the body's X, Y, N turned into x, y (earth frame) at the step's ψ
+                    fx = 0.0
+                    fy = 0.0
+                    fn = 0.0
                     for i in range(nt):
-                        sm += B[r, i] * T_step[i]
-                    tau_app[r] = sm
+                        fx += B[0, i] * T_step[i]
+                        fy += B[1, i] * T_step[i]
+                        fn += B[5, i] * T_step[i]
+                    cs = math.cos(q[2])
+                    sn = math.sin(q[2])
+                    tau_app[0] = cs * fx - sn * fy
+                    tau_app[1] = sn * fx + cs * fy
+                    tau_app[2] = fn
+            else:  # direct: each base coordinate's lag, exact decay, the step's mean applied
+                for i in range(nvb):
+                    tau_app[i] = tau_base[i] + (tau_act[i] - tau_base[i]) * base_mean_gain[i]
+                    tau_act[i] = tau_base[i] + (tau_act[i] - tau_base[i]) * base_decay[i]
             if j == 0:
                 gap = 0.0
                 for i in range(nv):
