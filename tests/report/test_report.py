@@ -688,3 +688,17 @@ def test_a_tuning_study_adds_its_fair_table_and_pareto_figure(results: Path, tmp
     ]  # of this study: edited, not foreign
     write_json_checked(study / "tune.json", {**stored, "labels": {"csmc": stored["labels"]["csmc"]}}, group)
     assert any("pareto.png is left out" in note for note in left_out(results / "compare", tune_dir=study))
+
+
+def test_a_study_tuned_on_another_machine_is_refused(results: Path, tmp_path: Path) -> None:
+    folder = tmp_path / "general"
+    folder.mkdir()
+    plant = {"kind": "general", "model": "bluerov2-heavy-alpha", "task_dim": 3}
+    write_json_checked(
+        folder / "tune.json", {"labels": {}, "budget": {}, "seed": 0, "versions": {}, "plant": plant}
+    )
+    with pytest.raises(
+        ValueError,
+        match=r"tuned on bluerov2-heavy-alpha \(general, task_dim 3\), but this run is on paper-planar",
+    ):
+        build_report(results / "compare", tune_dir=folder)

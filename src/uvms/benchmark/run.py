@@ -1,12 +1,14 @@
 """Running the benchmark: every scenario of the suite × label × gains × seed, through the sweeps.
 
-Each scenario is one sweep (:func:`uvms.sweeps.runner.run_sweep`, the batch kernel on every core)
+Each scenario is one sweep (:func:`uvms.sweeps.runner.run_sweep`: the batch kernel on every core
+for the paper's planar suite, the general loop for a general suite, ``SweepSpec(scenario="spatial")``)
 of all the labels at their default gains, and one more per label with tuned gains; the runs' seeds
 derive from :data:`~uvms.benchmark.suite.BASE_SEED` as a sweep's do, so every label and every
 scenario sees the same model errors and noise for a seed index. Each row of the result is one
 scenario × label × gains: the median over the completed seeds of every metric of
 :data:`ROW_METRICS` and its 5-95 % band (:func:`uvms.sweeps.summary.summarise`: diverged runs left
-out and counted).
+out and counted). A planar suite's rows have :data:`ROW_METRICS`, a general suite's
+:data:`GENERAL_ROW_METRICS` (:func:`row_metrics`; ``benchmark.json`` lists them under ``metrics``).
 """
 
 from __future__ import annotations
@@ -26,17 +28,38 @@ import pandas as pd
 
 from uvms import fields
 from uvms._jit import _source_digest
-from uvms.benchmark.suite import BASE_SEED, FULL, VERSION, SuiteScenario, suite
+from uvms.benchmark.suite import (
+    BASE_SEED,
+    VERSION,
+    GeneralScenario,
+    SuiteScenario,
+    is_general,
+    protocol,
+    suite,
+)
 from uvms.benchmark.tuned import OBSERVER_PREFIX, Tuned
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.observers import OBSERVERS, DOGains
+from uvms.scenario import SpatialScenario, spatial
 from uvms.simulation.closed_loop import make_label, parse_label
+from uvms.simulation.spatial import default_observer_gain
 from uvms.sweeps.runner import run_sweep
 from uvms.sweeps.spec import SweepSpec, config_of
 from uvms.sweeps.summary import BAND, summarise
+from uvms.tune.space import general_bases
+from uvms.tune.spec import machine_of
 from uvms.versions import versions
 
-__all__ = ["ROW_METRICS", "SCHEMA", "Benchmark", "BenchmarkSpec", "registered_labels", "run_benchmark"]
+__all__ = [
+    "GENERAL_ROW_METRICS",
+    "ROW_METRICS",
+    "SCHEMA",
+    "Benchmark",
+    "BenchmarkSpec",
+    "registered_labels",
+    "row_metrics",
+    "run_benchmark",
+]
 
 SCHEMA = 1
 """The version of ``benchmark.json``'s layout (docs/benchmark.md)."""
@@ -55,6 +78,30 @@ ROW_METRICS = (
 """The metrics of a row, each with its band. ``rms = sqrt(rms_x² + rms_y²)``, the RMS of the true
 error's norm ‖e‖ [m]; the others are :class:`uvms.metrics.Metrics`'."""
 
+GENERAL_ROW_METRICS = (
+    "rms",
+    "rms_x",
+    "rms_y",
+    "rms_z",
+    "control_energy",
+    "thrust_energy",
+    "saturation_share",
+    "max_roll_pitch_deg",
+    "chattering",
+)
+"""The metrics of a general suite's row (:class:`uvms.simulation.spatial.SpatialMetrics`'): ``rms``
+of the position error's norm [m] and per axis, ``control_energy`` ∫‖τ_cmd‖² dt [N² s] (``tau_rms² ×
+t_end``), ``thrust_energy`` ∫ Σ T_i² dt [N² s], ``saturation_share`` (time with a thruster at its
+limit) [-], ``max_roll_pitch_deg`` [deg] and ``chattering`` (total variation of τ_cmd [N, N m]).
+On a machine without thrusters or a free base the thrust and tilt metrics are the run's (0)."""
+
+
+def row_metrics(doc: Mapping[str, Any]) -> tuple[str, ...]:
+    """The metrics of a document's rows: its ``metrics``, else (a planar suite's) :data:`ROW_METRICS`."""
+    found = doc.get("metrics")
+    return tuple(found) if isinstance(found, list) else ROW_METRICS
+
+
 Progress = Callable[[int, int], None]
 """``progress(done, total)`` over all the benchmark's runs."""
 
@@ -70,16 +117,37 @@ class BenchmarkSpec:
 
     suite_version: str = VERSION
     labels: tuple[str, ...] = field(default_factory=registered_labels)
-    seeds: int = FULL.seeds
-    duration: float = FULL.duration
+    seeds: int | None = None
+    """Seeds per scenario and label; None: the suite's protocol's (:func:`~uvms.benchmark.suite.protocol`)."""
+    duration: float | None = None
+    """Simulated time of every run [s]; None: the suite's protocol's."""
     quick: bool = False
     tuned: Mapping[str, Tuned] = field(default_factory=dict)
     """Tuned gains by label; a label without an entry runs at its default gains only."""
     tuned_from: str | None = None
     """Where the tuned gains came from (the ``--tuned`` directory)."""
+    base: Mapping[str, Any] | None = None
+    """A general suite's base: a general sweep's ``config`` (``{"scenario": SpatialScenario.to_dict(),
+    "gains": ..., "observer_gamma": ..., "observer_gain": ...}``, a scenario file's, any machine);
+    None: :func:`uvms.scenario.spatial` and its default gains. Refused for a planar suite."""
 
     def __post_init__(self) -> None:
         suite(self.suite_version)
+        chosen = protocol(self.suite_version, self.quick)
+        if self.seeds is None:
+            object.__setattr__(self, "seeds", chosen.seeds)
+        if self.duration is None:
+            object.__setattr__(self, "duration", chosen.duration)
+        if self.base is not None:
+            if not is_general(self.suite_version):
+                raise ValueError(
+                    f"base: suite {self.suite_version} is the paper's planar suite; a base scenario "
+                    "is given to a general suite only"
+                )
+            if not isinstance(self.base, Mapping) or "scenario" not in self.base:
+                raise ValueError(
+                    "base: give a general sweep's config, {'scenario': SpatialScenario.to_dict(), ...}"
+                )
         labels = tuple(self.labels)
         if not labels or len(set(labels)) != len(labels):
             raise ValueError(f"labels = {','.join(labels)!r}: give one or more distinct labels")
@@ -96,9 +164,32 @@ class BenchmarkSpec:
             raise ValueError(f"duration = {d!r}: must be a finite number of seconds > 0")
 
     @property
-    def scenarios(self) -> tuple[SuiteScenario, ...]:
+    def scenarios(self) -> tuple[SuiteScenario, ...] | tuple[GeneralScenario, ...]:
         """The suite's scenarios."""
         return suite(self.suite_version)
+
+    @property
+    def general(self) -> bool:
+        """Whether the suite holds general scenarios."""
+        return is_general(self.suite_version)
+
+    def base_scenario(self) -> SpatialScenario:
+        """A general suite's base scenario (:attr:`base`'s, else :func:`uvms.scenario.spatial`)."""
+        if self.base is None:
+            return spatial()
+        scenario: SpatialScenario = fields.from_dict(SpatialScenario, self.base["scenario"], "base.scenario")
+        return scenario
+
+    def machine(self) -> dict[str, Any]:
+        """The machine the benchmark runs (:func:`uvms.tune.spec.machine_of`)."""
+        if not self.general:
+            return machine_of(_PLANAR)
+        return machine_of(self.base_scenario())
+
+    def observer_gain(self) -> str:
+        """A general suite's observer form: the base's, else the task's default."""
+        form = (self.base or {}).get("observer_gain")
+        return str(form) if form is not None else default_observer_gain(self.base_scenario().task_dim)
 
     def tuned_labels(self) -> tuple[str, ...]:
         """The labels that also run at tuned gains, in label order."""
@@ -109,7 +200,7 @@ class BenchmarkSpec:
 class _Part:
     """One sweep of the benchmark: a scenario, at default or tuned gains."""
 
-    scenario: SuiteScenario
+    scenario: SuiteScenario | GeneralScenario
     tuned: bool
     sweep: SweepSpec
     gains: dict[str, dict[str, Any]]
@@ -122,29 +213,94 @@ def _defaults() -> tuple[dict[str, Any], DOGains]:
         return {key: spec.gains() for key, spec in REGISTRY.items()}, DOGains()
 
 
+def _plain(gains: Any) -> dict[str, Any]:
+    """A gains dataclass's plain form, or a mapping's (a tuple per axis as a list)."""
+    if isinstance(gains, Mapping):
+        return {k: list(v) if isinstance(v, tuple | list) else v for k, v in gains.items()}
+    plain: dict[str, Any] = fields.to_dict(gains)
+    return plain
+
+
 def _plain_gains(gains: Any, observer_gains: Any | None) -> dict[str, Any]:
-    out = dict(fields.to_dict(gains))
+    out = _plain(gains)
     if observer_gains is not None:
-        out.update({OBSERVER_PREFIX + k: v for k, v in fields.to_dict(observer_gains).items()})
+        out.update({OBSERVER_PREFIX + k: v for k, v in _plain(observer_gains).items()})
     return out
+
+
+def _general_plan(spec: BenchmarkSpec) -> list[_Part]:
+    """Every sweep of a general suite: each scenario on the base, at default and at tuned gains."""
+    seeds, duration = spec.seeds, spec.duration
+    assert seeds is not None  # filled in on construction
+    assert duration is not None
+    base = spec.base_scenario()
+    config = dict(spec.base or {})
+    form = spec.observer_gain()
+    gamma = config.get("observer_gamma")
+    bases = general_bases(spec.labels, base.task_dim, config.get("gains") or {}, gamma, form)
+    parts = []
+    for entry in spec.scenarios:
+        assert isinstance(entry, GeneralScenario)
+        scenario = entry.scenario(duration, base)
+
+        def sweep(
+            labels: tuple[str, ...], extra: dict[str, Any], sc: SpatialScenario = scenario
+        ) -> SweepSpec:
+            return SweepSpec(
+                grid={"uncertainty": (sc.uncertainty,)},
+                labels=labels,
+                seeds=seeds,
+                base_seed=BASE_SEED,
+                duration=sc.duration,
+                noise=None,
+                trace_period=sc.duration,
+                config={**config, "scenario": sc.to_dict(), "observer_gain": form, **extra},
+                scenario="spatial",
+            )
+
+        plain = {label: _plain_gains(*bases[label]) for label in spec.labels}
+        parts.append(_Part(entry, False, sweep(spec.labels, {}), plain))
+        for label in spec.tuned_labels():
+            controller, _ = parse_label(label)
+            tuned = spec.tuned[label]
+            extra: dict[str, Any] = {"gains": {**(config.get("gains") or {}), controller: dict(tuned.gains)}}
+            if tuned.observer_gains is not None:
+                extra["observer_gamma"] = list(tuned.observer_gains["Gamma"])
+            parts.append(
+                _Part(
+                    entry,
+                    True,
+                    sweep((label,), extra),
+                    {label: _plain_gains(tuned.gains, tuned.observer_gains)},
+                )
+            )
+    return parts
 
 
 def plan(spec: BenchmarkSpec) -> list[_Part]:
     """Every sweep the benchmark runs, built (and so checked) before any of them runs."""
+    if spec.general:
+        return _general_plan(spec)
+    seeds, duration = spec.seeds, spec.duration
+    assert seeds is not None  # filled in on construction
+    assert duration is not None
     gains, observer = _defaults()
     parts = []
     for entry in spec.scenarios:
-        scenario = entry.scenario(spec.duration)
+        assert isinstance(entry, SuiteScenario)
+        scenario = entry.scenario(duration)
 
         def sweep(labels: tuple[str, ...], config: dict[str, Any], f: float = entry.uncertainty) -> SweepSpec:
+            assert seeds is not None
+            assert duration is not None
             return SweepSpec(
                 grid={"uncertainty": (f,)},
                 labels=labels,
-                seeds=spec.seeds,
+                seeds=seeds,
                 base_seed=BASE_SEED,
-                duration=spec.duration,
+                duration=duration,
                 noise=None,
-                trace_period=spec.duration,
+                trace_period=duration,
                 config=config,
             )
 
@@ -206,6 +362,7 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
     the running sweep within about a second (``KeyboardInterrupt``); nothing is kept.
     """
     parts = plan(spec)
+    metrics = GENERAL_ROW_METRICS if spec.general else ROW_METRICS
     total = sum(part.sweep.n_runs for part in parts)
     start = time.perf_counter()
     rows: list[dict[str, Any]] = []
@@ -219,11 +376,14 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
 
         result = run_sweep(part.sweep, None, progress=report)
         table = result.table.copy()
-        table["rms"] = np.hypot(table["rms_x"], table["rms_y"])
+        if spec.general:  # ∫‖τ_cmd‖² dt from the run's RMS of ‖τ_cmd‖ and its end time
+            table["control_energy"] = table["tau_rms"] ** 2 * table["t_end"]
+        else:
+            table["rms"] = np.hypot(table["rms_x"], table["rms_y"])
         table.insert(0, "tuned", part.tuned)
         table.insert(0, "scenario", part.scenario.name)
         tables.append(table)
-        for summary in summarise(table, [], ROW_METRICS):
+        for summary in summarise(table, [], metrics):
             label = str(summary["label"])
             row: dict[str, Any] = {
                 "scenario": part.scenario.name,
@@ -234,7 +394,7 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
                 "completed": int(summary["completed"]),
                 "diverged": int(summary["diverged"]),
             }
-            for name in ROW_METRICS:
+            for name in metrics:
                 row[name] = _number(summary[f"{name}_median"])
                 row[f"{name}_band"] = [_number(summary[f"{name}_p05"]), _number(summary[f"{name}_p95"])]
             rows.append(row)
@@ -251,17 +411,42 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
             "quick": spec.quick,
             "seeds": spec.seeds,
             "base_seed": BASE_SEED,
-            "duration": float(spec.duration),
-            "noise": "zero-mean",
+            "duration": float(spec.duration or 0.0),
+            "noise": "zero-mean" if not spec.general else _noise(spec.base_scenario()),
             "statistic": "median",
             "band": list(BAND),
         },
+        **_general_keys(spec, metrics),
         "suite": [entry.to_dict() for entry in spec.scenarios],
         "labels": list(spec.labels),
         "tuned_from": spec.tuned_from,
         "rows": rows,
     }
     return Benchmark(document, pd.concat(tables, ignore_index=True))
+
+
+_PLANAR = SuiteScenario("", "", 0.2, "uniform").scenario(1.0)
+"""A planar suite scenario: what :func:`~uvms.tune.spec.machine_of` names the planar machine by."""
+
+
+def _noise(scenario: SpatialScenario) -> str:
+    """A general scenario's sensor noise as a word: ``zero-mean`` (its sensors' levels) or ``off``."""
+    return "zero-mean" if scenario.noise.on else "off"
+
+
+def _general_keys(spec: BenchmarkSpec, metrics: tuple[str, ...]) -> dict[str, Any]:
+    """A general suite's document keys: its machine, its base scenario and its rows' metrics.
+
+    A planar suite's document has none of them (its layout stays what it was; readers take
+    :data:`ROW_METRICS` and the paper's planar machine).
+    """
+    if not spec.general:
+        return {}
+    return {
+        "plant": spec.machine(),
+        "base": {**(spec.base or {}), "scenario": spec.base_scenario().to_dict()},
+        "metrics": list(metrics),
+    }
 
 
 def _number(value: Any) -> float | None:

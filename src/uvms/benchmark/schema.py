@@ -10,6 +10,13 @@ The layout (schema 1, docs/benchmark.md) is::
      "rows": [{"scenario", "label", "tuned", "gains", "seeds", "completed", "diverged",
                "rms", "rms_band", ..., "chattering", "chattering_band"}]}
 
+A general suite's document (``"suite_version": "spatial-1"``) also has ``"plant": {"kind",
+"model", "task_dim"}`` (the machine simulated; ``machine`` is the computer it ran on),
+``"base"`` (the base scenario and gains its suite's changes apply to) and
+``"metrics"`` (its rows' metrics, :data:`~uvms.benchmark.run.GENERAL_ROW_METRICS`); a document
+without ``metrics`` has :data:`~uvms.benchmark.run.ROW_METRICS`, and each suite entry of a general
+suite is ``{"name", "description", "changes"}``.
+
 A metric is the median over the completed seeds and its band ``[p05, p95]``; ``null`` where no
 run completed. :func:`changes` says what differs between two documents: the suite, the protocol,
 rows that appear or disappear, and every metric whose median moved by more than a tolerance.
@@ -24,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from uvms.atomic import SIDECAR, verify
-from uvms.benchmark.run import ROW_METRICS, SCHEMA
+from uvms.benchmark.run import GENERAL_ROW_METRICS, ROW_METRICS, SCHEMA, row_metrics
 from uvms.benchmark.suite import SUITES
 
 __all__ = ["TOLERANCE", "Change", "changes", "load", "problems", "row_key"]
@@ -90,6 +97,16 @@ def problems(doc: Any) -> list[str]:
     for key, kind in _PROTOCOL.items():
         if not _is(doc["protocol"].get(key), kind):
             out.append(f"protocol.{key} = {doc['protocol'].get(key)!r}: must be {kind.__name__}")
+    known = (*ROW_METRICS, *(m for m in GENERAL_ROW_METRICS if m not in ROW_METRICS))
+    listed = doc.get("metrics", list(ROW_METRICS))
+    if not (isinstance(listed, list) and listed and all(m in known for m in listed)):
+        out.append(f"metrics = {listed!r}: must list metrics among {', '.join(known)}")
+        return out
+    if "plant" in doc and not (
+        isinstance(doc["plant"], dict) and {"kind", "model", "task_dim"} <= set(doc["plant"])
+    ):
+        out.append(f"plant = {doc['plant']!r}: must be {{'kind', 'model', 'task_dim'}}")
+    metrics = row_metrics(doc)
     names = [s.get("name") for s in doc["suite"] if isinstance(s, dict)]
     if len(names) != len(doc["suite"]) or not all(isinstance(n, str) for n in names):
         out.append("suite: every entry must be an object with a name")
@@ -122,7 +139,7 @@ def problems(doc: Any) -> list[str]:
         if key in seen:
             out.append(f"{where}: a second row for {key}")
         seen.add(key)
-        for name in ROW_METRICS:
+        for name in metrics:
             value, band = row.get(name, "missing"), row.get(f"{name}_band", "missing")
             if not _number_or_null(value):
                 out.append(f"{where}.{name} = {value!r}: must be a finite number or null")
@@ -200,7 +217,7 @@ def changes(old: dict[str, Any], new: dict[str, Any], tolerance: float = TOLERAN
     """
     out = [
         Change("", key, old.get(key), new.get(key))
-        for key in ("suite_version", "code_version", "protocol")
+        for key in ("suite_version", "code_version", "protocol", "plant", "base")
         if old.get(key) != new.get(key)
     ]
     before = {row_key(r): r for r in old["rows"]}
@@ -214,7 +231,7 @@ def changes(old: dict[str, Any], new: dict[str, Any], tolerance: float = TOLERAN
         for name in ("gains", "diverged"):
             if was.get(name) != row.get(name):
                 out.append(Change(key, name, was.get(name), row.get(name)))
-        for name in ROW_METRICS:
+        for name in row_metrics(new):
             a, b = was.get(name), row.get(name)
             bands = zip(was.get(f"{name}_band") or [], row.get(f"{name}_band") or [], strict=False)
             if _moved(a, b, tolerance) or any(_moved(x, y, tolerance) for x, y in bands):

@@ -10,18 +10,47 @@ read two ways (``uniform``: each parameter independently within ±f; ``under``: 
 (1 − f)×, docs/sweeps.md), and a reaching start 5 cm off the path (3 cm on x, 4 cm on y, at 20 %
 ``uniform``).
 
+Suite ``"spatial-1"``: the general scenario (:func:`uvms.scenario.spatial`: the BlueROV2 Heavy with
+its arm tracking a helix in a 0.3 m/s current, sensor noise, thrusters) with the controller's model
+off by 20 % (``uniform``, the scenario's own) and by 50 % (``under``). Each of its entries is a
+:class:`GeneralScenario`: a set of changes to a base general scenario, :func:`uvms.scenario.spatial`
+unless a scenario file of any machine gives another (``uvms benchmark --scenario FILE``; the result
+then names its machine and base, and compares only with results of the same). A suite holds
+scenarios of one kind; a later suite (issue 23: helix-current, pose, payload, thruster loss,
+rexrov, alpha5-fixed) is a new entry of :data:`SUITES` of :class:`GeneralScenario` entries.
+
 The protocol: every scenario × label × seed, seeds derived from the fixed :data:`BASE_SEED` as a
 sweep derives them (:meth:`uvms.sweeps.SweepSpec.run_seed`, so every label sees the same model
 errors and noise); :data:`FULL` runs 10 seeds of the paper's 200 s, :data:`QUICK` 3 seeds of 20 s.
+A general suite has its own (:data:`GENERAL_FULL`: 10 seeds of the scenario's 60 s;
+:data:`GENERAL_QUICK`: 3 seeds of 10 s), since a general run takes one core
+(:mod:`uvms.sweeps.spatial`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
 
-from uvms.scenario import Scenario, paper
+from uvms.scenario import Scenario, SpatialScenario, paper, spatial
 
-__all__ = ["BASE_SEED", "FULL", "QUICK", "SUITES", "VERSION", "Protocol", "SuiteScenario", "suite"]
+__all__ = [
+    "BASE_SEED",
+    "FULL",
+    "GENERAL_FULL",
+    "GENERAL_QUICK",
+    "GENERAL_VERSION",
+    "QUICK",
+    "SUITES",
+    "VERSION",
+    "GeneralScenario",
+    "Protocol",
+    "SuiteScenario",
+    "is_general",
+    "protocol",
+    "suite",
+]
 
 BASE_SEED = 2017
 """The base seed of every benchmark (the paper's year): seed index j runs seed ``run_seed(j)``."""
@@ -58,6 +87,27 @@ class SuiteScenario:
 
 
 @dataclass(frozen=True)
+class GeneralScenario:
+    """One scenario of a general suite: its name, what it is, and its changes to the base scenario.
+
+    The base is :func:`uvms.scenario.spatial` or a scenario file's (any machine); ``changes`` are
+    fields of :class:`~uvms.scenario.SpatialScenario` (``uncertainty``, ``current_speed``, ...).
+    """
+
+    name: str
+    description: str
+    changes: Mapping[str, Any] = field(default_factory=dict)
+
+    def scenario(self, duration: float, base: SpatialScenario | None = None) -> SpatialScenario:
+        """The scenario on ``base`` (default :func:`uvms.scenario.spatial`), ``duration`` seconds long."""
+        return (spatial() if base is None else base).replace(**self.changes, duration=duration)
+
+    def to_dict(self) -> dict[str, object]:
+        """Plain form (what ``benchmark.json`` lists under ``suite``)."""
+        return {"name": self.name, "description": self.description, "changes": dict(self.changes)}
+
+
+@dataclass(frozen=True)
 class Protocol:
     """How many seeds of how long each scenario × label runs."""
 
@@ -70,6 +120,10 @@ FULL = Protocol(seeds=10, duration=200.0)
 """The full protocol: 10 seeds of the paper's 200 s."""
 QUICK = Protocol(seeds=3, duration=20.0)
 """``--quick``: 3 seeds of 20 s (the same scenarios; a first look, not a result to publish)."""
+GENERAL_FULL = Protocol(seeds=10, duration=60.0)
+"""A general suite's full protocol: 10 seeds of the spatial scenario's 60 s (two laps of the helix)."""
+GENERAL_QUICK = Protocol(seeds=3, duration=10.0)
+"""A general suite's ``--quick``: 3 seeds of 10 s (a first look, in a few minutes on 2 cores)."""
 
 
 def _paper(f: float, model: str) -> SuiteScenario:
@@ -82,7 +136,7 @@ def _paper(f: float, model: str) -> SuiteScenario:
     )
 
 
-SUITES: dict[str, tuple[SuiteScenario, ...]] = {
+SUITES: dict[str, tuple[SuiteScenario, ...] | tuple[GeneralScenario, ...]] = {
     "1": (
         _paper(0.2, "uniform"),
         _paper(0.8, "uniform"),
@@ -96,15 +150,42 @@ SUITES: dict[str, tuple[SuiteScenario, ...]] = {
             (0.03, 0.04),
         ),
     ),
+    "spatial-1": (
+        GeneralScenario(
+            "helix-uniform-20",
+            "The general scenario (a helix in a 0.3 m/s current), the controller's model off by 20 % "
+            "(uniform: each parameter independently within ±f)",
+            {"uncertainty": 0.2, "uncertainty_model": "uniform"},
+        ),
+        GeneralScenario(
+            "helix-under-50",
+            "The general scenario, the controller's model off by 50 % (under: every parameter at 1 − f)",
+            {"uncertainty": 0.5, "uncertainty_model": "under"},
+        ),
+    ),
 }
 """Every suite version this uvms knows, and its scenarios."""
 
 VERSION = "1"
-"""The current suite version (the default)."""
+"""The current suite version of the paper's planar system (the default)."""
+GENERAL_VERSION = "spatial-1"
+"""The current suite version of a general scenario (``uvms benchmark --scenario spatial``)."""
 
 
-def suite(version: str) -> tuple[SuiteScenario, ...]:
+def suite(version: str) -> tuple[SuiteScenario, ...] | tuple[GeneralScenario, ...]:
     """The scenarios of suite ``version``; a ``ValueError`` naming it if this uvms does not know it."""
     if version not in SUITES:
         raise ValueError(f"suite_version = {version!r}: unknown benchmark suite; known: {', '.join(SUITES)}")
     return SUITES[version]
+
+
+def is_general(version: str) -> bool:
+    """Whether suite ``version`` holds general scenarios (any machine) rather than the paper's."""
+    return all(isinstance(entry, GeneralScenario) for entry in suite(version))
+
+
+def protocol(version: str, quick: bool) -> Protocol:
+    """The protocol of suite ``version``: full or ``quick``."""
+    if is_general(version):
+        return GENERAL_QUICK if quick else GENERAL_FULL
+    return QUICK if quick else FULL

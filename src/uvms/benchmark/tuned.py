@@ -6,6 +6,12 @@ gain field names as in scenario and sweep files (``K``, ``Phi``, ``lam``, ...; a
 axes of a per-axis gain) and, for a label with the disturbance observer, its gains (``Gamma``, or
 ``observer.Gamma`` as the tuning study names it). Everything is checked when the file is read: an
 unknown label, a gain its controller or observer does not have, a value the gains refuse.
+
+A result records the machine it was tuned on (``plant``: :func:`uvms.tune.spec.machine_of`; a file
+without it was tuned on the paper's planar system): gains tuned on another machine or task than the
+benchmark's are refused in one line (:func:`uvms.tune.result.check_machine`). A general result's
+gains are one value per task axis, and its observer's ``observer.Gamma`` is read in its
+``observer.form``, which must be the benchmark's.
 """
 
 from __future__ import annotations
@@ -22,6 +28,8 @@ from uvms.atomic import verify_beside
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.observers import observer_gains_type
 from uvms.simulation.closed_loop import parse_label
+from uvms.tune.result import check_machine
+from uvms.tune.spec import PLANAR_MACHINE
 
 __all__ = ["OBSERVER_PREFIX", "TUNE_FILE", "Tuned", "read_tuned"]
 
@@ -36,11 +44,19 @@ class Tuned:
     """A label's tuned gains: the controller's, and the observer's (None without one)."""
 
     gains: Any
+    """A gains dataclass (planar), or a mapping of gain names to values (general: m per axis)."""
     observer_gains: Any | None
+    """The observer's: a gains dataclass (planar), ``{"Gamma": m values, "form": ...}`` (general)."""
 
 
-def read_tuned(directory: str | Path) -> dict[str, Tuned]:
+def read_tuned(
+    directory: str | Path, machine: dict[str, Any] | None = None, observer_gain: str | None = None
+) -> dict[str, Tuned]:
     """The tuned gains of every label in ``directory/tune.json``, checked.
+
+    ``machine`` is the benchmark's (:func:`uvms.tune.spec.machine_of`; default the paper's planar
+    system) and ``observer_gain`` a general benchmark's observer form: a result tuned elsewhere,
+    or with another form, is refused.
 
     Raises
     ------
@@ -63,10 +79,24 @@ def read_tuned(directory: str | Path) -> dict[str, Tuned]:
     labels = data.get("labels") if isinstance(data, dict) else None
     if not isinstance(labels, dict):
         raise ValueError(f"{path}: labels = {labels!r}: must map each label to its result")
-    return {label: _entry(path, label, entry) for label, entry in labels.items()}
+    machine = dict(PLANAR_MACHINE) if machine is None else machine
+    remedy = (
+        "tune on it: `uvms tune --scenario spatial` or a general scenario file"
+        if machine["kind"] != "planar"
+        else "tune on it: `uvms tune` without --scenario, or a planar scenario file"
+    )
+    check_machine(f"--tuned {directory}", data, machine, remedy)
+    general = machine["kind"] != "planar"
+    return {label: _entry(path, label, entry, general, observer_gain) for label, entry in labels.items()}
 
 
-def _entry(path: Path, label: str, entry: Any) -> Tuned:
+def _entry(path: Path, label: str, entry: Any, general: bool, observer_gain: str | None) -> Tuned:
+    """One label's tuned gains, their names checked, and their values (a planar result's).
+
+    A general result's values are checked by the benchmark's sweep
+    (:func:`uvms.simulation.spatial.resolve_spatial`) before any run; here its names, and its
+    observer's form against ``observer_gain``.
+    """
     where = f"{path}: labels.{label}"
     try:
         controller, observer = parse_label(label)
@@ -78,7 +108,10 @@ def _entry(path: Path, label: str, entry: Any) -> Tuned:
     gains_type = REGISTRY[controller].gains
     obs_type = observer_gains_type(observer)
     own = {f.name for f in dataclasses.fields(gains_type)}
-    theirs = set() if obs_type is None else {f.name for f in dataclasses.fields(obs_type)}
+    if general:  # a general observer's gains: Γ per axis and the form it is read in
+        theirs = set() if obs_type is None else {"Gamma", "form"}
+    else:
+        theirs = set() if obs_type is None else {f.name for f in dataclasses.fields(obs_type)}
     mine: dict[str, Any] = {}
     obs: dict[str, Any] = {}
     for key, value in gains.items():
@@ -90,6 +123,8 @@ def _entry(path: Path, label: str, entry: Any) -> Tuned:
         else:
             known = ", ".join([*sorted(own), *(OBSERVER_PREFIX + n for n in sorted(theirs))])
             raise ValueError(f"{where}.gains.{key} = {value!r}: {label} has no such gain; known: {known}")
+    if general:
+        return _general(where, mine, obs if obs_type is not None else None, observer_gain)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", GainWarning)
@@ -98,3 +133,20 @@ def _entry(path: Path, label: str, entry: Any) -> Tuned:
     except ValueError as exc:
         raise ValueError(str(exc).replace("\n", "; ")) from None
     return Tuned(tuned, tuned_obs)
+
+
+def _general(
+    where: str, mine: dict[str, Any], obs: dict[str, Any] | None, observer_gain: str | None
+) -> Tuned:
+    """A general result's label: the observer's Γ present and read in the benchmark's form."""
+    if obs is None:
+        return Tuned(mine, None)
+    if "Gamma" not in obs:
+        raise ValueError(f"{where}.gains: no observer.Gamma for a label with the observer")
+    form = obs.get("form")
+    if observer_gain is not None and form != observer_gain:
+        raise ValueError(
+            f"{where}.gains.observer.form = {form!r}: the benchmark's observer form is {observer_gain!r}, "
+            "and Γ means another thing in another form; tune with the benchmark's form"
+        )
+    return Tuned(mine, {"Gamma": obs["Gamma"], "form": form})

@@ -12,7 +12,8 @@ from rich.markup import escape
 from rich.table import Table
 
 from uvms.cli._common import (
-    PLANAR_MODEL,
+    SPATIAL_STEP_COST,
+    STEP_COST,
     AsJson,
     Force,
     Interrupted,
@@ -39,6 +40,48 @@ if TYPE_CHECKING:
     from uvms.benchmark import BenchmarkSpec
 
 
+def _suite_and_base(suite: str | None, scenario_file: Path | None) -> tuple[str, dict[str, Any] | None]:
+    """The suite version and a general suite's base (None: its own) that the options name.
+
+    ``--scenario spatial`` or a general scenario file (any machine) runs the general suite
+    (:data:`~uvms.benchmark.suite.GENERAL_VERSION`), on the file's scenario and gains; no
+    ``--scenario`` (or ``paper``) the paper's. This is the single place that routes the benchmark
+    to the general stack or to the planar one (issue 20).
+    """
+    from uvms.benchmark import GENERAL_VERSION, VERSION
+    from uvms.benchmark.suite import SUITES, is_general
+    from uvms.cli.spatial import built_in, is_spatial, spatial_config
+
+    if suite is not None and suite not in SUITES:
+        raise UserError(f"--suite = {suite!r}: unknown benchmark suite; known: {', '.join(SUITES)}")
+    if not is_spatial(scenario_file):
+        if scenario_file is not None and built_in(scenario_file) != "paper":
+            raise UserError(
+                f"--scenario {scenario_file}: a planar scenario file; the planar benchmark runs its fixed "
+                "suite of the paper's conditions (no --scenario), a general one --scenario spatial or a "
+                "general scenario file (a model key in [scenario])"
+            )
+        if scenario_file is not None and suite is not None and is_general(suite):
+            raise UserError(f"--suite {suite}: a general suite; --scenario paper runs suite {VERSION}")
+        return (VERSION if suite is None else suite), None
+    if suite is not None and not is_general(suite):
+        raise UserError(
+            f"--suite {suite}: the paper's planar suite; --scenario {scenario_file} runs a general one "
+            f"({', '.join(v for v in SUITES if is_general(v))})"
+        )
+    version = GENERAL_VERSION if suite is None else suite
+    if built_in(scenario_file) == "spatial":
+        return version, None
+    config = spatial_config(scenario_file, {}, quiet=True)
+    base = {
+        "scenario": config.scenario.to_dict(),
+        "gains": {key: dict(g) for key, g in config.gains.items()},
+        "observer_gamma": list(config.observer_gamma),
+        "observer_gain": config.observer_gain,
+    }
+    return version, base
+
+
 def build_spec(
     quick: bool,
     labels: str | None,
@@ -46,15 +89,19 @@ def build_spec(
     suite: str | None,
     tuned: Path | None,
     quiet: bool = False,
+    scenario_file: Path | None = None,
 ) -> BenchmarkSpec:
     """The benchmark's specification from the options, every one checked; a ``UserError`` if not."""
-    from uvms.benchmark import FULL, QUICK, VERSION, BenchmarkSpec, read_tuned, registered_labels
+    from uvms.benchmark import BenchmarkSpec, read_tuned, registered_labels
+    from uvms.benchmark.suite import protocol as protocol_of
 
-    protocol = QUICK if quick else FULL
-    if quick and seeds is not None and seeds != QUICK.seeds:
+    version, base = _suite_and_base(suite, scenario_file)
+    protocol = protocol_of(version, quick)
+    quick_protocol = protocol_of(version, True)
+    if quick and seeds is not None and seeds != quick_protocol.seeds:
         raise UserError(
-            f"--seeds = {seeds}: conflicts with --quick, which runs {QUICK.seeds} seeds of "
-            f"{QUICK.duration:g} s; "
+            f"--seeds = {seeds}: conflicts with --quick, which runs {quick_protocol.seeds} seeds of "
+            f"{quick_protocol.duration:g} s; "
             "give one or the other"
         )
     try:
@@ -63,16 +110,18 @@ def build_spec(
         raise UserError(f"--labels: {exc.message}") from None
     check_budget_setting()
     try:
-        found = {} if tuned is None else read_tuned(tuned)
+        probe = BenchmarkSpec(suite_version=version, labels=wanted, quick=quick, base=base)
+        found = {} if tuned is None else read_tuned(tuned, probe.machine(), _form(probe))
         _check_tuned(tuned, found, wanted, quiet)
         return BenchmarkSpec(
-            suite_version=VERSION if suite is None else suite,
+            suite_version=version,
             labels=wanted,
             seeds=protocol.seeds if seeds is None else seeds,
             duration=protocol.duration,
             quick=quick,
             tuned=found,
             tuned_from=None if tuned is None else str(tuned),
+            base=base,
         )
     except ValueError as exc:
         text = str(exc)
@@ -82,16 +131,29 @@ def build_spec(
         raise UserError(text) from None
 
 
+def _form(spec: BenchmarkSpec) -> str | None:
+    """A general benchmark's observer form (None for the planar one)."""
+    return spec.observer_gain() if spec.general else None
+
+
 def _check_size(spec: BenchmarkSpec, quiet: bool) -> None:
     """Refuse a benchmark whose tables would not fit the memory budget; say how long a long one takes."""
     from uvms.benchmark.run import size
 
     runs, steps = size(spec)
     announce_work(
-        steps, quiet, runs=runs, spread=cores(), stop="Ctrl-C stops it (a benchmark keeps nothing of a part)"
+        steps,
+        quiet,
+        runs=runs,
+        spread=1 if spec.general else cores(),  # a general run takes one core (uvms.sweeps.spatial)
+        stop="Ctrl-C stops it (a benchmark keeps nothing of a part)",
+        step_cost=SPATIAL_STEP_COST if spec.general else STEP_COST,
     )
     check_run_memory(
-        runs, spec.duration, f"a benchmark of {runs:,} runs", "give fewer --seeds or --labels (or --quick)"
+        runs,
+        spec.duration or 0.0,
+        f"a benchmark of {runs:,} runs",
+        "give fewer --seeds or --labels (or --quick)",
     )
 
 
@@ -115,12 +177,25 @@ def _check_tuned(tuned: Path | None, found: dict[str, Any], wanted: tuple[str, .
         )
 
 
-def _row_table(rows: list[dict[str, Any]], title: str) -> Table:
+PLANAR_COLUMNS = (("RMS [m]", "rms"), ("energy [N² s]", "control_energy"), ("HF", "hf_share"))
+"""The metric columns of the planar suite's table (header, row key)."""
+GENERAL_COLUMNS = (
+    ("RMS [m]", "rms"),
+    ("thrust [N² s]", "thrust_energy"),
+    ("sat.", "saturation_share"),
+    ("tilt [°]", "max_roll_pitch_deg"),
+    ("TV", "chattering"),
+)
+"""The metric columns of a general suite's table (header, row key)."""
+
+
+def _row_table(rows: list[dict[str, Any]], title: str, general: bool = False) -> Table:
+    columns = GENERAL_COLUMNS if general else PLANAR_COLUMNS
     table = new_table(title)
-    for name in ("scenario", "label", "gains", "RMS [m]", "energy [N² s]", "HF", "diverged"):
+    for name in ("scenario", "label", "gains", *(h for h, _ in columns), "diverged"):
         table.add_column(escape(name), justify="left" if name in ("scenario", "label", "gains") else "right")
     for row in rows:
-        shown = ["-" if row[k] is None else f"{row[k]:.3g}" for k in ("rms", "control_energy", "hf_share")]
+        shown = ["-" if row[k] is None else f"{row[k]:.3g}" for _, k in columns]
         table.add_row(
             row["scenario"],
             row["label"],
@@ -175,8 +250,9 @@ def run(
             highlight=False,
         )
     quick = ", --quick" if spec.quick else ""
-    title = f"Benchmark suite {spec.suite_version} on {PLANAR_MODEL}: median over {spec.seeds} seeds{quick}"
-    show_table(_row_table(doc["rows"], title))
+    model = spec.machine()["model"]
+    title = f"Benchmark suite {spec.suite_version} on {model}: median over {spec.seeds} seeds{quick}"
+    show_table(_row_table(doc["rows"], title, spec.general))
     if found is not None:
         if not found:
             stdout.print("compared with the old result: nothing changed", highlight=False)
@@ -201,6 +277,15 @@ def benchmark(
     compare: Annotated[
         Path | None, typer.Option(help="An earlier benchmark.json: say what changed since.")
     ] = None,
+    scenario_file: Annotated[
+        Path | None,
+        typer.Option(
+            "--scenario",
+            help="paper (the default: suite 1, the paper's planar conditions), spatial (the general suite "
+            "spatial-1 on the BlueROV2 Heavy with its arm) or a general scenario file of any machine (the "
+            "general suite's changes on the file's scenario and gains).",
+        ),
+    ] = None,
     force: Force = False,
     as_json: AsJson = False,
     quiet: Quiet = False,
@@ -211,7 +296,10 @@ def benchmark(
     uncertainty under the uniform and the under models, and a reaching start 5 cm off the path.
     Each scenario × label runs 10 seeds of 200 s (--quick: 3 of 20 s) from a fixed base seed, at
     default gains and, with --tuned, at tuned gains; each row gives the median and 5-95 % band of
-    the RMS error, IAE, control energy, peak |tau|, high-frequency share and chattering. Writes
+    the RMS error, IAE, control energy, peak |tau|, high-frequency share and chattering. With
+    --scenario spatial (or a general scenario file, any machine) the general suite spatial-1: the
+    helix at 20 % (uniform) and 50 % (under) model error, 10 seeds of 60 s (--quick: 3 of 10 s),
+    rows of RMS, control and thrust energy, saturation share, max tilt and chattering. Writes
     --out/benchmark.json (a stable schema), index.html (a sortable leaderboard) and runs.parquet.
 
     Examples
@@ -221,12 +309,15 @@ def benchmark(
         uvms benchmark --labels csmc,nftsmc+do --seeds 20 --out bench
 
         uvms benchmark --tuned tuned-gains --out bench-tuned --compare bench/benchmark.json
+
+        uvms benchmark --scenario spatial --quick --out bench-sp
     """
     from uvms.benchmark import load
 
     try:
-        spec = build_spec(quick, labels, seeds, suite, tuned, quiet)
-        say_default_gain_warnings(spec.labels, quiet)  # every label runs at its default gains
+        spec = build_spec(quick, labels, seeds, suite, tuned, quiet, scenario_file)
+        if not spec.general:
+            say_default_gain_warnings(spec.labels, quiet)  # every label runs at its default gains
         _check_size(spec, quiet)
         old = None
         if compare is not None:

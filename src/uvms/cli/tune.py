@@ -15,7 +15,8 @@ from rich.markup import escape
 
 from uvms.cli._common import (
     PAPER_LABELS,
-    PLANAR_MODEL,
+    SPATIAL_STEP_COST,
+    STEP_COST,
     AsJson,
     Force,
     Interrupted,
@@ -66,60 +67,88 @@ def build_spec(
     With ``scenario_file``, the file's scenario and gains are the base; of ``duration`` and
     ``noise`` only those in ``given_options`` (given on the command line) override it.
     """
-    from uvms.cli.spatial import built_in, is_spatial
-    from uvms.config import ConfigError, load_file
-    from uvms.controllers import GainWarning
-    from uvms.scenario import Noise, paper
+    from uvms.cli.spatial import is_spatial
     from uvms.tune import Budget, TuneSpec, parse_range
 
     check_budget_setting()
-    if is_spatial(scenario_file):
-        raise UserError(
-            f"--scenario {scenario_file}: a spatial scenario; uvms tune tunes the planar one (a planar "
-            "scenario file, or --scenario paper)"
-        )
-    if built_in(scenario_file) == "paper":
-        scenario_file = None
+    reference = None if budget_from.lower() == "none" else budget_from
+    settings: dict[str, Any] = {  # the run options given on the command line
+        name: value for name, value in (("duration", duration), ("noise", noise)) if name in given_options
+    }
+    if uncertainty is not None:
+        settings["uncertainty"] = uncertainty
+    if uncertainty_model is not None:
+        settings["uncertainty_model"] = uncertainty_model
     try:
-        changes: dict[str, Any] = {}
-        if scenario_file is not None:
-            try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", GainWarning)
-                    loaded = load_file(scenario_file)
-            except ConfigError as exc:
-                raise UserError(str(exc)) from None
-            scenario, base_gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer
-            if "duration" in given_options:
-                changes["duration"] = duration
-            if "noise" in given_options:
-                changes["noise"] = Noise.preset(noise)
+        if is_spatial(scenario_file):  # the single place that routes to the general stack (issue 20)
+            base = _general_base(scenario_file, settings)
         else:
-            scenario, base_gains, observer = paper(noise=noise), {}, None
-            changes["duration"] = duration
-        if uncertainty is not None:
-            changes["uncertainty"] = uncertainty
-        if uncertainty_model is not None:
-            changes["uncertainty_model"] = uncertainty_model
-        scenario = scenario.replace(**changes)
-        parsed = dict(parse_range(text) for text in ranges)
-        reference = None if budget_from.lower() == "none" else budget_from
-        from uvms.observers import DOGains
-
+            base = _planar_base(
+                scenario_file, {**settings, "duration": duration, "noise": noise, "given": given_options}
+            )
         return TuneSpec(
             labels=tuple(unique_labels(labels)),
             trials=trials,
             train_seeds=train_seeds,
             test_seeds=test_seeds,
             seed=seed,
-            scenario=scenario,
-            gains=base_gains,
-            observer=observer or DOGains(),
-            ranges=parsed,
+            **base,
+            ranges=dict(parse_range(text) for text in ranges),
             budget=Budget(max_control_energy, max_hf_share, reference),
         )
     except ValueError as exc:
         raise UserError(_option_names(str(exc))) from None
+
+
+def _planar_base(scenario_file: Path | None, options: dict[str, Any]) -> dict[str, Any]:
+    """The planar study's scenario and base gains: the file's, or the paper's.
+
+    ``options`` holds ``duration`` and ``noise`` (always applied to the paper's scenario, to a
+    file's only if given: ``given``) and the uncertainty options given.
+    """
+    from uvms.cli.spatial import built_in
+    from uvms.config import ConfigError, load_file
+    from uvms.controllers import GainWarning
+    from uvms.observers import DOGains
+    from uvms.scenario import Noise, paper
+
+    if built_in(scenario_file) == "paper":
+        scenario_file = None
+    changes: dict[str, Any] = {k: options[k] for k in ("uncertainty", "uncertainty_model") if k in options}
+    if scenario_file is not None:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", GainWarning)
+                loaded = load_file(scenario_file)
+        except ConfigError as exc:
+            raise UserError(str(exc)) from None
+        scenario, base_gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer
+        if "duration" in options.get("given", ()):
+            changes["duration"] = options["duration"]
+        if "noise" in options.get("given", ()):
+            changes["noise"] = Noise.preset(options["noise"])
+    else:
+        scenario, base_gains, observer = paper(noise=options["noise"]), {}, None
+        changes["duration"] = options["duration"]
+    return {"scenario": scenario.replace(**changes), "gains": base_gains, "observer": observer or DOGains()}
+
+
+def _general_base(scenario_file: Path | None, settings: dict[str, Any]) -> dict[str, Any]:
+    """A general study's scenario and base gains (``--scenario spatial`` or a general file, any machine).
+
+    The file's scenario, gains and observer (form and Γ) are the base; of the run options only
+    those given (``settings``) override it (its own duration: ``--duration``'s default is the
+    planar study's).
+    """
+    from uvms.cli.spatial import spatial_config
+
+    config = spatial_config(scenario_file, settings, quiet=True)
+    return {
+        "scenario": config.scenario,
+        "gains": {key: dict(g) for key, g in config.gains.items()},
+        "observer": config.observer_gamma,
+        "observer_gain": config.observer_gain,
+    }
 
 
 def _option_names(message: str) -> str:
@@ -209,11 +238,21 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
 def _announce(spec: TuneSpec, quiet: bool) -> None:
     """Say how long a long study takes before it starts: its runs, its steps, the time (all cores)."""
     per_label = spec.trials * spec.train_seeds + 2 * spec.test_seeds  # trials, then tuned and default
-    runs = len(spec.labels) * per_label + (spec.train_seeds if spec.budget.needs_reference() else 0)
+    runs = len(spec.labels) * per_label + (
+        spec.train_seeds if spec.budget.needs_reference(spec.budget_metrics()) else 0
+    )
+    from uvms.scenario import SpatialScenario
+
     scenario = spec.scenario
     steps = runs * scenario.control_samples() * scenario.steps_per_control()
+    general = isinstance(scenario, SpatialScenario)  # a general run takes one core (uvms.sweeps.spatial)
     announce_work(
-        steps, quiet, runs=runs, spread=cores(), stop="Ctrl-C stops it and keeps the finished trials"
+        steps,
+        quiet,
+        runs=runs,
+        spread=1 if general else cores(),
+        stop="Ctrl-C stops it and keeps the finished trials",
+        step_cost=SPATIAL_STEP_COST if general else STEP_COST,
     )
 
 
@@ -222,7 +261,7 @@ def _reference_status(spec: TuneSpec, quiet: bool) -> Any:
 
     Returns what to ``stop()`` when the trials begin (a spinner on a terminal), else None.
     """
-    if quiet or not spec.budget.needs_reference():
+    if quiet or not spec.budget.needs_reference(spec.budget_metrics()):
         return None
     text = (
         f"tune: measuring the budget, {spec.budget.reference} at its default gains on "
@@ -259,10 +298,16 @@ def _budget_text(row: dict[str, Any]) -> str:
 
 def show_tables(result: dict[str, Any]) -> None:
     """The tuned gains and the fair Table 1 (held-out seeds), as ``uvms tune`` prints them."""
+    from uvms.tune.result import tuned_machine
+
+    machine = tuned_machine(result)
+    model = machine["model"]
+    general = machine["kind"] != "planar"
     budget = result["budget"]
     limits = ", ".join(f"{m} <= {v:.6g}" for m, v in budget["limits"].items()) or "none"
     source = f" (from {budget['reference']} at its default gains)" if budget["reference"] else ""
-    gains = new_table(f"Gains tuned on {PLANAR_MODEL} (one value for both axes); budget: {limits}{source}")
+    axes = "one value a gain, its axes kept in ratio" if general else "one value for both axes"
+    gains = new_table(f"Gains tuned on {model} ({axes}); budget: {limits}{source}")
     for name in ("label", "tuned gains", "trial", "feasible\ntrials", "train RMS\n[mm]"):
         fold = name == "tuned gains"  # free text that may wrap
         gains.add_column(
@@ -283,16 +328,25 @@ def show_tables(result: dict[str, Any]) -> None:
         ("RMS\n[mm]", lambda r: _mm(r["test_rms"])),
         ("RMS x\n[mm]", lambda r: _mm(r["test_rms_x"])),
         ("RMS y\n[mm]", lambda r: _mm(r["test_rms_y"])),
+        *((("RMS z\n[mm]", lambda r: _mm(r.get("test_rms_z"))),) if general else ()),
         ("diverged", lambda r: str(r["diverged"])),
     )
-    _fair_table(result, f"Fair Table 1 on {PLANAR_MODEL}: means over {seeds} held-out seeds", columns)
-    columns = (
-        ("energy\n[N² s]", lambda r: _num(r["control_energy"])),
-        ("HF\nshare", lambda r: _num(r["hf_share"])),
-        ("TV\n[N/s]", lambda r: _num(r["chattering"])),
-        ("within budget", _budget_text),
-    )
-    _fair_table(result, f"Effort on {PLANAR_MODEL}: the same runs", columns)
+    _fair_table(result, f"Fair Table 1 on {model}: means over {seeds} held-out seeds", columns)
+    if general:  # a general run: thrust energy instead of the high-frequency share (not measured yet)
+        columns = (
+            ("energy\n[N² s]", lambda r: _num(r["control_energy"])),
+            ("thrust\n[N² s]", lambda r: _num(r.get("thrust_energy"))),
+            ("TV\n[N]", lambda r: _num(r["chattering"])),
+            ("within budget", _budget_text),
+        )
+    else:
+        columns = (
+            ("energy\n[N² s]", lambda r: _num(r["control_energy"])),
+            ("HF\nshare", lambda r: _num(r["hf_share"])),
+            ("TV\n[N/s]", lambda r: _num(r["chattering"])),
+            ("within budget", _budget_text),
+        )
+    _fair_table(result, f"Effort on {model}: the same runs", columns)
 
 
 def _fair_table(

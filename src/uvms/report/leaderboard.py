@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from uvms.benchmark.run import ROW_METRICS
+from uvms.benchmark.run import row_metrics
 from uvms.report.page import EFFORT_HEADERS
 from uvms.report.render import template, write_page
 
@@ -29,7 +29,12 @@ HEADERS = {
     "rms": "RMS ‖e‖ [m]",
     "rms_x": "RMS x [m]",
     "rms_y": "RMS y [m]",
+    "rms_z": "RMS z [m]",
     **EFFORT_HEADERS,
+    "control_energy": "control energy ∫‖τ‖² dt [N² s]",
+    "thrust_energy": "thrust energy ∫ΣT² dt [N² s]",
+    "saturation_share": "saturation share [-]",
+    "max_roll_pitch_deg": "max roll/pitch [deg]",
 }
 """The header of each metric of a row (docs/metrics.md, docs/benchmark.md)."""
 WIDTH = 90
@@ -85,18 +90,19 @@ def _scale(values: list[float]) -> Callable[[float], float]:
 
 
 def _tables(doc: dict[str, Any]) -> list[ScenarioTable]:
+    metrics = row_metrics(doc)
     tables = []
     for entry in doc["suite"]:
         rows = [r for r in doc["rows"] if r["scenario"] == entry["name"]]
         rows.sort(key=lambda r: (r["rms"] is None, r["rms"] if r["rms"] is not None else 0.0))
         scales = {}
-        for name in ROW_METRICS:
+        for name in metrics:
             values = [v for r in rows for v in (r[name], *r[f"{name}_band"]) if v is not None]
             scales[name] = _scale(values) if values else None
         out = []
         for rank, r in enumerate(rows, 1):
             cells = []
-            for name in ROW_METRICS:
+            for name in metrics:
                 mid, (p05, p95) = r[name], r[f"{name}_band"]
                 if mid is None:
                     cells.append(Band("-", "", "no run completed"))
@@ -131,8 +137,15 @@ def _plain(value: Any) -> str:
 def build_leaderboard(doc: dict[str, Any]) -> str:
     """The leaderboard page of a benchmark document (``benchmark.json``, already checked)."""
     protocol = doc["protocol"]
+    metrics = row_metrics(doc)
+    plant = doc.get("plant")
     facts = [
         ("suite version", doc["suite_version"]),
+        *(
+            [("plant", f"{plant['model']} ({plant['kind']}, task_dim {plant['task_dim']})")]
+            if isinstance(plant, dict)
+            else []
+        ),
         ("code version", doc["code_version"]),
         (
             "protocol",
@@ -148,8 +161,8 @@ def build_leaderboard(doc: dict[str, Any]) -> str:
     return template(TEMPLATE).render(
         title=f"uvms benchmark, suite {doc['suite_version']}",
         facts=facts,
-        headers=[HEADERS[name] for name in ROW_METRICS],
-        columns=list(ROW_METRICS),
+        headers=[HEADERS[name] for name in metrics],
+        columns=list(metrics),
         tables=_tables(doc),
         width=WIDTH,
     )

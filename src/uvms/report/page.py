@@ -36,7 +36,8 @@ from uvms.plots.sweep import RMS_COLUMNS, field_axis
 from uvms.report.render import template, write_page
 from uvms.scenario import HF_CUTOFF, Scenario
 from uvms.sweeps.summary import EFFORT, summarise
-from uvms.tune.result import load_tune
+from uvms.tune.result import check_machine, load_tune
+from uvms.tune.spec import PLANAR_MACHINE
 
 if TYPE_CHECKING:
     from uvms.plots.motion import Motion
@@ -371,7 +372,17 @@ def _load(
 ) -> dict[str, Any]:
     comparison = load_comparison(Path(out_dir))
     stored = None if sweep_dir is None else (Path(sweep_dir), load_sweep(Path(sweep_dir)))
-    tuned = None if tune_dir is None else (Path(tune_dir), load_tune(Path(tune_dir)))
+    tuned = None
+    if tune_dir is not None:
+        data = load_tune(Path(tune_dir))
+        # this page is the paper's planar comparison: a study tuned on another machine is refused
+        check_machine(
+            f"--tune {tune_dir}",
+            data,
+            dict(PLANAR_MACHINE),
+            "this page is the paper's planar comparison; tune on it with `uvms tune` without --scenario",
+        )
+        tuned = (Path(tune_dir), data)
     return context(comparison, stored, tuned, spatial)
 
 

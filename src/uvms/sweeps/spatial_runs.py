@@ -6,8 +6,10 @@ of the spatial scenario (:mod:`uvms.sweeps.spatial` says why one run at a time).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -16,12 +18,12 @@ import pandas as pd
 
 from uvms.controllers import GainWarning
 from uvms.errors import SimulationDiverged, SimulationInterrupted
-from uvms.simulation.spatial import resolve_spatial, run_spatial
+from uvms.simulation.spatial import SpatialResult, SpatialRun, resolve_spatial, run_spatial
 from uvms.simulation.spatial_kernel import STATUS
 from uvms.sweeps.spatial import spatial_gains, spatial_gamma, spatial_observer_gain, spatial_row
 from uvms.sweeps.spec import SweepSpec
 
-__all__ = ["run_spatial_chunk", "spatial_trace_every", "spatial_trace_points"]
+__all__ = ["run_spatial_chunk", "run_spatial_runs", "spatial_trace_every", "spatial_trace_points"]
 
 
 def spatial_trace_every(spec: SweepSpec) -> int:
@@ -83,3 +85,26 @@ def run_spatial_chunk(
         norm = np.sqrt((result.error**2).sum(axis=1))
         traces[i, : norm.size] = norm
     return pd.DataFrame(rows), traces, status
+
+
+def run_spatial_runs(runs: Sequence[SpatialRun]) -> list[SpatialResult]:
+    """Resolved general runs one after the other in this thread, as a chunk runs them: their results.
+
+    For studies that pick their own gains per run (``uvms tune``), the general loop's counterpart
+    of :func:`uvms.sweeps.resolved.run_resolved`. Each run logs one row per run (its
+    ``log_period`` set to its length: what is logged changes, nothing that is simulated or
+    measured), so a result is the very metrics ``simulate_spatial`` gives; a diverged run gives
+    its partial result (``completed`` False). Ctrl-C raises ``KeyboardInterrupt``.
+    """
+    out: list[SpatialResult] = []
+    for run in runs:
+        sc = run.scenario
+        sc = sc.replace(log_period=max(1, sc.control_samples()) * sc.control_period)
+        try:
+            result = run_spatial(dataclasses.replace(run, scenario=sc))
+        except SimulationDiverged as exc:
+            result = exc.result
+        except SimulationInterrupted:
+            raise KeyboardInterrupt from None
+        out.append(result)
+    return out

@@ -5,14 +5,15 @@
     result["labels"]["csmc"]["gains"], result["labels"]["csmc"]["test_rms"]
 
 For each label, the same optimizer (Optuna's TPE, seeded) runs the same number of trials
-(:mod:`uvms.tune.study`); each trial runs the label with its gains on the training seeds through the
-batch kernel on every core (:mod:`uvms.sweeps.resolved`) and is scored by its mean RMS tracking
-error, subject to the effort budget (:mod:`uvms.tune.budget`). The best feasible trial's gains are
-then run on held-out test seeds the search never saw (:mod:`uvms.tune.spec`), beside the base
-(rule-based, default) gains on the same seeds: the "fair Table 1". The study is stored in ``out``
-(:mod:`uvms.tune.store`), resumes without repeating a finished trial, and gives the same gains
-for the same seed and number of trials. The search space is :mod:`uvms.tune.space`; the outcome,
-``tune.json``, is :mod:`uvms.tune.result`.
+(:mod:`uvms.tune.study`); each trial runs the label with its gains on the training seeds
+(:func:`uvms.tune.measure.evaluate`: the planar batch kernel on every core, or the general loop on
+a general scenario of any machine, ``scenario=uvms.scenario.spatial()``) and is scored by its mean
+RMS tracking error, subject to the effort budget (:mod:`uvms.tune.budget`). The best feasible
+trial's gains are then run on held-out test seeds the search never saw (:mod:`uvms.tune.spec`),
+beside the base (rule-based, default) gains on the same seeds: the "fair Table 1". The study is
+stored in ``out`` (:mod:`uvms.tune.store`), resumes without repeating a finished trial, and gives
+the same gains for the same seed and number of trials. The search space is
+:mod:`uvms.tune.space`; the outcome, ``tune.json``, is :mod:`uvms.tune.result`.
 """
 
 from __future__ import annotations
@@ -28,12 +29,12 @@ from optuna.storages import InMemoryStorage, JournalStorage
 from optuna.storages.journal import JournalFileBackend
 
 from uvms.observers import DOGains
-from uvms.scenario import Scenario, paper
-from uvms.tune.budget import BUDGET_METRICS, DEFAULT_REFERENCE, Budget
+from uvms.scenario import Scenario, SpatialScenario, paper
+from uvms.tune.budget import BUDGET_METRICS, DEFAULT_REFERENCE, GENERAL_BUDGET_METRICS, Budget
 from uvms.tune.measure import Measures, Trial, evaluate
-from uvms.tune.result import OBJECTIVE, label_result, load_tune
+from uvms.tune.result import GENERAL_OBJECTIVE, OBJECTIVE, check_machine, label_result, load_tune
 from uvms.tune.space import FACTOR, parse_range
-from uvms.tune.spec import TuneSpec
+from uvms.tune.spec import TuneSpec, machine_of
 from uvms.tune.store import TUNE_FILE, TuneError, TuneStore
 from uvms.tune.study import Progress, best_trial, feasible, run_studies
 from uvms.versions import versions
@@ -42,12 +43,15 @@ __all__ = [
     "BUDGET_METRICS",
     "DEFAULT_REFERENCE",
     "FACTOR",
+    "GENERAL_BUDGET_METRICS",
     "TUNE_FILE",
     "Budget",
     "BudgetUnmet",
     "TuneError",
     "TuneSpec",
+    "check_machine",
     "load_tune",
+    "machine_of",
     "parse_range",
     "run_tune",
     "tune",
@@ -70,9 +74,10 @@ def tune(
     test_seeds: int = 3,
     seed: int = 0,
     duration: float = 50.0,
-    scenario: Scenario | None = None,
+    scenario: Scenario | SpatialScenario | None = None,
     gains: Mapping[str, Any] | None = None,
-    observer: DOGains | None = None,
+    observer: DOGains | Sequence[float] | None = None,
+    observer_gain: str | None = None,
     ranges: Mapping[str, tuple[float, float]] | None = None,
     max_control_energy: float | None = None,
     max_hf_share: float | None = None,
@@ -83,9 +88,11 @@ def tune(
 ) -> dict[str, Any]:
     """Tune every label's gains on equal terms; the outcome (the content of ``tune.json``).
 
-    ``scenario`` (default :func:`uvms.scenario.paper` with zero-mean noise) runs for ``duration``
-    seconds; ``gains`` (by controller key) and ``observer`` are the base gains (default: the
-    dataclasses' defaults, the rule-based gains of today). The budget limits are
+    ``scenario`` (default :func:`uvms.scenario.paper` with zero-mean noise; or a general one, e.g.
+    :func:`uvms.scenario.spatial`, any machine) runs for ``duration`` seconds; ``gains`` (by
+    controller key) and ``observer`` are the base gains (default: the dataclasses' defaults, the
+    rule-based gains of today; on a general scenario its defaults, :class:`TuneSpec` says the
+    forms), ``observer_gain`` a general observer's form. The budget limits are
     ``max_control_energy`` and ``max_hf_share``, and for those not given the mean effort of
     ``budget_from`` at its base gains on the training seeds (``None``: no limit).
     See :func:`run_tune`.
@@ -99,7 +106,8 @@ def tune(
         seed=seed,
         scenario=base.replace(duration=duration),
         gains=dict(gains or {}),
-        observer=observer or DOGains(),
+        observer=observer,
+        observer_gain=observer_gain,
         ranges=dict(ranges or {}),
         budget=Budget(max_control_energy, max_hf_share, budget_from),
     )
@@ -158,18 +166,26 @@ def run_tune(
 def _limits(spec: TuneSpec) -> dict[str, float]:
     """The budget's limits: the user's, and the reference label's mean effort at its base gains."""
     budget = spec.budget
+    metrics = spec.budget_metrics()
     reference = None
-    if budget.needs_reference():
+    if budget.needs_reference(metrics):
         assert budget.reference is not None
         ref = budget.reference
         space = spec.spaces.get(ref)
         if space is None:  # a reference that is not tuned: its base gains from the same defaults
-            space = TuneSpec(labels=(ref,), trials=1, gains=spec.gains, observer=spec.observer).spaces[ref]
+            space = TuneSpec(
+                labels=(ref,),
+                trials=1,
+                scenario=spec.scenario,
+                gains=spec.gains,
+                observer=spec.observer,
+                observer_gain=spec.observer_gain,
+            ).spaces[ref]
         (m,) = evaluate(
             spec.scenario, [Trial(ref, space.gains, space.observer_gains)], spec.train_seed_list()
         )
-        reference = m.effort()
-    return budget.limits(reference)
+        reference = m.effort(metrics)
+    return budget.limits(reference, metrics)
 
 
 def _outcome(spec: TuneSpec, studies: dict[str, Any], limits: dict[str, float]) -> dict[str, Any]:
@@ -193,16 +209,21 @@ def _outcome(spec: TuneSpec, studies: dict[str, Any], limits: dict[str, float]) 
         )
         for i, label in enumerate(spec.labels)
     }
-    given = spec.budget.given()
+    given = spec.budget.given(spec.budget_metrics())
+    general = isinstance(spec.scenario, SpatialScenario)
     return {
+        "plant": spec.machine(),
+        **({"observer_gain": spec.observer_gain} if general else {}),
         "labels": labels,
         "budget": {
             "limits": limits,
-            "reference": spec.budget.reference if spec.budget.needs_reference() else None,
+            "reference": spec.budget.reference
+            if spec.budget.needs_reference(spec.budget_metrics())
+            else None,
             "from_reference": [m for m in limits if m not in given],
             "met_by": [label for label in spec.labels if feasible(best[label])],
         },
-        "objective": OBJECTIVE,
+        "objective": GENERAL_OBJECTIVE if general else OBJECTIVE,
         "seed": spec.seed,
         "trials": spec.trials,
         "train_seeds": spec.train_seed_list(),

@@ -2,13 +2,17 @@
 
 ``tune.json``::
 
-    {"labels": {LABEL: {
+    {"plant": {"kind": "planar" | "general", "model": NAME, "task_dim": m},
+     "observer_gain": FORM,                    # a general scenario's only
+     "labels": {LABEL: {
         "gains": {FIELD: value, ...,           # every field of the controller's gains, tuned or not,
                   "observer.FIELD": value},    # keyed as in a scenario file's [gains.KEY], then the
-                                               # observer's ([observer.do]) prefixed, if it has one
+                                               # observer's ([observer.do]) prefixed, if it has one;
+                                               # a general one's per-axis gains: m values each
         "tuned": {PARAM: value},               # the searched values (one per gain, both axes)
         "trial": n, "feasible_trials": n, "train_rms": m,
         "test_rms": m, "test_rms_x": m, "test_rms_y": m,       # held-out seeds, means [m]
+        "test_rms_z": m, "thrust_energy": N² s, "saturation_share": -,   # a general run's only
         "control_energy": N² s, "hf_share": - | null, "chattering": N/s, "diverged": n,
         "within_budget": bool, "budget_miss": {METRIC: fraction over its limit},
         "default": {the same measures of the base (rule-based) gains on the same test seeds},
@@ -19,7 +23,10 @@
      "duration": s, "versions": {...}}
 
 ``within_budget`` and ``budget_miss`` judge the test means against the limits; ``budget.met_by``
-lists the labels whose search found a feasible trial.
+lists the labels whose search found a feasible trial. ``plant`` is the machine the gains were tuned on
+(:func:`uvms.tune.spec.machine_of`); a file without it (written before general scenarios were
+tuned) was tuned on the paper's planar system. :func:`check_machine` refuses gains tuned on
+another machine or task.
 """
 
 from __future__ import annotations
@@ -33,36 +40,68 @@ from optuna.trial import FrozenTrial
 from uvms import fields
 from uvms.atomic import verify_beside
 from uvms.tune.budget import excess
-from uvms.tune.measure import Measures
+from uvms.tune.measure import GENERAL_MEANS, Measures
 from uvms.tune.space import OBSERVER_PREFIX, LabelSpace
+from uvms.tune.spec import PLANAR_MACHINE
 
-__all__ = ["OBJECTIVE", "label_result", "load_tune", "measures_dict", "split_gains"]
+__all__ = [
+    "GENERAL_OBJECTIVE",
+    "OBJECTIVE",
+    "check_machine",
+    "label_result",
+    "load_tune",
+    "machine_text",
+    "measures_dict",
+    "split_gains",
+    "tuned_machine",
+]
 
 OBJECTIVE = (
     "minimise the mean over the training seeds of the run's RMS tracking error "
     "sqrt(rms_x^2 + rms_y^2) [m], with every budget metric's mean at or under its limit and no run diverged"
 )
+GENERAL_OBJECTIVE = (
+    "minimise the mean over the training seeds of the run's RMS tracking error "
+    "sqrt(rms_x^2 + rms_y^2 + rms_z^2) [m] of the task's position, with every budget metric's mean at or "
+    "under its limit and no run diverged"
+)
+"""The objective a study on a general scenario records (a planar one records :data:`OBJECTIVE`)."""
 
 
 def measures_dict(m: Measures, limits: dict[str, float], prefix: str = "test_") -> dict[str, Any]:
     """The measures of a set of gains on the test seeds, judged against the limits."""
-    over = {k: v for k, v in excess(m.effort(), limits).items() if v > 0}
+    over = {k: v for k, v in excess(m.effort(tuple(limits)), limits).items() if v > 0}
+    general = {
+        (f"{prefix}{k}" if k == "rms_z" else k): getattr(m, k)
+        for k in GENERAL_MEANS
+        if getattr(m, k) is not None
+    }
     return {
         f"{prefix}rms": m.rms,
         f"{prefix}rms_x": m.rms_x,
         f"{prefix}rms_y": m.rms_y,
+        **({f"{prefix}rms_z": general.pop(f"{prefix}rms_z")} if f"{prefix}rms_z" in general else {}),
         "control_energy": m.control_energy,
         "hf_share": m.hf_share,
         "chattering": m.chattering,
+        **general,
         "diverged": m.diverged,
         "within_budget": not over,
         "budget_miss": over,
     }
 
 
+def _plain(gains: Any) -> dict[str, Any]:
+    """A gains dataclass's plain form, or a mapping's (a tuple per axis as a list)."""
+    if isinstance(gains, dict):
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in gains.items()}
+    plain: dict[str, Any] = fields.to_dict(gains)
+    return plain
+
+
 def _gains(gains: Any, observer: Any) -> dict[str, Any]:
-    own = fields.to_dict(gains)
-    theirs = {} if observer is None else fields.to_dict(observer)
+    own = _plain(gains)
+    theirs = {} if observer is None else _plain(observer)
     return {"gains": {**own, **{OBSERVER_PREFIX + k: v for k, v in theirs.items()}}}
 
 
@@ -130,3 +169,28 @@ def load_tune(folder: str | Path) -> dict[str, Any]:
     if missing:
         raise ValueError(f"{path}: not a tuning result (no {', '.join(missing)})")
     return dict(data)
+
+
+def tuned_machine(data: dict[str, Any]) -> dict[str, Any]:
+    """The machine a ``tune.json`` was tuned on (a file without one: the paper's planar system)."""
+    machine = data.get("plant")
+    return dict(machine) if isinstance(machine, dict) else dict(PLANAR_MACHINE)
+
+
+def machine_text(machine: dict[str, Any]) -> str:
+    """``bluerov2-heavy-alpha (general, task_dim 3)``."""
+    return f"{machine.get('model')} ({machine.get('kind')}, task_dim {machine.get('task_dim')})"
+
+
+def check_machine(where: str, data: dict[str, Any], machine: dict[str, Any], remedy: str) -> None:
+    """Refuse in one line a tuning result tuned on another machine or task than ``machine``.
+
+    ``where`` names the result (``--tuned DIR``); ``remedy`` says what to do instead.
+    """
+    tuned = tuned_machine(data)
+    keys = ("kind", "model", "task_dim")
+    if any(tuned.get(k) != machine.get(k) for k in keys):
+        raise ValueError(
+            f"{where}: tuned on {machine_text(tuned)}, but this run is on {machine_text(machine)}; "
+            f"gains tuned on one machine or task are not another's ({remedy})"
+        )

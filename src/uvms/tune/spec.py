@@ -1,5 +1,10 @@
 """What a tuning study is: labels, trials, training and test seeds, the scenario, ranges, budget.
 
+**The scenario** is the paper's planar one (a :class:`~uvms.scenario.Scenario`) or a general one
+(a :class:`~uvms.scenario.SpatialScenario`: any machine, free, planar or fixed base, thrusters or
+direct actuation), and the study records which (:meth:`TuneSpec.machine`): gains tuned on one are
+refused by the readers of another (:func:`uvms.tune.result.check_machine`).
+
 **Seeds.** Training seed ``j`` is ``SeedSequence(seed, spawn_key=(0, j))`` and test seed ``j`` is
 ``SeedSequence(seed, spawn_key=(1, j))``, each turned into a 63-bit run seed: the two sets are
 children of different branches of the study's seed, so the test seeds are never the training ones
@@ -16,6 +21,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 import zlib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -24,13 +30,31 @@ from typing import Any
 import numpy as np
 
 from uvms import fields
+from uvms.controllers import GainWarning
 from uvms.observers import DOGains
-from uvms.scenario import Scenario, paper
+from uvms.observers.spatial import GAIN_MODES
+from uvms.scenario import Scenario, SpatialScenario, paper
 from uvms.simulation.closed_loop import parse_label
-from uvms.tune.budget import Budget
-from uvms.tune.space import LabelSpace, spaces
+from uvms.simulation.spatial import default_observer_gain, resolve_spatial
+from uvms.tune.budget import Budget, budget_metrics
+from uvms.tune.space import LabelSpace, general_bases, label_spaces, planar_bases
 
-__all__ = ["TuneSpec", "run_seed"]
+__all__ = ["PLANAR_MACHINE", "TuneSpec", "machine_of", "run_seed"]
+
+PLANAR_MACHINE = {"kind": "planar", "model": "paper-planar", "task_dim": 2}
+"""What the planar scenario's study records as its machine (and what a ``tune.json`` without one was)."""
+
+
+def machine_of(scenario: Scenario | SpatialScenario) -> dict[str, Any]:
+    """The machine a study runs: ``{"kind", "model", "task_dim"}``.
+
+    ``kind`` is ``planar`` (the paper's scenario) or ``general``; ``model`` the preset name or the
+    model file of a general scenario; ``task_dim`` the task's dimension m, which sets the length
+    of every per-axis gain. Tuned gains are valid on the same machine and task only.
+    """
+    if isinstance(scenario, SpatialScenario):
+        return {"kind": "general", "model": scenario.model, "task_dim": scenario.task_dim}
+    return dict(PLANAR_MACHINE)
 
 
 def run_seed(seed: int, branch: int, index: int) -> int:
@@ -48,12 +72,19 @@ class TuneSpec:
     train_seeds: int = 3
     test_seeds: int = 3
     seed: int = 0
-    scenario: Scenario = field(default_factory=lambda: paper(duration=50.0))
-    """The scenario every trial runs (its duration, noise and uncertainty included)."""
+    scenario: Scenario | SpatialScenario = field(default_factory=lambda: paper(duration=50.0))
+    """The scenario every trial runs (its duration, noise and uncertainty included): the paper's
+    planar one, or a general one (any machine)."""
     gains: Mapping[str, Any] = field(default_factory=dict)
-    """The base (default) gains by controller key; a key left out has the dataclass defaults."""
-    observer: DOGains = field(default_factory=DOGains)
-    """The base gains of the disturbance observer."""
+    """The base (default) gains by controller key; a key left out has the defaults (planar: the
+    gains dataclass; general: a mapping of gain names to one number or m, a scenario file's
+    ``[gains.KEY]``, over :func:`~uvms.simulation.spatial.default_gains`)."""
+    observer: Any = None
+    """The base gains of the disturbance observer: a :class:`DOGains` (planar; None: its defaults),
+    or Γ per task axis (general, a scenario file's ``[observer.do] Gamma``; None: the form's default)."""
+    observer_gain: str | None = None
+    """General scenario only: the form of the observer's gain (:data:`uvms.observers.spatial.GAIN_MODES`);
+    None: the task's default (:func:`~uvms.simulation.spatial.default_observer_gain`)."""
     ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     """Ranges given by the user (see :mod:`uvms.tune.space`); the others are the defaults."""
     budget: Budget = field(default_factory=Budget)
@@ -69,16 +100,17 @@ class TuneSpec:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
-        if not isinstance(self.scenario, Scenario):
+        if not isinstance(self.scenario, Scenario | SpatialScenario):
             raise ValueError(
-                f"scenario = a {type(self.scenario).__name__}: must be a Scenario (tuning runs the "
-                "planar scenario)"
+                f"scenario = a {type(self.scenario).__name__}: must be a Scenario (the paper's planar "
+                "system) or a SpatialScenario (any machine)"
             )
         if not isinstance(self.budget, Budget):
             raise ValueError(f"budget = {self.budget!r}: must be a Budget")
+        self.budget.check(self.budget_metrics())
         ranges = {str(k): (float(v[0]), float(v[1])) for k, v in self.ranges.items()}
         object.__setattr__(self, "ranges", ranges)
-        object.__setattr__(self, "_spaces", spaces(labels, self.gains, self.observer, ranges))
+        object.__setattr__(self, "_spaces", self._make_spaces(labels, ranges))
         train, test = set(self.train_seed_list()), set(self.test_seed_list())
         if len(train) != self.train_seeds or len(test) != self.test_seeds or train & test:
             raise ValueError(f"seed = {self.seed}: its training and test seeds collide; choose another seed")
@@ -86,6 +118,56 @@ class TuneSpec:
             value = getattr(self.scenario, name)
             if not (0 < value < math.inf):
                 raise ValueError(f"scenario.{name} = {value!r}: must be a finite number > 0")
+
+    def _make_spaces(
+        self, labels: tuple[str, ...], ranges: dict[str, tuple[float, float]]
+    ) -> dict[str, LabelSpace]:
+        """Each label's search space on this study's scenario (its kind decides the gains' form)."""
+        scenario = self.scenario
+        if isinstance(scenario, Scenario):
+            if self.observer_gain is not None:
+                raise ValueError(
+                    f"observer_gain = {self.observer_gain!r}: only a general scenario's observer has a "
+                    "gain form; the planar observer's Γ is constant"
+                )
+            observer = DOGains() if self.observer is None else self.observer
+            if not isinstance(observer, DOGains):
+                raise ValueError(f"observer = {observer!r}: the planar scenario's observer takes DOGains")
+            return label_spaces(labels, planar_bases(labels, self.gains, observer), ranges)
+        form = self.observer_gain
+        if form is None:
+            form = default_observer_gain(scenario.task_dim)
+        elif form not in GAIN_MODES:
+            raise ValueError(f"observer_gain = {form!r}: must be one of {', '.join(map(repr, GAIN_MODES))}")
+        object.__setattr__(self, "observer_gain", form)
+        if isinstance(self.observer, DOGains):
+            raise ValueError(
+                "observer = a DOGains: a general scenario's observer takes Γ per task axis (a tuple)"
+            )
+        bases = general_bases(labels, scenario.task_dim, self.gains, self.observer, form)
+
+        def check(label: str, gains: Any, observer: Any) -> None:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", GainWarning)
+                resolve_spatial(
+                    scenario,
+                    label,
+                    gains=gains,
+                    observer_gamma=None if observer is None else observer["Gamma"],
+                    observer_gain=None if observer is None else observer["form"],
+                )
+
+        for label, (gains, observer) in bases.items():  # the base gains must be valid themselves
+            check(label, gains, observer)
+        return label_spaces(labels, bases, ranges, check, keep_ratios=True)
+
+    def machine(self) -> dict[str, Any]:
+        """The machine this study tunes on (:func:`machine_of`)."""
+        return machine_of(self.scenario)
+
+    def budget_metrics(self) -> tuple[str, ...]:
+        """The effort metrics this study's runs have (:func:`~uvms.tune.budget.budget_metrics`)."""
+        return budget_metrics(self.scenario)
 
     @property
     def spaces(self) -> dict[str, LabelSpace]:
@@ -116,14 +198,23 @@ class TuneSpec:
             "seed": self.seed,
             "scenario": fields.to_dict(self.scenario, omit_none=True),
             "base_gains": {
-                label: {
-                    "gains": fields.to_dict(s.gains),
-                    "observer_gains": None if s.observer_gains is None else fields.to_dict(s.observer_gains),
-                }
+                label: {"gains": _plain(s.gains), "observer_gains": _plain(s.observer_gains)}
                 for label, s in spaces_.items()
             },
             "ranges": {label: {r.param: [r.low, r.high] for r in s.ranges} for label, s in spaces_.items()},
             "budget": self.budget.to_dict(),
         }
+        if isinstance(self.scenario, SpatialScenario):  # a planar study's identity stays what it was
+            data["plant"] = self.machine()
+            data["observer_gain"] = self.observer_gain
         plain: dict[str, Any] = json.loads(json.dumps(data))
         return plain
+
+
+def _plain(gains: Any) -> Any:
+    """Plain form of a label's gains: a gains dataclass's, or a mapping's (tuples as lists); None."""
+    if gains is None:
+        return None
+    if isinstance(gains, Mapping):
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in gains.items()}
+    return fields.to_dict(gains)

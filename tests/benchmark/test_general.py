@@ -1,0 +1,188 @@
+"""The benchmark on a general scenario: its rows are direct runs' medians, its schema holds, it repeats.
+
+A general suite (``spatial-1``) runs through the general loop (the sweeps' spatial kind). Each row
+is checked against :func:`uvms.simulation.spatial.simulate_spatial` of the same scenario, gains and
+seeds; tuned gains from a study on another machine are refused in one line.
+"""
+
+from __future__ import annotations
+
+import json
+import warnings
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from uvms.atomic import write_json_checked
+from uvms.benchmark import (
+    BASE_SEED,
+    GENERAL_ROW_METRICS,
+    SUITES,
+    BenchmarkSpec,
+    changes,
+    problems,
+    read_tuned,
+    run_benchmark,
+)
+from uvms.cli import app
+from uvms.controllers import GainWarning
+from uvms.report.leaderboard import HEADERS, build_leaderboard
+from uvms.scenario import spatial
+from uvms.simulation.spatial import simulate_spatial
+from uvms.sweeps.spec import SweepSpec
+
+LABELS = ("csmc", "nftsmc+do")
+DURATION = 1.0
+PLANT = {"kind": "general", "model": "bluerov2-heavy-alpha", "task_dim": 3}
+TUNED = {"K": 3.0, "Phi": [0.04, 0.05, 0.06], "lam": 2.0}
+
+runner = CliRunner()
+
+
+@pytest.fixture(autouse=True)
+def _paper_gamma() -> Iterator[None]:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        yield
+
+
+def _tune_file(folder: Path, gains: dict[str, Any], plant: dict[str, Any] | None) -> Path:
+    """A ``tune.json`` of CSMC's gains, tuned on ``plant`` (None: a file of before plants were named)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    entry = {"gains": gains, "test_rms": 1e-3, "control_energy": 1.0, "within_budget": True}
+    write_json_checked(
+        folder / "tune.json", {"labels": {"csmc": entry}, **({"plant": plant} if plant else {})}
+    )
+    return folder
+
+
+@pytest.fixture(scope="module")
+def general(tmp_path_factory: pytest.TempPathFactory) -> tuple[BenchmarkSpec, dict[str, Any]]:
+    """The general suite with two labels, 2 seeds of a second, CSMC tuned too."""
+    tuned = _tune_file(tmp_path_factory.mktemp("tuned"), TUNED, PLANT)
+    spec = BenchmarkSpec(
+        suite_version="spatial-1",
+        labels=LABELS,
+        seeds=2,
+        duration=DURATION,
+        tuned=read_tuned(tuned, PLANT, "diagonal"),
+    )
+    return spec, run_benchmark(spec).document
+
+
+def test_the_document_follows_the_schema_and_names_its_plant(general: tuple[BenchmarkSpec, Any]) -> None:
+    _, doc = general
+    assert problems(doc) == []
+    assert json.loads(json.dumps(doc, allow_nan=False)) == doc  # plain JSON, no NaN
+    assert doc["plant"] == PLANT
+    assert doc["metrics"] == list(GENERAL_ROW_METRICS)
+    assert [s["name"] for s in doc["suite"]] == [e.name for e in SUITES["spatial-1"]]
+    assert len(doc["rows"]) == len(SUITES["spatial-1"]) * (len(LABELS) + 1)  # + CSMC tuned, each scenario
+    broken = json.loads(json.dumps(doc))
+    del broken["rows"][0]["thrust_energy_band"]
+    assert problems(broken) == ["rows[0].thrust_energy_band = 'missing': must be [p05, p95]"]
+
+
+def test_each_row_is_the_median_of_direct_runs(general: tuple[BenchmarkSpec, Any]) -> None:
+    _, doc = general
+    seeds = [SweepSpec(base_seed=BASE_SEED, seeds=2).run_seed(j) for j in range(2)]
+    for entry in SUITES["spatial-1"]:
+        scenario = spatial(**entry.changes, duration=DURATION)
+        for label, tuned in (("nftsmc+do", False), ("csmc", False), ("csmc", True)):
+            (row,) = [
+                r
+                for r in doc["rows"]
+                if (r["scenario"], r["label"], r["tuned"]) == (entry.name, label, tuned)
+            ]
+            runs = [simulate_spatial(scenario, label, seed=s, gains=TUNED if tuned else None) for s in seeds]
+            assert row["completed"] == 2
+            assert row["rms"] == pytest.approx(np.median([r.metrics.rms for r in runs]), rel=1e-12)
+            assert row["rms_z"] == pytest.approx(np.median([r.metrics.rms_axes[2] for r in runs]), rel=1e-12)
+            assert row["thrust_energy"] == pytest.approx(
+                np.median([r.metrics.thrust_energy for r in runs]), rel=1e-12
+            )
+            energy = [r.metrics.tau_rms**2 * r.t_end for r in runs]
+            assert row["control_energy"] == pytest.approx(np.median(energy), rel=1e-12)
+            if tuned:
+                assert row["gains"] == TUNED
+
+
+def test_two_runs_with_the_same_seeds_are_identical(general: tuple[BenchmarkSpec, Any]) -> None:
+    spec, doc = general
+    again = run_benchmark(spec).document
+    assert again["rows"] == doc["rows"]
+    assert [c.what for c in changes(doc, again)] == []
+
+
+def test_the_leaderboard_shows_the_general_columns(general: tuple[BenchmarkSpec, Any]) -> None:
+    _, doc = general
+    html = build_leaderboard(doc)
+    for name in ("thrust_energy", "saturation_share", "max_roll_pitch_deg", "rms_z"):
+        assert HEADERS[name] in html
+    assert HEADERS["hf_share"] not in html  # a general run has no such metric: no column
+    assert "bluerov2-heavy-alpha (general, task_dim 3)" in html
+    for entry in SUITES["spatial-1"]:
+        assert entry.name in html
+
+
+def test_gains_tuned_on_another_machine_are_refused_in_one_line(tmp_path: Path) -> None:
+    planar = _tune_file(tmp_path / "planar", {"K": 3.0}, None)
+    with pytest.raises(ValueError, match=r"tuned on paper-planar \(planar, task_dim 2\), but this run is on "
+                       r"bluerov2-heavy-alpha \(general, task_dim 3\)") as caught:  # fmt: skip
+        read_tuned(planar, PLANT, "diagonal")
+    assert "\n" not in str(caught.value)
+    general = _tune_file(tmp_path / "general", TUNED, PLANT)
+    with pytest.raises(ValueError, match=r"tuned on bluerov2-heavy-alpha .* this run is on paper-planar"):
+        read_tuned(general)
+    rexrov = _tune_file(tmp_path / "rexrov", TUNED, {**PLANT, "model": "rexrov"})
+    with pytest.raises(ValueError, match="tuned on rexrov"):
+        read_tuned(rexrov, PLANT, "diagonal")
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--scenario", "spatial", "--suite", "1"], "error: --suite 1: the paper's planar suite"),
+        (["--suite", "spatial-2"], "error: --suite = 'spatial-2': unknown benchmark suite"),
+        (["--scenario", "spatial", "--quick", "--seeds", "5"], "error: --seeds = 5: conflicts with --quick"),
+    ],
+)
+def test_bad_options_are_one_line(tmp_path: Path, args: list[str], message: str) -> None:
+    out = tmp_path / "bad"
+    result = runner.invoke(app, ["benchmark", *args, "--out", str(out)])
+    assert result.exit_code == 1, result.output
+    assert message in result.output
+    assert "Traceback" not in result.output
+    assert not out.exists()
+
+
+def test_the_cli_refuses_a_tune_result_of_the_other_kind(tmp_path: Path) -> None:
+    planar = _tune_file(tmp_path / "planar", {"K": 3.0}, None)
+    general = _tune_file(tmp_path / "general", TUNED, PLANT)
+    for args, tuned_on in ((["--scenario", "spatial"], planar), ([], general)):
+        result = runner.invoke(
+            app, ["benchmark", *args, "--tuned", str(tuned_on), "--out", str(tmp_path / "o")]
+        )
+        assert result.exit_code == 1, result.output
+        assert f"error: --tuned {tuned_on}: tuned on" in result.output
+        assert len(result.output.strip().splitlines()) == 1, result.output
+
+
+def test_benchmark_quick_on_the_spatial_scenario_writes_its_files(tmp_path: Path) -> None:
+    out = tmp_path / "b"
+    result = runner.invoke(
+        app, ["benchmark", "--scenario", "spatial", "--quick", "--labels", "csmc", "--out", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    for name in ("benchmark.json", "index.html", "runs.parquet"):
+        assert (out / name).is_file(), name
+    doc = json.loads((out / "benchmark.json").read_text())
+    assert problems(doc) == []
+    assert doc["suite_version"] == "spatial-1"
+    assert doc["protocol"]["seeds"] == 3
+    assert doc["protocol"]["duration"] == 10.0
+    assert "Benchmark suite spatial-1 on bluerov2-heavy-alpha" in " ".join(result.output.split())

@@ -1,0 +1,125 @@
+"""Tuning on a general scenario (any machine): the same study, its runs through the general loop.
+
+The outcome is checked against an outside path: the held-out measures in ``tune.json`` must be
+those of :func:`uvms.simulation.spatial.simulate_spatial` run directly with the recorded gains and
+seed, and a resumed study must run only the trials it had not run.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+import uvms
+import uvms.tune.study
+from uvms.scenario import spatial
+from uvms.simulation.spatial import simulate_spatial
+from uvms.tune import Budget, TuneSpec, load_tune
+from uvms.tune.result import split_gains
+
+DURATION = 2.0
+"""Seconds of each run: enough for the helix to load every axis, short enough for a test."""
+
+TINY: dict[str, Any] = {
+    "labels": ["csmc", "nftsmc+do"],
+    "trials": 2,
+    "train_seeds": 1,
+    "test_seeds": 1,
+    "seed": 3,
+    "duration": DURATION,
+}
+PLANT = {"kind": "general", "model": "bluerov2-heavy-alpha", "task_dim": 3}
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any]]:
+    out = tmp_path_factory.mktemp("tune-general") / "a"
+    return out, uvms.tune(**TINY, scenario=spatial(), out=out)
+
+
+def _direct(label: str, gains: dict[str, Any], seed: int) -> Any:
+    own, theirs = split_gains(gains)
+    return simulate_spatial(
+        spatial(duration=DURATION),
+        label,
+        seed=seed,
+        gains=own,
+        observer_gamma=None if theirs is None else theirs["Gamma"],
+        observer_gain=None if theirs is None else theirs["form"],
+    )
+
+
+def test_tune_json_is_what_direct_runs_of_its_gains_give(study: tuple[Path, dict[str, Any]]) -> None:
+    out, _ = study
+    stored = load_tune(out)  # verified against its checksum record
+    assert stored["plant"] == PLANT
+    assert stored["observer_gain"] == "diagonal"
+    (seed,) = stored["test_seeds"]
+    for label, row in stored["labels"].items():
+        for entry in (row, row["default"]):
+            run = _direct(label, entry["gains"], seed)
+            assert entry["test_rms"] == run.metrics.rms  # one seed: the mean is the run's own
+            assert entry["test_rms_z"] == run.metrics.rms_axes[2]
+            assert entry["thrust_energy"] == run.metrics.thrust_energy
+            assert entry["control_energy"] == pytest.approx(run.metrics.tau_rms**2 * run.t_end, rel=1e-12)
+            assert entry["hf_share"] is None or math.isnan(entry["hf_share"])  # no such metric yet
+        # the default row is the general loop's own defaults, not a copy of something else
+        assert (
+            row["default"]["test_rms"]
+            == simulate_spatial(spatial(duration=DURATION), label, seed=seed).metrics.rms
+        )
+    own, theirs = split_gains(stored["labels"]["nftsmc+do"]["gains"])
+    assert len(own["K"]) == 3  # one value per task axis
+    assert theirs is not None
+    assert len(theirs["Gamma"]) == 3
+
+
+def test_the_observer_gain_keeps_its_ratios_between_axes() -> None:
+    spec = TuneSpec(labels=("nftsmc+do",), trials=1, scenario=spatial(duration=1.0))
+    space = spec.spaces["nftsmc+do"]
+    gamma = next(r for r in space.ranges if r.param == "observer.Gamma")
+    assert gamma.base == pytest.approx((1.0 * 15.0 * 25.0) ** (1 / 3))  # the geometric mean of (1, 15, 25)
+    assert (gamma.low, gamma.high) == pytest.approx((gamma.base / 10, gamma.base * 10))
+    gains, observer = space.gains_at({**space.base_params(), "K": 3.0, "observer.Gamma": 2 * gamma.base})
+    assert gains["K"] == (3.0, 3.0, 3.0)  # a base equal on every axis: the value on every axis
+    assert observer["Gamma"] == pytest.approx((2.0, 30.0, 50.0), rel=1e-12)  # its ratios kept
+    assert observer["form"] == "diagonal"
+    base, _ = space.gains_at(space.base_params())
+    assert base["Phi"] == (0.05, 0.05, 0.05)  # uvms.scenario.SPATIAL_GAINS, not the planar defaults
+
+
+def test_a_budget_on_a_metric_general_runs_lack_is_refused() -> None:
+    with pytest.raises(
+        ValueError, match=r"max_hf_share = 0\.1: the runs of this scenario have no metric 'hf_share'"
+    ):
+        TuneSpec(labels=("csmc",), trials=1, scenario=spatial(), budget=Budget(max_hf_share=0.1))
+
+
+def test_a_range_the_general_gains_refuse_is_refused() -> None:
+    with pytest.raises(ValueError, match=r"--range gamma=0\.5:2 \(nftsmc\)"):
+        TuneSpec(labels=("nftsmc",), trials=1, scenario=spatial(), ranges={"gamma": (0.5, 2.0)})
+
+
+def test_resume_runs_only_the_trials_not_run(
+    study: tuple[Path, dict[str, Any]], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    out, first = study
+    copy = tmp_path / "copy"
+    shutil.copytree(out, copy)
+    ran: list[tuple[str, Any]] = []
+    real = uvms.tune.study.evaluate
+
+    def counting(scenario: Any, trials: Any, seeds: Any) -> Any:
+        ran.extend((t.label, t.gains) for t in trials)
+        return real(scenario, trials, seeds)
+
+    monkeypatch.setattr(uvms.tune.study, "evaluate", counting)
+    again = uvms.tune(**{**TINY, "trials": 3}, scenario=spatial(), out=copy, resume=True)
+    assert sorted(label for label, _ in ran) == ["csmc", "nftsmc+do"]  # trial 2 of each, nothing else
+    for label, row in again["labels"].items():
+        assert len(row["trials"]) == 3
+        assert row["trials"][:2] == first["labels"][label]["trials"]  # the finished ones, kept as they were
