@@ -109,10 +109,13 @@ def test_a_near_miss_of_a_built_in_scenario_says_which_was_meant(
     assert f"did you mean {name.lower().replace('spacial', 'spatial')}?" in line  # before: "no such file"
 
 
-def test_tune_names_the_spatial_scenario_it_does_not_tune(tmp_path: Path) -> None:
-    # before: "spatial: no such file (`uvms scenario new spatial` writes a template)"
-    line = _one_error(runner.invoke(app, ["tune", "--scenario", "spatial", "--out", str(tmp_path / "t")]))
-    assert "a spatial scenario; uvms tune tunes the planar one" in line
+def test_tune_on_the_spatial_scenario_refuses_a_budget_its_runs_cannot_measure(tmp_path: Path) -> None:
+    # before: the spatial scenario was refused whole; now it is tuned, and a limit on the
+    # high-frequency share, which a general run does not measure yet, is one line before any trial
+    args = ["tune", "--scenario", "spatial", "--max-hf-share", "0.1", "--out", str(tmp_path / "t")]
+    line = _one_error(runner.invoke(app, args))
+    assert line.startswith("error: --max-hf-share 0.1: the runs of this scenario have no metric 'hf_share'")
+    assert not (tmp_path / "t").exists()
 
 
 def test_a_scenario_of_the_other_kind_is_named_not_printed() -> None:

@@ -383,8 +383,8 @@ def tune(
         float,
         typer.Option(
             help="Simulated time of every run of the study, trials and held-out tests alike [s]: "
-            "shorter than the paper's 200 s so that a study takes minutes. With --scenario FILE, "
-            "the file's unless given."
+            "shorter than the paper's 200 s so that a study takes minutes. With --scenario FILE or "
+            "spatial, the scenario's own unless given."
         ),
     ] = 50.0,
     noise: NoiseOpt = NoisePreset.zero_mean,
@@ -427,7 +427,10 @@ def tune(
     default gains. The chosen gains are then run on held-out test seeds, beside the default gains:
     the fair Table 1. Writes --out/tune.json, pareto.png and the stored study (study.json,
     study.journal): --resume goes on after an interrupt without repeating a finished trial, and
-    the same --seed and --trials give the same gains.
+    the same --seed and --trials give the same gains. With --scenario spatial (or a general
+    scenario file, any machine) the same study runs on the general loop: each per-axis gain is one
+    number (the observer's Gamma keeps its ratios between axes), the budget is the control energy,
+    and tune.json names the machine (uvms benchmark --tuned refuses it on another).
 
     Examples
     --------
@@ -436,6 +439,8 @@ def tune(
         uvms tune --labels csmc,nftsmc+do --trials 30 --out tune-out --resume
 
         uvms tune --labels csmc --range K=0.5:20 --range lam=0.2:5 --max-control-energy 4e5 --out t2
+
+        uvms tune --scenario spatial --labels csmc,nftsmc+do --trials 12 --duration 20 --out tune-sp
     """
     try:
         spec = build_spec(
