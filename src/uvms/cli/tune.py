@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import sys
 import time
-import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -106,9 +105,8 @@ def _planar_base(scenario_file: Path | None, options: dict[str, Any]) -> dict[st
     ``options`` holds ``duration`` and ``noise`` (always applied to the paper's scenario, to a
     file's only if given: ``given``) and the uncertainty options given.
     """
+    from uvms.cli.runs import load_config
     from uvms.cli.spatial import built_in
-    from uvms.config import ConfigError, load_file
-    from uvms.controllers import GainWarning
     from uvms.observers import DOGains
     from uvms.scenario import Noise, paper
 
@@ -116,12 +114,8 @@ def _planar_base(scenario_file: Path | None, options: dict[str, Any]) -> dict[st
         scenario_file = None
     changes: dict[str, Any] = {k: options[k] for k in ("uncertainty", "uncertainty_model") if k in options}
     if scenario_file is not None:
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", GainWarning)
-                loaded = load_file(scenario_file)
-        except ConfigError as exc:
-            raise UserError(str(exc)) from None
+        # the search starts from the file's gains: their warnings are not news to its runs
+        loaded = load_config(scenario_file, quiet=True)
         scenario, base_gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer
         if "duration" in options.get("given", ()):
             changes["duration"] = options["duration"]
