@@ -59,7 +59,8 @@ from uvms.report.render import template, write_page
 from uvms.report.sweep import sweep_machine, sweep_part
 from uvms.report.tune import tune_part
 from uvms.scenario import HF_CUTOFF, Scenario, SpatialScenario
-from uvms.tune.result import load_tune
+from uvms.tune.result import check_machine, load_tune
+from uvms.tune.spec import PLANAR_MACHINE
 from uvms.versions import versions
 
 if TYPE_CHECKING:
@@ -373,6 +374,16 @@ def _left_out(page: Mapping[str, Any]) -> list[str]:
     return [f.note for f in figures if f.note]
 
 
+def _plant(comparison: ComparisonRecord) -> dict[str, Any] | None:
+    """The machine of a comparison's runs as a study records it (``{"kind", "model", "task_dim"}``)."""
+    for run in comparison.runs.values():
+        model = run.scenario.get("model")
+        if model is None:
+            return dict(PLANAR_MACHINE)
+        return {"kind": "general", "model": model, "task_dim": run.scenario.get("task_dim")}
+    return None
+
+
 def _load(
     out_dir: str | os.PathLike[str],
     sweep_dir: str | os.PathLike[str] | None,
@@ -388,7 +399,18 @@ def _load(
     else:
         comparison = load_comparison(out)
     stored = None if sweep_dir is None else (Path(sweep_dir), load_sweep(Path(sweep_dir)))
-    tuned = None if tune_dir is None else (Path(tune_dir), load_tune(Path(tune_dir)))
+    tuned = None
+    if tune_dir is not None:
+        data = load_tune(Path(tune_dir))
+        plant = None if comparison is None else _plant(comparison)
+        if plant is not None:  # a study tuned on another machine or task than the comparison's is refused
+            check_machine(
+                f"--tune {tune_dir}",
+                data,
+                plant,
+                "tune on the comparison's own scenario: `uvms tune --scenario` as it was compared",
+            )
+        tuned = (Path(tune_dir), data)
     return context(comparison, stored, tuned, spatial)
 
 

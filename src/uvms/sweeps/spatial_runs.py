@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -18,11 +19,11 @@ import pandas as pd
 
 from uvms.controllers import GainWarning
 from uvms.simulation.batch import simulate_batch
-from uvms.simulation.spatial import SpatialRun, resolve_spatial
+from uvms.simulation.spatial import SpatialResult, SpatialRun, resolve_spatial
 from uvms.sweeps.spatial import spatial_gains, spatial_gamma, spatial_observer_gain, spatial_row
 from uvms.sweeps.spec import SweepSpec
 
-__all__ = ["run_spatial_chunk", "spatial_trace_every", "spatial_trace_points"]
+__all__ = ["run_spatial_chunk", "run_spatial_runs", "spatial_trace_every", "spatial_trace_points"]
 
 
 def spatial_trace_every(spec: SweepSpec) -> int:
@@ -93,3 +94,17 @@ def run_spatial_chunk(
         columns = spec.run_columns(start + i)
         rows.append({**columns, **spatial_row(result)} if result is not None else columns)
     return pd.DataFrame(rows), traces, batch.status
+
+
+def run_spatial_runs(runs: Sequence[SpatialRun]) -> list[SpatialResult]:
+    """Resolved general runs in one batch on every core (:func:`~uvms.simulation.batch.simulate_batch`).
+
+    For studies that pick their own gains per run (``uvms tune``), the general loop's counterpart
+    of :func:`uvms.sweeps.resolved.run_resolved`. No log is kept (the metrics, status and end state
+    are all in a result), so a result holds the very metrics ``simulate_spatial`` gives; a diverged
+    run gives its partial result (``completed`` False). Ctrl-C raises ``KeyboardInterrupt``.
+    """
+    batch = simulate_batch(runs, keep_logs=False)
+    if any(result is None or result.status == "interrupted" for result in batch.results):
+        raise KeyboardInterrupt
+    return [result for result in batch.results if result is not None]
