@@ -259,3 +259,11 @@ def test_the_union_keys_are_the_planar_metric_names() -> None:
     keys = set(union_keys(2))
     assert keys <= planar  # on the planar task's two axes, every key is a planar metric's
     assert {"iae_x", "settle_time_y", "reach_time_x", "observer_rms_y", "hf_share"} <= keys
+
+
+def test_a_cutoff_at_or_above_the_nyquist_frequency_is_refused_by_name() -> None:
+    with pytest.raises(ValueError, match=r"hf_cutoff.*60.*Nyquist.*50 Hz"):
+        spatial(hf_cutoff=60.0)  # control every 10 ms: Nyquist 50 Hz
+    with pytest.raises(ValueError, match=r"settle_tolerance"):
+        spatial(settle_tolerance=0.0)
+    assert math.isnan(spatial(control_period=0.1, log_period=0.1).high_frequency_cutoff())  # 5 Hz = Nyquist
