@@ -78,7 +78,8 @@ def alone(mixed: list[SpatialRun]) -> list[SpatialResult]:
 
 def _same(a: SpatialResult, b: SpatialResult) -> None:
     assert a.status == b.status
-    assert a.metrics == b.metrics  # the same floats: a frozen dataclass compares them exactly
+    # the same floats, NaN (a metric the run has not: no observer, no reaching) where the other has NaN
+    assert repr(a.metrics) == repr(b.metrics)  # every field's float repr: exact, and nan == nan
     assert a.t_end == b.t_end
     np.testing.assert_array_equal(a.q_end, b.q_end)
     np.testing.assert_array_equal(a.v_end, b.v_end)
@@ -136,7 +137,7 @@ def test_the_trace_is_the_norm_of_each_log_rows_error_and_nan_after_the_end(
         result = batch.results[i]
         assert result is not None
         assert result.log.size == 0  # no log kept: the metrics and end state are all there
-        assert result.metrics == a.metrics
+        assert repr(result.metrics) == repr(a.metrics)  # exact, and nan == nan
     assert np.isnan(batch.traces[3, -1])  # the diverged run's trace ends early: NaN after it
 
 
@@ -162,7 +163,7 @@ def test_a_raised_flag_stops_the_running_run_at_once_and_keeps_the_finished() ->
     first, second = batch.results
     assert first is not None
     assert second is not None
-    assert first.metrics == _alone(short).metrics  # the finished run is whole
+    assert repr(first.metrics) == repr(_alone(short).metrics)  # the finished run is whole
     assert second.status == "interrupted"
     assert 0.0 < second.t_end < 600.0
 
