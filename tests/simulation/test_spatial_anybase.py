@@ -130,6 +130,7 @@ def test_a_path_out_of_the_fixed_arm_s_reach_is_refused() -> None:
 # --- every base ---------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("label", ["csmc", "nftsmc+do"])
 def test_a_fixed_base_never_moves_and_the_arm_tracks(label: str) -> None:
     r = simulate_spatial(spatial(**ARM, **QUIET, duration=10.0), label, seed=0)
