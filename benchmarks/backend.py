@@ -132,6 +132,7 @@ def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], t
     c["obs_coupling"] = obs["coupling"]
     c["posture"][:5] = q0
     c["effort"][:] = np.inf
+    c["base_limit"][:] = np.inf  # direct actuation, neither limits nor lag (base_decay = 0)
     n_rows = n_ctrl // int(steps["log_every"]) + 1
     tables = (true.info, true.bodies, true.frames, work_array(true))
     tables += (model.info, model.bodies, model.frames, work_array(model))
