@@ -245,3 +245,61 @@ def test_a_benchmark_interrupted_keeps_nothing_and_says_so(tmp_path: Path, name:
     )
     outcome = RECOVERED if again.code == 0 else (TRACEBACK if "Traceback" in again.stderr else LOST)
     record("benchmark", "planar", f"{name} mid-run", outcome, again.stderr[-2000:])
+
+
+FORCED = {
+    (
+        "compare",
+        "planar",
+    ): (  # 0.1 ms steps: long enough to be interrupted mid-run (the paper's 1 ms: ~1 µs each)
+        ["compare", "--duration", "1"],
+        ["compare", "--duration", "1500", "--dt", "0.0001", "--control-period", "0.0001"],
+    ),
+    ("compare", "spatial"): (
+        ["compare", "--scenario", "spatial", "--duration", "1"],
+        ["compare", "--scenario", "spatial", "--duration", "600"],
+    ),
+}
+
+
+@pytest.mark.parametrize(
+    "which",
+    [pytest.param(("compare", "planar")), pytest.param(("compare", "spatial"), marks=pytest.mark.faults)],
+    ids=lambda w: "-".join(w),
+)
+def test_an_interrupted_force_keeps_the_old_results_whole(tmp_path: Path, which: tuple[str, str]) -> None:
+    """Ctrl-C of ``--force`` over finished results: the old ones stay whole, the partial runs beside them.
+
+    Swapping the partial runs in would lose complete results for part of new ones (the outside
+    fault pass: "Interrupted --force commits").
+    """
+    from uvms.io import load_comparison, load_spatial_comparison
+
+    command, machine = which
+    read = load_spatial_comparison if machine == "spatial" else load_comparison
+    first, long = FORCED[which]
+    out = tmp_path / "o"
+    done = uvms(*first, "--out", str(out), "--quiet", timeout=600)
+    assert done.code == 0, done.stderr
+
+    def files() -> str:
+        return digest(*sorted(p for p in out.rglob("*") if p.is_file() and not p.name.startswith(".uvms")))
+
+    before = files()
+    ran = uvms(*long, "--out", str(out), "--force", "--quiet", signal_at=10.0, timeout=300)
+    kept = tmp_path / "o.interrupted"
+    whole = before == files()
+    outcome = REFUSED if ran.code == 130 and whole and one_line(ran.stderr, stderr=True) else LOST
+    record(command, machine, "SIGINT of --force over results", outcome, ran.stderr[-2000:])
+    assert ran.code == 130, ran.stderr
+    assert whole, "the old results changed"
+    assert "old results are kept whole" in ran.stderr, ran.stderr
+    assert str(kept) in ran.stderr
+    read(out)  # the old results read, checksums and all
+    from uvms.io import load_log
+
+    partial = list(kept.glob("**/run.json"))
+    assert partial, f"nothing computed is kept in {kept}"
+    for folder in partial:
+        load_log(folder.parent)  # what was computed, beside them, passes its checksums
+    assert not (kept / ".uvms.lock").exists()

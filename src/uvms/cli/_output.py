@@ -12,7 +12,9 @@ then the old results are removed. A staging folder that a killed writer left (``
 ``.NAME.old-*``) is removed by the next writer, who holds the lock that its writer held.
 
 Whatever fails before the results are put in place leaves the folder as it was: a ``--force``
-staging folder is removed, and what was added to a folder without old results is removed too.
+staging folder is removed, and what was added to a folder without old results is removed too. A
+``--force`` run stopped by Ctrl-C keeps what it computed beside the old results
+(``NAME.interrupted``), never over them: the old results stay whole.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -211,6 +214,9 @@ class Output:
             return
         new, target = self.folder, self.target
         assert new is not None
+        if isinstance(sys.exc_info()[1], KeyboardInterrupt):
+            self._keep_beside(new, target)
+            return
         try:
             if not swap(new, target):  # two renames: the name is briefly free (without its lock)
                 aside = target.parent / f".{target.name}.old-{os.getpid()}"
@@ -230,3 +236,28 @@ class Output:
             ) from None
         self.folder = target
         shutil.rmtree(new, ignore_errors=True)  # the old results (and the old copy of the lock)
+
+    def _keep_beside(self, new: Path, target: Path) -> None:
+        """An interrupted ``--force`` run: its partial results beside ``target``, the old ones kept whole.
+
+        A run stopped by Ctrl-C is part of the new results; swapping it in would lose complete old
+        ones for it. So the staging folder becomes ``NAME.interrupted`` (``NAME.interrupted-2``, ...
+        if taken), without its copy of the lock, and one line says where each is.
+        """
+        kept = target.parent / f"{target.name}.interrupted"
+        n = 1
+        while kept.exists():
+            n += 1
+            kept = target.parent / f"{target.name}.interrupted-{n}"
+        try:
+            new.rename(kept)
+        except OSError as exc:
+            raise UserError(
+                f"--out {target}: interrupted; the old results are kept, and what was computed could not "
+                f"be put beside them ({exc.strerror or exc}): it is in {new}"
+            ) from None
+        (kept / LOCK).unlink(missing_ok=True)
+        self.folder = kept
+        _warn(
+            f"--out {target}: interrupted, so its old results are kept whole; what was computed is in {kept}"
+        )
