@@ -180,8 +180,17 @@ def comparison_group(directory: str | os.PathLike[str], labels: Iterable[str]) -
 
 
 def _check_table_group(path: Path, rows: list[dict[str, Any]], again: str) -> None:
-    """Refuse a comparison's table that is not of the runs beside it (:func:`comparison_group`)."""
-    verify(path, comparison_group(path.parent, (str(r["label"]) for r in rows)), again)
+    """Refuse a comparison's table that is not of the runs beside it (:func:`comparison_group`).
+
+    Each run's own record is checked first, so that a damaged run folder is named as itself, not
+    as a table of other runs.
+    """
+    labels = [str(r["label"]) for r in rows]
+    for label in labels:
+        info = path.parent / run_folder(label) / RUN_INFO
+        if info.is_file():
+            verify(info, None, again)
+    verify(path, comparison_group(path.parent, labels), again)
 
 
 def load_log(directory: str | os.PathLike[str], again: str = RUN_AGAIN) -> pd.DataFrame:

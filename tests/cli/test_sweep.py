@@ -448,14 +448,23 @@ def test_ctrl_c_on_a_spatial_sweep_keeps_the_finished_runs(tmp_path: Path) -> No
         "--grid",
         "current_direction=0:315:8",
         "--seeds",
-        "1",
+        "4",
         "--duration",
-        "20",
-    ]
+        "60",
+    ]  # 32 runs of 60 s: long enough on every core of the batch to be stopped mid-way
     start = (
         "import signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
         "from uvms.cli import app; app()"
     )
+    # The batch kernel compiled into the cache first, so that the Ctrl-C below meets running runs,
+    # not a cold compile that holds the interpreter for a minute
+    warm = subprocess.run(
+        [sys.executable, "-c", start, "sweep", *args[:-1], "0.1", "-q", "--out", str(tmp_path / "warm")],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert warm.returncode == 0, warm.stderr
     child = subprocess.Popen(
         [sys.executable, "-c", start, "sweep", *args, "-q", "--out", str(out)],
         stdout=subprocess.PIPE,

@@ -556,7 +556,9 @@ def _sweep_lead(sweep: tuple[Path, SweepData] | None) -> str:
 
 def _comparison(comparison: ComparisonRecord, spatial: Sequence[Motion]) -> Comparison:
     views, missing = _views(comparison, spatial)
-    table1 = _table1(comparison)
+    # Table 1 is the paper's table, beside its numbers: its loop's alone (a general run's l2/max per
+    # axis are in its tracking table)
+    table1 = _table1(comparison) if loop_of(comparison) == "paper" else None
     return Comparison(
         table1=table1,
         metrics=_metrics(comparison),
