@@ -7,7 +7,8 @@ itself.
 A run directory holds
 
 - ``run.parquet``: the decimated log, one column per :data:`~uvms.simulation.log.LOG_COLUMNS`
-  (SI units, see :data:`UNITS`); ``pandas.read_parquet("run.parquet")`` opens it. The JSON below is
+  (the names and units of the one log schema, :data:`uvms.simulation.log.SCHEMA`;
+  :data:`UNITS`); ``pandas.read_parquet("run.parquet")`` opens it. The JSON below is
   also stored in the file's metadata under the key ``uvms``, so the table describes itself;
 - ``run.json``: label, controller, observer, seed, gains, the scenario, the metrics, whether the
   run completed, the package versions.
@@ -52,7 +53,7 @@ from uvms.controllers.base import gains_to_dict
 from uvms.paper import TABLE1
 from uvms.params import UVMSParams
 from uvms.simulation.closed_loop import Result
-from uvms.simulation.log import LOG_COLUMNS
+from uvms.simulation.log import LOG_COLUMNS, TASK_AXES, general_frame, units, upgrade
 from uvms.sweeps.store import SweepData, SweepStore, is_finished, is_spatial_sweep, load_sweep
 from uvms.versions import versions
 
@@ -63,39 +64,8 @@ RUN_LOG = "run.parquet"
 RUN_INFO = "run.json"
 TABLE1_FILE = "table1.json"
 
-UNITS: dict[str, str] = {
-    "t": "s",
-    "x": "m",
-    "y": "m",
-    "psi": "rad",
-    "theta1": "rad",
-    "theta2": "rad",
-    "dx": "m/s",
-    "dy": "m/s",
-    "dpsi": "rad/s",
-    "dtheta1": "rad/s",
-    "dtheta2": "rad/s",
-    "mu_x": "m",
-    "mu_y": "m",
-    "mu_d_x": "m",
-    "mu_d_y": "m",
-    "e_x": "m",
-    "e_y": "m",
-    "e_meas_x": "m",
-    "e_meas_y": "m",
-    "s_x": "controller's unit (m for the terminal surfaces, m/s for CSMC)",
-    "s_y": "controller's unit (m for the terminal surfaces, m/s for CSMC)",
-    "tau_X": "N",
-    "tau_Y": "N",
-    "tau_N": "N m",
-    "tau_1": "N m",
-    "tau_2": "N m",
-    "tau_dis_hat_x": "N",
-    "tau_dis_hat_y": "N",
-    "tau_dis_x": "N",
-    "tau_dis_y": "N",
-    "V": "Lyapunov function ½ sᵀs + ½ τ̃ᵀτ̃ (eq. 26)",
-}
+UNITS: dict[str, str] = units(LOG_COLUMNS)
+"""The unit of each column of a planar run's log (:data:`uvms.simulation.log.SCHEMA`)."""
 
 
 def run_folder(label: str) -> str:
@@ -196,6 +166,9 @@ def _check_table_group(path: Path, rows: list[dict[str, Any]], again: str) -> No
 def load_log(directory: str | os.PathLike[str], again: str = RUN_AGAIN) -> pd.DataFrame:
     """The log of a saved run as a DataFrame (``pandas.read_parquet`` of ``run.parquet``), verified.
 
+    Its columns are the log schema's (:data:`uvms.simulation.log.SCHEMA`): a file written before
+    it has its old names renamed on read (:func:`uvms.simulation.log.upgrade`).
+
     Raises
     ------
     uvms.atomic.StoredFileError
@@ -206,7 +179,7 @@ def load_log(directory: str | os.PathLike[str], again: str = RUN_AGAIN) -> pd.Da
     record = verify(folder / RUN_INFO, None, again)
     verify(folder / RUN_LOG, str(record["group"]), again)
     try:
-        return pd.read_parquet(folder / RUN_LOG)
+        return upgrade(pd.read_parquet(folder / RUN_LOG))
     except (OSError, ValueError, pa.ArrowException) as exc:
         raise ValueError(f"{folder / RUN_LOG}: cannot be read ({exc}); {again}") from None
 
@@ -479,41 +452,12 @@ __all__ = [
 SPATIAL_FILE = "spatial.json"
 
 
-TASK_AXES = ("x", "y", "z", "ox", "oy", "oz")
-"""Column tags of the task rows: position x, y, z [m], then a pose task's orientation error e_o [rad]."""
-
-
 def spatial_log_frame(result: SpatialResult) -> pd.DataFrame:
-    """The decimated log of a spatial run, one column per logged number, sized to its model.
+    """The decimated log of a general-loop run, one schema column per logged number, sized to its model.
 
-    Columns: ``t`` [s]; ``q_0 …`` (free base ``x, y, z`` [m], ``qw, qx, qy, qz``, joints [rad]);
-    ``v_0 …`` (``u, v, w`` [m/s], ``p, q, r`` [rad/s], joint rates); ``mu_x, mu_y, mu_z`` and
-    ``mu_d_*`` [m, earth frame, NED]; ``e_*`` and ``e_meas_*`` (true and measured task error [m];
-    a pose task's ``e_ox, e_oy, e_oz``, the orientation error e_o [rad], earth frame);
-    ``tau_cmd_*`` and ``tau_ach_*`` (commanded and achieved generalized force [N, N m]);
-    ``thrust_cmd_*`` and ``thrust_*`` [N]; ``roll`` and ``pitch`` [rad].
+    :func:`uvms.simulation.log.general_frame`: the names of :data:`uvms.simulation.log.SCHEMA`.
     """
-    log = result.log
-    m = result.run.scenario.task_dim
-    n_thr = len(result.spec.thrusters)
-    columns: dict[str, Any] = {"t": log["t"]}
-    for name, width, tags in (
-        ("q", result.nq, None),
-        ("v", result.nv, None),
-        ("mu", 3, "xyz"),
-        ("mu_d", 3, "xyz"),
-        ("e", m, TASK_AXES),
-        ("e_meas", m, TASK_AXES),
-        ("tau_cmd", result.nv, None),
-        ("tau_ach", result.nv, None),
-        ("thrust_cmd", n_thr, None),
-        ("thrust", n_thr, None),
-    ):
-        for i in range(width):
-            columns[f"{name}_{tags[i] if tags else i}"] = log[name][:, i]
-    columns["roll"] = log["roll"]
-    columns["pitch"] = log["pitch"]
-    return pd.DataFrame(columns)
+    return general_frame(result)
 
 
 def describe_spatial(result: SpatialResult) -> dict[str, Any]:

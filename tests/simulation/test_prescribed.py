@@ -307,7 +307,7 @@ def test_an_unknown_joint_is_refused_with_the_models_joints(rov: ModelSpec) -> N
 def test_the_frame_names_every_column(rov: ModelSpec) -> None:
     res = replay(rov, trajectory(t_end=0.5), dt=0.01, hold=("p",))
     df = res.to_frame()
-    assert {"t", "roll_deg", "q_x", "q_qw", "v_u", "v_m1_link", "tau_m1_link", "tau_hold_p"} <= set(
+    assert {"t", "roll_deg", "q_x", "q_qw", "nu_u", "nu_m1_link", "tau_m1_link", "tau_hold_p"} <= set(
         df.columns
     )
     assert len(df) == res.t.size

@@ -48,7 +48,7 @@ DPI = 90
 MARGIN = 0.05
 """Blank border around everything the animation draws, as a fraction of the larger extent."""
 RUN_FILES = (RUN_LOG, RUN_INFO)
-POSE_COLUMNS = ("x", "y", "psi", "theta1", "theta2")
+POSE_COLUMNS = ("q_x", "q_y", "q_yaw", "q_theta1", "q_theta2")
 """Log columns of ``q``: vehicle position [m] and heading ψ [rad], joint angles θ1, θ2 [rad]."""
 PATH_COLUMNS = ("mu_x", "mu_y", "mu_d_x", "mu_d_y")
 """Log columns of the end-effector position ``μ`` and its desired value ``μ_d`` [m]."""

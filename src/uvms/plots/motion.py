@@ -25,6 +25,7 @@ from uvms.model.multibody import Multibody
 from uvms.models import ModelSpec
 from uvms.plots.machine import box_dimensions
 from uvms.simulation import prescribed_kernel as PK
+from uvms.simulation.log import columns_of
 
 if TYPE_CHECKING:
     from uvms.simulation.spatial import SpatialResult
@@ -281,12 +282,11 @@ def motion_of_folder(directory: str | os.PathLike[str]) -> Motion:
     info, log = read_spatial_run(directory)
     model = info["scenario"]["model"]
     spec = preset(model) if model in PRESETS else load_file(model)
-    nq = len([c for c in log.columns if c.startswith("q_")])
     xyz = ("x", "y", "z")
     return Motion(
         spec,
         log["t"].to_numpy(),
-        log[[f"q_{i}" for i in range(nq)]].to_numpy(),
+        log[columns_of(log.columns, "q")].to_numpy(),  # by coordinate (q_0 … in files of before)
         path=log[[f"mu_d_{a}" for a in xyz]].to_numpy(),
         ee=log[[f"mu_{a}" for a in xyz]].to_numpy(),
         current=tuple(float(c) for c in info["current"]),

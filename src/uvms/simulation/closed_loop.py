@@ -32,7 +32,7 @@ from uvms.simulation.budget import check_memory
 from uvms.simulation.config import CONFIG
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.kernel import run as run_kernel
-from uvms.simulation.log import LOG, LOG_COLUMNS, as_table, span
+from uvms.simulation.log import LOG, as_table, column_index, span
 from uvms.simulation.outcome import OUTCOME, STATUS_INTERRUPTED, STATUS_OK, metrics_of
 
 Array = npt.NDArray[np.float64]
@@ -192,10 +192,8 @@ class Result:
         return self.spec.label
 
     def column(self, name: str) -> Array:
-        """One log column by name (see :data:`~uvms.simulation.log.LOG_COLUMNS`)."""
-        if name not in LOG_COLUMNS:
-            raise ValueError(f"unknown log column {name!r}; known: {', '.join(LOG_COLUMNS)}")
-        return self.log[:, LOG_COLUMNS.index(name)]
+        """One log column by its schema name (:data:`~uvms.simulation.log.LOG_COLUMNS`) or old name."""
+        return self.log[:, column_index(name)]
 
     @property
     def t(self) -> Array:

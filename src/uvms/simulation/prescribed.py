@@ -166,11 +166,11 @@ class ReplayResult:
     """The largest ``|q̇_j| / velocity_j`` of the trajectory over the rated joints (None: none rated)."""
 
     def to_frame(self) -> Any:
-        """The log as a ``pandas.DataFrame``.
+        """The log as a ``pandas.DataFrame`` of the log schema's columns (:data:`uvms.simulation.log.SCHEMA`).
 
         Columns: ``t`` [s]; ``roll_deg``, ``pitch_deg``, ``yaw_deg``; ``q_<name>`` for every
         configuration coordinate (free base ``x, y, z`` [m], ``qw … qz``; joints by name [rad, m]);
-        ``v_<name>`` for every velocity coordinate (``u, v, w`` [m/s], ``p, q, r`` [rad/s], joint
+        ``nu_<name>`` for every velocity coordinate (``u, v, w`` [m/s], ``p, q, r`` [rad/s], joint
         rates); ``tau_<joint>`` [N m, N] of the prescribed joints; ``tau_hold_<name>`` of the hold.
         """
         import pandas as pd
@@ -185,7 +185,7 @@ class ReplayResult:
         for i, n in enumerate(qn):
             cols[f"q_{n}"] = self.q[:, i]
         for i, n in enumerate(vn):
-            cols[f"v_{n}"] = self.v[:, i]
+            cols[f"nu_{n}"] = self.v[:, i]
         for i, n in enumerate(self.joints):
             cols[f"tau_{n}"] = self.tau_joint[:, i]
         for i, n in enumerate(self.held):
