@@ -30,7 +30,7 @@ def test_simulate_writes_a_self_describing_run(tmp_path: Path) -> None:
     )
     assert result.exit_code == 0, result.output
     frame = pd.read_parquet(out / "run.parquet")
-    assert {"t", "mu_x", "e_x", "tau_X", "V"} <= set(frame.columns)
+    assert {"t", "mu_x", "e_x", "tau_cmd_x", "V"} <= set(frame.columns)
     assert len(frame) == 300
     info = json.loads((out / "run.json").read_text())
     assert info["label"] == "csmc"

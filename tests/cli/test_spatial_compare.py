@@ -51,9 +51,10 @@ def test_spatial_compare_writes_runs_views_and_table(tmp_path: Path) -> None:
         assert info["kind"] == "spatial"
         assert info["metrics"]["rms"] == table["rows"][0 if folder == "csmc" else 1]["rms"]
         assert log["t"].iloc[-1] <= 0.5
-        assert {"q_3", "mu_z", "thrust_7", "tau_ach_9", "roll"} <= set(log.columns)
+        assert {"q_qw", "nu_r", "mu_z", "tau_cmd_u", "tau_u", "roll_deg"} <= set(log.columns)  # docs/logs.md
+        assert len([c for c in log.columns if c.startswith("thrust_") and "cmd" not in c]) == 8
         # the logged attitude quaternion stays unit
-        quat = log[["q_3", "q_4", "q_5", "q_6"]].to_numpy()
+        quat = log[["q_qw", "q_qx", "q_qy", "q_qz"]].to_numpy()
         assert abs((quat**2).sum(axis=1) - 1.0).max() < 1e-9
         page = (out / folder / "view.html").read_text()
         assert "http://" not in page

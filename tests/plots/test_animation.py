@@ -77,7 +77,7 @@ def test_the_last_frame_draws_the_arm_tip_at_the_logged_end_effector(run_dir: Pa
     mu = log.loc[row, ["mu_x", "mu_y"]].to_numpy(float)
     # The compiled kernel logged μ; the drawing computes the arm from q: the two must meet.
     np.testing.assert_allclose(last["links"][-1], mu, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(last["hull"], log.loc[row, ["x", "y"]].to_numpy(float), rtol=0, atol=0)
+    np.testing.assert_allclose(last["hull"], log.loc[row, ["q_x", "q_y"]].to_numpy(float), rtol=0, atol=0)
     np.testing.assert_array_equal(last["joints"], last["links"][:2])
     np.testing.assert_array_equal(last["target"], log.loc[row, ["mu_d_x", "mu_d_y"]].to_numpy(float))
     np.testing.assert_array_equal(last["path"], log.loc[:row, ["mu_x", "mu_y"]].to_numpy(float))

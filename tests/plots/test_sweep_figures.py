@@ -426,3 +426,29 @@ def test_each_label_has_its_own_line_style(figure: object, one_field: SweepData)
         for label in one_field.labels:
             traces = {line.get_linestyle() for line in lines_by_gid(three_d, f"trace:{label}:").values()}
             assert traces == {styles[one_field.labels.index(label)]}
+
+
+# --- the figures read the measures the sweep has ----------------------------------------------
+
+
+def test_a_sweep_with_the_general_measures_gets_their_panels(one_field: SweepData) -> None:
+    """The same rms_band draws a general sweep's RMS ‖e‖ [mm], thrust energy and roll/pitch."""
+    from uvms.plots.sweep import MEASURE_PANELS, TRACKING_PANELS, panels
+
+    assert panels(one_field) is TRACKING_PANELS
+    table = one_field.table.copy()
+    table["rms"] = np.hypot(table["rms_x"], table["rms_y"])
+    table["thrust_energy"] = 1e3 * table["rms_x"]
+    table["max_roll_pitch_deg"] = 2.0 + table["seed_index"]
+    general = SweepData(spec=one_field.spec, table=table, traces=one_field.traces, times=one_field.times)
+    assert panels(general) is MEASURE_PANELS
+    fig = rms_band(general, "uncertainty")
+    assert len(fig.axes) == len(MEASURE_PANELS)
+    rows = summarise(table, ["uncertainty"], [p.column for p in MEASURE_PANELS])
+    for ax, panel in zip(fig.axes, MEASURE_PANELS, strict=True):
+        for label in general.labels:
+            gid = f"median:{panel.column}:{label}"
+            line = lines_by_gid(ax, gid)[gid]
+            want = [panel.factor * r[f"{panel.column}_median"] for r in rows if r["label"] == label]
+            np.testing.assert_allclose(line.get_ydata(), want, rtol=1e-12)
+    assert fig.axes[0].get_ylabel().endswith("[mm]")

@@ -63,10 +63,10 @@ def test_the_general_loop_runs_the_planar_kernels_run_bit_for_bit(label: str) ->
     assert status == 0
     assert len(log) == len(planar.log) == 300
     col = {name: k for k, name in enumerate(LOG_COLUMNS)}
-    same = {"q": "x", "v": "dx", "tau_cmd": "tau_X", "e": "e_x", "e_meas": "e_meas_x", "s": "s_x"}
+    same = {"q": "q_x", "v": "nu_x", "tau_cmd": "tau_cmd_x", "e": "e_x", "e_meas": "e_meas_x", "s": "s_x"}
     same["tau_hat"] = "tau_dis_hat_x"
     for general, first in same.items():
-        n = 5 if first in ("x", "dx", "tau_X") else 2
+        n = 5 if first in ("q_x", "nu_x", "tau_cmd_x") else 2
         k = col[first]
         np.testing.assert_array_equal(log[general][:, :n], planar.log[:, k : k + n], err_msg=general)
     np.testing.assert_array_equal(out["q_end"][:5], planar.q_end)

@@ -22,14 +22,14 @@ from uvms.simulation.outcome import OUTCOME
 
 RUN_PARQUET_COLUMNS = (
     "t",
-    "x", "y", "psi", "theta1", "theta2",
-    "dx", "dy", "dpsi", "dtheta1", "dtheta2",
+    "q_x", "q_y", "q_yaw", "q_theta1", "q_theta2",
+    "nu_x", "nu_y", "nu_yaw", "nu_theta1", "nu_theta2",
     "mu_x", "mu_y", "mu_d_x", "mu_d_y", "e_x", "e_y", "e_meas_x", "e_meas_y", "s_x", "s_y",
-    "tau_X", "tau_Y", "tau_N", "tau_1", "tau_2",
+    "tau_cmd_x", "tau_cmd_y", "tau_cmd_yaw", "tau_cmd_theta1", "tau_cmd_theta2",
     "tau_dis_hat_x", "tau_dis_hat_y", "tau_dis_x", "tau_dis_y",
     "V",
 )  # fmt: skip
-"""The columns of ``run.parquet`` (docs/results.md), a public format."""
+"""The columns of ``run.parquet`` (docs/results.md, docs/logs.md), a public format."""
 
 
 def test_the_parameter_record_has_one_field_per_plant_field_and_pack_fills_them() -> None:

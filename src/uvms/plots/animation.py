@@ -376,7 +376,9 @@ def animate(
     ----------
     run_dir
         A run directory: ``run.parquet`` and ``run.json`` (``uvms simulate --out DIR``, or each
-        folder of ``uvms compare --out DIR``).
+        folder of ``uvms compare --out DIR``). A run of the general loop (``uvms compare
+        --scenario spatial --out DIR``) is drawn by its machine's views
+        (:func:`uvms.plots.views.animate_motion`: from above for a planar base, 3-D otherwise).
     path
         The video to write: ``.gif`` (Pillow) or ``.mp4`` (needs ffmpeg); default
         ``run_dir/animation.gif``. Missing folders are made.
@@ -410,6 +412,13 @@ def animate(
     out = Path(run_dir) / DEFAULT_NAME if path is None else Path(path)
     if out.suffix.lower() not in (".gif", ".mp4"):
         raise ValueError(f"{out}: unknown video format {out.suffix!r}; write a .gif or an .mp4")
+    from uvms.io import is_spatial_run
+
+    if is_spatial_run(run_dir):  # a general-loop run: its machine's views, 2-D or 3-D by its base
+        from uvms.plots.motion import motion_of_folder
+        from uvms.plots.views import animate_motion
+
+        return animate_motion(motion_of_folder(run_dir), out, fps, speed, max_frames, progress=progress)
     run = load_run(run_dir)
     plan = frame_plan(run.t, fps, speed, max_frames)
     writer = _writer(out, plan.fps)

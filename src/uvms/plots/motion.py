@@ -1,11 +1,11 @@
 """A machine's motion, as the spatial views draw it: a model, times and configurations.
 
-:class:`Motion` is the neutral input of the 3-D animation (:mod:`uvms.plots.spatial`) and of the
-interactive 3-D view (:mod:`uvms.report.view3d`): any run that logs ``q`` provides it. It is
-checked when made, so that every view can trust it. :func:`skeleton` turns it into what is drawn
-(earth frame, NED, metres), from the model's own kinematics (:class:`uvms.model.multibody.Multibody`);
-:func:`released` makes a motion to look at with today's core: the vehicle released in a current
-while its arm sweeps its joints.
+:class:`Motion` is the neutral input of the machine views (:mod:`uvms.plots.views`: 2-D or 3-D by
+the base) and of the interactive 3-D view (:mod:`uvms.report.view3d`): any run that logs ``q``
+provides it. It is checked when made, so that every view can trust it. :func:`skeleton` turns it
+into what is drawn (earth frame, NED, metres), from the model's own kinematics
+(:class:`uvms.model.multibody.Multibody`); :func:`released` makes a motion to look at with today's
+core: the vehicle released in a current while its arm sweeps its joints.
 
 Conventions (Fossen's): the earth frame is North-East-Down (``z`` grows with depth), the body
 frame forward-right-down; a free base's ``q`` is ``[x, y, z, qw, qx, qy, qz, joints…]``.

@@ -1,4 +1,10 @@
-"""Sweep figures: the paper's Fig. 5 and the RMS error against any swept field, from a sweep directory.
+"""Sweep figures of either loop: Fig. 5 and the sweep's measures against any swept field.
+
+A sweep of the planar paper loop and one of the general loop (``uvms sweep --scenario spatial``)
+have each their measures; the figures read the measures the sweep has (:func:`panels`): the RMS
+error per axis, or the RMS of ‖e‖, the thrust energy and the largest roll/pitch. The error-norm
+traces (:func:`fig5`) are the same figure for either; a swept current direction is drawn on a
+compass (:func:`direction_polar`: north up, east to the right, one closed line per label).
 
 ``load_sweep("sweep-uncertainty")`` (:func:`uvms.io.load_sweep`) reads a finished sweep into a
 :class:`~uvms.io.SweepData`; ``fig5(data)`` and ``rms_band(data, field)`` draw it; ``write_sweep_figures``
@@ -23,11 +29,13 @@ value of the plotted field (the figure's title says so).
 
 from __future__ import annotations
 
+import functools
 import math
+import operator
 import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -246,31 +254,62 @@ def fig5(data: SweepData, field: str = "uncertainty") -> Figure:
     return fig
 
 
+class Panel(NamedTuple):
+    """One panel of :func:`rms_band`: the sweep table's column, its axis label, a display factor."""
+
+    column: str
+    label: str
+    factor: float = 1.0
+    key: str = ""
+    """The artists' gid key (``median:<key>:<label>``); empty: ``median:<label>``."""
+
+
+TRACKING_PANELS = (Panel("rms_x", RMS_LABELS[0]), Panel("rms_y", RMS_LABELS[1]))
+"""The measures of a sweep of the planar paper loop: the RMS error per task axis [m], one unit."""
+MEASURE_PANELS = (
+    Panel("rms", r"RMS of $\|e\|$ [mm]", 1e3, "rms"),
+    Panel("thrust_energy", r"thrust energy $\int \Sigma T_i^2\,dt$ [N² s]", 1.0, "thrust_energy"),
+    Panel("max_roll_pitch_deg", "largest |roll| or |pitch| [°]", 1.0, "max_roll_pitch_deg"),
+)
+"""The measures of a sweep of the general loop: RMS ‖e‖, thrust energy and the largest roll/pitch."""
+
+
+def panels(data: SweepData) -> tuple[Panel, ...]:
+    """The panels the sweep's measures give.
+
+    :data:`MEASURE_PANELS` if its table has the general loop's (``thrust_energy``), else
+    :data:`TRACKING_PANELS`.
+    """
+    return MEASURE_PANELS if "thrust_energy" in data.table.columns else TRACKING_PANELS
+
+
 def rms_band(data: SweepData, field: str) -> Figure:
-    """Median RMS error of x and y with a 5–95 % band over the completed runs against a swept field.
+    """The sweep's measures against a swept field: per label a median and a 5–95 % band.
 
     Parameters
     ----------
     data
-        A finished sweep (:func:`load_sweep`).
+        A finished sweep (:func:`load_sweep`), of either loop.
     field
         The swept field along the horizontal axis (``uncertainty`` as parameter change [%]).
 
     Returns
     -------
     Figure
-        Two panels sharing their axes: the RMS of the task-space error ``μ̃_x`` and ``μ̃_y`` [m]
-        over a run (the table's ``rms_x``, ``rms_y``), per label the median over the completed
-        runs at each value (line and dots, the label's colour and line style) and their 5–95 %
-        band (shaded): the one summary of :func:`uvms.sweeps.summary.summarise`, as the
-        command line's table, its JSON and the report show it. A diverged run's RMS covers only
-        the part it ran, so it is left out of the median and the band, and marked instead: a
-        cross at the top of the panel at its value, one row of crosses per label, with the count
+        One panel per measure the sweep has (:func:`panels`): a sweep of the planar loop the RMS
+        of the task-space error ``μ̃_x`` and ``μ̃_y`` [m] (the table's ``rms_x``, ``rms_y``; the
+        panels share their axes), one of the general loop the RMS of ‖e‖ [mm], the thrust energy
+        and the largest roll or pitch. Per label the median over the completed runs at each
+        value (line and dots, the label's colour and line style) and their 5–95 % band
+        (shaded): the one summary of :func:`uvms.sweeps.summary.summarise`, as the command
+        line's table, its JSON and the report show it. A diverged run's measures cover only the
+        part it ran, so it is left out of the median and the band, and marked instead: a cross
+        at the top of the panel at its value, one row of crosses per label, with the count
         ``k/n`` beside it (legend entry "diverged runs"), above the data (the axis leaves room);
-        where every run diverged there is no median. Each axis turns logarithmic when its values
-        span more than a factor :data:`LOG_SPAN` (and are positive). With several swept fields,
-        the median and band at a value are over every completed run there (all seeds and the
-        other fields' values; the title says so).
+        where every run diverged there is no median. An axis turns logarithmic when its values
+        span more than a factor :data:`LOG_SPAN` (and are positive; shared panels together).
+        With several swept fields, the median and band at a value are over every completed run
+        there (all seeds and the other fields' values; the title says so).
 
     Raises
     ------
@@ -280,93 +319,147 @@ def rms_band(data: SweepData, field: str) -> Figure:
     Notes
     -----
     The artists of each panel have ``gid`` ``"median:<label>"``, ``"band:<label>"`` and
-    ``"diverged:<label>"`` (the crosses; their x in data units, their y in axes fractions).
+    ``"diverged:<label>"`` (the crosses; their x in data units, their y in axes fractions); on a
+    general sweep's panels ``"median:<column>:<label>"`` and ``"band:<column>:<label>"``.
     """
     check_field(data, field, "rms_band")
     axis_label, scale = field_axis(field, str(data.spec.get("scenario", "paper")))
     labels = data.labels
     palette, styles = colours(labels), line_styles(labels)
-    rows = summarise(data.table, [field], RMS_COLUMNS)
-    fig = Figure(figsize=(11.0, 4.6), layout="constrained")
-    axes = fig.subplots(1, 2, sharex=True, sharey=True)
-    drawn: list[float] = []
-    for ax, column, ylabel in zip(axes, RMS_COLUMNS, RMS_LABELS, strict=True):
+    chosen = panels(data)
+    shared = chosen is TRACKING_PANELS  # one measure per task axis: one scale
+    rows = summarise(data.table, [field], [p.column for p in chosen])
+    fig = Figure(figsize=(3.0 + 3.7 * len(chosen), 4.6), layout="constrained")
+    axes = fig.subplots(1, len(chosen), sharex=True, sharey=shared)
+    drawn: list[list[float]] = []
+    for ax, panel in zip(axes, chosen, strict=True):
+        mine_drawn: list[float] = []
         for k, label in enumerate(labels):
             mine = sorted((r for r in rows if r["label"] == label), key=lambda r: float(r[field]))
             xs = np.array([float(r[field]) for r in mine]) * scale
             median, low, high = (
-                np.array([r[f"{column}_{stat}"] for r in mine], dtype=np.float64)
+                panel.factor * np.array([r[f"{panel.column}_{stat}"] for r in mine], dtype=np.float64)
                 for stat in ("median", "p05", "p95")
             )
-            drawn += [*median[np.isfinite(median)], *low[np.isfinite(low)], *high[np.isfinite(high)]]
-            band_and_median(ax, xs, (low, median, high), label, palette[label], styles[label])
+            mine_drawn += [float(v) for v in (*median, *low, *high) if math.isfinite(v)]
+            band_and_median(ax, xs, (low, median, high), label, palette[label], styles[label], panel.key)
             _mark_diverged(ax, xs, mine, label, palette[label], row=k)
         ax.set_xlabel(axis_label)
-        ax.set_ylabel(ylabel)
+        ax.set_ylabel(panel.label)
         ax.grid(visible=True, which="both", alpha=0.3)
+        drawn.append(mine_drawn)
     values = np.array([float(r[field]) for r in rows]) * scale
     if _spans(values):
         axes[0].set_xscale("log")
-    if _spans(np.array(drawn)):
-        for ax in axes:
-            ax.set_yscale("log")
-    else:
-        for ax in axes:
-            ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3), useMathText=True)
+    groups = (
+        [(list(axes), functools.reduce(operator.iadd, drawn, []))]
+        if shared
+        else [([a], d) for a, d in zip(axes, drawn, strict=True)]
+    )
+    for group, points in groups:
+        for ax in group:
+            if _spans(np.array(points)):
+                ax.set_yscale("log")
+            else:
+                ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3), useMathText=True)
     handles, texts = axes[0].get_legend_handles_labels()
-    diverged = sum(int(r["diverged"]) for r in rows)
-    if diverged:
-        _leave_room_on_top(axes[0], DIVERGED_TOP - DIVERGED_ROW * (len(labels) - 0.5))
+    if any(int(r["diverged"]) for r in rows):
+        for ax in axes[:1] if shared else axes:
+            _leave_room_on_top(ax, DIVERGED_TOP - DIVERGED_ROW * (len(labels) - 0.5))
         handles.append(Line2D([], [], color="black", **DIVERGED_MARKER))
         texts.append("diverged runs (k/n at a value, left out of median and band)")
     fig.legend(handles, texts, loc="outside lower center", ncols=len(texts), frameon=False)
-    fig.suptitle(
-        _title(
-            f"RMS error against {axis_label.rsplit(' [', 1)[0]}: median over the completed runs, band 5–95 %",
-            data,
-            field,
-            pooled=True,
-        ),
-        fontsize="large",
-    )
+    what = "RMS error" if shared else "Tracking, thrust energy and attitude"
+    head = f"{what} against {axis_label.rsplit(' [', 1)[0]}: median over the completed runs, band 5–95 %"
+    fig.suptitle(_title(head, data, field, pooled=True), fontsize="large")
     return fig
 
 
-def write_sweep_figures(directory: str | os.PathLike[str]) -> list[Path]:
-    """Write every figure of a finished sweep into its directory, as PNG and SVG.
+def direction_polar(data: SweepData, field: str = "current_direction") -> Figure:
+    """Median RMS ‖e‖ [mm] against the current's direction, on a compass, one closed line per label.
 
     Parameters
     ----------
-    directory
-        A finished sweep directory (:func:`load_sweep`).
+    data
+        A finished spatial sweep with ``field`` (an azimuth in degrees, from north towards east) swept.
+    field
+        The swept direction field.
 
     Returns
     -------
-    list of Path
-        ``fig5.png``, ``fig5.svg`` (against ``uncertainty`` if it is swept, else against the
-        first swept field), then ``rms_<field>.png``, ``rms_<field>.svg`` for every swept field
-        in the grid's order. Each carries the sweep's run-set fingerprint
-        (:func:`uvms.plots.fingerprint.sweep_run_set`), which the report checks.
-
+    Figure
+        A polar axis with north (the NED x axis) up and east (y) to the right: the radius is the
+        median RMS of ‖e‖ over the completed runs at a direction (pooled over the other swept
+        fields, as :func:`rms_band`), the angle the direction the current flows towards. Each
+        label's line closes when its directions go round the circle. A direction where every run
+        diverged has no point (a gap). Lines carry ``gid`` ``"polar:<label>"``.
 
     Raises
     ------
     ValueError
-        As :func:`load_sweep`, or for a sweep of the spatial scenario (its figures are
-        :func:`uvms.plots.spatial_sweep.write_spatial_figures`').
+        If ``field`` is not swept.
+    """
+    check_field(data, field, "direction_polar")
+    labels = data.labels
+    palette, styles = colours(labels), line_styles(labels)
+    rows = summarise(data.table, [field], ["rms"])
+    fig = Figure(figsize=(6.4, 6.6), layout="constrained")
+    ax: Any = fig.add_subplot(projection="polar")  # a PolarAxes, which matplotlib's stubs do not name
+    ax.set_theta_zero_location("N")
+    ax.set_theta_direction(-1)
+    for label in labels:
+        mine = sorted((r for r in rows if r["label"] == label), key=lambda r: float(r[field]) % 360.0)
+        angles = np.radians([float(r[field]) for r in mine])
+        radius = 1e3 * np.array([r["rms_median"] for r in mine], dtype=np.float64)
+        if angles.size > 2 and np.ptp(np.degrees(angles) % 360.0) >= 180.0:
+            angles, radius = np.append(angles, angles[0]), np.append(radius, radius[0])  # round the circle
+        median_line(ax, angles, radius, label, palette[label], styles[label], f"polar:{label}")
+    ax.set_rlabel_position(112.5)
+    ax.set_ylim(bottom=0.0)
+    ax.set_xticks(np.radians(np.arange(0, 360, 45)), ["N", "NE", "E", "SE", "S", "SW", "W", "NW"])
+    ax.grid(visible=True, alpha=0.4)
+    handles, texts = ax.get_legend_handles_labels()
+    fig.legend(handles, texts, loc="outside lower center", ncols=min(len(texts), 5), frameon=False)
+    head = "Median RMS of ‖e‖ [mm] by the direction the current flows towards"
+    fig.suptitle(_title(head, data, field, pooled=True), fontsize="medium")
+    return fig
+
+
+def write_sweep_figures(directory: str | os.PathLike[str]) -> list[Path]:
+    """Write every figure of a finished sweep into its directory, as PNG and SVG, by its measures.
+
+    Parameters
+    ----------
+    directory
+        A finished sweep directory (:func:`load_sweep`), of either loop.
+
+    Returns
+    -------
+    list of Path
+        A sweep of the planar loop: ``fig5.png``, ``fig5.svg`` (against ``uncertainty`` if it is
+        swept, else against the first swept field), then ``rms_<field>`` for every swept field
+        in the grid's order. One of the general loop (its measures, :func:`panels`):
+        ``error_<first field>`` (:func:`fig5`), ``spatial_<field>`` (:func:`rms_band`) for every
+        swept field, and ``polar_current_direction`` (:func:`direction_polar`) if the direction
+        is swept. Each carries the sweep's run-set fingerprint
+        (:func:`uvms.plots.fingerprint.sweep_run_set`), which the report checks.
+
+    Raises
+    ------
+    ValueError
+        As :func:`load_sweep`.
     """
     path = Path(directory)
     data = load_sweep(path)
-    if data.spec.get("scenario", "paper") == "spatial":
-        raise ValueError(
-            f"{path}: a sweep of the spatial scenario; its figures are "
-            "uvms.plots.spatial_sweep.write_spatial_figures' (uvms plot draws them)"
-        )
     fingerprint = sweep_run_set(data)
-    main = "uncertainty" if "uncertainty" in data.fields else data.fields[0]
-    written = save(fig5(data, main), path / "fig5", run_set=fingerprint)
+    general = panels(data) is MEASURE_PANELS
+    main = "uncertainty" if "uncertainty" in data.fields and not general else data.fields[0]
+    written = save(fig5(data, main), path / (f"error_{main}" if general else "fig5"), run_set=fingerprint)
     for field in data.fields:
-        written += save(rms_band(data, field), path / f"rms_{field}", run_set=fingerprint)
+        name = f"spatial_{field}" if general else f"rms_{field}"
+        written += save(rms_band(data, field), path / name, run_set=fingerprint)
+    if general and "current_direction" in data.fields:
+        written += save(direction_polar(data), path / "polar_current_direction", run_set=fingerprint)
     return written
 
 
@@ -513,15 +606,20 @@ def _title(head: str, data: SweepData, field: str, pooled: bool = False) -> str:
 
 
 __all__ = [
+    "MEASURE_PANELS",
+    "TRACKING_PANELS",
+    "Panel",
     "SweepData",
     "band_and_median",
     "check_field",
+    "direction_polar",
     "drawable",
     "field_axis",
     "fig5",
     "load_sweep",
     "median_line",
     "metric",
+    "panels",
     "per_seed",
     "quantile",
     "ranked",

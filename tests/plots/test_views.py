@@ -1,4 +1,4 @@
-"""The spatial views: what they draw is where the model puts it, and bad input is refused.
+"""The motion views: what they draw is where the model puts it, 2-D or 3-D by the base; bad input refused.
 
 The arm ends where the model puts the end effector, the box turns with the vehicle, depth goes
 down, the frames of a video differ, the demo motion is physical, bad input is refused before any
@@ -23,7 +23,7 @@ from uvms.cli.model import register
 from uvms.model.multibody import Multibody
 from uvms.models import preset
 from uvms.plots.motion import EDGES, Motion, released, skeleton, vehicle_box
-from uvms.plots.spatial import SpatialScene, animate_motion, box_edges, still
+from uvms.plots.views import MotionScene, animate_motion, box_edges, still
 
 PRESET = "bluerov2-heavy-alpha"
 
@@ -47,7 +47,7 @@ def yawed(yaw: float, position: tuple[float, float, float] = (1.0, -2.0, 3.0)) -
 
 def test_the_drawn_arm_ends_at_the_end_effector_frame(motion: Motion) -> None:
     model = Multibody(motion.spec)
-    scene = SpatialScene(motion)
+    scene = MotionScene(motion)
     lengths = []
     for row in (0, len(motion.t) // 2, len(motion.t) - 1):
         scene.update(row)
@@ -71,7 +71,7 @@ def test_the_box_is_where_the_vehicle_is_and_turns_with_it() -> None:
     spec = preset(PRESET)
     sides = (0.6, 0.3, 0.2)
     turn = Motion(spec, [0.0, 1.0], [yawed(0.0), yawed(math.pi / 2)], box=sides)
-    scene = SpatialScene(turn)
+    scene = MotionScene(turn)
     com = np.asarray(spec.bodies[0].com)
     along: dict[int, list[np.ndarray]] = {}
     for row, (R_com) in enumerate((com, np.array([-com[1], com[0], com[2]]))):
@@ -122,7 +122,7 @@ def test_the_default_box_is_the_inertia_box_of_the_vehicle() -> None:
 
 
 def test_depth_goes_down_and_the_view_is_not_mirrored(motion: Motion) -> None:
-    scene = SpatialScene(motion)
+    scene = MotionScene(motion)
     ax3 = scene.ax3
     x, y, z = (float(v) for v in motion.ee[0])
     ax3.get_figure().canvas.draw()
@@ -281,3 +281,34 @@ def test_model_animate_refuses_bad_input_in_one_line(
     assert message in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+# --- 2-D or 3-D by the machine's base -------------------------------------------------------
+
+
+def test_a_planar_base_is_drawn_from_above_alone_and_the_others_in_3d(motion: Motion) -> None:
+    flat = released(preset("paper-planar"), seconds=1.0, dt=0.05)
+    scene = MotionScene(flat)
+    assert scene.ax3 is None
+    assert len(scene.fig.axes) == 1
+    assert scene.fig.axes[0].name == "rectilinear"
+    assert set(scene.state()) == {"top", "time"}
+    # the view from above shows the arm's tip where the model puts the end effector: (y, x)
+    scene.update(len(flat.t) - 1)
+    tip = scene.state()["top"]["arm"][-1]
+    ee = flat.model.frame_position(flat.q[-1], str(flat.end_effector))
+    np.testing.assert_allclose(tip, (ee[1], ee[0]), atol=1e-12)
+    labels = [t.get_text() for t in scene.fig.legends[0].get_texts()]
+    assert labels == ["vehicle", "arm", "end effector"]  # no path on a released motion
+    spatial = MotionScene(motion)
+    assert spatial.ax3 is not None
+    assert spatial.ax3.name == "3d"
+    assert {"top", "side", "box", "arm", "trace"} <= set(spatial.state())
+
+
+def test_the_old_import_path_is_the_same_figure() -> None:
+    from uvms.plots import spatial, views
+
+    assert spatial.SpatialScene is views.MotionScene
+    assert spatial.animate_motion is views.animate_motion
+    assert spatial.still is views.still
