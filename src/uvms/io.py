@@ -148,7 +148,10 @@ def write_run_files(folder: Path, table: pa.Table, info: dict[str, Any]) -> None
     """
     text = json.dumps(json_safe(info), indent=2) + "\n"
     group = hashlib.sha256(text.encode("utf-8")).hexdigest()
-    write_checked(folder / RUN_LOG, lambda tmp: pq.write_table(table, tmp), group)
+    # No dictionary encoding: a log's floats hardly repeat, and trying it made a 1500 s planar log
+    # (150,000 rows) take 2.6 s to write instead of 0.25 s, and a bigger file; that write is on the
+    # path of a Ctrl-C, which must end within 2 s (issue 25).
+    write_checked(folder / RUN_LOG, lambda tmp: pq.write_table(table, tmp, use_dictionary=False), group)
     write_checked(folder / RUN_INFO, lambda tmp: tmp.write_text(text), group)
 
 

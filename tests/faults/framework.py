@@ -28,7 +28,8 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -137,6 +138,56 @@ def swap_in(source: Path, target: Path) -> None:
         other = source.with_name(source.name + suffix)
         if other.exists():
             shutil.copyfile(other, target.with_name(target.name + suffix))
+
+
+def _writable(folder: Path) -> bool:
+    probe = folder / ".faults-probe"
+    try:
+        probe.mkdir()
+    except OSError:
+        return False
+    probe.rmdir()
+    return True
+
+
+def _run(*command: str) -> bool:
+    return subprocess.run(command, capture_output=True, check=False).returncode == 0
+
+
+@contextmanager
+def read_only(folder: Path) -> Iterator[str]:
+    """Make ``folder`` read-only for every process while inside; yields how it was made.
+
+    Not root: ``chmod 555``. Root writes through the permission bits, so then the folder is made
+    immutable (``chattr +i``: nothing can be made in it, ``EPERM``), or else mounted on itself
+    read-only (a bind mount, ``EROFS``). Each way is tried and kept only if a write into the folder
+    then really fails. Where none works the test is skipped, with that reason: the fault cannot be
+    made here (never passed vacuously). Undone on the way out.
+    """
+    import pytest
+
+    ways: list[tuple[str, tuple[tuple[str, ...], ...], tuple[str, ...]]] = [
+        ("chmod 555", (("chmod", "555", str(folder)),), ("chmod", "755", str(folder))),
+        ("chattr +i", (("chattr", "+i", str(folder)),), ("chattr", "-i", str(folder))),
+        (
+            "read-only bind mount",
+            (("mount", "--bind", str(folder), str(folder)), ("mount", "-o", "remount,bind,ro", str(folder))),
+            ("umount", str(folder)),
+        ),
+    ]
+    for how, make, undo in ways:
+        if shutil.which(make[0][0]) is None:
+            continue
+        if all(_run(*step) for step in make) and not _writable(folder):
+            try:
+                yield how
+            finally:
+                _run(*undo)
+            return
+        _run(*undo)
+    pytest.skip(
+        f"a read-only folder cannot be made here (uid {os.geteuid()}: {', '.join(w[0] for w in ways)})"
+    )
 
 
 def digest(*paths: Path) -> str:

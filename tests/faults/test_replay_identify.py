@@ -2,10 +2,11 @@
 
 Their stored files: ``replay --out`` writes ``run.parquet`` and ``run.json`` (each with its
 checksum record, tied to the run, :func:`uvms.io.write_run_files`), ``replay.png/svg`` and
-``view.html``; ``identify --out`` writes ``identify.json`` (with its record), which
-:func:`uvms.identify.read_identification` reads back (``validation/hinsdale_2023.py
---identified``). The inputs are small synthetic logs made here: a CSV of one joint's angle for
-replay, the identification tests' three logs of a small machine for identify.
+``view.html``; ``identify --out`` writes ``inputs.json`` and ``identify.json`` (each with its
+record, tied to the inputs), which :func:`uvms.identify.read_identification` reads back
+(``validation/hinsdale_2023.py --identified``). The inputs are small synthetic logs made here: a
+CSV of one joint's angle for replay, the identification tests' three logs of a small machine for
+identify.
 
 - interrupts: SIGINT, SIGTERM and SIGKILL mid-run; a Ctrl-C is one line, exit 130, within 2 s, and
   keeps what was computed (replay: the run up to then, which reads back whole); any signal leaves
@@ -22,7 +23,7 @@ runs with ``make faults``.
 
 from __future__ import annotations
 
-import os
+import contextlib
 import shutil
 import signal
 from collections.abc import Callable
@@ -43,6 +44,7 @@ from tests.faults.framework import (
     Ran,
     classify,
     one_line,
+    read_only,
     record,
     swap_in,
     uvms,
@@ -51,7 +53,6 @@ from tests.faults.framework import (
 MODEL = "bluerov2-heavy-alpha"
 JOINT = "m1_link"
 SIGNALS = {"SIGINT": signal.SIGINT, "SIGTERM": signal.SIGTERM, "SIGKILL": signal.SIGKILL}
-ROOT = os.geteuid() == 0  # root writes into a read-only folder: that case cannot be made
 
 
 def _joint_log(path: Path, seconds: float, phase: float = 0.0) -> Path:
@@ -249,14 +250,17 @@ def _read_fit(folder: Path) -> Any:
     return read_identification(folder / "identify.json")
 
 
-@pytest.mark.parametrize("how", list(CORRUPTIONS))
-def test_a_damaged_identify_result_is_never_used(fits: tuple[Path, Path], tmp_path: Path, how: str) -> None:
-    """Flipped, truncated, deleted, duplicated: refused in one line.
+@pytest.mark.parametrize("how", [*CORRUPTIONS, "swapped"])
+@pytest.mark.parametrize("name", ["identify.json", "inputs.json"])
+def test_a_damaged_identify_result_is_never_used(
+    fits: tuple[Path, Path], tmp_path: Path, name: str, how: str
+) -> None:
+    """Flipped, truncated, deleted, duplicated, or swapped with another identification's: one line.
 
-    Not "swapped": ``identify.json`` is the whole result, no part of one, and another
-    identification's copied in with its record is that result.
+    The sibling identification was fitted on other logs, so its ``identify.json`` (copied in with
+    its record) names other inputs than the ``inputs.json`` beside it, and the reverse.
     """
-    _damaged(*fits, tmp_path, "identify.json", how, _read_fit, "identify")
+    _damaged(*fits, tmp_path, name, how, _read_fit, "identify", ("identify.json", "inputs.json"))
 
 
 def test_a_stored_identification_reads_back(fits: tuple[Path, Path]) -> None:
@@ -296,9 +300,8 @@ def test_a_damaged_training_log_is_one_line_before_any_work(
 
 
 def _folder_cases(tmp_path: Path) -> dict[str, Path]:
-    ro = tmp_path / "ro"
+    ro = tmp_path / "ro"  # made read-only by the test (framework.read_only)
     ro.mkdir()
-    ro.chmod(0o555)
     a_file = tmp_path / "a-file"
     a_file.write_text("mine\n")
     return {
@@ -319,16 +322,15 @@ def _folder_cases(tmp_path: Path) -> dict[str, Path]:
 def test_an_output_folder_that_cannot_be_written_is_one_line_before_any_work(
     fit_files: Path, tmp_path: Path, command: str, case: str
 ) -> None:
-    """Refused in one line before any work (read-only, a file); a missing parent is made, as mkdir -p."""
-    if case == "read-only folder" and ROOT:
-        pytest.skip("root writes into a read-only folder")
+    """Refused in one line before any work (read-only, a file); a missing parent is made, as mkdir -p.
+
+    The read-only folder is read-only to root too (:func:`~tests.faults.framework.read_only`).
+    """
     out = _folder_cases(tmp_path)[case]
     log = _joint_log(tmp_path / "log.csv", 2.0)
     args = _replay(log) if command == "replay" else _identify(fit_files)
-    try:
+    with read_only(tmp_path / "ro") if case == "read-only folder" else contextlib.nullcontext():
         ran = uvms(*args, "--out", str(out), "--quiet", timeout=300)
-    finally:
-        (tmp_path / "ro").chmod(0o755)
     if case == "missing parent":
         made = out / ("run.json" if command == "replay" else "identify.json")
         outcome = RECOVERED if ran.code == 0 and made.is_file() else classify(ran, 0)

@@ -4,10 +4,13 @@ Each command runs under an address-space limit from too small to start up to eno
 (after a warm-up without the limit, so that the kernels are compiled: LLVM's own "Unable to
 allocate section memory" while compiling aborts from C and cannot be caught, see
 :mod:`uvms._console`). It must end in one ``error:`` line (exit 1) or finish; either way
-nothing half-written: every run folder it left reads back whole (its checksums hold). The
-read-only folder and the missing parent of ``sweep``, ``compare`` and ``simulate`` are in
-``tests/cli`` and ``tests/sweeps``; those of ``replay`` and ``identify`` in
-``test_replay_identify.py``; a full disk in ``tests/sweeps/test_disk_full.py``.
+nothing half-written: every run folder it left reads back whole (its checksums hold).
+
+A read-only ``--out`` (the folder itself, or its parent) of the same commands: one line naming it,
+before any work. Read-only to root too (:func:`~tests.faults.framework.read_only`: ``chattr +i``
+or a read-only bind mount where ``chmod`` does not stop root; skipped, saying so, only where no way
+works). Those of ``replay`` and ``identify`` are in ``test_replay_identify.py``; a full disk in
+``tests/sweeps/test_disk_full.py``.
 
 All with ``make faults``.
 """
@@ -21,7 +24,19 @@ from pathlib import Path
 
 import pytest
 
-from tests.faults.framework import LOST, RECOVERED, REFUSED, TRACEBACK, UVMS, Ran, classify, one_line, record
+from tests.faults.framework import (
+    LOST,
+    RECOVERED,
+    REFUSED,
+    TRACEBACK,
+    UVMS,
+    Ran,
+    classify,
+    one_line,
+    read_only,
+    record,
+    uvms,
+)
 
 pytestmark = pytest.mark.faults
 
@@ -101,3 +116,29 @@ def test_a_memory_limit_is_one_line_and_leaves_nothing_half_written(
     if outcome == REFUSED and not any(w in ran.stderr for w in ("memory", "could not load", "ulimit -v")):
         outcome = TRACEBACK  # one line, but not saying why
     record(command, machine, fault, outcome, f"exit {ran.code}: {ran.stderr[-2000:]}")
+
+
+@pytest.mark.parametrize("where", ["the folder", "its parent"])
+@pytest.mark.parametrize("which", list(COMMANDS), ids=lambda w: "-".join(w))
+def test_a_read_only_out_is_one_line_before_any_work(
+    tmp_path: Path, which: tuple[str, str], where: str
+) -> None:
+    command, machine = which
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    out = folder if where == "the folder" else folder / "o"
+    with read_only(folder) as how:
+        ran = uvms(*COMMANDS[which], "--out", str(out), "--quiet", timeout=300)
+        left = sorted(p.name for p in folder.iterdir())
+    outcome = classify(ran)
+    if outcome == REFUSED and (str(out) not in ran.stderr or "cannot write" not in ran.stderr):
+        outcome = TRACEBACK  # one line, but not naming the folder and why
+    if left:
+        outcome = LOST  # something was written where nothing can be: not read-only after all
+    record(
+        command,
+        machine,
+        f"--out read-only ({where})",
+        outcome,
+        f"{how}; exit {ran.code}: {ran.stderr[-2000:]}",
+    )

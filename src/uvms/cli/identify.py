@@ -28,6 +28,13 @@ def _paths(patterns: list[str], option: str) -> list[Path]:
     return out
 
 
+def _digests(*files: str | Path) -> dict[str, str]:
+    """SHA-256 of each input file (a preset's name is no file): what ``inputs.json`` records of them."""
+    from uvms.atomic import file_digest
+
+    return {str(f): file_digest(Path(f)) for f in files if Path(f).is_file()}
+
+
 def _split(train: list[Path], test: list[Path]) -> None:
     """A held-out log that is also a training log is refused (by the file, and by its name)."""
     resolved = {p.resolve(): p for p in train}
@@ -120,6 +127,7 @@ def run(
                         "model": spec.name, "model_source": model, "space": "spec",
                         "train_files": [str(p) for p in train_files],
                         "test_files": [str(p) for p in test_files],
+                        "input_sha256": _digests(model, *train_files, *test_files),
                     },
                 )  # fmt: skip
         except (ParameterError, ModelError, ValueError) as exc:

@@ -42,12 +42,15 @@ from uvms.identify.residuals import LogErrors, LogRun, ReplaySettings, errors, r
 from uvms.models import ModelError
 from uvms.simulation.prescribed import JointSpeedWarning
 
-__all__ = ["FD_STEP", "Identification", "check_split", "identify", "read_identification"]
+__all__ = ["FD_STEP", "INPUTS", "Identification", "check_split", "identify", "read_identification"]
 
 Array = npt.NDArray[np.float64]
 
 FD_STEP = 1e-4
 """Forward-difference step of the Jacobian, a share of each parameter's bounds."""
+
+INPUTS = "inputs.json"
+"""The record of an identification's inputs, beside its ``identify.json`` (:meth:`Identification.save`)."""
 
 SAME_COST = 0.01
 """Restarts whose cost is within this share of the best count in the spread."""
@@ -209,42 +212,74 @@ class Identification:
             "train_start": [e.to_dict() for e in self.train_start],
             "test": [e.to_dict() for e in self.test],
             "summary": summary(self),
-            "settings": {
-                "dt": self.settings.dt,
-                "settle": self.settings.settle,
-                "hold": list(self.settings.hold),
-                "start": self.settings.start,
-                "pitch_weight": self.settings.pitch_weight,
-                "roll_weight": self.settings.roll_weight,
-                "weighting": self.settings.weighting,
-                "fd_step": FD_STEP,
-            },
+            "settings": self._settings(),
             "restarts": [dict(r) for r in self.restarts],
             "seed": self.seed,
             "wall_time_s": self.wall_time,
             "versions": versions(),
         }
 
+    def _settings(self) -> dict[str, Any]:
+        return {
+            "dt": self.settings.dt,
+            "settle": self.settings.settle,
+            "hold": list(self.settings.hold),
+            "start": self.settings.start,
+            "pitch_weight": self.settings.pitch_weight,
+            "roll_weight": self.settings.roll_weight,
+            "weighting": self.settings.weighting,
+            "fd_step": FD_STEP,
+        }
+
+    def inputs(self) -> dict[str, Any]:
+        """What the fit was given (``inputs.json``): files and their digests, parameters, split, settings."""
+        return {
+            "kind": "uvms.identify.inputs",
+            "format": 1,
+            **dict(self.extra),
+            "parameters": [
+                {"path": p.path, "start": p.start, "lower": p.lower, "upper": p.upper}
+                for p in self.parameters
+            ],
+            "split": {"train": [e.name for e in self.train], "test": [e.name for e in self.test]},
+            "settings": self._settings(),
+            "restarts": len(self.restarts),
+            "seed": self.seed,
+        }
+
     def save(self, path: str | Path) -> Path:
         """Write :meth:`to_dict` as JSON, atomically, with its checksum record; returns the path.
 
-        :func:`read_identification` reads it back, verified.
+        Beside it, written first, :data:`INPUTS` (:meth:`inputs`). Both checksum records name the
+        SHA-256 of ``inputs.json`` as their group, and ``identify.json`` holds it as
+        ``inputs_sha256``: an ``identify.json`` copied in from another identification (with its
+        record) belongs to other inputs, and :func:`read_identification` refuses it.
         """
-        from uvms.atomic import write_json_checked
+        import hashlib
+        import json
+
+        from uvms.atomic import json_safe, write_checked, write_json_checked
 
         path = Path(path)
-        write_json_checked(path, self.to_dict())
+        text = json.dumps(json_safe(self.inputs()), indent=2) + "\n"
+        group = hashlib.sha256(text.encode("utf-8")).hexdigest()
+        write_checked(path.with_name(INPUTS), lambda tmp: tmp.write_text(text, encoding="utf-8"), group)
+        write_json_checked(path, {**self.to_dict(), "inputs_sha256": group}, group)
         return path
 
 
 def read_identification(path: str | Path) -> dict[str, Any]:
     """The stored form of an identification (``identify.json``, :meth:`Identification.save`), verified.
 
+    Its inputs' record (:data:`INPUTS`, beside it) is verified first, then ``identify.json`` as a
+    part of the same identification (the group of its checksum record).
+
     Raises
     ------
     ValueError
-        One line naming the file: it fails its checksum record, has none (written by hand or by an
-        older uvms), is not JSON, or holds no ``fitted`` table.
+        One line naming the file: it or ``inputs.json`` fails its checksum record, has none
+        (written by hand or by an older uvms), or is missing; ``identify.json`` is another
+        identification's (other inputs), is not JSON, or holds no ``fitted`` table.
     """
     import json
 
@@ -252,7 +287,8 @@ def read_identification(path: str | Path) -> dict[str, Any]:
 
     path = Path(path)
     again = "run `uvms identify ... --out DIR` again"
-    verify(path, None, again)
+    group = str(verify(path.with_name(INPUTS), None, again)["group"])
+    verify(path, group, again)
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
