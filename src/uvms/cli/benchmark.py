@@ -35,27 +35,30 @@ from uvms.cli._common import (
     warn,
 )
 from uvms.cli._output import Output
+from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
     from uvms.benchmark import BenchmarkSpec
 
 
-def _suite_and_base(suite: str | None, scenario_file: Path | None) -> tuple[str, dict[str, Any] | None]:
+def _suite_and_base(
+    suite: str | None, scenario_file: Path | None, model: str | None = None
+) -> tuple[str, dict[str, Any] | None]:
     """The suite version and a general suite's base (None: its own) that the options name.
 
-    ``--scenario spatial`` or a general scenario file (any machine) runs the general suite
-    (:data:`~uvms.benchmark.suite.GENERAL_VERSION`), on the file's scenario and gains; no
-    ``--scenario`` (or ``paper``) the paper's. This is the single place that routes the benchmark
-    to the general stack or to the planar one (issue 20).
+    ``--scenario spatial``, a general scenario file or ``--model NAME|FILE`` (any machine) runs the
+    general suite (:data:`~uvms.benchmark.suite.GENERAL_VERSION`), on that scenario and its gains;
+    no ``--scenario`` (or ``paper``) the paper's. Which one is :func:`uvms.cli._source.choose`'s.
     """
     from uvms.benchmark import GENERAL_VERSION, VERSION
     from uvms.benchmark.suite import SUITES, is_general
-    from uvms.cli.spatial import built_in, is_spatial, spatial_config
+    from uvms.cli._source import choose
 
     if suite is not None and suite not in SUITES:
         raise UserError(f"--suite = {suite!r}: unknown benchmark suite; known: {', '.join(SUITES)}")
-    if not is_spatial(scenario_file):
-        if scenario_file is not None and built_in(scenario_file) != "paper":
+    source = choose(scenario_file, model, quiet=True)
+    if source.config is None:
+        if source.planar_file is not None:
             raise UserError(
                 f"--scenario {scenario_file}: a planar scenario file; the planar benchmark runs its fixed "
                 "suite of the paper's conditions (no --scenario), a general one --scenario spatial or a "
@@ -65,14 +68,15 @@ def _suite_and_base(suite: str | None, scenario_file: Path | None) -> tuple[str,
             raise UserError(f"--suite {suite}: a general suite; --scenario paper runs suite {VERSION}")
         return (VERSION if suite is None else suite), None
     if suite is not None and not is_general(suite):
+        given_as = f"--model {model}" if scenario_file is None else f"--scenario {scenario_file}"
         raise UserError(
-            f"--suite {suite}: the paper's planar suite; --scenario {scenario_file} runs a general one "
+            f"--suite {suite}: the paper's planar suite; {given_as} runs a general one "
             f"({', '.join(v for v in SUITES if is_general(v))})"
         )
     version = GENERAL_VERSION if suite is None else suite
-    if built_in(scenario_file) == "spatial":
+    if source.built_in == "spatial":
         return version, None
-    config = spatial_config(scenario_file, {}, quiet=True)
+    config = source.config
     base = {
         "scenario": config.scenario.to_dict(),
         "gains": {key: dict(g) for key, g in config.gains.items()},
@@ -90,12 +94,13 @@ def build_spec(
     tuned: Path | None,
     quiet: bool = False,
     scenario_file: Path | None = None,
+    model: str | None = None,
 ) -> BenchmarkSpec:
     """The benchmark's specification from the options, every one checked; a ``UserError`` if not."""
     from uvms.benchmark import BenchmarkSpec, read_tuned, registered_labels
     from uvms.benchmark.suite import protocol as protocol_of
 
-    version, base = _suite_and_base(suite, scenario_file)
+    version, base = _suite_and_base(suite, scenario_file, model)
     protocol = protocol_of(version, quick)
     quick_protocol = protocol_of(version, True)
     if quick and seeds is not None and seeds != quick_protocol.seeds:
@@ -286,6 +291,7 @@ def benchmark(
             "general suite's changes on the file's scenario and gains).",
         ),
     ] = None,
+    model: ModelOpt = None,
     force: Force = False,
     as_json: AsJson = False,
     quiet: Quiet = False,
@@ -315,7 +321,7 @@ def benchmark(
     from uvms.benchmark import load
 
     try:
-        spec = build_spec(quick, labels, seeds, suite, tuned, quiet, scenario_file)
+        spec = build_spec(quick, labels, seeds, suite, tuned, quiet, scenario_file, model)
         if not spec.general:
             say_default_gain_warnings(spec.labels, quiet)  # every label runs at its default gains
         _check_size(spec, quiet)

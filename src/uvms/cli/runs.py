@@ -59,6 +59,7 @@ from uvms.cli._common import (
 )
 from uvms.cli._output import Output
 from uvms.cli._settings import CHOICES
+from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
     from uvms.comparison import Comparison
@@ -75,6 +76,8 @@ class RunOptions:
     settings: dict[str, Any] = field(default_factory=dict)
     """The scenario settings the user gave (``Scenario`` field names; ``noise`` a preset name)."""
     scenario_file: Path | None = None
+    model: str | None = None
+    """``--model NAME|FILE``: the machine (:func:`uvms.cli._source.choose`)."""
     out: Path | None = None
     force: bool = False
     """Replace results already in ``out`` (written beside them, then swapped in)."""
@@ -109,16 +112,11 @@ def load_config(path: Path, quiet: bool) -> Config:
         raise UserError(str(exc)) from None
 
 
-def scenario_and_config(options: RunOptions) -> tuple[Scenario, Config | None]:
-    """The run's scenario (the file's or the paper's, with the given settings) and the file's config."""
-    from uvms.cli.spatial import built_in
+def scenario_and_config(options: RunOptions, file: Path | None) -> tuple[Scenario, Config | None]:
+    """The planar run's scenario (``file``'s or the paper's, with the settings) and the file's config."""
     from uvms.config.overrides import timing_notes, with_options
     from uvms.scenario import paper
 
-    name = built_in(options.scenario_file)
-    if name == "spatial":  # simulate and compare take it to uvms.cli.spatial before this
-        raise UserError("--scenario spatial: this command runs the planar scenarios")
-    file = None if name == "paper" else options.scenario_file
     config = None if file is None else load_config(file, options.quiet)
     base = paper() if config is None else config.scenario
     try:
@@ -234,15 +232,17 @@ def _check_label(controller: str, observer: str) -> str:
 
 def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
     """Body of ``uvms simulate``."""
-    from uvms.cli.spatial import is_spatial, run_simulate_spatial
+    from uvms.cli._source import choose
+    from uvms.cli.spatial import run_simulate_spatial
     from uvms.io import save_run
     from uvms.simulation.closed_loop import simulate
 
     label = _check_label(controller, observer)
-    if is_spatial(options.scenario_file):
-        run_simulate_spatial(label, options)
+    source = choose(options.scenario_file, options.model, options.quiet)
+    if source.config is not None:
+        run_simulate_spatial(label, options, source.config)
         return
-    scenario, config = scenario_and_config(options)
+    scenario, config = scenario_and_config(options, source.planar_file)
     gains = None if config is None else config.gains[controller]
     observer_gains = None if config is None or observer != "do" else config.observer
     with Output(options.out, options.force, "uvms simulate") as output:
@@ -375,15 +375,17 @@ def _run_comparison(
 
 
 def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> None:
-    """Body of ``uvms compare``; ``--scenario spatial`` or a spatial file goes to :mod:`uvms.cli.spatial`."""
-    from uvms.cli.spatial import is_spatial, run_compare_spatial
+    """Body of ``uvms compare``; a general scenario goes to :mod:`uvms.cli.spatial`."""
+    from uvms.cli._source import choose
+    from uvms.cli.spatial import run_compare_spatial
     from uvms.io import save_comparison
 
-    if is_spatial(options.scenario_file):
-        run_compare_spatial(labels, labels_given, options)
+    source = choose(options.scenario_file, options.model, options.quiet)
+    if source.config is not None:
+        run_compare_spatial(labels, labels_given, options, source.config)
         return
     wanted = _labels(labels)
-    scenario, config = scenario_and_config(options)
+    scenario, config = scenario_and_config(options, source.planar_file)
     with Output(options.out, options.force, "uvms compare") as output:
         _announce(scenario, len(wanted), options.quiet)
         comparison = _run_comparison(scenario, config, wanted, options, output)
@@ -422,10 +424,19 @@ def release(
     current_x: Annotated[float, typer.Option(help="Ocean current along earth x [m/s].")] = 0.1,
     current_y: Annotated[float, typer.Option(help="Ocean current along earth y [m/s].")] = 0.2,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON only.")] = False,
+    model: Annotated[
+        str | None,
+        typer.Option(
+            "--model",
+            help=f"The machine: {PLANAR_MODEL} (the default, the only one the passive release runs).",
+            show_default=False,
+        ),
+    ] = None,
 ) -> None:
     """Release the system at rest in a current, with no control, and report how it drifts.
 
-    The default parameters and start (docs/model.md); the paper's current.
+    The default parameters and start (docs/model.md); the paper's current. The passive release
+    is the planar machine's (paper-planar); another --model is refused.
 
     Examples
     --------
@@ -433,6 +444,17 @@ def release(
 
         uvms release --duration 60 --current-x 0 --current-y 0.5 --json
     """
+    if model is not None and model != PLANAR_MODEL:
+        from uvms.cli._source import resolve_model
+
+        try:
+            resolve_model(model)
+        except UserError as exc:
+            raise fail(str(exc)) from None
+        raise fail(
+            f"--model {model}: release runs the {PLANAR_MODEL} machine only (the passive release of "
+            f"another machine is not written yet); `uvms simulate --model {model}` runs it closed-loop"
+        )
     for name, value in (("--duration", duration), ("--dt", dt)):
         if not (math.isfinite(value) and value > 0):
             raise fail(f"{name} = {value!r}: must be a finite number > 0")
@@ -522,6 +544,7 @@ def simulate(
     as_json: AsJson = False,
     quiet: Quiet = False,
     scenario_file: ScenarioFile = None,
+    model: ModelOpt = None,
 ) -> None:
     """Simulate one controller on the paper's uncertain working condition and print its metrics.
 
@@ -546,7 +569,14 @@ def simulate(
         uvms simulate --scenario spatial --controller ctc --observer none --out one
     """
     options = RunOptions.from_context(
-        ctx, seed=seed, scenario_file=scenario_file, out=out_dir, force=force, as_json=as_json, quiet=quiet
+        ctx,
+        seed=seed,
+        scenario_file=scenario_file,
+        model=model,
+        out=out_dir,
+        force=force,
+        as_json=as_json,
+        quiet=quiet,
     )
     try:
         run_simulate(controller, observer, options)
@@ -573,6 +603,7 @@ def compare(
     as_json: AsJson = False,
     quiet: Quiet = False,
     scenario_file: ScenarioFile = None,
+    model: ModelOpt = None,
 ) -> None:
     """Run the paper's comparison (CSMC, NTSMC, NFTSMC + observer) and print Table 1 beside the paper's.
 
@@ -599,7 +630,14 @@ def compare(
         uvms compare --scenario spatial --seed 1 --out spatial-run
     """
     options = RunOptions.from_context(
-        ctx, seed=seed, scenario_file=scenario_file, out=out_dir, force=force, as_json=as_json, quiet=quiet
+        ctx,
+        seed=seed,
+        scenario_file=scenario_file,
+        model=model,
+        out=out_dir,
+        force=force,
+        as_json=as_json,
+        quiet=quiet,
     )
     try:
         run_compare(labels, options, labels_given=bool(given(ctx, ["labels"])))

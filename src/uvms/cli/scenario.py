@@ -16,6 +16,7 @@ import typer
 from rich.markup import escape
 
 from uvms.cli._common import add_commands, err, fail, stdout, write_new_file
+from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
     from uvms.config import Config, SpatialConfig
@@ -48,11 +49,14 @@ def show(
         str,
         typer.Argument(help="`paper` or `spatial` (the built-in scenarios) or a scenario file (TOML)."),
     ] = BUILTIN,
+    model: ModelOpt = None,
 ) -> None:
     """Print a scenario as TOML: a built-in one, or a file (planar or spatial) after checking it.
 
     The output is itself a scenario file: `uvms scenario show` of it gives the same text. A file
     with mistakes prints every one of them (file, field, value, what is allowed) and exits with 1.
+    With --model NAME|FILE (and no SOURCE, or spatial), the general scenario on that machine:
+    what `uvms simulate --model NAME` runs.
 
     Examples
     --------
@@ -62,13 +66,21 @@ def show(
 
         uvms scenario show spatial > spatial.toml
 
+        uvms scenario show --model alpha5-fixed
+
         uvms scenario show > base.toml
     """
+    from uvms.cli._common import UserError
+    from uvms.cli._source import model_config
     from uvms.config import ConfigError, to_toml
 
     try:
-        config = load(source)
-    except ConfigError as exc:
+        if model is not None and source not in (BUILTIN, "spatial"):
+            raise UserError(
+                f"--model {model}: goes with no SOURCE (or spatial); {source} names its own machine"
+            )
+        config = load(source) if model is None else model_config(model)
+    except (ConfigError, UserError) as exc:
         raise fail(str(exc)) from None
     sys.stdout.write(to_toml(config))
 
@@ -134,38 +146,40 @@ def new(
 
         uvms scenario new my-scenario.toml --force
     """
-    import os
-
-    from uvms.config import ConfigError, loads_spatial, spatial_template, template
+    from uvms.cli._common import UserError
+    from uvms.config import ConfigError
     from uvms.controllers import GainWarning
-    from uvms.fields import format_value
-    from uvms.models import PRESETS
 
     if model is not None and not spatial:
         raise fail(f"--model {model}: goes with --spatial (a planar scenario's plant is the paper's)")
-    written = model
-    if model is not None and model not in PRESETS:
-        if not Path(model).is_file():
-            raise fail(f"--model {model}: neither a preset ({', '.join(PRESETS)}) nor a model file")
-        model = str(Path(model).absolute())  # what the scenario checks now, from here
-        written = Path(
-            os.path.relpath(model, file.absolute().parent)
-        ).as_posix()  # the file's, from its folder
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
-        try:
-            text = spatial_template(model) if spatial else template()
-        except ValueError as exc:  # the model does not fit the scenario (its frames, its joints)
-            raise fail(f"--model {written}: {exc}") from None
-        if model is not None and written != model:
-            text = text.replace(f"model = {format_value(model)}", f"model = {format_value(written)}", 1)
-        if model is not None:
-            try:
-                loads_spatial(text, str(file), file.absolute().parent)
-            except ConfigError as exc:  # pragma: no cover - the template is built from a valid scenario
-                raise fail(str(exc)) from None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", GainWarning)  # the defaults' warnings are documented
+            text = _text(file, spatial, model)
+    except UserError as exc:
+        raise fail(str(exc)) from None
+    except ConfigError as exc:  # pragma: no cover - the template is built from a valid scenario
+        raise fail(str(exc)) from None
     write_new_file(file, text, force)
     err.print(f"wrote {escape(str(file))}", highlight=False)
+
+
+def _text(file: Path, spatial: bool, model: str | None) -> str:
+    """The template ``new`` writes to ``file``: planar, spatial, or spatial on ``model`` (checked)."""
+    import os
+
+    from uvms.cli._source import model_text, resolve_model
+    from uvms.config import loads_spatial, spatial_template, template
+
+    if model is None:
+        return spatial_template() if spatial else template()
+    resolved = resolve_model(model)  # what the scenario checks now, from here
+    written = (  # the file's, from its folder
+        resolved if resolved == model else Path(os.path.relpath(resolved, file.absolute().parent)).as_posix()
+    )
+    text = model_text(resolved, written)
+    loads_spatial(text, str(file), file.absolute().parent)
+    return text
 
 
 def register(app: typer.Typer) -> None:

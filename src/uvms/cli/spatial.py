@@ -1,12 +1,8 @@
-"""``uvms compare`` and ``uvms simulate`` with ``--scenario spatial`` or a spatial scenario file.
+"""``uvms compare`` and ``uvms simulate`` on a general scenario (any machine): its runs, tables and files.
 
-``--scenario`` takes a built-in name as well as a file (:data:`BUILT_IN`): ``paper`` is the
-paper's planar scenario (the default without ``--scenario``), ``spatial`` the BlueROV2 Heavy with
-the Alpha-like arm tracking a helix at depth (:func:`uvms.scenario.spatial`, docs/spatial.md). A
-file of one of those names in the working folder is given as ``./paper`` or ``./spatial``. A
-scenario file is spatial when its ``[scenario]`` has a ``model`` key (:mod:`uvms.config.spatial`):
-it gives the scenario, the gains and the observer's gain and its form, and the run options given
-override it.
+Which scenario runs is :func:`uvms.cli._source.choose`'s (``--scenario spatial``, a general
+scenario file, ``--model NAME|FILE``): it gives the scenario, the gains and the observer's gain
+and its form, and the run options given override it.
 
 Of the run options, ``--seed``, ``--uncertainty``, ``--uncertainty-model``, ``--duration``,
 ``--dt``, ``--control-period`` and ``--noise off|zero-mean`` apply to the spatial scenario
@@ -63,69 +59,13 @@ class RunOptions(Protocol):
     def as_json(self) -> bool: ...  # noqa: D102
     @property
     def quiet(self) -> bool: ...  # noqa: D102
-    @property
-    def scenario_file(self) -> Path | None: ...  # noqa: D102
 
 
-BUILT_IN = ("paper", "spatial")
-"""The scenarios ``--scenario`` knows by name."""
+def spatial_config(config: SpatialConfig, settings: dict[str, Any], quiet: bool = False) -> SpatialConfig:
+    """The general configuration :func:`uvms.cli._source.choose` gave, with the run options given.
 
-
-def built_in(path: Path | None) -> str | None:
-    """The built-in scenario ``--scenario`` names, or None for a file (or no option).
-
-    A name that is no file but near a built-in one (``Spatial``, ``spacial``) is a ``UserError``
-    that says which was meant, before the loader's "no such file".
+    A ``UserError`` naming the option.
     """
-    if path is None:
-        return None
-    text = str(path)
-    if text in BUILT_IN:
-        return text
-    if not path.exists() and path.parent == Path():
-        import difflib
-
-        near = difflib.get_close_matches(text.lower(), BUILT_IN, n=1, cutoff=0.6)
-        if near:
-            raise UserError(
-                f"--scenario {text}: no such file, and not a built-in scenario; did you mean {near[0]}? "
-                f"(built in: {', '.join(BUILT_IN)})"
-            )
-    return None
-
-
-def is_spatial(source: Path | None) -> bool:
-    """Whether ``--scenario`` names the spatial scenario: ``spatial``, or a spatial scenario file.
-
-    A file is spatial when its ``[scenario]`` has a ``model`` key (:func:`uvms.config.scenario_kind`);
-    one that cannot be read counts as planar, whose loader then reports why.
-    """
-    from uvms.config import ConfigError, scenario_kind
-
-    name = built_in(source)
-    if name is not None or source is None:
-        return name == "spatial"
-    try:
-        return scenario_kind(source) == "spatial"
-    except ConfigError:
-        return False
-
-
-def spatial_config(source: Path | None, settings: dict[str, Any], quiet: bool = False) -> SpatialConfig:
-    """The spatial configuration ``--scenario`` names (``spatial`` or a spatial file), with the run options.
-
-    A ``UserError`` with every problem of the file (one per line), or naming the option.
-    """
-    from uvms.config import ConfigError, default_spatial_config, load_spatial
-
-    if source is None or built_in(source) == "spatial":
-        config = default_spatial_config()
-    else:
-        try:
-            with gain_warnings(quiet):
-                config = load_spatial(source)
-        except ConfigError as exc:
-            raise UserError(str(exc)) from None
     from uvms.config.overrides import timing_notes
 
     scenario = with_run_options(config.scenario, settings)
@@ -278,13 +218,13 @@ def _speed_cell(row: dict[str, Any]) -> str:
     return f"{ratio:.2f}" + (" (!)" if ratio > 1.0 else "")
 
 
-def run_compare_spatial(labels: str, labels_given: bool, options: RunOptions) -> None:
-    """Body of ``uvms compare --scenario spatial``."""
+def run_compare_spatial(labels: str, labels_given: bool, options: RunOptions, general: SpatialConfig) -> None:
+    """Body of ``uvms compare`` on a general scenario (``general``: :func:`uvms.cli._source.choose`'s)."""
     from uvms.comparison import compare_spatial
     from uvms.errors import SimulationDiverged, SimulationInterrupted
 
     wanted = _labels(labels, labels_given)
-    config = spatial_config(options.scenario_file, options.settings, options.quiet)
+    config = spatial_config(general, options.settings, options.quiet)
     scenario = config.scenario
     with Output(options.out, options.force, "uvms compare") as output:
         _announce(scenario, len(wanted), options.quiet)
@@ -425,13 +365,13 @@ def _kept(output: Output, result: SpatialResult) -> str:
     return f"; the run up to then is written to {output.folder} (view.html is left out to stop at once)"
 
 
-def run_simulate_spatial(label: str, options: RunOptions) -> None:
-    """Body of ``uvms simulate --scenario spatial|FILE``: one spatial run, its metrics row, its folder."""
+def run_simulate_spatial(label: str, options: RunOptions, general: SpatialConfig) -> None:
+    """Body of ``uvms simulate`` on a general scenario: one run, its metrics row, its folder."""
     from uvms.comparison import SpatialComparison
     from uvms.simulation.closed_loop import parse_label
     from uvms.simulation.spatial import resolve_spatial, run_spatial
 
-    config = spatial_config(options.scenario_file, options.settings, options.quiet)
+    config = spatial_config(general, options.settings, options.quiet)
     scenario = config.scenario
     controller, observer = parse_label(label)
     with gain_warnings(options.quiet):

@@ -45,8 +45,10 @@ from uvms.cli._common import (
     warn,
 )
 from uvms.cli._settings import SWEEP
+from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
+    from uvms.cli._source import Source
     from uvms.sweeps import SweepSpec
 
 
@@ -71,28 +73,29 @@ def build_spec(
     scenario_file: Path | None = None,
     given: Collection[str] = (),
     uncertainty_model: str | None = None,
+    model: str | None = None,
 ) -> SweepSpec:
     """The sweep's specification from the options, checked.
 
     With ``scenario_file``, the file's scenario and gains are the base of every grid point; of
     ``duration`` and ``noise`` only those named in ``given`` (given on the command line) override it.
-    ``scenario_file`` may name a built-in scenario instead (:data:`uvms.cli.spatial.BUILT_IN`):
-    ``paper`` is the default, ``spatial`` sweeps the spatial scenario (:func:`_spatial_spec`).
+    ``scenario_file`` may name a built-in scenario instead (:data:`uvms.cli._source.BUILT_IN`):
+    ``paper`` is the default, ``spatial`` sweeps the spatial scenario (:func:`_spatial_spec`), as
+    do a general file and ``model`` (``--model``; :func:`uvms.cli._source.choose` decides).
     ``uncertainty_model`` (given) sets the base scenario's model of the controller's parameters.
     The memory the sweep's tables will take is checked against the budget before anything is made.
     """
-    from uvms.cli.spatial import built_in, is_spatial
+    from uvms.cli._source import choose
     from uvms.config import ConfigError, default_config, load_file, to_dict
     from uvms.controllers import GainWarning
     from uvms.sweeps import SweepSpec
 
-    kind = built_in(scenario_file)
-    if is_spatial(scenario_file):
+    source = choose(scenario_file, model, quiet=True)
+    if source.config is not None:
         return _spatial_spec(
-            ranges, grid, labels, seeds, base_seed, duration, noise, given, uncertainty_model, scenario_file
+            ranges, grid, labels, seeds, base_seed, duration, noise, given, uncertainty_model, source
         )
-    if kind == "paper":
-        scenario_file = None
+    scenario_file = source.planar_file
     config = None
     noise_preset: str | None = noise
     if scenario_file is not None:
@@ -198,17 +201,18 @@ def _spatial_spec(
     noise: str,
     given: Collection[str],
     uncertainty_model: str | None,
-    source: Path | None = None,
+    source: Source,
 ) -> SweepSpec:
-    """The specification of ``uvms sweep --scenario spatial|FILE``: the spatial scenario's fields.
+    """The specification of a general sweep (``--scenario spatial|FILE``, ``--model``): its fields.
 
-    The base is the built-in spatial scenario, or the spatial scenario file ``source`` with its
-    gains, Γ and Γ's form (:func:`uvms.cli.spatial.spatial_config`), with the options given (``--duration``,
+    The base is the built-in spatial scenario, or the general configuration ``source`` holds
+    with its gains, Γ and Γ's form (:func:`uvms.cli.spatial.spatial_config`), with the options
+    given (``--duration``,
     default the scenario's, 60 s for the built-in; ``--noise zero-mean|off``;
     ``--uncertainty-model``); without ``--labels``, the spatial comparison's labels
     (:data:`uvms.comparison.SPATIAL_LABELS`).
     """
-    from uvms.cli.spatial import built_in, spatial_config
+    from uvms.cli.spatial import spatial_config
     from uvms.comparison import SPATIAL_LABELS
     from uvms.sweeps import SweepSpec
 
@@ -219,10 +223,11 @@ def _spatial_spec(
         settings["noise"] = noise
     if uncertainty_model is not None:
         settings["uncertainty_model"] = uncertainty_model
-    loaded = spatial_config(source, settings)
+    assert source.config is not None
+    loaded = spatial_config(source.config, settings)
     base = loaded.scenario
     config: dict[str, Any] = {"scenario": base.to_dict()}
-    if source is not None and built_in(source) is None:  # a file: its gains and Γ
+    if source.built_in is None:  # a file's or a machine's: its gains and Γ
         config["gains"] = {k: dict(v) for k, v in loaded.gains.items()}
         config["observer_gamma"] = list(loaded.observer_gamma)
         config["observer_gain"] = loaded.observer_gain
@@ -518,6 +523,7 @@ def sweep(
     as_json: AsJson = False,
     quiet: Quiet = False,
     scenario_file: ScenarioFile = None,
+    model: ModelOpt = None,
 ) -> None:
     """Sweep scenario and gain fields × labels × seeds (Monte Carlo): the paper's Fig. 5 and more.
 
@@ -571,6 +577,7 @@ def sweep(
                 scenario_file,
                 given(ctx, ("duration", "noise", "labels")),
                 uncertainty_model,
+                model,
             )
         except KeyboardInterrupt:  # while the library loads: run() takes it from here on
             raise Interrupted("interrupted before the sweep began; nothing was written") from None

@@ -39,8 +39,10 @@ from uvms.cli._common import (
     unique_labels,
 )
 from uvms.cli._output import Output
+from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
+    from uvms.config import SpatialConfig
     from uvms.tune import TuneSpec
 
 
@@ -60,13 +62,15 @@ def build_spec(
     max_hf_share: float | None,
     budget_from: str,
     given_options: frozenset[str],
+    model: str | None = None,
 ) -> TuneSpec:
     """The study's specification from the options, checked before any trial runs.
 
     With ``scenario_file``, the file's scenario and gains are the base; of ``duration`` and
-    ``noise`` only those in ``given_options`` (given on the command line) override it.
+    ``noise`` only those in ``given_options`` (given on the command line) override it. ``model``
+    (``--model``) picks the machine (:func:`uvms.cli._source.choose`).
     """
-    from uvms.cli.spatial import is_spatial
+    from uvms.cli._source import choose
     from uvms.tune import Budget, TuneSpec, parse_range
 
     check_budget_setting()
@@ -79,11 +83,12 @@ def build_spec(
     if uncertainty_model is not None:
         settings["uncertainty_model"] = uncertainty_model
     try:
-        if is_spatial(scenario_file):  # the single place that routes to the general stack (issue 20)
-            base = _general_base(scenario_file, settings)
+        source = choose(scenario_file, model, quiet=True)
+        if source.config is not None:
+            base = _general_base(source.config, settings)
         else:
             base = _planar_base(
-                scenario_file, {**settings, "duration": duration, "noise": noise, "given": given_options}
+                source.planar_file, {**settings, "duration": duration, "noise": noise, "given": given_options}
             )
         return TuneSpec(
             labels=tuple(unique_labels(labels)),
@@ -106,12 +111,9 @@ def _planar_base(scenario_file: Path | None, options: dict[str, Any]) -> dict[st
     file's only if given: ``given``) and the uncertainty options given.
     """
     from uvms.cli.runs import load_config
-    from uvms.cli.spatial import built_in
     from uvms.observers import DOGains
     from uvms.scenario import Noise, paper
 
-    if built_in(scenario_file) == "paper":
-        scenario_file = None
     changes: dict[str, Any] = {k: options[k] for k in ("uncertainty", "uncertainty_model") if k in options}
     if scenario_file is not None:
         # the search starts from the file's gains: their warnings are not news to its runs
@@ -127,8 +129,8 @@ def _planar_base(scenario_file: Path | None, options: dict[str, Any]) -> dict[st
     return {"scenario": scenario.replace(**changes), "gains": base_gains, "observer": observer or DOGains()}
 
 
-def _general_base(scenario_file: Path | None, settings: dict[str, Any]) -> dict[str, Any]:
-    """A general study's scenario and base gains (``--scenario spatial`` or a general file, any machine).
+def _general_base(general: SpatialConfig, settings: dict[str, Any]) -> dict[str, Any]:
+    """A general study's scenario and base gains (``--scenario spatial``, a general file, ``--model``).
 
     The file's scenario, gains and observer (form and Γ) are the base; of the run options only
     those given (``settings``) override it (its own duration: ``--duration``'s default is the
@@ -136,7 +138,7 @@ def _general_base(scenario_file: Path | None, settings: dict[str, Any]) -> dict[
     """
     from uvms.cli.spatial import spatial_config
 
-    config = spatial_config(scenario_file, settings, quiet=True)
+    config = spatial_config(general, settings, quiet=True)
     return {
         "scenario": config.scenario,
         "gains": {key: dict(g) for key, g in config.gains.items()},
@@ -387,6 +389,7 @@ def tune(
     ] = None,
     uncertainty_model: UncertaintyModel = None,
     scenario_file: ScenarioFile = None,
+    model: ModelOpt = None,
     range_: Annotated[
         list[str] | None,
         typer.Option(
@@ -453,10 +456,9 @@ def tune(
             max_hf_share,
             budget_from,
             given(ctx, ("duration", "noise")),
+            model,
         )
-        from uvms.cli.spatial import built_in
-
-        if scenario_file is None or built_in(scenario_file) == "paper":
+        if not spec.gains:  # the paper's scenario at the default gains (a file's were checked as it loaded)
             say_default_gain_warnings(spec.labels, quiet)  # the start of every search, and the budget's run
         run(spec, out_dir, resume, force, as_json, quiet)
     except UserError as exc:
