@@ -4,8 +4,10 @@ Three figures on ``paper-planar`` (nv = 5), each the minimum over alternating ro
 
 1. one RK4 step of the general kernel (:func:`uvms.simulation.spatial_kernel.rk4_step`, in a
    compiled loop) with the planar backend (the paper's closed forms,
-   :mod:`uvms.model.multibody.backend`), with the general core (the ABA), and the planar kernel's
-   own step (:func:`uvms.simulation.rk4.rk4_of`), in µs per step;
+   :mod:`uvms.model.multibody.backend`: its fast path on values), the general step on the same
+   backend (:func:`~uvms.simulation.spatial_kernel.rk4_general`: arrays, a call per stage, as
+   before the fast path), with the general core (the ABA), and the planar kernel's own step
+   (:func:`uvms.simulation.rk4.rk4_of`), in µs per step;
 2. the general kernel's closed-loop step (:func:`uvms.simulation.spatial_kernel.run`,
    ``nftsmc+do``) on ``paper-planar`` with direct actuation, both backends, in µs per step;
 3. the plain-C yardstick of the paper's closed loop (:mod:`benchmarks.yardstick`) in the same
@@ -163,7 +165,9 @@ def rk4_timers(n: int) -> dict[str, Callable[[], float]]:
     """Functions that run ``n`` RK4 steps of paper-planar in compiled code: µs per step, by way.
 
     ``planar`` and ``core``: the general kernel's :func:`~uvms.simulation.spatial_kernel.rk4_step`
-    on each backend; ``rk4_of``: the planar kernel's step. The same start, input and current.
+    on each backend; ``planar_general``: :func:`~uvms.simulation.spatial_kernel.rk4_general` on
+    the planar backend (the step without its fast path); ``rk4_of``: the planar kernel's step. The
+    same start, input and current.
     """
     from uvms.model.multibody.tables import compile_spec, work_array
     from uvms.model.plant import pack
@@ -177,18 +181,19 @@ def rk4_timers(n: int) -> dict[str, Callable[[], float]]:
     tau_ext = np.array(sc.disturbance, dtype=np.float64)
     current = np.array([*sc.current, 0.0])
     timers: dict[str, Callable[[], float]] = {}
-    for backend in ("planar", "core"):
+    for name, backend, general in (("planar", "planar", False), ("planar_general", "planar", True),
+                                   ("core", "core", False)):  # fmt: skip
         t = compile_spec(preset("paper-planar"), backend)
         tip = t.frame_index["end_effector"]
         args = (t.info, t.bodies, t.frames, work_array(t))
 
-        def once(args: tuple[Any, ...] = args, tip: int = tip) -> float:
+        def once(args: tuple[Any, ...] = args, tip: int = tip, general: bool = general) -> float:
             q, v = q0.copy(), v0.copy()
             t0 = time.perf_counter()
-            _general_steps(*args, q, v, tau, tau_ext, current, sc.dt, n, tip)
+            _general_steps(*args, q, v, tau, tau_ext, current, sc.dt, n, tip, general)
             return (time.perf_counter() - t0) / n * 1e6
 
-        timers[backend] = once
+        timers[name] = once
     P = pack(UVMSParams.default())
 
     def planar_kernel() -> float:
@@ -203,8 +208,11 @@ def rk4_timers(n: int) -> dict[str, Callable[[], float]]:
 
 
 @jit
-def _general_steps(info, bodies, frames, work, q, v, tau, tau_ext, current, dt, n, f):  # type: ignore[no-untyped-def]
-    """``n`` steps of the general kernel's RK4 step from ``(q, v)`` (advanced in place)."""
+def _general_steps(info, bodies, frames, work, q, v, tau, tau_ext, current, dt, n, f, general):  # type: ignore[no-untyped-def]
+    """``n`` steps of the general kernel's RK4 step from ``(q, v)`` (advanced in place).
+
+    ``general``: :func:`~uvms.simulation.spatial_kernel.rk4_general` instead of ``rk4_step``.
+    """
     nq = q.shape[0]
     nv = v.shape[0]
     qn = np.empty(nq)
@@ -214,7 +222,10 @@ def _general_steps(info, bodies, frames, work, q, v, tau, tau_ext, current, dt, 
     R = np.empty((3, 3))
     p = np.empty(3)
     for _ in range(n):
-        SK.rk4_step(info, bodies, frames, work, q, v, tau, tau_ext, current, dt, qn, vn, S, M, f, R, p)
+        if general:
+            SK.rk4_general(info, bodies, frames, work, q, v, tau, tau_ext, current, dt, qn, vn, S, M, f, R, p)
+        else:
+            SK.rk4_step(info, bodies, frames, work, q, v, tau, tau_ext, current, dt, qn, vn, S, M, f, R, p)
         q[:] = qn
         v[:] = vn
     return p[0]
@@ -277,6 +288,7 @@ def main() -> None:
         return
     print(f"paper-planar, RK4 at 1 ms, min of {rounds} rounds (µs per step):")
     print(f"  RK4 step, general kernel, planar backend  {best['planar']:7.3f}")
+    print(f"    the same without its fast path           {best['planar_general']:7.3f}")
     print(f"  RK4 step, general kernel, general core    {best['core']:7.3f}")
     print(f"  RK4 step, planar kernel (rk4_of)          {best['rk4_of']:7.3f}")
     print(f"closed loop ({PAPER}, {duration:g} s, control every step), general kernel:")

@@ -65,8 +65,10 @@ import numpy.typing as npt
 from uvms._jit import jit, jit_inline
 from uvms.controllers import sat, surface
 from uvms.controllers.base import GAIN_SLOTS
+from uvms.model.kinematics import frames_of
 from uvms.model.multibody import algorithms as A
 from uvms.model.multibody import backend
+from uvms.model.plant import plant, vec5
 from uvms.model.spatial import quat_rotation
 from uvms.model.thrusters import box_least_squares, clipped_pseudo_inverse
 from uvms.observers import spatial as obs
@@ -75,6 +77,7 @@ from uvms.scenario.paths import SLOTS as PATH_SLOTS
 from uvms.scenario.paths import desired3
 from uvms.simulation.effort import highpass_coefficients, highpass_start, highpass_step
 from uvms.simulation.orientation import orientation_error, quat_mul, rotation_angle, rotation_quaternion
+from uvms.simulation.rk4 import rk4_of
 from uvms.simulation.stepping import RATE_ROWS, advance, exp_half, rk4_mean, stage_rates
 
 __all__ = ["CONFIG", "LOG", "MAX_NQ", "MAX_NV", "MAX_THRUSTERS", "OUT", "STATUS", "compose", "run"]
@@ -315,9 +318,44 @@ def rk4_step(
     the free base's stage rates, 13 its ``Θ``; after the call ``S[0]`` is ``v̇(q, v)``. ``R``,
     ``p`` receive the pose of frame ``f`` at ``q`` (from the first stage's kinematics, computed
     once). ``False`` if a forward dynamics failed.
+
+    On the planar backend (:mod:`uvms.model.multibody.backend`) the step is :func:`_rk4_planar`,
+    the general step's arithmetic on values (only ``S[0]`` of ``S`` is then written); should a
+    stage meet a singular mass matrix there, the general step (:func:`rk4_general`) is taken
+    instead, so that what a diverging run keeps is the same.
     """
     if S.shape[0] < STEP_ROWS:
         raise ValueError("rk4_step: the work array S needs STEP_ROWS rows")
+    if info[0]["backend"] == backend.PLANAR and _rk4_planar(
+        info, bodies, frames, work, q, v, tau, tau_ext, current, dt, q_next, v_next, S[0], f, R, p
+    ):
+        return True
+    return rk4_general(
+        info, bodies, frames, work, q, v, tau, tau_ext, current, dt, q_next, v_next, S, M, f, R, p
+    )
+
+
+@jit
+def rk4_general(
+    info: Table,
+    bodies: Table,
+    frames: Table,
+    work: Table,
+    q: Array,
+    v: Array,
+    tau: Array,
+    tau_ext: Array,
+    current: Array,
+    dt: float,
+    q_next: Array,
+    v_next: Array,
+    S: Array,
+    M: Array,
+    f: int,
+    R: Array,
+    p: Array,
+) -> bool:
+    """:func:`rk4_step` through arrays on any backend and base: a forward dynamics call per stage."""
     i0 = info[0]
     nq = i0["nq"]
     nv = i0["nv"]
@@ -359,6 +397,49 @@ def rk4_step(
         for i in range(nq):
             q_next[i] = q[i] + dt / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
     return ok
+
+
+@jit
+def _rk4_planar(
+    info: Table,
+    bodies: Table,
+    frames: Table,
+    work: Table,
+    q: Array,
+    v: Array,
+    tau: Array,
+    tau_ext: Array,
+    current: Array,
+    dt: float,
+    q_next: Array,
+    v_next: Array,
+    a1: Array,
+    f: int,
+    R: Array,
+    p: Array,
+) -> bool:
+    """:func:`rk4_step` on the planar backend: the planar kernel's step (:func:`~uvms.simulation.rk4.rk4_of`).
+
+    The state travels as values through the four stages (no stage arrays, the parameter record
+    unpacked once, the body poses written once, at ``q``, for frame ``f``'s ``R`` and ``p``). It
+    is :func:`rk4_step`'s general path bit for bit: the same closed forms
+    (:func:`uvms.model.multibody.backend.forward_dynamics`) on the same stage states, summed in
+    the same order (``tests/simulation/test_speed_paths.py``). ``a1`` receives ``v̇(q, v)``.
+    ``False`` (and nothing written but ``R``, ``p``) if a stage met a singular mass matrix.
+    """
+    pl = plant(info[0]["planar"])
+    qv = vec5(q)
+    fr = frames_of(pl, qv)
+    backend.poses(work, qv, fr)
+    A.frame_pose(bodies, frames, work, f, R, p)
+    ok, qn, vn, a = rk4_of(pl, qv, vec5(v), fr, vec5(tau), current[0], current[1], vec5(tau_ext), dt)
+    if not ok:
+        return False
+    for i in range(5):
+        q_next[i] = qn[i]
+        v_next[i] = vn[i]
+        a1[i] = a[i]
+    return True
 
 
 @jit_inline
@@ -885,7 +966,7 @@ def run(
                 # sample, v̇ = S[0] from RK4's first stage: the outward pass at (q, v, v̇), the frame's
                 # acceleration read from it.
                 A.kinematics(info, bodies, work, q)
-                A.outward(info, bodies, work, v, S[0], current, 1)
+                A.outward(info, bodies, work, v, S[0], current, 1 | A.MOTION_ONLY)
                 A.frame_bias_acceleration(bodies, frames, work, f_ee, a6)
                 for a in range(m):
                     sm = Nmu[a] - F[a]

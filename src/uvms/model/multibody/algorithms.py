@@ -62,6 +62,8 @@ M3 = tuple[float, float, float, float, float, float, float, float, float]
 
 FREE, PLANAR, FIXED = 0, 1, 2
 REVOLUTE, PRISMATIC = 1, 2
+MOTION_ONLY = 8
+""":func:`outward`'s flag for the bodies' motion alone (velocities and accelerations, no forces)."""
 
 
 @jit_inline
@@ -286,12 +288,15 @@ def outward(
     ``a`` the acceleration with ``v̇``.
 
     ``terms`` selects what ``n`` holds, as bit flags: 1 velocity terms (Coriolis, centripetal,
-    Kirchhoff's), 2 damping, drag and joint friction, 4 restoring forces g(q). ``current`` is
+    Kirchhoff's), 2 damping, drag and joint friction, 4 restoring forces g(q); :data:`MOTION_ONLY`
+    (8) leaves the forces out (``pb``, ``f`` not written), for a caller that reads only the motion
+    (:func:`frame_bias_acceleration`): ``v``, ``c``, ``a`` are the same numbers. ``current`` is
     ``V_c`` in the earth frame [m/s] (3).
     """
     i0 = info[0]
     nb = i0["nb"]
     base = i0["base"]
+    forces = (terms & MOTION_ONLY) == 0
     vel = (terms & 1) != 0
     wet = (terms & 2) != 0
     restoring = (terms & 4) != 0
@@ -347,6 +352,8 @@ def outward(
         _set3(w["a"], 3, aw)
         _set3(w["c"], 0, cv)
         _set3(w["c"], 3, cw)
+        if not forces:
+            continue
         # Forces on body i, body coordinates.
         R = _m3(w["R"])
         fv = (0.0, 0.0, 0.0)

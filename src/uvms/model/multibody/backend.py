@@ -45,7 +45,7 @@ from uvms.model.plant import PARAMS, Vec5, plant, vec5
 from uvms.model.task_space import null_projector_entry, task_space_of
 from uvms.models.spec import Body, ModelSpec, matrix6
 
-__all__ = ["BACKENDS", "CORE", "PLANAR", "forward_dynamics", "planar_record", "task_space"]
+__all__ = ["BACKENDS", "CORE", "PLANAR", "forward_dynamics", "planar_record", "poses", "task_space"]
 
 Array = npt.NDArray[np.float64]
 Table = Any
@@ -170,8 +170,12 @@ def planar_record(spec: ModelSpec) -> tuple[np.void | None, int, str]:
 
 
 @jit_inline
-def _poses(work: Table, q: Vec5, f: Frames) -> None:
-    """The bodies' axes ``R`` and origins ``p`` (earth frame) at ``q``, from its frames ``f``."""
+def poses(work: Table, q: Vec5, f: Frames) -> None:
+    """The planar bodies' axes ``R`` and origins ``p`` (earth frame) at ``q``, from its frames ``f``.
+
+    What the planar backend's functions write into the work array (and all they write), so that
+    :func:`~uvms.model.multibody.algorithms.frame_pose` reads any frame's pose after them.
+    """
     c0, s0, c1, s1, c2, s2, rbx, rby, rjx, rjy = f
     _pose(work[0], c0, s0, q[0], q[1])
     _pose(work[1], c1, s1, q[0] + rbx, q[1] + rby)
@@ -222,7 +226,7 @@ def forward_dynamics(
     p = plant(i0["planar"])
     qv = vec5(q)
     f = frames_of(p, qv)
-    _poses(work, qv, f)
+    poses(work, qv, f)
     ok, a = forward_dynamics_inline(p, f, vec5(v), vec5(tau), current[0], current[1], vec5(tau_ext))
     for i in range(5):
         vdot[i] = a[i]
@@ -269,7 +273,7 @@ def task_space(
     p = plant(i0["planar"])
     qv = vec5(q)
     fr = frames_of(p, qv)
-    _poses(work, qv, fr)
+    poses(work, qv, fr)
     ok, Lv, Nv, Jv, Bv, R, h, d = task_space_of(p, fr, vec5(v), current[0], current[1])
     if not ok:
         return False
