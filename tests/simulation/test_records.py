@@ -89,7 +89,7 @@ def test_the_log_is_a_float_table_whose_columns_are_the_run_files() -> None:
     assert table.shape == (3, LOG_WIDTH)
     np.testing.assert_array_equal(table[1, span("tau")], (1.0, 2.0, 3.0, 4.0, 5.0))
     assert table[2, LOG_COLUMNS.index("V")] == 7.0
-    assert LOG_COLUMNS[span("q")] == ("x", "y", "psi", "theta1", "theta2")
+    assert LOG_COLUMNS[span("q")] == ("q_x", "q_y", "q_yaw", "q_theta1", "q_theta2")
 
 
 def test_the_kernel_sets_every_field_of_the_outcome() -> None:
