@@ -188,7 +188,9 @@ def test_report_of_the_comparison_names_the_machine(
     assert page == out / "report.html"
     html = page.read_text(encoding="utf-8")
     assert machine in html
-    assert "Table 1" not in html.split("<body", 1)[1][:2000] or "paper" in html  # no planar Table 1 rows
+    # the interactive 3-D view of each run of a free- or fixed-base machine; a planar base has none
+    views = html.count('<figure class="view3d" id="view3d-')
+    assert views == (0 if MACHINES[machine][1] == "planar" else 2)
 
 
 @pytest.mark.slow
@@ -218,7 +220,9 @@ def test_sweep_and_plot_on_the_machine(machine: str, tmp_path: Path) -> None:
     figures = [Path(p) for p in invoke("plot", str(out)).stdout.split()]
     assert figures
     assert all(p.is_file() and p.parent == out for p in figures)
-    assert any("thrust" in p.name for p in figures)  # the general sweep's panels, not Fig. 5
+    names = {p.name for p in figures}
+    assert {"spatial_uncertainty.png", "error_uncertainty.png"} <= names  # the general sweep's panels
+    assert "fig5.png" not in names  # the paper loop's Fig. 5 is not drawn for it
 
 
 # --- tune, benchmark --------------------------------------------------------------------------------
