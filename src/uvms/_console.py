@@ -111,12 +111,23 @@ def _leave_now(code: int) -> None:
     os._exit(code)
 
 
-MIN_ADDRESS_SPACE_MB = 800
+MIN_ADDRESS_SPACE_MB = 1300
 """The smallest address-space limit (``ulimit -v``) a command is started under [MB]; a setting.
 
-Measured on Linux x86-64 (numba 0.68, pyarrow 26): under 300 MB llvmlite cannot map its library,
-under 500 MB LLVM or Arrow abort from C++ (``std::bad_alloc``, exit 134: no line of ours can
-follow), under 700 MB no thread can start; at 900 MB a run finishes. Below this limit (or
+Measured on Linux x86-64, 2 cores (numba 0.68, pyarrow 26, scipy 1.17 with its OpenBLAS 0.3.30),
+warm compile cache, 2 s runs: planar ``simulate``, ``compare`` and ``sweep`` finish from 800 MB;
+a spatial ``sweep`` (Numba's parallel batch: a thread per core, each with its stack and malloc
+arena) fails at 800 MB (one line, or an abort from C++, exit 134), at 900 MB (a segmentation
+fault, exit 139), at 1000 MB ("Failed to launch worker thread", one line), and finishes at 1200 MB;
+a spatial ``simulate`` hung once in two at 900 MB. Hence 1200 MB and a margin of 100 MB.
+
+Under it, nothing can promise one line. Lower down: under 300 MB llvmlite cannot map its library;
+under 500 MB LLVM or Arrow abort from C++ (``std::bad_alloc``); at 650-700 MB glibc aborts
+("cannot allocate memory for thread-local data", exit 127) or the command **hangs**: the 700 MB
+hang of a planar sweep is OpenBLAS (py-spy of the hung process: the kernel thread, loading its
+first kernel from the cache, imports ``scipy.linalg`` for Numba's BLAS, whose OpenBLAS starts its
+thread pool and allocates a buffer per thread; ``blas_memory_alloc`` retries a failed allocation in
+``do { ... } while (map_address == -1)``, forever, OpenBLAS issue 5289). Below this limit (or
 ``UVMS_MIN_ADDRESS_SPACE``, in MB; 0 turns the check off) the command is refused in one line
 before any work.
 """
@@ -136,7 +147,8 @@ def _address_space_problem() -> str | None:
         return None
     return (
         f"the address-space limit (ulimit -v) is {soft / 2**20:.0f} MB, under the {least:g} MB that "
-        "uvms needs to load Numba, LLVM and pyarrow (below it they abort without a word); raise it, "
+        "uvms needs to load and run Numba, LLVM, OpenBLAS and pyarrow (below it they abort, crash or "
+        "hang without a word); raise it, "
         "or set UVMS_MIN_ADDRESS_SPACE (MB) to try anyway"
     )
 

@@ -119,9 +119,9 @@ def test_a_too_small_memory_limit_is_one_line_before_any_work() -> None:
     )
     assert ran.returncode == 1, ran.stderr
     assert ran.stderr.splitlines() == [
-        "error: the address-space limit (ulimit -v) is 400 MB, under the 800 MB that uvms needs to load "
-        "Numba, LLVM and pyarrow (below it they abort without a word); raise it, or set "
-        "UVMS_MIN_ADDRESS_SPACE (MB) to try anyway"
+        "error: the address-space limit (ulimit -v) is 400 MB, under the 1300 MB that uvms needs to load "
+        "and run Numba, LLVM, OpenBLAS and pyarrow (below it they abort, crash or hang without a word); "
+        "raise it, or set UVMS_MIN_ADDRESS_SPACE (MB) to try anyway"
     ]
     bad = subprocess.run(
         [sys.executable, "-c", script], capture_output=True, text=True, preexec_fn=cap,

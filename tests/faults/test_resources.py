@@ -49,8 +49,14 @@ COMMANDS = {
     ("sweep", "planar"): [
         "sweep", "--uncertainty", "0.2,0.6", "--labels", "csmc", "--seeds", "2", "--duration", "2",
     ],
+    ("sweep", "spatial"): [
+        "sweep", "--scenario", "spatial", "--grid", "current_direction=0:90:2", "--labels", "csmc",
+        "--seeds", "1", "--duration", "2",
+    ],
 }  # fmt: skip
-LIMITS_MB = (300, 500, 700, 900, 1200)
+LIMITS_MB = (300, 500, 700, 900, 1200, 1500)
+"""Under ``uvms._console.MIN_ADDRESS_SPACE_MB`` (1300) refused before any work; 1500 must finish or
+end in one line (a spatial sweep needs 1200 MB: its numbers are in that constant's docstring)."""
 
 
 def _limited(args: list[str], megabytes: int, timeout: float = 600.0) -> Ran:
