@@ -245,6 +245,7 @@ def test_benchmark_runs_the_general_suite_on_the_machine(machine: str, tmp_path:
     invoke("benchmark", "--model", machine, "--labels", "csmc", "--quick", "-q", "--out", str(out))
     data = read_json(out / "benchmark.json")
     assert data["plant"]["model"] == machine
+    assert ("rms_z" in data["metrics"]) == (MACHINES[machine][0] == 3)  # no z on a planar task
     assert {row["label"] for row in data["rows"]} == {"csmc"}
     for row in data["rows"]:
         assert row["diverged"] == 0
