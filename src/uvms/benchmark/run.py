@@ -362,7 +362,7 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
     the running sweep within about a second (``KeyboardInterrupt``); nothing is kept.
     """
     parts = plan(spec)
-    metrics = ROW_METRICS
+    metrics: tuple[str, ...] = ROW_METRICS
     if spec.general:  # a planar task (task_dim 2, a planar base) has no z: no rms_z
         metrics = tuple(m for m in GENERAL_ROW_METRICS if m != "rms_z" or spec.base_scenario().task_dim != 2)
     total = sum(part.sweep.n_runs for part in parts)
