@@ -293,8 +293,14 @@ def test_an_unknown_model_is_refused_with_the_presets(command: str, tmp_path: Pa
 
 
 def test_model_with_a_scenario_of_another_machine_is_refused(tmp_path: Path) -> None:
+    from uvms.cli._source import choose
+
     planar = tmp_path / "planar.toml"
     invoke("scenario", "new", str(planar))
+    kept = choose(planar, "paper-planar")  # its own machine: the planar file, on the paper's loop
+    assert kept.config is None
+    assert kept.planar_file == planar
+    assert kept.built_in is None
     message = refused("simulate", "--scenario", str(planar), "--model", "alpha5-fixed")
     assert f"--model alpha5-fixed: --scenario {planar} is the planar scenario file" in message
     assert "whose machine is paper-planar" in message

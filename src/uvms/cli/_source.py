@@ -183,7 +183,8 @@ def choose(scenario_file: Path | None, model: str | None = None, quiet: bool = F
                 f"give --model alone to run {model} on the general scenario, or a general scenario file "
                 f"(uvms scenario new FILE --spatial --model {model})"
             )
-        return Source(planar_file=None if name == "paper" else scenario_file, built_in=name or "paper")
+        file = None if name == "paper" else scenario_file
+        return Source(planar_file=file, built_in="paper" if file is None else None)
     if name == "spatial" or scenario_file is None:
         assert name == "spatial" or model is not None
         if model is None:
