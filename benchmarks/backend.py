@@ -11,10 +11,9 @@ Three figures on ``paper-planar`` (nv = 5), each the minimum over alternating ro
 3. the plain-C yardstick of the paper's closed loop (:mod:`benchmarks.yardstick`) in the same
    rounds, and the ratio of figure 2 (planar backend) to it: issue 20 asks for at most 1.2×.
 
-The general scenario does not yet take a planar base, so the closed loop is set up here
-(:func:`general_loop`: the planar stack's resolved run mapped onto the general kernel's record):
-the paper's scenario with its default circle for the path and no null-space command
-(:func:`paper_scenario`; docs/one-loop.md says why), zero-mean noise, 20 % uncertainty, seed 0.
+The closed loop is the paper's scenario (:func:`paper_scenario`: its path and null-space
+command, zero-mean noise, 20 % uncertainty, seed 0) mapped onto the general kernel
+(:func:`general_loop`, by :func:`uvms.simulation.one_loop.spatial_run`).
 
 ``--json`` prints the figures as JSON. ``--quick``: 3 rounds of 20 s runs (default 5 of 200 s).
 """
@@ -45,95 +44,31 @@ PAPER = "nftsmc+do"
 
 
 def paper_scenario(duration: float, noise: str = "zero-mean") -> Any:
-    """The paper's scenario (:func:`uvms.scenario.paper`) in the form the general kernel can take.
+    """The paper's scenario (:func:`uvms.scenario.paper`): its path, null-space command and noise."""
+    from uvms.scenario import paper
 
-    Its default circle instead of the paper's path (the general kernel has no such path kind yet)
-    and no null-space command (the planar one is in torque units, the general one
-    inertia-weighted): docs/one-loop.md.
-    """
-    from uvms.scenario import NullSpace, Trajectory, paper
-
-    return paper(
-        noise=noise,
-        duration=duration,
-        trajectory=Trajectory(kind="circle"),
-        null_space=NullSpace(mode="none"),
-    )
+    return paper(noise=noise, duration=duration)
 
 
 def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], tuple[int, Any, Any]], int]:
     """A function that runs the planar stack's resolved run through the general kernel, and its steps.
 
     ``planar_run`` is a :class:`uvms.simulation.closed_loop.RunSpec` (``resolve(scenario, label,
-    seed=...)``); every setting it holds is mapped onto the general kernel's record
-    (:data:`~uvms.simulation.spatial_kernel.CONFIG`): the plant ``from_planar_params`` of its
-    parameters, the controller's model ``from_planar_params`` of the planar stack's own nominal
-    draw (:func:`~uvms.simulation.closed_loop.nominal_params`), the start, current, disturbance,
-    the noise's spreads and its seed, the gains, the observer (its diagonal form is the paper's),
-    the circle as a helix with no rise. What has no general counterpart yet is refused: a noise
-    mean, another path, a null-space command, actuator limits or lag. ``backend`` is
-    :func:`~uvms.model.multibody.tables.compile_spec`'s, for both models. The function returns
+    seed=...)``), mapped by :func:`uvms.simulation.one_loop.spatial_run` (which refuses what has
+    no general counterpart) and packed by :func:`uvms.simulation.spatial.pack_spatial`; ``backend``
+    is :func:`~uvms.model.multibody.tables.compile_spec`'s, for both models. The function returns
     ``(status, out, log)``: the kernel's status, its :data:`~uvms.simulation.spatial_kernel.OUT`
     record and its log rows.
     """
-    from uvms.model.multibody.tables import compile_spec, work_array
-    from uvms.models import from_planar_params
-    from uvms.observers.spatial import GAIN_MODES
+    from uvms.model.multibody.tables import work_array
     from uvms.rng import seed_state
-    from uvms.simulation.closed_loop import nominal_params
-    from uvms.simulation.closed_loop import pack_config as planar_config
+    from uvms.simulation.one_loop import spatial_run
+    from uvms.simulation.spatial import pack_spatial
 
-    sc = planar_run.scenario
-    pc = planar_config(planar_run)
-    tr = sc.trajectory
-    if tuple(sc.noise.mean) != (0.0,) * 5:
-        raise ValueError(f"noise.mean = {sc.noise.mean}: the general sensors have no bias")
-    if tr.kind != "circle":
-        raise ValueError(
-            f"trajectory.kind = {tr.kind!r}: of the planar paths the general kernel holds the circle"
-        )
-    if sc.null_space.mode != "none":
-        raise ValueError(f"null_space.mode = {sc.null_space.mode!r}: only 'none' maps (docs/one-loop.md)")
-    if pc["actuators"]["lag"] != 0.0 or np.isfinite(pc["actuators"]["tau_max"]).any():
-        raise ValueError("actuators: the general direct actuation has neither limits nor lag on the vehicle")
-    true = compile_spec(from_planar_params(sc.params), backend)
-    model = compile_spec(from_planar_params(nominal_params(sc, planar_run.seed)), backend)
-    q0, v0 = sc.initial_state()
-    C = np.zeros(1, SK.CONFIG)
+    C, true, model = pack_spatial(spatial_run(planar_run), backend)
     c = C[0]
-    steps = pc["steps"]
-    n_ctrl = int(steps["n_ctrl"])
-    c["dt"] = steps["dt"]
-    c["n_sub"] = steps["n_sub"]
-    c["n_ctrl"] = n_ctrl
-    c["log_every"] = steps["log_every"]
-    c["bound"] = steps["bound"]
-    c["nq"] = c["nv"] = 5
-    c["q0"][:5] = q0
-    c["v0"][:5] = v0
-    c["current"][:2] = sc.current
-    c["tau_ext"][:5] = sc.disturbance
-    c["noise_on"] = 1 if max(sc.noise.std) > 0.0 or sc.noise.velocity_noise else 0
-    c["q_std"][:5] = sc.noise.std
-    c["v_std"][:5] = sc.noise.velocity_std
-    c["frame"] = true.frame_index["end_effector"]
-    c["m"] = 2
-    c["rows"][:2] = (0, 1)
-    p = tr.params
-    c["path_kind"] = 0  # x = cx - r + r cos ωt, y = cy + r sin ωt: a helix about (cx - r, cy), no rise
-    c["path"][:6] = (p["cx"] - p["r"], p["cy"], 0.0, p["r"], 0.0, 2.0 * np.pi / p["omega"])
-    c["control"] = 1
-    c["ctrl"] = pc["controller"]["index"]
-    c["gains"][:2] = pc["controller"]["gains"]
-    obs = pc["observer"]
-    c["obs_on"] = obs["on"]
-    c["obs_mode"] = GAIN_MODES["diagonal"]
-    c["obs_gamma"][:2] = obs["Gamma"]
-    c["obs_coupling"] = obs["coupling"]
-    c["posture"][:5] = q0
-    c["effort"][:] = np.inf
-    c["base_limit"][:] = np.inf  # direct actuation, neither limits nor lag (base_decay = 0)
-    n_rows = n_ctrl // int(steps["log_every"]) + 1
+    n_ctrl = int(c["n_ctrl"])
+    n_rows = n_ctrl // int(c["log_every"]) + 1
     tables = (true.info, true.bodies, true.frames, work_array(true))
     tables += (model.info, model.bodies, model.frames, work_array(model))
     _, noise = np.random.SeedSequence(planar_run.seed).spawn(2)  # the planar stack's noise stream

@@ -1,8 +1,8 @@
 """The general closed loop on paper-planar: the planar backend and the general core give one run.
 
 The kernel (:func:`uvms.simulation.spatial_kernel.run`) runs the paper's plant with direct
-actuation (:func:`benchmarks.backend.paper_planar_loop`: the paper's scenario on its circle,
-``nftsmc+do``, zero-mean noise, 20 % uncertainty) twice, once on each backend
+actuation (:func:`benchmarks.backend.paper_planar_loop`: the paper's scenario, ``nftsmc+do``,
+zero-mean noise, 20 % uncertainty) twice, once on each backend
 (:mod:`uvms.model.multibody.backend`), from the same seed. The backends agree per call to about
 1e-15 (``tests/model/test_multibody_backend.py``); over 4 s the whole run, controller, observer and
 noise included, must agree to 1e-9.
@@ -19,7 +19,7 @@ from benchmarks.backend import general_loop, paper_planar_loop, paper_scenario
 from uvms.model.multibody import backend as B
 from uvms.model.multibody.tables import compile_spec
 from uvms.models import preset
-from uvms.simulation.closed_loop import resolve, simulate
+from uvms.simulation.closed_loop import resolve, run_spec
 from uvms.simulation.log import LOG_COLUMNS
 
 
@@ -34,7 +34,7 @@ def test_the_run_is_the_same_on_either_backend() -> None:
         assert len(log) == steps // 10
         runs[backend] = (out, log)
     (a, la), (b, lb) = runs["planar"], runs["core"]
-    # the loop tracks its circle (so that the comparison is of a working controller)
+    # the loop tracks its path (so that the comparison is of a working controller)
     assert b["e_max"] < 0.01
     assert np.abs(la["q"] - lb["q"]).max() < 1e-9
     assert np.abs(la["v"] - lb["v"]).max() < 1e-9
@@ -52,12 +52,13 @@ def test_the_general_loop_runs_the_planar_kernels_run_bit_for_bit(label: str) ->
     The planar backend evaluates the same closed forms, and the general kernel sums the control
     law, the observer's ``Λ̂⁻¹ w`` and the RK4 update of vector coordinates in the planar kernel's
     order (docs/one-loop.md); without that the terminal sliding modes drift apart by up to 3 % in
-    RMS over 200 s. Noise off: the general sensors draw velocity noise that the planar ones do not.
+    RMS over 200 s. With the paper's zero-mean noise: the general sensors draw no velocity noise
+    when it has no spread, as the planar ones.
     """
-    sc = paper_scenario(3.0, "off")
+    sc = paper_scenario(3.0, "zero-mean")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        planar = simulate(sc, label, seed=3)
+        planar = run_spec(resolve(sc, label, seed=3), kernel="planar")
         run = resolve(sc, label, seed=3)
     status, out, log = general_loop(run, "planar")[0]()
     assert status == 0

@@ -19,11 +19,15 @@ points, so those settings agree only to the quadrature error.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
+from typing import Any
 
-from uvms.models.spec import Base, Body, Cylinder, Frame, Inertia, Joint, ModelSpec, Origin, Water
-from uvms.params import UVMSParams
+import numpy as np
 
-__all__ = ["from_planar_params"]
+from uvms.models.spec import Base, Body, Cylinder, Frame, Inertia, Joint, ModelSpec, Origin, Water, matrix6
+from uvms.params import ArmParams, LinkParams, UVMSParams, VehicleParams, WaterParams
+
+__all__ = ["from_planar_params", "planar_params"]
 
 _SOURCE = "[S] uvms.UVMSParams.default()"
 _VEHICLE_FIELDS = ("mass", "inertia", "added_mass", "linear_damping", "quadratic_damping", "volume")
@@ -99,3 +103,82 @@ def from_planar_params(params: UVMSParams, name: str = "paper-planar") -> ModelS
         ),
         water=Water(density=rho, gravity=9.81, drag_points=params.water.drag_points),
     )
+
+
+def planar_params(spec: ModelSpec) -> UVMSParams:
+    """The :class:`~uvms.params.UVMSParams` that :func:`from_planar_params` turns into ``spec``: its inverse.
+
+    Read term by term from the vehicle and the two links, then checked by the round trip: the
+    bodies, base and water of ``from_planar_params`` of the result must equal the spec's (their
+    sources aside, and the vehicle's volume, a sphere's of the hull radius read back through a cube
+    root; neither enters the dynamics in the plane). Raises ``ValueError`` with the reason for a
+    spec of another form (another base, number of links, a link's shape or water terms).
+    """
+    if spec.base.joint != "planar":
+        raise ValueError(f"the base is {spec.base.joint!r}, not planar")
+    if len(spec.bodies) != 3:
+        raise ValueError(f"{len(spec.bodies) - 1} links, not 2")
+    v, *links = spec.bodies
+
+    def diag(
+        value: Any,
+    ) -> list[float]:  # a 6-vector, or the diagonal of a 6 × 6 (the round trip checks the rest)
+        return [float(x) for x in np.diag(matrix6(value))]
+
+    try:
+        arm_links = []
+        for b in links:
+            c = b.cylinder
+            am = diag(b.added_mass)
+            if b.joint is None or c is None:
+                raise ValueError(
+                    f"body {b.name!r}: a link of the planar model has a joint and a drag cylinder"
+                )
+            arm_links.append(
+                LinkParams(
+                    length=c.length,
+                    mass=b.mass,
+                    inertia=b.inertia.izz,
+                    com=b.com[0],
+                    radius=0.5 * c.diameter,
+                    added_mass_normal=am[1],
+                    added_mass_axial=am[0],
+                    added_inertia=am[5],
+                    drag_coefficient=c.cd,
+                    joint_friction=b.joint.friction,
+                )
+            )
+        first = links[0].joint
+        assert first is not None
+        va, vl, vq = diag(v.added_mass), diag(v.linear_damping), [float(x) for x in v.quadratic_damping]
+        params = UVMSParams(
+            vehicle=VehicleParams(
+                mass=v.mass,
+                inertia_z=v.inertia.izz,
+                hull_radius=(3.0 * v.volume / (4.0 * math.pi)) ** (1.0 / 3.0),
+                added_mass_x=va[0],
+                added_mass_y=va[1],
+                added_inertia_z=va[5],
+                linear_damping_x=vl[0],
+                linear_damping_y=vl[1],
+                linear_damping_z=vl[5],
+                quadratic_damping_x=vq[0],
+                quadratic_damping_y=vq[1],
+                quadratic_damping_z=vq[5],
+            ),
+            arm=ArmParams(base_offset=(first.xyz[0], first.xyz[1]), links=tuple(arm_links)),  # type: ignore[arg-type]
+            water=WaterParams(density=spec.water.density, drag_points=spec.water.drag_points),
+        )
+    except (TypeError, IndexError) as exc:
+        raise ValueError(f"not the planar model's form ({exc})") from None
+    back = from_planar_params(params, spec.name)
+
+    def plain(bodies: tuple[Body, ...]) -> tuple[Body, ...]:
+        return tuple(replace(b, sources={}, volume=0.0 if b.parent is None else b.volume) for b in bodies)
+
+    if plain(back.bodies) != plain(spec.bodies):
+        diff = next(a.name for a, b in zip(plain(back.bodies), plain(spec.bodies), strict=True) if a != b)
+        raise ValueError(f"body {diff!r} is not of the planar model's form (from_planar_params)")
+    if back.base != spec.base or back.water != spec.water:
+        raise ValueError("the base or the water is not of the planar model's form (from_planar_params)")
+    return params

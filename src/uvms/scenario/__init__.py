@@ -367,6 +367,16 @@ class Scenario:
         """A copy with ``changes`` (validated again)."""
         return replace(self, **changes)
 
+    def to_spatial(self) -> SpatialScenario:
+        """The general scenario on ``paper-planar`` of this one (:func:`uvms.scenario.to_spatial.spatial_of`).
+
+        The general kernel runs it bit for bit as the planar kernel runs this one; what has no
+        counterpart there is refused with one line.
+        """
+        from uvms.scenario.to_spatial import spatial_of
+
+        return spatial_of(self)
+
     def to_dict(self) -> dict[str, Any]:
         """Plain-typed form (for the run's metadata)."""
         return _to_dict(self)

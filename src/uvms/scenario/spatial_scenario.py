@@ -54,6 +54,7 @@ __all__ = [
     "BASE_DISTURBANCE",
     "JOINT_SERVO_BANDWIDTH",
     "JOINT_SERVO_GAINS",
+    "NULL_WEIGHTINGS",
     "PER_JOINT",
     "PRESET_POSTURES",
     "SERVO_REACH",
@@ -65,6 +66,7 @@ __all__ = [
     "SPATIAL_OBSERVER_SCHEDULED",
     "SPATIAL_ORIENTATION_GAINS",
     "TASK_DIMENSIONS",
+    "UNCERTAINTY_DRAWS",
     "WRIST_INERTIA",
     "DirectSettings",
     "SensorNoise",
@@ -79,6 +81,12 @@ TASK_DIMENSIONS = (2, 3, 6)
 (its pose: the position and the orientation, with the quaternion error of
 :mod:`uvms.simulation.orientation`; rows ``[p; ω]``, earth frame)."""
 ALLOCATION_METHODS = ("pseudo-inverse", "bounded")
+UNCERTAINTY_DRAWS = ("bodies", "planar")
+"""How the controller's model is drawn (``uncertainty_draw``): per body of any machine
+(:func:`perturbed_spec`), or per parameter of the paper's planar machine
+(:meth:`uvms.params.UVMSParams.perturbed`)."""
+NULL_WEIGHTINGS = ("inertia", "none")
+"""How the null-space command's gains act (``null_weighting``): as rates weighted by M̂, or in torque units."""
 ACTUATIONS = ("thrusters", "direct")
 """How the base's generalized forces reach the plant: through the thrusters' allocation, or
 directly (the paper's way: generalized forces on the base's coordinates, :class:`DirectSettings`)."""
@@ -308,6 +316,16 @@ class SensorNoise:
         NON_NEGATIVE,
         Doc("Joint rates (filtered differences of the encoders)", "rad/s", "an estimate"),
     ] = 0.01
+    position_bias: Annotated[
+        float,
+        FINITE,
+        Doc(
+            "Bias of the horizontal position fix, on x and y alike, added before the noise "
+            "(x_m = (x + b) + σ z)",
+            "m",
+            "none; the paper prints a mean of 0.01 m (the planar noise preset `paper`)",
+        ),
+    ] = 0.0
 
     def __post_init__(self) -> None:
         check(self)
@@ -342,10 +360,19 @@ class SensorNoise:
         out[: len(rows)] = [full[r] for r in rows]
         return out
 
+    def q_mean(self, nv: int, base: str = "free") -> np.ndarray:
+        """The bias per tangent coordinate of ``q``: ``position_bias`` on x and y, else 0."""
+        out = np.zeros(nv)
+        if base != "fixed":
+            out[:2] = self.position_bias
+        return out
+
     @property
     def on(self) -> bool:
-        """Whether any noise is drawn."""
-        return any(getattr(self, n) > 0.0 for n in self.__dataclass_fields__)
+        """Whether the sensors differ from the true state at all: a spread > 0 or a bias."""
+        return self.position_bias != 0.0 or any(
+            getattr(self, n) > 0.0 for n in self.__dataclass_fields__ if n != "position_bias"
+        )
 
 
 @dataclass(frozen=True)
@@ -492,6 +519,17 @@ class SpatialScenario:
         Number(ge=-90),
         Doc("Elevation of the current above the horizontal (up is −z in NED)", "deg"),
     ] = 0.0
+    current_velocity: Annotated[
+        tuple[float, float, float] | None,
+        Optional(Vector(3, FINITE)),
+        Doc(
+            "The current's earth-frame velocity (NED) given directly; it replaces current_speed, "
+            "current_direction and current_elevation (which must then keep their defaults)",
+            "m/s",
+            "left out: from the speed, direction and elevation",
+            example=(0.1, 0.2, 0.0),
+        ),
+    ] = None
     disturbance: Annotated[  # None on construction alone, as task_dim
         tuple[float, float, float, float, float, float],
         Optional(Vector(6, FINITE)),
@@ -523,6 +561,16 @@ class SpatialScenario:
     uncertainty_model: Annotated[
         str, OneOf(UNCERTAINTY_MODELS), Doc("uniform, under, over or normal, as the planar scenario's")
     ] = "uniform"
+    uncertainty_draw: Annotated[
+        str,
+        OneOf(UNCERTAINTY_DRAWS),
+        Doc(
+            "Which parameters the uncertainty scales: bodies (5 factors per body: mass, inertia, added "
+            "mass, linear and quadratic damping; perturbed_spec) or planar (the paper's machine alone: "
+            "one factor per parameter of uvms.params.UNCERTAIN_FIELDS, the planar scenario's draw, "
+            "UVMSParams.perturbed; refused on a machine without the planar model's form)",
+        ),
+    ] = "bodies"
     posture: Annotated[
         PerJointValue | None,
         Optional(PerJoint(FINITE)),
@@ -563,6 +611,16 @@ class SpatialScenario:
         Flag(),
         Doc("Add the model's bias forces n̂ (gravity, buoyancy, Coriolis, damping) to τ₀ before projection"),
     ] = True
+    null_weighting: Annotated[
+        str,
+        OneOf(NULL_WEIGHTINGS),
+        Doc(
+            "How the null-space gains act: inertia (τ₀ = M̂ a₀, the gains rates in 1/s, 1/s², 1/s³) or "
+            "none (τ₀ = a₀: the gains null_*, joint_damping, joint_stiffness in torque units, N s/m, "
+            "N m s/rad, N/m, N m/rad, and the deviation of revolute joints and a planar base's ψ "
+            "wrapped to (-π, π], the planar scenario's null-space command)",
+        ),
+    ] = "inertia"
     joint_servo: Annotated[
         bool,
         Flag(),
@@ -769,6 +827,39 @@ class SpatialScenario:
             raise Invalid(lengths, type(self).__name__)
         self._check_actuation(spec)
         self._check_reach(spec)
+        self._check_settings(spec)
+
+    def _check_settings(self, spec: ModelSpec) -> None:
+        """Refuse a current given twice, and the planar draw on a machine that is not the paper's."""
+        if self.current_velocity is not None:
+            changed = [
+                n
+                for n in ("current_speed", "current_direction", "current_elevation")
+                if getattr(self, n) != type(self).__dataclass_fields__[n].default
+            ]
+            if changed:
+                raise refuse(
+                    self,
+                    Problem(
+                        ("current_velocity",),
+                        show(list(self.current_velocity)),
+                        f"replaces {', '.join(changed)}: give the current one way",
+                    ),
+                )
+        if self.uncertainty_draw == "planar":
+            from uvms.models.planar import planar_params
+
+            try:
+                planar_params(spec)
+            except ValueError as exc:
+                raise refuse(
+                    self,
+                    Problem(
+                        ("uncertainty_draw",),
+                        show(self.uncertainty_draw),
+                        f"needs the paper's planar machine; {spec.name!r}: {exc}",
+                    ),
+                ) from None
 
     def _check_base(self, spec: ModelSpec) -> None:
         """Refuse what the base cannot do: a disturbance on rows it lacks (a fixed base has none)."""
@@ -963,7 +1054,9 @@ class SpatialScenario:
             )
 
     def current(self) -> np.ndarray:
-        """The current's earth-frame velocity (NED) [m/s]."""
+        """The current's earth-frame velocity (NED) [m/s]: ``current_velocity``, else from the speed."""
+        if self.current_velocity is not None:
+            return np.array(self.current_velocity, dtype=np.float64)
         az = math.radians(self.current_direction)
         el = math.radians(self.current_elevation)
         h = self.current_speed * math.cos(el)

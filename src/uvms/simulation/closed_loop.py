@@ -1,9 +1,11 @@
 """Run a controller (and observer) against a scenario: ``simulate(scenario, "nftsmc+do", seed=0)``.
 
-This is the Python face of :mod:`uvms.simulation.kernel`: it resolves the label and the gains,
-draws the controller's nominal model and the run's noise stream from the seed, packs everything
-into the kernel's records (:mod:`uvms.simulation.config`, :mod:`uvms.model.plant`) and wraps what
-comes back (:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`).
+It resolves the label and the gains, draws the controller's nominal model and the run's noise
+stream from the seed and runs the one closed loop, the general kernel on ``paper-planar``
+(:mod:`uvms.simulation.one_loop`, bit for bit the planar kernel's run), or, for a scenario the
+general one cannot yet hold, the planar kernel (:mod:`uvms.simulation.kernel`, its records
+:mod:`uvms.simulation.config`, :mod:`uvms.model.plant`); either way it wraps what comes back in
+the planar records (:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`).
 
 **Seeds.** A run's seed ``s`` makes ``SeedSequence(s)``, whose first child draws the nominal
 model ``params.perturbed(uncertainty)`` and whose second seeds the sensor noise. The same seed thus
@@ -241,23 +243,31 @@ def simulate(
     return run_spec(spec)
 
 
-def run_spec(spec: RunSpec) -> Result:
-    """Simulate a resolved run."""
-    sc = spec.scenario
-    C = pack_config(spec)
-    P = pack(sc.params)
-    Pn = pack(nominal_params(sc, spec.seed))
-    rows = math.ceil(sc.control_samples() / sc.controls_per_log())
-    check_memory(
-        rows * LOG.itemsize * 1.0,
-        f"the log of {rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
-        "shorten the duration, or set a coarser scenario.log_period in a scenario file",
-    )
-    log = np.zeros(rows, LOG)
-    out = np.zeros(1, OUTCOME)[0]
-    status, _ = call_interruptibly(
-        run_kernel, stop_flag(), P, Pn, C, noise_state(spec.seed), log, np.zeros(0), out
-    )
+KERNELS = ("one-loop", "planar")
+"""The kernels :func:`run_spec` may take: the general one (where the scenario maps), or the planar one."""
+
+
+def run_spec(spec: RunSpec, kernel: str = "one-loop") -> Result:
+    """Simulate a resolved run: through the one loop where the general scenario holds it.
+
+    The general kernel on ``paper-planar`` (:func:`uvms.simulation.one_loop.run_planar`, the run
+    mapped by :meth:`~uvms.scenario.Scenario.to_spatial`) runs the planar kernel's run bit for
+    bit; a scenario with a setting the general one has no counterpart for (other parameters, an
+    initial offset, actuator limits, ...: :class:`~uvms.scenario.to_spatial.NoCounterpart`) runs
+    on the planar kernel (:mod:`uvms.simulation.kernel`), until those are folded in too.
+    ``kernel = "planar"`` takes the planar kernel always (to hold the two against each other).
+    """
+    from uvms.scenario.to_spatial import NoCounterpart
+    from uvms.simulation.one_loop import run_planar
+
+    if kernel not in KERNELS:
+        raise ValueError(f"kernel = {kernel!r}: must be one of {', '.join(KERNELS)}")
+    try:
+        if kernel == "planar":
+            raise NoCounterpart("kernel = 'planar'")
+        status, out, log = run_planar(spec)
+    except NoCounterpart:
+        status, out, log = _run_planar_kernel(spec)
     n = int(out["rows"])
     result = Result(
         spec=spec,
@@ -273,3 +283,23 @@ def run_spec(spec: RunSpec) -> Result:
     if not result.completed:
         raise SimulationDiverged(result.t_end, result.q_end, result.dq_end, result)
     return result
+
+
+def _run_planar_kernel(spec: RunSpec) -> tuple[int, np.void, np.ndarray]:
+    """The run on the planar kernel: its status, :data:`OUTCOME` record and log rows."""
+    sc = spec.scenario
+    C = pack_config(spec)
+    P = pack(sc.params)
+    Pn = pack(nominal_params(sc, spec.seed))
+    rows = math.ceil(sc.control_samples() / sc.controls_per_log())
+    check_memory(
+        rows * LOG.itemsize * 1.0,
+        f"the log of {rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
+        "shorten the duration, or set a coarser scenario.log_period in a scenario file",
+    )
+    log = np.zeros(rows, LOG)
+    out = np.zeros(1, OUTCOME)[0]
+    status, _ = call_interruptibly(
+        run_kernel, stop_flag(), P, Pn, C, noise_state(spec.seed), log, np.zeros(0), out
+    )
+    return int(status), out, log

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -28,6 +28,7 @@ from uvms.model.multibody.system import TASK_ROWS, Multibody
 from uvms.model.multibody.tables import Tables, compile_spec, work_array
 from uvms.model.thrusters import Allocation, lag_factors
 from uvms.models import ModelSpec
+from uvms.models.planar import from_planar_params, planar_params
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import DOGains
 from uvms.observers.spatial import GAIN_MODES
@@ -236,11 +237,20 @@ def default_gains(controller: str, m: int) -> dict[str, Any]:
 
 
 def controller_model(scenario: SpatialScenario, seed: int) -> ModelSpec:
-    """The controller's model for ``seed``: the true spec perturbed by the scenario's uncertainty."""
+    """The controller's model for ``seed``: the true spec perturbed by the scenario's uncertainty.
+
+    By its ``uncertainty_draw``: ``bodies``, :func:`~uvms.scenario.spatial_scenario.perturbed_spec`;
+    ``planar``, the paper's machine's parameters (:func:`~uvms.models.planar.planar_params`) drawn
+    by :meth:`~uvms.params.UVMSParams.perturbed` as the planar scenario's controller model
+    (:func:`uvms.simulation.closed_loop.nominal_params`), written back into the spec's bodies.
+    """
     model_seq, _ = np.random.SeedSequence(seed).spawn(2)
-    return perturbed_spec(
-        scenario.spec(), scenario.uncertainty, np.random.default_rng(model_seq), scenario.uncertainty_model
-    )
+    rng = np.random.default_rng(model_seq)
+    spec = scenario.spec()
+    if scenario.uncertainty_draw == "planar":
+        drawn = planar_params(spec).perturbed(scenario.uncertainty, rng=rng, model=scenario.uncertainty_model)
+        return replace(spec, bodies=from_planar_params(drawn, spec.name).bodies)
+    return perturbed_spec(spec, scenario.uncertainty, rng, scenario.uncertainty_model)
 
 
 def _frame_pose(tables: Tables, q: Array, frame: str) -> tuple[Array, Array]:
@@ -397,15 +407,16 @@ def warn_stiff_joints(scenario: SpatialScenario, spec: ModelSpec, q0: Array) -> 
             )
 
 
-def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
+def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Tables, Tables]:
     """The kernel's configuration and the tables of the true model and of the controller's model.
 
     The configuration is one :data:`~uvms.simulation.spatial_kernel.CONFIG` record (an array of 1).
+    ``backend`` is :func:`~uvms.model.multibody.tables.compile_spec`'s, for both models.
     """
     sc = run.scenario
     spec = sc.spec()
-    true = compile_spec(spec)
-    model = _trimmed(compile_spec(controller_model(sc, run.seed)), true)
+    true = compile_spec(spec, backend)
+    model = _trimmed(compile_spec(controller_model(sc, run.seed), backend), true)
     nq = int(true.info[0]["nq"])
     nv = int(true.info[0]["nv"])
     if nv > SK.MAX_NV or len(spec.thrusters) > SK.MAX_THRUSTERS:
@@ -435,9 +446,13 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["current"] = sc.current()
     c["tau_ext"][:nvb] = sc.base_disturbance(spec)
     c["tau_ext"][nvb:nv] = sc.per_joint("joint_disturbance", n_joints)
-    c["noise_on"] = 1 if sc.noise.on else 0
     c["q_std"][:nv] = sc.noise.q_std(nv, base)
+    c["q_mean"][:nv] = sc.noise.q_mean(nv, base)
     c["v_std"][:nv] = sc.noise.v_std(nv, base)
+    c["v_noise_on"] = 1 if np.any(c["v_std"][:nv] > 0.0) else 0
+    c["noise_on"] = (
+        1 if c["v_noise_on"] or np.any(c["q_std"][:nv] > 0.0) or np.any(c["q_mean"][:nv] != 0.0) else 0
+    )
     c["frame"] = true.frame_index[sc.end_effector]
     c["m"] = m
     c["rows"][:m] = TASK_ROWS[m]
@@ -460,6 +475,8 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
     c["null_stiffness"][nvb:nv] = sc.per_joint("joint_stiffness", n_joints)
     c["null_integral"][:nvb] = np.asarray(sc.null_integral)[rows]
     c["null_bias"] = 1 if sc.null_bias else 0
+    c["null_weighting"] = SK.TORQUE_UNITS if sc.null_weighting == "none" else SK.INERTIA_WEIGHTED
+    c["null_wrap"][:nv] = _angle_coordinates(spec, nvb)
     c["joint_servo"] = 1 if sc.joint_servo else 0
     c["joint_kp"][nvb:nv], c["joint_kd"][nvb:nv], c["joint_ki"][nvb:nv] = sc.servo_gains(spec)
     c["posture"][:nq] = q0
@@ -478,6 +495,17 @@ def pack_spatial(run: SpatialRun) -> tuple[np.ndarray, Tables, Tables]:
         if b.joint.velocity is not None:
             c["inv_speed"][nvb + i] = 1.0 / b.joint.velocity
     return C, true, model
+
+
+def _angle_coordinates(spec: ModelSpec, nvb: int) -> npt.NDArray[np.int64]:
+    """1 per velocity coordinate that is an angle on the circle: a planar base's ψ, a revolute joint."""
+    out = np.zeros(nvb + len(spec.bodies) - 1, dtype=np.int64)
+    if spec.base.joint == "planar":
+        out[2] = 1
+    for i, b in enumerate(spec.bodies[1:]):
+        assert b.joint is not None
+        out[nvb + i] = 1 if b.joint.type == "revolute" else 0
+    return out
 
 
 def _pack_thrusters(c: Any, sc: SpatialScenario, spec: ModelSpec) -> None:
@@ -807,7 +835,7 @@ def spatial_result(run: SpatialRun, C: np.ndarray, log: np.ndarray, out: np.ndar
     observer = run.observer != "none"
     metrics = SpatialMetrics(
         rms=math.sqrt(float(e2[: min(m, 3)].sum()) / T),
-        rms_axes=tuple(float(math.sqrt(x / T)) for x in e2),
+        rms_axes=tuple(float(math.sqrt(x * inv)) for x in e2),  # the planar metrics' rounding
         e_max=float(o["e_max"]),
         thrust_energy=float(o["thrust_energy"]),
         saturation_share=sat_share,

@@ -3,17 +3,18 @@
 One call (:func:`run`) simulates one run with the time loop inside, no Python work and no
 allocation in the loop. Every control period ``T_c`` (zero-order hold):
 
-1. **Sense.** ``q_m``, ``v_m`` = the true state plus Gaussian noise, one fresh standard-normal draw
-   per tangent coordinate from the run's own generator (:mod:`uvms.rng`): position (earth frame),
-   attitude as a small body-frame rotation ``q ⊗ exp(δ/2)``, joints; body-frame velocities and
-   joint rates.
+1. **Sense.** ``q_m``, ``v_m`` = the true state plus a bias and Gaussian noise, one fresh
+   standard-normal draw per tangent coordinate from the run's own generator (:mod:`uvms.rng`):
+   position (earth frame), attitude as a small body-frame rotation ``q ⊗ exp(δ/2)``, joints;
+   body-frame velocities and joint rates (drawn only when some of their spreads is > 0).
 2. **Control** on the controller's model (its own tables, the perturbed spec, no current): the
    task-space quantities ``Λ̂, N̂_μ, J, J̄, P_N`` of the end-effector's m task rows at the measured
    state (:func:`~uvms.model.multibody.algorithms.task_space`), the per-axis sliding-mode law
    through the controller dispatch, ``F_μ = Λ̂ (μ̈_d + a + K sat(s, Φ)) + N̂_μ − τ̂_dis``, and
    ``τ = Jᵀ F_μ + P_N τ₀`` with the null-space command
-   ``τ₀ = M̂ (−D v_m − K ∘ dev − K_i ∘ ∫ dev dt) + τ_s + n̂`` (τ_s: the joint servos) plus,
-   for a free base, the roll/pitch hold (see :func:`_null_command`). On a pose task (m = 6) rows
+   ``τ₀ = M̂ (−D v_m − K ∘ dev − K_i ∘ ∫ dev dt) + τ_s + n̂`` (τ_s: the joint servos; without
+   the weighting M̂ in torque units, the planar kernel's) plus, for a free base, the roll/pitch
+   hold (see :func:`_null_command`). On a pose task (m = 6) rows
    3-5 are ``ω`` (earth frame): their error is the quaternion error ``e_o`` of the measured
    end-effector orientation from the constant ``c["orient_d"]``, their error rate ``ω_d − ω = −ω``
    and ``μ̈_d = 0`` (:mod:`uvms.simulation.orientation`); the metrics take ``e_o`` per axis and its
@@ -36,13 +37,16 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    through ``dexp⁻¹``), of order 4 (``tests/simulation/test_stepping.py`` measures the ratio 16).
    The metrics accumulate at every RK4 step on the true state.
 6. **Measure** with the planar kernel's formulas at its points (:mod:`uvms.metrics`, docs/metrics.md):
-   per task axis the true error's ``∫ e² dt`` (rectangle sum, as before the union), ``∫ |e| dt``
-   (trapezoid), its max and settling time at every RK4 step; the measured error's integral and max,
-   the reaching time (first ``|s_a| <= Φ_a``) and the high-frequency share of ``τ_cmd``
-   (:mod:`uvms.simulation.effort`) at every sample; the control energy and peak of the applied
-   force at every RK4 step. The lumped disturbance ``τ_dis = Λ̂ μ̈ + N̂_μ − F_μ`` is measured from
-   the plant at each sample, ``μ̈ = J v̇ + J̇ v`` the true end-effector acceleration from RK4's first
-   stage (``S[0] = v̇``, through the core's outward pass), so the observer's error
+   per task axis the true error's ``∫ e² dt`` and ``∫ |e| dt`` (and a pose task's ``∫ θ² dt``) by
+   the trapezoid rule over the RK4 steps (a left sum with the end correction
+   ``+ dt/2 (f(T) − f(0))`` at the end of a completed run, the planar kernel's rule, on every
+   machine), its max (with the final state) and settling time at every RK4 step; the measured
+   error's integral and max, the reaching time (first ``|s_a| <= Φ_a``) and the high-frequency
+   share of ``τ_cmd`` (:mod:`uvms.simulation.effort`) at every sample; the control energy and
+   peak of the applied force at every RK4 step. The lumped disturbance
+   ``τ_dis = Λ̂ μ̈ + N̂_μ − F_μ`` is measured from the plant at each sample, ``μ̈ = J v̇ + J̇ v``
+   the true end-effector acceleration from RK4's first stage (``S[0] = v̇``, by the core's
+   outward pass or the planar closed forms: :func:`_tip_acceleration`), so the observer's error
    ``τ̃ = τ_dis − τ̂_dis`` is integrated and ``V = ½ sᵀs + ½ τ̃ᵀτ̃`` (26) logged.
 
 A state that stops being finite, or leaves ``|q_i|, |v_i| <= bound``, or a singular model stops
@@ -65,8 +69,10 @@ import numpy.typing as npt
 from uvms._jit import jit, jit_inline
 from uvms.controllers import sat, surface
 from uvms.controllers.base import GAIN_SLOTS
+from uvms.model.kinematics import frames_of, jacobian_dot_qdot_of, jacobian_of
 from uvms.model.multibody import algorithms as A
 from uvms.model.multibody import backend
+from uvms.model.plant import plant, vec5
 from uvms.model.spatial import quat_rotation
 from uvms.model.thrusters import box_least_squares, clipped_pseudo_inverse
 from uvms.observers import spatial as obs
@@ -92,6 +98,8 @@ STATUS = {"completed": 0, "diverged": 1, "interrupted": 2}
 STOP_POLL = 2000
 """About how many integration steps pass between looks at the stop flag."""
 PSEUDO_INVERSE, BOUNDED = 0, 1
+INERTIA_WEIGHTED, TORQUE_UNITS = 0, 1
+"""``c["null_weighting"]``: the null-space command's gains as rates weighted by M̂, or in torque units."""
 STEP_ROWS = 9 + RATE_ROWS
 """Rows of :func:`rk4_step`'s work array ``S``."""
 
@@ -130,12 +138,14 @@ PLANT = np.dtype(
 
 SENSORS = np.dtype(
     [
-        ("noise_on", np.int64),
+        ("noise_on", np.int64),  # 0: exact sensors, no draw
+        ("v_noise_on", np.int64),  # 1: the velocities are drawn too (some v_std > 0)
         ("q_std", np.float64, (MAX_NV,)),  # tangent coordinates: position, attitude (body), joints
+        ("q_mean", np.float64, (MAX_NV,)),  # bias per tangent coordinate, added before the noise
         ("v_std", np.float64, (MAX_NV,)),  # ν (DVL, gyro) and joint rates
     ]
 )
-"""Sensor noise standard deviations, per tangent coordinate."""
+"""Sensor noise: biases and standard deviations per tangent coordinate, and which draws are made."""
 
 TASK = np.dtype(
     [
@@ -164,6 +174,8 @@ NULL = np.dtype(
         ("null_stiffness", np.float64, (MAX_NV,)),  # K [1/s²]
         ("null_integral", np.float64, (MAX_NV,)),  # K_i [1/s³]
         ("null_bias", np.int64),  # 1: τ₀ also holds the model's bias forces n̂
+        ("null_weighting", np.int64),  # INERTIA_WEIGHTED: τ₀ = M̂ a₀; TORQUE_UNITS: τ₀ = a₀ (gains in N, N m)
+        ("null_wrap", np.int64, (MAX_NV,)),  # 1: dev of this coordinate wrapped to (−π, π] (TORQUE_UNITS)
         ("joint_servo", np.int64),  # 1: the joints' part of τ₀ is a servo in torque units (below)
         ("joint_kp", np.float64, (MAX_NV,)),  # K_p of τ₀_j = −K_p dev − K_d q̇ − K_i ∫dev [N m/rad]
         ("joint_kd", np.float64, (MAX_NV,)),  # K_d [N m s/rad]
@@ -375,7 +387,15 @@ def _tilt(q: Array) -> tuple[float, float]:
 def _measure(
     c: Table, rng: npt.NDArray[np.uint64], base: int, q: Array, v: Array, qm: Array, vm: Array
 ) -> None:
-    """The sensors: ``q_m``, ``v_m`` = the true state with noise of ``c["q_std"]``, ``c["v_std"]``."""
+    """The sensors: ``q_m = (q + b) + σ_q z``, ``v_m = v + σ_v z`` (``c["q_mean"]``, ``q_std``, ``v_std``).
+
+    Per tangent coordinate, the bias ``b`` added before the noise (the planar kernel's order, so a
+    zero bias leaves the same bits); a free base's attitude is turned by the small body-frame
+    rotation ``exp((b + σ z)/2)``. The draws: pairs of standard normals (:func:`uvms.rng.normal_pair`)
+    over the tangent coordinates of ``q`` (a free base's three pairs first, then the rest in
+    pairs, the odd one's second value unused), then, only when ``c["v_noise_on"]`` (some
+    ``σ_v > 0``), over those of ``v`` in pairs; none when ``c["noise_on"]`` is 0.
+    """
     nq = c["nq"]
     nv = c["nv"]
     for i in range(nq):
@@ -385,16 +405,17 @@ def _measure(
     if c["noise_on"] == 0:
         return
     qs = c["q_std"]
+    qb = c["q_mean"]
     vs = c["v_std"]
     nb = 6 if base == A.FREE else 0
     if base == A.FREE:
         z0, z1 = normal_pair(rng)
         z2, z3 = normal_pair(rng)
         z4, z5 = normal_pair(rng)
-        qm[0] += qs[0] * z0
-        qm[1] += qs[1] * z1
-        qm[2] += qs[2] * z2
-        d0, d1, d2, d3 = exp_half(qs[3] * z3, qs[4] * z4, qs[5] * z5)
+        qm[0] = (q[0] + qb[0]) + qs[0] * z0
+        qm[1] = (q[1] + qb[1]) + qs[1] * z1
+        qm[2] = (q[2] + qb[2]) + qs[2] * z2
+        d0, d1, d2, d3 = exp_half(qb[3] + qs[3] * z3, qb[4] + qs[4] * z4, qb[5] + qs[5] * z5)
         a0, a1, a2, a3 = quat_mul(q[3], q[4], q[5], q[6], d0, d1, d2, d3)
         qm[3] = a0
         qm[4] = a1
@@ -403,9 +424,11 @@ def _measure(
     off = nq - nv  # 1 for a free base (the quaternion's extra coordinate)
     for i in range(nb, nv, 2):
         z0, z1 = normal_pair(rng)
-        qm[i + off] += qs[i] * z0
+        qm[i + off] = (q[i + off] + qb[i]) + qs[i] * z0
         if i + 1 < nv:
-            qm[i + 1 + off] += qs[i + 1] * z1
+            qm[i + 1 + off] = (q[i + 1 + off] + qb[i + 1]) + qs[i + 1] * z1
+    if c["v_noise_on"] == 0:
+        return
     for i in range(0, nv, 2):
         z0, z1 = normal_pair(rng)
         vm[i] += vs[i] * z0
@@ -437,6 +460,11 @@ def _null_command(
     ``d / (J K)`` ≈ 140 rad away. With ``K_i > 0`` a constant ``d`` on a joint the task does not see
     (its row of ``P_N`` is the unit row) leaves no steady deviation; with ``K_i = 0`` it leaves
     ``d / (K_p + J K)``. The integral of the servo shares ``wk["null_int"]`` with the rates'.
+
+    **Torque units** (``c["null_weighting"]`` = :data:`TORQUE_UNITS`): no weighting, ``τ₀ = a₀``
+    with the gains in torque units [N s/m, N m s/rad; N/m, N m/rad], and ``dev`` wrapped to
+    (−π, π] on the coordinates ``c["null_wrap"]`` marks (revolute joints, a planar base's ψ): the
+    planar kernel's ``τ₀ = −D q̇_m − K wrap(q_m − q_ref)``, bit for bit with ``K_i = 0``.
 
     ``dev`` of a free base: the position error ``Rᵀ (p − p_ref)`` in body axes and the attitude
     error ``2 sign(w) vec(q_ref⁻¹ ⊗ q)`` (a rotation vector, small-angle exact, no singularity
@@ -477,13 +505,20 @@ def _null_command(
         R21 = 0.0
         for i in range(nv):
             dev[i] = qm[i] - r[i]
+    torque = c["null_weighting"] == TORQUE_UNITS
+    if torque:
+        wrap = c["null_wrap"]
+        for i in range(nv):
+            if wrap[i] == 1:
+                dev[i] = wrap_angle(dev[i])
     for i in range(nv):
         tau0[i] = -D[i] * vm[i] - K[i] * dev[i] - Ki[i] * acc[i]
         acc[i] += dev[i] * Tc
     if base == A.FREE and c["hold"] == 1:
         tau0[3] += -c["hold_kp"] * R21 - c["hold_kd"] * vm[3]
         tau0[4] += c["hold_kp"] * R20 - c["hold_kd"] * vm[4]
-    _inertia_weighted(Mw, nv, tau0, dev)  # (dev: its scratch)
+    if not torque:
+        _inertia_weighted(Mw, nv, tau0, dev)  # (dev: its scratch)
     if c["joint_servo"] == 1:
         kp = c["joint_kp"]
         kd = c["joint_kd"]
@@ -491,6 +526,51 @@ def _null_command(
         for i in range(nvb, nv):
             d = qm[i + nq - nv] - r[i + nq - nv]  # the joint's dev (nq − nv: the quaternion's extra 1)
             tau0[i] += -kp[i] * d - kd[i] * vm[i] - ki[i] * acc[i]  # acc: ∫ dev dt up to this sample
+
+
+@jit
+def _tip_acceleration(
+    info: Table,
+    bodies: Table,
+    frames: Table,
+    work: Table,
+    q: Array,
+    v: Array,
+    vdot: Array,
+    current: Array,
+    f: int,
+    a6: Array,
+) -> None:
+    """The true ``[p̈; ω̇]`` of frame ``f`` (earth frame) at ``(q, v, v̇)``: ``J v̇ + J̇ v`` into ``a6``.
+
+    The core: the outward pass at ``(q, v, v̇)`` and the frame's acceleration read from it. The
+    planar backend's end-effector (``info["planar_tip"]``): the closed forms of eq. 3
+    (:func:`~uvms.model.kinematics.jacobian_of`, :func:`~uvms.model.kinematics.jacobian_dot_qdot_of`)
+    in the planar kernel's order, rows x, y (the others 0: the plant moves in the plane).
+    """
+    i0 = info[0]
+    if i0["backend"] == backend.PLANAR and f == i0["planar_tip"]:
+        p = plant(i0["planar"])
+        fr = frames_of(p, vec5(q))
+        Jt = jacobian_of(p, fr)
+        ax, ay = jacobian_dot_qdot_of(p, fr, vec5(v))
+        for i in range(5):
+            ax += Jt[i] * vdot[i]
+            ay += Jt[5 + i] * vdot[i]
+        a6[0] = ax
+        a6[1] = ay
+        for r in range(2, 6):
+            a6[r] = 0.0
+        return
+    A.kinematics(info, bodies, work, q)
+    A.outward(info, bodies, work, v, vdot, current, 1)
+    A.frame_bias_acceleration(bodies, frames, work, f, a6)
+
+
+@jit_inline
+def wrap_angle(a: float) -> float:
+    """Angle ``a`` [rad] wrapped to (−π, π] (the planar kernel's formula)."""
+    return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
 
 
 @jit_inline
@@ -695,7 +775,7 @@ def run(
     tau0 = np.empty(nv)
     tau_cmd = np.empty(nv)
     tau_prev = np.empty(nv)
-    tau_app = np.empty(nv)  # the generalized force the plant gets over one RK4 step
+    tau_app = np.zeros(nv)  # the generalized force the plant gets over one RK4 step
     tau_base = np.zeros(max(nvb, 1))  # direct: the base's clipped command
     tau_act = np.zeros(max(nvb, 1))  # direct: the base's achieved force (the lag's state), at rest
     base_limit = c["base_limit"]
@@ -713,6 +793,7 @@ def run(
     a6 = np.empty(6)  # the true [p̈; ω̇] of the end-effector at the sample (earth frame)
     tau_dis = np.zeros(m)
     e_start = np.zeros(m)  # |e_a(0)|, for the trapezoid end correction
+    th_start = 0.0  # θ(0) of a pose task, the same for ∫ θ² dt
 
     o["status"] = 0
     o["e_max"] = 0.0
@@ -882,16 +963,13 @@ def run(
             # pw: the true end-effector at q, for the error metrics
             if j == 0:
                 # The lumped disturbance τ_dis = Λ̂ μ̈ + N̂_μ − F_μ with the true μ̈ = J v̇ + J̇ v at the
-                # sample, v̇ = S[0] from RK4's first stage: the outward pass at (q, v, v̇), the frame's
-                # acceleration read from it.
-                A.kinematics(info, bodies, work, q)
-                A.outward(info, bodies, work, v, S[0], current, 1)
-                A.frame_bias_acceleration(bodies, frames, work, f_ee, a6)
+                # sample, v̇ = S[0] from RK4's first stage.
+                _tip_acceleration(info, bodies, frames, work, q, v, S[0], current, f_ee, a6)
                 for a in range(m):
-                    sm = Nmu[a] - F[a]
+                    sm = 0.0
                     for b in range(m):
                         sm += Lam[a, b] * a6[rows[b]]
-                    tau_dis[a] = sm
+                    tau_dis[a] = sm + Nmu[a] - F[a]  # the planar kernel's order
             if j > 0:
                 d = desired3(kind, path, tj)
             en = 0.0
@@ -909,6 +987,8 @@ def run(
                 th = rotation_angle(et[3], et[4], et[5], eta_abs)
                 o["rot2"] += th * th * dt
                 o["rot_max"] = max(o["rot_max"], th)
+                if k == 0 and j == 0:
+                    th_start = th
             for a in range(m):
                 ea = abs(et[a])
                 o["iae"][a] += ea * dt
@@ -950,8 +1030,10 @@ def run(
                 V = 0.0
                 for a in range(m):
                     row["tau_dis"][a] = tau_dis[a]
-                    V += s[a] * s[a] + (tau_dis[a] - tau_hat[a]) ** 2
-                row["V"] = 0.5 * V
+                    V += s[a] * s[a]
+                for a in range(m):
+                    V += (tau_dis[a] - tau_hat[a]) * (tau_dis[a] - tau_hat[a])
+                row["V"] = 0.5 * V  # ½ (sᵀs + τ̃ᵀτ̃), in the planar kernel's order
                 n_rows += 1
             for i in range(nq):
                 if not abs(q_next[i]) <= bound:
@@ -970,19 +1052,30 @@ def run(
         if status != 0:
             break
         for a in range(m):  # the observer's error at the sample
-            o["obs2"][a] += (tau_dis[a] - tau_hat[a]) ** 2 * Tc
+            o["obs2"][a] += (tau_dis[a] - tau_hat[a]) * (tau_dis[a] - tau_hat[a]) * Tc
     if status == 0:
         t = n_ctrl * Tc
-        # Trapezoid end correction of ∫ |e_a| dt (the planar kernel's): + dt/2 (|e_a(T)| − |e_a(0)|).
-        A.kinematics(info, bodies, work, q)
+        # The trapezoid end correction of every integral of the true error over the RK4 steps (the
+        # planar kernel's, one rule for every machine): the left sums become the trapezoid rule by
+        # + dt/2 (f(T) − f(0)), for f = e_a², |e_a| and (pose task) θ².
+        # The poses at the final state by the backend (the planar closed forms fill them too).
+        backend.forward_dynamics(info, bodies, work, q, v, tau_app, tau_ext, current, S[0], Mw)
         A.frame_pose(bodies, frames, work, f_ee, Rw, pw)
         d = desired3(kind, path, t)
         for a in range(n_pos):
             et[a] = d[rows[a]] - pw[rows[a]]
         if pose:
             w0, w1, w2, w3 = rotation_quaternion(Rw)
-            et[3], et[4], et[5], _ = orientation_error(qd[0], qd[1], qd[2], qd[3], w0, w1, w2, w3)
+            et[3], et[4], et[5], eta_abs = orientation_error(qd[0], qd[1], qd[2], qd[3], w0, w1, w2, w3)
+            th = rotation_angle(et[3], et[4], et[5], eta_abs)
+            o["rot2"] += 0.5 * dt * (th * th - th_start * th_start)
+            o["rot_max"] = max(o["rot_max"], th)
+        en = 0.0
+        for a in range(n_pos):
+            en += et[a] * et[a]
+        o["e_max"] = max(o["e_max"], math.sqrt(en))
         for a in range(m):
+            o["e2"][a] += 0.5 * dt * (et[a] * et[a] - e_start[a] * e_start[a])
             o["iae"][a] += 0.5 * dt * (abs(et[a]) - e_start[a])
             o["e_abs_max"][a] = max(o["e_abs_max"][a], abs(et[a]))
     o["status"] = status

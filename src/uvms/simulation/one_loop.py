@@ -1,0 +1,132 @@
+"""The planar run through the one closed loop: a resolved planar run as a general one (:func:`spatial_run`).
+
+The scenario maps by :meth:`uvms.scenario.Scenario.to_spatial` (refusing what has no counterpart);
+the controller's packed gains per task axis (x, y) are the planar ones, the observer the diagonal
+form with the planar Γ and coupling (the paper's, :mod:`uvms.observers.spatial`), the seed the same:
+the general kernel (:mod:`uvms.simulation.spatial_kernel`, on the planar backend) then runs the
+planar kernel's run bit for bit (docs/one-loop.md).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from uvms.model.multibody.tables import work_array
+from uvms.simulation import spatial_kernel as SK
+from uvms.simulation.budget import check_memory
+from uvms.simulation.closed_loop import RunSpec, noise_state
+from uvms.simulation.interrupt import call_interruptibly, stop_flag
+from uvms.simulation.log import LOG
+from uvms.simulation.outcome import OUTCOME
+from uvms.simulation.spatial import SpatialRun, pack_spatial
+
+__all__ = ["run_planar", "spatial_run"]
+
+
+def spatial_run(run: RunSpec) -> SpatialRun:
+    """The general run (:class:`~uvms.simulation.spatial.SpatialRun`) of the resolved planar ``run``."""
+    obs = run.observer_gains
+    gamma = np.zeros(2) if obs is None else np.array(obs.Gamma, dtype=np.float64)
+    return SpatialRun(
+        scenario=run.scenario.to_spatial(),
+        controller=run.controller,
+        observer=run.observer,
+        gains=np.asarray(run.gains.pack(), dtype=np.float64),
+        gamma=gamma,
+        seed=run.seed,
+        coupling=True if obs is None else bool(obs.coupling),
+        observer_gain="diagonal",
+    )
+
+
+def run_planar(run: RunSpec) -> tuple[int, np.void, np.ndarray]:
+    """Simulate the resolved planar ``run`` on the general kernel: its status and planar records.
+
+    The status (0 completed, 1 diverged, 2 interrupted; Ctrl-C ends the run as the planar kernel
+    does, :func:`~uvms.simulation.interrupt.call_interruptibly`), the run's
+    :data:`~uvms.simulation.outcome.OUTCOME` record and its log as rows of the planar
+    :data:`~uvms.simulation.log.LOG`, read from the general records field by field: what
+    :func:`uvms.simulation.closed_loop.run_spec` wraps in its ``Result``. Raises
+    :class:`~uvms.scenario.to_spatial.NoCounterpart` for a scenario the general one cannot hold.
+    """
+    sc = run.scenario
+    srun = spatial_run(run)
+    n_rows = math.ceil(sc.control_samples() / sc.controls_per_log())
+    check_memory(  # the general kernel's log and its planar copy
+        n_rows * (SK.LOG.itemsize + LOG.itemsize) * 1.0,
+        f"the log of {n_rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
+        "shorten the duration, or set a coarser scenario.log_period in a scenario file",
+    )
+    C, true, model = pack_spatial(srun)
+    glog = np.zeros(n_rows, SK.LOG)
+    gout = np.zeros(1, SK.OUT)
+    status, _ = call_interruptibly(
+        SK.run,
+        stop_flag(),
+        true.info,
+        true.bodies,
+        true.frames,
+        work_array(true),
+        model.info,
+        model.bodies,
+        model.frames,
+        work_array(model),
+        C,
+        np.zeros(1, SK.WORK),
+        noise_state(run.seed),
+        glog,
+        gout,
+    )
+    o = gout[0]
+    n = int(o["rows"])
+    if status == 1 and n > 0 and glog[n - 1]["t"] + sc.control_period > o["t_end"]:
+        n -= 1  # the planar kernel logs a sample once its period is integrated
+    log = np.zeros(n, LOG)
+    for field, (general, width) in LOG_FIELDS.items():
+        log[field] = glog[general][:n] if width == 0 else glog[general][:n, :width]
+    out = np.zeros(1, OUTCOME)[0]
+    errors = out["errors"]
+    for field, general in ERROR_FIELDS.items():
+        errors[field] = o[general][:2]
+    errors["t_end"] = o["t_end"]
+    effort = out["effort"]
+    effort["energy"] = o["energy"]
+    effort["peak2"] = o["peak2"]
+    effort["tv"] = o["tv"][:5]
+    effort["hf2"] = o["hf2"]
+    effort["tau2"] = o["tau2"]
+    out["status"] = status
+    out["q_end"] = o["q_end"][:5]
+    out["dq_end"] = o["v_end"][:5]
+    out["rows"] = n
+    return int(status), out, log
+
+
+LOG_FIELDS = {
+    "t": ("t", 0),
+    "q": ("q", 5),
+    "dq": ("v", 5),
+    "mu": ("mu", 2),
+    "mu_d": ("mu_d", 2),
+    "e": ("e", 2),
+    "e_meas": ("e_meas", 2),
+    "s": ("s", 2),
+    "tau": ("tau_cmd", 5),
+    "tau_dis_hat": ("tau_hat", 2),
+    "tau_dis": ("tau_dis", 2),
+    "V": ("V", 0),
+}
+"""Field of the planar log → (field of the general log, its width on the paper's plant; 0: a scalar)."""
+ERROR_FIELDS = {
+    "e2": "e2",
+    "emax": "e_abs_max",
+    "iae": "iae",
+    "em2": "em2",
+    "emmax": "em_max",
+    "reach": "reach",
+    "settle": "settle",
+    "obs2": "obs2",
+}
+"""Per-axis error accumulator of the planar outcome (:data:`uvms.metrics.ACCUMULATORS`) → the general one."""
