@@ -62,16 +62,21 @@ def test_the_iae_is_the_trapezoid_of_the_logged_error_with_its_last_interval(noi
     assert noisy.metrics.max_axes == pytest.approx(np.maximum(e.max(axis=0), end), rel=1e-15)
 
 
-def test_the_l2_is_the_rectangle_sum_of_the_logged_error(noisy: SpatialResult) -> None:
-    """``∫ e² dt`` (``rms_axes``, ``l2_x``) is the sum over the RK4 steps' start points, as before the union.
+def test_the_l2_is_the_trapezoid_of_the_logged_error_with_its_last_interval(noisy: SpatialResult) -> None:
+    """``∫ e² dt`` (``rms_axes``, ``l2_x``) by the trapezoid over the RK4 steps, as the planar kernel's.
 
-    Unlike the planar kernel's it has no trapezoid end correction: the general kernel's RMS stays
-    the number it reported (docs/metrics.md).
+    The kernel sums the steps' start points and adds the end correction ``dt/2 (e(T)² − e(0)²)``
+    at the end of the run (one rule for every machine, docs/one-loop.md item 7): the log's
+    trapezoid plus the last step to ``e(T)``, from the final state.
     """
     e = noisy.error
-    want = np.sqrt((e * e).sum(axis=0) * DT)
+    end = _final_error(noisy)
+    integral = np.trapezoid(e * e, dx=DT, axis=0) + 0.5 * DT * (e[-1] ** 2 + end**2)
+    want = np.sqrt(integral)
     np.testing.assert_allclose(noisy.metrics.l2_axes, want, rtol=1e-12)
     np.testing.assert_allclose(noisy.metrics.rms_axes, want / math.sqrt(noisy.t_end), rtol=1e-12)
+    left = np.sqrt((e * e).sum(axis=0) * DT)  # the left sum alone is another number
+    assert np.all(np.abs(np.asarray(noisy.metrics.l2_axes) - left) > 1e-12 * left)
 
 
 def test_the_measured_error_s_measures_are_the_logged_samples(noisy: SpatialResult) -> None:
