@@ -34,28 +34,14 @@ from uvms.simulation.budget import check_memory
 from uvms.simulation.config import CONFIG
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.kernel import run as run_kernel
+from uvms.simulation.labels import make_label as make_label  # re-exported: the public names stay
+from uvms.simulation.labels import parse_label as parse_label
 from uvms.simulation.log import LOG, LOG_COLUMNS, as_table, span
 from uvms.simulation.outcome import OUTCOME, STATUS_INTERRUPTED, STATUS_OK, metrics_of
 
 Array = npt.NDArray[np.float64]
 PAPER_LABELS = ("csmc", "ntsmc", "nftsmc+do")
 """The paper's comparison: CSMC, NTSMC, and the proposed NFTSMC with the disturbance observer."""
-
-
-def parse_label(label: str) -> tuple[str, str]:
-    """``"nftsmc+do"`` → ``("nftsmc", "do")``; ``"csmc"`` → ``("csmc", "none")``. Checked."""
-    if not isinstance(label, str) or not label:
-        raise ValueError(f"label = {label!r}: must be 'controller' or 'controller+observer'")
-    controller, _, observer = label.partition("+")
-    controller_spec(controller)
-    observer = observer or "none"
-    observer_gains_type(observer)
-    return controller, observer
-
-
-def make_label(controller: str, observer: str = "none") -> str:
-    """The label of a pair: the controller, then ``+observer`` if any."""
-    return controller if observer == "none" else f"{controller}+{observer}"
 
 
 @dataclass(frozen=True)

@@ -10,13 +10,14 @@ planar kernel's run bit for bit (docs/one-loop.md).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from uvms.model.multibody.tables import work_array
+from uvms.rng import seed_state
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
-from uvms.simulation.closed_loop import RunSpec, noise_state
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.log import LOG
 from uvms.simulation.outcome import OUTCOME
@@ -25,8 +26,12 @@ from uvms.simulation.spatial import SpatialRun, pack_spatial
 __all__ = ["run_planar", "spatial_run"]
 
 
-def spatial_run(run: RunSpec) -> SpatialRun:
-    """The general run (:class:`~uvms.simulation.spatial.SpatialRun`) of the resolved planar ``run``."""
+def spatial_run(run: Any) -> SpatialRun:
+    """The general run (:class:`~uvms.simulation.spatial.SpatialRun`) of the resolved planar ``run``.
+
+    ``run`` is a :class:`uvms.simulation.closed_loop.RunSpec` (not imported here: the planar face
+    imports this module).
+    """
     obs = run.observer_gains
     gamma = np.zeros(2) if obs is None else np.array(obs.Gamma, dtype=np.float64)
     return SpatialRun(
@@ -41,7 +46,7 @@ def spatial_run(run: RunSpec) -> SpatialRun:
     )
 
 
-def run_planar(run: RunSpec) -> tuple[int, np.void, np.ndarray]:
+def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
     """Simulate the resolved planar ``run`` on the general kernel: its status and planar records.
 
     The status (0 completed, 1 diverged, 2 interrupted; Ctrl-C ends the run as the planar kernel
@@ -75,7 +80,7 @@ def run_planar(run: RunSpec) -> tuple[int, np.void, np.ndarray]:
         work_array(model),
         C,
         np.zeros(1, SK.WORK),
-        noise_state(run.seed),
+        seed_state(np.random.SeedSequence(run.seed).spawn(2)[1]),  # the planar noise stream
         glog,
         gout,
     )

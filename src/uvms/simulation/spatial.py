@@ -45,8 +45,8 @@ from uvms.scenario.spatial_scenario import (
 )
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
-from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
+from uvms.simulation.labels import make_label, parse_label
 from uvms.simulation.orientation import rpy_quaternion
 
 __all__ = [
