@@ -4,11 +4,6 @@ A compiled kernel (Numba, ``nogil``) does not see Python's ``KeyboardInterrupt``
 :func:`call_interruptibly` runs it in a thread and waits in short slices, so that the main thread
 takes the interrupt, sets ``stop[0] = 1`` and waits for the kernel to notice (it looks every
 about ``STOP_POLL`` integration steps, a few milliseconds) and return what it computed.
-
-A kernel not yet compiled for its arguments is compiled (or loaded from the cache) first, on the
-calling thread: there a Ctrl-C stops the compilation at once (``KeyboardInterrupt``, nothing
-computed), where in the worker thread it could not be stopped, and the stop flag would only be seen
-once the compilation had ended, a minute later on a fresh cache.
 """
 
 from __future__ import annotations
@@ -39,7 +34,6 @@ def call_interruptibly(kernel: Callable[..., T], stop: npt.NDArray[np.int64], *a
 
     Without an interrupt this is just the call. An exception in the kernel is raised here.
     """
-    _compile_here(kernel, (*args, stop))
     box: list[T] = []
     errors: list[BaseException] = []
     done = threading.Event()
@@ -65,12 +59,3 @@ def call_interruptibly(kernel: Callable[..., T], stop: npt.NDArray[np.int64], *a
     if errors:
         raise errors[0]
     return box[0], interrupted
-
-
-def _compile_here(kernel: Callable[..., Any], args: tuple[Any, ...]) -> None:
-    """Compile a Numba ``kernel`` for ``args`` on this thread (a no-op if it is, or if it is not Numba's)."""
-    typeof = getattr(kernel, "typeof_pyval", None)
-    compile_ = getattr(kernel, "compile", None)
-    if typeof is None or compile_ is None or getattr(kernel, "_can_compile", True) is False:
-        return  # plain Python (NUMBA_DISABLE_JIT=1) or a kernel frozen to its signatures
-    compile_(tuple(typeof(a) for a in args))
