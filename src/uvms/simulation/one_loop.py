@@ -14,14 +14,11 @@ from typing import Any
 
 import numpy as np
 
-from uvms.model.multibody.tables import work_array
-from uvms.rng import seed_state
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
-from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.log import LOG
 from uvms.simulation.outcome import OUTCOME
-from uvms.simulation.spatial import SpatialRun, pack_spatial
+from uvms.simulation.spatial import SpatialRun, pack_spatial, run_kernel
 
 __all__ = ["run_planar", "spatial_run"]
 
@@ -67,23 +64,7 @@ def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
     C, true, model = pack_spatial(srun)
     glog = np.zeros(n_rows, SK.LOG)
     gout = np.zeros(1, SK.OUT)
-    status, _ = call_interruptibly(
-        SK.run,
-        stop_flag(),
-        true.info,
-        true.bodies,
-        true.frames,
-        work_array(true),
-        model.info,
-        model.bodies,
-        model.frames,
-        work_array(model),
-        C,
-        np.zeros(1, SK.WORK),
-        seed_state(np.random.SeedSequence(run.seed).spawn(2)[1]),  # the planar noise stream
-        glog,
-        gout,
-    )
+    status = run_kernel(C, true, model, run.seed, glog, gout)  # the planar noise stream: spawn(2)[1]
     o = gout[0]
     n = int(o["rows"])
     if status == 1 and n > 0 and glog[n - 1]["t"] + sc.control_period > o["t_end"]:

@@ -767,19 +767,14 @@ class SpatialResult:
         )
 
 
-def run_spatial(run: SpatialRun) -> SpatialResult:
-    """Simulate a resolved spatial run (raises as :func:`simulate_spatial` does)."""
-    sc = run.scenario
-    C, true, model = pack_spatial(run)
-    n_rows = math.ceil(sc.control_samples() / sc.controls_per_log())
-    check_memory(
-        n_rows * SK.LOG.itemsize * 1.0,
-        f"the log of {n_rows:,} rows",
-        "shorten the duration, or set a coarser log_period",
-    )
-    log = np.zeros(n_rows, SK.LOG)
-    out = np.zeros(1, SK.OUT)
-    _, seq = np.random.SeedSequence(run.seed).spawn(2)
+def run_kernel(C: np.ndarray, true: Any, model: Any, seed: int, log: np.ndarray, out: np.ndarray) -> int:
+    """One interruptible call of the general kernel: its status (0 done, 1 diverged, 2 interrupted).
+
+    ``true`` and ``model`` are the compiled plant and controller's model, ``C`` the run's
+    :data:`~uvms.simulation.spatial_kernel.CONFIG`; the sensors' noise stream is the second child of
+    ``SeedSequence(seed)`` (the first draws the model error), as in every loop. ``log`` and ``out``
+    are filled in place.
+    """
     status, _ = call_interruptibly(
         SK.run,
         stop_flag(),
@@ -793,10 +788,26 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
         work_array(model),
         C,
         np.zeros(1, SK.WORK),
-        seed_state(seq),
+        seed_state(np.random.SeedSequence(seed).spawn(2)[1]),
         log,
         out,
     )
+    return int(status)
+
+
+def run_spatial(run: SpatialRun) -> SpatialResult:
+    """Simulate a resolved spatial run (raises as :func:`simulate_spatial` does)."""
+    sc = run.scenario
+    C, true, model = pack_spatial(run)
+    n_rows = math.ceil(sc.control_samples() / sc.controls_per_log())
+    check_memory(
+        n_rows * SK.LOG.itemsize * 1.0,
+        f"the log of {n_rows:,} rows",
+        "shorten the duration, or set a coarser log_period",
+    )
+    log = np.zeros(n_rows, SK.LOG)
+    out = np.zeros(1, SK.OUT)
+    status = run_kernel(C, true, model, run.seed, log, out)
     result = spatial_result(run, C, log, out)
     if status == 2:
         raise SimulationInterrupted(result.t_end, result)
