@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
-.PHONY: demo test lint typecheck pytest bench faults clean clean-cache chromium
+.PHONY: demo test lint typecheck pytest bench faults matrix clean clean-cache chromium
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -51,6 +51,11 @@ faults: $(VENV)/.installed-dev
 	UVMS_FAULTS=all UVMS_FAULTS_RECORD=$(CURDIR)/faults.jsonl $(BIN)/pytest -q \
 		$(foreach f,$(FAULT_FILES),tests/faults/test_$(f).py); \
 	status=$$?; $(BIN)/python scripts/faults_table.py faults.jsonl; exit $$status
+
+# Every command on every machine (tests/cli/test_every_machine.py): the slow cells of all three
+# machines; the default run holds them for alpha5-fixed only (tests/cli/conftest.py says why).
+matrix: $(VENV)/.installed-dev chromium
+	UVMS_MATRIX=all $(BIN)/pytest -q tests/cli/test_every_machine.py
 
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/model.py

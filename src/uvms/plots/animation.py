@@ -15,7 +15,6 @@ only: no pyplot state, nothing shown.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -24,27 +23,24 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from matplotlib.animation import AbstractMovieWriter, FFMpegWriter, FuncAnimation, PillowWriter
 from matplotlib.artist import Artist
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 from matplotlib.text import Text
 
-from uvms.atomic import atomic_write
 from uvms.io import RUN_INFO, RUN_LOG, load_log, read_run
 from uvms.params import UVMSParams
 from uvms.plots.fig4 import arm_points, draw_uvms
 from uvms.plots.style import DESIRED_STYLE, colours, display_name
+from uvms.plots.video import DPI, FramePlan, IntArray, _writer, check_options, frame_plan, write_video
 
 Array = npt.NDArray[np.float64]
-IntArray = npt.NDArray[np.intp]
 
 DEFAULT_NAME = "animation.gif"
 """File written into the run directory when no path is given."""
 FIGSIZE = (7.0, 5.6)
 """Figure size [in]; at :data:`DPI` a frame is 630 × 504 pixels."""
-DPI = 90
 MARGIN = 0.05
 """Blank border around everything the animation draws, as a fraction of the larger extent."""
 RUN_FILES = (RUN_LOG, RUN_INFO)
@@ -78,23 +74,6 @@ class RunLog:
     q: Array
     mu: Array
     mu_d: Array
-
-
-@dataclass(frozen=True)
-class FramePlan:
-    """The log rows drawn as frames and how long each is shown.
-
-    Attributes
-    ----------
-    rows
-        Log row of each frame, shape (frames,), non-decreasing; the first is row 0.
-    fps
-        Frames per second of video; below the asked one when ``max_frames`` thinned the frames,
-        so that the video still plays at the asked speed.
-    """
-
-    rows: IntArray
-    fps: float
 
 
 def load_run(run_dir: str | os.PathLike[str]) -> RunLog:
@@ -144,69 +123,6 @@ def load_run(run_dir: str | os.PathLike[str]) -> RunLog:
         mu=values[:, 6:8].copy(),
         mu_d=values[:, 8:10].copy(),
     )
-
-
-def check_options(fps: object, speed: object, max_frames: object) -> None:
-    """``ValueError`` naming the option, its value and the rule, if an option is invalid.
-
-    ``fps`` and ``max_frames`` must be whole numbers ≥ 1, ``speed`` a finite number > 0.
-    """
-    for name, value in (("fps", fps), ("max_frames", max_frames)):
-        if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
-            raise ValueError(f"{name} = {value!r}: must be a whole number >= 1")
-    if (
-        isinstance(speed, bool)
-        or not isinstance(speed, int | float | np.integer | np.floating)
-        or not (math.isfinite(speed) and speed > 0)
-    ):
-        raise ValueError(f"speed = {speed!r}: must be a finite number > 0 (simulated seconds per second)")
-
-
-def frame_plan(t: Array, fps: int = 20, speed: float = 10.0, max_frames: int = 400) -> FramePlan:
-    """Which log rows to draw so that the video plays ``speed`` simulated seconds per second.
-
-    Parameters
-    ----------
-    t
-        Log times [s], increasing.
-    fps
-        Frames per second of video.
-    speed
-        Simulated seconds per second of video.
-    max_frames
-        Most frames to draw.
-
-    Returns
-    -------
-    FramePlan
-        Frames every ``speed / fps`` simulated seconds from ``t[0]`` (each the nearest log row),
-        shown at ``fps``. If that gives more than ``max_frames`` frames, ``max_frames`` frames
-        spread evenly from ``t[0]`` to ``t[-1]`` instead, shown at the lower rate that keeps the
-        speed.
-
-    Raises
-    ------
-    ValueError
-        If an option is invalid (:func:`check_options`).
-
-    Notes
-    -----
-    If ``speed / fps`` is shorter than the log step (10 ms), consecutive frames repeat a row; a
-    GIF encoder merges such identical frames into one shown longer, so the speed holds.
-    """
-    check_options(fps, speed, max_frames)
-    span = float(t[-1] - t[0])
-    step = speed / fps
-    count = math.floor(span / step * (1 + 1e-12)) + 1
-    if count <= max_frames:
-        times, rate = t[0] + step * np.arange(count), float(fps)
-    else:
-        times = np.linspace(t[0], t[-1], max_frames)
-        rate = (max_frames - 1) * speed / span
-    after = np.searchsorted(t, times).clip(0, len(t) - 1)
-    before = (after - 1).clip(0)
-    rows = np.where(np.abs(t[before] - times) <= np.abs(t[after] - times), before, after)
-    return FramePlan(rows=rows.astype(np.intp), fps=rate)
 
 
 class Scene:
@@ -344,23 +260,6 @@ def _frames(
     return scene, plan, states
 
 
-def _writer(path: Path, fps: float) -> AbstractMovieWriter:
-    """A GIF writer for ``.gif``, an ffmpeg writer for ``.mp4``; ``ValueError`` otherwise."""
-    # The stubs say the rate is an int; both writers take any positive one (Pillow turns it into
-    # a frame duration in ms, ffmpeg into its -r argument), and a thinned plan needs a fraction.
-    suffix = path.suffix.lower()
-    if suffix == ".gif":
-        return PillowWriter(fps=fps)  # type: ignore[arg-type]
-    if suffix == ".mp4":
-        if not FFMpegWriter.isAvailable():
-            raise ValueError(
-                f"{path}: writing MP4 needs ffmpeg, which was not found (looked for "
-                "matplotlib's rcParams['animation.ffmpeg_path']); install ffmpeg or write a .gif"
-            )
-        return FFMpegWriter(fps=fps, codec="h264", extra_args=["-pix_fmt", "yuv420p"])  # type: ignore[arg-type]
-    raise ValueError(f"{path}: unknown video format {path.suffix!r}; write a .gif or an .mp4")
-
-
 def animate(
     run_dir: str | os.PathLike[str],
     path: str | os.PathLike[str] | None = None,
@@ -424,39 +323,3 @@ def animate(
     writer = _writer(out, plan.fps)
     scene = Scene(run, plan.rows)
     return write_video(out, writer, scene.fig, scene.update, plan.rows, progress)
-
-
-def write_video(
-    out: Path,
-    writer: AbstractMovieWriter,
-    fig: Figure,
-    update: Callable[[int], list[Artist]],
-    rows: IntArray,
-    progress: Callable[[int, int], None] | None = None,
-) -> Path:
-    """Render ``update(row)`` for each of ``rows`` on ``fig`` into ``out`` with ``writer``, atomically.
-
-    The video is written to a temporary file in the same folder and then renamed
-    (:func:`uvms.atomic.atomic_write`); ``progress(frame, frames)`` is called after each frame
-    (``frame`` from 1). Shared by the planar and the spatial animations.
-    """
-
-    def draw(row: int) -> list[Artist]:
-        return update(int(row))
-
-    def report(frame: int, frames: int) -> None:
-        if progress is not None:
-            progress(frame + 1, frames)
-
-    def write(tmp: Path) -> None:
-        animation = FuncAnimation(
-            fig,
-            draw,
-            frames=[int(row) for row in rows],
-            repeat=False,
-            cache_frame_data=False,
-        )
-        animation.save(tmp, writer=writer, dpi=DPI, progress_callback=report)
-
-    atomic_write(out, write)
-    return out

@@ -44,9 +44,9 @@ from matplotlib.lines import Line2D
 from matplotlib.text import Text
 
 from uvms.atomic import atomic_write
-from uvms.plots.animation import DPI, IntArray, _writer, check_options, frame_plan, write_video
 from uvms.plots.motion import EDGES, Motion, Skeleton, skeleton
 from uvms.plots.style import DESIRED_STYLE
+from uvms.plots.video import DPI, IntArray, _writer, check_options, frame_plan, write_video
 
 __all__ = ["MotionScene", "animate_motion", "box_edges", "still"]
 

@@ -24,8 +24,8 @@ from typing import Any
 import markupsafe
 import numpy as np
 
-from uvms.plots.animation import check_options, frame_plan
 from uvms.plots.motion import EDGES, Motion, skeleton
+from uvms.plots.video import check_options, frame_plan
 from uvms.report.render import template, write_page
 
 __all__ = ["MAX_FRAMES", "fragment", "page", "view_data", "write_view"]
