@@ -107,25 +107,12 @@ def animate(
     check_target(target, "--out")
     if target.exists() and not force:
         raise fail(f"--out {target}: exists; give --force to overwrite it")
-    from uvms.io import is_spatial_run
-
-    try:
-        if is_spatial_run(run_dir):  # a run of `uvms compare --scenario spatial --out`: the 3-D views
-            from uvms.plots.motion import motion_of_folder
-            from uvms.plots.spatial import animate_motion
-
-            motion = motion_of_folder(run_dir)
-            path = with_progress(
-                str(target),
-                quiet,
-                lambda advance: animate_motion(motion, target, fps=fps, speed=speed, progress=advance),
-            )
-        else:
-            path = with_progress(
-                str(target),
-                quiet,
-                lambda advance: render(run_dir, output, fps=fps, speed=speed, progress=advance),
-            )
+    try:  # a run of either loop: animate() draws the machine's views, 2-D or 3-D by its base
+        path = with_progress(
+            str(target),
+            quiet,
+            lambda advance: render(run_dir, output, fps=fps, speed=speed, progress=advance),
+        )
     except ValueError as exc:
         raise fail(str(exc)) from None
     except OSError as exc:  # the video's temporary file is the library's business: name the path given

@@ -342,7 +342,7 @@ def animate(
         raise fail(f"--speed = {speed!r}: must be a finite number > 0")
     motion = _released(source, seconds, (current_x, current_y, current_z), out, force, hydro)
     from uvms.cli.animate import with_progress
-    from uvms.plots.spatial import animate_motion, still
+    from uvms.plots.views import animate_motion, still
 
     try:
         if suffix == ".png":

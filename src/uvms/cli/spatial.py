@@ -143,7 +143,7 @@ def _save(
             output.commit()
             return
         from uvms.plots.motion import motion_of  # (here: the plots' import alone takes a second or more)
-        from uvms.plots.spatial import still
+        from uvms.plots.views import still
         from uvms.report.view3d import write_view
 
         for result in kept.results:

@@ -615,13 +615,10 @@ def plot(
     --------
         uvms plot sweep-u
     """
-    from uvms.io import is_spatial_sweep
-    from uvms.plots.spatial_sweep import write_spatial_figures
     from uvms.plots.sweep import write_sweep_figures
 
-    try:
-        write = write_spatial_figures if is_spatial_sweep(sweep_dir) else write_sweep_figures
-        paths = write(sweep_dir)
+    try:  # a sweep of either loop: the figures of the measures it has
+        paths = write_sweep_figures(sweep_dir)
     except ValueError as exc:
         raise fail(str(exc)) from None
     except OSError as exc:  # a read-only folder, a full disk: the figure that could not be written
