@@ -93,6 +93,13 @@ directly (the paper's way: generalized forces on the base's coordinates, :class:
 BASE_DISTURBANCE = (4.0, 2.0, -1.0, 0.2, 0.2, 0.3)
 """The default constant disturbance on a free base [X, Y, Z, K, M, N] (N, N m): a tether's pull
 and a trim error. A planar base takes its X, Y, N (it has no Z, K, M); a fixed base none."""
+NAMES = {
+    "initial_attitude": ("roll", "pitch", "yaw"),
+    "initial_offset": ("x", "y", "z"),
+    "initial_velocity": ("x", "y", "z"),
+    "null_base_pose": ("x", "y", "z", "roll", "pitch", "yaw"),
+}
+"""The components of the base's start and station settings, by name (for the refusals)."""
 BASE_ROWS = {"free": (0, 1, 2, 3, 4, 5), "planar": (0, 1, 5), "fixed": ()}
 """The rows of a 6-vector of the vehicle ([X, Y, Z, K, M, N], or [x, y, z, roll, pitch, yaw]) that
 each base joint's velocity coordinates take: a planar base's x, y, ψ are rows 0, 1 and 5."""
@@ -236,6 +243,7 @@ PRESET_POSTURES: Mapping[str, tuple[float, ...]] = {"bluerov2-heavy-alpha": (0.0
 its model's zero (``q = 0``: the pose the model file is drawn in)."""
 PER_JOINT = (
     "posture",
+    "null_posture",
     "joint_kp",
     "joint_kd",
     "joint_ki",
@@ -421,12 +429,15 @@ class ThrusterSettings:
 
 @dataclass(frozen=True)
 class DirectSettings:
-    """Direct actuation: the controller's generalized forces on the base's coordinates, as the paper's.
+    """Direct actuation: the controller's generalized forces on every coordinate, as the paper's.
 
-    The base's velocity coordinates (a free base's ν, body frame; a planar base's ẋ, ẏ, ψ̇, earth
-    frame) get the commanded force clipped to ``|τ_i| <= limit_i`` and then a first-order lag
-    ``T τ̇ = τ_c − τ`` (exact decay over each RK4 step, the step's mean applied, as the thrusters'
-    lag and the planar kernel's; the actuator starts at rest). The joints keep their effort limits.
+    The command of each velocity coordinate (a free base's ν, body frame; a planar base's ẋ, ẏ, ψ̇,
+    earth frame; the joints') is saturated at ``|τ_i| <= limit_i`` (the base's ``limit``, the
+    joints' ``joint_limit`` or their effort ratings): the commanded τ that is logged and measured
+    (chattering, RMS, high-frequency share) is the saturated one, as the planar kernel's. It then
+    reaches the plant through a first-order lag ``T τ̇ = τ_c − τ`` (the base's ``time_constant``,
+    the joints' ``joint_time_constant``; exact decay over each RK4 step, the step's mean applied,
+    as the thrusters' lag and the planar kernel's; the actuator starts at rest).
     """
 
     limit: Annotated[
@@ -442,8 +453,24 @@ class DirectSettings:
     ] = None
     time_constant: Annotated[
         float,
-        Number(ge=0, lt=1),
+        NON_NEGATIVE,
         Doc("First-order lag of the base's generalized forces, 0 = ideal", "s", "the paper: none"),
+    ] = 0.0
+    joint_limit: Annotated[
+        float | tuple[float, ...] | None,
+        Optional(PerJoint(POSITIVE)),
+        Doc(
+            "Limit on |τ_j| of each joint's command: one number = every joint, or one per joint; "
+            "the tighter of it and the joint's effort rating",
+            "N m, or N",
+            "left out: the joints' effort ratings (none on paper-planar)",
+            example=150.0,
+        ),
+    ] = None
+    joint_time_constant: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc("First-order lag of the joints' torques, 0 = ideal", "s", "the paper: none"),
     ] = 0.0
 
     def __post_init__(self) -> None:
@@ -451,10 +478,19 @@ class DirectSettings:
 
     def limits(self, nvb: int) -> np.ndarray:
         """``|τ_i|`` limits of the base's ``nvb`` coordinates (``inf``: none)."""
-        if self.limit is None:
-            return np.full(nvb, np.inf)
-        out = np.array(self.limit, dtype=np.float64).reshape(-1)
-        return np.full(nvb, out[0]) if out.size == 1 else out
+        return _per_coordinate(self.limit, nvb)
+
+    def joint_limits(self, n_joints: int) -> np.ndarray:
+        """``|τ_j|`` limits of the ``n_joints`` joints' commands given here (``inf``: none)."""
+        return _per_coordinate(self.joint_limit, n_joints)
+
+
+def _per_coordinate(value: float | tuple[float, ...] | None, n: int) -> np.ndarray:
+    """One number per coordinate (``n``) of a setting given as one number or ``n`` (``inf``: left out)."""
+    if value is None:
+        return np.full(n, np.inf)
+    out = np.array(value, dtype=np.float64).reshape(-1)
+    return np.full(n, out[0]) if out.size == 1 else out
 
 
 MACHINE_DEFAULTS = ("task_dim", "disturbance", "actuation")
@@ -580,6 +616,59 @@ class SpatialScenario:
             "left out: the machine's (PRESET_POSTURES: bluerov2-heavy-alpha 0, -0.5, -0.5, 0), else the "
             "model's zero",
             example=0.0,
+        ),
+    ] = None
+    initial_attitude: Annotated[
+        tuple[float, float, float],
+        Vector(3, FINITE),
+        Doc(
+            "Initial attitude of the base: roll, pitch, yaw in the earth frame (R = Rz Ry Rx); a planar "
+            "base takes the yaw alone as its ψ (roll and pitch must be 0), a fixed base none (all 0)",
+            "rad",
+            "level, facing north",
+        ),
+    ] = (0.0, 0.0, 0.0)
+    initial_offset: Annotated[
+        tuple[float, float, float],
+        Vector(3, FINITE),
+        Doc(
+            "Initial offset of the end-effector from the path's start, earth frame (the base is placed "
+            "so that the end-effector starts there); a planar base: z must be 0; a fixed base: all 0",
+            "m",
+            "on the path",
+        ),
+    ] = (0.0, 0.0, 0.0)
+    initial_velocity: Annotated[
+        tuple[float, float, float],
+        Vector(3, FINITE),
+        Doc(
+            "Initial velocity of the whole machine as one rigid translation, earth frame (a free base's "
+            "ν = Rᵀ v, the joints at rest); a planar base: z must be 0; a fixed base: all 0",
+            "m/s",
+            "at rest",
+        ),
+    ] = (0.0, 0.0, 0.0)
+    null_posture: Annotated[
+        PerJointValue | None,
+        Optional(PerJoint(FINITE)),
+        Doc(
+            "The joints' reference of the null-space posture term (dev = q_j − ref_j; and of the posture "
+            "deviation metric): one number = every joint",
+            "rad, or m",
+            "left out: the initial joint angles (posture)",
+            example=0.0,
+        ),
+    ] = None
+    null_base_pose: Annotated[
+        tuple[float, float, float, float, float, float] | None,
+        Optional(Vector(6, FINITE)),
+        Doc(
+            "The base's reference of the null-space station term: x, y, z, roll, pitch, yaw in the earth "
+            "frame (R = Rz Ry Rx); a planar base takes x, y and the yaw as ψ (z, roll, pitch must be 0); "
+            "a fixed base has none (leave it out)",
+            "m, rad",
+            "left out: the initial pose of the base",
+            example=(0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
         ),
     ] = None
     null_damping: Annotated[
@@ -862,9 +951,28 @@ class SpatialScenario:
                 ) from None
 
     def _check_base(self, spec: ModelSpec) -> None:
-        """Refuse what the base cannot do: a disturbance on rows it lacks (a fixed base has none)."""
+        """Refuse what the base cannot do: a disturbance, start or station on rows it lacks.
+
+        A fixed base has none (it does not move); a planar base moves in x, y and ψ alone.
+        """
         base = spec.base.joint
         rows = BASE_ROWS[base]
+        if base != "free":
+            moves = "a fixed base does not move" if base == "fixed" else "a planar base moves in x, y, ψ only"
+            if base == "fixed" and self.null_base_pose is not None:
+                rule = f"must be left out: a fixed base has no station ({spec.name!r})"
+                raise refuse(self, Problem(("null_base_pose",), show(list(self.null_base_pose)), rule))
+            for name, lacks in (
+                ("initial_attitude", (0, 1, 2) if base == "fixed" else (0, 1)),
+                ("initial_offset", (0, 1, 2) if base == "fixed" else (2,)),
+                ("initial_velocity", (0, 1, 2) if base == "fixed" else (2,)),
+                ("null_base_pose", (0, 1, 2, 3, 4, 5) if base == "fixed" else (2, 3, 4)),
+            ):
+                value = getattr(self, name)
+                if value is not None and any(value[i] != 0.0 for i in lacks):
+                    which = NAMES[name]
+                    rule = f"must be 0 on {', '.join(which[i] for i in lacks)}: {moves} ({spec.name!r})"
+                    raise refuse(self, Problem((name,), show(list(value)), rule))
         extra = [i for i, x in enumerate(self.disturbance) if x != 0.0 and i not in rows]
         if extra:
             names = ["X", "Y", "Z", "K", "M", "N"]
@@ -917,6 +1025,17 @@ class SpatialScenario:
                     show(list(limit)),
                     f"must be one number or {nvb} (one per velocity coordinate of the {base} base of "
                     f"{spec.name!r}); got {len(limit)}",
+                ),
+            )
+        n_joints = len(spec.bodies) - 1
+        limit = self.direct.joint_limit
+        if isinstance(limit, tuple) and len(limit) not in (1, n_joints):
+            raise refuse(
+                self,
+                Problem(
+                    ("direct", "joint_limit"),
+                    show(list(limit)),
+                    f"must be one number or {n_joints} (one per joint of {spec.name!r}); got {len(limit)}",
                 ),
             )
 

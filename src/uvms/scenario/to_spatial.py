@@ -91,11 +91,34 @@ def _path(scenario: Scenario) -> tuple[str, dict[str, float]]:
     raise _refuse("trajectory.kind", tr.kind, "must be paper, circle or figure8")
 
 
+def _start(scenario: Scenario) -> dict[str, Any]:
+    """The start: the planar ψ as the base's yaw, the joints' posture, the offset and velocity (z = 0)."""
+    psi, th1, th2 = scenario.initial_posture
+    (ox, oy), (vx, vy) = scenario.initial_offset, scenario.initial_velocity
+    return {
+        "posture": (th1, th2),
+        "initial_attitude": (0.0, 0.0, psi),
+        "initial_offset": (ox, oy, 0.0),
+        "initial_velocity": (vx, vy, 0.0),
+    }
+
+
+def _direct(scenario: Scenario) -> Any:
+    """The planar actuators as direct actuation: x, y, ψ's limits on the base, θ1, θ2's on the joints."""
+    from uvms.scenario.spatial_scenario import DirectSettings
+
+    a = scenario.actuators
+    T = a.time_constant
+    if a.limits is None:
+        return DirectSettings(time_constant=T, joint_time_constant=T)
+    return DirectSettings(
+        limit=a.limits[:3], time_constant=T, joint_limit=a.limits[3:], joint_time_constant=T
+    )
+
+
 def _null_space(scenario: Scenario) -> dict[str, Any]:
-    """The null-space settings: torque units, the planar mode's gains, nothing else."""
+    """The null-space settings: torque units, the planar mode's gains and reference, nothing else."""
     ns = scenario.null_space
-    if ns.posture is not None:
-        raise _refuse("null_space.posture", ns.posture, "must be left out (the general posture is the start)")
     D = ns.damping if ns.mode != "none" else (0.0,) * 5
     K = ns.stiffness if ns.mode == "damping+posture" else (0.0,) * 5
     return {
@@ -108,7 +131,16 @@ def _null_space(scenario: Scenario) -> dict[str, Any]:
         "null_bias": False,
         "joint_servo": False,
         "roll_pitch_hold": False,
+        **_null_reference(ns.posture),
     }
+
+
+def _null_reference(posture: tuple[float, ...] | None) -> dict[str, Any]:
+    """The planar posture reference (x, y, ψ, θ1, θ2) as the base's station (x, y, yaw) and the joints'."""
+    if posture is None:
+        return {}
+    x, y, psi, th1, th2 = posture
+    return {"null_base_pose": (x, y, 0.0, 0.0, 0.0, psi), "null_posture": (th1, th2)}
 
 
 def _noise(scenario: Scenario) -> Any:
@@ -156,20 +188,6 @@ def spatial_of(scenario: Scenario) -> SpatialScenario:
         )
     if sc.uncertainty_weights is not None:
         raise _refuse("uncertainty_weights", sc.uncertainty_weights, "must be left out (1 on every group)")
-    psi, th1, th2 = sc.initial_posture
-    if psi != 0.0:
-        raise _refuse(
-            "initial_posture", sc.initial_posture, "ψ must be 0 (a planar base starts facing north)"
-        )
-    for name in ("initial_offset", "initial_velocity"):
-        if tuple(getattr(sc, name)) != (0.0, 0.0):
-            raise _refuse(name, getattr(sc, name), "must be (0, 0)")
-    if sc.actuators.limits is not None or sc.actuators.time_constant != 0.0:
-        raise _refuse(
-            "actuators",
-            sc.actuators,
-            "must have neither limits nor lag (the planar ones act on the joints too and clip the logged τ)",
-        )
     path, path_params = _path(sc)
     X, Y, N, t1, t2 = sc.disturbance
     return SpatialScenario(
@@ -185,8 +203,9 @@ def spatial_of(scenario: Scenario) -> SpatialScenario:
         uncertainty=sc.uncertainty,
         uncertainty_model=sc.uncertainty_model or "uniform",
         uncertainty_draw="planar",
-        posture=(th1, th2),
+        **_start(sc),
         actuation="direct",
+        direct=_direct(sc),
         duration=sc.duration,
         dt=sc.dt,
         control_period=sc.control_period,

@@ -2,10 +2,11 @@
 
 It resolves the label and the gains, draws the controller's nominal model and the run's noise
 stream from the seed and runs the one closed loop, the general kernel on ``paper-planar``
-(:mod:`uvms.simulation.one_loop`, bit for bit the planar kernel's run), or, for a scenario the
-general one cannot yet hold, the planar kernel (:mod:`uvms.simulation.kernel`, its records
-:mod:`uvms.simulation.config`, :mod:`uvms.model.plant`); either way it wraps what comes back in
-the planar records (:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`).
+(:mod:`uvms.simulation.one_loop`, bit for bit the planar kernel's run, for every planar
+setting), and wraps what comes back in the planar records (:mod:`uvms.simulation.outcome`,
+:mod:`uvms.simulation.log`). The planar kernel (:mod:`uvms.simulation.kernel`, its records
+:mod:`uvms.simulation.config`, :mod:`uvms.model.plant`) runs only when asked for by name
+(``run_spec(run, kernel="planar")``), to hold the two against each other.
 
 **Seeds.** A run's seed ``s`` makes ``SeedSequence(s)``, whose first child draws the nominal
 model ``params.perturbed(uncertainty)`` and whose second seeds the sensor noise. The same seed thus
@@ -228,30 +229,22 @@ def simulate(
 
 
 KERNELS = ("one-loop", "planar")
-"""The kernels :func:`run_spec` may take: the general one (where the scenario maps), or the planar one."""
+"""The kernels :func:`run_spec` may take: the general one, or the planar one (to hold them side by side)."""
 
 
 def run_spec(spec: RunSpec, kernel: str = "one-loop") -> Result:
-    """Simulate a resolved run: through the one loop where the general scenario holds it.
+    """Simulate a resolved run through the one loop, and wrap it in the planar :class:`Result`.
 
     The general kernel on ``paper-planar`` (:func:`uvms.simulation.one_loop.run_planar`, the run
     mapped by :meth:`~uvms.scenario.Scenario.to_spatial`) runs the planar kernel's run bit for
-    bit; a scenario with a setting the general one has no counterpart for (other parameters, an
-    initial offset, actuator limits, ...: :class:`~uvms.scenario.to_spatial.NoCounterpart`) runs
-    on the planar kernel (:mod:`uvms.simulation.kernel`), until those are folded in too.
-    ``kernel = "planar"`` takes the planar kernel always (to hold the two against each other).
+    bit, every setting included (docs/one-loop.md). ``kernel = "planar"`` takes the planar kernel
+    (:mod:`uvms.simulation.kernel`) instead, to hold the two against each other while it exists.
     """
-    from uvms.scenario.to_spatial import NoCounterpart
     from uvms.simulation.one_loop import run_planar
 
     if kernel not in KERNELS:
         raise ValueError(f"kernel = {kernel!r}: must be one of {', '.join(KERNELS)}")
-    try:
-        if kernel == "planar":
-            raise NoCounterpart("kernel = 'planar'")
-        status, out, log = run_planar(spec)
-    except NoCounterpart:
-        status, out, log = _run_planar_kernel(spec)
+    status, out, log = _run_planar_kernel(spec) if kernel == "planar" else run_planar(spec)
     n = int(out["rows"])
     result = Result(
         spec=spec,

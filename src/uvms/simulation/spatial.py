@@ -23,9 +23,12 @@ import numpy.typing as npt
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.controllers.base import axis_values, pack_axes, per_axis_fields
 from uvms.errors import SimulationDiverged, SimulationInterrupted
+from uvms.model.kinematics import end_effector
 from uvms.model.multibody import algorithms as A
+from uvms.model.multibody.backend import PLANAR as PLANAR_BACKEND
 from uvms.model.multibody.system import TASK_ROWS, Multibody
 from uvms.model.multibody.tables import Tables, compile_spec, work_array
+from uvms.model.spatial import quat_rotation
 from uvms.model.thrusters import Allocation, lag_factors
 from uvms.models import ModelSpec
 from uvms.models.planar import from_planar_params, planar_params
@@ -263,31 +266,61 @@ def _frame_pose(tables: Tables, q: Array, frame: str) -> tuple[Array, Array]:
     return R, p
 
 
+def _frame_position(tables: Tables, q: Array, frame: str) -> Array:
+    """The origin of ``frame`` at ``q`` [m] by the tables' backend.
+
+    On the planar backend the paper's closed form of its end-effector (eq. 2,
+    :func:`~uvms.model.kinematics.end_effector`: what the planar scenario places its vehicle by),
+    elsewhere the core's kinematics.
+    """
+    i0 = tables.info[0]
+    if i0["backend"] == PLANAR_BACKEND and tables.frame_index[frame] == i0["planar_tip"]:
+        x, y = end_effector(i0["planar"], q)
+        return np.array([x, y, 0.0])
+    return _frame_pose(tables, q, frame)[1]
+
+
 def initial_state(
     scenario: SpatialScenario, tables: Tables, spec: ModelSpec | None = None
 ) -> tuple[Array, Array]:
-    """``(q0, v0)``: at rest, the joints at the posture, the base placed to put the end-effector on the path.
+    """``(q0, v0)``: the joints at the posture, the base placed to put the end-effector on the path.
 
     The posture is :meth:`~uvms.scenario.SpatialScenario.joint_posture`; ``spec`` the scenario's
-    model, if the caller holds it (else it is loaded again). A free base starts level, facing
-    north, at the position that puts the end-effector at the path's start; a planar base facing
-    north (ψ = 0) at the x, y that do (its z is the arm's); a fixed base stays where it is (the
-    path's start is then the arm's to reach: on a planar or fixed base its default centre is the
-    end-effector's initial position, :meth:`~uvms.scenario.SpatialScenario.path_spec`).
+    model, if the caller holds it (else it is loaded again). A free base starts at the attitude
+    ``initial_attitude`` (level, facing north by default), a planar base at its yaw as ψ, each at
+    the position that puts the end-effector at the path's start plus ``initial_offset`` (a planar
+    base's x, y; its z is the arm's), both moving as one rigid translation at ``initial_velocity``
+    (earth frame; a free base's ``ν₁ = Rᵀ v``, a planar base's ẋ, ẏ), the joints at rest. A fixed
+    base stays where it is (the path's start is then the arm's to reach: on a planar or fixed base
+    its default centre is the end-effector's initial position,
+    :meth:`~uvms.scenario.SpatialScenario.path_spec`). The end-effector's position at the posture
+    is the tables' backend's (the paper's closed forms on the planar backend, as the planar
+    scenario's :meth:`~uvms.scenario.Scenario.initial_state`).
     """
     nq = int(tables.info[0]["nq"])
+    nv = int(tables.info[0]["nv"])
     base = int(tables.info[0]["base"])
     n = len((scenario.spec() if spec is None else spec).bodies) - 1
     q = np.zeros(nq)
+    v = np.zeros(nv)
+    roll, pitch, yaw = scenario.initial_attitude
     if base == A.FREE:
-        q[3] = 1.0
+        q[3:7] = rpy_quaternion(roll, pitch, yaw)
+    elif base == A.PLANAR:
+        q[2] = yaw
     q[nq - n :] = scenario.joint_posture(spec)
     if base != A.FIXED:
-        p = _frame_pose(tables, q, scenario.end_effector)[1]
+        p = _frame_position(tables, q, scenario.end_effector)
         start = scenario.path_spec().evaluate(0.0)[0, :3]
         k = 3 if base == A.FREE else 2  # a planar base's x, y
-        q[:k] = start[:k] - p[:k]
-    return q, np.zeros(int(tables.info[0]["nv"]))
+        q[:k] = (start[:k] + np.array(scenario.initial_offset[:k])) - p[:k]
+        velocity = np.array(scenario.initial_velocity, dtype=np.float64)
+        if base == A.FREE:
+            R = np.array(quat_rotation(q[3], q[4], q[5], q[6])).reshape(3, 3)  # body → earth
+            v[:3] = R.T @ velocity
+        else:
+            v[:2] = velocity[:2]
+    return q, v
 
 
 def _trimmed(model: Tables, true: Tables) -> Tables:
@@ -479,14 +512,10 @@ def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Ta
     c["null_wrap"][:nv] = _angle_coordinates(spec, nvb)
     c["joint_servo"] = 1 if sc.joint_servo else 0
     c["joint_kp"][nvb:nv], c["joint_kd"][nvb:nv], c["joint_ki"][nvb:nv] = sc.servo_gains(spec)
-    c["posture"][:nq] = q0
+    c["posture"][:nq] = null_reference(sc, spec, q0)
     c["hold"] = 1 if sc.roll_pitch_hold and base == "free" else 0  # a free base's alone (docs/spatial.md)
     c["hold_kp"] = sc.hold_stiffness
     c["hold_kd"] = sc.hold_damping
-    if sc.actuation == "thrusters":
-        _pack_thrusters(c, sc, spec)
-    else:
-        _pack_direct(c, sc, nvb)
     c["effort"][:] = np.inf
     for i, b in enumerate(spec.bodies[1:]):
         assert b.joint is not None
@@ -494,7 +523,31 @@ def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Ta
             c["effort"][nvb + i] = b.joint.effort
         if b.joint.velocity is not None:
             c["inv_speed"][nvb + i] = 1.0 / b.joint.velocity
+    if sc.actuation == "thrusters":
+        _pack_thrusters(c, sc, spec)
+    else:
+        _pack_direct(c, sc, nvb, nv)
     return C, true, model
+
+
+def null_reference(sc: SpatialScenario, spec: ModelSpec, q0: Array) -> Array:
+    """``q_ref`` of the null-space command's deviation (nq): the start ``q0``, or the scenario's references.
+
+    ``null_base_pose`` (x, y, z, roll, pitch, yaw; a free base's attitude as the quaternion of
+    ``R = R_z R_y R_x``, a planar base's x, y and ψ = yaw) on the base's coordinates,
+    ``null_posture`` on the joints'; each left out: the start's.
+    """
+    r = np.array(q0, dtype=np.float64)
+    n = len(spec.bodies) - 1
+    if sc.null_posture is not None:
+        r[r.size - n :] = sc.per_joint("null_posture", n)
+    if sc.null_base_pose is not None:
+        x, y, z, roll, pitch, yaw = sc.null_base_pose
+        if spec.base.joint == "free":
+            r[:7] = (x, y, z, *rpy_quaternion(roll, pitch, yaw))
+        elif spec.base.joint == "planar":
+            r[:3] = (x, y, yaw)
+    return r
 
 
 def _angle_coordinates(spec: ModelSpec, nvb: int) -> npt.NDArray[np.int64]:
@@ -530,15 +583,24 @@ def _pack_thrusters(c: Any, sc: SpatialScenario, spec: ModelSpec) -> None:
     c["mean_gain"][:nt] = np.where(tc > 0.0, (1.0 - decay) * tc / sc.dt, 0.0)
 
 
-def _pack_direct(c: Any, sc: SpatialScenario, nvb: int) -> None:
-    """Direct actuation's part of ``c``: the base's |τ_i| limits and their lag (no thrusters)."""
+def _pack_direct(c: Any, sc: SpatialScenario, nvb: int, nv: int) -> None:
+    """Direct actuation's part of ``c``: every coordinate's |τ_i| limit and its lag (no thrusters).
+
+    The base's ``direct.limit``; the joints' the tighter of ``direct.joint_limit`` and their effort
+    rating (``c["effort"]``, packed before). The lag's factors ``exp(−dt/T)`` and
+    ``(1 − e^{−dt/T}) T/dt`` by :func:`math.exp`, the planar kernel's.
+    """
     c["n_thr"] = 0
-    c["base_limit"][:] = np.inf
-    c["base_limit"][:nvb] = sc.direct.limits(nvb)
-    tc = np.full(nvb, sc.direct.time_constant)
-    decay = lag_factors(tc, sc.dt)
-    c["base_decay"][:nvb] = decay
-    c["base_mean_gain"][:nvb] = np.where(tc > 0.0, (1.0 - decay) * tc / sc.dt, 0.0)
+    limit = c["direct_limit"]
+    limit[:] = np.inf
+    limit[:nvb] = sc.direct.limits(nvb)
+    limit[nvb:nv] = np.minimum(sc.direct.joint_limits(nv - nvb), c["effort"][nvb:nv])
+    for i in range(nv):
+        tc = sc.direct.time_constant if i < nvb else sc.direct.joint_time_constant
+        if tc > 0.0:
+            decay = math.exp(-sc.dt / tc)
+            c["direct_decay"][i] = decay
+            c["direct_mean_gain"][i] = (1.0 - decay) * tc / sc.dt
 
 
 POSE_METRICS = ("rms_orientation_deg", "max_orientation_deg")

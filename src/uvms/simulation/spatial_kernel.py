@@ -25,9 +25,10 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    (clipped weighted pseudo-inverse, or the bounded least squares) → thrust limits; over the
    period's RK4 steps each thrust follows its command through a first-order lag (exact decay,
    averaged over each step) and the base gets ``B T`` (a planar base its X, Y turned into the
-   earth frame at the step's ψ, and N). Direct (``n_thr = 0``): each base coordinate's command
-   clipped to ``base_limit`` and lagged the same way (``base_decay``, ``base_mean_gain``). Either
-   way the joint torques are clipped to their effort limits; a fixed base has no base rows.
+   earth frame at the step's ψ, and N); the joint torques clipped to their effort limits. Direct
+   (``n_thr = 0``, the paper's): every coordinate's command itself saturated at ``direct_limit``
+   (so the logged and measured ``τ_cmd`` is the saturated one, as the planar kernel's) and lagged
+   the same way (``direct_decay``, ``direct_mean_gain``); a fixed base has no base rows.
 5. **Plant**: ``T_c / dt`` RK4 steps of the true model's forward dynamics (ABA, faster than
    CRBA + Cholesky at nv = 10: 9.8 against 11.1 µs on the development machine; for the paper's
    planar plant its closed forms, :mod:`uvms.model.multibody.backend`, as for the controller's
@@ -205,13 +206,14 @@ ACTUATORS = np.dtype(
         ("mean_gain", np.float64, (MAX_THRUSTERS,)),  # (1 − decay) T_c / dt: the lag's mean over a step
         ("effort", np.float64, (MAX_NV,)),  # joint torque limits (inf: none); vehicle rows unused
         ("inv_speed", np.float64, (MAX_NV,)),  # 1 / the joints' rated speeds [s/rad] (0: not rated)
-        ("base_limit", np.float64, (6,)),  # direct actuation (n_thr = 0): |τ_i| limit per base coordinate
-        ("base_decay", np.float64, (6,)),  # exp(−dt/T) of its lag (0: no lag)
-        ("base_mean_gain", np.float64, (6,)),  # (1 − decay) T / dt: the lag's mean over a step
+        ("direct_limit", np.float64, (MAX_NV,)),  # direct actuation (n_thr = 0): |τ_i| limit per coordinate
+        ("direct_decay", np.float64, (MAX_NV,)),  # exp(−dt/T) of its lag (0: no lag)
+        ("direct_mean_gain", np.float64, (MAX_NV,)),  # (1 − decay) T / dt: the lag's mean over a step
     ]
 )
-"""The base's actuation: thrusters (allocation, limits, lag) or, with ``n_thr = 0``, direct
-generalized forces on the base's coordinates (limits, lag); the joints' torque limits and rated speeds."""
+"""The actuation: thrusters for the base (allocation, limits, lag) and the joints' torques clipped
+at their effort limits, or, with ``n_thr = 0``, direct generalized forces on every coordinate (the
+command saturated at its limit, then lagged); the joints' rated speeds."""
 
 MEASURES = np.dtype(
     [
@@ -855,11 +857,10 @@ def run(
     tau_cmd = np.empty(nv)
     tau_prev = np.empty(nv)
     tau_app = np.zeros(nv)  # the generalized force the plant gets over one RK4 step
-    tau_base = np.zeros(max(nvb, 1))  # direct: the base's clipped command
-    tau_act = np.zeros(max(nvb, 1))  # direct: the base's achieved force (the lag's state), at rest
-    base_limit = c["base_limit"]
-    base_decay = c["base_decay"]
-    base_mean_gain = c["base_mean_gain"]
+    tau_act = np.zeros(nv)  # direct: the achieved force (the lag's state), at rest
+    direct_limit = c["direct_limit"]
+    direct_decay = c["direct_decay"]
+    direct_mean_gain = c["direct_mean_gain"]
     tau6 = np.empty(6)
     T_cmd = np.zeros(nt)
     T = np.zeros(nt)
@@ -963,13 +964,13 @@ def run(
             tau_cmd[i] = sm if c["control"] == 1 else 0.0
         # 3. Observer.
         obs.step(c, wk, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_dot, s, ds, m, nv, ow, oy)
-        # 4. Actuation: thrusters or direct forces for the base, clipped torques for the joints.
-        at_limit = False
+        # 4. Actuation: thrusters for the base and clipped joint torques, or direct forces.
         if nt > 0:
             at_limit = _allocate(c, wk, base, qm, tau_cmd, T_cmd, tau6)
-        else:  # direct: the base's generalized forces, clipped to their limits (lagged in the plant)
-            at_limit = _clip(tau_cmd, base_limit, 0, nvb, tau_base)
-        effort_limit = _clip(tau_cmd, effort, nvb, nv, tau_app)
+            effort_limit = _clip(tau_cmd, effort, nvb, nv, tau_app)
+        else:  # direct: the command itself saturated (logged and measured, the planar kernel's), lagged later
+            at_limit = _clip(tau_cmd, direct_limit, 0, nvb, tau_cmd)
+            effort_limit = _clip(tau_cmd, direct_limit, nvb, nv, tau_cmd)
         if at_limit:
             o["sat_time"] += Tc
         if effort_limit:
@@ -1021,10 +1022,10 @@ def run(
                     tau_app[0] = cs * fx - sn * fy
                     tau_app[1] = sn * fx + cs * fy
                     tau_app[2] = fn
-            else:  # direct: each base coordinate's lag, exact decay, the step's mean applied
-                for i in range(nvb):
-                    tau_app[i] = tau_base[i] + (tau_act[i] - tau_base[i]) * base_mean_gain[i]
-                    tau_act[i] = tau_base[i] + (tau_act[i] - tau_base[i]) * base_decay[i]
+            else:  # direct: each coordinate's lag, exact decay, the step's mean applied (the planar order)
+                for i in range(nv):
+                    tau_app[i] = tau_cmd[i] + (tau_act[i] - tau_cmd[i]) * direct_mean_gain[i]
+                    tau_act[i] = tau_cmd[i] + (tau_act[i] - tau_cmd[i]) * direct_decay[i]
             if j == 0:
                 gap = 0.0
                 for i in range(nv):
