@@ -3,10 +3,11 @@
 The planar scenario mapped onto the general one (:func:`uvms.scenario.to_spatial.spatial_of`) and
 run by the general kernel on the planar backend gives the planar kernel's run: every logged
 number and every shared metric equal, not close (docs/one-loop.md). The cases cover the noise
-presets (a bias, zero-mean, off, velocity noise), the three null-space modes (torque units,
-wrapped angles), the three planar path kinds and the planar uncertainty draw. The settings that
-make this possible are refused where they cannot apply, and the trapezoid end correction of the
-general kernel is held against the trapezoid rule of its own log.
+presets (a bias, zero-mean, off, velocity noise) and noise per coordinate, the three null-space
+modes (torque units, wrapped angles) and a posture reference, the three planar path kinds, the
+planar uncertainty draw, a start off the path (ψ, offset, velocity) and the actuators' limits and
+lag. The settings that make this possible are refused where they cannot apply, and the trapezoid
+end correction of the general kernel is held against the trapezoid rule of its own log.
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ import pytest
 from uvms.model.multibody import Multibody
 from uvms.models import from_planar_params
 from uvms.scenario import Actuators, Noise, NullSpace, Trajectory, paper
-from uvms.scenario.spatial_scenario import SensorNoise, SpatialScenario
+from uvms.scenario.spatial_scenario import DirectSettings, SensorNoise, SpatialScenario
+from uvms.simulation import closed_loop
 from uvms.simulation.closed_loop import nominal_params, resolve, run_spec, simulate
 from uvms.simulation.log import span
 from uvms.simulation.one_loop import spatial_run
@@ -65,6 +67,37 @@ CASES = {
 }
 
 
+LIMITS = (20.0, 15.0, 3.0, 2.0, 1.0)
+"""Actuator limits (x, y, ψ, θ1, θ2) [N, N m] that the paper's command reaches on every coordinate."""
+SETTINGS = {
+    "start": (
+        "csmc",
+        {
+            "initial_posture": (0.3, 0.7, -0.7),
+            "initial_offset": (0.02, -0.01),
+            "initial_velocity": (0.05, -0.1),
+        },
+    ),
+    "posture": (
+        "nftsmc+do",
+        {"null_space": NullSpace(posture=(0.1, 0.2, 0.3, 0.5, -0.5), stiffness=(5.0, 5.0, 20.0, 5.0, 5.0))},
+    ),
+    "limits": ("csmc", {"actuators": Actuators(limits=LIMITS)}),
+    "lag": ("nftsmc+do", {"actuators": Actuators(limits=(60.0, 60.0, 10.0, 10.0, 5.0), time_constant=0.05)}),
+    "noise-per-coordinate": (
+        "nftsmc+do",
+        {
+            "noise": Noise(
+                mean=(0.01, -0.02, 0.003, 0.001, 0.0),
+                std=(0.01, 0.02, 0.0035, 0.001, 0.002),
+                velocity_std=(0.0, 0.01, 0.0, 0.1, 0.2),
+            )
+        },
+    ),
+}
+"""The planar settings that once had no general counterpart (docs/one-loop.md, "The mapper"), one run each."""
+
+
 def both(sc: Any, label: str, seed: int) -> tuple[Any, Any]:
     """The run on the planar kernel, and on the general one."""
     with warnings.catch_warnings():
@@ -96,6 +129,45 @@ def test_the_general_loop_runs_the_planar_run_bit_for_bit(case: str) -> None:
     assert general.metrics.rms_axes == (planar.metrics.rms_x, planar.metrics.rms_y)
 
 
+@pytest.mark.parametrize("setting", list(SETTINGS))
+def test_every_planar_setting_runs_on_the_one_loop_bit_for_bit(setting: str) -> None:
+    """The planar face's own path (``run_spec``, no fallback) against the planar kernel, 1 s each."""
+    label, changes = SETTINGS[setting]
+    sc = paper(duration=1.0).replace(**changes)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        run = resolve(sc, label, seed=1)
+        planar = run_spec(run, kernel="planar")
+        general = run_spec(run)
+    assert general.completed
+    np.testing.assert_array_equal(general.log, planar.log)
+    np.testing.assert_array_equal(general.q_end, planar.q_end)
+    np.testing.assert_array_equal(general.dq_end, planar.dq_end)
+    p, g = planar.metrics.to_dict(), general.metrics.to_dict()
+    assert p.keys() == g.keys()
+    assert {k: (p[k], g[k]) for k in p if not nan_equal(p[k], g[k])} == {}
+    tau = np.abs(general.log[:, span("tau")])
+    if setting == "limits":  # the command reached every limit, and the log holds it there
+        np.testing.assert_array_equal(tau.max(axis=0), LIMITS)
+    if setting == "start":
+        assert abs(general.q[0, 2] - 0.3) < 1e-15
+        np.testing.assert_allclose(general.error[0], (-0.02, 0.01), atol=1e-12)
+
+
+def test_a_path_rate_without_its_exact_period_runs_to_rounding() -> None:
+    """ω = 0.39 rad/s: 2π/(2π/ω) is a neighbouring float; the run is the planar one but for its last bits."""
+    omega = 0.39
+    assert 2.0 * math.pi / (2.0 * math.pi / omega) != omega
+    sc = paper(duration=0.5, trajectory=Trajectory(kind="circle", params={"r": 0.3, "omega": omega}))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        run = resolve(sc, "csmc", seed=0)
+        planar = run_spec(run, kernel="planar")
+        general = run_spec(run)
+    np.testing.assert_allclose(general.log, planar.log, rtol=1e-12, atol=1e-12)
+    assert not np.array_equal(general.log, planar.log)
+
+
 def test_the_planar_draw_is_the_planar_scenarios_controller_model() -> None:
     sc = paper(uncertainty=0.3, uncertainty_model="normal")
     general = sc.to_spatial()
@@ -107,28 +179,63 @@ def test_the_planar_draw_is_the_planar_scenarios_controller_model() -> None:
     assert controller_model(replace(general, uncertainty_draw="bodies"), 0).bodies != drawn.bodies
 
 
+def test_what_has_no_general_counterpart_is_refused_with_its_field() -> None:
+    with pytest.raises(ValueError, match=r"^scenario\.uncertainty_weights = ") as info:
+        paper(uncertainty_weights=(1.0, 1.0, 0.5, 1.0)).to_spatial()
+    assert "\n" not in str(info.value)
+
+
 @pytest.mark.parametrize(
-    ("changes", "field"),
+    ("changes", "match"),
     [
-        ({"uncertainty_weights": (1.0, 1.0, 0.5, 1.0)}, "uncertainty_weights"),
-        ({"initial_posture": (0.1, 0.7, -0.7)}, "initial_posture"),
-        ({"initial_offset": (0.02, 0.0)}, "initial_offset"),
-        ({"initial_velocity": (0.0, 0.1)}, "initial_velocity"),
-        ({"actuators": Actuators(limits=(150.0,) * 5)}, "actuators"),
-        ({"actuators": Actuators(time_constant=0.1)}, "actuators"),
-        ({"null_space": NullSpace(posture=(0.0, 0.0, 0.0, 0.5, -0.5))}, "null_space.posture"),
-        ({"noise": Noise(mean=(0.01, 0.02, 0.0, 0.0, 0.0))}, "noise.mean"),
-        ({"noise": Noise(mean=(0.0, 0.0, 0.01, 0.0, 0.0))}, "noise.mean"),
-        ({"noise": Noise(std=(0.01, 0.02, 0.0, 0.0, 0.0))}, "noise.std"),
-        ({"noise": Noise(velocity_std=(0.0, 0.0, 0.0, 0.1, 0.2))}, "noise.velocity_std"),
+        (
+            {"initial_attitude": (0.1, 0.0, 0.2)},
+            r"initial_attitude = \[0\.1, 0\.0, 0\.2\]: must be 0 on roll, pitch",
+        ),
+        ({"initial_offset": (0.0, 0.0, 0.1)}, r"initial_offset = .*: must be 0 on z: a planar base"),
+        ({"initial_velocity": (0.0, 0.0, 0.1)}, r"initial_velocity = .*: must be 0 on z"),
+        (
+            {"null_base_pose": (0.0, 0.0, 0.5, 0.0, 0.0, 0.0)},
+            r"null_base_pose = .*: must be 0 on z, roll, pitch",
+        ),
+        ({"null_posture": (0.1, 0.2, 0.3)}, r"null_posture = .*: must be one number .* or a list of 1 or 2"),
+        (
+            {"direct": DirectSettings(joint_limit=(1.0, 2.0, 3.0))},
+            r"direct\.joint_limit = .*: must be one number or 2",
+        ),
+        (
+            {"noise": replace(SensorNoise(), coordinate_std=(0.1, 0.2))},
+            r"noise\.coordinate_std = .*: must be one number or 5",
+        ),
     ],
 )
-def test_what_has_no_general_counterpart_is_refused_with_its_field(
-    changes: dict[str, Any], field: str
+def test_the_new_settings_are_refused_where_the_machine_cannot_have_them(
+    changes: dict[str, Any], match: str
 ) -> None:
-    with pytest.raises(ValueError, match=rf"^scenario\.{field} = ") as info:
-        paper().replace(**changes).to_spatial()
+    with pytest.raises(ValueError, match=match) as info:
+        SpatialScenario(model="paper-planar", **changes)
     assert "\n" not in str(info.value)
+
+
+def test_a_fixed_base_refuses_a_start_or_station_of_its_own() -> None:
+    for changes, match in (
+        (
+            {"initial_velocity": (0.1, 0.0, 0.0)},
+            r"initial_velocity = .*: must be 0 on x, y, z: a fixed base does not move",
+        ),
+        (
+            {"null_base_pose": (0.0,) * 6},
+            r"null_base_pose = .*: must be left out: a fixed base has no station",
+        ),
+    ):
+        with pytest.raises(ValueError, match=match):
+            SpatialScenario(model="alpha5-fixed", **changes)
+    with pytest.raises(ValueError, match=r"DirectSettings\.joint_limit = -1\.0: must be greater than 0"):
+        DirectSettings(joint_limit=-1.0)
+    with pytest.raises(
+        ValueError, match=r"SensorNoise\.rate_std\[0\] = -0\.1: must be greater than or equal to 0"
+    ):
+        SensorNoise(rate_std=(-0.1,))
 
 
 def test_other_parameters_are_refused() -> None:
@@ -193,17 +300,22 @@ def _resolved(sc: SpatialScenario) -> Any:
     return resolve_spatial(sc, "csmc", seed=0)
 
 
-def test_simulate_runs_the_one_loop_and_returns_the_planar_result() -> None:
+def test_simulate_runs_the_one_loop_and_returns_the_planar_result(monkeypatch: pytest.MonkeyPatch) -> None:
     """The planar face (:func:`~uvms.simulation.closed_loop.simulate`) goes through the general kernel.
 
-    Its result is the planar kernel's to the bit; a scenario the general one cannot hold (an
-    initial offset) still runs, on the planar kernel.
+    Its result is the planar kernel's to the bit, and there is no fallback: with the planar kernel
+    made to fail, a scenario that once fell back to it (an initial offset) still runs.
     """
     sc = paper(duration=1.0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         face = simulate(sc, "nftsmc+do", seed=2)
         planar = run_spec(resolve(sc, "nftsmc+do", seed=2), kernel="planar")
+
+        def no_planar_kernel(spec: Any) -> None:
+            raise AssertionError("the planar kernel ran")
+
+        monkeypatch.setattr(closed_loop, "_run_planar_kernel", no_planar_kernel)
         offset = simulate(sc.replace(initial_offset=(0.02, 0.0)), "csmc", seed=0)
     np.testing.assert_array_equal(face.log, planar.log)
     f, p = face.metrics.to_dict(), planar.metrics.to_dict()

@@ -193,12 +193,10 @@ def test_direct_limits_clip_and_count_in_the_saturation_share() -> None:
     limit = tuple(0.5 * peak)
     r = simulate_spatial(spatial(**PLANAR, **SHORT, direct=DirectSettings(limit=limit)), "csmc", seed=0)
     assert r.completed
-    assert np.all(np.abs(r.tau_achieved[:, :3]) <= np.array(limit))
-    clipped = np.abs(r.tau_commanded[:, :3]) > np.array(limit)
-    assert clipped.any()
-    np.testing.assert_array_equal(
-        np.abs(r.tau_achieved[:, :3])[clipped], np.broadcast_to(np.array(limit), clipped.shape)[clipped]
-    )
+    # the command itself saturates (as the paper's planar kernel logs it), and the plant gets it unlagged
+    assert np.all(np.abs(r.tau_commanded[:, :3]) <= np.array(limit))
+    np.testing.assert_array_equal(np.abs(r.tau_commanded[:, :3]).max(axis=0), limit)
+    np.testing.assert_array_equal(r.tau_achieved, r.tau_commanded)
     assert 0.0 < r.metrics.saturation_share <= 1.0
 
 

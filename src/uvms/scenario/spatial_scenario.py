@@ -132,6 +132,22 @@ class PerCoordinate(PerJoint):
         return f"{each}, or a list of one per velocity coordinate of the base (6 free, 3 planar)"
 
 
+@dataclass(frozen=True)
+class PerTangent(PerJoint):
+    """One number (every coordinate), or a list of one per tangent coordinate of the machine's ``q``.
+
+    How many is the machine's velocity coordinates (the base's 6, 3 or 0, then one per joint);
+    :class:`SpatialScenario` checks the length.
+    """
+
+    def describe(self, plural: bool = False) -> str:
+        each = self.element.describe(plural=False)
+        return f"{each}, or a list of one per velocity coordinate (the base's, then the joints')"
+
+
+MAX_COORDINATES = 16
+"""Velocity coordinates enough for any machine the kernel takes (its ``MAX_NV``): :attr:`SensorNoise.on`."""
+
 Six = Annotated[tuple[float, float, float, float, float, float], Vector(6, FINITE)]
 Three = Annotated[tuple[float, float, float], Vector(3, NON_NEGATIVE)]
 
@@ -334,6 +350,40 @@ class SensorNoise:
             "none; the paper prints a mean of 0.01 m (the planar noise preset `paper`)",
         ),
     ] = 0.0
+    coordinate_std: Annotated[
+        float | tuple[float, ...] | None,
+        Optional(PerTangent(NON_NEGATIVE)),
+        Doc(
+            "Standard deviation per tangent coordinate of q, replacing position, depth, roll_pitch, yaw "
+            "and joint (then not read): the base's (a free base's x, y, z and its attitude's body-frame "
+            "rotation vector, a planar base's x, y, ψ), then the joints'; one number = every coordinate",
+            "m, rad",
+            "left out: by sensor, the fields above",
+            example=(0.01, 0.01, 0.0035, 0.0, 0.0),
+        ),
+    ] = None
+    coordinate_bias: Annotated[
+        float | tuple[float, ...] | None,
+        Optional(PerTangent(FINITE)),
+        Doc(
+            "Bias per tangent coordinate of q, added before the noise, replacing position_bias (then not "
+            "read); one number = every coordinate",
+            "m, rad",
+            "left out: position_bias on x and y",
+            example=(0.01, 0.01, 0.0, 0.0, 0.0),
+        ),
+    ] = None
+    rate_std: Annotated[
+        float | tuple[float, ...] | None,
+        Optional(PerTangent(NON_NEGATIVE)),
+        Doc(
+            "Standard deviation per velocity coordinate (the base's ν, then the joint rates), replacing "
+            "dvl, gyro and joint_rate (then not read); one number = every coordinate",
+            "m/s, rad/s",
+            "left out: by sensor, the fields above",
+            example=(0.0, 0.0, 0.0, 0.0, 0.0),
+        ),
+    ] = None
 
     def __post_init__(self) -> None:
         check(self)
@@ -350,6 +400,8 @@ class SensorNoise:
         x, y (``position``) and ψ (``yaw``); a fixed base none (its fields here do not apply: the
         base is not measured because it does not move).
         """
+        if self.coordinate_std is not None:
+            return _per_coordinate(self.coordinate_std, nv)
         out = np.full(nv, self.joint)
         a = math.radians(self.roll_pitch)
         full = (self.position, self.position, self.depth, a, a, math.radians(self.yaw))
@@ -362,6 +414,8 @@ class SensorNoise:
 
         A free base's ν (DVL, gyro); a planar base's ẋ, ẏ (``dvl``) and ψ̇ (``gyro``); a fixed base none.
         """
+        if self.rate_std is not None:
+            return _per_coordinate(self.rate_std, nv)
         out = np.full(nv, self.joint_rate)
         full = (self.dvl, self.dvl, self.dvl, self.gyro, self.gyro, self.gyro)
         rows = BASE_ROWS[base]
@@ -369,7 +423,9 @@ class SensorNoise:
         return out
 
     def q_mean(self, nv: int, base: str = "free") -> np.ndarray:
-        """The bias per tangent coordinate of ``q``: ``position_bias`` on x and y, else 0."""
+        """The bias per tangent coordinate of ``q``: ``coordinate_bias``, else ``position_bias`` on x, y."""
+        if self.coordinate_bias is not None:
+            return _per_coordinate(self.coordinate_bias, nv)
         out = np.zeros(nv)
         if base != "fixed":
             out[:2] = self.position_bias
@@ -377,9 +433,9 @@ class SensorNoise:
 
     @property
     def on(self) -> bool:
-        """Whether the sensors differ from the true state at all: a spread > 0 or a bias."""
-        return self.position_bias != 0.0 or any(
-            getattr(self, n) > 0.0 for n in self.__dataclass_fields__ if n != "position_bias"
+        """Whether the sensors differ from the true state at all: a spread > 0 or a bias (on any machine)."""
+        return bool(np.any(self.q_std(MAX_COORDINATES) > 0.0)) or bool(
+            np.any(self.v_std(MAX_COORDINATES) > 0.0) or np.any(self.q_mean(MAX_COORDINATES) != 0.0)
         )
 
 
@@ -919,7 +975,20 @@ class SpatialScenario:
         self._check_settings(spec)
 
     def _check_settings(self, spec: ModelSpec) -> None:
-        """Refuse a current given twice, and the planar draw on a machine that is not the paper's."""
+        """Refuse a current given twice, the planar draw off the paper's machine, wrong noise lengths."""
+        nv = len(BASE_ROWS[spec.base.joint]) + len(spec.bodies) - 1
+        for name in ("coordinate_std", "coordinate_bias", "rate_std"):
+            value = getattr(self.noise, name)
+            if isinstance(value, tuple) and len(value) not in (1, nv):
+                raise refuse(
+                    self,
+                    Problem(
+                        ("noise", name),
+                        show(list(value)),
+                        f"must be one number or {nv} (one per velocity coordinate of {spec.name!r}); "
+                        f"got {len(value)}",
+                    ),
+                )
         if self.current_velocity is not None:
             changed = [
                 n

@@ -3,22 +3,33 @@
 The planar :class:`~uvms.scenario.Scenario` (the paper's plant, ``q = (x, y, ψ, θ1, θ2)``) is
 written as the :class:`~uvms.scenario.spatial_scenario.SpatialScenario` of the machine
 ``paper-planar`` that runs the same closed loop in the general kernel, bit for bit
-(docs/one-loop.md): every field maps onto its counterpart, and what has none is refused with one
-line naming the field, its value and the rule. The settings that make the general loop the
-planar one:
+(docs/one-loop.md): every field maps onto its counterpart. The settings that make the general
+loop the planar one:
 
 - ``uncertainty_draw = "planar"``: the controller's model drawn per parameter, as the planar one;
 - ``null_weighting = "none"``: the null-space gains in torque units, angles wrapped; no bias
-  forces, no integral, no joint servos;
+  forces, no integral, no joint servos; the planar posture reference as ``null_base_pose``
+  (x, y, yaw) and ``null_posture`` (θ1, θ2);
 - ``current_velocity``: the planar ``(V_c,x, V_c,y)`` exactly (not through a speed and an azimuth);
-- ``noise.position_bias``: the planar noise's mean on x, y (the noise preset ``paper``);
+- the noise per coordinate (``noise.coordinate_std``, ``coordinate_bias``, ``rate_std``: the
+  planar ``std``, ``mean`` and ``velocity_std`` as they are, ψ in rad);
+- the start: ψ as ``initial_attitude``'s yaw, θ1, θ2 as ``posture``, ``initial_offset`` and
+  ``initial_velocity`` with z = 0;
+- the actuators as direct actuation: the limits of x, y, ψ as ``direct.limit``, of θ1, θ2 as
+  ``direct.joint_limit``, the lag on both (the command saturated, as the planar kernel logs it);
 - the paper's path kind (``paper``), the circle as a helix with no rise about ``(cx − r, cy)``,
-  the figure eight as a lemniscate with no tilt; each period ``2π/ω``, checked to give ω back.
+  the figure eight as a lemniscate with no tilt; each period ``2π/ω`` (:func:`_period`: for about
+  1 ω in 12 that gives back a neighbouring float, and the run is the planar one but for its last
+  bits).
+
+What has no counterpart yet is refused with one line naming the field, its value and the rule
+(:class:`NoCounterpart`): parameters other than the default and ``uncertainty_weights``.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 from uvms.params import UVMSParams
@@ -41,25 +52,21 @@ def _refuse(field: str, value: Any, rule: str) -> NoCounterpart:
     return NoCounterpart(f"scenario.{field} = {value!r}: {rule} (no counterpart in the general scenario)")
 
 
-def _same(field: str, value: tuple[float, ...], pairs: tuple[tuple[int, int], ...], what: str) -> None:
-    for i, j in pairs:
-        if value[i] != value[j]:
-            raise _refuse(field, value, f"{what} must be equal")
+def _period(omega: float) -> float:
+    """The period ``2π/ω`` [s] of the general path, which takes ``2π/period`` as its ω.
 
-
-def _period(field: str, omega: float) -> float:
-    """The period ``2π/ω`` [s] from which the general path's ``2π/period`` gives ``ω`` back exactly."""
-    period = 2.0 * math.pi / omega
-    if 2.0 * math.pi / period != omega:
-        raise _refuse(field, omega, "2π/(2π/ω) must give ω back to the last bit")
-    return period
+    For most ω (the paper's, 0.1, 0.5, 1 rad/s, ...) that gives ω back to the last bit, and the
+    run is the planar one bit for bit; for some (0.39, 0.77, ... rad/s: about 1 in 12) it gives a
+    neighbouring float, 1 ulp (about 1e-16 relative) from ω, and the run differs from the planar
+    one in its last bits only.
+    """
+    return 2.0 * math.pi / omega
 
 
 def _path(scenario: Scenario) -> tuple[str, dict[str, float]]:
     """The general path kind and parameters of the planar trajectory (z = 0)."""
     tr = scenario.trajectory
     p = dict(tr.params)
-    where = "trajectory.params.omega"
     if tr.kind == "paper":
         return "paper", {
             "x0": p["x0"],
@@ -67,7 +74,7 @@ def _path(scenario: Scenario) -> tuple[str, dict[str, float]]:
             "y0": p["y0"],
             "B": p["B"],
             "cz": 0.0,
-            "period": _period(where, p["omega"]),
+            "period": _period(p["omega"]),
         }
     if tr.kind == "circle":  # x = (cx − r) + r cos ωt: a helix about (cx − r, cy) with no rise
         return "helix", {
@@ -76,7 +83,7 @@ def _path(scenario: Scenario) -> tuple[str, dict[str, float]]:
             "cz": 0.0,
             "r": p["r"],
             "rise": 0.0,
-            "period": _period(where, p["omega"]),
+            "period": _period(p["omega"]),
         }
     if tr.kind == "figure8":  # Gerono's lemniscate with no tilt: y = cy + (½ b sin 2ωt) cos 0
         return "lemniscate", {
@@ -86,7 +93,7 @@ def _path(scenario: Scenario) -> tuple[str, dict[str, float]]:
             "a": p["a"],
             "b": p["b"],
             "tilt": 0.0,
-            "period": _period(where, p["omega"]),
+            "period": _period(p["omega"]),
         }
     raise _refuse("trajectory.kind", tr.kind, "must be paper, circle or figure8")
 
@@ -144,40 +151,18 @@ def _null_reference(posture: tuple[float, ...] | None) -> dict[str, Any]:
 
 
 def _noise(scenario: Scenario) -> Any:
-    """The planar noise as the general sensors of a planar base (x, y: position; ψ: yaw; joints)."""
+    """The planar noise as the general sensors' spreads and biases per coordinate (x, y, ψ, θ1, θ2)."""
     from uvms.scenario.spatial_scenario import SensorNoise
 
     n = scenario.noise
-    if any(n.mean[2:]):
-        raise _refuse("noise.mean", n.mean, "a bias on ψ or the joints has none: it must be 0 there")
-    _same("noise.mean", n.mean, ((0, 1),), "the biases of x and y")
-    _same("noise.std", n.std, ((0, 1), (3, 4)), "the spreads of x and y, and of θ1 and θ2,")
-    _same("noise.velocity_std", n.velocity_std, ((0, 1), (3, 4)), "the spreads of ẋ and ẏ, and of θ̇1 and θ̇2,")
-    yaw = math.degrees(n.std[2])
-    if math.radians(yaw) != n.std[2]:
-        raise _refuse("noise.std", n.std, "ψ's spread must come back from degrees to the last bit")
-    return SensorNoise(
-        position=n.std[0],
-        depth=0.0,
-        roll_pitch=0.0,
-        yaw=yaw,
-        dvl=n.velocity_std[0],
-        gyro=n.velocity_std[2],
-        joint=n.std[3],
-        joint_rate=n.velocity_std[3],
-        position_bias=n.mean[0],
-    )
+    return replace(SensorNoise.off(), coordinate_std=n.std, coordinate_bias=n.mean, rate_std=n.velocity_std)
 
 
 def spatial_of(scenario: Scenario) -> SpatialScenario:
     """The general scenario that runs ``scenario`` (the planar one) on ``paper-planar``, bit for bit.
 
     Refused (:class:`NoCounterpart`, a ``ValueError``, one line): parameters other than the default
-    (the general scenario takes a machine by name or file), ``uncertainty_weights``, an initial ψ,
-    offset or velocity other than 0, a null-space posture, actuator limits or lag (the planar ones
-    act on all five coordinates and clip the logged command), a noise bias other than on x = y,
-    spreads that differ where the general sensors share one (x and y; θ1 and θ2), a path period that
-    does not give ω back exactly.
+    (the general scenario takes a machine by name or file) and ``uncertainty_weights``.
     """
     from uvms.scenario.spatial_scenario import SpatialScenario
 
