@@ -93,6 +93,13 @@ directly (the paper's way: generalized forces on the base's coordinates, :class:
 BASE_DISTURBANCE = (4.0, 2.0, -1.0, 0.2, 0.2, 0.3)
 """The default constant disturbance on a free base [X, Y, Z, K, M, N] (N, N m): a tether's pull
 and a trim error. A planar base takes its X, Y, N (it has no Z, K, M); a fixed base none."""
+NAMES = {
+    "initial_attitude": ("roll", "pitch", "yaw"),
+    "initial_offset": ("x", "y", "z"),
+    "initial_velocity": ("x", "y", "z"),
+    "null_base_pose": ("x", "y", "z", "roll", "pitch", "yaw"),
+}
+"""The components of the base's start and station settings, by name (for the refusals)."""
 BASE_ROWS = {"free": (0, 1, 2, 3, 4, 5), "planar": (0, 1, 5), "fixed": ()}
 """The rows of a 6-vector of the vehicle ([X, Y, Z, K, M, N], or [x, y, z, roll, pitch, yaw]) that
 each base joint's velocity coordinates take: a planar base's x, y, ψ are rows 0, 1 and 5."""
@@ -124,6 +131,22 @@ class PerCoordinate(PerJoint):
         each = self.element.describe(plural=False)
         return f"{each}, or a list of one per velocity coordinate of the base (6 free, 3 planar)"
 
+
+@dataclass(frozen=True)
+class PerTangent(PerJoint):
+    """One number (every coordinate), or a list of one per tangent coordinate of the machine's ``q``.
+
+    How many is the machine's velocity coordinates (the base's 6, 3 or 0, then one per joint);
+    :class:`SpatialScenario` checks the length.
+    """
+
+    def describe(self, plural: bool = False) -> str:
+        each = self.element.describe(plural=False)
+        return f"{each}, or a list of one per velocity coordinate (the base's, then the joints')"
+
+
+MAX_COORDINATES = 16
+"""Velocity coordinates enough for any machine the kernel takes (its ``MAX_NV``): :attr:`SensorNoise.on`."""
 
 Six = Annotated[tuple[float, float, float, float, float, float], Vector(6, FINITE)]
 Three = Annotated[tuple[float, float, float], Vector(3, NON_NEGATIVE)]
@@ -236,6 +259,7 @@ PRESET_POSTURES: Mapping[str, tuple[float, ...]] = {"bluerov2-heavy-alpha": (0.0
 its model's zero (``q = 0``: the pose the model file is drawn in)."""
 PER_JOINT = (
     "posture",
+    "null_posture",
     "joint_kp",
     "joint_kd",
     "joint_ki",
@@ -326,6 +350,40 @@ class SensorNoise:
             "none; the paper prints a mean of 0.01 m (the planar noise preset `paper`)",
         ),
     ] = 0.0
+    coordinate_std: Annotated[
+        float | tuple[float, ...] | None,
+        Optional(PerTangent(NON_NEGATIVE)),
+        Doc(
+            "Standard deviation per tangent coordinate of q, replacing position, depth, roll_pitch, yaw "
+            "and joint (then not read): the base's (a free base's x, y, z and its attitude's body-frame "
+            "rotation vector, a planar base's x, y, ψ), then the joints'; one number = every coordinate",
+            "m, rad",
+            "left out: by sensor, the fields above",
+            example=(0.01, 0.01, 0.0035, 0.0, 0.0),
+        ),
+    ] = None
+    coordinate_bias: Annotated[
+        float | tuple[float, ...] | None,
+        Optional(PerTangent(FINITE)),
+        Doc(
+            "Bias per tangent coordinate of q, added before the noise, replacing position_bias (then not "
+            "read); one number = every coordinate",
+            "m, rad",
+            "left out: position_bias on x and y",
+            example=(0.01, 0.01, 0.0, 0.0, 0.0),
+        ),
+    ] = None
+    rate_std: Annotated[
+        float | tuple[float, ...] | None,
+        Optional(PerTangent(NON_NEGATIVE)),
+        Doc(
+            "Standard deviation per velocity coordinate (the base's ν, then the joint rates), replacing "
+            "dvl, gyro and joint_rate (then not read); one number = every coordinate",
+            "m/s, rad/s",
+            "left out: by sensor, the fields above",
+            example=(0.0, 0.0, 0.0, 0.0, 0.0),
+        ),
+    ] = None
 
     def __post_init__(self) -> None:
         check(self)
@@ -342,6 +400,8 @@ class SensorNoise:
         x, y (``position``) and ψ (``yaw``); a fixed base none (its fields here do not apply: the
         base is not measured because it does not move).
         """
+        if self.coordinate_std is not None:
+            return _per_coordinate(self.coordinate_std, nv)
         out = np.full(nv, self.joint)
         a = math.radians(self.roll_pitch)
         full = (self.position, self.position, self.depth, a, a, math.radians(self.yaw))
@@ -354,6 +414,8 @@ class SensorNoise:
 
         A free base's ν (DVL, gyro); a planar base's ẋ, ẏ (``dvl``) and ψ̇ (``gyro``); a fixed base none.
         """
+        if self.rate_std is not None:
+            return _per_coordinate(self.rate_std, nv)
         out = np.full(nv, self.joint_rate)
         full = (self.dvl, self.dvl, self.dvl, self.gyro, self.gyro, self.gyro)
         rows = BASE_ROWS[base]
@@ -361,7 +423,9 @@ class SensorNoise:
         return out
 
     def q_mean(self, nv: int, base: str = "free") -> np.ndarray:
-        """The bias per tangent coordinate of ``q``: ``position_bias`` on x and y, else 0."""
+        """The bias per tangent coordinate of ``q``: ``coordinate_bias``, else ``position_bias`` on x, y."""
+        if self.coordinate_bias is not None:
+            return _per_coordinate(self.coordinate_bias, nv)
         out = np.zeros(nv)
         if base != "fixed":
             out[:2] = self.position_bias
@@ -369,9 +433,9 @@ class SensorNoise:
 
     @property
     def on(self) -> bool:
-        """Whether the sensors differ from the true state at all: a spread > 0 or a bias."""
-        return self.position_bias != 0.0 or any(
-            getattr(self, n) > 0.0 for n in self.__dataclass_fields__ if n != "position_bias"
+        """Whether the sensors differ from the true state at all: a spread > 0 or a bias (on any machine)."""
+        return bool(np.any(self.q_std(MAX_COORDINATES) > 0.0)) or bool(
+            np.any(self.v_std(MAX_COORDINATES) > 0.0) or np.any(self.q_mean(MAX_COORDINATES) != 0.0)
         )
 
 
@@ -421,12 +485,15 @@ class ThrusterSettings:
 
 @dataclass(frozen=True)
 class DirectSettings:
-    """Direct actuation: the controller's generalized forces on the base's coordinates, as the paper's.
+    """Direct actuation: the controller's generalized forces on every coordinate, as the paper's.
 
-    The base's velocity coordinates (a free base's ν, body frame; a planar base's ẋ, ẏ, ψ̇, earth
-    frame) get the commanded force clipped to ``|τ_i| <= limit_i`` and then a first-order lag
-    ``T τ̇ = τ_c − τ`` (exact decay over each RK4 step, the step's mean applied, as the thrusters'
-    lag and the planar kernel's; the actuator starts at rest). The joints keep their effort limits.
+    The command of each velocity coordinate (a free base's ν, body frame; a planar base's ẋ, ẏ, ψ̇,
+    earth frame; the joints') is saturated at ``|τ_i| <= limit_i`` (the base's ``limit``, the
+    joints' ``joint_limit`` or their effort ratings): the commanded τ that is logged and measured
+    (chattering, RMS, high-frequency share) is the saturated one, as the planar kernel's. It then
+    reaches the plant through a first-order lag ``T τ̇ = τ_c − τ`` (the base's ``time_constant``,
+    the joints' ``joint_time_constant``; exact decay over each RK4 step, the step's mean applied,
+    as the thrusters' lag and the planar kernel's; the actuator starts at rest).
     """
 
     limit: Annotated[
@@ -442,8 +509,24 @@ class DirectSettings:
     ] = None
     time_constant: Annotated[
         float,
-        Number(ge=0, lt=1),
+        NON_NEGATIVE,
         Doc("First-order lag of the base's generalized forces, 0 = ideal", "s", "the paper: none"),
+    ] = 0.0
+    joint_limit: Annotated[
+        float | tuple[float, ...] | None,
+        Optional(PerJoint(POSITIVE)),
+        Doc(
+            "Limit on |τ_j| of each joint's command: one number = every joint, or one per joint; "
+            "the tighter of it and the joint's effort rating",
+            "N m, or N",
+            "left out: the joints' effort ratings (none on paper-planar)",
+            example=150.0,
+        ),
+    ] = None
+    joint_time_constant: Annotated[
+        float,
+        NON_NEGATIVE,
+        Doc("First-order lag of the joints' torques, 0 = ideal", "s", "the paper: none"),
     ] = 0.0
 
     def __post_init__(self) -> None:
@@ -451,10 +534,19 @@ class DirectSettings:
 
     def limits(self, nvb: int) -> np.ndarray:
         """``|τ_i|`` limits of the base's ``nvb`` coordinates (``inf``: none)."""
-        if self.limit is None:
-            return np.full(nvb, np.inf)
-        out = np.array(self.limit, dtype=np.float64).reshape(-1)
-        return np.full(nvb, out[0]) if out.size == 1 else out
+        return _per_coordinate(self.limit, nvb)
+
+    def joint_limits(self, n_joints: int) -> np.ndarray:
+        """``|τ_j|`` limits of the ``n_joints`` joints' commands given here (``inf``: none)."""
+        return _per_coordinate(self.joint_limit, n_joints)
+
+
+def _per_coordinate(value: float | tuple[float, ...] | None, n: int) -> np.ndarray:
+    """One number per coordinate (``n``) of a setting given as one number or ``n`` (``inf``: left out)."""
+    if value is None:
+        return np.full(n, np.inf)
+    out = np.array(value, dtype=np.float64).reshape(-1)
+    return np.full(n, out[0]) if out.size == 1 else out
 
 
 MACHINE_DEFAULTS = ("task_dim", "disturbance", "actuation")
@@ -580,6 +672,59 @@ class SpatialScenario:
             "left out: the machine's (PRESET_POSTURES: bluerov2-heavy-alpha 0, -0.5, -0.5, 0), else the "
             "model's zero",
             example=0.0,
+        ),
+    ] = None
+    initial_attitude: Annotated[
+        tuple[float, float, float],
+        Vector(3, FINITE),
+        Doc(
+            "Initial attitude of the base: roll, pitch, yaw in the earth frame (R = Rz Ry Rx); a planar "
+            "base takes the yaw alone as its ψ (roll and pitch must be 0), a fixed base none (all 0)",
+            "rad",
+            "level, facing north",
+        ),
+    ] = (0.0, 0.0, 0.0)
+    initial_offset: Annotated[
+        tuple[float, float, float],
+        Vector(3, FINITE),
+        Doc(
+            "Initial offset of the end-effector from the path's start, earth frame (the base is placed "
+            "so that the end-effector starts there); a planar base: z must be 0; a fixed base: all 0",
+            "m",
+            "on the path",
+        ),
+    ] = (0.0, 0.0, 0.0)
+    initial_velocity: Annotated[
+        tuple[float, float, float],
+        Vector(3, FINITE),
+        Doc(
+            "Initial velocity of the whole machine as one rigid translation, earth frame (a free base's "
+            "ν = Rᵀ v, the joints at rest); a planar base: z must be 0; a fixed base: all 0",
+            "m/s",
+            "at rest",
+        ),
+    ] = (0.0, 0.0, 0.0)
+    null_posture: Annotated[
+        PerJointValue | None,
+        Optional(PerJoint(FINITE)),
+        Doc(
+            "The joints' reference of the null-space posture term (dev = q_j − ref_j; and of the posture "
+            "deviation metric): one number = every joint",
+            "rad, or m",
+            "left out: the initial joint angles (posture)",
+            example=0.0,
+        ),
+    ] = None
+    null_base_pose: Annotated[
+        tuple[float, float, float, float, float, float] | None,
+        Optional(Vector(6, FINITE)),
+        Doc(
+            "The base's reference of the null-space station term: x, y, z, roll, pitch, yaw in the earth "
+            "frame (R = Rz Ry Rx); a planar base takes x, y and the yaw as ψ (z, roll, pitch must be 0); "
+            "a fixed base has none (leave it out)",
+            "m, rad",
+            "left out: the initial pose of the base",
+            example=(0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
         ),
     ] = None
     null_damping: Annotated[
@@ -830,7 +975,20 @@ class SpatialScenario:
         self._check_settings(spec)
 
     def _check_settings(self, spec: ModelSpec) -> None:
-        """Refuse a current given twice, and the planar draw on a machine that is not the paper's."""
+        """Refuse a current given twice, the planar draw off the paper's machine, wrong noise lengths."""
+        nv = len(BASE_ROWS[spec.base.joint]) + len(spec.bodies) - 1
+        for name in ("coordinate_std", "coordinate_bias", "rate_std"):
+            value = getattr(self.noise, name)
+            if isinstance(value, tuple) and len(value) not in (1, nv):
+                raise refuse(
+                    self,
+                    Problem(
+                        ("noise", name),
+                        show(list(value)),
+                        f"must be one number or {nv} (one per velocity coordinate of {spec.name!r}); "
+                        f"got {len(value)}",
+                    ),
+                )
         if self.current_velocity is not None:
             changed = [
                 n
@@ -862,9 +1020,28 @@ class SpatialScenario:
                 ) from None
 
     def _check_base(self, spec: ModelSpec) -> None:
-        """Refuse what the base cannot do: a disturbance on rows it lacks (a fixed base has none)."""
+        """Refuse what the base cannot do: a disturbance, start or station on rows it lacks.
+
+        A fixed base has none (it does not move); a planar base moves in x, y and ψ alone.
+        """
         base = spec.base.joint
         rows = BASE_ROWS[base]
+        if base != "free":
+            moves = "a fixed base does not move" if base == "fixed" else "a planar base moves in x, y, ψ only"
+            if base == "fixed" and self.null_base_pose is not None:
+                rule = f"must be left out: a fixed base has no station ({spec.name!r})"
+                raise refuse(self, Problem(("null_base_pose",), show(list(self.null_base_pose)), rule))
+            for name, lacks in (
+                ("initial_attitude", (0, 1, 2) if base == "fixed" else (0, 1)),
+                ("initial_offset", (0, 1, 2) if base == "fixed" else (2,)),
+                ("initial_velocity", (0, 1, 2) if base == "fixed" else (2,)),
+                ("null_base_pose", (0, 1, 2, 3, 4, 5) if base == "fixed" else (2, 3, 4)),
+            ):
+                value = getattr(self, name)
+                if value is not None and any(value[i] != 0.0 for i in lacks):
+                    which = NAMES[name]
+                    rule = f"must be 0 on {', '.join(which[i] for i in lacks)}: {moves} ({spec.name!r})"
+                    raise refuse(self, Problem((name,), show(list(value)), rule))
         extra = [i for i, x in enumerate(self.disturbance) if x != 0.0 and i not in rows]
         if extra:
             names = ["X", "Y", "Z", "K", "M", "N"]
@@ -917,6 +1094,17 @@ class SpatialScenario:
                     show(list(limit)),
                     f"must be one number or {nvb} (one per velocity coordinate of the {base} base of "
                     f"{spec.name!r}); got {len(limit)}",
+                ),
+            )
+        n_joints = len(spec.bodies) - 1
+        limit = self.direct.joint_limit
+        if isinstance(limit, tuple) and len(limit) not in (1, n_joints):
+            raise refuse(
+                self,
+                Problem(
+                    ("direct", "joint_limit"),
+                    show(list(limit)),
+                    f"must be one number or {n_joints} (one per joint of {spec.name!r}); got {len(limit)}",
                 ),
             )
 
