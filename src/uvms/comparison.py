@@ -1,175 +1,275 @@
-"""The comparisons: the paper's (planar, Table 1) and the spatial scenario's, each on one seed.
+"""One comparison: every label of a scenario on one seed, for any machine.
 
-Every label runs with the same seed, so with the same nominal-model error and the same noise.
-Each row of either carries ``rms`` (the RMS of the norm of the task error [m]) and ``completed``;
-the spatial rows also ``thrust_energy`` (``∫ Σ T_i² dt`` [N² s]), ``max_roll_pitch_deg`` and
-``max_posture_deviation_deg`` (the joints' largest excursion from their posture), which the planar
-system has no counterpart of (no thrusters, no roll or pitch), so its rows leave them
-out.
+Every label runs with the same seed, so with the same nominal-model error and the same noise. How
+a label is resolved and run comes from the scenario's type (:data:`LOOPS`, the one place); the
+rows (:meth:`Comparison.rows`) are read from the results' accessors
+(:class:`uvms.simulation.result.RunResult`) by one code path.
+
+A row holds ``label``, ``controller``, ``observer``, every metric of :data:`ROW_KEYS` that the
+run measured (the machine has the quantity: ``thrust_energy`` ``∫ Σ T_i² dt`` [N² s] only with
+thrusters, ``max_roll_pitch_deg`` on a free base, ``rms_z`` on a task with a z axis, the per-axis
+``iae_x`` ... everywhere; docs/metrics.md), ``seed``, ``completed``, and the published numbers of
+the scenario's reference as ``paper_<metric>`` (the paper's Table 1 beside its own planar
+scenario). ``rms`` is the RMS of the norm of the task's position error [m] on every machine.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from uvms.errors import SimulationInterrupted
-from uvms.observers import DOGains
 from uvms.paper import TABLE1
 from uvms.scenario import Scenario
-from uvms.simulation.closed_loop import PAPER_LABELS, Result, parse_label, simulate
+from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
 
 if TYPE_CHECKING:
+    from uvms.observers import DOGains
     from uvms.scenario import SpatialScenario
-    from uvms.simulation.spatial import SpatialResult
+    from uvms.simulation.result import RunResult
 
 SPATIAL_LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "ctc")
-"""The labels ``uvms compare --scenario spatial`` runs by default: every controller, and NFTSMC with
-the observer."""
+"""The labels ``uvms compare`` runs by default on a general scenario: every controller, and NFTSMC
+with the observer."""
 
-ROW_METRICS = (
-    "rms_x",
-    "rms_y",
-    "l2_x",
-    "l2_y",
-    "max_x",
-    "max_y",
-    "iae_x",
-    "iae_y",
-    "rms_meas_x",
-    "rms_meas_y",
+AXES = ("x", "y", "z", "rx", "ry", "rz")
+"""The task axes a per-axis metric may have (position, then a pose task's orientation rows)."""
+
+PER_AXIS_KEYS = (
+    "rms",
+    "l2",
+    "max",
+    "iae",
+    "rms_meas",
+    "l2_meas",
+    "max_meas",
+    "reach_time",
+    "settle_time",
+    "observer_rms",
+)
+"""The per-axis metrics of a row (``rms_x``, ...), by the planar metric's name."""
+
+ROW_KEYS = (
+    "rms",
+    *(f"{name}_{a}" for name in PER_AXIS_KEYS for a in AXES),
+    "e_max",
+    "rms_orientation_deg",
+    "max_orientation_deg",
     "control_energy",
     "peak_tau",
     "hf_share",
     "chattering",
-    "reach_time_x",
-    "reach_time_y",
-    "settle_time_x",
-    "settle_time_y",
-    "observer_rms_x",
-    "observer_rms_y",
+    "tau_rms",
+    "force_gap",
+    "thrust_energy",
+    "saturation_share",
+    "saturated",
+    "effort_saturation_share",
+    "max_roll_pitch_deg",
+    "max_posture_deviation_deg",
+    "max_joint_speed_ratio",
+    "overspeed_share",
+    "fastest_joint",
 )
+"""The metrics a row may hold, in order: the union of the planar and the general loop's rows."""
+
+
+@dataclass(frozen=True)
+class Loop:
+    """How the labels of one scenario type are resolved and run.
+
+    Attributes
+    ----------
+    labels
+        The labels :func:`compare` runs when given none.
+    resolve
+        ``resolve(scenario, label, seed=, gains=, **observer)``: the checked run (raises
+        ``ValueError`` naming the setting), ``gains`` the controller's (or None).
+    run
+        Simulates a resolved run; returns a :class:`~uvms.simulation.result.RunResult`.
+    observer
+        The observer settings the loop takes (keyword names of :func:`compare`).
+    reference
+        Published numbers by label, shown beside the rows as ``paper_<metric>``.
+    table
+        The name of the comparison's file (``table1.json``, ``spatial.json``; :mod:`uvms.io`).
+    """
+
+    labels: tuple[str, ...]
+    resolve: Callable[..., Any]
+    run: Callable[[Any], RunResult]
+    observer: tuple[str, ...]
+    reference: Mapping[str, Mapping[str, float]]
+    table: str
+
+
+def _resolve_planar(
+    scenario: Scenario, label: str, *, seed: int, gains: Any, observer_gains: DOGains | None = None
+) -> Any:
+    from uvms.simulation.closed_loop import resolve
+
+    observer = parse_label(label)[1]
+    return resolve(
+        scenario, label, seed=seed, gains=gains, observer_gains=observer_gains if observer == "do" else None
+    )
+
+
+def _run_planar(spec: Any) -> RunResult:
+    from uvms.simulation.closed_loop import run_spec
+
+    return run_spec(spec)
+
+
+def _resolve_general(
+    scenario: SpatialScenario,
+    label: str,
+    *,
+    seed: int,
+    gains: Any,
+    observer_gamma: float | Sequence[float] | None = None,
+    observer_gain: str | None = None,
+) -> Any:
+    from uvms.simulation.spatial import resolve_spatial
+
+    observer = parse_label(label)[1]
+    return resolve_spatial(
+        scenario,
+        label,
+        seed=seed,
+        gains=gains,
+        observer_gamma=observer_gamma if observer == "do" else None,
+        observer_gain=observer_gain,
+    )
+
+
+def _run_general(run: Any) -> RunResult:
+    from uvms.simulation.spatial import run_spatial
+
+    return run_spatial(run)
+
+
+def _loops() -> dict[type, Loop]:
+    from uvms.scenario import SpatialScenario
+
+    return {
+        Scenario: Loop(
+            PAPER_LABELS, _resolve_planar, _run_planar, ("observer_gains",), TABLE1, "table1.json"
+        ),
+        SpatialScenario: Loop(
+            SPATIAL_LABELS,
+            _resolve_general,
+            _run_general,
+            ("observer_gamma", "observer_gain"),
+            {},
+            "spatial.json",
+        ),
+    }
+
+
+def loop_of(scenario: Any) -> Loop:
+    """The :class:`Loop` of ``scenario``'s type; ``ValueError`` for an object that is no scenario."""
+    loops = _loops()
+    for kind in type(scenario).__mro__:
+        if kind in loops:
+            return loops[kind]
+    raise ValueError(
+        f"scenario = a {type(scenario).__name__}: must be a scenario ({', '.join(k.__name__ for k in loops)})"
+    )
 
 
 @dataclass(frozen=True)
 class Comparison:
-    """The runs of a comparison, in label order."""
+    """The runs of a comparison, in label order (any :class:`~uvms.simulation.result.RunResult`)."""
 
-    results: tuple[Result, ...]
+    results: tuple[RunResult, ...]
 
     def rows(self) -> list[dict[str, Any]]:
-        """Table 1 rows: label, controller, observer, our metrics, the paper's where it has them."""
+        """One row per run: label, controller, observer, its metrics of :data:`ROW_KEYS`, and the rest.
+
+        Then ``seed``, ``completed``, and the scenario's published numbers (``paper_<metric>``)
+        where it has them.
+        """
         rows = []
         for r in self.results:
-            metrics = r.metrics.to_dict()
-            row: dict[str, Any] = {
-                "label": r.label,
-                "controller": r.spec.controller,
-                "observer": r.spec.observer,
-            }
-            row["rms"] = math.hypot(metrics["rms_x"], metrics["rms_y"])  # sqrt(mean(e_x² + e_y²))
-            row.update({name: metrics[name] for name in ROW_METRICS})
-            row["seed"] = r.spec.seed
+            measures = r.measures()
+            row: dict[str, Any] = {"label": r.label, "controller": r.controller, "observer": r.observer}
+            row.update({key: measures[key] for key in ROW_KEYS if key in measures})
+            row["seed"] = r.seed
             row["completed"] = r.completed
-            paper = TABLE1.get(r.label, {})
-            row.update({f"paper_{k}": v for k, v in paper.items()})
+            reference = loop_of(r.scenario).reference.get(r.label, {})
+            row.update({f"paper_{k}": v for k, v in reference.items()})
             rows.append(row)
         return rows
 
 
 def compare(
-    scenario: Scenario,
-    labels: Sequence[str] = PAPER_LABELS,
+    scenario: Scenario | SpatialScenario,
+    labels: Sequence[str] | None = None,
     *,
     seed: int = 0,
-    gains: dict[str, Any] | None = None,
-    observer_gains: DOGains | None = None,
+    gains: Mapping[str, Any] | None = None,
     progress: Callable[[str], None] | None = None,
+    finished: Callable[[RunResult], None] | None = None,
+    observer_gains: DOGains | None = None,
+    observer_gamma: float | Sequence[float] | None = None,
+    observer_gain: str | None = None,
 ) -> Comparison:
     """Run each label on ``scenario`` with ``seed``; ``gains`` maps a controller key to its gains.
 
-    ``observer_gains`` are used by the labels with the disturbance observer (default: ``DOGains()``).
+    ``labels``: default the scenario's (:attr:`Loop.labels`: the paper's three on the planar
+    scenario, every controller and ``nftsmc+do`` on a general one). The observer's settings are
+    the scenario's kind's, for the labels with the observer: ``observer_gains`` (``DOGains``) on
+    the planar scenario; ``observer_gamma`` (its Γ) and ``observer_gain`` (its form,
+    :func:`~uvms.simulation.spatial.resolve_spatial`) on a general one. A setting the scenario's
+    kind has not is a ``ValueError`` naming it.
 
-    All labels are checked before the first run. ``progress(label)`` is called after each run. On
-    Ctrl-C the :class:`~uvms.errors.SimulationInterrupted` carries the finished runs (``finished``)
-    as well as the interrupted one's partial result.
+    All labels are resolved (checked) before the first run. After each run, ``finished(result)``
+    (e.g. to store it at once) then ``progress(label)`` are called. On Ctrl-C the
+    :class:`~uvms.errors.SimulationInterrupted` carries the finished runs (``finished``) as well
+    as the interrupted one's partial result.
     """
+    loop = loop_of(scenario)
+    labels = loop.labels if labels is None else labels
     if not labels:
         raise ValueError("labels: give at least one label to compare")
-    for label in labels:
-        parse_label(label)
-    gains = gains or {}
-    results = []
-    for label in labels:
-        controller, observer = parse_label(label)
-        obs = observer_gains if observer == "do" else None
-        try:
-            results.append(
-                simulate(scenario, label, seed=seed, gains=gains.get(controller), observer_gains=obs)
+    given = {
+        name: value
+        for name, value in (
+            ("observer_gains", observer_gains),
+            ("observer_gamma", observer_gamma),
+            ("observer_gain", observer_gain),
+        )
+        if value is not None
+    }
+    for name in given:
+        if name not in loop.observer:
+            raise ValueError(
+                f"{name}: not a setting of a {type(scenario).__name__}'s observer (it takes "
+                f"{', '.join(loop.observer)})"
             )
+    gains = gains or {}
+    runs = [
+        loop.resolve(scenario, label, seed=seed, gains=gains.get(parse_label(label)[0]), **given)
+        for label in labels
+    ]
+    results: list[RunResult] = []
+    for run in runs:
+        try:
+            result = loop.run(run)
         except SimulationInterrupted as exc:
             exc.finished = tuple(results)  # what had finished is kept
             raise
+        results.append(result)
+        if finished is not None:
+            finished(result)
         if progress is not None:
-            progress(label)
+            progress(result.label)
     return Comparison(tuple(results))
 
 
-SPATIAL_ROW_METRICS = (
-    "rms",
-    "e_max",
-    "thrust_energy",
-    "max_roll_pitch_deg",
-    "saturation_share",
-    "saturated",
-    "effort_saturation_share",
-    "chattering",
-    "tau_rms",
-    "force_gap",
-    "max_posture_deviation_deg",
-)
-
-
-@dataclass(frozen=True)
-class SpatialComparison:
-    """The runs of a spatial comparison, in label order."""
-
-    results: tuple[SpatialResult, ...]
-
-    def rows(self) -> list[dict[str, Any]]:
-        """One row per label: the metrics of :class:`~uvms.simulation.spatial.SpatialMetrics`.
-
-        ``rms_x``, ``rms_y`` (and ``rms_z`` for a position task) are the per-axis RMS errors; a pose
-        task (m = 6) adds ``rms_orientation_deg`` and ``max_orientation_deg`` [deg], ``rms`` staying
-        the position's [m]; a model whose joints have rated speeds adds ``max_joint_speed_ratio``,
-        ``overspeed_share`` and ``fastest_joint``.
-        """
-        from uvms.simulation.spatial import union_keys
-
-        rows = []
-        for r in self.results:
-            metrics = r.metrics.to_dict()
-            row: dict[str, Any] = {
-                "label": r.label,
-                "controller": r.run.controller,
-                "observer": r.run.observer,
-            }
-            row.update({name: metrics[name] for name in SPATIAL_ROW_METRICS})
-            row.update({f"rms_{axis}": value for axis, value in zip("xyz", r.metrics.rms_axes, strict=False)})
-            if r.metrics.rms_orientation_deg is not None:  # a pose task (m = 6): the orientation apart
-                row["rms_orientation_deg"] = r.metrics.rms_orientation_deg
-                row["max_orientation_deg"] = r.metrics.max_orientation_deg
-            if r.metrics.max_joint_speed_ratio is not None:  # a model with rated joint speeds
-                row["max_joint_speed_ratio"] = r.metrics.max_joint_speed_ratio
-                row["overspeed_share"] = r.metrics.overspeed_share
-                row["fastest_joint"] = r.metrics.fastest_joint
-            row.update({k: metrics[k] for k in union_keys(r.run.scenario.task_dim)})
-            row["seed"] = r.run.seed
-            row["completed"] = r.completed
-            rows.append(row)
-        return rows
+SpatialComparison = Comparison
+"""The comparison of a general scenario: the one :class:`Comparison` (the old name stays)."""
 
 
 def compare_spatial(
@@ -181,39 +281,14 @@ def compare_spatial(
     progress: Callable[[str], None] | None = None,
     observer_gamma: float | Sequence[float] | None = None,
     observer_gain: str | None = None,
-) -> SpatialComparison:
-    """Run each label on the spatial ``scenario`` with ``seed``; ``gains`` maps a controller key to its gains.
-
-    ``observer_gamma`` is the observer's gain for the labels with one and ``observer_gain`` its
-    form (default: the spatial ones; :func:`~uvms.simulation.spatial.resolve_spatial`).
-
-    All labels are resolved (checked) before the first run. ``progress(label)`` is called after each
-    run. On Ctrl-C the :class:`~uvms.errors.SimulationInterrupted` carries the finished runs
-    (``finished``) as well as the interrupted one's partial result.
-    """
-    from uvms.simulation.spatial import resolve_spatial, run_spatial
-
-    if not labels:
-        raise ValueError("labels: give at least one label to compare")
-    gains = gains or {}
-    runs = [
-        resolve_spatial(
-            scenario,
-            label,
-            seed=seed,
-            gains=gains.get(parse_label(label)[0]),
-            observer_gamma=observer_gamma if parse_label(label)[1] == "do" else None,
-            observer_gain=observer_gain,
-        )
-        for label in labels
-    ]
-    results: list[SpatialResult] = []
-    for run in runs:
-        try:
-            results.append(run_spatial(run))
-        except SimulationInterrupted as exc:
-            exc.finished = tuple(results)
-            raise
-        if progress is not None:
-            progress(run.label)
-    return SpatialComparison(tuple(results))
+) -> Comparison:
+    """:func:`compare` on a general scenario (the old name and signature stay)."""
+    return compare(
+        scenario,
+        labels,
+        seed=seed,
+        gains=gains,
+        progress=progress,
+        observer_gamma=observer_gamma,
+        observer_gain=observer_gain,
+    )

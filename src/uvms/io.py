@@ -39,7 +39,7 @@ import hashlib
 import json
 import os
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -48,24 +48,28 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from uvms.atomic import atomic_write, json_safe, verify, write_checked, write_json, write_json_checked
-from uvms.comparison import Comparison, SpatialComparison
-from uvms.controllers.base import gains_to_dict
+from uvms.comparison import Comparison
 from uvms.paper import TABLE1
 from uvms.params import UVMSParams
-from uvms.simulation.closed_loop import Result
-from uvms.simulation.log import LOG_COLUMNS, TASK_AXES, general_frame, units, upgrade
+from uvms.simulation.log import LOG_COLUMNS, TASK_AXES, units, upgrade
 from uvms.sweeps.store import SweepData, SweepStore, is_finished, is_spatial_sweep, load_sweep
 from uvms.versions import versions
 
 if TYPE_CHECKING:
-    from uvms.simulation.spatial import SpatialResult
+    from uvms.simulation.result import RunResult
 
 RUN_LOG = "run.parquet"
 RUN_INFO = "run.json"
 TABLE1_FILE = "table1.json"
+SPATIAL_FILE = "spatial.json"
 
 UNITS: dict[str, str] = units(LOG_COLUMNS)
 """The unit of each column of a planar run's log (:data:`uvms.simulation.log.SCHEMA`)."""
+
+
+def log_frame(result: RunResult) -> pd.DataFrame:
+    """The decimated log of a run, one column per logged number by the one schema, sized to its model."""
+    return result.log_frame()
 
 
 def run_folder(label: str) -> str:
@@ -73,35 +77,24 @@ def run_folder(label: str) -> str:
     return label.replace("+", "_")
 
 
-def describe(result: Result) -> dict[str, Any]:
-    """Everything about a run but its log, in plain types."""
-    spec = result.spec
-    info: dict[str, Any] = json_safe(
-        {
-            "label": spec.label,
-            "controller": spec.controller,
-            "observer": spec.observer,
-            "seed": spec.seed,
-            "gains": gains_to_dict(spec.gains),
-            "observer_gains": None if spec.observer_gains is None else gains_to_dict(spec.observer_gains),
-            "scenario": spec.scenario.to_dict(),
-            "metrics": result.metrics.to_dict(),
-            "completed": result.completed,
-            "t_end": result.t_end,
-            "q_end": result.q_end.tolist(),
-            "dq_end": result.dq_end.tolist(),
-            "columns": UNITS,
-            "versions": versions(),
-        }
-    )
+def describe(result: RunResult) -> dict[str, Any]:
+    """Everything about a run but its log, in plain types: its ``run.json``.
+
+    The result's own description (:meth:`~uvms.simulation.result.RunResult.description`) and the
+    package versions it was computed with.
+    """
+    info: dict[str, Any] = json_safe({**result.description(), "versions": versions()})
     return info
 
 
-def save_run(result: Result, directory: str | os.PathLike[str]) -> Path:
-    """Write ``run.parquet`` and ``run.json`` of ``result`` into ``directory``; return it."""
+def save_run(result: RunResult, directory: str | os.PathLike[str]) -> Path:
+    """Write ``run.parquet`` (the log by the one schema) and ``run.json`` of ``result`` into ``directory``.
+
+    Either loop's result (:class:`~uvms.simulation.result.RunResult`); returns the folder.
+    """
     folder = Path(directory)
     info = describe(result)
-    table = pa.Table.from_pandas(pd.DataFrame(result.log, columns=list(LOG_COLUMNS)), preserve_index=False)
+    table = pa.Table.from_pandas(result.log_frame(), preserve_index=False)
     table = table.replace_schema_metadata(
         {**(table.schema.metadata or {}), b"uvms": json.dumps(info).encode()}
     )
@@ -302,6 +295,8 @@ class ComparisonRecord:
         The runs whose ``run.json`` is present, by label.
     single
         The directory is one run (``uvms simulate --out``), not a comparison.
+    scenario
+        The scenario as plain types (``{}`` where the table does not hold it: older files).
     """
 
     directory: Path
@@ -309,6 +304,7 @@ class ComparisonRecord:
     paper: dict[str, dict[str, float]]
     runs: dict[str, RunRecord]
     single: bool
+    scenario: dict[str, Any] = field(default_factory=dict)
 
 
 def read_json(path: Path, what: str, again: str) -> Any:
@@ -343,18 +339,31 @@ def read_run(
     return RunRecord.from_dict(info, folder)
 
 
-def save_comparison(comparison: Comparison, directory: str | os.PathLike[str]) -> Path:
-    """Write a comparison's run folders (:func:`run_folder` of each label) and ``table1.json``.
+def save_comparison(comparison: Comparison, directory: str | os.PathLike[str], *, runs: bool = True) -> Path:
+    """Write a comparison's run folders (:func:`run_folder` of each label), then its table, last.
 
-    ``table1.json`` holds Table 1's rows (:meth:`uvms.comparison.Comparison.rows`; NaN as null)
-    and the paper's numbers; :func:`load_comparison` reads it back. The figures are the plots'.
+    The table (``table1.json`` on the paper's scenario, ``spatial.json`` on a general one:
+    :attr:`uvms.comparison.Loop.table`) holds the rows (:meth:`uvms.comparison.Comparison.rows`;
+    NaN as null), the scenario and the published numbers beside them (``paper``, where the
+    scenario has them); :func:`load_comparison` reads it back. ``runs=False``: the run folders are
+    in place already (written as each run finished), only the table is written. The figures are
+    the plots'.
     """
+    from uvms.comparison import loop_of
+
+    if not comparison.results:
+        raise ValueError("comparison: no runs to save")
     folder = Path(directory)
-    for result in comparison.results:
-        save_run(result, folder / run_folder(result.label))
+    if runs:
+        for result in comparison.results:
+            save_run(result, folder / run_folder(result.label))
+    loop = loop_of(comparison.results[0].scenario)
     rows = comparison.rows()
+    doc: dict[str, Any] = {"rows": rows, "scenario": comparison.results[0].scenario.to_dict()}
+    if loop.reference:
+        doc["paper"] = loop.reference
     group = comparison_group(folder, (r["label"] for r in rows))
-    write_json_checked(folder / TABLE1_FILE, {"rows": rows, "paper": TABLE1}, group)
+    write_json_checked(folder / loop.table, doc, group)
     return folder
 
 
@@ -371,41 +380,67 @@ def _runs_of(out: Path, rows: list[dict[str, Any]], again: str) -> dict[str, Run
     return runs
 
 
+TABLES = {
+    TABLE1_FILE: ("Table 1", "a Table 1", "uvms compare --out {}"),
+    SPATIAL_FILE: (
+        "the spatial comparison",
+        "a spatial comparison",
+        "uvms compare --scenario spatial --out {}",
+    ),
+}
+"""The comparison tables a folder may hold (either loop's), what each is called and what writes it."""
+
+
+def read_table(path: Path) -> tuple[list[dict[str, Any]], dict[str, Any], dict[str, dict[str, float]] | None]:
+    """A comparison table's rows, scenario (plain form; ``{}`` if absent) and published numbers.
+
+    The one reader of :data:`TABLES`, verified against its checksum and the runs beside it.
+    Raises ``ValueError`` naming the file and the command to run again: missing, unreadable, or
+    not what :func:`save_comparison` writes (a non-empty list of rows, each with a label; a
+    scenario that is an object or null).
+    """
+    what, kind, command = TABLES[path.name]
+    again = f"run `{command.format(path.parent)}` again"
+    doc = read_json(path, what, again)
+    rows = doc.get("rows") if isinstance(doc, dict) else None
+    scenario = (doc.get("scenario") or {}) if isinstance(doc, dict) else None
+    if (
+        not isinstance(rows, list)
+        or not rows
+        or not all(isinstance(r, dict) and "label" in r for r in rows)
+        or not isinstance(scenario, dict)
+    ):
+        raise ValueError(f"{path}: not {kind} (no rows of {what} with a label, or no scenario); {again}")
+    _check_table_group(path, rows, again)
+    paper = doc.get("paper") if isinstance(doc, dict) else None
+    return rows, scenario, paper if isinstance(paper, dict) else None
+
+
 def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
     """Read what ``uvms compare --out DIR`` (or ``uvms simulate --out DIR``) wrote.
 
-    Either kind of comparison: the paper's (``table1.json``) or the general loop's
-    (``uvms compare --scenario spatial --out DIR``: ``spatial.json``, :func:`load_spatial_comparison`;
-    no paper numbers), or one run (``run.json``).
+    Either loop's comparison (its table, :data:`TABLES`: ``table1.json`` with the paper's numbers,
+    ``spatial.json`` without), or one run (``run.json``).
 
     Raises
     ------
     ValueError
         If the folder holds no comparison and no run (the message says what to run first), or
-        if its ``table1.json`` or ``run.json`` cannot be read.
+        if its table or ``run.json`` cannot be read.
     """
     out = Path(directory)
     make = f"run `uvms compare --out {out}` first"
     if not out.is_dir():
         raise ValueError(f"no results directory at {out}: {make}")
-    again = f"run `uvms compare --out {out}` again"
-    table_path = out / TABLE1_FILE
-    if table_path.is_file():
-        data = read_json(table_path, "Table 1", again)
-        rows = data.get("rows") if isinstance(data, dict) else None
-        if (
-            not isinstance(rows, list)
-            or not rows
-            or not all(isinstance(r, dict) and "label" in r for r in rows)
-        ):
-            raise ValueError(f"{table_path}: no rows of Table 1 with a label; {again}")
-        _check_table_group(table_path, rows, again)
-        paper = data.get("paper") if isinstance(data.get("paper"), dict) else TABLE1
-        return ComparisonRecord(out, rows, paper, _runs_of(out, rows, again), single=False)
-    if (out / SPATIAL_FILE).is_file():
-        rows, _ = load_spatial_comparison(out)
-        again = f"run `uvms compare --scenario spatial --out {out}` again"
-        return ComparisonRecord(out, rows, {}, _runs_of(out, rows, again), single=False)
+    for name, (_, _, command) in TABLES.items():
+        if (out / name).is_file():
+            rows, scenario, paper = read_table(out / name)
+            if paper is None:
+                paper = TABLE1 if name == TABLE1_FILE else {}  # a table1.json always held them
+            again = f"run `{command.format(out)}` again"
+            return ComparisonRecord(
+                out, rows, paper, _runs_of(out, rows, again), single=False, scenario=scenario
+            )
     if (out / RUN_INFO).is_file():
         record = read_run(out, f"run `uvms simulate --out {out}` again")
         row: dict[str, Any] = {
@@ -418,7 +453,9 @@ def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
         }
         for name, value in TABLE1.get(record.label, {}).items():
             row[f"paper_{name}"] = value
-        return ComparisonRecord(out, [row], TABLE1, {record.label: record}, single=True)
+        return ComparisonRecord(
+            out, [row], TABLE1, {record.label: record}, single=True, scenario=record.scenario
+        )
     if (out / "sweep.json").is_file():
         raise ValueError(  # the comparison goes elsewhere: --out refuses a folder with a sweep in it
             f"{out} holds a sweep, not a comparison: run `uvms compare --out DIR` into a new folder DIR, "
@@ -428,6 +465,9 @@ def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
 
 
 __all__ = [
+    "SPATIAL_FILE",
+    "TABLE1_FILE",
+    "TABLES",
     "UNITS",
     "ComparisonRecord",
     "RunRecord",
@@ -441,9 +481,12 @@ __all__ = [
     "load_comparison",
     "load_info",
     "load_log",
+    "load_spatial_comparison",
     "load_sweep",
+    "log_frame",
     "read_json",
     "read_run",
+    "read_table",
     "run_folder",
     "save_comparison",
     "save_run",
@@ -452,88 +495,23 @@ __all__ = [
 ]
 
 
-SPATIAL_FILE = "spatial.json"
+# --- the old names of the general loop's store: thin aliases of the one path above ----------------
 
 
-def spatial_log_frame(result: SpatialResult) -> pd.DataFrame:
-    """The decimated log of a general-loop run, one schema column per logged number, sized to its model.
-
-    :func:`uvms.simulation.log.general_frame`: the names of :data:`uvms.simulation.log.SCHEMA`.
-    """
-    return general_frame(result)
-
-
-def describe_spatial(result: SpatialResult) -> dict[str, Any]:
-    """Everything about a spatial run but its log, in plain types."""
-    info: dict[str, Any] = json_safe(
-        {
-            "kind": "spatial",
-            "label": result.label,
-            "controller": result.run.controller,
-            "observer": result.run.observer,
-            "seed": result.run.seed,
-            "model": result.spec.name,
-            "gains": result.run.gains.tolist(),
-            "observer_gamma": result.run.gamma.tolist(),
-            "scenario": result.run.scenario.to_dict(),
-            "current": result.run.scenario.current().tolist(),
-            "metrics": result.metrics.to_dict(),
-            "status": result.status,
-            "t_end": result.t_end,
-            "versions": versions(),
-        }
-    )
-    return info
-
-
-def save_spatial_run(result: SpatialResult, directory: str | os.PathLike[str]) -> Path:
-    """Write ``run.parquet`` (:func:`spatial_log_frame`) and ``run.json`` of a spatial run."""
-    folder = Path(directory)
-    info = describe_spatial(result)
-    table = pa.Table.from_pandas(spatial_log_frame(result), preserve_index=False)
-    table = table.replace_schema_metadata(
-        {**(table.schema.metadata or {}), b"uvms": json.dumps(info).encode()}
-    )
-    write_run_files(folder, table, info)
-    return folder
-
-
-def save_spatial_comparison(comparison: SpatialComparison, directory: str | os.PathLike[str]) -> Path:
-    """Write a spatial comparison's run folders and ``spatial.json`` (its rows and its scenario)."""
-    folder = Path(directory)
-    for result in comparison.results:
-        save_spatial_run(result, folder / run_folder(result.label))
-    scenario = comparison.results[0].run.scenario.to_dict() if comparison.results else None
-    rows = comparison.rows()
-    group = comparison_group(folder, (r["label"] for r in rows))
-    write_json_checked(folder / SPATIAL_FILE, {"rows": rows, "scenario": scenario}, group)
-    return folder
+spatial_log_frame = log_frame
+describe_spatial = describe
+save_spatial_run = save_run
+save_spatial_comparison = save_comparison
 
 
 def load_spatial_comparison(directory: str | os.PathLike[str]) -> tuple[list[dict[str, Any]], dict[str, Any]]:
-    """The rows and the scenario (plain form; empty if absent) of a folder's ``spatial.json``.
-
-    Raises ``ValueError`` naming the file if it is missing, unreadable, or not what
-    :func:`save_spatial_comparison` writes (a list of rows, each with a label).
-    """
-    folder = Path(directory)
-    path = folder / SPATIAL_FILE
-    again = f"run `uvms compare --scenario spatial --out {folder}` again"
-    doc = read_json(path, "the spatial comparison", again)
-    rows = doc.get("rows") if isinstance(doc, dict) else None
-    scenario = (doc.get("scenario") or {}) if isinstance(doc, dict) else None
-    if (
-        not isinstance(rows, list)
-        or not all(isinstance(r, dict) and "label" in r for r in rows)
-        or not isinstance(scenario, dict)
-    ):
-        raise ValueError(f"{path}: not a spatial comparison (no rows with labels, or no scenario); {again}")
-    _check_table_group(path, rows, again)
+    """The rows and the scenario of a folder's ``spatial.json`` (:func:`read_table`)."""
+    rows, scenario, _ = read_table(Path(directory) / SPATIAL_FILE)
     return rows, scenario
 
 
 def is_spatial_run(directory: str | os.PathLike[str]) -> bool:
-    """Whether ``directory`` holds a spatial run (``run.json`` says ``"kind": "spatial"``)."""
+    """Whether ``directory`` holds a general-loop run (``run.json`` says ``"kind": "spatial"``)."""
     path = Path(directory) / RUN_INFO
     if not path.is_file():
         return False
@@ -545,7 +523,7 @@ def is_spatial_run(directory: str | os.PathLike[str]) -> bool:
 
 
 def read_spatial_run(directory: str | os.PathLike[str]) -> tuple[dict[str, Any], pd.DataFrame]:
-    """A saved spatial run's description (``run.json``) and log (``run.parquet``).
+    """A saved general-loop run's description (``run.json``) and log (``run.parquet``), verified.
 
     Raises ``ValueError`` naming the file if either is missing or unreadable.
     """

@@ -168,8 +168,8 @@ TABLES = {
     "release": 1,
     "simulate": 3,
     "compare": 2,
-    "compare-spatial": 2,
-    "simulate-spatial": 2,
+    "compare-spatial": 3,  # tracking per axis, the machine's (thrust, attitude), effort
+    "simulate-spatial": 4,  # and the measured error, times and observer, as the planar simulate
     "sweep": 1,
     "sweep-spatial": 1,
     "tune": 3,

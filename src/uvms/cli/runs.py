@@ -1,9 +1,11 @@
-"""``uvms release``, ``uvms simulate`` and ``uvms compare``: single runs and the paper's comparison.
+"""``uvms release``, ``uvms simulate`` and ``uvms compare``: single runs and comparisons, on any machine.
 
-Each command checks every option first (building the :class:`~uvms.scenario.Scenario` and
-resolving the labels raises before any simulation starts), runs, writes its files if ``--out`` is
-given, and prints a summary (or JSON with ``--json``) on standard output. Progress and messages go
-to standard error.
+Each command checks every option first (building the scenario that ``--scenario`` and ``--model``
+name, :func:`prepare`, and resolving the labels raises before any simulation starts), runs through
+one code path (:func:`uvms.comparison.compare`, each run written to its folder as it finishes),
+writes its table and figures last if ``--out`` is given, and prints its tables (or JSON with
+``--json``) on standard output: the tables show the metrics the rows have, so they differ per
+machine only through its metric set. Progress and messages go to standard error.
 
 With ``--scenario FILE`` the scenario file (:mod:`uvms.config`) gives the scenario and the gains,
 and only the options given on the command line override it (:mod:`uvms.config.overrides`).
@@ -14,9 +16,10 @@ from __future__ import annotations
 import json
 import math
 import sys
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any, cast
 
 import typer
 from rich.markup import escape
@@ -25,6 +28,8 @@ from rich.table import Table
 from uvms.cli._common import (
     PAPER_LABELS_TEXT,
     PLANAR_MODEL,
+    SPATIAL_STEP_COST,
+    STEP_COST,
     AsJson,
     ControlPeriod,
     Dt,
@@ -50,9 +55,7 @@ from uvms.cli._common import (
     metric_cell,
     metric_table,
     new_table,
-    run_failures,
     show_table,
-    status,
     stdout,
     unique_labels,
     warn,
@@ -62,10 +65,13 @@ from uvms.cli._settings import CHOICES
 from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
+    from collections.abc import Callable, Iterator
+
     from uvms.comparison import Comparison
     from uvms.config import Config
-    from uvms.scenario import Scenario
+    from uvms.scenario import Scenario, SpatialScenario
     from uvms.simulation.closed_loop import Result
+    from uvms.simulation.result import RunResult
 
 
 @dataclass(frozen=True)
@@ -96,7 +102,9 @@ class RunOptions:
 
     def noise_text(self) -> str:
         """How the run's noise is described in a title."""
-        if "noise" in self.settings or self.scenario_file is None or str(self.scenario_file) == "paper":
+        from uvms.cli._source import BUILT_IN
+
+        if "noise" in self.settings or self.scenario_file is None or str(self.scenario_file) in BUILT_IN:
             return str(self.settings.get("noise", NoisePreset.zero_mean.value))
         return f"{self.scenario_file.name}'s"
 
@@ -127,7 +135,40 @@ def scenario_and_config(options: RunOptions, file: Path | None) -> tuple[Scenari
     return scenario, config
 
 
-def _uncertainty_text(scenario: Scenario) -> str:
+@dataclass(frozen=True)
+class Prepared:
+    """A run's scenario and settings, checked, as :func:`uvms.comparison.compare` takes them.
+
+    ``machine`` names the machine in the tables' titles; ``observer`` holds the observer's settings
+    of the scenario's kind (``observer_gains``; ``observer_gamma`` and ``observer_gain``).
+    """
+
+    scenario: Scenario | SpatialScenario
+    machine: str
+    gains: dict[str, Any]
+    observer: dict[str, Any]
+
+
+def prepare(options: RunOptions) -> Prepared:
+    """The scenario ``--scenario`` and ``--model`` name (:func:`uvms.cli._source.choose`), with the options.
+
+    The scenario file's kind decides how it is read (its settings, its gains), here at the edge;
+    everything after runs one code path.
+    """
+    from uvms.cli._source import choose
+    from uvms.cli.spatial import spatial_config
+
+    source = choose(options.scenario_file, options.model, options.quiet)
+    if source.config is None:  # the planar scenario file (or the paper's own scenario)
+        scenario, config = scenario_and_config(options, source.planar_file)
+        observer: dict[str, Any] = {} if config is None else {"observer_gains": config.observer}
+        return Prepared(scenario, source.machine, {} if config is None else dict(config.gains), observer)
+    general = spatial_config(source.config, options.settings, options.quiet)
+    observer = {"observer_gamma": general.observer_gamma, "observer_gain": general.observer_gain}
+    return Prepared(general.scenario, source.machine, dict(general.gains), observer)
+
+
+def _uncertainty_text(scenario: Scenario | SpatialScenario) -> str:
     """``20% uncertainty``, with the model where it is not the default ``uniform``."""
     model = scenario.uncertainty_model
     return f"{scenario.uncertainty:.0%} uncertainty" + (
@@ -138,49 +179,134 @@ def _uncertainty_text(scenario: Scenario) -> str:
 _fmt = metric_cell
 
 
-def _json_clean(row: dict[str, Any]) -> dict[str, Any]:
-    return {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in row.items()}
+def _axes(rows: list[dict[str, Any]], name: str) -> list[str]:
+    """The task axes (of :data:`uvms.comparison.AXES`) whose ``<name>_<axis>`` the rows hold."""
+    from uvms.comparison import AXES
+
+    return [a for a in AXES if any(f"{name}_{a}" in r for r in rows)]
 
 
-def table1(rows: list[dict[str, Any]], title: str) -> Table:
-    """Table 1 with the paper's numbers beside ours and their ratio, one row per label and axis."""
+def tracking_table(rows: list[dict[str, Any]], title: str) -> Table:
+    """Tracking per label and task axis; the published numbers beside ours and their ratio where given.
+
+    RMS [m], L2 = sqrt(∫e² dt) [m·√s] and max|e| [m] of the true error (rad
+    on a pose task's orientation axes). The paper's columns show where the rows carry its numbers
+    (``paper_rms_x`` ...: Table 1 beside the paper's scenario).
+    """
+    paper = any(k.startswith("paper_") for r in rows for k in r)
     table = new_table(title)
-    for name in ("label", "axis", "RMS [m]", "paper", "ratio", "L2 [m·√s]", "paper", "max|e| [m]"):
+    columns = ("label", "axis", "RMS [m]", *(("paper", "ratio") if paper else ()), "L2 [m·√s]")
+    for name in (*columns, *(("paper",) if paper else ()), "max|e| [m]"):
         table.add_column(escape(name), justify="left" if name in ("label", "axis") else "right")
+    axes = _axes(rows, "rms")
     for row in rows:
-        for axis in ("x", "y"):
-            ours = row[f"rms_{axis}"]
-            ref = row.get(f"paper_rms_{axis}")
+        for axis in axes:
+            ours, ref = row.get(f"rms_{axis}"), row.get(f"paper_rms_{axis}")
+            published = (_fmt(ref), _fmt(ours / ref if ref and ours is not None else None)) if paper else ()
             table.add_row(
-                row["label"] if axis == "x" else "",
+                escape(row["label"]) if axis == axes[0] else "",
                 axis,
                 _fmt(ours),
-                _fmt(ref),
-                _fmt(ours / ref if ref else None),
-                _fmt(row[f"l2_{axis}"]),
-                _fmt(row.get(f"paper_l2_{axis}")),
-                _fmt(row[f"max_{axis}"]),
+                *published,
+                _fmt(row.get(f"l2_{axis}")),
+                *((_fmt(row.get(f"paper_l2_{axis}")),) if paper else ()),
+                _fmt(row.get(f"max_{axis}")),
             )
     return table
+
+
+MACHINE_COLUMNS: tuple[tuple[str, str, Callable[[dict[str, Any]], str]], ...] = (
+    ("rms", "RMS ‖e‖\n[mm]", lambda r: f"{1e3 * r['rms']:.2f}"),
+    ("e_max", "max ‖e‖\n[mm]", lambda r: f"{1e3 * r['e_max']:.1f}"),
+    ("thrust_energy", "∫ΣT²\n[N² s]", lambda r: f"{r['thrust_energy']:.4g}"),
+    (
+        "saturation_share",
+        "saturated\n[%]",
+        lambda r: f"{100 * r['saturation_share']:.2f}" + (" (!)" if r.get("saturated") else ""),
+    ),
+    ("max_roll_pitch_deg", "max roll/\npitch [°]", lambda r: f"{r['max_roll_pitch_deg']:.2f}"),
+    (
+        "max_joint_speed_ratio",
+        "max q̇/\nrated",
+        lambda r: f"{r['max_joint_speed_ratio']:.2f}" + (" (!)" if r["max_joint_speed_ratio"] > 1.0 else ""),
+    ),
+)
+"""The machine's table: the norm of the error, thrust, saturation, attitude and joint speeds, each
+column where the rows have its key (docs/metrics.md)."""
+
+
+def machine_table(rows: list[dict[str, Any]], title: str) -> Table | None:
+    """The norm of the error and what the machine has of thrust, saturation, attitude, joint ratings.
+
+    None where the rows hold nothing beyond ``rms`` (the per-axis table shows it).
+    """
+    columns = [c for c in MACHINE_COLUMNS if any(c[0] in r for r in rows)]
+    if [key for key, _, _ in columns] in ([], ["rms"]):
+        return None
+    t = new_table(title)
+    t.add_column("label", justify="left")
+    for _, header, _ in columns:
+        t.add_column(escape(header), justify="right")
+    for r in rows:
+        t.add_row(escape(r["label"]), *(cell(r) if key in r else "" for key, _, cell in columns))
+    return t
 
 
 EFFORT_COLUMNS = (
     ("control_energy", "energy [N²s]"),
     ("peak_tau", "peak ‖τ‖ [N]"),
     ("hf_share", "HF"),
-    ("chattering", "TV [N/s]"),
-    ("iae_x", "IAE x"),
-    ("iae_y", "IAE y"),
+    ("chattering", "TV"),
 )
-"""The effort table's metrics and headers (docs/metrics.md defines them)."""
+"""The effort table's metrics and headers (docs/metrics.md defines them; TV: the total variation of
+the commanded τ, per second on the paper's machine)."""
 
 
 def effort_table(rows: list[dict[str, Any]], title: str) -> Table:
-    """Effort, chattering and integral absolute error of each label, one row per label."""
-    return metric_table(rows, title, EFFORT_COLUMNS)
+    """Effort, chattering and the integral absolute error per task axis [m s] of each label."""
+    iae = tuple((f"iae_{a}", f"IAE {a}") for a in _axes(rows, "iae"))
+    return metric_table(rows, title, tuple(c for c in EFFORT_COLUMNS if any(c[0] in r for r in rows)) + iae)
 
 
-def write_figures(results: list[Result], folder: Path) -> list[Path]:
+OTHER_METRICS = (
+    ("rms_meas", "RMS measured [m]"),
+    ("l2_meas", "L2 measured [m·√s]"),
+    ("max_meas", "max|e| measured [m]"),
+    ("reach_time", "reaching |s| <= Φ [s]"),
+    ("settle_time", "settling [s]"),
+    ("observer_rms", "observer RMS error [N]"),
+)
+"""The per-axis metrics that neither the tracking nor the effort table shows, with their units."""
+
+
+def other_metrics_table(metrics: dict[str, Any], title: str) -> Table:
+    """The measured error, the reaching and settling times and the observer's error, per task axis.
+
+    And the chattering of each actuator where the run measured it (``chattering_tau_<coordinate>``:
+    N/s; N m/s for ψ and the joints), two a line. Units and definitions: docs/metrics.md.
+    """
+    axes = _axes([metrics], "rms_meas")
+    table = new_table(title)
+    for name in ("metric", *axes):
+        table.add_column(name, justify="left" if name == "metric" else "right")
+    for key, header in OTHER_METRICS:
+        table.add_row(escape(header), *(_fmt(metrics.get(f"{key}_{a}")) for a in axes))
+    tv = [k.removeprefix("chattering_tau_") for k in metrics if k.startswith("chattering_tau_")]
+    for i in range(0, len(tv), 2):
+        pair = tv[i : i + 2]
+        cells = [_fmt(metrics[f"chattering_tau_{c}"]) for c in pair]
+        table.add_row(escape(f"TV {', '.join(f'τ{c}' for c in pair)} [N/s, N m/s]"), *cells)
+    return table
+
+
+def _effort_title(prepared: Prepared) -> str:
+    return (
+        f"Effort on {prepared.machine}: HF = power share of τ above "
+        f"{prepared.scenario.high_frequency_cutoff():g} Hz"
+    )
+
+
+def _paper_figures(results: list[RunResult], folder: Path) -> list[str]:
     """Fig. 3 and Fig. 4 of ``results`` as PNG and SVG in ``folder``, marked with their run set.
 
     Each file carries the fingerprint of ``results`` (:func:`uvms.plots.fingerprint.run_set` of
@@ -191,17 +317,67 @@ def write_figures(results: list[Result], folder: Path) -> list[Path]:
     from uvms.plots.fingerprint import run_set
 
     fingerprint = run_set(describe(result) for result in results)
-    paths = save(fig3(results), folder / "fig3", run_set=fingerprint)
-    paths += save(fig4(results), folder / "fig4", run_set=fingerprint)
-    return paths
+    planar = cast("list[Result]", results)  # the paper's figures: of its planar loop's results
+    save(fig3(planar), folder / "fig3", run_set=fingerprint)
+    save(fig4(planar), folder / "fig4", run_set=fingerprint)
+    return ["fig3.png/svg", "fig4.png/svg"]
 
 
-def _announce(scenario: Scenario, runs: int, quiet: bool) -> None:
+def _view(result: RunResult, folder: Path) -> list[str]:
+    """A run's interactive view ``view.html`` (2-D or 3-D by its base) in its folder."""
+    from uvms.plots.motion import motion_of  # (here: the plots' import alone takes a second or more)
+    from uvms.report.view3d import write_view
+
+    write_view(motion_of(result), folder / "view.html")  # type: ignore[arg-type]
+    return ["view.html"]
+
+
+def _still(results: list[RunResult], folder: Path) -> list[str]:
+    """The still ``spatial.png`` of the best run (least ``rms``), beside a comparison's views."""
+    from uvms.plots.motion import motion_of
+    from uvms.plots.views import still
+
+    best = min(results, key=lambda r: r.measures()["rms"])
+    still(motion_of(best), folder / "spatial.png")  # type: ignore[arg-type]
+    return ["spatial.png"]
+
+
+@dataclass(frozen=True)
+class Figures:
+    """What a loop's results draw: per run (in its folder), and of a comparison or one run (in ``--out``)."""
+
+    run: Callable[[RunResult, Path], list[str]] | None
+    together: Callable[[list[RunResult], Path], list[str]] | None
+    """Of a comparison, or of the one run of ``simulate``."""
+    alone: bool = True
+    """Whether ``together`` is drawn for ``simulate``'s one run too."""
+
+    left_out: str = "the figures are"
+    """What a Ctrl-C leaves out, for its message."""
+
+
+FIGURES = {
+    "table1.json": Figures(run=None, together=_paper_figures),
+    "spatial.json": Figures(run=_view, together=_still, alone=False, left_out="view.html is"),
+}
+"""The figures of each loop's results (by :attr:`uvms.comparison.Loop.table`): the paper's Fig. 3
+and Fig. 4 beside its scenario; each run's view and a still beside a general one."""
+
+
+def _figures(scenario: Scenario | SpatialScenario) -> Figures:
+    from uvms.comparison import loop_of
+
+    return FIGURES[loop_of(scenario).table]
+
+
+def _announce(prepared: Prepared, runs: int, quiet: bool) -> None:
     """Say how long the work will take, before it starts, when that is more than half a minute."""
-    announce_work(scenario.control_samples() * scenario.steps_per_control() * runs, quiet)
+    scenario = prepared.scenario
+    cost = STEP_COST if prepared.machine == PLANAR_MODEL else SPATIAL_STEP_COST  # its backend's speed
+    announce_work(scenario.control_samples() * scenario.steps_per_control() * runs, quiet, step_cost=cost)
 
 
-def _step_hint(scenario: Scenario) -> str:
+def _step_hint(scenario: Scenario | SpatialScenario) -> str:
     """A hint for a diverged run whose RK4 step is coarser than the paper's (1 ms)."""
     from uvms.scenario import paper
 
@@ -230,108 +406,6 @@ def _check_label(controller: str, observer: str) -> str:
     return make_label(controller, observer)
 
 
-def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
-    """Body of ``uvms simulate``."""
-    from uvms.cli._source import choose
-    from uvms.cli.spatial import run_simulate_spatial
-    from uvms.io import save_run
-    from uvms.simulation.closed_loop import simulate
-
-    label = _check_label(controller, observer)
-    source = choose(options.scenario_file, options.model, options.quiet)
-    if source.config is not None:
-        run_simulate_spatial(label, options, source.config)
-        return
-    scenario, config = scenario_and_config(options, source.planar_file)
-    gains = None if config is None else config.gains[controller]
-    observer_gains = None if config is None or observer != "do" else config.observer
-    with Output(options.out, options.force, "uvms simulate") as output:
-        _announce(scenario, 1, options.quiet)
-        with (
-            gain_warnings(options.quiet),
-            status(f"simulating {label} ...", options.quiet),
-            run_failures(lambda partial: _kept(output, partial), hint=_step_hint(scenario)),
-        ):
-            result = simulate(scenario, label, seed=options.seed, gains=gains, observer_gains=observer_gains)
-        if output.folder is not None:
-            with output.saving():
-                save_run(result, output.folder)
-                write_figures([result], output.folder)
-            output.commit()
-            if not options.quiet:
-                err.print(
-                    f"wrote {output.folder}/run.parquet, run.json, fig3.png/svg, fig4.png/svg",
-                    highlight=False,
-                )
-    metrics = result.metrics.to_dict()
-    if options.as_json:
-        sys.stdout.write(
-            json.dumps({"label": label, "seed": options.seed, "metrics": _json_clean(metrics)}) + "\n"
-        )
-        return
-    from uvms.comparison import Comparison
-
-    (row,) = Comparison((result,)).rows()
-    noise = f"{options.noise_text()} noise, {_uncertainty_text(scenario)}"
-    show_table(
-        table1([row], f"{label} on {PLANAR_MODEL}: seed {options.seed}, {noise}, {scenario.duration:g} s")
-    )
-    show_table(effort_table([row], _effort_title(scenario)))
-    show_table(other_metrics_table(metrics, f"{label} on {PLANAR_MODEL}: measured error, times, observer"))
-
-
-OTHER_METRICS = (
-    ("rms_meas", "RMS measured [m]"),
-    ("l2_meas", "L2 measured [m·√s]"),
-    ("max_meas", "max|e| measured [m]"),
-    ("reach_time", "reaching |s| <= Φ [s]"),
-    ("settle_time", "settling [s]"),
-    ("observer_rms", "observer RMS error [N]"),
-)
-"""The per-axis metrics that neither Table 1 nor the effort table shows, with their units."""
-
-
-def other_metrics_table(metrics: dict[str, Any], title: str) -> Table:
-    """The measured error, the reaching and settling times and the observer's error, per axis.
-
-    And the chattering of each actuator (N/s; N m/s for ψ and the joints), the effort table showing
-    only their sum. Units and definitions: docs/metrics.md.
-    """
-    table = new_table(title)
-    for name in ("metric", "x", "y"):
-        table.add_column(name, justify="left" if name == "metric" else "right")
-    for key, header in OTHER_METRICS:
-        table.add_row(escape(header), _fmt(metrics[f"{key}_x"]), _fmt(metrics[f"{key}_y"]))
-    tv = [_fmt(metrics[f"chattering_tau_{axis}"]) for axis in ("x", "y", "psi", "1", "2")]
-    table.add_row("TV τx, τy [N/s]", *tv[:2])
-    table.add_row("TV τψ, τ1 [N m/s]", *tv[2:4])
-    table.add_row("TV τ2 [N m/s]", tv[4], "")
-    return table
-
-
-def _effort_title(scenario: Scenario) -> str:
-    return (
-        f"Effort on {PLANAR_MODEL}: HF = power share above {scenario.high_frequency_cutoff():g} Hz, IAE [m s]"
-    )
-
-
-def _kept(output: Output, *results: Result, per_label: bool = False) -> str:
-    """Write ``results`` (finished and partial runs) where the command writes; say where, or that not.
-
-    ``per_label``: one folder per run, as a comparison writes them.
-    """
-    from uvms.io import run_folder, save_run
-
-    if output.folder is None:
-        return "; nothing is written without --out"
-    with output.saving():
-        for result in results:
-            save_run(result, output.folder / run_folder(result.label) if per_label else output.folder)
-    output.commit()
-    what = "the runs up to then are" if len(results) > 1 else "the run up to then is"
-    return f"; {what} written to {output.folder}"
-
-
 def _labels(text: str) -> list[str]:
     from uvms.simulation.closed_loop import parse_label
 
@@ -344,78 +418,271 @@ def _labels(text: str) -> list[str]:
     return wanted
 
 
-def _run_comparison(
-    scenario: Scenario, config: Config | None, wanted: list[str], options: RunOptions, output: Output
-) -> Comparison:
-    """Run the comparison; a divergence or Ctrl-C writes what finished (:func:`_kept`) and says so."""
+class Runs:
+    """Where a command's runs go as they finish, and what it says of them when it stops early.
+
+    ``single``: ``simulate``'s one run, written in ``--out`` itself; else one folder per label
+    (:func:`uvms.io.run_folder`). Each finished run is written at once (:meth:`finished`), so that a
+    Ctrl-C has only the interrupted one left to write (issue 25).
+    """
+
+    def __init__(self, output: Output, prepared: Prepared, single: bool) -> None:
+        self.output = output
+        self.prepared = prepared
+        self.single = single
+        self.figures = _figures(prepared.scenario)
+        self.done: list[RunResult] = []
+
+    def folder(self, result: RunResult) -> Path:
+        """The run's folder."""
+        from uvms.io import run_folder
+
+        assert self.output.folder is not None
+        return self.output.folder if self.single else self.output.folder / run_folder(result.label)
+
+    def finished(self, result: RunResult) -> None:
+        """Write a finished run's folder (its log and description) now."""
+        from uvms.io import save_run
+
+        self.done.append(result)
+        if self.output.folder is not None:
+            with self.output.saving():
+                save_run(result, self.folder(result))
+
+    def save(self, comparison: Comparison) -> list[str]:
+        """The runs' figures, then the comparison's table last (``simulate``: none); the names written."""
+        from uvms.comparison import loop_of
+        from uvms.io import save_comparison
+
+        folder = self.output.folder
+        assert folder is not None
+        results = list(comparison.results)
+        names = ["run.parquet", "run.json"] if self.single else []
+        with self.output.saving():
+            if self.figures.run is not None:
+                for result in results:
+                    drawn = self.figures.run(result, self.folder(result))
+                names += drawn if self.single else []
+            if self.figures.together is not None and (self.figures.alone or not self.single):
+                names += self.figures.together(results, folder)
+            if not self.single:
+                save_comparison(comparison, folder, runs=False)
+                names.insert(0, loop_of(self.prepared.scenario).table)
+        self.output.commit()
+        return names
+
+    def kept(self, partial: RunResult | None, interrupted: bool) -> str:
+        """Write the stopped run (and, after a Ctrl-C, the table of those that finished); say where.
+
+        A diverged run's own figures are drawn (no Ctrl-C waits); after a Ctrl-C the figures are
+        left out, to stop at once (they take seconds for a long run).
+        """
+        from uvms.comparison import Comparison
+        from uvms.io import save_comparison, save_run
+
+        folder = self.output.folder
+        if folder is None:
+            return "; nothing is written without --out"
+        left_out = ""
+        with self.output.saving():
+            if partial is not None and len(partial.log_frame()) > 0:
+                save_run(partial, self.folder(partial))
+                if self.figures.run is not None and not interrupted:
+                    self.figures.run(partial, self.folder(partial))
+                elif interrupted and (self.figures.run is not None or self.figures.alone):
+                    left_out = f" ({self.figures.left_out} left out to stop at once)"
+            elif not self.done:
+                return "; it stopped before its first log row, so nothing is written"
+            if interrupted and self.done and not self.single:
+                save_comparison(Comparison(tuple(self.done)), folder, runs=False)
+        self.output.commit()
+        what = "the run up to then is" if self.single else "the runs up to then are"
+        return f"; {what} written to {self.output.folder}{left_out}"
+
+
+def run_all(prepared: Prepared, labels: list[str], options: RunOptions, runs: Runs) -> Comparison:
+    """Run ``labels`` on the prepared scenario, each run written as it finishes (:meth:`Runs.finished`).
+
+    A divergence or a Ctrl-C writes what was computed (:meth:`Runs.kept`) and says so in one line.
+    """
     from uvms.comparison import compare
     from uvms.errors import SimulationDiverged, SimulationInterrupted
     from uvms.simulation.budget import MemoryBudgetError
 
-    with label_progress(wanted, options.quiet) as progress:
+    with label_progress(labels, options.quiet) as progress:
         try:
-            comparison = compare(
-                scenario,
-                wanted,
+            return compare(
+                prepared.scenario,
+                labels,
                 seed=options.seed,
-                gains=None if config is None else dict(config.gains),
-                observer_gains=None if config is None else config.observer,
+                gains=prepared.gains,
                 progress=progress,
+                finished=runs.finished,
+                **prepared.observer,
             )
         except SimulationDiverged as exc:
+            text = " ".join(str(exc).split())
             raise UserError(
-                f"{exc.result.label}: {exc}{_step_hint(scenario)}{_kept(output, exc.result, per_label=True)}"
+                f"{exc.result.label}: {text}{_step_hint(prepared.scenario)}{runs.kept(exc.result, False)}"
             ) from None
         except MemoryBudgetError as exc:
             raise UserError(str(exc)) from None
         except SimulationInterrupted as exc:
-            kept = _kept(output, *exc.finished, exc.result, per_label=True)
-            raise Interrupted(f"{exc.result.label}: {exc}{kept}") from None
-    return comparison
+            partial = exc.result
+            prefix = "" if runs.single else f"{partial.label}: "
+            raise Interrupted(f"{prefix}{exc}{runs.kept(partial, True)}") from None
+        except KeyboardInterrupt:  # between two runs (resolving, compiling): the finished ones are kept
+            if not runs.done:
+                raise
+            raise Interrupted(f"interrupted between two runs{runs.kept(None, True)}") from None
+        except ValueError as exc:
+            raise UserError(str(exc)) from None
+
+
+@contextmanager
+def finishing(runs: Runs) -> Iterator[None]:
+    """A Ctrl-C once every run finished (figures, table, printing): one line saying what is kept.
+
+    Not "nothing was computed": the runs are written already (with ``--out``); the table is
+    written if it was not yet, the figures left out (exit 130).
+    """
+    try:
+        yield
+    except KeyboardInterrupt:
+        from uvms.comparison import Comparison
+        from uvms.io import save_comparison
+
+        output = runs.output
+        if output.folder is None:
+            raise Interrupted(
+                "interrupted after the runs finished; nothing is written without --out"
+            ) from None
+        if not output.committed:
+            with output.saving():
+                if not runs.single and runs.done:
+                    save_comparison(Comparison(tuple(runs.done)), output.folder, runs=False)
+            output.commit()
+            raise Interrupted(
+                f"interrupted after the runs finished; they are written to {output.folder} (the figures "
+                "are left out; `uvms report DIR` draws them)"
+            ) from None
+        raise Interrupted(
+            f"interrupted after the runs finished; they are written to {output.folder}"
+        ) from None
+
+
+def _title(prepared: Prepared, options: RunOptions, what: str) -> str:
+    scenario = prepared.scenario
+    noise = f"{options.noise_text()} noise, {_uncertainty_text(scenario)}"
+    return f"{what} on {prepared.machine}: seed {options.seed}, {noise}, {scenario.duration:g} s"
+
+
+def _show(rows: list[dict[str, Any]], prepared: Prepared, options: RunOptions, what: str) -> None:
+    """The tables of ``rows``: tracking, the machine's (where it has more), effort."""
+    show_table(tracking_table(rows, _title(prepared, options, what)))
+    machine = machine_table(rows, f"{what} on {prepared.machine}: ‖e‖, thrust, saturation, attitude")
+    if machine is not None:
+        show_table(machine)
+    show_table(effort_table(rows, _effort_title(prepared)))
+
+
+def _warnings(rows: list[dict[str, Any]], prepared: Prepared, quiet: bool) -> None:
+    """Warning lines: thrusters saturated beyond the scenario's share, joints past their ratings.
+
+    One line per run whose thrusters saturated beyond ``thrusters.saturation_warning`` (the issue:
+    not hidden), and one for all the runs whose arm went past its joints' rated speeds (which the
+    plant does not limit).
+    """
+    if quiet:
+        return
+    for row in rows:
+        if row.get("saturated"):
+            limit = prepared.scenario.thrusters.saturation_warning  # type: ignore[union-attr]
+            err.print(
+                f"warning: {row['label']}: thrusters saturated {100 * row['saturation_share']:.1f} % of "
+                f"the time (over {100 * limit:g} %)",
+                highlight=False,
+            )
+    over = [row for row in rows if row.get("overspeed_share")]
+    if not over:
+        return
+    worst = max(over, key=lambda row: row["max_joint_speed_ratio"])
+    ratio = f"up to {worst['max_joint_speed_ratio']:.3g}x"
+    if len(rows) == 1:
+        share = f"{100 * worst['overspeed_share']:.1f}% of the time"
+        text = f"{worst['label']}: a joint above its rated speed {share}, {ratio}"
+    else:
+        text = f"a joint above its rated speed in {len(over)} of {len(rows)} runs, {ratio} ({worst['label']})"
+    err.print(f"warning: {escape(text)}", highlight=False)
+
+
+def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
+    """Body of ``uvms simulate``: one run on any machine, its tables, its folder."""
+    from uvms.atomic import json_safe
+
+    label = _check_label(controller, observer)
+    prepared = prepare(options)
+    with Output(options.out, options.force, "uvms simulate") as output:
+        _announce(prepared, 1, options.quiet)
+        runs = Runs(output, prepared, single=True)
+        comparison = run_all(prepared, [label], options, runs)
+        with finishing(runs):
+            if output.folder is not None:
+                names = runs.save(comparison)
+                if not options.quiet:
+                    err.print(f"wrote {output.folder}/{', '.join(names)}", highlight=False)
+            (result,) = comparison.results
+            (row,) = comparison.rows()
+            # the run's row, and its other scalar measures (per actuator ...; ``rms_axes`` is in the row)
+            metrics = {**{k: v for k, v in result.measures().items() if not isinstance(v, list)}, **row}
+            _warnings([row], prepared, options.quiet)
+            if options.as_json:
+                sys.stdout.write(
+                    json.dumps({"label": label, "seed": options.seed, "metrics": json_safe(metrics)}) + "\n"
+                )
+                return
+            _show([row], prepared, options, label)
+            title = f"{label} on {prepared.machine}: measured error, times, observer"
+            show_table(other_metrics_table(metrics, title))
 
 
 def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> None:
-    """Body of ``uvms compare``; a general scenario goes to :mod:`uvms.cli.spatial`."""
-    from uvms.cli._source import choose
-    from uvms.cli.spatial import run_compare_spatial
-    from uvms.io import save_comparison
+    """Body of ``uvms compare``: every label on any machine, its tables, its folder.
 
-    source = choose(options.scenario_file, options.model, options.quiet)
-    if source.config is not None:
-        run_compare_spatial(labels, labels_given, options, source.config)
-        return
-    wanted = _labels(labels)
-    scenario, config = scenario_and_config(options, source.planar_file)
+    The labels: ``labels``, or (not given) the scenario's own (:attr:`uvms.comparison.Loop.labels`).
+    """
+    from uvms.atomic import json_safe
+    from uvms.comparison import loop_of
+
+    prepared = prepare(options)
+    wanted = _labels(labels) if labels_given else list(loop_of(prepared.scenario).labels)
     with Output(options.out, options.force, "uvms compare") as output:
-        _announce(scenario, len(wanted), options.quiet)
-        comparison = _run_comparison(scenario, config, wanted, options, output)
-        rows = comparison.rows()
-        if output.folder is not None:
-            with output.saving():
-                save_comparison(comparison, output.folder)
-                write_figures(list(comparison.results), output.folder)
-            output.commit()
-            if not options.quiet:
-                err.print(
-                    f"wrote {output.folder}/table1.json, fig3.png/svg, fig4.png/svg and one folder per run",
-                    highlight=False,
+        _announce(prepared, len(wanted), options.quiet)
+        runs = Runs(output, prepared, single=False)
+        comparison = run_all(prepared, wanted, options, runs)
+        with finishing(runs):
+            if output.folder is not None:
+                names = runs.save(comparison)
+                if not options.quiet:
+                    err.print(
+                        f"wrote {output.folder}/{', '.join(names)} and one folder per run", highlight=False
+                    )
+            rows = comparison.rows()
+            _warnings(rows, prepared, options.quiet)
+            if options.as_json:
+                sys.stdout.write(json.dumps({"rows": json_safe(rows)}) + "\n")
+                return
+            paper = any(k.startswith("paper_") for r in rows for k in r)
+            _show(rows, prepared, options, "Table 1" if paper else "Comparison")
+            notes = ["True error against the real end-effector"]
+            if paper:
+                notes.append(
+                    "ratio = ours / paper. The paper's numbers are for its own vehicle and gains: "
+                    "docs/comparison.md explains every gap"
                 )
-    if options.as_json:
-        sys.stdout.write(json.dumps({"rows": [_json_clean(r) for r in rows]}) + "\n")
-        return
-    title = (
-        f"Table 1 on {PLANAR_MODEL}: seed {options.seed}, {options.noise_text()} noise, "
-        f"{_uncertainty_text(scenario)}, {scenario.duration:g} s"
-    )
-    show_table(table1(rows, title))
-    show_table(effort_table(rows, _effort_title(scenario)))
-    stdout.print(
-        escape(
-            "True error against the real end-effector; ratio = ours / paper. The paper's numbers are for "
-            "its own vehicle and gains: docs/comparison.md explains every gap."
-        ),
-        highlight=False,
-    )
+            if any("thrust_energy" in r for r in rows):
+                notes.append("∫ΣT² is the thrust energy (docs/spatial.md)")
+            stdout.print(escape("; ".join(notes) + "."), highlight=False)
 
 
 def release(

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -36,8 +36,11 @@ from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.kernel import run as run_kernel
 from uvms.simulation.labels import make_label as make_label  # re-exported: the public names stay
 from uvms.simulation.labels import parse_label as parse_label
-from uvms.simulation.log import LOG, as_table, column_index, span
+from uvms.simulation.log import LOG, LOG_COLUMNS, as_table, column_index, span, units
 from uvms.simulation.outcome import OUTCOME, STATUS_INTERRUPTED, STATUS_OK, metrics_of
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 Array = npt.NDArray[np.float64]
 PAPER_LABELS = ("csmc", "ntsmc", "nftsmc+do")
@@ -207,6 +210,64 @@ class Result:
     def error(self) -> Array:
         """Logged true task error ``μ_d − μ`` (rows × 2)."""
         return self.log[:, span("e")]
+
+    # --- the run-result accessors (uvms.simulation.result.RunResult): everything above reads these
+
+    @property
+    def controller(self) -> str:
+        """The controller's registry name."""
+        return self.spec.controller
+
+    @property
+    def observer(self) -> str:
+        """The observer's registry name (``none`` without one)."""
+        return self.spec.observer
+
+    @property
+    def seed(self) -> int:
+        """The run's seed."""
+        return self.spec.seed
+
+    @property
+    def scenario(self) -> Scenario:
+        """The scenario the run ran on."""
+        return self.spec.scenario
+
+    def measures(self) -> dict[str, Any]:
+        """:meth:`Metrics.to_dict` and ``rms``, the RMS of the norm of the task error [m].
+
+        ``rms = sqrt(rms_x² + rms_y²) = sqrt(mean(e_x² + e_y²))``, the general loop's ``rms``.
+        """
+        measures: dict[str, Any] = self.metrics.to_dict()
+        measures["rms"] = math.hypot(measures["rms_x"], measures["rms_y"])
+        return measures
+
+    def log_frame(self) -> pd.DataFrame:
+        """The decimated log as a frame of the schema's columns (:data:`~uvms.simulation.log.LOG_COLUMNS`)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.log, columns=list(LOG_COLUMNS))
+
+    def description(self) -> dict[str, Any]:
+        """Everything about the run but its log (``run.json``, without the package versions)."""
+        from uvms.controllers.base import gains_to_dict
+
+        spec = self.spec
+        return {
+            "label": spec.label,
+            "controller": spec.controller,
+            "observer": spec.observer,
+            "seed": spec.seed,
+            "gains": gains_to_dict(spec.gains),
+            "observer_gains": None if spec.observer_gains is None else gains_to_dict(spec.observer_gains),
+            "scenario": spec.scenario.to_dict(),
+            "metrics": self.metrics.to_dict(),
+            "completed": self.completed,
+            "t_end": self.t_end,
+            "q_end": self.q_end.tolist(),
+            "dq_end": self.dq_end.tolist(),
+            "columns": units(LOG_COLUMNS),
+        }
 
 
 def simulate(

@@ -15,7 +15,7 @@ import math
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -48,6 +48,9 @@ from uvms.simulation.budget import check_memory
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.labels import make_label, parse_label
 from uvms.simulation.orientation import rpy_quaternion
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "SpatialMetrics",
@@ -696,6 +699,59 @@ class SpatialResult:
     def completed(self) -> bool:
         """Whether the run reached its duration."""
         return self.status == "completed"
+
+    # --- the run-result accessors (uvms.simulation.result.RunResult): everything above reads these
+
+    @property
+    def controller(self) -> str:
+        """The controller's registry name."""
+        return self.run.controller
+
+    @property
+    def observer(self) -> str:
+        """The observer's registry name (``none`` without one)."""
+        return self.run.observer
+
+    @property
+    def seed(self) -> int:
+        """The run's seed."""
+        return self.run.seed
+
+    @property
+    def scenario(self) -> SpatialScenario:
+        """The scenario the run ran on."""
+        return self.run.scenario
+
+    def measures(self) -> dict[str, Any]:
+        """:meth:`SpatialMetrics.to_dict` and the per-axis RMS by the planar names (``rms_x``) [m; rad]."""
+        measures = self.metrics.to_dict()
+        measures.update({f"rms_{a}": v for a, v in zip(AXIS_KEYS, self.metrics.rms_axes, strict=False)})
+        return measures
+
+    def log_frame(self) -> pd.DataFrame:
+        """The decimated log as a frame of schema columns (:func:`uvms.simulation.log.general_frame`)."""
+        from uvms.simulation.log import general_frame
+
+        return general_frame(self)
+
+    def description(self) -> dict[str, Any]:
+        """Everything about the run but its log (``run.json``, without the package versions)."""
+        run = self.run
+        return {
+            "kind": "spatial",
+            "label": self.label,
+            "controller": run.controller,
+            "observer": run.observer,
+            "seed": run.seed,
+            "model": self.spec.name,
+            "gains": run.gains.tolist(),
+            "observer_gamma": run.gamma.tolist(),
+            "scenario": run.scenario.to_dict(),
+            "current": run.scenario.current().tolist(),
+            "metrics": self.metrics.to_dict(),
+            "status": self.status,
+            "t_end": self.t_end,
+        }
 
     @property
     def nq(self) -> int:  # noqa: D102
