@@ -257,13 +257,15 @@ def test_benchmark_runs_the_general_suite_on_the_machine(machine: str, tmp_path:
 # --- release ----------------------------------------------------------------------------------------
 
 
-def test_release_runs_the_planar_machine_and_refuses_the_others_in_one_line(machine: str) -> None:
-    if machine == "paper-planar":
-        data = json.loads(invoke("release", "--model", machine, "--duration", "0.05", "--json").stdout)
-        assert len(data["vehicle_end"]) == 3  # x, y, ψ: a planar vehicle
-        return
-    message = refused("release", "--model", machine, "--duration", "0.05")
-    assert f"--model {machine}: release runs the paper-planar machine only" in message
+def test_release_runs_every_machine_with_its_own_coordinates(machine: str) -> None:
+    data = json.loads(invoke("release", "--model", machine, "--duration", "0.05", "--json").stdout)
+    _, base, _ = MACHINES[machine]
+    configuration = {"planar": 3, "floating": 7, "fixed": 0}[base]  # x y ψ; x y z and a quaternion
+    assert data["model"] == machine
+    assert len(data["vehicle_start"]) == len(data["vehicle_end"]) == configuration
+    assert len(data["vehicle_velocity_end"]) == configuration - (base == "floating")
+    assert len(data["end_effector_end"]) == (2 if base == "planar" else 3)
+    assert data["kinetic_energy_end_J"] > 0.0  # released at rest: set moving by the water and weight
 
 
 # --- the paper's built-in planar scenario -----------------------------------------------------------

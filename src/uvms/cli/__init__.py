@@ -5,7 +5,8 @@ one-line message and exit code 1 (2 for usage errors, as typer/click give them),
 
 One module per command group, each with a ``register(app)`` that adds its commands:
 
-- :mod:`uvms.cli.runs`: ``release``, ``simulate``, ``compare``;
+- :mod:`uvms.cli.release`: ``release``;
+- :mod:`uvms.cli.runs`: ``simulate``, ``compare``;
 - :mod:`uvms.cli.sweep`: ``sweep``, ``plot``;
 - :mod:`uvms.cli.tune`: ``tune``;
 - :mod:`uvms.cli.benchmark`: ``benchmark``;
@@ -28,7 +29,7 @@ from typing import Annotated
 
 import typer
 
-from uvms.cli import animate, benchmark, identify, model, replay, report, runs, scenario, sweep, tune
+from uvms.cli import animate, benchmark, identify, model, release, replay, report, runs, scenario, sweep, tune
 from uvms.cli._common import DEBUG, quiet_libraries
 
 __all__ = ["app", "main"]
@@ -74,7 +75,7 @@ def _main(
     quiet_libraries()
 
 
-for _group in (runs, sweep, tune, benchmark, identify, scenario, model, report, animate, replay):
+for _group in (release, runs, sweep, tune, benchmark, identify, scenario, model, report, animate, replay):
     _group.register(app)
 
 

@@ -1,4 +1,4 @@
-"""``uvms release``, ``uvms simulate`` and ``uvms compare``: single runs and the paper's comparison.
+"""``uvms simulate`` and ``uvms compare``: single runs and the paper's comparison.
 
 Each command checks every option first (building the :class:`~uvms.scenario.Scenario` and
 resolving the labels raises before any simulation starts), runs, writes its files if ``--out`` is
@@ -418,112 +418,6 @@ def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> 
     )
 
 
-def release(
-    duration: Annotated[float, typer.Option(help="Simulated time [s].")] = 20.0,
-    dt: Annotated[float, typer.Option(help="RK4 integration step [s].")] = 1e-3,
-    current_x: Annotated[float, typer.Option(help="Ocean current along earth x [m/s].")] = 0.1,
-    current_y: Annotated[float, typer.Option(help="Ocean current along earth y [m/s].")] = 0.2,
-    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON only.")] = False,
-    model: Annotated[
-        str | None,
-        typer.Option(
-            "--model",
-            help=f"The machine: {PLANAR_MODEL} (the default, the only one the passive release runs).",
-            show_default=False,
-        ),
-    ] = None,
-) -> None:
-    """Release the system at rest in a current, with no control, and report how it drifts.
-
-    The default parameters and start (docs/model.md); the paper's current. The passive release
-    is the planar machine's (paper-planar); another --model is refused.
-
-    Examples
-    --------
-        uvms release
-
-        uvms release --duration 60 --current-x 0 --current-y 0.5 --json
-    """
-    if model is not None and model != PLANAR_MODEL:
-        from uvms.cli._source import resolve_model
-
-        try:
-            resolve_model(model)
-        except UserError as exc:
-            raise fail(str(exc)) from None
-        raise fail(
-            f"--model {model}: release runs the {PLANAR_MODEL} machine only (the passive release of "
-            f"another machine is not written yet); `uvms simulate --model {model}` runs it closed-loop"
-        )
-    for name, value in (("--duration", duration), ("--dt", dt)):
-        if not (math.isfinite(value) and value > 0):
-            raise fail(f"{name} = {value!r}: must be a finite number > 0")
-    if dt > duration:
-        raise fail(
-            f"--dt = {dt:g} s: longer than the run (--duration = {duration:g} s); give --dt <= --duration"
-        )
-    if not (math.isfinite(current_x) and math.isfinite(current_y)):
-        raise fail(f"current = ({current_x!r}, {current_y!r}): must be finite")
-    import numpy as np
-
-    from uvms.errors import SimulationDiverged, SimulationInterrupted
-    from uvms.simulation import release as run_release
-
-    log_dt = round(max(dt, 0.01) / dt) * dt
-    end = round(duration / dt) * dt
-    notes = []
-    if not math.isclose(log_dt, 0.01, rel_tol=1e-9):
-        notes.append(f"the log period is {log_dt:g} s, not 0.01 s: the nearest whole number of --dt steps")
-    if not math.isclose(end, duration, rel_tol=1e-9):
-        notes.append(
-            f"the run ends at {end:.6g} s, not {duration:g} s: the nearest whole number of --dt = {dt:g} s "
-            "steps (give a duration that is a multiple of it)"
-        )
-    warn(notes, quiet=False)  # standard error: --json keeps standard output clean
-    try:
-        result = run_release(current=(current_x, current_y), duration=duration, dt=dt, log_dt=log_dt)
-    except SimulationDiverged as exc:
-        hint = (
-            f" (the RK4 step --dt = {dt:g} s may be too coarse: the default is 1e-3 s)" if dt > 1e-3 else ""
-        )
-        raise fail(f"{exc}{hint}") from None
-    except ValueError as exc:
-        raise fail(str(exc)) from None
-    except SimulationInterrupted as exc:
-        raise fail(f"{exc}; release prints no summary of a part", Interrupted.code) from None
-    except KeyboardInterrupt:
-        raise fail("interrupted before the run started; nothing was computed", Interrupted.code) from None
-    summary = {
-        "duration_s": float(result.t[-1]),
-        "current": [current_x, current_y],
-        "vehicle_start": result.q[0, :3].tolist(),
-        "vehicle_end": result.q[-1, :3].tolist(),
-        "vehicle_velocity_end": result.dq[-1, :3].tolist(),
-        "joints_end": result.q[-1, 3:].tolist(),
-        "end_effector_start": result.mu[0].tolist(),
-        "end_effector_end": result.mu[-1].tolist(),
-        "kinetic_energy_end_J": float(result.kinetic_energy[-1]),
-    }
-    if as_json:
-        sys.stdout.write(json.dumps(summary) + "\n")
-        return
-    table = new_table(f"Passive release of {PLANAR_MODEL} in a current of ({current_x}, {current_y}) m/s")
-    for col in ("t [s]", "x [m]", "y [m]", "ψ [rad]", "θ1 [rad]", "θ2 [rad]", "|v| [m/s]", "T [J]"):
-        table.add_column(escape(col), justify="right")
-    n = len(result.t)
-    for i in sorted({0, n // 8, n // 4, n // 2, 3 * n // 4, n - 1}):
-        speed = float(np.hypot(result.dq[i, 0], result.dq[i, 1]))
-        row = [f"{result.t[i]:.2f}", *(f"{v:.4f}" for v in result.q[i]), f"{speed:.4f}"]
-        table.add_row(*row, f"{result.kinetic_energy[i]:.4f}")
-    show_table(table)
-    drift = result.q[-1, :2] - result.q[0, :2]
-    stdout.print(
-        f"The vehicle drifted {np.hypot(*drift):.3f} m along ({drift[0]:.3f}, {drift[1]:.3f}) m; "
-        f"the water moved {math.hypot(current_x, current_y) * result.t[-1]:.3f} m. "
-        f"Its final velocity is ({result.dq[-1, 0]:.4f}, {result.dq[-1, 1]:.4f}) m/s."
-    )
-
-
 def simulate(
     ctx: typer.Context,
     controller: Annotated[
@@ -648,5 +542,5 @@ def compare(
 
 
 def register(app: typer.Typer) -> None:
-    """Add ``release``, ``simulate`` and ``compare`` to ``app``."""
-    add_commands(app, release, simulate, compare)
+    """Add ``simulate`` and ``compare`` to ``app`` (``release`` is :mod:`uvms.cli.release`'s)."""
+    add_commands(app, simulate, compare)

@@ -1,7 +1,13 @@
-"""The passive system: the vehicle and arm released in a current, no control input.
+"""The passive system: the machine released in a current, no control input.
 
-This is ``make demo``'s job until the closed loop exists, and the test bed for energy and
-frame-invariance checks. The time loop is compiled; the log is decimated.
+:func:`release_machine` releases any machine (a preset or a :class:`~uvms.models.ModelSpec`: a
+free, planar or fixed base) through the general core: the replay's integrator
+(:func:`uvms.simulation.prescribed_kernel.run`) with no coordinate prescribed, so that every
+coordinate responds to weight, buoyancy, the water and the current alone. ``uvms release`` runs it.
+
+:func:`release` is the paper's planar plant on its own hand-written dynamics, with a constant input
+``tau`` besides: the test bed for energy and frame-invariance checks (``tests/model``,
+``tests/simulation``). The time loops are compiled; the logs are decimated.
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from uvms.model.dynamics import kinetic_energy
 from uvms.model.kinematics import end_effector, frames_of
 from uvms.model.plant import Record, plant, vec5
 from uvms.model.system import NQ, as_vector
+from uvms.models import ModelSpec
 from uvms.params import UVMSParams
 from uvms.scenario import Scenario
 from uvms.simulation.budget import check_memory
@@ -114,9 +121,18 @@ class PassiveResult:
     """``½ q̇ᵀ M q̇`` [J], shape (n,)."""
 
 
+PAPER_START = (-3.507, -0.707, 0.0, math.pi / 4, -math.pi / 4)
+"""The paper's machine's start, ``[x, y, ψ, θ1, θ2]`` [m, rad]: on the desired path at rest
+(``substitute-parameters.md``); the coordinates of ``paper-planar`` in the general core too."""
+
+STARTS: dict[str, tuple[float, ...]] = {"paper-planar": PAPER_START}
+"""The start of a machine's release by preset name; any other starts at its neutral configuration
+(:meth:`uvms.Multibody.neutral`: the base at the origin, level, the joints at zero)."""
+
+
 def release(
     params: UVMSParams | None = None,
-    q0: Any = (-3.507, -0.707, 0.0, math.pi / 4, -math.pi / 4),
+    q0: Any = PAPER_START,
     dq0: Any = (0.0, 0.0, 0.0, 0.0, 0.0),
     current: Any = (0.1, 0.2),
     duration: float = 20.0,
@@ -191,4 +207,109 @@ def release(
         raise SimulationInterrupted(steps * dt, result)
     if steps < n_steps:
         raise SimulationDiverged(steps * dt, q, dq, result)
+    return result
+
+
+@dataclass(frozen=True)
+class MachineRelease:
+    """The decimated log of a machine's passive release (:func:`release_machine`).
+
+    ``q`` (n × nq) and ``v`` (n × nv) in :class:`uvms.Multibody`'s conventions: the base's
+    coordinates first (a free base ``x y z`` [m] earth frame, ``qw qx qy qz``, then ``u v w``
+    [m/s], ``p q r`` [rad/s] in body axes, Fossen's η and ν; a planar base ``x y yaw`` in the earth
+    frame; a fixed base none), then the joints [rad, m].
+    """
+
+    spec: ModelSpec
+    t: Array
+    """Time [s], shape (n,)."""
+    q: Array
+    v: Array
+    end_effector: Array
+    """The end effector's position [m], earth frame, shape (n, 3)."""
+    kinetic_energy: Array
+    """``½ vᵀ M(q) v`` [J] (the added mass's included), shape (n,)."""
+
+    @property
+    def base_q(self) -> int:
+        """How many of ``q``'s entries are the base's (7 free, 3 planar, 0 fixed)."""
+        return int(self.q.shape[1]) - (len(self.spec.bodies) - 1)
+
+    @property
+    def base_v(self) -> int:
+        """How many of ``v``'s entries are the base's (6 free, 3 planar, 0 fixed)."""
+        return int(self.v.shape[1]) - (len(self.spec.bodies) - 1)
+
+
+def release_machine(
+    model: ModelSpec | str = "paper-planar",
+    q0: Any = None,
+    v0: Any = None,
+    current: Any = (0.1, 0.2, 0.0),
+    duration: float = 20.0,
+    dt: float = 1e-3,
+    log_dt: float = 0.01,
+) -> MachineRelease:
+    """Release ``model`` from ``(q0, v0)`` (default :data:`STARTS`, at rest) in the current ``current``.
+
+    No coordinate is driven or held: the replay's compiled RK4 integrator of the general core
+    (:func:`uvms.simulation.prescribed_kernel.run`; RKMK on a free base's attitude) with nothing
+    prescribed. ``current`` is ``V_c`` [m/s], earth frame (the paper's (0.1, 0.2) by default).
+    Raises :class:`ValueError` (one line naming the input), and, with the log so far,
+    :class:`~uvms.errors.SimulationDiverged` and :class:`~uvms.errors.SimulationInterrupted`.
+    """
+    from uvms.model.multibody.system import Multibody
+    from uvms.models import preset
+    from uvms.simulation import prescribed_kernel as PK
+    from uvms.simulation.prescribed import BOUND, STATUSES
+
+    spec = preset(model) if isinstance(model, str) else model
+    mb = Multibody(spec)
+    for name, value in (("duration", duration), ("dt", dt), ("log_dt", log_dt)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
+    n_steps = round(duration / dt)
+    log_every = round(log_dt / dt)
+    if log_every < 1 or not math.isclose(log_every * dt, log_dt, rel_tol=1e-9):
+        raise ValueError(f"log_dt = {log_dt!r}: must be a whole multiple of dt = {dt!r}")
+    start = STARTS.get(spec.name) if q0 is None else q0
+    q = mb.neutral() if start is None else mb.check_q(start)
+    v = np.zeros(mb.nv) if v0 is None else mb.check_v(v0, "v0")
+    n_rows = n_steps // log_every + 2
+    check_memory(
+        n_rows * (1 + mb.nq + mb.nv) * 8.0,
+        f"the log of {n_rows:,} rows ({duration:g} s logged every {log_dt:g} s)",
+        "shorten the duration or log less often",
+    )
+    config = np.zeros(1, dtype=PK.CONFIG)
+    c = config[0]
+    c["dt"], c["n_steps"], c["log_every"], c["bound"] = dt, n_steps, log_every, BOUND
+    c["t0"], c["n_joint"], c["current"] = 0.0, 0, Multibody.check_current(current)
+    none = np.zeros(0, dtype=np.int64)  # nothing prescribed: every coordinate is free
+    free = np.arange(mb.nv, dtype=np.int64)
+    samples = np.zeros((2 * n_steps + 1, 0))
+    state = np.concatenate([q, v])
+    log_t, log_q, log_v = np.empty(n_rows), np.empty((n_rows, mb.nq)), np.empty((n_rows, mb.nv))
+    out = np.zeros(3)
+    tb = mb.tables
+    _, interrupted = call_interruptibly(
+        PK.run, stop_flag(), tb.info, tb.bodies, mb._work, config, none, free, none, samples,
+        samples, samples, state, log_t, log_q, log_v, np.empty((n_rows, 0)), out,
+    )  # fmt: skip
+    rows = int(out[2])
+    qs, vs = log_q[:rows].copy(), log_v[:rows].copy()
+    tip = "end_effector" if "end_effector" in mb.frame_names else mb.frame_names[-1]
+    result = MachineRelease(
+        spec=spec,
+        t=log_t[:rows].copy(),
+        q=qs,
+        v=vs,
+        end_effector=np.array([mb.frame_position(qk, tip) for qk in qs]).reshape(rows, 3),
+        kinetic_energy=np.array([mb.kinetic_energy(qk, vk) for qk, vk in zip(qs, vs, strict=True)]),
+    )
+    status = STATUSES[int(out[0])]
+    if status == "diverged":
+        raise SimulationDiverged(float(out[1]), state[: mb.nq], state[mb.nq :], result)
+    if status == "interrupted" or interrupted:
+        raise SimulationInterrupted(float(out[1]), result)
     return result
