@@ -19,8 +19,10 @@ from typing import Any
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from uvms.model.multibody import Multibody
+from uvms.model.multibody.tables import compile_spec
 from uvms.models import from_planar_params
 from uvms.scenario import Actuators, Noise, NullSpace, Trajectory, paper
 from uvms.scenario.spatial_scenario import DirectSettings, SensorNoise, SpatialScenario
@@ -28,7 +30,7 @@ from uvms.simulation import closed_loop
 from uvms.simulation.closed_loop import nominal_params, resolve, run_spec, simulate
 from uvms.simulation.log import span
 from uvms.simulation.one_loop import spatial_run
-from uvms.simulation.spatial import controller_model, run_spatial
+from uvms.simulation.spatial import controller_model, initial_state, null_reference, run_spatial
 
 LOGGED = {
     "q": ("q", 5),
@@ -326,3 +328,44 @@ def test_simulate_runs_the_one_loop_and_returns_the_planar_result(monkeypatch: p
     assert abs(offset.error[0, 0] + 0.02) < 1e-12  # it starts 2 cm off, as asked
     with pytest.raises(ValueError, match="kernel = 'c'"):
         run_spec(resolve(sc, "csmc"), kernel="c")
+
+
+@pytest.mark.parametrize("model", ["bluerov2-heavy-alpha", "paper-planar"])
+def test_the_start_and_station_settings_place_a_free_and_a_planar_base(model: str) -> None:
+    """The end-effector starts at the path's start + ``initial_offset``, moving at ``initial_velocity``.
+
+    A rigid translation: the end-effector's velocity ``J v0`` is the one asked for, the base at
+    ``initial_attitude``; the null-space reference is ``null_base_pose`` and ``null_posture``.
+    """
+    free = model != "paper-planar"
+    attitude = (0.1, -0.2, 0.3) if free else (0.0, 0.0, 0.3)
+    offset = (0.05, -0.02, 0.01 if free else 0.0)
+    velocity = (0.2, -0.1, 0.05 if free else 0.0)
+    station = (1.0, 2.0, 3.0 if free else 0.0, 0.1 if free else 0.0, 0.0, -0.4)
+    sc = SpatialScenario(
+        model=model,
+        initial_attitude=attitude,
+        initial_offset=offset,
+        initial_velocity=velocity,
+        null_base_pose=station,
+        null_posture=0.25,
+    )
+    spec = sc.spec()
+    q0, v0 = initial_state(sc, compile_spec(spec), spec)
+    body = Multibody(spec)
+    k = 3 if free else 2
+    start = sc.path_spec().evaluate(0.0)[0, :3]
+    np.testing.assert_allclose(body.frame_position(q0, sc.end_effector)[:k], (start + offset)[:k], atol=1e-12)
+    np.testing.assert_allclose(body.frame_jacobian(q0, sc.end_effector)[:3] @ v0, velocity, atol=1e-12)
+    R = body.frame_pose(q0, "vehicle")[0]
+    np.testing.assert_allclose(R, Rotation.from_euler("ZYX", attitude[::-1]).as_matrix(), atol=1e-12)
+    ref = null_reference(sc, spec, q0)
+    n = len(spec.bodies) - 1
+    np.testing.assert_array_equal(ref[len(ref) - n :], 0.25)
+    if free:
+        np.testing.assert_array_equal(ref[:3], station[:3])
+        np.testing.assert_allclose(
+            Rotation.from_quat(np.roll(ref[3:7], -1)).as_euler("ZYX")[::-1], station[3:], atol=1e-12
+        )
+    else:
+        np.testing.assert_array_equal(ref[:3], (1.0, 2.0, -0.4))

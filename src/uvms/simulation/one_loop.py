@@ -1,10 +1,13 @@
 """The planar run through the one closed loop: a resolved planar run as a general one (:func:`spatial_run`).
 
-The scenario maps by :meth:`uvms.scenario.Scenario.to_spatial` (refusing what has no counterpart);
+The scenario maps by :meth:`uvms.scenario.Scenario.to_spatial`: every planar setting, the start,
+the null-space posture, the actuators' limits and lag and the noise per coordinate included
+(refused in one line: what has no counterpart yet, :class:`~uvms.scenario.to_spatial.NoCounterpart`);
 the controller's packed gains per task axis (x, y) are the planar ones, the observer the diagonal
 form with the planar Γ and coupling (the paper's, :mod:`uvms.observers.spatial`), the seed the same:
 the general kernel (:mod:`uvms.simulation.spatial_kernel`, on the planar backend) then runs the
-planar kernel's run bit for bit (docs/one-loop.md).
+planar kernel's run bit for bit (docs/one-loop.md). It is the planar face's one path
+(:func:`uvms.simulation.closed_loop.run_spec`): nothing falls back to the planar kernel.
 """
 
 from __future__ import annotations
