@@ -280,7 +280,7 @@ def _bad(shape: Shape, default: Any) -> tuple[Any, str]:
         return [1.0, 1.0, item], "[2]"  # one per coordinate of a planar base, the last one bad
     if isinstance(shape, PerJoint):
         item, _ = bad_value(shape.element, 0.0)
-        return [0.0, 0.0, 0.0, item], "[3]"  # one per joint of the Alpha, the last one bad
+        return [1.0, 1.0, 1.0, item], "[3]"  # one per joint of the Alpha, the last one bad
     if isinstance(shape, NumberMap) and not default:  # the path's parameters, all left at their defaults
         return {"r": "x"}, ".r"
     if type(shape).__name__ == "Text":
