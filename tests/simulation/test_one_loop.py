@@ -110,7 +110,6 @@ def test_the_planar_draw_is_the_planar_scenarios_controller_model() -> None:
 @pytest.mark.parametrize(
     ("changes", "field"),
     [
-        ({"uncertainty_weights": (1.0, 1.0, 0.5, 1.0)}, "uncertainty_weights"),
         ({"initial_posture": (0.1, 0.7, -0.7)}, "initial_posture"),
         ({"initial_offset": (0.02, 0.0)}, "initial_offset"),
         ({"initial_velocity": (0.0, 0.1)}, "initial_velocity"),
@@ -131,11 +130,13 @@ def test_what_has_no_general_counterpart_is_refused_with_its_field(
     assert "\n" not in str(info.value)
 
 
-def test_other_parameters_are_refused() -> None:
+def test_parameters_off_the_planar_backend_are_refused() -> None:
+    """Other parameters map (tests/simulation/test_batch_planar.py), but not a drag rule of another form."""
     sc = paper()
-    params = replace(sc.params, vehicle=replace(sc.params.vehicle, mass=99.0))
-    with pytest.raises(ValueError, match=r"^scenario\.params = .*paper-planar"):
+    params = replace(sc.params, water=replace(sc.params.water, drag_points=4))
+    with pytest.raises(ValueError, match=r"^scenario\.params = .*drag_points = 4") as info:
         sc.replace(params=params).to_spatial()
+    assert "\n" not in str(info.value)
 
 
 def test_the_settings_refuse_bad_input_by_field() -> None:

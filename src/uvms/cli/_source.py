@@ -69,7 +69,7 @@ class Source:
     @property
     def machine(self) -> str:
         """The machine's name: the general scenario's model, or the paper's planar machine."""
-        return PLANAR_MACHINE if self.config is None else self.config.scenario.model
+        return PLANAR_MACHINE if self.config is None else self.config.scenario.machine
 
 
 def built_in(path: Path | None) -> str | None:
@@ -195,7 +195,7 @@ def choose(scenario_file: Path | None, model: str | None = None, quiet: bool = F
             config = load_spatial(scenario_file)
     except ConfigError as exc:
         raise UserError(str(exc)) from None
-    named = config.scenario.model
+    named = config.scenario.machine
     if resolved is not None and not _same_machine(resolved, named):
         raise UserError(
             f"--model {model}: the scenario file {scenario_file} names model = {named!r}; give one of "

@@ -112,6 +112,17 @@ class Text(Shape):
 
 
 @dataclass(frozen=True)
+class Machine(Text):
+    """A machine: a non-empty string (a preset name or a model file path), or a :class:`ModelSpec`."""
+
+    def describe(self, plural: bool = False) -> str:
+        return "presets, model files or ModelSpecs" if plural else "a preset, a model file or a ModelSpec"
+
+    def check(self, value: Any) -> Any:
+        return value if isinstance(value, ModelSpec) else super().check(value)
+
+
+@dataclass(frozen=True)
 class PerCoordinate(PerJoint):
     """One number (every coordinate of the base), or a list of one per velocity coordinate of the base.
 
@@ -471,8 +482,8 @@ class SpatialScenario:
     """
 
     model: Annotated[
-        str,
-        Text(),
+        str | ModelSpec,
+        Machine(),  # from Python also a ModelSpec (a planar scenario's own parameters, to_spatial)
         Doc("The true plant: a preset name (uvms model list) or a model file path"),
     ] = "bluerov2-heavy-alpha"
     end_effector: Annotated[str, Text(), Doc("The task's frame (a frame of the model)")] = "end_effector"
@@ -571,6 +582,18 @@ class SpatialScenario:
             "UVMSParams.perturbed; refused on a machine without the planar model's form)",
         ),
     ] = "bodies"
+    uncertainty_weights: Annotated[
+        tuple[float, float, float, float] | None,
+        Optional(Vector(4, NON_NEGATIVE)),
+        Doc(
+            "With uncertainty_draw = planar: per-group weights of the uncertainty fraction, in the order "
+            "vehicle_inertia, added_mass, damping, links (uvms.params.UncertaintyWeights), as the planar "
+            "scenario's",
+            "",
+            "leave it out for 1 on every group",
+            example=(1.0, 1.0, 0.5, 1.0),
+        ),
+    ] = None
     posture: Annotated[
         PerJointValue | None,
         Optional(PerJoint(FINITE)),
@@ -846,6 +869,15 @@ class SpatialScenario:
                         f"replaces {', '.join(changed)}: give the current one way",
                     ),
                 )
+        if self.uncertainty_weights is not None and self.uncertainty_draw != "planar":
+            raise refuse(
+                self,
+                Problem(
+                    ("uncertainty_weights",),
+                    show(list(self.uncertainty_weights)),
+                    "weighs the planar draw's groups: needs uncertainty_draw = planar",
+                ),
+            )
         if self.uncertainty_draw == "planar":
             from uvms.models.planar import planar_params
 
@@ -927,8 +959,15 @@ class SpatialScenario:
         """
         return high_frequency_cutoff(self.hf_cutoff, self.control_period)
 
+    @property
+    def machine(self) -> str:
+        """The machine's name: ``model`` as given (a preset or a model file), or its ModelSpec's name."""
+        return self.model.name if isinstance(self.model, ModelSpec) else self.model
+
     def spec(self) -> ModelSpec:
         """The true plant's :class:`~uvms.models.ModelSpec`."""
+        if isinstance(self.model, ModelSpec):
+            return self.model
         if self.model in PRESETS:
             return preset(self.model)
         path = Path(self.model)
@@ -963,7 +1002,7 @@ class SpatialScenario:
         n = len(spec.bodies) - 1
         if self.posture is not None:
             return self.per_joint("posture", n)
-        if self.model in PRESET_POSTURES:
+        if isinstance(self.model, str) and self.model in PRESET_POSTURES:
             return np.array(PRESET_POSTURES[self.model], dtype=np.float64)
         return np.zeros(n)
 

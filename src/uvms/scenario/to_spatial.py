@@ -7,7 +7,9 @@ written as the :class:`~uvms.scenario.spatial_scenario.SpatialScenario` of the m
 line naming the field, its value and the rule. The settings that make the general loop the
 planar one:
 
-- ``uncertainty_draw = "planar"``: the controller's model drawn per parameter, as the planar one;
+- the machine: ``paper-planar``, or for other parameters ``from_planar_params(params)``;
+- ``uncertainty_draw = "planar"``: the controller's model drawn per parameter, as the planar one,
+  with the planar ``uncertainty_weights``;
 - ``null_weighting = "none"``: the null-space gains in torque units, angles wrapped; no bias
   forces, no integral, no joint servos;
 - ``current_velocity``: the planar ``(V_c,x, V_c,y)`` exactly (not through a speed and an azimuth);
@@ -24,6 +26,7 @@ from typing import TYPE_CHECKING, Any
 from uvms.params import UVMSParams
 
 if TYPE_CHECKING:
+    from uvms.models import ModelSpec
     from uvms.scenario import Scenario
     from uvms.scenario.spatial_scenario import SpatialScenario
 
@@ -137,11 +140,32 @@ def _noise(scenario: Scenario) -> Any:
     )
 
 
+def _machine(params: UVMSParams) -> str | ModelSpec:
+    """The machine of the planar ``params``: :data:`MACHINE` or :func:`~uvms.models.from_planar_params`.
+
+    The preset for the default parameters, else the spec of the others (a
+    :class:`~uvms.models.ModelSpec` that the planar dynamics backend takes as it takes the preset,
+    :func:`~uvms.model.multibody.backend.planar_record`); refused where that backend cannot take
+    them (``water.drag_points`` > 0: the core's Gauss-Legendre drag is not the planar midpoint rule).
+    """
+    if params == UVMSParams.default():
+        return MACHINE
+    from uvms.model.multibody.backend import planar_record
+    from uvms.models import from_planar_params
+
+    spec = from_planar_params(params)
+    record, _, why = planar_record(spec)
+    if record is None:  # the core's drag rule is not the planar kernel's midpoint rule
+        raise _refuse("params", "(not the default)", f"must have the planar backend's form: {why}")
+    return spec
+
+
 def spatial_of(scenario: Scenario) -> SpatialScenario:
     """The general scenario that runs ``scenario`` (the planar one) on ``paper-planar``, bit for bit.
 
-    Refused (:class:`NoCounterpart`, a ``ValueError``, one line): parameters other than the default
-    (the general scenario takes a machine by name or file), ``uncertainty_weights``, an initial ψ,
+    Parameters other than the default become the machine ``from_planar_params(params)`` (a
+    :class:`~uvms.models.ModelSpec`), and ``uncertainty_weights`` the planar draw's weights.
+    Refused (:class:`NoCounterpart`, a ``ValueError``, one line): an initial ψ,
     offset or velocity other than 0, a null-space posture, actuator limits or lag (the planar ones
     act on all five coordinates and clip the logged command), a noise bias other than on x = y,
     spreads that differ where the general sensors share one (x and y; θ1 and θ2), a path period that
@@ -150,12 +174,6 @@ def spatial_of(scenario: Scenario) -> SpatialScenario:
     from uvms.scenario.spatial_scenario import SpatialScenario
 
     sc = scenario
-    if sc.params != UVMSParams.default():
-        raise _refuse(
-            "params", "(not the default)", f"must be the default parameters, the machine {MACHINE!r}"
-        )
-    if sc.uncertainty_weights is not None:
-        raise _refuse("uncertainty_weights", sc.uncertainty_weights, "must be left out (1 on every group)")
     psi, th1, th2 = sc.initial_posture
     if psi != 0.0:
         raise _refuse(
@@ -173,7 +191,7 @@ def spatial_of(scenario: Scenario) -> SpatialScenario:
     path, path_params = _path(sc)
     X, Y, N, t1, t2 = sc.disturbance
     return SpatialScenario(
-        model=MACHINE,
+        model=_machine(sc.params),
         end_effector="end_effector",
         task_dim=2,
         path=path,
@@ -185,6 +203,7 @@ def spatial_of(scenario: Scenario) -> SpatialScenario:
         uncertainty=sc.uncertainty,
         uncertainty_model=sc.uncertainty_model or "uniform",
         uncertainty_draw="planar",
+        uncertainty_weights=sc.uncertainty_weights,
         posture=(th1, th2),
         actuation="direct",
         duration=sc.duration,

@@ -32,6 +32,7 @@ from uvms.models.planar import from_planar_params, planar_params
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import DOGains
 from uvms.observers.spatial import GAIN_MODES
+from uvms.params import UncertaintyWeights
 from uvms.rng import seed_state
 from uvms.scenario.spatial_scenario import (
     SPATIAL_GAINS,
@@ -241,14 +242,21 @@ def controller_model(scenario: SpatialScenario, seed: int) -> ModelSpec:
 
     By its ``uncertainty_draw``: ``bodies``, :func:`~uvms.scenario.spatial_scenario.perturbed_spec`;
     ``planar``, the paper's machine's parameters (:func:`~uvms.models.planar.planar_params`) drawn
-    by :meth:`~uvms.params.UVMSParams.perturbed` as the planar scenario's controller model
+    by :meth:`~uvms.params.UVMSParams.perturbed` (with its ``uncertainty_weights``) as the planar
+    scenario's controller model
     (:func:`uvms.simulation.closed_loop.nominal_params`), written back into the spec's bodies.
     """
     model_seq, _ = np.random.SeedSequence(seed).spawn(2)
     rng = np.random.default_rng(model_seq)
     spec = scenario.spec()
     if scenario.uncertainty_draw == "planar":
-        drawn = planar_params(spec).perturbed(scenario.uncertainty, rng=rng, model=scenario.uncertainty_model)
+        w = scenario.uncertainty_weights
+        drawn = planar_params(spec).perturbed(
+            scenario.uncertainty,
+            rng=rng,
+            model=scenario.uncertainty_model,
+            weights=None if w is None else UncertaintyWeights(*w),
+        )
         return replace(spec, bodies=from_planar_params(drawn, spec.name).bodies)
     return perturbed_spec(spec, scenario.uncertainty, rng, scenario.uncertainty_model)
 
