@@ -1,12 +1,14 @@
 """Throughput of sweeps: run-steps per second on all cores, beside cores x the C yardstick's speed.
 
 In one process: the issue's sweep (``--uncertainty 0.2:0.8:7 --seeds 10``: 210 runs of 200 s,
-the three paper labels) goes through ``run_sweep`` with the local backend (the batch kernel,
-``prange`` over runs on every core, input preparation and the result table included). Beside it:
+the three paper labels) goes through ``run_sweep`` with the local backend (the general loop's
+batch, ``prange`` over runs on every core, on the planar dynamics backend; input preparation and
+the result table included). Beside it:
 
 - the C yardstick's single-run speed (:mod:`benchmarks.yardstick`, the paper's closed loop in
   plain C), measured before and after the sweep (min), times the number of cores: the ideal;
-- some of the same runs through the single-run kernel called in a Python loop (one core);
+- some of the same runs through the planar kernel's single run called in a Python loop (one core;
+  the planar kernel, :mod:`uvms.simulation.kernel`, as long as it exists);
 - with ``--breakdown``, the same runs as one :func:`~uvms.sweeps.execute.run_chunk` call (inputs,
   batch kernel, table: no chunking, no store), so that the sweep engine's own share shows.
 

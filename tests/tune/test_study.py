@@ -135,7 +135,7 @@ def test_an_interrupted_study_resumes_without_repeating_a_finished_trial(
     def stop_at_the_fifth(scenario: Any, trials: Any, seeds: Any) -> Any:
         calls.append(len(trials))
         if stop[0] and len(calls) == 5:
-            raise KeyboardInterrupt  # as Ctrl-C in the batch kernel raises it (run_resolved)
+            raise KeyboardInterrupt  # as Ctrl-C in the batch kernel raises it (planar_outcomes)
         return real(scenario, trials, seeds)
 
     monkeypatch.setattr(uvms.tune.study, "evaluate", stop_at_the_fifth)

@@ -24,10 +24,11 @@ resolved runs (:class:`~uvms.simulation.spatial.SpatialRun`) as
 :func:`~uvms.simulation.spatial.run_spatial` does (:func:`~uvms.simulation.spatial.pack_spatial`),
 runs the batch and reads each run's outputs with the one reader of a run
 (:func:`~uvms.simulation.spatial.spatial_result`). It is the batch of every general run: a
-sweep's chunk (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`) today, and the place for a
-comparison's labels or a tuning study's trials. (The planar paper's stack has its own batch,
-:mod:`uvms.sweeps.batch`, until it is folded into this loop; the stop flag and
-:func:`~uvms.simulation.interrupt.call_interruptibly` are the ones it uses.)
+sweep's chunk (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`), a general tuning study's
+trials, and the place for a comparison's labels. :func:`run_records` gives the kernel's own
+records instead, for a reader of its own: the planar scenario's runs
+(:func:`uvms.sweeps.spatial_runs.run_planar_runs`) read them as the planar records, with a trace
+decimated as the planar kernel's (``log_every``).
 
 The module lives in :mod:`uvms.simulation` beside the kernel it runs, not in :mod:`uvms.sweeps`:
 nothing in it is about grids, and the layers above the simulation (sweeps, comparison, tuning)
@@ -54,7 +55,17 @@ from uvms.simulation.budget import check_memory
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.spatial import SpatialResult, SpatialRun, pack_spatial, spatial_result
 
-__all__ = ["SIZES", "BatchInputs", "BatchResult", "log_rows", "pack_batch", "run_batch", "simulate_batch"]
+__all__ = [
+    "SIZES",
+    "BatchInputs",
+    "BatchRecords",
+    "BatchResult",
+    "log_rows",
+    "pack_batch",
+    "run_batch",
+    "run_records",
+    "simulate_batch",
+]
 
 Array = npt.NDArray[np.float64]
 
@@ -200,20 +211,27 @@ class BatchResult:
     """Each run's :data:`~uvms.simulation.spatial_kernel.STATUS` code (2: interrupted)."""
 
 
-def log_rows(run: SpatialRun) -> int:
-    """The rows of ``run``'s whole log: one per ``log_period``, as :func:`run_spatial` keeps."""
+def log_rows(run: SpatialRun, log_every: int | None = None) -> int:
+    """The rows of ``run``'s log: one per ``log_period`` (as :func:`run_spatial`'s), or per ``log_every``."""
     sc = run.scenario
-    return math.ceil(sc.control_samples() / sc.controls_per_log())
+    return math.ceil(sc.control_samples() / (log_every or sc.controls_per_log()))
 
 
-def pack_batch(runs: Sequence[SpatialRun], stop: npt.NDArray[np.int64] | None = None) -> BatchInputs | None:
+def pack_batch(
+    runs: Sequence[SpatialRun],
+    stop: npt.NDArray[np.int64] | None = None,
+    log_every: Sequence[int] | None = None,
+) -> BatchInputs | None:
     """The inputs of :func:`run_batch` for ``runs``: each packed as :func:`run_spatial` packs it.
 
     The tables of the runs are stacked, padded to the largest count of bodies and of frames
     (:data:`SIZES`). ``stop``, if given, is looked at before each run is packed (packing takes
-    some milliseconds a run): raised, None is returned.
+    some milliseconds a run): raised, None is returned. ``log_every``, if given, is each run's
+    control periods per log row in place of its scenario's ``log_period`` (which changes what is
+    logged and nothing that is simulated or measured).
     """
     n = len(runs)
+    every = [None] * n if log_every is None else [int(k) for k in log_every]
     packed = []
     for run in runs:
         if stop is not None and stop[0] != 0:
@@ -221,7 +239,8 @@ def pack_batch(runs: Sequence[SpatialRun], stop: npt.NDArray[np.int64] | None = 
         packed.append(pack_spatial(run))
     sizes = np.zeros(n, SIZES)
     for i, (run, (_, true, model)) in enumerate(zip(runs, packed, strict=True)):
-        sizes[i] = (len(true.bodies), len(true.frames), len(model.bodies), len(model.frames), log_rows(run))
+        rows = log_rows(run, every[i])
+        sizes[i] = (len(true.bodies), len(true.frames), len(model.bodies), len(model.frames), rows)
     info = np.zeros(n, INFO)
     m_info = np.zeros(n, INFO)
     bodies = np.zeros((n, max(sizes["nb"], default=0)), BODY)
@@ -238,39 +257,49 @@ def pack_batch(runs: Sequence[SpatialRun], stop: npt.NDArray[np.int64] | None = 
         m_bodies[i, : len(model.bodies)] = model.bodies
         m_frames[i, : len(model.frames)] = model.frames
         config[i] = C[0]
+        if every[i] is not None:
+            config[i]["log_every"] = every[i]
         _, seq = np.random.SeedSequence(run.seed).spawn(2)  # the noise's, as run_spatial draws it
         rng[i] = seed_state(seq)
     return BatchInputs(tuple(runs), info, bodies, frames, m_info, m_bodies, m_frames, config, sizes, rng)
 
 
-def simulate_batch(
+@dataclass(frozen=True)
+class BatchRecords:
+    """The kernel's own records of a batch, in the order of its runs (what :func:`run_records` gives)."""
+
+    inputs: BatchInputs | None
+    """The packed inputs (None if Ctrl-C stopped the batch before every run was packed)."""
+    logs: np.ndarray
+    """n × rows of :data:`~uvms.simulation.spatial_kernel.LOG` (no columns unless asked)."""
+    traces: Array
+    """n × points: ``‖e‖`` at each log row (NaN after a run's last); no columns unless asked."""
+    out: np.ndarray
+    """Each run's :data:`~uvms.simulation.spatial_kernel.OUT` record."""
+    status: npt.NDArray[np.int64]
+    """Each run's :data:`~uvms.simulation.spatial_kernel.STATUS` code (2: interrupted)."""
+
+
+def run_records(
     runs: Sequence[SpatialRun],
     *,
     keep_logs: bool = True,
     trace: bool = False,
+    log_every: Sequence[int] | None = None,
     threads: int = 0,
     stop: npt.NDArray[np.int64] | None = None,
-) -> BatchResult:
-    """Simulate resolved runs in one batch on every core; each result is :func:`run_spatial`'s.
+) -> BatchRecords:
+    """Run resolved runs in one batch on every core: the kernel's records of each.
 
-    ``keep_logs``: each result holds its whole log (as :func:`run_spatial`'s), else an empty one
-    (its metrics, status and end state are all there). ``trace``: the result's ``traces`` hold each
-    run's ``‖e‖`` per log row (set a scenario's ``log_period`` to the trace's period). ``threads``
-    > 0 sets Numba's thread count for this call's thread (0 keeps it, all cores by default).
-    Nothing is raised for a run that diverged or was interrupted: its status says so.
-
-    Ctrl-C: with ``stop`` None, the runs are packed in this thread (where Ctrl-C raises
-    ``KeyboardInterrupt``) and the batch runs in a worker thread, Ctrl-C raising its own flag
-    (:func:`~uvms.simulation.interrupt.call_interruptibly`); a caller that runs this in a worker
-    thread of its own passes its ``stop`` flag, which is looked at before each run is packed and
-    by every run. Interrupted runs have status 2 (None as their result if the flag rose before the
-    kernel started); runs that finished keep their results.
-    Before any work, the logs' memory is checked (:func:`~uvms.simulation.budget.check_memory`).
+    What :func:`simulate_batch` does before it reads the results (see there for ``keep_logs``,
+    ``trace``, ``threads``, ``stop`` and Ctrl-C); ``log_every`` is :func:`pack_batch`'s (with
+    ``trace``, the trace's decimation: one point every ``log_every[i]`` control periods).
     """
     n = len(runs)
     if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
         raise ValueError(f"threads = {threads!r}: must be an integer >= 0 (0: Numba's default)")
-    longest = max((log_rows(run) for run in runs), default=0)
+    every = [None] * n if log_every is None else list(log_every)
+    longest = max((log_rows(run, k) for run, k in zip(runs, every, strict=True)), default=0)
     workers = min(n, threads or numba.get_num_threads())
     kept = n * longest if keep_logs else workers * longest  # a log per run, or one per thread
     check_memory(
@@ -279,13 +308,13 @@ def simulate_batch(
         "shorten the duration, or set a coarser log_period",
     )
     flag = stop_flag() if stop is None else stop
-    inputs = pack_batch(runs, flag)
-    interrupted_status = np.full(n, SK.STATUS["interrupted"], dtype=np.int64)
+    inputs = pack_batch(runs, flag, log_every)
     traces = np.full((n, longest if trace else 0), np.nan)
-    if inputs is None:
-        return BatchResult((None,) * n, traces, interrupted_status)
-    logs = np.zeros((n, longest if keep_logs else 0), SK.LOG)
+    logs = np.zeros((n, longest if keep_logs and inputs is not None else 0), SK.LOG)
     out = np.zeros(n, SK.OUT)
+    if inputs is None:
+        status = np.full(n, SK.STATUS["interrupted"], dtype=np.int64)
+        return BatchRecords(None, logs, traces, out, status)
     args = (
         inputs.info,
         inputs.bodies,
@@ -317,7 +346,39 @@ def simulate_batch(
         call_interruptibly(kernel, flag, *args)
     else:
         kernel(*args, flag)
+    return BatchRecords(inputs, logs, traces, out, out["status"].copy())
+
+
+def simulate_batch(
+    runs: Sequence[SpatialRun],
+    *,
+    keep_logs: bool = True,
+    trace: bool = False,
+    threads: int = 0,
+    stop: npt.NDArray[np.int64] | None = None,
+) -> BatchResult:
+    """Simulate resolved runs in one batch on every core; each result is :func:`run_spatial`'s.
+
+    ``keep_logs``: each result holds its whole log (as :func:`run_spatial`'s), else an empty one
+    (its metrics, status and end state are all there). ``trace``: the result's ``traces`` hold each
+    run's ``‖e‖`` per log row (set a scenario's ``log_period`` to the trace's period). ``threads``
+    > 0 sets Numba's thread count for this call's thread (0 keeps it, all cores by default).
+    Nothing is raised for a run that diverged or was interrupted: its status says so.
+
+    Ctrl-C: with ``stop`` None, the runs are packed in this thread (where Ctrl-C raises
+    ``KeyboardInterrupt``) and the batch runs in a worker thread, Ctrl-C raising its own flag
+    (:func:`~uvms.simulation.interrupt.call_interruptibly`); a caller that runs this in a worker
+    thread of its own passes its ``stop`` flag, which is looked at before each run is packed and
+    by every run. Interrupted runs have status 2 (None as their result if the flag rose before the
+    kernel started); runs that finished keep their results.
+    Before any work, the logs' memory is checked (:func:`~uvms.simulation.budget.check_memory`).
+    The kernel's records come from :func:`run_records`.
+    """
+    rec = run_records(runs, keep_logs=keep_logs, trace=trace, threads=threads, stop=stop)
+    if rec.inputs is None:
+        return BatchResult((None,) * len(runs), rec.traces, rec.status)
+    config = rec.inputs.config
     results = tuple(
-        spatial_result(run, inputs.config[i : i + 1], logs[i], out[i : i + 1]) for i, run in enumerate(runs)
+        spatial_result(run, config[i : i + 1], rec.logs[i], rec.out[i : i + 1]) for i, run in enumerate(runs)
     )
-    return BatchResult(results, traces, out["status"].copy())
+    return BatchResult(results, rec.traces, rec.status)

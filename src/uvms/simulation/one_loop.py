@@ -20,7 +20,7 @@ from uvms.simulation.log import LOG
 from uvms.simulation.outcome import OUTCOME
 from uvms.simulation.spatial import SpatialRun, pack_spatial, run_kernel
 
-__all__ = ["run_planar", "spatial_run"]
+__all__ = ["planar_outcome", "run_planar", "spatial_run"]
 
 
 def spatial_run(run: Any) -> SpatialRun:
@@ -72,7 +72,17 @@ def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
     log = np.zeros(n, LOG)
     for field, (general, width) in LOG_FIELDS.items():
         log[field] = glog[general][:n] if width == 0 else glog[general][:n, :width]
-    out = np.zeros(1, OUTCOME)[0]
+    return int(status), planar_outcome(o, status, n), log
+
+
+def planar_outcome(o: np.void, status: int, rows: int) -> np.void:
+    """The planar :data:`~uvms.simulation.outcome.OUTCOME` record of a general run's ``OUT`` record ``o``.
+
+    Read field by field (:data:`ERROR_FIELDS`, the effort's, the end state's first five
+    coordinates), with the run's ``status`` and its planar log's ``rows``: the record the planar
+    kernel gives for the same run.
+    """
+    out: np.void = np.zeros(1, OUTCOME)[0]
     errors = out["errors"]
     for field, general in ERROR_FIELDS.items():
         errors[field] = o[general][:2]
@@ -86,8 +96,8 @@ def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
     out["status"] = status
     out["q_end"] = o["q_end"][:5]
     out["dq_end"] = o["v_end"][:5]
-    out["rows"] = n
-    return int(status), out, log
+    out["rows"] = rows
+    return out
 
 
 LOG_FIELDS = {

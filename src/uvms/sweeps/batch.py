@@ -1,4 +1,9 @@
-"""The batch kernel: many closed-loop runs in one compiled call, spread over the cores (``prange``).
+"""FALLBACK, to be removed: the planar batch kernel, for the planar runs the general loop cannot hold yet.
+
+Only :func:`uvms.sweeps.spatial_runs._planar_kernel_fallback` calls it: runs whose scenario
+:meth:`~uvms.scenario.Scenario.to_spatial` refuses (an initial offset or velocity, actuator limits
+or lag, a null-space posture). Every other run of a sweep or a study goes through the general
+loop's batch (:mod:`uvms.simulation.batch`). This module goes when those settings map.
 
 Each run is :func:`uvms.simulation.kernel.run` on its records of the input arrays (a record is a
 pointer into its array, with no reference count) and on private work arrays; runs share nothing,

@@ -1,8 +1,11 @@
-"""Computing chunks of a sweep: the inputs of each run, the batch kernel, the rows of the table.
+"""Computing chunks of a sweep: the resolved runs, the batch of the general loop, the rows of the table.
 
 :func:`run_chunk` is what every backend calls, locally or on a Dask worker: from the sweep's
-plain-typed specification and a range of run numbers it builds the kernel inputs, runs the batch
-kernel and returns the table rows and traces. It depends on nothing but its arguments.
+plain-typed specification and a range of run numbers it resolves the runs, runs them in one
+batch on every core (:func:`uvms.sweeps.spatial_runs.run_planar_runs` for the paper's scenario,
+:func:`~uvms.sweeps.spatial_runs.run_spatial_chunk` for the spatial one: both the general loop's
+batch, :mod:`uvms.simulation.batch`) and returns the table rows and traces. It depends on nothing
+but its arguments.
 """
 
 from __future__ import annotations
@@ -10,18 +13,19 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numba
 import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
-from uvms.model.plant import PARAMS, pack
-from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
-from uvms.simulation.config import CONFIG
+from uvms.simulation.closed_loop import resolve
 from uvms.simulation.interrupt import stop_flag
-from uvms.simulation.outcome import OUTCOME, STATUS_OK, metrics_of
-from uvms.sweeps.batch import run_batch
-from uvms.sweeps.spatial_runs import run_spatial_chunk, spatial_trace_every, spatial_trace_points
+from uvms.simulation.outcome import STATUS_OK, metrics_of
+from uvms.sweeps.spatial_runs import (
+    run_planar_runs,
+    run_spatial_chunk,
+    spatial_trace_every,
+    spatial_trace_points,
+)
 from uvms.sweeps.spec import SweepSpec
 
 
@@ -63,43 +67,36 @@ def run_chunk_status(
     """:func:`run_chunk` with a stop flag (``flag``, raised by Ctrl-C), and each run's status.
 
     A run whose status is ``STATUS_INTERRUPTED`` did not finish: its row is not a result.
-    A spatial sweep's chunk is the general loop's batch
-    (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`), with the same ``threads`` and ``flag``.
+    Either scenario's chunk is one call of the general loop's batch, with ``threads`` and ``flag``:
+    a spatial sweep's rows are its results (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`),
+    the paper's are the planar records and trace (:func:`uvms.sweeps.spatial_runs.run_planar_runs`,
+    a point every ``trace_period``).
     """
     spec = SweepSpec.from_dict(spec_dict)
-    if spec.scenario == "spatial":  # the one place that routes to the general loop's batch
+    if spec.scenario == "spatial":  # the spatial scenario's fields, rows and trace
         return run_spatial_chunk(spec, start, stop, threads, flag)
-    if threads > 0:
-        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
-    n = stop - start
     points = spec.points()
-    P = np.empty(n, PARAMS)
-    Pn = np.empty(n, PARAMS)
-    C = np.empty(n, CONFIG)
-    rng = np.empty((n, 4), dtype=np.uint64)
+    runs = []
+    every = []
     rows: list[dict[str, Any]] = []
     scenarios: dict[int, Any] = {}
-    for i, run in enumerate(range(start, stop)):
+    for run in range(start, stop):
         p, lab, j = spec.locate(run)
         point = points[p]
         scenario = scenarios.get(p) or scenarios.setdefault(p, spec.scenario_at(point))
         label = spec.labels[lab]
         gains, obs = spec.gains_at(point, label)
-        seed = spec.run_seed(j)
-        resolved = resolve(scenario, label, seed=seed, gains=gains, observer_gains=obs)
-        C[i] = pack_config(resolved)
-        C[i]["measures"]["trace_every"] = max(1, round(spec.trace_period / scenario.control_period))
-        P[i] = pack(scenario.params)
-        Pn[i] = pack(nominal_params(scenario, seed))
-        rng[i] = noise_state(seed)
+        runs.append(resolve(scenario, label, seed=spec.run_seed(j), gains=gains, observer_gains=obs))
+        every.append(max(1, round(spec.trace_period / scenario.control_period)))
         rows.append(spec.run_columns(run))
-    traces = np.empty((n, trace_points(spec)))
-    out = np.zeros(n, OUTCOME)
-    run_batch(P, Pn, C, rng, traces, out, flag)
-    status = out["status"].copy()
+    batch = run_planar_runs(runs, every, threads, flag)
+    out = batch.out
+    traces = np.full((stop - start, trace_points(spec)), np.nan)
+    width = min(traces.shape[1], batch.traces.shape[1])
+    traces[:, :width] = batch.traces[:, :width]
     for i, row in enumerate(rows):
-        row["completed"] = bool(status[i] == STATUS_OK)
+        row["completed"] = bool(batch.status[i] == STATUS_OK)
         row["t_end"] = float(out[i]["errors"]["t_end"])
         has_observer = row["observer"] != "none"
         row.update(metrics_of(out[i], has_observer).to_dict())
-    return pd.DataFrame(rows), traces, status
+    return pd.DataFrame(rows), traces, batch.status

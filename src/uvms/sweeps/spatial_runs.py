@@ -1,9 +1,16 @@
-"""The chunks of a spatial sweep: its runs in one batch on every core, their rows and error-norm traces.
+"""Sweeps' and studies' runs on the general loop's batch: every core, one compiled call.
 
 :func:`run_spatial_chunk` is what :func:`uvms.sweeps.execute.run_chunk_status` calls for a sweep
 of the spatial scenario, locally and on each Dask worker: it resolves the chunk's runs and runs
 them in one call of the general loop's batch (:func:`uvms.simulation.batch.simulate_batch`,
 ``prange`` over the runs), each row the very result ``simulate_spatial`` gives for its settings.
+
+:func:`run_planar_runs` is the same batch for resolved runs of the paper's planar scenario (a
+planar sweep's chunk, a planar study's trials): each run mapped to the general loop
+(:func:`uvms.simulation.one_loop.spatial_run`), its records read back into the planar ones
+(:func:`uvms.simulation.one_loop.planar_outcome`), its trace the planar kernel's. A run the
+mapper refuses still runs on the planar batch kernel (:func:`_planar_kernel_fallback`, to go
+once every planar setting has its general counterpart).
 """
 
 from __future__ import annotations
@@ -11,19 +18,35 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
 from uvms.controllers import GainWarning
-from uvms.simulation.batch import simulate_batch
+from uvms.model.plant import PARAMS, pack
+from uvms.scenario.to_spatial import NoCounterpart
+from uvms.simulation.batch import run_records, simulate_batch
+from uvms.simulation.closed_loop import RunSpec, noise_state, nominal_params, pack_config
+from uvms.simulation.config import CONFIG
+from uvms.simulation.interrupt import call_interruptibly, stop_flag
+from uvms.simulation.one_loop import planar_outcome, spatial_run
+from uvms.simulation.outcome import OUTCOME
 from uvms.simulation.spatial import SpatialResult, SpatialRun, resolve_spatial
 from uvms.sweeps.spatial import spatial_gains, spatial_gamma, spatial_observer_gain, spatial_row
 from uvms.sweeps.spec import SweepSpec
 
-__all__ = ["run_spatial_chunk", "run_spatial_runs", "spatial_trace_every", "spatial_trace_points"]
+__all__ = [
+    "PlanarBatch",
+    "run_planar_runs",
+    "run_spatial_chunk",
+    "run_spatial_runs",
+    "spatial_trace_every",
+    "spatial_trace_points",
+]
 
 
 def spatial_trace_every(spec: SweepSpec) -> int:
@@ -100,7 +123,7 @@ def run_spatial_runs(runs: Sequence[SpatialRun]) -> list[SpatialResult]:
     """Resolved general runs in one batch on every core (:func:`~uvms.simulation.batch.simulate_batch`).
 
     For studies that pick their own gains per run (``uvms tune``), the general loop's counterpart
-    of :func:`uvms.sweeps.resolved.run_resolved`. No log is kept (the metrics, status and end state
+    of :func:`run_planar_runs`. No log is kept (the metrics, status and end state
     are all in a result), so a result holds the very metrics ``simulate_spatial`` gives; a diverged
     run gives its partial result (``completed`` False). Ctrl-C raises ``KeyboardInterrupt``.
     """
@@ -108,3 +131,118 @@ def run_spatial_runs(runs: Sequence[SpatialRun]) -> list[SpatialResult]:
     if any(result is None or result.status == "interrupted" for result in batch.results):
         raise KeyboardInterrupt
     return [result for result in batch.results if result is not None]
+
+
+@dataclass(frozen=True)
+class PlanarBatch:
+    """What :func:`run_planar_runs` gives, in the order of its runs."""
+
+    out: npt.NDArray[np.void]
+    """Each run's :data:`~uvms.simulation.outcome.OUTCOME` record (its status included)."""
+    traces: np.ndarray
+    """n × points: ``‖e‖`` [m] every ``trace_every`` control periods (NaN after a run's end)."""
+    status: npt.NDArray[np.int64]
+    """Each run's status (:data:`~uvms.simulation.outcome.STATUS_INTERRUPTED`: not a result)."""
+
+
+def run_planar_runs(
+    runs: Sequence[RunSpec],
+    trace_every: Sequence[int] | None = None,
+    threads: int = 0,
+    stop: npt.NDArray[np.int64] | None = None,
+) -> PlanarBatch:
+    """Resolved planar runs (:func:`~uvms.simulation.closed_loop.resolve`) in one batch on every core.
+
+    Each run is the general loop's (:func:`~uvms.simulation.batch.run_records` of
+    :func:`~uvms.simulation.one_loop.spatial_run`, the planar backend) and its record the planar
+    kernel's, bit for bit. ``trace_every`` (one per run), if given: each run's trace holds the true
+    error norm ``‖e‖ = sqrt(e_x² + e_y²)`` [m] at every ``trace_every[i]``-th control sample, as the
+    planar kernel's ``trace_every`` (the general loop logs at that period, and the trace is the
+    ``‖e‖`` of its log rows, a row being written at its sample as the planar trace point is); the
+    traces have ``ceil(samples / trace_every)`` points of the longest run. Without it, no trace
+    (and the general loop logs one row a run). ``threads`` > 0 sets Numba's thread count.
+
+    ``stop``, the stop flag (raised by Ctrl-C): each running run ends within about a second and
+    the runs not started at once, with the status ``interrupted`` (finished runs keep theirs).
+    With ``stop`` None, the batch runs in a worker thread and Ctrl-C raises its flag
+    (:func:`~uvms.simulation.interrupt.call_interruptibly`); the statuses say what it stopped.
+    """
+    if stop is not None:
+        return _planar_batch(runs, trace_every, threads, stop)
+    batch, _ = call_interruptibly(_planar_batch, stop_flag(), runs, trace_every, threads)
+    return batch
+
+
+def _planar_batch(
+    runs: Sequence[RunSpec], trace_every: Sequence[int] | None, threads: int, stop: npt.NDArray[np.int64]
+) -> PlanarBatch:
+    """:func:`run_planar_runs` with its stop flag, in the calling thread."""
+    n = len(runs)
+    samples = [run.scenario.control_samples() for run in runs]
+    every = list(trace_every) if trace_every is not None else samples
+    points = max((math.ceil(k / e) for k, e in zip(samples, every, strict=True)), default=0)
+    traces = np.full((n, points if trace_every is not None else 0), np.nan)
+    out = np.zeros(n, OUTCOME)
+    general: list[int] = []
+    mapped = []
+    refused: list[int] = []
+    for i, run in enumerate(runs):
+        try:
+            mapped.append(spatial_run(run))
+            general.append(i)
+        except NoCounterpart:
+            refused.append(i)
+    if general:
+        rec = run_records(
+            mapped,
+            keep_logs=False,
+            trace=trace_every is not None,
+            log_every=[every[i] for i in general],
+            threads=threads,
+            stop=stop,
+        )
+        width = min(traces.shape[1], rec.traces.shape[1])
+        for j, i in enumerate(general):
+            out[i] = planar_outcome(rec.out[j], int(rec.status[j]), 0)
+            traces[i, :width] = rec.traces[j, :width]
+    if refused:
+        fallback = _planar_kernel_fallback(
+            [runs[i] for i in refused], [every[i] for i in refused], traces.shape[1], threads, stop
+        )
+        out[refused] = fallback[0]
+        traces[refused] = fallback[1]
+    return PlanarBatch(out, traces, out["status"].copy())
+
+
+def _planar_kernel_fallback(
+    runs: Sequence[RunSpec], every: Sequence[int], points: int, threads: int, stop: npt.NDArray[np.int64]
+) -> tuple[npt.NDArray[np.void], np.ndarray]:
+    """FALLBACK, to be removed: runs whose scenario the general one cannot hold, on the planar kernel.
+
+    The runs :func:`~uvms.simulation.one_loop.spatial_run` refuses
+    (:class:`~uvms.scenario.to_spatial.NoCounterpart`: an initial offset or velocity, actuator
+    limits or lag, a null-space posture, ...) run on the planar batch kernel
+    (:func:`uvms.sweeps.batch.run_batch`, over :func:`uvms.simulation.kernel.run`) as before the
+    one loop: their :data:`~uvms.simulation.outcome.OUTCOME` records and their traces (``points``
+    points every ``every[i]`` control periods). This function and :mod:`uvms.sweeps.batch` go once
+    every planar setting maps onto the general scenario.
+    """
+    from uvms.sweeps.batch import run_batch
+
+    n = len(runs)
+    P = np.empty(n, PARAMS)
+    Pn = np.empty(n, PARAMS)
+    C = np.empty(n, CONFIG)
+    rng = np.empty((n, 4), dtype=np.uint64)
+    for i, run in enumerate(runs):
+        C[i] = pack_config(run)
+        C[i]["measures"]["trace_every"] = every[i]
+        P[i] = pack(run.scenario.params)
+        Pn[i] = pack(nominal_params(run.scenario, run.seed))
+        rng[i] = noise_state(run.seed)
+    traces = np.empty((n, max(points, 1)))
+    out = np.zeros(n, OUTCOME)
+    if threads > 0:
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
+    run_batch(P, Pn, C, rng, traces, out, stop)
+    return out, traces[:, :points]

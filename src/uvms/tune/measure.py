@@ -9,12 +9,12 @@ diverged runs are counted (``diverged``), and their partial measures left out (a
 used only if every run diverged).
 
 :func:`evaluate` is the one place a study's runs are made, for either kind of scenario: the
-planar batch kernel on every core (:func:`uvms.sweeps.resolved.run_resolved`), or the general
-loop's runs (:func:`uvms.sweeps.spatial_runs.run_spatial_runs`, one after the other as a general
-sweep's chunk runs them). A general run's ``control_energy`` is ``tau_rms² × t_end`` = ∫‖τ_cmd‖² dt
-[N² s] (the run measures ``tau_rms`` = sqrt(∫‖τ_cmd‖² dt / T)); it has no ``hf_share`` (NaN) and
-adds ``rms_z``, ``thrust_energy`` [N² s] and ``saturation_share`` [-] (0 on a machine without
-thrusters).
+general loop's batch on every core, for the planar scenario's resolved runs
+(:func:`uvms.sweeps.spatial_runs.run_planar_runs`, the planar records) or a general scenario's
+(:func:`uvms.sweeps.spatial_runs.run_spatial_runs`). A general run's ``control_energy`` is
+``tau_rms² × t_end`` = ∫‖τ_cmd‖² dt [N² s] (the run measures ``tau_rms`` = sqrt(∫‖τ_cmd‖² dt / T));
+it has no ``hf_share`` (NaN) and adds ``rms_z``, ``thrust_energy`` [N² s] and ``saturation_share``
+[-] (0 on a machine without thrusters).
 """
 
 from __future__ import annotations
@@ -26,20 +26,53 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from uvms.controllers import GainWarning
+from uvms.metrics import Metrics
 from uvms.observers import DOGains
 from uvms.scenario import Scenario, SpatialScenario
 from uvms.simulation.closed_loop import resolve
+from uvms.simulation.outcome import STATUS_INTERRUPTED, STATUS_OK, metrics_of
 from uvms.simulation.spatial import SpatialResult, resolve_spatial
-from uvms.sweeps.resolved import Outcome, run_resolved
-from uvms.sweeps.spatial_runs import run_spatial_runs
+from uvms.sweeps.spatial_runs import run_planar_runs, run_spatial_runs
 from uvms.tune.budget import BUDGET_METRICS
 
-__all__ = ["GENERAL_MEANS", "MEANS", "Measures", "Trial", "evaluate"]
+__all__ = ["GENERAL_MEANS", "MEANS", "Measures", "Outcome", "Trial", "evaluate", "planar_outcomes"]
 
 MEANS = ("rms", "rms_x", "rms_y", "control_energy", "hf_share", "chattering")
 """The measures averaged over seeds (``hf_share`` is NaN where the metric does not exist)."""
 GENERAL_MEANS = ("rms_z", "thrust_energy", "saturation_share")
 """The measures only a general run has (None in a planar study's)."""
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What one planar run of a study gave: its measures and whether it completed."""
+
+    metrics: Metrics
+    completed: bool
+    """False if the run diverged (its measures then cover the part it ran, up to ``t_end``)."""
+    t_end: float
+    """Time the run reached [s]."""
+
+
+def planar_outcomes(runs: Sequence[Any]) -> list[Outcome]:
+    """Resolved planar runs (:class:`~uvms.simulation.closed_loop.RunSpec`) in one batch on every core.
+
+    The general loop's batch (:func:`~uvms.sweeps.spatial_runs.run_planar_runs`): each outcome is
+    the one :func:`~uvms.simulation.closed_loop.simulate` gives for the same run. Ctrl-C stops
+    the batch within about a second and raises ``KeyboardInterrupt``; nothing of an interrupted
+    batch is returned.
+    """
+    batch = run_planar_runs(runs)
+    if (batch.status == STATUS_INTERRUPTED).any():
+        raise KeyboardInterrupt
+    return [
+        Outcome(
+            metrics=metrics_of(batch.out[i], run.observer_gains is not None),
+            completed=bool(batch.status[i] == STATUS_OK),
+            t_end=float(batch.out[i]["errors"]["t_end"]),
+        )
+        for i, run in enumerate(runs)
+    ]
 
 
 @dataclass(frozen=True)
@@ -148,6 +181,6 @@ def evaluate(
             for t in trials
             for s in seeds
         ]
-        outcomes = run_resolved(runs) if runs else []
+        outcomes = planar_outcomes(runs) if runs else []
     n = len(seeds)
     return [Measures.of(outcomes[i * n : (i + 1) * n]) for i in range(len(trials))]

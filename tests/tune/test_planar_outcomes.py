@@ -8,7 +8,7 @@ from uvms.controllers import CSMCGains, GainWarning, NFTSMCGains
 from uvms.observers import DOGains
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import resolve, simulate
-from uvms.sweeps.resolved import run_resolved
+from uvms.tune.measure import planar_outcomes
 
 
 def test_each_run_of_a_batch_is_the_run_simulate_makes() -> None:
@@ -21,7 +21,7 @@ def test_each_run_of_a_batch_is_the_run_simulate_makes() -> None:
             ("csmc", CSMCGains(), None, 12),
         ]
         runs = [resolve(scenario, label, seed=s, gains=g, observer_gains=o) for label, g, o, s in cases]
-        outcomes = run_resolved(runs)
+        outcomes = planar_outcomes(runs)
         alone = [simulate(scenario, label, seed=s, gains=g, observer_gains=o) for label, g, o, s in cases]
     for outcome, result in zip(outcomes, alone, strict=True):
         assert outcome.completed is True
@@ -33,7 +33,7 @@ def test_each_run_of_a_batch_is_the_run_simulate_makes() -> None:
 def test_a_diverged_run_is_marked_and_the_others_are_not() -> None:
     bounded = paper(duration=0.3).replace(divergence_bound=1e-6)
     runs = [resolve(bounded, "csmc", seed=1), resolve(paper(duration=0.3), "csmc", seed=1)]
-    first, second = run_resolved(runs)
+    first, second = planar_outcomes(runs)
     assert first.completed is False
     assert first.t_end < 0.3
     assert second.completed is True
