@@ -6,7 +6,9 @@ written as the :class:`~uvms.scenario.spatial_scenario.SpatialScenario` of the m
 (docs/one-loop.md): every field maps onto its counterpart. The settings that make the general
 loop the planar one:
 
-- ``uncertainty_draw = "planar"``: the controller's model drawn per parameter, as the planar one;
+- the machine: ``paper-planar``, or for other parameters ``from_planar_params(params)``;
+- ``uncertainty_draw = "planar"``: the controller's model drawn per parameter, as the planar one,
+  with the planar ``uncertainty_weights``;
 - ``null_weighting = "none"``: the null-space gains in torque units, angles wrapped; no bias
   forces, no integral, no joint servos; the planar posture reference as ``null_base_pose``
   (x, y, yaw) and ``null_posture`` (θ1, θ2);
@@ -22,8 +24,9 @@ loop the planar one:
   1 ω in 12 that gives back a neighbouring float, and the run is the planar one but for its last
   bits).
 
-What has no counterpart yet is refused with one line naming the field, its value and the rule
-(:class:`NoCounterpart`): parameters other than the default and ``uncertainty_weights``.
+What has no counterpart is refused with one line naming the field, its value and the rule
+(:class:`NoCounterpart`): parameters the planar dynamics backend cannot take (``water.drag_points``
+> 0: the core's Gauss-Legendre drag is not the planar midpoint rule).
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from typing import TYPE_CHECKING, Any
 from uvms.params import UVMSParams
 
 if TYPE_CHECKING:
+    from uvms.models import ModelSpec
     from uvms.scenario import Scenario
     from uvms.scenario.spatial_scenario import SpatialScenario
 
@@ -158,25 +162,41 @@ def _noise(scenario: Scenario) -> Any:
     return replace(SensorNoise.off(), coordinate_std=n.std, coordinate_bias=n.mean, rate_std=n.velocity_std)
 
 
+def _machine(params: UVMSParams) -> str | ModelSpec:
+    """The machine of the planar ``params``: :data:`MACHINE` or :func:`~uvms.models.from_planar_params`.
+
+    The preset for the default parameters, else the spec of the others (a
+    :class:`~uvms.models.ModelSpec` that the planar dynamics backend takes as it takes the preset,
+    :func:`~uvms.model.multibody.backend.planar_record`); refused where that backend cannot take
+    them (``water.drag_points`` > 0: the core's Gauss-Legendre drag is not the planar midpoint rule).
+    """
+    if params == UVMSParams.default():
+        return MACHINE
+    from uvms.model.multibody.backend import planar_record
+    from uvms.models import from_planar_params
+
+    spec = from_planar_params(params)
+    record, _, why = planar_record(spec)
+    if record is None:  # the core's drag rule is not the planar kernel's midpoint rule
+        raise _refuse("params", "(not the default)", f"must have the planar backend's form: {why}")
+    return spec
+
+
 def spatial_of(scenario: Scenario) -> SpatialScenario:
     """The general scenario that runs ``scenario`` (the planar one) on ``paper-planar``, bit for bit.
 
-    Refused (:class:`NoCounterpart`, a ``ValueError``, one line): parameters other than the default
-    (the general scenario takes a machine by name or file) and ``uncertainty_weights``.
+    Parameters other than the default become the machine ``from_planar_params(params)`` (a
+    :class:`~uvms.models.ModelSpec`), and ``uncertainty_weights`` the planar draw's weights.
+    Refused (:class:`NoCounterpart`, a ``ValueError``, one line): parameters the planar dynamics
+    backend cannot take (``water.drag_points`` > 0, :func:`_machine`).
     """
     from uvms.scenario.spatial_scenario import SpatialScenario
 
     sc = scenario
-    if sc.params != UVMSParams.default():
-        raise _refuse(
-            "params", "(not the default)", f"must be the default parameters, the machine {MACHINE!r}"
-        )
-    if sc.uncertainty_weights is not None:
-        raise _refuse("uncertainty_weights", sc.uncertainty_weights, "must be left out (1 on every group)")
     path, path_params = _path(sc)
     X, Y, N, t1, t2 = sc.disturbance
     return SpatialScenario(
-        model=MACHINE,
+        model=_machine(sc.params),
         end_effector="end_effector",
         task_dim=2,
         path=path,
@@ -189,6 +209,7 @@ def spatial_of(scenario: Scenario) -> SpatialScenario:
         uncertainty_model=sc.uncertainty_model or "uniform",
         uncertainty_draw="planar",
         **_start(sc),
+        uncertainty_weights=sc.uncertainty_weights,
         actuation="direct",
         direct=_direct(sc),
         duration=sc.duration,
