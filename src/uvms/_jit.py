@@ -67,6 +67,18 @@ def jit_inline(func: F) -> F:
     return cast(F, numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")(func))
 
 
+def jit_borrowed(func: F) -> F:
+    """Like :func:`jit`, without reference counting: for the hot loop's helpers that take arrays.
+
+    Numba counts a reference to every array argument on entry and drops it on return (an atomic
+    increment and decrement, each a call into its runtime). A helper that allocates nothing and
+    returns no array only borrows its caller's arrays, so it can go without: ``_nrt=False``. Numba
+    refuses to compile such a function if it allocates (the error names the function).
+    """
+    no_refcounts: dict[str, Any] = {"_nrt": False}  # an option Numba's type stubs do not list
+    return cast(F, numba.njit(cache=True, nogil=True, error_model="numpy", **no_refcounts)(func))
+
+
 def jit_parallel(func: F) -> F:
     """Like :func:`jit`, with Numba's ``prange`` loops run on all threads (``parallel=True``)."""
     return cast(F, numba.njit(cache=True, nogil=True, error_model="numpy", parallel=True)(func))

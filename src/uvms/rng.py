@@ -16,7 +16,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit
+from uvms._jit import jit, jit_borrowed
 
 State = npt.NDArray[np.uint64]
 
@@ -52,7 +52,7 @@ def uniform(s: State) -> float:
     return (float(next_u64(s) >> np.uint64(11)) + 1.0) * (1.0 / 9007199254740992.0)
 
 
-@jit
+@jit_borrowed
 def normal_pair(s: State) -> tuple[float, float]:
     """Two independent standard normal numbers (Box-Muller)."""
     r = math.sqrt(-2.0 * math.log(uniform(s)))

@@ -8,6 +8,8 @@
 - The outward pass with :data:`~uvms.model.multibody.algorithms.MOTION_ONLY` (the closed loop's
   measurement of the true end-effector acceleration for ``τ_dis``) against the full pass: the same
   velocities and accelerations, and the same ``[p̈; ω̇]`` of a frame.
+- The closed loop, whose helpers borrow their arrays (no reference counts): it allocates nothing per
+  step and frees all it allocates.
 
 Each fast path is shown to have run (the rows it does not write keep a NaN sentinel), so that the
 comparison is not of the slow path with itself.
@@ -15,6 +17,7 @@ comparison is not of the slow path with itself.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
 
 import numpy as np
@@ -122,3 +125,45 @@ def test_the_outward_pass_of_the_motion_alone_gives_the_same_motion(name: str) -
         A.frame_bias_acceleration(tb.bodies, tb.frames, motion, f, a_motion)
         np.testing.assert_array_equal(a_motion, a_full)
     assert nb >= 3
+
+
+def test_the_closed_loop_allocates_nothing_per_step_and_frees_all_it_allocates() -> None:
+    """The kernel's helpers compiled without reference counting (``uvms._jit.jit_borrowed``) only borrow.
+
+    Numba's runtime counts its allocations: a run of the paper's loop through the general kernel
+    allocates its work arrays once, whatever its length (nothing per step), and frees every one of
+    them and every array handed in from Python by the end of the call. A helper that kept or
+    returned an array it had not counted would leave one unfreed or free one twice.
+    """
+    from numba.core.runtime import _nrt_python, rtsys
+
+    from uvms.controllers.base import GainWarning
+    from uvms.scenario import paper
+    from uvms.simulation.closed_loop import resolve
+    from uvms.simulation.one_loop import spatial_run
+    from uvms.simulation.spatial import pack_spatial, run_kernel
+
+    counts = []
+    for duration in (0.05, 0.2):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", GainWarning)  # the paper's own gains, γ <= p/q
+            run = resolve(paper(duration=duration), "nftsmc+do", seed=0)
+        C, true, model = pack_spatial(spatial_run(run))
+        log = np.zeros(int(C[0]["n_ctrl"]) // int(C[0]["log_every"]) + 1, SK.LOG)
+        out = np.zeros(1, SK.OUT)
+        assert run_kernel(C, true, model, 0, log, out) == 0  # compiled before counting
+        was_on = _nrt_python.memsys_stats_enabled()
+        _nrt_python.memsys_enable_stats()
+        try:
+            before = rtsys.get_allocation_stats()
+            assert run_kernel(C, true, model, 0, log, out) == 0
+            after = rtsys.get_allocation_stats()
+        finally:
+            if not was_on:
+                _nrt_python.memsys_disable_stats()
+        made = after.alloc - before.alloc
+        assert made > 0  # the counters see the kernel's work arrays
+        assert after.free - before.free == made
+        assert after.mi_free - before.mi_free == after.mi_alloc - before.mi_alloc
+        counts.append(made)
+    assert counts[0] == counts[1]  # 50 and 200 steps: the same allocations

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit
+from uvms._jit import jit_borrowed
 from uvms.observers.disturbance import tau_hat_of, upsilon_start, upsilon_step
 
 __all__ = [
@@ -86,7 +86,7 @@ STATE = np.dtype(
 component of the spatial kernel's work record)."""
 
 
-@jit
+@jit_borrowed
 def _schedule(g: Record, st: Record, Lam: Array, J: Array, Y: Array, m: int, nv: int) -> None:
     """Γ_k of the sample into ``st["obs_G"]``: ``diag(γ_a / (Λ̂⁻¹)_aa)`` or ``diag(γ) Λ̂``."""
     G = st["obs_G"]
@@ -104,7 +104,7 @@ def _schedule(g: Record, st: Record, Lam: Array, J: Array, Y: Array, m: int, nv:
             G[a, a] = ga / li
 
 
-@jit
+@jit_borrowed
 def init(g: Record, st: Record, mu_dot: Array, m: int, Lam: Array, J: Array, Y: Array, nv: int) -> None:
     """``Υ(0) = −Γ μ̇(0)``, so that ``τ̂_dis(0) = 0`` (``Lam, J, Y``: Λ̂, J, M̂⁻¹ Jᵀ at the first sample)."""
     if g["obs_mode"] == DIAGONAL:
@@ -119,7 +119,7 @@ def init(g: Record, st: Record, mu_dot: Array, m: int, Lam: Array, J: Array, Y: 
         st["ups"][a] = -t
 
 
-@jit
+@jit_borrowed
 def estimate(g: Record, st: Record, mu_dot: Array, m: int, tau_hat: Array) -> None:
     """``τ̂_dis = Υ + Γ μ̇`` (19) into ``tau_hat`` (zero when the observer is off).
 
@@ -137,7 +137,7 @@ def estimate(g: Record, st: Record, mu_dot: Array, m: int, tau_hat: Array) -> No
         tau_hat[a] = tau_hat_of(st["ups"][a], g["obs_gamma"][a], mu_dot[a]) if on else 0.0
 
 
-@jit
+@jit_borrowed
 def step(
     g: Record,
     st: Record,

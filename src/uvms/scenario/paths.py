@@ -27,7 +27,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit
+from uvms._jit import jit_borrowed
 
 __all__ = ["PATH_KINDS", "PathKind", "SpatialPath", "desired3"]
 
@@ -77,7 +77,7 @@ _POSITIVE = {"r": "the radius", "a": "the half length", "b": "the width", "perio
 """Parameters that must be > 0, and what they are."""
 
 
-@jit
+@jit_borrowed
 def desired3(kind: int, c: Array | tuple[float, ...], t: float) -> tuple[float, ...]:
     """``(x, y, z, ẋ, ẏ, ż, ẍ, ÿ, z̈)`` of path ``kind`` with parameters ``c`` at time ``t`` [s]."""
     if kind == 0:

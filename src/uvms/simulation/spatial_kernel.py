@@ -66,7 +66,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit, jit_inline
+from uvms._jit import jit, jit_borrowed, jit_inline
 from uvms.controllers import sat, surface
 from uvms.controllers.base import GAIN_SLOTS
 from uvms.model.kinematics import frames_of, jacobian_dot_qdot_of, jacobian_of
@@ -300,7 +300,7 @@ WORK = compose(
 """The kernel's state beyond the plant's: the observer's and the bounded allocation's work."""
 
 
-@jit
+@jit_borrowed
 def rk4_step(
     info: Table,
     bodies: Table,
@@ -345,7 +345,7 @@ def rk4_step(
     )
 
 
-@jit
+@jit_borrowed
 def rk4_general(
     info: Table,
     bodies: Table,
@@ -409,7 +409,7 @@ def rk4_general(
     return ok
 
 
-@jit
+@jit_borrowed
 def _rk4_planar(
     info: Table,
     bodies: Table,
@@ -462,7 +462,7 @@ def _tilt(q: Array) -> tuple[float, float]:
     return math.atan2(R21, R22), math.asin(max(-1.0, min(1.0, -R20)))
 
 
-@jit
+@jit_borrowed
 def _measure(
     c: Table, rng: npt.NDArray[np.uint64], base: int, q: Array, v: Array, qm: Array, vm: Array
 ) -> None:
@@ -515,7 +515,7 @@ def _measure(
             vm[i + 1] += vs[i + 1] * z1
 
 
-@jit
+@jit_borrowed
 def _null_command(
     c: Table, wk: Table, Tc: float, base: int, qm: Array, vm: Array, Mw: Array, tau0: Array, dev: Array
 ) -> None:
@@ -607,7 +607,7 @@ def _null_command(
             tau0[i] += -kp[i] * d - kd[i] * vm[i] - ki[i] * acc[i]  # acc: ∫ dev dt up to this sample
 
 
-@jit
+@jit_borrowed
 def _tip_acceleration(
     info: Table,
     bodies: Table,
@@ -719,7 +719,7 @@ def _body_wrench(base: int, q: Array, tau: Array, r: int) -> float:
     return 0.0
 
 
-@jit
+@jit_borrowed
 def _allocate(c: Table, wk: Table, base: int, qm: Array, tau: Array, T_cmd: Array, tau6: Array) -> bool:
     """Thrusts ``T_cmd`` for the base's generalized force ``tau`` at the measured ``qm``: any at a limit."""
     nt = c["n_thr"]

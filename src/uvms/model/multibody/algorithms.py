@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit, jit_inline
+from uvms._jit import jit, jit_borrowed, jit_inline
 from uvms.model.spatial import (
     axis_rotation,
     crf,
@@ -666,7 +666,7 @@ def _frame_point(bodies: Table, frames: Table, work: Table, f: int) -> tuple[int
     return i, r, (w["p"][0] + d[0], w["p"][1] + d[1], w["p"][2] + d[2])
 
 
-@jit
+@jit_borrowed
 def frame_pose(bodies: Table, frames: Table, work: Table, f: int, R: Array, p: Array) -> None:
     """Axes ``R`` and origin ``p`` of frame ``f`` in the earth frame (after :func:`kinematics`)."""
     i, _, pe = _frame_point(bodies, frames, work, f)

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit, jit_inline
+from uvms._jit import jit_borrowed, jit_inline
 from uvms.model.dynamics import forward_dynamics_inline
 from uvms.model.kinematics import Frames, frames_of, jacobian_dot_qdot_of
 from uvms.model.linalg import cho_solve5
@@ -200,7 +200,7 @@ def _pose(w: Table, c: float, s: float, x: float, y: float) -> None:
     p[2] = 0.0
 
 
-@jit
+@jit_borrowed
 def forward_dynamics(
     info: Table,
     bodies: Table,
@@ -233,7 +233,7 @@ def forward_dynamics(
     return ok
 
 
-@jit
+@jit_borrowed
 def task_space(
     info: Table,
     bodies: Table,
