@@ -28,6 +28,8 @@ JBar = tuple[float, float, float, float, float, float, float, float, float, floa
 """``J̄`` (5 × 2) row by row: ``(J̄00, J̄01, J̄10, J̄11, ..., J̄41)``."""
 TaskSpaceValues = tuple[bool, Quad, Pair, Jacobian, JBar, Upper, Vec5, Vec5]
 """``(ok, Λ, N_μ, J, J̄, R, h, d)`` of :func:`task_space_of`."""
+TaskSpaceParts = tuple[bool, Quad, Pair, Jacobian, JBar, Upper, Vec5, Vec5, tuple[Vec5, Vec5], Pair]
+"""``(ok, Λ, N_μ, J, J̄, R, h, d, Y, J̇ q̇)`` of :func:`task_space_parts`."""
 
 
 @jit
@@ -40,11 +42,24 @@ def task_space_of(p: Plant, f: Frames, dq: Vec5, vcx: float, vcy: float) -> Task
     rest meaningless) when the mass matrix or ``J M⁻¹ Jᵀ`` is singular (the arm stretched out or
     folded is fine: the vehicle's own degrees of freedom keep ``J`` of full rank).
     """
+    ok, Lam, N_mu, J, J_bar, R, h, d, _, _ = task_space_parts(p, f, dq, vcx, vcy)
+    return ok, Lam, N_mu, J, J_bar, R, h, d
+
+
+@jit_inline
+def task_space_parts(p: Plant, f: Frames, dq: Vec5, vcx: float, vcy: float) -> TaskSpaceParts:
+    """:func:`task_space_of` and two of its intermediates: ``(ok, Λ, N_μ, J, J̄, R, h, d, Y, J̇ q̇)``.
+
+    ``Y = (M⁻¹ J₀ᵀ, M⁻¹ J₁ᵀ)`` are the columns of ``M⁻¹ Jᵀ`` (5 × 2), ``J̇ q̇`` the end-effector's
+    centripetal acceleration (:func:`~uvms.model.kinematics.jacobian_dot_qdot_of`) [m/s²]: what the
+    general kernel's task space (:func:`uvms.model.multibody.backend.task_space`) hands on besides,
+    so that it does not compute them a second time.
+    """
     M, h, d = terms_of(p, f, dq, vcx, vcy)
     J = jacobian_of(p, f)
     ok, R = cholesky5(M)
     if not ok:
-        return False, (0.0, 0.0, 0.0, 0.0), (0.0, 0.0), J, J, R, h, d
+        return False, (0.0, 0.0, 0.0, 0.0), (0.0, 0.0), J, J, R, h, d, (h, h), (0.0, 0.0)
     x0 = cho_solve5(R, (J[0], J[1], J[2], J[3], J[4]))
     x1 = cho_solve5(R, (J[5], J[6], J[7], J[8], J[9]))
     y = cho_solve5(R, (h[0] + d[0], h[1] + d[1], h[2] + d[2], h[3] + d[3], h[4] + d[4]))
@@ -61,7 +76,7 @@ def task_space_of(p: Plant, f: Frames, dq: Vec5, vcx: float, vcy: float) -> Task
         jy1 += J[5 + i] * y[i]
     det = a00 * a11 - a01 * a01
     if not det > 0.0:
-        return False, (0.0, 0.0, 0.0, 0.0), (0.0, 0.0), J, J, R, h, d
+        return False, (0.0, 0.0, 0.0, 0.0), (0.0, 0.0), J, J, R, h, d, (x0, x1), (0.0, 0.0)
     l00 = a11 / det
     l01 = -a01 / det
     l10 = -a01 / det
@@ -82,7 +97,7 @@ def task_space_of(p: Plant, f: Frames, dq: Vec5, vcx: float, vcy: float) -> Task
         x0[4] * l00 + x1[4] * l10,
         x0[4] * l01 + x1[4] * l11,
     )
-    return True, (l00, l01, l10, l11), N_mu, J, J_bar, R, h, d
+    return True, (l00, l01, l10, l11), N_mu, J, J_bar, R, h, d, (x0, x1), (ax, ay)
 
 
 @jit_inline

@@ -38,11 +38,10 @@ import numpy.typing as npt
 
 from uvms._jit import jit_borrowed, jit_inline
 from uvms.model.dynamics import forward_dynamics_inline
-from uvms.model.kinematics import Frames, frames_of, jacobian_dot_qdot_of
-from uvms.model.linalg import cho_solve5
+from uvms.model.kinematics import Frames, frames_of
 from uvms.model.multibody import algorithms as A
 from uvms.model.plant import PARAMS, Vec5, plant, vec5
-from uvms.model.task_space import null_projector_entry, task_space_of
+from uvms.model.task_space import null_projector_entry, task_space_parts
 from uvms.models.spec import Body, ModelSpec, matrix6
 
 __all__ = ["BACKENDS", "CORE", "PLANAR", "forward_dynamics", "planar_record", "poses", "task_space"]
@@ -274,7 +273,7 @@ def task_space(
     qv = vec5(q)
     fr = frames_of(p, qv)
     poses(work, qv, fr)
-    ok, Lv, Nv, Jv, Bv, R, h, d = task_space_of(p, fr, vec5(v), current[0], current[1])
+    ok, Lv, Nv, Jv, Bv, R, h, d, Yv, jd = task_space_parts(p, fr, vec5(v), current[0], current[1])
     if not ok:
         return False
     i0r, r01, r02, r03, r04, i1r, r12, r13, r14, i2r, r23, r24, i3r, r34, i4r = R
@@ -288,9 +287,8 @@ def task_space(
     for i in range(5):
         for j in range(i + 1):
             M[i, j] = L[i][j]
-    y0 = cho_solve5(R, (Jv[0], Jv[1], Jv[2], Jv[3], Jv[4]))
-    y1 = cho_solve5(R, (Jv[5], Jv[6], Jv[7], Jv[8], Jv[9]))
-    jdv[0], jdv[1] = jacobian_dot_qdot_of(p, fr, vec5(v))
+    y0, y1 = Yv  # the columns of M⁻¹ Jᵀ, from the task space's own solves
+    jdv[0], jdv[1] = jd
     for r in range(2, 6):
         jdv[r] = 0.0
     for k in range(5):
