@@ -13,8 +13,9 @@ at 2 ms with control every 10 ms), in µs per RK4 step, min of the same rounds; 
 the pose task (m = 6, ``spatial_pose_us_per_step``), per step the run took.
 
 ``--json`` prints ``{"us_per_step": {label: value}, "c_us_per_step": ..., "ratio_to_c": ...,
-"spatial_us_per_step": ...}``. Targets: ``nftsmc+do`` at most 1.5x the C yardstick (goal 1.2x),
-and at most 2.5 µs per step; the spatial step at most 15 µs.
+"spatial_us_per_step": ..., "spatial_cpu_us_per_step": ...}`` (CPU time: ``*_cpu``). Targets:
+``nftsmc+do`` at most 1.5x the C yardstick (goal 1.2x), and at most 2.5 µs per step; the spatial
+step at most 15 µs.
 """
 
 from __future__ import annotations
@@ -72,8 +73,8 @@ def kernel_timer(label: str, duration: float) -> Callable[[], tuple[float, float
     return once
 
 
-def spatial_timer(duration: float, task_dim: int = 3) -> Callable[[], float]:
-    """A function that runs the spatial kernel once (``nftsmc+do``, seed 0, ``task_dim``): µs per RK4 step.
+def spatial_timer(duration: float, task_dim: int = 3) -> Callable[[], tuple[float, float]]:
+    """A function that runs the spatial kernel once (``nftsmc+do``, seed 0): wall-clock, CPU µs per step.
 
     The steps are those the run took (``t_end / dt``), so that a run that stops early is not
     charged for steps it did not take. The pose task runs without the joint disturbance, under
@@ -100,13 +101,15 @@ def spatial_timer(duration: float, task_dim: int = 3) -> Callable[[], float]:
     tables = (true.info, true.bodies, true.frames, work_array(true))
     tables += (model.info, model.bodies, model.frames, work_array(model))
 
-    def once() -> float:
+    def once() -> tuple[float, float]:
         state = np.zeros(1, SK.WORK)
         t0 = time.perf_counter()
+        c0 = time.process_time()
         SK.run(*tables, C, state, seed_state(0), log, out, stop)
+        cpu = time.process_time() - c0
         elapsed = time.perf_counter() - t0
         steps = max(1, round(float(out[0]["t_end"]) / sc.dt))
-        return elapsed / steps * 1e6
+        return elapsed / steps * 1e6, cpu / steps * 1e6
 
     once()  # compile or load the cache
     return once
@@ -135,18 +138,30 @@ def interpreted_us_per_step(label: str, duration: float) -> float:
 def measure(labels: tuple[str, ...], duration: float, rounds: int, c: Yardstick | None) -> dict[str, float]:
     """Min over ``rounds`` alternating rounds: each label's kernel, the paper's at 200 s, then C.
 
-    The paper's run and C are timed in wall-clock and in CPU time (``*_cpu``): on a loaded
+    The paper's run, C and the spatial runs are timed in wall-clock and in CPU time (``*_cpu``): on a loaded
     machine the CPU time leaves out the time the process waited for a core.
     """
     timers = {label: kernel_timer(label, duration) for label in labels}
     paper = kernel_timer(PAPER, 200.0)
     spatial = spatial_timer(10.0 if duration < 200.0 else 60.0)
     pose = spatial_timer(10.0 if duration < 200.0 else 60.0, task_dim=6)
-    names = (*labels, "paper", "paper_cpu", "c", "c_cpu", "spatial", "spatial_pose")
+    names = (
+        *labels,
+        "paper",
+        "paper_cpu",
+        "c",
+        "c_cpu",
+        "spatial",
+        "spatial_cpu",
+        "spatial_pose",
+        "spatial_pose_cpu",
+    )
     best = {name: float("inf") for name in names}
     for _ in range(rounds):
-        best["spatial"] = min(best["spatial"], spatial())
-        best["spatial_pose"] = min(best["spatial_pose"], pose())
+        for name, timer in (("spatial", spatial), ("spatial_pose", pose)):
+            wall, cpu = timer()
+            best[name] = min(best[name], wall)
+            best[f"{name}_cpu"] = min(best[f"{name}_cpu"], cpu)
         for label, once in timers.items():
             best[label] = min(best[label], once()[0])
         wall, cpu = paper()
@@ -196,6 +211,8 @@ def main() -> None:
             "interpreted_us_per_step": {PAPER: interpreted},
             "spatial_us_per_step": best["spatial"],
             "spatial_pose_us_per_step": best["spatial_pose"],
+            "spatial_cpu_us_per_step": best["spatial_cpu"],
+            "spatial_pose_cpu_us_per_step": best["spatial_pose_cpu"],
         }
         print(json.dumps(figures))
         return
@@ -213,8 +230,9 @@ def main() -> None:
         print(f"  {c}")
     print(
         f"the spatial scenario ({PAPER}, bluerov2-heavy-alpha: nv = 10, m = 3, 8 thrusters, RK4 at 2 ms):\n"
-        f"  Numba kernel  {best['spatial']:7.3f} µs/step  (target <= 15)\n"
-        f"  pose, m = 6   {best['spatial_pose']:7.3f} µs/step  (joint_disturbance = 0; no target)"
+        f"  Numba kernel  {best['spatial']:7.3f} µs/step  (CPU {best['spatial_cpu']:.3f}; target <= 15)\n"
+        f"  pose, m = 6   {best['spatial_pose']:7.3f} µs/step  (CPU {best['spatial_pose_cpu']:.3f};"
+        " joint_disturbance = 0; no target)"
     )
     if interpreted is not None:
         print(
