@@ -1,10 +1,12 @@
-"""The planar scenario on the general loop's batch: the planar kernel's records and traces, bit for bit.
+"""The planar scenario on the general loop's batch: each run's records and trace, bit for bit its single run.
 
-The oracle is the planar kernel (:mod:`uvms.simulation.kernel`), alone (``run_spec(...,
-kernel="planar")``) and in its batch (the fallback of :mod:`uvms.sweeps.spatial_runs`). The
-general loop must give the same floats, not close ones: the parameters and uncertainty weights
-that a scenario file sets, the trace a sweep keeps (a point every ``trace_every`` control
-samples, NaN after a diverged run's end), every status.
+The batch (:func:`uvms.sweeps.spatial_runs.run_planar_runs`) must give each run the floats its
+single run gives (:func:`uvms.simulation.one_loop.run_planar`, the one loop, itself held against the
+C yardstick in ``test_yardstick.py``), not close ones: the parameters and uncertainty weights that
+a scenario file sets (mapped onto ``from_planar_params``, whose dynamics ``tests/model/
+test_multibody_planar.py`` holds against the core), the trace a sweep keeps (a point every
+``trace_every`` control samples, NaN after a diverged run's end: the single run's ``‖e‖`` logged at
+that period), every status.
 """
 
 from __future__ import annotations
@@ -17,11 +19,15 @@ import numpy as np
 import pytest
 
 from uvms.controllers import GainWarning
+from uvms.model.multibody.backend import PLANAR
+from uvms.model.multibody.tables import compile_spec
 from uvms.models import ModelSpec
+from uvms.models.planar import planar_params
 from uvms.scenario import Scenario, paper
 from uvms.simulation.closed_loop import RunSpec, resolve, run_spec
+from uvms.simulation.one_loop import run_planar
 from uvms.simulation.outcome import OUTCOME, STATUS_DIVERGED, STATUS_INTERRUPTED, STATUS_OK
-from uvms.sweeps.spatial_runs import _planar_kernel_fallback, run_planar_runs
+from uvms.sweeps.spatial_runs import run_planar_runs
 
 WEIGHTS = (0.0, 2.0, 0.5, 1.5)
 
@@ -42,21 +48,18 @@ def _heavier(sc: Scenario) -> Scenario:
     )
 
 
-def test_other_parameters_and_uncertainty_weights_run_the_planar_kernels_run() -> None:
+def test_other_parameters_and_uncertainty_weights_map_onto_the_planar_backend() -> None:
     base = paper(duration=0.3, uncertainty=0.3)
     cases = [_heavier(base), base.replace(uncertainty_weights=WEIGHTS)]
     cases.append(_heavier(base).replace(uncertainty_weights=WEIGHTS, uncertainty_model="normal"))
     for sc in cases:
-        general = sc.to_spatial()  # mapped, not refused (run_spec would fall back silently)
+        general = sc.to_spatial()  # mapped, not refused
         assert general.uncertainty_weights == sc.uncertainty_weights
+        assert planar_params(general.spec()) == sc.params  # the machine is these parameters' plant
+        assert compile_spec(general.spec()).info[0]["backend"] == PLANAR  # on the closed forms' backend
         if sc.params != base.params:
             assert isinstance(general.model, ModelSpec)
             assert general.spec().bodies[0].mass == 110.0
-        for label, seed in (("csmc", 3), ("nftsmc+do", 4)):
-            run = resolve(sc, label, seed=seed)
-            one, planar = run_spec(run), run_spec(run, kernel="planar")
-            assert one.metrics == planar.metrics
-            np.testing.assert_array_equal(one.log, planar.log)
     # the weights reach the controller's model: another draw than without them
     a = run_spec(resolve(base, "csmc", seed=3)).metrics
     assert a != run_spec(resolve(cases[1], "csmc", seed=3)).metrics
@@ -69,10 +72,10 @@ def test_weights_without_the_planar_draw_are_refused_by_field() -> None:
 
 
 def _runs() -> list[RunSpec]:
-    """Runs of the default, other parameters and weights, a diverging one, and one the mapper refuses."""
+    """Runs of the default, other parameters and weights, a diverging one, an initial offset, noise."""
     sc = paper(duration=0.25)
     wild = sc.replace(divergence_bound=0.05)  # |ψ̇| or a joint rate passes 0.05 within the run
-    offset = sc.replace(initial_offset=(0.02, -0.01))  # no general counterpart yet: the fallback
+    offset = sc.replace(initial_offset=(0.02, -0.01))
     return [
         resolve(sc, "csmc", seed=1),
         resolve(_heavier(sc).replace(uncertainty_weights=WEIGHTS), "nftsmc+do", seed=2),
@@ -82,18 +85,24 @@ def _runs() -> list[RunSpec]:
     ]
 
 
-def test_the_batch_gives_each_run_the_planar_batch_kernels_record_and_trace() -> None:
+def test_the_batch_gives_each_run_its_single_runs_record_and_trace() -> None:
     runs = _runs()
     every = [7, 7, 5, 7, 250]  # 250 = the run's samples: one point
     batch = run_planar_runs(runs, every)
     points = batch.traces.shape[1]
     assert points == 50  # the most of any run: ceil(250 / 5)
-    out, traces = _planar_kernel_fallback(runs, every, points, 0, np.zeros(1, dtype=np.int64))
     assert list(batch.status) == [STATUS_OK, STATUS_OK, STATUS_DIVERGED, STATUS_OK, STATUS_OK]
-    for name in OUTCOME.names:
-        if name != "rows":  # the planar batch keeps no log
-            np.testing.assert_array_equal(batch.out[name], out[name], err_msg=name)
-    np.testing.assert_array_equal(batch.traces, traces)  # NaN where the planar kernel has NaN
+    for i, (run, k) in enumerate(zip(runs, every, strict=True)):
+        sc = run.scenario
+        logged = replace(run, scenario=sc.replace(log_period=k * sc.control_period))
+        status, out, log = run_planar(logged)  # the single run, logged at the trace's period
+        assert status == batch.status[i]
+        for name in OUTCOME.names:
+            if name != "rows":  # the batch keeps no log
+                np.testing.assert_array_equal(batch.out[i][name], out[name], err_msg=f"run {i}: {name}")
+        norm = np.sqrt(log["e"][:, 0] ** 2 + log["e"][:, 1] ** 2)  # the kernel's sqrt(e_x² + e_y²)
+        np.testing.assert_array_equal(batch.traces[i, : norm.size], norm, err_msg=f"run {i}")
+        assert np.isnan(batch.traces[i, norm.size :]).all()  # NaN after the run's last point
     ended = int(np.isfinite(batch.traces[2]).sum())
     assert 0 < ended < 50  # the diverged run's trace stops at its end
     assert np.isfinite(batch.traces[4]).sum() == 1
@@ -105,4 +114,4 @@ def test_no_trace_and_a_raised_flag() -> None:
     assert batch.traces.shape == (3, 0)
     assert list(batch.status) == [STATUS_OK] * 3
     stopped = run_planar_runs(runs, [7] * 3, stop=np.ones(1, dtype=np.int64))
-    assert list(stopped.status) == [STATUS_INTERRUPTED] * 3  # the general runs and the fallback's
+    assert list(stopped.status) == [STATUS_INTERRUPTED] * 3

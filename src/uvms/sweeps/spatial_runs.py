@@ -9,8 +9,8 @@ them in one call of the general loop's batch (:func:`uvms.simulation.batch.simul
 planar sweep's chunk, a planar study's trials): each run mapped to the general loop
 (:func:`uvms.simulation.one_loop.spatial_run`), its records read back into the planar ones
 (:func:`uvms.simulation.one_loop.planar_outcome`), its trace the planar kernel's. A run the
-mapper refuses still runs on the planar batch kernel (:func:`_planar_kernel_fallback`, to go
-once every planar setting has its general counterpart).
+mapper refuses (:class:`~uvms.scenario.to_spatial.NoCounterpart`: parameters off the planar
+backend's form) is refused in one line before any run starts.
 """
 
 from __future__ import annotations
@@ -21,17 +21,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numba
 import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
 from uvms.controllers import GainWarning
-from uvms.model.plant import PARAMS, pack
-from uvms.scenario.to_spatial import NoCounterpart
 from uvms.simulation.batch import run_records, simulate_batch
-from uvms.simulation.closed_loop import RunSpec, noise_state, nominal_params, pack_config
-from uvms.simulation.config import CONFIG
+from uvms.simulation.closed_loop import RunSpec
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.one_loop import planar_outcome, spatial_run
 from uvms.simulation.outcome import OUTCOME
@@ -183,66 +179,18 @@ def _planar_batch(
     points = max((math.ceil(k / e) for k, e in zip(samples, every, strict=True)), default=0)
     traces = np.full((n, points if trace_every is not None else 0), np.nan)
     out = np.zeros(n, OUTCOME)
-    general: list[int] = []
-    mapped = []
-    refused: list[int] = []
-    for i, run in enumerate(runs):
-        try:
-            mapped.append(spatial_run(run))
-            general.append(i)
-        except NoCounterpart:
-            refused.append(i)
-    if general:
+    mapped = [spatial_run(run) for run in runs]  # NoCounterpart (one line) before any run starts
+    if runs:
         rec = run_records(
             mapped,
             keep_logs=False,
             trace=trace_every is not None,
-            log_every=[every[i] for i in general],
+            log_every=every,
             threads=threads,
             stop=stop,
         )
         width = min(traces.shape[1], rec.traces.shape[1])
-        for j, i in enumerate(general):
-            out[i] = planar_outcome(rec.out[j], int(rec.status[j]), 0)
-            traces[i, :width] = rec.traces[j, :width]
-    if refused:
-        fallback = _planar_kernel_fallback(
-            [runs[i] for i in refused], [every[i] for i in refused], traces.shape[1], threads, stop
-        )
-        out[refused] = fallback[0]
-        traces[refused] = fallback[1]
+        for i in range(n):
+            out[i] = planar_outcome(rec.out[i], int(rec.status[i]), 0)
+            traces[i, :width] = rec.traces[i, :width]
     return PlanarBatch(out, traces, out["status"].copy())
-
-
-def _planar_kernel_fallback(
-    runs: Sequence[RunSpec], every: Sequence[int], points: int, threads: int, stop: npt.NDArray[np.int64]
-) -> tuple[npt.NDArray[np.void], np.ndarray]:
-    """FALLBACK, to be removed: runs whose scenario the general one cannot hold, on the planar kernel.
-
-    The runs :func:`~uvms.simulation.one_loop.spatial_run` refuses
-    (:class:`~uvms.scenario.to_spatial.NoCounterpart`: an initial offset or velocity, actuator
-    limits or lag, a null-space posture, ...) run on the planar batch kernel
-    (:func:`uvms.sweeps.batch.run_batch`, over :func:`uvms.simulation.kernel.run`) as before the
-    one loop: their :data:`~uvms.simulation.outcome.OUTCOME` records and their traces (``points``
-    points every ``every[i]`` control periods). This function and :mod:`uvms.sweeps.batch` go once
-    every planar setting maps onto the general scenario.
-    """
-    from uvms.sweeps.batch import run_batch
-
-    n = len(runs)
-    P = np.empty(n, PARAMS)
-    Pn = np.empty(n, PARAMS)
-    C = np.empty(n, CONFIG)
-    rng = np.empty((n, 4), dtype=np.uint64)
-    for i, run in enumerate(runs):
-        C[i] = pack_config(run)
-        C[i]["measures"]["trace_every"] = every[i]
-        P[i] = pack(run.scenario.params)
-        Pn[i] = pack(nominal_params(run.scenario, run.seed))
-        rng[i] = noise_state(run.seed)
-    traces = np.empty((n, max(points, 1)))
-    out = np.zeros(n, OUTCOME)
-    if threads > 0:
-        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
-    run_batch(P, Pn, C, rng, traces, out, stop)
-    return out, traces[:, :points]
