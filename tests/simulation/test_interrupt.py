@@ -1,6 +1,6 @@
 """Ctrl-C stops a compiled run within about a second and keeps what it computed.
 
-Planar and spatial kernels alike, called from Python (:func:`_sigint_after`, a real SIGINT to this
+The one loop on a planar and a spatial machine, called from Python (:func:`_sigint_after`, a real SIGINT to this
 process) and from the command line (:func:`_interrupt_cli`, a real SIGINT to a child process).
 """
 
@@ -20,14 +20,14 @@ import numpy as np
 import pytest
 
 from uvms.errors import SimulationInterrupted
-from uvms.model.plant import pack
+from uvms.model.multibody.tables import work_array
 from uvms.scenario import paper, spatial
-from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve, simulate
+from uvms.simulation import spatial_kernel as SK
+from uvms.simulation.closed_loop import noise_state, resolve, simulate
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
-from uvms.simulation.kernel import run
-from uvms.simulation.log import LOG
-from uvms.simulation.outcome import OUTCOME, STATUS_INTERRUPTED, STATUS_OK
-from uvms.simulation.spatial import simulate_spatial
+from uvms.simulation.one_loop import spatial_run
+from uvms.simulation.outcome import STATUS_INTERRUPTED, STATUS_OK
+from uvms.simulation.spatial import pack_spatial, simulate_spatial
 
 
 def _sigint_after(seconds: float) -> list[float]:
@@ -60,7 +60,7 @@ WARM_PLANAR = (
     "simulate(paper(duration=0.1), 'csmc')"
 )
 WARM_SPATIAL = (
-    "from uvms.scenario import spatial; from uvms.simulation.spatial import simulate_spatial; "
+    "from uvms.scenario import spatial; from uvms.simulation.spatial import pack_spatial, simulate_spatial; "
     "simulate_spatial(spatial(duration=0.1), 'csmc')"
 )
 
@@ -109,19 +109,26 @@ def _interrupt_cli(args: list[str], out: Path, warm: str, wait: float = 2.0) -> 
 
 
 def test_a_raised_stop_flag_ends_the_compiled_kernel_as_interrupted_at_once() -> None:
-    spec = resolve(paper(duration=1.0), "csmc", seed=0)
-    log = np.zeros(100, LOG)
-    out = np.zeros(1, OUTCOME)[0]
-    P, Pn, C = pack(spec.scenario.params), pack(nominal_params(spec.scenario, 0)), pack_config(spec)
+    """The general kernel (the one loop, on the paper's plant) looks at the flag before its first step."""
+    run = spatial_run(resolve(paper(duration=1.0), "csmc", seed=0))
+    C, true, model = pack_spatial(run)
+    log = np.zeros(100, SK.LOG)
+    out = np.zeros(1, SK.OUT)
+
+    tables = (true.info, true.bodies, true.frames, work_array(true))
+    tables += (model.info, model.bodies, model.frames, work_array(model))
+
+    def call(flag: np.ndarray) -> int:
+        return int(SK.run(*tables, C, np.zeros(1, SK.WORK), noise_state(0), log, out, flag))
+
     flag = stop_flag()
     flag[0] = 1
-    status = run(P, Pn, C, noise_state(0), log, np.zeros(0), out, flag)
-    assert status == STATUS_INTERRUPTED == out["status"]
-    assert (out["errors"]["t_end"], out["rows"]) == (0.0, 0)
+    assert call(flag) == STATUS_INTERRUPTED == out[0]["status"]
+    assert (out[0]["t_end"], out[0]["rows"]) == (0.0, 0)
     flag[0] = 0
-    assert run(P, Pn, C, noise_state(0), log, np.zeros(0), out, flag) == STATUS_OK == out["status"]
-    assert out["errors"]["t_end"] == pytest.approx(1.0)
-    assert out["rows"] == 100
+    assert call(flag) == STATUS_OK == out[0]["status"]
+    assert out[0]["t_end"] == pytest.approx(1.0)
+    assert out[0]["rows"] == 100
 
 
 def test_sigint_sets_the_flag_and_the_call_returns_what_the_kernel_computed() -> None:

@@ -1,12 +1,11 @@
-"""The planar run through the general loop: ``Scenario.to_spatial`` and ``spatial_run``, bit for bit.
+"""The planar scenario through the one loop: each planar setting held against what it must do.
 
-The planar scenario mapped onto the general one (:func:`uvms.scenario.to_spatial.spatial_of`) and
-run by the general kernel on the planar backend gives the planar kernel's run: every logged
-number and every shared metric equal, not close (docs/one-loop.md). The cases cover the noise
-presets (a bias, zero-mean, off, velocity noise) and noise per coordinate, the three null-space
-modes (torque units, wrapped angles) and a posture reference, the three planar path kinds, the
-planar uncertainty draw, a start off the path (ψ, offset, velocity) and the actuators' limits and
-lag. The settings that make this possible are refused where they cannot apply, and the trapezoid
+The general kernel's paper run is held bit for bit against the C yardstick (``test_yardstick.py``);
+here each planar setting is held against a closed form that can fail without any second kernel:
+a clipped command never passes its limit and is the raw one clipped where that would; the
+first-order lag is its exact step response; the start is placed as asked; the measured error
+carries the asked noise mean and spread; the logged reference is the path's formula; the posture
+is the null-space reference. The settings are refused where they cannot apply, and the trapezoid
 end correction of the general kernel is held against the trapezoid rule of its own log.
 """
 
@@ -26,148 +25,156 @@ from uvms.model.multibody.tables import compile_spec
 from uvms.models import from_planar_params
 from uvms.scenario import Actuators, Noise, NullSpace, Trajectory, paper
 from uvms.scenario.spatial_scenario import DirectSettings, SensorNoise, SpatialScenario
-from uvms.simulation import closed_loop
-from uvms.simulation.closed_loop import nominal_params, resolve, run_spec, simulate
+from uvms.simulation.closed_loop import nominal_params, resolve, simulate
 from uvms.simulation.log import span
 from uvms.simulation.one_loop import spatial_run
 from uvms.simulation.spatial import controller_model, initial_state, null_reference, run_spatial
 
-LOGGED = {
-    "q": ("q", 5),
-    "dq": ("v", 5),
-    "tau": ("tau_cmd", 5),
-    "mu": ("mu", 2),
-    "mu_d": ("mu_d", 2),
-    "e": ("e", 2),
-    "e_meas": ("e_meas", 2),
-    "s": ("s", 2),
-    "tau_dis_hat": ("tau_hat", 2),
-    "tau_dis": ("tau_dis", 2),
-}
-"""Planar log field → (general log field, its width on this plant)."""
-SHARED = ("l2", "max", "iae", "rms_meas", "l2_meas", "max_meas", "reach_time", "settle_time", "observer_rms")
-"""The per-axis metrics both results carry under the planar names (``l2_x``, ...)."""
-
-CASES = {
-    "paper-noise": ("nftsmc+do", {"noise": Noise.preset("paper")}),
-    "velocity-noise": (
-        "csmc",
-        {
-            "noise": Noise(velocity_std=(0.01, 0.01, 0.002, 0.003, 0.003)),
-            "null_space": NullSpace(mode="damping"),
-            "trajectory": Trajectory(kind="circle"),
-        },
-    ),
-    "off": (
-        "ntsmc",
-        {
-            "noise": Noise.preset("off"),
-            "null_space": NullSpace(mode="none"),
-            "trajectory": Trajectory(kind="figure8"),
-        },
-    ),
-}
-
-
+FINE = 1e-3
+"""A log at every control sample (= every RK4 step, the paper's 1 ms) [s]: each row one sample."""
 LIMITS = (20.0, 15.0, 3.0, 2.0, 1.0)
 """Actuator limits (x, y, ψ, θ1, θ2) [N, N m] that the paper's command reaches on every coordinate."""
-SETTINGS = {
-    "start": (
-        "csmc",
-        {
-            "initial_posture": (0.3, 0.7, -0.7),
-            "initial_offset": (0.02, -0.01),
-            "initial_velocity": (0.05, -0.1),
-        },
-    ),
-    "posture": (
-        "nftsmc+do",
-        {"null_space": NullSpace(posture=(0.1, 0.2, 0.3, 0.5, -0.5), stiffness=(5.0, 5.0, 20.0, 5.0, 5.0))},
-    ),
-    "limits": ("csmc", {"actuators": Actuators(limits=LIMITS)}),
-    "lag": ("nftsmc+do", {"actuators": Actuators(limits=(60.0, 60.0, 10.0, 10.0, 5.0), time_constant=0.05)}),
-    "noise-per-coordinate": (
-        "nftsmc+do",
-        {
-            "noise": Noise(
-                mean=(0.01, -0.02, 0.003, 0.001, 0.0),
-                std=(0.01, 0.02, 0.0035, 0.001, 0.002),
-                velocity_std=(0.0, 0.01, 0.0, 0.1, 0.2),
-            )
-        },
-    ),
-}
-"""The planar settings that once had no general counterpart (docs/one-loop.md, "The mapper"), one run each."""
 
 
-def both(sc: Any, label: str, seed: int) -> tuple[Any, Any]:
-    """The run on the planar kernel, and on the general one."""
+def general(sc: Any, label: str, seed: int = 1) -> Any:
+    """The planar scenario's run on the general kernel (its own log, with ``tau_ach``)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        run = resolve(sc, label, seed=seed)
-        planar = run_spec(run, kernel="planar")
-        general = run_spatial(spatial_run(run))
-    return planar, general
+        return run_spatial(spatial_run(resolve(sc, label, seed=seed)))
 
 
-def nan_equal(a: float, b: float) -> bool:
-    return a == b or (math.isnan(a) and math.isnan(b))
+def test_a_clipped_command_never_exceeds_its_limit_and_equals_it_when_the_raw_one_would() -> None:
+    """``τ_cmd = clip(τ_raw, −τ_max, τ_max)`` per coordinate (the paper's actuators).
+
+    Against the same run without limits: every sample before the raw command first passes a limit
+    is the same run, and at that sample the logged command is the raw one clipped; over the run
+    the command never passes a limit and sits on each of them.
+    """
+    sc = paper(duration=1.0, log_period=FINE)
+    free = general(sc, "csmc")
+    held = general(sc.replace(actuators=Actuators(limits=LIMITS)), "csmc")
+    raw, cmd = free.log["tau_cmd"][:, :5], held.log["tau_cmd"][:, :5]
+    assert len(cmd) == 1000
+    k = int(np.argmax(np.any(np.abs(raw) > LIMITS, axis=1)))
+    assert np.any(np.abs(raw[k]) > LIMITS)
+    np.testing.assert_array_equal(cmd[:k], raw[:k])
+    np.testing.assert_array_equal(held.log["q"][: k + 1], free.log["q"][: k + 1])  # the same run so far
+    np.testing.assert_array_equal(cmd[k], np.clip(raw[k], -np.array(LIMITS), LIMITS))
+    assert np.all(np.abs(cmd) <= LIMITS)
+    np.testing.assert_array_equal(np.abs(cmd).max(axis=0), LIMITS)
+    np.testing.assert_array_equal(held.log["tau_ach"][:, :5], cmd)  # no lag: applied as commanded
 
 
-@pytest.mark.parametrize("case", list(CASES))
-def test_the_general_loop_runs_the_planar_run_bit_for_bit(case: str) -> None:
-    label, changes = CASES[case]
-    planar, general = both(paper(duration=2.0).replace(**changes), label, seed=1)
-    assert general.completed
-    assert len(general.log) == len(planar.log) == 200
-    for name, (field, n) in LOGGED.items():
-        np.testing.assert_array_equal(general.log[field][:, :n], planar.log[:, span(name)], err_msg=name)
-    np.testing.assert_array_equal(general.log["V"], planar.column("V"))
-    np.testing.assert_array_equal(general.q_end, planar.q_end)
-    p, g = planar.metrics.to_dict(), general.metrics.to_dict()
-    keys = [f"{k}_{a}" for k in SHARED for a in "xy"] + ["control_energy", "peak_tau", "hf_share"]
-    differ = {k: (p[k], g[k]) for k in keys if not nan_equal(p[k], g[k])}
-    assert not differ
-    assert general.metrics.rms_axes == (planar.metrics.rms_x, planar.metrics.rms_y)
+def test_the_lag_is_the_exact_first_order_step_response() -> None:
+    """``T τ̇ = τ_cmd − τ`` with the command held over each step ``dt``, solved exactly.
+
+    From rest, the force applied over step k is the lag's mean over it,
+    ``τ_cmd + (τ_k − τ_cmd) (1 − e^(−dt/T)) T/dt``, and ``τ_{k+1} = τ_cmd + (τ_k − τ_cmd) e^(−dt/T)``:
+    the logged applied force is this recursion of the logged commands (the first row the step
+    response's mean, ``τ_cmd (1 − (1 − e^(−dt/T)) T/dt)``).
+    """
+    T, limits = 0.05, (60.0, 60.0, 10.0, 10.0, 5.0)
+    sc = paper(duration=0.5, log_period=FINE, actuators=Actuators(limits=limits, time_constant=T))
+    r = general(sc, "nftsmc+do")
+    cmd, applied = r.log["tau_cmd"][:, :5], r.log["tau_ach"][:, :5]
+    decay = math.exp(-sc.dt / T)
+    gain = (1.0 - decay) * T / sc.dt
+    np.testing.assert_allclose(applied[0], cmd[0] * (1.0 - gain), rtol=1e-12)
+    state, expect = np.zeros(5), np.empty_like(cmd)
+    for k in range(len(cmd)):
+        expect[k] = cmd[k] + (state - cmd[k]) * gain
+        state = cmd[k] + (state - cmd[k]) * decay
+    np.testing.assert_allclose(applied, expect, rtol=1e-12, atol=1e-12)
+    assert np.all(np.abs(applied) <= limits)
+    assert np.abs(applied - cmd).max() > 0.1 * np.abs(cmd).max()  # it lags visibly
 
 
-@pytest.mark.parametrize("setting", list(SETTINGS))
-def test_every_planar_setting_runs_on_the_one_loop_bit_for_bit(setting: str) -> None:
-    """The planar face's own path (``run_spec``, no fallback) against the planar kernel, 1 s each."""
-    label, changes = SETTINGS[setting]
-    sc = paper(duration=1.0).replace(**changes)
+def test_the_start_is_placed_as_asked() -> None:
+    """ψ, θ1, θ2 as given; the end-effector ``initial_offset`` off the path, ``initial_velocity`` faster."""
+    sc = paper(
+        duration=0.1,
+        initial_posture=(0.3, 0.7, -0.7),
+        initial_offset=(0.02, -0.01),
+        initial_velocity=(0.05, -0.1),
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        run = resolve(sc, label, seed=1)
-        planar = run_spec(run, kernel="planar")
-        general = run_spec(run)
-    assert general.completed
-    np.testing.assert_array_equal(general.log, planar.log)
-    np.testing.assert_array_equal(general.q_end, planar.q_end)
-    np.testing.assert_array_equal(general.dq_end, planar.dq_end)
-    p, g = planar.metrics.to_dict(), general.metrics.to_dict()
-    assert p.keys() == g.keys()
-    assert {k: (p[k], g[k]) for k in p if not nan_equal(p[k], g[k])} == {}
-    tau = np.abs(general.log[:, span("tau")])
-    if setting == "limits":  # the command reached every limit, and the log holds it there
-        np.testing.assert_array_equal(tau.max(axis=0), LIMITS)
-    if setting == "start":
-        assert abs(general.q[0, 2] - 0.3) < 1e-15
-        np.testing.assert_allclose(general.error[0], (-0.02, 0.01), atol=1e-12)
+        face = simulate(sc, "csmc", seed=1)
+    np.testing.assert_array_equal(face.q[0, 2:], (0.3, 0.7, -0.7))
+    np.testing.assert_allclose(face.error[0], (-0.02, 0.01), atol=1e-12)
+    general_sc = sc.to_spatial()
+    body = Multibody(general_sc.spec())
+    q0, v0 = face.q[0], face.log[0, span("nu")]
+    mu_dot_d = sc.trajectory.evaluate(0.0)[0, 2:4]
+    np.testing.assert_allclose(
+        body.frame_jacobian(q0, general_sc.end_effector)[:2] @ v0, mu_dot_d + np.array((0.05, -0.1))
+    )
 
 
-def test_a_path_rate_without_its_exact_period_runs_to_rounding() -> None:
-    """ω = 0.39 rad/s: 2π/(2π/ω) is a neighbouring float; the run is the planar one but for its last bits."""
-    omega = 0.39
-    assert 2.0 * math.pi / (2.0 * math.pi / omega) != omega
-    sc = paper(duration=0.5, trajectory=Trajectory(kind="circle", params={"r": 0.3, "omega": omega}))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        run = resolve(sc, "csmc", seed=0)
-        planar = run_spec(run, kernel="planar")
-        general = run_spec(run)
-    np.testing.assert_allclose(general.log, planar.log, rtol=1e-12, atol=1e-12)
-    assert not np.array_equal(general.log, planar.log)
+@pytest.mark.parametrize(
+    "noise",
+    [
+        Noise(mean=(0.01, -0.02, 0.0, 0.0, 0.0), std=(0.01, 0.02, 0.0, 0.0, 0.0)),
+        Noise(std=(0.0,) * 5, velocity_std=(0.01, 0.01, 0.002, 0.003, 0.003)),
+    ],
+    ids=["position", "velocity-only"],
+)
+def test_the_measured_error_carries_the_asked_noise(noise: Noise) -> None:
+    """Noise on the base's x, y moves the measured end-effector by exactly that much: ``e − e_meas = n``.
+
+    Over 1000 independent samples its mean is the asked bias within 4 σ/√N, its spread the asked σ
+    within 10 % (the estimate's own spread is 2.2 %), and neighbouring samples are uncorrelated;
+    with velocity noise only, the measured position is the true one.
+    """
+    r = general(paper(duration=1.0, log_period=FINE).replace(noise=noise), "nftsmc+do")
+    n = (r.log["e"] - r.log["e_meas"])[:, :2]
+    assert len(n) == 1000
+    if not max(noise.std) > 0.0:
+        np.testing.assert_array_equal(n, 0.0)
+        assert r.completed
+        return
+    mean, std = np.array(noise.mean[:2]), np.array(noise.std[:2])
+    assert np.all(np.abs(n.mean(axis=0) - mean) < 4.0 * std / math.sqrt(len(n)))
+    np.testing.assert_allclose(n.std(axis=0), std, rtol=0.1)
+    for a in range(2):
+        c = n[:, a] - n[:, a].mean()
+        assert abs(np.dot(c[1:], c[:-1]) / np.dot(c, c)) < 4.0 / math.sqrt(len(n))
+
+
+@pytest.mark.parametrize(
+    "trajectory",
+    [
+        Trajectory(),
+        Trajectory(kind="circle"),
+        Trajectory(kind="figure8"),
+        Trajectory(kind="circle", params={"r": 0.3, "omega": 0.39}),  # 2π/(2π/ω) is not ω
+    ],
+    ids=["paper", "circle", "figure8", "inexact-period"],
+)
+def test_the_logged_reference_is_the_paths_closed_form(trajectory: Trajectory) -> None:
+    """``μ_d(t)`` of the one loop is the planar path's formula (``Trajectory.evaluate``) at every row."""
+    sc = paper(duration=0.5, trajectory=trajectory, null_space=NullSpace(mode="damping"))
+    r = general(sc, "csmc")
+    assert r.completed
+    np.testing.assert_allclose(
+        r.log["mu_d"][:, :2], trajectory.evaluate(r.log["t"])[:, :2], rtol=0, atol=1e-12
+    )
+    np.testing.assert_allclose(r.log["e"][:, :2], (r.log["mu_d"] - r.log["mu"])[:, :2], atol=1e-15)
+
+
+def test_the_planar_posture_is_the_null_space_reference() -> None:
+    """A planar ``null_space.posture`` (x, y, ψ, θ1, θ2) is the general null-space command's ``q_ref``."""
+    posture = (0.1, 0.2, 0.3, 0.5, -0.5)
+    sc = paper(null_space=NullSpace(posture=posture, stiffness=(5.0, 5.0, 20.0, 5.0, 5.0)))
+    general_sc = sc.to_spatial()
+    spec = general_sc.spec()
+    q0, _ = initial_state(general_sc, compile_spec(spec), spec)
+    np.testing.assert_array_equal(null_reference(general_sc, spec, q0), posture)
+    assert general_sc.null_stiffness == (5.0, 5.0, 0.0, 0.0, 0.0, 20.0)
+    assert general_sc.joint_stiffness == (5.0, 5.0)
+    # left out: the start's posture
+    start = paper().to_spatial()
+    np.testing.assert_array_equal(null_reference(start, spec, q0), q0)
 
 
 def test_the_planar_draw_is_the_planar_scenarios_controller_model() -> None:
@@ -302,32 +309,37 @@ def _resolved(sc: SpatialScenario) -> Any:
     return resolve_spatial(sc, "csmc", seed=0)
 
 
-def test_simulate_runs_the_one_loop_and_returns_the_planar_result(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The planar face (:func:`~uvms.simulation.closed_loop.simulate`) goes through the general kernel.
+def test_simulate_returns_the_general_run_in_the_planar_result() -> None:
+    """The planar face (:func:`~uvms.simulation.closed_loop.simulate`) wraps the general kernel's run.
 
-    Its result is the planar kernel's to the bit, and there is no fallback: with the planar kernel
-    made to fail, a scenario that once fell back to it (an initial offset) still runs.
+    Every logged column and the end state are the general run's (the numbers themselves are held
+    against the C yardstick in ``test_yardstick.py``).
     """
     sc = paper(duration=1.0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         face = simulate(sc, "nftsmc+do", seed=2)
-        planar = run_spec(resolve(sc, "nftsmc+do", seed=2), kernel="planar")
+    g = general(sc, "nftsmc+do", seed=2)
+    for name, (field, n) in LOGGED.items():
+        np.testing.assert_array_equal(face.log[:, span(name)], g.log[field][:, :n], err_msg=name)
+    np.testing.assert_array_equal(face.column("V"), g.log["V"])
+    np.testing.assert_array_equal(face.q_end, g.q_end)
+    assert (face.metrics.rms_x, face.metrics.rms_y) == g.metrics.rms_axes
 
-        def no_planar_kernel(spec: Any) -> None:
-            raise AssertionError("the planar kernel ran")
 
-        monkeypatch.setattr(closed_loop, "_run_planar_kernel", no_planar_kernel)
-        offset = simulate(sc.replace(initial_offset=(0.02, 0.0)), "csmc", seed=0)
-    np.testing.assert_array_equal(face.log, planar.log)
-    f, p = face.metrics.to_dict(), planar.metrics.to_dict()
-    assert f.keys() == p.keys()
-    assert all(nan_equal(f[k], p[k]) for k in f)
-    np.testing.assert_array_equal(face.q_end, planar.q_end)
-    assert offset.completed
-    assert abs(offset.error[0, 0] + 0.02) < 1e-12  # it starts 2 cm off, as asked
-    with pytest.raises(ValueError, match="kernel = 'c'"):
-        run_spec(resolve(sc, "csmc"), kernel="c")
+LOGGED = {
+    "q": ("q", 5),
+    "dq": ("v", 5),
+    "tau": ("tau_cmd", 5),
+    "mu": ("mu", 2),
+    "mu_d": ("mu_d", 2),
+    "e": ("e", 2),
+    "e_meas": ("e_meas", 2),
+    "s": ("s", 2),
+    "tau_dis_hat": ("tau_hat", 2),
+    "tau_dis": ("tau_dis", 2),
+}
+"""Planar log field → (general log field, its width on this plant)."""
 
 
 @pytest.mark.parametrize("model", ["bluerov2-heavy-alpha", "paper-planar"])

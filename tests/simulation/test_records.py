@@ -1,4 +1,4 @@
-"""The kernel's records: each component's own dtype, composed, and filled field by field."""
+"""The planar records (parameters, configuration, log): each component's own dtype, composed, and filled field by field."""
 
 from __future__ import annotations
 
@@ -15,10 +15,8 @@ from uvms.observers.disturbance import CONFIG as OBSERVER
 from uvms.params import UVMSParams
 from uvms.scenario import paper
 from uvms.simulation import config
-from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
-from uvms.simulation.kernel import run
+from uvms.simulation.closed_loop import pack_config, resolve
 from uvms.simulation.log import LOG, LOG_COLUMNS, LOG_WIDTH, as_table, span
-from uvms.simulation.outcome import OUTCOME
 
 RUN_PARQUET_COLUMNS = (
     "t",
@@ -90,15 +88,3 @@ def test_the_log_is_a_float_table_whose_columns_are_the_run_files() -> None:
     np.testing.assert_array_equal(table[1, span("tau")], (1.0, 2.0, 3.0, 4.0, 5.0))
     assert table[2, LOG_COLUMNS.index("V")] == 7.0
     assert LOG_COLUMNS[span("q")] == ("q_x", "q_y", "q_yaw", "q_theta1", "q_theta2")
-
-
-def test_the_kernel_sets_every_field_of_the_outcome() -> None:
-    """The batch kernel hands each run an uninitialised outcome record: none of it may leak through."""
-    spec = resolve(paper(noise="zero-mean", duration=1.0), "csmc", seed=0)
-    P, Pn, C = pack(spec.scenario.params), pack(nominal_params(spec.scenario, 0)), pack_config(spec)
-    outs = []
-    for fill in (0, 0xFF):
-        out = np.frombuffer(bytes([fill]) * OUTCOME.itemsize, OUTCOME).copy()[0]  # zeros, then NaNs
-        run(P, Pn, C, noise_state(0), np.zeros(0, LOG), np.zeros(0), out, np.zeros(1, np.int64))
-        outs.append(out.tobytes())
-    assert outs[0] == outs[1]
