@@ -1,11 +1,11 @@
 """Cost of the compiled closed loop, in µs per simulated step, beside the plain-C yardstick.
 
-For each label, the compiled kernel runs the paper's scenario (zero-mean noise, 20 % uncertainty,
-seed 0). The paper's system (``nftsmc+do``, 200 s) is timed in alternating rounds with the C
-yardstick of :mod:`benchmarks.yardstick` (the same closed loop in plain C on the same frozen
-inputs), so that both see the same machine load; each figure is the minimum over the rounds and
-the ratio is printed. Beside them, the very same kernel executed as plain Python
-(``NUMBA_DISABLE_JIT=1``, in a subprocess, on a 0.2 s horizon) as the baseline.
+For each label, the one loop (the general kernel on ``paper-planar``) runs the paper's scenario
+(zero-mean noise, 20 % uncertainty, seed 0). The paper's system (``nftsmc+do``, 200 s) is timed
+in alternating rounds with the C yardstick of :mod:`benchmarks.yardstick` (the same closed loop
+in plain C on the same frozen inputs), so that both see the same machine load; each figure is the
+minimum over the rounds and the ratio is printed. Beside them, the very same kernel executed as
+plain Python (``NUMBA_DISABLE_JIT=1``, in a subprocess, on a 0.2 s horizon) as the baseline.
 
 Beside the planar figure, the spatial one: ``nftsmc+do`` on :func:`uvms.scenario.spatial_scenario`
 (``bluerov2-heavy-alpha``, nv = 10, m = 3, 8 thrusters with allocation and lag, the observer, RK4
@@ -40,33 +40,20 @@ PAPER = "nftsmc+do"
 
 
 def kernel_timer(label: str, duration: float) -> Callable[[], tuple[float, float]]:
-    """A function that runs the compiled kernel once: its wall-clock and CPU µs per integration step."""
-    from uvms.model.plant import pack
-    from uvms.scenario import paper
-    from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
-    from uvms.simulation.kernel import run
-    from uvms.simulation.log import LOG
-    from uvms.simulation.outcome import OUTCOME
+    """A function that runs the one loop on the paper's scenario once: wall-clock and CPU µs per step.
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        spec = resolve(paper(noise="zero-mean", duration=duration), label, seed=0)
-    sc = spec.scenario
-    C = pack_config(spec)
-    P = pack(sc.params)
-    Pn = pack(nominal_params(sc, 0))
-    log = np.zeros(sc.control_samples() // sc.controls_per_log() + 1, LOG)
-    out = np.zeros(1, OUTCOME)[0]
-    steps = sc.control_samples() * sc.steps_per_control()
-    trace = np.zeros(0)
-    stop = np.zeros(1, np.int64)
-    run(P, Pn, C, noise_state(0), log, trace, out, stop)  # compile or load the cache
+    The general kernel on ``paper-planar`` (:func:`benchmarks.backend.paper_planar_loop`, the
+    backend ``compile_spec`` picks: the planar one), zero-mean noise, seed 0.
+    """
+    from benchmarks.backend import paper_planar_loop
+
+    run, steps = paper_planar_loop(duration=duration, label=label)
+    run()  # compile or load the cache
 
     def once() -> tuple[float, float]:
-        rng = noise_state(0)
         t0 = time.perf_counter()
         c0 = time.thread_time()
-        run(P, Pn, C, rng, log, trace, out, stop)
+        run()
         return (time.perf_counter() - t0) / steps * 1e6, (time.thread_time() - c0) / steps * 1e6
 
     return once

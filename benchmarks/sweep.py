@@ -6,7 +6,7 @@ the three paper labels) goes through ``run_sweep`` with the local backend (the b
 
 - the C yardstick's single-run speed (:mod:`benchmarks.yardstick`, the paper's closed loop in
   plain C), measured before and after the sweep (min), times the number of cores: the ideal;
-- some of the same runs through the single-run kernel called in a Python loop (one core);
+- some of the same runs through the single-run kernel (the one loop) called in a Python loop (one core);
 - with ``--breakdown``, the same runs as one :func:`~uvms.sweeps.execute.run_chunk` call (inputs,
   batch kernel, table: no chunking, no store), so that the sweep engine's own share shows.
 
@@ -44,12 +44,9 @@ from benchmarks.yardstick import Yardstick, build, check_rounds
 
 
 def main() -> None:
+    from benchmarks.backend import general_loop
     from uvms.controllers import GainWarning
-    from uvms.model.plant import pack
-    from uvms.simulation.closed_loop import noise_state, nominal_params, pack_config, resolve
-    from uvms.simulation.kernel import run
-    from uvms.simulation.log import LOG
-    from uvms.simulation.outcome import OUTCOME
+    from uvms.simulation.closed_loop import resolve
     from uvms.sweeps import SweepSpec
     from uvms.sweeps.execute import run_chunk
     from uvms.sweeps.runner import run_sweep
@@ -95,8 +92,8 @@ def main() -> None:
         run_chunk(spec.to_dict(), 0, spec.n_runs)
         chunk = time.perf_counter() - t0
 
-    # Baseline: the single-run kernel in a Python loop over the same runs.
-    inputs = []
+    # Baseline: the single-run kernel (the one loop) in a Python loop over the same runs.
+    runs = []
     baseline_runs = min(spec.n_runs, 12)
     for r in range(baseline_runs):
         p, lab, j = spec.locate(r)
@@ -104,25 +101,12 @@ def main() -> None:
         gains, obs = spec.gains_at(spec.points()[p], spec.labels[lab])
         seed = spec.run_seed(j)
         resolved = resolve(scenario, spec.labels[lab], seed=seed, gains=gains, observer_gains=obs)
-        inputs.append(
-            (pack(scenario.params), pack(nominal_params(scenario, seed)), pack_config(resolved), seed)
-        )
-    empty_log, empty_trace = np.zeros(0, LOG), np.zeros(0)
-    P, Pn, C, seed = inputs[0]
-    run(P, Pn, C, noise_state(seed), empty_log, empty_trace, np.zeros(1, OUTCOME)[0], np.zeros(1, np.int64))
+        runs.append(general_loop(resolved)[0])
+    runs[0]()  # compile or load the cache
     t0 = time.perf_counter()
     c0 = time.process_time()
-    for P, Pn, C, seed in inputs:
-        run(
-            P,
-            Pn,
-            C,
-            noise_state(seed),
-            empty_log,
-            empty_trace,
-            np.zeros(1, OUTCOME)[0],
-            np.zeros(1, np.int64),
-        )
+    for once in runs:
+        once()
     loop = (time.perf_counter() - t0) * spec.n_runs / baseline_runs  # the same number of runs
     loop_cpu = (time.process_time() - c0) * spec.n_runs / baseline_runs
     ideal = threads / c_us * 1e6 if yardstick is not None else None

@@ -1,10 +1,11 @@
-"""The planar kernel's machine code as a count of instructions, to compare two versions without timing.
+"""The one loop's machine code as a count of instructions, to compare two versions without timing.
 
 On a shared machine a timing says little; the instructions do not depend on the load. This compiles
-:func:`uvms.simulation.kernel.run` for a ``nftsmc+do`` run of the package on ``PYTHONPATH`` and
-writes how often each mnemonic occurs in its assembly to ``OUT`` (JSON); with ``--against BEFORE``
-it prints the mnemonics whose counts differ. The same arithmetic (``vmulsd``, ``vaddsd``,
-``vdivsd``, ...) with fewer or as many moves means the step is not slower.
+:func:`uvms.simulation.spatial_kernel.run` (the one loop) for the paper's ``nftsmc+do`` run (the
+planar backend) of the package on ``PYTHONPATH`` and writes how often each mnemonic occurs in its
+assembly to ``OUT`` (JSON); with ``--against BEFORE`` it prints the mnemonics whose counts differ.
+The same arithmetic (``vmulsd``, ``vaddsd``, ``vdivsd``, ...) with fewer or as many moves means the
+step is not slower.
 
     PYTHONPATH=/tmp/base/src python scripts/kernel_instructions.py /tmp/before.json
     PYTHONPATH=src python scripts/kernel_instructions.py /tmp/after.json --against /tmp/before.json
@@ -26,7 +27,7 @@ from pathlib import Path
 
 def instruction_counts() -> dict[str, int]:
     from uvms.scenario import paper
-    from uvms.simulation import kernel
+    from uvms.simulation import spatial_kernel as kernel
     from uvms.simulation.closed_loop import simulate
 
     with warnings.catch_warnings():

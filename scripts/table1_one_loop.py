@@ -1,13 +1,11 @@
-"""Table 1 of the paper through the one loop: the general kernel against the reference and the planar kernel.
+"""Table 1 of the paper through the one loop: the general kernel against the frozen reference.
 
 For seeds 0 to ``--seeds − 1`` and noise ``zero-mean`` and ``off``, each of the paper's labels
 (csmc, ntsmc, nftsmc+do) runs on the paper's scenario (:func:`uvms.scenario.paper`, 200 s) through
 the general kernel (:func:`uvms.simulation.one_loop.spatial_run`, then
-:func:`uvms.simulation.spatial.run_spatial`: ``paper-planar`` on the planar backend) and through the
-planar kernel (:func:`uvms.simulation.closed_loop.run_spec` with ``kernel="planar"``). Printed:
-the largest relative gap of Table 1's numbers (rms_x, rms_y, l2_x, l2_y) against the frozen reference
-(``/work/shared/reference/paper-table1.json``), and of every metric both results carry against the
-planar run (0.0 means bit for bit).
+:func:`uvms.simulation.spatial.run_spatial`: ``paper-planar`` on the planar backend). Printed: the
+largest relative gap of Table 1's numbers (rms_x, rms_y, l2_x, l2_y) against the frozen reference
+(``/work/shared/reference/paper-table1.json``; 0.0 means bit for bit).
 
     python scripts/table1_one_loop.py [--seeds 5] [--duration 200] [--reference FILE] [--json]
 """
@@ -22,13 +20,12 @@ from pathlib import Path
 from typing import Any
 
 from uvms.scenario import paper
-from uvms.simulation.closed_loop import PAPER_LABELS, resolve, run_spec
+from uvms.simulation.closed_loop import PAPER_LABELS, resolve
 from uvms.simulation.one_loop import spatial_run
-from uvms.simulation.spatial import PER_AXIS, run_spatial
+from uvms.simulation.spatial import run_spatial
 
 REFERENCE = Path("/work/shared/reference/paper-table1.json")
 TABLE = ("rms_x", "rms_y", "l2_x", "l2_y")
-SHARED = (*(f"{k}_{a}" for k in PER_AXIS.values() for a in "xy"), "control_energy", "peak_tau", "hf_share")
 
 
 def relative(a: float, b: float) -> float:
@@ -38,18 +35,15 @@ def relative(a: float, b: float) -> float:
     return 0.0 if a == b else abs(a - b) / max(abs(b), 1e-300)
 
 
-def one(label: str, seed: int, noise: str, duration: float) -> tuple[dict[str, float], dict[str, float]]:
-    """The general run's Table 1 numbers, and its gaps to the planar run on every shared metric."""
+def one(label: str, seed: int, noise: str, duration: float) -> dict[str, float]:
+    """The general run's Table 1 numbers."""
     sc = paper(noise=noise, duration=duration)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        run = resolve(sc, label, seed=seed)
-        general = run_spatial(spatial_run(run))
-        planar = run_spec(run, kernel="planar")
+        general = run_spatial(spatial_run(resolve(sc, label, seed=seed)))
     g: dict[str, Any] = general.metrics.to_dict()
     g["rms_x"], g["rms_y"] = general.metrics.rms_axes
-    p = planar.metrics.to_dict()
-    return {k: float(g[k]) for k in TABLE}, {k: relative(float(g[k]), float(p[k])) for k in (*TABLE, *SHARED)}
+    return {k: float(g[k]) for k in TABLE}
 
 
 def main() -> None:
@@ -60,31 +54,25 @@ def main() -> None:
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     table = json.loads(args.reference.read_text())["table1"] if args.duration == 200.0 else None
-    worst_ref = worst_planar = 0.0
-    where_ref = where_planar = ""
+    worst_ref = 0.0
+    where_ref = ""
     for seed in range(args.seeds):
         for noise in ("zero-mean", "off"):
             for label in PAPER_LABELS:
-                numbers, gaps = one(label, seed, noise, args.duration)
+                numbers = one(label, seed, noise, args.duration)
                 if table is not None:
                     ref = table[f"{seed}/{noise}"][label]
                     for k in TABLE:
                         r = relative(numbers[k], ref[k])
                         if r >= worst_ref:
                             worst_ref, where_ref = r, f"{label} seed {seed} {noise} {k}"
-                for k, r in gaps.items():
-                    if r >= worst_planar:
-                        worst_planar, where_planar = r, f"{label} seed {seed} {noise} {k}"
     if args.json:
-        print(json.dumps({"reference": worst_ref if table else None, "planar": worst_planar}))
+        print(json.dumps({"reference": worst_ref if table else None}))
         return
     if table is not None:
         print(f"largest relative gap to {args.reference} (rms, l2 per axis): {worst_ref!r} ({where_ref})")
     else:
         print("(the reference is of 200 s runs: not compared)")
-    print(
-        f"largest relative gap to the planar kernel (every shared metric): {worst_planar!r} ({where_planar})"
-    )
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Ctrl-C stops a compiled run within about a second and keeps what it computed.
 
-The one loop on a planar and a spatial machine, called from Python (:func:`_sigint_after`, a real SIGINT to this
+The one loop on a planar and a spatial machine, from Python (:func:`_sigint_after`, a real SIGINT to this
 process) and from the command line (:func:`_interrupt_cli`, a real SIGINT to a child process).
 """
 

@@ -1,4 +1,4 @@
-"""The planar records (parameters, configuration, log): each component's own dtype, composed, and filled field by field."""
+"""The planar records (parameters, configuration, log): each component's dtype, composed, filled by field."""
 
 from __future__ import annotations
 

@@ -2,11 +2,11 @@
 
 It resolves the label and the gains, draws the controller's nominal model and the run's noise
 stream from the seed and runs the one closed loop, the general kernel on ``paper-planar``
-(:mod:`uvms.simulation.one_loop`, bit for bit the planar kernel's run, for every planar
-setting), and wraps what comes back in the planar records (:mod:`uvms.simulation.outcome`,
-:mod:`uvms.simulation.log`). The planar kernel (:mod:`uvms.simulation.kernel`, its records
-:mod:`uvms.simulation.config`, :mod:`uvms.model.plant`) runs only when asked for by name
-(``run_spec(run, kernel="planar")``), to hold the two against each other.
+(:mod:`uvms.simulation.one_loop`; its paper run is the C yardstick's bit for bit,
+``tests/simulation/test_yardstick.py``), and wraps what comes back in the planar records
+(:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`). :func:`pack_config` fills the
+planar configuration record (:mod:`uvms.simulation.config`) that the planar sweep inputs still
+read.
 
 **Seeds.** A run's seed ``s`` makes ``SeedSequence(s)``, whose first child draws the nominal
 model ``params.perturbed(uncertainty)`` and whose second seeds the sensor noise. The same seed thus
@@ -16,7 +16,6 @@ repeatable bit for bit from its seed.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -26,19 +25,15 @@ import numpy.typing as npt
 from uvms.controllers import REGISTRY, ControllerSpec, controller_spec
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.metrics import Metrics
-from uvms.model.plant import pack
 from uvms.observers import DOGains, observer_gains_type
 from uvms.params import UncertaintyWeights, UVMSParams
 from uvms.rng import seed_state
 from uvms.scenario import NULL_MODES, Scenario
-from uvms.simulation.budget import check_memory
 from uvms.simulation.config import CONFIG
-from uvms.simulation.interrupt import call_interruptibly, stop_flag
-from uvms.simulation.kernel import run as run_kernel
 from uvms.simulation.labels import make_label as make_label  # re-exported: the public names stay
 from uvms.simulation.labels import parse_label as parse_label
-from uvms.simulation.log import LOG, as_table, column_index, span
-from uvms.simulation.outcome import OUTCOME, STATUS_INTERRUPTED, STATUS_OK, metrics_of
+from uvms.simulation.log import as_table, column_index, span
+from uvms.simulation.outcome import STATUS_INTERRUPTED, STATUS_OK, metrics_of
 
 Array = npt.NDArray[np.float64]
 PAPER_LABELS = ("csmc", "ntsmc", "nftsmc+do")
@@ -228,23 +223,16 @@ def simulate(
     return run_spec(spec)
 
 
-KERNELS = ("one-loop", "planar")
-"""The kernels :func:`run_spec` may take: the general one, or the planar one (to hold them side by side)."""
-
-
-def run_spec(spec: RunSpec, kernel: str = "one-loop") -> Result:
+def run_spec(spec: RunSpec) -> Result:
     """Simulate a resolved run through the one loop, and wrap it in the planar :class:`Result`.
 
     The general kernel on ``paper-planar`` (:func:`uvms.simulation.one_loop.run_planar`, the run
     mapped by :meth:`~uvms.scenario.Scenario.to_spatial`) runs the planar kernel's run bit for
-    bit, every setting included (docs/one-loop.md). ``kernel = "planar"`` takes the planar kernel
-    (:mod:`uvms.simulation.kernel`) instead, to hold the two against each other while it exists.
+    bit, every setting included (docs/one-loop.md).
     """
     from uvms.simulation.one_loop import run_planar
 
-    if kernel not in KERNELS:
-        raise ValueError(f"kernel = {kernel!r}: must be one of {', '.join(KERNELS)}")
-    status, out, log = _run_planar_kernel(spec) if kernel == "planar" else run_planar(spec)
+    status, out, log = run_planar(spec)
     n = int(out["rows"])
     result = Result(
         spec=spec,
@@ -260,23 +248,3 @@ def run_spec(spec: RunSpec, kernel: str = "one-loop") -> Result:
     if not result.completed:
         raise SimulationDiverged(result.t_end, result.q_end, result.dq_end, result)
     return result
-
-
-def _run_planar_kernel(spec: RunSpec) -> tuple[int, np.void, np.ndarray]:
-    """The run on the planar kernel: its status, :data:`OUTCOME` record and log rows."""
-    sc = spec.scenario
-    C = pack_config(spec)
-    P = pack(sc.params)
-    Pn = pack(nominal_params(sc, spec.seed))
-    rows = math.ceil(sc.control_samples() / sc.controls_per_log())
-    check_memory(
-        rows * LOG.itemsize * 1.0,
-        f"the log of {rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
-        "shorten the duration, or set a coarser scenario.log_period in a scenario file",
-    )
-    log = np.zeros(rows, LOG)
-    out = np.zeros(1, OUTCOME)[0]
-    status, _ = call_interruptibly(
-        run_kernel, stop_flag(), P, Pn, C, noise_state(spec.seed), log, np.zeros(0), out
-    )
-    return int(status), out, log
