@@ -128,3 +128,50 @@ def test_every_log_column_has_its_unit() -> None:
     from uvms.simulation.log import LOG_COLUMNS
 
     assert tuple(UNITS) == LOG_COLUMNS
+
+
+def test_a_ctrl_c_after_the_runs_keeps_them_and_says_so(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 25: a Ctrl-C while the figures are drawn is not "nothing was computed": runs and table stay."""
+    import uvms.cli.runs as runs_module
+    from uvms.io import load_comparison
+
+    def interrupted(self: object, comparison: object) -> list[str]:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(runs_module.Runs, "save", interrupted)
+    out = tmp_path / "c"
+    args = ["compare", "--duration", "0.5", "--labels", "csmc,ntsmc", "--out", str(out), "-q"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 130, result.output
+    text = " ".join(result.stderr.split())
+    assert "nothing was computed" not in text
+    assert text.startswith(f"error: interrupted after the runs finished; they are written to {out}"), text
+    record = load_comparison(out)  # each run's folder and the table of both, checksums and all
+    assert [r["label"] for r in record.rows] == ["csmc", "ntsmc"]
+    assert set(record.runs) == {"csmc", "ntsmc"}
+
+
+def test_each_run_is_written_as_it_finishes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 25: a Ctrl-C in the second run finds the first one's folder written, and its table."""
+    import uvms.comparison as comparison_module
+    from uvms.io import load_comparison
+
+    original = comparison_module._run_planar
+    ran: list[object] = []
+
+    def second_interrupted(spec: object) -> object:
+        if ran:
+            raise KeyboardInterrupt
+        ran.append(spec)
+        return original(spec)
+
+    monkeypatch.setattr(comparison_module, "_run_planar", second_interrupted)
+    out = tmp_path / "c"
+    args = ["compare", "--duration", "0.5", "--labels", "csmc,ntsmc", "--out", str(out), "-q"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 130, result.output
+    assert f"the runs up to then are written to {out}" in " ".join(result.stderr.split())
+    record = load_comparison(out)
+    assert [r["label"] for r in record.rows] == ["csmc"]
+    assert set(record.runs) == {"csmc"}
+    assert not (out / "ntsmc").exists()

@@ -65,7 +65,6 @@ if TYPE_CHECKING:
     import pandas as pd
 
     from uvms.models import ModelSpec
-    from uvms.simulation.spatial import SpatialResult
 
 __all__ = [
     "ALIASES",
@@ -298,7 +297,7 @@ def coordinate_names(spec: ModelSpec) -> tuple[tuple[str, ...], tuple[str, ...]]
     return names(spec)
 
 
-def general_frame(result: SpatialResult) -> pd.DataFrame:
+def general_frame(result: Any) -> pd.DataFrame:  # a SpatialResult (which calls it: not imported)
     """The decimated log of a general-loop run as a frame of schema columns, sized to its model.
 
     ``t``; ``q_*`` and ``nu_*`` by coordinate (:func:`coordinate_names`); ``mu_*``, ``mu_d_*``
