@@ -432,6 +432,8 @@ class Runs:
         self.single = single
         self.figures = _figures(prepared.scenario)
         self.done: list[RunResult] = []
+        if output.folder is not None:  # the store's imports (pandas, pyarrow: ~1 s) off a Ctrl-C's path
+            import uvms.io  # noqa: F401
 
     def folder(self, result: RunResult) -> Path:
         """The run's folder."""
@@ -485,7 +487,7 @@ class Runs:
             return "; nothing is written without --out"
         left_out = ""
         with self.output.saving():
-            if partial is not None and len(partial.log_frame()) > 0:
+            if partial is not None and len(partial.log) > 0:
                 save_run(partial, self.folder(partial))
                 if self.figures.run is not None and not interrupted:
                     self.figures.run(partial, self.folder(partial))
@@ -531,9 +533,9 @@ def run_all(prepared: Prepared, labels: list[str], options: RunOptions, runs: Ru
             partial = exc.result
             prefix = "" if runs.single else f"{partial.label}: "
             raise Interrupted(f"{prefix}{exc}{runs.kept(partial, True)}") from None
-        except KeyboardInterrupt:  # between two runs (resolving, compiling): the finished ones are kept
+        except KeyboardInterrupt:  # outside a kernel's loop (resolving, compiling, measuring a run)
             if not runs.done:
-                raise
+                raise Interrupted("interrupted before the first run finished; nothing is written") from None
             raise Interrupted(f"interrupted between two runs{runs.kept(None, True)}") from None
         except ValueError as exc:
             raise UserError(str(exc)) from None

@@ -44,6 +44,8 @@ class RunResult(Protocol):
     def t_end(self) -> float: ...  # noqa: D102
     @property
     def scenario(self) -> Any: ...  # noqa: D102
+    @property
+    def log(self) -> Any: ...  # noqa: D102  (its rows: len(log))
 
     def measures(self) -> dict[str, Any]: ...  # noqa: D102
     def log_frame(self) -> pd.DataFrame: ...  # noqa: D102
