@@ -21,9 +21,11 @@ from uvms import fields
 from uvms.atomic import json_safe
 from uvms.comparison import SPATIAL_LABELS
 from uvms.config import (
+    Config,
     ConfigError,
     SpatialConfig,
     default_spatial_config,
+    load,
     load_file,
     load_spatial,
     loads,
@@ -125,10 +127,44 @@ def test_a_file_is_spatial_by_its_model_key(tmp_path: Path) -> None:
     spatial_file.write_text(spatial_template(), encoding="utf-8")
     assert scenario_kind(planar) == "planar"
     assert scenario_kind(spatial_file) == "spatial"
+    assert isinstance(load(planar), Config)  # the one entry point reads either form
+    assert load(spatial_file) == default_spatial_config()
     with pytest.raises(ConfigError) as info:  # the planar loader says what it was given, in one line
         load_file(spatial_file)
     (message,) = info.value.messages
-    assert message.startswith(f"{spatial_file}: a spatial scenario file (its [scenario] has a model key)")
+    assert message.startswith(f"{spatial_file}: a general scenario file (its [scenario] names its machine")
+    assert "(scenario.model)" in message
+    with pytest.raises(ConfigError) as info:  # and the general one
+        load_spatial(planar)
+    (message,) = info.value.messages
+    assert message.startswith(f"{planar}: a paper-planar scenario file (no model")
+    assert "(params, scenario.actuators, scenario.current, ...)" in message
+
+
+@pytest.mark.parametrize(
+    ("extra", "named"),
+    [
+        ({"params": {}}, "scenario.model (general: [scenario] model names the machine) with params"),
+        (
+            {"scenario": {"trajectory": {}}},
+            "scenario.model (general: [scenario] model names the machine) with scenario.trajectory",
+        ),
+    ],
+)
+def test_a_file_mixing_the_two_forms_is_refused_in_one_line_naming_the_keys(
+    tmp_path: Path, extra: dict[str, Any], named: str
+) -> None:
+    data = spatial_to_dict(default_spatial_config())
+    for key, value in extra.items():
+        data[key] = {**data.get(key, {}), **value}
+    path = tmp_path / "mixed.toml"
+    path.write_text(dumps(data), encoding="utf-8")
+    for reader in (load, load_file, load_spatial, scenario_kind):
+        with pytest.raises(ConfigError) as info:
+            reader(path)
+        (message,) = info.value.messages
+        assert message.startswith(f"{path}: mixes the two forms of a scenario file: ")
+        assert named in message
 
 
 # --- the model: a preset, or a file read from the scenario file's folder ---------------------------

@@ -19,28 +19,31 @@ from uvms.cli._common import add_commands, err, fail, stdout, write_new_file
 from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from uvms.config import Config, SpatialConfig
 
 BUILTIN = "paper"
-BUILT_IN = ("paper", "spatial")
-"""The scenarios known by name: the paper's planar one and :func:`uvms.scenario.spatial`."""
 
 
 def load(source: str | Path) -> Config | SpatialConfig:
     """The configuration named ``source``: ``paper`` or ``spatial`` (built in), or a file's path.
 
-    A file is spatial when its ``[scenario]`` has a ``model`` key (:func:`uvms.config.scenario_kind`).
-    The paper's γ = 1.4 ≤ p/q ``GainWarning`` is not repeated here: it is the documented default.
+    A file of either form, read by the one loader (:func:`uvms.config.load`). The paper's
+    γ = 1.4 ≤ p/q ``GainWarning`` is not repeated here: it is the documented default.
     """
-    from uvms.config import default_config, default_spatial_config, load_file, load_spatial, scenario_kind
+    from uvms.config import default_config, default_spatial_config
+    from uvms.config import load as load_file
     from uvms.controllers import GainWarning
 
+    built_in: dict[str, Callable[[], Config | SpatialConfig]] = {
+        "paper": default_config,
+        "spatial": default_spatial_config,
+    }
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        if str(source) in BUILT_IN and not Path(source).exists():
-            return default_config() if str(source) == "paper" else default_spatial_config()
-        if scenario_kind(source) == "spatial":
-            return load_spatial(source)
+        if str(source) in built_in and not Path(source).exists():
+            return built_in[str(source)]()
         return load_file(source)
 
 
@@ -96,20 +99,13 @@ def check(
     --------
         uvms scenario check my-scenario.toml
     """
-    from uvms.config import ConfigError, SpatialConfig
+    from uvms.config import ConfigError
 
     try:
         config = load(source)
     except ConfigError as exc:
         raise fail(str(exc)) from None
-    if isinstance(config, SpatialConfig):
-        sc = config.scenario
-        what = (
-            f"a spatial scenario: model {sc.model}, task_dim {sc.task_dim}, {sc.path}, "
-            f"current {sc.current_speed:g} m/s, {sc.duration:g} s"
-        )
-    else:
-        what = f"a planar scenario: {config.scenario.duration:g} s"
+    what = config.summary()
     stdout.print(f"{escape(str(source))}: {escape(what)}", highlight=False, soft_wrap=True)
 
 

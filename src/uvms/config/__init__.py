@@ -13,18 +13,22 @@ reports every problem at once in a :class:`ConfigError` (one line each: the file
 such as ``scenario.noise.std[2]``, the value, what is allowed) and builds a :class:`Config`.
 :func:`to_toml` writes one back (``load_file`` of it gives an equal ``Config``).
 
-A **spatial** file (its ``[scenario]`` has a ``model`` key, :func:`scenario_kind`) holds a
-:class:`~uvms.scenario.SpatialScenario`, the spatial gains and the observer's Γ instead;
-:func:`load_spatial` builds its :class:`SpatialConfig` (:mod:`uvms.config.spatial`).
+That is the **paper-planar** form of the one scenario file. Its **general** form (its
+``[scenario]`` names the machine, ``model = NAME|FILE``) holds a
+:class:`~uvms.scenario.SpatialScenario`, the gains per task axis and the observer's Γ instead
+(:class:`SpatialConfig`, :mod:`uvms.config.spatial`). :func:`load` reads either form, told apart by
+one rule (:func:`uvms.config.files.form_of`; a file mixing the two is refused in one line naming
+the keys); :func:`load_file` and :func:`load_spatial` are the same call wanting one form.
 """
 
+from uvms.config.entry import load, load_text
+from uvms.config.files import scenario_kind
 from uvms.config.loader import Config, ConfigError, default_config, from_dict, load_file, loads, to_dict
 from uvms.config.spatial import (
     SpatialConfig,
     default_spatial_config,
     load_spatial,
     loads_spatial,
-    scenario_kind,
     spatial_from_dict,
     spatial_to_dict,
 )
@@ -38,8 +42,10 @@ __all__ = [
     "default_spatial_config",
     "field_table",
     "from_dict",
+    "load",
     "load_file",
     "load_spatial",
+    "load_text",
     "loads",
     "loads_spatial",
     "scenario_kind",

@@ -13,15 +13,14 @@ the same words as the dataclasses' constructors use.
 from __future__ import annotations
 
 import dataclasses
-import re
-import tomllib
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 from typing import Annotated, Any
 
 from uvms import fields
+from uvms.config.files import FORMS, ConfigError, in_file, parse, read_text, table_form
 from uvms.controllers import REGISTRY
 from uvms.fields import Doc, FrozenMap, Problem
 from uvms.observers import OBSERVERS, DOGains
@@ -31,22 +30,14 @@ from uvms.scenario import Scenario, paper
 __all__ = [
     "Config",
     "ConfigError",
+    "build_planar",
     "default_config",
     "file_type",
     "from_dict",
-    "kind_of",
     "load_file",
     "loads",
     "to_dict",
 ]
-
-
-class ConfigError(ValueError):
-    """A scenario file (or dict) that cannot be used; ``messages`` holds one line per problem."""
-
-    def __init__(self, messages: Sequence[str]) -> None:
-        self.messages: list[str] = list(messages)
-        super().__init__("\n".join(self.messages))
 
 
 @dataclass(frozen=True)
@@ -77,6 +68,10 @@ class Config:
                     f"Config.gains[{key!r}] = {value!r}: must be a {REGISTRY[key].gains.__name__}"
                 )
         object.__setattr__(self, "gains", FrozenMap({key: gains[key] for key in REGISTRY}))
+
+    def summary(self) -> str:
+        """What the configuration holds, in a few words (``uvms scenario check``)."""
+        return f"a planar scenario: {self.scenario.duration:g} s"
 
 
 def default_config() -> Config:
@@ -124,13 +119,7 @@ def file_type() -> type:
     )
 
 
-def file_path(path: Sequence[str | int]) -> tuple[str | int, ...]:
-    """A path in :func:`file_type` → the path in the file (``scenario.params...`` → ``params...``)."""
-    path = tuple(path)
-    return path[1:] if path[:2] == ("scenario", "params") else path
-
-
-ROOT_KEYS = ("scenario", "params", "gains", "observer")
+ROOT_KEYS = FORMS["paper-planar"].root_keys
 """The top-level tables of a file, in the order :func:`to_dict` writes them."""
 
 
@@ -157,20 +146,20 @@ def to_dict(config: Config) -> dict[str, Any]:
 def from_dict(data: Any, source: str = "<config>") -> Config:
     """Validate ``data`` (the form of :func:`to_dict`) and build the :class:`Config`.
 
+    The paper-planar form is wanted (:func:`uvms.config.files.form_of`): a general file is
+    refused in one line.
+
     Raises
     ------
     ConfigError
         With every problem, one line each, prefixed by ``source``.
     """
-    if not isinstance(data, Mapping):
-        raise ConfigError([f"{source}: must be a table of {', '.join(ROOT_KEYS)}; got {fields.show(data)}"])
-    if kind_of(data) == "spatial":
-        raise ConfigError(
-            [
-                f"{source}: a spatial scenario file (its [scenario] has a model key), where a planar one "
-                "is wanted: uvms simulate and uvms compare run it; uvms.config.load_spatial loads it"
-            ]
-        )
+    table_form(data, source, "paper-planar")
+    return build_planar(data, source)
+
+
+def build_planar(data: Mapping[str, Any], source: str) -> Config:
+    """The :class:`Config` of the paper-planar form's plain data (its form told by ``files.form_of``)."""
     data, found = _hoist(dict(data))
     built = None
     try:
@@ -178,19 +167,10 @@ def from_dict(data: Any, source: str = "<config>") -> Config:
     except ValueError as exc:  # pydantic's ValidationError is a ValueError
         found.extend(fields.problems(exc, file_type()))
     if found or built is None:
-        raise ConfigError(list(dict.fromkeys(f"{source}: {_in_file(p).text()}" for p in found)))
+        raise ConfigError(list(dict.fromkeys(f"{source}: {in_file(p, ROOT_KEYS).text()}" for p in found)))
     gains = {key: getattr(built.gains, key) for key in REGISTRY}
     (observer,) = (getattr(built.observer, key) for key, kind in OBSERVERS.items() if kind is DOGains)
     return Config(scenario=built.scenario, gains=gains, observer=observer)
-
-
-def kind_of(data: Any) -> str:
-    """``"spatial"`` if the plain form of a scenario file has a ``model`` key in ``[scenario]``.
-
-    A planar file's plant is its top-level ``[params]``; a spatial file names its model instead.
-    """
-    scenario = data.get("scenario") if isinstance(data, Mapping) else None
-    return "spatial" if isinstance(scenario, Mapping) and "model" in scenario else "planar"
 
 
 def _hoist(data: dict[str, Any]) -> tuple[dict[str, Any], list[Problem]]:
@@ -214,14 +194,6 @@ def _hoist(data: dict[str, Any]) -> tuple[dict[str, Any], list[Problem]]:
     return data, found
 
 
-def _in_file(problem: Problem) -> Problem:
-    """A problem of :func:`file_type` seen in the file: ``params`` at the top, root keys suggested."""
-    moved = dataclasses.replace(problem, path=file_path(problem.path))
-    if moved.kind == "unknown" and len(moved.path) == 1:
-        moved = fields.unknown(moved.path, ROOT_KEYS)
-    return moved
-
-
 def load_file(path: str | Path) -> Config:
     """Read, validate and build the scenario file ``path`` (TOML).
 
@@ -235,45 +207,6 @@ def load_file(path: str | Path) -> Config:
     return loads(read_text(path), str(path))
 
 
-def read_text(path: Path) -> str:
-    """The text of the scenario file ``path`` (planar or spatial), or a one-line :class:`ConfigError`."""
-    if not path.exists():
-        raise ConfigError([f"{path}: no such file (`uvms scenario new {path}` writes a template)"])
-    if path.is_dir():
-        raise ConfigError([f"{path}: is a directory, not a scenario file"])
-    try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise ConfigError([f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})"]) from None
-    except OSError as exc:
-        raise ConfigError([f"{path}: cannot read it: {exc.strerror or exc}"]) from None
-
-
 def loads(text: str, source: str = "<string>") -> Config:
     """Validate and build the scenario file held in ``text``; ``source`` names it in messages."""
     return from_dict(parse(text, source), source)
-
-
-def parse(text: str, source: str) -> dict[str, Any]:
-    """The TOML ``text`` as plain data, or a :class:`ConfigError` giving the line and column."""
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError([_toml_message(source, exc, text)]) from None
-
-
-def _toml_message(source: str, exc: tomllib.TOMLDecodeError, text: str) -> str:
-    message = str(exc)
-    line, col = getattr(exc, "lineno", None), getattr(exc, "colno", None)  # Python >= 3.14
-    match = re.search(r"\s*\(at line (\d+), column (\d+)\)", message)
-    if match:
-        line, col = int(match.group(1)), int(match.group(2))
-        message = message[: match.start()] + message[match.end() :]
-    elif line is None:
-        match = re.search(r"\s*\(at end of document\)", message)
-        if match:
-            message = message[: match.start()] + message[match.end() :]
-            last = text.count("\n") + (0 if text.endswith("\n") else 1)
-            return f"{source}: at the end of the file (line {last}): not valid TOML: {message}"
-    where = f"line {line}, column {col}: " if line is not None else ""
-    return f"{source}: {where}not valid TOML: {message}"

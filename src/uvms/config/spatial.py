@@ -40,7 +40,7 @@ from typing import Annotated, Any
 from typing_extensions import override
 
 from uvms import fields
-from uvms.config.loader import ConfigError, kind_of, parse, read_text
+from uvms.config.files import FORMS, ConfigError, in_file, parse, read_text, table_form
 from uvms.controllers import REGISTRY
 from uvms.controllers.base import per_axis_fields
 from uvms.fields import Doc, FrozenMap, Invalid, Number, Problem
@@ -57,16 +57,16 @@ from uvms.simulation.spatial import default_gains, default_observer_gain, defaul
 __all__ = [
     "ROOT_KEYS",
     "SpatialConfig",
+    "build_general",
     "default_spatial_config",
     "load_spatial",
     "loads_spatial",
-    "scenario_kind",
     "spatial_file_type",
     "spatial_from_dict",
     "spatial_to_dict",
 ]
 
-ROOT_KEYS = ("scenario", "gains", "observer")
+ROOT_KEYS = FORMS["general"].root_keys
 """The top-level tables of a spatial file, in the order :func:`spatial_to_dict` writes them."""
 
 MAX_AXES = 6
@@ -329,6 +329,14 @@ class SpatialConfig:
         object.__setattr__(self, "gains", FrozenMap(frozen))
         object.__setattr__(self, "observer_gamma", tuple(float(g) for g in self.observer_gamma))
 
+    def summary(self) -> str:
+        """What the configuration holds, in a few words (``uvms scenario check``)."""
+        sc = self.scenario
+        return (
+            f"a spatial scenario: model {sc.model}, task_dim {sc.task_dim}, {sc.path}, "
+            f"current {sc.current_speed:g} m/s, {sc.duration:g} s"
+        )
+
     def replace(self, **changes: Any) -> SpatialConfig:
         """A copy with ``changes`` (validated again)."""
         return dataclasses.replace(self, **changes)
@@ -497,16 +505,21 @@ def _resolve_model(data: Any, folder: Path | None) -> tuple[Any, list[Problem]]:
 def spatial_from_dict(data: Any, source: str = "<config>", folder: Path | None = None) -> SpatialConfig:
     """Validate ``data`` (the form of :func:`spatial_to_dict`) and build the :class:`SpatialConfig`.
 
-    ``folder``: where a relative model file path is read from (the scenario file's folder; the
-    working folder if ``None``).
+    The general form is wanted (:func:`uvms.config.files.form_of`): a paper-planar file is
+    refused in one line. ``folder``: where a relative model file path is read from (the scenario file's
+    folder; the working folder if ``None``).
 
     Raises
     ------
     ConfigError
         With every problem, one line each, prefixed by ``source``.
     """
-    if not isinstance(data, Mapping):
-        raise ConfigError([f"{source}: must be a table of {', '.join(ROOT_KEYS)}; got {fields.show(data)}"])
+    table_form(data, source, "general")
+    return build_general(data, source, folder)
+
+
+def build_general(data: Mapping[str, Any], source: str, folder: Path | None) -> SpatialConfig:
+    """The :class:`SpatialConfig` of the general form's plain data (its form told by ``files.form_of``)."""
     data, found = _resolve_model(data, folder)
     built = None
     try:
@@ -535,7 +548,7 @@ def spatial_from_dict(data: Any, source: str = "<config>", folder: Path | None =
             )
             found.extend(q for q in lengths if q.path not in named)
     if found or built is None:
-        raise ConfigError(list(dict.fromkeys(f"{source}: {_in_file(p).text()}" for p in found)))
+        raise ConfigError(list(dict.fromkeys(f"{source}: {in_file(p, ROOT_KEYS).text()}" for p in found)))
     gamma = built.observer.do.Gamma
     return SpatialConfig(
         scenario=built.scenario,
@@ -564,37 +577,19 @@ def _path_problems(problem: Problem) -> list[Problem]:
     return out
 
 
-def _in_file(problem: Problem) -> Problem:
-    if problem.kind == "unknown" and len(problem.path) == 1:
-        return fields.unknown(problem.path, ROOT_KEYS)
-    return problem
-
-
 # --- files -------------------------------------------------------------------------------------
 
 
 def loads_spatial(text: str, source: str = "<string>", folder: Path | None = None) -> SpatialConfig:
-    """Validate and build the spatial scenario file held in ``text``; ``source`` names it in messages."""
+    """Validate and build the general scenario file held in ``text``; ``source`` names it in messages."""
     return spatial_from_dict(parse(text, source), source, folder)
 
 
 def load_spatial(path: str | Path) -> SpatialConfig:
-    """Read, validate and build the spatial scenario file ``path`` (as ``load_file`` a planar one).
+    """Read, validate and build the general scenario file ``path`` (as ``load_file`` a planar one).
 
     A relative model file path is read from ``path``'s folder. Raises :class:`ConfigError` with
     every problem, one line each, naming the file and the field.
     """
     path = Path(path)
     return loads_spatial(read_text(path), str(path), path.parent)
-
-
-def scenario_kind(path: str | Path) -> str:
-    """``"spatial"`` if the scenario file's ``[scenario]`` has a ``model`` key, else ``"planar"``.
-
-    Raises
-    ------
-    ConfigError
-        If the file cannot be read or is not valid TOML.
-    """
-    path = Path(path)
-    return kind_of(parse(read_text(path), str(path)))

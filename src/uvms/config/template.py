@@ -13,7 +13,8 @@ from collections.abc import Iterator, Mapping
 from typing import Any
 
 from uvms import fields
-from uvms.config.loader import Config, default_config, file_path, file_type, to_dict
+from uvms.config.files import file_path
+from uvms.config.loader import Config, default_config, file_type, to_dict
 from uvms.config.spatial import SpatialConfig, default_spatial_config, spatial_file_type, spatial_to_dict
 from uvms.config.toml import dumps
 
