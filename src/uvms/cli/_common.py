@@ -389,11 +389,9 @@ def warn(notes: Iterable[str], quiet: bool) -> None:
             err.print(f"[yellow]warning:[/] {escape(note)}", highlight=False)
 
 
-STEP_COST = 2e-6
-"""About what one closed-loop step costs on a laptop core [s] (benchmarks/closed_loop.py): for ETAs."""
-
-SPATIAL_STEP_COST = 7e-6
-"""The same for the spatial scenario [s]: 6.5-7 µs a step measured (docs/spatial.md, speed)."""
+STEP_COST = 2.5e-6
+"""About what one closed-loop step of the paper's machine costs on a laptop core [s], for ETAs; a
+command on another machine gives ``uvms.cli._source.step_cost`` of its scenario (by its size)."""
 
 
 def cores() -> int:
@@ -434,7 +432,7 @@ def announce_work(
 
     ``steps`` integration steps in all, ``runs`` runs (said when given), spread over ``spread``
     cores; ``stop`` says what Ctrl-C keeps. The estimate is ``step_cost`` a step
-    (:data:`STEP_COST`, or :data:`SPATIAL_STEP_COST`).
+    (:data:`STEP_COST`, or ``uvms.cli._source.step_cost`` of the machine).
     """
     seconds = steps * step_cost / max(spread, 1)
     if quiet or seconds < 30:

@@ -16,16 +16,18 @@ or ``None`` for the paper's planar loop (its file, if any). Every command that r
 from __future__ import annotations
 
 import os
+from collections.abc import Collection
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any, Literal, overload
 
 import typer
 
-from uvms.cli._common import UserError, gain_warnings
+from uvms.cli._common import UserError, gain_warnings, unique_labels
 
 if TYPE_CHECKING:
-    from uvms.config import SpatialConfig
+    from uvms.config import Config, SpatialConfig
+    from uvms.models import ModelSpec
 
 BUILT_IN = ("paper", "spatial")
 """The scenarios ``--scenario`` knows by name."""
@@ -70,6 +72,184 @@ class Source:
     def machine(self) -> str:
         """The machine's name: the general scenario's model, or the paper's planar machine."""
         return PLANAR_MACHINE if self.config is None else self.config.scenario.model
+
+    @property
+    def kind(self) -> str:
+        """The loop's kind as a sweep names it (:data:`uvms.sweeps.spec.SCENARIOS`)."""
+        return "paper" if self.config is None else "spatial"
+
+    def labels(self, text: str, given: bool) -> list[str]:
+        """The labels to run: the option's ``text`` if ``given``, else this loop's default.
+
+        The general loop's default is :data:`uvms.comparison.SPATIAL_LABELS`; the paper's, the
+        option's own default (``text``).
+        """
+        if given or self.config is None:
+            return unique_labels(text)
+        from uvms.comparison import SPATIAL_LABELS
+
+        return list(SPATIAL_LABELS)
+
+    def base(
+        self, settings: dict[str, Any], defaults: dict[str, Any] | None = None, quiet: bool = True
+    ) -> dict[str, Any]:
+        """The scenario, gains and observer every run starts from, with the run options ``settings``.
+
+        ``settings`` are the run options given on the command line (``Scenario`` field names;
+        ``noise`` a preset name); the paper's built-in scenario takes ``defaults`` (``duration``
+        and ``noise``: their options' defaults are its run's) under them. The one place that reads either
+        configuration: ``{"scenario", "gains", "observer"}`` and, on the general loop,
+        ``observer_gain`` (Γ's form), as :class:`uvms.tune.TuneSpec` takes them.
+        """
+        if self.config is not None:
+            from uvms.cli.spatial import spatial_config
+
+            general = spatial_config(self.config, settings, quiet=quiet)
+            return {
+                "scenario": general.scenario,
+                "gains": {key: dict(g) for key, g in general.gains.items()},
+                "observer": general.observer_gamma,
+                "observer_gain": general.observer_gain,
+            }
+        from uvms.observers import DOGains
+        from uvms.scenario import Noise, paper
+
+        options = {k: v for k, v in settings.items() if k in ("uncertainty", "uncertainty_model")}
+        if self.planar_file is None:
+            settings = {**(defaults or {}), **settings}
+            scenario, gains, observer = paper(noise=settings["noise"]), {}, DOGains()
+            options["duration"] = settings["duration"]
+        else:  # the search starts from the file's gains: their warnings are not news to its runs
+            loaded = loaded_file(self.planar_file, "paper-planar")
+            scenario, gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer
+            options.update({k: settings[k] for k in ("duration",) if k in settings})
+            if "noise" in settings:
+                options["noise"] = Noise.preset(settings["noise"])
+        return {"scenario": scenario.replace(**options), "gains": gains, "observer": observer}
+
+    def sweep_base(
+        self, duration: float, noise: str, given: Collection[str], uncertainty_model: str | None
+    ) -> tuple[dict[str, Any] | None, float, str | None]:
+        """A sweep's ``config``, ``duration`` and ``noise`` (:class:`uvms.sweeps.SweepSpec`'s).
+
+        The file's or the machine's configuration, of the run options only those ``given``
+        (``--duration`` and ``--noise`` are the paper's built-in scenario's always), and
+        ``uncertainty_model`` if not None. ``config`` is None for the paper's built-in scenario
+        with its own uncertainty model. A ``ValueError`` or ``UserError`` names the option.
+        """
+        from uvms.config import default_config, to_dict
+        from uvms.params import UNCERTAINTY_MODELS
+
+        if uncertainty_model is not None and uncertainty_model not in UNCERTAINTY_MODELS:
+            known = ", ".join(UNCERTAINTY_MODELS)
+            raise ValueError(f"--uncertainty-model = {uncertainty_model!r}: must be one of {known}")
+        if self.config is not None:  # the options go into the base scenario
+            chosen = {"duration": duration, "noise": noise}
+            settings: dict[str, Any] = {k: v for k, v in chosen.items() if k in given}
+            if uncertainty_model is not None:
+                settings["uncertainty_model"] = uncertainty_model
+            base = self.base(settings, quiet=False)
+            config: dict[str, Any] = {"scenario": base["scenario"].to_dict()}
+            if self.built_in is None:  # a file's or a machine's: its gains and Γ
+                config["gains"] = base["gains"]
+                config["observer_gamma"] = list(base["observer"])
+                config["observer_gain"] = base["observer_gain"]
+            return config, base["scenario"].duration, None
+        plain = None
+        preset: str | None = noise
+        if self.planar_file is not None:  # the file's scenario, the options given over it
+            loaded = loaded_file(self.planar_file, "paper-planar")
+            plain = to_dict(loaded)
+            duration = duration if "duration" in given else loaded.scenario.duration
+            preset = noise if "noise" in given else None
+        if uncertainty_model is not None:
+            plain = plain or to_dict(_quiet_default(default_config))
+            plain["scenario"]["uncertainty_model"] = uncertainty_model
+        return plain, duration, preset
+
+
+@overload
+def loaded_file(path: Path, form: Literal["paper-planar"], quiet: bool = True) -> Config: ...
+@overload
+def loaded_file(path: Path, form: Literal["general"], quiet: bool = True) -> SpatialConfig: ...
+def loaded_file(
+    path: Path, form: Literal["paper-planar", "general"], quiet: bool = True
+) -> Config | SpatialConfig:
+    """The scenario file ``path`` of ``form``, checked (:func:`uvms.config.load`'s one path).
+
+    A ``UserError`` with every problem, one per line; the gains' warnings said unless ``quiet``
+    (a file's gains are the user's: their warnings are not news to its runs).
+    """
+    from uvms.config import ConfigError
+    from uvms.config.entry import load_text
+    from uvms.config.files import read_text
+
+    try:
+        with gain_warnings(quiet):
+            return load_text(read_text(path), str(path), path.parent, form)
+    except ConfigError as exc:
+        raise UserError(str(exc)) from None
+
+
+def _quiet_default(make: Any) -> Any:
+    """``make()`` without the documented defaults' gain warnings (the paper's γ = 1.4 <= p/q)."""
+    import warnings
+
+    from uvms.controllers import GainWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        return make()
+
+
+STEP_SECONDS = (1e-6, 6e-8)
+"""An ETA's cost of one closed-loop step, ``a + b nv²`` [s] on a laptop core, by the machine's
+velocity coordinates nv: about 2.5 µs at nv = 5 (``paper-planar``) and 7 µs at nv = 10 (the
+BlueROV2 with its arm), as ``benchmarks/closed_loop.py`` measures them (docs/spatial.md, speed)."""
+
+
+def machine_size(scenario: Any) -> int:
+    """The velocity coordinates nv of a scenario's machine (base rows and joints): 5 on the paper's."""
+    from uvms.scenario.spatial_scenario import BASE_ROWS
+
+    spec: ModelSpec
+    if kind_of(scenario) == "spatial":
+        spec = scenario.spec()
+    else:  # the paper's planar scenario: its machine
+        from uvms.models import preset
+
+        spec = preset(PLANAR_MACHINE)
+    return len(BASE_ROWS[spec.base.joint]) + len(spec.bodies) - 1
+
+
+SPREAD = {"paper": 0, "spatial": 1}
+"""The cores a study's runs spread over, by loop kind (0: every core): a general study's runs take
+one core each, one after the other (``uvms.sweeps.spatial_runs``), until its batch kernel lands."""
+
+
+def kind_of(scenario: Any) -> str:
+    """The loop kind of a scenario: ``spatial`` for a general one (any machine), else ``paper``."""
+    from uvms.scenario import SpatialScenario
+
+    return "spatial" if isinstance(scenario, SpatialScenario) else "paper"
+
+
+def spread(scenario: Any) -> int:
+    """The cores a study of ``scenario`` spreads its runs over (:data:`SPREAD`)."""
+    from uvms.cli._common import cores
+
+    return SPREAD[kind_of(scenario)] or cores()
+
+
+def machine_name(scenario: Any) -> str:
+    """The name of a scenario's machine: its ``model``, or the paper's planar machine."""
+    return str(getattr(scenario, "model", PLANAR_MACHINE))
+
+
+def step_cost(scenario: Any) -> float:
+    """About what one closed-loop step of ``scenario`` costs [s], from its machine's size (for ETAs)."""
+    a, b = STEP_SECONDS
+    return a + b * machine_size(scenario) ** 2
 
 
 def built_in(path: Path | None) -> str | None:
@@ -165,7 +345,7 @@ def choose(scenario_file: Path | None, model: str | None = None, quiet: bool = F
       machine, with its defaults (:func:`model_config`);
     - ``--scenario spatial`` or a general file: it, ``--model`` if given naming the same machine.
     """
-    from uvms.config import ConfigError, default_spatial_config, load_spatial, scenario_kind
+    from uvms.config import ConfigError, default_spatial_config, scenario_kind
 
     name = built_in(scenario_file)
     resolved = None if model is None else resolve_model(model)
@@ -190,11 +370,7 @@ def choose(scenario_file: Path | None, model: str | None = None, quiet: bool = F
         if model is None:
             return Source(config=default_spatial_config(), built_in="spatial")
         return Source(config=model_config(model, quiet))
-    try:
-        with gain_warnings(quiet):
-            config = load_spatial(scenario_file)
-    except ConfigError as exc:
-        raise UserError(str(exc)) from None
+    config = loaded_file(scenario_file, "general", quiet)
     named = config.scenario.model
     if resolved is not None and not _same_machine(resolved, named):
         raise UserError(

@@ -12,8 +12,6 @@ from rich.markup import escape
 from rich.table import Table
 
 from uvms.cli._common import (
-    SPATIAL_STEP_COST,
-    STEP_COST,
     AsJson,
     Force,
     Interrupted,
@@ -24,7 +22,6 @@ from uvms.cli._common import (
     announce_work,
     check_budget_setting,
     check_run_memory,
-    cores,
     err,
     fail,
     new_table,
@@ -143,16 +140,19 @@ def _form(spec: BenchmarkSpec) -> str | None:
 
 def _check_size(spec: BenchmarkSpec, quiet: bool) -> None:
     """Refuse a benchmark whose tables would not fit the memory budget; say how long a long one takes."""
-    from uvms.benchmark.run import size
+    from uvms.benchmark.run import plan, size
+    from uvms.cli._source import spread, step_cost
 
     runs, steps = size(spec)
+    first = next(iter(plan(spec))).sweep
+    scenario = first.scenario_at(first.points()[0])
     announce_work(
         steps,
         quiet,
         runs=runs,
-        spread=1 if spec.general else cores(),  # a general run takes one core (uvms.sweeps.spatial)
+        spread=spread(scenario),
         stop="Ctrl-C stops it (a benchmark keeps nothing of a part)",
-        step_cost=SPATIAL_STEP_COST if spec.general else STEP_COST,
+        step_cost=step_cost(scenario),
     )
     check_run_memory(
         runs,

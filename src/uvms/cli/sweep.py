@@ -7,8 +7,8 @@ import math
 import re
 import sys
 import time
-import warnings
 from collections.abc import Collection
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -18,9 +18,6 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from uvms.cli._common import (
     PAPER_LABELS_TEXT,
-    PLANAR_MODEL,
-    SPATIAL_STEP_COST,
-    STEP_COST,
     AsJson,
     Duration,
     Interrupted,
@@ -41,14 +38,12 @@ from uvms.cli._common import (
     new_table,
     say_default_gain_warnings,
     show_table,
-    unique_labels,
     warn,
 )
 from uvms.cli._settings import SWEEP
 from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
-    from uvms.cli._source import Source
     from uvms.sweeps import SweepSpec
 
 
@@ -80,57 +75,32 @@ def build_spec(
     With ``scenario_file``, the file's scenario and gains are the base of every grid point; of
     ``duration`` and ``noise`` only those named in ``given`` (given on the command line) override it.
     ``scenario_file`` may name a built-in scenario instead (:data:`uvms.cli._source.BUILT_IN`):
-    ``paper`` is the default, ``spatial`` sweeps the spatial scenario (:func:`_spatial_spec`), as
-    do a general file and ``model`` (``--model``; :func:`uvms.cli._source.choose` decides).
-    ``uncertainty_model`` (given) sets the base scenario's model of the controller's parameters.
-    The memory the sweep's tables will take is checked against the budget before anything is made.
+    ``paper`` is the default, ``spatial`` sweeps the general loop's built-in scenario, as do a
+    general file and ``model`` (``--model``; :func:`uvms.cli._source.choose` decides, and
+    :meth:`~uvms.cli._source.Source.sweep_base` reads the base). The fields and the default labels
+    are the loop's. ``uncertainty_model`` (given) sets the base scenario's model of the
+    controller's parameters. The memory the sweep's tables will take is checked against the
+    budget before anything is made.
     """
     from uvms.cli._source import choose
-    from uvms.config import ConfigError, default_config, load_file, to_dict
-    from uvms.controllers import GainWarning
     from uvms.sweeps import SweepSpec
 
     source = choose(scenario_file, model, quiet=True)
-    if source.config is not None:
-        return _spatial_spec(
-            ranges, grid, labels, seeds, base_seed, duration, noise, given, uncertainty_model, source
-        )
-    scenario_file = source.planar_file
-    config = None
-    noise_preset: str | None = noise
-    if scenario_file is not None:
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", GainWarning)
-                loaded = load_file(scenario_file)
-        except ConfigError as exc:
-            raise UserError(str(exc)) from None
-        config = to_dict(loaded)
-        duration = duration if "duration" in given else loaded.scenario.duration
-        noise_preset = noise if "noise" in given else None
     given_as: dict[str, str] = {}
     try:
-        values = _grid_values(ranges, grid, "paper", given_as)
-        _check_size(values, len(unique_labels(labels)), seeds, duration)
-        if uncertainty_model is not None:
-            from uvms.params import UNCERTAINTY_MODELS
-
-            if uncertainty_model not in UNCERTAINTY_MODELS:
-                known = ", ".join(UNCERTAINTY_MODELS)
-                raise ValueError(f"--uncertainty-model = {uncertainty_model!r}: must be one of {known}")
-            if config is None:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", GainWarning)  # the paper's gamma, documented
-                    config = to_dict(default_config())
-            config["scenario"]["uncertainty_model"] = uncertainty_model
+        config, duration, noise_preset = source.sweep_base(duration, noise, given, uncertainty_model)
+        wanted = source.labels(labels, "labels" in given)
+        values = _grid_values(ranges, grid, source.kind, given_as)
+        _check_size(values, len(wanted), seeds, max([duration, *values.get("duration", ())]))
         return SweepSpec(
             grid=values,
-            labels=tuple(unique_labels(labels)),
+            labels=tuple(wanted),
             seeds=seeds,
             base_seed=base_seed,
             duration=duration,
             noise=noise_preset,
             config=config,
+            scenario=source.kind,
         )
     except ValueError as exc:
         raise UserError(_as_given(str(exc), given_as)) from None
@@ -191,65 +161,6 @@ def _grid_values(
     return values
 
 
-def _spatial_spec(
-    ranges: dict[str, str | None],
-    grid: list[str],
-    labels: str,
-    seeds: int,
-    base_seed: int,
-    duration: float,
-    noise: str,
-    given: Collection[str],
-    uncertainty_model: str | None,
-    source: Source,
-) -> SweepSpec:
-    """The specification of a general sweep (``--scenario spatial|FILE``, ``--model``): its fields.
-
-    The base is the built-in spatial scenario, or the general configuration ``source`` holds
-    with its gains, Γ and Γ's form (:func:`uvms.cli.spatial.spatial_config`), with the options
-    given (``--duration``,
-    default the scenario's, 60 s for the built-in; ``--noise zero-mean|off``;
-    ``--uncertainty-model``); without ``--labels``, the spatial comparison's labels
-    (:data:`uvms.comparison.SPATIAL_LABELS`).
-    """
-    from uvms.cli.spatial import spatial_config
-    from uvms.comparison import SPATIAL_LABELS
-    from uvms.sweeps import SweepSpec
-
-    settings: dict[str, Any] = {}
-    if "duration" in given:
-        settings["duration"] = duration
-    if "noise" in given:
-        settings["noise"] = noise
-    if uncertainty_model is not None:
-        settings["uncertainty_model"] = uncertainty_model
-    assert source.config is not None
-    loaded = spatial_config(source.config, settings)
-    base = loaded.scenario
-    config: dict[str, Any] = {"scenario": base.to_dict()}
-    if source.built_in is None:  # a file's or a machine's: its gains and Γ
-        config["gains"] = {k: dict(v) for k, v in loaded.gains.items()}
-        config["observer_gamma"] = list(loaded.observer_gamma)
-        config["observer_gain"] = loaded.observer_gain
-    wanted = unique_labels(labels) if "labels" in given else list(SPATIAL_LABELS)
-    try:
-        values = _grid_values(ranges, grid, "spatial")
-        longest = max([base.duration, *values.get("duration", ())])
-        _check_size(values, len(wanted), seeds, longest)
-        return SweepSpec(
-            grid=values,
-            labels=tuple(wanted),
-            seeds=seeds,
-            base_seed=base_seed,
-            duration=base.duration,
-            noise=None,
-            config=config,
-            scenario="spatial",
-        )
-    except ValueError as exc:
-        raise UserError(str(exc)) from None
-
-
 def sweep_notes(spec: SweepSpec) -> list[str]:
     """What the sweep will do that the options may not lead one to expect, one line each, before work.
 
@@ -272,13 +183,14 @@ def sweep_notes(spec: SweepSpec) -> list[str]:
 
 def _announce(spec: SweepSpec, quiet: bool) -> None:
     """Say how long a long sweep takes before it starts: its runs, steps and time on every core."""
-    spatial = spec.scenario == "spatial"
+    from uvms.cli._source import step_cost
+
     steps = 0
     for point in spec.points():
         scenario = spec.scenario_at(point)
         steps += scenario.control_samples() * scenario.steps_per_control()
     steps *= len(spec.labels) * spec.seeds
-    cost = SPATIAL_STEP_COST if spatial else STEP_COST
+    cost = step_cost(spec.scenario_at(spec.points()[0]))
     announce_work(steps, quiet, runs=spec.n_runs, spread=cores(), step_cost=cost)
 
 
@@ -314,7 +226,7 @@ def run(
     """
     from uvms.sweeps import SweepError
     from uvms.sweeps.runner import run_sweep
-    from uvms.sweeps.summary import METRICS, spatial_summary, summarise
+    from uvms.sweeps.summary import summary as summarise
 
     t0 = time.perf_counter()
     # The bar starts with the first report, i.e. once the directory and the backend are checked.
@@ -377,9 +289,7 @@ def run(
         if first:  # started: a bar never shown would still print a newline where stderr is no terminal
             bar.stop()
     wall = time.perf_counter() - t0
-    spatial = spec.scenario == "spatial"
-    fields = list(spec.grid)
-    summary = spatial_summary(result.table, fields) if spatial else summarise(result.table, fields, METRICS)
+    summary = summarise(result.table, list(spec.grid), spec.scenario)
     if as_json:
         clean = [
             {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in r.items()} for r in summary
@@ -389,23 +299,7 @@ def run(
     if not quiet:
         where = f" into {out}" if out is not None else ""
         err.print(f"{spec.n_runs} runs in {wall:.1f} s{where}", highlight=False)
-    if spatial:
-        _spatial_table(spec, summary, quiet)
-        return
-    table = new_table(
-        f"Sweep on {PLANAR_MODEL}: median RMS error and its 5-95 % band over the completed runs "
-        "(diverged runs counted apart)"
-    )
-    for name in [*map(_field_header, fields), "label", "RMS x\n[µm]", "RMS y\n[µm]", "diverged"]:
-        table.add_column(escape(name), justify="right")
-    for row in summary:
-        table.add_row(
-            *(f"{row[f]:g}" for f in fields),
-            row["label"],
-            *(_band(row, metric, 1e6) for metric in ("rms_x", "rms_y")),
-            f"{row['diverged']} of {row['runs']}" if row["diverged"] else "0",
-        )
-    show_table(table)
+    show_summary(spec, summary, quiet)
 
 
 def _field_header(name: str) -> str:
@@ -441,39 +335,71 @@ def _significant(value: float, digits: int) -> str:
     return f"{value:.{max(digits - 1 - math.floor(math.log10(size)), 0)}f}"
 
 
-def _spatial_table(spec: SweepSpec, summary: list[dict[str, Any]], quiet: bool) -> None:
-    """The summary of a spatial sweep: tracking, thrust energy, attitude, saturated runs."""
+@dataclass(frozen=True)
+class SummaryTable:
+    """How ``uvms sweep`` prints a summary of one loop's metric set: its title and its columns."""
+
+    what: str
+    """The title after ``Sweep on MACHINE: ``."""
+    columns: tuple[tuple[str, str, float], ...]
+    """``(header, metric, scale)``: a column of each metric's median and band, times ``scale``."""
+    counted: str
+    """The header of the last column: the runs counted (``counts``, then the diverged ones)."""
+
+
+SUMMARY_TABLES: dict[str, SummaryTable] = {
+    "paper": SummaryTable(
+        "median RMS error and its 5-95 % band over the completed runs (diverged runs counted apart)",
+        (("RMS x\n[µm]", "rms_x", 1e6), ("RMS y\n[µm]", "rms_y", 1e6)),
+        "diverged",
+    ),
+    "spatial": SummaryTable(
+        "median and 5-95 % band over the completed runs (diverged runs counted apart)",
+        (
+            ("RMS ‖e‖\n[mm]", "rms", 1e3),
+            ("∫ΣT²\n[N² s]", "thrust_energy", 1.0),
+            ("max roll/\npitch [°]", "max_roll_pitch_deg", 1.0),
+        ),
+        "saturated/\ndiverged",
+    ),
+}
+"""The table of each sweep kind's summary (:data:`uvms.sweeps.summary.METRIC_SETS`): the paper's
+tracking error per axis, the general loop's error norm, thrust energy and attitude."""
+
+
+def show_summary(spec: SweepSpec, summary: list[dict[str, Any]], quiet: bool) -> None:
+    """The summary of a sweep as a table: its kind's columns (:data:`SUMMARY_TABLES`), counted runs."""
+    from uvms.cli._source import machine_name
+    from uvms.sweeps.summary import METRIC_SETS
+
+    layout, counts = SUMMARY_TABLES[spec.scenario], METRIC_SETS[spec.scenario].counts
     fields = list(spec.grid)
     base = spec.scenario_at(spec.points()[0])
-    share = base.thrusters.saturation_warning
-    table = new_table(
-        f"Sweep on {base.model}: median and 5-95 % band over the completed runs (diverged runs counted apart)"
-    )
-    for name in [
-        *map(_field_header, fields),
-        "label",
-        "RMS ‖e‖\n[mm]",
-        "∫ΣT²\n[N² s]",
-        "max roll/\npitch [°]",
-        "saturated/\ndiverged",
-    ]:
+    table = new_table(f"Sweep on {machine_name(base)}: {layout.what}")
+    for name in [*map(_field_header, fields), "label", *(c[0] for c in layout.columns), layout.counted]:
         table.add_column(escape(name), justify="right")
     for row in summary:
         table.add_row(
             *(f"{row[f]:g}" for f in fields),
             escape(row["label"]),
-            _band(row, "rms", 1e3),
-            _band(row, "thrust_energy"),
-            _band(row, "max_roll_pitch_deg"),
-            f"{row['saturated']}{' (!)' if row['saturated'] else ''}/{row['diverged']} of {row['runs']}",
+            *(_band(row, metric, scale) for _, metric, scale in layout.columns),
+            _counted(row, counts),
         )
     show_table(table)
-    if not quiet and any(row["saturated"] for row in summary):
+    if not quiet and any(row.get("saturated") for row in summary):
         err.print(
-            f"warning: runs marked saturated spent more than {100 * share:g} % of their time at a "
-            "thrust limit (thrusters.saturation_warning)",
+            f"warning: runs marked saturated spent more than {100 * base.thrusters.saturation_warning:g} % "
+            "of their time at a thrust limit (thrusters.saturation_warning)",
             highlight=False,
         )
+
+
+def _counted(row: dict[str, Any], counts: tuple[str, ...]) -> str:
+    """The last cell: each count (``(!)`` if any), then the diverged runs, ``of`` the runs (``0``: none)."""
+    if not counts and not row["diverged"]:
+        return "0"
+    shown = [f"{row[c]}{' (!)' if row[c] else ''}" for c in counts]
+    return f"{'/'.join([*shown, str(row['diverged'])])} of {row['runs']}"
 
 
 SCHEDULER_ADDRESS = re.compile(r"(tcp|tls|inproc|ucx|ws|wss)://[^\s:/]+(:\d+)?")

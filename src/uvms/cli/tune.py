@@ -14,8 +14,6 @@ from rich.markup import escape
 
 from uvms.cli._common import (
     PAPER_LABELS,
-    SPATIAL_STEP_COST,
-    STEP_COST,
     AsJson,
     Force,
     Interrupted,
@@ -29,7 +27,6 @@ from uvms.cli._common import (
     add_commands,
     announce_work,
     check_budget_setting,
-    cores,
     err,
     fail,
     given,
@@ -42,7 +39,6 @@ from uvms.cli._output import Output
 from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
-    from uvms.config import SpatialConfig
     from uvms.tune import TuneSpec
 
 
@@ -84,12 +80,7 @@ def build_spec(
         settings["uncertainty_model"] = uncertainty_model
     try:
         source = choose(scenario_file, model, quiet=True)
-        if source.config is not None:
-            base = _general_base(source.config, settings)
-        else:
-            base = _planar_base(
-                source.planar_file, {**settings, "duration": duration, "noise": noise, "given": given_options}
-            )
+        base = source.base(settings, {"duration": duration, "noise": noise})
         return TuneSpec(
             labels=tuple(unique_labels(labels)),
             trials=trials,
@@ -102,49 +93,6 @@ def build_spec(
         )
     except ValueError as exc:
         raise UserError(_option_names(str(exc))) from None
-
-
-def _planar_base(scenario_file: Path | None, options: dict[str, Any]) -> dict[str, Any]:
-    """The planar study's scenario and base gains: the file's, or the paper's.
-
-    ``options`` holds ``duration`` and ``noise`` (always applied to the paper's scenario, to a
-    file's only if given: ``given``) and the uncertainty options given.
-    """
-    from uvms.cli.runs import load_config
-    from uvms.observers import DOGains
-    from uvms.scenario import Noise, paper
-
-    changes: dict[str, Any] = {k: options[k] for k in ("uncertainty", "uncertainty_model") if k in options}
-    if scenario_file is not None:
-        # the search starts from the file's gains: their warnings are not news to its runs
-        loaded = load_config(scenario_file, quiet=True)
-        scenario, base_gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer
-        if "duration" in options.get("given", ()):
-            changes["duration"] = options["duration"]
-        if "noise" in options.get("given", ()):
-            changes["noise"] = Noise.preset(options["noise"])
-    else:
-        scenario, base_gains, observer = paper(noise=options["noise"]), {}, None
-        changes["duration"] = options["duration"]
-    return {"scenario": scenario.replace(**changes), "gains": base_gains, "observer": observer or DOGains()}
-
-
-def _general_base(general: SpatialConfig, settings: dict[str, Any]) -> dict[str, Any]:
-    """A general study's scenario and base gains (``--scenario spatial``, a general file, ``--model``).
-
-    The file's scenario, gains and observer (form and Γ) are the base; of the run options only
-    those given (``settings``) override it (its own duration: ``--duration``'s default is the
-    planar study's).
-    """
-    from uvms.cli.spatial import spatial_config
-
-    config = spatial_config(general, settings, quiet=True)
-    return {
-        "scenario": config.scenario,
-        "gains": {key: dict(g) for key, g in config.gains.items()},
-        "observer": config.observer_gamma,
-        "observer_gain": config.observer_gain,
-    }
 
 
 def _option_names(message: str) -> str:
@@ -237,18 +185,17 @@ def _announce(spec: TuneSpec, quiet: bool) -> None:
     runs = len(spec.labels) * per_label + (
         spec.train_seeds if spec.budget.needs_reference(spec.budget_metrics()) else 0
     )
-    from uvms.scenario import SpatialScenario
+    from uvms.cli._source import spread, step_cost
 
     scenario = spec.scenario
     steps = runs * scenario.control_samples() * scenario.steps_per_control()
-    general = isinstance(scenario, SpatialScenario)  # a general run takes one core (uvms.sweeps.spatial)
     announce_work(
         steps,
         quiet,
         runs=runs,
-        spread=1 if general else cores(),
+        spread=spread(scenario),
         stop="Ctrl-C stops it and keeps the finished trials",
-        step_cost=SPATIAL_STEP_COST if general else STEP_COST,
+        step_cost=step_cost(scenario),
     )
 
 

@@ -9,11 +9,23 @@ The command line's table, its ``--json`` and the HTML report all show this summa
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-__all__ = ["BAND", "EFFORT", "METRICS", "SPATIAL_HEADLINE", "SPATIAL_METRICS", "spatial_summary", "summarise"]
+__all__ = [
+    "BAND",
+    "EFFORT",
+    "METRICS",
+    "METRIC_SETS",
+    "SPATIAL_HEADLINE",
+    "SPATIAL_METRICS",
+    "MetricSet",
+    "spatial_summary",
+    "summarise",
+    "summary",
+]
 
 BAND = (0.05, 0.95)
 """The quantiles of the band: 5 % and 95 % (linear between order statistics, as ``numpy.quantile``)."""
@@ -75,15 +87,42 @@ def summarise(
     return rows
 
 
-def spatial_summary(table: Any, fields: Sequence[str]) -> list[dict[str, Any]]:
-    """:func:`summarise` of a spatial sweep: :data:`SPATIAL_METRICS`, and the saturated runs counted.
+@dataclass(frozen=True)
+class MetricSet:
+    """What a sweep's summary holds for the runs of one loop: its metrics, flags and headline.
 
-    Each row also holds ``rms``, ``thrust_energy`` and ``max_roll_pitch_deg`` (their medians over
-    the completed runs) and ``saturated``: how many runs spent more than the scenario's
-    ``thrusters.saturation_warning`` share of their time at a thrust limit.
+    ``metrics`` are summarised where the runs table has them (``rms_z`` only on a 3-D task, the
+    joint speeds only on a machine with rated joints); ``counts`` are columns of booleans counted
+    per row; each of ``headline`` is also carried under its own name (its median).
     """
-    metrics = [name for name in SPATIAL_METRICS if name in table.columns]
-    rows = summarise(table, fields, metrics, counts=("saturated",))
+
+    metrics: tuple[str, ...]
+    counts: tuple[str, ...] = ()
+    headline: tuple[str, ...] = ()
+
+
+METRIC_SETS: dict[str, MetricSet] = {
+    "paper": MetricSet(METRICS),
+    "spatial": MetricSet(SPATIAL_METRICS, ("saturated",), SPATIAL_HEADLINE),
+}
+"""The summary of a sweep of each kind (:data:`uvms.sweeps.spec.SCENARIOS`): the paper's planar
+loop (:data:`METRICS`) and the general one (:data:`SPATIAL_METRICS`, the saturated runs counted:
+more than the scenario's ``thrusters.saturation_warning`` share of their time at a thrust limit)."""
+
+
+def summary(table: Any, fields: Sequence[str], kind: str = "paper") -> list[dict[str, Any]]:
+    """:func:`summarise` of a sweep of ``kind`` with its :data:`METRIC_SETS` entry: the one summary.
+
+    What ``uvms sweep`` prints and its ``--json`` holds.
+    """
+    chosen = METRIC_SETS[kind]
+    metrics = [name for name in chosen.metrics if name in table.columns]
+    rows = summarise(table, fields, metrics, counts=chosen.counts)
     for row in rows:
-        row.update({name: row[f"{name}_median"] for name in SPATIAL_HEADLINE})
+        row.update({name: row[f"{name}_median"] for name in chosen.headline})
     return rows
+
+
+def spatial_summary(table: Any, fields: Sequence[str]) -> list[dict[str, Any]]:
+    """:func:`summary` of a spatial sweep (a thin alias)."""
+    return summary(table, fields, "spatial")
