@@ -219,7 +219,7 @@ def test_a_huge_benchmark_says_its_runs_and_time_then_meets_the_budget(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
     monkeypatch.setenv("UVMS_MEMORY_BUDGET", "1MiB")  # refused after the estimate: nothing runs
-    monkeypatch.setattr("uvms.cli.benchmark.cores", lambda: 2)
+    monkeypatch.setattr("uvms.cli._common.cores", lambda: 2)
     result = runner.invoke(
         app, ["benchmark", "--seeds", "1000", "--labels", "csmc", "--out", str(tmp_path / "b")]
     )
@@ -238,7 +238,7 @@ def test_a_huge_study_says_its_runs_and_time_before_the_first_trial(
 ) -> None:
     from uvms.cli.tune import _announce, _reference_status, build_spec
 
-    monkeypatch.setattr("uvms.cli.tune.cores", lambda: 2)
+    monkeypatch.setattr("uvms.cli._common.cores", lambda: 2)
     spec = build_spec(
         "csmc,ntsmc,nftsmc+do",
         10**6,

@@ -389,7 +389,7 @@ def warn(notes: Iterable[str], quiet: bool) -> None:
             err.print(f"[yellow]warning:[/] {escape(note)}", highlight=False)
 
 
-STEP_COST = 2.5e-6
+STEP_COST = 2e-6
 """About what one closed-loop step of the paper's machine costs on a laptop core [s], for ETAs; a
 command on another machine gives ``uvms.cli._source.step_cost`` of its scenario (by its size)."""
 

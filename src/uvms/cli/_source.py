@@ -202,10 +202,11 @@ def _quiet_default(make: Any) -> Any:
         return make()
 
 
-STEP_SECONDS = (1e-6, 6e-8)
+STEP_SECONDS = (1e-6 / 3, 1e-6 / 15)
 """An ETA's cost of one closed-loop step, ``a + b nv²`` [s] on a laptop core, by the machine's
-velocity coordinates nv: about 2.5 µs at nv = 5 (``paper-planar``) and 7 µs at nv = 10 (the
-BlueROV2 with its arm), as ``benchmarks/closed_loop.py`` measures them (docs/spatial.md, speed)."""
+velocity coordinates nv: 2 µs at nv = 5 (``paper-planar``, :data:`uvms.cli._common.STEP_COST`)
+and 7 µs at nv = 10 (the BlueROV2 with its arm), as ``benchmarks/closed_loop.py`` measured them
+(docs/spatial.md, speed)."""
 
 
 def machine_size(scenario: Any) -> int:
