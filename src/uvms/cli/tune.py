@@ -6,6 +6,7 @@ import json
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -245,11 +246,10 @@ def show_tables(result: dict[str, Any]) -> None:
 
     machine = tuned_machine(result)
     model = machine["model"]
-    general = machine["kind"] != "planar"
     budget = result["budget"]
     limits = ", ".join(f"{m} <= {v:.6g}" for m, v in budget["limits"].items()) or "none"
     source = f" (from {budget['reference']} at its default gains)" if budget["reference"] else ""
-    axes = "one value a gain, its axes kept in ratio" if general else "one value for both axes"
+    axes = AXES[machine["kind"] == "planar"]
     gains = new_table(f"Gains tuned on {model} ({axes}); budget: {limits}{source}")
     for name in ("label", "tuned gains", "trial", "feasible\ntrials", "train RMS\n[mm]"):
         fold = name == "tuned gains"  # free text that may wrap
@@ -267,29 +267,47 @@ def show_tables(result: dict[str, Any]) -> None:
         )
     show_table(gains)
     seeds = len(result["test_seeds"])
-    columns: tuple[tuple[str, Callable[[dict[str, Any]], str]], ...] = (
-        ("RMS\n[mm]", lambda r: _mm(r["test_rms"])),
-        ("RMS x\n[mm]", lambda r: _mm(r["test_rms_x"])),
-        ("RMS y\n[mm]", lambda r: _mm(r["test_rms_y"])),
-        *((("RMS z\n[mm]", lambda r: _mm(r.get("test_rms_z"))),) if general else ()),
+    layout = FAIR_TABLES[machine["kind"] == "planar"]
+    tracking = (("RMS\n[mm]", "test_rms"), ("RMS x\n[mm]", "test_rms_x"), ("RMS y\n[mm]", "test_rms_y"))
+    columns: Columns = (
+        *((name, _cell(_mm, key)) for name, key in (*tracking, *layout.tracking)),
         ("diverged", lambda r: str(r["diverged"])),
     )
     _fair_table(result, f"Fair Table 1 on {model}: means over {seeds} held-out seeds", columns)
-    if general:  # a general run: thrust energy instead of the high-frequency share (not measured yet)
-        columns = (
-            ("energy\n[N² s]", lambda r: _num(r["control_energy"])),
-            ("thrust\n[N² s]", lambda r: _num(r.get("thrust_energy"))),
-            ("TV\n[N]", lambda r: _num(r["chattering"])),
-            ("within budget", _budget_text),
-        )
-    else:
-        columns = (
-            ("energy\n[N² s]", lambda r: _num(r["control_energy"])),
-            ("HF\nshare", lambda r: _num(r["hf_share"])),
-            ("TV\n[N/s]", lambda r: _num(r["chattering"])),
-            ("within budget", _budget_text),
-        )
+    effort = (("energy\n[N² s]", "control_energy"), *layout.effort)
+    columns = (*((name, _cell(_num, key)) for name, key in effort), ("within budget", _budget_text))
     _fair_table(result, f"Effort on {model}: the same runs", columns)
+
+
+Columns = tuple[tuple[str, Callable[[dict[str, Any]], str]], ...]
+
+AXES = {True: "one value for both axes", False: "one value a gain, its axes kept in ratio"}
+"""How a tuned gain's axes are set, by whether the study ran the paper's planar loop."""
+
+
+@dataclass(frozen=True)
+class FairTable:
+    """The columns of the fair Table 1 that depend on the loop: ``(header, key)`` pairs."""
+
+    tracking: tuple[tuple[str, str], ...]
+    """After the RMS of the norm, x and y."""
+    effort: tuple[tuple[str, str], ...]
+    """After the control energy."""
+
+
+FAIR_TABLES = {
+    True: FairTable((), (("HF\nshare", "hf_share"), ("TV\n[N/s]", "chattering"))),
+    False: FairTable(
+        (("RMS z\n[mm]", "test_rms_z"),), (("thrust\n[N² s]", "thrust_energy"), ("TV\n[N]", "chattering"))
+    ),
+}
+"""The fair tables' own columns by whether the study ran the paper's planar loop: a general run has
+the z axis and thrust energy instead of the high-frequency share (not measured there yet)."""
+
+
+def _cell(show: Callable[[Any], str], key: str) -> Callable[[dict[str, Any]], str]:
+    """A column's cell: ``show`` of the row's ``key`` (absent: None)."""
+    return lambda row: show(row.get(key))
 
 
 def _fair_table(
