@@ -130,7 +130,9 @@ def test_every_log_column_has_its_unit() -> None:
     assert tuple(UNITS) == LOG_COLUMNS
 
 
-def test_a_ctrl_c_after_the_runs_keeps_them_and_says_so(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_ctrl_c_after_the_runs_keeps_them_and_says_so(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """Issue 25: a Ctrl-C while the figures are drawn is not "nothing was computed": runs and table stay."""
     import uvms.cli.runs as runs_module
     from uvms.io import load_comparison

@@ -26,9 +26,6 @@ from rich.table import Table
 
 from uvms.cli._common import (
     PAPER_LABELS_TEXT,
-    PLANAR_MODEL,
-    SPATIAL_STEP_COST,
-    STEP_COST,
     AsJson,
     ControlPeriod,
     Dt,
@@ -61,7 +58,7 @@ from uvms.cli._common import (
 )
 from uvms.cli._output import Output
 from uvms.cli._settings import CHOICES
-from uvms.cli._source import ModelOpt
+from uvms.cli._source import ModelOpt, step_cost
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterator
@@ -372,7 +369,7 @@ def _figures(scenario: Scenario | SpatialScenario) -> Figures:
 def _announce(prepared: Prepared, runs: int, quiet: bool) -> None:
     """Say how long the work will take, before it starts, when that is more than half a minute."""
     scenario = prepared.scenario
-    cost = STEP_COST if prepared.machine == PLANAR_MODEL else SPATIAL_STEP_COST  # its backend's speed
+    cost = step_cost(scenario)  # from the machine's size
     announce_work(scenario.control_samples() * scenario.steps_per_control() * runs, quiet, step_cost=cost)
 
 

@@ -6,6 +6,7 @@ import json
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -14,8 +15,6 @@ from rich.markup import escape
 
 from uvms.cli._common import (
     PAPER_LABELS,
-    SPATIAL_STEP_COST,
-    STEP_COST,
     AsJson,
     Force,
     Interrupted,
@@ -29,7 +28,6 @@ from uvms.cli._common import (
     add_commands,
     announce_work,
     check_budget_setting,
-    cores,
     err,
     fail,
     given,
@@ -42,7 +40,6 @@ from uvms.cli._output import Output
 from uvms.cli._source import ModelOpt
 
 if TYPE_CHECKING:
-    from uvms.config import SpatialConfig
     from uvms.tune import TuneSpec
 
 
@@ -84,12 +81,7 @@ def build_spec(
         settings["uncertainty_model"] = uncertainty_model
     try:
         source = choose(scenario_file, model, quiet=True)
-        if source.config is not None:
-            base = _general_base(source.config, settings)
-        else:
-            base = _planar_base(
-                source.planar_file, {**settings, "duration": duration, "noise": noise, "given": given_options}
-            )
+        base = source.base(settings, {"duration": duration, "noise": noise})
         return TuneSpec(
             labels=tuple(unique_labels(labels)),
             trials=trials,
@@ -102,49 +94,6 @@ def build_spec(
         )
     except ValueError as exc:
         raise UserError(_option_names(str(exc))) from None
-
-
-def _planar_base(scenario_file: Path | None, options: dict[str, Any]) -> dict[str, Any]:
-    """The planar study's scenario and base gains: the file's, or the paper's.
-
-    ``options`` holds ``duration`` and ``noise`` (always applied to the paper's scenario, to a
-    file's only if given: ``given``) and the uncertainty options given.
-    """
-    from uvms.cli.runs import load_config
-    from uvms.observers import DOGains
-    from uvms.scenario import Noise, paper
-
-    changes: dict[str, Any] = {k: options[k] for k in ("uncertainty", "uncertainty_model") if k in options}
-    if scenario_file is not None:
-        # the search starts from the file's gains: their warnings are not news to its runs
-        loaded = load_config(scenario_file, quiet=True)
-        scenario, base_gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer
-        if "duration" in options.get("given", ()):
-            changes["duration"] = options["duration"]
-        if "noise" in options.get("given", ()):
-            changes["noise"] = Noise.preset(options["noise"])
-    else:
-        scenario, base_gains, observer = paper(noise=options["noise"]), {}, None
-        changes["duration"] = options["duration"]
-    return {"scenario": scenario.replace(**changes), "gains": base_gains, "observer": observer or DOGains()}
-
-
-def _general_base(general: SpatialConfig, settings: dict[str, Any]) -> dict[str, Any]:
-    """A general study's scenario and base gains (``--scenario spatial``, a general file, ``--model``).
-
-    The file's scenario, gains and observer (form and Γ) are the base; of the run options only
-    those given (``settings``) override it (its own duration: ``--duration``'s default is the
-    planar study's).
-    """
-    from uvms.cli.spatial import spatial_config
-
-    config = spatial_config(general, settings, quiet=True)
-    return {
-        "scenario": config.scenario,
-        "gains": {key: dict(g) for key, g in config.gains.items()},
-        "observer": config.observer_gamma,
-        "observer_gain": config.observer_gain,
-    }
 
 
 def _option_names(message: str) -> str:
@@ -237,18 +186,17 @@ def _announce(spec: TuneSpec, quiet: bool) -> None:
     runs = len(spec.labels) * per_label + (
         spec.train_seeds if spec.budget.needs_reference(spec.budget_metrics()) else 0
     )
-    from uvms.scenario import SpatialScenario
+    from uvms.cli._source import spread, step_cost
 
     scenario = spec.scenario
     steps = runs * scenario.control_samples() * scenario.steps_per_control()
-    general = isinstance(scenario, SpatialScenario)  # a general run takes one core (uvms.sweeps.spatial)
     announce_work(
         steps,
         quiet,
         runs=runs,
-        spread=1 if general else cores(),
+        spread=spread(scenario),
         stop="Ctrl-C stops it and keeps the finished trials",
-        step_cost=SPATIAL_STEP_COST if general else STEP_COST,
+        step_cost=step_cost(scenario),
     )
 
 
@@ -298,11 +246,10 @@ def show_tables(result: dict[str, Any]) -> None:
 
     machine = tuned_machine(result)
     model = machine["model"]
-    general = machine["kind"] != "planar"
     budget = result["budget"]
     limits = ", ".join(f"{m} <= {v:.6g}" for m, v in budget["limits"].items()) or "none"
     source = f" (from {budget['reference']} at its default gains)" if budget["reference"] else ""
-    axes = "one value a gain, its axes kept in ratio" if general else "one value for both axes"
+    axes = AXES[machine["kind"] == "planar"]
     gains = new_table(f"Gains tuned on {model} ({axes}); budget: {limits}{source}")
     for name in ("label", "tuned gains", "trial", "feasible\ntrials", "train RMS\n[mm]"):
         fold = name == "tuned gains"  # free text that may wrap
@@ -320,29 +267,47 @@ def show_tables(result: dict[str, Any]) -> None:
         )
     show_table(gains)
     seeds = len(result["test_seeds"])
-    columns: tuple[tuple[str, Callable[[dict[str, Any]], str]], ...] = (
-        ("RMS\n[mm]", lambda r: _mm(r["test_rms"])),
-        ("RMS x\n[mm]", lambda r: _mm(r["test_rms_x"])),
-        ("RMS y\n[mm]", lambda r: _mm(r["test_rms_y"])),
-        *((("RMS z\n[mm]", lambda r: _mm(r.get("test_rms_z"))),) if general else ()),
+    layout = FAIR_TABLES[machine["kind"] == "planar"]
+    tracking = (("RMS\n[mm]", "test_rms"), ("RMS x\n[mm]", "test_rms_x"), ("RMS y\n[mm]", "test_rms_y"))
+    columns: Columns = (
+        *((name, _cell(_mm, key)) for name, key in (*tracking, *layout.tracking)),
         ("diverged", lambda r: str(r["diverged"])),
     )
     _fair_table(result, f"Fair Table 1 on {model}: means over {seeds} held-out seeds", columns)
-    if general:  # a general run: thrust energy instead of the high-frequency share (not measured yet)
-        columns = (
-            ("energy\n[N² s]", lambda r: _num(r["control_energy"])),
-            ("thrust\n[N² s]", lambda r: _num(r.get("thrust_energy"))),
-            ("TV\n[N]", lambda r: _num(r["chattering"])),
-            ("within budget", _budget_text),
-        )
-    else:
-        columns = (
-            ("energy\n[N² s]", lambda r: _num(r["control_energy"])),
-            ("HF\nshare", lambda r: _num(r["hf_share"])),
-            ("TV\n[N/s]", lambda r: _num(r["chattering"])),
-            ("within budget", _budget_text),
-        )
+    effort = (("energy\n[N² s]", "control_energy"), *layout.effort)
+    columns = (*((name, _cell(_num, key)) for name, key in effort), ("within budget", _budget_text))
     _fair_table(result, f"Effort on {model}: the same runs", columns)
+
+
+Columns = tuple[tuple[str, Callable[[dict[str, Any]], str]], ...]
+
+AXES = {True: "one value for both axes", False: "one value a gain, its axes kept in ratio"}
+"""How a tuned gain's axes are set, by whether the study ran the paper's planar loop."""
+
+
+@dataclass(frozen=True)
+class FairTable:
+    """The columns of the fair Table 1 that depend on the loop: ``(header, key)`` pairs."""
+
+    tracking: tuple[tuple[str, str], ...]
+    """After the RMS of the norm, x and y."""
+    effort: tuple[tuple[str, str], ...]
+    """After the control energy."""
+
+
+FAIR_TABLES = {
+    True: FairTable((), (("HF\nshare", "hf_share"), ("TV\n[N/s]", "chattering"))),
+    False: FairTable(
+        (("RMS z\n[mm]", "test_rms_z"),), (("thrust\n[N² s]", "thrust_energy"), ("TV\n[N]", "chattering"))
+    ),
+}
+"""The fair tables' own columns by whether the study ran the paper's planar loop: a general run has
+the z axis and thrust energy instead of the high-frequency share (not measured there yet)."""
+
+
+def _cell(show: Callable[[Any], str], key: str) -> Callable[[dict[str, Any]], str]:
+    """A column's cell: ``show`` of the row's ``key`` (absent: None)."""
+    return lambda row: show(row.get(key))
 
 
 def _fair_table(
