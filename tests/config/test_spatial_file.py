@@ -48,6 +48,7 @@ from uvms.scenario.spatial_scenario import (
     SPATIAL_OBSERVER_GAMMA,
     SPATIAL_OBSERVER_SCHEDULED,
     PerCoordinate,
+    Text,
 )
 from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.spatial import resolve_spatial, run_spatial, simulate_spatial
@@ -319,7 +320,7 @@ def _bad(shape: Shape, default: Any) -> tuple[Any, str]:
         return [1.0, 1.0, 1.0, item], "[3]"  # one per joint of the Alpha, the last one bad
     if isinstance(shape, NumberMap) and not default:  # the path's parameters, all left at their defaults
         return {"r": "x"}, ".r"
-    if type(shape).__name__ == "Text":
+    if isinstance(shape, Text):  # a name, or the machine (a name, a file or a ModelSpec): empty is bad
         return "", ""
     return bad_value(shape, default)
 

@@ -102,7 +102,11 @@ def test_the_batch_gives_each_run_its_single_runs_record_and_trace() -> None:
                 np.testing.assert_array_equal(batch.out[i][name], out[name], err_msg=f"run {i}: {name}")
         norm = np.sqrt(log["e"][:, 0] ** 2 + log["e"][:, 1] ** 2)  # the kernel's sqrt(e_x² + e_y²)
         np.testing.assert_array_equal(batch.traces[i, : norm.size], norm, err_msg=f"run {i}")
-        assert np.isnan(batch.traces[i, norm.size :]).all()  # NaN after the run's last point
+        # a diverged run's trace keeps the point at the start of the period it diverged in, whose
+        # log row the single run drops (a sample is logged once its period is integrated)
+        end = norm.size + (1 if status == STATUS_DIVERGED else 0)
+        assert np.isfinite(batch.traces[i, :end]).all()
+        assert np.isnan(batch.traces[i, end:]).all()  # NaN after the run's last point
     ended = int(np.isfinite(batch.traces[2]).sum())
     assert 0 < ended < 50  # the diverged run's trace stops at its end
     assert np.isfinite(batch.traces[4]).sum() == 1
