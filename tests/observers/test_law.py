@@ -13,7 +13,6 @@ import pytest
 from uvms.observers import DOGains
 from uvms.observers import disturbance as dob
 from uvms.observers import spatial as sob
-from uvms.simulation.config import CONFIG
 
 TC = 0.01
 
@@ -78,7 +77,7 @@ def test_the_first_estimate_is_zero() -> None:
 
 
 def test_the_gains_read_from_the_kernel_record_by_name() -> None:
-    rec = np.zeros(1, CONFIG)[0]["observer"]
+    rec = np.zeros(1, dob.CONFIG)[0]
     DOGains(Gamma=(120.0, 340.0), coupling=False).fill(rec)
     assert rec["on"] == 1
     assert dob.gains_of(rec) == (120.0, 340.0, 0.0)

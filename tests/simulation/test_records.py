@@ -1,21 +1,11 @@
-"""The planar records (parameters, configuration, log): each component's dtype, composed, filled by field."""
+"""The planar records (parameters, log): each field filled, the log's columns the run files'."""
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
-import pytest
 
-from uvms.controllers import GainWarning
-from uvms.controllers.base import CONFIG as CONTROLLER
-from uvms.controllers.base import GAIN_SLOTS
 from uvms.model.plant import PARAMS, Plant, pack, plant
-from uvms.observers.disturbance import CONFIG as OBSERVER
 from uvms.params import UVMSParams
-from uvms.scenario import paper
-from uvms.simulation import config
-from uvms.simulation.closed_loop import pack_config, resolve
 from uvms.simulation.log import LOG, LOG_COLUMNS, LOG_WIDTH, as_table, span
 
 RUN_PARQUET_COLUMNS = (
@@ -44,37 +34,6 @@ def test_the_parameter_record_has_one_field_per_plant_field_and_pack_fills_them(
         assert getattr(p, f"drag{i}") == params.water.density * link.drag_coefficient * link.radius
     assert p.drag_points == params.water.drag_points
     assert isinstance(p.drag_points, int | np.integer)
-
-
-def test_the_configuration_is_composed_of_the_components_records() -> None:
-    parts = dict(config.CONFIG.fields or {})
-    assert parts["controller"][0] == CONTROLLER
-    assert parts["observer"][0] == OBSERVER
-    assert parts["noise"][0] == config.NOISE
-    assert parts["trajectory"][0] == config.TRAJECTORY
-    assert parts["null_space"][0] == config.NULL_SPACE
-    assert parts["actuators"][0] == config.ACTUATORS
-    assert CONTROLLER.fields is not None
-    assert CONTROLLER.fields["gains"][0].shape == (2, GAIN_SLOTS)
-
-
-def test_pack_config_puts_each_setting_in_its_field() -> None:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
-        spec = resolve(paper(noise="zero-mean", duration=3.0), "nftsmc+do", seed=0)
-    sc = spec.scenario
-    C = pack_config(spec)
-    assert C["steps"]["dt"] == sc.dt
-    assert C["steps"]["n_ctrl"] == sc.control_samples()
-    assert C["steps"]["n_sub"] * C["steps"]["dt"] == pytest.approx(sc.control_period)
-    np.testing.assert_array_equal(C["noise"]["std"], sc.noise.std)
-    np.testing.assert_array_equal(C["controller"]["gains"], spec.gains.pack())
-    assert spec.observer_gains is not None
-    assert C["observer"]["on"] == 1
-    np.testing.assert_array_equal(C["observer"]["Gamma"], spec.observer_gains.Gamma)
-    kind, c = sc.trajectory.pack()
-    assert C["trajectory"]["kind"] == kind
-    np.testing.assert_array_equal(C["trajectory"]["c"], c)
 
 
 def test_the_log_is_a_float_table_whose_columns_are_the_run_files() -> None:

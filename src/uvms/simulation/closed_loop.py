@@ -4,9 +4,7 @@ It resolves the label and the gains, draws the controller's nominal model and th
 stream from the seed and runs the one closed loop, the general kernel on ``paper-planar``
 (:mod:`uvms.simulation.one_loop`; its paper run is the C yardstick's bit for bit,
 ``tests/simulation/test_yardstick.py``), and wraps what comes back in the planar records
-(:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`). :func:`pack_config` fills the
-planar configuration record (:mod:`uvms.simulation.config`) that the planar sweep inputs still
-read.
+(:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`).
 
 **Seeds.** A run's seed ``s`` makes ``SeedSequence(s)``, whose first child draws the nominal
 model ``params.perturbed(uncertainty)`` and whose second seeds the sensor noise. The same seed thus
@@ -23,14 +21,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms.controllers import REGISTRY, ControllerSpec, controller_spec
+from uvms.controllers import controller_spec
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.metrics import Metrics
 from uvms.observers import DOGains, observer_gains_type
 from uvms.params import UncertaintyWeights, UVMSParams
 from uvms.rng import seed_state
-from uvms.scenario import NULL_MODES, Scenario
-from uvms.simulation.config import CONFIG
+from uvms.scenario import Scenario
 from uvms.simulation.labels import make_label as make_label  # re-exported: the public names stay
 from uvms.simulation.labels import parse_label as parse_label
 from uvms.simulation.log import LOG_COLUMNS, as_table, column_index, span, units
@@ -116,48 +113,6 @@ def noise_state(seed: int) -> npt.NDArray[np.uint64]:
     """The generator state of the sensor noise for ``seed``."""
     _, noise_seq = np.random.SeedSequence(seed).spawn(2)
     return seed_state(noise_seq)
-
-
-def pack_config(run: RunSpec) -> np.void:
-    """The kernel's configuration of a resolved run: one :data:`~uvms.simulation.config.CONFIG` record."""
-    sc = run.scenario
-    spec: ControllerSpec = REGISTRY[run.controller]
-    C: np.void = np.zeros(1, CONFIG)[0]
-    steps = C["steps"]
-    steps["dt"] = sc.dt
-    steps["n_sub"] = sc.steps_per_control()
-    steps["n_ctrl"] = sc.control_samples()
-    steps["log_every"] = sc.controls_per_log()
-    steps["bound"] = sc.divergence_bound
-    C["water"]["current"] = sc.current
-    C["water"]["tau_ext"] = sc.disturbance
-    q0, dq0 = sc.initial_state()
-    C["start"]["q0"] = q0
-    C["start"]["dq0"] = dq0
-    noise = C["noise"]
-    noise["mean"] = sc.noise.mean
-    noise["std"] = sc.noise.std
-    noise["velocity_std"] = sc.noise.velocity_std
-    noise["velocity"] = 1 if sc.noise.velocity_noise else 0
-    C["trajectory"]["kind"], C["trajectory"]["c"] = sc.trajectory.pack()
-    C["controller"]["index"] = spec.index
-    C["controller"]["gains"] = run.gains.pack()
-    if run.observer_gains is not None:
-        run.observer_gains.fill(C["observer"])
-    ns = sc.null_space
-    null = C["null_space"]
-    null["mode"] = NULL_MODES.index(ns.mode)
-    null["damping"] = ns.damping
-    null["stiffness"] = ns.stiffness
-    null["posture"] = q0 if ns.posture is None else ns.posture
-    limits = sc.actuators.limits
-    C["actuators"]["tau_max"] = np.inf if limits is None else limits
-    C["actuators"]["lag"] = sc.actuators.time_constant
-    measures = C["measures"]
-    measures["settle_tol"] = sc.settle_tolerance
-    measures["trace_every"] = 1
-    measures["hf_cutoff"] = sc.high_frequency_cutoff()  # NaN: not measured
-    return C
 
 
 @dataclass(frozen=True)
