@@ -42,14 +42,15 @@ pytest: $(VENV)/.installed-dev chromium
 test: lint typecheck pytest
 
 # The whole fault suite (tests/faults; the default pytest run holds its lean part): interrupts,
-# damaged files, concurrency, resources and Dask on every writer, and the table of what came of it.
+# damaged files, concurrency, resources and Dask on every writer (and the sweep engine's Dask
+# cluster faults, tests/sweeps/test_faults.py's `faults` cases), and the table of what came of it.
 # The quick files first; faults.jsonl records each fault as it is tried (a stopped run keeps its
 # tally), and scripts/faults_table.py prints the table from it at the end.
 FAULT_FILES := stored replay_identify concurrency resources debug interrupts dask
 faults: $(VENV)/.installed-dev
 	rm -f faults.jsonl
 	UVMS_FAULTS=all UVMS_FAULTS_RECORD=$(CURDIR)/faults.jsonl $(BIN)/pytest -q \
-		$(foreach f,$(FAULT_FILES),tests/faults/test_$(f).py); \
+		$(foreach f,$(FAULT_FILES),tests/faults/test_$(f).py) tests/sweeps/test_faults.py; \
 	status=$$?; $(BIN)/python scripts/faults_table.py faults.jsonl; exit $$status
 
 # Every command on every machine (tests/cli/test_every_machine.py): the slow cells of all three

@@ -526,7 +526,7 @@ def test_workers_that_keep_dying_are_one_line_and_keep_the_finished_chunks(
     assert not (out / lock.LOCK).exists()
 
 
-@pytest.mark.slow
+@pytest.mark.faults
 def test_a_lost_scheduler_is_one_line_and_keeps_the_finished_chunks(cluster: Cluster, tmp_path: Path) -> None:
     spec = SweepSpec(grid={"uncertainty": (0.2, 0.6)}, seeds=4, duration=5.0)  # 24 runs
     out = tmp_path / "s"
@@ -703,7 +703,7 @@ def warm_up(cluster: Cluster, tmp_path: Path) -> None:
     run_sweep(SPEC, backend="dask", scheduler=cluster.address, chunk_size=1)
 
 
-@pytest.mark.slow
+@pytest.mark.faults
 def test_a_stopped_worker_is_reported_and_its_runs_go_to_the_others(cluster: Cluster, tmp_path: Path) -> None:
     import psutil
 
@@ -738,7 +738,7 @@ def test_a_stopped_worker_is_reported_and_its_runs_go_to_the_others(cluster: Clu
     assert silent[0].startswith("the Dask worker tcp://127.0.0.1:"), notes
 
 
-@pytest.mark.slow
+@pytest.mark.faults
 def test_no_answering_worker_is_reported_within_the_timeout(cluster: Cluster, tmp_path: Path) -> None:
     import psutil
 
@@ -777,7 +777,7 @@ def test_no_answering_worker_is_reported_within_the_timeout(cluster: Cluster, tm
     pd.testing.assert_frame_equal(result.table, run_sweep(spec).table, check_exact=True)
 
 
-@pytest.mark.slow
+@pytest.mark.faults
 def test_a_worker_stopped_before_the_sweep_is_named_within_the_timeout(
     cluster: Cluster, tmp_path: Path, reference: SweepResult
 ) -> None:
@@ -820,7 +820,7 @@ def _distributed_log_level() -> int:
     return logging.getLogger("distributed.core").getEffectiveLevel()
 
 
-@pytest.mark.slow
+@pytest.mark.faults
 def test_the_workers_of_a_local_cluster_log_errors_only_from_their_start() -> None:
     # LocalCluster's silence_logs quiets a worker's handlers only while its Worker lives: a worker
     # that closed after a Ctrl-C printed "Received 'close-stream' ...; closing." (INFO) beside the
