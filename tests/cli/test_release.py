@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -43,3 +44,25 @@ def test_a_model_that_is_no_machine_is_refused_in_one_line() -> None:
     assert result.exit_code == 1
     (line,) = result.output.strip().splitlines()
     assert line.startswith("error: --model no-such-rov: neither a preset")
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"duration": 0.0}, "duration = 0.0: must be a finite number > 0"),
+        ({"dt": float("nan")}, "dt = nan: must be a finite number > 0"),
+        ({"log_dt": -0.01}, "log_dt = -0.01: must be a finite number > 0"),
+        ({"log_dt": 0.0015}, "log_dt = 0.0015: must be a whole multiple of dt = 0.001"),
+        ({"log_dt": 0.0004}, "log_dt = 0.0004: must be a whole multiple of dt = 0.001"),
+    ],
+)
+def test_both_releases_refuse_a_bad_timing_alike_before_any_work(
+    changes: dict[str, float], message: str
+) -> None:
+    """The planar release and the general one check duration, dt and log_dt by one rule, in one line."""
+    kw = {"duration": 0.1, "dt": 1e-3, "log_dt": 0.01, **changes}
+    for run in (lambda: release(**kw), lambda: release_machine("paper-planar", **kw)):
+        with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+            run()
+    with pytest.raises(ValueError, match=r"^divergence_bound = 0\.0: must be a finite number > 0$"):
+        release(duration=0.1, divergence_bound=0.0)

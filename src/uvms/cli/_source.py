@@ -16,6 +16,7 @@ or ``None`` for the paper's planar loop (its file, if any). Every command that r
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Collection
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,10 +24,11 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal, overload
 
 import typer
 
-from uvms.cli._common import UserError, gain_warnings, unique_labels
+from uvms.cli._common import UserError, gain_warnings, unique_labels, warn
 
 if TYPE_CHECKING:
     from uvms.config import Config, SpatialConfig
+    from uvms.config.overrides import AnyScenario
     from uvms.models import ModelSpec
 
 BUILT_IN = ("paper", "spatial")
@@ -102,9 +104,7 @@ class Source:
         ``observer_gain`` (Γ's form), as :class:`uvms.tune.TuneSpec` takes them.
         """
         if self.config is not None:
-            from uvms.cli.spatial import spatial_config
-
-            general = spatial_config(self.config, settings, quiet=quiet)
+            general = configured(self.config, settings, quiet=quiet)
             return {
                 "scenario": general.scenario,
                 "gains": {key: dict(g) for key, g in general.gains.items()},
@@ -112,20 +112,16 @@ class Source:
                 "observer_gain": general.observer_gain,
             }
         from uvms.observers import DOGains
-        from uvms.scenario import Noise, paper
+        from uvms.scenario import paper
 
-        options = {k: v for k, v in settings.items() if k in ("uncertainty", "uncertainty_model")}
         if self.planar_file is None:
             settings = {**(defaults or {}), **settings}
-            scenario, gains, observer = paper(noise=settings["noise"]), {}, DOGains()
-            options["duration"] = settings["duration"]
+            start, gains, observer = paper(), {}, DOGains()
         else:  # the search starts from the file's gains: their warnings are not news to its runs
             loaded = loaded_file(self.planar_file, "paper-planar")
-            scenario, gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer
-            options.update({k: settings[k] for k in ("duration",) if k in settings})
-            if "noise" in settings:
-                options["noise"] = Noise.preset(settings["noise"])
-        return {"scenario": scenario.replace(**options), "gains": gains, "observer": observer}
+            start, gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer
+        scenario = with_run_options(start, settings, quiet)
+        return {"scenario": scenario, "gains": gains, "observer": observer}
 
     def sweep_base(
         self, duration: float, noise: str, given: Collection[str], uncertainty_model: str | None
@@ -166,6 +162,27 @@ class Source:
             plain = plain or to_dict(_quiet_default(default_config))
             plain["scenario"]["uncertainty_model"] = uncertainty_model
         return plain, duration, preset
+
+
+def with_run_options(base: AnyScenario, settings: dict[str, Any], quiet: bool = False) -> AnyScenario:
+    """``base`` (any scenario) with the run options given: :func:`~uvms.config.overrides.with_options`.
+
+    What the options changed unasked (the log period, the end time) is said unless ``quiet``; a
+    ``UserError`` names the option (``--duration`` for the scenario's ``duration``).
+    """
+    from uvms.config.overrides import timing_notes, with_options
+
+    try:
+        scenario = with_options(base, settings)
+    except ValueError as exc:
+        raise UserError(re.sub(r"\b\w*Scenario\.", "--", str(exc)).replace("_", "-")) from None
+    warn(timing_notes(base, scenario), quiet)
+    return scenario
+
+
+def configured(config: SpatialConfig, settings: dict[str, Any], quiet: bool = False) -> SpatialConfig:
+    """The general configuration :func:`choose` gave, its scenario with the run options given."""
+    return config.replace(scenario=with_run_options(config.scenario, settings, quiet))
 
 
 @overload
@@ -213,33 +230,19 @@ def machine_size(scenario: Any) -> int:
     """The velocity coordinates nv of a scenario's machine (base rows and joints): 5 on the paper's."""
     from uvms.scenario.spatial_scenario import BASE_ROWS
 
-    spec: ModelSpec
-    if kind_of(scenario) == "spatial":
-        spec = scenario.spec()
-    else:  # the paper's planar scenario: its machine
-        from uvms.models import preset
-
-        spec = preset(PLANAR_MACHINE)
+    spec: ModelSpec = scenario.spec()
     return len(BASE_ROWS[spec.base.joint]) + len(spec.bodies) - 1
 
 
-SPREAD = {"paper": 0, "spatial": 1}
-"""The cores a study's runs spread over, by loop kind (0: every core): a general study's runs take
-one core each, one after the other (``uvms.sweeps.spatial_runs``), until its batch kernel lands."""
-
-
-def kind_of(scenario: Any) -> str:
-    """The loop kind of a scenario: ``spatial`` for a general one (any machine), else ``paper``."""
-    from uvms.scenario import SpatialScenario
-
-    return "spatial" if isinstance(scenario, SpatialScenario) else "paper"
-
-
 def spread(scenario: Any) -> int:
-    """The cores a study of ``scenario`` spreads its runs over (:data:`SPREAD`)."""
+    """The cores a study of ``scenario`` spreads its runs over: every core, for every machine.
+
+    A study's runs go in one call of the one loop's batch (:func:`uvms.simulation.batch.simulate_batch`,
+    through :mod:`uvms.sweeps.spatial_runs`), ``prange`` over the runs, whatever the machine.
+    """
     from uvms.cli._common import cores
 
-    return SPREAD[kind_of(scenario)] or cores()
+    return cores()
 
 
 def machine_name(scenario: Any) -> str:

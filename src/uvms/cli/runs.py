@@ -54,7 +54,6 @@ from uvms.cli._common import (
     show_table,
     stdout,
     unique_labels,
-    warn,
 )
 from uvms.cli._output import Output
 from uvms.cli._settings import CHOICES
@@ -118,17 +117,12 @@ def load_config(path: Path, quiet: bool) -> Config:
 
 def scenario_and_config(options: RunOptions, file: Path | None) -> tuple[Scenario, Config | None]:
     """The planar run's scenario (``file``'s or the paper's, with the settings) and the file's config."""
-    from uvms.config.overrides import timing_notes, with_options
+    from uvms.cli._source import with_run_options
     from uvms.scenario import paper
 
     config = None if file is None else load_config(file, options.quiet)
     base = paper() if config is None else config.scenario
-    try:
-        scenario = with_options(base, options.settings)
-    except ValueError as exc:
-        raise UserError(str(exc).replace("Scenario.", "--").replace("_", "-")) from None
-    warn(timing_notes(base, scenario), options.quiet)
-    return scenario, config
+    return with_run_options(base, options.settings, options.quiet), config
 
 
 @dataclass(frozen=True)
@@ -151,15 +145,14 @@ def prepare(options: RunOptions) -> Prepared:
     The scenario file's kind decides how it is read (its settings, its gains), here at the edge;
     everything after runs one code path.
     """
-    from uvms.cli._source import choose
-    from uvms.cli.spatial import spatial_config
+    from uvms.cli._source import choose, configured
 
     source = choose(options.scenario_file, options.model, options.quiet)
     if source.config is None:  # the planar scenario file (or the paper's own scenario)
         scenario, config = scenario_and_config(options, source.planar_file)
         observer: dict[str, Any] = {} if config is None else {"observer_gains": config.observer}
         return Prepared(scenario, source.machine, {} if config is None else dict(config.gains), observer)
-    general = spatial_config(source.config, options.settings, options.quiet)
+    general = configured(source.config, options.settings, options.quiet)
     observer = {"observer_gamma": general.observer_gamma, "observer_gain": general.observer_gain}
     return Prepared(general.scenario, source.machine, dict(general.gains), observer)
 

@@ -1,8 +1,10 @@
 """Options given explicitly beat the file: a scenario with a command's run options applied.
 
-One rule for every command that runs the paper's loop (``simulate``, ``compare``): start from a
-base scenario (a scenario file's, or :func:`uvms.scenario.paper`'s) and replace only the settings
-the user gave. The run options are ``noise`` (a preset name), ``uncertainty``,
+One rule for every command that runs a scenario (``simulate``, ``compare``, ``tune``), of any
+machine: start from a base scenario (a scenario file's, :func:`uvms.scenario.paper`'s or
+:func:`uvms.scenario.spatial`'s) and replace only the settings the user gave. The run options are
+``noise`` (a preset name of the scenario's noise: :meth:`uvms.scenario.Noise.preset`,
+:meth:`uvms.scenario.SensorNoise.preset`), ``uncertainty``,
 ``uncertainty_model``, ``duration``, ``dt`` and ``control_period``. A new ``dt`` or
 ``control_period`` keeps the controller at least as slow as the integrator (``control_period =
 max(base.control_period, dt)`` unless given) and keeps the log near the base's period (a whole
@@ -13,18 +15,22 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, TypeVar
 
-from uvms.scenario import Noise, Scenario
+from uvms.scenario import Scenario, SpatialScenario
 
 __all__ = ["RUN_OPTIONS", "step_changes", "timing_notes", "with_options"]
 
 RUN_OPTIONS = ("noise", "uncertainty", "uncertainty_model", "duration", "dt", "control_period")
 """The settings a command may override, by their ``Scenario`` field names."""
 
+AnyScenario = TypeVar("AnyScenario", Scenario, SpatialScenario)
 
-def with_options(base: Scenario, options: Mapping[str, Any]) -> Scenario:
-    """``base`` with ``options`` (a subset of :data:`RUN_OPTIONS`) applied, validated again.
+
+def with_options(base: AnyScenario, options: Mapping[str, Any]) -> AnyScenario:
+    """``base`` (any machine's scenario) with ``options`` (of :data:`RUN_OPTIONS`) applied, checked again.
+
+    ``noise`` names a preset of the base's own noise type (``type(base.noise).preset``).
 
     Raises
     ------
@@ -36,7 +42,7 @@ def with_options(base: Scenario, options: Mapping[str, Any]) -> Scenario:
         raise ValueError(f"unknown run option(s) {unknown}; known: {', '.join(RUN_OPTIONS)}")
     changes: dict[str, Any] = {}
     if "noise" in options:
-        changes["noise"] = Noise.preset(options["noise"])
+        changes["noise"] = type(base.noise).preset(options["noise"])
     for name in ("uncertainty", "uncertainty_model", "duration"):
         if name in options:
             changes[name] = options[name]

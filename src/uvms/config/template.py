@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import re
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from typing import Any
 
 from uvms import fields
@@ -20,6 +20,7 @@ from uvms.config.toml import dumps
 
 __all__ = [
     "KINDS",
+    "FileKind",
     "Table",
     "field_docs",
     "field_table",
@@ -32,17 +33,63 @@ __all__ = [
 
 Path = tuple[str, ...]
 
-KINDS = ("planar", "spatial")
-"""The kinds of scenario file: ``planar`` (:class:`Config`) and ``spatial`` (:class:`SpatialConfig`)."""
+
+@dataclasses.dataclass(frozen=True)
+class FileKind:
+    """One form of scenario file, as data: what it holds, in what order, and its keys beyond the fields.
+
+    The text of a file, its docs and its table of fields are written by one code path from this.
+    """
+
+    config: type
+    """The configuration the file reads into (:class:`Config`, :class:`SpatialConfig`)."""
+    file_type: Callable[[], type]
+    """The dataclass of the whole file (its tables are its fields)."""
+    roots: tuple[str, ...]
+    """The order of the file's top-level tables."""
+    default: Callable[[], Any]
+    """The built-in configuration of this form."""
+    plain: Callable[[Any], dict[str, Any]]
+    """A configuration of this form as the file's plain data."""
+    extra_docs: Callable[[], dict[Path, str]] = dict
+    """The text of keys that no field describes (a general file's ``[scenario.path_params]``)."""
+    extra_examples: Callable[[], dict[Path, dict[str, Any]]] = dict
+    """Optional keys that no field describes, with the example value the template shows."""
 
 
-def _file(kind: str) -> tuple[type, tuple[str, ...]]:
-    """The dataclass of a file of ``kind`` and the order of its top-level tables."""
-    if kind == "planar":
-        return file_type(), ("scenario", "params", "gains", "observer")
-    if kind == "spatial":
-        return spatial_file_type(), ("scenario", "gains", "observer")
-    raise ValueError(f"kind = {kind!r}: must be one of {', '.join(KINDS)}")
+def _path_examples() -> dict[Path, dict[str, Any]]:
+    """``[scenario.path_params]`` as the template shows it: the default path's parameters."""
+    path = _default_path()
+    return {PATH_PARAMS: dict(zip(path.names, path.defaults, strict=True))}
+
+
+KINDS: dict[str, FileKind] = {
+    "planar": FileKind(
+        Config, file_type, ("scenario", "params", "gains", "observer"), default_config, to_dict
+    ),
+    "spatial": FileKind(
+        SpatialConfig,
+        spatial_file_type,
+        ("scenario", "gains", "observer"),
+        default_spatial_config,
+        spatial_to_dict,
+        extra_docs=lambda: _path_docs(),
+        extra_examples=lambda: _path_examples(),
+    ),
+}
+"""The forms of scenario file: ``planar`` (:class:`Config`) and ``spatial`` (:class:`SpatialConfig`)."""
+
+
+def _file(kind: str) -> FileKind:
+    """The form of file named ``kind``; a ``ValueError`` naming it if there is none."""
+    if kind not in KINDS:
+        raise ValueError(f"kind = {kind!r}: must be one of {', '.join(KINDS)}")
+    return KINDS[kind]
+
+
+def _kind_of(config: Config | SpatialConfig) -> str:
+    """The name of the form of file that holds ``config``."""
+    return next(name for name, form in KINDS.items() if isinstance(config, form.config))
 
 
 def _class_doc(cls: type) -> str:
@@ -81,9 +128,9 @@ def _tables(cls: type, path: tuple[str, ...] = (), doc: str = "") -> Iterator[Ta
 
 def file_tables(kind: str = "planar") -> list[Table]:
     """The tables of a file of ``kind`` in the order it is written (``[params]`` after ``[scenario]``)."""
-    cls, roots = _file(kind)
-    tables = list(_tables(cls))[1:]
-    order = {key: i for i, key in enumerate(roots)}
+    form = _file(kind)
+    tables = list(_tables(form.file_type()))[1:]
+    order = {key: i for i, key in enumerate(form.roots)}
     return sorted(tables, key=lambda t: order[t.path[0]])
 
 
@@ -98,8 +145,7 @@ def field_docs(kind: str = "planar") -> dict[Path, str]:
                 if isinstance(s.doc.unit, Mapping):
                     for key, unit in s.doc.unit.items():
                         docs[(*table.path, s.name, key)] = f"[{unit}]"
-    if kind == "spatial":
-        docs.update(_path_docs())
+    docs.update(_file(kind).extra_docs())
     return docs
 
 
@@ -113,9 +159,7 @@ def optional_examples(kind: str = "planar") -> dict[Path, dict[str, Any]]:
         for s in fields.settings(table.cls):
             if s.doc is not None and s.doc.example is not None:
                 out.setdefault(table.path, {})[s.name] = fields.to_plain(s.doc.example)
-    if kind == "spatial":
-        path = _default_path()
-        out[PATH_PARAMS] = dict(zip(path.names, path.defaults, strict=True))
+    out.update(_file(kind).extra_examples())
     return out
 
 
@@ -148,11 +192,8 @@ def _path_docs() -> dict[Path, str]:
 
 def to_toml(config: Config | SpatialConfig, annotate: bool = False) -> str:
     """``config`` as the text of a scenario file; ``annotate`` adds each field's unit and source."""
-    kind, data = (
-        ("spatial", spatial_to_dict(config))
-        if isinstance(config, SpatialConfig)
-        else ("planar", to_dict(config))
-    )
+    kind = _kind_of(config)
+    data = KINDS[kind].plain(config)
     if not annotate:
         return dumps(data)
     return dumps(data, field_docs(kind), optional_examples(kind))
@@ -195,15 +236,14 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
-def field_table(config: Config | None = None, kind: str = "planar") -> str:
+def field_table(config: Config | SpatialConfig | None = None, kind: str = "planar") -> str:
     """The "Every field" section of ``docs/scenario-files.md`` (Markdown), from the description.
 
-    ``kind = "spatial"`` gives the spatial file's (of :func:`default_spatial_config`).
+    ``config`` (None: the form's built-in one) must be of the form ``kind``; ``kind = "spatial"``
+    gives the general file's (of :func:`default_spatial_config`).
     """
-    if kind == "spatial":
-        data = spatial_to_dict(default_spatial_config())
-    else:
-        data = to_dict(config or default_config())
+    form = _file(kind)
+    data = form.plain(form.default() if config is None else config)
     docs = field_docs(kind)
     examples = optional_examples(kind)
     lines: list[str] = []

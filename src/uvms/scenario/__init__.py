@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 
@@ -33,6 +33,9 @@ from uvms.model.kinematics import end_effector
 from uvms.model.plant import pack
 from uvms.params import UNCERTAINTY_MODELS, UVMSParams
 from uvms.scenario.trajectories import KINDS, Trajectory
+
+if TYPE_CHECKING:
+    from uvms.models import ModelSpec
 
 HF_CUTOFF = 5.0
 """The default cutoff of the high-frequency share of τ [Hz] (``Scenario.hf_cutoff``)."""
@@ -366,6 +369,17 @@ class Scenario:
     def replace(self, **changes: Any) -> Scenario:
         """A copy with ``changes`` (validated again)."""
         return replace(self, **changes)
+
+    def spec(self) -> ModelSpec:
+        """The true plant's :class:`~uvms.models.ModelSpec`: ``from_planar_params(params)``.
+
+        The general description of :attr:`params` (``paper-planar`` for the default ones), as
+        :meth:`SpatialScenario.spec` is its machine's: the machine's facts (its base, its nv) read
+        the same way from either scenario.
+        """
+        from uvms.models import from_planar_params
+
+        return from_planar_params(self.params)
 
     def to_spatial(self) -> SpatialScenario:
         """The general scenario on ``paper-planar`` of this one (:func:`uvms.scenario.to_spatial.spatial_of`).

@@ -404,6 +404,22 @@ class SensorNoise:
         """Exact sensors."""
         return cls(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
+    @classmethod
+    def preset(cls, name: str) -> SensorNoise:
+        """``zero-mean`` (the documented sensor levels, the default) or ``off`` (exact sensors).
+
+        The general scenario's reading of ``--noise``, as :meth:`uvms.scenario.Noise.preset` is the
+        paper's; ``paper`` (its printed 0.01 m mean on x and y) is the planar paper's and refused.
+        """
+        if name == "zero-mean":
+            return cls()
+        if name == "off":
+            return cls.off()
+        raise ValueError(
+            f"noise = {name!r}: the spatial scenario takes zero-mean or off "
+            "(paper is the planar paper's noise)"
+        )
+
     def q_std(self, nv: int, base: str = "free") -> np.ndarray:
         """Standard deviations per tangent coordinate of ``q``: the base's, then the joints'.
 

@@ -130,6 +130,22 @@ STARTS: dict[str, tuple[float, ...]] = {"paper-planar": PAPER_START}
 (:meth:`uvms.Multibody.neutral`: the base at the origin, level, the joints at zero)."""
 
 
+def release_steps(duration: float, dt: float, log_dt: float, **positive: float) -> tuple[int, int]:
+    """A release's RK4 steps ``round(duration / dt)`` and steps per log row ``log_dt / dt``.
+
+    ``duration``, ``dt``, ``log_dt`` [s] and any ``positive`` (``divergence_bound``) must be finite
+    and > 0, and ``log_dt`` a whole multiple of ``dt``; else a ``ValueError`` naming the first
+    input that is not, its value and the rule (before any work starts).
+    """
+    for name, value in {"duration": duration, "dt": dt, "log_dt": log_dt, **positive}.items():
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
+    log_every = round(log_dt / dt)
+    if log_every < 1 or not math.isclose(log_every * dt, log_dt, rel_tol=1e-9):
+        raise ValueError(f"log_dt = {log_dt!r}: must be a whole multiple of dt = {dt!r}")
+    return round(duration / dt), log_every
+
+
 def release(
     params: UVMSParams | None = None,
     q0: Any = PAPER_START,
@@ -160,18 +176,7 @@ def release(
     vc = as_vector(current, "current", 2)
     tv = as_vector(tau, "tau", NQ)
     ext = as_vector(tau_ext, "tau_ext", NQ)
-    for name, value in (
-        ("duration", duration),
-        ("dt", dt),
-        ("log_dt", log_dt),
-        ("divergence_bound", divergence_bound),
-    ):
-        if not (math.isfinite(value) and value > 0.0):
-            raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
-    n_steps = round(duration / dt)
-    log_every = round(log_dt / dt)
-    if log_every < 1 or not math.isclose(log_every * dt, log_dt, rel_tol=1e-9):
-        raise ValueError(f"log_dt = {log_dt!r}: must be a whole multiple of dt = {dt!r}")
+    n_steps, log_every = release_steps(duration, dt, log_dt, divergence_bound=divergence_bound)
     n_rows = n_steps // log_every + 1
     check_memory(
         n_rows * 2 * NQ * 8.0,
@@ -265,13 +270,7 @@ def release_machine(
 
     spec = preset(model) if isinstance(model, str) else model
     mb = Multibody(spec)
-    for name, value in (("duration", duration), ("dt", dt), ("log_dt", log_dt)):
-        if not (math.isfinite(value) and value > 0.0):
-            raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
-    n_steps = round(duration / dt)
-    log_every = round(log_dt / dt)
-    if log_every < 1 or not math.isclose(log_every * dt, log_dt, rel_tol=1e-9):
-        raise ValueError(f"log_dt = {log_dt!r}: must be a whole multiple of dt = {dt!r}")
+    n_steps, log_every = release_steps(duration, dt, log_dt)
     start = STARTS.get(spec.name) if q0 is None else q0
     q = mb.neutral() if start is None else mb.check_q(start)
     v = np.zeros(mb.nv) if v0 is None else mb.check_v(v0, "v0")
