@@ -54,3 +54,22 @@ def test_the_uncertainty_model_is_a_run_option() -> None:
     assert with_options(paper(), {"uncertainty_model": "under"}).uncertainty_model == "under"
     with pytest.raises(ValueError, match='uncertainty_model = "sideways": must be one of'):
         with_options(paper(), {"uncertainty_model": "sideways"})
+
+
+def test_the_general_scenario_takes_the_same_options_by_its_own_noise_presets() -> None:
+    """One rule for every machine: ``noise`` names a preset of the scenario's own noise type."""
+    from uvms.scenario import SensorNoise, spatial
+
+    base = spatial(noise=SensorNoise(position=0.05), duration=4.0)
+    assert with_options(base, {}) == base
+    off = with_options(base, {"noise": "off", "uncertainty": 0.1, "duration": 2.0})
+    assert off.noise == SensorNoise.off()
+    assert max(off.noise.q_std(10)) == 0.0  # exact sensors on every coordinate
+    assert (off.uncertainty, off.duration) == (0.1, 2.0)
+    assert with_options(base, {"noise": "zero-mean"}).noise == SensorNoise()  # the documented levels
+    with pytest.raises(
+        ValueError, match=r"^SpatialScenario\.noise = 'paper': the spatial scenario takes zero-mean"
+    ):
+        with_options(base, {"noise": "paper"})
+    with pytest.raises(ValueError, match=r"^Scenario\.noise = 'loud': must be one of paper, zero-mean, off"):
+        with_options(paper(), {"noise": "loud"})

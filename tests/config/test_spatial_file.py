@@ -36,7 +36,7 @@ from uvms.config import (
     template,
     to_toml,
 )
-from uvms.config.spatial import Axes
+from uvms.config.general import Axes
 from uvms.config.template import file_tables
 from uvms.config.toml import dumps
 from uvms.controllers import REGISTRY
@@ -368,7 +368,7 @@ def test_each_bad_value_is_named_by_the_file_the_field_the_value_and_the_rule(
 def test_the_config_refuses_gains_of_the_wrong_length_from_python_too() -> None:
     config = default_spatial_config()
     with pytest.raises(
-        fields.Invalid, match=r"SpatialConfig\.gains\.csmc\.K = \[1\.0, 2\.0\]: must be one number or 3"
+        fields.Invalid, match=r"GeneralConfig\.gains\.csmc\.K = \[1\.0, 2\.0\]: must be one number or 3"
     ):
         SpatialConfig(gains={**config.gains, "csmc": {"K": [1.0, 2.0]}})
     with pytest.raises(ConfigError):
@@ -381,7 +381,7 @@ def test_the_observers_gain_defaults_to_the_tasks_axes_and_is_checked_from_pytho
     assert SpatialConfig(observer_gamma=5.0).observer_gamma == (5.0, 5.0, 5.0)  # type: ignore[arg-type]
     with pytest.raises(fields.Invalid) as info:
         SpatialConfig(observer_gamma=(1.0, -1.0, 2.0))
-    assert str(info.value) == "SpatialConfig.observer_gamma[1] = -1.0: must be greater than 0"
+    assert str(info.value) == "GeneralConfig.observer_gamma[1] = -1.0: must be greater than 0"
 
 
 # --- the pose task (task_dim = 6) and the observer gain's form --------------------------------------
@@ -541,7 +541,7 @@ def test_an_unknown_form_is_named_with_the_allowed_ones() -> None:
         SpatialConfig(observer_gain="fast")
     assert (
         str(info.value)
-        == "SpatialConfig.observer_gain = \"fast\": must be one of 'diagonal', 'rate', 'scheduled'"
+        == "GeneralConfig.observer_gain = \"fast\": must be one of 'diagonal', 'rate', 'scheduled'"
     )
 
 
@@ -556,7 +556,7 @@ def test_a_pose_files_gamma_without_its_form_is_refused() -> None:
     )
     with pytest.raises(ValueError, match="needs observer_gain"):
         resolve_spatial(spatial(task_dim=6), "nftsmc+do", observer_gamma=3.0)
-    with pytest.raises(fields.Invalid, match=r"^SpatialConfig\.observer_gain is missing: give one of"):
+    with pytest.raises(fields.Invalid, match=r"^GeneralConfig\.observer_gain is missing: give one of"):
         SpatialConfig(scenario=spatial(task_dim=6), observer_gamma=3.0)  # type: ignore[arg-type]
     data["observer"]["do"]["form"] = "diagonal"  # named: Γ in kg/s on every axis
     assert loads_spatial(dumps(data)).observer_gamma == (3.0,) * 6

@@ -27,7 +27,7 @@ import typer
 from uvms.cli._common import UserError, gain_warnings, unique_labels, warn
 
 if TYPE_CHECKING:
-    from uvms.config import Config, SpatialConfig
+    from uvms.config import Config, GeneralConfig
     from uvms.config.overrides import AnyScenario
     from uvms.models import ModelSpec
 
@@ -60,7 +60,7 @@ class Source:
     ``planar_file``.
     """
 
-    config: SpatialConfig | None = None
+    config: GeneralConfig | None = None
     planar_file: Path | None = None
     built_in: str | None = None
     """``paper`` or ``spatial`` when ``--scenario`` named one (or ``--model`` none and no file)."""
@@ -180,7 +180,7 @@ def with_run_options(base: AnyScenario, settings: dict[str, Any], quiet: bool = 
     return scenario
 
 
-def configured(config: SpatialConfig, settings: dict[str, Any], quiet: bool = False) -> SpatialConfig:
+def configured(config: GeneralConfig, settings: dict[str, Any], quiet: bool = False) -> GeneralConfig:
     """The general configuration :func:`choose` gave, its scenario with the run options given."""
     return config.replace(scenario=with_run_options(config.scenario, settings, quiet))
 
@@ -188,10 +188,10 @@ def configured(config: SpatialConfig, settings: dict[str, Any], quiet: bool = Fa
 @overload
 def loaded_file(path: Path, form: Literal["paper-planar"], quiet: bool = True) -> Config: ...
 @overload
-def loaded_file(path: Path, form: Literal["general"], quiet: bool = True) -> SpatialConfig: ...
+def loaded_file(path: Path, form: Literal["general"], quiet: bool = True) -> GeneralConfig: ...
 def loaded_file(
     path: Path, form: Literal["paper-planar", "general"], quiet: bool = True
-) -> Config | SpatialConfig:
+) -> Config | GeneralConfig:
     """The scenario file ``path`` of ``form``, checked (:func:`uvms.config.load`'s one path).
 
     A ``UserError`` with every problem, one per line; the gains' warnings said unless ``quiet``
@@ -301,7 +301,7 @@ def model_text(model: str, written: str | None = None) -> str:
     """
     import warnings
 
-    from uvms.config import spatial_template
+    from uvms.config import general_template
     from uvms.controllers import GainWarning
     from uvms.fields import format_value
 
@@ -309,7 +309,7 @@ def model_text(model: str, written: str | None = None) -> str:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         try:
-            text = spatial_template(model)
+            text = general_template(model)
         except ValueError as exc:
             raise UserError(f"--model {shown}: {exc}") from None
     if shown != model:
@@ -317,18 +317,18 @@ def model_text(model: str, written: str | None = None) -> str:
     return text
 
 
-def model_config(model: str, quiet: bool = True) -> SpatialConfig:
+def model_config(model: str, quiet: bool = True) -> GeneralConfig:
     """The general configuration of ``--model NAME|FILE``: its scenario file's, read back from its text.
 
     The same object as ``uvms scenario new F --spatial --model NAME`` then ``--scenario F``: the
     machine's own defaults (task dimension, disturbance, actuation) and its task's default gains.
     """
-    from uvms.config import ConfigError, loads_spatial
+    from uvms.config import ConfigError, loads_general
 
     resolved = resolve_model(model)
     try:
         with gain_warnings(quiet):
-            return loads_spatial(model_text(resolved, model), f"--model {model}", Path.cwd())
+            return loads_general(model_text(resolved, model), f"--model {model}", Path.cwd())
     except ConfigError as exc:  # pragma: no cover - the template is built from a valid scenario
         raise UserError(str(exc)) from None
 
@@ -349,7 +349,7 @@ def choose(scenario_file: Path | None, model: str | None = None, quiet: bool = F
       machine, with its defaults (:func:`model_config`);
     - ``--scenario spatial`` or a general file: it, ``--model`` if given naming the same machine.
     """
-    from uvms.config import ConfigError, default_spatial_config, scenario_kind
+    from uvms.config import ConfigError, default_general_config, scenario_kind
 
     name = built_in(scenario_file)
     resolved = None if model is None else resolve_model(model)
@@ -372,7 +372,7 @@ def choose(scenario_file: Path | None, model: str | None = None, quiet: bool = F
     if name == "spatial" or scenario_file is None:
         assert name == "spatial" or model is not None
         if model is None:
-            return Source(config=default_spatial_config(), built_in="spatial")
+            return Source(config=default_general_config(), built_in="spatial")
         return Source(config=model_config(model, quiet))
     config = loaded_file(scenario_file, "general", quiet)
     named = config.scenario.machine

@@ -21,24 +21,24 @@ from uvms.cli._source import ModelOpt
 if TYPE_CHECKING:
     from collections.abc import Callable
 
-    from uvms.config import Config, SpatialConfig
+    from uvms.config import Config, GeneralConfig
 
 BUILTIN = "paper"
 
 
-def load(source: str | Path) -> Config | SpatialConfig:
+def load(source: str | Path) -> Config | GeneralConfig:
     """The configuration named ``source``: ``paper`` or ``spatial`` (built in), or a file's path.
 
     A file of either form, read by the one loader (:func:`uvms.config.load`). The paper's
     γ = 1.4 ≤ p/q ``GainWarning`` is not repeated here: it is the documented default.
     """
-    from uvms.config import default_config, default_spatial_config
+    from uvms.config import default_config, default_general_config
     from uvms.config import load as load_file
     from uvms.controllers import GainWarning
 
-    built_in: dict[str, Callable[[], Config | SpatialConfig]] = {
+    built_in: dict[str, Callable[[], Config | GeneralConfig]] = {
         "paper": default_config,
-        "spatial": default_spatial_config,
+        "spatial": default_general_config,
     }
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
@@ -165,16 +165,16 @@ def _text(file: Path, spatial: bool, model: str | None) -> str:
     import os
 
     from uvms.cli._source import model_text, resolve_model
-    from uvms.config import loads_spatial, spatial_template, template
+    from uvms.config import general_template, loads_general, template
 
     if model is None:
-        return spatial_template() if spatial else template()
+        return general_template() if spatial else template()
     resolved = resolve_model(model)  # what the scenario checks now, from here
     written = (  # the file's, from its folder
         resolved if resolved == model else Path(os.path.relpath(resolved, file.absolute().parent)).as_posix()
     )
     text = model_text(resolved, written)
-    loads_spatial(text, str(file), file.absolute().parent)
+    loads_general(text, str(file), file.absolute().parent)
     return text
 
 

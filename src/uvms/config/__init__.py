@@ -16,13 +16,23 @@ such as ``scenario.noise.std[2]``, the value, what is allowed) and builds a :cla
 That is the **paper-planar** form of the one scenario file. Its **general** form (its
 ``[scenario]`` names the machine, ``model = NAME|FILE``) holds a
 :class:`~uvms.scenario.SpatialScenario`, the gains per task axis and the observer's Γ instead
-(:class:`SpatialConfig`, :mod:`uvms.config.spatial`). :func:`load` reads either form, told apart by
+(:class:`GeneralConfig`, :mod:`uvms.config.general`). :func:`load` reads either form, told apart by
 one rule (:func:`uvms.config.files.form_of`; a file mixing the two is refused in one line naming
-the keys); :func:`load_file` and :func:`load_spatial` are the same call wanting one form.
+the keys); :func:`load_file` and :func:`load_general` are the same call wanting one form. The
+general form's old names (``SpatialConfig``, ``load_spatial``, ``spatial_template``, ...) stay as
+aliases (:mod:`uvms.config.spatial`).
 """
 
 from uvms.config.entry import load, load_text
 from uvms.config.files import scenario_kind
+from uvms.config.general import (
+    GeneralConfig,
+    default_general_config,
+    general_from_dict,
+    general_to_dict,
+    load_general,
+    loads_general,
+)
 from uvms.config.loader import Config, ConfigError, default_config, from_dict, load_file, loads, to_dict
 from uvms.config.spatial import (
     SpatialConfig,
@@ -32,21 +42,28 @@ from uvms.config.spatial import (
     spatial_from_dict,
     spatial_to_dict,
 )
-from uvms.config.template import field_table, spatial_template, template, to_toml
+from uvms.config.template import field_table, general_template, spatial_template, template, to_toml
 
 __all__ = [
     "Config",
     "ConfigError",
+    "GeneralConfig",
     "SpatialConfig",
     "default_config",
+    "default_general_config",
     "default_spatial_config",
     "field_table",
     "from_dict",
+    "general_from_dict",
+    "general_template",
+    "general_to_dict",
     "load",
     "load_file",
+    "load_general",
     "load_spatial",
     "load_text",
     "loads",
+    "loads_general",
     "loads_spatial",
     "scenario_kind",
     "spatial_from_dict",

@@ -6,8 +6,8 @@ keys to its form):
 
 ``general`` (form 2)
     ``[scenario]`` names its machine, ``model = NAME|FILE`` (a preset of ``uvms model list``,
-    ``paper-planar`` among them, or a model file): :class:`~uvms.config.SpatialConfig`
-    (:mod:`uvms.config.spatial`).
+    ``paper-planar`` among them, or a model file): :class:`~uvms.config.GeneralConfig`
+    (:mod:`uvms.config.general`).
 ``paper-planar`` (form 1)
     No ``model``: the machine is ``paper-planar``, its parameters the top-level ``[params]``
     table (:class:`~uvms.params.UVMSParams`), the scenario the paper's planar fields:
@@ -16,7 +16,7 @@ keys to its form):
 
 A file holding keys of both forms (say ``model`` and ``[params]``) is refused in one line naming
 the keys of each, before any field is checked. :func:`uvms.config.load` (:mod:`uvms.config.entry`)
-reads either form; :func:`uvms.config.load_file` and :func:`uvms.config.load_spatial` want one
+reads either form; :func:`uvms.config.load_file` and :func:`uvms.config.load_general` want one
 (a file of the other is refused in one line).
 """
 

@@ -42,7 +42,10 @@ def with_options(base: AnyScenario, options: Mapping[str, Any]) -> AnyScenario:
         raise ValueError(f"unknown run option(s) {unknown}; known: {', '.join(RUN_OPTIONS)}")
     changes: dict[str, Any] = {}
     if "noise" in options:
-        changes["noise"] = type(base.noise).preset(options["noise"])
+        try:
+            changes["noise"] = type(base.noise).preset(options["noise"])
+        except ValueError as exc:  # the preset's rule, named as the scenario's other fields are
+            raise ValueError(f"{type(base).__name__}.{exc}") from None
     for name in ("uncertainty", "uncertainty_model", "duration"):
         if name in options:
             changes[name] = options[name]

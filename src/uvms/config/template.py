@@ -14,8 +14,8 @@ from typing import Any
 
 from uvms import fields
 from uvms.config.files import file_path
+from uvms.config.general import GeneralConfig, default_general_config, general_file_type, general_to_dict
 from uvms.config.loader import Config, default_config, file_type, to_dict
-from uvms.config.spatial import SpatialConfig, default_spatial_config, spatial_file_type, spatial_to_dict
 from uvms.config.toml import dumps
 
 __all__ = [
@@ -25,6 +25,7 @@ __all__ = [
     "field_docs",
     "field_table",
     "file_tables",
+    "general_template",
     "optional_examples",
     "spatial_template",
     "template",
@@ -42,7 +43,7 @@ class FileKind:
     """
 
     config: type
-    """The configuration the file reads into (:class:`Config`, :class:`SpatialConfig`)."""
+    """The configuration the file reads into (:class:`Config`, :class:`GeneralConfig`)."""
     file_type: Callable[[], type]
     """The dataclass of the whole file (its tables are its fields)."""
     roots: tuple[str, ...]
@@ -68,16 +69,16 @@ KINDS: dict[str, FileKind] = {
         Config, file_type, ("scenario", "params", "gains", "observer"), default_config, to_dict
     ),
     "spatial": FileKind(
-        SpatialConfig,
-        spatial_file_type,
+        GeneralConfig,
+        general_file_type,
         ("scenario", "gains", "observer"),
-        default_spatial_config,
-        spatial_to_dict,
+        default_general_config,
+        general_to_dict,
         extra_docs=lambda: _path_docs(),
         extra_examples=lambda: _path_examples(),
     ),
 }
-"""The forms of scenario file: ``planar`` (:class:`Config`) and ``spatial`` (:class:`SpatialConfig`)."""
+"""The forms of scenario file: ``planar`` (:class:`Config`) and ``spatial`` (:class:`GeneralConfig`)."""
 
 
 def _file(kind: str) -> FileKind:
@@ -85,11 +86,6 @@ def _file(kind: str) -> FileKind:
     if kind not in KINDS:
         raise ValueError(f"kind = {kind!r}: must be one of {', '.join(KINDS)}")
     return KINDS[kind]
-
-
-def _kind_of(config: Config | SpatialConfig) -> str:
-    """The name of the form of file that holds ``config``."""
-    return next(name for name, form in KINDS.items() if isinstance(config, form.config))
 
 
 def _class_doc(cls: type) -> str:
@@ -169,7 +165,7 @@ PATH_PARAMS = ("scenario", "path_params")
 def _default_path() -> Any:
     from uvms.scenario.paths import PATH_KINDS
 
-    return PATH_KINDS[default_spatial_config().scenario.path]
+    return PATH_KINDS[default_general_config().scenario.path]
 
 
 def _path_docs() -> dict[Path, str]:
@@ -184,15 +180,15 @@ def _path_docs() -> dict[Path, str]:
     for k in PATH_KINDS.values():
         for name, unit in zip(k.names, k.units, strict=True):
             docs.setdefault((*PATH_PARAMS, name), f"{name} of the path's formula [{unit}]")
-    kind = default_spatial_config().scenario.path
+    kind = default_general_config().scenario.path
     for name, default in zip(_default_path().names, _default_path().defaults, strict=True):
         docs[(*PATH_PARAMS, name)] += f"; the {kind}'s default {fields.format_value(default)}"
     return docs
 
 
-def to_toml(config: Config | SpatialConfig, annotate: bool = False) -> str:
+def to_toml(config: Config | GeneralConfig, annotate: bool = False) -> str:
     """``config`` as the text of a scenario file; ``annotate`` adds each field's unit and source."""
-    kind = _kind_of(config)
+    kind = next(name for name, form in KINDS.items() if isinstance(config, form.config))  # its form
     data = KINDS[kind].plain(config)
     if not annotate:
         return dumps(data)
@@ -210,7 +206,7 @@ def template() -> str:
     return header + to_toml(default_config(), annotate=True)
 
 
-def spatial_template(model: str | None = None) -> str:
+def general_template(model: str | None = None) -> str:
     """The annotated template that ``uvms scenario new --spatial`` writes: :func:`uvms.scenario.spatial`.
 
     ``model``: the ``[scenario] model`` to write instead of the default preset (a preset name or a
@@ -225,22 +221,26 @@ def spatial_template(model: str | None = None) -> str:
         "# `uvms compare --scenario FILE` (options given on the command line override the file).\n"
         "# Reference: docs/scenario-files.md and docs/spatial.md.\n"
     )
-    config = default_spatial_config()
+    config = default_general_config()
     if model is not None:
         # the machine's own defaults (task_dim, disturbance, actuation), and the gains of its task
-        config = SpatialConfig(scenario=config.scenario.replace(model=model))
+        config = GeneralConfig(scenario=config.scenario.replace(model=model))
     return header + to_toml(config, annotate=True)
+
+
+spatial_template = general_template
+"""The old name of :func:`general_template`."""
 
 
 def _cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
-def field_table(config: Config | SpatialConfig | None = None, kind: str = "planar") -> str:
+def field_table(config: Config | GeneralConfig | None = None, kind: str = "planar") -> str:
     """The "Every field" section of ``docs/scenario-files.md`` (Markdown), from the description.
 
     ``config`` (None: the form's built-in one) must be of the form ``kind``; ``kind = "spatial"``
-    gives the general file's (of :func:`default_spatial_config`).
+    gives the general file's (of :func:`default_general_config`).
     """
     form = _file(kind)
     data = form.plain(form.default() if config is None else config)

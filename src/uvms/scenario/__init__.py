@@ -144,7 +144,7 @@ class Noise:
             return cls()
         if name == "off":
             return cls(std=(0.0, 0.0, 0.0, 0.0, 0.0))
-        raise ValueError(f"unknown noise preset {name!r}; known: {', '.join(NOISE_PRESETS)}")
+        raise ValueError(f"noise = {name!r}: must be one of {', '.join(NOISE_PRESETS)} (a noise preset)")
 
     @property
     def velocity_noise(self) -> bool:
