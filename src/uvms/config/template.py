@@ -9,21 +9,23 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import re
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from typing import Any
 
 from uvms import fields
 from uvms.config.files import file_path
+from uvms.config.general import GeneralConfig, default_general_config, general_file_type, general_to_dict
 from uvms.config.loader import Config, default_config, file_type, to_dict
-from uvms.config.spatial import SpatialConfig, default_spatial_config, spatial_file_type, spatial_to_dict
 from uvms.config.toml import dumps
 
 __all__ = [
     "KINDS",
+    "FileKind",
     "Table",
     "field_docs",
     "field_table",
     "file_tables",
+    "general_template",
     "optional_examples",
     "spatial_template",
     "template",
@@ -32,17 +34,58 @@ __all__ = [
 
 Path = tuple[str, ...]
 
-KINDS = ("planar", "spatial")
-"""The kinds of scenario file: ``planar`` (:class:`Config`) and ``spatial`` (:class:`SpatialConfig`)."""
+
+@dataclasses.dataclass(frozen=True)
+class FileKind:
+    """One form of scenario file, as data: what it holds, in what order, and its keys beyond the fields.
+
+    The text of a file, its docs and its table of fields are written by one code path from this.
+    """
+
+    config: type
+    """The configuration the file reads into (:class:`Config`, :class:`GeneralConfig`)."""
+    file_type: Callable[[], type]
+    """The dataclass of the whole file (its tables are its fields)."""
+    roots: tuple[str, ...]
+    """The order of the file's top-level tables."""
+    default: Callable[[], Any]
+    """The built-in configuration of this form."""
+    plain: Callable[[Any], dict[str, Any]]
+    """A configuration of this form as the file's plain data."""
+    extra_docs: Callable[[], dict[Path, str]] = dict
+    """The text of keys that no field describes (a general file's ``[scenario.path_params]``)."""
+    extra_examples: Callable[[], dict[Path, dict[str, Any]]] = dict
+    """Optional keys that no field describes, with the example value the template shows."""
 
 
-def _file(kind: str) -> tuple[type, tuple[str, ...]]:
-    """The dataclass of a file of ``kind`` and the order of its top-level tables."""
-    if kind == "planar":
-        return file_type(), ("scenario", "params", "gains", "observer")
-    if kind == "spatial":
-        return spatial_file_type(), ("scenario", "gains", "observer")
-    raise ValueError(f"kind = {kind!r}: must be one of {', '.join(KINDS)}")
+def _path_examples() -> dict[Path, dict[str, Any]]:
+    """``[scenario.path_params]`` as the template shows it: the default path's parameters."""
+    path = _default_path()
+    return {PATH_PARAMS: dict(zip(path.names, path.defaults, strict=True))}
+
+
+KINDS: dict[str, FileKind] = {
+    "planar": FileKind(
+        Config, file_type, ("scenario", "params", "gains", "observer"), default_config, to_dict
+    ),
+    "spatial": FileKind(
+        GeneralConfig,
+        general_file_type,
+        ("scenario", "gains", "observer"),
+        default_general_config,
+        general_to_dict,
+        extra_docs=lambda: _path_docs(),
+        extra_examples=lambda: _path_examples(),
+    ),
+}
+"""The forms of scenario file: ``planar`` (:class:`Config`) and ``spatial`` (:class:`GeneralConfig`)."""
+
+
+def _file(kind: str) -> FileKind:
+    """The form of file named ``kind``; a ``ValueError`` naming it if there is none."""
+    if kind not in KINDS:
+        raise ValueError(f"kind = {kind!r}: must be one of {', '.join(KINDS)}")
+    return KINDS[kind]
 
 
 def _class_doc(cls: type) -> str:
@@ -81,9 +124,9 @@ def _tables(cls: type, path: tuple[str, ...] = (), doc: str = "") -> Iterator[Ta
 
 def file_tables(kind: str = "planar") -> list[Table]:
     """The tables of a file of ``kind`` in the order it is written (``[params]`` after ``[scenario]``)."""
-    cls, roots = _file(kind)
-    tables = list(_tables(cls))[1:]
-    order = {key: i for i, key in enumerate(roots)}
+    form = _file(kind)
+    tables = list(_tables(form.file_type()))[1:]
+    order = {key: i for i, key in enumerate(form.roots)}
     return sorted(tables, key=lambda t: order[t.path[0]])
 
 
@@ -98,8 +141,7 @@ def field_docs(kind: str = "planar") -> dict[Path, str]:
                 if isinstance(s.doc.unit, Mapping):
                     for key, unit in s.doc.unit.items():
                         docs[(*table.path, s.name, key)] = f"[{unit}]"
-    if kind == "spatial":
-        docs.update(_path_docs())
+    docs.update(_file(kind).extra_docs())
     return docs
 
 
@@ -113,9 +155,7 @@ def optional_examples(kind: str = "planar") -> dict[Path, dict[str, Any]]:
         for s in fields.settings(table.cls):
             if s.doc is not None and s.doc.example is not None:
                 out.setdefault(table.path, {})[s.name] = fields.to_plain(s.doc.example)
-    if kind == "spatial":
-        path = _default_path()
-        out[PATH_PARAMS] = dict(zip(path.names, path.defaults, strict=True))
+    out.update(_file(kind).extra_examples())
     return out
 
 
@@ -125,7 +165,7 @@ PATH_PARAMS = ("scenario", "path_params")
 def _default_path() -> Any:
     from uvms.scenario.paths import PATH_KINDS
 
-    return PATH_KINDS[default_spatial_config().scenario.path]
+    return PATH_KINDS[default_general_config().scenario.path]
 
 
 def _path_docs() -> dict[Path, str]:
@@ -140,19 +180,16 @@ def _path_docs() -> dict[Path, str]:
     for k in PATH_KINDS.values():
         for name, unit in zip(k.names, k.units, strict=True):
             docs.setdefault((*PATH_PARAMS, name), f"{name} of the path's formula [{unit}]")
-    kind = default_spatial_config().scenario.path
+    kind = default_general_config().scenario.path
     for name, default in zip(_default_path().names, _default_path().defaults, strict=True):
         docs[(*PATH_PARAMS, name)] += f"; the {kind}'s default {fields.format_value(default)}"
     return docs
 
 
-def to_toml(config: Config | SpatialConfig, annotate: bool = False) -> str:
+def to_toml(config: Config | GeneralConfig, annotate: bool = False) -> str:
     """``config`` as the text of a scenario file; ``annotate`` adds each field's unit and source."""
-    kind, data = (
-        ("spatial", spatial_to_dict(config))
-        if isinstance(config, SpatialConfig)
-        else ("planar", to_dict(config))
-    )
+    kind = next(name for name, form in KINDS.items() if isinstance(config, form.config))  # its form
+    data = KINDS[kind].plain(config)
     if not annotate:
         return dumps(data)
     return dumps(data, field_docs(kind), optional_examples(kind))
@@ -169,7 +206,7 @@ def template() -> str:
     return header + to_toml(default_config(), annotate=True)
 
 
-def spatial_template(model: str | None = None) -> str:
+def general_template(model: str | None = None) -> str:
     """The annotated template that ``uvms scenario new --spatial`` writes: :func:`uvms.scenario.spatial`.
 
     ``model``: the ``[scenario] model`` to write instead of the default preset (a preset name or a
@@ -184,26 +221,29 @@ def spatial_template(model: str | None = None) -> str:
         "# `uvms compare --scenario FILE` (options given on the command line override the file).\n"
         "# Reference: docs/scenario-files.md and docs/spatial.md.\n"
     )
-    config = default_spatial_config()
+    config = default_general_config()
     if model is not None:
         # the machine's own defaults (task_dim, disturbance, actuation), and the gains of its task
-        config = SpatialConfig(scenario=config.scenario.replace(model=model))
+        config = GeneralConfig(scenario=config.scenario.replace(model=model))
     return header + to_toml(config, annotate=True)
+
+
+spatial_template = general_template
+"""The old name of :func:`general_template`."""
 
 
 def _cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
-def field_table(config: Config | None = None, kind: str = "planar") -> str:
+def field_table(config: Config | GeneralConfig | None = None, kind: str = "planar") -> str:
     """The "Every field" section of ``docs/scenario-files.md`` (Markdown), from the description.
 
-    ``kind = "spatial"`` gives the spatial file's (of :func:`default_spatial_config`).
+    ``config`` (None: the form's built-in one) must be of the form ``kind``; ``kind = "spatial"``
+    gives the general file's (of :func:`default_general_config`).
     """
-    if kind == "spatial":
-        data = spatial_to_dict(default_spatial_config())
-    else:
-        data = to_dict(config or default_config())
+    form = _file(kind)
+    data = form.plain(form.default() if config is None else config)
     docs = field_docs(kind)
     examples = optional_examples(kind)
     lines: list[str] = []
