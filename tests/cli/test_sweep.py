@@ -396,10 +396,13 @@ def test_a_spatial_sweep_without_labels_runs_the_spatial_comparisons(tmp_path: P
     [
         (
             ["--grid", "noise_std=0.1"],
-            "--grid 'noise_std=0.1': unknown sweep field 'noise_std' (given '0.1'); valid fields of the "
-            "spatial scenario: uncertainty, current_speed, current_direction",
+            "sweep field noise_std = [0.1]: applies only to a sensor noise of one std per measured "
+            "coordinate (x, y, ψ: the paper's)",
         ),
-        (["--Gamma", "1,2"], "--Gamma 1,2: unknown sweep field 'Gamma'"),
+        (
+            ["--Gamma", "1,2", "--labels", "csmc"],
+            "the observer gain Γ is swept, but no label has an observer",
+        ),
         (["--noise", "paper"], "--noise = 'paper': the spatial scenario takes zero-mean"),
         (["--grid", "path_period=-1"], "period"),
     ],

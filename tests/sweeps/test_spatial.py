@@ -125,9 +125,10 @@ def test_a_swept_duration_pads_the_shorter_traces_with_nan() -> None:
     [
         (
             {"grid": {"noise_std": (0.01,)}},
-            "unknown sweep field 'noise_std' (given (0.01,)); valid fields of the spatial scenario: "
-            "uncertainty, current_speed, current_direction, current_elevation",
+            "sweep field noise_std = [0.01]: applies only to a sensor noise of one std per measured "
+            "coordinate",
         ),
+        ({"grid": {"uncertanty": (0.2,)}}, "unknown sweep field 'uncertanty'; valid fields: uncertainty"),
         ({"grid": {"current_speed": (-0.1,)}}, "current_speed"),
         ({"grid": {"path_period": (0.0,)}}, "period"),
         ({"grid": {"K": (1.0,)}, "labels": ("ctc",)}, "label 'ctc' has no gain K"),
@@ -145,21 +146,6 @@ def test_bad_spatial_sweeps_are_refused_before_any_work(changes: dict[str, objec
     settings.update(changes)
     with pytest.raises(ValueError, match=re.escape(message)):
         SweepSpec(**settings, scenario="spatial")  # type: ignore[arg-type]
-
-
-def test_a_lemniscate_has_no_radius_to_sweep() -> None:
-    config = {"scenario": spatial(path="lemniscate").to_dict()}
-    with pytest.raises(
-        ValueError, match=r"'path_radius' = 0\.2: a lemniscate has no radius; paths with one: helix"
-    ):
-        SweepSpec(
-            grid={"path_radius": (0.2,)},
-            labels=("csmc",),
-            seeds=1,
-            duration=1.0,
-            config=config,
-            scenario="spatial",
-        )
 
 
 def test_the_kind_is_part_of_the_identity_and_a_planar_spec_is_unchanged() -> None:

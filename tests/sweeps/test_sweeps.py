@@ -16,6 +16,7 @@ import uvms
 from tests.sweeps.conftest import Cluster, free_port
 from uvms.simulation.closed_loop import simulate
 from uvms.sweeps import FIELDS, SweepError, SweepSpec, parse_values, runner
+from uvms.sweeps.loops import planar_gains
 from uvms.sweeps.runner import run_sweep
 
 SMALL = SweepSpec(grid={"uncertainty": (0.2, 0.6)}, seeds=2, duration=2.0)  # 12 runs of 2 s
@@ -73,7 +74,7 @@ def test_fields_reach_the_scenario_and_the_gains() -> None:
     assert sc.current[1] / sc.current[0] == pytest.approx(2.0)  # the paper's direction
     assert sc.disturbance == pytest.approx((16.0, 12.0, 1.2, 0.6, 0.4))
     assert sc.noise.std[:3] == pytest.approx((0.02, 0.02, np.radians(0.4)))
-    gains, obs = spec.gains_at(point, "nftsmc+do")
+    gains, obs = planar_gains(point, "nftsmc+do", spec.base_gains)
     assert gains.K == (3.0, 3.0)
     assert obs is not None
 

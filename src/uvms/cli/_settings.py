@@ -1,7 +1,7 @@
 """The help of every option that sets a described setting. Generated: do not edit.
 
 Written by ``python -m uvms.config.help_text`` from the single description (``uvms.fields`` over
-``uvms.scenario.Scenario``, and the sweep fields ``uvms.sweeps.spec.FIELDS``). A plain module, so
+``uvms.scenario.Scenario``, and the sweep fields ``uvms.sweeps.fields.SWEEP_FIELDS``). A plain module, so
 that ``uvms --help`` does not import the library; a test regenerates it and fails if it differs.
 """
 
@@ -17,7 +17,7 @@ RUN: dict[str, str] = {
 SWEEP: dict[str, str] = {
     "uncertainty": "Parameter uncertainty fraction of the controller's model, 0 <= f < 1 [-]; the paper's 20 %: A:B:N or a,b,c.",
     "current_speed": "Current speed along the base scenario's current [m/s]: A:B:N or a,b,c.",
-    "disturbance_scale": "Disturbance scale: a factor on the base scenario's disturbance [-]: A:B:N or a,b,c.",
+    "disturbance_scale": "Disturbance scale: a factor on the base scenario's disturbance (and on its joints') [-]: A:B:N or a,b,c.",
     "noise_std": "Position noise std on x and y; the yaw's scales with it (0.2°/0.01 m) [m]: A:B:N or a,b,c.",
     "K": "Switching gain K of every controller [m/s²]: A:B:N or a,b,c.",
     "Phi": "Boundary layer Φ of every controller [unit of s]: A:B:N or a,b,c.",

@@ -127,10 +127,10 @@ def _grid_values(
     a field given twice (its option and a ``--grid``, or two ``--grid``) is one. ``given_as``, if
     given, is filled with how each field was given (``--K 1,2``, ``--grid K=1,2``).
     """
-    from uvms.sweeps import parse_values
-    from uvms.sweeps.spec import fields_for, unknown_field
+    from uvms.sweeps import SWEEP_FIELDS, parse_values
+    from uvms.sweeps.spec import unknown_field
 
-    known = fields_for(scenario)
+    known = SWEEP_FIELDS
     values: dict[str, tuple[float, ...]] = {}
     given_as = {} if given_as is None else given_as  # field → how it was given: refuse a second
 
@@ -147,14 +147,14 @@ def _grid_values(
         if text is not None:
             option = f"--{name.replace('_', '-')}"
             if name not in known:
-                raise ValueError(f"{option} {text}: {unknown_field(name, text, scenario)}")
+                raise ValueError(f"{option} {text}: {unknown_field(name)}")
             add(name, f"{option} {text}", option, text)
     for item in grid:
         name, sep, text = item.partition("=")
         if not sep:
             raise ValueError(f"--grid {item!r}: give FIELD=A:B:N; fields: {', '.join(known)}")
         if name not in known:
-            raise ValueError(f"--grid {item!r}: {unknown_field(name, text, scenario)}")
+            raise ValueError(f"--grid {item!r}: {unknown_field(name)}")
         add(name, f"--grid {item}", f"--grid {name}", text)
     if not values:
         values["uncertainty"] = (0.2,)
@@ -463,10 +463,13 @@ def sweep(
     when given); the file is part of the sweep, so --resume with another file is refused.
 
     With --scenario spatial, each run is a run of the spatial scenario (60 s unless --duration;
-    docs/spatial.md) and the fields are the spatial ones: uncertainty, current_speed,
-    current_direction, current_elevation, disturbance_scale, path_period, path_radius, duration,
-    K, Phi (as options or --grid FIELD=...). Its store is a spatial one: --resume with the other
-    scenario is refused.
+    docs/spatial.md); its store is a spatial one: --resume with the other scenario is refused.
+    Every scenario has the same fields (as options or --grid FIELD=...): uncertainty,
+    current_speed, current_direction, current_elevation, disturbance_scale, noise_std,
+    path_period, path_radius, duration, K, Phi, Gamma, lam. A field that does not apply to the
+    machine or scenario (current_elevation without a z axis, path_radius on a path without a
+    radius, noise_std on sensors that each have their own level) is refused in one line that
+    names it, its values and the rule, before any work.
 
     Examples
     --------

@@ -27,10 +27,10 @@ def run_help() -> dict[str, str]:
 
 
 def sweep_help() -> dict[str, str]:
-    """The help of each sweep field that is an option of ``uvms sweep``, in ``FIELDS`` order."""
-    from uvms.sweeps.spec import FIELDS
+    """The help of each sweep field that is an option of ``uvms sweep``, in ``SWEEP_FIELDS`` order."""
+    from uvms.sweeps.fields import SWEEP_FIELDS
 
-    return {name: f"{field.help}: A:B:N or a,b,c." for name, field in FIELDS.items() if field.shortcut}
+    return {name: f"{field.help}: A:B:N or a,b,c." for name, field in SWEEP_FIELDS.items() if field.shortcut}
 
 
 def choices_help() -> dict[str, tuple[str, ...]]:
@@ -56,7 +56,7 @@ def source() -> str:
         '"""The help of every option that sets a described setting. Generated: do not edit.',
         "",
         "Written by ``python -m uvms.config.help_text`` from the single description (``uvms.fields`` over",
-        "``uvms.scenario.Scenario``, and the sweep fields ``uvms.sweeps.spec.FIELDS``). A plain module, so",
+        "``uvms.scenario.Scenario``, and the sweep fields ``uvms.sweeps.SWEEP_FIELDS``). A plain module, so",
         "that ``uvms --help`` does not import the library; a test regenerates it and fails if it differs.",
         '"""',
         "",

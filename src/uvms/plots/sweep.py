@@ -146,12 +146,12 @@ def metric(data: SweepData, column: str) -> Array:
 def field_axis(field: str, scenario: str = "paper") -> tuple[str, float]:
     """Axis label (with unit) and display factor of a sweep field (``uncertainty`` → %).
 
-    From :data:`uvms.sweeps.FIELDS`, the one list of sweep fields (for ``scenario="spatial"``,
-    :data:`uvms.sweeps.SPATIAL_FIELDS`).
+    From :data:`uvms.sweeps.SWEEP_FIELDS`, the one table of sweep fields (``scenario``, the
+    sweep's built-in scenario, is kept for callers: a field means the same on every one).
     """
-    from uvms.sweeps.spec import fields_for
+    from uvms.sweeps.fields import SWEEP_FIELDS
 
-    known = fields_for(scenario).get(field)
+    known = SWEEP_FIELDS.get(field)
     return (known.axis, known.scale) if known else (field, 1.0)
 
 

@@ -17,15 +17,17 @@ from pathlib import Path
 from typing import Any
 
 from uvms.simulation.closed_loop import PAPER_LABELS
+from uvms.sweeps.base import built_in_duration
+from uvms.sweeps.fields import SWEEP_FIELDS
 from uvms.sweeps.runner import Progress, SweepNotice, run_sweep
-from uvms.sweeps.spatial import SPATIAL_FIELDS
-from uvms.sweeps.spec import FIELDS, SCENARIOS, SweepSpec, parse_values
+from uvms.sweeps.spec import FIELDS, SCENARIOS, SPATIAL_FIELDS, SweepSpec, parse_values
 from uvms.sweeps.store import SweepError, SweepResult
 
 __all__ = [
     "FIELDS",
     "SCENARIOS",
     "SPATIAL_FIELDS",
+    "SWEEP_FIELDS",
     "SweepError",
     "SweepNotice",
     "SweepResult",
@@ -57,13 +59,15 @@ def sweep(
     scenario: str = "paper",
     config: dict[str, Any] | None = None,
 ) -> SweepResult:
-    """Run a sweep: ``grid`` maps fields of :data:`FIELDS` to values (a list, or ``"A:B:N"``).
+    """Run a sweep: ``grid`` maps fields of :data:`SWEEP_FIELDS` to values (a list, or ``"A:B:N"``).
 
     Every grid point × label × seed index is one run of the paper's scenario (``noise`` preset;
     ``duration`` default 200 s) with the point's values; see :func:`uvms.sweeps.runner.run_sweep`
-    for the rest. ``scenario="spatial"`` sweeps the spatial scenario instead (the fields of
-    :data:`SPATIAL_FIELDS`, ``duration`` default 60 s, ``noise`` zero-mean or off; ``config`` =
-    ``{"scenario": SpatialScenario.to_dict()}`` for another base than :func:`uvms.scenario.spatial`).
+    for the rest. ``scenario="spatial"`` sweeps the spatial scenario instead (``duration``
+    default 60 s, ``noise`` zero-mean or off; ``config`` = ``{"scenario": SpatialScenario.to_dict()}``
+    for another base than :func:`uvms.scenario.spatial`). A field that does not apply to the
+    base scenario or the labels (:data:`FIELDS` and :data:`SPATIAL_FIELDS` are the built-in
+    scenarios' views of the table) is refused in one line before any work.
     """
     values = {
         name: parse_values(name, v) if isinstance(v, str) else tuple(v) if hasattr(v, "__iter__") else (v,)
@@ -74,7 +78,7 @@ def sweep(
         labels=tuple(labels),
         seeds=seeds,
         base_seed=base_seed,
-        duration=_default_duration(scenario) if duration is None else duration,
+        duration=built_in_duration(scenario) if duration is None else duration,
         noise=noise,
         trace_period=trace_period,
         config=config,
@@ -93,12 +97,3 @@ def sweep(
         worker_timeout=worker_timeout,
         allow_version_change=allow_version_change,
     )
-
-
-def _default_duration(scenario: str) -> float:
-    """A run's default duration [s]: the paper's 200 s, or the spatial scenario's own (60 s)."""
-    if scenario == "spatial":
-        from uvms.scenario import SpatialScenario
-
-        return float(SpatialScenario.__dataclass_fields__["duration"].default)  # type: ignore[arg-type]
-    return 200.0

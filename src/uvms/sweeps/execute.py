@@ -2,10 +2,9 @@
 
 :func:`run_chunk` is what every backend calls, locally or on a Dask worker: from the sweep's
 plain-typed specification and a range of run numbers it resolves the runs, runs them in one
-batch on every core (:func:`uvms.sweeps.spatial_runs.run_planar_runs` for the paper's scenario,
-:func:`~uvms.sweeps.spatial_runs.run_spatial_chunk` for the spatial one: both the general loop's
-batch, :mod:`uvms.simulation.batch`) and returns the table rows and traces. It depends on nothing
-but its arguments.
+batch on every core (the general loop's, :mod:`uvms.simulation.batch`, through the sweep's
+:class:`~uvms.sweeps.loops.SweepLoop`) and returns the table rows and traces. It depends on
+nothing but its arguments.
 """
 
 from __future__ import annotations
@@ -17,37 +16,28 @@ import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
-from uvms.simulation.closed_loop import resolve
 from uvms.simulation.interrupt import stop_flag
-from uvms.simulation.outcome import STATUS_OK, metrics_of
-from uvms.sweeps.spatial_runs import (
-    run_planar_runs,
-    run_spatial_chunk,
-    spatial_trace_every,
-    spatial_trace_points,
-)
 from uvms.sweeps.spec import SweepSpec
 
 
+def trace_every(spec: SweepSpec) -> int:
+    """Control periods between two points of the error-norm trace (at most the shortest run's length)."""
+    scenarios = [spec.scenario_at(p) for p in spec.points()]
+    shortest = min(s.control_samples() for s in scenarios)
+    return max(1, min(round(spec.trace_period / scenarios[0].control_period), shortest))
+
+
 def trace_points(spec: SweepSpec) -> int:
-    """Number of points of each run's error-norm trace."""
-    if spec.scenario == "spatial":
-        return spatial_trace_points(spec)
-    scenario = spec.scenario_at(spec.points()[0])
-    every = max(1, round(spec.trace_period / scenario.control_period))
-    samples: int = scenario.control_samples()
-    return math.ceil(samples / every)
+    """Points of each run's trace: those of the longest run (shorter runs are NaN after their end)."""
+    every = trace_every(spec)
+    samples: list[int] = [spec.scenario_at(p).control_samples() for p in spec.points()]
+    return max(math.ceil(n / every) for n in samples)
 
 
 def trace_times(spec: SweepSpec) -> np.ndarray:
     """The times [s] of the trace points."""
-    scenario = spec.scenario_at(spec.points()[0])
-    every = (
-        spatial_trace_every(spec)
-        if spec.scenario == "spatial"
-        else max(1, round(spec.trace_period / scenario.control_period))
-    )
-    return np.asarray(np.arange(trace_points(spec)) * every * scenario.control_period, dtype=np.float64)
+    period = spec.scenario_at(spec.points()[0]).control_period
+    return np.asarray(np.arange(trace_points(spec)) * trace_every(spec) * period, dtype=np.float64)
 
 
 def run_chunk(
@@ -66,37 +56,29 @@ def run_chunk_status(
 ) -> tuple[pd.DataFrame, np.ndarray, npt.NDArray[np.int64]]:
     """:func:`run_chunk` with a stop flag (``flag``, raised by Ctrl-C), and each run's status.
 
-    A run whose status is ``STATUS_INTERRUPTED`` did not finish: its row is not a result.
-    Either scenario's chunk is one call of the general loop's batch, with ``threads`` and ``flag``:
-    a spatial sweep's rows are its results (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`),
-    the paper's are the planar records and trace (:func:`uvms.sweeps.spatial_runs.run_planar_runs`,
-    a point every ``trace_period``).
+    A run whose status is ``STATUS_INTERRUPTED`` did not finish: its row is its run's columns
+    alone, not a result. The chunk is one call of the general loop's batch, with ``threads`` and
+    ``flag``; each run logs a trace point every :func:`trace_every` control periods. A diverged
+    run's row holds what it measured up to its end.
     """
     spec = SweepSpec.from_dict(spec_dict)
-    if spec.scenario == "spatial":  # the spatial scenario's fields, rows and trace
-        return run_spatial_chunk(spec, start, stop, threads, flag)
+    loop = spec.loop
+    every = trace_every(spec)
     points = spec.points()
-    runs = []
-    every = []
-    rows: list[dict[str, Any]] = []
     scenarios: dict[int, Any] = {}
+    runs = []
+    rows: list[dict[str, Any]] = []
     for run in range(start, stop):
         p, lab, j = spec.locate(run)
-        point = points[p]
-        scenario = scenarios.get(p) or scenarios.setdefault(p, spec.scenario_at(point))
-        label = spec.labels[lab]
-        gains, obs = spec.gains_at(point, label)
-        runs.append(resolve(scenario, label, seed=spec.run_seed(j), gains=gains, observer_gains=obs))
-        every.append(max(1, round(spec.trace_period / scenario.control_period)))
+        if p not in scenarios:
+            scenarios[p] = loop.logging(spec.scenario_at(points[p]), every)
+        runs.append(
+            loop.resolve(scenarios[p], points[p], spec.labels[lab], spec.run_seed(j), spec.base_gains)
+        )
         rows.append(spec.run_columns(run))
-    batch = run_planar_runs(runs, every, threads, flag)
-    out = batch.out
+    measures, batch_traces, status = loop.run(runs, every, threads, flag)
     traces = np.full((stop - start, trace_points(spec)), np.nan)
-    width = min(traces.shape[1], batch.traces.shape[1])
-    traces[:, :width] = batch.traces[:, :width]
-    for i, row in enumerate(rows):
-        row["completed"] = bool(batch.status[i] == STATUS_OK)
-        row["t_end"] = float(out[i]["errors"]["t_end"])
-        has_observer = row["observer"] != "none"
-        row.update(metrics_of(out[i], has_observer).to_dict())
-    return pd.DataFrame(rows), traces, batch.status
+    width = min(traces.shape[1], batch_traces.shape[1])
+    traces[:, :width] = batch_traces[:, :width]
+    table = pd.DataFrame([{**columns, **measured} for columns, measured in zip(rows, measures, strict=True)])
+    return table, traces, status

@@ -1,22 +1,77 @@
-"""What a sweep can vary: :class:`SweepField`, a field's meaning, axis label, unit and display factor.
+"""What a sweep can vary: the one table of sweep fields, :data:`SWEEP_FIELDS`.
 
-The planar scenario's fields are :data:`uvms.sweeps.spec.FIELDS`, the spatial scenario's
-:data:`uvms.sweeps.spatial.SPATIAL_FIELDS`.
+Each field is there once, for every machine and scenario: its meaning, axis label, unit and
+display factor; how it sets a value on the scenario it is applied to (:attr:`SweepField.apply`)
+or which gain of a label it sets (:attr:`SweepField.gain`); and where it applies
+(:meth:`SweepField.refusal`, a fact of the base scenario, and :func:`label_refusal`, a fact of the
+labels). A field that does not apply to a sweep's scenario is refused in one line before any work
+(:func:`refusal_line`). The choices, field by field:
+
+- ``uncertainty``, ``current_speed``, ``disturbance_scale``, ``duration``, ``path_period``: every
+  scenario. ``current_speed`` keeps the current's direction (the paper's (0.1, 0.2) m/s direction
+  when the base has no current); ``disturbance_scale`` scales the base's disturbance, and on a
+  machine with joint disturbances those too; ``path_period`` is one lap, 2π/ω of the paper's,
+  a circle's or a figure-8's ω.
+- ``current_direction``: every scenario whose current lies in a horizontal plane or in space: the
+  azimuth from x (north) towards y (east), keeping the speed. The paper's vehicle moves in the
+  horizontal plane (docs/model.md), so its (x, y) current has the same azimuth.
+- ``current_elevation``: a current with a vertical component (a z axis): not the paper's scenario,
+  whose current is the (x, y) vector ``current``. Neither of the three ``current_*`` where the
+  current is given as ``current_velocity``.
+- ``path_radius``: a path with a radius: a circle (planar) or a helix.
+- ``noise_std``: a sensor noise given as one std per measured coordinate (the paper's ``Noise``:
+  x and y, the yaw's scaled as the paper's 0.2°/0.01 m). The general scenario's sensors each have
+  their own level in their own unit (``SensorNoise``), so one std has no single meaning there.
+- ``K``, ``Phi``: every label's controller must have the gain; ``lam`` sets it where a label's
+  controller has it (the CSMC slope) and needs one such label; ``Gamma``: the labels with an
+  observer (one is needed), on an observer whose gain is the diagonal Γ in kg/s (the paper's, and
+  the general scenario's default form on a task of up to 3 axes; not a pose task's scheduled γ).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
+from dataclasses import fields as dataclass_fields
 from typing import Any
 
-from uvms import fields
+import numpy as np
 
-__all__ = ["SweepField", "sweep_field"]
+from uvms import fields
+from uvms.controllers import REGISTRY, CSMCGains
+from uvms.observers import DOGains
+from uvms.scenario import Noise, Scenario, SpatialScenario
+from uvms.simulation.closed_loop import parse_label
+
+__all__ = [
+    "SWEEP_FIELDS",
+    "SweepField",
+    "applicable",
+    "label_refusal",
+    "observer_form",
+    "refusal_line",
+    "sweep_field",
+]
+
+_PAPER_DIRECTION = np.array((0.1, 0.2)) / np.hypot(0.1, 0.2)
+"""The paper's current's direction, (0.1, 0.2) m/s: a planar ``current_speed``'s without a base current."""
+_PSI_STD_PER_M = math.radians(0.2) / 0.01
+"""The paper's yaw noise per metre of position noise [rad/m]."""
+_RADIUS = {"circle": "r", "helix": "r"}
+"""The path parameter that ``path_radius`` sets, per path kind with a radius."""
+
+Changes = dict[str, Any]
+Rule = Callable[[Any, Mapping[str, Any] | None], str | None]
+
+
+def _always(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
+    return None
 
 
 @dataclass(frozen=True)
 class SweepField:
-    """A field a sweep can vary: what it means, and its axis label, unit and display factor."""
+    """A field a sweep can vary: what it means, its axis label, unit and display factor, and what it sets."""
 
     name: str
     help: str
@@ -29,11 +84,22 @@ class SweepField:
     """Display factor: the uncertainty fraction is shown in % (the paper's Fig. 5)."""
     shortcut: bool = True
     """Whether the command line has an option of its own for it (``--K``); all fields work with ``--grid``."""
+    apply: Callable[[Any, float], Changes] | None = None
+    """The changes of a scenario that give the field ``value`` (``scenario.replace(**changes)``);
+    None for a gain."""
+    gain: str | None = None
+    """The gain of a label it sets (``K``, ``Phi``, ``lam``, the observer's ``Gamma``), or None."""
+    rule: Rule = _always
+    """Why the field does not apply to a base scenario (with the sweep's ``config``), or None."""
 
     @property
     def axis(self) -> str:
         """The axis label with its unit: ``switching gain K [m/s²]``."""
         return f"{self.label} [{self.unit}]"
+
+    def refusal(self, scenario: Any, config: Mapping[str, Any] | None = None) -> str | None:
+        """Why the field does not apply to a sweep from ``scenario`` (and ``config``), or None."""
+        return self.rule(scenario, config)
 
 
 def sweep_field(name: str, cls: type, setting: str, label: str, note: str = "", **kw: Any) -> SweepField:
@@ -46,3 +112,312 @@ def sweep_field(name: str, cls: type, setting: str, label: str, note: str = "", 
     value_unit = kw.pop("value_unit", own)
     text = f"{label[0].upper()}{label[1:]}{note} [{value_unit}]" if note else fields.doc_text(cls, setting)
     return SweepField(name, text.rstrip("."), label, unit, **kw)
+
+
+# --- the scenario's facts -------------------------------------------------------------------------
+
+
+def _has(scenario: Any, setting: str) -> bool:
+    """Whether the scenario has the setting ``setting`` (a field of its dataclass)."""
+    return setting in {f.name for f in dataclass_fields(scenario)}
+
+
+def _path(scenario: Any) -> tuple[str, Mapping[str, float]]:
+    """The scenario's path kind and parameters (a planar ``trajectory``, or ``path`` and ``path_params``)."""
+    if _has(scenario, "trajectory"):
+        return scenario.trajectory.kind, scenario.trajectory.params
+    return scenario.path, scenario.path_spec().params
+
+
+def _with_path(scenario: Any, name: str, value: float) -> Changes:
+    """The changes that set the path parameter ``name`` to ``value``."""
+    if _has(scenario, "trajectory"):
+        trajectory = scenario.trajectory
+        return {"trajectory": replace(trajectory, params={**trajectory.params, name: value})}
+    return {"path_params": {**scenario.path_params, name: value}}
+
+
+def observer_form(scenario: Any, config: Mapping[str, Any] | None) -> str:
+    """The form of the observer's gain: the config's (a general scenario file's), else the task's default.
+
+    The paper's observer (a task of 2 axes, no form setting) is the diagonal Γ.
+    """
+    from uvms.simulation.spatial import default_observer_gain
+
+    form = (config or {}).get("observer_gain")
+    return str(form) if form is not None else default_observer_gain(getattr(scenario, "task_dim", 2))
+
+
+# --- the setters ----------------------------------------------------------------------------------
+
+
+def _set(setting: str) -> Callable[[Any, float], Changes]:
+    def apply(scenario: Any, value: float) -> Changes:
+        return {setting: value}
+
+    return apply
+
+
+def _current_speed(scenario: Any, value: float) -> Changes:
+    if _has(scenario, "current_speed"):
+        return {"current_speed": value}
+    speed = np.hypot(*scenario.current)
+    direction = np.array(scenario.current) / speed if speed > 0 else _PAPER_DIRECTION
+    return {"current": tuple(float(v) for v in value * direction)}
+
+
+def _current_direction(scenario: Any, value: float) -> Changes:
+    if _has(scenario, "current_direction"):
+        return {"current_direction": value}
+    speed = float(np.hypot(*scenario.current))
+    azimuth = math.radians(value)
+    return {"current": (speed * math.cos(azimuth), speed * math.sin(azimuth))}
+
+
+def _disturbance_scale(scenario: Any, k: float) -> Changes:
+    changes: Changes = {"disturbance": tuple(k * v for v in scenario.disturbance)}
+    if _has(scenario, "joint_disturbance"):
+        d = scenario.joint_disturbance
+        changes["joint_disturbance"] = tuple(k * v for v in d) if isinstance(d, tuple) else k * d
+    return changes
+
+
+def _noise_std(scenario: Any, std: float) -> Changes:
+    return {"noise": replace(scenario.noise, std=(std, std, std * _PSI_STD_PER_M, 0.0, 0.0))}
+
+
+def _path_period(scenario: Any, period: float) -> Changes:
+    _, params = _path(scenario)
+    if "omega" in params:  # a planar path's rate [rad/s]
+        return _with_path(scenario, "omega", 2 * math.pi / period)
+    return _with_path(scenario, "period", period)
+
+
+def _path_radius(scenario: Any, radius: float) -> Changes:
+    kind, _ = _path(scenario)
+    return _with_path(scenario, _RADIUS[kind], radius)
+
+
+# --- the rules ------------------------------------------------------------------------------------
+
+
+def _speed_set(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
+    if getattr(scenario, "current_velocity", None) is not None:
+        return (
+            "applies where the current is given by its speed, direction and elevation; this scenario "
+            f"gives it as current_velocity = {fields.show(list(scenario.current_velocity))}"
+        )
+    return None
+
+
+def _three_d_current(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
+    if not _has(scenario, "current_elevation"):
+        return (
+            "applies only to a current with a vertical component (a z axis); this scenario's current "
+            "is the horizontal (x, y) vector current"
+        )
+    return _speed_set(scenario, config)
+
+
+def _per_coordinate_noise(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
+    if not isinstance(scenario.noise, Noise):
+        return (
+            "applies only to a sensor noise of one std per measured coordinate (x, y, ψ: the paper's); "
+            "this scenario's sensors each have their own level (noise.position, noise.yaw, ...)"
+        )
+    return None
+
+
+def _has_radius(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
+    kind, _ = _path(scenario)
+    if kind not in _RADIUS:
+        return (
+            f"applies only to a path with a radius ({', '.join(_RADIUS)}); this scenario's path is {kind!r}"
+        )
+    return None
+
+
+def _diagonal_observer(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
+    form = observer_form(scenario, config)
+    if form != "diagonal" or getattr(scenario, "task_dim", 2) == 6:
+        return (
+            "applies only to an observer whose gain is the diagonal Γ [kg/s] on a position task; this "
+            f"scenario's observer gain is {form!r} on a task of {getattr(scenario, 'task_dim', 2)} axes"
+        )
+    return None
+
+
+SWEEP_FIELDS: dict[str, SweepField] = {
+    f.name: f
+    for f in (
+        sweep_field(
+            "uncertainty",
+            Scenario,
+            "uncertainty",
+            "parameter change",
+            unit="%",
+            scale=100.0,
+            apply=_set("uncertainty"),
+        ),
+        sweep_field(
+            "current_speed",
+            Scenario,
+            "current",
+            "current speed",
+            " along the base scenario's current",
+            apply=_current_speed,
+            rule=_speed_set,
+        ),
+        SweepField(
+            "current_direction",
+            "Current direction: the azimuth it flows towards, from x (north) towards y (east), at the "
+            "base scenario's current speed [deg]",
+            "current direction",
+            "deg",
+            shortcut=False,
+            apply=_current_direction,
+            rule=_speed_set,
+        ),
+        sweep_field(
+            "current_elevation",
+            SpatialScenario,
+            "current_elevation",
+            "current elevation",
+            shortcut=False,
+            apply=_set("current_elevation"),
+            rule=_three_d_current,
+        ),
+        sweep_field(
+            "disturbance_scale",
+            Scenario,
+            "disturbance",
+            "disturbance scale",
+            ": a factor on the base scenario's disturbance (and on its joints')",
+            unit="× the scenario's",
+            value_unit="-",
+            apply=_disturbance_scale,
+        ),
+        sweep_field(
+            "noise_std",
+            Noise,
+            "std",
+            "position noise std",
+            " on x and y; the yaw's scales with it (0.2°/0.01 m)",
+            apply=_noise_std,
+            rule=_per_coordinate_noise,
+        ),
+        SweepField(
+            "path_period",
+            "Period of the path: one lap (2π/ω of the paper's path, a circle or a figure-8) [s]",
+            "path period",
+            "s",
+            shortcut=False,
+            apply=_path_period,
+        ),
+        SweepField(
+            "path_radius",
+            "Radius r of the path: a circle's or a helix's [m]",
+            "path radius",
+            "cm",
+            scale=100.0,
+            shortcut=False,
+            apply=_path_radius,
+            rule=_has_radius,
+        ),
+        sweep_field("duration", Scenario, "duration", "duration", shortcut=False, apply=_set("duration")),
+        sweep_field("K", CSMCGains, "K", "switching gain K", " of every controller", gain="K"),
+        sweep_field(
+            "Phi",
+            CSMCGains,
+            "Phi",
+            "boundary layer Φ",
+            " of every controller",
+            unit="unit of s",
+            value_unit="unit of s",
+            gain="Phi",
+        ),
+        sweep_field(
+            "Gamma",
+            DOGains,
+            "Gamma",
+            "observer gain Γ",
+            " of the disturbance observer",
+            gain="Gamma",
+            rule=_diagonal_observer,
+        ),
+        sweep_field(
+            "lam", CSMCGains, "lam", "CSMC slope λ", " of the linear surface", shortcut=False, gain="lam"
+        ),
+    )
+}
+"""The one table of the fields a sweep can vary (name → :class:`SweepField`), for every scenario."""
+
+EVERY_LABEL = frozenset({"K", "Phi"})
+"""The gain fields every label's controller must have (the others set the labels that have them)."""
+
+
+def applicable(scenario: Any, config: Mapping[str, Any] | None = None) -> dict[str, SweepField]:
+    """The fields that apply to a sweep from ``scenario`` (and ``config``), in the table's order."""
+    return {name: f for name, f in SWEEP_FIELDS.items() if f.refusal(scenario, config) is None}
+
+
+def refusal_line(
+    name: str, values: Sequence[float], scenario: Any, config: Mapping[str, Any] | None = None
+) -> str | None:
+    """The one line that refuses sweeping ``name`` over ``values`` from ``scenario``, or None.
+
+    It names the field, its values and the rule, and lists the fields of this scenario.
+    """
+    field = SWEEP_FIELDS.get(name)
+    why = (
+        f"not a sweep field ({', '.join(SWEEP_FIELDS)})" if field is None else field.refusal(scenario, config)
+    )
+    if why is None:
+        return None
+    return (
+        f"sweep field {name} = {fields.show(list(values))}: {why}. "
+        f"Fields of this scenario: {', '.join(applicable(scenario, config))}"
+    )
+
+
+def label_refusal(name: str, values: Sequence[float], labels: Sequence[str]) -> str | None:
+    """The one line that refuses a gain field none of ``labels`` has (every value: the same runs), or None."""
+    if name == "Gamma" and all(parse_label(label)[1] == "none" for label in labels):
+        return (
+            f"grid.Gamma = {fields.show(list(values))}: the observer gain Γ is swept, but no "
+            f"label has an observer (labels {', '.join(labels)}), so every value would give the "
+            "same runs; add a label with +do, or sweep another field"
+        )
+    if name == "lam" and not any(_has_gain(label, "lam") for label in labels):
+        return (
+            f"grid.lam = {fields.show(list(values))}: the slope λ is swept, but no label's controller has "
+            f"it (labels {', '.join(labels)}), so every value would give the same runs; add a csmc label, "
+            "or sweep another field"
+        )
+    return None
+
+
+def _has_gain(label: str, gain: str) -> bool:
+    controller, _ = parse_label(label)
+    return gain in {f.name for f in dataclass_fields(REGISTRY[controller].gains)}
+
+
+def gain_changes(point: Mapping[str, float], label: str) -> dict[str, float]:
+    """The controller gains a grid point sets on ``label``'s controller (``K``, ``Phi``, ``lam``).
+
+    ``K`` and ``Phi`` must be the controller's (a ``ValueError`` names the label), ``lam`` is set
+    where it has one.
+    """
+    controller, _ = parse_label(label)
+    has = {f.name for f in dataclass_fields(REGISTRY[controller].gains)}
+    for name in point:
+        if name in EVERY_LABEL and name not in has:
+            raise ValueError(
+                f"sweep field {name!r}: label {label!r} has no gain {name} "
+                f"(its gains: {', '.join(sorted(has))}); sweep it with other labels"
+            )
+    return {
+        name: point[name]
+        for name, f in SWEEP_FIELDS.items()
+        if name in point and f.gain is not None and f.gain != "Gamma" and f.gain in has
+    }

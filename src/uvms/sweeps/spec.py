@@ -19,89 +19,54 @@ from __future__ import annotations
 import itertools
 import math
 import re
-import warnings
-from dataclasses import dataclass, field, replace
-from dataclasses import fields as fields_of
+from dataclasses import dataclass, field
 from decimal import Decimal, InvalidOperation
 from typing import Any
 
 import numpy as np
 
 from uvms import fields
-from uvms.controllers import REGISTRY, CSMCGains, GainWarning
-from uvms.observers import OBSERVERS, DOGains
-from uvms.scenario import NOISE_PRESETS, Noise, Scenario, paper
+from uvms.scenario import paper, spatial
 from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
-from uvms.sweeps.fields import SweepField, sweep_field
-from uvms.sweeps.spatial import (
-    SPATIAL_FIELDS,
-    check_point,
-    spatial_base,
-    spatial_plain_config,
-    spatial_scenario_at,
-)
+from uvms.sweeps.base import BASES, SCENARIOS, config_of
+from uvms.sweeps.fields import SWEEP_FIELDS, SweepField, applicable, label_refusal, refusal_line
+from uvms.sweeps.loops import SweepLoop, loop_of
 
-_PAPER = paper()
-_CURRENT_DIRECTION = np.array(_PAPER.current) / np.hypot(*_PAPER.current)
-_PSI_STD_PER_M = math.radians(0.2) / 0.01  # the paper's yaw noise per metre of position noise
+__all__ = [
+    "FIELDS",
+    "SCENARIOS",
+    "SPATIAL_FIELDS",
+    "SweepSpec",
+    "config_of",
+    "fields_for",
+    "parse_values",
+    "unknown_field",
+]
 
+FIELDS: dict[str, SweepField] = applicable(paper())
+"""The fields that apply to the paper's scenario (:func:`uvms.scenario.paper`): a view of the one
+table :data:`~uvms.sweeps.fields.SWEEP_FIELDS`."""
 
-FIELDS: dict[str, SweepField] = {
-    f.name: f
-    for f in (
-        sweep_field("uncertainty", Scenario, "uncertainty", "parameter change", unit="%", scale=100.0),
-        sweep_field(
-            "current_speed", Scenario, "current", "current speed", " along the base scenario's current"
-        ),
-        sweep_field(
-            "disturbance_scale",
-            Scenario,
-            "disturbance",
-            "disturbance scale",
-            ": a factor on the base scenario's disturbance",
-            unit="× the paper's",
-            value_unit="-",
-        ),
-        sweep_field(
-            "noise_std",
-            Noise,
-            "std",
-            "position noise std",
-            " on x and y; the yaw's scales with it (0.2°/0.01 m)",
-        ),
-        sweep_field("K", CSMCGains, "K", "switching gain K", " of every controller"),
-        sweep_field(
-            "Phi",
-            CSMCGains,
-            "Phi",
-            "boundary layer Φ",
-            " of every controller",
-            unit="unit of s",
-            value_unit="unit of s",
-        ),
-        sweep_field("Gamma", DOGains, "Gamma", "observer gain Γ", " of the disturbance observer"),
-        sweep_field("lam", CSMCGains, "lam", "CSMC slope λ", " of the linear surface", shortcut=False),
-    )
-}
-"""The one list of the fields a sweep of the planar scenario can vary (name → :class:`SweepField`)."""
+SPATIAL_FIELDS: dict[str, SweepField] = applicable(spatial())
+"""The fields that apply to the spatial scenario (:func:`uvms.scenario.spatial`): a view of the one
+table :data:`~uvms.sweeps.fields.SWEEP_FIELDS`."""
 
-SCENARIOS = ("paper", "spatial")
-"""The scenario kinds a sweep runs: the paper's planar system, the spatial scenario (docs/spatial.md)."""
+_VIEWS = {"paper": FIELDS, "spatial": SPATIAL_FIELDS}
 
 
 def fields_for(scenario: str) -> dict[str, SweepField]:
-    """The fields a sweep of ``scenario`` (a kind of :data:`SCENARIOS`) can vary."""
-    return SPATIAL_FIELDS if scenario == "spatial" else FIELDS
+    """The fields that apply to the built-in scenario ``scenario`` (of :data:`SCENARIOS`).
+
+    Whether a field applies to a sweep is a fact of its base scenario (a file's may differ from
+    the built-in one: a circle path has a radius): :meth:`SweepSpec` asks the table.
+    """
+    return _VIEWS[scenario]
 
 
-def unknown_field(name: str, values: Any, scenario: str = "paper") -> str:
-    """Why a sweep of ``scenario`` cannot vary ``name``: the field, its values, the valid fields."""
-    if scenario == "paper":
-        return f"unknown sweep field {name!r}; valid fields: {', '.join(FIELDS)}"
-    return (
-        f"unknown sweep field {name!r} (given {values!r}); valid fields of the {scenario} scenario: "
-        f"{', '.join(fields_for(scenario))}"
-    )
+def unknown_field(name: str, values: Any = None, scenario: str | None = None) -> str:
+    """Why no sweep can vary ``name``: the field, and the fields of the table (or of ``scenario``)."""
+    known = SWEEP_FIELDS if scenario is None else fields_for(scenario)
+    return f"unknown sweep field {name!r}; valid fields: {', '.join(known)}"
 
 
 RANGE = re.compile(r"^\s*([^:]+):([^:]+):([^:]+)\s*$")
@@ -168,10 +133,9 @@ class SweepSpec:
         if not isinstance(self.grid, dict) or not self.grid:
             raise ValueError("grid: give at least one field and its values")
         grid = {}
-        known = fields_for(self.scenario)
         for name, values in self.grid.items():
-            if name not in known:
-                raise ValueError(unknown_field(name, values, self.scenario))
+            if name not in SWEEP_FIELDS:
+                raise ValueError(unknown_field(name, values))
             vals = tuple(float(v) for v in values)
             if not vals or not all(math.isfinite(v) for v in vals):
                 raise ValueError(f"grid.{name} = {values!r}: give one or more finite numbers")
@@ -188,48 +152,42 @@ class SweepSpec:
             low = 1 if name == "seeds" else 0
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
-        object.__setattr__(self, "_base", None)
         for name in ("duration", "trace_period"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < value < math.inf):
                 raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
-        if self.scenario == "spatial":
-            self._check_spatial()
-            return
-        if self.config is not None:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", GainWarning)
-                base = _Base.from_dict(self.config)
-            object.__setattr__(self, "_base", base)
-            object.__setattr__(self, "config", base.to_dict())
-        if "Gamma" in grid and all(parse_label(label)[1] == "none" for label in labels):
-            raise ValueError(
-                f"grid.Gamma = {fields.show(list(grid['Gamma']))}: the observer gain Γ is swept, but no "
-                f"label has an observer (labels {', '.join(labels)}), so every value would give the "
-                "same runs; add a label with +do, or sweep another field"
-            )
         if self.noise is None and self.config is None:
             raise ValueError("noise = None: give a noise preset, or a config whose noise to keep")
-        if self.noise is not None and self.noise not in NOISE_PRESETS:
-            raise ValueError(f"noise = {self.noise!r}: known presets are {', '.join(NOISE_PRESETS)}")
-        # Every grid point must make a valid scenario and valid gains: check before any work.
-        for point in self.points():
-            self.scenario_at(point)
-            for label in labels:
-                self.gains_at(point, label)
-
-    def _check_spatial(self) -> None:
-        """The spatial base, every grid point's scenario and every label's gains, before any work."""
-        if self.noise is None and self.config is None:
-            raise ValueError("noise = None: give a noise preset, or a config whose noise to keep")
-        base = spatial_base(self.config, self.duration, self.noise)
+        base = BASES[self.scenario](self.config, self.duration, self.noise)
         object.__setattr__(self, "_base", base)
-        if self.config is not None:
-            object.__setattr__(self, "config", spatial_plain_config(self.config, base))
+        object.__setattr__(self, "_at", {})
+        object.__setattr__(self, "config", base.config)
+        # Every field must apply to this scenario and these labels, every grid point must make a
+        # valid scenario and every label valid gains there: check before any work.
+        for name, values in grid.items():
+            why = refusal_line(name, values, base.scenario, base.config) or label_refusal(
+                name, values, labels
+            )
+            if why is not None:
+                raise ValueError(why)
+        loop = self.loop
         for point in self.points():
             scenario = self.scenario_at(point)
-            for label in self.labels:
-                check_point(scenario, point, label, self.config)
+            for label in labels:
+                try:
+                    loop.resolve(scenario, point, label, 0, base.gains)
+                except ValueError as exc:
+                    raise ValueError(f"grid point {point}, label {label}: {exc}") from None
+
+    @property
+    def loop(self) -> SweepLoop:
+        """How the sweep's runs resolve and run (:func:`uvms.sweeps.loops.loop_of` its base scenario)."""
+        return loop_of(self._base.scenario)  # type: ignore[attr-defined]
+
+    @property
+    def base_gains(self) -> Any:
+        """What the runs' gains start from (:attr:`uvms.sweeps.base.Base.gains`: a file's, or None)."""
+        return self._base.gains  # type: ignore[attr-defined]
 
     # --- the grid --------------------------------------------------------------------------
     def points(self) -> list[dict[str, float]]:
@@ -278,66 +236,24 @@ class SweepSpec:
         return int(words[0] >> np.uint64(1))
 
     def scenario_at(self, point: dict[str, float]) -> Any:
-        """The scenario of a grid point (a :class:`Scenario`, or a ``SpatialScenario`` for ``spatial``)."""
-        if self.scenario == "spatial":
-            return spatial_scenario_at(self._base, point)  # type: ignore[attr-defined]
-        base = self._base_scenario()
-        changes: dict[str, Any] = {}
-        if "uncertainty" in point:
-            changes["uncertainty"] = point["uncertainty"]
-        if "current_speed" in point:
-            speed = np.hypot(*base.current)
-            direction = np.array(base.current) / speed if speed > 0 else _CURRENT_DIRECTION
-            changes["current"] = tuple(float(v) for v in point["current_speed"] * direction)
-        if "disturbance_scale" in point:
-            changes["disturbance"] = tuple(point["disturbance_scale"] * v for v in base.disturbance)
-        if "noise_std" in point:
-            std = point["noise_std"]
-            changes["noise"] = replace(base.noise, std=(std, std, std * _PSI_STD_PER_M, 0.0, 0.0))
-        try:
-            return base.replace(**changes)
-        except ValueError as exc:
-            raise ValueError(f"grid point {point}: {exc}") from None
+        """The scenario of a grid point: the base with the point's values, field by field (the table's).
 
-    def _base_scenario(self) -> Scenario:
-        """The scenario every grid point starts from: the file's or the paper's, for ``duration``."""
-        base = getattr(self, "_base", None)
-        if base is None:
-            assert self.noise is not None  # checked on construction
-            return paper(noise=self.noise, duration=self.duration)
-        changes: dict[str, Any] = {"duration": self.duration}
-        if self.noise is not None:
-            changes["noise"] = Noise.preset(self.noise)
-        return base.scenario.replace(**changes)  # type: ignore[no-any-return]
-
-    def gains_at(self, point: dict[str, float], label: str) -> tuple[Any, DOGains | None]:
-        """The controller gains and observer gains of ``label`` at a grid point."""
-        controller, observer = parse_label(label)
-        spec = REGISTRY[controller]
-        has = {f.name for f in fields_of(spec.gains)}
-        missing = [name for name in ("K", "Phi") if name in point and name not in has]
-        if missing:
-            raise ValueError(
-                f"sweep field {missing[0]!r}: label {label!r} has no gain {missing[0]} "
-                f"(its gains: {', '.join(sorted(has))}); sweep it with other labels"
-            )
-        changes: dict[str, float] = {name: point[name] for name in ("K", "Phi") if name in point}
-        if "lam" in point and controller == "csmc":
-            changes["lam"] = point["lam"]
+        A :class:`~uvms.scenario.Scenario`, or a ``SpatialScenario`` for ``spatial`` (or its file).
+        """
+        key = tuple(point.items())
+        known = self._at.get(key)  # type: ignore[attr-defined]
+        if known is not None:
+            return known
+        scenario = self._base.scenario  # type: ignore[attr-defined]
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", GainWarning)
-                base = getattr(self, "_base", None)
-                gains = spec.gains(**changes) if base is None else replace(base.gains[controller], **changes)
-                obs = None
-                if observer == "do":
-                    obs = DOGains() if base is None else base.observer
-                    gamma = point.get("Gamma")
-                    if gamma is not None:
-                        obs = replace(obs, Gamma=(gamma, gamma))
+            for name, value in point.items():
+                apply = SWEEP_FIELDS[name].apply
+                if apply is not None:
+                    scenario = scenario.replace(**apply(scenario, value))
         except ValueError as exc:
-            raise ValueError(f"grid point {point}, label {label}: {exc}") from None
-        return gains, obs
+            raise ValueError(f"grid point {dict(point)}: {exc}") from None
+        self._at[key] = scenario  # type: ignore[attr-defined]
+        return scenario
 
     # --- persistence -----------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
@@ -397,51 +313,6 @@ class SweepSpec:
             else:
                 out.append(f"{key}: requested {show(b[key])}, the stored sweep has {show(a[key])}")
         return out
-
-
-@dataclass(frozen=True)
-class _Base:
-    """A scenario file's scenario and gains, from its plain form.
-
-    The layout is ``uvms.config.to_dict``'s: ``scenario`` without ``params``, ``params``,
-    ``gains.KEY``, ``observer.KEY``; each part is built by the dataclasses' own
-    :func:`~uvms.fields.from_dict` (the file itself was validated when it was loaded).
-    """
-
-    scenario: Scenario
-    gains: dict[str, Any]
-    observer: DOGains
-
-    @classmethod
-    def from_dict(cls, d: Any) -> _Base:
-        if not isinstance(d, dict) or set(d) != {"scenario", "params", "gains", "observer"}:
-            raise ValueError("config: give the plain form of a scenario file (uvms.config.to_dict)")
-        scenario = fields.from_dict(Scenario, {**d["scenario"], "params": d["params"]}, "config.scenario")
-        gains = {
-            k: fields.from_dict(s.gains, d["gains"][k], f"config.gains.{k}") for k, s in REGISTRY.items()
-        }
-        (key,) = (k for k, kind in OBSERVERS.items() if kind is DOGains)
-        return cls(scenario, gains, fields.from_dict(DOGains, d["observer"][key], f"config.observer.{key}"))
-
-    def to_dict(self) -> dict[str, Any]:
-        scenario = fields.to_dict(self.scenario, omit_none=True)
-        return {
-            "scenario": scenario,
-            "params": scenario.pop("params"),
-            "gains": {key: fields.to_dict(g) for key, g in self.gains.items()},
-            "observer": {
-                key: fields.to_dict(self.observer) for key, kind in OBSERVERS.items() if kind is DOGains
-            },
-        }
-
-
-def config_of(scenario: Scenario, gains: dict[str, Any], observer: DOGains) -> dict[str, Any]:
-    """The plain form of a scenario and its gains (``uvms.config.to_dict``'s, :attr:`SweepSpec.config`).
-
-    ``gains`` maps every registered controller key to its gains; ``observer`` is the disturbance
-    observer's gains.
-    """
-    return _Base(scenario, gains, observer).to_dict()
 
 
 def _leaf_differences(a: Any, b: Any, path: str = "") -> list[tuple[str, Any, Any]]:

@@ -1,0 +1,204 @@
+"""What every grid point of a sweep starts from: a built-in scenario, or a scenario file's, and its gains.
+
+A sweep names its built-in scenario (:data:`SCENARIOS`): ``paper`` (:func:`uvms.scenario.paper`)
+or ``spatial`` (:func:`uvms.scenario.spatial`). Its ``config``, if given, is a scenario file's
+plain form instead, and :data:`BASES` reads it:
+
+- for ``paper``: ``uvms.config.to_dict``'s form (:class:`PlanarFile`: the scenario, every
+  controller's gains and the observer's);
+- for ``spatial``: ``{"scenario": SpatialScenario.to_dict()}``, and optionally the file's
+  ``gains`` (controller → {gain: value}), ``observer_gamma`` (Γ per axis) and ``observer_gain``
+  (Γ's form), kept as given (:func:`spatial_plain_config`).
+
+Either way ``duration`` (and ``noise`` unless None) apply to the base.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from uvms import fields
+from uvms.controllers import REGISTRY, GainWarning
+from uvms.observers import OBSERVERS, DOGains
+from uvms.scenario import NOISE_PRESETS, Noise, Scenario, SensorNoise, SpatialScenario, paper, spatial
+from uvms.simulation.spatial import default_observer_gain
+
+__all__ = [
+    "BASES",
+    "CONFIG_KEYS",
+    "SCENARIOS",
+    "SPATIAL_NOISE",
+    "Base",
+    "PlanarFile",
+    "built_in_duration",
+    "config_of",
+    "paper_base",
+    "spatial_base",
+    "spatial_plain_config",
+]
+
+SCENARIOS = ("paper", "spatial")
+"""The built-in scenarios of a sweep: the paper's planar system, the spatial one (docs/spatial.md)"""
+
+SPATIAL_NOISE = ("zero-mean", "off")
+"""The sensor-noise presets of a spatial sweep: its sensors' documented levels, or none."""
+
+CONFIG_KEYS = frozenset({"scenario", "gains", "observer_gamma", "observer_gain"})
+"""The keys of a spatial sweep's ``config``: the scenario, and a scenario file's gains, Γ and Γ's form."""
+
+
+@dataclass(frozen=True)
+class Base:
+    """A sweep's start: the base scenario, the ``config`` as ``sweep.json`` keeps it, and its gains.
+
+    ``gains`` is what the runs' gains start from: a :class:`PlanarFile` (or None: the defaults)
+    for the paper's scenario, the plain ``config`` (or None) for the spatial one.
+    """
+
+    scenario: Any
+    config: dict[str, Any] | None
+    gains: Any
+
+
+@dataclass(frozen=True)
+class PlanarFile:
+    """A planar scenario file's scenario and gains, from its plain form.
+
+    The layout is ``uvms.config.to_dict``'s: ``scenario`` without ``params``, ``params``,
+    ``gains.KEY``, ``observer.KEY``; each part is built by the dataclasses' own
+    :func:`~uvms.fields.from_dict` (the file itself was validated when it was loaded).
+    """
+
+    scenario: Scenario
+    gains: dict[str, Any]
+    observer: DOGains
+
+    @classmethod
+    def from_dict(cls, d: Any) -> PlanarFile:
+        """The file's parts from its plain form (``uvms.config.to_dict``'s)."""
+        if not isinstance(d, dict) or set(d) != {"scenario", "params", "gains", "observer"}:
+            raise ValueError("config: give the plain form of a scenario file (uvms.config.to_dict)")
+        scenario = fields.from_dict(Scenario, {**d["scenario"], "params": d["params"]}, "config.scenario")
+        gains = {
+            k: fields.from_dict(s.gains, d["gains"][k], f"config.gains.{k}") for k, s in REGISTRY.items()
+        }
+        (key,) = (k for k, kind in OBSERVERS.items() if kind is DOGains)
+        return cls(scenario, gains, fields.from_dict(DOGains, d["observer"][key], f"config.observer.{key}"))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The plain form, laid out as the file is (:meth:`from_dict`'s inverse)."""
+        scenario = fields.to_dict(self.scenario, omit_none=True)
+        return {
+            "scenario": scenario,
+            "params": scenario.pop("params"),
+            "gains": {key: fields.to_dict(g) for key, g in self.gains.items()},
+            "observer": {
+                key: fields.to_dict(self.observer) for key, kind in OBSERVERS.items() if kind is DOGains
+            },
+        }
+
+
+def config_of(scenario: Scenario, gains: dict[str, Any], observer: DOGains) -> dict[str, Any]:
+    """The plain form of a scenario and its gains (``uvms.config.to_dict``'s, a sweep's ``config``).
+
+    ``gains`` maps every registered controller key to its gains; ``observer`` is the disturbance
+    observer's gains.
+    """
+    return PlanarFile(scenario, gains, observer).to_dict()
+
+
+def paper_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> Base:
+    """The start of a sweep of the paper's scenario: ``config``'s file (or :func:`paper`), for ``duration``.
+
+    ``noise`` (a preset of :data:`uvms.scenario.NOISE_PRESETS`) replaces the base's noise unless None.
+    """
+    if noise is not None and noise not in NOISE_PRESETS:
+        raise ValueError(f"noise = {noise!r}: known presets are {', '.join(NOISE_PRESETS)}")
+    if config is None:
+        assert noise is not None  # checked by the sweep
+        return Base(paper(noise=noise, duration=duration), None, None)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        file = PlanarFile.from_dict(config)
+    changes: dict[str, Any] = {"duration": duration}
+    if noise is not None:
+        changes["noise"] = Noise.preset(noise)
+    return Base(file.scenario.replace(**changes), file.to_dict(), file)
+
+
+def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> SpatialScenario:
+    """The scenario every grid point starts from: ``config``'s (or :func:`spatial`), for ``duration``.
+
+    ``noise`` (a preset of :data:`SPATIAL_NOISE`) replaces the base's sensor noise unless None.
+    """
+    if config is None:
+        base = spatial()
+    else:
+        if not isinstance(config, Mapping) or "scenario" not in config or not set(config) <= CONFIG_KEYS:
+            raise ValueError(
+                "config: give {'scenario': the plain form of a SpatialScenario (SpatialScenario.to_dict())}, "
+                "and optionally 'gains' (controller → {gain: value}), 'observer_gamma' (Γ per axis) and "
+                "'observer_gain' (Γ's form)"
+            )
+        base = fields.from_dict(SpatialScenario, config["scenario"], "config.scenario")
+    changes: dict[str, Any] = {"duration": duration}
+    if noise is not None:
+        if noise not in SPATIAL_NOISE:
+            raise ValueError(
+                f"noise = {noise!r}: the spatial scenario takes {' or '.join(SPATIAL_NOISE)} "
+                "(paper is the planar paper's noise)"
+            )
+        changes["noise"] = SensorNoise() if noise == "zero-mean" else SensorNoise.off()
+    return base.replace(**changes)
+
+
+def _spatial(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> Base:
+    """The start of a sweep of the spatial scenario (:func:`spatial_base`, :func:`spatial_plain_config`)."""
+    scenario = spatial_base(config, duration, noise)
+    plain = None if config is None else spatial_plain_config(config, scenario)
+    return Base(scenario, plain, plain)
+
+
+def spatial_plain_config(config: Mapping[str, Any], base: SpatialScenario) -> dict[str, Any]:
+    """A spatial sweep's ``config`` in its plain form, as ``sweep.json`` keeps it (a resume sees no change).
+
+    ``base`` is the scenario :func:`spatial_base` built from it; a scenario file's gains (a number
+    or a list per gain), Γ and Γ's form are kept as given. A config with Γ but no form (a store
+    made before the form was a file's setting) records the form that Γ ran with then: the task's
+    default (:func:`~uvms.simulation.spatial.default_observer_gain`), except on a pose task, where
+    Γ needs its form named and the run's resolution refuses it.
+    """
+    plain: dict[str, Any] = {"scenario": base.to_dict()}
+    if config.get("gains"):
+        plain["gains"] = {key: _plain_gains(gains) for key, gains in config["gains"].items()}
+    if config.get("observer_gamma") is not None:
+        plain["observer_gamma"] = [float(x) for x in config["observer_gamma"]]
+    form = config.get("observer_gain")
+    if form is None and "observer_gamma" in plain and base.task_dim != 6:
+        form = default_observer_gain(base.task_dim)
+    if form is not None:
+        plain["observer_gain"] = form
+    return plain
+
+
+def _plain_gains(gains: Any) -> dict[str, Any]:
+    """A controller's gains as JSON keeps them: a number, or a list of numbers (one per axis)."""
+    if not isinstance(gains, Mapping):
+        raise ValueError(f"config.gains: {gains!r} must be a mapping of gain names to values")
+    return {name: list(value) if isinstance(value, list | tuple) else value for name, value in gains.items()}
+
+
+BASES: dict[str, Callable[[Mapping[str, Any] | None, float, str | None], Base]] = {
+    "paper": paper_base,
+    "spatial": _spatial,
+}
+"""How each built-in scenario of :data:`SCENARIOS` (or a file of its form) becomes a sweep's :class:`Base`."""
+
+
+def built_in_duration(scenario: str) -> float:
+    """A run's default duration [s]: the built-in scenario's own (the paper's 200 s, the spatial 60 s)."""
+    built_in: dict[str, Callable[[], Any]] = {"paper": paper, "spatial": spatial}
+    return float(built_in[scenario]().duration)
