@@ -103,14 +103,15 @@ def test_the_spatial_fields_set_the_scenario() -> None:
     }
 
 
-def test_a_swept_duration_pads_the_shorter_traces_with_nan() -> None:
+@pytest.mark.parametrize("scenario", ["spatial", "paper"])
+def test_a_swept_duration_pads_the_shorter_traces_with_nan(scenario: str) -> None:
     spec = SweepSpec(
         grid={"duration": (0.5, 1.0)},
         labels=("csmc",),
         seeds=1,
         duration=1.0,
         trace_period=0.25,
-        scenario="spatial",
+        scenario=scenario,
     )
     result = run_sweep(spec)
     assert list(result.table["t_end"]) == [0.5, 1.0]
