@@ -62,15 +62,18 @@ def test_tune_json_is_what_direct_runs_of_its_gains_give(study: tuple[Path, dict
     for label, row in stored["labels"].items():
         for entry in (row, row["default"]):
             run = _direct(label, entry["gains"], seed)
-            assert entry["test_rms"] == run.metrics.rms  # one seed: the mean is the run's own
-            assert entry["test_rms_z"] == run.metrics.rms_axes[2]
-            assert entry["thrust_energy"] == run.metrics.thrust_energy
-            assert entry["control_energy"] == pytest.approx(run.metrics.tau_rms**2 * run.t_end, rel=1e-12)
-            assert entry["hf_share"] is None or math.isnan(entry["hf_share"])  # no such metric yet
+            m = run.metrics  # one seed: the mean is the run's own
+            assert entry["test_rms"] == math.hypot(*m.rms_axes)  # the norm over x, y, z
+            assert entry["test_rms"] == pytest.approx(m.rms, rel=1e-14)
+            assert entry["test_rms_z"] == m.rms_axes[2]
+            assert entry["thrust_energy"] == m.thrust_energy
+            assert entry["saturation_share"] == m.saturation_share
+            assert entry["control_energy"] == m.control_energy
+            assert entry["hf_share"] == m.hf_share
+            assert entry["chattering"] == pytest.approx(m.chattering / run.t_end, rel=1e-12)  # per second
         # the default row is the general loop's own defaults, not a copy of something else
-        assert (
-            row["default"]["test_rms"]
-            == simulate_spatial(spatial(duration=DURATION), label, seed=seed).metrics.rms
+        assert row["default"]["test_rms"] == math.hypot(
+            *simulate_spatial(spatial(duration=DURATION), label, seed=seed).metrics.rms_axes
         )
     own, theirs = split_gains(stored["labels"]["nftsmc+do"]["gains"])
     assert len(own["K"]) == 3  # one value per task axis
@@ -92,11 +95,17 @@ def test_the_observer_gain_keeps_its_ratios_between_axes() -> None:
     assert base["Phi"] == (0.05, 0.05, 0.05)  # uvms.scenario.SPATIAL_GAINS, not the planar defaults
 
 
-def test_a_budget_on_a_metric_general_runs_lack_is_refused() -> None:
+def test_a_budget_on_a_metric_the_machine_lacks_is_refused() -> None:
+    thrusters = TuneSpec(labels=("csmc",), trials=1, scenario=spatial(), budget=Budget(max_thrust_energy=5.0))
+    assert thrusters.budget_metrics() == ("control_energy", "hf_share", "thrust_energy")
+    direct = spatial(model="alpha5-fixed")
+    assert direct.actuation == "direct"
     with pytest.raises(
-        ValueError, match=r"max_hf_share = 0\.1: the runs of this scenario have no metric 'hf_share'"
+        ValueError,
+        match=r"max_thrust_energy = 5\.0: the runs of this machine have no metric 'thrust_energy' "
+        r"\(its budget metrics: control_energy, hf_share\)",
     ):
-        TuneSpec(labels=("csmc",), trials=1, scenario=spatial(), budget=Budget(max_hf_share=0.1))
+        TuneSpec(labels=("csmc",), trials=1, scenario=direct, budget=Budget(max_thrust_energy=5.0))
 
 
 def test_a_range_the_general_gains_refuse_is_refused() -> None:

@@ -85,16 +85,10 @@ def test_a_bad_budget_is_refused(kw: dict[str, object], words: str) -> None:
         Budget(**kw)  # type: ignore[arg-type]
 
 
-def test_a_hf_share_limit_needs_the_metric() -> None:
-    if "hf_share" in BUDGET_METRICS:
-        with pytest.raises(ValueError, match=r"max_hf_share = 1.5: must be a number in \(0, 1\]"):
-            Budget(max_hf_share=1.5)
-        assert Budget(max_hf_share=0.2).given() == {"hf_share": 0.2}
-    else:
-        with pytest.raises(
-            ValueError, match=r"max_hf_share = 0\.2: this version of uvms has no metric 'hf_share'"
-        ):
-            Budget(max_hf_share=0.2)
+def test_a_share_limit_is_a_fraction() -> None:
+    with pytest.raises(ValueError, match=r"max_hf_share = 1.5: must be a number in \(0, 1\]"):
+        Budget(max_hf_share=1.5)
+    assert Budget(max_hf_share=0.2).given() == {"hf_share": 0.2}
 
 
 def test_excess_is_relative_to_the_limit() -> None:

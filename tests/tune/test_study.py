@@ -20,7 +20,6 @@ from uvms.observers import DOGains
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import simulate
 from uvms.tune import BudgetUnmet, TuneError
-from uvms.tune.budget import BUDGET_METRICS
 from uvms.tune.result import split_gains
 
 DURATION = 0.2
@@ -94,7 +93,7 @@ def test_the_reference_at_its_default_gains_sets_the_limits(study: tuple[Path, d
     _, result = study
     budget = result["budget"]
     assert budget["reference"] == "nftsmc+do"
-    assert budget["from_reference"] == list(BUDGET_METRICS)
+    assert budget["from_reference"] == ["control_energy", "hf_share"]  # no thrusters: no thrust energy
     base = result["labels"]["nftsmc+do"]["trials"][0]  # trial 0: the default gains, same seeds
     assert base["params"] == {"K": 2.0, "Phi": 0.05, "alpha": 5.4, "beta": 8.0, "observer.Gamma": 200.0}
     assert budget["limits"]["control_energy"] == base["control_energy"]
@@ -135,7 +134,7 @@ def test_an_interrupted_study_resumes_without_repeating_a_finished_trial(
     def stop_at_the_fifth(scenario: Any, trials: Any, seeds: Any) -> Any:
         calls.append(len(trials))
         if stop[0] and len(calls) == 5:
-            raise KeyboardInterrupt  # as Ctrl-C in the batch kernel raises it (planar_outcomes)
+            raise KeyboardInterrupt  # as Ctrl-C in the batch kernel raises it (outcomes)
         return real(scenario, trials, seeds)
 
     monkeypatch.setattr(uvms.tune.study, "evaluate", stop_at_the_fifth)

@@ -46,8 +46,8 @@ from uvms.simulation.spatial import default_observer_gain
 from uvms.sweeps.runner import run_sweep
 from uvms.sweeps.spec import SweepSpec, config_of
 from uvms.sweeps.summary import BAND, summarise
+from uvms.tune.machine import machine_of
 from uvms.tune.space import general_bases
-from uvms.tune.spec import machine_of
 from uvms.versions import versions
 
 __all__ = [
@@ -181,7 +181,7 @@ class BenchmarkSpec:
         return scenario
 
     def machine(self) -> dict[str, Any]:
-        """The machine the benchmark runs (:func:`uvms.tune.spec.machine_of`)."""
+        """The machine the benchmark runs (:func:`uvms.tune.machine.machine_of`)."""
         if not self.general:
             return machine_of(_PLANAR)
         return machine_of(self.base_scenario())
@@ -428,7 +428,7 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
 
 
 _PLANAR = SuiteScenario("", "", 0.2, "uniform").scenario(1.0)
-"""A planar suite scenario: what :func:`~uvms.tune.spec.machine_of` names the planar machine by."""
+"""A planar suite scenario: what :func:`~uvms.tune.machine.machine_of` names the planar machine by."""
 
 
 def _noise(scenario: SpatialScenario) -> str:

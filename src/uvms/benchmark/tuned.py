@@ -7,7 +7,7 @@ axes of a per-axis gain) and, for a label with the disturbance observer, its gai
 ``observer.Gamma`` as the tuning study names it). Everything is checked when the file is read: an
 unknown label, a gain its controller or observer does not have, a value the gains refuse.
 
-A result records the machine it was tuned on (``plant``: :func:`uvms.tune.spec.machine_of`; a file
+A result records the machine it was tuned on (``plant``: :func:`uvms.tune.machine.machine_of`; a file
 without it was tuned on the paper's planar system): gains tuned on another machine or task than the
 benchmark's are refused in one line (:func:`uvms.tune.result.check_machine`). A general result's
 gains are one value per task axis, and its observer's ``observer.Gamma`` is read in its
@@ -28,8 +28,8 @@ from uvms.atomic import verify_beside
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.observers import observer_gains_type
 from uvms.simulation.closed_loop import parse_label
+from uvms.tune.machine import PLANAR_MACHINE
 from uvms.tune.result import check_machine
-from uvms.tune.spec import PLANAR_MACHINE
 
 __all__ = ["OBSERVER_PREFIX", "TUNE_FILE", "Tuned", "read_tuned"]
 
@@ -54,7 +54,7 @@ def read_tuned(
 ) -> dict[str, Tuned]:
     """The tuned gains of every label in ``directory/tune.json``, checked.
 
-    ``machine`` is the benchmark's (:func:`uvms.tune.spec.machine_of`; default the paper's planar
+    ``machine`` is the benchmark's (:func:`uvms.tune.machine.machine_of`; default the paper's planar
     system) and ``observer_gain`` a general benchmark's observer form: a result tuned elsewhere,
     or with another form, is refused.
 

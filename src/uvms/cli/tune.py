@@ -6,7 +6,6 @@ import json
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -60,6 +59,7 @@ def build_spec(
     budget_from: str,
     given_options: frozenset[str],
     model: str | None = None,
+    max_thrust_energy: float | None = None,
 ) -> TuneSpec:
     """The study's specification from the options, checked before any trial runs.
 
@@ -90,7 +90,7 @@ def build_spec(
             seed=seed,
             **base,
             ranges=dict(parse_range(text) for text in ranges),
-            budget=Budget(max_control_energy, max_hf_share, reference),
+            budget=Budget(max_control_energy, max_hf_share, reference, max_thrust_energy),
         )
     except ValueError as exc:
         raise UserError(_option_names(str(exc))) from None
@@ -98,7 +98,16 @@ def build_spec(
 
 def _option_names(message: str) -> str:
     """The library's field names as the command line's options (``trials = 0`` → ``--trials 0``)."""
-    for name in ("trials", "train_seeds", "test_seeds", "seed", "max_control_energy", "max_hf_share"):
+    names = (
+        "trials",
+        "train_seeds",
+        "test_seeds",
+        "seed",
+        "max_control_energy",
+        "max_hf_share",
+        "max_thrust_energy",
+    )
+    for name in names:
         prefix = f"{name} = "
         if message.startswith(prefix):
             return f"--{name.replace('_', '-')} {message[len(prefix) :]}"
@@ -267,15 +276,16 @@ def show_tables(result: dict[str, Any]) -> None:
         )
     show_table(gains)
     seeds = len(result["test_seeds"])
-    layout = FAIR_TABLES[machine["kind"] == "planar"]
-    tracking = (("RMS\n[mm]", "test_rms"), ("RMS x\n[mm]", "test_rms_x"), ("RMS y\n[mm]", "test_rms_y"))
+    measured = set().union(*(row.keys() for row in result["labels"].values()))
     columns: Columns = (
-        *((name, _cell(_mm, key)) for name, key in (*tracking, *layout.tracking)),
+        *((name, _cell(_mm, key)) for name, key in TRACKING if key in measured),
         ("diverged", lambda r: str(r["diverged"])),
     )
     _fair_table(result, f"Fair Table 1 on {model}: means over {seeds} held-out seeds", columns)
-    effort = (("energy\n[N² s]", "control_energy"), *layout.effort)
-    columns = (*((name, _cell(_num, key)) for name, key in effort), ("within budget", _budget_text))
+    columns = (
+        *((name, _cell(_num, key)) for name, key in EFFORT if key in measured),
+        ("within budget", _budget_text),
+    )
     _fair_table(result, f"Effort on {model}: the same runs", columns)
 
 
@@ -285,24 +295,20 @@ AXES = {True: "one value for both axes", False: "one value a gain, its axes kept
 """How a tuned gain's axes are set, by whether the study ran the paper's planar loop."""
 
 
-@dataclass(frozen=True)
-class FairTable:
-    """The columns of the fair Table 1 that depend on the loop: ``(header, key)`` pairs."""
-
-    tracking: tuple[tuple[str, str], ...]
-    """After the RMS of the norm, x and y."""
-    effort: tuple[tuple[str, str], ...]
-    """After the control energy."""
-
-
-FAIR_TABLES = {
-    True: FairTable((), (("HF\nshare", "hf_share"), ("TV\n[N/s]", "chattering"))),
-    False: FairTable(
-        (("RMS z\n[mm]", "test_rms_z"),), (("thrust\n[N² s]", "thrust_energy"), ("TV\n[N]", "chattering"))
-    ),
-}
-"""The fair tables' own columns by whether the study ran the paper's planar loop: a general run has
-the z axis and thrust energy instead of the high-frequency share (not measured there yet)."""
+TRACKING = (
+    ("RMS\n[mm]", "test_rms"),
+    ("RMS x\n[mm]", "test_rms_x"),
+    ("RMS y\n[mm]", "test_rms_y"),
+    ("RMS z\n[mm]", "test_rms_z"),
+)
+"""The fair Table 1's tracking columns ``(header, key)``: those the study measured (z: a third axis)."""
+EFFORT = (
+    ("energy\n[N² s]", "control_energy"),
+    ("HF\nshare", "hf_share"),
+    ("thrust\n[N² s]", "thrust_energy"),
+    ("TV\n[N/s]", "chattering"),
+)
+"""The effort table's columns: those the study measured (thrust energy: a machine with thrusters)."""
 
 
 def _cell(show: Callable[[Any], str], key: str) -> Callable[[dict[str, Any]], str]:
@@ -369,6 +375,12 @@ def tune(
     max_hf_share: Annotated[
         float | None, typer.Option(help="Budget: largest mean high-frequency share of τ's power [-].")
     ] = None,
+    max_thrust_energy: Annotated[
+        float | None,
+        typer.Option(
+            help="Budget: largest mean thrust energy ∫ Σ T_i² dt over the run [N² s] (with thrusters)."
+        ),
+    ] = None,
     budget_from: Annotated[
         str,
         typer.Option(
@@ -384,15 +396,16 @@ def tune(
     """Tune every label's gains on equal terms: the same optimizer, trials and effort budget.
 
     For each label, Optuna's TPE sampler (seeded) searches its gains for the least mean RMS tracking
-    error over the training seeds, with control energy (and the high-frequency share of τ, where
-    the metric exists) at or under the budget: the limits given, else those of --budget-from at its
-    default gains. The chosen gains are then run on held-out test seeds, beside the default gains:
-    the fair Table 1. Writes --out/tune.json, pareto.png and the stored study (study.json,
-    study.journal): --resume goes on after an interrupt without repeating a finished trial, and
-    the same --seed and --trials give the same gains. With --scenario spatial (or a general
-    scenario file, any machine) the same study runs on the general loop: each per-axis gain is one
-    number (the observer's Gamma keeps its ratios between axes), the budget is the control energy,
-    and tune.json names the machine (uvms benchmark --tuned refuses it on another).
+    error over the training seeds, with the effort the machine's runs measure (control energy, the
+    high-frequency share of τ, and thrust energy where there are thrusters) at or under the budget:
+    the limits given, else those of --budget-from at its default gains. The chosen gains are then
+    run on held-out test seeds, beside the default gains: the fair Table 1. Writes
+    --out/tune.json, pareto.png and the stored study (study.json, study.journal): --resume goes on
+    after an interrupt without repeating a finished trial, and the same --seed and --trials give
+    the same gains. Every study runs on the one loop; with --scenario spatial, a general scenario
+    file or --model (any machine) each per-axis gain is one number (the observer's Gamma keeps its
+    ratios between axes), and tune.json names the machine (uvms benchmark --tuned refuses it on
+    another).
 
     Examples
     --------
@@ -422,6 +435,7 @@ def tune(
             budget_from,
             given(ctx, ("duration", "noise")),
             model,
+            max_thrust_energy,
         )
         if not spec.gains:  # the paper's scenario at the default gains (a file's were checked as it loaded)
             say_default_gain_warnings(spec.labels, quiet)  # the start of every search, and the budget's run

@@ -6,8 +6,8 @@
 
 For each label, the same optimizer (Optuna's TPE, seeded) runs the same number of trials
 (:mod:`uvms.tune.study`); each trial runs the label with its gains on the training seeds
-(:func:`uvms.tune.measure.evaluate`: the planar batch kernel on every core, or the general loop on
-a general scenario of any machine, ``scenario=uvms.scenario.spatial()``) and is scored by its mean
+(:func:`uvms.tune.measure.evaluate`: the one loop's batch on every core, for the paper's scenario
+or a general one of any machine, ``scenario=uvms.scenario.spatial()``) and is scored by its mean
 RMS tracking error, subject to the effort budget (:mod:`uvms.tune.budget`). The best feasible
 trial's gains are then run on held-out test seeds the search never saw (:mod:`uvms.tune.spec`),
 beside the base (rule-based, default) gains on the same seeds: the "fair Table 1". The study is
@@ -30,9 +30,9 @@ from optuna.storages.journal import JournalFileBackend
 
 from uvms.observers import DOGains
 from uvms.scenario import Scenario, SpatialScenario, paper
-from uvms.tune.budget import BUDGET_METRICS, DEFAULT_REFERENCE, GENERAL_BUDGET_METRICS, Budget
+from uvms.tune.budget import BUDGET_METRICS, DEFAULT_REFERENCE, Budget
 from uvms.tune.measure import Measures, Trial, evaluate
-from uvms.tune.result import GENERAL_OBJECTIVE, OBJECTIVE, check_machine, label_result, load_tune
+from uvms.tune.result import check_machine, label_result, load_tune, objective
 from uvms.tune.space import FACTOR, parse_range
 from uvms.tune.spec import TuneSpec, machine_of
 from uvms.tune.store import TUNE_FILE, TuneError, TuneStore
@@ -43,7 +43,6 @@ __all__ = [
     "BUDGET_METRICS",
     "DEFAULT_REFERENCE",
     "FACTOR",
-    "GENERAL_BUDGET_METRICS",
     "TUNE_FILE",
     "Budget",
     "BudgetUnmet",
@@ -81,6 +80,7 @@ def tune(
     ranges: Mapping[str, tuple[float, float]] | None = None,
     max_control_energy: float | None = None,
     max_hf_share: float | None = None,
+    max_thrust_energy: float | None = None,
     budget_from: str | None = DEFAULT_REFERENCE,
     out: str | Path | None = None,
     resume: bool = False,
@@ -93,7 +93,8 @@ def tune(
     controller key) and ``observer`` are the base gains (default: the dataclasses' defaults, the
     rule-based gains of today; on a general scenario its defaults, :class:`TuneSpec` says the
     forms), ``observer_gain`` a general observer's form. The budget limits are
-    ``max_control_energy`` and ``max_hf_share``, and for those not given the mean effort of
+    ``max_control_energy``, ``max_hf_share`` and ``max_thrust_energy`` (a machine with thrusters),
+    and for those not given the mean effort of
     ``budget_from`` at its base gains on the training seeds (``None``: no limit).
     See :func:`run_tune`.
     """
@@ -109,7 +110,7 @@ def tune(
         observer=observer,
         observer_gain=observer_gain,
         ranges=dict(ranges or {}),
-        budget=Budget(max_control_energy, max_hf_share, budget_from),
+        budget=Budget(max_control_energy, max_hf_share, budget_from, max_thrust_energy),
     )
     return run_tune(spec, out, resume=resume, progress=progress)
 
@@ -210,10 +211,10 @@ def _outcome(spec: TuneSpec, studies: dict[str, Any], limits: dict[str, float]) 
         for i, label in enumerate(spec.labels)
     }
     given = spec.budget.given(spec.budget_metrics())
-    general = isinstance(spec.scenario, SpatialScenario)
+    machine = spec.machine()
     return {
-        "plant": spec.machine(),
-        **({"observer_gain": spec.observer_gain} if general else {}),
+        "plant": machine,
+        **({"observer_gain": spec.observer_gain} if spec.observer_gain is not None else {}),
         "labels": labels,
         "budget": {
             "limits": limits,
@@ -223,7 +224,7 @@ def _outcome(spec: TuneSpec, studies: dict[str, Any], limits: dict[str, float]) 
             "from_reference": [m for m in limits if m not in given],
             "met_by": [label for label in spec.labels if feasible(best[label])],
         },
-        "objective": GENERAL_OBJECTIVE if general else OBJECTIVE,
+        "objective": objective(machine["task_dim"]),
         "seed": spec.seed,
         "trials": spec.trials,
         "train_seeds": spec.train_seed_list(),

@@ -1,21 +1,20 @@
-"""The effort budget every label is tuned under: limits on control energy and on chattering.
+"""The effort budget every label is tuned under: limits on the effort metrics the machine's runs measure.
 
-The budget's metrics are those of :data:`BUDGET_METRICS` that this version's
-:class:`~uvms.metrics.Metrics` has: ``control_energy`` (∫‖τ‖² dt [N² s] over the run) and
-``hf_share`` (the share of τ's power above the scenario's ``hf_cutoff``, 5 Hz, through a
-2nd-order Butterworth high-pass; see :mod:`uvms.metrics`). A general run (any machine,
-:class:`~uvms.scenario.SpatialScenario`) has :data:`GENERAL_BUDGET_METRICS`: ``control_energy``,
-the same ∫‖τ_cmd‖² dt over the commanded generalized force [N² s, mixing N and N m as the planar
-one does], read from the run's ``tau_rms`` as ``tau_rms² × t_end`` (:mod:`uvms.tune.measure`);
-it has no ``hf_share`` yet, and a limit on it is refused there (:meth:`Budget.check`).
+One rule for every machine (:func:`budget_metrics`): every run of the one loop measures
+``control_energy`` (∫‖τ‖² dt [N² s] of the generalized force the plant got, N and N m alike) and
+``hf_share`` (the share of the commanded τ's power above the scenario's ``hf_cutoff``, 5 Hz, through a
+2nd-order Butterworth high-pass; see :mod:`uvms.metrics`), and a machine that drives its base
+through thrusters measures ``thrust_energy`` (∫ Σ T_i² dt [N² s]) too. The budget limits each of
+those; a limit on a metric the machine lacks (``thrust_energy`` under direct actuation) is refused
+in one line before any trial (:meth:`Budget.check`).
 
 A trial is within the budget when the **mean over the training seeds** of each metric is at or
 under its limit; the tuned gains are judged again on the held-out test seeds, against the same limits.
 
-A limit is the user's (``max_control_energy``, ``max_hf_share``), else that of a reference label
-at its default gains, the mean over the same training seeds (:attr:`Budget.reference`, by default
-``nftsmc+do``, the paper's proposed controller at the gains of today): so "at equal effort" means
-"using no more effort than the reference uses today".
+A limit is the user's (``max_control_energy``, ``max_hf_share``, ``max_thrust_energy``), else that
+of a reference label at its default gains, the mean over the same training seeds
+(:attr:`Budget.reference`, by default ``nftsmc+do``, the paper's proposed controller at the gains
+of today): so "at equal effort" means "using no more effort than the reference uses today".
 """
 
 from __future__ import annotations
@@ -26,33 +25,25 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from uvms.metrics import Metrics
-from uvms.scenario import SpatialScenario
+from uvms.scenario import Scenario, SpatialScenario
 from uvms.simulation.closed_loop import parse_label
+from uvms.tune.machine import has_thrusters
 
-__all__ = [
-    "BUDGET_METRICS",
-    "DEFAULT_REFERENCE",
-    "GENERAL_BUDGET_METRICS",
-    "Budget",
-    "budget_metrics",
-    "excess",
-]
+__all__ = ["BUDGET_METRICS", "DEFAULT_REFERENCE", "LIMITS", "Budget", "budget_metrics", "excess"]
 
-_KNOWN = {f.name for f in dataclasses.fields(Metrics)}
-BUDGET_METRICS: tuple[str, ...] = tuple(m for m in ("control_energy", "hf_share") if m in _KNOWN)
-"""The effort metrics a budget limits on the planar scenario (those :class:`~uvms.metrics.Metrics` has)."""
-
-GENERAL_BUDGET_METRICS: tuple[str, ...] = ("control_energy",)
-"""The effort metrics a budget limits on a general scenario (what a general run measures today)."""
+LIMITS = {
+    "control_energy": ("max_control_energy", math.inf),
+    "hf_share": ("max_hf_share", 1.0),
+    "thrust_energy": ("max_thrust_energy", math.inf),
+}
+"""Each effort metric a budget can limit → its :class:`Budget` field and the limit's largest value."""
+BUDGET_METRICS: tuple[str, ...] = tuple(LIMITS)
+"""The effort metrics a budget can limit; a machine's runs measure those :func:`budget_metrics` names."""
 
 
-def budget_metrics(scenario: Any) -> tuple[str, ...]:
-    """The budget's metrics on ``scenario``: :data:`GENERAL_BUDGET_METRICS` on a general one.
-
-    Else (the paper's planar scenario) :data:`BUDGET_METRICS`.
-    """
-    return GENERAL_BUDGET_METRICS if isinstance(scenario, SpatialScenario) else BUDGET_METRICS
+def budget_metrics(scenario: Scenario | SpatialScenario) -> tuple[str, ...]:
+    """The effort metrics the runs of ``scenario``'s machine measure (the module's docstring)."""
+    return tuple(m for m in BUDGET_METRICS if m != "thrust_energy" or has_thrusters(scenario))
 
 
 DEFAULT_REFERENCE = "nftsmc+do"
@@ -69,17 +60,14 @@ class Budget:
     """Largest mean share of τ's power above the metric's frequency [-], in (0, 1]."""
     reference: str | None = DEFAULT_REFERENCE
     """The label whose effort at its default gains gives the limits not given; ``None``: none."""
+    max_thrust_energy: float | None = None
+    """Largest mean thrust energy ∫ Σ T_i² dt over the training seeds [N² s] (a machine with thrusters)."""
 
     def __post_init__(self) -> None:
-        for name, metric, top in (
-            ("max_control_energy", "control_energy", math.inf),
-            ("max_hf_share", "hf_share", 1.0),
-        ):
+        for name, top in LIMITS.values():
             value = getattr(self, name)
             if value is None:
                 continue
-            if metric not in BUDGET_METRICS:
-                raise ValueError(f"{name} = {value!r}: this version of uvms has no metric {metric!r}")
             if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < value <= top):
                 allowed = "a finite number > 0" if top == math.inf else f"a number in (0, {top:g}]"
                 raise ValueError(f"{name} = {value!r}: must be {allowed}")
@@ -87,18 +75,18 @@ class Budget:
             parse_label(self.reference)
 
     def check(self, metrics: tuple[str, ...] = BUDGET_METRICS) -> None:
-        """Refuse a limit on a metric the study's runs lack (``metrics``), naming it and the scenario's."""
-        for name, metric in (("max_control_energy", "control_energy"), ("max_hf_share", "hf_share")):
+        """Refuse a limit on a metric the study's runs lack (``metrics``), naming it and the machine's."""
+        for metric, (name, _) in LIMITS.items():
             value = getattr(self, name)
             if value is not None and metric not in metrics:
                 raise ValueError(
-                    f"{name} = {value!r}: the runs of this scenario have no metric {metric!r} "
+                    f"{name} = {value!r}: the runs of this machine have no metric {metric!r} "
                     f"(its budget metrics: {', '.join(metrics)})"
                 )
 
     def given(self, metrics: tuple[str, ...] = BUDGET_METRICS) -> dict[str, float]:
         """The limits the user gave, by metric."""
-        values = {"control_energy": self.max_control_energy, "hf_share": self.max_hf_share}
+        values = {metric: getattr(self, name) for metric, (name, _) in LIMITS.items()}
         return {m: float(v) for m, v in values.items() if v is not None and m in metrics}
 
     def needs_reference(self, metrics: tuple[str, ...] = BUDGET_METRICS) -> bool:
@@ -115,8 +103,11 @@ class Budget:
         return {m: out[m] for m in metrics if m in out}
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain form."""
-        return dataclasses.asdict(self)
+        """Plain form (``max_thrust_energy`` only when given: a study's identity from before it stays)."""
+        plain = dataclasses.asdict(self)
+        if plain["max_thrust_energy"] is None:
+            del plain["max_thrust_energy"]
+        return plain
 
 
 def excess(values: Mapping[str, float], limits: Mapping[str, float]) -> dict[str, float]:

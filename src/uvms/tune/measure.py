@@ -1,20 +1,27 @@
 """What a set of gains achieves over a set of seeds: the means a study optimises and reports.
 
-The tracking error of a run is the RMS of the norm of the true task (position) error,
-``rms = sqrt((1/T) ∫ ‖e‖² dt)`` [m]: on the planar scenario ``sqrt(rms_x² + rms_y²)``, on a
-general one the run's ``rms`` over the position rows (x, y, z; a pose task's orientation rows are
-left out of it, as :class:`~uvms.simulation.spatial.SpatialMetrics` does), so that no axis can be
-traded away unseen. Over several seeds each measure is the **mean** over the runs that completed;
-diverged runs are counted (``diverged``), and their partial measures left out (all of them are
-used only if every run diverged).
+Every trial runs on the one closed loop, whatever the machine: :func:`general_run` makes each
+trial a run of the general loop (:class:`~uvms.simulation.spatial.SpatialRun`; a trial of the
+paper's planar scenario is resolved and mapped by :func:`uvms.simulation.one_loop.spatial_run`,
+which runs the planar kernel's run bit for bit), :func:`outcomes` runs them all in one batch on
+every core (:func:`uvms.simulation.batch.run_records`) and reads each through the one reader of a
+run's records (:func:`~uvms.simulation.spatial.spatial_result`), and :func:`Outcome.of` measures
+each by one rule, from the run's own :meth:`~uvms.simulation.spatial.SpatialResult.measures`:
 
-:func:`evaluate` is the one place a study's runs are made, for either kind of scenario: the
-general loop's batch on every core, for the planar scenario's resolved runs
-(:func:`uvms.sweeps.spatial_runs.run_planar_runs`, the planar records) or a general scenario's
-(:func:`uvms.sweeps.spatial_runs.run_spatial_runs`). A general run's ``control_energy`` is
-``tau_rms² × t_end`` = ∫‖τ_cmd‖² dt [N² s] (the run measures ``tau_rms`` = sqrt(∫‖τ_cmd‖² dt / T));
-it has no ``hf_share`` (NaN) and adds ``rms_z``, ``thrust_energy`` [N² s] and ``saturation_share``
-[-] (0 on a machine without thrusters).
+- ``rms`` [m], the RMS of the norm of the true task position error,
+  ``sqrt(rms_x² + rms_y² (+ rms_z²))`` over the task's position axes (a pose task's orientation
+  rows are left out), so that no axis can be traded away unseen; ``rms_z`` where the task has a
+  third position axis;
+- ``control_energy`` ∫‖τ‖² dt [N² s] and ``hf_share`` [-] (:mod:`uvms.metrics`), measured by
+  every run;
+- ``chattering`` [N/s; N m/s], the total variation of the commanded τ per second of run,
+  ``Σ_i TV(τ_i) / T``;
+- ``thrust_energy`` ∫ Σ T_i² dt [N² s] and ``saturation_share`` [-] where the machine has
+  thrusters (None elsewhere).
+
+Over several seeds each measure is the **mean** over the runs that completed; diverged runs are
+counted (``diverged``), and their partial measures left out (all of them are used only if every
+run diverged).
 """
 
 from __future__ import annotations
@@ -25,51 +32,77 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
+import numpy as np
+
 from uvms.controllers import GainWarning
-from uvms.metrics import Metrics
-from uvms.observers import DOGains
 from uvms.scenario import Scenario, SpatialScenario
+from uvms.simulation import spatial_kernel as SK
+from uvms.simulation.batch import run_records
 from uvms.simulation.closed_loop import resolve
-from uvms.simulation.outcome import STATUS_INTERRUPTED, STATUS_OK, metrics_of
-from uvms.simulation.spatial import SpatialResult, resolve_spatial
-from uvms.sweeps.spatial_runs import run_planar_runs, run_spatial_runs
+from uvms.simulation.one_loop import spatial_run
+from uvms.simulation.spatial import SpatialResult, SpatialRun, resolve_spatial, spatial_result
 from uvms.tune.budget import BUDGET_METRICS
 
-__all__ = ["GENERAL_MEANS", "MEANS", "Measures", "Outcome", "Trial", "evaluate", "planar_outcomes"]
+__all__ = ["MEANS", "OPTIONAL_MEANS", "Measures", "Outcome", "Trial", "evaluate", "general_run", "outcomes"]
 
 MEANS = ("rms", "rms_x", "rms_y", "control_energy", "hf_share", "chattering")
-"""The measures averaged over seeds (``hf_share`` is NaN where the metric does not exist)."""
-GENERAL_MEANS = ("rms_z", "thrust_energy", "saturation_share")
-"""The measures only a general run has (None in a planar study's)."""
+"""The measures every run has, averaged over seeds (``hf_share`` is NaN for a run without τ)."""
+OPTIONAL_MEANS = ("rms_z", "thrust_energy", "saturation_share")
+"""The measures of a task with a third position axis (``rms_z``) and of a machine with thrusters."""
 
 
 @dataclass(frozen=True)
 class Outcome:
-    """What one planar run of a study gave: its measures and whether it completed."""
+    """What one run of a study gave: its measures (:data:`MEANS`, :data:`OPTIONAL_MEANS`) and status."""
 
-    metrics: Metrics
+    measures: dict[str, float]
     completed: bool
     """False if the run diverged (its measures then cover the part it ran, up to ``t_end``)."""
     t_end: float
     """Time the run reached [s]."""
 
+    @classmethod
+    def of(cls, result: SpatialResult, tv: np.ndarray) -> Outcome:
+        """The measures of one run: ``result`` and its commanded τ's total variation per coordinate ``tv``."""
+        measures = result.measures()
+        sc = result.scenario
+        axes = [measures[f"rms_{a}"] for a in ("x", "y", "z")[: min(sc.task_dim, 3)]]
+        inv = 1.0 / result.t_end if result.t_end > 0 else math.nan
+        row = {
+            "rms": math.hypot(*axes),
+            "rms_x": axes[0],
+            "rms_y": axes[1],
+            "control_energy": measures["control_energy"],
+            "hf_share": measures["hf_share"],
+            "chattering": sum(float(v) * inv for v in tv),
+        }
+        if len(axes) > 2:
+            row["rms_z"] = axes[2]
+        if sc.actuation == "thrusters":
+            row["thrust_energy"] = measures["thrust_energy"]
+            row["saturation_share"] = measures["saturation_share"]
+        return cls(row, result.completed, result.t_end)
 
-def planar_outcomes(runs: Sequence[Any]) -> list[Outcome]:
-    """Resolved planar runs (:class:`~uvms.simulation.closed_loop.RunSpec`) in one batch on every core.
 
-    The general loop's batch (:func:`~uvms.sweeps.spatial_runs.run_planar_runs`): each outcome is
-    the one :func:`~uvms.simulation.closed_loop.simulate` gives for the same run. Ctrl-C stops
-    the batch within about a second and raises ``KeyboardInterrupt``; nothing of an interrupted
-    batch is returned.
+def outcomes(runs: Sequence[SpatialRun]) -> list[Outcome]:
+    """General runs in one batch on every core (:func:`~uvms.simulation.batch.run_records`); their outcomes.
+
+    No log is kept (one row a run): a run's measures are its accumulators', the very ones
+    :func:`~uvms.simulation.spatial.simulate_spatial` gives it alone. Ctrl-C stops the batch within
+    about a second and raises ``KeyboardInterrupt``; nothing of an interrupted batch is returned.
     """
-    batch = run_planar_runs(runs)
-    if (batch.status == STATUS_INTERRUPTED).any():
+    if not runs:
+        return []
+    every = [run.scenario.control_samples() for run in runs]
+    rec = run_records(runs, keep_logs=False, log_every=every)
+    if rec.inputs is None or (rec.status == SK.STATUS["interrupted"]).any():
         raise KeyboardInterrupt
+    config = rec.inputs.config
+    nv = config["nv"]
     return [
-        Outcome(
-            metrics=metrics_of(batch.out[i], run.observer_gains is not None),
-            completed=bool(batch.status[i] == STATUS_OK),
-            t_end=float(batch.out[i]["errors"]["t_end"]),
+        Outcome.of(
+            spatial_result(run, config[i : i + 1], rec.logs[i], rec.out[i : i + 1]),
+            rec.out[i]["tv"][: int(nv[i])],
         )
         for i, run in enumerate(runs)
     ]
@@ -77,7 +110,7 @@ def planar_outcomes(runs: Sequence[Any]) -> list[Outcome]:
 
 @dataclass(frozen=True)
 class Measures:
-    """Means over seeds of one set of gains (units: m, N² s, -, N/s; N and N m for a general run's TV)."""
+    """Means over seeds of one set of gains (units: m, N² s, -, N/s; N and N m on a general machine)."""
 
     rms: float
     rms_x: float
@@ -92,95 +125,69 @@ class Measures:
     saturation_share: float | None = None
 
     @classmethod
-    def of(cls, outcomes: Sequence[Outcome | SpatialResult]) -> Measures:
-        """The means of ``outcomes`` (planar or general runs; see the module's docstring)."""
-        kept = [o for o in outcomes if o.completed] or list(outcomes)
-        rows = [_row(o) for o in kept]
-        names = [n for n in (*MEANS, *GENERAL_MEANS) if n in rows[0]]
+    def of(cls, runs: Sequence[Outcome]) -> Measures:
+        """The means of the outcomes ``runs`` (see the module's docstring)."""
+        kept = [o for o in runs if o.completed] or list(runs)
+        rows = [o.measures for o in kept]
+        names = [n for n in (*MEANS, *OPTIONAL_MEANS) if n in rows[0]]
         means = {name: math.fsum(r[name] for r in rows) / len(rows) for name in names}
-        return cls(**means, runs=len(outcomes), diverged=sum(not o.completed for o in outcomes))
+        return cls(**means, runs=len(runs), diverged=sum(not o.completed for o in runs))
 
     def effort(self, metrics: Sequence[str] = BUDGET_METRICS) -> dict[str, float]:
         """The budget's metrics (:func:`~uvms.tune.budget.budget_metrics` of the scenario)."""
         return {m: getattr(self, m) for m in metrics}
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain form (a general run's own measures only where they exist)."""
-        return {k: v for k, v in asdict(self).items() if not (v is None and k in GENERAL_MEANS)}
-
-
-def _row(outcome: Outcome | SpatialResult) -> dict[str, float]:
-    """The measures of one run."""
-    if isinstance(outcome, SpatialResult):
-        m = outcome.metrics
-        axes = (*m.rms_axes, math.nan, math.nan)[:3]
-        return {
-            "rms": m.rms,
-            "rms_x": axes[0],
-            "rms_y": axes[1],
-            "rms_z": axes[2],
-            "control_energy": m.tau_rms**2 * outcome.t_end,
-            "hf_share": math.nan,
-            "chattering": m.chattering,
-            "thrust_energy": m.thrust_energy,
-            "saturation_share": m.saturation_share,
-        }
-    d = outcome.metrics.to_dict()
-    return {
-        "rms": math.hypot(d["rms_x"], d["rms_y"]),
-        "rms_x": d["rms_x"],
-        "rms_y": d["rms_y"],
-        "control_energy": d["control_energy"],
-        "hf_share": d.get("hf_share", math.nan),
-        "chattering": d["chattering"],
-    }
+        """Plain form (the optional measures only where they exist)."""
+        return {k: v for k, v in asdict(self).items() if not (v is None and k in OPTIONAL_MEANS)}
 
 
 @dataclass(frozen=True)
 class Trial:
     """One set of gains of one label to run over ``seeds``.
 
-    Planar: a gains dataclass and :class:`DOGains` (or None). General: a mapping of gain names to
-    values (one per task axis for a per-axis gain) and ``{"Gamma": one per axis, "form": the
-    gain's form}`` (or None).
+    On the paper's planar scenario: a gains dataclass and :class:`~uvms.observers.DOGains` (or
+    None). On a general one: a mapping of gain names to values (one per task axis for a per-axis
+    gain) and ``{"Gamma": one per axis, "form": the gain's form}`` (or None).
     """
 
     label: str
     gains: Any
-    observer_gains: DOGains | Any | None
+    observer_gains: Any
 
 
-def _observer(observer_gains: Any) -> dict[str, Any]:
-    """A general observer's ``observer_gamma`` and ``observer_gain`` (None, None without one)."""
-    if observer_gains is None:
-        return {"observer_gamma": None, "observer_gain": None}
-    return {"observer_gamma": observer_gains["Gamma"], "observer_gain": observer_gains["form"]}
+def general_run(scenario: Scenario | SpatialScenario, trial: Trial, seed: int) -> SpatialRun:
+    """``trial`` on ``seed`` as a run of the general loop.
+
+    The scenario's own resolver checks the gains in their form: the paper's scenario's
+    (:func:`~uvms.simulation.closed_loop.resolve`, the run then mapped bit for bit by
+    :func:`~uvms.simulation.one_loop.spatial_run`), a general one's
+    (:func:`~uvms.simulation.spatial.resolve_spatial`).
+    """
+    obs = trial.observer_gains
+    if isinstance(scenario, SpatialScenario):
+        return resolve_spatial(
+            scenario,
+            trial.label,
+            seed=seed,
+            gains=trial.gains,
+            observer_gamma=None if obs is None else obs["Gamma"],
+            observer_gain=None if obs is None else obs["form"],
+        )
+    return spatial_run(resolve(scenario, trial.label, seed=seed, gains=trial.gains, observer_gains=obs))
 
 
 def evaluate(
     scenario: Scenario | SpatialScenario, trials: Sequence[Trial], seeds: Sequence[int]
 ) -> list[Measures]:
-    """Run every trial on every seed; the measures of each trial.
+    """Run every trial on every seed in one batch; the measures of each trial.
 
-    The one place a study runs anything, for either kind of scenario (the module's docstring).
-    The gains a search tries may warn (a switching gain below the disturbance): those warnings
-    are the search's business and are not shown.
+    The one place a study runs anything, on any machine (the module's docstring). The gains a
+    search tries may warn (a switching gain below the disturbance): those warnings are the
+    search's business and are not shown.
     """
-    if isinstance(scenario, SpatialScenario):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", GainWarning)
-            general = [
-                resolve_spatial(scenario, t.label, seed=s, gains=t.gains, **_observer(t.observer_gains))
-                for t in trials
-                for s in seeds
-            ]
-            outcomes: Sequence[Outcome | SpatialResult] = run_spatial_runs(general) if general else []
-    else:
-        runs = [
-            resolve(scenario, t.label, seed=s, gains=t.gains, observer_gains=t.observer_gains)
-            for t in trials
-            for s in seeds
-        ]
-        outcomes = planar_outcomes(runs) if runs else []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        done = outcomes([general_run(scenario, t, s) for t in trials for s in seeds])
     n = len(seeds)
-    return [Measures.of(outcomes[i * n : (i + 1) * n]) for i in range(len(trials))]
+    return [Measures.of(done[i * n : (i + 1) * n]) for i in range(len(trials))]

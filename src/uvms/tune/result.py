@@ -3,7 +3,7 @@
 ``tune.json``::
 
     {"plant": {"kind": "planar" | "general", "model": NAME, "task_dim": m},
-     "observer_gain": FORM,                    # a general scenario's only
+     "observer_gain": FORM,                    # a general observer's gain form only
      "labels": {LABEL: {
         "gains": {FIELD: value, ...,           # every field of the controller's gains, tuned or not,
                   "observer.FIELD": value},    # keyed as in a scenario file's [gains.KEY], then the
@@ -12,7 +12,8 @@
         "tuned": {PARAM: value},               # the searched values (one per gain, both axes)
         "trial": n, "feasible_trials": n, "train_rms": m,
         "test_rms": m, "test_rms_x": m, "test_rms_y": m,       # held-out seeds, means [m]
-        "test_rms_z": m, "thrust_energy": N² s, "saturation_share": -,   # a general run's only
+        "test_rms_z": m,                                       # a third position axis only
+        "thrust_energy": N² s, "saturation_share": -,           # a machine with thrusters only
         "control_energy": N² s, "hf_share": - | null, "chattering": N/s, "diverged": n,
         "within_budget": bool, "budget_miss": {METRIC: fraction over its limit},
         "default": {the same measures of the base (rule-based) gains on the same test seeds},
@@ -24,7 +25,7 @@
 
 ``within_budget`` and ``budget_miss`` judge the test means against the limits; ``budget.met_by``
 lists the labels whose search found a feasible trial. ``plant`` is the machine the gains were tuned on
-(:func:`uvms.tune.spec.machine_of`); a file without it (written before general scenarios were
+(:func:`uvms.tune.machine.machine_of`); a file without it (written before general scenarios were
 tuned) was tuned on the paper's planar system. :func:`check_machine` refuses gains tuned on
 another machine or task.
 """
@@ -40,32 +41,30 @@ from optuna.trial import FrozenTrial
 from uvms import fields
 from uvms.atomic import verify_beside
 from uvms.tune.budget import excess
-from uvms.tune.measure import GENERAL_MEANS, Measures
+from uvms.tune.machine import PLANAR_MACHINE
+from uvms.tune.measure import OPTIONAL_MEANS, Measures
 from uvms.tune.space import OBSERVER_PREFIX, LabelSpace
-from uvms.tune.spec import PLANAR_MACHINE
 
 __all__ = [
-    "GENERAL_OBJECTIVE",
-    "OBJECTIVE",
     "check_machine",
     "label_result",
     "load_tune",
     "machine_text",
     "measures_dict",
+    "objective",
     "split_gains",
     "tuned_machine",
 ]
 
-OBJECTIVE = (
-    "minimise the mean over the training seeds of the run's RMS tracking error "
-    "sqrt(rms_x^2 + rms_y^2) [m], with every budget metric's mean at or under its limit and no run diverged"
-)
-GENERAL_OBJECTIVE = (
-    "minimise the mean over the training seeds of the run's RMS tracking error "
-    "sqrt(rms_x^2 + rms_y^2 + rms_z^2) [m] of the task's position, with every budget metric's mean at or "
-    "under its limit and no run diverged"
-)
-"""The objective a study on a general scenario records (a planar one records :data:`OBJECTIVE`)."""
+
+def objective(task_dim: int) -> str:
+    """The objective a study records, on a task of dimension ``task_dim`` (its position axes, at most 3)."""
+    axes = " + ".join(f"rms_{a}^2" for a in ("x", "y", "z")[: min(task_dim, 3)])
+    where = " of the task's position" if task_dim > 2 else ""
+    return (
+        f"minimise the mean over the training seeds of the run's RMS tracking error sqrt({axes}) [m]{where}, "
+        "with every budget metric's mean at or under its limit and no run diverged"
+    )
 
 
 def measures_dict(m: Measures, limits: dict[str, float], prefix: str = "test_") -> dict[str, Any]:
@@ -73,7 +72,7 @@ def measures_dict(m: Measures, limits: dict[str, float], prefix: str = "test_") 
     over = {k: v for k, v in excess(m.effort(tuple(limits)), limits).items() if v > 0}
     general = {
         (f"{prefix}{k}" if k == "rms_z" else k): getattr(m, k)
-        for k in GENERAL_MEANS
+        for k in OPTIONAL_MEANS
         if getattr(m, k) is not None
     }
     return {

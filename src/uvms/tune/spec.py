@@ -37,24 +37,10 @@ from uvms.scenario import Scenario, SpatialScenario, paper
 from uvms.simulation.closed_loop import parse_label
 from uvms.simulation.spatial import default_observer_gain, resolve_spatial
 from uvms.tune.budget import Budget, budget_metrics
+from uvms.tune.machine import PLANAR_MACHINE, machine_of
 from uvms.tune.space import LabelSpace, general_bases, label_spaces, planar_bases
 
 __all__ = ["PLANAR_MACHINE", "TuneSpec", "machine_of", "run_seed"]
-
-PLANAR_MACHINE = {"kind": "planar", "model": "paper-planar", "task_dim": 2}
-"""What the planar scenario's study records as its machine (and what a ``tune.json`` without one was)."""
-
-
-def machine_of(scenario: Scenario | SpatialScenario) -> dict[str, Any]:
-    """The machine a study runs: ``{"kind", "model", "task_dim"}``.
-
-    ``kind`` is ``planar`` (the paper's scenario) or ``general``; ``model`` the preset name or the
-    model file of a general scenario; ``task_dim`` the task's dimension m, which sets the length
-    of every per-axis gain. Tuned gains are valid on the same machine and task only.
-    """
-    if isinstance(scenario, SpatialScenario):
-        return {"kind": "general", "model": scenario.model, "task_dim": scenario.task_dim}
-    return dict(PLANAR_MACHINE)
 
 
 def run_seed(seed: int, branch: int, index: int) -> int:
@@ -204,8 +190,11 @@ class TuneSpec:
             "ranges": {label: {r.param: [r.low, r.high] for r in s.ranges} for label, s in spaces_.items()},
             "budget": self.budget.to_dict(),
         }
-        if isinstance(self.scenario, SpatialScenario):  # a planar study's identity stays what it was
-            data["plant"] = self.machine()
+        machine = self.machine()
+        if machine != PLANAR_MACHINE:  # the paper's study's identity stays what it was
+            data["plant"] = machine
+            data["budget_metrics"] = list(self.budget_metrics())
+        if self.observer_gain is not None:
             data["observer_gain"] = self.observer_gain
         plain: dict[str, Any] = json.loads(json.dumps(data))
         return plain

@@ -1,0 +1,45 @@
+"""What machine a study runs, read from the one loop's scenario: its model, task and actuation.
+
+Every trial runs on the general loop (:mod:`uvms.tune.measure`); :func:`general_scenario` is the
+general scenario a study's runs have (the paper's planar scenario's is its
+:meth:`~uvms.scenario.Scenario.to_spatial`, ``paper-planar`` with direct actuation), and the
+facts below are read from it alone: the model (preset name or model file), the task's dimension
+m (the length of every per-axis gain) and whether the base is driven through thrusters.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from uvms.scenario import Scenario, SpatialScenario
+
+__all__ = ["PLANAR_MACHINE", "general_scenario", "has_thrusters", "machine_of"]
+
+PLANAR_MACHINE = {"kind": "planar", "model": "paper-planar", "task_dim": 2}
+"""What the paper's scenario's study records as its machine (and what a ``tune.json`` without one was)."""
+
+
+def general_scenario(scenario: Scenario | SpatialScenario) -> SpatialScenario:
+    """The general scenario the study's runs run (the scenario itself, or the paper's mapped)."""
+    return scenario if isinstance(scenario, SpatialScenario) else scenario.to_spatial()
+
+
+def has_thrusters(scenario: Scenario | SpatialScenario) -> bool:
+    """Whether the study's machine drives its base through thrusters (else direct actuation)."""
+    return general_scenario(scenario).actuation == "thrusters"
+
+
+def machine_of(scenario: Scenario | SpatialScenario) -> dict[str, Any]:
+    """The machine a study runs: ``{"kind", "model", "task_dim"}``.
+
+    ``model`` is the general scenario's preset name or model file, ``task_dim`` its task's
+    dimension m, which sets the length of every per-axis gain; ``kind`` the form the study's
+    gains take: ``planar`` the paper's gains dataclasses (its own scenario, on ``paper-planar``),
+    ``general`` a mapping per task axis. Tuned gains are valid on the same machine, task and form only.
+    """
+    general = general_scenario(scenario)
+    return {
+        "kind": "general" if general is scenario else "planar",
+        "model": general.model,
+        "task_dim": general.task_dim,
+    }

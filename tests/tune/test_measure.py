@@ -1,0 +1,50 @@
+"""A study's runs go through the one loop's batch, and each measures what ``simulate`` measures alone."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+from uvms.controllers import CSMCGains, GainWarning, NFTSMCGains
+from uvms.observers import DOGains
+from uvms.scenario import paper
+from uvms.simulation.closed_loop import simulate
+from uvms.tune.measure import Trial, general_run, outcomes
+
+
+def test_each_planar_run_of_the_batch_measures_what_simulate_measures() -> None:
+    scenario = paper(duration=0.3)
+    cases = [
+        (Trial("csmc", CSMCGains(K=3.0, lam=(0.5, 2.0)), None), 11),
+        (Trial("nftsmc+do", NFTSMCGains(Phi=0.1), DOGains(Gamma=(120.0, 300.0))), 11),
+        (Trial("csmc", CSMCGains(), None), 12),
+    ]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        done = outcomes([general_run(scenario, trial, seed) for trial, seed in cases])
+        alone = [
+            simulate(scenario, t.label, seed=s, gains=t.gains, observer_gains=t.observer_gains)
+            for t, s in cases
+        ]
+    for outcome, result in zip(done, alone, strict=True):
+        m = result.metrics  # the planar Metrics, bit for bit: the same kernel on the same inputs
+        assert outcome.completed is True
+        assert outcome.t_end == result.t_end
+        assert outcome.measures == {
+            "rms": math.hypot(m.rms_x, m.rms_y),
+            "rms_x": m.rms_x,
+            "rms_y": m.rms_y,
+            "control_energy": m.control_energy,
+            "hf_share": m.hf_share,
+            "chattering": m.chattering,
+        }  # no thrusters, no third axis: no thrust energy, saturation share or rms_z
+    assert done[0].measures != done[2].measures  # another seed, another run
+
+
+def test_a_diverged_run_is_marked_and_the_others_are_not() -> None:
+    bounded = paper(duration=0.3).replace(divergence_bound=1e-6)
+    trial = Trial("csmc", CSMCGains(), None)
+    first, second = outcomes([general_run(bounded, trial, 1), general_run(paper(duration=0.3), trial, 1)])
+    assert first.completed is False
+    assert first.t_end < 0.3
+    assert second.completed is True
