@@ -60,6 +60,19 @@ def test_the_identity_leaves_out_the_number_of_trials_only() -> None:
     assert _spec().identity() != _spec(scenario=paper(duration=10.0)).identity()
     assert _spec().identity() != _spec(ranges={"K": (1.0, 3.0)}).identity()
     assert _spec().identity() != _spec(budget=Budget(max_control_energy=5.0)).identity()
+    # the paper's machine: the keys of a study from before general machines, so that it resumes
+    assert set(_spec().identity()) == {
+        "labels",
+        "train_seeds",
+        "test_seeds",
+        "seed",
+        "scenario",
+        "base_gains",
+        "ranges",
+        "budget",
+    }
+    assert set(_spec().identity()["budget"]) == {"max_control_energy", "max_hf_share", "reference"}
+    assert _spec().budget_metrics() == ("control_energy", "hf_share")  # direct actuation: no thrust
 
 
 def test_budget_limits_take_the_users_and_else_the_references() -> None:
