@@ -109,12 +109,14 @@ def test_a_near_miss_of_a_built_in_scenario_says_which_was_meant(
     assert f"did you mean {name.lower().replace('spacial', 'spatial')}?" in line  # before: "no such file"
 
 
-def test_tune_on_the_spatial_scenario_refuses_a_budget_its_runs_cannot_measure(tmp_path: Path) -> None:
-    # before: the spatial scenario was refused whole; now it is tuned, and a limit on the
-    # high-frequency share, which a general run does not measure yet, is one line before any trial
-    args = ["tune", "--scenario", "spatial", "--max-hf-share", "0.1", "--out", str(tmp_path / "t")]
+def test_tune_refuses_a_budget_the_machines_runs_cannot_measure(tmp_path: Path) -> None:
+    # a fixed-base arm has no thrusters: a limit on the thrust energy is one line before any trial
+    args = ["tune", "--model", "alpha5-fixed", "--max-thrust-energy", "10", "--out", str(tmp_path / "t")]
     line = _one_error(runner.invoke(app, args))
-    assert line.startswith("error: --max-hf-share 0.1: the runs of this scenario have no metric 'hf_share'")
+    assert line.startswith(
+        "error: --max-thrust-energy 10.0: the runs of this machine have no metric 'thrust_energy' "
+        "(its budget metrics: control_energy, hf_share)"
+    )
     assert not (tmp_path / "t").exists()
 
 
