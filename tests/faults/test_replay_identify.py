@@ -359,12 +359,7 @@ def _stopped(ran: Ran, sig: int) -> str | None:
 def test_a_replay_interrupted_keeps_a_whole_folder(
     replays: tuple[Path, Path], tmp_path: Path, name: str
 ) -> None:
-    """Mid-run: a Ctrl-C writes the run up to then (which reads back whole) within 2 s, one line.
-
-    On a busy machine the Ctrl-C, 4 s after the lock, can land while the replay still samples its
-    trajectory on the main thread; it then stops at the kernel's start and says that nothing is
-    written (a Ctrl-C there was once swallowed and the replay ran to its end: ``uvms.ctrl_c``).
-    """
+    """Mid-run: a Ctrl-C writes the run up to then (which reads back whole) within 2 s, one line."""
     from uvms.io import load_log
 
     log = _joint_log(tmp_path / "long.csv", 3000.0)
@@ -378,11 +373,8 @@ def test_a_replay_interrupted_keeps_a_whole_folder(
         record("replay", "spatial", fault, bad, ran.stderr[-2000:])
     if sig == signal.SIGINT:
         assert ran.seconds < 2.0, f"exit {ran.seconds:.2f} s after the Ctrl-C"
-        if "stopped before its first log row" in ran.stderr:  # a busy machine: still preparing the run
-            assert not (out / "run.json").exists(), "nothing is written, as the line says"
-        else:
-            assert "the run up to then is written" in ran.stderr, ran.stderr
-            assert len(load_log(out)) > 0  # the partial log passes its checksum
+        assert "the run up to then is written" in ran.stderr, ran.stderr
+        assert len(load_log(out)) > 0  # the partial log passes its checksum
     elif out.exists() and (out / "run.json").exists():
         try:
             load_log(out)
