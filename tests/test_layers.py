@@ -18,10 +18,10 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 PACKAGE = SRC / "uvms"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    # foundation: imports nothing of uvms above it (the compile setting, the Ctrl-C flag, errors,
-    # the random stream, atomic writes, the one-writer lock, recorded versions, the paper's
-    # published numbers, the description of settings)
-    ("_jit", "ctrl_c", "errors", "rng", "atomic", "lock", "versions", "paper", "fields"),
+    # foundation: imports nothing of uvms above it (the compile setting, errors, the random stream,
+    # atomic writes, the one-writer lock, recorded versions, the paper's published numbers, the
+    # description of settings)
+    ("_jit", "errors", "rng", "atomic", "lock", "versions", "paper", "fields"),
     ("params", "models"),
     ("model",),
     # the components the simulation composes; metrics owns its accumulator layout like a

@@ -34,8 +34,6 @@ import sys
 import threading
 from types import FrameType
 
-from uvms.ctrl_c import ASKED
-
 INTERRUPTED = 130
 """Exit code of an interrupted command (128 + SIGINT), as the commands use."""
 
@@ -59,12 +57,7 @@ def _importing(frame: FrameType | None) -> bool:
 
 
 def _sigint(signum: int, frame: FrameType | None) -> None:
-    """Python's own SIGINT handler (``KeyboardInterrupt``), but never inside an import.
-
-    It first raises :data:`uvms.ctrl_c.ASKED`, so that a ``KeyboardInterrupt`` that some library
-    swallows still stops the command at its next kernel.
-    """
-    ASKED.set()
+    """Python's own SIGINT handler (``KeyboardInterrupt``), but never inside an import."""
     if _importing(frame):
         timer = threading.Timer(RETRY, _thread.interrupt_main)
         timer.daemon = True

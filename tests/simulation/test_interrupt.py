@@ -230,26 +230,3 @@ def test_cli_spatial_compare_stops_within_a_second_in_one_line(tmp_path: Path) -
     assert "interrupted at t =" in stderr, stderr
     t = float(stderr.split("interrupted at t =")[1].split()[0])
     assert 0.0 < t < 3000.0  # inside the run, not while it loaded
-
-
-def test_a_swallowed_ctrl_c_stops_the_next_kernel_at_its_start() -> None:
-    """A Ctrl-C that a library swallowed starts the next kernel stopped.
-
-    With ``uvms.ctrl_c.ASKED`` up and no ``KeyboardInterrupt`` left, the kernel sees
-    ``stop[0] = 1`` at its first look and the runner says it was interrupted; with the flag down
-    the same kernel runs whole.
-    """
-    from uvms.ctrl_c import ASKED
-
-    def kernel(n: int, stop: np.ndarray) -> int:
-        for k in range(n):
-            if stop[0] != 0:
-                return k
-        return n
-
-    assert call_interruptibly(kernel, stop_flag(), 1000) == (1000, False)
-    ASKED.set()
-    try:
-        assert call_interruptibly(kernel, stop_flag(), 1000) == (0, True)
-    finally:
-        ASKED.clear()

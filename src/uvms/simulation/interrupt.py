@@ -15,8 +15,6 @@ from typing import Any, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from uvms.ctrl_c import ASKED
-
 __all__ = ["STOP_POLL", "call_interruptibly", "stop_flag"]
 
 STOP_POLL = 1024
@@ -34,9 +32,7 @@ def stop_flag() -> npt.NDArray[np.int64]:
 def call_interruptibly(kernel: Callable[..., T], stop: npt.NDArray[np.int64], *args: Any) -> tuple[T, bool]:
     """``kernel(*args, stop)`` run to its end, and whether Ctrl-C asked it to stop early.
 
-    Without an interrupt this is just the call. An exception in the kernel is raised here. A
-    Ctrl-C that reached the command before (:data:`uvms.ctrl_c.ASKED`: one that a library
-    swallowed) starts the kernel stopped, so that it returns at its first look at the flag.
+    Without an interrupt this is just the call. An exception in the kernel is raised here.
     """
     box: list[T] = []
     errors: list[BaseException] = []
@@ -52,10 +48,8 @@ def call_interruptibly(kernel: Callable[..., T], stop: npt.NDArray[np.int64], *a
 
     # An interrupted Thread.join can leave the thread looking finished while it runs: wait on an
     # event that the worker sets itself instead.
-    interrupted = ASKED.is_set()
-    if interrupted:
-        stop[0] = 1
     threading.Thread(target=target, name="uvms-kernel", daemon=True).start()
+    interrupted = False
     while not done.is_set():
         try:
             done.wait(0.05)
