@@ -1,7 +1,18 @@
-"""Shared fixtures: the default model, an asymmetric one that exercises every term, random states."""
+"""Shared fixtures: the default model, an asymmetric one that exercises every term, random states.
+
+**Ctrl-C as a terminal gives it.** A test run started from a background job of a shell without
+job control (``make faults &`` in a script, ``nohup``) inherits SIGINT *ignored*; Python then
+installs no handler, and every process the tests start inherits the ignored signal. The
+interrupt and fault cases send SIGINT as a terminal's Ctrl-C: in such a run a command would
+ignore it and run to its end, which the fault suite counts as lost data or a hang (it did, ten
+cases of a full ``make faults`` started so), or, worse, as a recovery. So the run takes SIGINT as
+a terminal session does: Python's own handler here, and the default disposition in its children
+(an exec resets a handled signal to its default; an ignored one it keeps).
+"""
 
 from __future__ import annotations
 
+import signal
 from collections.abc import Iterator
 from dataclasses import replace
 
@@ -9,6 +20,9 @@ import numpy as np
 import pytest
 
 from uvms import LinkParams, PlanarUVMS, UVMSParams
+
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(autouse=True)
