@@ -119,13 +119,14 @@ def test_tune_on_the_spatial_scenario_refuses_a_budget_its_runs_cannot_measure(t
 
 
 def test_a_scenario_of_the_other_kind_is_named_not_printed() -> None:
+    from uvms.config.spatial import SpatialConfig
     from uvms.scenario import paper, spatial
     from uvms.simulation.closed_loop import simulate
     from uvms.simulation.spatial import simulate_spatial
 
     # before: "scenario = SpatialScenario(model='bluerov2-heavy-alpha', ...": 1.1 KB of repr
-    with pytest.raises(ValueError, match=r"^scenario = a SpatialScenario: must be a Scenario") as planar:
-        simulate(spatial(), "csmc")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match=r"^scenario = a SpatialConfig: must be a Scenario") as planar:
+        simulate(SpatialConfig(spatial()), "csmc")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"^scenario = a Scenario: must be a SpatialScenario") as other:
         simulate_spatial(paper(), "ctc")  # type: ignore[arg-type]
     assert len(str(planar.value)) < 200

@@ -20,15 +20,23 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from uvms.controllers import CSMCGains
 from uvms.model.multibody import Multibody
 from uvms.model.multibody.tables import compile_spec
 from uvms.models import from_planar_params
+from uvms.params import UVMSParams
 from uvms.scenario import Actuators, Noise, NullSpace, Trajectory, paper
 from uvms.scenario.spatial_scenario import DirectSettings, SensorNoise, SpatialScenario
 from uvms.simulation.closed_loop import nominal_params, resolve, simulate
 from uvms.simulation.log import span
 from uvms.simulation.one_loop import spatial_run
-from uvms.simulation.spatial import controller_model, initial_state, null_reference, run_spatial
+from uvms.simulation.spatial import (
+    controller_model,
+    initial_state,
+    null_reference,
+    run_spatial,
+    simulate_spatial,
+)
 
 FINE = 1e-3
 """A log at every control sample (= every RK4 step, the paper's 1 ms) [s]: each row one sample."""
@@ -305,22 +313,48 @@ def _resolved(sc: SpatialScenario) -> Any:
     return resolve_spatial(sc, "csmc", seed=0)
 
 
-def test_simulate_returns_the_general_run_in_the_planar_result() -> None:
-    """The planar face (:func:`~uvms.simulation.closed_loop.simulate`) wraps the general kernel's run.
+@pytest.mark.parametrize("label", ["csmc", "ntsmc", "nftsmc", "csmc+do", "ntsmc+do", "nftsmc+do"])
+def test_the_general_face_on_the_papers_machine_runs_the_planar_faces_run(label: str) -> None:
+    """``simulate_spatial(sc.to_spatial(), L, seed=s)`` is ``simulate(sc, L, seed=s)`` bit for bit.
 
-    Every logged column and the end state are the general run's (the numbers themselves are held
-    against the C yardstick in ``test_yardstick.py``).
+    The general face takes its defaults from the machine (:mod:`uvms.simulation.defaults`): on
+    ``paper-planar`` the paper's gains, Γ, coupling and the diagonal form, which the planar face
+    passes explicitly. Every logged column, the end state and every measure are the same; the
+    spatial defaults (another Γ, other gains) would change each of them. The paper's noise, current
+    and constant disturbance are on, so every term of the run enters.
     """
-    sc = paper(duration=1.0)
+    sc = paper(duration=0.4)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        face = simulate(sc, "nftsmc+do", seed=2)
-    g = general(sc, "nftsmc+do", seed=2)
+        face = simulate(sc, label, seed=2)
+        g = simulate_spatial(sc.to_spatial(), label, seed=2)
     for name, (field, n) in LOGGED.items():
         np.testing.assert_array_equal(face.log[:, span(name)], g.log[field][:, :n], err_msg=name)
     np.testing.assert_array_equal(face.column("V"), g.log["V"])
     np.testing.assert_array_equal(face.q_end, g.q_end)
     assert (face.metrics.rms_x, face.metrics.rms_y) == g.metrics.rms_axes
+
+
+def test_a_from_planar_params_machine_takes_the_papers_defaults_and_other_machines_the_spatial() -> None:
+    """The table of machine defaults: the paper's family by its name, every other machine the spatial."""
+    from uvms.controllers.base import pack_axes
+    from uvms.models import preset
+    from uvms.observers import DOGains
+    from uvms.scenario.spatial_scenario import SPATIAL_GAINS, SPATIAL_OBSERVER_GAMMA
+    from uvms.simulation.spatial import resolve_spatial
+
+    params = UVMSParams.default()
+    spec = from_planar_params(replace(params, vehicle=replace(params.vehicle, mass=300.0)))
+    paper_run = resolve_spatial(paper().to_spatial().replace(model=spec), "csmc+do")
+    assert paper_run.observer_gain == "diagonal"
+    assert paper_run.coupling == DOGains().coupling
+    np.testing.assert_array_equal(paper_run.gamma, DOGains().Gamma)
+    np.testing.assert_array_equal(paper_run.gains, np.asarray(CSMCGains().pack(), dtype=np.float64))
+    other = replace(preset("paper-planar"), name="my-planar")
+    run = resolve_spatial(paper().to_spatial().replace(model=other), "csmc+do")
+    np.testing.assert_array_equal(run.gamma, SPATIAL_OBSERVER_GAMMA[:2])
+    np.testing.assert_array_equal(run.gains, pack_axes(CSMCGains, SPATIAL_GAINS["csmc"], 2, "gains"))
+    assert not np.array_equal(run.gains, paper_run.gains)
 
 
 LOGGED = {

@@ -1,10 +1,13 @@
 """Run a controller (and observer) against a scenario: ``simulate(scenario, "nftsmc+do", seed=0)``.
 
-It resolves the label and the gains, draws the controller's nominal model and the run's noise
-stream from the seed and runs the one closed loop, the general kernel on ``paper-planar``
-(:mod:`uvms.simulation.one_loop`; its paper run is the C yardstick's bit for bit,
+One face for every scenario: a general one runs by :func:`~uvms.simulation.spatial.simulate_spatial`;
+a planar one resolves the label and the planar gains, which the general face then resolves on the
+converted scenario (:mod:`uvms.simulation.one_loop`) and runs on the one closed loop, the general
+kernel on ``paper-planar`` (its paper run is the C yardstick's bit for bit,
 ``tests/simulation/test_yardstick.py``), and wraps what comes back in the planar records
-(:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`).
+(:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`). The general face takes its defaults
+from the machine (:mod:`uvms.simulation.defaults`), so on ``paper-planar`` it runs the planar
+face's run without being given the paper's gains.
 
 **Seeds.** A run's seed ``s`` makes ``SeedSequence(s)``, whose first child draws the nominal
 model ``params.perturbed(uncertainty)`` and whose second seeds the sensor noise. The same seed thus
@@ -27,7 +30,7 @@ from uvms.metrics import Metrics
 from uvms.observers import DOGains, observer_gains_type
 from uvms.params import UncertaintyWeights, UVMSParams
 from uvms.rng import seed_state
-from uvms.scenario import Scenario
+from uvms.scenario import Scenario, SpatialScenario
 from uvms.simulation.labels import make_label as make_label  # re-exported: the public names stay
 from uvms.simulation.labels import parse_label as parse_label
 from uvms.simulation.log import LOG_COLUMNS, as_table, column_index, span, units
@@ -69,8 +72,8 @@ def resolve(
     """Check the label, the gains and the seed, and fill in the defaults."""
     if not isinstance(scenario, Scenario):
         raise ValueError(
-            f"scenario = a {type(scenario).__name__}: must be a Scenario (the planar one); a "
-            "SpatialScenario runs with uvms.simulation.spatial.simulate_spatial"
+            f"scenario = a {type(scenario).__name__}: must be a Scenario (the planar one; "
+            "uvms.simulate also takes a SpatialScenario)"
         )
     controller, observer = parse_label(label)
     spec = controller_spec(controller)
@@ -223,19 +226,41 @@ class Result:
 
 
 def simulate(
-    scenario: Scenario,
+    scenario: Scenario | SpatialScenario,
     label: str = "nftsmc+do",
     *,
     seed: int = 0,
     gains: Any | None = None,
     observer_gains: DOGains | None = None,
-) -> Result:
-    """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on ``scenario`` with ``seed``.
+    **general: Any,
+) -> Any:
+    """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on ``scenario`` with ``seed``: the one face.
 
-    Raises :class:`~uvms.errors.SimulationDiverged` (carrying the partial :class:`Result`) if the
+    A general scenario runs as :func:`~uvms.simulation.spatial.simulate_spatial` runs it (``gains``
+    a mapping of gain names, and its other keywords ``general``); a planar :class:`Scenario` is
+    converted once (:meth:`~uvms.scenario.Scenario.to_spatial`), its gains objects
+    (``CSMCGains``..., :class:`~uvms.observers.DOGains`) turned into the general arguments
+    (:func:`~uvms.simulation.one_loop.general_arguments`), and the run resolved and run by the
+    general face (:func:`run_spec`): on ``paper-planar`` the two give the same run bit for bit.
+
+    Raises :class:`~uvms.errors.SimulationDiverged` (carrying the partial result) if the
     state leaves the scenario's bounds, and :class:`~uvms.errors.SimulationInterrupted` (a
     ``KeyboardInterrupt``, carrying the partial result too) within about a millisecond of Ctrl-C.
     """
+    if isinstance(scenario, SpatialScenario):
+        from uvms.simulation.spatial import simulate_spatial
+
+        if observer_gains is not None:
+            raise ValueError(
+                "observer_gains: a general scenario takes observer_gamma, observer_gain and "
+                "observer_coupling (uvms.simulation.spatial.resolve_spatial)"
+            )
+        return simulate_spatial(scenario, label, seed=seed, gains=gains, **general)
+    if general:
+        raise ValueError(
+            f"{next(iter(general))}: not a setting of a planar Scenario's run (it takes gains and "
+            "observer_gains)"
+        )
     spec = resolve(scenario, label, seed=seed, gains=gains, observer_gains=observer_gains)
     return run_spec(spec)
 

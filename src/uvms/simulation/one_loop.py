@@ -3,8 +3,9 @@
 The scenario maps by :meth:`uvms.scenario.Scenario.to_spatial`: every planar setting, the start,
 the null-space posture, the actuators' limits and lag and the noise per coordinate included
 (refused in one line: what has no counterpart yet, :class:`~uvms.scenario.to_spatial.NoCounterpart`);
-the controller's packed gains per task axis (x, y) are the planar ones, the observer the diagonal
-form with the planar Γ and coupling (the paper's, :mod:`uvms.observers.spatial`), the seed the same:
+the controller's gains per task axis (x, y) are the planar ones, the observer the diagonal form
+with the planar Γ and coupling (the paper's, :mod:`uvms.observers.spatial`), the seed the same, all
+resolved by the general face (:func:`~uvms.simulation.spatial.resolve_spatial`):
 the general kernel (:mod:`uvms.simulation.spatial_kernel`, on the planar backend) then runs the
 planar kernel's run bit for bit (docs/one-loop.md). It is the planar face's one path
 (:func:`uvms.simulation.closed_loop.run_spec`): nothing falls back to the planar kernel.
@@ -12,38 +13,57 @@ planar kernel's run bit for bit (docs/one-loop.md). It is the planar face's one 
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import warnings
 from typing import Any
 
 import numpy as np
 
+from uvms.controllers import GainWarning
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
 from uvms.simulation.log import LOG
 from uvms.simulation.outcome import OUTCOME
-from uvms.simulation.spatial import SpatialRun, pack_spatial, run_kernel
+from uvms.simulation.spatial import SpatialRun, resolve_spatial, run_records
 
-__all__ = ["planar_outcome", "run_planar", "spatial_run"]
+__all__ = ["general_arguments", "planar_outcome", "run_planar", "spatial_run"]
+
+
+def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
+    """The general face's arguments (:func:`~uvms.simulation.spatial.resolve_spatial`) of planar gains.
+
+    ``gains`` a controller's gains (``CSMCGains``...): every field by name (a per-axis one as its
+    x, y pair, :func:`~uvms.controllers.base.pack_axes` packs each axis as the planar type does);
+    ``observer_gains`` a :class:`~uvms.observers.DOGains` or None: its Γ per axis, its coupling and
+    the diagonal form (the paper's constant Γ).
+    """
+    out: dict[str, Any] = {"gains": {f.name: getattr(gains, f.name) for f in dataclasses.fields(gains)}}
+    if observer_gains is not None:
+        out.update(
+            observer_gamma=tuple(observer_gains.Gamma),
+            observer_coupling=bool(observer_gains.coupling),
+            observer_gain="diagonal",
+        )
+    return out
 
 
 def spatial_run(run: Any) -> SpatialRun:
     """The general run (:class:`~uvms.simulation.spatial.SpatialRun`) of the resolved planar ``run``.
 
     ``run`` is a :class:`uvms.simulation.closed_loop.RunSpec` (not imported here: the planar face
-    imports this module).
+    imports this module): its scenario by :meth:`~uvms.scenario.Scenario.to_spatial`, its gains by
+    :func:`general_arguments`, resolved by the general face. The planar gains were checked (and
+    warned of) when they were made, so their re-packing per axis says nothing again.
     """
-    obs = run.observer_gains
-    gamma = np.zeros(2) if obs is None else np.array(obs.Gamma, dtype=np.float64)
-    return SpatialRun(
-        scenario=run.scenario.to_spatial(),
-        controller=run.controller,
-        observer=run.observer,
-        gains=np.asarray(run.gains.pack(), dtype=np.float64),
-        gamma=gamma,
-        seed=run.seed,
-        coupling=True if obs is None else bool(obs.coupling),
-        observer_gain="diagonal",
-    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        return resolve_spatial(
+            run.scenario.to_spatial(),
+            run.label,
+            seed=run.seed,
+            **general_arguments(run.gains, run.observer_gains),
+        )
 
 
 def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
@@ -52,7 +72,8 @@ def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
     The status (0 completed, 1 diverged, 2 interrupted; Ctrl-C ends the run as the planar kernel
     does, :func:`~uvms.simulation.interrupt.call_interruptibly`), the run's
     :data:`~uvms.simulation.outcome.OUTCOME` record and its log as rows of the planar
-    :data:`~uvms.simulation.log.LOG`, read from the general records field by field: what
+    :data:`~uvms.simulation.log.LOG`, read from the general records
+    (:func:`~uvms.simulation.spatial.run_records`) field by field: what
     :func:`uvms.simulation.closed_loop.run_spec` wraps in its ``Result``. Raises
     :class:`~uvms.scenario.to_spatial.NoCounterpart` for a scenario the general one cannot hold.
     """
@@ -64,10 +85,7 @@ def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
         f"the log of {n_rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
         "shorten the duration, or set a coarser scenario.log_period in a scenario file",
     )
-    C, true, model = pack_spatial(srun)
-    glog = np.zeros(n_rows, SK.LOG)
-    gout = np.zeros(1, SK.OUT)
-    status = run_kernel(C, true, model, run.seed, glog, gout)  # the planar noise stream: spawn(2)[1]
+    status, _, glog, gout = run_records(srun)  # the planar noise stream: spawn(2)[1]
     o = gout[0]
     n = int(o["rows"])
     if status == 1 and n > 0 and glog[n - 1]["t"] + sc.control_period > o["t_end"]:

@@ -38,17 +38,14 @@ from uvms.observers.spatial import GAIN_MODES
 from uvms.params import UncertaintyWeights
 from uvms.rng import seed_state
 from uvms.scenario.spatial_scenario import (
-    SPATIAL_GAINS,
-    SPATIAL_OBSERVER_GAMMA,
-    SPATIAL_OBSERVER_GAMMA_ORIENTATION,
     SPATIAL_OBSERVER_RATE,
     SPATIAL_OBSERVER_SCHEDULED,
-    SPATIAL_ORIENTATION_GAINS,
     SpatialScenario,
     perturbed_spec,
 )
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
+from uvms.simulation.defaults import SPATIAL, MachineDefaults, machine_defaults
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.labels import make_label, parse_label
 from uvms.simulation.orientation import rpy_quaternion
@@ -66,6 +63,7 @@ __all__ = [
     "default_observer_gamma",
     "pack_spatial",
     "resolve_spatial",
+    "run_records",
     "run_spatial",
     "simulate_spatial",
     "spatial_result",
@@ -107,9 +105,13 @@ def resolve_spatial(
     observer_gamma: float | Sequence[float] | None = None,
     orientation_gains: Mapping[str, Any] | None = None,
     observer_gain: str | None = None,
+    observer_coupling: bool | None = None,
 ) -> SpatialRun:
     """Check the label, the gains (per axis, length m) and the seed; fill in the defaults.
 
+    Every default is the machine's (:func:`uvms.simulation.defaults.machine_defaults` of the
+    scenario's machine: the paper's on ``paper-planar``, :data:`~uvms.simulation.defaults.SPATIAL`
+    on the others); below, the general machines' are named.
     ``gains`` maps the controller's gain names to one number (every axis) or m numbers; names it
     leaves out take :data:`~uvms.scenario.spatial_scenario.SPATIAL_GAINS`, then the gains type's defaults.
     On a pose task (m = 6) the defaults of the orientation rows (3-5) are
@@ -118,6 +120,7 @@ def resolve_spatial(
     ``observer_gamma``: Γ [kg/s; kg m²/s on the orientation rows], one number or m (default
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION`).
+    ``observer_coupling``: keep the observer's −(∂s/∂ė) ∘ s term (eq. 20; default true).
     ``observer_gain``: the form of the observer's gain (:mod:`uvms.observers.spatial`),
     ``"diagonal"`` (a constant Γ, the paper's), ``"scheduled"`` (``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` at
     each sample, default γ :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_SCHEDULED`) or
@@ -136,7 +139,8 @@ def resolve_spatial(
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
     m = scenario.task_dim
-    values = default_gains(controller, m)
+    machine = machine_defaults(scenario.spec().name)
+    values = default_gains(controller, m, machine)
     for name, given in (("gains", gains), ("orientation_gains", orientation_gains)):
         if given is not None and not isinstance(given, Mapping):
             raise ValueError(f"{name} = {given!r}: must be a mapping of gain names to values")
@@ -168,18 +172,30 @@ def resolve_spatial(
             "'scheduled' or 'rate' read it as γ [1/s] per axis, 'diagonal' as Γ [kg/s; kg m²/s]"
         )
     if observer_gain is None:
-        observer_gain = default_observer_gain(m)
+        observer_gain = machine.observer_gain or default_observer_gain(m)
     elif observer_gain not in GAIN_MODES:
         raise ValueError(
             f"observer_gain = {observer_gain!r}: must be one of {', '.join(map(repr, GAIN_MODES))}"
         )
     gamma = np.zeros(m)
     if observer == "do":
-        g = default_observer_gamma(observer_gain, m) if observer_gamma is None else observer_gamma
+        g = default_observer_gamma(observer_gain, m, machine) if observer_gamma is None else observer_gamma
         gamma = np.array([DOGains(Gamma=x).Gamma[0] for x in axis_values(g, m, "observer_gamma")])
     elif observer_gamma is not None:
         raise ValueError(f"observer_gamma given for a label without an observer ({label!r})")
-    return SpatialRun(scenario, controller, observer, packed, gamma, int(seed), observer_gain=observer_gain)
+    if observer_coupling is not None and not isinstance(observer_coupling, bool):
+        raise ValueError(f"observer_coupling = {observer_coupling!r}: must be true or false")
+    coupling = machine.coupling if observer_coupling is None else observer_coupling
+    return SpatialRun(
+        scenario,
+        controller,
+        observer,
+        packed,
+        gamma,
+        int(seed),
+        coupling=coupling,
+        observer_gain=observer_gain,
+    )
 
 
 def default_observer_gain(m: int) -> str:
@@ -191,10 +207,13 @@ def default_observer_gain(m: int) -> str:
     return "scheduled" if m == 6 else "diagonal"
 
 
-def default_observer_gamma(observer_gain: str, m: int) -> tuple[float, ...]:
+def default_observer_gamma(
+    observer_gain: str, m: int, machine: MachineDefaults = SPATIAL
+) -> tuple[float, ...]:
     """The observer's default gain per task axis for the form ``observer_gain`` on an ``m``-axis task.
 
-    ``"diagonal"``: Γ [kg/s] :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA` (then
+    ``"diagonal"``: Γ [kg/s] the ``machine``'s (:mod:`uvms.simulation.defaults`; the general
+    machines' :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION` [kg m²/s] on a pose
     task's orientation rows); ``"scheduled"``: γ [1/s] the first m of
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_SCHEDULED`; ``"rate"``: γ [1/s]
@@ -207,9 +226,9 @@ def default_observer_gamma(observer_gain: str, m: int) -> tuple[float, ...]:
         default = SPATIAL_OBSERVER_SCHEDULED
     elif observer_gain == "diagonal":
         default = (
-            (*SPATIAL_OBSERVER_GAMMA, *SPATIAL_OBSERVER_GAMMA_ORIENTATION)
+            (*machine.observer_gamma[:3], *machine.observer_gamma_orientation)
             if m == 6
-            else SPATIAL_OBSERVER_GAMMA
+            else machine.observer_gamma
         )
     else:
         raise ValueError(
@@ -224,18 +243,19 @@ def _type_default(controller: str, name: str) -> Any:
     return value[0] if isinstance(value, tuple) else value
 
 
-def default_gains(controller: str, m: int) -> dict[str, Any]:
-    """The spatial default gains of ``controller`` on an ``m``-axis task (what ``gains`` leaves out).
+def default_gains(controller: str, m: int, machine: MachineDefaults = SPATIAL) -> dict[str, Any]:
+    """The ``machine``'s default gains of ``controller`` on an ``m``-axis task (what ``gains`` leaves out).
 
-    One value per name of :data:`~uvms.scenario.spatial_scenario.SPATIAL_GAINS` (every axis), or
-    on a pose task (m = 6) six per name: 3 position rows of it, 3 orientation rows of
-    :data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS` (the gains type's own
+    One value per name of its ``gains`` (every axis; the general machines'
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_GAINS`), or on a pose task (m = 6) six per name:
+    3 position rows of it, 3 orientation rows of its ``orientation_gains`` (the general machines'
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS`; the gains type's own
     default where either leaves a name out).
     """
-    values = dict(SPATIAL_GAINS.get(controller, {}))
+    values = dict(machine.gains.get(controller, {}))
     if m != 6:
         return values
-    orient = SPATIAL_ORIENTATION_GAINS.get(controller, {})
+    orient = machine.orientation_gains.get(controller, {})
     for name in set(values) | set(orient):
         p = values.get(name, _type_default(controller, name))
         o = orient.get(name, _type_default(controller, name))
@@ -921,19 +941,31 @@ def run_kernel(C: np.ndarray, true: Any, model: Any, seed: int, log: np.ndarray,
     return int(status)
 
 
-def run_spatial(run: SpatialRun) -> SpatialResult:
-    """Simulate a resolved spatial run (raises as :func:`simulate_spatial` does)."""
+def run_records(run: SpatialRun) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """Simulate a resolved run: its status (:func:`run_kernel`'s), ``C``, its log and ``OUT`` records.
+
+    The kernel's :data:`~uvms.simulation.spatial_kernel.CONFIG` record array (:func:`pack_spatial`),
+    its :data:`~uvms.simulation.spatial_kernel.LOG` rows (all allocated; the first
+    ``out[0]["rows"]`` written) and its :data:`~uvms.simulation.spatial_kernel.OUT` record array.
+    The one way a single run is run: :func:`run_spatial` reads them into a result.
+    """
     sc = run.scenario
     C, true, model = pack_spatial(run)
     n_rows = math.ceil(sc.control_samples() / sc.controls_per_log())
     check_memory(
         n_rows * SK.LOG.itemsize * 1.0,
-        f"the log of {n_rows:,} rows",
+        f"the log of {n_rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
         "shorten the duration, or set a coarser log_period",
     )
     log = np.zeros(n_rows, SK.LOG)
     out = np.zeros(1, SK.OUT)
     status = run_kernel(C, true, model, run.seed, log, out)
+    return status, C, log, out
+
+
+def run_spatial(run: SpatialRun) -> SpatialResult:
+    """Simulate a resolved spatial run (raises as :func:`simulate_spatial` does)."""
+    status, C, log, out = run_records(run)
     result = spatial_result(run, C, log, out)
     if status == 2:
         raise SimulationInterrupted(result.t_end, result)
@@ -1037,6 +1069,7 @@ def simulate_spatial(
     observer_gamma: float | Sequence[float] | None = None,
     orientation_gains: Mapping[str, Any] | None = None,
     observer_gain: str | None = None,
+    observer_coupling: bool | None = None,
 ) -> SpatialResult:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
 
@@ -1056,5 +1089,6 @@ def simulate_spatial(
             observer_gamma=observer_gamma,
             orientation_gains=orientation_gains,
             observer_gain=observer_gain,
+            observer_coupling=observer_coupling,
         )
     )
