@@ -21,6 +21,7 @@ from uvms.plots import fig3, fig4, save
 from uvms.plots.style import PAPER_COLOURS, SPARE_COLOURS, colours, line_styles
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import PAPER_LABELS, Result, simulate
+from uvms.simulation.spatial import simulate_spatial
 
 DURATION = 4.0  # s: long enough for a path, short enough to run in a blink once compiled
 
@@ -321,7 +322,7 @@ def test_an_empty_list_asks_for_a_result(figure: Callable[[list[Result]], Figure
 def test_something_else_than_a_result_is_refused(
     figure: Callable[[list[Result]], Figure], results: list[Result]
 ) -> None:
-    with pytest.raises(ValueError, match=r"is not a uvms\.simulation\.closed_loop\.Result"):
+    with pytest.raises(ValueError, match=r"is not a run's result \(uvms\.simulate's\)"):
         figure([results[0], "csmc"])  # type: ignore[list-item]
 
 
@@ -363,3 +364,27 @@ def test_a_failed_save_leaves_the_previous_file_intact(
         save(fig, tmp_path / "fig3")
     assert png.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig3.png", "fig3.svg"]
+
+
+def test_the_figures_of_the_general_faces_runs_on_the_paper_are_the_planar_faces(
+    results: list[Result],
+) -> None:
+    """Fig. 3 and 4 draw a general result on ``paper-planar`` (q = x, y, ψ, θ1, θ2) as the planar one.
+
+    The general face runs the planar face's run bit for bit there (its machine's defaults), so
+    every line of both figures, the vehicle and arm drawn at an instant and the inset included,
+    holds the same points.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        general = [simulate_spatial(paper(duration=DURATION).to_spatial(), label) for label in PAPER_LABELS]
+    for draw in (lambda runs: fig3(runs), lambda runs: fig4(runs, instants=[2.0], inset_time=2.0)):
+        planar_fig, general_fig = draw(results), draw(general)
+        planar_axes, general_axes = planar_fig.axes, general_fig.axes
+        drawn = 0
+        for a, b in zip(planar_axes, general_axes, strict=True):  # the legend's panel has none
+            assert a.get_title() == b.get_title()
+            for la, lb in zip(a.get_lines(), b.get_lines(), strict=True):
+                np.testing.assert_array_equal(la.get_xydata(), lb.get_xydata())
+                drawn += 1
+        assert drawn >= 2 * len(PAPER_LABELS)

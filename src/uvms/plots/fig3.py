@@ -7,15 +7,14 @@ from collections.abc import Sequence
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from uvms.plots.style import DESIRED_STYLE, check_results, colours, legend_labels, longest
-from uvms.simulation.closed_loop import Result
+from uvms.plots.style import DESIRED_STYLE, PaperRun, check_results, colours, legend_labels, longest
 
 POSITION_LABELS = (r"$x_t$ [m]", r"$y_t$ [m]")
 ERROR_LABELS = (r"$\tilde{\mu}_x$ [m]", r"$\tilde{\mu}_y$ [m]")
 TIME_LABEL = "t [s]"
 
 
-def fig3(results: Sequence[Result]) -> Figure:
+def fig3(results: Sequence[PaperRun]) -> Figure:
     """Task-space positions and errors against time (the paper's Fig. 3).
 
     Parameters

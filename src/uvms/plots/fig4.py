@@ -22,8 +22,16 @@ from matplotlib.patches import Circle
 from uvms.model.kinematics import end_effector, frames
 from uvms.model.plant import pack
 from uvms.params import UVMSParams
-from uvms.plots.style import DESIRED_STYLE, check_results, colours, display_name, legend_labels, longest
-from uvms.simulation.closed_loop import Result
+from uvms.plots.style import (
+    DESIRED_STYLE,
+    PaperRun,
+    check_results,
+    colours,
+    display_name,
+    legend_labels,
+    longest,
+    plant_params,
+)
 
 Array = npt.NDArray[np.float64]
 
@@ -65,7 +73,7 @@ def instant_rows(t: Array, instants: Sequence[float] | None) -> list[int]:
 
 
 def fig4(
-    results: Sequence[Result],
+    results: Sequence[PaperRun],
     instants: Sequence[float] | None = None,
     inset_time: float | None = 30.0,
 ) -> Figure:
@@ -121,7 +129,7 @@ def fig4(
         handles += [] if name.startswith("_") else line
     whose = display_name(shown.label)
     for k, row in enumerate(rows):
-        drawn = draw_uvms(ax, shown.spec.scenario.params, shown.q[row], time=float(shown.t[row]))
+        drawn = draw_uvms(ax, plant_params(shown), shown.q[row], time=float(shown.t[row]))
         if k == 0:
             drawn[0].set_label(f"UVMS of {whose}")
             handles += drawn
@@ -172,7 +180,7 @@ def draw_uvms(ax: Axes, params: UVMSParams, q: Array, time: float | None = None)
 
 
 def draw_inset(
-    ax: Axes, inset: Axes, runs: Sequence[Result], palette: dict[str, str], time: float
+    ax: Axes, inset: Axes, runs: Sequence[PaperRun], palette: dict[str, str], time: float
 ) -> list[Artist]:
     """Draw in ``inset`` the zoomed view around the desired end-effector position at ``time`` [s].
 
@@ -189,8 +197,8 @@ def draw_inset(
     for run in runs:
         inset.plot(run.mu[:, 0], run.mu[:, 1], color=palette[run.label], linewidth=1.4)
         if run.t[0] <= time <= run.t[-1]:
-            dots += inset.plot(*_at(run, run.mu, time), "o", color=palette[run.label], markersize=5)
-    (_cross,) = inset.plot(*centre, "x", color="black", markersize=8, markeredgewidth=2, zorder=5)
+            dots += inset.plot(*_at(run, run.mu, time)[:2], "o", color=palette[run.label], markersize=5)
+    (_cross,) = inset.plot(*centre[:2], "x", color="black", markersize=8, markeredgewidth=2, zorder=5)
     inset.set_aspect("equal")
     inset.tick_params(labelsize=7)
     inset.set_xlabel("x [m]", fontsize=8)
@@ -205,7 +213,7 @@ def draw_inset(
     return [key_cross, key_dot] if dots else [key_cross]
 
 
-def _at(run: Result, values: Array, time: float) -> Array:
+def _at(run: PaperRun, values: Array, time: float) -> Array:
     """``values`` at the log row of ``run`` nearest to ``time`` [s]."""
     row: Array = values[int(np.argmin(np.abs(run.t - time)))]
     return row

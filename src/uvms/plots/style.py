@@ -20,8 +20,12 @@ from typing import Any
 from matplotlib.figure import Figure
 
 from uvms.atomic import atomic_write
+from uvms.model.multibody.backend import planar_record
+from uvms.models.planar import planar_params
+from uvms.params import UVMSParams
 from uvms.plots.fingerprint import RUN_SET_KEY
 from uvms.simulation.closed_loop import Result
+from uvms.simulation.spatial import SpatialResult
 
 DESIRED_STYLE: dict[str, Any] = {"color": "black", "linestyle": "--", "linewidth": 1.2}
 """How the desired path is drawn in every figure."""
@@ -44,15 +48,36 @@ dotted, dash-dot, dash-dot-dot, long dashes."""
 PNG_DPI = 150
 
 
-def check_results(results: Sequence[Result], figure: str) -> tuple[Result, ...]:
-    """``results`` as a tuple; ``ValueError`` if it is empty or holds something else."""
+PaperRun = Result | SpatialResult
+"""A run the paper's figures draw: the planar face's, or the general face's on the paper's machine."""
+
+
+def check_results(results: Sequence[PaperRun], figure: str) -> tuple[PaperRun, ...]:
+    """``results`` as a tuple; ``ValueError`` if it is empty or holds something else.
+
+    A general result (:class:`~uvms.simulation.spatial.SpatialResult`) is drawn where its machine
+    is the paper's planar plant (the planar dynamics backend takes it,
+    :func:`~uvms.model.multibody.backend.planar_record`): its ``q`` is then ``(x, y, ψ, θ1, θ2)``.
+    """
     runs = tuple(results)
     if not runs:
         raise ValueError(f"{figure} needs at least one result; got none")
     for run in runs:
-        if not isinstance(run, Result):
-            raise ValueError(f"{figure}: {run!r} is not a uvms.simulation.closed_loop.Result")
+        if not isinstance(run, PaperRun):
+            raise ValueError(f"{figure}: {run!r} is not a run's result (uvms.simulate's)")
+        if isinstance(run, SpatialResult) and planar_record(run.spec)[0] is None:
+            raise ValueError(
+                f"{figure}: the {run.label} run is on {run.spec.name!r}, not the paper's planar machine "
+                f"({planar_record(run.spec)[2]}); its figures are the machine's views (uvms plot)"
+            )
     return runs
+
+
+def plant_params(run: PaperRun) -> UVMSParams:
+    """The planar parameters of the plant ``run`` ran on (the paper's figures draw it by them)."""
+    if isinstance(run, SpatialResult):
+        return planar_params(run.spec)
+    return run.spec.scenario.params
 
 
 def display_name(label: str) -> str:
@@ -88,7 +113,7 @@ def legend_labels(labels: Sequence[str]) -> list[str]:
     return out
 
 
-def longest(runs: Sequence[Result]) -> Result:
+def longest(runs: Sequence[PaperRun]) -> PaperRun:
     """The run with the most log rows (the first of those): the one that shows the whole path."""
     return max(runs, key=lambda run: run.t.size)
 
