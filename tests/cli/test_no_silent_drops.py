@@ -127,7 +127,7 @@ def test_a_scenario_of_the_other_kind_is_named_not_printed() -> None:
     from uvms.simulation.spatial import simulate_spatial
 
     # before: "scenario = SpatialScenario(model='bluerov2-heavy-alpha', ...": 1.1 KB of repr
-    with pytest.raises(ValueError, match=r"^scenario = a SpatialConfig: must be a Scenario") as planar:
+    with pytest.raises(ValueError, match=r"^scenario = a GeneralConfig: must be a Scenario") as planar:
         simulate(SpatialConfig(spatial()), "csmc")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"^scenario = a Scenario: must be a SpatialScenario") as other:
         simulate_spatial(paper(), "ctc")  # type: ignore[arg-type]
