@@ -478,10 +478,12 @@ def test_a_pose_file_keeps_the_orientation_rows_defaults_when_they_differ(
 ) -> None:
     # A gain the file leaves out is the task's default on each row, not the position rows' number
     # on all six: with orientation defaults unlike the position ones, the rows differ as in Python.
-    import uvms.simulation.spatial as S
+    from dataclasses import replace
+
+    import uvms.simulation.defaults as D
 
     orientation = {key: {name: 3.0 * v for name, v in gains.items()} for key, gains in SPATIAL_GAINS.items()}
-    monkeypatch.setattr(S, "SPATIAL_ORIENTATION_GAINS", orientation)
+    monkeypatch.setattr(D, "SPATIAL", replace(D.SPATIAL, orientation_gains=orientation))
     config = loads_spatial(POSE_TEXT)
     for key in REGISTRY:
         from_file = _from_file(config, key, 0).gains

@@ -7,7 +7,7 @@ an entry takes :data:`SPATIAL`. The paper's family, ``paper-planar`` (the preset
 what :meth:`uvms.scenario.Scenario.to_spatial` makes of other parameters), takes :data:`PAPER`:
 the paper's gains (the controllers' gains types' own defaults), the observer's diagonal form with
 :class:`~uvms.observers.DOGains`' Γ and coupling. So the general face on the paper's machine runs
-the planar face's run bit for bit (``tests/simulation/test_machine_defaults.py``).
+the planar face's run bit for bit (``tests/simulation/test_one_loop.py``).
 :func:`uvms.simulation.spatial.resolve_spatial` reads it.
 """
 

@@ -45,7 +45,7 @@ from uvms.scenario.spatial_scenario import (
 )
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
-from uvms.simulation.defaults import SPATIAL, MachineDefaults, machine_defaults
+from uvms.simulation.defaults import MachineDefaults, machine_defaults
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.labels import make_label, parse_label
 from uvms.simulation.orientation import rpy_quaternion
@@ -208,7 +208,7 @@ def default_observer_gain(m: int) -> str:
 
 
 def default_observer_gamma(
-    observer_gain: str, m: int, machine: MachineDefaults = SPATIAL
+    observer_gain: str, m: int, machine: MachineDefaults | None = None
 ) -> tuple[float, ...]:
     """The observer's default gain per task axis for the form ``observer_gain`` on an ``m``-axis task.
 
@@ -217,8 +217,10 @@ def default_observer_gamma(
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION` [kg m²/s] on a pose
     task's orientation rows); ``"scheduled"``: γ [1/s] the first m of
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_SCHEDULED`; ``"rate"``: γ [1/s]
-    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE` on every axis.
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE` on every axis. ``machine``
+    None: the general machines' (:data:`uvms.simulation.defaults.SPATIAL`, read at the call).
     """
+    machine = machine_defaults("") if machine is None else machine
     default: tuple[float, ...]
     if observer_gain == "rate":
         default = (SPATIAL_OBSERVER_RATE,) * m
@@ -243,15 +245,17 @@ def _type_default(controller: str, name: str) -> Any:
     return value[0] if isinstance(value, tuple) else value
 
 
-def default_gains(controller: str, m: int, machine: MachineDefaults = SPATIAL) -> dict[str, Any]:
+def default_gains(controller: str, m: int, machine: MachineDefaults | None = None) -> dict[str, Any]:
     """The ``machine``'s default gains of ``controller`` on an ``m``-axis task (what ``gains`` leaves out).
 
     One value per name of its ``gains`` (every axis; the general machines'
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_GAINS`), or on a pose task (m = 6) six per name:
     3 position rows of it, 3 orientation rows of its ``orientation_gains`` (the general machines'
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS`; the gains type's own
-    default where either leaves a name out).
+    default where either leaves a name out). ``machine`` None: the general machines'
+    (:data:`uvms.simulation.defaults.SPATIAL`, read at the call).
     """
+    machine = machine_defaults("") if machine is None else machine
     values = dict(machine.gains.get(controller, {}))
     if m != 6:
         return values
