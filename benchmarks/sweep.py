@@ -155,7 +155,6 @@ def spatial_sweep(args: argparse.Namespace) -> None:
     from uvms.sweeps import SweepSpec
     from uvms.sweeps.execute import run_chunk
     from uvms.sweeps.runner import run_sweep
-    from uvms.sweeps.spatial_runs import spatial_runs
 
     warnings.simplefilter("ignore", GainWarning)
     directions, seeds, duration = (4, 2, 5.0) if args.quick else (8, args.seeds or 8, 20.0)
@@ -184,7 +183,14 @@ def spatial_sweep(args: argparse.Namespace) -> None:
 
     # The single-run speed: run_spatial on some of the same runs, one after another, one core.
     k = min(spec.n_runs, 2 if args.quick else 8)
-    runs = spatial_runs(spec, 0, k)
+    points = spec.points()
+    runs = []
+    for i in range(k):  # the sweep's own runs i, resolved as its chunks resolve them
+        p, lab, j = spec.locate(i)
+        scenario_p = spec.scenario_at(points[p])
+        runs.append(
+            spec.loop.resolve(scenario_p, points[p], spec.labels[lab], spec.run_seed(j), spec.base_gains)
+        )
     run_spatial(runs[0])  # compile or load the single-run kernel
     t0 = time.perf_counter()
     c0 = time.process_time()
