@@ -51,10 +51,8 @@ def test_a_saved_run_reads_back_as_its_record(result: Result, tmp_path: Path) ->
     assert record.observer_gains == info["observer_gains"]
     assert record.scenario == json.loads(json.dumps(json_safe(result.spec.scenario.to_dict())))
     assert record.params == result.spec.scenario.params
-    metrics = result.metrics.to_dict()
-    assert record.metrics.keys() == metrics.keys()
-    for name, value in metrics.items():
-        assert record.metrics[name] == (None if math.isnan(value) else value)  # NaN is null in JSON
+    assert record.metrics == json_safe(result.metrics.to_dict())  # NaN is null in JSON
+    assert record.metrics["chattering_axes"] == list(result.metrics.chattering_axes)
     assert record.versions == info["versions"]
     assert load_info(folder) == info
 
@@ -106,7 +104,7 @@ def test_one_run_folder_is_a_comparison_of_one(result: Result, tmp_path: Path) -
     assert comparison.single
     (row,) = comparison.rows
     assert row["label"] == "nftsmc+do"
-    assert row["rms_x"] == result.metrics.rms_x
+    assert row["rms_x"] == result.measures()["rms_x"]
     assert row["paper_rms_x"] == 6.9189e-4  # Londhe et al., Table 1
 
 

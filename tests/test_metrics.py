@@ -9,8 +9,9 @@ import pytest
 
 from uvms import metrics as M
 from uvms.metrics import Metrics, l2_norm, rms, total_variation_rate
-from uvms.simulation import effort
-from uvms.simulation.outcome import OUTCOME, metrics_of
+from uvms.scenario import paper
+from uvms.simulation import spatial_kernel as SK
+from uvms.simulation.spatial import SpatialMetrics, pack_spatial, resolve_spatial, spatial_result
 
 
 def test_rms_of_a_sine_is_amplitude_over_root_two() -> None:
@@ -34,62 +35,73 @@ def test_total_variation_rate() -> None:
     assert total_variation_rate(u, 2.0) == pytest.approx((1 + 2 + 0 + 3) / 2.0)
 
 
-def test_the_outcome_is_composed_of_the_components_own_records() -> None:
-    assert OUTCOME.fields["errors"][0] == M.ACCUMULATORS
-    assert OUTCOME.fields["effort"][0] == effort.ACCUMULATORS
-    assert set(OUTCOME.names) == {"errors", "effort", "status", "q_end", "dq_end", "rows"}
-    for dtype in (M.ACCUMULATORS, effort.ACCUMULATORS):
-        assert all(dtype.fields[name][0].base == np.float64 for name in dtype.names)
+def _read(label: str, **fields: object) -> Metrics:
+    """The one reader's metrics (:func:`~uvms.simulation.spatial.spatial_result`) of a hand-filled record.
+
+    The run is the paper's on ``paper-planar`` (m = 2 task axes, nv = 5 coordinates); ``fields``
+    set the kernel's ``OUT`` accumulators by name (the first entries of a per-axis one).
+    """
+    run = resolve_spatial(paper(duration=4.0).to_spatial(), label)
+    C = pack_spatial(run)[0]
+    out = np.zeros(1, SK.OUT)
+    for name, value in fields.items():
+        if out[0][name].shape:
+            out[0][name][: len(value)] = value  # type: ignore[arg-type]
+        else:
+            out[0][name] = value
+    return spatial_result(run, C, np.zeros(0, SK.LOG), out).metrics
 
 
-def test_from_accumulators_reads_each_measure_from_its_field() -> None:
-    T = 4.0
-    out = np.zeros(1, OUTCOME)[0]
-    acc, eff = out["errors"], out["effort"]
-    acc["e2"] = (9.0, 16.0)  # ∫ e² dt
-    acc["emax"] = (0.5, 0.25)
-    acc["em2"] = (36.0, 64.0)
-    acc["emmax"] = (0.75, 0.125)
-    eff["energy"] = 7.0
-    eff["tv"] = (4.0, 8.0, 12.0, 16.0, 20.0)
-    acc["reach"] = (1.5, -1.0)  # −1: never reached
-    acc["settle"] = (2.0, 3.0)
-    acc["obs2"] = (100.0, 4.0)
-    acc["iae"] = (0.625, 0.375)
-    eff["peak2"] = 25.0  # max ‖τ‖²
-    eff["hf2"] = 1.5
-    eff["tau2"] = 6.0
-    acc["t_end"] = T
-    out["status"], out["q_end"], out["dq_end"], out["rows"] = 99, 99.0, 99.0, 99  # not read
-    m = metrics_of(out, has_observer=True)
-    direct = Metrics.from_accumulators(out["errors"], out["effort"], has_observer=True)
-    np.testing.assert_array_equal(list(m.to_dict().values()), list(direct.to_dict().values()))
-    assert (m.l2_x, m.l2_y, m.rms_x, m.rms_y) == (3.0, 4.0, 1.5, 2.0)  # RMS = L2 / √T
-    assert (m.max_x, m.max_y, m.max_meas_x, m.max_meas_y) == (0.5, 0.25, 0.75, 0.125)
-    assert (m.l2_meas_x, m.l2_meas_y, m.rms_meas_x, m.rms_meas_y) == (6.0, 8.0, 3.0, 4.0)
+ACCUMULATED: dict[str, object] = {
+    "t_end": 4.0,
+    "e2": (9.0, 16.0),  # ∫ e² dt
+    "e_abs_max": (0.5, 0.25),
+    "em2": (36.0, 64.0),
+    "em_max": (0.75, 0.125),
+    "energy": 7.0,
+    "tv": (4.0, 8.0, 12.0, 16.0, 20.0),  # Σ_k |Δτ_i| per coordinate
+    "reach": (1.5, -1.0),  # −1: never reached
+    "settle": (2.0, 3.0),
+    "obs2": (100.0, 4.0),
+    "iae": (0.625, 0.375),
+    "peak2": 25.0,  # max ‖τ‖²
+    "hf2": 1.5,
+    "tau2": 6.0,
+}
+
+
+def test_the_one_reader_reads_each_measure_from_its_accumulator() -> None:
+    m = _read("csmc+do", **ACCUMULATED)
+    assert (m.l2_axes, m.rms_axes) == ((3.0, 4.0), (1.5, 2.0))  # RMS = L2 / √T
+    assert m.rms == 2.5  # of the norm: sqrt((9 + 16) / 4)
+    assert (m.max_axes, m.max_meas_axes) == ((0.5, 0.25), (0.75, 0.125))
+    assert (m.l2_meas_axes, m.rms_meas_axes) == ((6.0, 8.0), (3.0, 4.0))
     assert m.control_energy == 7.0
-    assert (m.iae_x, m.iae_y) == (0.625, 0.375)
+    assert m.iae_axes == (0.625, 0.375)
     assert m.peak_tau == 5.0
     assert m.hf_share == 0.25
-    tv = (
-        m.chattering_tau_x,
-        m.chattering_tau_y,
-        m.chattering_tau_psi,
-        m.chattering_tau_1,
-        m.chattering_tau_2,
-    )
-    assert tv == (1.0, 2.0, 3.0, 4.0, 5.0)  # total variation per second
+    assert m.chattering_axes == (1.0, 2.0, 3.0, 4.0, 5.0)  # total variation per second [N/s]
     assert m.chattering == 15.0
-    assert m.reach_time_x == 1.5
-    assert math.isnan(m.reach_time_y)
-    assert (m.settle_time_x, m.settle_time_y) == (2.0, 3.0)
-    assert (m.observer_rms_x, m.observer_rms_y) == (5.0, 1.0)
-    assert m.duration == T
-    without = metrics_of(out, has_observer=False)
-    assert math.isnan(without.observer_rms_x)
-    assert math.isnan(without.observer_rms_y)
-    eff["tau2"] = 0.0  # τ = 0 throughout: no share
-    assert math.isnan(metrics_of(out, has_observer=True).hf_share)
+    assert m.reach_time_axes[0] == 1.5
+    assert math.isnan(m.reach_time_axes[1])
+    assert m.settle_time_axes == (2.0, 3.0)
+    assert m.observer_rms_axes == (5.0, 1.0)
+    without = _read("csmc", **ACCUMULATED)
+    assert all(math.isnan(x) for x in without.observer_rms_axes)
+    assert math.isnan(_read("csmc+do", **{**ACCUMULATED, "tau2": 0.0}).hf_share)  # τ = 0: no share
+
+
+def test_to_dict_names_each_axis_as_table_1_does() -> None:
+    d = _read("csmc+do", **ACCUMULATED).to_dict()
+    assert (d["rms_x"], d["rms_y"], d["l2_x"], d["iae_y"], d["observer_rms_x"]) == (1.5, 2.0, 3.0, 0.375, 5.0)
+    assert d["chattering_axes"] == [1.0, 2.0, 3.0, 4.0, 5.0]  # one field, a list per coordinate
+    assert not any(k.endswith("_axes") and k != "chattering_axes" for k in d)
+    assert "rms_z" not in d  # the task's two axes only
+    m = _read("csmc+do", **ACCUMULATED)
+    assert (m.rms_x, m.l2_y, m.iae_y) == (1.5, 4.0, 0.375)  # Table 1's names, as attributes too
+    with pytest.raises(AttributeError, match="rms_z"):
+        _ = m.rms_z  # the task's two axes only
+    assert SpatialMetrics is Metrics  # the old name stays
 
 
 def test_iae_is_the_trapezoid_of_the_absolute_error() -> None:

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from uvms.errors import SimulationInterrupted
+from uvms.metrics import PAPER_METRICS
 from uvms.paper import TABLE1
 from uvms.scenario import Scenario
 from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
@@ -94,6 +95,9 @@ class Loop:
         Published numbers by label, shown beside the rows as ``paper_<metric>``.
     table
         The name of the comparison's file (``table1.json``, ``spatial.json``; :mod:`uvms.io`).
+    metrics
+        The metrics of :data:`ROW_KEYS` its rows hold (:data:`uvms.metrics.PAPER_METRICS` on the
+        paper's scenario); None: every one its runs measured.
     """
 
     labels: tuple[str, ...]
@@ -102,6 +106,7 @@ class Loop:
     observer: tuple[str, ...]
     reference: Mapping[str, Mapping[str, float]]
     table: str
+    metrics: tuple[str, ...] | None = None
 
 
 def _resolve_planar(
@@ -154,7 +159,13 @@ def _loops() -> dict[type, Loop]:
 
     return {
         Scenario: Loop(
-            PAPER_LABELS, _resolve_planar, _run_planar, ("observer_gains",), TABLE1, "table1.json"
+            PAPER_LABELS,
+            _resolve_planar,
+            _run_planar,
+            ("observer_gains",),
+            TABLE1,
+            "table1.json",
+            PAPER_METRICS,
         ),
         SpatialScenario: Loop(
             SPATIAL_LABELS,
@@ -193,11 +204,13 @@ class Comparison:
         rows = []
         for r in self.results:
             measures = r.measures()
+            loop = loop_of(r.scenario)
+            shown = ROW_KEYS if loop.metrics is None else [k for k in ROW_KEYS if k in loop.metrics]
             row: dict[str, Any] = {"label": r.label, "controller": r.controller, "observer": r.observer}
-            row.update({key: measures[key] for key in ROW_KEYS if key in measures})
+            row.update({key: measures[key] for key in shown if key in measures})
             row["seed"] = r.seed
             row["completed"] = r.completed
-            reference = loop_of(r.scenario).reference.get(r.label, {})
+            reference = loop.reference.get(r.label, {})
             row.update({f"paper_{k}": v for k, v in reference.items()})
             rows.append(row)
         return rows

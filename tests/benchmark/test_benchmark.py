@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import copy
 import json
-import math
 import re
 import warnings
 from collections.abc import Iterator
@@ -82,7 +81,7 @@ def test_a_row_is_the_median_and_band_of_its_runs_each_repeatable_on_its_own(sma
     row = next(r for r in small["rows"] if r["scenario"] == entry.name and r["label"] == "nftsmc+do")
     seeds = [SweepSpec(base_seed=BASE_SEED).run_seed(j) for j in range(2)]
     metrics = [simulate(entry.scenario(DURATION), "nftsmc+do", seed=s).metrics for s in seeds]
-    rms = [math.hypot(m.rms_x, m.rms_y) for m in metrics]
+    rms = [m.rms for m in metrics]  # the one Metrics' RMS of the norm
     assert row["rms"] == pytest.approx(float(np.median(rms)), rel=1e-12)
     assert row["rms_band"] == pytest.approx(list(np.quantile(rms, (0.05, 0.95))), rel=1e-12)
     energy = [m.control_energy for m in metrics]
@@ -106,6 +105,9 @@ def test_the_schema_check_finds_what_is_wrong(small: dict[str, Any]) -> None:
     doc = copy.deepcopy(small)
     del doc["machine"]
     assert problems(doc) == ["machine: missing"]
+    doc = copy.deepcopy(small)
+    doc["schema"] = 1  # before the one Metrics: other numbers under the same names
+    assert problems(doc) == ["schema = 1: this uvms reads schema 2"]
     doc = copy.deepcopy(small)
     doc["suite_version"] = "99"
     doc["rows"][0]["rms"] = doc["rows"][0]["rms_band"][1] * 2

@@ -105,8 +105,10 @@ def test_each_row_is_the_median_of_direct_runs(general: tuple[BenchmarkSpec, Any
             assert row["thrust_energy"] == pytest.approx(
                 np.median([r.metrics.thrust_energy for r in runs]), rel=1e-12
             )
-            energy = [r.metrics.tau_rms**2 * r.t_end for r in runs]
+            energy = [r.metrics.control_energy for r in runs]  # measured ∫‖τ‖² dt, not tau_rms² · T
             assert row["control_energy"] == pytest.approx(np.median(energy), rel=1e-12)
+            tv = [r.metrics.chattering for r in runs]  # per second
+            assert row["chattering"] == pytest.approx(np.median(tv), rel=1e-12)
             if tuned:
                 assert row["gains"] == TUNED
 

@@ -19,7 +19,7 @@ def test_simulate_json_prints_only_json() -> None:
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
     assert data["label"] == "nftsmc+do"
-    assert data["metrics"]["duration"] == pytest.approx(2.0)
+    assert data["metrics"]["completed"] is True
     assert data["metrics"]["rms_x"] < 1e-3
 
 

@@ -20,7 +20,7 @@ from rich.table import Table
 from typer.testing import CliRunner
 
 from uvms.cli import app
-from uvms.cli._common import new_table, show_table
+from uvms.cli._common import metric_cell, new_table, show_table
 from uvms.cli.sweep import _band
 
 ARGS = ["compare", "--duration", "1", "--quiet", "--noise", "off"]
@@ -47,11 +47,19 @@ def test_table1_at_80_columns_shows_every_number_and_label_whole() -> None:
         for row in rows:
             assert row["label"] in text
             for key in ("rms_x", "rms_y", "l2_x", "l2_y", "max_x", "max_y", "paper_rms_x", "paper_rms_y"):
-                assert f"{row[key]:.3g}" in text, key
+                assert metric_cell(row[key]) in text, key
             for key in ("control_energy", "peak_tau", "hf_share", "chattering", "iae_x", "iae_y"):
-                assert f"{row[key]:.3g}" in text, key  # the effort table
+                assert metric_cell(row[key]) in text, key  # the effort table
     assert "…" not in narrow
     assert any(STACKED.match(line) for line in narrow.splitlines())  # Table 1 does not fit 60: stacked
+
+
+def test_a_metric_cell_has_three_significant_digits_and_no_exponent_below_1e5() -> None:
+    assert metric_cell(19534.0) == "19500"  # the chattering per second of a paper run
+    assert metric_cell(1460.2) == "1460"
+    assert metric_cell(123456.0) == "1.23e+05"
+    assert metric_cell(0.000123456) == "0.000123"
+    assert metric_cell(float("nan")) == "-"
 
 
 def test_a_table_too_wide_for_the_terminal_is_stacked_one_field_a_line() -> None:
@@ -251,5 +259,5 @@ def test_simulate_prints_its_metrics_with_units_grouped_as_compare_does(
     metrics = json.loads(
         runner.invoke(app, ["simulate", "--duration", "1", "--noise", "off", "--json"]).stdout
     )
-    for key in ("rms_x", "control_energy", "rms_meas_y", "observer_rms_x", "chattering_tau_2"):
-        assert f"{metrics['metrics'][key]:.3g}" in out, key
+    for key in ("rms_x", "control_energy", "rms_meas_y", "observer_rms_x", "chattering"):
+        assert metric_cell(metrics["metrics"][key]) in out, key

@@ -267,7 +267,7 @@ def summary_cells(page: Page) -> dict[tuple[float, str, str], Cell]:
 def test_sweep_summary_is_the_median_rms_per_label_and_value(results: Path, page: Page) -> None:
     table = pd.read_parquet(results / "sweep" / "runs.parquet")
     assert table["completed"].all()
-    expected = table.groupby(["label", "uncertainty"])[["rms_x", "rms_y"]].median()
+    expected = table.groupby(["label", "uncertainty"])[["rms", "rms_x", "rms_y"]].median()
     body = [row for row in page.tables["sweep-summary"] if row[0].attrs.get("data-value")]
     assert [float(row[0].attrs["data-value"]) for row in body] == list(UNCERTAINTY)
     assert [row[0].text for row in body] == ["20", "80"]  # shown as parameter change [%]
@@ -279,7 +279,7 @@ def test_sweep_summary_is_the_median_rms_per_label_and_value(results: Path, page
             continue
         assert float(cell.attrs["data-value"]) == pytest.approx(expected.loc[(label, value), column])
         n += 1
-    assert n == 2 * 3 * 2
+    assert n == 2 * 3 * 3  # the RMS of the norm and of each axis
 
 
 DIVERGING = (1.0, 10000.0, 100000.0)
@@ -318,13 +318,13 @@ def test_a_sweep_with_diverged_runs_gives_the_same_medians_and_counts_as_the_jso
     assert any(0 < r["diverged"] < r["runs"] for r in summary), "no point with some runs diverged"
     assert any(r["completed"] == 0 for r in summary), "no point where every run diverged"
     found = summary_cells(parse(build_report(results / "compare", sweep_dir=directory)))
-    assert len(found) == 3 * len(summary)
+    assert len(found) == 4 * len(summary)  # rms, rms_x, rms_y, diverged
     for row in summary:
         key = (row["disturbance_scale"], row["label"])
         diverged = found[(*key, "diverged")]
         assert diverged.attrs["data-value"] == str(row["diverged"])
         assert diverged.text == (f"{row['diverged']} of {row['runs']}" if row["diverged"] else "0")
-        for column in ("rms_x", "rms_y"):
+        for column in ("rms_x", "rms_y"):  # the medians `uvms sweep --json` prints
             cell = found[(*key, column)]
             if row["completed"] == 0:
                 assert row[f"{column}_median"] is None

@@ -120,9 +120,8 @@ def test_the_sweep_summary_is_the_stores(folders: tuple[Path, Path]) -> None:
         for d in (0.0, 180.0)
         for lab in LABELS.split(",")
     ]
-    # the general loop's chattering is a sum over the run, not per second: its header says so
     effort = page.tables["sweep-effort"]
-    assert "TV of τ [N]" in [c.text for c in effort[1]]
+    assert "TV [N/s]" in [c.text for c in effort[1]]  # chattering per second on every machine
 
 
 def test_a_saturated_run_says_so(tmp_path: Path) -> None:
@@ -286,8 +285,7 @@ def test_one_run_of_the_general_loop_gets_the_page_of_what_its_folder_has(tmp_pa
     (rms,) = cells(page.tables["tracking-table"], "rms")
     assert float(rms.attrs["data-value"]) == info["metrics"]["rms"]
     headers = [c.text for c in page.tables["effort-table"][0]]
-    assert "TV of τ [N]" in headers  # the general loop's chattering: a sum, not per second
-    assert "TV [N/s]" not in headers
+    assert "TV [N/s]" in headers  # the chattering per second, as a planar run's
     assert "is missing" not in text  # simulate draws no figure: none is asked for
     assert "No figures in this folder: the 3-D views below show the run." in text
     assert "view3d-1" in page.ids

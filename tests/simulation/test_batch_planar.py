@@ -1,8 +1,9 @@
 """The planar scenario on the general loop's batch: each run's records and trace, bit for bit its single run.
 
-The batch (:func:`uvms.sweeps.spatial_runs.run_planar_runs`) must give each run the floats its
-single run gives (:func:`uvms.simulation.one_loop.run_planar`, the one loop, itself held against the
-C yardstick in ``test_yardstick.py``), not close ones: the parameters and uncertainty weights that
+The batch (:func:`uvms.simulation.batch.simulate_batch` of the mapped runs,
+:func:`uvms.simulation.one_loop.spatial_run`: what a planar sweep's chunk runs) must give each run the
+floats its single run gives (:func:`uvms.simulation.one_loop.run_planar`, the one loop, itself held
+against the C yardstick in ``test_yardstick.py``), not close ones: the parameters and uncertainty weights that
 a scenario file sets (mapped onto ``from_planar_params``, whose dynamics ``tests/model/
 test_multibody_planar.py`` holds against the core), the trace a sweep keeps (a point every
 ``trace_every`` control samples, NaN after a diverged run's end: the single run's ``‖e‖`` logged at
@@ -24,10 +25,16 @@ from uvms.model.multibody.tables import compile_spec
 from uvms.models import ModelSpec
 from uvms.models.planar import planar_params
 from uvms.scenario import Scenario, paper
+from uvms.simulation.batch import BatchResult, simulate_batch
 from uvms.simulation.closed_loop import RunSpec, resolve, run_spec
-from uvms.simulation.one_loop import run_planar
-from uvms.simulation.outcome import OUTCOME, STATUS_DIVERGED, STATUS_INTERRUPTED, STATUS_OK
-from uvms.sweeps.spatial_runs import run_planar_runs
+from uvms.simulation.one_loop import run_planar, spatial_run
+from uvms.simulation.spatial_kernel import STATUS
+
+STATUS_OK, STATUS_DIVERGED, STATUS_INTERRUPTED = (
+    STATUS["completed"],
+    STATUS["diverged"],
+    STATUS["interrupted"],
+)
 
 WEIGHTS = (0.0, 2.0, 0.5, 1.5)
 
@@ -85,21 +92,34 @@ def _runs() -> list[RunSpec]:
     ]
 
 
+def _logged(run: RunSpec, every: int) -> RunSpec:
+    """``run`` logging every ``every`` control periods (what a sweep does for its trace)."""
+    sc = run.scenario
+    return replace(run, scenario=sc.replace(log_period=every * sc.control_period))
+
+
+def _batch(runs: list[RunSpec], every: list[int], **options: object) -> BatchResult:
+    return simulate_batch([spatial_run(_logged(r, k)) for r, k in zip(runs, every, strict=True)], **options)  # type: ignore[arg-type]
+
+
 def test_the_batch_gives_each_run_its_single_runs_record_and_trace() -> None:
     runs = _runs()
     every = [7, 7, 5, 7, 250]  # 250 = the run's samples: one point
-    batch = run_planar_runs(runs, every)
+    batch = _batch(runs, every, keep_logs=False, trace=True)
     points = batch.traces.shape[1]
     assert points == 50  # the most of any run: ceil(250 / 5)
     assert list(batch.status) == [STATUS_OK, STATUS_OK, STATUS_DIVERGED, STATUS_OK, STATUS_OK]
     for i, (run, k) in enumerate(zip(runs, every, strict=True)):
-        sc = run.scenario
-        logged = replace(run, scenario=sc.replace(log_period=k * sc.control_period))
-        status, out, log = run_planar(logged)  # the single run, logged at the trace's period
+        status, single, log = run_planar(_logged(run, k))  # the single run, logged at the trace's period
         assert status == batch.status[i]
-        for name in OUTCOME.names:
-            if name != "rows":  # the batch keeps no log
-                np.testing.assert_array_equal(batch.out[i][name], out[name], err_msg=f"run {i}: {name}")
+        got = batch.results[i]
+        assert got is not None
+        np.testing.assert_equal(
+            got.metrics.to_dict(), single.metrics.to_dict(), err_msg=f"run {i}"
+        )  # bit for bit
+        assert (got.status, got.t_end) == (single.status, single.t_end)
+        np.testing.assert_array_equal(got.q_end, single.q_end)
+        np.testing.assert_array_equal(got.v_end, single.v_end)
         norm = np.sqrt(log["e"][:, 0] ** 2 + log["e"][:, 1] ** 2)  # the kernel's sqrt(e_x² + e_y²)
         np.testing.assert_array_equal(batch.traces[i, : norm.size], norm, err_msg=f"run {i}")
         # a diverged run's trace keeps the point at the start of the period it diverged in, whose
@@ -114,8 +134,8 @@ def test_the_batch_gives_each_run_its_single_runs_record_and_trace() -> None:
 
 def test_no_trace_and_a_raised_flag() -> None:
     runs = _runs()[:2] + _runs()[3:4]
-    batch = run_planar_runs(runs)
+    batch = _batch(runs, [7] * 3, keep_logs=False)
     assert batch.traces.shape == (3, 0)
     assert list(batch.status) == [STATUS_OK] * 3
-    stopped = run_planar_runs(runs, [7] * 3, stop=np.ones(1, dtype=np.int64))
+    stopped = _batch(runs, [7] * 3, trace=True, stop=np.ones(1, dtype=np.int64))
     assert list(stopped.status) == [STATUS_INTERRUPTED] * 3

@@ -32,10 +32,11 @@ def _paper_gamma() -> Iterator[None]:
 
 def test_proposed_controller_without_noise_is_below_a_millimetre() -> None:
     """The issue's target from Table 1 (0.69 and 0.35 mm): at most 1e-3 m RMS on both axes."""
-    m = simulate(paper(noise="off"), "nftsmc+do").metrics
+    r = simulate(paper(noise="off"), "nftsmc+do")
+    m = r.metrics
     assert m.rms_x <= 1e-3
     assert m.rms_y <= 1e-3
-    assert m.duration == pytest.approx(200.0)
+    assert r.t_end == pytest.approx(200.0)
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -95,7 +96,7 @@ def test_divergence_stops_with_time_state_and_partial_result() -> None:
     partial = exc.result
     assert not partial.completed
     assert partial.t[-1] < exc.time
-    assert partial.metrics.duration == exc.time
+    assert partial.t_end == exc.time
     assert np.all(np.isfinite(partial.log))
 
 

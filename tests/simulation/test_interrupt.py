@@ -26,7 +26,6 @@ from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.closed_loop import noise_state, resolve, simulate
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.one_loop import spatial_run
-from uvms.simulation.outcome import STATUS_INTERRUPTED, STATUS_OK
 from uvms.simulation.spatial import pack_spatial, simulate_spatial
 
 
@@ -123,10 +122,10 @@ def test_a_raised_stop_flag_ends_the_compiled_kernel_as_interrupted_at_once() ->
 
     flag = stop_flag()
     flag[0] = 1
-    assert call(flag) == STATUS_INTERRUPTED == out[0]["status"]
+    assert call(flag) == SK.STATUS["interrupted"] == out[0]["status"]
     assert (out[0]["t_end"], out[0]["rows"]) == (0.0, 0)
     flag[0] = 0
-    assert call(flag) == STATUS_OK == out[0]["status"]
+    assert call(flag) == SK.STATUS["completed"] == out[0]["status"]
     assert out[0]["t_end"] == pytest.approx(1.0)
     assert out[0]["rows"] == 100
 
@@ -165,7 +164,7 @@ def test_simulate_keeps_the_partial_run_on_sigint() -> None:
     assert not result.completed
     assert 0 < result.t_end < 2000
     assert len(result.log) == pytest.approx(result.t_end / 0.01, abs=2)
-    assert np.isfinite(result.metrics.rms_x)
+    assert np.isfinite(result.metrics.rms_axes).all()
 
 
 def test_cli_simulate_stops_within_a_second_and_writes_the_partial_run(tmp_path: Path) -> None:

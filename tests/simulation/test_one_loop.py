@@ -332,7 +332,7 @@ def test_the_general_face_on_the_papers_machine_runs_the_planar_faces_run(label:
         np.testing.assert_array_equal(face.log[:, span(name)], g.log[field][:, :n], err_msg=name)
     np.testing.assert_array_equal(face.column("V"), g.log["V"])
     np.testing.assert_array_equal(face.q_end, g.q_end)
-    assert (face.metrics.rms_x, face.metrics.rms_y) == g.metrics.rms_axes
+    np.testing.assert_equal(face.metrics.to_dict(), g.metrics.to_dict())  # every field (NaN is NaN)
 
 
 def test_a_from_planar_params_machine_takes_the_papers_defaults_and_other_machines_the_spatial() -> None:

@@ -21,7 +21,7 @@ from uvms import Multibody
 from uvms.controllers import GainWarning
 from uvms.scenario import SensorNoise, SpatialScenario, ThrusterSettings, spatial
 from uvms.simulation.effort import hf_share
-from uvms.simulation.spatial import SpatialResult, resolve_spatial, run_spatial, union_keys
+from uvms.simulation.spatial import SpatialResult, resolve_spatial, run_spatial
 
 DT = 2e-3
 
@@ -257,13 +257,15 @@ def test_the_observer_error_decays_at_its_designed_rate_to_zero(held: SpatialRes
     assert max(held.metrics.observer_rms_axes) < 0.2 * scale
 
 
-def test_the_union_keys_are_the_planar_metric_names() -> None:
-    from uvms.metrics import Metrics
+def test_the_union_keys_are_table_1s_names_per_axis() -> None:
+    from uvms.metrics import PER_AXIS, Metrics, union_keys
 
-    planar = {f.name for f in dataclasses.fields(Metrics)}
+    fields = {f.name for f in dataclasses.fields(Metrics)}
+    assert set(PER_AXIS) <= fields  # each per-axis key is named from one tuple field
     keys = set(union_keys(2))
-    assert keys <= planar  # on the planar task's two axes, every key is a planar metric's
-    assert {"iae_x", "settle_time_y", "reach_time_x", "observer_rms_y", "hf_share"} <= keys
+    assert {"rms_x", "iae_x", "settle_time_y", "reach_time_x", "observer_rms_y", "hf_share"} <= keys
+    assert not any(k.endswith("_z") for k in keys)  # a planar task's two axes only
+    assert "l2_z" in union_keys(3)
 
 
 def test_a_cutoff_at_or_above_the_nyquist_frequency_is_refused_by_name() -> None:

@@ -74,16 +74,10 @@ def test_the_one_loop_is_the_c_yardstick_bit_for_bit(c_run: list[float]) -> None
     np.testing.assert_array_equal(r.q_end, c_run[22:27])
     np.testing.assert_array_equal(r.dq_end, c_run[27:32])
     m = r.metrics
-    assert (m.max_x, m.max_y, m.max_meas_x, m.max_meas_y) == tuple(c_run[2:4] + c_run[6:8])
+    assert (*m.max_axes, *m.max_meas_axes) == tuple(c_run[2:4] + c_run[6:8])
     assert m.control_energy == c_run[8]
-    assert (m.rms_x, m.rms_y) == (np.sqrt(c_run[0] / T), np.sqrt(c_run[1] / T))
-    chattering = (
-        m.chattering_tau_x,
-        m.chattering_tau_y,
-        m.chattering_tau_psi,
-        m.chattering_tau_1,
-        m.chattering_tau_2,
-    )
+    assert m.rms_axes == (np.sqrt(c_run[0] / T), np.sqrt(c_run[1] / T))
     np.testing.assert_allclose(
-        chattering, np.array(c_run[9:14]) / T, rtol=1e-15, atol=0.0
+        m.chattering_axes, np.array(c_run[9:14]) / T, rtol=1e-15, atol=0.0
     )  # ∫/T, order of ops
+    assert m.chattering == sum(m.chattering_axes)  # per second [N/s], as Table 1's tooling

@@ -33,7 +33,7 @@ import pytest
 
 from tests.sweeps.conftest import Cluster
 from uvms import atomic, lock
-from uvms.simulation.outcome import STATUS_DIVERGED, STATUS_INTERRUPTED, STATUS_OK
+from uvms.simulation.spatial_kernel import STATUS
 from uvms.sweeps import SweepError, SweepSpec
 from uvms.sweeps import cluster as cluster_module
 from uvms.sweeps import runner as runner_module
@@ -440,6 +440,10 @@ def test_a_read_only_folder_is_refused(tmp_path: Path) -> None:
         ('{"versions": {}}', r"sweep.json has no 'spec'"),
         ('{"spec": {"grid": 1}, "versions": {}}', r"sweep.json: its 'spec' is not a sweep specification"),
         ('{"format": 99, "spec": {}, "versions": {}}', r"store of format 99, from a newer uvms"),
+        (
+            '{"format": 1, "spec": {}, "versions": {}}',
+            r"store of format 1 \(this uvms reads format 2\), from an older",
+        ),
     ],
 )
 def test_a_bad_sweep_json_is_one_line(store: Path, text: str, message: str) -> None:
@@ -548,8 +552,8 @@ def test_a_lost_scheduler_is_one_line_and_keeps_the_finished_chunks(cluster: Clu
 
 
 def test_interrupted_runs_leave_the_chunk_in_finished_pieces() -> None:
-    done, cut = STATUS_OK, STATUS_INTERRUPTED
-    status = np.array([done, STATUS_DIVERGED, cut, cut, done, done, cut], dtype=np.int64)
+    done, cut = STATUS["completed"], STATUS["interrupted"]
+    status = np.array([done, STATUS["diverged"], cut, cut, done, done, cut], dtype=np.int64)
     assert runner_module._finished_ranges(10, status) == [(10, 12), (14, 16)]
     assert runner_module._finished_ranges(0, np.full(3, cut, dtype=np.int64)) == []
 

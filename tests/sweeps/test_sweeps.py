@@ -88,10 +88,12 @@ def test_a_sweep_run_is_the_single_run_of_its_seed() -> None:
         p, lab, j = SMALL.locate(r)
         single = simulate(SMALL.scenario_at(SMALL.points()[p]), SMALL.labels[lab], seed=SMALL.run_seed(j))
         row = table.iloc[r]
-        assert (row["rms_x"], row["rms_y"], row["l2_x"]) == (
-            single.metrics.rms_x,
-            single.metrics.rms_y,
-            single.metrics.l2_x,
+        m = single.measures()
+        assert (row["rms"], row["rms_x"], row["rms_y"], row["l2_x"]) == (
+            m["rms"],
+            m["rms_x"],
+            m["rms_y"],
+            m["l2_x"],
         )
         # The trace is the true error norm at each second.
         e = np.linalg.norm(single.error[::100], axis=1)

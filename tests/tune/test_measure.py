@@ -27,13 +27,13 @@ def test_each_planar_run_of_the_batch_measures_what_simulate_measures() -> None:
             for t, s in cases
         ]
     for outcome, result in zip(done, alone, strict=True):
-        m = result.metrics  # the planar Metrics, bit for bit: the same kernel on the same inputs
+        m = result.metrics  # the one Metrics, bit for bit: the same kernel on the same inputs
         assert outcome.completed is True
         assert outcome.t_end == result.t_end
         assert outcome.measures == {
-            "rms": math.hypot(m.rms_x, m.rms_y),
-            "rms_x": m.rms_x,
-            "rms_y": m.rms_y,
+            "rms": math.hypot(*m.rms_axes),
+            "rms_x": m.rms_axes[0],
+            "rms_y": m.rms_axes[1],
             "control_energy": m.control_energy,
             "hf_share": m.hf_share,
             "chattering": m.chattering,

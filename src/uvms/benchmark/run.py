@@ -23,7 +23,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numba
-import numpy as np
 import pandas as pd
 
 from uvms import fields
@@ -61,8 +60,12 @@ __all__ = [
     "run_benchmark",
 ]
 
-SCHEMA = 1
-"""The version of ``benchmark.json``'s layout (docs/benchmark.md)."""
+SCHEMA = 2
+"""The version of ``benchmark.json``'s layout (docs/benchmark.md). 2: every run's metrics are the one
+:class:`uvms.metrics.Metrics`': a general suite's ``control_energy`` is the measured ∫‖τ‖² dt (was
+``tau_rms² · t_end``) and its ``chattering`` is per second (was the total), a planar suite's ``rms``
+is ``sqrt(∫ ‖e‖² dt / T)`` (was ``hypot(rms_x, rms_y)``, equal to rounding); a document of schema 1 is
+refused in one line (its numbers are not these)."""
 
 ROW_METRICS = (
     "rms",
@@ -75,8 +78,8 @@ ROW_METRICS = (
     "hf_share",
     "chattering",
 )
-"""The metrics of a row, each with its band. ``rms = sqrt(rms_x² + rms_y²)``, the RMS of the true
-error's norm ‖e‖ [m]; the others are :class:`uvms.metrics.Metrics`'."""
+"""The metrics of a row, each with its band, all :class:`uvms.metrics.Metrics`': ``rms``, the RMS of
+the true error's norm ‖e‖ [m], ``chattering`` per second [N/s]."""
 
 GENERAL_ROW_METRICS = (
     "rms",
@@ -89,10 +92,11 @@ GENERAL_ROW_METRICS = (
     "max_roll_pitch_deg",
     "chattering",
 )
-"""The metrics of a general suite's row (:class:`uvms.simulation.spatial.SpatialMetrics`'): ``rms``
-of the position error's norm [m] and per axis, ``control_energy`` ∫‖τ_cmd‖² dt [N² s] (``tau_rms² ×
-t_end``), ``thrust_energy`` ∫ Σ T_i² dt [N² s], ``saturation_share`` (time with a thruster at its
-limit) [-], ``max_roll_pitch_deg`` [deg] and ``chattering`` (total variation of τ_cmd [N, N m]).
+"""The metrics of a general suite's row (:class:`uvms.metrics.Metrics`'): ``rms`` of the position
+error's norm [m] and per axis, ``control_energy`` ∫‖τ_applied‖² dt [N² s] (measured at every RK4
+step, as a planar run's and a study's), ``thrust_energy`` ∫ Σ T_i² dt [N² s], ``saturation_share``
+(time with a thruster at its limit) [-], ``max_roll_pitch_deg`` [deg] and ``chattering`` (total
+variation of τ_cmd per second [N/s, N m/s]).
 On a machine without thrusters or a free base the thrust and tilt metrics are the run's (0)."""
 
 
@@ -378,10 +382,6 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
 
         result = run_sweep(part.sweep, None, progress=report)
         table = result.table.copy()
-        if spec.general:  # ∫‖τ_cmd‖² dt from the run's RMS of ‖τ_cmd‖ and its end time
-            table["control_energy"] = table["tau_rms"] ** 2 * table["t_end"]
-        else:
-            table["rms"] = np.hypot(table["rms_x"], table["rms_y"])
         table.insert(0, "tuned", part.tuned)
         table.insert(0, "scenario", part.scenario.name)
         tables.append(table)

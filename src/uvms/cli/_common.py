@@ -216,10 +216,17 @@ def new_table(title: str) -> Table:
 
 
 def metric_cell(value: Any) -> str:
-    """A metric as a table cell: 3 significant digits, ``-`` for None or NaN (not measured)."""
+    """A metric as a table cell: 3 significant digits, ``-`` for None or NaN (not measured).
+
+    From 1,000 to 100,000 without an exponent (``19500``, not ``1.95e+04``: the chattering per
+    second of a run, which would otherwise widen the effort table past 80 columns).
+    """
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "-"
-    return f"{value:.3g}" if isinstance(value, float) else str(value)
+    if not isinstance(value, float):
+        return str(value)
+    text = f"{value:.3g}"
+    return f"{float(text):.0f}" if 1e3 <= abs(value) < 1e5 else text
 
 
 def metric_table(rows: list[dict[str, Any]], title: str, columns: tuple[tuple[str, str], ...]) -> Table:

@@ -248,7 +248,7 @@ EFFORT_COLUMNS = (
     ("chattering", "TV"),
 )
 """The effort table's metrics and headers (docs/metrics.md defines them; TV: the total variation of
-the commanded τ, per second on the paper's machine)."""
+the commanded τ per second, on every machine)."""
 
 
 def effort_table(rows: list[dict[str, Any]], title: str) -> Table:
@@ -271,8 +271,8 @@ OTHER_METRICS = (
 def other_metrics_table(metrics: dict[str, Any], title: str) -> Table:
     """The measured error, the reaching and settling times and the observer's error, per task axis.
 
-    And the chattering of each actuator where the run measured it (``chattering_tau_<coordinate>``:
-    N/s; N m/s for ψ and the joints), two a line. Units and definitions: docs/metrics.md.
+    And the chattering per coordinate of ν (``chattering_axes``: N/s on a force, N m/s on a
+    moment), two a line. Units and definitions: docs/metrics.md.
     """
     axes = _axes([metrics], "rms_meas")
     table = new_table(title)
@@ -280,11 +280,11 @@ def other_metrics_table(metrics: dict[str, Any], title: str) -> Table:
         table.add_column(name, justify="left" if name == "metric" else "right")
     for key, header in OTHER_METRICS:
         table.add_row(escape(header), *(_fmt(metrics.get(f"{key}_{a}")) for a in axes))
-    tv = [k.removeprefix("chattering_tau_") for k in metrics if k.startswith("chattering_tau_")]
+    tv = list(metrics.get("chattering_axes") or [])
     for i in range(0, len(tv), 2):
         pair = tv[i : i + 2]
-        cells = [_fmt(metrics[f"chattering_tau_{c}"]) for c in pair]
-        table.add_row(escape(f"TV {', '.join(f'τ{c}' for c in pair)} [N/s, N m/s]"), *cells)
+        names = ", ".join(f"τ{j + 1}" for j in range(i, i + len(pair)))
+        table.add_row(escape(f"TV {names} [N/s, N m/s]"), *(_fmt(v) for v in pair))
     return table
 
 
@@ -624,8 +624,9 @@ def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
                     err.print(f"wrote {output.folder}/{', '.join(names)}", highlight=False)
             (result,) = comparison.results
             (row,) = comparison.rows()
-            # the run's row, and its other scalar measures (per actuator ...; ``rms_axes`` is in the row)
-            metrics = {**{k: v for k, v in result.measures().items() if not isinstance(v, list)}, **row}
+            # the run's row, and its other scalar measures (the table also shows ``chattering_axes``)
+            measures = result.measures()
+            metrics = {**{k: v for k, v in measures.items() if not isinstance(v, list)}, **row}
             _warnings([row], prepared, options.quiet)
             if options.as_json:
                 sys.stdout.write(
@@ -634,7 +635,7 @@ def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
                 return
             _show([row], prepared, options, label)
             title = f"{label} on {prepared.machine}: measured error, times, observer"
-            show_table(other_metrics_table(metrics, title))
+            show_table(other_metrics_table({**measures, **row}, title))
 
 
 def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> None:

@@ -20,7 +20,6 @@ from uvms.sweeps.summary import EFFORT
 __all__ = [
     "COLUMNS",
     "EFFORT_HEADERS",
-    "HEADERS_OF",
     "SWEEP_COLUMNS",
     "SWEEP_COUNTS",
     "SWEEP_EFFORT",
@@ -83,11 +82,6 @@ COLUMNS: tuple[Column, ...] = (
 )
 """Every metric a run's row may have, in the order shown: a column appears when any row has it. A
 number of a row that none of these (nor Table 1) names gets a column under its key (:func:`_unknown`)."""
-
-HEADERS_OF: dict[str, dict[str, str]] = {"spatial": {"chattering": "TV of τ [N]"}}
-"""Headers that depend on the loop the results come from (``spatial.json``, or a sweep's ``scenario``):
-the general loop's ``chattering`` is the total variation of τ, ``Σ_k Σ_i |τ_i,k − τ_i,k−1|`` [N, N m],
-not per second as the paper's (docs/metrics.md)."""
 
 EFFORT_HEADERS = {c.key: c.header for c in COLUMNS if c.key in EFFORT}
 """The header of each effort metric (:data:`uvms.sweeps.summary.EFFORT`; docs/metrics.md)."""

@@ -50,7 +50,6 @@ from uvms.report.cells import Fig, Num, figure, fmt, gains, machine_of, num, num
 from uvms.report.columns import (
     AXES,
     COLUMNS,
-    HEADERS_OF,
     TABLE1_KEYS,
     Column,
     unknown_columns,
@@ -573,8 +572,7 @@ def _comparison(comparison: ComparisonRecord, spatial: Sequence[Motion]) -> Comp
 def loop_of(comparison: ComparisonRecord) -> str:
     """``spatial`` for the general loop's runs (``spatial.json``, a scenario with a ``model``), or ``paper``.
 
-    It says what a name means where the two loops differ (:data:`~uvms.report.columns.HEADERS_OF`)
-    and which figures and command make the folder: the one place that tells them apart, until the
+    It says which figures and command make the folder: the one place that tells them apart, until the
     paper's loop is a scenario of the general one.
     """
     general = (comparison.directory / SPATIAL_FILE).is_file() or any(
@@ -661,7 +659,6 @@ def _table1(comparison: ComparisonRecord) -> Table1 | None:
 
 def _metrics(comparison: ComparisonRecord) -> list[Metrics]:
     """The tracking table and the effort table: the columns of :data:`COLUMNS` that any row has."""
-    headers = HEADERS_OF.get(loop_of(comparison), {})
     cutoffs = {run.scenario.get("hf_cutoff") or HF_CUTOFF for run in comparison.runs.values()}
     cutoff = cutoffs.pop() if len(cutoffs) == 1 else None
     above = f"{cutoff:g} Hz" if isinstance(cutoff, int | float) else "the scenario's hf_cutoff"
@@ -710,7 +707,7 @@ def _metrics(comparison: ComparisonRecord) -> list[Metrics]:
             Metrics(
                 f"{group}-table",
                 titles[group],
-                [headers.get(c.key, c.header) for c in present],
+                [c.header for c in present],
                 captions[group],
                 rows,
             )

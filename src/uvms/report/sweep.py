@@ -19,7 +19,7 @@ from uvms.io import SweepData
 from uvms.plots.fingerprint import sweep_run_set
 from uvms.plots.sweep import field_axis
 from uvms.report.cells import Fig, Num, count_cell, figure, fmt, machine_of, number, summary_cell
-from uvms.report.columns import HEADERS_OF, SWEEP_COLUMNS, SWEEP_COUNTS, SWEEP_EFFORT, SWEEP_TRACKING
+from uvms.report.columns import SWEEP_COLUMNS, SWEEP_COUNTS, SWEEP_EFFORT, SWEEP_TRACKING
 from uvms.sweeps.summary import summarise
 
 __all__ = ["SummaryRow", "SweepPart", "SweepSummary", "summary_rows", "sweep_machine", "sweep_part"]
@@ -152,7 +152,7 @@ def _sweep_summary(
 
     summaries = summarise(data.table, fields, columns, counts=flags)
     rows = summary_rows(summaries, fields, data.labels, cells_of, scenario)
-    named = {**{k: c.header for k, c in SWEEP_COLUMNS.items()}, **HEADERS_OF.get(scenario, {})}
+    named = {k: c.header for k, c in SWEEP_COLUMNS.items()}
     headers = [named.get(c, c) for c in (*columns, *counts)]
     return SweepSummary(id_, title, [(f, field_axis(f, scenario)[0]) for f in fields], caption, rows, headers)
 

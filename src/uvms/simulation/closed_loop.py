@@ -4,10 +4,10 @@ One face for every scenario: a general one runs by :func:`~uvms.simulation.spati
 a planar one resolves the label and the planar gains, which the general face then resolves on the
 converted scenario (:mod:`uvms.simulation.one_loop`) and runs on the one closed loop, the general
 kernel on ``paper-planar`` (its paper run is the C yardstick's bit for bit,
-``tests/simulation/test_yardstick.py``), and wraps what comes back in the planar records
-(:mod:`uvms.simulation.outcome`, :mod:`uvms.simulation.log`). The general face takes its defaults
-from the machine (:mod:`uvms.simulation.defaults`), so on ``paper-planar`` it runs the planar
-face's run without being given the paper's gains.
+``tests/simulation/test_yardstick.py``), and wraps what comes back: its log as the planar table
+(:mod:`uvms.simulation.log`), its measures the one :class:`uvms.metrics.Metrics`. The general face
+takes its defaults from the machine (:mod:`uvms.simulation.defaults`), so on ``paper-planar`` it
+runs the planar face's run without being given the paper's gains.
 
 **Seeds.** A run's seed ``s`` makes ``SeedSequence(s)``, whose first child draws the nominal
 model ``params.perturbed(uncertainty)`` and whose second seeds the sensor noise. The same seed thus
@@ -17,7 +17,6 @@ repeatable bit for bit from its seed.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -34,7 +33,6 @@ from uvms.scenario import Scenario, SpatialScenario
 from uvms.simulation.labels import make_label as make_label  # re-exported: the public names stay
 from uvms.simulation.labels import parse_label as parse_label
 from uvms.simulation.log import LOG_COLUMNS, as_table, column_index, span, units
-from uvms.simulation.outcome import STATUS_INTERRUPTED, STATUS_OK, metrics_of
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -189,13 +187,8 @@ class Result:
         return self.spec.scenario
 
     def measures(self) -> dict[str, Any]:
-        """:meth:`Metrics.to_dict` and ``rms``, the RMS of the norm of the task error [m].
-
-        ``rms = sqrt(rms_x² + rms_y²) = sqrt(mean(e_x² + e_y²))``, the general loop's ``rms``.
-        """
-        measures: dict[str, Any] = self.metrics.to_dict()
-        measures["rms"] = math.hypot(measures["rms_x"], measures["rms_y"])
-        return measures
+        """Every measure by its key (:meth:`uvms.metrics.Metrics.to_dict`: ``rms``, ``rms_x`` ...)."""
+        return self.metrics.to_dict()
 
     def log_frame(self) -> pd.DataFrame:
         """The decimated log as a frame of the schema's columns (:data:`~uvms.simulation.log.LOG_COLUMNS`)."""
@@ -274,18 +267,17 @@ def run_spec(spec: RunSpec) -> Result:
     """
     from uvms.simulation.one_loop import run_planar
 
-    status, out, log = run_planar(spec)
-    n = int(out["rows"])
+    status, general, log = run_planar(spec)
     result = Result(
         spec=spec,
-        log=as_table(log[:n]),
-        metrics=metrics_of(out, spec.observer_gains is not None),
-        completed=status == STATUS_OK,
-        t_end=float(out["errors"]["t_end"]),
-        q_end=out["q_end"].copy(),
-        dq_end=out["dq_end"].copy(),
+        log=as_table(log),
+        metrics=general.metrics,
+        completed=general.completed,
+        t_end=general.t_end,
+        q_end=general.q_end,
+        dq_end=general.v_end,
     )
-    if status == STATUS_INTERRUPTED:
+    if status == 2:
         raise SimulationInterrupted(result.t_end, result)
     if not result.completed:
         raise SimulationDiverged(result.t_end, result.q_end, result.dq_end, result)

@@ -1,9 +1,10 @@
 """The effort accumulators of a run, and the high-pass of the high-frequency share of τ.
 
-The kernel fills one record of :data:`ACCUMULATORS` per run: the control energy ``∫ ‖τ‖² dt`` and
-the peak ``max ‖τ‖²`` of the applied τ (integration steps), the total variation ``Σ |Δτ_i|`` of the
-commanded τ per component, and the two sums of the high-frequency share below (control samples);
-:meth:`uvms.metrics.Metrics.from_accumulators` turns them into measures. The share comes from a
+The kernel accumulates per run (its ``OUT`` record, :data:`uvms.simulation.spatial_kernel.OUT`) the
+control energy ``∫ ‖τ‖² dt`` and the peak ``max ‖τ‖²`` of the applied τ (integration steps), the
+total variation ``Σ |Δτ_i|`` of the commanded τ per component, and the two sums of the
+high-frequency share below (control samples); :func:`uvms.simulation.spatial.spatial_result` turns
+them into the run's :class:`uvms.metrics.Metrics`. The share comes from a
 2nd-order Butterworth high-pass run inside the compiled loop.
 
 Sweeps store no traces, so the share of the power of τ above a cutoff ``f_c`` (the scenario's
@@ -42,7 +43,6 @@ from uvms._jit import jit, jit_inline
 from uvms.scenario import HF_CUTOFF
 
 __all__ = [
-    "ACCUMULATORS",
     "HF_CUTOFF",
     "hf_share",
     "highpass_coefficients",
@@ -50,17 +50,6 @@ __all__ = [
     "highpass_step",
     "power_gain",
 ]
-
-ACCUMULATORS = np.dtype(
-    [
-        ("energy", np.float64),  # ∫ ‖τ‖² dt of the applied τ [N² s]
-        ("peak2", np.float64),  # max ‖τ‖² of the applied τ [N²]
-        ("tv", np.float64, (5,)),  # Σ |Δτ_i| of the commanded τ, per component
-        ("hf2", np.float64),  # Σ_i ∫ hp(τ_i)² dt of the commanded τ
-        ("tau2", np.float64),  # Σ_i ∫ τ_i² dt of the commanded τ
-    ]
-)
-"""The effort accumulators, one record per run."""
 
 
 @jit_inline

@@ -24,10 +24,9 @@ from uvms.controllers import GainWarning
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
 from uvms.simulation.log import LOG
-from uvms.simulation.outcome import OUTCOME
-from uvms.simulation.spatial import SpatialRun, resolve_spatial, run_records
+from uvms.simulation.spatial import SpatialResult, SpatialRun, resolve_spatial, run_records, spatial_result
 
-__all__ = ["general_arguments", "planar_outcome", "run_planar", "spatial_run"]
+__all__ = ["general_arguments", "run_planar", "spatial_run"]
 
 
 def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
@@ -66,14 +65,14 @@ def spatial_run(run: Any) -> SpatialRun:
         )
 
 
-def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
-    """Simulate the resolved planar ``run`` on the general kernel: its status and planar records.
+def run_planar(run: Any) -> tuple[int, SpatialResult, np.ndarray]:
+    """Simulate the resolved planar ``run`` on the general kernel: its status, result and planar log.
 
-    The status (0 completed, 1 diverged, 2 interrupted; Ctrl-C ends the run as the planar kernel
-    does, :func:`~uvms.simulation.interrupt.call_interruptibly`), the run's
-    :data:`~uvms.simulation.outcome.OUTCOME` record and its log as rows of the planar
-    :data:`~uvms.simulation.log.LOG`, read from the general records
-    (:func:`~uvms.simulation.spatial.run_records`) field by field: what
+    The status (0 completed, 1 diverged, 2 interrupted; Ctrl-C ends the run,
+    :func:`~uvms.simulation.interrupt.call_interruptibly`), the general run's result (its
+    :class:`~uvms.metrics.Metrics` and end state, :func:`~uvms.simulation.spatial.spatial_result`;
+    nothing raised) and its log as rows of the planar :data:`~uvms.simulation.log.LOG`, read from
+    the general records (:func:`~uvms.simulation.spatial.run_records`) field by field: what
     :func:`uvms.simulation.closed_loop.run_spec` wraps in its ``Result``. Raises
     :class:`~uvms.scenario.to_spatial.NoCounterpart` for a scenario the general one cannot hold.
     """
@@ -85,7 +84,7 @@ def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
         f"the log of {n_rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
         "shorten the duration, or set a coarser scenario.log_period in a scenario file",
     )
-    status, _, glog, gout = run_records(srun)  # the planar noise stream: spawn(2)[1]
+    status, C, glog, gout = run_records(srun)  # the planar noise stream: spawn(2)[1]
     o = gout[0]
     n = int(o["rows"])
     if status == 1 and n > 0 and glog[n - 1]["t"] + sc.control_period > o["t_end"]:
@@ -93,32 +92,7 @@ def run_planar(run: Any) -> tuple[int, np.void, np.ndarray]:
     log = np.zeros(n, LOG)
     for field, (general, width) in LOG_FIELDS.items():
         log[field] = glog[general][:n] if width == 0 else glog[general][:n, :width]
-    return int(status), planar_outcome(o, status, n), log
-
-
-def planar_outcome(o: np.void, status: int, rows: int) -> np.void:
-    """The planar :data:`~uvms.simulation.outcome.OUTCOME` record of a general run's ``OUT`` record ``o``.
-
-    Read field by field (:data:`ERROR_FIELDS`, the effort's, the end state's first five
-    coordinates), with the run's ``status`` and its planar log's ``rows``: the record the planar
-    kernel gives for the same run.
-    """
-    out: np.void = np.zeros(1, OUTCOME)[0]
-    errors = out["errors"]
-    for field, general in ERROR_FIELDS.items():
-        errors[field] = o[general][:2]
-    errors["t_end"] = o["t_end"]
-    effort = out["effort"]
-    effort["energy"] = o["energy"]
-    effort["peak2"] = o["peak2"]
-    effort["tv"] = o["tv"][:5]
-    effort["hf2"] = o["hf2"]
-    effort["tau2"] = o["tau2"]
-    out["status"] = status
-    out["q_end"] = o["q_end"][:5]
-    out["dq_end"] = o["v_end"][:5]
-    out["rows"] = rows
-    return out
+    return int(status), spatial_result(srun, C, glog[:0], gout), log
 
 
 LOG_FIELDS = {
@@ -136,14 +110,3 @@ LOG_FIELDS = {
     "V": ("V", 0),
 }
 """Field of the planar log → (field of the general log, its width on the paper's plant; 0: a scalar)."""
-ERROR_FIELDS = {
-    "e2": "e2",
-    "emax": "e_abs_max",
-    "iae": "iae",
-    "em2": "em2",
-    "emmax": "em_max",
-    "reach": "reach",
-    "settle": "settle",
-    "obs2": "obs2",
-}
-"""Per-axis error accumulator of the planar outcome (:data:`uvms.metrics.ACCUMULATORS`) → the general one."""

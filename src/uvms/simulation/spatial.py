@@ -23,6 +23,7 @@ import numpy.typing as npt
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.controllers.base import axis_values, pack_axes, per_axis_fields
 from uvms.errors import SimulationDiverged, SimulationInterrupted
+from uvms.metrics import Metrics
 from uvms.model.kinematics import end_effector
 from uvms.model.multibody import algorithms as A
 from uvms.model.multibody.backend import PLANAR as PLANAR_BACKEND
@@ -638,131 +639,8 @@ def _pack_direct(c: Any, sc: SpatialScenario, nvb: int, nv: int) -> None:
             c["direct_mean_gain"][i] = (1.0 - decay) * tc / sc.dt
 
 
-POSE_METRICS = ("rms_orientation_deg", "max_orientation_deg")
-"""The metrics only a pose task (m = 6) has."""
-RATING_METRICS = ("max_joint_speed_ratio", "overspeed_share", "fastest_joint")
-"""The metrics only a model with a joint's rated speed (``Joint.velocity``) has."""
-AXIS_KEYS = ("x", "y", "z", "rx", "ry", "rz")
-"""The suffix of a per-axis metric's key on each task row (``iae_x``; ``rx``-``rz``: a pose task's
-orientation rows), as the planar :class:`uvms.metrics.Metrics` names its two axes."""
-PER_AXIS = {
-    "l2_axes": "l2",
-    "max_axes": "max",
-    "iae_axes": "iae",
-    "rms_meas_axes": "rms_meas",
-    "l2_meas_axes": "l2_meas",
-    "max_meas_axes": "max_meas",
-    "reach_time_axes": "reach_time",
-    "settle_time_axes": "settle_time",
-    "observer_rms_axes": "observer_rms",
-}
-"""The per-axis metrics that :meth:`SpatialMetrics.to_dict` gives one key per task axis, by the
-planar metric's name (:class:`uvms.metrics.Metrics`)."""
-UNION_METRICS = ("control_energy", "peak_tau", "hf_share")
-"""The scalar metrics a spatial run shares with the planar :class:`uvms.metrics.Metrics`."""
-
-
-def union_keys(m: int) -> tuple[str, ...]:
-    """The keys of :meth:`SpatialMetrics.to_dict` named as the planar metrics, on an ``m``-axis task.
-
-    :data:`UNION_METRICS` and one key per axis of each of :data:`PER_AXIS` (``iae_x``, ...).
-    """
-    return (*UNION_METRICS, *(f"{name}_{a}" for name in PER_AXIS.values() for a in AXIS_KEYS[:m]))
-
-
-@dataclass(frozen=True)
-class SpatialMetrics:
-    """What a spatial run measured (the true state, at every RK4 step)."""
-
-    rms: float
-    """RMS of the norm of the task's position error, ``sqrt(∫ ‖e_p‖² dt / T)`` [m]."""
-    rms_axes: tuple[float, ...]
-    """RMS of each task axis' error [m; rad on a pose task's orientation rows, of ``e_o``]."""
-    e_max: float
-    """Largest ‖e_p‖ of the position error [m]."""
-    thrust_energy: float
-    """``∫ Σ T_i² dt`` [N² s] over the thrusters."""
-    saturation_share: float
-    """Share of the time with any thruster at its limit (direct actuation: any base force at its limit)."""
-    effort_saturation_share: float
-    """Share of the time with any joint torque at its limit."""
-    chattering: float
-    """Total variation of the commanded τ, ``Σ_k Σ_i |τ_i,k − τ_i,k−1|`` [N, N m]."""
-    tau_rms: float
-    """RMS of ‖τ_cmd‖ [N, N m]."""
-    max_roll_pitch_deg: float
-    """Largest |roll| or |pitch| of the vehicle [deg] (0 off a free base: a planar or fixed one has none)."""
-    force_gap: float
-    """Largest ‖τ_achieved − τ_cmd‖ at a control sample (lag and saturation) [N, N m]."""
-    max_posture_deviation_deg: float
-    """Largest ``|q_j − posture_j|`` over the joints, at every RK4 step and the final state [deg],
-    unwrapped (a joint that winds 20 turns shows 7200°); it does not depend on the log's period."""
-    completed: bool
-    saturated: bool
-    """Whether ``saturation_share`` exceeds the scenario's ``thrusters.saturation_warning``."""
-    l2_axes: tuple[float, ...]
-    """``sqrt(∫ e_a² dt)`` per task axis, true error [m √s; rad √s] (the planar ``l2_x``)."""
-    max_axes: tuple[float, ...]
-    """``max |e_a|`` per task axis over the RK4 steps and the final state [m; rad] (``max_x``)."""
-    iae_axes: tuple[float, ...]
-    """``∫ |e_a| dt`` per task axis, true error, by the trapezoid over the RK4 steps [m s; rad s]
-    (``iae_x``)."""
-    rms_meas_axes: tuple[float, ...]
-    """RMS of the measured error (what the controller saw) per axis, over the control samples
-    (``rms_meas_x``)."""
-    l2_meas_axes: tuple[float, ...]
-    """``sqrt(∫ e_m,a² dt)`` of the measured error (``l2_meas_x``)."""
-    max_meas_axes: tuple[float, ...]
-    """``max |e_m,a|`` of the measured error (``max_meas_x``)."""
-    reach_time_axes: tuple[float, ...]
-    """The first control sample with ``|s_a| <= Φ_a`` [s], NaN if never (``reach_time_x``)."""
-    settle_time_axes: tuple[float, ...]
-    """The time after which ``|e_a|`` stays within the scenario's ``settle_tolerance`` [s]
-    (``settle_time_x``)."""
-    observer_rms_axes: tuple[float, ...]
-    """``sqrt((1/T) ∫ τ̃_a² dt)``, ``τ̃ = τ_dis − τ̂_dis`` the observer's error [N; N m], NaN
-    without an observer (``observer_rms_x``)."""
-    control_energy: float
-    """``∫ ‖τ_applied‖² dt`` over the RK4 steps [N² s], τ_applied the generalized force the plant
-    got (``B T`` of the lagged thrusts and the clipped joint torques; N and N m alike)."""
-    peak_tau: float
-    """``max ‖τ_applied‖`` over the RK4 steps [N, N m]."""
-    hf_share: float
-    """High-frequency share of the commanded τ, ``Σ_i ∫ hp(τ_i)² dt / Σ_i ∫ τ_i² dt`` [-]
-    (:mod:`uvms.simulation.effort`, at the scenario's ``hf_cutoff``); NaN if not measured."""
-    rms_orientation_deg: float | None = None
-    """Pose task (m = 6): RMS of the angle θ between the end-effector's and the desired orientation,
-    ``sqrt(∫ θ² dt / T)`` [deg] (:func:`~uvms.simulation.orientation.rotation_angle`); else None."""
-    max_orientation_deg: float | None = None
-    """Pose task: the largest θ [deg]; else None."""
-    max_joint_speed_ratio: float | None = None
-    """Largest ``|q̇_j| / q̇_rated,j`` over the joints with a rated speed (``Joint.velocity``), at
-    every RK4 step [-]: above 1, the arm moved faster than its actuators can (the plant does not
-    limit the speed); None when no joint is rated."""
-    overspeed_share: float | None = None
-    """Share of the time with any rated joint above its rated speed; None when no joint is rated."""
-    fastest_joint: str | None = None
-    """The body whose joint has :attr:`max_joint_speed_ratio`; None when no joint is rated."""
-
-    @property
-    def overspeed(self) -> bool:
-        """Whether a joint exceeded its rated speed at any RK4 step."""
-        return self.overspeed_share is not None and self.overspeed_share > 0.0
-
-    def to_dict(self) -> dict[str, Any]:
-        """Plain-typed form; the pose task's and the ratings' fields only where they apply.
-
-        So a position task's form, and a model's without rated joints, are unchanged. The metrics
-        of :data:`PER_AXIS` take one key per task axis, by the planar metric's name and the axis
-        (``iae_x``, ``iae_y``, ``iae_z``; ``_rx``-``_rz`` on a pose task's orientation rows).
-        """
-        out: dict[str, Any] = {}
-        for k, v in self.__dict__.items():
-            if k in PER_AXIS:
-                out.update({f"{PER_AXIS[k]}_{a}": x for a, x in zip(AXIS_KEYS, v, strict=False)})
-            elif not (v is None and k in POSE_METRICS + RATING_METRICS):
-                out[k] = list(v) if isinstance(v, tuple) else v
-        return out
+SpatialMetrics = Metrics
+"""The old name of the one :class:`uvms.metrics.Metrics` (a general run's): a thin alias."""
 
 
 @dataclass(frozen=True)
@@ -777,7 +655,7 @@ class SpatialResult:
     spec: ModelSpec
     """The true plant's model (with :attr:`q` it drives a 3-D view)."""
     log: np.ndarray = field(repr=False)
-    metrics: SpatialMetrics
+    metrics: Metrics
     status: str
     """``completed``, ``diverged`` or ``interrupted``."""
     t_end: float
@@ -817,10 +695,8 @@ class SpatialResult:
         return self.run.scenario
 
     def measures(self) -> dict[str, Any]:
-        """:meth:`SpatialMetrics.to_dict` and the per-axis RMS by the planar names (``rms_x``) [m; rad]."""
-        measures = self.metrics.to_dict()
-        measures.update({f"rms_{a}": v for a, v in zip(AXIS_KEYS, self.metrics.rms_axes, strict=False)})
-        return measures
+        """Every measure by its key (:meth:`uvms.metrics.Metrics.to_dict`: ``rms``, ``rms_x`` ...)."""
+        return self.metrics.to_dict()
 
     def log_frame(self) -> pd.DataFrame:
         """The decimated log as a frame of schema columns (:func:`uvms.simulation.log.general_frame`)."""
@@ -1006,14 +882,15 @@ def spatial_result(run: SpatialRun, C: np.ndarray, log: np.ndarray, out: np.ndar
 
     tau2 = float(o["tau2"])
     observer = run.observer != "none"
-    metrics = SpatialMetrics(
+    metrics = Metrics(
         rms=math.sqrt(float(e2[: min(m, 3)].sum()) / T),
         rms_axes=tuple(float(math.sqrt(x * inv)) for x in e2),  # the planar metrics' rounding
         e_max=float(o["e_max"]),
         thrust_energy=float(o["thrust_energy"]),
         saturation_share=sat_share,
         effort_saturation_share=float(o["effort_sat_time"]) / T,
-        chattering=float(o["tv"][:nv].sum()),
+        chattering=sum(float(v) * inv for v in o["tv"][:nv]),  # per second, as Table 1's tooling
+        chattering_axes=tuple(float(v) * inv for v in o["tv"][:nv]),
         tau_rms=math.sqrt(float(o["tau2"]) / T),
         max_roll_pitch_deg=math.degrees(float(o["max_tilt"])),
         force_gap=float(o["force_gap"]),

@@ -56,7 +56,7 @@ def run_chunk_status(
 ) -> tuple[pd.DataFrame, np.ndarray, npt.NDArray[np.int64]]:
     """:func:`run_chunk` with a stop flag (``flag``, raised by Ctrl-C), and each run's status.
 
-    A run whose status is ``STATUS_INTERRUPTED`` did not finish: its row is its run's columns
+    A run whose status is ``interrupted`` (2) did not finish: its row is its run's columns
     alone, not a result. The chunk is one call of the general loop's batch, with ``threads`` and
     ``flag``; each run logs a trace point every :func:`trace_every` control periods. A diverged
     run's row holds what it measured up to its end.

@@ -6,14 +6,16 @@ runs, locally and on each Dask worker). How a run is resolved and read back depe
 its scenario, as long as there are two (:data:`LOOPS`, :func:`loop_of`; the paper's
 :class:`~uvms.scenario.Scenario` and :class:`~uvms.scenario.SpatialScenario`):
 
-- the paper's scenario: each run resolved (:func:`~uvms.simulation.closed_loop.resolve`), mapped to
-  the general loop (:func:`uvms.simulation.one_loop.spatial_run`, the planar backend), its record
-  read back into the planar one (:func:`uvms.simulation.one_loop.planar_outcome`), its trace the
-  ``‖e‖`` of its log rows (:func:`run_planar_runs`). A run the mapper refuses
-  (:class:`~uvms.scenario.to_spatial.NoCounterpart`) is refused in one line before any run starts;
-- the spatial scenario: each run resolved (:func:`~uvms.simulation.spatial.resolve_spatial`),
-  logging at the trace's period (which changes what is logged and nothing that is simulated or
-  measured), each row the very result ``simulate_spatial`` gives.
+- the paper's scenario: each run resolved (:func:`~uvms.simulation.closed_loop.resolve`) and
+  mapped to the general loop (:func:`uvms.simulation.one_loop.spatial_run`, the planar backend). A
+  run the mapper refuses (:class:`~uvms.scenario.to_spatial.NoCounterpart`) is refused in one line
+  before any run starts;
+- the spatial scenario: each run resolved (:func:`~uvms.simulation.spatial.resolve_spatial`).
+
+Then one path: every run logs at the trace's period (which changes what is logged and nothing that
+is simulated or measured), its trace is the ``‖e‖`` of its log rows, and its row the measures of
+the very result ``simulate_spatial`` gives (:func:`spatial_row`, the one
+:class:`uvms.metrics.Metrics`; a paper run's row its :data:`PAPER_ROW`).
 
 Either way a run's gains are the base's (a scenario file's) with the grid point's gain fields
 (:func:`uvms.sweeps.fields.gain_changes`, and ``Gamma`` on the labels with an observer).
@@ -21,7 +23,6 @@ Either way a run's gains are the base's (a scenario file's) with the grid point'
 
 from __future__ import annotations
 
-import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
@@ -31,23 +32,20 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms.controllers import REGISTRY, GainWarning
+from uvms.metrics import PAPER_METRICS
 from uvms.observers import DOGains
 from uvms.scenario import Scenario, SpatialScenario
-from uvms.simulation.batch import run_records, simulate_batch
-from uvms.simulation.closed_loop import RunSpec, parse_label, resolve
-from uvms.simulation.interrupt import call_interruptibly, stop_flag
-from uvms.simulation.one_loop import planar_outcome, spatial_run
-from uvms.simulation.outcome import OUTCOME, STATUS_OK, metrics_of
+from uvms.simulation.batch import simulate_batch
+from uvms.simulation.closed_loop import parse_label, resolve
+from uvms.simulation.one_loop import spatial_run
 from uvms.simulation.spatial import SpatialResult, SpatialRun, resolve_spatial
 from uvms.sweeps.fields import gain_changes
 
 __all__ = [
     "LOOPS",
-    "PlanarBatch",
     "SweepLoop",
     "loop_of",
     "planar_gains",
-    "run_planar_runs",
     "run_spatial_runs",
     "spatial_gains",
     "spatial_row",
@@ -94,24 +92,9 @@ def planar_gains(point: Mapping[str, float], label: str, file: Any = None) -> tu
 
 def _resolve_planar(
     scenario: Scenario, point: Mapping[str, float], label: str, seed: int, file: Any
-) -> RunSpec:
+) -> SpatialRun:
     gains, obs = planar_gains(point, label, file)
-    return resolve(scenario, label, seed=seed, gains=gains, observer_gains=obs)
-
-
-def _run_planar(
-    runs: Sequence[RunSpec], every: int, threads: int, flag: npt.NDArray[np.int64]
-) -> tuple[Measures, np.ndarray, npt.NDArray[np.int64]]:
-    batch = run_planar_runs(runs, [every] * len(runs), threads, flag)
-    measures = [
-        {
-            "completed": bool(batch.status[i] == STATUS_OK),
-            "t_end": float(batch.out[i]["errors"]["t_end"]),
-            **metrics_of(batch.out[i], run.observer != "none").to_dict(),
-        }
-        for i, run in enumerate(runs)
-    ]
-    return measures, batch.traces, batch.status
+    return spatial_run(resolve(scenario, label, seed=seed, gains=gains, observer_gains=obs))
 
 
 # --- the spatial scenario -------------------------------------------------------------------------
@@ -151,7 +134,7 @@ def spatial_observer_gain(config: Mapping[str, Any] | None = None) -> Any:
     return (config or {}).get("observer_gain")
 
 
-def _spatial_logging(scenario: SpatialScenario, every: int) -> SpatialScenario:
+def _logging(scenario: Any, every: int) -> Any:
     return scenario.replace(log_period=every * scenario.control_period)
 
 
@@ -171,10 +154,13 @@ def _resolve_spatial(
 
 
 def spatial_row(result: SpatialResult) -> dict[str, Any]:
-    """The measures of a spatial run as columns of a sweep's table (``rms_x``, ``rms_y``, ...)."""
-    row = result.metrics.to_dict()
-    axes = row.pop("rms_axes")
-    row.update({f"rms_{a}": float(v) for a, v in zip("xyz", axes, strict=False)})
+    """The measures of a run as columns of a sweep's table (``rms``, ``rms_x``, ``rms_y``, ...).
+
+    :meth:`~uvms.simulation.spatial.SpatialResult.measures` but the per-coordinate chattering (a
+    list, not a column), then ``status`` and ``t_end``.
+    """
+    row = result.measures()
+    row.pop("chattering_axes")
     row["status"] = result.status
     row["t_end"] = result.t_end
     return row
@@ -188,13 +174,19 @@ def _run_spatial(
     return measures, batch.traces, batch.status
 
 
-def _as_is(scenario: Any, every: int) -> Any:
-    return scenario
+def _run_planar(
+    runs: Sequence[SpatialRun], every: int, threads: int, flag: npt.NDArray[np.int64]
+) -> tuple[Measures, np.ndarray, npt.NDArray[np.int64]]:
+    measures, traces, status = _run_spatial(runs, every, threads, flag)
+    return [{k: v for k, v in m.items() if k in PAPER_ROW} for m in measures], traces, status
 
+
+PAPER_ROW = frozenset({"completed", "t_end", *PAPER_METRICS})
+"""The columns of a paper run's row (:data:`uvms.metrics.PAPER_METRICS`, whether it completed, its end)."""
 
 LOOPS: dict[type, SweepLoop] = {
-    Scenario: SweepLoop(_as_is, _resolve_planar, _run_planar),
-    SpatialScenario: SweepLoop(_spatial_logging, _resolve_spatial, _run_spatial),
+    Scenario: SweepLoop(_logging, _resolve_planar, _run_planar),
+    SpatialScenario: SweepLoop(_logging, _resolve_spatial, _run_spatial),
 }
 """The loop of each type of scenario (one entry once the scenario types are one)."""
 
@@ -211,7 +203,7 @@ def run_spatial_runs(runs: Sequence[SpatialRun]) -> list[SpatialResult]:
     """Resolved general runs in one batch on every core (:func:`~uvms.simulation.batch.simulate_batch`).
 
     For studies that pick their own gains per run (``uvms tune``), the general loop's counterpart
-    of :func:`run_planar_runs`. No log is kept (the metrics, status and end state
+    of a sweep's chunk. No log is kept (the metrics, status and end state
     are all in a result), so a result holds the very metrics ``simulate_spatial`` gives; a diverged
     run gives its partial result (``completed`` False). Ctrl-C raises ``KeyboardInterrupt``.
     """
@@ -219,70 +211,3 @@ def run_spatial_runs(runs: Sequence[SpatialRun]) -> list[SpatialResult]:
     if any(result is None or result.status == "interrupted" for result in batch.results):
         raise KeyboardInterrupt
     return [result for result in batch.results if result is not None]
-
-
-@dataclass(frozen=True)
-class PlanarBatch:
-    """What :func:`run_planar_runs` gives, in the order of its runs."""
-
-    out: npt.NDArray[np.void]
-    """Each run's :data:`~uvms.simulation.outcome.OUTCOME` record (its status included)."""
-    traces: np.ndarray
-    """n × points: ``‖e‖`` [m] every ``trace_every`` control periods (NaN after a run's end)."""
-    status: npt.NDArray[np.int64]
-    """Each run's status (:data:`~uvms.simulation.outcome.STATUS_INTERRUPTED`: not a result)."""
-
-
-def run_planar_runs(
-    runs: Sequence[RunSpec],
-    trace_every: Sequence[int] | None = None,
-    threads: int = 0,
-    stop: npt.NDArray[np.int64] | None = None,
-) -> PlanarBatch:
-    """Resolved planar runs (:func:`~uvms.simulation.closed_loop.resolve`) in one batch on every core.
-
-    Each run is the general loop's (:func:`~uvms.simulation.batch.run_records` of
-    :func:`~uvms.simulation.one_loop.spatial_run`, the planar backend) and its record the planar
-    kernel's, bit for bit. ``trace_every`` (one per run), if given: each run's trace holds the true
-    error norm ``‖e‖ = sqrt(e_x² + e_y²)`` [m] at every ``trace_every[i]``-th control sample, as the
-    planar kernel's ``trace_every`` (the general loop logs at that period, and the trace is the
-    ``‖e‖`` of its log rows, a row being written at its sample as the planar trace point is); the
-    traces have ``ceil(samples / trace_every)`` points of the longest run. Without it, no trace
-    (and the general loop logs one row a run). ``threads`` > 0 sets Numba's thread count.
-
-    ``stop``, the stop flag (raised by Ctrl-C): each running run ends within about a second and
-    the runs not started at once, with the status ``interrupted`` (finished runs keep theirs).
-    With ``stop`` None, the batch runs in a worker thread and Ctrl-C raises its flag
-    (:func:`~uvms.simulation.interrupt.call_interruptibly`); the statuses say what it stopped.
-    """
-    if stop is not None:
-        return _planar_batch(runs, trace_every, threads, stop)
-    batch, _ = call_interruptibly(_planar_batch, stop_flag(), runs, trace_every, threads)
-    return batch
-
-
-def _planar_batch(
-    runs: Sequence[RunSpec], trace_every: Sequence[int] | None, threads: int, stop: npt.NDArray[np.int64]
-) -> PlanarBatch:
-    """:func:`run_planar_runs` with its stop flag, in the calling thread."""
-    n = len(runs)
-    samples = [run.scenario.control_samples() for run in runs]
-    every = list(trace_every) if trace_every is not None else samples
-    points = max((math.ceil(k / e) for k, e in zip(samples, every, strict=True)), default=0)
-    traces = np.full((n, points if trace_every is not None else 0), np.nan)
-    out = np.zeros(n, OUTCOME)
-    mapped = [spatial_run(run) for run in runs]  # NoCounterpart (one line) before any run starts
-    if runs:
-        rec = run_records(
-            mapped,
-            keep_logs=False,
-            trace=trace_every is not None,
-            log_every=every,
-            threads=threads,
-            stop=stop,
-        )
-        width = min(traces.shape[1], rec.traces.shape[1])
-        for i in range(n):
-            out[i] = planar_outcome(rec.out[i], int(rec.status[i]), 0)
-            traces[i, :width] = rec.traces[i, :width]
-    return PlanarBatch(out, traces, out["status"].copy())

@@ -23,7 +23,7 @@ import numpy.typing as npt
 import pandas as pd
 
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
-from uvms.simulation.outcome import STATUS_INTERRUPTED
+from uvms.simulation.spatial_kernel import STATUS
 from uvms.sweeps.execute import run_chunk_status, trace_times
 from uvms.sweeps.spec import SweepSpec
 from uvms.sweeps.store import Chunk, Notice, SweepError, SweepResult, SweepStore
@@ -77,7 +77,7 @@ def _pending(n_runs: int, done: Iterable[tuple[int, int]], chunk: int) -> list[t
 
 def _finished_ranges(start: int, status: npt.NDArray[np.int64]) -> list[tuple[int, int]]:
     """The ranges of runs of a chunk from ``start`` that were not interrupted (status 2)."""
-    done = status != STATUS_INTERRUPTED
+    done = status != STATUS["interrupted"]
     ranges = []
     i = 0
     while i < done.size:
@@ -219,7 +219,7 @@ def _run(
                 for a, b in _finished_ranges(start, status):
                     rows = slice(a - start, b - start)
                     finished(a, b, table.iloc[rows].reset_index(drop=True), traces[rows])
-                if interrupted or (status == STATUS_INTERRUPTED).any():
+                if interrupted or (status == STATUS["interrupted"]).any():
                     raise KeyboardInterrupt
         else:
             from uvms.sweeps.cluster import run_on_dask

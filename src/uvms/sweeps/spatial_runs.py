@@ -11,12 +11,10 @@ import numpy.typing as npt
 import pandas as pd
 
 from uvms.sweeps.execute import run_chunk_status, trace_every, trace_points
-from uvms.sweeps.loops import PlanarBatch, run_planar_runs, run_spatial_runs
+from uvms.sweeps.loops import run_spatial_runs
 from uvms.sweeps.spec import SweepSpec
 
 __all__ = [
-    "PlanarBatch",
-    "run_planar_runs",
     "run_spatial_chunk",
     "run_spatial_runs",
     "spatial_trace_every",

@@ -64,13 +64,39 @@ from uvms.versions import versions
 
 Array = npt.NDArray[np.float64]
 
-FORMAT = 1
-"""The store format this uvms writes; it reads this one and older (none older is known)."""
+FORMAT = 2
+"""The store format this uvms writes and the only one it reads.
+
+2: every run's row is the one :class:`uvms.metrics.Metrics`' (a general run's ``chattering`` per
+second, was the total; a paper run's row has the general columns, ``rms`` among them, and no
+``chattering_tau_*`` or ``duration``). A store of format 1 holds other numbers under the same
+names, so it is refused in one line (:func:`format_problem`), never resumed or read."""
 META = "sweep.json"
 RUNS = "runs.parquet"
 TRACES = "traces.parquet"
 CHUNKS = "chunks"
 REJECTED = "rejected"
+OLDER = (
+    "from an older uvms, whose rows measure chattering and the paper's runs otherwise "
+    "(docs/sweeps.md); run the sweep again into a new folder, or read it with that uvms"
+)
+"""What a store of an older format is told (:func:`format_problem`)."""
+
+
+def format_problem(path: Path, found: Any) -> str | None:
+    """Why a store whose ``sweep.json`` at ``path`` says ``format = found`` is not read; None if it is."""
+    if isinstance(found, bool) or not isinstance(found, int) or found < 1:
+        return f"{path}: format = {found!r} is no store format (an integer >= 1)"
+    if found > FORMAT:
+        return (
+            f"{path} is a store of format {found}, from a newer uvms (this one reads format "
+            f"{FORMAT}); use that version"
+        )
+    if found < FORMAT:
+        return f"{path} is a store of format {found} (this uvms reads format {FORMAT}), {OLDER}"
+    return None
+
+
 CHUNK = re.compile(r"^runs-(\d{7})-(\d{7})\.parquet$")
 """File name of a chunk's table; its traces are the same name with ``traces-`` and ``.npy``."""
 CHUNK_KEY = b"uvms.chunk"
@@ -244,14 +270,9 @@ class SweepStore:
             raise SweepError(f"{path} {what}: not a sweep description") from None
         if not isinstance(meta, dict):
             raise SweepError(f"{path} holds a {type(meta).__name__}, not a sweep description (an object)")
-        found = meta.get("format", FORMAT)
-        if isinstance(found, bool) or not isinstance(found, int) or found < 1:
-            raise SweepError(f"{path}: format = {found!r} is no store format (an integer >= 1)")
-        if found > FORMAT:
-            raise SweepError(
-                f"{path} is a store of format {found}, from a newer uvms (this one reads format "
-                f"{FORMAT} and older); use that version"
-            )
+        problem = format_problem(path, meta.get("format", FORMAT))
+        if problem is not None:
+            raise SweepError(problem)
         for key in ("spec", "versions"):
             if not isinstance(meta.get(key), dict):
                 raise SweepError(f"{path} has no {key!r} (an object): not a whole sweep description")
@@ -419,8 +440,8 @@ class SweepStore:
             rows, digest = int(record["rows"]), str(record["checksum"])
         except (ValueError, KeyError, TypeError) as exc:
             raise _Rejected(f"its chunk record is not readable ({exc!r})") from None
-        if not isinstance(found[0], int) or found[0] > FORMAT:
-            raise _Rejected(f"its chunk record has format {found[0]!r}; this uvms reads up to {FORMAT}")
+        if found[0] != FORMAT:
+            raise _Rejected(f"its chunk record has format {found[0]!r}; this uvms reads format {FORMAT}")
         if found[1] != expected:
             raise _Rejected(
                 f"it belongs to another sweep (fingerprint {str(found[1])[:12]}..., this sweep's "
@@ -637,12 +658,9 @@ def load_sweep(directory: str | os.PathLike[str]) -> SweepData:
         spec = meta["spec"]
     except (OSError, UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
         raise ValueError(f"{meta_path}: not a sweep description ({exc!r})") from None
-    found = meta.get("format", FORMAT)
-    if not isinstance(found, int) or isinstance(found, bool) or found > FORMAT:
-        raise ValueError(
-            f"{meta_path} is a store of format {found!r}, from a newer uvms (this one reads format "
-            f"{FORMAT} and older); use that version"
-        )
+    problem = format_problem(meta_path, meta.get("format", FORMAT))
+    if problem is not None:
+        raise ValueError(problem)
     again = f"`uvms sweep ... --out {path} --resume` rebuilds it from the chunks"
     try:
         group = fingerprint(SweepSpec.from_dict(spec))

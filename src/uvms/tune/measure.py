@@ -15,7 +15,7 @@ each by one rule, from the run's own :meth:`~uvms.simulation.spatial.SpatialResu
 - ``control_energy`` ∫‖τ‖² dt [N² s] and ``hf_share`` [-] (:mod:`uvms.metrics`), measured by
   every run;
 - ``chattering`` [N/s; N m/s], the total variation of the commanded τ per second of run,
-  ``Σ_i TV(τ_i) / T``;
+  ``Σ_i TV(τ_i) / T``, the run's own (:attr:`uvms.metrics.Metrics.chattering`);
 - ``thrust_energy`` ∫ Σ T_i² dt [N² s] and ``saturation_share`` [-] where the machine has
   thrusters (None elsewhere).
 
@@ -31,8 +31,6 @@ import warnings
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
-
-import numpy as np
 
 from uvms.controllers import GainWarning
 from uvms.scenario import Scenario, SpatialScenario
@@ -62,19 +60,18 @@ class Outcome:
     """Time the run reached [s]."""
 
     @classmethod
-    def of(cls, result: SpatialResult, tv: np.ndarray) -> Outcome:
-        """The measures of one run: ``result`` and its commanded τ's total variation per coordinate ``tv``."""
+    def of(cls, result: SpatialResult) -> Outcome:
+        """The measures of one run, from its own :meth:`~uvms.simulation.spatial.SpatialResult.measures`."""
         measures = result.measures()
         sc = result.scenario
         axes = [measures[f"rms_{a}"] for a in ("x", "y", "z")[: min(sc.task_dim, 3)]]
-        inv = 1.0 / result.t_end if result.t_end > 0 else math.nan
         row = {
             "rms": math.hypot(*axes),
             "rms_x": axes[0],
             "rms_y": axes[1],
             "control_energy": measures["control_energy"],
             "hf_share": measures["hf_share"],
-            "chattering": sum(float(v) * inv for v in tv),
+            "chattering": measures["chattering"],
         }
         if len(axes) > 2:
             row["rms_z"] = axes[2]
@@ -98,12 +95,8 @@ def outcomes(runs: Sequence[SpatialRun]) -> list[Outcome]:
     if rec.inputs is None or (rec.status == SK.STATUS["interrupted"]).any():
         raise KeyboardInterrupt
     config = rec.inputs.config
-    nv = config["nv"]
     return [
-        Outcome.of(
-            spatial_result(run, config[i : i + 1], rec.logs[i], rec.out[i : i + 1]),
-            rec.out[i]["tv"][: int(nv[i])],
-        )
+        Outcome.of(spatial_result(run, config[i : i + 1], rec.logs[i], rec.out[i : i + 1]))
         for i, run in enumerate(runs)
     ]
 
