@@ -28,8 +28,8 @@ from uvms.io import (
 )
 from uvms.paper import TABLE1
 from uvms.scenario import paper
-from uvms.simulation.closed_loop import Result, simulate
-from uvms.simulation.log import LOG_COLUMNS
+from uvms.simulation import Result
+from uvms.simulation.closed_loop import simulate
 
 
 @pytest.fixture(scope="module")
@@ -47,10 +47,13 @@ def test_a_saved_run_reads_back_as_its_record(result: Result, tmp_path: Path) ->
     assert (record.label, record.controller, record.observer, record.seed) == ("nftsmc+do", "nftsmc", "do", 3)
     assert record.completed is True
     assert record.t_end == pytest.approx(result.t_end)
-    assert record.gains == info["gains"]
+    assert info["kind"] == "spatial"  # the one run folder, a paper run's too
+    assert info["model"] == "paper-planar"
+    assert record.gains == info["gains"]  # a paper run's by name, as asked
     assert record.observer_gains == info["observer_gains"]
-    assert record.scenario == json.loads(json.dumps(json_safe(result.spec.scenario.to_dict())))
-    assert record.params == result.spec.scenario.params
+    assert info["observer_gamma"] == list(result.run.gamma)  # and Γ per task axis, as every run's
+    assert record.scenario == json.loads(json.dumps(json_safe(result.scenario.to_dict())))  # as asked
+    assert record.params == result.scenario.params
     assert record.metrics == json_safe(result.metrics.to_dict())  # NaN is null in JSON
     assert record.metrics["chattering_axes"] == list(result.metrics.chattering_axes)
     assert record.versions == info["versions"]
@@ -60,8 +63,10 @@ def test_a_saved_run_reads_back_as_its_record(result: Result, tmp_path: Path) ->
 def test_the_log_is_the_result_log_and_describes_itself(result: Result, tmp_path: Path) -> None:
     folder = save_run(result, tmp_path / "run")
     log = load_log(folder)
-    assert list(log.columns) == list(LOG_COLUMNS)
-    np.testing.assert_array_equal(log.to_numpy(), result.log)
+    assert list(log.columns) == list(result.log_frame().columns)
+    assert len(log.columns) == 40  # t, q, ν, τ_cmd, τ by coordinate (5), μ, μ_d (3), task axes (2), ...
+    np.testing.assert_array_equal(log.to_numpy(), result.log_frame().to_numpy())
+    np.testing.assert_array_equal(log["q_link2"], result.q[:, 4])  # joints by their body's name
     stored = json.loads(pq.read_schema(folder / "run.parquet").metadata[b"uvms"])
     assert stored == json.loads((folder / "run.json").read_text())
 

@@ -3,7 +3,7 @@
 Every label runs with the same seed, so with the same nominal-model error and the same noise. How
 a label is resolved and run comes from the scenario's type (:data:`LOOPS`, the one place); the
 rows (:meth:`Comparison.rows`) are read from the results' accessors
-(:class:`uvms.simulation.result.RunResult`) by one code path.
+(:class:`uvms.simulation.result.Result`) by one code path.
 
 A row holds ``label``, ``controller``, ``observer``, every metric of :data:`ROW_KEYS` that the
 run measured (the machine has the quantity: ``thrust_energy`` ``∫ Σ T_i² dt`` [N² s] only with
@@ -28,7 +28,7 @@ from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
 if TYPE_CHECKING:
     from uvms.observers import DOGains
     from uvms.scenario import SpatialScenario
-    from uvms.simulation.result import RunResult
+    from uvms.simulation.result import Result
 
 SPATIAL_LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "ctc")
 """The labels ``uvms compare`` runs by default on a general scenario: every controller, and NFTSMC
@@ -78,17 +78,16 @@ ROW_KEYS = (
 
 @dataclass(frozen=True)
 class Loop:
-    """How the labels of one scenario type are resolved and run.
+    """How the labels of one scenario type are resolved: each then runs on the one loop.
 
     Attributes
     ----------
     labels
         The labels :func:`compare` runs when given none.
     resolve
-        ``resolve(scenario, label, seed=, gains=, **observer)``: the checked run (raises
-        ``ValueError`` naming the setting), ``gains`` the controller's (or None).
-    run
-        Simulates a resolved run; returns a :class:`~uvms.simulation.result.RunResult`.
+        ``resolve(scenario, label, seed=, gains=, **observer)``: the checked general run
+        (:class:`~uvms.simulation.spatial.SpatialRun`; raises ``ValueError`` naming the setting),
+        ``gains`` the controller's (or None), run by :func:`~uvms.simulation.spatial.run_spatial`.
     observer
         The observer settings the loop takes (keyword names of :func:`compare`).
     reference
@@ -102,7 +101,6 @@ class Loop:
 
     labels: tuple[str, ...]
     resolve: Callable[..., Any]
-    run: Callable[[Any], RunResult]
     observer: tuple[str, ...]
     reference: Mapping[str, Mapping[str, float]]
     table: str
@@ -113,17 +111,18 @@ def _resolve_planar(
     scenario: Scenario, label: str, *, seed: int, gains: Any, observer_gains: DOGains | None = None
 ) -> Any:
     from uvms.simulation.closed_loop import resolve
+    from uvms.simulation.one_loop import spatial_run
 
     observer = parse_label(label)[1]
-    return resolve(
-        scenario, label, seed=seed, gains=gains, observer_gains=observer_gains if observer == "do" else None
+    return spatial_run(
+        resolve(
+            scenario,
+            label,
+            seed=seed,
+            gains=gains,
+            observer_gains=observer_gains if observer == "do" else None,
+        )
     )
-
-
-def _run_planar(spec: Any) -> RunResult:
-    from uvms.simulation.closed_loop import run_spec
-
-    return run_spec(spec)
 
 
 def _resolve_general(
@@ -148,12 +147,6 @@ def _resolve_general(
     )
 
 
-def _run_general(run: Any) -> RunResult:
-    from uvms.simulation.spatial import run_spatial
-
-    return run_spatial(run)
-
-
 def _loops() -> dict[type, Loop]:
     from uvms.scenario import SpatialScenario
 
@@ -161,7 +154,6 @@ def _loops() -> dict[type, Loop]:
         Scenario: Loop(
             PAPER_LABELS,
             _resolve_planar,
-            _run_planar,
             ("observer_gains",),
             TABLE1,
             "table1.json",
@@ -170,7 +162,6 @@ def _loops() -> dict[type, Loop]:
         SpatialScenario: Loop(
             SPATIAL_LABELS,
             _resolve_general,
-            _run_general,
             ("observer_gamma", "observer_gain"),
             {},
             "spatial.json",
@@ -191,9 +182,9 @@ def loop_of(scenario: Any) -> Loop:
 
 @dataclass(frozen=True)
 class Comparison:
-    """The runs of a comparison, in label order (any :class:`~uvms.simulation.result.RunResult`)."""
+    """The runs of a comparison, in label order (any :class:`~uvms.simulation.result.Result`)."""
 
-    results: tuple[RunResult, ...]
+    results: tuple[Result, ...]
 
     def rows(self) -> list[dict[str, Any]]:
         """One row per run: label, controller, observer, its metrics of :data:`ROW_KEYS`, and the rest.
@@ -223,7 +214,7 @@ def compare(
     seed: int = 0,
     gains: Mapping[str, Any] | None = None,
     progress: Callable[[str], None] | None = None,
-    finished: Callable[[RunResult], None] | None = None,
+    finished: Callable[[Result], None] | None = None,
     observer_gains: DOGains | None = None,
     observer_gamma: float | Sequence[float] | None = None,
     observer_gain: str | None = None,
@@ -266,10 +257,12 @@ def compare(
         loop.resolve(scenario, label, seed=seed, gains=gains.get(parse_label(label)[0]), **given)
         for label in labels
     ]
-    results: list[RunResult] = []
+    from uvms.simulation.spatial import run_spatial
+
+    results: list[Result] = []
     for run in runs:
         try:
-            result = loop.run(run)
+            result = run_spatial(run)
         except SimulationInterrupted as exc:
             exc.finished = tuple(results)  # what had finished is kept
             raise

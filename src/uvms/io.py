@@ -6,18 +6,21 @@ itself.
 
 A run directory holds
 
-- ``run.parquet``: the decimated log, one column per :data:`~uvms.simulation.log.LOG_COLUMNS`
-  (the names and units of the one log schema, :data:`uvms.simulation.log.SCHEMA`;
-  :data:`UNITS`); ``pandas.read_parquet("run.parquet")`` opens it. The JSON below is
+- ``run.parquet``: the decimated log, one column per logged number by the one log schema (its
+  names and units, :data:`uvms.simulation.log.SCHEMA`; :func:`uvms.simulation.log.general_frame`),
+  sized to the machine; ``pandas.read_parquet("run.parquet")`` opens it. The JSON below is
   also stored in the file's metadata under the key ``uvms``, so the table describes itself;
-- ``run.json``: label, controller, observer, seed, gains, the scenario, the metrics, whether the
-  run completed, the package versions.
+- ``run.json``: the run's description (:meth:`uvms.simulation.result.Result.description`: kind,
+  label, controller, observer, seed, machine, gains, the scenario, the current, the metrics, the
+  status, the end state) and the package versions. One shape for every machine: a paper run's
+  folder is a general run's whose scenario is the paper's planar one. A planar run folder of an
+  older uvms (no ``kind``) is refused in one line (:data:`OLDER_RUN`); run it again.
 
 A comparison directory (``uvms compare --out``) holds ``table1.json`` (Table 1's rows and the
 paper's numbers), ``fig3``/``fig4`` and one run directory per label, named by :func:`run_folder`.
-A spatial comparison's (``uvms compare --scenario spatial --out``) holds ``spatial.json`` (its rows
-and scenario), ``spatial.png`` and one run directory per label, whose ``run.parquet`` has the
-columns of :func:`spatial_log_frame` and whose ``view.html`` is the run's interactive 3-D view.
+A general comparison's (``uvms compare --scenario spatial --out``) holds ``spatial.json`` (its rows
+and scenario), ``spatial.png`` and one run directory per label, whose ``view.html`` is the run's
+interactive 3-D view.
 
 A sweep directory's format is described once, in :mod:`uvms.sweeps.store` (the runner writes it as
 it goes, and the layers point down only); :class:`SweepStore`, :func:`load_sweep` and
@@ -51,23 +54,26 @@ from uvms.atomic import atomic_write, json_safe, verify, write_checked, write_js
 from uvms.comparison import Comparison
 from uvms.paper import TABLE1
 from uvms.params import UVMSParams
-from uvms.simulation.log import LOG_COLUMNS, TASK_AXES, units, upgrade
+from uvms.simulation.log import TASK_AXES, upgrade
 from uvms.sweeps.store import SweepData, SweepStore, is_finished, is_spatial_sweep, load_sweep
 from uvms.versions import versions
 
 if TYPE_CHECKING:
-    from uvms.simulation.result import RunResult
+    from uvms.simulation.result import Result
 
 RUN_LOG = "run.parquet"
 RUN_INFO = "run.json"
 TABLE1_FILE = "table1.json"
 SPATIAL_FILE = "spatial.json"
 
-UNITS: dict[str, str] = units(LOG_COLUMNS)
-"""The unit of each column of a planar run's log (:data:`uvms.simulation.log.SCHEMA`)."""
+OLDER_RUN = (
+    "a run folder of an older uvms (its run.json has the planar loop's keys, without 'kind'); this "
+    "uvms reads the one run folder of every machine (docs/results.md)"
+)
+"""What a planar run folder of before the one :class:`~uvms.simulation.result.Result` is told."""
 
 
-def log_frame(result: RunResult) -> pd.DataFrame:
+def log_frame(result: Result) -> pd.DataFrame:
     """The decimated log of a run, one column per logged number by the one schema, sized to its model."""
     return result.log_frame()
 
@@ -77,20 +83,20 @@ def run_folder(label: str) -> str:
     return label.replace("+", "_")
 
 
-def describe(result: RunResult) -> dict[str, Any]:
+def describe(result: Result) -> dict[str, Any]:
     """Everything about a run but its log, in plain types: its ``run.json``.
 
-    The result's own description (:meth:`~uvms.simulation.result.RunResult.description`) and the
+    The result's own description (:meth:`~uvms.simulation.result.Result.description`) and the
     package versions it was computed with.
     """
     info: dict[str, Any] = json_safe({**result.description(), "versions": versions()})
     return info
 
 
-def save_run(result: RunResult, directory: str | os.PathLike[str]) -> Path:
+def save_run(result: Result, directory: str | os.PathLike[str]) -> Path:
     """Write ``run.parquet`` (the log by the one schema) and ``run.json`` of ``result`` into ``directory``.
 
-    Either loop's result (:class:`~uvms.simulation.result.RunResult`); returns the folder.
+    Any run's result (:class:`~uvms.simulation.result.Result`); returns the folder.
     """
     folder = Path(directory)
     info = describe(result)
@@ -213,7 +219,7 @@ class RunRecord:
     scenario
         The scenario as plain types (:meth:`uvms.scenario.Scenario.to_dict`); empty if absent.
     metrics
-        Every measure of :class:`uvms.metrics.Metrics` (None for NaN).
+        Every measure of the one :class:`uvms.metrics.Metrics` (None for NaN).
     completed
         False for a run that diverged (or, in a general run's ``status``, did not complete); None
         if the file does not say.
@@ -336,7 +342,14 @@ def read_run(
     info = read_json(folder / RUN_INFO, "the run's description", again)
     if not isinstance(info, dict) or "label" not in info or not isinstance(info.get("metrics"), dict):
         raise ValueError(f"{folder / RUN_INFO}: not a run's description; {again}")
-    return RunRecord.from_dict(info, folder)
+    return _record(info, folder, None, again)
+
+
+def _record(info: dict[str, Any], folder: Path, label: str | None, again: str) -> RunRecord:
+    """The :class:`RunRecord` of a ``run.json``'s content; one line for a folder of an older uvms."""
+    if "kind" not in info:
+        raise ValueError(f"{folder}: {OLDER_RUN}; {again}")
+    return RunRecord.from_dict(info, folder, label)
 
 
 def save_comparison(comparison: Comparison, directory: str | os.PathLike[str], *, runs: bool = True) -> Path:
@@ -376,7 +389,7 @@ def _runs_of(out: Path, rows: list[dict[str, Any]], again: str) -> dict[str, Run
         if (folder / RUN_INFO).is_file():
             info = read_json(folder / RUN_INFO, "the run's description", again)
             if isinstance(info, dict):
-                runs[label] = RunRecord.from_dict(info, folder, label)
+                runs[label] = _record(info, folder, label, again)
     return runs
 
 
@@ -468,7 +481,6 @@ __all__ = [
     "SPATIAL_FILE",
     "TABLE1_FILE",
     "TABLES",
-    "UNITS",
     "ComparisonRecord",
     "RunRecord",
     "SweepData",
@@ -511,7 +523,12 @@ def load_spatial_comparison(directory: str | os.PathLike[str]) -> tuple[list[dic
 
 
 def is_spatial_run(directory: str | os.PathLike[str]) -> bool:
-    """Whether ``directory`` holds a general-loop run (``run.json`` says ``"kind": "spatial"``)."""
+    """Whether ``directory`` holds a run whose scenario names its machine (``model``).
+
+    Its views are its machine's (:func:`uvms.plots.motion.motion_of_folder`); a paper run, whose
+    scenario is the planar one, has the paper's animation. ``run.json`` says ``"kind": "spatial"``
+    (every run folder of this uvms).
+    """
     path = Path(directory) / RUN_INFO
     if not path.is_file():
         return False
@@ -519,7 +536,13 @@ def is_spatial_run(directory: str | os.PathLike[str]) -> bool:
         info = json.loads(path.read_text())
     except (OSError, ValueError):
         return False
-    return isinstance(info, dict) and info.get("kind") == "spatial"
+    scenario = info.get("scenario") if isinstance(info, dict) else None
+    return (
+        isinstance(info, dict)
+        and info.get("kind") == "spatial"
+        and isinstance(scenario, dict)
+        and "model" in scenario
+    )
 
 
 def read_spatial_run(directory: str | os.PathLike[str]) -> tuple[dict[str, Any], pd.DataFrame]:

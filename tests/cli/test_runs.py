@@ -123,13 +123,6 @@ def test_the_papers_gamma_warns_once_on_stderr() -> None:
     json.loads(result.stdout)  # the warning did not reach standard output
 
 
-def test_every_log_column_has_its_unit() -> None:
-    from uvms.io import UNITS
-    from uvms.simulation.log import LOG_COLUMNS
-
-    assert tuple(UNITS) == LOG_COLUMNS
-
-
 def test_a_ctrl_c_after_the_runs_keeps_them_and_says_so(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -155,10 +148,10 @@ def test_a_ctrl_c_after_the_runs_keeps_them_and_says_so(
 
 def test_each_run_is_written_as_it_finishes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Issue 25: a Ctrl-C in the second run finds the first one's folder written, and its table."""
-    import uvms.comparison as comparison_module
+    import uvms.simulation.spatial as spatial_module
     from uvms.io import load_comparison
 
-    original = comparison_module._run_planar
+    original = spatial_module.run_spatial
     ran: list[object] = []
 
     def second_interrupted(spec: object) -> object:
@@ -167,7 +160,7 @@ def test_each_run_is_written_as_it_finishes(tmp_path: Path, monkeypatch: pytest.
         ran.append(spec)
         return original(spec)
 
-    monkeypatch.setattr(comparison_module, "_run_planar", second_interrupted)
+    monkeypatch.setattr(spatial_module, "run_spatial", second_interrupted)
     out = tmp_path / "c"
     args = ["compare", "--duration", "0.5", "--labels", "csmc,ntsmc", "--out", str(out), "-q"]
     result = runner.invoke(app, args)

@@ -178,9 +178,9 @@ def test_colours_are_distinct_per_label_and_stable() -> None:
 def test_fig4_draws_the_desired_path_and_every_end_effector_path(results: list[Result]) -> None:
     ax = main_axes(fig4(results))
     desired, *paths = ax.get_lines()[: 1 + len(results)]
-    np.testing.assert_array_equal(desired.get_xydata(), results[0].mu_d)
+    np.testing.assert_array_equal(desired.get_xydata(), results[0].mu_d[:, :2])  # the plane of the path
     for run, path in zip(results, paths, strict=True):
-        np.testing.assert_array_equal(path.get_xydata(), run.mu)
+        np.testing.assert_array_equal(path.get_xydata(), run.mu[:, :2])
     assert ax.get_aspect() == 1.0
     assert (ax.get_xlabel(), ax.get_ylabel()) == ("x [m]", "y [m]")
 
@@ -221,7 +221,7 @@ def test_fig4_draws_one_vehicle_per_instant_where_the_model_puts_it(
     shown = results[-1]
     # the default: 5 instants spread over the logged span, t = 0 and the last row included
     expected_times = np.linspace(shown.t[0], shown.t[-1], 5) if instants is None else instants
-    params = shown.spec.scenario.params
+    params = shown.scenario.params
     model = PlanarUVMS(params)
     ax = main_axes(fig4(results, instants=instants))
     hulls = [p for p in ax.patches if isinstance(p, Circle)]
@@ -234,7 +234,7 @@ def test_fig4_draws_one_vehicle_per_instant_where_the_model_puts_it(
         assert hull.get_radius() == params.vehicle.hull_radius
         base, elbow, tip = arm.get_xydata()
         np.testing.assert_allclose(tip, model.end_effector(q), atol=1e-12)
-        np.testing.assert_allclose(tip, shown.mu[row], atol=1e-9)
+        np.testing.assert_allclose(tip, shown.mu[row, :2], atol=1e-9)
         lengths = [np.hypot(*(elbow - base)), np.hypot(*(tip - elbow))]
         np.testing.assert_allclose(lengths, [link.length for link in params.arm.links], atol=1e-12)
         # the base at R(ψ)·base_offset from the vehicle origin; links along ψ + θ1 and ψ + θ1 + θ2 (eq. 2)
@@ -252,15 +252,15 @@ def test_fig4_draws_the_uvms_of_the_last_result_only(results: list[Result]) -> N
     last = main_axes(fig4(results, instants=[2.0]))
     row = int(np.argmin(np.abs(results[0].t - 2.0)))
     assert np.abs(results[0].mu[row] - results[-1].mu[row]).max() > 1e-6  # the runs can be told apart
-    np.testing.assert_allclose(by_gid(first, "links")[0].get_xydata()[-1], results[0].mu[row], atol=1e-9)
-    np.testing.assert_allclose(by_gid(last, "links")[0].get_xydata()[-1], results[-1].mu[row], atol=1e-9)
+    np.testing.assert_allclose(by_gid(first, "links")[0].get_xydata()[-1], results[0].mu[row, :2], atol=1e-9)
+    np.testing.assert_allclose(by_gid(last, "links")[0].get_xydata()[-1], results[-1].mu[row, :2], atol=1e-9)
 
 
 def test_fig4_inset_zooms_on_the_desired_point_when_inside_the_run(results: list[Result]) -> None:
     inset = fig4_part(fig4(results, inset_time=2.0), "inset")
     assert inset is not None
     row = int(np.argmin(np.abs(results[-1].t - 2.0)))
-    point = results[-1].mu_d[row]
+    point = results[-1].mu_d[row, :2]
     (x0, x1), (y0, y1) = inset.get_xlim(), inset.get_ylim()
     np.testing.assert_allclose([(x0 + x1) / 2, (y0 + y1) / 2], point, atol=1e-12)
     assert 0.005 < x1 - x0 < 0.1  # a few centimetres

@@ -2,7 +2,7 @@
 
 The batch (:func:`uvms.simulation.batch.simulate_batch` of the mapped runs,
 :func:`uvms.simulation.one_loop.spatial_run`: what a planar sweep's chunk runs) must give each run the
-floats its single run gives (:func:`uvms.simulation.one_loop.run_planar`, the one loop, itself held
+floats its single run gives (:func:`uvms.simulation.spatial.run_spatial`, the one loop, itself held
 against the C yardstick in ``test_yardstick.py``), not close ones: the parameters and uncertainty weights that
 a scenario file sets (mapped onto ``from_planar_params``, whose dynamics ``tests/model/
 test_multibody_planar.py`` holds against the core), the trace a sweep keeps (a point every
@@ -27,7 +27,8 @@ from uvms.models.planar import planar_params
 from uvms.scenario import Scenario, paper
 from uvms.simulation.batch import BatchResult, simulate_batch
 from uvms.simulation.closed_loop import RunSpec, resolve, run_spec
-from uvms.simulation.one_loop import run_planar, spatial_run
+from uvms.simulation.one_loop import spatial_run
+from uvms.simulation.spatial import run_records, spatial_result
 from uvms.simulation.spatial_kernel import STATUS
 
 STATUS_OK, STATUS_DIVERGED, STATUS_INTERRUPTED = (
@@ -110,7 +111,9 @@ def test_the_batch_gives_each_run_its_single_runs_record_and_trace() -> None:
     assert points == 50  # the most of any run: ceil(250 / 5)
     assert list(batch.status) == [STATUS_OK, STATUS_OK, STATUS_DIVERGED, STATUS_OK, STATUS_OK]
     for i, (run, k) in enumerate(zip(runs, every, strict=True)):
-        status, single, log = run_planar(_logged(run, k))  # the single run, logged at the trace's period
+        alone = spatial_run(_logged(run, k))  # the single run, logged at the trace's period
+        status, C, records, out = run_records(alone)
+        single = spatial_result(alone, C, records, out)
         assert status == batch.status[i]
         got = batch.results[i]
         assert got is not None
@@ -120,11 +123,11 @@ def test_the_batch_gives_each_run_its_single_runs_record_and_trace() -> None:
         assert (got.status, got.t_end) == (single.status, single.t_end)
         np.testing.assert_array_equal(got.q_end, single.q_end)
         np.testing.assert_array_equal(got.v_end, single.v_end)
-        norm = np.sqrt(log["e"][:, 0] ** 2 + log["e"][:, 1] ** 2)  # the kernel's sqrt(e_x² + e_y²)
+        e = single.error
+        norm = np.sqrt(e[:, 0] ** 2 + e[:, 1] ** 2)  # the kernel's sqrt(e_x² + e_y²)
         np.testing.assert_array_equal(batch.traces[i, : norm.size], norm, err_msg=f"run {i}")
-        # a diverged run's trace keeps the point at the start of the period it diverged in, whose
-        # log row the single run drops (a sample is logged once its period is integrated)
-        end = norm.size + (1 if status == STATUS_DIVERGED else 0)
+        # a diverged run's trace and log keep the point at the start of the period it diverged in
+        end = norm.size
         assert np.isfinite(batch.traces[i, :end]).all()
         assert np.isnan(batch.traces[i, end:]).all()  # NaN after the run's last point
     ended = int(np.isfinite(batch.traces[2]).sum())

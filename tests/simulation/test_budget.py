@@ -10,7 +10,6 @@ from uvms.scenario import paper
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import MemoryBudgetError, check_memory, format_bytes, memory_budget
 from uvms.simulation.closed_loop import simulate
-from uvms.simulation.log import LOG_WIDTH
 from uvms.simulation.passive import release
 
 
@@ -44,8 +43,8 @@ def test_a_run_whose_log_exceeds_the_budget_is_refused_with_the_estimate(
 ) -> None:
     monkeypatch.setenv("UVMS_MEMORY_BUDGET", "1MiB")
     scenario = paper(duration=100.0)  # 10,000 log rows at 100 Hz
-    # the general kernel's log rows and their planar copy (uvms.simulation.one_loop.run_planar)
-    estimate = format_bytes(10_000 * (SK.LOG.itemsize + LOG_WIDTH * 8))
+    # the one kernel's log rows (no planar copy any more)
+    estimate = format_bytes(10_000 * SK.LOG.itemsize)
     with pytest.raises(MemoryBudgetError, match=rf"10,000 rows .* would need {estimate}, .*log_period"):
         simulate(scenario, "csmc")
     with pytest.raises(MemoryBudgetError, match="the log of 100,001 rows"):
@@ -57,4 +56,4 @@ def test_the_cli_refuses_an_absurd_duration_in_one_line() -> None:
     assert result.exit_code == 1
     assert "Traceback" not in result.output
     assert result.output.count("error:") == 1
-    assert "116.4 TiB" in result.output  # 1e11 rows of 1,032 + 248 bytes
+    assert "93.9 TiB" in result.output  # 1e11 rows of the one kernel's 1,032 bytes

@@ -95,9 +95,10 @@ def test_divergence_stops_with_time_state_and_partial_result() -> None:
     assert np.all(np.isfinite(exc.q))
     partial = exc.result
     assert not partial.completed
-    assert partial.t[-1] < exc.time
+    assert partial.t[-1] <= exc.time  # the last row: the sample at the start of the period it diverged in
     assert partial.t_end == exc.time
-    assert np.all(np.isfinite(partial.log))
+    assert np.all(np.isfinite(partial.q))
+    assert np.all(np.isfinite(partial.error))
 
 
 @pytest.mark.parametrize(
@@ -132,7 +133,7 @@ warnings.simplefilter("ignore")
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import simulate
 r = simulate(paper(duration=0.05, log_period=0.001), "nftsmc+do", seed=3)
-np.save(sys.argv[1], r.log)
+np.save(sys.argv[1], r.log_frame().to_numpy())
 """
 
 

@@ -14,9 +14,9 @@ from uvms.errors import SimulationDiverged
 from uvms.fields import Invalid
 from uvms.metrics import integral_absolute_error, peak_norm
 from uvms.scenario import paper
-from uvms.simulation.closed_loop import Result, simulate
+from uvms.simulation import Result
+from uvms.simulation.closed_loop import simulate
 from uvms.simulation.effort import HF_CUTOFF, hf_share, power_gain
-from uvms.simulation.log import span
 
 TC = 1e-3  # the paper's control period [s]
 T = 20.0  # a whole number of periods of every tone below
@@ -97,7 +97,7 @@ def logged_run() -> Result:
 def test_the_kernel_computes_the_same_share_peak_and_iae_as_its_log(logged_run: Result) -> None:
     result = logged_run
     m = result.metrics
-    tau = result.log[:, span("tau")]
+    tau = result.tau_commanded
     assert 0.0 < m.hf_share < 1.0
     assert m.hf_share == pytest.approx(hf_share(np.ascontiguousarray(tau), TC, HF_CUTOFF), rel=1e-9)
     assert m.peak_tau == pytest.approx(peak_norm(tau), rel=1e-12)  # no lag: the applied τ is the command
@@ -109,9 +109,9 @@ def test_the_kernel_computes_the_same_share_peak_and_iae_as_its_log(logged_run: 
 
 
 def test_the_cutoff_is_the_scenarios(logged_run: Result) -> None:
-    base = logged_run.spec.scenario
+    base = logged_run.scenario
     result = simulate(base.replace(hf_cutoff=50.0), "csmc", seed=3)
-    tau = np.ascontiguousarray(result.log[:, span("tau")])
+    tau = np.ascontiguousarray(result.tau_commanded)
     assert result.metrics.hf_share == pytest.approx(hf_share(tau, TC, 50.0), rel=1e-9)
     assert result.metrics.hf_share < logged_run.metrics.hf_share
     for name in ("rms_x", "iae_y", "control_energy", "peak_tau", "chattering"):  # nothing else moves

@@ -16,20 +16,19 @@ import pyarrow as pa
 import pytest
 
 from uvms.controllers import GainWarning
-from uvms.io import UNITS, load_log, save_run, save_spatial_run, spatial_log_frame, write_run_files
+from uvms.io import load_log, save_run, save_spatial_run, spatial_log_frame, write_run_files
 from uvms.models import preset
 from uvms.scenario import paper, spatial
-from uvms.simulation.closed_loop import Result, simulate
+from uvms.simulation import Result
+from uvms.simulation.closed_loop import simulate
 from uvms.simulation.joint_trajectory import JointTrajectory
 from uvms.simulation.log import (
     ALIASES,
-    LOG_COLUMNS,
     PLANAR_ALIASES,
     SCHEMA,
     columns_of,
     old_name,
     quantity_of,
-    span,
     upgrade,
 )
 from uvms.simulation.prescribed import coordinate_names, replay
@@ -73,21 +72,17 @@ def _check_schema(columns: list[str]) -> None:
         assert old_name(c, planar=True) is None, c
 
 
-def test_the_planar_run_file_has_the_schema_names_and_the_units(planar: Result, tmp_path: Path) -> None:
-    _check_schema(list(LOG_COLUMNS))
+def test_the_paper_run_file_is_a_general_one_with_the_schema_names(planar: Result, tmp_path: Path) -> None:
     log = load_log(save_run(planar, tmp_path / "run"))
-    assert list(log.columns) == list(LOG_COLUMNS)
-    assert set(UNITS) == set(LOG_COLUMNS)
-    assert UNITS["nu_theta1"] == SCHEMA["nu"].unit
-    # each name is the quantity it says: ν is the rate of q, τ_cmd what column() of old gave
-    assert columns_of(log.columns, "q") == ["q_x", "q_y", "q_yaw", "q_theta1", "q_theta2"]
+    _check_schema(list(log.columns))
+    assert all(SCHEMA[str(quantity_of(c))].unit for c in log.columns)  # each column has its unit
+    # each name is the quantity it says, the joints by their body's name (the machine's coordinates)
+    assert columns_of(log.columns, "q") == ["q_x", "q_y", "q_yaw", "q_link1", "q_link2"]
     np.testing.assert_array_equal(log[columns_of(log.columns, "q")].to_numpy(), planar.q)
-    # ν is the planar record's dq, τ_cmd its commanded tau (the kernel's own field names)
+    # ν is the kernel's v, τ_cmd its commanded τ (its own field names)
     nu = log[columns_of(log.columns, "nu")].to_numpy()
-    np.testing.assert_array_equal(nu, planar.log[:, span("dq")])
-    np.testing.assert_array_equal(
-        log[columns_of(log.columns, "tau_cmd")].to_numpy(), planar.log[:, span("tau")]
-    )
+    np.testing.assert_array_equal(nu, planar.v)
+    np.testing.assert_array_equal(log[columns_of(log.columns, "tau_cmd")].to_numpy(), planar.tau_commanded)
     assert np.all(nu[0] == 0.0)  # the paper's run starts at rest
 
 
@@ -133,10 +128,15 @@ def _write_old(folder: Path, frame: pd.DataFrame) -> Path:
 
 def test_an_old_planar_file_loads_with_the_new_names(planar: Result, tmp_path: Path) -> None:
     assert set(PLANAR_ALIASES) <= set(OLD_PLANAR)
-    old = pd.DataFrame(planar.log, columns=list(OLD_PLANAR))
+    frame = planar.log_frame()
+    quantities = ("t", "q", "nu", "mu", "mu_d", "e", "e_meas", "s", "tau_cmd", "tau_dis_hat", "tau_dis", "V")
+    taken = [c for q in quantities for c in columns_of(frame.columns, q) if not c.endswith("_z")]
+    old = pd.DataFrame(frame[taken].to_numpy(), columns=list(OLD_PLANAR))  # the planar file of before
     log = load_log(_write_old(tmp_path / "old", old))
-    assert list(log.columns) == list(LOG_COLUMNS)
-    np.testing.assert_array_equal(log.to_numpy(), planar.log)
+    renamed = [PLANAR_ALIASES.get(c, c) for c in OLD_PLANAR]
+    assert list(log.columns) == renamed
+    assert renamed[4:6] == ["q_theta1", "q_theta2"]  # the old file's names, by the schema's quantities
+    np.testing.assert_array_equal(log.to_numpy(), frame[taken].to_numpy())
     assert np.array_equal(planar.column("tau_X"), planar.column("tau_cmd_x"))  # the old name still answers
     with pytest.raises(ValueError, match=r"unknown log column 'tau_Z'; known: t, q_x"):
         planar.column("tau_Z")
@@ -184,4 +184,4 @@ def test_the_aliases_name_schema_quantities_and_no_new_name_is_old() -> None:
         assert math.isfinite(factor)
         assert factor > 0
     for new in PLANAR_ALIASES.values():
-        assert new in LOG_COLUMNS
+        assert quantity_of(new) in SCHEMA

@@ -28,7 +28,6 @@ from uvms.params import UVMSParams
 from uvms.scenario import Actuators, Noise, NullSpace, Trajectory, paper
 from uvms.scenario.spatial_scenario import DirectSettings, SensorNoise, SpatialScenario
 from uvms.simulation.closed_loop import nominal_params, resolve, simulate
-from uvms.simulation.log import span
 from uvms.simulation.one_loop import spatial_run
 from uvms.simulation.spatial import (
     controller_model,
@@ -112,7 +111,7 @@ def test_the_start_is_placed_as_asked() -> None:
     np.testing.assert_allclose(face.error[0], (-0.02, 0.01), atol=1e-12)
     general_sc = sc.to_spatial()
     body = Multibody(general_sc.spec())
-    q0, v0 = face.q[0], face.log[0, span("nu")]
+    q0, v0 = face.q[0], face.v[0]
     mu_dot_d = sc.trajectory.evaluate(0.0)[0, 2:4]
     np.testing.assert_allclose(
         body.frame_jacobian(q0, general_sc.end_effector)[:2] @ v0, mu_dot_d + np.array((0.05, -0.1))
@@ -328,8 +327,9 @@ def test_the_general_face_on_the_papers_machine_runs_the_planar_faces_run(label:
         warnings.simplefilter("ignore")
         face = simulate(sc, label, seed=2)
         g = simulate_spatial(sc.to_spatial(), label, seed=2)
-    for name, (field, n) in LOGGED.items():
-        np.testing.assert_array_equal(face.log[:, span(name)], g.log[field][:, :n], err_msg=name)
+    assert type(face) is type(g)  # the one Result
+    for field in g.log.dtype.names:
+        np.testing.assert_array_equal(face.log[field], g.log[field], err_msg=field)
     np.testing.assert_array_equal(face.column("V"), g.log["V"])
     np.testing.assert_array_equal(face.q_end, g.q_end)
     np.testing.assert_equal(face.metrics.to_dict(), g.metrics.to_dict())  # every field (NaN is NaN)
@@ -355,21 +355,6 @@ def test_a_from_planar_params_machine_takes_the_papers_defaults_and_other_machin
     np.testing.assert_array_equal(run.gamma, SPATIAL_OBSERVER_GAMMA[:2])
     np.testing.assert_array_equal(run.gains, pack_axes(CSMCGains, SPATIAL_GAINS["csmc"], 2, "gains"))
     assert not np.array_equal(run.gains, paper_run.gains)
-
-
-LOGGED = {
-    "q": ("q", 5),
-    "dq": ("v", 5),
-    "tau": ("tau_cmd", 5),
-    "mu": ("mu", 2),
-    "mu_d": ("mu_d", 2),
-    "e": ("e", 2),
-    "e_meas": ("e_meas", 2),
-    "s": ("s", 2),
-    "tau_dis_hat": ("tau_hat", 2),
-    "tau_dis": ("tau_dis", 2),
-}
-"""Planar log field → (general log field, its width on this plant)."""
 
 
 @pytest.mark.parametrize("model", ["bluerov2-heavy-alpha", "paper-planar"])

@@ -18,7 +18,7 @@ import sys
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, cast
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.markup import escape
@@ -65,8 +65,7 @@ if TYPE_CHECKING:
     from uvms.comparison import Comparison
     from uvms.config import Config
     from uvms.scenario import Scenario, SpatialScenario
-    from uvms.simulation.closed_loop import Result
-    from uvms.simulation.result import RunResult
+    from uvms.simulation.result import Result
 
 
 @dataclass(frozen=True)
@@ -295,7 +294,7 @@ def _effort_title(prepared: Prepared) -> str:
     )
 
 
-def _paper_figures(results: list[RunResult], folder: Path) -> list[str]:
+def _paper_figures(results: list[Result], folder: Path) -> list[str]:
     """Fig. 3 and Fig. 4 of ``results`` as PNG and SVG in ``folder``, marked with their run set.
 
     Each file carries the fingerprint of ``results`` (:func:`uvms.plots.fingerprint.run_set` of
@@ -306,28 +305,27 @@ def _paper_figures(results: list[RunResult], folder: Path) -> list[str]:
     from uvms.plots.fingerprint import run_set
 
     fingerprint = run_set(describe(result) for result in results)
-    planar = cast("list[Result]", results)  # the paper's figures: of its planar loop's results
-    save(fig3(planar), folder / "fig3", run_set=fingerprint)
-    save(fig4(planar), folder / "fig4", run_set=fingerprint)
+    save(fig3(results), folder / "fig3", run_set=fingerprint)
+    save(fig4(results), folder / "fig4", run_set=fingerprint)
     return ["fig3.png/svg", "fig4.png/svg"]
 
 
-def _view(result: RunResult, folder: Path) -> list[str]:
+def _view(result: Result, folder: Path) -> list[str]:
     """A run's interactive view ``view.html`` (2-D or 3-D by its base) in its folder."""
     from uvms.plots.motion import motion_of  # (here: the plots' import alone takes a second or more)
     from uvms.report.view3d import write_view
 
-    write_view(motion_of(result), folder / "view.html")  # type: ignore[arg-type]
+    write_view(motion_of(result), folder / "view.html")
     return ["view.html"]
 
 
-def _still(results: list[RunResult], folder: Path) -> list[str]:
+def _still(results: list[Result], folder: Path) -> list[str]:
     """The still ``spatial.png`` of the best run (least ``rms``), beside a comparison's views."""
     from uvms.plots.motion import motion_of
     from uvms.plots.views import still
 
     best = min(results, key=lambda r: r.measures()["rms"])
-    still(motion_of(best), folder / "spatial.png")  # type: ignore[arg-type]
+    still(motion_of(best), folder / "spatial.png")
     return ["spatial.png"]
 
 
@@ -335,8 +333,8 @@ def _still(results: list[RunResult], folder: Path) -> list[str]:
 class Figures:
     """What a loop's results draw: per run (in its folder), and of a comparison or one run (in ``--out``)."""
 
-    run: Callable[[RunResult, Path], list[str]] | None
-    together: Callable[[list[RunResult], Path], list[str]] | None
+    run: Callable[[Result, Path], list[str]] | None
+    together: Callable[[list[Result], Path], list[str]] | None
     """Of a comparison, or of the one run of ``simulate``."""
     alone: bool = True
     """Whether ``together`` is drawn for ``simulate``'s one run too."""
@@ -420,18 +418,18 @@ class Runs:
         self.prepared = prepared
         self.single = single
         self.figures = _figures(prepared.scenario)
-        self.done: list[RunResult] = []
+        self.done: list[Result] = []
         if output.folder is not None:  # the store's imports (pandas, pyarrow: ~1 s) off a Ctrl-C's path
             import uvms.io  # noqa: F401
 
-    def folder(self, result: RunResult) -> Path:
+    def folder(self, result: Result) -> Path:
         """The run's folder."""
         from uvms.io import run_folder
 
         assert self.output.folder is not None
         return self.output.folder if self.single else self.output.folder / run_folder(result.label)
 
-    def finished(self, result: RunResult) -> None:
+    def finished(self, result: Result) -> None:
         """Write a finished run's folder (its log and description) now."""
         from uvms.io import save_run
 
@@ -462,7 +460,7 @@ class Runs:
         self.output.commit()
         return names
 
-    def kept(self, partial: RunResult | None, interrupted: bool) -> str:
+    def kept(self, partial: Result | None, interrupted: bool) -> str:
         """Write the stopped run (and, after a Ctrl-C, the table of those that finished); say where.
 
         A diverged run's own figures are drawn (no Ctrl-C waits); after a Ctrl-C the figures are

@@ -34,6 +34,7 @@ from uvms.params import UVMSParams
 from uvms.plots.fig4 import arm_points, draw_uvms
 from uvms.plots.style import DESIRED_STYLE, colours, display_name
 from uvms.plots.video import DPI, FramePlan, IntArray, _writer, check_options, frame_plan, write_video
+from uvms.simulation.log import columns_of
 
 Array = npt.NDArray[np.float64]
 
@@ -44,8 +45,6 @@ FIGSIZE = (7.0, 5.6)
 MARGIN = 0.05
 """Blank border around everything the animation draws, as a fraction of the larger extent."""
 RUN_FILES = (RUN_LOG, RUN_INFO)
-POSE_COLUMNS = ("q_x", "q_y", "q_yaw", "q_theta1", "q_theta2")
-"""Log columns of ``q``: vehicle position [m] and heading ψ [rad], joint angles θ1, θ2 [rad]."""
 PATH_COLUMNS = ("mu_x", "mu_y", "mu_d_x", "mu_d_y")
 """Log columns of the end-effector position ``μ`` and its desired value ``μ_d`` [m]."""
 
@@ -107,10 +106,11 @@ def load_run(run_dir: str | os.PathLike[str]) -> RunLog:
         log = load_log(folder)  # its ValueError names the file already
     except OSError as exc:
         raise ValueError(f"{folder / RUN_LOG}: cannot be read ({exc})") from None
-    columns = ["t", *POSE_COLUMNS, *PATH_COLUMNS]
+    pose = columns_of(log.columns, "q")[:5]  # x, y [m], ψ, θ1, θ2 [rad]: the joints by their body's name
+    columns = ["t", *pose, *PATH_COLUMNS]
     absent = [c for c in columns if c not in log.columns]
-    if absent:
-        raise ValueError(f"{folder / RUN_LOG}: no column {', '.join(absent)}")
+    if absent or len(pose) < 5:
+        raise ValueError(f"{folder / RUN_LOG}: no column {', '.join(absent or ['q_* (5)'])}")
     values = log[columns].to_numpy(dtype=np.float64)
     values = values[np.all(np.isfinite(values), axis=1)]
     if len(values) == 0:

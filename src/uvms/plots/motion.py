@@ -28,7 +28,7 @@ from uvms.simulation import prescribed_kernel as PK
 from uvms.simulation.log import columns_of
 
 if TYPE_CHECKING:
-    from uvms.simulation.spatial import SpatialResult
+    from uvms.simulation.result import Result
 
 __all__ = [
     "Motion",
@@ -255,7 +255,7 @@ def skeleton(motion: Motion, rows: Any = None) -> Skeleton:
     return Skeleton(box=boxes, arm=arms, vehicle=origins)
 
 
-def motion_of(result: SpatialResult, title: str | None = None) -> Motion:
+def motion_of(result: Result, title: str | None = None) -> Motion:
     """The motion of a spatial closed-loop run: its true ``q``, path, end-effector trace and current."""
     scenario = result.run.scenario
     return Motion(

@@ -24,8 +24,7 @@ from uvms.model.multibody.backend import planar_record
 from uvms.models.planar import planar_params
 from uvms.params import UVMSParams
 from uvms.plots.fingerprint import RUN_SET_KEY
-from uvms.simulation.closed_loop import Result
-from uvms.simulation.spatial import SpatialResult
+from uvms.simulation.result import Result
 
 DESIRED_STYLE: dict[str, Any] = {"color": "black", "linestyle": "--", "linewidth": 1.2}
 """How the desired path is drawn in every figure."""
@@ -48,15 +47,15 @@ dotted, dash-dot, dash-dot-dot, long dashes."""
 PNG_DPI = 150
 
 
-PaperRun = Result | SpatialResult
-"""A run the paper's figures draw: the planar face's, or the general face's on the paper's machine."""
+PaperRun = Result
+"""A run the paper's figures draw: one on the paper's planar machine (the planar face's or the general's)."""
 
 
 def check_results(results: Sequence[PaperRun], figure: str) -> tuple[PaperRun, ...]:
     """``results`` as a tuple; ``ValueError`` if it is empty or holds something else.
 
-    A general result (:class:`~uvms.simulation.spatial.SpatialResult`) is drawn where its machine
-    is the paper's planar plant (the planar dynamics backend takes it,
+    A result (:class:`~uvms.simulation.result.Result`) is drawn where its machine is the paper's
+    planar plant (the planar dynamics backend takes it,
     :func:`~uvms.model.multibody.backend.planar_record`): its ``q`` is then ``(x, y, ψ, θ1, θ2)``.
     """
     runs = tuple(results)
@@ -65,7 +64,7 @@ def check_results(results: Sequence[PaperRun], figure: str) -> tuple[PaperRun, .
     for run in runs:
         if not isinstance(run, PaperRun):
             raise ValueError(f"{figure}: {run!r} is not a run's result (uvms.simulate's)")
-        if isinstance(run, SpatialResult) and planar_record(run.spec)[0] is None:
+        if planar_record(run.spec)[0] is None:
             raise ValueError(
                 f"{figure}: the {run.label} run is on {run.spec.name!r}, not the paper's planar machine "
                 f"({planar_record(run.spec)[2]}); its figures are the machine's views (uvms plot)"
@@ -75,9 +74,7 @@ def check_results(results: Sequence[PaperRun], figure: str) -> tuple[PaperRun, .
 
 def plant_params(run: PaperRun) -> UVMSParams:
     """The planar parameters of the plant ``run`` ran on (the paper's figures draw it by them)."""
-    if isinstance(run, SpatialResult):
-        return planar_params(run.spec)
-    return run.spec.scenario.params
+    return planar_params(run.spec)
 
 
 def display_name(label: str) -> str:

@@ -26,9 +26,8 @@ runs the batch and reads each run's outputs with the one reader of a run
 (:func:`~uvms.simulation.spatial.spatial_result`). It is the batch of every general run: a
 sweep's chunk (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`), a general tuning study's
 trials, and the place for a comparison's labels. :func:`run_records` gives the kernel's own
-records instead, for a reader of its own: the planar scenario's runs
-(:func:`uvms.sweeps.spatial_runs.run_planar_runs`) read them as the planar records, with a trace
-decimated as the planar kernel's (``log_every``).
+records instead, for a reader of its own (a study's trials, :mod:`uvms.tune.measure`), with a log
+decimated at ``log_every``.
 
 The module lives in :mod:`uvms.simulation` beside the kernel it runs, not in :mod:`uvms.sweeps`:
 nothing in it is about grids, and the layers above the simulation (sweeps, comparison, tuning)
@@ -53,7 +52,8 @@ from uvms.rng import seed_state
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.budget import check_memory
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
-from uvms.simulation.spatial import SpatialResult, SpatialRun, pack_spatial, spatial_result
+from uvms.simulation.result import Result
+from uvms.simulation.spatial import SpatialRun, pack_spatial, spatial_result
 
 __all__ = [
     "SIZES",
@@ -202,7 +202,7 @@ class BatchInputs:
 class BatchResult:
     """What a batch gave, in the order of its runs."""
 
-    results: tuple[SpatialResult | None, ...]
+    results: tuple[Result | None, ...]
     """Each run's result, its status included (``completed``, ``diverged`` or ``interrupted``);
     None for a run that Ctrl-C stopped before it was packed."""
     traces: Array

@@ -4,8 +4,8 @@ One face for every scenario: a general one runs by :func:`~uvms.simulation.spati
 a planar one resolves the label and the planar gains, which the general face then resolves on the
 converted scenario (:mod:`uvms.simulation.one_loop`) and runs on the one closed loop, the general
 kernel on ``paper-planar`` (its paper run is the C yardstick's bit for bit,
-``tests/simulation/test_yardstick.py``), and wraps what comes back: its log as the planar table
-(:mod:`uvms.simulation.log`), its measures the one :class:`uvms.metrics.Metrics`. The general face
+``tests/simulation/test_yardstick.py``): every scenario's run gives the one
+:class:`~uvms.simulation.result.Result`, its measures the one :class:`uvms.metrics.Metrics`. The general face
 takes its defaults from the machine (:mod:`uvms.simulation.defaults`), so on ``paper-planar`` it
 runs the planar face's run without being given the paper's gains.
 
@@ -18,24 +18,19 @@ repeatable bit for bit from its seed.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from uvms.controllers import controller_spec
-from uvms.errors import SimulationDiverged, SimulationInterrupted
-from uvms.metrics import Metrics
 from uvms.observers import DOGains, observer_gains_type
 from uvms.params import UncertaintyWeights, UVMSParams
 from uvms.rng import seed_state
 from uvms.scenario import Scenario, SpatialScenario
 from uvms.simulation.labels import make_label as make_label  # re-exported: the public names stay
 from uvms.simulation.labels import parse_label as parse_label
-from uvms.simulation.log import LOG_COLUMNS, as_table, column_index, span, units
-
-if TYPE_CHECKING:
-    import pandas as pd
+from uvms.simulation.result import Result
 
 Array = npt.NDArray[np.float64]
 PAPER_LABELS = ("csmc", "ntsmc", "nftsmc+do")
@@ -116,108 +111,6 @@ def noise_state(seed: int) -> npt.NDArray[np.uint64]:
     return seed_state(noise_seq)
 
 
-@dataclass(frozen=True)
-class Result:
-    """One run: its inputs, its decimated log and its measures."""
-
-    spec: RunSpec
-    log: Array
-    """Decimated log, rows × :data:`~uvms.simulation.log.LOG_COLUMNS` (float64)."""
-    metrics: Metrics
-    completed: bool
-    """False if the run diverged or was interrupted (then the log and metrics cover it up to ``t_end``)."""
-    t_end: float
-    q_end: Array
-    dq_end: Array
-
-    @property
-    def label(self) -> str:
-        """``controller`` or ``controller+observer``."""
-        return self.spec.label
-
-    def column(self, name: str) -> Array:
-        """One log column by its schema name (:data:`~uvms.simulation.log.LOG_COLUMNS`) or old name."""
-        return self.log[:, column_index(name)]
-
-    @property
-    def t(self) -> Array:
-        """Log times [s]."""
-        return self.column("t")
-
-    @property
-    def q(self) -> Array:
-        """Logged ``q`` (rows × 5)."""
-        return self.log[:, span("q")]
-
-    @property
-    def mu(self) -> Array:
-        """Logged true end-effector position (rows × 2)."""
-        return self.log[:, span("mu")]
-
-    @property
-    def mu_d(self) -> Array:
-        """Logged desired end-effector position (rows × 2)."""
-        return self.log[:, span("mu_d")]
-
-    @property
-    def error(self) -> Array:
-        """Logged true task error ``μ_d − μ`` (rows × 2)."""
-        return self.log[:, span("e")]
-
-    # --- the run-result accessors (uvms.simulation.result.RunResult): everything above reads these
-
-    @property
-    def controller(self) -> str:
-        """The controller's registry name."""
-        return self.spec.controller
-
-    @property
-    def observer(self) -> str:
-        """The observer's registry name (``none`` without one)."""
-        return self.spec.observer
-
-    @property
-    def seed(self) -> int:
-        """The run's seed."""
-        return self.spec.seed
-
-    @property
-    def scenario(self) -> Scenario:
-        """The scenario the run ran on."""
-        return self.spec.scenario
-
-    def measures(self) -> dict[str, Any]:
-        """Every measure by its key (:meth:`uvms.metrics.Metrics.to_dict`: ``rms``, ``rms_x`` ...)."""
-        return self.metrics.to_dict()
-
-    def log_frame(self) -> pd.DataFrame:
-        """The decimated log as a frame of the schema's columns (:data:`~uvms.simulation.log.LOG_COLUMNS`)."""
-        import pandas as pd
-
-        return pd.DataFrame(self.log, columns=list(LOG_COLUMNS))
-
-    def description(self) -> dict[str, Any]:
-        """Everything about the run but its log (``run.json``, without the package versions)."""
-        from uvms.controllers.base import gains_to_dict
-
-        spec = self.spec
-        return {
-            "label": spec.label,
-            "controller": spec.controller,
-            "observer": spec.observer,
-            "seed": spec.seed,
-            "gains": gains_to_dict(spec.gains),
-            "observer_gains": None if spec.observer_gains is None else gains_to_dict(spec.observer_gains),
-            "scenario": spec.scenario.to_dict(),
-            "metrics": self.metrics.to_dict(),
-            "completed": self.completed,
-            "t_end": self.t_end,
-            "q_end": self.q_end.tolist(),
-            "dq_end": self.dq_end.tolist(),
-            "columns": units(LOG_COLUMNS),
-        }
-
-
 def simulate(
     scenario: Scenario | SpatialScenario,
     label: str = "nftsmc+do",
@@ -234,7 +127,8 @@ def simulate(
     converted once (:meth:`~uvms.scenario.Scenario.to_spatial`), its gains objects
     (``CSMCGains``..., :class:`~uvms.observers.DOGains`) turned into the general arguments
     (:func:`~uvms.simulation.one_loop.general_arguments`), and the run resolved and run by the
-    general face (:func:`run_spec`): on ``paper-planar`` the two give the same run bit for bit.
+    general face (:func:`run_spec`): on ``paper-planar`` the two give the same run bit for bit,
+    the same :class:`~uvms.simulation.result.Result` (whose ``scenario`` is the planar one given).
 
     Raises :class:`~uvms.errors.SimulationDiverged` (carrying the partial result) if the
     state leaves the scenario's bounds, and :class:`~uvms.errors.SimulationInterrupted` (a
@@ -259,26 +153,15 @@ def simulate(
 
 
 def run_spec(spec: RunSpec) -> Result:
-    """Simulate a resolved run through the one loop, and wrap it in the planar :class:`Result`.
+    """Simulate a resolved run through the one loop: the one :class:`~uvms.simulation.result.Result`.
 
-    The general kernel on ``paper-planar`` (:func:`uvms.simulation.one_loop.run_planar`, the run
-    mapped by :meth:`~uvms.scenario.Scenario.to_spatial`) runs the planar kernel's run bit for
-    bit, every setting included (docs/one-loop.md).
+    The run mapped by :func:`uvms.simulation.one_loop.spatial_run` (the scenario by
+    :meth:`~uvms.scenario.Scenario.to_spatial`, kept as the run's ``source``) and run by
+    :func:`~uvms.simulation.spatial.run_spatial`: on ``paper-planar`` the general kernel runs the
+    planar kernel's run bit for bit, every setting included (docs/one-loop.md). Raises as
+    :func:`simulate` says.
     """
-    from uvms.simulation.one_loop import run_planar
+    from uvms.simulation.one_loop import spatial_run
+    from uvms.simulation.spatial import run_spatial
 
-    status, general, log = run_planar(spec)
-    result = Result(
-        spec=spec,
-        log=as_table(log),
-        metrics=general.metrics,
-        completed=general.completed,
-        t_end=general.t_end,
-        q_end=general.q_end,
-        dq_end=general.v_end,
-    )
-    if status == 2:
-        raise SimulationInterrupted(result.t_end, result)
-    if not result.completed:
-        raise SimulationDiverged(result.t_end, result.q_end, result.dq_end, result)
-    return result
+    return run_spatial(spatial_run(spec))

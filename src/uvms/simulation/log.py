@@ -33,8 +33,9 @@ yaw_deg       ψ           deg                           the base's yaw
 V             V           m² (and N²)                   Lyapunov function ½ sᵀs + ½ τ̃ᵀτ̃ (26)
 ============  ==========  ============================  ==================================================
 
-Components are named by the machine's coordinates (:func:`coordinate_names`): the planar paper
-loop's ``x, y, yaw, theta1, theta2``; a free base's ``x, y, z, qw, qx, qy, qz`` and ν's
+Components are named by the machine's coordinates (:func:`coordinate_names`): ``paper-planar``'s
+``x, y, yaw, link1, link2`` (a planar run folder of before named its joints ``theta1, theta2``); a
+free base's ``x, y, z, qw, qx, qy, qz`` and ν's
 ``u, v, w, p, q, r``; joints by their body's name. The generalized forces take the name of the
 velocity they act along (``tau_cmd_x`` is the force along x [N], ``tau_cmd_yaw`` the moment about
 z [N m]). Task axes are ``x, y, z`` and a pose task's ``ox, oy, oz``; thrusters by their name.
@@ -48,8 +49,9 @@ longer be what the run wrote; and it is safe to apply to any file, because no ne
 name of another quantity (the old planar names are renamed only in a log that has the old
 planar columns ``theta1`` and ``dx``).
 
-The planar kernel's record (:data:`LOG`) keeps its compiled field names (``dq``, ``tau``); the
-names are given at the Python face: :data:`LOG_COLUMNS` is the table's header.
+The kernel's record (:data:`uvms.simulation.spatial_kernel.LOG`) keeps its compiled field names
+(``v``, ``tau_ach``, ``tau_hat``); the names are given at the Python face, once:
+:func:`general_frame`, every run's ``run.parquet`` (:meth:`uvms.simulation.result.Result.log_frame`).
 """
 
 from __future__ import annotations
@@ -59,7 +61,6 @@ from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
-import numpy.typing as npt
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -68,18 +69,12 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ALIASES",
-    "LOG",
-    "LOG_COLUMNS",
-    "LOG_WIDTH",
     "SCHEMA",
     "TASK_AXES",
     "Quantity",
-    "as_table",
-    "column_index",
     "columns_of",
     "general_frame",
     "quantity_of",
-    "span",
     "units",
     "upgrade",
 ]
@@ -155,62 +150,6 @@ PLANAR_ALIASES: Mapping[str, str] = {
 }
 """The planar loop's old names (exact), renamed only in a log with the old ``theta1`` and ``dx``."""
 
-LOG = np.dtype(
-    [
-        ("t", F8),  # time of the control sample [s]
-        ("q", F8, (5,)),  # true state at the sample
-        ("dq", F8, (5,)),  # ν (schema name "nu")
-        ("mu", F8, (2,)),  # true end-effector position [m]
-        ("mu_d", F8, (2,)),  # desired end-effector position [m]
-        ("e", F8, (2,)),  # true task error μ_d − μ [m]
-        ("e_meas", F8, (2,)),  # measured task error [m]
-        ("s", F8, (2,)),  # sliding variable
-        ("tau", F8, (5,)),  # commanded τ_cmd (X, Y, N, τ1, τ2) [N, N m] (schema name "tau_cmd")
-        ("tau_dis_hat", F8, (2,)),  # observer estimate τ̂_dis [N]
-        ("tau_dis", F8, (2,)),  # lumped disturbance τ_dis seen by the observer [N]
-        ("V", F8),  # Lyapunov function ½ sᵀs + ½ τ̃ᵀτ̃ (26)
-    ]
-)
-"""One row of the planar kernel's log (its compiled field names; the schema's are :data:`FIELD_NAMES`)."""
-
-FIELD_NAMES: Mapping[str, str] = {"dq": "nu", "tau": "tau_cmd"}
-"""The planar record's fields whose schema name differs: field → schema name."""
-
-PLANAR_COORDINATES = ("x", "y", "yaw", "theta1", "theta2")
-"""The planar paper loop's coordinates (``q``, ``ν`` and τ's components)."""
-
-_FIELDS: Mapping[str, tuple[Any, ...]] = LOG.fields or {}
-
-
-def _columns() -> tuple[str, ...]:
-    names: list[str] = []
-    for field, (kind, *_) in _FIELDS.items():
-        name = FIELD_NAMES.get(field, field)
-        if not kind.shape:
-            names.append(name)
-        else:
-            parts = PLANAR_COORDINATES if kind.shape == (5,) else TASK_AXES[:2]
-            names.extend(f"{name}_{c}" for c in parts)
-    return tuple(names)
-
-
-LOG_COLUMNS = _columns()
-"""The planar log's columns in order: the fields of :data:`LOG`, by their schema names, per component."""
-LOG_WIDTH = len(LOG_COLUMNS)
-"""Number of float64 columns of a log row."""
-
-
-def as_table(log: np.ndarray) -> npt.NDArray[np.float64]:
-    """A log array (records of :data:`LOG`) as its rows × :data:`LOG_WIDTH` float64 view."""
-    return log.view(F8).reshape(log.shape[0], LOG_WIDTH)
-
-
-def span(field: str) -> slice:
-    """The columns of the table (:func:`as_table`) holding ``field`` (schema or :data:`LOG` name)."""
-    field = {v: k for k, v in FIELD_NAMES.items()}.get(field, field)
-    kind, offset = _FIELDS[field][:2]
-    return slice(offset // 8, (offset + kind.itemsize) // 8)
-
 
 def quantity_of(column: str) -> str | None:
     """The schema quantity a column holds (``"tau_dis_hat_x"`` → ``"tau_dis_hat"``); None if none.
@@ -252,19 +191,6 @@ def old_name(column: str, planar: bool) -> tuple[str, float] | None:
     return None
 
 
-def column_index(name: str) -> int:
-    """The column of the planar table (:data:`LOG_COLUMNS`) named ``name``, or by its old name.
-
-    ``ValueError`` naming the known columns otherwise.
-    """
-    if name not in LOG_COLUMNS:
-        renamed = old_name(name, planar=True)
-        if renamed is None or renamed[0] not in LOG_COLUMNS:
-            raise ValueError(f"unknown log column {name!r}; known: {', '.join(LOG_COLUMNS)}")
-        name = renamed[0]
-    return LOG_COLUMNS.index(name)
-
-
 def upgrade(frame: pd.DataFrame) -> pd.DataFrame:
     """A stored log with every column by its schema name: old names renamed (:data:`ALIASES`).
 
@@ -297,8 +223,8 @@ def coordinate_names(spec: ModelSpec) -> tuple[tuple[str, ...], tuple[str, ...]]
     return names(spec)
 
 
-def general_frame(result: Any) -> pd.DataFrame:  # a SpatialResult (which calls it: not imported)
-    """The decimated log of a general-loop run as a frame of schema columns, sized to its model.
+def general_frame(result: Any) -> pd.DataFrame:  # a Result (which calls it: not imported)
+    """The decimated log of a run as a frame of schema columns, sized to its model.
 
     ``t``; ``q_*`` and ``nu_*`` by coordinate (:func:`coordinate_names`); ``mu_*``, ``mu_d_*``
     (x, y, z); ``e_*``, ``e_meas_*``, ``s_*``, ``tau_dis_*``, ``tau_dis_hat_*`` per task axis

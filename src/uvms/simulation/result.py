@@ -1,52 +1,225 @@
-"""What every run's result gives the layers above: one protocol, whatever loop computed it.
+"""One run's result, on every machine: :class:`Result`.
 
-The planar :class:`~uvms.simulation.closed_loop.Result` and the general
-:class:`~uvms.simulation.spatial.SpatialResult` each implement these few accessors; the
-comparison (:mod:`uvms.comparison`), the store (:mod:`uvms.io`) and the commands read a run only
-through them, by one code path.
+What every loop gives back, a single run's (:func:`uvms.simulation.spatial.run_spatial`, the paper's
+planar face :func:`uvms.simulation.closed_loop.simulate` included) and each run of a batch
+(:mod:`uvms.simulation.batch`): its resolved run, the true plant's model, its decimated log, its
+:class:`uvms.metrics.Metrics`, its status and its end state. The comparison (:mod:`uvms.comparison`),
+the store (:mod:`uvms.io`), the sweeps, the studies and the commands read a run only through it.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Protocol
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms.metrics import Metrics
+from uvms.simulation.log import general_frame
 
 if TYPE_CHECKING:
     import pandas as pd
 
+    from uvms.models import ModelSpec
 
-class ScenarioLike(Protocol):
-    """What a result's scenario gives its readers: its plain form."""
+__all__ = ["Result"]
 
-    def to_dict(self) -> dict[str, Any]: ...  # noqa: D102
+Array = npt.NDArray[np.float64]
 
 
-class RunResult(Protocol):
-    """One run's result.
+@dataclass(frozen=True)
+class Result:
+    """One run, on any machine: its inputs, its decimated log and its measures.
 
-    ``measures()`` holds the metrics by the union names (``rms``, ``rms_x`` ..., ``iae_x`` ...,
-    ``thrust_energy`` ...; docs/metrics.md), each where the machine has the quantity;
-    ``log_frame()`` the decimated log by the one log schema (:data:`uvms.simulation.log.SCHEMA`);
-    ``description()`` everything about the run but its log, as ``run.json`` holds it (the store
-    adds the package versions).
+    The log is an array of :data:`~uvms.simulation.spatial_kernel.LOG` records; the properties
+    below slice it to the model's sizes, :meth:`log_frame` names its columns by the one log schema
+    (:data:`uvms.simulation.log.SCHEMA`) and :meth:`column` reads one of them.
     """
 
-    @property
-    def label(self) -> str: ...  # noqa: D102
-    @property
-    def controller(self) -> str: ...  # noqa: D102
-    @property
-    def observer(self) -> str: ...  # noqa: D102
-    @property
-    def seed(self) -> int: ...  # noqa: D102
-    @property
-    def completed(self) -> bool: ...  # noqa: D102
-    @property
-    def t_end(self) -> float: ...  # noqa: D102
-    @property
-    def scenario(self) -> Any: ...  # noqa: D102
-    @property
-    def log(self) -> Any: ...  # noqa: D102  (its rows: len(log))
+    run: Any
+    """The resolved run (a :class:`uvms.simulation.spatial.SpatialRun`, which imports this module)."""
+    spec: ModelSpec
+    """The true plant's model (with :attr:`q` it drives a 3-D view)."""
+    log: np.ndarray = field(repr=False)
+    metrics: Metrics
+    status: str
+    """``completed``, ``diverged`` or ``interrupted``."""
+    t_end: float
+    q_end: Array
+    v_end: Array
 
-    def measures(self) -> dict[str, Any]: ...  # noqa: D102
-    def log_frame(self) -> pd.DataFrame: ...  # noqa: D102
-    def description(self) -> dict[str, Any]: ...  # noqa: D102
+    @property
+    def label(self) -> str:
+        """``controller`` or ``controller+observer``."""
+        return str(self.run.label)
+
+    @property
+    def completed(self) -> bool:
+        """Whether the run reached its duration."""
+        return self.status == "completed"
+
+    # --- what everything above the simulation reads: the comparison, the store, the commands
+
+    @property
+    def controller(self) -> str:
+        """The controller's registry name."""
+        return str(self.run.controller)
+
+    @property
+    def observer(self) -> str:
+        """The observer's registry name (``none`` without one)."""
+        return str(self.run.observer)
+
+    @property
+    def seed(self) -> int:
+        """The run's seed."""
+        return int(self.run.seed)
+
+    @property
+    def scenario(self) -> Any:
+        """The scenario the run was asked on: the run's own, or the paper's planar one it was converted from.
+
+        (:attr:`~uvms.simulation.spatial.SpatialRun.source`; the loop ran ``run.scenario``, its
+        :meth:`~uvms.scenario.Scenario.to_spatial`.)
+        """
+        return self.run.scenario if self.run.source is None else self.run.source.scenario
+
+    @property
+    def dq_end(self) -> Array:
+        """The end velocity :attr:`v_end` by the planar result's old name."""
+        return self.v_end
+
+    def column(self, name: str) -> Array:
+        """One column of the log by its schema name (:meth:`log_frame`: ``e_x``, ``tau_cmd_yaw``, ``V``).
+
+        An old name (``tau_X``, ``dx``, ``v_u``, ``tau_hat_x``: :data:`uvms.simulation.log.ALIASES`)
+        reads its quantity's column in the old unit; any other name is a ``ValueError`` naming the
+        log's columns.
+        """
+        from uvms.simulation.log import old_name
+
+        frame = self.log_frame()
+        if name in frame.columns:
+            return np.asarray(frame[name].to_numpy(), dtype=np.float64)
+        renamed = old_name(name, planar=True)
+        if renamed is None or renamed[0] not in frame.columns:
+            raise ValueError(f"unknown log column {name!r}; known: {', '.join(map(str, frame.columns))}")
+        return np.asarray(frame[renamed[0]].to_numpy() / renamed[1], dtype=np.float64)
+
+    def measures(self) -> dict[str, Any]:
+        """Every measure by its key (:meth:`uvms.metrics.Metrics.to_dict`: ``rms``, ``rms_x`` ...)."""
+        return self.metrics.to_dict()
+
+    def log_frame(self) -> pd.DataFrame:
+        """The decimated log as a frame of schema columns (:func:`uvms.simulation.log.general_frame`)."""
+        return general_frame(self)
+
+    def description(self) -> dict[str, Any]:
+        """Everything about the run but its log (``run.json``, without the package versions).
+
+        One shape for every run (docs/results.md): ``kind`` ``"spatial"`` (the one loop's; a
+        ``run.json`` without it is of an older uvms), the label and its parts, the seed, the
+        machine (``model``), the gains (packed, one row per task axis; a paper run's by name, as it
+        was asked, and its ``observer_gains``) and the observer's Γ per axis, the scenario as it
+        was asked (the paper's planar one for a paper run, :attr:`scenario`), the earth-frame
+        current, the metrics, the status and the end state.
+        """
+        run = self.run
+        asked: dict[str, Any] = {}
+        if run.source is not None:  # a paper run: its gains objects, by name
+            from uvms.controllers.base import gains_to_dict
+
+            obs = run.source.observer_gains
+            asked = {
+                "gains": gains_to_dict(run.source.gains),
+                "observer_gains": None if obs is None else gains_to_dict(obs),
+            }
+        return {
+            "kind": "spatial",
+            "label": self.label,
+            "controller": run.controller,
+            "observer": run.observer,
+            "seed": run.seed,
+            "model": self.spec.name,
+            "gains": run.gains.tolist(),
+            "observer_gamma": run.gamma.tolist(),
+            "scenario": self.scenario.to_dict(),
+            "current": run.scenario.current().tolist(),
+            "metrics": self.metrics.to_dict(),
+            "status": self.status,
+            "completed": self.completed,
+            "t_end": self.t_end,
+            "q_end": self.q_end.tolist(),
+            "v_end": self.v_end.tolist(),
+            **asked,
+        }
+
+    @property
+    def nq(self) -> int:  # noqa: D102
+        return int(self.q_end.size)
+
+    @property
+    def nv(self) -> int:  # noqa: D102
+        return int(self.v_end.size)
+
+    @property
+    def t(self) -> Array:
+        """Log times [s]."""
+        return np.asarray(self.log["t"])
+
+    @property
+    def q(self) -> Array:
+        """Logged true configuration, rows × nq.
+
+        A free base's ``[x, y, z, qw, qx, qy, qz, joints]``, a planar base's ``[x, y, ψ, joints]``,
+        a fixed base's joints.
+        """
+        return np.asarray(self.log["q"][:, : self.nq])
+
+    @property
+    def v(self) -> Array:
+        """Logged true velocity, rows × nv (free base ``[ν, joint rates]``, planar ``[ẋ, ẏ, ψ̇, ...]``)."""
+        return np.asarray(self.log["v"][:, : self.nv])
+
+    @property
+    def mu(self) -> Array:
+        """Logged true end-effector position, rows × 3 (earth frame, NED) [m]."""
+        return np.asarray(self.log["mu"])
+
+    @property
+    def mu_d(self) -> Array:
+        """Logged desired end-effector position, rows × 3 [m]."""
+        return np.asarray(self.log["mu_d"])
+
+    @property
+    def error(self) -> Array:
+        """Logged true task error, rows × m [m; rad for a pose task's ``e_o``, rows 3-5]."""
+        return np.asarray(self.log["e"][:, : self.run.scenario.task_dim])
+
+    @property
+    def tau_commanded(self) -> Array:
+        """Commanded generalized force, rows × nv."""
+        return np.asarray(self.log["tau_cmd"][:, : self.nv])
+
+    @property
+    def tau_achieved(self) -> Array:
+        """Achieved generalized force (B T or the direct force on the base; joint torques), rows × nv."""
+        return np.asarray(self.log["tau_ach"][:, : self.nv])
+
+    @property
+    def thrust_commanded(self) -> Array:
+        """Allocated (limited) thrusts, rows × thrusters [N]."""
+        return np.asarray(self.log["thrust_cmd"][:, : len(self.spec.thrusters)])
+
+    @property
+    def thrust(self) -> Array:
+        """Achieved thrusts (after the lag), rows × thrusters [N]."""
+        return np.asarray(self.log["thrust"][:, : len(self.spec.thrusters)])
+
+    @property
+    def roll_pitch_deg(self) -> Array:
+        """Logged roll and pitch, rows × 2 [deg]."""
+        return np.asarray(
+            np.degrees(np.column_stack([self.log["roll"], self.log["pitch"]])), dtype=np.float64
+        )

@@ -2,7 +2,7 @@
 
 The Python face of :mod:`uvms.simulation.spatial_kernel`: it resolves the label and the gains
 (per task axis), draws the controller's model and the noise stream from the seed, packs the
-kernel's records and wraps what comes back in a :class:`SpatialResult`.
+kernel's records and wraps what comes back in a :class:`Result`.
 
 **Seeds.** As the planar runs: ``SeedSequence(seed)`` spawns two children, the first draws the
 controller's model (:func:`~uvms.scenario.spatial_scenario.perturbed_spec`), the second seeds the sensor
@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -50,9 +50,10 @@ from uvms.simulation.defaults import MachineDefaults, machine_defaults
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.labels import make_label, parse_label
 from uvms.simulation.orientation import rpy_quaternion
+from uvms.simulation.result import Result
 
 if TYPE_CHECKING:
-    import pandas as pd
+    pass
 
 __all__ = [
     "SpatialMetrics",
@@ -90,6 +91,12 @@ class SpatialRun:
     observer_gain: str = "diagonal"
     """The observer gain's form (:data:`uvms.observers.spatial.GAIN_MODES`): ``"diagonal"``
     (Γ = diag(gamma)), ``"scheduled"`` (Γ = diag(gamma_a / (Λ̂⁻¹)_aa)) or ``"rate"`` (Γ = diag(gamma) Λ̂)."""
+    source: Any = None
+    """The run as it was asked when it is not this one itself: the resolved paper run
+    (:class:`uvms.simulation.closed_loop.RunSpec`: its planar scenario, whose
+    :meth:`~uvms.scenario.Scenario.to_spatial` this run runs, and its gains objects) that
+    :func:`uvms.simulation.one_loop.spatial_run` mapped; None otherwise. Its result describes the
+    run by it (its scenario, its gains by name)."""
 
     @property
     def label(self) -> str:
@@ -643,154 +650,8 @@ SpatialMetrics = Metrics
 """The old name of the one :class:`uvms.metrics.Metrics` (a general run's): a thin alias."""
 
 
-@dataclass(frozen=True)
-class SpatialResult:
-    """One spatial run: its inputs, its decimated log and its metrics.
-
-    The log is an array of :data:`~uvms.simulation.spatial_kernel.LOG` records; the properties
-    below slice it to the model's sizes.
-    """
-
-    run: SpatialRun
-    spec: ModelSpec
-    """The true plant's model (with :attr:`q` it drives a 3-D view)."""
-    log: np.ndarray = field(repr=False)
-    metrics: Metrics
-    status: str
-    """``completed``, ``diverged`` or ``interrupted``."""
-    t_end: float
-    q_end: Array
-    v_end: Array
-
-    @property
-    def label(self) -> str:
-        """``controller`` or ``controller+observer``."""
-        return self.run.label
-
-    @property
-    def completed(self) -> bool:
-        """Whether the run reached its duration."""
-        return self.status == "completed"
-
-    # --- the run-result accessors (uvms.simulation.result.RunResult): everything above reads these
-
-    @property
-    def controller(self) -> str:
-        """The controller's registry name."""
-        return self.run.controller
-
-    @property
-    def observer(self) -> str:
-        """The observer's registry name (``none`` without one)."""
-        return self.run.observer
-
-    @property
-    def seed(self) -> int:
-        """The run's seed."""
-        return self.run.seed
-
-    @property
-    def scenario(self) -> SpatialScenario:
-        """The scenario the run ran on."""
-        return self.run.scenario
-
-    def measures(self) -> dict[str, Any]:
-        """Every measure by its key (:meth:`uvms.metrics.Metrics.to_dict`: ``rms``, ``rms_x`` ...)."""
-        return self.metrics.to_dict()
-
-    def log_frame(self) -> pd.DataFrame:
-        """The decimated log as a frame of schema columns (:func:`uvms.simulation.log.general_frame`)."""
-        from uvms.simulation.log import general_frame
-
-        return general_frame(self)
-
-    def description(self) -> dict[str, Any]:
-        """Everything about the run but its log (``run.json``, without the package versions)."""
-        run = self.run
-        return {
-            "kind": "spatial",
-            "label": self.label,
-            "controller": run.controller,
-            "observer": run.observer,
-            "seed": run.seed,
-            "model": self.spec.name,
-            "gains": run.gains.tolist(),
-            "observer_gamma": run.gamma.tolist(),
-            "scenario": run.scenario.to_dict(),
-            "current": run.scenario.current().tolist(),
-            "metrics": self.metrics.to_dict(),
-            "status": self.status,
-            "t_end": self.t_end,
-        }
-
-    @property
-    def nq(self) -> int:  # noqa: D102
-        return int(self.q_end.size)
-
-    @property
-    def nv(self) -> int:  # noqa: D102
-        return int(self.v_end.size)
-
-    @property
-    def t(self) -> Array:
-        """Log times [s]."""
-        return np.asarray(self.log["t"])
-
-    @property
-    def q(self) -> Array:
-        """Logged true configuration, rows × nq.
-
-        A free base's ``[x, y, z, qw, qx, qy, qz, joints]``, a planar base's ``[x, y, ψ, joints]``,
-        a fixed base's joints.
-        """
-        return np.asarray(self.log["q"][:, : self.nq])
-
-    @property
-    def v(self) -> Array:
-        """Logged true velocity, rows × nv (free base ``[ν, joint rates]``, planar ``[ẋ, ẏ, ψ̇, ...]``)."""
-        return np.asarray(self.log["v"][:, : self.nv])
-
-    @property
-    def mu(self) -> Array:
-        """Logged true end-effector position, rows × 3 (earth frame, NED) [m]."""
-        return np.asarray(self.log["mu"])
-
-    @property
-    def mu_d(self) -> Array:
-        """Logged desired end-effector position, rows × 3 [m]."""
-        return np.asarray(self.log["mu_d"])
-
-    @property
-    def error(self) -> Array:
-        """Logged true task error, rows × m [m; rad for a pose task's ``e_o``, rows 3-5]."""
-        return np.asarray(self.log["e"][:, : self.run.scenario.task_dim])
-
-    @property
-    def tau_commanded(self) -> Array:
-        """Commanded generalized force, rows × nv."""
-        return np.asarray(self.log["tau_cmd"][:, : self.nv])
-
-    @property
-    def tau_achieved(self) -> Array:
-        """Achieved generalized force (B T or the direct force on the base; joint torques), rows × nv."""
-        return np.asarray(self.log["tau_ach"][:, : self.nv])
-
-    @property
-    def thrust_commanded(self) -> Array:
-        """Allocated (limited) thrusts, rows × thrusters [N]."""
-        return np.asarray(self.log["thrust_cmd"][:, : len(self.spec.thrusters)])
-
-    @property
-    def thrust(self) -> Array:
-        """Achieved thrusts (after the lag), rows × thrusters [N]."""
-        return np.asarray(self.log["thrust"][:, : len(self.spec.thrusters)])
-
-    @property
-    def roll_pitch_deg(self) -> Array:
-        """Logged roll and pitch, rows × 2 [deg]."""
-        return np.asarray(
-            np.degrees(np.column_stack([self.log["roll"], self.log["pitch"]])), dtype=np.float64
-        )
+SpatialResult = Result
+"""The old name of the one :class:`uvms.simulation.result.Result`: a thin alias."""
 
 
 def run_kernel(C: np.ndarray, true: Any, model: Any, seed: int, log: np.ndarray, out: np.ndarray) -> int:
@@ -843,7 +704,7 @@ def run_records(run: SpatialRun) -> tuple[int, np.ndarray, np.ndarray, np.ndarra
     return status, C, log, out
 
 
-def run_spatial(run: SpatialRun) -> SpatialResult:
+def run_spatial(run: SpatialRun) -> Result:
     """Simulate a resolved spatial run (raises as :func:`simulate_spatial` does)."""
     status, C, log, out = run_records(run)
     result = spatial_result(run, C, log, out)
@@ -854,8 +715,8 @@ def run_spatial(run: SpatialRun) -> SpatialResult:
     return result
 
 
-def spatial_result(run: SpatialRun, C: np.ndarray, log: np.ndarray, out: np.ndarray) -> SpatialResult:
-    """What the kernel gave for ``run``: its log and accumulators read into a :class:`SpatialResult`.
+def spatial_result(run: SpatialRun, C: np.ndarray, log: np.ndarray, out: np.ndarray) -> Result:
+    """What the kernel gave for ``run``: its log and accumulators read into a :class:`Result`.
 
     ``C`` is the run's :data:`~uvms.simulation.spatial_kernel.CONFIG` record array
     (:func:`pack_spatial`), ``log`` its :data:`~uvms.simulation.spatial_kernel.LOG` rows (the
@@ -913,7 +774,7 @@ def spatial_result(run: SpatialRun, C: np.ndarray, log: np.ndarray, out: np.ndar
         max_orientation_deg=math.degrees(float(o["rot_max"])) if pose else None,
         **_speed_metrics(spec, C[0]["inv_speed"][:nv], o["v_max"][:nv], float(o["overspeed_time"]) / T),
     )
-    result = SpatialResult(
+    result = Result(
         run=run,
         spec=spec,
         log=log[: int(o["rows"])],
@@ -951,11 +812,11 @@ def simulate_spatial(
     orientation_gains: Mapping[str, Any] | None = None,
     observer_gain: str | None = None,
     observer_coupling: bool | None = None,
-) -> SpatialResult:
+) -> Result:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
 
     ``scenario`` defaults to :func:`uvms.scenario.spatial`. Raises
-    :class:`~uvms.errors.SimulationDiverged` (carrying the partial :class:`SpatialResult` as
+    :class:`~uvms.errors.SimulationDiverged` (carrying the partial :class:`Result` as
     ``.result``) if the state leaves the scenario's bound or the controller's model turns
     singular, and :class:`~uvms.errors.SimulationInterrupted` on Ctrl-C (carrying it too).
     """

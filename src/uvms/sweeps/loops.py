@@ -38,7 +38,8 @@ from uvms.scenario import Scenario, SpatialScenario
 from uvms.simulation.batch import simulate_batch
 from uvms.simulation.closed_loop import parse_label, resolve
 from uvms.simulation.one_loop import spatial_run
-from uvms.simulation.spatial import SpatialResult, SpatialRun, resolve_spatial
+from uvms.simulation.result import Result
+from uvms.simulation.spatial import SpatialRun, resolve_spatial
 from uvms.sweeps.fields import gain_changes
 
 __all__ = [
@@ -153,10 +154,10 @@ def _resolve_spatial(
         )
 
 
-def spatial_row(result: SpatialResult) -> dict[str, Any]:
+def spatial_row(result: Result) -> dict[str, Any]:
     """The measures of a run as columns of a sweep's table (``rms``, ``rms_x``, ``rms_y``, ...).
 
-    :meth:`~uvms.simulation.spatial.SpatialResult.measures` but the per-coordinate chattering (a
+    :meth:`~uvms.simulation.spatial.Result.measures` but the per-coordinate chattering (a
     list, not a column), then ``status`` and ``t_end``.
     """
     row = result.measures()
@@ -199,7 +200,7 @@ def loop_of(scenario: Any) -> SweepLoop:
 # --- studies: resolved runs in one batch ----------------------------------------------------------
 
 
-def run_spatial_runs(runs: Sequence[SpatialRun]) -> list[SpatialResult]:
+def run_spatial_runs(runs: Sequence[SpatialRun]) -> list[Result]:
     """Resolved general runs in one batch on every core (:func:`~uvms.simulation.batch.simulate_batch`).
 
     For studies that pick their own gains per run (``uvms tune``), the general loop's counterpart

@@ -6,7 +6,7 @@ paper's planar scenario is resolved and mapped by :func:`uvms.simulation.one_loo
 which runs the planar kernel's run bit for bit), :func:`outcomes` runs them all in one batch on
 every core (:func:`uvms.simulation.batch.run_records`) and reads each through the one reader of a
 run's records (:func:`~uvms.simulation.spatial.spatial_result`), and :func:`Outcome.of` measures
-each by one rule, from the run's own :meth:`~uvms.simulation.spatial.SpatialResult.measures`:
+each by one rule, from the run's own :meth:`~uvms.simulation.spatial.Result.measures`:
 
 - ``rms`` [m], the RMS of the norm of the true task position error,
   ``sqrt(rms_x² + rms_y² (+ rms_z²))`` over the task's position axes (a pose task's orientation
@@ -38,7 +38,8 @@ from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.batch import run_records
 from uvms.simulation.closed_loop import resolve
 from uvms.simulation.one_loop import spatial_run
-from uvms.simulation.spatial import SpatialResult, SpatialRun, resolve_spatial, spatial_result
+from uvms.simulation.result import Result
+from uvms.simulation.spatial import SpatialRun, resolve_spatial, spatial_result
 from uvms.tune.budget import BUDGET_METRICS
 
 __all__ = ["MEANS", "OPTIONAL_MEANS", "Measures", "Outcome", "Trial", "evaluate", "general_run", "outcomes"]
@@ -60,10 +61,10 @@ class Outcome:
     """Time the run reached [s]."""
 
     @classmethod
-    def of(cls, result: SpatialResult) -> Outcome:
-        """The measures of one run, from its own :meth:`~uvms.simulation.spatial.SpatialResult.measures`."""
+    def of(cls, result: Result) -> Outcome:
+        """The measures of one run, from its own :meth:`~uvms.simulation.spatial.Result.measures`."""
         measures = result.measures()
-        sc = result.scenario
+        sc = result.run.scenario  # the one the loop ran (a paper run's, converted)
         axes = [measures[f"rms_{a}"] for a in ("x", "y", "z")[: min(sc.task_dim, 3)]]
         row = {
             "rms": math.hypot(*axes),
