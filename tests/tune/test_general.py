@@ -70,7 +70,7 @@ def test_tune_json_is_what_direct_runs_of_its_gains_give(study: tuple[Path, dict
             assert entry["saturation_share"] == m.saturation_share
             assert entry["control_energy"] == m.control_energy
             assert entry["hf_share"] == m.hf_share
-            assert entry["chattering"] == pytest.approx(m.chattering / run.t_end, rel=1e-12)  # per second
+            assert entry["chattering"] == m.chattering  # per second, the run's own (uvms.metrics)
         # the default row is the general loop's own defaults, not a copy of something else
         assert row["default"]["test_rms"] == math.hypot(
             *simulate_spatial(spatial(duration=DURATION), label, seed=seed).metrics.rms_axes
