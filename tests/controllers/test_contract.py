@@ -17,6 +17,7 @@ from uvms.controllers.nftsmc import NFTSMCGains
 from uvms.controllers.ntsmc import NTSMCGains
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import simulate
+from uvms.simulation.log import columns_of
 
 
 def _defaults(spec):  # type: ignore[no-untyped-def]
@@ -86,7 +87,9 @@ def test_command_on_the_path_is_exactly_the_model_feed_forward(key: str) -> None
     ts = model.task_space(q0, dq0)
     mu_dd = scenario.trajectory.evaluate(0.0)[0, 4:6]
     expected = ts.J.T @ (ts.Lambda @ mu_dd + ts.N_mu)
-    logged = np.array([result.column(name)[0] for name in ("tau_X", "tau_Y", "tau_N", "tau_1", "tau_2")])
+    frame = result.log_frame()
+    logged = frame[columns_of(frame.columns, "tau_cmd")].to_numpy()[0]  # x, y, yaw, then the joints
+    assert result.column("tau_X")[0] == logged[0]  # an old planar name still answers
     for name in ("e_x", "e_y", "s_x", "s_y"):  # on the path, at rest: no error, no sliding variable
         assert result.column(name)[0] == 0.0, name
     np.testing.assert_allclose(logged, expected, rtol=1e-9, atol=1e-12)
