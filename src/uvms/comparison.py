@@ -3,7 +3,7 @@
 Every label runs with the same seed, so with the same nominal-model error and the same noise. How
 a label is resolved and run comes from the scenario's type (:data:`LOOPS`, the one place); the
 rows (:meth:`Comparison.rows`) are read from the results' accessors
-(:class:`uvms.simulation.result.RunResult`) by one code path.
+(:class:`uvms.simulation.result.Result`) by one code path.
 
 A row holds ``label``, ``controller``, ``observer``, every metric of :data:`ROW_KEYS` that the
 run measured (the machine has the quantity: ``thrust_energy`` ``∫ Σ T_i² dt`` [N² s] only with
@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from uvms.errors import SimulationInterrupted
+from uvms.metrics import PAPER_METRICS
 from uvms.paper import TABLE1
 from uvms.scenario import Scenario
 from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
@@ -27,7 +28,7 @@ from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
 if TYPE_CHECKING:
     from uvms.observers import DOGains
     from uvms.scenario import SpatialScenario
-    from uvms.simulation.result import RunResult
+    from uvms.simulation.result import Result
 
 SPATIAL_LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "ctc")
 """The labels ``uvms compare`` runs by default on a general scenario: every controller, and NFTSMC
@@ -77,48 +78,51 @@ ROW_KEYS = (
 
 @dataclass(frozen=True)
 class Loop:
-    """How the labels of one scenario type are resolved and run.
+    """How the labels of one scenario type are resolved: each then runs on the one loop.
 
     Attributes
     ----------
     labels
         The labels :func:`compare` runs when given none.
     resolve
-        ``resolve(scenario, label, seed=, gains=, **observer)``: the checked run (raises
-        ``ValueError`` naming the setting), ``gains`` the controller's (or None).
-    run
-        Simulates a resolved run; returns a :class:`~uvms.simulation.result.RunResult`.
+        ``resolve(scenario, label, seed=, gains=, **observer)``: the checked general run
+        (:class:`~uvms.simulation.spatial.SpatialRun`; raises ``ValueError`` naming the setting),
+        ``gains`` the controller's (or None), run by :func:`~uvms.simulation.spatial.run_spatial`.
     observer
         The observer settings the loop takes (keyword names of :func:`compare`).
     reference
         Published numbers by label, shown beside the rows as ``paper_<metric>``.
     table
         The name of the comparison's file (``table1.json``, ``spatial.json``; :mod:`uvms.io`).
+    metrics
+        The metrics of :data:`ROW_KEYS` its rows hold (:data:`uvms.metrics.PAPER_METRICS` on the
+        paper's scenario); None: every one its runs measured.
     """
 
     labels: tuple[str, ...]
     resolve: Callable[..., Any]
-    run: Callable[[Any], RunResult]
     observer: tuple[str, ...]
     reference: Mapping[str, Mapping[str, float]]
     table: str
+    metrics: tuple[str, ...] | None = None
 
 
 def _resolve_planar(
     scenario: Scenario, label: str, *, seed: int, gains: Any, observer_gains: DOGains | None = None
 ) -> Any:
     from uvms.simulation.closed_loop import resolve
+    from uvms.simulation.one_loop import spatial_run
 
     observer = parse_label(label)[1]
-    return resolve(
-        scenario, label, seed=seed, gains=gains, observer_gains=observer_gains if observer == "do" else None
+    return spatial_run(
+        resolve(
+            scenario,
+            label,
+            seed=seed,
+            gains=gains,
+            observer_gains=observer_gains if observer == "do" else None,
+        )
     )
-
-
-def _run_planar(spec: Any) -> RunResult:
-    from uvms.simulation.closed_loop import run_spec
-
-    return run_spec(spec)
 
 
 def _resolve_general(
@@ -143,23 +147,21 @@ def _resolve_general(
     )
 
 
-def _run_general(run: Any) -> RunResult:
-    from uvms.simulation.spatial import run_spatial
-
-    return run_spatial(run)
-
-
 def _loops() -> dict[type, Loop]:
     from uvms.scenario import SpatialScenario
 
     return {
         Scenario: Loop(
-            PAPER_LABELS, _resolve_planar, _run_planar, ("observer_gains",), TABLE1, "table1.json"
+            PAPER_LABELS,
+            _resolve_planar,
+            ("observer_gains",),
+            TABLE1,
+            "table1.json",
+            PAPER_METRICS,
         ),
         SpatialScenario: Loop(
             SPATIAL_LABELS,
             _resolve_general,
-            _run_general,
             ("observer_gamma", "observer_gain"),
             {},
             "spatial.json",
@@ -180,9 +182,9 @@ def loop_of(scenario: Any) -> Loop:
 
 @dataclass(frozen=True)
 class Comparison:
-    """The runs of a comparison, in label order (any :class:`~uvms.simulation.result.RunResult`)."""
+    """The runs of a comparison, in label order (any :class:`~uvms.simulation.result.Result`)."""
 
-    results: tuple[RunResult, ...]
+    results: tuple[Result, ...]
 
     def rows(self) -> list[dict[str, Any]]:
         """One row per run: label, controller, observer, its metrics of :data:`ROW_KEYS`, and the rest.
@@ -193,11 +195,13 @@ class Comparison:
         rows = []
         for r in self.results:
             measures = r.measures()
+            loop = loop_of(r.scenario)
+            shown = ROW_KEYS if loop.metrics is None else [k for k in ROW_KEYS if k in loop.metrics]
             row: dict[str, Any] = {"label": r.label, "controller": r.controller, "observer": r.observer}
-            row.update({key: measures[key] for key in ROW_KEYS if key in measures})
+            row.update({key: measures[key] for key in shown if key in measures})
             row["seed"] = r.seed
             row["completed"] = r.completed
-            reference = loop_of(r.scenario).reference.get(r.label, {})
+            reference = loop.reference.get(r.label, {})
             row.update({f"paper_{k}": v for k, v in reference.items()})
             rows.append(row)
         return rows
@@ -210,7 +214,7 @@ def compare(
     seed: int = 0,
     gains: Mapping[str, Any] | None = None,
     progress: Callable[[str], None] | None = None,
-    finished: Callable[[RunResult], None] | None = None,
+    finished: Callable[[Result], None] | None = None,
     observer_gains: DOGains | None = None,
     observer_gamma: float | Sequence[float] | None = None,
     observer_gain: str | None = None,
@@ -253,10 +257,12 @@ def compare(
         loop.resolve(scenario, label, seed=seed, gains=gains.get(parse_label(label)[0]), **given)
         for label in labels
     ]
-    results: list[RunResult] = []
+    from uvms.simulation.spatial import run_spatial
+
+    results: list[Result] = []
     for run in runs:
         try:
-            result = loop.run(run)
+            result = run_spatial(run)
         except SimulationInterrupted as exc:
             exc.finished = tuple(results)  # what had finished is kept
             raise

@@ -32,10 +32,11 @@ def _paper_gamma() -> Iterator[None]:
 
 def test_proposed_controller_without_noise_is_below_a_millimetre() -> None:
     """The issue's target from Table 1 (0.69 and 0.35 mm): at most 1e-3 m RMS on both axes."""
-    m = simulate(paper(noise="off"), "nftsmc+do").metrics
+    r = simulate(paper(noise="off"), "nftsmc+do")
+    m = r.metrics
     assert m.rms_x <= 1e-3
     assert m.rms_y <= 1e-3
-    assert m.duration == pytest.approx(200.0)
+    assert r.t_end == pytest.approx(200.0)
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -94,9 +95,10 @@ def test_divergence_stops_with_time_state_and_partial_result() -> None:
     assert np.all(np.isfinite(exc.q))
     partial = exc.result
     assert not partial.completed
-    assert partial.t[-1] < exc.time
-    assert partial.metrics.duration == exc.time
-    assert np.all(np.isfinite(partial.log))
+    assert partial.t[-1] <= exc.time  # the last row: the sample at the start of the period it diverged in
+    assert partial.t_end == exc.time
+    assert np.all(np.isfinite(partial.q))
+    assert np.all(np.isfinite(partial.error))
 
 
 @pytest.mark.parametrize(
@@ -131,7 +133,7 @@ warnings.simplefilter("ignore")
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import simulate
 r = simulate(paper(duration=0.05, log_period=0.001), "nftsmc+do", seed=3)
-np.save(sys.argv[1], r.log)
+np.save(sys.argv[1], r.log_frame().to_numpy())
 """
 
 

@@ -18,7 +18,7 @@ import sys
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, cast
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.markup import escape
@@ -65,8 +65,7 @@ if TYPE_CHECKING:
     from uvms.comparison import Comparison
     from uvms.config import Config
     from uvms.scenario import Scenario, SpatialScenario
-    from uvms.simulation.closed_loop import Result
-    from uvms.simulation.result import RunResult
+    from uvms.simulation.result import Result
 
 
 @dataclass(frozen=True)
@@ -248,7 +247,7 @@ EFFORT_COLUMNS = (
     ("chattering", "TV"),
 )
 """The effort table's metrics and headers (docs/metrics.md defines them; TV: the total variation of
-the commanded τ, per second on the paper's machine)."""
+the commanded τ per second, on every machine)."""
 
 
 def effort_table(rows: list[dict[str, Any]], title: str) -> Table:
@@ -271,8 +270,8 @@ OTHER_METRICS = (
 def other_metrics_table(metrics: dict[str, Any], title: str) -> Table:
     """The measured error, the reaching and settling times and the observer's error, per task axis.
 
-    And the chattering of each actuator where the run measured it (``chattering_tau_<coordinate>``:
-    N/s; N m/s for ψ and the joints), two a line. Units and definitions: docs/metrics.md.
+    And the chattering per coordinate of ν (``chattering_axes``: N/s on a force, N m/s on a
+    moment), two a line. Units and definitions: docs/metrics.md.
     """
     axes = _axes([metrics], "rms_meas")
     table = new_table(title)
@@ -280,11 +279,11 @@ def other_metrics_table(metrics: dict[str, Any], title: str) -> Table:
         table.add_column(name, justify="left" if name == "metric" else "right")
     for key, header in OTHER_METRICS:
         table.add_row(escape(header), *(_fmt(metrics.get(f"{key}_{a}")) for a in axes))
-    tv = [k.removeprefix("chattering_tau_") for k in metrics if k.startswith("chattering_tau_")]
+    tv = list(metrics.get("chattering_axes") or [])
     for i in range(0, len(tv), 2):
         pair = tv[i : i + 2]
-        cells = [_fmt(metrics[f"chattering_tau_{c}"]) for c in pair]
-        table.add_row(escape(f"TV {', '.join(f'τ{c}' for c in pair)} [N/s, N m/s]"), *cells)
+        names = ", ".join(f"τ{j + 1}" for j in range(i, i + len(pair)))
+        table.add_row(escape(f"TV {names} [N/s, N m/s]"), *(_fmt(v) for v in pair))
     return table
 
 
@@ -295,7 +294,7 @@ def _effort_title(prepared: Prepared) -> str:
     )
 
 
-def _paper_figures(results: list[RunResult], folder: Path) -> list[str]:
+def _paper_figures(results: list[Result], folder: Path) -> list[str]:
     """Fig. 3 and Fig. 4 of ``results`` as PNG and SVG in ``folder``, marked with their run set.
 
     Each file carries the fingerprint of ``results`` (:func:`uvms.plots.fingerprint.run_set` of
@@ -306,28 +305,27 @@ def _paper_figures(results: list[RunResult], folder: Path) -> list[str]:
     from uvms.plots.fingerprint import run_set
 
     fingerprint = run_set(describe(result) for result in results)
-    planar = cast("list[Result]", results)  # the paper's figures: of its planar loop's results
-    save(fig3(planar), folder / "fig3", run_set=fingerprint)
-    save(fig4(planar), folder / "fig4", run_set=fingerprint)
+    save(fig3(results), folder / "fig3", run_set=fingerprint)
+    save(fig4(results), folder / "fig4", run_set=fingerprint)
     return ["fig3.png/svg", "fig4.png/svg"]
 
 
-def _view(result: RunResult, folder: Path) -> list[str]:
+def _view(result: Result, folder: Path) -> list[str]:
     """A run's interactive view ``view.html`` (2-D or 3-D by its base) in its folder."""
     from uvms.plots.motion import motion_of  # (here: the plots' import alone takes a second or more)
     from uvms.report.view3d import write_view
 
-    write_view(motion_of(result), folder / "view.html")  # type: ignore[arg-type]
+    write_view(motion_of(result), folder / "view.html")
     return ["view.html"]
 
 
-def _still(results: list[RunResult], folder: Path) -> list[str]:
+def _still(results: list[Result], folder: Path) -> list[str]:
     """The still ``spatial.png`` of the best run (least ``rms``), beside a comparison's views."""
     from uvms.plots.motion import motion_of
     from uvms.plots.views import still
 
     best = min(results, key=lambda r: r.measures()["rms"])
-    still(motion_of(best), folder / "spatial.png")  # type: ignore[arg-type]
+    still(motion_of(best), folder / "spatial.png")
     return ["spatial.png"]
 
 
@@ -335,8 +333,8 @@ def _still(results: list[RunResult], folder: Path) -> list[str]:
 class Figures:
     """What a loop's results draw: per run (in its folder), and of a comparison or one run (in ``--out``)."""
 
-    run: Callable[[RunResult, Path], list[str]] | None
-    together: Callable[[list[RunResult], Path], list[str]] | None
+    run: Callable[[Result, Path], list[str]] | None
+    together: Callable[[list[Result], Path], list[str]] | None
     """Of a comparison, or of the one run of ``simulate``."""
     alone: bool = True
     """Whether ``together`` is drawn for ``simulate``'s one run too."""
@@ -420,18 +418,18 @@ class Runs:
         self.prepared = prepared
         self.single = single
         self.figures = _figures(prepared.scenario)
-        self.done: list[RunResult] = []
+        self.done: list[Result] = []
         if output.folder is not None:  # the store's imports (pandas, pyarrow: ~1 s) off a Ctrl-C's path
             import uvms.io  # noqa: F401
 
-    def folder(self, result: RunResult) -> Path:
+    def folder(self, result: Result) -> Path:
         """The run's folder."""
         from uvms.io import run_folder
 
         assert self.output.folder is not None
         return self.output.folder if self.single else self.output.folder / run_folder(result.label)
 
-    def finished(self, result: RunResult) -> None:
+    def finished(self, result: Result) -> None:
         """Write a finished run's folder (its log and description) now."""
         from uvms.io import save_run
 
@@ -462,7 +460,7 @@ class Runs:
         self.output.commit()
         return names
 
-    def kept(self, partial: RunResult | None, interrupted: bool) -> str:
+    def kept(self, partial: Result | None, interrupted: bool) -> str:
         """Write the stopped run (and, after a Ctrl-C, the table of those that finished); say where.
 
         A diverged run's own figures are drawn (no Ctrl-C waits); after a Ctrl-C the figures are
@@ -624,8 +622,9 @@ def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
                     err.print(f"wrote {output.folder}/{', '.join(names)}", highlight=False)
             (result,) = comparison.results
             (row,) = comparison.rows()
-            # the run's row, and its other scalar measures (per actuator ...; ``rms_axes`` is in the row)
-            metrics = {**{k: v for k, v in result.measures().items() if not isinstance(v, list)}, **row}
+            # the run's row, and its other scalar measures (the table also shows ``chattering_axes``)
+            measures = result.measures()
+            metrics = {**{k: v for k, v in measures.items() if not isinstance(v, list)}, **row}
             _warnings([row], prepared, options.quiet)
             if options.as_json:
                 sys.stdout.write(
@@ -634,7 +633,7 @@ def run_simulate(controller: str, observer: str, options: RunOptions) -> None:
                 return
             _show([row], prepared, options, label)
             title = f"{label} on {prepared.machine}: measured error, times, observer"
-            show_table(other_metrics_table(metrics, title))
+            show_table(other_metrics_table({**measures, **row}, title))
 
 
 def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> None:
