@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from uvms import PlanarUVMS
-from uvms.controllers import REGISTRY, GainWarning, sat, sig, surface
-from uvms.controllers.base import GAIN_SLOTS
+from uvms.controllers import REGISTRY, STATE_SLOTS, GainWarning, law, sat, sig, surface
+from uvms.controllers.base import GAIN_SLOTS, ZERO_STATE
 from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.nftsmc import NFTSMCGains
 from uvms.controllers.ntsmc import NTSMCGains
@@ -36,6 +36,31 @@ def test_dispatch_reaches_the_controllers_own_surface(key: str) -> None:
         assert got == spec.surface(g[0], float(e), float(ed))
         assert all(math.isfinite(v) for v in got)
     assert sorted(s.index for s in REGISTRY.values()) == list(range(len(REGISTRY)))
+
+
+@pytest.mark.parametrize("key", [k for k, s in REGISTRY.items() if s.step is None])
+def test_the_law_of_a_memoryless_controller_is_its_surface_and_the_switching_term(key: str) -> None:
+    """Without ``step``: ``v = μ̈_d + a + K sat(s, Φ)`` from its own surface, the state untouched."""
+    spec = REGISTRY[key]
+    g = tuple(float(v) for v in _defaults(spec).pack()[0])
+    rng = np.random.default_rng(4)
+    for e, ed, dd, *x in rng.normal(scale=0.3, size=(20, 3 + STATE_SLOTS)):
+        s, a, ds = spec.surface(g, e, ed)
+        state = tuple(x)
+        assert law(spec.index, g, state, e, ed, dd, 1e-3) == (s, dd + a + g[0] * sat(s, g[1]), ds, state)
+
+
+@pytest.mark.parametrize("key", REGISTRY)
+def test_the_law_starts_from_zero_state_and_gives_the_surface(key: str) -> None:
+    """Every law's ``s`` and ``∂s/∂ė`` are its surface's (the observer and the metrics read them)."""
+    spec = REGISTRY[key]
+    g = tuple(float(v) for v in _defaults(spec).pack()[0])
+    assert len(ZERO_STATE) == STATE_SLOTS
+    for e, ed in np.random.default_rng(5).normal(scale=0.3, size=(10, 2)):
+        s, v, ds, x = law(spec.index, g, ZERO_STATE, e, ed, 0.0, 1e-3)
+        assert (s, ds) == (spec.surface(g, e, ed)[0], spec.surface(g, e, ed)[2])
+        assert math.isfinite(v)
+        assert len(x) == STATE_SLOTS
 
 
 @pytest.mark.parametrize("key", REGISTRY)
@@ -163,6 +188,10 @@ def test_an_unknown_kernel_index_is_nan_not_another_controller() -> None:
     g = CSMCGains().pack()[0]
     assert all(math.isnan(v) for v in surface(len(REGISTRY), g, 0.1, 0.2))
     assert all(math.isnan(v) for v in surface(-1, g, 0.1, 0.2))
+    for index in (len(REGISTRY), -1):
+        s, v, ds, x = law(index, g, ZERO_STATE, 0.1, 0.2, 0.0, 1e-3)
+        assert all(math.isnan(u) for u in (s, v, ds))
+        assert x == ZERO_STATE
 
 
 def test_ctc_is_the_pd_law_of_computed_torque() -> None:

@@ -2,12 +2,14 @@
 
 Adding a controller is one file plus one entry here. The file holds its ``KEY``, its gains
 dataclass with ``pack()`` (each gain described once with its rule and text, :mod:`uvms.fields`)
-as ``GAINS``, and its compiled ``surface(g, e, ė) -> (s, a, ∂s/∂ė)`` (see
-:mod:`uvms.controllers.base`); the entry is its module in :data:`CONTROLLERS`. Everything else
-follows from the registry: the scenario file's ``[gains.KEY]`` tables, the labels, and the
-kernel's dispatch :func:`surface` (written out by ``python -m uvms.controllers.generate``; a test
-fails until it is). The contract test (``tests/controllers/test_contract.py``) runs every
-registered controller. ``ctc`` was added this way: ``git log -p -- src/uvms/controllers`` shows it.
+as ``GAINS``, its compiled ``surface(g, e, ė) -> (s, a, ∂s/∂ė)`` and, for a law with state or
+one outside the sliding family's shape, its compiled ``step(g, x, e, ė, μ̈_d, T_c) -> (s, v,
+∂s/∂ė, x')`` (see :mod:`uvms.controllers.base`); the entry is its module in :data:`CONTROLLERS`.
+Everything else follows from the registry: the scenario file's ``[gains.KEY]`` tables, the
+labels, and the kernel's dispatch :func:`law` and :func:`surface` (written out by ``python -m
+uvms.controllers.generate``; a test fails until it is). The contract test
+(``tests/controllers/test_contract.py``) runs every registered controller. ``ctc`` was
+added this way: ``git log -p -- src/uvms/controllers`` shows it.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from uvms.controllers import csmc, ctc, nftsmc, ntsmc
-from uvms.controllers.base import GainWarning, sat, sig
+from uvms.controllers.base import STATE_SLOTS, GainWarning, sat, sig
 from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.ctc import CTCGains
 from uvms.controllers.nftsmc import NFTSMCGains
@@ -25,6 +27,7 @@ from uvms.controllers.ntsmc import NTSMCGains
 __all__ = [
     "CONTROLLERS",
     "REGISTRY",
+    "STATE_SLOTS",
     "CSMCGains",
     "CTCGains",
     "ControllerSpec",
@@ -32,6 +35,7 @@ __all__ = [
     "NFTSMCGains",
     "NTSMCGains",
     "controller_spec",
+    "law",
     "sat",
     "sig",
     "surface",
@@ -40,24 +44,28 @@ __all__ = [
 
 @dataclass(frozen=True)
 class ControllerSpec:
-    """One registered controller: its short key, its gains type, its kernel index."""
+    """One registered controller: its short key, its gains type, its kernel index, its compiled law."""
 
     key: str
     gains: type
     index: int
     surface: Any
     """The controller's own compiled ``surface`` function (what :func:`surface` dispatches to)."""
+    step: Any = None
+    """Its own compiled ``step`` (what :func:`law` dispatches to), or None: the sliding family's
+    :func:`~uvms.controllers.base.sliding` of its surface."""
 
 
 CONTROLLERS = (csmc, ntsmc, nftsmc, ctc)
 """The registered controllers' modules; a controller's kernel index is its place here."""
 
 REGISTRY: dict[str, ControllerSpec] = {
-    m.KEY: ControllerSpec(m.KEY, m.GAINS, index, m.surface) for index, m in enumerate(CONTROLLERS)
+    m.KEY: ControllerSpec(m.KEY, m.GAINS, index, m.surface, getattr(m, "step", None))
+    for index, m in enumerate(CONTROLLERS)
 }
 """Controller key → :class:`ControllerSpec`, in the order of :data:`CONTROLLERS`."""
 
-from uvms.controllers._dispatch import surface  # noqa: E402 - it imports the modules above
+from uvms.controllers._dispatch import law, surface  # noqa: E402 - it imports the modules above
 
 
 def controller_spec(key: str) -> ControllerSpec:

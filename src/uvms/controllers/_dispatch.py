@@ -10,7 +10,7 @@ import math
 
 from uvms._jit import jit
 from uvms.controllers import csmc, ctc, nftsmc, ntsmc
-from uvms.controllers.base import GainRow
+from uvms.controllers.base import GainRow, State, sliding
 
 
 @jit
@@ -25,3 +25,23 @@ def surface(index: int, g: GainRow, e: float, ed: float) -> tuple[float, float, 
     if index == 3:
         return ctc.surface(g, e, ed)
     return math.nan, math.nan, math.nan
+
+
+@jit
+def law(
+    index: int, g: GainRow, x: State, e: float, ed: float, dd: float, Tc: float
+) -> tuple[float, float, float, State]:
+    """``(s, v, ∂s/∂ė, x')`` of the controller with kernel ``index`` on one axis (NaN: an unknown index).
+
+    ``v`` is the commanded task acceleration, ``x'`` the axis' state after the period
+    (:mod:`uvms.controllers.base`).
+    """
+    if index == 0:
+        return sliding(csmc.surface(g, e, ed), g, dd, x)
+    if index == 1:
+        return sliding(ntsmc.surface(g, e, ed), g, dd, x)
+    if index == 2:
+        return sliding(nftsmc.surface(g, e, ed), g, dd, x)
+    if index == 3:
+        return sliding(ctc.surface(g, e, ed), g, dd, x)
+    return math.nan, math.nan, math.nan, x

@@ -1,13 +1,26 @@
-"""What the sliding-mode controllers share: ``sig``, ``sat``, the gains' shapes, the law's shape.
+"""What the controllers share: ``sig``, ``sat``, the gains' shapes, the law's shape and its state.
 
-Every controller here is a task-space sliding-mode law of one form (EQUATIONS.md §3)
+Every controller here is a task-space law of one form (EQUATIONS.md §3)
 
-    F_μ = Λ̂ [ μ̈_d + a(e, ė) + K sat(s, Φ) ] + N̂_μ − τ̂_dis
+    F_μ = Λ̂ v + N̂_μ − τ̂_dis,     v = μ̈_d + a(e, ė) + K sat(s, Φ)  (the sliding-mode family)
 
-with per-axis (diagonal) gains, so that each controller only says, axis by axis, what its sliding
-variable ``s(e, ė)`` is, what its equivalent-control term ``a(e, ė)`` is and what ``∂s/∂ė`` is (the
-disturbance observer's coupling term, eq. 20, uses it). Its compiled ``surface(g, e, ė)`` returns
-``(s, a, ∂s/∂ė)`` for one axis, ``g`` being that axis' packed gains ``[K, Φ, ...]``.
+with per-axis (diagonal) gains: ``v`` [m/s², rad/s² on orientation rows] is the commanded task
+acceleration of one axis. The kernel calls one compiled function per axis and control period,
+``law(g, x, e, ė, μ̈_d, T_c) -> (s, v, ∂s/∂ė, x')`` (through the generated dispatch
+:func:`uvms.controllers.law`), where ``g`` is that axis' packed gains ``[K, Φ, c2, ..., c7]``
+(:data:`GAIN_SLOTS`; the kernel reads ``Φ`` at slot 1 for the reaching time) and ``x`` the
+axis' controller state, :data:`STATE_SLOTS` numbers that the kernel zeroes at the start of a run
+and keeps between periods: the law returns the new state, it never writes it.
+
+A controller module gives one of two things:
+
+- only ``surface(g, e, ė) -> (s, a, ∂s/∂ė)``: a memoryless sliding law, whose ``v`` is
+  :func:`sliding` of its surface (``csmc``, ``ntsmc``, ``nftsmc``, ``ctc``);
+- ``surface`` and its own ``step(g, x, e, ė, μ̈_d, T_c) -> (s, v, ∂s/∂ė, x')``: a law with state
+  (``stsmc`` integrates a sign), which may use the surfaces of the family as helpers.
+
+``surface`` is always there: the observer's coupling term (eq. 20) needs ``∂s/∂ė`` and the
+reaching-time metric ``s``.
 """
 
 from __future__ import annotations
@@ -28,6 +41,12 @@ from uvms.fields import POSITIVE, OddInteger, PerAxis, check, exponent_ratio, re
 GAIN_SLOTS = 8
 """Packed gains per axis: ``[K, Φ, c2, ..., c7]``; a controller uses as many ``c`` as it needs."""
 
+STATE_SLOTS = 4
+"""Controller state per task axis: a law keeps at most this many numbers on an axis (``stsmc`` one,
+its integral ``z``). The kernel holds them in its work record, ``MAX_AXES × STATE_SLOTS`` float64,
+zeroed at the start of every run; a law that needs more raises this number (and every kernel
+recompiles)."""
+
 CONFIG = np.dtype([("index", np.int64), ("gains", np.float64, (2, GAIN_SLOTS))])
 """A controller's record in the kernel's configuration: its kernel index (``ControllerSpec.index``)
 and its gains, one row per task axis (x, y) as :func:`pack_rows` lays them out."""
@@ -35,6 +54,10 @@ and its gains, one row per task axis (x, y) as :func:`pack_rows` lays them out."
 Pair = tuple[float, float]
 GainRow = npt.NDArray[np.float64] | tuple[float, ...]
 """One axis' packed gains, as an array or a tuple (the kernel passes tuples: no reference counts)."""
+State = tuple[float, float, float, float]
+"""One axis' controller state, :data:`STATE_SLOTS` numbers passed and returned as values."""
+ZERO_STATE: State = (0.0, 0.0, 0.0, 0.0)
+"""The state every run starts from."""
 
 
 class GainWarning(UserWarning):
@@ -59,6 +82,19 @@ def sat(s: float, phi: float) -> float:
     if s < -phi:
         return -1.0
     return s / phi
+
+
+@jit
+def sliding(
+    surf: tuple[float, float, float], g: GainRow, dd: float, x: State
+) -> tuple[float, float, float, State]:
+    """The sliding family's law on one axis from its surface ``(s, a, ∂s/∂ė)``: ``(s, v, ∂s/∂ė, x)``.
+
+    ``v = μ̈_d + a + K sat(s, Φ)`` [m/s²] (``dd`` is ``μ̈_d``, ``K, Φ = g[0], g[1]``), summed in
+    this order (the paper's Table 1 bit for bit); the state passes unchanged.
+    """
+    s, a, ds = surf
+    return s, dd + a + g[0] * sat(s, g[1]), ds, x
 
 
 PerAxisGain = Annotated[Pair, PerAxis(POSITIVE)]

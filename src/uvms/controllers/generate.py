@@ -1,7 +1,9 @@
 """Write :mod:`uvms.controllers._dispatch` from the registry: ``python -m uvms.controllers.generate``.
 
-The kernel calls one compiled ``surface(index, g, e, ė)``, which must branch to each registered
-controller's own ``surface``: a chain of ``if`` that Numba inlines and caches on disk (a table of
+The kernel calls one compiled ``law(index, g, x, e, ė, μ̈_d, T_c)`` per task axis, which must
+branch to each registered controller's own law: its ``step`` if it has one, else
+:func:`~uvms.controllers.base.sliding` of its ``surface``; beside it ``surface(index, g, e, ė)``,
+each controller's surface alone. A chain of ``if`` that Numba inlines and caches on disk (a table of
 first-class functions would be an indirect call, and a function built at import time could not be
 cached). So the chain is written out as a plain module, generated from
 :data:`uvms.controllers.CONTROLLERS`, as the CLI's help text is; ``tests/controllers`` fails when
@@ -33,7 +35,7 @@ def dispatch_source() -> str:
         "",
         "from uvms._jit import jit",
         f"from uvms.controllers import {', '.join(sorted(names))}",
-        "from uvms.controllers.base import GainRow",
+        "from uvms.controllers.base import GainRow, State, sliding",
         "",
         "",
         "@jit",
@@ -42,7 +44,29 @@ def dispatch_source() -> str:
     ]
     for index, name in enumerate(names):
         lines += [f"    if index == {index}:", f"        return {name}.surface(g, e, ed)"]
-    lines += ["    return math.nan, math.nan, math.nan", ""]
+    lines += [
+        "    return math.nan, math.nan, math.nan",
+        "",
+        "",
+        "@jit",
+        "def law(",
+        "    index: int, g: GainRow, x: State, e: float, ed: float, dd: float, Tc: float",
+        ") -> tuple[float, float, float, State]:",
+        '    """``(s, v, ∂s/∂ė, x\')`` of the controller with kernel ``index`` on one axis '
+        "(NaN: an unknown index).",
+        "",
+        "    ``v`` is the commanded task acceleration, ``x'`` the axis' state after the period",
+        "    (:mod:`uvms.controllers.base`).",
+        '    """',
+    ]
+    for index, (name, module) in enumerate(zip(names, CONTROLLERS, strict=True)):
+        call = (
+            f"{name}.step(g, x, e, ed, dd, Tc)"
+            if hasattr(module, "step")
+            else (f"sliding({name}.surface(g, e, ed), g, dd, x)")
+        )
+        lines += [f"    if index == {index}:", f"        return {call}"]
+    lines += ["    return math.nan, math.nan, math.nan, x", ""]
     return "\n".join(lines)
 
 

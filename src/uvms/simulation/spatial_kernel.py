@@ -9,8 +9,10 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    body-frame velocities and joint rates (drawn only when some of their spreads is > 0).
 2. **Control** on the controller's model (its own tables, the perturbed spec, no current): the
    task-space quantities ``Λ̂, N̂_μ, J, J̄, P_N`` of the end-effector's m task rows at the measured
-   state (:func:`~uvms.model.multibody.algorithms.task_space`), the per-axis sliding-mode law
-   through the controller dispatch, ``F_μ = Λ̂ (μ̈_d + a + K sat(s, Φ)) + N̂_μ − τ̂_dis``, and
+   state (:func:`~uvms.model.multibody.algorithms.task_space`), the per-axis law through the
+   controller dispatch (:func:`uvms.controllers.law`: the commanded task acceleration ``v_a``, the
+   sliding family's ``μ̈_d + a + K sat(s, Φ)``, from the axis' state ``x_a`` in the work record,
+   zeroed at the start, and its new state), ``F_μ = Λ̂ v + N̂_μ − τ̂_dis``, and
    ``τ = Jᵀ F_μ + P_N τ₀`` with the null-space command
    ``τ₀ = M̂ (−D v_m − K ∘ dev − K_i ∘ ∫ dev dt) + τ_s + n̂`` (τ_s: the joint servos; without
    the weighting M̂ in torque units, the planar kernel's) plus, for a free base, the roll/pitch
@@ -68,8 +70,8 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit, jit_borrowed, jit_inline
-from uvms.controllers import sat, surface
-from uvms.controllers.base import GAIN_SLOTS
+from uvms.controllers import law
+from uvms.controllers.base import GAIN_SLOTS, STATE_SLOTS
 from uvms.model.kinematics import frames_of, jacobian_dot_qdot_of, jacobian_of
 from uvms.model.multibody import algorithms as A
 from uvms.model.multibody import backend
@@ -104,6 +106,7 @@ INERTIA_WEIGHTED, TORQUE_UNITS = 0, 1
 """``c["null_weighting"]``: the null-space command's gains as rates weighted by M̂, or in torque units."""
 STEP_ROWS = 9 + RATE_ROWS
 """Rows of :func:`rk4_step`'s work array ``S``."""
+assert STATE_SLOTS == 4, "the control step reads and writes a controller's state as four values"
 
 
 def compose(*parts: np.dtype[Any]) -> np.dtype[Any]:
@@ -289,6 +292,7 @@ WORK = compose(
     obs.STATE,
     np.dtype(
         [
+            ("ctrl_state", np.float64, (MAX_AXES, STATE_SLOTS)),  # the controller's state x_a per task axis
             ("null_int", np.float64, (MAX_NV,)),  # ∫ dev dt of the null-space command
             ("alloc_grad", np.float64, (MAX_THRUSTERS,)),
             ("alloc_free", np.int64, (MAX_THRUSTERS,)),
@@ -299,7 +303,7 @@ WORK = compose(
         ]
     ),
 )
-"""The kernel's state beyond the plant's: the observer's and the bounded allocation's work."""
+"""The kernel's state beyond the plant's: the observer's, the controller's and the bounded allocation's."""
 
 
 @jit_borrowed
@@ -812,6 +816,7 @@ def run(
     tau_ext = c["tau_ext"][:nv]
     ctrl = c["ctrl"]
     G = c["gains"]
+    X = wk["ctrl_state"]  # the controller's state per task axis, zeroed below
     nt = c["n_thr"]
     B = c["B"]
     effort = c["effort"]
@@ -905,6 +910,9 @@ def run(
     for i in range(MAX_NV):
         o["tv"][i] = 0.0
         o["v_max"][i] = 0.0
+    for a in range(MAX_AXES):
+        for i in range(STATE_SLOTS):
+            X[a, i] = 0.0
     status = 0
     n_rows = 0
     t = 0.0
@@ -938,14 +946,14 @@ def run(
         for a in range(m):
             r = rows[a]
             g = (G[a, 0], G[a, 1], G[a, 2], G[a, 3], G[a, 4], G[a, 5], G[a, 6], G[a, 7])
+            x = (X[a, 0], X[a, 1], X[a, 2], X[a, 3])
             if r < 3:
                 e[a] = d[r] - pw[r]
-                s[a], eq, ds[a] = surface(ctrl, g, e[a], d[3 + r] - mu_dot[a])
-                acc[a] = d[6 + r] + eq + g[0] * sat(s[a], g[1])
+                s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], d[3 + r] - mu_dot[a], d[6 + r], Tc)
             else:  # ω_d = ω̇_d = 0; the error's rate is taken as ω_d − ω (uvms.simulation.orientation)
                 e[a] = eo[r - 3]
-                s[a], eq, ds[a] = surface(ctrl, g, e[a], -mu_dot[a])
-                acc[a] = eq + g[0] * sat(s[a], g[1])
+                s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], -mu_dot[a], 0.0, Tc)
+            X[a, 0], X[a, 1], X[a, 2], X[a, 3] = x
         for a in range(m):
             sm = 0.0
             for b in range(m):
