@@ -28,6 +28,7 @@ from uvms.config import (
 from uvms.config.loader import file_type
 from uvms.config.toml import dumps
 from uvms.controllers import REGISTRY, CSMCGains, CTCGains, GainWarning, NFTSMCGains, NTSMCGains
+from uvms.controllers.stsmc import STSMCGains
 from uvms.observers import OBSERVERS, DOGains
 from uvms.params import ArmParams, LinkParams, UVMSParams, VehicleParams, WaterParams
 from uvms.scenario import Actuators, Noise, NullSpace, Scenario, Trajectory
@@ -93,6 +94,7 @@ def test_a_modified_config_round_trips() -> None:
             "ntsmc": NTSMCGains(p=7, q=5),
             "nftsmc": nftsmc,
             "ctc": CTCGains(kp=(2.0, 3.0)),
+            "stsmc": STSMCGains(L=(0.3, 0.4), c1=4.0),
         },
         observer=DOGains(Gamma=(50.0, 80.0), coupling=False),
     )

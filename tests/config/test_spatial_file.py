@@ -40,6 +40,7 @@ from uvms.config.general import Axes
 from uvms.config.template import file_tables
 from uvms.config.toml import dumps
 from uvms.controllers import REGISTRY
+from uvms.controllers.base import per_axis_fields
 from uvms.errors import SimulationDiverged
 from uvms.fields import NumberMap, Optional, PerJoint, Shape
 from uvms.scenario import spatial
@@ -482,7 +483,13 @@ def test_a_pose_file_keeps_the_orientation_rows_defaults_when_they_differ(
 
     import uvms.simulation.defaults as D
 
-    orientation = {key: {name: 3.0 * v for name, v in gains.items()} for key, gains in SPATIAL_GAINS.items()}
+    def tripled(key: str) -> dict[str, float]:  # a controller without spatial defaults: its type's
+        gains = SPATIAL_GAINS.get(key) or {
+            name: getattr(REGISTRY[key].gains(), name)[0] for name in per_axis_fields(REGISTRY[key].gains)
+        }
+        return {name: 3.0 * v for name, v in gains.items()}
+
+    orientation = {key: tripled(key) for key in REGISTRY}
     monkeypatch.setattr(D, "SPATIAL", replace(D.SPATIAL, orientation_gains=orientation))
     config = loads_spatial(POSE_TEXT)
     for key in REGISTRY:

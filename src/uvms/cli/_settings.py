@@ -1,7 +1,7 @@
 """The help of every option that sets a described setting. Generated: do not edit.
 
 Written by ``python -m uvms.config.help_text`` from the single description (``uvms.fields`` over
-``uvms.scenario.Scenario``, and the sweep fields ``uvms.sweeps.fields.SWEEP_FIELDS``). A plain module, so
+``uvms.scenario.Scenario``, and the sweep fields ``uvms.sweeps.SWEEP_FIELDS``). A plain module, so
 that ``uvms --help`` does not import the library; a test regenerates it and fails if it differs.
 """
 
@@ -26,7 +26,7 @@ SWEEP: dict[str, str] = {
 """Help of the sweep fields that are options of ``uvms sweep`` (the shortcuts of ``--grid``)."""
 
 CHOICES: dict[str, tuple[str, ...]] = {
-    "controller": ("csmc", "ntsmc", "nftsmc", "ctc"),
+    "controller": ("csmc", "ntsmc", "nftsmc", "ctc", "stsmc"),
     "observer": ("none", "do"),
 }
 """The registered controllers (``uvms.controllers.REGISTRY``) and observers (uvms.observers)."""

@@ -8,8 +8,8 @@ one outside the sliding family's shape, its compiled ``step(g, x, e, ė, μ̈_d,
 Everything else follows from the registry: the scenario file's ``[gains.KEY]`` tables, the
 labels, and the kernel's dispatch :func:`law` and :func:`surface` (written out by ``python -m
 uvms.controllers.generate``; a test fails until it is). The contract test
-(``tests/controllers/test_contract.py``) runs every registered controller. ``ctc`` was
-added this way: ``git log -p -- src/uvms/controllers`` shows it.
+(``tests/controllers/test_contract.py``) runs every registered controller. ``ctc`` and
+``stsmc`` were added this way: ``git log -p -- src/uvms/controllers`` shows it.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from uvms.controllers import csmc, ctc, nftsmc, ntsmc
+from uvms.controllers import csmc, ctc, nftsmc, ntsmc, stsmc
 from uvms.controllers.base import STATE_SLOTS, GainWarning, sat, sig
 from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.ctc import CTCGains
@@ -56,7 +56,7 @@ class ControllerSpec:
     :func:`~uvms.controllers.base.sliding` of its surface."""
 
 
-CONTROLLERS = (csmc, ntsmc, nftsmc, ctc)
+CONTROLLERS = (csmc, ntsmc, nftsmc, ctc, stsmc)
 """The registered controllers' modules; a controller's kernel index is its place here."""
 
 REGISTRY: dict[str, ControllerSpec] = {

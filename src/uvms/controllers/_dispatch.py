@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 
 from uvms._jit import jit
-from uvms.controllers import csmc, ctc, nftsmc, ntsmc
+from uvms.controllers import csmc, ctc, nftsmc, ntsmc, stsmc
 from uvms.controllers.base import GainRow, State, sliding
 
 
@@ -24,6 +24,8 @@ def surface(index: int, g: GainRow, e: float, ed: float) -> tuple[float, float, 
         return nftsmc.surface(g, e, ed)
     if index == 3:
         return ctc.surface(g, e, ed)
+    if index == 4:
+        return stsmc.surface(g, e, ed)
     return math.nan, math.nan, math.nan
 
 
@@ -44,4 +46,6 @@ def law(
         return sliding(nftsmc.surface(g, e, ed), g, dd, x)
     if index == 3:
         return sliding(ctc.surface(g, e, ed), g, dd, x)
+    if index == 4:
+        return stsmc.step(g, x, e, ed, dd, Tc)
     return math.nan, math.nan, math.nan, x

@@ -167,6 +167,7 @@ SPATIAL_GAINS: Mapping[str, Mapping[str, Any]] = {
     "ntsmc": {"K": 2.0, "Phi": 0.05},
     "nftsmc": {"K": 2.0, "Phi": 0.05},
     "ctc": {"kp": 36.0, "kd": 12.0},
+    "stsmc": {"L": 2.0},
 }
 """The default gains of each controller on the spatial scenario (one number = every task axis).
 
@@ -176,7 +177,10 @@ defaults where they work (K = 2 m/s², Φ = 0.05 and the paper's α, β, γ, p, 
 without tipping the vehicle, so that no controller is handicapped by a gain made for another
 system. A switching gain K below the task-space disturbance per unit of task inertia (about
 0.75 m/s² on x here, where Λ̂ is 0.2 kg) loses the sliding mode: K = 0.5 gave 10-40 cm errors;
-K = 4 halves the error of the observer-less laws and doubles their chattering.
+K = 4 halves the error of the observer-less laws and doubles their chattering. Super-twisting's
+rate bound L = 2 m/s³ (0.5 on the paper's machine): with 0.5 its integral lags the disturbance
+here (RMS 26-144 mm on seeds 0-2, 20 s), with 2 the RMS is 2.8-4.3 mm at less chattering than
+CSMC's; above, the RMS gains little and the chattering grows as √L (docs/controllers.md).
 """
 SPATIAL_ORIENTATION_GAINS: Mapping[str, Mapping[str, Any]] = {
     "csmc": {"K": 2.0, "Phi": 0.05, "lam": 2.0},
