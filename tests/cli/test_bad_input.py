@@ -8,6 +8,7 @@ from pathlib import Path
 from typer.testing import CliRunner
 
 from uvms.cli import app
+from uvms.sweeps.store import FORMAT
 
 runner = CliRunner()
 SWEEP = ["sweep", "--uncertainty", "0.2", "--seeds", "2", "--labels", "csmc", "--duration", "2", "--quiet"]
@@ -25,7 +26,7 @@ def test_plotting_a_store_of_a_newer_format_is_one_line(tmp_path: Path) -> None:
     assert "Traceback" not in result.output
     lines = [line for line in result.output.splitlines() if line.strip()]
     assert lines == [
-        f"error: {out / 'sweep.json'} is a store of format 99, from a newer uvms (this one reads format 1 "
-        "and older); use that version"
+        f"error: {out / 'sweep.json'} is a store of format 99, from a newer uvms (this one reads format "
+        f"{FORMAT}); use that version"
     ]
     assert sorted(p.name for p in out.iterdir()) == before  # no figure drawn from it
