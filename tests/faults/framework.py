@@ -294,3 +294,60 @@ def classify(ran: Ran, wanted_code: int | tuple[int, ...] = 1) -> str:
     if ran.code in codes and one_line(ran.stderr, stderr=True):
         return REFUSED
     return TRACEBACK
+
+
+QUICK = {
+    ("simulate", "planar"): ["simulate", "--controller", "csmc", "--observer", "none", "--duration", "1"],
+    ("simulate", "spatial"): [
+        "simulate", "--scenario", "spatial", "--controller", "csmc", "--observer", "none",
+        "--duration", "1",
+    ],
+    ("compare", "planar"): ["compare", "--labels", "csmc,ntsmc", "--duration", "1"],
+    ("compare", "spatial"): ["compare", "--scenario", "spatial", "--labels", "csmc", "--duration", "1"],
+    ("sweep", "planar"): [
+        "sweep", "--uncertainty", "0.2,0.6", "--labels", "csmc", "--seeds", "2", "--duration", "2",
+    ],
+    ("sweep", "spatial"): [
+        "sweep", "--scenario", "spatial", "--grid", "current_direction=0:90:2", "--labels", "csmc",
+        "--seeds", "1", "--duration", "2",
+    ],
+    ("tune", "planar"): [
+        "tune", "--labels", "csmc", "--trials", "2", "--train-seeds", "1", "--test-seeds", "1",
+        "--duration", "0.5",
+    ],
+    ("tune", "spatial"): [
+        "tune", "--scenario", "spatial", "--labels", "csmc", "--trials", "2", "--train-seeds", "1",
+        "--test-seeds", "1", "--duration", "0.5",
+    ],
+    ("benchmark", "planar"): ["benchmark", "--quick", "--labels", "csmc"],
+    ("benchmark", "spatial"): ["benchmark", "--scenario", "spatial", "--quick", "--labels", "csmc"],
+}  # fmt: skip
+"""Every writer, (command, kind of machine) → its arguments without ``--out``, each done in seconds:
+the second writer, the rerun, the memory limits and the read-only folders. A tune of 0.5 s meets
+the default budget on both machines (0.2 s on the spatial one meets none: refused, rightly)."""
+
+
+def read_back(out: Path, command: str = "") -> None:
+    """Read ``out`` as its readers do; raises ``ValueError`` (one line) if something is not whole.
+
+    Every run folder, and the sweep, comparison, tune study or benchmark it holds.
+
+    ``command`` ``"benchmark"`` also requires its ``benchmark.json``: a benchmark that wrote a
+    folder has written it.
+    """
+    from uvms.benchmark import load
+    from uvms.benchmark.store import read_runs
+    from uvms.io import TABLES, load_comparison, load_log, load_sweep
+    from uvms.tune.result import load_tune
+
+    for run in out.glob("**/run.json"):
+        load_log(run.parent)
+    if command == "benchmark" or (out / "benchmark.json").exists():
+        load(out / "benchmark.json")
+        read_runs(out)
+    elif (out / "runs.parquet").exists():
+        load_sweep(out)
+    if (out / "tune.json").exists():
+        load_tune(out)
+    if any((out / name).exists() for name in TABLES):
+        load_comparison(out)

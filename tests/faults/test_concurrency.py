@@ -24,7 +24,19 @@ from pathlib import Path
 
 import pytest
 
-from tests.faults.framework import LOST, RECOVERED, REFUSED, TRACEBACK, UVMS, classify, one_line, record, uvms
+from tests.faults.framework import (
+    LOST,
+    QUICK,
+    RECOVERED,
+    REFUSED,
+    TRACEBACK,
+    UVMS,
+    classify,
+    one_line,
+    read_back,
+    record,
+    uvms,
+)
 
 LONG = {
     ("simulate", "planar"): ["simulate", "--controller", "csmc", "--observer", "none", "--duration", "4000"],
@@ -47,47 +59,8 @@ LONG = {
 }  # fmt: skip
 """Commands that run long enough to be caught in the act."""
 
-SHORT = {
-    ("simulate", "planar"): ["simulate", "--controller", "csmc", "--observer", "none", "--duration", "1"],
-    ("simulate", "spatial"): [
-        "simulate", "--scenario", "spatial", "--controller", "csmc", "--observer", "none",
-        "--duration", "1",
-    ],
-    ("compare", "planar"): ["compare", "--labels", "csmc", "--duration", "1"],
-    ("compare", "spatial"): ["compare", "--scenario", "spatial", "--labels", "csmc", "--duration", "1"],
-    ("tune", "planar"): [
-        "tune", "--labels", "csmc", "--trials", "2", "--train-seeds", "1", "--test-seeds", "1",
-        "--duration", "0.2",
-    ],
-    ("tune", "spatial"): [
-        "tune", "--scenario", "spatial", "--labels", "csmc", "--trials", "2", "--train-seeds", "1",
-        "--test-seeds", "1", "--duration", "0.2",
-    ],
-    ("benchmark", "planar"): ["benchmark", "--quick", "--labels", "csmc"],
-    ("benchmark", "spatial"): ["benchmark", "--scenario", "spatial", "--quick", "--labels", "csmc"],
-}  # fmt: skip
-"""The same commands, quick: the second writer, the rerun."""
-
-
-def _reads(command: str, machine: str, out: Path) -> None:
-    """Read the folder as its readers do; raises ``ValueError`` (one line) if it is not whole."""
-    from uvms.io import load_comparison, load_log, load_spatial_comparison
-
-    if command == "tune":
-        from uvms.tune.result import load_tune
-
-        if (out / "tune.json").exists():
-            load_tune(out)
-    elif command == "benchmark":
-        from uvms.benchmark import load
-
-        load(out / "benchmark.json")
-    elif command == "compare" and machine == "spatial":
-        load_spatial_comparison(out)
-    else:
-        load_comparison(out)
-    for run in out.glob("**/run.json"):
-        load_log(run.parent)
+SHORT = {which: QUICK[which] for which in LONG}
+"""The same commands, quick (:data:`~tests.faults.framework.QUICK`): the second writer, the rerun."""
 
 
 def _start(args: list[str], out: Path) -> subprocess.Popen[str]:
@@ -138,7 +111,7 @@ def test_two_writers_at_once_never_mix(tmp_path: Path, which: tuple[str, str]) -
         record(command, machine, "two writers at once", TRACEBACK, err[-2000:])
     if out.exists() and any(p.name != ".uvms.lock" for p in out.iterdir()):
         try:
-            _reads(command, machine, out)  # what the first kept reads back whole
+            read_back(out, command)  # what the first kept reads back whole
         except ValueError as exc:
             if not one_line(str(exc)):
                 outcome = TRACEBACK
@@ -164,7 +137,7 @@ def test_a_killed_writers_lock_is_taken_over_with_a_line(tmp_path: Path, which: 
     if ran.code == 0 and (len(warned) != 1 or not warned[0].startswith("warning:")):
         outcome = LOST  # taken over without a word
     if ran.code == 0:
-        _reads(command, machine, out)
+        read_back(out, command)
         assert not (out / ".uvms.lock").exists()  # released
     record(command, machine, "stale lock (writer killed)", outcome, ran.stderr[-2000:])
 
@@ -225,7 +198,7 @@ def test_a_folder_of_another_kind_is_refused_then_replaced_whole(
     if forced.code == 0 and left:
         outcome = LOST  # a mix of the two
     if forced.code == 0:
-        _reads(command, machine, out)
+        read_back(out, command)
     record(
         command,
         machine,

@@ -26,6 +26,7 @@ import pytest
 
 from tests.faults.framework import (
     LOST,
+    QUICK,
     RECOVERED,
     REFUSED,
     TRACEBACK,
@@ -33,6 +34,7 @@ from tests.faults.framework import (
     Ran,
     classify,
     one_line,
+    read_back,
     read_only,
     record,
     uvms,
@@ -40,30 +42,7 @@ from tests.faults.framework import (
 
 pytestmark = pytest.mark.faults
 
-COMMANDS = {
-    ("simulate", "planar"): ["simulate", "--controller", "csmc", "--observer", "none", "--duration", "2"],
-    ("simulate", "spatial"): [
-        "simulate", "--scenario", "spatial", "--controller", "csmc", "--observer", "none", "--duration", "2",
-    ],
-    ("compare", "planar"): ["compare", "--labels", "csmc,ntsmc", "--duration", "2"],
-    ("sweep", "planar"): [
-        "sweep", "--uncertainty", "0.2,0.6", "--labels", "csmc", "--seeds", "2", "--duration", "2",
-    ],
-    ("sweep", "spatial"): [
-        "sweep", "--scenario", "spatial", "--grid", "current_direction=0:90:2", "--labels", "csmc",
-        "--seeds", "1", "--duration", "2",
-    ],
-    ("tune", "planar"): [
-        "tune", "--labels", "csmc", "--trials", "2", "--train-seeds", "1", "--test-seeds", "1",
-        "--duration", "0.5",
-    ],
-    ("tune", "spatial"): [
-        "tune", "--scenario", "spatial", "--labels", "csmc", "--trials", "2", "--train-seeds", "1",
-        "--test-seeds", "1", "--duration", "0.5",
-    ],
-    ("benchmark", "planar"): ["benchmark", "--quick", "--labels", "csmc"],
-    ("benchmark", "spatial"): ["benchmark", "--scenario", "spatial", "--quick", "--labels", "csmc"],
-}  # fmt: skip
+COMMANDS = QUICK
 LIMITS_MB = (300, 500, 700, 900, 1200, 1500)
 """Under ``uvms._console.MIN_ADDRESS_SPACE_MB`` (1300) refused before any work; 1500 must finish or
 end in one line (a spatial sweep needs 1200 MB: its numbers are in that constant's docstring)."""
@@ -98,22 +77,9 @@ def _warm(tmp_path_factory: pytest.TempPathFactory) -> None:
 
 
 def _whole(out: Path) -> str | None:
-    """None if every run folder and sweep summary under ``out`` reads back whole; else what failed."""
-    from uvms.benchmark import load
-    from uvms.benchmark.store import read_runs
-    from uvms.io import load_log, load_sweep
-    from uvms.tune.result import load_tune
-
+    """None if everything under ``out`` reads back whole (:func:`read_back`); else what failed."""
     try:
-        for run in out.glob("**/run.json"):
-            load_log(run.parent)
-        if (out / "benchmark.json").exists():
-            load(out / "benchmark.json")
-            read_runs(out)
-        elif (out / "runs.parquet").exists():
-            load_sweep(out)
-        if (out / "tune.json").exists():
-            load_tune(out)
+        read_back(out)
     except ValueError as exc:
         return str(exc)
     return None

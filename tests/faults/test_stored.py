@@ -193,8 +193,9 @@ def _benchmark(spatial: bool) -> Callable[[Path, int], None]:
     def make(out: Path, seed: int) -> None:
         from uvms.benchmark import BenchmarkSpec, run_benchmark
         from uvms.benchmark.store import save_benchmark
+        from uvms.benchmark.suite import GENERAL_VERSION
 
-        suite = {"suite_version": "spatial-1", "duration": 1.0} if spatial else {}
+        suite = {"suite_version": GENERAL_VERSION, "duration": 1.0} if spatial else {}
         result = run_benchmark(BenchmarkSpec(labels=("csmc",), seeds=1 + seed, quick=True, **suite))
         out.mkdir(parents=True, exist_ok=True)
         save_benchmark(result.document, result.table, out)
