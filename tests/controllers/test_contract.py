@@ -11,7 +11,7 @@ import pytest
 
 from uvms import PlanarUVMS
 from uvms.controllers import REGISTRY, STATE_SLOTS, GainWarning, law, sat, sig, surface
-from uvms.controllers.base import GAIN_SLOTS, ZERO_STATE
+from uvms.controllers.base import FORCE, GAIN_SLOTS, ZERO_STATE, axis_view
 from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.nftsmc import NFTSMCGains
 from uvms.controllers.ntsmc import NTSMCGains
@@ -48,7 +48,7 @@ def test_the_law_of_a_memoryless_controller_is_its_surface_and_the_switching_ter
     for e, ed, dd, *x in rng.normal(scale=0.3, size=(20, 3 + STATE_SLOTS)):
         s, a, ds = spec.surface(g, e, ed)
         state = tuple(x)
-        assert law(spec.index, g, state, e, ed, dd, 1e-3) == (s, dd + a + g[0] * sat(s, g[1]), ds, state)
+        assert law(spec.index, g, state, axis_view(e, ed, dd)) == (s, dd + a + g[0] * sat(s, g[1]), ds, state)
 
 
 @pytest.mark.parametrize("key", REGISTRY)
@@ -58,7 +58,7 @@ def test_the_law_starts_from_zero_state_and_gives_the_surface(key: str) -> None:
     g = tuple(float(v) for v in _defaults(spec).pack()[0])
     assert len(ZERO_STATE) == STATE_SLOTS
     for e, ed in np.random.default_rng(5).normal(scale=0.3, size=(10, 2)):
-        s, v, ds, x = law(spec.index, g, ZERO_STATE, e, ed, 0.0, 1e-3)
+        s, v, ds, x = law(spec.index, g, ZERO_STATE, axis_view(e, ed))
         assert (s, ds) == (spec.surface(g, e, ed)[0], spec.surface(g, e, ed)[2])
         assert math.isfinite(v)
         assert len(x) == STATE_SLOTS
@@ -102,7 +102,10 @@ def test_surface_derivative_matches_finite_differences(key: str) -> None:
 
 @pytest.mark.parametrize("key", REGISTRY)
 def test_command_on_the_path_is_exactly_the_model_feed_forward(key: str) -> None:
-    """At t = 0 on the path, at rest, with an exact model and no noise: τ = Jᵀ (Λ μ̈_d + N_μ)."""
+    """At t = 0 on the path, at rest, with an exact model and no noise: τ = Jᵀ (Λ μ̈_d + N_μ).
+
+    A force law's (``pid``) is ``τ = Jᵀ u₀``, its own force at e = 0: no model feed-forward.
+    """
     scenario = paper(noise="off", uncertainty=0.0, current=(0.0, 0.0), disturbance=(0.0,) * 5, duration=0.05)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
@@ -112,6 +115,9 @@ def test_command_on_the_path_is_exactly_the_model_feed_forward(key: str) -> None
     ts = model.task_space(q0, dq0)
     mu_dd = scenario.trajectory.evaluate(0.0)[0, 4:6]
     expected = ts.J.T @ (ts.Lambda @ mu_dd + ts.N_mu)
+    if REGISTRY[key].output == FORCE:  # on the path at rest its law's force is K_d c_d μ̇_d (+ r̂ = 0)
+        g = result.run.gains
+        expected = ts.J.T @ (g[:2, 3] * g[:2, 6] * scenario.trajectory.evaluate(0.0)[0, 2:4])
     frame = result.log_frame()
     logged = frame[columns_of(frame.columns, "tau_cmd")].to_numpy()[0]  # x, y, yaw, then the joints
     assert result.column("tau_X")[0] == logged[0]  # an old planar name still answers
@@ -192,7 +198,7 @@ def test_an_unknown_kernel_index_is_nan_not_another_controller() -> None:
     assert all(math.isnan(v) for v in surface(len(REGISTRY), g, 0.1, 0.2))
     assert all(math.isnan(v) for v in surface(-1, g, 0.1, 0.2))
     for index in (len(REGISTRY), -1):
-        s, v, ds, x = law(index, g, ZERO_STATE, 0.1, 0.2, 0.0, 1e-3)
+        s, v, ds, x = law(index, g, ZERO_STATE, axis_view(0.1, 0.2))
         assert all(math.isnan(u) for u in (s, v, ds))
         assert x == ZERO_STATE
 

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from uvms.controllers import REGISTRY, GainWarning, law
-from uvms.controllers.base import ZERO_STATE
+from uvms.controllers.base import ZERO_STATE, axis_view
 from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.stsmc import STSMCGains
 from uvms.scenario import paper, spatial
@@ -32,7 +32,7 @@ def test_the_law_and_its_integral_by_hand() -> None:
     s_hand = ed + 2.0 * e
     x = ZERO_STATE
     for n in range(200):
-        s, v, ds, x_next = law(STSMC, g, x, e, ed, dd, TC)
+        s, v, ds, x_next = law(STSMC, g, x, axis_view(e, ed, dd, TC))
         assert s == pytest.approx(s_hand, rel=1e-15)
         assert ds == 1.0
         assert x[0] == pytest.approx(n * TC * k2, rel=1e-12, abs=1e-15)
@@ -40,7 +40,7 @@ def test_the_law_and_its_integral_by_hand() -> None:
         assert x_next[1:] == (0.0, 0.0, 0.0)
         x = x_next
     # the mirror image: the law is odd in (e, ė, μ̈_d, z)
-    s, v, _, x_next = law(STSMC, g, (-x[0], 0.0, 0.0, 0.0), -e, -ed, -dd, TC)
+    s, v, _, x_next = law(STSMC, g, (-x[0], 0.0, 0.0, 0.0), axis_view(-e, -ed, -dd, TC))
     assert s == pytest.approx(-s_hand, rel=1e-15)
     assert v == pytest.approx(-(dd + 2.0 * ed + k1 * math.sqrt(s_hand) + x[0]), rel=1e-14)
     assert x_next[0] == pytest.approx(-(x[0] + TC * k2), rel=1e-14)
@@ -54,7 +54,7 @@ def _double_integrator(index: int, g: tuple[float, ...], d: float, T: float) -> 
     e, ed, x = 0.1, 0.0, ZERO_STATE
     s = math.nan
     for _ in range(round(T / TC)):
-        s, v, _, x = law(index, g, x, e, ed, 0.0, TC)
+        s, v, _, x = law(index, g, x, axis_view(e, ed, 0.0, TC))
         e, ed = e + TC * ed, ed + TC * (-v - d)
     return e, s, x[0]
 

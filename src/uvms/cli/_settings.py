@@ -26,7 +26,7 @@ SWEEP: dict[str, str] = {
 """Help of the sweep fields that are options of ``uvms sweep`` (the shortcuts of ``--grid``)."""
 
 CHOICES: dict[str, tuple[str, ...]] = {
-    "controller": ("csmc", "ntsmc", "nftsmc", "ctc", "stsmc"),
+    "controller": ("csmc", "ntsmc", "nftsmc", "ctc", "stsmc", "pid"),
     "observer": ("none", "do"),
 }
 """The registered controllers (``uvms.controllers.REGISTRY``) and observers (uvms.observers)."""

@@ -9,8 +9,8 @@ from __future__ import annotations
 import math
 
 from uvms._jit import jit
-from uvms.controllers import csmc, ctc, nftsmc, ntsmc, stsmc
-from uvms.controllers.base import GainRow, State, sliding
+from uvms.controllers import csmc, ctc, nftsmc, ntsmc, pid, stsmc
+from uvms.controllers.base import AxisView, GainRow, State, sliding
 
 
 @jit
@@ -26,26 +26,28 @@ def surface(index: int, g: GainRow, e: float, ed: float) -> tuple[float, float, 
         return ctc.surface(g, e, ed)
     if index == 4:
         return stsmc.surface(g, e, ed)
+    if index == 5:
+        return pid.surface(g, e, ed)
     return math.nan, math.nan, math.nan
 
 
 @jit
-def law(
-    index: int, g: GainRow, x: State, e: float, ed: float, dd: float, Tc: float
-) -> tuple[float, float, float, State]:
-    """``(s, v, ∂s/∂ė, x')`` of the controller with kernel ``index`` on one axis (NaN: an unknown index).
+def law(index: int, g: GainRow, x: State, a: AxisView) -> tuple[float, float, float, State]:
+    """``(s, u, ∂s/∂ė, x')`` of the controller with kernel ``index`` on one axis (NaN: an unknown index).
 
-    ``v`` is the commanded task acceleration, ``x'`` the axis' state after the period
-    (:mod:`uvms.controllers.base`).
+    ``u`` is what the controller's ``OUTPUT`` says (a task acceleration, or a task force),
+    ``x'`` the axis' state after the period (:mod:`uvms.controllers.base`).
     """
     if index == 0:
-        return sliding(csmc.surface(g, e, ed), g, dd, x)
+        return sliding(csmc.surface(g, a.e, a.ed), g, a.dd, x)
     if index == 1:
-        return sliding(ntsmc.surface(g, e, ed), g, dd, x)
+        return sliding(ntsmc.surface(g, a.e, a.ed), g, a.dd, x)
     if index == 2:
-        return sliding(nftsmc.surface(g, e, ed), g, dd, x)
+        return sliding(nftsmc.surface(g, a.e, a.ed), g, a.dd, x)
     if index == 3:
-        return sliding(ctc.surface(g, e, ed), g, dd, x)
+        return sliding(ctc.surface(g, a.e, a.ed), g, a.dd, x)
     if index == 4:
-        return stsmc.step(g, x, e, ed, dd, Tc)
+        return stsmc.step(g, x, a)
+    if index == 5:
+        return pid.step(g, x, a)
     return math.nan, math.nan, math.nan, x

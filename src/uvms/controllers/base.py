@@ -1,23 +1,32 @@
-"""What the controllers share: ``sig``, ``sat``, the gains' shapes, the law's shape and its state.
+"""What the controllers share: ``sig``, ``sat``, the gains' shapes, the law's shape, its view and its state.
 
-Every controller here is a task-space law of one form (EQUATIONS.md §3)
+Every controller here is a task-space law on each task axis (EQUATIONS.md §3). The kernel calls one
+compiled function per axis and control period, ``law(g, x, a) -> (s, u, ∂s/∂ė, x')`` (through the
+generated dispatch :func:`uvms.controllers.law`), where ``g`` is that axis' packed gains ``[K, Φ,
+c2, ..., c7]`` (:data:`GAIN_SLOTS`; the kernel reads ``Φ`` at slot 1 for the reaching time), ``x``
+the axis' controller state, :data:`STATE_SLOTS` numbers that the kernel zeroes at the start of a run
+and keeps between periods (the law returns the new state, it never writes it), and ``a`` the
+:class:`AxisView`, everything a per-axis law may read: the time, the control period, the error and
+its rate, the desired rate and acceleration, the measured task rate and the restoring force of the
+nominal model on the axis. A module says what its ``u`` is by its ``OUTPUT`` (:data:`OUTPUTS`):
 
-    F_μ = Λ̂ v + N̂_μ − τ̂_dis,     v = μ̈_d + a(e, ė) + K sat(s, Φ)  (the sliding-mode family)
+- ``"acceleration"`` (the default, every sliding law): ``u = v`` [m/s², rad/s² on orientation rows],
+  a commanded task acceleration, and the kernel forms ``F_μ = Λ̂ v + N̂_μ − τ̂_dis``; for the
+  sliding-mode family ``v = μ̈_d + a(e, ė) + K sat(s, Φ)``;
+- ``"force"``: ``u`` [N, N m on orientation rows] is the task-space force itself, feed-forward
+  included, and the kernel forms ``F_μ = u − τ̂_dis`` (``pid``: ``u = K_p e + K_i ∫e + K_d (μ̇_d −
+  μ̇) + r̂_μ``). The law adds the restoring force ``r̂_μ`` itself, so that it decides how.
 
-with per-axis (diagonal) gains: ``v`` [m/s², rad/s² on orientation rows] is the commanded task
-acceleration of one axis. The kernel calls one compiled function per axis and control period,
-``law(g, x, e, ė, μ̈_d, T_c) -> (s, v, ∂s/∂ė, x')`` (through the generated dispatch
-:func:`uvms.controllers.law`), where ``g`` is that axis' packed gains ``[K, Φ, c2, ..., c7]``
-(:data:`GAIN_SLOTS`; the kernel reads ``Φ`` at slot 1 for the reaching time) and ``x`` the
-axis' controller state, :data:`STATE_SLOTS` numbers that the kernel zeroes at the start of a run
-and keeps between periods: the law returns the new state, it never writes it.
+``r̂_μ = J̄ᵀ ĝ(q_m)`` (the axis' row) is computed only for a module that sets ``RESTORING = True``
+(the kernel's ``ctrl_restoring``): every other law reads ``a.r = 0`` and costs nothing more.
 
 A controller module gives one of two things:
 
 - only ``surface(g, e, ė) -> (s, a, ∂s/∂ė)``: a memoryless sliding law, whose ``v`` is
   :func:`sliding` of its surface (``csmc``, ``ntsmc``, ``nftsmc``, ``ctc``);
-- ``surface`` and its own ``step(g, x, e, ė, μ̈_d, T_c) -> (s, v, ∂s/∂ė, x')``: a law with state
-  (``stsmc`` integrates a sign), which may use the surfaces of the family as helpers.
+- ``surface`` and its own ``step(g, x, a) -> (s, u, ∂s/∂ė, x')``: a law with state
+  (``stsmc`` integrates a sign, ``pid`` the error) or of another output, which may use the
+  surfaces of the family as helpers.
 
 ``surface`` is always there: the observer's coupling term (eq. 20) needs ``∂s/∂ė`` and the
 reaching-time metric ``s``.
@@ -30,7 +39,8 @@ import typing
 import warnings
 from collections.abc import Mapping
 from numbers import Real
-from typing import Annotated, Any
+from types import ModuleType
+from typing import Annotated, Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -58,6 +68,68 @@ State = tuple[float, float, float, float]
 """One axis' controller state, :data:`STATE_SLOTS` numbers passed and returned as values."""
 ZERO_STATE: State = (0.0, 0.0, 0.0, 0.0)
 """The state every run starts from."""
+
+
+ACCELERATION, FORCE = 0, 1
+OUTPUTS = {"acceleration": ACCELERATION, "force": FORCE}
+"""What a law's ``u`` is, by the name a module gives as its ``OUTPUT``: the kernel's ``ctrl_output``."""
+
+
+class AxisView(NamedTuple):
+    """What a per-axis law may read at a control sample (all floats, passed by value).
+
+    The kernel builds one per task axis ``a`` and period; a law reads the fields it needs by name,
+    so a field added here later leaves every law as it is. Units: [m, m/s, m/s², N] on position
+    rows, [rad, rad/s, rad/s², N m] on a pose task's orientation rows.
+    """
+
+    t: float
+    """Time of the sample [s]."""
+    Tc: float
+    """Control period T_c [s]."""
+    e: float
+    """Error ``μ_d − μ_m`` of the measured task coordinate (orientation rows: the quaternion error e_o)."""
+    ed: float
+    """Error rate ``ė = μ̇_d − μ̇_m``."""
+    dd: float
+    """Desired task acceleration ``μ̈_d`` (orientation rows: 0)."""
+    mu_dot_d: float
+    """Desired task rate ``μ̇_d`` (orientation rows: ``ω_d = 0``)."""
+    mu_dot: float
+    """Measured task rate ``μ̇_m = J(q_m) v_m`` (the axis' row; sensor noise included)."""
+    r: float
+    """Restoring force of the nominal model on the axis, ``(J̄ᵀ ĝ(q_m))_a`` [N, N m]: ĝ is weight and
+    buoyancy on the left-hand side of ``M v̇ + n = τ``, so a law adds ``+r`` to hold them. 0 unless
+    the module sets ``RESTORING = True``."""
+
+
+def axis_view(
+    e: float,
+    ed: float = 0.0,
+    dd: float = 0.0,
+    Tc: float = 1e-3,
+    t: float = 0.0,
+    mu_dot_d: float = 0.0,
+    mu_dot: float | None = None,
+    r: float = 0.0,
+) -> AxisView:
+    """An :class:`AxisView` from Python (tests, scripts): ``μ̇_m`` left out is ``μ̇_d − ė``."""
+    md = mu_dot_d - ed if mu_dot is None else mu_dot
+    return AxisView(float(t), float(Tc), float(e), float(ed), float(dd), float(mu_dot_d), float(md), float(r))
+
+
+def declared_output(module: ModuleType) -> tuple[int, bool]:
+    """``(output, restoring)`` that a controller module declares.
+
+    :data:`OUTPUTS` of its ``OUTPUT`` (``"acceleration"`` when it has none) and its ``RESTORING``
+    (False when it has none); an unknown ``OUTPUT`` is refused in one line.
+    """
+    name = getattr(module, "OUTPUT", "acceleration")
+    if name not in OUTPUTS:
+        raise ValueError(
+            f"controller {module.__name__}: OUTPUT = {name!r}; must be one of {', '.join(map(repr, OUTPUTS))}"
+        )
+    return OUTPUTS[name], bool(getattr(module, "RESTORING", False))
 
 
 class GainWarning(UserWarning):
@@ -89,6 +161,8 @@ def sliding(
     surf: tuple[float, float, float], g: GainRow, dd: float, x: State
 ) -> tuple[float, float, float, State]:
     """The sliding family's law on one axis from its surface ``(s, a, ∂s/∂ė)``: ``(s, v, ∂s/∂ė, x)``.
+
+    An acceleration law (:data:`ACCELERATION`).
 
     ``v = μ̈_d + a + K sat(s, Φ)`` [m/s²] (``dd`` is ``μ̈_d``, ``K, Φ = g[0], g[1]``), summed in
     this order (the paper's Table 1 bit for bit); the state passes unchanged.

@@ -1,6 +1,7 @@
 """Write :mod:`uvms.controllers._dispatch` from the registry: ``python -m uvms.controllers.generate``.
 
-The kernel calls one compiled ``law(index, g, x, e, ė, μ̈_d, T_c)`` per task axis, which must
+The kernel calls one compiled ``law(index, g, x, a)`` per task axis (``a`` its
+:class:`~uvms.controllers.base.AxisView`), which must
 branch to each registered controller's own law: its ``step`` if it has one, else
 :func:`~uvms.controllers.base.sliding` of its ``surface``; beside it ``surface(index, g, e, ė)``,
 each controller's surface alone. A chain of ``if`` that Numba inlines and caches on disk (a table of
@@ -35,7 +36,7 @@ def dispatch_source() -> str:
         "",
         "from uvms._jit import jit",
         f"from uvms.controllers import {', '.join(sorted(names))}",
-        "from uvms.controllers.base import GainRow, State, sliding",
+        "from uvms.controllers.base import AxisView, GainRow, State, sliding",
         "",
         "",
         "@jit",
@@ -49,21 +50,19 @@ def dispatch_source() -> str:
         "",
         "",
         "@jit",
-        "def law(",
-        "    index: int, g: GainRow, x: State, e: float, ed: float, dd: float, Tc: float",
-        ") -> tuple[float, float, float, State]:",
-        '    """``(s, v, ∂s/∂ė, x\')`` of the controller with kernel ``index`` on one axis '
+        "def law(index: int, g: GainRow, x: State, a: AxisView) -> tuple[float, float, float, State]:",
+        '    """``(s, u, ∂s/∂ė, x\')`` of the controller with kernel ``index`` on one axis '
         "(NaN: an unknown index).",
         "",
-        "    ``v`` is the commanded task acceleration, ``x'`` the axis' state after the period",
-        "    (:mod:`uvms.controllers.base`).",
+        "    ``u`` is what the controller's ``OUTPUT`` says (a task acceleration, or a task force),",
+        "    ``x'`` the axis' state after the period (:mod:`uvms.controllers.base`).",
         '    """',
     ]
     for index, (name, module) in enumerate(zip(names, CONTROLLERS, strict=True)):
         call = (
-            f"{name}.step(g, x, e, ed, dd, Tc)"
+            f"{name}.step(g, x, a)"
             if hasattr(module, "step")
-            else (f"sliding({name}.surface(g, e, ed), g, dd, x)")
+            else (f"sliding({name}.surface(g, a.e, a.ed), g, a.dd, x)")
         )
         lines += [f"    if index == {index}:", f"        return {call}"]
     lines += ["    return math.nan, math.nan, math.nan, x", ""]

@@ -56,7 +56,7 @@ import numpy.typing as npt
 
 from uvms._jit import jit
 from uvms.controllers import csmc
-from uvms.controllers.base import GAIN_SLOTS, GainRow, GainWarning, PerAxisGain, State, check_gains
+from uvms.controllers.base import GAIN_SLOTS, AxisView, GainRow, GainWarning, PerAxisGain, State, check_gains
 from uvms.fields import Doc, Number
 
 KEY = "stsmc"
@@ -111,19 +111,18 @@ surface = csmc.surface
 
 
 @jit
-def step(
-    g: GainRow, x: State, e: float, ed: float, dd: float, Tc: float
-) -> tuple[float, float, float, State]:
+def step(g: GainRow, x: State, a: AxisView) -> tuple[float, float, float, State]:
     """``(s, v, ∂s/∂ė, x')`` on one axis: ``v = μ̈_d + λ ė + k₁ sig^(1/2)(s) + z`` [m/s²].
 
     ``x = (z, 0, 0, 0)``, ``z`` [m/s²] the integral of the sign, returned advanced by one explicit
-    Euler step ``z + T_c k₂ sign(s)``.
+    Euler step ``z + T_c k₂ sign(s)``; it reads ``e``, ``ė``, ``μ̈_d`` and ``T_c`` of the view ``a``.
     """
-    s, a, ds = csmc.surface(g, e, ed)
+    s, acc, ds = csmc.surface(g, a.e, a.ed)
+    dd = a.dd
     z = x[0]
     root = math.sqrt(abs(s))
     if s > 0.0:
-        return s, dd + a + g[3] * root + z, ds, (z + Tc * g[4], x[1], x[2], x[3])
+        return s, dd + acc + g[3] * root + z, ds, (z + a.Tc * g[4], x[1], x[2], x[3])
     if s < 0.0:
-        return s, dd + a - g[3] * root + z, ds, (z - Tc * g[4], x[1], x[2], x[3])
-    return s, dd + a + z, ds, x
+        return s, dd + acc - g[3] * root + z, ds, (z - a.Tc * g[4], x[1], x[2], x[3])
+    return s, dd + acc + z, ds, x

@@ -168,6 +168,7 @@ SPATIAL_GAINS: Mapping[str, Mapping[str, Any]] = {
     "nftsmc": {"K": 2.0, "Phi": 0.05},
     "ctc": {"kp": 36.0, "kd": 12.0},
     "stsmc": {"L": 2.0},
+    "pid": {"Kp": 20.0, "Ki": 5.0, "Kd": 10.0, "I_max": 20.0},
 }
 """The default gains of each controller on the spatial scenario (one number = every task axis).
 

@@ -539,7 +539,10 @@ def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Ta
     c["settle_tol"][:m] = sc.settle_tolerance
     c["hf_cutoff"] = sc.high_frequency_cutoff()
     c["control"] = 1
-    c["ctrl"] = REGISTRY[run.controller].index
+    law = REGISTRY[run.controller]
+    c["ctrl"] = law.index
+    c["ctrl_output"] = law.output
+    c["ctrl_restoring"] = 1 if law.restoring else 0
     c["gains"][:m] = run.gains
     c["obs_on"] = 1 if run.observer != "none" else 0
     c["obs_mode"] = GAIN_MODES[run.observer_gain]

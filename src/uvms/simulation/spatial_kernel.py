@@ -10,9 +10,12 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
 2. **Control** on the controller's model (its own tables, the perturbed spec, no current): the
    task-space quantities ``Λ̂, N̂_μ, J, J̄, P_N`` of the end-effector's m task rows at the measured
    state (:func:`~uvms.model.multibody.algorithms.task_space`), the per-axis law through the
-   controller dispatch (:func:`uvms.controllers.law`: the commanded task acceleration ``v_a``, the
+   controller dispatch (:func:`uvms.controllers.law` on the axis' view
+   :class:`~uvms.controllers.base.AxisView`: the commanded task acceleration ``v_a``, the
    sliding family's ``μ̈_d + a + K sat(s, Φ)``, from the axis' state ``x_a`` in the work record,
-   zeroed at the start, and its new state), ``F_μ = Λ̂ v + N̂_μ − τ̂_dis``, and
+   zeroed at the start, and its new state), ``F_μ = Λ̂ v + N̂_μ − τ̂_dis`` (a force law's, ``pid``:
+   ``F_μ = u − τ̂_dis``, its ``u`` holding the restoring force ``r̂_μ = J̄ᵀ ĝ(q_m)`` that the
+   kernel computes for a law that reads it, :func:`task_restoring`), and
    ``τ = Jᵀ F_μ + P_N τ₀`` with the null-space command
    ``τ₀ = M̂ (−D v_m − K ∘ dev − K_i ∘ ∫ dev dt) + τ_s + n̂`` (τ_s: the joint servos; without
    the weighting M̂ in torque units, the planar kernel's) plus, for a free base, the roll/pitch
@@ -71,7 +74,7 @@ import numpy.typing as npt
 
 from uvms._jit import jit, jit_borrowed, jit_inline
 from uvms.controllers import law
-from uvms.controllers.base import GAIN_SLOTS, STATE_SLOTS
+from uvms.controllers.base import FORCE, GAIN_SLOTS, STATE_SLOTS, AxisView
 from uvms.model.kinematics import frames_of, jacobian_dot_qdot_of, jacobian_of
 from uvms.model.multibody import algorithms as A
 from uvms.model.multibody import backend
@@ -104,6 +107,8 @@ STOP_POLL = 2000
 PSEUDO_INVERSE, BOUNDED = 0, 1
 INERTIA_WEIGHTED, TORQUE_UNITS = 0, 1
 """``c["null_weighting"]``: the null-space command's gains as rates weighted by M̂, or in torque units."""
+RESTORING_TERMS = 4
+"""RNEA's flag for the restoring forces g(q) alone (:func:`~uvms.model.multibody.algorithms.rnea`)."""
 STEP_ROWS = 9 + RATE_ROWS
 """Rows of :func:`rk4_step`'s work array ``S``."""
 assert STATE_SLOTS == 4, "the control step reads and writes a controller's state as four values"
@@ -168,10 +173,12 @@ CONTROLLER = np.dtype(
     [
         ("control", np.int64),  # 1: closed loop; 0: no command at all (the plant alone, for tests)
         ("ctrl", np.int64),  # the controller's kernel index (uvms.controllers.CONTROLLERS)
+        ("ctrl_output", np.int64),  # what its law's u is: ACCELERATION (0) or FORCE (1), its OUTPUT
+        ("ctrl_restoring", np.int64),  # 1: its law reads r̂_μ = J̄ᵀ ĝ(q_m), computed for it alone
         ("gains", np.float64, (MAX_AXES, GAIN_SLOTS)),  # packed per task axis
     ]
 )
-"""The task-space law: which controller, its gains per axis."""
+"""The task-space law: which controller, what its law returns and reads, its gains per axis."""
 
 NULL = np.dtype(
     [
@@ -768,6 +775,38 @@ def _allocate(c: Table, wk: Table, base: int, qm: Array, tau: Array, T_cmd: Arra
     return at_limit
 
 
+@jit_borrowed
+def task_restoring(
+    info: Table,
+    bodies: Table,
+    work: Table,
+    q: Array,
+    zero_v: Array,
+    zero_current: Array,
+    J_bar: Array,
+    m: int,
+    g: Array,
+    out: Array,
+) -> None:
+    """``out = J̄ᵀ ĝ(q)`` [N, N m]: the model's weight and buoyancy (restoring forces) in task space.
+
+    ``ĝ(q)`` (nv) is the core's RNEA with the restoring terms alone (flag 4) at ``v = v̇ = 0``
+    (:func:`~uvms.model.multibody.algorithms.rnea`; the left-hand side of ``M v̇ + n = τ``, so
+    ``+J̄ᵀ ĝ`` holds them), into ``g``; ``J̄`` (nv × m) is the task space's at the same ``q``. The
+    kinematics is computed here (the planar backend's task space fills only the poses), over the
+    model's work array, after the control step has read what it needs of it. ``zero_v`` (nv) and
+    ``zero_current`` (3) hold zeros.
+    """
+    A.kinematics(info, bodies, work, q)
+    A.rnea(info, bodies, work, zero_v, zero_v, zero_current, RESTORING_TERMS, g)
+    nv = zero_v.shape[0]
+    for a in range(m):
+        sm = 0.0
+        for i in range(nv):
+            sm += J_bar[i, a] * g[i]
+        out[a] = sm
+
+
 @jit
 def run(
     info: Table,
@@ -815,6 +854,8 @@ def run(
     no_current = np.zeros(3)
     tau_ext = c["tau_ext"][:nv]
     ctrl = c["ctrl"]
+    force_law = c["ctrl_output"] == FORCE
+    restoring = c["ctrl_restoring"] == 1
     G = c["gains"]
     X = wk["ctrl_state"]  # the controller's state per task axis, zeroed below
     nt = c["n_thr"]
@@ -856,6 +897,9 @@ def run(
     ds = np.empty(m)
     F = np.empty(m)
     tau_hat = np.empty(m)
+    r_hat = np.zeros(m)  # r̂_μ = J̄ᵀ ĝ(q_m), for a law that reads it (ctrl_restoring)
+    zero_v = np.zeros(nv)
+    g_hat = np.empty(nv)
     ow = np.empty(m)
     oy = np.empty(nv)
     tau0 = np.empty(nv)
@@ -943,18 +987,24 @@ def run(
         if k == 0:
             obs.init(c, wk, mu_dot, m, Lam, J, Y, nv)
         obs.estimate(c, wk, mu_dot, m, tau_hat)
+        if restoring:
+            task_restoring(m_info, m_bodies, m_work, qm, zero_v, no_current, Jbar, m, g_hat, r_hat)
         for a in range(m):
             r = rows[a]
             g = (G[a, 0], G[a, 1], G[a, 2], G[a, 3], G[a, 4], G[a, 5], G[a, 6], G[a, 7])
             x = (X[a, 0], X[a, 1], X[a, 2], X[a, 3])
             if r < 3:
                 e[a] = d[r] - pw[r]
-                s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], d[3 + r] - mu_dot[a], d[6 + r], Tc)
+                view = AxisView(t, Tc, e[a], d[3 + r] - mu_dot[a], d[6 + r], d[3 + r], mu_dot[a], r_hat[a])
             else:  # ω_d = ω̇_d = 0; the error's rate is taken as ω_d − ω (uvms.simulation.orientation)
                 e[a] = eo[r - 3]
-                s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], -mu_dot[a], 0.0, Tc)
+                view = AxisView(t, Tc, e[a], -mu_dot[a], 0.0, 0.0, mu_dot[a], r_hat[a])
+            s[a], acc[a], ds[a], x = law(ctrl, g, x, view)
             X[a, 0], X[a, 1], X[a, 2], X[a, 3] = x
         for a in range(m):
+            if force_law:  # acc holds the law's task force u, feed-forward included
+                F[a] = acc[a] - tau_hat[a]
+                continue
             sm = 0.0
             for b in range(m):
                 sm += Lam[a, b] * acc[b]
