@@ -72,9 +72,9 @@ def test_compare_prints_table_1_and_writes_figures(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("args", "code", "message"),
     [
-        (["simulate", "--controller", "pid"], 2, "unknown controller 'pid'; known: csmc, ntsmc, nftsmc"),
+        (["simulate", "--controller", "lqr"], 2, "unknown controller 'lqr'; known: csmc, ntsmc, nftsmc"),
         (["simulate", "--observer", "ekf"], 2, "unknown observer 'ekf'; known: none, do"),
-        (["compare", "--labels", "csmc,pid"], 2, "unknown controller 'pid'"),
+        (["compare", "--labels", "csmc,lqr"], 2, "unknown controller 'lqr'"),
         (["simulate", "--noise", "loud"], 2, "--noise"),
         (["simulate", "--dt", "0"], 1, "--dt = 0.0"),
         (["simulate", "--dt", "1e-3", "--control-period", "1.5e-3"], 1, "must be a whole multiple of dt"),

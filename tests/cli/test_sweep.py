@@ -82,7 +82,7 @@ def test_resume_finishes_an_interrupted_sweep(tmp_path: Path) -> None:
         ),
         (["sweep", "--grid", "nonsense"], 1, "give FIELD=A:B:N"),
         (["sweep", "--backend", "spark"], 2, "unknown backend 'spark'"),
-        (["sweep", "--labels", "pid"], 1, "unknown controller 'pid'"),
+        (["sweep", "--labels", "lqr"], 1, "unknown controller 'lqr'"),
         (["sweep", "--workers", "2"], 1, "--workers go with --backend dask"),
         (["sweep", "--seeds", "0"], 1, "seeds = 0"),
     ],

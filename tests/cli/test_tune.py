@@ -62,7 +62,7 @@ def test_tune_json_prints_the_outcome(tmp_path: Path) -> None:
         (["--range", "K=5:1"], "error: --range K=5:1: the lower bound 5 is above the upper bound 1"),
         (["--range", "K"], "error: --range 'K': give GAIN=LOW:HIGH"),
         (["--range", "csmc.alpha=1:2"], "error: --range csmc.alpha: csmc has no gain 'alpha'"),
-        (["--labels", "pid"], "error: unknown controller 'pid'"),
+        (["--labels", "lqr"], "error: unknown controller 'lqr'"),
         (["--max-control-energy", "-1"], "error: --max-control-energy -1.0: must be a finite number > 0"),
         (["--budget-from", "foo"], "error: unknown controller 'foo'"),
         (["--uncertainty-model", "sideways"], "sideways"),

@@ -28,6 +28,7 @@ from uvms.config import (
 from uvms.config.loader import file_type
 from uvms.config.toml import dumps
 from uvms.controllers import REGISTRY, CSMCGains, CTCGains, GainWarning, NFTSMCGains, NTSMCGains
+from uvms.controllers.pid import PIDGains
 from uvms.controllers.stsmc import STSMCGains
 from uvms.observers import OBSERVERS, DOGains
 from uvms.params import ArmParams, LinkParams, UVMSParams, VehicleParams, WaterParams
@@ -95,6 +96,7 @@ def test_a_modified_config_round_trips() -> None:
             "nftsmc": nftsmc,
             "ctc": CTCGains(kp=(2.0, 3.0)),
             "stsmc": STSMCGains(L=(0.3, 0.4), c1=4.0),
+            "pid": PIDGains(Kp=(300.0, 200.0), Ki=0.0, c_d=0.5),
         },
         observer=DOGains(Gamma=(50.0, 80.0), coupling=False),
     )

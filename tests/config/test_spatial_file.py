@@ -227,12 +227,12 @@ def test_an_unknown_key_is_refused_with_the_nearest_one() -> None:
     data = _data()
     data["scenario"]["curent_speed"] = 0.4
     data["scenario"]["thrusters"]["lag"] = 0.1
-    data["gains"]["pid"] = {"kp": 1.0}
+    data["gains"]["lqr"] = {"kp": 1.0}  # no such controller
     data["extra"] = {}
     messages = _messages(data)
     assert f"{SOURCE}: unknown key 'scenario.curent_speed'; did you mean 'current_speed'?" in messages
     assert any(m.startswith(f"{SOURCE}: unknown key 'scenario.thrusters.lag'") for m in messages)
-    assert any(m.startswith(f"{SOURCE}: unknown key 'gains.pid'") for m in messages)
+    assert any(m.startswith(f"{SOURCE}: unknown key 'gains.lqr'") for m in messages)
     assert any(m.startswith(f"{SOURCE}: unknown key 'extra'") for m in messages)
     assert len(messages) == 4
 

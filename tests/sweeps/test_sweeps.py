@@ -48,7 +48,7 @@ def test_invalid_grid_values_are_refused_before_any_work() -> None:
     with pytest.raises(ValueError, match=r"CSMCGains\.K = -1\.0"):
         SweepSpec(grid={"K": (-1.0,)})
     with pytest.raises(ValueError, match="unknown controller"):
-        SweepSpec(labels=("pid",))
+        SweepSpec(labels=("lqr",))
 
 
 def test_run_numbering_and_seeds() -> None:

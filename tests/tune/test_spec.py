@@ -25,8 +25,8 @@ def test_a_bad_count_is_refused_naming_the_field_and_the_value(field: str, value
 
 
 def test_labels_are_checked() -> None:
-    with pytest.raises(ValueError, match="unknown controller 'pid'"):
-        _spec(labels=("pid",))
+    with pytest.raises(ValueError, match="unknown controller 'lqr'"):
+        _spec(labels=("lqr",))
     with pytest.raises(ValueError, match="distinct labels"):
         _spec(labels=("csmc", "csmc"))
 

@@ -53,9 +53,9 @@ GAIN_SLOTS = 8
 
 STATE_SLOTS = 4
 """Controller state per task axis: a law keeps at most this many numbers on an axis (``stsmc`` one,
-its integral ``z``). The kernel holds them in its work record, ``MAX_AXES × STATE_SLOTS`` float64,
-zeroed at the start of every run; a law that needs more raises this number (and every kernel
-recompiles)."""
+its integral ``z``; ``pid`` one, its clamped integral ``I``). The kernel holds them in its work
+record, ``MAX_AXES × STATE_SLOTS`` float64, zeroed at the start of every run; a law that needs more
+raises this number (and every kernel recompiles)."""
 
 CONFIG = np.dtype([("index", np.int64), ("gains", np.float64, (2, GAIN_SLOTS))])
 """A controller's record in the kernel's configuration: its kernel index (``ControllerSpec.index``)

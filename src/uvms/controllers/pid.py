@@ -31,14 +31,16 @@ limits. ``K_i = 0`` is a PD law (``I`` stays 0).
 
 **What it reports.** ``s = ė + (K_p/K_d) e`` [m/s] and ``∂s/∂ė = 1``, computed-torque
 control's way (:func:`uvms.controllers.ctc.surface`): the disturbance observer's coupling term (eq.
-20) and the reaching-time metric (the first ``|s| <= Φ``) read them; ``s = 0`` is where the PD part
-of the error feedback vanishes.
+20) and the reaching-time metric (the first ``|s| <= Φ``) read them; at ``c_d = 1``, ``K_p e + K_d
+ė = K_d s``: ``s = 0`` is where the PD part of the feedback vanishes.
 
 Default gains, per axis: K_p = 400 N/m, K_d = 150 N s/m, K_i = 100 N/(m s), I_max = 50 N, chosen on
 the paper's machine (task inertia Λ̂ about diag(22, 5) kg at the start: ω_n = √(K_p/Λ̂) of 4.3 and
 8.9 rad/s, damping ratios 0.8 and 1.7; the integral's corner K_i/K_p = 0.25 rad/s, well below;
-I_max above the paper's 8 N and 6 N base disturbance and the current's drag). The spatial machine's
-are in :data:`uvms.scenario.spatial_scenario.SPATIAL_GAINS` (docs/controllers.md gives the runs).
+I_max above the paper's 8 N and 6 N base disturbance and the current's drag): on seed 0, 20 s, an
+RMS of 0.90 mm at CSMC's chattering and control energy (K_p = 200, K_d = 80: 1.5 mm at half of
+them; K_p = 1600, K_d = 300: 0.85 mm at four times). The spatial machine's are in
+:data:`uvms.scenario.spatial_scenario.SPATIAL_GAINS` (docs/controllers.md gives the runs).
 """
 
 from __future__ import annotations

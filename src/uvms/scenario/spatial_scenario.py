@@ -168,7 +168,7 @@ SPATIAL_GAINS: Mapping[str, Mapping[str, Any]] = {
     "nftsmc": {"K": 2.0, "Phi": 0.05},
     "ctc": {"kp": 36.0, "kd": 12.0},
     "stsmc": {"L": 2.0},
-    "pid": {"Kp": 20.0, "Ki": 5.0, "Kd": 10.0, "I_max": 20.0},
+    "pid": {"Kp": 160.0, "Ki": 80.0, "Kd": 15.0, "I_max": 20.0},
 }
 """The default gains of each controller on the spatial scenario (one number = every task axis).
 
@@ -181,19 +181,27 @@ system. A switching gain K below the task-space disturbance per unit of task ine
 K = 4 halves the error of the observer-less laws and doubles their chattering. Super-twisting's
 rate bound L = 2 m/s³ (0.5 on the paper's machine): with 0.5 its integral lags the disturbance
 here (RMS 26-144 mm on seeds 0-2, 20 s), with 2 the RMS is 2.8-4.3 mm at less chattering than
-CSMC's; above, the RMS gains little and the chattering grows as √L (docs/controllers.md).
+CSMC's; above, the RMS gains little and the chattering grows as √L (docs/controllers.md). PID's
+gains are forces [N/m, N/(m s), N s/m], one number for axes whose task inertia spans 0.2-6 kg:
+K_p = 160 N/m (ω_n 28 rad/s on x, 5 on z), K_d = 15 N s/m (K_d T_c/Λ̂ = 0.75 on x, below explicit
+Euler's bound of 2), K_i = 80 N/(m s), I_max = 20 N; on seed 0, 20 s: RMS 5.5 mm, where K_p = 20
+gave 22 mm and K_p = 300 5.5 mm at twice the chattering (docs/controllers.md).
 """
 SPATIAL_ORIENTATION_GAINS: Mapping[str, Mapping[str, Any]] = {
     "csmc": {"K": 2.0, "Phi": 0.05, "lam": 2.0},
     "ntsmc": {"K": 2.0, "Phi": 0.05},
     "nftsmc": {"K": 2.0, "Phi": 0.05},
     "ctc": {"kp": 36.0, "kd": 12.0},
+    "pid": {"Kp": 0.05, "Ki": 0.0, "Kd": 0.005},
 }
 """The default gains of each controller on the orientation rows (3-5) of a pose task (m = 6).
 
 Rows 0-2 take :data:`SPATIAL_GAINS`; a gain given to the run for every axis overrides both, and
 ``orientation_gains`` (:func:`uvms.simulation.spatial.resolve_spatial`) overrides these alone. K
 is a rate of the angular acceleration [rad/s²], Φ a boundary layer on ``s`` [rad/s], λ [1/s].
+PID's are torques (a PD law there, K_p [N m/rad], K_d [N m s/rad]) for task inertias of about
+(0.5, 0.005, 1e-4) kg m²: K_p = 0.01 lost the orientation (RMS 2.3 m on seed 0, 20 s), K_p = 1
+diverged at 3.7 s, K_p = 0.05 with K_d = 0.005 tracks at 47 mm.
 """
 SPATIAL_OBSERVER_GAMMA = (1.0, 15.0, 25.0)
 """Γ of the observer on the spatial scenario [kg/s] per task axis (x, y, z): the task inertia Λ̂
