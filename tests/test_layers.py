@@ -20,8 +20,8 @@ PACKAGE = SRC / "uvms"
 LAYERS: tuple[tuple[str, ...], ...] = (
     # foundation: imports nothing of uvms above it (the compile setting, errors, the random stream,
     # atomic writes, the one-writer lock, recorded versions, the paper's published numbers, the
-    # description of settings)
-    ("_jit", "errors", "rng", "atomic", "lock", "versions", "paper", "fields"),
+    # description of settings, the plug-ins of a registry)
+    ("_jit", "errors", "rng", "atomic", "lock", "versions", "paper", "fields", "plugins"),
     ("params", "models"),
     ("model",),
     # the components the simulation composes; metrics owns its accumulator layout like a

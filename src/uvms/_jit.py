@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any, TypeVar, cast
 
 import numba
+import numba.core.caching
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -82,3 +83,56 @@ def jit_borrowed(func: F) -> F:
 def jit_parallel(func: F) -> F:
     """Like :func:`jit`, with Numba's ``prange`` loops run on all threads (``parallel=True``)."""
     return cast(F, numba.njit(cache=True, nogil=True, error_model="numpy", parallel=True)(func))
+
+
+# --- the functions that call a registry's generated dispatch ---------------------------------------
+
+_REGISTERED: dict[str, str] = {}
+"""Registry group → digest of its plug-ins (:func:`uvms.plugins.digest`); a group without is absent."""
+
+_DEPENDENT: list[Any] = []
+"""The compiled functions made with :func:`registered`, in the order they were made."""
+
+
+def set_registered(group: str, digest: str) -> None:
+    """Record the set of plug-ins of registry ``group`` (``""``: the shipped set alone)."""
+    if digest:
+        _REGISTERED[group] = digest
+    else:
+        _REGISTERED.pop(group, None)
+
+
+def registered_key() -> tuple[tuple[str, str], ...]:
+    """The registered sets of every registry: what a :func:`registered` function is compiled for."""
+    return tuple(sorted(_REGISTERED.items()))
+
+
+class _RegisteredCache(numba.core.caching.FunctionCache):
+    """Numba's cache of one function, with the registered sets in the index key.
+
+    Numba keys a cached function by its signature, the target and its own bytecode; a function
+    that calls a registry's dispatch (a generated module, another file) must also be keyed by which
+    dispatch it was compiled against, read when it is compiled or loaded.
+    """
+
+    def _index_key(self, sig: Any, codegen: Any) -> Any:
+        return (*super()._index_key(sig, codegen), registered_key())  # type: ignore[no-untyped-call]
+
+
+def registered(dispatcher: F) -> F:
+    """Mark a compiled function as one that calls a registry's dispatch (directly or through a callee).
+
+    Its on-disk cache is kept per registered set (:func:`registered_key`), so that a set changed
+    means a fresh compile of the functions marked so, and only those; :func:`compiled_registered`
+    tells whether one has been compiled in this process already (a registry's ``register`` then
+    refuses: the compiled code in memory would not see the new set).
+    """
+    d = cast(Any, dispatcher)
+    d._cache = _RegisteredCache(d.py_func)  # type: ignore[no-untyped-call]
+    _DEPENDENT.append(d)
+    return dispatcher
+
+
+def compiled_registered() -> tuple[str, ...]:
+    """The names of the :func:`registered` functions already compiled (or loaded) in this process."""
+    return tuple(d.py_func.__qualname__ for d in _DEPENDENT if d.overloads)

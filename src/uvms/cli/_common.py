@@ -31,6 +31,7 @@ from rich.text import Text
 
 from uvms.cli._settings import CHOICES, DEFAULTS, RUN
 from uvms.paper import TABLE1
+from uvms.plugins import entry_point_names
 
 err = Console(stderr=True, emoji=False)
 """Messages and progress: standard error."""
@@ -582,11 +583,18 @@ for the tables' titles: with a scenario file, its parameters are the file's."""
 PAPER_LABELS = tuple(TABLE1)
 """The paper's comparison, by the labels of its Table 1: csmc, ntsmc, nftsmc+do."""
 
+CONTROLLER_CHOICES = (
+    *CHOICES["controller"],
+    *(name for name in entry_point_names("uvms.controllers") if name not in CHOICES["controller"]),
+)
+"""The controllers the help lists: the shipped ones (:mod:`uvms.cli._settings`), then the installed
+plug-ins by their entry points' names (:mod:`uvms.plugins`; read, not imported: ``--help`` stays quick)."""
+
 Labels = Annotated[
     str,
     typer.Option(
         help="Comma-separated labels, each a controller or controller+observer (controllers: "
-        f"{', '.join(CHOICES['controller'])}; observers: "
+        f"{', '.join(CONTROLLER_CHOICES)}; observers: "
         f"{', '.join(o for o in CHOICES['observer'] if o != 'none')}). Default: the paper's Table 1 "
         f"({','.join(TABLE1)}); with --scenario spatial, every controller and nftsmc+do.",
         show_default=False,

@@ -25,6 +25,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from uvms.cli._common import (
+    CONTROLLER_CHOICES,
     PAPER_LABELS_TEXT,
     AsJson,
     ControlPeriod,
@@ -677,9 +678,7 @@ def run_compare(labels: str, options: RunOptions, labels_given: bool = True) -> 
 
 def simulate(
     ctx: typer.Context,
-    controller: Annotated[
-        str, typer.Option(help=f"Controller: {', '.join(CHOICES['controller'])}.")
-    ] = "nftsmc",
+    controller: Annotated[str, typer.Option(help=f"Controller: {', '.join(CONTROLLER_CHOICES)}.")] = "nftsmc",
     observer: Annotated[
         str, typer.Option(help=f"Disturbance observer: {' or '.join(reversed(CHOICES['observer']))}.")
     ] = "do",

@@ -52,6 +52,7 @@ from uvms.fields.shapes import Shape
 from uvms.models import PRESETS, ModelError
 from uvms.models import load_file as load_model
 from uvms.observers.spatial import GAIN_MODES
+from uvms.plugins import on_change
 from uvms.scenario import SpatialScenario, spatial
 from uvms.scenario.spatial_scenario import PER_JOINT, SPATIAL_GAINS, TASK_DIMENSIONS
 from uvms.simulation.spatial import default_gains, default_observer_gain, default_observer_gamma
@@ -265,6 +266,9 @@ def general_file_type() -> type:
         ],
         frozen=True,
     )
+
+
+on_change(general_file_type.cache_clear)  # a controller registered later has its [gains.KEY] table
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,7 @@ from uvms.controllers import REGISTRY
 from uvms.fields import Doc, FrozenMap, Problem
 from uvms.observers import OBSERVERS, DOGains
 from uvms.params import UVMSParams
+from uvms.plugins import on_change
 from uvms.scenario import Scenario, paper
 
 __all__ = [
@@ -117,6 +118,9 @@ def file_type() -> type:
         ],
         frozen=True,
     )
+
+
+on_change(file_type.cache_clear)  # a controller registered later has its [gains.KEY] table
 
 
 ROOT_KEYS = FORMS["paper-planar"].root_keys

@@ -14,19 +14,27 @@ uvms.controllers.generate``; a test fails until it is). The contract test
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
-from typing import Any
+from types import ModuleType
+from typing import Any, cast
 
+import numpy as np
+
+from uvms._jit import compiled_registered, set_registered
 from uvms.controllers import csmc, ctc, nftsmc, ntsmc, stsmc
-from uvms.controllers.base import STATE_SLOTS, GainWarning, sat, sig
+from uvms.controllers.base import GAIN_SLOTS, STATE_SLOTS, GainWarning, sat, sig
 from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.ctc import CTCGains
 from uvms.controllers.nftsmc import NFTSMCGains
 from uvms.controllers.ntsmc import NTSMCGains
+from uvms.plugins import PluginError, changed, check, digest, generated_module, load
 
 __all__ = [
     "CONTROLLERS",
+    "GROUP",
     "REGISTRY",
+    "SHIPPED",
     "STATE_SLOTS",
     "CSMCGains",
     "CTCGains",
@@ -34,8 +42,10 @@ __all__ = [
     "GainWarning",
     "NFTSMCGains",
     "NTSMCGains",
+    "PluginError",
     "controller_spec",
     "law",
+    "register",
     "sat",
     "sig",
     "surface",
@@ -56,16 +66,99 @@ class ControllerSpec:
     :func:`~uvms.controllers.base.sliding` of its surface."""
 
 
-CONTROLLERS = (csmc, ntsmc, nftsmc, ctc, stsmc)
-"""The registered controllers' modules; a controller's kernel index is its place here."""
+SHIPPED = (csmc, ntsmc, nftsmc, ctc, stsmc)
+"""The controllers uvms ships, in kernel order: their indices never move."""
 
-REGISTRY: dict[str, ControllerSpec] = {
-    m.KEY: ControllerSpec(m.KEY, m.GAINS, index, m.surface, getattr(m, "step", None))
-    for index, m in enumerate(CONTROLLERS)
-}
+GROUP = "uvms.controllers"
+"""The entry-point group of controllers from other packages (:mod:`uvms.plugins`)."""
+
+
+def module_rule(module: ModuleType) -> str | None:
+    """The first rule a controller module breaks (beyond its ``KEY``), or None.
+
+    ``GAINS`` is a dataclass whose defaults construct and whose ``pack()`` gives the kernel's
+    2 × :data:`~uvms.controllers.base.GAIN_SLOTS` rows; ``surface`` (and ``step`` if given) is compiled.
+    """
+    gains = getattr(module, "GAINS", None)
+    if not (isinstance(gains, type) and dataclasses.is_dataclass(gains)):
+        return "its GAINS is not a gains dataclass (GAINS = MyGains)"
+    if not callable(getattr(gains, "pack", None)):
+        return f"its gains type {gains.__name__} has no pack() (the kernel's rows: base.pack_rows)"
+    try:
+        rows = np.asarray(cast(Any, gains)().pack())
+    except Exception as exc:  # the user's defaults or packing: the rule, in one line
+        return f"its gains type {gains.__name__}() does not pack: {type(exc).__name__}: {exc}"
+    if rows.shape != (2, GAIN_SLOTS):
+        return f"its gains type's pack() gives shape {rows.shape}, not (2, {GAIN_SLOTS})"
+    for name in ("surface", "step"):
+        f = getattr(module, name, None)
+        if f is None and name == "surface":
+            return "it has no compiled surface(g, e, ed) -> (s, a, ds/ded)"
+        if f is not None and not hasattr(f, "py_func"):
+            return f"its {name} is not compiled (decorate it with uvms._jit.jit)"
+    return None
+
+
+def _spec(index: int, m: ModuleType) -> ControllerSpec:
+    return ControllerSpec(m.KEY, m.GAINS, index, m.surface, getattr(m, "step", None))
+
+
+def _dispatch_of(modules: tuple[ModuleType, ...]) -> ModuleType:
+    """The compiled dispatch for ``modules``: the package's own for :data:`SHIPPED`, else generated."""
+    extra = modules[len(SHIPPED) :]
+    set_registered(GROUP, digest(extra) if extra else "")
+    if not extra:
+        from uvms.controllers import _dispatch
+
+        return _dispatch
+    from uvms.controllers.generate import dispatch_source
+
+    return generated_module(GROUP, digest(extra), dispatch_source(modules))
+
+
+CONTROLLERS: tuple[ModuleType, ...] = load(GROUP, SHIPPED, module_rule)
+"""The registered controllers' modules: :data:`SHIPPED`, then the plug-ins (entry points of
+:data:`GROUP`, then :func:`register`); a controller's kernel index is its place here."""
+
+REGISTRY: dict[str, ControllerSpec] = {m.KEY: _spec(index, m) for index, m in enumerate(CONTROLLERS)}
 """Controller key → :class:`ControllerSpec`, in the order of :data:`CONTROLLERS`."""
 
-from uvms.controllers._dispatch import law, surface  # noqa: E402 - it imports the modules above
+_dispatch_module = _dispatch_of(CONTROLLERS)
+law = _dispatch_module.law
+surface = _dispatch_module.surface
+
+
+def register(module: ModuleType) -> ControllerSpec:
+    """Register a controller module from outside the package, before the first run of this process.
+
+    ``module`` is in the controller module form (``KEY``, ``GAINS``, compiled ``surface``, optional
+    ``step``) and importable by its name. It takes the next kernel index; the dispatch for the new
+    set is generated into the compile cache and the kernel is compiled (or loaded from the cache)
+    for it at the first run. Refused with a :class:`~uvms.plugins.PluginError` of one line if the
+    module breaks a rule, or if the kernel has already been compiled in this process: Numba has
+    then read the dispatch it was compiled with (install the module with an entry point instead,
+    or register it before the first run). It holds for this process only: a sweep's Dask workers
+    see the entry points, not a ``register`` call.
+    """
+    global CONTROLLERS, law, surface, _dispatch_module
+    name = getattr(module, "__name__", repr(module))
+    problem = check(module, tuple(REGISTRY), module_rule)
+    if problem is not None:
+        raise PluginError(f"register({name}): {problem}")
+    compiled = compiled_registered()
+    if compiled:
+        raise PluginError(
+            f"register({name}): the kernel is already compiled in this process "
+            f"({', '.join(compiled)}) for the controllers {', '.join(REGISTRY)}; register before the "
+            f"first run, or install it with an entry point of {GROUP}"
+        )
+    modules = (*CONTROLLERS, module)
+    _dispatch_module = _dispatch_of(modules)
+    CONTROLLERS = modules
+    REGISTRY[module.KEY] = _spec(len(modules) - 1, module)
+    law, surface = _dispatch_module.law, _dispatch_module.surface
+    changed()
+    return REGISTRY[module.KEY]
 
 
 def controller_spec(key: str) -> ControllerSpec:

@@ -6,22 +6,38 @@ branch to each registered controller's own law: its ``step`` if it has one, else
 each controller's surface alone. A chain of ``if`` that Numba inlines and caches on disk (a table of
 first-class functions would be an indirect call, and a function built at import time could not be
 cached). So the chain is written out as a plain module, generated from
-:data:`uvms.controllers.CONTROLLERS`, as the CLI's help text is; ``tests/controllers`` fails when
-the file on disk differs from what the registry gives.
+:data:`uvms.controllers.SHIPPED`, as the CLI's help text is; ``tests/controllers`` fails when
+the file on disk differs from what the registry gives. A set with plug-ins gets the same text for
+its modules, written into the compile cache instead (:mod:`uvms.plugins`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from types import ModuleType
+
+from uvms.plugins import import_line
 
 TARGET = Path(__file__).with_name("_dispatch.py")
 
 
-def dispatch_source() -> str:
-    """The text of ``_dispatch.py`` for today's registry."""
-    from uvms.controllers import CONTROLLERS
+def dispatch_source(modules: Sequence[ModuleType] | None = None) -> str:
+    """The text of the dispatch for ``modules``; ``_dispatch.py``'s, for the shipped ones, if None.
 
-    names = [m.__name__.rsplit(".", 1)[1] for m in CONTROLLERS]
+    A module of the package is imported by name; a plug-in (:mod:`uvms.plugins`) is bound to an
+    alias ``_plugin<i>`` by its module name, so the text can live outside the package (the
+    compile cache) for a set with plug-ins.
+    """
+    from uvms.controllers import SHIPPED
+
+    if modules is None:
+        modules = SHIPPED
+    own = [m for m in modules if m.__name__.startswith(f"{__package__}.")]
+    outside = [m for m in modules if m not in own]
+    aliases = {m.__name__: f"_plugin{i}" for i, m in enumerate(outside)}
+    names = [aliases.get(m.__name__) or m.__name__.rsplit(".", 1)[1] for m in modules]
+    shipped = sorted(m.__name__.rsplit(".", 1)[1] for m in own)
     lines = [
         '"""The kernel\'s dispatch to the registered controllers.',
         "",
@@ -31,11 +47,14 @@ def dispatch_source() -> str:
         "",
         "from __future__ import annotations",
         "",
+        *(["import importlib"] if outside else []),
         "import math",
         "",
         "from uvms._jit import jit",
-        f"from uvms.controllers import {', '.join(sorted(names))}",
+        f"from uvms.controllers import {', '.join(shipped)}",
         "from uvms.controllers.base import GainRow, State, sliding",
+        *([""] if outside else []),
+        *(import_line(aliases[m.__name__], m) for m in outside),
         "",
         "",
         "@jit",
@@ -59,7 +78,7 @@ def dispatch_source() -> str:
         "    (:mod:`uvms.controllers.base`).",
         '    """',
     ]
-    for index, (name, module) in enumerate(zip(names, CONTROLLERS, strict=True)):
+    for index, (name, module) in enumerate(zip(names, modules, strict=True)):
         call = (
             f"{name}.step(g, x, e, ed, dd, Tc)"
             if hasattr(module, "step")

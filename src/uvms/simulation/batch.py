@@ -45,7 +45,7 @@ import numpy as np
 import numpy.typing as npt
 from numba import prange
 
-from uvms._jit import jit, jit_parallel
+from uvms._jit import jit, jit_parallel, registered
 from uvms.model.multibody.tables import BODY, FRAME, INFO
 from uvms.model.multibody.tables import WORK as TABLE_WORK
 from uvms.rng import seed_state
@@ -81,6 +81,7 @@ SIZES = np.dtype(
 """Each run's own record counts in the padded, stacked inputs of :func:`run_batch`."""
 
 
+@registered  # it links SK.run, which calls the controllers' dispatch
 @jit
 def _run_one(
     info: npt.NDArray[np.void],
@@ -143,6 +144,7 @@ def _run_one(
         logs[i, r] = log[r]
 
 
+@registered
 @jit_parallel
 def run_batch(
     info: npt.NDArray[np.void],

@@ -69,8 +69,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit, jit_borrowed, jit_inline
-from uvms.controllers import law
+from uvms import controllers
+from uvms._jit import jit, jit_borrowed, jit_inline, registered
 from uvms.controllers.base import GAIN_SLOTS, STATE_SLOTS
 from uvms.model.kinematics import frames_of, jacobian_dot_qdot_of, jacobian_of
 from uvms.model.multibody import algorithms as A
@@ -768,6 +768,7 @@ def _allocate(c: Table, wk: Table, base: int, qm: Array, tau: Array, T_cmd: Arra
     return at_limit
 
 
+@registered  # it calls the controllers' dispatch: cached per registered set (uvms.plugins)
 @jit
 def run(
     info: Table,
@@ -949,10 +950,10 @@ def run(
             x = (X[a, 0], X[a, 1], X[a, 2], X[a, 3])
             if r < 3:
                 e[a] = d[r] - pw[r]
-                s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], d[3 + r] - mu_dot[a], d[6 + r], Tc)
+                s[a], acc[a], ds[a], x = controllers.law(ctrl, g, x, e[a], d[3 + r] - mu_dot[a], d[6 + r], Tc)
             else:  # ω_d = ω̇_d = 0; the error's rate is taken as ω_d − ω (uvms.simulation.orientation)
                 e[a] = eo[r - 3]
-                s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], -mu_dot[a], 0.0, Tc)
+                s[a], acc[a], ds[a], x = controllers.law(ctrl, g, x, e[a], -mu_dot[a], 0.0, Tc)
             X[a, 0], X[a, 1], X[a, 2], X[a, 3] = x
         for a in range(m):
             sm = 0.0
