@@ -55,7 +55,9 @@ def cache_dir() -> Path:
     return folder
 
 
-numba.config.CACHE_DIR = str(cache_dir())  # type: ignore[attr-defined]
+CACHE_DIR = cache_dir()
+"""This process's compile cache (:func:`cache_dir`, read once): Numba's, and the generated dispatches'."""
+numba.config.CACHE_DIR = str(CACHE_DIR)  # type: ignore[attr-defined]
 
 
 def jit(func: F) -> F:

@@ -29,6 +29,7 @@ from __future__ import annotations
 import hashlib
 import importlib
 import importlib.util
+import os
 import re
 import sys
 from collections.abc import Callable, Sequence
@@ -134,16 +135,16 @@ def generated_module(group: str, key: str, source: str) -> ModuleType:
     its text differs (so that Numba's cache of it, keyed by the file's time stamp, stays warm), and
     imported under that name.
     """
-    from uvms._jit import cache_dir
+    from uvms._jit import CACHE_DIR
 
     name = f"{group.replace('.', '_')}_{key}"
     if name in sys.modules:
         return sys.modules[name]
-    folder = cache_dir() / "plugins"
+    folder = CACHE_DIR / "plugins"
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"{name}.py"
     if not path.exists() or path.read_text(encoding="utf-8") != source:
-        temporary = path.with_name(f".{name}.{id(source)}.tmp")
+        temporary = path.with_name(f".{name}.{os.getpid()}.tmp")  # replaced whole: another process reads it
         temporary.write_text(source, encoding="utf-8")
         temporary.replace(path)
     spec = importlib.util.spec_from_file_location(name, path)

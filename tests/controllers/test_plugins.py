@@ -148,6 +148,17 @@ def outside(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
             "--json",
         ],
         "help": ["simulate", "--help"],
+        "scenario": ["scenario", "new", str(root / "s.toml")],
+        "file": [
+            "compare",
+            "--scenario",
+            str(root / "s.toml"),
+            "--duration",
+            "1",
+            "--json",
+            "--labels",
+            "mycsmc",
+        ],
     }
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), str(root / "scripts")])}
     ran = subprocess.run(
@@ -208,6 +219,19 @@ def test_an_outside_controller_runs_in_benchmark_sweep_tune_and_simulate(outside
     assert list(json.loads(commands["tune"][1])["labels"]) == ["mycsmc"]
     assert json.loads(commands["simulate"][1])["label"] == "regcsmc"
     assert "mycsmc" in commands["help"][1]
+
+
+def test_an_outside_controller_has_its_table_in_a_scenario_file(outside: dict[str, Any]) -> None:
+    commands = outside["commands"]
+    assert commands["scenario"][0] == 0, commands["scenario"][2]
+    text = (outside["root"] / "s.toml").read_text(encoding="utf-8")
+    assert "[gains.mycsmc]" in text
+    assert "[gains.regcsmc]" in text
+    code, out, err = commands["file"]
+    assert code == 0, err
+    (row,) = json.loads(out)["rows"]
+    compared = {r["label"]: r for r in json.loads(commands["compare"][1])["rows"]}
+    assert row == compared["mycsmc"]  # the file holds the defaults: the same run
 
 
 def test_a_broken_plugin_is_one_line_and_the_rest_still_load(outside: dict[str, Any]) -> None:
