@@ -179,11 +179,11 @@ def test_scalar_gains_mean_both_axes() -> None:
 
 
 def test_the_dispatch_module_is_generated_from_the_registry() -> None:
-    """``_dispatch.py`` is what ``python -m uvms.controllers.generate`` writes for today's registry."""
+    """``_dispatch.py`` is what ``python -m uvms.controllers.generate`` writes for the shipped controllers."""
     from uvms.controllers.generate import TARGET, dispatch_source
 
     assert TARGET.read_text(encoding="utf-8") == dispatch_source(), (
-        "run `python -m uvms.controllers.generate` after changing uvms.controllers.CONTROLLERS"
+        "run `python -m uvms.controllers.generate` after changing uvms.controllers.SHIPPED"
     )
 
 

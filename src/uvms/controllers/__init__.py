@@ -4,12 +4,17 @@ Adding a controller is one file plus one entry here. The file holds its ``KEY``,
 dataclass with ``pack()`` (each gain described once with its rule and text, :mod:`uvms.fields`)
 as ``GAINS``, its compiled ``surface(g, e, ė) -> (s, a, ∂s/∂ė)`` and, for a law with state or
 one outside the sliding family's shape, its compiled ``step(g, x, e, ė, μ̈_d, T_c) -> (s, v,
-∂s/∂ė, x')`` (see :mod:`uvms.controllers.base`); the entry is its module in :data:`CONTROLLERS`.
+∂s/∂ė, x')`` (see :mod:`uvms.controllers.base`); the entry is its module in :data:`SHIPPED`.
 Everything else follows from the registry: the scenario file's ``[gains.KEY]`` tables, the
 labels, and the kernel's dispatch :func:`law` and :func:`surface` (written out by ``python -m
 uvms.controllers.generate``; a test fails until it is). The contract test
 (``tests/controllers/test_contract.py``) runs every registered controller. ``ctc`` and
 ``stsmc`` were added this way: ``git log -p -- src/uvms/controllers`` shows it.
+
+A controller from outside the package is the same module in its own package, named by an entry
+point of :data:`GROUP` (loaded here, at import), or given to :func:`register` from a script before
+its first run; it takes the next kernel index, and its set's dispatch is generated into the compile
+cache (:mod:`uvms.plugins`, docs/controllers.md).
 """
 
 from __future__ import annotations
