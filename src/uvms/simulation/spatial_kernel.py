@@ -72,8 +72,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit, jit_borrowed, jit_inline
-from uvms.controllers import law
+from uvms import controllers
+from uvms._jit import jit, jit_borrowed, jit_inline, registered
 from uvms.controllers.base import FORCE, GAIN_SLOTS, STATE_SLOTS, AxisView
 from uvms.model.kinematics import frames_of, jacobian_dot_qdot_of, jacobian_of
 from uvms.model.multibody import algorithms as A
@@ -807,6 +807,7 @@ def task_restoring(
         out[a] = sm
 
 
+@registered  # it calls the controllers' dispatch: cached per registered set (uvms.plugins)
 @jit
 def run(
     info: Table,
@@ -999,7 +1000,7 @@ def run(
             else:  # ω_d = ω̇_d = 0; the error's rate is taken as ω_d − ω (uvms.simulation.orientation)
                 e[a] = eo[r - 3]
                 view = AxisView(t, Tc, e[a], -mu_dot[a], 0.0, 0.0, mu_dot[a], r_hat[a])
-            s[a], acc[a], ds[a], x = law(ctrl, g, x, view)
+            s[a], acc[a], ds[a], x = controllers.law(ctrl, g, x, view)
             X[a, 0], X[a, 1], X[a, 2], X[a, 3] = x
         for a in range(m):
             if force_law:  # acc holds the law's task force u, feed-forward included
