@@ -301,7 +301,7 @@ def test_a_set_with_plugins_dispatches_to_them_after_the_shipped_indices(
     shipped = dispatch_source()
     assert plugins.import_line("_plugin0", module) in text
     n = len(C.SHIPPED)
-    assert f"    if index == {n}:\n        return sliding(_plugin0.surface(g, e, ed), g, dd, x)" in text
+    assert f"    if index == {n}:\n        return sliding(_plugin0.surface(g, a.e, a.ed), g, a.dd, x)" in text
     assert f"    if index == {n}:\n        return _plugin0.surface(g, e, ed)" in text
     for index in range(n):
         branch = shipped.split(f"    if index == {index}:")[1].split("\n")[1]
