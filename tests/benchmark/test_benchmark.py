@@ -220,4 +220,6 @@ def test_bad_tuned_gains_are_named(tmp_path: Path) -> None:
 def test_every_registered_label_runs_by_default() -> None:
     assert BenchmarkSpec().labels == registered_labels()
     controllers = ("csmc", "ntsmc", "nftsmc", "ctc", "stsmc")
-    assert {*controllers, *(f"{c}+do" for c in controllers)} == set(registered_labels())
+    assert {*controllers, *(f"{c}+{o}" for c in controllers for o in ("do", "eso"))} == set(
+        registered_labels()
+    )

@@ -73,7 +73,7 @@ def test_compare_prints_table_1_and_writes_figures(tmp_path: Path) -> None:
     ("args", "code", "message"),
     [
         (["simulate", "--controller", "pid"], 2, "unknown controller 'pid'; known: csmc, ntsmc, nftsmc"),
-        (["simulate", "--observer", "ekf"], 2, "unknown observer 'ekf'; known: none, do"),
+        (["simulate", "--observer", "ekf"], 2, "unknown observer 'ekf'; known: none, do, eso"),
         (["compare", "--labels", "csmc,pid"], 2, "unknown controller 'pid'"),
         (["simulate", "--noise", "loud"], 2, "--noise"),
         (["simulate", "--dt", "0"], 1, "--dt = 0.0"),

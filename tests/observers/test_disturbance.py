@@ -81,7 +81,7 @@ def test_without_observer_the_error_stays() -> None:
 
 
 def test_unknown_observer_lists_the_known_ones() -> None:
-    with pytest.raises(ValueError, match="unknown observer 'kalman'; known: none, do"):
+    with pytest.raises(ValueError, match="unknown observer 'kalman'; known: none, do, eso"):
         observer_gains_type("kalman")
     with pytest.raises(ValueError, match=r"DOGains\.Gamma = -1"):
         DOGains(Gamma=-1.0)

@@ -1,7 +1,7 @@
 """The observer's law (eq. 19-20) as compiled functions, and one law for the planar and spatial loops.
 
 Oracles: eq. 20 by explicit Euler written out with NumPy (``Λ̂⁻¹ w`` by ``np.linalg.solve``), and
-the spatial observer (:mod:`uvms.observers.spatial`, ``Λ̂⁻¹ w = J M̂⁻¹ Jᵀ w``) against the planar
+the spatial observer (:mod:`uvms.observers.do`, ``Λ̂⁻¹ w = J M̂⁻¹ Jᵀ w``) against the planar
 one (:mod:`uvms.observers.disturbance`, the closed-form 2 × 2 inverse) on the same task.
 """
 
@@ -12,7 +12,7 @@ import pytest
 
 from uvms.observers import DOGains
 from uvms.observers import disturbance as dob
-from uvms.observers import spatial as sob
+from uvms.observers import do as sob
 
 TC = 0.01
 
@@ -88,44 +88,26 @@ def test_the_planar_and_spatial_observers_run_one_law(seed: int) -> None:
     """Υ, τ̂ and one step of the spatial observer on a 2-axis task equal the planar observer's."""
     c = _case(seed)
     nv = c["J"].shape[1]
-    g_sp = np.zeros(1, sob.GAINS)[0]
-    g_sp["obs_on"] = 1
+    g_sp = np.zeros(1, sob.CONFIG)[0]
     g_sp["obs_gamma"][:2] = c["gamma"]
     g_sp["obs_coupling"] = 1.0
     st = np.zeros(1, sob.STATE)[0]
     g = (c["gamma"][0], c["gamma"][1], 1.0)
 
-    sob.init(g_sp, st, c["mu_dot"], 2, c["Lam"], c["J"], c["Y"], nv)
+    sob.init(g_sp, st, TC, c["mu_dot"], c["mu_dot"], 2, c["Lam"], c["J"], c["Y"], nv)
     np.testing.assert_array_equal(st["ups"][:2], dob.init(g, _pair(c["mu_dot"])))
     st["ups"][:2] = c["ups"]
     tau_sp = np.zeros(2)
-    sob.estimate(g_sp, st, c["mu_dot"], 2, tau_sp)
+    sob.estimate(g_sp, st, c["mu_dot"], c["mu_dot"], 2, c["Lam"], tau_sp)
     tau_pl = dob.estimate(g, _pair(c["ups"]), _pair(c["mu_dot"]))
     np.testing.assert_array_equal(tau_sp, tau_pl)
 
     F = c["F"] - tau_sp  # (17): the force applied
     sob.step(
-        g_sp, st, TC, F, tau_sp, c["N"], c["Lam"], c["J"], c["Y"], c["mu_dot"], c["s"], c["ds"], 2, nv,
-        np.zeros(2), np.zeros(nv),
+        g_sp, st, TC, F, tau_sp, c["N"], c["Lam"], c["J"], c["Y"], c["mu_dot"], c["mu_dot"], c["s"], c["ds"],
+        2, nv, np.zeros(2), np.zeros(nv),
     )  # fmt: skip
     planar = _planar_step(c, g, tau_pl, F)
     # The two differ only in how Λ̂⁻¹ w is formed (J M̂⁻¹ Jᵀ w against the 2 × 2 inverse): rounding.
     np.testing.assert_allclose(st["ups"][:2], planar, rtol=1e-11, atol=1e-11)
     assert not np.allclose(planar, c["ups"], rtol=1e-3)  # the step moved Υ: the check has teeth
-
-
-def test_the_spatial_observer_off_estimates_zero_and_keeps_its_state() -> None:
-    c = _case(1)
-    nv = c["J"].shape[1]
-    g_sp = np.zeros(1, sob.GAINS)[0]
-    g_sp["obs_gamma"][:2] = c["gamma"]
-    st = np.zeros(1, sob.STATE)[0]
-    st["ups"][:2] = c["ups"]
-    tau = np.ones(2)
-    sob.estimate(g_sp, st, c["mu_dot"], 2, tau)
-    assert tau.tolist() == [0.0, 0.0]
-    sob.step(
-        g_sp, st, TC, c["F"], tau, c["N"], c["Lam"], c["J"], c["Y"], c["mu_dot"], c["s"], c["ds"], 2, nv,
-        np.zeros(2), np.zeros(nv),
-    )  # fmt: skip
-    np.testing.assert_array_equal(st["ups"][:2], c["ups"])

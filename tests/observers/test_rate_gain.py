@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from uvms.model.multibody.system import Multibody
-from uvms.observers import spatial as sob
+from uvms.observers import do as sob
 from uvms.scenario.spatial_scenario import (
     SPATIAL_OBSERVER_GAMMA,
     SPATIAL_OBSERVER_GAMMA_ORIENTATION,
@@ -52,8 +52,7 @@ def pose_task() -> list[tuple[np.ndarray, np.ndarray]]:
 
 def _records(mode: int, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The observer's gains (on, ``mode``, γ per axis, coupling on) and a zero state, as records."""
-    g = np.zeros(1, sob.GAINS)[0]
-    g["obs_on"] = 1
+    g = np.zeros(1, sob.CONFIG)[0]
     g["obs_mode"] = mode
     g["obs_gamma"][:M] = gamma
     g["obs_coupling"] = 1.0
@@ -78,12 +77,14 @@ def _run(mode: int, gamma: np.ndarray, task: list[tuple[np.ndarray, np.ndarray]]
         J = np.eye(M, nv)  # Λ̂⁻¹ = J M̂⁻¹ Jᵀ with J = [I 0] and M̂⁻¹'s leading block Λ̂⁻¹
         Y = np.vstack([np.linalg.inv(Lam), np.zeros((nv - M, M))])
         if k == 0:
-            sob.init(g, st, mu_dot, M, Lam, J, Y, nv)
-        sob.estimate(g, st, mu_dot, M, tau_hat)
+            sob.init(g, st, TC, zeros, mu_dot, M, Lam, J, Y, nv)
+        sob.estimate(g, st, zeros, mu_dot, M, Lam, tau_hat)
         errors.append(D - tau_hat)
         a = rng.normal(size=M)
         F = Lam @ a + N - tau_hat
-        sob.step(g, st, TC, F, tau_hat, N, Lam, J, Y, mu_dot, zeros, zeros, M, nv, np.zeros(M), np.zeros(nv))
+        sob.step(
+            g, st, TC, F, tau_hat, N, Lam, J, Y, zeros, mu_dot, zeros, zeros, M, nv, np.zeros(M), np.zeros(nv)
+        )
         mu_dot = mu_dot + TC * np.linalg.solve(Lam, F + D - N)
     return np.array(errors)
 
@@ -129,17 +130,17 @@ def test_a_posture_gain_step_is_eq_20_with_the_gain_of_the_sample(mode: int) -> 
     s, ds = rng.normal(size=M), rng.uniform(0.1, 2.0, M)
     g, st = _records(mode, gamma)
     J, Y = np.eye(M, 10), np.vstack([Li, np.zeros((4, M))])  # J M̂⁻¹ Jᵀ = Λ̂⁻¹
-    sob.init(g, st, mu0, M, Lam, J, Y, 10)
+    sob.init(g, st, TC, mu0, mu0, M, Lam, J, Y, 10)
     tau = np.ones(M)
-    sob.estimate(g, st, mu0, M, tau)
+    sob.estimate(g, st, mu0, mu0, M, Lam, tau)
     np.testing.assert_allclose(tau, 0.0, atol=1e-12)
     tau = rng.normal(size=M)  # an estimate from earlier steps
     G = np.diag(gamma) @ Lam if mode == sob.RATE else np.diag(gamma / np.diag(Li))
-    sob.step(g, st, TC, F, tau, N, Lam, J, Y, mu0, s, ds, M, 10, np.zeros(M), np.zeros(10))
+    sob.step(g, st, TC, F, tau, N, Lam, J, Y, mu0, mu0, s, ds, M, 10, np.zeros(M), np.zeros(10))
     want = tau - G @ mu0 - TC * (G @ np.linalg.solve(Lam, F + tau - N) + ds * s)
     np.testing.assert_allclose(st["ups"][:M], want, rtol=1e-10, atol=1e-10)
     out = np.zeros(M)
-    sob.estimate(g, st, mu1, M, out)
+    sob.estimate(g, st, mu1, mu1, M, Lam, out)
     np.testing.assert_allclose(out, want + G @ mu1, rtol=1e-10, atol=1e-10)
 
 

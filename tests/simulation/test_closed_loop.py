@@ -120,7 +120,7 @@ def test_bad_scenarios_are_refused_before_the_run(changes: dict[str, object], ma
 def test_unknown_labels_list_the_known_names() -> None:
     with pytest.raises(ValueError, match="unknown controller 'pid'; known: csmc, ntsmc, nftsmc"):
         parse_label("pid")
-    with pytest.raises(ValueError, match="unknown observer 'ekf'; known: none, do"):
+    with pytest.raises(ValueError, match="unknown observer 'ekf'; known: none, do, eso"):
         parse_label("nftsmc+ekf")
     assert parse_label("nftsmc+do") == ("nftsmc", "do")
     assert parse_label("csmc") == ("csmc", "none")

@@ -38,7 +38,8 @@ from uvms.benchmark.suite import (
 )
 from uvms.benchmark.tuned import OBSERVER_PREFIX, Tuned
 from uvms.controllers import REGISTRY, GainWarning
-from uvms.observers import OBSERVERS, DOGains
+from uvms.observers import REGISTRY as OBSERVERS
+from uvms.observers import DOGains
 from uvms.scenario import SpatialScenario, spatial
 from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.spatial import default_observer_gain

@@ -27,7 +27,7 @@ SWEEP: dict[str, str] = {
 
 CHOICES: dict[str, tuple[str, ...]] = {
     "controller": ("csmc", "ntsmc", "nftsmc", "ctc", "stsmc"),
-    "observer": ("none", "do"),
+    "observer": ("none", "do", "eso"),
 }
 """The registered controllers (``uvms.controllers.REGISTRY``) and observers (uvms.observers)."""
 

@@ -379,7 +379,7 @@ def _step_hint(scenario: Scenario | SpatialScenario) -> str:
 
 def _check_label(controller: str, observer: str) -> str:
     from uvms.controllers import REGISTRY
-    from uvms.observers import OBSERVERS
+    from uvms.observers import REGISTRY as OBSERVERS
     from uvms.simulation.closed_loop import make_label
 
     if controller not in REGISTRY:
@@ -681,7 +681,7 @@ def simulate(
         str, typer.Option(help=f"Controller: {', '.join(CHOICES['controller'])}.")
     ] = "nftsmc",
     observer: Annotated[
-        str, typer.Option(help=f"Disturbance observer: {' or '.join(reversed(CHOICES['observer']))}.")
+        str, typer.Option(help=f"Observer: {', '.join(CHOICES['observer'])} (none: no observer).")
     ] = "do",
     seed: Seed = 0,
     uncertainty: Uncertainty = 0.2,

@@ -51,7 +51,7 @@ from uvms.fields.messages import fail
 from uvms.fields.shapes import Shape
 from uvms.models import PRESETS, ModelError
 from uvms.models import load_file as load_model
-from uvms.observers.spatial import GAIN_MODES
+from uvms.observers.do import GAIN_MODES
 from uvms.scenario import SpatialScenario, spatial
 from uvms.scenario.spatial_scenario import PER_JOINT, SPATIAL_GAINS, TASK_DIMENSIONS
 from uvms.simulation.spatial import default_gains, default_observer_gain, default_observer_gamma
@@ -201,7 +201,7 @@ class ObserverGains:
         str | None,
         fields.Optional(fields.OneOf(tuple(GAIN_MODES))),
         Doc(
-            "Form of the observer's gain (uvms.observers.spatial): diagonal (a constant Γ = diag(Gamma), "
+            "Form of the observer's gain (uvms.observers.do): diagonal (a constant Γ = diag(Gamma), "
             "the paper's), scheduled (Γ = diag(γ_a / (Λ̂⁻¹)_aa) at each sample) or rate (Γ = diag(γ) Λ̂); "
             "it decides Gamma's unit (change Gamma with it). Left out: scheduled on a pose task "
             "(task_dim = 6), diagonal otherwise; a pose task that gives Gamma must name it",
@@ -277,7 +277,7 @@ class GeneralConfig:
     empty, the task's defaults (:func:`default_gains`: on a pose task the orientation rows take
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS`).
     ``observer_gain`` is the form of the observer's gain (``observer_gain=``, one of
-    :data:`uvms.observers.spatial.GAIN_MODES`); left None, ``"scheduled"`` on a pose task and
+    :data:`uvms.observers.do.GAIN_MODES`); left None, ``"scheduled"`` on a pose task and
     ``"diagonal"`` otherwise (:func:`~uvms.simulation.spatial.default_observer_gain`), but a pose
     task given ``observer_gamma`` must name it. ``observer_gamma`` is the gain per task axis
     (``observer_gamma=``): Γ [kg/s] in the diagonal form, γ [1/s] in the others; left empty, the
@@ -366,7 +366,7 @@ def _observer_form(
 ) -> tuple[str, list[Problem]]:
     """The observer gain's form (``form``, or the task's default) and its problem, if any.
 
-    A form that is not one of :data:`~uvms.observers.spatial.GAIN_MODES` is refused, and so is a
+    A form that is not one of :data:`~uvms.observers.do.GAIN_MODES` is refused, and so is a
     pose task (m = 6) given its gain ``gamma`` (named ``gamma_name``; ``None`` or empty: not
     given) without a form: the forms read the gain in different units (kg/s or 1/s), as
     :func:`~uvms.simulation.spatial.resolve_spatial` refuses ``observer_gamma`` without

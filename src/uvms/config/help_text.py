@@ -36,7 +36,7 @@ def sweep_help() -> dict[str, str]:
 def choices_help() -> dict[str, tuple[str, ...]]:
     """The registered controllers and observers (``uvms.controllers.REGISTRY``, ``uvms.observers``)."""
     from uvms.controllers import REGISTRY
-    from uvms.observers import OBSERVERS
+    from uvms.observers import REGISTRY as OBSERVERS
 
     return {"controller": tuple(REGISTRY), "observer": tuple(OBSERVERS)}
 

@@ -23,7 +23,8 @@ from uvms import fields
 from uvms.config.files import FORMS, ConfigError, in_file, parse, read_text, table_form
 from uvms.controllers import REGISTRY
 from uvms.fields import Doc, FrozenMap, Problem
-from uvms.observers import OBSERVERS, DOGains
+from uvms.observers import REGISTRY as OBSERVERS
+from uvms.observers import DOGains
 from uvms.params import UVMSParams
 from uvms.scenario import Scenario, paper
 
@@ -94,7 +95,7 @@ def file_type() -> type:
     gains = dataclasses.make_dataclass(
         "gains", [(key, spec.gains) for key, spec in REGISTRY.items()], frozen=True
     )
-    observers = [(key, kind) for key, kind in OBSERVERS.items() if kind is not None]
+    observers = [(key, o.gains) for key, o in OBSERVERS.items() if o.gains is DOGains]
     observer = dataclasses.make_dataclass("observer", observers, frozen=True)
     scenario_doc = Doc(
         "The working condition (uvms.scenario.Scenario); the defaults are the paper's uncertain working "
@@ -138,7 +139,7 @@ def to_dict(config: Config) -> dict[str, Any]:
         "params": params,
         "gains": {key: fields.to_dict(gains) for key, gains in config.gains.items()},
         "observer": {
-            key: fields.to_dict(config.observer) for key, kind in OBSERVERS.items() if kind is DOGains
+            key: fields.to_dict(config.observer) for key, o in OBSERVERS.items() if o.gains is DOGains
         },
     }
 
@@ -169,7 +170,7 @@ def build_planar(data: Mapping[str, Any], source: str) -> Config:
     if found or built is None:
         raise ConfigError(list(dict.fromkeys(f"{source}: {in_file(p, ROOT_KEYS).text()}" for p in found)))
     gains = {key: getattr(built.gains, key) for key in REGISTRY}
-    (observer,) = (getattr(built.observer, key) for key, kind in OBSERVERS.items() if kind is DOGains)
+    (observer,) = (getattr(built.observer, key) for key, o in OBSERVERS.items() if o.gains is DOGains)
     return Config(scenario=built.scenario, gains=gains, observer=observer)
 
 

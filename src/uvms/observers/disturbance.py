@@ -15,7 +15,7 @@ explicit Euler at the control period, as a digital controller would; keep ``Γ_i
 :func:`tau_hat_of`, :func:`upsilon_step`), compiled and inlined into their callers. The planar
 kernel calls them through :func:`init`, :func:`estimate` and :func:`step` here (m = 2, with
 ``Λ̂⁻¹ w`` by the closed-form inverse of the 2 × 2 ``Λ̂``); the spatial kernel through
-:mod:`uvms.observers.spatial` (m = 2, 3 or 6, with ``Λ̂⁻¹ w = J M̂⁻¹ Jᵀ w``). Only how ``Λ̂⁻¹ w``
+:mod:`uvms.observers.do` (m = 2, 3 or 6, with ``Λ̂⁻¹ w = J M̂⁻¹ Jᵀ w``). Only how ``Λ̂⁻¹ w``
 is formed differs, and it stays so: the planar arithmetic is the one that produced the paper's
 Table 1, bit for bit.
 
@@ -23,7 +23,7 @@ Table 1, bit for bit.
 configuration read by field name (:func:`gains_of`). Its state, Υ per axis [N], is a pair of
 values (:data:`State`) that the planar kernel keeps in registers across the time loop (see
 STYLE.md, "values rather than arrays between hot functions"); the spatial observer keeps it in
-its work record (:data:`uvms.observers.spatial.STATE`).
+its work record (:data:`uvms.observers.do.STATE`).
 """
 
 from __future__ import annotations
@@ -91,7 +91,7 @@ class DOGains:
         rec["coupling"] = coupling
 
 
-# --- the law, per task axis (shared with uvms.observers.spatial) -----------------------------------
+# --- the law, per task axis (shared with uvms.observers.do) -----------------------------------
 
 
 @jit_inline

@@ -24,7 +24,8 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms.controllers import controller_spec
-from uvms.observers import DOGains, observer_gains_type
+from uvms.observers import DOGains, ESOGains, observer_gains_type
+from uvms.observers.eso import check_bandwidth
 from uvms.params import UncertaintyWeights, UVMSParams
 from uvms.rng import seed_state
 from uvms.scenario import Scenario, SpatialScenario
@@ -45,7 +46,7 @@ class RunSpec:
     controller: str
     observer: str
     gains: Any
-    observer_gains: DOGains | None
+    observer_gains: DOGains | ESOGains | None
     seed: int
 
     @property
@@ -60,7 +61,7 @@ def resolve(
     *,
     seed: int = 0,
     gains: Any | None = None,
-    observer_gains: DOGains | None = None,
+    observer_gains: DOGains | ESOGains | None = None,
 ) -> RunSpec:
     """Check the label, the gains and the seed, and fill in the defaults."""
     if not isinstance(scenario, Scenario):
@@ -74,7 +75,7 @@ def resolve(
     if not isinstance(gains, spec.gains):
         raise ValueError(f"gains = {gains!r}: controller {controller!r} takes {spec.gains.__name__}")
     obs_type = observer_gains_type(observer)
-    resolved: DOGains | None = None
+    resolved: DOGains | ESOGains | None = None
     if obs_type is None:
         if observer_gains is not None:
             raise ValueError(f"observer_gains given for a label without an observer ({label!r})")
@@ -84,6 +85,8 @@ def resolve(
             raise ValueError(
                 f"observer_gains = {resolved!r}: observer {observer!r} takes {obs_type.__name__}"
             )
+    if isinstance(resolved, ESOGains):  # its rule needs T_c: checked here, before any work
+        check_bandwidth(resolved.omega, scenario.control_period, "observer_gains.omega")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
     return RunSpec(scenario, controller, observer, gains, resolved, int(seed))
@@ -117,7 +120,7 @@ def simulate(
     *,
     seed: int = 0,
     gains: Any | None = None,
-    observer_gains: DOGains | None = None,
+    observer_gains: DOGains | ESOGains | None = None,
     **general: Any,
 ) -> Any:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on ``scenario`` with ``seed``: the one face.

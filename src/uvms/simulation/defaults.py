@@ -42,7 +42,7 @@ class MachineDefaults:
     observer_gamma_orientation: tuple[float, float, float]
     """The diagonal form's Γ on a pose task's orientation rows [kg m²/s]."""
     observer_gain: str | None
-    """The observer gain's form (:data:`uvms.observers.spatial.GAIN_MODES`); None: by the task
+    """The observer gain's form (:data:`uvms.observers.do.GAIN_MODES`); None: by the task
     (:func:`uvms.simulation.spatial.default_observer_gain`)."""
     coupling: bool
     """Keep the observer's −(∂s/∂ė) ∘ s term (eq. 20)."""

@@ -4,7 +4,7 @@ The scenario maps by :meth:`uvms.scenario.Scenario.to_spatial`: every planar set
 the null-space posture, the actuators' limits and lag and the noise per coordinate included
 (refused in one line: what has no counterpart yet, :class:`~uvms.scenario.to_spatial.NoCounterpart`);
 the controller's gains per task axis (x, y) are the planar ones, the observer the diagonal form
-with the planar Γ and coupling (the paper's, :mod:`uvms.observers.spatial`), the seed the same, all
+with the planar Γ and coupling (the paper's, :mod:`uvms.observers.do`), the seed the same, all
 resolved by the general face (:func:`~uvms.simulation.spatial.resolve_spatial`):
 the general kernel (:mod:`uvms.simulation.spatial_kernel`, on the planar backend) then runs the
 planar kernel's run bit for bit (docs/one-loop.md). It is the planar face's one path
@@ -29,11 +29,16 @@ def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
 
     ``gains`` a controller's gains (``CSMCGains``...): every field by name (a per-axis one as its
     x, y pair, :func:`~uvms.controllers.base.pack_axes` packs each axis as the planar type does);
-    ``observer_gains`` a :class:`~uvms.observers.DOGains` or None: its Γ per axis, its coupling and
-    the diagonal form (the paper's constant Γ).
+    ``observer_gains`` a :class:`~uvms.observers.DOGains`: its Γ per axis, its coupling and
+    the diagonal form (the paper's constant Γ); an :class:`~uvms.observers.ESOGains`: its ω_o per
+    axis; or None.
     """
+    from uvms.observers import ESOGains
+
     out: dict[str, Any] = {"gains": {f.name: getattr(gains, f.name) for f in dataclasses.fields(gains)}}
-    if observer_gains is not None:
+    if isinstance(observer_gains, ESOGains):
+        out.update(observer_bandwidth=tuple(observer_gains.omega))
+    elif observer_gains is not None:
         out.update(
             observer_gamma=tuple(observer_gains.Gamma),
             observer_coupling=bool(observer_gains.coupling),

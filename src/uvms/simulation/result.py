@@ -144,6 +144,7 @@ class Result:
             "model": self.spec.name,
             "gains": run.gains.tolist(),
             "observer_gamma": run.gamma.tolist(),
+            **({} if run.bandwidth is None else {"observer_bandwidth": run.bandwidth.tolist()}),
             "scenario": self.scenario.to_dict(),
             "current": run.scenario.current().tolist(),
             "metrics": self.metrics.to_dict(),

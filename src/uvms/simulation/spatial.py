@@ -34,8 +34,10 @@ from uvms.model.thrusters import Allocation, lag_factors
 from uvms.models import ModelSpec
 from uvms.models.planar import from_planar_params, planar_params
 from uvms.models.spec import THRUSTER_DOFS
-from uvms.observers import DOGains
-from uvms.observers.spatial import GAIN_MODES
+from uvms.observers import REGISTRY as OBSERVER_REGISTRY
+from uvms.observers import DOGains, ESOGains
+from uvms.observers.do import GAIN_MODES
+from uvms.observers.eso import check_bandwidth
 from uvms.params import UncertaintyWeights
 from uvms.rng import seed_state
 from uvms.scenario.spatial_scenario import (
@@ -89,8 +91,10 @@ class SpatialRun:
     seed: int
     coupling: bool = True
     observer_gain: str = "diagonal"
-    """The observer gain's form (:data:`uvms.observers.spatial.GAIN_MODES`): ``"diagonal"``
+    """The observer gain's form (:data:`uvms.observers.do.GAIN_MODES`): ``"diagonal"``
     (Γ = diag(gamma)), ``"scheduled"`` (Γ = diag(gamma_a / (Λ̂⁻¹)_aa)) or ``"rate"`` (Γ = diag(gamma) Λ̂)."""
+    bandwidth: Array | None = None
+    """The extended-state observer's ω_o per task axis [rad/s] (``eso``; None for another observer)."""
     source: Any = None
     """The run as it was asked when it is not this one itself: the resolved paper run
     (:class:`uvms.simulation.closed_loop.RunSpec`: its planar scenario, whose
@@ -114,6 +118,7 @@ def resolve_spatial(
     orientation_gains: Mapping[str, Any] | None = None,
     observer_gain: str | None = None,
     observer_coupling: bool | None = None,
+    observer_bandwidth: float | Sequence[float] | None = None,
 ) -> SpatialRun:
     """Check the label, the gains (per axis, length m) and the seed; fill in the defaults.
 
@@ -129,7 +134,7 @@ def resolve_spatial(
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION`).
     ``observer_coupling``: keep the observer's −(∂s/∂ė) ∘ s term (eq. 20; default true).
-    ``observer_gain``: the form of the observer's gain (:mod:`uvms.observers.spatial`),
+    ``observer_gain``: the form of the observer's gain (:mod:`uvms.observers.do`),
     ``"diagonal"`` (a constant Γ, the paper's), ``"scheduled"`` (``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` at
     each sample, default γ :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_SCHEDULED`) or
     ``"rate"`` (``Γ = diag(γ) Λ̂``, default γ
@@ -137,6 +142,9 @@ def resolve_spatial(
     ``observer_gamma`` is γ [1/s] per axis. Left out: ``"scheduled"`` on a pose task (m = 6),
     ``"diagonal"`` otherwise; a pose task given ``observer_gamma`` must name its form (the two
     read it in different units).
+    ``observer_bandwidth``: the extended-state observer's ω_o [rad/s] (label ``+eso``), one number or
+    m (default :class:`~uvms.observers.ESOGains`'s), each below the Nyquist frequency
+    ``π/control_period`` (:func:`uvms.observers.eso.check_bandwidth`).
     """
     if not isinstance(scenario, SpatialScenario):
         raise ValueError(
@@ -190,7 +198,16 @@ def resolve_spatial(
         g = default_observer_gamma(observer_gain, m, machine) if observer_gamma is None else observer_gamma
         gamma = np.array([DOGains(Gamma=x).Gamma[0] for x in axis_values(g, m, "observer_gamma")])
     elif observer_gamma is not None:
-        raise ValueError(f"observer_gamma given for a label without an observer ({label!r})")
+        raise ValueError(f"observer_gamma given for a label without the disturbance observer ({label!r})")
+    bandwidth = None
+    if observer == "eso":
+        asked = ESOGains().omega[0] if observer_bandwidth is None else observer_bandwidth
+        bandwidth = np.array(
+            [ESOGains(omega=x).omega[0] for x in axis_values(asked, m, "observer_bandwidth")]
+        )
+        check_bandwidth(bandwidth, scenario.control_period)
+    elif observer_bandwidth is not None:
+        raise ValueError(f"observer_bandwidth given for a label without the eso observer ({label!r})")
     if observer_coupling is not None and not isinstance(observer_coupling, bool):
         raise ValueError(f"observer_coupling = {observer_coupling!r}: must be true or false")
     coupling = machine.coupling if observer_coupling is None else observer_coupling
@@ -203,6 +220,7 @@ def resolve_spatial(
         int(seed),
         coupling=coupling,
         observer_gain=observer_gain,
+        bandwidth=bandwidth,
     )
 
 
@@ -541,7 +559,9 @@ def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Ta
     c["control"] = 1
     c["ctrl"] = REGISTRY[run.controller].index
     c["gains"][:m] = run.gains
-    c["obs_on"] = 1 if run.observer != "none" else 0
+    c["obs"] = OBSERVER_REGISTRY[run.observer].index
+    if run.bandwidth is not None:
+        c["eso_omega"][:m] = run.bandwidth
     c["obs_mode"] = GAIN_MODES[run.observer_gain]
     c["obs_gamma"][:m] = run.gamma
     c["obs_coupling"] = 1.0 if run.coupling else 0.0
@@ -821,6 +841,7 @@ def simulate_spatial(
     orientation_gains: Mapping[str, Any] | None = None,
     observer_gain: str | None = None,
     observer_coupling: bool | None = None,
+    observer_bandwidth: float | Sequence[float] | None = None,
 ) -> Result:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
 
@@ -841,5 +862,6 @@ def simulate_spatial(
             orientation_gains=orientation_gains,
             observer_gain=observer_gain,
             observer_coupling=observer_coupling,
+            observer_bandwidth=observer_bandwidth,
         )
     )

@@ -21,7 +21,10 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    end-effector orientation from the constant ``c["orient_d"]``, their error rate ``ω_d − ω = −ω``
    and ``μ̈_d = 0`` (:mod:`uvms.simulation.orientation`); the metrics take ``e_o`` per axis and its
    angle ``θ`` apart from the position's (``rot2``, ``rot_max``).
-3. **Observe**: the disturbance observer (:mod:`uvms.observers.spatial`), explicit Euler over T_c.
+3. **Observe**: the run's observer (:mod:`uvms.observers`: ``none``, the disturbance observer ``do``
+   of eqs. 17-20, the extended-state observer ``eso``...), called by its kernel index ``c["obs"]``
+   through the observers' dispatch: its estimate τ̂_dis before the law, its step after it, from the
+   measured task coordinates μ (a pose task's orientation rows: ``−e_o``) and velocities μ̇.
 4. **Actuate.** With thrusters (``n_thr > 0``): the base's generalized forces as the body wrench
    (a free base's are; a planar base's x, y, ψ turned by the measured ψ) → thrust allocation
    (clipped weighted pseudo-inverse, or the bounded least squares) → thrust limits; over the
@@ -69,6 +72,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from uvms import observers as obs
 from uvms._jit import jit, jit_borrowed, jit_inline
 from uvms.controllers import law
 from uvms.controllers.base import GAIN_SLOTS, STATE_SLOTS
@@ -78,7 +82,7 @@ from uvms.model.multibody import backend
 from uvms.model.plant import plant, vec5
 from uvms.model.spatial import quat_rotation
 from uvms.model.thrusters import box_least_squares, clipped_pseudo_inverse
-from uvms.observers import spatial as obs
+from uvms.observers.task import MAX_AXES
 from uvms.rng import normal_pair
 from uvms.scenario.paths import SLOTS as PATH_SLOTS
 from uvms.scenario.paths import desired3
@@ -97,7 +101,6 @@ MAX_NV = 16
 """The largest number of velocity coordinates (6 for a free base + 10 joints)."""
 MAX_NQ = MAX_NV + 1
 MAX_THRUSTERS = 12
-MAX_AXES = obs.MAX_AXES
 STATUS = {"completed": 0, "diverged": 1, "interrupted": 2}
 STOP_POLL = 2000
 """About how many integration steps pass between looks at the stop flag."""
@@ -173,6 +176,9 @@ CONTROLLER = np.dtype(
 )
 """The task-space law: which controller, its gains per axis."""
 
+OBSERVER = np.dtype([("obs", np.int64)])  # the observer's kernel index (uvms.observers.OBSERVERS)
+"""Which observer; each observer's own parameters follow (its ``CONFIG``, :data:`CONFIG`)."""
+
 NULL = np.dtype(
     [
         ("null_damping", np.float64, (MAX_NV,)),  # D of τ₀ = M̂ (−D v − K dev) [1/s]
@@ -226,8 +232,20 @@ MEASURES = np.dtype(
 )
 """The settings of the metrics (:mod:`uvms.metrics`, :mod:`uvms.simulation.effort`)."""
 
-CONFIG = compose(TIME, PLANT, SENSORS, TASK, CONTROLLER, obs.GAINS, NULL, ACTUATORS, MEASURES)
-"""The spatial kernel's configuration (one record), composed from its components' dtypes."""
+CONFIG = compose(
+    TIME,
+    PLANT,
+    SENSORS,
+    TASK,
+    CONTROLLER,
+    OBSERVER,
+    *(o.CONFIG for o in obs.OBSERVERS if o.CONFIG.names),
+    NULL,
+    ACTUATORS,
+    MEASURES,
+)
+"""The spatial kernel's configuration (one record), composed from its components' dtypes (every
+registered observer's parameters: an observer without any adds nothing)."""
 
 OUT = np.dtype(
     [
@@ -289,7 +307,7 @@ LOG = np.dtype(
 """One row of the decimated log (taken at the start of a control period)."""
 
 WORK = compose(
-    obs.STATE,
+    *(o.STATE for o in obs.OBSERVERS if o.STATE.names),
     np.dtype(
         [
             ("ctrl_state", np.float64, (MAX_AXES, STATE_SLOTS)),  # the controller's state x_a per task axis
@@ -303,7 +321,8 @@ WORK = compose(
         ]
     ),
 )
-"""The kernel's state beyond the plant's: the observer's, the controller's and the bounded allocation's."""
+"""The kernel's state beyond the plant's: every registered observer's, the controller's and the
+bounded allocation's."""
 
 
 @jit_borrowed
@@ -827,6 +846,7 @@ def run(
     pose = m == 6  # rows 3-5 are ω: the orientation error of uvms.simulation.orientation
     n_pos = min(m, 3)  # the position rows (0-2) come first
     qd = c["orient_d"]
+    oi = c["obs"]  # the observer's kernel index
     # Work arrays, once before the loop.
     q = c["q0"][:nq].copy()
     v = c["v0"][:nv].copy()
@@ -850,6 +870,7 @@ def run(
     Rw = np.empty((3, 3))
     pw = np.empty(3)
     mu_dot = np.empty(m)
+    mu_m = np.empty(m)  # the measured task coordinates the observer reads [m; rad]
     acc = np.empty(m)
     e = np.empty(m)
     s = np.empty(m)
@@ -940,9 +961,11 @@ def run(
             for i in range(nv):
                 sm += J[a, i] * vm[i]
             mu_dot[a] = sm
+            r = rows[a]
+            mu_m[a] = pw[r] if r < 3 else -eo[r - 3]
         if k == 0:
-            obs.init(c, wk, mu_dot, m, Lam, J, Y, nv)
-        obs.estimate(c, wk, mu_dot, m, tau_hat)
+            obs.init(oi, c, wk, Tc, mu_m, mu_dot, m, Lam, J, Y, nv)
+        obs.estimate(oi, c, wk, mu_m, mu_dot, m, Lam, tau_hat)
         for a in range(m):
             r = rows[a]
             g = (G[a, 0], G[a, 1], G[a, 2], G[a, 3], G[a, 4], G[a, 5], G[a, 6], G[a, 7])
@@ -971,7 +994,7 @@ def run(
                 sm += PN[i, j] * tau0[j]
             tau_cmd[i] = sm if c["control"] == 1 else 0.0
         # 3. Observer.
-        obs.step(c, wk, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_dot, s, ds, m, nv, ow, oy)
+        obs.step(oi, c, wk, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_m, mu_dot, s, ds, m, nv, ow, oy)
         # 4. Actuation: thrusters for the base and clipped joint torques, or direct forces.
         if nt > 0:
             at_limit = _allocate(c, wk, base, qm, tau_cmd, T_cmd, tau6)

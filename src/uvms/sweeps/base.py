@@ -22,7 +22,8 @@ from typing import Any
 
 from uvms import fields
 from uvms.controllers import REGISTRY, GainWarning
-from uvms.observers import OBSERVERS, DOGains
+from uvms.observers import REGISTRY as OBSERVERS
+from uvms.observers import DOGains
 from uvms.scenario import NOISE_PRESETS, Noise, Scenario, SensorNoise, SpatialScenario, paper, spatial
 from uvms.simulation.spatial import default_observer_gain
 
@@ -85,7 +86,7 @@ class PlanarFile:
         gains = {
             k: fields.from_dict(s.gains, d["gains"][k], f"config.gains.{k}") for k, s in REGISTRY.items()
         }
-        (key,) = (k for k, kind in OBSERVERS.items() if kind is DOGains)
+        (key,) = (k for k, o in OBSERVERS.items() if o.gains is DOGains)
         return cls(scenario, gains, fields.from_dict(DOGains, d["observer"][key], f"config.observer.{key}"))
 
     def to_dict(self) -> dict[str, Any]:
@@ -96,7 +97,7 @@ class PlanarFile:
             "params": scenario.pop("params"),
             "gains": {key: fields.to_dict(g) for key, g in self.gains.items()},
             "observer": {
-                key: fields.to_dict(self.observer) for key, kind in OBSERVERS.items() if kind is DOGains
+                key: fields.to_dict(self.observer) for key, o in OBSERVERS.items() if o.gains is DOGains
             },
         }
 

@@ -32,7 +32,7 @@ import numpy as np
 from uvms import fields
 from uvms.controllers import GainWarning
 from uvms.observers import DOGains
-from uvms.observers.spatial import GAIN_MODES
+from uvms.observers.do import GAIN_MODES
 from uvms.scenario import Scenario, SpatialScenario, paper
 from uvms.simulation.closed_loop import parse_label
 from uvms.simulation.spatial import default_observer_gain, resolve_spatial
@@ -69,7 +69,7 @@ class TuneSpec:
     """The base gains of the disturbance observer: a :class:`DOGains` (planar; None: its defaults),
     or Γ per task axis (general, a scenario file's ``[observer.do] Gamma``; None: the form's default)."""
     observer_gain: str | None = None
-    """General scenario only: the form of the observer's gain (:data:`uvms.observers.spatial.GAIN_MODES`);
+    """General scenario only: the form of the observer's gain (:data:`uvms.observers.do.GAIN_MODES`);
     None: the task's default (:func:`~uvms.simulation.spatial.default_observer_gain`)."""
     ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     """Ranges given by the user (see :mod:`uvms.tune.space`); the others are the defaults."""

@@ -1,4 +1,4 @@
-"""The disturbance observer of eqs. 17-20 in m task dimensions (m = 2, 3 or 6), compiled.
+"""``do``: the disturbance observer of eqs. 17-20 in m task dimensions (m = 2, 3 or 6), compiled.
 
     τ̂_dis = Υ + Γ μ̇                                                                        (19)
     Υ̇     = −Γ Λ̂⁻¹ [ F_μ + Υ + Γ μ̇ − N̂_μ ] − (∂s/∂ė) ∘ s                                    (20)
@@ -27,8 +27,10 @@ sample's ``Γ_k``, ``Υ ← τ̂_k − Γ_k μ̇_k − T_c (Γ_k Λ̂_k⁻¹ w +
 ``τ̂_{k+1} = τ̂_k + Γ_k (μ̇_{k+1} − μ̇_k) − T_c (Γ_k Λ̂_k⁻¹ w + c (∂s/∂ė) ∘ s)``: eq. 20 by Euler with
 the gain of the sample (at a constant Γ, the diagonal form's step).
 
-Its parameters and state are NumPy records (:data:`GAINS`, :data:`STATE`) read by field name, so
-that the spatial kernel's records are composed from them.
+Its parameters and state are NumPy records (:data:`CONFIG`, :data:`STATE`) read by field name, so
+that the spatial kernel's records are composed from them; its gains are
+:class:`~uvms.observers.disturbance.DOGains` (:data:`GAINS`), and the kernel reaches :func:`init`,
+:func:`estimate` and :func:`step` through the observers' dispatch (:mod:`uvms.observers`).
 """
 
 from __future__ import annotations
@@ -39,12 +41,15 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit_borrowed
-from uvms.observers.disturbance import tau_hat_of, upsilon_start, upsilon_step
+from uvms.observers.disturbance import DOGains, tau_hat_of, upsilon_start, upsilon_step
+from uvms.observers.task import MAX_AXES, solve_task
 
 __all__ = [
+    "CONFIG",
     "DIAGONAL",
     "GAINS",
     "GAIN_MODES",
+    "KEY",
     "MAX_AXES",
     "RATE",
     "SCHEDULED",
@@ -54,21 +59,22 @@ __all__ = [
     "step",
 ]
 
+KEY = "do"
+
 Array = npt.NDArray[np.float64]
 Record = Any
-"""One record of :data:`GAINS` or :data:`STATE` (read by field name)."""
+"""One record of :data:`CONFIG` or :data:`STATE` (read by field name)."""
 
-MAX_AXES = 6
-"""The largest task dimension."""
+GAINS = DOGains
+"""The gains type the registry takes from this module."""
 
 DIAGONAL, RATE, SCHEDULED = 0, 1, 2
 GAIN_MODES = {"diagonal": DIAGONAL, "rate": RATE, "scheduled": SCHEDULED}
 """The observer gain's forms, by name (``obs_mode``): a constant diagonal Γ [kg/s];
 ``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` or ``Γ = diag(γ) Λ̂`` at each sample, with γ [1/s] per axis."""
 
-GAINS = np.dtype(
+CONFIG = np.dtype(
     [
-        ("obs_on", np.int64),  # 1: the observer runs; 0: τ̂_dis = 0
         ("obs_mode", np.int64),  # DIAGONAL, SCHEDULED or RATE (GAIN_MODES)
         ("obs_gamma", np.float64, (MAX_AXES,)),  # Γ per task axis [kg/s]; γ [1/s] (SCHEDULED, RATE)
         ("obs_coupling", np.float64),  # 1 keeps −(∂s/∂ė) ∘ s of eq. 20, 0 drops it
@@ -105,7 +111,18 @@ def _schedule(g: Record, st: Record, Lam: Array, J: Array, Y: Array, m: int, nv:
 
 
 @jit_borrowed
-def init(g: Record, st: Record, mu_dot: Array, m: int, Lam: Array, J: Array, Y: Array, nv: int) -> None:
+def init(
+    g: Record,
+    st: Record,
+    Tc: float,
+    mu: Array,
+    mu_dot: Array,
+    m: int,
+    Lam: Array,
+    J: Array,
+    Y: Array,
+    nv: int,
+) -> None:
     """``Υ(0) = −Γ μ̇(0)``, so that ``τ̂_dis(0) = 0`` (``Lam, J, Y``: Λ̂, J, M̂⁻¹ Jᵀ at the first sample)."""
     if g["obs_mode"] == DIAGONAL:
         for a in range(m):
@@ -120,13 +137,12 @@ def init(g: Record, st: Record, mu_dot: Array, m: int, Lam: Array, J: Array, Y: 
 
 
 @jit_borrowed
-def estimate(g: Record, st: Record, mu_dot: Array, m: int, tau_hat: Array) -> None:
-    """``τ̂_dis = Υ + Γ μ̇`` (19) into ``tau_hat`` (zero when the observer is off).
+def estimate(g: Record, st: Record, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
+    """``τ̂_dis = Υ + Γ μ̇`` (19) into ``tau_hat``.
 
     When Γ moves with the posture it is the ``Γ_k`` of the last step, the one its Υ was formed with.
     """
-    on = g["obs_on"] == 1
-    if on and g["obs_mode"] != DIAGONAL:
+    if g["obs_mode"] != DIAGONAL:
         for a in range(m):
             t = st["ups"][a]
             for b in range(m):
@@ -134,7 +150,7 @@ def estimate(g: Record, st: Record, mu_dot: Array, m: int, tau_hat: Array) -> No
             tau_hat[a] = t
         return
     for a in range(m):
-        tau_hat[a] = tau_hat_of(st["ups"][a], g["obs_gamma"][a], mu_dot[a]) if on else 0.0
+        tau_hat[a] = tau_hat_of(st["ups"][a], g["obs_gamma"][a], mu_dot[a])
 
 
 @jit_borrowed
@@ -148,6 +164,7 @@ def step(
     Lam: Array,
     J: Array,
     Y: Array,
+    mu: Array,
     mu_dot: Array,
     s: Array,
     ds: Array,
@@ -164,10 +181,9 @@ def step(
     (m) and ``y`` (nv) are work. With ``w = F + τ̂ − N̂_μ``: diagonal
     ``Υ ← Υ − T_c (Γ Λ̂⁻¹ w + c (∂s/∂ė) ∘ s)``; scheduled and rate
     ``Υ ← τ̂ − Γ_k μ̇ − T_c (Γ_k Λ̂⁻¹ w + c (∂s/∂ė) ∘ s)`` with the sample's ``Γ_k`` (the module's
-    docstring), ``Γ_k Λ̂⁻¹ w = diag(γ) w`` in the rate form.
+    docstring), ``Γ_k Λ̂⁻¹ w = diag(γ) w`` in the rate form. ``mu`` (the measured task
+    coordinates) is the observers' common interface's; this law does not read it.
     """
-    if g["obs_on"] != 1:
-        return
     for a in range(m):
         w[a] = F[a] + tau_hat[a] - N_mu[a]
     c = g["obs_coupling"]
@@ -188,15 +204,9 @@ def step(
         st["ups"][0] = upsilon_step(st["ups"][0], g["obs_gamma"][0], c, iw0, ds[0], s[0], Tc)
         st["ups"][1] = upsilon_step(st["ups"][1], g["obs_gamma"][1], c, iw1, ds[1], s[1], Tc)
         return
-    for k in range(nv):  # y = Y w = M̂⁻¹ Jᵀ w
-        t = 0.0
-        for a in range(m):
-            t += Y[k, a] * w[a]
-        y[k] = t
+    solve_task(J, Y, w, m, nv, y)  # w ← Λ̂⁻¹ w = J M̂⁻¹ Jᵀ w
     for a in range(m):
-        iw = 0.0  # (Λ̂⁻¹ w)_a = (J M̂⁻¹ Jᵀ w)_a
-        for k in range(nv):
-            iw += J[a, k] * y[k]
+        iw = w[a]
         if mode == SCHEDULED:
             ga = st["obs_G"][a, a]
             st["ups"][a] = upsilon_step(tau_hat[a] - ga * mu_dot[a], ga, c, iw, ds[a], s[a], Tc)

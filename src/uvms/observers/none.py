@@ -1,0 +1,76 @@
+"""``none``: no observer. The controller is told ``τ̂_dis = 0`` on every axis; nothing is kept.
+
+A registered observer like any other (:mod:`uvms.observers`), so that the kernel calls an observer
+every period without asking whether there is one: a bare label ``csmc`` is ``csmc+none``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from uvms._jit import jit_borrowed
+
+__all__ = ["CONFIG", "GAINS", "KEY", "STATE", "estimate", "init", "step"]
+
+Array = npt.NDArray[np.float64]
+Record = Any
+
+KEY = "none"
+
+GAINS = None
+"""No gains: the label takes none (``observer_gains`` given for it is refused)."""
+
+CONFIG = np.dtype([])
+"""No parameters."""
+
+STATE = np.dtype([])
+"""No state."""
+
+
+@jit_borrowed
+def init(
+    g: Record,
+    st: Record,
+    Tc: float,
+    mu: Array,
+    mu_dot: Array,
+    m: int,
+    Lam: Array,
+    J: Array,
+    Y: Array,
+    nv: int,
+) -> None:
+    """Nothing to start."""
+
+
+@jit_borrowed
+def estimate(g: Record, st: Record, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
+    """``τ̂_dis = 0`` [N; N m] on every axis."""
+    for a in range(m):
+        tau_hat[a] = 0.0
+
+
+@jit_borrowed
+def step(
+    g: Record,
+    st: Record,
+    Tc: float,
+    F: Array,
+    tau_hat: Array,
+    N_mu: Array,
+    Lam: Array,
+    J: Array,
+    Y: Array,
+    mu: Array,
+    mu_dot: Array,
+    s: Array,
+    ds: Array,
+    m: int,
+    nv: int,
+    w: Array,
+    y: Array,
+) -> None:
+    """Nothing to advance."""
