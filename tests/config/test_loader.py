@@ -29,7 +29,8 @@ from uvms.config.loader import file_type
 from uvms.config.toml import dumps
 from uvms.controllers import REGISTRY, CSMCGains, CTCGains, GainWarning, NFTSMCGains, NTSMCGains
 from uvms.controllers.stsmc import STSMCGains
-from uvms.observers import OBSERVERS, DOGains
+from uvms.observers import REGISTRY as OBSERVERS
+from uvms.observers import DOGains
 from uvms.params import ArmParams, LinkParams, UVMSParams, VehicleParams, WaterParams
 from uvms.scenario import Actuators, Noise, NullSpace, Scenario, Trajectory
 
@@ -161,7 +162,8 @@ def test_the_files_tables_are_the_dataclasses_and_the_registries() -> None:
         k: v.gains for k, v in REGISTRY.items()
     }
     observers = {s.name: s.table for s in fields.settings(root["observer"].table)}
-    assert observers == {k: v for k, v in OBSERVERS.items() if v is not None}
+    # The disturbance observer's table alone: a file's eso run takes ESOGains' defaults (docs/controllers.md).
+    assert observers == {k: o.gains for k, o in OBSERVERS.items() if o.gains is DOGains} == {"do": DOGains}
 
 
 # --- named mistakes ----------------------------------------------------------------------------
