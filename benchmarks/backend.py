@@ -76,7 +76,16 @@ def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], t
     def once() -> tuple[int, Any, Any]:
         log = np.zeros(n_rows, SK.LOG)
         out = np.zeros(1, SK.OUT)
-        status = SK.run(*tables, C, np.zeros(1, SK.WORK), seed_state(noise), log, out, np.zeros(1, np.int64))
+        status = SK.run(
+            *tables,
+            C,
+            np.zeros(1, SK.WORK),
+            seed_state(noise),
+            log,
+            out,
+            C[0]["n_ctrl"],
+            np.zeros(1, np.int64),
+        )
         return int(status), out[0], log[: int(out[0]["rows"])]
 
     return once, n_ctrl

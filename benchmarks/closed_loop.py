@@ -90,7 +90,7 @@ def spatial_timer(duration: float, task_dim: int = 3) -> Callable[[], tuple[floa
         state = np.zeros(1, SK.WORK)
         t0 = time.perf_counter()
         c0 = time.process_time()
-        SK.run(*tables, C, state, seed_state(0), log, out, stop)
+        SK.run(*tables, C, state, seed_state(0), log, out, C[0]["n_ctrl"], stop)
         cpu = time.process_time() - c0
         elapsed = time.perf_counter() - t0
         steps = max(1, round(float(out[0]["t_end"]) / sc.dt))

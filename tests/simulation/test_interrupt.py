@@ -116,7 +116,7 @@ def test_a_raised_stop_flag_ends_the_compiled_kernel_as_interrupted_at_once() ->
     tables = kernel_tables(true, model)
 
     def call(flag: np.ndarray) -> int:
-        return int(SK.run(*tables, C, np.zeros(1, SK.WORK), noise_state(0), log, out, flag))
+        return int(SK.run(*tables, C, np.zeros(1, SK.WORK), noise_state(0), log, out, C[0]["n_ctrl"], flag))
 
     flag = stop_flag()
     flag[0] = 1

@@ -370,7 +370,7 @@ def test_ctrl_c_keeps_what_was_computed() -> None:
     out = np.zeros(1, SK.OUT)
     status = SK.run(
         *kernel_tables(true, model),
-        C, np.zeros(1, SK.WORK), uvms.rng.seed_state(0), np.zeros(5, SK.LOG), out, stop,
+        C, np.zeros(1, SK.WORK), uvms.rng.seed_state(0), np.zeros(5, SK.LOG), out, C[0]["n_ctrl"], stop,
     )  # fmt: skip
     assert status == SK.STATUS["interrupted"]
     assert out[0]["t_end"] == 0.0

@@ -124,6 +124,7 @@ def _run_one(
         state,
         log,
         o,
+        c[0]["n_ctrl"],  # the whole run in one call
         stop,
     )
     out[i] = o[0]

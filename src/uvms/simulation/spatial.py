@@ -63,6 +63,7 @@ __all__ = [
     "default_gains",
     "default_observer_gain",
     "default_observer_gamma",
+    "new_log",
     "pack_spatial",
     "resolve_spatial",
     "run_records",
@@ -687,8 +688,20 @@ def run_kernel(C: np.ndarray, true: Any, model: Any, seed: int, log: np.ndarray,
         seed_state(np.random.SeedSequence(seed).spawn(2)[1]),
         log,
         out,
+        int(C[0]["n_ctrl"]),  # the whole run in one call
     )
     return int(status)
+
+
+def new_log(sc: SpatialScenario) -> np.ndarray:
+    """The whole log of a run of ``sc`` (its :data:`~uvms.simulation.spatial_kernel.LOG` rows) if it fits."""
+    n_rows = math.ceil(sc.control_samples() / sc.controls_per_log())
+    check_memory(
+        n_rows * SK.LOG.itemsize * 1.0,
+        f"the log of {n_rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
+        "shorten the duration, or set a coarser log_period",
+    )
+    return np.zeros(n_rows, SK.LOG)
 
 
 def run_records(run: SpatialRun) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
@@ -699,15 +712,8 @@ def run_records(run: SpatialRun) -> tuple[int, np.ndarray, np.ndarray, np.ndarra
     ``out[0]["rows"]`` written) and its :data:`~uvms.simulation.spatial_kernel.OUT` record array.
     The one way a single run is run: :func:`run_spatial` reads them into a result.
     """
-    sc = run.scenario
     C, true, model = pack_spatial(run)
-    n_rows = math.ceil(sc.control_samples() / sc.controls_per_log())
-    check_memory(
-        n_rows * SK.LOG.itemsize * 1.0,
-        f"the log of {n_rows:,} rows ({sc.duration:g} s at a log period of {sc.log_period:g} s)",
-        "shorten the duration, or set a coarser log_period",
-    )
-    log = np.zeros(n_rows, SK.LOG)
+    log = new_log(run.scenario)
     out = np.zeros(1, SK.OUT)
     status = run_kernel(C, true, model, run.seed, log, out)
     return status, C, log, out

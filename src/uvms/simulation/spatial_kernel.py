@@ -57,6 +57,14 @@ the run as diverged; the last good state, the time and everything accumulated so
 ``stop[0]`` set by another thread (Ctrl-C, :mod:`uvms.simulation.interrupt`) ends the run as
 interrupted at the start of a control period.
 
+**Resumable, and an outside controller.** Everything that lives from one period to the next is
+in the work record (:data:`LOOP`), so that a call can stop after the controller model of a period
+(``k1``) and the next go on from there, with the same numbers as one call. With ``c["ctrl"]`` =
+:data:`EXTERNAL` the law and its ``F_μ`` are replaced by the command the work record holds
+(``F_μ`` or τ, with ``s`` and ``∂s/∂ė``: :func:`_external`), written between two calls by a
+controller in Python (:class:`uvms.simulation.simulator.Simulator`): the rest of the loop is the
+same code.
+
 The records (configuration :data:`CONFIG`, accumulators :data:`OUT`, log :data:`LOG`) are NumPy
 structured dtypes composed from each component's own dtype, read by field name (``c["dt"]``).
 """
@@ -87,7 +95,22 @@ from uvms.simulation.orientation import orientation_error, quat_mul, rotation_an
 from uvms.simulation.rk4 import rk4_of
 from uvms.simulation.stepping import RATE_ROWS, advance, exp_half, rk4_mean, stage_rates
 
-__all__ = ["CONFIG", "LOG", "MAX_NQ", "MAX_NV", "MAX_THRUSTERS", "OUT", "STATUS", "compose", "run"]
+__all__ = [
+    "CONFIG",
+    "EXTERNAL",
+    "GENERALIZED",
+    "LOG",
+    "LOOP",
+    "MAX_NQ",
+    "MAX_NV",
+    "MAX_THRUSTERS",
+    "OUT",
+    "STATUS",
+    "TASK_FORCE",
+    "WORK",
+    "compose",
+    "run",
+]
 
 Array = npt.NDArray[np.float64]
 Table = Any
@@ -99,6 +122,10 @@ MAX_NQ = MAX_NV + 1
 MAX_THRUSTERS = 12
 MAX_AXES = obs.MAX_AXES
 STATUS = {"completed": 0, "diverged": 1, "interrupted": 2}
+EXTERNAL = -1
+"""``c["ctrl"]`` of an external command: no law, the command is in the work record (``cmd``)."""
+TASK_FORCE, GENERALIZED = 0, 1
+"""``cmd_kind`` of an external command: a task-space force F_μ (m values) or generalized forces τ (nv)."""
 STOP_POLL = 2000
 """About how many integration steps pass between looks at the stop flag."""
 PSEUDO_INVERSE, BOUNDED = 0, 1
@@ -288,6 +315,67 @@ LOG = np.dtype(
 )
 """One row of the decimated log (taken at the start of a control period)."""
 
+LOOP = np.dtype(
+    [
+        ("started", np.int64),  # 0: the next call of run initialises the run
+        ("k", np.int64),  # the control period the run is at
+        (
+            "ready",
+            np.int64,
+        ),  # 1: period k's controller model is done (sensed, task space, τ̂); its command next
+        ("status", np.int64),  # STATUS
+        ("n_rows", np.int64),  # log rows written
+        ("t", np.float64),  # time reached [s]
+        ("th_start", np.float64),  # θ(0) of a pose task, for the trapezoid end correction of ∫ θ² dt
+        # The state and the lag states: the plant's (q, v), the direct forces' and the thrusts' lags.
+        ("q", np.float64, (MAX_NQ,)),
+        ("v", np.float64, (MAX_NV,)),
+        ("tau_app", np.float64, (MAX_NV,)),  # the generalized force the plant gets over one RK4 step
+        ("tau_act", np.float64, (MAX_NV,)),  # direct: the achieved force (the lag's state)
+        ("thrust", np.float64, (MAX_THRUSTERS,)),  # T: the thrusts (the lag's state) [N]
+        ("tau_prev", np.float64, (MAX_NV,)),  # τ_cmd of the last period (chattering)
+        ("hp", np.float64, (2 * MAX_NV,)),  # the high-pass state per coordinate of τ_cmd (2 × nv)
+        ("e_start", np.float64, (MAX_AXES,)),  # |e_a(0)|, for the trapezoid end correction
+        # The controller's view of the period (what a Python controller observes, uvms.simulation.simulator):
+        # flat, of the largest sizes; the kernel reshapes the first m·m, m·nv, ... entries (C order).
+        ("qm", np.float64, (MAX_NQ,)),  # measured q
+        ("vm", np.float64, (MAX_NV,)),  # measured v
+        ("Lam", np.float64, (MAX_AXES * MAX_AXES,)),  # Λ̂ (m × m)
+        ("Nmu", np.float64, (MAX_AXES,)),  # N̂_μ
+        ("J", np.float64, (MAX_AXES * MAX_NV,)),  # J (m × nv)
+        ("Jbar", np.float64, (MAX_NV * MAX_AXES,)),  # J̄ = M̂⁻¹ Jᵀ Λ̂ (nv × m)
+        ("PN", np.float64, (MAX_NV * MAX_NV,)),  # P_N (nv × nv)
+        ("Mw", np.float64, (MAX_NV * MAX_NV,)),  # the Cholesky factor of M̂ (max(nv, 6)²)
+        ("Y", np.float64, (MAX_NV * 6,)),  # M̂⁻¹ Jᵀ (nv × 6)
+        ("nw", np.float64, (MAX_NV,)),  # n̂, the model's bias forces
+        ("Rw", np.float64, (9,)),  # the measured end-effector's rotation (3 × 3, earth frame)
+        ("pw", np.float64, (3,)),  # its position [m]
+        ("eo", np.float64, (3,)),  # the measured orientation error e_o [rad] (m = 6)
+        ("d", np.float64, (9,)),  # μ_d, μ̇_d, μ̈_d of the position rows (desired3), at a pause
+        ("mu_dot", np.float64, (MAX_AXES,)),  # measured μ̇ = J v_m
+        ("tau_hat", np.float64, (MAX_AXES,)),  # τ̂_dis of the observer
+        ("e", np.float64, (MAX_AXES,)),  # measured task error
+        ("s", np.float64, (MAX_AXES,)),  # sliding variable
+        ("ds", np.float64, (MAX_AXES,)),  # ∂s/∂ė
+        ("F", np.float64, (MAX_AXES,)),  # F_μ
+        ("tau_cmd", np.float64, (MAX_NV,)),  # τ_cmd
+        ("tau_dis", np.float64, (MAX_AXES,)),  # the lumped disturbance at the sample
+        # An external command (c["ctrl"] == EXTERNAL): F_μ (m) or τ (nv) by cmd_kind, with s and ∂s/∂ė.
+        ("cmd_kind", np.int64),  # TASK_FORCE or GENERALIZED
+        ("cmd", np.float64, (MAX_NV,)),
+        ("cmd_s", np.float64, (MAX_AXES,)),
+        ("cmd_ds", np.float64, (MAX_AXES,)),
+        # The observation's task rows at a pause (_observe): e = μ_d − μ, ė = μ̇_d − μ̇ on every row.
+        ("ob_mu_d", np.float64, (MAX_AXES,)),
+        ("ob_mu_d_dot", np.float64, (MAX_AXES,)),
+        ("ob_mu_d_ddot", np.float64, (MAX_AXES,)),
+        ("ob_mu", np.float64, (MAX_AXES,)),
+        ("ob_e", np.float64, (MAX_AXES,)),
+        ("ob_e_dot", np.float64, (MAX_AXES,)),
+    ]
+)
+"""What lives from one control period to the next, so that :func:`run` can stop and go on (``k1``)."""
+
 WORK = compose(
     obs.STATE,
     np.dtype(
@@ -302,8 +390,10 @@ WORK = compose(
             ("alloc_c", np.float64, (MAX_THRUSTERS,)),
         ]
     ),
+    LOOP,
 )
-"""The kernel's state beyond the plant's: the observer's, the controller's and the bounded allocation's."""
+"""The kernel's state beyond the plant's: the observer's, the controller's, the bounded allocation's
+and the loop's (:data:`LOOP`)."""
 
 
 @jit_borrowed
@@ -768,6 +858,134 @@ def _allocate(c: Table, wk: Table, base: int, qm: Array, tau: Array, T_cmd: Arra
     return at_limit
 
 
+@jit_borrowed
+def _start(c: Table, wk: Table, o: Table) -> None:
+    """The first call's set-up: the state at ``c["q0"], c["v0"]``, the lags at rest, the sums zeroed."""
+    for i in range(c["nq"]):
+        wk["q"][i] = c["q0"][i]
+    for i in range(c["nv"]):
+        wk["v"][i] = c["v0"][i]
+    for i in range(MAX_NV):
+        wk["tau_app"][i] = 0.0
+        wk["tau_act"][i] = 0.0
+    for i in range(MAX_THRUSTERS):
+        wk["thrust"][i] = 0.0
+    for i in range(2 * MAX_NV):
+        wk["hp"][i] = 0.0
+    for i in range(3):
+        wk["eo"][i] = 0.0
+    for a in range(MAX_AXES):
+        wk["tau_dis"][a] = 0.0
+        wk["e_start"][a] = 0.0
+        for i in range(STATE_SLOTS):
+            wk["ctrl_state"][a, i] = 0.0
+    wk["started"] = 1
+    wk["k"] = 0
+    wk["ready"] = 0
+    wk["status"] = 0
+    wk["n_rows"] = 0
+    wk["t"] = 0.0
+    wk["th_start"] = 0.0
+    o["status"] = 0
+    o["e_max"] = 0.0
+    o["rot2"] = 0.0
+    o["rot_max"] = 0.0
+    o["thrust_energy"] = 0.0
+    o["sat_time"] = 0.0
+    o["effort_sat_time"] = 0.0
+    o["tau2"] = 0.0
+    o["max_tilt"] = 0.0
+    o["max_dev"] = 0.0
+    o["overspeed_time"] = 0.0
+    o["force_gap"] = 0.0
+    for a in range(MAX_AXES):
+        o["e2"][a] = 0.0
+        o["iae"][a] = 0.0
+        o["e_abs_max"][a] = 0.0
+        o["em2"][a] = 0.0
+        o["em_max"][a] = 0.0
+        o["reach"][a] = -1.0
+        o["settle"][a] = 0.0
+        o["obs2"][a] = 0.0
+    o["energy"] = 0.0
+    o["peak2"] = 0.0
+    o["hf2"] = 0.0
+    for i in range(MAX_NV):
+        o["tv"][i] = 0.0
+        o["v_max"][i] = 0.0
+
+
+@jit_borrowed
+def _observe(
+    wk: Table, d: tuple[float, ...], pw: Array, eo: Array, mu_dot: Array, rows: npt.NDArray[np.int64], m: int
+) -> None:
+    """The observation's task rows at a pause, the law's arguments (``ob_*`` of :data:`LOOP`, and ``d``).
+
+    A position row ``r``: ``μ_d, μ̇_d, μ̈_d`` of the path, ``μ`` the measured end-effector's
+    position, ``e = μ_d − μ`` and ``ė = μ̇_d − μ̇`` [m, m/s, m/s²]; an orientation row (pose
+    task, rows 3-5: ω): ``μ_d = μ̇_d = μ̈_d = 0``, ``μ = −e_o`` (so that ``e = e_o`` [rad]) and
+    ``ė = −ω`` [rad/s], as the kernel's law takes them (:mod:`uvms.simulation.orientation`).
+    """
+    for i in range(9):
+        wk["d"][i] = d[i]
+    for a in range(m):
+        r = rows[a]
+        if r < 3:
+            wk["ob_mu_d"][a] = d[r]
+            wk["ob_mu_d_dot"][a] = d[3 + r]
+            wk["ob_mu_d_ddot"][a] = d[6 + r]
+            wk["ob_mu"][a] = pw[r]
+            wk["ob_e"][a] = d[r] - pw[r]
+            wk["ob_e_dot"][a] = d[3 + r] - mu_dot[a]
+        else:
+            wk["ob_mu_d"][a] = 0.0
+            wk["ob_mu_d_dot"][a] = 0.0
+            wk["ob_mu_d_ddot"][a] = 0.0
+            wk["ob_mu"][a] = -eo[r - 3]
+            wk["ob_e"][a] = eo[r - 3]
+            wk["ob_e_dot"][a] = -mu_dot[a]
+
+
+@jit_borrowed
+def _external(
+    wk: Table,
+    d: tuple[float, ...],
+    pw: Array,
+    eo: Array,
+    rows: npt.NDArray[np.int64],
+    m: int,
+    nv: int,
+    Jbar: Array,
+    e: Array,
+    s: Array,
+    ds: Array,
+    F: Array,
+) -> None:
+    """An external controller's command (``c["ctrl"]`` = :data:`EXTERNAL`) in place of the law and ``F_μ``.
+
+    The measured error ``e`` as the law's (``μ_d − μ``; a pose task's rows 3-5 ``e_o``), ``s`` and
+    ``∂s/∂ė`` as the command gives them (``wk["cmd_s"]``, ``wk["cmd_ds"]``: the reaching time, the
+    log, ``V`` and the observer's coupling term read them), and ``F_μ`` the command's
+    (``cmd_kind`` = :data:`TASK_FORCE`) or, of generalized forces τ (:data:`GENERALIZED`), the
+    task-space force they are, ``F_μ = J̄ᵀ τ`` (since ``J̄ᵀ Jᵀ = I`` and ``J̄ᵀ P_N = 0``), which the
+    observer and the lumped disturbance take; the kernel then applies τ itself.
+    """
+    cmd = wk["cmd"]
+    force = wk["cmd_kind"] == TASK_FORCE
+    for a in range(m):
+        r = rows[a]
+        e[a] = d[r] - pw[r] if r < 3 else eo[r - 3]
+        s[a] = wk["cmd_s"][a]
+        ds[a] = wk["cmd_ds"][a]
+        if force:
+            F[a] = cmd[a]
+        else:
+            sm = 0.0
+            for i in range(nv):
+                sm += Jbar[i, a] * cmd[i]
+            F[a] = sm
+
+
 @jit
 def run(
     info: Table,
@@ -783,15 +1001,25 @@ def run(
     rng: npt.NDArray[np.uint64],
     log: Table,
     out: Table,
+    k1: int,
     stop: npt.NDArray[np.int64],
 ) -> int:
-    """Simulate one run; returns its status (0 completed, 1 diverged, 2 interrupted).
+    """Simulate one run, or its periods up to ``k1``: its status (0 completed, 1 diverged, 2 interrupted).
 
     ``info, bodies, frames`` are the true model's tables and ``work`` its work array;
     ``m_*`` the controller's model's. ``config`` is one :data:`CONFIG` record array (1 row),
     ``state`` one :data:`WORK` row, ``rng`` the run's generator state (advanced in place), ``log``
     an array of :data:`LOG` rows (as many as it has room for), ``out`` one :data:`OUT` row.
     ``stop[0]`` set by another thread ends the run as interrupted at the next look.
+
+    **Resumable.** Everything that lives from one period to the next is in ``state``
+    (:data:`LOOP`), so a run may be cut into calls: a call goes on from where the last one stopped
+    (the first, with ``state["started"]`` 0, sets the run up) and stops *after the controller
+    model of period* ``k1`` (sensed, task space, ``τ̂``: the observation of
+    :mod:`uvms.simulation.simulator`), before its command, which the next call then applies; with
+    ``k1 >= c["n_ctrl"]`` it runs to the end (the end correction included). One call with
+    ``k1 = n_ctrl`` is the whole run, as the batch and :func:`~uvms.simulation.spatial.run_kernel`
+    make it; the same periods in many calls give the same numbers, bit for bit.
     """
     c = config[0]
     o = out[0]
@@ -816,7 +1044,7 @@ def run(
     tau_ext = c["tau_ext"][:nv]
     ctrl = c["ctrl"]
     G = c["gains"]
-    X = wk["ctrl_state"]  # the controller's state per task axis, zeroed below
+    X = wk["ctrl_state"]  # the controller's state per task axis, zeroed by _start
     nt = c["n_thr"]
     B = c["B"]
     effort = c["effort"]
@@ -827,138 +1055,132 @@ def run(
     pose = m == 6  # rows 3-5 are ω: the orientation error of uvms.simulation.orientation
     n_pos = min(m, 3)  # the position rows (0-2) come first
     qd = c["orient_d"]
-    # Work arrays, once before the loop.
-    q = c["q0"][:nq].copy()
-    v = c["v0"][:nv].copy()
+    # The state that lives across periods: views of the work record (LOOP), the first call sets it.
+    q = wk["q"][:nq]
+    v = wk["v"][:nv]
+    qm = wk["qm"][:nq]
+    vm = wk["vm"][:nv]
+    w6 = max(nv, 6)
+    Mw = wk["Mw"][: w6 * w6].reshape((w6, w6))
+    Lam = wk["Lam"][: m * m].reshape((m, m))
+    Nmu = wk["Nmu"][:m]
+    J = wk["J"][: m * nv].reshape((m, nv))
+    Jbar = wk["Jbar"][: nv * m].reshape((nv, m))
+    PN = wk["PN"][: nv * nv].reshape((nv, nv))
+    Y = wk["Y"][: nv * 6].reshape((nv, 6))
+    nw = wk["nw"][:nv]
+    Rw = wk["Rw"].reshape((3, 3))
+    pw = wk["pw"]
+    mu_dot = wk["mu_dot"][:m]
+    e = wk["e"][:m]
+    s = wk["s"][:m]
+    ds = wk["ds"][:m]
+    F = wk["F"][:m]
+    tau_hat = wk["tau_hat"][:m]
+    tau_cmd = wk["tau_cmd"][:nv]
+    tau_prev = wk["tau_prev"][:nv]
+    tau_app = wk["tau_app"][:nv]  # the generalized force the plant gets over one RK4 step
+    tau_act = wk["tau_act"][:nv]  # direct: the achieved force (the lag's state), at rest
+    T = wk["thrust"][:nt]
+    eo = wk["eo"]  # measured orientation error e_o [rad] (m = 6)
+    hp = wk["hp"][: 2 * nv].reshape((2, nv))  # the high-pass state per coordinate of τ_cmd
+    tau_dis = wk["tau_dis"][:m]
+    e_start = wk["e_start"][:m]  # |e_a(0)|, for the trapezoid end correction
+    # Scratch of one period, once per call.
     q_next = np.empty(nq)
     v_next = np.empty(nv)
-    qm = np.empty(nq)
-    vm = np.empty(nv)
     S = np.empty((STEP_ROWS, max(nq, nv, 6)))
-    Mw = np.empty((max(nv, 6), max(nv, 6)))
-    Lam = np.empty((m, m))
-    Nmu = np.empty(m)
-    J = np.empty((m, nv))
-    Jbar = np.empty((nv, m))
-    PN = np.empty((nv, nv))
-    Y = np.empty((nv, 6))
     Aw = np.empty((6, 6))
-    nw = np.empty(nv)
     dev = np.empty(nv)
     J6 = np.empty((6, nv))
     jdv = np.empty(6)
-    Rw = np.empty((3, 3))
-    pw = np.empty(3)
-    mu_dot = np.empty(m)
     acc = np.empty(m)
-    e = np.empty(m)
-    s = np.empty(m)
-    ds = np.empty(m)
-    F = np.empty(m)
-    tau_hat = np.empty(m)
     ow = np.empty(m)
     oy = np.empty(nv)
     tau0 = np.empty(nv)
-    tau_cmd = np.empty(nv)
-    tau_prev = np.empty(nv)
-    tau_app = np.zeros(nv)  # the generalized force the plant gets over one RK4 step
-    tau_act = np.zeros(nv)  # direct: the achieved force (the lag's state), at rest
     direct_limit = c["direct_limit"]
     direct_decay = c["direct_decay"]
     direct_mean_gain = c["direct_mean_gain"]
     tau6 = np.empty(6)
     T_cmd = np.zeros(nt)
-    T = np.zeros(nt)
     T_step = np.zeros(nt)
     et = np.empty(m)
-    eo = np.zeros(3)  # measured orientation error e_o [rad] (m = 6)
     settle_tol = c["settle_tol"]
     hpc = highpass_coefficients(c["hf_cutoff"], Tc)  # the high-pass of the high-frequency share
-    hp = np.zeros((2, nv))  # its state per coordinate of τ_cmd
     a6 = np.empty(6)  # the true [p̈; ω̇] of the end-effector at the sample (earth frame)
-    tau_dis = np.zeros(m)
-    e_start = np.zeros(m)  # |e_a(0)|, for the trapezoid end correction
-    th_start = 0.0  # θ(0) of a pose task, the same for ∫ θ² dt
-
-    o["status"] = 0
-    o["e_max"] = 0.0
-    o["rot2"] = 0.0
-    o["rot_max"] = 0.0
-    o["thrust_energy"] = 0.0
-    o["sat_time"] = 0.0
-    o["effort_sat_time"] = 0.0
-    o["tau2"] = 0.0
-    o["max_tilt"] = 0.0
-    o["max_dev"] = 0.0
-    o["overspeed_time"] = 0.0
     inv_speed = c["inv_speed"]
     posture = c["posture"]
     j0 = nq - (nv - nvb)  # the joints' first coordinate of q
-    o["force_gap"] = 0.0
-    for a in range(MAX_AXES):
-        o["e2"][a] = 0.0
-        o["iae"][a] = 0.0
-        o["e_abs_max"][a] = 0.0
-        o["em2"][a] = 0.0
-        o["em_max"][a] = 0.0
-        o["reach"][a] = -1.0
-        o["settle"][a] = 0.0
-        o["obs2"][a] = 0.0
-    o["energy"] = 0.0
-    o["peak2"] = 0.0
-    o["hf2"] = 0.0
-    for i in range(MAX_NV):
-        o["tv"][i] = 0.0
-        o["v_max"][i] = 0.0
-    for a in range(MAX_AXES):
-        for i in range(STATE_SLOTS):
-            X[a, i] = 0.0
-    status = 0
-    n_rows = 0
-    t = 0.0
-    for k in range(n_ctrl):
+
+    if wk["started"] == 1 and wk["k"] >= n_ctrl:  # done: nothing more to do
+        return int(wk["status"])
+    if wk["started"] == 0:
+        _start(c, wk, o)
+    k0 = wk["k"]
+    resume = wk["ready"] == 1  # period k0's controller model is done: its command comes next
+    status = wk["status"]
+    n_rows = wk["n_rows"]
+    th_start = wk["th_start"]
+    t = wk["t"]
+    paused = False
+    d = desired3(kind, path, k0 * Tc)
+    if status != 0:
+        return int(status)
+    k_at = k0
+    for k in range(k0, n_ctrl):
+        k_at = k
         t = k * Tc
-        if k % poll == 0 and stop[0] != 0:
-            status = 2
-            break
-        # 1. Sensors.
-        _measure(c, rng, base, q, v, qm, vm)
-        # 2. The controller's model at the measured state (it knows neither current nor disturbance).
-        if not backend.task_space(
-            m_info, m_bodies, m_frames, m_work, qm, vm, no_current, f_ee, rows,
-            Lam, Nmu, J, Jbar, PN, Mw, Y, Aw, nw, J6, jdv,
-        ):  # fmt: skip
-            status = 1
-            break
-        A.frame_pose(m_bodies, m_frames, m_work, f_ee, Rw, pw)
-        d = desired3(kind, path, t)
-        if pose:
-            w0, w1, w2, w3 = rotation_quaternion(Rw)
-            eo[0], eo[1], eo[2], _ = orientation_error(qd[0], qd[1], qd[2], qd[3], w0, w1, w2, w3)
-        for a in range(m):
-            sm = 0.0
-            for i in range(nv):
-                sm += J[a, i] * vm[i]
-            mu_dot[a] = sm
-        if k == 0:
-            obs.init(c, wk, mu_dot, m, Lam, J, Y, nv)
-        obs.estimate(c, wk, mu_dot, m, tau_hat)
-        for a in range(m):
-            r = rows[a]
-            g = (G[a, 0], G[a, 1], G[a, 2], G[a, 3], G[a, 4], G[a, 5], G[a, 6], G[a, 7])
-            x = (X[a, 0], X[a, 1], X[a, 2], X[a, 3])
-            if r < 3:
-                e[a] = d[r] - pw[r]
-                s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], d[3 + r] - mu_dot[a], d[6 + r], Tc)
-            else:  # ω_d = ω̇_d = 0; the error's rate is taken as ω_d − ω (uvms.simulation.orientation)
-                e[a] = eo[r - 3]
-                s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], -mu_dot[a], 0.0, Tc)
-            X[a, 0], X[a, 1], X[a, 2], X[a, 3] = x
-        for a in range(m):
-            sm = 0.0
-            for b in range(m):
-                sm += Lam[a, b] * acc[b]
-            F[a] = sm + Nmu[a] - tau_hat[a]  # the planar kernel's order: its Table 1, bit for bit
+        if resume:  # the controller model of this period was computed by the last call
+            resume = False
+        else:
+            if k % poll == 0 and stop[0] != 0:
+                status = 2
+                break
+            # 1. Sensors.
+            _measure(c, rng, base, q, v, qm, vm)
+            # 2. The controller's model at the measured state (it knows neither current nor disturbance).
+            if not backend.task_space(
+                m_info, m_bodies, m_frames, m_work, qm, vm, no_current, f_ee, rows,
+                Lam, Nmu, J, Jbar, PN, Mw, Y, Aw, nw, J6, jdv,
+            ):  # fmt: skip
+                status = 1
+                break
+            A.frame_pose(m_bodies, m_frames, m_work, f_ee, Rw, pw)
+            d = desired3(kind, path, t)
+            if pose:
+                w0, w1, w2, w3 = rotation_quaternion(Rw)
+                eo[0], eo[1], eo[2], _ = orientation_error(qd[0], qd[1], qd[2], qd[3], w0, w1, w2, w3)
+            for a in range(m):
+                sm = 0.0
+                for i in range(nv):
+                    sm += J[a, i] * vm[i]
+                mu_dot[a] = sm
+            if k == 0:
+                obs.init(c, wk, mu_dot, m, Lam, J, Y, nv)
+            obs.estimate(c, wk, mu_dot, m, tau_hat)
+            if k == k1:  # stop here: the command of period k is the next call's (uvms.simulation.simulator)
+                _observe(wk, d, pw, eo, mu_dot, rows, m)
+                paused = True
+                break
+        if ctrl != EXTERNAL:
+            for a in range(m):
+                r = rows[a]
+                g = (G[a, 0], G[a, 1], G[a, 2], G[a, 3], G[a, 4], G[a, 5], G[a, 6], G[a, 7])
+                x = (X[a, 0], X[a, 1], X[a, 2], X[a, 3])
+                if r < 3:
+                    e[a] = d[r] - pw[r]
+                    s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], d[3 + r] - mu_dot[a], d[6 + r], Tc)
+                else:  # ω_d = ω̇_d = 0; the error's rate is taken as ω_d − ω (uvms.simulation.orientation)
+                    e[a] = eo[r - 3]
+                    s[a], acc[a], ds[a], x = law(ctrl, g, x, e[a], -mu_dot[a], 0.0, Tc)
+                X[a, 0], X[a, 1], X[a, 2], X[a, 3] = x
+            for a in range(m):
+                sm = 0.0
+                for b in range(m):
+                    sm += Lam[a, b] * acc[b]
+                F[a] = sm + Nmu[a] - tau_hat[a]  # the planar kernel's order: its Table 1, bit for bit
+        else:  # the command the work record holds (an external controller's): F_μ, s, ∂s/∂ė
+            _external(wk, d, pw, eo, rows, m, nv, Jbar, e, s, ds, F)
         _null_command(c, wk, Tc, base, qm, vm, Mw, tau0, dev)
         if c["null_bias"] == 1:
             for i in range(nv):
@@ -970,6 +1192,9 @@ def run(
             for j in range(nv):
                 sm += PN[i, j] * tau0[j]
             tau_cmd[i] = sm if c["control"] == 1 else 0.0
+        if ctrl == EXTERNAL and wk["cmd_kind"] == GENERALIZED:  # a joint-space controller's τ as it is
+            for i in range(nv):
+                tau_cmd[i] = wk["cmd"][i]
         # 3. Observer.
         obs.step(c, wk, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_dot, s, ds, m, nv, ow, oy)
         # 4. Actuation: thrusters for the base and clipped joint torques, or direct forces.
@@ -1141,7 +1366,8 @@ def run(
             break
         for a in range(m):  # the observer's error at the sample
             o["obs2"][a] += (tau_dis[a] - tau_hat[a]) * (tau_dis[a] - tau_hat[a]) * Tc
-    if status == 0:
+    if status == 0 and not paused:
+        k_at = n_ctrl
         t = n_ctrl * Tc
         # The trapezoid end correction of every integral of the true error over the RK4 steps (the
         # planar kernel's, one rule for every machine): the left sums become the trapezoid rule by
@@ -1166,6 +1392,12 @@ def run(
             o["e2"][a] += 0.5 * dt * (et[a] * et[a] - e_start[a] * e_start[a])
             o["iae"][a] += 0.5 * dt * (abs(et[a]) - e_start[a])
             o["e_abs_max"][a] = max(o["e_abs_max"][a], abs(et[a]))
+    wk["k"] = k_at
+    wk["ready"] = 1 if paused else 0
+    wk["status"] = status
+    wk["n_rows"] = n_rows
+    wk["t"] = t
+    wk["th_start"] = th_start
     o["status"] = status
     o["t_end"] = t
     o["rows"] = n_rows
@@ -1176,4 +1408,4 @@ def run(
     _speeds(o, inv_speed, v, nvb, nv, 0.0)
     for i in range(nv):
         o["v_end"][i] = v[i]
-    return status
+    return int(status)
