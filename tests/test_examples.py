@@ -52,7 +52,7 @@ def numbers(text: str) -> list[float]:
 
 
 def test_every_example_is_tested() -> None:
-    tested = {"model_quantities", "paper_comparison", "uncertainty_sweep"}
+    tested = {"model_quantities", "paper_comparison", "python_csmc", "uncertainty_sweep"}
     assert {p.stem for p in EXAMPLES} == tested
 
 
@@ -106,3 +106,12 @@ def test_uncertainty_sweep_prints_the_median_rms_per_label_and_value() -> None:
     values = [numbers(line) for line in out[2:]]
     assert [row[0] for row in values] == [0.2, 0.5, 0.8]  # one row per uncertainty
     assert all(0 < v < 1 for row in values for v in row[1:])
+
+
+def test_python_csmc_prints_the_compiled_csmcs_metrics_on_both_scenarios() -> None:
+    """Its largest relative metric difference from the compiled csmc, per scenario, is <= 1e-9."""
+    lines = run_example("python_csmc").splitlines()
+    assert [line.split()[0] for line in lines] == ["paper", "spatial"]
+    for line in lines:
+        worst = float(line.split("metrics: ")[1].split()[0])
+        assert worst <= 1e-9, line

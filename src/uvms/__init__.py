@@ -19,7 +19,9 @@ _PUBLIC: dict[str, str] = {
     "WaterParams": "uvms.params",
     "Multibody": "uvms.model.multibody",
     "PlanarUVMS": "uvms.model",
+    "Simulator": "uvms.simulation.simulator",
     "TaskSpace": "uvms.model",
+    "simulate": "uvms.simulation.simulator",
     "sweep": "uvms.sweeps",
     "tune": "uvms.tune",
 }
@@ -30,11 +32,13 @@ __all__ = [
     "LinkParams",
     "Multibody",
     "PlanarUVMS",
+    "Simulator",
     "TaskSpace",
     "UVMSParams",
     "VehicleParams",
     "WaterParams",
     "__version__",
+    "simulate",
     "sweep",
     "tune",
 ]
@@ -43,6 +47,7 @@ if TYPE_CHECKING:
     from uvms.model import PlanarUVMS, TaskSpace
     from uvms.model.multibody import Multibody
     from uvms.params import ArmParams, LinkParams, UVMSParams, VehicleParams, WaterParams
+    from uvms.simulation.simulator import Simulator, simulate
     from uvms.sweeps import sweep
     from uvms.tune import tune
 

@@ -54,3 +54,23 @@ class SimulationInterrupted(KeyboardInterrupt):
         self.result = result
         self.finished = finished
         super().__init__(f"interrupted at t = {self.time:.6g} s")
+
+
+class CommandError(ValueError):
+    """A controller in Python gave a command the loop cannot apply (wrong shape, NaN, inf): the run stopped.
+
+    Attributes
+    ----------
+    time
+        Simulated time [s] of the period whose command it was.
+    period
+        That control period's index.
+    result
+        What was computed up to then (:class:`uvms.simulation.simulator.Simulator`), so that nothing is lost.
+    """
+
+    def __init__(self, message: str, *, time: float, period: int, result: Any) -> None:
+        self.time = float(time)
+        self.period = int(period)
+        self.result = result
+        super().__init__(message)

@@ -135,21 +135,54 @@ def simulate(
     ``KeyboardInterrupt``, carrying the partial result too) within about a millisecond of Ctrl-C.
     """
     if isinstance(scenario, SpatialScenario):
-        from uvms.simulation.spatial import simulate_spatial
+        from uvms.simulation.spatial import run_spatial
+
+        return run_spatial(resolve_run(scenario, label, seed=seed, gains=gains, **general))
+    return run_spec(_resolve_planar(scenario, label, seed, gains, observer_gains, general))
+
+
+def resolve_run(
+    scenario: Scenario | SpatialScenario,
+    label: str,
+    *,
+    seed: int = 0,
+    gains: Any | None = None,
+    observer_gains: DOGains | None = None,
+    **general: Any,
+) -> Any:
+    """The general run (:class:`~uvms.simulation.spatial.SpatialRun`) :func:`simulate` runs, resolved.
+
+    A general scenario's by :func:`~uvms.simulation.spatial.resolve_spatial`, a planar one's by
+    :func:`resolve` and :func:`~uvms.simulation.one_loop.spatial_run`.
+    """
+    if isinstance(scenario, SpatialScenario):
+        from uvms.simulation.spatial import resolve_spatial
 
         if observer_gains is not None:
             raise ValueError(
                 "observer_gains: a general scenario takes observer_gamma, observer_gain and "
                 "observer_coupling (uvms.simulation.spatial.resolve_spatial)"
             )
-        return simulate_spatial(scenario, label, seed=seed, gains=gains, **general)
+        return resolve_spatial(scenario, label, seed=seed, gains=gains, **general)
+    from uvms.simulation.one_loop import spatial_run
+
+    return spatial_run(_resolve_planar(scenario, label, seed, gains, observer_gains, general))
+
+
+def _resolve_planar(
+    scenario: Scenario,
+    label: str,
+    seed: int,
+    gains: Any | None,
+    observer_gains: DOGains | None,
+    general: dict[str, Any],
+) -> RunSpec:
     if general:
         raise ValueError(
             f"{next(iter(general))}: not a setting of a planar Scenario's run (it takes gains and "
             "observer_gains)"
         )
-    spec = resolve(scenario, label, seed=seed, gains=gains, observer_gains=observer_gains)
-    return run_spec(spec)
+    return resolve(scenario, label, seed=seed, gains=gains, observer_gains=observer_gains)
 
 
 def run_spec(spec: RunSpec) -> Result:

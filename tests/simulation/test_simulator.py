@@ -1,0 +1,126 @@
+"""A controller in Python on the one loop (:class:`uvms.Simulator`, ``simulate(..., controller=obj)``).
+
+The kernel cut into one call per control period is the kernel in one call: the plain-Python
+``csmc`` of ``examples/python_csmc.py`` gives the compiled ``csmc``'s every metric (to 1e-9; in
+fact bit for bit, its sums being in the compiled law's order) on the paper's scenario with noise
+and on the spatial one. Bad commands and a raising controller stop the run in one line and keep
+what was computed.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+import pytest
+
+import uvms
+from uvms.errors import CommandError
+from uvms.scenario import paper, spatial
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def example() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("python_csmc", ROOT / "examples" / "python_csmc.py")
+    assert spec is not None
+    assert spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize(
+    "scenario",
+    [paper(noise="zero-mean", duration=2.0), spatial(duration=1.0)],
+    ids=["paper", "spatial"],
+)
+def test_the_python_csmc_gives_the_compiled_csmcs_metrics(scenario: object) -> None:
+    ex = example()
+    compiled = uvms.simulate(scenario, "csmc", seed=1)
+    python = uvms.simulate(scenario, "csmc", seed=1, controller=ex.PythonCSMC())
+    worst, metric = ex.largest_difference(compiled, python)
+    assert worst <= 1e-9, (worst, metric)
+    assert python.completed
+    assert python.t_end == compiled.t_end
+    np.testing.assert_array_equal(python.log["e"], compiled.log["e"])  # and the log, row for row
+
+
+def test_observations_are_named_and_shaped_and_a_generalized_command_is_applied_as_it_is() -> None:
+    sim = uvms.Simulator(paper(noise="off", duration=0.01), 0, command="tau")
+    ob = sim.reset()
+    assert tuple(ob) == uvms.Simulator.observation_names
+    m, nv = sim.m, sim.nv
+    assert (m, nv) == (2, 5)
+    assert ob["Lam"].shape == (m, m)
+    assert ob["J"].shape == (m, nv)
+    assert ob["P_N"].shape == (nv, nv)
+    # P_N = I − Jᵀ J̄ᵀ annihilates Jᵀ (J J̄ = I), and e = μ_d − μ
+    np.testing.assert_allclose(ob["J"] @ ob["Jbar"], np.eye(m), atol=1e-12)
+    np.testing.assert_allclose(ob["P_N"] @ ob["J"].T, 0.0, atol=1e-12)
+    np.testing.assert_array_equal(ob["e"], ob["mu_d"] - ob["mu"])
+    tau = np.array([1.0, -2.0, 0.5, 0.25, -0.125])
+    ob, done = sim.step(tau)
+    assert float(ob["t"]) == pytest.approx(sim.control_period)
+    assert not done
+    assert sim.result().log["tau_cmd"][0, :nv].tolist() == tau.tolist()
+
+
+@pytest.mark.parametrize(
+    ("command", "words"),
+    [
+        (np.zeros(3), ["F_mu", "shape (2,)", "(3,)"]),
+        (np.array([np.nan, 0.0]), ["F_mu", "nan", "finite"]),
+        ({"F_mu": np.zeros(2), "s": [0.0, math.inf]}, ["command s", "inf", "finite"]),
+        ({"F_mu": np.zeros(2), "gain": 1.0}, ["gain", "not an entry"]),
+    ],
+)
+def test_a_bad_command_stops_the_run_in_one_line_and_keeps_its_result(
+    command: object, words: list[str]
+) -> None:
+    sim = uvms.Simulator(paper(noise="off", duration=0.02), 0)
+    ob = sim.reset()
+    for _ in range(3):
+        ob, _ = sim.step(np.array(ob["N_mu"]))
+    with pytest.raises(CommandError) as info:
+        sim.step(command)
+    text = str(info.value)
+    assert "\n" not in text
+    assert "t = 0.003 s" in text
+    assert "control period 3" in text
+    assert all(w in text for w in words), text
+    r = info.value.result
+    assert r.status == "interrupted"
+    assert r.t_end == pytest.approx(0.003)
+
+
+class Raising:
+    def reset(self, sim: uvms.Simulator) -> None:
+        self.n = 0
+
+    def __call__(self, ob: dict[str, np.ndarray]) -> np.ndarray:
+        self.n += 1
+        if self.n > 4:
+            raise ZeroDivisionError("my controller's own error")
+        return np.array(ob["N_mu"])
+
+
+def test_a_raising_controller_gives_its_own_exception_with_the_time_and_the_partial_result() -> None:
+    with pytest.raises(ZeroDivisionError) as info:
+        uvms.simulate(paper(noise="off", duration=0.02), "csmc", controller=Raising())
+    assert any("t = 0.004 s (control period 4)" in n for n in info.value.__notes__)
+    r = info.value.result  # type: ignore[attr-defined]
+    assert r.status == "interrupted"
+    assert r.t_end == pytest.approx(0.004)
+
+
+def test_a_controller_without_reset_and_a_step_before_reset_are_refused() -> None:
+    with pytest.raises(ValueError, match=r"controller = .*reset"):
+        uvms.simulate(paper(duration=0.01), "csmc", controller=lambda ob: ob["N_mu"])
+    with pytest.raises(ValueError, match="command = 'torque'"):
+        uvms.Simulator(paper(duration=0.01), 0, command="torque")
+    with pytest.raises(RuntimeError, match="reset"):
+        uvms.Simulator(paper(duration=0.01), 0).step(np.zeros(2))
