@@ -95,6 +95,9 @@ def test_a_bad_command_stops_the_run_in_one_line_and_keeps_its_result(
     r = info.value.result
     assert r.status == "interrupted"
     assert r.t_end == pytest.approx(0.003)
+    assert sim.done
+    with pytest.raises(RuntimeError, match="over"):  # stopped: a good command does not go on
+        sim.step(np.zeros(2))
 
 
 class Raising:

@@ -186,10 +186,19 @@ class Simulator:
         self._cmd = self._state["cmd"][0, : self._n_cmd]
         self._s = self._state["cmd_s"][0, : self.m]
         self._ds = self._state["cmd_ds"][0, : self.m]
+        fields = SK.WORK.fields
+        assert fields is not None
+        start, end = fields["cmd"][1], fields["cmd_ds"][1] + SK.WORK["cmd_ds"].itemsize
+        n = SK.MAX_NV + 2 * SK.MAX_AXES
+        assert end - start == 8 * n  # adjacent fields, so that one check sees them all
+        self._block = np.ndarray((n,), np.float64, self._state, start)  # cmd, cmd_s, cmd_ds
+        self._given = False  # the last command gave s or ds
+        self._stopped = False  # a bad command stopped the run
         self._observation = self._views()
         self._k = -1  # the period whose command is next; -1 before reset
         self._status = 0
         self._kernel: Callable[..., int] = SK.run
+        self._head = (*self._tables, self._C, self._state, self._rng, self._log, self._out)
 
     def _views(self) -> dict[str, Array]:
         m, nq, nv = self.m, self.nq, self.nv
@@ -219,8 +228,8 @@ class Simulator:
 
     @property
     def done(self) -> bool:
-        """Whether the run is over (completed or diverged)."""
-        return self._status != 0 or self._k >= self.periods
+        """Whether the run is over (completed, diverged, or stopped by a bad command)."""
+        return self._stopped or self._status != 0 or self._k >= self.periods
 
     def reset(self) -> dict[str, Array]:
         """Start the run again from its initial state: the observation of period 0."""
@@ -228,7 +237,9 @@ class Simulator:
         self._out[:] = np.zeros(1, SK.OUT)
         self._rng[:] = seed_state(np.random.SeedSequence(self.run.seed).spawn(2)[1])
         self._state["cmd_kind"] = SK.TASK_FORCE if self.command == "F_mu" else SK.GENERALIZED
-        args = (*self._tables, self._C, self._state, self._rng, self._log, self._out, 0, self._stop)
+        self._given = False
+        self._stopped = False
+        args = (*self._head, 0, self._stop)
         compile_ = getattr(SK.run, "compile", None)  # None when NUMBA_DISABLE_JIT=1
         if compile_ is not None:  # the compiled function itself: no type dispatch on each call
             self._kernel = compile_(tuple(numba.typeof(a) for a in args))  # type: ignore[no-untyped-call]
@@ -248,14 +259,26 @@ class Simulator:
             raise RuntimeError(f"the run is over at t = {self.time:g} s: reset() starts it again")
         self._write(command)
         k1 = self._k + 1
-        self._status = int(
-            self._kernel(*self._tables, self._C, self._state, self._rng, self._log, self._out, k1, self._stop)
-        )
+        self._status = int(self._kernel(*self._head, k1, self._stop))
         self._k = k1
         return self._observation, self.done
 
     def _write(self, command: Any) -> None:
-        """The command into the work record, or a :class:`CommandError` (nothing written)."""
+        """The command into the work record, or a :class:`CommandError` (the run then stops)."""
+        if type(command) is np.ndarray and command.shape == self._cmd.shape and command.dtype.kind == "f":
+            self._cmd[:] = command  # the common case: an array of the command's kind
+            if self._given:  # s, ds of the last command: back to 0
+                self._s[:] = 0.0
+                self._ds[:] = 0.0
+                self._given = False
+        else:
+            self._write_checked(command)
+        if not np.isfinite(self._block).all():  # one look at every entry of cmd, cmd_s and cmd_ds
+            for name, x in ((self.command, self._cmd), ("s", self._s), ("ds", self._ds)):
+                if not np.isfinite(x).all():
+                    self._refuse(name, x.copy(), "must be finite (no NaN or inf)")
+
+    def _write_checked(self, command: Any) -> None:
         if isinstance(command, Mapping):
             unknown = [k for k in command if k not in (self.command, "s", "ds")]
             if unknown:
@@ -265,28 +288,28 @@ class Simulator:
             if self.command not in command:
                 self._refuse(self.command, None, "missing: the command's force")
             main, s, ds = command[self.command], command.get("s", 0.0), command.get("ds", 0.0)
+            self._given = True
         else:
             main, s, ds = command, 0.0, 0.0
-        x = self._checked(self.command, main, self._n_cmd, scalar=False)
-        xs = self._checked("s", s, self.m, scalar=True)
-        xd = self._checked("ds", ds, self.m, scalar=True)
+        x = self._numbers(self.command, main, self._n_cmd, scalar=False)
+        xs = self._numbers("s", s, self.m, scalar=True)
+        xd = self._numbers("ds", ds, self.m, scalar=True)
         self._cmd[:] = x
         self._s[:] = xs
         self._ds[:] = xd
 
-    def _checked(self, name: str, value: Any, n: int, *, scalar: bool) -> Array:
+    def _numbers(self, name: str, value: Any, n: int, *, scalar: bool) -> Array:
         try:
             a = np.asarray(value, dtype=np.float64)
         except (TypeError, ValueError):
             self._refuse(name, value, f"must be {n} numbers")
         if a.shape != (n,) and not (scalar and a.ndim == 0):
             self._refuse(name, value, f"must have shape ({n},), not {a.shape}")
-        if not np.isfinite(a).all():
-            self._refuse(name, value, "must be finite (no NaN or inf)")
         return a
 
     def _refuse(self, name: str, value: Any, rule: str) -> None:
         shown = np.array2string(np.asarray(value), precision=6) if value is not None else ""
+        self._stopped = True
         raise CommandError(
             f"command {name}{' = ' + shown if shown else ''}: {rule}; the run stops at t = {self.time:g} s "
             f"(control period {self._k}), its result so far on .result",
@@ -298,7 +321,7 @@ class Simulator:
     def result(self) -> Result:
         """The run's :class:`~uvms.simulation.result.Result` so far (``"interrupted"`` before its end)."""
         out = self._out.copy()
-        if self._k >= 0 and not self.done:
+        if out[0]["status"] == SK.STATUS["completed"] and self._k < self.periods:
             out[0]["status"] = SK.STATUS["interrupted"]
         return spatial_result(self.run, self._C, self._log.copy(), out)
 
