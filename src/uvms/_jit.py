@@ -130,6 +130,8 @@ def registered(dispatcher: F) -> F:
     refuses: the compiled code in memory would not see the new set).
     """
     d = cast(Any, dispatcher)
+    if not hasattr(d, "py_func"):  # NUMBA_DISABLE_JIT=1: a plain function, nothing compiled or cached
+        return dispatcher
     d._cache = _RegisteredCache(d.py_func)  # type: ignore[no-untyped-call]
     _DEPENDENT.append(d)
     return dispatcher
