@@ -23,7 +23,7 @@ from uvms.fields import (
     PerAxis,
     Vector,
 )
-from uvms.observers import OBSERVERS
+from uvms.observers import REGISTRY as OBSERVERS
 from uvms.params import LinkParams, UVMSParams, VehicleParams
 from uvms.scenario import Noise, Scenario, Trajectory
 
@@ -131,7 +131,11 @@ def test_every_setting_has_a_text_and_the_units_cover_every_leaf() -> None:
     assert units["trajectory.params.omega"] == "rad/s"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        classes = [Scenario, *(s.gains for s in REGISTRY.values()), *(o for o in OBSERVERS.values() if o)]
+        classes = [
+            Scenario,
+            *(s.gains for s in REGISTRY.values()),
+            *(o.gains for o in OBSERVERS.values() if o.gains),
+        ]
         for cls in classes:
             stack = [cls]
             while stack:

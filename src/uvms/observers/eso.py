@@ -64,7 +64,7 @@ per axis and the discrete gains ``l`` set at the first sample from ``ω_o`` and 
 Default: ``ω_o = 20 rad/s`` on every axis (:class:`ESOGains`): the estimate settles in about
 ``6/ω_o = 0.3 s``; far below the Nyquist bound of the paper's (3,142 rad/s) and the spatial
 scenario's (314 rad/s) control periods. On seed 0 over 20 s, ``csmc+eso`` at 10, 20 and 40 rad/s
-tracks with an RMS of 0.50, 0.55 and 1.32 mm on the paper's scenario (``csmc`` alone 3 mm), and of
+tracks with an RMS of 0.50, 0.55 and 1.32 mm on the paper's scenario (``csmc`` alone 3.8 mm), and of
 2.6, 2.1 and 3.5 mm on the spatial one (``csmc`` 13.7 mm, ``csmc+do`` 3.9 mm): above about
 20 rad/s the position noise the estimate passes outweighs its speed.
 """
