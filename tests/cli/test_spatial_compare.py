@@ -257,7 +257,7 @@ def test_ctrl_c_keeps_the_spatial_run_up_to_then(tmp_path: Path, monkeypatch: py
     original = spatial_module.call_interruptibly
 
     def interrupted(kernel: Any, stop: np.ndarray, *args: Any) -> Any:
-        log = args[-2]
+        log = args[-3]  # the kernel's arguments end with log, out and the last period k1
 
         def press() -> None:  # Ctrl-C once the run has logged three rows, as the main thread does
             while log["t"][2] == 0.0:

@@ -340,7 +340,7 @@ def test_with_control_off_the_plant_is_multibody_and_rk4() -> None:
     tables = kernel_tables(true, model)
     state = np.zeros(1, SK.WORK)
     rng = uvms.rng.seed_state(0)
-    assert SK.run(*tables, C, state, rng, log, out, stop_flag()) == 0
+    assert SK.run(*tables, C, state, rng, log, out, C[0]["n_ctrl"], stop_flag()) == 0
     mb = uvms.Multibody(sc.spec())
     q = c["q0"][:11].copy()
     v = c["v0"][:10].copy()
