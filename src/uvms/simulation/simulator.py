@@ -110,7 +110,7 @@ _FIELDS = {
     "mu_d_ddot": "ob_mu_d_ddot",
     "mu": "ob_mu",
     "mu_dot": "mu_dot",
-    "e": "ob_e",
+    "e": "e",
     "e_dot": "ob_e_dot",
     "q": "qm",
     "v": "vm",

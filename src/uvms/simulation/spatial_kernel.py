@@ -379,7 +379,6 @@ LOOP = np.dtype(
         ("eo", np.float64, (3,)),  # the measured orientation error e_o [rad] (m = 6)
         ("d", np.float64, (9,)),  # μ_d, μ̇_d, μ̈_d of the position rows (desired3), at a pause
         ("mu_dot", np.float64, (MAX_AXES,)),  # measured μ̇ = J v_m
-        ("mu_m", np.float64, (MAX_AXES,)),  # measured μ (a pose task's rows: −e_o), the observer's
         ("tau_hat", np.float64, (MAX_AXES,)),  # τ̂_dis of the observer
         ("e", np.float64, (MAX_AXES,)),  # measured task error
         ("s", np.float64, (MAX_AXES,)),  # sliding variable
@@ -397,7 +396,6 @@ LOOP = np.dtype(
         ("ob_mu_d_dot", np.float64, (MAX_AXES,)),
         ("ob_mu_d_ddot", np.float64, (MAX_AXES,)),
         ("ob_mu", np.float64, (MAX_AXES,)),
-        ("ob_e", np.float64, (MAX_AXES,)),
         ("ob_e_dot", np.float64, (MAX_AXES,)),
     ]
 )
@@ -975,15 +973,12 @@ def _start(c: Table, wk: Table, o: Table) -> None:
 
 
 @jit_borrowed
-def _observe(
-    wk: Table, d: tuple[float, ...], pw: Array, eo: Array, mu_dot: Array, rows: npt.NDArray[np.int64], m: int
-) -> None:
-    """The observation's task rows at a pause, the law's arguments (``ob_*`` of :data:`LOOP`, and ``d``).
+def _observe(wk: Table, d: tuple[float, ...], rows: npt.NDArray[np.int64], m: int) -> None:
+    """The desired task rows at a pause (``ob_mu_d*`` of :data:`LOOP`, and ``d``) for the observation.
 
-    A position row ``r``: ``μ_d, μ̇_d, μ̈_d`` of the path, ``μ`` the measured end-effector's
-    position, ``e = μ_d − μ`` and ``ė = μ̇_d − μ̇`` [m, m/s, m/s²]; an orientation row (pose
-    task, rows 3-5: ω): ``μ_d = μ̇_d = μ̈_d = 0``, ``μ = −e_o`` (so that ``e = e_o`` [rad]) and
-    ``ė = −ω`` [rad/s], as the kernel's law takes them (:mod:`uvms.simulation.orientation`).
+    A position row ``r``: ``μ_d, μ̇_d, μ̈_d`` of the path [m, m/s, m/s²]; an orientation row (pose
+    task, rows 3-5: ω): ``μ_d = μ̇_d = μ̈_d = 0``. The measured rows (``ob_mu``, ``e``,
+    ``ob_e_dot``) are the sensing step's own, as the law takes them.
     """
     for i in range(9):
         wk["d"][i] = d[i]
@@ -993,37 +988,17 @@ def _observe(
             wk["ob_mu_d"][a] = d[r]
             wk["ob_mu_d_dot"][a] = d[3 + r]
             wk["ob_mu_d_ddot"][a] = d[6 + r]
-            wk["ob_mu"][a] = pw[r]
-            wk["ob_e"][a] = d[r] - pw[r]
-            wk["ob_e_dot"][a] = d[3 + r] - mu_dot[a]
         else:
             wk["ob_mu_d"][a] = 0.0
             wk["ob_mu_d_dot"][a] = 0.0
             wk["ob_mu_d_ddot"][a] = 0.0
-            wk["ob_mu"][a] = -eo[r - 3]
-            wk["ob_e"][a] = eo[r - 3]
-            wk["ob_e_dot"][a] = -mu_dot[a]
 
 
 @jit_borrowed
-def _external(
-    wk: Table,
-    d: tuple[float, ...],
-    pw: Array,
-    eo: Array,
-    rows: npt.NDArray[np.int64],
-    m: int,
-    nv: int,
-    Jbar: Array,
-    e: Array,
-    s: Array,
-    ds: Array,
-    F: Array,
-) -> None:
+def _external(wk: Table, m: int, nv: int, Jbar: Array, s: Array, ds: Array, F: Array) -> None:
     """An external controller's command (``c["ctrl"]`` = :data:`EXTERNAL`) in place of the law and ``F_μ``.
 
-    The measured error ``e`` as the law's (``μ_d − μ``; a pose task's rows 3-5 ``e_o``), ``s`` and
-    ``∂s/∂ė`` as the command gives them (``wk["cmd_s"]``, ``wk["cmd_ds"]``: the reaching time, the
+    ``s`` and ``∂s/∂ė`` as the command gives them (``wk["cmd_s"]``, ``wk["cmd_ds"]``: the reaching time, the
     log, ``V`` and the observer's coupling term read them), and ``F_μ`` the command's
     (``cmd_kind`` = :data:`TASK_FORCE`) or, of generalized forces τ (:data:`GENERALIZED`), the
     task-space force they are, ``F_μ = J̄ᵀ τ`` (since ``J̄ᵀ Jᵀ = I`` and ``J̄ᵀ P_N = 0``), which the
@@ -1032,8 +1007,6 @@ def _external(
     cmd = wk["cmd"]
     force = wk["cmd_kind"] == TASK_FORCE
     for a in range(m):
-        r = rows[a]
-        e[a] = d[r] - pw[r] if r < 3 else eo[r - 3]
         s[a] = wk["cmd_s"][a]
         ds[a] = wk["cmd_ds"][a]
         if force:
@@ -1135,7 +1108,8 @@ def run(
     Rw = wk["Rw"].reshape((3, 3))
     pw = wk["pw"]
     mu_dot = wk["mu_dot"][:m]
-    mu_m = wk["mu_m"][:m]  # the measured task coordinates the observer reads [m; rad]
+    mu_m = wk["ob_mu"][:m]  # the measured task coordinates μ (a pose task's rows: −e_o) [m; rad]
+    ed = wk["ob_e_dot"][:m]  # the measured error rate ė = μ̇_d − μ̇ (a pose task's rows: −ω)
     e = wk["e"][:m]
     s = wk["s"][:m]
     ds = wk["ds"][:m]
@@ -1223,14 +1197,21 @@ def run(
                     sm += J[a, i] * vm[i]
                 mu_dot[a] = sm
                 r = rows[a]
-                mu_m[a] = pw[r] if r < 3 else -eo[r - 3]
+                if r < 3:
+                    mu_m[a] = pw[r]
+                    e[a] = d[r] - pw[r]
+                    ed[a] = d[3 + r] - sm
+                else:  # ω_d = 0: the error e_o and its rate ω_d − ω (uvms.simulation.orientation)
+                    mu_m[a] = -eo[r - 3]
+                    e[a] = eo[r - 3]
+                    ed[a] = -sm
             if k == 0:
                 obs.init(oi, c, wk, Tc, mu_m, mu_dot, m, Lam, J, Y, nv)
             obs.estimate(oi, c, wk, mu_m, mu_dot, m, Lam, tau_hat)
             if restoring:
                 task_restoring(m_info, m_bodies, m_work, qm, zero_v, no_current, Jbar, m, g_hat, r_hat)
             if k == k1:  # stop here: the command of period k is the next call's (uvms.simulation.simulator)
-                _observe(wk, d, pw, eo, mu_dot, rows, m)
+                _observe(wk, d, rows, m)
                 paused = True
                 break
         if ctrl != EXTERNAL:
@@ -1239,13 +1220,9 @@ def run(
                 g = (G[a, 0], G[a, 1], G[a, 2], G[a, 3], G[a, 4], G[a, 5], G[a, 6], G[a, 7])
                 x = (X[a, 0], X[a, 1], X[a, 2], X[a, 3])
                 if r < 3:
-                    e[a] = d[r] - pw[r]
-                    view = AxisView(
-                        t, Tc, e[a], d[3 + r] - mu_dot[a], d[6 + r], d[3 + r], mu_dot[a], r_hat[a]
-                    )
-                else:  # ω_d = ω̇_d = 0; the error's rate is taken as ω_d − ω (uvms.simulation.orientation)
-                    e[a] = eo[r - 3]
-                    view = AxisView(t, Tc, e[a], -mu_dot[a], 0.0, 0.0, mu_dot[a], r_hat[a])
+                    view = AxisView(t, Tc, e[a], ed[a], d[6 + r], d[3 + r], mu_dot[a], r_hat[a])
+                else:  # ω_d = ω̇_d = 0
+                    view = AxisView(t, Tc, e[a], ed[a], 0.0, 0.0, mu_dot[a], r_hat[a])
                 s[a], acc[a], ds[a], x = controllers.law(ctrl, g, x, view)
                 X[a, 0], X[a, 1], X[a, 2], X[a, 3] = x
             for a in range(m):
@@ -1257,7 +1234,7 @@ def run(
                     sm += Lam[a, b] * acc[b]
                 F[a] = sm + Nmu[a] - tau_hat[a]  # the planar kernel's order: its Table 1, bit for bit
         else:  # the command the work record holds (an external controller's): F_μ, s, ∂s/∂ė
-            _external(wk, d, pw, eo, rows, m, nv, Jbar, e, s, ds, F)
+            _external(wk, m, nv, Jbar, s, ds, F)
         _null_command(c, wk, Tc, base, qm, vm, Mw, tau0, dev)
         if c["null_bias"] == 1:
             for i in range(nv):
