@@ -145,3 +145,12 @@ def test_compiled_and_interpreted_closed_loop_agree(tmp_path: Path) -> None:
         subprocess.run([sys.executable, "-c", SCRIPT, str(path)], env=env, cwd=ROOT, check=True)
         logs.append(np.load(path))
     np.testing.assert_allclose(logs[0], logs[1], rtol=1e-10, atol=1e-12)
+
+
+def test_planar_observer_gains_on_a_general_scenario_are_refused_not_dropped() -> None:
+    """``simulate``'s one path refuses the planar face's ``observer_gains`` on a general scenario."""
+    from uvms.observers import DOGains
+    from uvms.scenario import spatial
+
+    with pytest.raises(ValueError, match="observer_gains: a general scenario takes observer_gamma"):
+        simulate(spatial(duration=0.1), "csmc+do", observer_gains=DOGains())

@@ -137,11 +137,11 @@ def simulate(
     state leaves the scenario's bounds, and :class:`~uvms.errors.SimulationInterrupted` (a
     ``KeyboardInterrupt``, carrying the partial result too) within about a millisecond of Ctrl-C.
     """
-    if isinstance(scenario, SpatialScenario):
-        from uvms.simulation.spatial import run_spatial
+    from uvms.simulation.spatial import run_spatial
 
-        return run_spatial(resolve_run(scenario, label, seed=seed, gains=gains, **general))
-    return run_spec(_resolve_planar(scenario, label, seed, gains, observer_gains, general))
+    return run_spatial(
+        resolve_run(scenario, label, seed=seed, gains=gains, observer_gains=observer_gains, **general)
+    )
 
 
 def resolve_run(
