@@ -4,13 +4,15 @@ The kernel cut into one call per control period is the kernel in one call: the p
 ``csmc`` of ``examples/python_csmc.py`` gives the compiled ``csmc``'s every metric (to 1e-9; in
 fact bit for bit, its sums being in the compiled law's order) on the paper's scenario with noise
 and on the spatial one. Bad commands and a raising controller stop the run in one line and keep
-what was computed.
+what was computed. Ctrl-C in the controller or in the compiled step keeps every period done.
 """
 
 from __future__ import annotations
 
 import importlib.util
 import math
+import signal
+import time
 from pathlib import Path
 from types import ModuleType
 
@@ -18,7 +20,7 @@ import numpy as np
 import pytest
 
 import uvms
-from uvms.errors import CommandError
+from uvms.errors import CommandError, SimulationInterrupted
 from uvms.scenario import paper, spatial
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -127,3 +129,66 @@ def test_a_controller_without_reset_and_a_step_before_reset_are_refused() -> Non
         uvms.Simulator(paper(duration=0.01), 0, command="torque")
     with pytest.raises(RuntimeError, match="reset"):
         uvms.Simulator(paper(duration=0.01), 0).step(np.zeros(2))
+
+
+SHORT = paper(noise="zero-mean", duration=0.03)  # 30 periods of 1 ms, a log row every 10 ms
+
+
+def test_ctrl_c_in_a_python_controller_stops_at_once_and_keeps_the_periods_before_it() -> None:
+    ex = example()
+
+    class CtrlC(ex.PythonCSMC):  # type: ignore[name-defined,misc]
+        def __call__(self, ob: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+            if float(ob["t"]) >= 0.0125:  # period 13: Ctrl-C, as the terminal sends it
+                self.sent = time.perf_counter()
+                signal.raise_signal(signal.SIGINT)
+            return super().__call__(ob)  # type: ignore[no-any-return]
+
+    compiled = uvms.simulate(SHORT, "csmc", seed=1)
+    law = CtrlC()
+    with pytest.raises(SimulationInterrupted) as info:
+        uvms.simulate(SHORT, "csmc", seed=1, controller=law)
+    assert time.perf_counter() - law.sent < 1.0
+    r = info.value.result
+    assert r.status == "interrupted"
+    assert not r.completed
+    assert r.t_end == pytest.approx(0.013) == info.value.time  # periods 0-12 done, 13 not applied
+    before = compiled.t < 0.0125  # the log rows of the periods before 13, as the compiled csmc's
+    assert before.sum() == 2
+    np.testing.assert_array_equal(r.t, compiled.t[before])
+    np.testing.assert_array_equal(r.log["e"], compiled.log["e"][before])
+
+
+def test_ctrl_c_inside_the_compiled_step_loses_nothing_and_the_run_goes_on() -> None:
+    ex = example()
+    compiled = uvms.simulate(SHORT, "csmc", seed=1)
+    law = ex.PythonCSMC()
+    sim = uvms.Simulator(SHORT, 1)
+    law.reset(sim)
+    ob = sim.reset()
+    for _ in range(6):
+        ob, _ = sim.step(law(ob))
+    kernel = sim._kernel
+
+    def interrupted(*args: object) -> int:
+        status = kernel(*args)
+        # Ctrl-C while the compiled period ran: Python sees it as the call returns, before the step
+        # has its status (the kernel runs on this thread and finishes its period first)
+        signal.raise_signal(signal.SIGINT)
+        return int(status)
+
+    sim._kernel = interrupted
+    with pytest.raises(KeyboardInterrupt):
+        sim.step(law(ob))
+    sim._kernel = kernel
+    assert sim.time == pytest.approx(0.007)  # period 6 was applied; period 7's observation is ready
+    assert float(ob["t"]) == pytest.approx(0.007)
+    assert sim.result().status == "interrupted"
+    done = sim.done
+    assert not done
+    while not done:  # going on: the run is the one without the interrupt, bit for bit
+        ob, done = sim.step(law(ob))
+    r = sim.result()
+    assert r.completed
+    assert ex.largest_difference(compiled, r)[0] == 0.0
+    np.testing.assert_array_equal(r.log["e"], compiled.log["e"])

@@ -53,7 +53,14 @@ the entry, the value, the rule, the time and the period, and carries the result 
 
 **The label** (``Simulator(scenario, seed, label="csmc")``) gives what is not the law: its
 observer (``"csmc+do"``: ``tau_hat``), its gains' boundary layer Φ for the reaching time, and every
-setting of the run (``simulate``'s keywords); its controller's law is not run. **Cost:** one
+setting of the run (``simulate``'s keywords); its controller's law is not run.
+
+**Ctrl-C.** Where the period stands is read from the work record (its period, its status), never
+kept beside it in Python: a ``KeyboardInterrupt`` that lands while the compiled step runs comes
+out after its period is done (the kernel, on the calling thread, finishes the period first), and
+the simulator stays at that period, the next :meth:`~Simulator.step` going on from there as if
+nothing had happened. :func:`run_controller` turns it into
+:class:`~uvms.errors.SimulationInterrupted` with the periods done so far. **Cost:** one
 kernel call per period (the compiled function's own entry point, no dispatch), so a trivial
 Python controller adds some microseconds to each period (``benchmarks/python_controller.py``).
 """
@@ -195,8 +202,9 @@ class Simulator:
         self._given = False  # the last command gave s or ds
         self._stopped = False  # a bad command stopped the run
         self._observation = self._views()
-        self._k = -1  # the period whose command is next; -1 before reset
-        self._status = 0
+        self._reset = False  # reset() has run
+        self._at = self._state["k"]  # the work record's period and status: where the run stands
+        self._status = self._state["status"]
         self._kernel: Callable[..., int] = SK.run
         self._head = (*self._tables, self._C, self._state, self._rng, self._log, self._out)
 
@@ -227,9 +235,14 @@ class Simulator:
         return float(self._state["t"][0])
 
     @property
+    def _k(self) -> int:
+        """The period whose command is next, read from the work record; -1 before reset."""
+        return int(self._at[0]) if self._reset else -1
+
+    @property
     def done(self) -> bool:
         """Whether the run is over (completed, diverged, or stopped by a bad command)."""
-        return self._stopped or self._status != 0 or self._k >= self.periods
+        return self._stopped or self._status[0] != 0 or self._k >= self.periods
 
     def reset(self) -> dict[str, Array]:
         """Start the run again from its initial state: the observation of period 0."""
@@ -243,8 +256,9 @@ class Simulator:
         compile_ = getattr(SK.run, "compile", None)  # None when NUMBA_DISABLE_JIT=1
         if compile_ is not None:  # the compiled function itself: no type dispatch on each call
             self._kernel = compile_(tuple(numba.typeof(a) for a in args))  # type: ignore[no-untyped-call]
-        self._k = 0
-        self._status = int(self._kernel(*args))
+        self._reset = False
+        self._kernel(*args)
+        self._reset = True
         return self._observation
 
     def step(self, command: Any) -> tuple[dict[str, Array], bool]:
@@ -258,9 +272,7 @@ class Simulator:
         if self.done:
             raise RuntimeError(f"the run is over at t = {self.time:g} s: reset() starts it again")
         self._write(command)
-        k1 = self._k + 1
-        self._status = int(self._kernel(*self._head, k1, self._stop))
-        self._k = k1
+        self._kernel(*self._head, self._k + 1, self._stop)  # the period and status: in the work record
         return self._observation, self.done
 
     def _write(self, command: Any) -> None:
@@ -331,9 +343,10 @@ def run_controller(run_args: dict[str, Any], controller: Any) -> Result:
 
     ``run_args`` are the simulator's arguments (scenario, seed, label, gains, ...). The result of a
     completed run; raises :class:`~uvms.errors.SimulationDiverged` or
-    :class:`~uvms.errors.SimulationInterrupted` (Ctrl-C) with the partial result as ``.result``, as a
-    compiled run does. An exception of the controller comes out as it is, with a note of the time
-    and the period and the partial result as ``.result``.
+    :class:`~uvms.errors.SimulationInterrupted` (Ctrl-C, in the controller or in the compiled step:
+    the periods done so far, the one under way when it came in the step) with the partial result
+    as ``.result``, as a compiled run does. An exception of the controller comes out as it is,
+    with a note of the time and the period and the partial result as ``.result``.
     """
     if not callable(controller) or not callable(getattr(controller, "reset", None)):
         raise ValueError(
