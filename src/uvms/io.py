@@ -79,8 +79,12 @@ def log_frame(result: Result) -> pd.DataFrame:
 
 
 def run_folder(label: str) -> str:
-    """The folder name of a label's run inside a comparison's output: ``nftsmc+do`` → ``nftsmc_do``."""
-    return label.replace("+", "_")
+    """The folder name of a label's run inside a comparison's output: ``nftsmc+do`` → ``nftsmc_do``.
+
+    A Python controller's (``python:PythonCSMC+do``) → ``python-PythonCSMC_do``: no ``:`` in a
+    folder name, and no compiled label's folder has a ``-`` (:data:`uvms.plugins.KEY_RULE`).
+    """
+    return label.replace("+", "_").replace(":", "-")
 
 
 def describe(result: Result) -> dict[str, Any]:
@@ -209,7 +213,8 @@ class RunRecord:
     label
         The run's label, e.g. ``"nftsmc+do"``.
     controller, observer
-        Their registry names (None if the file does not say).
+        Their registry names (None if the file does not say); a Python controller's run's
+        controller is ``python:NAME``.
     seed
         The run's seed.
     gains, observer_gains
@@ -227,6 +232,9 @@ class RunRecord:
         Time reached [s].
     versions
         The package versions the run was computed with.
+    settings_from
+        A Python controller's run: the compiled label whose observer and settings it took (None
+        for a compiled label's run).
     """
 
     directory: Path
@@ -241,6 +249,7 @@ class RunRecord:
     completed: bool | None
     t_end: float | None
     versions: dict[str, str]
+    settings_from: str | None = None
 
     @classmethod
     def from_dict(cls, info: dict[str, Any], directory: Path, label: str | None = None) -> RunRecord:
@@ -273,6 +282,7 @@ class RunRecord:
             completed=completed if isinstance(completed, bool) else None,
             t_end=float(t_end) if isinstance(t_end, int | float) and not isinstance(t_end, bool) else None,
             versions={str(k): str(v) for k, v in (mapping("versions") or {}).items()},
+            settings_from=None if info.get("settings_from") is None else str(info["settings_from"]),
         )
 
     @property

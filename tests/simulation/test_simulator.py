@@ -4,7 +4,8 @@ The kernel cut into one call per control period is the kernel in one call: the p
 ``csmc`` of ``examples/python_csmc.py`` gives the compiled ``csmc``'s every metric (to 1e-9; in
 fact bit for bit, its sums being in the compiled law's order) on the paper's scenario with noise
 and on the spatial one. Bad commands and a raising controller stop the run in one line and keep
-what was computed. Ctrl-C in the controller or in the compiled step keeps every period done.
+what was computed. Ctrl-C in the controller or in the compiled step keeps every period done; a
+Python controller's run goes by its own name (``python:NAME``), never by the compiled label's.
 """
 
 from __future__ import annotations
@@ -20,7 +21,9 @@ import numpy as np
 import pytest
 
 import uvms
+from uvms.comparison import Comparison
 from uvms.errors import CommandError, SimulationInterrupted
+from uvms.io import load_comparison, save_comparison, save_run
 from uvms.scenario import paper, spatial
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -192,3 +195,59 @@ def test_ctrl_c_inside_the_compiled_step_loses_nothing_and_the_run_goes_on() -> 
     assert r.completed
     assert ex.largest_difference(compiled, r)[0] == 0.0
     np.testing.assert_array_equal(r.log["e"], compiled.log["e"])
+
+
+class Named:
+    name = "my-csmc.v2"
+
+    def reset(self, sim: uvms.Simulator) -> None:
+        pass
+
+    def __call__(self, ob: dict[str, np.ndarray]) -> np.ndarray:
+        return np.array(ob["N_mu"])
+
+
+def test_a_python_controllers_run_goes_by_its_name_and_is_kept_apart_from_the_compiled_one(
+    tmp_path: Path,
+) -> None:
+    ex = example()
+    scenario = paper(noise="off", duration=0.01)
+    compiled = uvms.simulate(scenario, "csmc", seed=0)
+    python = uvms.simulate(scenario, "csmc", seed=0, controller=ex.PythonCSMC())
+    assert ex.largest_difference(compiled, python)[0] == 0.0  # the same numbers, not the same run
+    assert (python.label, python.controller, python.observer) == (
+        "python:PythonCSMC",
+        "python:PythonCSMC",
+        "none",
+    )
+    assert python.run.label == "python:PythonCSMC"
+    assert (python.settings_from, compiled.settings_from) == ("csmc", None)
+    assert compiled.label == "csmc"
+    named = uvms.simulate(scenario, "csmc+do", controller=Named())
+    assert (named.label, named.settings_from) == ("python:my-csmc.v2+do", "csmc+do")
+    assert uvms.Simulator(scenario, 0, label="csmc+do").result().label == "python:Simulator+do"
+    assert uvms.Simulator(scenario, 0, name="by_hand").result().label == "python:by_hand"
+    with pytest.raises(ValueError, match=r"^name = 'by hand': must be letters"):
+        uvms.Simulator(scenario, 0, name="by hand")
+    with pytest.raises(ValueError, match=r"^controller.name = 'a\+b': must be letters") as refused:
+        uvms.simulate(scenario, "csmc", controller=type("Plus", (Named,), {"name": "a+b"})())
+    assert "\n" not in str(refused.value)
+    # a comparison: its own row (no Table 1 numbers beside it), its own folder, read back apart
+    rows = Comparison((compiled, python)).rows()
+    assert [r["label"] for r in rows] == ["csmc", "python:PythonCSMC"]
+    assert "paper_rms_x" in rows[0]
+    assert not any(k.startswith("paper_") for k in rows[1])
+    save_comparison(Comparison((compiled, python)), tmp_path / "both")
+    assert {p.name for p in (tmp_path / "both").iterdir() if p.is_dir()} == {"csmc", "python-PythonCSMC"}
+    runs = load_comparison(tmp_path / "both").runs
+    assert (runs["csmc"].controller, runs["csmc"].settings_from) == ("csmc", None)
+    back = runs["python:PythonCSMC"]
+    assert (back.label, back.controller, back.observer, back.settings_from) == (
+        "python:PythonCSMC",
+        "python:PythonCSMC",
+        "none",
+        "csmc",
+    )
+    one = load_comparison(save_run(named, tmp_path / "one"))  # a single run's folder
+    assert one.rows[0]["label"] == "python:my-csmc.v2+do"
+    assert not any(k.startswith("paper_") for k in one.rows[0])

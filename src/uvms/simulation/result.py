@@ -51,8 +51,18 @@ class Result:
 
     @property
     def label(self) -> str:
-        """``controller`` or ``controller+observer``."""
+        """``controller`` or ``controller+observer``; a Python controller's run ``python:NAME[+observer]``.
+
+        (:class:`uvms.simulation.simulator.PythonRun`: its :attr:`settings_from` is the compiled
+        label whose settings it took.)
+        """
         return str(self.run.label)
+
+    @property
+    def settings_from(self) -> str | None:
+        """A Python controller's run: the compiled label whose observer and settings it took; else None."""
+        value = getattr(self.run, "settings_from", None)
+        return None if value is None else str(value)
 
     @property
     def completed(self) -> bool:
@@ -63,7 +73,7 @@ class Result:
 
     @property
     def controller(self) -> str:
-        """The controller's registry name."""
+        """The controller's registry name (a Python controller's ``python:NAME``)."""
         return str(self.run.controller)
 
     @property
@@ -123,7 +133,8 @@ class Result:
         machine (``model``), the gains (packed, one row per task axis; a paper run's by name, as it
         was asked, and its ``observer_gains``) and the observer's Γ per axis, the scenario as it
         was asked (the paper's planar one for a paper run, :attr:`scenario`), the earth-frame
-        current, the metrics, the status and the end state.
+        current, the metrics, the status and the end state; a Python controller's run also
+        ``settings_from`` (:attr:`settings_from`), its label and controller being ``python:NAME``.
         """
         run = self.run
         asked: dict[str, Any] = {}
@@ -140,6 +151,7 @@ class Result:
             "label": self.label,
             "controller": run.controller,
             "observer": run.observer,
+            **({} if self.settings_from is None else {"settings_from": self.settings_from}),
             "seed": run.seed,
             "model": self.spec.name,
             "gains": run.gains.tolist(),

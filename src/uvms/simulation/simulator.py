@@ -53,7 +53,11 @@ the entry, the value, the rule, the time and the period, and carries the result 
 
 **The label** (``Simulator(scenario, seed, label="csmc")``) gives what is not the law: its
 observer (``"csmc+do"``: ``tau_hat``), its gains' boundary layer Φ for the reaching time, and every
-setting of the run (``simulate``'s keywords); its controller's law is not run.
+setting of the run (``simulate``'s keywords); its controller's law is not run. So the result is
+not that label's: its :attr:`~uvms.simulation.result.Result.label` is the Python controller's,
+``python:<name>`` and the label's observer (``python:PythonCSMC+do``: :func:`python_label`), its
+run a :class:`PythonRun` whose ``settings_from`` names the label it took the rest from; a saved
+run folder (``python-PythonCSMC_do``) and a comparison's row keep the two apart.
 
 **Ctrl-C.** Where the period stands is read from the work record (its period, its status), never
 kept beside it in Python: a ``KeyboardInterrupt`` that lands while the compiled step runs comes
@@ -68,7 +72,9 @@ Python controller adds some microseconds to each period (``benchmarks/python_con
 from __future__ import annotations
 
 import contextlib
+import re
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numba
@@ -83,7 +89,18 @@ from uvms.simulation.interrupt import stop_flag
 from uvms.simulation.result import Result
 from uvms.simulation.spatial import SpatialRun, kernel_tables, new_log, pack_spatial, spatial_result
 
-__all__ = ["COMMAND_NAMES", "OBSERVATION_NAMES", "Simulator", "run_controller", "simulate"]
+__all__ = [
+    "COMMAND_NAMES",
+    "NAME_RULE",
+    "OBSERVATION_NAMES",
+    "PYTHON",
+    "PythonRun",
+    "Simulator",
+    "controller_name",
+    "python_label",
+    "run_controller",
+    "simulate",
+]
 
 Array = npt.NDArray[np.float64]
 
@@ -131,6 +148,53 @@ _FIELDS = {
 """Each observation's field of the kernel's work record (:data:`~uvms.simulation.spatial_kernel.LOOP`)."""
 
 
+PYTHON = "python:"
+"""The prefix of a Python controller's name in its run's label (``python:PythonCSMC``): a compiled
+controller's key (:data:`uvms.plugins.KEY_RULE`, lower-case letters, digits and ``_``) never has it."""
+
+NAME_RULE = re.compile(r"^[A-Za-z_][A-Za-z0-9_.-]*$")
+"""A Python controller's name: letters, digits, ``_``, ``.`` and ``-``, starting with a letter or
+``_`` (a class name always is one); it goes into the label, before ``+observer``, and the run folder."""
+
+
+def python_label(name: Any, field: str = "name") -> str:
+    """``python:`` and ``name``, checked: the controller's name in its run's label (``python:PythonCSMC``).
+
+    A ``name`` outside :data:`NAME_RULE` is refused in one line naming ``field``.
+    """
+    if not isinstance(name, str) or not NAME_RULE.match(name):
+        raise ValueError(
+            f"{field} = {name!r}: must be letters, digits, '_', '.' or '-', starting with a letter or '_' "
+            "(it names the run: python:NAME)"
+        )
+    return PYTHON + name
+
+
+def controller_name(controller: Any) -> str:
+    """A Python controller's name: its ``name`` attribute if it has one, else its class's name."""
+    name = getattr(controller, "name", None)
+    return type(controller).__name__ if name is None else name
+
+
+@dataclass(frozen=True)
+class PythonRun(SpatialRun):
+    """The resolved run of a Python controller: ``controller`` is its name (``python:PythonCSMC``).
+
+    Everything else is the run of the compiled label ``settings_from`` (its observer, gains, seed,
+    scenario, settings) whose law the controller replaced; so :attr:`label` is
+    ``python:NAME[+observer]`` and never that label.
+    """
+
+    settings_from: str = ""
+    """The compiled label whose observer and settings the run took (``"csmc+do"``)."""
+
+    @classmethod
+    def of(cls, run: SpatialRun, name: str) -> PythonRun:
+        """``run`` (the compiled label's) as the run of the Python controller ``name`` (``python:...``)."""
+        values = {f.name: getattr(run, f.name) for f in fields(run)}
+        return cls(**{**values, "controller": name}, settings_from=run.label)
+
+
 class Simulator:
     """One run of ``scenario`` with ``seed``, advanced one control period per :meth:`step` by a command.
 
@@ -147,6 +211,10 @@ class Simulator:
         command; see the module's text). Default ``"csmc"``: no observer.
     command
         ``"F_mu"`` (a task-space force, m values) or ``"tau"`` (generalized forces, nv values).
+    name
+        The controller's name: the result's label is ``python:name`` and the label's observer
+        (default ``Simulator``; :func:`run_controller` gives the controller's,
+        :func:`controller_name`; :data:`NAME_RULE`).
     gains, **general
         As :func:`uvms.simulate` takes them (the label's gains: its Φ; a general scenario's
         observer settings).
@@ -162,6 +230,7 @@ class Simulator:
         *,
         label: str = "csmc",
         command: str = "F_mu",
+        name: str = "Simulator",
         gains: Any | None = None,
         **general: Any,
     ) -> None:
@@ -169,7 +238,10 @@ class Simulator:
             raise ValueError(
                 f"command = {command!r}: must be 'F_mu' (a task-space force) or 'tau' (generalized forces)"
             )
+        label_of = python_label(name)
         self.run: SpatialRun = resolve_run(scenario, label, seed=seed, gains=gains, **general)
+        """The resolved run of ``label``, whose settings the simulator takes (its law is not run)."""
+        self._result_run = PythonRun.of(self.run, label_of)
         C, true, model = pack_spatial(self.run)
         C[0]["ctrl"] = SK.EXTERNAL
         self._C = C
@@ -331,28 +403,35 @@ class Simulator:
         )
 
     def result(self) -> Result:
-        """The run's :class:`~uvms.simulation.result.Result` so far (``"interrupted"`` before its end)."""
+        """The run's :class:`~uvms.simulation.result.Result` so far (``"interrupted"`` before its end).
+
+        Its run is a :class:`PythonRun`: the label is the simulator's ``name`` (and the observer).
+        """
         out = self._out.copy()
         if out[0]["status"] == SK.STATUS["completed"] and self._k < self.periods:
             out[0]["status"] = SK.STATUS["interrupted"]
-        return spatial_result(self.run, self._C, self._log.copy(), out)
+        return spatial_result(self._result_run, self._C, self._log.copy(), out)
 
 
 def run_controller(run_args: dict[str, Any], controller: Any) -> Result:
     """``controller`` (``reset(simulator)``, then called with each observation) on a :class:`Simulator`.
 
-    ``run_args`` are the simulator's arguments (scenario, seed, label, gains, ...). The result of a
-    completed run; raises :class:`~uvms.errors.SimulationDiverged` or
-    :class:`~uvms.errors.SimulationInterrupted` (Ctrl-C, in the controller or in the compiled step:
-    the periods done so far, the one under way when it came in the step) with the partial result
-    as ``.result``, as a compiled run does. An exception of the controller comes out as it is,
-    with a note of the time and the period and the partial result as ``.result``.
+    ``run_args`` are the simulator's arguments (scenario, seed, label, gains, ...); the result's
+    label is the controller's (``python:`` and :func:`controller_name`: its ``name`` or its
+    class's name, then the label's observer). The result of a completed run; raises
+    :class:`~uvms.errors.SimulationDiverged` or :class:`~uvms.errors.SimulationInterrupted` (Ctrl-C,
+    in the controller or in the compiled step: the periods done so far, the one under way when it
+    came in the step) with the partial result as ``.result``, as a compiled run does. An exception
+    of the controller comes out as it is, with a note of the time and the period and the partial
+    result as ``.result``.
     """
     if not callable(controller) or not callable(getattr(controller, "reset", None)):
         raise ValueError(
             f"controller = {controller!r}: must have reset(simulator) and be called with each observation"
         )
-    sim = Simulator(**run_args)
+    name = controller_name(controller)
+    python_label(name, "controller.name")  # checked before the run
+    sim = Simulator(**run_args, name=name)
     controller.reset(sim)
     observation = sim.reset()
     done = sim.done
