@@ -23,16 +23,52 @@ from uvms.errors import SimulationInterrupted
 from uvms.metrics import PAPER_METRICS
 from uvms.paper import TABLE1
 from uvms.scenario import Scenario
-from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
+from uvms.simulation.closed_loop import parse_label
 
 if TYPE_CHECKING:
     from uvms.observers import DOGains
     from uvms.scenario import SpatialScenario
     from uvms.simulation.result import Result
 
-SPATIAL_LABELS = ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "ctc")
-"""The labels ``uvms compare`` runs by default on a general scenario: every controller, and NFTSMC
-with the observer."""
+PROPOSED = "nftsmc+do"
+"""The paper's proposed controller: NFTSMC with the disturbance observer."""
+
+
+def default_labels(kind: str) -> tuple[str, ...]:
+    """The labels a comparison of scenario kind ``kind`` runs when given none (``compare``, ``sweep``).
+
+    One rule for both kinds: the labels of the kind's published reference, if it has one, else
+    every registered controller alone (:data:`uvms.controllers.REGISTRY`, in its order: the shipped
+    ones, then the plug-ins registered so far) with :data:`PROPOSED` after NFTSMC.
+
+    - ``"paper"`` (the paper's planar scenario): its reference is Table 1
+      (:data:`uvms.paper.TABLE1`): ``csmc``, ``ntsmc``, ``nftsmc+do``, beside the paper's numbers;
+    - ``"spatial"`` (a general scenario, any machine): no reference, so ``csmc``, ``ntsmc``,
+      ``nftsmc``, ``nftsmc+do``, ``ctc``, ``stsmc``, ``pid`` and each plug-in.
+
+    Read when asked, so a controller registered (:func:`uvms.controllers.register`) before is in.
+    A ``ValueError`` names an unknown kind.
+    """
+    if kind not in ("paper", "spatial"):
+        raise ValueError(f"kind = {kind!r}: must be 'paper' (the paper's planar scenario) or 'spatial'")
+    if kind == "paper":
+        return tuple(TABLE1)
+    from uvms.controllers import REGISTRY
+
+    labels: list[str] = []
+    for key in REGISTRY:
+        labels.append(key)
+        if key == parse_label(PROPOSED)[0]:
+            labels.append(PROPOSED)
+    return tuple(labels)
+
+
+def __getattr__(name: str) -> Any:
+    """``SPATIAL_LABELS``: the old name of ``default_labels("spatial")``, its value when read."""
+    if name == "SPATIAL_LABELS":
+        return default_labels("spatial")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 AXES = ("x", "y", "z", "rx", "ry", "rz")
 """The task axes a per-axis metric may have (position, then a pose task's orientation rows)."""
@@ -83,7 +119,7 @@ class Loop:
     Attributes
     ----------
     labels
-        The labels :func:`compare` runs when given none.
+        The labels :func:`compare` runs when given none (:func:`default_labels` of its kind).
     resolve
         ``resolve(scenario, label, seed=, gains=, **observer)``: the checked general run
         (:class:`~uvms.simulation.spatial.SpatialRun`; raises ``ValueError`` naming the setting),
@@ -152,7 +188,7 @@ def _loops() -> dict[type, Loop]:
 
     return {
         Scenario: Loop(
-            PAPER_LABELS,
+            default_labels("paper"),
             _resolve_planar,
             ("observer_gains",),
             TABLE1,
@@ -160,7 +196,7 @@ def _loops() -> dict[type, Loop]:
             PAPER_METRICS,
         ),
         SpatialScenario: Loop(
-            SPATIAL_LABELS,
+            default_labels("spatial"),
             _resolve_general,
             ("observer_gamma", "observer_gain"),
             {},
@@ -221,7 +257,7 @@ def compare(
 ) -> Comparison:
     """Run each label on ``scenario`` with ``seed``; ``gains`` maps a controller key to its gains.
 
-    ``labels``: default the scenario's (:attr:`Loop.labels`: the paper's three on the planar
+    ``labels``: default the scenario's (:func:`default_labels`: Table 1's labels on the planar
     scenario, every controller and ``nftsmc+do`` on a general one). The observer's settings are
     the scenario's kind's, for the labels with the observer: ``observer_gains`` (``DOGains``) on
     the planar scenario; ``observer_gamma`` (its Γ) and ``observer_gain`` (its form,
@@ -280,7 +316,7 @@ SpatialComparison = Comparison
 
 def compare_spatial(
     scenario: SpatialScenario,
-    labels: Sequence[str] = SPATIAL_LABELS,
+    labels: Sequence[str] | None = None,
     *,
     seed: int = 0,
     gains: Mapping[str, Mapping[str, Any]] | None = None,
@@ -288,7 +324,7 @@ def compare_spatial(
     observer_gamma: float | Sequence[float] | None = None,
     observer_gain: str | None = None,
 ) -> Comparison:
-    """:func:`compare` on a general scenario (the old name and signature stay)."""
+    """:func:`compare` on a general scenario (the old name stays; ``labels`` None: :func:`default_labels`)."""
     return compare(
         scenario,
         labels,

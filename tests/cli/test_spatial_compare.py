@@ -295,3 +295,32 @@ def test_paper_by_name_is_the_default_scenario() -> None:
     row = json.loads(plain.stdout)["rows"][0]
     assert row["completed"] is True
     assert math.isclose(row["rms"], math.hypot(row["rms_x"], row["rms_y"]), rel_tol=1e-15)
+
+
+def test_the_default_labels_are_the_registered_controllers_on_a_general_scenario(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import uvms.comparison as comparison
+    from uvms.controllers import REGISTRY
+    from uvms.scenario import paper, spatial
+
+    # a general scenario: every controller alone and the paper's nftsmc+do; the paper's: Table 1's
+    spatial_default = ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "ctc", "stsmc", "pid")
+    assert comparison.default_labels("spatial") == spatial_default == comparison.SPATIAL_LABELS
+    assert comparison.loop_of(spatial(duration=1.0)).labels == spatial_default
+    assert (
+        comparison.default_labels("paper")
+        == comparison.loop_of(paper()).labels
+        == ("csmc", "ntsmc", "nftsmc+do")
+    )
+    with pytest.raises(ValueError, match="kind = 'planar'"):
+        comparison.default_labels("planar")
+    # read from the registry when asked: a controller registered since is in (compare, sweep)
+    monkeypatch.setitem(REGISTRY, "mine", REGISTRY["csmc"])
+    assert comparison.SPATIAL_LABELS[-1] == "mine"
+    assert comparison.loop_of(spatial(duration=1.0)).labels[-1] == "mine"
+    from uvms.cli._source import choose
+
+    assert choose(Path("spatial")).labels("csmc", given=False)[-1] == "mine"
+    assert choose(None).labels("csmc", given=False) == ["csmc", "ntsmc", "nftsmc+do"]
+    assert choose(None).labels("pid,csmc", given=True) == ["pid", "csmc"]

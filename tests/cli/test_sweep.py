@@ -387,7 +387,7 @@ def test_a_spatial_sweep_without_labels_runs_the_spatial_comparisons(tmp_path: P
         {}, ["current_direction=0"], "csmc", 1, 0, 200.0, "zero-mean", Path("spatial"), (), None
     )
     assert spec.scenario == "spatial"
-    assert spec.labels == SPATIAL_LABELS
+    assert spec.labels == SPATIAL_LABELS == ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "ctc", "stsmc", "pid")
     assert spec.duration == 60.0  # the spatial scenario's, not the planar 200 s
 
 

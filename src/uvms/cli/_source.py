@@ -83,14 +83,14 @@ class Source:
     def labels(self, text: str, given: bool) -> list[str]:
         """The labels to run: the option's ``text`` if ``given``, else this loop's default.
 
-        The general loop's default is :data:`uvms.comparison.SPATIAL_LABELS`; the paper's, the
-        option's own default (``text``).
+        The default is :func:`uvms.comparison.default_labels` of the loop's :attr:`kind` (Table 1's
+        labels on the paper's loop, every registered controller and ``nftsmc+do`` on the general one).
         """
-        if given or self.config is None:
+        if given:
             return unique_labels(text)
-        from uvms.comparison import SPATIAL_LABELS
+        from uvms.comparison import default_labels
 
-        return list(SPATIAL_LABELS)
+        return list(default_labels(self.kind))
 
     def base(
         self, settings: dict[str, Any], defaults: dict[str, Any] | None = None, quiet: bool = True
