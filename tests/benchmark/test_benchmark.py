@@ -23,6 +23,7 @@ from uvms.benchmark import (
     BenchmarkSpec,
     changes,
     problems,
+    quick_labels,
     read_tuned,
     registered_labels,
     run_benchmark,
@@ -217,9 +218,23 @@ def test_bad_tuned_gains_are_named(tmp_path: Path) -> None:
     assert not (tmp_path / "never").exists()
 
 
-def test_every_registered_label_runs_by_default() -> None:
-    assert BenchmarkSpec().labels == registered_labels()
+def test_the_default_labels_follow_the_registries_by_one_documented_rule(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from uvms.controllers import REGISTRY
+    from uvms.observers import REGISTRY as OBSERVERS
+
     controllers = ("csmc", "ntsmc", "nftsmc", "ctc", "stsmc", "pid")
-    assert {*controllers, *(f"{c}+{o}" for c in controllers for o in ("do", "eso"))} == set(
-        registered_labels()
-    )
+    # full: every controller with every observer (C × O); --quick: every controller alone and
+    # every observer on nftsmc (C + O − 1), docs/benchmark.md
+    assert BenchmarkSpec().labels == registered_labels()
+    assert registered_labels() == tuple(c + o for c in controllers for o in ("", "+do", "+eso"))
+    assert BenchmarkSpec(quick=True).labels == quick_labels()
+    assert quick_labels() == ("csmc", "ntsmc", "nftsmc", "nftsmc+do", "nftsmc+eso", "ctc", "stsmc", "pid")
+    assert BenchmarkSpec(labels=("pid",), quick=True).labels == ("pid",)
+    # read from the registries when asked: a controller or an observer registered since is in
+    monkeypatch.setitem(REGISTRY, "mine", REGISTRY["csmc"])
+    monkeypatch.setitem(OBSERVERS, "myobs", OBSERVERS["do"])
+    assert quick_labels()[-2:] == ("pid", "mine")
+    assert "nftsmc+myobs" in quick_labels()
+    assert {"mine", "mine+do", "mine+eso", "mine+myobs", "csmc+myobs"} <= set(registered_labels())

@@ -56,6 +56,8 @@ __all__ = [
     "SCHEMA",
     "Benchmark",
     "BenchmarkSpec",
+    "default_labels",
+    "quick_labels",
     "registered_labels",
     "row_metrics",
     "run_benchmark",
@@ -112,8 +114,41 @@ Progress = Callable[[int, int], None]
 
 
 def registered_labels() -> tuple[str, ...]:
-    """Every label of the registered controllers and observers (``csmc``, ``csmc+do``, ...)."""
+    """Every label of the registered controllers and observers (``csmc``, ``csmc+do``, ...).
+
+    The full benchmark's default (:func:`default_labels`): each registered controller
+    (:data:`uvms.controllers.REGISTRY`, the shipped ones then the plug-ins) with each registered
+    observer (:data:`uvms.observers.REGISTRY`, ``none`` first), C × O labels: 6 × 3 = 18 today.
+    """
     return tuple(make_label(c, o) for c in REGISTRY for o in OBSERVERS)
+
+
+QUICK_CONTROLLER = "nftsmc"
+"""The controller every observer is shown on in ``--quick`` (the paper's: ``nftsmc+do`` is its proposal)."""
+
+
+def quick_labels() -> tuple[str, ...]:
+    """``--quick``'s default: every registered controller alone, and every registered observer on NFTSMC.
+
+    Each controller and each observer runs at least once, C + O − 1 labels instead of C × O
+    (8 instead of 18 today: ``csmc``, ``ntsmc``, ``nftsmc``, ``nftsmc+do``, ``nftsmc+eso``,
+    ``ctc``, ``stsmc``, ``pid``), so a first look grows by one label per plug-in, not by one per
+    observer. In the registry's order, the observers after :data:`QUICK_CONTROLLER`.
+    """
+    labels: list[str] = []
+    for c in REGISTRY:
+        observers = OBSERVERS if c == QUICK_CONTROLLER else ("none",)
+        labels.extend(make_label(c, o) for o in observers)
+    return tuple(labels)
+
+
+def default_labels(quick: bool) -> tuple[str, ...]:
+    """The labels a benchmark runs when given none: :func:`quick_labels` or :func:`registered_labels`.
+
+    Read from the registries when asked, so a controller registered (or installed by its entry
+    point) before is in both.
+    """
+    return quick_labels() if quick else registered_labels()
 
 
 @dataclass(frozen=True)
@@ -121,7 +156,8 @@ class BenchmarkSpec:
     """What to run: the suite version, the labels, the seeds and duration, the tuned gains if any."""
 
     suite_version: str = VERSION
-    labels: tuple[str, ...] = field(default_factory=registered_labels)
+    labels: tuple[str, ...] = ()
+    """The labels to run; empty (the default): :func:`default_labels` of :attr:`quick`."""
     seeds: int | None = None
     """Seeds per scenario and label; None: the suite's protocol's (:func:`~uvms.benchmark.suite.protocol`)."""
     duration: float | None = None
@@ -153,8 +189,8 @@ class BenchmarkSpec:
                 raise ValueError(
                     "base: give a general sweep's config, {'scenario': SpatialScenario.to_dict(), ...}"
                 )
-        labels = tuple(self.labels)
-        if not labels or len(set(labels)) != len(labels):
+        labels = tuple(self.labels) or default_labels(self.quick)
+        if len(set(labels)) != len(labels):
             raise ValueError(f"labels = {','.join(labels)!r}: give one or more distinct labels")
         for label in labels:
             try:

@@ -94,7 +94,7 @@ def build_spec(
     model: str | None = None,
 ) -> BenchmarkSpec:
     """The benchmark's specification from the options, every one checked; a ``UserError`` if not."""
-    from uvms.benchmark import BenchmarkSpec, read_tuned, registered_labels
+    from uvms.benchmark import BenchmarkSpec, default_labels, read_tuned
     from uvms.benchmark.suite import protocol as protocol_of
 
     version, base = _suite_and_base(suite, scenario_file, model)
@@ -107,7 +107,7 @@ def build_spec(
             "give one or the other"
         )
     try:
-        wanted = tuple(registered_labels() if labels is None else unique_labels(labels))
+        wanted = tuple(default_labels(quick) if labels is None else unique_labels(labels))
     except typer.BadParameter as exc:
         raise UserError(f"--labels: {exc.message}") from None
     check_budget_setting()
@@ -271,7 +271,11 @@ def benchmark(
         bool, typer.Option("--quick", help="3 seeds of 20 s instead of 10 of 200 s: a first look.")
     ] = False,
     labels: Annotated[
-        str | None, typer.Option(help="Comma-separated labels. Default: every registered label.")
+        str | None,
+        typer.Option(
+            help="Comma-separated labels. Default: every registered controller with every registered "
+            "observer; with --quick every controller alone and every observer on nftsmc."
+        ),
     ] = None,
     seeds: Annotated[int | None, typer.Option(help="Seeds per scenario and label (default 10).")] = None,
     suite: Annotated[str | None, typer.Option(help="Suite version (default: the current one).")] = None,
