@@ -319,8 +319,11 @@ def test_the_default_labels_are_the_registered_controllers_on_a_general_scenario
     monkeypatch.setitem(REGISTRY, "mine", REGISTRY["csmc"])
     assert comparison.SPATIAL_LABELS[-1] == "mine"
     assert comparison.loop_of(spatial(duration=1.0)).labels[-1] == "mine"
+    from uvms.cli._common import PAPER_LABELS_TEXT
     from uvms.cli._source import choose
 
     assert choose(Path("spatial")).labels("csmc", given=False)[-1] == "mine"
-    assert choose(None).labels("csmc", given=False) == ["csmc", "ntsmc", "nftsmc+do"]
-    assert choose(None).labels("pid,csmc", given=True) == ["pid", "csmc"]
+    assert choose(Path("spatial")).labels("pid,csmc", given=True) == ["pid", "csmc"]
+    # the paper's: the option's default is Table 1's labels, the rule's value there
+    assert PAPER_LABELS_TEXT.split(",") == choose(None).labels(PAPER_LABELS_TEXT, given=False)
+    assert choose(None).labels(PAPER_LABELS_TEXT, given=False) == list(comparison.default_labels("paper"))

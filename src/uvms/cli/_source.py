@@ -83,10 +83,12 @@ class Source:
     def labels(self, text: str, given: bool) -> list[str]:
         """The labels to run: the option's ``text`` if ``given``, else this loop's default.
 
-        The default is :func:`uvms.comparison.default_labels` of the loop's :attr:`kind` (Table 1's
-        labels on the paper's loop, every registered controller and ``nftsmc+do`` on the general one).
+        The default is :func:`uvms.comparison.default_labels` of the loop's :attr:`kind`: on the
+        general loop that function's value (every registered controller and ``nftsmc+do``); on the
+        paper's, ``text`` still, the option's own default being that function's value there
+        (Table 1's labels, :data:`uvms.cli._common.PAPER_LABELS_TEXT`), and a caller's text kept.
         """
-        if given:
+        if given or self.config is None:
             return unique_labels(text)
         from uvms.comparison import default_labels
 
