@@ -275,8 +275,10 @@ class Simulator:
         self._stopped = False  # a bad command stopped the run
         self._observation = self._views()
         self._reset = False  # reset() has run
-        self._at = self._state["k"]  # the work record's period and status: where the run stands
-        self._status = self._state["status"]
+        # The work record's period and status, where the run stands: memoryviews, read as Python ints
+        # (about 0.1 µs a read, a seventh of an array's element) in every step.
+        self._at = self._state["k"].data
+        self._status = self._state["status"].data
         self._kernel: Callable[..., int] = SK.run
         self._head = (*self._tables, self._C, self._state, self._rng, self._log, self._out)
 
@@ -314,7 +316,11 @@ class Simulator:
     @property
     def done(self) -> bool:
         """Whether the run is over (completed, diverged, or stopped by a bad command)."""
-        return self._stopped or self._status[0] != 0 or self._k >= self.periods
+        return self._over(self._k)
+
+    def _over(self, k: int) -> bool:
+        """Whether the run is over, at period ``k`` (the work record's)."""
+        return self._stopped or self._status[0] != 0 or k >= self.periods
 
     def reset(self) -> dict[str, Array]:
         """Start the run again from its initial state: the observation of period 0."""
@@ -339,13 +345,14 @@ class Simulator:
         When the run is over (its last period done, or the state diverged), the observation is
         the last one and :meth:`result` holds the run.
         """
-        if self._k < 0:
+        k = self._k  # read once a step: each read of the record costs (benchmarks/python_controller.py)
+        if k < 0:
             raise RuntimeError("Simulator.step before reset(): call reset() first")
-        if self.done:
+        if self._over(k):
             raise RuntimeError(f"the run is over at t = {self.time:g} s: reset() starts it again")
         self._write(command)
-        self._kernel(*self._head, self._k + 1, self._stop)  # the period and status: in the work record
-        return self._observation, self.done
+        self._kernel(*self._head, k + 1, self._stop)  # the period and status: in the work record
+        return self._observation, self._over(self._at[0])
 
     def _write(self, command: Any) -> None:
         """The command into the work record, or a :class:`CommandError` (the run then stops)."""
