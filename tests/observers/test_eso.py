@@ -14,6 +14,8 @@ import numpy as np
 import pytest
 
 from uvms.observers import eso
+from uvms.observers.base import OBS_GAIN_SLOTS, OBS_STATE_SLOTS
+from uvms.observers.task import MAX_AXES
 
 TC = 0.01
 M = 3
@@ -50,9 +52,9 @@ def _run(omega: np.ndarray, f: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarr
     J = np.eye(M, nv)
     Y = np.vstack([np.linalg.inv(Lam), np.zeros((nv - M, M))])  # J M̂⁻¹ Jᵀ = Λ̂⁻¹
     N = rng.normal(size=M)
-    c = np.zeros(1, eso.CONFIG)[0]
-    c["eso_omega"][:M] = omega
-    st = np.zeros(1, eso.STATE)[0]
+    c = np.zeros((MAX_AXES, OBS_GAIN_SLOTS))
+    c[:M, eso.OMEGA] = omega
+    st = np.zeros((MAX_AXES, OBS_STATE_SLOTS))
     mu, mu_dot = rng.normal(size=M), rng.normal(size=M)
     tau_hat = np.zeros(M)
     zeros = np.zeros(M)
@@ -61,7 +63,7 @@ def _run(omega: np.ndarray, f: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarr
         if k == 0:
             eso.init(c, st, TC, mu, mu_dot, M, Lam, J, Y, nv)
         eso.estimate(c, st, mu, mu_dot, M, Lam, tau_hat)
-        x = st["eso_x"][:M]
+        x = st[:M, eso.X_HAT :]
         errors.append(np.stack([mu - x[:, 0], mu_dot - x[:, 1], f - x[:, 2]], axis=1))
         F = Lam @ rng.normal(size=M) + N - tau_hat  # (17), an arbitrary commanded acceleration
         eso.step(

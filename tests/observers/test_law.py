@@ -13,6 +13,8 @@ import pytest
 from uvms.observers import DOGains
 from uvms.observers import disturbance as dob
 from uvms.observers import do as sob
+from uvms.observers.base import OBS_GAIN_SLOTS, OBS_STATE_SLOTS
+from uvms.observers.task import MAX_AXES
 
 TC = 0.01
 
@@ -88,15 +90,16 @@ def test_the_planar_and_spatial_observers_run_one_law(seed: int) -> None:
     """Υ, τ̂ and one step of the spatial observer on a 2-axis task equal the planar observer's."""
     c = _case(seed)
     nv = c["J"].shape[1]
-    g_sp = np.zeros(1, sob.CONFIG)[0]
-    g_sp["obs_gamma"][:2] = c["gamma"]
-    g_sp["obs_coupling"] = 1.0
-    st = np.zeros(1, sob.STATE)[0]
+    g_sp = np.zeros((MAX_AXES, OBS_GAIN_SLOTS))
+    g_sp[:2, sob.GAMMA] = c["gamma"]
+    g_sp[:, sob.COUPLING] = 1.0
+    g_sp[:, sob.FORM] = sob.DIAGONAL
+    st = np.zeros((MAX_AXES, OBS_STATE_SLOTS))
     g = (c["gamma"][0], c["gamma"][1], 1.0)
 
     sob.init(g_sp, st, TC, c["mu_dot"], c["mu_dot"], 2, c["Lam"], c["J"], c["Y"], nv)
-    np.testing.assert_array_equal(st["ups"][:2], dob.init(g, _pair(c["mu_dot"])))
-    st["ups"][:2] = c["ups"]
+    np.testing.assert_array_equal(st[:2, sob.UPS], dob.init(g, _pair(c["mu_dot"])))
+    st[:2, sob.UPS] = c["ups"]
     tau_sp = np.zeros(2)
     sob.estimate(g_sp, st, c["mu_dot"], c["mu_dot"], 2, c["Lam"], tau_sp)
     tau_pl = dob.estimate(g, _pair(c["ups"]), _pair(c["mu_dot"]))
@@ -109,5 +112,5 @@ def test_the_planar_and_spatial_observers_run_one_law(seed: int) -> None:
     )  # fmt: skip
     planar = _planar_step(c, g, tau_pl, F)
     # The two differ only in how Λ̂⁻¹ w is formed (J M̂⁻¹ Jᵀ w against the 2 × 2 inverse): rounding.
-    np.testing.assert_allclose(st["ups"][:2], planar, rtol=1e-11, atol=1e-11)
+    np.testing.assert_allclose(st[:2, sob.UPS], planar, rtol=1e-11, atol=1e-11)
     assert not np.allclose(planar, c["ups"], rtol=1e-3)  # the step moved Υ: the check has teeth

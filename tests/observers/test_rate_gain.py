@@ -18,6 +18,8 @@ import pytest
 
 from uvms.model.multibody.system import Multibody
 from uvms.observers import do as sob
+from uvms.observers.base import OBS_GAIN_SLOTS, OBS_STATE_SLOTS
+from uvms.observers.task import MAX_AXES
 from uvms.scenario.spatial_scenario import (
     SPATIAL_OBSERVER_GAMMA,
     SPATIAL_OBSERVER_GAMMA_ORIENTATION,
@@ -51,12 +53,12 @@ def pose_task() -> list[tuple[np.ndarray, np.ndarray]]:
 
 
 def _records(mode: int, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The observer's gains (on, ``mode``, γ per axis, coupling on) and a zero state, as records."""
-    g = np.zeros(1, sob.CONFIG)[0]
-    g["obs_mode"] = mode
-    g["obs_gamma"][:M] = gamma
-    g["obs_coupling"] = 1.0
-    return g, np.zeros(1, sob.STATE)[0]
+    """The observer's settings (``mode``, γ per axis, coupling on) and a zero state, in its slots."""
+    g = np.zeros((MAX_AXES, OBS_GAIN_SLOTS))
+    g[:, sob.FORM] = mode
+    g[:M, sob.GAMMA] = gamma
+    g[:, sob.COUPLING] = 1.0
+    return g, np.zeros((MAX_AXES, OBS_STATE_SLOTS))
 
 
 def _run(mode: int, gamma: np.ndarray, task: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
@@ -138,7 +140,7 @@ def test_a_posture_gain_step_is_eq_20_with_the_gain_of_the_sample(mode: int) -> 
     G = np.diag(gamma) @ Lam if mode == sob.RATE else np.diag(gamma / np.diag(Li))
     sob.step(g, st, TC, F, tau, N, Lam, J, Y, mu0, mu0, s, ds, M, 10, np.zeros(M), np.zeros(10))
     want = tau - G @ mu0 - TC * (G @ np.linalg.solve(Lam, F + tau - N) + ds * s)
-    np.testing.assert_allclose(st["ups"][:M], want, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(st[:M, sob.UPS], want, rtol=1e-10, atol=1e-10)
     out = np.zeros(M)
     sob.estimate(g, st, mu1, mu1, M, Lam, out)
     np.testing.assert_allclose(out, want + G @ mu1, rtol=1e-10, atol=1e-10)

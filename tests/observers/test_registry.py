@@ -22,7 +22,7 @@ def test_every_module_has_the_interface_and_its_index_is_its_place() -> None:
     for index, module in enumerate(observers.OBSERVERS):
         spec = observers.REGISTRY[module.KEY]
         assert (spec.index, spec.module, spec.gains) == (index, module, module.GAINS)
-        for name in ("CONFIG", "STATE", "init", "estimate", "step"):
+        for name in ("GAINS", "init", "estimate", "step"):
             assert hasattr(module, name), f"{module.__name__}.{name}"
     assert tuple(observers.REGISTRY) == ("none", "do", "eso")
 
@@ -31,10 +31,8 @@ def test_none_estimates_zero_and_touches_no_state() -> None:
     """Through the kernel's dispatch, on a work record holding the other observers' states."""
     m, nv = 3, 4
     rng = np.random.default_rng(0)
-    c = np.zeros(1, CONFIG)[0]
-    wk = np.zeros(1, WORK)[0]
-    wk["ups"][:] = rng.normal(size=6)
-    wk["eso_x"][:] = rng.normal(size=(6, 3))
+    c = np.zeros(1, CONFIG)[0]["obs_gains"]
+    wk = rng.normal(size=np.zeros(1, WORK)[0]["obs_state"].shape)  # a state another observer left
     before = wk.copy()
     index = observers.REGISTRY["none"].index
     Lam, J, Y = np.eye(m), np.eye(m, nv), np.eye(nv, m)

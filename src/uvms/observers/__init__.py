@@ -3,16 +3,16 @@
 Adding an observer is one file plus one entry here, in the controllers' form
 (:mod:`uvms.controllers`). The file holds its ``KEY``; its gains dataclass as ``GAINS`` (each gain
 described once with its unit and rule, :mod:`uvms.fields`; None for an observer without gains);
-its parameter record ``CONFIG`` and its state record ``STATE`` (NumPy dtypes whose fields the
-kernel composes into its configuration and its work record, each field prefixed by the observer,
-read by name); and three compiled functions with one signature for every observer:
+and three compiled functions with one signature for every observer (:mod:`uvms.observers.base`):
 
-- ``init(c, st, T_c, μ, μ̇, m, Λ̂, J, Y, nv)`` at the first sample;
-- ``estimate(c, st, μ, μ̇, m, Λ̂, τ̂_dis)``: the estimate the law subtracts (eq. 17), each sample;
-- ``step(c, st, T_c, F_μ, τ̂_dis, N̂_μ, Λ̂, J, Y, μ, μ̇, s, ∂s/∂ė, m, nv, w, y)``: the state after the
+- ``init(p, x, T_c, μ, μ̇, m, Λ̂, J, Y, nv)`` at the first sample;
+- ``estimate(p, x, μ, μ̇, m, Λ̂, τ̂_dis)``: the estimate the law subtracts (eq. 17), each sample;
+- ``step(p, x, T_c, F_μ, τ̂_dis, N̂_μ, Λ̂, J, Y, μ, μ̇, s, ∂s/∂ė, m, nv, w, y)``: the state after the
   control period, from the task force applied.
 
-``c`` is the kernel's configuration record, ``st`` its work record, ``μ`` and ``μ̇`` the measured
+``p`` are its settings and ``x`` its state, per task axis, in the kernel's fixed slots
+(``MAX_AXES × OBS_GAIN_SLOTS`` and ``MAX_AXES × OBS_STATE_SLOTS``, :mod:`uvms.observers.base`: the
+kernel's records do not depend on which observers are registered), ``μ`` and ``μ̇`` the measured
 task coordinates and velocities (m), ``Y = M̂⁻¹ Jᵀ``, ``w`` (m) and ``y`` (nv) work arrays. The
 entry is the module in :data:`OBSERVERS`; the kernel calls it by its index through the dispatch
 :mod:`uvms.observers._dispatch`, written by ``python -m uvms.observers.generate`` (a test fails until

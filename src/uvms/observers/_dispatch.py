@@ -6,8 +6,6 @@ do not edit. An unknown index does nothing (the kernel's index is checked where 
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import numpy.typing as npt
 
@@ -15,14 +13,13 @@ from uvms._jit import jit_borrowed
 from uvms.observers import do, eso, none
 
 Array = npt.NDArray[np.float64]
-Record = Any
 
 
 @jit_borrowed
 def init(
     index: int,
-    c: Record,
-    st: Record,
+    p: Array,
+    x: Array,
     Tc: float,
     mu: Array,
     mu_dot: Array,
@@ -34,18 +31,18 @@ def init(
 ) -> None:
     """The observer's state at the first sample."""
     if index == 0:
-        none.init(c, st, Tc, mu, mu_dot, m, Lam, J, Y, nv)
+        none.init(p, x, Tc, mu, mu_dot, m, Lam, J, Y, nv)
     elif index == 1:
-        do.init(c, st, Tc, mu, mu_dot, m, Lam, J, Y, nv)
+        do.init(p, x, Tc, mu, mu_dot, m, Lam, J, Y, nv)
     elif index == 2:
-        eso.init(c, st, Tc, mu, mu_dot, m, Lam, J, Y, nv)
+        eso.init(p, x, Tc, mu, mu_dot, m, Lam, J, Y, nv)
 
 
 @jit_borrowed
 def estimate(
     index: int,
-    c: Record,
-    st: Record,
+    p: Array,
+    x: Array,
     mu: Array,
     mu_dot: Array,
     m: int,
@@ -54,18 +51,18 @@ def estimate(
 ) -> None:
     """The estimate τ̂_dis [N; N m] into ``tau_hat``."""
     if index == 0:
-        none.estimate(c, st, mu, mu_dot, m, Lam, tau_hat)
+        none.estimate(p, x, mu, mu_dot, m, Lam, tau_hat)
     elif index == 1:
-        do.estimate(c, st, mu, mu_dot, m, Lam, tau_hat)
+        do.estimate(p, x, mu, mu_dot, m, Lam, tau_hat)
     elif index == 2:
-        eso.estimate(c, st, mu, mu_dot, m, Lam, tau_hat)
+        eso.estimate(p, x, mu, mu_dot, m, Lam, tau_hat)
 
 
 @jit_borrowed
 def step(
     index: int,
-    c: Record,
-    st: Record,
+    p: Array,
+    x: Array,
     Tc: float,
     F: Array,
     tau_hat: Array,
@@ -84,8 +81,8 @@ def step(
 ) -> None:
     """The observer's state after one control period ``Tc`` [s]."""
     if index == 0:
-        none.step(c, st, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y)
+        none.step(p, x, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y)
     elif index == 1:
-        do.step(c, st, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y)
+        do.step(p, x, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y)
     elif index == 2:
-        eso.step(c, st, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y)
+        eso.step(p, x, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y)

@@ -6,7 +6,7 @@
 ``Υ`` is integrated by explicit Euler at the control period, as a digital controller would. With
 the model exact the error of a constant disturbance then obeys ``τ̃_{k+1} = (I − T_c Γ Λ̂_k⁻¹) τ̃_k``,
 bounded only while the eigenvalues of ``T_c Γ Λ̂⁻¹`` stay in (0, 2). The gain Γ takes one of three
-forms (``obs_mode``, by name :data:`GAIN_MODES`):
+forms (its ``FORM`` slot, by name :data:`GAIN_MODES`):
 
 - **diagonal** (the paper's, m = 2 and 3 by default): a constant ``Γ = diag(Γ_a)`` [kg/s]. The same
   law as the planar kernel's: the per-axis functions of :mod:`uvms.observers.disturbance`
@@ -23,19 +23,17 @@ forms (``obs_mode``, by name :data:`GAIN_MODES`):
 
 A gain that moves with the posture is frozen over each period: Euler's step is taken with the
 sample's ``Γ_k``, ``Υ ← τ̂_k − Γ_k μ̇_k − T_c (Γ_k Λ̂_k⁻¹ w + c (∂s/∂ė) ∘ s)``, and ``Γ_k`` kept
-(``obs_G``) for the next estimate ``τ̂_{k+1} = Υ + Γ_k μ̇_{k+1}``, so that
+(its state's ``G_ROW`` slots) for the next estimate ``τ̂_{k+1} = Υ + Γ_k μ̇_{k+1}``, so that
 ``τ̂_{k+1} = τ̂_k + Γ_k (μ̇_{k+1} − μ̇_k) − T_c (Γ_k Λ̂_k⁻¹ w + c (∂s/∂ė) ∘ s)``: eq. 20 by Euler with
 the gain of the sample (at a constant Γ, the diagonal form's step).
 
-Its parameters and state are NumPy records (:data:`CONFIG`, :data:`STATE`) read by field name, so
-that the spatial kernel's records are composed from them; its gains are
-:class:`~uvms.observers.disturbance.DOGains` (:data:`GAINS`), and the kernel reaches :func:`init`,
-:func:`estimate` and :func:`step` through the observers' dispatch (:mod:`uvms.observers`).
+Its settings and state live in the observers' fixed slots (:mod:`uvms.observers.base`), laid out
+per task axis by :data:`GAMMA`, :data:`COUPLING`, :data:`FORM` and :data:`UPS`, :data:`G_ROW`; its
+gains are :class:`~uvms.observers.disturbance.DOGains` (:data:`GAINS`), and the kernel reaches
+:func:`init`, :func:`estimate` and :func:`step` through the observers' dispatch (:mod:`uvms.observers`).
 """
 
 from __future__ import annotations
-
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -45,15 +43,18 @@ from uvms.observers.disturbance import DOGains, tau_hat_of, upsilon_start, upsil
 from uvms.observers.task import MAX_AXES, solve_task
 
 __all__ = [
-    "CONFIG",
+    "COUPLING",
     "DIAGONAL",
+    "FORM",
     "GAINS",
     "GAIN_MODES",
+    "GAMMA",
+    "G_ROW",
     "KEY",
     "MAX_AXES",
     "RATE",
     "SCHEDULED",
-    "STATE",
+    "UPS",
     "estimate",
     "init",
     "step",
@@ -62,58 +63,47 @@ __all__ = [
 KEY = "do"
 
 Array = npt.NDArray[np.float64]
-Record = Any
-"""One record of :data:`CONFIG` or :data:`STATE` (read by field name)."""
 
 GAINS = DOGains
 """The gains type the registry takes from this module."""
 
 DIAGONAL, RATE, SCHEDULED = 0, 1, 2
 GAIN_MODES = {"diagonal": DIAGONAL, "rate": RATE, "scheduled": SCHEDULED}
-"""The observer gain's forms, by name (``obs_mode``): a constant diagonal Γ [kg/s];
+"""The observer gain's forms, by name (the ``FORM`` slot): a constant diagonal Γ [kg/s];
 ``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` or ``Γ = diag(γ) Λ̂`` at each sample, with γ [1/s] per axis."""
 
-CONFIG = np.dtype(
-    [
-        ("obs_mode", np.int64),  # DIAGONAL, SCHEDULED or RATE (GAIN_MODES)
-        ("obs_gamma", np.float64, (MAX_AXES,)),  # Γ per task axis [kg/s]; γ [1/s] (SCHEDULED, RATE)
-        ("obs_coupling", np.float64),  # 1 keeps −(∂s/∂ė) ∘ s of eq. 20, 0 drops it
-    ]
-)
-"""The observer's parameters (a component of the spatial kernel's configuration)."""
 
-STATE = np.dtype(
-    [
-        ("ups", np.float64, (MAX_AXES,)),  # Υ [N; N m]
-        ("obs_G", np.float64, (MAX_AXES, MAX_AXES)),  # SCHEDULED, RATE: Γ_k of the last step
-    ]
-)
-"""The observer's state Υ and, when Γ moves with the posture, the Γ_k it was formed with (a
-component of the spatial kernel's work record)."""
+GAMMA, COUPLING, FORM = 0, 1, 2
+"""Its slots of a task axis' row of ``p`` (:data:`~uvms.observers.base.OBS_GAIN_SLOTS`): Γ_a [kg/s]
+(γ_a [1/s] in the scheduled and rate forms), the coupling (1 keeps −(∂s/∂ė) ∘ s of eq. 20, 0 drops
+it) and the form (:data:`GAIN_MODES`), the last two alike on every axis."""
+
+UPS, G_ROW = 0, 1
+"""Its slots of a task axis' row of ``x`` (:data:`~uvms.observers.base.OBS_STATE_SLOTS`): Υ_a
+[N; N m], then row a of the Γ_k of the last step (MAX_AXES numbers; scheduled and rate forms)."""
 
 
 @jit_borrowed
-def _schedule(g: Record, st: Record, Lam: Array, J: Array, Y: Array, m: int, nv: int) -> None:
-    """Γ_k of the sample into ``st["obs_G"]``: ``diag(γ_a / (Λ̂⁻¹)_aa)`` or ``diag(γ) Λ̂``."""
-    G = st["obs_G"]
+def _schedule(p: Array, x: Array, Lam: Array, J: Array, Y: Array, m: int, nv: int) -> None:
+    """Γ_k of the sample into ``x[a, G_ROW + b]``: ``diag(γ_a / (Λ̂⁻¹)_aa)`` or ``diag(γ) Λ̂``."""
     for a in range(m):
-        ga = g["obs_gamma"][a]
-        if g["obs_mode"] == RATE:
+        ga = p[a, GAMMA]
+        if p[a, FORM] == RATE:
             for b in range(m):
-                G[a, b] = ga * Lam[a, b]
+                x[a, G_ROW + b] = ga * Lam[a, b]
         else:
             li = 0.0  # (Λ̂⁻¹)_aa = (J M̂⁻¹ Jᵀ)_aa
             for k in range(nv):
                 li += J[a, k] * Y[k, a]
             for b in range(m):
-                G[a, b] = 0.0
-            G[a, a] = ga / li
+                x[a, G_ROW + b] = 0.0
+            x[a, G_ROW + a] = ga / li
 
 
 @jit_borrowed
 def init(
-    g: Record,
-    st: Record,
+    p: Array,
+    x: Array,
     Tc: float,
     mu: Array,
     mu_dot: Array,
@@ -124,39 +114,39 @@ def init(
     nv: int,
 ) -> None:
     """``Υ(0) = −Γ μ̇(0)``, so that ``τ̂_dis(0) = 0`` (``Lam, J, Y``: Λ̂, J, M̂⁻¹ Jᵀ at the first sample)."""
-    if g["obs_mode"] == DIAGONAL:
+    if p[0, FORM] == DIAGONAL:
         for a in range(m):
-            st["ups"][a] = upsilon_start(g["obs_gamma"][a], mu_dot[a])
+            x[a, UPS] = upsilon_start(p[a, GAMMA], mu_dot[a])
         return
-    _schedule(g, st, Lam, J, Y, m, nv)
+    _schedule(p, x, Lam, J, Y, m, nv)
     for a in range(m):
         t = 0.0
         for b in range(m):
-            t += st["obs_G"][a, b] * mu_dot[b]
-        st["ups"][a] = -t
+            t += x[a, G_ROW + b] * mu_dot[b]
+        x[a, UPS] = -t
 
 
 @jit_borrowed
-def estimate(g: Record, st: Record, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
+def estimate(p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
     """``τ̂_dis = Υ + Γ μ̇`` (19) into ``tau_hat``.
 
     When Γ moves with the posture it is the ``Γ_k`` of the last step, the one its Υ was formed with.
     """
-    if g["obs_mode"] != DIAGONAL:
+    if p[0, FORM] != DIAGONAL:
         for a in range(m):
-            t = st["ups"][a]
+            t = x[a, UPS]
             for b in range(m):
-                t += st["obs_G"][a, b] * mu_dot[b]
+                t += x[a, G_ROW + b] * mu_dot[b]
             tau_hat[a] = t
         return
     for a in range(m):
-        tau_hat[a] = tau_hat_of(st["ups"][a], g["obs_gamma"][a], mu_dot[a])
+        tau_hat[a] = tau_hat_of(x[a, UPS], p[a, GAMMA], mu_dot[a])
 
 
 @jit_borrowed
 def step(
-    g: Record,
-    st: Record,
+    p: Array,
+    x: Array,
     Tc: float,
     F: Array,
     tau_hat: Array,
@@ -186,29 +176,29 @@ def step(
     """
     for a in range(m):
         w[a] = F[a] + tau_hat[a] - N_mu[a]
-    c = g["obs_coupling"]
-    mode = g["obs_mode"]
+    c = p[0, COUPLING]
+    mode = p[0, FORM]
     if mode != DIAGONAL:
-        _schedule(g, st, Lam, J, Y, m, nv)
+        _schedule(p, x, Lam, J, Y, m, nv)
     if mode == RATE:
         for a in range(m):
             t = tau_hat[a]
             for b in range(m):
-                t -= st["obs_G"][a, b] * mu_dot[b]
-            st["ups"][a] = upsilon_step(t, g["obs_gamma"][a], c, w[a], ds[a], s[a], Tc)  # Γ_k Λ̂⁻¹ w = γ w
+                t -= x[a, G_ROW + b] * mu_dot[b]
+            x[a, UPS] = upsilon_step(t, p[a, GAMMA], c, w[a], ds[a], s[a], Tc)  # Γ_k Λ̂⁻¹ w = γ w
         return
     if mode == DIAGONAL and m == 2:  # Λ̂⁻¹ w by the planar kernel's closed-form inverse: its Table 1
         det = Lam[0, 0] * Lam[1, 1] - Lam[0, 1] * Lam[1, 0]
         iw0 = (Lam[1, 1] * w[0] - Lam[0, 1] * w[1]) / det
         iw1 = (-Lam[1, 0] * w[0] + Lam[0, 0] * w[1]) / det
-        st["ups"][0] = upsilon_step(st["ups"][0], g["obs_gamma"][0], c, iw0, ds[0], s[0], Tc)
-        st["ups"][1] = upsilon_step(st["ups"][1], g["obs_gamma"][1], c, iw1, ds[1], s[1], Tc)
+        x[0, UPS] = upsilon_step(x[0, UPS], p[0, GAMMA], c, iw0, ds[0], s[0], Tc)
+        x[1, UPS] = upsilon_step(x[1, UPS], p[1, GAMMA], c, iw1, ds[1], s[1], Tc)
         return
     solve_task(J, Y, w, m, nv, y)  # w ← Λ̂⁻¹ w = J M̂⁻¹ Jᵀ w
     for a in range(m):
         iw = w[a]
         if mode == SCHEDULED:
-            ga = st["obs_G"][a, a]
-            st["ups"][a] = upsilon_step(tau_hat[a] - ga * mu_dot[a], ga, c, iw, ds[a], s[a], Tc)
+            ga = x[a, G_ROW + a]
+            x[a, UPS] = upsilon_step(tau_hat[a] - ga * mu_dot[a], ga, c, iw, ds[a], s[a], Tc)
         else:
-            st["ups"][a] = upsilon_step(st["ups"][a], g["obs_gamma"][a], c, iw, ds[a], s[a], Tc)
+            x[a, UPS] = upsilon_step(x[a, UPS], p[a, GAMMA], c, iw, ds[a], s[a], Tc)

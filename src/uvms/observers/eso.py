@@ -58,8 +58,9 @@ faster and passes more of the sensors' position noise into ``f̂`` (its gain ``l
 **On a pose task's orientation rows** ``μ_a`` is taken as ``−e_o``, the measured orientation
 error's negative (``ω_d = 0``), whose rate is the measured ``ω`` to first order in the error.
 
-**Records.** :data:`CONFIG` holds ``ω_o`` per axis; :data:`STATE` the estimate ``(μ̂, μ̂̇, f̂)``
-per axis and the discrete gains ``l`` set at the first sample from ``ω_o`` and ``T_c``.
+**Slots** (:mod:`uvms.observers.base`): its settings ``ω_o`` per axis (:data:`OMEGA`); its state the
+estimate ``(μ̂, μ̂̇, f̂)`` per axis (:data:`X_HAT`) and the discrete gains ``l`` (:data:`L`) set at the
+first sample from ``ω_o`` and ``T_c``.
 
 Default: ``ω_o = 20 rad/s`` on every axis (:class:`ESOGains`): the estimate settles in about
 ``6/ω_o = 0.3 s``; far below the Nyquist bound of the paper's (3,142 rad/s) and the spatial
@@ -80,14 +81,15 @@ import numpy.typing as npt
 
 from uvms._jit import jit_borrowed, jit_inline
 from uvms.fields import POSITIVE, Doc, PerAxis, check
-from uvms.observers.task import MAX_AXES, solve_task
+from uvms.observers.task import solve_task
 
 __all__ = [
-    "CONFIG",
     "GAINS",
     "KEY",
-    "STATE",
+    "OMEGA",
+    "X_HAT",
     "ESOGains",
+    "L",
     "check_bandwidth",
     "discrete_gains",
     "estimate",
@@ -96,7 +98,6 @@ __all__ = [
 ]
 
 Array = npt.NDArray[np.float64]
-Record = Any
 
 KEY = "eso"
 
@@ -126,16 +127,13 @@ class ESOGains:
 GAINS = ESOGains
 """The gains type the registry takes from this module."""
 
-CONFIG = np.dtype([("eso_omega", np.float64, (MAX_AXES,))])  # ω_o per task axis [rad/s]
-"""The observer's parameters (a component of the spatial kernel's configuration)."""
+OMEGA = 0
+"""Its slot of a task axis' row of ``p`` (:data:`~uvms.observers.base.OBS_GAIN_SLOTS`): ω_o [rad/s]."""
 
-STATE = np.dtype(
-    [
-        ("eso_x", np.float64, (MAX_AXES, 3)),  # (μ̂ [m; rad], μ̂̇ [m/s; rad/s], f̂ [m/s²; rad/s²]) per axis
-        ("eso_l", np.float64, (MAX_AXES, 3)),  # l₁ [1], l₂ [1/s], l₃ [1/s²] per axis
-    ]
-)
-"""The observer's estimate and its discrete gains (a component of the spatial kernel's work record)."""
+X_HAT, L = 0, 3
+"""Its slots of a task axis' row of ``x`` (:data:`~uvms.observers.base.OBS_STATE_SLOTS`): the
+estimate ``(μ̂ [m; rad], μ̂̇ [m/s; rad/s], f̂ [m/s²; rad/s²])`` from ``X_HAT``, then the discrete
+gains ``(l₁ [1], l₂ [1/s], l₃ [1/s²])`` from ``L``."""
 
 
 def check_bandwidth(omega: Any, control_period: float, name: str = "observer_bandwidth") -> None:
@@ -158,8 +156,8 @@ def discrete_gains(omega: float, Tc: float) -> tuple[float, float, float]:
 
 @jit_borrowed
 def init(
-    g: Record,
-    st: Record,
+    p: Array,
+    x: Array,
     Tc: float,
     mu: Array,
     mu_dot: Array,
@@ -170,30 +168,27 @@ def init(
     nv: int,
 ) -> None:
     """``x̂(0) = (μ(0), μ̇(0), 0)`` from the first measurement, so that ``τ̂_dis(0) = 0``; the gains ``l``."""
-    x = st["eso_x"]
-    gl = st["eso_l"]
     for a in range(m):
-        x[a, 0] = mu[a]
-        x[a, 1] = mu_dot[a]
-        x[a, 2] = 0.0
-        gl[a, 0], gl[a, 1], gl[a, 2] = discrete_gains(g["eso_omega"][a], Tc)
+        x[a, X_HAT] = mu[a]
+        x[a, X_HAT + 1] = mu_dot[a]
+        x[a, X_HAT + 2] = 0.0
+        x[a, L], x[a, L + 1], x[a, L + 2] = discrete_gains(p[a, OMEGA], Tc)
 
 
 @jit_borrowed
-def estimate(g: Record, st: Record, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
+def estimate(p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
     """``τ̂_dis = Λ̂ f̂`` [N; N m] into ``tau_hat``, with the sample's Λ̂."""
-    x = st["eso_x"]
     for a in range(m):
         t = 0.0
         for b in range(m):
-            t += Lam[a, b] * x[b, 2]
+            t += Lam[a, b] * x[b, X_HAT + 2]
         tau_hat[a] = t
 
 
 @jit_borrowed
 def step(
-    g: Record,
-    st: Record,
+    p: Array,
+    x: Array,
     Tc: float,
     F: Array,
     tau_hat: Array,
@@ -219,13 +214,11 @@ def step(
     for a in range(m):
         w[a] = F[a] + tau_hat[a] - N_mu[a]
     solve_task(J, Y, w, m, nv, y)  # w ← u + f̂ [m/s²]
-    x = st["eso_x"]
-    gl = st["eso_l"]
     h = 0.5 * Tc * Tc
     for a in range(m):
-        r = mu[a] - x[a, 0]  # the innovation y_k − x̂₁ [m; rad]
-        x0 = x[a, 0] + Tc * x[a, 1] + h * w[a] + gl[a, 0] * r
-        x1 = x[a, 1] + Tc * w[a] + gl[a, 1] * r
-        x[a, 2] = x[a, 2] + gl[a, 2] * r
-        x[a, 0] = x0
-        x[a, 1] = x1
+        r = mu[a] - x[a, X_HAT]  # the innovation y_k − x̂₁ [m; rad]
+        x0 = x[a, X_HAT] + Tc * x[a, X_HAT + 1] + h * w[a] + x[a, L] * r
+        x1 = x[a, X_HAT + 1] + Tc * w[a] + x[a, L + 1] * r
+        x[a, X_HAT + 2] = x[a, X_HAT + 2] + x[a, L + 2] * r
+        x[a, X_HAT] = x0
+        x[a, X_HAT + 1] = x1

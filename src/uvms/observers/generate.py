@@ -15,21 +15,21 @@ TARGET = Path(__file__).with_name("_dispatch.py")
 
 _SIGNATURES = {
     "init": (
-        "c: Record, st: Record, Tc: float, mu: Array, mu_dot: Array, m: int, Lam: Array, J: Array, "
+        "p: Array, x: Array, Tc: float, mu: Array, mu_dot: Array, m: int, Lam: Array, J: Array, "
         "Y: Array, nv: int",
-        "c, st, Tc, mu, mu_dot, m, Lam, J, Y, nv",
+        "p, x, Tc, mu, mu_dot, m, Lam, J, Y, nv",
         "The observer's state at the first sample.",
     ),
     "estimate": (
-        "c: Record, st: Record, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array",
-        "c, st, mu, mu_dot, m, Lam, tau_hat",
+        "p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array",
+        "p, x, mu, mu_dot, m, Lam, tau_hat",
         "The estimate τ̂_dis [N; N m] into ``tau_hat``.",
     ),
     "step": (
-        "c: Record, st: Record, Tc: float, F: Array, tau_hat: Array, N_mu: Array, Lam: Array, "
+        "p: Array, x: Array, Tc: float, F: Array, tau_hat: Array, N_mu: Array, Lam: Array, "
         "J: Array, Y: Array, mu: Array, mu_dot: Array, s: Array, ds: Array, m: int, nv: int, "
         "w: Array, y: Array",
-        "c, st, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y",
+        "p, x, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y",
         "The observer's state after one control period ``Tc`` [s].",
     ),
 }
@@ -49,8 +49,6 @@ def dispatch_source() -> str:
         "",
         "from __future__ import annotations",
         "",
-        "from typing import Any",
-        "",
         "import numpy as np",
         "import numpy.typing as npt",
         "",
@@ -58,7 +56,6 @@ def dispatch_source() -> str:
         f"from uvms.observers import {', '.join(sorted(names))}",
         "",
         "Array = npt.NDArray[np.float64]",
-        "Record = Any",
     ]
     for fn, (params, args, doc) in _SIGNATURES.items():
         lines += ["", "", "@jit_borrowed", f"def {fn}("]

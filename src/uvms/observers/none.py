@@ -6,34 +6,25 @@ every period without asking whether there is one: a bare label ``csmc`` is ``csm
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit_borrowed
 
-__all__ = ["CONFIG", "GAINS", "KEY", "STATE", "estimate", "init", "step"]
+__all__ = ["GAINS", "KEY", "estimate", "init", "step"]
 
 Array = npt.NDArray[np.float64]
-Record = Any
 
 KEY = "none"
 
 GAINS = None
 """No gains: the label takes none (``observer_gains`` given for it is refused)."""
 
-CONFIG = np.dtype([])
-"""No parameters."""
-
-STATE = np.dtype([])
-"""No state."""
-
 
 @jit_borrowed
 def init(
-    g: Record,
-    st: Record,
+    p: Array,
+    x: Array,
     Tc: float,
     mu: Array,
     mu_dot: Array,
@@ -47,7 +38,7 @@ def init(
 
 
 @jit_borrowed
-def estimate(g: Record, st: Record, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
+def estimate(p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
     """``τ̂_dis = 0`` [N; N m] on every axis."""
     for a in range(m):
         tau_hat[a] = 0.0
@@ -55,8 +46,8 @@ def estimate(g: Record, st: Record, mu: Array, mu_dot: Array, m: int, Lam: Array
 
 @jit_borrowed
 def step(
-    g: Record,
-    st: Record,
+    p: Array,
+    x: Array,
     Tc: float,
     F: Array,
     tau_hat: Array,

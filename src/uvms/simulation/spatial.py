@@ -564,11 +564,12 @@ def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Ta
     c["ctrl_restoring"] = 1 if law.restoring else 0
     c["gains"][:m] = run.gains
     c["obs"] = OBSERVER_REGISTRY[run.observer].index
-    if run.bandwidth is not None:
-        c["eso_omega"][:m] = run.bandwidth
-    c["obs_mode"] = GAIN_MODES[run.observer_gain]
-    c["obs_gamma"][:m] = run.gamma
-    c["obs_coupling"] = 1.0 if run.coupling else 0.0
+    if run.observer == "eso":
+        c["obs_gains"][:m, 0] = run.bandwidth
+    elif run.observer == "do":
+        c["obs_gains"][:m, 0] = run.gamma
+        c["obs_gains"][:m, 1] = 1.0 if run.coupling else 0.0
+        c["obs_gains"][:m, 2] = GAIN_MODES[run.observer_gain]
     c["null_damping"][:nvb] = np.asarray(sc.null_damping)[rows]
     c["null_damping"][nvb:nv] = sc.per_joint("joint_damping", n_joints)
     c["null_stiffness"][:nvb] = np.asarray(sc.null_stiffness)[rows]

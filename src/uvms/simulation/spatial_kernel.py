@@ -26,8 +26,10 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    angle ``θ`` apart from the position's (``rot2``, ``rot_max``).
 3. **Observe**: the run's observer (:mod:`uvms.observers`: ``none``, the disturbance observer ``do``
    of eqs. 17-20, the extended-state observer ``eso``...), called by its kernel index ``c["obs"]``
-   through the observers' dispatch: its estimate τ̂_dis before the law, its step after it, from the
-   measured task coordinates μ (a pose task's orientation rows: ``−e_o``) and velocities μ̇.
+   through the observers' dispatch with its settings ``c["obs_gains"]`` and its state
+   ``wk["obs_state"]`` (fixed slots per task axis, :mod:`uvms.observers.base`): its estimate τ̂_dis
+   before the law, its step after it, from the measured task coordinates μ (a pose task's
+   orientation rows: ``−e_o``) and velocities μ̇.
 4. **Actuate.** With thrusters (``n_thr > 0``): the base's generalized forces as the body wrench
    (a free base's are; a planar base's x, y, ψ turned by the measured ψ) → thrust allocation
    (clipped weighted pseudo-inverse, or the bounded least squares) → thrust limits; over the
@@ -93,6 +95,7 @@ from uvms.model.multibody import backend
 from uvms.model.plant import plant, vec5
 from uvms.model.spatial import quat_rotation
 from uvms.model.thrusters import box_least_squares, clipped_pseudo_inverse
+from uvms.observers.base import OBS_GAIN_SLOTS, OBS_STATE_SLOTS
 from uvms.observers.task import MAX_AXES
 from uvms.rng import normal_pair
 from uvms.scenario.paths import SLOTS as PATH_SLOTS
@@ -211,8 +214,14 @@ CONTROLLER = np.dtype(
 )
 """The task-space law: which controller, what its law returns and reads, its gains per axis."""
 
-OBSERVER = np.dtype([("obs", np.int64)])  # the observer's kernel index (uvms.observers.OBSERVERS)
-"""Which observer; each observer's own parameters follow (its ``CONFIG``, :data:`CONFIG`)."""
+OBSERVER = np.dtype(
+    [
+        ("obs", np.int64),  # the observer's kernel index (uvms.observers.OBSERVERS)
+        ("obs_gains", np.float64, (MAX_AXES, OBS_GAIN_SLOTS)),  # its packed settings per task axis
+    ]
+)
+"""Which observer and its settings, in the fixed slots every observer reads its own from
+(:mod:`uvms.observers.base`): an observer registered later needs no other record."""
 
 NULL = np.dtype(
     [
@@ -274,13 +283,11 @@ CONFIG = compose(
     TASK,
     CONTROLLER,
     OBSERVER,
-    *(o.CONFIG for o in obs.OBSERVERS if o.CONFIG.names),
     NULL,
     ACTUATORS,
     MEASURES,
 )
-"""The spatial kernel's configuration (one record), composed from its components' dtypes (every
-registered observer's parameters: an observer without any adds nothing)."""
+"""The spatial kernel's configuration (one record), composed from its components' dtypes."""
 
 OUT = np.dtype(
     [
@@ -402,9 +409,9 @@ LOOP = np.dtype(
 """What lives from one control period to the next, so that :func:`run` can stop and go on (``k1``)."""
 
 WORK = compose(
-    *(o.STATE for o in obs.OBSERVERS if o.STATE.names),
     np.dtype(
         [
+            ("obs_state", np.float64, (MAX_AXES, OBS_STATE_SLOTS)),  # the observer's state per task axis
             ("ctrl_state", np.float64, (MAX_AXES, STATE_SLOTS)),  # the controller's state x_a per task axis
             ("null_int", np.float64, (MAX_NV,)),  # ∫ dev dt of the null-space command
             ("alloc_grad", np.float64, (MAX_THRUSTERS,)),
@@ -417,8 +424,8 @@ WORK = compose(
     ),
     LOOP,
 )
-"""The kernel's state beyond the plant's: every registered observer's, the controller's, the
-bounded allocation's and the loop's (:data:`LOOP`)."""
+"""The kernel's state beyond the plant's: the observer's and the controller's (fixed slots per task
+axis, zeroed at the start of a run), the bounded allocation's and the loop's (:data:`LOOP`)."""
 
 
 @jit_borrowed
@@ -936,6 +943,8 @@ def _start(c: Table, wk: Table, o: Table) -> None:
         wk["e_start"][a] = 0.0
         for i in range(STATE_SLOTS):
             wk["ctrl_state"][a, i] = 0.0
+        for i in range(OBS_STATE_SLOTS):
+            wk["obs_state"][a, i] = 0.0
     wk["started"] = 1
     wk["k"] = 0
     wk["ready"] = 0
@@ -1091,6 +1100,8 @@ def run(
     n_pos = min(m, 3)  # the position rows (0-2) come first
     qd = c["orient_d"]
     oi = c["obs"]  # the observer's kernel index
+    op = c["obs_gains"]  # its settings per task axis
+    ox = wk["obs_state"]  # its state per task axis, zeroed by _start
     # The state that lives across periods: views of the work record (LOOP), the first call sets it.
     q = wk["q"][:nq]
     v = wk["v"][:nv]
@@ -1206,8 +1217,8 @@ def run(
                     e[a] = eo[r - 3]
                     ed[a] = -sm
             if k == 0:
-                obs.init(oi, c, wk, Tc, mu_m, mu_dot, m, Lam, J, Y, nv)
-            obs.estimate(oi, c, wk, mu_m, mu_dot, m, Lam, tau_hat)
+                obs.init(oi, op, ox, Tc, mu_m, mu_dot, m, Lam, J, Y, nv)
+            obs.estimate(oi, op, ox, mu_m, mu_dot, m, Lam, tau_hat)
             if restoring:
                 task_restoring(m_info, m_bodies, m_work, qm, zero_v, no_current, Jbar, m, g_hat, r_hat)
             if k == k1:  # stop here: the command of period k is the next call's (uvms.simulation.simulator)
@@ -1250,7 +1261,7 @@ def run(
             for i in range(nv):
                 tau_cmd[i] = wk["cmd"][i]
         # 3. Observer.
-        obs.step(oi, c, wk, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_m, mu_dot, s, ds, m, nv, ow, oy)
+        obs.step(oi, op, ox, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_m, mu_dot, s, ds, m, nv, ow, oy)
         # 4. Actuation: thrusters for the base and clipped joint torques, or direct forces.
         if nt > 0:
             at_limit = _allocate(c, wk, base, qm, tau_cmd, T_cmd, tau6)
