@@ -60,3 +60,57 @@ def test_any_observer_attaches_to_any_controller(label: str, want: tuple[str, st
 def test_an_unknown_observer_is_named_with_the_known_ones() -> None:
     with pytest.raises(ValueError, match=r"^unknown observer 'kf'; known: none, do, eso$"):
         parse_label("csmc+kf")
+
+
+def test_an_observers_settings_go_by_name_and_the_old_keywords_are_aliases() -> None:
+    """``observer_gains`` names the gains type's fields; the old keywords pack the same rows."""
+    from uvms.observers import do, eso
+    from uvms.scenario import spatial
+    from uvms.simulation.spatial import resolve_spatial
+
+    sc = spatial()
+    by_name = resolve_spatial(sc, "csmc+eso", observer_gains={"omega": [10.0, 20.0, 30.0]})
+    alias = resolve_spatial(sc, "csmc+eso", observer_bandwidth=[10.0, 20.0, 30.0])
+    assert by_name.observer_gains[:, eso.OMEGA].tolist() == [10.0, 20.0, 30.0]
+    np.testing.assert_array_equal(by_name.observer_gains, alias.observer_gains)
+    assert by_name.bandwidth.tolist() == [10.0, 20.0, 30.0]
+    asked = {"Gamma": 3.0, "form": "rate", "coupling": False}
+    run = resolve_spatial(sc, "csmc+do", observer_gains=asked)
+    old = resolve_spatial(sc, "csmc+do", observer_gamma=3.0, observer_gain="rate", observer_coupling=False)
+    np.testing.assert_array_equal(run.observer_gains, old.observer_gains)
+    assert run.observer_gains[:, [do.GAMMA, do.COUPLING, do.FORM]].tolist() == [[3.0, 0.0, do.RATE]] * 3
+    assert (run.gamma.tolist(), run.observer_gain, run.coupling) == ([3.0] * 3, "rate", False)
+    default = resolve_spatial(sc, "csmc+do")  # the machine's defaults: the diagonal Γ, coupled
+    assert default.observer_values == {"form": "diagonal", "coupling": True, "Gamma": (1.0, 15.0, 25.0)}
+    assert not resolve_spatial(sc, "csmc").observer_gains.any()
+
+
+@pytest.mark.parametrize(
+    ("label", "asked", "message"),
+    [
+        ("csmc+do", {"gamma": 1.0}, r"^observer_gains\.do\.gamma: not a gain of DOGains \(it has"),
+        ("csmc+do", {"form": "fast"}, r"^DOGains\.form = \"fast\": must be one of 'diagonal'"),
+        ("csmc+do", {"Gamma": [1.0, 2.0]}, r"^observer_gains\.do\.Gamma = \[1\.0, 2\.0\]: must be one"),
+        ("csmc", {"Gamma": 1.0}, r"^observer_gains\.none\.Gamma: the observer 'none' has no settings$"),
+        ("csmc+eso", {"omega": 400.0}, r"^observer_gains\.eso\.omega\[0\] = 400 rad/s: must be below"),
+    ],
+)  # fmt: skip
+def test_a_setting_the_observer_does_not_take_is_refused_in_one_line(
+    label: str, asked: dict, message: str
+) -> None:
+    from uvms.scenario import spatial
+    from uvms.simulation.spatial import resolve_spatial
+
+    with pytest.raises(ValueError, match=message) as e:
+        resolve_spatial(spatial(), label, observer_gains=asked)
+    assert "\n" not in str(e.value)
+
+
+def test_a_setting_given_by_name_and_by_its_old_keyword_is_refused() -> None:
+    from uvms.scenario import spatial
+    from uvms.simulation.spatial import resolve_spatial
+
+    with pytest.raises(
+        ValueError, match=r"^observer_bandwidth and observer_gains\.omega both given: give one$"
+    ):
+        resolve_spatial(spatial(), "csmc+eso", observer_gains={"omega": 10.0}, observer_bandwidth=10.0)

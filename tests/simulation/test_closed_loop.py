@@ -152,5 +152,7 @@ def test_planar_observer_gains_on_a_general_scenario_are_refused_not_dropped() -
     from uvms.observers import DOGains
     from uvms.scenario import spatial
 
-    with pytest.raises(ValueError, match="observer_gains: a general scenario takes observer_gamma"):
+    with pytest.raises(
+        ValueError, match=r"^observer_gains = DOGains\(.*\): a general scenario takes .* by name"
+    ):
         simulate(spatial(duration=0.1), "csmc+do", observer_gains=DOGains())

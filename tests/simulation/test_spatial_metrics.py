@@ -199,8 +199,10 @@ def held() -> SpatialResult:
     sc = _disturbed(4.0, path_params={"r": 1e-6, "rise": 0.0, "period": 1e3})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        run = resolve_spatial(sc, "nftsmc+do", observer_gain="rate", observer_gamma=GAMMA)
-    return run_spatial(dataclasses.replace(run, coupling=False))
+        run = resolve_spatial(
+            sc, "nftsmc+do", observer_gains={"form": "rate", "Gamma": GAMMA, "coupling": False}
+        )
+    return run_spatial(run)
 
 
 @pytest.fixture(scope="module")

@@ -227,14 +227,18 @@ def axis_values(value: Any, m: int, where: str) -> tuple[Any, ...]:
     return items
 
 
-def pack_axes(gains_type: type, values: Mapping[str, Any], m: int, where: str) -> npt.NDArray[np.float64]:
-    """The m × :data:`GAIN_SLOTS` kernel rows of a controller's gains on an m-axis task.
+def pack_axes(
+    gains_type: type, values: Mapping[str, Any], m: int, where: str, slots: int = GAIN_SLOTS
+) -> npt.NDArray[np.float64]:
+    """The m × ``slots`` kernel rows of a controller's gains on an m-axis task (or an observer's).
 
     ``values`` maps the gains dataclass's fields to values: a per-axis field takes one number (for
     every axis) or ``m`` numbers; any other field (an exponent) one value; a missing field takes its
     default. Each axis' row is the dataclass's own packing of that axis' values (so each is
     validated by its own rules and packed exactly as the planar kernel packs it); an unknown field
-    or a per-axis value of the wrong length is refused naming ``where.field``.
+    or a per-axis value of the wrong length is refused naming ``where.field``. ``slots``: the
+    width of a row, :data:`GAIN_SLOTS` for a controller, an observer's
+    :data:`~uvms.observers.base.OBS_GAIN_SLOTS`.
     """
     known = [f.name for f in dataclasses.fields(gains_type)]
     unknown = [k for k in values if k not in known]
@@ -245,7 +249,7 @@ def pack_axes(gains_type: type, values: Mapping[str, Any], m: int, where: str) -
     axes = per_axis_fields(gains_type)
     per = {n: axis_values(values[n], m, f"{where}.{n}") for n in axes if n in values}
     scalars = {n: v for n, v in values.items() if n not in axes}
-    out = np.zeros((m, GAIN_SLOTS))
+    out = np.zeros((m, slots))
     seen: set[str] = set()
     for a in range(m):
         with warnings.catch_warnings(record=True) as caught:

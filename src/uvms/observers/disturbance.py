@@ -35,10 +35,15 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit_inline
-from uvms.fields import POSITIVE, Doc, Flag, PerAxis, check
+from uvms.fields import POSITIVE, Doc, Flag, OneOf, PerAxis, check
+from uvms.observers.base import OBS_GAIN_SLOTS
 
 __all__ = [
     "CONFIG",
+    "DIAGONAL",
+    "GAIN_MODES",
+    "RATE",
+    "SCHEDULED",
     "DOGains",
     "Gains",
     "State",
@@ -60,7 +65,14 @@ State = Pair
 
 CONFIG = np.dtype([("on", np.int64), ("Gamma", np.float64, (2,)), ("coupling", np.float64)])
 """The observer's record in the kernel's configuration: ``on`` 1 if the run has the observer, then
-Γ per task axis [kg/s] and ``coupling`` 1 to keep the −(∂s/∂ė) ∘ s term (:meth:`DOGains.pack`)."""
+Γ per task axis [kg/s] and ``coupling`` 1 to keep the −(∂s/∂ė) ∘ s term (:meth:`DOGains.fill`)."""
+
+
+DIAGONAL, RATE, SCHEDULED = 0, 1, 2
+GAIN_MODES = {"diagonal": DIAGONAL, "rate": RATE, "scheduled": SCHEDULED}
+"""The observer gain's forms, by name (:attr:`DOGains.form`; :mod:`uvms.observers.do`): a constant
+diagonal Γ [kg/s]; ``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` or ``Γ = diag(γ) Λ̂`` at each sample, with γ [1/s]
+per axis."""
 
 
 @dataclass(frozen=True)
@@ -75,20 +87,31 @@ class DOGains:
     coupling: Annotated[
         bool, Flag(), Doc("Keep the −(∂s/∂ė) ∘ s term of eq. 20 (the paper's); false drops it")
     ] = True
+    form: Annotated[
+        str,
+        OneOf(tuple(GAIN_MODES)),
+        Doc(
+            "Form of the gain (uvms.observers.do): diagonal (a constant Γ = diag(Gamma), the paper's), "
+            "scheduled (Γ = diag(γ_a / (Λ̂⁻¹)_aa) at each sample) or rate (Γ = diag(γ) Λ̂); the last "
+            "two read Gamma as γ [1/s]"
+        ),
+    ] = "diagonal"
 
     def __post_init__(self) -> None:
         check(self)
 
     def pack(self) -> npt.NDArray[np.float64]:
-        """Kernel layout: ``[Γ_x, Γ_y, coupling]``."""
-        return np.array([self.Gamma[0], self.Gamma[1], 1.0 if self.coupling else 0.0])
+        """The kernel's rows, one per axis (x, y): ``[Γ_a, coupling, form]`` (:mod:`uvms.observers.do`)."""
+        out = np.zeros((2, OBS_GAIN_SLOTS))
+        for axis in range(2):
+            out[axis, :3] = (self.Gamma[axis], 1.0 if self.coupling else 0.0, GAIN_MODES[self.form])
+        return out
 
     def fill(self, rec: Any) -> None:
         """Write these gains into a :data:`CONFIG` record and switch the observer on."""
-        gamma_x, gamma_y, coupling = self.pack()
         rec["on"] = 1
-        rec["Gamma"] = (gamma_x, gamma_y)
-        rec["coupling"] = coupling
+        rec["Gamma"] = self.Gamma
+        rec["coupling"] = 1.0 if self.coupling else 0.0
 
 
 # --- the law, per task axis (shared with uvms.observers.do) -----------------------------------

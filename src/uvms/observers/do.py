@@ -35,12 +35,25 @@ gains are :class:`~uvms.observers.disturbance.DOGains` (:data:`GAINS`), and the 
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit_borrowed
-from uvms.observers.disturbance import DOGains, tau_hat_of, upsilon_start, upsilon_step
+from uvms.observers.disturbance import (
+    DIAGONAL,
+    GAIN_MODES,
+    RATE,
+    SCHEDULED,
+    DOGains,
+    tau_hat_of,
+    upsilon_start,
+    upsilon_step,
+)
 from uvms.observers.task import MAX_AXES, solve_task
+from uvms.scenario.spatial_scenario import SPATIAL_OBSERVER_RATE, SPATIAL_OBSERVER_SCHEDULED
 
 __all__ = [
     "COUPLING",
@@ -55,6 +68,9 @@ __all__ = [
     "RATE",
     "SCHEDULED",
     "UPS",
+    "default_form",
+    "default_gamma",
+    "defaults",
     "estimate",
     "init",
     "step",
@@ -67,11 +83,6 @@ Array = npt.NDArray[np.float64]
 GAINS = DOGains
 """The gains type the registry takes from this module."""
 
-DIAGONAL, RATE, SCHEDULED = 0, 1, 2
-GAIN_MODES = {"diagonal": DIAGONAL, "rate": RATE, "scheduled": SCHEDULED}
-"""The observer gain's forms, by name (the ``FORM`` slot): a constant diagonal Γ [kg/s];
-``Γ = diag(γ_a / (Λ̂⁻¹)_aa)`` or ``Γ = diag(γ) Λ̂`` at each sample, with γ [1/s] per axis."""
-
 
 GAMMA, COUPLING, FORM = 0, 1, 2
 """Its slots of a task axis' row of ``p`` (:data:`~uvms.observers.base.OBS_GAIN_SLOTS`): Γ_a [kg/s]
@@ -81,6 +92,58 @@ it) and the form (:data:`GAIN_MODES`), the last two alike on every axis."""
 UPS, G_ROW = 0, 1
 """Its slots of a task axis' row of ``x`` (:data:`~uvms.observers.base.OBS_STATE_SLOTS`): Υ_a
 [N; N m], then row a of the Γ_k of the last step (MAX_AXES numbers; scheduled and rate forms)."""
+
+
+def default_form(m: int) -> str:
+    """The gain's form an ``m``-axis task takes when none is named.
+
+    ``"scheduled"`` on a pose task (m = 6: the diagonal form's defaults diverge there,
+    docs/spatial.md), ``"diagonal"`` (the paper's constant Γ) otherwise.
+    """
+    return "scheduled" if m == 6 else "diagonal"
+
+
+def default_gamma(form: str, m: int, diagonal: Sequence[float]) -> tuple[float, ...]:
+    """The default gain per task axis of the form ``form`` on an ``m``-axis task.
+
+    ``"diagonal"``: Γ [kg/s; kg m²/s on a pose task's orientation rows], the first m of the machine's
+    ``diagonal``; ``"scheduled"``: γ [1/s] the first m of
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_SCHEDULED`; ``"rate"``: γ [1/s]
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE` on every axis.
+    """
+    if form == "rate":
+        return (SPATIAL_OBSERVER_RATE,) * m
+    if form == "scheduled":
+        return tuple(SPATIAL_OBSERVER_SCHEDULED[:m])
+    if form == "diagonal":
+        return tuple(diagonal[:m])
+    raise ValueError(f"observer_gain = {form!r}: must be one of {', '.join(map(repr, GAIN_MODES))}")
+
+
+def defaults(given: Mapping[str, Any], m: int, machine: Any) -> dict[str, Any]:
+    """The settings a run of an ``m``-axis task takes where ``given`` (the names asked) leaves them out.
+
+    ``machine`` holds the machine family's defaults as plain values, read by name
+    (:class:`uvms.simulation.defaults.MachineDefaults`): ``observer_gain`` the form (None: the
+    task's, :func:`default_form`), ``observer_gamma`` the diagonal Γ per position axis [kg/s],
+    ``observer_gamma_orientation`` on a pose task's orientation rows [kg m²/s], ``coupling``.
+    Γ's default is its form's (:func:`default_gamma`). A pose task (m = 6) given ``Gamma``
+    without ``form`` is refused in one line: the forms read Γ in different units (kg/s or 1/s).
+    """
+    if m == 6 and "Gamma" in given and "form" not in given:
+        raise ValueError(
+            f"observer_gains.do.Gamma = {given['Gamma']!r} on a pose task (task_dim = 6) needs "
+            "observer_gains.do.form: 'scheduled' or 'rate' read it as γ [1/s] per axis, 'diagonal' as "
+            "Γ [kg/s; kg m²/s]"
+        )
+    form = given.get("form") or machine.observer_gain or default_form(m)
+    diagonal = machine.observer_gamma
+    if m == 6:
+        diagonal = (*machine.observer_gamma[:3], *machine.observer_gamma_orientation)
+    out: dict[str, Any] = {"form": form, "coupling": machine.coupling}
+    if form in GAIN_MODES:  # else the gains type refuses the form, by name
+        out["Gamma"] = default_gamma(form, m, diagonal)
+    return out
 
 
 @jit_borrowed

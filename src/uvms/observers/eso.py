@@ -73,6 +73,7 @@ tracks with an RMS of 0.50, 0.55 and 1.32 mm on the paper's scenario (``csmc`` a
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -80,7 +81,9 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit_borrowed, jit_inline
-from uvms.fields import POSITIVE, Doc, PerAxis, check
+from uvms.fields import POSITIVE, Doc, PerAxis
+from uvms.fields import check as check_fields
+from uvms.observers.base import OBS_GAIN_SLOTS
 from uvms.observers.task import solve_task
 
 __all__ = [
@@ -90,6 +93,7 @@ __all__ = [
     "X_HAT",
     "ESOGains",
     "L",
+    "check",
     "check_bandwidth",
     "discrete_gains",
     "estimate",
@@ -117,11 +121,13 @@ class ESOGains:
     ] = (20.0, 20.0)
 
     def __post_init__(self) -> None:
-        check(self)
+        check_fields(self)
 
     def pack(self) -> npt.NDArray[np.float64]:
-        """Kernel layout: ``[ω_x, ω_y]``."""
-        return np.array([self.omega[0], self.omega[1]])
+        """The kernel's rows, one per axis (x, y): ``[ω_a]`` (:data:`OMEGA`)."""
+        out = np.zeros((2, OBS_GAIN_SLOTS))
+        out[:, OMEGA] = self.omega
+        return out
 
 
 GAINS = ESOGains
@@ -134,6 +140,16 @@ X_HAT, L = 0, 3
 """Its slots of a task axis' row of ``x`` (:data:`~uvms.observers.base.OBS_STATE_SLOTS`): the
 estimate ``(μ̂ [m; rad], μ̂̇ [m/s; rad/s], f̂ [m/s²; rad/s²])`` from ``X_HAT``, then the discrete
 gains ``(l₁ [1], l₂ [1/s], l₃ [1/s²])`` from ``L``."""
+
+
+def check(
+    values: Mapping[str, Any], m: int, control_period: float, where: str = "observer_gains.eso"
+) -> None:
+    """Refuse an ω_o (``values["omega"]``, m numbers) at or above ``π/T_c``: :func:`check_bandwidth`.
+
+    ``where`` names the settings in the message (``where.omega[a]``).
+    """
+    check_bandwidth(values.get("omega", ESOGains().omega[0]), control_period, f"{where}.omega")
 
 
 def check_bandwidth(omega: Any, control_period: float, name: str = "observer_bandwidth") -> None:

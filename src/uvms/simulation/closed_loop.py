@@ -17,6 +17,8 @@ repeatable bit for bit from its seed.
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -24,8 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms.controllers import controller_spec
-from uvms.observers import DOGains, ESOGains, observer_gains_type
-from uvms.observers.eso import check_bandwidth
+from uvms.observers import observer_gains_type, observer_spec
 from uvms.params import UncertaintyWeights, UVMSParams
 from uvms.rng import seed_state
 from uvms.scenario import Scenario, SpatialScenario
@@ -46,7 +47,7 @@ class RunSpec:
     controller: str
     observer: str
     gains: Any
-    observer_gains: DOGains | ESOGains | None
+    observer_gains: Any
     seed: int
 
     @property
@@ -61,7 +62,7 @@ def resolve(
     *,
     seed: int = 0,
     gains: Any | None = None,
-    observer_gains: DOGains | ESOGains | None = None,
+    observer_gains: Any = None,
 ) -> RunSpec:
     """Check the label, the gains and the seed, and fill in the defaults."""
     if not isinstance(scenario, Scenario):
@@ -75,7 +76,7 @@ def resolve(
     if not isinstance(gains, spec.gains):
         raise ValueError(f"gains = {gains!r}: controller {controller!r} takes {spec.gains.__name__}")
     obs_type = observer_gains_type(observer)
-    resolved: DOGains | ESOGains | None = None
+    resolved: Any = None
     if obs_type is None:
         if observer_gains is not None:
             raise ValueError(f"observer_gains given for a label without an observer ({label!r})")
@@ -85,8 +86,10 @@ def resolve(
             raise ValueError(
                 f"observer_gains = {resolved!r}: observer {observer!r} takes {obs_type.__name__}"
             )
-    if isinstance(resolved, ESOGains):  # its rule needs T_c: checked here, before any work
-        check_bandwidth(resolved.omega, scenario.control_period, "observer_gains.omega")
+    module = observer_spec(observer).module
+    if resolved is not None and hasattr(module, "check"):  # a rule that needs T_c, before any work
+        values = {f.name: getattr(resolved, f.name) for f in dataclasses.fields(resolved)}
+        module.check(values, 2, scenario.control_period, "observer_gains")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
     return RunSpec(scenario, controller, observer, gains, resolved, int(seed))
@@ -120,7 +123,7 @@ def simulate(
     *,
     seed: int = 0,
     gains: Any | None = None,
-    observer_gains: DOGains | ESOGains | None = None,
+    observer_gains: Any = None,
     **general: Any,
 ) -> Any:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on ``scenario`` with ``seed``: the one face.
@@ -150,7 +153,7 @@ def resolve_run(
     *,
     seed: int = 0,
     gains: Any | None = None,
-    observer_gains: DOGains | ESOGains | None = None,
+    observer_gains: Any = None,
     **general: Any,
 ) -> Any:
     """The general run (:class:`~uvms.simulation.spatial.SpatialRun`) :func:`simulate` runs, resolved.
@@ -161,12 +164,15 @@ def resolve_run(
     if isinstance(scenario, SpatialScenario):
         from uvms.simulation.spatial import resolve_spatial
 
-        if observer_gains is not None:
+        if observer_gains is not None and not isinstance(observer_gains, Mapping):
             raise ValueError(
-                "observer_gains: a general scenario takes observer_gamma, observer_gain and "
-                "observer_coupling (uvms.simulation.spatial.resolve_spatial)"
+                f"observer_gains = {observer_gains!r}: a general scenario takes the observer's settings "
+                "by name, one number or task_dim per axis ({'Gamma': 150.0}; "
+                "uvms.simulation.spatial.resolve_spatial)"
             )
-        return resolve_spatial(scenario, label, seed=seed, gains=gains, **general)
+        return resolve_spatial(
+            scenario, label, seed=seed, gains=gains, observer_gains=observer_gains, **general
+        )
     from uvms.simulation.one_loop import spatial_run
 
     return spatial_run(_resolve_planar(scenario, label, seed, gains, observer_gains, general))
@@ -177,7 +183,7 @@ def _resolve_planar(
     label: str,
     seed: int,
     gains: Any | None,
-    observer_gains: DOGains | ESOGains | None,
+    observer_gains: Any,
     general: dict[str, Any],
 ) -> RunSpec:
     if general:

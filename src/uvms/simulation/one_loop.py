@@ -27,23 +27,18 @@ __all__ = ["general_arguments", "spatial_run"]
 def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
     """The general face's arguments (:func:`~uvms.simulation.spatial.resolve_spatial`) of planar gains.
 
-    ``gains`` a controller's gains (``CSMCGains``...): every field by name (a per-axis one as its
-    x, y pair, :func:`~uvms.controllers.base.pack_axes` packs each axis as the planar type does);
-    ``observer_gains`` a :class:`~uvms.observers.DOGains`: its Γ per axis, its coupling and
-    the diagonal form (the paper's constant Γ); an :class:`~uvms.observers.ESOGains`: its ω_o per
-    axis; or None.
+    ``gains`` a controller's gains (``CSMCGains``...) and ``observer_gains`` an observer's
+    (``DOGains``, ``ESOGains``...; or None): every field by name, a per-axis one as its x, y pair
+    (:func:`~uvms.controllers.base.pack_axes` packs each axis as the planar type does; ``DOGains``'
+    form is the diagonal, the paper's constant Γ, unless it names another).
     """
-    from uvms.observers import ESOGains
 
-    out: dict[str, Any] = {"gains": {f.name: getattr(gains, f.name) for f in dataclasses.fields(gains)}}
-    if isinstance(observer_gains, ESOGains):
-        out.update(observer_bandwidth=tuple(observer_gains.omega))
-    elif observer_gains is not None:
-        out.update(
-            observer_gamma=tuple(observer_gains.Gamma),
-            observer_coupling=bool(observer_gains.coupling),
-            observer_gain="diagonal",
-        )
+    def by_name(g: Any) -> dict[str, Any]:
+        return {f.name: getattr(g, f.name) for f in dataclasses.fields(g)}
+
+    out: dict[str, Any] = {"gains": by_name(gains)}
+    if observer_gains is not None:
+        out["observer_gains"] = by_name(observer_gains)
     return out
 
 

@@ -11,10 +11,11 @@ noise; every label on one seed sees the same model error and the same noise.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -35,14 +36,13 @@ from uvms.models import ModelSpec
 from uvms.models.planar import from_planar_params, planar_params
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import REGISTRY as OBSERVER_REGISTRY
-from uvms.observers import DOGains, ESOGains
-from uvms.observers.do import GAIN_MODES
+from uvms.observers.base import OBS_GAIN_SLOTS
+from uvms.observers.do import GAIN_MODES, default_form, default_gamma
+from uvms.observers.do import defaults as do_defaults
 from uvms.observers.eso import check_bandwidth
 from uvms.params import UncertaintyWeights
 from uvms.rng import seed_state
 from uvms.scenario.spatial_scenario import (
-    SPATIAL_OBSERVER_RATE,
-    SPATIAL_OBSERVER_SCHEDULED,
     SpatialScenario,
     perturbed_spec,
 )
@@ -86,16 +86,13 @@ class SpatialRun:
     observer: str
     gains: Array
     """Packed gains, m × GAIN_SLOTS (one row per task axis)."""
-    gamma: Array
-    """Observer Γ per task axis [kg/s] (zeros without an observer); γ [1/s] in the scheduled and
-    rate forms."""
+    observer_gains: Array
+    """The observer's packed settings, m × :data:`~uvms.observers.base.OBS_GAIN_SLOTS` (one row per
+    task axis; zeros for ``none``)."""
     seed: int
-    coupling: bool = True
-    observer_gain: str = "diagonal"
-    """The observer gain's form (:data:`uvms.observers.do.GAIN_MODES`): ``"diagonal"``
-    (Γ = diag(gamma)), ``"scheduled"`` (Γ = diag(gamma_a / (Λ̂⁻¹)_aa)) or ``"rate"`` (Γ = diag(gamma) Λ̂)."""
-    bandwidth: Array | None = None
-    """The extended-state observer's ω_o per task axis [rad/s] (``eso``; None for another observer)."""
+    observer_values: Mapping[str, Any] = field(default_factory=dict)
+    """The observer's settings by name, as resolved (its gains type's fields: a per-axis one as m
+    numbers); empty for ``none``."""
     source: Any = None
     """The run as it was asked when it is not this one itself: the resolved paper run
     (:class:`uvms.simulation.closed_loop.RunSpec`: its planar scenario, whose
@@ -107,6 +104,30 @@ class SpatialRun:
     def label(self) -> str:
         """``controller`` or ``controller+observer``."""
         return make_label(self.controller, self.observer)
+
+    @property
+    def gamma(self) -> Array:
+        """The disturbance observer's Γ [kg/s] (γ [1/s]: scheduled, rate) per axis; zeros for another."""
+        if self.observer != "do":
+            return np.zeros(self.scenario.task_dim)
+        return np.asarray(self.observer_values["Gamma"], dtype=float)
+
+    @property
+    def coupling(self) -> bool:
+        """Whether the disturbance observer keeps its −(∂s/∂ė) ∘ s term (eq. 20)."""
+        return bool(self.observer_values.get("coupling", True))
+
+    @property
+    def observer_gain(self) -> str:
+        """The disturbance observer gain's form (:data:`uvms.observers.do.GAIN_MODES`)."""
+        return str(self.observer_values.get("form", default_form(self.scenario.task_dim)))
+
+    @property
+    def bandwidth(self) -> Array | None:
+        """The extended-state observer's ω_o per task axis [rad/s] (``eso``; None for another)."""
+        if self.observer != "eso":
+            return None
+        return np.asarray(self.observer_values["omega"], dtype=float)
 
 
 def resolve_spatial(
@@ -120,6 +141,7 @@ def resolve_spatial(
     observer_gain: str | None = None,
     observer_coupling: bool | None = None,
     observer_bandwidth: float | Sequence[float] | None = None,
+    observer_gains: Mapping[str, Any] | None = None,
 ) -> SpatialRun:
     """Check the label, the gains (per axis, length m) and the seed; fill in the defaults.
 
@@ -131,6 +153,12 @@ def resolve_spatial(
     On a pose task (m = 6) the defaults of the orientation rows (3-5) are
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS`, and ``orientation_gains``
     (one number or 3 per name) sets those rows alone, after ``gains``; for m < 6 it is refused.
+    ``observer_gains`` maps the label's observer's settings (the fields of its gains type,
+    :data:`uvms.observers.REGISTRY`) to one number (every axis) or m numbers, as ``gains`` the
+    controller's (``{"Gamma": 150.0, "form": "rate"}`` for ``do``, ``{"omega": 30.0}`` for ``eso``):
+    names it leaves out take the observer's ``defaults`` (the machine's), then its gains type's; a
+    name the observer does not have is refused (:func:`resolve_observer`). The keywords below are
+    the old names of ``do``'s and ``eso``'s settings, kept as aliases (:data:`ALIASES`):
     ``observer_gamma``: Γ [kg/s; kg m²/s on the orientation rows], one number or m (default
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION`).
@@ -182,56 +210,117 @@ def resolve_spatial(
             )
             values[name] = (*rows[:3], *axis_values(value, 3, f"{where}.{name}"))
     packed = pack_axes(REGISTRY[controller].gains, values, m, f"gains.{controller}")
-    if observer_gain is None and m == 6 and observer_gamma is not None:
-        axis_values(observer_gamma, m, "observer_gamma")  # its length first
-        raise ValueError(
-            f"observer_gamma = {observer_gamma!r} on a pose task (task_dim = 6) needs observer_gain: "
-            "'scheduled' or 'rate' read it as γ [1/s] per axis, 'diagonal' as Γ [kg/s; kg m²/s]"
-        )
-    if observer_gain is None:
-        observer_gain = machine.observer_gain or default_observer_gain(m)
-    elif observer_gain not in GAIN_MODES:
-        raise ValueError(
-            f"observer_gain = {observer_gain!r}: must be one of {', '.join(map(repr, GAIN_MODES))}"
-        )
-    gamma = np.zeros(m)
-    if observer == "do":
-        g = default_observer_gamma(observer_gain, m, machine) if observer_gamma is None else observer_gamma
-        gamma = np.array([DOGains(Gamma=x).Gamma[0] for x in axis_values(g, m, "observer_gamma")])
-    elif observer_gamma is not None:
-        raise ValueError(f"observer_gamma given for a label without the disturbance observer ({label!r})")
-    bandwidth = None
-    if observer == "eso":
-        asked = ESOGains().omega[0] if observer_bandwidth is None else observer_bandwidth
-        bandwidth = np.array(
-            [ESOGains(omega=x).omega[0] for x in axis_values(asked, m, "observer_bandwidth")]
-        )
-        check_bandwidth(bandwidth, scenario.control_period)
-    elif observer_bandwidth is not None:
-        raise ValueError(f"observer_bandwidth given for a label without the eso observer ({label!r})")
-    if observer_coupling is not None and not isinstance(observer_coupling, bool):
-        raise ValueError(f"observer_coupling = {observer_coupling!r}: must be true or false")
-    coupling = machine.coupling if observer_coupling is None else observer_coupling
-    return SpatialRun(
-        scenario,
-        controller,
+    given = _observer_asked(
         observer,
-        packed,
-        gamma,
-        int(seed),
-        coupling=coupling,
-        observer_gain=observer_gain,
-        bandwidth=bandwidth,
+        label,
+        m,
+        observer_gains,
+        {
+            "observer_gamma": observer_gamma,
+            "observer_gain": observer_gain,
+            "observer_coupling": observer_coupling,
+            "observer_bandwidth": observer_bandwidth,
+        },
+        scenario.control_period,
+    )
+    packed_observer, observed = resolve_observer(observer, given, m, machine, scenario.control_period)
+    return SpatialRun(
+        scenario, controller, observer, packed, packed_observer, int(seed), observer_values=observed
     )
 
 
-def default_observer_gain(m: int) -> str:
-    """The observer gain's form a run of an ``m``-axis task takes when none is named.
+ALIASES: Mapping[str, tuple[str, str]] = {
+    "observer_gamma": ("do", "Gamma"),
+    "observer_gain": ("do", "form"),
+    "observer_coupling": ("do", "coupling"),
+    "observer_bandwidth": ("eso", "omega"),
+}
+"""The general face's old observer keywords: keyword → (observer, setting of its gains type)."""
 
-    ``"scheduled"`` on a pose task (m = 6: the diagonal form's defaults diverge there,
-    docs/spatial.md), ``"diagonal"`` (the paper's constant Γ) otherwise.
+
+def _observer_asked(
+    observer: str,
+    label: str,
+    m: int,
+    observer_gains: Mapping[str, Any] | None,
+    aliases: Mapping[str, Any],
+    control_period: float,
+) -> dict[str, Any]:
+    """The observer's settings asked by name: ``observer_gains``, with the old keywords folded in.
+
+    The old keywords (:data:`ALIASES`) keep their rules and their words: ``observer_gamma`` and
+    ``observer_bandwidth`` are refused for a label without their observer, ``observer_gain`` and
+    ``observer_coupling`` are checked for any label (a sweep passes them beside every label) and
+    taken by ``do`` alone. A name given both ways is refused.
     """
-    return "scheduled" if m == 6 else "diagonal"
+    if observer_gains is not None and not isinstance(observer_gains, Mapping):
+        raise ValueError(f"observer_gains = {observer_gains!r}: must be a mapping of setting names to values")
+    given = dict(observer_gains or {})
+    gamma, form = aliases["observer_gamma"], aliases["observer_gain"]
+    coupling, bandwidth = aliases["observer_coupling"], aliases["observer_bandwidth"]
+    if form is None and m == 6 and gamma is not None:
+        axis_values(gamma, m, "observer_gamma")  # its length first
+        raise ValueError(
+            f"observer_gamma = {gamma!r} on a pose task (task_dim = 6) needs observer_gain: "
+            "'scheduled' or 'rate' read it as γ [1/s] per axis, 'diagonal' as Γ [kg/s; kg m²/s]"
+        )
+    if form is not None and form not in GAIN_MODES:
+        raise ValueError(f"observer_gain = {form!r}: must be one of {', '.join(map(repr, GAIN_MODES))}")
+    if gamma is not None:
+        if observer != "do":
+            raise ValueError(f"observer_gamma given for a label without the disturbance observer ({label!r})")
+        axis_values(gamma, m, "observer_gamma")
+    if bandwidth is not None:
+        if observer != "eso":
+            raise ValueError(f"observer_bandwidth given for a label without the eso observer ({label!r})")
+        check_bandwidth(axis_values(bandwidth, m, "observer_bandwidth"), control_period)
+    if coupling is not None and not isinstance(coupling, bool):
+        raise ValueError(f"observer_coupling = {coupling!r}: must be true or false")
+    for keyword, value in aliases.items():
+        key, name = ALIASES[keyword]
+        if value is None or key != observer:
+            continue
+        if name in given:
+            raise ValueError(f"{keyword} and observer_gains.{name} both given: give one")
+        given[name] = value
+    return given
+
+
+def resolve_observer(
+    observer: str, given: Mapping[str, Any], m: int, machine: MachineDefaults, control_period: float
+) -> tuple[Array, dict[str, Any]]:
+    """The packed settings (m × OBS_GAIN_SLOTS) and the settings by name of the run's ``observer``.
+
+    ``given`` maps its gains type's fields to one number (every axis) or m numbers; the names it
+    leaves out take the module's ``defaults(given, m, machine)`` if it has one, then its gains
+    type's own. Each axis is packed by the gains type (its rules, :func:`pack_axes`), then the
+    module's ``check(values, m, control_period)`` runs if it has one (``eso``: below Nyquist). An
+    unknown name, or any name for an observer without gains (``none``), is refused in one line.
+    """
+    spec = OBSERVER_REGISTRY[observer]
+    where = f"observer_gains.{observer}"
+    if spec.gains is None:
+        if given:
+            raise ValueError(f"{where}.{next(iter(given))}: the observer {observer!r} has no settings")
+        return np.zeros((m, OBS_GAIN_SLOTS)), {}
+    module = spec.module
+    values = dict(module.defaults(given, m, machine)) if hasattr(module, "defaults") else {}
+    values.update(given)
+    packed = pack_axes(spec.gains, values, m, where, slots=OBS_GAIN_SLOTS)
+    axes = per_axis_fields(spec.gains)
+    own = spec.gains()
+    resolved = {f.name: values.get(f.name, getattr(own, f.name)) for f in dataclasses.fields(spec.gains)}
+    for name in axes:
+        value = resolved[name] if name in values else getattr(own, name)[0]  # the type's: alike per axis
+        resolved[name] = tuple(float(x) for x in axis_values(value, m, f"{where}.{name}"))
+    if hasattr(module, "check"):
+        module.check(resolved, m, control_period)
+    return packed, resolved
+
+
+def default_observer_gain(m: int) -> str:
+    """The observer gain's form an ``m``-axis task takes unnamed: :func:`uvms.observers.do.default_form`."""
+    return default_form(m)
 
 
 def default_observer_gamma(
@@ -239,31 +328,16 @@ def default_observer_gamma(
 ) -> tuple[float, ...]:
     """The observer's default gain per task axis for the form ``observer_gain`` on an ``m``-axis task.
 
-    ``"diagonal"``: Γ [kg/s] the ``machine``'s (:mod:`uvms.simulation.defaults`; the general
-    machines' :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
+    :func:`uvms.observers.do.defaults` of the form on the ``machine`` (:mod:`uvms.simulation.defaults`;
+    the diagonal form's Γ on the general machines is
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION` [kg m²/s] on a pose
-    task's orientation rows); ``"scheduled"``: γ [1/s] the first m of
-    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_SCHEDULED`; ``"rate"``: γ [1/s]
-    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE` on every axis. ``machine``
-    None: the general machines' (:data:`uvms.simulation.defaults.SPATIAL`, read at the call).
+    task's orientation rows). ``machine`` None: the general machines'
+    (:data:`uvms.simulation.defaults.SPATIAL`, read at the call). An unknown form is refused.
     """
     machine = machine_defaults("") if machine is None else machine
-    default: tuple[float, ...]
-    if observer_gain == "rate":
-        default = (SPATIAL_OBSERVER_RATE,) * m
-    elif observer_gain == "scheduled":
-        default = SPATIAL_OBSERVER_SCHEDULED
-    elif observer_gain == "diagonal":
-        default = (
-            (*machine.observer_gamma[:3], *machine.observer_gamma_orientation)
-            if m == 6
-            else machine.observer_gamma
-        )
-    else:
-        raise ValueError(
-            f"observer_gain = {observer_gain!r}: must be one of {', '.join(map(repr, GAIN_MODES))}"
-        )
-    return tuple(default[:m])
+    gamma = do_defaults({"form": observer_gain}, m, machine).get("Gamma")
+    return tuple(gamma) if gamma is not None else default_gamma(observer_gain, m, ())
 
 
 def _type_default(controller: str, name: str) -> Any:
@@ -564,12 +638,7 @@ def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Ta
     c["ctrl_restoring"] = 1 if law.restoring else 0
     c["gains"][:m] = run.gains
     c["obs"] = OBSERVER_REGISTRY[run.observer].index
-    if run.observer == "eso":
-        c["obs_gains"][:m, 0] = run.bandwidth
-    elif run.observer == "do":
-        c["obs_gains"][:m, 0] = run.gamma
-        c["obs_gains"][:m, 1] = 1.0 if run.coupling else 0.0
-        c["obs_gains"][:m, 2] = GAIN_MODES[run.observer_gain]
+    c["obs_gains"][:m] = run.observer_gains
     c["null_damping"][:nvb] = np.asarray(sc.null_damping)[rows]
     c["null_damping"][nvb:nv] = sc.per_joint("joint_damping", n_joints)
     c["null_stiffness"][:nvb] = np.asarray(sc.null_stiffness)[rows]
@@ -852,10 +921,12 @@ def simulate_spatial(
     observer_gain: str | None = None,
     observer_coupling: bool | None = None,
     observer_bandwidth: float | Sequence[float] | None = None,
+    observer_gains: Mapping[str, Any] | None = None,
 ) -> Result:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on a spatial scenario with ``seed``.
 
-    ``scenario`` defaults to :func:`uvms.scenario.spatial`. Raises
+    ``scenario`` defaults to :func:`uvms.scenario.spatial`; the settings are
+    :func:`resolve_spatial`'s (``observer_gains``: the observer's, by name). Raises
     :class:`~uvms.errors.SimulationDiverged` (carrying the partial :class:`Result` as
     ``.result``) if the state leaves the scenario's bound or the controller's model turns
     singular, and :class:`~uvms.errors.SimulationInterrupted` on Ctrl-C (carrying it too).
@@ -873,5 +944,6 @@ def simulate_spatial(
             observer_gain=observer_gain,
             observer_coupling=observer_coupling,
             observer_bandwidth=observer_bandwidth,
+            observer_gains=observer_gains,
         )
     )
