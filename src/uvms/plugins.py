@@ -1,9 +1,10 @@
 """Components from outside the package: entry points, ``register``, and the generated dispatch.
 
-A registry of components (the controllers today, the observers next) is a tuple of modules: the
-ones uvms ships, then the plug-ins. A plug-in is a module in the registry's module form, named by
+A registry of components (the controllers, the observers) is a tuple of modules: the ones uvms
+ships, then the plug-ins. A plug-in is a module in the registry's module form, named by
 
-- an entry point of the registry's group (``uvms.controllers``) in the user's own installed package
+- an entry point of the registry's group (``uvms.controllers``, ``uvms.observers``) in the user's
+  own installed package
   (``[project.entry-points."uvms.controllers"] mycsmc = "mypkg.mycsmc"``), loaded by
   :func:`load` when the registry is imported; the entry point's name is the module's ``KEY``;
 - or a call of the registry's ``register(module)`` from a script, before its first run.
@@ -14,14 +15,15 @@ a module that breaks the registry's rule) is one line on standard error, naming 
 the rule, and is left out: the shipped components and the other plug-ins still load.
 
 **The compiled dispatch.** The kernel reaches a registry's components through a generated chain of
-``if`` (:mod:`uvms.controllers.generate`). For the shipped set it is a module of the package; for a
-set with plug-ins, :func:`generated_module` writes the chain into the compile cache
-(:func:`uvms._jit.cache_dir`, never into the installed package), in a file named by the set's
-digest, and imports it from there; Numba caches its functions there. The digest (:func:`digest`)
-covers each plug-in's key, module name and source file, and is given to
+``if`` (:mod:`uvms.controllers.generate`, :mod:`uvms.observers.generate`). For the shipped set it
+is a module of the package; for a set with plug-ins, :func:`generated_module` writes the chain
+into the compile cache (:func:`uvms._jit.cache_dir`, never into the installed package), in a
+file named by the set's digest, and imports it from there; Numba caches its functions there. The
+digest (:func:`digest`) covers each plug-in's key, module name and source file, and is given to
 :func:`uvms._jit.set_registered`: the compiled functions that call a dispatch (the kernel and its
-batch, :func:`uvms._jit.registered`) are cached once per set. A set changed (a plug-in added,
-removed or edited) means a fresh compile of those functions only, never a stale kernel.
+batch, :func:`uvms._jit.registered`) are cached once per set of every registry's plug-ins (one
+key for both groups). A set changed (a plug-in added, removed or edited) means a fresh compile of
+those functions only, never a stale kernel.
 """
 
 from __future__ import annotations
@@ -156,18 +158,106 @@ def generated_module(group: str, key: str, source: str) -> ModuleType:
     return module
 
 
+def gains_rule(gains: object, slots: int, hint: str, none: str = "") -> str | None:
+    """The first rule a plug-in's ``GAINS`` breaks, or None.
+
+    A dataclass whose defaults construct and whose ``pack()`` gives the kernel's rows of the x and y
+    axes, 2 × ``slots``; ``hint`` says where the rows come from, ``none`` (if given) that ``None``
+    is allowed (an observer without settings).
+    """
+    import dataclasses
+
+    import numpy as np
+
+    if not (isinstance(gains, type) and dataclasses.is_dataclass(gains)):
+        return f"its GAINS is not a gains dataclass (GAINS = MyGains){none}"
+    if not callable(getattr(gains, "pack", None)):
+        return f"its gains type {gains.__name__} has no pack() ({hint})"
+    try:
+        rows = np.asarray(gains().pack())  # type: ignore[attr-defined]
+    except Exception as exc:  # the user's defaults or packing: the rule, in one line
+        return f"its gains type {gains.__name__}() does not pack: {type(exc).__name__}: {exc}"
+    if rows.shape != (2, slots):
+        return f"its gains type's pack() gives shape {rows.shape}, not (2, {slots})"
+    return None
+
+
+def admit(module: ModuleType, taken: Sequence[str], rule: Rule, group: str, kind: str) -> None:
+    """Refuse a registry's ``register(module)`` in one line (a :class:`PluginError`), or return.
+
+    ``module`` breaks :func:`check` (``taken``: the keys registered; ``rule``: the registry's), or the
+    kernel has been compiled in this process already (:func:`uvms._jit.compiled_registered`):
+    Numba has then read the dispatch it was compiled with. ``kind`` names the registry's
+    components (``"controllers"``), ``group`` its entry-point group.
+    """
+    from uvms._jit import compiled_registered
+
+    name = getattr(module, "__name__", repr(module))
+    problem = check(module, taken, rule)
+    if problem is not None:
+        raise PluginError(f"register({name}): {problem}")
+    compiled = compiled_registered()
+    if compiled:
+        raise PluginError(
+            f"register({name}): the kernel is already compiled in this process "
+            f"({', '.join(compiled)}) for the {kind} {', '.join(taken)}; register before the "
+            f"first run, or install it with an entry point of {group}"
+        )
+
+
+def dispatch_of(
+    group: str,
+    modules: Sequence[ModuleType],
+    shipped: int,
+    own: Callable[[], ModuleType],
+    source: Callable[[Sequence[ModuleType]], str],
+) -> ModuleType:
+    """The compiled dispatch of registry ``group`` for ``modules``, the first ``shipped`` its own.
+
+    The package's own module (``own()``) for the shipped set, else ``source(modules)`` written
+    into the compile cache (:func:`generated_module`); the set's :func:`digest` is given to
+    :func:`uvms._jit.set_registered` either way (``""`` for the shipped set).
+    """
+    from uvms._jit import set_registered
+
+    extra = modules[shipped:]
+    set_registered(group, digest(extra) if extra else "")
+    if not extra:
+        return own()
+    return generated_module(group, digest(extra), source(modules))
+
+
 def import_line(alias: str, module: ModuleType) -> str:
     """The generated dispatch's line that binds a plug-in ``module`` to ``alias``."""
     return f"{alias} = importlib.import_module({module.__name__!r})"
 
 
+def dispatch_names(modules: Sequence[ModuleType], package: str) -> tuple[list[str], list[str], list[str]]:
+    """How a generated dispatch of registry ``package`` names ``modules``, in their order.
+
+    A module of ``package`` by its short name, a plug-in by an alias ``_plugin<i>``; returns those
+    names, the package's own short names sorted (one ``from package import ...`` line) and the
+    plug-ins' :func:`import_line` lines.
+    """
+    own = [m for m in modules if m.__name__.startswith(f"{package}.")]
+    outside = [m for m in modules if m not in own]
+    aliases = {m.__name__: f"_plugin{i}" for i, m in enumerate(outside)}
+    names = [aliases.get(m.__name__) or m.__name__.rsplit(".", 1)[1] for m in modules]
+    shipped = sorted(m.__name__.rsplit(".", 1)[1] for m in own)
+    return names, shipped, [import_line(aliases[m.__name__], m) for m in outside]
+
+
 __all__ = [
     "KEY_RULE",
     "PluginError",
+    "admit",
     "changed",
     "check",
     "digest",
+    "dispatch_names",
+    "dispatch_of",
     "entry_point_names",
+    "gains_rule",
     "generated_module",
     "import_line",
     "load",

@@ -21,14 +21,10 @@ cache (:mod:`uvms.plugins`, docs/controllers.md).
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from types import ModuleType
-from typing import Any, cast
+from typing import Any
 
-import numpy as np
-
-from uvms._jit import compiled_registered, set_registered
 from uvms.controllers import csmc, ctc, nftsmc, ntsmc, pid, stsmc
 from uvms.controllers.base import GAIN_SLOTS, STATE_SLOTS, AxisView, GainWarning, declared_output, sat, sig
 from uvms.controllers.csmc import CSMCGains
@@ -36,7 +32,7 @@ from uvms.controllers.ctc import CTCGains
 from uvms.controllers.nftsmc import NFTSMCGains
 from uvms.controllers.ntsmc import NTSMCGains
 from uvms.controllers.pid import PIDGains
-from uvms.plugins import PluginError, changed, check, digest, generated_module, load
+from uvms.plugins import PluginError, admit, changed, dispatch_of, gains_rule, load
 
 __all__ = [
     "CONTROLLERS",
@@ -93,17 +89,9 @@ def module_rule(module: ModuleType) -> str | None:
     ``GAINS`` is a dataclass whose defaults construct and whose ``pack()`` gives the kernel's
     2 × :data:`~uvms.controllers.base.GAIN_SLOTS` rows; ``surface`` (and ``step`` if given) is compiled.
     """
-    gains = getattr(module, "GAINS", None)
-    if not (isinstance(gains, type) and dataclasses.is_dataclass(gains)):
-        return "its GAINS is not a gains dataclass (GAINS = MyGains)"
-    if not callable(getattr(gains, "pack", None)):
-        return f"its gains type {gains.__name__} has no pack() (the kernel's rows: base.pack_rows)"
-    try:
-        rows = np.asarray(cast(Any, gains)().pack())
-    except Exception as exc:  # the user's defaults or packing: the rule, in one line
-        return f"its gains type {gains.__name__}() does not pack: {type(exc).__name__}: {exc}"
-    if rows.shape != (2, GAIN_SLOTS):
-        return f"its gains type's pack() gives shape {rows.shape}, not (2, {GAIN_SLOTS})"
+    problem = gains_rule(getattr(module, "GAINS", None), GAIN_SLOTS, "the kernel's rows: base.pack_rows")
+    if problem is not None:
+        return problem
     for name in ("surface", "step"):
         f = getattr(module, name, None)
         if f is None and name == "surface":
@@ -121,17 +109,17 @@ def _spec(index: int, m: ModuleType) -> ControllerSpec:
     return ControllerSpec(m.KEY, m.GAINS, index, m.surface, getattr(m, "step", None), *declared_output(m))
 
 
+def _own() -> ModuleType:
+    from uvms.controllers import _dispatch
+
+    return _dispatch
+
+
 def _dispatch_of(modules: tuple[ModuleType, ...]) -> ModuleType:
     """The compiled dispatch for ``modules``: the package's own for :data:`SHIPPED`, else generated."""
-    extra = modules[len(SHIPPED) :]
-    set_registered(GROUP, digest(extra) if extra else "")
-    if not extra:
-        from uvms.controllers import _dispatch
-
-        return _dispatch
     from uvms.controllers.generate import dispatch_source
 
-    return generated_module(GROUP, digest(extra), dispatch_source(modules))
+    return dispatch_of(GROUP, modules, len(SHIPPED), _own, dispatch_source)
 
 
 CONTROLLERS: tuple[ModuleType, ...] = load(GROUP, SHIPPED, module_rule)
@@ -159,17 +147,7 @@ def register(module: ModuleType) -> ControllerSpec:
     see the entry points, not a ``register`` call.
     """
     global CONTROLLERS, law, surface, _dispatch_module
-    name = getattr(module, "__name__", repr(module))
-    problem = check(module, tuple(REGISTRY), module_rule)
-    if problem is not None:
-        raise PluginError(f"register({name}): {problem}")
-    compiled = compiled_registered()
-    if compiled:
-        raise PluginError(
-            f"register({name}): the kernel is already compiled in this process "
-            f"({', '.join(compiled)}) for the controllers {', '.join(REGISTRY)}; register before the "
-            f"first run, or install it with an entry point of {GROUP}"
-        )
+    admit(module, tuple(REGISTRY), module_rule, GROUP, "controllers")
     modules = (*CONTROLLERS, module)
     _dispatch_module = _dispatch_of(modules)
     CONTROLLERS = modules

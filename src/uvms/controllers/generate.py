@@ -18,7 +18,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 
-from uvms.plugins import import_line
+from uvms.plugins import dispatch_names
 
 TARGET = Path(__file__).with_name("_dispatch.py")
 
@@ -34,11 +34,7 @@ def dispatch_source(modules: Sequence[ModuleType] | None = None) -> str:
 
     if modules is None:
         modules = SHIPPED
-    own = [m for m in modules if m.__name__.startswith(f"{__package__}.")]
-    outside = [m for m in modules if m not in own]
-    aliases = {m.__name__: f"_plugin{i}" for i, m in enumerate(outside)}
-    names = [aliases.get(m.__name__) or m.__name__.rsplit(".", 1)[1] for m in modules]
-    shipped = sorted(m.__name__.rsplit(".", 1)[1] for m in own)
+    names, shipped, imports = dispatch_names(modules, __package__ or "")
     lines = [
         '"""The kernel\'s dispatch to the registered controllers.',
         "",
@@ -48,14 +44,14 @@ def dispatch_source(modules: Sequence[ModuleType] | None = None) -> str:
         "",
         "from __future__ import annotations",
         "",
-        *(["import importlib"] if outside else []),
+        *(["import importlib"] if imports else []),
         "import math",
         "",
         "from uvms._jit import jit",
         f"from uvms.controllers import {', '.join(shipped)}",
         "from uvms.controllers.base import AxisView, GainRow, State, sliding",
-        *([""] if outside else []),
-        *(import_line(aliases[m.__name__], m) for m in outside),
+        *([""] if imports else []),
+        *imports,
         "",
         "",
         "@jit",

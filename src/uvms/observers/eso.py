@@ -81,8 +81,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms._jit import jit_borrowed, jit_inline
-from uvms.fields import POSITIVE, Doc, PerAxis
-from uvms.fields import check as check_fields
+from uvms.fields import POSITIVE, Doc, PerAxis, check
 from uvms.observers.base import OBS_GAIN_SLOTS
 from uvms.observers.task import solve_task
 
@@ -93,8 +92,8 @@ __all__ = [
     "X_HAT",
     "ESOGains",
     "L",
-    "check",
     "check_bandwidth",
+    "check_settings",
     "discrete_gains",
     "estimate",
     "init",
@@ -121,7 +120,7 @@ class ESOGains:
     ] = (20.0, 20.0)
 
     def __post_init__(self) -> None:
-        check_fields(self)
+        check(self)
 
     def pack(self) -> npt.NDArray[np.float64]:
         """The kernel's rows, one per axis (x, y): ``[ω_a]`` (:data:`OMEGA`)."""
@@ -142,7 +141,7 @@ estimate ``(μ̂ [m; rad], μ̂̇ [m/s; rad/s], f̂ [m/s²; rad/s²])`` from ``X
 gains ``(l₁ [1], l₂ [1/s], l₃ [1/s²])`` from ``L``."""
 
 
-def check(
+def check_settings(
     values: Mapping[str, Any], m: int, control_period: float, where: str = "observer_gains.eso"
 ) -> None:
     """Refuse an ω_o (``values["omega"]``, m numbers) at or above ``π/T_c``: :func:`check_bandwidth`.

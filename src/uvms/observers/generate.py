@@ -2,14 +2,20 @@
 
 The kernel calls one compiled ``init``, ``estimate`` and ``step`` with the observer's kernel index
 first, which must branch to each registered observer's own function: a chain of ``if`` that Numba
-inlines and caches on disk, written out as a plain module from :data:`uvms.observers.OBSERVERS`
+inlines and caches on disk, written out as a plain module from :data:`uvms.observers.SHIPPED`
 (the controllers' dispatch is made the same way, :mod:`uvms.controllers.generate`);
-``tests/observers`` fails when the file on disk differs from what the registry gives.
+``tests/observers`` fails when the file on disk differs from what the registry gives. A set with
+plug-ins gets the same text for its modules, written into the compile cache instead
+(:mod:`uvms.plugins`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from types import ModuleType
+
+from uvms.plugins import dispatch_names
 
 TARGET = Path(__file__).with_name("_dispatch.py")
 
@@ -35,11 +41,15 @@ _SIGNATURES = {
 }
 
 
-def dispatch_source() -> str:
-    """The text of ``_dispatch.py`` for today's registry."""
-    from uvms.observers import OBSERVERS
+def dispatch_source(modules: Sequence[ModuleType] | None = None) -> str:
+    """The text of the dispatch for ``modules``; ``_dispatch.py``'s, for the shipped ones, if None.
 
-    names = [m.__name__.rsplit(".", 1)[1] for m in OBSERVERS]
+    A module of the package is imported by name, a plug-in bound to an alias by its module name
+    (:func:`uvms.plugins.dispatch_names`), so the text can live in the compile cache.
+    """
+    from uvms.observers import SHIPPED
+
+    names, shipped, imports = dispatch_names(SHIPPED if modules is None else modules, "uvms.observers")
     lines = [
         '"""The kernel\'s dispatch to the registered observers (:mod:`uvms.observers`).',
         "",
@@ -49,11 +59,14 @@ def dispatch_source() -> str:
         "",
         "from __future__ import annotations",
         "",
+        *(["import importlib", ""] if imports else []),
         "import numpy as np",
         "import numpy.typing as npt",
         "",
         "from uvms._jit import jit_borrowed",
-        f"from uvms.observers import {', '.join(sorted(names))}",
+        f"from uvms.observers import {', '.join(shipped)}",
+        *([""] if imports else []),
+        *imports,
         "",
         "Array = npt.NDArray[np.float64]",
     ]

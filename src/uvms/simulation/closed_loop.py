@@ -87,9 +87,9 @@ def resolve(
                 f"observer_gains = {resolved!r}: observer {observer!r} takes {obs_type.__name__}"
             )
     module = observer_spec(observer).module
-    if resolved is not None and hasattr(module, "check"):  # a rule that needs T_c, before any work
+    if resolved is not None and hasattr(module, "check_settings"):  # a rule that needs T_c, now
         values = {f.name: getattr(resolved, f.name) for f in dataclasses.fields(resolved)}
-        module.check(values, 2, scenario.control_period, "observer_gains")
+        module.check_settings(values, 2, scenario.control_period, "observer_gains")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
     return RunSpec(scenario, controller, observer, gains, resolved, int(seed))

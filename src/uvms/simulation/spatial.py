@@ -294,7 +294,7 @@ def resolve_observer(
     ``given`` maps its gains type's fields to one number (every axis) or m numbers; the names it
     leaves out take the module's ``defaults(given, m, machine)`` if it has one, then its gains
     type's own. Each axis is packed by the gains type (its rules, :func:`pack_axes`), then the
-    module's ``check(values, m, control_period)`` runs if it has one (``eso``: below Nyquist). An
+    module's ``check_settings(values, m, control_period)`` runs if it has one (``eso``: below Nyquist). An
     unknown name, or any name for an observer without gains (``none``), is refused in one line.
     """
     spec = OBSERVER_REGISTRY[observer]
@@ -313,8 +313,8 @@ def resolve_observer(
     for name in axes:
         value = resolved[name] if name in values else getattr(own, name)[0]  # the type's: alike per axis
         resolved[name] = tuple(float(x) for x in axis_values(value, m, f"{where}.{name}"))
-    if hasattr(module, "check"):
-        module.check(resolved, m, control_period)
+    if hasattr(module, "check_settings"):
+        module.check_settings(resolved, m, control_period)
     return packed, resolved
 
 
