@@ -133,6 +133,7 @@ def _resolve_general(
     gains: Any,
     observer_gamma: float | Sequence[float] | None = None,
     observer_gain: str | None = None,
+    observer_gains: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> Any:
     from uvms.simulation.spatial import resolve_spatial
 
@@ -144,6 +145,7 @@ def _resolve_general(
         gains=gains,
         observer_gamma=observer_gamma if observer == "do" else None,
         observer_gain=observer_gain,
+        observer_gains=(observer_gains or {}).get(observer) if observer != "do" else None,
     )
 
 
@@ -162,7 +164,7 @@ def _loops() -> dict[type, Loop]:
         SpatialScenario: Loop(
             SPATIAL_LABELS,
             _resolve_general,
-            ("observer_gamma", "observer_gain"),
+            ("observer_gamma", "observer_gain", "observer_gains"),
             {},
             "spatial.json",
         ),
@@ -215,7 +217,7 @@ def compare(
     gains: Mapping[str, Any] | None = None,
     progress: Callable[[str], None] | None = None,
     finished: Callable[[Result], None] | None = None,
-    observer_gains: DOGains | None = None,
+    observer_gains: DOGains | Mapping[str, Mapping[str, Any]] | None = None,
     observer_gamma: float | Sequence[float] | None = None,
     observer_gain: str | None = None,
 ) -> Comparison:
@@ -225,8 +227,9 @@ def compare(
     scenario, every controller and ``nftsmc+do`` on a general one). The observer's settings are
     the scenario's kind's, for the labels with the observer: ``observer_gains`` (``DOGains``) on
     the planar scenario; ``observer_gamma`` (its Γ) and ``observer_gain`` (its form,
-    :func:`~uvms.simulation.spatial.resolve_spatial`) on a general one. A setting the scenario's
-    kind has not is a ``ValueError`` naming it.
+    :func:`~uvms.simulation.spatial.resolve_spatial`) on a general one, and ``observer_gains``
+    there the other observers' settings by key and name (``{"eso": {"omega": 30.0}}``). A setting
+    the scenario's kind has not is a ``ValueError`` naming it.
 
     All labels are resolved (checked) before the first run. After each run, ``finished(result)``
     (e.g. to store it at once) then ``progress(label)`` are called. On Ctrl-C the

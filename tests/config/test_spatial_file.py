@@ -590,3 +590,27 @@ def test_a_pose_files_gains_of_the_wrong_length_are_named_with_six() -> None:
     data["gains"]["nftsmc"]["K"] = [1.0, 1.0, 1.0, 0.5, 0.5, 0.5]  # six: taken, row by row
     gains = _from_file(loads_spatial(dumps(data)), "nftsmc", 0).gains
     np.testing.assert_array_equal(gains[:, 0], [1.0, 1.0, 1.0, 0.5, 0.5, 0.5])
+
+
+def test_another_observers_table_is_checked_and_reaches_its_runs() -> None:
+    """``[observer.eso]`` comes from the registry (its gains type's fields), as ``[gains.KEY]`` does."""
+    from uvms.comparison import compare
+
+    data = _data()
+    data["observer"]["eso"] = {"omega": [1.0, 2.0]}
+    assert _messages(data) == [
+        "bad.toml: observer.eso.omega = [1.0, 2.0]: must be one number or 3 numbers (task_dim = 3: one "
+        "per task axis)"
+    ]
+    data["observer"]["eso"] = {"omega": [10.0, 20.0, 30.0]}
+    config = loads_spatial(dumps(data))
+    assert config.observer_gains == {"eso": {"omega": (10.0, 20.0, 30.0)}}
+    assert loads_spatial(to_toml(config)) == config
+    scenario = config.scenario.replace(duration=0.2)
+    (from_file,) = compare(scenario, ["csmc+eso"], observer_gains=dict(config.observer_gains)).results
+    python = simulate_spatial(scenario, "csmc+eso", observer_bandwidth=[10.0, 20.0, 30.0])
+    assert from_file.run.bandwidth.tolist() == [10.0, 20.0, 30.0]
+    assert repr(from_file.measures()) == repr(python.measures())  # NaN alike
+    assert repr(from_file.measures()) != repr(
+        simulate_spatial(scenario, "csmc+eso").measures()
+    )  # not the default

@@ -130,7 +130,8 @@ class Prepared:
     """A run's scenario and settings, checked, as :func:`uvms.comparison.compare` takes them.
 
     ``machine`` names the machine in the tables' titles; ``observer`` holds the observer's settings
-    of the scenario's kind (``observer_gains``; ``observer_gamma`` and ``observer_gain``).
+    of the scenario's kind (``observer_gains``, a ``DOGains``; ``observer_gamma``, ``observer_gain``
+    and ``observer_gains``, the other observers' settings by key and name).
     """
 
     scenario: Scenario | SpatialScenario
@@ -153,7 +154,11 @@ def prepare(options: RunOptions) -> Prepared:
         observer: dict[str, Any] = {} if config is None else {"observer_gains": config.observer}
         return Prepared(scenario, source.machine, {} if config is None else dict(config.gains), observer)
     general = configured(source.config, options.settings, options.quiet)
-    observer = {"observer_gamma": general.observer_gamma, "observer_gain": general.observer_gain}
+    observer = {
+        "observer_gamma": general.observer_gamma,
+        "observer_gain": general.observer_gain,
+        "observer_gains": dict(general.observer_gains),
+    }
     return Prepared(general.scenario, source.machine, dict(general.gains), observer)
 
 

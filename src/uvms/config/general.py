@@ -12,6 +12,9 @@ has none (its plant is the top-level ``[params]``). :func:`scenario_kind` tells 
                            each per-axis gain one number (every task axis) or task_dim numbers
     [observer.do]          form: the observer gain's form (diagonal, scheduled or rate), Gamma: its
                            gain per task axis (Γ [kg/s] in the diagonal form, γ [1/s] in the others)
+    [observer.eso]         one table per other observer of uvms.observers.REGISTRY with settings
+                           ([observer.KEY], generated from its gains type: omega...), each per-axis
+                           setting one number or task_dim numbers; left out: the run's defaults
 
 A pose task (``task_dim = 6``) runs from a file as from Python
 (:func:`~uvms.simulation.spatial.simulate_spatial` of ``spatial(task_dim=6)``): the gains a file
@@ -51,6 +54,8 @@ from uvms.fields.messages import fail
 from uvms.fields.shapes import Shape
 from uvms.models import PRESETS, ModelError
 from uvms.models import load_file as load_model
+from uvms.observers import REGISTRY as OBSERVERS
+from uvms.observers.base import OBS_GAIN_SLOTS
 from uvms.observers.do import GAIN_MODES
 from uvms.plugins import on_change
 from uvms.scenario import SpatialScenario, spatial
@@ -194,6 +199,40 @@ def _gains_table(cls: type) -> type:
     return table
 
 
+@cache
+def _observer_table(key: str) -> type:
+    """The file's table of observer ``key``'s settings: its gains type's fields, each optional.
+
+    A per-axis setting is one number or a list (of task_dim numbers, checked once the task is
+    known); a setting left out takes the run's default (the observer's ``defaults``, then its
+    gains type's, :func:`~uvms.simulation.spatial.resolve_observer`).
+    """
+    gains = OBSERVERS[key].gains
+    assert gains is not None
+    axes = per_axis_fields(gains)
+    own = gains()
+    columns: list[Any] = []
+    for s in settings(gains):
+        assert s.doc is not None
+        assert s.shape is not None
+        shape, example = s.shape, getattr(own, s.name)
+        if s.name in axes and isinstance(s.shape, fields.PerAxis):
+            shape, example = Axes(s.shape.element), _collapsed(example)
+        doc = dataclasses.replace(s.doc, example=example)
+        columns.append((s.name, Annotated[Any, fields.Optional(shape), doc], field(default=None)))
+    table = dataclasses.make_dataclass(f"spatial_{gains.__name__}", columns, frozen=True)
+    table.__doc__ = (
+        f"Settings of the observer uvms.observers.{key} on the spatial task, per task axis (one number "
+        "= every axis); left out: the run's defaults."
+    )
+    return table
+
+
+def _other_observers() -> tuple[str, ...]:
+    """The observers with settings but ``do`` (whose table, :class:`ObserverGains`, is its own)."""
+    return tuple(key for key, spec in OBSERVERS.items() if spec.gains is not None and key != "do")
+
+
 @dataclass(frozen=True)
 class ObserverGains:
     """Gains of the disturbance observer (eq. 17-20) on a spatial task."""
@@ -241,7 +280,15 @@ def general_file_type() -> type:
         frozen=True,
     )
     observer = dataclasses.make_dataclass(
-        "observer", [("do", ObserverGains, field(default_factory=ObserverGains))], frozen=True
+        "observer",
+        [
+            ("do", ObserverGains, field(default_factory=ObserverGains)),
+            *(
+                (key, _observer_table(key), field(default_factory=_observer_table(key)))
+                for key in _other_observers()
+            ),
+        ],
+        frozen=True,
     )
     scenario_doc = Doc(
         "The spatial working condition (uvms.scenario.SpatialScenario); a file is spatial because this "
@@ -256,7 +303,10 @@ def general_file_type() -> type:
         "is the task's default (so a pose task keeps its orientation rows' own); one given as one "
         "number is that number on every axis"
     )
-    observer_doc = Doc("Gains of the observer used by the labels ending in +do (the disturbance observer)")
+    observer_doc = Doc(
+        "Settings of each observer of uvms.observers.REGISTRY, used by the labels ending in +KEY (do: the "
+        "disturbance observer; eso: the extended-state observer)"
+    )
     return dataclasses.make_dataclass(
         "spatial_file",
         [
@@ -269,6 +319,7 @@ def general_file_type() -> type:
 
 
 on_change(general_file_type.cache_clear)  # a controller registered later has its [gains.KEY] table
+on_change(_observer_table.cache_clear)  # an observer registered later has its [observer.KEY] table
 
 
 @dataclass(frozen=True)
@@ -285,13 +336,17 @@ class GeneralConfig:
     ``"diagonal"`` otherwise (:func:`~uvms.simulation.spatial.default_observer_gain`), but a pose
     task given ``observer_gamma`` must name it. ``observer_gamma`` is the gain per task axis
     (``observer_gamma=``): Γ [kg/s] in the diagonal form, γ [1/s] in the others; left empty, the
-    form's default (:func:`~uvms.simulation.spatial.default_observer_gamma`).
+    form's default (:func:`~uvms.simulation.spatial.default_observer_gamma`). ``observer_gains``
+    maps every other observer with settings (``eso``...) to the settings the file gives by name
+    (``observer_gains=config.observer_gains.get(key)`` of
+    :func:`~uvms.simulation.spatial.resolve_spatial`); a setting left out is the run's default.
     """
 
     scenario: SpatialScenario = field(default_factory=spatial)
     gains: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     observer_gamma: tuple[float, ...] = ()
     observer_gain: str | None = None
+    observer_gains: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not isinstance(self.scenario, SpatialScenario):
@@ -324,8 +379,21 @@ class GeneralConfig:
                     f"give every controller: {', '.join(REGISTRY)}",
                 )
             )
+        found += _observer_problems(m, self.observer_gains)
         if found:
             raise Invalid(found, "GeneralConfig")
+        object.__setattr__(
+            self,
+            "observer_gains",
+            FrozenMap(
+                {
+                    key: FrozenMap(
+                        {n: tuple(v) if isinstance(v, list | tuple) else v for n, v in values.items()}
+                    )
+                    for key, values in self.observer_gains.items()
+                }
+            ),
+        )
         frozen = {
             key: FrozenMap(
                 {n: tuple(v) if isinstance(v, list | tuple) else v for n, v in self.gains[key].items()}
@@ -391,6 +459,42 @@ def _observer_form(
     if not isinstance(form, str) or form not in GAIN_MODES:
         return default_observer_gain(m), [Problem(where, fields.show(form), f"must be one of {allowed}")]
     return form, []
+
+
+def _observer_problems(m: int, given: Mapping[str, Any]) -> list[Problem]:
+    """The problems of the other observers' settings (``observer.KEY``): the key, the names, the lengths.
+
+    Each observer's settings are packed per axis by its gains type (its rules, as a run packs them).
+    """
+    from uvms.controllers.base import pack_axes
+
+    found: list[Problem] = []
+    for key, values in given.items():
+        if key not in _other_observers() or not isinstance(values, Mapping):
+            known = ", ".join(_other_observers())
+            found.append(
+                Problem(("observer", key), fields.show(values), f"not an observer's table ({known})")
+            )
+            continue
+        gains = OBSERVERS[key].gains
+        assert gains is not None  # an observer with settings (_other_observers)
+        named = {n: v for n, v in values.items() if v is not None}
+        rule = f"must be one number or {m} numbers (task_dim = {m}: one per task axis)"
+        short = False
+        for name in per_axis_fields(gains):
+            value = named.get(name)
+            if isinstance(value, tuple | list) and len(value) != m:
+                found.append(Problem(("observer", key, name), fields.show(list(value)), rule))
+                short = True
+        if short:
+            continue
+        try:
+            pack_axes(gains, named, m, f"observer.{key}", slots=OBS_GAIN_SLOTS)
+        except Invalid as exc:
+            found.extend(p.at(("observer", key)) for p in exc.problems)
+        except ValueError as exc:
+            found.append(Problem(("observer", key), fields.show(dict(named)), str(exc)))
+    return found
 
 
 def default_general_config() -> GeneralConfig:
@@ -463,10 +567,11 @@ def general_to_dict(config: GeneralConfig) -> dict[str, Any]:
         do["form"] = config.observer_gain
     if gamma:
         do["Gamma"] = list(config.observer_gamma)
+    others = {key: fields.to_plain(dict(config.observer_gains.get(key, {}))) for key in _other_observers()}
     return {
         "scenario": fields.to_dict(config.scenario, omit_none=True),
         "gains": gains,
-        "observer": {"do": do},
+        "observer": {"do": do, **others},
     }
 
 
@@ -543,6 +648,10 @@ def build_general(data: Mapping[str, Any], source: str, folder: Path | None) -> 
         form, problems = _observer_form(m, do.form, do.Gamma, ("observer", "do", "form"), "observer.do.Gamma")
         found.extend(problems)
         found.extend(_check_axes(m, gains, do.Gamma))
+        others = {
+            key: fields.to_dict(getattr(built.observer, key), omit_none=True) for key in _other_observers()
+        }
+        found.extend(_observer_problems(m, others))
     elif built is None:  # the lengths against the file's task dimension, if that much is right
         m = data.get("scenario", {}).get("task_dim") if isinstance(data.get("scenario"), Mapping) else None
         if isinstance(m, int) and not isinstance(m, bool) and m in TASK_DIMENSIONS:
@@ -561,6 +670,7 @@ def build_general(data: Mapping[str, Any], source: str, folder: Path | None) -> 
         gains=gains,
         observer_gamma=() if gamma is None else (gamma,) * m if isinstance(gamma, float) else gamma,
         observer_gain=form,
+        observer_gains={key: values for key, values in others.items() if values},
     )
 
 
