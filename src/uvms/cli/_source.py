@@ -150,6 +150,9 @@ class Source:
                 config["gains"] = base["gains"]
                 config["observer_gamma"] = list(base["observer"])
                 config["observer_gain"] = base["observer_gain"]
+                others = self.config.observer_gains
+                if others:  # another observer's [observer.KEY] table
+                    config["observer_gains"] = {key: dict(s) for key, s in others.items()}
             return config, base["scenario"].duration, None
         plain = None
         preset: str | None = noise

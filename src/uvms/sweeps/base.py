@@ -7,8 +7,9 @@ plain form instead, and :data:`BASES` reads it:
 - for ``paper``: ``uvms.config.to_dict``'s form (:class:`PlanarFile`: the scenario, every
   controller's gains and the observer's);
 - for ``spatial``: ``{"scenario": SpatialScenario.to_dict()}``, and optionally the file's
-  ``gains`` (controller → {gain: value}), ``observer_gamma`` (Γ per axis) and ``observer_gain``
-  (Γ's form), kept as given (:func:`spatial_plain_config`).
+  ``gains`` (controller → {gain: value}), ``observer_gamma`` (Γ per axis), ``observer_gain``
+  (Γ's form) and ``observer_gains`` (another observer → {setting: value}: its ``[observer.KEY]``
+  table), kept as given (:func:`spatial_plain_config`).
 
 Either way ``duration`` (and ``noise`` unless None) apply to the base.
 """
@@ -47,7 +48,7 @@ SCENARIOS = ("paper", "spatial")
 SPATIAL_NOISE = ("zero-mean", "off")
 """The sensor-noise presets of a spatial sweep: its sensors' documented levels, or none."""
 
-CONFIG_KEYS = frozenset({"scenario", "gains", "observer_gamma", "observer_gain"})
+CONFIG_KEYS = frozenset({"scenario", "gains", "observer_gamma", "observer_gain", "observer_gains"})
 """The keys of a spatial sweep's ``config``: the scenario, and a scenario file's gains, Γ and Γ's form."""
 
 
@@ -141,8 +142,8 @@ def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str |
         if not isinstance(config, Mapping) or "scenario" not in config or not set(config) <= CONFIG_KEYS:
             raise ValueError(
                 "config: give {'scenario': the plain form of a SpatialScenario (SpatialScenario.to_dict())}, "
-                "and optionally 'gains' (controller → {gain: value}), 'observer_gamma' (Γ per axis) and "
-                "'observer_gain' (Γ's form)"
+                "and optionally 'gains' (controller → {gain: value}), 'observer_gamma' (Γ per axis), "
+                "'observer_gain' (Γ's form) and 'observer_gains' (another observer → {setting: value})"
             )
         base = fields.from_dict(SpatialScenario, config["scenario"], "config.scenario")
     changes: dict[str, Any] = {"duration": duration}
@@ -182,6 +183,8 @@ def spatial_plain_config(config: Mapping[str, Any], base: SpatialScenario) -> di
         form = default_observer_gain(base.task_dim)
     if form is not None:
         plain["observer_gain"] = form
+    if config.get("observer_gains"):
+        plain["observer_gains"] = {key: _plain_gains(s) for key, s in config["observer_gains"].items() if s}
     return plain
 
 

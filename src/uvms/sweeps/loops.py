@@ -130,6 +130,19 @@ def spatial_gamma(
     return (config or {}).get("observer_gamma")
 
 
+def spatial_observer_settings(label: str, config: Mapping[str, Any] | None = None) -> Any:
+    """The settings by name of ``label``'s observer from ``config``, or None: its defaults.
+
+    ``config``'s ``observer_gains`` (a scenario file's ``[observer.KEY]`` tables: observer key →
+    {name: value}) holds every observer's but ``do``'s, which are ``observer_gamma`` and
+    ``observer_gain`` (:func:`spatial_gamma`).
+    """
+    _, observer = parse_label(label)
+    if observer == "do":
+        return None
+    return ((config or {}).get("observer_gains") or {}).get(observer)
+
+
 def spatial_observer_gain(config: Mapping[str, Any] | None = None) -> Any:
     """The form of the observer's gain from ``config`` (a scenario file's), or None: the task's default."""
     return (config or {}).get("observer_gain")
@@ -151,6 +164,7 @@ def _resolve_spatial(
             gains=spatial_gains(point, label, config),
             observer_gamma=spatial_gamma(label, config, point),
             observer_gain=spatial_observer_gain(config),
+            observer_gains=spatial_observer_settings(label, config),
         )
 
 
