@@ -2,44 +2,54 @@
 
 The kernel calls one compiled ``init``, ``estimate`` and ``step`` with the observer's kernel index
 first, which must branch to each registered observer's own function: a chain of ``if`` that Numba
-inlines and caches on disk, written out as a plain module from :data:`uvms.observers.OBSERVERS`
+inlines and caches on disk, written out as a plain module from :data:`uvms.observers.SHIPPED`
 (the controllers' dispatch is made the same way, :mod:`uvms.controllers.generate`);
-``tests/observers`` fails when the file on disk differs from what the registry gives.
+``tests/observers`` fails when the file on disk differs from what the registry gives. A set with
+plug-ins gets the same text for its modules, written into the compile cache instead
+(:mod:`uvms.plugins`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from types import ModuleType
+
+from uvms.plugins import dispatch_names
 
 TARGET = Path(__file__).with_name("_dispatch.py")
 
 _SIGNATURES = {
     "init": (
-        "c: Record, st: Record, Tc: float, mu: Array, mu_dot: Array, m: int, Lam: Array, J: Array, "
+        "p: Array, x: Array, Tc: float, mu: Array, mu_dot: Array, m: int, Lam: Array, J: Array, "
         "Y: Array, nv: int",
-        "c, st, Tc, mu, mu_dot, m, Lam, J, Y, nv",
+        "p, x, Tc, mu, mu_dot, m, Lam, J, Y, nv",
         "The observer's state at the first sample.",
     ),
     "estimate": (
-        "c: Record, st: Record, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array",
-        "c, st, mu, mu_dot, m, Lam, tau_hat",
+        "p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array",
+        "p, x, mu, mu_dot, m, Lam, tau_hat",
         "The estimate τ̂_dis [N; N m] into ``tau_hat``.",
     ),
     "step": (
-        "c: Record, st: Record, Tc: float, F: Array, tau_hat: Array, N_mu: Array, Lam: Array, "
+        "p: Array, x: Array, Tc: float, F: Array, tau_hat: Array, N_mu: Array, Lam: Array, "
         "J: Array, Y: Array, mu: Array, mu_dot: Array, s: Array, ds: Array, m: int, nv: int, "
         "w: Array, y: Array",
-        "c, st, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y",
+        "p, x, Tc, F, tau_hat, N_mu, Lam, J, Y, mu, mu_dot, s, ds, m, nv, w, y",
         "The observer's state after one control period ``Tc`` [s].",
     ),
 }
 
 
-def dispatch_source() -> str:
-    """The text of ``_dispatch.py`` for today's registry."""
-    from uvms.observers import OBSERVERS
+def dispatch_source(modules: Sequence[ModuleType] | None = None) -> str:
+    """The text of the dispatch for ``modules``; ``_dispatch.py``'s, for the shipped ones, if None.
 
-    names = [m.__name__.rsplit(".", 1)[1] for m in OBSERVERS]
+    A module of the package is imported by name, a plug-in bound to an alias by its module name
+    (:func:`uvms.plugins.dispatch_names`), so the text can live in the compile cache.
+    """
+    from uvms.observers import SHIPPED
+
+    names, shipped, imports = dispatch_names(SHIPPED if modules is None else modules, "uvms.observers")
     lines = [
         '"""The kernel\'s dispatch to the registered observers (:mod:`uvms.observers`).',
         "",
@@ -49,16 +59,16 @@ def dispatch_source() -> str:
         "",
         "from __future__ import annotations",
         "",
-        "from typing import Any",
-        "",
+        *(["import importlib", ""] if imports else []),
         "import numpy as np",
         "import numpy.typing as npt",
         "",
         "from uvms._jit import jit_borrowed",
-        f"from uvms.observers import {', '.join(sorted(names))}",
+        f"from uvms.observers import {', '.join(shipped)}",
+        *([""] if imports else []),
+        *imports,
         "",
         "Array = npt.NDArray[np.float64]",
-        "Record = Any",
     ]
     for fn, (params, args, doc) in _SIGNATURES.items():
         lines += ["", "", "@jit_borrowed", f"def {fn}("]
