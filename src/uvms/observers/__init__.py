@@ -112,7 +112,7 @@ def module_rule(module: ModuleType) -> str | None:
         if f is None:
             return f"it has no compiled {name} (uvms.observers.base gives its signature)"
         if not hasattr(f, "py_func"):
-            return f"its {name} is not compiled (decorate it with uvms._jit.jit_borrowed)"
+            return f"its {name} is not compiled (decorate it with uvms._jit.jit_inline)"
     for name in ("defaults", "check_settings"):
         if hasattr(module, name) and not callable(getattr(module, name)):
             return f"its {name} is not a function"

@@ -13,7 +13,10 @@ module documents.
 - ``x`` = ``obs_state``, ``MAX_AXES × OBS_STATE_SLOTS`` float64: the observer's state per task
   axis, zeroed at the start of every run, then set by its ``init`` and kept between periods.
 
-Its three compiled functions (decorated with :func:`uvms._jit.jit_borrowed`: they allocate nothing),
+Its three compiled functions (decorated with :func:`uvms._jit.jit_inline`, as the shipped ones are:
+the generated dispatch then holds their code, so the kernel makes one call per observer step, whose
+thirteen arrays are passed once: a second call level cost the paper's loop about 2 % of its step;
+:func:`uvms._jit.jit_borrowed` works too, with that call; neither may allocate),
 with ``m`` the task dimension and ``nv`` the model's velocity dimension:
 
 - ``init(p, x, T_c, μ, μ̇, m, Λ̂, J, Y, nv)`` at the first sample;

@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit_borrowed
+from uvms._jit import jit_borrowed, jit_inline
 from uvms.observers.disturbance import (
     DIAGONAL,
     GAIN_MODES,
@@ -163,7 +163,7 @@ def _schedule(p: Array, x: Array, Lam: Array, J: Array, Y: Array, m: int, nv: in
             x[a, G_ROW + a] = ga / li
 
 
-@jit_borrowed
+@jit_inline
 def init(
     p: Array,
     x: Array,
@@ -189,7 +189,7 @@ def init(
         x[a, UPS] = -t
 
 
-@jit_borrowed
+@jit_inline
 def estimate(p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
     """``τ̂_dis = Υ + Γ μ̇`` (19) into ``tau_hat``.
 
@@ -206,7 +206,7 @@ def estimate(p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, t
         tau_hat[a] = tau_hat_of(x[a, UPS], p[a, GAMMA], mu_dot[a])
 
 
-@jit_borrowed
+@jit_inline
 def step(
     p: Array,
     x: Array,

@@ -80,7 +80,7 @@ from typing import Annotated, Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit_borrowed, jit_inline
+from uvms._jit import jit_inline
 from uvms.fields import POSITIVE, Doc, PerAxis, check
 from uvms.observers.base import OBS_GAIN_SLOTS
 from uvms.observers.task import solve_task
@@ -169,7 +169,7 @@ def discrete_gains(omega: float, Tc: float) -> tuple[float, float, float]:
     return 3.0 * d, d * d * (6.0 - d) / (2.0 * Tc), d * d * d / (Tc * Tc)
 
 
-@jit_borrowed
+@jit_inline
 def init(
     p: Array,
     x: Array,
@@ -190,7 +190,7 @@ def init(
         x[a, L], x[a, L + 1], x[a, L + 2] = discrete_gains(p[a, OMEGA], Tc)
 
 
-@jit_borrowed
+@jit_inline
 def estimate(p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
     """``τ̂_dis = Λ̂ f̂`` [N; N m] into ``tau_hat``, with the sample's Λ̂."""
     for a in range(m):
@@ -200,7 +200,7 @@ def estimate(p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, t
         tau_hat[a] = t
 
 
-@jit_borrowed
+@jit_inline
 def step(
     p: Array,
     x: Array,

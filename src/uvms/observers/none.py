@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from uvms._jit import jit_borrowed
+from uvms._jit import jit_inline
 
 __all__ = ["GAINS", "KEY", "estimate", "init", "step"]
 
@@ -21,7 +21,7 @@ GAINS = None
 """No gains: the label takes none (``observer_gains`` given for it is refused)."""
 
 
-@jit_borrowed
+@jit_inline
 def init(
     p: Array,
     x: Array,
@@ -37,14 +37,14 @@ def init(
     """Nothing to start."""
 
 
-@jit_borrowed
+@jit_inline
 def estimate(p: Array, x: Array, mu: Array, mu_dot: Array, m: int, Lam: Array, tau_hat: Array) -> None:
     """``τ̂_dis = 0`` [N; N m] on every axis."""
     for a in range(m):
         tau_hat[a] = 0.0
 
 
-@jit_borrowed
+@jit_inline
 def step(
     p: Array,
     x: Array,
