@@ -221,10 +221,11 @@ def dispatch_of(
     from uvms._jit import set_registered
 
     extra = modules[shipped:]
-    set_registered(group, digest(extra) if extra else "")
+    key = digest(extra) if extra else ""
+    set_registered(group, key)
     if not extra:
         return own()
-    return generated_module(group, digest(extra), source(modules))
+    return generated_module(group, key, source(modules))
 
 
 def import_line(alias: str, module: ModuleType) -> str:

@@ -385,22 +385,9 @@ class GeneralConfig:
         object.__setattr__(
             self,
             "observer_gains",
-            FrozenMap(
-                {
-                    key: FrozenMap(
-                        {n: tuple(v) if isinstance(v, list | tuple) else v for n, v in values.items()}
-                    )
-                    for key, values in self.observer_gains.items()
-                }
-            ),
+            FrozenMap({key: _frozen(values) for key, values in self.observer_gains.items()}),
         )
-        frozen = {
-            key: FrozenMap(
-                {n: tuple(v) if isinstance(v, list | tuple) else v for n, v in self.gains[key].items()}
-            )
-            for key in REGISTRY
-        }
-        object.__setattr__(self, "gains", FrozenMap(frozen))
+        object.__setattr__(self, "gains", FrozenMap({key: _frozen(self.gains[key]) for key in REGISTRY}))
         object.__setattr__(self, "observer_gamma", tuple(float(g) for g in self.observer_gamma))
 
     def summary(self) -> str:
@@ -459,6 +446,11 @@ def _observer_form(
     if not isinstance(form, str) or form not in GAIN_MODES:
         return default_observer_gain(m), [Problem(where, fields.show(form), f"must be one of {allowed}")]
     return form, []
+
+
+def _frozen(values: Mapping[str, Any]) -> FrozenMap[Any]:
+    """One table's settings by name, frozen: a list (per axis) as a tuple."""
+    return FrozenMap({n: tuple(v) if isinstance(v, list | tuple) else v for n, v in values.items()})
 
 
 def _observer_problems(m: int, given: Mapping[str, Any]) -> list[Problem]:

@@ -73,6 +73,7 @@ __all__ = [
     "defaults",
     "estimate",
     "init",
+    "machine_diagonal",
     "step",
 ]
 
@@ -137,13 +138,21 @@ def defaults(given: Mapping[str, Any], m: int, machine: Any) -> dict[str, Any]:
             "Γ [kg/s; kg m²/s]"
         )
     form = given.get("form") or machine.observer_gain or default_form(m)
-    diagonal = machine.observer_gamma
-    if m == 6:
-        diagonal = (*machine.observer_gamma[:3], *machine.observer_gamma_orientation)
     out: dict[str, Any] = {"form": form, "coupling": machine.coupling}
     if form in GAIN_MODES:  # else the gains type refuses the form, by name
-        out["Gamma"] = default_gamma(form, m, diagonal)
+        out["Gamma"] = default_gamma(form, m, machine_diagonal(machine, m))
     return out
+
+
+def machine_diagonal(machine: Any, m: int) -> tuple[float, ...]:
+    """The diagonal form's Γ of a ``machine`` (:func:`defaults`) on an ``m``-axis task, per axis.
+
+    Its ``observer_gamma`` [kg/s] on the position rows; on a pose task (m = 6) its
+    ``observer_gamma_orientation`` [kg m²/s] on the orientation rows.
+    """
+    if m == 6:
+        return (*machine.observer_gamma[:3], *machine.observer_gamma_orientation)
+    return tuple(machine.observer_gamma)
 
 
 @jit_borrowed

@@ -37,8 +37,7 @@ from uvms.models.planar import from_planar_params, planar_params
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import REGISTRY as OBSERVER_REGISTRY
 from uvms.observers.base import OBS_GAIN_SLOTS
-from uvms.observers.do import GAIN_MODES, default_form, default_gamma
-from uvms.observers.do import defaults as do_defaults
+from uvms.observers.do import GAIN_MODES, default_form, default_gamma, machine_diagonal
 from uvms.observers.eso import check_bandwidth
 from uvms.params import UncertaintyWeights
 from uvms.rng import seed_state
@@ -328,7 +327,7 @@ def default_observer_gamma(
 ) -> tuple[float, ...]:
     """The observer's default gain per task axis for the form ``observer_gain`` on an ``m``-axis task.
 
-    :func:`uvms.observers.do.defaults` of the form on the ``machine`` (:mod:`uvms.simulation.defaults`;
+    :func:`uvms.observers.do.default_gamma` of the form on the ``machine`` (:mod:`uvms.simulation.defaults`;
     the diagonal form's Γ on the general machines is
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA`, then
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_GAMMA_ORIENTATION` [kg m²/s] on a pose
@@ -336,8 +335,7 @@ def default_observer_gamma(
     (:data:`uvms.simulation.defaults.SPATIAL`, read at the call). An unknown form is refused.
     """
     machine = machine_defaults("") if machine is None else machine
-    gamma = do_defaults({"form": observer_gain}, m, machine).get("Gamma")
-    return tuple(gamma) if gamma is not None else default_gamma(observer_gain, m, ())
+    return default_gamma(observer_gain, m, machine_diagonal(machine, m))
 
 
 def _type_default(controller: str, name: str) -> Any:
