@@ -134,7 +134,11 @@ def test_a_module_that_declares_an_unknown_output_is_refused() -> None:
 
     module = types.ModuleType("mylaw")
     module.OUTPUT = "torque"  # type: ignore[attr-defined]
-    with pytest.raises(ValueError, match=r"^controller mylaw: OUTPUT = 'torque'; must be one of"):
+    with pytest.raises(
+        ValueError,
+        match=r"^controller mylaw: OUTPUT = 'torque'; a law of VIEW = 'axis' must give one of "
+        r"'acceleration', 'force'$",
+    ):
         declared_output(module)
 
 

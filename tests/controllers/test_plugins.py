@@ -2,8 +2,10 @@
 
 The groups are ``uvms.controllers`` and ``uvms.observers``.
 One subprocess holds the expensive part: a small package built in a temporary folder (its modules a
-copy of ``csmc``'s law under the key ``mycsmc`` and a copy of the disturbance observer ``do`` under
-the key ``mydo``, named by entry points of the two groups), installed as an install
+copy of ``csmc``'s law under the key ``mycsmc``, a copy of the disturbance observer ``do`` under
+the key ``mydo``, and two laws that see the whole task (``VIEW = "task"``): ``taskcsmc``, csmc's
+law written over the task, and ``taskpd`` (:data:`TASKPD`), which gives generalized forces from
+every field of its view; all named by entry points of the two groups), installed as an install
 leaves it (a ``*.dist-info`` folder with ``entry_points.txt`` beside the package, on
 ``PYTHONPATH``: ``pip install --no-build-isolation`` needs ``wheel``, which the venv does not
 have offline), broken plug-ins beside it, and a script that registers another copy (``regcsmc``)
@@ -12,7 +14,9 @@ gains set by name), with ``uvms.observers.register``, and then runs ``compare`` 
 spatial scenario), ``benchmark --quick``, ``simulate``, ``sweep`` and ``tune`` in-process. That is
 one fresh compile of the kernel and the batch for the new set of both registries. The copies run
 the very same laws as ``csmc`` and ``do``, so their metrics must equal those bit for bit, and
-``const`` at 0 must equal ``none``; the shipped labels must equal a run without plug-ins.
+``const`` at 0 must equal ``none``; the shipped labels must equal a run without plug-ins;
+``taskcsmc`` must equal ``csmc``, and ``taskpd`` its Python twin on :class:`uvms.Simulator`
+(:data:`TWIN`), bit for bit, on either scenario.
 """
 
 from __future__ import annotations
@@ -110,6 +114,182 @@ def step(
 '''
 """A new observer in one module: ``τ̂_dis = c_a`` held on each axis, its ``value`` set by name."""
 
+TASKCSMC = '''"""``taskcsmc``: csmc's law over the whole task, once a period (a task-view law giving F_μ).
+
+    s = ė + λ e,     F_μ = Λ̂ [ μ̈_d + λ ė + K sat(s, Φ) ] + N̂_μ − τ̂_dis
+
+summed in the order of the kernel's axis path, so that its runs are ``csmc``'s bit for bit. Its
+state's slot 0 holds each axis' acceleration of the period (scratch).
+"""
+
+from __future__ import annotations
+
+from uvms._jit import jit
+from uvms.controllers.base import Array, TaskView, sat
+from uvms.controllers.csmc import CSMCGains
+
+KEY = "taskcsmc"
+VIEW = "task"
+OUTPUT = "force"
+GAINS = CSMCGains
+
+
+@jit
+def step(G: Array, X: Array, o: TaskView, u: Array, s: Array, ds: Array) -> None:
+    m = o.e.shape[0]
+    for a in range(m):
+        K, Phi, lam = G[a, 0], G[a, 1], G[a, 2]
+        s[a] = o.e_dot[a] + lam * o.e[a]
+        ds[a] = 1.0
+        X[a, 0] = o.mu_d_ddot[a] + lam * o.e_dot[a] + K * sat(s[a], Phi)
+    for a in range(m):
+        sm = 0.0
+        for b in range(m):
+            sm += o.Lam[a, b] * X[b, 0]
+        u[a] = sm + o.N_mu[a] - o.tau_hat[a]
+'''
+"""csmc's law in a task-view module (``VIEW = "task"``, ``OUTPUT = "force"``): csmc's runs bit for bit."""
+
+TASKPD = '''"""``taskpd``: a task-space PID in generalized forces, reading every field of the task view.
+
+    w_a = k_p (μ_d − μ) + k_d (μ̇_d − μ̇) + k_i I,     r(t) = min(1, t / 0.05 + 0.5)
+    F = Λ̂ (μ̈_d + r w) + N̂_μ − τ̂ − c J̄ᵀ v,     τ = Jᵀ F + P_N (−k_v v),     τ_last −= k_q q_last
+
+with I the integral of μ_d − μ, seeded by ``init`` with the first sample (``T_c`` times its
+error), and s = ė + e. A law for a test: its Python twin computes the same from the
+observation, so the two runs agree bit for bit only if each field of the view is the
+observation's. State: slot 0 the integral, slots 1 and 2 the period's w_a and F_a (scratch).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated
+
+import numpy as np
+
+from uvms._jit import jit
+from uvms.controllers.base import GAIN_SLOTS, Array, PerAxisGain, TaskView, check_gains
+from uvms.fields import Doc, Number
+
+KEY = "taskpd"
+VIEW = "task"
+OUTPUT = "generalized"
+
+
+@dataclass(frozen=True)
+class TaskPDGains:
+    """Gains of ``taskpd``, per task axis; ``kv``, ``kq`` and ``c`` for the whole machine."""
+
+    kp: Annotated[PerAxisGain, Doc("Proportional gain", "1/s²")] = (4.0, 4.0)
+    kd: Annotated[PerAxisGain, Doc("Derivative gain", "1/s")] = (4.0, 4.0)
+    ki: Annotated[PerAxisGain, Doc("Integral gain", "1/s³")] = (0.5, 0.5)
+    Phi: Annotated[PerAxisGain, Doc("Band Φ on s that counts as reached", "m/s")] = (0.05, 0.05)
+    kv: Annotated[float, Number(gt=0), Doc("Null-space damping", "N s/m")] = 0.001
+    kq: Annotated[float, Number(ge=0), Doc("Stiffness on the last coordinate", "N m/rad")] = 0.0001
+    c: Annotated[float, Number(ge=0), Doc("Factor of J̄ᵀ v", "-")] = 0.001
+
+    def __post_init__(self) -> None:
+        check_gains(self)
+
+    def pack(self) -> Array:
+        out = np.zeros((2, GAIN_SLOTS))
+        for a in range(2):
+            out[a, :7] = (0.0, self.Phi[a], self.kp[a], self.kd[a], self.ki[a], self.kv, self.kq)
+            out[a, 7] = self.c
+        return out
+
+
+GAINS = TaskPDGains
+
+
+@jit
+def init(G: Array, X: Array, o: TaskView) -> None:
+    for a in range(o.e.shape[0]):
+        X[a, 0] = o.Tc * (o.mu_d[a] - o.mu[a])
+
+
+@jit
+def step(G: Array, X: Array, o: TaskView, u: Array, s: Array, ds: Array) -> None:
+    m = o.e.shape[0]
+    nv = o.v.shape[0]
+    nq = o.q.shape[0]
+    r = min(1.0, o.t / 0.05 + 0.5)
+    for a in range(m):
+        ep = o.mu_d[a] - o.mu[a]
+        ev = o.mu_d_dot[a] - o.mu_dot[a]
+        X[a, 1] = o.mu_d_ddot[a] + r * (G[a, 2] * ep + G[a, 3] * ev + G[a, 4] * X[a, 0])
+        s[a] = o.e_dot[a] + o.e[a]
+        ds[a] = 1.0
+        X[a, 0] += o.Tc * ep
+    for a in range(m):
+        jv = 0.0
+        for i in range(nv):
+            jv += o.Jbar[i, a] * o.v[i]
+        sm = 0.0
+        for b in range(m):
+            sm += o.Lam[a, b] * X[b, 1]
+        X[a, 2] = sm + o.N_mu[a] - o.tau_hat[a] - G[a, 7] * jv
+    for i in range(nv):
+        sm = 0.0
+        for a in range(m):
+            sm += o.J[a, i] * X[a, 2]
+        for j in range(nv):
+            sm += o.P_N[i, j] * (-G[0, 5] * o.v[j])
+        u[i] = sm
+    u[nv - 1] -= G[0, 6] * o.q[nq - 1]
+'''
+"""A task-view law in generalized forces with an ``init``, reading every field of its view."""
+
+TWIN = '''"""taskpd's Python twin, on uvms.Simulator's observation (the same sums in the same order)."""
+import numpy as np
+
+
+class PyTaskPD:
+    def reset(self, sim):
+        self.G = sim.run.gains.tolist()
+        self.Tc = sim.control_period
+        self.first = True
+
+    def __call__(self, ob):
+        G, Tc = self.G, self.Tc
+        e, ed = ob["e"].tolist(), ob["e_dot"].tolist()
+        mu_d, mu, mdd, md, mdot = (ob[k].tolist() for k in ("mu_d", "mu", "mu_d_ddot", "mu_d_dot", "mu_dot"))
+        Lam, N, th, J, Jb, PN = (ob[k].tolist() for k in ("Lam", "N_mu", "tau_hat", "J", "Jbar", "P_N"))
+        v, q = ob["v"].tolist(), ob["q"].tolist()
+        m, nv = len(e), len(v)
+        if self.first:
+            self.I = [Tc * (mu_d[a] - mu[a]) for a in range(m)]
+            self.first = False
+        r = min(1.0, float(ob["t"]) / 0.05 + 0.5)
+        w, F, s = [0.0] * m, [0.0] * m, [0.0] * m
+        for a in range(m):
+            ep = mu_d[a] - mu[a]
+            ev = md[a] - mdot[a]
+            w[a] = mdd[a] + r * (G[a][2] * ep + G[a][3] * ev + G[a][4] * self.I[a])
+            s[a] = ed[a] + e[a]
+            self.I[a] += Tc * ep
+        for a in range(m):
+            jv = 0.0
+            for i in range(nv):
+                jv += Jb[i][a] * v[i]
+            sm = 0.0
+            for b in range(m):
+                sm += Lam[a][b] * w[b]
+            F[a] = sm + N[a] - th[a] - G[a][7] * jv
+        u = [0.0] * nv
+        for i in range(nv):
+            sm = 0.0
+            for a in range(m):
+                sm += J[a][i] * F[a]
+            for j in range(nv):
+                sm += PN[i][j] * (-G[0][5] * v[j])
+            u[i] = sm
+        u[nv - 1] -= G[0][6] * q[len(q) - 1]
+        return {"tau": np.array(u), "s": np.array(s), "ds": np.ones(m)}
+'''
+"""``taskpd`` in Python, on the Simulator's observation: the compiled view must be that observation."""
+
 BROKEN = {
     "nokey": "GAINS = None\n",
     "taken": CSMC,  # KEY = "csmc", already a shipped key
@@ -126,7 +306,7 @@ BROKEN_OBSERVERS = {
 """An observer that breaks a rule (it has no GAINS), by entry point name."""
 
 DRIVER = """
-import json, sys
+import dataclasses, json, sys
 import numpy as np
 import uvms.controllers as C
 import uvms.observers as O
@@ -149,6 +329,15 @@ held = {
 out["held"] = {
     k: np.unique(r.log["tau_hat"][:, : r.run.scenario.task_dim], axis=0).tolist() for k, r in held.items()
 }
+import uvms, twin
+def same(a, b):
+    logs = [n for n in a.log.dtype.names if not np.array_equal(a.log[n], b.log[n], equal_nan=True)]
+    x, y = dataclasses.asdict(a.metrics), dataclasses.asdict(b.metrics)
+    return logs + [k for k in x if x[k] != y[k] and x[k] == x[k]], len(a.log), a.status
+out["twin"] = {}
+for name, sc in (("paper", paper(duration=0.2)), ("spatial", spatial(duration=0.2))):
+    python = uvms.simulate(sc, "taskpd+do", seed=1, controller=twin.PyTaskPD(), command="tau")
+    out["twin"][name] = same(simulate(sc, "taskpd+do", seed=1), python)
 import lateklaw, lateobs
 for name, registry, module in (("late", C, lateklaw), ("late_observer", O, lateobs)):
     try:
@@ -166,7 +355,7 @@ def _law(key: str) -> str:
 def _site(root: Path) -> Path:
     """The folder an install of the plug-in package leaves: its modules and its dist-info."""
     site = root / "site"
-    mine = {"law": _law("mycsmc"), "mydo": DO}
+    mine = {"law": _law("mycsmc"), "mydo": DO, "taskcsmc": TASKCSMC, "taskpd": TASKPD}
     for package, modules in {"mycsmc_pkg": mine, "brokenpkg": {**BROKEN, **BROKEN_OBSERVERS}}.items():
         (site / package).mkdir(parents=True)
         (site / package / "__init__.py").write_text("", encoding="utf-8")
@@ -178,6 +367,7 @@ def _site(root: Path) -> Path:
         "Metadata-Version: 2.1\nName: mycsmc-pkg\nVersion: 0.1.0\n", encoding="utf-8"
     )
     points = ["[uvms.controllers]", "mycsmc = mycsmc_pkg.law"]
+    points += ["taskcsmc = mycsmc_pkg.taskcsmc", "taskpd = mycsmc_pkg.taskpd"]
     points += [f"{name} = brokenpkg.{name}" for name in BROKEN]
     points += ["[uvms.observers]", "mydo = mycsmc_pkg.mydo"]
     points += [f"{name} = brokenpkg.{name}" for name in BROKEN_OBSERVERS]
@@ -187,6 +377,7 @@ def _site(root: Path) -> Path:
     (scripts / "reglaw.py").write_text(_law("regcsmc"), encoding="utf-8")
     (scripts / "lateklaw.py").write_text(_law("late"), encoding="utf-8")
     (scripts / "regobs.py").write_text(CONST, encoding="utf-8")
+    (scripts / "twin.py").write_text(TWIN, encoding="utf-8")
     (scripts / "lateobs.py").write_text(CONST.replace('KEY = "const"', 'KEY = "lateobs"'), encoding="utf-8")
     return site
 
@@ -200,6 +391,8 @@ COPIES = {
     "csmc+mydo": "csmc+do",
     "regcsmc+mydo": "csmc+do",
     "csmc+const": "csmc",
+    "taskcsmc": "csmc",
+    "taskcsmc+do": "csmc+do",
 }
 """Each copy's label and the shipped label whose laws it copies (``const`` at 0 is ``none``)."""
 SPATIAL_COMPARE = ["compare", "--scenario", "spatial", "--duration", "0.3", "--json", "--labels"]
@@ -219,7 +412,7 @@ def outside(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
             "benchmark",
             "--quick",
             "--labels",
-            "csmc,mycsmc,regcsmc,csmc+do,csmc+mydo",
+            "csmc,mycsmc,regcsmc,csmc+do,csmc+mydo,taskcsmc",
             "--out",
             str(root / "bench"),
         ],
@@ -242,7 +435,7 @@ def outside(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
             "--duration",
             "0.5",
             "--labels",
-            "csmc,mycsmc",
+            "csmc,mycsmc,taskcsmc",
             "--out",
             str(root / "sweep"),
         ],
@@ -294,8 +487,8 @@ def _numbers(row: dict[str, Any]) -> dict[str, Any]:
 
 
 def test_the_plugins_take_the_next_kernel_indices(outside: dict[str, Any]) -> None:
-    assert outside["registry"] == [*C.REGISTRY, "mycsmc", "regcsmc"]
-    assert outside["index"] == len(C.SHIPPED) + 1
+    assert outside["registry"] == [*C.REGISTRY, "mycsmc", "taskcsmc", "taskpd", "regcsmc"]
+    assert outside["index"] == len(C.SHIPPED) + 3
     assert outside["observers"] == [*O.REGISTRY, "mydo", "const"]
     assert outside["observer_index"] == len(O.SHIPPED) + 1
 
@@ -331,6 +524,19 @@ def test_a_new_observer_holds_the_estimate_its_settings_name_on_either_scenario(
     assert outside["held"] == {"paper": [[4.0, -1.0]], "spatial": [[1.0, -2.0, 3.0]]}
 
 
+def test_a_task_view_law_sees_the_python_controllers_observation_bit_for_bit(outside: dict[str, Any]) -> None:
+    """``taskpd`` compiled and its Python twin: every log column and metric alike, on either scenario.
+
+    The twin reads the :class:`uvms.Simulator` observation, the law its :class:`TaskView`; the law
+    reads every field, so a field of the view that differs from the observation's shows here (and
+    ``taskcsmc`` against ``csmc`` in the comparisons: its force path is the axis laws').
+    """
+    for name, (differ, rows, status) in outside["twin"].items():
+        assert status == "completed", name
+        assert rows > 2, name  # the log's rows (every log_every periods), each column compared
+        assert differ == [], name
+
+
 def test_an_outside_controller_runs_in_benchmark_sweep_tune_and_simulate(outside: dict[str, Any]) -> None:
     commands = outside["commands"]
     for name in ("benchmark", "sweep", "tune", "simulate"):
@@ -338,9 +544,10 @@ def test_an_outside_controller_runs_in_benchmark_sweep_tune_and_simulate(outside
     bench = json.loads((outside["root"] / "bench" / "benchmark.json").read_text(encoding="utf-8"))
     rows = {(r["scenario"], r["label"]): r for r in bench["rows"]}
     scenarios = {s for s, _ in rows}
-    assert len(rows) == 5 * len(scenarios)
+    assert len(rows) == 6 * len(scenarios)
     for scenario in scenarios:
-        for copy, original in (("mycsmc", "csmc"), ("regcsmc", "csmc"), ("csmc+mydo", "csmc+do")):
+        copies = [("mycsmc", "csmc"), ("regcsmc", "csmc"), ("csmc+mydo", "csmc+do"), ("taskcsmc", "csmc")]
+        for copy, original in copies:
             # A row describes do's Γ in its gains, not another observer's settings: the metrics alike.
             mine = {k: v for k, v in rows[scenario, copy].items() if k not in {"label", "gains"}}
             assert mine == {k: rows[scenario, original][k] for k in mine}, (scenario, copy)
@@ -349,6 +556,7 @@ def test_an_outside_controller_runs_in_benchmark_sweep_tune_and_simulate(outside
     runs = pd.read_parquet(outside["root"] / "sweep" / "runs.parquet").set_index("label")
     numeric = runs.select_dtypes("number").drop(columns=["run"])
     assert numeric.loc["mycsmc"].equals(numeric.loc["csmc"])
+    assert numeric.loc["taskcsmc"].equals(numeric.loc["csmc"])  # through the batch kernel
     assert list(json.loads(commands["tune"][1])["labels"]) == ["mycsmc"]
     assert json.loads(commands["simulate"][1])["label"] == "regcsmc"
     assert "mycsmc" in commands["help"][1]
@@ -389,11 +597,12 @@ def test_a_broken_plugin_is_one_line_and_the_rest_still_load(outside: dict[str, 
 def test_register_after_the_kernel_compiled_is_refused_in_one_line(outside: dict[str, Any]) -> None:
     late = outside["late"]
     assert "\n" not in late
-    assert late.startswith("register(lateklaw): the kernel is already compiled in this process (run")
+    assert late.startswith("register(lateklaw): the kernel is already compiled in this process (")
+    assert " run, " in late
     assert "register before the first run, or install it with an entry point of uvms.controllers" in late
     late = outside["late_observer"]
     assert "\n" not in late
-    assert late.startswith("register(lateobs): the kernel is already compiled in this process (run")
+    assert late.startswith("register(lateobs): the kernel is already compiled in this process (")
     assert "install it with an entry point of uvms.observers" in late
 
 
@@ -420,6 +629,38 @@ def _module(name: str, text: str, where: Path, monkeypatch: pytest.MonkeyPatch) 
             CSMC.replace('KEY = "csmc"', 'KEY = "bad"').replace("@jit\ndef surface", "def surface"),
             "register(bad): its surface is not compiled",
         ),
+        (
+            C,
+            TASKCSMC.replace('KEY = "taskcsmc"', 'KEY = "bad"').replace("@jit\ndef step", "def step"),
+            "register(bad): its step is not compiled",
+        ),
+        (
+            C,
+            TASKCSMC.replace('KEY = "taskcsmc"', 'KEY = "bad"').replace("def step(", "def stepped("),
+            "register(bad): its VIEW is 'task' and it has no compiled step(G, X, o, u, s, ds)",
+        ),
+        (
+            C,
+            TASKCSMC.replace('KEY = "taskcsmc"', 'KEY = "bad"').replace('"force"', '"acceleration"'),
+            "register(bad): controller bad: OUTPUT = 'acceleration'; a law of VIEW = 'task' must give one "
+            "of 'force', 'generalized'",
+        ),
+        (
+            C,
+            _law("bad") + 'OUTPUT = "generalized"\n',
+            "register(bad): controller bad: OUTPUT = 'generalized'; a law of VIEW = 'axis' must give one "
+            "of 'acceleration', 'force'",
+        ),
+        (
+            C,
+            TASKCSMC.replace('KEY = "taskcsmc"', 'KEY = "bad"').replace('"task"', '"joint"'),
+            "register(bad): controller bad: VIEW = 'joint'; must be one of 'axis', 'task'",
+        ),
+        (
+            C,
+            _law("bad") + "init = surface\n",
+            "register(bad): it has an init, which only a law of VIEW = 'task' has",
+        ),
         (O, CONST.replace('KEY = "const"', 'KEY = "do"'), "register(bad): its KEY 'do' is already taken"),
         (O, BROKEN_OBSERVERS["nogains"], "register(bad): it has no GAINS"),
         (O, CONST.replace("@jit_borrowed\ndef step", "def step"), "register(bad): its step is not compiled"),
@@ -435,6 +676,12 @@ def _module(name: str, text: str, where: Path, monkeypatch: pytest.MonkeyPatch) 
         "taken",
         "nopack",
         "uncompiled",
+        "task-uncompiled",
+        "task-nostep",
+        "task-acceleration",
+        "axis-generalized",
+        "badview",
+        "axis-init",
         "obs-taken",
         "obs-nogains",
         "obs-uncompiled",
@@ -466,6 +713,24 @@ def test_a_set_with_plugins_dispatches_to_them_after_the_shipped_indices(
     for index in range(n):
         branch = shipped.split(f"    if index == {index}:")[1].split("\n")[1]
         assert branch in text
+
+
+def test_a_task_view_plugin_is_dispatched_once_a_period_and_not_per_axis(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A task-view law has a branch in ``task_law`` (and ``task_init`` if it has an ``init``) only."""
+    plain = _module("taskcsmc", TASKCSMC, tmp_path, monkeypatch)
+    started = _module("taskpd", TASKPD, tmp_path, monkeypatch)
+    text = dispatch_source((*C.SHIPPED, plain, started))
+    n = len(C.SHIPPED)
+    law, task_law = text.split("def task_law(")
+    task_law, task_init = task_law.split("def task_init(")
+    assert f"if index == {n}:" not in law
+    assert f"if index == {n + 1}:" not in law
+    assert f"    if index == {n}:\n        _plugin0.step(G, X, o, u, s, ds)\n        return" in task_law
+    assert f"    if index == {n + 1}:\n        _plugin1.step(G, X, o, u, s, ds)\n        return" in task_law
+    assert f"if index == {n}:" not in task_init
+    assert f"    if index == {n + 1}:\n        _plugin1.init(G, X, o)\n        return" in task_init
 
 
 def test_a_set_with_an_observer_plugin_dispatches_to_it_after_the_shipped_indices(

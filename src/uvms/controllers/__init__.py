@@ -5,10 +5,13 @@ dataclass with ``pack()`` (each gain described once with its rule and text, :mod
 as ``GAINS``, its compiled ``surface(g, e, ė) -> (s, a, ∂s/∂ė)`` and, for a law with state or
 one outside the sliding family's shape, its compiled ``step(g, x, a) -> (s, u, ∂s/∂ė, x')`` on
 the axis' :class:`~uvms.controllers.base.AxisView` ``a``, with its ``OUTPUT`` (a task acceleration,
-the default, or a task force) and ``RESTORING`` (see :mod:`uvms.controllers.base`); the entry is
-its module in :data:`SHIPPED`.
+the default, or a task force) and ``RESTORING``; or, for a law that sees the whole task
+(``VIEW = "task"``), its compiled ``step(G, X, o, u, s, ds)`` and optional ``init(G, X, o)`` on the
+:class:`~uvms.controllers.base.TaskView` ``o``, giving a task force or generalized forces (see
+:mod:`uvms.controllers.base`); the entry is its module in :data:`SHIPPED`.
 Everything else follows from the registry: the scenario file's ``[gains.KEY]`` tables, the
-labels, and the kernel's dispatch :func:`law` and :func:`surface` (written out by ``python -m
+labels, and the kernel's dispatch :func:`law`, :func:`surface`, :func:`task_law` and
+:func:`task_init` (written out by ``python -m
 uvms.controllers.generate``; a test fails until it is). The contract test
 (``tests/controllers/test_contract.py``) runs every registered controller. ``ctc``,
 ``stsmc`` and ``pid`` were added this way: ``git log -p -- src/uvms/controllers`` shows it.
@@ -26,7 +29,18 @@ from types import ModuleType
 from typing import Any
 
 from uvms.controllers import csmc, ctc, nftsmc, ntsmc, pid, stsmc
-from uvms.controllers.base import GAIN_SLOTS, STATE_SLOTS, AxisView, GainWarning, declared_output, sat, sig
+from uvms.controllers.base import (
+    GAIN_SLOTS,
+    STATE_SLOTS,
+    TASK,
+    AxisView,
+    GainWarning,
+    TaskView,
+    declared_output,
+    declared_view,
+    sat,
+    sig,
+)
 from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.ctc import CTCGains
 from uvms.controllers.nftsmc import NFTSMCGains
@@ -49,12 +63,15 @@ __all__ = [
     "NTSMCGains",
     "PIDGains",
     "PluginError",
+    "TaskView",
     "controller_spec",
     "law",
     "register",
     "sat",
     "sig",
     "surface",
+    "task_init",
+    "task_law",
 ]
 
 
@@ -66,14 +83,17 @@ class ControllerSpec:
     gains: type
     index: int
     surface: Any
-    """The controller's own compiled ``surface`` function (what :func:`surface` dispatches to)."""
+    """The controller's own compiled ``surface`` function (what :func:`surface` dispatches to), or
+    None (a task-view law needs none)."""
     step: Any = None
-    """Its own compiled ``step`` (what :func:`law` dispatches to), or None: the sliding family's
-    :func:`~uvms.controllers.base.sliding` of its surface."""
+    """Its own compiled ``step`` (what :func:`law`, or :func:`task_law` for a task-view law,
+    dispatches to), or None: the sliding family's :func:`~uvms.controllers.base.sliding` of its surface."""
     output: int = 0
     """What its law's ``u`` is: :data:`~uvms.controllers.base.ACCELERATION` or ``FORCE`` (its ``OUTPUT``)."""
     restoring: bool = False
     """Whether its law reads ``r̂_μ``, which the kernel then computes (its ``RESTORING``)."""
+    view: int = 0
+    """How the kernel calls it: :data:`~uvms.controllers.base.AXIS` or ``TASK`` (its ``VIEW``)."""
 
 
 SHIPPED = (csmc, ntsmc, nftsmc, ctc, stsmc, pid)
@@ -87,26 +107,43 @@ def module_rule(module: ModuleType) -> str | None:
     """The first rule a controller module breaks (beyond its ``KEY``), or None.
 
     ``GAINS`` is a dataclass whose defaults construct and whose ``pack()`` gives the kernel's
-    2 × :data:`~uvms.controllers.base.GAIN_SLOTS` rows; ``surface`` (and ``step`` if given) is compiled.
+    2 × :data:`~uvms.controllers.base.GAIN_SLOTS` rows; ``surface`` (and ``step`` if given) is
+    compiled; a task-view law (``VIEW = "task"``) has a compiled ``step`` (and ``init`` if given)
+    and needs no ``surface``; its ``VIEW`` and ``OUTPUT`` are among the allowed ones.
     """
     problem = gains_rule(getattr(module, "GAINS", None), GAIN_SLOTS, "the kernel's rows: base.pack_rows")
     if problem is not None:
         return problem
-    for name in ("surface", "step"):
-        f = getattr(module, name, None)
-        if f is None and name == "surface":
-            return "it has no compiled surface(g, e, ed) -> (s, a, ds/ded)"
-        if f is not None and not hasattr(f, "py_func"):
-            return f"its {name} is not compiled (decorate it with uvms._jit.jit)"
     try:
+        task = declared_view(module) == TASK
         declared_output(module)
     except ValueError as exc:
         return str(exc)
+    for name in ("surface", "step", "init"):
+        f = getattr(module, name, None)
+        if f is None and name == "surface" and not task:
+            return "it has no compiled surface(g, e, ed) -> (s, a, ds/ded)"
+        if f is None and name == "step" and task:
+            return "its VIEW is 'task' and it has no compiled step(G, X, o, u, s, ds)"
+        if f is not None and name == "init" and not task:
+            return (
+                "it has an init, which only a law of VIEW = 'task' has (an axis law starts from zero state)"
+            )
+        if f is not None and not hasattr(f, "py_func"):
+            return f"its {name} is not compiled (decorate it with uvms._jit.jit)"
     return None
 
 
 def _spec(index: int, m: ModuleType) -> ControllerSpec:
-    return ControllerSpec(m.KEY, m.GAINS, index, m.surface, getattr(m, "step", None), *declared_output(m))
+    return ControllerSpec(
+        m.KEY,
+        m.GAINS,
+        index,
+        getattr(m, "surface", None),
+        getattr(m, "step", None),
+        *declared_output(m),
+        declared_view(m),
+    )
 
 
 def _own() -> ModuleType:
@@ -132,27 +169,30 @@ REGISTRY: dict[str, ControllerSpec] = {m.KEY: _spec(index, m) for index, m in en
 _dispatch_module = _dispatch_of(CONTROLLERS)
 law = _dispatch_module.law
 surface = _dispatch_module.surface
+task_law = _dispatch_module.task_law
+task_init = _dispatch_module.task_init
 
 
 def register(module: ModuleType) -> ControllerSpec:
     """Register a controller module from outside the package, before the first run of this process.
 
     ``module`` is in the controller module form (``KEY``, ``GAINS``, compiled ``surface``, optional
-    ``step``) and importable by its name. It takes the next kernel index; the dispatch for the new
-    set is generated into the compile cache and the kernel is compiled (or loaded from the cache)
-    for it at the first run. Refused with a :class:`~uvms.plugins.PluginError` of one line if the
-    module breaks a rule, or if the kernel has already been compiled in this process: Numba has
-    then read the dispatch it was compiled with (install the module with an entry point instead,
-    or register it before the first run). It holds for this process only: a sweep's Dask workers
-    see the entry points, not a ``register`` call.
+    ``step``; or a task-view law's ``step`` and ``init``) and importable by its name. It takes the next
+    kernel index; the dispatch for the new set is generated into the compile cache and the kernel is
+    compiled (or loaded from the cache) for it at the first run. Refused with a
+    :class:`~uvms.plugins.PluginError` of one line if the module breaks a rule, or if the kernel has
+    already been compiled in this process: Numba has then read the dispatch it was compiled with
+    (install the module with an entry point instead, or register it before the first run). It holds for
+    this process only: a sweep's Dask workers see the entry points, not a ``register`` call.
     """
-    global CONTROLLERS, law, surface, _dispatch_module
+    global CONTROLLERS, law, surface, task_law, task_init, _dispatch_module
     admit(module, tuple(REGISTRY), module_rule, GROUP, "controllers")
     modules = (*CONTROLLERS, module)
     _dispatch_module = _dispatch_of(modules)
     CONTROLLERS = modules
     REGISTRY[module.KEY] = _spec(len(modules) - 1, module)
     law, surface = _dispatch_module.law, _dispatch_module.surface
+    task_law, task_init = _dispatch_module.task_law, _dispatch_module.task_init
     changed()
     return REGISTRY[module.KEY]
 

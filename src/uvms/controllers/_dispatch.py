@@ -10,7 +10,7 @@ import math
 
 from uvms._jit import jit
 from uvms.controllers import csmc, ctc, nftsmc, ntsmc, pid, stsmc
-from uvms.controllers.base import AxisView, GainRow, State, sliding
+from uvms.controllers.base import Array, AxisView, GainRow, State, TaskView, sliding
 
 
 @jit
@@ -51,3 +51,19 @@ def law(index: int, g: GainRow, x: State, a: AxisView) -> tuple[float, float, fl
     if index == 5:
         return pid.step(g, x, a)
     return math.nan, math.nan, math.nan, x
+
+
+@jit
+def task_law(index: int, G: Array, X: Array, o: TaskView, u: Array, s: Array, ds: Array) -> None:
+    """The task-view law ``index``: its command into ``u``, ``s``, ``ds``; its state ``X``.
+
+    ``u`` is what the controller's ``OUTPUT`` says (a task force, or generalized forces); an
+    index of no task-view law writes NaN (:mod:`uvms.controllers.base`).
+    """
+    u[:] = math.nan
+
+
+@jit
+def task_init(index: int, G: Array, X: Array, o: TaskView) -> None:
+    """The state ``X`` of the task-view law ``index`` from the first view: its ``init``."""
+    return

@@ -30,6 +30,29 @@ A controller module gives one of two things:
 
 ``surface`` is always there: the observer's coupling term (eq. 20) needs ``∂s/∂ė`` and the
 reaching-time metric ``s``.
+
+**A law that sees the whole task** (``VIEW = "task"``; :data:`VIEWS`) is called once per control
+period, not per axis, with a :class:`TaskView` ``o`` of everything a controller may know: the time,
+the desired and measured task coordinates and rates, the measured joint state ``q_m, v_m`` and the
+nominal model's ``Λ̂, N̂_μ, J, J̄, P_N`` and ``τ̂_dis`` (the very observation a Python controller
+gets, :class:`uvms.Simulator`, under the same names). It gives
+
+- ``step(G, X, o, u, s, ds) -> None``: it writes its command into ``u`` and its sliding variable
+  and ``∂s/∂ė`` into ``s`` and ``ds`` (m each, zeroed before the call; they feed the reaching time,
+  the log's ``s`` and ``V``, and the observer's coupling term), and updates its state ``X`` in
+  place. ``u`` is what its ``OUTPUT`` says: ``"force"``, the task-space force ``F_μ`` (m), to
+  which the kernel adds the null-space command ``P_N τ₀`` (a law that wants the observer subtracts
+  ``o.tau_hat`` itself); or ``"generalized"``, generalized forces τ (nv), applied as they are (a
+  joint-space law; the observer then takes ``F_μ = J̄ᵀ τ``). The same two commands a Python
+  controller gives (``F_mu``, ``tau``);
+- optionally ``init(G, X, o) -> None``: called once, at the first period before ``step``, with the
+  first view; it sets the state from it (``X`` is zeroed before).
+
+``G`` is the gains table, ``MAX_AXES × GAIN_SLOTS``, the first ``m`` rows the law's packed gains
+per task axis (slot 1 ``Φ``, the reached band of the reaching time, as for every law), ``X`` the
+state, ``MAX_AXES × STATE_SLOTS`` numbers, laid out as the law likes. The view's arrays are the
+kernel's own: a law reads them and never writes them. Its module needs no ``surface``. An axis law
+always starts from zero state; a law that needs its first sample takes the task view.
 """
 
 from __future__ import annotations
@@ -61,6 +84,8 @@ CONFIG = np.dtype([("index", np.int64), ("gains", np.float64, (2, GAIN_SLOTS))])
 """A controller's record in the kernel's configuration: its kernel index (``ControllerSpec.index``)
 and its gains, one row per task axis (x, y) as :func:`pack_rows` lays them out."""
 
+Array = npt.NDArray[np.float64]
+"""A float array of the kernel: a task-view law's gains table ``G``, its state ``X``, its outputs."""
 Pair = tuple[float, float]
 GainRow = npt.NDArray[np.float64] | tuple[float, ...]
 """One axis' packed gains, as an array or a tuple (the kernel passes tuples: no reference counts)."""
@@ -70,9 +95,19 @@ ZERO_STATE: State = (0.0, 0.0, 0.0, 0.0)
 """The state every run starts from."""
 
 
-ACCELERATION, FORCE = 0, 1
-OUTPUTS = {"acceleration": ACCELERATION, "force": FORCE}
-"""What a law's ``u`` is, by the name a module gives as its ``OUTPUT``: the kernel's ``ctrl_output``."""
+ACCELERATION, FORCE, GENERALIZED = 0, 1, 2
+OUTPUTS = {"acceleration": ACCELERATION, "force": FORCE, "generalized": GENERALIZED}
+"""What a law's ``u`` is, by the name a module gives as its ``OUTPUT``: the kernel's ``ctrl_output``.
+An axis law gives an acceleration or a force, a task-view law a force or generalized forces."""
+
+AXIS, TASK = 0, 1
+VIEWS = {"axis": AXIS, "task": TASK}
+"""How a law is called, by the name a module gives as its ``VIEW``: the kernel's ``ctrl_view``.
+``"axis"`` (the default): once per task axis with its :class:`AxisView`; ``"task"``: once per
+period with the whole :class:`TaskView`."""
+
+VIEW_OUTPUTS = {AXIS: ("acceleration", "force"), TASK: ("force", "generalized")}
+"""The outputs each view allows."""
 
 
 class AxisView(NamedTuple):
@@ -103,6 +138,51 @@ class AxisView(NamedTuple):
     the module sets ``RESTORING = True``."""
 
 
+class TaskView(NamedTuple):
+    """What a task-view law may read at a control sample: the Python controller's observation.
+
+    ``m`` task rows (earth frame: x, y[, z][, ω_x, ω_y, ω_z]), ``nq``, ``nv`` coordinates; what is
+    measured is seen through the sensors (their noise and bias), every model quantity is the
+    controller's nominal model's (perturbed by the scenario's uncertainty, no current, no
+    disturbance). Its field names (without ``Tc``) are :data:`uvms.Simulator.observation_names`.
+    """
+
+    t: float
+    """Time of the sample [s]."""
+    Tc: float
+    """Control period T_c [s]."""
+    mu_d: Array
+    """Desired μ_d (m,) [m] (orientation rows: 0)."""
+    mu_d_dot: Array
+    """Desired μ̇_d (m,) [m/s] (orientation rows: 0)."""
+    mu_d_ddot: Array
+    """Desired μ̈_d (m,) [m/s²] (orientation rows: 0)."""
+    mu: Array
+    """Measured μ (m,) [m] (orientation rows: −e_o [rad])."""
+    mu_dot: Array
+    """Measured μ̇ = J v_m (m,) [m/s; rad/s]."""
+    e: Array
+    """Measured error μ_d − μ (m,) [m] (orientation rows: e_o [rad])."""
+    e_dot: Array
+    """Measured error rate μ̇_d − μ̇ (m,) [m/s] (orientation rows: −ω [rad/s])."""
+    q: Array
+    """Measured configuration q_m (nq,) [m, rad; a free base's attitude a quaternion]."""
+    v: Array
+    """Measured velocities v_m (nv,) [m/s, rad/s]."""
+    Lam: Array
+    """Λ̂ (m, m), the task-space inertia [kg; kg m²]."""
+    N_mu: Array
+    """N̂_μ (m,), the task-space bias forces [N; N m]."""
+    J: Array
+    """J (m, nv), the task Jacobian."""
+    Jbar: Array
+    """J̄ = M̂⁻¹ Jᵀ Λ̂ (nv, m), its dynamically consistent inverse."""
+    P_N: Array
+    """P_N = I − Jᵀ J̄ᵀ (nv, nv), the null-space projector."""
+    tau_hat: Array
+    """τ̂_dis (m,) of the label's observer [N; N m] (0 without one)."""
+
+
 def axis_view(
     e: float,
     ed: float = 0.0,
@@ -118,18 +198,39 @@ def axis_view(
     return AxisView(float(t), float(Tc), float(e), float(ed), float(dd), float(mu_dot_d), float(md), float(r))
 
 
+def declared_view(module: ModuleType) -> int:
+    """:data:`VIEWS` of a controller module's ``VIEW`` (``"axis"`` when it has none); else one line."""
+    name = getattr(module, "VIEW", "axis")
+    if name not in VIEWS:
+        raise ValueError(
+            f"controller {module.__name__}: VIEW = {name!r}; must be one of {', '.join(map(repr, VIEWS))}"
+        )
+    return VIEWS[name]
+
+
 def declared_output(module: ModuleType) -> tuple[int, bool]:
     """``(output, restoring)`` that a controller module declares.
 
-    :data:`OUTPUTS` of its ``OUTPUT`` (``"acceleration"`` when it has none) and its ``RESTORING``
-    (False when it has none); an unknown ``OUTPUT`` is refused in one line.
+    :data:`OUTPUTS` of its ``OUTPUT`` (``"acceleration"`` for an axis law that has none, ``"force"``
+    for a task-view one) and its ``RESTORING`` (False when it has none); an ``OUTPUT`` its
+    ``VIEW`` does not allow (:data:`VIEW_OUTPUTS`) is refused in one line, as is ``RESTORING`` on a
+    task-view law (it has no per-axis ``r̂_μ``).
     """
-    name = getattr(module, "OUTPUT", "acceleration")
-    if name not in OUTPUTS:
+    view = declared_view(module)
+    allowed = VIEW_OUTPUTS[view]
+    name = getattr(module, "OUTPUT", allowed[0])
+    if name not in allowed:
         raise ValueError(
-            f"controller {module.__name__}: OUTPUT = {name!r}; must be one of {', '.join(map(repr, OUTPUTS))}"
+            f"controller {module.__name__}: OUTPUT = {name!r}; a law of VIEW = "
+            f"{getattr(module, 'VIEW', 'axis')!r} must give one of {', '.join(map(repr, allowed))}"
         )
-    return OUTPUTS[name], bool(getattr(module, "RESTORING", False))
+    restoring = bool(getattr(module, "RESTORING", False))
+    if restoring and view == TASK:
+        raise ValueError(
+            f"controller {module.__name__}: RESTORING = True; a law of VIEW = 'task' reads no r̂_μ "
+            "(RESTORING is for an axis law)"
+        )
+    return OUTPUTS[name], restoring
 
 
 class GainWarning(UserWarning):

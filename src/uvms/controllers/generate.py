@@ -4,9 +4,11 @@ The kernel calls one compiled ``law(index, g, x, a)`` per task axis (``a`` its
 :class:`~uvms.controllers.base.AxisView`), which must
 branch to each registered controller's own law: its ``step`` if it has one, else
 :func:`~uvms.controllers.base.sliding` of its ``surface``; beside it ``surface(index, g, e, ė)``,
-each controller's surface alone. A chain of ``if`` that Numba inlines and caches on disk (a table of
-first-class functions would be an indirect call, and a function built at import time could not be
-cached). So the chain is written out as a plain module, generated from
+each controller's surface alone; and, for the laws that see the whole task (``VIEW = "task"``), the
+once-a-period ``task_law(index, G, X, o, u, s, ds)`` and ``task_init(index, G, X, o)`` on the
+:class:`~uvms.controllers.base.TaskView` ``o``. A chain of ``if`` that Numba inlines and caches on
+disk (a table of first-class functions would be an indirect call, and a function built at import
+time could not be cached). So the chain is written out as a plain module, generated from
 :data:`uvms.controllers.SHIPPED`, as the CLI's help text is; ``tests/controllers`` fails when
 the file on disk differs from what the registry gives. A set with plug-ins gets the same text for
 its modules, written into the compile cache instead (:mod:`uvms.plugins`).
@@ -49,7 +51,7 @@ def dispatch_source(modules: Sequence[ModuleType] | None = None) -> str:
         "",
         "from uvms._jit import jit",
         f"from uvms.controllers import {', '.join(shipped)}",
-        "from uvms.controllers.base import AxisView, GainRow, State, sliding",
+        "from uvms.controllers.base import Array, AxisView, GainRow, State, TaskView, sliding",
         *([""] if imports else []),
         *imports,
         "",
@@ -58,8 +60,10 @@ def dispatch_source(modules: Sequence[ModuleType] | None = None) -> str:
         "def surface(index: int, g: GainRow, e: float, ed: float) -> tuple[float, float, float]:",
         '    """``(s, a, ∂s/∂ė)`` of the controller with kernel ``index``; NaN for an unknown index."""',
     ]
+    task = [getattr(mod, "VIEW", "axis") == "task" for mod in modules]
     for index, name in enumerate(names):
-        lines += [f"    if index == {index}:", f"        return {name}.surface(g, e, ed)"]
+        if not task[index]:
+            lines += [f"    if index == {index}:", f"        return {name}.surface(g, e, ed)"]
     lines += [
         "    return math.nan, math.nan, math.nan",
         "",
@@ -74,13 +78,45 @@ def dispatch_source(modules: Sequence[ModuleType] | None = None) -> str:
         '    """',
     ]
     for index, (name, module) in enumerate(zip(names, modules, strict=True)):
+        if task[index]:
+            continue
         call = (
             f"{name}.step(g, x, a)"
             if hasattr(module, "step")
             else (f"sliding({name}.surface(g, a.e, a.ed), g, a.dd, x)")
         )
         lines += [f"    if index == {index}:", f"        return {call}"]
-    lines += ["    return math.nan, math.nan, math.nan, x", ""]
+    lines += [
+        "    return math.nan, math.nan, math.nan, x",
+        "",
+        "",
+        "@jit",
+        "def task_law(index: int, G: Array, X: Array, o: TaskView, u: Array, s: Array, ds: Array) -> None:",
+        '    """The task-view law ``index``: its command into ``u``, ``s``, ``ds``; its state ``X``.',
+        "",
+        "    ``u`` is what the controller's ``OUTPUT`` says (a task force, or generalized forces); an",
+        "    index of no task-view law writes NaN (:mod:`uvms.controllers.base`).",
+        '    """',
+    ]
+    for index, name in enumerate(names):
+        if task[index]:
+            lines += [
+                f"    if index == {index}:",
+                f"        {name}.step(G, X, o, u, s, ds)",
+                "        return",
+            ]
+    lines += [
+        "    u[:] = math.nan",
+        "",
+        "",
+        "@jit",
+        "def task_init(index: int, G: Array, X: Array, o: TaskView) -> None:",
+        '    """The state ``X`` of the task-view law ``index`` from the first view: its ``init``."""',
+    ]
+    for index, (name, module) in enumerate(zip(names, modules, strict=True)):
+        if task[index] and hasattr(module, "init"):
+            lines += [f"    if index == {index}:", f"        {name}.init(G, X, o)", "        return"]
+    lines += ["    return", ""]
     return "\n".join(lines)
 
 

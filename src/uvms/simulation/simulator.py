@@ -81,6 +81,7 @@ import numba
 import numpy as np
 import numpy.typing as npt
 
+from uvms.controllers.base import AXIS, TaskView
 from uvms.errors import CommandError, SimulationDiverged, SimulationInterrupted
 from uvms.rng import seed_state
 from uvms.simulation import spatial_kernel as SK
@@ -104,25 +105,10 @@ __all__ = [
 
 Array = npt.NDArray[np.float64]
 
-OBSERVATION_NAMES = (
-    "t",
-    "mu_d",
-    "mu_d_dot",
-    "mu_d_ddot",
-    "mu",
-    "mu_dot",
-    "e",
-    "e_dot",
-    "q",
-    "v",
-    "Lam",
-    "N_mu",
-    "J",
-    "Jbar",
-    "P_N",
-    "tau_hat",
-)
-"""The observation's entries, in order (the module's table gives their shapes and units)."""
+OBSERVATION_NAMES = tuple(name for name in TaskView._fields if name != "Tc")
+"""The observation's entries, in order (the module's table gives their shapes and units): the
+fields of a compiled task-view law's :class:`~uvms.controllers.base.TaskView`, but the control
+period ``Tc`` (:attr:`Simulator.control_period`)."""
 
 COMMAND_NAMES = ("F_mu", "tau", "s", "ds")
 """The command's entries: one of ``F_mu`` and ``tau`` (the simulator's kind), ``s`` and ``ds``."""
@@ -244,6 +230,7 @@ class Simulator:
         self._result_run = PythonRun.of(self.run, label_of)
         C, true, model = pack_spatial(self.run)
         C[0]["ctrl"] = SK.EXTERNAL
+        C[0]["ctrl_view"] = AXIS  # the label's law, per axis or task-view, is not run
         self._C = C
         self._tables = kernel_tables(true, model)
         self._log = new_log(self.run.scenario)

@@ -634,6 +634,7 @@ def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Ta
     c["ctrl"] = law.index
     c["ctrl_output"] = law.output
     c["ctrl_restoring"] = 1 if law.restoring else 0
+    c["ctrl_view"] = law.view
     c["gains"][:m] = run.gains
     c["obs"] = OBSERVER_REGISTRY[run.observer].index
     c["obs_gains"][:m] = run.observer_gains

@@ -71,7 +71,9 @@ in the work record (:data:`LOOP`), so that a call can stop after the controller 
 :data:`EXTERNAL` the law and its ``F_μ`` are replaced by the command the work record holds
 (``F_μ`` or τ, with ``s`` and ``∂s/∂ė``: :func:`_external`), written between two calls by a
 controller in Python (:class:`uvms.simulation.simulator.Simulator`): the rest of the loop is the
-same code.
+same code. A compiled law that sees the whole task (``c["ctrl_view"]`` = ``TASK``,
+:mod:`uvms.controllers.base`) writes that same command itself, once a period, from the same
+observation (:func:`_task_command`): it is the compiled twin of a Python controller.
 
 The records (configuration :data:`CONFIG`, accumulators :data:`OUT`, log :data:`LOG`) are NumPy
 structured dtypes composed from each component's own dtype, read by field name (``c["dt"]``).
@@ -88,7 +90,9 @@ import numpy.typing as npt
 from uvms import controllers
 from uvms import observers as obs
 from uvms._jit import jit, jit_borrowed, jit_inline, registered
-from uvms.controllers.base import FORCE, GAIN_SLOTS, STATE_SLOTS, AxisView
+from uvms.controllers.base import FORCE, GAIN_SLOTS, STATE_SLOTS, AxisView, TaskView
+from uvms.controllers.base import GENERALIZED as GENERALIZED_OUTPUT
+from uvms.controllers.base import TASK as TASK_VIEW
 from uvms.model.kinematics import frames_of, jacobian_dot_qdot_of, jacobian_of
 from uvms.model.multibody import algorithms as A
 from uvms.model.multibody import backend
@@ -209,6 +213,7 @@ CONTROLLER = np.dtype(
         ("ctrl", np.int64),  # the controller's kernel index (uvms.controllers.CONTROLLERS)
         ("ctrl_output", np.int64),  # what its law's u is: ACCELERATION (0) or FORCE (1), its OUTPUT
         ("ctrl_restoring", np.int64),  # 1: its law reads r̂_μ = J̄ᵀ ĝ(q_m), computed for it alone
+        ("ctrl_view", np.int64),  # how its law is called: AXIS (0) per axis, or TASK (1) once a period
         ("gains", np.float64, (MAX_AXES, GAIN_SLOTS)),  # packed per task axis
     ]
 )
@@ -1028,6 +1033,53 @@ def _external(wk: Table, m: int, nv: int, Jbar: Array, s: Array, ds: Array, F: A
 
 
 @registered  # it calls the controllers' dispatch: cached per registered set (uvms.plugins)
+@jit_borrowed
+def _task_command(c: Table, wk: Table, k: int, t: float, d: tuple[float, ...]) -> None:
+    """The command of a task-view law (``c["ctrl_view"]`` = ``TASK``) into the work record.
+
+    Its :class:`~uvms.controllers.base.TaskView` is the observation a Python controller gets
+    (:func:`_observe` fills the desired rows; the other fields are the period's own), its command
+    goes where a Python controller's goes (``cmd``, ``cmd_s``, ``cmd_ds``, zeroed first, and
+    ``cmd_kind`` by its ``OUTPUT``), and :func:`_external` and the rest of the loop take it from
+    there. At period 0 its ``init`` sets its state from the first view.
+    """
+    m = c["m"]
+    nq = c["nq"]
+    nv = c["nv"]
+    _observe(wk, d, c["rows"][:m], m)
+    o = TaskView(
+        t,
+        c["dt"] * c["n_sub"],
+        wk["ob_mu_d"][:m],
+        wk["ob_mu_d_dot"][:m],
+        wk["ob_mu_d_ddot"][:m],
+        wk["ob_mu"][:m],
+        wk["mu_dot"][:m],
+        wk["e"][:m],
+        wk["ob_e_dot"][:m],
+        wk["qm"][:nq],
+        wk["vm"][:nv],
+        wk["Lam"][: m * m].reshape((m, m)),
+        wk["Nmu"][:m],
+        wk["J"][: m * nv].reshape((m, nv)),
+        wk["Jbar"][: nv * m].reshape((nv, m)),
+        wk["PN"][: nv * nv].reshape((nv, nv)),
+        wk["tau_hat"][:m],
+    )
+    generalized = c["ctrl_output"] == GENERALIZED_OUTPUT
+    wk["cmd_kind"] = GENERALIZED if generalized else TASK_FORCE
+    u = wk["cmd"][: nv if generalized else m]
+    s = wk["cmd_s"][:m]
+    ds = wk["cmd_ds"][:m]
+    u[:] = 0.0
+    s[:] = 0.0
+    ds[:] = 0.0
+    if k == 0:
+        controllers.task_init(c["ctrl"], c["gains"], wk["ctrl_state"], o)
+    controllers.task_law(c["ctrl"], c["gains"], wk["ctrl_state"], o, u, s, ds)
+
+
+@registered  # it calls the controllers' dispatch: cached per registered set (uvms.plugins)
 @jit
 def run(
     info: Table,
@@ -1087,6 +1139,8 @@ def run(
     ctrl = c["ctrl"]
     force_law = c["ctrl_output"] == FORCE
     restoring = c["ctrl_restoring"] == 1
+    task_law = c["ctrl_view"] == TASK_VIEW  # the law writes the command an external controller would
+    external = ctrl == EXTERNAL or task_law  # the command is in the work record (cmd)
     G = c["gains"]
     X = wk["ctrl_state"]  # the controller's state per task axis, zeroed by _start
     nt = c["n_thr"]
@@ -1225,7 +1279,7 @@ def run(
                 _observe(wk, d, rows, m)
                 paused = True
                 break
-        if ctrl != EXTERNAL:
+        if not external:
             for a in range(m):
                 r = rows[a]
                 g = (G[a, 0], G[a, 1], G[a, 2], G[a, 3], G[a, 4], G[a, 5], G[a, 6], G[a, 7])
@@ -1245,6 +1299,8 @@ def run(
                     sm += Lam[a, b] * acc[b]
                 F[a] = sm + Nmu[a] - tau_hat[a]  # the planar kernel's order: its Table 1, bit for bit
         else:  # the command the work record holds (an external controller's): F_μ, s, ∂s/∂ė
+            if task_law:  # a compiled law writes it there from the view a Python controller gets
+                _task_command(c, wk, k, t, d)
             _external(wk, m, nv, Jbar, s, ds, F)
         _null_command(c, wk, Tc, base, qm, vm, Mw, tau0, dev)
         if c["null_bias"] == 1:
@@ -1257,7 +1313,7 @@ def run(
             for j in range(nv):
                 sm += PN[i, j] * tau0[j]
             tau_cmd[i] = sm if c["control"] == 1 else 0.0
-        if ctrl == EXTERNAL and wk["cmd_kind"] == GENERALIZED:  # a joint-space controller's τ as it is
+        if external and wk["cmd_kind"] == GENERALIZED:  # a joint-space controller's τ as it is
             for i in range(nv):
                 tau_cmd[i] = wk["cmd"][i]
         # 3. Observer.
