@@ -51,11 +51,12 @@ def _one_error(result) -> str:  # type: ignore[no-untyped-def]
         # before: two identical runs, one per Γ
         (
             ["--Gamma", "1,5"],
-            "--Gamma 1,5: the observer gain Γ is swept, but no label has an observer (labels csmc)",
+            "--Gamma 1,5: the observer gain Γ is swept, but no label has an observer with it (labels csmc)",
         ),
         (
             ["--grid", "Gamma=2"],
-            "--grid Gamma=2: the observer gain Γ is swept, but no label has an observer (labels csmc)",
+            "--grid Gamma=2: the observer gain Γ is swept, but no label has an observer with it "
+            "(labels csmc)",
         ),
     ],
 )
@@ -69,8 +70,13 @@ def test_an_observer_gain_swept_beside_labels_without_one_is_said_once() -> None
 
     spec = build_spec({"Gamma": "1,5"}, [], "csmc,ntsmc,nftsmc+do", 1, 0, 1.0, "zero-mean")
     assert sweep_notes(spec) == [
-        "the observer gain Gamma is swept, but csmc, ntsmc have no observer: their runs are the same "
-        "at every value"
+        "the observer setting Gamma is swept, but csmc, ntsmc have no observer with it: their runs are "
+        "the same at every value"
+    ]
+    spec = build_spec({}, ["omega=5,10"], "csmc+do,csmc+eso", 1, 0, 1.0, "zero-mean")
+    assert sweep_notes(spec) == [
+        "the observer setting omega is swept, but csmc+do has no observer with it: its runs are the "
+        "same at every value"
     ]
     assert sweep_notes(build_spec({"Gamma": "1,5"}, [], "nftsmc+do", 1, 0, 1.0, "zero-mean")) == []
     assert sweep_notes(build_spec({"K": "1,5"}, [], "csmc", 1, 0, 1.0, "zero-mean")) == []

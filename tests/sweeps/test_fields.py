@@ -21,7 +21,7 @@ from uvms.config import default_config, to_dict
 from uvms.scenario import Trajectory, paper, spatial
 from uvms.sweeps import FIELDS, SPATIAL_FIELDS, SWEEP_FIELDS, SweepSpec
 from uvms.sweeps.fields import applicable
-from uvms.sweeps.loops import spatial_gains, spatial_gamma
+from uvms.sweeps.loops import spatial_gains, spatial_gamma, spatial_observer_settings
 
 runner = CliRunner()
 
@@ -64,11 +64,69 @@ def test_the_setters_give_the_closed_forms_on_the_paper_scenario() -> None:
 
 
 def test_the_gain_fields_reach_the_spatial_runs() -> None:
-    point = {"lam": 2.0, "Gamma": 7.0, "K": 0.4}
+    point = {"lam": 2.0, "Gamma": 7.0, "K": 0.4, "omega": 12.0}
     assert spatial_gains(point, "csmc") == {"K": 0.4, "lam": 2.0}
     assert spatial_gains(point, "nftsmc+do") == {"K": 0.4}  # λ set where the controller has it
     assert spatial_gamma("nftsmc+do", None, point) == 7.0
     assert spatial_gamma("nftsmc", None, point) is None
+    # each observer takes the settings it has, by name: Γ on +do, ω_o on +eso, none on the others
+    assert spatial_observer_settings("nftsmc+do", None, point) == {"Gamma": 7.0}
+    assert spatial_observer_settings("nftsmc+eso", None, point) == {"omega": 12.0}
+    assert spatial_observer_settings("nftsmc", None, point) is None
+
+
+def test_every_observer_setting_is_a_field_described_by_its_observer() -> None:
+    omega = SWEEP_FIELDS["omega"]  # from the registry: eso's ESOGains.omega, its text and unit
+    assert (omega.observer, omega.gain, omega.unit, omega.shortcut) == (True, "omega", "rad/s", False)
+    assert omega.axis == "bandwidth ω_o [rad/s]"
+    assert omega.help == "Bandwidth ω_o of the observer (+eso) [rad/s]"
+    assert SWEEP_FIELDS["Gamma"].observer
+    assert not SWEEP_FIELDS["K"].observer
+    assert {"coupling", "form"}.isdisjoint(SWEEP_FIELDS)  # a switch and a word are not swept
+    assert "omega" in FIELDS
+    assert "omega" in SPATIAL_FIELDS
+
+
+@pytest.mark.parametrize("scenario", ["paper", "spatial"])
+def test_a_swept_bandwidth_is_the_eso_runs_bandwidth_and_no_other_labels(scenario: str) -> None:
+    labels = ("csmc+eso", "nftsmc+do", "csmc")
+    spec = SweepSpec(grid={"omega": (8.0, 30.0)}, labels=labels, seeds=1, duration=0.5, scenario=scenario)
+    m = 2 if scenario == "paper" else spec.scenario_at({"omega": 8.0}).task_dim
+    default = spec.loop.resolve(spec.scenario_at({"omega": 8.0}), {}, "nftsmc+do", 0, spec.base_gains)
+    for value in (8.0, 30.0):
+        point = {"omega": value}
+        at = spec.scenario_at(point)
+        eso = spec.loop.resolve(at, point, "csmc+eso", 0, spec.base_gains)
+        assert eso.observer_values["omega"] == (value,) * m  # every task axis
+        np.testing.assert_array_equal(eso.observer_gains[:m, 0], value)  # packed: ω_a in slot 0
+        do = spec.loop.resolve(at, point, "nftsmc+do", 0, spec.base_gains)
+        assert do.observer_values == default.observer_values  # Γ untouched
+        assert spec.loop.resolve(at, point, "csmc", 0, spec.base_gains).observer_values == {}
+
+
+def test_an_observer_setting_no_label_has_or_at_nyquist_is_refused_in_one_line() -> None:
+    with pytest.raises(ValueError, match=r"^grid\.omega") as no_eso:
+        SweepSpec(grid={"omega": (10.0,)}, labels=("csmc", "nftsmc+do"), seeds=1, duration=1.0)
+    assert str(no_eso.value) == (
+        "grid.omega = [10.0]: the bandwidth ω_o is swept, but no label has an observer with it "
+        "(labels csmc, nftsmc+do), so every value would give the same runs; add a label with +eso, "
+        "or sweep another field"
+    )
+    with pytest.raises(ValueError, match=re.escape("grid.Gamma = [1.0]: the observer gain Γ is swept")):
+        SweepSpec(grid={"Gamma": (1.0,)}, labels=("csmc+eso",), seeds=1, duration=1.0)  # eso has no Γ
+    # π / T_c = 314.16 rad/s at the spatial scenario's 10 ms: the per-run rule, before any work
+    with pytest.raises(ValueError, match=r"^grid\.omega = 320") as nyquist:
+        SweepSpec(
+            grid={"omega": (20.0, 320.0)}, labels=("csmc+eso",), seeds=1, duration=1.0, scenario="spatial"
+        )
+    assert str(nyquist.value) == (
+        "grid.omega = 320 rad/s: must be below the control rate's Nyquist frequency "
+        "pi/control_period = 314.159 rad/s (control_period = 0.01 s) (labels with +eso)"
+    )
+    with pytest.raises(
+        ValueError, match=re.escape("grid.omega: ESOGains.omega = -1.0: must be greater than 0")
+    ):
+        SweepSpec(grid={"omega": (-1.0,)}, labels=("csmc+eso",), seeds=1, duration=1.0)
 
 
 MACHINES = {

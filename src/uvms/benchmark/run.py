@@ -248,10 +248,12 @@ class _Part:
     """The plain gains of each of its labels (controller fields, then ``observer.``-prefixed ones)."""
 
 
-def _defaults() -> tuple[dict[str, Any], DOGains]:
+def _defaults() -> tuple[dict[str, Any], dict[str, Any]]:
+    """The default gains of every controller and of every observer with settings, by key."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)  # the paper's own gamma, documented
-        return {key: spec.gains() for key, spec in REGISTRY.items()}, DOGains()
+        observers = {key: o.gains() for key, o in OBSERVERS.items() if o.gains is not None}
+        return {key: spec.gains() for key, spec in REGISTRY.items()}, observers
 
 
 def _plain(gains: Any) -> dict[str, Any]:
@@ -278,7 +280,15 @@ def _general_plan(spec: BenchmarkSpec) -> list[_Part]:
     config = dict(spec.base or {})
     form = spec.observer_gain()
     gamma = config.get("observer_gamma")
-    bases = general_bases(spec.labels, base.task_dim, config.get("gains") or {}, gamma, form)
+    bases = general_bases(
+        spec.labels,
+        base.task_dim,
+        config.get("gains") or {},
+        gamma,
+        form,
+        config.get("observer_gains"),
+        control_period=base.control_period,
+    )
     parts = []
     for entry in spec.scenarios:
         assert isinstance(entry, GeneralScenario)
@@ -305,8 +315,14 @@ def _general_plan(spec: BenchmarkSpec) -> list[_Part]:
             controller, _ = parse_label(label)
             tuned = spec.tuned[label]
             extra: dict[str, Any] = {"gains": {**(config.get("gains") or {}), controller: dict(tuned.gains)}}
-            if tuned.observer_gains is not None:
+            observer = parse_label(label)[1]
+            if tuned.observer_gains is not None and observer == "do":
                 extra["observer_gamma"] = list(tuned.observer_gains["Gamma"])
+            elif tuned.observer_gains is not None:  # another observer's settings by name
+                theirs = {
+                    k: list(v) if isinstance(v, tuple | list) else v for k, v in tuned.observer_gains.items()
+                }
+                extra["observer_gains"] = {**(config.get("observer_gains") or {}), observer: theirs}
             parts.append(
                 _Part(
                     entry,
@@ -325,7 +341,8 @@ def plan(spec: BenchmarkSpec) -> list[_Part]:
     seeds, duration = spec.seeds, spec.duration
     assert seeds is not None  # filled in on construction
     assert duration is not None
-    gains, observer = _defaults()
+    gains, observers = _defaults()
+    observer = next(g for g in observers.values() if isinstance(g, DOGains))  # the file's [observer.do]
     parts = []
     for entry in spec.scenarios:
         assert isinstance(entry, SuiteScenario)
@@ -346,15 +363,18 @@ def plan(spec: BenchmarkSpec) -> list[_Part]:
             )
 
         plain = {
-            label: _plain_gains(gains[c], observer if o == "do" else None)
+            label: _plain_gains(gains[c], observers.get(o))
             for label in spec.labels
             for c, o in [parse_label(label)]
         }
         parts.append(_Part(entry, False, sweep(spec.labels, config_of(scenario, gains, observer)), plain))
         for label in spec.tuned_labels():
-            controller, _ = parse_label(label)
+            controller, key = parse_label(label)
             tuned = spec.tuned[label]
-            config = config_of(scenario, {**gains, controller: tuned.gains}, tuned.observer_gains or observer)
+            theirs, others = tuned.observer_gains, {}
+            if theirs is not None and not isinstance(theirs, DOGains):  # another observer's: its table
+                theirs, others = None, {key: theirs}
+            config = config_of(scenario, {**gains, controller: tuned.gains}, theirs or observer, others)
             plain_tuned = {label: _plain_gains(tuned.gains, tuned.observer_gains)}
             parts.append(_Part(entry, True, sweep((label,), config), plain_tuned))
     return parts

@@ -3,9 +3,10 @@
 The file's schema is ``{"labels": {label: {"gains": {...}, "test_rms": ..., "control_energy": ...,
 "within_budget": bool}}, ...}``; of it the benchmark reads each label's ``gains``: the controller's
 gain field names as in scenario and sweep files (``K``, ``Phi``, ``lam``, ...; a number sets both
-axes of a per-axis gain) and, for a label with the disturbance observer, its gains (``Gamma``, or
-``observer.Gamma`` as the tuning study names it). Everything is checked when the file is read: an
-unknown label, a gain its controller or observer does not have, a value the gains refuse.
+axes of a per-axis gain) and, for a label with an observer, its settings (``Gamma``, or
+``observer.Gamma`` as the tuning study names it; ``observer.omega`` of ``eso``). Everything is
+checked when the file is read: an unknown label, a gain its controller or observer does not have,
+a value the gains refuse (a general result's values: by the benchmark's sweep, before any run).
 
 A result records the machine it was tuned on (``plant``: :func:`uvms.tune.machine.machine_of`; a file
 without it was tuned on the paper's planar system): gains tuned on another machine or task than the
@@ -26,7 +27,7 @@ from typing import Any
 from uvms import fields
 from uvms.atomic import verify_beside
 from uvms.controllers import REGISTRY, GainWarning
-from uvms.observers import observer_gains_type
+from uvms.observers import DOGains, observer_gains_type
 from uvms.simulation.closed_loop import parse_label
 from uvms.tune.machine import PLANAR_MACHINE
 from uvms.tune.result import check_machine
@@ -46,7 +47,8 @@ class Tuned:
     gains: Any
     """A gains dataclass (planar), or a mapping of gain names to values (general: m per axis)."""
     observer_gains: Any | None
-    """The observer's: a gains dataclass (planar), ``{"Gamma": m values, "form": ...}`` (general)."""
+    """The observer's: a gains dataclass (planar), by name (general: ``{"Gamma": m values, "form": ...}``
+    for ``do``, ``{"omega": m values}`` for ``eso``)."""
 
 
 def read_tuned(
@@ -108,8 +110,8 @@ def _entry(path: Path, label: str, entry: Any, general: bool, observer_gain: str
     gains_type = REGISTRY[controller].gains
     obs_type = observer_gains_type(observer)
     own = {f.name for f in dataclasses.fields(gains_type)}
-    if general:  # a general observer's gains: Γ per axis and the form it is read in
-        theirs = set() if obs_type is None else {"Gamma", "form"}
+    if general and obs_type is DOGains:  # a general do's gains: Γ per axis and the form it is read in
+        theirs = {"Gamma", "form"}
     else:
         theirs = set() if obs_type is None else {f.name for f in dataclasses.fields(obs_type)}
     mine: dict[str, Any] = {}
@@ -123,8 +125,10 @@ def _entry(path: Path, label: str, entry: Any, general: bool, observer_gain: str
         else:
             known = ", ".join([*sorted(own), *(OBSERVER_PREFIX + n for n in sorted(theirs))])
             raise ValueError(f"{where}.gains.{key} = {value!r}: {label} has no such gain; known: {known}")
-    if general:
-        return _general(where, mine, obs if obs_type is not None else None, observer_gain)
+    if general and obs_type is DOGains:
+        return _general(where, mine, obs, observer_gain)
+    if general:  # another observer's settings by name, checked by the benchmark's sweep
+        return Tuned(mine, obs if obs_type is not None else None)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", GainWarning)
@@ -135,12 +139,8 @@ def _entry(path: Path, label: str, entry: Any, general: bool, observer_gain: str
     return Tuned(tuned, tuned_obs)
 
 
-def _general(
-    where: str, mine: dict[str, Any], obs: dict[str, Any] | None, observer_gain: str | None
-) -> Tuned:
-    """A general result's label: the observer's Γ present and read in the benchmark's form."""
-    if obs is None:
-        return Tuned(mine, None)
+def _general(where: str, mine: dict[str, Any], obs: dict[str, Any], observer_gain: str | None) -> Tuned:
+    """A general result's label with the disturbance observer: its Γ present, read in the benchmark's form."""
     if "Gamma" not in obs:
         raise ValueError(f"{where}.gains: no observer.Gamma for a label with the observer")
     form = obs.get("form")

@@ -103,7 +103,8 @@ class Source:
         ``noise`` a preset name); the paper's built-in scenario takes ``defaults`` (``duration``
         and ``noise``: their options' defaults are its run's) under them. The one place that reads either
         configuration: ``{"scenario", "gains", "observer"}`` and, on the general loop,
-        ``observer_gain`` (Γ's form), as :class:`uvms.tune.TuneSpec` takes them.
+        ``observer_gain`` (Γ's form) and ``observer_settings`` (the other observers' tables), as
+        :class:`uvms.tune.TuneSpec` takes them.
         """
         if self.config is not None:
             general = configured(self.config, settings, quiet=quiet)
@@ -112,6 +113,7 @@ class Source:
                 "gains": {key: dict(g) for key, g in general.gains.items()},
                 "observer": general.observer_gamma,
                 "observer_gain": general.observer_gain,
+                "observer_settings": {key: dict(s) for key, s in general.observer_gains.items()},
             }
         from uvms.observers import DOGains
         from uvms.scenario import paper
@@ -152,9 +154,8 @@ class Source:
                 config["gains"] = base["gains"]
                 config["observer_gamma"] = list(base["observer"])
                 config["observer_gain"] = base["observer_gain"]
-                others = self.config.observer_gains
-                if others:  # another observer's [observer.KEY] table
-                    config["observer_gains"] = {key: dict(s) for key, s in others.items()}
+                if base["observer_settings"]:  # another observer's [observer.KEY] table
+                    config["observer_gains"] = base["observer_settings"]
             return config, base["scenario"].duration, None
         plain = None
         preset: str | None = noise

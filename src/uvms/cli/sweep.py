@@ -164,19 +164,24 @@ def _grid_values(
 def sweep_notes(spec: SweepSpec) -> list[str]:
     """What the sweep will do that the options may not lead one to expect, one line each, before work.
 
-    Today: a swept observer gain (Γ) on labels without an observer, whose runs are then the same at
-    every value (a sweep where no label has one is refused by :class:`~uvms.sweeps.SweepSpec`).
+    Today: a swept observer setting (Γ, ω_o) on labels whose observer has no such setting, whose
+    runs are then the same at every value (a sweep where no label has it is refused by
+    :class:`~uvms.sweeps.SweepSpec`).
     """
-    from uvms.simulation.closed_loop import parse_label
+    from uvms.sweeps import SWEEP_FIELDS
+    from uvms.sweeps.fields import observer_changes
 
     notes = []
-    if "Gamma" in spec.grid:
-        without = [label for label in spec.labels if parse_label(label)[1] == "none"]
+    for name in spec.grid:
+        if not SWEEP_FIELDS[name].observer:
+            continue
+        without = [label for label in spec.labels if not observer_changes({name: 1.0}, label)]
         if without:
+            one = len(without) == 1
             notes.append(
-                f"the observer gain Gamma is swept, but {', '.join(without)} "
-                f"{'has' if len(without) == 1 else 'have'} no observer: "
-                f"{'its' if len(without) == 1 else 'their'} runs are the same at every value"
+                f"the observer setting {name} is swept, but {', '.join(without)} "
+                f"{'has' if one else 'have'} no observer with it: "
+                f"{'its' if one else 'their'} runs are the same at every value"
             )
     return notes
 

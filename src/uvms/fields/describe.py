@@ -10,7 +10,7 @@ from functools import cache
 from typing import Any
 
 from uvms.fields.messages import Invalid, Problem, fail, show
-from uvms.fields.shapes import Shape
+from uvms.fields.shapes import Number, PerAxis, Shape
 
 # --- the text of a setting ---------------------------------------------------------------------
 
@@ -130,6 +130,21 @@ def unit(cls: type, name: str) -> str:
     """The unit of a setting (``""`` if it has none)."""
     s = setting(cls, name)
     return s.doc.unit if s.doc and isinstance(s.doc.unit, str) else ""
+
+
+def real_settings(cls: type) -> dict[str, bool]:
+    """The real-valued settings of ``cls``, name → whether per axis, in field order.
+
+    A :class:`~uvms.fields.shapes.PerAxis` setting (True) or a :class:`~uvms.fields.shapes.Number`
+    that is not an integer (False); switches, words, integers and tables are not real values.
+    """
+    out = {}
+    for s in settings(cls):
+        if isinstance(s.shape, PerAxis):
+            out[s.name] = True
+        elif isinstance(s.shape, Number) and not s.shape.integer:
+            out[s.name] = False
+    return out
 
 
 def units(cls: type, prefix: str = "") -> dict[str, str]:

@@ -23,7 +23,7 @@ period without asking whether there is one. ``eso`` was added this way:
 Its settings go by name (``observer_gains={"Gamma": 150.0}``,
 :func:`uvms.simulation.spatial.resolve_spatial`): a per-axis field of ``GAINS`` is one number or one
 per task axis, packed per axis by the gains type's ``pack()`` (its 2 × :data:`OBS_GAIN_SLOTS`
-rows, as a controller's, :func:`uvms.controllers.base.pack_axes`). Two optional hooks, called
+rows, as a controller's, :func:`uvms.controllers.base.pack_axes`). Three optional hooks, called
 where they are needed:
 
 - ``defaults(given, m, machine) -> dict``: the settings a run takes where ``given`` (the names
@@ -31,7 +31,14 @@ where they are needed:
   its form and the machine);
 - ``check_settings(values, m, control_period, where)``: refuse, in one line naming
   ``where.field``, a setting the control period rules out (``eso``: a bandwidth at or above
-  Nyquist). Not ``check``: a gains module imports :func:`uvms.fields.check` by that name.
+  Nyquist). Not ``check``: a gains module imports :func:`uvms.fields.check` by that name;
+- ``tune_ranges(m, control_period) -> {name: (low, high)}``: the default log-uniform search
+  range of some of its settings in a tuning study (:mod:`uvms.tune.space`; ``eso``: ω_o from
+  2 rad/s to ``π / (2 T_c)``), in place of a decade around the default.
+
+Each real-valued setting of ``GAINS`` is also a sweep field of its name
+(:data:`uvms.sweeps.fields.SWEEP_FIELDS`: ``omega`` on ``+eso`` labels) and a parameter of a tuning
+study (``observer.omega``), and a benchmark's row names it (``gains["observer.omega"]``).
 
 An observer from outside the package is the same module in its own package, named by an entry
 point of :data:`GROUP` (loaded here, at import), or given to :func:`register` from a script before
@@ -95,7 +102,7 @@ def module_rule(module: ModuleType) -> str | None:
 
     ``GAINS`` is None (no settings) or a dataclass whose defaults construct and whose ``pack()``
     gives the kernel's 2 × :data:`OBS_GAIN_SLOTS` rows; ``init``, ``estimate`` and ``step`` are
-    compiled; the hooks ``defaults`` and ``check_settings``, if given, are callable.
+    compiled; the hooks ``defaults``, ``check_settings`` and ``tune_ranges``, if given, are callable.
     """
     gains = getattr(module, "GAINS", _MISSING)
     if gains is _MISSING:
@@ -113,7 +120,7 @@ def module_rule(module: ModuleType) -> str | None:
             return f"it has no compiled {name} (uvms.observers.base gives its signature)"
         if not hasattr(f, "py_func"):
             return f"its {name} is not compiled (decorate it with uvms._jit.jit_inline)"
-    for name in ("defaults", "check_settings"):
+    for name in ("defaults", "check_settings", "tune_ranges"):
         if hasattr(module, name) and not callable(getattr(module, name)):
             return f"its {name} is not a function"
     return None

@@ -89,6 +89,7 @@ __all__ = [
     "GAINS",
     "KEY",
     "OMEGA",
+    "TUNE_LOW",
     "X_HAT",
     "ESOGains",
     "L",
@@ -98,6 +99,7 @@ __all__ = [
     "estimate",
     "init",
     "step",
+    "tune_ranges",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -151,13 +153,37 @@ def check_settings(
     check_bandwidth(values.get("omega", ESOGains().omega[0]), control_period, f"{where}.omega")
 
 
+TUNE_LOW = 2.0
+"""The lowest ω_o [rad/s] a tuning study searches by default: the estimate then settles in about
+``6/ω_o = 3 s``, slower than the paths' and the disturbances' changes it is there to follow."""
+
+
+def tune_ranges(m: int, control_period: float) -> dict[str, tuple[float, float]]:
+    """The default search range of ω_o [rad/s] in a tuning study (:mod:`uvms.tune.space`), log-uniform.
+
+    From :data:`TUNE_LOW` to half the Nyquist frequency, ``π / (2 T_c)``: every bandwidth the
+    samples carry with a margin (``ω_o T_c ≤ π/2``, poles at ``e^{−ω_o T_c} ≥ 0.21``), so that the
+    search weighs the estimate's speed against the sensor noise it passes (:math:`l_3 ∝ ω_o³`)
+    over the whole band and never asks a value :func:`check_bandwidth` refuses: 2 to 1,571 rad/s on
+    the paper's 1 ms control period, 2 to 157 rad/s on the spatial scenario's 10 ms. A decade
+    around the default 20 rad/s (:data:`uvms.tune.space.FACTOR`) would stop at 200 rad/s, above
+    Nyquist on a control period over 15.7 ms.
+    """
+    return {"omega": (TUNE_LOW, math.pi / (2.0 * control_period))}
+
+
 def check_bandwidth(omega: Any, control_period: float, name: str = "observer_bandwidth") -> None:
-    """Refuse, in one line, a bandwidth ``ω_o`` [rad/s] at or above the Nyquist frequency ``π/T_c``."""
+    """Refuse, in one line, a bandwidth ``ω_o`` [rad/s] at or above the Nyquist frequency ``π/T_c``.
+
+    ``omega`` is one number (named ``name``) or one per axis (named ``name[a]``).
+    """
     nyquist = math.pi / control_period
+    one = np.ndim(omega) == 0
     for a, w in enumerate(np.atleast_1d(np.asarray(omega, dtype=float))):
         if not w < nyquist:
+            shown = name if one else f"{name}[{a}]"
             raise ValueError(
-                f"{name}[{a}] = {w:g} rad/s: must be below the control rate's Nyquist frequency "
+                f"{shown} = {w:g} rad/s: must be below the control rate's Nyquist frequency "
                 f"pi/control_period = {nyquist:.6g} rad/s (control_period = {control_period:g} s)"
             )
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from uvms import fields
@@ -71,12 +71,20 @@ class PlanarFile:
 
     The layout is ``uvms.config.to_dict``'s: ``scenario`` without ``params``, ``params``,
     ``gains.KEY``, ``observer.KEY``; each part is built by the dataclasses' own
-    :func:`~uvms.fields.from_dict` (the file itself was validated when it was loaded).
+    :func:`~uvms.fields.from_dict` (the file itself was validated when it was loaded). A scenario
+    file has the disturbance observer's table; another observer's (``observer.eso``) is kept in
+    :attr:`others` where the plain form has one (a benchmark's tuned ``+eso`` label).
     """
 
     scenario: Scenario
     gains: dict[str, Any]
     observer: DOGains
+    others: Mapping[str, Any] = field(default_factory=dict)
+    """The other observers' gains, by observer key (each its gains type), where given."""
+
+    def observer_gains(self, key: str) -> Any:
+        """The gains of the observer ``key`` this file gives, or None: its defaults."""
+        return self.observer if OBSERVERS[key].gains is DOGains else self.others.get(key)
 
     @classmethod
     def from_dict(cls, d: Any) -> PlanarFile:
@@ -88,7 +96,18 @@ class PlanarFile:
             k: fields.from_dict(s.gains, d["gains"][k], f"config.gains.{k}") for k, s in REGISTRY.items()
         }
         (key,) = (k for k, o in OBSERVERS.items() if o.gains is DOGains)
-        return cls(scenario, gains, fields.from_dict(DOGains, d["observer"][key], f"config.observer.{key}"))
+        others = {}
+        for other, table in d["observer"].items():
+            if other == key:
+                continue
+            spec = OBSERVERS.get(other)
+            if spec is None or spec.gains is None:
+                raise ValueError(
+                    f"config.observer.{other}: not an observer with settings ({', '.join(OBSERVERS)})"
+                )
+            others[other] = fields.from_dict(spec.gains, table, f"config.observer.{other}")
+        observer = fields.from_dict(DOGains, d["observer"][key], f"config.observer.{key}")
+        return cls(scenario, gains, observer, others)
 
     def to_dict(self) -> dict[str, Any]:
         """The plain form, laid out as the file is (:meth:`from_dict`'s inverse)."""
@@ -98,18 +117,21 @@ class PlanarFile:
             "params": scenario.pop("params"),
             "gains": {key: fields.to_dict(g) for key, g in self.gains.items()},
             "observer": {
-                key: fields.to_dict(self.observer) for key, o in OBSERVERS.items() if o.gains is DOGains
+                **{key: fields.to_dict(self.observer) for key, o in OBSERVERS.items() if o.gains is DOGains},
+                **{key: fields.to_dict(g) for key, g in self.others.items()},
             },
         }
 
 
-def config_of(scenario: Scenario, gains: dict[str, Any], observer: DOGains) -> dict[str, Any]:
+def config_of(
+    scenario: Scenario, gains: dict[str, Any], observer: DOGains, others: Mapping[str, Any] | None = None
+) -> dict[str, Any]:
     """The plain form of a scenario and its gains (``uvms.config.to_dict``'s, a sweep's ``config``).
 
     ``gains`` maps every registered controller key to its gains; ``observer`` is the disturbance
-    observer's gains.
+    observer's gains, ``others`` another observer's by key (:attr:`PlanarFile.others`).
     """
-    return PlanarFile(scenario, gains, observer).to_dict()
+    return PlanarFile(scenario, gains, observer, dict(others or {})).to_dict()
 
 
 def paper_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> Base:

@@ -23,9 +23,18 @@ labels). A field that does not apply to a sweep's scenario is refused in one lin
   x and y, the yaw's scaled as the paper's 0.2°/0.01 m). The general scenario's sensors each have
   their own level in their own unit (``SensorNoise``), so one std has no single meaning there.
 - ``K``, ``Phi``: every label's controller must have the gain; ``lam`` sets it where a label's
-  controller has it (the CSMC slope) and needs one such label; ``Gamma``: the labels with an
-  observer (one is needed), on an observer whose gain is the diagonal Γ in kg/s (the paper's, and
-  the general scenario's default form on a task of up to 3 axes; not a pose task's scheduled γ).
+  controller has it (the CSMC slope) and needs one such label.
+- The observers' settings (:data:`uvms.observers.REGISTRY`): one field per real-valued setting of
+  a registered observer's gains type, named as the setting (``Gamma`` of ``do``, ``omega`` of
+  ``eso``; :func:`observer_fields`), whose text and unit are the setting's own description. It
+  sets every task axis of the setting on the labels whose observer has it, and needs one such
+  label (:func:`label_refusal`); each value must pass the observer's ``check_settings`` at the
+  scenario's control period (``eso``: below the Nyquist frequency π/T_c), refused naming
+  ``grid.NAME`` before any work (:func:`setting_refusal`). ``Gamma`` is written out by hand: it
+  applies only to an observer whose gain is the diagonal Γ in kg/s (the paper's, and the general
+  scenario's default form on a task of up to 3 axes; not a pose task's scheduled γ). A setting
+  whose name another field has is not a field; an observer registered by
+  :func:`uvms.observers.register` after this module is imported has no field.
 """
 
 from __future__ import annotations
@@ -40,7 +49,8 @@ import numpy as np
 
 from uvms import fields
 from uvms.controllers import REGISTRY, CSMCGains
-from uvms.observers import DOGains
+from uvms.observers import REGISTRY as OBSERVERS
+from uvms.observers import DOGains, observer_spec
 from uvms.scenario import Noise, Scenario, SpatialScenario
 from uvms.simulation.closed_loop import parse_label
 
@@ -49,8 +59,11 @@ __all__ = [
     "SweepField",
     "applicable",
     "label_refusal",
+    "observer_changes",
+    "observer_fields",
     "observer_form",
     "refusal_line",
+    "setting_refusal",
     "sweep_field",
 ]
 
@@ -88,7 +101,9 @@ class SweepField:
     """The changes of a scenario that give the field ``value`` (``scenario.replace(**changes)``);
     None for a gain."""
     gain: str | None = None
-    """The gain of a label it sets (``K``, ``Phi``, ``lam``, the observer's ``Gamma``), or None."""
+    """The gain of a label it sets (``K``, ``Phi``, ``lam``; the observer's ``Gamma``, ``omega``), or None."""
+    observer: bool = False
+    """Whether :attr:`gain` is a setting of the label's observer rather than of its controller."""
     rule: Rule = _always
     """Why the field does not apply to a base scenario (with the sweep's ``config``), or None."""
 
@@ -343,6 +358,7 @@ SWEEP_FIELDS: dict[str, SweepField] = {
             "observer gain Γ",
             " of the disturbance observer",
             gain="Gamma",
+            observer=True,
             rule=_diagonal_observer,
         ),
         sweep_field(
@@ -350,7 +366,35 @@ SWEEP_FIELDS: dict[str, SweepField] = {
         ),
     )
 }
-"""The one table of the fields a sweep can vary (name → :class:`SweepField`), for every scenario."""
+"""The one table of the fields a sweep can vary (name → :class:`SweepField`), for every scenario:
+these, then the observers' settings (:func:`observer_fields`, added at the end of this module)."""
+
+
+def observer_fields(taken: Mapping[str, SweepField]) -> dict[str, SweepField]:
+    """A field for each real-valued setting of the registered observers that no field of ``taken`` has.
+
+    Named as the setting; its axis label is the setting's text up to its first colon or semicolon
+    (``bandwidth ω_o``), its help that label, the observers that have it and the setting's unit,
+    from the first observer (in registry order) with the setting; not a command-line option of its
+    own (``--grid omega=...``: the options do not change with the plug-ins).
+    """
+    out: dict[str, SweepField] = {}
+    for spec in OBSERVERS.values():
+        if spec.gains is None:
+            continue
+        for name in fields.real_settings(spec.gains):
+            if name in taken or name in out:
+                continue
+            text = fields.setting(spec.gains, name).doc
+            head = (text.text if text else name).split(":")[0].split(";")[0].strip()
+            having = [k for k in OBSERVERS if _key_has(k, name)]
+            note = f" of the observer ({', '.join('+' + k for k in having)})"
+            label = head[0].lower() + head[1:]
+            out[name] = sweep_field(
+                name, spec.gains, name, label, note, shortcut=False, gain=name, observer=True
+            )
+    return out
+
 
 EVERY_LABEL = frozenset({"K", "Phi"})
 """The gain fields every label's controller must have (the others set the labels that have them)."""
@@ -382,11 +426,13 @@ def refusal_line(
 
 def label_refusal(name: str, values: Sequence[float], labels: Sequence[str]) -> str | None:
     """The one line that refuses a gain field none of ``labels`` has (every value: the same runs), or None."""
-    if name == "Gamma" and all(parse_label(label)[1] == "none" for label in labels):
+    field = SWEEP_FIELDS.get(name)
+    if field is not None and field.observer and not any(_observer_has(label, name) for label in labels):
+        having = [k for k in OBSERVERS if _key_has(k, name)]
         return (
-            f"grid.Gamma = {fields.show(list(values))}: the observer gain Γ is swept, but no "
-            f"label has an observer (labels {', '.join(labels)}), so every value would give the "
-            "same runs; add a label with +do, or sweep another field"
+            f"grid.{name} = {fields.show(list(values))}: the {field.label} is swept, but no "
+            f"label has an observer with it (labels {', '.join(labels)}), so every value would give the "
+            f"same runs; add a label with {' or '.join('+' + k for k in having)}, or sweep another field"
         )
     if name == "lam" and not any(_has_gain(label, "lam") for label in labels):
         return (
@@ -395,6 +441,56 @@ def label_refusal(name: str, values: Sequence[float], labels: Sequence[str]) -> 
             "or sweep another field"
         )
     return None
+
+
+def _key_has(key: str, setting: str) -> bool:
+    """Whether the observer ``key`` has the setting ``setting`` (a field of its gains type)."""
+    gains = observer_spec(key).gains
+    return gains is not None and setting in {f.name for f in dataclass_fields(gains)}
+
+
+def _observer_has(label: str, setting: str) -> bool:
+    """Whether ``label``'s observer has the setting ``setting``."""
+    return _key_has(parse_label(label)[1], setting)
+
+
+def setting_refusal(name: str, values: Sequence[float], labels: Sequence[str], scenario: Any) -> str | None:
+    """The line that refuses a value of the observer setting ``name`` the control period rules out, or None.
+
+    Each value (one number: every axis) through the gains type of each observer of ``labels`` that
+    has the setting (its rule: ω_o > 0), then its module's ``check_settings`` (``eso``: ω_o below
+    π/T_c), given that setting alone, at ``scenario``'s control period and task dimension, naming
+    ``grid.NAME``.
+    """
+    field = SWEEP_FIELDS.get(name)
+    if field is None or not field.observer:
+        return None
+    m = getattr(scenario, "task_dim", 2)
+    for key in dict.fromkeys(parse_label(label)[1] for label in labels):
+        spec = observer_spec(key)
+        if spec.gains is None or not _key_has(key, name):
+            continue
+        for value in values:
+            try:
+                spec.gains(**{name: value})  # the gains type's rule (ω_o > 0)
+                if hasattr(spec.module, "check_settings"):
+                    spec.module.check_settings({name: value}, m, scenario.control_period, "grid")
+            except ValueError as exc:
+                text = str(exc).replace("\n", "; ")
+                return f"{text} (labels with +{key})" if text.startswith("grid.") else f"grid.{name}: {text}"
+    return None
+
+
+def observer_changes(point: Mapping[str, float], label: str) -> dict[str, float]:
+    """The settings of ``label``'s observer a grid point sets (``Gamma``, ``omega``): one number each.
+
+    Only the settings its observer has; the others' fields leave it as it is.
+    """
+    return {
+        name: point[name]
+        for name, f in SWEEP_FIELDS.items()
+        if name in point and f.observer and _observer_has(label, name)
+    }
 
 
 def _has_gain(label: str, gain: str) -> bool:
@@ -419,5 +515,8 @@ def gain_changes(point: Mapping[str, float], label: str) -> dict[str, float]:
     return {
         name: point[name]
         for name, f in SWEEP_FIELDS.items()
-        if name in point and f.gain is not None and f.gain != "Gamma" and f.gain in has
+        if name in point and f.gain is not None and not f.observer and f.gain in has
     }
+
+
+SWEEP_FIELDS.update(observer_fields(SWEEP_FIELDS))

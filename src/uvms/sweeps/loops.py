@@ -18,7 +18,9 @@ the very result ``simulate_spatial`` gives (:func:`spatial_row`, the one
 :class:`uvms.metrics.Metrics`; a paper run's row its :data:`PAPER_ROW`).
 
 Either way a run's gains are the base's (a scenario file's) with the grid point's gain fields
-(:func:`uvms.sweeps.fields.gain_changes`, and ``Gamma`` on the labels with an observer).
+(:func:`uvms.sweeps.fields.gain_changes`), and its observer's settings the base's with the point's
+observer fields (:func:`uvms.sweeps.fields.observer_changes`: ``Gamma`` on ``+do``, ``omega`` on
+``+eso``, every task axis).
 """
 
 from __future__ import annotations
@@ -32,15 +34,16 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms.controllers import REGISTRY, GainWarning
+from uvms.controllers.base import per_axis_fields
 from uvms.metrics import PAPER_METRICS
-from uvms.observers import DOGains
+from uvms.observers import observer_gains_type
 from uvms.scenario import Scenario, SpatialScenario
 from uvms.simulation.batch import simulate_batch
 from uvms.simulation.closed_loop import parse_label, resolve
 from uvms.simulation.one_loop import spatial_run
 from uvms.simulation.result import Result
 from uvms.simulation.spatial import SpatialRun, resolve_spatial
-from uvms.sweeps.fields import gain_changes
+from uvms.sweeps.fields import gain_changes, observer_changes
 
 __all__ = [
     "LOOPS",
@@ -71,10 +74,12 @@ class SweepLoop:
 # --- the paper's scenario -------------------------------------------------------------------------
 
 
-def planar_gains(point: Mapping[str, float], label: str, file: Any = None) -> tuple[Any, DOGains | None]:
+def planar_gains(point: Mapping[str, float], label: str, file: Any = None) -> tuple[Any, Any]:
     """The controller and observer gains of ``label`` at a point: ``file``'s (or defaults), then the point's.
 
-    ``file``: a :class:`~uvms.sweeps.base.PlanarFile`, or None.
+    ``file``: a :class:`~uvms.sweeps.base.PlanarFile`, or None. The observer's gains are its gains
+    type's (``DOGains``, ``ESOGains``; None for a label without an observer), the point's observer
+    fields on both axes.
     """
     controller, observer = parse_label(label)
     spec = REGISTRY[controller]
@@ -82,12 +87,14 @@ def planar_gains(point: Mapping[str, float], label: str, file: Any = None) -> tu
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         gains = spec.gains(**changes) if file is None else replace(file.gains[controller], **changes)
-        obs = None
-        if observer == "do":
-            obs = DOGains() if file is None else file.observer
-            gamma = point.get("Gamma")
-            if gamma is not None:
-                obs = replace(obs, Gamma=(gamma, gamma))
+        obs_type = observer_gains_type(observer)
+        if obs_type is None:
+            return gains, None
+        obs = (None if file is None else file.observer_gains(observer)) or obs_type()
+        axes = per_axis_fields(obs_type)
+        settings = observer_changes(point, label)
+        if settings:
+            obs = replace(obs, **{k: (v, v) if k in axes else v for k, v in settings.items()})
     return gains, obs
 
 
@@ -130,17 +137,20 @@ def spatial_gamma(
     return (config or {}).get("observer_gamma")
 
 
-def spatial_observer_settings(label: str, config: Mapping[str, Any] | None = None) -> Any:
-    """The settings by name of ``label``'s observer from ``config``, or None: its defaults.
+def spatial_observer_settings(
+    label: str, config: Mapping[str, Any] | None = None, point: Mapping[str, float] | None = None
+) -> Any:
+    """The settings by name of ``label``'s observer from ``config`` and ``point``, or None: its defaults.
 
     ``config``'s ``observer_gains`` (a scenario file's ``[observer.KEY]`` tables: observer key →
     {name: value}) holds every observer's but ``do``'s, which are ``observer_gamma`` and
-    ``observer_gain`` (:func:`spatial_gamma`).
+    ``observer_gain`` (:func:`spatial_gamma`); the point's observer fields
+    (:func:`~uvms.sweeps.fields.observer_changes`, ``do``'s ``Gamma`` too) go over them.
     """
     _, observer = parse_label(label)
-    if observer == "do":
-        return None
-    return ((config or {}).get("observer_gains") or {}).get(observer)
+    own = {} if observer == "do" else ((config or {}).get("observer_gains") or {}).get(observer)
+    settings = {**(own or {}), **observer_changes(point or {}, label)}
+    return settings or None
 
 
 def spatial_observer_gain(config: Mapping[str, Any] | None = None) -> Any:
@@ -155,6 +165,7 @@ def _logging(scenario: Any, every: int) -> Any:
 def _resolve_spatial(
     scenario: SpatialScenario, point: Mapping[str, float], label: str, seed: int, config: Any
 ) -> SpatialRun:
+    settings = spatial_observer_settings(label, config, point) or {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         return resolve_spatial(
@@ -162,9 +173,10 @@ def _resolve_spatial(
             label,
             seed=seed,
             gains=spatial_gains(point, label, config),
-            observer_gamma=spatial_gamma(label, config, point),
+            # the point's Γ goes by name with the other settings: the file's Γ where it has none
+            observer_gamma=None if "Gamma" in settings else spatial_gamma(label, config),
             observer_gain=spatial_observer_gain(config),
-            observer_gains=spatial_observer_settings(label, config),
+            observer_gains=settings or None,
         )
 
 

@@ -29,7 +29,14 @@ from uvms import fields
 from uvms.scenario import paper, spatial
 from uvms.simulation.closed_loop import PAPER_LABELS, parse_label
 from uvms.sweeps.base import BASES, SCENARIOS, config_of
-from uvms.sweeps.fields import SWEEP_FIELDS, SweepField, applicable, label_refusal, refusal_line
+from uvms.sweeps.fields import (
+    SWEEP_FIELDS,
+    SweepField,
+    applicable,
+    label_refusal,
+    refusal_line,
+    setting_refusal,
+)
 from uvms.sweeps.loops import SweepLoop, loop_of
 
 __all__ = [
@@ -165,8 +172,10 @@ class SweepSpec:
         # Every field must apply to this scenario and these labels, every grid point must make a
         # valid scenario and every label valid gains there: check before any work.
         for name, values in grid.items():
-            why = refusal_line(name, values, base.scenario, base.config) or label_refusal(
-                name, values, labels
+            why = (
+                refusal_line(name, values, base.scenario, base.config)
+                or label_refusal(name, values, labels)
+                or setting_refusal(name, values, labels, base.scenario)
             )
             if why is not None:
                 raise ValueError(why)

@@ -77,6 +77,7 @@ def tune(
     gains: Mapping[str, Any] | None = None,
     observer: DOGains | Sequence[float] | None = None,
     observer_gain: str | None = None,
+    observer_settings: Mapping[str, Mapping[str, Any]] | None = None,
     ranges: Mapping[str, tuple[float, float]] | None = None,
     max_control_energy: float | None = None,
     max_hf_share: float | None = None,
@@ -92,7 +93,8 @@ def tune(
     :func:`uvms.scenario.spatial`, any machine) runs for ``duration`` seconds; ``gains`` (by
     controller key) and ``observer`` are the base gains (default: the dataclasses' defaults, the
     rule-based gains of today; on a general scenario its defaults, :class:`TuneSpec` says the
-    forms), ``observer_gain`` a general observer's form. The budget limits are
+    forms), ``observer_gain`` a general observer's form, ``observer_settings`` the other observers'
+    base settings by key and name (``{"eso": {"omega": 15.0}}``). The budget limits are
     ``max_control_energy``, ``max_hf_share`` and ``max_thrust_energy`` (a machine with thrusters),
     and for those not given the mean effort of
     ``budget_from`` at its base gains on the training seeds (``None``: no limit).
@@ -109,6 +111,7 @@ def tune(
         gains=dict(gains or {}),
         observer=observer,
         observer_gain=observer_gain,
+        observer_settings=dict(observer_settings or {}),
         ranges=dict(ranges or {}),
         budget=Budget(max_control_energy, max_hf_share, budget_from, max_thrust_energy),
     )
@@ -181,6 +184,7 @@ def _limits(spec: TuneSpec) -> dict[str, float]:
                 gains=spec.gains,
                 observer=spec.observer,
                 observer_gain=spec.observer_gain,
+                observer_settings=spec.observer_settings,
             ).spaces[ref]
         (m,) = evaluate(
             spec.scenario, [Trial(ref, space.gains, space.observer_gains)], spec.train_seed_list()

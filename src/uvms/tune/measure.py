@@ -140,9 +140,10 @@ class Measures:
 class Trial:
     """One set of gains of one label to run over ``seeds``.
 
-    On the paper's planar scenario: a gains dataclass and :class:`~uvms.observers.DOGains` (or
-    None). On a general one: a mapping of gain names to values (one per task axis for a per-axis
-    gain) and ``{"Gamma": one per axis, "form": the gain's form}`` (or None).
+    On the paper's planar scenario: a gains dataclass and the observer's (:class:`~uvms.observers.DOGains`,
+    :class:`~uvms.observers.ESOGains`; or None). On a general one: a mapping of gain names to values
+    (one per task axis for a per-axis gain) and the observer's settings by name (``{"Gamma": one
+    per axis, "form": the gain's form}``, ``{"omega": one per axis}``; or None).
     """
 
     label: str
@@ -160,14 +161,7 @@ def general_run(scenario: Scenario | SpatialScenario, trial: Trial, seed: int) -
     """
     obs = trial.observer_gains
     if isinstance(scenario, SpatialScenario):
-        return resolve_spatial(
-            scenario,
-            trial.label,
-            seed=seed,
-            gains=trial.gains,
-            observer_gamma=None if obs is None else obs["Gamma"],
-            observer_gain=None if obs is None else obs["form"],
-        )
+        return resolve_spatial(scenario, trial.label, seed=seed, gains=trial.gains, observer_gains=obs)
     return spatial_run(resolve(scenario, trial.label, seed=seed, gains=trial.gains, observer_gains=obs))
 
 

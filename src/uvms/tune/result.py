@@ -7,7 +7,8 @@
      "labels": {LABEL: {
         "gains": {FIELD: value, ...,           # every field of the controller's gains, tuned or not,
                   "observer.FIELD": value},    # keyed as in a scenario file's [gains.KEY], then the
-                                               # observer's ([observer.do]) prefixed, if it has one;
+                                               # observer's ([observer.KEY]: observer.Gamma of do,
+                                               # observer.omega of eso) prefixed, if it has one;
                                                # a general one's per-axis gains: m values each
         "tuned": {PARAM: value},               # the searched values (one per gain, both axes)
         "trial": n, "feasible_trials": n, "train_rms": m,

@@ -1,12 +1,14 @@
 """What a tuning study searches: each label's tunable gains and their log-uniform ranges.
 
 A label's gains are its controller's gains (:mod:`uvms.controllers`) and, with an observer, the
-observer's: on the paper's planar scenario the gains dataclass and :class:`uvms.observers.DOGains`;
-on a general scenario (:class:`uvms.scenario.SpatialScenario`, any machine) the controller's gains
-as a mapping with one value per task axis (:func:`general_bases`: the file's, else
-:func:`uvms.simulation.spatial.default_gains`) and the observer's gain per task axis
-(``observer.Gamma``: Γ [kg/s] in the diagonal form, γ [1/s] in the scheduled and rate forms, as
-the scenario file's ``[observer.do] Gamma``). Each tuned gain is **one number**, searched
+observer's settings (its gains type, :data:`uvms.observers.REGISTRY`, by the same route for every
+observer): on the paper's planar scenario the gains dataclasses (:class:`uvms.observers.DOGains`,
+:class:`uvms.observers.ESOGains`, ...); on a general scenario (:class:`uvms.scenario.SpatialScenario`,
+any machine) the controller's gains as a mapping with one value per task axis
+(:func:`general_bases`: the file's, else :func:`uvms.simulation.spatial.default_gains`) and the
+observer's settings by name per task axis (``observer.Gamma``: Γ [kg/s] in the diagonal form, γ
+[1/s] in the scheduled and rate forms, as the scenario file's ``[observer.do] Gamma``;
+``observer.omega``: ``eso``'s bandwidth ω_o [rad/s]). Each tuned gain is **one number**, searched
 log-uniformly in a range; it sets every task axis. On the planar scenario every axis takes the
 number (x and y alike, as before). On a general scenario, where the base gain is the same on every
 axis (the controllers' defaults) every axis takes the number too; where it differs between axes
@@ -15,9 +17,13 @@ on x; a pose task's position and orientation rows) the number is the geometric m
 and the base's ratios between axes are kept (:func:`axis_values_at`,
 :attr:`LabelSpace.keep_ratios`), so that one number tunes gains of different scales:
 
-- by default every per-axis gain (K, Φ, λ, α, β, Γ: the ones described with
+- by default every per-axis gain (K, Φ, λ, α, β, Γ, ω_o: the ones described with
   :class:`uvms.fields.PerAxis`), in ``[g / FACTOR, g × FACTOR]`` around the base gain ``g`` (the
-  geometric mean of its axes), :data:`FACTOR` = 10: a decade either side;
+  geometric mean of its axes), :data:`FACTOR` = 10: a decade either side; an observer's module
+  may give its own settings' default ranges at the study's control period (its hook
+  ``tune_ranges(m, control_period)``): ``eso``'s ω_o from 2 rad/s to half the Nyquist frequency,
+  ``π / (2 T_c)`` (:func:`uvms.observers.eso.tune_ranges` says why), bounds that hold on every
+  axis (where the axes keep their ratios, the tuned number's range is narrowed so that none leaves them);
 - any other real-valued gain (NFTSMC's exponent γ) only when the user gives its range;
 - integer exponents (p, q) and switches (the observer's ``coupling``) are never tuned.
 
@@ -39,10 +45,10 @@ from typing import Any
 from uvms import fields
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.controllers.base import axis_values, per_axis_fields
-from uvms.fields import Number, PerAxis
-from uvms.observers import DOGains
+from uvms.observers import DOGains, observer_spec
 from uvms.simulation.closed_loop import parse_label
-from uvms.simulation.spatial import default_gains, default_observer_gamma
+from uvms.simulation.defaults import machine_defaults
+from uvms.simulation.spatial import default_gains, default_observer_gamma, resolve_observer
 
 __all__ = [
     "FACTOR",
@@ -99,8 +105,9 @@ class LabelSpace:
     """The base gains of the controller: a gains dataclass (planar), or a mapping of every gain
     field to its value, a tuple of one per task axis for a per-axis gain (general)."""
     observer_gains: Any
-    """The observer's base gains: :class:`DOGains` (planar), ``{"Gamma": one per axis}`` (general),
-    or None without an observer."""
+    """The observer's base gains: its gains dataclass (planar), its settings by name (general:
+    ``{"Gamma": one per axis, "form": ...}`` for ``do``, ``{"omega": one per axis}`` for ``eso``),
+    or None without an observer (or one without settings)."""
     ranges: tuple[GainRange, ...]
     keep_ratios: bool = False
     """Whether a per-axis gain keeps its base's ratios between axes (general scenarios), or takes
@@ -163,19 +170,33 @@ def axis_values_at(base: Sequence[float], value: float) -> tuple[float, ...]:
     return tuple(float(b) * scale for b in base)
 
 
-def planar_bases(labels: Sequence[str], base_gains: Mapping[str, Any], base_observer: DOGains) -> Bases:
+def planar_bases(
+    labels: Sequence[str],
+    base_gains: Mapping[str, Any],
+    base_observer: DOGains,
+    observer_settings: Mapping[str, Mapping[str, Any]] | None = None,
+) -> Bases:
     """Each label's base gains on the planar scenario.
 
     The controller's: ``base_gains`` (by controller key), else the dataclass defaults; the
-    observer's: ``base_observer``, for a label with the observer.
+    observer's, for a label with an observer with settings: ``base_observer`` for the disturbance
+    observer, else its gains type made from ``observer_settings[key]`` (by name; its defaults).
     """
     out = {}
     for label in labels:
         controller, observer = parse_label(label)
+        obs_type = observer_spec(observer).gains
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", GainWarning)
             gains = base_gains.get(controller) or REGISTRY[controller].gains()
-        out[label] = (gains, base_observer if observer == "do" else None)
+        if obs_type is DOGains:
+            obs: Any = base_observer
+        else:
+            given = (observer_settings or {}).get(observer) or {}
+            obs = (
+                None if obs_type is None else fields.from_dict(obs_type, dict(given), f"observer.{observer}")
+            )
+        out[label] = (gains, obs)
     return out
 
 
@@ -185,14 +206,20 @@ def general_bases(
     base_gains: Mapping[str, Mapping[str, Any]],
     observer_gamma: Sequence[float] | None,
     observer_gain: str,
+    observer_settings: Mapping[str, Mapping[str, Any]] | None = None,
+    *,
+    control_period: float,
 ) -> Bases:
     """Each label's base gains on a general scenario of an ``m``-axis task, every field filled in.
 
     The controller's: ``base_gains[controller]`` (a scenario file's, one number or m per name),
     else :func:`~uvms.simulation.spatial.default_gains`, else the gains type's own default; each
-    per-axis gain as m values. The observer's, for a label with the observer: ``{"Gamma":
+    per-axis gain as m values. The disturbance observer's, for a label with it: ``{"Gamma":
     observer_gamma, else the form's default (:func:`~uvms.simulation.spatial.default_observer_gamma`),
-    "form": observer_gain}`` (the form is kept, never tuned: it decides Γ's unit).
+    "form": observer_gain}`` (the form is kept, never tuned: it decides Γ's unit). Another
+    observer's: its settings by name as a run resolves them
+    (:func:`~uvms.simulation.spatial.resolve_observer`, at ``control_period`` [s]) from
+    ``observer_settings[key]`` (a scenario file's ``[observer.KEY]``), each per-axis one m values.
     """
     gamma = default_observer_gamma(observer_gain, m) if not observer_gamma else tuple(observer_gamma)
     out = {}
@@ -213,11 +240,16 @@ def general_bases(
             else v
             for name, v in own.items()
         }
-        obs = {
-            "Gamma": tuple(float(g) for g in axis_values(gamma, m, "observer_gamma")),
-            "form": observer_gain,
-        }
-        out[label] = (values, obs if observer == "do" else None)
+        obs: Any = None
+        if observer == "do":
+            obs = {
+                "Gamma": tuple(float(g) for g in axis_values(gamma, m, "observer_gamma")),
+                "form": observer_gain,
+            }
+        elif observer_spec(observer).gains is not None:
+            given = dict((observer_settings or {}).get(observer) or {})
+            _, obs = resolve_observer(observer, given, m, machine_defaults(""), control_period)
+        out[label] = (values, obs)
     return out
 
 
@@ -237,23 +269,24 @@ def parse_range(text: str) -> tuple[str, tuple[float, float]]:
 
 def _tunable(cls: type, name: str) -> tuple[bool, bool] | str:
     """``(per_axis, tuned by default)`` of a gain, or why it cannot be tuned."""
+    real = fields.real_settings(cls)
+    if name in real:
+        return real[name], real[name]
     shape = fields.setting(cls, name).shape
-    if isinstance(shape, PerAxis):
-        return True, True
-    if isinstance(shape, Number) and not shape.integer:
-        return False, False
     return f"{cls.__name__}.{name} is {shape.describe() if shape else 'a table'}; only real gains are tuned"
 
 
 def _gain_names(label: str, observer: Any) -> list[tuple[str, type, bool]]:
     """``(field, its dataclass, is an observer gain)`` of every gain of a label.
 
-    A general observer (a mapping) has the gains it holds (Γ); a planar one every field of
-    :class:`DOGains`.
+    A general observer (a mapping) has the gains it holds (Γ, ω_o); a planar one every field of its
+    gains type.
     """
-    owners: list[tuple[type, bool]] = [(REGISTRY[parse_label(label)[0]].gains, False)]
-    if observer is not None:
-        owners.append((DOGains, True))
+    controller, key = parse_label(label)
+    owners: list[tuple[type, bool]] = [(REGISTRY[controller].gains, False)]
+    obs_type = observer_spec(key).gains
+    if observer is not None and obs_type is not None:
+        owners.append((obs_type, True))
     return [
         (s.name, cls, is_observer)
         for cls, is_observer in owners
@@ -262,17 +295,27 @@ def _gain_names(label: str, observer: Any) -> list[tuple[str, type, bool]]:
     ]
 
 
+def _observer_ranges(label: str, m: int, control_period: float | None) -> dict[str, tuple[float, float]]:
+    """The default ranges the label's observer module gives its settings (``tune_ranges``), or none."""
+    module = observer_spec(parse_label(label)[1]).module
+    if control_period is None or not hasattr(module, "tune_ranges"):
+        return {}
+    return dict(module.tune_ranges(m, control_period))
+
+
 def spaces(
     labels: Sequence[str],
     base_gains: Mapping[str, Any],
     base_observer: DOGains,
     ranges: Mapping[str, tuple[float, float]],
+    control_period: float | None = None,
 ) -> dict[str, LabelSpace]:
     """Every label's search space on the planar scenario, checked (:func:`label_spaces`).
 
     ``base_gains`` maps each controller key to its base gains (missing keys: the dataclass defaults).
     """
-    return label_spaces(labels, planar_bases(labels, base_gains, base_observer), ranges)
+    bases = planar_bases(labels, base_gains, base_observer)
+    return label_spaces(labels, bases, ranges, control_period=control_period)
 
 
 def label_spaces(
@@ -281,12 +324,17 @@ def label_spaces(
     ranges: Mapping[str, tuple[float, float]],
     check: Callable[[str, Any, Any], None] | None = None,
     keep_ratios: bool = False,
+    *,
+    task_dim: int = 2,
+    control_period: float | None = None,
 ) -> dict[str, LabelSpace]:
     """Every label's search space, checked: ``ranges`` as :func:`parse_range` gives them.
 
     ``bases`` holds each label's base gains (:func:`planar_bases`, :func:`general_bases`);
     ``check(label, gains, observer_gains)`` raises a ``ValueError`` for gains the run would refuse
     (the planar gains dataclasses check themselves); ``keep_ratios``: :attr:`LabelSpace.keep_ratios`.
+    ``control_period`` [s] (None: not known) and ``task_dim`` are the study's, for the default
+    ranges an observer's module gives (``tune_ranges``, the module's docstring).
     """
     names: dict[str, list[tuple[str, type, bool]]] = {}
     for label in labels:
@@ -308,6 +356,7 @@ def label_spaces(
     out = {}
     for label in labels:
         gains, obs = bases[label]
+        own_ranges = _observer_ranges(label, task_dim, control_period)
         found = []
         for name, cls, is_observer in names[label]:
             kind = _tunable(cls, name)
@@ -320,7 +369,12 @@ def label_spaces(
                 continue
             value = _value(obs if is_observer else gains, name)
             mid = centre(value) if per_axis else float(value)
-            low, high = given[label].get(name, (mid / FACTOR, mid * FACTOR))
+            around = (mid / FACTOR, mid * FACTOR)
+            if is_observer and name in own_ranges:  # the module's bounds hold on every axis
+                low, high = own_ranges[name]
+                spread = keep_ratios and per_axis  # the tuned number is the centre of the axes'
+                around = (low * mid / min(value), high * mid / max(value)) if spread else (low, high)
+            low, high = given[label].get(name, around)
             found.append(GainRange(name, low, high, min(max(mid, low), high), per_axis, is_observer))
         space = LabelSpace(label, gains, obs, tuple(found), keep_ratios)
         for r in found:  # the gains must accept both ends of every range

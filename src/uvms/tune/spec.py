@@ -71,6 +71,9 @@ class TuneSpec:
     observer_gain: str | None = None
     """General scenario only: the form of the observer's gain (:data:`uvms.observers.do.GAIN_MODES`);
     None: the task's default (:func:`~uvms.simulation.spatial.default_observer_gain`)."""
+    observer_settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    """The base settings of the other observers (``eso``...), by observer key and setting name (a
+    scenario file's ``[observer.KEY]`` tables); a setting left out has its defaults."""
     ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     """Ranges given by the user (see :mod:`uvms.tune.space`); the others are the defaults."""
     budget: Budget = field(default_factory=Budget)
@@ -119,7 +122,8 @@ class TuneSpec:
             observer = DOGains() if self.observer is None else self.observer
             if not isinstance(observer, DOGains):
                 raise ValueError(f"observer = {observer!r}: the planar scenario's observer takes DOGains")
-            return label_spaces(labels, planar_bases(labels, self.gains, observer), ranges)
+            bases = planar_bases(labels, self.gains, observer, self.observer_settings)
+            return label_spaces(labels, bases, ranges, control_period=scenario.control_period)
         form = self.observer_gain
         if form is None:
             form = default_observer_gain(scenario.task_dim)
@@ -130,22 +134,19 @@ class TuneSpec:
             raise ValueError(
                 "observer = a DOGains: a general scenario's observer takes Γ per task axis (a tuple)"
             )
-        bases = general_bases(labels, scenario.task_dim, self.gains, self.observer, form)
+        m, period = scenario.task_dim, scenario.control_period
+        bases = general_bases(
+            labels, m, self.gains, self.observer, form, self.observer_settings, control_period=period
+        )
 
         def check(label: str, gains: Any, observer: Any) -> None:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", GainWarning)
-                resolve_spatial(
-                    scenario,
-                    label,
-                    gains=gains,
-                    observer_gamma=None if observer is None else observer["Gamma"],
-                    observer_gain=None if observer is None else observer["form"],
-                )
+                resolve_spatial(scenario, label, gains=gains, observer_gains=observer)
 
         for label, (gains, observer) in bases.items():  # the base gains must be valid themselves
             check(label, gains, observer)
-        return label_spaces(labels, bases, ranges, check, keep_ratios=True)
+        return label_spaces(labels, bases, ranges, check, keep_ratios=True, task_dim=m, control_period=period)
 
     def machine(self) -> dict[str, Any]:
         """The machine this study tunes on (:func:`machine_of`)."""
