@@ -28,6 +28,7 @@ from uvms.benchmark import (
     registered_labels,
     run_benchmark,
 )
+from uvms.benchmark.run import plan
 from uvms.cli import app
 from uvms.controllers import GainWarning
 from uvms.report.leaderboard import build_leaderboard
@@ -100,6 +101,29 @@ def test_tuned_gains_are_used_and_recorded(small: dict[str, Any]) -> None:
         assert rows[True]["gains"]["Phi"] == [0.04, 0.06]
         assert rows[False]["gains"]["K"] == [2.0, 2.0]
         assert rows[True]["rms"] != rows[False]["rms"]
+
+
+def test_an_observers_settings_are_named_in_its_row_and_tuned_ones_reach_its_runs(tmp_path: Path) -> None:
+    """The plan's rows name the label's observer settings (eso's omega); no run is needed to see them."""
+    folder = tmp_path / "t"
+    folder.mkdir()
+    entry = {"gains": {"K": 3.0, "observer.omega": 35.0}, "test_rms": 1e-3, "within_budget": True}
+    write_json_checked(folder / "tune.json", {"labels": {"csmc+eso": entry}})
+    spec = BenchmarkSpec(
+        labels=("csmc+eso", "nftsmc+do"), seeds=1, duration=DURATION, tuned=read_tuned(folder)
+    )
+    parts = plan(spec)
+    default = parts[0]
+    assert default.gains["csmc+eso"]["observer.omega"] == [20.0, 20.0]  # ESOGains' default
+    assert default.gains["nftsmc+do"]["observer.Gamma"] == [200.0, 200.0]  # the key kept
+    for part in parts:
+        point = part.sweep.points()[0]
+        at = part.sweep.scenario_at(point)
+        run = part.sweep.loop.resolve(at, point, "csmc+eso", 0, part.sweep.base_gains)
+        assert list(run.observer_values["omega"]) == part.gains["csmc+eso"]["observer.omega"]
+    tuned = [part for part in parts if part.tuned]
+    assert tuned
+    assert all(part.gains["csmc+eso"]["observer.omega"] == [35.0, 35.0] for part in tuned)
 
 
 def test_the_schema_check_finds_what_is_wrong(small: dict[str, Any]) -> None:

@@ -28,6 +28,7 @@ from uvms.benchmark import (
     read_tuned,
     run_benchmark,
 )
+from uvms.benchmark.run import plan
 from uvms.cli import app
 from uvms.controllers import GainWarning
 from uvms.report.leaderboard import HEADERS, build_leaderboard
@@ -129,6 +130,28 @@ def test_the_leaderboard_shows_the_general_columns(general: tuple[BenchmarkSpec,
     assert "bluerov2-heavy-alpha (general, task_dim 3)" in html
     for entry in SUITES["spatial-1"]:
         assert entry.name in html
+
+
+def test_an_eso_rows_bandwidth_is_named_and_a_tuned_one_reaches_its_runs(tmp_path: Path) -> None:
+    """The plan's rows name eso's ω_o per task axis; a tuned ω_o is the one its runs resolve."""
+    folder = tmp_path / "t"
+    folder.mkdir()
+    entry = {"gains": {"K": 3.0, "observer.omega": [30.0, 35.0, 40.0]}, "test_rms": 1e-3}
+    write_json_checked(folder / "tune.json", {"labels": {"csmc+eso": entry}, "plant": PLANT})
+    spec = BenchmarkSpec(
+        suite_version="spatial-1",
+        labels=("csmc+eso",),
+        seeds=1,
+        duration=DURATION,
+        tuned=read_tuned(folder, PLANT, "diagonal"),
+    )
+    parts = plan(spec)
+    assert {tuple(p.gains["csmc+eso"]["observer.omega"]) for p in parts} == {(20.0,) * 3, (30.0, 35.0, 40.0)}
+    for part in parts:
+        point = part.sweep.points()[0]
+        at = part.sweep.scenario_at(point)
+        run = part.sweep.loop.resolve(at, point, "csmc+eso", 0, part.sweep.base_gains)
+        assert list(run.observer_values["omega"]) == part.gains["csmc+eso"]["observer.omega"]
 
 
 def test_gains_tuned_on_another_machine_are_refused_in_one_line(tmp_path: Path) -> None:

@@ -25,7 +25,7 @@ DURATION = 2.0
 """Seconds of each run: enough for the helix to load every axis, short enough for a test."""
 
 TINY: dict[str, Any] = {
-    "labels": ["csmc", "nftsmc+do"],
+    "labels": ["csmc", "nftsmc+do", "csmc+eso"],
     "trials": 2,
     "train_seeds": 1,
     "test_seeds": 1,
@@ -42,15 +42,8 @@ def study(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any
 
 
 def _direct(label: str, gains: dict[str, Any], seed: int) -> Any:
-    own, theirs = split_gains(gains)
-    return simulate_spatial(
-        spatial(duration=DURATION),
-        label,
-        seed=seed,
-        gains=own,
-        observer_gamma=None if theirs is None else theirs["Gamma"],
-        observer_gain=None if theirs is None else theirs["form"],
-    )
+    own, theirs = split_gains(gains)  # the observer's settings by name: Γ and its form, or ω_o
+    return simulate_spatial(spatial(duration=DURATION), label, seed=seed, gains=own, observer_gains=theirs)
 
 
 def test_tune_json_is_what_direct_runs_of_its_gains_give(study: tuple[Path, dict[str, Any]]) -> None:
@@ -79,6 +72,29 @@ def test_tune_json_is_what_direct_runs_of_its_gains_give(study: tuple[Path, dict
     assert len(own["K"]) == 3  # one value per task axis
     assert theirs is not None
     assert len(theirs["Gamma"]) == 3
+    assert set(theirs) == {"Gamma", "form"}  # the keys outside readers know (uvms benchmark --tuned)
+    _, eso = split_gains(stored["labels"]["csmc+eso"]["gains"])
+    omega = stored["labels"]["csmc+eso"]["tuned"]["observer.omega"]
+    assert eso == {"omega": [omega] * 3}  # the tuned bandwidth, by name, on every axis
+
+
+def test_a_tried_bandwidth_is_the_one_its_runs_had(study: tuple[Path, dict[str, Any]]) -> None:
+    _, result = study
+    (seed,) = result["train_seeds"]
+    trial = result["labels"]["csmc+eso"]["trials"][1]  # the sampler's, not the base's 20 rad/s
+    params = trial["params"]
+    assert params["observer.omega"] != 20.0
+    assert 2.0 <= params["observer.omega"] <= math.pi / (2 * spatial().control_period)
+    gains = {name: value for name, value in params.items() if "." not in name}  # every axis alike
+    run = simulate_spatial(
+        spatial(duration=DURATION),
+        "csmc+eso",
+        seed=seed,
+        gains=gains,
+        observer_gains={"omega": params["observer.omega"]},
+    )
+    assert run.run.observer_values["omega"] == (params["observer.omega"],) * 3
+    assert trial["rms"] == pytest.approx(math.hypot(*run.metrics.rms_axes), rel=1e-14)
 
 
 def test_the_observer_gain_keeps_its_ratios_between_axes() -> None:
@@ -93,6 +109,25 @@ def test_the_observer_gain_keeps_its_ratios_between_axes() -> None:
     assert observer["form"] == "diagonal"
     base, _ = space.gains_at(space.base_params())
     assert base["Phi"] == (0.05, 0.05, 0.05)  # uvms.scenario.SPATIAL_GAINS, not the planar defaults
+
+
+def test_the_bandwidths_default_range_is_the_band_the_samples_carry() -> None:
+    """ω_o from 2 rad/s to π / (2 T_c) (uvms.observers.eso.tune_ranges), on every axis."""
+    spec = TuneSpec(labels=("csmc+eso",), trials=1, scenario=spatial(duration=1.0))
+    space = spec.spaces["csmc+eso"]
+    omega = next(r for r in space.ranges if r.param == "observer.omega")
+    assert (omega.low, omega.high, omega.base) == (2.0, math.pi / (2 * 0.01), 20.0)
+    uneven = TuneSpec(
+        labels=("csmc+eso",),
+        trials=1,
+        scenario=spatial(duration=1.0),
+        observer_settings={"eso": {"omega": [10.0, 20.0, 40.0]}},
+    ).spaces["csmc+eso"]
+    (r,) = (r for r in uneven.ranges if r.observer)
+    for end in (r.low, r.high):  # the axes keep their ratios, and every one stays in the band
+        _, at = uneven.gains_at({**uneven.base_params(), r.param: end})
+        assert min(at["omega"]) == pytest.approx(2.0) or max(at["omega"]) == pytest.approx(math.pi / 0.02)
+        assert 2.0 - 1e-12 <= min(at["omega"]) <= max(at["omega"]) <= math.pi / 0.02 + 1e-12
 
 
 def test_a_budget_on_a_metric_the_machine_lacks_is_refused() -> None:
@@ -147,7 +182,7 @@ def test_resume_runs_only_the_trials_not_run(
 
     monkeypatch.setattr(uvms.tune.study, "evaluate", counting)
     again = uvms.tune(**{**TINY, "trials": 3}, scenario=spatial(), out=copy, resume=True)
-    assert sorted(label for label, _ in ran) == ["csmc", "nftsmc+do"]  # trial 2 of each, nothing else
+    assert sorted(label for label, _ in ran) == sorted(TINY["labels"])  # trial 2 of each, nothing else
     for label, row in again["labels"].items():
         assert len(row["trials"]) == 3
         assert row["trials"][:2] == first["labels"][label]["trials"]  # the finished ones, kept as they were

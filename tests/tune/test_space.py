@@ -7,7 +7,7 @@ import math
 import pytest
 
 from uvms.controllers import CSMCGains, NFTSMCGains
-from uvms.observers import DOGains
+from uvms.observers import DOGains, ESOGains
 from uvms.tune import FACTOR, parse_range
 from uvms.tune.space import spaces
 
@@ -25,6 +25,19 @@ def test_default_ranges_are_a_decade_around_every_per_axis_gain() -> None:
     nftsmc = {r.param for r in found["nftsmc+do"].ranges}
     # the exponents p, q (integers), gamma (a scalar) and the observer's switch are not searched
     assert nftsmc == {"K", "Phi", "alpha", "beta", "observer.Gamma"}
+
+
+def test_an_observers_settings_are_searched_by_the_same_route() -> None:
+    """Eso's ω_o: a parameter like Γ; its module's range at a known control period, else a decade."""
+    found = spaces(("csmc+eso",), {}, DOGains(), {}, control_period=0.001)["csmc+eso"]
+    omega = next(r for r in found.ranges if r.observer)
+    assert (omega.param, omega.low, omega.high, omega.base) == ("observer.omega", 2.0, math.pi / 0.002, 20.0)
+    _, observer = found.gains_at({**found.base_params(), "observer.omega": 50.0})
+    assert observer == ESOGains(omega=(50.0, 50.0))
+    unknown = spaces(("csmc+eso",), {}, DOGains(), {"omega": (5.0, 60.0)})["csmc+eso"]
+    assert [(r.low, r.high) for r in unknown.ranges if r.observer] == [(5.0, 60.0)]  # the user's
+    with pytest.raises(ValueError, match=r"--range Gamma: csmc\+eso has no gain 'Gamma'"):
+        spaces(("csmc+eso",), {}, DOGains(), {"Gamma": (5.0, 60.0)})
 
 
 def test_the_base_params_give_back_the_base_gains() -> None:
