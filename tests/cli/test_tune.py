@@ -95,3 +95,23 @@ def test_force_into_a_new_folder_is_a_plain_study(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     assert (out / "tune.json").is_file()
     assert not (out / ".uvms.lock").exists()
+
+
+def test_a_general_files_eso_table_is_the_base_of_its_study(tmp_path: Path) -> None:
+    """``[observer.eso] omega`` of a general scenario file: the study's base ω_o, and its first trial's."""
+    from uvms.cli.tune import build_spec
+    from uvms.config import default_spatial_config, spatial_to_dict
+    from uvms.config.toml import dumps
+
+    data = spatial_to_dict(default_spatial_config())
+    data["observer"]["eso"] = {"omega": [10.0, 20.0, 40.0]}
+    path = tmp_path / "eso.toml"
+    path.write_text(dumps(data), encoding="utf-8")
+    spec = build_spec(
+        "csmc+eso", 2, 1, 1, 0, 1.0, "zero-mean", None, None, path, [], None, None, "none", frozenset()
+    )
+    space = spec.spaces["csmc+eso"]
+    assert space.observer_gains == {"omega": (10.0, 20.0, 40.0)}
+    omega = next(r for r in space.ranges if r.param == "observer.omega")
+    assert omega.base == pytest.approx(20.0)  # the geometric mean of the file's axes
+    assert space.gains_at(space.base_params())[1]["omega"] == pytest.approx((10.0, 20.0, 40.0))

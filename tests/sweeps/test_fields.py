@@ -115,16 +115,16 @@ def test_an_observer_setting_no_label_has_or_at_nyquist_is_refused_in_one_line()
     with pytest.raises(ValueError, match=re.escape("grid.Gamma = [1.0]: the observer gain Γ is swept")):
         SweepSpec(grid={"Gamma": (1.0,)}, labels=("csmc+eso",), seeds=1, duration=1.0)  # eso has no Γ
     # π / T_c = 314.16 rad/s at the spatial scenario's 10 ms: the per-run rule, before any work
-    with pytest.raises(ValueError, match=r"^grid\.omega = 320") as nyquist:
+    with pytest.raises(ValueError, match=r"^grid\.omega = \[20\.0, 320\.0\]") as nyquist:
         SweepSpec(
             grid={"omega": (20.0, 320.0)}, labels=("csmc+eso",), seeds=1, duration=1.0, scenario="spatial"
         )
     assert str(nyquist.value) == (
-        "grid.omega = 320 rad/s: must be below the control rate's Nyquist frequency "
-        "pi/control_period = 314.159 rad/s (control_period = 0.01 s) (labels with +eso)"
+        "grid.omega = [20.0, 320.0]: 320 on +eso: must be below the control rate's Nyquist frequency "
+        "pi/control_period = 314.159 rad/s (control_period = 0.01 s)"
     )
     with pytest.raises(
-        ValueError, match=re.escape("grid.omega: ESOGains.omega = -1.0: must be greater than 0")
+        ValueError, match=re.escape("grid.omega = [-1.0]: -1 on +eso: must be greater than 0")
     ):
         SweepSpec(grid={"omega": (-1.0,)}, labels=("csmc+eso",), seeds=1, duration=1.0)
 

@@ -16,7 +16,7 @@ from optuna.trial import TrialState
 import uvms
 import uvms.tune.study
 from uvms.controllers import CSMCGains, NFTSMCGains
-from uvms.observers import DOGains
+from uvms.observers import DOGains, ESOGains
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import simulate
 from uvms.tune import BudgetUnmet, TuneError
@@ -250,3 +250,27 @@ def test_no_budget_leaves_the_search_unconstrained() -> None:
     assert result["budget"]["limits"] == {}
     assert row["within_budget"] is True
     assert row["trial"] == min(row["trials"], key=lambda t: t["rms"])["number"]
+
+
+def test_a_study_of_an_eso_label_records_the_bandwidth_its_runs_had(tmp_path: Path) -> None:
+    """ω_o is searched by the observer registry's route and kept by name in tune.json (planar)."""
+    result = uvms.tune(
+        ["csmc+eso"], trials=2, train_seeds=1, test_seeds=1, seed=5, duration=DURATION, budget_from=None
+    )
+    row = result["labels"]["csmc+eso"]
+    _, theirs = split_gains(row["gains"])
+    assert theirs == {"omega": [row["tuned"]["observer.omega"]] * 2}  # both axes, by name
+    assert row["trials"][0]["params"]["observer.omega"] == 20.0  # trial 0: ESOGains' default
+    params = row["trials"][1]["params"]  # the sampler's
+    assert 2.0 <= params["observer.omega"] <= math.pi / (2 * paper().control_period)
+    assert params["observer.omega"] != 20.0
+    (seed,) = result["train_seeds"]
+    gains = CSMCGains(K=params["K"], Phi=params["Phi"], lam=params["lam"])
+    run = simulate(
+        paper(duration=DURATION),
+        "csmc+eso",
+        seed=seed,
+        gains=gains,
+        observer_gains=ESOGains(omega=params["observer.omega"]),
+    ).metrics
+    assert row["trials"][1]["rms"] == pytest.approx(math.hypot(run.rms_x, run.rms_y), rel=1e-12)

@@ -68,6 +68,9 @@ scenario's (314 rad/s) control periods. On seed 0 over 20 s, ``csmc+eso`` at 10,
 tracks with an RMS of 0.50, 0.55 and 1.32 mm on the paper's scenario (``csmc`` alone 3.8 mm), and of
 2.6, 2.1 and 3.5 mm on the spatial one (``csmc`` 13.7 mm, ``csmc+do`` 3.9 mm): above about
 20 rad/s the position noise the estimate passes outweighs its speed.
+
+A sweep varies ω_o as the field ``omega`` (:mod:`uvms.sweeps.fields`, from :class:`ESOGains`'s
+description) and a tuning study as ``observer.omega``, over :func:`tune_ranges` by default.
 """
 
 from __future__ import annotations
@@ -155,15 +158,15 @@ def check_settings(
 
 TUNE_LOW = 2.0
 """The lowest ω_o [rad/s] a tuning study searches by default: the estimate then settles in about
-``6/ω_o = 3 s``, slower than the paths' and the disturbances' changes it is there to follow."""
+``6/ω_o = 3 s``; a slower one spends a large part of a run of tens of seconds settling."""
 
 
 def tune_ranges(m: int, control_period: float) -> dict[str, tuple[float, float]]:
     """The default search range of ω_o [rad/s] in a tuning study (:mod:`uvms.tune.space`), log-uniform.
 
     From :data:`TUNE_LOW` to half the Nyquist frequency, ``π / (2 T_c)``: every bandwidth the
-    samples carry with a margin (``ω_o T_c ≤ π/2``, poles at ``e^{−ω_o T_c} ≥ 0.21``), so that the
-    search weighs the estimate's speed against the sensor noise it passes (:math:`l_3 ∝ ω_o³`)
+    samples carry with a margin (``ω_o T_c ≤ π/2``, poles at ``e^{−ω_o T_c} ≥ e^{−π/2} ≈ 0.21``), so
+    that the search weighs the estimate's speed against the sensor noise it passes (``l₃ ∝ ω_o³``)
     over the whole band and never asks a value :func:`check_bandwidth` refuses: 2 to 1,571 rad/s on
     the paper's 1 ms control period, 2 to 157 rad/s on the spatial scenario's 10 ms. A decade
     around the default 20 rad/s (:data:`uvms.tune.space.FACTOR`) would stop at 200 rad/s, above
@@ -173,17 +176,12 @@ def tune_ranges(m: int, control_period: float) -> dict[str, tuple[float, float]]
 
 
 def check_bandwidth(omega: Any, control_period: float, name: str = "observer_bandwidth") -> None:
-    """Refuse, in one line, a bandwidth ``ω_o`` [rad/s] at or above the Nyquist frequency ``π/T_c``.
-
-    ``omega`` is one number (named ``name``) or one per axis (named ``name[a]``).
-    """
+    """Refuse, in one line, a bandwidth ``ω_o`` [rad/s] at or above the Nyquist frequency ``π/T_c``."""
     nyquist = math.pi / control_period
-    one = np.ndim(omega) == 0
     for a, w in enumerate(np.atleast_1d(np.asarray(omega, dtype=float))):
         if not w < nyquist:
-            shown = name if one else f"{name}[{a}]"
             raise ValueError(
-                f"{shown} = {w:g} rad/s: must be below the control rate's Nyquist frequency "
+                f"{name}[{a}] = {w:g} rad/s: must be below the control rate's Nyquist frequency "
                 f"pi/control_period = {nyquist:.6g} rad/s (control_period = {control_period:g} s)"
             )
 

@@ -459,8 +459,8 @@ def setting_refusal(name: str, values: Sequence[float], labels: Sequence[str], s
 
     Each value (one number: every axis) through the gains type of each observer of ``labels`` that
     has the setting (its rule: ω_o > 0), then its module's ``check_settings`` (``eso``: ω_o below
-    π/T_c), given that setting alone, at ``scenario``'s control period and task dimension, naming
-    ``grid.NAME``.
+    π/T_c), given that setting alone, at ``scenario``'s control period and task dimension: the
+    line names ``grid.NAME``, its values, the value refused and the label's observer.
     """
     field = SWEEP_FIELDS.get(name)
     if field is None or not field.observer:
@@ -475,9 +475,9 @@ def setting_refusal(name: str, values: Sequence[float], labels: Sequence[str], s
                 spec.gains(**{name: value})  # the gains type's rule (ω_o > 0)
                 if hasattr(spec.module, "check_settings"):
                     spec.module.check_settings({name: value}, m, scenario.control_period, "grid")
-            except ValueError as exc:
-                text = str(exc).replace("\n", "; ")
-                return f"{text} (labels with +{key})" if text.startswith("grid.") else f"grid.{name}: {text}"
+            except ValueError as exc:  # "NAME = value: the rule": the rule, after the value it refuses
+                rule = str(exc).splitlines()[0].partition(": ")[2]
+                return f"grid.{name} = {fields.show(list(values))}: {value:g} on +{key}: {rule}"
     return None
 
 
