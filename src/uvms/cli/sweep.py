@@ -488,6 +488,8 @@ def sweep(
 
         uvms sweep --scenario spatial --grid current_direction=0:315:8 --current-speed 0.2,0.5 --out sp
 
+        uvms sweep --grid omega=5:40:8 --labels csmc+eso,stsmc+eso --seeds 3 --out sweep-eso
+
         uvms plot sweep-u
     """
     if backend not in ("local", "dask"):

@@ -416,6 +416,8 @@ def tune(
         uvms tune --labels csmc --range K=0.5:20 --range lam=0.2:5 --max-control-energy 4e5 --out t2
 
         uvms tune --scenario spatial --labels csmc,nftsmc+do --trials 12 --duration 20 --out tune-sp
+
+        uvms tune --labels stsmc+eso --trials 20 --range stsmc+eso.omega=5:100 --out tune-eso
     """
     try:
         spec = build_spec(
