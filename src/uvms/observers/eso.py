@@ -68,6 +68,9 @@ scenario's (314 rad/s) control periods. On seed 0 over 20 s, ``csmc+eso`` at 10,
 tracks with an RMS of 0.50, 0.55 and 1.32 mm on the paper's scenario (``csmc`` alone 3.8 mm), and of
 2.6, 2.1 and 3.5 mm on the spatial one (``csmc`` 13.7 mm, ``csmc+do`` 3.9 mm): above about
 20 rad/s the position noise the estimate passes outweighs its speed.
+
+A sweep varies ω_o as the field ``omega`` (:mod:`uvms.sweeps.fields`, from :class:`ESOGains`'s
+description) and a tuning study as ``observer.omega``, over :func:`tune_ranges` by default.
 """
 
 from __future__ import annotations
@@ -89,6 +92,7 @@ __all__ = [
     "GAINS",
     "KEY",
     "OMEGA",
+    "TUNE_LOW",
     "X_HAT",
     "ESOGains",
     "L",
@@ -98,6 +102,7 @@ __all__ = [
     "estimate",
     "init",
     "step",
+    "tune_ranges",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -149,6 +154,25 @@ def check_settings(
     ``where`` names the settings in the message (``where.omega[a]``).
     """
     check_bandwidth(values.get("omega", ESOGains().omega[0]), control_period, f"{where}.omega")
+
+
+TUNE_LOW = 2.0
+"""The lowest ω_o [rad/s] a tuning study searches by default: the estimate then settles in about
+``6/ω_o = 3 s``; a slower one spends a large part of a run of tens of seconds settling."""
+
+
+def tune_ranges(m: int, control_period: float) -> dict[str, tuple[float, float]]:
+    """The default search range of ω_o [rad/s] in a tuning study (:mod:`uvms.tune.space`), log-uniform.
+
+    From :data:`TUNE_LOW` to half the Nyquist frequency, ``π / (2 T_c)``: every bandwidth the
+    samples carry with a margin (``ω_o T_c ≤ π/2``, poles at ``e^{−ω_o T_c} ≥ e^{−π/2} ≈ 0.21``), so
+    that the search weighs the estimate's speed against the sensor noise it passes (``l₃ ∝ ω_o³``)
+    over the whole band and never asks a value :func:`check_bandwidth` refuses: 2 to 1,571 rad/s on
+    the paper's 1 ms control period, 2 to 157 rad/s on the spatial scenario's 10 ms. A decade
+    around the default 20 rad/s (:data:`uvms.tune.space.FACTOR`) would stop at 200 rad/s, above
+    Nyquist on a control period over 15.7 ms.
+    """
+    return {"omega": (TUNE_LOW, math.pi / (2.0 * control_period))}
 
 
 def check_bandwidth(omega: Any, control_period: float, name: str = "observer_bandwidth") -> None:
