@@ -38,7 +38,6 @@ from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import REGISTRY as OBSERVER_REGISTRY
 from uvms.observers.base import OBS_GAIN_SLOTS
 from uvms.observers.do import GAIN_MODES, default_form, default_gamma, machine_diagonal
-from uvms.observers.eso import check_bandwidth
 from uvms.params import UncertaintyWeights
 from uvms.rng import seed_state
 from uvms.scenario.spatial_scenario import (
@@ -172,7 +171,7 @@ def resolve_spatial(
     read it in different units).
     ``observer_bandwidth``: the extended-state observer's ω_o [rad/s] (label ``+eso``), one number or
     m (default :class:`~uvms.observers.ESOGains`'s), each below the Nyquist frequency
-    ``π/control_period`` (:func:`uvms.observers.eso.check_bandwidth`).
+    ``π/control_period`` (``eso``'s own ``check_settings``).
     """
     if not isinstance(scenario, SpatialScenario):
         raise ValueError(
@@ -237,6 +236,23 @@ ALIASES: Mapping[str, tuple[str, str]] = {
 """The general face's old observer keywords: keyword → (observer, setting of its gains type)."""
 
 
+def _check_alias(keyword: str, value: Any, m: int, control_period: float) -> None:
+    """An old keyword's value, checked by its observer's own ``check_settings``, named by the keyword.
+
+    ``keyword`` is one of :data:`ALIASES` (``observer_bandwidth``: ``eso``'s ``omega``, refused at
+    or above Nyquist as ``observer_bandwidth[a] = ...``), so that no observer's module is imported here.
+    """
+    key, name = ALIASES[keyword]
+    module = OBSERVER_REGISTRY[key].module
+    if not hasattr(module, "check_settings"):
+        return
+    where = f"observer_gains.{key}"
+    try:
+        module.check_settings({name: value}, m, control_period, where)
+    except ValueError as exc:
+        raise ValueError(str(exc).replace(f"{where}.{name}", keyword)) from None
+
+
 def _observer_asked(
     observer: str,
     label: str,
@@ -272,7 +288,7 @@ def _observer_asked(
     if bandwidth is not None:
         if observer != "eso":
             raise ValueError(f"observer_bandwidth given for a label without the eso observer ({label!r})")
-        check_bandwidth(axis_values(bandwidth, m, "observer_bandwidth"), control_period)
+        _check_alias("observer_bandwidth", axis_values(bandwidth, m, "observer_bandwidth"), m, control_period)
     if coupling is not None and not isinstance(coupling, bool):
         raise ValueError(f"observer_coupling = {coupling!r}: must be true or false")
     for keyword, value in aliases.items():
