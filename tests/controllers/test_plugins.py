@@ -153,7 +153,7 @@ def step(G: Array, X: Array, o: TaskView, u: Array, s: Array, ds: Array) -> None
 TASKPD = '''"""``taskpd``: a task-space PID in generalized forces, reading every field of the task view.
 
     w_a = k_p (μ_d − μ) + k_d (μ̇_d − μ̇) + k_i I,     r(t) = min(1, t / 0.05 + 0.5)
-    F = Λ̂ (μ̈_d + r w) + N̂_μ − τ̂ − c J̄ᵀ v,     τ = Jᵀ F + P_N (−k_v v),     τ_last −= k_q q_last
+    F = Λ̂ (μ̈_d + r w) + N̂_μ − τ̂ − c J̄ᵀ v,     τ = Jᵀ F + P_N (ĝ − k_v v),     τ_last −= k_q q_last
 
 with I the integral of μ_d − μ, seeded by ``init`` with the first sample (``T_c`` times its
 error), and s = ė + e. A law for a test: its Python twin computes the same from the
@@ -235,7 +235,7 @@ def step(G: Array, X: Array, o: TaskView, u: Array, s: Array, ds: Array) -> None
         for a in range(m):
             sm += o.J[a, i] * X[a, 2]
         for j in range(nv):
-            sm += o.P_N[i, j] * (-G[0, 5] * o.v[j])
+            sm += o.P_N[i, j] * (o.g[j] - G[0, 5] * o.v[j])
         u[i] = sm
     u[nv - 1] -= G[0, 6] * o.q[nq - 1]
 '''
@@ -256,7 +256,7 @@ class PyTaskPD:
         e, ed = ob["e"].tolist(), ob["e_dot"].tolist()
         mu_d, mu, mdd, md, mdot = (ob[k].tolist() for k in ("mu_d", "mu", "mu_d_ddot", "mu_d_dot", "mu_dot"))
         Lam, N, th, J, Jb, PN = (ob[k].tolist() for k in ("Lam", "N_mu", "tau_hat", "J", "Jbar", "P_N"))
-        v, q = ob["v"].tolist(), ob["q"].tolist()
+        v, q, g = ob["v"].tolist(), ob["q"].tolist(), ob["g"].tolist()
         m, nv = len(e), len(v)
         if self.first:
             self.I = [Tc * (mu_d[a] - mu[a]) for a in range(m)]
@@ -283,7 +283,7 @@ class PyTaskPD:
             for a in range(m):
                 sm += J[a][i] * F[a]
             for j in range(nv):
-                sm += PN[i][j] * (-G[0][5] * v[j])
+                sm += PN[i][j] * (g[j] - G[0][5] * v[j])
             u[i] = sm
         u[nv - 1] -= G[0][6] * q[len(q) - 1]
         return {"tau": np.array(u), "s": np.array(s), "ds": np.ones(m)}

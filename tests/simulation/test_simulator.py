@@ -74,6 +74,33 @@ def test_observations_are_named_and_shaped_and_a_generalized_command_is_applied_
     assert sim.result().log["tau_cmd"][0, :nv].tolist() == tau.tolist()
 
 
+@pytest.mark.parametrize("scenario", [paper(duration=0.05), spatial(duration=0.05)], ids=["paper", "spatial"])
+def test_the_observed_restoring_forces_are_the_controller_models_at_the_measured_state(
+    scenario: object,
+) -> None:
+    """``g`` is ĝ(q_m) of the controller's model: the true weight and buoyancy, at the measured state.
+
+    The controller's model carries the parameter error in its inertia, added mass and damping, but
+    the vehicle is weighed and trimmed (``simulation.spatial._trimmed``), so its restoring forces
+    are the true model's: at every period, :meth:`uvms.Multibody.restoring_forces` of the
+    scenario's machine at the observed ``q`` (sensor noise on, 20 % model error), on the planar
+    backend's machine and on the core's.
+    """
+    sim = uvms.Simulator(scenario, 3)
+    model = uvms.Multibody(sim.run.scenario.spec())
+    ob, done, checked = sim.reset(), False, 0
+    while not done:
+        expected = model.restoring_forces(ob["q"])
+        np.testing.assert_allclose(ob["g"], expected, rtol=1e-9, atol=1e-9 * np.abs(expected).max())
+        checked += 1
+        ob, done = sim.step(np.zeros(sim.m))
+    assert checked >= 5
+    if sim.run.scenario.task_dim == 2:  # the paper's machine moves in a horizontal plane: g = 0
+        assert not np.any(expected)
+    else:  # weight and buoyancy do not cancel on the arm: a real check
+        assert np.abs(expected).max() > 1.0
+
+
 @pytest.mark.parametrize(
     ("command", "words"),
     [

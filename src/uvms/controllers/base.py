@@ -35,7 +35,8 @@ reaching-time metric ``s``.
 period, not per axis, with a :class:`TaskView` ``o`` of everything a controller may know: the time,
 the desired and measured task coordinates and rates, the measured joint state ``q_m, v_m`` and the
 nominal model's ``Λ̂, N̂_μ, J, J̄, P_N`` and ``τ̂_dis`` (the very observation a Python controller
-gets, :class:`uvms.Simulator`, under the same names). It gives
+gets, :class:`uvms.Simulator`, under the same names; and ``ĝ(q_m)``, the nominal restoring
+forces). It gives
 
 - ``step(G, X, o, u, s, ds) -> None``: it writes its command into ``u`` and its sliding variable
   and ``∂s/∂ė`` into ``s`` and ``ds`` (m each, zeroed before the call; they feed the reaching time,
@@ -179,6 +180,10 @@ class TaskView(NamedTuple):
     """J̄ = M̂⁻¹ Jᵀ Λ̂ (nv, m), its dynamically consistent inverse."""
     P_N: Array
     """P_N = I − Jᵀ J̄ᵀ (nv, nv), the null-space projector."""
+    g: Array
+    """ĝ(q_m) (nv,), the nominal model's restoring forces, weight and buoyancy, on the left-hand side
+    of ``M v̇ + n = τ`` [N, N m]: a law adds ``+ĝ`` to hold them (its task part ``J̄ᵀ ĝ`` is in N̂_μ
+    already; ``P_N ĝ`` is the null space's)."""
     tau_hat: Array
     """τ̂_dis (m,) of the label's observer [N; N m] (0 without one)."""
 

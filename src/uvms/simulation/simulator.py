@@ -34,6 +34,7 @@ N_mu          (m,)         N̂_μ, the task-space bias forces [N; N m]
 J             (m, nv)      J, the task Jacobian
 Jbar          (nv, m)      J̄ = M̂⁻¹ Jᵀ Λ̂, its dynamically consistent inverse
 P_N           (nv, nv)     P_N = I − Jᵀ J̄ᵀ, the null-space projector
+g             (nv,)        ĝ(q_m), the restoring forces (weight, buoyancy) on the left of M v̇ + n = τ [N, N m]
 tau_hat       (m,)         τ̂_dis of the label's observer [N; N m] (0 without one)
 ============  ===========  ==============================================================
 
@@ -129,6 +130,7 @@ _FIELDS = {
     "J": "J",
     "Jbar": "Jbar",
     "P_N": "PN",
+    "g": "g_hat",
     "tau_hat": "tau_hat",
 }
 """Each observation's field of the kernel's work record (:data:`~uvms.simulation.spatial_kernel.LOOP`)."""
@@ -279,6 +281,7 @@ class Simulator:
             "J": (m, nv),
             "Jbar": (nv, m),
             "P_N": (nv, nv),
+            "g": (nv,),
         }
         out: dict[str, Array] = {}
         for name in OBSERVATION_NAMES:

@@ -392,6 +392,7 @@ LOOP = np.dtype(
         ("d", np.float64, (9,)),  # μ_d, μ̇_d, μ̈_d of the position rows (desired3), at a pause
         ("mu_dot", np.float64, (MAX_AXES,)),  # measured μ̇ = J v_m
         ("tau_hat", np.float64, (MAX_AXES,)),  # τ̂_dis of the observer
+        ("g_hat", np.float64, (MAX_NV,)),  # ĝ(q_m), the model's restoring forces (a law that reads them)
         ("e", np.float64, (MAX_AXES,)),  # measured task error
         ("s", np.float64, (MAX_AXES,)),  # sliding variable
         ("ds", np.float64, (MAX_AXES,)),  # ∂s/∂ė
@@ -1064,6 +1065,7 @@ def _task_command(c: Table, wk: Table, k: int, t: float, d: tuple[float, ...]) -
         wk["J"][: m * nv].reshape((m, nv)),
         wk["Jbar"][: nv * m].reshape((nv, m)),
         wk["PN"][: nv * nv].reshape((nv, nv)),
+        wk["g_hat"][:nv],
         wk["tau_hat"][:m],
     )
     generalized = c["ctrl_output"] == GENERALIZED_OUTPUT
@@ -1200,7 +1202,8 @@ def run(
     acc = np.empty(m)
     r_hat = np.zeros(m)  # r̂_μ = J̄ᵀ ĝ(q_m), for a law that reads it (ctrl_restoring)
     zero_v = np.zeros(nv)
-    g_hat = np.empty(nv)
+    g_hat = wk["g_hat"][:nv]  # ĝ(q_m), for a law that reads it: r̂_μ's, or a task view's (observation)
+    restored = restoring or external
     ow = np.empty(m)
     oy = np.empty(nv)
     tau0 = np.empty(nv)
@@ -1273,7 +1276,7 @@ def run(
             if k == 0:
                 obs.init(oi, op, ox, Tc, mu_m, mu_dot, m, Lam, J, Y, nv)
             obs.estimate(oi, op, ox, mu_m, mu_dot, m, Lam, tau_hat)
-            if restoring:
+            if restored:
                 task_restoring(m_info, m_bodies, m_work, qm, zero_v, no_current, Jbar, m, g_hat, r_hat)
             if k == k1:  # stop here: the command of period k is the next call's (uvms.simulation.simulator)
                 _observe(wk, d, rows, m)
