@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 
+from uvms.controllers.base import TASK, declared_view
 from uvms.plugins import dispatch_names
 
 TARGET = Path(__file__).with_name("_dispatch.py")
@@ -60,7 +61,7 @@ def dispatch_source(modules: Sequence[ModuleType] | None = None) -> str:
         "def surface(index: int, g: GainRow, e: float, ed: float) -> tuple[float, float, float]:",
         '    """``(s, a, ∂s/∂ė)`` of the controller with kernel ``index``; NaN for an unknown index."""',
     ]
-    task = [getattr(mod, "VIEW", "axis") == "task" for mod in modules]
+    task = [declared_view(mod) == TASK for mod in modules]
     for index, name in enumerate(names):
         if not task[index]:
             lines += [f"    if index == {index}:", f"        return {name}.surface(g, e, ed)"]

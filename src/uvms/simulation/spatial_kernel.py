@@ -90,8 +90,7 @@ import numpy.typing as npt
 from uvms import controllers
 from uvms import observers as obs
 from uvms._jit import jit, jit_borrowed, jit_inline, registered
-from uvms.controllers.base import FORCE, GAIN_SLOTS, STATE_SLOTS, AxisView, TaskView
-from uvms.controllers.base import GENERALIZED as GENERALIZED_OUTPUT
+from uvms.controllers.base import FORCE, GAIN_SLOTS, GENERALIZED, STATE_SLOTS, AxisView, TaskView
 from uvms.controllers.base import TASK as TASK_VIEW
 from uvms.model.kinematics import frames_of, jacobian_dot_qdot_of, jacobian_of
 from uvms.model.multibody import algorithms as A
@@ -138,8 +137,10 @@ MAX_THRUSTERS = 12
 STATUS = {"completed": 0, "diverged": 1, "interrupted": 2}
 EXTERNAL = -1
 """``c["ctrl"]`` of an external command: no law, the command is in the work record (``cmd``)."""
-TASK_FORCE, GENERALIZED = 0, 1
-"""``cmd_kind`` of an external command: a task-space force F_μ (m values) or generalized forces τ (nv)."""
+TASK_FORCE = FORCE
+"""``cmd_kind`` of an external command, the ``OUTPUT`` of the law that gives it
+(:data:`uvms.controllers.base.OUTPUTS`): ``TASK_FORCE`` (``FORCE``), a task-space force F_μ (m
+values), or :data:`GENERALIZED`, generalized forces τ (nv)."""
 STOP_POLL = 2000
 """About how many integration steps pass between looks at the stop flag."""
 PSEUDO_INVERSE, BOUNDED = 0, 1
@@ -1020,11 +1021,11 @@ def _external(wk: Table, m: int, nv: int, Jbar: Array, s: Array, ds: Array, F: A
     observer and the lumped disturbance take; the kernel then applies τ itself.
     """
     cmd = wk["cmd"]
-    force = wk["cmd_kind"] == TASK_FORCE
+    generalized = wk["cmd_kind"] == GENERALIZED
     for a in range(m):
         s[a] = wk["cmd_s"][a]
         ds[a] = wk["cmd_ds"][a]
-        if force:
+        if not generalized:
             F[a] = cmd[a]
         else:
             sm = 0.0
@@ -1068,9 +1069,8 @@ def _task_command(c: Table, wk: Table, k: int, t: float, d: tuple[float, ...]) -
         wk["g_hat"][:nv],
         wk["tau_hat"][:m],
     )
-    generalized = c["ctrl_output"] == GENERALIZED_OUTPUT
-    wk["cmd_kind"] = GENERALIZED if generalized else TASK_FORCE
-    u = wk["cmd"][: nv if generalized else m]
+    wk["cmd_kind"] = c["ctrl_output"]  # FORCE or GENERALIZED, the kinds of an external command
+    u = wk["cmd"][: nv if c["ctrl_output"] == GENERALIZED else m]
     s = wk["cmd_s"][:m]
     ds = wk["cmd_ds"][:m]
     u[:] = 0.0
