@@ -242,6 +242,28 @@ class Allocation:
         upper = np.array([c.max_forward for c in curves])
         return cls(dofs, B, np.ascontiguousarray(pinv), H, lower, upper, w, method)  # type: ignore[arg-type]
 
+    def without(self, lost: int) -> Allocation:
+        """The allocation that knows thruster ``lost`` (0-based) gives nothing: the others share its work.
+
+        Its column of ``B_c`` is zeroed and its limits are 0; ``pinv`` is the weighted least-norm
+        solution over the others, ``W^{-1/2} (B_c W^{-1/2})⁺`` (the Moore-Penrose inverse: the same
+        as :meth:`of`'s formula while the others keep the rank, and the least-squares one where
+        they do not), which commands it 0; ``H = B_cᵀ B_c + ε W`` with the same ``ε W``, so that
+        the bounded problem's gradient on it is 0 and it stays at its 0 bound.
+        """
+        B = self.B.copy()
+        B[:, lost] = 0.0
+        s = 1.0 / np.sqrt(self.weights)
+        pinv = s[:, None] * np.linalg.pinv(B * s[None, :])
+        H = B.T @ B + (self.H - self.B.T @ self.B)
+        lower = self.lower.copy()
+        upper = self.upper.copy()
+        lower[lost] = 0.0
+        upper[lost] = 0.0
+        return Allocation(
+            self.dofs, B, np.ascontiguousarray(pinv), H, lower, upper, self.weights, self.method
+        )
+
     def thrusts(self, tau: Any) -> Array:
         """The thrusts [N] for the wanted wrench ``tau`` on :attr:`dofs` (a new array)."""
         k, n = self.B.shape

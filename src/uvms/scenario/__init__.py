@@ -75,9 +75,11 @@ __all__ = [
     "Actuators",
     "Noise",
     "NullSpace",
+    "Payload",
     "Scenario",
     "SensorNoise",
     "SpatialScenario",
+    "ThrusterLoss",
     "ThrusterSettings",
     "Trajectory",
     "high_frequency_cutoff",
@@ -420,6 +422,7 @@ def paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) ->
     return Scenario(noise=Noise.preset(noise), uncertainty=uncertainty, **changes)
 
 
+from uvms.scenario.events import Payload, ThrusterLoss  # noqa: E402 - the general scenario's events
 from uvms.scenario.spatial_scenario import (  # noqa: E402 - the spatial counterpart, after the planar names
     SensorNoise,
     SpatialScenario,

@@ -40,12 +40,12 @@ from uvms.fields import (
     show,
 )
 from uvms.fields import to_dict as _to_dict
-from uvms.fields.messages import fail
-from uvms.fields.shapes import Optional, Shape
+from uvms.fields.shapes import Optional
 from uvms.models import PRESETS, ModelSpec, load_file, preset
 from uvms.models.spec import THRUSTER_DOFS, Inertia
 from uvms.params import UNCERTAINTY_MODELS
 from uvms.scenario import HfCutoff, high_frequency_cutoff  # defined before the package imports this module
+from uvms.scenario.events import EventList, Payload, Text, ThrusterLoss, event_period
 from uvms.scenario.paths import PATH_KINDS, SpatialPath
 
 __all__ = [
@@ -103,19 +103,6 @@ NAMES = {
 BASE_ROWS = {"free": (0, 1, 2, 3, 4, 5), "planar": (0, 1, 5), "fixed": ()}
 """The rows of a 6-vector of the vehicle ([X, Y, Z, K, M, N], or [x, y, z, roll, pitch, yaw]) that
 each base joint's velocity coordinates take: a planar base's x, y, ψ are rows 0, 1 and 5."""
-
-
-@dataclass(frozen=True)
-class Text(Shape):
-    """A non-empty string (a name or a file path)."""
-
-    def describe(self, plural: bool = False) -> str:
-        return "non-empty strings" if plural else "a non-empty string"
-
-    def check(self, value: Any) -> str:
-        if not isinstance(value, str) or not value:
-            raise fail(value, "must be " + self.describe())
-        return value
 
 
 @dataclass(frozen=True)
@@ -934,6 +921,20 @@ class SpatialScenario:
         ),
     ] = 0.005
     hf_cutoff: HfCutoff = None
+    events: Annotated[
+        tuple[Payload | ThrusterLoss, ...] | None,
+        Optional(EventList()),
+        Doc(
+            "Events during the run, each a table with its kind: payload (time [s], mass [kg], volume "
+            "[m³], frame, offset [m]: a point payload the true plant picks up, unknown to the "
+            "controller's model) or thruster_loss (time [s], thruster: index or name, told: whether "
+            "the allocation knows); in a file [[scenario.events]] tables (docs/spatial.md, 'Events "
+            "during a run')",
+            "-",
+            "left out: none",
+            example=[{"kind": "payload", "time": 20.0, "mass": 0.5, "volume": 0.000194}],
+        ),
+    ] = None
 
     def __post_init__(self) -> None:
         check(self)
@@ -1025,6 +1026,75 @@ class SpatialScenario:
         self._check_actuation(spec)
         self._check_reach(spec)
         self._check_settings(spec)
+        self._check_events(spec)
+
+    def _check_events(self, spec: ModelSpec) -> None:
+        """Refuse an event the run or the machine cannot have: its time, frame, thruster or rank.
+
+        At most one event of each kind; the time inside the run (0 < time < duration); a payload's
+        frame one of the model's; a thruster loss on a machine actuated by thrusters, of one of its
+        thrusters, leaving thrusters that still control the base's surge, sway, heave and yaw (as
+        :meth:`_check_actuation` asks of the whole set): a run that cannot hold its station is
+        refused rather than run, told or not.
+        """
+        events = self.events or ()
+        problems: list[Problem] = []
+        seen: set[str] = set()
+        for i, ev in enumerate(events):
+            at = ("events", i)
+            if ev.kind in seen:
+                rule = f"a second {ev.kind} event: give at most one event of each kind"
+                problems.append(Problem((*at, "kind"), show(ev.kind), rule))
+            seen.add(ev.kind)
+            if not ev.time < self.duration:
+                rule = f"must be inside the run, 0 < time < duration = {self.duration:g} s"
+                problems.append(Problem((*at, "time"), show(ev.time), rule))
+            if isinstance(ev, Payload):
+                frame = self.end_effector if ev.frame is None else ev.frame
+                if frame not in spec.frame_names():
+                    rule = f"must be a frame of {spec.name!r} ({', '.join(spec.frame_names())})"
+                    problems.append(Problem((*at, "frame"), show(frame), rule))
+            else:
+                problems.extend(self._loss_problems(spec, ev, at))
+        if problems:
+            raise Invalid(problems, type(self).__name__)
+
+    def _loss_problems(self, spec: ModelSpec, ev: ThrusterLoss, at: tuple[str | int, ...]) -> list[Problem]:
+        """The problems of a thruster loss on ``spec``: no thrusters, no such thruster, lost rank."""
+        if self.actuation != "thrusters":
+            why = "it has none" if not spec.thrusters else "actuation = direct"
+            rule = f"needs a machine actuated by thrusters: {spec.name!r} ({spec.base.joint} base): {why}"
+            return [Problem((*at, "thruster"), show(ev.thruster), rule)]
+        names = [t.name for t in spec.thrusters]
+        i = ev.index(names)
+        if i < 0:
+            rule = (
+                f"must be an index 0-{len(names) - 1} or a name of the thrusters of {spec.name!r} "
+                f"({', '.join(names)})"
+            )
+            return [Problem((*at, "thruster"), show(ev.thruster), rule)]
+        need = [d for d in THRUSTER_DOFS[spec.base.joint] if d not in ("roll", "pitch")]
+        B = np.delete(spec.allocation_matrix()[[THRUSTER_DOFS["free"].index(d) for d in need]], i, axis=1)
+        rank = int(np.linalg.matrix_rank(B))
+        if rank < len(need):
+            rule = (
+                f"the other thrusters of {spec.name!r} cannot control {', '.join(need)} (allocation rank "
+                f"{rank} of {len(need)} without {names[i]!r}): the run could not hold its station"
+            )
+            return [Problem((*at, "thruster"), show(ev.thruster), rule)]
+        return []
+
+    def payload(self) -> Payload | None:
+        """The payload event, if any."""
+        return next((e for e in self.events or () if isinstance(e, Payload)), None)
+
+    def thruster_loss(self) -> ThrusterLoss | None:
+        """The thruster loss event, if any."""
+        return next((e for e in self.events or () if isinstance(e, ThrusterLoss)), None)
+
+    def event_period(self, event: Payload | ThrusterLoss) -> int:
+        """The control period ``k_e`` that ``event`` acts from (:func:`uvms.scenario.events.event_period`)."""
+        return event_period(event.time, self.control_period)
 
     def _check_settings(self, spec: ModelSpec) -> None:
         """Refuse a current given twice, the planar draw off the paper's machine, wrong noise lengths."""

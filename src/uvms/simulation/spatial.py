@@ -33,6 +33,7 @@ from uvms.model.multibody.tables import Tables, compile_spec, work_array
 from uvms.model.spatial import quat_rotation
 from uvms.model.thrusters import Allocation, lag_factors
 from uvms.models import ModelSpec
+from uvms.models.payload import with_payload
 from uvms.models.planar import from_planar_params, planar_params
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import REGISTRY as OBSERVER_REGISTRY
@@ -40,6 +41,7 @@ from uvms.observers.base import OBS_GAIN_SLOTS
 from uvms.observers.do import GAIN_MODES, default_form, default_gamma, machine_diagonal
 from uvms.params import UncertaintyWeights
 from uvms.rng import seed_state
+from uvms.scenario.events import PayloadWarning
 from uvms.scenario.spatial_scenario import (
     SpatialScenario,
     perturbed_spec,
@@ -598,7 +600,7 @@ def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Ta
     """
     sc = run.scenario
     spec = sc.spec()
-    true = compile_spec(spec, backend)
+    true = compile_spec(spec, _plant_backend(sc, backend))
     model = _trimmed(compile_spec(controller_model(sc, run.seed), backend), true)
     nq = int(true.info[0]["nq"])
     nv = int(true.info[0]["nv"])
@@ -679,7 +681,102 @@ def pack_spatial(run: SpatialRun, backend: str = "auto") -> tuple[np.ndarray, Ta
         _pack_thrusters(c, sc, spec)
     else:
         _pack_direct(c, sc, nvb, nv)
-    return C, true, model
+    return C, _pack_events(c, sc, spec, true), model
+
+
+def _plant_backend(sc: SpatialScenario, backend: str) -> str:
+    """The true model's backend: ``backend``, but the core for a run with a payload.
+
+    The planar closed forms (:mod:`uvms.model.multibody.backend`) hold the paper's parameters,
+    not a body table a payload could change, so a payload run's plant is the general core (which
+    they are verified equal to); ``backend = "planar"`` asked with a payload is refused.
+    """
+    if sc.payload() is None:
+        return backend
+    if backend == "planar":
+        raise ValueError(
+            "backend = 'planar': a payload event changes the plant's bodies, which the planar closed "
+            "forms do not read; use auto or core"
+        )
+    return "core"
+
+
+def _pack_events(c: Any, sc: SpatialScenario, spec: ModelSpec, true: Tables) -> Tables:
+    """The events' part of ``c`` (:data:`~uvms.simulation.spatial_kernel.EVENTS`), and the plant's tables.
+
+    A payload: the plant's ``bodies`` get a second set of records, those of
+    :func:`~uvms.models.payload.with_payload` (its frame, or the task's), which the kernel takes
+    from the event's control period on; the controller's model is left as it was (trimmed for the
+    machine without it). A thruster loss: its period and index, and, told, the allocation without
+    it (:meth:`~uvms.model.thrusters.Allocation.without`). Warns (:func:`warn_sinking`) if the
+    payload makes the machine sink faster than its actuators can hold.
+    """
+    c["payload_k"] = -1
+    c["loss_k"] = -1
+    c["loss_i"] = -1
+    payload = sc.payload()
+    if payload is not None:
+        frame = sc.end_effector if payload.frame is None else payload.frame
+        carried = with_payload(spec, frame, payload.mass, payload.volume, payload.offset)
+        warn_sinking(sc, carried, payload)
+        bodies = np.concatenate([true.bodies, compile_spec(carried, "core").bodies])
+        bodies.setflags(write=False)
+        true = Tables(true.info, bodies, true.frames, true.frame_index)
+        c["payload_k"] = sc.event_period(payload)
+    loss = sc.thruster_loss()
+    if loss is not None:
+        i = loss.index([t.name for t in spec.thrusters])
+        c["loss_k"] = sc.event_period(loss)
+        c["loss_i"] = i
+        c["loss_told"] = 1 if loss.told else 0
+        if loss.told:
+            alloc = Allocation.of(spec, sc.thrusters.allocation).without(i)
+            nt = len(spec.thrusters)
+            k = len(alloc.dofs)
+            c["Bc_lost"][:k, :nt] = alloc.B
+            c["pinv_lost"][:nt, :k] = alloc.pinv
+            c["H_lost"][:nt, :nt] = alloc.H
+            c["lo_lost"][:nt] = sc.thrusters.thrust_fraction * alloc.lower
+            c["hi_lost"][:nt] = sc.thrusters.thrust_fraction * alloc.upper
+    return true
+
+
+def upward_force(sc: SpatialScenario, spec: ModelSpec) -> float:
+    """The most upward force (−Z, body frame, level) the base's actuators can give [N] (inf: no limit).
+
+    Thrusters: ``Σ_i max(−B_Zi T_fwd,i, B_Zi T_rev,i)`` times ``thrust_fraction`` (each thruster at
+    whichever limit pushes up; the moments this leaves are not counted, so it is an upper bound);
+    direct actuation: the limit on the base's Z. Only a free base carries its weight.
+    """
+    if sc.actuation == "thrusters":
+        B = spec.allocation_matrix()
+        alloc = Allocation.of(spec, sc.thrusters.allocation)
+        up = np.maximum(-B[2] * alloc.upper, -B[2] * alloc.lower)
+        return float(sc.thrusters.thrust_fraction * np.sum(up))
+    return float(sc.direct.limits(6)[2])
+
+
+def warn_sinking(sc: SpatialScenario, carried: ModelSpec, payload: Any) -> None:
+    """A :class:`~uvms.scenario.events.PayloadWarning` if the machine with the payload sinks past its thrust.
+
+    ``carried`` is the machine with the payload (:func:`~uvms.models.payload.with_payload`); its wet
+    weight ``Σ (m − ρ V) g`` over every body [N, down] is set against :func:`upward_force`. A free
+    base only (a planar or fixed base does not carry its weight).
+    """
+    if carried.base.joint != "free":
+        return
+    rho, g = carried.water.density, carried.water.gravity
+    wet = sum((b.mass - rho * b.volume) * g for b in carried.bodies)
+    up = upward_force(sc, carried)
+    if wet > up:
+        i = next(k for k, e in enumerate(sc.events or ()) if e is payload)
+        warnings.warn(
+            f"events[{i}]: the payload's wet weight of {payload.wet_weight(rho, g):.3g} N makes "
+            f"{carried.name!r} {wet:.3g} N heavier than the water it displaces, above the {up:.3g} N of "
+            f"upward force its {sc.actuation} can give: it will sink",
+            PayloadWarning,
+            stacklevel=3,
+        )
 
 
 def null_reference(sc: SpatialScenario, spec: ModelSpec, q0: Array) -> Array:

@@ -282,6 +282,27 @@ MEASURES = np.dtype(
 )
 """The settings of the metrics (:mod:`uvms.metrics`, :mod:`uvms.simulation.effort`)."""
 
+EVENTS = np.dtype(
+    [
+        (
+            "payload_k",
+            np.int64,
+        ),  # from this control period on, the plant's bodies are its second set (−1: never)
+        ("loss_k", np.int64),  # from this control period on, thruster loss_i gives no thrust (−1: never)
+        ("loss_i", np.int64),  # the lost thruster's index
+        ("loss_told", np.int64),  # 1: from loss_k on the allocation is the one without it (the *_lost fields)
+        ("Bc_lost", np.float64, (6, MAX_THRUSTERS)),  # B_c with the lost thruster's column zeroed
+        ("pinv_lost", np.float64, (MAX_THRUSTERS, 6)),  # its weighted pseudo-inverse (the lost row 0)
+        ("H_lost", np.float64, (MAX_THRUSTERS, MAX_THRUSTERS)),  # its B_cᵀ B_c + ε W
+        ("lo_lost", np.float64, (MAX_THRUSTERS,)),  # the limits, the lost thruster's 0
+        ("hi_lost", np.float64, (MAX_THRUSTERS,)),
+    ]
+)
+"""The scenario's events (:mod:`uvms.scenario.events`), each from its control period on: a payload
+(the true model's ``bodies`` hold a second set of ``nb`` records after the first, the bodies with
+the payload, :func:`uvms.models.payload.with_payload`), a thruster loss (the plant gets no thrust
+from ``loss_i``; told, the allocation is the one without it)."""
+
 CONFIG = compose(
     TIME,
     PLANT,
@@ -292,6 +313,7 @@ CONFIG = compose(
     NULL,
     ACTUATORS,
     MEASURES,
+    EVENTS,
 )
 """The spatial kernel's configuration (one record), composed from its components' dtypes."""
 
@@ -855,30 +877,45 @@ def _body_wrench(base: int, q: Array, tau: Array, r: int) -> float:
 
 
 @jit_borrowed
-def _allocate(c: Table, wk: Table, base: int, qm: Array, tau: Array, T_cmd: Array, tau6: Array) -> bool:
-    """Thrusts ``T_cmd`` for the base's generalized force ``tau`` at the measured ``qm``: any at a limit."""
+def _allocate(
+    c: Table, wk: Table, base: int, qm: Array, tau: Array, T_cmd: Array, tau6: Array, lost: int
+) -> bool:
+    """Thrusts ``T_cmd`` for the base's generalized force ``tau`` at the measured ``qm``: any at a limit.
+
+    ``lost`` is the thruster the allocation knows to be lost (a told thruster loss, from its
+    period on: the allocation without its column, ``c["*_lost"]``, which commands it 0 and does
+    not count it at a limit), or −1.
+    """
     nt = c["n_thr"]
     k = c["n_dof"]
     for j in range(k):
         tau6[j] = _body_wrench(base, qm, tau, c["dof_rows"][j])
-    pinv = c["pinv"][:nt, :k]
-    lo = c["lo"][:nt]
-    hi = c["hi"][:nt]
+    if lost >= 0:
+        pinv = c["pinv_lost"][:nt, :k]
+        lo = c["lo_lost"][:nt]
+        hi = c["hi_lost"][:nt]
+        Bc = c["Bc_lost"]
+        H = c["H_lost"][:nt, :nt]
+    else:
+        pinv = c["pinv"][:nt, :k]
+        lo = c["lo"][:nt]
+        hi = c["hi"][:nt]
+        Bc = c["Bc"]
+        H = c["H"][:nt, :nt]
     clipped_pseudo_inverse(pinv, lo, hi, tau6[:k], T_cmd)
     at_limit = False
     for i in range(nt):
-        if T_cmd[i] >= hi[i] or T_cmd[i] <= lo[i]:
+        if i != lost and (T_cmd[i] >= hi[i] or T_cmd[i] <= lo[i]):
             at_limit = True
     if at_limit and c["method"] == BOUNDED:
         cv = wk["alloc_c"][:nt]
-        Bc = c["Bc"]
         for i in range(nt):
             s = 0.0
             for j in range(k):
                 s += Bc[j, i] * tau6[j]
             cv[i] = s
         box_least_squares(
-            c["H"][:nt, :nt],
+            H,
             cv,
             lo,
             hi,
@@ -892,7 +929,7 @@ def _allocate(c: Table, wk: Table, base: int, qm: Array, tau: Array, T_cmd: Arra
         )
         at_limit = False
         for i in range(nt):
-            if T_cmd[i] >= hi[i] or T_cmd[i] <= lo[i]:
+            if i != lost and (T_cmd[i] >= hi[i] or T_cmd[i] <= lo[i]):
                 at_limit = True
     return at_limit
 
@@ -1220,6 +1257,13 @@ def run(
     inv_speed = c["inv_speed"]
     posture = c["posture"]
     j0 = nq - (nv - nvb)  # the joints' first coordinate of q
+    # The events (EVENTS): the plant's bodies before and after a payload, a lost thruster.
+    nb = i0["nb"]
+    payload_k = c["payload_k"]
+    loss_k = c["loss_k"]
+    before = bodies[:nb]
+    after = bodies[nb : 2 * nb] if payload_k >= 0 else before
+    tb = before  # the plant's bodies of the period
 
     if wk["started"] == 1 and wk["k"] >= n_ctrl:  # done: nothing more to do
         return int(wk["status"])
@@ -1239,6 +1283,9 @@ def run(
     for k in range(k0, n_ctrl):
         k_at = k
         t = k * Tc
+        tb = after if payload_k >= 0 and k >= payload_k else before
+        dead = c["loss_i"] if loss_k >= 0 and k >= loss_k else -1  # the plant's lost thruster
+        told = dead if c["loss_told"] == 1 else -1  # and the allocation's
         if resume:  # the controller model of this period was computed by the last call
             resume = False
         else:
@@ -1323,7 +1370,7 @@ def run(
         obs.step(oi, op, ox, Tc, F, tau_hat, Nmu, Lam, J, Y, mu_m, mu_dot, s, ds, m, nv, ow, oy)
         # 4. Actuation: thrusters for the base and clipped joint torques, or direct forces.
         if nt > 0:
-            at_limit = _allocate(c, wk, base, qm, tau_cmd, T_cmd, tau6)
+            at_limit = _allocate(c, wk, base, qm, tau_cmd, T_cmd, tau6, told)
             effort_limit = _clip(tau_cmd, effort, nvb, nv, tau_app)
         else:  # direct: the command itself saturated (logged and measured, the planar kernel's), lagged later
             at_limit = _clip(tau_cmd, direct_limit, 0, nvb, tau_cmd)
@@ -1356,6 +1403,10 @@ def run(
             if nt > 0:
                 energy = 0.0
                 for i in range(nt):
+                    if i == dead:  # lost: it gives nothing, whatever it is commanded
+                        T_step[i] = 0.0
+                        T[i] = 0.0
+                        continue
                     T_step[i] = T_cmd[i] + (T[i] - T_cmd[i]) * mean_gain[i]
                     T[i] = T_cmd[i] + (T[i] - T_cmd[i]) * decay[i]
                     energy += T_step[i] * T_step[i]
@@ -1394,14 +1445,14 @@ def run(
             o["energy"] += p2 * dt
             o["peak2"] = max(o["peak2"], p2)
             ok = rk4_step(
-                info, bodies, frames, work, q, v, tau_app, tau_ext, current, dt, q_next, v_next, S, Mw,
+                info, tb, frames, work, q, v, tau_app, tau_ext, current, dt, q_next, v_next, S, Mw,
                 f_ee, Rw, pw,
             )  # fmt: skip
             # pw: the true end-effector at q, for the error metrics
             if j == 0:
                 # The lumped disturbance τ_dis = Λ̂ μ̈ + N̂_μ − F_μ with the true μ̈ = J v̇ + J̇ v at the
                 # sample, v̇ = S[0] from RK4's first stage.
-                _tip_acceleration(info, bodies, frames, work, q, v, S[0], current, f_ee, a6)
+                _tip_acceleration(info, tb, frames, work, q, v, S[0], current, f_ee, a6)
                 for a in range(m):
                     sm = 0.0
                     for b in range(m):
@@ -1497,8 +1548,9 @@ def run(
         # planar kernel's, one rule for every machine): the left sums become the trapezoid rule by
         # + dt/2 (f(T) − f(0)), for f = e_a², |e_a| and (pose task) θ².
         # The poses at the final state by the backend (the planar closed forms fill them too).
-        backend.forward_dynamics(info, bodies, work, q, v, tau_app, tau_ext, current, S[0], Mw)
-        A.frame_pose(bodies, frames, work, f_ee, Rw, pw)
+        tb = after if payload_k >= 0 and n_ctrl >= payload_k else before
+        backend.forward_dynamics(info, tb, work, q, v, tau_app, tau_ext, current, S[0], Mw)
+        A.frame_pose(tb, frames, work, f_ee, Rw, pw)
         d = desired3(kind, path, t)
         for a in range(n_pos):
             et[a] = d[rows[a]] - pw[rows[a]]
