@@ -44,6 +44,7 @@ from uvms.controllers.base import per_axis_fields
 from uvms.errors import SimulationDiverged
 from uvms.fields import NumberMap, Optional, PerJoint, Shape
 from uvms.scenario import spatial
+from uvms.scenario.events import EventList
 from uvms.scenario.spatial_scenario import (
     SPATIAL_GAINS,
     SPATIAL_OBSERVER_GAMMA,
@@ -323,6 +324,8 @@ def _bad(shape: Shape, default: Any) -> tuple[Any, str]:
         return {"r": "x"}, ".r"
     if isinstance(shape, Text):  # a name, or the machine (a name, a file or a ModelSpec): empty is bad
         return "", ""
+    if isinstance(shape, EventList):  # the events: an item that is not an event table
+        return [1.0], "[0]"
     return bad_value(shape, default)
 
 

@@ -60,6 +60,12 @@ allocation in the loop. Every control period ``T_c`` (zero-order hold):
    outward pass or the planar closed forms: :func:`_tip_acceleration`), so the observer's error
    ``τ̃ = τ_dis − τ̂_dis`` is integrated and ``V = ½ sᵀs + ½ τ̃ᵀτ̃`` (26) logged.
 
+**Events** (:data:`EVENTS`, :mod:`uvms.scenario.events`), each from its control period on: a
+payload makes the plant's bodies the second set of records of ``bodies`` (the bodies with it;
+the first ``nb`` are the bodies without), chosen once per period, so the tables a batch shares are
+never written; a lost thruster gives the plant no thrust (its lag state held at 0) and, told, the
+allocation is the one without it (``*_lost``, :func:`_allocate`). The controller's model never changes.
+
 A state that stops being finite, or leaves ``|q_i|, |v_i| <= bound``, or a singular model stops
 the run as diverged; the last good state, the time and everything accumulated so far are kept.
 ``stop[0]`` set by another thread (Ctrl-C, :mod:`uvms.simulation.interrupt`) ends the run as
