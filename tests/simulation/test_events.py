@@ -18,7 +18,8 @@ from uvms.model.multibody.tables import compile_spec
 from uvms.models.payload import with_payload
 from uvms.scenario import Payload, ThrusterLoss, spatial
 from uvms.simulation import spatial_kernel as SK
-from uvms.simulation.spatial import new_log, pack_spatial, resolve_spatial, run_kernel
+from uvms.simulation.batch import simulate_batch
+from uvms.simulation.spatial import new_log, pack_spatial, resolve_spatial, run_kernel, run_spatial
 
 LABEL = "csmc+do"
 PAYLOAD = Payload(0.1, 0.5, 1.94e-4)  # the issue's 0.5 kg with 3 N of wet weight, at the end-effector
@@ -99,3 +100,13 @@ def test_told_the_other_thrusters_take_over() -> None:
     assert inside.sum() >= 10
     wrench = (spatial().spec().allocation_matrix() @ T.T).T
     np.testing.assert_allclose(wrench[inside], b["tau_cmd"][inside, :6], atol=1e-9)
+
+
+def test_a_batch_gives_each_evented_run_bit_for_bit() -> None:
+    """The batch stacks each run's tables (a payload's two sets of bodies too) and shares them read-only."""
+    events = (PAYLOAD, ThrusterLoss(0.1, 0, told=True), None)
+    runs = [resolve_spatial(scenario(*([e] if e else [])), LABEL, seed=1) for e in events]
+    batch = simulate_batch(runs, threads=2)
+    for run, result in zip(runs, batch.results, strict=True):
+        assert result is not None
+        assert result.log.tobytes() == run_spatial(run).log.tobytes()
