@@ -397,7 +397,7 @@ def test_a_spatial_sweep_without_labels_runs_the_spatial_comparisons(tmp_path: P
         (
             ["--grid", "noise_std=0.1"],
             "sweep field noise_std = [0.1]: applies only to a sensor noise of one std per measured "
-            "coordinate (x, y, ψ: the paper's)",
+            "coordinate of a planar base (x, y, ψ: the paper's",
         ),
         (
             ["--Gamma", "1,2", "--labels", "csmc"],

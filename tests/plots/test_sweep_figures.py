@@ -432,7 +432,7 @@ def test_each_label_has_its_own_line_style(figure: object, one_field: SweepData)
 
 
 def test_a_sweep_with_the_general_measures_gets_their_panels(one_field: SweepData) -> None:
-    """The same rms_band draws a general sweep's RMS ‖e‖ [mm], thrust energy and roll/pitch."""
+    """The same rms_band draws a 3-D task's RMS ‖e‖ [mm], thrust energy and roll/pitch."""
     from uvms.plots.sweep import MEASURE_PANELS, TRACKING_PANELS, panels
 
     assert panels(one_field) is TRACKING_PANELS
@@ -440,8 +440,11 @@ def test_a_sweep_with_the_general_measures_gets_their_panels(one_field: SweepDat
     table["rms"] = np.hypot(table["rms_x"], table["rms_y"])
     table["thrust_energy"] = 1e3 * table["rms_x"]
     table["max_roll_pitch_deg"] = 2.0 + table["seed_index"]
+    unchanged = SweepData(spec=one_field.spec, table=table, traces=one_field.traces, times=one_field.times)
+    assert panels(unchanged) is TRACKING_PANELS  # every row has every column: the task decides
+    table["rms_z"] = 0.5 * table["rms_x"]  # a task with a z axis
     general = SweepData(spec=one_field.spec, table=table, traces=one_field.traces, times=one_field.times)
-    assert panels(general) is MEASURE_PANELS
+    assert panels(general) == MEASURE_PANELS
     fig = rms_band(general, "uncertainty")
     assert len(fig.axes) == len(MEASURE_PANELS)
     rows = summarise(table, ["uncertainty"], [p.column for p in MEASURE_PANELS])

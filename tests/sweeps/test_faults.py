@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 import pytest
 
 from tests.sweeps.conftest import Cluster, warm_up
@@ -222,13 +223,13 @@ def test_a_chunk_damaged_before_the_merge_is_recomputed(
     damaged: list[int] = []
     real = store_module.pq.write_table
 
-    def write_damaged(table: object, where: Path, **options: object) -> None:
-        real(table, where, **options)
-        if "runs-0000008" in str(where) and not damaged:
-            data = bytearray(Path(where).read_bytes())
-            data[len(data) // 3] ^= 0x04
-            Path(where).write_bytes(bytes(data))
+    def write_damaged(table: pa.Table, where: Path, **options: object) -> None:
+        if "runs-0000008" in str(where) and not damaged:  # one bit of one measure flipped on the way
+            rms = table.column("rms").to_numpy().copy()
+            rms.view(np.uint64)[1] ^= np.uint64(1 << 40)
+            table = table.set_column(table.schema.get_field_index("rms"), "rms", pa.array(rms))
             damaged.append(1)
+        real(table, where, **options)
 
     monkeypatch.setattr(store_module.pq, "write_table", write_damaged)
     result, _ = resume(store)
@@ -442,7 +443,7 @@ def test_a_read_only_folder_is_refused(tmp_path: Path) -> None:
         ('{"format": 99, "spec": {}, "versions": {}}', r"store of format 99, from a newer uvms"),
         (
             '{"format": 1, "spec": {}, "versions": {}}',
-            r"store of format 1 \(this uvms reads format 2\), from an older",
+            r"store of format 1 \(this uvms reads format 3\), from an older",
         ),
     ],
 )

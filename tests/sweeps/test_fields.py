@@ -40,18 +40,20 @@ def test_the_views_are_the_fields_of_the_one_table_that_apply() -> None:
     assert "path_radius" not in FIELDS  # the paper's path has no radius
     assert "current_elevation" not in FIELDS  # nor its current a z axis
     assert "noise_std" not in SPATIAL_FIELDS  # its sensors each have their own level
-    assert "path_radius" in applicable(paper(trajectory=Trajectory("circle")))
+    assert "path_radius" in applicable(paper(trajectory=Trajectory("circle")).to_spatial())
 
 
 def test_the_setters_give_the_closed_forms_on_the_paper_scenario() -> None:
     spec = SweepSpec(grid={"current_direction": (90.0,)}, labels=("csmc",), seeds=1, duration=1.0)
     at = spec.scenario_at
     speed = math.hypot(*paper().current)
-    np.testing.assert_allclose(at({"current_direction": 90.0}).current, (0.0, speed), atol=1e-16)
-    turned = at({"current_direction": 30.0, "current_speed": 0.5}).current
+    np.testing.assert_allclose(
+        at({"current_direction": 90.0}).current_velocity, (0.0, speed, 0.0), atol=1e-16
+    )
+    turned = at({"current_direction": 30.0, "current_speed": 0.5}).current_velocity[:2]
     assert math.hypot(*turned) == pytest.approx(0.5, rel=1e-15)
     assert math.degrees(math.atan2(turned[1], turned[0])) == pytest.approx(30.0, rel=1e-14)
-    assert at({"path_period": 100.0}).trajectory.params["omega"] == 2 * math.pi / 100.0
+    assert at({"path_period": 100.0}).path_params["period"] == 100.0
     assert at({"duration": 0.5}).duration == 0.5
     circle = SweepSpec(
         grid={"path_radius": (0.5,)},
@@ -60,7 +62,7 @@ def test_the_setters_give_the_closed_forms_on_the_paper_scenario() -> None:
         duration=1.0,
         config=to_dict(replace(default_config(), scenario=paper(trajectory=Trajectory("circle")))),
     )
-    assert circle.scenario_at({"path_radius": 0.5}).trajectory.params["r"] == 0.5
+    assert circle.scenario_at({"path_radius": 0.5}).path_params["r"] == 0.5  # the circle's helix
 
 
 def test_the_gain_fields_reach_the_spatial_runs() -> None:
@@ -133,7 +135,8 @@ MACHINES = {
     "paper": (
         [],
         "path_radius",
-        "applies only to a path with a radius (circle, helix); this scenario's path is 'paper'",
+        "applies only to a path with a radius (helix: the paper's circle is one); this scenario's path "
+        "is 'paper'",
     ),
     "spatial": (
         ["--scenario", "spatial"],
@@ -159,7 +162,7 @@ def test_a_field_that_does_not_apply_is_one_line_from_the_command_line(tmp_path:
 
 
 def test_a_field_that_does_not_apply_is_one_line_from_python_and_from_a_stored_spec(tmp_path: Path) -> None:
-    rule = re.escape("sweep field current_elevation = [10.0]: applies only to a current with a vertical")
+    rule = re.escape("sweep field current_elevation = [10.0]: applies only to a current given by its speed")
     with pytest.raises(ValueError, match=rule):
         uvms.sweeps.sweep({"current_elevation": [10.0]}, seeds=1, duration=1.0, out=tmp_path / "s")
     assert not (tmp_path / "s").exists()

@@ -275,12 +275,17 @@ MEASURE_PANELS = (
 
 
 def panels(data: SweepData) -> tuple[Panel, ...]:
-    """The panels the sweep's measures give.
+    """The panels the sweep's machine and task give, from what its runs measured.
 
-    :data:`MEASURE_PANELS` if its table has the general loop's (``thrust_energy``), else
-    :data:`TRACKING_PANELS`.
+    :data:`TRACKING_PANELS` (the RMS per axis, x and y) for a planar task (the paper's, m = 2:
+    its rows have no ``rms_z``), else those of :data:`MEASURE_PANELS` the machine has (the RMS of
+    ‖e‖ of a 3-D task; the thrust energy with thrusters, the tilt on a free base:
+    :func:`uvms.sweeps.loops.spatial_row`).
     """
-    return MEASURE_PANELS if "thrust_energy" in data.table.columns else TRACKING_PANELS
+    table = data.table
+    if "rms_z" not in table.columns or not table["rms_z"].notna().any():
+        return TRACKING_PANELS
+    return tuple(p for p in MEASURE_PANELS if p.column in table.columns)
 
 
 def rms_band(data: SweepData, field: str) -> Figure:
@@ -330,7 +335,7 @@ def rms_band(data: SweepData, field: str) -> Figure:
     shared = chosen is TRACKING_PANELS  # one measure per task axis: one scale
     rows = summarise(data.table, [field], [p.column for p in chosen])
     fig = Figure(figsize=(3.0 + 3.7 * len(chosen), 4.6), layout="constrained")
-    axes = fig.subplots(1, len(chosen), sharex=True, sharey=shared)
+    axes = fig.subplots(1, len(chosen), sharex=True, sharey=shared, squeeze=False)[0]
     drawn: list[list[float]] = []
     for ax, panel in zip(axes, chosen, strict=True):
         mine_drawn: list[float] = []
@@ -452,7 +457,7 @@ def write_sweep_figures(directory: str | os.PathLike[str]) -> list[Path]:
     path = Path(directory)
     data = load_sweep(path)
     fingerprint = sweep_run_set(data)
-    general = panels(data) is MEASURE_PANELS
+    general = panels(data) is not TRACKING_PANELS
     main = "uncertainty" if "uncertainty" in data.fields and not general else data.fields[0]
     written = save(fig5(data, main), path / (f"error_{main}" if general else "fig5"), run_set=fingerprint)
     for field in data.fields:

@@ -21,7 +21,12 @@ from typing import Any
 from uvms.controllers import GainWarning
 from uvms.simulation.spatial import SpatialRun, resolve_spatial
 
-__all__ = ["general_arguments", "spatial_run"]
+__all__ = ["by_name", "general_arguments", "spatial_run"]
+
+
+def by_name(gains: Any) -> dict[str, Any]:
+    """A gains dataclass's fields by name (a per-axis one as its tuple): what the general face takes."""
+    return {f.name: getattr(gains, f.name) for f in dataclasses.fields(gains)}
 
 
 def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
@@ -32,10 +37,6 @@ def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
     (:func:`~uvms.controllers.base.pack_axes` packs each axis as the planar type does; ``DOGains``'
     form is the diagonal, the paper's constant Γ, unless it names another).
     """
-
-    def by_name(g: Any) -> dict[str, Any]:
-        return {f.name: getattr(g, f.name) for f in dataclasses.fields(g)}
-
     out: dict[str, Any] = {"gains": by_name(gains)}
     if observer_gains is not None:
         out["observer_gains"] = by_name(observer_gains)

@@ -138,19 +138,42 @@ def paper_base(config: Mapping[str, Any] | None, duration: float, noise: str | N
     """The start of a sweep of the paper's scenario: ``config``'s file (or :func:`paper`), for ``duration``.
 
     ``noise`` (a preset of :data:`uvms.scenario.NOISE_PRESETS`) replaces the base's noise unless None.
+    The planar file's form is the sweep's ``config`` (its identity, as ``sweep.json`` keeps it);
+    the runs start from its general form (:func:`general_of_file`): the scenario by
+    :meth:`~uvms.scenario.Scenario.to_spatial`, the gains by name, so that every sweep runs one loop.
     """
     if noise is not None and noise not in NOISE_PRESETS:
         raise ValueError(f"noise = {noise!r}: known presets are {', '.join(NOISE_PRESETS)}")
     if config is None:
         assert noise is not None  # checked by the sweep
-        return Base(paper(noise=noise, duration=duration), None, None)
+        return Base(paper(noise=noise, duration=duration).to_spatial(), None, None)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         file = PlanarFile.from_dict(config)
     changes: dict[str, Any] = {"duration": duration}
     if noise is not None:
         changes["noise"] = Noise.preset(noise)
-    return Base(file.scenario.replace(**changes), file.to_dict(), file)
+    scenario = file.scenario.replace(**changes).to_spatial()
+    return Base(scenario, file.to_dict(), general_of_file(file, scenario))
+
+
+def general_of_file(file: PlanarFile, scenario: SpatialScenario) -> dict[str, Any]:
+    """A planar file's gains in the general sweep's ``config`` form (:func:`spatial_plain_config`).
+
+    Every controller's gains by name (a per-axis gain as its x, y pair, the task's two axes) and
+    every observer's settings by name under ``observer_gains`` (the disturbance observer's Γ,
+    coupling and form among them), as :func:`uvms.simulation.one_loop.general_arguments` gives them
+    to a single run: a sweep's run is that run.
+    """
+    from uvms.simulation.one_loop import by_name
+
+    observers = {key: file.observer_gains(key) for key, o in OBSERVERS.items() if o.gains is not None}
+    config = {
+        "scenario": scenario.to_dict(),
+        "gains": {key: by_name(g) for key, g in file.gains.items()},
+        "observer_gains": {key: by_name(g) for key, g in observers.items() if g is not None},
+    }
+    return spatial_plain_config(config, scenario)
 
 
 def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> SpatialScenario:

@@ -14,14 +14,16 @@ labels). A field that does not apply to a sweep's scenario is refused in one lin
   a circle's or a figure-8's ω.
 - ``current_direction``: every scenario whose current lies in a horizontal plane or in space: the
   azimuth from x (north) towards y (east), keeping the speed. The paper's vehicle moves in the
-  horizontal plane (docs/model.md), so its (x, y) current has the same azimuth.
-- ``current_elevation``: a current with a vertical component (a z axis): not the paper's scenario,
-  whose current is the (x, y) vector ``current``. Neither of the three ``current_*`` where the
-  current is given as ``current_velocity``.
-- ``path_radius``: a path with a radius: a circle (planar) or a helix.
-- ``noise_std``: a sensor noise given as one std per measured coordinate (the paper's ``Noise``:
-  x and y, the yaw's scaled as the paper's 0.2°/0.01 m). The general scenario's sensors each have
-  their own level in their own unit (``SensorNoise``), so one std has no single meaning there.
+  horizontal plane (docs/model.md): its current is the horizontal ``current_velocity``
+  (V_c,x, V_c,y, 0), whose speed and azimuth these two fields set in that plane.
+- ``current_elevation``: a current given by its speed, direction and elevation (not the paper's).
+  Neither of the three ``current_*`` where the current is a ``current_velocity`` with a vertical
+  component.
+- ``path_radius``: a path with a radius: a helix (the paper's circle is a helix with no rise).
+- ``noise_std``: a sensor noise given as one std per measured coordinate of a planar base
+  (``noise.coordinate_std``, the paper's: x and y, the yaw's scaled as the paper's 0.2°/0.01 m).
+  The other machines' sensors each have their own level in their own unit (``SensorNoise``), so
+  one std has no single meaning there.
 - ``K``, ``Phi``: every label's controller must have the gain; ``lam`` sets it where a label's
   controller has it (the CSMC slope) and needs one such label.
 - The observers' settings (:data:`uvms.observers.REGISTRY`): one field per real-valued setting of
@@ -71,7 +73,7 @@ _PAPER_DIRECTION = np.array((0.1, 0.2)) / np.hypot(0.1, 0.2)
 """The paper's current's direction, (0.1, 0.2) m/s: a planar ``current_speed``'s without a base current."""
 _PSI_STD_PER_M = math.radians(0.2) / 0.01
 """The paper's yaw noise per metre of position noise [rad/m]."""
-_RADIUS = {"circle": "r", "helix": "r"}
+_RADIUS = {"helix": "r"}
 """The path parameter that ``path_radius`` sets, per path kind with a radius."""
 
 Changes = dict[str, Any]
@@ -132,24 +134,20 @@ def sweep_field(name: str, cls: type, setting: str, label: str, note: str = "", 
 # --- the scenario's facts -------------------------------------------------------------------------
 
 
-def _has(scenario: Any, setting: str) -> bool:
-    """Whether the scenario has the setting ``setting`` (a field of its dataclass)."""
-    return setting in {f.name for f in dataclass_fields(scenario)}
-
-
 def _path(scenario: Any) -> tuple[str, Mapping[str, float]]:
-    """The scenario's path kind and parameters (a planar ``trajectory``, or ``path`` and ``path_params``)."""
-    if _has(scenario, "trajectory"):
-        return scenario.trajectory.kind, scenario.trajectory.params
+    """The scenario's path kind and parameters."""
     return scenario.path, scenario.path_spec().params
 
 
 def _with_path(scenario: Any, name: str, value: float) -> Changes:
     """The changes that set the path parameter ``name`` to ``value``."""
-    if _has(scenario, "trajectory"):
-        trajectory = scenario.trajectory
-        return {"trajectory": replace(trajectory, params={**trajectory.params, name: value})}
     return {"path_params": {**scenario.path_params, name: value}}
+
+
+def _horizontal(scenario: Any) -> tuple[float, float] | None:
+    """The (x, y) current of a scenario that gives it as a horizontal ``current_velocity``; else None."""
+    v = scenario.current_velocity
+    return None if v is None or v[2] != 0.0 else (float(v[0]), float(v[1]))
 
 
 def observer_form(scenario: Any, config: Mapping[str, Any] | None) -> str:
@@ -174,31 +172,35 @@ def _set(setting: str) -> Callable[[Any, float], Changes]:
 
 
 def _current_speed(scenario: Any, value: float) -> Changes:
-    if _has(scenario, "current_speed"):
+    plane = _horizontal(scenario)
+    if plane is None:
         return {"current_speed": value}
-    speed = np.hypot(*scenario.current)
-    direction = np.array(scenario.current) / speed if speed > 0 else _PAPER_DIRECTION
-    return {"current": tuple(float(v) for v in value * direction)}
+    speed = np.hypot(*plane)
+    direction = np.array(plane) / speed if speed > 0 else _PAPER_DIRECTION
+    x, y = (float(v) for v in value * direction)
+    return {"current_velocity": (x, y, 0.0)}
 
 
 def _current_direction(scenario: Any, value: float) -> Changes:
-    if _has(scenario, "current_direction"):
+    plane = _horizontal(scenario)
+    if plane is None:
         return {"current_direction": value}
-    speed = float(np.hypot(*scenario.current))
+    speed = float(np.hypot(*plane))
     azimuth = math.radians(value)
-    return {"current": (speed * math.cos(azimuth), speed * math.sin(azimuth))}
+    return {"current_velocity": (speed * math.cos(azimuth), speed * math.sin(azimuth), 0.0)}
 
 
 def _disturbance_scale(scenario: Any, k: float) -> Changes:
-    changes: Changes = {"disturbance": tuple(k * v for v in scenario.disturbance)}
-    if _has(scenario, "joint_disturbance"):
-        d = scenario.joint_disturbance
-        changes["joint_disturbance"] = tuple(k * v for v in d) if isinstance(d, tuple) else k * d
-    return changes
+    d = scenario.joint_disturbance
+    return {
+        "disturbance": tuple(k * v for v in scenario.disturbance),
+        "joint_disturbance": tuple(k * v for v in d) if isinstance(d, tuple) else k * d,
+    }
 
 
 def _noise_std(scenario: Any, std: float) -> Changes:
-    return {"noise": replace(scenario.noise, std=(std, std, std * _PSI_STD_PER_M, 0.0, 0.0))}
+    rest = (0.0,) * len(scenario.joint_posture())  # a planar base: x, y, ψ, then its (exact) joints
+    return {"noise": replace(scenario.noise, coordinate_std=(std, std, std * _PSI_STD_PER_M, *rest))}
 
 
 def _path_period(scenario: Any, period: float) -> Changes:
@@ -217,28 +219,31 @@ def _path_radius(scenario: Any, radius: float) -> Changes:
 
 
 def _speed_set(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
-    if getattr(scenario, "current_velocity", None) is not None:
+    if scenario.current_velocity is not None and _horizontal(scenario) is None:
         return (
-            "applies where the current is given by its speed, direction and elevation; this scenario "
-            f"gives it as current_velocity = {fields.show(list(scenario.current_velocity))}"
+            "applies where the current is given by its speed, direction and elevation, or as a "
+            "horizontal current_velocity (the paper's (x, y) current); this scenario gives it as "
+            f"current_velocity = {fields.show(list(scenario.current_velocity))}"
         )
     return None
 
 
 def _three_d_current(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
-    if not _has(scenario, "current_elevation"):
+    if scenario.current_velocity is not None:
         return (
-            "applies only to a current with a vertical component (a z axis); this scenario's current "
-            "is the horizontal (x, y) vector current"
+            "applies only to a current given by its speed, direction and elevation (a vertical "
+            f"component); this scenario gives it as current_velocity = "
+            f"{fields.show(list(scenario.current_velocity))}"
         )
-    return _speed_set(scenario, config)
+    return None
 
 
 def _per_coordinate_noise(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
-    if not isinstance(scenario.noise, Noise):
+    if scenario.noise.coordinate_std is None or scenario.base != "planar":
         return (
-            "applies only to a sensor noise of one std per measured coordinate (x, y, ψ: the paper's); "
-            "this scenario's sensors each have their own level (noise.position, noise.yaw, ...)"
+            "applies only to a sensor noise of one std per measured coordinate of a planar base (x, y, ψ: "
+            "the paper's, noise.coordinate_std); this scenario's sensors each have their own level "
+            "(noise.position, noise.yaw, ...)"
         )
     return None
 
@@ -247,7 +252,8 @@ def _has_radius(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
     kind, _ = _path(scenario)
     if kind not in _RADIUS:
         return (
-            f"applies only to a path with a radius ({', '.join(_RADIUS)}); this scenario's path is {kind!r}"
+            f"applies only to a path with a radius ({', '.join(_RADIUS)}: the paper's circle is one); this "
+            f"scenario's path is {kind!r}"
         )
     return None
 
@@ -331,7 +337,7 @@ SWEEP_FIELDS: dict[str, SweepField] = {
         ),
         SweepField(
             "path_radius",
-            "Radius r of the path: a circle's or a helix's [m]",
+            "Radius r of the path: a helix's (the paper's circle is a helix with no rise) [m]",
             "path radius",
             "cm",
             scale=100.0,

@@ -1,23 +1,18 @@
 """Sweeps' and studies' runs on the general loop's batch: every core, one compiled call.
 
-A sweep's chunk (:func:`uvms.sweeps.execute.run_chunk_status`) resolves each of its runs and runs
-them in one call of the general loop's batch (:mod:`uvms.simulation.batch`, ``prange`` over the
-runs, locally and on each Dask worker). How a run is resolved and read back depends on the type of
-its scenario, as long as there are two (:data:`LOOPS`, :func:`loop_of`; the paper's
-:class:`~uvms.scenario.Scenario` and :class:`~uvms.scenario.SpatialScenario`):
+A sweep's chunk (:func:`uvms.sweeps.execute.run_chunk_status`) resolves each of its runs
+(:func:`~uvms.simulation.spatial.resolve_spatial`) and runs them in one call of the general loop's
+batch (:mod:`uvms.simulation.batch`, ``prange`` over the runs, locally and on each Dask worker):
+one path for every machine (:data:`SWEEP_LOOP`). A sweep of the paper's scenario starts from its
+general form (:func:`uvms.sweeps.base.paper_base`: ``paper-planar``, the planar file's gains by
+name), so its runs are this path's too, each the planar face's run bit for bit.
 
-- the paper's scenario: each run resolved (:func:`~uvms.simulation.closed_loop.resolve`) and
-  mapped to the general loop (:func:`uvms.simulation.one_loop.spatial_run`, the planar backend). A
-  run the mapper refuses (:class:`~uvms.scenario.to_spatial.NoCounterpart`) is refused in one line
-  before any run starts;
-- the spatial scenario: each run resolved (:func:`~uvms.simulation.spatial.resolve_spatial`).
+Every run logs at the trace's period (which changes what is logged and nothing that is simulated
+or measured), its trace is the ``‖e‖`` of its log rows, and its row the measures of the very
+result ``simulate`` gives (:func:`spatial_row`, the one :class:`uvms.metrics.Metrics`: every
+metric the machine has, on every machine).
 
-Then one path: every run logs at the trace's period (which changes what is logged and nothing that
-is simulated or measured), its trace is the ``‖e‖`` of its log rows, and its row the measures of
-the very result ``simulate_spatial`` gives (:func:`spatial_row`, the one
-:class:`uvms.metrics.Metrics`; a paper run's row its :data:`PAPER_ROW`).
-
-Either way a run's gains are the base's (a scenario file's) with the grid point's gain fields
+A run's gains are the base's (a scenario file's) with the grid point's gain fields
 (:func:`uvms.sweeps.fields.gain_changes`), and its observer's settings the base's with the point's
 observer fields (:func:`uvms.sweeps.fields.observer_changes`: ``Gamma`` on ``+do``, ``omega`` on
 ``+eso``, every task axis).
@@ -27,29 +22,24 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from uvms.controllers import REGISTRY, GainWarning
-from uvms.controllers.base import per_axis_fields
-from uvms.metrics import PAPER_METRICS
-from uvms.observers import observer_gains_type
-from uvms.scenario import Scenario, SpatialScenario
+from uvms.controllers import GainWarning
+from uvms.scenario import SpatialScenario
 from uvms.simulation.batch import simulate_batch
-from uvms.simulation.closed_loop import parse_label, resolve
-from uvms.simulation.one_loop import spatial_run
+from uvms.simulation.closed_loop import parse_label
 from uvms.simulation.result import Result
 from uvms.simulation.spatial import SpatialRun, resolve_spatial
 from uvms.sweeps.fields import gain_changes, observer_changes
 
 __all__ = [
-    "LOOPS",
+    "SWEEP_LOOP",
     "SweepLoop",
     "loop_of",
-    "planar_gains",
     "run_spatial_runs",
     "spatial_gains",
     "spatial_row",
@@ -61,7 +51,7 @@ Measures = list[dict[str, Any]]
 
 @dataclass(frozen=True)
 class SweepLoop:
-    """How the runs of one type of scenario resolve, log and run in the general loop's batch."""
+    """How a sweep's runs resolve, log and run in the general loop's batch."""
 
     logging: Callable[[Any, int], Any]
     """A grid point's scenario as its runs take it: a trace point every ``every`` control periods."""
@@ -69,40 +59,6 @@ class SweepLoop:
     """``(scenario, point, label, seed, gains)`` → the resolved run (``gains``: :attr:`Base.gains`)."""
     run: Callable[[Sequence[Any], int, int, npt.NDArray[np.int64]], tuple[Measures, np.ndarray, Any]]
     """``(runs, every, threads, flag)`` → each run's measures, traces (n × points) and status."""
-
-
-# --- the paper's scenario -------------------------------------------------------------------------
-
-
-def planar_gains(point: Mapping[str, float], label: str, file: Any = None) -> tuple[Any, Any]:
-    """The controller and observer gains of ``label`` at a point: ``file``'s (or defaults), then the point's.
-
-    ``file``: a :class:`~uvms.sweeps.base.PlanarFile`, or None. The observer's gains are its gains
-    type's (``DOGains``, ``ESOGains``; None for a label without an observer), the point's observer
-    fields on both axes.
-    """
-    controller, observer = parse_label(label)
-    spec = REGISTRY[controller]
-    changes = gain_changes(point, label)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
-        gains = spec.gains(**changes) if file is None else replace(file.gains[controller], **changes)
-        obs_type = observer_gains_type(observer)
-        if obs_type is None:
-            return gains, None
-        obs = (None if file is None else file.observer_gains(observer)) or obs_type()
-        axes = per_axis_fields(obs_type)
-        settings = observer_changes(point, label)
-        if settings:
-            obs = replace(obs, **{k: (v, v) if k in axes else v for k, v in settings.items()})
-    return gains, obs
-
-
-def _resolve_planar(
-    scenario: Scenario, point: Mapping[str, float], label: str, seed: int, file: Any
-) -> SpatialRun:
-    gains, obs = planar_gains(point, label, file)
-    return spatial_run(resolve(scenario, label, seed=seed, gains=gains, observer_gains=obs))
 
 
 # --- the spatial scenario -------------------------------------------------------------------------
@@ -143,12 +99,13 @@ def spatial_observer_settings(
     """The settings by name of ``label``'s observer from ``config`` and ``point``, or None: its defaults.
 
     ``config``'s ``observer_gains`` (a scenario file's ``[observer.KEY]`` tables: observer key →
-    {name: value}) holds every observer's but ``do``'s, which are ``observer_gamma`` and
-    ``observer_gain`` (:func:`spatial_gamma`); the point's observer fields
+    {name: value}) holds every observer's but, in a general file, ``do``'s, which are
+    ``observer_gamma`` and ``observer_gain`` (:func:`spatial_gamma`); a paper file's ``do`` table
+    is there by name (:func:`uvms.sweeps.base.general_of_file`). The point's observer fields
     (:func:`~uvms.sweeps.fields.observer_changes`, ``do``'s ``Gamma`` too) go over them.
     """
     _, observer = parse_label(label)
-    own = {} if observer == "do" else ((config or {}).get("observer_gains") or {}).get(observer)
+    own = ((config or {}).get("observer_gains") or {}).get(observer)
     settings = {**(own or {}), **observer_changes(point or {}, label)}
     return settings or None
 
@@ -180,14 +137,26 @@ def _resolve_spatial(
         )
 
 
+THRUSTER_MEASURES = ("thrust_energy", "saturation_share", "saturated")
+"""The measures of a machine with thrusters (a run without them measures 0: not a column of its row)."""
+FREE_BASE_MEASURES = ("max_roll_pitch_deg",)
+"""The measures of a free base (a planar or fixed one does not roll or pitch)."""
+
+
 def spatial_row(result: Result) -> dict[str, Any]:
     """The measures of a run as columns of a sweep's table (``rms``, ``rms_x``, ``rms_y``, ...).
 
-    :meth:`~uvms.simulation.spatial.Result.measures` but the per-coordinate chattering (a
-    list, not a column), then ``status`` and ``t_end``.
+    :meth:`~uvms.simulation.spatial.Result.measures` where the machine has the quantity
+    (:data:`THRUSTER_MEASURES` with thrusters, :data:`FREE_BASE_MEASURES` on a free base) but the
+    per-coordinate chattering (a list, not a column), then ``status`` and ``t_end``.
     """
     row = result.measures()
     row.pop("chattering_axes")
+    scenario = result.run.scenario
+    lacks: tuple[str, ...] = () if scenario.actuation == "thrusters" else THRUSTER_MEASURES
+    lacks += () if scenario.base == "free" else FREE_BASE_MEASURES
+    for name in lacks:
+        row.pop(name, None)
     row["status"] = result.status
     row["t_end"] = result.t_end
     return row
@@ -201,26 +170,15 @@ def _run_spatial(
     return measures, batch.traces, batch.status
 
 
-def _run_planar(
-    runs: Sequence[SpatialRun], every: int, threads: int, flag: npt.NDArray[np.int64]
-) -> tuple[Measures, np.ndarray, npt.NDArray[np.int64]]:
-    measures, traces, status = _run_spatial(runs, every, threads, flag)
-    return [{k: v for k, v in m.items() if k in PAPER_ROW} for m in measures], traces, status
-
-
-PAPER_ROW = frozenset({"completed", "t_end", *PAPER_METRICS})
-"""The columns of a paper run's row (:data:`uvms.metrics.PAPER_METRICS`, whether it completed, its end)."""
-
-LOOPS: dict[type, SweepLoop] = {
-    Scenario: SweepLoop(_logging, _resolve_planar, _run_planar),
-    SpatialScenario: SweepLoop(_logging, _resolve_spatial, _run_spatial),
-}
-"""The loop of each type of scenario (one entry once the scenario types are one)."""
+SWEEP_LOOP = SweepLoop(_logging, _resolve_spatial, _run_spatial)
+"""How every sweep's runs resolve, log and run: the one loop, for every machine."""
 
 
 def loop_of(scenario: Any) -> SweepLoop:
-    """The :class:`SweepLoop` of ``scenario``'s type."""
-    return LOOPS[type(scenario)]
+    """The :class:`SweepLoop` of a sweep's base ``scenario`` (a general one): :data:`SWEEP_LOOP`."""
+    if not isinstance(scenario, SpatialScenario):
+        raise ValueError(f"a sweep's base is a general scenario, not a {type(scenario).__name__}")
+    return SWEEP_LOOP
 
 
 # --- studies: resolved runs in one batch ----------------------------------------------------------

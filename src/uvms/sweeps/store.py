@@ -64,13 +64,16 @@ from uvms.versions import versions
 
 Array = npt.NDArray[np.float64]
 
-FORMAT = 2
+FORMAT = 3
 """The store format this uvms writes and the only one it reads.
 
-2: every run's row is the one :class:`uvms.metrics.Metrics`' (a general run's ``chattering`` per
-second, was the total; a paper run's row has the general columns, ``rms`` among them, and no
-``chattering_tau_*`` or ``duration``). A store of format 1 holds other numbers under the same
-names, so it is refused in one line (:func:`format_problem`), never resumed or read."""
+3: a paper run's row has every column a run of any machine has (the one loop's sweep,
+:mod:`uvms.sweeps.loops`: ``e_max``, ``tau_rms``, ``saturation_share`` ... beside the paper's), so
+a store of format 2, whose paper rows had the paper's columns only, is refused rather than resumed
+with rows of two shapes. 2: every run's row is the one :class:`uvms.metrics.Metrics`' (a general
+run's ``chattering`` per second, was the total; a paper run's row has the general columns, ``rms``
+among them, and no ``chattering_tau_*`` or ``duration``). A store of format 1 holds other numbers
+under the same names, so it is refused in one line (:func:`format_problem`), never resumed or read."""
 META = "sweep.json"
 RUNS = "runs.parquet"
 TRACES = "traces.parquet"

@@ -117,9 +117,10 @@ def summary(table: Any, fields: Sequence[str], kind: str = "paper") -> list[dict
     """
     chosen = METRIC_SETS[kind]
     metrics = [name for name in chosen.metrics if name in table.columns]
-    rows = summarise(table, fields, metrics, counts=chosen.counts)
+    counts = [name for name in chosen.counts if name in table.columns]  # saturated: with thrusters
+    rows = summarise(table, fields, metrics, counts=counts)
     for row in rows:
-        row.update({name: row[f"{name}_median"] for name in chosen.headline})
+        row.update({name: row[f"{name}_median"] for name in chosen.headline if name in metrics})
     return rows
 
 
