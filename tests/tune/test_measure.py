@@ -9,23 +9,23 @@ from uvms.controllers import CSMCGains, GainWarning, NFTSMCGains
 from uvms.observers import DOGains
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import simulate
+from uvms.simulation.one_loop import by_name
 from uvms.tune.measure import Trial, general_run, outcomes
 
 
-def test_each_planar_run_of_the_batch_measures_what_simulate_measures() -> None:
-    scenario = paper(duration=0.3)
+def test_each_paper_run_of_the_batch_measures_what_the_paper_face_measures() -> None:
+    """A trial by name on the paper's general scenario is the planar face's run of the gains objects."""
+    planar = paper(duration=0.3)
     cases = [
-        (Trial("csmc", CSMCGains(K=3.0, lam=(0.5, 2.0)), None), 11),
-        (Trial("nftsmc+do", NFTSMCGains(Phi=0.1), DOGains(Gamma=(120.0, 300.0))), 11),
-        (Trial("csmc", CSMCGains(), None), 12),
+        (("csmc", CSMCGains(K=3.0, lam=(0.5, 2.0)), None), 11),
+        (("nftsmc+do", NFTSMCGains(Phi=0.1), DOGains(Gamma=(120.0, 300.0))), 11),
+        (("csmc", CSMCGains(), None), 12),
     ]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        done = outcomes([general_run(scenario, trial, seed) for trial, seed in cases])
-        alone = [
-            simulate(scenario, t.label, seed=s, gains=t.gains, observer_gains=t.observer_gains)
-            for t, s in cases
-        ]
+        trials = [(Trial(lab, by_name(g), o and by_name(o)), s) for (lab, g, o), s in cases]
+        done = outcomes([general_run(planar.to_spatial(), trial, seed) for trial, seed in trials])
+        alone = [simulate(planar, lab, seed=s, gains=g, observer_gains=o) for (lab, g, o), s in cases]
     for outcome, result in zip(done, alone, strict=True):
         m = result.metrics  # the one Metrics, bit for bit: the same kernel on the same inputs
         assert outcome.completed is True
@@ -42,9 +42,10 @@ def test_each_planar_run_of_the_batch_measures_what_simulate_measures() -> None:
 
 
 def test_a_diverged_run_is_marked_and_the_others_are_not() -> None:
-    bounded = paper(duration=0.3).replace(divergence_bound=1e-6)
-    trial = Trial("csmc", CSMCGains(), None)
-    first, second = outcomes([general_run(bounded, trial, 1), general_run(paper(duration=0.3), trial, 1)])
+    bounded = paper(duration=0.3, divergence_bound=1e-6).to_spatial()
+    trial = Trial("csmc", {}, None)
+    base = paper(duration=0.3).to_spatial()
+    first, second = outcomes([general_run(bounded, trial, 1), general_run(base, trial, 1)])
     assert first.completed is False
     assert first.t_end < 0.3
     assert second.completed is True

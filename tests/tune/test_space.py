@@ -3,15 +3,33 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import pytest
 
 from uvms.controllers import CSMCGains, NFTSMCGains
-from uvms.observers import DOGains, ESOGains
-from uvms.tune import FACTOR, parse_range
-from uvms.tune.space import spaces
+from uvms.observers import DOGains
+from uvms.scenario import paper
+from uvms.tune import FACTOR, Budget, TuneSpec, parse_range
+from uvms.tune.space import LabelSpace
 
 LABELS = ("csmc", "nftsmc+do")
+
+
+def spaces(
+    labels: tuple[str, ...], gains: dict[str, Any], observer: DOGains, ranges: dict[str, tuple[float, float]]
+) -> dict[str, LabelSpace]:
+    """The search spaces of a study of the paper's scenario (1 ms control period) from these bases."""
+    spec = TuneSpec(
+        labels,
+        1,
+        scenario=paper(duration=1.0),
+        gains=gains,
+        observer=observer,
+        ranges=ranges,
+        budget=Budget(),
+    )
+    return spec.spaces
 
 
 def test_default_ranges_are_a_decade_around_every_per_axis_gain() -> None:
@@ -29,11 +47,11 @@ def test_default_ranges_are_a_decade_around_every_per_axis_gain() -> None:
 
 def test_an_observers_settings_are_searched_by_the_same_route() -> None:
     """Eso's ω_o: a parameter like Γ; its module's range at a known control period, else a decade."""
-    found = spaces(("csmc+eso",), {}, DOGains(), {}, control_period=0.001)["csmc+eso"]
+    found = spaces(("csmc+eso",), {}, DOGains(), {})["csmc+eso"]
     omega = next(r for r in found.ranges if r.observer)
     assert (omega.param, omega.low, omega.high, omega.base) == ("observer.omega", 2.0, math.pi / 0.002, 20.0)
     _, observer = found.gains_at({**found.base_params(), "observer.omega": 50.0})
-    assert observer == ESOGains(omega=(50.0, 50.0))
+    assert observer["omega"] == (50.0, 50.0)
     unknown = spaces(("csmc+eso",), {}, DOGains(), {"omega": (5.0, 60.0)})["csmc+eso"]
     assert [(r.low, r.high) for r in unknown.ranges if r.observer] == [(5.0, 60.0)]  # the user's
     with pytest.raises(ValueError, match=r"--range Gamma: csmc\+eso has no gain 'Gamma'"):
@@ -46,19 +64,22 @@ def test_the_base_params_give_back_the_base_gains() -> None:
         gains, observer = space.gains_at(space.base_params())
         assert gains == space.gains
         assert observer == space.observer_gains
-    assert found["csmc"].gains == CSMCGains()
+    paper_gains = CSMCGains()  # the paper's machine's defaults: the gains type's, by name, per axis
+    assert found["csmc"].gains == {f: getattr(paper_gains, f) for f in ("K", "Phi", "lam")}
 
 
-def test_a_tuned_value_applies_to_both_axes_and_the_rest_is_kept() -> None:
+def test_a_tuned_value_is_the_axes_geometric_mean_their_ratio_and_the_rest_kept() -> None:
     space = spaces(("nftsmc+do",), {}, DOGains(Gamma=(150.0, 250.0)), {})["nftsmc+do"]
     gamma_base = next(r.base for r in space.ranges if r.name == "Gamma")
     assert gamma_base == pytest.approx(math.sqrt(150.0 * 250.0))  # the geometric mean of the axes
     params = {**space.base_params(), "K": 3.5, "observer.Gamma": 400.0}
     gains, observer = space.gains_at(params)
-    assert gains.K == (3.5, 3.5)
-    assert (gains.p, gains.q, gains.gamma) == (5, 3, 1.4)
+    assert gains["K"] == (3.5, 3.5)
+    assert (gains["p"], gains["q"], gains["gamma"]) == (5, 3, 1.4)
     assert observer is not None
-    assert observer.Gamma == (400.0, 400.0)
+    ratio = math.sqrt(250.0 / 150.0)  # the base's x : y ratio is kept, their geometric mean is 400
+    assert observer["Gamma"] == pytest.approx((400.0 / ratio, 400.0 * ratio), rel=1e-15)
+    assert observer["coupling"] is DOGains().coupling  # the DOGains' other settings, kept
 
 
 def test_a_user_range_replaces_the_default_for_the_labels_that_have_the_gain() -> None:
@@ -110,5 +131,5 @@ def test_parse_range() -> None:
 def test_nftsmc_gains_take_a_tuned_gamma_within_its_rule() -> None:
     space = spaces(("nftsmc",), {"nftsmc": NFTSMCGains()}, DOGains(), {"gamma": (1.1, 2.0)})["nftsmc"]
     gains, observer = space.gains_at({**space.base_params(), "gamma": 1.9})
-    assert gains.gamma == 1.9
+    assert gains["gamma"] == 1.9
     assert observer is None

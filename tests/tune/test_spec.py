@@ -60,8 +60,9 @@ def test_the_identity_leaves_out_the_number_of_trials_only() -> None:
     assert _spec().identity() != _spec(scenario=paper(duration=10.0)).identity()
     assert _spec().identity() != _spec(ranges={"K": (1.0, 3.0)}).identity()
     assert _spec().identity() != _spec(budget=Budget(max_control_energy=5.0)).identity()
-    # the paper's machine: the keys of a study from before general machines, so that it resumes
-    assert set(_spec().identity()) == {
+    # the paper's study is the one study of its general scenario: it names its machine as every study
+    identity = _spec().identity()
+    assert set(identity) == {
         "labels",
         "train_seeds",
         "test_seeds",
@@ -70,7 +71,12 @@ def test_the_identity_leaves_out_the_number_of_trials_only() -> None:
         "base_gains",
         "ranges",
         "budget",
+        "plant",
+        "budget_metrics",
+        "observer_gain",
     }
+    assert identity["plant"] == {"kind": "general", "model": "paper-planar", "task_dim": 2}
+    assert identity["scenario"]["model"] == "paper-planar"
     assert set(_spec().identity()["budget"]) == {"max_control_energy", "max_hf_share", "reference"}
     assert _spec().budget_metrics() == ("control_energy", "hf_share")  # direct actuation: no thrust
 

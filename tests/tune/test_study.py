@@ -72,7 +72,7 @@ def test_tune_json_holds_the_outcome(study: tuple[Path, dict[str, Any]]) -> None
     assert set(own) == {"K", "Phi", "alpha", "beta", "gamma", "p", "q"}
     assert theirs is not None
     gamma = stored["labels"]["nftsmc+do"]["tuned"]["observer.Gamma"]
-    assert theirs == {"Gamma": [gamma, gamma], "coupling": True, "form": "diagonal"}
+    assert theirs == {"Gamma": [gamma, gamma], "form": "diagonal"}  # the paper machine's do, by name
     DOGains(**theirs)
     assert split_gains(stored["labels"]["csmc"]["gains"])[1] is None
 

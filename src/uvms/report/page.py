@@ -58,8 +58,8 @@ from uvms.report.render import template, write_page
 from uvms.report.sweep import sweep_machine, sweep_part
 from uvms.report.tune import tune_part
 from uvms.scenario import HF_CUTOFF, Scenario, SpatialScenario
+from uvms.tune.machine import PAPER_MACHINE
 from uvms.tune.result import check_machine, load_tune
-from uvms.tune.spec import PLANAR_MACHINE
 from uvms.versions import versions
 
 if TYPE_CHECKING:
@@ -377,8 +377,8 @@ def _plant(comparison: ComparisonRecord) -> dict[str, Any] | None:
     """The machine of a comparison's runs as a study records it (``{"kind", "model", "task_dim"}``)."""
     for run in comparison.runs.values():
         model = run.scenario.get("model")
-        if model is None:
-            return dict(PLANAR_MACHINE)
+        if model is None:  # the paper's planar scenario: its study is of paper-planar's general one
+            return dict(PAPER_MACHINE)
         return {"kind": "general", "model": model, "task_dim": run.scenario.get("task_dim")}
     return None
 

@@ -31,6 +31,7 @@ from optuna.storages.journal import JournalFileBackend
 from uvms.observers import DOGains
 from uvms.scenario import Scenario, SpatialScenario, paper
 from uvms.tune.budget import BUDGET_METRICS, DEFAULT_REFERENCE, Budget
+from uvms.tune.machine import general_scenario
 from uvms.tune.measure import Measures, Trial, evaluate
 from uvms.tune.result import check_machine, label_result, load_tune, objective
 from uvms.tune.space import FACTOR, parse_range
@@ -100,7 +101,7 @@ def tune(
     ``budget_from`` at its base gains on the training seeds (``None``: no limit).
     See :func:`run_tune`.
     """
-    base = paper() if scenario is None else scenario
+    base = general_scenario(paper() if scenario is None else scenario)
     spec = TuneSpec(
         labels=tuple(labels),
         trials=trials,

@@ -13,14 +13,18 @@ from typing import Any
 
 from uvms.scenario import Scenario, SpatialScenario
 
-__all__ = ["PLANAR_MACHINE", "general_scenario", "has_thrusters", "machine_of"]
+__all__ = ["PAPER_MACHINE", "PLANAR_MACHINE", "general_scenario", "has_thrusters", "machine_of"]
 
 PLANAR_MACHINE = {"kind": "planar", "model": "paper-planar", "task_dim": 2}
-"""What the paper's scenario's study records as its machine (and what a ``tune.json`` without one was)."""
+"""What a ``tune.json`` of the paper's scenario recorded as its machine before the study was one
+(and a ``tune.json`` without one was): its gains by name per axis (x, y), the general form's on
+``paper-planar`` (:func:`uvms.tune.result.tuned_machine` reads it as that)."""
+PAPER_MACHINE = {"kind": "general", "model": "paper-planar", "task_dim": 2}
+"""The machine the paper's study runs (:func:`machine_of` of its scenario)."""
 
 
 def general_scenario(scenario: Scenario | SpatialScenario) -> SpatialScenario:
-    """The general scenario the study's runs run (the scenario itself, or the paper's mapped)."""
+    """The general scenario a study's runs run (the scenario itself, or the paper's settings' own)."""
     return scenario if isinstance(scenario, SpatialScenario) else scenario.to_spatial()
 
 
@@ -34,12 +38,9 @@ def machine_of(scenario: Scenario | SpatialScenario) -> dict[str, Any]:
 
     ``model`` is the general scenario's preset name or model file, ``task_dim`` its task's
     dimension m, which sets the length of every per-axis gain; ``kind`` the form the study's
-    gains take: ``planar`` the paper's gains dataclasses (its own scenario, on ``paper-planar``),
-    ``general`` a mapping per task axis. Tuned gains are valid on the same machine, task and form only.
+    gains take: ``general``, a mapping per task axis, on every machine (an older ``tune.json`` of
+    the paper's says ``planar``: :data:`PLANAR_MACHINE`). Tuned gains are valid on the same
+    machine and task only.
     """
     general = general_scenario(scenario)
-    return {
-        "kind": "general" if general is scenario else "planar",
-        "model": general.model,
-        "task_dim": general.task_dim,
-    }
+    return {"kind": "general", "model": general.model, "task_dim": general.task_dim}

@@ -1,12 +1,12 @@
 """What a set of gains achieves over a set of seeds: the means a study optimises and reports.
 
 Every trial runs on the one closed loop, whatever the machine: :func:`general_run` makes each
-trial a run of the general loop (:class:`~uvms.simulation.spatial.SpatialRun`; a trial of the
-paper's planar scenario is resolved and mapped by :func:`uvms.simulation.one_loop.spatial_run`,
-which runs the planar kernel's run bit for bit), :func:`outcomes` runs them all in one batch on
-every core (:func:`uvms.simulation.batch.run_records`) and reads each through the one reader of a
-run's records (:func:`~uvms.simulation.spatial.spatial_result`), and :func:`Outcome.of` measures
-each by one rule, from the run's own :meth:`~uvms.simulation.spatial.Result.measures`:
+trial a run of the general loop (:class:`~uvms.simulation.spatial.SpatialRun`; the paper's study
+is one of its general scenario, ``paper-planar``, :class:`~uvms.tune.spec.TuneSpec`),
+:func:`outcomes` runs them all in one batch on every core
+(:func:`uvms.simulation.batch.run_records`) and reads each through the one reader of a run's
+records (:func:`~uvms.simulation.spatial.spatial_result`), and :func:`Outcome.of` measures each by
+one rule, from the run's own :meth:`~uvms.simulation.spatial.Result.measures`:
 
 - ``rms`` [m], the RMS of the norm of the true task position error,
   ``sqrt(rms_x² + rms_y² (+ rms_z²))`` over the task's position axes (a pose task's orientation
@@ -33,11 +33,9 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from uvms.controllers import GainWarning
-from uvms.scenario import Scenario, SpatialScenario
+from uvms.scenario import SpatialScenario
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.batch import run_records
-from uvms.simulation.closed_loop import resolve
-from uvms.simulation.one_loop import spatial_run
 from uvms.simulation.result import Result
 from uvms.simulation.spatial import SpatialRun, resolve_spatial, spatial_result
 from uvms.tune.budget import BUDGET_METRICS
@@ -140,10 +138,9 @@ class Measures:
 class Trial:
     """One set of gains of one label to run over ``seeds``.
 
-    On the paper's planar scenario: a gains dataclass and the observer's (:class:`~uvms.observers.DOGains`,
-    :class:`~uvms.observers.ESOGains`; or None). On a general one: a mapping of gain names to values
-    (one per task axis for a per-axis gain) and the observer's settings by name (``{"Gamma": one
-    per axis, "form": the gain's form}``, ``{"omega": one per axis}``; or None).
+    A mapping of gain names to values (one per task axis for a per-axis gain) and the observer's
+    settings by name (``{"Gamma": one per axis, "form": the gain's form}``, ``{"omega": one per
+    axis}``; or None).
     """
 
     label: str
@@ -151,23 +148,13 @@ class Trial:
     observer_gains: Any
 
 
-def general_run(scenario: Scenario | SpatialScenario, trial: Trial, seed: int) -> SpatialRun:
-    """``trial`` on ``seed`` as a run of the general loop.
-
-    The scenario's own resolver checks the gains in their form: the paper's scenario's
-    (:func:`~uvms.simulation.closed_loop.resolve`, the run then mapped bit for bit by
-    :func:`~uvms.simulation.one_loop.spatial_run`), a general one's
-    (:func:`~uvms.simulation.spatial.resolve_spatial`).
-    """
+def general_run(scenario: SpatialScenario, trial: Trial, seed: int) -> SpatialRun:
+    """``trial`` on ``seed`` as a run of the one loop (:func:`~uvms.simulation.spatial.resolve_spatial`)."""
     obs = trial.observer_gains
-    if isinstance(scenario, SpatialScenario):
-        return resolve_spatial(scenario, trial.label, seed=seed, gains=trial.gains, observer_gains=obs)
-    return spatial_run(resolve(scenario, trial.label, seed=seed, gains=trial.gains, observer_gains=obs))
+    return resolve_spatial(scenario, trial.label, seed=seed, gains=trial.gains, observer_gains=obs)
 
 
-def evaluate(
-    scenario: Scenario | SpatialScenario, trials: Sequence[Trial], seeds: Sequence[int]
-) -> list[Measures]:
+def evaluate(scenario: SpatialScenario, trials: Sequence[Trial], seeds: Sequence[int]) -> list[Measures]:
     """Run every trial on every seed in one batch; the measures of each trial.
 
     The one place a study runs anything, on any machine (the module's docstring). The gains a

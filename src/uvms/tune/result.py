@@ -43,7 +43,7 @@ from optuna.trial import FrozenTrial
 from uvms import fields
 from uvms.atomic import verify_beside
 from uvms.tune.budget import excess
-from uvms.tune.machine import PLANAR_MACHINE
+from uvms.tune.machine import PAPER_MACHINE, PLANAR_MACHINE
 from uvms.tune.measure import OPTIONAL_MEANS, Measures
 from uvms.tune.space import OBSERVER_PREFIX, LabelSpace
 
@@ -174,9 +174,15 @@ def load_tune(folder: str | Path) -> dict[str, Any]:
 
 
 def tuned_machine(data: dict[str, Any]) -> dict[str, Any]:
-    """The machine a ``tune.json`` was tuned on (a file without one: the paper's planar system)."""
+    """The machine a ``tune.json`` was tuned on (a file without one: the paper's planar system).
+
+    An older file's ``planar`` kind (:data:`~uvms.tune.machine.PLANAR_MACHINE`) is the paper's
+    study, whose gains by name per axis (x, y) are the general form's on ``paper-planar``: it is
+    read as :data:`~uvms.tune.machine.PAPER_MACHINE`.
+    """
     machine = data.get("plant")
-    return dict(machine) if isinstance(machine, dict) else dict(PLANAR_MACHINE)
+    found = dict(machine) if isinstance(machine, dict) else dict(PLANAR_MACHINE)
+    return dict(PAPER_MACHINE) if found == PLANAR_MACHINE else found
 
 
 def machine_text(machine: dict[str, Any]) -> str:

@@ -2,20 +2,19 @@
 
 A label's gains are its controller's gains (:mod:`uvms.controllers`) and, with an observer, the
 observer's settings (its gains type, :data:`uvms.observers.REGISTRY`, by the same route for every
-observer): on the paper's planar scenario the gains dataclasses (:class:`uvms.observers.DOGains`,
-:class:`uvms.observers.ESOGains`, ...); on a general scenario (:class:`uvms.scenario.SpatialScenario`,
-any machine) the controller's gains as a mapping with one value per task axis
-(:func:`general_bases`: the file's, else :func:`uvms.simulation.spatial.default_gains`) and the
-observer's settings by name per task axis (``observer.Gamma``: Γ [kg/s] in the diagonal form, γ
-[1/s] in the scheduled and rate forms, as the scenario file's ``[observer.do] Gamma``;
-``observer.omega``: ``eso``'s bandwidth ω_o [rad/s]). Each tuned gain is **one number**, searched
-log-uniformly in a range; it sets every task axis. On the planar scenario every axis takes the
-number (x and y alike, as before). On a general scenario, where the base gain is the same on every
-axis (the controllers' defaults) every axis takes the number too; where it differs between axes
-(the observer's default Γ = (1, 15, 25) kg/s, sized to a task inertia Λ̂ 30 times larger on z than
-on x; a pose task's position and orientation rows) the number is the geometric mean of the axes
-and the base's ratios between axes are kept (:func:`axis_values_at`,
-:attr:`LabelSpace.keep_ratios`), so that one number tunes gains of different scales:
+observer), on every machine in one form (:func:`general_bases`; the paper's study is one of its
+general scenario, ``paper-planar``): the controller's gains as a mapping with one value per task
+axis (the file's, else the machine's, :func:`uvms.simulation.spatial.default_gains`: the paper's
+on ``paper-planar``) and the observer's settings by name per task axis (``observer.Gamma``: Γ
+[kg/s] in the diagonal form, γ [1/s] in the scheduled and rate forms, as the scenario file's
+``[observer.do] Gamma``; ``observer.omega``: ``eso``'s bandwidth ω_o [rad/s]). Each tuned gain is
+**one number**, searched log-uniformly in a range; it sets every task axis. Where the base gain is
+the same on every axis (the controllers' defaults, the paper's Γ) every axis takes the number;
+where it differs between axes (the spatial observer's default Γ = (1, 15, 25) kg/s, sized to a
+task inertia Λ̂ 30 times larger on z than on x; a pose task's position and orientation rows) the
+number is the geometric mean of the axes and the base's ratios between axes are kept
+(:func:`axis_values_at`, :attr:`LabelSpace.keep_ratios`), so that one number tunes gains of
+different scales:
 
 - by default every per-axis gain (K, Φ, λ, α, β, Γ, ω_o: the ones described with
   :class:`uvms.fields.PerAxis`), in ``[g / FACTOR, g × FACTOR]`` around the base gain ``g`` (the
@@ -45,7 +44,7 @@ from typing import Any
 from uvms import fields
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.controllers.base import axis_values, per_axis_fields
-from uvms.observers import DOGains, observer_spec
+from uvms.observers import observer_spec
 from uvms.simulation.closed_loop import parse_label
 from uvms.simulation.defaults import machine_defaults
 from uvms.simulation.spatial import default_gains, default_observer_gamma, resolve_observer
@@ -60,8 +59,6 @@ __all__ = [
     "general_bases",
     "label_spaces",
     "parse_range",
-    "planar_bases",
-    "spaces",
 ]
 
 Bases = Mapping[str, tuple[Any, Any]]
@@ -170,36 +167,6 @@ def axis_values_at(base: Sequence[float], value: float) -> tuple[float, ...]:
     return tuple(float(b) * scale for b in base)
 
 
-def planar_bases(
-    labels: Sequence[str],
-    base_gains: Mapping[str, Any],
-    base_observer: DOGains,
-    observer_settings: Mapping[str, Mapping[str, Any]] | None = None,
-) -> Bases:
-    """Each label's base gains on the planar scenario.
-
-    The controller's: ``base_gains`` (by controller key), else the dataclass defaults; the
-    observer's, for a label with an observer with settings: ``base_observer`` for the disturbance
-    observer, else its gains type made from ``observer_settings[key]`` (by name; its defaults).
-    """
-    out = {}
-    for label in labels:
-        controller, observer = parse_label(label)
-        obs_type = observer_spec(observer).gains
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", GainWarning)
-            gains = base_gains.get(controller) or REGISTRY[controller].gains()
-        if obs_type is DOGains:
-            obs: Any = base_observer
-        else:
-            given = (observer_settings or {}).get(observer) or {}
-            obs = (
-                None if obs_type is None else fields.from_dict(obs_type, dict(given), f"observer.{observer}")
-            )
-        out[label] = (gains, obs)
-    return out
-
-
 def general_bases(
     labels: Sequence[str],
     m: int,
@@ -209,8 +176,9 @@ def general_bases(
     observer_settings: Mapping[str, Mapping[str, Any]] | None = None,
     *,
     control_period: float,
+    machine: str = "",
 ) -> Bases:
-    """Each label's base gains on a general scenario of an ``m``-axis task, every field filled in.
+    """Each label's base gains on the ``machine`` (its name) with an ``m``-axis task, every field filled in.
 
     The controller's: ``base_gains[controller]`` (a scenario file's, one number or m per name),
     else :func:`~uvms.simulation.spatial.default_gains`, else the gains type's own default; each
@@ -220,8 +188,13 @@ def general_bases(
     observer's: its settings by name as a run resolves them
     (:func:`~uvms.simulation.spatial.resolve_observer`, at ``control_period`` [s]) from
     ``observer_settings[key]`` (a scenario file's ``[observer.KEY]``), each per-axis one m values.
+    Every default is the machine's (:func:`uvms.simulation.defaults.machine_defaults`: on
+    ``paper-planar`` the paper's), as a run's.
     """
-    gamma = default_observer_gamma(observer_gain, m) if not observer_gamma else tuple(observer_gamma)
+    defaults = machine_defaults(machine)
+    gamma = (
+        default_observer_gamma(observer_gain, m, defaults) if not observer_gamma else tuple(observer_gamma)
+    )
     out = {}
     for label in labels:
         controller, observer = parse_label(label)
@@ -232,7 +205,7 @@ def general_bases(
             own = {f.name: getattr(cls(), f.name) for f in dataclasses.fields(cls)}
         # the type's own per-axis defaults are (x, y) pairs of one value: that value on every axis
         own = {name: v[0] if name in axes and isinstance(v, tuple) else v for name, v in own.items()}
-        own.update(default_gains(controller, m))
+        own.update(default_gains(controller, m, defaults))
         own.update(base_gains.get(controller, {}))
         values = {
             name: tuple(float(x) for x in axis_values(v, m, f"gains.{controller}.{name}"))
@@ -241,14 +214,16 @@ def general_bases(
             for name, v in own.items()
         }
         obs: Any = None
-        if observer == "do":
+        if observer == "do":  # Γ and its form, and any other setting given (the paper's coupling)
+            given = {k: v for k, v in ((observer_settings or {}).get("do") or {}).items() if k != "form"}
             obs = {
+                **given,
                 "Gamma": tuple(float(g) for g in axis_values(gamma, m, "observer_gamma")),
                 "form": observer_gain,
             }
         elif observer_spec(observer).gains is not None:
             given = dict((observer_settings or {}).get(observer) or {})
-            _, obs = resolve_observer(observer, given, m, machine_defaults(""), control_period)
+            _, obs = resolve_observer(observer, given, m, defaults, control_period)
         out[label] = (values, obs)
     return out
 
@@ -303,21 +278,6 @@ def _observer_ranges(label: str, m: int, control_period: float | None) -> dict[s
     return dict(module.tune_ranges(m, control_period))
 
 
-def spaces(
-    labels: Sequence[str],
-    base_gains: Mapping[str, Any],
-    base_observer: DOGains,
-    ranges: Mapping[str, tuple[float, float]],
-    control_period: float | None = None,
-) -> dict[str, LabelSpace]:
-    """Every label's search space on the planar scenario, checked (:func:`label_spaces`).
-
-    ``base_gains`` maps each controller key to its base gains (missing keys: the dataclass defaults).
-    """
-    bases = planar_bases(labels, base_gains, base_observer)
-    return label_spaces(labels, bases, ranges, control_period=control_period)
-
-
 def label_spaces(
     labels: Sequence[str],
     bases: Bases,
@@ -330,7 +290,7 @@ def label_spaces(
 ) -> dict[str, LabelSpace]:
     """Every label's search space, checked: ``ranges`` as :func:`parse_range` gives them.
 
-    ``bases`` holds each label's base gains (:func:`planar_bases`, :func:`general_bases`);
+    ``bases`` holds each label's base gains (:func:`general_bases`);
     ``check(label, gains, observer_gains)`` raises a ``ValueError`` for gains the run would refuse
     (the planar gains dataclasses check themselves); ``keep_ratios``: :attr:`LabelSpace.keep_ratios`.
     ``control_period`` [s] (None: not known) and ``task_dim`` are the study's, for the default

@@ -38,7 +38,7 @@ from uvms.simulation.closed_loop import parse_label
 from uvms.simulation.spatial import default_observer_gain, resolve_spatial
 from uvms.tune.budget import Budget, budget_metrics
 from uvms.tune.machine import PLANAR_MACHINE, machine_of
-from uvms.tune.space import LabelSpace, general_bases, label_spaces, planar_bases
+from uvms.tune.space import LabelSpace, general_bases, label_spaces
 
 __all__ = ["PLANAR_MACHINE", "TuneSpec", "machine_of", "run_seed"]
 
@@ -58,19 +58,20 @@ class TuneSpec:
     train_seeds: int = 3
     test_seeds: int = 3
     seed: int = 0
-    scenario: Scenario | SpatialScenario = field(default_factory=lambda: paper(duration=50.0))
-    """The scenario every trial runs (its duration, noise and uncertainty included): the paper's
-    planar one, or a general one (any machine)."""
+    scenario: SpatialScenario = field(default_factory=lambda: paper(duration=50.0).to_spatial())
+    """The scenario every trial runs (its duration, noise and uncertainty included), any machine's;
+    the paper's planar settings (a :class:`~uvms.scenario.Scenario`) are taken as their general
+    scenario (:meth:`_from_paper`)."""
     gains: Mapping[str, Any] = field(default_factory=dict)
-    """The base (default) gains by controller key; a key left out has the defaults (planar: the
-    gains dataclass; general: a mapping of gain names to one number or m, a scenario file's
-    ``[gains.KEY]``, over :func:`~uvms.simulation.spatial.default_gains`)."""
+    """The base (default) gains by controller key; a key left out has the defaults: a mapping of
+    gain names to one number or m, a scenario file's ``[gains.KEY]``, over
+    :func:`~uvms.simulation.spatial.default_gains` (or a gains dataclass, taken by name)."""
     observer: Any = None
-    """The base gains of the disturbance observer: a :class:`DOGains` (planar; None: its defaults),
-    or Γ per task axis (general, a scenario file's ``[observer.do] Gamma``; None: the form's default)."""
+    """The base Γ of the disturbance observer per task axis (a scenario file's ``[observer.do]
+    Gamma``; None: the form's default), or a :class:`DOGains` (its Γ, form and coupling)."""
     observer_gain: str | None = None
-    """General scenario only: the form of the observer's gain (:data:`uvms.observers.do.GAIN_MODES`);
-    None: the task's default (:func:`~uvms.simulation.spatial.default_observer_gain`)."""
+    """The form of the observer's gain (:data:`uvms.observers.do.GAIN_MODES`); None: the task's
+    default (:func:`~uvms.simulation.spatial.default_observer_gain`)."""
     observer_settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     """The base settings of the other observers (``eso``...), by observer key and setting name (a
     scenario file's ``[observer.KEY]`` tables); a setting left out has its defaults."""
@@ -89,10 +90,14 @@ class TuneSpec:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
-        if not isinstance(self.scenario, Scenario | SpatialScenario):
+        given: Any = self.scenario
+        if isinstance(given, Scenario):  # the paper's settings: their general scenario, once
+            object.__setattr__(self, "scenario", given.to_spatial())
+        self._by_name()
+        if not isinstance(self.scenario, SpatialScenario):
             raise ValueError(
-                f"scenario = a {type(self.scenario).__name__}: must be a Scenario (the paper's planar "
-                "system) or a SpatialScenario (any machine)"
+                f"scenario = a {type(self.scenario).__name__}: must be a scenario (uvms.scenario.paper(), "
+                "uvms.scenario.spatial(), any machine's)"
             )
         if not isinstance(self.budget, Budget):
             raise ValueError(f"budget = {self.budget!r}: must be a Budget")
@@ -108,35 +113,55 @@ class TuneSpec:
             if not (0 < value < math.inf):
                 raise ValueError(f"scenario.{name} = {value!r}: must be a finite number > 0")
 
+    def _by_name(self) -> None:
+        """Gains given as objects, by name: one form of gains for every study.
+
+        A gains dataclass (``CSMCGains``...) by its fields, a per-axis gain as its tuple (the
+        paper's (x, y) pair); a :class:`~uvms.observers.DOGains` as Γ, its form and, under
+        ``observer_settings["do"]``, its other settings (``coupling``): every trial is then the
+        run the paper's face makes of those objects, bit for bit.
+        """
+        from uvms.simulation.one_loop import by_name
+
+        def plain(gains: Any) -> Any:
+            return gains if gains is None or isinstance(gains, Mapping) else by_name(gains)
+
+        settings = {key: plain(value) for key, value in self.observer_settings.items()}
+        observer = self.observer
+        if isinstance(observer, DOGains):
+            if self.observer_gain is not None and self.observer_gain != observer.form:
+                raise ValueError(
+                    f"observer_gain = {self.observer_gain!r}: the observer given (a DOGains) has the "
+                    f"form {observer.form!r}; give one of them"
+                )
+            settings["do"] = {**settings.get("do", {}), "coupling": observer.coupling}
+            object.__setattr__(self, "observer_gain", observer.form)
+            observer = observer.Gamma
+        object.__setattr__(self, "gains", {key: plain(g) for key, g in self.gains.items()})
+        object.__setattr__(self, "observer", observer)
+        object.__setattr__(self, "observer_settings", settings)
+
     def _make_spaces(
         self, labels: tuple[str, ...], ranges: dict[str, tuple[float, float]]
     ) -> dict[str, LabelSpace]:
-        """Each label's search space on this study's scenario (its kind decides the gains' form)."""
+        """Each label's search space on this study's scenario: gains by name, per task axis."""
         scenario = self.scenario
-        if isinstance(scenario, Scenario):
-            if self.observer_gain is not None:
-                raise ValueError(
-                    f"observer_gain = {self.observer_gain!r}: only a general scenario's observer has a "
-                    "gain form; the planar observer's Γ is constant"
-                )
-            observer = DOGains() if self.observer is None else self.observer
-            if not isinstance(observer, DOGains):
-                raise ValueError(f"observer = {observer!r}: the planar scenario's observer takes DOGains")
-            bases = planar_bases(labels, self.gains, observer, self.observer_settings)
-            return label_spaces(labels, bases, ranges, control_period=scenario.control_period)
         form = self.observer_gain
         if form is None:
             form = default_observer_gain(scenario.task_dim)
         elif form not in GAIN_MODES:
             raise ValueError(f"observer_gain = {form!r}: must be one of {', '.join(map(repr, GAIN_MODES))}")
         object.__setattr__(self, "observer_gain", form)
-        if isinstance(self.observer, DOGains):
-            raise ValueError(
-                "observer = a DOGains: a general scenario's observer takes Γ per task axis (a tuple)"
-            )
         m, period = scenario.task_dim, scenario.control_period
         bases = general_bases(
-            labels, m, self.gains, self.observer, form, self.observer_settings, control_period=period
+            labels,
+            m,
+            self.gains,
+            self.observer,
+            form,
+            self.observer_settings,
+            control_period=period,
+            machine=scenario.spec().name,
         )
 
         def check(label: str, gains: Any, observer: Any) -> None:
@@ -191,10 +216,8 @@ class TuneSpec:
             "ranges": {label: {r.param: [r.low, r.high] for r in s.ranges} for label, s in spaces_.items()},
             "budget": self.budget.to_dict(),
         }
-        machine = self.machine()
-        if machine != PLANAR_MACHINE:  # the paper's study's identity stays what it was
-            data["plant"] = machine
-            data["budget_metrics"] = list(self.budget_metrics())
+        data["plant"] = self.machine()
+        data["budget_metrics"] = list(self.budget_metrics())
         if self.observer_gain is not None:
             data["observer_gain"] = self.observer_gain
         plain: dict[str, Any] = json.loads(json.dumps(data))
