@@ -28,7 +28,7 @@ from uvms.benchmark import (
     read_tuned,
     run_benchmark,
 )
-from uvms.benchmark.run import plan
+from uvms.benchmark.run import machine_metrics, plan
 from uvms.cli import app
 from uvms.controllers import GainWarning
 from uvms.report.leaderboard import HEADERS, build_leaderboard
@@ -80,7 +80,8 @@ def test_the_document_follows_the_schema_and_names_its_plant(general: tuple[Benc
     assert problems(doc) == []
     assert json.loads(json.dumps(doc, allow_nan=False)) == doc  # plain JSON, no NaN
     assert doc["plant"] == PLANT
-    assert doc["metrics"] == list(GENERAL_ROW_METRICS)
+    assert doc["metrics"] == list(machine_metrics(spatial()))  # what the BlueROV2 with its arm has
+    assert set(GENERAL_ROW_METRICS) < set(doc["metrics"])
     assert [s["name"] for s in doc["suite"]] == [e.name for e in SUITES["spatial-1"]]
     assert len(doc["rows"]) == len(SUITES["spatial-1"]) * (len(LABELS) + 1)  # + CSMC tuned, each scenario
     broken = json.loads(json.dumps(doc))
@@ -110,8 +111,12 @@ def test_each_row_is_the_median_of_direct_runs(general: tuple[BenchmarkSpec, Any
             assert row["control_energy"] == pytest.approx(np.median(energy), rel=1e-12)
             tv = [r.metrics.chattering for r in runs]  # per second
             assert row["chattering"] == pytest.approx(np.median(tv), rel=1e-12)
-            if tuned:
-                assert row["gains"] == TUNED
+            if tuned:  # every gain the runs used: the tuned ones on every task axis, the base's
+                assert {k: row["gains"][k] for k in TUNED} == {
+                    "K": [3.0] * 3,
+                    "Phi": TUNED["Phi"],
+                    "lam": [2.0] * 3,
+                }
 
 
 def test_two_runs_with_the_same_seeds_are_identical(general: tuple[BenchmarkSpec, Any]) -> None:
@@ -126,7 +131,7 @@ def test_the_leaderboard_shows_the_general_columns(general: tuple[BenchmarkSpec,
     html = build_leaderboard(doc)
     for name in ("thrust_energy", "saturation_share", "max_roll_pitch_deg", "rms_z"):
         assert HEADERS[name] in html
-    assert HEADERS["hf_share"] not in html  # a general run has no such metric: no column
+    assert HEADERS["hf_share"] in html  # measured on every machine (docs/metrics.md)
     assert "bluerov2-heavy-alpha (general, task_dim 3)" in html
     for entry in SUITES["spatial-1"]:
         assert entry.name in html
@@ -155,8 +160,8 @@ def test_an_eso_rows_bandwidth_is_named_and_a_tuned_one_reaches_its_runs(tmp_pat
 
 
 def test_gains_tuned_on_another_machine_are_refused_in_one_line(tmp_path: Path) -> None:
-    planar = _tune_file(tmp_path / "planar", {"K": 3.0}, None)
-    with pytest.raises(ValueError, match=r"tuned on paper-planar \(planar, task_dim 2\), but this run is on "
+    planar = _tune_file(tmp_path / "planar", {"K": 3.0}, None)  # older: no plant, the paper's machine
+    with pytest.raises(ValueError, match=r"tuned on paper-planar \(general, task_dim 2\), but this run is on "
                        r"bluerov2-heavy-alpha \(general, task_dim 3\)") as caught:  # fmt: skip
         read_tuned(planar, PLANT, "diagonal")
     assert "\n" not in str(caught.value)
@@ -171,7 +176,7 @@ def test_gains_tuned_on_another_machine_are_refused_in_one_line(tmp_path: Path) 
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["--scenario", "spatial", "--suite", "1"], "error: --suite 1: the paper's planar suite"),
+        (["--scenario", "spatial", "--suite", "1"], "error: --suite 1: the paper's condition"),
         (["--suite", "spatial-2"], "error: --suite = 'spatial-2': unknown benchmark suite"),
         (["--scenario", "spatial", "--quick", "--seeds", "5"], "error: --seeds = 5: conflicts with --quick"),
     ],

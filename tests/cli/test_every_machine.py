@@ -214,15 +214,18 @@ def test_sweep_and_plot_on_the_machine(machine: str, tmp_path: Path) -> None:
     assert [row["uncertainty"] for row in data["summary"]] == [0.1, 0.3]
     for row in data["summary"]:
         assert row["completed"] == 1
-        if not MACHINES[machine][2]:
-            assert row["thrust_energy_median"] == 0.0
+        if not MACHINES[machine][2]:  # no thrusters: no thrust measures
+            assert "thrust_energy_median" not in row
     assert read_json(out / "sweep.json")["spec"]["config"]["scenario"]["model"] == machine
     figures = [Path(p) for p in invoke("plot", str(out)).stdout.split()]
     assert figures
     assert all(p.is_file() and p.parent == out for p in figures)
     names = {p.name for p in figures}
-    assert {"spatial_uncertainty.png", "error_uncertainty.png"} <= names  # the general sweep's panels
-    assert "fig5.png" not in names  # the paper loop's Fig. 5 is not drawn for it
+    if MACHINES[machine][0] == 2:  # a planar task: the paper's figures (Fig. 5, RMS per axis)
+        assert {"fig5.png", "rms_uncertainty.png"} <= names
+    else:  # a 3-D task: the RMS of ‖e‖ and what the machine has (thrust, tilt)
+        assert {"spatial_uncertainty.png", "error_uncertainty.png"} <= names
+        assert "fig5.png" not in names
 
 
 # --- tune, benchmark --------------------------------------------------------------------------------
@@ -249,8 +252,9 @@ def test_benchmark_runs_the_general_suite_on_the_machine(machine: str, tmp_path:
     assert {row["label"] for row in data["rows"]} == {"csmc"}
     for row in data["rows"]:
         assert row["diverged"] == 0
-        if not MACHINES[machine][2]:
-            assert row["thrust_energy"] == 0.0
+        if not MACHINES[machine][2]:  # no thrusters: no thrust measures in its rows
+            assert "thrust_energy" not in row
+            assert "thrust_energy" not in data["metrics"]
     assert (out / "index.html").is_file()
 
 

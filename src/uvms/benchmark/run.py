@@ -1,14 +1,14 @@
 """Running the benchmark: every scenario of the suite × label × gains × seed, through the sweeps.
 
-Each scenario is one sweep (:func:`uvms.sweeps.runner.run_sweep`: the batch kernel on every core
-for the paper's planar suite, the general loop for a general suite, ``SweepSpec(scenario="spatial")``)
-of all the labels at their default gains, and one more per label with tuned gains; the runs' seeds
-derive from :data:`~uvms.benchmark.suite.BASE_SEED` as a sweep's do, so every label and every
-scenario sees the same model errors and noise for a seed index. Each row of the result is one
-scenario × label × gains: the median over the completed seeds of every metric of
-:data:`ROW_METRICS` and its 5-95 % band (:func:`uvms.sweeps.summary.summarise`: diverged runs left
-out and counted). A planar suite's rows have :data:`ROW_METRICS`, a general suite's
-:data:`GENERAL_ROW_METRICS` (:func:`row_metrics`; ``benchmark.json`` lists them under ``metrics``).
+Each scenario is one sweep (:func:`uvms.sweeps.runner.run_sweep`, the one loop's batch on every
+core) of all the labels at their default gains on the suite's base (the paper's general scenario
+for suite 1, :func:`uvms.scenario.spatial` or a scenario file's for a general suite), and one more
+per label with tuned gains: one plan for every suite (:func:`plan`). The runs' seeds derive from
+:data:`~uvms.benchmark.suite.BASE_SEED` as a sweep's do, so every label and every scenario sees
+the same model errors and noise for a seed index. Each row of the result is one scenario × label
+× gains: the median over the completed seeds of every metric the machine has
+(:func:`machine_metrics`, of :data:`METRICS`; ``benchmark.json`` lists them under ``metrics``) and
+its 5-95 % band (:func:`uvms.sweeps.summary.summarise`: diverged runs left out and counted).
 """
 
 from __future__ import annotations
@@ -17,7 +17,6 @@ import math
 import os
 import platform
 import time
-import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -30,21 +29,22 @@ from uvms._jit import _source_digest
 from uvms.benchmark.suite import (
     BASE_SEED,
     VERSION,
-    GeneralScenario,
     SuiteScenario,
+    base_scenario,
     is_general,
     protocol,
     suite,
 )
 from uvms.benchmark.tuned import OBSERVER_PREFIX, Tuned
-from uvms.controllers import REGISTRY, GainWarning
+from uvms.controllers import REGISTRY
+from uvms.controllers.base import axis_values
 from uvms.observers import REGISTRY as OBSERVERS
-from uvms.observers import DOGains
-from uvms.scenario import SpatialScenario, spatial
+from uvms.scenario import SpatialScenario
 from uvms.simulation.closed_loop import make_label, parse_label
+from uvms.simulation.defaults import machine_defaults
 from uvms.simulation.spatial import default_observer_gain
 from uvms.sweeps.runner import run_sweep
-from uvms.sweeps.spec import SweepSpec, config_of
+from uvms.sweeps.spec import SweepSpec
 from uvms.sweeps.summary import BAND, summarise
 from uvms.tune.machine import machine_of
 from uvms.tune.space import general_bases
@@ -101,6 +101,42 @@ step, as a planar run's and a study's), ``thrust_energy`` ∫ Σ T_i² dt [N² s
 (time with a thruster at its limit) [-], ``max_roll_pitch_deg`` [deg] and ``chattering`` (total
 variation of τ_cmd per second [N/s, N m/s]).
 On a machine without thrusters or a free base the thrust and tilt metrics are the run's (0)."""
+
+
+METRICS = (
+    "rms",
+    "rms_x",
+    "rms_y",
+    "rms_z",
+    "iae_x",
+    "iae_y",
+    "control_energy",
+    "peak_tau",
+    "hf_share",
+    "thrust_energy",
+    "saturation_share",
+    "max_roll_pitch_deg",
+    "chattering",
+)
+"""Every metric a row may have, in the order of its columns (:data:`ROW_METRICS` and
+:data:`GENERAL_ROW_METRICS`, the rows of older documents, are its parts)."""
+
+
+def machine_metrics(scenario: SpatialScenario) -> tuple[str, ...]:
+    """The metrics of :data:`METRICS` that ``scenario``'s machine and task have.
+
+    ``rms_z`` on a task with a z axis (not a planar one, m = 2), ``thrust_energy`` and
+    ``saturation_share`` with thrusters, ``max_roll_pitch_deg`` on a free base: suite 1's rows
+    (the paper's machine) are :data:`ROW_METRICS`.
+    """
+    drop = set()
+    if scenario.task_dim == 2:
+        drop.add("rms_z")
+    if scenario.actuation != "thrusters":
+        drop |= {"thrust_energy", "saturation_share"}
+    if scenario.base != "free":
+        drop.add("max_roll_pitch_deg")
+    return tuple(m for m in METRICS if m not in drop)
 
 
 def row_metrics(doc: Mapping[str, Any]) -> tuple[str, ...]:
@@ -170,7 +206,8 @@ class BenchmarkSpec:
     base: Mapping[str, Any] | None = None
     """A general suite's base: a general sweep's ``config`` (``{"scenario": SpatialScenario.to_dict(),
     "gains": ..., "observer_gamma": ..., "observer_gain": ...}``, a scenario file's, any machine);
-    None: :func:`uvms.scenario.spatial` and its default gains. Refused for a planar suite."""
+    None: the suite's own (:func:`~uvms.benchmark.suite.base_scenario`) and the machine's default
+    gains. Refused for suite 1, the paper's condition."""
 
     def __post_init__(self) -> None:
         suite(self.suite_version)
@@ -182,8 +219,8 @@ class BenchmarkSpec:
         if self.base is not None:
             if not is_general(self.suite_version):
                 raise ValueError(
-                    f"base: suite {self.suite_version} is the paper's planar suite; a base scenario "
-                    "is given to a general suite only"
+                    f"base: suite {self.suite_version} is the paper's condition on its own scenario; a "
+                    "base scenario is given to a general suite only"
                 )
             if not isinstance(self.base, Mapping) or "scenario" not in self.base:
                 raise ValueError(
@@ -205,32 +242,38 @@ class BenchmarkSpec:
             raise ValueError(f"duration = {d!r}: must be a finite number of seconds > 0")
 
     @property
-    def scenarios(self) -> tuple[SuiteScenario, ...] | tuple[GeneralScenario, ...]:
+    def scenarios(self) -> tuple[SuiteScenario, ...]:
         """The suite's scenarios."""
         return suite(self.suite_version)
 
     @property
     def general(self) -> bool:
-        """Whether the suite holds general scenarios."""
+        """Whether the suite takes a base scenario (any machine): not suite 1, the paper's condition."""
         return is_general(self.suite_version)
 
     def base_scenario(self) -> SpatialScenario:
-        """A general suite's base scenario (:attr:`base`'s, else :func:`uvms.scenario.spatial`)."""
+        """The base scenario: :attr:`base`'s, else the suite's own (:func:`.suite.base_scenario`)."""
         if self.base is None:
-            return spatial()
+            return base_scenario(self.suite_version)
         scenario: SpatialScenario = fields.from_dict(SpatialScenario, self.base["scenario"], "base.scenario")
         return scenario
 
     def machine(self) -> dict[str, Any]:
         """The machine the benchmark runs (:func:`uvms.tune.machine.machine_of`)."""
-        if not self.general:
-            return machine_of(_PLANAR)
         return machine_of(self.base_scenario())
 
     def observer_gain(self) -> str:
-        """A general suite's observer form: the base's, else the task's default."""
+        """The observer form: the base's, else the machine's (the paper's diagonal Γ), else the task's."""
         form = (self.base or {}).get("observer_gain")
-        return str(form) if form is not None else default_observer_gain(self.base_scenario().task_dim)
+        if form is not None:
+            return str(form)
+        scenario = self.base_scenario()
+        own = machine_defaults(scenario.spec().name).observer_gain
+        return own if own is not None else default_observer_gain(scenario.task_dim)
+
+    def metrics(self) -> tuple[str, ...]:
+        """The metrics of the rows: those the base's machine and task have (:func:`machine_metrics`)."""
+        return machine_metrics(self.base_scenario())
 
     def tuned_labels(self) -> tuple[str, ...]:
         """The labels that also run at tuned gains, in label order."""
@@ -241,19 +284,11 @@ class BenchmarkSpec:
 class _Part:
     """One sweep of the benchmark: a scenario, at default or tuned gains."""
 
-    scenario: SuiteScenario | GeneralScenario
+    scenario: SuiteScenario
     tuned: bool
     sweep: SweepSpec
     gains: dict[str, dict[str, Any]]
     """The plain gains of each of its labels (controller fields, then ``observer.``-prefixed ones)."""
-
-
-def _defaults() -> tuple[dict[str, Any], dict[str, Any]]:
-    """The default gains of every controller and of every observer with settings, by key."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)  # the paper's own gamma, documented
-        observers = {key: o.gains() for key, o in OBSERVERS.items() if o.gains is not None}
-        return {key: spec.gains() for key, spec in REGISTRY.items()}, observers
 
 
 def _plain(gains: Any) -> dict[str, Any]:
@@ -271,8 +306,32 @@ def _plain_gains(gains: Any, observer_gains: Any | None) -> dict[str, Any]:
     return out
 
 
-def _general_plan(spec: BenchmarkSpec) -> list[_Part]:
-    """Every sweep of a general suite: each scenario on the base, at default and at tuned gains."""
+def _used(base: tuple[Any, Any], tuned: Tuned, m: int) -> tuple[dict[str, Any], Any]:
+    """Every gain a tuned label's runs use: its base's (:func:`general_bases`), the tuned ones over them.
+
+    A tuned per-axis value given as one number is that number on every one of the ``m`` task
+    axes, as the run takes it (:func:`uvms.controllers.base.axis_values`).
+    """
+
+    def over(values: Any, changes: Any) -> Any:
+        if values is None or changes is None:
+            return values
+        out = dict(values)
+        for name, value in changes.items():
+            per_axis = isinstance(out.get(name), tuple)
+            out[name] = axis_values(value, m, name) if per_axis else value
+        return out
+
+    return over(base[0], tuned.gains), over(base[1], tuned.observer_gains)
+
+
+def plan(spec: BenchmarkSpec) -> list[_Part]:
+    """Every sweep the benchmark runs, built (and so checked) before any of them runs.
+
+    Each scenario on the suite's base, at default gains and at each tuned label's; a tuned
+    observer's settings by name (``observer_gains``, the disturbance observer's Γ and coupling
+    among them; its form is the benchmark's, :meth:`BenchmarkSpec.observer_gain`).
+    """
     seeds, duration = spec.seeds, spec.duration
     assert seeds is not None  # filled in on construction
     assert duration is not None
@@ -288,10 +347,10 @@ def _general_plan(spec: BenchmarkSpec) -> list[_Part]:
         form,
         config.get("observer_gains"),
         control_period=base.control_period,
+        machine=base.spec().name,
     )
     parts = []
     for entry in spec.scenarios:
-        assert isinstance(entry, GeneralScenario)
         scenario = entry.scenario(duration, base)
 
         def sweep(
@@ -316,67 +375,15 @@ def _general_plan(spec: BenchmarkSpec) -> list[_Part]:
             tuned = spec.tuned[label]
             extra: dict[str, Any] = {"gains": {**(config.get("gains") or {}), controller: dict(tuned.gains)}}
             observer = parse_label(label)[1]
-            if tuned.observer_gains is not None and observer == "do":
-                extra["observer_gamma"] = list(tuned.observer_gains["Gamma"])
-            elif tuned.observer_gains is not None:  # another observer's settings by name
+            if tuned.observer_gains is not None:  # the observer's settings by name (do's form aside)
                 theirs = {
-                    k: list(v) if isinstance(v, tuple | list) else v for k, v in tuned.observer_gains.items()
+                    k: list(v) if isinstance(v, tuple | list) else v
+                    for k, v in tuned.observer_gains.items()
+                    if not (observer == "do" and k == "form")
                 }
                 extra["observer_gains"] = {**(config.get("observer_gains") or {}), observer: theirs}
-            parts.append(
-                _Part(
-                    entry,
-                    True,
-                    sweep((label,), extra),
-                    {label: _plain_gains(tuned.gains, tuned.observer_gains)},
-                )
-            )
-    return parts
-
-
-def plan(spec: BenchmarkSpec) -> list[_Part]:
-    """Every sweep the benchmark runs, built (and so checked) before any of them runs."""
-    if spec.general:
-        return _general_plan(spec)
-    seeds, duration = spec.seeds, spec.duration
-    assert seeds is not None  # filled in on construction
-    assert duration is not None
-    gains, observers = _defaults()
-    observer = next(g for g in observers.values() if isinstance(g, DOGains))  # the file's [observer.do]
-    parts = []
-    for entry in spec.scenarios:
-        assert isinstance(entry, SuiteScenario)
-        scenario = entry.scenario(duration)
-
-        def sweep(labels: tuple[str, ...], config: dict[str, Any], f: float = entry.uncertainty) -> SweepSpec:
-            assert seeds is not None
-            assert duration is not None
-            return SweepSpec(
-                grid={"uncertainty": (f,)},
-                labels=labels,
-                seeds=seeds,
-                base_seed=BASE_SEED,
-                duration=duration,
-                noise=None,
-                trace_period=duration,
-                config=config,
-            )
-
-        plain = {
-            label: _plain_gains(gains[c], observers.get(o))
-            for label in spec.labels
-            for c, o in [parse_label(label)]
-        }
-        parts.append(_Part(entry, False, sweep(spec.labels, config_of(scenario, gains, observer)), plain))
-        for label in spec.tuned_labels():
-            controller, key = parse_label(label)
-            tuned = spec.tuned[label]
-            theirs, others = tuned.observer_gains, {}
-            if theirs is not None and not isinstance(theirs, DOGains):  # another observer's: its table
-                theirs, others = None, {key: theirs}
-            config = config_of(scenario, {**gains, controller: tuned.gains}, theirs or observer, others)
-            plain_tuned = {label: _plain_gains(tuned.gains, tuned.observer_gains)}
-            parts.append(_Part(entry, True, sweep((label,), config), plain_tuned))
+            used = _used(bases[label], tuned, base.task_dim)
+            parts.append(_Part(entry, True, sweep((label,), extra), {label: _plain_gains(*used)}))
     return parts
 
 
@@ -423,9 +430,7 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
     the running sweep within about a second (``KeyboardInterrupt``); nothing is kept.
     """
     parts = plan(spec)
-    metrics: tuple[str, ...] = ROW_METRICS
-    if spec.general:  # a planar task (task_dim 2, a planar base) has no z: no rms_z
-        metrics = tuple(m for m in GENERAL_ROW_METRICS if m != "rms_z" or spec.base_scenario().task_dim != 2)
+    metrics = spec.metrics()
     total = sum(part.sweep.n_runs for part in parts)
     start = time.perf_counter()
     rows: list[dict[str, Any]] = []
@@ -471,7 +476,7 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
             "seeds": spec.seeds,
             "base_seed": BASE_SEED,
             "duration": float(spec.duration or 0.0),
-            "noise": "zero-mean" if not spec.general else _noise(spec.base_scenario()),
+            "noise": _noise(spec.base_scenario()),
             "statistic": "median",
             "band": list(BAND),
         },
@@ -484,23 +489,13 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
     return Benchmark(document, pd.concat(tables, ignore_index=True))
 
 
-_PLANAR = SuiteScenario("", "", 0.2, "uniform").scenario(1.0)
-"""A planar suite scenario: what :func:`~uvms.tune.machine.machine_of` names the planar machine by."""
-
-
 def _noise(scenario: SpatialScenario) -> str:
     """A general scenario's sensor noise as a word: ``zero-mean`` (its sensors' levels) or ``off``."""
     return "zero-mean" if scenario.noise.on else "off"
 
 
 def _general_keys(spec: BenchmarkSpec, metrics: tuple[str, ...]) -> dict[str, Any]:
-    """A general suite's document keys: its machine, its base scenario and its rows' metrics.
-
-    A planar suite's document has none of them (its layout stays what it was; readers take
-    :data:`ROW_METRICS` and the paper's planar machine).
-    """
-    if not spec.general:
-        return {}
+    """The document's keys of its machine: the machine, the base scenario and the rows' metrics."""
     return {
         "plant": spec.machine(),
         "base": {**(spec.base or {}), "scenario": spec.base_scenario().to_dict()},

@@ -19,17 +19,15 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from uvms import fields
 from uvms.atomic import verify_beside
-from uvms.controllers import REGISTRY, GainWarning
+from uvms.controllers import REGISTRY
 from uvms.observers import DOGains, observer_gains_type
 from uvms.simulation.closed_loop import parse_label
-from uvms.tune.machine import PLANAR_MACHINE
+from uvms.tune.machine import PAPER_MACHINE
 from uvms.tune.result import check_machine
 
 __all__ = ["OBSERVER_PREFIX", "TUNE_FILE", "Tuned", "read_tuned"]
@@ -45,10 +43,10 @@ class Tuned:
     """A label's tuned gains: the controller's, and the observer's (None without one)."""
 
     gains: Any
-    """A gains dataclass (planar), or a mapping of gain names to values (general: m per axis)."""
+    """A mapping of gain names to values (one, or one per task axis)."""
     observer_gains: Any | None
-    """The observer's: a gains dataclass (planar), by name (general: ``{"Gamma": m values, "form": ...}``
-    for ``do``, ``{"omega": m values}`` for ``eso``)."""
+    """The observer's settings by name: ``{"Gamma": per axis, "form": ..., "coupling": ...}`` for
+    ``do`` (``coupling`` where the result has it), ``{"omega": per axis}`` for ``eso``."""
 
 
 def read_tuned(
@@ -56,9 +54,9 @@ def read_tuned(
 ) -> dict[str, Tuned]:
     """The tuned gains of every label in ``directory/tune.json``, checked.
 
-    ``machine`` is the benchmark's (:func:`uvms.tune.machine.machine_of`; default the paper's planar
-    system) and ``observer_gain`` a general benchmark's observer form: a result tuned elsewhere,
-    or with another form, is refused.
+    ``machine`` is the benchmark's (:func:`uvms.tune.machine.machine_of`; default the paper's,
+    :data:`~uvms.tune.machine.PAPER_MACHINE`) and ``observer_gain`` the benchmark's observer form:
+    a result tuned elsewhere, or with another form, is refused.
 
     Raises
     ------
@@ -81,23 +79,19 @@ def read_tuned(
     labels = data.get("labels") if isinstance(data, dict) else None
     if not isinstance(labels, dict):
         raise ValueError(f"{path}: labels = {labels!r}: must map each label to its result")
-    machine = dict(PLANAR_MACHINE) if machine is None else machine
+    machine = dict(PAPER_MACHINE) if machine is None else machine
     remedy = (
-        "tune on it: `uvms tune --scenario spatial` or a general scenario file"
-        if machine["kind"] != "planar"
-        else "tune on it: `uvms tune` without --scenario, or a planar scenario file"
+        "tune on it: `uvms tune` with the benchmark's --scenario, a scenario file or --model (any machine)"
     )
     check_machine(f"--tuned {directory}", data, machine, remedy)
-    general = machine["kind"] != "planar"
-    return {label: _entry(path, label, entry, general, observer_gain) for label, entry in labels.items()}
+    return {label: _entry(path, label, entry, observer_gain) for label, entry in labels.items()}
 
 
-def _entry(path: Path, label: str, entry: Any, general: bool, observer_gain: str | None) -> Tuned:
-    """One label's tuned gains, their names checked, and their values (a planar result's).
+def _entry(path: Path, label: str, entry: Any, observer_gain: str | None) -> Tuned:
+    """One label's tuned gains by name, their names checked (their values by the benchmark's sweep).
 
-    A general result's values are checked by the benchmark's sweep
-    (:func:`uvms.simulation.spatial.resolve_spatial`) before any run; here its names, and its
-    observer's form against ``observer_gain``.
+    The values are checked by the benchmark's sweep (:func:`uvms.simulation.spatial.resolve_spatial`)
+    before any run; here the names, and the disturbance observer's form against ``observer_gain``.
     """
     where = f"{path}: labels.{label}"
     try:
@@ -110,10 +104,7 @@ def _entry(path: Path, label: str, entry: Any, general: bool, observer_gain: str
     gains_type = REGISTRY[controller].gains
     obs_type = observer_gains_type(observer)
     own = {f.name for f in dataclasses.fields(gains_type)}
-    if general and obs_type is DOGains:  # a general do's gains: Γ per axis and the form it is read in
-        theirs = {"Gamma", "form"}
-    else:
-        theirs = set() if obs_type is None else {f.name for f in dataclasses.fields(obs_type)}
+    theirs = set() if obs_type is None else {f.name for f in dataclasses.fields(obs_type)}
     mine: dict[str, Any] = {}
     obs: dict[str, Any] = {}
     for key, value in gains.items():
@@ -125,28 +116,23 @@ def _entry(path: Path, label: str, entry: Any, general: bool, observer_gain: str
         else:
             known = ", ".join([*sorted(own), *(OBSERVER_PREFIX + n for n in sorted(theirs))])
             raise ValueError(f"{where}.gains.{key} = {value!r}: {label} has no such gain; known: {known}")
-    if general and obs_type is DOGains:
-        return _general(where, mine, obs, observer_gain)
-    if general:  # another observer's settings by name, checked by the benchmark's sweep
-        return Tuned(mine, obs if obs_type is not None else None)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", GainWarning)
-            tuned = fields.from_dict(gains_type, mine, f"{where}.gains")
-            tuned_obs = None if obs_type is None else fields.from_dict(obs_type, obs, f"{where}.gains")
-    except ValueError as exc:
-        raise ValueError(str(exc).replace("\n", "; ")) from None
-    return Tuned(tuned, tuned_obs)
+    if obs_type is DOGains:
+        return _with_do(where, mine, obs, observer_gain)
+    return Tuned(mine, obs if obs_type is not None else None)
 
 
-def _general(where: str, mine: dict[str, Any], obs: dict[str, Any], observer_gain: str | None) -> Tuned:
-    """A general result's label with the disturbance observer: its Γ present, read in the benchmark's form."""
+def _with_do(where: str, mine: dict[str, Any], obs: dict[str, Any], observer_gain: str | None) -> Tuned:
+    """A label with the disturbance observer: its Γ present, read in the benchmark's form.
+
+    A result without ``observer.form`` (the paper's, before its study was the general one) has
+    the paper's diagonal Γ.
+    """
     if "Gamma" not in obs:
         raise ValueError(f"{where}.gains: no observer.Gamma for a label with the observer")
-    form = obs.get("form")
+    form = obs.setdefault("form", "diagonal")
     if observer_gain is not None and form != observer_gain:
         raise ValueError(
             f"{where}.gains.observer.form = {form!r}: the benchmark's observer form is {observer_gain!r}, "
             "and Γ means another thing in another form; tune with the benchmark's form"
         )
-    return Tuned(mine, {"Gamma": obs["Gamma"], "form": form})
+    return Tuned(mine, obs)

@@ -67,7 +67,7 @@ def _suite_and_base(
     if suite is not None and not is_general(suite):
         given_as = f"--model {model}" if scenario_file is None else f"--scenario {scenario_file}"
         raise UserError(
-            f"--suite {suite}: the paper's planar suite; {given_as} runs a general one "
+            f"--suite {suite}: the paper's condition, on its own scenario; {given_as} runs a general one "
             f"({', '.join(v for v in SUITES if is_general(v))})"
         )
     version = GENERAL_VERSION if suite is None else suite
@@ -115,7 +115,7 @@ def build_spec(
         probe = BenchmarkSpec(suite_version=version, labels=wanted, quick=quick, base=base)
         found = {} if tuned is None else read_tuned(tuned, probe.machine(), _form(probe))
         _check_tuned(tuned, found, wanted, quiet)
-        return BenchmarkSpec(
+        spec = BenchmarkSpec(
             suite_version=version,
             labels=wanted,
             seeds=protocol.seeds if seeds is None else seeds,
@@ -131,11 +131,19 @@ def build_spec(
             if text.startswith(f"{name}"):
                 text = f"--{'suite' if name == 'suite_version' else name}{text[len(name) :]}"
         raise UserError(text) from None
+    if found:  # the tuned values, by the runs' own rules, before any run
+        from uvms.benchmark.run import plan
+
+        try:
+            plan(spec)
+        except ValueError as exc:
+            raise UserError(f"--tuned {tuned}: {exc}") from None
+    return spec
 
 
-def _form(spec: BenchmarkSpec) -> str | None:
-    """A general benchmark's observer form (None for the planar one)."""
-    return spec.observer_gain() if spec.general else None
+def _form(spec: BenchmarkSpec) -> str:
+    """The benchmark's observer form (:meth:`~uvms.benchmark.BenchmarkSpec.observer_gain`)."""
+    return spec.observer_gain()
 
 
 def _check_size(spec: BenchmarkSpec, quiet: bool) -> None:
@@ -182,20 +190,21 @@ def _check_tuned(tuned: Path | None, found: dict[str, Any], wanted: tuple[str, .
         )
 
 
-PLANAR_COLUMNS = (("RMS [m]", "rms"), ("energy [N² s]", "control_energy"), ("HF", "hf_share"))
-"""The metric columns of the planar suite's table (header, row key)."""
-GENERAL_COLUMNS = (
+PAPER_COLUMNS = (("RMS [m]", "rms"), ("energy [N² s]", "control_energy"), ("HF", "hf_share"))
+"""The headline columns of a machine without thrusters (header, row key): the paper's."""
+THRUSTER_COLUMNS = (
     ("RMS [m]", "rms"),
     ("thrust [N² s]", "thrust_energy"),
     ("sat.", "saturation_share"),
     ("tilt [°]", "max_roll_pitch_deg"),
     ("TV", "chattering"),
 )
-"""The metric columns of a general suite's table (header, row key)."""
+"""The headline columns of a machine with thrusters (``benchmark.json`` and the leaderboard: every metric)."""
 
 
-def _row_table(rows: list[dict[str, Any]], title: str, general: bool = False) -> Table:
-    columns = GENERAL_COLUMNS if general else PLANAR_COLUMNS
+def _row_table(rows: list[dict[str, Any]], title: str, metrics: tuple[str, ...]) -> Table:
+    chosen = THRUSTER_COLUMNS if "thrust_energy" in metrics else PAPER_COLUMNS
+    columns = [(h, k) for h, k in chosen if k in metrics]
     table = new_table(title)
     for name in ("scenario", "label", "gains", *(h for h, _ in columns), "diverged"):
         table.add_column(escape(name), justify="left" if name in ("scenario", "label", "gains") else "right")
@@ -257,7 +266,7 @@ def run(
     quick = ", --quick" if spec.quick else ""
     model = spec.machine()["model"]
     title = f"Benchmark suite {spec.suite_version} on {model}: median over {spec.seeds} seeds{quick}"
-    show_table(_row_table(doc["rows"], title, spec.general))
+    show_table(_row_table(doc["rows"], title, tuple(doc["metrics"])))
     if found is not None:
         if not found:
             stdout.print("compared with the old result: nothing changed", highlight=False)
