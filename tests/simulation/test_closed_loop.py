@@ -147,12 +147,22 @@ def test_compiled_and_interpreted_closed_loop_agree(tmp_path: Path) -> None:
     np.testing.assert_allclose(logs[0], logs[1], rtol=1e-10, atol=1e-12)
 
 
-def test_planar_observer_gains_on_a_general_scenario_are_refused_not_dropped() -> None:
-    """``simulate``'s one path refuses the planar face's ``observer_gains`` on a general scenario."""
+def test_gains_objects_on_a_general_scenario_are_taken_by_name_not_dropped() -> None:
+    """The general face takes the paper's gains objects by name: the planar face's run, bit for bit.
+
+    On a 3-axis task the paper's (x, y) Γ has the wrong length: refused in one line, not dropped.
+    """
+    from uvms.controllers import CSMCGains
     from uvms.observers import DOGains
     from uvms.scenario import spatial
 
-    with pytest.raises(
-        ValueError, match=r"^observer_gains = DOGains\(.*\): a general scenario takes .* by name"
-    ):
+    planar = paper(duration=0.2)
+    gains, observer = CSMCGains(K=3.0, lam=(0.5, 2.0)), DOGains(Gamma=(120.0, 300.0), coupling=False)
+    general = simulate(planar.to_spatial(), "csmc+do", seed=4, gains=gains, observer_gains=observer)
+    alone = simulate(planar, "csmc+do", seed=4, gains=gains, observer_gains=observer)
+    assert np.array_equal(general.log["e"], alone.log["e"])
+    assert np.array_equal(general.log["tau_cmd"], alone.log["tau_cmd"])
+    with pytest.raises(ValueError, match=r"Gamma = \[200\.0, 200\.0\]: must be one number or 3 numbers"):
         simulate(spatial(duration=0.1), "csmc+do", observer_gains=DOGains())
+    with pytest.raises(ValueError, match=r"^gains = CSMCGains\(.*\): label 'nftsmc' takes a NFTSMCGains"):
+        simulate(spatial(duration=0.1), "nftsmc", gains=CSMCGains())

@@ -367,3 +367,13 @@ def pack_axes(
                 warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
         out[a] = g.pack()[0]
     return out
+
+
+def by_name(gains: Any) -> dict[str, Any]:
+    """A gains dataclass's fields by name (a per-axis one as its tuple): the general face's form.
+
+    ``CSMCGains(K=3.0)`` → ``{"K": (3.0, 3.0), "Phi": (0.05, 0.05), "lam": (1.0, 1.0)}``: the
+    mapping that :func:`uvms.simulation.spatial.resolve_spatial` (and every layer above it: sweeps,
+    studies, the benchmark) takes for the same run.
+    """
+    return {f.name: getattr(gains, f.name) for f in dataclasses.fields(gains)}

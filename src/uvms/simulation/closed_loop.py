@@ -164,11 +164,15 @@ def resolve_run(
     if isinstance(scenario, SpatialScenario):
         from uvms.simulation.spatial import resolve_spatial
 
-        if observer_gains is not None and not isinstance(observer_gains, Mapping):
+        if not (
+            observer_gains is None
+            or isinstance(observer_gains, Mapping)
+            or dataclasses.is_dataclass(observer_gains)
+        ):
             raise ValueError(
                 f"observer_gains = {observer_gains!r}: a general scenario takes the observer's settings "
                 "by name, one number or task_dim per axis ({'Gamma': 150.0}; "
-                "uvms.simulation.spatial.resolve_spatial)"
+                "uvms.simulation.spatial.resolve_spatial), or its gains object (DOGains(...))"
             )
         return resolve_spatial(
             scenario, label, seed=seed, gains=gains, observer_gains=observer_gains, **general

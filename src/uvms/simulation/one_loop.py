@@ -19,14 +19,10 @@ import warnings
 from typing import Any
 
 from uvms.controllers import GainWarning
+from uvms.controllers.base import by_name
 from uvms.simulation.spatial import SpatialRun, resolve_spatial
 
 __all__ = ["by_name", "general_arguments", "spatial_run"]
-
-
-def by_name(gains: Any) -> dict[str, Any]:
-    """A gains dataclass's fields by name (a per-axis one as its tuple): what the general face takes."""
-    return {f.name: getattr(gains, f.name) for f in dataclasses.fields(gains)}
 
 
 def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:

@@ -22,7 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms.controllers import REGISTRY, GainWarning
-from uvms.controllers.base import axis_values, pack_axes, per_axis_fields
+from uvms.controllers.base import axis_values, by_name, pack_axes, per_axis_fields
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.metrics import Metrics
 from uvms.model.kinematics import end_effector
@@ -135,21 +135,23 @@ def resolve_spatial(
     label: str,
     *,
     seed: int = 0,
-    gains: Mapping[str, Any] | None = None,
+    gains: Mapping[str, Any] | Any | None = None,
     observer_gamma: float | Sequence[float] | None = None,
     orientation_gains: Mapping[str, Any] | None = None,
     observer_gain: str | None = None,
     observer_coupling: bool | None = None,
     observer_bandwidth: float | Sequence[float] | None = None,
-    observer_gains: Mapping[str, Any] | None = None,
+    observer_gains: Mapping[str, Any] | Any | None = None,
 ) -> SpatialRun:
     """Check the label, the gains (per axis, length m) and the seed; fill in the defaults.
 
     Every default is the machine's (:func:`uvms.simulation.defaults.machine_defaults` of the
     scenario's machine: the paper's on ``paper-planar``, :data:`~uvms.simulation.defaults.SPATIAL`
     on the others); below, the general machines' are named.
-    ``gains`` maps the controller's gain names to one number (every axis) or m numbers; names it
-    leaves out take :data:`~uvms.scenario.spatial_scenario.SPATIAL_GAINS`, then the gains type's defaults.
+    ``gains`` maps the controller's gain names to one number (every axis) or m numbers, or is the
+    controller's gains object (``CSMCGains(K=3.0)``: its every field, by name, as the paper's
+    face takes it; ``observer_gains`` likewise takes ``DOGains(...)``); names it leaves out take
+    :data:`~uvms.scenario.spatial_scenario.SPATIAL_GAINS`, then the gains type's defaults.
     On a pose task (m = 6) the defaults of the orientation rows (3-5) are
     :data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS`, and ``orientation_gains``
     (one number or 3 per name) sets those rows alone, after ``gains``; for m < 6 it is refused.
@@ -183,6 +185,8 @@ def resolve_spatial(
     controller, observer = parse_label(label)
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
+    gains = _named(gains, REGISTRY[controller].gains, "gains", label)
+    observer_gains = _named(observer_gains, OBSERVER_REGISTRY[observer].gains, "observer_gains", label)
     m = scenario.task_dim
     machine = machine_defaults(scenario.spec().name)
     values = default_gains(controller, m, machine)
@@ -227,6 +231,21 @@ def resolve_spatial(
     return SpatialRun(
         scenario, controller, observer, packed, packed_observer, int(seed), observer_values=observed
     )
+
+
+def _named(given: Any, cls: type | None, name: str, label: str) -> Any:
+    """Gains given as a gains object (``CSMCGains(K=3.0)``, ``DOGains(...)``) by name; else as given.
+
+    One form for every machine (:func:`uvms.controllers.base.by_name`): the object's every field,
+    a per-axis one as its tuple (the paper's (x, y) pair is a 2-axis task's). An object of another
+    type than the label's is refused in one line.
+    """
+    if given is None or isinstance(given, Mapping) or not dataclasses.is_dataclass(given):
+        return given
+    if cls is None or type(given) is not cls:
+        wanted = "no settings" if cls is None else f"a {cls.__name__} (or its settings by name)"
+        raise ValueError(f"{name} = {given!r}: label {label!r} takes {wanted}")
+    return by_name(given)
 
 
 ALIASES: Mapping[str, tuple[str, str]] = {

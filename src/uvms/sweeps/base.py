@@ -165,7 +165,7 @@ def general_of_file(file: PlanarFile, scenario: SpatialScenario) -> dict[str, An
     coupling and form among them), as :func:`uvms.simulation.one_loop.general_arguments` gives them
     to a single run: a sweep's run is that run.
     """
-    from uvms.simulation.one_loop import by_name
+    from uvms.controllers.base import by_name
 
     observers = {key: file.observer_gains(key) for key, o in OBSERVERS.items() if o.gains is not None}
     config = {

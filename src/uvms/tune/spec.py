@@ -121,7 +121,7 @@ class TuneSpec:
         ``observer_settings["do"]``, its other settings (``coupling``): every trial is then the
         run the paper's face makes of those objects, bit for bit.
         """
-        from uvms.simulation.one_loop import by_name
+        from uvms.controllers.base import by_name
 
         def plain(gains: Any) -> Any:
             return gains if gains is None or isinstance(gains, Mapping) else by_name(gains)
