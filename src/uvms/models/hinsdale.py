@@ -367,18 +367,6 @@ def _J(c: Array) -> Array:
     return np.asarray(float(c @ c) * np.eye(3) - np.outer(c, c))
 
 
-def _inertia(I: Array) -> Inertia:  # noqa: E741 - the inertia's symbol
-    """A symmetric 3 × 3 inertia [kg m²] as an :class:`Inertia`."""
-    return Inertia(
-        ixx=float(I[0, 0]),
-        iyy=float(I[1, 1]),
-        izz=float(I[2, 2]),
-        ixy=float(I[0, 1]),
-        ixz=float(I[0, 2]),
-        iyz=float(I[1, 2]),
-    )
-
-
 def _point_mass(m: float, r: Array) -> Array:
     """Spatial inertia [lin; ang] of a point mass ``m`` [kg] at ``r`` [m] (Fossen 2011, eq. 3.44)."""
     S = _skew(tuple(float(x) for x in r))
@@ -424,7 +412,7 @@ def _split(body: Body, weights: list[tuple[float, Array]], g: float, added_inert
         body,
         mass=m_w,
         com=tuple(float(x) for x in c_w),  # type: ignore[arg-type]
-        inertia=_inertia(I_rb),
+        inertia=Inertia.from_matrix(I_rb),
         added_mass=tuple(tuple(float(x) for x in row) for row in MA),
         sources=sources,
     )
@@ -462,7 +450,7 @@ def _flu_to_frd(spec: ModelSpec) -> ModelSpec:
         base,
         com=_tuple3(R @ np.asarray(base.com)),
         cob=_tuple3(R @ np.asarray(base.cob)),
-        inertia=_inertia(R @ base.inertia.matrix() @ R),
+        inertia=Inertia.from_matrix(R @ base.inertia.matrix() @ R),
         added_mass=six(base.added_mass),
         linear_damping=six(base.linear_damping),
     )

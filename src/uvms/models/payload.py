@@ -15,7 +15,7 @@ from dataclasses import replace
 import numpy as np
 import numpy.typing as npt
 
-from uvms.models.spec import Inertia, ModelSpec, rpy_matrix
+from uvms.models.spec import Inertia, ModelSpec, lump, rpy_matrix
 
 __all__ = ["payload_point", "with_payload"]
 
@@ -72,31 +72,17 @@ def with_payload(
         if b.name != body_name:
             bodies.append(b)
             continue
-        m0, mp = float(b.mass), float(mass)
-        m1 = m0 + mp
         c0 = np.asarray(b.com, dtype=np.float64)
-        c1 = (m0 * c0 + mp * r) / m1
-        d = c0 - c1
-        e = r - c1
-        eye = np.eye(3)
-        Ic = b.inertia.matrix() + m0 * (d @ d * eye - np.outer(d, d)) + mp * (e @ e * eye - np.outer(e, e))
+        m1, c1, Ic = lump(float(b.mass), c0, b.inertia.matrix(), float(mass), r, np.zeros((3, 3)))
         v0, vp = float(b.volume), float(volume)
         v1 = v0 + vp
         cob = (v0 * np.asarray(b.cob, dtype=np.float64) + vp * r) / v1 if v1 > 0.0 else np.asarray(b.cob)
-        inertia = Inertia(
-            ixx=float(Ic[0, 0]),
-            iyy=float(Ic[1, 1]),
-            izz=float(Ic[2, 2]),
-            ixy=float(Ic[0, 1]),
-            ixz=float(Ic[0, 2]),
-            iyz=float(Ic[1, 2]),
-        )
         bodies.append(
             replace(
                 b,
                 mass=m1,
                 com=(float(c1[0]), float(c1[1]), float(c1[2])),
-                inertia=inertia,
+                inertia=Inertia.from_matrix(Ic),
                 volume=v1,
                 cob=(float(cob[0]), float(cob[1]), float(cob[2])),
             )

@@ -40,6 +40,7 @@ __all__ = [
     "ThrustCurve",
     "Thruster",
     "Water",
+    "lump",
     "matrix6",
     "rpy_matrix",
 ]
@@ -229,6 +230,36 @@ class Inertia:
         return np.array(
             [[self.ixx, self.ixy, self.ixz], [self.ixy, self.iyy, self.iyz], [self.ixz, self.iyz, self.izz]]
         )
+
+    @classmethod
+    def from_matrix(cls, I: Array) -> Inertia:  # noqa: E741 - the inertia's symbol
+        """The inverse of :meth:`matrix`: a symmetric 3 × 3 inertia [kg m²] (its upper triangle read)."""
+        return cls(
+            ixx=float(I[0, 0]),
+            iyy=float(I[1, 1]),
+            izz=float(I[2, 2]),
+            ixy=float(I[0, 1]),
+            ixz=float(I[0, 2]),
+            iyz=float(I[1, 2]),
+        )
+
+
+def lump(m1: float, c1: Array, I1: Array, m2: float, c2: Array, I2: Array) -> tuple[float, Array, Array]:
+    """Two rigid bodies as one: mass [kg], centre of mass [m] and inertia about it [kg m²].
+
+    Each body's inertia ``I_k`` is about its own centre of mass ``c_k``; the parallel-axis theorem
+    moves it to the common one, ``I = Σ I_k + m_k (|d_k|² I₃ − d_k d_kᵀ)``, ``d_k = c_k − c``
+    (a point mass is a body with ``I_k = 0``).
+    """
+    m = m1 + m2
+    if m == 0.0:
+        return 0.0, np.zeros(3), np.zeros((3, 3))
+    c = (m1 * c1 + m2 * c2) / m
+    out = np.zeros((3, 3))
+    for mk, ck, Ik in ((m1, c1, I1), (m2, c2, I2)):
+        d = ck - c
+        out += Ik + mk * (d @ d * np.eye(3) - np.outer(d, d))
+    return m, c, out
 
 
 @dataclass(frozen=True)

@@ -64,6 +64,7 @@ from uvms.models.spec import (
     Thruster,
     Vec3,
     Water,
+    lump,
     rpy_matrix,
 )
 
@@ -203,19 +204,6 @@ def _rpy(R: Array) -> tuple[float, float, float]:
 def _origin(T: Array) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
     x, y, z = (float(v) for v in T[:3, 3])
     return (x, y, z), _rpy(T[:3, :3])
-
-
-def _lump(m1: float, c1: Array, I1: Array, m2: float, c2: Array, I2: Array) -> tuple[float, Array, Array]:
-    """Two rigid bodies as one: mass, centre of mass, inertia about it (parallel axes)."""
-    m = m1 + m2
-    if m == 0.0:
-        return 0.0, np.zeros(3), np.zeros((3, 3))
-    c = (m1 * c1 + m2 * c2) / m
-    out = np.zeros((3, 3))
-    for mk, ck, Ik in ((m1, c1, I1), (m2, c2, I2)):
-        d = ck - c
-        out += Ik + mk * (d @ d * np.eye(3) - np.outer(d, d))
-    return m, c, out
 
 
 def from_urdf(
@@ -380,7 +368,7 @@ def from_urdf(
         R = T[:3, :3]
         Ic = R @ np.asarray(link.inertial.inertia, dtype=np.float64) @ R.T
         b = body_of[name]
-        mass[b], com[b], inertia[b] = _lump(
+        mass[b], com[b], inertia[b] = lump(
             mass[b], com[b], inertia[b], float(link.inertial.mass), T[:3, 3], Ic
         )
     massless = [b for b in order if mass[b] <= 0.0]
@@ -482,9 +470,7 @@ def from_urdf(
                 name=b,
                 mass=mass[b],
                 com=tuple(float(x) for x in com[b]),  # type: ignore[arg-type]
-                inertia=Inertia(
-                    ixx=Ib[0, 0], iyy=Ib[1, 1], izz=Ib[2, 2], ixy=Ib[0, 1], ixz=Ib[0, 2], iyz=Ib[1, 2]
-                ),
+                inertia=Inertia.from_matrix(Ib),
                 **extra,
             )
         except ModelError as exc:  # e.g. a negative <limit velocity>: say which file
