@@ -6,10 +6,10 @@ import math
 import warnings
 
 from uvms.controllers import CSMCGains, GainWarning, NFTSMCGains
+from uvms.controllers.base import by_name
 from uvms.observers import DOGains
 from uvms.scenario import paper
 from uvms.simulation.closed_loop import simulate
-from uvms.simulation.one_loop import by_name
 from uvms.tune.measure import Trial, general_run, outcomes
 
 

@@ -35,19 +35,20 @@ from uvms.benchmark.suite import (
     protocol,
     suite,
 )
-from uvms.benchmark.tuned import OBSERVER_PREFIX, Tuned
+from uvms.benchmark.tuned import Tuned
 from uvms.controllers import REGISTRY
 from uvms.controllers.base import axis_values
 from uvms.observers import REGISTRY as OBSERVERS
+from uvms.observers.do import machine_form
 from uvms.scenario import SpatialScenario
 from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.defaults import machine_defaults
-from uvms.simulation.spatial import default_observer_gain
+from uvms.sweeps.loops import absent_measures
 from uvms.sweeps.runner import run_sweep
 from uvms.sweeps.spec import SweepSpec
 from uvms.sweeps.summary import BAND, summarise
 from uvms.tune.machine import machine_of
-from uvms.tune.space import general_bases
+from uvms.tune.space import flat_gains, general_bases
 from uvms.versions import versions
 
 __all__ = [
@@ -125,17 +126,11 @@ METRICS = (
 def machine_metrics(scenario: SpatialScenario) -> tuple[str, ...]:
     """The metrics of :data:`METRICS` that ``scenario``'s machine and task have.
 
-    ``rms_z`` on a task with a z axis (not a planar one, m = 2), ``thrust_energy`` and
-    ``saturation_share`` with thrusters, ``max_roll_pitch_deg`` on a free base: suite 1's rows
-    (the paper's machine) are :data:`ROW_METRICS`.
+    ``rms_z`` on a task with a z axis (not a planar one, m = 2), and the machine's measures as a
+    sweep's row has them (:func:`uvms.sweeps.loops.absent_measures`: the thrust ones with
+    thrusters, the tilt on a free base): suite 1's rows (the paper's machine) are :data:`ROW_METRICS`.
     """
-    drop = set()
-    if scenario.task_dim == 2:
-        drop.add("rms_z")
-    if scenario.actuation != "thrusters":
-        drop |= {"thrust_energy", "saturation_share"}
-    if scenario.base != "free":
-        drop.add("max_roll_pitch_deg")
+    drop = {*absent_measures(scenario), *(("rms_z",) if scenario.task_dim == 2 else ())}
     return tuple(m for m in METRICS if m not in drop)
 
 
@@ -268,8 +263,7 @@ class BenchmarkSpec:
         if form is not None:
             return str(form)
         scenario = self.base_scenario()
-        own = machine_defaults(scenario.spec().name).observer_gain
-        return own if own is not None else default_observer_gain(scenario.task_dim)
+        return machine_form(machine_defaults(scenario.spec().name), scenario.task_dim)
 
     def metrics(self) -> tuple[str, ...]:
         """The metrics of the rows: those the base's machine and task have (:func:`machine_metrics`)."""
@@ -289,21 +283,6 @@ class _Part:
     sweep: SweepSpec
     gains: dict[str, dict[str, Any]]
     """The plain gains of each of its labels (controller fields, then ``observer.``-prefixed ones)."""
-
-
-def _plain(gains: Any) -> dict[str, Any]:
-    """A gains dataclass's plain form, or a mapping's (a tuple per axis as a list)."""
-    if isinstance(gains, Mapping):
-        return {k: list(v) if isinstance(v, tuple | list) else v for k, v in gains.items()}
-    plain: dict[str, Any] = fields.to_dict(gains)
-    return plain
-
-
-def _plain_gains(gains: Any, observer_gains: Any | None) -> dict[str, Any]:
-    out = _plain(gains)
-    if observer_gains is not None:
-        out.update({OBSERVER_PREFIX + k: v for k, v in _plain(observer_gains).items()})
-    return out
 
 
 def _used(base: tuple[Any, Any], tuned: Tuned, m: int) -> tuple[dict[str, Any], Any]:
@@ -368,7 +347,7 @@ def plan(spec: BenchmarkSpec) -> list[_Part]:
                 scenario="spatial",
             )
 
-        plain = {label: _plain_gains(*bases[label]) for label in spec.labels}
+        plain = {label: flat_gains(*bases[label]) for label in spec.labels}
         parts.append(_Part(entry, False, sweep(spec.labels, {}), plain))
         for label in spec.tuned_labels():
             controller, _ = parse_label(label)
@@ -383,14 +362,14 @@ def plan(spec: BenchmarkSpec) -> list[_Part]:
                 }
                 extra["observer_gains"] = {**(config.get("observer_gains") or {}), observer: theirs}
             used = _used(bases[label], tuned, base.task_dim)
-            parts.append(_Part(entry, True, sweep((label,), extra), {label: _plain_gains(*used)}))
+            parts.append(_Part(entry, True, sweep((label,), extra), {label: flat_gains(*used)}))
     return parts
 
 
-def size(spec: BenchmarkSpec) -> tuple[int, int]:
-    """``(runs, steps)``: the runs the benchmark makes and their integration steps in all (for an ETA)."""
+def size(parts: list[_Part]) -> tuple[int, int]:
+    """``(runs, steps)`` of the sweeps :func:`plan` built: the runs and their integration steps (an ETA)."""
     runs = steps = 0
-    for part in plan(spec):
+    for part in parts:
         scenario = part.sweep.scenario_at(part.sweep.points()[0])
         runs += part.sweep.n_runs
         steps += part.sweep.n_runs * scenario.control_samples() * scenario.steps_per_control()

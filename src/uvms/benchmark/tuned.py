@@ -29,13 +29,12 @@ from uvms.observers import DOGains, observer_gains_type
 from uvms.simulation.closed_loop import parse_label
 from uvms.tune.machine import PAPER_MACHINE
 from uvms.tune.result import check_machine
+from uvms.tune.space import OBSERVER_PREFIX
 
 __all__ = ["OBSERVER_PREFIX", "TUNE_FILE", "Tuned", "read_tuned"]
 
 TUNE_FILE = "tune.json"
 """The file a tuning result's directory holds."""
-OBSERVER_PREFIX = "observer."
-"""How a tuning study names an observer gain (``observer.Gamma``)."""
 
 
 @dataclass(frozen=True)

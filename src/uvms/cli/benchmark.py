@@ -115,7 +115,7 @@ def build_spec(
         probe = BenchmarkSpec(suite_version=version, labels=wanted, quick=quick, base=base)
         found = {} if tuned is None else read_tuned(tuned, probe.machine(), _form(probe))
         _check_tuned(tuned, found, wanted, quiet)
-        spec = BenchmarkSpec(
+        return BenchmarkSpec(
             suite_version=version,
             labels=wanted,
             seeds=protocol.seeds if seeds is None else seeds,
@@ -131,14 +131,6 @@ def build_spec(
             if text.startswith(f"{name}"):
                 text = f"--{'suite' if name == 'suite_version' else name}{text[len(name) :]}"
         raise UserError(text) from None
-    if found:  # the tuned values, by the runs' own rules, before any run
-        from uvms.benchmark.run import plan
-
-        try:
-            plan(spec)
-        except ValueError as exc:
-            raise UserError(f"--tuned {tuned}: {exc}") from None
-    return spec
 
 
 def _form(spec: BenchmarkSpec) -> str:
@@ -147,12 +139,20 @@ def _form(spec: BenchmarkSpec) -> str:
 
 
 def _check_size(spec: BenchmarkSpec, quiet: bool) -> None:
-    """Refuse a benchmark whose tables would not fit the memory budget; say how long a long one takes."""
+    """Refuse a benchmark whose tables would not fit the memory budget; say how long a long one takes.
+
+    Its every sweep is built first (:func:`~uvms.benchmark.run.plan`, once), so a tuned value the
+    runs' own rules refuse is a ``UserError`` naming ``--tuned``, before any run.
+    """
     from uvms.benchmark.run import plan, size
     from uvms.cli._source import spread, step_cost
 
-    runs, steps = size(spec)
-    first = next(iter(plan(spec))).sweep
+    try:
+        parts = plan(spec)
+    except ValueError as exc:
+        raise UserError(f"--tuned {spec.tuned_from}: {exc}" if spec.tuned_from else str(exc)) from None
+    runs, steps = size(parts)
+    first = parts[0].sweep
     scenario = first.scenario_at(first.points()[0])
     announce_work(
         steps,

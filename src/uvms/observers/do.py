@@ -74,6 +74,7 @@ __all__ = [
     "estimate",
     "init",
     "machine_diagonal",
+    "machine_form",
     "step",
 ]
 
@@ -102,6 +103,14 @@ def default_form(m: int) -> str:
     docs/spatial.md), ``"diagonal"`` (the paper's constant Γ) otherwise.
     """
     return "scheduled" if m == 6 else "diagonal"
+
+
+def machine_form(machine: Any, m: int) -> str:
+    """The form a run of an ``m``-axis task on ``machine`` takes unnamed: the machine's, else the task's.
+
+    ``machine`` as :func:`defaults` reads it (``observer_gain``: the machine family's form, or None).
+    """
+    return machine.observer_gain or default_form(m)
 
 
 def default_gamma(form: str, m: int, diagonal: Sequence[float]) -> tuple[float, ...]:
@@ -137,7 +146,7 @@ def defaults(given: Mapping[str, Any], m: int, machine: Any) -> dict[str, Any]:
             "observer_gains.do.form: 'scheduled' or 'rate' read it as γ [1/s] per axis, 'diagonal' as "
             "Γ [kg/s; kg m²/s]"
         )
-    form = given.get("form") or machine.observer_gain or default_form(m)
+    form = given.get("form") or machine_form(machine, m)
     out: dict[str, Any] = {"form": form, "coupling": machine.coupling}
     if form in GAIN_MODES:  # else the gains type refuses the form, by name
         out["Gamma"] = default_gamma(form, m, machine_diagonal(machine, m))

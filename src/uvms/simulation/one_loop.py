@@ -22,7 +22,7 @@ from uvms.controllers import GainWarning
 from uvms.controllers.base import by_name
 from uvms.simulation.spatial import SpatialRun, resolve_spatial
 
-__all__ = ["by_name", "general_arguments", "spatial_run"]
+__all__ = ["general_arguments", "spatial_run"]
 
 
 def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:

@@ -39,6 +39,7 @@ from uvms.sweeps.fields import gain_changes, observer_changes
 __all__ = [
     "SWEEP_LOOP",
     "SweepLoop",
+    "absent_measures",
     "loop_of",
     "run_spatial_runs",
     "spatial_gains",
@@ -143,19 +144,25 @@ FREE_BASE_MEASURES = ("max_roll_pitch_deg",)
 """The measures of a free base (a planar or fixed one does not roll or pitch)."""
 
 
+def absent_measures(scenario: SpatialScenario) -> tuple[str, ...]:
+    """The measures ``scenario``'s machine has not (its runs measure 0 there).
+
+    :data:`THRUSTER_MEASURES` without thrusters, :data:`FREE_BASE_MEASURES` off a free base.
+    """
+    lacks = () if scenario.actuation == "thrusters" else THRUSTER_MEASURES
+    return lacks + (() if scenario.base == "free" else FREE_BASE_MEASURES)
+
+
 def spatial_row(result: Result) -> dict[str, Any]:
     """The measures of a run as columns of a sweep's table (``rms``, ``rms_x``, ``rms_y``, ...).
 
     :meth:`~uvms.simulation.spatial.Result.measures` where the machine has the quantity
-    (:data:`THRUSTER_MEASURES` with thrusters, :data:`FREE_BASE_MEASURES` on a free base) but the
-    per-coordinate chattering (a list, not a column), then ``status`` and ``t_end``.
+    (:func:`absent_measures`) but the per-coordinate chattering (a list, not a column), then
+    ``status`` and ``t_end``.
     """
     row = result.measures()
     row.pop("chattering_axes")
-    scenario = result.run.scenario
-    lacks: tuple[str, ...] = () if scenario.actuation == "thrusters" else THRUSTER_MEASURES
-    lacks += () if scenario.base == "free" else FREE_BASE_MEASURES
-    for name in lacks:
+    for name in absent_measures(result.run.scenario):
         row.pop(name, None)
     row["status"] = result.status
     row["t_end"] = result.t_end

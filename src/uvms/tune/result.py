@@ -40,12 +40,11 @@ from typing import Any
 
 from optuna.trial import FrozenTrial
 
-from uvms import fields
 from uvms.atomic import verify_beside
 from uvms.tune.budget import excess
 from uvms.tune.machine import PAPER_MACHINE, PLANAR_MACHINE
 from uvms.tune.measure import OPTIONAL_MEANS, Measures
-from uvms.tune.space import OBSERVER_PREFIX, LabelSpace
+from uvms.tune.space import OBSERVER_PREFIX, LabelSpace, flat_gains
 
 __all__ = [
     "check_machine",
@@ -92,18 +91,8 @@ def measures_dict(m: Measures, limits: dict[str, float], prefix: str = "test_") 
     }
 
 
-def _plain(gains: Any) -> dict[str, Any]:
-    """A gains dataclass's plain form, or a mapping's (a tuple per axis as a list)."""
-    if isinstance(gains, dict):
-        return {k: list(v) if isinstance(v, tuple) else v for k, v in gains.items()}
-    plain: dict[str, Any] = fields.to_dict(gains)
-    return plain
-
-
 def _gains(gains: Any, observer: Any) -> dict[str, Any]:
-    own = _plain(gains)
-    theirs = {} if observer is None else _plain(observer)
-    return {"gains": {**own, **{OBSERVER_PREFIX + k: v for k, v in theirs.items()}}}
+    return {"gains": flat_gains(gains, observer)}
 
 
 def split_gains(gains: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any] | None]:

@@ -13,7 +13,7 @@ the same on every axis (the controllers' defaults, the paper's Γ) every axis ta
 where it differs between axes (the spatial observer's default Γ = (1, 15, 25) kg/s, sized to a
 task inertia Λ̂ 30 times larger on z than on x; a pose task's position and orientation rows) the
 number is the geometric mean of the axes and the base's ratios between axes are kept
-(:func:`axis_values_at`, :attr:`LabelSpace.keep_ratios`), so that one number tunes gains of
+(:func:`axis_values_at`), so that one number tunes gains of
 different scales:
 
 - by default every per-axis gain (K, Φ, λ, α, β, Γ, ω_o: the ones described with
@@ -38,7 +38,7 @@ import dataclasses
 import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from uvms import fields
@@ -56,9 +56,11 @@ __all__ = [
     "GainRange",
     "LabelSpace",
     "axis_values_at",
+    "flat_gains",
     "general_bases",
     "label_spaces",
     "parse_range",
+    "plain",
 ]
 
 Bases = Mapping[str, tuple[Any, Any]]
@@ -99,16 +101,12 @@ class LabelSpace:
 
     label: str
     gains: Any
-    """The base gains of the controller: a gains dataclass (planar), or a mapping of every gain
-    field to its value, a tuple of one per task axis for a per-axis gain (general)."""
+    """The base gains of the controller: a mapping of every gain field to its value, a tuple of
+    one per task axis for a per-axis gain."""
     observer_gains: Any
-    """The observer's base gains: its gains dataclass (planar), its settings by name (general:
-    ``{"Gamma": one per axis, "form": ...}`` for ``do``, ``{"omega": one per axis}`` for ``eso``),
-    or None without an observer (or one without settings)."""
+    """The observer's base settings by name (``{"Gamma": one per axis, "form": ...}`` for ``do``,
+    ``{"omega": one per axis}`` for ``eso``), or None without an observer (or one without settings)."""
     ranges: tuple[GainRange, ...]
-    keep_ratios: bool = False
-    """Whether a per-axis gain keeps its base's ratios between axes (general scenarios), or takes
-    the tuned number on every axis (planar)."""
 
     def gains_at(self, params: Mapping[str, float]) -> tuple[Any, Any]:
         """The controller and observer gains with the study's parameter values ``params``."""
@@ -116,33 +114,33 @@ class LabelSpace:
         obs: dict[str, Any] = {}
         for r in self.ranges:
             value = float(params[r.param])
-            base = _value(self.observer_gains if r.observer else self.gains, r.name)
-            if r.per_axis:
-                values = axis_values_at(base, value) if self.keep_ratios else (value,) * len(base)
-                (obs if r.observer else own)[r.name] = values
-            else:
-                (obs if r.observer else own)[r.name] = value
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", GainWarning)
-            gains = _with(self.gains, own)
-            observer = None if self.observer_gains is None else _with(self.observer_gains, obs)
-        return gains, observer
+            base = (self.observer_gains if r.observer else self.gains)[r.name]
+            (obs if r.observer else own)[r.name] = axis_values_at(base, value) if r.per_axis else value
+        observer = None if self.observer_gains is None else {**self.observer_gains, **obs}
+        return {**self.gains, **own}, observer
 
     def base_params(self) -> dict[str, float]:
         """The parameters of the base gains (each clipped into its range)."""
         return {r.param: r.base for r in self.ranges}
 
 
-def _value(gains: Any, name: str) -> Any:
-    """A gain's value in a gains dataclass or a mapping of gains."""
-    return gains[name] if isinstance(gains, Mapping) else getattr(gains, name)
+def plain(gains: Mapping[str, Any] | None) -> Any:
+    """A label's gains (or observer settings) by name as JSON keeps them: a per-axis tuple as a list.
+
+    None (no observer) stays None.
+    """
+    if gains is None:
+        return None
+    return {k: list(v) if isinstance(v, tuple | list) else v for k, v in gains.items()}
 
 
-def _with(gains: Any, changes: Mapping[str, Any]) -> Any:
-    """``gains`` (a gains dataclass or a mapping) with ``changes``."""
-    if isinstance(gains, Mapping):
-        return {**gains, **changes}
-    return replace(gains, **changes)
+def flat_gains(gains: Mapping[str, Any], observer: Mapping[str, Any] | None) -> dict[str, Any]:
+    """A label's gains as ``tune.json`` and ``benchmark.json`` name them, in their :func:`plain` form.
+
+    The controller's by field name, then the observer's settings as ``observer.NAME``
+    (:data:`OBSERVER_PREFIX`).
+    """
+    return {**plain(gains), **{OBSERVER_PREFIX + k: v for k, v in (plain(observer) or {}).items()}}
 
 
 def centre(values: Sequence[float]) -> float:
@@ -283,7 +281,6 @@ def label_spaces(
     bases: Bases,
     ranges: Mapping[str, tuple[float, float]],
     check: Callable[[str, Any, Any], None] | None = None,
-    keep_ratios: bool = False,
     *,
     task_dim: int = 2,
     control_period: float | None = None,
@@ -292,7 +289,7 @@ def label_spaces(
 
     ``bases`` holds each label's base gains (:func:`general_bases`);
     ``check(label, gains, observer_gains)`` raises a ``ValueError`` for gains the run would refuse
-    (the planar gains dataclasses check themselves); ``keep_ratios``: :attr:`LabelSpace.keep_ratios`.
+    (None: the ranges' ends are not run).
     ``control_period`` [s] (None: not known) and ``task_dim`` are the study's, for the default
     ranges an observer's module gives (``tune_ranges``, the module's docstring).
     """
@@ -327,16 +324,16 @@ def label_spaces(
             per_axis, default = kind
             if not default and name not in given[label]:
                 continue
-            value = _value(obs if is_observer else gains, name)
+            value = (obs if is_observer else gains)[name]
             mid = centre(value) if per_axis else float(value)
             around = (mid / FACTOR, mid * FACTOR)
             if is_observer and name in own_ranges:  # the module's bounds hold on every axis
                 low, high = own_ranges[name]
-                spread = keep_ratios and per_axis  # the tuned number is the centre of the axes'
-                around = (low * mid / min(value), high * mid / max(value)) if spread else (low, high)
+                # a per-axis tuned number is the centre of the axes', which keep their ratios
+                around = (low * mid / min(value), high * mid / max(value)) if per_axis else (low, high)
             low, high = given[label].get(name, around)
             found.append(GainRange(name, low, high, min(max(mid, low), high), per_axis, is_observer))
-        space = LabelSpace(label, gains, obs, tuple(found), keep_ratios)
+        space = LabelSpace(label, gains, obs, tuple(found))
         for r in found:  # the gains must accept both ends of every range
             for end in (r.low, r.high):
                 try:

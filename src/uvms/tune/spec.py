@@ -38,7 +38,7 @@ from uvms.simulation.closed_loop import parse_label
 from uvms.simulation.spatial import default_observer_gain, resolve_spatial
 from uvms.tune.budget import Budget, budget_metrics
 from uvms.tune.machine import PLANAR_MACHINE, machine_of
-from uvms.tune.space import LabelSpace, general_bases, label_spaces
+from uvms.tune.space import LabelSpace, general_bases, label_spaces, plain
 
 __all__ = ["PLANAR_MACHINE", "TuneSpec", "machine_of", "run_seed"]
 
@@ -61,7 +61,7 @@ class TuneSpec:
     scenario: SpatialScenario = field(default_factory=lambda: paper(duration=50.0).to_spatial())
     """The scenario every trial runs (its duration, noise and uncertainty included), any machine's;
     the paper's planar settings (a :class:`~uvms.scenario.Scenario`) are taken as their general
-    scenario (:meth:`_from_paper`)."""
+    scenario (:meth:`~uvms.scenario.Scenario.to_spatial`), on construction."""
     gains: Mapping[str, Any] = field(default_factory=dict)
     """The base (default) gains by controller key; a key left out has the defaults: a mapping of
     gain names to one number or m, a scenario file's ``[gains.KEY]``, over
@@ -123,10 +123,10 @@ class TuneSpec:
         """
         from uvms.controllers.base import by_name
 
-        def plain(gains: Any) -> Any:
+        def named(gains: Any) -> Any:
             return gains if gains is None or isinstance(gains, Mapping) else by_name(gains)
 
-        settings = {key: plain(value) for key, value in self.observer_settings.items()}
+        settings = {key: named(value) for key, value in self.observer_settings.items()}
         observer = self.observer
         if isinstance(observer, DOGains):
             if self.observer_gain is not None and self.observer_gain != observer.form:
@@ -137,7 +137,7 @@ class TuneSpec:
             settings["do"] = {**settings.get("do", {}), "coupling": observer.coupling}
             object.__setattr__(self, "observer_gain", observer.form)
             observer = observer.Gamma
-        object.__setattr__(self, "gains", {key: plain(g) for key, g in self.gains.items()})
+        object.__setattr__(self, "gains", {key: named(g) for key, g in self.gains.items()})
         object.__setattr__(self, "observer", observer)
         object.__setattr__(self, "observer_settings", settings)
 
@@ -171,7 +171,7 @@ class TuneSpec:
 
         for label, (gains, observer) in bases.items():  # the base gains must be valid themselves
             check(label, gains, observer)
-        return label_spaces(labels, bases, ranges, check, keep_ratios=True, task_dim=m, control_period=period)
+        return label_spaces(labels, bases, ranges, check, task_dim=m, control_period=period)
 
     def machine(self) -> dict[str, Any]:
         """The machine this study tunes on (:func:`machine_of`)."""
@@ -210,7 +210,7 @@ class TuneSpec:
             "seed": self.seed,
             "scenario": fields.to_dict(self.scenario, omit_none=True),
             "base_gains": {
-                label: {"gains": _plain(s.gains), "observer_gains": _plain(s.observer_gains)}
+                label: {"gains": plain(s.gains), "observer_gains": plain(s.observer_gains)}
                 for label, s in spaces_.items()
             },
             "ranges": {label: {r.param: [r.low, r.high] for r in s.ranges} for label, s in spaces_.items()},
@@ -220,14 +220,5 @@ class TuneSpec:
         data["budget_metrics"] = list(self.budget_metrics())
         if self.observer_gain is not None:
             data["observer_gain"] = self.observer_gain
-        plain: dict[str, Any] = json.loads(json.dumps(data))
-        return plain
-
-
-def _plain(gains: Any) -> Any:
-    """Plain form of a label's gains: a gains dataclass's, or a mapping's (tuples as lists); None."""
-    if gains is None:
-        return None
-    if isinstance(gains, Mapping):
-        return {k: list(v) if isinstance(v, tuple) else v for k, v in gains.items()}
-    return fields.to_dict(gains)
+        out: dict[str, Any] = json.loads(json.dumps(data))
+        return out
