@@ -26,7 +26,6 @@ from uvms.scenario import Scenario
 from uvms.simulation.closed_loop import parse_label
 
 if TYPE_CHECKING:
-    from uvms.observers import DOGains
     from uvms.scenario import SpatialScenario
     from uvms.simulation.result import Result
 
@@ -112,110 +111,49 @@ ROW_KEYS = (
 """The metrics a row may hold, in order: the union of the planar and the general loop's rows."""
 
 
+def follows_paper(scenario: Any) -> bool:
+    """Whether ``scenario`` is the paper's protocol: its planar machine with the per-parameter draw.
+
+    The paper's planar :class:`~uvms.scenario.Scenario`, or a general scenario (object or plain
+    form) with ``uncertainty_draw = "planar"`` (:meth:`~uvms.scenario.Scenario.to_spatial`'s, which
+    only the paper's machine takes). Its runs sit beside Table 1 (:data:`uvms.paper.TABLE1`), in
+    ``table1.json``, with the paper's metrics (:data:`uvms.metrics.PAPER_METRICS`) and figures.
+    """
+    if isinstance(scenario, Scenario):
+        return True
+    if isinstance(scenario, Mapping):
+        return scenario.get("uncertainty_draw") == "planar"
+    return getattr(scenario, "uncertainty_draw", None) == "planar"
+
+
 @dataclass(frozen=True)
 class Loop:
-    """How the labels of one scenario type are resolved: each then runs on the one loop.
+    """What a comparison of one protocol shows: every label then runs on the one loop.
 
     Attributes
     ----------
     labels
         The labels :func:`compare` runs when given none (:func:`default_labels` of its kind).
-    resolve
-        ``resolve(scenario, label, seed=, gains=, **observer)``: the checked general run
-        (:class:`~uvms.simulation.spatial.SpatialRun`; raises ``ValueError`` naming the setting),
-        ``gains`` the controller's (or None), run by :func:`~uvms.simulation.spatial.run_spatial`.
-    observer
-        The observer settings the loop takes (keyword names of :func:`compare`).
     reference
         Published numbers by label, shown beside the rows as ``paper_<metric>``.
     table
         The name of the comparison's file (``table1.json``, ``spatial.json``; :mod:`uvms.io`).
     metrics
         The metrics of :data:`ROW_KEYS` its rows hold (:data:`uvms.metrics.PAPER_METRICS` on the
-        paper's scenario); None: every one its runs measured.
+        paper's protocol); None: every one its runs measured.
     """
 
     labels: tuple[str, ...]
-    resolve: Callable[..., Any]
-    observer: tuple[str, ...]
     reference: Mapping[str, Mapping[str, float]]
     table: str
     metrics: tuple[str, ...] | None = None
 
 
-def _resolve_planar(
-    scenario: Scenario, label: str, *, seed: int, gains: Any, observer_gains: DOGains | None = None
-) -> Any:
-    from uvms.simulation.closed_loop import resolve
-    from uvms.simulation.one_loop import spatial_run
-
-    observer = parse_label(label)[1]
-    return spatial_run(
-        resolve(
-            scenario,
-            label,
-            seed=seed,
-            gains=gains,
-            observer_gains=observer_gains if observer == "do" else None,
-        )
-    )
-
-
-def _resolve_general(
-    scenario: SpatialScenario,
-    label: str,
-    *,
-    seed: int,
-    gains: Any,
-    observer_gamma: float | Sequence[float] | None = None,
-    observer_gain: str | None = None,
-    observer_gains: Mapping[str, Mapping[str, Any]] | None = None,
-) -> Any:
-    from uvms.simulation.spatial import resolve_spatial
-
-    observer = parse_label(label)[1]
-    return resolve_spatial(
-        scenario,
-        label,
-        seed=seed,
-        gains=gains,
-        observer_gamma=observer_gamma if observer == "do" else None,
-        observer_gain=observer_gain,
-        observer_gains=(observer_gains or {}).get(observer) if observer != "do" else None,
-    )
-
-
-def _loops() -> dict[type, Loop]:
-    from uvms.scenario import SpatialScenario
-
-    return {
-        Scenario: Loop(
-            default_labels("paper"),
-            _resolve_planar,
-            ("observer_gains",),
-            TABLE1,
-            "table1.json",
-            PAPER_METRICS,
-        ),
-        SpatialScenario: Loop(
-            default_labels("spatial"),
-            _resolve_general,
-            ("observer_gamma", "observer_gain", "observer_gains"),
-            {},
-            "spatial.json",
-        ),
-    }
-
-
 def loop_of(scenario: Any) -> Loop:
-    """The :class:`Loop` of ``scenario``'s type; ``ValueError`` for an object that is no scenario."""
-    loops = _loops()
-    for kind in type(scenario).__mro__:
-        if kind in loops:
-            return loops[kind]
-    raise ValueError(
-        f"scenario = a {type(scenario).__name__}: must be a scenario ({', '.join(k.__name__ for k in loops)})"
-    )
+    """The :class:`Loop` of ``scenario``'s protocol (:func:`follows_paper`: the paper's, else the general)."""
+    if follows_paper(scenario):
+        return Loop(default_labels("paper"), TABLE1, "table1.json", PAPER_METRICS)
+    return Loop(default_labels("spatial"), {}, "spatial.json")
 
 
 @dataclass(frozen=True)
@@ -253,51 +191,51 @@ def compare(
     gains: Mapping[str, Any] | None = None,
     progress: Callable[[str], None] | None = None,
     finished: Callable[[Result], None] | None = None,
-    observer_gains: DOGains | Mapping[str, Mapping[str, Any]] | None = None,
+    observer_gains: Any = None,
     observer_gamma: float | Sequence[float] | None = None,
     observer_gain: str | None = None,
 ) -> Comparison:
     """Run each label on ``scenario`` with ``seed``; ``gains`` maps a controller key to its gains.
 
-    ``labels``: default the scenario's (:func:`default_labels`: Table 1's labels on the planar
-    scenario, every controller and ``nftsmc+do`` on a general one). The observer's settings are
-    the scenario's kind's, for the labels with the observer: ``observer_gains`` (``DOGains``) on
-    the planar scenario; ``observer_gamma`` (its Γ) and ``observer_gain`` (its form,
-    :func:`~uvms.simulation.spatial.resolve_spatial`) on a general one, and ``observer_gains``
-    there the other observers' settings by key and name (``{"eso": {"omega": 30.0}}``). A setting
-    the scenario's kind has not is a ``ValueError`` naming it.
+    ``scenario``: a general scenario, or the paper's planar one (run as its
+    :meth:`~uvms.scenario.Scenario.to_spatial`). ``labels``: default the scenario's
+    (:func:`default_labels`: Table 1's labels on the paper's protocol, :func:`follows_paper`; every
+    controller and ``nftsmc+do`` otherwise). ``gains[key]`` is a controller's gains by name or
+    its gains object (``CSMCGains(K=3.0)``). ``observer_gains``: the observers' settings by key
+    and name (``{"eso": {"omega": 30.0}}``), or one observer's gains object (``DOGains(...)``, the
+    settings of the labels with that observer); ``observer_gamma`` (the disturbance observer's Γ)
+    and ``observer_gain`` (its form) are the old names of two of ``do``'s settings
+    (:func:`~uvms.simulation.spatial.resolve_spatial`).
 
     All labels are resolved (checked) before the first run. After each run, ``finished(result)``
     (e.g. to store it at once) then ``progress(label)`` are called. On Ctrl-C the
     :class:`~uvms.errors.SimulationInterrupted` carries the finished runs (``finished``) as well
     as the interrupted one's partial result.
     """
+    from uvms.simulation.spatial import resolve_spatial, run_spatial
+
     loop = loop_of(scenario)
     labels = loop.labels if labels is None else labels
     if not labels:
         raise ValueError("labels: give at least one label to compare")
-    given = {
-        name: value
-        for name, value in (
-            ("observer_gains", observer_gains),
-            ("observer_gamma", observer_gamma),
-            ("observer_gain", observer_gain),
-        )
-        if value is not None
-    }
-    for name in given:
-        if name not in loop.observer:
-            raise ValueError(
-                f"{name}: not a setting of a {type(scenario).__name__}'s observer (it takes "
-                f"{', '.join(loop.observer)})"
-            )
+    general = scenario.to_spatial() if isinstance(scenario, Scenario) else scenario
+    settings = _observer_settings(observer_gains)
     gains = gains or {}
-    runs = [
-        loop.resolve(scenario, label, seed=seed, gains=gains.get(parse_label(label)[0]), **given)
-        for label in labels
-    ]
-    from uvms.simulation.spatial import run_spatial
-
+    runs = []
+    for label in labels:
+        controller, observer = parse_label(label)
+        do = observer == "do"
+        runs.append(
+            resolve_spatial(
+                general,
+                label,
+                seed=seed,
+                gains=gains.get(controller),
+                observer_gamma=observer_gamma if do else None,
+                observer_gain=observer_gain if do else None,
+                observer_gains=settings.get(observer),
+            )
+        )
     results: list[Result] = []
     for run in runs:
         try:
@@ -311,6 +249,21 @@ def compare(
         if progress is not None:
             progress(result.label)
     return Comparison(tuple(results))
+
+
+def _observer_settings(observer_gains: Any) -> Mapping[str, Any]:
+    """``observer_gains`` by observer key: a mapping as it is, one observer's gains object under its key."""
+    if observer_gains is None or isinstance(observer_gains, Mapping):
+        return observer_gains or {}
+    from uvms.observers import REGISTRY
+
+    for key, entry in REGISTRY.items():
+        if entry.gains is not None and isinstance(observer_gains, entry.gains):
+            return {key: observer_gains}
+    raise ValueError(
+        f"observer_gains = a {type(observer_gains).__name__}: must map observer keys to settings "
+        f"({', '.join(REGISTRY)}), or be one observer's gains object"
+    )
 
 
 SpatialComparison = Comparison

@@ -238,13 +238,15 @@ def test_runs_scenario_and_versions_are_those_of_the_run_files(results: Path, pa
     scenario = {row[0].text: row[1].text for row in page.tables["scenario-table"] if len(row) == 3}
     assert scenario["duration"] == DURATION
     assert scenario["uncertainty"] == "0.2"
-    assert scenario["current"] == "(0.1, 0.2)"
-    assert scenario["mass"] == "98"  # params.vehicle.mass [kg]
+    # the paper's scenario is its general form on its machine (uvms.scenario.Scenario.to_spatial)
+    assert scenario["current_velocity"] == "(0.1, 0.2, 0)"
+    assert scenario["model"] == "paper-planar"
+    assert scenario["uncertainty_draw"] == "planar"
     units = {row[0].text: row[-1].text for row in page.tables["scenario-table"] if len(row) == 3}
-    assert units["mass"] == "kg"
-    assert units["links[1].length"] == "m"
-    assert units["density"] == "kg/m^3"  # as the description writes it (uvms.params.WaterParams)
-    assert scenario["links[1].length"] == "1"
+    assert units["current_velocity"] == "m/s"
+    assert units["A"] == "m"  # the paper path's parameters (uvms.scenario.paths.PATH_KINDS)
+    assert units["period"] == "s"
+    assert scenario["period"] == "200"
     version = {row[0].text: row[1].text for row in page.tables["versions-table"][1:]}
     assert version["numpy"] == versions()["numpy"] == info["versions"]["numpy"]
     assert "this report" in page.tables["versions-table"][0][1].text
@@ -444,7 +446,8 @@ def test_every_scenario_row_has_a_unit(results: Path) -> None:
     assert unit_of("params.arm.links[0].joint_friction") == unit_of("params.arm.links[1].joint_friction")
     assert unit_of("trajectory.params.A") == "m"
     assert unit_of("trajectory.params.omega") == "rad/s"
-    assert info["scenario"]["params"]["vehicle"]["mass"] == 98.0
+    assert unit_of("path_params.tilt") == "rad"
+    assert info["scenario"]["model"] == "paper-planar"
 
 
 def test_missing_figures_say_which_command_draws_them(results: Path, tmp_path: Path) -> None:

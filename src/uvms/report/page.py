@@ -58,6 +58,7 @@ from uvms.report.render import template, write_page
 from uvms.report.sweep import sweep_machine, sweep_part
 from uvms.report.tune import tune_part
 from uvms.scenario import HF_CUTOFF, Scenario, SpatialScenario
+from uvms.scenario.paths import PATH_KINDS
 from uvms.tune.machine import PAPER_MACHINE
 from uvms.tune.result import check_machine, load_tune
 from uvms.versions import versions
@@ -110,12 +111,18 @@ FIGURES: dict[str, tuple[Shown, ...]] = {
 """The figures of a comparison of each loop (:func:`loop_of`); one run's folder shows those it has."""
 
 SCENARIO_UNITS: dict[str, str] = {
-    key: unit or "-" for key, unit in {**units(SpatialScenario), **units(Scenario)}.items()
+    **{key: unit or "-" for key, unit in {**units(SpatialScenario), **units(Scenario)}.items()},
+    **{
+        f"path_params.{n}": u
+        for kind in PATH_KINDS.values()
+        for n, u in zip(kind.names, kind.units, strict=True)
+    },
 }
 """Units of the scenario's rows in the report, by flattened key (``params.vehicle.mass``,
 ``params.arm.links[1].mass``, ``thrusters.saturation_warning``), generated from the single
-description of every setting (:func:`uvms.fields.units`) of either scenario; ``-`` for a setting
-without one (a name, a count, a factor)."""
+description of every setting (:func:`uvms.fields.units`) of either scenario and the path kinds'
+parameters (:data:`~uvms.scenario.paths.PATH_KINDS`); ``-`` for a setting without one (a name, a
+count, a factor)."""
 
 _INDEX = re.compile(r"\[\d+\]")
 
@@ -570,15 +577,16 @@ def _comparison(comparison: ComparisonRecord, spatial: Sequence[Motion]) -> Comp
 
 
 def loop_of(comparison: ComparisonRecord) -> str:
-    """``spatial`` for the general loop's runs (``spatial.json``, a scenario with a ``model``), or ``paper``.
+    """``paper`` for runs of the paper's protocol (:func:`uvms.comparison.follows_paper`), else ``spatial``.
 
-    It says which figures and command make the folder: the one place that tells them apart, until the
-    paper's loop is a scenario of the general one.
+    It says which figures and command make the folder: the one place that tells them apart.
     """
-    general = (comparison.directory / SPATIAL_FILE).is_file() or any(
-        "model" in r.scenario for r in comparison.runs.values()
+    from uvms.comparison import follows_paper
+
+    paper = (comparison.directory / TABLE1_FILE).is_file() or any(
+        "model" not in r.scenario or follows_paper(r.scenario) for r in comparison.runs.values()
     )
-    return "spatial" if general else "paper"
+    return "paper" if paper else "spatial"
 
 
 def _again(comparison: ComparisonRecord) -> str:

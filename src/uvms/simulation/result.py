@@ -130,9 +130,10 @@ class Result:
 
         One shape for every run (docs/results.md): ``kind`` ``"spatial"`` (the one loop's; a
         ``run.json`` without it is of an older uvms), the label and its parts, the seed, the
-        machine (``model``), the gains (packed, one row per task axis; a paper run's by name, as it
-        was asked, and its ``observer_gains``) and the observer's Γ per axis, the scenario as it
-        was asked (the paper's planar one for a paper run, :attr:`scenario`), the earth-frame
+        machine (``model``), the controller's ``gains`` and the observer's ``observer_gains`` by
+        name (a per-axis one as m numbers; a run converted from the paper's planar face, as its
+        gains objects were asked) and the observer's Γ per axis, the scenario as it was asked
+        (:attr:`scenario`), the earth-frame
         current, the metrics, the status and the end state; a Python controller's run also
         ``settings_from`` (:attr:`settings_from`), its label and controller being ``python:NAME``.
         """
@@ -146,6 +147,8 @@ class Result:
                 "gains": gains_to_dict(run.source.gains),
                 "observer_gains": None if obs is None else gains_to_dict(obs),
             }
+        else:
+            asked = {"gains": _plain(run.gain_values), "observer_gains": _plain(run.observer_values) or None}
         return {
             "kind": "spatial",
             "label": self.label,
@@ -154,7 +157,6 @@ class Result:
             **({} if self.settings_from is None else {"settings_from": self.settings_from}),
             "seed": run.seed,
             "model": self.spec.name,
-            "gains": run.gains.tolist(),
             "observer_gamma": run.gamma.tolist(),
             **({} if run.bandwidth is None else {"observer_bandwidth": run.bandwidth.tolist()}),
             "scenario": self.scenario.to_dict(),
@@ -236,3 +238,11 @@ class Result:
         return np.asarray(
             np.degrees(np.column_stack([self.log["roll"], self.log["pitch"]])), dtype=np.float64
         )
+
+
+def _plain(values: Any) -> dict[str, Any]:
+    """Settings by name as plain types: a per-axis tuple (or array) as a list."""
+    return {
+        str(k): np.asarray(v).tolist() if isinstance(v, tuple | list | np.ndarray) else v
+        for k, v in (values or {}).items()
+    }

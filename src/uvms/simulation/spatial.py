@@ -93,6 +93,9 @@ class SpatialRun:
     observer_values: Mapping[str, Any] = field(default_factory=dict)
     """The observer's settings by name, as resolved (its gains type's fields: a per-axis one as m
     numbers); empty for ``none``."""
+    gain_values: Mapping[str, Any] = field(default_factory=dict)
+    """The controller's gains by name, as resolved (a per-axis one as m numbers): what :attr:`gains`
+    packs."""
     source: Any = None
     """The run as it was asked when it is not this one itself: the resolved paper run
     (:class:`uvms.simulation.closed_loop.RunSpec`: its planar scenario, whose
@@ -214,6 +217,13 @@ def resolve_spatial(
             )
             values[name] = (*rows[:3], *axis_values(value, 3, f"{where}.{name}"))
     packed = pack_axes(REGISTRY[controller].gains, values, m, f"gains.{controller}")
+    gains_type = REGISTRY[controller].gains
+    axes = per_axis_fields(gains_type)
+    every = {
+        f.name: values[f.name] if f.name in values else _type_default(controller, f.name)
+        for f in dataclasses.fields(gains_type)
+    }
+    named = {n: axis_values(v, m, n) if n in axes else v for n, v in every.items()}
     given = _observer_asked(
         observer,
         label,
@@ -229,7 +239,14 @@ def resolve_spatial(
     )
     packed_observer, observed = resolve_observer(observer, given, m, machine, scenario.control_period)
     return SpatialRun(
-        scenario, controller, observer, packed, packed_observer, int(seed), observer_values=observed
+        scenario,
+        controller,
+        observer,
+        packed,
+        packed_observer,
+        int(seed),
+        observer_values=observed,
+        gain_values=named,
     )
 
 
@@ -376,8 +393,13 @@ def default_observer_gamma(
 
 
 def _type_default(controller: str, name: str) -> Any:
-    """The gains type's own default of a per-axis gain (its first axis: the defaults are alike)."""
-    value = getattr(REGISTRY[controller].gains(), name)
+    """The gains type's own default of a per-axis gain (its first axis: the defaults are alike).
+
+    Its gains' warnings are the packed run's to give (:func:`~uvms.controllers.base.pack_axes`).
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        value = getattr(REGISTRY[controller].gains(), name)
     return value[0] if isinstance(value, tuple) else value
 
 
