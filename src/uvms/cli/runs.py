@@ -149,9 +149,13 @@ def prepare(options: RunOptions) -> Prepared:
     from uvms.cli._source import choose, configured
 
     source = choose(options.scenario_file, options.model, options.quiet)
-    if source.config is None:  # the planar scenario file (or the paper's own scenario)
-        scenario, config = scenario_and_config(options, source.planar_file)
+    if source.config is None:  # the planar scenario file (or the paper's own): its general form
+        planar, config = scenario_and_config(options, source.planar_file)
         observer: dict[str, Any] = {} if config is None else {"observer_gains": config.observer}
+        try:
+            scenario = planar.to_spatial()
+        except ValueError as exc:  # a planar setting without a general counterpart
+            raise UserError(str(exc)) from None
         return Prepared(scenario, source.machine, {} if config is None else dict(config.gains), observer)
     general = configured(source.config, options.settings, options.quiet)
     observer = {
