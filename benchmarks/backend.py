@@ -47,9 +47,9 @@ PAPER = "nftsmc+do"
 
 def paper_scenario(duration: float, noise: str = "zero-mean") -> Any:
     """The paper's scenario (:func:`uvms.scenario.paper`): its path, null-space command and noise."""
-    from uvms.scenario import paper
+    from uvms.scenario import planar_paper
 
-    return paper(noise=noise, duration=duration)
+    return planar_paper(noise=noise, duration=duration)
 
 
 def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], tuple[int, Any, Any]], int]:
@@ -115,9 +115,9 @@ def rk4_timers(n: int) -> dict[str, Callable[[], float]]:
     from uvms.model.plant import pack
     from uvms.models import preset
     from uvms.params import UVMSParams
-    from uvms.scenario import paper
+    from uvms.scenario import planar_paper
 
-    sc = paper()
+    sc = planar_paper()
     q0, v0 = sc.initial_state()
     tau = np.array([5.0, -3.0, 1.0, 0.5, -0.2])
     tau_ext = np.array(sc.disturbance, dtype=np.float64)

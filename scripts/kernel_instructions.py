@@ -26,13 +26,13 @@ from pathlib import Path
 
 
 def instruction_counts() -> dict[str, int]:
-    from uvms.scenario import paper
+    from uvms.scenario import planar_paper
     from uvms.simulation import spatial_kernel as kernel
     from uvms.simulation.closed_loop import simulate
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        simulate(paper(duration=0.1), "nftsmc+do", seed=1)
+        simulate(planar_paper(duration=0.1), "nftsmc+do", seed=1)
     asm = kernel.run.inspect_asm(kernel.run.signatures[0])
     counts: Counter[str] = Counter()
     for line in asm.splitlines():

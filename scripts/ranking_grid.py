@@ -20,7 +20,7 @@ import warnings
 import numpy as np
 
 from uvms.controllers import CSMCGains, GainWarning, NFTSMCGains, NTSMCGains
-from uvms.scenario import paper
+from uvms.scenario import planar_paper
 from uvms.simulation.closed_loop import simulate
 
 LABELS = ("csmc", "ntsmc", "nftsmc+do")
@@ -36,7 +36,7 @@ def main() -> None:
     Ks = (1.0, 5.0) if args.quick else (0.5, 1.0, 2.0, 5.0, 10.0)
     Phis = (0.05,) if args.quick else (0.01, 0.05, 0.2)
     seeds = range(1 if args.quick else args.seeds)
-    scenario = paper(noise="zero-mean", uncertainty=0.2, duration=50.0 if args.quick else 200.0)
+    scenario = planar_paper(noise="zero-mean", uncertainty=0.2, duration=50.0 if args.quick else 200.0)
     t0 = time.perf_counter()
     print("| K [m/s²] | Φ | CSMC [mm] | NTSMC [mm] | NFTSMC+DO [mm] | seeds ranked |")
     print("|---:|---:|---:|---:|---:|---:|")

@@ -19,7 +19,7 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-from uvms.scenario import paper
+from uvms.scenario import planar_paper
 from uvms.simulation.closed_loop import PAPER_LABELS, resolve
 from uvms.simulation.one_loop import spatial_run
 from uvms.simulation.spatial import run_spatial
@@ -37,7 +37,7 @@ def relative(a: float, b: float) -> float:
 
 def one(label: str, seed: int, noise: str, duration: float) -> dict[str, float]:
     """The general run's Table 1 numbers."""
-    sc = paper(noise=noise, duration=duration)
+    sc = planar_paper(noise=noise, duration=duration)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         general = run_spatial(spatial_run(resolve(sc, label, seed=seed)))

@@ -27,7 +27,7 @@ from uvms.io import (
     save_spatial_comparison,
 )
 from uvms.paper import TABLE1
-from uvms.scenario import paper
+from uvms.scenario import planar_paper
 from uvms.simulation import Result
 from uvms.simulation.closed_loop import simulate
 
@@ -36,7 +36,7 @@ from uvms.simulation.closed_loop import simulate
 def result() -> Result:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        return simulate(paper(duration=1.0), "nftsmc+do", seed=3)
+        return simulate(planar_paper(duration=1.0), "nftsmc+do", seed=3)
 
 
 def test_a_saved_run_reads_back_as_its_record(result: Result, tmp_path: Path) -> None:
@@ -87,7 +87,7 @@ def test_a_comparison_reads_its_rows_and_the_runs_in_their_folders(result: Resul
 def test_a_saved_comparison_reads_back(tmp_path: Path) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        comparison = compare(paper(duration=1.0), ["csmc", "nftsmc+do"], seed=2)
+        comparison = compare(planar_paper(duration=1.0), ["csmc", "nftsmc+do"], seed=2)
     save_comparison(comparison, tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "csmc",

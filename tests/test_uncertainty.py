@@ -12,7 +12,7 @@ from uvms.params import (
     UncertaintyWeights,
     UVMSParams,
 )
-from uvms.scenario import paper
+from uvms.scenario import planar_paper
 from uvms.simulation.closed_loop import nominal_params
 
 TRUE = UVMSParams.default()
@@ -74,21 +74,24 @@ def test_weights_scale_the_fraction_per_group() -> None:
 
 
 def test_the_scenario_chooses_the_model_of_the_nominal_parameters() -> None:
-    under = nominal_params(paper(uncertainty=0.5, uncertainty_model="under"), seed=0)
+    under = nominal_params(planar_paper(uncertainty=0.5, uncertainty_model="under"), seed=0)
     assert under.vehicle.mass == pytest.approx(0.5 * TRUE.vehicle.mass)
     weighted = nominal_params(
-        paper(uncertainty=0.5, uncertainty_model="under", uncertainty_weights=(0.0, 1.0, 1.0, 1.0)), seed=0
+        planar_paper(uncertainty=0.5, uncertainty_model="under", uncertainty_weights=(0.0, 1.0, 1.0, 1.0)),
+        seed=0,
     )
     assert weighted.vehicle.mass == TRUE.vehicle.mass
-    assert nominal_params(paper(), seed=4) == nominal_params(paper(uncertainty_model="uniform"), seed=4)
+    assert nominal_params(planar_paper(), seed=4) == nominal_params(
+        planar_paper(uncertainty_model="uniform"), seed=4
+    )
 
 
 def test_bad_models_and_weights_are_refused_naming_them() -> None:
     with pytest.raises(ValueError, match="model = 'sideways': must be one of uniform, under, over, normal"):
         TRUE.perturbed(0.2, model="sideways")
     with pytest.raises(ValueError, match="uncertainty_model"):
-        paper(uncertainty_model="sideways")
+        planar_paper(uncertainty_model="sideways")
     with pytest.raises(ValueError, match=r"uncertainty_weights\[2\] = -1"):
-        paper(uncertainty_weights=(1.0, 1.0, -1.0, 1.0))
+        planar_paper(uncertainty_weights=(1.0, 1.0, -1.0, 1.0))
     with pytest.raises(ValueError, match="damping"):
         UncertaintyWeights(damping=-0.5)

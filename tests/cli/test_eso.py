@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from uvms.cli import app
 from uvms.observers import ESOGains
-from uvms.scenario import paper, spatial
+from uvms.scenario import planar_paper, spatial
 from uvms.simulation.closed_loop import simulate
 from uvms.simulation.spatial import simulate_spatial
 
@@ -48,6 +48,6 @@ def test_a_bandwidth_at_nyquist_is_refused_before_the_run_on_both_faces() -> Non
         ValueError, match=r"^observer_bandwidth\[2\] = 400 rad/s: must be below .* 314\.159 rad/s"
     ):
         simulate_spatial(spatial(duration=0.1), "csmc+eso", observer_bandwidth=(20.0, 20.0, 400.0))
-    nyquist = math.pi / paper().control_period
+    nyquist = math.pi / planar_paper().control_period
     with pytest.raises(ValueError, match=r"^observer_gains\.omega\[0\] = 3141\.59 rad/s: must be below"):
-        simulate(paper(), "csmc+eso", observer_gains=ESOGains(omega=(nyquist, 10.0)))
+        simulate(planar_paper(), "csmc+eso", observer_gains=ESOGains(omega=(nyquist, 10.0)))

@@ -128,7 +128,7 @@ def test_tune_refuses_a_budget_the_machines_runs_cannot_measure(tmp_path: Path) 
 
 def test_a_scenario_of_the_other_kind_is_named_not_printed() -> None:
     from uvms.config.spatial import SpatialConfig
-    from uvms.scenario import paper, spatial
+    from uvms.scenario import planar_paper, spatial
     from uvms.simulation.closed_loop import simulate
     from uvms.simulation.spatial import simulate_spatial
 
@@ -136,7 +136,7 @@ def test_a_scenario_of_the_other_kind_is_named_not_printed() -> None:
     with pytest.raises(ValueError, match=r"^scenario = a GeneralConfig: must be a Scenario") as planar:
         simulate(SpatialConfig(spatial()), "csmc")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"^scenario = a Scenario: must be a SpatialScenario") as other:
-        simulate_spatial(paper(), "ctc")  # type: ignore[arg-type]
+        simulate_spatial(planar_paper(), "ctc")  # type: ignore[arg-type]
     assert len(str(planar.value)) < 200
     assert len(str(other.value)) < 200
 
@@ -166,9 +166,9 @@ def test_release_says_when_the_step_moves_the_log_period_and_the_end() -> None:
 
 def test_a_step_that_moves_the_log_period_or_the_end_is_said_before_the_run() -> None:
     from uvms.config.overrides import timing_notes, with_options
-    from uvms.scenario import paper
+    from uvms.scenario import planar_paper
 
-    base = paper()
+    base = planar_paper()
     moved = with_options(base, {"dt": 0.003, "duration": 1.0})
     assert moved.log_period == pytest.approx(0.009)  # the whole number of 3 ms periods nearest 0.01 s
     assert moved.control_samples() * moved.control_period == pytest.approx(0.999)

@@ -15,7 +15,7 @@ from uvms.controllers.base import FORCE, GAIN_SLOTS, ZERO_STATE, axis_view
 from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.nftsmc import NFTSMCGains
 from uvms.controllers.ntsmc import NTSMCGains
-from uvms.scenario import paper
+from uvms.scenario import planar_paper
 from uvms.simulation.closed_loop import simulate
 from uvms.simulation.log import columns_of
 
@@ -106,7 +106,9 @@ def test_command_on_the_path_is_exactly_the_model_feed_forward(key: str) -> None
 
     A force law's (``pid``) is ``τ = Jᵀ u₀``, its own force at e = 0: no model feed-forward.
     """
-    scenario = paper(noise="off", uncertainty=0.0, current=(0.0, 0.0), disturbance=(0.0,) * 5, duration=0.05)
+    scenario = planar_paper(
+        noise="off", uncertainty=0.0, current=(0.0, 0.0), disturbance=(0.0,) * 5, duration=0.05
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         result = simulate(scenario, key)

@@ -11,7 +11,7 @@ from scipy.linalg import expm
 from uvms import PlanarUVMS
 from uvms.controllers import GainWarning
 from uvms.observers import DOGains, observer_gains_type
-from uvms.scenario import NullSpace, Trajectory, paper
+from uvms.scenario import NullSpace, Trajectory, planar_paper
 from uvms.simulation.closed_loop import simulate
 
 DISTURBANCE = (8.0, 6.0, 0.0, 0.0, 0.0)
@@ -23,7 +23,7 @@ def _hold_still(label: str, gamma: float = 200.0, coupling: bool = True):  # typ
     A stiff null-space posture term keeps the self-motion from drifting, so that the configuration,
     and with it the lumped task-space disturbance J̄ᵀ τ_ext, settles to a constant.
     """
-    scenario = paper(
+    scenario = planar_paper(
         noise="off",
         uncertainty=0.0,
         current=(0.0, 0.0),

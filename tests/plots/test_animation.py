@@ -18,7 +18,7 @@ from uvms.cli.animate import register
 from uvms.controllers import GainWarning
 from uvms.io import save_run
 from uvms.plots.animation import _frames, animate, frame_plan, load_run
-from uvms.scenario import paper
+from uvms.scenario import planar_paper
 from uvms.simulation.closed_loop import simulate
 
 DURATION = 3.0  # s: a path long enough to move along, short enough to render in a second or two
@@ -30,7 +30,7 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     folder = tmp_path_factory.mktemp("run")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)  # the default NFTSMC gains warn, as documented
-        result = simulate(paper(duration=DURATION), "nftsmc+do", seed=0)
+        result = simulate(planar_paper(duration=DURATION), "nftsmc+do", seed=0)
     save_run(result, folder)
     return folder
 

@@ -19,7 +19,7 @@ from uvms import PlanarUVMS
 from uvms.controllers import GainWarning
 from uvms.plots import fig3, fig4, save
 from uvms.plots.style import PAPER_COLOURS, SPARE_COLOURS, colours, line_styles
-from uvms.scenario import paper
+from uvms.scenario import planar_paper
 from uvms.simulation.closed_loop import PAPER_LABELS, Result, simulate
 from uvms.simulation.spatial import simulate_spatial
 
@@ -30,7 +30,7 @@ DURATION = 4.0  # s: long enough for a path, short enough to run in a blink once
 def results() -> list[Result]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)  # the default NFTSMC gains warn, as documented
-        return [simulate(paper(duration=DURATION), label, seed=0) for label in PAPER_LABELS]
+        return [simulate(planar_paper(duration=DURATION), label, seed=0) for label in PAPER_LABELS]
 
 
 def main_axes(fig: Figure) -> Axes:
@@ -377,7 +377,9 @@ def test_the_figures_of_the_general_faces_runs_on_the_paper_are_the_planar_faces
     """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        general = [simulate_spatial(paper(duration=DURATION).to_spatial(), label) for label in PAPER_LABELS]
+        general = [
+            simulate_spatial(planar_paper(duration=DURATION).to_spatial(), label) for label in PAPER_LABELS
+        ]
     for draw in (lambda runs: fig3(runs), lambda runs: fig4(runs, instants=[2.0], inset_time=2.0)):
         planar_fig, general_fig = draw(results), draw(general)
         planar_axes, general_axes = planar_fig.axes, general_fig.axes

@@ -24,7 +24,7 @@ from uvms.model.multibody.backend import PLANAR
 from uvms.model.multibody.tables import compile_spec
 from uvms.models import ModelSpec
 from uvms.models.planar import planar_params
-from uvms.scenario import Scenario, paper
+from uvms.scenario import Scenario, planar_paper
 from uvms.simulation.batch import BatchResult, simulate_batch
 from uvms.simulation.closed_loop import RunSpec, resolve, run_spec
 from uvms.simulation.one_loop import spatial_run
@@ -57,7 +57,7 @@ def _heavier(sc: Scenario) -> Scenario:
 
 
 def test_other_parameters_and_uncertainty_weights_map_onto_the_planar_backend() -> None:
-    base = paper(duration=0.3, uncertainty=0.3)
+    base = planar_paper(duration=0.3, uncertainty=0.3)
     cases = [_heavier(base), base.replace(uncertainty_weights=WEIGHTS)]
     cases.append(_heavier(base).replace(uncertainty_weights=WEIGHTS, uncertainty_model="normal"))
     for sc in cases:
@@ -74,14 +74,14 @@ def test_other_parameters_and_uncertainty_weights_map_onto_the_planar_backend() 
 
 
 def test_weights_without_the_planar_draw_are_refused_by_field() -> None:
-    general = paper().to_spatial()
+    general = planar_paper().to_spatial()
     with pytest.raises(ValueError, match=r"uncertainty_weights = .*needs uncertainty_draw = planar"):
         replace(general, uncertainty_draw="bodies", uncertainty_weights=WEIGHTS)
 
 
 def _runs() -> list[RunSpec]:
     """Runs of the default, other parameters and weights, a diverging one, an initial offset, noise."""
-    sc = paper(duration=0.25)
+    sc = planar_paper(duration=0.25)
     wild = sc.replace(divergence_bound=0.05)  # |ψ̇| or a joint rate passes 0.05 within the run
     offset = sc.replace(initial_offset=(0.02, -0.01))
     return [

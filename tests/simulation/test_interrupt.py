@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from uvms.errors import SimulationInterrupted
-from uvms.scenario import paper, spatial
+from uvms.scenario import planar_paper, spatial
 from uvms.simulation import spatial_kernel as SK
 from uvms.simulation.closed_loop import noise_state, resolve, simulate
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
@@ -54,8 +54,8 @@ app()
 """What the child runs: ``uvms`` with SIGINT handled as a terminal has it, after ``$UVMS_TEST_WARM``."""
 
 WARM_PLANAR = (
-    "from uvms.scenario import paper; from uvms.simulation.closed_loop import simulate; "
-    "simulate(paper(duration=0.1), 'csmc')"
+    "from uvms.scenario import planar_paper; from uvms.simulation.closed_loop import simulate; "
+    "simulate(planar_paper(duration=0.1), 'csmc')"
 )
 WARM_SPATIAL = (
     "from uvms.scenario import spatial; from uvms.simulation.spatial import pack_spatial, simulate_spatial; "
@@ -108,7 +108,7 @@ def _interrupt_cli(args: list[str], out: Path, warm: str, wait: float = 2.0) -> 
 
 def test_a_raised_stop_flag_ends_the_compiled_kernel_as_interrupted_at_once() -> None:
     """The general kernel (the one loop, on the paper's plant) looks at the flag before its first step."""
-    run = spatial_run(resolve(paper(duration=1.0), "csmc", seed=0))
+    run = spatial_run(resolve(planar_paper(duration=1.0), "csmc", seed=0))
     C, true, model = pack_spatial(run)
     log = np.zeros(100, SK.LOG)
     out = np.zeros(1, SK.OUT)
@@ -153,10 +153,10 @@ def test_an_exception_in_the_kernel_reaches_the_caller() -> None:
 
 
 def test_simulate_keeps_the_partial_run_on_sigint() -> None:
-    simulate(paper(duration=0.1), "csmc")  # compiled (or loaded) before the clock starts
+    simulate(planar_paper(duration=0.1), "csmc")  # compiled (or loaded) before the clock starts
     sent = _sigint_after(0.5)
     with pytest.raises(SimulationInterrupted) as caught:
-        simulate(paper(duration=2000.0), "csmc")
+        simulate(planar_paper(duration=2000.0), "csmc")
     assert time.perf_counter() - sent[0] < 1.0
     result = caught.value.result
     assert not result.completed
@@ -166,7 +166,7 @@ def test_simulate_keeps_the_partial_run_on_sigint() -> None:
 
 
 def test_cli_simulate_stops_within_a_second_and_writes_the_partial_run(tmp_path: Path) -> None:
-    simulate(paper(duration=0.1), "csmc")  # warm the compile cache (one kernel for every label)
+    simulate(planar_paper(duration=0.1), "csmc")  # warm the compile cache (one kernel for every label)
     out = tmp_path / "run"
     args = ["simulate", "--duration", "1e4", "--out", str(out)]
     code, stderr, latency = _interrupt_cli(args, out, WARM_PLANAR)

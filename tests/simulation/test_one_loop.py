@@ -25,7 +25,7 @@ from uvms.model.multibody import Multibody
 from uvms.model.multibody.tables import compile_spec
 from uvms.models import from_planar_params
 from uvms.params import UVMSParams
-from uvms.scenario import Actuators, Noise, NullSpace, Trajectory, paper
+from uvms.scenario import Actuators, Noise, NullSpace, Trajectory, planar_paper
 from uvms.scenario.spatial_scenario import DirectSettings, SensorNoise, SpatialScenario
 from uvms.simulation.closed_loop import nominal_params, resolve, simulate
 from uvms.simulation.one_loop import spatial_run
@@ -57,7 +57,7 @@ def test_a_clipped_command_never_exceeds_its_limit_and_equals_it_when_the_raw_on
     is the same run, and at that sample the logged command is the raw one clipped; over the run
     the command never passes a limit and sits on each of them.
     """
-    sc = paper(duration=1.0, log_period=FINE)
+    sc = planar_paper(duration=1.0, log_period=FINE)
     free = general(sc, "csmc")
     held = general(sc.replace(actuators=Actuators(limits=LIMITS)), "csmc")
     raw, cmd = free.log["tau_cmd"][:, :5], held.log["tau_cmd"][:, :5]
@@ -81,7 +81,7 @@ def test_the_lag_is_the_exact_first_order_step_response() -> None:
     response's mean, ``τ_cmd (1 − (1 − e^(−dt/T)) T/dt)``).
     """
     T, limits = 0.05, (60.0, 60.0, 10.0, 10.0, 5.0)
-    sc = paper(duration=0.5, log_period=FINE, actuators=Actuators(limits=limits, time_constant=T))
+    sc = planar_paper(duration=0.5, log_period=FINE, actuators=Actuators(limits=limits, time_constant=T))
     r = general(sc, "nftsmc+do")
     cmd, applied = r.log["tau_cmd"][:, :5], r.log["tau_ach"][:, :5]
     decay = math.exp(-sc.dt / T)
@@ -98,7 +98,7 @@ def test_the_lag_is_the_exact_first_order_step_response() -> None:
 
 def test_the_start_is_placed_as_asked() -> None:
     """ψ, θ1, θ2 as given; the end-effector ``initial_offset`` off the path, ``initial_velocity`` faster."""
-    sc = paper(
+    sc = planar_paper(
         duration=0.1,
         initial_posture=(0.3, 0.7, -0.7),
         initial_offset=(0.02, -0.01),
@@ -133,7 +133,7 @@ def test_the_measured_error_carries_the_asked_noise(noise: Noise) -> None:
     within 10 % (the estimate's own spread is 2.2 %), and neighbouring samples are uncorrelated;
     with velocity noise only, the measured position is the true one.
     """
-    r = general(paper(duration=1.0, log_period=FINE).replace(noise=noise), "nftsmc+do")
+    r = general(planar_paper(duration=1.0, log_period=FINE).replace(noise=noise), "nftsmc+do")
     n = (r.log["e"] - r.log["e_meas"])[:, :2]
     assert len(n) == 1000
     if not max(noise.std) > 0.0:
@@ -160,7 +160,7 @@ def test_the_measured_error_carries_the_asked_noise(noise: Noise) -> None:
 )
 def test_the_logged_reference_is_the_paths_closed_form(trajectory: Trajectory) -> None:
     """``μ_d(t)`` of the one loop is the planar path's formula (``Trajectory.evaluate``) at every row."""
-    sc = paper(duration=0.5, trajectory=trajectory, null_space=NullSpace(mode="damping"))
+    sc = planar_paper(duration=0.5, trajectory=trajectory, null_space=NullSpace(mode="damping"))
     r = general(sc, "csmc")
     assert r.completed
     np.testing.assert_allclose(
@@ -172,7 +172,7 @@ def test_the_logged_reference_is_the_paths_closed_form(trajectory: Trajectory) -
 def test_the_planar_posture_is_the_null_space_reference() -> None:
     """A planar ``null_space.posture`` (x, y, ψ, θ1, θ2) is the general null-space command's ``q_ref``."""
     posture = (0.1, 0.2, 0.3, 0.5, -0.5)
-    sc = paper(null_space=NullSpace(posture=posture, stiffness=(5.0, 5.0, 20.0, 5.0, 5.0)))
+    sc = planar_paper(null_space=NullSpace(posture=posture, stiffness=(5.0, 5.0, 20.0, 5.0, 5.0)))
     general_sc = sc.to_spatial()
     spec = general_sc.spec()
     q0, _ = initial_state(general_sc, compile_spec(spec), spec)
@@ -180,12 +180,12 @@ def test_the_planar_posture_is_the_null_space_reference() -> None:
     assert general_sc.null_stiffness == (5.0, 5.0, 0.0, 0.0, 0.0, 20.0)
     assert general_sc.joint_stiffness == (5.0, 5.0)
     # left out: the start's posture
-    start = paper().to_spatial()
+    start = planar_paper().to_spatial()
     np.testing.assert_array_equal(null_reference(start, spec, q0), q0)
 
 
 def test_the_planar_draw_is_the_planar_scenarios_controller_model() -> None:
-    sc = paper(uncertainty=0.3, uncertainty_model="normal")
+    sc = planar_paper(uncertainty=0.3, uncertainty_model="normal")
     general = sc.to_spatial()
     assert general.uncertainty_draw == "planar"
     for seed in (0, 7):
@@ -250,7 +250,7 @@ def test_a_fixed_base_refuses_a_start_or_station_of_its_own() -> None:
 
 def test_parameters_off_the_planar_backend_are_refused() -> None:
     """Other parameters map (tests/simulation/test_batch_planar.py), but not a drag rule of another form."""
-    sc = paper()
+    sc = planar_paper()
     params = replace(sc.params, water=replace(sc.params.water, drag_points=4))
     with pytest.raises(ValueError, match=r"^scenario\.params = .*drag_points = 4") as info:
         sc.replace(params=params).to_spatial()
@@ -322,7 +322,7 @@ def test_the_general_face_on_the_papers_machine_runs_the_planar_faces_run(label:
     spatial defaults (another Γ, other gains) would change each of them. The paper's noise, current
     and constant disturbance are on, so every term of the run enters.
     """
-    sc = paper(duration=0.4)
+    sc = planar_paper(duration=0.4)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         face = simulate(sc, label, seed=2)
@@ -345,13 +345,13 @@ def test_a_from_planar_params_machine_takes_the_papers_defaults_and_other_machin
 
     params = UVMSParams.default()
     spec = from_planar_params(replace(params, vehicle=replace(params.vehicle, mass=300.0)))
-    paper_run = resolve_spatial(paper().to_spatial().replace(model=spec), "csmc+do")
+    paper_run = resolve_spatial(planar_paper().to_spatial().replace(model=spec), "csmc+do")
     assert paper_run.observer_gain == "diagonal"
     assert paper_run.coupling == DOGains().coupling
     np.testing.assert_array_equal(paper_run.gamma, DOGains().Gamma)
     np.testing.assert_array_equal(paper_run.gains, np.asarray(CSMCGains().pack(), dtype=np.float64))
     other = replace(preset("paper-planar"), name="my-planar")
-    run = resolve_spatial(paper().to_spatial().replace(model=other), "csmc+do")
+    run = resolve_spatial(planar_paper().to_spatial().replace(model=other), "csmc+do")
     np.testing.assert_array_equal(run.gamma, SPATIAL_OBSERVER_GAMMA[:2])
     np.testing.assert_array_equal(run.gains, pack_axes(CSMCGains, SPATIAL_GAINS["csmc"], 2, "gains"))
     assert not np.array_equal(run.gains, paper_run.gains)

@@ -139,7 +139,7 @@ def test_the_closed_loop_allocates_nothing_per_step_and_frees_all_it_allocates()
     from numba.core.runtime import _nrt_python, rtsys
 
     from uvms.controllers.base import GainWarning
-    from uvms.scenario import paper
+    from uvms.scenario import planar_paper
     from uvms.simulation.closed_loop import resolve
     from uvms.simulation.one_loop import spatial_run
     from uvms.simulation.spatial import pack_spatial, run_kernel
@@ -148,7 +148,7 @@ def test_the_closed_loop_allocates_nothing_per_step_and_frees_all_it_allocates()
     for duration in (0.05, 0.2):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", GainWarning)  # the paper's own gains, γ <= p/q
-            run = resolve(paper(duration=duration), "nftsmc+do", seed=0)
+            run = resolve(planar_paper(duration=duration), "nftsmc+do", seed=0)
         C, true, model = pack_spatial(spatial_run(run))
         log = np.zeros(int(C[0]["n_ctrl"]) // int(C[0]["log_every"]) + 1, SK.LOG)
         out = np.zeros(1, SK.OUT)

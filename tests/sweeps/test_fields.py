@@ -18,7 +18,7 @@ from typer.testing import CliRunner
 import uvms
 from uvms.cli import app
 from uvms.config import default_config, to_dict
-from uvms.scenario import Trajectory, paper, spatial
+from uvms.scenario import Trajectory, planar_paper, spatial
 from uvms.sweeps import FIELDS, SPATIAL_FIELDS, SWEEP_FIELDS, SweepSpec
 from uvms.sweeps.fields import applicable
 from uvms.sweeps.loops import spatial_gains, spatial_gamma, spatial_observer_settings
@@ -40,13 +40,13 @@ def test_the_views_are_the_fields_of_the_one_table_that_apply() -> None:
     assert "path_radius" not in FIELDS  # the paper's path has no radius
     assert "current_elevation" not in FIELDS  # nor its current a z axis
     assert "noise_std" not in SPATIAL_FIELDS  # its sensors each have their own level
-    assert "path_radius" in applicable(paper(trajectory=Trajectory("circle")).to_spatial())
+    assert "path_radius" in applicable(planar_paper(trajectory=Trajectory("circle")).to_spatial())
 
 
 def test_the_setters_give_the_closed_forms_on_the_paper_scenario() -> None:
     spec = SweepSpec(grid={"current_direction": (90.0,)}, labels=("csmc",), seeds=1, duration=1.0)
     at = spec.scenario_at
-    speed = math.hypot(*paper().current)
+    speed = math.hypot(*planar_paper().current)
     np.testing.assert_allclose(
         at({"current_direction": 90.0}).current_velocity, (0.0, speed, 0.0), atol=1e-16
     )
@@ -60,7 +60,7 @@ def test_the_setters_give_the_closed_forms_on_the_paper_scenario() -> None:
         labels=("csmc",),
         seeds=1,
         duration=1.0,
-        config=to_dict(replace(default_config(), scenario=paper(trajectory=Trajectory("circle")))),
+        config=to_dict(replace(default_config(), scenario=planar_paper(trajectory=Trajectory("circle")))),
     )
     assert circle.scenario_at({"path_radius": 0.5}).path_params["r"] == 0.5  # the circle's helix
 

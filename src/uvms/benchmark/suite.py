@@ -186,7 +186,7 @@ def is_general(version: str) -> bool:
 def base_scenario(version: str) -> SpatialScenario:
     """The built-in base scenario of suite ``version`` (:data:`BASES`), as a general scenario."""
     suite(version)
-    return paper().to_spatial() if BASES[version] == "paper" else spatial()
+    return paper() if BASES[version] == "paper" else spatial()
 
 
 def protocol(version: str, quick: bool) -> Protocol:

@@ -116,11 +116,11 @@ class Source:
                 "observer_settings": {key: dict(s) for key, s in general.observer_gains.items()},
             }
         from uvms.observers import DOGains
-        from uvms.scenario import paper
+        from uvms.scenario import planar_paper
 
         if self.planar_file is None:
             settings = {**(defaults or {}), **settings}
-            start, gains, observer = paper(), {}, DOGains()
+            start, gains, observer = planar_paper(), {}, DOGains()
         else:  # the search starts from the file's gains: their warnings are not news to its runs
             loaded = loaded_file(self.planar_file, "paper-planar")
             start, gains, observer = loaded.scenario, dict(loaded.gains), loaded.observer

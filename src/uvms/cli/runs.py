@@ -118,10 +118,10 @@ def load_config(path: Path, quiet: bool) -> Config:
 def scenario_and_config(options: RunOptions, file: Path | None) -> tuple[Scenario, Config | None]:
     """The planar run's scenario (``file``'s or the paper's, with the settings) and the file's config."""
     from uvms.cli._source import with_run_options
-    from uvms.scenario import paper
+    from uvms.scenario import planar_paper
 
     config = None if file is None else load_config(file, options.quiet)
-    base = paper() if config is None else config.scenario
+    base = planar_paper() if config is None else config.scenario
     return with_run_options(base, options.settings, options.quiet), config
 
 

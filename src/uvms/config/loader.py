@@ -27,7 +27,7 @@ from uvms.observers import REGISTRY as OBSERVERS
 from uvms.observers import DOGains
 from uvms.params import UVMSParams
 from uvms.plugins import on_change
-from uvms.scenario import Scenario, paper
+from uvms.scenario import Scenario, planar_paper
 
 __all__ = [
     "Config",
@@ -46,7 +46,7 @@ __all__ = [
 class Config:
     """What a scenario file holds: the scenario, the gains of every controller, the observer's gains."""
 
-    scenario: Scenario = field(default_factory=paper)
+    scenario: Scenario = field(default_factory=planar_paper)
     """The scenario (its ``params`` are the true plant)."""
     gains: Mapping[str, Any] = field(default_factory=lambda: {k: s.gains() for k, s in REGISTRY.items()})
     """Controller key (``csmc``, ``ntsmc``, ``nftsmc``) → its gains dataclass (read-only)."""

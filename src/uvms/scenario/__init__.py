@@ -6,6 +6,7 @@ substitute model and path; every number a user might change is a field of :class
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Annotated, Any
@@ -84,6 +85,7 @@ __all__ = [
     "Trajectory",
     "high_frequency_cutoff",
     "paper",
+    "planar_paper",
     "spatial",
 ]
 
@@ -411,8 +413,8 @@ def _ratio(name: str, value: float, base_name: str, base: float) -> int:
     return n
 
 
-def paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) -> Scenario:
-    """The paper's uncertain working condition (Section 4) on the substitute model and path.
+def planar_paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) -> Scenario:
+    """The paper's uncertain working condition in its planar form (a planar scenario file's).
 
     Current (0.1, 0.2) m/s, disturbance [8 N, 6 N, 0.6 N m, 0.3 N m, 0.2 N m], Gaussian noise (the
     ``noise`` preset: ``zero-mean`` by default, ``paper`` as printed, ``off``), ``uncertainty`` (20 %),
@@ -420,6 +422,19 @@ def paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) ->
     :class:`Scenario` field.
     """
     return Scenario(noise=Noise.preset(noise), uncertainty=uncertainty, **changes)
+
+
+def paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) -> SpatialScenario:
+    """The paper's uncertain working condition (Section 4): :func:`planar_paper` in its general form.
+
+    ``changes`` set any planar :class:`Scenario` field (``trajectory``, ``current``, ``params``)
+    before the conversion (:meth:`Scenario.to_spatial`), and any other general scenario field after.
+    """
+    names = {f.name for f in dataclasses.fields(Scenario)}
+    planar = {k: v for k, v in changes.items() if k in names}
+    general = {k: v for k, v in changes.items() if k not in names}
+    out = planar_paper(noise, uncertainty, **planar).to_spatial()
+    return out.replace(**general) if general else out
 
 
 from uvms.scenario.events import Payload, ThrusterLoss  # noqa: E402 - the general scenario's events

@@ -1400,6 +1400,10 @@ class SpatialScenario:
         """Control periods in the run."""
         return math.floor(self.duration / self.control_period + 1e-9)
 
+    def to_spatial(self) -> SpatialScenario:
+        """The scenario itself: it is its own general form (the planar scenario's method, on either)."""
+        return self
+
     def replace(self, **changes: Any) -> SpatialScenario:
         """A copy with ``changes`` (validated again).
 

@@ -146,7 +146,7 @@ def paper_base(config: Mapping[str, Any] | None, duration: float, noise: str | N
         raise ValueError(f"noise = {noise!r}: known presets are {', '.join(NOISE_PRESETS)}")
     if config is None:
         assert noise is not None  # checked by the sweep
-        return Base(paper(noise=noise, duration=duration).to_spatial(), None, None)
+        return Base(paper(noise=noise, duration=duration), None, None)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         file = PlanarFile.from_dict(config)

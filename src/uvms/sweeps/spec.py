@@ -50,7 +50,7 @@ __all__ = [
     "unknown_field",
 ]
 
-FIELDS: dict[str, SweepField] = applicable(paper().to_spatial())
+FIELDS: dict[str, SweepField] = applicable(paper())
 """The fields that apply to the paper's scenario (:func:`uvms.scenario.paper`): a view of the one
 table :data:`~uvms.sweeps.fields.SWEEP_FIELDS`."""
 

@@ -58,7 +58,7 @@ class TuneSpec:
     train_seeds: int = 3
     test_seeds: int = 3
     seed: int = 0
-    scenario: SpatialScenario = field(default_factory=lambda: paper(duration=50.0).to_spatial())
+    scenario: SpatialScenario = field(default_factory=lambda: paper(duration=50.0))
     """The scenario every trial runs (its duration, noise and uncertainty included), any machine's;
     the paper's planar settings (a :class:`~uvms.scenario.Scenario`) are taken as their general
     scenario (:meth:`~uvms.scenario.Scenario.to_spatial`), on construction."""
