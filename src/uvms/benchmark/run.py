@@ -28,9 +28,11 @@ from uvms import fields
 from uvms._jit import _source_digest
 from uvms.benchmark.suite import (
     BASE_SEED,
+    OWN_MACHINES,
     VERSION,
     SuiteScenario,
     base_scenario,
+    built_in_base,
     is_general,
     protocol,
     suite,
@@ -45,7 +47,7 @@ from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.defaults import machine_defaults
 from uvms.sweeps.loops import absent_measures
 from uvms.sweeps.runner import run_sweep
-from uvms.sweeps.spec import SweepSpec
+from uvms.sweeps.spec import SweepSpec, seed_of
 from uvms.sweeps.summary import BAND, summarise
 from uvms.tune.machine import machine_of
 from uvms.tune.space import flat_gains, general_bases
@@ -212,6 +214,12 @@ class BenchmarkSpec:
         if self.duration is None:
             object.__setattr__(self, "duration", chosen.duration)
         if self.base is not None:
+            if self.suite_version in OWN_MACHINES:
+                raise ValueError(
+                    f"base: suite {self.suite_version}'s scenarios run on their own machines (each names "
+                    "its base); a base scenario is given to a general suite whose entries name none "
+                    "(spatial-1)"
+                )
             if not is_general(self.suite_version):
                 raise ValueError(
                     f"base: suite {self.suite_version} is the paper's condition on its own scenario; a "
@@ -221,6 +229,12 @@ class BenchmarkSpec:
                 raise ValueError(
                     "base: give a general sweep's config, {'scenario': SpatialScenario.to_dict(), ...}"
                 )
+        if self.tuned and self.suite_version in OWN_MACHINES:
+            raise ValueError(
+                f"tuned: suite {self.suite_version}'s scenarios run on machines and tasks of their own, and "
+                "gains tuned on one machine or task are not another's; tuned gains per scenario are not "
+                "built yet: run it at the default gains"
+            )
         labels = tuple(self.labels) or default_labels(self.quick)
         if len(set(labels)) != len(labels):
             raise ValueError(f"labels = {','.join(labels)!r}: give one or more distinct labels")
@@ -253,21 +267,49 @@ class BenchmarkSpec:
         scenario: SpatialScenario = fields.from_dict(SpatialScenario, self.base["scenario"], "base.scenario")
         return scenario
 
-    def machine(self) -> dict[str, Any]:
-        """The machine the benchmark runs (:func:`uvms.tune.machine.machine_of`)."""
-        return machine_of(self.base_scenario())
+    def entry_base(self, entry: SuiteScenario) -> SpatialScenario:
+        """The base of a suite entry: its own (:attr:`SuiteScenario.base`), else :meth:`base_scenario`."""
+        return self.base_scenario() if entry.base is None else built_in_base(entry.base)
 
-    def observer_gain(self) -> str:
-        """The observer form: the base's, else the machine's (the paper's diagonal Γ), else the task's."""
+    def machine(self, entry: SuiteScenario | None = None) -> dict[str, Any]:
+        """The machine the benchmark (or ``entry``) runs (:func:`uvms.tune.machine.machine_of`).
+
+        The benchmark's is its base's; an entry's its own scenario's (suite 2's: their own).
+        """
+        return machine_of(self.base_scenario() if entry is None else self.entry_scenario(entry))
+
+    def observer_gain(self, entry: SuiteScenario | None = None) -> str:
+        """The observer form: the base's, else the machine's (the paper's diagonal Γ), else the task's.
+
+        Of ``entry``'s scenario where given (a pose entry's task takes the scheduled form).
+        """
         form = (self.base or {}).get("observer_gain")
         if form is not None:
             return str(form)
-        scenario = self.base_scenario()
+        scenario = self.base_scenario() if entry is None else self.entry_scenario(entry)
         return machine_form(machine_defaults(scenario.spec().name), scenario.task_dim)
 
+    def entry_scenario(self, entry: SuiteScenario) -> SpatialScenario:
+        """``entry``'s scenario on its base, the protocol's duration long.
+
+        A drawn field at its value for seed index 0 (:func:`~uvms.sweeps.spec.seed_of` the base
+        seed and 0), where it has one.
+        """
+        seed = seed_of(BASE_SEED, 0) if entry.drawn else None
+        return entry.scenario(self.duration or 1.0, self.entry_base(entry), seed)
+
+    def entry_metrics(self, entry: SuiteScenario) -> tuple[str, ...]:
+        """The metrics ``entry``'s machine and task have (:func:`machine_metrics`)."""
+        return machine_metrics(self.entry_scenario(entry))
+
     def metrics(self) -> tuple[str, ...]:
-        """The metrics of the rows: those the base's machine and task have (:func:`machine_metrics`)."""
-        return machine_metrics(self.base_scenario())
+        """The metrics of the rows: those any entry's machine and task have (:func:`machine_metrics`).
+
+        Suite 1's and ``spatial-1``'s entries share their base's; suite 2's differ (``alpha5-fixed``
+        has no thrusters or free base): a row has every one, ``null`` where its machine has not.
+        """
+        found = {m for entry in self.scenarios for m in self.entry_metrics(entry)}
+        return tuple(m for m in METRICS if m in found)
 
     def tuned_labels(self) -> tuple[str, ...]:
         """The labels that also run at tuned gains, in label order."""
@@ -276,13 +318,29 @@ class BenchmarkSpec:
 
 @dataclass(frozen=True)
 class _Part:
-    """One sweep of the benchmark: a scenario, at default or tuned gains."""
+    """One part of the benchmark: a scenario at default or tuned gains, its sweeps and their rows.
+
+    One sweep of every seed, or (an entry that draws fields per seed) one sweep per seed index,
+    its first seed that index (:attr:`uvms.sweeps.SweepSpec.first_seed`); the rows summarise them all.
+    """
 
     scenario: SuiteScenario
     tuned: bool
-    sweep: SweepSpec
+    sweeps: tuple[SweepSpec, ...]
     gains: dict[str, dict[str, Any]]
     """The plain gains of each of its labels (controller fields, then ``observer.``-prefixed ones)."""
+    draws: dict[str, list[float]] = field(default_factory=dict)
+    """The drawn fields' values, per seed index (none without drawn fields)."""
+
+    @property
+    def sweep(self) -> SweepSpec:
+        """The first sweep (the one of an entry without drawn fields)."""
+        return self.sweeps[0]
+
+    @property
+    def n_runs(self) -> int:
+        """The part's runs."""
+        return sum(sweep.n_runs for sweep in self.sweeps)
 
 
 def _used(base: tuple[Any, Any], tuned: Tuned, m: int) -> tuple[dict[str, Any], Any]:
@@ -307,53 +365,71 @@ def _used(base: tuple[Any, Any], tuned: Tuned, m: int) -> tuple[dict[str, Any], 
 def plan(spec: BenchmarkSpec) -> list[_Part]:
     """Every sweep the benchmark runs, built (and so checked) before any of them runs.
 
-    Each scenario on the suite's base, at default gains and at each tuned label's; a tuned
-    observer's settings by name (``observer_gains``, the disturbance observer's Γ and coupling
-    among them; its form is the benchmark's, :meth:`BenchmarkSpec.observer_gain`).
+    Each scenario on its base (its own, or the suite's), at default gains and at each tuned label's;
+    a tuned observer's settings by name (``observer_gains``, the disturbance observer's Γ and coupling
+    among them; its form is the benchmark's, :meth:`BenchmarkSpec.observer_gain`). An entry that
+    draws fields per seed (:attr:`~uvms.benchmark.suite.SuiteScenario.drawn`) is one sweep per
+    seed index ``j``, on the scenario drawn from that index's seed (the seed every other entry's
+    seed index ``j`` runs, :func:`uvms.sweeps.spec.seed_of`).
     """
     seeds, duration = spec.seeds, spec.duration
     assert seeds is not None  # filled in on construction
     assert duration is not None
-    base = spec.base_scenario()
     config = dict(spec.base or {})
-    form = spec.observer_gain()
     gamma = config.get("observer_gamma")
-    bases = general_bases(
-        spec.labels,
-        base.task_dim,
-        config.get("gains") or {},
-        gamma,
-        form,
-        config.get("observer_gains"),
-        control_period=base.control_period,
-        machine=base.spec().name,
-    )
     parts = []
     for entry in spec.scenarios:
-        scenario = entry.scenario(duration, base)
+        base = spec.entry_base(entry)
+        form = spec.observer_gain(entry)
+        task_dim = spec.entry_scenario(entry).task_dim
+        bases = general_bases(
+            spec.labels,
+            task_dim,
+            config.get("gains") or {},
+            gamma,
+            form,
+            config.get("observer_gains"),
+            control_period=base.control_period,
+            machine=base.spec().name,
+        )
+        if entry.drawn:
+            run_seeds = [seed_of(BASE_SEED, j) for j in range(seeds)]
+            scenarios = [entry.scenario(duration, base, seed) for seed in run_seeds]
+            draws = {name: [entry.draws(seed)[name] for seed in run_seeds] for name in entry.drawn}
+            firsts = list(range(seeds))
+        else:
+            scenarios, draws, firsts = [entry.scenario(duration, base)], {}, [0]
 
-        def sweep(
-            labels: tuple[str, ...], extra: dict[str, Any], sc: SpatialScenario = scenario
-        ) -> SweepSpec:
-            return SweepSpec(
-                grid={"uncertainty": (sc.uncertainty,)},
-                labels=labels,
-                seeds=seeds,
-                base_seed=BASE_SEED,
-                duration=sc.duration,
-                noise=None,
-                trace_period=sc.duration,
-                config={**config, "scenario": sc.to_dict(), "observer_gain": form, **extra},
-                scenario="spatial",
+        def sweeps(
+            labels: tuple[str, ...],
+            extra: dict[str, Any],
+            form: str = form,
+            per_seed: bool = bool(entry.drawn),
+            scenarios: list[SpatialScenario] = scenarios,
+            firsts: list[int] = firsts,
+        ) -> tuple[SweepSpec, ...]:
+            return tuple(
+                SweepSpec(
+                    grid={"uncertainty": (sc.uncertainty,)},
+                    labels=labels,
+                    seeds=1 if per_seed else seeds,
+                    base_seed=BASE_SEED,
+                    duration=sc.duration,
+                    noise=None,
+                    trace_period=sc.duration,
+                    config={**config, "scenario": sc.to_dict(), "observer_gain": form, **extra},
+                    scenario="spatial",
+                    first_seed=first,
+                )
+                for sc, first in zip(scenarios, firsts, strict=True)
             )
 
         plain = {label: flat_gains(*bases[label]) for label in spec.labels}
-        parts.append(_Part(entry, False, sweep(spec.labels, {}), plain))
+        parts.append(_Part(entry, False, sweeps(spec.labels, {}), plain, draws))
         for label in spec.tuned_labels():
-            controller, _ = parse_label(label)
+            controller, observer = parse_label(label)
             tuned = spec.tuned[label]
             extra: dict[str, Any] = {"gains": {**(config.get("gains") or {}), controller: dict(tuned.gains)}}
-            observer = parse_label(label)[1]
             if tuned.observer_gains is not None:  # the observer's settings by name (do's form aside)
                 theirs = {
                     k: list(v) if isinstance(v, tuple | list) else v
@@ -361,18 +437,18 @@ def plan(spec: BenchmarkSpec) -> list[_Part]:
                     if not (observer == "do" and k == "form")
                 }
                 extra["observer_gains"] = {**(config.get("observer_gains") or {}), observer: theirs}
-            used = _used(bases[label], tuned, base.task_dim)
-            parts.append(_Part(entry, True, sweep((label,), extra), {label: flat_gains(*used)}))
+            used = _used(bases[label], tuned, task_dim)
+            parts.append(_Part(entry, True, sweeps((label,), extra), {label: flat_gains(*used)}, draws))
     return parts
 
 
 def size(parts: list[_Part]) -> tuple[int, int]:
     """``(runs, steps)`` of the sweeps :func:`plan` built: the runs and their integration steps (an ETA)."""
     runs = steps = 0
-    for part in parts:
-        scenario = part.sweep.scenario_at(part.sweep.points()[0])
-        runs += part.sweep.n_runs
-        steps += part.sweep.n_runs * scenario.control_samples() * scenario.steps_per_control()
+    for sweep in (sweep for part in parts for sweep in part.sweeps):
+        scenario = sweep.scenario_at(sweep.points()[0])
+        runs += sweep.n_runs
+        steps += sweep.n_runs * scenario.control_samples() * scenario.steps_per_control()
     return runs, steps
 
 
@@ -410,23 +486,31 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
     """
     parts = plan(spec)
     metrics = spec.metrics()
-    total = sum(part.sweep.n_runs for part in parts)
+    total = sum(part.n_runs for part in parts)
     start = time.perf_counter()
     rows: list[dict[str, Any]] = []
     tables = []
     done = 0
     for part in parts:
+        own = spec.entry_metrics(part.scenario)
+        runs = []
+        for sweep in part.sweeps:
 
-        def report(finished: int, _total: int, before: int = done) -> None:
-            if progress is not None:
-                progress(before + finished, total)
+            def report(finished: int, _total: int, before: int = done) -> None:
+                if progress is not None:
+                    progress(before + finished, total)
 
-        result = run_sweep(part.sweep, None, progress=report)
-        table = result.table.copy()
+            table = run_sweep(sweep, None, progress=report).table.copy()
+            table["seed_index"] += sweep.first_seed
+            for name, values in part.draws.items():
+                table[name] = values[sweep.first_seed]
+            runs.append(table)
+            done += sweep.n_runs
+        table = runs[0] if len(runs) == 1 else pd.concat(runs, ignore_index=True)
         table.insert(0, "tuned", part.tuned)
         table.insert(0, "scenario", part.scenario.name)
         tables.append(table)
-        for summary in summarise(table, [], metrics):
+        for summary in summarise(table, [], own):
             label = str(summary["label"])
             row: dict[str, Any] = {
                 "scenario": part.scenario.name,
@@ -438,10 +522,14 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
                 "diverged": int(summary["diverged"]),
             }
             for name in metrics:
+                if name not in own:  # a metric of another entry's machine
+                    row[name], row[f"{name}_band"] = None, [None, None]
+                    continue
                 row[name] = _number(summary[f"{name}_median"])
                 row[f"{name}_band"] = [_number(summary[f"{name}_p05"]), _number(summary[f"{name}_p95"])]
+            if part.draws:
+                row["drawn"] = {name: list(values) for name, values in part.draws.items()}
             rows.append(row)
-        done += part.sweep.n_runs
     document = {
         "schema": SCHEMA,
         "suite_version": spec.suite_version,
@@ -460,12 +548,26 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
             "band": list(BAND),
         },
         **_general_keys(spec, metrics),
-        "suite": [entry.to_dict() for entry in spec.scenarios],
+        "suite": [_entry_dict(spec, entry) for entry in spec.scenarios],
         "labels": list(spec.labels),
         "tuned_from": spec.tuned_from,
         "rows": rows,
     }
     return Benchmark(document, pd.concat(tables, ignore_index=True))
+
+
+def _entry_dict(spec: BenchmarkSpec, entry: SuiteScenario) -> dict[str, Any]:
+    """A suite entry as ``benchmark.json`` lists it: :meth:`SuiteScenario.to_dict`, and more.
+
+    Where the suite's entries have their own machines (suite 2), each one's machine, metrics and
+    scenario (its drawn fields at seed index 0's values; the rows list every seed's).
+    """
+    out: dict[str, Any] = dict(entry.to_dict())
+    if spec.suite_version in OWN_MACHINES:
+        out["plant"] = spec.machine(entry)
+        out["metrics"] = list(spec.entry_metrics(entry))
+        out["scenario"] = spec.entry_scenario(entry).to_dict()
+    return out
 
 
 def _noise(scenario: SpatialScenario) -> str:

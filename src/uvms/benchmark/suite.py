@@ -32,62 +32,156 @@ the paper's.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import dataclasses
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from uvms.scenario import SpatialScenario, paper, spatial
+import numpy as np
+
+from uvms.models import PRESETS
+from uvms.scenario import Payload, SpatialScenario, ThrusterLoss, paper, spatial
 
 __all__ = [
     "BASES",
     "BASE_SEED",
+    "BLUEROV_WATER",
+    "DRAWS",
+    "EVENT_TIME",
     "FULL",
     "GENERAL_FULL",
     "GENERAL_QUICK",
     "GENERAL_VERSION",
+    "OWN_MACHINES",
+    "PAYLOAD_MASS",
+    "PAYLOAD_WEIGHT",
     "PROTOCOLS",
     "QUICK",
+    "REXROV_DT",
+    "REXROV_SCALE",
+    "SUITE2_FULL",
+    "SUITE2_QUICK",
     "SUITES",
     "VERSION",
     "GeneralScenario",
     "Protocol",
     "SuiteScenario",
     "base_scenario",
+    "built_in_base",
+    "current_direction",
     "is_general",
     "protocol",
     "suite",
+    "wet_volume",
 ]
 
 BASE_SEED = 2017
 """The base seed of every benchmark (the paper's year): seed index j runs seed ``run_seed(j)``."""
 
 
+def current_direction(seed: int) -> float:
+    """The current's azimuth [deg] of a run of seed ``seed``: uniform on [0, 360).
+
+    ``360 u``, ``u`` the first draw of ``numpy.random.default_rng(SeedSequence(seed, spawn_key=(1,)))``:
+    a stream of its own (the run's model error and noise draw from ``seed`` itself), so the same
+    seed gives the same direction bit for bit, and every label sees it.
+    """
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1,)))
+    return float(360.0 * rng.random())
+
+
+DRAWS: dict[str, tuple[Callable[[int], float], str]] = {
+    "current_direction": (
+        current_direction,
+        "uniform on [0, 360) deg: 360 u, u = default_rng(SeedSequence(seed, spawn_key=(1,))).random(), "
+        "seed the run's",
+    ),
+}
+"""The scenario fields a suite entry may draw per seed (:attr:`SuiteScenario.drawn`): the rule,
+then its text (what ``benchmark.json`` records)."""
+
+
 @dataclass(frozen=True)
 class SuiteScenario:
-    """One scenario of a suite: its name, what it is, and its changes to the suite's base scenario.
+    """One scenario of a suite: its name, what it is, its base, and its changes to that base.
 
-    The base is the suite's (:data:`BASES`: :func:`uvms.scenario.paper`'s general scenario for
-    suite 1, :func:`uvms.scenario.spatial` for ``spatial-1``, or a scenario file's of any machine);
-    ``changes`` are fields of the general scenario (``uncertainty``, ``initial_offset``,
-    ``current_speed``, ...).
+    The base is :attr:`base` if given (a built-in base or a preset, :func:`built_in_base`), else the
+    suite's (:data:`BASES`: :func:`uvms.scenario.paper`'s general scenario for suite 1,
+    :func:`uvms.scenario.spatial` for ``spatial-1`` and ``2``, or a scenario file's of any machine
+    for a suite whose entries name none); ``changes`` are fields of the general scenario
+    (``uncertainty``, ``initial_offset``, ``current_speed``, ``events``, ...); :attr:`drawn` the
+    fields each seed draws (:data:`DRAWS`).
     """
 
     name: str
     description: str
     changes: Mapping[str, Any] = field(default_factory=dict)
+    base: str | None = None
+    """The entry's own base: ``paper``, ``spatial`` or a preset's name (:func:`built_in_base`);
+    None: the suite's."""
+    drawn: tuple[str, ...] = ()
+    """Fields drawn per seed from the run's seed (:data:`DRAWS`), over the changes: the entry runs
+    one scenario per seed."""
 
-    def scenario(self, duration: float, base: SpatialScenario) -> SpatialScenario:
-        """The scenario on ``base``, ``duration`` seconds long."""
-        return base.replace(**self.changes, duration=duration)
+    def __post_init__(self) -> None:
+        if self.base is not None and self.base not in ("paper", "spatial") and self.base not in PRESETS:
+            raise ValueError(
+                f"{self.name}: base = {self.base!r}: must be paper, spatial or a preset "
+                f"({', '.join(PRESETS)})"
+            )
+        for name in self.drawn:
+            if name not in DRAWS:
+                raise ValueError(
+                    f"{self.name}: drawn = {name!r}: not a drawn field; known: {', '.join(DRAWS)}"
+                )
+
+    def scenario(self, duration: float, base: SpatialScenario, seed: int | None = None) -> SpatialScenario:
+        """The scenario on ``base``, ``duration`` seconds long; with ``seed``, its drawn fields' values.
+
+        An entry with :attr:`drawn` fields needs the run's ``seed`` (a ``ValueError`` without it).
+        """
+        return base.replace(**self.changes, **self.draws(seed), duration=duration)
+
+    def draws(self, seed: int | None) -> dict[str, float]:
+        """The values of the drawn fields for the run seed ``seed`` (none without drawn fields)."""
+        if not self.drawn:
+            return {}
+        if seed is None:
+            raise ValueError(f"{self.name}: draws {', '.join(self.drawn)} per seed; give the run's seed")
+        return {name: DRAWS[name][0](seed) for name in self.drawn}
 
     def to_dict(self) -> dict[str, object]:
         """Plain form (what ``benchmark.json`` lists under ``suite``): the changes, and each at the top.
 
         Each change at the top too, where suite 1's documents have had them (``uncertainty``,
-        ``uncertainty_model``, ``initial_offset``).
+        ``uncertainty_model``, ``initial_offset``); the base and the drawn fields' rules where the
+        entry has them.
         """
-        changes = {k: list(v) if isinstance(v, tuple) else v for k, v in self.changes.items()}
-        return {"name": self.name, "description": self.description, **changes, "changes": changes}
+        changes = {k: _plain(v) for k, v in self.changes.items()}
+        own: dict[str, object] = {} if self.base is None else {"base": self.base}
+        if self.drawn:
+            own["drawn"] = {name: DRAWS[name][1] for name in self.drawn}
+        return {"name": self.name, "description": self.description, **changes, "changes": changes, **own}
+
+
+def _plain(value: Any) -> Any:
+    """A change in plain form: tuples as lists, events as their tables (as a scenario file has them)."""
+    if isinstance(value, tuple | list):
+        return [_plain(v) for v in value]
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    return value
+
+
+def wet_volume(mass: float, weight: float, density: float, gravity: float) -> float:
+    """The displaced volume V [m³] of a payload of mass ``mass`` [kg] weighing ``weight`` [N] in water.
+
+    ``(m g − W) / (ρ g)``: the wet weight ``W = (m − ρ V) g`` solved for V, in water of density
+    ``ρ`` [kg/m³] under gravity ``g`` [m/s²].
+    """
+    return (mass * gravity - weight) / (density * gravity)
 
 
 GeneralScenario = SuiteScenario
@@ -111,6 +205,23 @@ GENERAL_FULL = Protocol(seeds=10, duration=60.0)
 """A general suite's full protocol: 10 seeds of the spatial scenario's 60 s (two laps of the helix)."""
 GENERAL_QUICK = Protocol(seeds=3, duration=10.0)
 """A general suite's ``--quick``: 3 seeds of 10 s (a first look, in a few minutes on 2 cores)."""
+SUITE2_FULL = Protocol(seeds=10, duration=60.0)
+"""Suite 2's full protocol: 10 seeds of 60 s (two laps of the helix; the events at 20 s)."""
+SUITE2_QUICK = Protocol(seeds=3, duration=30.0)
+"""Suite 2's ``--quick``: 3 seeds of 30 s, the same scenarios and events (at 20 s: 10 s after them)."""
+
+EVENT_TIME = 20.0
+"""When suite 2's payload is picked up and its thruster fails [s], in both protocols."""
+BLUEROV_WATER = (1000.0, 9.82)
+"""The water of ``bluerov2-heavy-alpha`` (ρ [kg/m³], g [m/s²]; its preset's, checked by the tests)."""
+PAYLOAD_MASS, PAYLOAD_WEIGHT = 0.5, 3.0
+"""Suite 2's payload: 0.5 kg weighing 3 N in water."""
+REXROV_SCALE = 1.5833 / 0.4245
+"""The Oberon 7's reach over the Alpha 5's [-] (:func:`uvms.scenario.spatial_scenario.arm_geometry`
+at the presets' postures: 1.5833 m and 0.4245 m); RexROV's helix is the default's times it."""
+REXROV_DT = 2e-4
+"""RexROV's RK4 step [s]: its forearm roll's friction decays at 7e3 1/s, which RK4 follows below
+4e-4 s (docs/spatial.md, "The step"; 2e-4 s is the step its runs there were shown at)."""
 
 
 def _paper(f: float, model: str) -> SuiteScenario:
@@ -147,6 +258,60 @@ SUITES: dict[str, tuple[SuiteScenario, ...]] = {
             {"uncertainty": 0.5, "uncertainty_model": "under"},
         ),
     ),
+    "2": (
+        SuiteScenario(
+            "helix-current",
+            "bluerov2-heavy-alpha tracking the helix in a 0.3 m/s current, its direction drawn per seed",
+            {"current_speed": 0.3},
+            drawn=("current_direction",),
+        ),
+        SuiteScenario(
+            "pose",
+            "The same machine on the pose task (m = 6: the end-effector's position and orientation), "
+            "without the joints' constant disturbance (docs/spatial.md, the pose task)",
+            {"task_dim": 6, "joint_disturbance": 0.0},
+        ),
+        SuiteScenario(
+            "payload",
+            f"The same machine picking up {PAYLOAD_MASS} kg (wet weight {PAYLOAD_WEIGHT:g} N) at the "
+            f"end-effector at t = {EVENT_TIME:g} s, unknown to the controller's model",
+            {
+                "events": (
+                    Payload(
+                        time=EVENT_TIME,
+                        mass=PAYLOAD_MASS,
+                        volume=wet_volume(PAYLOAD_MASS, PAYLOAD_WEIGHT, *BLUEROV_WATER),
+                        frame="end_effector",
+                    ),
+                )
+            },
+        ),
+        SuiteScenario(
+            "thruster-loss-told",
+            f"The same machine losing horizontal thruster T1 at t = {EVENT_TIME:g} s, the allocation told",
+            {"events": (ThrusterLoss(time=EVENT_TIME, thruster="T1", told=True),)},
+        ),
+        SuiteScenario(
+            "thruster-loss-untold",
+            f"The same machine losing horizontal thruster T1 at t = {EVENT_TIME:g} s, the allocation "
+            "not told (it keeps commanding it)",
+            {"events": (ThrusterLoss(time=EVENT_TIME, thruster="T1", told=False),)},
+        ),
+        SuiteScenario(
+            "rexrov-oberon",
+            "rexrov (a work-class ROV) with its Oberon 7 arm tracking the helix scaled to the arm's "
+            f"reach ({REXROV_SCALE:.3g}x: radius and rise), in the 0.3 m/s current",
+            {"path_params": {"r": 0.1 * REXROV_SCALE, "rise": 0.05 * REXROV_SCALE}, "dt": REXROV_DT},
+            base="rexrov",
+        ),
+        SuiteScenario(
+            "alpha5-fixed",
+            "The Reach Alpha 5 on a fixed base tracking the helix scaled to its reach, in the 0.3 m/s "
+            "current",
+            {},
+            base="alpha5-fixed",
+        ),
+    ),
 }
 """Every suite version this uvms knows, and its scenarios."""
 
@@ -156,13 +321,19 @@ GENERAL_VERSION = "spatial-1"
 """The current suite version of a general scenario (``uvms benchmark --scenario spatial``)."""
 
 
-BASES: dict[str, str] = {"1": "paper", "spatial-1": "spatial"}
+BASES: dict[str, str] = {"1": "paper", "spatial-1": "spatial", "2": "spatial"}
 """The built-in scenario each suite's changes apply to: suite 1 the paper's (fixed), a general
-suite :func:`uvms.scenario.spatial` unless a scenario file (any machine) gives another."""
+suite :func:`uvms.scenario.spatial` unless a scenario file (any machine) gives another (not to
+suite 2, whose entries have their own machines: :data:`OWN_MACHINES`)."""
+
+OWN_MACHINES = frozenset({"2"})
+"""The suites whose entries name their machines (:attr:`SuiteScenario.base`): a scenario file's base
+is refused for them (each entry is on its own machine)."""
 
 PROTOCOLS: dict[str, tuple[Protocol, Protocol]] = {
     "1": (QUICK, FULL),
     "spatial-1": (GENERAL_QUICK, GENERAL_FULL),
+    "2": (SUITE2_QUICK, SUITE2_FULL),
 }
 """Each suite's protocols: ``--quick``'s, then the full one."""
 
@@ -183,10 +354,21 @@ def is_general(version: str) -> bool:
     return BASES[version] != "paper"
 
 
+def built_in_base(name: str) -> SpatialScenario:
+    """A built-in base scenario by name.
+
+    ``paper`` (:func:`uvms.scenario.paper`'s general scenario), ``spatial``
+    (:func:`uvms.scenario.spatial`) or a preset's name (``spatial(model=name)``: the machine's defaults).
+    """
+    if name == "paper":
+        return paper().to_spatial()
+    return spatial() if name == "spatial" else spatial(model=name)
+
+
 def base_scenario(version: str) -> SpatialScenario:
     """The built-in base scenario of suite ``version`` (:data:`BASES`), as a general scenario."""
     suite(version)
-    return paper().to_spatial() if BASES[version] == "paper" else spatial()
+    return built_in_base(BASES[version])
 
 
 def protocol(version: str, quick: bool) -> Protocol:

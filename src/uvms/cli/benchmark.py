@@ -48,7 +48,7 @@ def _suite_and_base(
     no ``--scenario`` (or ``paper``) the paper's. Which one is :func:`uvms.cli._source.choose`'s.
     """
     from uvms.benchmark import GENERAL_VERSION, VERSION
-    from uvms.benchmark.suite import SUITES, is_general
+    from uvms.benchmark.suite import OWN_MACHINES, SUITES, is_general
     from uvms.cli._source import choose
 
     if suite is not None and suite not in SUITES:
@@ -73,6 +73,12 @@ def _suite_and_base(
     version = GENERAL_VERSION if suite is None else suite
     if source.built_in == "spatial":
         return version, None
+    if version in OWN_MACHINES:
+        given_as = f"--model {model}" if scenario_file is None else f"--scenario {scenario_file}"
+        raise UserError(
+            f"--suite {version}: its scenarios run on machines of their own (docs/benchmark.md); {given_as} "
+            "gives a base to a suite whose scenarios name none (spatial-1): leave it out"
+        )
     config = source.config
     base = {
         "scenario": config.scenario.to_dict(),
@@ -95,9 +101,16 @@ def build_spec(
 ) -> BenchmarkSpec:
     """The benchmark's specification from the options, every one checked; a ``UserError`` if not."""
     from uvms.benchmark import BenchmarkSpec, default_labels, read_tuned
+    from uvms.benchmark.suite import OWN_MACHINES
     from uvms.benchmark.suite import protocol as protocol_of
 
     version, base = _suite_and_base(suite, scenario_file, model)
+    if tuned is not None and version in OWN_MACHINES:
+        raise UserError(
+            f"--tuned {tuned}: suite {version}'s scenarios run on machines and tasks of their own, and a "
+            "tuning result holds one machine's gains; tuned gains per scenario are not built yet: leave "
+            "--tuned out"
+        )
     protocol = protocol_of(version, quick)
     quick_protocol = protocol_of(version, True)
     if quick and seeds is not None and seeds != quick_protocol.seeds:
@@ -264,7 +277,9 @@ def run(
             highlight=False,
         )
     quick = ", --quick" if spec.quick else ""
-    model = spec.machine()["model"]
+    from uvms.benchmark.suite import OWN_MACHINES
+
+    model = "its machines" if spec.suite_version in OWN_MACHINES else spec.machine()["model"]
     title = f"Benchmark suite {spec.suite_version} on {model}: median over {spec.seeds} seeds{quick}"
     show_table(_row_table(doc["rows"], title, tuple(doc["metrics"])))
     if found is not None:

@@ -1,10 +1,12 @@
 """The benchmark's leaderboard: one self-contained HTML page of a ``benchmark.json``.
 
 One table per scenario of the suite, a row per label and gains (default or tuned), ranked by the
-median RMS; every metric's cell shows the median and, as a small inline SVG figure, its 5-95 % band
-on an axis shared by the column (logarithmic where every value is positive). Clicking a header
-sorts by it (an inline script of a few lines; the page needs nothing outside itself). Rendered from
-``templates/leaderboard.html.j2`` with autoescape on.
+median RMS, after a radar figure per label across the scenarios (:mod:`uvms.report.radar`: each
+headline metric normalised per scenario against the best label there); every metric's cell shows the
+median and, as a small inline SVG figure, its 5-95 % band on an axis shared by the column
+(logarithmic where every value is positive). Clicking a header sorts by it (an inline script of a
+few lines; the page needs nothing outside itself). Rendered from ``templates/leaderboard.html.j2``
+with autoescape on.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from typing import Any
 
 from uvms.benchmark.run import row_metrics
 from uvms.report.columns import EFFORT_HEADERS
+from uvms.report.radar import radar_figures
 from uvms.report.render import template, write_page
 
 __all__ = ["HEADERS", "LEADERBOARD_NAME", "build_leaderboard", "write_leaderboard"]
@@ -105,7 +108,8 @@ def _tables(doc: dict[str, Any]) -> list[ScenarioTable]:
             for name in metrics:
                 mid, (p05, p95) = r[name], r[f"{name}_band"]
                 if mid is None:
-                    cells.append(Band("-", "", "no run completed"))
+                    why = "not a metric of this machine" if r["completed"] else "no run completed"
+                    cells.append(Band("-", "", why))
                     continue
                 title = f"median {mid:.6g}, 5-95 % band {p05:.4g} to {p95:.4g}"
                 pixel = scales[name]
@@ -164,6 +168,7 @@ def build_leaderboard(doc: dict[str, Any]) -> str:
         headers=[HEADERS[name] for name in metrics],
         columns=list(metrics),
         tables=_tables(doc),
+        radars=radar_figures(doc),
         width=WIDTH,
     )
 

@@ -47,6 +47,7 @@ __all__ = [
     "config_of",
     "fields_for",
     "parse_values",
+    "seed_of",
     "unknown_field",
 ]
 
@@ -59,6 +60,15 @@ SPATIAL_FIELDS: dict[str, SweepField] = applicable(spatial())
 table :data:`~uvms.sweeps.fields.SWEEP_FIELDS`."""
 
 _VIEWS = {"paper": FIELDS, "spatial": SPATIAL_FIELDS}
+
+
+def seed_of(base_seed: int, seed_index: int) -> int:
+    """The seed of seed index ``seed_index`` of a sweep from ``base_seed``: a 63-bit integer.
+
+    ``SeedSequence(base_seed, spawn_key=(seed_index,))``'s first word shifted right by one.
+    """
+    words = np.random.SeedSequence(base_seed, spawn_key=(seed_index,)).generate_state(1, np.uint64)
+    return int(words[0] >> np.uint64(1))
 
 
 def fields_for(scenario: str) -> dict[str, SweepField]:
@@ -133,6 +143,10 @@ class SweepSpec:
     """The scenario kind (:data:`SCENARIOS`): ``paper`` (planar, :data:`FIELDS`) or ``spatial``
     (:data:`~uvms.sweeps.spatial.SPATIAL_FIELDS`). Part of the sweep's identity, so a store of one
     kind is never resumed as the other."""
+    first_seed: int = 0
+    """The seed index of the sweep's first seed: seed index ``j`` runs the seed of ``first_seed + j``
+    (:meth:`run_seed`), so a sweep of one seed can run seed index ``k`` of a larger one (a benchmark
+    scenario that changes with the seed runs one sweep per seed, :mod:`uvms.benchmark.run`)."""
 
     def __post_init__(self) -> None:
         if self.scenario not in SCENARIOS:
@@ -154,7 +168,7 @@ class SweepSpec:
         for label in labels:
             parse_label(label)
         object.__setattr__(self, "labels", labels)
-        for name in ("seeds", "base_seed"):
+        for name in ("seeds", "base_seed", "first_seed"):
             value = getattr(self, name)
             low = 1 if name == "seeds" else 0
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
@@ -240,9 +254,11 @@ class SweepSpec:
         }
 
     def run_seed(self, seed_index: int) -> int:
-        """The seed of seed index ``seed_index`` (a 63-bit integer, the same for every label and point)."""
-        words = np.random.SeedSequence(self.base_seed, spawn_key=(seed_index,)).generate_state(1, np.uint64)
-        return int(words[0] >> np.uint64(1))
+        """The seed of seed index ``seed_index`` (a 63-bit integer, the same for every label and point).
+
+        :func:`seed_of` the base seed and ``first_seed + seed_index``.
+        """
+        return seed_of(self.base_seed, self.first_seed + seed_index)
 
     def scenario_at(self, point: dict[str, float]) -> Any:
         """The scenario of a grid point: the base with the point's values, field by field (the table's).
@@ -278,6 +294,7 @@ class SweepSpec:
             "config": self.config,
             # only a spatial sweep names its kind: a planar store's identity stays what it was
             **({"scenario": self.scenario} if self.scenario != "paper" else {}),
+            **({"first_seed": self.first_seed} if self.first_seed else {}),
         }
 
     @classmethod
@@ -293,6 +310,7 @@ class SweepSpec:
             trace_period=float(d["trace_period"]),
             config=d.get("config"),
             scenario=str(d.get("scenario", "paper")),
+            first_seed=int(d.get("first_seed", 0)),
         )
 
     def differences(self, other: SweepSpec) -> list[str]:
