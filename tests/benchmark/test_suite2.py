@@ -20,7 +20,7 @@ import pytest
 from typer.testing import CliRunner
 
 from uvms.atomic import write_json_checked
-from uvms.benchmark import BASE_SEED, SUITES, BenchmarkSpec, changes, problems, run_benchmark
+from uvms.benchmark import BASE_SEED, SUITES, Benchmark, BenchmarkSpec, changes, problems, run_benchmark
 from uvms.benchmark.run import plan
 from uvms.benchmark.suite import (
     EVENT_TIME,
@@ -33,6 +33,8 @@ from uvms.benchmark.suite import (
 )
 from uvms.cli import app
 from uvms.controllers import GainWarning
+from uvms.report.leaderboard import build_leaderboard
+from uvms.report.median_view import median_views
 from uvms.scenario import Payload, ThrusterLoss, spatial
 from uvms.scenario.spatial_scenario import arm_geometry
 from uvms.simulation.spatial import simulate_spatial
@@ -156,10 +158,16 @@ def test_the_other_suites_are_unchanged_in_form() -> None:
 
 
 @pytest.fixture(scope="module")
-def small() -> tuple[BenchmarkSpec, dict[str, Any]]:
+def small_run() -> tuple[BenchmarkSpec, Benchmark]:
     """Suite 2 with one label, 2 seeds just past the events."""
     spec = BenchmarkSpec(suite_version="2", labels=("csmc",), seeds=2, duration=EVENT_TIME + 0.5)
-    return spec, run_benchmark(spec).document
+    return spec, run_benchmark(spec)
+
+
+@pytest.fixture(scope="module")
+def small(small_run: tuple[BenchmarkSpec, Benchmark]) -> tuple[BenchmarkSpec, dict[str, Any]]:
+    """The small run's document."""
+    return small_run[0], small_run[1].document
 
 
 @pytest.mark.slow
@@ -201,6 +209,26 @@ def test_two_small_runs_are_identical(small: tuple[BenchmarkSpec, Any]) -> None:
     again = run_benchmark(spec).document
     assert again["rows"] == doc["rows"]
     assert [c.what for c in changes(doc, again)] == []
+
+
+@pytest.mark.slow
+def test_the_page_replays_each_labels_median_run_in_3d(small_run: tuple[BenchmarkSpec, Benchmark]) -> None:
+    _, result = small_run
+    table = result.table
+    runs = table[table["scenario"] == "helix-current"].sort_values("rms")
+    (view,) = median_views(result.document, table)
+    # of two seeds the lower middle one, replayed to the table's RMS bit for bit (else left out)
+    assert (view.label, view.seed_index, view.rms) == (
+        "csmc",
+        int(runs.iloc[0]["seed_index"]),
+        runs.iloc[0]["rms"],
+    )
+    assert view.view is not None
+    assert view.note == ""
+    page = build_leaderboard(result.document, table)
+    assert page.count('id="median-csmc"') == 1
+    assert 'id="radars"' in page
+    assert "median-runs" not in build_leaderboard(result.document)  # no table, no replay
 
 
 def _tune_file(folder: Path) -> Path:

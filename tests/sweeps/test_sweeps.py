@@ -64,6 +64,21 @@ def test_run_numbering_and_seeds() -> None:
     assert SweepSpec(base_seed=1).run_seed(0) != SweepSpec(base_seed=0).run_seed(0)
 
 
+def test_a_first_seed_runs_a_later_seed_index_of_the_same_sweep() -> None:
+    whole = SweepSpec(seeds=5, base_seed=7)
+    for k in range(5):
+        part = SweepSpec(seeds=1, base_seed=7, first_seed=k)
+        assert part.run_seed(0) == whole.run_seed(k)
+        assert part.run_columns(0)["seed"] == whole.run_seed(k)
+        assert SweepSpec.from_dict(part.to_dict()) == part
+    assert "first_seed" not in whole.to_dict()  # a store of before keeps its identity
+    stored, requested = SweepSpec(seeds=1, first_seed=2), SweepSpec(seeds=1)
+    assert stored.differences(requested) == ["first_seed: requested 0, the stored sweep has 2"]
+    assert requested.differences(stored) == ["first_seed: requested 2, the stored sweep has 0"]
+    with pytest.raises(ValueError, match="first_seed = -1: must be an integer >= 0"):
+        SweepSpec(first_seed=-1)
+
+
 def test_fields_reach_the_scenario_and_the_gains() -> None:
     spec = SweepSpec(
         grid={"current_speed": (0.5,), "disturbance_scale": (2.0,), "noise_std": (0.02,), "K": (3.0,)}

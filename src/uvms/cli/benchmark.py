@@ -258,7 +258,7 @@ def run(
         assert folder is not None
         try:
             save_benchmark(result.document, result.table, folder)
-            write_leaderboard(result.document, folder / LEADERBOARD_NAME)
+            write_leaderboard(result.document, folder / LEADERBOARD_NAME, result.table)
         except OSError as exc:
             raise UserError(f"cannot write {exc.filename or folder}: {exc.strerror or exc}") from None
         output.commit()

@@ -18,8 +18,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
+
 from uvms.benchmark.run import row_metrics
 from uvms.report.columns import EFFORT_HEADERS
+from uvms.report.median_view import median_views
 from uvms.report.radar import radar_figures
 from uvms.report.render import template, write_page
 
@@ -138,8 +141,12 @@ def _plain(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
-def build_leaderboard(doc: dict[str, Any]) -> str:
-    """The leaderboard page of a benchmark document (``benchmark.json``, already checked)."""
+def build_leaderboard(doc: dict[str, Any], table: pd.DataFrame | None = None) -> str:
+    """The leaderboard page of a benchmark document (``benchmark.json``, already checked).
+
+    With the benchmark's ``table`` of runs, a suite-2 page also shows each label's median run of
+    its first scenario in 3-D (:func:`uvms.report.median_view.median_views`).
+    """
     protocol = doc["protocol"]
     metrics = row_metrics(doc)
     plant = doc.get("plant")
@@ -169,10 +176,13 @@ def build_leaderboard(doc: dict[str, Any]) -> str:
         columns=list(metrics),
         tables=_tables(doc),
         radars=radar_figures(doc),
+        views=median_views(doc, table),
         width=WIDTH,
     )
 
 
-def write_leaderboard(doc: dict[str, Any], path: str | os.PathLike[str]) -> Path:
+def write_leaderboard(
+    doc: dict[str, Any], path: str | os.PathLike[str], table: pd.DataFrame | None = None
+) -> Path:
     """Write :func:`build_leaderboard`'s page atomically at ``path``."""
-    return write_page(Path(path), build_leaderboard(doc))
+    return write_page(Path(path), build_leaderboard(doc, table))

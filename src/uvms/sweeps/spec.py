@@ -322,6 +322,8 @@ class SweepSpec:
         a, b = self.to_dict(), other.to_dict()
         a.setdefault("scenario", "paper")
         b.setdefault("scenario", "paper")
+        for d in (a, b):
+            d.setdefault("first_seed", 0)
         if a["scenario"] != b["scenario"]:
             return [
                 f"scenario: requested a sweep of the {b['scenario']} scenario, the stored sweep is of the "
