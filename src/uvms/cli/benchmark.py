@@ -292,7 +292,12 @@ def run(
 def benchmark(
     out: Annotated[Path, typer.Option("--out", help="The benchmark's result directory.")],
     quick: Annotated[
-        bool, typer.Option("--quick", help="3 seeds of 20 s instead of 10 of 200 s: a first look.")
+        bool,
+        typer.Option(
+            "--quick",
+            help="3 seeds of 20 s instead of 10 of 200 s (spatial-1: 10 s instead of 60, suite 2: 30 s "
+            "instead of 60): a first look.",
+        ),
     ] = False,
     labels: Annotated[
         str | None,
@@ -302,7 +307,14 @@ def benchmark(
         ),
     ] = None,
     seeds: Annotated[int | None, typer.Option(help="Seeds per scenario and label (default 10).")] = None,
-    suite: Annotated[str | None, typer.Option(help="Suite version (default: the current one).")] = None,
+    suite: Annotated[
+        str | None,
+        typer.Option(
+            help="Suite version: 1 (the default), spatial-1 (--scenario spatial) or 2 (the field's machines, "
+            "each scenario on its own: helix-current, pose, payload, thruster loss told and untold, "
+            "rexrov-oberon, alpha5-fixed)."
+        ),
+    ] = None,
     tuned: Annotated[
         Path | None,
         typer.Option(help="A `uvms tune --out` directory: its labels run at their tuned gains too."),
@@ -333,7 +345,10 @@ def benchmark(
     the RMS error, IAE, control energy, peak |tau|, high-frequency share and chattering. With
     --scenario spatial (or a general scenario file, any machine) the general suite spatial-1: the
     helix at 20 % (uniform) and 50 % (under) model error, 10 seeds of 60 s (--quick: 3 of 10 s),
-    rows of RMS, control and thrust energy, saturation share, max tilt and chattering. Writes
+    rows of RMS, control and thrust energy, saturation share, max tilt and chattering. --suite 2
+    runs each scenario on its own machine (the BlueROV2 Heavy with its arm in a current drawn per
+    seed, on the pose task, picking up a payload and losing a thruster at 20 s; the RexROV with its
+    arm; the fixed Alpha 5), 10 seeds of 60 s (--quick: 3 of 30 s). Writes
     --out/benchmark.json (a stable schema), index.html (a sortable leaderboard) and runs.parquet.
 
     Examples
@@ -345,6 +360,8 @@ def benchmark(
         uvms benchmark --tuned tuned-gains --out bench-tuned --compare bench/benchmark.json
 
         uvms benchmark --scenario spatial --quick --out bench-sp
+
+        uvms benchmark --suite 2 --quick --out bench-2
     """
     from uvms.benchmark import load
 
