@@ -186,6 +186,13 @@ def test_a_small_run_follows_the_schema_and_records_its_settings(small: tuple[Be
     assert rows["alpha5-fixed"]["thrust_energy"] is None
     assert rows["alpha5-fixed"]["thrust_energy_band"] == [None, None]
     assert rows["payload"]["thrust_energy"] is not None
+    broken = json.loads(json.dumps(doc))
+    broken["rows"][0]["drawn"]["current_direction"].pop()
+    broken["suite"][5]["plant"] = {"model": "rexrov"}
+    assert problems(broken) == [
+        "suite[5].plant = {'model': 'rexrov'}: must be {'kind', 'model', 'task_dim'}",
+        f"rows[0].drawn = {broken['rows'][0]['drawn']!r}: must map each drawn field to its value per seed",
+    ]
 
 
 @pytest.mark.slow

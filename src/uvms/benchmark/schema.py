@@ -15,7 +15,10 @@ A general suite's document (``"suite_version": "spatial-1"``) also has ``"plant"
 ``"base"`` (the base scenario and gains its suite's changes apply to) and
 ``"metrics"`` (its rows' metrics, :data:`~uvms.benchmark.run.GENERAL_ROW_METRICS`); a document
 without ``metrics`` has :data:`~uvms.benchmark.run.ROW_METRICS`, and each suite entry of a general
-suite is ``{"name", "description", "changes"}``.
+suite is ``{"name", "description", "changes"}``. A suite whose entries have machines of their own
+(suite 2) lists each entry's ``base``, ``plant``, ``metrics`` and ``scenario`` too (``drawn``: the
+rule of each field drawn per seed), a row of an entry that draws fields their values per seed index
+(``"drawn": {"current_direction": [...]}``), and a metric the row's machine has not is ``null``.
 
 A metric is the median over the completed seeds and its band ``[p05, p95]``; ``null`` where no
 run completed. :func:`changes` says what differs between two documents: the suite, the protocol,
@@ -110,6 +113,11 @@ def problems(doc: Any) -> list[str]:
     names = [s.get("name") for s in doc["suite"] if isinstance(s, dict)]
     if len(names) != len(doc["suite"]) or not all(isinstance(n, str) for n in names):
         out.append("suite: every entry must be an object with a name")
+    for i, entry in enumerate(doc["suite"]):
+        if not (isinstance(entry, dict) and "plant" in entry):
+            continue
+        if not (isinstance(entry["plant"], dict) and {"kind", "model", "task_dim"} <= set(entry["plant"])):
+            out.append(f"suite[{i}].plant = {entry['plant']!r}: must be {{'kind', 'model', 'task_dim'}}")
     seen = set()
     for i, row in enumerate(doc["rows"]):
         where = f"rows[{i}]"
@@ -135,6 +143,15 @@ def problems(doc: Any) -> list[str]:
                 f"{where}: completed + diverged = {row['completed'] + row['diverged']}, "
                 f"not seeds = {row['seeds']}"
             )
+        drawn = row.get("drawn", {})
+        if not (
+            isinstance(drawn, dict)
+            and all(
+                isinstance(v, list) and len(v) == row["seeds"] and all(_is(x, float) for x in v)
+                for v in drawn.values()
+            )
+        ):
+            out.append(f"{where}.drawn = {drawn!r}: must map each drawn field to its value per seed")
         key = row_key(row)
         if key in seen:
             out.append(f"{where}: a second row for {key}")

@@ -16,11 +16,20 @@ off by 20 % (``uniform``, the scenario's own) and by 50 % (``under``), unless a 
 machine gives another base (``uvms benchmark --scenario FILE``; the result then names its machine
 and base, and compares only with results of the same).
 
-Every suite is one type of entry, :class:`SuiteScenario`: a name, a description and changes to its
-suite's base scenario (:data:`BASES`; suite 1's is :func:`uvms.scenario.paper`'s general scenario,
-``paper-planar``), run by one plan on the one loop (:func:`uvms.benchmark.run.plan`). A later suite
-(issue 23: helix-current, pose, payload, thruster loss, rexrov, alpha5-fixed) is a new entry of
-:data:`SUITES`, :data:`BASES` and :data:`PROTOCOLS`.
+Suite ``"2"`` (issue 23): the field's machines, each entry on its own (:attr:`SuiteScenario.base`):
+``bluerov2-heavy-alpha`` on the helix in a 0.3 m/s current drawn per seed (``helix-current``), on
+the pose task (``pose``), picking up a 0.5 kg payload of wet weight 3 N at the end-effector at
+t = 20 s (``payload``), losing horizontal thruster T1 at t = 20 s with the allocation told and not
+(``thruster-loss-told``, ``thruster-loss-untold``); ``rexrov`` with its Oberon 7 arm on the helix
+scaled to its reach (``rexrov-oberon``); the fixed ``alpha5-fixed`` in the current. Its protocol:
+:data:`SUITE2_FULL` (10 seeds of 60 s) and :data:`SUITE2_QUICK` (3 seeds of 30 s): the events at
+:data:`EVENT_TIME` lie inside both.
+
+Every suite is one type of entry, :class:`SuiteScenario`: a name, a description, changes to a base
+scenario (its own :attr:`~SuiteScenario.base`, else its suite's, :data:`BASES`; suite 1's is
+:func:`uvms.scenario.paper`'s general scenario, ``paper-planar``) and the fields it draws per seed
+(:data:`DRAWS`), run by one plan on the one loop (:func:`uvms.benchmark.run.plan`). A later suite is
+a new entry of :data:`SUITES`, :data:`BASES` and :data:`PROTOCOLS`; the old ones stay.
 
 The protocol: every scenario × label × seed, seeds derived from the fixed :data:`BASE_SEED` as a
 sweep derives them (:meth:`uvms.sweeps.SweepSpec.run_seed`, so every label sees the same model
