@@ -48,7 +48,7 @@ def _suite_and_base(
     no ``--scenario`` (or ``paper``) the paper's. Which one is :func:`uvms.cli._source.choose`'s.
     """
     from uvms.benchmark import GENERAL_VERSION, VERSION
-    from uvms.benchmark.suite import SUITES, is_general
+    from uvms.benchmark.suite import OWN_MACHINES, SUITES, is_general
     from uvms.cli._source import choose
 
     if suite is not None and suite not in SUITES:
@@ -73,6 +73,12 @@ def _suite_and_base(
     version = GENERAL_VERSION if suite is None else suite
     if source.built_in == "spatial":
         return version, None
+    if version in OWN_MACHINES:
+        given_as = f"--model {model}" if scenario_file is None else f"--scenario {scenario_file}"
+        raise UserError(
+            f"--suite {version}: its scenarios run on machines of their own (docs/benchmark.md); {given_as} "
+            "gives a base to a suite whose scenarios name none (spatial-1): leave it out"
+        )
     config = source.config
     base = {
         "scenario": config.scenario.to_dict(),
@@ -95,9 +101,16 @@ def build_spec(
 ) -> BenchmarkSpec:
     """The benchmark's specification from the options, every one checked; a ``UserError`` if not."""
     from uvms.benchmark import BenchmarkSpec, default_labels, read_tuned
+    from uvms.benchmark.suite import OWN_MACHINES
     from uvms.benchmark.suite import protocol as protocol_of
 
     version, base = _suite_and_base(suite, scenario_file, model)
+    if tuned is not None and version in OWN_MACHINES:
+        raise UserError(
+            f"--tuned {tuned}: suite {version}'s scenarios run on machines and tasks of their own, and a "
+            "tuning result holds one machine's gains; tuned gains per scenario are not built yet: leave "
+            "--tuned out"
+        )
     protocol = protocol_of(version, quick)
     quick_protocol = protocol_of(version, True)
     if quick and seeds is not None and seeds != quick_protocol.seeds:
@@ -245,7 +258,7 @@ def run(
         assert folder is not None
         try:
             save_benchmark(result.document, result.table, folder)
-            write_leaderboard(result.document, folder / LEADERBOARD_NAME)
+            write_leaderboard(result.document, folder / LEADERBOARD_NAME, result.table)
         except OSError as exc:
             raise UserError(f"cannot write {exc.filename or folder}: {exc.strerror or exc}") from None
         output.commit()
@@ -264,7 +277,9 @@ def run(
             highlight=False,
         )
     quick = ", --quick" if spec.quick else ""
-    model = spec.machine()["model"]
+    from uvms.benchmark.suite import OWN_MACHINES
+
+    model = "its machines" if spec.suite_version in OWN_MACHINES else spec.machine()["model"]
     title = f"Benchmark suite {spec.suite_version} on {model}: median over {spec.seeds} seeds{quick}"
     show_table(_row_table(doc["rows"], title, tuple(doc["metrics"])))
     if found is not None:
@@ -277,7 +292,12 @@ def run(
 def benchmark(
     out: Annotated[Path, typer.Option("--out", help="The benchmark's result directory.")],
     quick: Annotated[
-        bool, typer.Option("--quick", help="3 seeds of 20 s instead of 10 of 200 s: a first look.")
+        bool,
+        typer.Option(
+            "--quick",
+            help="3 seeds of 20 s instead of 10 of 200 s (spatial-1: 10 s instead of 60, suite 2: 30 s "
+            "instead of 60): a first look.",
+        ),
     ] = False,
     labels: Annotated[
         str | None,
@@ -287,7 +307,14 @@ def benchmark(
         ),
     ] = None,
     seeds: Annotated[int | None, typer.Option(help="Seeds per scenario and label (default 10).")] = None,
-    suite: Annotated[str | None, typer.Option(help="Suite version (default: the current one).")] = None,
+    suite: Annotated[
+        str | None,
+        typer.Option(
+            help="Suite version: 1 (the default), spatial-1 (--scenario spatial) or 2 (the field's machines, "
+            "each scenario on its own: helix-current, pose, payload, thruster loss told and untold, "
+            "rexrov-oberon, alpha5-fixed)."
+        ),
+    ] = None,
     tuned: Annotated[
         Path | None,
         typer.Option(help="A `uvms tune --out` directory: its labels run at their tuned gains too."),
@@ -318,7 +345,10 @@ def benchmark(
     the RMS error, IAE, control energy, peak |tau|, high-frequency share and chattering. With
     --scenario spatial (or a general scenario file, any machine) the general suite spatial-1: the
     helix at 20 % (uniform) and 50 % (under) model error, 10 seeds of 60 s (--quick: 3 of 10 s),
-    rows of RMS, control and thrust energy, saturation share, max tilt and chattering. Writes
+    rows of RMS, control and thrust energy, saturation share, max tilt and chattering. --suite 2
+    runs each scenario on its own machine (the BlueROV2 Heavy with its arm in a current drawn per
+    seed, on the pose task, picking up a payload and losing a thruster at 20 s; the RexROV with its
+    arm; the fixed Alpha 5), 10 seeds of 60 s (--quick: 3 of 30 s). Writes
     --out/benchmark.json (a stable schema), index.html (a sortable leaderboard) and runs.parquet.
 
     Examples
@@ -330,6 +360,8 @@ def benchmark(
         uvms benchmark --tuned tuned-gains --out bench-tuned --compare bench/benchmark.json
 
         uvms benchmark --scenario spatial --quick --out bench-sp
+
+        uvms benchmark --suite 2 --quick --out bench-2
     """
     from uvms.benchmark import load
 

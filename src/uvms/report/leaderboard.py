@@ -1,10 +1,12 @@
 """The benchmark's leaderboard: one self-contained HTML page of a ``benchmark.json``.
 
 One table per scenario of the suite, a row per label and gains (default or tuned), ranked by the
-median RMS; every metric's cell shows the median and, as a small inline SVG figure, its 5-95 % band
-on an axis shared by the column (logarithmic where every value is positive). Clicking a header
-sorts by it (an inline script of a few lines; the page needs nothing outside itself). Rendered from
-``templates/leaderboard.html.j2`` with autoescape on.
+median RMS, after a radar figure per label across the scenarios (:mod:`uvms.report.radar`: each
+headline metric normalised per scenario against the best label there); every metric's cell shows the
+median and, as a small inline SVG figure, its 5-95 % band on an axis shared by the column
+(logarithmic where every value is positive). Clicking a header sorts by it (an inline script of a
+few lines; the page needs nothing outside itself). Rendered from ``templates/leaderboard.html.j2``
+with autoescape on.
 """
 
 from __future__ import annotations
@@ -16,8 +18,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
+
 from uvms.benchmark.run import row_metrics
 from uvms.report.columns import EFFORT_HEADERS
+from uvms.report.median_view import median_views
+from uvms.report.radar import radar_figures
 from uvms.report.render import template, write_page
 
 __all__ = ["HEADERS", "LEADERBOARD_NAME", "build_leaderboard", "write_leaderboard"]
@@ -105,7 +111,8 @@ def _tables(doc: dict[str, Any]) -> list[ScenarioTable]:
             for name in metrics:
                 mid, (p05, p95) = r[name], r[f"{name}_band"]
                 if mid is None:
-                    cells.append(Band("-", "", "no run completed"))
+                    why = "not a metric of this machine" if r["completed"] else "no run completed"
+                    cells.append(Band("-", "", why))
                     continue
                 title = f"median {mid:.6g}, 5-95 % band {p05:.4g} to {p95:.4g}"
                 pixel = scales[name]
@@ -134,8 +141,12 @@ def _plain(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
-def build_leaderboard(doc: dict[str, Any]) -> str:
-    """The leaderboard page of a benchmark document (``benchmark.json``, already checked)."""
+def build_leaderboard(doc: dict[str, Any], table: pd.DataFrame | None = None) -> str:
+    """The leaderboard page of a benchmark document (``benchmark.json``, already checked).
+
+    With the benchmark's ``table`` of runs, a suite-2 page also shows each label's median run of
+    its first scenario in 3-D (:func:`uvms.report.median_view.median_views`).
+    """
     protocol = doc["protocol"]
     metrics = row_metrics(doc)
     plant = doc.get("plant")
@@ -164,10 +175,14 @@ def build_leaderboard(doc: dict[str, Any]) -> str:
         headers=[HEADERS[name] for name in metrics],
         columns=list(metrics),
         tables=_tables(doc),
+        radars=radar_figures(doc),
+        views=median_views(doc, table),
         width=WIDTH,
     )
 
 
-def write_leaderboard(doc: dict[str, Any], path: str | os.PathLike[str]) -> Path:
+def write_leaderboard(
+    doc: dict[str, Any], path: str | os.PathLike[str], table: pd.DataFrame | None = None
+) -> Path:
     """Write :func:`build_leaderboard`'s page atomically at ``path``."""
-    return write_page(Path(path), build_leaderboard(doc))
+    return write_page(Path(path), build_leaderboard(doc, table))
