@@ -2,13 +2,13 @@
 
 Three figures on ``paper-planar`` (nv = 5), each the minimum over alternating rounds:
 
-1. one RK4 step of the general kernel (:func:`uvms.simulation.spatial_kernel.rk4_step`, in a
+1. one RK4 step of the general kernel (:func:`uvms.simulation.kernel.rk4_step`, in a
    compiled loop) with the planar backend (the paper's closed forms,
    :mod:`uvms.model.multibody.backend`: its fast path on values), the general step on the same
-   backend (:func:`~uvms.simulation.spatial_kernel.rk4_general`: arrays, a call per stage, as
+   backend (:func:`~uvms.simulation.kernel.rk4_general`: arrays, a call per stage, as
    before the fast path), with the general core (the ABA), and the planar kernel's own step
    (:func:`uvms.simulation.rk4.rk4_of`), in µs per step;
-2. the general kernel's closed-loop step (:func:`uvms.simulation.spatial_kernel.run`,
+2. the general kernel's closed-loop step (:func:`uvms.simulation.kernel.run`,
    ``nftsmc+do``) on ``paper-planar`` with direct actuation, both backends, in µs per step;
 3. the plain-C yardstick of the paper's closed loop (:mod:`benchmarks.yardstick`) in the same
    rounds, and the ratio of figure 2 (planar backend) to it: issue 20 asks for at most 1.2×.
@@ -39,7 +39,7 @@ from benchmarks.yardstick import Yardstick, build, check_rounds
 from uvms._jit import jit
 from uvms.model.kinematics import frames_of
 from uvms.model.plant import plant, vec5
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 from uvms.simulation.rk4 import rk4_of
 
 PAPER = "nftsmc+do"
@@ -57,16 +57,16 @@ def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], t
 
     ``planar_run`` is a :class:`uvms.simulation.closed_loop.RunSpec` (``resolve(scenario, label,
     seed=...)``), mapped by :func:`uvms.simulation.one_loop.spatial_run` (which refuses what has
-    no general counterpart) and packed by :func:`uvms.simulation.spatial.pack_spatial`; ``backend``
+    no general counterpart) and packed by :func:`uvms.simulation.general.pack_general`; ``backend``
     is :func:`~uvms.model.multibody.tables.compile_spec`'s, for both models. The function returns
-    ``(status, out, log)``: the kernel's status, its :data:`~uvms.simulation.spatial_kernel.OUT`
+    ``(status, out, log)``: the kernel's status, its :data:`~uvms.simulation.kernel.OUT`
     record and its log rows.
     """
     from uvms.rng import seed_state
+    from uvms.simulation.general import kernel_tables, pack_general
     from uvms.simulation.one_loop import spatial_run
-    from uvms.simulation.spatial import kernel_tables, pack_spatial
 
-    C, true, model = pack_spatial(spatial_run(planar_run), backend)
+    C, true, model = pack_general(spatial_run(planar_run), backend)
     c = C[0]
     n_ctrl = int(c["n_ctrl"])
     n_rows = n_ctrl // int(c["log_every"]) + 1
@@ -106,8 +106,8 @@ def paper_planar_loop(
 def rk4_timers(n: int) -> dict[str, Callable[[], float]]:
     """Functions that run ``n`` RK4 steps of paper-planar in compiled code: µs per step, by way.
 
-    ``planar`` and ``core``: the general kernel's :func:`~uvms.simulation.spatial_kernel.rk4_step`
-    on each backend; ``planar_general``: :func:`~uvms.simulation.spatial_kernel.rk4_general` on
+    ``planar`` and ``core``: the general kernel's :func:`~uvms.simulation.kernel.rk4_step`
+    on each backend; ``planar_general``: :func:`~uvms.simulation.kernel.rk4_general` on
     the planar backend (the step without its fast path); ``rk4_of``: the planar kernel's step. The
     same start, input and current.
     """
@@ -153,7 +153,7 @@ def rk4_timers(n: int) -> dict[str, Callable[[], float]]:
 def _general_steps(info, bodies, frames, work, q, v, tau, tau_ext, current, dt, n, f, general):  # type: ignore[no-untyped-def]
     """``n`` steps of the general kernel's RK4 step from ``(q, v)`` (advanced in place).
 
-    ``general``: :func:`~uvms.simulation.spatial_kernel.rk4_general` instead of ``rk4_step``.
+    ``general``: :func:`~uvms.simulation.kernel.rk4_general` instead of ``rk4_step``.
     """
     nq = q.shape[0]
     nv = v.shape[0]

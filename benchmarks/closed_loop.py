@@ -7,7 +7,7 @@ in plain C on the same frozen inputs), so that both see the same machine load; e
 minimum over the rounds and the ratio is printed. Beside them, the very same kernel executed as
 plain Python (``NUMBA_DISABLE_JIT=1``, in a subprocess, on a 0.2 s horizon) as the baseline.
 
-Beside the planar figure, the spatial one: ``nftsmc+do`` on :func:`uvms.scenario.spatial_scenario`
+Beside the planar figure, the spatial one: ``nftsmc+do`` on :func:`uvms.scenario.general`
 (``bluerov2-heavy-alpha``, nv = 10, m = 3, 8 thrusters with allocation and lag, the observer, RK4
 at 2 ms with control every 10 ms), in µs per RK4 step, min of the same rounds; and the same on
 the pose task (m = 6, ``spatial_pose_us_per_step``), per step the run took.
@@ -70,16 +70,16 @@ def spatial_timer(duration: float, task_dim: int = 3) -> Callable[[], tuple[floa
     """
     from uvms.rng import seed_state
     from uvms.scenario import spatial
-    from uvms.simulation import spatial_kernel as SK
-    from uvms.simulation.spatial import kernel_tables, pack_spatial, resolve_spatial
+    from uvms.simulation import kernel as SK
+    from uvms.simulation.general import kernel_tables, pack_general, resolve_general
 
     scenario = spatial(duration=duration, task_dim=task_dim)
     if task_dim == 6:
         scenario = scenario.replace(joint_disturbance=0.0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        run = resolve_spatial(scenario, PAPER, seed=0)
-        C, true, model = pack_spatial(run)
+        run = resolve_general(scenario, PAPER, seed=0)
+        C, true, model = pack_general(run)
     sc = run.scenario
     log = np.zeros(sc.control_samples() // sc.controls_per_log() + 1, SK.LOG)
     out = np.zeros(1, SK.OUT)

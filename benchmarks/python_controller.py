@@ -22,9 +22,9 @@ import numpy as np
 
 import uvms
 from uvms.scenario import paper, spatial
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 from uvms.simulation.closed_loop import resolve_run
-from uvms.simulation.spatial import pack_spatial, run_kernel
+from uvms.simulation.general import pack_general, run_kernel
 
 
 def python_rate(scenario: Any) -> float:
@@ -44,7 +44,7 @@ def python_rate(scenario: Any) -> float:
 def compiled_rate(scenario: Any) -> float:
     """Control periods per second of the compiled ``csmc`` on ``scenario`` (one kernel call)."""
     run = resolve_run(scenario, "csmc", seed=0)
-    C, true, model = pack_spatial(run)
+    C, true, model = pack_general(run)
     log = np.zeros(int(C[0]["n_ctrl"]) + 1, SK.LOG)
     out = np.zeros(1, SK.OUT)
     t0 = time.perf_counter()

@@ -18,7 +18,7 @@ Target: at least 0.7 x cores x the C yardstick's single-run speed.
 ``--scenario spatial``: the general loop's sweep, 64 runs of 20 s of the spatial scenario
 (BlueROV2 Heavy + Alpha, ``nftsmc+do``, the current from 8 directions x 8 seeds; ``--quick``: 8
 runs of 5 s) through ``run_sweep`` (the general batch, :mod:`uvms.simulation.batch`), beside the
-single-run speed measured in the same process: ``run_spatial`` on some of the same runs one after
+single-run speed measured in the same process: ``run_general`` on some of the same runs one after
 another (one core, packing included, as the sweep's time includes it), and the C yardstick's
 (the paper's planar loop, a reference of what a step costs in plain C). Target: at least
 0.8 x cores x the single-run speed. The per-core efficiency (the single runs' CPU time over the
@@ -147,11 +147,11 @@ def main() -> None:
 
 
 def spatial_sweep(args: argparse.Namespace) -> None:
-    """The spatial case: the general batch's sweep beside ``run_spatial`` one run after another."""
+    """The spatial case: the general batch's sweep beside ``run_general`` one run after another."""
     import os
 
     from uvms.controllers import GainWarning
-    from uvms.simulation.spatial import run_spatial
+    from uvms.simulation.general import run_general
     from uvms.sweeps import SweepSpec
     from uvms.sweeps.execute import run_chunk
     from uvms.sweeps.runner import run_sweep
@@ -181,7 +181,7 @@ def spatial_sweep(args: argparse.Namespace) -> None:
     batch = time.perf_counter() - t0
     batch_cpu = time.process_time() - c0
 
-    # The single-run speed: run_spatial on some of the same runs, one after another, one core.
+    # The single-run speed: run_general on some of the same runs, one after another, one core.
     k = min(spec.n_runs, 2 if args.quick else 8)
     points = spec.points()
     runs = []
@@ -191,11 +191,11 @@ def spatial_sweep(args: argparse.Namespace) -> None:
         runs.append(
             spec.loop.resolve(scenario_p, points[p], spec.labels[lab], spec.run_seed(j), spec.base_gains)
         )
-    run_spatial(runs[0])  # compile or load the single-run kernel
+    run_general(runs[0])  # compile or load the single-run kernel
     t0 = time.perf_counter()
     c0 = time.process_time()
     for run in runs:
-        run_spatial(run)
+        run_general(run)
     single = (time.perf_counter() - t0) * spec.n_runs / k
     single_cpu = (time.process_time() - c0) * spec.n_runs / k
     if yardstick is not None:
@@ -227,7 +227,7 @@ def spatial_sweep(args: argparse.Namespace) -> None:
     )
     print(f"  run_sweep (general batch):     {steps / batch:.3g} run-steps/s ({batch:.2f} s)")
     print(
-        f"  run_spatial one after another: {single_speed:.3g} run-steps/s "
+        f"  run_general one after another: {single_speed:.3g} run-steps/s "
         f"({single:.2f} s for as many runs, timed on {k})"
     )
     print(

@@ -1,7 +1,7 @@
 """The one loop's machine code as a count of instructions, to compare two versions without timing.
 
 On a shared machine a timing says little; the instructions do not depend on the load. This compiles
-:func:`uvms.simulation.spatial_kernel.run` (the one loop) for the paper's ``nftsmc+do`` run (the
+:func:`uvms.simulation.kernel.run` (the one loop) for the paper's ``nftsmc+do`` run (the
 planar backend) of the package on ``PYTHONPATH`` and writes how often each mnemonic occurs in its
 assembly to ``OUT`` (JSON); with ``--against BEFORE`` it prints the mnemonics whose counts differ.
 The same arithmetic (``vmulsd``, ``vaddsd``, ``vdivsd``, ...) with fewer or as many moves means the
@@ -27,7 +27,7 @@ from pathlib import Path
 
 def instruction_counts() -> dict[str, int]:
     from uvms.scenario import planar_paper
-    from uvms.simulation import spatial_kernel as kernel
+    from uvms.simulation import kernel as kernel
     from uvms.simulation.closed_loop import simulate
 
     with warnings.catch_warnings():

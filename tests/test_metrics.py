@@ -10,8 +10,8 @@ import pytest
 from uvms import metrics as M
 from uvms.metrics import Metrics, l2_norm, rms, total_variation_rate
 from uvms.scenario import paper
-from uvms.simulation import spatial_kernel as SK
-from uvms.simulation.spatial import SpatialMetrics, pack_spatial, resolve_spatial, spatial_result
+from uvms.simulation import kernel as SK
+from uvms.simulation.general import SpatialMetrics, pack_general, resolve_general, run_result
 
 
 def test_rms_of_a_sine_is_amplitude_over_root_two() -> None:
@@ -36,20 +36,20 @@ def test_total_variation_rate() -> None:
 
 
 def _read(label: str, **fields: object) -> Metrics:
-    """The one reader's metrics (:func:`~uvms.simulation.spatial.spatial_result`) of a hand-filled record.
+    """The one reader's metrics (:func:`~uvms.simulation.general.run_result`) of a hand-filled record.
 
     The run is the paper's on ``paper-planar`` (m = 2 task axes, nv = 5 coordinates); ``fields``
     set the kernel's ``OUT`` accumulators by name (the first entries of a per-axis one).
     """
-    run = resolve_spatial(paper(duration=4.0).to_spatial(), label)
-    C = pack_spatial(run)[0]
+    run = resolve_general(paper(duration=4.0).to_spatial(), label)
+    C = pack_general(run)[0]
     out = np.zeros(1, SK.OUT)
     for name, value in fields.items():
         if out[0][name].shape:
             out[0][name][: len(value)] = value  # type: ignore[arg-type]
         else:
             out[0][name] = value
-    return spatial_result(run, C, np.zeros(0, SK.LOG), out).metrics
+    return run_result(run, C, np.zeros(0, SK.LOG), out).metrics
 
 
 ACCUMULATED: dict[str, object] = {

@@ -26,7 +26,7 @@ from uvms.scenario import Scenario
 from uvms.simulation.closed_loop import parse_label
 
 if TYPE_CHECKING:
-    from uvms.scenario import SpatialScenario
+    from uvms.scenario import GeneralScenario
     from uvms.simulation.result import Result
 
 PROPOSED = "nftsmc+do"
@@ -184,7 +184,7 @@ class Comparison:
 
 
 def compare(
-    scenario: Scenario | SpatialScenario,
+    scenario: Scenario | GeneralScenario,
     labels: Sequence[str] | None = None,
     *,
     seed: int = 0,
@@ -205,14 +205,14 @@ def compare(
     and name (``{"eso": {"omega": 30.0}}``), or one observer's gains object (``DOGains(...)``, the
     settings of the labels with that observer); ``observer_gamma`` (the disturbance observer's Γ)
     and ``observer_gain`` (its form) are the old names of two of ``do``'s settings
-    (:func:`~uvms.simulation.spatial.resolve_spatial`).
+    (:func:`~uvms.simulation.general.resolve_general`).
 
     All labels are resolved (checked) before the first run. After each run, ``finished(result)``
     (e.g. to store it at once) then ``progress(label)`` are called. On Ctrl-C the
     :class:`~uvms.errors.SimulationInterrupted` carries the finished runs (``finished``) as well
     as the interrupted one's partial result.
     """
-    from uvms.simulation.spatial import resolve_spatial, run_spatial
+    from uvms.simulation.general import resolve_general, run_general
 
     loop = loop_of(scenario)
     labels = loop.labels if labels is None else labels
@@ -226,7 +226,7 @@ def compare(
         controller, observer = parse_label(label)
         do = observer == "do"
         runs.append(
-            resolve_spatial(
+            resolve_general(
                 general,
                 label,
                 seed=seed,
@@ -239,7 +239,7 @@ def compare(
     results: list[Result] = []
     for run in runs:
         try:
-            result = run_spatial(run)
+            result = run_general(run)
         except SimulationInterrupted as exc:
             exc.finished = tuple(results)  # what had finished is kept
             raise
@@ -271,7 +271,7 @@ SpatialComparison = Comparison
 
 
 def compare_spatial(
-    scenario: SpatialScenario,
+    scenario: GeneralScenario,
     labels: Sequence[str] | None = None,
     *,
     seed: int = 0,

@@ -22,7 +22,7 @@ on the *true* error ``e = μ_d − μ`` (against the real end-effector) and on t
 - where the machine has the quantity: thrust energy and saturation, roll and pitch, posture
   deviation, joint speed against ratings, a pose task's orientation error.
 
-The closed loop (:func:`uvms.simulation.spatial.spatial_result`) reads its kernel's accumulators
+The closed loop (:func:`uvms.simulation.general.run_result`) reads its kernel's accumulators
 into a :class:`Metrics`; the module-level helpers compute the same measures from sampled arrays.
 """
 

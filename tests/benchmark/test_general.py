@@ -1,7 +1,7 @@
 """The benchmark on a general scenario: its rows are direct runs' medians, its schema holds, it repeats.
 
 A general suite (``spatial-1``) runs through the general loop (the sweeps' spatial kind). Each row
-is checked against :func:`uvms.simulation.spatial.simulate_spatial` of the same scenario, gains and
+is checked against :func:`uvms.simulation.general.simulate_general` of the same scenario, gains and
 seeds; tuned gains from a study on another machine are refused in one line.
 """
 
@@ -33,7 +33,7 @@ from uvms.cli import app
 from uvms.controllers import GainWarning
 from uvms.report.leaderboard import HEADERS, build_leaderboard
 from uvms.scenario import spatial
-from uvms.simulation.spatial import simulate_spatial
+from uvms.simulation.general import simulate_general
 from uvms.sweeps.spec import SweepSpec
 
 LABELS = ("csmc", "nftsmc+do")
@@ -100,7 +100,7 @@ def test_each_row_is_the_median_of_direct_runs(general: tuple[BenchmarkSpec, Any
                 for r in doc["rows"]
                 if (r["scenario"], r["label"], r["tuned"]) == (entry.name, label, tuned)
             ]
-            runs = [simulate_spatial(scenario, label, seed=s, gains=TUNED if tuned else None) for s in seeds]
+            runs = [simulate_general(scenario, label, seed=s, gains=TUNED if tuned else None) for s in seeds]
             assert row["completed"] == 2
             assert row["rms"] == pytest.approx(np.median([r.metrics.rms for r in runs]), rel=1e-12)
             assert row["rms_z"] == pytest.approx(np.median([r.metrics.rms_axes[2] for r in runs]), rel=1e-12)

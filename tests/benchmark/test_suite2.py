@@ -36,8 +36,8 @@ from uvms.controllers import GainWarning
 from uvms.report.leaderboard import build_leaderboard
 from uvms.report.median_view import median_views
 from uvms.scenario import Payload, ThrusterLoss, spatial
-from uvms.scenario.spatial_scenario import arm_geometry
-from uvms.simulation.spatial import simulate_spatial
+from uvms.scenario.general import arm_geometry
+from uvms.simulation.general import simulate_general
 from uvms.sweeps.spec import SweepSpec, seed_of
 
 ENTRIES = {entry.name: entry for entry in SUITES["2"]}
@@ -205,7 +205,7 @@ def test_a_drawn_rows_runs_are_direct_runs_of_their_seed(small: tuple[BenchmarkS
         seed = seed_of(BASE_SEED, j)
         scenario = entry.scenario(EVENT_TIME + 0.5, spatial(), seed)
         assert scenario.current_direction == row["drawn"]["current_direction"][j]
-        runs.append(simulate_spatial(scenario, "csmc", seed=seed))
+        runs.append(simulate_general(scenario, "csmc", seed=seed))
     assert row["completed"] == 2
     assert row["rms"] == pytest.approx(np.median([r.metrics.rms for r in runs]), rel=1e-12)
 

@@ -12,7 +12,7 @@ from uvms.cli import app
 from uvms.observers import ESOGains
 from uvms.scenario import planar_paper, spatial
 from uvms.simulation.closed_loop import simulate
-from uvms.simulation.spatial import simulate_spatial
+from uvms.simulation.general import simulate_general
 
 runner = CliRunner()
 LABELS = ["csmc", "csmc+eso", "stsmc+eso"]
@@ -47,7 +47,7 @@ def test_a_bandwidth_at_nyquist_is_refused_before_the_run_on_both_faces() -> Non
     with pytest.raises(
         ValueError, match=r"^observer_bandwidth\[2\] = 400 rad/s: must be below .* 314\.159 rad/s"
     ):
-        simulate_spatial(spatial(duration=0.1), "csmc+eso", observer_bandwidth=(20.0, 20.0, 400.0))
+        simulate_general(spatial(duration=0.1), "csmc+eso", observer_bandwidth=(20.0, 20.0, 400.0))
     nyquist = math.pi / planar_paper().control_period
     with pytest.raises(ValueError, match=r"^observer_gains\.omega\[0\] = 3141\.59 rad/s: must be below"):
         simulate(planar_paper(), "csmc+eso", observer_gains=ESOGains(omega=(nyquist, 10.0)))

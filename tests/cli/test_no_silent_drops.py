@@ -130,13 +130,13 @@ def test_a_scenario_of_the_other_kind_is_named_not_printed() -> None:
     from uvms.config.spatial import SpatialConfig
     from uvms.scenario import planar_paper, spatial
     from uvms.simulation.closed_loop import simulate
-    from uvms.simulation.spatial import simulate_spatial
+    from uvms.simulation.general import simulate_general
 
-    # before: "scenario = SpatialScenario(model='bluerov2-heavy-alpha', ...": 1.1 KB of repr
+    # before: "scenario = GeneralScenario(model='bluerov2-heavy-alpha', ...": 1.1 KB of repr
     with pytest.raises(ValueError, match=r"^scenario = a GeneralConfig: must be a Scenario") as planar:
         simulate(SpatialConfig(spatial()), "csmc")  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match=r"^scenario = a Scenario: must be a SpatialScenario") as other:
-        simulate_spatial(planar_paper(), "ctc")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match=r"^scenario = a Scenario: must be a GeneralScenario") as other:
+        simulate_general(planar_paper(), "ctc")  # type: ignore[arg-type]
     assert len(str(planar.value)) < 200
     assert len(str(other.value)) < 200
 

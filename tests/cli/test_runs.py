@@ -148,10 +148,10 @@ def test_a_ctrl_c_after_the_runs_keeps_them_and_says_so(
 
 def test_each_run_is_written_as_it_finishes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Issue 25: a Ctrl-C in the second run finds the first one's folder written, and its table."""
-    import uvms.simulation.spatial as spatial_module
+    import uvms.simulation.general as spatial_module
     from uvms.io import load_comparison
 
-    original = spatial_module.run_spatial
+    original = spatial_module.run_general
     ran: list[object] = []
 
     def second_interrupted(spec: object) -> object:
@@ -160,7 +160,7 @@ def test_each_run_is_written_as_it_finishes(tmp_path: Path, monkeypatch: pytest.
         ran.append(spec)
         return original(spec)
 
-    monkeypatch.setattr(spatial_module, "run_spatial", second_interrupted)
+    monkeypatch.setattr(spatial_module, "run_general", second_interrupted)
     out = tmp_path / "c"
     args = ["compare", "--duration", "0.5", "--labels", "csmc,ntsmc", "--out", str(out), "-q"]
     result = runner.invoke(app, args)

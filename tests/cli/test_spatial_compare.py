@@ -178,7 +178,7 @@ within 0.5 s on the pose task, docs/spatial.md)."""
 def test_compare_and_simulate_on_a_pose_file_run_the_python_pose_task(tmp_path: Path) -> None:
     from uvms.comparison import compare_spatial
     from uvms.scenario import spatial
-    from uvms.simulation.spatial import simulate_spatial
+    from uvms.simulation.general import simulate_general
 
     scenario = spatial(task_dim=6, joint_disturbance=0.0, duration=0.5)
     rows = _rows(["--scenario", str(_spatial_file(tmp_path, *POSE))])
@@ -206,11 +206,11 @@ def test_compare_and_simulate_on_a_pose_file_run_the_python_pose_task(tmp_path: 
     ]
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
-    alone = simulate_spatial(
+    alone = simulate_general(
         scenario.replace(duration=0.2), "nftsmc+do", observer_gain="rate", observer_gamma=3.0
     )
     assert json.loads(result.stdout)["metrics"]["rms"] == alone.metrics.rms
-    scheduled = simulate_spatial(scenario.replace(duration=0.2), "nftsmc+do")
+    scheduled = simulate_general(scenario.replace(duration=0.2), "nftsmc+do")
     assert alone.metrics.rms != scheduled.metrics.rms
     # Γ without its form on a pose task: exit 1, naming the missing key
     bad = _spatial_file(tmp_path, *POSE, ("# Gamma = [1.0, 15.0, 25.0]", "Gamma = 3.0"))
@@ -252,7 +252,7 @@ def test_a_diverging_spatial_run_keeps_what_was_computed_in_one_line(tmp_path: P
 
 
 def test_ctrl_c_keeps_the_spatial_run_up_to_then(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import uvms.simulation.spatial as spatial_module
+    import uvms.simulation.general as spatial_module
 
     original = spatial_module.call_interruptibly
 

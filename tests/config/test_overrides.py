@@ -68,7 +68,7 @@ def test_the_general_scenario_takes_the_same_options_by_its_own_noise_presets() 
     assert (off.uncertainty, off.duration) == (0.1, 2.0)
     assert with_options(base, {"noise": "zero-mean"}).noise == SensorNoise()  # the documented levels
     with pytest.raises(
-        ValueError, match=r"^SpatialScenario\.noise = 'paper': the spatial scenario takes zero-mean"
+        ValueError, match=r"^GeneralScenario\.noise = 'paper': the spatial scenario takes zero-mean"
     ):
         with_options(base, {"noise": "paper"})
     with pytest.raises(ValueError, match=r"^Scenario\.noise = 'loud': must be one of paper, zero-mean, off"):

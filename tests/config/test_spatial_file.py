@@ -1,6 +1,6 @@
 """Spatial scenario files: the template loads back to ``spatial()``, and every bad input is named.
 
-A file is spatial when its ``[scenario]`` has a ``model`` key; it holds a ``SpatialScenario``, the
+A file is spatial when its ``[scenario]`` has a ``model`` key; it holds a ``GeneralScenario``, the
 gains of every controller per task axis and the observer's Γ (``uvms.config.spatial``).
 """
 
@@ -45,7 +45,7 @@ from uvms.errors import SimulationDiverged
 from uvms.fields import NumberMap, Optional, PerJoint, Shape
 from uvms.scenario import spatial
 from uvms.scenario.events import EventList
-from uvms.scenario.spatial_scenario import (
+from uvms.scenario.general import (
     SPATIAL_GAINS,
     SPATIAL_OBSERVER_GAMMA,
     SPATIAL_OBSERVER_SCHEDULED,
@@ -53,7 +53,7 @@ from uvms.scenario.spatial_scenario import (
     Text,
 )
 from uvms.simulation.closed_loop import make_label, parse_label
-from uvms.simulation.spatial import resolve_spatial, run_spatial, simulate_spatial
+from uvms.simulation.general import resolve_general, run_general, simulate_general
 
 pytestmark = pytest.mark.filterwarnings("ignore::uvms.controllers.GainWarning")
 
@@ -85,8 +85,8 @@ def test_the_template_loads_back_to_the_built_in_spatial_scenario_exactly() -> N
         for observer in ("none", "do"):
             label = make_label(key, observer)
             gamma = config.observer_gamma if observer == "do" else None
-            from_file = resolve_spatial(config.scenario, label, gains=config.gains[key], observer_gamma=gamma)
-            built_in = resolve_spatial(spatial(), label)
+            from_file = resolve_general(config.scenario, label, gains=config.gains[key], observer_gamma=gamma)
+            built_in = resolve_general(spatial(), label)
             np.testing.assert_array_equal(from_file.gains, built_in.gains)
             np.testing.assert_array_equal(from_file.gamma, built_in.gamma)
 
@@ -405,7 +405,7 @@ def _pose_data() -> dict[str, Any]:
 def _metrics(run: Any) -> tuple[str, float, dict[str, Any]]:
     """A resolved run's status, end time and metrics (a diverged run's too: over the time it ran)."""
     try:
-        result = run_spatial(run)
+        result = run_general(run)
     except SimulationDiverged as exc:
         result = exc.result
     return result.status, result.t_end, _plain(result)
@@ -419,7 +419,7 @@ def _plain(result: Any) -> dict[str, Any]:
 def _from_file(config: SpatialConfig, label: str, seed: int) -> Any:
     """``label`` resolved from a file's config as ``uvms simulate --scenario FILE`` resolves it."""
     controller, observer = parse_label(label)
-    return resolve_spatial(
+    return resolve_general(
         config.scenario,
         label,
         seed=seed,
@@ -431,7 +431,7 @@ def _from_file(config: SpatialConfig, label: str, seed: int) -> Any:
 
 @pytest.mark.parametrize("joint_disturbance", [None, 0.0], ids=["as-written", "no-joint-disturbance"])
 def test_the_template_with_task_dim_6_is_the_python_pose_task_bit_for_bit(joint_disturbance: Any) -> None:
-    # Only task_dim (and a short duration) changed: every label runs what simulate_spatial runs.
+    # Only task_dim (and a short duration) changed: every label runs what simulate_general runs.
     # With the default joint disturbance every label but ctc diverges within 0.5 s on the pose task
     # (docs/spatial.md, "Not yet good on the full scenario"), so the runs are also compared without it,
     # where the comparison's labels complete.
@@ -451,13 +451,13 @@ def test_the_template_with_task_dim_6_is_the_python_pose_task_bit_for_bit(joint_
         for observer in ("none", "do"):
             label = make_label(key, observer)
             from_file = _from_file(config, label, seed)
-            built_in = resolve_spatial(scenario, label, seed=seed)
+            built_in = resolve_general(scenario, label, seed=seed)
             np.testing.assert_array_equal(from_file.gains, built_in.gains)
             assert from_file.observer_gain == built_in.observer_gain == "scheduled"
             np.testing.assert_array_equal(from_file.gamma, built_in.gamma)
             status, t_end, metrics = _metrics(from_file)
             if status == "completed":
-                alone = simulate_spatial(scenario, label, seed=seed)
+                alone = simulate_general(scenario, label, seed=seed)
                 assert (alone.status, alone.t_end, json_safe(alone.metrics.to_dict())) == (
                     status,
                     t_end,
@@ -465,7 +465,7 @@ def test_the_template_with_task_dim_6_is_the_python_pose_task_bit_for_bit(joint_
                 )
             else:
                 with pytest.raises(SimulationDiverged) as info:
-                    simulate_spatial(scenario, label, seed=seed)
+                    simulate_general(scenario, label, seed=seed)
                 alone = info.value.result
                 assert (alone.status, alone.t_end, json_safe(alone.metrics.to_dict())) == (
                     status,
@@ -497,7 +497,7 @@ def test_a_pose_file_keeps_the_orientation_rows_defaults_when_they_differ(
     config = loads_spatial(POSE_TEXT)
     for key in REGISTRY:
         from_file = _from_file(config, key, 0).gains
-        built_in = resolve_spatial(spatial(task_dim=6), key).gains
+        built_in = resolve_general(spatial(task_dim=6), key).gains
         np.testing.assert_array_equal(from_file, built_in)
         assert not np.array_equal(from_file[3:], from_file[:3]), key  # the orientation rows' own
     shown = to_toml(config)  # `scenario show` writes them, and the file loads back the same
@@ -517,11 +517,11 @@ def test_a_pose_file_with_the_rate_form_runs_as_python_with_that_form() -> None:
     scenario = spatial(task_dim=6, duration=1.0)
     for label in ("nftsmc+do", "csmc+do"):
         from_file = _from_file(config, label, 1)
-        python = resolve_spatial(scenario, label, seed=1, observer_gain="rate", observer_gamma=3.0)
+        python = resolve_general(scenario, label, seed=1, observer_gain="rate", observer_gamma=3.0)
         assert from_file.observer_gain == "rate"
         np.testing.assert_array_equal(from_file.gamma, python.gamma)
         assert _metrics(from_file) == _metrics(python)
-        scheduled = resolve_spatial(scenario, label, seed=1)  # the default form runs otherwise
+        scheduled = resolve_general(scenario, label, seed=1)  # the default form runs otherwise
         assert _metrics(from_file) != _metrics(scheduled)
     assert loads_spatial(to_toml(config)) == config
     assert 'form = "rate"' in to_toml(config)
@@ -535,7 +535,7 @@ def test_the_form_is_kept_and_written_on_a_position_task_too() -> None:
     assert config.observer_gamma == SPATIAL_OBSERVER_SCHEDULED[:3]
     run = _from_file(config, "nftsmc+do", 0)
     np.testing.assert_array_equal(
-        run.gamma, resolve_spatial(spatial(), "nftsmc+do", observer_gain="scheduled").gamma
+        run.gamma, resolve_general(spatial(), "nftsmc+do", observer_gain="scheduled").gamma
     )
     assert loads_spatial(to_toml(config)) == config
     # left out on a position task: the diagonal form, Γ in kg/s as before
@@ -558,7 +558,7 @@ def test_an_unknown_form_is_named_with_the_allowed_ones() -> None:
 
 
 def test_a_pose_files_gamma_without_its_form_is_refused() -> None:
-    # 3 kg/s (diagonal) or 3/s (scheduled, rate)? The file must say, as resolve_spatial makes Python say.
+    # 3 kg/s (diagonal) or 3/s (scheduled, rate)? The file must say, as resolve_general makes Python say.
     data = _pose_data()
     data["observer"]["do"]["Gamma"] = 3.0
     (message,) = _messages(data)
@@ -567,7 +567,7 @@ def test_a_pose_files_gamma_without_its_form_is_refused() -> None:
         "observer.do.Gamma = 3.0 is given on a pose task (task_dim = 6): "
     )
     with pytest.raises(ValueError, match="needs observer_gain"):
-        resolve_spatial(spatial(task_dim=6), "nftsmc+do", observer_gamma=3.0)
+        resolve_general(spatial(task_dim=6), "nftsmc+do", observer_gamma=3.0)
     with pytest.raises(fields.Invalid, match=r"^GeneralConfig\.observer_gain is missing: give one of"):
         SpatialConfig(scenario=spatial(task_dim=6), observer_gamma=3.0)  # type: ignore[arg-type]
     data["observer"]["do"]["form"] = "diagonal"  # named: Γ in kg/s on every axis
@@ -611,9 +611,9 @@ def test_another_observers_table_is_checked_and_reaches_its_runs() -> None:
     assert loads_spatial(to_toml(config)) == config
     scenario = config.scenario.replace(duration=0.2)
     (from_file,) = compare(scenario, ["csmc+eso"], observer_gains=dict(config.observer_gains)).results
-    python = simulate_spatial(scenario, "csmc+eso", observer_bandwidth=[10.0, 20.0, 30.0])
+    python = simulate_general(scenario, "csmc+eso", observer_bandwidth=[10.0, 20.0, 30.0])
     assert from_file.run.bandwidth.tolist() == [10.0, 20.0, 30.0]
     assert repr(from_file.measures()) == repr(python.measures())  # NaN alike
     assert repr(from_file.measures()) != repr(
-        simulate_spatial(scenario, "csmc+eso").measures()
+        simulate_general(scenario, "csmc+eso").measures()
     )  # not the default

@@ -17,9 +17,9 @@ from uvms.controllers.pid import PIDGains
 from uvms.model.multibody.tables import compile_spec, work_array
 from uvms.models import preset
 from uvms.scenario import spatial
-from uvms.scenario.spatial_scenario import SensorNoise
-from uvms.simulation.spatial import simulate_spatial
-from uvms.simulation.spatial_kernel import task_restoring
+from uvms.scenario.general import SensorNoise
+from uvms.simulation.general import simulate_general
+from uvms.simulation.kernel import task_restoring
 
 PID = REGISTRY["pid"].index
 TC = 1e-3
@@ -192,7 +192,7 @@ def test_the_kernel_commands_the_law_force_with_the_restoring_force() -> None:
     ``J̄ᵀ`` takes the task force back out of ``τ = Jᵀ F_μ + P_N τ₀`` (``J̄ᵀ P_N = 0``).
     """
     sc = spatial(noise=SensorNoise.off(), uncertainty=0.0, duration=0.05)
-    r = simulate_spatial(sc, "pid", gains={"c_d": 0.0})
+    r = simulate_general(sc, "pid", gains={"c_d": 0.0})
     assert r.completed
     body = Multibody(sc.spec())
     row = r.log[0]

@@ -12,7 +12,7 @@ from uvms.controllers.csmc import CSMCGains
 from uvms.controllers.stsmc import STSMCGains
 from uvms.scenario import paper, spatial
 from uvms.simulation.closed_loop import simulate
-from uvms.simulation.spatial import simulate_spatial
+from uvms.simulation.general import simulate_general
 
 STSMC = REGISTRY["stsmc"].index
 TC = 1e-3
@@ -88,11 +88,11 @@ def test_it_completes_the_paper_scenario_and_the_spatial_ones(label: str) -> Non
     r = simulate(paper(duration=0.5), label, seed=0)
     assert r.completed
     assert r.metrics.rms_x < 0.01  # [m]: it starts on the path
-    sp = simulate_spatial(spatial(duration=0.5), label, seed=0)
+    sp = simulate_general(spatial(duration=0.5), label, seed=0)
     assert sp.completed
     assert sp.metrics.rms < 0.05  # [m]
     if label == "stsmc":
         # The pose task: it completes. Without the observer no label tracks its start well (CSMC's
         # RMS over the first 2 s is 0.49 m on seed 0, this one's 0.34 m); with it only nftsmc+do
         # survives that start (csmc+do and ctc+do diverge at 0.33 s on seed 0, stsmc+do at 0.36 s).
-        assert simulate_spatial(spatial(task_dim=6, duration=0.5), label, seed=0).completed
+        assert simulate_general(spatial(task_dim=6, duration=0.5), label, seed=0).completed

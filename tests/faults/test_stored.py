@@ -85,10 +85,10 @@ def _run(spatial: bool) -> Callable[[Path, int], None]:
     def make(out: Path, seed: int) -> None:
         if spatial:
             from uvms.scenario import spatial as spatial_scenario
-            from uvms.simulation.spatial import simulate_spatial
+            from uvms.simulation.general import simulate_general
 
             out.mkdir(parents=True)
-            save_spatial_run(simulate_spatial(spatial_scenario(duration=0.5), "csmc", seed=seed), out)
+            save_spatial_run(simulate_general(spatial_scenario(duration=0.5), "csmc", seed=seed), out)
         else:
             from uvms.scenario import paper
             from uvms.simulation.closed_loop import simulate

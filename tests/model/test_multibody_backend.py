@@ -21,7 +21,7 @@ from uvms.model.multibody import backend as B
 from uvms.model.multibody.tables import Tables, compile_spec, work_array
 from uvms.model.plant import pack
 from uvms.models import ModelSpec, Water, from_planar_params, preset
-from uvms.scenario.spatial_scenario import perturbed_spec
+from uvms.scenario.general import perturbed_spec
 
 
 def rel(a: np.ndarray, b: np.ndarray) -> float:

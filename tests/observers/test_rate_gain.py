@@ -20,7 +20,7 @@ from uvms.model.multibody.system import Multibody
 from uvms.observers import do as sob
 from uvms.observers.base import OBS_GAIN_SLOTS, OBS_STATE_SLOTS
 from uvms.observers.task import MAX_AXES
-from uvms.scenario.spatial_scenario import (
+from uvms.scenario.general import (
     SPATIAL_OBSERVER_GAMMA,
     SPATIAL_OBSERVER_GAMMA_ORIENTATION,
     spatial,

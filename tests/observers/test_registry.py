@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from uvms import observers
+from uvms.simulation.kernel import CONFIG, WORK
 from uvms.simulation.labels import parse_label
-from uvms.simulation.spatial_kernel import CONFIG, WORK
 
 
 def test_the_dispatch_on_disk_is_the_registrys() -> None:
@@ -66,23 +66,23 @@ def test_an_observers_settings_go_by_name_and_the_old_keywords_are_aliases() -> 
     """``observer_gains`` names the gains type's fields; the old keywords pack the same rows."""
     from uvms.observers import do, eso
     from uvms.scenario import spatial
-    from uvms.simulation.spatial import resolve_spatial
+    from uvms.simulation.general import resolve_general
 
     sc = spatial()
-    by_name = resolve_spatial(sc, "csmc+eso", observer_gains={"omega": [10.0, 20.0, 30.0]})
-    alias = resolve_spatial(sc, "csmc+eso", observer_bandwidth=[10.0, 20.0, 30.0])
+    by_name = resolve_general(sc, "csmc+eso", observer_gains={"omega": [10.0, 20.0, 30.0]})
+    alias = resolve_general(sc, "csmc+eso", observer_bandwidth=[10.0, 20.0, 30.0])
     assert by_name.observer_gains[:, eso.OMEGA].tolist() == [10.0, 20.0, 30.0]
     np.testing.assert_array_equal(by_name.observer_gains, alias.observer_gains)
     assert by_name.bandwidth.tolist() == [10.0, 20.0, 30.0]
     asked = {"Gamma": 3.0, "form": "rate", "coupling": False}
-    run = resolve_spatial(sc, "csmc+do", observer_gains=asked)
-    old = resolve_spatial(sc, "csmc+do", observer_gamma=3.0, observer_gain="rate", observer_coupling=False)
+    run = resolve_general(sc, "csmc+do", observer_gains=asked)
+    old = resolve_general(sc, "csmc+do", observer_gamma=3.0, observer_gain="rate", observer_coupling=False)
     np.testing.assert_array_equal(run.observer_gains, old.observer_gains)
     assert run.observer_gains[:, [do.GAMMA, do.COUPLING, do.FORM]].tolist() == [[3.0, 0.0, do.RATE]] * 3
     assert (run.gamma.tolist(), run.observer_gain, run.coupling) == ([3.0] * 3, "rate", False)
-    default = resolve_spatial(sc, "csmc+do")  # the machine's defaults: the diagonal Γ, coupled
+    default = resolve_general(sc, "csmc+do")  # the machine's defaults: the diagonal Γ, coupled
     assert default.observer_values == {"form": "diagonal", "coupling": True, "Gamma": (1.0, 15.0, 25.0)}
-    assert not resolve_spatial(sc, "csmc").observer_gains.any()
+    assert not resolve_general(sc, "csmc").observer_gains.any()
 
 
 @pytest.mark.parametrize(
@@ -99,21 +99,21 @@ def test_a_setting_the_observer_does_not_take_is_refused_in_one_line(
     label: str, asked: dict, message: str
 ) -> None:
     from uvms.scenario import spatial
-    from uvms.simulation.spatial import resolve_spatial
+    from uvms.simulation.general import resolve_general
 
     with pytest.raises(ValueError, match=message) as e:
-        resolve_spatial(spatial(), label, observer_gains=asked)
+        resolve_general(spatial(), label, observer_gains=asked)
     assert "\n" not in str(e.value)
 
 
 def test_a_setting_given_by_name_and_by_its_old_keyword_is_refused() -> None:
     from uvms.scenario import spatial
-    from uvms.simulation.spatial import resolve_spatial
+    from uvms.simulation.general import resolve_general
 
     with pytest.raises(
         ValueError, match=r"^observer_bandwidth and observer_gains\.omega both given: give one$"
     ):
-        resolve_spatial(spatial(), "csmc+eso", observer_gains={"omega": 10.0}, observer_bandwidth=10.0)
+        resolve_general(spatial(), "csmc+eso", observer_gains={"omega": 10.0}, observer_bandwidth=10.0)
 
 
 def test_a_sweeps_config_carries_another_observers_settings_to_its_runs() -> None:

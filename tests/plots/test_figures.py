@@ -21,7 +21,7 @@ from uvms.plots import fig3, fig4, save
 from uvms.plots.style import PAPER_COLOURS, SPARE_COLOURS, colours, line_styles
 from uvms.scenario import planar_paper
 from uvms.simulation.closed_loop import PAPER_LABELS, Result, simulate
-from uvms.simulation.spatial import simulate_spatial
+from uvms.simulation.general import simulate_general
 
 DURATION = 4.0  # s: long enough for a path, short enough to run in a blink once compiled
 
@@ -378,7 +378,7 @@ def test_the_figures_of_the_general_faces_runs_on_the_paper_are_the_planar_faces
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         general = [
-            simulate_spatial(planar_paper(duration=DURATION).to_spatial(), label) for label in PAPER_LABELS
+            simulate_general(planar_paper(duration=DURATION).to_spatial(), label) for label in PAPER_LABELS
         ]
     for draw in (lambda runs: fig3(runs), lambda runs: fig4(runs, instants=[2.0], inset_time=2.0)):
         planar_fig, general_fig = draw(results), draw(general)

@@ -18,7 +18,7 @@ from uvms.model.multibody.backend import CORE
 from uvms.models import preset
 from uvms.scenario import Payload, ThrusterLoss, spatial
 from uvms.scenario.events import PayloadWarning
-from uvms.simulation.spatial import pack_spatial, resolve_spatial, upward_force
+from uvms.simulation.general import pack_general, resolve_general, upward_force
 
 
 def refused(**changes: object) -> str:
@@ -65,13 +65,13 @@ def test_an_event_the_run_cannot_have_is_refused_naming_its_field(
     events: list, field: str, words: str
 ) -> None:
     message = refused(events=events)
-    assert f"SpatialScenario.{field}" in message
+    assert f"GeneralScenario.{field}" in message
     assert words in message
 
 
 def test_a_thruster_loss_needs_thrusters() -> None:
     message = refused(events=[ThrusterLoss(0.5, 0)], actuation="direct")
-    assert "SpatialScenario.events[0].thruster = 0: needs a machine actuated by thrusters" in message
+    assert "GeneralScenario.events[0].thruster = 0: needs a machine actuated by thrusters" in message
     assert "actuation = direct" in message
     message = refused(model="alpha5-fixed", events=[ThrusterLoss(0.5, 0)])
     assert "'alpha5-fixed' (fixed base): it has none" in message
@@ -94,7 +94,7 @@ def test_a_payload_heavier_than_the_thrust_is_warned_with_the_numbers() -> None:
     up = upward_force(sc, sc.spec())
     assert up > 0.0
     with pytest.warns(PayloadWarning) as caught:
-        pack_spatial(resolve_spatial(sc, "csmc"))
+        pack_general(resolve_general(sc, "csmc"))
     message = str(caught[0].message)
     spec = sc.spec()
     rho, g = spec.water.density, spec.water.gravity
@@ -107,19 +107,19 @@ def test_a_payload_heavier_than_the_thrust_is_warned_with_the_numbers() -> None:
     assert f"above the {up:.3g} N of upward force its thrusters can give: it will sink" in message
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        pack_spatial(resolve_spatial(spatial(duration=1.0, events=[Payload(0.5, 0.5, 1.94e-4)]), "csmc"))
+        pack_general(resolve_general(spatial(duration=1.0, events=[Payload(0.5, 0.5, 1.94e-4)]), "csmc"))
 
 
 def test_a_payload_on_the_planar_closed_forms_runs_on_the_core() -> None:
     from uvms.scenario import paper
 
     sc = paper(duration=1.0).to_spatial().replace(events=(Payload(0.5, 1.0, frame="end_effector"),))
-    C, true, _ = pack_spatial(resolve_spatial(sc, "csmc"))
+    C, true, _ = pack_general(resolve_general(sc, "csmc"))
     assert true.info[0]["backend"] == CORE
     assert len(true.bodies) == 2 * int(true.info[0]["nb"]), "the bodies before and after the payload"
     assert C[0]["payload_k"] == round(0.5 / sc.control_period)
     with pytest.raises(ValueError, match="backend = 'planar': a payload event changes the plant's bodies"):
-        pack_spatial(resolve_spatial(sc, "csmc"), backend="planar")
+        pack_general(resolve_general(sc, "csmc"), backend="planar")
 
 
 def test_a_general_scenario_file_takes_events_as_an_array_of_tables() -> None:

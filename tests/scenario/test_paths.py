@@ -7,14 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from uvms.scenario.paths import PATH_KINDS, SpatialPath
+from uvms.scenario.paths import PATH_KINDS, GeneralPath
 
 
 @pytest.mark.parametrize("kind", list(PATH_KINDS))
 @pytest.mark.parametrize("tilt", [0.0, 0.7])
 def test_velocity_and_acceleration_are_the_derivatives(kind: str, tilt: float) -> None:
     """Central differences of the position (and velocity) converge to the formula at order h²."""
-    path = SpatialPath(kind, {"tilt": tilt} if kind == "lemniscate" else {})
+    path = GeneralPath(kind, {"tilt": tilt} if kind == "lemniscate" else {})
     t = np.linspace(0.3, 57.0, 23)
     errors = []
     for h in (1e-2, 5e-3):
@@ -27,7 +27,7 @@ def test_velocity_and_acceleration_are_the_derivatives(kind: str, tilt: float) -
 
 
 def test_helix_geometry() -> None:
-    path = SpatialPath("helix", {"cx": 1.0, "cy": 2.0, "cz": 3.0, "r": 0.2, "rise": 0.1, "period": 20.0})
+    path = GeneralPath("helix", {"cx": 1.0, "cy": 2.0, "cz": 3.0, "r": 0.2, "rise": 0.1, "period": 20.0})
     x = path.evaluate(np.linspace(0.0, 40.0, 401))
     radius = np.hypot(x[:, 0] - 1.0, x[:, 1] - 2.0)
     assert np.allclose(radius, 0.2, rtol=0, atol=1e-15)
@@ -39,7 +39,7 @@ def test_helix_geometry() -> None:
 
 def test_lemniscate_lies_in_its_tilted_plane_and_closes() -> None:
     tilt = 0.5
-    path = SpatialPath("lemniscate", {"cy": 1.0, "cz": 2.0, "tilt": tilt, "period": 10.0})
+    path = GeneralPath("lemniscate", {"cy": 1.0, "cz": 2.0, "tilt": tilt, "period": 10.0})
     x = path.evaluate(np.linspace(0.0, 10.0, 201))
     normal = np.array([0.0, -math.sin(tilt), math.cos(tilt)])
     assert np.allclose((x[:, :3] - [0.5, 1.0, 2.0]) @ normal, 0.0, atol=1e-15)
@@ -61,7 +61,7 @@ def test_lemniscate_lies_in_its_tilted_plane_and_closes() -> None:
 )
 def test_bad_paths_are_refused(kind: str, params: dict[str, float], match: str) -> None:
     with pytest.raises(ValueError, match=match):
-        SpatialPath(kind, params)
+        GeneralPath(kind, params)
 
 
 def test_the_paper_path_is_the_planar_scenario_s_at_its_depth() -> None:
@@ -69,7 +69,7 @@ def test_the_paper_path_is_the_planar_scenario_s_at_its_depth() -> None:
     from uvms.scenario.trajectories import Trajectory
 
     t = np.linspace(0.0, 400.0, 97)
-    here = SpatialPath("paper", {"cz": 0.25}).evaluate(t)
+    here = GeneralPath("paper", {"cz": 0.25}).evaluate(t)
     planar = Trajectory().evaluate(t)  # the paper's kind and numbers
     np.testing.assert_allclose(here[:, [0, 1, 3, 4, 6, 7]], planar, rtol=0, atol=1e-12)
     assert np.all(here[:, 2] == 0.25)

@@ -1,6 +1,6 @@
 """The general closed loop on paper-planar: the planar backend and the general core give one run.
 
-The kernel (:func:`uvms.simulation.spatial_kernel.run`) runs the paper's plant with direct
+The kernel (:func:`uvms.simulation.kernel.run`) runs the paper's plant with direct
 actuation (:func:`benchmarks.backend.paper_planar_loop`: the paper's scenario, ``nftsmc+do``,
 zero-mean noise, 20 % uncertainty) twice, once on each backend
 (:mod:`uvms.model.multibody.backend`), from the same seed. The backends agree per call to about

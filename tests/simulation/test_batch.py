@@ -1,8 +1,8 @@
-"""The general loop's batch: every run bit for bit ``run_spatial``'s, on any thread count, any models.
+"""The general loop's batch: every run bit for bit ``run_general``'s, on any thread count, any models.
 
 The batch (:mod:`uvms.simulation.batch`) stacks the runs' tables padded to common shapes and runs
 each on private copies in a ``prange`` loop. Its oracle is the single run, which the rest of the
-suite checks against physics and Pinocchio: the same runs one by one through ``run_spatial`` must
+suite checks against physics and Pinocchio: the same runs one by one through ``run_general`` must
 give the same floats (not approximately), whichever thread runs them and however many there are.
 """
 
@@ -20,10 +20,10 @@ import pytest
 from uvms.controllers import GainWarning
 from uvms.errors import SimulationDiverged
 from uvms.scenario import spatial
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 from uvms.simulation.batch import log_rows, pack_batch, simulate_batch
+from uvms.simulation.general import GeneralRun, SpatialResult, resolve_general, run_general
 from uvms.simulation.interrupt import stop_flag
-from uvms.simulation.spatial import SpatialResult, SpatialRun, resolve_spatial, run_spatial
 
 
 @pytest.fixture(autouse=True)
@@ -33,15 +33,15 @@ def _quiet_gains() -> Iterator[None]:
         yield
 
 
-def _alone(run: SpatialRun) -> SpatialResult:
-    """``run_spatial``'s result, a diverged run's too."""
+def _alone(run: GeneralRun) -> SpatialResult:
+    """``run_general``'s result, a diverged run's too."""
     try:
-        return run_spatial(run)
+        return run_general(run)
     except SimulationDiverged as exc:
         return exc.result  # type: ignore[no-any-return]
 
 
-def _mixed() -> list[SpatialRun]:
+def _mixed() -> list[GeneralRun]:
     """Runs of two machines of different shapes, and one run that diverges.
 
     BlueROV2 Heavy + Alpha: 5 bodies, nv = 10; RexROV: 7 bodies, nv = 12; several seeds (each
@@ -53,24 +53,24 @@ def _mixed() -> list[SpatialRun]:
     # 3 kN on the vehicle, 60 times what its thrusters can push: |v| > 5 m/s within 0.1 s
     wild = spatial(duration=2.0, divergence_bound=5.0, disturbance=(3000.0, 0.0, 0.0, 0.0, 0.0, 0.0))
     return [
-        resolve_spatial(rov, "nftsmc+do", seed=0),
-        resolve_spatial(rex, "csmc", seed=1),
-        resolve_spatial(rov, "ctc", seed=2),
-        resolve_spatial(wild, "csmc", seed=0),
-        resolve_spatial(rex, "nftsmc+do", seed=3),
-        resolve_spatial(pose, "nftsmc+do", seed=4),
+        resolve_general(rov, "nftsmc+do", seed=0),
+        resolve_general(rex, "csmc", seed=1),
+        resolve_general(rov, "ctc", seed=2),
+        resolve_general(wild, "csmc", seed=0),
+        resolve_general(rex, "nftsmc+do", seed=3),
+        resolve_general(pose, "nftsmc+do", seed=4),
     ]
 
 
 @pytest.fixture(scope="module")
-def mixed() -> list[SpatialRun]:
+def mixed() -> list[GeneralRun]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         return _mixed()
 
 
 @pytest.fixture(scope="module")
-def alone(mixed: list[SpatialRun]) -> list[SpatialResult]:
+def alone(mixed: list[GeneralRun]) -> list[SpatialResult]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         return [_alone(run) for run in mixed]
@@ -87,7 +87,7 @@ def _same(a: SpatialResult, b: SpatialResult) -> None:
     np.testing.assert_array_equal(a.log, b.log)
 
 
-def test_the_padded_tables_hold_each_runs_own_shapes(mixed: list[SpatialRun]) -> None:
+def test_the_padded_tables_hold_each_runs_own_shapes(mixed: list[GeneralRun]) -> None:
     inputs = pack_batch(mixed)
     assert inputs is not None
     assert list(inputs.sizes["nb"]) == [5, 7, 5, 5, 7, 5]
@@ -98,7 +98,7 @@ def test_the_padded_tables_hold_each_runs_own_shapes(mixed: list[SpatialRun]) ->
 
 
 def test_a_batch_of_two_machines_gives_each_run_of_run_spatial_bit_for_bit(
-    mixed: list[SpatialRun], alone: list[SpatialResult]
+    mixed: list[GeneralRun], alone: list[SpatialResult]
 ) -> None:
     batch = simulate_batch(mixed)
     assert [r.status for r in alone] == ["completed"] * 3 + ["diverged"] + ["completed"] * 2
@@ -109,7 +109,7 @@ def test_a_batch_of_two_machines_gives_each_run_of_run_spatial_bit_for_bit(
     assert batch.traces.shape == (6, 0)  # no trace unless asked
 
 
-def test_the_result_does_not_depend_on_the_thread_count(mixed: list[SpatialRun]) -> None:
+def test_the_result_does_not_depend_on_the_thread_count(mixed: list[GeneralRun]) -> None:
     assert numba.config.NUMBA_NUM_THREADS >= 2, "needs 2 threads (NUMBA_NUM_THREADS)"  # type: ignore[attr-defined]
     before = numba.get_num_threads()
     try:
@@ -126,7 +126,7 @@ def test_the_result_does_not_depend_on_the_thread_count(mixed: list[SpatialRun])
 
 
 def test_the_trace_is_the_norm_of_each_log_rows_error_and_nan_after_the_end(
-    mixed: list[SpatialRun], alone: list[SpatialResult]
+    mixed: list[GeneralRun], alone: list[SpatialResult]
 ) -> None:
     batch = simulate_batch(mixed, keep_logs=False, trace=True)
     assert batch.traces.shape == (6, max(log_rows(r) for r in mixed))
@@ -142,8 +142,8 @@ def test_the_trace_is_the_norm_of_each_log_rows_error_and_nan_after_the_end(
 
 
 def test_a_raised_flag_stops_the_running_run_at_once_and_keeps_the_finished() -> None:
-    short = resolve_spatial(spatial(duration=0.2), "csmc", seed=0)
-    long = resolve_spatial(spatial(duration=600.0), "csmc", seed=0)  # 300,000 steps, >= 2 s
+    short = resolve_general(spatial(duration=0.2), "csmc", seed=0)
+    long = resolve_general(spatial(duration=600.0), "csmc", seed=0)  # 300,000 steps, >= 2 s
     flag = stop_flag()
     raised: list[float] = []
 
@@ -171,7 +171,7 @@ def test_a_raised_flag_stops_the_running_run_at_once_and_keeps_the_finished() ->
 def test_a_flag_raised_before_the_batch_packs_nothing_and_interrupts_every_run() -> None:
     flag = stop_flag()
     flag[0] = 1
-    runs = [resolve_spatial(spatial(duration=0.2), "csmc", seed=s) for s in range(2)]
+    runs = [resolve_general(spatial(duration=0.2), "csmc", seed=s) for s in range(2)]
     batch = simulate_batch(runs, stop=flag)
     assert batch.results == (None, None)
     assert list(batch.status) == [SK.STATUS["interrupted"]] * 2

@@ -2,7 +2,7 @@
 
 The batch (:func:`uvms.simulation.batch.simulate_batch` of the mapped runs,
 :func:`uvms.simulation.one_loop.spatial_run`: what a planar sweep's chunk runs) must give each run the
-floats its single run gives (:func:`uvms.simulation.spatial.run_spatial`, the one loop, itself held
+floats its single run gives (:func:`uvms.simulation.general.run_general`, the one loop, itself held
 against the C yardstick in ``test_yardstick.py``), not close ones: the parameters and uncertainty weights that
 a scenario file sets (mapped onto ``from_planar_params``, whose dynamics ``tests/model/
 test_multibody_planar.py`` holds against the core), the trace a sweep keeps (a point every
@@ -27,9 +27,9 @@ from uvms.models.planar import planar_params
 from uvms.scenario import Scenario, planar_paper
 from uvms.simulation.batch import BatchResult, simulate_batch
 from uvms.simulation.closed_loop import RunSpec, resolve, run_spec
+from uvms.simulation.general import run_records, run_result
+from uvms.simulation.kernel import STATUS
 from uvms.simulation.one_loop import spatial_run
-from uvms.simulation.spatial import run_records, spatial_result
-from uvms.simulation.spatial_kernel import STATUS
 
 STATUS_OK, STATUS_DIVERGED, STATUS_INTERRUPTED = (
     STATUS["completed"],
@@ -113,7 +113,7 @@ def test_the_batch_gives_each_run_its_single_runs_record_and_trace() -> None:
     for i, (run, k) in enumerate(zip(runs, every, strict=True)):
         alone = spatial_run(_logged(run, k))  # the single run, logged at the trace's period
         status, C, records, out = run_records(alone)
-        single = spatial_result(alone, C, records, out)
+        single = run_result(alone, C, records, out)
         assert status == batch.status[i]
         got = batch.results[i]
         assert got is not None

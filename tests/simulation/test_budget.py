@@ -7,7 +7,7 @@ from typer.testing import CliRunner
 
 from uvms.cli import app
 from uvms.scenario import paper
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 from uvms.simulation.budget import MemoryBudgetError, check_memory, format_bytes, memory_budget
 from uvms.simulation.closed_loop import simulate
 from uvms.simulation.passive import release

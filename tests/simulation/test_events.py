@@ -17,9 +17,9 @@ import uvms
 from uvms.model.multibody.tables import compile_spec
 from uvms.models.payload import with_payload
 from uvms.scenario import Payload, ThrusterLoss, spatial
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 from uvms.simulation.batch import simulate_batch
-from uvms.simulation.spatial import new_log, pack_spatial, resolve_spatial, run_kernel, run_spatial
+from uvms.simulation.general import new_log, pack_general, resolve_general, run_general, run_kernel
 
 LABEL = "csmc+do"
 PAYLOAD = Payload(0.1, 0.5, 1.94e-4)  # the issue's 0.5 kg with 3 N of wet weight, at the end-effector
@@ -44,8 +44,8 @@ def bare() -> np.ndarray:
 
 def test_a_payload_from_the_first_period_is_the_plant_with_the_payload_built_in() -> None:
     sc = scenario(Payload(0.004, 0.5, 1.94e-4, offset=(0.0, 0.0, 0.03)))
-    run = resolve_spatial(sc, LABEL, seed=1)
-    C, true, model = pack_spatial(run)
+    run = resolve_general(sc, LABEL, seed=1)
+    C, true, model = pack_general(run)
     assert C[0]["payload_k"] == 0
     out = np.zeros(1, SK.OUT)
     evented = new_log(sc)
@@ -93,7 +93,7 @@ def test_told_the_other_thrusters_take_over() -> None:
     _, b = before_and_after(told, 0.1)
     assert np.abs(a["thrust"][:, 1:4] - b["thrust"][:, 1:4]).max() > 1e-3, "the horizontal ones differ"
     # Told, the others give the commanded base wrench while none is at a limit (T1's column is out).
-    C, _, _ = pack_spatial(resolve_spatial(scenario(ThrusterLoss(0.1, 0, told=True)), LABEL, seed=1))
+    C, _, _ = pack_general(resolve_general(scenario(ThrusterLoss(0.1, 0, told=True)), LABEL, seed=1))
     lo, hi = C[0]["lo_lost"][1:8], C[0]["hi_lost"][1:8]
     T = b["thrust_cmd"][:, :8]
     inside = np.all((lo < T[:, 1:]) & (T[:, 1:] < hi), axis=1)
@@ -105,8 +105,8 @@ def test_told_the_other_thrusters_take_over() -> None:
 def test_a_batch_gives_each_evented_run_bit_for_bit() -> None:
     """The batch stacks each run's tables (a payload's two sets of bodies too) and shares them read-only."""
     events = (PAYLOAD, ThrusterLoss(0.1, 0, told=True), None)
-    runs = [resolve_spatial(scenario(*([e] if e else [])), LABEL, seed=1) for e in events]
+    runs = [resolve_general(scenario(*([e] if e else [])), LABEL, seed=1) for e in events]
     batch = simulate_batch(runs, threads=2)
     for run, result in zip(runs, batch.results, strict=True):
         assert result is not None
-        assert result.log.tobytes() == run_spatial(run).log.tobytes()
+        assert result.log.tobytes() == run_general(run).log.tobytes()

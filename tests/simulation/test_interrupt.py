@@ -21,11 +21,11 @@ import pytest
 
 from uvms.errors import SimulationInterrupted
 from uvms.scenario import planar_paper, spatial
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 from uvms.simulation.closed_loop import noise_state, resolve, simulate
+from uvms.simulation.general import kernel_tables, pack_general, simulate_general
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.one_loop import spatial_run
-from uvms.simulation.spatial import kernel_tables, pack_spatial, simulate_spatial
 
 
 def _sigint_after(seconds: float) -> list[float]:
@@ -58,8 +58,8 @@ WARM_PLANAR = (
     "simulate(planar_paper(duration=0.1), 'csmc')"
 )
 WARM_SPATIAL = (
-    "from uvms.scenario import spatial; from uvms.simulation.spatial import pack_spatial, simulate_spatial; "
-    "simulate_spatial(spatial(duration=0.1), 'csmc')"
+    "from uvms.scenario import spatial; from uvms.simulation.general import pack_general, simulate_general; "
+    "simulate_general(spatial(duration=0.1), 'csmc')"
 )
 
 
@@ -109,7 +109,7 @@ def _interrupt_cli(args: list[str], out: Path, warm: str, wait: float = 2.0) -> 
 def test_a_raised_stop_flag_ends_the_compiled_kernel_as_interrupted_at_once() -> None:
     """The general kernel (the one loop, on the paper's plant) looks at the flag before its first step."""
     run = spatial_run(resolve(planar_paper(duration=1.0), "csmc", seed=0))
-    C, true, model = pack_spatial(run)
+    C, true, model = pack_general(run)
     log = np.zeros(100, SK.LOG)
     out = np.zeros(1, SK.OUT)
 
@@ -197,10 +197,10 @@ def test_release_keeps_the_partial_log_on_sigint() -> None:
 
 @pytest.mark.filterwarnings("ignore::uvms.controllers.GainWarning")
 def test_simulate_spatial_keeps_the_partial_run_on_sigint() -> None:
-    simulate_spatial(spatial(duration=0.1), "nftsmc+do")  # compiled (or loaded) before the clock starts
+    simulate_general(spatial(duration=0.1), "nftsmc+do")  # compiled (or loaded) before the clock starts
     sent = _sigint_after(0.5)
     with pytest.raises(SimulationInterrupted) as caught:
-        simulate_spatial(spatial(duration=2000.0, log_period=0.05), "nftsmc+do")
+        simulate_general(spatial(duration=2000.0, log_period=0.05), "nftsmc+do")
     latency = time.perf_counter() - sent[0]
     assert latency < 1.0, latency
     result = caught.value.result

@@ -26,8 +26,8 @@ from uvms.fields import NON_NEGATIVE, Invalid, PerJoint
 from uvms.models import preset, to_toml
 from uvms.models.spec import Body, Frame, Inertia, Joint
 from uvms.scenario import spatial
-from uvms.scenario.spatial_scenario import JOINT_SERVO_BANDWIDTH, JOINT_SERVO_GAINS, SERVO_REACH, SensorNoise
-from uvms.simulation.spatial import StepWarning, pack_spatial, resolve_spatial, simulate_spatial
+from uvms.scenario.general import JOINT_SERVO_BANDWIDTH, JOINT_SERVO_GAINS, SERVO_REACH, SensorNoise
+from uvms.simulation.general import StepWarning, pack_general, resolve_general, simulate_general
 
 LINK = 0.12
 """Length of each generated link [m]."""
@@ -133,13 +133,13 @@ def test_an_arm_of_n_joints_takes_its_own_defaults_and_runs_closed_loop(
         assert gain.shape == (n,)
         assert np.all(gain[~outside] == 0.0)
         assert gain[outside] == pytest.approx(rule[outside], rel=5e-3)  # three significant figures
-    C = pack_spatial(resolve_spatial(sc, "nftsmc+do"))[0][0]
+    C = pack_general(resolve_general(sc, "nftsmc+do"))[0][0]
     nv = 6 + n
     assert int(C["nv"]) == nv
     assert C["joint_kp"][6:nv].tolist() == kp.tolist()
     assert C["inv_speed"][6:nv].tolist() == [1.0] * n  # the rated speeds are the model's
     assert C["effort"][6:nv].tolist() == [5.0] * n
-    r = simulate_spatial(sc, "nftsmc+do", seed=0)
+    r = simulate_general(sc, "nftsmc+do", seed=0)
     assert r.completed
     assert r.q_end.shape == (7 + n,)
     # the 0.1 m helix tracked: 0.1-2 mm with two joints or more; the one pitch joint moves the tip in
@@ -160,7 +160,7 @@ def test_one_number_is_every_joint_s_and_a_list_is_one_per_joint(models: dict[in
         joint_kd=[0.0, 0.1, 0.0, 0.1, 0.0, 0.1],
         joint_ki=0.0,
     )
-    C = pack_spatial(resolve_spatial(sc, "ctc"))[0][0]
+    C = pack_general(resolve_general(sc, "ctc"))[0][0]
     nv = 6 + n
     assert C["q0"][7 : 7 + n].tolist() == [0.1] * n
     assert C["posture"][7 : 7 + n].tolist() == [0.1] * n
@@ -190,7 +190,7 @@ def test_a_per_joint_list_of_the_wrong_length_is_one_line_naming_field_value_and
     text = str(info.value)
     assert len(text.splitlines()) == 1, text
     assert text == (
-        f"SpatialScenario.{name} = [0.0, 0.0, 0.0]: must be one number (every joint) or a list of 1 or 2 "
+        f"GeneralScenario.{name} = [0.0, 0.0, 0.0]: must be one number (every joint) or a list of 1 or 2 "
         "(one per joint of 'arm2'); got 3"
     )
 
@@ -234,7 +234,7 @@ def test_the_rexrov_is_accepted_with_its_six_joints() -> None:
     quiet = spatial(model="rexrov", duration=0.5, dt=2e-4, noise=SensorNoise.off())
     with warnings.catch_warnings():
         warnings.simplefilter("error", StepWarning)
-        assert simulate_spatial(quiet, "ctc", seed=0).completed
+        assert simulate_general(quiet, "ctc", seed=0).completed
 
 
 def test_a_step_too_long_for_a_joint_s_friction_is_said_before_the_run() -> None:
@@ -244,10 +244,10 @@ def test_a_step_too_long_for_a_joint_s_friction_is_said_before_the_run() -> None
     rate = 300.0 * np.linalg.inv(body.mass_matrix(q))[9, 9]  # joint 4 (forearm), at the zero posture
     assert 2.785 / 2e-3 < rate < 2.785 / 2e-4
     with pytest.warns(StepWarning, match=r"joint 'forearm' .* set dt <= 0\.0004 s") as record:
-        pack_spatial(resolve_spatial(spatial(model="rexrov"), "ctc"))
+        pack_general(resolve_general(spatial(model="rexrov"), "ctc"))
     assert len(record) == 1  # the other joints are slower
     with pytest.raises(SimulationDiverged) as info, pytest.warns(StepWarning):  # and it does, at once
-        simulate_spatial(spatial(model="rexrov", duration=0.1), "ctc", seed=0)
+        simulate_general(spatial(model="rexrov", duration=0.1), "ctc", seed=0)
     assert info.value.result.t_end < 0.01
 
 

@@ -14,7 +14,7 @@ from uvms.controllers import GainWarning
 from uvms.models import preset
 from uvms.models.files import to_toml
 from uvms.scenario import spatial
-from uvms.simulation.spatial import simulate_spatial
+from uvms.simulation.general import simulate_general
 
 RATED = 0.5
 """A rating [rad/s] the default scenario's arm exceeds (the Alpha's, docs/presets.md)."""
@@ -45,7 +45,7 @@ def _every_step(model: str) -> object:
 def test_speeds_are_those_of_every_step(tmp_path: Path) -> None:
     """With every step logged, the peak ratio and the time over the rating are the log's, exactly."""
     speeds = (RATED, None, RATED, RATED)  # joint D unrated: it must not count
-    r = simulate_spatial(_every_step(_rated_model(tmp_path, speeds)), "csmc", seed=0)  # type: ignore[arg-type]
+    r = simulate_general(_every_step(_rated_model(tmp_path, speeds)), "csmc", seed=0)  # type: ignore[arg-type]
     v = np.vstack([r.log["v"][:, 6:10], r.v_end[6:10]])  # each step's state, and the final one
     inv = np.array([1 / RATED, 0.0, 1 / RATED, 1 / RATED])
     ratio = np.abs(v) * inv
@@ -61,7 +61,7 @@ def test_speeds_are_those_of_every_step(tmp_path: Path) -> None:
 
 def test_a_rating_above_every_speed_is_not_exceeded(tmp_path: Path) -> None:
     """Ratings 100x the peak: a ratio below 1 and no time over."""
-    r = simulate_spatial(_every_step(_rated_model(tmp_path, (1e3,) * 4)), "csmc", seed=0)  # type: ignore[arg-type]
+    r = simulate_general(_every_step(_rated_model(tmp_path, (1e3,) * 4)), "csmc", seed=0)  # type: ignore[arg-type]
     assert r.metrics.max_joint_speed_ratio is not None
     assert 0.0 < r.metrics.max_joint_speed_ratio < 1.0
     assert r.metrics.overspeed_share == 0.0
@@ -73,7 +73,7 @@ def test_without_ratings_the_metrics_are_absent(tmp_path: Path) -> None:
     sc = spatial(duration=0.2)
     if any(b.joint is not None and b.joint.velocity is not None for b in sc.spec().bodies):
         sc = spatial(duration=0.2, model=_rated_model(tmp_path, (None,) * 4))
-    m = simulate_spatial(sc, "csmc").metrics
+    m = simulate_general(sc, "csmc").metrics
     assert (m.max_joint_speed_ratio, m.overspeed_share, m.fastest_joint) == (None, None, None)
     assert not {"max_joint_speed_ratio", "overspeed_share", "fastest_joint"} & set(m.to_dict())
 

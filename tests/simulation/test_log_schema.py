@@ -21,6 +21,7 @@ from uvms.models import preset
 from uvms.scenario import paper, spatial
 from uvms.simulation import Result
 from uvms.simulation.closed_loop import simulate
+from uvms.simulation.general import SpatialResult, simulate_general
 from uvms.simulation.joint_trajectory import JointTrajectory
 from uvms.simulation.log import (
     ALIASES,
@@ -32,7 +33,6 @@ from uvms.simulation.log import (
     upgrade,
 )
 from uvms.simulation.prescribed import coordinate_names, replay
-from uvms.simulation.spatial import SpatialResult, simulate_spatial
 
 OLD_PLANAR = (
     "t", "x", "y", "psi", "theta1", "theta2", "dx", "dy", "dpsi", "dtheta1", "dtheta2",
@@ -54,7 +54,7 @@ def planar() -> Result:
 def general(request: pytest.FixtureRequest) -> SpatialResult:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        return simulate_spatial(spatial(model=request.param, duration=0.2), "nftsmc+do", seed=0)
+        return simulate_general(spatial(model=request.param, duration=0.2), "nftsmc+do", seed=0)
 
 
 def _replay_frame() -> pd.DataFrame:

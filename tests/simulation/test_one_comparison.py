@@ -22,7 +22,7 @@ from uvms.controllers.base import by_name, pack_axes
 from uvms.observers import DOGains
 from uvms.paper import TABLE1
 from uvms.scenario import paper, spatial
-from uvms.simulation.spatial import resolve_spatial
+from uvms.simulation.general import resolve_general
 
 SHORT = 0.5
 """Simulated time of each run [s]: enough for the comparison's rows to differ by label."""
@@ -82,7 +82,7 @@ def test_the_gains_by_name_pack_to_the_kernels_rows(scenario: object, controller
     """``gain_values`` (what ``run.json`` records) holds every field and packs to ``gains``."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        run = resolve_spatial(scenario, controller)  # type: ignore[arg-type]
+        run = resolve_general(scenario, controller)  # type: ignore[arg-type]
         gains_type = REGISTRY[controller].gains
         assert set(run.gain_values) == set(gains_type.__dataclass_fields__)
         packed = pack_axes(gains_type, run.gain_values, run.scenario.task_dim, "gains")

@@ -26,16 +26,16 @@ from uvms.model.multibody.tables import compile_spec
 from uvms.models import from_planar_params
 from uvms.params import UVMSParams
 from uvms.scenario import Actuators, Noise, NullSpace, Trajectory, planar_paper
-from uvms.scenario.spatial_scenario import DirectSettings, SensorNoise, SpatialScenario
+from uvms.scenario.general import DirectSettings, GeneralScenario, SensorNoise
 from uvms.simulation.closed_loop import nominal_params, resolve, simulate
-from uvms.simulation.one_loop import spatial_run
-from uvms.simulation.spatial import (
+from uvms.simulation.general import (
     controller_model,
     initial_state,
     null_reference,
-    run_spatial,
-    simulate_spatial,
+    run_general,
+    simulate_general,
 )
+from uvms.simulation.one_loop import spatial_run
 
 FINE = 1e-3
 """A log at every control sample (= every RK4 step, the paper's 1 ms) [s]: each row one sample."""
@@ -47,7 +47,7 @@ def general(sc: Any, label: str, seed: int = 1) -> Any:
     """The planar scenario's run on the general kernel (its own log, with ``tau_ach``)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return run_spatial(spatial_run(resolve(sc, label, seed=seed)))
+        return run_general(spatial_run(resolve(sc, label, seed=seed)))
 
 
 def test_a_clipped_command_never_exceeds_its_limit_and_equals_it_when_the_raw_one_would() -> None:
@@ -223,7 +223,7 @@ def test_the_new_settings_are_refused_where_the_machine_cannot_have_them(
     changes: dict[str, Any], match: str
 ) -> None:
     with pytest.raises(ValueError, match=match) as info:
-        SpatialScenario(model="paper-planar", **changes)
+        GeneralScenario(model="paper-planar", **changes)
     assert "\n" not in str(info.value)
 
 
@@ -239,7 +239,7 @@ def test_a_fixed_base_refuses_a_start_or_station_of_its_own() -> None:
         ),
     ):
         with pytest.raises(ValueError, match=match):
-            SpatialScenario(model="alpha5-fixed", **changes)
+            GeneralScenario(model="alpha5-fixed", **changes)
     with pytest.raises(ValueError, match=r"DirectSettings\.joint_limit = -1\.0: must be greater than 0"):
         DirectSettings(joint_limit=-1.0)
     with pytest.raises(
@@ -259,16 +259,16 @@ def test_parameters_off_the_planar_backend_are_refused() -> None:
 
 def test_the_settings_refuse_bad_input_by_field() -> None:
     with pytest.raises(ValueError, match=r"uncertainty_draw.*planar machine"):
-        SpatialScenario(uncertainty_draw="planar")  # the BlueROV2 Heavy with the Alpha
+        GeneralScenario(uncertainty_draw="planar")  # the BlueROV2 Heavy with the Alpha
     with pytest.raises(ValueError, match="uncertainty_draw"):
-        SpatialScenario(uncertainty_draw="per-parameter")
+        GeneralScenario(uncertainty_draw="per-parameter")
     with pytest.raises(ValueError, match="null_weighting"):
-        SpatialScenario(null_weighting="mass")
+        GeneralScenario(null_weighting="mass")
     with pytest.raises(ValueError, match=r"current_velocity.*current_speed"):
-        SpatialScenario(current_velocity=(0.1, 0.2, 0.0), current_speed=0.5)
+        GeneralScenario(current_velocity=(0.1, 0.2, 0.0), current_speed=0.5)
     with pytest.raises(ValueError, match="position_bias"):
         SensorNoise(position_bias=math.inf)
-    sc = SpatialScenario(current_velocity=(0.1, 0.2, 0.05))
+    sc = GeneralScenario(current_velocity=(0.1, 0.2, 0.05))
     np.testing.assert_array_equal(sc.current(), [0.1, 0.2, 0.05])
     assert SensorNoise.off().on is False
     assert replace(SensorNoise.off(), position_bias=-0.01).on is True
@@ -280,7 +280,7 @@ def test_the_error_integrals_are_the_trapezoid_rule_of_the_run() -> None:
     With the log at every RK4 step, the trapezoid rule of the logged true error plus the error
     at the final state (from ``q_end``) is what the kernel must have summed, to rounding.
     """
-    sc = SpatialScenario(
+    sc = GeneralScenario(
         model="paper-planar",
         dt=1e-3,
         control_period=1e-3,
@@ -293,7 +293,7 @@ def test_the_error_integrals_are_the_trapezoid_rule_of_the_run() -> None:
     )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        r = run_spatial(_resolved(sc))
+        r = run_general(_resolved(sc))
     T = r.t_end
     end = sc.path_spec().evaluate(T)[0, :2] - Multibody(sc.spec()).frame_position(r.q_end, "end_effector")[:2]
     e = np.vstack([r.error, end])
@@ -306,15 +306,15 @@ def test_the_error_integrals_are_the_trapezoid_rule_of_the_run() -> None:
     assert np.all(np.abs(np.asarray(r.metrics.l2_axes) - left) > 1e-9 * left)
 
 
-def _resolved(sc: SpatialScenario) -> Any:
-    from uvms.simulation.spatial import resolve_spatial
+def _resolved(sc: GeneralScenario) -> Any:
+    from uvms.simulation.general import resolve_general
 
-    return resolve_spatial(sc, "csmc", seed=0)
+    return resolve_general(sc, "csmc", seed=0)
 
 
 @pytest.mark.parametrize("label", ["csmc", "ntsmc", "nftsmc", "csmc+do", "ntsmc+do", "nftsmc+do"])
 def test_the_general_face_on_the_papers_machine_runs_the_planar_faces_run(label: str) -> None:
-    """``simulate_spatial(sc.to_spatial(), L, seed=s)`` is ``simulate(sc, L, seed=s)`` bit for bit.
+    """``simulate_general(sc.to_spatial(), L, seed=s)`` is ``simulate(sc, L, seed=s)`` bit for bit.
 
     The general face takes its defaults from the machine (:mod:`uvms.simulation.defaults`): on
     ``paper-planar`` the paper's gains, Γ, coupling and the diagonal form, which the planar face
@@ -326,7 +326,7 @@ def test_the_general_face_on_the_papers_machine_runs_the_planar_faces_run(label:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         face = simulate(sc, label, seed=2)
-        g = simulate_spatial(sc.to_spatial(), label, seed=2)
+        g = simulate_general(sc.to_spatial(), label, seed=2)
     assert type(face) is type(g)  # the one Result
     for field in g.log.dtype.names:
         np.testing.assert_array_equal(face.log[field], g.log[field], err_msg=field)
@@ -340,18 +340,18 @@ def test_a_from_planar_params_machine_takes_the_papers_defaults_and_other_machin
     from uvms.controllers.base import pack_axes
     from uvms.models import preset
     from uvms.observers import DOGains
-    from uvms.scenario.spatial_scenario import SPATIAL_GAINS, SPATIAL_OBSERVER_GAMMA
-    from uvms.simulation.spatial import resolve_spatial
+    from uvms.scenario.general import SPATIAL_GAINS, SPATIAL_OBSERVER_GAMMA
+    from uvms.simulation.general import resolve_general
 
     params = UVMSParams.default()
     spec = from_planar_params(replace(params, vehicle=replace(params.vehicle, mass=300.0)))
-    paper_run = resolve_spatial(planar_paper().to_spatial().replace(model=spec), "csmc+do")
+    paper_run = resolve_general(planar_paper().to_spatial().replace(model=spec), "csmc+do")
     assert paper_run.observer_gain == "diagonal"
     assert paper_run.coupling == DOGains().coupling
     np.testing.assert_array_equal(paper_run.gamma, DOGains().Gamma)
     np.testing.assert_array_equal(paper_run.gains, np.asarray(CSMCGains().pack(), dtype=np.float64))
     other = replace(preset("paper-planar"), name="my-planar")
-    run = resolve_spatial(planar_paper().to_spatial().replace(model=other), "csmc+do")
+    run = resolve_general(planar_paper().to_spatial().replace(model=other), "csmc+do")
     np.testing.assert_array_equal(run.gamma, SPATIAL_OBSERVER_GAMMA[:2])
     np.testing.assert_array_equal(run.gains, pack_axes(CSMCGains, SPATIAL_GAINS["csmc"], 2, "gains"))
     assert not np.array_equal(run.gains, paper_run.gains)
@@ -369,7 +369,7 @@ def test_the_start_and_station_settings_place_a_free_and_a_planar_base(model: st
     offset = (0.05, -0.02, 0.01 if free else 0.0)
     velocity = (0.2, -0.1, 0.05 if free else 0.0)
     station = (1.0, 2.0, 3.0 if free else 0.0, 0.1 if free else 0.0, 0.0, -0.4)
-    sc = SpatialScenario(
+    sc = GeneralScenario(
         model=model,
         initial_attitude=attitude,
         initial_offset=offset,

@@ -12,11 +12,11 @@ from uvms.controllers import GainWarning
 from uvms.model.multibody.system import TASK_ROWS
 from uvms.model.multibody.tables import compile_spec
 from uvms.scenario import spatial
-from uvms.simulation.spatial import (
+from uvms.simulation.general import (
     disturbance_acceleration,
     initial_state,
-    pack_spatial,
-    resolve_spatial,
+    pack_general,
+    resolve_general,
 )
 
 
@@ -24,14 +24,14 @@ def _reaching(run: object) -> list[str]:
     """The reaching-condition warnings that packing ``run`` gives (the others are the gains')."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", GainWarning)
-        pack_spatial(run)  # type: ignore[arg-type]
+        pack_general(run)  # type: ignore[arg-type]
     return [str(w.message) for w in caught if "cannot be reached" in str(w.message)]
 
 
 def _run(label: str, **kw: object) -> object:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        return resolve_spatial(spatial(**kw.pop("scenario", {})), label, **kw)  # type: ignore[arg-type]
+        return resolve_general(spatial(**kw.pop("scenario", {})), label, **kw)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("m", [3, 6])

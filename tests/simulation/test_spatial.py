@@ -16,11 +16,11 @@ import uvms
 from uvms.controllers import GainWarning
 from uvms.fields import Invalid
 from uvms.scenario import spatial
-from uvms.scenario.spatial_scenario import SensorNoise, ThrusterSettings
-from uvms.simulation import spatial_kernel as SK
+from uvms.scenario.general import SensorNoise, ThrusterSettings
+from uvms.simulation import kernel as SK
+from uvms.simulation.general import kernel_tables, pack_general, resolve_general, simulate_general
 from uvms.simulation.interrupt import stop_flag
 from uvms.simulation.orientation import rpy_quaternion
-from uvms.simulation.spatial import kernel_tables, pack_spatial, resolve_spatial, simulate_spatial
 
 ROOT = Path(__file__).resolve().parents[2]
 QUIET = {
@@ -61,52 +61,52 @@ def test_pose_settings_out_of_place_are_refused() -> None:
     with pytest.raises(Invalid, match=r"orientation = .*: must be a list of 3 finite numbers"):
         spatial(task_dim=6, orientation=(0.0, 0.1))
     with pytest.raises(ValueError, match=r"orientation_gains = \{'K': 3\.0\}: only a pose task"):
-        resolve_spatial(spatial(), "csmc", orientation_gains={"K": 3.0})
+        resolve_general(spatial(), "csmc", orientation_gains={"K": 3.0})
 
 
 def test_gains_of_the_wrong_length_for_a_pose_task_name_the_field() -> None:
     sc = spatial(task_dim=6)
     with pytest.raises(ValueError, match=r"gains\.csmc\.K = \[1\.0, 2\.0, 3\.0\]: must be one number or 6"):
-        resolve_spatial(sc, "csmc", gains={"K": [1.0, 2.0, 3.0]})
+        resolve_general(sc, "csmc", gains={"K": [1.0, 2.0, 3.0]})
     with pytest.raises(
         ValueError, match=r"orientation_gains\.ctc\.kp = \[1\.0, 2\.0\]: must be one number or 3"
     ):
-        resolve_spatial(sc, "ctc", orientation_gains={"kp": [1.0, 2.0]})
+        resolve_general(sc, "ctc", orientation_gains={"kp": [1.0, 2.0]})
     with pytest.raises(ValueError, match=r"orientation_gains\.ntsmc\.p: not a per-axis gain of NTSMCGains"):
-        resolve_spatial(sc, "ntsmc", orientation_gains={"p": 7})
+        resolve_general(sc, "ntsmc", orientation_gains={"p": 7})
     with pytest.raises(ValueError, match=r"observer_gamma = \[1\.0, 2\.0, 3\.0\]: must be one number or 6"):
-        resolve_spatial(sc, "nftsmc+do", observer_gamma=[1.0, 2.0, 3.0])
+        resolve_general(sc, "nftsmc+do", observer_gamma=[1.0, 2.0, 3.0])
 
 
 def test_a_pose_task_packs_the_position_and_the_orientation_gains() -> None:
     sc = spatial(task_dim=6)
-    run = resolve_spatial(sc, "csmc", gains={"lam": 3.0}, orientation_gains={"K": [4.0, 5.0, 6.0]})
+    run = resolve_general(sc, "csmc", gains={"lam": 3.0}, orientation_gains={"K": [4.0, 5.0, 6.0]})
     np.testing.assert_array_equal(run.gains[:, 0], [2.0, 2.0, 2.0, 4.0, 5.0, 6.0])  # K
     np.testing.assert_array_equal(run.gains[:, 2], [3.0] * 6)  # λ given for every axis
-    assert resolve_spatial(sc, "nftsmc+do").gamma.tolist() == [5.0, 5.0, 5.0, 0.02, 0.02, 0.02]  # γ [1/s]
-    assert resolve_spatial(sc, "nftsmc+do", observer_gain="rate").gamma.tolist() == [5.0] * 6
+    assert resolve_general(sc, "nftsmc+do").gamma.tolist() == [5.0, 5.0, 5.0, 0.02, 0.02, 0.02]  # γ [1/s]
+    assert resolve_general(sc, "nftsmc+do", observer_gain="rate").gamma.tolist() == [5.0] * 6
     np.testing.assert_array_equal(
-        resolve_spatial(sc, "nftsmc+do", observer_gain="diagonal").gamma,
+        resolve_general(sc, "nftsmc+do", observer_gain="diagonal").gamma,
         (1.0, 15.0, 25.0, 2.0, 0.025, 0.0004),
     )
-    assert resolve_spatial(spatial(), "nftsmc+do").gamma.tolist() == [1.0, 15.0, 25.0]
+    assert resolve_general(spatial(), "nftsmc+do").gamma.tolist() == [1.0, 15.0, 25.0]
 
 
 def test_gains_of_the_wrong_length_name_the_field() -> None:
     with pytest.raises(ValueError, match=r"gains\.csmc\.K = \[1\.0, 2\.0\]: must be one number or 3 numbers"):
-        resolve_spatial(spatial(), "csmc", gains={"K": [1.0, 2.0]})
+        resolve_general(spatial(), "csmc", gains={"K": [1.0, 2.0]})
     with pytest.raises(
         ValueError, match=r"observer_gamma = \[1\.0, 2\.0, 3\.0, 4\.0\]: must be one number or 3"
     ):
-        resolve_spatial(spatial(), "nftsmc+do", observer_gamma=[1.0, 2.0, 3.0, 4.0])
+        resolve_general(spatial(), "nftsmc+do", observer_gamma=[1.0, 2.0, 3.0, 4.0])
     with pytest.raises(ValueError, match=r"gains\.ctc\.lam: not a gain of CTCGains"):
-        resolve_spatial(spatial(), "ctc", gains={"lam": 1.0})
+        resolve_general(spatial(), "ctc", gains={"lam": 1.0})
     with pytest.raises(Invalid, match=r"K = -1"):
-        resolve_spatial(spatial(), "csmc", gains={"K": [1.0, -1.0, 1.0]})
+        resolve_general(spatial(), "csmc", gains={"K": [1.0, -1.0, 1.0]})
 
 
 def test_gains_per_axis_pack_as_the_planar_rows() -> None:
-    run = resolve_spatial(spatial(), "csmc", gains={"K": [1.0, 2.0, 3.0], "lam": 0.5})
+    run = resolve_general(spatial(), "csmc", gains={"K": [1.0, 2.0, 3.0], "lam": 0.5})
     assert run.gains.shape == (3, 8)
     np.testing.assert_array_equal(run.gains[:, 0], [1.0, 2.0, 3.0])
     np.testing.assert_array_equal(run.gains[:, 2], [0.5, 0.5, 0.5])
@@ -138,9 +138,9 @@ import sys, warnings
 import numpy as np
 warnings.simplefilter("ignore")
 from uvms.scenario import spatial
-from uvms.simulation.spatial import simulate_spatial
+from uvms.simulation.general import simulate_general
 m = int(sys.argv[2])
-r = simulate_spatial(spatial(duration=0.1, log_period=0.01, task_dim=m), "nftsmc+do", seed=2)
+r = simulate_general(spatial(duration=0.1, log_period=0.01, task_dim=m), "nftsmc+do", seed=2)
 np.save(sys.argv[1], r.log)
 """
 
@@ -177,7 +177,7 @@ def test_the_pose_loop_holds_a_constant_orientation_while_tracking_the_helix(lab
     turn = {}
     for m in (3, 6):
         sc = spatial(task_dim=m, duration=8.0, log_period=0.05, uncertainty=0.0, **QUIET)
-        r = simulate_spatial(sc, label, seed=0)
+        r = simulate_general(sc, label, seed=0)
         assert r.completed
         R0 = mb.frame_pose(r.q[0], "end_effector")[0]
         angles = []
@@ -197,14 +197,14 @@ def test_the_pose_loop_turns_to_a_given_orientation() -> None:
     """A desired orientation 20° in yaw from the initial one (roll, pitch, yaw in the earth frame)."""
     mb = uvms.Multibody(spatial().spec())
     sc0 = spatial(task_dim=6)
-    q0 = pack_spatial(resolve_spatial(sc0, "ctc"))[0][0]["q0"][:11]
+    q0 = pack_general(resolve_general(sc0, "ctc"))[0][0]["q0"][:11]
     R0 = mb.frame_pose(q0, "end_effector")[0]
     yaw0 = np.arctan2(R0[1, 0], R0[0, 0])
     pitch0 = -np.arcsin(R0[2, 0])
     roll0 = np.arctan2(R0[2, 1], R0[2, 2])
     target = (float(roll0), float(pitch0), float(yaw0 + np.radians(20.0)))
     sc = spatial(task_dim=6, orientation=target, duration=6.0, uncertainty=0.0, **QUIET)
-    r = simulate_spatial(sc, "ctc", seed=0)
+    r = simulate_general(sc, "ctc", seed=0)
     Rd = _rotation(np.array(rpy_quaternion(*target)))
     Rt = mb.frame_pose(r.q[-1], "end_effector")[0]
     final = np.degrees(np.arccos(np.clip((np.trace(Rd.T @ Rt) - 1) / 2, -1, 1)))
@@ -222,18 +222,18 @@ def test_the_pose_observer_with_a_posture_gain_is_stable_in_still_water(form: st
     (the default) the diagonal Γ as well.
     """
     sc = spatial(task_dim=6, duration=3.0, uncertainty=0.0, **QUIET)
-    assert resolve_spatial(sc, "nftsmc+do").observer_gain == "scheduled"
-    assert resolve_spatial(spatial(), "nftsmc+do").observer_gain == "diagonal"  # m = 3: as before
+    assert resolve_general(sc, "nftsmc+do").observer_gain == "scheduled"
+    assert resolve_general(spatial(), "nftsmc+do").observer_gain == "diagonal"  # m = 3: as before
     with pytest.raises(uvms.errors.SimulationDiverged) as exc:  # without the wrist servo
-        simulate_spatial(sc.replace(joint_servo=False), "nftsmc+do", seed=3, observer_gain="diagonal")
+        simulate_general(sc.replace(joint_servo=False), "nftsmc+do", seed=3, observer_gain="diagonal")
     assert exc.value.result.t_end < 1.5
     # with it (the default) the wrist does not wind (it had turned 303° at the divergence), and the
     # diagonal Γ completes too
     assert exc.value.result.metrics.max_posture_deviation_deg > 200.0
-    d = simulate_spatial(sc, "nftsmc+do", seed=3, observer_gain="diagonal")
+    d = simulate_general(sc, "nftsmc+do", seed=3, observer_gain="diagonal")
     assert d.completed
     assert d.metrics.max_posture_deviation_deg < 30.0
-    r = simulate_spatial(sc, "nftsmc+do", seed=3, observer_gain=form)
+    r = simulate_general(sc, "nftsmc+do", seed=3, observer_gain=form)
     assert r.completed
     assert r.metrics.rms < 2e-3  # [m]
     assert r.metrics.max_roll_pitch_deg < 1.0
@@ -248,10 +248,10 @@ def test_nftsmc_do_on_the_pose_task_completes_the_scenario() -> None:
     """
     sc = spatial(task_dim=6, joint_disturbance=0.0)
     for seed in range(5):
-        r = simulate_spatial(sc, "nftsmc+do", seed=seed)
+        r = simulate_general(sc, "nftsmc+do", seed=seed)
         assert r.completed, seed
         assert r.metrics.rms < 3e-3, (seed, r.metrics.rms)  # [m]
-        other = simulate_spatial(sc, "csmc", seed=seed)
+        other = simulate_general(sc, "csmc", seed=seed)
         assert r.metrics.rms < other.metrics.rms, seed
 
 
@@ -259,10 +259,10 @@ def test_an_unknown_observer_gain_is_refused_by_name() -> None:
     with pytest.raises(
         ValueError, match=r"observer_gain = 'fast': must be one of 'diagonal', 'rate', 'scheduled'"
     ):
-        resolve_spatial(spatial(task_dim=6), "nftsmc+do", observer_gain="fast")
+        resolve_general(spatial(task_dim=6), "nftsmc+do", observer_gain="fast")
     with pytest.raises(ValueError, match=r"observer_gamma = 3.0 on a pose task .* needs observer_gain"):
-        resolve_spatial(spatial(task_dim=6), "nftsmc+do", observer_gamma=3.0)  # 3 kg/s or 3/s?
-    assert resolve_spatial(spatial(), "nftsmc+do", observer_gamma=3.0).gamma.tolist() == [3.0] * 3
+        resolve_general(spatial(task_dim=6), "nftsmc+do", observer_gamma=3.0)  # 3 kg/s or 3/s?
+    assert resolve_general(spatial(), "nftsmc+do", observer_gamma=3.0).gamma.tolist() == [3.0] * 3
 
 
 @pytest.mark.parametrize("method", ["pseudo-inverse", "bounded"])
@@ -270,7 +270,7 @@ def test_with_saturation_no_thrust_exceeds_its_limit(method: str) -> None:
     th = ThrusterSettings(allocation=method, thrust_fraction=0.05)
     sc = spatial(duration=2.0, log_period=0.01, thrusters=th)
     try:
-        r = simulate_spatial(sc, "csmc", seed=0)
+        r = simulate_general(sc, "csmc", seed=0)
     except uvms.errors.SimulationDiverged as exc:  # a saturated run may drift away; its log holds
         r = exc.result
     spec = sc.spec()
@@ -331,7 +331,7 @@ def _python_rk4(mb: uvms.Multibody, q: np.ndarray, v: np.ndarray, dt: float) -> 
 def test_with_control_off_the_plant_is_multibody_and_rk4() -> None:
     """No command, current, disturbance or noise: the kernel's plant against Multibody (CRBA) + RK4 (RKMK)."""
     sc = spatial(duration=0.2, log_period=0.01, posture=(0.3, -0.8, -0.2, 0.5), **QUIET)
-    C, true, model = pack_spatial(resolve_spatial(sc, "csmc"))
+    C, true, model = pack_general(resolve_general(sc, "csmc"))
     c = C[0]
     c["control"] = 0
     c["v0"][:10] = [0.1, -0.05, 0.02, 0.1, -0.2, 0.15, 0.5, -0.4, 0.3, 1.0]
@@ -358,13 +358,13 @@ def test_with_control_off_the_plant_is_multibody_and_rk4() -> None:
 def test_roll_pitch_hold_does_something() -> None:
     tilt = {}
     for hold in (True, False):
-        r = simulate_spatial(spatial(duration=15.0, roll_pitch_hold=hold), "nftsmc+do", seed=0)
+        r = simulate_general(spatial(duration=15.0, roll_pitch_hold=hold), "nftsmc+do", seed=0)
         tilt[hold] = r.metrics.max_roll_pitch_deg
     assert tilt[True] < 0.7 * tilt[False], tilt
 
 
 def test_ctrl_c_keeps_what_was_computed() -> None:
-    C, true, model = pack_spatial(resolve_spatial(spatial(duration=1.0), "csmc"))
+    C, true, model = pack_general(resolve_general(spatial(duration=1.0), "csmc"))
     stop = stop_flag()
     stop[0] = 1
     out = np.zeros(1, SK.OUT)
@@ -381,7 +381,7 @@ def test_a_diverging_run_stops_and_keeps_its_state() -> None:
     # 3 kN on the vehicle, 60 times what its thrusters can push: it leaves |v| <= 5 m/s within 0.1 s
     sc = spatial(duration=5.0, divergence_bound=5.0, disturbance=(3000.0, 0.0, 0.0, 0.0, 0.0, 0.0))
     with pytest.raises(uvms.errors.SimulationDiverged) as info:
-        simulate_spatial(sc, "csmc", seed=0)
+        simulate_general(sc, "csmc", seed=0)
     r = info.value.result
     assert not r.completed
     assert r.status == "diverged"
@@ -398,11 +398,11 @@ WRIST = 3  # joint B, the Alpha's wrist (q[10], v[9])
 STILL_PATH = {"r": 1e-4, "rise": 0.0, "period": 1000.0}  # a helix that barely moves: a station
 
 
-def _wrist_run(**changes: object) -> uvms.simulation.spatial.SpatialResult:
+def _wrist_run(**changes: object) -> uvms.simulation.general.SpatialResult:
     """Still water, exact sensors and model, the scenario's 0.05 N m on every joint, CTC on a station."""
     quiet = {**QUIET, "joint_disturbance": 0.05}
     sc = spatial(duration=20.0, uncertainty=0.0, path_params=STILL_PATH, **quiet).replace(**changes)
-    return simulate_spatial(sc, "ctc", seed=0)
+    return simulate_general(sc, "ctc", seed=0)
 
 
 def test_the_wrist_servo_s_steady_state_is_its_closed_form() -> None:
@@ -457,11 +457,11 @@ def test_the_posture_metric_is_the_max_over_the_joints_at_every_step() -> None:
     values = {}
     for servo in (True, False):
         sc = spatial(duration=5.0, joint_servo=servo, log_period=0.01)
-        r = simulate_spatial(sc, "nftsmc+do", seed=0)
+        r = simulate_general(sc, "nftsmc+do", seed=0)
         q = np.vstack([r.q[:, 7:], r.q_end[7:]])
         logged = float(np.degrees(np.abs(q - posture).max()))
         assert logged <= r.metrics.max_posture_deviation_deg <= 1.05 * logged
-        sparse = simulate_spatial(sc.replace(log_period=0.5), "nftsmc+do", seed=0)
+        sparse = simulate_general(sc.replace(log_period=0.5), "nftsmc+do", seed=0)
         assert sparse.metrics.max_posture_deviation_deg == r.metrics.max_posture_deviation_deg
         values[servo] = r.metrics.max_posture_deviation_deg
     assert values[False] > 1000.0  # the wrist winding, 5 s in: no longer silent
@@ -469,7 +469,7 @@ def test_the_posture_metric_is_the_max_over_the_joints_at_every_step() -> None:
     from uvms.comparison import compare_spatial
 
     row = compare_spatial(spatial(duration=0.5), ("csmc",), seed=0).rows()[0]
-    r = simulate_spatial(spatial(duration=0.5), "csmc", seed=0)
+    r = simulate_general(spatial(duration=0.5), "csmc", seed=0)
     assert row["max_posture_deviation_deg"] == r.metrics.max_posture_deviation_deg > 0.0
 
 
@@ -483,7 +483,7 @@ def _sampled_pid_radius(J: float, kp: float, kd: float, ki: float, T: float) -> 
 
 def test_the_default_wrist_servo_is_its_rule_and_stable_at_the_control_period() -> None:
     """The defaults: the triple pole at ω on the wrist's M_ww (from the model), stable down to 0.4 M_ww."""
-    from uvms.scenario.spatial_scenario import JOINT_SERVO_BANDWIDTH, WRIST_INERTIA
+    from uvms.scenario.general import JOINT_SERVO_BANDWIDTH, WRIST_INERTIA
 
     sc = spatial()
     mb = uvms.Multibody(sc.spec())
@@ -503,7 +503,7 @@ def test_the_default_wrist_servo_is_its_rule_and_stable_at_the_control_period() 
         assert _sampled_pid_radius(share * J, kp, kd, ki, T) < 0.9, share
     assert _sampled_pid_radius(0.25 * J, kp, kd, ki, T) > 1.0  # the margin is finite: the oracle can fail
     # effective wrist inertia 1/(M⁻¹)_ww at the posture, the share quoted in the docs
-    q = pack_spatial(resolve_spatial(sc, "csmc"))[0][0]["q0"][:11]
+    q = pack_general(resolve_general(sc, "csmc"))[0][0]["q0"][:11]
     share = 1.0 / np.linalg.inv(mb.mass_matrix(q))[9, 9] / J
     assert 0.75 < share < 0.9, share
 
@@ -525,7 +525,7 @@ def test_every_controller_completes_the_spatial_scenario_and_the_observer_wins()
     rms = {label: [] for label in LABELS}
     for seed in range(5):
         for label in LABELS:
-            r = simulate_spatial(spatial(), label, seed=seed)
+            r = simulate_general(spatial(), label, seed=seed)
             assert r.completed
             assert r.t_end == pytest.approx(60.0)
             assert r.metrics.max_roll_pitch_deg < 5.0, (label, seed, r.metrics)
@@ -544,7 +544,7 @@ def test_a_pose_run_reports_its_orientation_apart_in_rows_and_log_columns() -> N
 
     sc = spatial(task_dim=6, duration=0.5, uncertainty=0.0, **QUIET)
     rows = compare_spatial(sc, ("csmc",), seed=0).rows()
-    r = simulate_spatial(sc, "csmc", seed=0)
+    r = simulate_general(sc, "csmc", seed=0)
     assert rows[0]["rms"] == r.metrics.rms
     assert rows[0]["rms_orientation_deg"] == r.metrics.rms_orientation_deg
     assert rows[0]["max_orientation_deg"] >= rows[0]["rms_orientation_deg"] > 0.0
@@ -558,7 +558,7 @@ def test_a_pose_run_reports_its_orientation_apart_in_rows_and_log_columns() -> N
 
 def test_a_position_run_s_metrics_have_no_pose_fields() -> None:
     """Rows and sweep tables built from ``to_dict`` keep their columns on a position task."""
-    r = simulate_spatial(spatial(duration=0.1), "csmc", seed=0)
+    r = simulate_general(spatial(duration=0.1), "csmc", seed=0)
     d = r.metrics.to_dict()
     assert "rms_orientation_deg" not in d
     assert "max_orientation_deg" not in d

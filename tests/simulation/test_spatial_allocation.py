@@ -19,8 +19,8 @@ from uvms.controllers import GainWarning
 from uvms.model.thrusters import Allocation
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.scenario import spatial
-from uvms.scenario.spatial_scenario import ThrusterSettings
-from uvms.simulation.spatial import SpatialResult, simulate_spatial
+from uvms.scenario.general import ThrusterSettings
+from uvms.simulation.general import SpatialResult, simulate_general
 
 FRACTION = 0.15
 """Thrust limits at 15 % of the T200's: the station keeping saturates most of the time, and the
@@ -36,7 +36,7 @@ def _no_gain_warning() -> None:
 def _run(method: str, fraction: float) -> SpatialResult:
     th = ThrusterSettings(allocation=method, thrust_fraction=fraction, time_constant=0.0)
     try:
-        return simulate_spatial(spatial(duration=2.0, log_period=0.01, thrusters=th), "csmc", seed=0)
+        return simulate_general(spatial(duration=2.0, log_period=0.01, thrusters=th), "csmc", seed=0)
     except uvms.errors.SimulationDiverged as exc:  # a saturated run may drift away; its log holds
         return exc.result
 

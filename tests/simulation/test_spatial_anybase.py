@@ -15,8 +15,8 @@ from uvms.fields import Invalid
 from uvms.model.multibody.system import Multibody
 from uvms.models import PRESETS, preset, to_toml
 from uvms.scenario import spatial
-from uvms.scenario.spatial_scenario import REFERENCE_REACH, DirectSettings, SensorNoise, arm_geometry
-from uvms.simulation.spatial import simulate_spatial
+from uvms.scenario.general import REFERENCE_REACH, DirectSettings, SensorNoise, arm_geometry
+from uvms.simulation.general import simulate_general
 
 QUIET = {"current_speed": 0.0, "joint_disturbance": 0.0, "noise": SensorNoise.off()}
 """Still water, no joint disturbance, exact sensors (the base's disturbance is the machine's)."""
@@ -133,7 +133,7 @@ def test_a_path_out_of_the_fixed_arm_s_reach_is_refused() -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("label", ["csmc", "nftsmc+do"])
 def test_a_fixed_base_never_moves_and_the_arm_tracks(label: str) -> None:
-    r = simulate_spatial(spatial(**ARM, **QUIET, duration=10.0), label, seed=0)
+    r = simulate_general(spatial(**ARM, **QUIET, duration=10.0), label, seed=0)
     assert r.completed
     body = Multibody(r.spec)
     assert r.q.shape[1] == body.nq == 4  # the joints alone: there is no base coordinate to move
@@ -150,7 +150,7 @@ def test_a_fixed_base_never_moves_and_the_arm_tracks(label: str) -> None:
 
 @pytest.mark.parametrize("model", ["paper-planar", "paper-planar-thrusters"])
 def test_a_planar_base_stays_in_its_plane(model: str) -> None:
-    r = simulate_spatial(spatial(model=model, **SHORT), "csmc", seed=0)
+    r = simulate_general(spatial(model=model, **SHORT), "csmc", seed=0)
     assert r.completed
     body = Multibody(r.spec)
     for q in r.q[::5]:
@@ -175,7 +175,7 @@ def test_the_direct_lag_is_its_closed_form() -> None:
     """
     T = 0.05
     sc = spatial(**PLANAR, **QUIET, duration=0.1, log_period=0.01, direct=DirectSettings(time_constant=T))
-    r = simulate_spatial(sc, "csmc", seed=0)
+    r = simulate_general(sc, "csmc", seed=0)
     dt, Tc = sc.dt, sc.control_period
     g = T / dt * (1.0 - math.exp(-dt / T))
     c0, c1 = r.tau_commanded[0, :3], r.tau_commanded[1, :3]
@@ -187,11 +187,11 @@ def test_the_direct_lag_is_its_closed_form() -> None:
 
 
 def test_direct_limits_clip_and_count_in_the_saturation_share() -> None:
-    free = simulate_spatial(spatial(**PLANAR, **SHORT), "csmc", seed=0)
+    free = simulate_general(spatial(**PLANAR, **SHORT), "csmc", seed=0)
     assert free.metrics.saturation_share == 0.0
     peak = np.abs(free.tau_commanded[:, :3]).max(axis=0)
     limit = tuple(0.5 * peak)
-    r = simulate_spatial(spatial(**PLANAR, **SHORT, direct=DirectSettings(limit=limit)), "csmc", seed=0)
+    r = simulate_general(spatial(**PLANAR, **SHORT, direct=DirectSettings(limit=limit)), "csmc", seed=0)
     assert r.completed
     # the command itself saturates (as the paper's planar kernel logs it), and the plant gets it unlagged
     assert np.all(np.abs(r.tau_commanded[:, :3]) <= np.array(limit))
@@ -207,9 +207,9 @@ def test_direct_limits_clip_and_count_in_the_saturation_share() -> None:
 def test_every_shipped_machine_completes_a_short_run(name: str) -> None:
     changes: dict[str, object] = {"model": name, "duration": 1.0}
     if name == "rexrov":
-        changes["dt"] = 2e-4  # its forearm roll's friction (uvms.simulation.spatial.warn_stiff_joints)
+        changes["dt"] = 2e-4  # its forearm roll's friction (uvms.simulation.general.warn_stiff_joints)
     if name == "bluerov2-heavy":
         changes["end_effector"] = "vehicle"  # no arm: the vehicle's own position is the task
-    r = simulate_spatial(spatial(**changes), "nftsmc+do", seed=1)
+    r = simulate_general(spatial(**changes), "nftsmc+do", seed=1)
     assert r.completed
     assert r.metrics.rms < 0.05

@@ -19,9 +19,9 @@ import pytest
 
 from uvms import Multibody
 from uvms.controllers import GainWarning
-from uvms.scenario import SensorNoise, SpatialScenario, ThrusterSettings, spatial
+from uvms.scenario import GeneralScenario, SensorNoise, ThrusterSettings, spatial
 from uvms.simulation.effort import hf_share
-from uvms.simulation.spatial import SpatialResult, resolve_spatial, run_spatial
+from uvms.simulation.general import SpatialResult, resolve_general, run_general
 
 DT = 2e-3
 
@@ -32,7 +32,7 @@ def _run(label: str = "nftsmc+do", **changes: object) -> SpatialResult:
     settings.update(changes)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        return run_spatial(resolve_spatial(spatial(**settings), label))
+        return run_general(resolve_general(spatial(**settings), label))
 
 
 @pytest.fixture(scope="module")
@@ -106,10 +106,10 @@ def test_the_reaching_time_is_the_first_logged_sample_within_the_boundary_layer(
     phi = 2e-3
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        run = resolve_spatial(
+        run = resolve_general(
             spatial(duration=1.5, dt=DT, control_period=DT, log_period=DT), label, gains={"Phi": phi}
         )
-        r = run_spatial(run)
+        r = run_general(run)
     s = np.abs(r.log["s"][:, :3])
     for a, got in enumerate(r.metrics.reach_time_axes):
         inside = np.flatnonzero(s[:, a] <= phi)
@@ -174,7 +174,7 @@ GAMMA = 5.0
 """The observer's rate γ [1/s] in the rate form (Γ = diag(γ) Λ̂: Γ Λ̂⁻¹ = γ I)."""
 
 
-def _disturbed(duration: float, **changes: Any) -> SpatialScenario:
+def _disturbed(duration: float, **changes: Any) -> GeneralScenario:
     """The spatial scenario against :data:`DISTURBANCE`: model exact, no noise, still water, ideal thrust."""
     return spatial(
         duration=duration,
@@ -199,10 +199,10 @@ def held() -> SpatialResult:
     sc = _disturbed(4.0, path_params={"r": 1e-6, "rise": 0.0, "period": 1e3})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        run = resolve_spatial(
+        run = resolve_general(
             sc, "nftsmc+do", observer_gains={"form": "rate", "Gamma": GAMMA, "coupling": False}
         )
-    return run_spatial(run)
+    return run_general(run)
 
 
 @pytest.fixture(scope="module")
@@ -210,7 +210,7 @@ def moving() -> SpatialResult:
     """The helix tracked against :data:`DISTURBANCE` (:func:`_disturbed`), the default observer."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        return run_spatial(resolve_spatial(_disturbed(2.0), "nftsmc+do"))
+        return run_general(resolve_general(_disturbed(2.0), "nftsmc+do"))
 
 
 @pytest.mark.parametrize("name", ["held", "moving"])

@@ -1,8 +1,8 @@
 """The closed loop's fast paths give the slow paths' numbers bit for bit, not close.
 
-- The RK4 step on the planar backend (:func:`uvms.simulation.spatial_kernel.rk4_step` through
+- The RK4 step on the planar backend (:func:`uvms.simulation.kernel.rk4_step` through
   ``_rk4_planar``: the planar kernel's step on values) against the general step on the same
-  backend (:func:`~uvms.simulation.spatial_kernel.rk4_general`: arrays, a call per stage), at
+  backend (:func:`~uvms.simulation.kernel.rk4_general`: arrays, a call per stage), at
   random states, inputs and currents, step after step; and the general step taken when a stage
   meets a singular mass matrix.
 - The outward pass with :data:`~uvms.model.multibody.algorithms.MOTION_ONLY` (the closed loop's
@@ -28,7 +28,7 @@ from uvms.model.multibody import algorithms as A
 from uvms.model.multibody import backend as B
 from uvms.model.multibody.tables import Tables, compile_spec, work_array
 from uvms.models import from_planar_params, preset
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 
 
 def planar_models() -> dict[str, Tables]:
@@ -141,15 +141,15 @@ def test_the_closed_loop_allocates_nothing_per_step_and_frees_all_it_allocates()
     from uvms.controllers.base import GainWarning
     from uvms.scenario import planar_paper
     from uvms.simulation.closed_loop import resolve
+    from uvms.simulation.general import pack_general, run_kernel
     from uvms.simulation.one_loop import spatial_run
-    from uvms.simulation.spatial import pack_spatial, run_kernel
 
     counts = []
     for duration in (0.05, 0.2):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", GainWarning)  # the paper's own gains, γ <= p/q
             run = resolve(planar_paper(duration=duration), "nftsmc+do", seed=0)
-        C, true, model = pack_spatial(spatial_run(run))
+        C, true, model = pack_general(spatial_run(run))
         log = np.zeros(int(C[0]["n_ctrl"]) // int(C[0]["log_every"]) + 1, SK.LOG)
         out = np.zeros(1, SK.OUT)
         assert run_kernel(C, true, model, 0, log, out) == 0  # compiled before counting

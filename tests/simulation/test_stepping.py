@@ -9,7 +9,7 @@ import pytest
 
 from uvms.model.multibody.tables import compile_spec, work_array
 from uvms.models import preset
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 
 
 @pytest.fixture(scope="module")

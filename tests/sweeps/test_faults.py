@@ -34,7 +34,7 @@ import pytest
 
 from tests.sweeps.conftest import Cluster, warm_up
 from uvms import atomic, lock
-from uvms.simulation.spatial_kernel import STATUS
+from uvms.simulation.kernel import STATUS
 from uvms.sweeps import SweepError, SweepSpec
 from uvms.sweeps import cluster as cluster_module
 from uvms.sweeps import runner as runner_module

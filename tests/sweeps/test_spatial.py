@@ -1,4 +1,4 @@
-"""Sweeps of the spatial scenario: fields, rows equal to ``simulate_spatial``, the store, resume, refusals."""
+"""Sweeps of the spatial scenario: fields, rows equal to ``simulate_general``, the store, resume, refusals."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ import uvms
 from tests.sweeps.conftest import Cluster
 from uvms.io import load_sweep
 from uvms.scenario import SensorNoise, spatial
-from uvms.simulation.spatial import simulate_spatial
+from uvms.simulation.general import simulate_general
 from uvms.sweeps import SPATIAL_FIELDS, SweepError, SweepSpec
 from uvms.sweeps.runner import run_sweep
 from uvms.sweeps.summary import spatial_summary
@@ -48,7 +48,7 @@ def test_a_tiny_sweep_gives_the_rows_of_simulate_spatial_bit_for_bit(tiny: uvms.
         point = TINY.points()[int(row["point"])]
         scenario = spatial(duration=1.0).replace(current_direction=point["current_direction"])
         assert TINY.scenario_at(point) == scenario
-        alone = simulate_spatial(scenario, str(row["label"]), seed=int(row["seed"]))
+        alone = simulate_general(scenario, str(row["label"]), seed=int(row["seed"]))
         m = alone.metrics
         for name in (
             "rms",
@@ -230,7 +230,7 @@ def test_ctrl_c_mid_batch_keeps_the_finished_runs_and_resume_finishes(tmp_path: 
     kept = sorted(p.name for p in (out / "chunks").glob("runs-*.parquet"))
     assert kept == ["runs-0000000-0000001.parquet"]  # the short run, out of the interrupted chunk
     stored = pd.read_parquet(out / "chunks" / kept[0])
-    alone = simulate_spatial(spec.scenario_at({"duration": 0.5}), "csmc", seed=int(stored["seed"][0]))
+    alone = simulate_general(spec.scenario_at({"duration": 0.5}), "csmc", seed=int(stored["seed"][0]))
     assert stored["rms"][0] == alone.metrics.rms
     resumed = run_sweep(spec, out, resume=True, chunk_size=2)
     assert list(resumed.table["t_end"]) == [0.5, 600.0]
@@ -297,16 +297,16 @@ def test_a_scenario_files_gains_and_gamma_reach_every_run_of_its_sweep(tmp_path:
     for _, row in result.table.iterrows():
         scenario = spec.scenario_at(spec.points()[int(row["point"])])
         gains = {"K": (1.0, 1.5, 2.0)}
-        alone = simulate_spatial(
+        alone = simulate_general(
             scenario, "nftsmc+do", seed=int(row["seed"]), gains=gains, observer_gamma=(20.0, 25.0, 30.0)
         )
-        default = simulate_spatial(scenario, "nftsmc+do", seed=int(row["seed"]))
+        default = simulate_general(scenario, "nftsmc+do", seed=int(row["seed"]))
         assert row["rms"] == alone.metrics.rms != default.metrics.rms
 
 
 def test_a_pose_files_observer_form_reaches_its_sweep_and_its_store(tmp_path: Path) -> None:
     # uvms sweep --scenario FILE of a pose file with form = "rate": every run takes the rate form and
-    # its γ, as simulate_spatial does given them, and sweep.json keeps the form (a resume sees no change).
+    # its γ, as simulate_general does given them, and sweep.json keeps the form (a resume sees no change).
     from uvms.cli.sweep import build_spec
     from uvms.config import SpatialConfig, to_toml
 
@@ -326,14 +326,14 @@ def test_a_pose_files_observer_form_reaches_its_sweep_and_its_store(tmp_path: Pa
     for _, row in result.table.iterrows():
         at = spec.scenario_at(spec.points()[int(row["point"])])
         try:
-            alone = simulate_spatial(
+            alone = simulate_general(
                 at, "nftsmc+do", seed=int(row["seed"]), observer_gain="rate", observer_gamma=3.0
             ).metrics
         except uvms.errors.SimulationDiverged as exc:
             alone = exc.result.metrics
         assert row["rms"] == alone.rms
         assert row["rms_orientation_deg"] == alone.rms_orientation_deg
-        scheduled = simulate_spatial(at, "nftsmc+do", seed=int(row["seed"])).metrics  # the default form
+        scheduled = simulate_general(at, "nftsmc+do", seed=int(row["seed"])).metrics  # the default form
         assert row["rms"] != scheduled.rms
 
 

@@ -1,7 +1,7 @@
 """Tuning on a general scenario (any machine): the same study, its runs through the general loop.
 
 The outcome is checked against an outside path: the held-out measures in ``tune.json`` must be
-those of :func:`uvms.simulation.spatial.simulate_spatial` run directly with the recorded gains and
+those of :func:`uvms.simulation.general.simulate_general` run directly with the recorded gains and
 seed, and a resumed study must run only the trials it had not run.
 """
 
@@ -17,7 +17,7 @@ import pytest
 import uvms
 import uvms.tune.study
 from uvms.scenario import spatial
-from uvms.simulation.spatial import simulate_spatial
+from uvms.simulation.general import simulate_general
 from uvms.tune import Budget, BudgetUnmet, TuneSpec, load_tune
 from uvms.tune.result import split_gains
 
@@ -43,7 +43,7 @@ def study(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any
 
 def _direct(label: str, gains: dict[str, Any], seed: int) -> Any:
     own, theirs = split_gains(gains)  # the observer's settings by name: Γ and its form, or ω_o
-    return simulate_spatial(spatial(duration=DURATION), label, seed=seed, gains=own, observer_gains=theirs)
+    return simulate_general(spatial(duration=DURATION), label, seed=seed, gains=own, observer_gains=theirs)
 
 
 def test_tune_json_is_what_direct_runs_of_its_gains_give(study: tuple[Path, dict[str, Any]]) -> None:
@@ -66,7 +66,7 @@ def test_tune_json_is_what_direct_runs_of_its_gains_give(study: tuple[Path, dict
             assert entry["chattering"] == m.chattering  # per second, the run's own (uvms.metrics)
         # the default row is the general loop's own defaults, not a copy of something else
         assert row["default"]["test_rms"] == math.hypot(
-            *simulate_spatial(spatial(duration=DURATION), label, seed=seed).metrics.rms_axes
+            *simulate_general(spatial(duration=DURATION), label, seed=seed).metrics.rms_axes
         )
     own, theirs = split_gains(stored["labels"]["nftsmc+do"]["gains"])
     assert len(own["K"]) == 3  # one value per task axis
@@ -86,7 +86,7 @@ def test_a_tried_bandwidth_is_the_one_its_runs_had(study: tuple[Path, dict[str, 
     assert params["observer.omega"] != 20.0
     assert 2.0 <= params["observer.omega"] <= math.pi / (2 * spatial().control_period)
     gains = {name: value for name, value in params.items() if "." not in name}  # every axis alike
-    run = simulate_spatial(
+    run = simulate_general(
         spatial(duration=DURATION),
         "csmc+eso",
         seed=seed,

@@ -32,11 +32,13 @@ from uvms.benchmark.suite import (
     QUICK,
     SUITES,
     VERSION,
-    GeneralScenario,
     Protocol,
     SuiteScenario,
 )
 from uvms.benchmark.tuned import Tuned, read_tuned
+
+GeneralScenario = SuiteScenario
+"""A suite scenario under the name a general suite's entries had (one type now)."""
 
 __all__ = [
     "BASE_SEED",

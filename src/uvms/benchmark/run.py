@@ -42,7 +42,7 @@ from uvms.controllers import REGISTRY
 from uvms.controllers.base import axis_values
 from uvms.observers import REGISTRY as OBSERVERS
 from uvms.observers.do import machine_form
-from uvms.scenario import SpatialScenario
+from uvms.scenario import GeneralScenario
 from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.defaults import machine_defaults
 from uvms.sweeps.loops import absent_measures
@@ -125,7 +125,7 @@ METRICS = (
 :data:`GENERAL_ROW_METRICS`, the rows of older documents, are its parts)."""
 
 
-def machine_metrics(scenario: SpatialScenario) -> tuple[str, ...]:
+def machine_metrics(scenario: GeneralScenario) -> tuple[str, ...]:
     """The metrics of :data:`METRICS` that ``scenario``'s machine and task have.
 
     ``rms_z`` on a task with a z axis (not a planar one, m = 2), and the machine's measures as a
@@ -201,7 +201,7 @@ class BenchmarkSpec:
     tuned_from: str | None = None
     """Where the tuned gains came from (the ``--tuned`` directory)."""
     base: Mapping[str, Any] | None = None
-    """A general suite's base: a general sweep's ``config`` (``{"scenario": SpatialScenario.to_dict(),
+    """A general suite's base: a general sweep's ``config`` (``{"scenario": GeneralScenario.to_dict(),
     "gains": ..., "observer_gamma": ..., "observer_gain": ...}``, a scenario file's, any machine);
     None: the suite's own (:func:`~uvms.benchmark.suite.base_scenario`) and the machine's default
     gains. Refused for suite 1, the paper's condition."""
@@ -227,7 +227,7 @@ class BenchmarkSpec:
                 )
             if not isinstance(self.base, Mapping) or "scenario" not in self.base:
                 raise ValueError(
-                    "base: give a general sweep's config, {'scenario': SpatialScenario.to_dict(), ...}"
+                    "base: give a general sweep's config, {'scenario': GeneralScenario.to_dict(), ...}"
                 )
         if self.tuned and self.suite_version in OWN_MACHINES:
             raise ValueError(
@@ -260,14 +260,14 @@ class BenchmarkSpec:
         """Whether the suite takes a base scenario (any machine): not suite 1, the paper's condition."""
         return is_general(self.suite_version)
 
-    def base_scenario(self) -> SpatialScenario:
+    def base_scenario(self) -> GeneralScenario:
         """The base scenario: :attr:`base`'s, else the suite's own (:func:`.suite.base_scenario`)."""
         if self.base is None:
             return base_scenario(self.suite_version)
-        scenario: SpatialScenario = fields.from_dict(SpatialScenario, self.base["scenario"], "base.scenario")
+        scenario: GeneralScenario = fields.from_dict(GeneralScenario, self.base["scenario"], "base.scenario")
         return scenario
 
-    def entry_base(self, entry: SuiteScenario) -> SpatialScenario:
+    def entry_base(self, entry: SuiteScenario) -> GeneralScenario:
         """The base of a suite entry: its own (:attr:`SuiteScenario.base`), else :meth:`base_scenario`."""
         return self.base_scenario() if entry.base is None else built_in_base(entry.base)
 
@@ -289,7 +289,7 @@ class BenchmarkSpec:
         scenario = self.base_scenario() if entry is None else self.entry_scenario(entry)
         return machine_form(machine_defaults(scenario.spec().name), scenario.task_dim)
 
-    def entry_scenario(self, entry: SuiteScenario) -> SpatialScenario:
+    def entry_scenario(self, entry: SuiteScenario) -> GeneralScenario:
         """``entry``'s scenario on its base, the protocol's duration long.
 
         A drawn field at its value for seed index 0 (:func:`~uvms.sweeps.spec.seed_of` the base
@@ -405,7 +405,7 @@ def plan(spec: BenchmarkSpec) -> list[_Part]:
             extra: dict[str, Any],
             form: str = form,
             per_seed: bool = bool(entry.drawn),
-            scenarios: list[SpatialScenario] = scenarios,
+            scenarios: list[GeneralScenario] = scenarios,
             firsts: list[int] = firsts,
         ) -> tuple[SweepSpec, ...]:
             return tuple(
@@ -570,7 +570,7 @@ def _entry_dict(spec: BenchmarkSpec, entry: SuiteScenario) -> dict[str, Any]:
     return out
 
 
-def _noise(scenario: SpatialScenario) -> str:
+def _noise(scenario: GeneralScenario) -> str:
     """A general scenario's sensor noise as a word: ``zero-mean`` (its sensors' levels) or ``off``."""
     return "zero-mean" if scenario.noise.on else "off"
 

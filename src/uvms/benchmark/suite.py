@@ -49,7 +49,7 @@ from typing import Any
 import numpy as np
 
 from uvms.models import PRESETS
-from uvms.scenario import Payload, SpatialScenario, ThrusterLoss, paper, spatial
+from uvms.scenario import GeneralScenario, Payload, ThrusterLoss, paper, spatial
 
 __all__ = [
     "BASES",
@@ -72,7 +72,6 @@ __all__ = [
     "SUITE2_QUICK",
     "SUITES",
     "VERSION",
-    "GeneralScenario",
     "Protocol",
     "SuiteScenario",
     "base_scenario",
@@ -144,7 +143,7 @@ class SuiteScenario:
                     f"{self.name}: drawn = {name!r}: not a drawn field; known: {', '.join(DRAWS)}"
                 )
 
-    def scenario(self, duration: float, base: SpatialScenario, seed: int | None = None) -> SpatialScenario:
+    def scenario(self, duration: float, base: GeneralScenario, seed: int | None = None) -> GeneralScenario:
         """The scenario on ``base``, ``duration`` seconds long; with ``seed``, its drawn fields' values.
 
         An entry with :attr:`drawn` fields needs the run's ``seed`` (a ``ValueError`` without it).
@@ -193,10 +192,6 @@ def wet_volume(mass: float, weight: float, density: float, gravity: float) -> fl
     return (mass * gravity - weight) / (density * gravity)
 
 
-GeneralScenario = SuiteScenario
-"""A suite scenario under the name a general suite's had (one type now)."""
-
-
 @dataclass(frozen=True)
 class Protocol:
     """How many seeds of how long each scenario × label runs."""
@@ -226,7 +221,7 @@ BLUEROV_WATER = (1000.0, 9.82)
 PAYLOAD_MASS, PAYLOAD_WEIGHT = 0.5, 3.0
 """Suite 2's payload: 0.5 kg weighing 3 N in water."""
 REXROV_SCALE = 1.5833 / 0.4245
-"""The Oberon 7's reach over the Alpha 5's [-] (:func:`uvms.scenario.spatial_scenario.arm_geometry`
+"""The Oberon 7's reach over the Alpha 5's [-] (:func:`uvms.scenario.general.arm_geometry`
 at the presets' postures: 1.5833 m and 0.4245 m); RexROV's helix is the default's times it."""
 REXROV_DT = 2e-4
 """RexROV's RK4 step [s]: its forearm roll's friction decays at 7e3 1/s, which RK4 follows below
@@ -363,7 +358,7 @@ def is_general(version: str) -> bool:
     return BASES[version] != "paper"
 
 
-def built_in_base(name: str) -> SpatialScenario:
+def built_in_base(name: str) -> GeneralScenario:
     """A built-in base scenario by name.
 
     ``paper`` (:func:`uvms.scenario.paper`'s general scenario), ``spatial``
@@ -374,7 +369,7 @@ def built_in_base(name: str) -> SpatialScenario:
     return spatial() if name == "spatial" else spatial(model=name)
 
 
-def base_scenario(version: str) -> SpatialScenario:
+def base_scenario(version: str) -> GeneralScenario:
     """The built-in base scenario of suite ``version`` (:data:`BASES`), as a general scenario."""
     suite(version)
     return built_in_base(BASES[version])

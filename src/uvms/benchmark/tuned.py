@@ -89,7 +89,7 @@ def read_tuned(
 def _entry(path: Path, label: str, entry: Any, observer_gain: str | None) -> Tuned:
     """One label's tuned gains by name, their names checked (their values by the benchmark's sweep).
 
-    The values are checked by the benchmark's sweep (:func:`uvms.simulation.spatial.resolve_spatial`)
+    The values are checked by the benchmark's sweep (:func:`uvms.simulation.general.resolve_general`)
     before any run; here the names, and the disturbance observer's form against ``observer_gain``.
     """
     where = f"{path}: labels.{label}"

@@ -234,7 +234,7 @@ and 7 µs at nv = 10 (the BlueROV2 with its arm), as ``benchmarks/closed_loop.py
 
 def machine_size(scenario: Any) -> int:
     """The velocity coordinates nv of a scenario's machine (base rows and joints): 5 on the paper's."""
-    from uvms.scenario.spatial_scenario import BASE_ROWS
+    from uvms.scenario.general import BASE_ROWS
 
     spec: ModelSpec = scenario.spec()
     return len(BASE_ROWS[spec.base.joint]) + len(spec.bodies) - 1

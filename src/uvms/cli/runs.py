@@ -65,7 +65,7 @@ if TYPE_CHECKING:
 
     from uvms.comparison import Comparison
     from uvms.config import Config
-    from uvms.scenario import Scenario, SpatialScenario
+    from uvms.scenario import GeneralScenario, Scenario
     from uvms.simulation.result import Result
 
 
@@ -134,7 +134,7 @@ class Prepared:
     and ``observer_gains``, the other observers' settings by key and name).
     """
 
-    scenario: Scenario | SpatialScenario
+    scenario: Scenario | GeneralScenario
     machine: str
     gains: dict[str, Any]
     observer: dict[str, Any]
@@ -166,7 +166,7 @@ def prepare(options: RunOptions) -> Prepared:
     return Prepared(general.scenario, source.machine, dict(general.gains), observer)
 
 
-def _uncertainty_text(scenario: Scenario | SpatialScenario) -> str:
+def _uncertainty_text(scenario: Scenario | GeneralScenario) -> str:
     """``20% uncertainty``, with the model where it is not the default ``uniform``."""
     model = scenario.uncertainty_model
     return f"{scenario.uncertainty:.0%} uncertainty" + (
@@ -361,7 +361,7 @@ FIGURES = {
 and Fig. 4 beside its scenario; each run's view and a still beside a general one."""
 
 
-def _figures(scenario: Scenario | SpatialScenario) -> Figures:
+def _figures(scenario: Scenario | GeneralScenario) -> Figures:
     from uvms.comparison import loop_of
 
     return FIGURES[loop_of(scenario).table]
@@ -374,7 +374,7 @@ def _announce(prepared: Prepared, runs: int, quiet: bool) -> None:
     announce_work(scenario.control_samples() * scenario.steps_per_control() * runs, quiet, step_cost=cost)
 
 
-def _step_hint(scenario: Scenario | SpatialScenario) -> str:
+def _step_hint(scenario: Scenario | GeneralScenario) -> str:
     """A hint for a diverged run whose RK4 step is coarser than the paper's (1 ms)."""
     from uvms.scenario import paper
 

@@ -15,7 +15,7 @@ such as ``scenario.noise.std[2]``, the value, what is allowed) and builds a :cla
 
 That is the **paper-planar** form of the one scenario file. Its **general** form (its
 ``[scenario]`` names the machine, ``model = NAME|FILE``) holds a
-:class:`~uvms.scenario.SpatialScenario`, the gains per task axis and the observer's Γ instead
+:class:`~uvms.scenario.GeneralScenario`, the gains per task axis and the observer's Γ instead
 (:class:`GeneralConfig`, :mod:`uvms.config.general`). :func:`load` reads either form, told apart by
 one rule (:func:`uvms.config.files.form_of`; a file mixing the two is refused in one line naming
 the keys); :func:`load_file` and :func:`load_general` are the same call wanting one form. The

@@ -86,10 +86,10 @@ FORMS: dict[str, Form] = {
 @cache
 def _marks() -> tuple[frozenset[str], frozenset[str]]:
     """The ``[scenario]`` keys only the general form has, and those only the paper-planar form has."""
-    from uvms.scenario import Scenario, SpatialScenario
+    from uvms.scenario import GeneralScenario, Scenario
 
     planar = {f.name for f in dataclasses.fields(Scenario)} - {"params"}
-    general = {f.name for f in dataclasses.fields(SpatialScenario)}
+    general = {f.name for f in dataclasses.fields(GeneralScenario)}
     return frozenset(general - planar), frozenset(planar - general)
 
 

@@ -1,4 +1,4 @@
-"""General scenario files (any machine): a :class:`~uvms.scenario.SpatialScenario`, its gains and Γ.
+"""General scenario files (any machine): a :class:`~uvms.scenario.GeneralScenario`, its gains and Γ.
 
 Their old names (``SpatialConfig``, ``load_spatial``, ...) are :mod:`uvms.config.spatial`'s aliases.
 A scenario file is **general** (the docs' "spatial" file) when its ``[scenario]`` table has a
@@ -6,7 +6,7 @@ A scenario file is **general** (the docs' "spatial" file) when its ``[scenario]`
 has none (its plant is the top-level ``[params]``). :func:`scenario_kind` tells them apart,
 :func:`load_general` loads one::
 
-    [scenario]             uvms.scenario.SpatialScenario (model, path, current, noise, ...)
+    [scenario]             uvms.scenario.GeneralScenario (model, path, current, noise, ...)
     [scenario.thrusters]   uvms.scenario.ThrusterSettings (allocation, lag, limits' share, warning)
     [gains.csmc]           one table per controller of uvms.controllers.REGISTRY ([gains.ntsmc], ...),
                            each per-axis gain one number (every task axis) or task_dim numbers
@@ -17,9 +17,9 @@ has none (its plant is the top-level ``[params]``). :func:`scenario_kind` tells 
                            setting one number or task_dim numbers; left out: the run's defaults
 
 A pose task (``task_dim = 6``) runs from a file as from Python
-(:func:`~uvms.simulation.spatial.simulate_spatial` of ``spatial(task_dim=6)``): the gains a file
-leaves out take :func:`~uvms.simulation.spatial.default_gains` of the task (the orientation rows
-:data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS`), a left-out ``form`` is
+(:func:`~uvms.simulation.general.simulate_general` of ``spatial(task_dim=6)``): the gains a file
+leaves out take :func:`~uvms.simulation.general.default_gains` of the task (the orientation rows
+:data:`~uvms.scenario.general.SPATIAL_ORIENTATION_GAINS`), a left-out ``form`` is
 ``"scheduled"`` there (``"diagonal"`` on the other tasks) and a left-out ``Gamma`` the form's
 default; a pose file that gives ``Gamma`` must name its ``form``, which decides Γ's unit.
 
@@ -58,9 +58,9 @@ from uvms.observers import REGISTRY as OBSERVERS
 from uvms.observers.base import OBS_GAIN_SLOTS
 from uvms.observers.do import GAIN_MODES
 from uvms.plugins import on_change
-from uvms.scenario import SpatialScenario, spatial
-from uvms.scenario.spatial_scenario import PER_JOINT, SPATIAL_GAINS, TASK_DIMENSIONS
-from uvms.simulation.spatial import default_gains, default_observer_gain, default_observer_gamma
+from uvms.scenario import GeneralScenario, spatial
+from uvms.scenario.general import PER_JOINT, SPATIAL_GAINS, TASK_DIMENSIONS
+from uvms.simulation.general import default_gains, default_observer_gain, default_observer_gamma
 
 __all__ = [
     "ROOT_KEYS",
@@ -134,9 +134,9 @@ def _general_default(cls: type, name: str) -> Any:
 def _task_default(key: str, name: str, m: int) -> Any:
     """The default of controller ``key``'s per-axis gain ``name`` on an ``m``-axis task.
 
-    What the run takes when the gains leave it out (:func:`~uvms.simulation.spatial.default_gains`):
+    What the run takes when the gains leave it out (:func:`~uvms.simulation.general.default_gains`):
     :data:`SPATIAL_GAINS`, else the gains type's own, and on a pose task (m = 6) the orientation
-    rows :data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS`; one number if every
+    rows :data:`~uvms.scenario.general.SPATIAL_ORIENTATION_GAINS`; one number if every
     axis has the same.
     """
     value = _run_defaults(key, m).get(name)
@@ -144,7 +144,7 @@ def _task_default(key: str, name: str, m: int) -> Any:
 
 
 def _run_defaults(key: str, m: int) -> dict[str, Any]:
-    """:func:`~uvms.simulation.spatial.default_gains` without the gains type's warnings (its defaults').
+    """:func:`~uvms.simulation.general.default_gains` without the gains type's warnings (its defaults').
 
     The paper's γ = 1.4 <= p/q warns when a gains type is built with its defaults; the run warns
     of the gains it packs, so this look-up does not.
@@ -205,7 +205,7 @@ def _observer_table(key: str) -> type:
 
     A per-axis setting is one number or a list (of task_dim numbers, checked once the task is
     known); a setting left out takes the run's default (the observer's ``defaults``, then its
-    gains type's, :func:`~uvms.simulation.spatial.resolve_observer`).
+    gains type's, :func:`~uvms.simulation.general.resolve_observer`).
     """
     gains = OBSERVERS[key].gains
     assert gains is not None
@@ -256,11 +256,11 @@ class ObserverGains:
             "orientation rows], γ in the scheduled and rate forms [1/s]",
             None,
             "about 4-5 rad/s of bandwidth Γ/Λ̂ on each axis of the default task (docs/spatial.md). Left "
-            "out: the form's default (uvms.simulation.spatial.default_observer_gamma), "
-            f"{fields.format_value(list(default_observer_gamma('diagonal', SpatialScenario.task_dim)))} "
+            "out: the form's default (uvms.simulation.general.default_observer_gamma), "
+            f"{fields.format_value(list(default_observer_gamma('diagonal', GeneralScenario.task_dim)))} "
             f"on this position task, {fields.format_value(list(default_observer_gamma('scheduled', 6)))} "
             "on a pose task (scheduled)",
-            example=list(default_observer_gamma("diagonal", SpatialScenario.task_dim)),
+            example=list(default_observer_gamma("diagonal", GeneralScenario.task_dim)),
         ),
     ] = None
 
@@ -291,7 +291,7 @@ def general_file_type() -> type:
         frozen=True,
     )
     scenario_doc = Doc(
-        "The spatial working condition (uvms.scenario.SpatialScenario); a file is spatial because this "
+        "The spatial working condition (uvms.scenario.GeneralScenario); a file is spatial because this "
         "table has a model key. The defaults are uvms.scenario.spatial(): the BlueROV2 Heavy with the "
         "Alpha-like arm tracking a helix at depth in a 0.3 m/s current (docs/spatial.md)"
     )
@@ -310,7 +310,7 @@ def general_file_type() -> type:
     return dataclasses.make_dataclass(
         "spatial_file",
         [
-            ("scenario", Annotated[SpatialScenario, scenario_doc]),
+            ("scenario", Annotated[GeneralScenario, scenario_doc]),
             ("gains", Annotated[gains, gains_doc]),
             ("observer", Annotated[observer, observer_doc]),
         ],
@@ -328,30 +328,30 @@ class GeneralConfig:
 
     ``gains[key]`` maps the gain names of controller ``key`` to one number or ``task_dim``
     numbers, the form :func:`uvms.comparison.compare_spatial` (``gains=``) and
-    :func:`uvms.simulation.spatial.resolve_spatial` (``gains=config.gains[key]``) take; left
+    :func:`uvms.simulation.general.resolve_general` (``gains=config.gains[key]``) take; left
     empty, the task's defaults (:func:`default_gains`: on a pose task the orientation rows take
-    :data:`~uvms.scenario.spatial_scenario.SPATIAL_ORIENTATION_GAINS`).
+    :data:`~uvms.scenario.general.SPATIAL_ORIENTATION_GAINS`).
     ``observer_gain`` is the form of the observer's gain (``observer_gain=``, one of
     :data:`uvms.observers.do.GAIN_MODES`); left None, ``"scheduled"`` on a pose task and
-    ``"diagonal"`` otherwise (:func:`~uvms.simulation.spatial.default_observer_gain`), but a pose
+    ``"diagonal"`` otherwise (:func:`~uvms.simulation.general.default_observer_gain`), but a pose
     task given ``observer_gamma`` must name it. ``observer_gamma`` is the gain per task axis
     (``observer_gamma=``): Γ [kg/s] in the diagonal form, γ [1/s] in the others; left empty, the
-    form's default (:func:`~uvms.simulation.spatial.default_observer_gamma`). ``observer_gains``
+    form's default (:func:`~uvms.simulation.general.default_observer_gamma`). ``observer_gains``
     maps every other observer with settings (``eso``...) to the settings the file gives by name
     (``observer_gains=config.observer_gains.get(key)`` of
-    :func:`~uvms.simulation.spatial.resolve_spatial`); a setting left out is the run's default.
+    :func:`~uvms.simulation.general.resolve_general`); a setting left out is the run's default.
     """
 
-    scenario: SpatialScenario = field(default_factory=spatial)
+    scenario: GeneralScenario = field(default_factory=spatial)
     gains: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     observer_gamma: tuple[float, ...] = ()
     observer_gain: str | None = None
     observer_gains: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.scenario, SpatialScenario):
+        if not isinstance(self.scenario, GeneralScenario):
             raise ValueError(
-                f"GeneralConfig.scenario = a {type(self.scenario).__name__}: must be a SpatialScenario "
+                f"GeneralConfig.scenario = a {type(self.scenario).__name__}: must be a GeneralScenario "
                 "(a planar Scenario goes in a Config)"
             )
         m = self.scenario.task_dim
@@ -415,7 +415,7 @@ def _filled(key: str, m: int, values: dict[str, Any]) -> dict[str, Any]:
 
     A one-number default for every axis would set a pose task's (m = 6) orientation rows to the
     position rows' defaults: a gain left out takes the run's own default instead
-    (:func:`_task_default`), as :func:`~uvms.simulation.spatial.resolve_spatial` fills it.
+    (:func:`_task_default`), as :func:`~uvms.simulation.general.resolve_general` fills it.
     """
     return {name: _task_default(key, name, m) if value is None else value for name, value in values.items()}
 
@@ -428,7 +428,7 @@ def _observer_form(
     A form that is not one of :data:`~uvms.observers.do.GAIN_MODES` is refused, and so is a
     pose task (m = 6) given its gain ``gamma`` (named ``gamma_name``; ``None`` or empty: not
     given) without a form: the forms read the gain in different units (kg/s or 1/s), as
-    :func:`~uvms.simulation.spatial.resolve_spatial` refuses ``observer_gamma`` without
+    :func:`~uvms.simulation.general.resolve_general` refuses ``observer_gamma`` without
     ``observer_gain``. ``where`` is the form's path.
     """
     allowed = ", ".join(map(repr, GAIN_MODES))
@@ -601,7 +601,7 @@ def _resolve_model(data: Any, folder: Path | None) -> tuple[Any, list[Problem]]:
                 "the model file does not load: " + "; ".join(exc.messages),
             )
     data = dict(data)
-    data["scenario"] = dict(scenario, model=SpatialScenario.model if problem else str(path))
+    data["scenario"] = dict(scenario, model=GeneralScenario.model if problem else str(path))
     return data, [problem] if problem else []
 
 
@@ -667,7 +667,7 @@ def build_general(data: Mapping[str, Any], source: str, folder: Path | None) -> 
 
 
 def _path_problems(problem: Problem) -> list[Problem]:
-    """A path parameter's problems (:class:`~uvms.scenario.paths.SpatialPath`'s words) at their keys."""
+    """A path parameter's problems (:class:`~uvms.scenario.paths.GeneralPath`'s words) at their keys."""
     if problem.path != ("scenario", "path_params"):
         return [problem]
     out = []

@@ -44,7 +44,7 @@ def choices_help() -> dict[str, tuple[str, ...]]:
 def defaults_help() -> dict[str, float]:
     """Defaults that depend on the scenario: the simulated time of the paper's and the spatial one [s]."""
     from uvms.scenario import paper
-    from uvms.scenario.spatial_scenario import spatial
+    from uvms.scenario.general import spatial
 
     return {"paper_duration": paper().duration, "spatial_duration": spatial().duration}
 

@@ -57,7 +57,7 @@ class Config:
         if not isinstance(self.scenario, Scenario):
             raise ValueError(
                 f"Config.scenario = a {type(self.scenario).__name__}: must be a Scenario (a "
-                "SpatialScenario goes in a GeneralConfig)"
+                "GeneralScenario goes in a GeneralConfig)"
             )
         if not isinstance(self.observer, DOGains):
             raise ValueError(f"Config.observer = {self.observer!r}: must be a DOGains")

@@ -17,14 +17,14 @@ import math
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
-from uvms.scenario import Scenario, SpatialScenario
+from uvms.scenario import GeneralScenario, Scenario
 
 __all__ = ["RUN_OPTIONS", "step_changes", "timing_notes", "with_options"]
 
 RUN_OPTIONS = ("noise", "uncertainty", "uncertainty_model", "duration", "dt", "control_period")
 """The settings a command may override, by their ``Scenario`` field names."""
 
-AnyScenario = TypeVar("AnyScenario", Scenario, SpatialScenario)
+AnyScenario = TypeVar("AnyScenario", Scenario, GeneralScenario)
 
 
 def with_options(base: AnyScenario, options: Mapping[str, Any]) -> AnyScenario:

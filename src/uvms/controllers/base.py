@@ -373,7 +373,7 @@ def by_name(gains: Any) -> dict[str, Any]:
     """A gains dataclass's fields by name (a per-axis one as its tuple): the general face's form.
 
     ``CSMCGains(K=3.0)`` → ``{"K": (3.0, 3.0), "Phi": (0.05, 0.05), "lam": (1.0, 1.0)}``: the
-    mapping that :func:`uvms.simulation.spatial.resolve_spatial` (and every layer above it: sweeps,
+    mapping that :func:`uvms.simulation.general.resolve_general` (and every layer above it: sweeps,
     studies, the benchmark) takes for the same run.
     """
     return {f.name: getattr(gains, f.name) for f in dataclasses.fields(gains)}

@@ -40,7 +40,7 @@ the paper's machine (task inertia Λ̂ about diag(22, 5) kg at the start: ω_n =
 I_max above the paper's 8 N and 6 N base disturbance and the current's drag): on seed 0, 20 s, an
 RMS of 0.90 mm at CSMC's chattering and control energy (K_p = 200, K_d = 80: 1.5 mm at half of
 them; K_p = 1600, K_d = 300: 0.85 mm at four times). The spatial machine's are in
-:data:`uvms.scenario.spatial_scenario.SPATIAL_GAINS` (docs/controllers.md gives the runs).
+:data:`uvms.scenario.general.SPATIAL_GAINS` (docs/controllers.md gives the runs).
 """
 
 from __future__ import annotations

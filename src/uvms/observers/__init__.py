@@ -21,7 +21,7 @@ period without asking whether there is one. ``eso`` was added this way:
 ``git log -p -- src/uvms/observers``.
 
 Its settings go by name (``observer_gains={"Gamma": 150.0}``,
-:func:`uvms.simulation.spatial.resolve_spatial`): a per-axis field of ``GAINS`` is one number or one
+:func:`uvms.simulation.general.resolve_general`): a per-axis field of ``GAINS`` is one number or one
 per task axis, packed per axis by the gains type's ``pack()`` (its 2 × :data:`OBS_GAIN_SLOTS`
 rows, as a controller's, :func:`uvms.controllers.base.pack_axes`). Three optional hooks, called
 where they are needed:

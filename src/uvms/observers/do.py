@@ -53,7 +53,7 @@ from uvms.observers.disturbance import (
     upsilon_step,
 )
 from uvms.observers.task import MAX_AXES, solve_task
-from uvms.scenario.spatial_scenario import SPATIAL_OBSERVER_RATE, SPATIAL_OBSERVER_SCHEDULED
+from uvms.scenario.general import SPATIAL_OBSERVER_RATE, SPATIAL_OBSERVER_SCHEDULED
 
 __all__ = [
     "COUPLING",
@@ -118,8 +118,8 @@ def default_gamma(form: str, m: int, diagonal: Sequence[float]) -> tuple[float, 
 
     ``"diagonal"``: Γ [kg/s; kg m²/s on a pose task's orientation rows], the first m of the machine's
     ``diagonal``; ``"scheduled"``: γ [1/s] the first m of
-    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_SCHEDULED`; ``"rate"``: γ [1/s]
-    :data:`~uvms.scenario.spatial_scenario.SPATIAL_OBSERVER_RATE` on every axis.
+    :data:`~uvms.scenario.general.SPATIAL_OBSERVER_SCHEDULED`; ``"rate"``: γ [1/s]
+    :data:`~uvms.scenario.general.SPATIAL_OBSERVER_RATE` on every axis.
     """
     if form == "rate":
         return (SPATIAL_OBSERVER_RATE,) * m

@@ -4,7 +4,7 @@ A suite whose entries record their whole scenario (suite 2: ``suite[].scenario``
 ``benchmark.json``) can replay any run of it: for each label at its default gains, the run of the
 median RMS over its completed seeds of the first scenario (the lower of the two middle ones for
 an even count) is simulated again from its scenario (a drawn field at the run's own value, the
-table's column) and seed with :func:`uvms.simulation.spatial.simulate_spatial`, and drawn by
+table's column) and seed with :func:`uvms.simulation.general.simulate_general`, and drawn by
 :func:`uvms.report.view3d.fragment`. The replay must give the table's RMS bit for bit: a view whose
 replay does not (a run the page cannot reproduce) is left out, and said so.
 """
@@ -22,8 +22,8 @@ from uvms import fields
 from uvms.controllers import GainWarning
 from uvms.plots.motion import motion_of
 from uvms.report.view3d import fragment
-from uvms.scenario import SpatialScenario
-from uvms.simulation.spatial import simulate_spatial
+from uvms.scenario import GeneralScenario
+from uvms.simulation.general import simulate_general
 
 __all__ = ["MedianView", "median_run", "median_views"]
 
@@ -56,7 +56,7 @@ def median_views(doc: dict[str, Any], table: pd.DataFrame | None) -> list[Median
     if table is None or not doc["suite"] or "scenario" not in doc["suite"][0]:
         return []
     entry = doc["suite"][0]
-    base: SpatialScenario = fields.from_dict(SpatialScenario, entry["scenario"], "suite[0].scenario")
+    base: GeneralScenario = fields.from_dict(GeneralScenario, entry["scenario"], "suite[0].scenario")
     drawn = list(entry.get("drawn") or {})
     out = []
     for label in doc["labels"]:
@@ -67,7 +67,7 @@ def median_views(doc: dict[str, Any], table: pd.DataFrame | None) -> list[Median
         scenario = base.replace(**{name: float(run[name]) for name in drawn})
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", GainWarning)  # said once by the benchmark already
-            result = simulate_spatial(scenario, label, seed=int(run["seed"]))
+            result = simulate_general(scenario, label, seed=int(run["seed"]))
         j, rms = int(run["seed_index"]), float(run["rms"])
         if result.metrics.rms != rms:
             note = f"replayed RMS {result.metrics.rms:.6g} m is not the run's {rms:.6g} m: left out"

@@ -57,7 +57,7 @@ from uvms.report.columns import (
 from uvms.report.render import template, write_page
 from uvms.report.sweep import sweep_machine, sweep_part
 from uvms.report.tune import tune_part
-from uvms.scenario import HF_CUTOFF, Scenario, SpatialScenario
+from uvms.scenario import HF_CUTOFF, GeneralScenario, Scenario
 from uvms.scenario.paths import PATH_KINDS
 from uvms.tune.machine import PAPER_MACHINE
 from uvms.tune.result import check_machine, load_tune
@@ -111,7 +111,7 @@ FIGURES: dict[str, tuple[Shown, ...]] = {
 """The figures of a comparison of each loop (:func:`loop_of`); one run's folder shows those it has."""
 
 SCENARIO_UNITS: dict[str, str] = {
-    **{key: unit or "-" for key, unit in {**units(SpatialScenario), **units(Scenario)}.items()},
+    **{key: unit or "-" for key, unit in {**units(GeneralScenario), **units(Scenario)}.items()},
     **{
         f"path_params.{n}": u
         for kind in PATH_KINDS.values()

@@ -46,7 +46,7 @@ def high_frequency_cutoff(hf_cutoff: float | None, control_period: float) -> flo
     """The cutoff of ``hf_share`` [Hz]: ``hf_cutoff``, else 5 Hz; NaN (not measured) if that is too high.
 
     The default 5 Hz is at or above the Nyquist frequency ``1/(2 control_period)`` at a control
-    period of 0.1 s or more. One rule for every scenario (:class:`Scenario`, :class:`SpatialScenario`).
+    period of 0.1 s or more. One rule for every scenario (:class:`Scenario`, :class:`GeneralScenario`).
     """
     if hf_cutoff is not None:
         return hf_cutoff
@@ -66,7 +66,7 @@ HfCutoff = Annotated[
         example=HF_CUTOFF,
     ),
 ]
-"""The field ``hf_cutoff`` of every scenario (:class:`Scenario`, :class:`SpatialScenario`)."""
+"""The field ``hf_cutoff`` of every scenario (:class:`Scenario`, :class:`GeneralScenario`)."""
 
 __all__ = [
     "HF_CUTOFF",
@@ -74,6 +74,7 @@ __all__ = [
     "NOISE_PRESETS",
     "NULL_MODES",
     "Actuators",
+    "GeneralScenario",
     "Noise",
     "NullSpace",
     "Payload",
@@ -378,14 +379,14 @@ class Scenario:
         """The true plant's :class:`~uvms.models.ModelSpec`: ``from_planar_params(params)``.
 
         The general description of :attr:`params` (``paper-planar`` for the default ones), as
-        :meth:`SpatialScenario.spec` is its machine's: the machine's facts (its base, its nv) read
+        :meth:`GeneralScenario.spec` is its machine's: the machine's facts (its base, its nv) read
         the same way from either scenario.
         """
         from uvms.models import from_planar_params
 
         return from_planar_params(self.params)
 
-    def to_spatial(self) -> SpatialScenario:
+    def to_spatial(self) -> GeneralScenario:
         """The general scenario on ``paper-planar`` of this one (:func:`uvms.scenario.to_spatial.spatial_of`).
 
         The general kernel runs it bit for bit as the planar kernel runs this one; what has no
@@ -424,7 +425,7 @@ def planar_paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: 
     return Scenario(noise=Noise.preset(noise), uncertainty=uncertainty, **changes)
 
 
-def paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) -> SpatialScenario:
+def paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) -> GeneralScenario:
     """The paper's uncertain working condition (Section 4): :func:`planar_paper` in its general form.
 
     ``changes`` set any planar :class:`Scenario` field (``trajectory``, ``current``, ``params``)
@@ -438,7 +439,8 @@ def paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) ->
 
 
 from uvms.scenario.events import Payload, ThrusterLoss  # noqa: E402 - the general scenario's events
-from uvms.scenario.spatial_scenario import (  # noqa: E402 - the spatial counterpart, after the planar names
+from uvms.scenario.general import (  # noqa: E402 - the spatial counterpart, after the planar names
+    GeneralScenario,
     SensorNoise,
     SpatialScenario,
     ThrusterSettings,

@@ -1,6 +1,6 @@
 """Scenario events: what happens to the machine during a run, at a time, unknown to the controller.
 
-A general scenario (:class:`uvms.scenario.SpatialScenario`) lists them in ``events``, each a table
+A general scenario (:class:`uvms.scenario.GeneralScenario`) lists them in ``events``, each a table
 with its ``kind``:
 
 :class:`Payload` (``kind = "payload"``)
@@ -17,7 +17,7 @@ with its ``kind``:
 **When.** The closed loop is sampled: an event acts from the start of the control period that holds
 its ``time``, ``k_e = ⌊time / control_period⌋`` (a time on the sample grid acts there exactly),
 for the rest of the run. The rules that need the machine (the frame, the thruster, the allocation's
-rank, ``time < duration``) are :class:`~uvms.scenario.SpatialScenario`'s; docs/spatial.md, "Events
+rank, ``time < duration``) are :class:`~uvms.scenario.GeneralScenario`'s; docs/spatial.md, "Events
 during a run".
 """
 

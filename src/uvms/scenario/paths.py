@@ -2,7 +2,7 @@
 
 What UVMS control papers track while the vehicle holds station: a helix and a lemniscate
 (issue "Controlling real vehicles"). Each kind is a compiled formula of ``t`` and a few
-parameters (:func:`desired3`); :class:`SpatialPath` is its validated, named face. A period is
+parameters (:func:`desired3`); :class:`GeneralPath` is its validated, named face. A period is
 the time of one lap ``T`` [s] (``ω = 2π/T``), so that a bad one is caught by its sign.
 
 - ``helix``: a circle of radius ``r`` about a vertical axis through ``(cx, cy)``, climbing (or
@@ -29,7 +29,7 @@ import numpy.typing as npt
 
 from uvms._jit import jit_borrowed
 
-__all__ = ["PATH_KINDS", "PathKind", "SpatialPath", "desired3"]
+__all__ = ["PATH_KINDS", "GeneralPath", "PathKind", "SpatialPath", "desired3"]
 
 Array = npt.NDArray[np.float64]
 SLOTS = 7
@@ -140,7 +140,7 @@ def desired3(kind: int, c: Array | tuple[float, ...], t: float) -> tuple[float, 
 
 
 @dataclass(frozen=True)
-class SpatialPath:
+class GeneralPath:
     """A desired end-effector path in 3-D: a kind of :data:`PATH_KINDS` and its parameters (SI)."""
 
     kind: str = "helix"
@@ -184,3 +184,7 @@ class SpatialPath:
     def to_dict(self) -> dict[str, Any]:
         """Plain-typed form."""
         return {"kind": self.kind, "params": dict(self.params)}
+
+
+SpatialPath = GeneralPath
+"""The old name of :class:`GeneralPath` (a thin alias)."""

@@ -1,7 +1,7 @@
 """The planar scenario as a general one: :func:`spatial_of` (``Scenario.to_spatial()``).
 
 The planar :class:`~uvms.scenario.Scenario` (the paper's plant, ``q = (x, y, ψ, θ1, θ2)``) is
-written as the :class:`~uvms.scenario.spatial_scenario.SpatialScenario` of the machine
+written as the :class:`~uvms.scenario.general.GeneralScenario` of the machine
 ``paper-planar`` that runs the same closed loop in the general kernel, bit for bit
 (docs/one-loop.md): every field maps onto its counterpart. The settings that make the general
 loop the planar one:
@@ -40,7 +40,7 @@ from uvms.params import UVMSParams
 if TYPE_CHECKING:
     from uvms.models import ModelSpec
     from uvms.scenario import Scenario
-    from uvms.scenario.spatial_scenario import SpatialScenario
+    from uvms.scenario.general import GeneralScenario
 
 __all__ = ["NoCounterpart", "spatial_of"]
 
@@ -116,7 +116,7 @@ def _start(scenario: Scenario) -> dict[str, Any]:
 
 def _direct(scenario: Scenario) -> Any:
     """The planar actuators as direct actuation: x, y, ψ's limits on the base, θ1, θ2's on the joints."""
-    from uvms.scenario.spatial_scenario import DirectSettings
+    from uvms.scenario.general import DirectSettings
 
     a = scenario.actuators
     T = a.time_constant
@@ -156,7 +156,7 @@ def _null_reference(posture: tuple[float, ...] | None) -> dict[str, Any]:
 
 def _noise(scenario: Scenario) -> Any:
     """The planar noise as the general sensors' spreads and biases per coordinate (x, y, ψ, θ1, θ2)."""
-    from uvms.scenario.spatial_scenario import SensorNoise
+    from uvms.scenario.general import SensorNoise
 
     n = scenario.noise
     return replace(SensorNoise.off(), coordinate_std=n.std, coordinate_bias=n.mean, rate_std=n.velocity_std)
@@ -182,7 +182,7 @@ def _machine(params: UVMSParams) -> str | ModelSpec:
     return spec
 
 
-def spatial_of(scenario: Scenario) -> SpatialScenario:
+def spatial_of(scenario: Scenario) -> GeneralScenario:
     """The general scenario that runs ``scenario`` (the planar one) on ``paper-planar``, bit for bit.
 
     Parameters other than the default become the machine ``from_planar_params(params)`` (a
@@ -190,12 +190,12 @@ def spatial_of(scenario: Scenario) -> SpatialScenario:
     Refused (:class:`NoCounterpart`, a ``ValueError``, one line): parameters the planar dynamics
     backend cannot take (``water.drag_points`` > 0, :func:`_machine`).
     """
-    from uvms.scenario.spatial_scenario import SpatialScenario
+    from uvms.scenario.general import GeneralScenario
 
     sc = scenario
     path, path_params = _path(sc)
     X, Y, N, t1, t2 = sc.disturbance
-    return SpatialScenario(
+    return GeneralScenario(
         model=_machine(sc.params),
         end_effector="end_effector",
         task_dim=2,

@@ -1,12 +1,12 @@
 """The batch of the general closed loop: N runs of any machines in one compiled call, on every core.
 
-:func:`run_batch` runs N runs of :func:`uvms.simulation.spatial_kernel.run` in a Numba ``prange``
+:func:`run_batch` runs N runs of :func:`uvms.simulation.kernel.run` in a Numba ``prange``
 loop. Each run copies its own tables, configuration and generator state out of the stacked inputs
 and works on private work arrays, log and accumulators (a copy is an array of its own: views of
 the shared arrays would share one reference count, which every thread would then update
 atomically on each call inside the loop), so runs share nothing but the stop flag, and the result
 of a run depends neither on the thread that computes it nor on the number of threads: it is, bit
-for bit, :func:`~uvms.simulation.spatial.run_spatial`'s (tested with 1 and 2 threads).
+for bit, :func:`~uvms.simulation.general.run_general`'s (tested with 1 and 2 threads).
 
 **Different machines in one batch.** The runs of a batch may differ in their models: a sweep
 varies a model's numbers, each seed perturbs the controller's model differently, and a model file
@@ -16,14 +16,14 @@ arrays padded to the largest run's count; :data:`SIZES` holds each run's own cou
 copies exactly its records, so that the kernel sees the very tables that a single run sees. The
 kernel's records (``CONFIG``, ``OUT``, ``LOG``) have fixed sizes already (``MAX_NV``, ...).
 
-**What comes back.** Each run's :data:`~uvms.simulation.spatial_kernel.OUT` record, and either its
-whole log (``logs``: what :func:`~uvms.simulation.spatial.simulate_spatial` keeps) or only the
+**What comes back.** Each run's :data:`~uvms.simulation.kernel.OUT` record, and either its
+whole log (``logs``: what :func:`~uvms.simulation.general.simulate_general` keeps) or only the
 norm ``‖e‖`` of its true task error on each log row (``traces``: what a sweep keeps; the log then
 lives only while its run runs, one per thread). :func:`simulate_batch` is the Python face: it packs
-resolved runs (:class:`~uvms.simulation.spatial.SpatialRun`) as
-:func:`~uvms.simulation.spatial.run_spatial` does (:func:`~uvms.simulation.spatial.pack_spatial`),
+resolved runs (:class:`~uvms.simulation.general.GeneralRun`) as
+:func:`~uvms.simulation.general.run_general` does (:func:`~uvms.simulation.general.pack_general`),
 runs the batch and reads each run's outputs with the one reader of a run
-(:func:`~uvms.simulation.spatial.spatial_result`). It is the batch of every general run: a
+(:func:`~uvms.simulation.general.run_result`). It is the batch of every general run: a
 sweep's chunk (:func:`uvms.sweeps.spatial_runs.run_spatial_chunk`), a general tuning study's
 trials, and the place for a comparison's labels. :func:`run_records` gives the kernel's own
 records instead, for a reader of its own (a study's trials, :mod:`uvms.tune.measure`), with a log
@@ -49,11 +49,11 @@ from uvms._jit import jit, jit_parallel, registered
 from uvms.model.multibody.tables import BODY, FRAME, INFO
 from uvms.model.multibody.tables import WORK as TABLE_WORK
 from uvms.rng import seed_state
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 from uvms.simulation.budget import check_memory
+from uvms.simulation.general import GeneralRun, pack_general, run_result
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
 from uvms.simulation.result import Result
-from uvms.simulation.spatial import SpatialRun, pack_spatial, spatial_result
 
 __all__ = [
     "SIZES",
@@ -169,11 +169,11 @@ def run_batch(
     :data:`~uvms.model.multibody.tables.BODY`) and the first ``sizes[i]["nf"]`` of row i of
     ``frames`` (:data:`~uvms.model.multibody.tables.FRAME`): the true model's tables; ``m_*`` the
     controller's model's, likewise; record i of ``config``
-    (:data:`~uvms.simulation.spatial_kernel.CONFIG`); row i of ``rng``, its generator state
+    (:data:`~uvms.simulation.kernel.CONFIG`); row i of ``rng``, its generator state
     (advanced in place). Its outputs: record i of ``out``
-    (:data:`~uvms.simulation.spatial_kernel.OUT`); if ``logs`` has columns, its first
+    (:data:`~uvms.simulation.kernel.OUT`); if ``logs`` has columns, its first
     ``out[i]["rows"]`` log rows in row i of ``logs`` (n × max rows,
-    :data:`~uvms.simulation.spatial_kernel.LOG`); if ``traces`` has columns, row i of
+    :data:`~uvms.simulation.kernel.LOG`); if ``traces`` has columns, row i of
     ``traces`` (n × points) receives ``‖e‖`` (the norm of the true task error's m axes [m]) of
     each log row, NaN after the last. ``stop`` (one int64) is every run's stop flag: raised, each
     running run ends at its next look (a few milliseconds) and each run not yet started at once,
@@ -202,7 +202,7 @@ def run_batch(
 class BatchInputs:
     """The packed inputs of :func:`run_batch` for a sequence of resolved runs (row i: run i)."""
 
-    runs: tuple[SpatialRun, ...]
+    runs: tuple[GeneralRun, ...]
     info: np.ndarray
     bodies: np.ndarray
     frames: np.ndarray
@@ -224,21 +224,21 @@ class BatchResult:
     traces: Array
     """n × points: ``‖e‖`` at each log row (NaN after a run's last); no columns unless asked."""
     status: npt.NDArray[np.int64]
-    """Each run's :data:`~uvms.simulation.spatial_kernel.STATUS` code (2: interrupted)."""
+    """Each run's :data:`~uvms.simulation.kernel.STATUS` code (2: interrupted)."""
 
 
-def log_rows(run: SpatialRun, log_every: int | None = None) -> int:
-    """The rows of ``run``'s log: one per ``log_period`` (as :func:`run_spatial`'s), or per ``log_every``."""
+def log_rows(run: GeneralRun, log_every: int | None = None) -> int:
+    """The rows of ``run``'s log: one per ``log_period`` (as :func:`run_general`'s), or per ``log_every``."""
     sc = run.scenario
     return math.ceil(sc.control_samples() / (log_every or sc.controls_per_log()))
 
 
 def pack_batch(
-    runs: Sequence[SpatialRun],
+    runs: Sequence[GeneralRun],
     stop: npt.NDArray[np.int64] | None = None,
     log_every: Sequence[int] | None = None,
 ) -> BatchInputs | None:
-    """The inputs of :func:`run_batch` for ``runs``: each packed as :func:`run_spatial` packs it.
+    """The inputs of :func:`run_batch` for ``runs``: each packed as :func:`run_general` packs it.
 
     The tables of the runs are stacked, padded to the largest count of bodies and of frames
     (:data:`SIZES`). ``stop``, if given, is looked at before each run is packed (packing takes
@@ -252,7 +252,7 @@ def pack_batch(
     for run in runs:
         if stop is not None and stop[0] != 0:
             return None
-        packed.append(pack_spatial(run))
+        packed.append(pack_general(run))
     sizes = np.zeros(n, SIZES)
     for i, (run, (_, true, model)) in enumerate(zip(runs, packed, strict=True)):
         rows = log_rows(run, every[i])
@@ -275,7 +275,7 @@ def pack_batch(
         config[i] = C[0]
         if every[i] is not None:
             config[i]["log_every"] = every[i]
-        _, seq = np.random.SeedSequence(run.seed).spawn(2)  # the noise's, as run_spatial draws it
+        _, seq = np.random.SeedSequence(run.seed).spawn(2)  # the noise's, as run_general draws it
         rng[i] = seed_state(seq)
     return BatchInputs(tuple(runs), info, bodies, frames, m_info, m_bodies, m_frames, config, sizes, rng)
 
@@ -287,17 +287,17 @@ class BatchRecords:
     inputs: BatchInputs | None
     """The packed inputs (None if Ctrl-C stopped the batch before every run was packed)."""
     logs: np.ndarray
-    """n × rows of :data:`~uvms.simulation.spatial_kernel.LOG` (no columns unless asked)."""
+    """n × rows of :data:`~uvms.simulation.kernel.LOG` (no columns unless asked)."""
     traces: Array
     """n × points: ``‖e‖`` at each log row (NaN after a run's last); no columns unless asked."""
     out: np.ndarray
-    """Each run's :data:`~uvms.simulation.spatial_kernel.OUT` record."""
+    """Each run's :data:`~uvms.simulation.kernel.OUT` record."""
     status: npt.NDArray[np.int64]
-    """Each run's :data:`~uvms.simulation.spatial_kernel.STATUS` code (2: interrupted)."""
+    """Each run's :data:`~uvms.simulation.kernel.STATUS` code (2: interrupted)."""
 
 
 def run_records(
-    runs: Sequence[SpatialRun],
+    runs: Sequence[GeneralRun],
     *,
     keep_logs: bool = True,
     trace: bool = False,
@@ -366,16 +366,16 @@ def run_records(
 
 
 def simulate_batch(
-    runs: Sequence[SpatialRun],
+    runs: Sequence[GeneralRun],
     *,
     keep_logs: bool = True,
     trace: bool = False,
     threads: int = 0,
     stop: npt.NDArray[np.int64] | None = None,
 ) -> BatchResult:
-    """Simulate resolved runs in one batch on every core; each result is :func:`run_spatial`'s.
+    """Simulate resolved runs in one batch on every core; each result is :func:`run_general`'s.
 
-    ``keep_logs``: each result holds its whole log (as :func:`run_spatial`'s), else an empty one
+    ``keep_logs``: each result holds its whole log (as :func:`run_general`'s), else an empty one
     (its metrics, status and end state are all there). ``trace``: the result's ``traces`` hold each
     run's ``‖e‖`` per log row (set a scenario's ``log_period`` to the trace's period). ``threads``
     > 0 sets Numba's thread count for this call's thread (0 keeps it, all cores by default).
@@ -395,6 +395,6 @@ def simulate_batch(
         return BatchResult((None,) * len(runs), rec.traces, rec.status)
     config = rec.inputs.config
     results = tuple(
-        spatial_result(run, config[i : i + 1], rec.logs[i], rec.out[i : i + 1]) for i, run in enumerate(runs)
+        run_result(run, config[i : i + 1], rec.logs[i], rec.out[i : i + 1]) for i, run in enumerate(runs)
     )
     return BatchResult(results, rec.traces, rec.status)

@@ -1,6 +1,6 @@
 """Run a controller (and observer) against a scenario: ``simulate(scenario, "nftsmc+do", seed=0)``.
 
-One face for every scenario: a general one runs by :func:`~uvms.simulation.spatial.simulate_spatial`;
+One face for every scenario: a general one runs by :func:`~uvms.simulation.general.simulate_general`;
 a planar one resolves the label and the planar gains, which the general face then resolves on the
 converted scenario (:mod:`uvms.simulation.one_loop`) and runs on the one closed loop, the general
 kernel on ``paper-planar`` (its paper run is the C yardstick's bit for bit,
@@ -29,7 +29,7 @@ from uvms.controllers import controller_spec
 from uvms.observers import observer_gains_type, observer_spec
 from uvms.params import UncertaintyWeights, UVMSParams
 from uvms.rng import seed_state
-from uvms.scenario import Scenario, SpatialScenario
+from uvms.scenario import GeneralScenario, Scenario
 from uvms.simulation.labels import make_label as make_label  # re-exported: the public names stay
 from uvms.simulation.labels import parse_label as parse_label
 from uvms.simulation.result import Result
@@ -68,7 +68,7 @@ def resolve(
     if not isinstance(scenario, Scenario):
         raise ValueError(
             f"scenario = a {type(scenario).__name__}: must be a Scenario (the planar one; "
-            "uvms.simulate also takes a SpatialScenario)"
+            "uvms.simulate also takes a GeneralScenario)"
         )
     controller, observer = parse_label(label)
     spec = controller_spec(controller)
@@ -118,7 +118,7 @@ def noise_state(seed: int) -> npt.NDArray[np.uint64]:
 
 
 def simulate(
-    scenario: Scenario | SpatialScenario,
+    scenario: Scenario | GeneralScenario,
     label: str = "nftsmc+do",
     *,
     seed: int = 0,
@@ -128,7 +128,7 @@ def simulate(
 ) -> Any:
     """Simulate ``label`` (e.g. ``"csmc"``, ``"nftsmc+do"``) on ``scenario`` with ``seed``: the one face.
 
-    A general scenario runs as :func:`~uvms.simulation.spatial.simulate_spatial` runs it (``gains``
+    A general scenario runs as :func:`~uvms.simulation.general.simulate_general` runs it (``gains``
     a mapping of gain names, and its other keywords ``general``); a planar :class:`Scenario` is
     converted once (:meth:`~uvms.scenario.Scenario.to_spatial`), its gains objects
     (``CSMCGains``..., :class:`~uvms.observers.DOGains`) turned into the general arguments
@@ -140,15 +140,15 @@ def simulate(
     state leaves the scenario's bounds, and :class:`~uvms.errors.SimulationInterrupted` (a
     ``KeyboardInterrupt``, carrying the partial result too) within about a millisecond of Ctrl-C.
     """
-    from uvms.simulation.spatial import run_spatial
+    from uvms.simulation.general import run_general
 
-    return run_spatial(
+    return run_general(
         resolve_run(scenario, label, seed=seed, gains=gains, observer_gains=observer_gains, **general)
     )
 
 
 def resolve_run(
-    scenario: Scenario | SpatialScenario,
+    scenario: Scenario | GeneralScenario,
     label: str,
     *,
     seed: int = 0,
@@ -156,13 +156,13 @@ def resolve_run(
     observer_gains: Any = None,
     **general: Any,
 ) -> Any:
-    """The general run (:class:`~uvms.simulation.spatial.SpatialRun`) :func:`simulate` runs, resolved.
+    """The general run (:class:`~uvms.simulation.general.GeneralRun`) :func:`simulate` runs, resolved.
 
-    A general scenario's by :func:`~uvms.simulation.spatial.resolve_spatial`, a planar one's by
+    A general scenario's by :func:`~uvms.simulation.general.resolve_general`, a planar one's by
     :func:`resolve` and :func:`~uvms.simulation.one_loop.spatial_run`.
     """
-    if isinstance(scenario, SpatialScenario):
-        from uvms.simulation.spatial import resolve_spatial
+    if isinstance(scenario, GeneralScenario):
+        from uvms.simulation.general import resolve_general
 
         if not (
             observer_gains is None
@@ -172,9 +172,9 @@ def resolve_run(
             raise ValueError(
                 f"observer_gains = {observer_gains!r}: a general scenario takes the observer's settings "
                 "by name, one number or task_dim per axis ({'Gamma': 150.0}; "
-                "uvms.simulation.spatial.resolve_spatial), or its gains object (DOGains(...))"
+                "uvms.simulation.general.resolve_general), or its gains object (DOGains(...))"
             )
-        return resolve_spatial(
+        return resolve_general(
             scenario, label, seed=seed, gains=gains, observer_gains=observer_gains, **general
         )
     from uvms.simulation.one_loop import spatial_run
@@ -203,11 +203,11 @@ def run_spec(spec: RunSpec) -> Result:
 
     The run mapped by :func:`uvms.simulation.one_loop.spatial_run` (the scenario by
     :meth:`~uvms.scenario.Scenario.to_spatial`, kept as the run's ``source``) and run by
-    :func:`~uvms.simulation.spatial.run_spatial`: on ``paper-planar`` the general kernel runs the
+    :func:`~uvms.simulation.general.run_general`: on ``paper-planar`` the general kernel runs the
     planar kernel's run bit for bit, every setting included (docs/one-loop.md). Raises as
     :func:`simulate` says.
     """
+    from uvms.simulation.general import run_general
     from uvms.simulation.one_loop import spatial_run
-    from uvms.simulation.spatial import run_spatial
 
-    return run_spatial(spatial_run(spec))
+    return run_general(spatial_run(spec))

@@ -8,7 +8,7 @@ what :meth:`uvms.scenario.Scenario.to_spatial` makes of other parameters), takes
 the paper's gains (the controllers' gains types' own defaults), the observer's diagonal form with
 :class:`~uvms.observers.DOGains`' Γ and coupling. So the general face on the paper's machine runs
 the planar face's run bit for bit (``tests/simulation/test_one_loop.py``).
-:func:`uvms.simulation.spatial.resolve_spatial` reads it.
+:func:`uvms.simulation.general.resolve_general` reads it.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from uvms.observers import DOGains
-from uvms.scenario.spatial_scenario import (
+from uvms.scenario.general import (
     SPATIAL_GAINS,
     SPATIAL_OBSERVER_GAMMA,
     SPATIAL_OBSERVER_GAMMA_ORIENTATION,
@@ -43,7 +43,7 @@ class MachineDefaults:
     """The diagonal form's Γ on a pose task's orientation rows [kg m²/s]."""
     observer_gain: str | None
     """The observer gain's form (:data:`uvms.observers.do.GAIN_MODES`); None: by the task
-    (:func:`uvms.simulation.spatial.default_observer_gain`)."""
+    (:func:`uvms.simulation.general.default_observer_gain`)."""
     coupling: bool
     """Keep the observer's −(∂s/∂ė) ∘ s term (eq. 20)."""
 

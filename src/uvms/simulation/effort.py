@@ -1,9 +1,9 @@
 """The effort accumulators of a run, and the high-pass of the high-frequency share of τ.
 
-The kernel accumulates per run (its ``OUT`` record, :data:`uvms.simulation.spatial_kernel.OUT`) the
+The kernel accumulates per run (its ``OUT`` record, :data:`uvms.simulation.kernel.OUT`) the
 control energy ``∫ ‖τ‖² dt`` and the peak ``max ‖τ‖²`` of the applied τ (integration steps), the
 total variation ``Σ |Δτ_i|`` of the commanded τ per component, and the two sums of the
-high-frequency share below (control samples); :func:`uvms.simulation.spatial.spatial_result` turns
+high-frequency share below (control samples); :func:`uvms.simulation.general.run_result` turns
 them into the run's :class:`uvms.metrics.Metrics`. The share comes from a
 2nd-order Butterworth high-pass run inside the compiled loop.
 

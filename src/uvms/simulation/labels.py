@@ -1,6 +1,6 @@
 """Run labels: ``"controller"`` or ``"controller+observer"`` (``"nftsmc+do"``), parsed and made.
 
-One home for both kernels' faces (:mod:`uvms.simulation.closed_loop`, :mod:`uvms.simulation.spatial`).
+One home for both kernels' faces (:mod:`uvms.simulation.closed_loop`, :mod:`uvms.simulation.general`).
 """
 
 from __future__ import annotations

@@ -49,7 +49,7 @@ longer be what the run wrote; and it is safe to apply to any file, because no ne
 name of another quantity (the old planar names are renamed only in a log that has the old
 planar columns ``theta1`` and ``dx``).
 
-The kernel's record (:data:`uvms.simulation.spatial_kernel.LOG`) keeps its compiled field names
+The kernel's record (:data:`uvms.simulation.kernel.LOG`) keeps its compiled field names
 (``v``, ``tau_ach``, ``tau_hat``); the names are given at the Python face, once:
 :func:`general_frame`, every run's ``run.parquet`` (:meth:`uvms.simulation.result.Result.log_frame`).
 """
@@ -230,7 +230,7 @@ def general_frame(result: Any) -> pd.DataFrame:  # a Result (which calls it: not
     (x, y, z); ``e_*``, ``e_meas_*``, ``s_*``, ``tau_dis_*``, ``tau_dis_hat_*`` per task axis
     (:data:`TASK_AXES`); ``tau_cmd_*``, ``tau_*`` by velocity; ``thrust_cmd_*``, ``thrust_*`` by
     thruster; ``roll_deg``, ``pitch_deg`` [deg]; ``V``. The kernel's record
-    (:data:`uvms.simulation.spatial_kernel.LOG`) is read by its own field names here, its one
+    (:data:`uvms.simulation.kernel.LOG`) is read by its own field names here, its one
     Python face.
     """
     import pandas as pd

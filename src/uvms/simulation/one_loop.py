@@ -5,8 +5,8 @@ the null-space posture, the actuators' limits and lag and the noise per coordina
 (refused in one line: what has no counterpart yet, :class:`~uvms.scenario.to_spatial.NoCounterpart`);
 the controller's gains per task axis (x, y) are the planar ones, the observer the diagonal form
 with the planar Γ and coupling (the paper's, :mod:`uvms.observers.do`), the seed the same, all
-resolved by the general face (:func:`~uvms.simulation.spatial.resolve_spatial`):
-the general kernel (:mod:`uvms.simulation.spatial_kernel`, on the planar backend) then runs the
+resolved by the general face (:func:`~uvms.simulation.general.resolve_general`):
+the general kernel (:mod:`uvms.simulation.kernel`, on the planar backend) then runs the
 planar kernel's run bit for bit (docs/one-loop.md). It is the planar face's one path
 (:func:`uvms.simulation.closed_loop.run_spec`, and every sweep's and study's run of the paper's
 scenario): its result is the one :class:`~uvms.simulation.result.Result`.
@@ -20,13 +20,13 @@ from typing import Any
 
 from uvms.controllers import GainWarning
 from uvms.controllers.base import by_name
-from uvms.simulation.spatial import SpatialRun, resolve_spatial
+from uvms.simulation.general import GeneralRun, resolve_general
 
 __all__ = ["general_arguments", "spatial_run"]
 
 
 def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
-    """The general face's arguments (:func:`~uvms.simulation.spatial.resolve_spatial`) of planar gains.
+    """The general face's arguments (:func:`~uvms.simulation.general.resolve_general`) of planar gains.
 
     ``gains`` a controller's gains (``CSMCGains``...) and ``observer_gains`` an observer's
     (``DOGains``, ``ESOGains``...; or None): every field by name, a per-axis one as its x, y pair
@@ -39,8 +39,8 @@ def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
     return out
 
 
-def spatial_run(run: Any) -> SpatialRun:
-    """The general run (:class:`~uvms.simulation.spatial.SpatialRun`) of the resolved planar ``run``.
+def spatial_run(run: Any) -> GeneralRun:
+    """The general run (:class:`~uvms.simulation.general.GeneralRun`) of the resolved planar ``run``.
 
     ``run`` is a :class:`uvms.simulation.closed_loop.RunSpec` (not imported here: the planar face
     imports this module): its scenario by :meth:`~uvms.scenario.Scenario.to_spatial`, its gains by
@@ -51,7 +51,7 @@ def spatial_run(run: Any) -> SpatialRun:
     """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        general = resolve_spatial(
+        general = resolve_general(
             run.scenario.to_spatial(),
             run.label,
             seed=run.seed,

@@ -1,6 +1,6 @@
 """One run's result, on every machine: :class:`Result`.
 
-What every loop gives back, a single run's (:func:`uvms.simulation.spatial.run_spatial`, the paper's
+What every loop gives back, a single run's (:func:`uvms.simulation.general.run_general`, the paper's
 planar face :func:`uvms.simulation.closed_loop.simulate` included) and each run of a batch
 (:mod:`uvms.simulation.batch`): its resolved run, the true plant's model, its decimated log, its
 :class:`uvms.metrics.Metrics`, its status and its end state. The comparison (:mod:`uvms.comparison`),
@@ -32,13 +32,13 @@ Array = npt.NDArray[np.float64]
 class Result:
     """One run, on any machine: its inputs, its decimated log and its measures.
 
-    The log is an array of :data:`~uvms.simulation.spatial_kernel.LOG` records; the properties
+    The log is an array of :data:`~uvms.simulation.kernel.LOG` records; the properties
     below slice it to the model's sizes, :meth:`log_frame` names its columns by the one log schema
     (:data:`uvms.simulation.log.SCHEMA`) and :meth:`column` reads one of them.
     """
 
     run: Any
-    """The resolved run (a :class:`uvms.simulation.spatial.SpatialRun`, which imports this module)."""
+    """The resolved run (a :class:`uvms.simulation.general.GeneralRun`, which imports this module)."""
     spec: ModelSpec
     """The true plant's model (with :attr:`q` it drives a 3-D view)."""
     log: np.ndarray = field(repr=False)
@@ -90,7 +90,7 @@ class Result:
     def scenario(self) -> Any:
         """The scenario the run was asked on: the run's own, or the paper's planar one it was converted from.
 
-        (:attr:`~uvms.simulation.spatial.SpatialRun.source`; the loop ran ``run.scenario``, its
+        (:attr:`~uvms.simulation.general.GeneralRun.source`; the loop ran ``run.scenario``, its
         :meth:`~uvms.scenario.Scenario.to_spatial`.)
         """
         return self.run.scenario if self.run.source is None else self.run.source.scenario

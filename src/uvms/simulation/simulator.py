@@ -1,7 +1,7 @@
 """A controller in Python on the one compiled loop: ``Simulator(scenario, seed)``, a control period a step.
 
 :class:`Simulator` runs the very kernel every compiled run runs
-(:func:`uvms.simulation.spatial_kernel.run`), cut into one call per control period ``T_c``: the
+(:func:`uvms.simulation.kernel.run`), cut into one call per control period ``T_c``: the
 kernel stops after the controller model of a period (sensed, task space, ``τ̂``) and hands over
 the **observation**; :meth:`Simulator.step` writes the **command** into its work record and calls
 it again, which applies it (null-space command, observer, actuation, ``T_c / dt`` RK4 steps of the
@@ -85,11 +85,11 @@ import numpy.typing as npt
 from uvms.controllers.base import AXIS, TaskView
 from uvms.errors import CommandError, SimulationDiverged, SimulationInterrupted
 from uvms.rng import seed_state
-from uvms.simulation import spatial_kernel as SK
+from uvms.simulation import kernel as SK
 from uvms.simulation.closed_loop import resolve_run
+from uvms.simulation.general import GeneralRun, kernel_tables, new_log, pack_general, run_result
 from uvms.simulation.interrupt import stop_flag
 from uvms.simulation.result import Result
-from uvms.simulation.spatial import SpatialRun, kernel_tables, new_log, pack_spatial, spatial_result
 
 __all__ = [
     "COMMAND_NAMES",
@@ -133,7 +133,7 @@ _FIELDS = {
     "g": "g_hat",
     "tau_hat": "tau_hat",
 }
-"""Each observation's field of the kernel's work record (:data:`~uvms.simulation.spatial_kernel.LOOP`)."""
+"""Each observation's field of the kernel's work record (:data:`~uvms.simulation.kernel.LOOP`)."""
 
 
 PYTHON = "python:"
@@ -165,7 +165,7 @@ def controller_name(controller: Any) -> str:
 
 
 @dataclass(frozen=True)
-class PythonRun(SpatialRun):
+class PythonRun(GeneralRun):
     """The resolved run of a Python controller: ``controller`` is its name (``python:PythonCSMC``).
 
     Everything else is the run of the compiled label ``settings_from`` (its observer, gains, seed,
@@ -177,7 +177,7 @@ class PythonRun(SpatialRun):
     """The compiled label whose observer and settings the run took (``"csmc+do"``)."""
 
     @classmethod
-    def of(cls, run: SpatialRun, name: str) -> PythonRun:
+    def of(cls, run: GeneralRun, name: str) -> PythonRun:
         """``run`` (the compiled label's) as the run of the Python controller ``name`` (``python:...``)."""
         values = {f.name: getattr(run, f.name) for f in fields(run)}
         return cls(**{**values, "controller": name}, settings_from=run.label)
@@ -190,7 +190,7 @@ class Simulator:
     ----------
     scenario
         A planar :class:`~uvms.scenario.Scenario` (``uvms.scenario.paper()``) or a
-        :class:`~uvms.scenario.SpatialScenario` (``uvms.scenario.spatial()``): every machine of the
+        :class:`~uvms.scenario.GeneralScenario` (``uvms.scenario.spatial()``): every machine of the
         one loop.
     seed
         The run's seed: the controller model's error and the sensor noise, as a compiled run's.
@@ -227,10 +227,10 @@ class Simulator:
                 f"command = {command!r}: must be 'F_mu' (a task-space force) or 'tau' (generalized forces)"
             )
         label_of = python_label(name)
-        self.run: SpatialRun = resolve_run(scenario, label, seed=seed, gains=gains, **general)
+        self.run: GeneralRun = resolve_run(scenario, label, seed=seed, gains=gains, **general)
         """The resolved run of ``label``, whose settings the simulator takes (its law is not run)."""
         self._result_run = PythonRun.of(self.run, label_of)
-        C, true, model = pack_spatial(self.run)
+        C, true, model = pack_general(self.run)
         C[0]["ctrl"] = SK.EXTERNAL
         C[0]["ctrl_view"] = AXIS  # the label's law, per axis or task-view, is not run
         self._C = C
@@ -407,7 +407,7 @@ class Simulator:
         out = self._out.copy()
         if out[0]["status"] == SK.STATUS["completed"] and self._k < self.periods:
             out[0]["status"] = SK.STATUS["interrupted"]
-        return spatial_result(self._result_run, self._C, self._log.copy(), out)
+        return run_result(self._result_run, self._C, self._log.copy(), out)
 
 
 def run_controller(run_args: dict[str, Any], controller: Any) -> Result:

@@ -1,7 +1,7 @@
 """How a configuration advances in an RK4 step: vectors by ``q + h v``, a free base by RKMK (order 4).
 
 One implementation for every compiled time loop (the spatial closed loop,
-:mod:`uvms.simulation.spatial_kernel`, and the replay, :mod:`uvms.simulation.prescribed_kernel`).
+:mod:`uvms.simulation.kernel`, and the replay, :mod:`uvms.simulation.prescribed_kernel`).
 
 Joints and a planar base are vectors: a stage configuration is ``q + h v_s`` with the stage's
 velocity ``v_s`` and the step's ``q + dt v̄`` with the RK4 mean ``v̄`` (classical RK4). A free

@@ -64,7 +64,7 @@ def sweep(
     Every grid point × label × seed index is one run of the paper's scenario (``noise`` preset;
     ``duration`` default 200 s) with the point's values; see :func:`uvms.sweeps.runner.run_sweep`
     for the rest. ``scenario="spatial"`` sweeps the spatial scenario instead (``duration``
-    default 60 s, ``noise`` zero-mean or off; ``config`` = ``{"scenario": SpatialScenario.to_dict()}``
+    default 60 s, ``noise`` zero-mean or off; ``config`` = ``{"scenario": GeneralScenario.to_dict()}``
     for another base than :func:`uvms.scenario.spatial`). A field that does not apply to the
     base scenario or the labels (:data:`FIELDS` and :data:`SPATIAL_FIELDS` are the built-in
     scenarios' views of the table) is refused in one line before any work.

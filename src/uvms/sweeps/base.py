@@ -6,7 +6,7 @@ plain form instead, and :data:`BASES` reads it:
 
 - for ``paper``: ``uvms.config.to_dict``'s form (:class:`PlanarFile`: the scenario, every
   controller's gains and the observer's);
-- for ``spatial``: ``{"scenario": SpatialScenario.to_dict()}``, and optionally the file's
+- for ``spatial``: ``{"scenario": GeneralScenario.to_dict()}``, and optionally the file's
   ``gains`` (controller → {gain: value}), ``observer_gamma`` (Γ per axis), ``observer_gain``
   (Γ's form) and ``observer_gains`` (another observer → {setting: value}: its ``[observer.KEY]``
   table), kept as given (:func:`spatial_plain_config`).
@@ -25,8 +25,8 @@ from uvms import fields
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.observers import REGISTRY as OBSERVERS
 from uvms.observers import DOGains
-from uvms.scenario import NOISE_PRESETS, Noise, Scenario, SensorNoise, SpatialScenario, paper, spatial
-from uvms.simulation.spatial import default_observer_gain
+from uvms.scenario import NOISE_PRESETS, GeneralScenario, Noise, Scenario, SensorNoise, paper, spatial
+from uvms.simulation.general import default_observer_gain
 
 __all__ = [
     "BASES",
@@ -157,7 +157,7 @@ def paper_base(config: Mapping[str, Any] | None, duration: float, noise: str | N
     return Base(scenario, file.to_dict(), general_of_file(file, scenario))
 
 
-def general_of_file(file: PlanarFile, scenario: SpatialScenario) -> dict[str, Any]:
+def general_of_file(file: PlanarFile, scenario: GeneralScenario) -> dict[str, Any]:
     """A planar file's gains in the general sweep's ``config`` form (:func:`spatial_plain_config`).
 
     Every controller's gains by name (a per-axis gain as its x, y pair, the task's two axes) and
@@ -176,7 +176,7 @@ def general_of_file(file: PlanarFile, scenario: SpatialScenario) -> dict[str, An
     return spatial_plain_config(config, scenario)
 
 
-def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> SpatialScenario:
+def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> GeneralScenario:
     """The scenario every grid point starts from: ``config``'s (or :func:`spatial`), for ``duration``.
 
     ``noise`` (a preset of :data:`SPATIAL_NOISE`) replaces the base's sensor noise unless None.
@@ -186,11 +186,11 @@ def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str |
     else:
         if not isinstance(config, Mapping) or "scenario" not in config or not set(config) <= CONFIG_KEYS:
             raise ValueError(
-                "config: give {'scenario': the plain form of a SpatialScenario (SpatialScenario.to_dict())}, "
+                "config: give {'scenario': the plain form of a GeneralScenario (GeneralScenario.to_dict())}, "
                 "and optionally 'gains' (controller → {gain: value}), 'observer_gamma' (Γ per axis), "
                 "'observer_gain' (Γ's form) and 'observer_gains' (another observer → {setting: value})"
             )
-        base = fields.from_dict(SpatialScenario, config["scenario"], "config.scenario")
+        base = fields.from_dict(GeneralScenario, config["scenario"], "config.scenario")
     changes: dict[str, Any] = {"duration": duration}
     if noise is not None:
         if noise not in SPATIAL_NOISE:
@@ -209,13 +209,13 @@ def _spatial(config: Mapping[str, Any] | None, duration: float, noise: str | Non
     return Base(scenario, plain, plain)
 
 
-def spatial_plain_config(config: Mapping[str, Any], base: SpatialScenario) -> dict[str, Any]:
+def spatial_plain_config(config: Mapping[str, Any], base: GeneralScenario) -> dict[str, Any]:
     """A spatial sweep's ``config`` in its plain form, as ``sweep.json`` keeps it (a resume sees no change).
 
     ``base`` is the scenario :func:`spatial_base` built from it; a scenario file's gains (a number
     or a list per gain), Γ and Γ's form are kept as given. A config with Γ but no form (a store
     made before the form was a file's setting) records the form that Γ ran with then: the task's
-    default (:func:`~uvms.simulation.spatial.default_observer_gain`), except on a pose task, where
+    default (:func:`~uvms.simulation.general.default_observer_gain`), except on a pose task, where
     Γ needs its form named and the run's resolution refuses it.
     """
     plain: dict[str, Any] = {"scenario": base.to_dict()}

@@ -53,7 +53,7 @@ from uvms import fields
 from uvms.controllers import REGISTRY, CSMCGains
 from uvms.observers import REGISTRY as OBSERVERS
 from uvms.observers import DOGains, observer_spec
-from uvms.scenario import Noise, Scenario, SpatialScenario
+from uvms.scenario import GeneralScenario, Noise, Scenario
 from uvms.simulation.closed_loop import parse_label
 
 __all__ = [
@@ -155,7 +155,7 @@ def observer_form(scenario: Any, config: Mapping[str, Any] | None) -> str:
 
     The paper's observer (a task of 2 axes, no form setting) is the diagonal Γ.
     """
-    from uvms.simulation.spatial import default_observer_gain
+    from uvms.simulation.general import default_observer_gain
 
     form = (config or {}).get("observer_gain")
     return str(form) if form is not None else default_observer_gain(getattr(scenario, "task_dim", 2))
@@ -301,7 +301,7 @@ SWEEP_FIELDS: dict[str, SweepField] = {
         ),
         sweep_field(
             "current_elevation",
-            SpatialScenario,
+            GeneralScenario,
             "current_elevation",
             "current elevation",
             shortcut=False,

@@ -1,7 +1,7 @@
 """Sweeps' and studies' runs on the general loop's batch: every core, one compiled call.
 
 A sweep's chunk (:func:`uvms.sweeps.execute.run_chunk_status`) resolves each of its runs
-(:func:`~uvms.simulation.spatial.resolve_spatial`) and runs them in one call of the general loop's
+(:func:`~uvms.simulation.general.resolve_general`) and runs them in one call of the general loop's
 batch (:mod:`uvms.simulation.batch`, ``prange`` over the runs, locally and on each Dask worker):
 one path for every machine (:data:`SWEEP_LOOP`). A sweep of the paper's scenario starts from its
 general form (:func:`uvms.sweeps.base.paper_base`: ``paper-planar``, the planar file's gains by
@@ -29,11 +29,11 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms.controllers import GainWarning
-from uvms.scenario import SpatialScenario
+from uvms.scenario import GeneralScenario
 from uvms.simulation.batch import simulate_batch
 from uvms.simulation.closed_loop import parse_label
+from uvms.simulation.general import GeneralRun, resolve_general
 from uvms.simulation.result import Result
-from uvms.simulation.spatial import SpatialRun, resolve_spatial
 from uvms.sweeps.fields import gain_changes, observer_changes
 
 __all__ = [
@@ -71,7 +71,7 @@ def spatial_gains(
     """The gains of ``label``'s controller at a grid point: ``config``'s (a file's), then the point's.
 
     The gains neither names are the controller's spatial defaults
-    (:func:`~uvms.simulation.spatial.resolve_spatial`).
+    (:func:`~uvms.simulation.general.resolve_general`).
     """
     controller, _ = parse_label(label)
     gains = dict((config or {}).get("gains", {}).get(controller, {}))
@@ -121,12 +121,12 @@ def _logging(scenario: Any, every: int) -> Any:
 
 
 def _resolve_spatial(
-    scenario: SpatialScenario, point: Mapping[str, float], label: str, seed: int, config: Any
-) -> SpatialRun:
+    scenario: GeneralScenario, point: Mapping[str, float], label: str, seed: int, config: Any
+) -> GeneralRun:
     settings = spatial_observer_settings(label, config, point) or {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        return resolve_spatial(
+        return resolve_general(
             scenario,
             label,
             seed=seed,
@@ -144,7 +144,7 @@ FREE_BASE_MEASURES = ("max_roll_pitch_deg",)
 """The measures of a free base (a planar or fixed one does not roll or pitch)."""
 
 
-def absent_measures(scenario: SpatialScenario) -> tuple[str, ...]:
+def absent_measures(scenario: GeneralScenario) -> tuple[str, ...]:
     """The measures ``scenario``'s machine has not (its runs measure 0 there).
 
     :data:`THRUSTER_MEASURES` without thrusters, :data:`FREE_BASE_MEASURES` off a free base.
@@ -156,7 +156,7 @@ def absent_measures(scenario: SpatialScenario) -> tuple[str, ...]:
 def spatial_row(result: Result) -> dict[str, Any]:
     """The measures of a run as columns of a sweep's table (``rms``, ``rms_x``, ``rms_y``, ...).
 
-    :meth:`~uvms.simulation.spatial.Result.measures` where the machine has the quantity
+    :meth:`~uvms.simulation.general.Result.measures` where the machine has the quantity
     (:func:`absent_measures`) but the per-coordinate chattering (a list, not a column), then
     ``status`` and ``t_end``.
     """
@@ -170,7 +170,7 @@ def spatial_row(result: Result) -> dict[str, Any]:
 
 
 def _run_spatial(
-    runs: Sequence[SpatialRun], every: int, threads: int, flag: npt.NDArray[np.int64]
+    runs: Sequence[GeneralRun], every: int, threads: int, flag: npt.NDArray[np.int64]
 ) -> tuple[Measures, np.ndarray, npt.NDArray[np.int64]]:
     batch = simulate_batch(runs, keep_logs=False, trace=True, threads=threads, stop=flag)
     measures = [spatial_row(result) if result is not None else {} for result in batch.results]
@@ -183,7 +183,7 @@ SWEEP_LOOP = SweepLoop(_logging, _resolve_spatial, _run_spatial)
 
 def loop_of(scenario: Any) -> SweepLoop:
     """The :class:`SweepLoop` of a sweep's base ``scenario`` (a general one): :data:`SWEEP_LOOP`."""
-    if not isinstance(scenario, SpatialScenario):
+    if not isinstance(scenario, GeneralScenario):
         raise ValueError(f"a sweep's base is a general scenario, not a {type(scenario).__name__}")
     return SWEEP_LOOP
 
@@ -191,12 +191,12 @@ def loop_of(scenario: Any) -> SweepLoop:
 # --- studies: resolved runs in one batch ----------------------------------------------------------
 
 
-def run_spatial_runs(runs: Sequence[SpatialRun]) -> list[Result]:
+def run_spatial_runs(runs: Sequence[GeneralRun]) -> list[Result]:
     """Resolved general runs in one batch on every core (:func:`~uvms.simulation.batch.simulate_batch`).
 
     For studies that pick their own gains per run (``uvms tune``), the general loop's counterpart
     of a sweep's chunk. No log is kept (the metrics, status and end state
-    are all in a result), so a result holds the very metrics ``simulate_spatial`` gives; a diverged
+    are all in a result), so a result holds the very metrics ``simulate_general`` gives; a diverged
     run gives its partial result (``completed`` False). Ctrl-C raises ``KeyboardInterrupt``.
     """
     batch = simulate_batch(runs, keep_logs=False)

@@ -23,7 +23,7 @@ import numpy.typing as npt
 import pandas as pd
 
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
-from uvms.simulation.spatial_kernel import STATUS
+from uvms.simulation.kernel import STATUS
 from uvms.sweeps.execute import run_chunk_status, trace_times
 from uvms.sweeps.spec import SweepSpec
 from uvms.sweeps.store import Chunk, Notice, SweepError, SweepResult, SweepStore

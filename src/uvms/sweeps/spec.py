@@ -138,7 +138,7 @@ class SweepSpec:
     """A scenario file's configuration (``uvms.config.to_dict`` form): the base scenario and
     gains of every grid point instead of :func:`uvms.scenario.paper` and the default gains;
     ``duration`` (and ``noise`` unless ``None``) still apply to it. For the spatial scenario:
-    ``{"scenario": SpatialScenario.to_dict()}``, the base instead of :func:`uvms.scenario.spatial`."""
+    ``{"scenario": GeneralScenario.to_dict()}``, the base instead of :func:`uvms.scenario.spatial`."""
     scenario: str = "paper"
     """The scenario kind (:data:`SCENARIOS`): ``paper`` (planar, :data:`FIELDS`) or ``spatial``
     (:data:`~uvms.sweeps.spatial.SPATIAL_FIELDS`). Part of the sweep's identity, so a store of one
@@ -263,7 +263,7 @@ class SweepSpec:
     def scenario_at(self, point: dict[str, float]) -> Any:
         """The scenario of a grid point: the base with the point's values, field by field (the table's).
 
-        A :class:`~uvms.scenario.Scenario`, or a ``SpatialScenario`` for ``spatial`` (or its file).
+        A :class:`~uvms.scenario.Scenario`, or a ``GeneralScenario`` for ``spatial`` (or its file).
         """
         key = tuple(point.items())
         known = self._at.get(key)  # type: ignore[attr-defined]

@@ -29,7 +29,7 @@ from optuna.storages import InMemoryStorage, JournalStorage
 from optuna.storages.journal import JournalFileBackend
 
 from uvms.observers import DOGains
-from uvms.scenario import Scenario, SpatialScenario, paper
+from uvms.scenario import GeneralScenario, Scenario, paper
 from uvms.tune.budget import BUDGET_METRICS, DEFAULT_REFERENCE, Budget
 from uvms.tune.machine import general_scenario
 from uvms.tune.measure import Measures, Trial, evaluate
@@ -74,7 +74,7 @@ def tune(
     test_seeds: int = 3,
     seed: int = 0,
     duration: float = 50.0,
-    scenario: Scenario | SpatialScenario | None = None,
+    scenario: Scenario | GeneralScenario | None = None,
     gains: Mapping[str, Any] | None = None,
     observer: DOGains | Sequence[float] | None = None,
     observer_gain: str | None = None,

@@ -25,7 +25,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from uvms.scenario import Scenario, SpatialScenario
+from uvms.scenario import GeneralScenario, Scenario
 from uvms.simulation.closed_loop import parse_label
 from uvms.tune.machine import has_thrusters
 
@@ -41,7 +41,7 @@ BUDGET_METRICS: tuple[str, ...] = tuple(LIMITS)
 """The effort metrics a budget can limit; a machine's runs measure those :func:`budget_metrics` names."""
 
 
-def budget_metrics(scenario: Scenario | SpatialScenario) -> tuple[str, ...]:
+def budget_metrics(scenario: Scenario | GeneralScenario) -> tuple[str, ...]:
     """The effort metrics the runs of ``scenario``'s machine measure (the module's docstring)."""
     return tuple(m for m in BUDGET_METRICS if m != "thrust_energy" or has_thrusters(scenario))
 

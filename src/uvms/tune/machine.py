@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from uvms.scenario import Scenario, SpatialScenario
+from uvms.scenario import GeneralScenario, Scenario
 
 __all__ = ["PAPER_MACHINE", "PLANAR_MACHINE", "general_scenario", "has_thrusters", "machine_of"]
 
@@ -23,17 +23,17 @@ PAPER_MACHINE = {"kind": "general", "model": "paper-planar", "task_dim": 2}
 """The machine the paper's study runs (:func:`machine_of` of its scenario)."""
 
 
-def general_scenario(scenario: Scenario | SpatialScenario) -> SpatialScenario:
+def general_scenario(scenario: Scenario | GeneralScenario) -> GeneralScenario:
     """The general scenario a study's runs run (the scenario itself, or the paper's settings' own)."""
-    return scenario if isinstance(scenario, SpatialScenario) else scenario.to_spatial()
+    return scenario if isinstance(scenario, GeneralScenario) else scenario.to_spatial()
 
 
-def has_thrusters(scenario: Scenario | SpatialScenario) -> bool:
+def has_thrusters(scenario: Scenario | GeneralScenario) -> bool:
     """Whether the study's machine drives its base through thrusters (else direct actuation)."""
     return general_scenario(scenario).actuation == "thrusters"
 
 
-def machine_of(scenario: Scenario | SpatialScenario) -> dict[str, Any]:
+def machine_of(scenario: Scenario | GeneralScenario) -> dict[str, Any]:
     """The machine a study runs: ``{"kind", "model", "task_dim"}``.
 
     ``model`` is the general scenario's preset name or model file, ``task_dim`` its task's

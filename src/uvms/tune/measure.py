@@ -1,12 +1,12 @@
 """What a set of gains achieves over a set of seeds: the means a study optimises and reports.
 
 Every trial runs on the one closed loop, whatever the machine: :func:`general_run` makes each
-trial a run of the general loop (:class:`~uvms.simulation.spatial.SpatialRun`; the paper's study
+trial a run of the general loop (:class:`~uvms.simulation.general.GeneralRun`; the paper's study
 is one of its general scenario, ``paper-planar``, :class:`~uvms.tune.spec.TuneSpec`),
 :func:`outcomes` runs them all in one batch on every core
 (:func:`uvms.simulation.batch.run_records`) and reads each through the one reader of a run's
-records (:func:`~uvms.simulation.spatial.spatial_result`), and :func:`Outcome.of` measures each by
-one rule, from the run's own :meth:`~uvms.simulation.spatial.Result.measures`:
+records (:func:`~uvms.simulation.general.run_result`), and :func:`Outcome.of` measures each by
+one rule, from the run's own :meth:`~uvms.simulation.general.Result.measures`:
 
 - ``rms`` [m], the RMS of the norm of the true task position error,
   ``sqrt(rms_x² + rms_y² (+ rms_z²))`` over the task's position axes (a pose task's orientation
@@ -33,11 +33,11 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from uvms.controllers import GainWarning
-from uvms.scenario import SpatialScenario
-from uvms.simulation import spatial_kernel as SK
+from uvms.scenario import GeneralScenario
+from uvms.simulation import kernel as SK
 from uvms.simulation.batch import run_records
+from uvms.simulation.general import GeneralRun, resolve_general, run_result
 from uvms.simulation.result import Result
-from uvms.simulation.spatial import SpatialRun, resolve_spatial, spatial_result
 from uvms.tune.budget import BUDGET_METRICS
 
 __all__ = ["MEANS", "OPTIONAL_MEANS", "Measures", "Outcome", "Trial", "evaluate", "general_run", "outcomes"]
@@ -60,7 +60,7 @@ class Outcome:
 
     @classmethod
     def of(cls, result: Result) -> Outcome:
-        """The measures of one run, from its own :meth:`~uvms.simulation.spatial.Result.measures`."""
+        """The measures of one run, from its own :meth:`~uvms.simulation.general.Result.measures`."""
         measures = result.measures()
         sc = result.run.scenario  # the one the loop ran (a paper run's, converted)
         axes = [measures[f"rms_{a}"] for a in ("x", "y", "z")[: min(sc.task_dim, 3)]]
@@ -80,11 +80,11 @@ class Outcome:
         return cls(row, result.completed, result.t_end)
 
 
-def outcomes(runs: Sequence[SpatialRun]) -> list[Outcome]:
+def outcomes(runs: Sequence[GeneralRun]) -> list[Outcome]:
     """General runs in one batch on every core (:func:`~uvms.simulation.batch.run_records`); their outcomes.
 
     No log is kept (one row a run): a run's measures are its accumulators', the very ones
-    :func:`~uvms.simulation.spatial.simulate_spatial` gives it alone. Ctrl-C stops the batch within
+    :func:`~uvms.simulation.general.simulate_general` gives it alone. Ctrl-C stops the batch within
     about a second and raises ``KeyboardInterrupt``; nothing of an interrupted batch is returned.
     """
     if not runs:
@@ -95,7 +95,7 @@ def outcomes(runs: Sequence[SpatialRun]) -> list[Outcome]:
         raise KeyboardInterrupt
     config = rec.inputs.config
     return [
-        Outcome.of(spatial_result(run, config[i : i + 1], rec.logs[i], rec.out[i : i + 1]))
+        Outcome.of(run_result(run, config[i : i + 1], rec.logs[i], rec.out[i : i + 1]))
         for i, run in enumerate(runs)
     ]
 
@@ -148,13 +148,13 @@ class Trial:
     observer_gains: Any
 
 
-def general_run(scenario: SpatialScenario, trial: Trial, seed: int) -> SpatialRun:
-    """``trial`` on ``seed`` as a run of the one loop (:func:`~uvms.simulation.spatial.resolve_spatial`)."""
+def general_run(scenario: GeneralScenario, trial: Trial, seed: int) -> GeneralRun:
+    """``trial`` on ``seed`` as a run of the one loop (:func:`~uvms.simulation.general.resolve_general`)."""
     obs = trial.observer_gains
-    return resolve_spatial(scenario, trial.label, seed=seed, gains=trial.gains, observer_gains=obs)
+    return resolve_general(scenario, trial.label, seed=seed, gains=trial.gains, observer_gains=obs)
 
 
-def evaluate(scenario: SpatialScenario, trials: Sequence[Trial], seeds: Sequence[int]) -> list[Measures]:
+def evaluate(scenario: GeneralScenario, trials: Sequence[Trial], seeds: Sequence[int]) -> list[Measures]:
     """Run every trial on every seed in one batch; the measures of each trial.
 
     The one place a study runs anything, on any machine (the module's docstring). The gains a

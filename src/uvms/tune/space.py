@@ -4,7 +4,7 @@ A label's gains are its controller's gains (:mod:`uvms.controllers`) and, with a
 observer's settings (its gains type, :data:`uvms.observers.REGISTRY`, by the same route for every
 observer), on every machine in one form (:func:`general_bases`; the paper's study is one of its
 general scenario, ``paper-planar``): the controller's gains as a mapping with one value per task
-axis (the file's, else the machine's, :func:`uvms.simulation.spatial.default_gains`: the paper's
+axis (the file's, else the machine's, :func:`uvms.simulation.general.default_gains`: the paper's
 on ``paper-planar``) and the observer's settings by name per task axis (``observer.Gamma``: Γ
 [kg/s] in the diagonal form, γ [1/s] in the scheduled and rate forms, as the scenario file's
 ``[observer.do] Gamma``; ``observer.omega``: ``eso``'s bandwidth ω_o [rad/s]). Each tuned gain is
@@ -47,7 +47,7 @@ from uvms.controllers.base import axis_values, per_axis_fields
 from uvms.observers import observer_spec
 from uvms.simulation.closed_loop import parse_label
 from uvms.simulation.defaults import machine_defaults
-from uvms.simulation.spatial import default_gains, default_observer_gamma, resolve_observer
+from uvms.simulation.general import default_gains, default_observer_gamma, resolve_observer
 
 __all__ = [
     "FACTOR",
@@ -179,12 +179,12 @@ def general_bases(
     """Each label's base gains on the ``machine`` (its name) with an ``m``-axis task, every field filled in.
 
     The controller's: ``base_gains[controller]`` (a scenario file's, one number or m per name),
-    else :func:`~uvms.simulation.spatial.default_gains`, else the gains type's own default; each
+    else :func:`~uvms.simulation.general.default_gains`, else the gains type's own default; each
     per-axis gain as m values. The disturbance observer's, for a label with it: ``{"Gamma":
-    observer_gamma, else the form's default (:func:`~uvms.simulation.spatial.default_observer_gamma`),
+    observer_gamma, else the form's default (:func:`~uvms.simulation.general.default_observer_gamma`),
     "form": observer_gain}`` (the form is kept, never tuned: it decides Γ's unit). Another
     observer's: its settings by name as a run resolves them
-    (:func:`~uvms.simulation.spatial.resolve_observer`, at ``control_period`` [s]) from
+    (:func:`~uvms.simulation.general.resolve_observer`, at ``control_period`` [s]) from
     ``observer_settings[key]`` (a scenario file's ``[observer.KEY]``), each per-axis one m values.
     Every default is the machine's (:func:`uvms.simulation.defaults.machine_defaults`: on
     ``paper-planar`` the paper's), as a run's.

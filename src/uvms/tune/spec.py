@@ -1,7 +1,7 @@
 """What a tuning study is: labels, trials, training and test seeds, the scenario, ranges, budget.
 
 **The scenario** is the paper's planar one (a :class:`~uvms.scenario.Scenario`) or a general one
-(a :class:`~uvms.scenario.SpatialScenario`: any machine, free, planar or fixed base, thrusters or
+(a :class:`~uvms.scenario.GeneralScenario`: any machine, free, planar or fixed base, thrusters or
 direct actuation), and the study records which (:meth:`TuneSpec.machine`): gains tuned on one are
 refused by the readers of another (:func:`uvms.tune.result.check_machine`).
 
@@ -33,9 +33,9 @@ from uvms import fields
 from uvms.controllers import GainWarning
 from uvms.observers import DOGains
 from uvms.observers.do import GAIN_MODES
-from uvms.scenario import Scenario, SpatialScenario, paper
+from uvms.scenario import GeneralScenario, Scenario, paper
 from uvms.simulation.closed_loop import parse_label
-from uvms.simulation.spatial import default_observer_gain, resolve_spatial
+from uvms.simulation.general import default_observer_gain, resolve_general
 from uvms.tune.budget import Budget, budget_metrics
 from uvms.tune.machine import PLANAR_MACHINE, machine_of
 from uvms.tune.space import LabelSpace, general_bases, label_spaces, plain
@@ -58,20 +58,20 @@ class TuneSpec:
     train_seeds: int = 3
     test_seeds: int = 3
     seed: int = 0
-    scenario: SpatialScenario = field(default_factory=lambda: paper(duration=50.0))
+    scenario: GeneralScenario = field(default_factory=lambda: paper(duration=50.0))
     """The scenario every trial runs (its duration, noise and uncertainty included), any machine's;
     the paper's planar settings (a :class:`~uvms.scenario.Scenario`) are taken as their general
     scenario (:meth:`~uvms.scenario.Scenario.to_spatial`), on construction."""
     gains: Mapping[str, Any] = field(default_factory=dict)
     """The base (default) gains by controller key; a key left out has the defaults: a mapping of
     gain names to one number or m, a scenario file's ``[gains.KEY]``, over
-    :func:`~uvms.simulation.spatial.default_gains` (or a gains dataclass, taken by name)."""
+    :func:`~uvms.simulation.general.default_gains` (or a gains dataclass, taken by name)."""
     observer: Any = None
     """The base Γ of the disturbance observer per task axis (a scenario file's ``[observer.do]
     Gamma``; None: the form's default), or a :class:`DOGains` (its Γ, form and coupling)."""
     observer_gain: str | None = None
     """The form of the observer's gain (:data:`uvms.observers.do.GAIN_MODES`); None: the task's
-    default (:func:`~uvms.simulation.spatial.default_observer_gain`)."""
+    default (:func:`~uvms.simulation.general.default_observer_gain`)."""
     observer_settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     """The base settings of the other observers (``eso``...), by observer key and setting name (a
     scenario file's ``[observer.KEY]`` tables); a setting left out has its defaults."""
@@ -94,7 +94,7 @@ class TuneSpec:
         if isinstance(given, Scenario):  # the paper's settings: their general scenario, once
             object.__setattr__(self, "scenario", given.to_spatial())
         self._by_name()
-        if not isinstance(self.scenario, SpatialScenario):
+        if not isinstance(self.scenario, GeneralScenario):
             raise ValueError(
                 f"scenario = a {type(self.scenario).__name__}: must be a scenario (uvms.scenario.paper(), "
                 "uvms.scenario.spatial(), any machine's)"
@@ -167,7 +167,7 @@ class TuneSpec:
         def check(label: str, gains: Any, observer: Any) -> None:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", GainWarning)
-                resolve_spatial(scenario, label, gains=gains, observer_gains=observer)
+                resolve_general(scenario, label, gains=gains, observer_gains=observer)
 
         for label, (gains, observer) in bases.items():  # the base gains must be valid themselves
             check(label, gains, observer)

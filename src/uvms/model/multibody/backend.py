@@ -1,6 +1,6 @@
 """The dynamics backend of a model's tables: the general core, or the paper's closed-form planar model.
 
-The compiled closed loop (:mod:`uvms.simulation.spatial_kernel`) asks a model for its forward
+The compiled closed loop (:mod:`uvms.simulation.kernel`) asks a model for its forward
 dynamics (4 times per RK4 step) and its task-space quantities (once per control sample) through
 :func:`forward_dynamics` and :func:`task_space`. They have the signatures of the core's
 :func:`~uvms.model.multibody.algorithms.forward_dynamics_aba` and
@@ -16,7 +16,7 @@ dynamics (4 times per RK4 step) and its task-space quantities (once per control 
 :func:`~uvms.model.multibody.tables.compile_spec` sets the planar backend when
 :func:`planar_record` maps the spec onto that record, which it does for ``paper-planar``, any
 ``from_planar_params(params)`` and any perturbation of them by
-:func:`~uvms.scenario.spatial_scenario.perturbed_spec` (it scales masses, inertias, added mass and
+:func:`~uvms.scenario.general.perturbed_spec` (it scales masses, inertias, added mass and
 damping, which stay in the record's form), and only for the exact drag integral
 (``drag_points = 0``: the core's Gauss-Legendre rule and the planar midpoint rule differ).
 
