@@ -111,6 +111,7 @@ METRICS = (
     "rms_x",
     "rms_y",
     "rms_z",
+    "e_max",
     "iae_x",
     "iae_y",
     "control_energy",
@@ -119,20 +120,32 @@ METRICS = (
     "thrust_energy",
     "saturation_share",
     "max_roll_pitch_deg",
+    "max_posture_deviation_deg",
     "chattering",
 )
 """Every metric a row may have, in the order of its columns (:data:`ROW_METRICS` and
 :data:`GENERAL_ROW_METRICS`, the rows of older documents, are its parts)."""
 
+OWN_ROW_METRICS = ("e_max", "max_posture_deviation_deg")
+"""The metrics of :data:`METRICS` only the rows of a suite whose entries run on machines of their own
+(suite 2) have: ``e_max``, the peak of the position error's norm ‖e_p‖ [m], and
+``max_posture_deviation_deg``, the largest ``|q_j − posture_j|`` over the joints [deg]
+(:class:`uvms.metrics.Metrics`). Suite 1's and ``spatial-1``'s rows stay as they were."""
 
-def machine_metrics(scenario: SpatialScenario) -> tuple[str, ...]:
+
+def machine_metrics(scenario: SpatialScenario, own: bool = False) -> tuple[str, ...]:
     """The metrics of :data:`METRICS` that ``scenario``'s machine and task have.
 
     ``rms_z`` on a task with a z axis (not a planar one, m = 2), and the machine's measures as a
     sweep's row has them (:func:`uvms.sweeps.loops.absent_measures`: the thrust ones with
     thrusters, the tilt on a free base): suite 1's rows (the paper's machine) are :data:`ROW_METRICS`.
+    :data:`OWN_ROW_METRICS` with ``own`` only (suite 2's rows).
     """
-    drop = {*absent_measures(scenario), *(("rms_z",) if scenario.task_dim == 2 else ())}
+    drop = {
+        *absent_measures(scenario),
+        *(("rms_z",) if scenario.task_dim == 2 else ()),
+        *(() if own else OWN_ROW_METRICS),
+    }
     return tuple(m for m in METRICS if m not in drop)
 
 
@@ -200,6 +213,12 @@ class BenchmarkSpec:
     """Tuned gains by label; a label without an entry runs at its default gains only."""
     tuned_from: str | None = None
     """Where the tuned gains came from (the ``--tuned`` directory)."""
+    tuned_by_scenario: Mapping[str, Mapping[str, Tuned]] = field(default_factory=dict)
+    """Tuned gains per suite entry (by its name), then by label: a suite whose entries run on machines
+    of their own (suite 2), tuned by :mod:`uvms.benchmark.tuning`; an entry without them, none."""
+    tuning: Mapping[str, Any] | None = None
+    """The tuning record the gains of :attr:`tuned_by_scenario` came from (``benchmark.json``'s
+    ``tuning``, :func:`uvms.benchmark.tuning.tune_suite`), stored with the result."""
     base: Mapping[str, Any] | None = None
     """A general suite's base: a general sweep's ``config`` (``{"scenario": SpatialScenario.to_dict(),
     "gains": ..., "observer_gamma": ..., "observer_gain": ...}``, a scenario file's, any machine);
@@ -232,9 +251,16 @@ class BenchmarkSpec:
         if self.tuned and self.suite_version in OWN_MACHINES:
             raise ValueError(
                 f"tuned: suite {self.suite_version}'s scenarios run on machines and tasks of their own, and "
-                "gains tuned on one machine or task are not another's; tuned gains per scenario are not "
-                "built yet: run it at the default gains"
+                "gains tuned on one machine or task are not another's; give them per scenario "
+                "(tuned_by_scenario, uvms.benchmark.tuning)"
             )
+        names = {entry.name for entry in self.scenarios}
+        for name in self.tuned_by_scenario:
+            if name not in names:
+                raise ValueError(
+                    f"tuned_by_scenario: {name!r}: not a scenario of suite {self.suite_version}; "
+                    f"known: {', '.join(sorted(names))}"
+                )
         labels = tuple(self.labels) or default_labels(self.quick)
         if len(set(labels)) != len(labels):
             raise ValueError(f"labels = {','.join(labels)!r}: give one or more distinct labels")
@@ -299,8 +325,11 @@ class BenchmarkSpec:
         return entry.scenario(self.duration or 1.0, self.entry_base(entry), seed)
 
     def entry_metrics(self, entry: SuiteScenario) -> tuple[str, ...]:
-        """The metrics ``entry``'s machine and task have (:func:`machine_metrics`)."""
-        return machine_metrics(self.entry_scenario(entry))
+        """The metrics ``entry``'s machine and task have (:func:`machine_metrics`).
+
+        Suite 2's with :data:`OWN_ROW_METRICS`.
+        """
+        return machine_metrics(self.entry_scenario(entry), self.suite_version in OWN_MACHINES)
 
     def metrics(self) -> tuple[str, ...]:
         """The metrics of the rows: those any entry's machine and task have (:func:`machine_metrics`).
@@ -311,9 +340,16 @@ class BenchmarkSpec:
         found = {m for entry in self.scenarios for m in self.entry_metrics(entry)}
         return tuple(m for m in METRICS if m in found)
 
-    def tuned_labels(self) -> tuple[str, ...]:
-        """The labels that also run at tuned gains, in label order."""
-        return tuple(label for label in self.labels if label in self.tuned)
+    def tuned_for(self, entry: SuiteScenario | None = None) -> Mapping[str, Tuned]:
+        """The tuned gains by label of ``entry``: its own (:attr:`tuned_by_scenario`), else :attr:`tuned`."""
+        if entry is not None and self.tuned_by_scenario:
+            return self.tuned_by_scenario.get(entry.name, {})
+        return self.tuned
+
+    def tuned_labels(self, entry: SuiteScenario | None = None) -> tuple[str, ...]:
+        """The labels that also run at tuned gains (on ``entry``, :meth:`tuned_for`), in label order."""
+        tuned = self.tuned_for(entry)
+        return tuple(label for label in self.labels if label in tuned)
 
 
 @dataclass(frozen=True)
@@ -426,9 +462,9 @@ def plan(spec: BenchmarkSpec) -> list[_Part]:
 
         plain = {label: flat_gains(*bases[label]) for label in spec.labels}
         parts.append(_Part(entry, False, sweeps(spec.labels, {}), plain, draws))
-        for label in spec.tuned_labels():
+        for label in spec.tuned_labels(entry):
             controller, observer = parse_label(label)
-            tuned = spec.tuned[label]
+            tuned = spec.tuned_for(entry)[label]
             extra: dict[str, Any] = {"gains": {**(config.get("gains") or {}), controller: dict(tuned.gains)}}
             if tuned.observer_gains is not None:  # the observer's settings by name (do's form aside)
                 theirs = {
@@ -551,6 +587,7 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
         "suite": [_entry_dict(spec, entry) for entry in spec.scenarios],
         "labels": list(spec.labels),
         "tuned_from": spec.tuned_from,
+        **({} if spec.tuning is None else {"tuning": dict(spec.tuning)}),
         "rows": rows,
     }
     return Benchmark(document, pd.concat(tables, ignore_index=True))

@@ -31,7 +31,7 @@ from uvms.tune.machine import PAPER_MACHINE
 from uvms.tune.result import check_machine
 from uvms.tune.space import OBSERVER_PREFIX
 
-__all__ = ["OBSERVER_PREFIX", "TUNE_FILE", "Tuned", "read_tuned"]
+__all__ = ["OBSERVER_PREFIX", "TUNE_FILE", "Tuned", "read_tuned", "tuned_of"]
 
 TUNE_FILE = "tune.json"
 """The file a tuning result's directory holds."""
@@ -75,18 +75,27 @@ def read_tuned(
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ValueError(f"{path}: cannot be read as JSON: {exc}") from None
-    labels = data.get("labels") if isinstance(data, dict) else None
-    if not isinstance(labels, dict):
-        raise ValueError(f"{path}: labels = {labels!r}: must map each label to its result")
     machine = dict(PAPER_MACHINE) if machine is None else machine
     remedy = (
         "tune on it: `uvms tune` with the benchmark's --scenario, a scenario file or --model (any machine)"
     )
     check_machine(f"--tuned {directory}", data, machine, remedy)
-    return {label: _entry(path, label, entry, observer_gain) for label, entry in labels.items()}
+    return tuned_of(str(path), data, observer_gain)
 
 
-def _entry(path: Path, label: str, entry: Any, observer_gain: str | None) -> Tuned:
+def tuned_of(where: str, data: Any, observer_gain: str | None = None) -> dict[str, Tuned]:
+    """The tuned gains of every label of a tuning outcome ``data`` (``tune.json``'s content), checked.
+
+    ``where`` names it in an error (a file, or ``benchmark.json: tuning.studies.KEY``); its machine
+    is the caller's to check (:func:`~uvms.tune.result.check_machine`).
+    """
+    labels = data.get("labels") if isinstance(data, dict) else None
+    if not isinstance(labels, dict):
+        raise ValueError(f"{where}: labels = {labels!r}: must map each label to its result")
+    return {label: _entry(where, label, entry, observer_gain) for label, entry in labels.items()}
+
+
+def _entry(path: str, label: str, entry: Any, observer_gain: str | None) -> Tuned:
     """One label's tuned gains by name, their names checked (their values by the benchmark's sweep).
 
     The values are checked by the benchmark's sweep (:func:`uvms.simulation.spatial.resolve_spatial`)

@@ -105,12 +105,9 @@ def build_spec(
     from uvms.benchmark.suite import protocol as protocol_of
 
     version, base = _suite_and_base(suite, scenario_file, model)
-    if tuned is not None and version in OWN_MACHINES:
-        raise UserError(
-            f"--tuned {tuned}: suite {version}'s scenarios run on machines and tasks of their own, and a "
-            "tuning result holds one machine's gains; tuned gains per scenario are not built yet: leave "
-            "--tuned out"
-        )
+    own = version in OWN_MACHINES
+    if tuned is not None and not own and not (tuned / "tune.json").is_file():
+        _refuse_other_suite(tuned, version)
     protocol = protocol_of(version, quick)
     quick_protocol = protocol_of(version, True)
     if quick and seeds is not None and seeds != quick_protocol.seeds:
@@ -126,9 +123,9 @@ def build_spec(
     check_budget_setting()
     try:
         probe = BenchmarkSpec(suite_version=version, labels=wanted, quick=quick, base=base)
-        found = {} if tuned is None else read_tuned(tuned, probe.machine(), _form(probe))
-        _check_tuned(tuned, found, wanted, quiet)
-        return BenchmarkSpec(
+        found = {} if tuned is None or own else read_tuned(tuned, probe.machine(), _form(probe))
+        _check_tuned(None if own else tuned, found, wanted, quiet)
+        spec = BenchmarkSpec(
             suite_version=version,
             labels=wanted,
             seeds=protocol.seeds if seeds is None else seeds,
@@ -138,12 +135,39 @@ def build_spec(
             tuned_from=None if tuned is None else str(tuned),
             base=base,
         )
+        if tuned is not None and own:  # suite 2: the tuned gains per scenario of an earlier --tune
+            from uvms.benchmark.tuning import apply_tuning, read_tuning
+
+            spec = apply_tuning(spec, read_tuning(tuned, version), f"--tuned {tuned}")
+            _check_tuned(tuned, _tuned_labels(spec), wanted, quiet)
+        return spec
     except ValueError as exc:
         text = str(exc)
         for name in ("labels", "seeds", "suite_version"):
             if text.startswith(f"{name}"):
                 text = f"--{'suite' if name == 'suite_version' else name}{text[len(name) :]}"
         raise UserError(text) from None
+
+
+def _refuse_other_suite(tuned: Path, version: str) -> None:
+    """Refuse ``--tuned DIR`` holding a benchmark result (of suite 2's ``--tune``) on another suite."""
+    path = tuned / "benchmark.json"
+    if not path.is_file():
+        return  # read_tuned names the missing tune.json
+    try:
+        theirs = json.loads(path.read_text(encoding="utf-8")).get("suite_version")
+    except (OSError, ValueError, AttributeError):
+        theirs = None
+    raise UserError(
+        f"--tuned {tuned}: suite_version = {theirs!r}: a benchmark result's tuned gains, and this run is "
+        f"suite {version!r}; gains tuned on one suite's scenarios are not another's (give a `uvms tune "
+        "--out` directory)"
+    )
+
+
+def _tuned_labels(spec: BenchmarkSpec) -> dict[str, Any]:
+    """The labels tuned on any of ``spec``'s scenarios (suite 2's per-scenario gains)."""
+    return {label: True for tuned in spec.tuned_by_scenario.values() for label in tuned}
 
 
 def _form(spec: BenchmarkSpec) -> str:
@@ -233,27 +257,68 @@ def _row_table(rows: list[dict[str, Any]], title: str, metrics: tuple[str, ...])
     return table
 
 
+def _tune(spec: BenchmarkSpec, quiet: bool) -> BenchmarkSpec:
+    """``spec`` at the gains its ``--tune`` studies find (:func:`uvms.benchmark.tuning.tune_suite`)."""
+    from uvms.benchmark.tuning import apply_tuning, tune_suite, tuning_protocol
+
+    with WorkProgress("tune", "trials", quiet) as bar:
+        try:
+            record = tune_suite(spec, tuning_protocol(spec.quick), bar.update)
+        except KeyboardInterrupt:
+            raise Interrupted("interrupted; a benchmark keeps nothing of a partial tuning") from None
+        except ValueError as exc:
+            raise UserError(f"--tune: {exc}") from None
+    try:
+        return apply_tuning(spec, record)
+    except ValueError as exc:
+        raise UserError(f"--tune: {exc}") from None
+
+
+def _check_tune(spec: BenchmarkSpec, tuned: Path | None) -> None:
+    """Refuse ``--tune`` off suite 2, or with ``--tuned``; build (and so check) every study."""
+    from uvms.benchmark.suite import OWN_MACHINES
+    from uvms.benchmark.tuning import groups, study_spec, tuning_protocol
+
+    if spec.suite_version not in OWN_MACHINES:
+        raise UserError(
+            f"--tune: suite {spec.suite_version} runs one machine; tune it with `uvms tune --out DIR` and "
+            f"give --tuned DIR (--tune tunes suite {', '.join(OWN_MACHINES)}'s machines each)"
+        )
+    if tuned is not None:
+        raise UserError(f"--tune with --tuned {tuned}: give one (--tuned reuses the gains --tune stored)")
+    try:
+        for entries in groups(spec).values():
+            study_spec(spec, entries, tuning_protocol(spec.quick))
+    except ValueError as exc:
+        raise UserError(f"--tune: {exc}") from None
+
+
 def run(
-    spec: BenchmarkSpec, out: Path, force: bool, old: dict[str, Any] | None, as_json: bool, quiet: bool
+    spec: BenchmarkSpec,
+    out: Path,
+    force: bool,
+    old: dict[str, Any] | None,
+    as_json: bool,
+    quiet: bool,
+    tune: bool = False,
 ) -> None:
-    """Body of ``uvms benchmark`` once the options are checked: lock, run, write, report."""
+    """Body of ``uvms benchmark`` once the options are checked: lock, tune (``--tune``), run, write."""
     from uvms.benchmark import changes, run_benchmark
     from uvms.benchmark.store import BENCHMARK_FILE, RUNS_FILE, save_benchmark
     from uvms.report.leaderboard import LEADERBOARD_NAME, write_leaderboard
     from uvms.sweeps import SweepError
 
     # Locked (one writer per folder); the bar shows from the first report.
-    with (
-        Output(out, force, "uvms benchmark") as output,
-        WorkProgress("benchmark", "runs", quiet) as bar,
-        output.abandon_empty(),
-    ):
-        try:
-            result = run_benchmark(spec, bar.update)
-        except KeyboardInterrupt:
-            raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
-        except (SweepError, ValueError) as exc:
-            raise UserError(str(exc)) from None
+    with Output(out, force, "uvms benchmark") as output, output.abandon_empty():
+        if tune:
+            spec = _tune(spec, quiet)
+        with WorkProgress("benchmark", "runs", quiet) as bar:
+            try:
+                result = run_benchmark(spec, bar.update)
+            except KeyboardInterrupt:
+                raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
+            except (SweepError, ValueError) as exc:
+                raise UserError(str(exc)) from None
         folder = output.folder
         assert folder is not None
         try:
@@ -317,8 +382,20 @@ def benchmark(
     ] = None,
     tuned: Annotated[
         Path | None,
-        typer.Option(help="A `uvms tune --out` directory: its labels run at their tuned gains too."),
+        typer.Option(
+            help="A `uvms tune --out` directory: its labels run at their tuned gains too (suite 2: an "
+            "earlier `--suite 2 --tune` result's directory, whose benchmark.json stores its tuned gains)."
+        ),
     ] = None,
+    tune: Annotated[
+        bool,
+        typer.Option(
+            "--tune",
+            help="Suite 2: first tune every label on equal terms on each machine and task (30 trials on 3 "
+            "training seeds of 30 s; --quick: 3 trials on 1 seed of 10 s), training seeds disjoint from "
+            "the test seeds; the tuned gains run too and are stored in benchmark.json.",
+        ),
+    ] = False,
     compare: Annotated[
         Path | None, typer.Option(help="An earlier benchmark.json: say what changed since.")
     ] = None,
@@ -362,11 +439,17 @@ def benchmark(
         uvms benchmark --scenario spatial --quick --out bench-sp
 
         uvms benchmark --suite 2 --quick --out bench-2
+
+        uvms benchmark --suite 2 --quick --tune --out bench-2t
+
+        uvms benchmark --suite 2 --quick --tuned bench-2t --out bench-2r
     """
     from uvms.benchmark import load
 
     try:
         spec = build_spec(quick, labels, seeds, suite, tuned, quiet, scenario_file, model)
+        if tune:
+            _check_tune(spec, tuned)
         if not spec.general:
             say_default_gain_warnings(spec.labels, quiet)  # every label runs at its default gains
         _check_size(spec, quiet)
@@ -376,7 +459,7 @@ def benchmark(
                 old = load(compare)
             except ValueError as exc:
                 raise UserError(f"--compare {exc}") from None
-        run(spec, out, force, old, as_json, quiet)
+        run(spec, out, force, old, as_json, quiet, tune)
     except UserError as exc:
         raise fail(str(exc), exc.code) from None
 

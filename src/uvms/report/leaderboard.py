@@ -36,11 +36,13 @@ HEADERS = {
     "rms_x": "RMS x [m]",
     "rms_y": "RMS y [m]",
     "rms_z": "RMS z [m]",
+    "e_max": "peak ‖e‖ [m]",
     **EFFORT_HEADERS,
     "control_energy": "control energy ∫‖τ‖² dt [N² s]",
     "thrust_energy": "thrust energy ∫ΣT² dt [N² s]",
     "saturation_share": "saturation share [-]",
     "max_roll_pitch_deg": "max roll/pitch [deg]",
+    "max_posture_deviation_deg": "max posture deviation [deg]",
 }
 """The header of each metric of a row (docs/metrics.md, docs/benchmark.md)."""
 WIDTH = 90

@@ -144,12 +144,19 @@ def flat_gains(gains: Mapping[str, Any], observer: Mapping[str, Any] | None) -> 
 
 
 def centre(values: Sequence[float]) -> float:
-    """The one number of a per-axis gain: its value if every axis has it, else the geometric mean."""
+    """The one number of a per-axis gain: its value if every axis has it, else the geometric mean.
+
+    The geometric mean of the axes above 0: an axis at 0 (a pose task's integral gain on the
+    orientation rows) stays 0 when the gain is scaled (:func:`axis_values_at`); 0 if none is.
+    """
     if all(v == values[0] for v in values):
         return float(values[0])
-    if len(values) == 2:
-        return math.sqrt(values[0] * values[1])
-    return math.exp(math.fsum(math.log(v) for v in values) / len(values))
+    positive = [float(v) for v in values if v > 0]
+    if not positive:
+        return 0.0
+    if len(positive) == 2:
+        return math.sqrt(positive[0] * positive[1])
+    return math.exp(math.fsum(math.log(v) for v in positive) / len(positive))
 
 
 def axis_values_at(base: Sequence[float], value: float) -> tuple[float, ...]:
@@ -326,11 +333,14 @@ def label_spaces(
                 continue
             value = (obs if is_observer else gains)[name]
             mid = centre(value) if per_axis else float(value)
+            if not mid > 0 and name not in given[label]:
+                continue  # a gain off on every axis (0) has no log-uniform range around it
             around = (mid / FACTOR, mid * FACTOR)
             if is_observer and name in own_ranges:  # the module's bounds hold on every axis
                 low, high = own_ranges[name]
                 # a per-axis tuned number is the centre of the axes', which keep their ratios
-                around = (low * mid / min(value), high * mid / max(value)) if per_axis else (low, high)
+                axes = [v for v in value if v > 0] if per_axis else []
+                around = (low * mid / min(axes), high * mid / max(axes)) if per_axis else (low, high)
             low, high = given[label].get(name, around)
             found.append(GainRange(name, low, high, min(max(mid, low), high), per_axis, is_observer))
         space = LabelSpace(label, gains, obs, tuple(found))
