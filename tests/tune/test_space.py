@@ -133,3 +133,15 @@ def test_nftsmc_gains_take_a_tuned_gamma_within_its_rule() -> None:
     gains, observer = space.gains_at({**space.base_params(), "gamma": 1.9})
     assert gains["gamma"] == 1.9
     assert observer is None
+
+
+def test_a_per_axis_gain_off_on_some_axes_scales_the_others_and_keeps_them_off() -> None:
+    # a pose task's pid: Ki on the position rows, 0 on the orientation ones (math domain error before)
+    from uvms.tune.space import axis_values_at, centre
+
+    base = (80.0, 80.0, 20.0, 0.0, 0.0, 0.0)
+    assert centre(base) == pytest.approx(math.exp((2 * math.log(80.0) + math.log(20.0)) / 3))
+    scaled = axis_values_at(base, 2 * centre(base))
+    assert scaled[:3] == pytest.approx((160.0, 160.0, 40.0))
+    assert scaled[3:] == (0.0, 0.0, 0.0)
+    assert centre((0.0, 0.0)) == 0.0

@@ -18,7 +18,11 @@ without ``metrics`` has :data:`~uvms.benchmark.run.ROW_METRICS`, and each suite 
 suite is ``{"name", "description", "changes"}``. A suite whose entries have machines of their own
 (suite 2) lists each entry's ``base``, ``plant``, ``metrics`` and ``scenario`` too (``drawn``: the
 rule of each field drawn per seed), a row of an entry that draws fields their values per seed index
-(``"drawn": {"current_direction": [...]}``), and a metric the row's machine has not is ``null``.
+(``"drawn": {"current_direction": [...]}``), and a metric the row's machine has not is ``null``;
+its rows also have :data:`~uvms.benchmark.run.OWN_ROW_METRICS` (``e_max``,
+``max_posture_deviation_deg``), and a run with ``--tune`` (or ``--tuned DIR``) stores its tuned gains
+under ``tuning`` (:mod:`uvms.benchmark.tuning`: ``{"suite_version", "protocol", "labels",
+"scenarios": {entry: group}, "studies": {group: tune.json's content}, "wall_s", "from"}``).
 
 A metric is the median over the completed seeds and its band ``[p05, p95]``; ``null`` where no
 run completed. :func:`changes` says what differs between two documents: the suite, the protocol,
@@ -34,8 +38,8 @@ from pathlib import Path
 from typing import Any
 
 from uvms.atomic import SIDECAR, verify
-from uvms.benchmark.run import GENERAL_ROW_METRICS, ROW_METRICS, SCHEMA, row_metrics
-from uvms.benchmark.suite import SUITES
+from uvms.benchmark.run import GENERAL_ROW_METRICS, OWN_ROW_METRICS, ROW_METRICS, SCHEMA, row_metrics
+from uvms.benchmark.suite import OWN_MACHINES, SUITES
 
 __all__ = ["TOLERANCE", "Change", "changes", "load", "problems", "row_key"]
 
@@ -101,6 +105,15 @@ def problems(doc: Any) -> list[str]:
         if not _is(doc["protocol"].get(key), kind):
             out.append(f"protocol.{key} = {doc['protocol'].get(key)!r}: must be {kind.__name__}")
     known = (*ROW_METRICS, *(m for m in GENERAL_ROW_METRICS if m not in ROW_METRICS))
+    if doc["suite_version"] in OWN_MACHINES:  # suite 2's rows: the peak error and posture too
+        known = (*known, *OWN_ROW_METRICS)
+    tuning = doc.get("tuning")
+    if tuning is not None and not (
+        isinstance(tuning, dict)
+        and isinstance(tuning.get("studies"), dict)
+        and isinstance(tuning.get("scenarios"), dict)
+    ):
+        out.append("tuning: must be an object with studies and scenarios (uvms.benchmark.tuning)")
     listed = doc.get("metrics", list(ROW_METRICS))
     if not (isinstance(listed, list) and listed and all(m in known for m in listed)):
         out.append(f"metrics = {listed!r}: must list metrics among {', '.join(known)}")
