@@ -425,7 +425,10 @@ def benchmark(
     rows of RMS, control and thrust energy, saturation share, max tilt and chattering. --suite 2
     runs each scenario on its own machine (the BlueROV2 Heavy with its arm in a current drawn per
     seed, on the pose task, picking up a payload and losing a thruster at 20 s; the RexROV with its
-    arm; the fixed Alpha 5), 10 seeds of 60 s (--quick: 3 of 30 s). Writes
+    arm; the fixed Alpha 5), 10 seeds of 60 s (--quick: 3 of 30 s), rows with the peak error and
+    the posture deviation too; with --tune it first tunes every label on equal terms on each machine
+    and task (training seeds disjoint from the test seeds) and stores the gains in benchmark.json,
+    which --tuned DIR reuses. Writes
     --out/benchmark.json (a stable schema), index.html (a sortable leaderboard) and runs.parquet.
 
     Examples
