@@ -120,7 +120,7 @@ def _logging(scenario: Any, every: int) -> Any:
     return scenario.replace(log_period=every * scenario.control_period)
 
 
-def _resolve_spatial(
+def _resolve_run(
     scenario: GeneralScenario, point: Mapping[str, float], label: str, seed: int, config: Any
 ) -> GeneralRun:
     settings = spatial_observer_settings(label, config, point) or {}
@@ -169,7 +169,7 @@ def spatial_row(result: Result) -> dict[str, Any]:
     return row
 
 
-def _run_spatial(
+def _run_one(
     runs: Sequence[GeneralRun], every: int, threads: int, flag: npt.NDArray[np.int64]
 ) -> tuple[Measures, np.ndarray, npt.NDArray[np.int64]]:
     batch = simulate_batch(runs, keep_logs=False, trace=True, threads=threads, stop=flag)
@@ -177,7 +177,7 @@ def _run_spatial(
     return measures, batch.traces, batch.status
 
 
-SWEEP_LOOP = SweepLoop(_logging, _resolve_spatial, _run_spatial)
+SWEEP_LOOP = SweepLoop(_logging, _resolve_run, _run_one)
 """How every sweep's runs resolve, log and run: the one loop, for every machine."""
 
 
