@@ -6,7 +6,6 @@ import copy
 import json
 import re
 import warnings
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -38,13 +37,6 @@ from uvms.sweeps.spec import SweepSpec
 
 LABELS = ("csmc", "nftsmc+do")
 DURATION = 0.5
-
-
-@pytest.fixture(autouse=True)
-def _paper_gamma() -> Iterator[None]:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
-        yield
 
 
 def _tune_file(folder: Path, gains: dict[str, Any]) -> Path:

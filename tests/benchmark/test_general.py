@@ -8,8 +8,6 @@ seeds; tuned gains from a study on another machine are refused in one line.
 from __future__ import annotations
 
 import json
-import warnings
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +28,6 @@ from uvms.benchmark import (
 )
 from uvms.benchmark.run import machine_metrics, plan
 from uvms.cli import app
-from uvms.controllers import GainWarning
 from uvms.report.leaderboard import HEADERS, build_leaderboard
 from uvms.scenario import spatial
 from uvms.simulation.general import simulate_general
@@ -42,13 +39,6 @@ PLANT = {"kind": "general", "model": "bluerov2-heavy-alpha", "task_dim": 3}
 TUNED = {"K": 3.0, "Phi": [0.04, 0.05, 0.06], "lam": 2.0}
 
 runner = CliRunner()
-
-
-@pytest.fixture(autouse=True)
-def _paper_gamma() -> Iterator[None]:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
-        yield
 
 
 def _tune_file(folder: Path, gains: dict[str, Any], plant: dict[str, Any] | None) -> Path:

@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-import warnings
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -32,7 +30,6 @@ from uvms.benchmark.suite import (
     current_direction,
 )
 from uvms.cli import app
-from uvms.controllers import GainWarning
 from uvms.report.leaderboard import build_leaderboard
 from uvms.report.median_view import median_views
 from uvms.scenario import Payload, ThrusterLoss, spatial
@@ -42,13 +39,6 @@ from uvms.sweeps.spec import SweepSpec, seed_of
 
 ENTRIES = {entry.name: entry for entry in SUITES["2"]}
 runner = CliRunner()
-
-
-@pytest.fixture(autouse=True)
-def _paper_gamma() -> Iterator[None]:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
-        yield
 
 
 def test_suite_2_has_the_issues_entries_each_on_its_machine() -> None:

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import warnings
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -43,13 +42,6 @@ from uvms.tune.spec import run_seed
 runner = CliRunner()
 LABELS = ("pid",)
 TINY = TuningProtocol(trials=2, train_seeds=1, duration=2.0)
-
-
-@pytest.fixture(autouse=True)
-def _quiet_gains() -> Iterator[None]:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
-        yield
 
 
 def test_one_study_per_machine_and_task_on_its_first_entry() -> None:
