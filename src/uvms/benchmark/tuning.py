@@ -30,13 +30,13 @@ The protocol: :data:`QUICK_TUNING` (``--quick``: 3 trials, 1 training seed of 10
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from uvms.atomic import json_safe
 from uvms.benchmark.run import BenchmarkSpec
 from uvms.benchmark.schema import load
 from uvms.benchmark.suite import BASE_SEED, OWN_MACHINES, SuiteScenario
@@ -186,21 +186,10 @@ def tune_suite(
         "protocol": protocol.to_dict(),
         "labels": list(spec.labels),
         "scenarios": {entry.name: key for key, entries in found.items() for entry in entries},
-        "studies": _finite(results),
+        "studies": json_safe(results),  # benchmark.json is strict JSON
         "wall_s": time.perf_counter() - start,
         "from": None,
     }
-
-
-def _finite(value: Any) -> Any:
-    """``value`` with every non-finite number as ``None`` (``benchmark.json`` is strict JSON)."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_finite(v) for v in value]
-    return value
 
 
 def read_tuning(directory: str | Path, suite_version: str) -> dict[str, Any]:
