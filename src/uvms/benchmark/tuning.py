@@ -24,7 +24,7 @@ tuning again (:func:`read_tuning`, :func:`apply_tuning`); a result of another su
 refused in one line.
 
 The protocol: :data:`QUICK_TUNING` (``--quick``: 3 trials, 1 training seed of 10 s) and
-:data:`FULL_TUNING` (30 trials, 3 training seeds of 30 s).
+:data:`FULL_TUNING` (30 trials, 2 training seeds of 20 s).
 """
 
 from __future__ import annotations
@@ -87,8 +87,13 @@ class TuningProtocol:
 
 QUICK_TUNING = TuningProtocol(trials=3, train_seeds=1, duration=10.0)
 """``--quick --tune``: a first look at tuned gains."""
-FULL_TUNING = TuningProtocol(trials=30, train_seeds=3, duration=30.0)
-"""``--tune`` under the full protocol."""
+FULL_TUNING = TuningProtocol(trials=30, train_seeds=2, duration=20.0)
+"""``--tune`` under the full protocol.
+
+30 trials: TPE's 10 seeded start-up trials (the first the default gains) and 20 guided ones. Two
+training seeds of 20 s (past the start's transient, two draws of the current) keep the four
+studies of 18 labels at about 40 minutes on 2 cores; three seeds of 30 s would be 2.25× that,
+most of it the RexROV at its 0.2 ms step (docs/benchmark.md, "Suite 2 with tuned baselines")."""
 
 
 def tuning_protocol(quick: bool) -> TuningProtocol:

@@ -391,8 +391,8 @@ def benchmark(
         bool,
         typer.Option(
             "--tune",
-            help="Suite 2: first tune every label on equal terms on each machine and task (30 trials on 3 "
-            "training seeds of 30 s; --quick: 3 trials on 1 seed of 10 s), training seeds disjoint from "
+            help="Suite 2: first tune every label on equal terms on each machine and task (30 trials on 2 "
+            "training seeds of 20 s; --quick: 3 trials on 1 seed of 10 s), training seeds disjoint from "
             "the test seeds; the tuned gains run too and are stored in benchmark.json.",
         ),
     ] = False,
