@@ -169,7 +169,8 @@ def test_new_spatial_writes_the_spatial_template_and_show_and_check_read_it(tmp_
     assert runner.invoke(app, ["scenario", "new", str(planar)]).exit_code == 0
     assert (
         runner.invoke(app, ["scenario", "check", str(planar)]).stdout
-        == f"{planar}: a planar scenario: 200 s\n"
+        == f"{planar}: a planar scenario: 200 s (the paper-planar form; `uvms scenario convert FILE "
+        "NEW.toml` writes it in the general form)\n"
     )
 
 

@@ -1,4 +1,4 @@
-"""``uvms scenario show``, ``check`` and ``new``: scenario files (planar or spatial) from the command line.
+"""``uvms scenario show``, ``check``, ``new`` and ``convert``: scenario files from the command line.
 
 Each command loads and validates (the built-in configuration or a file), makes one library call
 and writes its output: the TOML on standard output, or the template file. A bad file exits with
@@ -178,13 +178,56 @@ def _text(file: Path, spatial: bool, model: str | None) -> str:
     return text
 
 
+def convert(
+    source: Annotated[
+        Path, typer.Argument(help="A paper-planar scenario file (TOML, a top-level [params]).")
+    ],
+    file: Annotated[Path, typer.Argument(help="The general-form scenario file to write (TOML).")],
+    force: Annotated[bool, typer.Option("--force", help="Overwrite the files if they exist.")] = False,
+) -> None:
+    """Write a paper-planar scenario file in the general form, the one scenario-file format.
+
+    The general file (its [scenario] names the machine, `model = ...`) runs the same closed loop as
+    the planar file, run for run: the scenario on `paper-planar`, or with the file's [params] on a
+    model file written beside FILE (FILE's name with `.model.toml`); every controller's gains and
+    the observer's Γ as the file gives them. Both files are read back and checked before the
+    command says it wrote them. Planar files keep loading as they are.
+
+    Examples
+    --------
+        uvms scenario convert my-planar.toml my-scenario.toml
+
+        uvms simulate --scenario my-scenario.toml
+    """
+    from uvms.config import ConfigError, load
+    from uvms.config.convert import write_general
+    from uvms.config.general import GeneralConfig, load_general
+    from uvms.controllers import GainWarning
+    from uvms.scenario.to_spatial import NoCounterpart
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)  # the file's gains run as they are
+        try:
+            config = load(source)
+            if isinstance(config, GeneralConfig):
+                raise fail(f"{source}: is a general scenario file already (its [scenario] names its model)")
+            model_file = write_general(config, file, lambda path, text: write_new_file(path, text, force))
+            load_general(file)  # read back: what the command wrote runs
+        except ConfigError as exc:
+            raise fail(str(exc)) from None
+        except NoCounterpart as exc:
+            raise fail(f"{source}: {exc}") from None
+    wrote = f"{file}" + ("" if model_file is None else f" and its model {model_file}")
+    err.print(f"wrote {escape(wrote)}", highlight=False)
+
+
 def register(app: typer.Typer) -> None:
-    """Add the group ``scenario`` (``show``, ``check``, ``new``) to ``app``."""
+    """Add the group ``scenario`` (``show``, ``check``, ``new``, ``convert``) to ``app``."""
     group = typer.Typer(
-        help="Scenario files: print a built-in one or a file as TOML, check a file, or write an "
-        "annotated template (planar or spatial).",
+        help="Scenario files: print a built-in one or a file as TOML, check a file, write an "
+        "annotated template (planar or spatial), or convert a planar file to the general form.",
         no_args_is_help=True,
         rich_markup_mode=None,
     )
-    add_commands(group, show, check, new)
+    add_commands(group, show, check, new, convert)
     app.add_typer(group, name="scenario")

@@ -73,7 +73,10 @@ class Config:
 
     def summary(self) -> str:
         """What the configuration holds, in a few words (``uvms scenario check``)."""
-        return f"a planar scenario: {self.scenario.duration:g} s"
+        return (
+            f"a planar scenario: {self.scenario.duration:g} s (the paper-planar form; "
+            "`uvms scenario convert FILE NEW.toml` writes it in the general form)"
+        )
 
 
 def default_config() -> Config:

@@ -1,0 +1,80 @@
+"""A paper-planar scenario file in the general form: :func:`general_of` (``uvms scenario convert``).
+
+The general form (:class:`~uvms.config.GeneralConfig`, a ``[scenario]`` that names its
+``model``) is the one scenario-file format. Today's paper-planar files (a top-level ``[params]``,
+:class:`~uvms.config.Config`) keep loading as they are; :func:`general_of` writes one in the
+general form, which runs the same closed loop bit for bit (docs/one-loop.md):
+
+- the scenario by :meth:`uvms.scenario.Scenario.to_spatial` (``paper-planar``, or the file's
+  ``[params]`` as ``from_planar_params``; every planar setting maps onto its counterpart);
+- every controller's gains by name, a per-axis gain as its (x, y) pair
+  (:func:`uvms.controllers.base.by_name`);
+- the disturbance observer's Γ per task axis and its form (``[observer.do]``).
+
+What the general form cannot hold is refused in one line naming the field, its value and the rule
+(:class:`~uvms.scenario.to_spatial.NoCounterpart`): the observer's ``coupling = false`` (the general
+file has no coupling setting; the planar file runs it as it is).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from pathlib import Path
+
+from uvms.config.general import GeneralConfig
+from uvms.config.loader import Config
+from uvms.controllers.base import by_name
+from uvms.scenario.to_spatial import NoCounterpart
+
+__all__ = ["general_of", "write_general"]
+
+
+def general_of(config: Config) -> GeneralConfig:
+    """The general-form configuration that runs ``config``'s closed loop, run for run.
+
+    Raises
+    ------
+    NoCounterpart
+        A setting the general form has none for, in one line (field, value, rule).
+    """
+    observer = config.observer
+    if not observer.coupling:
+        raise NoCounterpart(
+            f"observer.do.coupling = {observer.coupling!r}: the general form keeps the observer's "
+            "-(ds/de') o s term (eq. 20) always (no counterpart in the general scenario file; the "
+            "planar file runs as it is)"
+        )
+    scenario = config.scenario.to_spatial()  # NoCounterpart: a scenario setting without one
+    return GeneralConfig(
+        scenario=scenario,
+        gains={key: by_name(gains) for key, gains in config.gains.items()},
+        observer_gamma=tuple(observer.Gamma),
+        observer_gain=observer.form,
+    )
+
+
+def write_general(config: Config, file: Path, write: Callable[[Path, str], None]) -> Path | None:
+    """Write ``config`` in the general form to ``file`` by ``write(path, text)``; its model file, if any.
+
+    A plant that is not a preset (the file's own ``[params]``) goes first to a model file beside
+    ``file`` (its name with ``.model.toml``; :func:`uvms.models.files.to_toml` reads back to an
+    equal spec, so the planar dynamics backend is chosen as before), named relative to ``file``'s
+    folder. Returns that model file's path, or None.
+    """
+    from uvms.config.template import to_toml
+    from uvms.fields import format_value
+    from uvms.models.files import to_toml as model_toml
+    from uvms.models.spec import ModelSpec
+
+    general = general_of(config)
+    spec = general.scenario.model
+    if not isinstance(spec, ModelSpec):
+        write(file, to_toml(general))
+        return None
+    model_file = file.with_name(file.name.removesuffix(".toml") + ".model.toml")
+    write(model_file, model_toml(spec))
+    where = str(model_file.absolute())  # the scenario checks that its model loads
+    text = to_toml(dataclasses.replace(general, scenario=general.scenario.replace(model=where)))
+    write(file, text.replace(f"model = {format_value(where)}", f"model = {format_value(model_file.name)}", 1))
+    return model_file
