@@ -240,6 +240,8 @@ def test_runs_scenario_and_versions_are_those_of_the_run_files(results: Path, pa
     assert scenario["uncertainty"] == "0.2"
     # the paper's scenario is its general form on its machine (uvms.scenario.Scenario.to_spatial)
     assert scenario["current_velocity"] == "(0.1, 0.2, 0)"
+    # what it replaces takes no effect and is not shown (uvms.report.page.in_effect)
+    assert not {"current_speed", "current_direction", "current_elevation"} & set(scenario)
     assert scenario["model"] == "paper-planar"
     assert scenario["uncertainty_draw"] == "planar"
     units = {row[0].text: row[-1].text for row in page.tables["scenario-table"] if len(row) == 3}
@@ -707,3 +709,14 @@ def test_a_study_tuned_on_another_machine_is_refused(results: Path, tmp_path: Pa
         match=r"tuned on bluerov2-heavy-alpha \(general, task_dim 3\), but this run is on paper-planar",
     ):
         build_report(results / "compare", tune_dir=folder)
+
+
+def test_a_current_given_as_a_velocity_hides_only_what_it_replaces() -> None:
+    from uvms.report.page import in_effect
+    from uvms.scenario import paper, spatial
+
+    general = paper().to_dict()
+    shown = in_effect(general)
+    assert set(general) - set(shown) == {"current_speed", "current_direction", "current_elevation"}
+    # a current from its speed and direction (the spatial scenario's) shows them all
+    assert in_effect(spatial().to_dict()) == spatial().to_dict()

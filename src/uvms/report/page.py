@@ -800,8 +800,22 @@ def _runs(comparison: ComparisonRecord) -> Runs:
     return Runs(rows, missing, _again(comparison).removesuffix(" --force"))
 
 
+REPLACED_BY = {"current_velocity": ("current_speed", "current_direction", "current_elevation")}
+"""A general scenario's settings that, given, replace others (left at their defaults): not shown."""
+
+
+def in_effect(scenario: Mapping[str, Any]) -> dict[str, Any]:
+    """A run's scenario without the settings that another one given replaces (:data:`REPLACED_BY`).
+
+    The paper's general scenario gives ``current_velocity``, the planar ``(V_c,x, V_c,y)``
+    exactly; its speed, direction and elevation, at their defaults, take no effect.
+    """
+    hidden = {name for key, names in REPLACED_BY.items() if scenario.get(key) is not None for name in names}
+    return {key: value for key, value in scenario.items() if key not in hidden}
+
+
 def _scenario(comparison: ComparisonRecord) -> ScenarioTable | None:
-    by_label = {label: run.scenario for label, run in comparison.runs.items() if run.scenario}
+    by_label = {label: in_effect(run.scenario) for label, run in comparison.runs.items() if run.scenario}
     if not by_label:
         return None
     columns = _group_equal(by_label)
