@@ -208,3 +208,124 @@ def test_the_plan_runs_each_entry_at_its_own_tuned_gains() -> None:
     assert tuned[0].gains["pid"]["Kp"] == [3.0] * 6
     with pytest.raises(ValueError, match=r"^tuned_by_scenario: 'nowhere': not a scenario of suite 2"):
         BenchmarkSpec(suite_version="2", labels=LABELS, tuned_by_scenario={"nowhere": {}})
+
+
+def _options_given(monkeypatch: pytest.MonkeyPatch, args: list[str], tmp_path: Path) -> dict[str, Any]:
+    """What ``uvms benchmark ARGS`` hands its body (``uvms.cli.benchmark.run``), which runs nothing here."""
+    import uvms.cli.benchmark as command
+
+    seen: dict[str, Any] = {}
+
+    def body(spec: BenchmarkSpec, *rest: Any) -> None:
+        seen.update(spec=spec, tune=rest[5], backend=rest[6])
+
+    monkeypatch.setattr(command, "run", body)
+    result = runner.invoke(app, ["benchmark", *args, "--labels", "pid", "--out", str(tmp_path / "o")])
+    assert result.exit_code == 0, result.output
+    seen["output"] = result.output
+    return seen
+
+
+@pytest.mark.parametrize(
+    ("args", "tunes"),
+    [
+        (["--suite", "2", "--quick"], True),  # the issue's default: default and tuned gains
+        (["--suite", "2", "--quick", "--tune"], True),
+        (["--suite", "2", "--quick", "--no-tune"], False),
+        (["--suite", "1", "--quick"], False),  # suites 1 and spatial-1 as before
+        (["--suite", "1", "--quick", "--no-tune"], False),
+        (["--scenario", "spatial", "--quick"], False),
+    ],
+)
+def test_suite_2_tunes_by_default_the_others_do_not(
+    args: list[str], tunes: bool, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    assert _options_given(monkeypatch, args, tmp_path)["tune"] is tunes
+
+
+def test_stored_gains_are_reused_without_tuning() -> None:
+    from uvms.cli.benchmark import _resolve_tune
+
+    spec = BenchmarkSpec(suite_version="2", labels=LABELS, quick=True)
+    assert _resolve_tune(spec, None, None) is True
+    assert _resolve_tune(spec, None, Path("earlier")) is False  # --tuned DIR: its gains, not tuned again
+    assert _resolve_tune(spec, False, None) is False
+    assert _resolve_tune(BenchmarkSpec(suite_version="1", labels=LABELS), None, None) is False
+
+
+def test_the_estimate_counts_the_tuning_trials_and_the_tuned_runs() -> None:
+    from uvms.cli._source import step_cost
+
+    spec = BenchmarkSpec(suite_version="2", labels=LABELS, quick=True)
+    studies = [study_spec(spec, entries, QUICK_TUNING) for entries in groups(spec).values()]
+    # each study: its trials on the training seeds, tuned and default gains on its test seed, and
+    # the budget's reference (nftsmc+do, not tuned here) at its defaults on the training seeds
+    per_study = QUICK_TUNING.trials * QUICK_TUNING.train_seeds + 2 * 1 + QUICK_TUNING.train_seeds
+    assert [s.n_runs for s in studies] == [per_study] * 4
+    trial_steps = sum(
+        per_study * s.scenario.control_samples() * s.scenario.steps_per_control() for s in studies
+    )
+    scenarios = [spec.entry_scenario(e) for e in spec.scenarios]
+    runs = 2 * len(scenarios) * 3  # every entry x 3 seeds, at default and at tuned gains
+    steps = sum(2 * 3 * sc.control_samples() * sc.steps_per_control() for sc in scenarios)
+    seconds = sum(
+        n * s.scenario.control_samples() * s.scenario.steps_per_control() * step_cost(s.scenario)
+        for s, n in zip(studies, [per_study] * 4, strict=True)
+    ) + sum(2 * 3 * sc.control_samples() * sc.steps_per_control() * step_cost(sc) for sc in scenarios)
+    from uvms.benchmark.run import plan
+    from uvms.cli._common import WorkPart
+    from uvms.cli.benchmark import _work
+
+    work = _work(spec, plan(spec), True)
+    assert [(w.name, w.runs, w.steps) for w in work] == [
+        ("tuning", 4 * per_study, trial_steps),
+        ("benchmark", runs, steps),
+    ]
+    assert sum(w.seconds for w in work) == pytest.approx(seconds, rel=1e-12)
+    alone = _work(spec, plan(spec), False)  # --no-tune: the default gains' runs only
+    assert [(w.name, w.runs, w.steps) for w in alone] == [("benchmark", runs // 2, steps / 2)]
+    assert isinstance(alone[0], WorkPart)
+
+
+def test_the_estimate_says_its_parts_before_the_work(capsys: pytest.CaptureFixture[str]) -> None:
+    from uvms.cli._common import WorkPart, announce_work
+
+    parts = [
+        WorkPart("tuning", 4472, 1.4534e8, 1282.7, "trial runs"),
+        WorkPart("benchmark", 2520, 1.728e8, 1465.9),
+    ]
+    announce_work(parts, False, spread=2, stop="Ctrl-C stops it")
+    text = " ".join(capsys.readouterr().err.split())
+    assert text == (
+        "tuning: 4,472 trial runs, 1.45e+08 integration steps; benchmark: 2,520 runs, 1.73e+08 "
+        "integration steps: about 22.9 minutes of work on 2 cores at each machine's cost a step; "
+        "Ctrl-C stops it"
+    )
+    announce_work(parts[1:], False, spread=2, stop="Ctrl-C stops it")  # one part: said as before
+    text = " ".join(capsys.readouterr().err.split())
+    assert text.startswith(
+        "2,520 runs, 1.73e+08 integration steps: about 12.2 minutes of work on 2 cores at ~8.48"
+    )
+
+
+def test_suite_2_says_nftsmcs_gain_warning_once_as_one_line(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    # every run of NFTSMC at gamma = 1.4 <= p/q = 5/3 (its default on suite 2's machines) would warn;
+    # the runs resolve their gains silenced, and the command says it once, through its console
+    import uvms.cli.benchmark as command
+
+    monkeypatch.setattr(command, "run", lambda *a: None)
+    for args in (["--no-tune"], []):
+        result = runner.invoke(
+            app,
+            ["benchmark", "--suite", "2", "--quick", *args, "--labels", "pid,nftsmc,nftsmc+do", "--out", "o"],
+        )
+        assert result.exit_code == 0, result.output
+        text = result.output
+        assert text.count("NFTSMC gamma = 1.4") == 1, text
+        assert "warning: NFTSMC gamma = 1.4 <= p/q = 5/3: allowed, not fast; docs/controllers.md" in text
+        assert "GainWarning" not in text  # no raw Python warning
+        assert ".py:" not in text
+    result = runner.invoke(app, ["benchmark", "--suite", "2", "--quick", "--labels", "pid", "--out", "o"])
+    assert "NFTSMC" not in result.output  # no NFTSMC label: nothing to say

@@ -46,7 +46,7 @@ from uvms.scenario import GeneralScenario
 from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.defaults import machine_defaults
 from uvms.sweeps.loops import absent_measures
-from uvms.sweeps.runner import run_sweep
+from uvms.sweeps.runner import dask_chunk_size, run_sweep
 from uvms.sweeps.spec import SweepSpec, seed_of
 from uvms.sweeps.summary import BAND, summarise
 from uvms.tune.machine import machine_of
@@ -478,14 +478,9 @@ def plan(spec: BenchmarkSpec) -> list[_Part]:
     return parts
 
 
-def size(parts: list[_Part]) -> tuple[int, int]:
-    """``(runs, steps)`` of the sweeps :func:`plan` built: the runs and their integration steps (an ETA)."""
-    runs = steps = 0
-    for sweep in (sweep for part in parts for sweep in part.sweeps):
-        scenario = sweep.scenario_at(sweep.points()[0])
-        runs += sweep.n_runs
-        steps += sweep.n_runs * scenario.control_samples() * scenario.steps_per_control()
-    return runs, steps
+def work(parts: list[_Part]) -> list[tuple[GeneralScenario, int]]:
+    """``(scenario, runs)`` of each sweep :func:`plan` built: what an ETA costs, machine by machine."""
+    return [(sweep.scenario_at(sweep.points()[0]), sweep.n_runs) for part in parts for sweep in part.sweeps]
 
 
 @dataclass(frozen=True)
@@ -514,11 +509,14 @@ def machine() -> dict[str, Any]:
     }
 
 
-def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benchmark:
+def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None, client: Any = None) -> Benchmark:
     """Run every scenario × label × gains × seed of ``spec``; the rows and the runs' table.
 
     Every sweep is built first (a bad gain or setting is refused before any run). Ctrl-C stops
-    the running sweep within about a second (``KeyboardInterrupt``); nothing is kept.
+    the running sweep within about a second (``KeyboardInterrupt``); nothing is kept. ``client``:
+    a Dask client (:func:`uvms.sweeps.runner.dask_client`, connected once) that runs every sweep,
+    each in chunks spread over its workers (:func:`~uvms.sweeps.runner.dask_chunk_size`); the rows
+    are the same bit for bit as on the local backend (each run is seeded by its own seed).
     """
     parts = plan(spec)
     metrics = spec.metrics()
@@ -536,7 +534,16 @@ def run_benchmark(spec: BenchmarkSpec, progress: Progress | None = None) -> Benc
                 if progress is not None:
                     progress(before + finished, total)
 
-            table = run_sweep(sweep, None, progress=report).table.copy()
+            on_dask: dict[str, Any] = (
+                {}
+                if client is None
+                else {
+                    "backend": "dask",
+                    "client": client,
+                    "chunk_size": dask_chunk_size(client, sweep.n_runs, 32),
+                }
+            )
+            table = run_sweep(sweep, None, progress=report, **on_dask).table.copy()
             table["seed_index"] += sweep.first_seed
             for name, values in part.draws.items():
                 table[name] = values[sweep.first_seed]

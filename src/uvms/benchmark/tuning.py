@@ -1,6 +1,6 @@
 """Tuned baselines per scenario for a suite whose entries run on machines of their own (suite 2).
 
-``uvms benchmark --suite 2 --tune`` tunes every label on equal terms before the benchmark runs:
+``uvms benchmark --suite 2`` (by default, or ``--tune``) tunes every label on equal terms before it runs:
 one :mod:`uvms.tune` study per distinct machine and task of the suite (:func:`groups`: suite 2's
 seven entries are four, ``bluerov2-heavy-alpha`` on the helix, the same on the pose task, ``rexrov``
 and ``alpha5-fixed``), each with :mod:`uvms.tune`'s protocol: every label the same trials of the
@@ -155,8 +155,12 @@ def tune_suite(
     spec: BenchmarkSpec,
     protocol: TuningProtocol,
     progress: Callable[[int, int], None] | None = None,
+    client: Any = None,
 ) -> dict[str, Any]:
     """Run every group's study (:func:`groups`); the record ``benchmark.json`` stores as ``tuning``.
+
+    ``client``: a Dask client (:func:`uvms.sweeps.runner.dask_client`) that runs every batch of
+    trials (the same trial values, bit for bit, as without).
 
     ``{"suite_version", "protocol": TuningProtocol.to_dict(), "labels", "scenarios": {entry: group},
     "studies": {group: tune.json's content}, "wall_s": s, "from": null}`` (``from``: the ``--tuned``
@@ -182,7 +186,7 @@ def tune_suite(
                 progress(before + finished, total)
 
         try:
-            results[key] = run_tune(study, None, progress=report)
+            results[key] = run_tune(study, None, progress=report, client=client)
         except BudgetUnmet as exc:
             results[key] = exc.result
         done += study.trials * len(study.labels)

@@ -15,8 +15,9 @@ import sys
 import textwrap
 import traceback
 import warnings
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager, nullcontext
+from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
@@ -427,8 +428,24 @@ def check_run_memory(runs: int, duration: float, what: str, remedy: str) -> None
         raise UserError(str(exc)) from None
 
 
+@dataclass(frozen=True)
+class WorkPart:
+    """One part of a command's work, for :func:`announce_work`: ``tuning: 96 trial runs, 2.1e+07 steps``."""
+
+    name: str
+    """What the part is (``tuning``, ``benchmark``)."""
+    runs: int
+    """Its runs."""
+    steps: float
+    """Their integration steps in all."""
+    seconds: float
+    """About what they cost on one core [s]: each machine's steps at its cost a step."""
+    unit: str = "runs"
+    """What its runs are called (``trial runs``)."""
+
+
 def announce_work(
-    steps: float,
+    steps: float | Sequence[WorkPart],
     quiet: bool,
     *,
     runs: int | None = None,
@@ -440,9 +457,26 @@ def announce_work(
 
     ``steps`` integration steps in all, ``runs`` runs (said when given), spread over ``spread``
     cores; ``stop`` says what Ctrl-C keeps. The estimate is ``step_cost`` a step
-    (:data:`STEP_COST`, or ``uvms.cli._source.step_cost`` of the machine).
+    (:data:`STEP_COST`, or ``uvms.cli._source.step_cost`` of the machine). Work of several parts
+    (``steps`` a sequence of :class:`WorkPart`, each with its own machines' cost) is said part by
+    part, then its total: ``tuning: N trial runs, S steps; benchmark: M runs, S' steps: about ...``
+    (one part alone as one number of steps, at its mean cost a step).
     """
-    seconds = steps * step_cost / max(spread, 1)
+    if isinstance(steps, int | float) or len([p for p in steps if p.runs]) == 1:
+        digits = "g"
+        if not isinstance(steps, int | float):  # one part: said as one, at its mean cost a step
+            (one,) = [p for p in steps if p.runs]
+            steps, runs, step_cost = one.steps, one.runs, one.seconds / max(one.steps, 1.0)
+            digits = ".3g"
+        parts = [WorkPart("", runs or 0, float(steps), steps * step_cost)]
+        said = f"{runs:,} runs, " if runs is not None else ""
+        said += f"{steps:.3g} integration steps"
+        cost = f" at ~{step_cost * 1e6:{digits}} µs a step"
+    else:
+        parts = [part for part in steps if part.runs]
+        said = "; ".join(f"{p.name}: {p.runs:,} {p.unit}, {p.steps:.3g} integration steps" for p in parts)
+        cost = " at each machine's cost a step"
+    seconds = sum(part.seconds for part in parts) / max(spread, 1)
     if quiet or seconds < 30:
         return
     units = (
@@ -453,11 +487,9 @@ def announce_work(
         ("seconds", 1.0),
     )
     unit, size = next((u, s) for u, s in units if seconds >= s)
-    what = f"{runs:,} runs, " if runs is not None else ""
     where = f" on {spread} cores" if spread > 1 else ""
     err.print(
-        f"{what}{steps:.3g} integration steps: about {seconds / size:.3g} {unit} of work{where} at "
-        f"~{step_cost * 1e6:g} µs a step; {stop}",
+        f"{said}: about {seconds / size:.3g} {unit} of work{where}{cost}; {stop}",
         highlight=False,
     )
 

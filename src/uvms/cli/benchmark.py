@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -17,6 +18,7 @@ from uvms.cli._common import (
     Interrupted,
     Quiet,
     UserError,
+    WorkPart,
     WorkProgress,
     add_commands,
     announce_work,
@@ -33,6 +35,7 @@ from uvms.cli._common import (
 )
 from uvms.cli._output import Output
 from uvms.cli._source import ModelOpt
+from uvms.cli.sweep import BackendOpt, SchedulerOpt, WorkersOpt, check_backend_options
 
 if TYPE_CHECKING:
     from uvms.benchmark import BenchmarkSpec
@@ -175,36 +178,83 @@ def _form(spec: BenchmarkSpec) -> str:
     return spec.observer_gain()
 
 
-def _check_size(spec: BenchmarkSpec, quiet: bool) -> None:
+def _check_size(spec: BenchmarkSpec, quiet: bool, tune: bool = False) -> None:
     """Refuse a benchmark whose tables would not fit the memory budget; say how long a long one takes.
 
     Its every sweep is built first (:func:`~uvms.benchmark.run.plan`, once), so a tuned value the
-    runs' own rules refuse is a ``UserError`` naming ``--tuned``, before any run.
+    runs' own rules refuse is a ``UserError`` naming ``--tuned``, before any run. The estimate
+    counts everything the command runs (:func:`_work`): with ``tune``, the studies' trials and
+    the tuned runs.
     """
-    from uvms.benchmark.run import plan, size
-    from uvms.cli._source import spread, step_cost
+    from uvms.benchmark.run import plan
+    from uvms.cli._source import spread
 
     try:
         parts = plan(spec)
     except ValueError as exc:
         raise UserError(f"--tuned {spec.tuned_from}: {exc}" if spec.tuned_from else str(exc)) from None
-    runs, steps = size(parts)
+    if spec.general:  # suite 1 said its defaults' (say_default_gain_warnings)
+        _say_gain_warnings(parts, quiet)
+    work = _work(spec, parts, tune)
     first = parts[0].sweep
-    scenario = first.scenario_at(first.points()[0])
     announce_work(
-        steps,
+        work,
         quiet,
-        runs=runs,
-        spread=spread(scenario),
+        spread=spread(first.scenario_at(first.points()[0])),
         stop="Ctrl-C stops it (a benchmark keeps nothing of a part)",
-        step_cost=step_cost(scenario),
     )
+    runs = work[-1].runs
     check_run_memory(
         runs,
         spec.duration or 0.0,
         f"a benchmark of {runs:,} runs",
         "give fewer --seeds or --labels (or --quick)",
     )
+
+
+def _say_gain_warnings(parts: list[Any], quiet: bool, said: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """Say once, a line each, what the gains of a general suite's runs warn of; all said so far.
+
+    Every run resolves its gains with their warnings silenced (in worker processes they would be
+    raw Python warnings, once per process or lost); the same warning holds on every run, so the
+    command says it here (:func:`uvms.sweeps.loops.gain_warnings_of`), through the console as
+    suite 1 says its defaults'. ``said``: messages said before (the default gains', before tuning),
+    not repeated for the tuned parts.
+    """
+    from uvms.sweeps.loops import gain_warnings_of
+
+    found = list(said)
+    for sweep in (part.sweeps[0] for part in parts):
+        found.extend(m for m in gain_warnings_of(sweep) if m not in found)
+    warn(found[len(said) :], quiet)
+    return tuple(found)
+
+
+def _work(spec: BenchmarkSpec, parts: list[Any], tune: bool) -> list[WorkPart]:
+    """What the command runs, for its ETA: the tuning studies' runs (with ``tune``), then the benchmark's.
+
+    Each part's steps at its own machine's cost a step (:func:`uvms.cli._source.step_cost`). The
+    studies' runs are every trial on the training seeds, the tuned and default gains on the test
+    seeds and the budget's reference (:attr:`uvms.tune.TuneSpec.n_runs`); with ``tune`` every
+    label of every scenario also runs at its tuned gains, as many runs again as at its default
+    ones (:func:`~uvms.benchmark.run.plan` knows the tuned labels only once they are tuned).
+    """
+    from uvms.benchmark.run import work
+    from uvms.cli._source import step_cost
+
+    def part(name: str, scenarios: list[tuple[Any, int]], unit: str = "runs") -> WorkPart:
+        steps = [runs * sc.control_samples() * sc.steps_per_control() for sc, runs in scenarios]
+        seconds = math.fsum(n * step_cost(sc) for n, (sc, _) in zip(steps, scenarios, strict=True))
+        return WorkPart(name, sum(runs for _, runs in scenarios), float(sum(steps)), seconds, unit)
+
+    found = work(parts)
+    if not tune:
+        return [part("benchmark", found)]
+    from uvms.benchmark.tuning import groups, study_spec, tuning_protocol
+
+    studies = [study_spec(spec, entries, tuning_protocol(spec.quick)) for entries in groups(spec).values()]
+    trials = part("tuning", [(study.scenario, study.n_runs) for study in studies], "trial runs")
+    return [trials, part("benchmark", [(sc, 2 * runs) for sc, runs in found])]
 
 
 def _check_tuned(tuned: Path | None, found: dict[str, Any], wanted: tuple[str, ...], quiet: bool) -> None:
@@ -257,13 +307,13 @@ def _row_table(rows: list[dict[str, Any]], title: str, metrics: tuple[str, ...])
     return table
 
 
-def _tune(spec: BenchmarkSpec, quiet: bool) -> BenchmarkSpec:
+def _tune(spec: BenchmarkSpec, quiet: bool, client: Any = None) -> BenchmarkSpec:
     """``spec`` at the gains its ``--tune`` studies find (:func:`uvms.benchmark.tuning.tune_suite`)."""
     from uvms.benchmark.tuning import apply_tuning, tune_suite, tuning_protocol
 
     with WorkProgress("tune", "trials", quiet) as bar:
         try:
-            record = tune_suite(spec, tuning_protocol(spec.quick), bar.update)
+            record = tune_suite(spec, tuning_protocol(spec.quick), bar.update, client)
         except KeyboardInterrupt:
             raise Interrupted("interrupted; a benchmark keeps nothing of a partial tuning") from None
         except ValueError as exc:
@@ -272,6 +322,31 @@ def _tune(spec: BenchmarkSpec, quiet: bool) -> BenchmarkSpec:
         return apply_tuning(spec, record)
     except ValueError as exc:
         raise UserError(f"--tune: {exc}") from None
+
+
+def _say_tuned_gain_warnings(spec: BenchmarkSpec, quiet: bool) -> None:
+    """After tuning: what the tuned gains warn of that the defaults did not (:func:`_say_gain_warnings`)."""
+    from uvms.benchmark.run import plan
+
+    try:
+        parts = plan(spec)
+    except ValueError:  # the run refuses it in its own words (a UserError)
+        return
+    said = _say_gain_warnings([p for p in parts if not p.tuned], True)
+    _say_gain_warnings([p for p in parts if p.tuned], quiet, said)
+
+
+def _resolve_tune(spec: BenchmarkSpec, tune: bool | None, tuned: Path | None) -> bool:
+    """Whether the command tunes: ``--tune``/``--no-tune`` as given, else its suite's default.
+
+    Suite 2 (:data:`~uvms.benchmark.suite.OWN_MACHINES`) tunes unless ``--tuned`` gives stored
+    gains; suites 1 and spatial-1 do not (their tuned gains come from ``uvms tune``, ``--tuned``).
+    """
+    from uvms.benchmark.suite import OWN_MACHINES
+
+    if tune is not None:
+        return tune
+    return spec.suite_version in OWN_MACHINES and tuned is None
 
 
 def _check_tune(spec: BenchmarkSpec, tuned: Path | None) -> None:
@@ -293,6 +368,21 @@ def _check_tune(spec: BenchmarkSpec, tuned: Path | None) -> None:
         raise UserError(f"--tune: {exc}") from None
 
 
+def _backend(backend: str, scheduler: str | None, workers: int | None) -> Any:
+    """The context of the command's runs: None locally, else one Dask client for all of them.
+
+    ``--backend dask``: connected once (:func:`uvms.sweeps.runner.dask_client`: the scheduler at
+    ``--scheduler``, else a ``LocalCluster`` of ``--workers``), its workers checked, closed at the end.
+    """
+    from contextlib import nullcontext
+
+    if backend != "dask":
+        return nullcontext(None)
+    from uvms.sweeps.runner import dask_client
+
+    return dask_client(scheduler, workers)
+
+
 def run(
     spec: BenchmarkSpec,
     out: Path,
@@ -301,8 +391,14 @@ def run(
     as_json: bool,
     quiet: bool,
     tune: bool = False,
+    backend: str = "local",
+    scheduler: str | None = None,
+    workers: int | None = None,
 ) -> None:
-    """Body of ``uvms benchmark`` once the options are checked: lock, tune (``--tune``), run, write."""
+    """Body of ``uvms benchmark`` once the options are checked: lock, tune (``--tune``), run, write.
+
+    On ``backend`` ``dask`` the tuning's trial batches and every sweep run on one client (:func:`_backend`).
+    """
     from uvms.benchmark import changes, run_benchmark
     from uvms.benchmark.store import BENCHMARK_FILE, RUNS_FILE, save_benchmark
     from uvms.report.leaderboard import LEADERBOARD_NAME, write_leaderboard
@@ -310,15 +406,22 @@ def run(
 
     # Locked (one writer per folder); the bar shows from the first report.
     with Output(out, force, "uvms benchmark") as output, output.abandon_empty():
-        if tune:
-            spec = _tune(spec, quiet)
-        with WorkProgress("benchmark", "runs", quiet) as bar:
-            try:
-                result = run_benchmark(spec, bar.update)
-            except KeyboardInterrupt:
-                raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
-            except (SweepError, ValueError) as exc:
-                raise UserError(str(exc)) from None
+        try:
+            with _backend(backend, scheduler, workers) as client:
+                if tune:
+                    spec = _tune(spec, quiet, client)
+                    _say_tuned_gain_warnings(spec, quiet)
+                with WorkProgress("benchmark", "runs", quiet) as bar:
+                    try:
+                        result = run_benchmark(spec, bar.update, client)
+                    except KeyboardInterrupt:
+                        raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
+                    except (SweepError, ValueError) as exc:
+                        raise UserError(str(exc)) from None
+        except KeyboardInterrupt:  # while the cluster starts or is checked
+            raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
+        except SweepError as exc:  # no scheduler, no worker, other versions: one line
+            raise UserError(str(exc)) from None
         folder = output.folder
         assert folder is not None
         try:
@@ -384,18 +487,25 @@ def benchmark(
         Path | None,
         typer.Option(
             help="A `uvms tune --out` directory: its labels run at their tuned gains too (suite 2: an "
-            "earlier `--suite 2 --tune` result's directory, whose benchmark.json stores its tuned gains)."
+            "earlier `--suite 2` result's directory, whose benchmark.json stores its tuned gains: not "
+            "tuned again)."
         ),
     ] = None,
     tune: Annotated[
-        bool,
+        bool | None,
         typer.Option(
-            "--tune",
-            help="Suite 2: first tune every label on equal terms on each machine and task (30 trials on 2 "
-            "training seeds of 20 s; --quick: 3 trials on 1 seed of 10 s), training seeds disjoint from "
-            "the test seeds; the tuned gains run too and are stored in benchmark.json.",
+            "--tune/--no-tune",
+            help="Suite 2 (its default, unless --tuned): first tune every label on equal terms on each "
+            "machine and task (30 trials on 2 training seeds of 20 s; --quick: 3 trials on 1 seed of "
+            "10 s), training seeds disjoint from the test seeds; the tuned gains run too and are stored "
+            "in benchmark.json. --no-tune: the default gains only. Suites 1 and spatial-1 do not tune "
+            "(give --tuned).",
+            show_default=False,
         ),
-    ] = False,
+    ] = None,
+    backend: BackendOpt = "local",
+    scheduler: SchedulerOpt = None,
+    workers: WorkersOpt = None,
     compare: Annotated[
         Path | None, typer.Option(help="An earlier benchmark.json: say what changed since.")
     ] = None,
@@ -426,9 +536,12 @@ def benchmark(
     runs each scenario on its own machine (the BlueROV2 Heavy with its arm in a current drawn per
     seed, on the pose task, picking up a payload and losing a thruster at 20 s; the RexROV with its
     arm; the fixed Alpha 5), 10 seeds of 60 s (--quick: 3 of 30 s), rows with the peak error and
-    the posture deviation too; with --tune it first tunes every label on equal terms on each machine
-    and task (training seeds disjoint from the test seeds) and stores the gains in benchmark.json,
-    which --tuned DIR reuses. Writes
+    the posture deviation too; by default it first tunes every label on equal terms on each machine
+    and task (training seeds disjoint from the test seeds), runs each at its default and its tuned
+    gains and stores the tuned gains in benchmark.json, which --tuned DIR reuses without tuning
+    again (--no-tune: the default gains only). With --backend dask every run, the tuning's trials
+    and the benchmark's sweeps, goes to one Dask cluster (--scheduler, or a local one of --workers
+    processes), with the same rows as on the local backend. Writes
     --out/benchmark.json (a stable schema), index.html (a sortable leaderboard) and runs.parquet.
 
     Examples
@@ -441,28 +554,32 @@ def benchmark(
 
         uvms benchmark --scenario spatial --quick --out bench-sp
 
-        uvms benchmark --suite 2 --quick --out bench-2
+        uvms benchmark --suite 2 --quick --out bench-2t
 
-        uvms benchmark --suite 2 --quick --tune --out bench-2t
+        uvms benchmark --suite 2 --quick --no-tune --out bench-2
 
         uvms benchmark --suite 2 --quick --tuned bench-2t --out bench-2r
+
+        uvms benchmark --suite 2 --backend dask --scheduler tcp://10.0.0.5:8786 --out bench-2d
     """
     from uvms.benchmark import load
 
     try:
+        check_backend_options(backend, scheduler, workers)
         spec = build_spec(quick, labels, seeds, suite, tuned, quiet, scenario_file, model)
+        tune = _resolve_tune(spec, tune, tuned)
         if tune:
             _check_tune(spec, tuned)
         if not spec.general:
             say_default_gain_warnings(spec.labels, quiet)  # every label runs at its default gains
-        _check_size(spec, quiet)
+        _check_size(spec, quiet, tune)
         old = None
         if compare is not None:
             try:
                 old = load(compare)
             except ValueError as exc:
                 raise UserError(f"--compare {exc}") from None
-        run(spec, out, force, old, as_json, quiet, tune)
+        run(spec, out, force, old, as_json, quiet, tune, backend, scheduler, workers)
     except UserError as exc:
         raise fail(str(exc), exc.code) from None
 

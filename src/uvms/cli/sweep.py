@@ -410,6 +410,36 @@ def _counted(row: dict[str, Any], counts: tuple[str, ...]) -> str:
 SCHEDULER_ADDRESS = re.compile(r"(tcp|tls|inproc|ucx|ws|wss)://[^\s:/]+(:\d+)?")
 """A Dask scheduler address as ``distributed`` takes it (``tcp://HOST:PORT``)."""
 
+BackendOpt = Annotated[str, typer.Option(help="local (all cores) or dask.")]
+SchedulerOpt = Annotated[str | None, typer.Option(help="Dask scheduler address, tcp://HOST:PORT.")]
+WorkersOpt = Annotated[int | None, typer.Option(help="Worker processes of a local Dask cluster.")]
+"""``--backend``, ``--scheduler`` and ``--workers``: where the runs of ``uvms sweep`` and ``uvms
+benchmark`` go (:func:`check_backend_options` checks them)."""
+
+
+def check_backend_options(backend: str, scheduler: str | None, workers: int | None) -> None:
+    """Refuse ``--backend``, ``--scheduler`` and ``--workers`` that do not go together, before any work.
+
+    An unknown backend or a malformed address is a usage error of its option; a scheduler or
+    workers without ``--backend dask``, or workers < 1, a ``UserError``
+    (:func:`uvms.sweeps.runner.check_backend`, the rule the runner itself holds).
+    """
+    from uvms.sweeps import SweepError
+    from uvms.sweeps.runner import check_backend
+
+    if backend not in ("local", "dask"):
+        raise typer.BadParameter(f"unknown backend {backend!r}; known: local, dask", param_hint="--backend")
+    if scheduler is not None and not SCHEDULER_ADDRESS.fullmatch(scheduler):
+        raise typer.BadParameter(
+            f"{scheduler!r}: give the scheduler's address as PROTOCOL://HOST:PORT, e.g. tcp://10.0.0.5:8786",
+            param_hint="--scheduler",
+        )
+    try:
+        check_backend(backend, scheduler, workers)
+    except SweepError as exc:
+        raise UserError(str(exc)) from None
+
+
 RangeOpt = Annotated[str | None, typer.Option(help="A:B:N (N values from A to B) or a,b,c.")]
 
 
@@ -432,9 +462,9 @@ def sweep(
     duration: Duration = 200.0,
     noise: NoiseOpt = NoisePreset.zero_mean,
     out_dir: Annotated[Path | None, typer.Option("--out", help="The sweep's result directory.")] = None,
-    backend: Annotated[str, typer.Option(help="local (all cores) or dask.")] = "local",
-    scheduler: Annotated[str | None, typer.Option(help="Dask scheduler address, tcp://HOST:PORT.")] = None,
-    workers: Annotated[int | None, typer.Option(help="Worker processes of a local Dask cluster.")] = None,
+    backend: BackendOpt = "local",
+    scheduler: SchedulerOpt = None,
+    workers: WorkersOpt = None,
     resume: Annotated[bool, typer.Option(help="Go on with the sweep stored in --out.")] = False,
     allow_version_change: Annotated[
         bool,
@@ -492,15 +522,9 @@ def sweep(
 
         uvms plot sweep-u
     """
-    if backend not in ("local", "dask"):
-        raise typer.BadParameter(f"unknown backend {backend!r}; known: local, dask", param_hint="--backend")
-    if scheduler is not None and not SCHEDULER_ADDRESS.fullmatch(scheduler):
-        raise typer.BadParameter(
-            f"{scheduler!r}: give the scheduler's address as PROTOCOL://HOST:PORT, e.g. tcp://10.0.0.5:8786",
-            param_hint="--scheduler",
-        )
     ranges = {name: ctx.params[name] for name in SWEEP}  # the shortcuts of --grid, as FIELDS lists them
     try:
+        check_backend_options(backend, scheduler, workers)
         try:
             spec = build_spec(
                 ranges,

@@ -191,12 +191,9 @@ def run(spec: TuneSpec, out: Path, resume: bool, force: bool, as_json: bool, qui
 
 def _announce(spec: TuneSpec, quiet: bool) -> None:
     """Say how long a long study takes before it starts: its runs, its steps, the time (all cores)."""
-    per_label = spec.trials * spec.train_seeds + 2 * spec.test_seeds  # trials, then tuned and default
-    runs = len(spec.labels) * per_label + (
-        spec.train_seeds if spec.budget.needs_reference(spec.budget_metrics()) else 0
-    )
     from uvms.cli._source import spread, step_cost
 
+    runs = spec.n_runs  # trials, then tuned and default on the test seeds, and the reference
     scenario = spec.scenario
     steps = runs * scenario.control_samples() * scenario.steps_per_control()
     announce_work(

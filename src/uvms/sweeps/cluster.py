@@ -42,8 +42,6 @@ from concurrent.futures import CancelledError
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-import pandas as pd
 from distributed import Client, Future, KilledWorker, LocalCluster, WorkerPlugin, get_worker
 from distributed.comm.core import CommClosedError
 
@@ -64,8 +62,12 @@ __all__ = [
     "wait_for_workers",
 ]
 
-Finished = Callable[[int, int, pd.DataFrame, np.ndarray], None]
-"""``finished(start, stop, table, traces)``: a chunk's result, to be kept."""
+Finished = Callable[[int, int, Any], None]
+"""``finished(start, stop, result)``: a chunk's result (a sweep's ``(table, traces)``), to be kept."""
+
+Task = Callable[[Any, int, int, int], Any]
+"""``task(payload, start, stop, threads)``: the work of one chunk, a module-level function (sent by
+name): :func:`~uvms.sweeps.execute.run_chunk` for a sweep, a study's batch for :mod:`uvms.tune`."""
 
 POLL = 0.1
 """Seconds between looks at the futures: the latency of Ctrl-C and of a finished chunk."""
@@ -119,17 +121,15 @@ class VersionMismatch(RuntimeError):
     """A task refused on a worker whose versions differ from the client's (or that has no guard)."""
 
 
-def checked_chunk(
-    guard: str, spec_dict: dict[str, Any], start: int, stop: int, threads: int
-) -> tuple[pd.DataFrame, np.ndarray]:
-    """:func:`~uvms.sweeps.execute.run_chunk` on a Dask worker, after its :class:`VersionGuard` passed."""
+def checked_chunk(guard: str, task: Task, payload: Any, start: int, stop: int, threads: int) -> Any:
+    """``task(payload, start, stop, threads)`` on a Dask worker, after its :class:`VersionGuard` passed."""
     worker = get_worker()
     plugin = worker.plugins.get(guard)
     if not isinstance(plugin, VersionGuard):
         raise VersionMismatch(f"{worker.address}: no version check ran on this worker ({guard})")
     if plugin.problem is not None:
         raise VersionMismatch(f"{worker.address}: {plugin.problem}")
-    return run_chunk(spec_dict, start, stop, threads)
+    return task(payload, start, stop, threads)
 
 
 # --- the cluster ------------------------------------------------------------------------------
@@ -430,13 +430,18 @@ class _Watch:
 
 def run_on_dask(
     client: Any,
-    spec_dict: dict[str, Any],
+    payload: Any,
     pending: list[tuple[int, int]],
     finished: Finished,
     timeout: float,
     notice: Notice,
+    task: Task = run_chunk,
 ) -> None:
     """Run the chunks ``pending`` on the cluster; ``finished`` hears of each as it comes in.
+
+    Each chunk is ``task(payload, start, stop, 1)`` (default: a sweep's
+    :func:`~uvms.sweeps.execute.run_chunk`, ``payload`` its plain specification); whatever the
+    task, the cluster is watched alike (the module's docstring).
 
     Raises
     ------
@@ -474,7 +479,8 @@ def run_on_dask(
         future = client.submit(
             checked_chunk,
             guard,
-            spec_dict,
+            task,
+            payload,
             chunk.start,
             chunk.stop,
             1,
@@ -491,7 +497,7 @@ def run_on_dask(
         # from stopped workers, one wait after another would delay the report by a timeout each.
         wait = max(POLL, timeout - watch.quiet_for(time.monotonic()))
         try:
-            table, traces = future.result(timeout=wait)
+            result = future.result(timeout=wait)
         except TimeoutError:
             holder = ", ".join(sorted(client.who_has(future).get(future.key, ()))) or "a worker"
             notice(
@@ -527,7 +533,7 @@ def run_on_dask(
         began = chunk.since if chunk.since is not None else chunk.submitted  # queued too: errs long
         per_run.append((time.monotonic() - began) / (chunk.stop - chunk.start))
         client.cancel([f for f in chunk.copies if f is not future])
-        finished(chunk.start, chunk.stop, table, traces)
+        finished(chunk.start, chunk.stop, result)
 
     def check(now: float) -> None:
         if mismatches:
@@ -641,9 +647,9 @@ def _keep_what_is_done(chunks: list[_Chunk], finished: Finished) -> None:
             if future.status != "finished":
                 continue
             try:
-                table, traces = future.result(timeout=left)
+                result = future.result(timeout=left)
             except Exception:  # not worth waiting for: it is computed again on --resume
                 continue
             chunk.done = True
-            finished(chunk.start, chunk.stop, table, traces)
+            finished(chunk.start, chunk.stop, result)
             break

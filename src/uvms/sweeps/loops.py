@@ -40,6 +40,7 @@ __all__ = [
     "SWEEP_LOOP",
     "SweepLoop",
     "absent_measures",
+    "gain_warnings_of",
     "loop_of",
     "run_spatial_runs",
     "spatial_gains",
@@ -123,19 +124,47 @@ def _logging(scenario: Any, every: int) -> Any:
 def _resolve_run(
     scenario: GeneralScenario, point: Mapping[str, float], label: str, seed: int, config: Any
 ) -> GeneralRun:
-    settings = spatial_observer_settings(label, config, point) or {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        return resolve_general(
-            scenario,
-            label,
-            seed=seed,
-            gains=spatial_gains(point, label, config),
-            # the point's Γ goes by name with the other settings: the file's Γ where it has none
-            observer_gamma=None if "Gamma" in settings else spatial_gamma(label, config),
-            observer_gain=spatial_observer_gain(config),
-            observer_gains=settings or None,
-        )
+        return _resolve_warning(scenario, point, label, seed, config)
+
+
+def _resolve_warning(
+    scenario: GeneralScenario, point: Mapping[str, float], label: str, seed: int, config: Any
+) -> GeneralRun:
+    """:func:`_resolve_run` with its gains' warnings left to the caller (:func:`gain_warnings_of`)."""
+    settings = spatial_observer_settings(label, config, point) or {}
+    return resolve_general(
+        scenario,
+        label,
+        seed=seed,
+        gains=spatial_gains(point, label, config),
+        # the point's Γ goes by name with the other settings: the file's Γ where it has none
+        observer_gamma=None if "Gamma" in settings else spatial_gamma(label, config),
+        observer_gain=spatial_observer_gain(config),
+        observer_gains=settings or None,
+    )
+
+
+def gain_warnings_of(spec: Any) -> list[str]:
+    """What the gains of a general sweep's labels warn of (NFTSMC's γ ≤ p/q), each message once.
+
+    Every run resolves its gains with their warnings silenced (in a worker process one would be
+    said once per run, or lost); a command says these instead, once, before the runs: one run of
+    each label at the sweep's first grid point resolved with its warnings kept (the gains of a
+    label are the same at every point the grid leaves them, and on every seed).
+    """
+    point = spec.points()[0]
+    scenario = spec.scenario_at(point)
+    found: list[str] = []
+    for label in spec.labels:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", GainWarning)
+            _resolve_warning(scenario, point, label, spec.run_seed(0), spec.base_gains)
+        for w in caught:
+            if issubclass(w.category, GainWarning) and str(w.message) not in found:
+                found.append(str(w.message))
+    return found
 
 
 THRUSTER_MEASURES = ("thrust_energy", "saturation_share", "saturated")

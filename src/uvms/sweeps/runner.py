@@ -12,9 +12,11 @@ same, bit for bit, whatever the backend, the chunk size or the number of workers
 
 from __future__ import annotations
 
+import contextlib
 import math
 import warnings
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -48,6 +50,9 @@ __all__ = [
     "SweepNotice",
     "SweepResult",
     "SweepStore",
+    "check_backend",
+    "dask_chunk_size",
+    "dask_client",
     "run_sweep",
 ]
 
@@ -109,6 +114,80 @@ def _check_timeout(name: str, value: object) -> float:
     return float(value)
 
 
+def check_backend(backend: str, scheduler: str | None = None, workers: int | None = None) -> None:
+    """Refuse a backend and its settings that do not go together, in one line (a ``SweepError``).
+
+    ``backend`` is ``local`` or ``dask``; ``scheduler`` and ``workers`` go with ``dask`` only, and
+    ``workers`` is an integer >= 1. What ``uvms sweep`` and ``uvms benchmark`` check before any work.
+    """
+    if backend not in ("local", "dask"):
+        raise SweepError(f"backend = {backend!r}: known backends are local, dask")
+    if backend == "local" and (scheduler is not None or workers is not None):
+        raise SweepError("--scheduler and --workers go with --backend dask")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise SweepError(f"workers = {workers!r}: must be an integer >= 1")
+
+
+@contextmanager
+def dask_client(
+    scheduler: str | None = None,
+    workers: int | None = None,
+    scheduler_timeout: float | None = None,
+    worker_timeout: float | None = None,
+) -> Iterator[Any]:
+    """A Dask client, connected and checked once, for as many sweeps (and studies) as run in it.
+
+    The scheduler at ``scheduler`` (reachable within ``scheduler_timeout`` seconds, default
+    :data:`SCHEDULER_TIMEOUT`), else a ``LocalCluster`` of ``workers`` single-threaded processes
+    started here (default 2); a worker joined within ``worker_timeout`` seconds (default
+    :data:`WORKER_TIMEOUT`) and every worker there running the versions that run here
+    (:mod:`uvms.sweeps.cluster`). Closed on leaving (a ``LocalCluster`` stopped), without waiting
+    after Ctrl-C. Give it to :func:`run_sweep` as ``client``: ``uvms benchmark --backend dask``
+    runs all its sweeps and its tuning batches on one client.
+    """
+    from uvms.sweeps import cluster
+
+    s_timeout = _check_timeout(
+        "scheduler_timeout", SCHEDULER_TIMEOUT if scheduler_timeout is None else scheduler_timeout
+    )
+    w_timeout = _check_timeout("worker_timeout", WORKER_TIMEOUT if worker_timeout is None else worker_timeout)
+    check_backend("dask", scheduler, workers)
+    client = cluster.connect(scheduler, workers, s_timeout, w_timeout)
+    interrupted = False
+    try:
+        cluster.wait_for_workers(client, w_timeout)
+        cluster.check_versions(client, w_timeout)
+        yield client
+    except BaseException as exc:
+        interrupted = _after_ctrl_c(exc)
+        raise
+    finally:
+        cluster.close(client, interrupted)
+
+
+def _after_ctrl_c(exc: BaseException | None) -> bool:
+    """Whether ``exc`` is a Ctrl-C, or was raised while handling one (a command's one-line stop)."""
+    seen = 0
+    while exc is not None and seen < 16:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        exc, seen = exc.__context__, seen + 1
+    return False
+
+
+def dask_chunk_size(client: Any, n_runs: int, most: int) -> int:
+    """Runs per chunk on ``client``'s cluster: about two chunks per worker, at most ``most``.
+
+    A batch of a few dozen runs in one chunk would keep one worker busy and the others idle;
+    the results are the same whatever the chunk size.
+    """
+    try:
+        n_workers = max(len(client.scheduler_info(n_workers=-1)["workers"]), 1)
+    except Exception:  # the watch of run_on_dask reports a lost scheduler in its own words
+        n_workers = 1
+    return max(1, min(most, math.ceil(n_runs / (2 * n_workers))))
+
+
 def run_sweep(
     spec: SweepSpec,
     out: str | Path | None = None,
@@ -123,6 +202,7 @@ def run_sweep(
     worker_timeout: float | None = None,
     allow_version_change: bool = False,
     notice: Notice | None = None,
+    client: Any = None,
 ) -> SweepResult:
     """Run every run of ``spec`` and return the table; with ``out``, keep the result store there.
 
@@ -136,48 +216,39 @@ def run_sweep(
     again, a stalled chunk is submitted again, and a cluster where no worker answers stops the
     sweep (:mod:`uvms.sweeps.cluster`).
 
+    ``client``: a Dask client already connected and checked (:func:`dask_client`), shared by
+    several sweeps: the sweep runs on it (``backend`` ``dask``, no ``scheduler`` or ``workers`` of
+    its own) and leaves it open.
+
     Every stored chunk is verified on resume and again before the merge (:meth:`SweepStore.verified`);
     one that does not match is moved aside and its runs computed again. ``notice(message)`` hears
     of each such repair (default: a :class:`SweepNotice` warning). Ctrl-C stops within about a
     second, keeping the finished runs (on the local backend those of the running chunk too, on
     Dask the chunks already done), then ``KeyboardInterrupt`` is raised.
     """
-    s_timeout = _check_timeout(
-        "scheduler_timeout", SCHEDULER_TIMEOUT if scheduler_timeout is None else scheduler_timeout
-    )
+    _check_timeout("scheduler_timeout", SCHEDULER_TIMEOUT if scheduler_timeout is None else scheduler_timeout)
     w_timeout = _check_timeout("worker_timeout", WORKER_TIMEOUT if worker_timeout is None else worker_timeout)
-    if backend not in ("local", "dask"):
-        raise SweepError(f"backend = {backend!r}: known backends are local, dask")
-    if backend == "local" and (scheduler is not None or workers is not None):
-        raise SweepError("--scheduler and --workers go with --backend dask")
+    check_backend(backend, scheduler, workers)
+    if client is not None and (backend != "dask" or scheduler is not None or workers is not None):
+        raise SweepError(
+            "client: a connected Dask client goes with backend = 'dask' and no scheduler or workers"
+        )
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
         raise SweepError(f"chunk_size = {chunk_size!r}: must be an integer >= 1")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise SweepError(f"workers = {workers!r}: must be an integer >= 1")
     tell: Notice = notice or (lambda message: warnings.warn(message, SweepNotice, stacklevel=3))
     store = None if out is None else SweepStore(out, tell)
     lock = None if store is None else store.lock()
-    client = None
-    interrupted = False
     try:
         resuming = False if store is None else store.check(spec, resume, allow_version_change)
-        if backend == "dask":
-            from uvms.sweeps import cluster
-
-            client = cluster.connect(scheduler, workers, s_timeout, w_timeout)
-            cluster.wait_for_workers(client, w_timeout)
-            cluster.check_versions(client, w_timeout)
-        if store is not None:
-            store.begin(spec, resuming)
-        return _run(spec, store, client, chunk_size, progress, w_timeout, tell)
-    except KeyboardInterrupt:
-        interrupted = True
-        raise
+        with contextlib.ExitStack() as stack:
+            if backend == "dask" and client is None:
+                client = stack.enter_context(
+                    dask_client(scheduler, workers, scheduler_timeout, worker_timeout)
+                )
+            if store is not None:
+                store.begin(spec, resuming)
+            return _run(spec, store, client, chunk_size, progress, w_timeout, tell)
     finally:
-        if client is not None:
-            from uvms.sweeps import cluster
-
-            cluster.close(client, interrupted)
         if lock is not None:
             lock.release()
 
@@ -224,7 +295,7 @@ def _run(
         else:
             from uvms.sweeps.cluster import run_on_dask
 
-            run_on_dask(client, spec_dict, pending, finished, timeout, notice)
+            run_on_dask(client, spec_dict, pending, lambda a, b, got: finished(a, b, *got), timeout, notice)
         if store is None:
             break
         # Verify what is on disk, as it will be merged: a chunk damaged since is computed again.

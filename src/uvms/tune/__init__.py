@@ -127,8 +127,12 @@ def run_tune(
     progress: Progress | None = None,
     locked: bool = False,
     notice: Callable[[str], None] | None = None,
+    client: Any = None,
 ) -> dict[str, Any]:
     """Run the study ``spec`` (in ``out``, locked, if given) and return its outcome.
+
+    ``client``: a Dask client (:func:`uvms.sweeps.runner.dask_client`) that runs every batch of
+    trials (:func:`uvms.tune.measure.evaluate`); the outcome is the same bit for bit as here.
 
     ``locked``: the caller holds ``out``'s lock already (``uvms tune --force`` writes a new study
     beside the old one under the old folder's lock), so the study does not take it again.
@@ -150,14 +154,14 @@ def run_tune(
         storage = (
             InMemoryStorage() if store is None else JournalStorage(JournalFileBackend(str(store.journal)))
         )
-        limits = _limits(spec)
+        limits = _limits(spec, client)
         checkpoint = None if store is None else (lambda: store.checkpoint(spec))
         try:
-            studies = run_studies(spec, storage, limits, progress, checkpoint)
+            studies = run_studies(spec, storage, limits, progress, checkpoint, client)
         finally:
             if store is not None:
                 store.checkpoint(spec)  # interrupted too: the trials finished up to then
-        result = _outcome(spec, studies, limits)
+        result = _outcome(spec, studies, limits, client)
         result["wall_s"] = time.perf_counter() - t0
         if store is not None:
             store.write_result(result, spec)
@@ -168,7 +172,7 @@ def run_tune(
     return result
 
 
-def _limits(spec: TuneSpec) -> dict[str, float]:
+def _limits(spec: TuneSpec, client: Any = None) -> dict[str, float]:
     """The budget's limits: the user's, and the reference label's mean effort at its base gains."""
     budget = spec.budget
     metrics = spec.budget_metrics()
@@ -188,13 +192,15 @@ def _limits(spec: TuneSpec) -> dict[str, float]:
                 observer_settings=spec.observer_settings,
             ).spaces[ref]
         (m,) = evaluate(
-            spec.scenario, [Trial(ref, space.gains, space.observer_gains)], spec.train_seed_list()
+            spec.scenario, [Trial(ref, space.gains, space.observer_gains)], spec.train_seed_list(), client
         )
         reference = m.effort(metrics)
     return budget.limits(reference, metrics)
 
 
-def _outcome(spec: TuneSpec, studies: dict[str, Any], limits: dict[str, float]) -> dict[str, Any]:
+def _outcome(
+    spec: TuneSpec, studies: dict[str, Any], limits: dict[str, float], client: Any = None
+) -> dict[str, Any]:
     """Pick each label's best trial, run it and the base gains on the test seeds: ``tune.json``."""
     best = {label: best_trial(trials) for label, trials in studies.items()}
     runs = []
@@ -202,7 +208,7 @@ def _outcome(spec: TuneSpec, studies: dict[str, Any], limits: dict[str, float]) 
         space = spec.spaces[label]
         runs.append(Trial(label, *space.gains_at(best[label].params)))
         runs.append(Trial(label, space.gains, space.observer_gains))
-    measured: list[Measures] = evaluate(spec.scenario, runs, spec.test_seed_list())
+    measured: list[Measures] = evaluate(spec.scenario, runs, spec.test_seed_list(), client)
     labels = {
         label: label_result(
             spec.spaces[label],

@@ -40,7 +40,18 @@ from uvms.simulation.general import GeneralRun, resolve_general, run_result
 from uvms.simulation.result import Result
 from uvms.tune.budget import BUDGET_METRICS
 
-__all__ = ["MEANS", "OPTIONAL_MEANS", "Measures", "Outcome", "Trial", "evaluate", "general_run", "outcomes"]
+__all__ = [
+    "MEANS",
+    "OPTIONAL_MEANS",
+    "Batch",
+    "Measures",
+    "Outcome",
+    "Trial",
+    "batch_chunk",
+    "evaluate",
+    "general_run",
+    "outcomes",
+]
 
 MEANS = ("rms", "rms_x", "rms_y", "control_energy", "hf_share", "chattering")
 """The measures every run has, averaged over seeds (``hf_share`` is NaN for a run without τ)."""
@@ -80,7 +91,7 @@ class Outcome:
         return cls(row, result.completed, result.t_end)
 
 
-def outcomes(runs: Sequence[GeneralRun]) -> list[Outcome]:
+def outcomes(runs: Sequence[GeneralRun], threads: int = 0) -> list[Outcome]:
     """General runs in one batch on every core (:func:`~uvms.simulation.batch.run_records`); their outcomes.
 
     No log is kept (one row a run): a run's measures are its accumulators', the very ones
@@ -90,7 +101,7 @@ def outcomes(runs: Sequence[GeneralRun]) -> list[Outcome]:
     if not runs:
         return []
     every = [run.scenario.control_samples() for run in runs]
-    rec = run_records(runs, keep_logs=False, log_every=every)
+    rec = run_records(runs, keep_logs=False, log_every=every, threads=threads)
     if rec.inputs is None or (rec.status == SK.STATUS["interrupted"]).any():
         raise KeyboardInterrupt
     config = rec.inputs.config
@@ -154,15 +165,63 @@ def general_run(scenario: GeneralScenario, trial: Trial, seed: int) -> GeneralRu
     return resolve_general(scenario, trial.label, seed=seed, gains=trial.gains, observer_gains=obs)
 
 
-def evaluate(scenario: GeneralScenario, trials: Sequence[Trial], seeds: Sequence[int]) -> list[Measures]:
+def evaluate(
+    scenario: GeneralScenario,
+    trials: Sequence[Trial],
+    seeds: Sequence[int],
+    client: Any = None,
+) -> list[Measures]:
     """Run every trial on every seed in one batch; the measures of each trial.
 
     The one place a study runs anything, on any machine (the module's docstring). The gains a
     search tries may warn (a switching gain below the disturbance): those warnings are the
-    search's business and are not shown.
+    search's business and are not shown. ``client``: a Dask client
+    (:func:`uvms.sweeps.runner.dask_client`): the batch runs there instead, in chunks of runs
+    (:func:`batch_chunk`, watched as a sweep's are, :func:`uvms.sweeps.cluster.run_on_dask`), each
+    run the very one it is here (its own seed), so the measures are the same bit for bit.
     """
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
-        done = outcomes([general_run(scenario, t, s) for t in trials for s in seeds])
+    payload = (scenario, tuple(trials), tuple(seeds))
+    n_runs = len(trials) * len(seeds)
+    done = batch_chunk(payload, 0, n_runs, 0) if client is None else _on_dask(client, payload, n_runs)
     n = len(seeds)
     return [Measures.of(done[i * n : (i + 1) * n]) for i in range(len(trials))]
+
+
+Batch = tuple[GeneralScenario, tuple[Trial, ...], tuple[int, ...]]
+"""A study's batch as a chunk's task takes it: the scenario, the trials, the seeds (run ``i`` is trial
+``i // len(seeds)`` on seed ``i % len(seeds)``)."""
+
+
+def batch_chunk(payload: Batch, start: int, stop: int, threads: int = 0) -> list[Outcome]:
+    """Runs ``start`` to ``stop − 1`` of a batch (:data:`Batch`): their outcomes, in one batch.
+
+    What :func:`evaluate` runs here and a Dask worker runs for a chunk (a module-level function,
+    sent by name; ``threads`` > 0 sets the batch kernel's threads, as a sweep's chunk does).
+    """
+    scenario, trials, seeds = payload
+    n = len(seeds)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        runs = [general_run(scenario, trials[i // n], seeds[i % n]) for i in range(start, stop)]
+        return outcomes(runs, threads)
+
+
+def _on_dask(client: Any, payload: Batch, n_runs: int) -> list[Outcome]:
+    """The outcomes of a batch's runs, computed on ``client``'s cluster in chunks, in run order."""
+    from uvms.sweeps.cluster import run_on_dask
+    from uvms.sweeps.runner import WORKER_TIMEOUT, SweepNotice, dask_chunk_size
+
+    if not n_runs:
+        return []
+    size = dask_chunk_size(client, n_runs, n_runs)
+    pending = [(a, min(a + size, n_runs)) for a in range(0, n_runs, size)]
+    found: dict[int, list[Outcome]] = {}
+
+    def finished(start: int, _stop: int, got: list[Outcome]) -> None:
+        found[start] = got
+
+    def notice(message: str) -> None:
+        warnings.warn(message, SweepNotice, stacklevel=2)
+
+    run_on_dask(client, payload, pending, finished, WORKER_TIMEOUT, notice, task=batch_chunk)
+    return [outcome for start in sorted(found) for outcome in found[start]]

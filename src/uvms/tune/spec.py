@@ -182,6 +182,18 @@ class TuneSpec:
         return budget_metrics(self.scenario)
 
     @property
+    def n_runs(self) -> int:
+        """The runs the study makes, each of :attr:`scenario`: what an ETA counts.
+
+        Every label's trials on the training seeds, then its tuned and base gains on the test seeds
+        (:func:`uvms.tune.run_tune`), and the budget's reference at its base gains on the training
+        seeds where a limit comes from it.
+        """
+        per_label = self.trials * self.train_seeds + 2 * self.test_seeds
+        reference = self.train_seeds if self.budget.needs_reference(self.budget_metrics()) else 0
+        return len(self.labels) * per_label + reference
+
+    @property
     def spaces(self) -> dict[str, LabelSpace]:
         """Each label's search space."""
         found: dict[str, LabelSpace] = object.__getattribute__(self, "_spaces")

@@ -66,10 +66,12 @@ def run_studies(
     limits: dict[str, float],
     progress: Progress | None = None,
     checkpoint: Callable[[], None] | None = None,
+    client: Any = None,
 ) -> dict[str, list[FrozenTrial]]:
     """Run each label's study up to ``spec.trials`` trials; every label's finished trials, in order.
 
     ``checkpoint()`` is called after each round of trials is told (the store records its journal).
+    ``client``: a Dask client that runs each round's batch (:func:`~uvms.tune.measure.evaluate`).
     """
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     studies = {label: _study(spec, storage, label) for label in spec.labels}
@@ -100,7 +102,7 @@ def run_studies(
         if not asked:
             continue
         trials = [Trial(label, *spec.spaces[label].gains_at(t.params)) for label, t in asked]
-        measured = evaluate(spec.scenario, trials, seeds)
+        measured = evaluate(spec.scenario, trials, seeds, client)
         for (label, trial), m in zip(asked, measured, strict=True):
             with _ctrl_c_held():
                 _tell(studies[label], trial, m, limits)
