@@ -178,13 +178,13 @@ def _form(spec: BenchmarkSpec) -> str:
     return spec.observer_gain()
 
 
-def _check_size(spec: BenchmarkSpec, quiet: bool, tune: bool = False) -> None:
+def _check_size(spec: BenchmarkSpec, quiet: bool, tune: bool = False, workers: int | None = None) -> None:
     """Refuse a benchmark whose tables would not fit the memory budget; say how long a long one takes.
 
     Its every sweep is built first (:func:`~uvms.benchmark.run.plan`, once), so a tuned value the
     runs' own rules refuse is a ``UserError`` naming ``--tuned``, before any run. The estimate
     counts everything the command runs (:func:`_work`): with ``tune``, the studies' trials and
-    the tuned runs.
+    the tuned runs; spread over the cores here, or a local Dask cluster's ``workers``.
     """
     from uvms.benchmark.run import plan
     from uvms.cli._source import spread
@@ -200,7 +200,7 @@ def _check_size(spec: BenchmarkSpec, quiet: bool, tune: bool = False) -> None:
     announce_work(
         work,
         quiet,
-        spread=spread(first.scenario_at(first.points()[0])),
+        spread=workers or spread(first.scenario_at(first.points()[0])),
         stop="Ctrl-C stops it (a benchmark keeps nothing of a part)",
     )
     runs = work[-1].runs
@@ -572,7 +572,7 @@ def benchmark(
             _check_tune(spec, tuned)
         if not spec.general:
             say_default_gain_warnings(spec.labels, quiet)  # every label runs at its default gains
-        _check_size(spec, quiet, tune)
+        _check_size(spec, quiet, tune, workers)
         old = None
         if compare is not None:
             try:
