@@ -115,3 +115,17 @@ def test_the_backend_options_are_refused_alike_before_any_work(
     if code == 1:  # a UserError: its one line, and nothing said or written before it
         assert len(result.output.strip().splitlines()) == 1, result.output
     assert not out.exists()
+
+
+def test_the_clusters_notices_are_warning_lines_not_raw_warnings(capsys: pytest.CaptureFixture[str]) -> None:
+    from uvms.cli.benchmark import _notices_said
+    from uvms.sweeps.runner import SweepNotice
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("default", SweepNotice)  # as a command's (the tests make warnings errors)
+        with _notices_said(quiet=False):
+            warnings.warn("the Dask worker tcp://a:1 has not answered for 60 s", SweepNotice, stacklevel=1)
+        assert capsys.readouterr().err == "warning: the Dask worker tcp://a:1 has not answered for 60 s\n"
+        with _notices_said(quiet=True):
+            warnings.warn("said nothing", SweepNotice, stacklevel=1)
+        assert capsys.readouterr().err == ""

@@ -5,6 +5,9 @@ from __future__ import annotations
 import json
 import math
 import sys
+import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -368,6 +371,30 @@ def _check_tune(spec: BenchmarkSpec, tuned: Path | None) -> None:
         raise UserError(f"--tune: {exc}") from None
 
 
+@contextmanager
+def _notices_said(quiet: bool) -> Iterator[None]:
+    """The cluster's repairs as ``warning:`` lines, not raw Python warnings.
+
+    (:class:`~uvms.sweeps.runner.SweepNotice`: a silent worker's runs sent to the others, a stalled
+    chunk submitted again; the sweeps and the tuning's batches of the benchmark warn so.)
+    """
+    from uvms.sweeps.runner import SweepNotice
+
+    shown = warnings.showwarning
+
+    def show(message: Any, category: type[Warning], *rest: Any, **options: Any) -> None:
+        if issubclass(category, SweepNotice):
+            warn([str(message)], quiet)
+        else:
+            shown(message, category, *rest, **options)
+
+    warnings.showwarning = show
+    try:
+        yield
+    finally:
+        warnings.showwarning = shown
+
+
 def _backend(backend: str, scheduler: str | None, workers: int | None) -> Any:
     """The context of the command's runs: None locally, else one Dask client for all of them.
 
@@ -405,7 +432,7 @@ def run(
     from uvms.sweeps import SweepError
 
     # Locked (one writer per folder); the bar shows from the first report.
-    with Output(out, force, "uvms benchmark") as output, output.abandon_empty():
+    with Output(out, force, "uvms benchmark") as output, output.abandon_empty(), _notices_said(quiet):
         try:
             with _backend(backend, scheduler, workers) as client:
                 if tune:

@@ -435,11 +435,11 @@ def run_on_dask(
     finished: Finished,
     timeout: float,
     notice: Notice,
-    task: Task = run_chunk,
+    task: Task | None = None,
 ) -> None:
     """Run the chunks ``pending`` on the cluster; ``finished`` hears of each as it comes in.
 
-    Each chunk is ``task(payload, start, stop, 1)`` (default: a sweep's
+    Each chunk is ``task(payload, start, stop, 1)`` (None: a sweep's
     :func:`~uvms.sweeps.execute.run_chunk`, ``payload`` its plain specification); whatever the
     task, the cluster is watched alike (the module's docstring).
 
@@ -452,6 +452,7 @@ def run_on_dask(
     KeyboardInterrupt
         On Ctrl-C, once the chunks already finished are kept and the rest cancelled.
     """
+    work: Task = run_chunk if task is None else task
     guard = f"uvms-versions-{os.urandom(6).hex()}"
     mismatches: list[dict[str, Any]] = []
 
@@ -479,7 +480,7 @@ def run_on_dask(
         future = client.submit(
             checked_chunk,
             guard,
-            task,
+            work,
             payload,
             chunk.start,
             chunk.stop,
