@@ -176,9 +176,9 @@ def test_resume_runs_only_the_trials_not_run(
     ran: list[tuple[str, Any]] = []
     real = uvms.tune.study.evaluate
 
-    def counting(scenario: Any, trials: Any, seeds: Any) -> Any:
+    def counting(scenario: Any, trials: Any, seeds: Any, client: Any = None) -> Any:
         ran.extend((t.label, t.gains) for t in trials)
-        return real(scenario, trials, seeds)
+        return real(scenario, trials, seeds, client)
 
     monkeypatch.setattr(uvms.tune.study, "evaluate", counting)
     again = uvms.tune(**{**TINY, "trials": 3}, scenario=spatial(), out=copy, resume=True)

@@ -131,11 +131,11 @@ def test_an_interrupted_study_resumes_without_repeating_a_finished_trial(
     calls: list[int] = []
     stop = [True]
 
-    def stop_at_the_fifth(scenario: Any, trials: Any, seeds: Any) -> Any:
+    def stop_at_the_fifth(scenario: Any, trials: Any, seeds: Any, client: Any = None) -> Any:
         calls.append(len(trials))
         if stop[0] and len(calls) == 5:
             raise KeyboardInterrupt  # as Ctrl-C in the batch kernel raises it (outcomes)
-        return real(scenario, trials, seeds)
+        return real(scenario, trials, seeds, client)
 
     monkeypatch.setattr(uvms.tune.study, "evaluate", stop_at_the_fifth)
     out = tmp_path / "c"

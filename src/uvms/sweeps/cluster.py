@@ -121,15 +121,18 @@ class VersionMismatch(RuntimeError):
     """A task refused on a worker whose versions differ from the client's (or that has no guard)."""
 
 
-def checked_chunk(guard: str, task: Task, payload: Any, start: int, stop: int, threads: int) -> Any:
-    """``task(payload, start, stop, threads)`` on a Dask worker, after its :class:`VersionGuard` passed."""
+def checked_chunk(guard: str, task: Task | None, payload: Any, start: int, stop: int, threads: int) -> Any:
+    """``task(payload, start, stop, threads)`` on a Dask worker, after its :class:`VersionGuard` passed.
+
+    ``task`` None: a sweep's :func:`~uvms.sweeps.execute.run_chunk`, looked up where it runs.
+    """
     worker = get_worker()
     plugin = worker.plugins.get(guard)
     if not isinstance(plugin, VersionGuard):
         raise VersionMismatch(f"{worker.address}: no version check ran on this worker ({guard})")
     if plugin.problem is not None:
         raise VersionMismatch(f"{worker.address}: {plugin.problem}")
-    return task(payload, start, stop, threads)
+    return (run_chunk if task is None else task)(payload, start, stop, threads)
 
 
 # --- the cluster ------------------------------------------------------------------------------
@@ -452,7 +455,6 @@ def run_on_dask(
     KeyboardInterrupt
         On Ctrl-C, once the chunks already finished are kept and the rest cancelled.
     """
-    work: Task = run_chunk if task is None else task
     guard = f"uvms-versions-{os.urandom(6).hex()}"
     mismatches: list[dict[str, Any]] = []
 
@@ -480,7 +482,7 @@ def run_on_dask(
         future = client.submit(
             checked_chunk,
             guard,
-            work,
+            task,
             payload,
             chunk.start,
             chunk.stop,
