@@ -129,3 +129,18 @@ def test_the_clusters_notices_are_warning_lines_not_raw_warnings(capsys: pytest.
         with _notices_said(quiet=True):
             warnings.warn("said nothing", SweepNotice, stacklevel=1)
         assert capsys.readouterr().err == ""
+
+
+def test_an_unreachable_scheduler_is_one_line_and_nothing_is_written(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr("uvms.sweeps.runner.SCHEDULER_TIMEOUT", 0.25)  # the default is 10 s
+    out = tmp_path / "b"
+    args = ["benchmark", "--suite", "2", "--quick", "--labels", "pid", "--backend", "dask"]
+    result = runner.invoke(app, [*args, "--scheduler", "tcp://127.0.0.1:9", "--out", str(out), "-q"])
+    assert result.exit_code == 1, result.output
+    assert result.output.startswith("error: cannot reach the Dask scheduler at tcp://127.0.0.1:9"), (
+        result.output
+    )
+    assert len(result.output.strip().splitlines()) == 1, result.output
+    assert not out.exists()
