@@ -91,9 +91,10 @@ FULL_TUNING = TuningProtocol(trials=30, train_seeds=2, duration=20.0)
 """``--tune`` under the full protocol.
 
 30 trials: TPE's 10 seeded start-up trials (the first the default gains) and 20 guided ones. Two
-training seeds of 20 s (past the start's transient, two draws of the current) keep the four
-studies of 18 labels at about 40 minutes on 2 cores; three seeds of 30 s would be 2.25× that,
-most of it the RexROV at its 0.2 ms step (docs/benchmark.md, "Suite 2 with tuned baselines")."""
+training seeds of 20 s (past the start's transient) keep the four studies of 18 labels at 29
+minutes on 2 cores (measured: 1,762 s, 1,226 s of it the RexROV at its 0.2 ms step); three seeds
+of 30 s would be 2.25× that (docs/benchmark.md, "The full suite-2 leaderboard with tuned
+baselines", and what this protocol's short runs in one current cost)."""
 
 
 def tuning_protocol(quick: bool) -> TuningProtocol:
