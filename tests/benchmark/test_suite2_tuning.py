@@ -31,6 +31,7 @@ from uvms.benchmark.tuning import (
     check_disjoint,
     groups,
     read_tuning,
+    study_draws,
     study_spec,
     tune_suite,
 )
@@ -58,6 +59,13 @@ def test_one_study_per_machine_and_task_on_its_first_entry() -> None:
         assert not study.scenario.events  # the events stay unknown to the tuning
         assert (study.trials, study.train_seeds, study.scenario.duration) == (3, 1, 10.0)
         assert study.machine() == spec.machine(entries[0])
+        # the drawn fields' values the study runs at, as tuning.drawn stores them
+        draws = study_draws(entries)
+        assert set(draws) == set(entries[0].drawn)
+        for name, value in draws.items():
+            assert getattr(study.scenario, name) == value
+            test_values = {entries[0].draws(seed_of(BASE_SEED, j))[name] for j in range(10)}
+            assert value not in test_values  # a training draw, not a test seed's
 
 
 @pytest.mark.parametrize("quick", [True, False])
@@ -131,6 +139,10 @@ def test_every_entry_runs_at_its_groups_tuned_gains_stored_with_the_result(
             assert len(study["labels"][label]["trials"]) == TINY.trials
         assert study["train_seeds"] == [run_seed(TUNE_SEED, 0, 0)]
         assert key.startswith(study["plant"]["model"])
+    # the drawn current the m3 study ran at is stored (helix-current, its group's first entry)
+    assert set(record["drawn"]) == set(record["studies"])
+    assert set(record["drawn"]["bluerov2-heavy-alpha-m3"]) == {"current_direction"}
+    assert not record["drawn"]["alpha5-fixed-m3"]
     rows = {(r["scenario"], r["tuned"]): r for r in doc["rows"]}
     for entry in spec.scenarios:
         study = record["studies"][record["scenarios"][entry.name]]

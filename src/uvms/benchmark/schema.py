@@ -22,7 +22,8 @@ rule of each field drawn per seed), a row of an entry that draws fields their va
 its rows also have :data:`~uvms.benchmark.run.OWN_ROW_METRICS` (``e_max``,
 ``max_posture_deviation_deg``), and a run with ``--tune`` (or ``--tuned DIR``) stores its tuned gains
 under ``tuning`` (:mod:`uvms.benchmark.tuning`: ``{"suite_version", "protocol", "labels",
-"scenarios": {entry: group}, "studies": {group: tune.json's content}, "wall_s", "from"}``).
+"scenarios": {entry: group}, "drawn": {group: {field: value}}, "studies": {group: tune.json's
+content}, "wall_s", "from"}``).
 
 A metric is the median over the completed seeds and its band ``[p05, p95]``; ``null`` where no
 run completed. :func:`changes` says what differs between two documents: the suite, the protocol,

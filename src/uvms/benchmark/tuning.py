@@ -57,6 +57,8 @@ __all__ = [
     "group_key",
     "groups",
     "read_tuning",
+    "study_draws",
+    "study_seed",
     "study_spec",
     "test_seeds",
     "tune_suite",
@@ -131,13 +133,25 @@ def check_disjoint(study: TuneSpec, spec: BenchmarkSpec) -> None:
         )
 
 
+def study_seed(entries: tuple[SuiteScenario, ...]) -> int | None:
+    """The seed a group's study draws its first entry's drawn fields from: the first training seed's."""
+    return run_seed(TUNE_SEED, 0, 0) if entries[0].drawn else None
+
+
+def study_draws(entries: tuple[SuiteScenario, ...]) -> dict[str, float]:
+    """The drawn fields' values a group's study runs at (``tuning.drawn``; none without drawn fields)."""
+    seed = study_seed(entries)
+    return {} if seed is None else entries[0].draws(seed)
+
+
 def study_spec(spec: BenchmarkSpec, entries: tuple[SuiteScenario, ...], protocol: TuningProtocol) -> TuneSpec:
     """The study of one group: every label of ``spec`` on the group's first entry, checked.
 
-    The entry's drawn fields at the values of the first training seed (never a test seed's).
+    The entry's drawn fields at the values of the first training seed (never a test seed's;
+    :func:`study_draws`, stored as ``tuning.drawn``).
     """
     first = entries[0]
-    seed = run_seed(TUNE_SEED, 0, 0) if first.drawn else None
+    seed = study_seed(entries)
     scenario = first.scenario(protocol.duration, spec.entry_base(first), seed)
     study = TuneSpec(
         labels=spec.labels,
@@ -164,8 +178,9 @@ def tune_suite(
     trials (the same trial values, bit for bit, as without).
 
     ``{"suite_version", "protocol": TuningProtocol.to_dict(), "labels", "scenarios": {entry: group},
-    "studies": {group: tune.json's content}, "wall_s": s, "from": null}`` (``from``: the ``--tuned``
-    directory a later run reused it from). Every study is built (and checked:
+    "drawn": {group: {field: value}}, "studies": {group: tune.json's content}, "wall_s": s, "from":
+    null}`` (``drawn``: the drawn fields' values each study ran at, :func:`study_draws`; ``from``:
+    the ``--tuned`` directory a later run reused it from). Every study is built (and checked:
     the seeds disjoint, the gains valid) before the first trial. A study whose labels all missed
     the budget keeps each one's best achieved (its ``budget.met_by`` is empty).
     """
@@ -196,6 +211,7 @@ def tune_suite(
         "protocol": protocol.to_dict(),
         "labels": list(spec.labels),
         "scenarios": {entry.name: key for key, entries in found.items() for entry in entries},
+        "drawn": {key: study_draws(entries) for key, entries in found.items()},
         "studies": json_safe(results),  # benchmark.json is strict JSON
         "wall_s": time.perf_counter() - start,
         "from": None,
