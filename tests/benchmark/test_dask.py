@@ -131,6 +131,24 @@ def test_the_clusters_notices_are_warning_lines_not_raw_warnings(capsys: pytest.
         assert capsys.readouterr().err == ""
 
 
+def test_a_runs_gain_warning_is_one_warning_line_however_many_runs_give_it(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from uvms.cli.benchmark import _notices_said
+    from uvms.controllers import GainWarning
+
+    below = "csmc+eso: gains.csmc.K on task row y is 0.69 m/s², below the 1.03 m/s² ..."
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", GainWarning)  # every run's packing warns again
+        with _notices_said(quiet=False):
+            for _ in range(3):
+                warnings.warn(below, GainWarning, stacklevel=1)
+            warnings.warn("pid: another", GainWarning, stacklevel=1)
+        said = capsys.readouterr().err
+        assert " ".join(said.split()) == f"warning: {below} warning: pid: another"  # the console wraps
+        assert said.count("warning:") == 2
+
+
 def test_an_unreachable_scheduler_is_one_line_and_nothing_is_written(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -373,18 +373,26 @@ def _check_tune(spec: BenchmarkSpec, tuned: Path | None) -> None:
 
 @contextmanager
 def _notices_said(quiet: bool) -> Iterator[None]:
-    """The cluster's repairs as ``warning:`` lines, not raw Python warnings.
+    """The cluster's repairs and the runs' gain warnings as ``warning:`` lines, not raw Python warnings.
 
     (:class:`~uvms.sweeps.runner.SweepNotice`: a silent worker's runs sent to the others, a stalled
-    chunk submitted again; the sweeps and the tuning's batches of the benchmark warn so.)
+    chunk submitted again; the sweeps and the tuning's batches of the benchmark warn so. A
+    :class:`~uvms.controllers.GainWarning` a run's packing gives, such as a tuned gain below the
+    reaching condition at the start, is said once however many runs give it.)
     """
+    from uvms.controllers import GainWarning
     from uvms.sweeps.runner import SweepNotice
 
     shown = warnings.showwarning
+    said: set[str] = set()
 
     def show(message: Any, category: type[Warning], *rest: Any, **options: Any) -> None:
         if issubclass(category, SweepNotice):
             warn([str(message)], quiet)
+        elif issubclass(category, GainWarning):
+            if str(message) not in said:
+                said.add(str(message))
+                warn([str(message)], quiet)
         else:
             shown(message, category, *rest, **options)
 
