@@ -449,13 +449,11 @@ def run(
                 with WorkProgress("benchmark", "runs", quiet) as bar:
                     try:
                         result = run_benchmark(spec, bar.update, client)
-                    except KeyboardInterrupt:
-                        raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
-                    except (SweepError, ValueError) as exc:
+                    except ValueError as exc:  # a run's own rules refused it
                         raise UserError(str(exc)) from None
-        except KeyboardInterrupt:  # while the cluster starts or is checked
+        except KeyboardInterrupt:  # in a run, or while the cluster starts or is checked
             raise Interrupted("interrupted; a benchmark keeps nothing of a partial run") from None
-        except SweepError as exc:  # no scheduler, no worker, other versions: one line
+        except SweepError as exc:  # a run's fault, no scheduler, no worker, other versions: one line
             raise UserError(str(exc)) from None
         folder = output.folder
         assert folder is not None
