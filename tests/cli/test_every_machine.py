@@ -302,7 +302,7 @@ def test_model_with_a_scenario_of_another_machine_is_refused(tmp_path: Path) -> 
     from uvms.cli._source import choose
 
     planar = tmp_path / "planar.toml"
-    invoke("scenario", "new", str(planar))
+    invoke("scenario", "new", str(planar), "--planar")
     kept = choose(planar, "paper-planar")  # its own machine: the planar file, on the paper's loop
     assert kept.config is None
     assert kept.planar_file == planar

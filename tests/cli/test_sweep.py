@@ -144,7 +144,7 @@ def test_plot_of_an_empty_directory_says_what_to_run_first(tmp_path: Path) -> No
 
 def _scenario_files(tmp_path: Path) -> tuple[Path, Path]:
     default = tmp_path / "default.toml"
-    assert runner.invoke(app, ["scenario", "new", str(default)]).exit_code == 0
+    assert runner.invoke(app, ["scenario", "new", str(default), "--planar"]).exit_code == 0
     changed = tmp_path / "current.toml"
     text = default.read_text(encoding="utf-8").replace("current = [0.1, 0.2]", "current = [0.5, -0.3]")
     changed.write_text(text.replace("duration = 200.0", "duration = 1.0"), encoding="utf-8")

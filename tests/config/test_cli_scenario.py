@@ -10,7 +10,16 @@ import pytest
 from typer.testing import CliRunner
 
 from uvms.cli import app
-from uvms.config import default_config, default_spatial_config, load_file, load_spatial, loads, loads_spatial
+from uvms.config import (
+    default_config,
+    default_spatial_config,
+    load,
+    load_file,
+    load_spatial,
+    loads_general,
+    loads_spatial,
+)
+from uvms.config.convert import general_of
 from uvms.controllers import GainWarning
 
 pytestmark = pytest.mark.filterwarnings("ignore::uvms.controllers.GainWarning")
@@ -24,16 +33,41 @@ def _default():  # type: ignore[no-untyped-def]
         return default_config()
 
 
-def test_show_prints_the_built_in_scenario_as_toml() -> None:
+def test_show_prints_the_built_in_scenario_as_toml_in_the_general_form() -> None:
     result = runner.invoke(app, ["scenario", "show"])
     assert result.exit_code == 0, result.output
-    assert loads(result.stdout) == _default()
+    assert loads_general(result.stdout) == general_of(_default())
+    assert 'model = "paper-planar"' in result.stdout
     assert runner.invoke(app, ["scenario", "show", "paper"]).stdout == result.stdout
 
 
-def test_new_writes_an_annotated_template_and_show_round_trips(tmp_path: Path) -> None:
-    path = tmp_path / "s.toml"
+def test_new_writes_the_paper_in_the_general_form_and_it_runs_the_built_in_loop(tmp_path: Path) -> None:
+    path = tmp_path / "g.toml"
     result = runner.invoke(app, ["scenario", "new", str(path)])
+    assert result.exit_code == 0, result.output
+    text = path.read_text(encoding="utf-8")
+    assert text.startswith("# A uvms scenario file")
+    assert 'model = "paper-planar"' in text
+    assert "[params]" not in text
+    assert load(path) == general_of(_default())
+    shown = runner.invoke(app, ["scenario", "show", str(path)])
+    assert shown.exit_code == 0, shown.output
+    assert shown.stdout == runner.invoke(app, ["scenario", "show"]).stdout
+    checked = runner.invoke(app, ["scenario", "check", str(path)])
+    assert checked.stdout.startswith(f"{path}: a spatial scenario: model paper-planar, task_dim 2, paper")
+    rows = []
+    for more in ([], ["--scenario", str(path)]):
+        args = ["compare", "--duration", "2", "--seed", "3", "--labels", "csmc,nftsmc+do", "--json", "-q"]
+        result = runner.invoke(app, [*args, *more])
+        assert result.exit_code == 0, result.output
+        rows.append(json.loads(result.stdout)["rows"])
+    assert len(rows[0]) == 2
+    assert rows[0] == rows[1]  # the built-in paper scenario, run for run, to the last bit
+
+
+def test_new_planar_writes_the_paper_planar_form_and_show_round_trips(tmp_path: Path) -> None:
+    path = tmp_path / "s.toml"
+    result = runner.invoke(app, ["scenario", "new", str(path), "--planar"])
     assert result.exit_code == 0, result.output
     text = path.read_text(encoding="utf-8")
     assert "# Ocean current in the earth frame [m/s]; the paper's (0.1, 0.2)." in text
@@ -54,12 +88,28 @@ def test_new_refuses_to_overwrite_unless_forced(tmp_path: Path) -> None:
     assert "exists; give --force" in result.output
     assert path.read_text(encoding="utf-8") == "mine"
     assert runner.invoke(app, ["scenario", "new", str(path), "--force"]).exit_code == 0
-    assert load_file(path) == _default()
+    assert load(path) == general_of(_default())
+
+
+@pytest.mark.parametrize("other", [["--spatial"], ["--model", "alpha5-fixed"]])
+def test_new_planar_goes_with_the_papers_plant_only(tmp_path: Path, other: list[str]) -> None:
+    path = tmp_path / "s.toml"
+    result = runner.invoke(app, ["scenario", "new", str(path), "--planar", *other])
+    assert result.exit_code == 1
+    assert f"--planar: goes with neither --spatial nor --model (given {' '.join(other)})" in result.output
+    assert not path.exists()
+
+
+def test_new_model_writes_that_machine_at_its_defaults(tmp_path: Path) -> None:
+    path = tmp_path / "arm.toml"
+    result = runner.invoke(app, ["scenario", "new", str(path), "--model", "alpha5-fixed"])
+    assert result.exit_code == 0, result.output
+    assert load(path).scenario.machine == "alpha5-fixed"  # type: ignore[union-attr]
 
 
 def _bad_file(tmp_path: Path) -> Path:
     path = tmp_path / "bad.toml"
-    assert runner.invoke(app, ["scenario", "new", str(path)]).exit_code == 0
+    assert runner.invoke(app, ["scenario", "new", str(path), "--planar"]).exit_code == 0
     text = path.read_text(encoding="utf-8")
     text = text.replace("uncertainty = 0.2", "uncertainty = 1.5").replace("mass = 98.0", "mass = -98.0")
     text = text.replace("current = [0.1, 0.2]", "curent = [0.1, 0.2]")
@@ -113,7 +163,7 @@ def _metrics(args: list[str]) -> dict[str, float]:
 
 def test_simulate_with_a_file(tmp_path: Path) -> None:
     default = tmp_path / "default.toml"
-    assert runner.invoke(app, ["scenario", "new", str(default)]).exit_code == 0
+    assert runner.invoke(app, ["scenario", "new", str(default), "--planar"]).exit_code == 0
     changed = tmp_path / "current.toml"
     text = default.read_text(encoding="utf-8")
     changed.write_text(text.replace("current = [0.1, 0.2]", "current = [0.5, -0.3]"), encoding="utf-8")
@@ -131,7 +181,7 @@ def test_simulate_with_a_file(tmp_path: Path) -> None:
 
 def test_simulate_uses_the_files_gains(tmp_path: Path) -> None:
     default = tmp_path / "default.toml"
-    assert runner.invoke(app, ["scenario", "new", str(default)]).exit_code == 0
+    assert runner.invoke(app, ["scenario", "new", str(default), "--planar"]).exit_code == 0
     gains = tmp_path / "gains.toml"
     text = default.read_text(encoding="utf-8")
     gains.write_text(text.replace("lam = [1.0, 1.0]", "lam = [3.0, 3.0]"), encoding="utf-8")
@@ -141,7 +191,7 @@ def test_simulate_uses_the_files_gains(tmp_path: Path) -> None:
 
 def test_compare_with_a_file(tmp_path: Path) -> None:
     default = tmp_path / "default.toml"
-    assert runner.invoke(app, ["scenario", "new", str(default)]).exit_code == 0
+    assert runner.invoke(app, ["scenario", "new", str(default), "--planar"]).exit_code == 0
     args = ["compare", "--duration", "1", "--json", "-q", "--labels", "csmc,nftsmc+do"]
     with_file = runner.invoke(app, [*args, "--scenario", str(default)])
     assert with_file.exit_code == 0, with_file.output
@@ -166,7 +216,7 @@ def test_new_spatial_writes_the_spatial_template_and_show_and_check_read_it(tmp_
         f"{path}: a spatial scenario: model bluerov2-heavy-alpha, task_dim 3, helix"
     )
     planar = tmp_path / "p.toml"
-    assert runner.invoke(app, ["scenario", "new", str(planar)]).exit_code == 0
+    assert runner.invoke(app, ["scenario", "new", str(planar), "--planar"]).exit_code == 0
     assert (
         runner.invoke(app, ["scenario", "check", str(planar)]).stdout
         == f"{planar}: a planar scenario: 200 s (the paper-planar form; `uvms scenario convert FILE "

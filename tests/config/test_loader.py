@@ -21,7 +21,7 @@ from uvms.config import (
     from_dict,
     load_file,
     loads,
-    template,
+    planar_template,
     to_dict,
     to_toml,
 )
@@ -61,7 +61,7 @@ def test_default_round_trips_through_toml(tmp_path: Path) -> None:
 
 
 def test_the_annotated_template_loads_to_the_default() -> None:
-    text = template()
+    text = planar_template()
     assert loads(text) == DEFAULT
     assert "# Rigid-body mass m [kg]. ODIN dynamics file." in text
     assert "# limits = [" in text  # the optional keys are shown, commented out

@@ -30,10 +30,10 @@ from uvms.config import (
     load_spatial,
     loads,
     loads_spatial,
+    planar_template,
     scenario_kind,
     spatial_template,
     spatial_to_dict,
-    template,
     to_toml,
 )
 from uvms.config.general import Axes
@@ -126,7 +126,7 @@ def test_to_toml_of_a_changed_config_loads_back_equal() -> None:
 
 def test_a_file_is_spatial_by_its_model_key(tmp_path: Path) -> None:
     planar, spatial_file = tmp_path / "p.toml", tmp_path / "s.toml"
-    planar.write_text(template(), encoding="utf-8")
+    planar.write_text(planar_template(), encoding="utf-8")
     spatial_file.write_text(spatial_template(), encoding="utf-8")
     assert scenario_kind(planar) == "planar"
     assert scenario_kind(spatial_file) == "spatial"

@@ -8,28 +8,31 @@ from pathlib import Path
 
 import pytest
 
-from uvms.config import spatial_template, template
+from uvms.config import planar_template, spatial_template, template
 from uvms.controllers import GainWarning
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _text(spatial: bool = False) -> str:
+TEMPLATES = {"paper": template, "planar": planar_template, "spatial": spatial_template}
+
+
+def _text(kind: str) -> str:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        return spatial_template() if spatial else template()
+        return TEMPLATES[kind]()
 
 
-@pytest.mark.parametrize("spatial", [False, True], ids=["planar", "spatial"])
-def test_the_template_carries_no_sphinx_markup(spatial: bool) -> None:
-    text = _text(spatial)
+@pytest.mark.parametrize("kind", TEMPLATES)
+def test_the_template_carries_no_sphinx_markup(kind: str) -> None:
+    text = _text(kind)
     for pattern in (r":(data|class|func|meth|attr|mod):`", r"``", r"\bFalse\b", r"\bTrue\b", r"\bNone\b"):
         assert not re.search(pattern, text), pattern
 
 
-@pytest.mark.parametrize("spatial", [False, True], ids=["planar", "spatial"])
-def test_every_file_the_template_cites_is_in_the_repository(spatial: bool) -> None:
-    cited = set(re.findall(r"[\w./-]+\.md\b", _text(spatial)))
+@pytest.mark.parametrize("kind", TEMPLATES)
+def test_every_file_the_template_cites_is_in_the_repository(kind: str) -> None:
+    cited = set(re.findall(r"[\w./-]+\.md\b", _text(kind)))
     assert cited  # it does point the reader somewhere
     missing = sorted(name for name in cited if not (ROOT / name).exists())
     assert not missing, missing

@@ -29,15 +29,18 @@ BUILTIN = "paper"
 def load(source: str | Path) -> Config | GeneralConfig:
     """The configuration named ``source``: ``paper`` or ``spatial`` (built in), or a file's path.
 
-    A file of either form, read by the one loader (:func:`uvms.config.load`). The paper's
-    γ = 1.4 ≤ p/q ``GainWarning`` is not repeated here: it is the documented default.
+    ``paper`` is the paper's scenario in the general form (:func:`uvms.config.convert.general_of`
+    of the built-in configuration), as ``uvms scenario new`` writes it. A file of either form, read
+    by the one loader (:func:`uvms.config.load`). The paper's γ = 1.4 ≤ p/q ``GainWarning`` is not
+    repeated here: it is the documented default.
     """
     from uvms.config import default_config, default_general_config
     from uvms.config import load as load_file
+    from uvms.config.convert import general_of
     from uvms.controllers import GainWarning
 
     built_in: dict[str, Callable[[], Config | GeneralConfig]] = {
-        "paper": default_config,
+        "paper": lambda: general_of(default_config()),
         "spatial": default_general_config,
     }
     with warnings.catch_warnings():
@@ -54,9 +57,11 @@ def show(
     ] = BUILTIN,
     model: ModelOpt = None,
 ) -> None:
-    """Print a scenario as TOML: a built-in one, or a file (planar or spatial) after checking it.
+    """Print a scenario as TOML: a built-in one, or a file (of either form) after checking it.
 
-    The output is itself a scenario file: `uvms scenario show` of it gives the same text. A file
+    The output is itself a scenario file: `uvms scenario show` of it gives the same text. The
+    built-in `paper` prints in the general form, the one every machine shares (machine
+    paper-planar); a paper-planar file prints in its own form. A file
     with mistakes prints every one of them (file, field, value, what is allowed) and exits with 1.
     With --model NAME|FILE (and no SOURCE, or spatial), the general scenario on that machine:
     what `uvms simulate --model NAME` runs.
@@ -122,14 +127,23 @@ def new(
         str | None,
         typer.Option(
             "--model",
-            help="With --spatial: the plant, a preset or a model file (e.g. from `uvms model import`), "
-            "checked against the scenario before the file is written.",
+            help="The machine, a preset or a model file (e.g. from `uvms model import`), at its own "
+            "defaults, checked against the scenario before the file is written.",
         ),
     ] = None,
+    planar: Annotated[
+        bool,
+        typer.Option(
+            "--planar",
+            help="Write the paper's scenario in the older paper-planar form (a top-level [params]), "
+            "which loads as before; the default writes it in the general form.",
+        ),
+    ] = False,
 ) -> None:
     """Write an annotated scenario file: a built-in scenario, each field with its unit and source.
 
-    The paper's planar scenario, or with --spatial the spatial one. Edit it, check it with
+    The paper's scenario in the general form (the machine paper-planar), with --spatial the
+    spatial one, with --model NAME|FILE that machine at its defaults. Edit it, check it with
     `uvms scenario check FILE` and run it with `uvms simulate --scenario FILE`.
 
     Examples
@@ -138,7 +152,7 @@ def new(
 
         uvms scenario new my-spatial.toml --spatial
 
-        uvms scenario new my-spatial.toml --spatial --model my-rov.toml
+        uvms scenario new my-rov.toml --model my-rov.model.toml
 
         uvms scenario new my-scenario.toml --force
     """
@@ -146,12 +160,16 @@ def new(
     from uvms.config import ConfigError
     from uvms.controllers import GainWarning
 
-    if model is not None and not spatial:
-        raise fail(f"--model {model}: goes with --spatial (a planar scenario's plant is the paper's)")
+    if planar and (spatial or model is not None):
+        given = "--spatial" if spatial else f"--model {model}"
+        raise fail(
+            f"--planar: goes with neither --spatial nor --model (given {given}); the paper-planar "
+            "form holds the paper's plant only"
+        )
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", GainWarning)  # the defaults' warnings are documented
-            text = _text(file, spatial, model)
+            text = _text(file, spatial, model, planar)
     except UserError as exc:
         raise fail(str(exc)) from None
     except ConfigError as exc:  # pragma: no cover - the template is built from a valid scenario
@@ -160,15 +178,15 @@ def new(
     err.print(f"wrote {escape(str(file))}", highlight=False)
 
 
-def _text(file: Path, spatial: bool, model: str | None) -> str:
-    """The template ``new`` writes to ``file``: planar, spatial, or spatial on ``model`` (checked)."""
+def _text(file: Path, spatial: bool, model: str | None, planar: bool) -> str:
+    """The template ``new`` writes to ``file``: the paper's (either form), spatial, or ``model``'s."""
     import os
 
     from uvms.cli._source import model_text, resolve_model
-    from uvms.config import general_template, loads_general, template
+    from uvms.config import general_template, loads_general, planar_template, template
 
     if model is None:
-        return general_template() if spatial else template()
+        return general_template() if spatial else planar_template() if planar else template()
     resolved = resolve_model(model)  # what the scenario checks now, from here
     written = (  # the file's, from its folder
         resolved if resolved == model else Path(os.path.relpath(resolved, file.absolute().parent)).as_posix()
@@ -225,7 +243,8 @@ def register(app: typer.Typer) -> None:
     """Add the group ``scenario`` (``show``, ``check``, ``new``, ``convert``) to ``app``."""
     group = typer.Typer(
         help="Scenario files: print a built-in one or a file as TOML, check a file, write an "
-        "annotated template (planar or spatial), or convert a planar file to the general form.",
+        "annotated template (the paper's, the spatial one, or a machine's), or convert a "
+        "paper-planar file to the general form.",
         no_args_is_help=True,
         rich_markup_mode=None,
     )

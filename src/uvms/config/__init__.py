@@ -42,7 +42,14 @@ from uvms.config.spatial import (
     spatial_from_dict,
     spatial_to_dict,
 )
-from uvms.config.template import field_table, general_template, spatial_template, template, to_toml
+from uvms.config.template import (
+    field_table,
+    general_template,
+    planar_template,
+    spatial_template,
+    template,
+    to_toml,
+)
 
 __all__ = [
     "Config",
@@ -65,6 +72,7 @@ __all__ = [
     "loads",
     "loads_general",
     "loads_spatial",
+    "planar_template",
     "scenario_kind",
     "spatial_from_dict",
     "spatial_template",

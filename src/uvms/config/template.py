@@ -1,6 +1,7 @@
 """The scenario file written out, plain or annotated, and its table of fields for the docs.
 
-``uvms scenario show`` prints :func:`to_toml`, ``uvms scenario new`` writes :func:`template`, and
+``uvms scenario show`` prints :func:`to_toml`, ``uvms scenario new`` writes :func:`template` (the
+paper's scenario in the general form; ``--planar``: :func:`planar_template`), and
 ``docs/scenario-files.md`` holds :func:`field_table`: all read from the settings' description.
 """
 
@@ -27,6 +28,7 @@ __all__ = [
     "file_tables",
     "general_template",
     "optional_examples",
+    "planar_template",
     "spatial_template",
     "template",
     "to_toml",
@@ -196,12 +198,38 @@ def to_toml(config: Config | GeneralConfig, annotate: bool = False) -> str:
 
 
 def template() -> str:
-    """The annotated template that ``uvms scenario new`` writes: the built-in configuration."""
+    """The annotated template that ``uvms scenario new`` writes: the paper's scenario in the general form.
+
+    :func:`uvms.config.convert.general_of` of the built-in configuration (:func:`default_config`):
+    the machine ``paper-planar`` with direct actuation, the paper's working condition, path, gains
+    and observer. It runs the built-in ``paper`` scenario's closed loop, run for run
+    (docs/one-loop.md). The paper-planar form of the same configuration is :func:`planar_template`.
+    """
+    from uvms.config.convert import general_of
+
     header = (
         "# A uvms scenario file: every field of the run except the controller choice and the seed.\n"
-        "# Units are SI (m, s, kg, N, rad). Every key is required except the commented-out ones.\n"
-        "# Check it with `uvms scenario show FILE`; use it with `uvms simulate --scenario FILE`\n"
+        "# This is the paper's scenario (Londhe et al., AIR '17) on the machine paper-planar: [scenario]\n"
+        "# model names the machine, a preset (uvms model list) or a model file. Units are SI (m, s, kg,\n"
+        "# N, rad) and degrees where a key says deg. Every key is required except the commented-out\n"
+        "# ones. Check it with `uvms scenario check FILE`; use it with `uvms simulate --scenario FILE`\n"
         "# (options given on the command line override the file). Reference: docs/scenario-files.md.\n"
+    )
+    return header + to_toml(general_of(default_config()), annotate=True)
+
+
+def planar_template() -> str:
+    """The built-in configuration in the paper-planar form (a top-level ``[params]``): ``new --planar``.
+
+    The older of the two forms (docs/scenario-files.md, "One format, two forms"), kept so that a
+    user can still write the file an older uvms reads; :func:`template` is the same scenario in
+    the general form.
+    """
+    header = (
+        "# A uvms scenario file in the paper-planar form (a top-level [params]): every field of the run\n"
+        "# except the controller choice and the seed. Units are SI (m, s, kg, N, rad). Every key is\n"
+        "# required except the commented-out ones. `uvms scenario convert FILE NEW.toml` writes it in\n"
+        "# the general form, the one every machine shares. Reference: docs/scenario-files.md.\n"
     )
     return header + to_toml(default_config(), annotate=True)
 
