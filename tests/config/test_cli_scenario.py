@@ -54,7 +54,10 @@ def test_new_writes_the_paper_in_the_general_form_and_it_runs_the_built_in_loop(
     assert shown.exit_code == 0, shown.output
     assert shown.stdout == runner.invoke(app, ["scenario", "show"]).stdout
     checked = runner.invoke(app, ["scenario", "check", str(path)])
-    assert checked.stdout.startswith(f"{path}: a spatial scenario: model paper-planar, task_dim 2, paper")
+    assert (
+        checked.stdout
+        == f"{path}: a spatial scenario: model paper-planar, task_dim 2, paper, current 0.224 m/s, 200 s\n"
+    )
     rows = []
     for more in ([], ["--scenario", str(path)]):
         args = ["compare", "--duration", "2", "--seed", "3", "--labels", "csmc,nftsmc+do", "--json", "-q"]

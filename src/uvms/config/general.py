@@ -33,6 +33,7 @@ every key required but the optional ones, unknown keys refused, every problem re
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import warnings
 from collections.abc import Mapping
@@ -393,9 +394,10 @@ class GeneralConfig:
     def summary(self) -> str:
         """What the configuration holds, in a few words (``uvms scenario check``)."""
         sc = self.scenario
+        speed = math.hypot(*sc.current())  # current_velocity's, where it replaces the speed
         return (
             f"a spatial scenario: model {sc.model}, task_dim {sc.task_dim}, {sc.path}, "
-            f"current {sc.current_speed:g} m/s, {sc.duration:g} s"
+            f"current {speed:.3g} m/s, {sc.duration:g} s"
         )
 
     def replace(self, **changes: Any) -> GeneralConfig:
