@@ -232,7 +232,9 @@ def forward_dynamics(
     return ok
 
 
-@jit_borrowed
+# Inlined into the kernel, its one caller: a call passes its 19 arrays field by field, and the paper's
+# closed loop ran 12 % faster without it (docs/one-loop.md, "Speed, stop 38").
+@jit_inline
 def task_space(
     info: Table,
     bodies: Table,
