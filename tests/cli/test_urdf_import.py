@@ -103,6 +103,7 @@ def test_show_and_check_read_a_urdf_with_its_hydro_file() -> None:
     result = runner.invoke(app, ["model", "check", str(ROS), "--hydro", str(ROS_HYDRO)])
     assert result.exit_code == 0, result.output
     assert "4 joints (nq = 11, nv = 10), no thrusters" in " ".join(result.output.split())
+    assert "a scenario runs it with direct actuation" in " ".join(result.output.split())
     assert "--thrusters-from" in result.output
 
 

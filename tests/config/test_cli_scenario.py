@@ -56,7 +56,7 @@ def test_new_writes_the_paper_in_the_general_form_and_it_runs_the_built_in_loop(
     checked = runner.invoke(app, ["scenario", "check", str(path)])
     assert (
         checked.stdout
-        == f"{path}: a spatial scenario: model paper-planar, task_dim 2, paper, current 0.224 m/s, 200 s\n"
+        == f"{path}: a general scenario: model paper-planar, task_dim 2, paper, current 0.224 m/s, 200 s\n"
     )
     rows = []
     for more in ([], ["--scenario", str(path)]):
@@ -216,7 +216,7 @@ def test_new_spatial_writes_the_spatial_template_and_show_and_check_read_it(tmp_
     checked = runner.invoke(app, ["scenario", "check", str(path)])
     assert checked.exit_code == 0, checked.output
     assert checked.stdout.startswith(
-        f"{path}: a spatial scenario: model bluerov2-heavy-alpha, task_dim 3, helix"
+        f"{path}: a general scenario: model bluerov2-heavy-alpha, task_dim 3, helix"
     )
     planar = tmp_path / "p.toml"
     assert runner.invoke(app, ["scenario", "new", str(planar), "--planar"]).exit_code == 0
@@ -240,7 +240,7 @@ def test_show_and_check_read_a_pose_file(tmp_path: Path) -> None:
     checked = runner.invoke(app, ["scenario", "check", str(path)])
     assert checked.exit_code == 0, checked.output
     assert checked.stdout.startswith(
-        f"{path}: a spatial scenario: model bluerov2-heavy-alpha, task_dim 6, helix"
+        f"{path}: a general scenario: model bluerov2-heavy-alpha, task_dim 6, helix"
     )
     shown = runner.invoke(app, ["scenario", "show", str(path)])
     assert shown.exit_code == 0, shown.output

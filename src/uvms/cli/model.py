@@ -124,8 +124,8 @@ def check(source: Source, hydro: HydroOption = None) -> None:
     )
     if not spec.thrusters and spec.base.joint != "fixed":
         err.print(
-            "note: no thrusters: a spatial scenario needs them "
-            "(uvms model import FILE --thrusters-from PRESET)",
+            "note: no thrusters: a scenario runs it with direct actuation (a force on every "
+            "coordinate); for thrusters, uvms model import FILE --thrusters-from PRESET",
             highlight=False,
         )
 

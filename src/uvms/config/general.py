@@ -396,7 +396,7 @@ class GeneralConfig:
         sc = self.scenario
         speed = math.hypot(*sc.current())  # current_velocity's, where it replaces the speed
         return (
-            f"a spatial scenario: model {sc.model}, task_dim {sc.task_dim}, {sc.path}, "
+            f"a general scenario: model {sc.model}, task_dim {sc.task_dim}, {sc.path}, "
             f"current {speed:.3g} m/s, {sc.duration:g} s"
         )
 
