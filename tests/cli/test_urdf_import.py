@@ -134,9 +134,10 @@ def test_scenario_new_refuses_a_model_that_does_not_fit(tmp_path: Path) -> None:
     assert result.exit_code == 1
     assert "must be a frame of 'small_arm'" in result.output
     assert not (tmp_path / "s.toml").exists()
-    planar = runner.invoke(app, ["scenario", "new", str(tmp_path / "p.toml"), "--model", str(model)])
-    assert planar.exit_code == 1
-    assert "goes with --spatial" in planar.output
+    alone = runner.invoke(app, ["scenario", "new", str(tmp_path / "p.toml"), "--model", str(model)])
+    assert alone.exit_code == 1  # --model alone: the same check, before the file is written
+    assert "must be a frame of 'small_arm'" in alone.output
+    assert not (tmp_path / "p.toml").exists()
 
 
 def test_a_spatial_scenario_takes_a_urdf_as_its_model(tmp_path: Path) -> None:

@@ -23,6 +23,7 @@ general form's old names (``SpatialConfig``, ``load_spatial``, ``spatial_templat
 aliases (:mod:`uvms.config.spatial`).
 """
 
+from uvms.config import convert
 from uvms.config.entry import load, load_text
 from uvms.config.files import scenario_kind
 from uvms.config.general import (
@@ -42,14 +43,11 @@ from uvms.config.spatial import (
     spatial_from_dict,
     spatial_to_dict,
 )
-from uvms.config.template import (
-    field_table,
-    general_template,
-    planar_template,
-    spatial_template,
-    template,
-    to_toml,
-)
+from uvms.config.template import field_table, general_template, planar_template, spatial_template, to_toml
+
+template = convert.template
+"""The file ``uvms scenario new`` writes (:func:`uvms.config.convert.template`). Bound after the import of
+the submodule :mod:`uvms.config.template`, which would otherwise take the name."""
 
 __all__ = [
     "Config",

@@ -1,5 +1,7 @@
 """A paper-planar scenario file in the general form: :func:`general_of` (``uvms scenario convert``).
 
+:func:`template` is the built-in paper scenario so converted, the file ``uvms scenario new`` writes.
+
 The general form (:class:`~uvms.config.GeneralConfig`, a ``[scenario]`` that names its
 ``model``) is the one scenario-file format. Today's paper-planar files (a top-level ``[params]``,
 :class:`~uvms.config.Config`) keep loading as they are; :func:`general_of` writes one in the
@@ -27,7 +29,7 @@ from uvms.config.loader import Config
 from uvms.controllers.base import by_name
 from uvms.scenario.to_spatial import NoCounterpart
 
-__all__ = ["general_of", "write_general"]
+__all__ = ["general_of", "template", "write_general"]
 
 
 def general_of(config: Config) -> GeneralConfig:
@@ -78,3 +80,26 @@ def write_general(config: Config, file: Path, write: Callable[[Path, str], None]
     text = to_toml(dataclasses.replace(general, scenario=general.scenario.replace(model=where)))
     write(file, text.replace(f"model = {format_value(where)}", f"model = {format_value(model_file.name)}", 1))
     return model_file
+
+
+def template() -> str:
+    """The annotated template that ``uvms scenario new`` writes: the paper's scenario in the general form.
+
+    :func:`general_of` of the built-in configuration (:func:`~uvms.config.default_config`):
+    the machine ``paper-planar`` with direct actuation, the paper's working condition, path, gains
+    and observer. It runs the built-in ``paper`` scenario's closed loop, run for run
+    (docs/one-loop.md). The paper-planar form of the same configuration is
+    :func:`~uvms.config.template.planar_template`.
+    """
+    from uvms.config.loader import default_config
+    from uvms.config.template import to_toml
+
+    header = (
+        "# A uvms scenario file: every field of the run except the controller choice and the seed.\n"
+        "# This is the paper's scenario (Londhe et al., AIR '17) on the machine paper-planar: [scenario]\n"
+        "# model names the machine, a preset (uvms model list) or a model file. Units are SI (m, s, kg,\n"
+        "# N, rad) and degrees where a key says deg. Every key is required except the commented-out\n"
+        "# ones. Check it with `uvms scenario check FILE`; use it with `uvms simulate --scenario FILE`\n"
+        "# (options given on the command line override the file). Reference: docs/scenario-files.md.\n"
+    )
+    return header + to_toml(general_of(default_config()), annotate=True)

@@ -1,7 +1,7 @@
 """The scenario file written out, plain or annotated, and its table of fields for the docs.
 
-``uvms scenario show`` prints :func:`to_toml`, ``uvms scenario new`` writes :func:`template` (the
-paper's scenario in the general form; ``--planar``: :func:`planar_template`), and
+``uvms scenario show`` prints :func:`to_toml`, ``uvms scenario new --planar`` writes
+:func:`planar_template` (``uvms scenario new`` writes :func:`uvms.config.convert.template`), and
 ``docs/scenario-files.md`` holds :func:`field_table`: all read from the settings' description.
 """
 
@@ -30,7 +30,6 @@ __all__ = [
     "optional_examples",
     "planar_template",
     "spatial_template",
-    "template",
     "to_toml",
 ]
 
@@ -197,33 +196,12 @@ def to_toml(config: Config | GeneralConfig, annotate: bool = False) -> str:
     return dumps(data, field_docs(kind), optional_examples(kind))
 
 
-def template() -> str:
-    """The annotated template that ``uvms scenario new`` writes: the paper's scenario in the general form.
-
-    :func:`uvms.config.convert.general_of` of the built-in configuration (:func:`default_config`):
-    the machine ``paper-planar`` with direct actuation, the paper's working condition, path, gains
-    and observer. It runs the built-in ``paper`` scenario's closed loop, run for run
-    (docs/one-loop.md). The paper-planar form of the same configuration is :func:`planar_template`.
-    """
-    from uvms.config.convert import general_of
-
-    header = (
-        "# A uvms scenario file: every field of the run except the controller choice and the seed.\n"
-        "# This is the paper's scenario (Londhe et al., AIR '17) on the machine paper-planar: [scenario]\n"
-        "# model names the machine, a preset (uvms model list) or a model file. Units are SI (m, s, kg,\n"
-        "# N, rad) and degrees where a key says deg. Every key is required except the commented-out\n"
-        "# ones. Check it with `uvms scenario check FILE`; use it with `uvms simulate --scenario FILE`\n"
-        "# (options given on the command line override the file). Reference: docs/scenario-files.md.\n"
-    )
-    return header + to_toml(general_of(default_config()), annotate=True)
-
-
 def planar_template() -> str:
     """The built-in configuration in the paper-planar form (a top-level ``[params]``): ``new --planar``.
 
     The older of the two forms (docs/scenario-files.md, "One format, two forms"), kept so that a
-    user can still write the file an older uvms reads; :func:`template` is the same scenario in
-    the general form.
+    user can still write the file an older uvms reads; :func:`uvms.config.convert.template` is the
+    same scenario in the general form.
     """
     header = (
         "# A uvms scenario file in the paper-planar form (a top-level [params]): every field of the run\n"
