@@ -29,18 +29,18 @@ BUILTIN = "paper"
 def load(source: str | Path) -> Config | GeneralConfig:
     """The configuration named ``source``: ``paper`` or ``spatial`` (built in), or a file's path.
 
-    ``paper`` is the paper's scenario in the general form (:func:`uvms.config.convert.general_of`
-    of the built-in configuration), as ``uvms scenario new`` writes it. A file of either form, read
+    ``paper`` is the paper's scenario in the general form (:func:`uvms.config.convert.paper_config`),
+    as ``uvms scenario new`` writes it. A file of either form, read
     by the one loader (:func:`uvms.config.load`). The paper's γ = 1.4 ≤ p/q ``GainWarning`` is not
     repeated here: it is the documented default.
     """
-    from uvms.config import default_config, default_general_config
+    from uvms.config import default_general_config
     from uvms.config import load as load_file
-    from uvms.config.convert import general_of
+    from uvms.config.convert import paper_config
     from uvms.controllers import GainWarning
 
     built_in: dict[str, Callable[[], Config | GeneralConfig]] = {
-        "paper": lambda: general_of(default_config()),
+        "paper": paper_config,
         "spatial": default_general_config,
     }
     with warnings.catch_warnings():

@@ -29,7 +29,7 @@ from uvms.config.loader import Config
 from uvms.controllers.base import by_name
 from uvms.scenario.to_spatial import NoCounterpart
 
-__all__ = ["general_of", "template", "write_general"]
+__all__ = ["general_of", "paper_config", "template", "write_general"]
 
 
 def general_of(config: Config) -> GeneralConfig:
@@ -82,16 +82,24 @@ def write_general(config: Config, file: Path, write: Callable[[Path, str], None]
     return model_file
 
 
+def paper_config() -> GeneralConfig:
+    """The built-in paper configuration in the general form: :func:`general_of` of the default one.
+
+    What ``uvms scenario new`` writes (:func:`template`) and ``uvms scenario show`` prints.
+    """
+    from uvms.config.loader import default_config
+
+    return general_of(default_config())
+
+
 def template() -> str:
     """The annotated template that ``uvms scenario new`` writes: the paper's scenario in the general form.
 
-    :func:`general_of` of the built-in configuration (:func:`~uvms.config.default_config`):
-    the machine ``paper-planar`` with direct actuation, the paper's working condition, path, gains
-    and observer. It runs the built-in ``paper`` scenario's closed loop, run for run
-    (docs/one-loop.md). The paper-planar form of the same configuration is
+    :func:`paper_config`, annotated: the machine ``paper-planar`` with direct actuation, the
+    paper's working condition, path, gains and observer. It runs the built-in ``paper`` scenario's
+    closed loop, run for run (docs/one-loop.md). The paper-planar form of the same configuration is
     :func:`~uvms.config.template.planar_template`.
     """
-    from uvms.config.loader import default_config
     from uvms.config.template import to_toml
 
     header = (
@@ -102,4 +110,4 @@ def template() -> str:
         "# ones. Check it with `uvms scenario check FILE`; use it with `uvms simulate --scenario FILE`\n"
         "# (options given on the command line override the file). Reference: docs/scenario-files.md.\n"
     )
-    return header + to_toml(general_of(default_config()), annotate=True)
+    return header + to_toml(paper_config(), annotate=True)
