@@ -14,7 +14,10 @@ so that the command hangs. The
 handler looks at the interrupted frame; inside importlib it arms a timer that asks again after
 :data:`RETRY` seconds. (A Ctrl-C in the first tenth of a second or so, while the interpreter itself
 starts, imports ``site`` and this module, comes before :func:`main` and ends in Python's own
-traceback: no code of uvms can run earlier.)
+traceback: no code of uvms can run earlier.) It is held back in the same way inside a
+descriptor's ``__set_name__``, which Python 3.11 would turn into a ``RuntimeError``; one raised
+where C called back into Python (a ``ctypes`` callback of llvmlite's as numba loads a kernel) is
+swallowed by Python with an ``Exception ignored`` trace, and is asked again (:func:`_unraisable`).
 
 A library that cannot load (``ImportError``, ``MemoryError``, numba's ``SystemError`` under a
 memory limit such as ``ulimit -v``) is one line too, as is the system refusing memory later
@@ -40,30 +43,75 @@ INTERRUPTED = 130
 BEFORE = "error: interrupted before the command began; nothing was written\n"
 """The one line of a Ctrl-C before a command runs."""
 
+WRAPPED = "error: interrupted while a library loaded; every file written is whole\n"
+"""The one line of a Ctrl-C that a library turned into its own error (the stores write atomically)."""
+
 RETRY = 0.05
 """Seconds between the checks of a Ctrl-C held back while an import runs."""
 
 _IMPORTLIB = ("<frozen importlib._bootstrap>", "<frozen importlib._bootstrap_external>")
 
 
-def _importing(frame: FrameType | None) -> bool:
-    """Whether ``frame`` (where the signal landed) is Python's import machinery itself.
+def _held_back(frame: FrameType | None) -> bool:
+    """Whether ``frame`` (where the signal landed) is one where ``KeyboardInterrupt`` must not rise.
 
-    Only that frame: a module's own code that runs while it is imported (numba loading its cached
-    kernels, seconds of it) takes ``KeyboardInterrupt`` as any code does, and the import fails
-    cleanly; inside importlib's frames (its module locks, their weak-reference callbacks) it would not.
+    - Python's import machinery itself. Only that frame: a module's own code that runs while it is
+      imported (numba loading its cached kernels, seconds of it) takes ``KeyboardInterrupt`` as any
+      code does, and the import fails cleanly; inside importlib's frames (its module locks, their
+      weak-reference callbacks) it would not.
+    - A descriptor's ``__set_name__``, run while a class is made (``functools.cached_property``'s,
+      as numba's types load): Python 3.11 turns what it raises into ``RuntimeError: Error calling
+      __set_name__``, a traceback where a Ctrl-C was meant.
     """
-    return frame is not None and frame.f_code.co_filename in _IMPORTLIB
+    if frame is None:
+        return False
+    return frame.f_code.co_filename in _IMPORTLIB or frame.f_code.co_name == "__set_name__"
+
+
+def _ask_again() -> None:
+    """Deliver the Ctrl-C again after :data:`RETRY` seconds, from a timer thread."""
+    timer = threading.Timer(RETRY, _thread.interrupt_main)
+    timer.daemon = True
+    timer.start()
 
 
 def _sigint(signum: int, frame: FrameType | None) -> None:
-    """Python's own SIGINT handler (``KeyboardInterrupt``), but never inside an import."""
-    if _importing(frame):
-        timer = threading.Timer(RETRY, _thread.interrupt_main)
-        timer.daemon = True
-        timer.start()
+    """Python's own SIGINT handler (``KeyboardInterrupt``), held back where it would not be one."""
+    if _held_back(frame):
+        _ask_again()
         return
     raise KeyboardInterrupt
+
+
+def _unraisable(unraisable: sys.UnraisableHookArgs) -> None:
+    """Python's report of an exception it had to swallow; a swallowed Ctrl-C is asked again.
+
+    ``KeyboardInterrupt`` raised in a function that C calls back (llvmlite's
+    ``_raw_object_cache_notify``, called through ``ctypes`` as numba compiles or loads a kernel;
+    a weak-reference callback; ``__del__``) cannot leave it: Python prints ``Exception ignored on
+    calling ctypes callback function`` with a traceback and goes on, and the Ctrl-C is lost. Here
+    it is not printed and comes again :data:`RETRY` seconds later, in ordinary code. Any other
+    exception goes to the hook that was there before (Python's own).
+    """
+    if unraisable.exc_type is not None and issubclass(unraisable.exc_type, KeyboardInterrupt):
+        _ask_again()
+        return
+    _previous_unraisable(unraisable)
+
+
+_previous_unraisable = sys.unraisablehook
+
+
+def _interrupted(exc: BaseException) -> bool:
+    """Whether ``exc`` was raised from a Ctrl-C (``KeyboardInterrupt`` among its causes)."""
+    seen: set[int] = set()
+    cause: BaseException | None = exc
+    while cause is not None and id(cause) not in seen:
+        if isinstance(cause, KeyboardInterrupt):
+            return True
+        seen.add(id(cause))
+        cause = cause.__cause__
+    return False
 
 
 def _out_of_memory(exc: BaseException) -> bool:
@@ -162,6 +210,7 @@ def main() -> None:
     try:
         if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
             signal.signal(signal.SIGINT, _sigint)
+            sys.unraisablehook = _unraisable
         from uvms.cli import app
 
         app()
@@ -180,6 +229,10 @@ def main() -> None:
     except (OSError, RuntimeError) as exc:
         if os.environ.get("UVMS_DEBUG", "") not in ("", "0"):
             raise
+        if _interrupted(exc):  # a Ctrl-C that a library wrapped in its own error
+            sys.stderr.write(WRAPPED)
+            _leave_now(INTERRUPTED)
+            raise SystemExit(INTERRUPTED) from None
         if isinstance(exc, OSError) and "shared object" in str(exc):  # llvmlite's, mapped short
             sys.stderr.write(
                 f"error: a library could not load ({' '.join(str(exc).split())[:200]}); out of memory "

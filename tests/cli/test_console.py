@@ -130,3 +130,75 @@ def test_a_too_small_memory_limit_is_one_line_before_any_work() -> None:
     assert bad.returncode == 1
     assert "UVMS_MIN_ADDRESS_SPACE = 'lots': must be a number of MB" in bad.stderr
     assert _console._address_space_problem() is None  # this test's own process: no limit
+
+
+LANDS = """
+import ctypes, signal, sys, time, types
+fake = types.ModuleType("uvms.cli")
+def app():
+    if sys.argv[1] == "callback":  # where C calls back into Python (llvmlite's cache notice)
+        ctypes.CFUNCTYPE(None)(lambda: signal.raise_signal(signal.SIGINT))()
+    else:  # a descriptor's __set_name__ while a class is made (numba's types)
+        class Descriptor:
+            def __set_name__(self, owner, name):
+                signal.raise_signal(signal.SIGINT)
+        class Made:
+            field = Descriptor()
+    print("went on", flush=True)
+    for _ in range(500):  # the Ctrl-C, asked again, lands here
+        time.sleep(0.01)
+    print("finished", flush=True)
+fake.app = app
+sys.modules["uvms.cli"] = fake
+from uvms._console import main
+main()
+"""
+
+
+@pytest.mark.parametrize("where", ["callback", "__set_name__"])
+def test_a_ctrl_c_where_python_cannot_raise_it_comes_again_and_is_one_line(where: str) -> None:
+    """A Ctrl-C in a ``ctypes`` callback or a ``__set_name__``: one line and exit 130, not lost.
+
+    Raised in the callback, Python swallows it (``Exception ignored on calling ctypes callback
+    function``) and the command goes on to the end; raised in ``__set_name__``, Python 3.11 makes
+    it ``RuntimeError: Error calling __set_name__`` (both seen in CI, as a sweep loaded numba).
+    """
+    import subprocess
+
+    ran = subprocess.run(
+        [sys.executable, "-c", LANDS, where], capture_output=True, text=True, timeout=60, check=False
+    )
+    assert ran.stdout.splitlines() == ["went on"], ran.stdout + ran.stderr
+    assert ran.returncode == 130, ran.stderr
+    assert ran.stderr == _console.BEFORE
+
+
+def test_a_ctrl_c_that_a_library_wrapped_in_its_own_error_is_one_line(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    fake = types.ModuleType("uvms.cli")
+
+    def app() -> None:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise RuntimeError("Error calling __set_name__") from exc
+
+    fake.app = app  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "uvms.cli", fake)
+    with pytest.raises(SystemExit) as stop:
+        _console.main()
+    assert stop.value.code == 130
+    assert capsys.readouterr().err == _console.WRAPPED
+
+
+def test_an_error_of_its_own_is_not_taken_for_a_ctrl_c(monkeypatch: pytest.MonkeyPatch) -> None:
+    fake = types.ModuleType("uvms.cli")
+
+    def app() -> None:
+        raise RuntimeError("not a Ctrl-C")
+
+    fake.app = app  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "uvms.cli", fake)
+    with pytest.raises(RuntimeError, match="not a Ctrl-C"):
+        _console.main()
