@@ -66,6 +66,23 @@ def test_new_writes_the_paper_in_the_general_form_and_it_runs_the_built_in_loop(
         rows.append(json.loads(result.stdout)["rows"])
     assert len(rows[0]) == 2
     assert rows[0] == rows[1]  # the built-in paper scenario, run for run, to the last bit
+    for noise in ("zero-mean", "paper"):  # --noise: the paper's presets on the file's planar base too
+        args = [
+            "compare",
+            "--duration",
+            "1",
+            "--seed",
+            "3",
+            "--labels",
+            "csmc",
+            "--noise",
+            noise,
+            "--json",
+            "-q",
+        ]
+        ran = [runner.invoke(app, [*args, *more]) for more in ([], ["--scenario", str(path)])]
+        assert [r.exit_code for r in ran] == [0, 0], ran[1].output
+        assert json.loads(ran[0].stdout) == json.loads(ran[1].stdout), noise
 
 
 def test_new_planar_writes_the_paper_planar_form_and_show_round_trips(tmp_path: Path) -> None:

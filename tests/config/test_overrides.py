@@ -57,7 +57,7 @@ def test_the_uncertainty_model_is_a_run_option() -> None:
 
 
 def test_the_general_scenario_takes_the_same_options_by_its_own_noise_presets() -> None:
-    """One rule for every machine: ``noise`` names a preset of the scenario's own noise type."""
+    """One rule for every machine: ``noise`` names a preset of the scenario's machine."""
     from uvms.scenario import SensorNoise, spatial
 
     base = spatial(noise=SensorNoise(position=0.05), duration=4.0)
@@ -68,8 +68,38 @@ def test_the_general_scenario_takes_the_same_options_by_its_own_noise_presets() 
     assert (off.uncertainty, off.duration) == (0.1, 2.0)
     assert with_options(base, {"noise": "zero-mean"}).noise == SensorNoise()  # the documented levels
     with pytest.raises(
-        ValueError, match=r"^GeneralScenario\.noise = 'paper': the spatial scenario takes zero-mean"
+        ValueError, match=r"^GeneralScenario\.noise = 'paper': a free base takes zero-mean or off"
     ):
         with_options(base, {"noise": "paper"})
     with pytest.raises(ValueError, match=r"^Scenario\.noise = 'loud': must be one of paper, zero-mean, off"):
         with_options(planar_paper(), {"noise": "loud"})
+
+
+@pytest.mark.parametrize("name", ["zero-mean", "paper", "off"])
+def test_a_planar_base_takes_the_papers_noise_presets_as_its_planar_file_does(name: str) -> None:
+    """On ``paper-planar``, ``--noise NAME`` is the planar scenario's preset in its general form.
+
+    The general file of the paper's scenario (``uvms scenario new``) and the built-in scenario
+    then run the same noise under every ``--noise``; the paper's thruster variant, on the same
+    planar base, takes the same presets.
+    """
+    from dataclasses import replace
+
+    from uvms.scenario import paper
+
+    base = paper(noise="off", duration=4.0)
+    chosen = with_options(base, {"noise": name})
+    assert chosen.noise == planar_paper(noise=name).to_spatial().noise  # every field, to the bit
+    assert chosen == paper(noise=name, duration=4.0)
+    on_thrusters = replace(base, model="paper-planar-thrusters")
+    assert on_thrusters.noise_preset(name) == chosen.noise
+    assert chosen.noise.q_mean(5, "planar")[:2].tolist() == ([0.01, 0.01] if name == "paper" else [0.0, 0.0])
+
+
+def test_a_fixed_base_refuses_the_papers_noise_naming_its_base() -> None:
+    from uvms.scenario import spatial
+
+    arm = spatial(model="alpha5-fixed", duration=2.0)
+    assert with_options(arm, {"noise": "off"}).noise == arm.noise_preset("off")
+    with pytest.raises(ValueError, match=r"noise = 'paper': a fixed base takes zero-mean or off \(paper"):
+        with_options(arm, {"noise": "paper"})

@@ -133,7 +133,7 @@ def test_a_swept_duration_pads_the_shorter_traces_with_nan(scenario: str) -> Non
         ({"grid": {"current_speed": (-0.1,)}}, "current_speed"),
         ({"grid": {"path_period": (0.0,)}}, "period"),
         ({"grid": {"K": (1.0,)}, "labels": ("ctc",)}, "label 'ctc' has no gain K"),
-        ({"noise": "paper"}, "noise = 'paper': the spatial scenario takes zero-mean or off"),
+        ({"noise": "paper"}, "noise = 'paper': a free base takes zero-mean or off"),
         ({"grid": {"uncertainty": (1.5,)}}, "uncertainty"),
     ],
 )

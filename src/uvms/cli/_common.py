@@ -601,7 +601,7 @@ def label_progress(wanted: list[str], quiet: bool) -> Iterator[Callable[[str], N
 
 
 class NoisePreset(StrEnum):
-    """The sensor-noise presets of :meth:`uvms.scenario.Noise.preset`."""
+    """The sensor-noise presets (:meth:`uvms.scenario.GeneralScenario.noise_preset`: the machine's)."""
 
     paper = "paper"
     zero_mean = "zero-mean"
@@ -643,7 +643,11 @@ UncertaintyModel = Annotated[
     str | None, typer.Option(help=RUN["uncertainty_model"] + ". Default: the scenario's (uniform).")
 ]
 NoiseOpt = Annotated[
-    NoisePreset, typer.Option(help="Sensor noise: paper (as printed, mean 0.01 m), zero-mean, or off.")
+    NoisePreset,
+    typer.Option(
+        help="Sensor noise: paper (as printed, mean 0.01 m), zero-mean, or off; on a free or fixed base "
+        "zero-mean (the documented sensor levels) or off."
+    ),
 ]
 Duration = Annotated[
     float,

@@ -3,7 +3,7 @@
 One rule for every command that runs a scenario (``simulate``, ``compare``, ``tune``), of any
 machine: start from a base scenario (a scenario file's, :func:`uvms.scenario.paper`'s or
 :func:`uvms.scenario.spatial`'s) and replace only the settings the user gave. The run options are
-``noise`` (a preset name of the scenario's noise: :meth:`uvms.scenario.Noise.preset`,
+``noise`` (a preset name of the scenario's machine: :meth:`uvms.scenario.Noise.preset`,
 :meth:`uvms.scenario.SensorNoise.preset`), ``uncertainty``,
 ``uncertainty_model``, ``duration``, ``dt`` and ``control_period``. A new ``dt`` or
 ``control_period`` keeps the controller at least as slow as the integrator (``control_period =
@@ -30,7 +30,8 @@ AnyScenario = TypeVar("AnyScenario", Scenario, GeneralScenario)
 def with_options(base: AnyScenario, options: Mapping[str, Any]) -> AnyScenario:
     """``base`` (any machine's scenario) with ``options`` (of :data:`RUN_OPTIONS`) applied, checked again.
 
-    ``noise`` names a preset of the base's own noise type (``type(base.noise).preset``).
+    ``noise`` names a preset of the base's machine (``base.noise_preset``: the paper's on a planar
+    base, the documented sensor levels on the others).
 
     Raises
     ------
@@ -43,7 +44,7 @@ def with_options(base: AnyScenario, options: Mapping[str, Any]) -> AnyScenario:
     changes: dict[str, Any] = {}
     if "noise" in options:
         try:
-            changes["noise"] = type(base.noise).preset(options["noise"])
+            changes["noise"] = base.noise_preset(options["noise"])
         except ValueError as exc:  # the preset's rule, named as the scenario's other fields are
             raise ValueError(f"{type(base).__name__}.{exc}") from None
     for name in ("uncertainty", "uncertainty_model", "duration"):

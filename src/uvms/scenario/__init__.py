@@ -386,6 +386,10 @@ class Scenario:
 
         return from_planar_params(self.params)
 
+    def noise_preset(self, name: str) -> Noise:
+        """The noise ``--noise name`` gives: :meth:`Noise.preset` (:meth:`GeneralScenario.noise_preset`)."""
+        return Noise.preset(name)
+
     def to_spatial(self) -> GeneralScenario:
         """The general scenario on ``paper-planar`` of this one (:func:`uvms.scenario.to_spatial.spatial_of`).
 

@@ -406,19 +406,29 @@ class SensorNoise:
         return cls(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
     @classmethod
-    def preset(cls, name: str) -> SensorNoise:
-        """``zero-mean`` (the documented sensor levels, the default) or ``off`` (exact sensors).
+    def preset(cls, name: str, base: str = "free", nv: int | None = None) -> SensorNoise:
+        """The sensors of ``--noise name`` on a machine with a ``base`` joint and ``nv`` velocity coordinates.
 
-        The general scenario's reading of ``--noise``, as :meth:`uvms.scenario.Noise.preset` is the
-        paper's; ``paper`` (its printed 0.01 m mean on x and y) is the planar paper's and refused.
+        - On a planar base (``paper-planar``, ``paper-planar-thrusters``): the paper's presets
+          (:meth:`uvms.scenario.Noise.preset`: ``zero-mean``, ``paper`` with its printed mean of
+          0.01 m on x and y, ``off``) per coordinate, x, y and ψ, the joints exact, no rate noise:
+          the noise a planar scenario file's run draws, bit for bit (``uvms scenario convert``).
+        - On a free or fixed base: ``zero-mean`` (the documented sensor levels, this type's
+          defaults) or ``off`` (exact sensors); ``paper`` is refused in one line.
+
+        A general scenario left without ``[scenario.noise]`` takes this type's defaults on every
+        base: on a planar base those differ from ``zero-mean``'s (yaw 0.5° rather than 0.2°, the
+        encoders' 0.00044 rad, rate noise), a choice of the scenario file's.
         """
+        if base == "planar":
+            return _paper_noise(name, 3 if nv is None else nv)
         if name == "zero-mean":
             return cls()
         if name == "off":
             return cls.off()
         raise ValueError(
-            f"noise = {name!r}: the spatial scenario takes zero-mean or off "
-            "(paper is the planar paper's noise)"
+            f"noise = {name!r}: a {base} base takes zero-mean or off (paper, the paper's printed mean "
+            "of 0.01 m on x and y, is a planar base's: paper-planar)"
         )
 
     def q_std(self, nv: int, base: str = "free") -> np.ndarray:
@@ -465,6 +475,24 @@ class SensorNoise:
         return bool(np.any(self.q_std(MAX_COORDINATES) > 0.0)) or bool(
             np.any(self.v_std(MAX_COORDINATES) > 0.0) or np.any(self.q_mean(MAX_COORDINATES) != 0.0)
         )
+
+
+def _paper_noise(name: str, nv: int) -> SensorNoise:
+    """The paper's noise preset ``name`` on a planar base of ``nv`` coordinates (x, y, ψ, the joints)."""
+    from uvms.scenario import Noise
+
+    n = Noise.preset(name)
+    joints = (0.0,) * (nv - 3)  # the paper's encoders are exact, as its presets' θ1, θ2
+
+    def rows(values: tuple[float, ...]) -> tuple[float, ...]:
+        return (*values[:3], *joints)
+
+    return replace(
+        SensorNoise.off(),
+        coordinate_std=rows(n.std),
+        coordinate_bias=rows(n.mean),
+        rate_std=rows(n.velocity_std),
+    )
 
 
 @dataclass(frozen=True)
@@ -1421,6 +1449,12 @@ class GeneralScenario:
     def base(self) -> str:
         """The machine's base joint: ``free``, ``planar`` or ``fixed``."""
         return self.spec().base.joint
+
+    def noise_preset(self, name: str) -> SensorNoise:
+        """The sensor noise ``--noise name`` gives on this scenario's machine (:meth:`SensorNoise.preset`)."""
+        spec = self.spec()
+        base = spec.base.joint
+        return SensorNoise.preset(name, base, len(BASE_ROWS[base]) + len(spec.bodies) - 1)
 
     def base_rows(self, spec: ModelSpec | None = None) -> tuple[int, ...]:
         """The rows of a vehicle 6-vector that the base's velocity coordinates take (:data:`BASE_ROWS`)."""

@@ -25,7 +25,7 @@ from uvms import fields
 from uvms.controllers import REGISTRY, GainWarning
 from uvms.observers import REGISTRY as OBSERVERS
 from uvms.observers import DOGains
-from uvms.scenario import NOISE_PRESETS, GeneralScenario, Noise, Scenario, SensorNoise, paper, spatial
+from uvms.scenario import NOISE_PRESETS, GeneralScenario, Noise, Scenario, paper, spatial
 from uvms.simulation.general import default_observer_gain
 
 __all__ = [
@@ -46,7 +46,8 @@ SCENARIOS = ("paper", "spatial")
 """The built-in scenarios of a sweep: the paper's planar system, the spatial one (docs/spatial.md)"""
 
 SPATIAL_NOISE = ("zero-mean", "off")
-"""The sensor-noise presets of a spatial sweep: its sensors' documented levels, or none."""
+"""The sensor-noise presets on a free or fixed base: the sensors' documented levels, or none (a planar
+base takes the paper's three, :meth:`uvms.scenario.SensorNoise.preset`)."""
 
 CONFIG_KEYS = frozenset({"scenario", "gains", "observer_gamma", "observer_gain", "observer_gains"})
 """The keys of a spatial sweep's ``config``: the scenario, and a scenario file's gains, Γ and Γ's form."""
@@ -179,7 +180,8 @@ def general_of_file(file: PlanarFile, scenario: GeneralScenario) -> dict[str, An
 def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> GeneralScenario:
     """The scenario every grid point starts from: ``config``'s (or :func:`spatial`), for ``duration``.
 
-    ``noise`` (a preset of :data:`SPATIAL_NOISE`) replaces the base's sensor noise unless None.
+    ``noise`` (a preset of the machine's, :meth:`~uvms.scenario.GeneralScenario.noise_preset`:
+    :data:`SPATIAL_NOISE` on a free or fixed base) replaces the base's sensor noise unless None.
     """
     if config is None:
         base = spatial()
@@ -193,12 +195,7 @@ def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str |
         base = fields.from_dict(GeneralScenario, config["scenario"], "config.scenario")
     changes: dict[str, Any] = {"duration": duration}
     if noise is not None:
-        if noise not in SPATIAL_NOISE:
-            raise ValueError(
-                f"noise = {noise!r}: the spatial scenario takes {' or '.join(SPATIAL_NOISE)} "
-                "(paper is the planar paper's noise)"
-            )
-        changes["noise"] = SensorNoise() if noise == "zero-mean" else SensorNoise.off()
+        changes["noise"] = base.noise_preset(noise)  # the machine's presets (a ValueError names it)
     return base.replace(**changes)
 
 
