@@ -15,7 +15,7 @@ Three figures on ``paper-planar`` (nv = 5), each the minimum over alternating ro
 
 The closed loop is the paper's scenario (:func:`paper_scenario`: its path and null-space
 command, zero-mean noise, 20 % uncertainty, seed 0) mapped onto the general kernel
-(:func:`general_loop`, by :func:`uvms.simulation.one_loop.spatial_run`).
+(:func:`general_loop`, by :func:`uvms.simulation.one_loop.general_run_of`).
 
 ``--json`` prints the figures as JSON. ``--quick``: 3 rounds of 20 s runs (default 5 of 200 s).
 """
@@ -56,7 +56,7 @@ def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], t
     """A function that runs the planar stack's resolved run through the general kernel, and its steps.
 
     ``planar_run`` is a :class:`uvms.simulation.closed_loop.RunSpec` (``resolve(scenario, label,
-    seed=...)``), mapped by :func:`uvms.simulation.one_loop.spatial_run` (which refuses what has
+    seed=...)``), mapped by :func:`uvms.simulation.one_loop.general_run_of` (which refuses what has
     no general counterpart) and packed by :func:`uvms.simulation.general.pack_general`; ``backend``
     is :func:`~uvms.model.multibody.tables.compile_spec`'s, for both models. The function returns
     ``(status, out, log)``: the kernel's status, its :data:`~uvms.simulation.kernel.OUT`
@@ -64,9 +64,9 @@ def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], t
     """
     from uvms.rng import seed_state
     from uvms.simulation.general import kernel_tables, pack_general
-    from uvms.simulation.one_loop import spatial_run
+    from uvms.simulation.one_loop import general_run_of
 
-    C, true, model = pack_general(spatial_run(planar_run), backend)
+    C, true, model = pack_general(general_run_of(planar_run), backend)
     c = C[0]
     n_ctrl = int(c["n_ctrl"])
     n_rows = n_ctrl // int(c["log_every"]) + 1

@@ -2,7 +2,7 @@
 
 For seeds 0 to ``--seeds − 1`` and noise ``zero-mean`` and ``off``, each of the paper's labels
 (csmc, ntsmc, nftsmc+do) runs on the paper's scenario (:func:`uvms.scenario.paper`, 200 s) through
-the general kernel (:func:`uvms.simulation.one_loop.spatial_run`, then
+the general kernel (:func:`uvms.simulation.one_loop.general_run_of`, then
 :func:`uvms.simulation.general.run_general`: ``paper-planar`` on the planar backend). Printed: the
 largest relative gap of Table 1's numbers (rms_x, rms_y, l2_x, l2_y) against the frozen reference
 (``/work/shared/reference/paper-table1.json``; 0.0 means bit for bit).
@@ -22,7 +22,7 @@ from typing import Any
 from uvms.scenario import planar_paper
 from uvms.simulation.closed_loop import PAPER_LABELS, resolve
 from uvms.simulation.general import run_general
-from uvms.simulation.one_loop import spatial_run
+from uvms.simulation.one_loop import general_run_of
 
 REFERENCE = Path("/work/shared/reference/paper-table1.json")
 TABLE = ("rms_x", "rms_y", "l2_x", "l2_y")
@@ -40,7 +40,7 @@ def one(label: str, seed: int, noise: str, duration: float) -> dict[str, float]:
     sc = planar_paper(noise=noise, duration=duration)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        general = run_general(spatial_run(resolve(sc, label, seed=seed)))
+        general = run_general(general_run_of(resolve(sc, label, seed=seed)))
     g: dict[str, Any] = general.metrics.to_dict()
     g["rms_x"], g["rms_y"] = general.metrics.rms_axes
     return {k: float(g[k]) for k in TABLE}

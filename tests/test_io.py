@@ -17,9 +17,9 @@ from uvms.controllers import GainWarning
 from uvms.io import (
     comparison_group,
     load_comparison,
+    load_comparison_rows,
     load_info,
     load_log,
-    load_spatial_comparison,
     read_run,
     run_folder,
     save_comparison,
@@ -169,11 +169,11 @@ def test_a_bad_spatial_json_is_refused_with_what_to_run(
     with pytest.raises(
         ValueError, match=r"spatial\.json: " + message + r".*uvms compare --scenario spatial --out"
     ):
-        load_spatial_comparison(tmp_path)
+        load_comparison_rows(tmp_path)
 
 
 def test_a_spatial_json_reads_back_its_rows_and_scenario(tmp_path: Path) -> None:
-    """What ``save_spatial_comparison`` writes, ``load_spatial_comparison`` reads; a null scenario is {}."""
+    """What ``save_spatial_comparison`` writes, ``load_comparison_rows`` reads; a null scenario is {}."""
     import warnings
 
     from uvms.comparison import compare_spatial
@@ -185,7 +185,7 @@ def test_a_spatial_json_reads_back_its_rows_and_scenario(tmp_path: Path) -> None
         warnings.simplefilter("ignore", GainWarning)
         comparison = compare_spatial(sc, ["csmc"])
     save_spatial_comparison(comparison, tmp_path)
-    rows, scenario = load_spatial_comparison(tmp_path)
+    rows, scenario = load_comparison_rows(tmp_path)
     assert rows == json.loads(json.dumps(json_safe(comparison.rows())))
     assert scenario == json.loads(json.dumps(sc.to_dict()))
     write_checked(
@@ -193,4 +193,4 @@ def test_a_spatial_json_reads_back_its_rows_and_scenario(tmp_path: Path) -> None
         lambda tmp: tmp.write_text('{"rows": [{"label": "csmc"}], "scenario": null}'),
         comparison_group(tmp_path, ["csmc"]),
     )
-    assert load_spatial_comparison(tmp_path) == ([{"label": "csmc"}], {})
+    assert load_comparison_rows(tmp_path) == ([{"label": "csmc"}], {})

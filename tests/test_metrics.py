@@ -41,7 +41,7 @@ def _read(label: str, **fields: object) -> Metrics:
     The run is the paper's on ``paper-planar`` (m = 2 task axes, nv = 5 coordinates); ``fields``
     set the kernel's ``OUT`` accumulators by name (the first entries of a per-axis one).
     """
-    run = resolve_general(paper(duration=4.0).to_spatial(), label)
+    run = resolve_general(paper(duration=4.0).to_general(), label)
     C = pack_general(run)[0]
     out = np.zeros(1, SK.OUT)
     for name, value in fields.items():

@@ -115,7 +115,7 @@ def follows_paper(scenario: Any) -> bool:
     """Whether ``scenario`` is the paper's protocol: its planar machine with the per-parameter draw.
 
     The paper's planar :class:`~uvms.scenario.Scenario`, or a general scenario (object or plain
-    form) with ``uncertainty_draw = "planar"`` (:meth:`~uvms.scenario.Scenario.to_spatial`'s, which
+    form) with ``uncertainty_draw = "planar"`` (:meth:`~uvms.scenario.Scenario.to_general`'s, which
     only the paper's machine takes). Its runs sit beside Table 1 (:data:`uvms.paper.TABLE1`), in
     ``table1.json``, with the paper's metrics (:data:`uvms.metrics.PAPER_METRICS`) and figures.
     """
@@ -198,7 +198,7 @@ def compare(
     """Run each label on ``scenario`` with ``seed``; ``gains`` maps a controller key to its gains.
 
     ``scenario``: a general scenario, or the paper's planar one (run as its
-    :meth:`~uvms.scenario.Scenario.to_spatial`). ``labels``: default the scenario's
+    :meth:`~uvms.scenario.Scenario.to_general`). ``labels``: default the scenario's
     (:func:`default_labels`: Table 1's labels on the paper's protocol, :func:`follows_paper`; every
     controller and ``nftsmc+do`` otherwise). ``gains[key]`` is a controller's gains by name or
     its gains object (``CSMCGains(K=3.0)``). ``observer_gains``: the observers' settings by key
@@ -218,7 +218,7 @@ def compare(
     labels = loop.labels if labels is None else labels
     if not labels:
         raise ValueError("labels: give at least one label to compare")
-    general = scenario.to_spatial() if isinstance(scenario, Scenario) else scenario
+    general = scenario.to_general() if isinstance(scenario, Scenario) else scenario
     settings = _observer_settings(observer_gains)
     gains = gains or {}
     runs = []

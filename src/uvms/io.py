@@ -487,52 +487,13 @@ def load_comparison(directory: str | os.PathLike[str]) -> ComparisonRecord:
     raise ValueError(f"{out} holds nothing to report (no table1.json, spatial.json or run.json): {make}")
 
 
-__all__ = [
-    "SPATIAL_FILE",
-    "TABLE1_FILE",
-    "TABLES",
-    "ComparisonRecord",
-    "RunRecord",
-    "SweepData",
-    "SweepStore",
-    "atomic_write",
-    "comparison_group",
-    "describe",
-    "is_finished",
-    "is_spatial_sweep",
-    "load_comparison",
-    "load_info",
-    "load_log",
-    "load_spatial_comparison",
-    "load_sweep",
-    "log_frame",
-    "read_json",
-    "read_run",
-    "read_table",
-    "run_folder",
-    "save_comparison",
-    "save_run",
-    "versions",
-    "write_json",
-]
-
-
-# --- the old names of the general loop's store: thin aliases of the one path above ----------------
-
-
-spatial_log_frame = log_frame
-describe_spatial = describe
-save_spatial_run = save_run
-save_spatial_comparison = save_comparison
-
-
-def load_spatial_comparison(directory: str | os.PathLike[str]) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+def load_comparison_rows(directory: str | os.PathLike[str]) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """The rows and the scenario of a folder's ``spatial.json`` (:func:`read_table`)."""
     rows, scenario, _ = read_table(Path(directory) / SPATIAL_FILE)
     return rows, scenario
 
 
-def is_spatial_run(directory: str | os.PathLike[str]) -> bool:
+def is_general_run(directory: str | os.PathLike[str]) -> bool:
     """Whether ``directory`` holds a run whose scenario names its machine (``model``).
 
     Its views are its machine's (:func:`uvms.plots.motion.motion_of_folder`); a paper run, whose
@@ -555,7 +516,7 @@ def is_spatial_run(directory: str | os.PathLike[str]) -> bool:
     )
 
 
-def read_spatial_run(directory: str | os.PathLike[str]) -> tuple[dict[str, Any], pd.DataFrame]:
+def read_general_run(directory: str | os.PathLike[str]) -> tuple[dict[str, Any], pd.DataFrame]:
     """A saved general-loop run's description (``run.json``) and log (``run.parquet``), verified.
 
     Raises ``ValueError`` naming the file if either is missing or unreadable.
@@ -566,3 +527,51 @@ def read_spatial_run(directory: str | os.PathLike[str]) -> tuple[dict[str, Any],
     if not isinstance(info, dict) or info.get("kind") != "spatial":
         raise ValueError(f"{folder / RUN_INFO}: not a spatial run's description; {again}")
     return info, load_log(folder, again)
+
+
+__all__ = [
+    "SPATIAL_FILE",
+    "TABLE1_FILE",
+    "TABLES",
+    "ComparisonRecord",
+    "RunRecord",
+    "SweepData",
+    "SweepStore",
+    "atomic_write",
+    "comparison_group",
+    "describe",
+    "is_finished",
+    "is_general_run",
+    "is_spatial_sweep",
+    "load_comparison",
+    "load_comparison_rows",
+    "load_info",
+    "load_log",
+    "load_spatial_comparison",
+    "load_sweep",
+    "log_frame",
+    "read_general_run",
+    "read_json",
+    "read_run",
+    "read_table",
+    "run_folder",
+    "save_comparison",
+    "save_run",
+    "versions",
+    "write_json",
+]
+
+
+# --- the old names of the general loop's store: thin aliases of the one path above ----------------
+
+
+spatial_log_frame = log_frame
+describe_spatial = describe
+save_spatial_run = save_run
+save_spatial_comparison = save_comparison
+load_spatial_comparison = load_comparison_rows
+"""The old name of :func:`load_comparison_rows`."""
+is_spatial_run = is_general_run
+"""The old name of :func:`is_general_run`."""
+read_spatial_run = read_general_run
+"""The old name of :func:`read_general_run`."""

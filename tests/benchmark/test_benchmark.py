@@ -75,7 +75,7 @@ def test_a_row_is_the_median_and_band_of_its_runs_each_repeatable_on_its_own(sma
     entry = next(s for s in SUITES["1"] if s.name == "paper-under-80")
     row = next(r for r in small["rows"] if r["scenario"] == entry.name and r["label"] == "nftsmc+do")
     seeds = [SweepSpec(base_seed=BASE_SEED).run_seed(j) for j in range(2)]
-    scenario = entry.scenario(DURATION, paper().to_spatial())  # suite 1's base: the paper's
+    scenario = entry.scenario(DURATION, paper().to_general())  # suite 1's base: the paper's
     metrics = [simulate(scenario, "nftsmc+do", seed=s).metrics for s in seeds]
     rms = [m.rms for m in metrics]  # the one Metrics' RMS of the norm
     assert row["rms"] == pytest.approx(float(np.median(rms)), rel=1e-12)

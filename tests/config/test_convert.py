@@ -15,7 +15,7 @@ from uvms.config import Config, GeneralConfig, default_config, load, load_genera
 from uvms.config.convert import general_of
 from uvms.controllers import GainWarning
 from uvms.observers import DOGains
-from uvms.scenario.to_spatial import NoCounterpart
+from uvms.scenario.from_planar import NoCounterpart
 
 pytestmark = pytest.mark.filterwarnings("ignore::uvms.controllers.GainWarning")
 
@@ -44,10 +44,10 @@ def _convert(source: Path, target: Path, *more: str) -> str:
 
 
 def test_the_general_form_holds_every_planar_setting() -> None:
-    """The scenario is ``to_spatial``'s, every gain by name, Γ and its form; its TOML reads back equal."""
+    """The scenario is ``to_general``'s, every gain by name, Γ and its form; its TOML reads back equal."""
     config = _default()
     general = general_of(config)
-    assert general.scenario == config.scenario.to_spatial()
+    assert general.scenario == config.scenario.to_general()
     for key, gains in config.gains.items():
         assert dict(general.gains[key]) == {f.name: getattr(gains, f.name) for f in dataclasses.fields(gains)}
     assert general.observer_gamma == config.observer.Gamma
@@ -93,7 +93,7 @@ def test_the_paper_converts_to_its_preset(tmp_path: Path) -> None:
     _convert(planar, general)
     assert not (tmp_path / "g.model.toml").exists()
     assert load_general(general).scenario.model == "paper-planar"
-    assert load_general(general).scenario == _default().scenario.to_spatial()
+    assert load_general(general).scenario == _default().scenario.to_general()
 
 
 def test_check_says_how_to_convert_a_planar_file(tmp_path: Path) -> None:

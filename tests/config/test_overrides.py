@@ -89,7 +89,7 @@ def test_a_planar_base_takes_the_papers_noise_presets_as_its_planar_file_does(na
 
     base = paper(noise="off", duration=4.0)
     chosen = with_options(base, {"noise": name})
-    assert chosen.noise == planar_paper(noise=name).to_spatial().noise  # every field, to the bit
+    assert chosen.noise == planar_paper(noise=name).to_general().noise  # every field, to the bit
     assert chosen == paper(noise=name, duration=4.0)
     on_thrusters = replace(base, model="paper-planar-thrusters")
     assert on_thrusters.noise_preset(name) == chosen.noise

@@ -155,10 +155,10 @@ def test_a_run_interrupted_mid_run_keeps_a_whole_folder(
     SIGKILL: the folder holds nothing, or refuses in one line with what to do, and ``--force``
     writes it again.
     """
-    from uvms.io import load_comparison, load_spatial_comparison
+    from uvms.io import load_comparison, load_comparison_rows
 
     command, machine = which
-    read = load_spatial_comparison if which == ("compare", "spatial") else load_comparison
+    read = load_comparison_rows if which == ("compare", "spatial") else load_comparison
     out = tmp_path / "o"
     sig = SIGNALS[name]
     ran = uvms(*RUNS[which], "--out", str(out), signal_at=8.0, sig=sig, timeout=120)
@@ -283,10 +283,10 @@ def test_an_interrupted_force_keeps_the_old_results_whole(tmp_path: Path, which:
     Swapping the partial runs in would lose complete results for part of new ones (the outside
     fault pass: "Interrupted --force commits").
     """
-    from uvms.io import load_comparison, load_spatial_comparison
+    from uvms.io import load_comparison, load_comparison_rows
 
     command, machine = which
-    read = load_spatial_comparison if machine == "spatial" else load_comparison
+    read = load_comparison_rows if machine == "spatial" else load_comparison
     first, long = FORCED[which]
     out = tmp_path / "o"
     done = uvms(*first, "--out", str(out), "--quiet", timeout=600)

@@ -34,7 +34,7 @@ from tests.faults.framework import (
     record,
     swap_in,
 )
-from uvms.io import load_log, load_sweep, read_run, read_spatial_run, save_run, save_spatial_run
+from uvms.io import load_log, load_sweep, read_general_run, read_run, save_run, save_spatial_run
 from uvms.sweeps import SweepError, SweepSpec
 from uvms.sweeps.runner import run_sweep
 
@@ -128,9 +128,9 @@ def _read_comparison(folder: Path) -> Any:
 
 
 def _read_spatial_comparison(folder: Path) -> Any:
-    from uvms.io import load_spatial_comparison
+    from uvms.io import load_comparison_rows
 
-    return load_spatial_comparison(folder)
+    return load_comparison_rows(folder)
 
 
 def _read_planar_run(folder: Path) -> Any:
@@ -227,7 +227,7 @@ KINDS = [
     Kind(
         "simulate", "planar", ("run.json", "run.parquet"), _run(False), _read_planar_run, None, (), lean=True
     ),
-    Kind("simulate", "spatial", ("run.json", "run.parquet"), _run(True), read_spatial_run, None, ()),
+    Kind("simulate", "spatial", ("run.json", "run.parquet"), _run(True), read_general_run, None, ()),
     Kind("compare", "planar", ("table1.json",), _compare(False), _read_comparison, None, (), lean=True),
     Kind("compare", "spatial", ("spatial.json",), _compare(True), _read_spatial_comparison, None, ()),
     *(

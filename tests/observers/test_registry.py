@@ -119,14 +119,14 @@ def test_a_setting_given_by_name_and_by_its_old_keyword_is_refused() -> None:
 def test_a_sweeps_config_carries_another_observers_settings_to_its_runs() -> None:
     """A scenario file's ``[observer.eso]`` in a sweep's config: kept in its plain form, and run."""
     from uvms.scenario import spatial
-    from uvms.sweeps.base import spatial_base, spatial_plain_config
-    from uvms.sweeps.loops import _resolve_run, spatial_observer_settings
+    from uvms.sweeps.base import general_base_scenario, general_plain_config
+    from uvms.sweeps.loops import _resolve_run, point_observer_settings
 
     config = {"scenario": spatial().to_dict(), "observer_gains": {"eso": {"omega": (10.0, 20.0, 30.0)}}}
-    base = spatial_base(config, 1.0, None)
-    plain = spatial_plain_config(config, base)
+    base = general_base_scenario(config, 1.0, None)
+    plain = general_plain_config(config, base)
     assert plain["observer_gains"] == {"eso": {"omega": [10.0, 20.0, 30.0]}}
-    assert spatial_observer_settings("csmc+eso", plain) == {"omega": [10.0, 20.0, 30.0]}
-    assert spatial_observer_settings("csmc+do", plain) is None  # do's are observer_gamma, observer_gain
+    assert point_observer_settings("csmc+eso", plain) == {"omega": [10.0, 20.0, 30.0]}
+    assert point_observer_settings("csmc+do", plain) is None  # do's are observer_gamma, observer_gain
     assert _resolve_run(base, {}, "csmc+eso", 0, plain).bandwidth.tolist() == [10.0, 20.0, 30.0]
     assert _resolve_run(base, {}, "csmc+eso", 0, None).bandwidth.tolist() == [20.0] * 3

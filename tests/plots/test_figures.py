@@ -378,7 +378,7 @@ def test_the_figures_of_the_general_faces_runs_on_the_paper_are_the_planar_faces
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         general = [
-            simulate_general(planar_paper(duration=DURATION).to_spatial(), label) for label in PAPER_LABELS
+            simulate_general(planar_paper(duration=DURATION).to_general(), label) for label in PAPER_LABELS
         ]
     for draw in (lambda runs: fig3(runs), lambda runs: fig4(runs, instants=[2.0], inset_time=2.0)):
         planar_fig, general_fig = draw(results), draw(general)

@@ -238,7 +238,7 @@ def test_runs_scenario_and_versions_are_those_of_the_run_files(results: Path, pa
     scenario = {row[0].text: row[1].text for row in page.tables["scenario-table"] if len(row) == 3}
     assert scenario["duration"] == DURATION
     assert scenario["uncertainty"] == "0.2"
-    # the paper's scenario is its general form on its machine (uvms.scenario.Scenario.to_spatial)
+    # the paper's scenario is its general form on its machine (uvms.scenario.Scenario.to_general)
     assert scenario["current_velocity"] == "(0.1, 0.2, 0)"
     # what it replaces takes no effect and is not shown (uvms.report.page.in_effect)
     assert not {"current_speed", "current_direction", "current_elevation"} & set(scenario)

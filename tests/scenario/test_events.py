@@ -113,7 +113,7 @@ def test_a_payload_heavier_than_the_thrust_is_warned_with_the_numbers() -> None:
 def test_a_payload_on_the_planar_closed_forms_runs_on_the_core() -> None:
     from uvms.scenario import paper
 
-    sc = paper(duration=1.0).to_spatial().replace(events=(Payload(0.5, 1.0, frame="end_effector"),))
+    sc = paper(duration=1.0).to_general().replace(events=(Payload(0.5, 1.0, frame="end_effector"),))
     C, true, _ = pack_general(resolve_general(sc, "csmc"))
     assert true.info[0]["backend"] == CORE
     assert len(true.bodies) == 2 * int(true.info[0]["nb"]), "the bodies before and after the payload"

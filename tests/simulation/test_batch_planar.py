@@ -1,7 +1,7 @@
 """The planar scenario on the general loop's batch: each run's records and trace, bit for bit its single run.
 
 The batch (:func:`uvms.simulation.batch.simulate_batch` of the mapped runs,
-:func:`uvms.simulation.one_loop.spatial_run`: what a planar sweep's chunk runs) must give each run the
+:func:`uvms.simulation.one_loop.general_run_of`: what a planar sweep's chunk runs) must give each run the
 floats its single run gives (:func:`uvms.simulation.general.run_general`, the one loop, itself held
 against the C yardstick in ``test_yardstick.py``), not close ones: the parameters and uncertainty weights that
 a scenario file sets (mapped onto ``from_planar_params``, whose dynamics ``tests/model/
@@ -29,7 +29,7 @@ from uvms.simulation.batch import BatchResult, simulate_batch
 from uvms.simulation.closed_loop import RunSpec, resolve, run_spec
 from uvms.simulation.general import run_records, run_result
 from uvms.simulation.kernel import STATUS
-from uvms.simulation.one_loop import spatial_run
+from uvms.simulation.one_loop import general_run_of
 
 STATUS_OK, STATUS_DIVERGED, STATUS_INTERRUPTED = (
     STATUS["completed"],
@@ -61,7 +61,7 @@ def test_other_parameters_and_uncertainty_weights_map_onto_the_planar_backend() 
     cases = [_heavier(base), base.replace(uncertainty_weights=WEIGHTS)]
     cases.append(_heavier(base).replace(uncertainty_weights=WEIGHTS, uncertainty_model="normal"))
     for sc in cases:
-        general = sc.to_spatial()  # mapped, not refused
+        general = sc.to_general()  # mapped, not refused
         assert general.uncertainty_weights == sc.uncertainty_weights
         assert planar_params(general.spec()) == sc.params  # the machine is these parameters' plant
         assert compile_spec(general.spec()).info[0]["backend"] == PLANAR  # on the closed forms' backend
@@ -74,7 +74,7 @@ def test_other_parameters_and_uncertainty_weights_map_onto_the_planar_backend() 
 
 
 def test_weights_without_the_planar_draw_are_refused_by_field() -> None:
-    general = planar_paper().to_spatial()
+    general = planar_paper().to_general()
     with pytest.raises(ValueError, match=r"uncertainty_weights = .*needs uncertainty_draw = planar"):
         replace(general, uncertainty_draw="bodies", uncertainty_weights=WEIGHTS)
 
@@ -100,7 +100,9 @@ def _logged(run: RunSpec, every: int) -> RunSpec:
 
 
 def _batch(runs: list[RunSpec], every: list[int], **options: object) -> BatchResult:
-    return simulate_batch([spatial_run(_logged(r, k)) for r, k in zip(runs, every, strict=True)], **options)  # type: ignore[arg-type]
+    return simulate_batch(
+        [general_run_of(_logged(r, k)) for r, k in zip(runs, every, strict=True)], **options
+    )  # type: ignore[arg-type]
 
 
 def test_the_batch_gives_each_run_its_single_runs_record_and_trace() -> None:
@@ -111,7 +113,7 @@ def test_the_batch_gives_each_run_its_single_runs_record_and_trace() -> None:
     assert points == 50  # the most of any run: ceil(250 / 5)
     assert list(batch.status) == [STATUS_OK, STATUS_OK, STATUS_DIVERGED, STATUS_OK, STATUS_OK]
     for i, (run, k) in enumerate(zip(runs, every, strict=True)):
-        alone = spatial_run(_logged(run, k))  # the single run, logged at the trace's period
+        alone = general_run_of(_logged(run, k))  # the single run, logged at the trace's period
         status, C, records, out = run_records(alone)
         single = run_result(alone, C, records, out)
         assert status == batch.status[i]

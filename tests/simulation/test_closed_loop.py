@@ -158,7 +158,7 @@ def test_gains_objects_on_a_general_scenario_are_taken_by_name_not_dropped() -> 
 
     planar = paper(duration=0.2)
     gains, observer = CSMCGains(K=3.0, lam=(0.5, 2.0)), DOGains(Gamma=(120.0, 300.0), coupling=False)
-    general = simulate(planar.to_spatial(), "csmc+do", seed=4, gains=gains, observer_gains=observer)
+    general = simulate(planar.to_general(), "csmc+do", seed=4, gains=gains, observer_gains=observer)
     alone = simulate(planar, "csmc+do", seed=4, gains=gains, observer_gains=observer)
     assert np.array_equal(general.log["e"], alone.log["e"])
     assert np.array_equal(general.log["tau_cmd"], alone.log["tau_cmd"])

@@ -25,7 +25,7 @@ from uvms.simulation import kernel as SK
 from uvms.simulation.closed_loop import noise_state, resolve, simulate
 from uvms.simulation.general import kernel_tables, pack_general, simulate_general
 from uvms.simulation.interrupt import call_interruptibly, stop_flag
-from uvms.simulation.one_loop import spatial_run
+from uvms.simulation.one_loop import general_run_of
 
 
 def _sigint_after(seconds: float) -> list[float]:
@@ -108,7 +108,7 @@ def _interrupt_cli(args: list[str], out: Path, warm: str, wait: float = 2.0) -> 
 
 def test_a_raised_stop_flag_ends_the_compiled_kernel_as_interrupted_at_once() -> None:
     """The general kernel (the one loop, on the paper's plant) looks at the flag before its first step."""
-    run = spatial_run(resolve(planar_paper(duration=1.0), "csmc", seed=0))
+    run = general_run_of(resolve(planar_paper(duration=1.0), "csmc", seed=0))
     C, true, model = pack_general(run)
     log = np.zeros(100, SK.LOG)
     out = np.zeros(1, SK.OUT)

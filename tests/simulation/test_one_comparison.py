@@ -1,7 +1,7 @@
 """One comparison for every scenario: the paper's is its general form, placed by its protocol.
 
 ``uvms.compare`` runs every scenario through the general face; the paper's planar scenario is
-run as its :meth:`~uvms.scenario.Scenario.to_spatial`, its gains objects by name. Held here:
+run as its :meth:`~uvms.scenario.Scenario.to_general`, its gains objects by name. Held here:
 the planar scenario's comparison is its general form's to the last bit, whatever form its gains
 are given in; the paper's protocol (Table 1 beside the rows, ``table1.json``, its labels) follows
 the scenario's ``uncertainty_draw``, not its type; and every run records its gains by name in
@@ -30,7 +30,7 @@ SHORT = 0.5
 
 def test_the_papers_protocol_is_its_draw_not_its_type() -> None:
     planar = paper(duration=SHORT)
-    general = planar.to_spatial()
+    general = planar.to_general()
     assert follows_paper(planar)
     assert follows_paper(general)
     assert follows_paper(general.to_dict())
@@ -54,7 +54,7 @@ def test_the_planar_scenarios_comparison_is_its_general_forms_bit_for_bit() -> N
         warnings.simplefilter("ignore")
         a = compare(planar, ["csmc", "nftsmc+do"], seed=3, gains={"csmc": gains}, observer_gains=observer)
         b = compare(
-            planar.to_spatial(),
+            planar.to_general(),
             ["csmc", "nftsmc+do"],
             seed=3,
             gains={"csmc": by_name(gains)},
@@ -76,7 +76,7 @@ def test_an_observer_gains_object_of_no_observer_is_refused() -> None:
         compare(paper(duration=SHORT), ["csmc"], observer_gains=CSMCGains())
 
 
-@pytest.mark.parametrize("scenario", [paper(duration=SHORT).to_spatial(), spatial(duration=SHORT)])
+@pytest.mark.parametrize("scenario", [paper(duration=SHORT).to_general(), spatial(duration=SHORT)])
 @pytest.mark.parametrize("controller", ["csmc", "nftsmc", "stsmc"])
 def test_the_gains_by_name_pack_to_the_kernels_rows(scenario: object, controller: str) -> None:
     """``gain_values`` (what ``run.json`` records) holds every field and packs to ``gains``."""

@@ -35,7 +35,7 @@ from uvms.simulation.general import (
     run_general,
     simulate_general,
 )
-from uvms.simulation.one_loop import spatial_run
+from uvms.simulation.one_loop import general_run_of
 
 FINE = 1e-3
 """A log at every control sample (= every RK4 step, the paper's 1 ms) [s]: each row one sample."""
@@ -47,7 +47,7 @@ def general(sc: Any, label: str, seed: int = 1) -> Any:
     """The planar scenario's run on the general kernel (its own log, with ``tau_ach``)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return run_general(spatial_run(resolve(sc, label, seed=seed)))
+        return run_general(general_run_of(resolve(sc, label, seed=seed)))
 
 
 def test_a_clipped_command_never_exceeds_its_limit_and_equals_it_when_the_raw_one_would() -> None:
@@ -109,7 +109,7 @@ def test_the_start_is_placed_as_asked() -> None:
         face = simulate(sc, "csmc", seed=1)
     np.testing.assert_array_equal(face.q[0, 2:], (0.3, 0.7, -0.7))
     np.testing.assert_allclose(face.error[0], (-0.02, 0.01), atol=1e-12)
-    general_sc = sc.to_spatial()
+    general_sc = sc.to_general()
     body = Multibody(general_sc.spec())
     q0, v0 = face.q[0], face.v[0]
     mu_dot_d = sc.trajectory.evaluate(0.0)[0, 2:4]
@@ -173,20 +173,20 @@ def test_the_planar_posture_is_the_null_space_reference() -> None:
     """A planar ``null_space.posture`` (x, y, ψ, θ1, θ2) is the general null-space command's ``q_ref``."""
     posture = (0.1, 0.2, 0.3, 0.5, -0.5)
     sc = planar_paper(null_space=NullSpace(posture=posture, stiffness=(5.0, 5.0, 20.0, 5.0, 5.0)))
-    general_sc = sc.to_spatial()
+    general_sc = sc.to_general()
     spec = general_sc.spec()
     q0, _ = initial_state(general_sc, compile_spec(spec), spec)
     np.testing.assert_array_equal(null_reference(general_sc, spec, q0), posture)
     assert general_sc.null_stiffness == (5.0, 5.0, 0.0, 0.0, 0.0, 20.0)
     assert general_sc.joint_stiffness == (5.0, 5.0)
     # left out: the start's posture
-    start = planar_paper().to_spatial()
+    start = planar_paper().to_general()
     np.testing.assert_array_equal(null_reference(start, spec, q0), q0)
 
 
 def test_the_planar_draw_is_the_planar_scenarios_controller_model() -> None:
     sc = planar_paper(uncertainty=0.3, uncertainty_model="normal")
-    general = sc.to_spatial()
+    general = sc.to_general()
     assert general.uncertainty_draw == "planar"
     for seed in (0, 7):
         drawn = controller_model(general, seed)
@@ -253,7 +253,7 @@ def test_parameters_off_the_planar_backend_are_refused() -> None:
     sc = planar_paper()
     params = replace(sc.params, water=replace(sc.params.water, drag_points=4))
     with pytest.raises(ValueError, match=r"^scenario\.params = .*drag_points = 4") as info:
-        sc.replace(params=params).to_spatial()
+        sc.replace(params=params).to_general()
     assert "\n" not in str(info.value)
 
 
@@ -314,7 +314,7 @@ def _resolved(sc: GeneralScenario) -> Any:
 
 @pytest.mark.parametrize("label", ["csmc", "ntsmc", "nftsmc", "csmc+do", "ntsmc+do", "nftsmc+do"])
 def test_the_general_face_on_the_papers_machine_runs_the_planar_faces_run(label: str) -> None:
-    """``simulate_general(sc.to_spatial(), L, seed=s)`` is ``simulate(sc, L, seed=s)`` bit for bit.
+    """``simulate_general(sc.to_general(), L, seed=s)`` is ``simulate(sc, L, seed=s)`` bit for bit.
 
     The general face takes its defaults from the machine (:mod:`uvms.simulation.defaults`): on
     ``paper-planar`` the paper's gains, Γ, coupling and the diagonal form, which the planar face
@@ -326,7 +326,7 @@ def test_the_general_face_on_the_papers_machine_runs_the_planar_faces_run(label:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         face = simulate(sc, label, seed=2)
-        g = simulate_general(sc.to_spatial(), label, seed=2)
+        g = simulate_general(sc.to_general(), label, seed=2)
     assert type(face) is type(g)  # the one Result
     for field in g.log.dtype.names:
         np.testing.assert_array_equal(face.log[field], g.log[field], err_msg=field)
@@ -345,13 +345,13 @@ def test_a_from_planar_params_machine_takes_the_papers_defaults_and_other_machin
 
     params = UVMSParams.default()
     spec = from_planar_params(replace(params, vehicle=replace(params.vehicle, mass=300.0)))
-    paper_run = resolve_general(planar_paper().to_spatial().replace(model=spec), "csmc+do")
+    paper_run = resolve_general(planar_paper().to_general().replace(model=spec), "csmc+do")
     assert paper_run.observer_gain == "diagonal"
     assert paper_run.coupling == DOGains().coupling
     np.testing.assert_array_equal(paper_run.gamma, DOGains().Gamma)
     np.testing.assert_array_equal(paper_run.gains, np.asarray(CSMCGains().pack(), dtype=np.float64))
     other = replace(preset("paper-planar"), name="my-planar")
-    run = resolve_general(planar_paper().to_spatial().replace(model=other), "csmc+do")
+    run = resolve_general(planar_paper().to_general().replace(model=other), "csmc+do")
     np.testing.assert_array_equal(run.gamma, SPATIAL_OBSERVER_GAMMA[:2])
     np.testing.assert_array_equal(run.gains, pack_axes(CSMCGains, SPATIAL_GAINS["csmc"], 2, "gains"))
     assert not np.array_equal(run.gains, paper_run.gains)

@@ -142,14 +142,14 @@ def test_the_closed_loop_allocates_nothing_per_step_and_frees_all_it_allocates()
     from uvms.scenario import planar_paper
     from uvms.simulation.closed_loop import resolve
     from uvms.simulation.general import pack_general, run_kernel
-    from uvms.simulation.one_loop import spatial_run
+    from uvms.simulation.one_loop import general_run_of
 
     counts = []
     for duration in (0.05, 0.2):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", GainWarning)  # the paper's own gains, γ <= p/q
             run = resolve(planar_paper(duration=duration), "nftsmc+do", seed=0)
-        C, true, model = pack_general(spatial_run(run))
+        C, true, model = pack_general(general_run_of(run))
         log = np.zeros(int(C[0]["n_ctrl"]) // int(C[0]["log_every"]) + 1, SK.LOG)
         out = np.zeros(1, SK.OUT)
         assert run_kernel(C, true, model, 0, log, out) == 0  # compiled before counting

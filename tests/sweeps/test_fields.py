@@ -21,7 +21,7 @@ from uvms.config import default_config, to_dict
 from uvms.scenario import Trajectory, planar_paper, spatial
 from uvms.sweeps import FIELDS, SPATIAL_FIELDS, SWEEP_FIELDS, SweepSpec
 from uvms.sweeps.fields import applicable
-from uvms.sweeps.loops import spatial_gains, spatial_gamma, spatial_observer_settings
+from uvms.sweeps.loops import point_gains, point_gamma, point_observer_settings
 
 runner = CliRunner()
 
@@ -40,7 +40,7 @@ def test_the_views_are_the_fields_of_the_one_table_that_apply() -> None:
     assert "path_radius" not in FIELDS  # the paper's path has no radius
     assert "current_elevation" not in FIELDS  # nor its current a z axis
     assert "noise_std" not in SPATIAL_FIELDS  # its sensors each have their own level
-    assert "path_radius" in applicable(planar_paper(trajectory=Trajectory("circle")).to_spatial())
+    assert "path_radius" in applicable(planar_paper(trajectory=Trajectory("circle")).to_general())
 
 
 def test_the_setters_give_the_closed_forms_on_the_paper_scenario() -> None:
@@ -67,14 +67,14 @@ def test_the_setters_give_the_closed_forms_on_the_paper_scenario() -> None:
 
 def test_the_gain_fields_reach_the_spatial_runs() -> None:
     point = {"lam": 2.0, "Gamma": 7.0, "K": 0.4, "omega": 12.0}
-    assert spatial_gains(point, "csmc") == {"K": 0.4, "lam": 2.0}
-    assert spatial_gains(point, "nftsmc+do") == {"K": 0.4}  # λ set where the controller has it
-    assert spatial_gamma("nftsmc+do", None, point) == 7.0
-    assert spatial_gamma("nftsmc", None, point) is None
+    assert point_gains(point, "csmc") == {"K": 0.4, "lam": 2.0}
+    assert point_gains(point, "nftsmc+do") == {"K": 0.4}  # λ set where the controller has it
+    assert point_gamma("nftsmc+do", None, point) == 7.0
+    assert point_gamma("nftsmc", None, point) is None
     # each observer takes the settings it has, by name: Γ on +do, ω_o on +eso, none on the others
-    assert spatial_observer_settings("nftsmc+do", None, point) == {"Gamma": 7.0}
-    assert spatial_observer_settings("nftsmc+eso", None, point) == {"omega": 12.0}
-    assert spatial_observer_settings("nftsmc", None, point) is None
+    assert point_observer_settings("nftsmc+do", None, point) == {"Gamma": 7.0}
+    assert point_observer_settings("nftsmc+eso", None, point) == {"omega": 12.0}
+    assert point_observer_settings("nftsmc", None, point) is None
 
 
 def test_every_observer_setting_is_a_field_described_by_its_observer() -> None:

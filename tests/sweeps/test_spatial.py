@@ -341,7 +341,7 @@ def test_a_store_made_before_the_form_resumes_as_the_diagonal_form(tmp_path: Pat
     # sweep.json of a position task's file from before: Γ and no form. It reads as the form that
     # Γ ran with (diagonal), so the same sweep requested now (which names it) resumes.
     from uvms.config import default_spatial_config
-    from uvms.sweeps.spatial import spatial_plain_config
+    from uvms.sweeps.base import general_plain_config
 
     config = default_spatial_config()
     now = {
@@ -366,7 +366,7 @@ def test_a_store_made_before_the_form_resumes_as_the_diagonal_form(tmp_path: Pat
     assert stored.config["observer_gain"] == "diagonal"
     # a pose task's Γ without its form is no old store (a file could not hold one): refused by name
     pose = {"scenario": spatial(task_dim=6).to_dict(), "observer_gamma": [3.0] * 6}
-    assert "observer_gain" not in spatial_plain_config(pose, spatial(task_dim=6))
+    assert "observer_gain" not in general_plain_config(pose, spatial(task_dim=6))
     with pytest.raises(ValueError, match="needs observer_gain"):
         SweepSpec(
             grid={"current_direction": (0.0,)},

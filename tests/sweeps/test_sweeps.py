@@ -16,7 +16,7 @@ import uvms
 from tests.sweeps.conftest import Cluster, free_port
 from uvms.simulation.closed_loop import simulate
 from uvms.sweeps import FIELDS, SweepError, SweepSpec, parse_values, runner
-from uvms.sweeps.loops import spatial_gains, spatial_observer_settings
+from uvms.sweeps.loops import point_gains, point_observer_settings
 from uvms.sweeps.runner import run_sweep
 
 SMALL = SweepSpec(grid={"uncertainty": (0.2, 0.6)}, seeds=2, duration=2.0)  # 12 runs of 2 s
@@ -90,8 +90,8 @@ def test_fields_reach_the_scenario_and_the_gains() -> None:
     assert vy / vx == pytest.approx(2.0)  # the paper's direction
     assert (*sc.disturbance, *sc.joint_disturbance) == pytest.approx((16.0, 12.0, 0, 0, 0, 1.2, 0.6, 0.4))
     assert sc.noise.coordinate_std == pytest.approx((0.02, 0.02, np.radians(0.4), 0.0, 0.0))
-    assert spatial_gains(point, "nftsmc+do", spec.base_gains)["K"] == 3.0
-    assert spatial_observer_settings("nftsmc+do", spec.base_gains, {"Gamma": 9.0}) == {"Gamma": 9.0}
+    assert point_gains(point, "nftsmc+do", spec.base_gains)["K"] == 3.0
+    assert point_observer_settings("nftsmc+do", spec.base_gains, {"Gamma": 9.0}) == {"Gamma": 9.0}
 
 
 def test_a_sweep_run_is_the_single_run_of_its_seed() -> None:

@@ -24,7 +24,7 @@ def test_each_paper_run_of_the_batch_measures_what_the_paper_face_measures() -> 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         trials = [(Trial(lab, by_name(g), o and by_name(o)), s) for (lab, g, o), s in cases]
-        done = outcomes([general_run(planar.to_spatial(), trial, seed) for trial, seed in trials])
+        done = outcomes([general_run(planar.to_general(), trial, seed) for trial, seed in trials])
         alone = [simulate(planar, lab, seed=s, gains=g, observer_gains=o) for (lab, g, o), s in cases]
     for outcome, result in zip(done, alone, strict=True):
         m = result.metrics  # the one Metrics, bit for bit: the same kernel on the same inputs
@@ -42,9 +42,9 @@ def test_each_paper_run_of_the_batch_measures_what_the_paper_face_measures() -> 
 
 
 def test_a_diverged_run_is_marked_and_the_others_are_not() -> None:
-    bounded = paper(duration=0.3, divergence_bound=1e-6).to_spatial()
+    bounded = paper(duration=0.3, divergence_bound=1e-6).to_general()
     trial = Trial("csmc", {}, None)
-    base = paper(duration=0.3).to_spatial()
+    base = paper(duration=0.3).to_general()
     first, second = outcomes([general_run(bounded, trial, 1), general_run(base, trial, 1)])
     assert first.completed is False
     assert first.t_end < 0.3

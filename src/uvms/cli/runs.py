@@ -153,7 +153,7 @@ def prepare(options: RunOptions) -> Prepared:
         planar, config = scenario_and_config(options, source.planar_file)
         observer: dict[str, Any] = {} if config is None else {"observer_gains": config.observer}
         try:
-            scenario = planar.to_spatial()
+            scenario = planar.to_general()
         except ValueError as exc:  # a planar setting without a general counterpart
             raise UserError(str(exc)) from None
         return Prepared(scenario, source.machine, {} if config is None else dict(config.gains), observer)

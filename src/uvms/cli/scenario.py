@@ -221,7 +221,7 @@ def convert(
     from uvms.config.convert import write_general
     from uvms.config.general import GeneralConfig, load_general
     from uvms.controllers import GainWarning
-    from uvms.scenario.to_spatial import NoCounterpart
+    from uvms.scenario.from_planar import NoCounterpart
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)  # the file's gains run as they are

@@ -7,14 +7,14 @@ The general form (:class:`~uvms.config.GeneralConfig`, a ``[scenario]`` that nam
 :class:`~uvms.config.Config`) keep loading as they are; :func:`general_of` writes one in the
 general form, which runs the same closed loop bit for bit (docs/one-loop.md):
 
-- the scenario by :meth:`uvms.scenario.Scenario.to_spatial` (``paper-planar``, or the file's
+- the scenario by :meth:`uvms.scenario.Scenario.to_general` (``paper-planar``, or the file's
   ``[params]`` as ``from_planar_params``; every planar setting maps onto its counterpart);
 - every controller's gains by name, a per-axis gain as its (x, y) pair
   (:func:`uvms.controllers.base.by_name`);
 - the disturbance observer's Γ per task axis and its form (``[observer.do]``).
 
 What the general form cannot hold is refused in one line naming the field, its value and the rule
-(:class:`~uvms.scenario.to_spatial.NoCounterpart`): the observer's ``coupling = false`` (the general
+(:class:`~uvms.scenario.from_planar.NoCounterpart`): the observer's ``coupling = false`` (the general
 file has no coupling setting; the planar file runs it as it is).
 """
 
@@ -27,7 +27,7 @@ from pathlib import Path
 from uvms.config.general import GeneralConfig
 from uvms.config.loader import Config
 from uvms.controllers.base import by_name
-from uvms.scenario.to_spatial import NoCounterpart
+from uvms.scenario.from_planar import NoCounterpart
 
 __all__ = ["general_of", "paper_config", "template", "write_general"]
 
@@ -47,7 +47,7 @@ def general_of(config: Config) -> GeneralConfig:
             "-(ds/de') o s term (eq. 20) always (no counterpart in the general scenario file; the "
             "planar file runs as it is)"
         )
-    scenario = config.scenario.to_spatial()  # NoCounterpart: a scenario setting without one
+    scenario = config.scenario.to_general()  # NoCounterpart: a scenario setting without one
     return GeneralConfig(
         scenario=scenario,
         gains={key: by_name(gains) for key, gains in config.gains.items()},

@@ -311,9 +311,9 @@ def animate(
     out = Path(run_dir) / DEFAULT_NAME if path is None else Path(path)
     if out.suffix.lower() not in (".gif", ".mp4"):
         raise ValueError(f"{out}: unknown video format {out.suffix!r}; write a .gif or an .mp4")
-    from uvms.io import is_spatial_run
+    from uvms.io import is_general_run
 
-    if is_spatial_run(run_dir):  # a general-loop run: its machine's views, 2-D or 3-D by its base
+    if is_general_run(run_dir):  # a general-loop run: its machine's views, 2-D or 3-D by its base
         from uvms.plots.motion import motion_of_folder
         from uvms.plots.views import animate_motion
 

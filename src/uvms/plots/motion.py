@@ -276,10 +276,10 @@ def motion_of_folder(directory: str | os.PathLike[str]) -> Motion:
     The model is the scenario's (a preset name, or the model file it named), the path and trace
     are the logged ``mu_d_*`` and ``mu_*``. Raises ``ValueError`` naming the file that is wrong.
     """
-    from uvms.io import read_spatial_run
+    from uvms.io import read_general_run
     from uvms.models import PRESETS, load_file, preset
 
-    info, log = read_spatial_run(directory)
+    info, log = read_general_run(directory)
     model = info["scenario"]["model"]
     spec = preset(model) if model in PRESETS else load_file(model)
     xyz = ("x", "y", "z")

@@ -280,7 +280,7 @@ def panels(data: SweepData) -> tuple[Panel, ...]:
     :data:`TRACKING_PANELS` (the RMS per axis, x and y) for a planar task (the paper's, m = 2:
     its rows have no ``rms_z``), else those of :data:`MEASURE_PANELS` the machine has (the RMS of
     ‖e‖ of a 3-D task; the thrust energy with thrusters, the tilt on a free base:
-    :func:`uvms.sweeps.loops.spatial_row`).
+    :func:`uvms.sweeps.loops.result_row`).
     """
     table = data.table
     if "rms_z" not in table.columns or not table["rms_z"].notna().any():

@@ -390,15 +390,17 @@ class Scenario:
         """The noise ``--noise name`` gives: :meth:`Noise.preset` (:meth:`GeneralScenario.noise_preset`)."""
         return Noise.preset(name)
 
-    def to_spatial(self) -> GeneralScenario:
-        """The general scenario on ``paper-planar`` of this one (:func:`uvms.scenario.to_spatial.spatial_of`).
+    def to_general(self) -> GeneralScenario:
+        """The general scenario on ``paper-planar`` of this one (:func:`.from_planar.general_scenario_of`).
 
         The general kernel runs it bit for bit as the planar kernel runs this one; what has no
         counterpart there is refused with one line.
         """
-        from uvms.scenario.to_spatial import spatial_of
+        from uvms.scenario.from_planar import general_scenario_of
 
-        return spatial_of(self)
+        return general_scenario_of(self)
+
+    to_spatial = to_general  # the old name of to_general, kept for users' scripts: the same method
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-typed form (for the run's metadata)."""
@@ -433,12 +435,12 @@ def paper(noise: str = "zero-mean", uncertainty: float = 0.2, **changes: Any) ->
     """The paper's uncertain working condition (Section 4): :func:`planar_paper` in its general form.
 
     ``changes`` set any planar :class:`Scenario` field (``trajectory``, ``current``, ``params``)
-    before the conversion (:meth:`Scenario.to_spatial`), and any other general scenario field after.
+    before the conversion (:meth:`Scenario.to_general`), and any other general scenario field after.
     """
     names = {f.name for f in dataclasses.fields(Scenario)}
     planar = {k: v for k, v in changes.items() if k in names}
     general = {k: v for k, v in changes.items() if k not in names}
-    out = planar_paper(noise, uncertainty, **planar).to_spatial()
+    out = planar_paper(noise, uncertainty, **planar).to_general()
     return out.replace(**general) if general else out
 
 

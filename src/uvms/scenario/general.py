@@ -620,7 +620,7 @@ class GeneralScenario:
 
     model: Annotated[
         str | ModelSpec,
-        Machine(),  # from Python also a ModelSpec (a planar scenario's own parameters, to_spatial)
+        Machine(),  # from Python also a ModelSpec (a planar scenario's own parameters, to_general)
         Doc("The true plant: a preset name (uvms model list) or a model file path"),
     ] = "bluerov2-heavy-alpha"
     end_effector: Annotated[str, Text(), Doc("The task's frame (a frame of the model)")] = "end_effector"
@@ -1429,9 +1429,11 @@ class GeneralScenario:
         """Control periods in the run."""
         return math.floor(self.duration / self.control_period + 1e-9)
 
-    def to_spatial(self) -> GeneralScenario:
+    def to_general(self) -> GeneralScenario:
         """The scenario itself: it is its own general form (the planar scenario's method, on either)."""
         return self
+
+    to_spatial = to_general  # the old name of to_general, kept for users' scripts: the same method
 
     def replace(self, **changes: Any) -> GeneralScenario:
         """A copy with ``changes`` (validated again).

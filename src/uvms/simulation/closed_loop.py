@@ -130,7 +130,7 @@ def simulate(
 
     A general scenario runs as :func:`~uvms.simulation.general.simulate_general` runs it (``gains``
     a mapping of gain names, and its other keywords ``general``); a planar :class:`Scenario` is
-    converted once (:meth:`~uvms.scenario.Scenario.to_spatial`), its gains objects
+    converted once (:meth:`~uvms.scenario.Scenario.to_general`), its gains objects
     (``CSMCGains``..., :class:`~uvms.observers.DOGains`) turned into the general arguments
     (:func:`~uvms.simulation.one_loop.general_arguments`), and the run resolved and run by the
     general face (:func:`run_spec`): on ``paper-planar`` the two give the same run bit for bit,
@@ -159,7 +159,7 @@ def resolve_run(
     """The general run (:class:`~uvms.simulation.general.GeneralRun`) :func:`simulate` runs, resolved.
 
     A general scenario's by :func:`~uvms.simulation.general.resolve_general`, a planar one's by
-    :func:`resolve` and :func:`~uvms.simulation.one_loop.spatial_run`.
+    :func:`resolve` and :func:`~uvms.simulation.one_loop.general_run_of`.
     """
     if isinstance(scenario, GeneralScenario):
         from uvms.simulation.general import resolve_general
@@ -177,9 +177,9 @@ def resolve_run(
         return resolve_general(
             scenario, label, seed=seed, gains=gains, observer_gains=observer_gains, **general
         )
-    from uvms.simulation.one_loop import spatial_run
+    from uvms.simulation.one_loop import general_run_of
 
-    return spatial_run(_resolve_planar(scenario, label, seed, gains, observer_gains, general))
+    return general_run_of(_resolve_planar(scenario, label, seed, gains, observer_gains, general))
 
 
 def _resolve_planar(
@@ -201,13 +201,13 @@ def _resolve_planar(
 def run_spec(spec: RunSpec) -> Result:
     """Simulate a resolved run through the one loop: the one :class:`~uvms.simulation.result.Result`.
 
-    The run mapped by :func:`uvms.simulation.one_loop.spatial_run` (the scenario by
-    :meth:`~uvms.scenario.Scenario.to_spatial`, kept as the run's ``source``) and run by
+    The run mapped by :func:`uvms.simulation.one_loop.general_run_of` (the scenario by
+    :meth:`~uvms.scenario.Scenario.to_general`, kept as the run's ``source``) and run by
     :func:`~uvms.simulation.general.run_general`: on ``paper-planar`` the general kernel runs the
     planar kernel's run bit for bit, every setting included (docs/one-loop.md). Raises as
     :func:`simulate` says.
     """
     from uvms.simulation.general import run_general
-    from uvms.simulation.one_loop import spatial_run
+    from uvms.simulation.one_loop import general_run_of
 
-    return run_general(spatial_run(spec))
+    return run_general(general_run_of(spec))

@@ -4,7 +4,7 @@ One table, :data:`MACHINE_DEFAULTS`, one entry per machine family, keyed by the 
 (:attr:`uvms.models.ModelSpec.name`: a preset's, or the name a spec was given); a machine without
 an entry takes :data:`SPATIAL`. The paper's family, ``paper-planar`` (the preset, and every
 :func:`~uvms.models.from_planar_params` machine, which bears that name unless told otherwise:
-what :meth:`uvms.scenario.Scenario.to_spatial` makes of other parameters), takes :data:`PAPER`:
+what :meth:`uvms.scenario.Scenario.to_general` makes of other parameters), takes :data:`PAPER`:
 the paper's gains (the controllers' gains types' own defaults), the observer's diagonal form with
 :class:`~uvms.observers.DOGains`' Γ and coupling. So the general face on the paper's machine runs
 the planar face's run bit for bit (``tests/simulation/test_one_loop.py``).

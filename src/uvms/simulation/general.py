@@ -104,8 +104,8 @@ class GeneralRun:
     source: Any = None
     """The run as it was asked when it is not this one itself: the resolved paper run
     (:class:`uvms.simulation.closed_loop.RunSpec`: its planar scenario, whose
-    :meth:`~uvms.scenario.Scenario.to_spatial` this run runs, and its gains objects) that
-    :func:`uvms.simulation.one_loop.spatial_run` mapped; None otherwise. Its result describes the
+    :meth:`~uvms.scenario.Scenario.to_general` this run runs, and its gains objects) that
+    :func:`uvms.simulation.one_loop.general_run_of` mapped; None otherwise. Its result describes the
     run by it (its scenario, its gains by name)."""
 
     @property

@@ -1,8 +1,8 @@
-"""The planar run through the one closed loop: a resolved planar run as a general one (:func:`spatial_run`).
+"""The planar run in the one closed loop: a resolved planar run as a general one (:func:`general_run_of`).
 
-The scenario maps by :meth:`uvms.scenario.Scenario.to_spatial`: every planar setting, the start,
+The scenario maps by :meth:`uvms.scenario.Scenario.to_general`: every planar setting, the start,
 the null-space posture, the actuators' limits and lag and the noise per coordinate included
-(refused in one line: what has no counterpart yet, :class:`~uvms.scenario.to_spatial.NoCounterpart`);
+(refused in one line: what has no counterpart yet, :class:`~uvms.scenario.from_planar.NoCounterpart`);
 the controller's gains per task axis (x, y) are the planar ones, the observer the diagonal form
 with the planar Γ and coupling (the paper's, :mod:`uvms.observers.do`), the seed the same, all
 resolved by the general face (:func:`~uvms.simulation.general.resolve_general`):
@@ -22,7 +22,7 @@ from uvms.controllers import GainWarning
 from uvms.controllers.base import by_name
 from uvms.simulation.general import GeneralRun, resolve_general
 
-__all__ = ["general_arguments", "spatial_run"]
+__all__ = ["general_arguments", "general_run_of", "spatial_run"]
 
 
 def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
@@ -39,11 +39,11 @@ def general_arguments(gains: Any, observer_gains: Any) -> dict[str, Any]:
     return out
 
 
-def spatial_run(run: Any) -> GeneralRun:
+def general_run_of(run: Any) -> GeneralRun:
     """The general run (:class:`~uvms.simulation.general.GeneralRun`) of the resolved planar ``run``.
 
     ``run`` is a :class:`uvms.simulation.closed_loop.RunSpec` (not imported here: the planar face
-    imports this module): its scenario by :meth:`~uvms.scenario.Scenario.to_spatial`, its gains by
+    imports this module): its scenario by :meth:`~uvms.scenario.Scenario.to_general`, its gains by
     :func:`general_arguments`, resolved by the general face; ``run`` is kept as the general run's
     ``source`` (its result is described by it: the planar scenario, the gains by name). The
     planar gains were checked (and warned of) when they were made, so their re-packing per axis
@@ -52,9 +52,13 @@ def spatial_run(run: Any) -> GeneralRun:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
         general = resolve_general(
-            run.scenario.to_spatial(),
+            run.scenario.to_general(),
             run.label,
             seed=run.seed,
             **general_arguments(run.gains, run.observer_gains),
         )
     return dataclasses.replace(general, source=run)
+
+
+spatial_run = general_run_of
+"""The old name of :func:`general_run_of`."""

@@ -91,7 +91,7 @@ class Result:
         """The scenario the run was asked on: the run's own, or the paper's planar one it was converted from.
 
         (:attr:`~uvms.simulation.general.GeneralRun.source`; the loop ran ``run.scenario``, its
-        :meth:`~uvms.scenario.Scenario.to_spatial`.)
+        :meth:`~uvms.scenario.Scenario.to_general`.)
         """
         return self.run.scenario if self.run.source is None else self.run.source.scenario
 

@@ -9,7 +9,7 @@ plain form instead, and :data:`BASES` reads it:
 - for ``spatial``: ``{"scenario": GeneralScenario.to_dict()}``, and optionally the file's
   ``gains`` (controller → {gain: value}), ``observer_gamma`` (Γ per axis), ``observer_gain``
   (Γ's form) and ``observer_gains`` (another observer → {setting: value}: its ``[observer.KEY]``
-  table), kept as given (:func:`spatial_plain_config`).
+  table), kept as given (:func:`general_plain_config`).
 
 Either way ``duration`` (and ``noise`` unless None) apply to the base.
 """
@@ -37,6 +37,8 @@ __all__ = [
     "PlanarFile",
     "built_in_duration",
     "config_of",
+    "general_base_scenario",
+    "general_plain_config",
     "paper_base",
     "spatial_base",
     "spatial_plain_config",
@@ -141,7 +143,7 @@ def paper_base(config: Mapping[str, Any] | None, duration: float, noise: str | N
     ``noise`` (a preset of :data:`uvms.scenario.NOISE_PRESETS`) replaces the base's noise unless None.
     The planar file's form is the sweep's ``config`` (its identity, as ``sweep.json`` keeps it);
     the runs start from its general form (:func:`general_of_file`): the scenario by
-    :meth:`~uvms.scenario.Scenario.to_spatial`, the gains by name, so that every sweep runs one loop.
+    :meth:`~uvms.scenario.Scenario.to_general`, the gains by name, so that every sweep runs one loop.
     """
     if noise is not None and noise not in NOISE_PRESETS:
         raise ValueError(f"noise = {noise!r}: known presets are {', '.join(NOISE_PRESETS)}")
@@ -154,12 +156,12 @@ def paper_base(config: Mapping[str, Any] | None, duration: float, noise: str | N
     changes: dict[str, Any] = {"duration": duration}
     if noise is not None:
         changes["noise"] = Noise.preset(noise)
-    scenario = file.scenario.replace(**changes).to_spatial()
+    scenario = file.scenario.replace(**changes).to_general()
     return Base(scenario, file.to_dict(), general_of_file(file, scenario))
 
 
 def general_of_file(file: PlanarFile, scenario: GeneralScenario) -> dict[str, Any]:
-    """A planar file's gains in the general sweep's ``config`` form (:func:`spatial_plain_config`).
+    """A planar file's gains in the general sweep's ``config`` form (:func:`general_plain_config`).
 
     Every controller's gains by name (a per-axis gain as its x, y pair, the task's two axes) and
     every observer's settings by name under ``observer_gains`` (the disturbance observer's Γ,
@@ -174,10 +176,12 @@ def general_of_file(file: PlanarFile, scenario: GeneralScenario) -> dict[str, An
         "gains": {key: by_name(g) for key, g in file.gains.items()},
         "observer_gains": {key: by_name(g) for key, g in observers.items() if g is not None},
     }
-    return spatial_plain_config(config, scenario)
+    return general_plain_config(config, scenario)
 
 
-def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> GeneralScenario:
+def general_base_scenario(
+    config: Mapping[str, Any] | None, duration: float, noise: str | None
+) -> GeneralScenario:
     """The scenario every grid point starts from: ``config``'s (or :func:`spatial`), for ``duration``.
 
     ``noise`` (a preset of the machine's, :meth:`~uvms.scenario.GeneralScenario.noise_preset`:
@@ -199,17 +203,17 @@ def spatial_base(config: Mapping[str, Any] | None, duration: float, noise: str |
     return base.replace(**changes)
 
 
-def _spatial(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> Base:
-    """The start of a sweep of the spatial scenario (:func:`spatial_base`, :func:`spatial_plain_config`)."""
-    scenario = spatial_base(config, duration, noise)
-    plain = None if config is None else spatial_plain_config(config, scenario)
+def _general_base(config: Mapping[str, Any] | None, duration: float, noise: str | None) -> Base:
+    """A sweep's start on a general scenario (:func:`general_base_scenario`, :func:`general_plain_config`)."""
+    scenario = general_base_scenario(config, duration, noise)
+    plain = None if config is None else general_plain_config(config, scenario)
     return Base(scenario, plain, plain)
 
 
-def spatial_plain_config(config: Mapping[str, Any], base: GeneralScenario) -> dict[str, Any]:
-    """A spatial sweep's ``config`` in its plain form, as ``sweep.json`` keeps it (a resume sees no change).
+def general_plain_config(config: Mapping[str, Any], base: GeneralScenario) -> dict[str, Any]:
+    """A general sweep's ``config`` in its plain form, as ``sweep.json`` keeps it (a resume sees no change).
 
-    ``base`` is the scenario :func:`spatial_base` built from it; a scenario file's gains (a number
+    ``base`` is the scenario :func:`general_base_scenario` built from it; a scenario file's gains (a number
     or a list per gain), Γ and Γ's form are kept as given. A config with Γ but no form (a store
     made before the form was a file's setting) records the form that Γ ran with then: the task's
     default (:func:`~uvms.simulation.general.default_observer_gain`), except on a pose task, where
@@ -239,7 +243,7 @@ def _plain_gains(gains: Any) -> dict[str, Any]:
 
 BASES: dict[str, Callable[[Mapping[str, Any] | None, float, str | None], Base]] = {
     "paper": paper_base,
-    "spatial": _spatial,
+    "spatial": _general_base,
 }
 """How each built-in scenario of :data:`SCENARIOS` (or a file of its form) becomes a sweep's :class:`Base`."""
 
@@ -248,3 +252,11 @@ def built_in_duration(scenario: str) -> float:
     """A run's default duration [s]: the built-in scenario's own (the paper's 200 s, the spatial 60 s)."""
     built_in: dict[str, Callable[[], Any]] = {"paper": paper, "spatial": spatial}
     return float(built_in[scenario]().duration)
+
+
+# --- the old names, kept so that users' scripts keep working (thin aliases of the one path) ------
+
+spatial_base = general_base_scenario
+"""The old name of :func:`general_base_scenario`."""
+spatial_plain_config = general_plain_config
+"""The old name of :func:`general_plain_config`."""

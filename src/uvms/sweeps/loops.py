@@ -9,7 +9,7 @@ name), so its runs are this path's too, each the planar face's run bit for bit.
 
 Every run logs at the trace's period (which changes what is logged and nothing that is simulated
 or measured), its trace is the ``‖e‖`` of its log rows, and its row the measures of the very
-result ``simulate`` gives (:func:`spatial_row`, the one :class:`uvms.metrics.Metrics`: every
+result ``simulate`` gives (:func:`result_row`, the one :class:`uvms.metrics.Metrics`: every
 metric the machine has, on every machine).
 
 A run's gains are the base's (a scenario file's) with the grid point's gain fields
@@ -42,6 +42,12 @@ __all__ = [
     "absent_measures",
     "gain_warnings_of",
     "loop_of",
+    "observer_gain_form",
+    "point_gains",
+    "point_gamma",
+    "point_observer_settings",
+    "result_row",
+    "run_resolved",
     "run_spatial_runs",
     "spatial_gains",
     "spatial_row",
@@ -63,15 +69,15 @@ class SweepLoop:
     """``(runs, every, threads, flag)`` → each run's measures, traces (n × points) and status."""
 
 
-# --- the spatial scenario -------------------------------------------------------------------------
+# --- a grid point's gains and observer settings ---------------------------------------------------
 
 
-def spatial_gains(
+def point_gains(
     point: Mapping[str, float], label: str, config: Mapping[str, Any] | None = None
 ) -> dict[str, Any]:
     """The gains of ``label``'s controller at a grid point: ``config``'s (a file's), then the point's.
 
-    The gains neither names are the controller's spatial defaults
+    The gains neither names are the controller's general defaults
     (:func:`~uvms.simulation.general.resolve_general`).
     """
     controller, _ = parse_label(label)
@@ -80,7 +86,7 @@ def spatial_gains(
     return gains
 
 
-def spatial_gamma(
+def point_gamma(
     label: str, config: Mapping[str, Any] | None = None, point: Mapping[str, float] | None = None
 ) -> Any:
     """Γ of ``label``'s observer: the point's (every axis), else ``config``'s (a file's), or None.
@@ -95,14 +101,14 @@ def spatial_gamma(
     return (config or {}).get("observer_gamma")
 
 
-def spatial_observer_settings(
+def point_observer_settings(
     label: str, config: Mapping[str, Any] | None = None, point: Mapping[str, float] | None = None
 ) -> Any:
     """The settings by name of ``label``'s observer from ``config`` and ``point``, or None: its defaults.
 
     ``config``'s ``observer_gains`` (a scenario file's ``[observer.KEY]`` tables: observer key →
     {name: value}) holds every observer's but, in a general file, ``do``'s, which are
-    ``observer_gamma`` and ``observer_gain`` (:func:`spatial_gamma`); a paper file's ``do`` table
+    ``observer_gamma`` and ``observer_gain`` (:func:`point_gamma`); a paper file's ``do`` table
     is there by name (:func:`uvms.sweeps.base.general_of_file`). The point's observer fields
     (:func:`~uvms.sweeps.fields.observer_changes`, ``do``'s ``Gamma`` too) go over them.
     """
@@ -112,7 +118,7 @@ def spatial_observer_settings(
     return settings or None
 
 
-def spatial_observer_gain(config: Mapping[str, Any] | None = None) -> Any:
+def observer_gain_form(config: Mapping[str, Any] | None = None) -> Any:
     """The form of the observer's gain from ``config`` (a scenario file's), or None: the task's default."""
     return (config or {}).get("observer_gain")
 
@@ -133,15 +139,15 @@ def _resolve_warning(
     scenario: GeneralScenario, point: Mapping[str, float], label: str, seed: int, config: Any
 ) -> GeneralRun:
     """:func:`_resolve_run` with its gains' warnings left to the caller (:func:`gain_warnings_of`)."""
-    settings = spatial_observer_settings(label, config, point) or {}
+    settings = point_observer_settings(label, config, point) or {}
     return resolve_general(
         scenario,
         label,
         seed=seed,
-        gains=spatial_gains(point, label, config),
+        gains=point_gains(point, label, config),
         # the point's Γ goes by name with the other settings: the file's Γ where it has none
-        observer_gamma=None if "Gamma" in settings else spatial_gamma(label, config),
-        observer_gain=spatial_observer_gain(config),
+        observer_gamma=None if "Gamma" in settings else point_gamma(label, config),
+        observer_gain=observer_gain_form(config),
         observer_gains=settings or None,
     )
 
@@ -182,7 +188,7 @@ def absent_measures(scenario: GeneralScenario) -> tuple[str, ...]:
     return lacks + (() if scenario.base == "free" else FREE_BASE_MEASURES)
 
 
-def spatial_row(result: Result) -> dict[str, Any]:
+def result_row(result: Result) -> dict[str, Any]:
     """The measures of a run as columns of a sweep's table (``rms``, ``rms_x``, ``rms_y``, ...).
 
     :meth:`~uvms.simulation.general.Result.measures` where the machine has the quantity
@@ -202,7 +208,7 @@ def _run_one(
     runs: Sequence[GeneralRun], every: int, threads: int, flag: npt.NDArray[np.int64]
 ) -> tuple[Measures, np.ndarray, npt.NDArray[np.int64]]:
     batch = simulate_batch(runs, keep_logs=False, trace=True, threads=threads, stop=flag)
-    measures = [spatial_row(result) if result is not None else {} for result in batch.results]
+    measures = [result_row(result) if result is not None else {} for result in batch.results]
     return measures, batch.traces, batch.status
 
 
@@ -220,7 +226,7 @@ def loop_of(scenario: Any) -> SweepLoop:
 # --- studies: resolved runs in one batch ----------------------------------------------------------
 
 
-def run_spatial_runs(runs: Sequence[GeneralRun]) -> list[Result]:
+def run_resolved(runs: Sequence[GeneralRun]) -> list[Result]:
     """Resolved general runs in one batch on every core (:func:`~uvms.simulation.batch.simulate_batch`).
 
     For studies that pick their own gains per run (``uvms tune``), the general loop's counterpart
@@ -232,3 +238,19 @@ def run_spatial_runs(runs: Sequence[GeneralRun]) -> list[Result]:
     if any(result is None or result.status == "interrupted" for result in batch.results):
         raise KeyboardInterrupt
     return [result for result in batch.results if result is not None]
+
+
+# --- the old names, kept so that users' scripts keep working (thin aliases of the one path) ------
+
+spatial_gains = point_gains
+"""The old name of :func:`point_gains`."""
+spatial_gamma = point_gamma
+"""The old name of :func:`point_gamma`."""
+spatial_observer_settings = point_observer_settings
+"""The old name of :func:`point_observer_settings`."""
+spatial_observer_gain = observer_gain_form
+"""The old name of :func:`observer_gain_form`."""
+spatial_row = result_row
+"""The old name of :func:`result_row`."""
+run_spatial_runs = run_resolved
+"""The old name of :func:`run_resolved`."""

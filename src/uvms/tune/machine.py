@@ -2,7 +2,7 @@
 
 Every trial runs on the general loop (:mod:`uvms.tune.measure`); :func:`general_scenario` is the
 general scenario a study's runs have (the paper's planar scenario's is its
-:meth:`~uvms.scenario.Scenario.to_spatial`, ``paper-planar`` with direct actuation), and the
+:meth:`~uvms.scenario.Scenario.to_general`, ``paper-planar`` with direct actuation), and the
 facts below are read from it alone: the model (preset name or model file), the task's dimension
 m (the length of every per-axis gain) and whether the base is driven through thrusters.
 """
@@ -25,7 +25,7 @@ PAPER_MACHINE = {"kind": "general", "model": "paper-planar", "task_dim": 2}
 
 def general_scenario(scenario: Scenario | GeneralScenario) -> GeneralScenario:
     """The general scenario a study's runs run (the scenario itself, or the paper's settings' own)."""
-    return scenario if isinstance(scenario, GeneralScenario) else scenario.to_spatial()
+    return scenario if isinstance(scenario, GeneralScenario) else scenario.to_general()
 
 
 def has_thrusters(scenario: Scenario | GeneralScenario) -> bool:

@@ -61,7 +61,7 @@ class TuneSpec:
     scenario: GeneralScenario = field(default_factory=lambda: paper(duration=50.0))
     """The scenario every trial runs (its duration, noise and uncertainty included), any machine's;
     the paper's planar settings (a :class:`~uvms.scenario.Scenario`) are taken as their general
-    scenario (:meth:`~uvms.scenario.Scenario.to_spatial`), on construction."""
+    scenario (:meth:`~uvms.scenario.Scenario.to_general`), on construction."""
     gains: Mapping[str, Any] = field(default_factory=dict)
     """The base (default) gains by controller key; a key left out has the defaults: a mapping of
     gain names to one number or m, a scenario file's ``[gains.KEY]``, over
@@ -92,7 +92,7 @@ class TuneSpec:
                 raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
         given: Any = self.scenario
         if isinstance(given, Scenario):  # the paper's settings: their general scenario, once
-            object.__setattr__(self, "scenario", given.to_spatial())
+            object.__setattr__(self, "scenario", given.to_general())
         self._by_name()
         if not isinstance(self.scenario, GeneralScenario):
             raise ValueError(
