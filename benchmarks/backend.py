@@ -52,7 +52,9 @@ def paper_scenario(duration: float, noise: str = "zero-mean") -> Any:
     return planar_paper(noise=noise, duration=duration)
 
 
-def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], tuple[int, Any, Any]], int]:
+def general_loop(
+    planar_run: Any, backend: str = "auto", kernel: Any = SK
+) -> tuple[Callable[[], tuple[int, Any, Any]], int]:
     """A function that runs the planar stack's resolved run through the general kernel, and its steps.
 
     ``planar_run`` is a :class:`uvms.simulation.closed_loop.RunSpec` (``resolve(scenario, label,
@@ -60,7 +62,7 @@ def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], t
     no general counterpart) and packed by :func:`uvms.simulation.general.pack_general`; ``backend``
     is :func:`~uvms.model.multibody.tables.compile_spec`'s, for both models. The function returns
     ``(status, out, log)``: the kernel's status, its :data:`~uvms.simulation.kernel.OUT`
-    record and its log rows.
+    record and its log rows. ``kernel``: the kernel's module (a copy of it, ``benchmarks/kernel_ab.py``).
     """
     from uvms.rng import seed_state
     from uvms.simulation.general import kernel_tables, pack_general
@@ -74,12 +76,12 @@ def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], t
     _, noise = np.random.SeedSequence(planar_run.seed).spawn(2)  # the planar stack's noise stream
 
     def once() -> tuple[int, Any, Any]:
-        log = np.zeros(n_rows, SK.LOG)
-        out = np.zeros(1, SK.OUT)
-        status = SK.run(
+        log = np.zeros(n_rows, kernel.LOG)
+        out = np.zeros(1, kernel.OUT)
+        status = kernel.run(
             *tables,
             C,
-            np.zeros(1, SK.WORK),
+            np.zeros(1, kernel.WORK),
             seed_state(noise),
             log,
             out,
@@ -92,15 +94,20 @@ def general_loop(planar_run: Any, backend: str = "auto") -> tuple[Callable[[], t
 
 
 def paper_planar_loop(
-    backend: str = "auto", duration: float = 20.0, label: str = PAPER, seed: int = 0, noise: str = "zero-mean"
+    backend: str = "auto",
+    duration: float = 20.0,
+    label: str = PAPER,
+    seed: int = 0,
+    noise: str = "zero-mean",
+    kernel: Any = SK,
 ) -> tuple[Callable[[], tuple[int, Any, Any]], int]:
-    """:func:`general_loop` of :func:`paper_scenario` for ``label`` and ``seed``."""
+    """:func:`general_loop` of :func:`paper_scenario` for ``label`` and ``seed``, on ``kernel``."""
     from uvms.simulation.closed_loop import resolve
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         run = resolve(paper_scenario(duration, noise), label, seed=seed)
-    return general_loop(run, backend)
+    return general_loop(run, backend, kernel)
 
 
 def rk4_timers(n: int) -> dict[str, Callable[[], float]]:

@@ -403,7 +403,7 @@ def test_a_spatial_sweep_without_labels_runs_the_spatial_comparisons(tmp_path: P
             ["--Gamma", "1,2", "--labels", "csmc"],
             "the observer gain Γ is swept, but no label has an observer",
         ),
-        (["--noise", "paper"], "--noise = 'paper': the spatial scenario takes zero-mean"),
+        (["--noise", "paper"], "--noise = 'paper': a free base takes zero-mean"),
         (["--grid", "path_period=-1"], "period"),
     ],
 )
