@@ -180,6 +180,21 @@ def test_gamma_below_p_over_q_warns_but_is_allowed() -> None:
         NFTSMCGains(gamma=1.8)  # γ > p/q: no warning
 
 
+def test_quiet_gains_silences_the_gain_warnings_alone_and_only_inside() -> None:
+    from uvms.controllers import quiet_gains
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with quiet_gains():
+            NFTSMCGains()  # γ = 1.4 <= p/q: said outside, not here
+            warnings.warn("another warning", UserWarning, stacklevel=1)
+        NFTSMCGains()
+    said = [(w.category, str(w.message)) for w in caught]
+    assert said[0] == (UserWarning, "another warning")
+    assert len(said) == 2
+    assert said[1][0] is GainWarning
+
+
 def test_scalar_gains_mean_both_axes() -> None:
     g = replace(CSMCGains(), K=3.0)
     assert g.K == (3.0, 3.0)

@@ -216,12 +216,9 @@ def loaded_file(
 
 def _quiet_default(make: Any) -> Any:
     """``make()`` without the documented defaults' gain warnings (the paper's γ = 1.4 <= p/q)."""
-    import warnings
+    from uvms.controllers import quiet_gains
 
-    from uvms.controllers import GainWarning
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
+    with quiet_gains():
         return make()
 
 
@@ -305,15 +302,12 @@ def model_text(model: str, written: str | None = None) -> str:
     ``written``: the model as the file names it (a path relative to the file's folder), if not
     ``model``. A ``UserError`` if the machine does not fit the scenario (its frames, its joints).
     """
-    import warnings
-
     from uvms.config import general_template
-    from uvms.controllers import GainWarning
+    from uvms.controllers import quiet_gains
     from uvms.fields import format_value
 
     shown = written or model
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
+    with quiet_gains():
         try:
             text = general_template(model)
         except ValueError as exc:

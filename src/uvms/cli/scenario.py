@@ -8,7 +8,6 @@ code 1 and one line per problem on standard error, never a traceback.
 from __future__ import annotations
 
 import sys
-import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -37,14 +36,13 @@ def load(source: str | Path) -> Config | GeneralConfig:
     from uvms.config import default_general_config
     from uvms.config import load as load_file
     from uvms.config.convert import paper_config
-    from uvms.controllers import GainWarning
+    from uvms.controllers import quiet_gains
 
     built_in: dict[str, Callable[[], Config | GeneralConfig]] = {
         "paper": paper_config,
         "spatial": default_general_config,
     }
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
+    with quiet_gains():
         if str(source) in built_in and not Path(source).exists():
             return built_in[str(source)]()
         return load_file(source)
@@ -158,7 +156,7 @@ def new(
     """
     from uvms.cli._common import UserError
     from uvms.config import ConfigError
-    from uvms.controllers import GainWarning
+    from uvms.controllers import quiet_gains
 
     if planar and (spatial or model is not None):
         given = "--spatial" if spatial else f"--model {model}"
@@ -167,8 +165,7 @@ def new(
             "form holds the paper's plant only"
         )
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", GainWarning)  # the defaults' warnings are documented
+        with quiet_gains():  # the defaults' warnings are documented
             text = _text(file, spatial, model, planar)
     except UserError as exc:
         raise fail(str(exc)) from None
@@ -220,11 +217,10 @@ def convert(
     from uvms.config import ConfigError, load
     from uvms.config.convert import write_general
     from uvms.config.general import GeneralConfig, load_general
-    from uvms.controllers import GainWarning
+    from uvms.controllers import quiet_gains
     from uvms.scenario.from_planar import NoCounterpart
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)  # the file's gains run as they are
+    with quiet_gains():  # the file's gains run as they are
         try:
             config = load(source)
             if isinstance(config, GeneralConfig):

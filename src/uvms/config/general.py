@@ -35,7 +35,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cache
@@ -150,10 +149,9 @@ def _run_defaults(key: str, m: int) -> dict[str, Any]:
     The paper's γ = 1.4 <= p/q warns when a gains type is built with its defaults; the run warns
     of the gains it packs, so this look-up does not.
     """
-    from uvms.controllers import GainWarning
+    from uvms.controllers import quiet_gains
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
+    with quiet_gains():
         return default_gains(key, m)
 
 
@@ -518,7 +516,7 @@ def _check_axes(m: int, gains: Mapping[str, Any], gamma: Any) -> list[Problem]:
 
     The gains types' warnings (the paper's γ <= p/q) are left to the run, which packs them again.
     """
-    from uvms.controllers import GainWarning
+    from uvms.controllers import quiet_gains
     from uvms.controllers.base import pack_axes
 
     found = _length_problems(m, gains, gamma)
@@ -527,8 +525,7 @@ def _check_axes(m: int, gains: Mapping[str, Any], gamma: Any) -> list[Problem]:
         if key not in REGISTRY or key in short:
             continue
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", GainWarning)
+            with quiet_gains():
                 pack_axes(REGISTRY[key].gains, dict(values), m, f"gains.{key}")
         except Invalid as exc:  # a rule joining fields (1 < p/q < 2), in the gains type's words
             found.extend(p.at(("gains", key)) for p in exc.problems)

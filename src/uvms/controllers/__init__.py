@@ -38,6 +38,7 @@ from uvms.controllers.base import (
     TaskView,
     declared_output,
     declared_view,
+    quiet_gains,
     sat,
     sig,
 )
@@ -66,6 +67,7 @@ __all__ = [
     "TaskView",
     "controller_spec",
     "law",
+    "quiet_gains",
     "register",
     "sat",
     "sig",

@@ -58,10 +58,11 @@ always starts from zero state; a law that needs its first sample takes the task 
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import typing
 import warnings
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from numbers import Real
 from types import ModuleType
 from typing import Annotated, Any, NamedTuple
@@ -240,6 +241,18 @@ def declared_output(module: ModuleType) -> tuple[int, bool]:
 
 class GainWarning(UserWarning):
     """A gain is allowed but breaks a condition the paper states (e.g. γ ≤ p/q)."""
+
+
+@contextlib.contextmanager
+def quiet_gains() -> Iterator[None]:
+    """A block that says no :class:`GainWarning`: of gains already warned of, or documented defaults.
+
+    The one way the package builds again gains whose warnings were said once (a file's, as it
+    loaded; the paper's γ = 1.4 <= p/q, documented): other warnings pass as before.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        yield
 
 
 @jit

@@ -11,7 +11,6 @@ replay does not (a run the page cannot reproduce) is left out, and said so.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,7 +18,7 @@ import markupsafe
 import pandas as pd
 
 from uvms import fields
-from uvms.controllers import GainWarning
+from uvms.controllers import quiet_gains
 from uvms.plots.motion import motion_of
 from uvms.report.view3d import fragment
 from uvms.scenario import GeneralScenario
@@ -65,8 +64,7 @@ def median_views(doc: dict[str, Any], table: pd.DataFrame | None) -> list[Median
         if run is None:
             continue
         scenario = base.replace(**{name: float(run[name]) for name in drawn})
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", GainWarning)  # said once by the benchmark already
+        with quiet_gains():  # said once by the benchmark already
             result = simulate_general(scenario, label, seed=int(run["seed"]))
         j, rms = int(run["seed_index"]), float(run["rms"])
         if result.metrics.rms != rms:

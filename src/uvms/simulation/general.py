@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms.controllers import REGISTRY, GainWarning
+from uvms.controllers import REGISTRY, GainWarning, quiet_gains
 from uvms.controllers.base import axis_values, by_name, pack_axes, per_axis_fields
 from uvms.errors import SimulationDiverged, SimulationInterrupted
 from uvms.metrics import Metrics
@@ -402,8 +402,7 @@ def _type_default(controller: str, name: str) -> Any:
 
     Its gains' warnings are the packed run's to give (:func:`~uvms.controllers.base.pack_axes`).
     """
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
+    with quiet_gains():
         value = getattr(REGISTRY[controller].gains(), name)
     return value[0] if isinstance(value, tuple) else value
 

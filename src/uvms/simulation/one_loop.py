@@ -15,10 +15,9 @@ scenario): its result is the one :class:`~uvms.simulation.result.Result`.
 from __future__ import annotations
 
 import dataclasses
-import warnings
 from typing import Any
 
-from uvms.controllers import GainWarning
+from uvms.controllers import quiet_gains
 from uvms.controllers.base import by_name
 from uvms.simulation.general import GeneralRun, resolve_general
 
@@ -49,8 +48,7 @@ def general_run_of(run: Any) -> GeneralRun:
     planar gains were checked (and warned of) when they were made, so their re-packing per axis
     says nothing again.
     """
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
+    with quiet_gains():
         general = resolve_general(
             run.scenario.to_general(),
             run.label,

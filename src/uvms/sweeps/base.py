@@ -16,13 +16,12 @@ Either way ``duration`` (and ``noise`` unless None) apply to the base.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 from uvms import fields
-from uvms.controllers import REGISTRY, GainWarning
+from uvms.controllers import REGISTRY, quiet_gains
 from uvms.observers import REGISTRY as OBSERVERS
 from uvms.observers import DOGains
 from uvms.scenario import NOISE_PRESETS, GeneralScenario, Noise, Scenario, paper, spatial
@@ -150,8 +149,7 @@ def paper_base(config: Mapping[str, Any] | None, duration: float, noise: str | N
     if config is None:
         assert noise is not None  # checked by the sweep
         return Base(paper(noise=noise, duration=duration), None, None)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
+    with quiet_gains():
         file = PlanarFile.from_dict(config)
     changes: dict[str, Any] = {"duration": duration}
     if noise is not None:

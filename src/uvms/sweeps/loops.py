@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms.controllers import GainWarning
+from uvms.controllers import GainWarning, quiet_gains
 from uvms.scenario import GeneralScenario
 from uvms.simulation.batch import simulate_batch
 from uvms.simulation.closed_loop import parse_label
@@ -130,8 +130,7 @@ def _logging(scenario: Any, every: int) -> Any:
 def _resolve_run(
     scenario: GeneralScenario, point: Mapping[str, float], label: str, seed: int, config: Any
 ) -> GeneralRun:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
+    with quiet_gains():
         return _resolve_warning(scenario, point, label, seed, config)
 
 

@@ -32,7 +32,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from uvms.controllers import GainWarning
+from uvms.controllers import quiet_gains
 from uvms.scenario import GeneralScenario
 from uvms.simulation import kernel as SK
 from uvms.simulation.batch import run_records
@@ -200,8 +200,7 @@ def batch_chunk(payload: Batch, start: int, stop: int, threads: int = 0) -> list
     """
     scenario, trials, seeds = payload
     n = len(seeds)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GainWarning)
+    with quiet_gains():
         runs = [general_run(scenario, trials[i // n], seeds[i % n]) for i in range(start, stop)]
         return outcomes(runs, threads)
 

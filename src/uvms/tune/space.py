@@ -36,13 +36,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from uvms import fields
-from uvms.controllers import REGISTRY, GainWarning
+from uvms.controllers import REGISTRY, quiet_gains
 from uvms.controllers.base import axis_values, per_axis_fields
 from uvms.observers import observer_spec
 from uvms.simulation.closed_loop import parse_label
@@ -205,8 +204,7 @@ def general_bases(
         controller, observer = parse_label(label)
         cls = REGISTRY[controller].gains
         axes = per_axis_fields(cls)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", GainWarning)
+        with quiet_gains():
             own = {f.name: getattr(cls(), f.name) for f in dataclasses.fields(cls)}
         # the type's own per-axis defaults are (x, y) pairs of one value: that value on every axis
         own = {name: v[0] if name in axes and isinstance(v, tuple) else v for name, v in own.items()}

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import json
 import math
-import warnings
 import zlib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -30,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from uvms import fields
-from uvms.controllers import GainWarning
+from uvms.controllers import quiet_gains
 from uvms.observers import DOGains
 from uvms.observers.do import GAIN_MODES
 from uvms.scenario import GeneralScenario, Scenario, paper
@@ -165,8 +164,7 @@ class TuneSpec:
         )
 
         def check(label: str, gains: Any, observer: Any) -> None:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", GainWarning)
+            with quiet_gains():
                 resolve_general(scenario, label, gains=gains, observer_gains=observer)
 
         for label, (gains, observer) in bases.items():  # the base gains must be valid themselves
