@@ -195,6 +195,33 @@ def test_quiet_gains_silences_the_gain_warnings_alone_and_only_inside() -> None:
     assert said[1][0] is GainWarning
 
 
+def test_gain_messages_takes_each_gain_warning_once_and_lets_the_others_pass() -> None:
+    from uvms.controllers import gain_messages
+
+    with warnings.catch_warnings(record=True) as outside:
+        warnings.simplefilter("always")
+        with gain_messages() as said:
+            NFTSMCGains()
+            NFTSMCGains()  # the same message again
+            warnings.warn("another warning", UserWarning, stacklevel=1)
+        assert len(said) == 1
+        assert "gamma = 1.4 <= p/q = 5/3" in said[0]
+        assert [(w.category, str(w.message)) for w in outside] == [(UserWarning, "another warning")]
+
+        def diverging() -> None:
+            NFTSMCGains()
+            warnings.warn("said before the end", UserWarning, stacklevel=1)
+            raise RuntimeError("diverged")
+
+        with (
+            pytest.raises(RuntimeError, match="diverged"),
+            gain_messages() as kept,
+        ):  # the exception passes through
+            diverging()
+        assert len(kept) == 1
+        assert str(outside[-1].message) == "said before the end"
+
+
 def test_scalar_gains_mean_both_axes() -> None:
     g = replace(CSMCGains(), K=3.0)
     assert g.K == (3.0, 3.0)

@@ -14,7 +14,6 @@ import re
 import sys
 import textwrap
 import traceback
-import warnings
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
@@ -165,18 +164,14 @@ def gain_warnings(quiet: bool) -> Iterator[None]:
 
     Also when the block raises (a run that diverges): the warning that foretold it comes first.
     """
-    from uvms.controllers import GainWarning
+    from uvms.controllers import gain_messages
 
     try:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", GainWarning)
+        with gain_messages() as said:
             yield
     finally:
-        seen = set()
-        for w in caught:
-            if issubclass(w.category, GainWarning) and str(w.message) not in seen and not quiet:
-                seen.add(str(w.message))
-                err.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False)
+        for message in [] if quiet else said:
+            err.print(f"[yellow]warning:[/] {escape(message)}", highlight=False)
 
 
 def say_default_gain_warnings(labels: Iterable[str], quiet: bool, swept: Iterable[str] = ()) -> None:

@@ -255,6 +255,33 @@ def quiet_gains() -> Iterator[None]:
         yield
 
 
+@contextlib.contextmanager
+def gain_messages() -> Iterator[list[str]]:
+    r"""A block whose :class:`GainWarning`\ s are taken, not said: their messages, each once, in order.
+
+    The list it gives is filled as the block ends, also when the block raises (the warning that
+    foretold a diverging run is kept), for the caller to say as it says things (a CLI's
+    ``warning:`` line, once per sweep). Every other warning of the block goes on as if the block
+    were not there.
+    """
+    found: list[str] = []
+    others: list[warnings.WarningMessage] = []
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", GainWarning)
+            try:
+                yield found
+            finally:
+                for w in caught:
+                    if not issubclass(w.category, GainWarning):
+                        others.append(w)
+                    elif str(w.message) not in found:
+                        found.append(str(w.message))
+    finally:
+        for w in others:  # under the caller's filters again, as they would have been said
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno, source=w.source)
+
+
 @jit
 def sig(x: float, a: float) -> float:
     """``sig^a(x) = |x|^a sign(x)`` (EQUATIONS.md notation); odd, finite for negative ``x``."""

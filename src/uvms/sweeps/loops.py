@@ -20,7 +20,6 @@ observer fields (:func:`uvms.sweeps.fields.observer_changes`: ``Gamma`` on ``+do
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -28,7 +27,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms.controllers import GainWarning, quiet_gains
+from uvms.controllers import gain_messages, quiet_gains
 from uvms.scenario import GeneralScenario
 from uvms.simulation.batch import simulate_batch
 from uvms.simulation.closed_loop import parse_label
@@ -163,12 +162,9 @@ def gain_warnings_of(spec: Any) -> list[str]:
     scenario = spec.scenario_at(point)
     found: list[str] = []
     for label in spec.labels:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", GainWarning)
+        with gain_messages() as said:
             _resolve_warning(scenario, point, label, spec.run_seed(0), spec.base_gains)
-        for w in caught:
-            if issubclass(w.category, GainWarning) and str(w.message) not in found:
-                found.append(str(w.message))
+        found.extend(message for message in said if message not in found)
     return found
 
 
