@@ -213,16 +213,17 @@ def planar_template() -> str:
 
 
 def general_template(model: str | None = None) -> str:
-    """The annotated template that ``uvms scenario new --spatial`` writes: :func:`uvms.scenario.spatial`.
+    """The annotated general-form template of ``uvms scenario new --spatial`` (:func:`uvms.scenario.spatial`).
 
     ``model``: the ``[scenario] model`` to write instead of the default preset (a preset name or a
     model file's path, relative to the scenario file's folder).
     """
     header = (
-        "# A uvms spatial scenario file: every field of a spatial run except the controller choice and\n"
-        "# the seed. It is spatial because [scenario] has a model key: a preset (uvms model list) or a\n"
-        "# model file, a relative path being read from this file's folder. Units are SI (m, s, kg, N)\n"
-        "# and degrees where a key says deg. Every key is required except the commented-out ones.\n"
+        "# A uvms scenario file: every field of a run except the controller choice and the seed.\n"
+        "# It is in the general form because [scenario] has a model key, the machine: a preset (uvms\n"
+        "# model list) or a model file, a relative path being read from this file's folder. Units are\n"
+        "# SI (m, s, kg, N) and degrees where a key says deg. Every key is required except the\n"
+        "# commented-out ones.\n"
         "# Check it with `uvms scenario show FILE`; use it with `uvms simulate --scenario FILE` and\n"
         "# `uvms compare --scenario FILE` (options given on the command line override the file).\n"
         "# Reference: docs/scenario-files.md and docs/spatial.md.\n"
