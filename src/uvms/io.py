@@ -566,9 +566,13 @@ __all__ = [
 
 
 spatial_log_frame = log_frame
+"""The old name of :func:`log_frame`."""
 describe_spatial = describe
+"""The old name of :func:`describe`."""
 save_spatial_run = save_run
+"""The old name of :func:`save_run`."""
 save_spatial_comparison = save_comparison
+"""The old name of :func:`save_comparison`."""
 load_spatial_comparison = load_comparison_rows
 """The old name of :func:`load_comparison_rows`."""
 is_spatial_run = is_general_run
