@@ -522,7 +522,7 @@ def read_general_run(directory: str | os.PathLike[str]) -> tuple[dict[str, Any],
     Raises ``ValueError`` naming the file if either is missing or unreadable.
     """
     folder = Path(directory)
-    again = "run `uvms compare --scenario FILE --out DIR` (or `uvms simulate`) again"
+    again = "run `uvms compare --scenario spatial --out DIR` again"
     info = read_json(folder / RUN_INFO, "the run's description", again)
     if not isinstance(info, dict) or info.get("kind") != "spatial":  # the general loop's stored kind
         raise ValueError(f"{folder / RUN_INFO}: not the description of a run of the one loop; {again}")
