@@ -170,8 +170,9 @@ def gain_warnings(quiet: bool) -> Iterator[None]:
         with gain_messages() as said:
             yield
     finally:
-        for message in [] if quiet else said:
-            err.print(f"[yellow]warning:[/] {escape(message)}", highlight=False)
+        if not quiet:
+            for message in said:
+                err.print(f"[yellow]warning:[/] {escape(message)}", highlight=False)
 
 
 def say_default_gain_warnings(labels: Iterable[str], quiet: bool, swept: Iterable[str] = ()) -> None:

@@ -29,7 +29,6 @@ from uvms.cli._common import UserError, gain_warnings, unique_labels, warn
 if TYPE_CHECKING:
     from uvms.config import Config, GeneralConfig
     from uvms.config.overrides import AnyScenario
-    from uvms.models import ModelSpec
 
 BUILT_IN = ("paper", "spatial")
 """The scenarios ``--scenario`` knows by name."""
@@ -231,10 +230,9 @@ and 7 µs at nv = 10 (the BlueROV2 with its arm), as ``benchmarks/closed_loop.py
 
 def machine_size(scenario: Any) -> int:
     """The velocity coordinates nv of a scenario's machine (base rows and joints): 5 on the paper's."""
-    from uvms.scenario.general import BASE_ROWS
+    from uvms.scenario.general import velocity_count
 
-    spec: ModelSpec = scenario.spec()
-    return len(BASE_ROWS[spec.base.joint]) + len(spec.bodies) - 1
+    return velocity_count(scenario.spec())
 
 
 def spread(scenario: Any) -> int:

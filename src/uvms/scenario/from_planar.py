@@ -39,10 +39,10 @@ from uvms.params import UVMSParams
 
 if TYPE_CHECKING:
     from uvms.models import ModelSpec
-    from uvms.scenario import Scenario
-    from uvms.scenario.general import GeneralScenario
+    from uvms.scenario import Noise, Scenario
+    from uvms.scenario.general import GeneralScenario, SensorNoise
 
-__all__ = ["NoCounterpart", "general_scenario_of", "spatial_of"]
+__all__ = ["NoCounterpart", "general_scenario_of", "sensors_of", "spatial_of"]
 
 MACHINE = "paper-planar"
 """The preset that is :func:`~uvms.models.from_planar_params` of the default parameters."""
@@ -154,12 +154,27 @@ def _null_reference(posture: tuple[float, ...] | None) -> dict[str, Any]:
     return {"null_base_pose": (x, y, 0.0, 0.0, 0.0, psi), "null_posture": (th1, th2)}
 
 
-def _noise(scenario: Scenario) -> Any:
-    """The planar noise as the general sensors' spreads and biases per coordinate (x, y, ψ, θ1, θ2)."""
+def sensors_of(noise: Noise, joints: int = 2) -> SensorNoise:
+    """The planar noise as the general sensors' spreads and biases per coordinate: x, y, ψ, the joints.
+
+    x, y and ψ as the planar ``std``, ``mean`` and ``velocity_std`` give them (ψ in rad), then one
+    entry per joint: the planar θ1, θ2 for the paper's two, and for another count of joints (a
+    planar-base machine of its own, ``SensorNoise.preset``) θ1, θ2 on the first two and the rest
+    exact, as the paper's encoders are in every preset.
+    """
     from uvms.scenario.general import SensorNoise
 
-    n = scenario.noise
-    return replace(SensorNoise.off(), coordinate_std=n.std, coordinate_bias=n.mean, rate_std=n.velocity_std)
+    exact = (0.0,) * max(0, joints - 2)  # the joints beyond the paper's two
+
+    def rows(values: tuple[float, ...]) -> tuple[float, ...]:
+        return (*values[: 3 + joints], *exact)
+
+    return replace(
+        SensorNoise.off(),
+        coordinate_std=rows(noise.std),
+        coordinate_bias=rows(noise.mean),
+        rate_std=rows(noise.velocity_std),
+    )
 
 
 def _machine(params: UVMSParams) -> str | ModelSpec:
@@ -204,7 +219,7 @@ def general_scenario_of(scenario: Scenario) -> GeneralScenario:
         current_velocity=(sc.current[0], sc.current[1], 0.0),
         disturbance=(X, Y, 0.0, 0.0, 0.0, N),
         joint_disturbance=(t1, t2),
-        noise=_noise(sc),
+        noise=sensors_of(sc.noise),
         uncertainty=sc.uncertainty,
         uncertainty_model=sc.uncertainty_model or "uniform",
         uncertainty_draw="planar",

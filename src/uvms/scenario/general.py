@@ -75,6 +75,7 @@ __all__ = [
     "ThrusterSettings",
     "perturbed_spec",
     "spatial",
+    "velocity_count",
 ]
 
 TASK_DIMENSIONS = (2, 3, 6)
@@ -104,6 +105,11 @@ NAMES = {
 BASE_ROWS = {"free": (0, 1, 2, 3, 4, 5), "planar": (0, 1, 5), "fixed": ()}
 """The rows of a 6-vector of the vehicle ([X, Y, Z, K, M, N], or [x, y, z, roll, pitch, yaw]) that
 each base joint's velocity coordinates take: a planar base's x, y, ψ are rows 0, 1 and 5."""
+
+
+def velocity_count(spec: ModelSpec) -> int:
+    """The machine's velocity coordinates nv: its base's (:data:`BASE_ROWS`), then one per joint."""
+    return len(BASE_ROWS[spec.base.joint]) + len(spec.bodies) - 1
 
 
 @dataclass(frozen=True)
@@ -421,7 +427,10 @@ class SensorNoise:
         encoders' 0.00044 rad, rate noise), a choice of the scenario file's.
         """
         if base == "planar":
-            return _paper_noise(name, 3 if nv is None else nv)
+            from uvms.scenario import Noise
+            from uvms.scenario.from_planar import sensors_of
+
+            return sensors_of(Noise.preset(name), (3 if nv is None else nv) - 3)
         if name == "zero-mean":
             return cls()
         if name == "off":
@@ -475,24 +484,6 @@ class SensorNoise:
         return bool(np.any(self.q_std(MAX_COORDINATES) > 0.0)) or bool(
             np.any(self.v_std(MAX_COORDINATES) > 0.0) or np.any(self.q_mean(MAX_COORDINATES) != 0.0)
         )
-
-
-def _paper_noise(name: str, nv: int) -> SensorNoise:
-    """The paper's noise preset ``name`` on a planar base of ``nv`` coordinates (x, y, ψ, the joints)."""
-    from uvms.scenario import Noise
-
-    n = Noise.preset(name)
-    joints = (0.0,) * (nv - 3)  # the paper's encoders are exact, as its presets' θ1, θ2
-
-    def rows(values: tuple[float, ...]) -> tuple[float, ...]:
-        return (*values[:3], *joints)
-
-    return replace(
-        SensorNoise.off(),
-        coordinate_std=rows(n.std),
-        coordinate_bias=rows(n.mean),
-        rate_std=rows(n.velocity_std),
-    )
 
 
 @dataclass(frozen=True)
@@ -1007,8 +998,7 @@ class GeneralScenario:
             problems.append(Problem(("hf_cutoff",), show(self.hf_cutoff), rule))
         if problems:
             raise Invalid(problems, type(self).__name__)
-        nvb = len(BASE_ROWS[base])
-        nv = nvb + len(spec.bodies) - 1  # the base's DOFs and the joints
+        nv = velocity_count(spec)
         if self.task_dim > nv or (self.task_dim == 6 and base != "free"):
             raise refuse(
                 self,
@@ -1127,7 +1117,7 @@ class GeneralScenario:
 
     def _check_settings(self, spec: ModelSpec) -> None:
         """Refuse a current given twice, the planar draw off the paper's machine, wrong noise lengths."""
-        nv = len(BASE_ROWS[spec.base.joint]) + len(spec.bodies) - 1
+        nv = velocity_count(spec)
         for name in ("coordinate_std", "coordinate_bias", "rate_std"):
             value = getattr(self.noise, name)
             if isinstance(value, tuple) and len(value) not in (1, nv):
@@ -1455,8 +1445,7 @@ class GeneralScenario:
     def noise_preset(self, name: str) -> SensorNoise:
         """The sensor noise ``--noise name`` gives on this scenario's machine (:meth:`SensorNoise.preset`)."""
         spec = self.spec()
-        base = spec.base.joint
-        return SensorNoise.preset(name, base, len(BASE_ROWS[base]) + len(spec.bodies) - 1)
+        return SensorNoise.preset(name, spec.base.joint, velocity_count(spec))
 
     def base_rows(self, spec: ModelSpec | None = None) -> tuple[int, ...]:
         """The rows of a vehicle 6-vector that the base's velocity coordinates take (:data:`BASE_ROWS`)."""

@@ -160,11 +160,9 @@ def gain_warnings_of(spec: Any) -> list[str]:
     """
     point = spec.points()[0]
     scenario = spec.scenario_at(point)
-    found: list[str] = []
-    for label in spec.labels:
-        with gain_messages() as said:
+    with gain_messages() as found:  # each message once, over every label
+        for label in spec.labels:
             _resolve_warning(scenario, point, label, spec.run_seed(0), spec.base_gains)
-        found.extend(message for message in said if message not in found)
     return found
 
 
