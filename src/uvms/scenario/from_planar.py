@@ -32,17 +32,16 @@ What has no counterpart is refused with one line naming the field, its value and
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 from uvms.params import UVMSParams
 
 if TYPE_CHECKING:
     from uvms.models import ModelSpec
-    from uvms.scenario import Noise, Scenario
-    from uvms.scenario.general import GeneralScenario, SensorNoise
+    from uvms.scenario import Scenario
+    from uvms.scenario.general import GeneralScenario
 
-__all__ = ["NoCounterpart", "general_scenario_of", "sensors_of", "spatial_of"]
+__all__ = ["NoCounterpart", "general_scenario_of", "spatial_of"]
 
 MACHINE = "paper-planar"
 """The preset that is :func:`~uvms.models.from_planar_params` of the default parameters."""
@@ -154,29 +153,6 @@ def _null_reference(posture: tuple[float, ...] | None) -> dict[str, Any]:
     return {"null_base_pose": (x, y, 0.0, 0.0, 0.0, psi), "null_posture": (th1, th2)}
 
 
-def sensors_of(noise: Noise, joints: int = 2) -> SensorNoise:
-    """The planar noise as the general sensors' spreads and biases per coordinate: x, y, ψ, the joints.
-
-    x, y and ψ as the planar ``std``, ``mean`` and ``velocity_std`` give them (ψ in rad), then one
-    entry per joint: the planar θ1, θ2 for the paper's two, and for another count of joints (a
-    planar-base machine of its own, ``SensorNoise.preset``) θ1, θ2 on the first two and the rest
-    exact, as the paper's encoders are in every preset.
-    """
-    from uvms.scenario.general import SensorNoise
-
-    exact = (0.0,) * max(0, joints - 2)  # the joints beyond the paper's two
-
-    def rows(values: tuple[float, ...]) -> tuple[float, ...]:
-        return (*values[: 3 + joints], *exact)
-
-    return replace(
-        SensorNoise.off(),
-        coordinate_std=rows(noise.std),
-        coordinate_bias=rows(noise.mean),
-        rate_std=rows(noise.velocity_std),
-    )
-
-
 def _machine(params: UVMSParams) -> str | ModelSpec:
     """The machine of the planar ``params``: :data:`MACHINE` or :func:`~uvms.models.from_planar_params`.
 
@@ -205,7 +181,7 @@ def general_scenario_of(scenario: Scenario) -> GeneralScenario:
     Refused (:class:`NoCounterpart`, a ``ValueError``, one line): parameters the planar dynamics
     backend cannot take (``water.drag_points`` > 0, :func:`_machine`).
     """
-    from uvms.scenario.general import GeneralScenario
+    from uvms.scenario.general import GeneralScenario, planar_sensors
 
     sc = scenario
     path, path_params = _path(sc)
@@ -219,7 +195,7 @@ def general_scenario_of(scenario: Scenario) -> GeneralScenario:
         current_velocity=(sc.current[0], sc.current[1], 0.0),
         disturbance=(X, Y, 0.0, 0.0, 0.0, N),
         joint_disturbance=(t1, t2),
-        noise=sensors_of(sc.noise),
+        noise=planar_sensors(sc.noise),
         uncertainty=sc.uncertainty,
         uncertainty_model=sc.uncertainty_model or "uniform",
         uncertainty_draw="planar",

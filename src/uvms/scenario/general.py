@@ -44,7 +44,11 @@ from uvms.fields.shapes import Optional
 from uvms.models import PRESETS, ModelSpec, load_file, preset
 from uvms.models.spec import THRUSTER_DOFS, Inertia
 from uvms.params import UNCERTAINTY_MODELS
-from uvms.scenario import HfCutoff, high_frequency_cutoff  # defined before the package imports this module
+from uvms.scenario import (
+    HfCutoff,
+    Noise,
+    high_frequency_cutoff,
+)  # defined before the package imports this module
 from uvms.scenario.events import EventList, Payload, Text, ThrusterLoss, event_period
 from uvms.scenario.paths import PATH_KINDS, GeneralPath
 
@@ -74,6 +78,7 @@ __all__ = [
     "SpatialScenario",
     "ThrusterSettings",
     "perturbed_spec",
+    "planar_sensors",
     "spatial",
     "velocity_count",
 ]
@@ -427,10 +432,7 @@ class SensorNoise:
         encoders' 0.00044 rad, rate noise), a choice of the scenario file's.
         """
         if base == "planar":
-            from uvms.scenario import Noise
-            from uvms.scenario.from_planar import sensors_of
-
-            return sensors_of(Noise.preset(name), (3 if nv is None else nv) - 3)
+            return planar_sensors(Noise.preset(name), (3 if nv is None else nv) - 3)
         if name == "zero-mean":
             return cls()
         if name == "off":
@@ -484,6 +486,28 @@ class SensorNoise:
         return bool(np.any(self.q_std(MAX_COORDINATES) > 0.0)) or bool(
             np.any(self.v_std(MAX_COORDINATES) > 0.0) or np.any(self.q_mean(MAX_COORDINATES) != 0.0)
         )
+
+
+def planar_sensors(noise: Noise, joints: int = 2) -> SensorNoise:
+    """The planar noise as the general sensors' spreads and biases per coordinate: x, y, ψ, the joints.
+
+    x, y and ψ as the planar ``std``, ``mean`` and ``velocity_std`` give them (ψ in rad), then one
+    entry per joint: the planar θ1, θ2 for the paper's two, and for another count of joints (a
+    planar-base machine of its own, :meth:`SensorNoise.preset`) θ1, θ2 on the first two and the
+    rest exact, as the paper's encoders are in every preset. The converter's mapping
+    (:func:`uvms.scenario.from_planar.general_scenario_of`) and the planar base's presets.
+    """
+    exact = (0.0,) * max(0, joints - 2)  # the joints beyond the paper's two
+
+    def rows(values: tuple[float, ...]) -> tuple[float, ...]:
+        return (*values[: 3 + joints], *exact)
+
+    return replace(
+        SensorNoise.off(),
+        coordinate_std=rows(noise.std),
+        coordinate_bias=rows(noise.mean),
+        rate_std=rows(noise.velocity_std),
+    )
 
 
 @dataclass(frozen=True)
