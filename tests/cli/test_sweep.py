@@ -378,6 +378,45 @@ def test_a_spatial_sweeps_json_rows_carry_its_measures(tmp_path: Path) -> None:
     } <= names
 
 
+@pytest.mark.parametrize("model", ["alpha5-fixed", "paper-planar"])
+def test_a_sweep_without_thrusters_prints_and_gives_the_measures_its_runs_have(
+    model: str, tmp_path: Path
+) -> None:
+    """One summary for every machine: the measures its runs have, in the JSON and the table alike.
+
+    Without thrusters and off a free base, the table's effort is the generalized forces' energy
+    (not the thrust's), with no attitude and no saturated count; the JSON holds every measure of
+    the runs table that the summary knows (IAE and effort beside the error norm), none it lacks.
+    """
+    from uvms.cli.sweep import _band
+    from uvms.sweeps.summary import SUMMARY_METRICS
+
+    out = tmp_path / "s"
+    args = ["sweep", "--model", model, "--uncertainty", "0.1,0.3", "--labels", "csmc", "--seeds", "1"]
+    args += ["--duration", "1", "-q", "--out", str(out)]
+    given = runner.invoke(app, [*args, "--json"])
+    assert given.exit_code == 0, given.output
+    rows = json.loads(given.stdout)["summary"]
+    table = pd.read_parquet(out / "runs.parquet")
+    assert "thrust_energy" not in table.columns
+    assert "saturated" not in table.columns
+    for row, (_, run) in zip(rows, table.iterrows(), strict=True):  # one seed: the median is the run
+        held = {name for name in SUMMARY_METRICS if f"{name}_median" in row}
+        assert held == {name for name in SUMMARY_METRICS if name in table.columns}
+        assert {"rms", "e_max", "iae_x", "iae_y", "control_energy", "peak_tau", "hf_share"} <= held
+        assert row["control_energy_median"] == run["control_energy"]
+    shown = runner.invoke(app, [*args, "--resume"])  # the finished store: its summary as a table
+    assert shown.exit_code == 0, shown.output
+    assert "Traceback" not in shown.output
+    header, body = shown.stdout.split("─", 1)
+    for name in ("∫‖τ‖²", "RMS ‖e‖", "diverged"):
+        assert name in header, name
+    for name in ("∫ΣT²", "saturated", "roll"):
+        assert name not in header, name
+    for row in rows:
+        assert _band(row, "control_energy") in body
+
+
 def test_a_spatial_sweep_without_labels_runs_the_spatial_comparisons(tmp_path: Path) -> None:
     from uvms.cli.sweep import build_spec
     from uvms.comparison import SPATIAL_LABELS

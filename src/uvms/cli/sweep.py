@@ -342,52 +342,66 @@ def _significant(value: float, digits: int) -> str:
 
 @dataclass(frozen=True)
 class SummaryTable:
-    """How ``uvms sweep`` prints a summary of one loop's metric set: its title and its columns."""
+    """How ``uvms sweep`` prints a summary: its title and its columns, those the machine's runs have.
+
+    Each column is a choice of ``(header, metric, scale)``: the first whose metric the summary holds
+    (the thrust energy with thrusters, else the generalized forces' energy); a column none of whose
+    metrics the summary holds (the attitude off a free base) is left out.
+    """
 
     what: str
     """The title after ``Sweep on MACHINE: ``."""
-    columns: tuple[tuple[str, str, float], ...]
-    """``(header, metric, scale)``: a column of each metric's median and band, times ``scale``."""
-    counted: str
-    """The header of the last column: the runs counted (``counts``, then the diverged ones)."""
+    columns: tuple[tuple[tuple[str, str, float], ...], ...]
+    """Per column, its choices ``(header, metric, scale)``: each metric's median and band, times ``scale``."""
+
+    def shown(self, row: dict[str, Any]) -> list[tuple[str, str, float]]:
+        """The columns of a summary whose rows are like ``row``: each column's first choice it holds."""
+        chosen = (next((c for c in choices if f"{c[1]}_median" in row), None) for choices in self.columns)
+        return [c for c in chosen if c is not None]
 
 
 SUMMARY_TABLES: dict[str, SummaryTable] = {
     "paper": SummaryTable(
         "median RMS error and its 5-95 % band over the completed runs (diverged runs counted apart)",
-        (("RMS x\n[µm]", "rms_x", 1e6), ("RMS y\n[µm]", "rms_y", 1e6)),
-        "diverged",
+        ((("RMS x\n[µm]", "rms_x", 1e6),), (("RMS y\n[µm]", "rms_y", 1e6),)),
     ),
     "spatial": SummaryTable(
         "median and 5-95 % band over the completed runs (diverged runs counted apart)",
         (
-            ("RMS ‖e‖\n[mm]", "rms", 1e3),
-            ("∫ΣT²\n[N² s]", "thrust_energy", 1.0),
-            ("max roll/\npitch [°]", "max_roll_pitch_deg", 1.0),
+            (("RMS ‖e‖\n[mm]", "rms", 1e3),),
+            (("∫ΣT²\n[N² s]", "thrust_energy", 1.0), ("∫‖τ‖²\n[N² s]", "control_energy", 1.0)),
+            (("max roll/\npitch [°]", "max_roll_pitch_deg", 1.0),),
         ),
-        "saturated/\ndiverged",
     ),
 }
-"""The table of each sweep kind's summary (:data:`uvms.sweeps.summary.METRIC_SETS`): the paper's
-tracking error per axis, the general loop's error norm, thrust energy and attitude."""
+"""The table of each sweep kind's summary (:func:`uvms.sweeps.summary.summary`, the one set): the
+paper's tracking error per axis; on the general loop the error norm, the thrust energy with thrusters
+(else the generalized forces' energy, docs/metrics.md), and the attitude on a free base."""
 
 
 def show_summary(spec: SweepSpec, summary: list[dict[str, Any]], quiet: bool) -> None:
-    """The summary of a sweep as a table: its kind's columns (:data:`SUMMARY_TABLES`), counted runs."""
+    """The summary of a sweep as a table: its kind's columns that its rows hold, the counted runs.
+
+    The last column counts the flagged runs (``saturated``, with thrusters) and the diverged ones.
+    """
     from uvms.cli._source import machine_name
     from uvms.sweeps.summary import METRIC_SETS
 
-    layout, counts = SUMMARY_TABLES[spec.scenario], METRIC_SETS[spec.scenario].counts
+    layout = SUMMARY_TABLES[spec.scenario]
+    first = summary[0] if summary else {}
+    columns = layout.shown(first)
+    counts = tuple(c for c in METRIC_SETS[spec.scenario].counts if c in first)
     fields = list(spec.grid)
     base = spec.scenario_at(spec.points()[0])
     table = new_table(f"Sweep on {machine_name(base)}: {layout.what}")
-    for name in [*map(_field_header, fields), "label", *(c[0] for c in layout.columns), layout.counted]:
+    counted = "/\n".join([*counts, "diverged"])
+    for name in [*map(_field_header, fields), "label", *(c[0] for c in columns), counted]:
         table.add_column(escape(name), justify="right")
     for row in summary:
         table.add_row(
             *(f"{row[f]:g}" for f in fields),
             escape(row["label"]),
-            *(_band(row, metric, scale) for _, metric, scale in layout.columns),
+            *(_band(row, metric, scale) for _, metric, scale in columns),
             _counted(row, counts),
         )
     show_table(table)

@@ -21,6 +21,8 @@ __all__ = [
     "METRIC_SETS",
     "SPATIAL_HEADLINE",
     "SPATIAL_METRICS",
+    "SUMMARY_METRICS",
+    "SWEEP_METRICS",
     "MetricSet",
     "spatial_summary",
     "summarise",
@@ -33,7 +35,7 @@ BAND = (0.05, 0.95)
 EFFORT = ("iae_x", "iae_y", "control_energy", "peak_tau", "hf_share", "chattering")
 """The effort, chattering and integral-error metrics of the summary (docs/metrics.md)."""
 METRICS = ("rms_x", "rms_y", *EFFORT)
-"""Every metric of the summary that ``uvms sweep --json`` and the report show."""
+"""The planar task's tracking, effort, chattering and integral-error metrics (in :data:`SUMMARY_METRICS`)."""
 SPATIAL_METRICS = (
     "rms",
     "rms_x",
@@ -49,10 +51,15 @@ SPATIAL_METRICS = (
     "max_joint_speed_ratio",
     "overspeed_share",
 )
-"""The metrics of a spatial sweep's summary (those its table has: ``rms_z`` only for a 3-D task, the
-joint speeds only for a model with rated joints)."""
+"""The error norm, the thrust, the attitude, the posture and the joints' speeds (a part of
+:data:`SUMMARY_METRICS`)."""
 SPATIAL_HEADLINE = ("rms", "thrust_energy", "max_roll_pitch_deg")
-"""The metrics each spatial summary row also carries under their own name (their median)."""
+"""The metrics each summary row also carries under their own name (their median), where it has them."""
+SUMMARY_METRICS = tuple(dict.fromkeys((*METRICS, "iae_z", *SPATIAL_METRICS)))
+"""Every metric a sweep's summary holds where its runs have it (the union of :data:`METRICS` and
+:data:`SPATIAL_METRICS`): tracking (``rms_z`` and ``iae_z`` on a 3-D task), effort and chattering,
+the thrust with thrusters, the attitude on a free base, the joints' speeds on a model with rated
+joints (docs/metrics.md)."""
 
 
 def summarise(
@@ -101,19 +108,19 @@ class MetricSet:
     headline: tuple[str, ...] = ()
 
 
-METRIC_SETS: dict[str, MetricSet] = {
-    "paper": MetricSet(METRICS),
-    "spatial": MetricSet(SPATIAL_METRICS, ("saturated",), SPATIAL_HEADLINE),
-}
-"""The summary of a sweep of each kind (:data:`uvms.sweeps.spec.SCENARIOS`): the paper's planar
-loop (:data:`METRICS`) and the general one (:data:`SPATIAL_METRICS`, the saturated runs counted:
-more than the scenario's ``thrusters.saturation_warning`` share of their time at a thrust limit)."""
+SWEEP_METRICS = MetricSet(SUMMARY_METRICS, ("saturated",), SPATIAL_HEADLINE)
+"""The one summary of every sweep, whatever its machine: :data:`SUMMARY_METRICS` where the runs
+table has them, the saturated runs counted where it has thrusters (more than the scenario's
+``thrusters.saturation_warning`` share of their time at a thrust limit)."""
+METRIC_SETS: dict[str, MetricSet] = {"paper": SWEEP_METRICS, "spatial": SWEEP_METRICS}
+"""The summary of a sweep of each stored kind (:data:`uvms.sweeps.spec.SCENARIOS`): the one set."""
 
 
 def summary(table: Any, fields: Sequence[str], kind: str = "paper") -> list[dict[str, Any]]:
-    """:func:`summarise` of a sweep of ``kind`` with its :data:`METRIC_SETS` entry: the one summary.
+    """:func:`summarise` of a sweep with :data:`SWEEP_METRICS`, those its runs table has: the one summary.
 
-    What ``uvms sweep`` prints and its ``--json`` holds.
+    What ``uvms sweep`` prints and its ``--json`` holds. ``kind``, the sweep's stored kind, must be one
+    of :data:`METRIC_SETS`; every kind has the one set.
     """
     chosen = METRIC_SETS[kind]
     metrics = [name for name in chosen.metrics if name in table.columns]
