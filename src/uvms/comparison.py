@@ -20,7 +20,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from uvms.errors import SimulationInterrupted
-from uvms.metrics import PAPER_METRICS
 from uvms.paper import TABLE1
 from uvms.scenario import Scenario
 from uvms.simulation.closed_loop import parse_label
@@ -117,7 +116,7 @@ def follows_paper(scenario: Any) -> bool:
     The paper's planar :class:`~uvms.scenario.Scenario`, or a general scenario (object or plain
     form) with ``uncertainty_draw = "planar"`` (:meth:`~uvms.scenario.Scenario.to_general`'s, which
     only the paper's machine takes). Its runs sit beside Table 1 (:data:`uvms.paper.TABLE1`), in
-    ``table1.json``, with the paper's metrics (:data:`uvms.metrics.PAPER_METRICS`) and figures.
+    ``table1.json``, and the paper's figures.
     """
     if isinstance(scenario, Scenario):
         return True
@@ -138,21 +137,17 @@ class Loop:
         Published numbers by label, shown beside the rows as ``paper_<metric>``.
     table
         The name of the comparison's file (``table1.json``, ``spatial.json``; :mod:`uvms.io`).
-    metrics
-        The metrics of :data:`ROW_KEYS` its rows hold (:data:`uvms.metrics.PAPER_METRICS` on the
-        paper's protocol); None: every one its runs measured.
     """
 
     labels: tuple[str, ...]
     reference: Mapping[str, Mapping[str, float]]
     table: str
-    metrics: tuple[str, ...] | None = None
 
 
 def loop_of(scenario: Any) -> Loop:
     """The :class:`Loop` of ``scenario``'s protocol (:func:`follows_paper`: the paper's, else the general)."""
     if follows_paper(scenario):
-        return Loop(default_labels("paper"), TABLE1, "table1.json", PAPER_METRICS)
+        return Loop(default_labels("paper"), TABLE1, "table1.json")
     return Loop(default_labels("spatial"), {}, "spatial.json")
 
 
@@ -172,9 +167,8 @@ class Comparison:
         for r in self.results:
             measures = r.measures()
             loop = loop_of(r.scenario)
-            shown = ROW_KEYS if loop.metrics is None else [k for k in ROW_KEYS if k in loop.metrics]
             row: dict[str, Any] = {"label": r.label, "controller": r.controller, "observer": r.observer}
-            row.update({key: measures[key] for key in shown if key in measures})
+            row.update({key: measures[key] for key in ROW_KEYS if key in measures})
             row["seed"] = r.seed
             row["completed"] = r.completed
             reference = loop.reference.get(r.label, {})

@@ -37,12 +37,15 @@ import numpy.typing as npt
 
 __all__ = [
     "AXIS_KEYS",
+    "FREE_BASE_MEASURES",
     "PAPER_METRICS",
     "PER_AXIS",
     "POSE_METRICS",
     "RATING_METRICS",
+    "THRUSTER_MEASURES",
     "UNION_METRICS",
     "Metrics",
+    "absent_measures",
     "integral_absolute_error",
     "l2_norm",
     "peak_norm",
@@ -89,10 +92,23 @@ def union_keys(m: int) -> tuple[str, ...]:
 
 
 PAPER_METRICS = ("rms", *union_keys(2), "chattering")
-"""The measures that the rows of the paper's planar scenario hold (``uvms compare``, a sweep's table):
-the RMS of the norm, Table 1's per-axis ones on x and y, and the effort. A paper run measures the
-rest too (its :class:`Metrics`, its ``run.json``), but its tables and figures show these, as they
-did before the one Metrics, until the pages adapt to the machine (issue 20)."""
+"""Table 1's measures on the paper's planar scenario: the RMS of the norm, the per-axis ones on x and
+y, and the effort. A paper run's rows hold them and every other measure its machine has."""
+
+THRUSTER_MEASURES = ("thrust_energy", "saturation_share", "saturated")
+"""The measures of a machine with thrusters (a run without them measures 0: no measure of its)."""
+FREE_BASE_MEASURES = ("max_roll_pitch_deg",)
+"""The measures of a free base (a planar or fixed one does not roll or pitch)."""
+
+
+def absent_measures(scenario: Any) -> tuple[str, ...]:
+    """The measures ``scenario``'s machine has not (a general scenario: its runs measure 0 there).
+
+    :data:`THRUSTER_MEASURES` without thrusters, :data:`FREE_BASE_MEASURES` off a free base: no
+    run's measures (:meth:`uvms.simulation.result.Result.measures`), row or column holds them.
+    """
+    lacks = () if scenario.actuation == "thrusters" else THRUSTER_MEASURES
+    return lacks + (() if scenario.base == "free" else FREE_BASE_MEASURES)
 
 
 @dataclass(frozen=True)

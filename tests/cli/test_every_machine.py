@@ -68,11 +68,12 @@ def assert_base_metrics(row: dict[str, Any], machine: str) -> None:
     if base == "floating":
         assert row["max_roll_pitch_deg"] > 0.0  # the helix and the current tilt a free hull
     else:
-        assert row["max_roll_pitch_deg"] == 0.0  # no roll or pitch off a free base
+        assert "max_roll_pitch_deg" not in row  # no roll or pitch off a free base
     if thrusters:
         assert row["thrust_energy"] > 0.0
     else:
-        assert row["thrust_energy"] == 0.0
+        for name in ("thrust_energy", "saturation_share", "saturated"):  # no thrusters, no thrust
+            assert name not in row, name
 
 
 @pytest.fixture(scope="module", params=list(MACHINES))
@@ -174,6 +175,20 @@ def test_compare_writes_every_label_on_the_machine(
     for label in ("csmc", "nftsmc_do"):
         assert read_json(out / label / "run.json")["scenario"]["model"] == machine
         assert (out / label / "view.html").is_file()
+
+
+def test_compares_tables_show_what_the_machine_has(machine: str) -> None:
+    """The machine's table names and shows its thrust and attitude only where the machine has them."""
+    text = invoke("compare", "--model", machine, "--labels", "csmc", *SHORT).stdout
+    _, base, thrusters = MACHINES[machine]
+    words = " ".join(text.split())  # a title wraps in a narrow table
+    start = words.index(f"Comparison on {machine}: ‖e‖")
+    title = words[start : words.index(" RMS ‖e‖", start)]
+    for name, has in (("thrust", thrusters), ("saturation", thrusters), ("attitude", base == "floating")):
+        assert (name in title) == has, name
+    for header, has in (("∫ΣT²", thrusters), ("roll/", base == "floating")):
+        assert (header in text) == has, header
+    assert ("thrust energy" in text) == thrusters  # the note under the tables
 
 
 # --- report, animate --------------------------------------------------------------------------------

@@ -31,8 +31,8 @@ def test_simulate_runs_a_fixed_or_planar_machine_from_its_file(
     assert result.exit_code == 0, result.output
     row = json.loads(result.stdout)["metrics"]
     assert row["completed"] is True
-    assert row["max_roll_pitch_deg"] == 0.0  # no roll or pitch off a free base
-    assert row["thrust_energy"] == 0.0
+    assert "max_roll_pitch_deg" not in row  # no roll or pitch off a free base
+    assert "thrust_energy" not in row  # nor thrust without thrusters
     assert {"run.json", "run.parquet", "view.html"} <= {p.name for p in out.iterdir()}
     meta = json.loads((out / "run.json").read_text(encoding="utf-8"))
     assert json.dumps(meta).count(f'"actuation": "{actuation}"') == 1

@@ -42,7 +42,6 @@ def test_the_papers_protocol_is_its_draw_not_its_type() -> None:
     assert paper_loop.labels == default_labels("paper") == tuple(TABLE1)
     assert other.table == "spatial.json"
     assert other.reference == {}
-    assert other.metrics is None
 
 
 def test_the_planar_scenarios_comparison_is_its_general_forms_bit_for_bit() -> None:
@@ -87,3 +86,23 @@ def test_the_gains_by_name_pack_to_the_kernels_rows(scenario: object, controller
         assert set(run.gain_values) == set(gains_type.__dataclass_fields__)
         packed = pack_axes(gains_type, run.gain_values, run.scenario.task_dim, "gains")
     assert np.array_equal(packed, run.gains)
+
+
+def test_every_row_holds_every_measure_its_machine_has_and_none_it_lacks() -> None:
+    """The paper's rows hold the general ones' measures too; no row holds a quantity its machine lacks."""
+    from uvms.comparison import ROW_KEYS
+    from uvms.metrics import FREE_BASE_MEASURES, PAPER_METRICS, THRUSTER_MEASURES
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        planar = compare(paper(duration=SHORT), ["csmc"], seed=1)
+        vehicle = compare(spatial(duration=SHORT), ["csmc"], seed=1)
+    (row,), (afloat,) = planar.rows(), vehicle.rows()
+    assert set(PAPER_METRICS) <= set(row)
+    assert {"e_max", "tau_rms", "max_posture_deviation_deg", "effort_saturation_share"} <= set(row)
+    assert not set(THRUSTER_MEASURES + FREE_BASE_MEASURES) & set(row)  # direct actuation, a planar base
+    assert set(THRUSTER_MEASURES + FREE_BASE_MEASURES) <= set(afloat)
+    measured = planar.results[0].metrics.to_dict()  # the run measured them all: 0 where it lacks them
+    assert all(measured[name] == 0 for name in THRUSTER_MEASURES + FREE_BASE_MEASURES)
+    shown = [k for k in ROW_KEYS if k in row]
+    np.testing.assert_equal([row[k] for k in shown], [measured[k] for k in shown])  # NaN alike

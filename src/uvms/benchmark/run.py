@@ -40,12 +40,12 @@ from uvms.benchmark.suite import (
 from uvms.benchmark.tuned import Tuned
 from uvms.controllers import REGISTRY
 from uvms.controllers.base import axis_values
+from uvms.metrics import absent_measures
 from uvms.observers import REGISTRY as OBSERVERS
 from uvms.observers.do import machine_form
 from uvms.scenario import GeneralScenario
 from uvms.simulation.closed_loop import make_label, parse_label
 from uvms.simulation.defaults import machine_defaults
-from uvms.sweeps.loops import absent_measures
 from uvms.sweeps.runner import dask_chunk_size, run_sweep
 from uvms.sweeps.spec import SweepSpec, seed_of
 from uvms.sweeps.summary import BAND, summarise
@@ -137,7 +137,7 @@ def machine_metrics(scenario: GeneralScenario, own: bool = False) -> tuple[str, 
     """The metrics of :data:`METRICS` that ``scenario``'s machine and task have.
 
     ``rms_z`` on a task with a z axis (not a planar one, m = 2), and the machine's measures as a
-    sweep's row has them (:func:`uvms.sweeps.loops.absent_measures`: the thrust ones with
+    sweep's row has them (:func:`uvms.metrics.absent_measures`: the thrust ones with
     thrusters, the tilt on a free base): suite 1's rows (the paper's machine) are :data:`ROW_METRICS`.
     :data:`OWN_ROW_METRICS` with ``own`` only (suite 2's rows).
     """

@@ -213,40 +213,45 @@ def tracking_table(rows: list[dict[str, Any]], title: str) -> Table:
     return table
 
 
-MACHINE_COLUMNS: tuple[tuple[str, str, Callable[[dict[str, Any]], str]], ...] = (
-    ("rms", "RMS ‖e‖\n[mm]", lambda r: f"{1e3 * r['rms']:.2f}"),
-    ("e_max", "max ‖e‖\n[mm]", lambda r: f"{1e3 * r['e_max']:.1f}"),
-    ("thrust_energy", "∫ΣT²\n[N² s]", lambda r: f"{r['thrust_energy']:.4g}"),
+MACHINE_COLUMNS: tuple[tuple[str, str, str, Callable[[dict[str, Any]], str]], ...] = (
+    ("rms", "‖e‖", "RMS ‖e‖\n[mm]", lambda r: f"{1e3 * r['rms']:.2f}"),
+    ("e_max", "‖e‖", "max ‖e‖\n[mm]", lambda r: f"{1e3 * r['e_max']:.1f}"),
+    ("thrust_energy", "thrust", "∫ΣT²\n[N² s]", lambda r: f"{r['thrust_energy']:.4g}"),
     (
         "saturation_share",
+        "saturation",
         "saturated\n[%]",
         lambda r: f"{100 * r['saturation_share']:.2f}" + (" (!)" if r.get("saturated") else ""),
     ),
-    ("max_roll_pitch_deg", "max roll/\npitch [°]", lambda r: f"{r['max_roll_pitch_deg']:.2f}"),
+    ("max_roll_pitch_deg", "attitude", "max roll/\npitch [°]", lambda r: f"{r['max_roll_pitch_deg']:.2f}"),
     (
         "max_joint_speed_ratio",
+        "joint speeds",
         "max q̇/\nrated",
         lambda r: f"{r['max_joint_speed_ratio']:.2f}" + (" (!)" if r["max_joint_speed_ratio"] > 1.0 else ""),
     ),
 )
 """The machine's table: the norm of the error, thrust, saturation, attitude and joint speeds, each
-column where the rows have its key (docs/metrics.md)."""
+column where the rows have its key (the machine has the quantity, docs/metrics.md): key, what the
+title calls it, header, cell."""
 
 
 def machine_table(rows: list[dict[str, Any]], title: str) -> Table | None:
     """The norm of the error and what the machine has of thrust, saturation, attitude, joint ratings.
 
-    None where the rows hold nothing beyond ``rms`` (the per-axis table shows it).
+    ``title`` is followed by what the table shows (``: ‖e‖, thrust, saturation, attitude``). None
+    where the rows hold nothing beyond the error's norm (the per-axis table shows the error: the
+    paper's machine, whose errors are micrometres).
     """
     columns = [c for c in MACHINE_COLUMNS if any(c[0] in r for r in rows)]
-    if [key for key, _, _ in columns] in ([], ["rms"]):
+    if {c[1] for c in columns} <= {"‖e‖"}:
         return None
-    t = new_table(title)
+    t = new_table(f"{title}: {', '.join(dict.fromkeys(c[1] for c in columns))}")
     t.add_column("label", justify="left")
-    for _, header, _ in columns:
+    for _, _, header, _ in columns:
         t.add_column(escape(header), justify="right")
     for r in rows:
-        t.add_row(escape(r["label"]), *(cell(r) if key in r else "" for key, _, cell in columns))
+        t.add_row(escape(r["label"]), *(cell(r) if key in r else "" for key, _, _, cell in columns))
     return t
 
 
@@ -579,7 +584,7 @@ def _title(prepared: Prepared, options: RunOptions, what: str) -> str:
 def _show(rows: list[dict[str, Any]], prepared: Prepared, options: RunOptions, what: str) -> None:
     """The tables of ``rows``: tracking, the machine's (where it has more), effort."""
     show_table(tracking_table(rows, _title(prepared, options, what)))
-    machine = machine_table(rows, f"{what} on {prepared.machine}: ‖e‖, thrust, saturation, attitude")
+    machine = machine_table(rows, f"{what} on {prepared.machine}")
     if machine is not None:
         show_table(machine)
     show_table(effort_table(rows, _effort_title(prepared)))

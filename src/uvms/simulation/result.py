@@ -118,8 +118,15 @@ class Result:
         return np.asarray(frame[renamed[0]].to_numpy() / renamed[1], dtype=np.float64)
 
     def measures(self) -> dict[str, Any]:
-        """Every measure by its key (:meth:`uvms.metrics.Metrics.to_dict`: ``rms``, ``rms_x`` ...)."""
-        return self.metrics.to_dict()
+        """Every measure the machine has, by key (:meth:`uvms.metrics.Metrics.to_dict`: ``rms``, ``rms_x``).
+
+        Not those it lacks (:func:`uvms.metrics.absent_measures`: the thrust without thrusters, the
+        roll and pitch off a free base), which the run measures as 0; :attr:`metrics` holds them.
+        """
+        from uvms.metrics import absent_measures
+
+        absent = absent_measures(self.run.scenario)
+        return {key: value for key, value in self.metrics.to_dict().items() if key not in absent}
 
     def log_frame(self) -> pd.DataFrame:
         """The decimated log as a frame of schema columns (:func:`uvms.simulation.log.general_frame`)."""

@@ -28,6 +28,9 @@ import numpy as np
 import numpy.typing as npt
 
 from uvms.controllers import gain_messages, quiet_gains
+from uvms.metrics import FREE_BASE_MEASURES as FREE_BASE_MEASURES  # re-exported: the names stay here too
+from uvms.metrics import THRUSTER_MEASURES as THRUSTER_MEASURES
+from uvms.metrics import absent_measures as absent_measures
 from uvms.scenario import GeneralScenario
 from uvms.simulation.batch import simulate_batch
 from uvms.simulation.closed_loop import parse_label
@@ -166,32 +169,15 @@ def gain_warnings_of(spec: Any) -> list[str]:
     return found
 
 
-THRUSTER_MEASURES = ("thrust_energy", "saturation_share", "saturated")
-"""The measures of a machine with thrusters (a run without them measures 0: not a column of its row)."""
-FREE_BASE_MEASURES = ("max_roll_pitch_deg",)
-"""The measures of a free base (a planar or fixed one does not roll or pitch)."""
-
-
-def absent_measures(scenario: GeneralScenario) -> tuple[str, ...]:
-    """The measures ``scenario``'s machine has not (its runs measure 0 there).
-
-    :data:`THRUSTER_MEASURES` without thrusters, :data:`FREE_BASE_MEASURES` off a free base.
-    """
-    lacks = () if scenario.actuation == "thrusters" else THRUSTER_MEASURES
-    return lacks + (() if scenario.base == "free" else FREE_BASE_MEASURES)
-
-
 def result_row(result: Result) -> dict[str, Any]:
     """The measures of a run as columns of a sweep's table (``rms``, ``rms_x``, ``rms_y``, ...).
 
-    :meth:`~uvms.simulation.general.Result.measures` where the machine has the quantity
-    (:func:`absent_measures`) but the per-coordinate chattering (a list, not a column), then
-    ``status`` and ``t_end``.
+    :meth:`~uvms.simulation.general.Result.measures` (those the machine has,
+    :func:`uvms.metrics.absent_measures`) but the per-coordinate chattering (a list, not a column),
+    then ``status`` and ``t_end``.
     """
     row = result.measures()
     row.pop("chattering_axes")
-    for name in absent_measures(result.run.scenario):
-        row.pop(name, None)
     row["status"] = result.status
     row["t_end"] = result.t_end
     return row
