@@ -6,6 +6,7 @@ import dataclasses
 import math
 import pickle
 import warnings
+from typing import Annotated
 
 import numpy as np
 import pytest
@@ -170,3 +171,72 @@ def test_a_dataclass_without_a_rule_is_refused_early() -> None:
 def test_a_link_off_its_length_is_one_rule_of_several_fields() -> None:
     with pytest.raises(Invalid, match=r"^LinkParams\.com = 2\.0: must lie on the link"):
         LinkParams(com=2.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Sensors:
+    """A table of two settings (the optional table's contents)."""
+
+    a: Annotated[float, POSITIVE, fields.Doc("a", "m")] = 1.0
+    b: Annotated[float, POSITIVE, fields.Doc("b", "m")] = 2.0
+
+    def __post_init__(self) -> None:
+        fields.check(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Owner:
+    """An owner of an optional table (``None``: left out, for its owner to resolve)."""
+
+    sensors: Annotated[_Sensors, fields.Optional(), fields.Doc("Sensors", None, "left out: the owner's")] = (
+        None  # type: ignore[assignment]
+    )
+    n: Annotated[int, Number(integer=True), fields.Doc("n", "-")] = 1
+
+    def __post_init__(self) -> None:
+        fields.check(self)
+
+
+def test_an_optional_table_may_be_left_out_and_is_a_table_when_given() -> None:
+    """``Optional()`` on a dataclass-typed field: a table, or ``None``, by every path of plain data."""
+    s = fields.setting(_Owner, "sensors")
+    assert (s.table, s.shape, s.optional, s.default) == (_Sensors, None, True, None)
+    assert s.describe() == "a table (_Sensors: a, b) (or leave it out)"
+    assert not fields.setting(UVMSParams, "vehicle").optional  # a plain table stays required
+    assert _Owner().sensors is None
+    assert fields.from_dict(_Owner, {}) == _Owner()
+    assert fields.from_dict(_Owner, {"sensors": None}) == _Owner()
+    assert fields.from_dict(_Owner, {"sensors": {"a": 3.0}}) == _Owner(_Sensors(a=3.0))  # b: its default
+    assert fields.to_dict(_Owner()) == {"sensors": None, "n": 1}
+    assert fields.to_dict(_Owner(), omit_none=True) == {"n": 1}  # TOML has no null: the table left out
+    given = _Owner(_Sensors(a=3.0))
+    assert fields.to_dict(given) == {"sensors": {"a": 3.0, "b": 2.0}, "n": 1}
+    assert fields.from_dict(_Owner, fields.to_dict(given)) == given
+    # A file: the table may be absent; a table given names every key (each a required setting).
+    check = fields.file_validator(_Owner)
+    assert check.validate_python({"value": {"n": 2}}).value == _Owner(n=2)
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError) as info:
+        check.validate_python({"value": {"n": 2, "sensors": {"a": 3.0}}})
+    assert [p.text() for p in fields.problems(info.value, _Owner)] == [
+        "sensors.b is missing: give a finite number > 0"
+    ]
+    # Bad input: one line naming the field, the value and the rule, by either path.
+    with pytest.raises(Invalid, match=r"^_Owner\.sensors = 3: must be a table \(_Sensors: a, b\) \(or leave"):
+        _Owner(sensors=3)  # type: ignore[arg-type]
+    with pytest.raises(
+        Invalid, match=r"^sensors = 3: must be a table \(_Sensors: a, b\) \(or leave it out\)$"
+    ):
+        fields.from_dict(_Owner, {"sensors": 3})
+    with pytest.raises(Invalid, match=r"^sensors\.a = -1\.0: must be greater than 0$"):
+        fields.from_dict(_Owner, {"sensors": {"a": -1.0}})
+
+
+def test_optional_without_a_shape_is_for_a_table_alone() -> None:
+    @dataclasses.dataclass(frozen=True)
+    class Loose:
+        x: Annotated[float, fields.Optional(), fields.Doc("x")] = None  # type: ignore[assignment]
+
+    with pytest.raises(TypeError, match=r"Loose\.x: Optional\(\) without a shape is for a table's field"):
+        fields.settings(Loose)

@@ -85,6 +85,29 @@ def test_new_writes_the_paper_in_the_general_form_and_it_runs_the_built_in_loop(
         assert json.loads(ran[0].stdout) == json.loads(ran[1].stdout), noise
 
 
+@pytest.mark.parametrize("model", ["paper-planar", "bluerov2-heavy-alpha"])
+def test_compare_on_a_model_without_noise_is_its_run_with_noise_zero_mean(model: str) -> None:
+    """The help's default is the run's: ``--model NAME`` alone draws the machine's ``zero-mean``."""
+    args = [
+        "compare",
+        "--model",
+        model,
+        "--duration",
+        "0.5",
+        "--seed",
+        "3",
+        "--labels",
+        "csmc",
+        "--json",
+        "-q",
+    ]
+    ran = [runner.invoke(app, [*args, *more]) for more in ([], ["--noise", "zero-mean"], ["--noise", "off"])]
+    assert [r.exit_code for r in ran] == [0, 0, 0], [r.output for r in ran]
+    rows = [json.loads(r.stdout)["rows"] for r in ran]
+    assert rows[0] == rows[1]
+    assert rows[0] != rows[2]  # the noise reaches the run: without it the rows differ
+
+
 def test_new_planar_writes_the_paper_planar_form_and_show_round_trips(tmp_path: Path) -> None:
     path = tmp_path / "s.toml"
     result = runner.invoke(app, ["scenario", "new", str(path), "--planar"])

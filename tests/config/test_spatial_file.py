@@ -124,6 +124,49 @@ def test_to_toml_of_a_changed_config_loads_back_equal() -> None:
     assert loads_spatial(to_toml(changed, annotate=True)) == changed
 
 
+def _without_noise(text: str) -> str:
+    """A general scenario file's text with its ``[scenario.noise]`` table (and its comment) cut out."""
+    data = tomllib.loads(text)
+    assert "noise" in data["scenario"], "the template writes the resolved noise"
+    del data["scenario"]["noise"]
+    return dumps(data)
+
+
+@pytest.mark.parametrize(
+    "model", ["paper-planar", "paper-planar-thrusters", "bluerov2-heavy-alpha", "alpha5-fixed"]
+)
+def test_a_file_without_a_noise_table_runs_the_machines_zero_mean_preset(model: str) -> None:
+    """A file left without ``[scenario.noise]`` is the file run with ``--noise zero-mean``."""
+    from uvms.config.overrides import with_options
+    from uvms.scenario import SensorNoise
+    from uvms.scenario import paper as planar_paper
+
+    text = spatial_template(model)  # --model NAME: the machine's defaults, the noise written out
+    left_out = loads_spatial(_without_noise(text))
+    assert left_out == loads_spatial(text)
+    assert left_out.scenario == with_options(left_out.scenario, {"noise": "zero-mean"})
+    if model.startswith("paper-planar"):  # the paper's zero-mean sensors, as the planar file draws them
+        assert left_out.scenario.noise == planar_paper(noise="zero-mean").to_general().noise
+    else:  # the documented sensor levels, as before
+        assert left_out.scenario.noise == SensorNoise()
+    shown = to_toml(left_out)  # `uvms scenario show`: the noise written out, and it reads back equal
+    assert "[scenario.noise]" in shown
+    assert loads_spatial(shown) == left_out
+
+
+def test_a_noise_table_given_in_a_file_still_names_every_key() -> None:
+    data = tomllib.loads(spatial_template("paper-planar"))
+    data["scenario"]["noise"] = {"yaw": 0.3}
+    messages = _messages(data)
+    assert f"{SOURCE}: scenario.noise.position is missing: give a finite number >= 0" in messages
+    assert not any("yaw" in m or "coordinate_std" in m for m in messages), messages
+    data["scenario"]["noise"] = 3
+    (message,) = _messages(data)
+    assert message.startswith(f"{SOURCE}: scenario.noise = 3: must be a table (SensorNoise: position, "), (
+        message
+    )
+
+
 def test_a_file_is_spatial_by_its_model_key(tmp_path: Path) -> None:
     planar, spatial_file = tmp_path / "p.toml", tmp_path / "s.toml"
     planar.write_text(planar_template(), encoding="utf-8")

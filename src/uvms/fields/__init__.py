@@ -7,7 +7,8 @@ A setting is a field of a frozen dataclass, annotated once::
 - the type and the default are the dataclass field's;
 - the **rule** is a :class:`Shape` (one per shape of value: :class:`Number`, :class:`Vector`,
   :class:`PerAxis`, :class:`PerJoint`, :class:`OddInteger`, :class:`OneOf`, :class:`Flag`, :class:`NumberMap`,
-  :class:`Optional`); a field typed by another dataclass, or a tuple of them, is a table;
+  :class:`Optional`); a field typed by another dataclass, or a tuple of them, is a table (one marked
+  ``Optional()``, without a shape, a table that may be left out: ``None``);
 - the **text, unit and source** are a :class:`Doc`.
 
 Everything else is read from there: :func:`check` validates a dataclass on construction (its

@@ -10,7 +10,7 @@ from functools import cache
 from typing import Any
 
 from uvms.fields.messages import Invalid, Problem, fail, show
-from uvms.fields.shapes import Number, PerAxis, Shape
+from uvms.fields.shapes import Number, Optional, PerAxis, Shape
 
 # --- the text of a setting ---------------------------------------------------------------------
 
@@ -58,6 +58,8 @@ class Setting:
     """The dataclass of a table field (or of each table of a list of them)."""
     count: int | None = None
     """For a list of tables: how many."""
+    optional: bool = False
+    """For a table: whether it may be left out (``None``, marked ``Optional()``), its owner resolving it."""
 
     def describe(self) -> str:
         """What a value must be, in words."""
@@ -67,7 +69,7 @@ class Setting:
         names = ", ".join(f.name for f in dataclasses.fields(self.table))
         if self.count is not None:
             return f"a list of {self.count} tables ({self.table.__name__}: {names})"
-        return f"a table ({self.table.__name__}: {names})"
+        return f"a table ({self.table.__name__}: {names})" + (" (or leave it out)" if self.optional else "")
 
 
 def _strip(tp: Any) -> tuple[Any, list[Any]]:
@@ -80,7 +82,11 @@ def _strip(tp: Any) -> tuple[Any, list[Any]]:
 
 @cache
 def settings(cls: type) -> tuple[Setting, ...]:
-    """The settings of the dataclass ``cls``, in field order."""
+    """The settings of the dataclass ``cls``, in field order.
+
+    A field typed by a dataclass is a table; marked ``Optional()`` (no shape), a table that may be
+    left out (``None``).
+    """
     hints = typing.get_type_hints(cls, include_extras=True)
     out = []
     for f in dataclasses.fields(cls):
@@ -91,6 +97,11 @@ def settings(cls: type) -> tuple[Setting, ...]:
         if f.default_factory is not dataclasses.MISSING:
             default = f.default_factory()
         table, count = None, None
+        optional = isinstance(shape, Optional) and shape.shape is None
+        if optional:
+            if not dataclasses.is_dataclass(tp):
+                raise TypeError(f"{cls.__name__}.{f.name}: Optional() without a shape is for a table's field")
+            shape = None
         if shape is None:
             args = typing.get_args(tp)
             if dataclasses.is_dataclass(tp):
@@ -99,7 +110,7 @@ def settings(cls: type) -> tuple[Setting, ...]:
                 table, count = args[0], len(args)
             else:
                 raise TypeError(f"{cls.__name__}.{f.name}: give it a Shape or a dataclass type")
-        out.append(Setting(cls, f.name, tp, shape, doc, default, table, count))
+        out.append(Setting(cls, f.name, tp, shape, doc, default, table, count, optional))
     return tuple(out)
 
 
@@ -187,7 +198,7 @@ def check(obj: Any) -> None:
                 stored = s.shape.check(value)
             elif s.count is None:
                 assert s.table is not None
-                if not isinstance(value, s.table):
+                if not isinstance(value, s.table) and not (value is None and s.optional):
                     raise fail(value, "must be " + s.describe())
                 stored = value
             else:

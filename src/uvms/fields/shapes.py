@@ -224,17 +224,33 @@ class Flag(Shape):
 
 @dataclass(frozen=True)
 class Optional(Shape):
-    """``shape``, or ``None`` (in a file: the key left out)."""
+    """``shape``, or ``None`` (in a file: the key left out).
 
-    shape: Shape
+    Without a ``shape``, on a field typed by a dataclass (a table): that table, or ``None`` (in a
+    file: the table left out), its owner's ``__post_init__`` resolving it as a ``task_dim`` left
+    out. The table's own checks are the table setting's (:func:`uvms.fields.check`,
+    :class:`uvms.fields.Setting`): this is only the mark that it may be absent.
+    """
+
+    shape: Shape | None = None
 
     @override
     def describe(self, plural: bool = False) -> str:
-        return self.shape.describe(plural) + " (or leave it out)"
+        inner = "a table" if self.shape is None else self.shape.describe(plural)
+        return inner + " (or leave it out)"
 
     @override
     def check(self, value: Any) -> Any:
-        return None if value is None else self.shape.check(value)
+        return value if value is None or self.shape is None else self.shape.check(value)
+
+    @override
+    def __get_pydantic_core_schema__(self, source: Any, handler: Any) -> Any:
+        """A shape's rule (:meth:`check`), or without one the table's own schema, ``None`` allowed."""
+        if self.shape is not None:
+            return super().__get_pydantic_core_schema__(source, handler)
+        from pydantic_core import core_schema
+
+        return core_schema.nullable_schema(handler(source))
 
 
 _V = typing.TypeVar("_V")

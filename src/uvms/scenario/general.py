@@ -14,7 +14,7 @@ or fixed base's path default to the machine's (docs/spatial.md, "Every machine")
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Annotated, Any
@@ -427,9 +427,10 @@ class SensorNoise:
         - On a free or fixed base: ``zero-mean`` (the documented sensor levels, this type's
           defaults) or ``off`` (exact sensors); ``paper`` is refused in one line.
 
-        A general scenario left without ``[scenario.noise]`` takes this type's defaults on every
-        base: on a planar base those differ from ``zero-mean``'s (yaw 0.5° rather than 0.2°, the
-        encoders' 0.00044 rad, rate noise), a choice of the scenario file's.
+        A general scenario whose noise is left out (``None``; a file without ``[scenario.noise]``)
+        takes ``zero-mean`` of its machine (:data:`MACHINE_DEFAULTS`), so a run without ``--noise``
+        is the run with ``--noise zero-mean`` on every base; on a planar base that is not this
+        type's defaults (yaw 0.2° rather than 0.5°, the joints exact, no rate noise).
         """
         if base == "planar":
             return planar_sensors(Noise.preset(name), (3 if nv is None else nv) - 3)
@@ -620,7 +621,7 @@ def _per_coordinate(value: float | tuple[float, ...] | None, n: int) -> np.ndarr
     return np.full(n, out[0]) if out.size == 1 else out
 
 
-MACHINE_DEFAULTS = ("task_dim", "disturbance", "actuation")
+MACHINE_DEFAULTS = ("task_dim", "disturbance", "actuation", "noise")
 """The fields whose default follows the machine (left out, or ``None``): resolved on construction,
 and resolved again for the new machine by :meth:`GeneralScenario.replace` with a new ``model``
 unless given with it."""
@@ -710,7 +711,19 @@ class GeneralScenario:
         PerJoint(FINITE),
         Doc("Constant disturbance torque (or force) on the joints: one number = every joint", "N m, or N"),
     ] = 0.05
-    noise: Annotated[SensorNoise, Doc("Sensor noise")] = field(default_factory=SensorNoise)
+    noise: Annotated[  # None on construction alone, as task_dim
+        SensorNoise,
+        Optional(),
+        Doc(
+            "Sensor noise",
+            None,
+            "left out: the machine's zero-mean preset (uvms.scenario.SensorNoise.preset, as --noise "
+            "zero-mean): on a planar base the paper's per coordinate (x, y 0.01 m, ψ 0.2°, the joints "
+            "exact, no rate noise), on a free or fixed base SensorNoise's defaults (each key's source); "
+            "a table given takes those defaults for the keys it leaves out (from Python or a plain dict: "
+            "a file gives every key)",
+        ),
+    ] = None  # type: ignore[assignment]
     uncertainty: Annotated[
         float,
         Number(ge=0, lt=1),
@@ -987,14 +1000,15 @@ class GeneralScenario:
         given = {n for n in MACHINE_DEFAULTS if getattr(self, n) is not None}
         object.__setattr__(self, "_machine_defaults", frozenset(MACHINE_DEFAULTS) - given)
         rows = BASE_ROWS[base]
-        machine = {
-            "task_dim": 2 if base == "planar" else 3,
-            "disturbance": tuple(BASE_DISTURBANCE[r] if r in rows else 0.0 for r in range(6)),
-            "actuation": "thrusters" if spec.thrusters else "direct",
+        machine: dict[str, Callable[[], Any]] = {
+            "task_dim": lambda: 2 if base == "planar" else 3,
+            "disturbance": lambda: tuple(BASE_DISTURBANCE[r] if r in rows else 0.0 for r in range(6)),
+            "actuation": lambda: "thrusters" if spec.thrusters else "direct",
+            "noise": lambda: SensorNoise.preset("zero-mean", base, velocity_count(spec)),
         }
         for name in MACHINE_DEFAULTS:
             if name not in given:
-                object.__setattr__(self, name, machine[name])
+                object.__setattr__(self, name, machine[name]())
         problems: list[Problem] = []
         if self.task_dim not in TASK_DIMENSIONS:
             rule = "must be 2 (x, y), 3 (position) or 6 (pose)"
@@ -1452,13 +1466,13 @@ class GeneralScenario:
     def replace(self, **changes: Any) -> GeneralScenario:
         """A copy with ``changes`` (validated again).
 
-        With a new ``model``, the fields whose default follows the machine (:data:`MACHINE_DEFAULTS`)
-        and were left out here are left out again (the new machine's defaults), unless ``changes``
-        gives them.
+        The fields whose default follows the machine (:data:`MACHINE_DEFAULTS`) and were left out
+        here are left out again unless ``changes`` gives them: with a new ``model`` they are the new
+        machine's defaults, and a copy of any other change still has them left out (so that
+        ``replace(duration=...).replace(model=...)`` is ``replace(duration=..., model=...)``).
         """
-        if "model" in changes and changes["model"] != self.model:
-            for name in getattr(self, "_machine_defaults", ()):
-                changes.setdefault(name, None)
+        for name in getattr(self, "_machine_defaults", ()):
+            changes.setdefault(name, None)
         return replace(self, **changes)
 
     @property
