@@ -622,9 +622,9 @@ def _per_coordinate(value: float | tuple[float, ...] | None, n: int) -> np.ndarr
 
 
 MACHINE_DEFAULTS = ("task_dim", "disturbance", "actuation", "noise")
-"""The fields whose default follows the machine (left out, or ``None``): resolved on construction,
-and resolved again for the new machine by :meth:`GeneralScenario.replace` with a new ``model``
-unless given with it."""
+"""The fields whose default follows the machine (left out, or ``None``): resolved on construction
+(``noise``: the machine's ``zero-mean`` preset, :meth:`SensorNoise.preset`), and kept left out by
+:meth:`GeneralScenario.replace` unless given with it (resolved again for a new ``model``)."""
 
 
 @dataclass(frozen=True)
