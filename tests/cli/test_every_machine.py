@@ -182,7 +182,13 @@ def test_compares_tables_show_what_the_machine_has(machine: str) -> None:
     text = invoke("compare", "--model", machine, "--labels", "csmc", *SHORT).stdout
     _, base, thrusters = MACHINES[machine]
     words = " ".join(text.split())  # a title wraps in a narrow table
-    start = words.index(f"Comparison on {machine}: ‖e‖")
+    head = f"Comparison on {machine}: ‖e‖"
+    if head not in words:  # nothing beyond the error's norm: the per-axis table shows the error
+        assert not thrusters
+        assert base != "floating"
+        assert "rated" not in text
+        return
+    start = words.index(head)
     title = words[start : words.index(" RMS ‖e‖", start)]
     for name, has in (("thrust", thrusters), ("saturation", thrusters), ("attitude", base == "floating")):
         assert (name in title) == has, name

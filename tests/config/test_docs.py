@@ -61,7 +61,9 @@ def test_the_docs_spatial_field_table_is_generated_from_the_description() -> Non
         "[1.0, 15.0, 25.0] on this position task",
         "| `form` | `(absent)` |",
         "| `K` | `(absent)` | Switching gain [m/s²]; it multiplies an acceleration inside Λ̂ [...]; left "
-        "out: 2.0 (on a pose task's orientation rows 2.0). |",
+        "out: the machine's (uvms.simulation.defaults), 2.0 on the general machines (on a pose task's "
+        "orientation rows 2.0), 2.0 on paper-planar. |",
+        "the paper's [200.0, 200.0] on paper-planar",
     ):
         assert line in generated
 

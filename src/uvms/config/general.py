@@ -60,6 +60,7 @@ from uvms.observers.do import GAIN_MODES
 from uvms.plugins import on_change
 from uvms.scenario import GeneralScenario, spatial
 from uvms.scenario.general import PER_JOINT, SPATIAL_GAINS, TASK_DIMENSIONS
+from uvms.simulation.defaults import MachineDefaults, machine_defaults
 from uvms.simulation.general import default_gains, default_observer_gain, default_observer_gamma
 
 __all__ = [
@@ -74,11 +75,15 @@ __all__ = [
     "loads_general",
 ]
 
+
 ROOT_KEYS = FORMS["general"].root_keys
 """The top-level tables of a spatial file, in the order :func:`general_to_dict` writes them."""
 
 MAX_AXES = 6
 """The most task axes a per-axis gain may list (a pose task)."""
+
+_PAPER = machine_defaults("paper-planar")
+"""The paper's machine family's defaults, which the fields' texts name beside the general machines'."""
 
 
 @dataclass(frozen=True)
@@ -131,19 +136,29 @@ def _general_default(cls: type, name: str) -> Any:
     return _collapsed(value)
 
 
-def _task_default(key: str, name: str, m: int) -> Any:
-    """The default of controller ``key``'s per-axis gain ``name`` on an ``m``-axis task.
+def machine_of(scenario: GeneralScenario) -> MachineDefaults:
+    """The defaults of ``scenario``'s machine family (:func:`uvms.simulation.defaults.machine_defaults`).
+
+    What a file that leaves a gain, Γ or the observer's form out runs, as a run from Python does
+    (:func:`~uvms.simulation.general.resolve_general`): the paper's on ``paper-planar``, the general
+    machines' (:data:`SPATIAL_GAINS`) on every other.
+    """
+    return machine_defaults(scenario.spec().name)
+
+
+def _task_default(key: str, name: str, m: int, machine: MachineDefaults | None = None) -> Any:
+    """The default of controller ``key``'s per-axis gain ``name`` on an ``m``-axis task of ``machine``.
 
     What the run takes when the gains leave it out (:func:`~uvms.simulation.general.default_gains`):
-    :data:`SPATIAL_GAINS`, else the gains type's own, and on a pose task (m = 6) the orientation
-    rows :data:`~uvms.scenario.general.SPATIAL_ORIENTATION_GAINS`; one number if every
-    axis has the same.
+    the machine's (None: the general machines', :data:`SPATIAL_GAINS`), else the gains type's own,
+    and on a pose task (m = 6) the orientation rows
+    :data:`~uvms.scenario.general.SPATIAL_ORIENTATION_GAINS`; one number if every axis has the same.
     """
-    value = _run_defaults(key, m).get(name)
-    return _general_default(REGISTRY[key].gains, name) if value is None else _collapsed(value)
+    value = _run_defaults(key, m, machine).get(name)
+    return _collapsed(fields.setting(REGISTRY[key].gains, name).default if value is None else value)
 
 
-def _run_defaults(key: str, m: int) -> dict[str, Any]:
+def _run_defaults(key: str, m: int, machine: MachineDefaults | None = None) -> dict[str, Any]:
     """:func:`~uvms.simulation.general.default_gains` without the gains type's warnings (its defaults').
 
     The paper's γ = 1.4 <= p/q warns when a gains type is built with its defaults; the run warns
@@ -152,14 +167,19 @@ def _run_defaults(key: str, m: int) -> dict[str, Any]:
     from uvms.controllers import quiet_gains
 
     with quiet_gains():
-        return default_gains(key, m)
+        return default_gains(key, m, machine)
 
 
 def _default_note(key: str, name: str) -> str:
     """The sentence of a per-axis gain's text that says what a file that leaves it out runs."""
     p, o = _task_default(key, name, 3), _run_defaults(key, 6).get(name)
     o = p if o is None else o[3]
-    return f"left out: {fields.format_value(p)} (on a pose task's orientation rows {fields.format_value(o)})"
+    paper = _task_default(key, name, 2, _PAPER)
+    return (
+        f"left out: the machine's (uvms.simulation.defaults), {fields.format_value(p)} on the general "
+        f"machines (on a pose task's orientation rows {fields.format_value(o)}), "
+        f"{fields.format_value(paper)} on paper-planar"
+    )
 
 
 @cache
@@ -255,10 +275,11 @@ class ObserverGains:
             "orientation rows], γ in the scheduled and rate forms [1/s]",
             None,
             "about 4-5 rad/s of bandwidth Γ/Λ̂ on each axis of the default task (docs/spatial.md). Left "
-            "out: the form's default (uvms.simulation.general.default_observer_gamma), "
+            "out: the form's default on the machine (uvms.simulation.general.default_observer_gamma), "
             f"{fields.format_value(list(default_observer_gamma('diagonal', GeneralScenario.task_dim)))} "
             f"on this position task, {fields.format_value(list(default_observer_gamma('scheduled', 6)))} "
-            "on a pose task (scheduled)",
+            "on a pose task (scheduled), the paper's "
+            f"{fields.format_value(list(default_observer_gamma('diagonal', 2, _PAPER)))} on paper-planar",
             example=list(default_observer_gamma("diagonal", GeneralScenario.task_dim)),
         ),
     ] = None
@@ -296,11 +317,12 @@ def general_file_type() -> type:
     )
     gains_doc = Doc(
         "Gains of each controller of uvms.controllers.REGISTRY on the spatial task: each per-axis gain "
-        "is one number (every task axis) or a list of task_dim numbers; the defaults are "
-        "uvms.scenario.SPATIAL_GAINS, then the controller's own, and on a pose task (task_dim = 6) "
+        "is one number (every task axis) or a list of task_dim numbers; the defaults are the machine's "
+        "(uvms.simulation.defaults: the paper's gains on paper-planar; uvms.scenario.SPATIAL_GAINS on "
+        "the others), then the controller's own, and on a pose task (task_dim = 6) "
         "uvms.scenario.SPATIAL_ORIENTATION_GAINS on the orientation rows (3-5). A per-axis gain left out "
-        "is the task's default (so a pose task keeps its orientation rows' own); one given as one "
-        "number is that number on every axis"
+        "is the task's default on the machine, as a run from Python takes it (so a pose task keeps its "
+        "orientation rows' own); one given as one number is that number on every axis"
     )
     observer_doc = Doc(
         "Settings of each observer of uvms.observers.REGISTRY, used by the labels ending in +KEY (do: the "
@@ -354,17 +376,18 @@ class GeneralConfig:
                 "(a planar Scenario goes in a Config)"
             )
         m = self.scenario.task_dim
+        machine = machine_of(self.scenario)
         if not self.gains:
-            object.__setattr__(self, "gains", _default_gains(m))
+            object.__setattr__(self, "gains", _default_gains(m, machine))
         gamma: Any = self.observer_gamma
         if not isinstance(gamma, bool) and isinstance(gamma, Real):  # one number: every axis
             object.__setattr__(self, "observer_gamma", (gamma,) * m)
         form, found = _observer_form(
-            m, self.observer_gain, self.observer_gamma, ("observer_gain",), "observer_gamma"
+            m, self.observer_gain, self.observer_gamma, ("observer_gain",), "observer_gamma", machine
         )
         object.__setattr__(self, "observer_gain", form)
         if not self.observer_gamma:
-            object.__setattr__(self, "observer_gamma", default_observer_gamma(form, m))
+            object.__setattr__(self, "observer_gamma", default_observer_gamma(form, m, machine))
         found += _check_axes(m, dict(self.gains), self.observer_gamma)
         try:
             Axes(fields.POSITIVE).check(list(self.observer_gamma))
@@ -403,27 +426,38 @@ class GeneralConfig:
         return dataclasses.replace(self, **changes)
 
 
-def _default_gains(m: int) -> dict[str, dict[str, Any]]:
-    """Every controller's gains on an ``m``-axis task, as a file that leaves them out holds them."""
+def _default_gains(m: int, machine: MachineDefaults | None = None) -> dict[str, dict[str, Any]]:
+    """Every controller's gains on an ``m``-axis task of ``machine`` (None: the general machines')."""
     return {
-        key: _filled(key, m, fields.to_dict(_gains_table(spec.gains)())) for key, spec in REGISTRY.items()
+        key: _filled(key, m, fields.to_dict(_gains_table(spec.gains)()), machine)
+        for key, spec in REGISTRY.items()
     }
 
 
-def _filled(key: str, m: int, values: dict[str, Any]) -> dict[str, Any]:
+def _filled(
+    key: str, m: int, values: dict[str, Any], machine: MachineDefaults | None = None
+) -> dict[str, Any]:
     """A file's gains of controller ``key``, ``values``, with the task's defaults where left out (None).
 
     A one-number default for every axis would set a pose task's (m = 6) orientation rows to the
-    position rows' defaults: a gain left out takes the run's own default instead
+    position rows' defaults: a gain left out takes the run's own default on ``machine`` instead
     (:func:`_task_default`), as :func:`~uvms.simulation.general.resolve_general` fills it.
     """
-    return {name: _task_default(key, name, m) if value is None else value for name, value in values.items()}
+    return {
+        name: _task_default(key, name, m, machine) if value is None else value
+        for name, value in values.items()
+    }
 
 
 def _observer_form(
-    m: int, form: Any, gamma: Any, where: tuple[str, ...], gamma_name: str
+    m: int,
+    form: Any,
+    gamma: Any,
+    where: tuple[str, ...],
+    gamma_name: str,
+    machine: MachineDefaults | None = None,
 ) -> tuple[str, list[Problem]]:
-    """The observer gain's form (``form``, or the task's default) and its problem, if any.
+    """The observer gain's form (``form``, or the ``machine``'s default on the task) and its problem, if any.
 
     A form that is not one of :data:`~uvms.observers.do.GAIN_MODES` is refused, and so is a
     pose task (m = 6) given its gain ``gamma`` (named ``gamma_name``; ``None`` or empty: not
@@ -441,11 +475,18 @@ def _observer_form(
                 f"'scheduled' and 'rate' read {gamma_name} as γ [1/s] per axis, 'diagonal' as Γ [kg/s; "
                 f"kg m²/s on the orientation rows]; or leave {gamma_name} out for the default"
             )
-            return default_observer_gain(m), [Problem(where, "", rule, kind="missing")]
-        return default_observer_gain(m), []
+            return _default_form(m, machine), [Problem(where, "", rule, kind="missing")]
+        return _default_form(m, machine), []
     if not isinstance(form, str) or form not in GAIN_MODES:
-        return default_observer_gain(m), [Problem(where, fields.show(form), f"must be one of {allowed}")]
+        return _default_form(m, machine), [Problem(where, fields.show(form), f"must be one of {allowed}")]
     return form, []
+
+
+def _default_form(m: int, machine: MachineDefaults | None) -> str:
+    """The observer gain's form an ``m``-axis task of ``machine`` takes unnamed (None: the task's)."""
+    from uvms.observers.do import machine_form
+
+    return default_observer_gain(m) if machine is None else machine_form(machine, m)
 
 
 def _frozen(values: Mapping[str, Any]) -> FrozenMap[Any]:
@@ -546,15 +587,16 @@ def general_to_dict(config: GeneralConfig) -> dict[str, Any]:
     gives ``Gamma`` gives its ``form`` too.
     """
     m = config.scenario.task_dim
+    machine = machine_of(config.scenario)
     gains = {}
     for key, values in config.gains.items():
         axes = per_axis_fields(REGISTRY[key].gains)
         gains[key] = fields.to_plain(
-            {n: v for n, v in values.items() if n not in axes or v != _task_default(key, n, m)}
+            {n: v for n, v in values.items() if n not in axes or v != _task_default(key, n, m, machine)}
         )
     do: dict[str, Any] = {}
-    gamma = config.observer_gamma != default_observer_gamma(config.observer_gain or "diagonal", m)
-    if config.observer_gain != default_observer_gain(m) or (gamma and m == 6):
+    gamma = config.observer_gamma != default_observer_gamma(config.observer_gain or "diagonal", m, machine)
+    if config.observer_gain != _default_form(m, machine) or (gamma and m == 6):
         do["form"] = config.observer_gain
     if gamma:
         do["Gamma"] = list(config.observer_gamma)
@@ -634,9 +676,12 @@ def build_general(data: Mapping[str, Any], source: str, folder: Path | None) -> 
         found.extend(q for p in problems for q in _path_problems(p))
     if built is not None and not found:
         m = built.scenario.task_dim
-        gains = {key: _filled(key, m, fields.to_dict(getattr(built.gains, key))) for key in REGISTRY}
+        machine = machine_of(built.scenario)
+        gains = {key: _filled(key, m, fields.to_dict(getattr(built.gains, key)), machine) for key in REGISTRY}
         do = built.observer.do
-        form, problems = _observer_form(m, do.form, do.Gamma, ("observer", "do", "form"), "observer.do.Gamma")
+        form, problems = _observer_form(
+            m, do.form, do.Gamma, ("observer", "do", "form"), "observer.do.Gamma", machine
+        )
         found.extend(problems)
         found.extend(_check_axes(m, gains, do.Gamma))
         others = {
