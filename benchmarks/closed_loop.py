@@ -16,6 +16,13 @@ the pose task (m = 6, ``spatial_pose_us_per_step``), per step the run took.
 "spatial_us_per_step": ..., "spatial_cpu_us_per_step": ...}`` (CPU time: ``*_cpu``). Targets:
 ``nftsmc+do`` at most 1.5x the C yardstick (goal 1.2x), and at most 2.5 µs per step; the spatial
 step at most 15 µs.
+
+``--processes N`` runs all of this in ``N`` fresh processes one after another and prints each
+one's ratio to C beside their median, least and largest (``--json``: ``{"processes": [figures of
+each], "ratio_to_c": {"median", "min", "max"}, ...}``). The same compiled code runs at another
+speed in another process (where its code and data land; ``benchmarks/kernel_ab.py`` measures that
+within one process), by more than the minimum over rounds can remove, so one process's ratio is
+one draw: the median over processes is the figure to hold against the goal.
 """
 
 from __future__ import annotations
@@ -159,6 +166,65 @@ def measure(labels: tuple[str, ...], duration: float, rounds: int, c: Yardstick 
     return best
 
 
+ACROSS = ("ratio_to_c", "paper_200s_us_per_step", "c_us_per_step", "spatial_us_per_step")
+"""The figures that ``--processes`` gathers from each process: the ratio, the two steps, the spatial step."""
+
+
+def across(runs: list[dict[str, object]]) -> dict[str, dict[str, float]]:
+    """Median, least and largest over processes of each of :data:`ACROSS` that every run has."""
+    out: dict[str, dict[str, float]] = {}
+    for name in ACROSS:
+        values = [run.get(name) for run in runs]
+        if not values or any(not isinstance(v, int | float) for v in values):
+            continue
+        numbers = np.array(values, dtype=np.float64)
+        out[name] = {
+            "median": float(np.median(numbers)),
+            "min": float(numbers.min()),
+            "max": float(numbers.max()),
+        }
+    return out
+
+
+def in_processes(n: int, argv: list[str], as_json: bool) -> None:
+    """Run the script with ``argv`` in ``n`` fresh processes in turn; their figures side by side."""
+    forwarded = [a for a in argv if a != "--json"]
+    runs: list[dict[str, object]] = []
+    for i in range(n):
+        done = subprocess.run(
+            [sys.executable, __file__, *forwarded, "--processes", "1", "--json"],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        if done.returncode != 0:
+            fail(f"process {i + 1} of {n} failed: {done.stderr.strip().splitlines()[-1:]}")
+        runs.append(json.loads(done.stdout))
+        if not as_json:
+            run = runs[-1]
+            ratio = run["ratio_to_c"]
+            shown = "no C" if ratio is None else f"{ratio:.2f}x"
+            print(
+                f"  process {i + 1}: kernel {run['paper_200s_us_per_step']:.3f} µs/step, C "
+                f"{run['c_us_per_step'] or float('nan'):.3f}, ratio {shown}; spatial "
+                f"{run['spatial_us_per_step']:.3f} µs/step",
+                flush=True,
+            )
+    summary = across(runs)
+    if as_json:
+        print(json.dumps({"processes": runs, **summary}))
+        return
+    for name, label in (("ratio_to_c", "ratio to C"), ("paper_200s_us_per_step", "kernel µs/step")):
+        if name in summary:
+            f = summary[name]
+            print(
+                f"{label} over {n} processes: median {f['median']:.3f}, "
+                f"least {f['min']:.3f}, largest {f['max']:.3f}"
+            )
+    if "ratio_to_c" in summary:
+        print("  (target <= 1.5x, goal 1.2x: the median's)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -169,13 +235,25 @@ def main() -> None:
     parser.add_argument("--yardstick", help="folder of the C yardstick (default ../shared/yardstick)")
     parser.add_argument("--no-interpreted", action="store_true", help="skip the interpreted baseline")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON only")
+    parser.add_argument(
+        "--processes", type=int, default=1, help="run in N fresh processes and give the median (default 1)"
+    )
     args = parser.parse_args()
     check_rounds(args.quick, args.rounds)
+    if args.processes < 1:
+        fail(f"--processes {args.processes}: must be 1 or more")
     labels = tuple(args.label or LABELS)
     unknown = [label for label in labels if label not in LABELS]
     if unknown:
         fail(f"unknown label {unknown[0]!r}; allowed: {', '.join(LABELS)}")
     duration, rounds = (20.0, 3) if args.quick else (200.0, args.rounds or 7)
+    if args.processes > 1:
+        argv = sys.argv[1:]
+        keep = [
+            a for i, a in enumerate(argv) if a != "--processes" and (i == 0 or argv[i - 1] != "--processes")
+        ]
+        in_processes(args.processes, [a for a in keep if not a.startswith("--processes=")], args.json)
+        return
 
     c = build(args.yardstick)
     yardstick = c if isinstance(c, Yardstick) else None
