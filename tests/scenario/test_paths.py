@@ -57,6 +57,13 @@ def test_lemniscate_lies_in_its_tilted_plane_and_closes() -> None:
         ("helix", {"tilt": 0.1}, r"path.params.tilt: not a parameter of a helix"),
         ("helix", {"r": float("nan")}, r"path.params.r = nan: must be a finite number"),
         ("spiral", {}, r"path.kind = 'spiral': must be one of helix, lemniscate"),
+        (
+            "circle",
+            {"rise": 0.1},
+            r"path.params.rise: not a parameter of a circle \(it has cx, cy, cz, r, period\)",
+        ),
+        ("figure8", {"tilt": 0.1}, r"path.params.tilt: not a parameter of a figure8"),
+        ("circle", {"r": -0.1}, r"path.params.r = -0.1: the radius must be > 0"),
     ],
 )
 def test_bad_paths_are_refused(kind: str, params: dict[str, float], match: str) -> None:
@@ -75,3 +82,43 @@ def test_the_paper_path_is_the_planar_scenario_s_at_its_depth() -> None:
     assert np.all(here[:, 2] == 0.25)
     assert np.all(here[:, [5, 8]] == 0.0)
     assert here[0, :2].tolist() == pytest.approx([-1.5, 0.0])  # the paper's start, at rest
+
+
+@pytest.mark.parametrize(
+    ("kind", "planar", "params"),
+    [
+        ("circle", {"cx": 1.3, "cy": -0.4, "r": 0.7}, {"cx": 1.3 - 0.7, "cy": -0.4, "r": 0.7}),
+        ("figure8", {"cx": 1.3, "cy": -0.4, "a": 0.9, "b": 0.5}, {"cx": 1.3, "cy": -0.4, "a": 0.9, "b": 0.5}),
+    ],
+)
+def test_the_circle_and_figure_eight_are_the_planar_scenario_s_at_their_depth(
+    kind: str, planar: dict[str, float], params: dict[str, float]
+) -> None:
+    """The general ``circle`` and ``figure8`` are the planar kinds' formulas in the plane z = cz.
+
+    The general circle's centre is r behind the planar ``cx``, which names the planar circle's start.
+    """
+    from uvms.scenario.trajectories import Trajectory
+
+    omega = 2 * math.pi / 25.0
+    t = np.linspace(0.0, 60.0, 121)
+    here = GeneralPath(kind, {**params, "cz": 0.4, "period": 25.0}).evaluate(t)
+    there = Trajectory(kind, {**planar, "omega": omega}).evaluate(t)
+    np.testing.assert_allclose(here[:, [0, 1, 3, 4, 6, 7]], there, rtol=0, atol=1e-12)
+    assert np.all(here[:, 2] == 0.4)
+    assert np.all(here[:, [5, 8]] == 0.0)
+
+
+@pytest.mark.parametrize(
+    ("kind", "base", "held"), [("circle", "helix", "rise"), ("figure8", "lemniscate", "tilt")]
+)
+def test_a_held_kind_packs_its_base_kind_with_the_held_parameter(kind: str, base: str, held: str) -> None:
+    """What the compiled formula reads: the base kind's array with the held parameter at 0."""
+    params = dict(zip(PATH_KINDS[kind].names, (0.3, -0.2, 1.1, 0.25, 17.0, 33.0), strict=False))
+    index, packed = GeneralPath(kind, params).pack()
+    base_index, base_packed = GeneralPath(base, {**params, held: 0.0}).pack()
+    assert index == base_index
+    assert packed.tolist() == base_packed.tolist()
+    assert GeneralPath(kind).params == dict(
+        zip(PATH_KINDS[kind].names, PATH_KINDS[kind].defaults, strict=True)
+    )

@@ -169,6 +169,29 @@ def test_the_logged_reference_is_the_paths_closed_form(trajectory: Trajectory) -
     np.testing.assert_allclose(r.log["e"][:, :2], (r.log["mu_d"] - r.log["mu"])[:, :2], atol=1e-15)
 
 
+@pytest.mark.parametrize(
+    ("trajectory", "kind", "held"),
+    [(Trajectory(kind="circle"), "circle", "rise"), (Trajectory(kind="figure8"), "figure8", "tilt")],
+    ids=["circle", "figure8"],
+)
+def test_the_general_circle_and_figure_eight_run_the_planar_kinds_run(
+    trajectory: Trajectory, kind: str, held: str
+) -> None:
+    """The general ``circle`` (``figure8``) runs the converted planar kind's run, bit for bit.
+
+    A planar circle (figure eight) converts to a helix without rise (a lemniscate without tilt).
+    """
+    converted = planar_paper(duration=2.0, trajectory=trajectory).to_general()
+    params = {k: v for k, v in converted.path_params.items() if k != held}
+    named = converted.replace(path=kind, path_params=params)
+    assert converted.path != kind
+    a, b = (simulate_general(sc, "csmc", seed=1) for sc in (converted, named))
+    assert a.completed
+    assert b.completed
+    for key in ("mu_d", "mu", "q", "tau_cmd"):
+        np.testing.assert_array_equal(a.log[key], b.log[key], err_msg=key)
+
+
 def test_the_planar_posture_is_the_null_space_reference() -> None:
     """A planar ``null_space.posture`` (x, y, ψ, θ1, θ2) is the general null-space command's ``q_ref``."""
     posture = (0.1, 0.2, 0.3, 0.5, -0.5)

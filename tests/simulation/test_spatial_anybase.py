@@ -67,6 +67,8 @@ def test_the_alpha_s_reach_is_the_reference_and_a_fixed_base_path_starts_at_the_
     start = sc.path_spec().evaluate(0.0)[0, :3]
     assert np.allclose(start, p_ee, atol=1e-12)
     assert sc.path_spec().params["r"] == pytest.approx(0.1 * reach / REFERENCE_REACH)
+    for kind in ("circle", "figure8", "lemniscate"):  # every kind left out starts there too
+        assert np.allclose(sc.replace(path=kind).path_spec().evaluate(0.0)[0, :3], p_ee, atol=1e-12), kind
 
 
 # --- bad input, one line each, before any work ------------------------------------------------------

@@ -135,8 +135,8 @@ MACHINES = {
     "paper": (
         [],
         "path_radius",
-        "applies only to a path with a radius (helix: the paper's circle is one); this scenario's path "
-        "is 'paper'",
+        "applies only to a path with a radius (helix, circle; a planar scenario's circle is a helix "
+        "without rise); this scenario's path is 'paper'",
     ),
     "spatial": (
         ["--scenario", "spatial"],

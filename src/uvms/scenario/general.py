@@ -665,7 +665,7 @@ class GeneralScenario:
     path: Annotated[
         str,
         OneOf(tuple(PATH_KINDS)),
-        Doc("The end-effector's path: helix, lemniscate or paper (the paper's)"),
+        Doc("The end-effector's path: helix, lemniscate, circle, figure8 or paper (the paper's)"),
     ] = "helix"
     path_params: Annotated[
         Mapping[str, float],
@@ -1541,19 +1541,23 @@ def machine_path_defaults(kind: str, start: np.ndarray, reach: float, base: str)
     """The path's parameters on a planar or fixed base, where a parameter is left out.
 
     The centre puts the path's start at ``start`` (the end-effector's initial position [m]); the
-    lengths (a helix's ``r`` and ``rise``, a lemniscate's ``a`` and ``b``) are the kind's defaults
-    times ``reach / REFERENCE_REACH`` (the defaults were made for the Alpha's 0.4 m), so that the
-    arm keeps its share of the work; on a planar base the helix does not rise (the base moves in
-    x, y only). The paper's path keeps its own numbers (the paper's, in metres).
+    lengths (a helix's or a circle's ``r`` and the helix's ``rise``, a lemniscate's or a figure
+    eight's ``a`` and ``b``) are the kind's defaults times ``reach / REFERENCE_REACH`` (the defaults
+    were made for the Alpha's 0.4 m), so that the arm keeps its share of the work; on a planar base
+    the helix does not rise (the base moves in x, y only). The paper's path keeps its own numbers
+    (the paper's, in metres).
     """
     k = PATH_KINDS[kind]
     d = dict(zip(k.names, k.defaults, strict=True))
     scale = reach / REFERENCE_REACH
     x, y, z = (float(v) for v in start)
-    if kind == "helix":
+    if "r" in d:  # a helix or a circle: centred r behind the start
         r = d["r"] * scale
-        return {"cx": x - r, "cy": y, "cz": z, "r": r, "rise": 0.0 if base == "planar" else d["rise"] * scale}
-    if kind == "lemniscate":
+        out = {"cx": x - r, "cy": y, "cz": z, "r": r}
+        if "rise" in d:
+            out["rise"] = 0.0 if base == "planar" else d["rise"] * scale
+        return out
+    if "a" in d:  # a lemniscate or a figure eight: centred at the start
         return {"cx": x, "cy": y, "cz": z, "a": d["a"] * scale, "b": d["b"] * scale}
     return {}
 

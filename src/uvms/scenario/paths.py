@@ -15,6 +15,11 @@ the time of one lap ``T`` [s] (``ω = 2π/T``), so that a bad one is caught by i
   ``x = x0 − A cos ωt``, ``y = y0 + B sin² ωt``, ``z = cz``; the paper's numbers by default
   (x0 = 1, A = 2.5, y0 = 0, B = 3.5 m, 200 s a lap), so that ``paper-planar`` runs the paper's task
   through the general loop. It starts at rest at ``(x0 − A, y0, cz)``.
+- ``circle``: the helix without its rise (``rise = 0`` held): a horizontal circle at depth ``cz``.
+- ``figure8``: the lemniscate without its tilt (``tilt = 0`` held): a horizontal figure eight.
+
+The planar scenario's ``circle`` (centre ``(cx, cy)`` minus ``r`` in x, so that it starts at
+``(cx, cy)``) and ``figure8`` are these two with ``cz = 0`` (:mod:`uvms.scenario.from_planar`).
 """
 
 from __future__ import annotations
@@ -44,6 +49,10 @@ class PathKind(NamedTuple):
     defaults: tuple[float, ...]
     units: tuple[str, ...]
     formula: str
+    held: tuple[tuple[str, float], ...] = ()
+    """Parameters of the compiled formula that the kind holds at a value (a circle's ``rise = 0``)."""
+    layout: tuple[str, ...] = ()
+    """The compiled formula's parameters by position (empty: :attr:`names`)."""
 
 
 PATH_KINDS: dict[str, PathKind] = {
@@ -68,6 +77,25 @@ PATH_KINDS: dict[str, PathKind] = {
         (1.0, 2.5, 0.0, 3.5, 0.0, 200.0),
         ("m", "m", "m", "m", "m", "s"),
         "x = x0 - A cos(w t), y = y0 + B sin(w t)^2, z = cz, w = 2 pi/period",
+    ),
+    "circle": PathKind(
+        0,
+        ("cx", "cy", "cz", "r", "period"),
+        (0.5, 0.0, 1.0, 0.1, 30.0),
+        ("m", "m", "m", "m", "s"),
+        "x = cx + r cos(2 pi t/period), y = cy + r sin(2 pi t/period), z = cz (a helix without rise)",
+        held=(("rise", 0.0),),
+        layout=("cx", "cy", "cz", "r", "rise", "period"),
+    ),
+    "figure8": PathKind(
+        1,
+        ("cx", "cy", "cz", "a", "b", "period"),
+        (0.5, 0.0, 1.0, 0.15, 0.1, 40.0),
+        ("m", "m", "m", "m", "m", "s"),
+        "x = cx + a sin(w t), y = cy + b sin(w t) cos(w t), z = cz, w = 2 pi/period "
+        "(a lemniscate without tilt)",
+        held=(("tilt", 0.0),),
+        layout=("cx", "cy", "cz", "a", "b", "tilt", "period"),
     ),
 }
 """The registry of spatial path kinds: name → :class:`PathKind`. The defaults suit a BlueROV2-sized
@@ -171,8 +199,10 @@ class GeneralPath:
     def pack(self) -> tuple[int, Array]:
         """The compiled formula's index and parameter array."""
         kind = PATH_KINDS[self.kind]
+        values = {**dict(kind.held), **self.params}
+        layout = kind.layout or kind.names
         out = np.zeros(SLOTS)
-        out[: len(kind.names)] = [self.params[n] for n in kind.names]
+        out[: len(layout)] = [values[n] for n in layout]
         return kind.kernel, out
 
     def evaluate(self, t: Any) -> Array:

@@ -19,7 +19,8 @@ labels). A field that does not apply to a sweep's scenario is refused in one lin
 - ``current_elevation``: a current given by its speed, direction and elevation (not the paper's).
   Neither of the three ``current_*`` where the current is a ``current_velocity`` with a vertical
   component.
-- ``path_radius``: a path with a radius: a helix (the paper's circle is a helix with no rise).
+- ``path_radius``: a path with a radius: a helix or a circle (a planar scenario's circle runs as a
+  helix without rise).
 - ``noise_std``: a sensor noise given as one std per measured coordinate of a planar base
   (``noise.coordinate_std``, the paper's: x and y, the yaw's scaled as the paper's 0.2°/0.01 m).
   The other machines' sensors each have their own level in their own unit (``SensorNoise``), so
@@ -73,7 +74,7 @@ _PAPER_DIRECTION = np.array((0.1, 0.2)) / np.hypot(0.1, 0.2)
 """The paper's current's direction, (0.1, 0.2) m/s: a planar ``current_speed``'s without a base current."""
 _PSI_STD_PER_M = math.radians(0.2) / 0.01
 """The paper's yaw noise per metre of position noise [rad/m]."""
-_RADIUS = {"helix": "r"}
+_RADIUS = {"helix": "r", "circle": "r"}
 """The path parameter that ``path_radius`` sets, per path kind with a radius."""
 
 Changes = dict[str, Any]
@@ -252,7 +253,8 @@ def _has_radius(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
     kind, _ = _path(scenario)
     if kind not in _RADIUS:
         return (
-            f"applies only to a path with a radius ({', '.join(_RADIUS)}: the paper's circle is one); this "
+            f"applies only to a path with a radius ({', '.join(_RADIUS)}; a planar scenario's circle is a "
+            f"helix without rise); this "
             f"scenario's path is {kind!r}"
         )
     return None
@@ -337,7 +339,7 @@ SWEEP_FIELDS: dict[str, SweepField] = {
         ),
         SweepField(
             "path_radius",
-            "Radius r of the path: a helix's (the paper's circle is a helix with no rise) [m]",
+            "Radius r of the path: a helix's or a circle's [m]",
             "path radius",
             "cm",
             scale=100.0,
