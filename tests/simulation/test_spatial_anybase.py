@@ -88,7 +88,39 @@ def test_thrusters_that_lack_rank_for_the_base_are_refused(tmp_path: Path) -> No
     path = tmp_path / "m.toml"
     path.write_text(to_toml(spec), encoding="utf-8")
     with pytest.raises(
-        Invalid, match=r"must control surge, sway, heave, yaw .* they control surge, sway, heave,"
+        Invalid,
+        match=r"must control surge, sway, heave, yaw .*: its thruster_dofs are surge, sway, heave, "
+        r"without yaw$",
+    ):
+        spatial(model=str(path))
+
+
+def test_thrusters_whose_allocation_lacks_rank_are_refused_with_the_rank(tmp_path: Path) -> None:
+    """The Heavy's four vertical thrusters alone give heave, roll and pitch: rank 3 of 6, one line."""
+    from typer.testing import CliRunner
+
+    from uvms.cli import app
+
+    spec = preset("bluerov2-heavy-alpha")
+    vertical = tuple(t for t in spec.thrusters if abs(t.direction[2]) > 0.9)
+    assert len(vertical) == 4
+    declared = to_toml(replace(spec, thrusters=vertical, thruster_dofs=("heave", "roll", "pitch")))
+    path = tmp_path / "m.toml"
+    path.write_text(declared.replace('thruster_dofs = ["heave", "roll", "pitch"]\n', ""), encoding="utf-8")
+    result = CliRunner().invoke(app, ["simulate", "--model", str(path), "--duration", "1"])
+    assert result.exit_code == 1
+    assert "Traceback" not in result.output
+    line = " ".join(result.output.split())
+    assert (
+        "the allocation matrix has rank 3 on the controlled degrees of freedom (surge, sway, heave, roll"
+        in line
+    )
+    # declared to control what they can, they still lack what the task and the station need
+    path.write_text(declared, encoding="utf-8")
+    with pytest.raises(
+        Invalid,
+        match=r"must control surge, sway, heave, yaw .*: its thruster_dofs are heave, roll, pitch, "
+        r"without surge, sway, yaw$",
     ):
         spatial(model=str(path))
 

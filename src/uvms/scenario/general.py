@@ -1260,7 +1260,13 @@ class GeneralScenario:
             rows = [THRUSTER_DOFS["free"].index(d) for d in need]
             B = spec.allocation_matrix()[rows]
             missing = [d for d in need if d not in spec.controlled_dofs()]
-            if missing or np.linalg.matrix_rank(B) < len(need):
+            rank = int(np.linalg.matrix_rank(B))
+            if missing or rank < len(need):
+                lacks = (
+                    f"its thruster_dofs are {', '.join(spec.controlled_dofs())}, without {', '.join(missing)}"
+                    if missing
+                    else f"their allocation matrix has rank {rank} of {len(need)} on those rows"
+                )
                 raise refuse(
                     self,
                     Problem(
@@ -1268,8 +1274,7 @@ class GeneralScenario:
                         show(self.actuation),
                         f"the thrusters of {spec.name!r} must control {', '.join(need)} (the task and "
                         f"the null-space station need them; roll and pitch may be left to the restoring "
-                        f"moments): they control {', '.join(spec.controlled_dofs())}, allocation rank "
-                        f"{np.linalg.matrix_rank(B)} of {len(need)} on those",
+                        f"moments): {lacks}",
                     ),
                 )
         nvb = len(BASE_ROWS[base])

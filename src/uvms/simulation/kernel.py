@@ -1,4 +1,4 @@
-"""The compiled spatial closed loop: any model and base, an m-dimensional task, thrusters or direct forces.
+"""The one compiled closed loop: any model and base, an m-dimensional task, thrusters or direct forces.
 
 One call (:func:`run`) simulates one run with the time loop inside, no Python work and no
 allocation in the loop. Every control period ``T_c`` (zero-order hold):
@@ -321,7 +321,7 @@ CONFIG = compose(
     MEASURES,
     EVENTS,
 )
-"""The spatial kernel's configuration (one record), composed from its components' dtypes."""
+"""The kernel's configuration (one record), composed from its components' dtypes."""
 
 OUT = np.dtype(
     [
