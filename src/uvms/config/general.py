@@ -475,18 +475,13 @@ def _observer_form(
                 f"'scheduled' and 'rate' read {gamma_name} as γ [1/s] per axis, 'diagonal' as Γ [kg/s; "
                 f"kg m²/s on the orientation rows]; or leave {gamma_name} out for the default"
             )
-            return _default_form(m, machine), [Problem(where, "", rule, kind="missing")]
-        return _default_form(m, machine), []
+            return default_observer_gain(m, machine), [Problem(where, "", rule, kind="missing")]
+        return default_observer_gain(m, machine), []
     if not isinstance(form, str) or form not in GAIN_MODES:
-        return _default_form(m, machine), [Problem(where, fields.show(form), f"must be one of {allowed}")]
+        return default_observer_gain(m, machine), [
+            Problem(where, fields.show(form), f"must be one of {allowed}")
+        ]
     return form, []
-
-
-def _default_form(m: int, machine: MachineDefaults | None) -> str:
-    """The observer gain's form an ``m``-axis task of ``machine`` takes unnamed (None: the task's)."""
-    from uvms.observers.do import machine_form
-
-    return default_observer_gain(m) if machine is None else machine_form(machine, m)
 
 
 def _frozen(values: Mapping[str, Any]) -> FrozenMap[Any]:
@@ -596,7 +591,7 @@ def general_to_dict(config: GeneralConfig) -> dict[str, Any]:
         )
     do: dict[str, Any] = {}
     gamma = config.observer_gamma != default_observer_gamma(config.observer_gain or "diagonal", m, machine)
-    if config.observer_gain != _default_form(m, machine) or (gamma and m == 6):
+    if config.observer_gain != default_observer_gain(m, machine) or (gamma and m == 6):
         do["form"] = config.observer_gain
     if gamma:
         do["Gamma"] = list(config.observer_gamma)

@@ -52,7 +52,8 @@ class PathKind(NamedTuple):
     held: tuple[tuple[str, float], ...] = ()
     """Parameters of the compiled formula that the kind holds at a value (a circle's ``rise = 0``)."""
     layout: tuple[str, ...] = ()
-    """The compiled formula's parameters by position (empty: :attr:`names`)."""
+    """The compiled formula's parameters by position: its base kind's names (empty: :attr:`names`);
+    :func:`_held` sets both."""
 
 
 PATH_KINDS: dict[str, PathKind] = {
@@ -78,28 +79,39 @@ PATH_KINDS: dict[str, PathKind] = {
         ("m", "m", "m", "m", "m", "s"),
         "x = x0 - A cos(w t), y = y0 + B sin(w t)^2, z = cz, w = 2 pi/period",
     ),
-    "circle": PathKind(
-        0,
-        ("cx", "cy", "cz", "r", "period"),
-        (0.5, 0.0, 1.0, 0.1, 30.0),
-        ("m", "m", "m", "m", "s"),
-        "x = cx + r cos(2 pi t/period), y = cy + r sin(2 pi t/period), z = cz (a helix without rise)",
-        held=(("rise", 0.0),),
-        layout=("cx", "cy", "cz", "r", "rise", "period"),
-    ),
-    "figure8": PathKind(
-        1,
-        ("cx", "cy", "cz", "a", "b", "period"),
-        (0.5, 0.0, 1.0, 0.15, 0.1, 40.0),
-        ("m", "m", "m", "m", "m", "s"),
-        "x = cx + a sin(w t), y = cy + b sin(w t) cos(w t), z = cz, w = 2 pi/period "
-        "(a lemniscate without tilt)",
-        held=(("tilt", 0.0),),
-        layout=("cx", "cy", "cz", "a", "b", "tilt", "period"),
-    ),
 }
 """The registry of spatial path kinds: name → :class:`PathKind`. The defaults suit a BlueROV2-sized
 vehicle with a small arm: a path a few tens of centimetres across, ahead of and below the vehicle."""
+
+
+def _held(base: PathKind, formula: str, **held: float) -> PathKind:
+    """The kind that is ``base`` with the parameters ``held`` at their values.
+
+    Its compiled formula and the rest of its parameters, with their defaults and units, are the base's.
+    """
+    keep = [i for i, name in enumerate(base.names) if name not in held]
+    return PathKind(
+        base.kernel,
+        tuple(base.names[i] for i in keep),
+        tuple(base.defaults[i] for i in keep),
+        tuple(base.units[i] for i in keep),
+        formula,
+        tuple(held.items()),
+        base.names,
+    )
+
+
+PATH_KINDS["circle"] = _held(
+    PATH_KINDS["helix"],
+    "x = cx + r cos(2 pi t/period), y = cy + r sin(2 pi t/period), z = cz (a helix without rise)",
+    rise=0.0,
+)
+PATH_KINDS["figure8"] = _held(
+    PATH_KINDS["lemniscate"],
+    "x = cx + a sin(w t), y = cy + b sin(w t) cos(w t), z = cz, w = 2 pi/period (a lemniscate without tilt)",
+    tilt=0.0,
+)
+
 
 _POSITIVE = {"r": "the radius", "a": "the half length", "b": "the width", "period": "the period"}
 """Parameters that must be > 0, and what they are."""

@@ -38,7 +38,7 @@ from uvms.models.planar import from_planar_params, planar_params
 from uvms.models.spec import THRUSTER_DOFS
 from uvms.observers import REGISTRY as OBSERVER_REGISTRY
 from uvms.observers.base import OBS_GAIN_SLOTS
-from uvms.observers.do import GAIN_MODES, default_form, default_gamma, machine_diagonal
+from uvms.observers.do import GAIN_MODES, default_form, default_gamma, machine_diagonal, machine_form
 from uvms.params import UncertaintyWeights
 from uvms.rng import seed_state
 from uvms.scenario.events import PayloadWarning
@@ -376,9 +376,13 @@ def resolve_observer(
     return packed, resolved
 
 
-def default_observer_gain(m: int) -> str:
-    """The observer gain's form an ``m``-axis task takes unnamed: :func:`uvms.observers.do.default_form`."""
-    return default_form(m)
+def default_observer_gain(m: int, machine: MachineDefaults | None = None) -> str:
+    """The observer gain's form an ``m``-axis task takes unnamed: the ``machine``'s, else the task's.
+
+    :func:`uvms.observers.do.machine_form` on the ``machine`` (:mod:`uvms.simulation.defaults`);
+    ``machine`` None: :func:`uvms.observers.do.default_form`, the task's.
+    """
+    return default_form(m) if machine is None else machine_form(machine, m)
 
 
 def default_observer_gamma(

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from uvms.metrics import Metrics
+from uvms.metrics import Metrics, absent_measures
 from uvms.simulation.log import general_frame
 
 if TYPE_CHECKING:
@@ -123,8 +123,6 @@ class Result:
         Not those it lacks (:func:`uvms.metrics.absent_measures`: the thrust without thrusters, the
         roll and pitch off a free base), which the run measures as 0; :attr:`metrics` holds them.
         """
-        from uvms.metrics import absent_measures
-
         absent = absent_measures(self.run.scenario)
         return {key: value for key, value in self.metrics.to_dict().items() if key not in absent}
 

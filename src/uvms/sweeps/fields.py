@@ -254,8 +254,7 @@ def _has_radius(scenario: Any, config: Mapping[str, Any] | None) -> str | None:
     if kind not in _RADIUS:
         return (
             f"applies only to a path with a radius ({', '.join(_RADIUS)}; a planar scenario's circle is a "
-            f"helix without rise); this "
-            f"scenario's path is {kind!r}"
+            f"helix without rise); this scenario's path is {kind!r}"
         )
     return None
 
